@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.20)
+project(lmhls VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
+find_package(GTest REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(benchmark QUIET)
+
+# hls/: header-only synthesizable kernels. Included as "hls/<area>/<file>.hpp" from the repository root.
+add_library(lmhls_hls INTERFACE)
+target_include_directories(lmhls_hls INTERFACE ${PROJECT_SOURCE_DIR})
+# Vendor pragmas are meaningless to g++; everything else stays a warning.
+target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas)
+
+enable_testing()
+add_subdirectory(host)
+add_subdirectory(testbench)
+if(benchmark_FOUND)
+  add_subdirectory(benchmarks)
+else()
+  message(STATUS "Google Benchmark not found: benchmarks are not built")
+endif()

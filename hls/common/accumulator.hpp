@@ -1,0 +1,84 @@
+// Latency-hiding accumulation: L interleaved partial sums and a final adder tree (seed Fig. 5-6).
+//
+// A floating-point adder of latency L cannot add a new term to a single running sum every clock: the
+// previous sum is ready only L cycles later. Giving each of L lanes every L-th term (term i goes to lane
+// i mod L) lets one term enter per clock; after the last term the L lanes are folded by a tree of
+// ceil(log2 L) adder levels. Floating-point addition is not associative, so the result differs from a
+// left-to-right sum by rounding only (bounded by (n/L + log2 L) * eps * sum|terms|).
+//
+// @tparam Lanes  number of partial sums; the kernels pass FpuStructure<Fpu>::kAccumulatorLanes (= adder
+//                latency) so the structure follows the FPU table.
+#pragma once
+
+namespace lmhls {
+
+// Folds v[0..N) into v[0] pairwise: level k adds v[i + 2^k] into v[i]. Destroys v.
+template <class T, int N>
+inline T tree_reduce(T v[N]) {
+TreeLevels:
+  for (int stride = 1; stride < N; stride *= 2) {
+#pragma HLS UNROLL
+  TreePairs:
+    for (int i = 0; i + stride < N; i += 2 * stride) {
+#pragma HLS UNROLL
+      v[i] = v[i] + v[i + stride];
+    }
+  }
+  return v[0];
+}
+
+// A running sum kept in Lanes interleaved partial sums; add() is called once per pipelined iteration.
+template <class T, int Lanes>
+struct LaneAccumulator {
+  static_assert(Lanes >= 1, "an accumulator needs at least one lane");
+  T lane[Lanes];
+  int next;
+
+  void clear() {
+  ClearLanes:
+    for (int k = 0; k < Lanes; ++k) {
+#pragma HLS UNROLL
+      lane[k] = T(0);
+    }
+    next = 0;
+  }
+
+  void add(const T& term) {
+    lane[next] = lane[next] + term;
+    next = (next == Lanes - 1) ? 0 : next + 1;
+  }
+
+  T sum() const {
+    T copy[Lanes];
+  CopyLanes:
+    for (int k = 0; k < Lanes; ++k) {
+#pragma HLS UNROLL
+      copy[k] = lane[k];
+    }
+    return tree_reduce<T, Lanes>(copy);
+  }
+};
+
+// sum_{i < n} a[i] * b[i], one product per clock into Lanes partial sums. n <= MaxN.
+template <class T, int MaxN, int Lanes>
+inline T inner_product(const T a[MaxN], const T b[MaxN], int n) {
+  T partial[Lanes];
+#pragma HLS ARRAY_PARTITION variable=partial complete
+InitPartials:
+  for (int k = 0; k < Lanes; ++k) {
+#pragma HLS UNROLL
+    partial[k] = T(0);
+  }
+  int lane = 0;
+InnerProductTerms:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxN
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=partial inter distance=Lanes true
+    partial[lane] = partial[lane] + a[i] * b[i];
+    lane = (lane == Lanes - 1) ? 0 : lane + 1;
+  }
+  return tree_reduce<T, Lanes>(partial);
+}
+
+}  // namespace lmhls

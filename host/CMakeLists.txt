@@ -1,0 +1,20 @@
+# Host library (everything but main) and the lmhls CLI. Each area adds its sources to lmhls_host from its
+# own CMakeLists.txt, so areas can be developed side by side.
+add_library(lmhls_host STATIC
+  common/atomic_file.cpp
+  common/errors.cpp
+)
+target_include_directories(lmhls_host PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lmhls_host PUBLIC
+  lmhls_hls Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+target_compile_options(lmhls_host PRIVATE -Wall -Wextra)
+
+foreach(area rfm image ba)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+add_executable(lmhls cli/main.cpp)
+target_link_libraries(lmhls PRIVATE lmhls_host)
+target_compile_options(lmhls PRIVATE -Wall -Wextra)

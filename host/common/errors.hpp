@@ -1,0 +1,34 @@
+// Errors the host reports to the user: one line naming the input and the problem, and an exit code per
+// class of failure so scripts can tell them apart.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace lmhls {
+
+enum class ExitCode : int {
+  kOk = 0,
+  kKernelFailure = 1,     // the kernel ran but did not produce a usable result
+  kUsage = 2,             // bad command line (CLI11 also uses 2 for its own parse errors)
+  kInputMissing = 3,      // a named input file does not exist or cannot be opened
+  kInputMalformed = 4,    // the file exists but its content is not valid
+  kTooFewData = 5,        // fewer matches/inliers/features than the problem needs
+  kDegenerate = 6,        // the data cannot determine the model (collinear, planar, identical images)
+  kOutputUnwritable = 7,  // an output path cannot be written
+  kPartialBatch = 8,      // batch mode: at least one item failed
+};
+
+// An error with the exit code it maps to. `what()` is the complete one-line message.
+class UserError : public std::runtime_error {
+ public:
+  UserError(ExitCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  ExitCode code() const { return code_; }
+
+ private:
+  ExitCode code_;
+};
+
+[[noreturn]] void fail(ExitCode code, const std::string& message);
+
+}  // namespace lmhls

@@ -1,0 +1,88 @@
+// Host-side wrapper of the RFM LM kernel: normalises the matches (Hartley), runs the kernel in
+// C-simulation in the chosen precision and architecture, denormalises F and reports residuals in pixels of
+// the original images.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace lmhls {
+
+struct Match {
+  double x1, y1, x2, y2;  // pixels: point in image 1, its partner in image 2
+};
+
+enum class Arch { kSeed, kStream };
+enum class Precision { kDouble, kFloat };
+enum class LossKind { kNone, kHuber, kCauchy };
+enum class ResidualKind { kSymmetric, kSampson };
+enum class SolverChoice { kLdlt, kRowReduction };
+
+struct RefineOptions {
+  Arch arch = Arch::kStream;
+  Precision precision = Precision::kDouble;
+  ResidualKind residual = ResidualKind::kSymmetric;
+  LossKind loss = LossKind::kNone;
+  double loss_scale_px = 1.0;  // robust-loss scale, pixels of the original images
+  SolverChoice solver = SolverChoice::kLdlt;
+  int max_iterations = 200;
+};
+
+// Modeled hardware cost of one refinement (issue 3): filled from the kernel's cycle model.
+struct HwModel {
+  std::string arch, precision;
+  double clock_mhz = 0;
+  long cycles = 0;
+  double latency_ms = 0;
+  int dsp_estimate = 0;
+  std::vector<std::pair<std::string, long>> per_stage;  // stage name -> cycles summed over the run
+};
+
+struct RefineResult {
+  Eigen::Matrix3d F;  // x2^T F x1 = 0; unit Frobenius norm, largest-magnitude entry positive, rank 2
+  std::string status;  // converged | max_iterations | singular | non_finite_input
+  int iterations = 0, case1 = 0, case2 = 0;
+  int matches = 0;
+  double rms_initial_px = 0, rms_final_px = 0;  // RMS of the per-match residual f_i, original pixels
+  std::vector<double> residuals_px;              // f_i at the refined F, original pixels
+  std::string precision, arch;
+  HwModel hw_model;
+};
+
+// The kernel's maximum number of matches (runtime n must not exceed it).
+int refine_max_matches();
+
+// Refines F_init on `matches`. Throws UserError on too few matches, non-finite input or degenerate
+// point sets (collinear or coincident in either image).
+RefineResult refine_fundamental(const std::vector<Match>& matches, const Eigen::Matrix3d& F_init,
+                                const RefineOptions& options);
+
+// Normalised 8-point estimate (Hartley), rank 2 enforced. Throws UserError as above.
+Eigen::Matrix3d eight_point_fundamental(const std::vector<Match>& matches);
+
+// Per-match residual in pixels of the chosen kind (symmetric epipolar distance of the seed, eq. 11, or
+// Sampson distance) for an arbitrary F, computed in double on the host.
+std::vector<double> fundamental_residuals_px(const Eigen::Matrix3d& F, const std::vector<Match>& matches,
+                                             ResidualKind kind = ResidualKind::kSymmetric);
+double rms(const std::vector<double>& values);
+
+// F normalised as reported: unit Frobenius norm, largest-magnitude entry positive.
+Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F);
+
+// JSON fields of the core: F, status, matches, rms_initial_px, rms_final_px, iterations, precision,
+// arch, hw_model.
+nlohmann::json to_json(const RefineResult& result);
+
+// Parsing of the text formats (throw UserError naming the file and line).
+std::vector<Match> read_matches_file(const std::string& path);
+Eigen::Matrix3d read_matrix_file(const std::string& path);  // 9 finite numbers, row-major
+
+Arch parse_arch(const std::string&);
+Precision parse_precision(const std::string&);
+LossKind parse_loss(const std::string&);
+ResidualKind parse_residual(const std::string&);
+
+}  // namespace lmhls

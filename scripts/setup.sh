@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what lmhls needs from Debian packages, skipping what is already there.
+# Idempotent; run as root on Debian 12 (bookworm) or later.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libopencv-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libsuitesparse-dev
+  python3 python3-numpy python3-matplotlib
+)
+# Ceres is optional: only the comparison benchmark uses it.
+if [ "${LMHLS_WITH_CERES:-1}" = "1" ]; then packages+=(libceres-dev); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+else
+  echo "setup: all packages present" >&2
+fi
