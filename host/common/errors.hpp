@@ -14,9 +14,11 @@ enum class ExitCode : int {
   kInputMissing = 3,      // a named input file does not exist or cannot be opened
   kInputMalformed = 4,    // the file exists but its content is not valid
   kTooFewData = 5,        // fewer matches/inliers/features than the problem needs
-  kDegenerate = 6,        // the data cannot determine the model (collinear, planar, identical images)
+  kDegenerate = 6,        // the data cannot determine the model (collinear, planar)
   kOutputUnwritable = 7,  // an output path cannot be written
   kPartialBatch = 8,      // batch mode: at least one item failed
+  kImageUnusable = 9,     // an image decodes but is too small or has too few features to match
+  kIdenticalInputs = 10,  // the two input images are the same picture: no epipolar geometry
 };
 
 // An error with the exit code it maps to. `what()` is the complete one-line message.

@@ -1,7 +1,14 @@
 # Image-pair front end of `lmhls refine` (issue 4): loading, SIFT + FLANN matching, robust initial F,
 # drawing, batch runner, and the scene renderer behind the bundled sample pair.
 target_sources(lmhls_host PRIVATE
+  batch.cpp
+  draw.cpp
+  features.cpp
+  image_command.cpp
+  image_io.cpp
+  pair_pipeline.cpp
   render_scene.cpp
+  robust_init.cpp
 )
 
 # Deterministic renderer of the sample pair (scripts/make_sample_pair.sh). Links only what it needs, so it

@@ -1,0 +1,34 @@
+// Image options of `lmhls refine` (issue 4), registered on the same subcommand as the match-file path of the
+// RFM core: `lmhls refine IMG1 IMG2 [options]` and `lmhls refine --pairs LIST [--jobs N]`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "host/image/pair_pipeline.hpp"
+
+namespace lmhls::image {
+
+struct ImageCliOptions {
+  std::vector<std::string> images;  // positional IMG1 IMG2
+  std::string pairs;                // --pairs LIST
+  int jobs = 0;                     // --jobs (0: all cores)
+  PairOptions pair;
+  std::string init_method = "magsac", refine_on = "inliers";
+  std::string matches_out, draw;
+  int draw_lines = 12;
+};
+
+// Registers the positional images and the image options on `refine`.
+void add_image_options(CLI::App* refine, ImageCliOptions& options);
+
+// True when the command line asks for the image path (images or --pairs given).
+bool image_mode(const ImageCliOptions& options);
+
+// Runs the image path with the core's options already parsed by the refine command. `json`: --json;
+// `f_out`: --out. Returns the exit code; throws UserError for bad input of a single pair.
+int run_image_command(ImageCliOptions options, const RefineOptions& core, bool json, const std::string& f_out);
+
+}  // namespace lmhls::image

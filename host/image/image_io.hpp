@@ -1,0 +1,30 @@
+// Loading of the input images of `lmhls refine IMG1 IMG2`: grayscale, any format OpenCV decodes, with the
+// bad-input checks of issue 4 (missing, corrupt, absurd header, too small) and the optional downscale.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace lmhls::image {
+
+// Images smaller than this on either side cannot hold the 8+ SIFT features the estimators need.
+inline constexpr int kMinImageSide = 32;
+// Refuse images whose header claims more pixels than this (a lying header must not trigger a huge allocation).
+inline constexpr double kMaxImagePixels = 200e6;
+
+struct LoadedImage {
+  cv::Mat gray;        // CV_8UC1, possibly downscaled
+  int width = 0, height = 0;  // of the file, before downscaling
+  double scale_x = 1.0, scale_y = 1.0;  // gray = file resized by these factors (<= 1; equal up to rounding)
+};
+
+// Loads `path` as 8-bit grayscale; if max_size > 0 and the longer side exceeds it, downscales (INTER_AREA) so
+// the longer side is max_size. Throws UserError: kInputMissing (absent/unopenable), kInputMalformed (not
+// an image OpenCV can decode, or an absurd header), kImageUnusable (smaller than kMinImageSide).
+LoadedImage load_grayscale(const std::string& path, int max_size);
+
+// Maps a pixel coordinate of the downscaled image back to the file's pixels (pixel centres at integers).
+inline double to_original(double coord, double scale) { return (coord + 0.5) / scale - 0.5; }
+
+}  // namespace lmhls::image

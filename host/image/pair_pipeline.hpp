@@ -1,0 +1,83 @@
+// The image-pair path of `lmhls refine IMG1 IMG2`: load -> SIFT -> FLANN + ratio test -> robust initial F ->
+// LM refinement by the RFM kernel (C-simulation) -> inlier re-selection, with a timing per step, the JSON
+// and human reports and the optional outputs (F, inlier matches, picture).
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/image/features.hpp"
+#include "host/image/image_io.hpp"
+#include "host/image/robust_init.hpp"
+#include "host/rfm/refine.hpp"
+
+namespace lmhls::image {
+
+enum class RefineSet { kInliers, kAll };
+
+struct PairOptions {
+  int max_size = 0;         // downscale so the longer side is at most this (0: full resolution)
+  int max_features = 8000;  // SIFT cap per image (strongest kept; 0: no cap)
+  MatchOptions match;
+  RobustOptions robust;
+  RefineOptions refine;     // the core's options (--arch, --precision, --residual, --loss, --loss-scale)
+  RefineSet refine_set = RefineSet::kInliers;
+  // Inlier re-selection after each refinement: f_i (the core's symmetric residual, sqrt(d1^2 + d2^2)) below
+  // this, in pixels of the original images.
+  double inlier_threshold_px = 1.5;
+  int rounds = 2;                  // refine -> re-select rounds (stops early when the inlier set is stable)
+  double planar_fraction = 0.95;   // reject as planar if one homography explains this share of the inliers
+};
+
+// Result of the geometric part (usable on any match set, e.g. by the accuracy tool).
+struct Estimate {
+  Eigen::Matrix3d F_initial, F;   // robust estimate and refined F (canonical)
+  RefineResult refine;            // the last kernel run
+  std::vector<char> inlier;       // final inlier flags per putative match
+  int inliers_initial = 0, inliers = 0;
+  int refined_matches = 0;        // matches handed to the kernel in the last round
+  int rounds_run = 0;
+  double rms_initial_px = 0, rms_final_px = 0;  // RMS of f_i over the final inliers under F_initial / F
+  double homography_fraction = 0;
+  std::vector<std::pair<std::string, double>> timings_ms;  // robust_init, refine
+};
+
+// Robust init + refinement + re-selection on putative matches. Throws UserError (kTooFewData, kDegenerate).
+Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptions& options);
+
+struct PairResult {
+  std::string image1, image2;
+  LoadedImage left, right;  // kept for drawing
+  int keypoints1 = 0, keypoints2 = 0;
+  std::vector<Match> matches;  // putative matches, pixels of the original files
+  Estimate estimate;
+  std::vector<std::pair<std::string, double>> timings_ms;  // per step, in pipeline order, plus total
+};
+
+// Runs the whole pipeline on two image files. Throws UserError with the class of the failure; messages
+// name the input (a file, or "IMG1 / IMG2" for failures of the pair).
+PairResult run_pair(const std::string& image1, const std::string& image2, const PairOptions& options);
+
+// The core's JSON fields (to_json of the last kernel run; F is the final refined F) plus image1, image2,
+// keypoints [n1, n2], matches (putative), inliers, inliers_initial, rms_initial_px / rms_final_px (over the
+// final inliers), init_method, threshold_px, refined_matches, timings_ms {step: ms}.
+nlohmann::json pair_json(const PairResult& result);
+
+// A short human-readable report (several lines, newline-terminated).
+std::string pair_report(const PairResult& result);
+
+struct OutputOptions {
+  std::string f_out, matches_out, draw;  // empty: not written
+  int draw_lines = 12;                   // epipolar lines drawn (a sample of the inliers)
+};
+
+// Fails early (before the expensive work) if an output path cannot be written.
+void check_outputs(const OutputOptions& outputs);
+// Writes the requested outputs atomically (temporary file + rename).
+void write_outputs(const PairResult& result, const OutputOptions& outputs);
+
+}  // namespace lmhls::image
