@@ -21,7 +21,7 @@ find_package(benchmark QUIET)
 add_library(lmhls_hls INTERFACE)
 target_include_directories(lmhls_hls INTERFACE ${PROJECT_SOURCE_DIR})
 # Vendor pragmas are meaningless to g++; everything else stays a warning.
-target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas)
+target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
 
 enable_testing()
 add_subdirectory(host)

@@ -18,3 +18,6 @@ endforeach()
 add_executable(lmhls cli/main.cpp)
 target_link_libraries(lmhls PRIVATE lmhls_host)
 target_compile_options(lmhls PRIVATE -Wall -Wextra)
+
+add_executable(lmhls_gen_matches tools/gen_matches.cpp)
+target_link_libraries(lmhls_gen_matches PRIVATE lmhls_host)

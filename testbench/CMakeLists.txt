@@ -9,7 +9,7 @@ target_link_libraries(lmhls_testbench_common PUBLIC GTest::gtest)
 function(lmhls_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE lmhls_host lmhls_testbench_common GTest::gtest_main)
-  target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
   target_compile_definitions(${name} PRIVATE LMHLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              LMHLS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)

@@ -41,7 +41,7 @@ inline bool hls_isfinite(const T& x) {
 
 // Machine epsilon of the working precision, for tolerances written once for float and double.
 template <class T>
-struct Precision {
+struct NumericTraits {
   static constexpr double kEps = std::numeric_limits<T>::epsilon();
 };
 

@@ -1,0 +1,156 @@
+// The Levenberg–Marquardt core: the seed's eight-stage flow (Lee & Jeong 2014, Fig. 2, Table 2), one
+// function per stage, shared by every objective and architecture.
+//
+//   iteration 0:  1 f = F(x)             4 J   5 A, g   6 mu = tau max diag A   7 solve   8 stop?
+//   iteration k:  1 f_new = F(x (+) h)   2 rho
+//                 rho > 0 (case 1):  3 accept   4 J   5 A, g   6 mu update   7 solve   8 stop?
+//                 rho <= 0 (case 2):                       6 mu update   7 solve   8 stop?
+//
+// "x + h" is the objective's retraction (a plain sum for vector parameters, a multiplicative rotation
+// update for the orthonormal representation). Iteration 0 counts as case 1 (it computes J); the seed's
+// Table 8 counts case 1 + case 2 = total the same way.
+//
+// An objective supplies (static polymorphism only; no virtual calls):
+//   Scalar, State, kParams, kMaxResiduals, kFusedNormalEquations, Lanes (accumulator lanes)
+//   int  residual_count() const;                    bool state_is_finite(const State&) const;
+//   void residuals(const State&, Scalar f[]);       Scalar state_norm(const State&) const;
+//   void retract(const State&, const Scalar h[], State&) const;
+//   kFusedNormalEquations == false (stage 4 by forward differences, stage 5 by inner products):
+//     Scalar parameter(const State&, int k) const;  void perturb(const State&, int k, Scalar d, State&) const;
+//   kFusedNormalEquations == true (one pass computes f, A and g at the trial point; A and g are kept only
+//   if the step is accepted, so stages 1, 4 and 5 share the pass):
+//     Scalar residuals_and_normal_equations(const State&, Scalar f[], RobustLoss, Scalar c, Scalar A[][P], Scalar g[]);
+#pragma once
+
+#include "hls/common/hls_math.hpp"
+#include "hls/lm/lm_types.hpp"
+#include "hls/lm/stage1_evaluate.hpp"
+#include "hls/lm/stage2_gain_ratio.hpp"
+#include "hls/lm/stage3_accept.hpp"
+#include "hls/lm/stage4_jacobian.hpp"
+#include "hls/lm/stage5_normal_equations.hpp"
+#include "hls/lm/stage6_damping.hpp"
+#include "hls/lm/stage7_solve.hpp"
+#include "hls/lm/stage8_stop.hpp"
+
+namespace lmhls {
+
+template <class T, int P>
+inline void copy_normal_equations(const T A_src[P][P], const T g_src[P], T A[P][P], T g[P]) {
+CopyNormalRows:
+  for (int r = 0; r < P; ++r) {
+    g[r] = g_src[r];
+  CopyNormalColumns:
+    for (int c = 0; c < P; ++c) {
+#pragma HLS UNROLL
+      A[r][c] = A_src[r][c];
+    }
+  }
+}
+
+// Stages 4 and 5 for an objective without a fused pass.
+template <class Obj, class T = typename Obj::Scalar>
+inline void jacobian_and_normal_equations(Obj& obj, const typename Obj::State& x, const T f[Obj::kMaxResiduals],
+                                          const LmSettings<T>& settings, T A[Obj::kParams][Obj::kParams],
+                                          T g[Obj::kParams]) {
+  constexpr int P = Obj::kParams;
+  constexpr int M = Obj::kMaxResiduals;
+  T J[P][M];
+  T fw[M];
+  const T eps_fd = settings.fd_relative_step > T(0) ? settings.fd_relative_step : default_fd_step<T>();
+  stage4_jacobian(obj, x, f, J, eps_fd);
+  apply_robust_weights<T, P, M>(J, f, fw, obj.residual_count(), settings.loss, settings.loss_scale);
+  stage5_normal_equations<T, P, M, Obj::Lanes>(J, fw, obj.residual_count(), A, g);
+}
+
+// Evaluates the trial point; for fused objectives also its normal equations into A_trial, g_trial.
+template <class Obj, class T = typename Obj::Scalar>
+inline T evaluate_trial(Obj& obj, const typename Obj::State& x, T f[Obj::kMaxResiduals], const LmSettings<T>& settings,
+                        T A_trial[Obj::kParams][Obj::kParams], T g_trial[Obj::kParams]) {
+  if constexpr (Obj::kFusedNormalEquations) {
+    return obj.residuals_and_normal_equations(x, f, settings.loss, settings.loss_scale, A_trial, g_trial);
+  } else {
+    (void)A_trial;
+    (void)g_trial;
+    return stage1_evaluate(obj, x, f, settings.loss, settings.loss_scale);
+  }
+}
+
+// Minimises sum rho(f_i(x)^2) from x (updated in place). Allocates nothing; all storage is on the stack,
+// sized by the objective's compile-time maxima.
+template <class Obj, class T = typename Obj::Scalar>
+inline LmResult<T> lm_solve(Obj& obj, typename Obj::State& x, const LmSettings<T>& settings) {
+  constexpr int P = Obj::kParams;
+  constexpr int M = Obj::kMaxResiduals;
+  LmResult<T> result;
+  if (!obj.state_is_finite(x) || settings.max_iterations < 1) {
+    result.status = LmStatus::kNonFiniteInput;
+    return result;
+  }
+
+  T f[M];
+  T f_new[M];
+  T A[P][P];
+  T g[P];
+  T A_trial[P][P];
+  T g_trial[P];
+  T h[P] = {};
+  typename Obj::State x_new;
+  T mu = T(0);
+  T nu = T(2);
+  T rho = T(0);
+
+  T cost = evaluate_trial(obj, x, f, settings, A_trial, g_trial);  // stage 1, iteration 0
+  result.cost_initial = cost;
+  if (!hls_isfinite(cost)) {
+    result.status = LmStatus::kNonFiniteInput;
+    result.cost_final = cost;
+    return result;
+  }
+
+  result.status = LmStatus::kMaxIterations;
+LmIterations:
+  for (int iter = 0; iter < settings.max_iterations; ++iter) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=200
+    bool accepted = true;
+    if (iter > 0) {
+      obj.retract(x, h, x_new);                                                // stage 1
+      const T cost_new = evaluate_trial(obj, x_new, f_new, settings, A_trial, g_trial);
+      rho = stage2_gain_ratio<T, P>(cost, cost_new, h, g, mu);                // stage 2
+      accepted = rho > T(0);
+      if (accepted) {                                                          // stage 3
+        if constexpr (Obj::kFusedNormalEquations) {
+          x = x_new;  // f is not needed again: A and g of x_new are already in A_trial, g_trial
+          cost = cost_new;
+        } else {
+          stage3_accept(obj, x, f, cost, x_new, f_new, cost_new);
+        }
+      }
+    }
+    if (accepted) {
+      ++result.counters.case1;
+      if constexpr (Obj::kFusedNormalEquations) {
+        copy_normal_equations<T, P>(A_trial, g_trial, A, g);                // stages 4-5 (fused into 1)
+      } else {
+        jacobian_and_normal_equations(obj, x, f, settings, A, g);             // stages 4-5
+      }
+    } else {
+      ++result.counters.case2;
+    }
+    ++result.counters.iterations;
+    stage6_damping<T, P>(iter == 0, accepted, rho, settings.tau, A, mu, nu);  // stage 6
+    if (!stage7_solve<T, P>(settings.solver, A, g, mu, h)) {                // stage 7
+      result.status = LmStatus::kSingular;
+      break;
+    }
+    if (stage8_small_step<T, P>(h, obj.state_norm(x), settings.epsilon)) {  // stage 8
+      result.status = LmStatus::kConverged;
+      break;
+    }
+  }
+  result.cost_final = cost;
+  result.mu_final = mu;
+  return result;
+}
+
+}  // namespace lmhls

@@ -1,0 +1,54 @@
+// Types shared by the stages of the Levenberg–Marquardt core (hls/lm/lm_core.hpp).
+#pragma once
+
+namespace lmhls {
+
+enum class LmStatus : int {
+  kConverged = 0,       // stage 8: ||h|| <= eps (||x|| + eps)
+  kMaxIterations = 1,   // stage 8: the iteration limit was reached first
+  kSingular = 2,        // stage 7: (A + mu I) could not be factorised
+  kNonFiniteInput = 3,  // x0 or the data are not finite, or f(x0) is not
+  kInvalidSize = 4,     // runtime size outside [minimum, template maximum]
+};
+
+enum class LmSolver : int {
+  kLdlt = 0,          // Cholesky LDL^T of the SPD system (default)
+  kRowReduction = 1,  // the seed's Gaussian row reduction (its ref. [7]) with partial pivoting
+};
+
+// Robust loss rho(s) of a squared residual s = f_i^2 (Triggs et al., "Bundle adjustment — a modern
+// synthesis", §4.3): the cost is sum rho(s_i), and iteratively reweighted least squares uses the weight
+// rho'(s_i) on row i of J and f.
+enum class RobustLoss : int {
+  kNone = 0,    // rho(s) = s
+  kHuber = 1,   // rho(s) = s for s <= c^2, 2 c sqrt(s) - c^2 beyond
+  kCauchy = 2,  // rho(s) = c^2 log(1 + s / c^2)
+};
+
+template <class T>
+struct LmSettings {
+  T tau = T(1e-3);          // mu_0 = tau * max diag(A) (seed Table 1)
+  T epsilon = T(1e-8);      // stage 8 threshold (seed Table 1)
+  int max_iterations = 200;  // seed Table 1
+  LmSolver solver = LmSolver::kLdlt;
+  RobustLoss loss = RobustLoss::kNone;
+  T loss_scale = T(1);  // c above, in the units of the residuals
+  T fd_relative_step = T(0);  // forward-difference step factor; 0 = default for T (see stage 4)
+};
+
+struct LmCounters {
+  int iterations = 0;  // passes through stages 1..8
+  int case1 = 0;       // passes that (re)computed J, A and g: the first and every accepted step (seed Table 6)
+  int case2 = 0;       // rejected steps: damping and solve only
+};
+
+template <class T>
+struct LmResult {
+  LmStatus status = LmStatus::kNonFiniteInput;
+  LmCounters counters;
+  T cost_initial = T(0);  // sum rho(f_i^2) at x0
+  T cost_final = T(0);    // at the returned x
+  T mu_final = T(0);
+};
+
+}  // namespace lmhls

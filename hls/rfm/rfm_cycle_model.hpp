@@ -1,0 +1,243 @@
+// Cycle and DSP model of the RFM kernel, per LM stage, for both architectures.
+//
+// Every stage's cycles are written from its code's schedule with the primitives of hls/fpu/cycle_model.hpp
+// and the Fpu table; the LM core then runs (seed Table 6)
+//   iteration 0:       stages 1, 4, 5, 6, 7, 8
+//   case 1 iteration:  stages 1 2 3 4 5 6 7 8
+//   case 2 iteration:  stages 1 2 6 7 8
+// so a run of c1 case-1 and c2 case-2 iterations (c1 includes iteration 0) costs
+//   first + (c1 - 1) * case1 + c2 * case2.
+//
+// Architecture `seed` reproduces the published hardware (Lee & Jeong 2014):
+//   correction (3x3 SVD) 2975 cycles, constant (§IV.4, Fig. 10);
+//   residual operator: one match every 7 cycles, first result after 273 (§IV.4, Fig. 11);
+//   Jacobian: three-stage pipeline correction -> residual -> difference over the 8 parameters (Fig. 4),
+//     so P - 1 parameters cost the slowest stage each and the first the whole pipeline;
+//   J^T J and J^T f: one inner-product unit, one input per clock into L = adder-latency lanes (Fig. 5-6),
+//     P(P+1)/2 + P inner products one after the other (Table 4);
+//   equation solver and LM control (stages 2, 6, 7, 8): not described as pipelined in the seed; Table 10
+//     lists 64-bit adders, multipliers and dividers, so we model them as double-precision operators from
+//     the FPU table, each waiting for the result of the previous one (derived, not stated);
+//   DSP: the operator inventory of the seed's Table 10 (23/17 single and 27/31 double adders/multipliers)
+//     priced by the FPU table — 519 DSP, which equals the seed's Table 5.
+// Architecture `stream` is this project's: one fused II = 1 pass per iteration (stages 1, 4, 5) whose
+// depth and operators are measured by running the datapath code on Timed<Fpu>, then the 7x7 LDL^T solve.
+#pragma once
+
+#include "hls/fpu/cycle_model.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/fpu/timed_scalar.hpp"
+#include "hls/rfm/rfm_objective_stream.hpp"
+#include "hls/rfm/rfm_types.hpp"
+
+namespace lmhls {
+
+constexpr int kRfmStageCount = 8;
+constexpr const char* kRfmStageNames[kRfmStageCount] = {
+    "1_evaluate", "2_gain_ratio", "3_accept", "4_jacobian", "5_normal_equations", "6_damping", "7_solve", "8_stop"};
+
+struct RfmCycleEstimate {
+  long first[kRfmStageCount];  // iteration 0
+  long case1[kRfmStageCount];  // one case-1 iteration
+  long case2[kRfmStageCount];  // one case-2 iteration
+  long per_stage[kRfmStageCount];  // summed over the run
+  long total;
+  int dsp;
+};
+
+// Published figures of the seed's hardware.
+struct SeedHardware {
+  static constexpr long kCorrectionCycles = 2975;  // §IV.4
+  static constexpr long kResidualII = 7;           // §IV.4
+  static constexpr long kResidualLatency = 273;    // §IV.4
+  static constexpr int kParams = 8;                // J is m x 8 (§V.3)
+  // Table 10, operators of the seed's design.
+  static constexpr int kAdders32 = 23, kMultipliers32 = 17, kDividers32 = 1, kRoots32 = 2;
+  static constexpr int kAdders64 = 27, kMultipliers64 = 31, kDividers64 = 5, kRoots64 = 5;
+};
+
+// Sequential (unpipelined) schedules of the small dense steps: every operation waits for the previous.
+template <class Fpu>
+constexpr long sequential_row_reduction_cycles(int P) {
+  long c = 0;
+  for (int j = 0; j < P; ++j) {
+    const long rows = P - j - 1;
+    c += rows * Fpu::kCmpLatency + Fpu::kDivLatency;                       // pivot search, reciprocal
+    c += rows * (Fpu::kMulLatency + (P - j + 1) * (Fpu::kMulLatency + Fpu::kAddLatency));  // eliminate
+  }
+  for (int i = 0; i < P; ++i) c += (P - i - 1) * (Fpu::kMulLatency + Fpu::kAddLatency) + Fpu::kDivLatency;
+  return c;
+}
+
+template <class Fpu>
+constexpr long sequential_dot_cycles(int terms) {
+  return terms * (Fpu::kMulLatency + Fpu::kAddLatency);
+}
+
+// LDL^T of ldlt_solve.hpp with its inner sums as dependent chains and the rows of a column pipelined.
+template <class Fpu>
+constexpr long ldlt_cycles(int P) {
+  long c = Fpu::kAddLatency;  // A + mu I
+  for (int j = 0; j < P; ++j) {
+    const long chain = j * Fpu::kAddLatency + 2 * Fpu::kMulLatency;
+    c += chain + Fpu::kDivLatency;                                          // d_j, 1/d_j
+    c += pipelined_loop_cycles(chain + Fpu::kMulLatency, 1, P - j - 1);  // L_ij
+  }
+  for (int i = 0; i < P; ++i) c += i * Fpu::kAddLatency + Fpu::kMulLatency;        // forward
+  for (int i = 0; i < P; ++i) c += (P - i - 1) * Fpu::kAddLatency + Fpu::kMulLatency;  // backward
+  return c;
+}
+
+// Unrolled P-term dot product: multipliers in parallel, then an adder tree.
+template <class Fpu>
+constexpr long tree_dot_cycles(int P) {
+  return Fpu::kMulLatency + ceil_log2(P) * Fpu::kAddLatency;
+}
+
+inline void rfm_sum_run(RfmCycleEstimate& e, int case1, int case2) {
+  e.total = 0;
+  for (int s = 0; s < kRfmStageCount; ++s) {
+    e.per_stage[s] = (case1 > 0 ? e.first[s] + long(case1 - 1) * e.case1[s] : 0) + long(case2) * e.case2[s];
+    e.total += e.per_stage[s];
+  }
+}
+
+template <class T, class Fpu>
+inline RfmCycleEstimate rfm_seed_cycle_estimate(int n, int case1, int case2) {
+  using Fpu64 = Kintex7Fpu200<double>;  // the seed's LM control precision (Table 10); same part and clock
+  using H = SeedHardware;
+  constexpr int P = H::kParams;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const long residual = pipelined_loop_cycles(H::kResidualLatency, H::kResidualII, n);
+  const long evaluate = H::kCorrectionCycles + residual;
+  const long difference = Fpu::kDivLatency + pipelined_loop_cycles(Fpu::kAddLatency + Fpu::kMulLatency, 1, n);
+  long slowest = H::kCorrectionCycles;
+  if (residual > slowest) slowest = residual;
+  if (difference > slowest) slowest = difference;
+  const long jacobian = H::kCorrectionCycles + residual + difference + (P - 1) * slowest;
+  const long normal = long(P * (P + 1) / 2 + P) * inner_product_cycles<Fpu>(n, L);
+  const long gain = inner_product_cycles<Fpu>(n, L) + sequential_dot_cycles<Fpu64>(P) + Fpu64::kAddLatency +
+                    Fpu64::kDivLatency;
+  const long accept = pipelined_loop_cycles(1, 1, n + 9);
+  const long damping_first = P * Fpu64::kCmpLatency + Fpu64::kMulLatency;
+  const long damping = 4 * Fpu64::kMulLatency + 2 * Fpu64::kAddLatency + Fpu64::kCmpLatency;
+  const long solve = P * Fpu64::kAddLatency + sequential_row_reduction_cycles<Fpu64>(P);
+  const long stop = sequential_dot_cycles<Fpu64>(P) + Fpu64::kSqrtLatency + Fpu64::kMulLatency +
+                    Fpu64::kAddLatency + Fpu64::kCmpLatency;
+
+  RfmCycleEstimate e{};
+  const long first[kRfmStageCount] = {evaluate, 0, 0, jacobian, normal, damping_first, solve, stop};
+  const long c1[kRfmStageCount] = {evaluate, gain, accept, jacobian, normal, damping, solve, stop};
+  const long c2[kRfmStageCount] = {evaluate, gain, 0, 0, 0, damping, solve, stop};
+  for (int s = 0; s < kRfmStageCount; ++s) {
+    e.first[s] = first[s];
+    e.case1[s] = c1[s];
+    e.case2[s] = c2[s];
+  }
+  rfm_sum_run(e, case1, case2);
+  using F32 = Kintex7Fpu200<float>;
+  e.dsp = H::kAdders32 * F32::kAddDsp + H::kMultipliers32 * F32::kMulDsp + H::kDividers32 * F32::kDivDsp +
+          H::kRoots32 * F32::kSqrtDsp + H::kAdders64 * Fpu64::kAddDsp + H::kMultipliers64 * Fpu64::kMulDsp +
+          H::kDividers64 * Fpu64::kDivDsp + H::kRoots64 * Fpu64::kSqrtDsp;
+  return e;
+}
+
+// Depth and operator counts of one clock of the stream architecture's fused pass, measured by running
+// stream_accumulate_match on Timed<Fpu> with a representative, well-conditioned match.
+template <class Fpu>
+struct StreamDatapath {
+  long depth;
+  OpCounts ops;
+};
+
+template <class Fpu>
+inline StreamDatapath<Fpu> measure_stream_datapath(RfmResidual kind, RobustLoss loss) {
+  using X = Timed<Fpu>;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const double c = 0.8, s = 0.6;  // a rotation that leaves no entry zero
+  X U[3][3] = {{c, -s * c, s * s}, {s, c * c, -c * s}, {0.0, s, c}};
+  X V[3][3] = {{c, 0.0, s}, {s * s, c, -s * c}, {-c * s, s, c * c}};
+  const X sv(0.5), w1(1.0), w2(1.0), scale(1.0);
+  const X match[4] = {X(0.3), X(-0.7), X(0.4), X(-0.6)};
+  LaneAccumulator<X, L> acc_A[kStreamUpper];
+  LaneAccumulator<X, L> acc_g[kStreamParams];
+  LaneAccumulator<X, L> acc_cost;
+  for (int k = 0; k < kStreamUpper; ++k) acc_A[k].clear();
+  for (int k = 0; k < kStreamParams; ++k) acc_g[k].clear();
+  acc_cost.clear();
+  const OpCounts before = X::counts();
+  stream_accumulate_match<X, L>(U, V, sv, kind, w1, w2, match, loss, scale, acc_A, acc_g, acc_cost);
+  const OpCounts after = X::counts();
+  StreamDatapath<Fpu> d;
+  d.ops.add = after.add - before.add;
+  d.ops.mul = after.mul - before.mul;
+  d.ops.div = after.div - before.div;
+  d.ops.sqrt = after.sqrt - before.sqrt;
+  d.ops.cmp = after.cmp - before.cmp;
+  long depth = acc_cost.lane[0].t;
+  for (int k = 0; k < kStreamUpper; ++k) depth = acc_A[k].lane[0].t > depth ? acc_A[k].lane[0].t : depth;
+  for (int k = 0; k < kStreamParams; ++k) depth = acc_g[k].lane[0].t > depth ? acc_g[k].lane[0].t : depth;
+  d.depth = depth;
+  return d;
+}
+
+// Measured once per (residual, loss) at first use; static initialisation is thread-safe, so concurrent
+// refinements never touch the operator counters together.
+template <class Fpu>
+inline const StreamDatapath<Fpu>& stream_datapath(RfmResidual kind, RobustLoss loss) {
+  static const StreamDatapath<Fpu> table[2][3] = {
+      {measure_stream_datapath<Fpu>(RfmResidual::kSymmetric, RobustLoss::kNone),
+       measure_stream_datapath<Fpu>(RfmResidual::kSymmetric, RobustLoss::kHuber),
+       measure_stream_datapath<Fpu>(RfmResidual::kSymmetric, RobustLoss::kCauchy)},
+      {measure_stream_datapath<Fpu>(RfmResidual::kSampson, RobustLoss::kNone),
+       measure_stream_datapath<Fpu>(RfmResidual::kSampson, RobustLoss::kHuber),
+       measure_stream_datapath<Fpu>(RfmResidual::kSampson, RobustLoss::kCauchy)}};
+  return table[int(kind)][int(loss)];
+}
+
+template <class T, class Fpu>
+inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
+                                                  RobustLoss loss = RobustLoss::kNone) {
+  constexpr int P = kStreamParams;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const StreamDatapath<Fpu>& d = stream_datapath<Fpu>(kind, loss);
+  // Fused pass over the matches, then all 36 lane trees fold in parallel.
+  const long pass = pipelined_loop_cycles(d.depth, 1, n) + FpuStructure<Fpu>::reduction_depth(L);
+  const long gain = tree_dot_cycles<Fpu>(P) + Fpu::kAddLatency + Fpu::kDivLatency;  // h^T (mu h - g), rho
+  const long accept = 1;  // state and A/g buffers swap
+  const long damping_first = ceil_log2(P) * Fpu::kCmpLatency + Fpu::kMulLatency;
+  const long damping = 4 * Fpu::kMulLatency + 2 * Fpu::kAddLatency + Fpu::kCmpLatency;
+  const long solve = ldlt_cycles<Fpu>(P);
+  const long retract = 3 * Fpu::kMulLatency + 2 * Fpu::kAddLatency + Fpu::kDivLatency;  // Cayley R, U R
+  const long stop = tree_dot_cycles<Fpu>(P) + Fpu::kSqrtLatency + Fpu::kMulLatency + Fpu::kCmpLatency;
+
+  RfmCycleEstimate e{};
+  // Stages 4 and 5 are inside stage 1's pass; stage 1 of a later iteration also retracts x (+) h.
+  const long first[kRfmStageCount] = {pass, 0, 0, 0, 0, damping_first, solve, stop};
+  const long c1[kRfmStageCount] = {retract + pass, gain, accept, 0, 0, damping, solve, stop};
+  const long c2[kRfmStageCount] = {retract + pass, gain, 0, 0, 0, damping, solve, stop};
+  for (int s = 0; s < kRfmStageCount; ++s) {
+    e.first[s] = first[s];
+    e.case1[s] = c1[s];
+    e.case2[s] = c2[s];
+  }
+  rfm_sum_run(e, case1, case2);
+  // The fused datapath is fully pipelined: every operator is its own instance. The control and solver
+  // share one multiplier, one adder, one divider and one square root.
+  OpCounts shared;
+  shared.add = 1;
+  shared.mul = 1;
+  shared.div = 1;
+  shared.sqrt = 1;
+  e.dsp = int(dsp_of<Fpu>(d.ops) + dsp_of<Fpu>(shared));
+  return e;
+}
+
+template <class T, RfmArch A, class Fpu>
+inline RfmCycleEstimate rfm_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
+                                           RobustLoss loss = RobustLoss::kNone) {
+  if (A == RfmArch::kSeed) return rfm_seed_cycle_estimate<T, Fpu>(n, case1, case2);
+  return rfm_stream_cycle_estimate<T, Fpu>(n, case1, case2, kind, loss);
+}
+
+}  // namespace lmhls

@@ -1,0 +1,276 @@
+// Objective of the stream architecture: orthonormal representation (Bartoli & Sturm, "Nonlinear
+// estimation of the fundamental matrix with minimal parameters", PAMI 2004) with an analytic Jacobian,
+// evaluated in one fused, fully pipelined pass over the matches.
+//
+// State: F = U diag(1, s, 0) V^T with U, V orthogonal and s = sigma2/sigma1, 7 degrees of freedom; F has
+// rank 2 by construction, so no SVD is needed in the residual. Update (the core's "x + h"):
+//   U <- U R(a),  V <- V R(b),  s <- s + c,    h = (a, b, c),
+// R(w) the Cayley rotation R = I + 2/(1 + |w/2|^2) ([w/2]x + [w/2]x^2): orthogonal exactly, equal to
+// exp([w]x) to first order, and free of trigonometric functions.
+//
+// Derivatives at h = 0. With p = V^T m1, q = U^T m2, D = diag(1, s, 0), Dp = (p0, s p1, 0),
+// Dq = (q0, s q1, 0):
+//   l2 = F m1 = U Dp,  l1 = F^T m2 = V Dq,  r = q^T D p = q0 p0 + s q1 p1,
+//   dF/da_k = U [e_k]x D V^T  ->  dr/da = Dp x q,   dl2/da_k = U (e_k x Dp),   dl1/da_k = -V D (e_k x q)
+//   dF/db_k = -U D [e_k]x V^T ->  dr/db = Dq x p,   dl2/db_k = -U D (e_k x p), dl1/db_k = V (e_k x Dq)
+//   dF/dc   = U E22 V^T       ->  dr/dc = q1 p1,    dl2/dc = U e1 p1,          dl1/dc = V e1 q1
+// and the chain rule through the residual of rfm_residual.hpp (n_k = l_kx^2 + l_ky^2):
+//   symmetric: f = r sqrt(S), S = w1/n1 + w2/n2,  df = dr sqrt(S) - r (w1 dn1/n1^2 + w2 dn2/n2^2) / (2 sqrt(S))
+//   Sampson:   f = r / sqrt(T), T = n1/w1 + n2/w2, df = dr / sqrt(T) - r (dn1/w1 + dn2/w2) / (2 T sqrt(T))
+// Row i of J then feeds the L-lane accumulators of A = J^T W J (upper triangle) and g = J^T W f in the
+// same clock, so the whole of stages 1, 4 and 5 is one pass at II = 1.
+#pragma once
+
+#include "hls/common/accumulator.hpp"
+#include "hls/common/hls_math.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/linalg/svd3x3_jacobi.hpp"
+#include "hls/lm/robust_loss.hpp"
+#include "hls/rfm/rfm_residual.hpp"
+
+namespace lmhls {
+
+constexpr int kStreamParams = 7;
+constexpr int kStreamUpper = kStreamParams * (kStreamParams + 1) / 2;
+
+// Residual and Jacobian row of one match: the body of the fused pass (also used by tests and the
+// operator-count model).
+template <class T>
+inline T stream_match_row(const T U[3][3], const T V[3][3], const T& s, RfmResidual kind, const T& w1,
+                          const T& w2, const T& x1, const T& y1, const T& x2, const T& y2,
+                          T row[kStreamParams]) {
+  // p = V^T m1, q = U^T m2.
+  T p[3], q[3];
+StreamProject:
+  for (int k = 0; k < 3; ++k) {
+#pragma HLS UNROLL
+    p[k] = V[0][k] * x1 + V[1][k] * y1 + V[2][k];
+    q[k] = U[0][k] * x2 + U[1][k] * y2 + U[2][k];
+  }
+  const T dp1 = s * p[1];
+  const T dq1 = s * q[1];
+  // Epipolar lines (x, y components) and algebraic residual.
+  const T l2x = U[0][0] * p[0] + U[0][1] * dp1;
+  const T l2y = U[1][0] * p[0] + U[1][1] * dp1;
+  const T l1x = V[0][0] * q[0] + V[0][1] * dq1;
+  const T l1y = V[1][0] * q[0] + V[1][1] * dq1;
+  const T r = q[0] * p[0] + q[1] * dp1;
+
+  // Derivatives of r, l2 = (l2x, l2y), l1 = (l1x, l1y) along the 7 parameters (see the derivation).
+  T dr[kStreamParams], d2x[kStreamParams], d2y[kStreamParams], d1x[kStreamParams], d1y[kStreamParams];
+  // a: dr/da = Dp x q with Dp = (p0, dp1, 0).
+  dr[0] = dp1 * q[2];
+  dr[1] = -p[0] * q[2];
+  dr[2] = p[0] * q[1] - dp1 * q[0];
+  // b: dr/db = Dq x p with Dq = (q0, dq1, 0).
+  dr[3] = dq1 * p[2];
+  dr[4] = -q[0] * p[2];
+  dr[5] = q[0] * p[1] - dq1 * p[0];
+  dr[6] = q[1] * p[1];
+StreamLineDerivatives:
+  for (int row_index = 0; row_index < 2; ++row_index) {
+#pragma HLS UNROLL
+    // dl2/da_k = U (e_k x Dp): e0 x Dp = (0, 0, dp1), e1 x Dp = (0, 0, -p0), e2 x Dp = (-dp1, p0, 0).
+    const T u0 = U[row_index][0], u1 = U[row_index][1], u2 = U[row_index][2];
+    const T v0 = V[row_index][0], v1 = V[row_index][1], v2 = V[row_index][2];
+    const T da0 = u2 * dp1, da1 = -u2 * p[0], da2 = u1 * p[0] - u0 * dp1;
+    // dl2/db_k = -U D (e_k x p): D(e0 x p) = (0, -s p2, 0), D(e1 x p) = (p2, 0, 0), D(e2 x p) = (-p1, s p0, 0).
+    const T db0 = u1 * (s * p[2]), db1 = -u0 * p[2], db2 = u0 * p[1] - u1 * (s * p[0]);
+    const T dc = u1 * p[1];
+    // dl1/da_k = -V D (e_k x q): same pattern with (U, p) -> (V, q).
+    const T ea0 = v1 * (s * q[2]), ea1 = -v0 * q[2], ea2 = v0 * q[1] - v1 * (s * q[0]);
+    // dl1/db_k = V (e_k x Dq): e0 x Dq = (0, 0, dq1), e1 x Dq = (0, 0, -q0), e2 x Dq = (-dq1, q0, 0).
+    const T eb0 = v2 * dq1, eb1 = -v2 * q[0], eb2 = v1 * q[0] - v0 * dq1;
+    const T ec = v1 * q[1];
+    T* d2 = row_index == 0 ? d2x : d2y;
+    T* d1 = row_index == 0 ? d1x : d1y;
+    d2[0] = da0; d2[1] = da1; d2[2] = da2; d2[3] = db0; d2[4] = db1; d2[5] = db2; d2[6] = dc;
+    d1[0] = ea0; d1[1] = ea1; d1[2] = ea2; d1[3] = eb0; d1[4] = eb1; d1[5] = eb2; d1[6] = ec;
+  }
+
+  const T n1 = l1x * l1x + l1y * l1y;
+  const T n2 = l2x * l2x + l2y * l2y;
+  T f, coef_r, coef_n1, coef_n2;  // df = coef_r dr + coef_n1 dn1 + coef_n2 dn2
+  if (kind == RfmResidual::kSampson) {
+    const T t = n1 / w1 + n2 / w2;
+    const T inv_root = T(1) / hls_sqrt(t);
+    f = r * inv_root;
+    coef_r = inv_root;
+    const T k = -f / (T(2) * t);
+    coef_n1 = k / w1;
+    coef_n2 = k / w2;
+  } else {
+    const T inv_n1 = T(1) / n1, inv_n2 = T(1) / n2;
+    const T root = hls_sqrt(w1 * inv_n1 + w2 * inv_n2);
+    f = r * root;
+    coef_r = root;
+    const T k = -r / (T(2) * root);
+    coef_n1 = k * w1 * inv_n1 * inv_n1;
+    coef_n2 = k * w2 * inv_n2 * inv_n2;
+  }
+StreamChainRule:
+  for (int j = 0; j < kStreamParams; ++j) {
+#pragma HLS UNROLL
+    const T dn1 = T(2) * (l1x * d1x[j] + l1y * d1y[j]);
+    const T dn2 = T(2) * (l2x * d2x[j] + l2y * d2y[j]);
+    row[j] = coef_r * dr[j] + coef_n1 * dn1 + coef_n2 * dn2;
+  }
+  return f;
+}
+
+// Cayley rotation R(w) = I + 2/(1 + |u|^2) ([u]x + [u]x^2), u = w/2; right-multiplied onto Q.
+template <class T>
+inline void rotate_right_cayley(const T Q[3][3], const T w[3], T out[3][3]) {
+  const T u0 = w[0] * T(0.5), u1 = w[1] * T(0.5), u2 = w[2] * T(0.5);
+  const T k = T(2) / (T(1) + u0 * u0 + u1 * u1 + u2 * u2);
+  // [u]x^2 = u u^T - |u|^2 I.
+  const T uu = u0 * u0 + u1 * u1 + u2 * u2;
+  const T R[3][3] = {
+      {T(1) + k * (u0 * u0 - uu), k * (-u2 + u0 * u1), k * (u1 + u0 * u2)},
+      {k * (u2 + u1 * u0), T(1) + k * (u1 * u1 - uu), k * (-u0 + u1 * u2)},
+      {k * (-u1 + u2 * u0), k * (u0 + u2 * u1), T(1) + k * (u2 * u2 - uu)},
+  };
+CayleyRows:
+  for (int r = 0; r < 3; ++r) {
+  CayleyColumns:
+    for (int c = 0; c < 3; ++c) {
+#pragma HLS UNROLL
+      out[r][c] = Q[r][0] * R[0][c] + Q[r][1] * R[1][c] + Q[r][2] * R[2][c];
+    }
+  }
+}
+
+// One clock of the fused pass: residual and Jacobian row of a match, its IRLS weight, and its
+// contributions to cost, A (upper triangle, row-major) and g.
+template <class T, int Lanes>
+inline T stream_accumulate_match(const T U[3][3], const T V[3][3], const T& s, RfmResidual kind, const T& w1,
+                                 const T& w2, const T match[4], RobustLoss loss, const T& scale,
+                                 LaneAccumulator<T, Lanes> acc_A[kStreamUpper],
+                                 LaneAccumulator<T, Lanes> acc_g[kStreamParams], LaneAccumulator<T, Lanes>& acc_cost) {
+  T row[kStreamParams];
+  const T fi = stream_match_row(U, V, s, kind, w1, w2, match[0], match[1], match[2], match[3], row);
+  const T s2 = fi * fi;
+  const T w = robust_weight(loss, s2, scale);
+  acc_cost.add(loss == RobustLoss::kNone ? s2 : robust_rho(loss, s2, scale));
+  int k = 0;
+StreamOuterRows:
+  for (int r = 0; r < kStreamParams; ++r) {
+#pragma HLS UNROLL
+    const T wr = loss == RobustLoss::kNone ? row[r] : T(w * row[r]);
+    acc_g[r].add(wr * fi);
+  StreamOuterColumns:
+    for (int c = r; c < kStreamParams; ++c) {
+#pragma HLS UNROLL
+      acc_A[k].add(wr * row[c]);
+      ++k;
+    }
+  }
+  return fi;
+}
+
+template <class T, int MaxMatches, class Fpu>
+struct RfmStreamObjective {
+  using Scalar = T;
+  static constexpr int kParams = kStreamParams;
+  static constexpr int kMaxResiduals = MaxMatches;
+  static constexpr bool kFusedNormalEquations = true;
+  static constexpr int Lanes = FpuStructure<Fpu>::kAccumulatorLanes;
+
+  struct State {
+    T U[3][3];
+    T V[3][3];
+    T s;
+  };
+
+  T m[MaxMatches][4];
+  int n;
+  RfmResidual kind;
+  T w1, w2;
+
+  int residual_count() const { return n; }
+
+  // F = U diag(s1, s2, s3) V^T  ->  U, V, s = s2 / s1 (the scale s1 is a gauge and is dropped).
+  void init_state(const T F[9], State& x) const {
+    T X[3][3];
+  StreamUnpack:
+    for (int k = 0; k < 9; ++k) X[k / 3][k % 3] = F[k];
+    Svd3<T> svd;
+    svd3x3_jacobi(X, svd);
+    svd3x3_left_vectors(svd, x.U);
+  StreamInitV:
+    for (int r = 0; r < 3; ++r)
+    StreamInitVColumns:
+      for (int c = 0; c < 3; ++c) x.V[r][c] = svd.V[r][c];
+    x.s = svd.sigma[1] / svd.sigma[0];
+  }
+
+  bool state_is_finite(const State& x) const {
+    bool ok = hls_isfinite(x.s);
+  StreamFinite:
+    for (int k = 0; k < 9; ++k) ok = ok && hls_isfinite(x.U[k / 3][k % 3]) && hls_isfinite(x.V[k / 3][k % 3]);
+    return ok;
+  }
+
+  // |x| of the stop test: the Frobenius norm of (U, V, s), i.e. sqrt(6 + s^2) for orthogonal U, V.
+  T state_norm(const State& x) const { return hls_sqrt(T(6) + x.s * x.s); }
+
+  void retract(const State& x, const T h[kParams], State& out) const {
+    rotate_right_cayley(x.U, h, out.U);
+    rotate_right_cayley(x.V, h + 3, out.V);
+    out.s = x.s + h[6];
+  }
+
+  void residuals(const State& x, T f[MaxMatches]) const {
+    T row[kParams];
+  StreamResiduals:
+    for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
+#pragma HLS PIPELINE II=1
+      f[i] = stream_match_row(x.U, x.V, x.s, kind, w1, w2, m[i][0], m[i][1], m[i][2], m[i][3], row);
+    }
+  }
+
+  // The fused pass: f, cost = sum rho(f^2), A = J^T W J and g = J^T W f at x, one match per clock.
+  T residuals_and_normal_equations(const State& x, T f[MaxMatches], RobustLoss loss, const T& scale,
+                                   T A[kParams][kParams], T g[kParams]) const {
+    LaneAccumulator<T, Lanes> acc_A[kStreamUpper];
+    LaneAccumulator<T, Lanes> acc_g[kParams];
+    LaneAccumulator<T, Lanes> acc_cost;
+#pragma HLS ARRAY_PARTITION variable=acc_A complete
+#pragma HLS ARRAY_PARTITION variable=acc_g complete
+  StreamClearA:
+    for (int k = 0; k < kStreamUpper; ++k) acc_A[k].clear();
+  StreamClearG:
+    for (int k = 0; k < kParams; ++k) acc_g[k].clear();
+    acc_cost.clear();
+  StreamFusedPass:
+    for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
+#pragma HLS PIPELINE II=1
+      f[i] = stream_accumulate_match(x.U, x.V, x.s, kind, w1, w2, m[i], loss, scale, acc_A, acc_g, acc_cost);
+    }
+    int k = 0;
+  StreamReduceRows:
+    for (int r = 0; r < kParams; ++r) {
+      g[r] = acc_g[r].sum();
+    StreamReduceColumns:
+      for (int c = r; c < kParams; ++c) {
+        const T a = acc_A[k].sum();
+        A[r][c] = a;
+        A[c][r] = a;
+        ++k;
+      }
+    }
+    return acc_cost.sum();
+  }
+
+  void output(const State& x, T F_out[9]) const {
+  StreamOutput:
+    for (int r = 0; r < 3; ++r) {
+    StreamOutputColumns:
+      for (int c = 0; c < 3; ++c) F_out[r * 3 + c] = x.U[r][0] * x.V[c][0] + x.s * x.U[r][1] * x.V[c][1];
+    }
+  }
+};
+
+}  // namespace lmhls

@@ -1,0 +1,112 @@
+// Text formats of the refine command: match files (x1 y1 x2 y2 per line) and 3x3 matrices (9 numbers).
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "host/common/errors.hpp"
+#include "host/rfm/refine.hpp"
+
+namespace lmhls {
+namespace {
+
+std::ifstream open_input(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(ExitCode::kInputMissing, path + ": cannot open file");
+  return in;
+}
+
+// Parses one number token strictly (the whole token must be a number; "nan" and "inf" parse and are
+// then rejected as non-finite by the caller).
+bool parse_number(const std::string& token, double& value) {
+  const char* begin = token.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(begin, &end);
+  return end != begin && *end == '\0' && errno != ERANGE;
+}
+
+std::string strip_comment(const std::string& line) {
+  const std::size_t hash = line.find('#');
+  return hash == std::string::npos ? line : line.substr(0, hash);
+}
+
+}  // namespace
+
+std::vector<Match> read_matches_file(const std::string& path) {
+  std::ifstream in = open_input(path);
+  std::vector<Match> matches;
+  std::string line;
+  for (long number = 1; std::getline(in, line); ++number) {
+    std::istringstream fields(strip_comment(line));
+    std::string token;
+    std::vector<double> values;
+    while (fields >> token) {
+      double v;
+      if (!parse_number(token, v))
+        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": '" + token + "' is not a number");
+      if (!std::isfinite(v))
+        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": non-finite value '" + token + "'");
+      values.push_back(v);
+      if (values.size() > 4) break;
+    }
+    if (values.empty()) continue;
+    if (values.size() != 4)
+      fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": expected 4 numbers 'x1 y1 x2 y2', got " +
+                                          (values.size() > 4 ? std::string("more") : std::to_string(values.size())));
+    matches.push_back({values[0], values[1], values[2], values[3]});
+  }
+  if (in.bad()) fail(ExitCode::kInputMalformed, path + ": read error");
+  return matches;
+}
+
+Eigen::Matrix3d read_matrix_file(const std::string& path) {
+  std::ifstream in = open_input(path);
+  std::vector<double> values;
+  std::string line;
+  for (long number = 1; std::getline(in, line); ++number) {
+    std::istringstream fields(strip_comment(line));
+    std::string token;
+    while (fields >> token) {
+      double v;
+      if (!parse_number(token, v))
+        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": '" + token + "' is not a number");
+      if (!std::isfinite(v))
+        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": non-finite value '" + token + "'");
+      values.push_back(v);
+      if (values.size() > 9) fail(ExitCode::kInputMalformed, path + ": more than 9 numbers (expected a 3x3 matrix)");
+    }
+  }
+  if (values.size() != 9)
+    fail(ExitCode::kInputMalformed, path + ": expected 9 numbers (a 3x3 matrix, row-major), got " +
+                                        std::to_string(values.size()));
+  Eigen::Matrix3d F;
+  F << values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8];
+  if (!(F.norm() > 0)) fail(ExitCode::kInputMalformed, path + ": the matrix is zero");
+  return F;
+}
+
+Arch parse_arch(const std::string& s) {
+  if (s == "seed") return Arch::kSeed;
+  if (s == "stream") return Arch::kStream;
+  fail(ExitCode::kUsage, "--arch: '" + s + "' is not one of seed, stream");
+}
+Precision parse_precision(const std::string& s) {
+  if (s == "double") return Precision::kDouble;
+  if (s == "float") return Precision::kFloat;
+  fail(ExitCode::kUsage, "--precision: '" + s + "' is not one of double, float");
+}
+LossKind parse_loss(const std::string& s) {
+  if (s == "none") return LossKind::kNone;
+  if (s == "huber") return LossKind::kHuber;
+  if (s == "cauchy") return LossKind::kCauchy;
+  fail(ExitCode::kUsage, "--loss: '" + s + "' is not one of none, huber, cauchy");
+}
+ResidualKind parse_residual(const std::string& s) {
+  if (s == "symmetric") return ResidualKind::kSymmetric;
+  if (s == "sampson") return ResidualKind::kSampson;
+  fail(ExitCode::kUsage, "--residual: '" + s + "' is not one of symmetric, sampson");
+}
+
+}  // namespace lmhls

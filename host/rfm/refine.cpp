@@ -1,0 +1,158 @@
+// Host wrapper of the RFM kernel (see refine.hpp).
+#include "host/rfm/refine.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <vector>
+
+#include "hls/rfm/rfm_cycle_model.hpp"
+#include "hls/rfm/rfm_kernel.hpp"
+#include "host/common/errors.hpp"
+#include "host/rfm/hartley_normalization.hpp"
+
+namespace lmhls {
+namespace {
+
+// Matches the host instance of the kernel can hold (on-chip storage in hardware; here it sizes the
+// kernel's stack arrays, about 0.6 MB in double).
+constexpr int kHostMaxMatches = 4096;
+
+const char* status_name(LmStatus s) {
+  switch (s) {
+    case LmStatus::kConverged: return "converged";
+    case LmStatus::kMaxIterations: return "max_iterations";
+    case LmStatus::kSingular: return "singular";
+    case LmStatus::kNonFiniteInput: return "non_finite_input";
+    case LmStatus::kInvalidSize: return "invalid_size";
+  }
+  return "unknown";
+}
+
+RobustLoss kernel_loss(LossKind k) {
+  return k == LossKind::kHuber ? RobustLoss::kHuber : k == LossKind::kCauchy ? RobustLoss::kCauchy : RobustLoss::kNone;
+}
+
+template <class T, RfmArch A>
+void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const RefineOptions& options,
+                RefineResult& out, Eigen::Matrix3d& F_refined_n) {
+  using Fpu = Kintex7Fpu200<T>;
+  const int n = static_cast<int>(norm.normalized.size());
+  std::vector<T> flat(static_cast<std::size_t>(kHostMaxMatches) * 4, T(0));
+  auto* matches = reinterpret_cast<T(*)[4]>(flat.data());
+  for (int i = 0; i < n; ++i) {
+    const Match& p = norm.normalized[static_cast<std::size_t>(i)];
+    matches[i][0] = T(p.x1);
+    matches[i][1] = T(p.y1);
+    matches[i][2] = T(p.x2);
+    matches[i][3] = T(p.y2);
+  }
+  T F_init[9], F_out[9];
+  const double scale = F_n.cwiseAbs().maxCoeff();
+  for (int k = 0; k < 9; ++k) F_init[k] = T(F_n(k / 3, k % 3) / scale);
+
+  RfmParams<T> params;
+  params.residual = options.residual == ResidualKind::kSampson ? RfmResidual::kSampson : RfmResidual::kSymmetric;
+  params.weight1 = T(1.0 / (norm.scale1 * norm.scale1));
+  params.weight2 = T(1.0 / (norm.scale2 * norm.scale2));
+  params.lm.max_iterations = options.max_iterations;
+  params.lm.solver = options.solver == SolverChoice::kRowReduction ? LmSolver::kRowReduction : LmSolver::kLdlt;
+  params.lm.loss = kernel_loss(options.loss);
+  params.lm.loss_scale = T(options.loss_scale_px);
+
+  const RfmResult<T> r = rfm_lm_kernel<T, kHostMaxMatches, A, Fpu>(matches, n, F_init, params, F_out);
+  out.status = status_name(r.lm.status);
+  out.iterations = r.lm.counters.iterations;
+  out.case1 = r.lm.counters.case1;
+  out.case2 = r.lm.counters.case2;
+  for (int k = 0; k < 9; ++k) F_refined_n(k / 3, k % 3) = double(F_out[k]);
+
+  const RfmCycleEstimate est = rfm_cycle_estimate<T, A, Fpu>(n, r.lm.counters.case1, r.lm.counters.case2, params.residual, params.lm.loss);
+  HwModel& hw = out.hw_model;
+  hw.arch = A == RfmArch::kSeed ? "seed" : "stream";
+  hw.precision = sizeof(T) == 4 ? "float" : "double";
+  hw.clock_mhz = Fpu::kClockMHz;
+  hw.cycles = est.total;
+  hw.latency_ms = double(est.total) / (Fpu::kClockMHz * 1e3);
+  hw.dsp_estimate = est.dsp;
+  for (int s = 0; s < kRfmStageCount; ++s) hw.per_stage.emplace_back(kRfmStageNames[s], est.per_stage[s]);
+}
+
+}  // namespace
+
+int refine_max_matches() { return kHostMaxMatches; }
+
+Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F) {
+  const double norm = F.norm();
+  if (!(norm > 0) || !std::isfinite(norm)) return F;
+  Eigen::Matrix3d G = F / norm;
+  Eigen::Index r, c;
+  G.cwiseAbs().maxCoeff(&r, &c);
+  if (G(r, c) < 0) G = -G;
+  return G;
+}
+
+std::vector<double> fundamental_residuals_px(const Eigen::Matrix3d& F, const std::vector<Match>& matches,
+                                             ResidualKind kind) {
+  std::vector<double> out;
+  out.reserve(matches.size());
+  for (const Match& p : matches) {
+    const Eigen::Vector3d m1(p.x1, p.y1, 1), m2(p.x2, p.y2, 1);
+    const Eigen::Vector3d l2 = F * m1, l1 = F.transpose() * m2;
+    const double r = m2.dot(l2);
+    const double n1 = l1.head<2>().squaredNorm(), n2 = l2.head<2>().squaredNorm();
+    out.push_back(kind == ResidualKind::kSampson ? std::abs(r) / std::sqrt(n1 + n2)
+                                                 : std::abs(r) * std::sqrt(1.0 / n1 + 1.0 / n2));
+  }
+  return out;
+}
+
+double rms(const std::vector<double>& values) {
+  if (values.empty()) return 0;
+  double s = 0;
+  for (double v : values) s += v * v;
+  return std::sqrt(s / double(values.size()));
+}
+
+RefineResult refine_fundamental(const std::vector<Match>& matches, const Eigen::Matrix3d& F_init,
+                                const RefineOptions& options) {
+  const int n = static_cast<int>(matches.size());
+  if (n < kRfmMinMatches)
+    fail(ExitCode::kTooFewData, "refinement needs at least 8 matches, got " + std::to_string(n));
+  if (n > kHostMaxMatches)
+    fail(ExitCode::kTooFewData, std::to_string(n) + " matches exceed the kernel maximum of " +
+                                    std::to_string(kHostMaxMatches));
+  if (!F_init.allFinite() || !(F_init.norm() > 0))
+    fail(ExitCode::kInputMalformed, "initial F is zero or not finite");
+  if (options.max_iterations < 1 || options.max_iterations > 100000)
+    fail(ExitCode::kUsage, "--max-iterations must be in [1, 100000]");
+  if (options.loss != LossKind::kNone && !(options.loss_scale_px > 0 && std::isfinite(options.loss_scale_px)))
+    fail(ExitCode::kUsage, "--loss-scale must be a positive number of pixels");
+
+  const Normalization norm = hartley_normalize(matches);
+  const Eigen::Matrix3d F_n = normalize_fundamental(F_init, norm);
+
+  RefineResult result;
+  result.matches = n;
+  result.arch = options.arch == Arch::kSeed ? "seed" : "stream";
+  result.precision = options.precision == Precision::kFloat ? "float" : "double";
+  result.rms_initial_px = rms(fundamental_residuals_px(F_init, matches, options.residual));
+
+  Eigen::Matrix3d F_refined_n = Eigen::Matrix3d::Zero();
+  const bool flt = options.precision == Precision::kFloat;
+  if (options.arch == Arch::kSeed) {
+    if (flt) run_kernel<float, RfmArch::kSeed>(norm, F_n, options, result, F_refined_n);
+    else run_kernel<double, RfmArch::kSeed>(norm, F_n, options, result, F_refined_n);
+  } else {
+    if (flt) run_kernel<float, RfmArch::kStream>(norm, F_n, options, result, F_refined_n);
+    else run_kernel<double, RfmArch::kStream>(norm, F_n, options, result, F_refined_n);
+  }
+  if (result.status == "non_finite_input" || result.status == "invalid_size")
+    fail(ExitCode::kKernelFailure, "the kernel rejected its input (" + result.status + ")");
+  result.F = canonical_fundamental(denormalize_fundamental(F_refined_n, norm));
+  result.residuals_px = fundamental_residuals_px(result.F, matches, options.residual);
+  result.rms_final_px = rms(result.residuals_px);
+  return result;
+}
+
+}  // namespace lmhls

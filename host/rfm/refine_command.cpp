@@ -1,0 +1,104 @@
+// `lmhls refine`: refine a fundamental matrix with the RFM kernel (C-simulation).
+//   lmhls refine --matches FILE [--init FILE] [--precision double|float] [--arch seed|stream] ... [--json]
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "host/cli/commands.hpp"
+#include "host/common/atomic_file.hpp"
+#include "host/common/errors.hpp"
+#include "host/rfm/refine.hpp"
+
+namespace lmhls::cli {
+namespace {
+
+struct RefineArgs {
+  std::string matches_path, init_path, out_path;
+  std::string arch = "stream", precision = "double", residual = "symmetric", loss = "none", solver = "ldlt";
+  double loss_scale = 1.0;
+  int max_iterations = 200;
+  bool json = false;
+};
+
+RefineOptions options_of(const RefineArgs& a) {
+  RefineOptions o;
+  o.arch = parse_arch(a.arch);
+  o.precision = parse_precision(a.precision);
+  o.residual = parse_residual(a.residual);
+  o.loss = parse_loss(a.loss);
+  o.loss_scale_px = a.loss_scale;
+  o.solver = a.solver == "row-reduction" ? SolverChoice::kRowReduction : SolverChoice::kLdlt;
+  o.max_iterations = a.max_iterations;
+  return o;
+}
+
+void print_human(std::ostream& out, const RefineResult& r, const std::string& source) {
+  out << "lmhls refine: " << source << "\n";
+  out << "  matches        " << r.matches << "\n";
+  out << "  kernel         arch=" << r.arch << " precision=" << r.precision << "  status=" << r.status << "\n";
+  out << "  iterations     " << r.iterations << " (case 1: " << r.case1 << ", case 2: " << r.case2 << ")\n";
+  out << std::fixed << std::setprecision(4);
+  out << "  RMS residual   " << r.rms_initial_px << " px -> " << r.rms_final_px << " px\n";
+  out << std::setprecision(3);
+  out << "  hw model       " << r.hw_model.cycles << " cycles = " << r.hw_model.latency_ms << " ms at "
+      << r.hw_model.clock_mhz << " MHz, ~" << r.hw_model.dsp_estimate << " DSP\n";
+  out << std::scientific << std::setprecision(9) << "  F =\n";
+  for (int row = 0; row < 3; ++row)
+    out << "    " << std::setw(17) << r.F(row, 0) << " " << std::setw(17) << r.F(row, 1) << " " << std::setw(17)
+        << r.F(row, 2) << "\n";
+}
+
+void write_matrix(std::ostream& out, const Eigen::Matrix3d& F) {
+  out << std::setprecision(17);
+  for (int row = 0; row < 3; ++row) out << F(row, 0) << " " << F(row, 1) << " " << F(row, 2) << "\n";
+}
+
+int run_refine(const RefineArgs& args) {
+  const RefineOptions options = options_of(args);
+  if (!args.out_path.empty()) check_output_writable(args.out_path);
+  if (args.matches_path.empty()) fail(ExitCode::kUsage, "refine: give --matches FILE (or two images)");
+  const std::vector<Match> matches = read_matches_file(args.matches_path);
+  if (matches.size() < 8)
+    fail(ExitCode::kTooFewData, args.matches_path + ": " + std::to_string(matches.size()) +
+                                    " matches, at least 8 are needed");
+  const Eigen::Matrix3d F_init =
+      args.init_path.empty() ? eight_point_fundamental(matches) : read_matrix_file(args.init_path);
+  const RefineResult result = refine_fundamental(matches, F_init, options);
+  if (!args.out_path.empty())
+    write_file_atomically(args.out_path, [&](std::ostream& out) { write_matrix(out, result.F); });
+  if (args.json) {
+    nlohmann::json j = to_json(result);
+    j["input"] = args.matches_path;
+    j["init"] = args.init_path.empty() ? "eight_point" : args.init_path;
+    std::cout << j.dump() << "\n";
+  } else {
+    print_human(std::cout, result, args.matches_path);
+  }
+  return result.status == "converged" || result.status == "max_iterations" ? 0
+                                                                            : static_cast<int>(ExitCode::kKernelFailure);
+}
+
+}  // namespace
+
+CLI::App* add_refine_command(CLI::App& app, CommandRunner& run) {
+  auto args = std::make_shared<RefineArgs>();
+  CLI::App* sub = app.add_subcommand("refine", "Refine a fundamental matrix with the RFM LM kernel (C-simulation)");
+  sub->add_option("--matches", args->matches_path, "Match file: one 'x1 y1 x2 y2' per line (pixels), # comments");
+  sub->add_option("--init", args->init_path, "Initial F: 9 numbers, row-major (default: normalised 8-point)");
+  sub->add_option("--arch", args->arch, "Kernel architecture: seed | stream")->capture_default_str();
+  sub->add_option("--precision", args->precision, "Kernel scalar type: double | float")->capture_default_str();
+  sub->add_option("--residual", args->residual, "Residual: symmetric | sampson")->capture_default_str();
+  sub->add_option("--loss", args->loss, "Robust loss: none | huber | cauchy")->capture_default_str();
+  sub->add_option("--loss-scale", args->loss_scale, "Robust loss scale, pixels")->capture_default_str();
+  sub->add_option("--solver", args->solver, "Stage-7 solver: ldlt | row-reduction")
+      ->check(CLI::IsMember({"ldlt", "row-reduction"}))
+      ->capture_default_str();
+  sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit")->capture_default_str();
+  sub->add_option("--out", args->out_path, "Write the refined F (row-major, 3 lines) to this file");
+  sub->add_flag("--json", args->json, "Print one JSON object instead of the report");
+  run = [args]() { return run_refine(*args); };
+  return sub;
+}
+
+}  // namespace lmhls::cli
