@@ -1,0 +1,77 @@
+// Algorithm 1, line 5: the right-hand side J^T eps of the normal equations, split into
+//   eps_a_j = sum_i A_ij^T eps_ij (9 per camera)   and   eps_b_i = sum_j B_ij^T eps_ij (3 per point).
+// With eps = x - x^ and J = dx^/dP this is minus the gradient of the cost 1/2 |eps|^2, so the LM step
+// delta solves (J^T J + damping) delta = J^T eps and the parameters move to P + delta.
+// Sums use L interleaved partial sums per output as in normal_blocks.hpp.
+#pragma once
+
+#include "hls/common/accumulator.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls::sba {
+
+// sum over a list of observations of M^T e for M = blocks[o] (2 x N) and e = error[o] (2).
+template <class T, int N, int Lanes>
+inline void accumulate_gradient(const T* blocks, const T* error, const int* obs_list, int first, int count,
+                                T out[N]) {
+  T acc[Lanes][N];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+GradientClear:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+  GradientClearEntries:
+    for (int r = 0; r < N; ++r) acc[l][r] = T(0);
+  }
+  int lane = 0;
+GradientTerms:
+  for (int t = 0; t < count; ++t) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
+    const int o = obs_list ? obs_list[first + t] : first + t;
+    const T* M = blocks + 2 * N * o;
+    const T e0 = error[2 * o], e1 = error[2 * o + 1];
+  GradientRows:
+    for (int r = 0; r < N; ++r) {
+#pragma HLS UNROLL
+      acc[lane][r] += M[r] * e0 + M[N + r] * e1;
+    }
+    lane = (lane == Lanes - 1) ? 0 : lane + 1;
+  }
+GradientFold:
+  for (int r = 0; r < N; ++r) {
+    T v[Lanes];
+  GradientFoldLanes:
+    for (int l = 0; l < Lanes; ++l) v[l] = acc[l][r];
+    out[r] = tree_reduce<T, Lanes>(v);
+  }
+}
+
+template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus compute_eps_a(int m, const int cam_ptr[MaxCameras + 1], const T A[MaxObs * kABlock],
+                        const T error[MaxObs * kMnp], T eps_a[MaxCameras * kCnp]) {
+  if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
+EpsACameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    accumulate_gradient<T, kCnp, FpuStructure<Fpu>::kAccumulatorLanes>(
+        A, error, nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j], eps_a + kCnp * j);
+  }
+  return SbaStatus::kOk;
+}
+
+template <class T, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus compute_eps_b(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                        const T B[MaxObs * kBBlock], const T error[MaxObs * kMnp], T eps_b[MaxPoints * kPnp]) {
+  if (n < 0 || n > MaxPoints || point_ptr[n] > MaxObs) return SbaStatus::kTooLarge;
+EpsBPoints:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
+    accumulate_gradient<T, kPnp, FpuStructure<Fpu>::kAccumulatorLanes>(
+        B, error, point_obs, point_ptr[i], point_ptr[i + 1] - point_ptr[i], eps_b + kPnp * i);
+  }
+  return SbaStatus::kOk;
+}
+
+}  // namespace lmhls::sba

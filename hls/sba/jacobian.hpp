@@ -1,0 +1,164 @@
+// Algorithm 1, line 3 (seed §3.3): the Jacobian blocks A_ij = d x^_ij / d a_j (2x9) and
+// B_ij = d x^_ij / d b_i (2x3) of every observation, stored contiguously in CCS order.
+//
+// Analytic derivation (x = f r p, p = -P/P_z, P = R X + t, r = 1 + k1 rho + k2 rho^2, rho = |p|^2):
+//   dx/dp = f (r I + 2 (k1 + 2 k2 rho) p p^T)                      (2x2)
+//   dp/dP = (1/P_z) [[-1, 0, -p_x], [0, -1, -p_y]]                  (2x3)
+//   D = dx/dP = dx/dp * dp/dP
+//   dx/dt = D,   dx/dX = D R,
+//   dx/dw = D * (-[R X]x J_l(w))   since R(w + d) X = exp([J_l d]x) R X ~ R X - [R X]x J_l d,
+//   dx/df = r p,   dx/dk1 = f rho p,   dx/dk2 = f rho^2 p.
+// Finite-difference mode (the seed computes its blocks by finite differences): central differences
+// (truncation O(h^2)) with a step scaled to each parameter, h = eps^(1/3) * max(|v|, 1), which balances
+// truncation h^2 against rounding eps/h.
+#pragma once
+
+#include <limits>
+
+#include "hls/common/hls_math.hpp"
+#include "hls/sba/camera_model.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls::sba {
+
+// Analytic A (2x9, row-major) and B (2x3) of one observation.
+template <class T>
+inline void jacobian_blocks_analytic(const T cam[kCnp], const T X[kPnp], T A[kABlock], T B[kBBlock]) {
+  Projection<T> pr;
+  T a, b, c;
+  project(cam, X, pr, a, b, c);
+  const T f = cam[6], k1 = cam[7], k2 = cam[8];
+  const T px = pr.p[0], py = pr.p[1];
+  // dx/dp
+  const T g = T(2) * (k1 + T(2) * k2 * pr.rho);
+  const T m00 = f * (pr.r + g * px * px), m01 = f * g * px * py, m11 = f * (pr.r + g * py * py);
+  // D = dx/dp * dp/dP
+  const T iz = T(1) / pr.P[2];
+  T D[6];
+  D[0] = -m00 * iz;
+  D[1] = -m01 * iz;
+  D[2] = -(m00 * px + m01 * py) * iz;
+  D[3] = -m01 * iz;
+  D[4] = -m11 * iz;
+  D[5] = -(m01 * px + m11 * py) * iz;
+  // J_l = I + b [w]x + c [w]x^2 = (1 - c theta^2) I + b [w]x + c w w^T
+  const T* w = cam;
+  const T t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  T Jl[9];
+JlRows:
+  for (int r = 0; r < 3; ++r) {
+#pragma HLS UNROLL
+  JlCols:
+    for (int q = 0; q < 3; ++q) {
+#pragma HLS UNROLL
+      Jl[3 * r + q] = c * w[r] * w[q] + (r == q ? T(1) - c * t2 : T(0));
+    }
+  }
+  Jl[1] -= b * w[2];
+  Jl[2] += b * w[1];
+  Jl[3] += b * w[2];
+  Jl[5] -= b * w[0];
+  Jl[6] -= b * w[1];
+  Jl[7] += b * w[0];
+  // G = -[q]x with q = R X: rows (0, q2, -q1), (-q2, 0, q0), (q1, -q0, 0)
+  const T* q = pr.q;
+  const T G[9] = {T(0), q[2], -q[1], -q[2], T(0), q[0], q[1], -q[0], T(0)};
+  T GJ[9];
+GjRows:
+  for (int r = 0; r < 3; ++r) {
+#pragma HLS UNROLL
+  GjCols:
+    for (int s = 0; s < 3; ++s) {
+#pragma HLS UNROLL
+      GJ[3 * r + s] = G[3 * r] * Jl[s] + G[3 * r + 1] * Jl[3 + s] + G[3 * r + 2] * Jl[6 + s];
+    }
+  }
+JacobianRows:
+  for (int r = 0; r < 2; ++r) {
+#pragma HLS UNROLL
+    const T* d = D + 3 * r;
+  JacobianCols:
+    for (int s = 0; s < 3; ++s) {
+#pragma HLS UNROLL
+      A[9 * r + s] = d[0] * GJ[s] + d[1] * GJ[3 + s] + d[2] * GJ[6 + s];
+      A[9 * r + 3 + s] = d[s];
+      B[3 * r + s] = d[0] * pr.R[s] + d[1] * pr.R[3 + s] + d[2] * pr.R[6 + s];
+    }
+  }
+  const T rho2 = pr.rho * pr.rho;
+  A[6] = pr.r * px;
+  A[15] = pr.r * py;
+  A[7] = f * pr.rho * px;
+  A[16] = f * pr.rho * py;
+  A[8] = f * rho2 * px;
+  A[17] = f * rho2 * py;
+}
+
+// Central-difference A and B of one observation (the seed's finite-difference mode).
+template <class T>
+inline void jacobian_blocks_fd(const T cam[kCnp], const T X[kPnp], T A[kABlock], T B[kBBlock]) {
+  const T h_rel = T(std::cbrt(static_cast<double>(std::numeric_limits<T>::epsilon())));
+  T cp[kCnp], xp[kPnp];
+FdCopyCamera:
+  for (int k = 0; k < kCnp; ++k) cp[k] = cam[k];
+FdCopyPoint:
+  for (int k = 0; k < kPnp; ++k) xp[k] = X[k];
+FdCameraParams:
+  for (int k = 0; k < kCnp; ++k) {
+    const T h = h_rel * hls_max(hls_abs(cam[k]), T(1));
+    T plus[2], minus[2];
+    cp[k] = cam[k] + h;
+    project_point(cp, xp, plus);
+    cp[k] = cam[k] - h;
+    project_point(cp, xp, minus);
+    cp[k] = cam[k];
+    A[k] = (plus[0] - minus[0]) / (T(2) * h);
+    A[9 + k] = (plus[1] - minus[1]) / (T(2) * h);
+  }
+FdPointParams:
+  for (int k = 0; k < kPnp; ++k) {
+    const T h = h_rel * hls_max(hls_abs(X[k]), T(1));
+    T plus[2], minus[2];
+    xp[k] = X[k] + h;
+    project_point(cp, xp, plus);
+    xp[k] = X[k] - h;
+    project_point(cp, xp, minus);
+    xp[k] = X[k];
+    B[k] = (plus[0] - minus[0]) / (T(2) * h);
+    B[3 + k] = (plus[1] - minus[1]) / (T(2) * h);
+  }
+}
+
+// A and B for every observation, camera tile by camera tile (the seed's Algorithm 3).
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+SbaStatus jacobian(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                   const T cameras[MaxCameras * kCnp], const T points[MaxPoints * kPnp], JacobianMode mode,
+                   T A[MaxObs * kABlock], T B[MaxObs * kBBlock]) {
+  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
+  bool finite = true;
+JacobianCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+  JacobianObservations:
+    for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
+#pragma HLS PIPELINE II=1
+      T* a = A + kABlock * o;
+      T* b = B + kBBlock * o;
+      const T* X = points + kPnp * obs_point[o];
+      if (mode == JacobianMode::kAnalytic)
+        jacobian_blocks_analytic(cameras + kCnp * j, X, a, b);
+      else
+        jacobian_blocks_fd(cameras + kCnp * j, X, a, b);
+      T check = T(0);
+    JacobianFiniteA:
+      for (int k = 0; k < kABlock; ++k) check += a[k] * T(0);
+    JacobianFiniteB:
+      for (int k = 0; k < kBBlock; ++k) check += b[k] * T(0);
+      finite = finite && hls_isfinite(check);
+    }
+  }
+  return finite ? SbaStatus::kOk : SbaStatus::kNonFinite;
+}
+
+}  // namespace lmhls::sba

@@ -1,0 +1,70 @@
+// Algorithm 1, lines 1-2 (seed §3.2): predicted projections x^_ij = Q(a_j, b_i) and errors
+// eps_ij = x_ij - x^_ij for every observation, plus the cost 1/2 sum |eps_ij|^2 (the value Ceres reports).
+//
+// One camera tile at a time (the seed's CUDA block per camera): the camera's parameters are loaded once,
+// then its observations stream through a pipeline at one per clock. The cost is accumulated in
+// FpuStructure<Fpu>::kAccumulatorLanes interleaved partial sums so the adder latency never stalls the loop.
+#pragma once
+
+#include "hls/common/accumulator.hpp"
+#include "hls/common/hls_math.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/camera_model.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls::sba {
+
+// @tparam MaxCameras, MaxPoints, MaxObs  capacities of the arrays (runtime m, n, nnz must not exceed them)
+// measured/predicted/error hold 2 values per observation in CCS order. Returns kNonFinite if any
+// prediction is not finite (a point on a camera's principal plane), kTooLarge on a size overflow.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus projection_error(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                           const T cameras[MaxCameras * kCnp], const T points[MaxPoints * kPnp],
+                           const T measured[MaxObs * kMnp], T predicted[MaxObs * kMnp],
+                           T error[MaxObs * kMnp], T* cost) {
+  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  LaneAccumulator<T, L> acc;
+  acc.clear();
+  bool finite = true;
+ProjectionCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    const T* cam = cameras + kCnp * j;
+    T a, b, c, R[9];
+    rotation_coefficients(cam, a, b, c);
+    rotation_matrix(cam, a, b, R);
+  ProjectionObservations:
+    for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
+#pragma HLS PIPELINE II=1
+      const T* X = points + kPnp * obs_point[o];
+      T P[3];
+    ProjectionRotate:
+      for (int r = 0; r < 3; ++r) {
+#pragma HLS UNROLL
+        P[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + cam[3 + r];
+      }
+      const T inv_z = T(-1) / P[2];
+      const T px = P[0] * inv_z;
+      const T py = P[1] * inv_z;
+      const T rho = px * px + py * py;
+      const T fr = cam[6] * (T(1) + rho * (cam[7] + cam[8] * rho));
+      const T x0 = fr * px;
+      const T x1 = fr * py;
+      predicted[2 * o] = x0;
+      predicted[2 * o + 1] = x1;
+      const T e0 = measured[2 * o] - x0;
+      const T e1 = measured[2 * o + 1] - x1;
+      error[2 * o] = e0;
+      error[2 * o + 1] = e1;
+      const T sq = e0 * e0 + e1 * e1;
+      finite = finite && hls_isfinite(sq);
+      acc.add(sq);
+    }
+  }
+  *cost = T(0.5) * acc.sum();
+  return finite ? SbaStatus::kOk : SbaStatus::kNonFinite;
+}
+
+}  // namespace lmhls::sba

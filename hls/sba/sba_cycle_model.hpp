@@ -1,0 +1,153 @@
+// Cycle model of one SBA iteration, per step of Algorithm 1 (the shape of the seed's Table 1), derived
+// from the kernels' schedules in this folder and the FPU table (hls/fpu/fpu_traits.hpp).
+//
+// Conventions (La, Lm, Ld, Ls = add, multiply, divide, square-root latencies of Fpu; L = accumulator lanes):
+// - Streaming steps run one observation (or point, or block) per clock through a fully unrolled datapath:
+//   pipelined_loop_cycles(depth, 1, trip) with depth the longest operator chain of the datapath.
+// - Tile sums (U_j, V_i, eps_a, eps_b, e_j, delta_b, S_jk) run one term per clock into L lanes, then drain
+//   the adder and fold the lanes: ii * (terms - 1) + datapath depth + La + reduction_depth(L).
+// - The S-tile engine folds its 81 cells through one adder tree at one cell per clock (STileFold), so each
+//   tile costs terms + 81 + fold depth cycles; tiles without a common point are never visited.
+// - Sine and cosine (camera prologue of the projection) are counted as one divide latency each (a
+//   CORDIC of the same depth); the finite-difference Jacobian mode is not modeled (analytic only).
+// - The reduced camera solve (S delta_a = e) runs on the host, as MAGMA does for the seed: not modeled.
+// MAC utilisation of the engine = useful MACs / (MAC units * engine cycles), with 243 = 81 cells x pnp
+// multipliers and 243 useful MACs per term, i.e. terms / engine cycles.
+#pragma once
+
+#include "hls/fpu/cycle_model.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls::sba {
+
+enum SbaStep : int {
+  kStepProjection = 0,  // lines 1-2
+  kStepJacobian,        // line 3
+  kStepNormalBlocks,    // line 4: U, V, W
+  kStepGradients,       // line 5: eps_a, eps_b
+  kStepAugment,         // line 6
+  kStepVInverse,        // V*^-1
+  kStepY,               // line 9
+  kStepSTiles,          // line 10
+  kStepReducedRhs,      // line 11
+  kStepBackSubstitution,  // line 13
+  kSbaSteps
+};
+
+inline const char* sba_step_name(int s) {
+  switch (s) {
+    case kStepProjection: return "projection_error";
+    case kStepJacobian: return "jacobian";
+    case kStepNormalBlocks: return "u_v_w";
+    case kStepGradients: return "eps_a_eps_b";
+    case kStepAugment: return "augment";
+    case kStepVInverse: return "v_inverse";
+    case kStepY: return "y_blocks";
+    case kStepSTiles: return "s_tiles";
+    case kStepReducedRhs: return "e_rhs";
+    case kStepBackSubstitution: return "back_substitution";
+    default: return "?";
+  }
+}
+
+struct SbaCycleReport {
+  StageCycles<kSbaSteps> steps;
+  long engine_cycles;  // == steps.cycles[kStepSTiles]
+  long useful_macs;    // 243 per term
+  int mac_units;       // 243
+  double mac_utilisation;
+  int engine_dsp;      // DSP48 estimate of the 9x9x3 MAC array (multipliers, adder trees, accumulators)
+};
+
+template <class Fpu>
+struct SbaDepths {
+  static constexpr long La = Fpu::kAddLatency, Lm = Fpu::kMulLatency, Ld = Fpu::kDivLatency,
+                        Ls = Fpu::kSqrtLatency;
+  static constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  static constexpr long kFold = La + FpuStructure<Fpu>::reduction_depth(L);  // drain + lane tree
+  // theta^2, sqrt, sin/cos, a = s/theta, R entries
+  static constexpr long kCameraPrologue = Lm + 2 * La + Ls + Ld + Ld + Lm + La;
+  // P = R X + t, -1/P_z, p, rho, r, f r, x, error, |e|^2, cost accumulate
+  static constexpr long kProjection = (Lm + 3 * La) + Ld + Lm + (Lm + La) + 2 * (Lm + La) + Lm + Lm + La +
+                                      (Lm + La) + La;
+  // projection up to r, then dx/dp, D, -[q]x J_l, A = D (G J_l)
+  static constexpr long kJacobian = (Lm + 3 * La) + Ld + Lm + (Lm + La) + 2 * (Lm + La) + (Lm + La + Lm) +
+                                    (Lm + La) + (Lm + 2 * La) + (Lm + 2 * La);
+  static constexpr long kGramTerm = Lm + La;  // M[r] M[c] + M[N+r] M[N+c]
+  static constexpr long kW = Lm + La;
+  static constexpr long kVInverse = (Lm + La) + (Lm + 2 * La) + Ld + Lm;  // cofactors, det, 1/det, scale
+  static constexpr long kY = Lm + 2 * La;
+  static constexpr long kSTerm = Lm + 2 * La;          // 3-term product sum of a cell
+  static constexpr long kRhsTerm = Lm + 2 * La;        // Y[r,:] . eps_b
+  static constexpr long kBackSubTerm = Lm + 4 * La;    // 9-term W^T delta_a column sum
+  static constexpr long kBackSubSolve = La + Lm + 2 * La;  // eps_b - sum, V^-1 * rhs
+};
+
+// Cycles of one tile sum of `terms` terms (0 terms: nothing to do).
+template <class Fpu>
+constexpr long tile_sum_cycles(long terms, long term_depth) {
+  return terms <= 0 ? 0
+                    : accumulator_ii<Fpu>(FpuStructure<Fpu>::kAccumulatorLanes) * (terms - 1) + term_depth +
+                          SbaDepths<Fpu>::kFold;
+}
+
+// One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
+template <class Fpu>
+SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
+                                    const int* pair_ptr) {
+  using Dp = SbaDepths<Fpu>;
+  SbaCycleReport rep;
+  rep.steps.clear();
+  const long nnz = cam_ptr[m];
+  long proj = 0, jac = 0, u = 0, ea = 0, rhs = 0;
+ModelCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=65536
+    const long nj = cam_ptr[j + 1] - cam_ptr[j];
+    proj += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kProjection, 1, nj);
+    jac += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kJacobian, 1, nj);
+    u += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
+    ea += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
+    rhs += tile_sum_cycles<Fpu>(nj, Dp::kRhsTerm) + Dp::La;
+  }
+  long v = 0, eb = 0, bs = 0;
+ModelPoints:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
+    const long ni = point_ptr[i + 1] - point_ptr[i];
+    v += tile_sum_cycles<Fpu>(ni, Dp::kGramTerm);
+    eb += tile_sum_cycles<Fpu>(ni, Dp::kGramTerm);
+    bs += tile_sum_cycles<Fpu>(ni, Dp::kBackSubTerm) + Dp::kBackSubSolve;
+  }
+  long s = 0, terms = 0;
+ModelPairs:
+  for (int p = 0; p < num_pairs; ++p) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
+    const long t = pair_ptr[p + 1] - pair_ptr[p];
+    terms += t;
+    s += tile_sum_cycles<Fpu>(t, Dp::kSTerm) + pipelined_loop_cycles(Dp::kFold + Dp::La, 1, kUBlock);
+  }
+  rep.steps.cycles[kStepProjection] = proj;
+  rep.steps.cycles[kStepJacobian] = jac;
+  rep.steps.cycles[kStepNormalBlocks] = u + v + pipelined_loop_cycles(Dp::kW, 1, nnz);
+  rep.steps.cycles[kStepGradients] = ea + eb;
+  rep.steps.cycles[kStepAugment] = pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, m) +
+                                   pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, n);
+  rep.steps.cycles[kStepVInverse] = pipelined_loop_cycles(Dp::kVInverse, 1, n);
+  rep.steps.cycles[kStepY] = pipelined_loop_cycles(Dp::kY, 1, nnz);
+  rep.steps.cycles[kStepSTiles] = s;
+  rep.steps.cycles[kStepReducedRhs] = rhs;
+  rep.steps.cycles[kStepBackSubstitution] = bs;
+  rep.engine_cycles = s;
+  rep.mac_units = kUBlock * kPnp;
+  rep.useful_macs = terms * kUBlock * kPnp;
+  rep.mac_utilisation = s > 0 ? static_cast<double>(rep.useful_macs) / (static_cast<double>(rep.mac_units) * s) : 0.0;
+  // 243 multipliers, 81 cells x (2 adders of the 3-term tree + 1 accumulator adder); the fold tree's
+  // L - 1 adders and the U* subtractor are shared by all cells.
+  rep.engine_dsp = rep.mac_units * Fpu::kMulDsp + kUBlock * 3 * Fpu::kAddDsp +
+                   FpuStructure<Fpu>::kAccumulatorLanes * Fpu::kAddDsp;
+  return rep;
+}
+
+}  // namespace lmhls::sba

@@ -1,0 +1,137 @@
+// `lmhls ba`: bundle adjustment of a BAL problem with the SBA kernels in C-simulation.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "host/ba/bal_problem.hpp"
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/cli/commands.hpp"
+#include "host/common/atomic_file.hpp"
+#include "host/common/errors.hpp"
+
+namespace lmhls::cli {
+namespace {
+
+struct BaArgs {
+  std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic";
+  int max_iterations = 50;
+  bool json = false, quiet = false;
+};
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const BaArgs& a,
+                           const std::string& solver) {
+  nlohmann::json j;
+  j["problem"] = a.problem;
+  j["cameras"] = p.num_cameras;
+  j["points"] = p.num_points;
+  j["observations"] = p.num_observations;
+  j["initial_cost"] = r.initial_cost;
+  j["final_cost"] = r.final_cost;
+  j["iterations"] = r.iterations;
+  j["successful_iterations"] = r.successful;
+  j["status"] = r.status;
+  j["time_s"] = r.time_s;
+  j["setup_time_s"] = r.setup_time_s;
+  j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
+  j["solver"] = solver;
+  j["precision"] = a.precision;
+  j["jacobian"] = a.jacobian;
+  nlohmann::json steps = nlohmann::json::object();
+  for (const auto& s : r.hw_model) steps[s.step] = {{"cycles", s.cycles}, {"ms", s.ms}};
+  j["hw_model"] = {{"clock_mhz", r.clock_mhz},
+                   {"per_iteration", steps},
+                   {"s_engine",
+                    {{"pairs", r.pairs},
+                     {"terms", r.terms},
+                     {"cycles", r.s_engine_cycles},
+                     {"useful_macs", r.s_useful_macs},
+                     {"mac_utilisation", r.mac_utilisation}}},
+                   {"note", "S solve (dense/sparse Cholesky) runs on the host and is not modeled"}};
+  nlohmann::json host = nlohmann::json::object();
+  for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
+  j["host_step_time_s"] = host;
+  return j;
+}
+
+int run_ba(const BaArgs& a) {
+  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
+  ba::BaOptions opt;
+  opt.max_iterations = a.max_iterations;
+  if (a.precision != "double" && a.precision != "float")
+    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + a.precision + "'");
+  opt.use_float = a.precision == "float";
+  if (a.jacobian == "analytic")
+    opt.jacobian = sba::JacobianMode::kAnalytic;
+  else if (a.jacobian == "fd")
+    opt.jacobian = sba::JacobianMode::kCentralDifference;
+  else
+    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
+  if (!a.out.empty()) check_output_writable(a.out);
+  const ba::BalProblem problem = ba::read_bal(a.problem);
+  std::string solver = a.solver;
+  if (solver == "auto") solver = problem.num_cameras <= 1000 ? "dense" : "sparse";
+  opt.solver = ba::parse_solver(solver);
+
+  std::ostream& log = a.json ? std::cerr : std::cout;
+  if (!a.quiet) {
+    log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
+        << " points, " << problem.num_observations << " observations; solver " << solver << ", " << a.precision
+        << "\n";
+    log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius  iter_time  total_time\n";
+  }
+  ba::IterationCallback cb;
+  if (!a.quiet)
+    cb = [&](const ba::IterationRecord& r) {
+      log << fmt("%4.0f", r.iteration) << fmt(" % .6e", r.cost) << fmt("  % .2e", r.cost_change)
+          << fmt("  % .2e", r.gradient_max) << fmt("  % .2e", r.step_norm) << fmt("  % .2e", r.rho)
+          << fmt("  % .2e", r.radius) << fmt("  % .2e", r.iteration_time_s) << fmt("  % .2e", r.total_time_s)
+          << (r.accepted ? "" : "  (rejected)") << "\n"
+          << std::flush;
+    };
+  const ba::BaResult r = ba::bundle_adjust(problem, opt, cb);
+  if (!a.out.empty() && r.status != "non_finite") ba::write_bal(a.out, r.refined);
+  const double per_it = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
+  if (a.json) {
+    std::cout << result_json(r, problem, a, solver).dump(2) << "\n";
+  } else {
+    std::cout << "status: " << r.status << "\n"
+              << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
+              << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
+              << "iterations: " << r.iterations << " (" << r.successful << " successful)\n"
+              << "time: " << fmt("%.3f", r.time_s) << " s (setup " << fmt("%.3f", r.setup_time_s) << " s, "
+              << fmt("%.4f", per_it) << " s per iteration)\n"
+              << "hw model per iteration at " << r.clock_mhz << " MHz:";
+    for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
+    std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
+  }
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, a.problem + ": the initial cost is not finite");
+  return static_cast<int>(ExitCode::kOk);
+}
+
+}  // namespace
+
+CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
+  auto args = std::make_shared<BaArgs>();
+  CLI::App* sub = app.add_subcommand("ba", "Bundle adjustment of a BAL problem (SBA kernels, C-simulation)");
+  sub->add_option("problem", args->problem, "BAL problem file")->required();
+  sub->add_option("--out", args->out, "write the refined problem as BAL");
+  sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit (default 50)");
+  sub->add_option("--solver", args->solver, "reduced camera system: dense | sparse | auto (default)");
+  sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
+  sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
+  sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
+  sub->add_flag("--quiet", args->quiet, "no per-iteration log");
+  run = [args] { return run_ba(*args); };
+  return sub;
+}
+
+}  // namespace lmhls::cli

@@ -1,0 +1,179 @@
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "hls/sba/camera_model.hpp"
+#include "host/ba/bal_problem.hpp"
+#include "host/common/atomic_file.hpp"
+#include "host/common/errors.hpp"
+
+namespace lmhls::ba {
+namespace {
+
+// Observation blocks are indexed with int (27 words per W/Y block), so 2^26 observations is the ceiling.
+constexpr long long kMaxObservations = 1LL << 26;
+
+// Token cursor over the whole text, tracking the line for messages.
+class Cursor {
+ public:
+  Cursor(const std::string& text, const std::string& name) : s_(text), name_(name) {}
+
+  [[noreturn]] void error(const std::string& what) const {
+    fail(ExitCode::kInputMalformed, name_ + ": line " + std::to_string(line_) + ": " + what);
+  }
+
+  // Next whitespace-separated token; false at end of text.
+  bool next(const char*& begin, const char*& end) {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) {
+      if (s_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+    if (pos_ >= s_.size()) return false;
+    begin = s_.data() + pos_;
+    while (pos_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    end = s_.data() + pos_;
+    return true;
+  }
+
+  long long integer(const char* what) {
+    const char *b, *e;
+    if (!next(b, e)) error(std::string("truncated file: expected ") + what + ", found end of file");
+    std::string tok(b, e);
+    char* stop = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(tok.c_str(), &stop, 10);
+    if (stop != tok.c_str() + tok.size() || tok.empty())
+      error(std::string("expected an integer ") + what + ", found '" + tok + "'");
+    if (errno == ERANGE) error(std::string(what) + " '" + tok + "' is out of range");
+    return v;
+  }
+
+  double real(const char* what) {
+    const char *b, *e;
+    if (!next(b, e)) error(std::string("truncated file: expected ") + what + ", found end of file");
+    std::string tok(b, e);
+    char* stop = nullptr;
+    const double v = std::strtod(tok.c_str(), &stop);
+    if (stop != tok.c_str() + tok.size() || tok.empty())
+      error(std::string("expected a number for ") + what + ", found '" + tok + "'");
+    if (!std::isfinite(v)) error(std::string("non-finite value '") + tok + "' for " + what);
+    return v;
+  }
+
+  bool at_end() {
+    const char *b, *e;
+    return !next(b, e);
+  }
+
+ private:
+  const std::string& s_;
+  const std::string& name_;
+  std::size_t pos_ = 0;
+  long long line_ = 1;
+};
+
+}  // namespace
+
+BalProblem parse_bal(const std::string& text, const std::string& name) {
+  Cursor in(text, name);
+  const long long m = in.integer("camera count");
+  const long long n = in.integer("point count");
+  const long long k = in.integer("observation count");
+  const auto malformed = [&](const std::string& what) { fail(ExitCode::kInputMalformed, name + ": " + what); };
+  if (m <= 0 || n <= 0 || k <= 0)
+    malformed("header counts must be positive (cameras " + std::to_string(m) + ", points " + std::to_string(n) +
+              ", observations " + std::to_string(k) + ")");
+  // Every camera and point needs an observation, so neither count can exceed the observations.
+  if (m > k || n > k)
+    malformed("header claims " + std::to_string(m) + " cameras and " + std::to_string(n) + " points but only " +
+              std::to_string(k) + " observations (every camera and point needs one)");
+  // The smallest text that holds the claimed content: an observation is at least 4 one-character tokens
+  // and 4 separators ("0 0 0 0\n", 8 bytes), a parameter at least 2 bytes. Reject before allocating.
+  const long long min_bytes = 8 * k + 2 * (9 * m + 3 * n);
+  if (k > kMaxObservations)
+    malformed("observation count " + std::to_string(k) + " exceeds the supported maximum " +
+              std::to_string(kMaxObservations));
+  if (min_bytes > static_cast<long long>(text.size()))
+    malformed("header claims " + std::to_string(k) + " observations, " + std::to_string(m) + " cameras and " +
+              std::to_string(n) + " points, more than the " + std::to_string(text.size()) +
+              "-byte file can hold (truncated or corrupt header)");
+
+  BalProblem p;
+  p.num_cameras = static_cast<int>(m);
+  p.num_points = static_cast<int>(n);
+  p.num_observations = static_cast<int>(k);
+  p.obs_camera.resize(k);
+  p.obs_point.resize(k);
+  p.observations.resize(2 * k);
+  std::vector<int> cam_seen(m, 0), point_seen(n, 0);
+  for (long long o = 0; o < k; ++o) {
+    const long long c = in.integer("camera index");
+    const long long q = in.integer("point index");
+    if (c < 0 || c >= m)
+      in.error("observation " + std::to_string(o) + ": camera index " + std::to_string(c) + " out of range [0, " +
+               std::to_string(m) + ")");
+    if (q < 0 || q >= n)
+      in.error("observation " + std::to_string(o) + ": point index " + std::to_string(q) + " out of range [0, " +
+               std::to_string(n) + ")");
+    p.obs_camera[o] = static_cast<int>(c);
+    p.obs_point[o] = static_cast<int>(q);
+    p.observations[2 * o] = in.real("observation x");
+    p.observations[2 * o + 1] = in.real("observation y");
+    cam_seen[c] = 1;
+    point_seen[q] = 1;
+  }
+  p.cameras.resize(9 * m);
+  for (auto& v : p.cameras) v = in.real("camera parameter");
+  p.points.resize(3 * n);
+  for (auto& v : p.points) v = in.real("point coordinate");
+  if (!in.at_end()) in.error("unexpected content after the last point coordinate");
+  for (long long j = 0; j < m; ++j)
+    if (!cam_seen[j]) malformed("camera " + std::to_string(j) + " has no observation");
+  for (long long i = 0; i < n; ++i)
+    if (!point_seen[i]) malformed("point " + std::to_string(i) + " has no observation");
+  return p;
+}
+
+BalProblem read_bal(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(ExitCode::kInputMissing, path + ": cannot open BAL file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) fail(ExitCode::kInputMissing, path + ": read error");
+  return parse_bal(ss.str(), path);
+}
+
+std::string format_bal(const BalProblem& p) {
+  std::ostringstream out;
+  out << p.num_cameras << ' ' << p.num_points << ' ' << p.num_observations << '\n';
+  out << std::setprecision(17);
+  for (int o = 0; o < p.num_observations; ++o)
+    out << p.obs_camera[o] << ' ' << p.obs_point[o] << ' ' << p.observations[2 * o] << ' '
+        << p.observations[2 * o + 1] << '\n';
+  for (double v : p.cameras) out << v << '\n';
+  for (double v : p.points) out << v << '\n';
+  return out.str();
+}
+
+void write_bal(const std::string& path, const BalProblem& problem) {
+  const std::string text = format_bal(problem);
+  write_file_atomically(path, [&](std::ostream& os) { os << text; });
+}
+
+double bal_cost(const BalProblem& p) {
+  double cost = 0;
+  for (int o = 0; o < p.num_observations; ++o) {
+    double x[2];
+    sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
+    const double ex = x[0] - p.observations[2 * o], ey = x[1] - p.observations[2 * o + 1];
+    cost += 0.5 * (ex * ex + ey * ey);
+  }
+  return cost;
+}
+
+}  // namespace lmhls::ba

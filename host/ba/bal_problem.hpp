@@ -1,0 +1,42 @@
+// Bundle Adjustment in the Large (BAL) problems: reading, writing and the in-memory form.
+//
+// File format (Agarwal et al., grail.cs.washington.edu/projects/bal):
+//   <num_cameras> <num_points> <num_observations>
+//   <camera_index> <point_index> <x> <y>           num_observations lines
+//   <camera parameter>                             9 * num_cameras values: w[3], t[3], f, k1, k2
+//   <point parameter>                              3 * num_points values
+// Values are whitespace separated; the reader does not depend on line breaks.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lmhls::ba {
+
+struct BalProblem {
+  int num_cameras = 0, num_points = 0, num_observations = 0;
+  std::vector<int> obs_camera, obs_point;  // per observation, file order
+  std::vector<double> observations;        // x, y per observation
+  std::vector<double> cameras;             // 9 per camera
+  std::vector<double> points;              // 3 per point
+};
+
+// Parses BAL text. `name` is used in error messages. Throws UserError(kInputMalformed) on a malformed
+// file: counts that are negative, absurd or larger than the text can hold (checked before allocating),
+// truncated content, a non-number, a non-finite value, an index out of range, a camera or a point without
+// an observation, or trailing content.
+BalProblem parse_bal(const std::string& text, const std::string& name);
+
+// Reads a BAL file: UserError(kInputMissing) if it cannot be opened, else as parse_bal.
+BalProblem read_bal(const std::string& path);
+
+// Writes `problem` as BAL text (17 significant digits, so a written problem reads back identical),
+// atomically: a failed write leaves no partial file.
+void write_bal(const std::string& path, const BalProblem& problem);
+std::string format_bal(const BalProblem& problem);
+
+// Cost 1/2 sum |x^_ij - x_ij|^2 of a problem at its current parameters, in double.
+double bal_cost(const BalProblem& problem);
+
+}  // namespace lmhls::ba

@@ -1,0 +1,311 @@
+#include "host/ba/bundle_adjuster.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "hls/sba/augment.hpp"
+#include "hls/sba/back_substitution.hpp"
+#include "hls/sba/gradients.hpp"
+#include "hls/sba/jacobian.hpp"
+#include "hls/sba/normal_blocks.hpp"
+#include "hls/sba/projection_error.hpp"
+#include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/sba_cycle_model.hpp"
+#include "hls/sba/v_inverse.hpp"
+#include "hls/sba/y_blocks.hpp"
+#include "host/ba/sba_kernels.hpp"
+#include "host/common/errors.hpp"
+
+namespace lmhls::ba {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+using Mx = HostMaxima;
+
+enum HostStep { kHProjection, kHJacobian, kHNormal, kHGradients, kHAugment, kHVInv, kHY, kHS, kHRhs, kHSolve,
+                kHBackSub, kHModel, kHSteps };
+const char* host_step_name(int s) {
+  static const char* names[kHSteps] = {"projection_error", "jacobian", "u_v_w", "eps_a_eps_b", "augment",
+                                       "v_inverse", "y_blocks", "s_tiles", "e_rhs", "s_solve",
+                                       "back_substitution", "model_cost"};
+  return names[s];
+}
+
+template <class T>
+class Adjuster {
+ public:
+  Adjuster(const BalProblem& p, const BaOptions& o) : prob_(p), opt_(o) {}
+
+  BaResult run(const IterationCallback& cb) {
+    const auto t_start = Clock::now();
+    BaResult res;
+    vis_ = build_visibility(prob_);
+    const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
+    if (m > Mx::kCameras || n > Mx::kPoints || nnz > Mx::kObs || vis_.num_pairs() > Mx::kPairs ||
+        static_cast<long long>(vis_.term_y.size()) > Mx::kTerms)
+      fail(ExitCode::kInputMalformed, "problem too large for the kernels (" + std::to_string(m) + " cameras, " +
+                                          std::to_string(n) + " points, " + std::to_string(nnz) + " observations)");
+    alloc();
+    for (int o = 0; o < nnz; ++o) {
+      meas_[2 * o] = T(prob_.observations[2 * vis_.file_obs[o]]);
+      meas_[2 * o + 1] = T(prob_.observations[2 * vis_.file_obs[o] + 1]);
+    }
+    for (std::size_t k = 0; k < cams_.size(); ++k) cams_[k] = T(prob_.cameras[k]);
+    for (std::size_t k = 0; k < pts_.size(); ++k) pts_[k] = T(prob_.points[k]);
+    ReducedSolver<T> solver(opt_.solver, vis_);
+    res.pairs = vis_.num_pairs();
+    res.terms = vis_.num_terms();
+    fill_model(res);
+    res.setup_time_s = seconds_since(t_start);
+
+    T cost;
+    if (evaluate(cams_.data(), pts_.data(), err_.data(), &cost) != sba::SbaStatus::kOk) {
+      res.status = "non_finite";
+      res.initial_cost = res.final_cost = std::nan("");
+      return finish(res, t_start);
+    }
+    linearize();
+    res.initial_cost = static_cast<double>(cost);
+    double radius = opt_.initial_radius, decrease = 2.0;
+    res.status = "max_iterations";
+    const double gmax0 = gradient_max();
+    if (gmax0 <= opt_.gradient_tolerance) res.status = "converged_gradient";
+    for (int it = 1; it <= opt_.max_iterations && res.status == "max_iterations"; ++it) {
+      const auto t_it = Clock::now();
+      IterationRecord rec;
+      rec.iteration = it;
+      rec.radius = radius;
+      double new_cost = 0, model = 0;
+      const bool solved = compute_step(T(1.0 / radius), solver);
+      bool ok = solved;
+      if (ok) {
+        // candidate = current + delta
+        for (std::size_t k = 0; k < cams_.size(); ++k) cand_cams_[k] = cams_[k] + da_[k];
+        for (std::size_t k = 0; k < pts_.size(); ++k) cand_pts_[k] = pts_[k] + db_[k];
+        T c;
+        timed(kHProjection, [&] {
+          ok = evaluate(cand_cams_.data(), cand_pts_.data(), cand_err_.data(), &c) == sba::SbaStatus::kOk;
+        });
+        new_cost = static_cast<double>(c);
+        timed(kHModel, [&] { model = model_reduction(); });
+      }
+      const double step2 = step_norm2();
+      rec.step_norm = std::sqrt(step2);
+      const double rho = (ok && model > 0) ? (static_cast<double>(cost) - new_cost) / model : -1.0;
+      rec.rho = rho;
+      rec.accepted = ok && std::isfinite(new_cost) && rho > opt_.min_relative_decrease;
+      const double old_cost = static_cast<double>(cost);
+      if (ok) rec.cost_change = old_cost - new_cost;
+      if (rec.accepted) {
+        cams_.swap(cand_cams_);
+        pts_.swap(cand_pts_);
+        err_.swap(cand_err_);
+        cost = T(new_cost);
+        linearize();
+        ++res.successful;
+        const double f = 1.0 - std::pow(2.0 * rho - 1.0, 3);
+        radius = std::min(opt_.max_radius, radius / std::max(1.0 / 3.0, f));
+        decrease = 2.0;
+      } else {
+        radius /= decrease;
+        decrease *= 2.0;
+      }
+      // Termination tests in Ceres's order: parameter, function (both on the evaluated candidate, accepted
+      // or not), gradient (at the current point), radius.
+      if (ok && rec.step_norm <= opt_.parameter_tolerance * (std::sqrt(param_norm2()) + opt_.parameter_tolerance))
+        res.status = "converged_parameter";
+      else if (ok && std::isfinite(new_cost) && std::abs(old_cost - new_cost) <= opt_.function_tolerance * old_cost)
+        res.status = "converged_function";
+      else if (gradient_max() <= opt_.gradient_tolerance)
+        res.status = "converged_gradient";
+      else if (radius < opt_.min_radius)
+        res.status = "failed";
+      rec.cost = static_cast<double>(cost);
+      rec.gradient_max = gradient_max();
+      rec.iteration_time_s = seconds_since(t_it);
+      rec.total_time_s = seconds_since(t_start);
+      res.iterations = it;
+      res.log.push_back(rec);
+      if (cb) cb(rec);
+    }
+    res.final_cost = static_cast<double>(cost);
+    return finish(res, t_start);
+  }
+
+ private:
+  template <class F>
+  void timed(int step, F&& f) {
+    const auto t0 = Clock::now();
+    f();
+    host_time_[step] += seconds_since(t0);
+  }
+
+  void alloc() {
+    const std::size_t m = vis_.m, n = vis_.n, nnz = vis_.nnz, pairs = vis_.num_pairs();
+    meas_.resize(2 * nnz);
+    pred_.resize(2 * nnz);
+    err_.resize(2 * nnz);
+    cand_err_.resize(2 * nnz);
+    A_.resize(sba::kABlock * nnz);
+    B_.resize(sba::kBBlock * nnz);
+    W_.resize(sba::kWBlock * nnz);
+    Y_.resize(sba::kWBlock * nnz);
+    cams_.resize(9 * m);
+    cand_cams_.resize(9 * m);
+    U_.resize(81 * m);
+    Us_.resize(81 * m);
+    ea_.resize(9 * m);
+    e_.resize(9 * m);
+    da_.resize(9 * m);
+    pts_.resize(3 * n);
+    cand_pts_.resize(3 * n);
+    V_.resize(9 * n);
+    Vs_.resize(9 * n);
+    Vi_.resize(9 * n);
+    eb_.resize(3 * n);
+    db_.resize(3 * n);
+    S_.resize(81 * pairs);
+  }
+
+  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, T* cost) {
+    return sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+        vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
+        cost);
+  }
+
+  // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
+  void linearize() {
+    const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
+    timed(kHJacobian, [&] {
+      sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, n, vis_.cam_ptr.data(), vis_.obs_point.data(),
+                                                            cams_.data(), pts_.data(), opt_.jacobian, A_.data(),
+                                                            B_.data());
+    });
+    timed(kHNormal, [&] {
+      sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_.data(), U_.data());
+      sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_.data(),
+                                               V_.data());
+      sba::compute_w<T, Mx::kObs>(nnz, A_.data(), B_.data(), W_.data());
+    });
+    timed(kHGradients, [&] {
+      sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_.data(), err_.data(), ea_.data());
+      sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_.data(),
+                                                   err_.data(), eb_.data());
+    });
+  }
+
+  // Algorithm 1, lines 6-13 for damping mu. False if V* or S is not positive definite.
+  bool compute_step(T mu, ReducedSolver<T>& solver) {
+    const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
+    const T lo = T(opt_.min_diagonal), hi = T(opt_.max_diagonal > 1e30 && sizeof(T) == 4 ? 1e30 : opt_.max_diagonal);
+    timed(kHAugment, [&] {
+      sba::augment_blocks<T, Mx::kCameras, 9>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
+      sba::augment_blocks<T, Mx::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
+    });
+    bool ok = true;
+    timed(kHVInv, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
+    if (!ok) return false;
+    timed(kHY, [&] { sba::y_blocks<T, Mx::kPoints, Mx::kObs>(nnz, vis_.obs_point.data(), W_.data(), Vi_.data(), Y_.data()); });
+    timed(kHS, [&] {
+      sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
+          m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(), vis_.term_w.data(),
+          Us_.data(), Y_.data(), W_.data(), S_.data());
+    });
+    timed(kHRhs, [&] {
+      sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
+                                                               ea_.data(), Y_.data(), eb_.data(), e_.data());
+    });
+    timed(kHSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
+    if (!ok) return false;
+    timed(kHBackSub, [&] {
+      sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
+          n, vis_.point_ptr.data(), vis_.point_obs.data(), vis_.obs_camera.data(), W_.data(), Vi_.data(),
+          eb_.data(), da_.data(), db_.data());
+    });
+    return true;
+  }
+
+  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double.
+  double model_reduction() const {
+    double dg = 0, jd = 0;
+    for (std::size_t k = 0; k < da_.size(); ++k) dg += double(da_[k]) * double(ea_[k]);
+    for (std::size_t k = 0; k < db_.size(); ++k) dg += double(db_[k]) * double(eb_[k]);
+    for (int o = 0; o < vis_.nnz; ++o) {
+      const T* a = &A_[sba::kABlock * o];
+      const T* b = &B_[sba::kBBlock * o];
+      const T* x = &da_[9 * vis_.obs_camera[o]];
+      const T* y = &db_[3 * vis_.obs_point[o]];
+      for (int r = 0; r < 2; ++r) {
+        double s = 0;
+        for (int c = 0; c < 9; ++c) s += double(a[9 * r + c]) * double(x[c]);
+        for (int c = 0; c < 3; ++c) s += double(b[3 * r + c]) * double(y[c]);
+        jd += s * s;
+      }
+    }
+    return dg - 0.5 * jd;
+  }
+
+  double gradient_max() const {
+    double g = 0;
+    for (T v : ea_) g = std::max(g, std::abs(double(v)));
+    for (T v : eb_) g = std::max(g, std::abs(double(v)));
+    return g;
+  }
+  double step_norm2() const {
+    double s = 0;
+    for (T v : da_) s += double(v) * double(v);
+    for (T v : db_) s += double(v) * double(v);
+    return s;
+  }
+  double param_norm2() const {
+    double s = 0;
+    for (T v : cams_) s += double(v) * double(v);
+    for (T v : pts_) s += double(v) * double(v);
+    return s;
+  }
+
+  void fill_model(BaResult& res) {
+    using Fpu = Kintex7Fpu200<T>;
+    const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
+        vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.point_ptr.data(), vis_.num_pairs(), vis_.pair_ptr.data());
+    res.clock_mhz = Fpu::kClockMHz;
+    for (int s = 0; s < sba::kSbaSteps; ++s)
+      res.hw_model.push_back({sba::sba_step_name(s), rep.steps.cycles[s], rep.steps.cycles[s] / (Fpu::kClockMHz * 1e3)});
+    res.hw_model.push_back({"total", rep.steps.total(), rep.steps.total() / (Fpu::kClockMHz * 1e3)});
+    res.mac_utilisation = rep.mac_utilisation;
+    res.s_engine_cycles = rep.engine_cycles;
+    res.s_useful_macs = rep.useful_macs;
+  }
+
+  BaResult& finish(BaResult& res, Clock::time_point t0) {
+    res.time_s = seconds_since(t0);
+    for (int s = 0; s < kHSteps; ++s) res.host_step_time_s.emplace_back(host_step_name(s), host_time_[s]);
+    res.refined = prob_;
+    for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
+    for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
+    if (res.status != "non_finite") res.final_cost = bal_cost(res.refined);
+    return res;
+  }
+
+  const BalProblem& prob_;
+  const BaOptions& opt_;
+  Visibility vis_;
+  std::vector<T> meas_, pred_, err_, cand_err_, A_, B_, W_, Y_;
+  std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
+  std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
+  std::vector<T> S_;
+  double host_time_[kHSteps] = {};
+};
+
+}  // namespace
+
+BaResult bundle_adjust(const BalProblem& problem, const BaOptions& options, const IterationCallback& cb) {
+  if (options.use_float) return Adjuster<float>(problem, options).run(cb);
+  return Adjuster<double>(problem, options).run(cb);
+}
+
+}  // namespace lmhls::ba

@@ -1,0 +1,76 @@
+// The LM bundle adjuster: Algorithm 1 of the seed inside a trust-region Levenberg-Marquardt loop with the
+// step control Ceres uses (so results and iteration counts compare one to one with Ceres's solver).
+//
+// Per iteration (kernels of hls/sba/ in C-simulation, precision T):
+//   augment U, V with mu = 1/radius -> V*^-1 -> Y -> S tiles (S-tile engine) -> e -> solve S delta_a = e
+//   (host: dense Cholesky or sparse LDL^T) -> back-substitution delta_b -> candidate cost.
+// Step control: rho = actual / model reduction, model reduction = delta.g - |J delta|^2 / 2 with
+// g = J^T eps. rho > 1e-3 accepts the step and widens the radius by 1 / max(1/3, 1 - (2 rho - 1)^3);
+// otherwise the radius shrinks by a factor that doubles on consecutive failures. Projections, the
+// Jacobian and U, V, W, eps_a, eps_b are recomputed only after an accepted step.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hls/sba/sba_layout.hpp"
+#include "host/ba/bal_problem.hpp"
+#include "host/ba/reduced_solver.hpp"
+#include "host/ba/visibility.hpp"
+
+namespace lmhls::ba {
+
+struct BaOptions {
+  int max_iterations = 50;
+  SolverKind solver = SolverKind::kDense;
+  bool use_float = false;
+  sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
+  sba::DampingMode damping = sba::DampingMode::kDiagonal;
+  double initial_radius = 1e4;          // Ceres default initial_trust_region_radius
+  double max_radius = 1e16;             // Ceres max_trust_region_radius
+  double min_radius = 1e-32;            // Ceres min_trust_region_radius
+  double function_tolerance = 1e-6;     // |cost change| / cost
+  double gradient_tolerance = 1e-10;    // max |g|
+  double parameter_tolerance = 1e-8;    // |delta| <= tol * (|x| + tol)
+  double min_relative_decrease = 1e-3;  // rho threshold
+  double min_diagonal = 1e-6, max_diagonal = 1e32;  // clamp of diag(J^T J) in the damping
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  double cost = 0, cost_change = 0, gradient_max = 0, step_norm = 0, radius = 0, rho = 0;
+  bool accepted = false;
+  double iteration_time_s = 0, total_time_s = 0;
+};
+
+// Modeled hardware time of one iteration, per step of Algorithm 1 (sba_cycle_model.hpp).
+struct StepModel {
+  std::string step;
+  long cycles = 0;
+  double ms = 0;
+};
+
+struct BaResult {
+  std::string status;  // converged_function | converged_gradient | converged_parameter | max_iterations |
+                       // failed (radius below minimum) | non_finite
+  int iterations = 0, successful = 0;
+  double initial_cost = 0, final_cost = 0;
+  double time_s = 0, setup_time_s = 0;
+  std::vector<IterationRecord> log;
+  // Host time per step summed over the run, seconds.
+  std::vector<std::pair<std::string, double>> host_step_time_s;
+  std::vector<StepModel> hw_model;  // per iteration at the FPU clock
+  double clock_mhz = 0, mac_utilisation = 0;
+  long s_engine_cycles = 0, s_useful_macs = 0;
+  int pairs = 0, terms = 0;
+  BalProblem refined;  // the problem at the final parameters
+};
+
+using IterationCallback = std::function<void(const IterationRecord&)>;
+
+// Runs the adjuster on `problem`. The returned `refined` has the same observations and the final
+// parameters. Throws UserError(kInputMalformed) if the problem is larger than the kernels' maxima.
+BaResult bundle_adjust(const BalProblem& problem, const BaOptions& options, const IterationCallback& on_iteration = {});
+
+}  // namespace lmhls::ba
