@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   lmhls::cli::CommandRunner run;
   CLI::App* sub = lmhls::cli::add_refine_command(app, run);
   commands.emplace_back(sub, run);
+  sub = lmhls::cli::add_ba_command(app, run);
+  commands.emplace_back(sub, run);
 
   try {
     app.parse(argc, argv);
