@@ -37,7 +37,6 @@ SvdInit:
       out.V[r][c] = r == c ? T(1) : T(0);
     }
   }
-  const T tiny = T(NumericTraits<T>::kEps) * T(NumericTraits<T>::kEps);
 SvdSweeps:
   for (int sweep = 0; sweep < kSvd3Sweeps; ++sweep) {
   SvdPairs:
@@ -52,8 +51,9 @@ SvdSweeps:
         beta = beta + out.B[r][q] * out.B[r][q];
         gamma = gamma + out.B[r][p] * out.B[r][q];
       }
-      // Already orthogonal to working precision (or a zero column): no rotation.
-      if (!(hls_abs(gamma) > T(NumericTraits<T>::kEps) * hls_sqrt(alpha * beta)) || !(alpha * beta > tiny)) continue;
+      // Already orthogonal to working precision (this includes a zero column, gamma = 0): no rotation.
+      // The test is relative, so columns of very different norms (ill-conditioned X) still rotate.
+      if (!(hls_abs(gamma) > T(NumericTraits<T>::kEps) * hls_sqrt(alpha * beta))) continue;
       const T zeta = (beta - alpha) / (T(2) * gamma);
       const T root = hls_sqrt(T(1) + zeta * zeta);
       const T t = zeta >= T(0) ? T(T(1) / (zeta + root)) : T(T(-1) / (root - zeta));

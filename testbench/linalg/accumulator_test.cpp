@@ -1,0 +1,50 @@
+// L-lane accumulator and inner product (hls/common/accumulator.hpp) against a naive sum, at sizes 1,
+// L-1, L, L+1 and the maximum. Integers-valued terms make every partial sum exact in float and double,
+// so the lane/tree order cannot hide behind rounding: results must be equal.
+#include <gtest/gtest.h>
+
+#include "hls/common/accumulator.hpp"
+
+namespace {
+
+constexpr int kMax = 257;
+
+template <class T, int Lanes>
+void check_sizes() {
+  T a[kMax], b[kMax];
+  for (int i = 0; i < kMax; ++i) {
+    a[i] = T((i * 7) % 13 - 6);
+    b[i] = T((i * 5) % 11 - 5);
+  }
+  for (int n : {1, Lanes - 1, Lanes, Lanes + 1, kMax - 1, kMax}) {
+    if (n < 1) continue;
+    T naive = 0;
+    lmhls::LaneAccumulator<T, Lanes> acc;
+    acc.clear();
+    for (int i = 0; i < n; ++i) {
+      naive += a[i] * b[i];
+      acc.add(a[i] * b[i]);
+    }
+    EXPECT_EQ((lmhls::inner_product<T, kMax, Lanes>(a, b, n)), naive) << "n=" << n << " lanes=" << Lanes;
+    EXPECT_EQ(acc.sum(), naive) << "n=" << n << " lanes=" << Lanes;
+  }
+}
+
+TEST(Accumulator, MatchesNaiveSumFloat) {
+  check_sizes<float, 1>();
+  check_sizes<float, 3>();
+  check_sizes<float, 4>();
+  check_sizes<float, 5>();
+}
+TEST(Accumulator, MatchesNaiveSumDouble) {
+  check_sizes<double, 4>();
+  check_sizes<double, 5>();
+  check_sizes<double, 7>();
+}
+
+TEST(Accumulator, TreeReduceNonPowerOfTwo) {
+  double v[5] = {1, 2, 3, 4, 5};
+  EXPECT_EQ((lmhls::tree_reduce<double, 5>(v)), 15);
+}
+
+}  // namespace
