@@ -1,0 +1,131 @@
+# Hand-off of the hls/ kernels to vendor HLS flows (issue 6): the shipped-top list, the generated Vitis
+# scripts, the hls-<top> targets and the synthesizability checks registered with ctest.
+# Included by testbench/handoff/CMakeLists.txt; see docs/vitis_handoff.md.
+
+# Vendor target: the seed's KC705 board (Kintex-7 xc7k325t, speed grade -2) at 200 MHz.
+set(LMHLS_HLS_PART "xc7k325tffg900-2" CACHE STRING "FPGA part written into the generated Vitis scripts")
+set(LMHLS_HLS_CLOCK_NS "5" CACHE STRING "Clock period (ns) written into the generated Vitis scripts")
+option(LMHLS_HLS_CSIM "Generated Vitis scripts run C simulation (csim_design)" ON)
+option(LMHLS_HLS_CSYNTH "Generated Vitis scripts run C synthesis (csynth_design)" ON)
+option(LMHLS_HLS_COSIM "Generated Vitis scripts run C/RTL co-simulation (cosim_design)" OFF)
+option(LMHLS_HLS_EXPORT "Generated Vitis scripts export an IP (export_design)" OFF)
+if(NOT LMHLS_HLS_CLOCK_NS MATCHES "^[0-9]+(\\.[0-9]+)?$")
+  message(FATAL_ERROR "LMHLS_HLS_CLOCK_NS='${LMHLS_HLS_CLOCK_NS}' is not a clock period in ns (e.g. 5)")
+endif()
+
+# The checkers need only the Python standard library. /usr/bin/python3 first: the python3 on PATH of some
+# machines is a separate installation (fine too, but the system one is what the rest of scripts/ uses).
+if(EXISTS /usr/bin/python3)
+  set(LMHLS_HANDOFF_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(LMHLS_HANDOFF_PYTHON ${Python3_EXECUTABLE})
+endif()
+
+# The strict translation unit of the rules (docs/vitis_handoff.md): no exceptions, no RTTI, all warnings
+# as errors, vendor pragmas allowed. -Wno-unused-label: every loop carries a label for the HLS tool (its
+# directives and reports refer to loops by label); no label is a goto target, so GCC's -Wall would flag
+# every one of them.
+set(LMHLS_HLS_STRICT_FLAGS -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -Wno-unknown-pragmas
+                           -Wno-unused-label -Wvla)
+
+set(LMHLS_HANDOFF_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts)
+set(LMHLS_SHIPPED_TOPS_FILE ${PROJECT_SOURCE_DIR}/hls/tops/shipped_tops.txt)
+
+# Parses a shipped-top list into <prefix>_NAMES and <prefix>_<name>_{KERNEL,ARCH,SCALAR,SIZES,STACK}.
+function(lmhls_read_shipped_tops list_file prefix)
+  if(NOT EXISTS ${list_file})
+    message(FATAL_ERROR "shipped-top list ${list_file} does not exist")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${list_file})
+  file(STRINGS ${list_file} lines REGEX "^[ \t]*[^# \t]")
+  set(names)
+  foreach(line IN LISTS lines)
+    string(STRIP "${line}" line)
+    string(REGEX REPLACE "[ \t]+" ";" cols "${line}")
+    list(LENGTH cols ncols)
+    if(NOT ncols EQUAL 6)
+      message(FATAL_ERROR "${list_file}: '${line}': 6 columns expected (name kernel arch scalar sizes stack_bytes)")
+    endif()
+    list(GET cols 0 name)
+    list(GET cols 1 kernel)
+    list(GET cols 2 arch)
+    list(GET cols 3 scalar)
+    list(GET cols 4 sizes)
+    list(GET cols 5 stack)
+    if(NOT name MATCHES "^[a-z][a-z0-9_]*$" OR NOT scalar MATCHES "^(float|double)$" OR NOT stack MATCHES "^[0-9]+$"
+       OR NOT sizes MATCHES "^[A-Za-z]+=[0-9]+(,[A-Za-z]+=[0-9]+)*$")
+      message(FATAL_ERROR "${list_file}: '${line}': bad name, scalar (float|double), sizes (Key=N,...) or stack_bytes")
+    endif()
+    if(NOT name MATCHES "^${kernel}_" OR NOT name MATCHES "_${scalar}_")
+      message(FATAL_ERROR "${list_file}: top name '${name}' must encode its kernel (${kernel}_...) and type (_${scalar}_)")
+    endif()
+    if(name IN_LIST names)
+      message(FATAL_ERROR "${list_file}: top '${name}' listed twice")
+    endif()
+    list(APPEND names ${name})
+    set(${prefix}_${name}_KERNEL ${kernel} PARENT_SCOPE)
+    set(${prefix}_${name}_ARCH ${arch} PARENT_SCOPE)
+    set(${prefix}_${name}_SCALAR ${scalar} PARENT_SCOPE)
+    set(${prefix}_${name}_SIZES ${sizes} PARENT_SCOPE)
+    set(${prefix}_${name}_STACK ${stack} PARENT_SCOPE)
+  endforeach()
+  set(${prefix}_NAMES ${names} PARENT_SCOPE)
+endfunction()
+
+# Writes run_hls.tcl and hls_config.cfg for one top into out_dir, from the templates in scripts/vitis/.
+# Paths are absolute so the scripts run from anywhere.
+function(lmhls_generate_vendor_scripts name kernel arch scalar sizes top_source tb_source golden_dir out_dir)
+  set(LMHLS_TOP_NAME ${name})
+  set(LMHLS_TOP_KERNEL ${kernel})
+  set(LMHLS_TOP_ARCH ${arch})
+  set(LMHLS_TOP_SCALAR ${scalar})
+  set(LMHLS_TOP_SIZES ${sizes})
+  set(LMHLS_TOP_SOURCE ${top_source})
+  set(LMHLS_TB_SOURCE ${tb_source})
+  set(LMHLS_GOLDEN_DIR ${golden_dir})
+  set(LMHLS_REPO_ROOT ${PROJECT_SOURCE_DIR})
+  set(LMHLS_WORK_DIR ${out_dir}/work)
+  foreach(step CSIM CSYNTH COSIM EXPORT)
+    if(LMHLS_HLS_${step})
+      set(LMHLS_HLS_${step}_01 1)
+    else()
+      set(LMHLS_HLS_${step}_01 0)
+    endif()
+  endforeach()
+  configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/run_hls.tcl.in ${out_dir}/run_hls.tcl @ONLY)
+  configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config.cfg @ONLY)
+endfunction()
+
+# Registers `test` as a check that must REJECT a broken fixture with a message matching `regex`.
+function(lmhls_add_reject_test test regex)
+  add_test(NAME ${test}
+           COMMAND ${LMHLS_HANDOFF_PYTHON} ${LMHLS_HANDOFF_SCRIPTS}/check_hls_expect_reject.py "${regex}" -- ${ARGN})
+  set_tests_properties(${test} PROPERTIES LABELS "handoff;handoff_broken" TIMEOUT 120)
+endfunction()
+
+# One strict translation unit per header below `scan_dir` (include root `root`), compiled alone twice:
+# as C-simulation sees it and with __SYNTHESIS__ defined, as the vendor front end sees it.
+function(lmhls_add_header_tu_tests prefix root scan_dir)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${scan_dir}/*.hpp ${scan_dir}/*.h)
+  list(SORT headers)
+  foreach(h IN LISTS headers)
+    file(RELATIVE_PATH rel ${root} ${h})
+    string(REGEX REPLACE "[^A-Za-z0-9]" "_" id "${rel}")
+    set(tu ${CMAKE_BINARY_DIR}/handoff/header_tu/${id}.cpp)
+    set(content "// Generated: ${rel} must compile alone under the strict hls/ flags.\n#include \"${rel}\"\n")
+    if(EXISTS ${tu})
+      file(READ ${tu} old)
+    else()
+      set(old "")
+    endif()
+    if(NOT old STREQUAL content)
+      file(WRITE ${tu} "${content}")
+    endif()
+    add_test(NAME ${prefix}_${id}
+             COMMAND ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -fsyntax-only -I${root} ${tu})
+    add_test(NAME ${prefix}_synthesis_${id}
+             COMMAND ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -D__SYNTHESIS__ -fsyntax-only -I${root} ${tu})
+    set_tests_properties(${prefix}_${id} ${prefix}_synthesis_${id} PROPERTIES LABELS "handoff" TIMEOUT 120)
+  endforeach()
+endfunction()

@@ -1,0 +1,50 @@
+# Build-time driver of the hls-<top> targets (cmake -P). Runs the vendor tool on the generated scripts of
+# one top when it is on PATH, otherwise says so and where the scripts are. Never fails the build because
+# the tool is absent: nothing here can run a vendor tool, and that is expected (docs/vitis_handoff.md).
+#
+# Inputs (-D): LMHLS_TOP, LMHLS_TCL, LMHLS_CFG, LMHLS_WORK_DIR
+foreach(v LMHLS_TOP LMHLS_TCL LMHLS_CFG LMHLS_WORK_DIR)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "lmhls_run_vitis.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+
+find_program(LMHLS_VITIS_HLS vitis_hls)
+find_program(LMHLS_VPP v++)
+find_program(LMHLS_VITIS_RUN vitis-run)
+file(MAKE_DIRECTORY "${LMHLS_WORK_DIR}")
+
+if(LMHLS_VITIS_HLS)
+  message(STATUS "hls-${LMHLS_TOP}: running ${LMHLS_VITIS_HLS} -f ${LMHLS_TCL} in ${LMHLS_WORK_DIR}")
+  execute_process(COMMAND "${LMHLS_VITIS_HLS}" -f "${LMHLS_TCL}" WORKING_DIRECTORY "${LMHLS_WORK_DIR}"
+                  RESULT_VARIABLE rc)
+elseif(LMHLS_VPP AND LMHLS_VITIS_RUN)
+  # Unified flow: C simulation with vitis-run, then synthesis with v++ (switches as in the Tcl script).
+  set(rc 0)
+  if(NOT "$ENV{LMHLS_CSIM}" STREQUAL "0")
+    message(STATUS "hls-${LMHLS_TOP}: vitis-run --mode hls --csim --config ${LMHLS_CFG}")
+    execute_process(COMMAND "${LMHLS_VITIS_RUN}" --mode hls --csim --config "${LMHLS_CFG}"
+                            --work_dir "${LMHLS_TOP}" WORKING_DIRECTORY "${LMHLS_WORK_DIR}" RESULT_VARIABLE rc)
+  endif()
+  if(rc EQUAL 0 AND NOT "$ENV{LMHLS_CSYNTH}" STREQUAL "0")
+    message(STATUS "hls-${LMHLS_TOP}: v++ -c --mode hls --config ${LMHLS_CFG}")
+    execute_process(COMMAND "${LMHLS_VPP}" -c --mode hls --config "${LMHLS_CFG}" --work_dir "${LMHLS_TOP}"
+                    WORKING_DIRECTORY "${LMHLS_WORK_DIR}" RESULT_VARIABLE rc)
+  endif()
+else()
+  message(STATUS
+    "hls-${LMHLS_TOP}: Vitis HLS is not on PATH (looked for vitis_hls, and for v++ with vitis-run): "
+    "nothing was synthesized.\n"
+    "   Generated scripts for this top:\n"
+    "     Tcl flow:     ${LMHLS_TCL}\n"
+    "     unified flow: ${LMHLS_CFG}\n"
+    "   On a machine with Vitis: source <Vitis>/settings64.sh, then\n"
+    "     cd ${LMHLS_WORK_DIR} && vitis_hls -f ${LMHLS_TCL}\n"
+    "   or  v++ -c --mode hls --config ${LMHLS_CFG} --work_dir ${LMHLS_TOP}\n"
+    "   (steps: see docs/vitis_handoff.md)")
+  return()
+endif()
+
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hls-${LMHLS_TOP}: the vendor tool failed (exit ${rc}); logs in ${LMHLS_WORK_DIR}")
+endif()

@@ -1,0 +1,20 @@
+// Vitis HLS top rfm_lm_seed_float_m1024: the RFM LM core (issue 2/3), architecture `seed`, float,
+// at most 1024 matches. Configuration listed in hls/tops/shipped_tops.txt; ports in rfm_lm_top_interface.hpp.
+#pragma once
+
+#include "hls/tops/rfm_lm_top_interface.hpp"
+
+namespace lmhls::tops::rfm_lm_seed_float_m1024_config {
+using Scalar = float;
+constexpr int kMaxMatches = 1024;
+constexpr int kMatchWords = kMaxMatches * 4;  // m_axi depth of `matches` (x1 y1 x2 y2 per match)
+}  // namespace lmhls::tops::rfm_lm_seed_float_m1024_config
+
+// Returns the LmStatus as int (0 converged, 1 max iterations, 2 singular, 3 non-finite input, 4 bad size).
+// matches: normalised coordinates; weight1/2 = 1/scale^2 of each image's normalisation (rfm_types.hpp).
+extern "C" int rfm_lm_seed_float_m1024(
+    const float matches[lmhls::tops::rfm_lm_seed_float_m1024_config::kMaxMatches][4],
+    const float f_init[lmhls::tops::kRfmFWords], float f_out[lmhls::tops::kRfmFWords],
+    int counters[lmhls::tops::kRfmCounterWords], float costs[lmhls::tops::kRfmCostWords], int n, int residual,
+    float weight1, float weight2, int solver, int loss, float loss_scale, float tau, float epsilon,
+    int max_iterations, float fd_relative_step);

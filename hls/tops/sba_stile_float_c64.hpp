@@ -1,0 +1,28 @@
+// Vitis HLS top sba_stile_float_c64: the SBA S-tile engine (issue 5), float, at most 64 cameras.
+// Configuration listed in hls/tops/shipped_tops.txt; argument meaning in hls/sba/s_tile_engine.hpp.
+#pragma once
+
+namespace lmhls::tops::sba_stile_float_c64_config {
+using Scalar = float;
+constexpr int kMaxCameras = 64;
+constexpr int kMaxObs = 16384;     // observations (Y_ij and W_ij blocks)
+constexpr int kMaxPairs = 2080;    // camera pairs j <= k: 64 * 65 / 2, every pair may share a point
+constexpr int kMaxTerms = 131072;  // sum over pairs of their common points
+// m_axi depths, in elements of each argument.
+constexpr int kPairCamWords = 2 * kMaxPairs;
+constexpr int kPairPtrWords = kMaxPairs + 1;
+constexpr int kUstarWords = kMaxCameras * 81;
+constexpr int kBlockWords = kMaxObs * 27;
+constexpr int kSWords = kMaxPairs * 81;
+}  // namespace lmhls::tops::sba_stile_float_c64_config
+
+// Returns the SbaStatus as int (0 ok, 1 a runtime size exceeds a maximum above).
+extern "C" int sba_stile_float_c64(int m, int num_pairs,
+                                    const int pair_cam[lmhls::tops::sba_stile_float_c64_config::kPairCamWords],
+                                    const int pair_ptr[lmhls::tops::sba_stile_float_c64_config::kPairPtrWords],
+                                    const int term_y[lmhls::tops::sba_stile_float_c64_config::kMaxTerms],
+                                    const int term_w[lmhls::tops::sba_stile_float_c64_config::kMaxTerms],
+                                    const float ustar[lmhls::tops::sba_stile_float_c64_config::kUstarWords],
+                                    const float y[lmhls::tops::sba_stile_float_c64_config::kBlockWords],
+                                    const float w[lmhls::tops::sba_stile_float_c64_config::kBlockWords],
+                                    float s[lmhls::tops::sba_stile_float_c64_config::kSWords]);

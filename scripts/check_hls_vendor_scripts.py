@@ -1,0 +1,199 @@
+#!/usr/bin/python3
+"""Checks the generated vendor scripts of every top in a shipped-top list against the files on disk.
+
+For each top <name> of LIST it reads SCRIPTS_DIR/<name>/run_hls.tcl and hls_config.cfg and checks:
+  * both exist, and each names the top (set_top / syn.top) and the same part and clock;
+  * every source, testbench, include directory (-I) and the golden-data directory they name exists, and
+    the golden directory holds input.txt and expected.txt;
+  * the top is DEFINED (not just declared) as an extern "C" function in a synthesis source they add;
+  * the top's header hls/tops/<name>.hpp defines 'constexpr int k<Key> = <value>;' for every size of the
+    list (so the list, the C++ and the m_axi depths cannot drift apart);
+  * the Tcl script has the csim/csynth/cosim/export switches.
+
+Usage: check_hls_vendor_scripts.py --list LIST --scripts-dir DIR --repo ROOT
+Exit 0: all consistent; 1: problems (each printed); 2: usage error.
+"""
+
+import argparse
+import os
+import re
+import shlex
+import sys
+
+
+def read_list(path):
+    tops = []
+    for line in open(path, encoding="utf-8"):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        cols = line.split()
+        if len(cols) != 6:
+            raise ValueError("%s: '%s': 6 columns expected" % (path, line))
+        sizes = dict(kv.split("=", 1) for kv in cols[4].split(","))
+        tops.append({"name": cols[0], "kernel": cols[1], "arch": cols[2], "scalar": cols[3], "sizes": sizes})
+    return tops
+
+
+def tcl_values(text):
+    """Values of 'set var "value"' / 'set var [lmhls_setting ENV "default"]' lines (defaults taken)."""
+    vals = {}
+    for m in re.finditer(r'^\s*set\s+(\w+)\s+(.+?)\s*$', text, re.M):
+        v = m.group(2)
+        d = re.match(r'^\[lmhls_setting\s+\w+\s+"?([^"\]]*)"?\]$', v)
+        if d:
+            v = d.group(1)
+        vals[m.group(1)] = v.strip('"')
+    return vals
+
+
+def subst(s, vals):
+    return re.sub(r"\$\{?(\w+)\}?", lambda m: vals.get(m.group(1), m.group(0)), s)
+
+
+def defines_extern_c(path, top):
+    try:
+        text = open(path, encoding="utf-8", errors="replace").read()
+    except OSError:
+        return False
+    for m in re.finditer(r'extern\s+"C"\s+[\w:\s\*&]*?\b' + re.escape(top) + r"\s*\(", text):
+        depth, k = 0, m.end() - 1
+        while k < len(text):
+            if text[k] == "(":
+                depth += 1
+            elif text[k] == ")":
+                depth -= 1
+                if depth == 0:
+                    break
+            k += 1
+        rest = text[k + 1:].lstrip()
+        if rest.startswith("{"):
+            return True
+    return False
+
+
+def check_flags(flags, where, problems):
+    for tok in shlex.split(flags):
+        if tok.startswith("-I") and not os.path.isdir(tok[2:]):
+            problems.append("%s: include directory %s does not exist" % (where, tok[2:]))
+
+
+def check_top(top, scripts_dir, repo, problems):
+    name = top["name"]
+    tcl_path = os.path.join(scripts_dir, name, "run_hls.tcl")
+    cfg_path = os.path.join(scripts_dir, name, "hls_config.cfg")
+    syn_files, settings = {}, {}
+    for path in (tcl_path, cfg_path):
+        if not os.path.isfile(path):
+            problems.append("%s: generated script %s is missing" % (name, path))
+    if not os.path.isfile(tcl_path) or not os.path.isfile(cfg_path):
+        return
+
+    # --- Tcl
+    text = open(tcl_path, encoding="utf-8").read()
+    vals = tcl_values(text)
+    m = re.search(r"^\s*set_top\s+(\S+)", text, re.M)
+    tcl_top = subst(m.group(1), vals) if m else None
+    if tcl_top != name:
+        problems.append("%s: run_hls.tcl sets top '%s'" % (name, tcl_top))
+    for m in re.finditer(r"^\s*add_files\s+(.*)$", text, re.M):
+        args = shlex.split(subst(m.group(1), vals))
+        is_tb = "-tb" in args
+        files = [a for i, a in enumerate(args) if not a.startswith("-") and (i == 0 or args[i - 1] != "-cflags")]
+        flags = [args[i + 1] for i, a in enumerate(args) if a == "-cflags" and i + 1 < len(args)]
+        for f in files:
+            if not os.path.isfile(f):
+                problems.append("%s: run_hls.tcl adds %s, which does not exist" % (name, f))
+            elif not is_tb:
+                syn_files[f] = True
+        for fl in flags:
+            check_flags(fl, "%s: run_hls.tcl" % name, problems)
+    for step in ("csim_design", "csynth_design", "cosim_design", "export_design"):
+        if not re.search(r"if\s*\{\$\w+\}\s*\{\s*" + step, text):
+            problems.append("%s: run_hls.tcl has no switch around %s" % (name, step))
+    for m in re.finditer(r"(?:csim_design|cosim_design)\s+-argv\s+(\S+)", text):
+        settings.setdefault("golden", set()).add(subst(m.group(1), vals))
+    settings.setdefault("part", set()).add(vals.get("part", "?"))
+    settings.setdefault("clock", set()).add(vals.get("clock_ns", "?"))
+
+    # --- cfg
+    cfg = {}
+    for line in open(cfg_path, encoding="utf-8"):
+        line = line.strip()
+        if not line or line.startswith("#") or line.startswith("["):
+            continue
+        key, _, value = line.partition("=")
+        cfg.setdefault(key.strip(), []).append(value.strip())
+    if cfg.get("syn.top") != [name]:
+        problems.append("%s: hls_config.cfg syn.top is %s" % (name, cfg.get("syn.top")))
+    for key in ("syn.file", "tb.file"):
+        if not cfg.get(key):
+            problems.append("%s: hls_config.cfg has no %s" % (name, key))
+        for f in cfg.get(key, []):
+            if not os.path.isfile(f):
+                problems.append("%s: hls_config.cfg %s=%s does not exist" % (name, key, f))
+            elif key == "syn.file":
+                syn_files[f] = True
+    for key in ("syn.file_cflags", "tb.file_cflags"):
+        for v in cfg.get(key, []):
+            f, _, flags = v.partition(",")
+            if not os.path.isfile(f):
+                problems.append("%s: hls_config.cfg %s names %s, which does not exist" % (name, key, f))
+            check_flags(flags, "%s: hls_config.cfg" % name, problems)
+    for key in ("csim.argv", "cosim.argv"):
+        for v in cfg.get(key, []):
+            settings.setdefault("golden", set()).add(v)
+    settings["part"].add(cfg.get("part", ["?"])[0])
+    settings["clock"].add(re.sub(r"ns$", "", cfg.get("clock", ["?"])[0]))
+    for what in ("part", "clock"):
+        if len(settings[what]) != 1 or "?" in settings[what]:
+            problems.append("%s: %s differs between or is missing from the scripts: %s" %
+                            (name, what, sorted(settings[what])))
+    for g in settings.get("golden", set()):
+        for f in ("input.txt", "expected.txt"):
+            if not os.path.isfile(os.path.join(g, f)):
+                problems.append("%s: golden data %s/%s does not exist" % (name, g, f))
+    if not settings.get("golden"):
+        problems.append("%s: the scripts pass no golden-data directory to the testbench" % name)
+
+    # --- the top exists, with the listed sizes
+    if not any(defines_extern_c(f, name) for f in syn_files):
+        problems.append("%s: no synthesis source named by the scripts defines extern \"C\" %s(...)" % (name, name))
+    header = os.path.join(repo, "hls", "tops", name + ".hpp")
+    htext = open(header, encoding="utf-8").read() if os.path.isfile(header) else None
+    if htext is None:
+        problems.append("%s: header %s does not exist" % (name, header))
+    else:
+        for key, value in top["sizes"].items():
+            if not re.search(r"\bconstexpr\s+int\s+k%s\s*=\s*%s\s*;" % (re.escape(key), re.escape(value)), htext):
+                problems.append("%s: %s does not define 'constexpr int k%s = %s;' (listed size)" %
+                                (name, header, key, value))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--list", required=True)
+    ap.add_argument("--scripts-dir", required=True)
+    ap.add_argument("--repo", required=True)
+    args = ap.parse_args()
+    try:
+        tops = read_list(args.list)
+    except (OSError, ValueError) as e:
+        print("check_hls_vendor_scripts: %s" % e)
+        return 2
+    problems = []
+    if not tops:
+        problems.append("%s lists no top" % args.list)
+    for top in tops:
+        check_top(top, args.scripts_dir, args.repo, problems)
+    for p in problems:
+        print("check_hls_vendor_scripts: " + p)
+    if problems:
+        return 1
+    print("check_hls_vendor_scripts: %d top(s): scripts name existing files, existing tops and listed sizes: %s" %
+          (len(tops), ", ".join(t["name"] for t in tops)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,111 @@
+"""Shared lexing helpers for the scripts/check_hls_*.py checkers (stdlib only).
+
+The checkers do not parse C++; they work on a "blanked" copy of each file in which comments, string and
+character literals are replaced by spaces (newlines kept), so offsets and line numbers stay those of the
+original file while keywords inside comments or strings can never match.
+"""
+
+import os
+import re
+import sys
+
+
+def blank_comments_and_strings(text):
+    """Returns text with comments and string/char literals replaced by spaces (newlines are kept)."""
+    out = list(text)
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        nxt = text[i + 1] if i + 1 < n else ""
+        if c == "/" and nxt == "/":
+            j = text.find("\n", i)
+            j = n if j < 0 else j
+            for k in range(i, j):
+                out[k] = " "
+            i = j
+        elif c == "/" and nxt == "*":
+            j = text.find("*/", i + 2)
+            j = n if j < 0 else j + 2
+            for k in range(i, j):
+                if out[k] != "\n":
+                    out[k] = " "
+            i = j
+        elif c == '"' or c == "'":
+            # Raw strings are not used in hls/; a plain scan with escapes is enough here.
+            j = i + 1
+            while j < n and text[j] != c and text[j] != "\n":
+                j += 2 if text[j] == "\\" else 1
+            for k in range(i, min(j + 1, n)):
+                if out[k] != "\n":
+                    out[k] = " "
+            i = j + 1
+        else:
+            i += 1
+    return "".join(out)
+
+
+def line_of(text, offset):
+    return text.count("\n", 0, offset) + 1
+
+
+def matching_close(text, open_pos):
+    """Offset of the bracket closing text[open_pos] (one of ( [ {), or -1."""
+    pairs = {"(": ")", "[": "]", "{": "}"}
+    opener = text[open_pos]
+    closer = pairs[opener]
+    depth = 0
+    for k in range(open_pos, len(text)):
+        ch = text[k]
+        if ch == opener:
+            depth += 1
+        elif ch == closer:
+            depth -= 1
+            if depth == 0:
+                return k
+    return -1
+
+
+def logical_pragma_lines(raw_text):
+    """Yields (line_number, pragma_text) for every '#pragma' directive, joining backslash continuations.
+
+    raw_text must already have comments blanked; the text returned starts after the word 'pragma'."""
+    lines = raw_text.split("\n")
+    i = 0
+    while i < len(lines):
+        start = i
+        line = lines[i]
+        while line.rstrip().endswith("\\") and i + 1 < len(lines):
+            i += 1
+            line = line.rstrip()[:-1] + " " + lines[i]
+        m = re.match(r"\s*#\s*pragma\b(.*)$", line)
+        if m:
+            yield start + 1, m.group(1)
+        i += 1
+
+
+def hls_files(paths, exts=(".hpp", ".h", ".cpp", ".cc")):
+    """Expands directories into the sorted list of source files below them."""
+    result = []
+    for p in paths:
+        if os.path.isdir(p):
+            for root, _dirs, files in os.walk(p):
+                for f in files:
+                    if f.endswith(exts):
+                        result.append(os.path.join(root, f))
+        elif os.path.isfile(p):
+            result.append(p)
+        else:
+            print("error: no such file or directory: %s" % p, file=sys.stderr)
+            sys.exit(2)
+    return sorted(result)
+
+
+def report(findings, what, checked):
+    """Prints findings as 'file:line: message' and returns the process exit code."""
+    for f in findings:
+        print(f)
+    if findings:
+        print("%s: %d problem(s) in %d file(s) checked" % (what, len(findings), checked), file=sys.stderr)
+        return 1
+    print("%s: %d file(s) checked, no problem" % (what, checked))
+    return 0

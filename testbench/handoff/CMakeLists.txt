@@ -1,0 +1,145 @@
+# Hand-off to vendor HLS flows and the synthesizability checks (issue 6). Everything is driven by the one
+# list hls/tops/shipped_tops.txt; see docs/vitis_handoff.md. All tests carry the ctest label "handoff"
+# (ctest -L handoff); the ones proving a checker rejects a broken fixture also "handoff_broken".
+include(${PROJECT_SOURCE_DIR}/cmake/lmhls_handoff.cmake)
+
+set(handoff_dir ${CMAKE_CURRENT_SOURCE_DIR})
+set(broken_dir ${CMAKE_CURRENT_SOURCE_DIR}/broken)
+set(py ${LMHLS_HANDOFF_PYTHON})
+set(scripts ${LMHLS_HANDOFF_SCRIPTS})
+
+# ---------------------------------------------------------------------------------------------------
+# Per shipped top: generated vendor scripts, hls-<top> target, C-simulation testbench, call-graph check.
+lmhls_read_shipped_tops(${LMHLS_SHIPPED_TOPS_FILE} LMHLS_TOP)
+set(handoff_scripts_dir ${CMAKE_BINARY_DIR}/handoff/vitis)
+foreach(top IN LISTS LMHLS_TOP_NAMES)
+  set(top_src ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp)
+  set(tb_src ${handoff_dir}/tb_${top}.cpp)
+  set(golden ${PROJECT_SOURCE_DIR}/data/golden/${top})
+  set(out ${handoff_scripts_dir}/${top})
+  lmhls_generate_vendor_scripts(${top} ${LMHLS_TOP_${top}_KERNEL} ${LMHLS_TOP_${top}_ARCH}
+                                ${LMHLS_TOP_${top}_SCALAR} ${LMHLS_TOP_${top}_SIZES} ${top_src} ${tb_src}
+                                ${golden} ${out})
+  add_custom_target(hls-${top}
+    COMMAND ${CMAKE_COMMAND} -DLMHLS_TOP=${top} -DLMHLS_TCL=${out}/run_hls.tcl -DLMHLS_CFG=${out}/hls_config.cfg
+            -DLMHLS_WORK_DIR=${out}/work -P ${PROJECT_SOURCE_DIR}/cmake/lmhls_run_vitis.cmake
+    COMMENT "Vitis HLS hand-off of ${top}"
+    USES_TERMINAL VERBATIM)
+
+  if(NOT EXISTS ${top_src} OR NOT EXISTS ${tb_src})
+    # The scripts test below reports it; a missing file must not break everyone's configure.
+    message(WARNING "hand-off: top ${top} is listed but ${top_src} or ${tb_src} is missing")
+    continue()
+  endif()
+  add_executable(handoff_tb_${top} ${tb_src} ${top_src})
+  target_include_directories(handoff_tb_${top} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(handoff_tb_${top} PRIVATE lmhls_testbench_common)
+  target_compile_options(handoff_tb_${top} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
+  target_compile_definitions(handoff_tb_${top} PRIVATE LMHLS_COUNT_ALLOCATIONS=1 LMHLS_GOLDEN_DIR="${golden}")
+  # C simulation against the golden data; also the zero-heap check (counted around the top call).
+  add_test(NAME handoff_csim_${top} COMMAND handoff_tb_${top} ${golden})
+  # No recursion, no VLA/alloca, bounded static stack (bound from the list).
+  add_test(NAME handoff_callgraph_${top}
+           COMMAND ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --top ${top}
+                   --stack-bound ${LMHLS_TOP_${top}_STACK} --work ${CMAKE_BINARY_DIR}/handoff/callgraph
+                   ${top_src} -- ${LMHLS_HLS_STRICT_FLAGS} -I${PROJECT_SOURCE_DIR})
+  set_tests_properties(handoff_csim_${top} handoff_callgraph_${top} PROPERTIES LABELS "handoff" TIMEOUT 300)
+endforeach()
+
+# Golden-data generator (run by scripts/make_handoff_golden.sh; not part of the tests).
+add_executable(lmhls_handoff_golden golden/make_golden.cpp)
+target_link_libraries(lmhls_handoff_golden PRIVATE Eigen3::Eigen)
+target_compile_options(lmhls_handoff_golden PRIVATE -Wall -Wextra)
+
+# ---------------------------------------------------------------------------------------------------
+# Checks over the whole hls/ tree (re-globbed at every build: new headers are picked up).
+lmhls_add_header_tu_tests(handoff_header ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/hls)
+add_test(NAME handoff_hls_includes
+         COMMAND ${py} ${scripts}/check_hls_headers.py --root ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/hls)
+add_test(NAME handoff_hls_loops COMMAND ${py} ${scripts}/check_hls_loops.py ${PROJECT_SOURCE_DIR}/hls)
+add_test(NAME handoff_hls_pragmas COMMAND ${py} ${scripts}/check_hls_pragmas.py ${PROJECT_SOURCE_DIR}/hls)
+add_test(NAME handoff_vendor_scripts
+         COMMAND ${py} ${scripts}/check_hls_vendor_scripts.py --list ${LMHLS_SHIPPED_TOPS_FILE}
+                 --scripts-dir ${handoff_scripts_dir} --repo ${PROJECT_SOURCE_DIR})
+set_tests_properties(handoff_hls_includes handoff_hls_loops handoff_hls_pragmas handoff_vendor_scripts
+                     PROPERTIES LABELS "handoff" TIMEOUT 120)
+
+# ---------------------------------------------------------------------------------------------------
+# Each checker must reject its deliberately broken fixture, for the expected reason.
+set(strict_tu ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -fsyntax-only -I${broken_dir}/headers)
+foreach(h throws uses_rtti unused_warning vla)  # one generated TU per broken header, as for hls/
+  file(WRITE ${CMAKE_BINARY_DIR}/handoff/broken_tu/${h}.cpp "#include \"hls/broken/${h}.hpp\"\n")
+endforeach()
+set(broken_tu ${CMAKE_BINARY_DIR}/handoff/broken_tu)
+# (1) strict translation unit and include/construct rules
+lmhls_add_reject_test(handoff_reject_header_include "#include <vector> is not allowed"
+  ${py} ${scripts}/check_hls_headers.py --root ${broken_dir}/headers ${broken_dir}/headers/hls/broken/uses_vector.hpp)
+lmhls_add_reject_test(handoff_reject_header_virtual "'virtual': virtual functions"
+  ${py} ${scripts}/check_hls_headers.py --root ${broken_dir}/headers ${broken_dir}/headers/hls/broken/uses_virtual.hpp)
+lmhls_add_reject_test(handoff_reject_header_new "'new' allocates"
+  ${py} ${scripts}/check_hls_headers.py --root ${broken_dir}/headers ${broken_dir}/headers/hls/broken/uses_new.hpp)
+lmhls_add_reject_test(handoff_reject_tu_exceptions "exception handling disabled"
+  ${strict_tu} ${broken_tu}/throws.cpp)
+lmhls_add_reject_test(handoff_reject_tu_rtti "fno-rtti"
+  ${strict_tu} ${broken_tu}/uses_rtti.cpp)
+lmhls_add_reject_test(handoff_reject_tu_warning "Werror=unused-variable"
+  ${strict_tu} ${broken_tu}/unused_warning.cpp)
+lmhls_add_reject_test(handoff_reject_tu_vla "Werror=vla"
+  ${strict_tu} ${broken_tu}/vla.cpp)
+# (2) call graph: recursion, VLA / alloca, stack bound, external calls
+set(cg ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --stack-bound 65536
+       --work ${CMAKE_BINARY_DIR}/handoff/callgraph_broken)
+set(cg_flags -- ${LMHLS_HLS_STRICT_FLAGS} -I${PROJECT_SOURCE_DIR})
+lmhls_add_reject_test(handoff_reject_callgraph_recursion "recursion: .*broken_tree_sum"
+  ${cg} --top broken_recursive_top ${broken_dir}/callgraph/recursive_top.cpp ${cg_flags})
+lmhls_add_reject_test(handoff_reject_callgraph_alloca "stack usage might be unbounded"
+  ${cg} --top broken_alloca_top ${broken_dir}/callgraph/alloca_top.cpp ${cg_flags})
+lmhls_add_reject_test(handoff_reject_callgraph_vla "variable length array"
+  ${cg} --top broken_vla_top ${broken_dir}/callgraph/vla_top.cpp ${cg_flags})
+lmhls_add_reject_test(handoff_reject_callgraph_stack "deepest call path needs [0-9]+ bytes"
+  ${cg} --top broken_big_stack_top ${broken_dir}/callgraph/big_stack_top.cpp ${cg_flags})
+lmhls_add_reject_test(handoff_reject_callgraph_malloc "calls external function 'void\\* malloc"
+  ${cg} --top broken_malloc_top ${broken_dir}/callgraph/calls_malloc_top.cpp ${cg_flags})
+# (3) heap: the same harness rejects a top that allocates
+add_executable(handoff_broken_heap_tb ${broken_dir}/heap/tb_broken_heap_top.cpp ${broken_dir}/heap/heap_top.cpp)
+target_include_directories(handoff_broken_heap_tb PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(handoff_broken_heap_tb PRIVATE lmhls_testbench_common)
+target_compile_options(handoff_broken_heap_tb PRIVATE -Wno-unknown-pragmas -Wno-unused-label)
+target_compile_definitions(handoff_broken_heap_tb PRIVATE LMHLS_COUNT_ALLOCATIONS=1)
+lmhls_add_reject_test(handoff_reject_heap "FAIL: no heap allocation during the top call \\([1-9]"
+  $<TARGET_FILE:handoff_broken_heap_tb>)
+# (4) loop labels, trip counts, pragma names and options
+lmhls_add_reject_test(handoff_reject_loop_label "'for' loop has no label"
+  ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/unlabeled_loop.hpp)
+lmhls_add_reject_test(handoff_reject_loop_tripcount "loop DotTerms has a runtime bound \\(n\\)"
+  ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/missing_tripcount.hpp)
+lmhls_add_reject_test(handoff_reject_loop_nested_tripcount "loop ScaleRows has a runtime bound \\(rows\\)"
+  ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/nested_tripcount_only.hpp)
+lmhls_add_reject_test(handoff_reject_pragma_name "unknown pragma '#pragma HLS PIPELIEN'"
+  ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_pragma.hpp)
+lmhls_add_reject_test(handoff_reject_pragma_option "unknown option 'factr'"
+  ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/unknown_option.hpp)
+lmhls_add_reject_test(handoff_reject_pragma_value "type=cycle is not one of"
+  ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/bad_option_value.hpp)
+lmhls_add_reject_test(handoff_reject_pragma_removed "RESOURCE': removed from Vitis HLS"
+  ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/removed_pragma.hpp)
+# (5) generated scripts naming missing files / tops / sizes: generated from a broken list with the same
+#     templates, then checked.
+set(broken_scripts_dir ${CMAKE_BINARY_DIR}/handoff/vitis_broken)
+set(broken_list ${broken_dir}/scripts/shipped_tops_broken.txt)
+lmhls_read_shipped_tops(${broken_list} LMHLS_BROKEN_TOP)
+foreach(top IN LISTS LMHLS_BROKEN_TOP_NAMES)
+  lmhls_generate_vendor_scripts(${top} ${LMHLS_BROKEN_TOP_${top}_KERNEL} ${LMHLS_BROKEN_TOP_${top}_ARCH}
+                                ${LMHLS_BROKEN_TOP_${top}_SCALAR} ${LMHLS_BROKEN_TOP_${top}_SIZES}
+                                ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp ${handoff_dir}/tb_${top}.cpp
+                                ${PROJECT_SOURCE_DIR}/data/golden/${top} ${broken_scripts_dir}/${top})
+endforeach()
+lmhls_add_reject_test(handoff_reject_scripts_missing_file "rfm_lm_ghost_float_m64: run_hls.tcl adds .*does not exist"
+  ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
+  --repo ${PROJECT_SOURCE_DIR})
+lmhls_add_reject_test(handoff_reject_scripts_missing_top "rfm_lm_ghost_float_m64: no synthesis source .* defines"
+  ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
+  --repo ${PROJECT_SOURCE_DIR})
+lmhls_add_reject_test(handoff_reject_scripts_size "does not define 'constexpr int kMaxMatches = 512;'"
+  ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
+  --repo ${PROJECT_SOURCE_DIR})

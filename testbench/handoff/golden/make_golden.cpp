@@ -1,0 +1,350 @@
+// lmhls_handoff_golden: writes the golden data of the hand-off testbenches, data/golden/<top>/.
+//
+//   lmhls_handoff_golden SHIPPED_TOPS_LIST OUTPUT_DIR      (scripts/make_handoff_golden.sh runs it)
+//
+// For every top of the list it writes input.txt and expected.txt (format: testbench/handoff/
+// handoff_common.hpp). The references are independent of the kernels:
+//  * rfm: a deterministic synthetic two-view problem (random non-planar scene, two cameras, 0.5 px
+//    Gaussian noise), Hartley-normalised, a normalised 8-point start (Eigen JacobiSVD), and the minimum of
+//    the same weighted symmetric-epipolar objective over rank-2 F found by Eigen's MINPACK
+//    Levenberg-Marquardt with central differences, in double;
+//  * sba: a small visibility pattern with random blocks and S tiles summed in long double.
+// Inputs are rounded to float before anything is computed, so float and double tops see the same problem.
+#include <Eigen/Dense>
+#include <unsupported/Eigen/NonLinearOptimization>
+#include <unsupported/Eigen/NumericalDiff>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+namespace {
+
+double to_float(double v) { return static_cast<double>(static_cast<float>(v)); }
+
+class Writer {
+ public:
+  explicit Writer(const std::string& path) : path_(path), out_(path) {}
+  bool ok() const { return static_cast<bool>(out_); }
+  void comment(const std::string& c) { out_ << "# " << c << "\n"; }
+  // %.17g: every double (so every float too) reads back exactly with operator>> / strtod.
+  void entry(const std::string& name, const std::vector<double>& v, int per_line = 6) {
+    out_ << name << " " << v.size();
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      out_ << ((k % per_line == 0) ? "\n  " : " ");
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", v[k]);
+      out_ << buf;
+    }
+    out_ << "\n";
+  }
+  void scalar(const std::string& name, double v) { entry(name, {v}); }
+  bool close() {
+    out_.close();
+    if (!out_) std::cerr << "lmhls_handoff_golden: cannot write " << path_ << "\n";
+    return static_cast<bool>(out_);
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+// ---------------------------------------------------------------- rfm
+struct RfmProblem {
+  std::vector<double> matches;  // normalised x1 y1 x2 y2, float-representable
+  double w1 = 1, w2 = 1;
+  Eigen::Matrix3d F0;
+};
+
+Eigen::Matrix3d rank2(const Eigen::Matrix3d& X) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(X, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d s = svd.singularValues();
+  s(2) = 0;
+  return svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
+}
+
+Eigen::Matrix3d canonical(Eigen::Matrix3d F) {
+  F /= F.norm();
+  Eigen::Index r, c;
+  F.cwiseAbs().maxCoeff(&r, &c);
+  return F(r, c) < 0 ? Eigen::Matrix3d(-F) : F;
+}
+
+double residual(const Eigen::Matrix3d& F, const double* m, double w1, double w2) {
+  const Eigen::Vector3d a(m[0], m[1], 1), b(m[2], m[3], 1);
+  const Eigen::Vector3d l2 = F * a, l1 = F.transpose() * b;
+  const double r = b.dot(l2);
+  return r * std::sqrt(w1 / (l1(0) * l1(0) + l1(1) * l1(1)) + w2 / (l2(0) * l2(0) + l2(1) * l2(1)));
+}
+
+struct RfmFunctor {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  const RfmProblem* p;
+  int inputs() const { return 9; }
+  int values() const { return static_cast<int>(p->matches.size() / 4); }
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    Eigen::Matrix3d X;
+    X << x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7), x(8);
+    const Eigen::Matrix3d F = rank2(X);
+    for (int i = 0; i < values(); ++i) f(i) = residual(F, &p->matches[static_cast<std::size_t>(4 * i)], p->w1, p->w2);
+    return 0;
+  }
+};
+
+double rfm_cost(const Eigen::Matrix3d& F, const RfmProblem& p) {
+  double c = 0;
+  for (std::size_t i = 0; i < p.matches.size() / 4; ++i) {
+    const double f = residual(F, &p.matches[4 * i], p.w1, p.w2);
+    c += f * f;
+  }
+  return c;
+}
+
+RfmProblem make_rfm_problem(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(-2.0, 2.0), uy(-1.5, 1.5), uz(4.0, 8.0);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  Eigen::Matrix3d K;
+  K << 800, 0, 320, 0, 800, 240, 0, 0, 1;
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const Eigen::Vector3d t(-1.0, 0.1, 0.2);
+  std::vector<Eigen::Vector4d> px;
+  while (static_cast<int>(px.size()) < n) {
+    const Eigen::Vector3d X(ux(rng), uy(rng), uz(rng));
+    const Eigen::Vector3d a = K * X, b = K * (R * X + t);
+    if (b(2) <= 0.5) continue;
+    px.emplace_back(a(0) / a(2) + noise(rng), a(1) / a(2) + noise(rng), b(0) / b(2) + noise(rng),
+                    b(1) / b(2) + noise(rng));
+  }
+  // Hartley normalisation per image: centroid to the origin, mean distance sqrt(2).
+  RfmProblem p;
+  double scale[2], cx[2], cy[2];
+  for (int im = 0; im < 2; ++im) {
+    cx[im] = cy[im] = 0;
+    for (const auto& q : px) {
+      cx[im] += q(2 * im);
+      cy[im] += q(2 * im + 1);
+    }
+    cx[im] /= n;
+    cy[im] /= n;
+    double d = 0;
+    for (const auto& q : px) d += std::hypot(q(2 * im) - cx[im], q(2 * im + 1) - cy[im]);
+    scale[im] = std::sqrt(2.0) * n / d;
+  }
+  for (const auto& q : px)
+    for (int im = 0; im < 2; ++im) {
+      p.matches.push_back(to_float((q(2 * im) - cx[im]) * scale[im]));
+      p.matches.push_back(to_float((q(2 * im + 1) - cy[im]) * scale[im]));
+    }
+  p.w1 = to_float(1.0 / (scale[0] * scale[0]));
+  p.w2 = to_float(1.0 / (scale[1] * scale[1]));
+  // Normalised 8-point estimate: least-squares null vector of the epipolar constraints, then rank 2.
+  Eigen::MatrixXd A(n, 9);
+  for (int i = 0; i < n; ++i) {
+    const double* m = &p.matches[static_cast<std::size_t>(4 * i)];
+    A.row(i) << m[2] * m[0], m[2] * m[1], m[2], m[3] * m[0], m[3] * m[1], m[3], m[0], m[1], 1;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const Eigen::VectorXd f = svd.matrixV().col(8);
+  Eigen::Matrix3d F;
+  F << f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7), f(8);
+  F = canonical(rank2(F));
+  for (int k = 0; k < 9; ++k) F(k / 3, k % 3) = to_float(F(k / 3, k % 3));
+  p.F0 = F;
+  return p;
+}
+
+bool write_rfm(const std::string& dir, const std::string& top) {
+  const int n = 96;  // the seed's middle experiment size
+  const RfmProblem p = make_rfm_problem(n, 20261214u);
+  RfmFunctor fun{&p};
+  Eigen::NumericalDiff<RfmFunctor, Eigen::Central> diff(fun);
+  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<RfmFunctor, Eigen::Central>> lm(diff);
+  lm.parameters.ftol = 1e-15;
+  lm.parameters.xtol = 1e-15;
+  lm.parameters.maxfev = 200000;
+  Eigen::VectorXd x(9);
+  for (int k = 0; k < 9; ++k) x(k) = p.F0(k / 3, k % 3);
+  const int info = lm.minimize(x);
+  Eigen::Matrix3d X;
+  X << x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7), x(8);
+  const Eigen::Matrix3d F = canonical(rank2(X));
+  // f_init is rank 2 only up to its rounding to float; both architectures evaluate rank-2 F (the seed's
+  // SVD correction, the stream's U diag(1, s, 0) V^T), so the initial cost is that of its rank-2 projection.
+  const double c0 = rfm_cost(rank2(p.F0), p), c1 = rfm_cost(F, p);
+  std::cerr << top << ": reference LM info " << info << ", " << lm.nfev << " evaluations, cost " << c0 << " -> "
+            << c1 << "\n";
+  if (!(c1 < c0)) return false;
+
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Synthetic two-view problem, " + std::to_string(n) +
+             " matches,");
+  in.comment("0.5 px noise, Hartley-normalised (x1 y1 x2 y2 per match), normalised 8-point start f_init.");
+  in.entry("matches", p.matches, 4);
+  std::vector<double> f0(9);
+  for (int k = 0; k < 9; ++k) f0[static_cast<std::size_t>(k)] = p.F0(k / 3, k % 3);
+  in.entry("f_init", f0, 3);
+  in.entry("weights", {p.w1, p.w2});
+  in.scalar("residual", 0);  // symmetric epipolar distance
+  in.scalar("solver", 0);    // LDL^T
+  in.scalar("loss", 0);      // plain least squares
+  in.scalar("loss_scale", 1);
+  in.scalar("tau", to_float(1e-3));
+  in.scalar("epsilon", to_float(1e-8));
+  in.scalar("max_iterations", 200);
+  in.scalar("fd_relative_step", 0);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": cost_initial = cost at rank2(f_init); f_ref, cost_ref = minimum of");
+  out.comment("the same objective over rank-2 F (Eigen MINPACK LM, central differences, double).");
+  out.scalar("cost_initial", c0);
+  std::vector<double> fr(9);
+  for (int k = 0; k < 9; ++k) fr[static_cast<std::size_t>(k)] = F(k / 3, k % 3);
+  out.entry("f_ref", fr, 3);
+  out.scalar("cost_ref", c1);
+  return in.close() && out.close();
+}
+
+// ---------------------------------------------------------------- sba
+bool write_sba(const std::string& dir, const std::string& top) {
+  const int m = 6, np = 40;
+  std::mt19937 rng(5u);
+  // Block values k / 1024, |k| <= 1024: exact in float and short in decimal. Products need 20 fraction
+  // bits and tile sums a few integer bits, more than float's 24: the float top rounds, the double one
+  // (53 bits) does not, and the long-double reference is exact.
+  std::uniform_int_distribution<int> kint(-1024, 1024);
+  auto uni = [&](std::mt19937&) { return kint(rng) / 1024.0; };
+  std::bernoulli_distribution seen(0.45);
+  // Visibility: cameras 0 and 5 never share a point (their tile must not exist); points 0..5 are seen by
+  // exactly two cameras; every point by at least two.
+  std::vector<std::set<int>> cams_of(np);
+  for (int i = 0; i < np; ++i) {
+    if (i < 6) {
+      cams_of[static_cast<std::size_t>(i)] = {i % 5, i % 5 + 1};
+      continue;
+    }
+    auto& s = cams_of[static_cast<std::size_t>(i)];
+    while (s.size() < 2) {
+      s.clear();
+      for (int j = 0; j < m; ++j)
+        if (seen(rng)) s.insert(j);
+      if (s.count(0) && s.count(5)) s.erase(5);
+    }
+  }
+  // CCS order: per camera, its points ascending.
+  std::map<std::pair<int, int>, int> obs;  // (point, camera) -> observation index
+  int nobs = 0;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < np; ++i)
+      if (cams_of[static_cast<std::size_t>(i)].count(j)) obs[{i, j}] = nobs++;
+  std::vector<double> pair_cam, pair_ptr{0}, term_y, term_w;
+  for (int j = 0; j < m; ++j)
+    for (int k = j; k < m; ++k) {
+      std::vector<int> common;
+      for (int i = 0; i < np; ++i)
+        if (cams_of[static_cast<std::size_t>(i)].count(j) && cams_of[static_cast<std::size_t>(i)].count(k))
+          common.push_back(i);
+      if (common.empty()) continue;
+      pair_cam.push_back(j);
+      pair_cam.push_back(k);
+      for (int i : common) {
+        term_y.push_back(obs[{i, j}]);
+        term_w.push_back(obs[{i, k}]);
+      }
+      pair_ptr.push_back(static_cast<double>(term_y.size()));
+    }
+  const int num_pairs = static_cast<int>(pair_cam.size() / 2);
+  std::vector<double> ustar(81 * m), y(27 * static_cast<std::size_t>(nobs)), w(27 * static_cast<std::size_t>(nobs));
+  for (int j = 0; j < m; ++j)
+    for (int r = 0; r < 9; ++r)
+      for (int c = r; c < 9; ++c) {
+        const double v = r == c ? 20.0 + 10.0 * std::fabs(uni(rng)) : uni(rng);
+        ustar[static_cast<std::size_t>(81 * j + 9 * r + c)] = ustar[static_cast<std::size_t>(81 * j + 9 * c + r)] = v;
+      }
+  for (auto& v : y) v = uni(rng);
+  for (auto& v : w) v = uni(rng);
+  std::vector<double> s_ref(81 * static_cast<std::size_t>(num_pairs));
+  for (int p = 0; p < num_pairs; ++p) {
+    const int j = static_cast<int>(pair_cam[2 * p]), k = static_cast<int>(pair_cam[2 * p + 1]);
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 9; ++c) {
+        long double acc = 0;
+        for (int t = static_cast<int>(pair_ptr[p]); t < static_cast<int>(pair_ptr[p + 1]); ++t)
+          for (int q = 0; q < 3; ++q)
+            acc += static_cast<long double>(y[27 * static_cast<std::size_t>(term_y[t]) + 3 * r + q]) *
+                   static_cast<long double>(w[27 * static_cast<std::size_t>(term_w[t]) + 3 * c + q]);
+        const long double diag = (j == k) ? static_cast<long double>(ustar[81 * j + 9 * r + c]) : 0.0L;
+        s_ref[81 * static_cast<std::size_t>(p) + 9 * r + c] = static_cast<double>(diag - acc);
+      }
+  }
+  std::cerr << top << ": " << m << " cameras, " << np << " points, " << nobs << " observations, " << num_pairs
+            << " tiles, " << term_y.size() << " terms\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("m", m);
+  in.scalar("num_pairs", num_pairs);
+  in.entry("pair_cam", pair_cam, 12);
+  in.entry("pair_ptr", pair_ptr, 12);
+  in.entry("term_y", term_y, 12);
+  in.entry("term_w", term_w, 12);
+  in.entry("ustar", ustar, 9);
+  in.entry("y", y, 9);
+  in.entry("w", w, 9);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": S tiles in pair order, row-major 9x9, summed in long double.");
+  out.entry("s_ref", s_ref, 9);
+  return in.close() && out.close();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: lmhls_handoff_golden SHIPPED_TOPS_LIST OUTPUT_DIR\n";
+    return 2;
+  }
+  std::ifstream list(argv[1]);
+  if (!list) {
+    std::cerr << "lmhls_handoff_golden: cannot read " << argv[1] << "\n";
+    return 2;
+  }
+  const std::string root = argv[2];
+  mkdir(root.c_str(), 0755);
+  std::string line;
+  int written = 0;
+  while (std::getline(list, line)) {
+    std::istringstream cols(line);
+    std::string name, kernel;
+    if (!(cols >> name) || name[0] == '#' || !(cols >> kernel)) continue;
+    const std::string dir = root + "/" + name;
+    mkdir(dir.c_str(), 0755);
+    bool ok = false;
+    if (kernel == "rfm") {
+      ok = write_rfm(dir, name);
+    } else if (kernel == "sba") {
+      ok = write_sba(dir, name);
+    } else {
+      std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
+    }
+    if (!ok) return 1;
+    ++written;
+  }
+  std::cerr << "lmhls_handoff_golden: wrote golden data of " << written << " top(s) under " << root << "\n";
+  return written > 0 ? 0 : 1;
+}

@@ -1,0 +1,153 @@
+// Shared pieces of the vendor-style C-simulation testbenches (testbench/handoff/tb_<top>.cpp).
+//
+// These testbenches are plain `main` programs, as Vitis HLS csim_design / cosim_design expect: they read
+// golden inputs and outputs from data/golden/<top>/ (directory given as argv[1]), call the top once,
+// compare, print one PASS/FAIL line per check and return 0 only if every check passed. They depend on
+// the C++ standard library only, so the same file runs here under ctest and there under the vendor tool.
+//
+// Heap check: built by CMake with LMHLS_COUNT_ALLOCATIONS=1 and linked with the allocation counter of
+// testbench/common/, the call of the top must perform zero heap allocations. In a vendor flow the
+// counter is not linked (it replaces malloc, which a simulator may not like) and the check says so.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#if defined(LMHLS_COUNT_ALLOCATIONS) && LMHLS_COUNT_ALLOCATIONS
+#include "testbench/common/alloc_counter.hpp"
+#endif
+
+namespace lmhls::handoff {
+
+// A golden file: lines "name count v_1 ... v_count" (numbers may continue over several lines), '#'
+// comments. Values are written with 17 significant digits, so doubles round-trip exactly.
+class GoldenFile {
+ public:
+  bool load(const std::string& path) {
+    path_ = path;
+    std::ifstream in(path);
+    if (!in) return fail("cannot open " + path);
+    std::string text, line;
+    while (std::getline(in, line)) {
+      const std::size_t hash = line.find('#');
+      text += (hash == std::string::npos ? line : line.substr(0, hash)) + "\n";
+    }
+    std::istringstream tokens(text);
+    std::string name;
+    while (tokens >> name) {
+      long count = -1;
+      if (!(tokens >> count) || count < 0 || count > 100000000L)
+        return fail(path + ": entry '" + name + "' has no valid element count");
+      std::vector<double> values;
+      values.reserve(static_cast<std::size_t>(count < 1000000 ? count : 1000000));
+      for (long k = 0; k < count; ++k) {
+        double v = 0;
+        if (!(tokens >> v)) return fail(path + ": entry '" + name + "' ends after " + std::to_string(k) + " values");
+        values.push_back(v);
+      }
+      entries_[name] = values;
+    }
+    return true;
+  }
+
+  // The entry `name`, which must have exactly `count` values (count < 0: any number).
+  const std::vector<double>* get(const std::string& name, long count = -1) const {
+    auto it = entries_.find(name);
+    if (it == entries_.end()) {
+      std::printf("golden: %s: entry '%s' missing\n", path_.c_str(), name.c_str());
+      return nullptr;
+    }
+    if (count >= 0 && static_cast<long>(it->second.size()) != count) {
+      std::printf("golden: %s: entry '%s' has %zu values, %ld expected\n", path_.c_str(), name.c_str(),
+                  it->second.size(), count);
+      return nullptr;
+    }
+    return &it->second;
+  }
+
+  bool scalar(const std::string& name, double& out) const {
+    const std::vector<double>* v = get(name, 1);
+    if (!v) return false;
+    out = (*v)[0];
+    return true;
+  }
+
+ private:
+  bool fail(const std::string& msg) {
+    std::printf("golden: %s\n", msg.c_str());
+    return false;
+  }
+  std::string path_;
+  std::map<std::string, std::vector<double>> entries_;
+};
+
+// Counts PASS/FAIL lines; exit_code() is 0 only if at least one check ran and none failed.
+class Verdict {
+ public:
+  explicit Verdict(const char* top) : top_(top) {}
+  void check(bool ok, const char* what, const std::string& detail) {
+    std::printf("%s: %s: %s (%s)\n", top_, ok ? "PASS" : "FAIL", what, detail.c_str());
+    ++checks_;
+    if (!ok) ++failures_;
+  }
+  int exit_code() const {
+    const bool pass = checks_ > 0 && failures_ == 0;
+    std::printf("%s: %s (%d checks, %d failed)\n", top_, pass ? "PASSED" : "FAILED", checks_, failures_);
+    return pass ? 0 : 1;
+  }
+
+ private:
+  const char* top_;
+  int checks_ = 0;
+  int failures_ = 0;
+};
+
+inline std::string fmt(const char* format, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+// Heap allocations made while `call` runs (0 if counting is not compiled in); `counted` tells which.
+template <class Call>
+inline std::size_t allocations_during(Call&& call, bool& counted) {
+#if defined(LMHLS_COUNT_ALLOCATIONS) && LMHLS_COUNT_ALLOCATIONS
+  lmhls::test::AllocationScope scope;
+  call();
+  counted = true;
+  return scope.count();
+#else
+  call();
+  counted = false;
+  return 0;
+#endif
+}
+
+inline void check_no_heap(Verdict& verdict, std::size_t allocations, bool counted) {
+  if (counted) {
+    verdict.check(allocations == 0, "no heap allocation during the top call",
+                  std::to_string(allocations) + " allocation(s) counted");
+  } else {
+    std::printf("note: heap allocations are not counted in this build (LMHLS_COUNT_ALLOCATIONS unset)\n");
+  }
+}
+
+// Golden directory: argv[1], else the one compiled in (LMHLS_GOLDEN_DIR), else data/golden/<top>
+// relative to the working directory.
+inline std::string golden_dir(int argc, char** argv, const char* top) {
+  if (argc > 1) return argv[1];
+#ifdef LMHLS_GOLDEN_DIR
+  (void)top;
+  return LMHLS_GOLDEN_DIR;
+#else
+  return std::string("data/golden/") + top;
+#endif
+}
+
+}  // namespace lmhls::handoff
