@@ -63,6 +63,7 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
 }
 
 int run_ba(const BaArgs& a) {
+  if (a.problem.empty()) fail(ExitCode::kUsage, "ba: missing the BAL problem file (lmhls ba PROBLEM.bal)");
   if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
   ba::BaOptions opt;
   opt.max_iterations = a.max_iterations;
@@ -122,7 +123,8 @@ int run_ba(const BaArgs& a) {
 CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   auto args = std::make_shared<BaArgs>();
   CLI::App* sub = app.add_subcommand("ba", "Bundle adjustment of a BAL problem (SBA kernels, C-simulation)");
-  sub->add_option("problem", args->problem, "BAL problem file")->required();
+  // Checked in run_ba rather than with ->required(), so a missing file name exits with kUsage (2).
+  sub->add_option("problem", args->problem, "BAL problem file");
   sub->add_option("--out", args->out, "write the refined problem as BAL");
   sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit (default 50)");
   sub->add_option("--solver", args->solver, "reduced camera system: dense | sparse | auto (default)");

@@ -1,0 +1,126 @@
+// `lmhls ba` end to end: runs the built binary (LMHLS_BINARY_DIR/host/lmhls, or $LMHLS_BINARY if set).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "host/ba/bal_problem.hpp"
+#include "host/ba/synthetic.hpp"
+
+namespace lmhls::ba {
+namespace {
+
+std::string binary() {
+  const char* env = std::getenv("LMHLS_BINARY");
+  return env ? env : std::string(LMHLS_BINARY_DIR) + "/host/lmhls";
+}
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string dir = ::testing::TempDir();
+  const std::string out = dir + "lmhls_ba_cli.out", err = dir + "lmhls_ba_cli.err";
+  const std::string cmd = binary() + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+class BaCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    SyntheticOptions o;
+    o.cameras = 6;
+    o.points = 150;
+    o.seed = 11;
+    problem_path = ::testing::TempDir() + "lmhls_ba_cli_problem.bal";
+    write_bal(problem_path, make_synthetic(o).initial);
+  }
+  static std::string problem_path;
+};
+std::string BaCli::problem_path;
+
+TEST_F(BaCli, BinaryExists) {
+  std::ifstream f(binary());
+  ASSERT_TRUE(f.good()) << binary() << " was not built";
+}
+
+TEST_F(BaCli, JsonResultAndRefinedFile) {
+  const std::string refined = ::testing::TempDir() + "lmhls_ba_cli_refined.bal";
+  std::remove(refined.c_str());
+  const CliRun r = run_cli("ba " + problem_path + " --json --out " + refined);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"cameras", "points", "observations", "initial_cost", "final_cost", "iterations", "status",
+                          "time_s", "time_per_iteration_s", "hw_model"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["cameras"], 6);
+  EXPECT_EQ(j["points"], 150);
+  EXPECT_LT(j["final_cost"].get<double>(), j["initial_cost"].get<double>() / 5);
+  EXPECT_EQ(j["status"].get<std::string>().rfind("converged", 0), 0u) << j["status"];
+  EXPECT_TRUE(j["hw_model"]["per_iteration"].contains("s_tiles"));
+  EXPECT_GT(j["hw_model"]["s_engine"]["mac_utilisation"].get<double>(), 0.0);
+  // The log goes to stderr with --json.
+  EXPECT_NE(r.err.find("iter"), std::string::npos);
+  // The refined problem is the adjusted one: its cost is the reported final cost.
+  const BalProblem p = read_bal(refined);
+  EXPECT_NEAR(bal_cost(p), j["final_cost"].get<double>(), 1e-9 * j["final_cost"].get<double>());
+  std::remove(refined.c_str());
+}
+
+TEST_F(BaCli, TextLogSparseAndFloat) {
+  const CliRun r = run_cli("ba " + problem_path + " --solver sparse --precision float --max-iterations 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("iter      cost"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final cost:"), std::string::npos);
+  EXPECT_NE(r.out.find("solver sparse, float"), std::string::npos);
+}
+
+TEST_F(BaCli, MissingFile) {
+  const CliRun r = run_cli("ba /nonexistent/problem.bal");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "lmhls: /nonexistent/problem.bal: cannot open BAL file\n");
+}
+
+TEST_F(BaCli, MalformedFile) {
+  const std::string bad = ::testing::TempDir() + "lmhls_ba_cli_bad.bal";
+  {
+    std::ofstream f(bad);
+    f << "3 5 1000000\n0 0 1 2\n";
+  }
+  const CliRun r = run_cli("ba " + bad);
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.err.find("more than the"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line";
+  std::remove(bad.c_str());
+}
+
+TEST_F(BaCli, BadOptions) {
+  EXPECT_EQ(run_cli("ba " + problem_path + " --solver magic").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --precision half").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --max-iterations -1").code, 2);
+  EXPECT_EQ(run_cli("ba").code, 2);
+}
+
+TEST_F(BaCli, UnwritableOutputFailsBeforeRunning) {
+  const CliRun r = run_cli("ba " + problem_path + " --out /nonexistent-dir/refined.bal");
+  EXPECT_EQ(r.code, 7);
+  EXPECT_EQ(r.out.find("iter"), std::string::npos) << "must fail before iterating";
+}
+
+}  // namespace
+}  // namespace lmhls::ba
