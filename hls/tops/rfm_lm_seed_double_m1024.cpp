@@ -12,12 +12,12 @@ using lmhls::tops::kRfmCounterWords;
 using lmhls::tops::kRfmFWords;
 
 extern "C" int rfm_lm_seed_double_m1024(const double matches[cfg::kMaxMatches][4],
-                                          const double f_init[lmhls::tops::kRfmFWords],
-                                          double f_out[lmhls::tops::kRfmFWords],
-                                          int counters[lmhls::tops::kRfmCounterWords],
-                                          double costs[lmhls::tops::kRfmCostWords], int n, int residual,
-                                          double weight1, double weight2, int solver, int loss, double loss_scale,
-                                          double tau, double epsilon, int max_iterations, double fd_relative_step) {
+                                        const double f_init[lmhls::tops::kRfmFWords],
+                                        double f_out[lmhls::tops::kRfmFWords],
+                                        int counters[lmhls::tops::kRfmCounterWords],
+                                        double costs[lmhls::tops::kRfmCostWords], int n, int residual,
+                                        double weight1, double weight2, int solver, int loss, double loss_scale,
+                                        double tau, double epsilon, int max_iterations, double fd_relative_step) {
 #pragma HLS INTERFACE mode=m_axi port=matches bundle=gmem_in offset=slave depth=kMatchWords
 #pragma HLS INTERFACE mode=m_axi port=f_init bundle=gmem_in offset=slave depth=kRfmFWords
 #pragma HLS INTERFACE mode=m_axi port=f_out bundle=gmem_out offset=slave depth=kRfmFWords

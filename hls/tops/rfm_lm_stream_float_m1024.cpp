@@ -12,12 +12,12 @@ using lmhls::tops::kRfmCounterWords;
 using lmhls::tops::kRfmFWords;
 
 extern "C" int rfm_lm_stream_float_m1024(const float matches[cfg::kMaxMatches][4],
-                                          const float f_init[lmhls::tops::kRfmFWords],
-                                          float f_out[lmhls::tops::kRfmFWords],
-                                          int counters[lmhls::tops::kRfmCounterWords],
-                                          float costs[lmhls::tops::kRfmCostWords], int n, int residual,
-                                          float weight1, float weight2, int solver, int loss, float loss_scale,
-                                          float tau, float epsilon, int max_iterations, float fd_relative_step) {
+                                         const float f_init[lmhls::tops::kRfmFWords],
+                                         float f_out[lmhls::tops::kRfmFWords],
+                                         int counters[lmhls::tops::kRfmCounterWords],
+                                         float costs[lmhls::tops::kRfmCostWords], int n, int residual,
+                                         float weight1, float weight2, int solver, int loss, float loss_scale,
+                                         float tau, float epsilon, int max_iterations, float fd_relative_step) {
 #pragma HLS INTERFACE mode=m_axi port=matches bundle=gmem_in offset=slave depth=kMatchWords
 #pragma HLS INTERFACE mode=m_axi port=f_init bundle=gmem_in offset=slave depth=kRfmFWords
 #pragma HLS INTERFACE mode=m_axi port=f_out bundle=gmem_out offset=slave depth=kRfmFWords

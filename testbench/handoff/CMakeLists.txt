@@ -98,6 +98,8 @@ lmhls_add_reject_test(handoff_reject_callgraph_vla "variable length array"
   ${cg} --top broken_vla_top ${broken_dir}/callgraph/vla_top.cpp ${cg_flags})
 lmhls_add_reject_test(handoff_reject_callgraph_stack "deepest call path needs [0-9]+ bytes"
   ${cg} --top broken_big_stack_top ${broken_dir}/callgraph/big_stack_top.cpp ${cg_flags})
+lmhls_add_reject_test(handoff_reject_callgraph_indirect "indirect call \\(function pointer or virtual\\)"
+  ${cg} --top broken_indirect_top ${broken_dir}/callgraph/indirect_call_top.cpp ${cg_flags})
 lmhls_add_reject_test(handoff_reject_callgraph_malloc "calls external function 'void\\* malloc"
   ${cg} --top broken_malloc_top ${broken_dir}/callgraph/calls_malloc_top.cpp ${cg_flags})
 # (3) heap: the same harness rejects a top that allocates
