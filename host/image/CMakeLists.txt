@@ -18,3 +18,8 @@ add_executable(lmhls_render_pair render_pair_main.cpp render_scene.cpp
 target_include_directories(lmhls_render_pair PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lmhls_render_pair PRIVATE Eigen3::Eigen ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(lmhls_render_pair PRIVATE -Wall -Wextra)
+
+# Accuracy on real pairs vs OpenCV's estimators (scripts/eval_real_pairs.sh; needs ../shared/data).
+add_executable(lmhls_eval_pairs eval_pairs_main.cpp)
+target_link_libraries(lmhls_eval_pairs PRIVATE lmhls_host)
+target_compile_options(lmhls_eval_pairs PRIVATE -Wall -Wextra)

@@ -3,36 +3,28 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <set>
-#include <mutex>
+#include <tuple>
 
 #include "host/common/errors.hpp"
 
 namespace lmhls::image {
 namespace {
 
-// FLANN's randomised KD-trees draw from std::rand: seed it and build under one lock, so results do not
-// depend on what other threads do.
-std::mutex& flann_build_lock() {
-  static std::mutex m;
-  return m;
-}
-
 struct KnnResult {
   cv::Mat indices, dists;  // CV_32S / CV_32F, rows = queries, cols = k; dists are squared L2
 };
 
 KnnResult knn(const cv::Mat& train, const cv::Mat& query, int k, const MatchOptions& o) {
-  std::unique_ptr<cv::flann::Index> index;
-  {
-    std::lock_guard<std::mutex> lock(flann_build_lock());
-    std::srand(20240611U);
-    index = std::make_unique<cv::flann::Index>(train, cv::flann::KDTreeIndexParams(o.trees), cvflann::FLANN_DIST_L2);
-  }
+  // FLANN's randomised KD-trees draw from cv::theRNG(), which is per thread: reset it so the trees (and
+  // hence the approximate neighbours) do not depend on what ran before in this thread.
+  cv::theRNG().state = 0x2545F4914F6CDD1DULL;
+  auto index = std::make_unique<cv::flann::Index>(train, cv::flann::KDTreeIndexParams(o.trees), cvflann::FLANN_DIST_L2);
   KnnResult r;
   index->knnSearch(query, r.indices, r.dists, k, cv::flann::SearchParams(o.checks));
   return r;
@@ -41,18 +33,33 @@ KnnResult knn(const cv::Mat& train, const cv::Mat& query, int k, const MatchOpti
 }  // namespace
 
 Features detect_sift(const LoadedImage& image, int max_features, const std::string& path) {
-  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(std::max(0, max_features));
+  // cv::SIFT detects in parallel and its keypoint order (and, with a cap, which of equal responses survive)
+  // depends on thread scheduling. Detect everything, then sort by a total order — response, then position,
+  // size, angle — and keep the strongest `max_features`, so the output is the same on every run.
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(0);
   std::vector<cv::KeyPoint> keypoints;
-  Features out;
-  sift->detectAndCompute(image.gray, cv::noArray(), keypoints, out.descriptors);
-  if (static_cast<int>(keypoints.size()) < kMinFeatures)
-    fail(ExitCode::kImageUnusable, path + ": only " + std::to_string(keypoints.size()) +
+  cv::Mat descriptors;
+  sift->detectAndCompute(image.gray, cv::noArray(), keypoints, descriptors);
+  std::vector<int> order(keypoints.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const cv::KeyPoint &p = keypoints[a], &q = keypoints[b];
+    return std::tie(q.response, p.pt.y, p.pt.x, p.size, p.angle, p.octave) <
+           std::tie(p.response, q.pt.y, q.pt.x, q.size, q.angle, q.octave);
+  });
+  if (max_features > 0 && static_cast<int>(order.size()) > max_features) order.resize(max_features);
+  if (static_cast<int>(order.size()) < kMinFeatures)
+    fail(ExitCode::kImageUnusable, path + ": only " + std::to_string(order.size()) +
                                        " SIFT features (featureless image; need at least " +
                                        std::to_string(kMinFeatures) + ")");
-  out.points.reserve(keypoints.size());
-  for (const auto& kp : keypoints)
+  Features out;
+  out.points.reserve(order.size());
+  out.descriptors.create(static_cast<int>(order.size()), descriptors.cols, CV_32F);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const cv::KeyPoint& kp = keypoints[order[k]];
     out.points.emplace_back(to_original(kp.pt.x, image.scale_x), to_original(kp.pt.y, image.scale_y));
-  if (out.descriptors.type() != CV_32F) out.descriptors.convertTo(out.descriptors, CV_32F);
+    descriptors.row(order[k]).convertTo(out.descriptors.row(static_cast<int>(k)), CV_32F);
+  }
   return out;
 }
 

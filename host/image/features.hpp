@@ -37,7 +37,7 @@ struct PutativeMatches {
 };
 
 // kNN matching 1 -> 2 with the ratio test (and 2 -> 1 for the mutual check). Deterministic: the randomised
-// index is built under a lock with a fixed seed, so batch threads do not disturb each other's trees.
+// index is built from a freshly seeded per-thread RNG.
 PutativeMatches match_features(const Features& f1, const Features& f2, const MatchOptions& options);
 
 }  // namespace lmhls::image

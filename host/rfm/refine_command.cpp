@@ -8,6 +8,7 @@
 #include "host/cli/commands.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
+#include "host/image/image_command.hpp"
 #include "host/rfm/refine.hpp"
 
 namespace lmhls::cli {
@@ -97,7 +98,15 @@ CLI::App* add_refine_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit")->capture_default_str();
   sub->add_option("--out", args->out_path, "Write the refined F (row-major, 3 lines) to this file");
   sub->add_flag("--json", args->json, "Print one JSON object instead of the report");
-  run = [args]() { return run_refine(*args); };
+  // Image path (issue 4): `lmhls refine IMG1 IMG2 ...` or `--pairs LIST`; host/image/image_command.cpp.
+  auto image = std::make_shared<lmhls::image::ImageCliOptions>();
+  lmhls::image::add_image_options(sub, *image);
+  run = [args, image]() {
+    if (!lmhls::image::image_mode(*image)) return run_refine(*args);
+    if (!args->matches_path.empty() || !args->init_path.empty())
+      fail(ExitCode::kUsage, "refine: give either --matches FILE [--init F] or images, not both");
+    return lmhls::image::run_image_command(*image, options_of(*args), args->json, args->out_path);
+  };
   return sub;
 }
 
