@@ -1,0 +1,4 @@
+add_executable(bench_rfm_csim bench_rfm_csim.cpp)
+target_link_libraries(bench_rfm_csim PRIVATE lmhls_host benchmark::benchmark)
+add_executable(rfm_hw_table rfm_hw_table.cpp)
+target_link_libraries(rfm_hw_table PRIVATE lmhls_host)

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# RFM benchmarks: (1) the modeled hardware table (latency, DSP) of both architectures beside the seed's
+# Table 8, (2) C-simulation CPU time per refinement with Google Benchmark (median of repetitions), and
+# (3) the per-stage plot (docs/rfm_stages.png) when matplotlib is available.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${LMHLS_BUILD_DIR:-$root/build}"
+"$root/scripts/build.sh" >/dev/null
+echo "== modeled hardware (200 MHz, Kintex-7 FPU table)"
+"$build/benchmarks/rfm/rfm_hw_table" --csv "$build/rfm_stages.csv"
+echo
+echo "== C-simulation CPU time per refinement (median of 5 repetitions)"
+"$build/benchmarks/rfm/bench_rfm_csim" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=0.2 2>/dev/null | grep -E "median|Benchmark|---"
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  /usr/bin/python3 "$root/scripts/plot_rfm_stages.py" "$build/rfm_stages.csv" "$root/docs/rfm_stages.png"
+else
+  echo "matplotlib missing (/usr/bin/python3): no plot" >&2
+fi

@@ -1,0 +1,1 @@
+lmhls_add_test(test_fpu_model cycle_model_test.cpp seed_reproduction_test.cpp)
