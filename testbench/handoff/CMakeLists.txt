@@ -50,6 +50,12 @@ endforeach()
 add_executable(lmhls_handoff_golden golden/make_golden.cpp)
 target_link_libraries(lmhls_handoff_golden PRIVATE Eigen3::Eigen)
 target_compile_options(lmhls_handoff_golden PRIVATE -Wall -Wextra)
+# The committed golden data is exactly what the generator writes (not stale, not hand-edited).
+add_test(NAME handoff_golden_reproducible
+         COMMAND ${py} ${scripts}/check_hls_golden.py --tool $<TARGET_FILE:lmhls_handoff_golden>
+                 --list ${LMHLS_SHIPPED_TOPS_FILE} --golden ${PROJECT_SOURCE_DIR}/data/golden
+                 --work ${CMAKE_BINARY_DIR}/handoff/golden_regenerated)
+set_tests_properties(handoff_golden_reproducible PROPERTIES LABELS "handoff" TIMEOUT 300)
 
 # ---------------------------------------------------------------------------------------------------
 # Checks over the whole hls/ tree (re-globbed at every build: new headers are picked up).
@@ -145,3 +151,13 @@ lmhls_add_reject_test(handoff_reject_scripts_missing_top "rfm_lm_ghost_float_m64
 lmhls_add_reject_test(handoff_reject_scripts_size "does not define 'constexpr int kMaxMatches = 512;'"
   ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
   --repo ${PROJECT_SOURCE_DIR})
+# golden data: a hand-edited expected value is caught (same generator run, one top compared)
+lmhls_add_reject_test(handoff_reject_golden_edited "rfm_lm_seed_float_m1024/expected.txt: 'cost_ref'\\[0\\]"
+  ${py} ${scripts}/check_hls_golden.py --tool $<TARGET_FILE:lmhls_handoff_golden> --list ${LMHLS_SHIPPED_TOPS_FILE}
+  --golden ${broken_dir}/golden --work ${CMAKE_BINARY_DIR}/handoff/golden_regenerated_broken
+  --only rfm_lm_seed_float_m1024)
+# the C-simulation testbench itself fails against that edited reference (its comparisons can fail)
+if(TARGET handoff_tb_rfm_lm_seed_float_m1024)
+  lmhls_add_reject_test(handoff_reject_csim_wrong_golden "FAIL: cost at the kernel's F equals the reference minimum"
+    $<TARGET_FILE:handoff_tb_rfm_lm_seed_float_m1024> ${broken_dir}/golden/rfm_lm_seed_float_m1024)
+endif()
