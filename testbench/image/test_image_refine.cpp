@@ -1,0 +1,91 @@
+// End to end: `lmhls refine IMG1 IMG2 --json` on rendered pairs with known cameras (several baselines and
+// rotations). The refined F must agree with the true geometry — exact correspondences of the scene lie
+// within 1 px of its epipolar lines on average — and fit its inliers at least as well as the robust initial F.
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdio>
+
+#include "image_test_util.hpp"
+
+namespace lmhls::test {
+namespace {
+
+struct Case {
+  const char* name;
+  double baseline, yaw, pitch, roll;
+  Eigen::Vector3d direction;
+};
+
+class RefineRenderedPair : public ::testing::TestWithParam<Case> {};
+
+double line_distance(const Eigen::Vector3d& l, const Eigen::Vector3d& x) { return std::abs(l.dot(x)) / l.head<2>().norm(); }
+
+TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
+  const Case& k = GetParam();
+  ScratchDir dir("e2e");
+  image::PairConfig c = small_config();
+  c.baseline_m = k.baseline;
+  c.yaw_deg = k.yaw;
+  c.pitch_deg = k.pitch;
+  c.roll_deg = k.roll;
+  c.baseline_dir = k.direction;
+  const image::RenderedPair pair = write_pair(c, dir / "l.png", dir / "r.png");
+  const CliRun run = run_lmhls("refine " + (dir / "l.png") + " " + (dir / "r.png") + " --json --out " +
+                                   (dir / "F.txt") + " --matches-out " + (dir / "inliers.txt") + " --draw " +
+                                   (dir / "pic.png"),
+                               dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  Eigen::Matrix3d F;
+  for (int i = 0; i < 9; ++i) F(i / 3, i % 3) = j.at("F").at(i).get<double>();
+
+  // Exact correspondences (not the matches the pipeline used): the distance of each to its refined epipolar
+  // line, averaged over both images. 1 px is the bound; SIFT localises to a few tenths of a pixel,
+  // so a correct F from hundreds of inliers sits well inside it, while a wrong model is off by many pixels.
+  const std::vector<Match> truth = image::true_correspondences(c, pair, 300);
+  ASSERT_GE(truth.size(), 200u);
+  double sum = 0;
+  for (const Match& m : truth) {
+    const Eigen::Vector3d x1(m.x1, m.y1, 1), x2(m.x2, m.y2, 1);
+    sum += 0.5 * (line_distance(F * x1, x2) + line_distance(F.transpose() * x2, x1));
+  }
+  const double mean = sum / truth.size();
+  EXPECT_LE(mean, 1.0) << k.name;
+  std::printf("[ %s ] %d inliers of %d matches; true correspondences %.3f px from the refined lines; "
+              "inlier rms %.4f -> %.4f px\n", k.name, j.at("inliers").get<int>(), j.at("matches").get<int>(), mean,
+              j.at("rms_initial_px").get<double>(), j.at("rms_final_px").get<double>());
+
+  // Same inlier set for both RMS values (the final one): refinement must not make the fit worse.
+  // Relative slack 1e-9: both are sums of the same few hundred terms in double.
+  EXPECT_LE(j.at("rms_final_px").get<double>(), j.at("rms_initial_px").get<double>() * (1 + 1e-9));
+  EXPECT_GE(j.at("inliers").get<int>(), 50);
+  EXPECT_LE(j.at("inliers").get<int>(), j.at("matches").get<int>());
+  EXPECT_EQ(j.at("keypoints").size(), 2u);
+  for (const char* step : {"load", "sift", "match", "robust_init", "refine", "total"})
+    EXPECT_TRUE(j.at("timings_ms").contains(step)) << step;
+
+  // The outputs: F.txt equals the JSON F; one line per inlier in the match file; a picture of both views.
+  std::ifstream f_file(dir / "F.txt");
+  for (int i = 0; i < 9; ++i) {
+    double v = 0;
+    ASSERT_TRUE(f_file >> v);
+    EXPECT_NEAR(v, F(i / 3, i % 3), 1e-15 + 1e-12 * std::abs(F(i / 3, i % 3)));
+  }
+  const std::vector<Match> written = read_matches_file(dir / "inliers.txt");
+  EXPECT_EQ(static_cast<int>(written.size()), j.at("inliers").get<int>());
+  const cv::Mat pic = cv::imread(dir / "pic.png");
+  EXPECT_EQ(pic.cols, 2 * c.width);
+  EXPECT_EQ(pic.rows, c.height);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Baselines, RefineRenderedPair,
+    ::testing::Values(Case{"default", 0.5, -4, 1, 2, {1, -0.1, 0.15}},
+                      Case{"short_baseline", 0.2, -1, 0, 0, {1, 0, 0}},
+                      Case{"forward_motion", 0.6, 3, -2, 5, {0.3, 0.1, 1}},
+                      Case{"wide_rotated", 0.9, -10, 3, -8, {1, 0.2, 0.3}}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace lmhls::test
