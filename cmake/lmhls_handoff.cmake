@@ -25,9 +25,10 @@ endif()
 # The strict translation unit of the rules (docs/vitis_handoff.md): no exceptions, no RTTI, all warnings
 # as errors, vendor pragmas allowed. -Wno-unused-label: every loop carries a label for the HLS tool (its
 # directives and reports refer to loops by label); no label is a goto target, so GCC's -Wall would flag
-# every one of them.
-set(LMHLS_HLS_STRICT_FLAGS -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -Wno-unknown-pragmas
-                           -Wno-unused-label -Wvla)
+# every one of them. -Wpedantic: GNU extensions (statement expressions, zero-length arrays, ...) are not
+# guaranteed in a vendor front end.
+set(LMHLS_HLS_STRICT_FLAGS -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror
+                           -Wno-unknown-pragmas -Wno-unused-label -Wvla)
 
 set(LMHLS_HANDOFF_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts)
 set(LMHLS_SHIPPED_TOPS_FILE ${PROJECT_SOURCE_DIR}/hls/tops/shipped_tops.txt)

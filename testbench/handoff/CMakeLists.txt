@@ -73,7 +73,7 @@ set_tests_properties(handoff_hls_includes handoff_hls_loops handoff_hls_pragmas 
 # ---------------------------------------------------------------------------------------------------
 # Each checker must reject its deliberately broken fixture, for the expected reason.
 set(strict_tu ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -fsyntax-only -I${broken_dir}/headers)
-foreach(h throws uses_rtti unused_warning vla)  # one generated TU per broken header, as for hls/
+foreach(h throws uses_rtti unused_warning vla gnu_extension)  # one generated TU per broken header, as for hls/
   file(WRITE ${CMAKE_BINARY_DIR}/handoff/broken_tu/${h}.cpp "#include \"hls/broken/${h}.hpp\"\n")
 endforeach()
 set(broken_tu ${CMAKE_BINARY_DIR}/handoff/broken_tu)
@@ -92,6 +92,8 @@ lmhls_add_reject_test(handoff_reject_tu_warning "Werror=unused-variable"
   ${strict_tu} ${broken_tu}/unused_warning.cpp)
 lmhls_add_reject_test(handoff_reject_tu_vla "Werror=vla"
   ${strict_tu} ${broken_tu}/vla.cpp)
+lmhls_add_reject_test(handoff_reject_tu_gnu_extension "Werror=pedantic"
+  ${strict_tu} ${broken_tu}/gnu_extension.cpp)
 # (2) call graph: recursion, VLA / alloca, stack bound, external calls
 set(cg ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --stack-bound 65536
        --work ${CMAKE_BINARY_DIR}/handoff/callgraph_broken)
