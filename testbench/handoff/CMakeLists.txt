@@ -43,7 +43,14 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
            COMMAND ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --top ${top}
                    --stack-bound ${LMHLS_TOP_${top}_STACK} --work ${CMAKE_BINARY_DIR}/handoff/callgraph
                    ${top_src} -- ${LMHLS_HLS_STRICT_FLAGS} -I${PROJECT_SOURCE_DIR})
-  set_tests_properties(handoff_csim_${top} handoff_callgraph_${top} PROPERTIES LABELS "handoff" TIMEOUT 300)
+  # The instantiated kernel under the strict flags at -O2 too: the optimiser's analyses add warnings
+  # (-Warray-bounds, -Wmaybe-uninitialized, -Wstringop-overflow) that -O0 cannot see.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/handoff/strict_o2)
+  add_test(NAME handoff_strict_O2_${top}
+           COMMAND ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -O2 -I${PROJECT_SOURCE_DIR} -c ${top_src}
+                   -o ${CMAKE_BINARY_DIR}/handoff/strict_o2/${top}.o)
+  set_tests_properties(handoff_csim_${top} handoff_callgraph_${top} handoff_strict_O2_${top}
+                       PROPERTIES LABELS "handoff" TIMEOUT 300)
 endforeach()
 
 # Golden-data generator (run by scripts/make_handoff_golden.sh; not part of the tests).
@@ -163,3 +170,7 @@ if(TARGET handoff_tb_rfm_lm_seed_float_m1024)
   lmhls_add_reject_test(handoff_reject_csim_wrong_golden "FAIL: cost at the kernel's F equals the reference minimum"
     $<TARGET_FILE:handoff_tb_rfm_lm_seed_float_m1024> ${broken_dir}/golden/rfm_lm_seed_float_m1024)
 endif()
+# strict -O2 compile: an off-by-one only the optimiser sees (the -O0 call-graph compile accepts it)
+lmhls_add_reject_test(handoff_reject_strict_O2_bounds "iteration 9 invokes undefined behavior"
+  ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -O2 -c ${broken_dir}/optimised/out_of_bounds_top.cpp
+  -o ${CMAKE_BINARY_DIR}/handoff/strict_o2/broken_bounds_top.o)
