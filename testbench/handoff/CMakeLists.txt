@@ -12,6 +12,8 @@ set(scripts ${LMHLS_HANDOFF_SCRIPTS})
 # Per shipped top: generated vendor scripts, hls-<top> target, C-simulation testbench, call-graph check.
 lmhls_read_shipped_tops(${LMHLS_SHIPPED_TOPS_FILE} LMHLS_TOP)
 set(handoff_scripts_dir ${CMAKE_BINARY_DIR}/handoff/vitis)
+option(LMHLS_HANDOFF_SANITIZE "Also run every hand-off testbench under AddressSanitizer + UBSan" ON)
+set(lmhls_sanitize_flags -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all)
 foreach(top IN LISTS LMHLS_TOP_NAMES)
   set(top_src ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp)
   set(tb_src ${handoff_dir}/tb_${top}.cpp)
@@ -43,6 +45,18 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
            COMMAND ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --top ${top}
                    --stack-bound ${LMHLS_TOP_${top}_STACK} --work ${CMAKE_BINARY_DIR}/handoff/callgraph
                    ${top_src} -- ${LMHLS_HLS_STRICT_FLAGS} -I${PROJECT_SOURCE_DIR})
+  if(LMHLS_HANDOFF_SANITIZE)
+    # The same testbench under AddressSanitizer + UBSan: reads/writes past an m_axi array (the testbench
+    # arrays are exactly the declared depths), signed overflow, bad shifts, out-of-bounds indices.
+    # The allocation counter replaces malloc and cannot be combined with ASan; the plain build counts.
+    add_executable(handoff_tb_sanitize_${top} ${tb_src} ${top_src})
+    target_include_directories(handoff_tb_sanitize_${top} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_options(handoff_tb_sanitize_${top} PRIVATE ${lmhls_sanitize_flags} -Wno-unknown-pragmas)
+    target_link_options(handoff_tb_sanitize_${top} PRIVATE ${lmhls_sanitize_flags})
+    target_compile_definitions(handoff_tb_sanitize_${top} PRIVATE LMHLS_GOLDEN_DIR="${golden}")
+    add_test(NAME handoff_sanitize_${top} COMMAND handoff_tb_sanitize_${top} ${golden})
+    set_tests_properties(handoff_sanitize_${top} PROPERTIES LABELS "handoff" TIMEOUT 300)
+  endif()
   # The instantiated kernel under the strict flags at -O2 too: the optimiser's analyses add warnings
   # (-Warray-bounds, -Wmaybe-uninitialized, -Wstringop-overflow) that -O0 cannot see.
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/handoff/strict_o2)
@@ -174,3 +188,12 @@ endif()
 lmhls_add_reject_test(handoff_reject_strict_O2_bounds "iteration 9 invokes undefined behavior"
   ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -O2 -c ${broken_dir}/optimised/out_of_bounds_top.cpp
   -o ${CMAKE_BINARY_DIR}/handoff/strict_o2/broken_bounds_top.o)
+# sanitizer build: an out-of-bounds read through a top-level array argument
+if(LMHLS_HANDOFF_SANITIZE)
+  add_executable(handoff_broken_oob_tb ${broken_dir}/sanitize/tb_broken_oob_top.cpp ${broken_dir}/sanitize/oob_top.cpp)
+  target_include_directories(handoff_broken_oob_tb PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(handoff_broken_oob_tb PRIVATE ${lmhls_sanitize_flags} -Wno-unknown-pragmas)
+  target_link_options(handoff_broken_oob_tb PRIVATE ${lmhls_sanitize_flags})
+  lmhls_add_reject_test(handoff_reject_sanitize_oob "AddressSanitizer: global-buffer-overflow"
+    $<TARGET_FILE:handoff_broken_oob_tb>)
+endif()
