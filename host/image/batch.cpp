@@ -102,6 +102,7 @@ int run_batch(const std::string& list, int jobs, const PairOptions& options, std
     std::ostringstream bar;
     bar << "[" << std::string(filled, '#') << std::string(kWidth - filled, '.') << "] " << done << "/"
         << items.size() << " pairs, " << failures << " failed";
+    std::lock_guard<std::mutex> quiet(stderr_lock());  // not while a decoder has stderr silenced
     if (tty)
       progress << "\r" << bar.str() << (done == items.size() ? "\n" : "") << std::flush;
     else

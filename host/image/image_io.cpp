@@ -3,7 +3,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -37,7 +41,32 @@ std::pair<double, double> header_size(const std::vector<unsigned char>& b) {
   return {0, 0};
 }
 
+// Decodes with file descriptor 2 pointed at /dev/null for the duration (see stderr_lock()).
+cv::Mat decode_quietly(const std::vector<unsigned char>& bytes) {
+  std::lock_guard<std::mutex> guard(stderr_lock());
+  std::fflush(stderr);
+  const int saved = ::dup(STDERR_FILENO);
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (saved >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+  cv::Mat gray;
+  try {
+    gray = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+    gray.release();
+  }
+  std::fflush(stderr);
+  if (saved >= 0 && null >= 0) ::dup2(saved, STDERR_FILENO);
+  if (saved >= 0) ::close(saved);
+  if (null >= 0) ::close(null);
+  return gray;
+}
+
 }  // namespace
+
+std::mutex& stderr_lock() {
+  static std::mutex m;
+  return m;
+}
 
 LoadedImage load_grayscale(const std::string& path, int max_size) {
   std::error_code ec;
@@ -51,12 +80,7 @@ LoadedImage load_grayscale(const std::string& path, int max_size) {
   if (hw * hh > kMaxImagePixels)
     fail(ExitCode::kInputMalformed, path + ": header claims " + std::to_string(long(hw)) + "x" +
                                         std::to_string(long(hh)) + " pixels, more than this tool accepts");
-  cv::Mat gray;
-  try {
-    gray = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    gray.release();
-  }
+  cv::Mat gray = decode_quietly(bytes);
   if (gray.empty()) fail(ExitCode::kInputMalformed, path + ": not a readable image (corrupt or unsupported format)");
   if (gray.depth() != CV_8U) gray.convertTo(gray, CV_8U);
   LoadedImage out;

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <mutex>
 #include <string>
 
 namespace lmhls::image {
@@ -23,6 +24,11 @@ struct LoadedImage {
 // the longer side is max_size. Throws UserError: kInputMissing (absent/unopenable), kInputMalformed (not
 // an image OpenCV can decode, or an absurd header), kImageUnusable (smaller than kMinImageSide).
 LoadedImage load_grayscale(const std::string& path, int max_size);
+
+// Image codecs (libpng, libjpeg) print their own complaints about a corrupt file straight to stderr; decoding
+// runs with stderr silenced under this lock so the user sees only our one-line error. Anything else that
+// writes to stderr while other threads may decode (the batch progress bar) takes the same lock.
+std::mutex& stderr_lock();
 
 // Maps a pixel coordinate of the downscaled image back to the file's pixels (pixel centres at integers).
 inline double to_original(double coord, double scale) { return (coord + 0.5) / scale - 0.5; }

@@ -107,7 +107,9 @@ RobustResult robust_fundamental(const std::vector<Match>& matches, const RobustO
 void check_not_collinear(const std::vector<Match>& matches, const std::string& what) {
   for (int image = 0; image < 2; ++image) {
     const auto [major, minor] = principal_spread(matches, image == 1);
-    if (minor < 1.0 || minor < 0.01 * major)
+    // Thresholds: a band a few pixels tall leaves F's component across it undetermined; real inlier sets
+    // spread over a good part of the image (minor/major ~ 0.3-0.7 on the pairs we tried).
+    if (minor < 1.5 || minor < 0.03 * major)
       fail(ExitCode::kDegenerate, what + ": the points of image " + std::to_string(image + 1) +
                                       " lie on a line (spread " + std::to_string(minor) + " px across it)");
   }

@@ -43,7 +43,7 @@ bool opencv_fundamental(const std::vector<Match>& matches, InitMethod method, do
                         std::vector<char>* inlier_mask);
 
 // Throws UserError(kDegenerate) naming `what` if the points of either image are (nearly) collinear: the
-// smaller principal spread is under 1 px or under 1 % of the larger.
+// smaller principal spread (standard deviation) is under 1.5 px or under 3 % of the larger.
 void check_not_collinear(const std::vector<Match>& matches, const std::string& what);
 
 // Fraction of `matches` explained by one homography fitted robustly (RANSAC at threshold_px): close to 1

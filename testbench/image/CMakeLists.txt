@@ -2,3 +2,7 @@
 # They run the built CLI, so they depend on it.
 lmhls_add_test(test_image_refine test_image_refine.cpp)
 add_dependencies(test_image_refine lmhls)
+lmhls_add_test(test_image_bad_input test_image_bad_input.cpp)
+add_dependencies(test_image_bad_input lmhls)
+lmhls_add_test(test_image_batch test_image_batch.cpp)
+add_dependencies(test_image_batch lmhls)

@@ -1,0 +1,135 @@
+// Every bad-input class of `lmhls refine IMG1 IMG2` (issue 4): missing file, corrupt image, too small and
+// featureless images, fewer than 8 matches, degenerate configurations (one plane; points on one line),
+// an unwritable output path, identical images. Each must exit with its own code and one stderr line that
+// names the input and the cause, print nothing on stdout and leave no output (or temporary) file behind.
+#include <opencv2/imgproc.hpp>
+
+#include "host/common/errors.hpp"
+#include "image_test_util.hpp"
+
+namespace lmhls::test {
+namespace {
+
+// Runs `lmhls refine <args> --out DIR/F.txt --draw DIR/pic.png` and checks the failure contract.
+void expect_failure(const ScratchDir& dir, const std::string& args, ExitCode code,
+                    const std::vector<std::string>& message_parts) {
+  const std::size_t files_before = dir.file_count();
+  const CliRun run = run_lmhls("refine " + args + " --out " + (dir / "F.txt") + " --draw " + (dir / "pic.png"), dir);
+  EXPECT_EQ(run.code, static_cast<int>(code)) << run.err;
+  EXPECT_TRUE(run.out.empty()) << run.out;
+  // One line: "lmhls: <message>\n".
+  EXPECT_EQ(run.err.rfind("lmhls: ", 0), 0u) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  for (const std::string& part : message_parts) EXPECT_NE(run.err.find(part), std::string::npos) << part << " | " << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "F.txt"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "pic.png"));
+  EXPECT_EQ(dir.file_count(), files_before) << "a temporary or partial file was left behind";
+}
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override { pair_ = write_pair(small_config(), dir_ / "l.png", dir_ / "r.png"); }
+  ScratchDir dir_{"bad"};
+  image::RenderedPair pair_;
+};
+
+TEST_F(BadInput, MissingFile) {
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "absent.png"), ExitCode::kInputMissing,
+                 {dir_ / "absent.png", "no such file"});
+}
+
+TEST_F(BadInput, CorruptImage) {
+  // A real PNG cut off after 40 % of its bytes, and a text file with an image extension.
+  std::vector<unsigned char> png;
+  cv::imencode(".png", pair_.left, png);
+  std::ofstream(dir_ / "corrupt.png", std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size() * 2 / 5);
+  expect_failure(dir_, (dir_ / "corrupt.png") + " " + (dir_ / "r.png"), ExitCode::kInputMalformed,
+                 {dir_ / "corrupt.png", "not a readable image"});
+  std::ofstream(dir_ / "text.jpg") << "not a picture\n";
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "text.jpg"), ExitCode::kInputMalformed,
+                 {dir_ / "text.jpg", "not a readable image"});
+}
+
+TEST_F(BadInput, LyingHeader) {
+  // A PNG whose header claims 100000 x 100000 pixels: refused before any decoder allocates for it.
+  std::vector<unsigned char> png;
+  cv::imencode(".png", pair_.left, png);
+  for (int k = 0; k < 2; ++k) {  // IHDR width at bytes 16..19, height at 20..23 (big endian)
+    png[16 + 4 * k] = 0x00;
+    png[17 + 4 * k] = 0x01;
+    png[18 + 4 * k] = 0x86;
+    png[19 + 4 * k] = 0xA0;
+  }
+  std::ofstream(dir_ / "huge.png", std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size());
+  expect_failure(dir_, (dir_ / "huge.png") + " " + (dir_ / "r.png"), ExitCode::kInputMalformed,
+                 {dir_ / "huge.png", "100000x100000"});
+}
+
+TEST_F(BadInput, TooSmallImage) {
+  cv::imwrite(dir_ / "tiny.png", pair_.left(cv::Rect(0, 0, 20, 20)));
+  expect_failure(dir_, (dir_ / "tiny.png") + " " + (dir_ / "r.png"), ExitCode::kImageUnusable,
+                 {dir_ / "tiny.png", "too small"});
+}
+
+TEST_F(BadInput, FeaturelessImage) {
+  cv::imwrite(dir_ / "flat.png", cv::Mat(300, 400, CV_8UC1, cv::Scalar(128)));
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "flat.png"), ExitCode::kImageUnusable,
+                 {dir_ / "flat.png", "featureless"});
+}
+
+TEST_F(BadInput, FewerThanEightMatches) {
+  // Only the 10 strongest SIFT features per view: most are not seen in both, so fewer than 8 match.
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "r.png") + " --features 10", ExitCode::kTooFewData,
+                 {dir_ / "l.png", "matches", "need at least 8"});
+}
+
+TEST_F(BadInput, PlanarScene) {
+  image::PairConfig c = small_config();
+  c.planar_only = true;
+  write_pair(c, dir_ / "pl.png", dir_ / "pr.png");
+  expect_failure(dir_, (dir_ / "pl.png") + " " + (dir_ / "pr.png"), ExitCode::kDegenerate,
+                 {dir_ / "pl.png", "homography"});
+}
+
+TEST_F(BadInput, PointsOnOneLine) {
+  // A rectified pair (pure sideways motion: rows correspond) of which only a 10-pixel band keeps its
+  // texture: every match lies (nearly) on one line.
+  image::PairConfig c = small_config();
+  c.baseline_dir = Eigen::Vector3d(1, 0, 0);
+  c.yaw_deg = c.pitch_deg = c.roll_deg = 0;
+  const image::RenderedPair p = image::render_pair(c);
+  cv::Mat l(p.left.size(), CV_8UC1, cv::Scalar(128)), r = l.clone();
+  p.left.rowRange(145, 155).copyTo(l.rowRange(145, 155));
+  p.right.rowRange(145, 155).copyTo(r.rowRange(145, 155));
+  cv::imwrite(dir_ / "bl.png", l);
+  cv::imwrite(dir_ / "br.png", r);
+  expect_failure(dir_, (dir_ / "bl.png") + " " + (dir_ / "br.png"), ExitCode::kDegenerate, {dir_ / "bl.png", "line"});
+}
+
+TEST_F(BadInput, UnwritableOutput) {
+  const std::size_t files_before = dir_.file_count();
+  const CliRun run = run_lmhls("refine " + (dir_ / "l.png") + " " + (dir_ / "r.png") + " --out " +
+                                   (dir_ / "no_such_dir/F.txt"),
+                               dir_);
+  EXPECT_EQ(run.code, static_cast<int>(ExitCode::kOutputUnwritable)) << run.err;
+  EXPECT_NE(run.err.find(dir_ / "no_such_dir/F.txt"), std::string::npos) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  EXPECT_TRUE(run.out.empty());
+  EXPECT_EQ(dir_.file_count(), files_before);
+  // A directory given as the picture path.
+  const CliRun run2 = run_lmhls("refine " + (dir_ / "l.png") + " " + (dir_ / "r.png") + " --draw " + dir_.path().string(), dir_);
+  EXPECT_EQ(run2.code, static_cast<int>(ExitCode::kOutputUnwritable)) << run2.err;
+  EXPECT_NE(run2.err.find("is a directory"), std::string::npos) << run2.err;
+}
+
+TEST_F(BadInput, IdenticalImages) {
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "l.png"), ExitCode::kIdenticalInputs, {dir_ / "l.png", "identical"});
+  // The same picture under another name (and re-encoded as JPEG at high quality: not bit-identical, but
+  // nothing moved).
+  cv::imwrite(dir_ / "same.jpg", pair_.left, {cv::IMWRITE_JPEG_QUALITY, 98});
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "same.jpg"), ExitCode::kIdenticalInputs,
+                 {dir_ / "same.jpg", "same view"});
+}
+
+}  // namespace
+}  // namespace lmhls::test
