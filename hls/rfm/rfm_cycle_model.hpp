@@ -96,6 +96,7 @@ constexpr long tree_dot_cycles(int P) {
 
 inline void rfm_sum_run(RfmCycleEstimate& e, int case1, int case2) {
   e.total = 0;
+SumRunStages:
   for (int s = 0; s < kRfmStageCount; ++s) {
     e.per_stage[s] = (case1 > 0 ? e.first[s] + long(case1 - 1) * e.case1[s] : 0) + long(case2) * e.case2[s];
     e.total += e.per_stage[s];
@@ -129,6 +130,7 @@ inline RfmCycleEstimate rfm_seed_cycle_estimate(int n, int case1, int case2) {
   const long first[kRfmStageCount] = {evaluate, 0, 0, jacobian, normal, damping_first, solve, stop};
   const long c1[kRfmStageCount] = {evaluate, gain, accept, jacobian, normal, damping, solve, stop};
   const long c2[kRfmStageCount] = {evaluate, gain, 0, 0, 0, damping, solve, stop};
+SeedStageTable:
   for (int s = 0; s < kRfmStageCount; ++s) {
     e.first[s] = first[s];
     e.case1[s] = c1[s];
@@ -162,7 +164,9 @@ inline StreamDatapath<Fpu> measure_stream_datapath(RfmResidual kind, RobustLoss 
   LaneAccumulator<X, L> acc_A[kStreamUpper];
   LaneAccumulator<X, L> acc_g[kStreamParams];
   LaneAccumulator<X, L> acc_cost;
+MeasureClearA:
   for (int k = 0; k < kStreamUpper; ++k) acc_A[k].clear();
+MeasureClearG:
   for (int k = 0; k < kStreamParams; ++k) acc_g[k].clear();
   acc_cost.clear();
   const OpCounts before = X::counts();
@@ -175,7 +179,9 @@ inline StreamDatapath<Fpu> measure_stream_datapath(RfmResidual kind, RobustLoss 
   d.ops.sqrt = after.sqrt - before.sqrt;
   d.ops.cmp = after.cmp - before.cmp;
   long depth = acc_cost.lane[0].t;
+MeasureDepthA:
   for (int k = 0; k < kStreamUpper; ++k) depth = acc_A[k].lane[0].t > depth ? acc_A[k].lane[0].t : depth;
+MeasureDepthG:
   for (int k = 0; k < kStreamParams; ++k) depth = acc_g[k].lane[0].t > depth ? acc_g[k].lane[0].t : depth;
   d.depth = depth;
   return d;
@@ -216,6 +222,7 @@ inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, R
   const long first[kRfmStageCount] = {pass, 0, 0, 0, 0, damping_first, solve, stop};
   const long c1[kRfmStageCount] = {retract + pass, gain, accept, 0, 0, damping, solve, stop};
   const long c2[kRfmStageCount] = {retract + pass, gain, 0, 0, 0, damping, solve, stop};
+StreamStageTable:
   for (int s = 0; s < kRfmStageCount; ++s) {
     e.first[s] = first[s];
     e.case1[s] = c1[s];
