@@ -6,8 +6,11 @@ For each top <name> of LIST it reads SCRIPTS_DIR/<name>/run_hls.tcl and hls_conf
   * every source, testbench, include directory (-I) and the golden-data directory they name exists, and
     the golden directory holds input.txt and expected.txt;
   * the top is DEFINED (not just declared) as an extern "C" function in a synthesis source they add;
-  * the top's header hls/tops/<name>.hpp defines 'constexpr int k<Key> = <value>;' for every size of the
-    list (so the list, the C++ and the m_axi depths cannot drift apart);
+  * the top's header (<source>.hpp next to the defining source, hls/tops/<name>.hpp for shipped tops)
+    defines 'constexpr int k<Key> = <value>;' for every size of the list (so the list, the C++ and the
+    m_axi depths cannot drift apart);
+  * the top is thin: only INTERFACE pragmas, one for every argument and for the return value, every
+    m_axi port with a bundle and a depth, one depth per bundle;
   * the Tcl script has the csim/csynth/cosim/export switches.
 
 Usage: check_hls_vendor_scripts.py --list LIST --scripts-dir DIR --repo ROOT
@@ -70,6 +73,70 @@ def defines_extern_c(path, top):
         if rest.startswith("{"):
             return True
     return False
+
+
+def top_parameters(text, top):
+    m = re.search(r'extern\s+"C"\s+[\w:\s\*&]*?\b' + re.escape(top) + r"\s*\(", text)
+    depth, k = 0, m.end() - 1
+    start = k + 1
+    while k < len(text):
+        if text[k] == "(":
+            depth += 1
+        elif text[k] == ")":
+            depth -= 1
+            if depth == 0:
+                break
+        k += 1
+    params, depth, cur = [], 0, ""
+    for ch in text[start:k]:
+        if ch in "[(<":
+            depth += 1
+        elif ch in "])>":
+            depth -= 1
+        if ch == "," and depth == 0:
+            params.append(cur)
+            cur = ""
+        else:
+            cur += ch
+    params.append(cur)
+    names = []
+    for prm in params:
+        prm = re.sub(r"\[.*$", "", prm.strip(), flags=re.S)
+        ids = re.findall(r"[A-Za-z_]\w*", prm)
+        if ids:
+            names.append(ids[-1])
+    return names
+
+
+def check_interface(name, path, problems):
+    """The top is a thin wrapper: only INTERFACE pragmas; every argument and the return value get one;
+    every m_axi port names a bundle and a depth, and all ports of one bundle share their depth (Vitis HLS
+    falls back to default options when ports of a bundle disagree: UG1448, HLS 200-466)."""
+    text = open(path, encoding="utf-8", errors="replace").read()
+    ports, bundles = set(), {}
+    for m in re.finditer(r"^[ \t]*#[ \t]*pragma[ \t]+HLS[ \t]+(\w+)(.*)$", text, re.M | re.I):
+        kind, rest = m.group(1).lower(), m.group(2)
+        if kind != "interface":
+            problems.append("%s: %s: '#pragma HLS %s' in the top: a top carries interface pragmas only "
+                            "(put the rest in the kernel template)" % (name, path, m.group(1)))
+            continue
+        opts = dict(re.findall(r"(\w+)\s*=\s*(\S+)", rest))
+        port = opts.get("port")
+        if port:
+            ports.add(port)
+        mode = opts.get("mode", rest.split()[0] if rest.split() else "").lower()
+        if mode == "m_axi":
+            if "bundle" not in opts or "depth" not in opts:
+                problems.append("%s: m_axi port %s needs bundle= and depth=" % (name, port))
+                continue
+            bundles.setdefault(opts["bundle"], set()).add(opts["depth"])
+    for b, depths in sorted(bundles.items()):
+        if len(depths) > 1:
+            problems.append("%s: m_axi bundle %s mixes depths %s: give its ports one depth (the largest)" %
+                            (name, b, ", ".join(sorted(depths))))
+    for prm in top_parameters(text, name) + ["return"]:
+        if prm not in ports:
+            problems.append("%s: argument '%s' of the top has no INTERFACE pragma" % (name, prm))
 
 
 def check_flags(flags, where, problems):
@@ -156,10 +223,13 @@ def check_top(top, scripts_dir, repo, problems):
     if not settings.get("golden"):
         problems.append("%s: the scripts pass no golden-data directory to the testbench" % name)
 
-    # --- the top exists, with the listed sizes
-    if not any(defines_extern_c(f, name) for f in syn_files):
+    # --- the top exists, with the listed sizes, and is a thin interface-only wrapper
+    defining = [f for f in syn_files if defines_extern_c(f, name)]
+    if not defining:
         problems.append("%s: no synthesis source named by the scripts defines extern \"C\" %s(...)" % (name, name))
-    header = os.path.join(repo, "hls", "tops", name + ".hpp")
+    for f in defining:
+        check_interface(name, f, problems)
+    header = os.path.splitext(defining[0])[0] + ".hpp" if defining else os.path.join(repo, "hls", "tops", name + ".hpp")
     htext = open(header, encoding="utf-8").read() if os.path.isfile(header) else None
     if htext is None:
         problems.append("%s: header %s does not exist" % (name, header))

@@ -1,15 +1,14 @@
-// Vitis HLS top: RFM LM core, architecture `stream`, double, at most 1024 matches (set_top
-// rfm_lm_stream_double_m1024). Interface pragmas only; everything else is the kernel template.
+// Vitis HLS top rfm_lm_stream_double_m1024: RFM LM core, architecture `stream`, double, at most 1024 matches.
+// Interface pragmas only; everything else is the kernel template. The matches stream in over one AXI
+// master; F_init, F_out, the counters and the costs are a few words each and sit in the AXI4-Lite
+// register map with the scalars (arrays are allowed on s_axilite).
 #include "hls/tops/rfm_lm_stream_double_m1024.hpp"
 
 #include "hls/rfm/rfm_kernel.hpp"
 
 namespace cfg = lmhls::tops::rfm_lm_stream_double_m1024_config;
-// m_axi depths as plain constexpr names: the form UG1399 documents for pragma arguments.
+// The m_axi depth as a plain constexpr name: the form UG1399 documents for pragma arguments.
 using cfg::kMatchWords;
-using lmhls::tops::kRfmCostWords;
-using lmhls::tops::kRfmCounterWords;
-using lmhls::tops::kRfmFWords;
 
 extern "C" int rfm_lm_stream_double_m1024(const double matches[cfg::kMaxMatches][4],
                                           const double f_init[lmhls::tops::kRfmFWords],
@@ -18,11 +17,7 @@ extern "C" int rfm_lm_stream_double_m1024(const double matches[cfg::kMaxMatches]
                                           double costs[lmhls::tops::kRfmCostWords], int n, int residual,
                                           double weight1, double weight2, int solver, int loss, double loss_scale,
                                           double tau, double epsilon, int max_iterations, double fd_relative_step) {
-#pragma HLS INTERFACE mode=m_axi port=matches bundle=gmem_in offset=slave depth=kMatchWords
-#pragma HLS INTERFACE mode=m_axi port=f_init bundle=gmem_in offset=slave depth=kRfmFWords
-#pragma HLS INTERFACE mode=m_axi port=f_out bundle=gmem_out offset=slave depth=kRfmFWords
-#pragma HLS INTERFACE mode=m_axi port=counters bundle=gmem_out offset=slave depth=kRfmCounterWords
-#pragma HLS INTERFACE mode=m_axi port=costs bundle=gmem_out offset=slave depth=kRfmCostWords
+#pragma HLS INTERFACE mode=m_axi port=matches bundle=gmem offset=slave depth=kMatchWords
 #pragma HLS INTERFACE mode=s_axilite port=matches bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=f_init bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=f_out bundle=control

@@ -8,12 +8,19 @@ constexpr int kMaxCameras = 64;
 constexpr int kMaxObs = 16384;     // observations (Y_ij and W_ij blocks)
 constexpr int kMaxPairs = 2080;    // camera pairs j <= k: 64 * 65 / 2, every pair may share a point
 constexpr int kMaxTerms = 131072;  // sum over pairs of their common points
-// m_axi depths, in elements of each argument.
+// Words each argument holds at the maxima.
 constexpr int kPairCamWords = 2 * kMaxPairs;
 constexpr int kPairPtrWords = kMaxPairs + 1;
 constexpr int kUstarWords = kMaxCameras * 81;
 constexpr int kBlockWords = kMaxObs * 27;
 constexpr int kSWords = kMaxPairs * 81;
+// m_axi depth per bundle, in elements: Vitis HLS expects every port of one bundle to carry the same
+// interface options, depth included (UG1448, message HLS 200-466), so each bundle declares the largest
+// of its ports and callers (the testbench, a co-simulation) provide arrays at least that long.
+constexpr int max_of(int a, int b) { return a < b ? b : a; }
+constexpr int kIdxDepth = max_of(max_of(kPairCamWords, kPairPtrWords), kMaxTerms);  // gmem_idx
+constexpr int kBlkDepth = max_of(kUstarWords, kBlockWords);                         // gmem_blk
+constexpr int kOutDepth = kSWords;                                                  // gmem_out
 }  // namespace lmhls::tops::sba_stile_float_c64_config
 
 // Returns the SbaStatus as int (0 ok, 1 a runtime size exceeds a maximum above).

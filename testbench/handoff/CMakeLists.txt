@@ -160,9 +160,13 @@ set(broken_scripts_dir ${CMAKE_BINARY_DIR}/handoff/vitis_broken)
 set(broken_list ${broken_dir}/scripts/shipped_tops_broken.txt)
 lmhls_read_shipped_tops(${broken_list} LMHLS_BROKEN_TOP)
 foreach(top IN LISTS LMHLS_BROKEN_TOP_NAMES)
+  set(src ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp)
+  if(EXISTS ${broken_dir}/scripts/${top}.cpp)
+    set(src ${broken_dir}/scripts/${top}.cpp)  # a fixture top that exists but is not thin
+  endif()
   lmhls_generate_vendor_scripts(${top} ${LMHLS_BROKEN_TOP_${top}_KERNEL} ${LMHLS_BROKEN_TOP_${top}_ARCH}
                                 ${LMHLS_BROKEN_TOP_${top}_SCALAR} ${LMHLS_BROKEN_TOP_${top}_SIZES}
-                                ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp ${handoff_dir}/tb_${top}.cpp
+                                ${src} ${handoff_dir}/tb_${top}.cpp
                                 ${PROJECT_SOURCE_DIR}/data/golden/${top} ${broken_scripts_dir}/${top})
 endforeach()
 lmhls_add_reject_test(handoff_reject_scripts_missing_file "rfm_lm_ghost_float_m64: run_hls.tcl adds .*does not exist"
@@ -171,6 +175,13 @@ lmhls_add_reject_test(handoff_reject_scripts_missing_file "rfm_lm_ghost_float_m6
 lmhls_add_reject_test(handoff_reject_scripts_missing_top "rfm_lm_ghost_float_m64: no synthesis source .* defines"
   ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
   --repo ${PROJECT_SOURCE_DIR})
+foreach(case "mixes depths 32, 9" "'#pragma HLS PIPELINE' in the top" "argument 'scale' of the top has no INTERFACE")
+  string(REGEX REPLACE "[^a-z]+" "_" id "${case}")
+  string(REGEX REPLACE "^_+|_+$" "" id "${id}")
+  lmhls_add_reject_test(handoff_reject_scripts_thin_${id} "rfm_lm_fat_float_m8: .*${case}"
+    ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
+    --repo ${PROJECT_SOURCE_DIR})
+endforeach()
 lmhls_add_reject_test(handoff_reject_scripts_size "does not define 'constexpr int kMaxMatches = 512;'"
   ${py} ${scripts}/check_hls_vendor_scripts.py --list ${broken_list} --scripts-dir ${broken_scripts_dir}
   --repo ${PROJECT_SOURCE_DIR})

@@ -29,7 +29,9 @@ namespace lmhls::handoff {
 template <class T>
 using SbaTopFn = int (*)(int, int, const int*, const int*, const int*, const int*, const T*, const T*, const T*, T*);
 
-template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms>
+// IdxDepth / BlkDepth: the m_axi depths of the index and block bundles (>= each of their ports' sizes);
+// every argument array here is at least as long as its bundle's depth, as a co-simulation requires.
+template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int IdxDepth, int BlkDepth>
 int run_sba_handoff(int argc, char** argv, const char* top, SbaTopFn<T> fn) {
   Verdict verdict(top);
   const std::string dir = golden_dir(argc, argv, top);
@@ -65,9 +67,11 @@ int run_sba_handoff(int argc, char** argv, const char* top, SbaTopFn<T> fn) {
     }
   }
 
-  // Arguments sized as the m_axi depths say; static so that nothing touches the heap around the call.
-  static int pc[2 * MaxPairs], pp[MaxPairs + 1], ty[MaxTerms], tw[MaxTerms];
-  static T u[MaxCameras * 81], y[MaxObs * 27], w[MaxObs * 27], s[MaxPairs * 81];
+  // Arguments sized as the m_axi bundle depths say; static so that nothing touches the heap around the call.
+  static_assert(IdxDepth >= 2 * MaxPairs && IdxDepth >= MaxPairs + 1 && IdxDepth >= MaxTerms, "index bundle depth");
+  static_assert(BlkDepth >= MaxCameras * 81 && BlkDepth >= MaxObs * 27, "block bundle depth");
+  static int pc[IdxDepth], pp[IdxDepth], ty[IdxDepth], tw[IdxDepth];
+  static T u[BlkDepth], y[BlkDepth], w[BlkDepth], s[MaxPairs * 81];
   for (int k = 0; k < 2 * num_pairs; ++k) pc[k] = static_cast<int>((*pair_cam)[k]);
   for (int k = 0; k <= num_pairs; ++k) pp[k] = static_cast<int>((*pair_ptr)[k]);
   for (long t = 0; t < terms; ++t) {

@@ -6,6 +6,7 @@
 namespace cfg = lmhls::tops::sba_stile_double_c64_config;
 
 int main(int argc, char** argv) {
-  return lmhls::handoff::run_sba_handoff<double, cfg::kMaxCameras, cfg::kMaxObs, cfg::kMaxPairs, cfg::kMaxTerms>(
+  return lmhls::handoff::run_sba_handoff<double, cfg::kMaxCameras, cfg::kMaxObs, cfg::kMaxPairs, cfg::kMaxTerms,
+                                         cfg::kIdxDepth, cfg::kBlkDepth>(
       argc, argv, "sba_stile_double_c64", &sba_stile_double_c64);
 }
