@@ -11,7 +11,7 @@
 // adder tree) and adds it to one of L = FpuStructure<Fpu>::kAccumulatorLanes interleaved partial sums
 // (term t of a tile goes to lane t mod L), so an adder of latency L accepts a new term every clock. When
 // a tile's terms are done its L lanes are folded by a ceil(log2 L)-level adder tree and subtracted from
-// U*_j (diagonal tiles) or from 0. Useful work: 81 * 3 = 243 MACs per term (see sba_cycle_model.hpp for
+// U*_j (diagonal tiles) or from 0, FoldWidth cells per clock. Useful work: 81 * 3 = 243 MACs per term (see sba_cycle_model.hpp for
 // cycles and utilisation).
 //
 // The function works on plain flat arrays (no heap, no STL), so a thin extern "C" top with m_axi ports can
@@ -24,12 +24,18 @@
 
 namespace lmhls::sba {
 
+// Cells folded per clock at the end of a tile (default of the FoldWidth parameter): 9 lane-reduction trees
+// and 9 output words per clock, so a tile's fold takes 9 cycles instead of 81. The S output port must then
+// carry 9 words per clock (or the tiles are buffered on chip before they are written out).
+constexpr int kSTileFoldWidth = 9;
+
 // @tparam T           float or double
 // @tparam MaxCameras  capacity of Ustar (MaxCameras * 81 words)
 // @tparam MaxObs      capacity of Y and W (MaxObs * 27 words each, CCS observation order)
 // @tparam MaxPairs    capacity of the pair list and of S (MaxPairs * 81 words)
 // @tparam MaxTerms    capacity of term_y / term_w (sum over pairs of their common points)
 // @tparam Fpu         FPU table; its adder latency sets the number of accumulator lanes
+// @tparam FoldWidth   cells folded per clock when a tile ends (divides 81: 1, 3, 9, 27 or 81)
 // @param m            number of cameras (<= MaxCameras)
 // @param num_pairs    number of listed pairs (<= MaxPairs), ordered as the host wants S tiles stored
 // @param pair_cam     pair p is (pair_cam[2p], pair_cam[2p+1]) = (j, k), j <= k
@@ -41,12 +47,14 @@ namespace lmhls::sba {
 // @param S            output: tile p (row-major 9x9) at S + 81 p
 // Indices inside pair_cam / term_* are trusted (the host validates the layout once when building it).
 // Returns kTooLarge (and writes nothing) if a runtime size exceeds its maximum.
-template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, class Fpu = Kintex7Fpu200<T>,
+          int FoldWidth = kSTileFoldWidth>
 SbaStatus s_tile_engine(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int pair_ptr[MaxPairs + 1],
                         const int term_y[MaxTerms], const int term_w[MaxTerms], const T Ustar[MaxCameras * kUBlock],
                         const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock], T S[MaxPairs * kUBlock]) {
   if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs || pair_ptr[num_pairs] > MaxTerms)
     return SbaStatus::kTooLarge;
+  static_assert(FoldWidth >= 1 && kUBlock % FoldWidth == 0, "FoldWidth must divide the 81 cells of a tile");
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
   T acc[L][kUBlock];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
@@ -88,16 +96,21 @@ STilePairs:
     const T* u = Ustar + kUBlock * j;
     T* s = S + kUBlock * p;
   STileFold:
-    for (int e = 0; e < kUBlock; ++e) {
+    for (int e0 = 0; e0 < kUBlock; e0 += FoldWidth) {
 #pragma HLS PIPELINE II=1
-      T v[L];
-    STileFoldLanes:
-      for (int l = 0; l < L; ++l) {
+    STileFoldCells:
+      for (int f = 0; f < FoldWidth; ++f) {
 #pragma HLS UNROLL
-        v[l] = acc[l][e];
+        const int e = e0 + f;
+        T v[L];
+      STileFoldLanes:
+        for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+          v[l] = acc[l][e];
+        }
+        const T sum = tree_reduce<T, L>(v);
+        s[e] = (diagonal ? u[e] : T(0)) - sum;
       }
-      const T sum = tree_reduce<T, L>(v);
-      s[e] = (diagonal ? u[e] : T(0)) - sum;
     }
   }
   return SbaStatus::kOk;

@@ -6,8 +6,8 @@
 //   pipelined_loop_cycles(depth, 1, trip) with depth the longest operator chain of the datapath.
 // - Tile sums (U_j, V_i, eps_a, eps_b, e_j, delta_b, S_jk) run one term per clock into L lanes, then drain
 //   the adder and fold the lanes: ii * (terms - 1) + datapath depth + La + reduction_depth(L).
-// - The S-tile engine folds its 81 cells through one adder tree at one cell per clock (STileFold), so each
-//   tile costs terms + 81 + fold depth cycles; tiles without a common point are never visited.
+// - The S-tile engine folds its 81 cells kSTileFoldWidth per clock (STileFold), so each tile costs
+//   terms + 81 / FoldWidth + fold depth cycles; tiles without a common point are never visited.
 // - Sine and cosine (camera prologue of the projection) are counted as one divide latency each (a
 //   CORDIC of the same depth); the finite-difference Jacobian mode is not modeled (analytic only).
 // - The reduced camera solve (S delta_a = e) runs on the host, as MAGMA does for the seed: not modeled.
@@ -17,6 +17,7 @@
 
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls::sba {
@@ -93,7 +94,7 @@ constexpr long tile_sum_cycles(long terms, long term_depth) {
 }
 
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
-template <class Fpu>
+template <class Fpu, int FoldWidth = kSTileFoldWidth>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
                                     const int* pair_ptr) {
   using Dp = SbaDepths<Fpu>;
@@ -126,7 +127,7 @@ ModelPairs:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
     const long t = pair_ptr[p + 1] - pair_ptr[p];
     terms += t;
-    s += tile_sum_cycles<Fpu>(t, Dp::kSTerm) + pipelined_loop_cycles(Dp::kFold + Dp::La, 1, kUBlock);
+    s += tile_sum_cycles<Fpu>(t, Dp::kSTerm) + pipelined_loop_cycles(Dp::kFold + Dp::La, 1, kUBlock / FoldWidth);
   }
   rep.steps.cycles[kStepProjection] = proj;
   rep.steps.cycles[kStepJacobian] = jac;
@@ -143,10 +144,10 @@ ModelPairs:
   rep.mac_units = kUBlock * kPnp;
   rep.useful_macs = terms * kUBlock * kPnp;
   rep.mac_utilisation = s > 0 ? static_cast<double>(rep.useful_macs) / (static_cast<double>(rep.mac_units) * s) : 0.0;
-  // 243 multipliers, 81 cells x (2 adders of the 3-term tree + 1 accumulator adder); the fold tree's
-  // L - 1 adders and the U* subtractor are shared by all cells.
+  // 243 multipliers, 81 cells x (2 adders of the 3-term tree + 1 accumulator adder), and FoldWidth fold
+  // trees of L - 1 adders plus a U* subtractor each.
   rep.engine_dsp = rep.mac_units * Fpu::kMulDsp + kUBlock * 3 * Fpu::kAddDsp +
-                   FpuStructure<Fpu>::kAccumulatorLanes * Fpu::kAddDsp;
+                   FoldWidth * FpuStructure<Fpu>::kAccumulatorLanes * Fpu::kAddDsp;
   return rep;
 }
 

@@ -54,7 +54,8 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
                      {"terms", r.terms},
                      {"cycles", r.s_engine_cycles},
                      {"useful_macs", r.s_useful_macs},
-                     {"mac_utilisation", r.mac_utilisation}}},
+                     {"mac_utilisation", r.mac_utilisation},
+                     {"dsp_estimate", r.s_engine_dsp}}},
                    {"note", "S solve (dense/sparse Cholesky) runs on the host and is not modeled"}};
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;

@@ -279,6 +279,7 @@ class Adjuster {
     res.mac_utilisation = rep.mac_utilisation;
     res.s_engine_cycles = rep.engine_cycles;
     res.s_useful_macs = rep.useful_macs;
+    res.s_engine_dsp = rep.engine_dsp;
   }
 
   BaResult& finish(BaResult& res, Clock::time_point t0) {

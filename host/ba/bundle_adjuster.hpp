@@ -63,6 +63,7 @@ struct BaResult {
   std::vector<StepModel> hw_model;  // per iteration at the FPU clock
   double clock_mhz = 0, mac_utilisation = 0;
   long s_engine_cycles = 0, s_useful_macs = 0;
+  int s_engine_dsp = 0;  // DSP48 estimate of the engine's MAC array at the modeled precision
   int pairs = 0, terms = 0;
   BalProblem refined;  // the problem at the final parameters
 };

@@ -342,6 +342,18 @@ TYPED_TEST(SbaKernels, STileEngineAllocatesNothingAndChecksSizes) {
   }
   EXPECT_EQ(st, SbaStatus::kOk);
   EXPECT_EQ(S2, r.S);  // deterministic
+  // The fold width changes the schedule, not the arithmetic (same lane trees per cell): identical tiles.
+  std::vector<T> S4(r.S.size()), S5(r.S.size());
+  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, Kintex7Fpu200<T>, 1>(
+                v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
+                r.Us.data(), r.Y.data(), r.W.data(), S4.data())),
+            SbaStatus::kOk);
+  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, Kintex7Fpu200<T>, 81>(
+                v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
+                r.Us.data(), r.Y.data(), r.W.data(), S5.data())),
+            SbaStatus::kOk);
+  EXPECT_EQ(S4, r.S);
+  EXPECT_EQ(S5, r.S);
   // One pair fewer than needed in the maxima: rejected, nothing written.
   std::vector<T> S3(r.S.size(), T(-1));
   constexpr int kTooFewPairs = 5;
