@@ -2,7 +2,7 @@
 //   eps_a_j = sum_i A_ij^T eps_ij (9 per camera)   and   eps_b_i = sum_j B_ij^T eps_ij (3 per point).
 // With eps = x - x^ and J = dx^/dP this is minus the gradient of the cost 1/2 |eps|^2, so the LM step
 // delta solves (J^T J + damping) delta = J^T eps and the parameters move to P + delta.
-// Sums use L interleaved partial sums per output as in normal_blocks.hpp.
+// Sums are scheduled as in normal_blocks.hpp: L partial sums per camera, L points per group for eps_b.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
@@ -61,15 +61,54 @@ EpsACameras:
   return SbaStatus::kOk;
 }
 
+// eps_b with the point-group schedule of compute_v (normal_blocks.hpp): lane l holds point g + l.
 template <class T, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
 SbaStatus compute_eps_b(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
                         const T B[MaxObs * kBBlock], const T error[MaxObs * kMnp], T eps_b[MaxPoints * kPnp]) {
   if (n < 0 || n > MaxPoints || point_ptr[n] > MaxObs) return SbaStatus::kTooLarge;
-EpsBPoints:
-  for (int i = 0; i < n; ++i) {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+EpsBPointGroups:
+  for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
-    accumulate_gradient<T, kPnp, FpuStructure<Fpu>::kAccumulatorLanes>(
-        B, error, point_obs, point_ptr[i], point_ptr[i + 1] - point_ptr[i], eps_b + kPnp * i);
+    T acc[L][kPnp];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+    int len[L];
+    int kmax = 0;
+  EpsBGroupSetup:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+      len[l] = (g + l < n) ? point_ptr[g + l + 1] - point_ptr[g + l] : 0;
+      kmax = len[l] > kmax ? len[l] : kmax;
+    EpsBGroupClear:
+      for (int r = 0; r < kPnp; ++r) acc[l][r] = T(0);
+    }
+  EpsBGroupTerms:
+    for (int k = 0; k < kmax; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+    EpsBGroupLanes:
+      for (int l = 0; l < L; ++l) {
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=L true
+        if (k < len[l]) {
+          const int o = point_obs[point_ptr[g + l] + k];
+          const T* M = B + kBBlock * o;
+          const T e0 = error[2 * o], e1 = error[2 * o + 1];
+        EpsBRows:
+          for (int r = 0; r < kPnp; ++r) {
+#pragma HLS UNROLL
+            acc[l][r] += M[r] * e0 + M[kPnp + r] * e1;
+          }
+        }
+      }
+    }
+  EpsBGroupWrite:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS PIPELINE II=1
+      if (g + l < n) {
+      EpsBWriteRows:
+        for (int r = 0; r < kPnp; ++r) eps_b[kPnp * (g + l) + r] = acc[l][r];
+      }
+    }
   }
   return SbaStatus::kOk;
 }

@@ -4,8 +4,10 @@
 // Conventions (La, Lm, Ld, Ls = add, multiply, divide, square-root latencies of Fpu; L = accumulator lanes):
 // - Streaming steps run one observation (or point, or block) per clock through a fully unrolled datapath:
 //   pipelined_loop_cycles(depth, 1, trip) with depth the longest operator chain of the datapath.
-// - Tile sums (U_j, V_i, eps_a, eps_b, e_j, delta_b, S_jk) run one term per clock into L lanes, then drain
-//   the adder and fold the lanes: ii * (terms - 1) + datapath depth + La + reduction_depth(L).
+// - Camera and tile sums (U_j, eps_a, e_j, S_jk) run one term per clock into L lanes, then drain the adder
+//   and fold the lanes: ii * (terms - 1) + datapath depth + La + reduction_depth(L).
+// - Point sums (V_i, eps_b, delta_b) run L points round-robin, one lane per point (normal_blocks.hpp):
+//   L * (longest list of the group) clocks per group of L points, plus the write-out.
 // - The S-tile engine folds its 81 cells kSTileFoldWidth per clock (STileFold), so each tile costs
 //   terms + 81 / FoldWidth + fold depth cycles; tiles without a common point are never visited.
 // - Sine and cosine (camera prologue of the projection) are counted as one divide latency each (a
@@ -93,6 +95,15 @@ constexpr long tile_sum_cycles(long terms, long term_depth) {
                           SbaDepths<Fpu>::kFold;
 }
 
+// One group of L points in the round-robin schedule of compute_v / compute_eps_b / back_substitution:
+// L * kmax pipelined trips (a lane per point), then L results through a write stage of depth out_depth.
+template <class Fpu>
+constexpr long point_group_cycles(long kmax, long term_depth, long out_depth) {
+  return pipelined_loop_cycles(term_depth + Fpu::kAddLatency, 1,
+                               FpuStructure<Fpu>::kAccumulatorLanes * kmax) +
+         pipelined_loop_cycles(out_depth, 1, FpuStructure<Fpu>::kAccumulatorLanes);
+}
+
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
 template <class Fpu, int FoldWidth = kSTileFoldWidth>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
@@ -113,13 +124,19 @@ ModelCameras:
     rhs += tile_sum_cycles<Fpu>(nj, Dp::kRhsTerm) + Dp::La;
   }
   long v = 0, eb = 0, bs = 0;
-ModelPoints:
-  for (int i = 0; i < n; ++i) {
+ModelPointGroups:
+  for (int g = 0; g < n; g += Dp::L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
-    const long ni = point_ptr[i + 1] - point_ptr[i];
-    v += tile_sum_cycles<Fpu>(ni, Dp::kGramTerm);
-    eb += tile_sum_cycles<Fpu>(ni, Dp::kGramTerm);
-    bs += tile_sum_cycles<Fpu>(ni, Dp::kBackSubTerm) + Dp::kBackSubSolve;
+    long kmax = 0;
+  ModelGroupLength:
+    for (int l = 0; l < Dp::L && g + l < n; ++l) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+      const long len = point_ptr[g + l + 1] - point_ptr[g + l];
+      kmax = len > kmax ? len : kmax;
+    }
+    v += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
+    eb += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
+    bs += point_group_cycles<Fpu>(kmax, Dp::kBackSubTerm, Dp::kBackSubSolve);
   }
   long s = 0, terms = 0;
 ModelPairs:
