@@ -101,6 +101,8 @@ set(broken_tu ${CMAKE_BINARY_DIR}/handoff/broken_tu)
 # (1) strict translation unit and include/construct rules
 lmhls_add_reject_test(handoff_reject_header_include "#include <vector> is not allowed"
   ${py} ${scripts}/check_hls_headers.py --root ${broken_dir}/headers ${broken_dir}/headers/hls/broken/uses_vector.hpp)
+lmhls_add_reject_test(handoff_reject_header_host_include "kernels include only hls/ headers"
+  ${py} ${scripts}/check_hls_headers.py --root ${broken_dir}/headers ${broken_dir}/headers/hls/broken/includes_host.hpp)
 lmhls_add_reject_test(handoff_reject_header_virtual "'virtual': virtual functions"
   ${py} ${scripts}/check_hls_headers.py --root ${broken_dir}/headers ${broken_dir}/headers/hls/broken/uses_virtual.hpp)
 lmhls_add_reject_test(handoff_reject_header_new "'new' allocates"
@@ -208,3 +210,17 @@ if(LMHLS_HANDOFF_SANITIZE)
   lmhls_add_reject_test(handoff_reject_sanitize_oob "AddressSanitizer: global-buffer-overflow"
     $<TARGET_FILE:handoff_broken_oob_tb>)
 endif()
+
+# ---------------------------------------------------------------------------------------------------
+# ... and accept valid code that is easy to get wrong (testbench/handoff/accepted/README.md).
+set(accepted_dir ${CMAKE_CURRENT_SOURCE_DIR}/accepted)
+lmhls_add_header_tu_tests(handoff_accept_header ${accepted_dir} ${accepted_dir}/hls)
+add_test(NAME handoff_accept_includes
+         COMMAND ${py} ${scripts}/check_hls_headers.py --root ${accepted_dir} ${accepted_dir}/hls)
+add_test(NAME handoff_accept_loops COMMAND ${py} ${scripts}/check_hls_loops.py ${accepted_dir}/hls)
+add_test(NAME handoff_accept_pragmas COMMAND ${py} ${scripts}/check_hls_pragmas.py ${accepted_dir}/hls)
+add_test(NAME handoff_accept_instantiate
+         COMMAND ${CMAKE_CXX_COMPILER} ${LMHLS_HLS_STRICT_FLAGS} -fsyntax-only -I${accepted_dir}
+                 ${accepted_dir}/instantiate.cpp)
+set_tests_properties(handoff_accept_includes handoff_accept_loops handoff_accept_pragmas handoff_accept_instantiate
+                     PROPERTIES LABELS "handoff" TIMEOUT 120)
