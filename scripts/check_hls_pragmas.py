@@ -103,6 +103,10 @@ REMOVED = {
     "memory": "not a Vitis HLS pragma (SmartHLS syntax?)",
 }
 
+# Pragma namespaces other than HLS that may appear in hls/ sources (GCC/clang diagnostics, include guards).
+OTHER_NAMESPACES = {"once", "GCC", "clang", "STDC", "message", "pack", "push_macro", "pop_macro", "region",
+                    "endregion"}
+
 INT_VALUE = re.compile(r"^(?:-?\d+|[A-Za-z_]\w*(?:::[A-Za-z_]\w*)*|\(?[A-Za-z_0-9:+\-*/()]+\)?)$")
 NAME_VALUE = re.compile(r"^[A-Za-z_][\w.\->\[\]:]*$")
 
@@ -185,8 +189,15 @@ def main():
         text = blank_comments_and_strings(open(path, encoding="utf-8", errors="replace").read())
         for line, rest in logical_pragma_lines(text):
             m = re.match(r"\s*(\w+)(.*)$", rest)
-            if not m or m.group(1).lower() != "hls":
-                continue  # '#pragma once' and other compilers' pragmas are not ours to judge
+            if not m:
+                continue
+            if m.group(1).lower() != "hls":
+                # '#pragma once' and other compilers' pragmas are not ours to judge, but a misspelled
+                # 'HLS' (HSL, HLs is fine) would make the tool drop the pragma without a word.
+                if m.group(1) not in OTHER_NAMESPACES:
+                    hint = " (did you mean 'HLS'?)" if near(m.group(1).lower(), ["hls"]) else ""
+                    findings.append("%s:%d: unknown '#pragma %s'%s" % (path, line, m.group(1), hint))
+                continue
             for p in check_pragma(m.group(2)):
                 findings.append("%s:%d: %s" % (path, line, p))
         raw = open(path, encoding="utf-8", errors="replace").read()

@@ -150,6 +150,8 @@ lmhls_add_reject_test(handoff_reject_loop_nested_tripcount "loop ScaleRows has a
   ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/nested_tripcount_only.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_name "unknown pragma '#pragma HLS PIPELIEN'"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_pragma.hpp)
+lmhls_add_reject_test(handoff_reject_pragma_namespace "unknown '#pragma HSL' \\(did you mean 'HLS'\\?\\)"
+  ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_namespace.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_option "unknown option 'factr'"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/unknown_option.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_value "type=cycle is not one of"
