@@ -4,7 +4,9 @@
   1. every loop (for, while, do) carries a label ("RoleName:" right before the keyword), because labels
      are how Tcl directives, schedule viewers and synthesis reports refer to loops;
   2. every loop whose trip count is not a compile-time constant has "#pragma HLS LOOP_TRIPCOUNT" in its
-     own body (not in a nested loop), or the latency report of the vendor tool shows "?" for it.
+     own body (not in a nested loop), or the latency report of the vendor tool shows "?" for it;
+  3. loop-only pragmas (LOOP_TRIPCOUNT, UNROLL, LOOP_FLATTEN, LOOP_MERGE) sit inside a loop body: one
+     written above its 'for' applies to nothing.
 
 A loop bound is compile-time when every name in the condition (and in the initial value of the loop
 variable) is a literal, a template parameter, a constexpr/const name (from any file scanned or given with
@@ -36,6 +38,7 @@ KEYWORDS = {
     "template", "nullptr",
 }
 NOT_LOOP_LABELS = {"default", "public", "private", "protected"}
+LOOP_ONLY_PRAGMAS = {"loop_tripcount", "unroll", "loop_flatten", "loop_merge"}
 
 
 def blank_preprocessor(code):
@@ -272,6 +275,12 @@ def check_file(path, consts_global):
         if "loop_tripcount" not in own:
             findings.append("%s: loop %s has a %s but no '#pragma HLS LOOP_TRIPCOUNT min=.. max=..' in its body"
                             % (where, name, reason))
+    # Loop pragmas outside every loop body apply to nothing (the tool warns at best): typically written
+    # above the 'for' instead of as the first line of its body.
+    for off, kind in pragmas:
+        if kind in LOOP_ONLY_PRAGMAS and not any(lp["body"][0] <= off <= lp["body"][1] for lp in loops):
+            findings.append("%s:%d: '#pragma HLS %s' is not inside a loop body (put it on the first line "
+                            "of the loop's body)" % (path, line_of(text, off), kind.upper()))
     return findings
 
 

@@ -148,8 +148,12 @@ lmhls_add_reject_test(handoff_reject_loop_tripcount "loop DotTerms has a runtime
   ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/missing_tripcount.hpp)
 lmhls_add_reject_test(handoff_reject_loop_nested_tripcount "loop ScaleRows has a runtime bound \\(rows\\)"
   ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/nested_tripcount_only.hpp)
+lmhls_add_reject_test(handoff_reject_loop_stray_pragma "'#pragma HLS LOOP_TRIPCOUNT' is not inside a loop body"
+  ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/tripcount_above_loop.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_name "unknown pragma '#pragma HLS PIPELIEN'"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_pragma.hpp)
+lmhls_add_reject_test(handoff_reject_loop_stray_pragma "'#pragma HLS LOOP_TRIPCOUNT' is not inside a loop body"
+  ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/tripcount_above_loop.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_namespace "unknown '#pragma HSL' \\(did you mean 'HLS'\\?\\)"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_namespace.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_option "unknown option 'factr'"
