@@ -15,6 +15,7 @@ struct Case {
   const char* name;
   double baseline, yaw, pitch, roll;
   Eigen::Vector3d direction;
+  const char* extra_args = "";
 };
 
 class RefineRenderedPair : public ::testing::TestWithParam<Case> {};
@@ -33,7 +34,7 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
   const image::RenderedPair pair = write_pair(c, dir / "l.png", dir / "r.png");
   const CliRun run = run_lmhls("refine " + (dir / "l.png") + " " + (dir / "r.png") + " --json --out " +
                                    (dir / "F.txt") + " --matches-out " + (dir / "inliers.txt") + " --draw " +
-                                   (dir / "pic.png"),
+                                   (dir / "pic.png") + " " + k.extra_args,
                                dir);
   ASSERT_EQ(run.code, 0) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
@@ -75,8 +76,8 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
   const std::vector<Match> written = read_matches_file(dir / "inliers.txt");
   EXPECT_EQ(static_cast<int>(written.size()), j.at("inliers").get<int>());
   const cv::Mat pic = cv::imread(dir / "pic.png");
-  EXPECT_EQ(pic.cols, 2 * c.width);
-  EXPECT_EQ(pic.rows, c.height);
+  EXPECT_GT(pic.cols, 0);
+  EXPECT_EQ(pic.cols * c.height, 2 * c.width * pic.rows);  // two views side by side (possibly downscaled)
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -84,7 +85,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"default", 0.5, -4, 1, 2, {1, -0.1, 0.15}},
                       Case{"short_baseline", 0.2, -1, 0, 0, {1, 0, 0}},
                       Case{"forward_motion", 0.6, 3, -2, 5, {0.3, 0.1, 1}},
-                      Case{"wide_rotated", 0.9, -10, 3, -8, {1, 0.2, 0.3}}),
+                      Case{"wide_rotated", 0.9, -10, 3, -8, {1, 0.2, 0.3}},
+                      // Downscaled to 240 px (0.6x): keypoints must be mapped back to the file's pixels.
+                      Case{"downscaled", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--max-size 240"},
+                      // The other kernel architecture and precision, refined on all matches under Cauchy.
+                      Case{"seed_float_all", 0.5, -4, 1, 2, {1, -0.1, 0.15},
+                           "--arch seed --precision float --refine-on all --init-method accurate"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
