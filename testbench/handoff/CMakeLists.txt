@@ -152,8 +152,6 @@ lmhls_add_reject_test(handoff_reject_loop_stray_pragma "'#pragma HLS LOOP_TRIPCO
   ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/tripcount_above_loop.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_name "unknown pragma '#pragma HLS PIPELIEN'"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_pragma.hpp)
-lmhls_add_reject_test(handoff_reject_loop_stray_pragma "'#pragma HLS LOOP_TRIPCOUNT' is not inside a loop body"
-  ${py} ${scripts}/check_hls_loops.py ${broken_dir}/loops/tripcount_above_loop.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_namespace "unknown '#pragma HSL' \\(did you mean 'HLS'\\?\\)"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/misspelled_namespace.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_option "unknown option 'factr'"
