@@ -47,7 +47,7 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
                    ${top_src} -- ${LMHLS_HLS_STRICT_FLAGS} -I${PROJECT_SOURCE_DIR})
   if(LMHLS_HANDOFF_SANITIZE)
     # The same testbench under AddressSanitizer + UBSan: reads/writes past an m_axi array (the testbench
-    # arrays are exactly the declared depths), signed overflow, bad shifts, out-of-bounds indices.
+    # arrays are exactly the declared bundle depths), signed overflow, bad shifts, out-of-bounds indices.
     # The allocation counter replaces malloc and cannot be combined with ASan; the plain build counts.
     add_executable(handoff_tb_sanitize_${top} ${tb_src} ${top_src})
     target_include_directories(handoff_tb_sanitize_${top} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -67,7 +67,7 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
                        PROPERTIES LABELS "handoff" TIMEOUT 300)
 endforeach()
 
-# Golden-data generator (run by scripts/make_handoff_golden.sh; not part of the tests).
+# Golden-data generator (scripts/make_handoff_golden.sh writes data/golden/ with it).
 add_executable(lmhls_handoff_golden golden/make_golden.cpp)
 target_link_libraries(lmhls_handoff_golden PRIVATE Eigen3::Eigen)
 target_compile_options(lmhls_handoff_golden PRIVATE -Wall -Wextra)
