@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # RFM benchmarks: (1) the modeled hardware table (latency, DSP) of both architectures beside the seed's
-# Table 8, (2) C-simulation CPU time per refinement with Google Benchmark (median of repetitions), and
-# (3) the per-stage plot (docs/rfm_stages.png) when matplotlib is available.
+# Table 8, (2) C-simulation CPU time per refinement with Google Benchmark (median of repetitions),
+# (3) the same refinements solved by Ceres in the same run (when Ceres is installed), and (4) the per-stage plot (docs/rfm_stages.png) when matplotlib is available.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LMHLS_BUILD_DIR:-$root/build}"
@@ -12,6 +12,13 @@ echo
 echo "== C-simulation CPU time per refinement (median of 5 repetitions)"
 "$build/benchmarks/rfm/bench_rfm_csim" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_min_time=0.2 2>/dev/null | grep -E "median|Benchmark|---"
+if [ -x "$build/benchmarks/rfm/rfm_vs_ceres" ]; then
+  echo
+  echo "== same refinement solved by Ceres (same data, same objective, same run)"
+  "$build/benchmarks/rfm/rfm_vs_ceres" --repetitions 21
+else
+  echo "Ceres not installed: no Ceres comparison" >&2
+fi
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   /usr/bin/python3 "$root/scripts/plot_rfm_stages.py" "$build/rfm_stages.csv" "$root/docs/rfm_stages.png"
 else

@@ -59,6 +59,43 @@ struct LaneAccumulator {
   }
 };
 
+// N running sums fed in the same clock, sharing one lane counter (lane = term index mod Lanes): the
+// layout of a fused datapath that updates many accumulators per input (e.g. every entry of J_i^T J_i).
+template <class T, int N, int Lanes>
+struct AccumulatorBank {
+  static_assert(Lanes >= 1, "an accumulator needs at least one lane");
+  T lane[N][Lanes];
+  int next;
+
+  void clear() {
+  BankClearSums:
+    for (int k = 0; k < N; ++k) {
+#pragma HLS UNROLL
+    BankClearLanes:
+      for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+        lane[k][l] = T(0);
+      }
+    }
+    next = 0;
+  }
+
+  void add(int k, const T& term) { lane[k][next] = lane[k][next] + term; }
+
+  // Called once per input, after every add() of that input.
+  void advance() { next = (next == Lanes - 1) ? 0 : next + 1; }
+
+  T sum(int k) const {
+    T copy[Lanes];
+  BankCopyLanes:
+    for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+      copy[l] = lane[k][l];
+    }
+    return tree_reduce<T, Lanes>(copy);
+  }
+};
+
 // sum_{i < n} a[i] * b[i], one product per clock into Lanes partial sums. n <= MaxN.
 template <class T, int MaxN, int Lanes>
 inline T inner_product(const T a[MaxN], const T b[MaxN], int n) {

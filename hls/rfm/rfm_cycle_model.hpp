@@ -161,16 +161,10 @@ inline StreamDatapath<Fpu> measure_stream_datapath(RfmResidual kind, RobustLoss 
   X V[3][3] = {{c, 0.0, s}, {s * s, c, -s * c}, {-c * s, s, c * c}};
   const X sv(0.5), w1(1.0), w2(1.0), scale(1.0);
   const X match[4] = {X(0.3), X(-0.7), X(0.4), X(-0.6)};
-  LaneAccumulator<X, L> acc_A[kStreamUpper];
-  LaneAccumulator<X, L> acc_g[kStreamParams];
-  LaneAccumulator<X, L> acc_cost;
-MeasureClearA:
-  for (int k = 0; k < kStreamUpper; ++k) acc_A[k].clear();
-MeasureClearG:
-  for (int k = 0; k < kStreamParams; ++k) acc_g[k].clear();
-  acc_cost.clear();
+  AccumulatorBank<X, kStreamSums, L> acc;
+  acc.clear();
   const OpCounts before = X::counts();
-  stream_accumulate_match<X, L>(U, V, sv, kind, w1, w2, match, loss, scale, acc_A, acc_g, acc_cost);
+  stream_accumulate_match<X, L>(U, V, sv, kind, w1, w2, match, loss, scale, acc);
   const OpCounts after = X::counts();
   StreamDatapath<Fpu> d;
   d.ops.add = after.add - before.add;
@@ -178,11 +172,10 @@ MeasureClearG:
   d.ops.div = after.div - before.div;
   d.ops.sqrt = after.sqrt - before.sqrt;
   d.ops.cmp = after.cmp - before.cmp;
-  long depth = acc_cost.lane[0].t;
-MeasureDepthA:
-  for (int k = 0; k < kStreamUpper; ++k) depth = acc_A[k].lane[0].t > depth ? acc_A[k].lane[0].t : depth;
-MeasureDepthG:
-  for (int k = 0; k < kStreamParams; ++k) depth = acc_g[k].lane[0].t > depth ? acc_g[k].lane[0].t : depth;
+  // The first term of every sum entered lane 0; its ready time is the depth of that sum's path.
+  long depth = 0;
+MeasureDepth:
+  for (int k = 0; k < kStreamSums; ++k) depth = acc.lane[k][0].t > depth ? acc.lane[k][0].t : depth;
   d.depth = depth;
   return d;
 }

@@ -32,6 +32,10 @@ namespace lmhls {
 
 constexpr int kStreamParams = 7;
 constexpr int kStreamUpper = kStreamParams * (kStreamParams + 1) / 2;
+// Accumulators of the fused pass: A's upper triangle (row-major), then g, then the cost.
+constexpr int kStreamGradient = kStreamUpper;
+constexpr int kStreamCost = kStreamUpper + kStreamParams;
+constexpr int kStreamSums = kStreamCost + 1;
 
 // Residual and Jacobian row of one match: the body of the fused pass (also used by tests and the
 // operator-count model).
@@ -141,30 +145,30 @@ CayleyRows:
 }
 
 // One clock of the fused pass: residual and Jacobian row of a match, its IRLS weight, and its
-// contributions to cost, A (upper triangle, row-major) and g.
+// contributions to A (upper triangle), g and the cost in the accumulator bank.
 template <class T, int Lanes>
 inline T stream_accumulate_match(const T U[3][3], const T V[3][3], const T& s, RfmResidual kind, const T& w1,
                                  const T& w2, const T match[4], RobustLoss loss, const T& scale,
-                                 LaneAccumulator<T, Lanes> acc_A[kStreamUpper],
-                                 LaneAccumulator<T, Lanes> acc_g[kStreamParams], LaneAccumulator<T, Lanes>& acc_cost) {
+                                 AccumulatorBank<T, kStreamSums, Lanes>& acc) {
   T row[kStreamParams];
   const T fi = stream_match_row(U, V, s, kind, w1, w2, match[0], match[1], match[2], match[3], row);
   const T s2 = fi * fi;
   const T w = robust_weight(loss, s2, scale);
-  acc_cost.add(loss == RobustLoss::kNone ? s2 : robust_rho(loss, s2, scale));
+  acc.add(kStreamCost, loss == RobustLoss::kNone ? s2 : robust_rho(loss, s2, scale));
   int k = 0;
 StreamOuterRows:
   for (int r = 0; r < kStreamParams; ++r) {
 #pragma HLS UNROLL
     const T wr = loss == RobustLoss::kNone ? row[r] : T(w * row[r]);
-    acc_g[r].add(wr * fi);
+    acc.add(kStreamGradient + r, wr * fi);
   StreamOuterColumns:
     for (int c = r; c < kStreamParams; ++c) {
 #pragma HLS UNROLL
-      acc_A[k].add(wr * row[c]);
+      acc.add(k, wr * row[c]);
       ++k;
     }
   }
+  acc.advance();
   return fi;
 }
 
@@ -233,35 +237,28 @@ struct RfmStreamObjective {
   // The fused pass: f, cost = sum rho(f^2), A = J^T W J and g = J^T W f at x, one match per clock.
   T residuals_and_normal_equations(const State& x, T f[MaxMatches], RobustLoss loss, const T& scale,
                                    T A[kParams][kParams], T g[kParams]) const {
-    LaneAccumulator<T, Lanes> acc_A[kStreamUpper];
-    LaneAccumulator<T, Lanes> acc_g[kParams];
-    LaneAccumulator<T, Lanes> acc_cost;
-#pragma HLS ARRAY_PARTITION variable=acc_A complete
-#pragma HLS ARRAY_PARTITION variable=acc_g complete
-  StreamClearA:
-    for (int k = 0; k < kStreamUpper; ++k) acc_A[k].clear();
-  StreamClearG:
-    for (int k = 0; k < kParams; ++k) acc_g[k].clear();
-    acc_cost.clear();
+    AccumulatorBank<T, kStreamSums, Lanes> acc;
+#pragma HLS ARRAY_PARTITION variable=acc.lane complete dim=0
+    acc.clear();
   StreamFusedPass:
     for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
 #pragma HLS PIPELINE II=1
-      f[i] = stream_accumulate_match(x.U, x.V, x.s, kind, w1, w2, m[i], loss, scale, acc_A, acc_g, acc_cost);
+      f[i] = stream_accumulate_match(x.U, x.V, x.s, kind, w1, w2, m[i], loss, scale, acc);
     }
     int k = 0;
   StreamReduceRows:
     for (int r = 0; r < kParams; ++r) {
-      g[r] = acc_g[r].sum();
+      g[r] = acc.sum(kStreamGradient + r);
     StreamReduceColumns:
       for (int c = r; c < kParams; ++c) {
-        const T a = acc_A[k].sum();
+        const T a = acc.sum(k);
         A[r][c] = a;
         A[c][r] = a;
         ++k;
       }
     }
-    return acc_cost.sum();
+    return acc.sum(kStreamCost);
   }
 
   void output(const State& x, T F_out[9]) const {
