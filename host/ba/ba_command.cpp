@@ -77,16 +77,14 @@ int run_ba(const BaArgs& a) {
     opt.jacobian = sba::JacobianMode::kCentralDifference;
   else
     fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
+  opt.solver = ba::parse_solver(a.solver);  // usage errors before reading the file
   if (!a.out.empty()) check_output_writable(a.out);
   const ba::BalProblem problem = ba::read_bal(a.problem);
-  std::string solver = a.solver;
-  if (solver == "auto") solver = problem.num_cameras <= 1000 ? "dense" : "sparse";
-  opt.solver = ba::parse_solver(solver);
 
   std::ostream& log = a.json ? std::cerr : std::cout;
   if (!a.quiet) {
     log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
-        << " points, " << problem.num_observations << " observations; solver " << solver << ", " << a.precision
+        << " points, " << problem.num_observations << " observations; solver " << a.solver << ", " << a.precision
         << "\n";
     log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius  iter_time  total_time\n";
   }
@@ -103,11 +101,12 @@ int run_ba(const BaArgs& a) {
   if (!a.out.empty() && r.status != "non_finite") ba::write_bal(a.out, r.refined);
   const double per_it = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   if (a.json) {
-    std::cout << result_json(r, problem, a, solver).dump(2) << "\n";
+    std::cout << result_json(r, problem, a, r.solver).dump(2) << "\n";
   } else {
     std::cout << "status: " << r.status << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
               << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
+              << "solver: " << r.solver << "\n"
               << "iterations: " << r.iterations << " (" << r.successful << " successful)\n"
               << "time: " << fmt("%.3f", r.time_s) << " s (setup " << fmt("%.3f", r.setup_time_s) << " s, "
               << fmt("%.4f", per_it) << " s per iteration)\n"

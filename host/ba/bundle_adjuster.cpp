@@ -57,6 +57,7 @@ class Adjuster {
     for (std::size_t k = 0; k < cams_.size(); ++k) cams_[k] = T(prob_.cameras[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) pts_[k] = T(prob_.points[k]);
     ReducedSolver<T> solver(opt_.solver, vis_);
+    res.solver = solver_name(resolve_solver(opt_.solver, vis_));
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
     fill_model(res);

@@ -23,7 +23,7 @@ namespace lmhls::ba {
 
 struct BaOptions {
   int max_iterations = 50;
-  SolverKind solver = SolverKind::kDense;
+  SolverKind solver = SolverKind::kAuto;
   bool use_float = false;
   sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
   sba::DampingMode damping = sba::DampingMode::kDiagonal;
@@ -65,6 +65,7 @@ struct BaResult {
   long s_engine_cycles = 0, s_useful_macs = 0;
   int s_engine_dsp = 0;  // DSP48 estimate of the engine's MAC array at the modeled precision
   int pairs = 0, terms = 0;
+  std::string solver;  // the solver used (kAuto resolved)
   BalProblem refined;  // the problem at the final parameters
 };
 

@@ -15,10 +15,19 @@ namespace lmhls::ba {
 SolverKind parse_solver(const std::string& name) {
   if (name == "dense") return SolverKind::kDense;
   if (name == "sparse") return SolverKind::kSparse;
-  fail(ExitCode::kUsage, "--solver: unknown solver '" + name + "' (expected dense or sparse)");
+  if (name == "auto") return SolverKind::kAuto;
+  fail(ExitCode::kUsage, "--solver: unknown solver '" + name + "' (expected dense, sparse or auto)");
 }
 
-const char* solver_name(SolverKind kind) { return kind == SolverKind::kDense ? "dense" : "sparse"; }
+SolverKind resolve_solver(SolverKind kind, const Visibility& vis) {
+  if (kind != SolverKind::kAuto) return kind;
+  const double tiles = 0.5 * vis.m * (vis.m + 1.0);
+  return (vis.m <= 1000 && vis.num_pairs() >= 0.5 * tiles) ? SolverKind::kDense : SolverKind::kSparse;
+}
+
+const char* solver_name(SolverKind kind) {
+  return kind == SolverKind::kDense ? "dense" : kind == SolverKind::kSparse ? "sparse" : "auto";
+}
 
 template <class T>
 struct ReducedSolver<T>::Impl {
@@ -107,7 +116,8 @@ struct ReducedSolver<T>::Impl {
 };
 
 template <class T>
-ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis) : impl_(new Impl(kind, vis)) {}
+ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis)
+    : impl_(new Impl(resolve_solver(kind, vis), vis)) {}
 template <class T>
 ReducedSolver<T>::~ReducedSolver() = default;
 template <class T>

@@ -15,9 +15,14 @@
 
 namespace lmhls::ba {
 
-enum class SolverKind { kDense, kSparse };
+// kAuto: dense when at least half of the upper-triangle tiles of S are nonzero (and S has at most 1000
+// cameras), sparse otherwise -- on the benchmark problems dense wins on the 84 %-full Ladybug S and sparse
+// on banded sequences of 100+ cameras.
+enum class SolverKind { kDense, kSparse, kAuto };
 
-SolverKind parse_solver(const std::string& name);  // "dense" | "sparse", UserError(kUsage) otherwise
+SolverKind parse_solver(const std::string& name);  // "dense" | "sparse" | "auto", else UserError(kUsage)
+// The concrete solver kAuto picks for this layout.
+SolverKind resolve_solver(SolverKind kind, const Visibility& vis);
 const char* solver_name(SolverKind kind);
 
 template <class T>

@@ -73,6 +73,7 @@ TEST_F(BaCli, JsonResultAndRefinedFile) {
   EXPECT_LT(j["final_cost"].get<double>(), j["initial_cost"].get<double>() / 5);
   EXPECT_EQ(j["status"].get<std::string>().rfind("converged", 0), 0u) << j["status"];
   EXPECT_TRUE(j["hw_model"]["per_iteration"].contains("s_tiles"));
+  EXPECT_TRUE(j["solver"] == "dense" || j["solver"] == "sparse") << j["solver"];  // auto, resolved
   EXPECT_GT(j["hw_model"]["s_engine"]["mac_utilisation"].get<double>(), 0.0);
   // The log goes to stderr with --json.
   EXPECT_NE(r.err.find("iter"), std::string::npos);

@@ -55,6 +55,7 @@ TEST(BundleAdjuster, DenseDoubleReachesNoiseFloor) {
 TEST(BundleAdjuster, SparseSolverGivesTheSameResult) {
   const auto s = problem(12, 400, 4);
   BaOptions dense, sparse;
+  dense.solver = SolverKind::kDense;
   sparse.solver = SolverKind::kSparse;
   const BaResult a = bundle_adjust(s.initial, dense), b = bundle_adjust(s.initial, sparse);
   expect_noise_floor(s, b);
@@ -100,6 +101,19 @@ TEST(BundleAdjuster, ZeroIterationsKeepsTheStart) {
   EXPECT_EQ(r.status, "max_iterations");
   EXPECT_EQ(r.refined.cameras, s.initial.cameras);
   EXPECT_NEAR(r.final_cost, bal_cost(s.initial), 1e-12 * r.final_cost);
+}
+
+TEST(BundleAdjuster, AutoSolverFollowsTheDensityOfS) {
+  // A short arc: every camera pair shares points (S full) -> dense. A 60-camera ring with 2..4 views per
+  // point: S is banded, about 4 % of its tiles nonzero -> sparse.
+  const auto full = problem(4, 100, 10);
+  const auto banded = problem(60, 600, 10, 2, 4);
+  BaOptions o;
+  o.max_iterations = 1;
+  EXPECT_EQ(bundle_adjust(full.initial, o).solver, "dense");
+  EXPECT_EQ(bundle_adjust(banded.initial, o).solver, "sparse");
+  o.solver = SolverKind::kDense;
+  EXPECT_EQ(bundle_adjust(banded.initial, o).solver, "dense");
 }
 
 TEST(BundleAdjuster, CycleModelCoversEveryStep) {
