@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/synthetic.hpp"
@@ -26,9 +27,14 @@ struct CliRun {
   std::string out, err;
 };
 
+// ctest runs each test case as its own process, possibly in parallel: every temporary name carries the
+// process id.
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "lmhls_ba_cli_" + std::to_string(getpid()) + "_" + name;
+}
+
 CliRun run_cli(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "lmhls_ba_cli.out", err = dir + "lmhls_ba_cli.err";
+  const std::string out = temp_path("stdout"), err = temp_path("stderr");
   const std::string cmd = binary() + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   auto slurp = [](const std::string& p) {
@@ -37,7 +43,10 @@ CliRun run_cli(const std::string& args) {
     ss << f.rdbuf();
     return ss.str();
   };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
 }
 
 class BaCli : public ::testing::Test {
@@ -47,9 +56,10 @@ class BaCli : public ::testing::Test {
     o.cameras = 6;
     o.points = 150;
     o.seed = 11;
-    problem_path = ::testing::TempDir() + "lmhls_ba_cli_problem.bal";
+    problem_path = temp_path("problem.bal");
     write_bal(problem_path, make_synthetic(o).initial);
   }
+  static void TearDownTestSuite() { std::remove(problem_path.c_str()); }
   static std::string problem_path;
 };
 std::string BaCli::problem_path;
@@ -60,7 +70,7 @@ TEST_F(BaCli, BinaryExists) {
 }
 
 TEST_F(BaCli, JsonResultAndRefinedFile) {
-  const std::string refined = ::testing::TempDir() + "lmhls_ba_cli_refined.bal";
+  const std::string refined = temp_path("refined.bal");
   std::remove(refined.c_str());
   const CliRun r = run_cli("ba " + problem_path + " --json --out " + refined);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -98,7 +108,7 @@ TEST_F(BaCli, MissingFile) {
 }
 
 TEST_F(BaCli, MalformedFile) {
-  const std::string bad = ::testing::TempDir() + "lmhls_ba_cli_bad.bal";
+  const std::string bad = temp_path("bad.bal");
   {
     std::ofstream f(bad);
     f << "3 5 1000000\n0 0 1 2\n";

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/synthetic.hpp"
@@ -69,7 +70,7 @@ TEST(BalIo, RoundTripIsExact) {
 }
 
 TEST(BalIo, WriterIsAtomicAndReaderReadsIt) {
-  const std::string path = ::testing::TempDir() + "lmhls_bal_io_roundtrip.bal";
+  const std::string path = ::testing::TempDir() + "lmhls_bal_io_roundtrip_" + std::to_string(getpid()) + ".bal";
   const BalProblem a = parse_bal(kValid, "test.bal");
   write_bal(path, a);
   const BalProblem b = read_bal(path);
