@@ -14,6 +14,7 @@
 #include "hls/sba/projection_error.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 #include "host/ba/reduced_solver.hpp"
@@ -376,6 +377,62 @@ TYPED_TEST(SbaKernels, SingularVStarIsReported) {
   T Vi[18];
   EXPECT_EQ((v_inverse<T, 2>(2, V, Vi)), SbaStatus::kSingular);
   EXPECT_EQ((v_inverse<T, 1>(2, V, Vi)), SbaStatus::kTooLarge);
+}
+
+TYPED_TEST(SbaKernels, EveryKernelPassAllocatesNothing) {
+  using T = TypeParam;
+  // Buffers prepared by one pass; the second pass of all kernels (not the host solver) under the counter.
+  auto r = run_pass<T>(this->problem, this->vis, 1e-2, JacobianMode::kAnalytic);
+  const auto& v = this->vis;
+  const int m = v.m, n = v.n, nnz = v.nnz;
+  T cost;
+  lmhls::test::AllocationScope scope;
+  projection_error<T, kMaxCam, kMaxPts, kMaxObs>(m, n, v.cam_ptr.data(), v.obs_point.data(), r.cams.data(),
+                                                 r.pts.data(), r.meas.data(), r.pred.data(), r.err.data(), &cost);
+  for (JacobianMode mode : {JacobianMode::kAnalytic, JacobianMode::kCentralDifference})
+    jacobian<T, kMaxCam, kMaxPts, kMaxObs>(m, n, v.cam_ptr.data(), v.obs_point.data(), r.cams.data(), r.pts.data(),
+                                           mode, r.A.data(), r.B.data());
+  compute_u<T, kMaxCam, kMaxObs>(m, v.cam_ptr.data(), r.A.data(), r.U.data());
+  compute_v<T, kMaxPts, kMaxObs>(n, v.point_ptr.data(), v.point_obs.data(), r.B.data(), r.V.data());
+  compute_w<T, kMaxObs>(nnz, r.A.data(), r.B.data(), r.W.data());
+  compute_eps_a<T, kMaxCam, kMaxObs>(m, v.cam_ptr.data(), r.A.data(), r.err.data(), r.ea.data());
+  compute_eps_b<T, kMaxPts, kMaxObs>(n, v.point_ptr.data(), v.point_obs.data(), r.B.data(), r.err.data(),
+                                     r.eb.data());
+  augment_blocks<T, kMaxCam, 9>(m, r.U.data(), T(0.01), DampingMode::kDiagonal, T(1e-6), T(1e30), r.Us.data());
+  augment_blocks<T, kMaxPts, 3>(n, r.V.data(), T(0.01), DampingMode::kDiagonal, T(1e-6), T(1e30), r.Vs.data());
+  v_inverse<T, kMaxPts>(n, r.Vs.data(), r.Vi.data());
+  y_blocks<T, kMaxPts, kMaxObs>(nnz, v.obs_point.data(), r.W.data(), r.Vi.data(), r.Y.data());
+  s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms>(m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(),
+                                                           v.term_y.data(), v.term_w.data(), r.Us.data(),
+                                                           r.Y.data(), r.W.data(), r.S.data());
+  reduced_rhs<T, kMaxCam, kMaxPts, kMaxObs>(m, v.cam_ptr.data(), v.obs_point.data(), r.ea.data(), r.Y.data(),
+                                            r.eb.data(), r.e.data());
+  back_substitution<T, kMaxPts, kMaxCam, kMaxObs>(n, v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
+                                                  r.W.data(), r.Vi.data(), r.eb.data(), r.da.data(), r.db.data());
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+// Properties of the S-tile cycle model on hand-made layouts (one camera, one diagonal tile of t terms).
+long one_tile_cycles(long terms) {
+  const int cam_ptr[2] = {0, 1}, point_ptr[2] = {0, 1};
+  const int pair_ptr[2] = {0, static_cast<int>(terms)};
+  return sba_iteration_cycles<Kintex7Fpu200<double>>(1, 1, cam_ptr, point_ptr, 1, pair_ptr).engine_cycles;
+}
+
+TEST(SbaCycleModel, EngineTakesOneTermPerClockAndUtilisationApproachesOne) {
+  // II = 1: each extra term costs exactly one cycle; the fixed per-tile cost is the drain and fold.
+  EXPECT_EQ(one_tile_cycles(101) - one_tile_cycles(100), 1);
+  EXPECT_EQ(one_tile_cycles(5000) - one_tile_cycles(1000), 4000);
+  const long fixed = one_tile_cycles(1) - 1;
+  EXPECT_GT(fixed, 0);
+  // Utilisation terms / cycles: low for tiny tiles, above 0.99 for long ones.
+  EXPECT_LT(1.0 / one_tile_cycles(1), 0.1);
+  EXPECT_GT(100000.0 / one_tile_cycles(100000), 0.99);
+  // A wider fold is never slower.
+  const int cam_ptr[2] = {0, 1}, point_ptr[2] = {0, 1}, pair_ptr[2] = {0, 50};
+  const long f1 = sba_iteration_cycles<Kintex7Fpu200<double>, 1>(1, 1, cam_ptr, point_ptr, 1, pair_ptr).engine_cycles;
+  const long f9 = sba_iteration_cycles<Kintex7Fpu200<double>, 9>(1, 1, cam_ptr, point_ptr, 1, pair_ptr).engine_cycles;
+  EXPECT_EQ(f1 - f9, 81 - 9);
 }
 
 }  // namespace
