@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Accuracy of lmhls refine on real pairs vs OpenCV's robust estimators"};
   std::string root;
   lmhls::image::PairOptions o;
-  std::string init_method = "magsac", loss = "none", refine_on = "inliers";
+  std::string init_method = "magsac", loss = "cauchy", refine_on = "inliers";
   double opencv_confidence = 0.999;
   int opencv_iterations = 10000;
   std::vector<double> opencv_thresholds{1.0, 3.0};

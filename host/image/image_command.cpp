@@ -39,7 +39,12 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
 bool image_mode(const ImageCliOptions& o) { return !o.images.empty() || !o.pairs.empty(); }
 
 int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, const std::string& f_out) {
+  const RefineOptions image_defaults = o.pair.refine;
   o.pair.refine = core;
+  if (!o.loss_given) {
+    o.pair.refine.loss = image_defaults.loss;
+    o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
+  }
   o.pair.robust.method = parse_init_method(o.init_method);
   if (o.refine_on == "inliers")
     o.pair.refine_set = RefineSet::kInliers;

@@ -19,7 +19,11 @@ struct ImageCliOptions {
   std::string init_method = "magsac", refine_on = "inliers";
   std::string matches_out, draw;
   int draw_lines = 12;
+  // Whether --loss was given. The image path's default is its own (PairOptions::refine), not the match-file
+  // path's "none": re-selected inliers include a tail that a robust loss should down-weight.
+  bool loss_given = false;
 };
+
 
 // Registers the positional images and the image options on `refine`.
 void add_image_options(CLI::App* refine, ImageCliOptions& options);

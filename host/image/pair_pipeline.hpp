@@ -19,16 +19,28 @@ namespace lmhls::image {
 
 enum class RefineSet { kInliers, kAll };
 
+inline RefineOptions image_refine_defaults() {
+  RefineOptions o;
+  o.loss = LossKind::kCauchy;
+  o.loss_scale_px = 1.0;
+  return o;
+}
+
 struct PairOptions {
   int max_size = 0;         // downscale so the longer side is at most this (0: full resolution)
   int max_features = 8000;  // SIFT cap per image (strongest kept; 0: no cap)
   MatchOptions match;
   RobustOptions robust;
-  RefineOptions refine;     // the core's options (--arch, --precision, --residual, --loss, --loss-scale)
+  // The core's options (--arch, --precision, --residual, --loss, --loss-scale). The image path's default loss
+  // is Cauchy at 1 px (the match-file path's is none): with the generous re-selection below, the inlier set
+  // has a tail the loss should down-weight. Chosen with scripts/eval_real_pairs.sh (docs/refine_images.md).
+  RefineOptions refine = image_refine_defaults();
   RefineSet refine_set = RefineSet::kInliers;
   // Inlier re-selection after each refinement: f_i (the core's symmetric residual, sqrt(d1^2 + d2^2)) below
   // this, in pixels of the original images.
-  double inlier_threshold_px = 1.5;
+  // 3 px with the Cauchy loss of the CLI default: a generous set whose tail the loss down-weights (measured
+  // on the real pairs; see docs/refine_images.md).
+  double inlier_threshold_px = 3.0;
   int rounds = 2;                  // refine -> re-select rounds (stops early when the inlier set is stable)
   double planar_fraction = 0.95;   // reject as planar if one homography explains this share of the inliers
 };

@@ -101,8 +101,9 @@ CLI::App* add_refine_command(CLI::App& app, CommandRunner& run) {
   // Image path (issue 4): `lmhls refine IMG1 IMG2 ...` or `--pairs LIST`; host/image/image_command.cpp.
   auto image = std::make_shared<lmhls::image::ImageCliOptions>();
   lmhls::image::add_image_options(sub, *image);
-  run = [args, image]() {
+  run = [args, image, sub]() {
     if (!lmhls::image::image_mode(*image)) return run_refine(*args);
+    image->loss_given = sub->count("--loss") > 0;
     if (!args->matches_path.empty() || !args->init_path.empty())
       fail(ExitCode::kUsage, "refine: give either --matches FILE [--init F] or images, not both");
     return lmhls::image::run_image_command(*image, options_of(*args), args->json, args->out_path);
