@@ -3,7 +3,7 @@
 // @tparam T           float or double
 // @tparam MaxMatches  maximum number of matches (on-chip storage); runtime 8 <= n <= MaxMatches
 // @tparam Arch        RfmArch::kSeed or RfmArch::kStream (hardware structure differs)
-// @tparam Fpu         FPU table (hls/fpu/fpu_traits.hpp); sets accumulator lanes and the cycle model
+// @tparam Traits      RfmTraits<T, Fpu>: FPU table, accumulator lanes, II of the loops over matches
 //
 // matches[i] = (x1, y1, x2, y2) in normalised coordinates (see RfmParams for pixel weights);
 // F_init row-major with m2^T F m1 = 0. F_out receives the refined rank-2 F (row-major, any scale), or
@@ -11,7 +11,7 @@
 #pragma once
 
 #include "hls/common/hls_math.hpp"
-#include "hls/fpu/fpu_traits.hpp"
+#include "hls/rfm/rfm_traits.hpp"
 #include "hls/lm/lm_core.hpp"
 #include "hls/rfm/rfm_objective_seed.hpp"
 #include "hls/rfm/rfm_objective_stream.hpp"
@@ -19,22 +19,22 @@
 
 namespace lmhls {
 
-template <class T, int MaxMatches, RfmArch Arch, class Fpu>
+template <class T, int MaxMatches, RfmArch Arch, class Traits>
 struct RfmObjectiveOf {
-  using type = RfmSeedObjective<T, MaxMatches, Fpu>;
+  using type = RfmSeedObjective<T, MaxMatches, Traits>;
 };
-template <class T, int MaxMatches, class Fpu>
-struct RfmObjectiveOf<T, MaxMatches, RfmArch::kStream, Fpu> {
-  using type = RfmStreamObjective<T, MaxMatches, Fpu>;
+template <class T, int MaxMatches, class Traits>
+struct RfmObjectiveOf<T, MaxMatches, RfmArch::kStream, Traits> {
+  using type = RfmStreamObjective<T, MaxMatches, Traits>;
 };
 
 constexpr int kRfmMinMatches = 8;
 
-template <class T, int MaxMatches, RfmArch Arch, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxMatches, RfmArch Arch, class Traits = RfmTraits<T>>
 inline RfmResult<T> rfm_lm_kernel(const T matches[MaxMatches][4], int n, const T F_init[9],
                                   const RfmParams<T>& params, T F_out[9]) {
   static_assert(MaxMatches >= kRfmMinMatches, "the kernel needs room for at least 8 matches");
-  using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Fpu>::type;
+  using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Traits>::type;
   RfmResult<T> result;
   result.matches = n;
 ClearOutput:

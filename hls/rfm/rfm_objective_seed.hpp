@@ -9,19 +9,20 @@
 #pragma once
 
 #include "hls/common/hls_math.hpp"
-#include "hls/fpu/fpu_traits.hpp"
+#include "hls/rfm/rfm_traits.hpp"
 #include "hls/rfm/rfm_correction.hpp"
 #include "hls/rfm/rfm_residual.hpp"
 
 namespace lmhls {
 
-template <class T, int MaxMatches, class Fpu>
+template <class T, int MaxMatches, class Traits = RfmTraits<T>>
 struct RfmSeedObjective {
   using Scalar = T;
   static constexpr int kParams = 8;
   static constexpr int kMaxResiduals = MaxMatches;
   static constexpr bool kFusedNormalEquations = false;
-  static constexpr int Lanes = FpuStructure<Fpu>::kAccumulatorLanes;
+  static constexpr int Lanes = Traits::kLanes;
+  static constexpr int kMatchII = Traits::kMatchII;
 
   struct State {
     T x[9];
@@ -89,7 +90,7 @@ struct RfmSeedObjective {
   SeedResiduals:
     for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
-#pragma HLS PIPELINE II=1
+#pragma HLS PIPELINE II=kMatchII
       const EpipolarTerms<T> t = epipolar_terms(Fc, m[i][0], m[i][1], m[i][2], m[i][3]);
       f[i] = epipolar_residual(kind, t, w1, w2);
     }

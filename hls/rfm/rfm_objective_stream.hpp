@@ -23,7 +23,7 @@
 
 #include "hls/common/accumulator.hpp"
 #include "hls/common/hls_math.hpp"
-#include "hls/fpu/fpu_traits.hpp"
+#include "hls/rfm/rfm_traits.hpp"
 #include "hls/linalg/svd3x3_jacobi.hpp"
 #include "hls/lm/robust_loss.hpp"
 #include "hls/rfm/rfm_residual.hpp"
@@ -172,13 +172,14 @@ StreamOuterRows:
   return fi;
 }
 
-template <class T, int MaxMatches, class Fpu>
+template <class T, int MaxMatches, class Traits = RfmTraits<T>>
 struct RfmStreamObjective {
   using Scalar = T;
   static constexpr int kParams = kStreamParams;
   static constexpr int kMaxResiduals = MaxMatches;
   static constexpr bool kFusedNormalEquations = true;
-  static constexpr int Lanes = FpuStructure<Fpu>::kAccumulatorLanes;
+  static constexpr int Lanes = Traits::kLanes;
+  static constexpr int kMatchII = Traits::kMatchII;
 
   struct State {
     T U[3][3];
@@ -229,7 +230,7 @@ struct RfmStreamObjective {
   StreamResiduals:
     for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
-#pragma HLS PIPELINE II=1
+#pragma HLS PIPELINE II=kMatchII
       f[i] = stream_match_row(x.U, x.V, x.s, kind, w1, w2, m[i][0], m[i][1], m[i][2], m[i][3], row);
     }
   }
@@ -243,7 +244,7 @@ struct RfmStreamObjective {
   StreamFusedPass:
     for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
-#pragma HLS PIPELINE II=1
+#pragma HLS PIPELINE II=kMatchII
       f[i] = stream_accumulate_match(x.U, x.V, x.s, kind, w1, w2, m[i], loss, scale, acc);
     }
     int k = 0;

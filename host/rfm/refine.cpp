@@ -60,7 +60,7 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   params.lm.loss = kernel_loss(options.loss);
   params.lm.loss_scale = T(options.loss_scale_px);
 
-  const RfmResult<T> r = rfm_lm_kernel<T, kHostMaxMatches, A, Fpu>(matches, n, F_init, params, F_out);
+  const RfmResult<T> r = rfm_lm_kernel<T, kHostMaxMatches, A, RfmTraits<T, Fpu>>(matches, n, F_init, params, F_out);
   out.status = status_name(r.lm.status);
   out.iterations = r.lm.counters.iterations;
   out.case1 = r.lm.counters.case1;

@@ -10,7 +10,7 @@
 
 namespace {
 
-using Objective = lmhls::RfmStreamObjective<double, 8, lmhls::Kintex7Fpu200<double>>;
+using Objective = lmhls::RfmStreamObjective<double, 8, lmhls::RfmTraits<double>>;
 
 double residual_at(const Objective& obj, const Objective::State& x, const double m[4]) {
   double row[7];
