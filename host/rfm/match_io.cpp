@@ -32,6 +32,22 @@ std::string strip_comment(const std::string& line) {
   return hash == std::string::npos ? line : line.substr(0, hash);
 }
 
+// The finite numbers of one line (comments stripped); a token that is not one fails naming path:line.
+std::vector<double> line_numbers(const std::string& path, long number, const std::string& line) {
+  std::istringstream fields(strip_comment(line));
+  std::string token;
+  std::vector<double> values;
+  while (fields >> token) {
+    double v;
+    if (!parse_number(token, v))
+      fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": '" + token + "' is not a number");
+    if (!std::isfinite(v))
+      fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": non-finite value '" + token + "'");
+    values.push_back(v);
+  }
+  return values;
+}
+
 }  // namespace
 
 std::vector<Match> read_matches_file(const std::string& path) {
@@ -39,22 +55,11 @@ std::vector<Match> read_matches_file(const std::string& path) {
   std::vector<Match> matches;
   std::string line;
   for (long number = 1; std::getline(in, line); ++number) {
-    std::istringstream fields(strip_comment(line));
-    std::string token;
-    std::vector<double> values;
-    while (fields >> token) {
-      double v;
-      if (!parse_number(token, v))
-        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": '" + token + "' is not a number");
-      if (!std::isfinite(v))
-        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": non-finite value '" + token + "'");
-      values.push_back(v);
-      if (values.size() > 4) break;
-    }
+    const std::vector<double> values = line_numbers(path, number, line);
     if (values.empty()) continue;
     if (values.size() != 4)
       fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": expected 4 numbers 'x1 y1 x2 y2', got " +
-                                          (values.size() > 4 ? std::string("more") : std::to_string(values.size())));
+                                          std::to_string(values.size()));
     matches.push_back({values[0], values[1], values[2], values[3]});
   }
   if (in.bad()) fail(ExitCode::kInputMalformed, path + ": read error");
@@ -66,17 +71,8 @@ Eigen::Matrix3d read_matrix_file(const std::string& path) {
   std::vector<double> values;
   std::string line;
   for (long number = 1; std::getline(in, line); ++number) {
-    std::istringstream fields(strip_comment(line));
-    std::string token;
-    while (fields >> token) {
-      double v;
-      if (!parse_number(token, v))
-        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": '" + token + "' is not a number");
-      if (!std::isfinite(v))
-        fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": non-finite value '" + token + "'");
-      values.push_back(v);
-      if (values.size() > 9) fail(ExitCode::kInputMalformed, path + ": more than 9 numbers (expected a 3x3 matrix)");
-    }
+    for (double v : line_numbers(path, number, line)) values.push_back(v);
+    if (values.size() > 9) fail(ExitCode::kInputMalformed, path + ": more than 9 numbers (expected a 3x3 matrix)");
   }
   if (values.size() != 9)
     fail(ExitCode::kInputMalformed, path + ": expected 9 numbers (a 3x3 matrix, row-major), got " +
