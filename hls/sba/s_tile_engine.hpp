@@ -29,6 +29,13 @@ namespace lmhls::sba {
 // carry 9 words per clock (or the tiles are buffered on chip before they are written out).
 constexpr int kSTileFoldWidth = 9;
 
+// Accumulator lanes when a term enters every TermII clocks: a lane must wait La clocks for its previous
+// sum, so ceil(La / TermII) lanes keep the adder busy (L = La at full rate, 1 lane from TermII >= La).
+template <class Fpu, int TermII>
+constexpr int s_tile_lanes() {
+  return (Fpu::kAddLatency + TermII - 1) / TermII;
+}
+
 // @tparam T           float or double
 // @tparam MaxCameras  capacity of Ustar (MaxCameras * 81 words)
 // @tparam MaxObs      capacity of Y and W (MaxObs * 27 words each, CCS observation order)
@@ -36,6 +43,9 @@ constexpr int kSTileFoldWidth = 9;
 // @tparam MaxTerms    capacity of term_y / term_w (sum over pairs of their common points)
 // @tparam Fpu         FPU table; its adder latency sets the number of accumulator lanes
 // @tparam FoldWidth   cells folded per clock when a tile ends (divides 81: 1, 3, 9, 27 or 81)
+// @tparam TermII      clocks per term: 1 is the full-rate array (243 multipliers); TermII > 1 lets the
+//                     scheduler share each multiplier and adder between TermII cells (243 / TermII of
+//                     each), for parts whose DSP budget cannot hold the full array (see the cycle model)
 // @param m            number of cameras (<= MaxCameras)
 // @param num_pairs    number of listed pairs (<= MaxPairs), ordered as the host wants S tiles stored
 // @param pair_cam     pair p is (pair_cam[2p], pair_cam[2p+1]) = (j, k), j <= k
@@ -48,14 +58,15 @@ constexpr int kSTileFoldWidth = 9;
 // Indices inside pair_cam / term_* are trusted (the host validates the layout once when building it).
 // Returns kTooLarge (and writes nothing) if a runtime size exceeds its maximum.
 template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, class Fpu = Kintex7Fpu200<T>,
-          int FoldWidth = kSTileFoldWidth>
+          int FoldWidth = kSTileFoldWidth, int TermII = 1>
 SbaStatus s_tile_engine(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int pair_ptr[MaxPairs + 1],
                         const int term_y[MaxTerms], const int term_w[MaxTerms], const T Ustar[MaxCameras * kUBlock],
                         const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock], T S[MaxPairs * kUBlock]) {
   if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs || pair_ptr[num_pairs] > MaxTerms)
     return SbaStatus::kTooLarge;
   static_assert(FoldWidth >= 1 && kUBlock % FoldWidth == 0, "FoldWidth must divide the 81 cells of a tile");
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  static_assert(TermII >= 1, "TermII must be at least one clock per term");
+  constexpr int L = s_tile_lanes<Fpu, TermII>();
   T acc[L][kUBlock];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
 STilePairs:
@@ -74,7 +85,7 @@ STilePairs:
   STileTerms:
     for (int t = pair_ptr[p]; t < pair_ptr[p + 1]; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxTerms
-#pragma HLS PIPELINE II=1
+#pragma HLS PIPELINE II=TermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
       const T* y = Y + kWBlock * term_y[t];
       const T* w = W + kWBlock * term_w[t];

@@ -105,7 +105,11 @@ constexpr long point_group_cycles(long kmax, long term_depth, long out_depth) {
 }
 
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
-template <class Fpu, int FoldWidth = kSTileFoldWidth>
+// DSP48E1 slices of the seed's board part (Kintex-7 XC7K325T on the KC705), the budget the engine variant
+// below is sized for.
+constexpr int kKc705Dsp = 840;
+
+template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
                                     const int* pair_ptr) {
   using Dp = SbaDepths<Fpu>;
@@ -144,7 +148,11 @@ ModelPairs:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
     const long t = pair_ptr[p + 1] - pair_ptr[p];
     terms += t;
-    s += tile_sum_cycles<Fpu>(t, Dp::kSTerm) + pipelined_loop_cycles(Dp::kFold + Dp::La, 1, kUBlock / FoldWidth);
+    constexpr int lanes = s_tile_lanes<Fpu, TermII>();
+    const long tile_terms = t <= 0 ? 0
+                                   : TermII * (t - 1) + Dp::kSTerm + Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
+    s += tile_terms + pipelined_loop_cycles(Dp::La + FpuStructure<Fpu>::reduction_depth(lanes) + Dp::La, 1,
+                                            kUBlock / FoldWidth);
   }
   rep.steps.cycles[kStepProjection] = proj;
   rep.steps.cycles[kStepJacobian] = jac;
@@ -158,13 +166,13 @@ ModelPairs:
   rep.steps.cycles[kStepReducedRhs] = rhs;
   rep.steps.cycles[kStepBackSubstitution] = bs;
   rep.engine_cycles = s;
-  rep.mac_units = kUBlock * kPnp;
+  rep.mac_units = (kUBlock * kPnp + TermII - 1) / TermII;
   rep.useful_macs = terms * kUBlock * kPnp;
   rep.mac_utilisation = s > 0 ? static_cast<double>(rep.useful_macs) / (static_cast<double>(rep.mac_units) * s) : 0.0;
-  // 243 multipliers, 81 cells x (2 adders of the 3-term tree + 1 accumulator adder), and FoldWidth fold
-  // trees of L - 1 adders plus a U* subtractor each.
-  rep.engine_dsp = rep.mac_units * Fpu::kMulDsp + kUBlock * 3 * Fpu::kAddDsp +
-                   FoldWidth * FpuStructure<Fpu>::kAccumulatorLanes * Fpu::kAddDsp;
+  // 243 / TermII multipliers and as many adders (81 cells x (2 adders of the 3-term tree + 1 accumulator
+  // adder), shared TermII ways), and FoldWidth fold trees of lanes - 1 adders plus a U* subtractor each.
+  rep.engine_dsp = rep.mac_units * (Fpu::kMulDsp + Fpu::kAddDsp) +
+                   FoldWidth * s_tile_lanes<Fpu, TermII>() * Fpu::kAddDsp;
   return rep;
 }
 

@@ -55,7 +55,13 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
                      {"cycles", r.s_engine_cycles},
                      {"useful_macs", r.s_useful_macs},
                      {"mac_utilisation", r.mac_utilisation},
-                     {"dsp_estimate", r.s_engine_dsp}}},
+                     {"dsp_estimate", r.s_engine_dsp},
+                     {"kc705_fit",
+                      {{"term_ii", r.kc705_term_ii},
+                       {"dsp_estimate", r.kc705_dsp},
+                       {"cycles", r.kc705_engine_cycles},
+                       {"mac_utilisation", r.kc705_mac_utilisation},
+                       {"iteration_cycles", r.kc705_total_cycles}}}}},
                    {"note", "S solve (dense/sparse Cholesky) runs on the host and is not modeled"}};
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;

@@ -269,6 +269,13 @@ class Adjuster {
     return s;
   }
 
+  template <class Fpu, int II>
+  sba::SbaCycleReport variant() const {
+    return sba::sba_iteration_cycles<Fpu, sba::kSTileFoldWidth, II>(vis_.m, vis_.n, vis_.cam_ptr.data(),
+                                                                    vis_.point_ptr.data(), vis_.num_pairs(),
+                                                                    vis_.pair_ptr.data());
+  }
+
   void fill_model(BaResult& res) {
     using Fpu = Kintex7Fpu200<T>;
     const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
@@ -281,6 +288,18 @@ class Adjuster {
     res.s_engine_cycles = rep.engine_cycles;
     res.s_useful_macs = rep.useful_macs;
     res.s_engine_dsp = rep.engine_dsp;
+    const sba::SbaCycleReport variants[] = {variant<Fpu, 1>(), variant<Fpu, 2>(), variant<Fpu, 3>(),
+                                            variant<Fpu, 4>(), variant<Fpu, 5>(), variant<Fpu, 6>(),
+                                            variant<Fpu, 7>(), variant<Fpu, 8>(), variant<Fpu, 9>()};
+    for (int k = 0; k < 9; ++k) {
+      if (variants[k].engine_dsp > sba::kKc705Dsp) continue;
+      res.kc705_term_ii = k + 1;
+      res.kc705_dsp = variants[k].engine_dsp;
+      res.kc705_engine_cycles = variants[k].engine_cycles;
+      res.kc705_total_cycles = variants[k].steps.total();
+      res.kc705_mac_utilisation = variants[k].mac_utilisation;
+      break;
+    }
   }
 
   BaResult& finish(BaResult& res, Clock::time_point t0) {

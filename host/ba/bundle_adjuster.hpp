@@ -64,6 +64,11 @@ struct BaResult {
   double clock_mhz = 0, mac_utilisation = 0;
   long s_engine_cycles = 0, s_useful_macs = 0;
   int s_engine_dsp = 0;  // DSP48 estimate of the engine's MAC array at the modeled precision
+  // The slowest-sharing engine variant that fits the KC705's 840 DSP48 (smallest TermII with
+  // engine DSP <= 840): its clocks per term, DSP, engine cycles, utilisation and iteration total.
+  int kc705_term_ii = 0, kc705_dsp = 0;
+  long kc705_engine_cycles = 0, kc705_total_cycles = 0;
+  double kc705_mac_utilisation = 0;
   int pairs = 0, terms = 0;
   std::string solver;  // the solver used (kAuto resolved)
   BalProblem refined;  // the problem at the final parameters

@@ -355,6 +355,19 @@ TYPED_TEST(SbaKernels, STileEngineAllocatesNothingAndChecksSizes) {
             SbaStatus::kOk);
   EXPECT_EQ(S4, r.S);
   EXPECT_EQ(S5, r.S);
+  // A shared-multiplier variant (a term every 3 clocks, 2 lanes instead of L) only regroups the sums:
+  // equal to rounding (a few ulps of the largest |Y W^T| term sums).
+  std::vector<T> S6(r.S.size());
+  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, Kintex7Fpu200<T>, 9, 3>(
+                v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
+                r.Us.data(), r.Y.data(), r.W.data(), S6.data())),
+            SbaStatus::kOk);
+  double diff = 0, norm = 0;
+  for (std::size_t q = 0; q < S6.size(); ++q) {
+    diff = std::max(diff, std::abs(double(S6[q]) - double(r.S[q])));
+    norm = std::max(norm, std::abs(double(r.S[q])));
+  }
+  EXPECT_LT(diff, 1e3 * std::numeric_limits<T>::epsilon() * norm);
   // One pair fewer than needed in the maxima: rejected, nothing written.
   std::vector<T> S3(r.S.size(), T(-1));
   constexpr int kTooFewPairs = 5;
@@ -433,6 +446,15 @@ TEST(SbaCycleModel, EngineTakesOneTermPerClockAndUtilisationApproachesOne) {
   const long f1 = sba_iteration_cycles<Kintex7Fpu200<double>, 1>(1, 1, cam_ptr, point_ptr, 1, pair_ptr).engine_cycles;
   const long f9 = sba_iteration_cycles<Kintex7Fpu200<double>, 9>(1, 1, cam_ptr, point_ptr, 1, pair_ptr).engine_cycles;
   EXPECT_EQ(f1 - f9, 81 - 9);
+  // TermII clocks per term, and the DSP estimate falls with the sharing.
+  const auto ii1 = sba_iteration_cycles<Kintex7Fpu200<double>, 9, 1>(1, 1, cam_ptr, point_ptr, 1, pair_ptr);
+  const auto ii6 = sba_iteration_cycles<Kintex7Fpu200<double>, 9, 6>(1, 1, cam_ptr, point_ptr, 1, pair_ptr);
+  const int pair_ptr2[2] = {0, 51};
+  const auto ii6b = sba_iteration_cycles<Kintex7Fpu200<double>, 9, 6>(1, 1, cam_ptr, point_ptr, 1, pair_ptr2);
+  EXPECT_EQ(ii6b.engine_cycles - ii6.engine_cycles, 6);
+  EXPECT_LT(ii6.engine_dsp, ii1.engine_dsp / 4);
+  EXPECT_EQ(ii1.mac_units, 243);
+  EXPECT_EQ(ii6.mac_units, 41);
 }
 
 }  // namespace
