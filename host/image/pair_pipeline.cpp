@@ -179,6 +179,8 @@ std::string pair_report(const PairResult& r) {
       << "/" << e.refine.precision << ", status " << e.refine.status << ", " << e.refine.iterations
       << " iterations (case 1: " << e.refine.case1 << ", case 2: " << e.refine.case2 << ") on "
       << e.refined_matches << " matches\n";
+  out << "hw model    " << e.refine.hw_model.cycles << " cycles = " << e.refine.hw_model.latency_ms << " ms at "
+      << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
   out << "rms         " << e.rms_initial_px << " px initial -> " << e.rms_final_px
       << " px refined (symmetric epipolar distance over the " << e.inliers << " inliers)\n";
   out << "F           " << std::setprecision(9);

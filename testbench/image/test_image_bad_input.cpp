@@ -26,19 +26,19 @@ void expect_failure(const ScratchDir& dir, const std::string& args, ExitCode cod
   EXPECT_EQ(dir.file_count(), files_before) << "a temporary or partial file was left behind";
 }
 
-class BadInput : public ::testing::Test {
+class ImageBadInput : public ::testing::Test {
  protected:
   void SetUp() override { pair_ = write_pair(small_config(), dir_ / "l.png", dir_ / "r.png"); }
   ScratchDir dir_{"bad"};
   image::RenderedPair pair_;
 };
 
-TEST_F(BadInput, MissingFile) {
+TEST_F(ImageBadInput, MissingFile) {
   expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "absent.png"), ExitCode::kInputMissing,
                  {dir_ / "absent.png", "no such file"});
 }
 
-TEST_F(BadInput, CorruptImage) {
+TEST_F(ImageBadInput, CorruptImage) {
   // A real PNG cut off after 40 % of its bytes, and a text file with an image extension.
   std::vector<unsigned char> png;
   cv::imencode(".png", pair_.left, png);
@@ -50,7 +50,7 @@ TEST_F(BadInput, CorruptImage) {
                  {dir_ / "text.jpg", "not a readable image"});
 }
 
-TEST_F(BadInput, LyingHeader) {
+TEST_F(ImageBadInput, LyingHeader) {
   // A PNG whose header claims 100000 x 100000 pixels: refused before any decoder allocates for it.
   std::vector<unsigned char> png;
   cv::imencode(".png", pair_.left, png);
@@ -65,25 +65,25 @@ TEST_F(BadInput, LyingHeader) {
                  {dir_ / "huge.png", "100000x100000"});
 }
 
-TEST_F(BadInput, TooSmallImage) {
+TEST_F(ImageBadInput, TooSmallImage) {
   cv::imwrite(dir_ / "tiny.png", pair_.left(cv::Rect(0, 0, 20, 20)));
   expect_failure(dir_, (dir_ / "tiny.png") + " " + (dir_ / "r.png"), ExitCode::kImageUnusable,
                  {dir_ / "tiny.png", "too small"});
 }
 
-TEST_F(BadInput, FeaturelessImage) {
+TEST_F(ImageBadInput, FeaturelessImage) {
   cv::imwrite(dir_ / "flat.png", cv::Mat(300, 400, CV_8UC1, cv::Scalar(128)));
   expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "flat.png"), ExitCode::kImageUnusable,
                  {dir_ / "flat.png", "featureless"});
 }
 
-TEST_F(BadInput, FewerThanEightMatches) {
+TEST_F(ImageBadInput, FewerThanEightMatches) {
   // Only the 10 strongest SIFT features per view: most are not seen in both, so fewer than 8 match.
   expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "r.png") + " --features 10", ExitCode::kTooFewData,
                  {dir_ / "l.png", "matches", "need at least 8"});
 }
 
-TEST_F(BadInput, PlanarScene) {
+TEST_F(ImageBadInput, PlanarScene) {
   image::PairConfig c = small_config();
   c.planar_only = true;
   write_pair(c, dir_ / "pl.png", dir_ / "pr.png");
@@ -91,7 +91,7 @@ TEST_F(BadInput, PlanarScene) {
                  {dir_ / "pl.png", "homography"});
 }
 
-TEST_F(BadInput, PointsOnOneLine) {
+TEST_F(ImageBadInput, PointsOnOneLine) {
   // A rectified pair (pure sideways motion: rows correspond) of which only a 10-pixel band keeps its
   // texture: every match lies (nearly) on one line.
   image::PairConfig c = small_config();
@@ -106,7 +106,7 @@ TEST_F(BadInput, PointsOnOneLine) {
   expect_failure(dir_, (dir_ / "bl.png") + " " + (dir_ / "br.png"), ExitCode::kDegenerate, {dir_ / "bl.png", "line"});
 }
 
-TEST_F(BadInput, UnwritableOutput) {
+TEST_F(ImageBadInput, UnwritableOutput) {
   const std::size_t files_before = dir_.file_count();
   const CliRun run = run_lmhls("refine " + (dir_ / "l.png") + " " + (dir_ / "r.png") + " --out " +
                                    (dir_ / "no_such_dir/F.txt"),
@@ -122,7 +122,7 @@ TEST_F(BadInput, UnwritableOutput) {
   EXPECT_NE(run2.err.find("is a directory"), std::string::npos) << run2.err;
 }
 
-TEST_F(BadInput, IdenticalImages) {
+TEST_F(ImageBadInput, IdenticalImages) {
   expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "l.png"), ExitCode::kIdenticalInputs, {dir_ / "l.png", "identical"});
   // The same picture under another name (and re-encoded as JPEG at high quality: not bit-identical, but
   // nothing moved).

@@ -14,7 +14,7 @@ std::vector<nlohmann::json> json_lines(const std::string& text) {
   return out;
 }
 
-TEST(Batch, OneBrokenPairDoesNotStopTheOthers) {
+TEST(ImageBatch, OneBrokenPairDoesNotStopTheOthers) {
   ScratchDir dir("batch");
   image::PairConfig a = small_config(), b = small_config();
   b.baseline_m = 0.3;
@@ -46,7 +46,7 @@ TEST(Batch, OneBrokenPairDoesNotStopTheOthers) {
   EXPECT_NE(run.err.find("4/4 pairs, 2 failed"), std::string::npos) << run.err;
 }
 
-TEST(Batch, AllGoodPairsExitZeroAndMissingListFails) {
+TEST(ImageBatch, AllGoodPairsExitZeroAndMissingListFails) {
   ScratchDir dir("batch_ok");
   write_pair(small_config(), dir / "a1.png", dir / "a2.png");
   std::ofstream(dir / "list.txt") << "a1.png a2.png\na2.png a1.png\n";
