@@ -92,6 +92,35 @@ TEST(BundleAdjuster, FloatKernelsReachNoiseFloorWithinFloatResolution) {
   EXPECT_NEAR(r.final_cost / truth, f.mean, 5 * f.sd + 1e-3);
 }
 
+TEST(BundleAdjuster, RejectedStepsShrinkTheRegionAndStillConverge) {
+  // A far start (rotations ~0.5 rad per component, points ~0.5 off, initial cost ~2e4 x the floor): the
+  // first trust-region steps overshoot (6 rejections with this seed), so the step control must reject and
+  // shrink before it converges.
+  SyntheticOptions so;
+  so.cameras = 8;
+  so.points = 300;
+  so.seed = 12;
+  so.perturb_rotation = 0.5;
+  so.perturb_translation = 1.0;
+  so.perturb_point = 0.5;
+  so.perturb_focal = 0.1;
+  const auto s = make_synthetic(so);
+  BaOptions o;
+  o.max_iterations = 200;
+  const BaResult r = bundle_adjust(s.initial, o);
+  int rejected = 0;
+  for (std::size_t k = 0; k < r.log.size(); ++k) {
+    if (!r.log[k].accepted) {
+      ++rejected;
+      if (k + 1 < r.log.size()) {
+        EXPECT_LT(r.log[k + 1].radius, r.log[k].radius);
+      }
+    }
+  }
+  EXPECT_GT(rejected, 0);
+  expect_noise_floor(s, r);
+}
+
 TEST(BundleAdjuster, ZeroIterationsKeepsTheStart) {
   const auto s = problem(4, 60, 8);
   BaOptions o;
