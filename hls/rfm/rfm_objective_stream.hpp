@@ -61,7 +61,8 @@ StreamProject:
   const T r = q[0] * p[0] + q[1] * dp1;
 
   // Derivatives of r, l2 = (l2x, l2y), l1 = (l1x, l1y) along the 7 parameters (see the derivation).
-  T dr[kStreamParams], d2x[kStreamParams], d2y[kStreamParams], d1x[kStreamParams], d1y[kStreamParams];
+  // d2[c][j] = d l2_c / d theta_j and d1[c][j] = d l1_c / d theta_j for the x (c = 0) and y (c = 1) components.
+  T dr[kStreamParams], d2[2][kStreamParams], d1[2][kStreamParams];
   // a: dr/da = Dp x q with Dp = (p0, dp1, 0).
   dr[0] = dp1 * q[2];
   dr[1] = -p[0] * q[2];
@@ -86,10 +87,10 @@ StreamLineDerivatives:
     // dl1/db_k = V (e_k x Dq): e0 x Dq = (0, 0, dq1), e1 x Dq = (0, 0, -q0), e2 x Dq = (-dq1, q0, 0).
     const T eb0 = v2 * dq1, eb1 = -v2 * q[0], eb2 = v1 * q[0] - v0 * dq1;
     const T ec = v1 * q[1];
-    T* d2 = row_index == 0 ? d2x : d2y;
-    T* d1 = row_index == 0 ? d1x : d1y;
-    d2[0] = da0; d2[1] = da1; d2[2] = da2; d2[3] = db0; d2[4] = db1; d2[5] = db2; d2[6] = dc;
-    d1[0] = ea0; d1[1] = ea1; d1[2] = ea2; d1[3] = eb0; d1[4] = eb1; d1[5] = eb2; d1[6] = ec;
+    T* e2 = d2[row_index];
+    T* e1 = d1[row_index];
+    e2[0] = da0; e2[1] = da1; e2[2] = da2; e2[3] = db0; e2[4] = db1; e2[5] = db2; e2[6] = dc;
+    e1[0] = ea0; e1[1] = ea1; e1[2] = ea2; e1[3] = eb0; e1[4] = eb1; e1[5] = eb2; e1[6] = ec;
   }
 
   const T n1 = l1x * l1x + l1y * l1y;
@@ -115,8 +116,8 @@ StreamLineDerivatives:
 StreamChainRule:
   for (int j = 0; j < kStreamParams; ++j) {
 #pragma HLS UNROLL
-    const T dn1 = T(2) * (l1x * d1x[j] + l1y * d1y[j]);
-    const T dn2 = T(2) * (l2x * d2x[j] + l2y * d2y[j]);
+    const T dn1 = T(2) * (l1x * d1[0][j] + l1y * d1[1][j]);
+    const T dn2 = T(2) * (l2x * d2[0][j] + l2y * d2[1][j]);
     row[j] = coef_r * dr[j] + coef_n1 * dn1 + coef_n2 * dn2;
   }
   return f;
