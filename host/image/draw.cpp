@@ -3,7 +3,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "host/common/atomic_file.hpp"
@@ -51,9 +53,24 @@ cv::Mat epipolar_picture(const PairResult& r, int lines) {
     cv::circle(canvas, at(m.x1, m.y1, r.left, 0), 2, green, 1, cv::LINE_AA);
     cv::circle(canvas, at(m.x2, m.y2, r.right, w1), 2, green, 1, cv::LINE_AA);
   }
+  // The sample: greedy farthest-point selection over the inliers' image-1 positions (starting from the
+  // strongest), so the lines cover the picture instead of crowding where features are densest.
   const int n = std::min<int>(lines, static_cast<int>(inliers.size()));
+  std::vector<std::size_t> sample;
+  std::vector<double> gap(inliers.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t pick = 0; static_cast<int>(sample.size()) < n;) {
+    sample.push_back(inliers[pick]);
+    const Match& p = r.matches[inliers[pick]];
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < inliers.size(); ++i) {
+      const Match& q = r.matches[inliers[i]];
+      gap[i] = std::min(gap[i], std::hypot(q.x1 - p.x1, q.y1 - p.y1));
+      if (gap[i] > gap[far]) far = i;
+    }
+    pick = far;
+  }
   for (int k = 0; k < n; ++k) {
-    const Match& m = r.matches[inliers[k * inliers.size() / n]];
+    const Match& m = r.matches[sample[k]];
     cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(180 * k / std::max(1, n), 255, 255)), bgr;
     cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
     const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
