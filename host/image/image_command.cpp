@@ -9,8 +9,11 @@ namespace lmhls::image {
 
 void add_image_options(CLI::App* sub, ImageCliOptions& o) {
   PairOptions& p = o.pair;
-  sub->add_option("images", o.images, "IMG1 IMG2: refine F straight from an image pair (any format OpenCV reads)")
-      ->expected(0, 2);
+  sub->add_option("images", o.images,
+                  "IMG1 IMG2: refine F straight from an image pair (any format OpenCV reads); the image path "
+                  "defaults to --loss cauchy --loss-scale 1 (docs/refine_images.md)")
+      ->expected(0, 2)
+      ->type_name("IMG");
   sub->add_option("--pairs", o.pairs, "batch: file with one 'IMG1 IMG2' per line; one JSON line per pair on stdout");
   sub->add_option("--jobs", o.jobs, "batch: pairs processed in parallel (0: all cores)")->capture_default_str();
   sub->add_option("--max-size", p.max_size, "downscale so the longer image side is at most PX (0: off)")
@@ -25,7 +28,7 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--confidence", p.robust.confidence, "robust estimator confidence")->capture_default_str();
   sub->add_option("--refine-on", o.refine_on,
-                  "inliers: refine on the robust inliers; all: on every match under the robust --loss (default cauchy)")
+                  "inliers: refine on the robust inliers; all: on every match (under the robust loss)")
       ->capture_default_str();
   sub->add_option("--inlier-threshold", p.inlier_threshold_px,
                   "re-selection after refinement: symmetric epipolar residual below this, pixels")
@@ -41,10 +44,8 @@ bool image_mode(const ImageCliOptions& o) { return !o.images.empty() || !o.pairs
 int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, const std::string& f_out) {
   const RefineOptions image_defaults = o.pair.refine;
   o.pair.refine = core;
-  if (!o.loss_given) {
-    o.pair.refine.loss = image_defaults.loss;
-    o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
-  }
+  if (!o.loss_given) o.pair.refine.loss = image_defaults.loss;
+  if (!o.loss_scale_given) o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
   o.pair.robust.method = parse_init_method(o.init_method);
   if (o.refine_on == "inliers")
     o.pair.refine_set = RefineSet::kInliers;

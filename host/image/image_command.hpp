@@ -19,9 +19,9 @@ struct ImageCliOptions {
   std::string init_method = "magsac", refine_on = "inliers";
   std::string matches_out, draw;
   int draw_lines = 12;
-  // Whether --loss was given. The image path's default is its own (PairOptions::refine), not the match-file
+  // Whether --loss / --loss-scale were given. The image path's default is its own (PairOptions::refine), not the match-file
   // path's "none": re-selected inliers include a tail that a robust loss should down-weight.
-  bool loss_given = false;
+  bool loss_given = false, loss_scale_given = false;
 };
 
 

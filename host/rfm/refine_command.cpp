@@ -104,6 +104,7 @@ CLI::App* add_refine_command(CLI::App& app, CommandRunner& run) {
   run = [args, image, sub]() {
     if (!lmhls::image::image_mode(*image)) return run_refine(*args);
     image->loss_given = sub->count("--loss") > 0;
+    image->loss_scale_given = sub->count("--loss-scale") > 0;
     if (!args->matches_path.empty() || !args->init_path.empty())
       fail(ExitCode::kUsage, "refine: give either --matches FILE [--init F] or images, not both");
     return lmhls::image::run_image_command(*image, options_of(*args), args->json, args->out_path);
