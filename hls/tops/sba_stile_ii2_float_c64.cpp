@@ -1,18 +1,18 @@
-// Vitis HLS top: SBA S-tile engine, float, at most 64 cameras (set_top sba_stile_float_c64).
+// Vitis HLS top: SBA S-tile engine, float, at most 64 cameras, TermII 2 (set_top sba_stile_ii2_float_c64).
 // Interface pragmas only; everything else is the kernel template. Index arrays share one AXI master,
 // the block inputs a second one (so a term's Y and W reads do not queue behind index reads), the S tiles
 // a third; each bundle has one depth (see the header).
-#include "hls/tops/sba_stile_float_c64.hpp"
+#include "hls/tops/sba_stile_ii2_float_c64.hpp"
 
 #include "hls/sba/s_tile_engine.hpp"
 
-namespace cfg = lmhls::tops::sba_stile_float_c64_config;
+namespace cfg = lmhls::tops::sba_stile_ii2_float_c64_config;
 // m_axi depths as plain constexpr names: the form UG1399 documents for pragma arguments.
 using cfg::kBlkDepth;
 using cfg::kIdxDepth;
 using cfg::kOutDepth;
 
-extern "C" int sba_stile_float_c64(int m, int num_pairs, const int pair_cam[cfg::kPairCamWords],
+extern "C" int sba_stile_ii2_float_c64(int m, int num_pairs, const int pair_cam[cfg::kPairCamWords],
                                     const int pair_ptr[cfg::kPairPtrWords], const int term_y[cfg::kMaxTerms],
                                     const int term_w[cfg::kMaxTerms], const float ustar[cfg::kUstarWords],
                                     const float y[cfg::kBlockWords], const float w[cfg::kBlockWords],
@@ -37,6 +37,7 @@ extern "C" int sba_stile_float_c64(int m, int num_pairs, const int pair_cam[cfg:
 #pragma HLS INTERFACE mode=s_axilite port=s bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=return bundle=control
   return static_cast<int>(
-      lmhls::sba::s_tile_engine<float, cfg::kMaxCameras, cfg::kMaxObs, cfg::kMaxPairs, cfg::kMaxTerms>(
+      lmhls::sba::s_tile_engine<float, cfg::kMaxCameras, cfg::kMaxObs, cfg::kMaxPairs, cfg::kMaxTerms,
+                                lmhls::Kintex7Fpu200<float>, cfg::kFoldWidth, cfg::kTermII>(
           m, num_pairs, pair_cam, pair_ptr, term_y, term_w, ustar, y, w, s));
 }
