@@ -67,6 +67,21 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
                        PROPERTIES LABELS "handoff" TIMEOUT 300)
 endforeach()
 
+# All tops in one go (one vendor run after the other), and a one-line configure summary.
+set(hls_targets)
+foreach(top IN LISTS LMHLS_TOP_NAMES)
+  list(APPEND hls_targets hls-${top})
+endforeach()
+add_custom_target(hls-all DEPENDS ${hls_targets})
+find_program(LMHLS_VITIS_HLS_AT_CONFIGURE NAMES vitis_hls v++)
+list(LENGTH LMHLS_TOP_NAMES n_tops)
+if(LMHLS_VITIS_HLS_AT_CONFIGURE)
+  message(STATUS "hand-off: ${n_tops} tops, Vitis scripts in ${handoff_scripts_dir}; vendor tool ${LMHLS_VITIS_HLS_AT_CONFIGURE}")
+else()
+  message(STATUS "hand-off: ${n_tops} tops, Vitis scripts in ${handoff_scripts_dir}; no vendor tool on PATH "
+                 "(targets hls-<top> / hls-all will say so)")
+endif()
+
 # Golden-data generator (scripts/make_handoff_golden.sh writes data/golden/ with it).
 add_executable(lmhls_handoff_golden golden/make_golden.cpp)
 target_link_libraries(lmhls_handoff_golden PRIVATE Eigen3::Eigen)
