@@ -65,6 +65,22 @@ TEST_F(ImageBadInput, LyingHeader) {
                  {dir_ / "huge.png", "100000x100000"});
 }
 
+TEST_F(ImageBadInput, LyingJpegHeader) {
+  // A JPEG whose SOF0 frame header claims 60000 x 60000 pixels.
+  std::vector<unsigned char> jpg;
+  cv::imencode(".jpg", pair_.left, jpg);
+  std::size_t sof = 2;
+  while (sof + 9 < jpg.size() && !(jpg[sof] == 0xFF && jpg[sof + 1] == 0xC0)) ++sof;
+  ASSERT_LT(sof + 9, jpg.size());
+  for (std::size_t k : {sof + 5, sof + 7}) {  // height, then width (big endian)
+    jpg[k] = 0xEA;
+    jpg[k + 1] = 0x60;
+  }
+  std::ofstream(dir_ / "huge.jpg", std::ios::binary).write(reinterpret_cast<const char*>(jpg.data()), jpg.size());
+  expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "huge.jpg"), ExitCode::kInputMalformed,
+                 {dir_ / "huge.jpg", "60000x60000"});
+}
+
 TEST_F(ImageBadInput, TooSmallImage) {
   cv::imwrite(dir_ / "tiny.png", pair_.left(cv::Rect(0, 0, 20, 20)));
   expect_failure(dir_, (dir_ / "tiny.png") + " " + (dir_ / "r.png"), ExitCode::kImageUnusable,

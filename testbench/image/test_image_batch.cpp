@@ -42,6 +42,10 @@ TEST(ImageBatch, OneBrokenPairDoesNotStopTheOthers) {
   EXPECT_NE(lines[1].at("error").get<std::string>().find("missing.png"), std::string::npos);
   EXPECT_EQ(lines[2].at("exit_code").get<int>(), static_cast<int>(ExitCode::kInputMalformed));
   EXPECT_EQ(lines[2].at("line").get<int>(), 5);
+  // Worker threads do not change results: pair 0 gives bit-identical F when run on its own.
+  const CliRun single = run_lmhls("refine " + (dir / "a1.png") + " " + (dir / "a2.png") + " --json", dir);
+  ASSERT_EQ(single.code, 0) << single.err;
+  EXPECT_EQ(nlohmann::json::parse(single.out).at("F"), lines[0].at("F"));
   // Progress on stderr reached 4/4.
   EXPECT_NE(run.err.find("4/4 pairs, 2 failed"), std::string::npos) << run.err;
 }
