@@ -49,8 +49,9 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   check_not_collinear(initial_inliers, "the " + std::to_string(initial_inliers.size()) + " inlier matches");
   // A fundamental matrix is not determined when every inlier is explained by one homography (one plane in
   // the scene, or a camera that only rotated): any F compatible with H fits, and the refinement would pick
-  // an arbitrary one.
-  e.homography_fraction = homography_fraction(initial_inliers, o.inlier_threshold_px);
+  // an arbitrary one. H is fitted at the robust stage's threshold (noise level), not the generous
+  // re-selection one, so that small but real parallax is not mistaken for a plane.
+  e.homography_fraction = homography_fraction(initial_inliers, o.robust.threshold_px);
   if (e.homography_fraction >= o.planar_fraction) {
     std::ostringstream msg;
     msg << std::fixed << std::setprecision(1) << 100 * e.homography_fraction << "% of the "

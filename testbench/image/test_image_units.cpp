@@ -1,0 +1,88 @@
+// In-process checks of the image path's building blocks: the robust stage's inlier-count policy, the
+// degeneracy detectors, the downscale coordinate mapping and the renderer's own geometry.
+#include <Eigen/Dense>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <random>
+
+#include "host/common/errors.hpp"
+#include "host/image/image_io.hpp"
+#include "host/image/robust_init.hpp"
+#include "image_test_util.hpp"
+
+namespace lmhls::test {
+namespace {
+
+ExitCode code_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UserError& e) {
+    return e.code();
+  }
+  return ExitCode::kOk;
+}
+
+TEST(ImageUnits, RendererTruthSatisfiesItsF) {
+  // The exact correspondences are projections of scene points, so they satisfy x2^T F_true x1 = 0 up to
+  // rounding: residuals of ~1e-9 px, far below anything the pipeline tests rely on.
+  const image::PairConfig c = small_config();
+  const image::RenderedPair p = image::render_pair(c);
+  const std::vector<Match> truth = image::true_correspondences(c, p, 200);
+  ASSERT_GE(truth.size(), 150u);
+  for (double r : fundamental_residuals_px(p.F_true, truth)) EXPECT_LT(r, 1e-6);
+}
+
+TEST(ImageUnits, FewerThanEightInliersIsTooFewData) {
+  // Six exact correspondences and two gross outliers: no F has 8 inliers at 1 px.
+  const image::PairConfig c = small_config();
+  const image::RenderedPair p = image::render_pair(c);
+  std::vector<Match> m = image::true_correspondences(c, p, 6);
+  ASSERT_EQ(m.size(), 6u);
+  m.push_back({10, 10, 390, 290});
+  m.push_back({390, 10, 10, 290});
+  image::RobustOptions o;
+  EXPECT_EQ(code_of([&] { image::robust_fundamental(m, o); }), ExitCode::kTooFewData);
+  m.resize(7);
+  EXPECT_EQ(code_of([&] { image::robust_fundamental(m, o); }), ExitCode::kTooFewData);
+}
+
+TEST(ImageUnits, CollinearPointsAreDegenerate) {
+  std::vector<Match> m;
+  for (int i = 0; i < 50; ++i) m.push_back({10.0 + 7 * i, 100.0 + 0.3 * (i % 3), 20.0 + 7 * i, 140.0 - 0.02 * i});
+  EXPECT_EQ(code_of([&] { image::check_not_collinear(m, "test"); }), ExitCode::kDegenerate);
+  for (auto& x : m) x.y1 += 40 * std::sin(x.x1);  // spread image 1 only: image 2 is still a line
+  EXPECT_EQ(code_of([&] { image::check_not_collinear(m, "test"); }), ExitCode::kDegenerate);
+  for (auto& x : m) x.y2 += 40 * std::cos(x.x2);
+  EXPECT_EQ(code_of([&] { image::check_not_collinear(m, "test"); }), ExitCode::kOk);
+}
+
+TEST(ImageUnits, HomographyFractionSeparatesPlanarFromNonPlanar) {
+  image::PairConfig c = small_config();
+  const image::RenderedPair scene = image::render_pair(c);
+  const double non_planar = image::homography_fraction(image::true_correspondences(c, scene, 300), 1.0);
+  c.planar_only = true;
+  const image::RenderedPair plane = image::render_pair(c);
+  const double planar = image::homography_fraction(image::true_correspondences(c, plane, 300), 1.0);
+  EXPECT_GT(planar, 0.99);       // exact points on one plane: all fit (up to RANSAC's own refit)
+  EXPECT_LT(non_planar, 0.95);   // the pipeline's planar threshold
+  std::printf("homography fraction: plane %.3f, scene %.3f\n", planar, non_planar);
+}
+
+TEST(ImageUnits, DownscaleMapsCoordinatesBack) {
+  ScratchDir dir("units");
+  cv::Mat img(300, 400, CV_8UC1, cv::Scalar(0));
+  cv::imwrite(dir / "i.png", img);
+  const image::LoadedImage full = image::load_grayscale(dir / "i.png", 0);
+  EXPECT_EQ(full.scale_x, 1.0);
+  const image::LoadedImage half = image::load_grayscale(dir / "i.png", 200);
+  EXPECT_EQ(half.gray.cols, 200);
+  EXPECT_EQ(half.gray.rows, 150);
+  EXPECT_EQ(half.width, 400);
+  // Pixel centres: pixel 0 of the half-size image covers file pixels 0 and 1, centre 0.5.
+  EXPECT_DOUBLE_EQ(image::to_original(0.0, half.scale_x), 0.5);
+  EXPECT_DOUBLE_EQ(image::to_original(199.0, half.scale_x), 398.5);
+}
+
+}  // namespace
+}  // namespace lmhls::test
