@@ -105,11 +105,15 @@ StreamLineDerivatives:
     coef_n1 = k / w1;
     coef_n2 = k / w2;
   } else {
-    const T inv_n1 = T(1) / n1, inv_n2 = T(1) / n2;
-    const T root = hls_sqrt(w1 * inv_n1 + w2 * inv_n2);
+    // One reciprocal of n1 n2 serves both 1/n1 and 1/n2, and one of sqrt(S) both f and its derivative.
+    const T inv_product = T(1) / (n1 * n2);
+    const T inv_n1 = n2 * inv_product, inv_n2 = n1 * inv_product;
+    const T S = w1 * inv_n1 + w2 * inv_n2;
+    const T inv_root = T(1) / hls_sqrt(S);
+    const T root = S * inv_root;
     f = r * root;
     coef_r = root;
-    const T k = -r / (T(2) * root);
+    const T k = T(-0.5) * r * inv_root;
     coef_n1 = k * w1 * inv_n1 * inv_n1;
     coef_n2 = k * w2 * inv_n2 * inv_n2;
   }
