@@ -1,5 +1,6 @@
 #include "host/ba/bundle_adjuster.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -94,8 +95,7 @@ class Adjuster {
         new_cost = static_cast<double>(c);
         timed(kHModel, [&] { model = model_reduction(); });
       }
-      const double step2 = step_norm2();
-      rec.step_norm = std::sqrt(step2);
+      rec.step_norm = solved ? std::sqrt(step_norm2()) : 0.0;  // no step when V* or S was not SPD
       const double rho = (ok && model > 0) ? (static_cast<double>(cost) - new_cost) / model : -1.0;
       rec.rho = rho;
       rec.accepted = ok && std::isfinite(new_cost) && rho > opt_.min_relative_decrease;
@@ -202,7 +202,11 @@ class Adjuster {
   // Algorithm 1, lines 6-13 for damping mu. False if V* or S is not positive definite.
   bool compute_step(T mu, ReducedSolver<T>& solver) {
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
-    const T lo = T(opt_.min_diagonal), hi = T(opt_.max_diagonal > 1e30 && sizeof(T) == 4 ? 1e30 : opt_.max_diagonal);
+    // Ceres's clamp [1e-6, 1e32]; float cannot hold 1e32 squared-pixel scales times mu, so its bound is 1e30.
+    // A damped diagonal that still overflows makes V* non-finite: v_inverse reports it, the step is rejected
+    // and the shrinking radius ends the run (status "failed").
+    const T lo = T(opt_.min_diagonal);
+    const T hi = T(sizeof(T) == sizeof(float) ? std::min(opt_.max_diagonal, 1e30) : opt_.max_diagonal);
     timed(kHAugment, [&] {
       sba::augment_blocks<T, Mx::kCameras, 9>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
       sba::augment_blocks<T, Mx::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
