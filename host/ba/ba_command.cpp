@@ -92,14 +92,15 @@ int run_ba(const BaArgs& a) {
     log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
         << " points, " << problem.num_observations << " observations; solver " << a.solver << ", " << a.precision
         << "\n";
-    log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius  iter_time  total_time\n";
+    log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius     mu      iter_time  "
+           "total_time\n";
   }
   ba::IterationCallback cb;
   if (!a.quiet)
     cb = [&](const ba::IterationRecord& r) {
       log << fmt("%4.0f", r.iteration) << fmt(" % .6e", r.cost) << fmt("  % .2e", r.cost_change)
           << fmt("  % .2e", r.gradient_max) << fmt("  % .2e", r.step_norm) << fmt("  % .2e", r.rho)
-          << fmt("  % .2e", r.radius) << fmt("  % .2e", r.iteration_time_s) << fmt("  % .2e", r.total_time_s)
+          << fmt("  % .2e", r.radius) << fmt("  % .2e", 1.0 / r.radius) << fmt("  % .2e", r.iteration_time_s) << fmt("  % .2e", r.total_time_s)
           << (r.accepted ? "" : "  (rejected)") << "\n"
           << std::flush;
     };
