@@ -12,13 +12,15 @@
 //   terms + 81 / FoldWidth + fold depth cycles; tiles without a common point are never visited.
 // - Sine and cosine (camera prologue of the projection) are counted as one divide latency each (a
 //   CORDIC of the same depth); the finite-difference Jacobian mode is not modeled (analytic only).
-// - The reduced camera solve (S delta_a = e) runs on the host, as MAGMA does for the seed: not modeled.
+// - The reduced camera solve (S delta_a = e) is modeled as the dense Cholesky kernel s_solve.hpp, whichever
+//   solver the host actually used.
 // MAC utilisation of the engine = useful MACs / (MAC units * engine cycles), with 243 = 81 cells x pnp
 // multipliers and 243 useful MACs per term, i.e. terms / engine cycles.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
 
@@ -34,6 +36,7 @@ enum SbaStep : int {
   kStepY,               // line 9
   kStepSTiles,          // line 10
   kStepReducedRhs,      // line 11
+  kStepSSolve,          // line 12 (dense Cholesky kernel s_solve.hpp; the host may use another solver)
   kStepBackSubstitution,  // line 13
   kSbaSteps
 };
@@ -49,6 +52,7 @@ inline const char* sba_step_name(int s) {
     case kStepY: return "y_blocks";
     case kStepSTiles: return "s_tiles";
     case kStepReducedRhs: return "e_rhs";
+    case kStepSSolve: return "s_solve";
     case kStepBackSubstitution: return "back_substitution";
     default: return "?";
   }
@@ -102,6 +106,25 @@ constexpr long point_group_cycles(long kmax, long term_depth, long out_depth) {
   return pipelined_loop_cycles(term_depth + Fpu::kAddLatency, 1,
                                FpuStructure<Fpu>::kAccumulatorLanes * kmax) +
          pipelined_loop_cycles(out_depth, 1, FpuStructure<Fpu>::kAccumulatorLanes);
+}
+
+// Dense Cholesky solve of a dim x dim S (s_solve.hpp): per column j, the pivot's inner product of length j,
+// square root and reciprocal, then ceil((dim - 1 - j) / RowUnroll) passes of RowUnroll side-by-side inner
+// products of length j (subtract, scale); then the two triangular solves, one inner product per row.
+template <class Fpu, int RowUnroll = kSSolveRowUnroll>
+long s_solve_cycles(int dim) {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  long cycles = 0;
+ModelSolveColumns:
+  for (int j = 0; j < dim; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=9 max=9216
+    const long dot = inner_product_cycles<Fpu>(j, L);
+    const long passes = (dim - 1 - j + RowUnroll - 1) / RowUnroll;
+    cycles += dot + Fpu::kAddLatency + Fpu::kSqrtLatency + Fpu::kDivLatency;
+    cycles += passes * (dot + Fpu::kAddLatency + Fpu::kMulLatency);
+    cycles += 2 * (dot + Fpu::kAddLatency + Fpu::kDivLatency);  // forward and backward row of length ~j
+  }
+  return cycles;
 }
 
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
@@ -164,6 +187,7 @@ ModelPairs:
   rep.steps.cycles[kStepY] = pipelined_loop_cycles(Dp::kY, 1, nnz);
   rep.steps.cycles[kStepSTiles] = s;
   rep.steps.cycles[kStepReducedRhs] = rhs;
+  rep.steps.cycles[kStepSSolve] = s_solve_cycles<Fpu>(kCnp * m);
   rep.steps.cycles[kStepBackSubstitution] = bs;
   rep.engine_cycles = s;
   rep.mac_units = (kUBlock * kPnp + TermII - 1) / TermII;

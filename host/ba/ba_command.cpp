@@ -62,7 +62,7 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
                        {"cycles", r.kc705_engine_cycles},
                        {"mac_utilisation", r.kc705_mac_utilisation},
                        {"iteration_cycles", r.kc705_total_cycles}}}}},
-                   {"note", "S solve (dense/sparse Cholesky) runs on the host and is not modeled"}};
+                   {"note", "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp, whichever solver ran"}};
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
   j["host_step_time_s"] = host;
@@ -134,7 +134,8 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("problem", args->problem, "BAL problem file");
   sub->add_option("--out", args->out, "write the refined problem as BAL");
   sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit (default 50)");
-  sub->add_option("--solver", args->solver, "reduced camera system: dense | sparse | auto (default)");
+  sub->add_option("--solver", args->solver,
+                  "reduced camera system: dense | sparse | auto (default) | kernel (the HLS Cholesky)");
   sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include "hls/sba/s_solve.hpp"
 #include "host/common/errors.hpp"
 
 namespace lmhls::ba {
@@ -16,7 +17,8 @@ SolverKind parse_solver(const std::string& name) {
   if (name == "dense") return SolverKind::kDense;
   if (name == "sparse") return SolverKind::kSparse;
   if (name == "auto") return SolverKind::kAuto;
-  fail(ExitCode::kUsage, "--solver: unknown solver '" + name + "' (expected dense, sparse or auto)");
+  if (name == "kernel") return SolverKind::kKernel;
+  fail(ExitCode::kUsage, "--solver: unknown solver '" + name + "' (expected dense, sparse, auto or kernel)");
 }
 
 SolverKind resolve_solver(SolverKind kind, const Visibility& vis) {
@@ -26,7 +28,12 @@ SolverKind resolve_solver(SolverKind kind, const Visibility& vis) {
 }
 
 const char* solver_name(SolverKind kind) {
-  return kind == SolverKind::kDense ? "dense" : kind == SolverKind::kSparse ? "sparse" : "auto";
+  switch (kind) {
+    case SolverKind::kDense: return "dense";
+    case SolverKind::kSparse: return "sparse";
+    case SolverKind::kKernel: return "kernel";
+    default: return "auto";
+  }
 }
 
 template <class T>
@@ -44,8 +51,20 @@ struct ReducedSolver<T>::Impl {
   std::vector<int> value_index;  // per pair tile entry (81 per pair): index into sparse.valuePtr() or -1
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<T>, Eigen::Upper> ldlt;
 
+  // kernel
+  static constexpr int kKernelMaxDim = 9 * 1024;
+  std::vector<T> rowmajor, kernel_rhs;
+
   Impl(SolverKind k, const Visibility& v) : kind(k), vis(v), dim(9 * v.m) {
     rhs.resize(dim);
+    if (kind == SolverKind::kKernel) {
+      if (dim > kKernelMaxDim)
+        fail(ExitCode::kUsage, "--solver kernel: at most 1024 cameras (the kernel's maximum), got " +
+                                   std::to_string(v.m));
+      rowmajor.assign(static_cast<std::size_t>(dim) * dim, T(0));
+      kernel_rhs.resize(dim);
+      return;
+    }
     if (kind == SolverKind::kDense) {
       dense.setZero(dim, dim);
       return;
@@ -83,7 +102,19 @@ struct ReducedSolver<T>::Impl {
   bool solve(const T* tiles, const T* e, T* delta_a) {
     const int pairs = vis.num_pairs();
     for (int i = 0; i < dim; ++i) rhs[i] = e[i];
-    if (kind == SolverKind::kDense) {
+    if (kind == SolverKind::kKernel) {
+      std::fill(rowmajor.begin(), rowmajor.end(), T(0));
+      for (int p = 0; p < pairs; ++p) {
+        const int j = vis.pair_cam[2 * p], k = vis.pair_cam[2 * p + 1];
+        for (int r = 0; r < 9; ++r)
+          for (int c = 0; c < 9; ++c)
+            rowmajor[static_cast<std::size_t>(9 * j + r) * dim + 9 * k + c] = tiles[81 * p + 9 * r + c];
+      }
+      for (int i = 0; i < dim; ++i) kernel_rhs[i] = e[i];
+      if (sba::s_solve<T, kKernelMaxDim>(dim, rowmajor.data(), kernel_rhs.data()) != sba::SbaStatus::kOk)
+        return false;
+      for (int i = 0; i < dim; ++i) rhs[i] = kernel_rhs[i];
+    } else if (kind == SolverKind::kDense) {
       // The previous factorisation overwrote the upper triangle, fill-in included: clear it.
       dense.template triangularView<Eigen::Upper>().setZero();
       for (int p = 0; p < pairs; ++p) {

@@ -5,6 +5,8 @@
 //   sparse: S kept in a compressed-column matrix whose pattern (the pair list) is fixed, analysed once
 //           (AMD ordering, symbolic factorisation) and refactored numerically every iteration with
 //           Eigen's SimplicialLDLT, for problems whose S does not fit densely.
+//   kernel: the dense Cholesky HLS kernel hls/sba/s_solve.hpp in C-simulation (the step the cycle model
+//           counts), up to 1024 cameras; slower in C-simulation than Eigen's blocked LLT.
 #pragma once
 
 #include <memory>
@@ -18,9 +20,9 @@ namespace lmhls::ba {
 // kAuto: dense when at least half of the upper-triangle tiles of S are nonzero (and S has at most 1000
 // cameras), sparse otherwise -- on the benchmark problems dense wins on the 84 %-full Ladybug S and sparse
 // on banded sequences of 100+ cameras.
-enum class SolverKind { kDense, kSparse, kAuto };
+enum class SolverKind { kDense, kSparse, kAuto, kKernel };
 
-SolverKind parse_solver(const std::string& name);  // "dense" | "sparse" | "auto", else UserError(kUsage)
+SolverKind parse_solver(const std::string& name);  // "dense" | "sparse" | "auto" | "kernel", else UserError(kUsage)
 // The concrete solver kAuto picks for this layout.
 SolverKind resolve_solver(SolverKind kind, const Visibility& vis);
 const char* solver_name(SolverKind kind);

@@ -101,6 +101,18 @@ TEST_F(BaCli, TextLogSparseAndFloat) {
   EXPECT_NE(r.out.find("solver sparse, float"), std::string::npos);
 }
 
+TEST_F(BaCli, KernelSolverGivesTheDenseResult) {
+  const CliRun k = run_cli("ba " + problem_path + " --solver kernel --json --quiet");
+  const CliRun d = run_cli("ba " + problem_path + " --solver dense --json --quiet");
+  ASSERT_EQ(k.code, 0) << k.err;
+  ASSERT_EQ(d.code, 0) << d.err;
+  const auto jk = nlohmann::json::parse(k.out), jd = nlohmann::json::parse(d.out);
+  EXPECT_EQ(jk["solver"], "kernel");
+  // Same kernels, two Cholesky implementations: the same path up to rounding.
+  EXPECT_NEAR(jk["final_cost"].get<double>(), jd["final_cost"].get<double>(), 1e-9 * jd["final_cost"].get<double>());
+  EXPECT_EQ(jk["iterations"], jd["iterations"]);
+}
+
 TEST_F(BaCli, MissingFile) {
   const CliRun r = run_cli("ba /nonexistent/problem.bal");
   EXPECT_EQ(r.code, 3);

@@ -148,7 +148,7 @@ TEST(BundleAdjuster, AutoSolverFollowsTheDensityOfS) {
 TEST(BundleAdjuster, CycleModelCoversEveryStep) {
   const auto s = problem(8, 300, 9);
   const BaResult r = bundle_adjust(s.initial, BaOptions{});
-  ASSERT_EQ(r.hw_model.size(), 11u);  // ten kernels + total
+  ASSERT_EQ(r.hw_model.size(), 12u);  // eleven kernels + total
   long sum = 0;
   for (std::size_t k = 0; k + 1 < r.hw_model.size(); ++k) {
     EXPECT_GT(r.hw_model[k].cycles, 0) << r.hw_model[k].step;

@@ -13,6 +13,7 @@
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/projection_error.hpp"
 #include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -324,6 +325,54 @@ TYPED_TEST(SbaKernels, SparseAndDenseReducedSolversAgree) {
     den += double(r.da[k]) * double(r.da[k]);
   }
   // Same system, two factorizations: differences are cond(S) * eps-sized (cond(S) <= cond(H*) ~1e6).
+  EXPECT_LT(std::sqrt(num / den), std::max(1e7 * std::numeric_limits<T>::epsilon(), 1e-8));
+}
+
+TYPED_TEST(SbaKernels, SSolveMatchesEigenAtAwkwardSizes) {
+  using T = TypeParam;
+  constexpr int kMaxDim = 64;
+  std::srand(5);
+  for (int dim : {1, 8, 9, 10, 45, 64}) {
+    // SPD with condition ~1e2: M M^T / dim + I.
+    const Eigen::MatrixXd M = Eigen::MatrixXd::Random(dim, dim);
+    const Eigen::MatrixXd A = M * M.transpose() / dim + Eigen::MatrixXd::Identity(dim, dim);
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(dim);
+    const Eigen::VectorXd x = A.llt().solve(b);
+    std::vector<T> S(kMaxDim * kMaxDim, T(0)), rhs(kMaxDim, T(0));
+    for (int r = 0; r < dim; ++r) {
+      rhs[r] = T(b[r]);
+      for (int c = 0; c < dim; ++c) S[r * dim + c] = c >= r ? T(A(r, c)) : T(-999);  // lower must be ignored
+    }
+    SbaStatus st;
+    {
+      lmhls::test::AllocationScope scope;
+      st = s_solve<T, kMaxDim>(dim, S.data(), rhs.data());
+      EXPECT_EQ(scope.count(), 0u);
+    }
+    ASSERT_EQ(st, SbaStatus::kOk) << dim;
+    Eigen::VectorXd got(dim);
+    for (int r = 0; r < dim; ++r) got[r] = double(rhs[r]);
+    // Cholesky is backward stable: forward error <= cond(A) * c(dim) * eps, cond <= ~1e2 here.
+    EXPECT_LT(rel(got, x), 1e2 * dim * std::numeric_limits<T>::epsilon()) << "dim " << dim;
+  }
+  // Indefinite: kSingular. Larger than the maximum: kTooLarge.
+  T bad[4] = {1, 2, 2, 1}, r2[2] = {1, 1};
+  EXPECT_EQ((s_solve<T, 2>(2, bad, r2)), SbaStatus::kSingular);
+  EXPECT_EQ((s_solve<T, 1>(2, bad, r2)), SbaStatus::kTooLarge);
+}
+
+TYPED_TEST(SbaKernels, KernelReducedSolverAgreesWithDense) {
+  using T = TypeParam;
+  const auto r = run_pass<T>(this->problem, this->vis, 1e-2, JacobianMode::kAnalytic);
+  ba::ReducedSolver<T> kernel(ba::SolverKind::kKernel, this->vis);
+  std::vector<T> da(r.da.size());
+  ASSERT_TRUE(kernel.solve(r.S.data(), r.e.data(), da.data()));
+  ASSERT_TRUE(kernel.solve(r.S.data(), r.e.data(), da.data()));  // twice: the factor must not leak into reuse
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < da.size(); ++k) {
+    num += double(da[k] - r.da[k]) * double(da[k] - r.da[k]);
+    den += double(r.da[k]) * double(r.da[k]);
+  }
   EXPECT_LT(std::sqrt(num / den), std::max(1e7 * std::numeric_limits<T>::epsilon(), 1e-8));
 }
 
