@@ -4,7 +4,7 @@
 // register map with the scalars (arrays are allowed on s_axilite).
 #include "hls/tops/rfm_lm_seed_double_m1024.hpp"
 
-#include "hls/rfm/rfm_kernel.hpp"
+#include "hls/tops/rfm_lm_top_interface.hpp"
 
 namespace cfg = lmhls::tops::rfm_lm_seed_double_m1024_config;
 // The m_axi depth as a plain constexpr name: the form UG1399 documents for pragma arguments.
@@ -35,24 +35,7 @@ extern "C" int rfm_lm_seed_double_m1024(const double matches[cfg::kMaxMatches][4
 #pragma HLS INTERFACE mode=s_axilite port=max_iterations bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=fd_relative_step bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=return bundle=control
-  lmhls::RfmParams<double> params;
-  params.residual = static_cast<lmhls::RfmResidual>(residual);
-  params.weight1 = weight1;
-  params.weight2 = weight2;
-  params.lm.tau = tau;
-  params.lm.epsilon = epsilon;
-  params.lm.max_iterations = max_iterations;
-  params.lm.solver = static_cast<lmhls::LmSolver>(solver);
-  params.lm.loss = static_cast<lmhls::RobustLoss>(loss);
-  params.lm.loss_scale = loss_scale;
-  params.lm.fd_relative_step = fd_relative_step;
-  const lmhls::RfmResult<double> r =
-      lmhls::rfm_lm_kernel<double, cfg::kMaxMatches, lmhls::RfmArch::kSeed>(matches, n, f_init, params, f_out);
-  counters[lmhls::tops::kRfmCounterIterations] = r.lm.counters.iterations;
-  counters[lmhls::tops::kRfmCounterCase1] = r.lm.counters.case1;
-  counters[lmhls::tops::kRfmCounterCase2] = r.lm.counters.case2;
-  costs[lmhls::tops::kRfmCostInitial] = r.lm.cost_initial;
-  costs[lmhls::tops::kRfmCostFinal] = r.lm.cost_final;
-  costs[lmhls::tops::kRfmCostMu] = r.lm.mu_final;
-  return static_cast<int>(r.lm.status);
+  return lmhls::tops::run_rfm_lm_top<double, cfg::kMaxMatches, lmhls::RfmArch::kSeed>(
+      matches, f_init, f_out, counters, costs, n, residual, weight1, weight2, solver, loss, loss_scale, tau, epsilon,
+      max_iterations, fd_relative_step);
 }
