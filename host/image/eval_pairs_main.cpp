@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
     std::cout << "} px (confidence " << opencv_confidence << ", " << opencv_iterations << " iterations).\n\n";
     std::cout << std::left << std::setw(26) << "pair" << std::right << std::setw(8) << "matches" << std::setw(8)
               << "inliers" << std::setw(10) << "ours" << std::setw(10) << "ours-init" << std::setw(10) << "RANSAC"
-              << std::setw(10) << "LMEDS" << std::setw(10) << "MAGSAC" << std::setw(10) << "ACCURATE" << std::setw(9)
+              << std::setw(10) << "LMEDS" << std::setw(10) << "MAGSAC" << std::setw(10) << "ACCURATE" << std::setw(10)
               << "ours/best" << "\n";
     int failures = 0, better = 0;
     for (const PairCase& c : cases) {
@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
                 << std::setw(8) << r.estimate.inliers << std::fixed << std::setprecision(3) << std::setw(10) << ours
                 << std::setw(10) << ours_init;
       for (double e : errs) std::cout << std::setw(10) << e;
-      std::cout << std::setw(9) << std::setprecision(2) << ratio << "\n" << std::defaultfloat;
+      std::cout << std::setw(10) << std::setprecision(2) << ratio << "\n" << std::defaultfloat;
     }
     for (const PairCase& c : cases)
       if (c.truth.F_reference)
