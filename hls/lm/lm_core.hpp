@@ -63,18 +63,57 @@ inline void jacobian_and_normal_equations(Obj& obj, const typename Obj::State& x
   stage5_normal_equations<T, P, M, Obj::Lanes>(J, fw, obj.residual_count(), A, g);
 }
 
-// Evaluates the trial point; for fused objectives also its normal equations into A_trial, g_trial.
-template <class Obj, class T = typename Obj::Scalar>
-inline T evaluate_trial(Obj& obj, const typename Obj::State& x, T f[Obj::kMaxResiduals], const LmSettings<T>& settings,
-                        T A_trial[Obj::kParams][Obj::kParams], T g_trial[Obj::kParams]) {
-  if constexpr (Obj::kFusedNormalEquations) {
-    return obj.residuals_and_normal_equations(x, f, settings.loss, settings.loss_scale, A_trial, g_trial);
-  } else {
-    (void)A_trial;
-    (void)g_trial;
+// The two objective kinds differ in stages 1, 3 and 4-5. C++14 (what Vitis HLS documents) has no
+// `if constexpr`, so the kind is chosen at compile time by specialising this policy on
+// Obj::kFusedNormalEquations; both specialisations inline to the same straight-line code.
+template <bool Fused>
+struct ObjectivePath;
+
+// Unfused: stage 1 evaluates f only; stage 3 keeps f_new; stages 4-5 build J and its normal equations.
+template <>
+struct ObjectivePath<false> {
+  template <class Obj, class T>
+  static T evaluate_trial(Obj& obj, const typename Obj::State& x, T f[Obj::kMaxResiduals],
+                          const LmSettings<T>& settings, T[Obj::kParams][Obj::kParams], T[Obj::kParams]) {
     return stage1_evaluate(obj, x, f, settings.loss, settings.loss_scale);
   }
-}
+  template <class Obj, class T>
+  static void accept(const Obj& obj, typename Obj::State& x, T f[Obj::kMaxResiduals], T& cost,
+                     const typename Obj::State& x_new, const T f_new[Obj::kMaxResiduals], const T& cost_new) {
+    stage3_accept(obj, x, f, cost, x_new, f_new, cost_new);
+  }
+  template <class Obj, class T>
+  static void normal_equations(Obj& obj, const typename Obj::State& x, const T f[Obj::kMaxResiduals],
+                               const LmSettings<T>& settings, const T[Obj::kParams][Obj::kParams],
+                               const T[Obj::kParams], T A[Obj::kParams][Obj::kParams], T g[Obj::kParams]) {
+    jacobian_and_normal_equations(obj, x, f, settings, A, g);
+  }
+};
+
+// Fused: one pass computes f, A and g at the trial point into A_trial, g_trial; accepting copies them, and
+// f is not needed again.
+template <>
+struct ObjectivePath<true> {
+  template <class Obj, class T>
+  static T evaluate_trial(Obj& obj, const typename Obj::State& x, T f[Obj::kMaxResiduals],
+                          const LmSettings<T>& settings, T A_trial[Obj::kParams][Obj::kParams],
+                          T g_trial[Obj::kParams]) {
+    return obj.residuals_and_normal_equations(x, f, settings.loss, settings.loss_scale, A_trial, g_trial);
+  }
+  template <class Obj, class T>
+  static void accept(const Obj&, typename Obj::State& x, T[Obj::kMaxResiduals], T& cost,
+                     const typename Obj::State& x_new, const T[Obj::kMaxResiduals], const T& cost_new) {
+    x = x_new;
+    cost = cost_new;
+  }
+  template <class Obj, class T>
+  static void normal_equations(Obj&, const typename Obj::State&, const T[Obj::kMaxResiduals],
+                               const LmSettings<T>&, const T A_trial[Obj::kParams][Obj::kParams],
+                               const T g_trial[Obj::kParams], T A[Obj::kParams][Obj::kParams],
+                               T g[Obj::kParams]) {
+    copy_normal_equations<T, Obj::kParams>(A_trial, g_trial, A, g);
+  }
+};
 
 // Minimises sum rho(f_i(x)^2) from x (updated in place). Allocates nothing; all storage is on the stack,
 // sized by the objective's compile-time maxima.
@@ -100,7 +139,8 @@ inline LmResult<T> lm_solve(Obj& obj, typename Obj::State& x, const LmSettings<T
   T nu = T(2);
   T rho = T(0);
 
-  T cost = evaluate_trial(obj, x, f, settings, A_trial, g_trial);  // stage 1, iteration 0
+  using Path = ObjectivePath<Obj::kFusedNormalEquations>;
+  T cost = Path::evaluate_trial(obj, x, f, settings, A_trial, g_trial);  // stage 1, iteration 0
   result.cost_initial = cost;
   if (!hls_isfinite(cost)) {
     result.status = LmStatus::kNonFiniteInput;
@@ -115,25 +155,14 @@ LmIterations:
     bool accepted = true;
     if (iter > 0) {
       obj.retract(x, h, x_new);                                                // stage 1
-      const T cost_new = evaluate_trial(obj, x_new, f_new, settings, A_trial, g_trial);
+      const T cost_new = Path::evaluate_trial(obj, x_new, f_new, settings, A_trial, g_trial);
       rho = stage2_gain_ratio<T, P>(cost, cost_new, h, g, mu);                // stage 2
       accepted = rho > T(0);
-      if (accepted) {                                                          // stage 3
-        if constexpr (Obj::kFusedNormalEquations) {
-          x = x_new;  // f is not needed again: A and g of x_new are already in A_trial, g_trial
-          cost = cost_new;
-        } else {
-          stage3_accept(obj, x, f, cost, x_new, f_new, cost_new);
-        }
-      }
+      if (accepted) Path::accept(obj, x, f, cost, x_new, f_new, cost_new);     // stage 3
     }
     if (accepted) {
       ++result.counters.case1;
-      if constexpr (Obj::kFusedNormalEquations) {
-        copy_normal_equations<T, P>(A_trial, g_trial, A, g);                // stages 4-5 (fused into 1)
-      } else {
-        jacobian_and_normal_equations(obj, x, f, settings, A, g);             // stages 4-5
-      }
+      Path::normal_equations(obj, x, f, settings, A_trial, g_trial, A, g);    // stages 4-5 (fused: copy)
     } else {
       ++result.counters.case2;
     }

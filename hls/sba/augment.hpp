@@ -9,7 +9,8 @@
 #include "hls/common/hls_math.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 // count blocks of N x N (row-major) from `in` to `out`, damped.
 template <class T, int MaxBlocks, int N>
@@ -37,4 +38,5 @@ AugmentBlocks:
   return SbaStatus::kOk;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

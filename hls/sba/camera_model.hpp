@@ -16,7 +16,8 @@
 #include "hls/common/hls_math.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 template <class T>
 inline T sba_sin(const T& x) {
@@ -114,4 +115,5 @@ inline void project_point(const T cam[kCnp], const T X[kPnp], T x[kMnp]) {
   x[1] = pr.x[1];
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

@@ -9,7 +9,8 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 // sum over a list of observations of M^T e for M = blocks[o] (2 x N) and e = error[o] (2).
 template <class T, int N, int Lanes>
@@ -113,4 +114,5 @@ EpsBPointGroups:
   return SbaStatus::kOk;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

@@ -19,7 +19,8 @@
 #include "hls/sba/camera_model.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 // Analytic A (2x9, row-major) and B (2x3) of one observation.
 template <class T>
@@ -161,4 +162,5 @@ JacobianCameras:
   return finite ? SbaStatus::kOk : SbaStatus::kNonFinite;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

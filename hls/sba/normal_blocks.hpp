@@ -12,7 +12,8 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 // Sum over a list of observations of M^T M for M = blocks[o] (2 x N, row-major): out is N x N.
 // obs_list == nullptr means the contiguous range first .. first+count-1.
@@ -172,4 +173,5 @@ WObservations:
   return SbaStatus::kOk;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

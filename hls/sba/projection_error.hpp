@@ -12,7 +12,8 @@
 #include "hls/sba/camera_model.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 // @tparam MaxCameras, MaxPoints, MaxObs  capacities of the arrays (runtime m, n, nnz must not exceed them)
 // measured/predicted/error hold 2 values per observation in CCS order. Returns kNonFinite if any
@@ -67,4 +68,5 @@ ProjectionCameras:
   return finite ? SbaStatus::kOk : SbaStatus::kNonFinite;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

@@ -15,7 +15,8 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 constexpr int kSSolveRowUnroll = 9;
 
@@ -82,4 +83,5 @@ BackwardRows:
   return SbaStatus::kOk;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

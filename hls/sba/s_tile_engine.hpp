@@ -22,7 +22,8 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 // Cells folded per clock at the end of a tile (default of the FoldWidth parameter): 9 lane-reduction trees
 // and 9 output words per clock, so a tile's fold takes 9 cycles instead of 81. The S output port must then
@@ -127,4 +128,5 @@ STilePairs:
   return SbaStatus::kOk;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

@@ -24,7 +24,8 @@
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 enum SbaStep : int {
   kStepProjection = 0,  // lines 1-2
@@ -200,4 +201,5 @@ ModelPairs:
   return rep;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

@@ -22,7 +22,8 @@
 // are always present; pairs without a common point are never listed.
 #pragma once
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 constexpr int kCnp = 9;  // camera parameters
 constexpr int kPnp = 3;  // point parameters
@@ -48,4 +49,5 @@ enum class JacobianMode : int { kAnalytic = 0, kCentralDifference = 1 };
 // mu * clamp(diag(U), lo, hi), which is invariant to the very different scales of f, k1 and k2.
 enum class DampingMode : int { kAdditive = 0, kDiagonal = 1 };
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

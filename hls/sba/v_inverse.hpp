@@ -9,7 +9,8 @@
 #include "hls/common/hls_math.hpp"
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 template <class T>
 inline bool invert_spd3(const T v[kVBlock], T inv[kVBlock]) {
@@ -44,4 +45,5 @@ VInversePoints:
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

@@ -4,7 +4,8 @@
 
 #include "hls/sba/sba_layout.hpp"
 
-namespace lmhls::sba {
+namespace lmhls {
+namespace sba {
 
 template <class T, int MaxPoints, int MaxObs>
 SbaStatus y_blocks(int nnz, const int obs_point[MaxObs], const T W[MaxObs * kWBlock],
@@ -30,4 +31,5 @@ YObservations:
   return SbaStatus::kOk;
 }
 
-}  // namespace lmhls::sba
+}  // namespace sba
+}  // namespace lmhls

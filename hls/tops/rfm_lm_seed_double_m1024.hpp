@@ -4,11 +4,15 @@
 
 #include "hls/tops/rfm_lm_top_interface.hpp"
 
-namespace lmhls::tops::rfm_lm_seed_double_m1024_config {
+namespace lmhls {
+namespace tops {
+namespace rfm_lm_seed_double_m1024_config {
 using Scalar = double;
 constexpr int kMaxMatches = 1024;
 constexpr int kMatchWords = kMaxMatches * 4;  // m_axi depth of `matches` (x1 y1 x2 y2 per match)
-}  // namespace lmhls::tops::rfm_lm_seed_double_m1024_config
+}  // namespace rfm_lm_seed_double_m1024_config
+}  // namespace tops
+}  // namespace lmhls
 
 // Returns the LmStatus as int (0 converged, 1 max iterations, 2 singular, 3 non-finite input, 4 bad size).
 // matches: normalised coordinates; weight1/2 = 1/scale^2 of each image's normalisation (rfm_types.hpp).

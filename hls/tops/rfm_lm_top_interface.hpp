@@ -6,7 +6,8 @@
 
 #include "hls/rfm/rfm_kernel.hpp"
 
-namespace lmhls::tops {
+namespace lmhls {
+namespace tops {
 
 // counters[]: LmCounters of the run (seed Table 6).
 constexpr int kRfmCounterIterations = 0;
@@ -50,4 +51,5 @@ inline int run_rfm_lm_top(const T matches[MaxMatches][4], const T f_init[kRfmFWo
   return static_cast<int>(r.lm.status);
 }
 
-}  // namespace lmhls::tops
+}  // namespace tops
+}  // namespace lmhls

@@ -3,7 +3,9 @@
 // Configuration listed in hls/tops/shipped_tops.txt; argument meaning in hls/sba/s_tile_engine.hpp.
 #pragma once
 
-namespace lmhls::tops::sba_stile_ii2_float_c64_config {
+namespace lmhls {
+namespace tops {
+namespace sba_stile_ii2_float_c64_config {
 using Scalar = float;
 constexpr int kMaxCameras = 64;
 constexpr int kMaxObs = 16384;     // observations (Y_ij and W_ij blocks)
@@ -27,7 +29,9 @@ constexpr int max_of(int a, int b) { return a < b ? b : a; }
 constexpr int kIdxDepth = max_of(max_of(kPairCamWords, kPairPtrWords), kMaxTerms);  // gmem_idx
 constexpr int kBlkDepth = max_of(kUstarWords, kBlockWords);                         // gmem_blk
 constexpr int kOutDepth = kSWords;                                                  // gmem_out
-}  // namespace lmhls::tops::sba_stile_ii2_float_c64_config
+}  // namespace sba_stile_ii2_float_c64_config
+}  // namespace tops
+}  // namespace lmhls
 
 // Returns the SbaStatus as int (0 ok, 1 a runtime size exceeds a maximum above).
 extern "C" int sba_stile_ii2_float_c64(int m, int num_pairs,
