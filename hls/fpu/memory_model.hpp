@@ -7,9 +7,15 @@
 // Every bundle shares the part's external memory. At peak bandwidth P bytes/s, sustained efficiency e
 // (refresh, row misses and bus turnarounds of long sequential bursts) and kernel clock f,
 //   dram_cycles = ceil(sum_b B_b * f / (e * P)).
-// The step then takes
+// Gathers (one short burst per element at a data-dependent address) cannot use long bursts: each access
+// moves whole DRAM bursts (kDramBurstBytes: a 64-bit DDR3 channel moves 8 beats x 8 bytes = 64 bytes per
+// BL8 burst), and row misses cut the sustained rate to the gather efficiency e_g:
+//   gather_dram_cycles = ceil(accesses * ceil(bytes_each / burst) * burst * f / (e_g * P)).
+// A single-phase step then takes
 //   cycles = max(compute_cycles, max_b port_cycles_b, dram_cycles)
-// and is bandwidth-bound when either memory term is the maximum. Data kept in on-chip buffers between
+// and is bandwidth-bound when either memory term is the maximum. A step made of phases that run one
+// after the other (load a buffer, compute on it, store) takes the sum of its phases' maxima, which is at
+// least the max of its summed terms (StepCost below keeps both). Data kept in on-chip buffers between
 // steps moves no external bytes; its words count against the part's BRAM/URAM budget instead.
 //
 // A part is described by a struct with the members of Kc705Memory; pass it wherever a model takes
@@ -20,11 +26,18 @@ namespace lmhls {
 
 // KC705 (xc7k325tffg900-2): one 64-bit DDR3-1600 SODIMM channel, 1600 MT/s x 8 bytes = 12.8 GB/s peak
 // (UG810, KC705 board user guide). 445 BRAM36 = 890 BRAM18 blocks of 18 Kib, no URAM (DS180, Kintex-7
-// family overview). The 0.7 efficiency is an assumption for long sequential AXI bursts through the MIG
-// controller, not a measurement; it is one constant so a user can replace it with their own figure.
+// family overview). Assumptions, not measurements (one constant each, so a user can put in their own):
+// - kEfficiency 0.7: long sequential AXI bursts through the MIG controller;
+// - kGatherEfficiency 0.35: independent bursts of 1..4 DRAM bursts at data-dependent addresses, most of
+//   them row misses (half the sequential figure);
+// - kAxiLatency 64: clocks from a burst request to its first word, the figure Vitis HLS schedules m_axi
+//   accesses against by default (UG1399, "Options for Controlling AXI4 Burst Behavior": latency 64).
 struct Kc705Memory {
   static constexpr double kPeakBytesPerSecond = 12.8e9;
   static constexpr double kEfficiency = 0.7;
+  static constexpr double kGatherEfficiency = 0.35;
+  static constexpr int kDramBurstBytes = 64;
+  static constexpr int kAxiLatency = 64;
   static constexpr int kMaxAxiWordBits = 512;
   static constexpr long kBram18kBlocks = 890;
   static constexpr long kBram18kBits = 18 * 1024;
@@ -32,18 +45,56 @@ struct Kc705Memory {
   static constexpr long kUramBits = 288 * 1024;
 };
 
+// The widest m_axi word the tops use: 512 bits, 16 floats or 8 doubles, aligned to its size. A struct of
+// one array is an aggregate: Vitis HLS keeps a struct on the interface aggregated into one wide word,
+// members in declaration order from the LSB (UG1399, "Structs on the Interface"); ap_uint<512> or
+// hls::vector would do the same, but they need the vendor headers, and this type compiles everywhere.
+template <class T>
+struct alignas(64) AxiWord512 {
+  static constexpr int kLanes = 64 / static_cast<int>(sizeof(T));
+  T v[kLanes];
+};
+
+// Words of `lanes` scalars a block of `scalars` scalars occupies when every block starts on a word
+// (the tail of the last word is padding).
+constexpr int words_per_block(int scalars, int lanes) { return (scalars + lanes - 1) / lanes; }
+
 // Clocks a bundle of `width_bits` needs to carry `bytes` at one word per clock.
 constexpr long port_cycles(long bytes, int width_bits) {
   return bytes <= 0 ? 0 : (bytes * 8 + width_bits - 1) / width_bits;
 }
 
-// Clocks the external memory needs to deliver `bytes` at the part's sustained bandwidth.
+// Sustained bytes per kernel clock of the external memory at efficiency `eff`.
+template <class Mem>
+constexpr double dram_bytes_per_clock(double clock_mhz, double eff) {
+  return eff * Mem::kPeakBytesPerSecond / (clock_mhz * 1e6);
+}
+
+// Clocks the external memory needs to deliver `bytes` of long sequential bursts.
 template <class Mem>
 constexpr long dram_cycles(long bytes, double clock_mhz) {
   return bytes <= 0 ? 0
                     : static_cast<long>(static_cast<double>(bytes) * clock_mhz * 1e6 /
                                             (Mem::kEfficiency * Mem::kPeakBytesPerSecond) +
                                         0.999999);
+}
+
+// Bytes the external memory moves for `accesses` gathers of `bytes_each` bytes each (whole DRAM bursts).
+template <class Mem>
+constexpr long gather_bytes(long accesses, long bytes_each) {
+  return accesses <= 0 || bytes_each <= 0
+             ? 0
+             : accesses * ((bytes_each + Mem::kDramBurstBytes - 1) / Mem::kDramBurstBytes) * Mem::kDramBurstBytes;
+}
+
+// Clocks the external memory needs for `accesses` gathers of `bytes_each` bytes each.
+template <class Mem>
+constexpr long gather_dram_cycles(long accesses, long bytes_each, double clock_mhz) {
+  return accesses <= 0 || bytes_each <= 0
+             ? 0
+             : static_cast<long>(static_cast<double>(gather_bytes<Mem>(accesses, bytes_each)) * clock_mhz * 1e6 /
+                                     (Mem::kGatherEfficiency * Mem::kPeakBytesPerSecond) +
+                                 0.999999);
 }
 
 // BRAM18K blocks a buffer of `words` words of `word_bits` bits occupies when split into `banks`
@@ -66,5 +117,29 @@ struct StepRoofline {
   }
   bool bandwidth_bound() const { return cycles() > compute_cycles; }
 };
+
+// A step's modeled cost: the summed terms of its roofline, the cycles the step's own model gives (the
+// roofline's max for one phase, the sum of the phases' maxima for a phased step), the external bytes it
+// moves and the on-chip buffer it needs.
+struct StepCost {
+  long compute_cycles;
+  long port_cycles;
+  long dram_cycles;
+  long cycles;
+  long bytes;     // external memory traffic (sequential + gathered, whole bursts for gathers)
+  long bram18k;   // BRAM18K blocks of the step's on-chip buffers
+  bool bandwidth_bound() const { return cycles > compute_cycles; }
+};
+
+inline StepCost step_cost(const StepRoofline& r, long bytes, long bram18k) {
+  StepCost c;
+  c.compute_cycles = r.compute_cycles;
+  c.port_cycles = r.port_cycles;
+  c.dram_cycles = r.dram_cycles;
+  c.cycles = r.cycles();
+  c.bytes = bytes;
+  c.bram18k = bram18k;
+  return c;
+}
 
 }  // namespace lmhls

@@ -14,12 +14,37 @@
 //   CORDIC of the same depth); the finite-difference Jacobian mode is not modeled (analytic only).
 // - The reduced camera solve (S delta_a = e) is modeled as the dense Cholesky kernel s_solve.hpp, whichever
 //   solver the host actually used.
-// MAC utilisation of the engine = useful MACs / (MAC units * engine cycles), with 243 = 81 cells x pnp
-// multipliers and 243 useful MACs per term, i.e. terms / engine cycles.
+// MAC utilisation of the engine = useful MACs / (MAC units * modeled engine cycles), with 243 = 81 cells x
+// pnp multipliers and 243 useful MACs per term.
+//
+// Memory (hls/fpu/memory_model.hpp, part Mem = Kc705Memory by default): every step is a roofline, the
+// larger of its compute schedule above and the time its bytes need over its m_axi bundles (512-bit words,
+// one bundle per stream, one word per clock) and over the part's DRAM (sequential streams at
+// Mem::kEfficiency, gathers -- one access per element at a data-dependent address, whole 64-byte DRAM
+// bursts -- at Mem::kGatherEfficiency). A step of several kernels or phases that run one after the other
+// costs the sum of its phases' maxima. s = sizeof(scalar), indices 4 bytes. Bytes per phase:
+//   projection_error  cameras 9ms, cam_ptr 4(m+1), obs_point 4nnz, measured 2nnz s, error out 2nnz s (streams);
+//                     point parameters 3s per observation (gather)
+//   jacobian          cameras 9ms, cam_ptr 4(m+1), obs_point 4nnz, A out 18nnz s, B out 6nnz s; points 3s (gather)
+//   u_v_w             U: A 18nnz s, cam_ptr, U out 81ms | V: point_ptr 4(n+1), point_obs 4nnz, V out 9ns;
+//                     B 6s per observation (gather) | W: A 18nnz s, B 6nnz s, W out 27nnz s
+//   eps_a_eps_b       eps_a: A 18nnz s, error 2nnz s, cam_ptr, out 9ms | eps_b: point_ptr, point_obs, out 3ns;
+//                     B 6s and error 2s per observation (gathers)
+//   augment           cameras: U in, U* out 81ms each | points: V in, V* out 9ns each
+//   v_inverse         V* in, V*^-1 out 9ns each
+//   y_blocks          W 27nnz s, obs_point 4nnz, Y out 27nnz s; V*^-1 9s per observation (gather)
+//   s_tiles           the packed engine's streams (s_tile_engine_packed, below)
+//   e_rhs             eps_a 9ms, cam_ptr, Y 27nnz s, obs_point 4nnz, e out 9ms; eps_b 3s per observation (gather)
+//   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
+//   back_substitution point_ptr, point_obs 4nnz, obs_camera 4nnz, V*^-1 9ns, eps_b 3ns, delta_b out 3ns;
+//                     W 27s and delta_a 9s per observation (gathers)
+// Steps other than s_tiles are modeled as if each had a top of that shape; only the S-tile engine has one
+// (hls/tops/sba_stile_*), so only its figures describe code in this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/fpu/memory_model.hpp"
 #include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
@@ -60,13 +85,83 @@ inline const char* sba_step_name(int s) {
 }
 
 struct SbaCycleReport {
-  StageCycles<kSbaSteps> steps;
-  long engine_cycles;  // == steps.cycles[kStepSTiles]
+  StageCycles<kSbaSteps> steps;  // modeled cycles per step (== cost[s].cycles): what the iteration takes
+  StepCost cost[kSbaSteps];      // per step: compute, port and DRAM terms, bytes, BRAM18K
+  const char* name[kSbaSteps];   // step names (sba_step_name; replace_step may rename the solve)
+  long engine_cycles;  // compute schedule of the S-tile engine alone (if every byte arrived in time)
   long useful_macs;    // 243 per term
-  int mac_units;       // 243
-  double mac_utilisation;
+  int mac_units;       // 243 / TermII
+  double mac_utilisation;  // useful MACs / (mac_units * steps.cycles[kStepSTiles])
   int engine_dsp;      // DSP48 estimate of the 9x9x3 MAC array (multipliers, adder trees, accumulators)
+  long bram18k_peak;   // the largest on-chip buffer of any step (steps run one after the other)
 };
+
+// Replaces one step's cost (e.g. the reduced solve by the solver the run used: issue 10's PCG model) and
+// keeps the per-step cycles and the total consistent. `step_name` may be null (name kept).
+inline void replace_step(SbaCycleReport& rep, int step, const StepCost& c, const char* step_name) {
+  rep.cost[step] = c;
+  rep.steps.cycles[step] = c.cycles;
+  if (step_name) rep.name[step] = step_name;
+  rep.bram18k_peak = 0;
+ReplaceStepPeak:
+  for (int s = 0; s < kSbaSteps; ++s)
+    if (rep.cost[s].bram18k > rep.bram18k_peak) rep.bram18k_peak = rep.cost[s].bram18k;
+}
+
+// Scalar type of an FPU table (bytes per value moved); a user's own table defaults to double.
+template <class Fpu>
+struct FpuScalar {
+  typedef double type;
+};
+template <class T>
+struct FpuScalar<Kintex7Fpu200<T> > {
+  typedef T type;
+};
+
+// Bytes one phase moves, per stream (every stream its own m_axi bundle, one word per clock), and the
+// phase's roofline against bundle widths and DRAM.
+template <class Mem>
+struct PhaseTraffic {
+  long port_words;   // busiest bundle, words
+  long seq_bytes;    // sequential streams, all bundles
+  long burst_bytes;  // gathers, whole DRAM bursts
+  PhaseTraffic() : port_words(0), seq_bytes(0), burst_bytes(0) {}
+  void stream(long bytes, int width_bits = Mem::kMaxAxiWordBits) {
+    const long w = port_cycles(bytes, width_bits);
+    if (w > port_words) port_words = w;
+    seq_bytes += bytes > 0 ? bytes : 0;
+  }
+  // `accesses` reads of `bytes_each` bytes at data-dependent, word-aligned addresses.
+  void gather(long accesses, long bytes_each, int width_bits = Mem::kMaxAxiWordBits) {
+    if (accesses <= 0) return;
+    const long w = accesses * port_cycles(bytes_each, width_bits);
+    if (w > port_words) port_words = w;
+    burst_bytes += gather_bytes<Mem>(accesses, bytes_each);
+  }
+  long dram(double clock_mhz) const {
+    const double seq = static_cast<double>(seq_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kEfficiency);
+    const double gat = static_cast<double>(burst_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kGatherEfficiency);
+    return static_cast<long>(seq + gat + 0.999999);
+  }
+};
+
+// Adds one phase (compute cycles and its traffic) to a step: the phase costs the max of its three terms.
+template <class Mem>
+inline void add_phase(StepCost& c, long compute, const PhaseTraffic<Mem>& t, double clock_mhz) {
+  const StepRoofline r = {compute, t.port_words, t.dram(clock_mhz)};
+  c.compute_cycles += r.compute_cycles;
+  c.port_cycles += r.port_cycles;
+  c.dram_cycles += r.dram_cycles;
+  c.cycles += r.cycles();
+  c.bytes += t.seq_bytes + t.burst_bytes;
+}
+
+inline StepCost zero_cost() {
+  StepCost c;
+  c.compute_cycles = c.port_cycles = c.dram_cycles = c.cycles = c.bytes = c.bram18k = 0;
+  return c;
+}
+
 
 template <class Fpu>
 struct SbaDepths {
@@ -128,15 +223,79 @@ ModelSolveColumns:
   return cycles;
 }
 
+// Cost of the packed S-tile engine (s_tile_engine_packed) on a layout, as its loops run (Lat = the AXI
+// latency Mem::kAxiLatency, W = STileWords<T>, lanes = s_tile_lanes<Fpu, TermII>):
+//   size check   one pair record per clock into the on-chip copy: Lat + 1 + (P - 1); 32 bytes each
+//                (256-bit bundle)
+//   per row j    (cameras with observations) U*_j load: Lat + 1 + (W::kTile - 1), 64 W::kTile bytes;
+//                Y load: Lat + 1 + (n_j W::kBlock - 1), 64 n_j W::kBlock bytes (sequential bursts)
+//   per pair     terms: (2 Lat + kSTerm) + TermII (t - 1) + La + reduction_depth(lanes) (index record, then
+//                the W block it names, then the MAC; drain and lane tree), with 8t bytes of records (64-bit
+//                bundle) and t gathers of 64 W::kBlock bytes (W blocks);
+//                fold: (La + reduction_depth(lanes) + La) + (81 / FoldWidth - 1);
+//                store: 1 + (W::kTile - 1), 64 W::kTile bytes
+// Each of those loops is one phase (they run one after the other). On chip: the Y row buffer (largest
+// n_j x 27 scalars in 27 banks) and the copy of the pair records (P x 256 bits); accumulators, U*_j
+// and the finished tile are registers.
+template <class Fpu, int FoldWidth, int TermII, class Mem>
+StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int* pair_ptr, long* compute_only) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef STileWords<T> Wd;
+  using Dp = SbaDepths<Fpu>;
+  constexpr int lanes = s_tile_lanes<Fpu, TermII>();
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+  {
+    PhaseTraffic<Mem> t;
+    t.stream(32L * num_pairs, 256);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, num_pairs), t, mhz);
+  }
+  long max_row = 0;
+ModelEngineRows:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+    const long nj = cam_ptr[j + 1] - cam_ptr[j];
+    if (nj <= 0) continue;
+    max_row = nj > max_row ? nj : max_row;
+    PhaseTraffic<Mem> tu, ty;
+    tu.stream(wbytes * Wd::kTile);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kTile), tu, mhz);
+    ty.stream(wbytes * Wd::kBlock * nj);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kBlock * nj), ty, mhz);
+  }
+  const long tail = Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
+ModelEnginePairs:
+  for (int p = 0; p < num_pairs; ++p) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
+    const long t = pair_ptr[p + 1] - pair_ptr[p];
+    PhaseTraffic<Mem> tt, ts;
+    tt.stream(8 * t, 64);
+    tt.gather(t, wbytes * Wd::kBlock);
+    add_phase(c, t <= 0 ? 0 : pipelined_loop_cycles(2 * lat + Dp::kSTerm, TermII, t) + tail, tt, mhz);
+    add_phase(c, pipelined_loop_cycles(tail + Dp::La, 1, kUBlock / FoldWidth), PhaseTraffic<Mem>(), mhz);
+    ts.stream(wbytes * Wd::kTile);
+    add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile), ts, mhz);
+  }
+  c.bram18k = bram18k_blocks(max_row * kWBlock, 8 * static_cast<int>(sizeof(T)), kWBlock) +
+              bram18k_blocks(num_pairs, 256, 1);
+  if (compute_only) *compute_only = c.compute_cycles;
+  return c;
+}
+
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
 // DSP48E1 slices of the seed's board part (Kintex-7 XC7K325T on the KC705), the budget the engine variant
 // below is sized for.
 constexpr int kKc705Dsp = 840;
 
-template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1>
+template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
                                     const int* pair_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
   using Dp = SbaDepths<Fpu>;
+  const long s = static_cast<long>(sizeof(T));
+  const double mhz = Fpu::kClockMHz;
   SbaCycleReport rep;
   rep.steps.clear();
   const long nnz = cam_ptr[m];
@@ -166,34 +325,99 @@ ModelPointGroups:
     eb += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
     bs += point_group_cycles<Fpu>(kmax, Dp::kBackSubTerm, Dp::kBackSubSolve);
   }
-  long s = 0, terms = 0;
-ModelPairs:
+  long terms = 0;
+ModelTerms:
   for (int p = 0; p < num_pairs; ++p) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
-    const long t = pair_ptr[p + 1] - pair_ptr[p];
-    terms += t;
-    constexpr int lanes = s_tile_lanes<Fpu, TermII>();
-    const long tile_terms = t <= 0 ? 0
-                                   : TermII * (t - 1) + Dp::kSTerm + Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
-    s += tile_terms + pipelined_loop_cycles(Dp::La + FpuStructure<Fpu>::reduction_depth(lanes) + Dp::La, 1,
-                                            kUBlock / FoldWidth);
+    terms += pair_ptr[p + 1] - pair_ptr[p];
   }
-  rep.steps.cycles[kStepProjection] = proj;
-  rep.steps.cycles[kStepJacobian] = jac;
-  rep.steps.cycles[kStepNormalBlocks] = u + v + pipelined_loop_cycles(Dp::kW, 1, nnz);
-  rep.steps.cycles[kStepGradients] = ea + eb;
-  rep.steps.cycles[kStepAugment] = pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, m) +
-                                   pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, n);
-  rep.steps.cycles[kStepVInverse] = pipelined_loop_cycles(Dp::kVInverse, 1, n);
-  rep.steps.cycles[kStepY] = pipelined_loop_cycles(Dp::kY, 1, nnz);
-  rep.steps.cycles[kStepSTiles] = s;
-  rep.steps.cycles[kStepReducedRhs] = rhs;
-  rep.steps.cycles[kStepSSolve] = s_solve_cycles<Fpu>(kCnp * m);
-  rep.steps.cycles[kStepBackSubstitution] = bs;
-  rep.engine_cycles = s;
+  const long mi = 4L * (m + 1), ni = 4L * (n + 1), oi = 4L * nnz;  // index arrays
+ModelInitSteps:
+  for (int k = 0; k < kSbaSteps; ++k) {
+    rep.cost[k] = zero_cost();
+    rep.name[k] = sba_step_name(k);
+  }
+  {  // projection_error
+    PhaseTraffic<Mem> t;
+    t.stream(9 * m * s), t.stream(mi), t.stream(oi), t.stream(2 * nnz * s), t.stream(2 * nnz * s);
+    t.gather(nnz, 3 * s);
+    add_phase(rep.cost[kStepProjection], proj, t, mhz);
+  }
+  {  // jacobian
+    PhaseTraffic<Mem> t;
+    t.stream(9 * m * s), t.stream(mi), t.stream(oi), t.stream(18 * nnz * s), t.stream(6 * nnz * s);
+    t.gather(nnz, 3 * s);
+    add_phase(rep.cost[kStepJacobian], jac, t, mhz);
+  }
+  {  // u_v_w: three kernels one after the other
+    PhaseTraffic<Mem> tu, tv, tw;
+    tu.stream(18 * nnz * s), tu.stream(mi), tu.stream(81 * m * s);
+    add_phase(rep.cost[kStepNormalBlocks], u, tu, mhz);
+    tv.stream(ni), tv.stream(oi), tv.stream(9 * n * s);
+    tv.gather(nnz, 6 * s);
+    add_phase(rep.cost[kStepNormalBlocks], v, tv, mhz);
+    tw.stream(18 * nnz * s), tw.stream(6 * nnz * s), tw.stream(27 * nnz * s);
+    add_phase(rep.cost[kStepNormalBlocks], pipelined_loop_cycles(Dp::kW, 1, nnz), tw, mhz);
+  }
+  {  // eps_a, eps_b
+    PhaseTraffic<Mem> ta, tb;
+    ta.stream(18 * nnz * s), ta.stream(2 * nnz * s), ta.stream(mi), ta.stream(9 * m * s);
+    add_phase(rep.cost[kStepGradients], ea, ta, mhz);
+    tb.stream(ni), tb.stream(oi), tb.stream(3 * n * s);
+    tb.gather(nnz, 6 * s), tb.gather(nnz, 2 * s);
+    add_phase(rep.cost[kStepGradients], eb, tb, mhz);
+  }
+  {  // augment: cameras, then points
+    PhaseTraffic<Mem> tc, tp;
+    tc.stream(81 * m * s), tc.stream(81 * m * s);
+    add_phase(rep.cost[kStepAugment], pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, m), tc, mhz);
+    tp.stream(9 * n * s), tp.stream(9 * n * s);
+    add_phase(rep.cost[kStepAugment], pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, n), tp, mhz);
+  }
+  {  // v_inverse
+    PhaseTraffic<Mem> t;
+    t.stream(9 * n * s), t.stream(9 * n * s);
+    add_phase(rep.cost[kStepVInverse], pipelined_loop_cycles(Dp::kVInverse, 1, n), t, mhz);
+  }
+  {  // y_blocks
+    PhaseTraffic<Mem> t;
+    t.stream(27 * nnz * s), t.stream(oi), t.stream(27 * nnz * s);
+    t.gather(nnz, 9 * s);
+    add_phase(rep.cost[kStepY], pipelined_loop_cycles(Dp::kY, 1, nnz), t, mhz);
+  }
+  rep.engine_cycles = 0;
+  rep.cost[kStepSTiles] =
+      s_tile_engine_cost<Fpu, FoldWidth, TermII, Mem>(m, cam_ptr, num_pairs, pair_ptr, &rep.engine_cycles);
+  {  // e_rhs
+    PhaseTraffic<Mem> t;
+    t.stream(9 * m * s), t.stream(mi), t.stream(27 * nnz * s), t.stream(oi), t.stream(9 * m * s);
+    t.gather(nnz, 3 * s);
+    add_phase(rep.cost[kStepReducedRhs], rhs, t, mhz);
+  }
+  {  // s_solve (dense Cholesky; issue 10 replaces this step with the solve the run used: replace_step)
+    PhaseTraffic<Mem> t;
+    const long dim = static_cast<long>(kCnp) * m;
+    t.stream(81L * num_pairs * s), t.stream(9 * m * s), t.stream(9 * m * s);
+    add_phase(rep.cost[kStepSSolve], s_solve_cycles<Fpu>(kCnp * m), t, mhz);
+    rep.cost[kStepSSolve].bram18k = bram18k_blocks(dim * dim, 8 * static_cast<int>(s), kSSolveRowUnroll + 1);
+  }
+  {  // back_substitution
+    PhaseTraffic<Mem> t;
+    t.stream(ni), t.stream(oi), t.stream(oi), t.stream(9 * n * s), t.stream(3 * n * s), t.stream(3 * n * s);
+    t.gather(nnz, 27 * s), t.gather(nnz, 9 * s);
+    add_phase(rep.cost[kStepBackSubstitution], bs, t, mhz);
+  }
+  rep.bram18k_peak = 0;
+ModelCollectSteps:
+  for (int k = 0; k < kSbaSteps; ++k) {
+    rep.steps.cycles[k] = rep.cost[k].cycles;
+    if (rep.cost[k].bram18k > rep.bram18k_peak) rep.bram18k_peak = rep.cost[k].bram18k;
+  }
+  const long engine = rep.steps.cycles[kStepSTiles];
   rep.mac_units = (kUBlock * kPnp + TermII - 1) / TermII;
   rep.useful_macs = terms * kUBlock * kPnp;
-  rep.mac_utilisation = s > 0 ? static_cast<double>(rep.useful_macs) / (static_cast<double>(rep.mac_units) * s) : 0.0;
+  rep.mac_utilisation =
+      engine > 0 ? static_cast<double>(rep.useful_macs) / (static_cast<double>(rep.mac_units) * engine) : 0.0;
   // 243 / TermII multipliers and as many adders (81 cells x (2 adders of the 3-term tree + 1 accumulator
   // adder), shared TermII ways), and FoldWidth fold trees of lanes - 1 adders plus a U* subtractor each.
   rep.engine_dsp = rep.mac_units * (Fpu::kMulDsp + Fpu::kAddDsp) +

@@ -40,6 +40,7 @@ enum class SbaStatus : int {
   kTooLarge = 1,   // a runtime size exceeds the template maximum the kernel was built for
   kNonFinite = 2,  // a non-finite value was produced (point on the camera plane, overflow)
   kSingular = 3,   // a V*_i block is not positive definite
+  kBadLayout = 4,  // a pair or term record contradicts the layout (packed S-tile engine, its packing)
 };
 
 // Jacobian mode (Algorithm 1 line 3): analytic blocks, or the seed's finite differences (§3.3).

@@ -23,7 +23,8 @@
 #include "testbench/common/alloc_counter.hpp"
 #endif
 
-namespace lmhls::handoff {
+namespace lmhls {
+namespace handoff {
 
 // A golden file: lines "name count v_1 ... v_count" (numbers may continue over several lines), '#'
 // comments. Values are written with 17 significant digits, so doubles round-trip exactly.
@@ -114,7 +115,30 @@ inline std::string fmt(const char* format, double a, double b = 0, double c = 0)
   return buf;
 }
 
+// Heap allocations between construction and stop() (0 if counting is not compiled in; counted() tells
+// which). Use it around a DIRECT call of the top in main: co-simulation replaces direct calls of the top
+// by the RTL wrapper, not calls through a pointer or inside a lambda.
+class HeapCheck {
+ public:
+#if defined(LMHLS_COUNT_ALLOCATIONS) && LMHLS_COUNT_ALLOCATIONS
+  HeapCheck() : start_(lmhls::test::allocation_count()) {}
+  void stop() { count_ = lmhls::test::allocation_count() - start_; }
+  bool counted() const { return true; }
+#else
+  HeapCheck() {}
+  void stop() {}
+  bool counted() const { return false; }
+#endif
+  std::size_t allocations() const { return count_; }
+
+ private:
+  std::size_t start_ = 0;
+  std::size_t count_ = 0;
+};
+
 // Heap allocations made while `call` runs (0 if counting is not compiled in); `counted` tells which.
+// Kept for callers not yet converted to HeapCheck (a call inside a lambda is not a direct call).
+
 template <class Call>
 inline std::size_t allocations_during(Call&& call, bool& counted) {
 #if defined(LMHLS_COUNT_ALLOCATIONS) && LMHLS_COUNT_ALLOCATIONS
@@ -138,6 +162,10 @@ inline void check_no_heap(Verdict& verdict, std::size_t allocations, bool counte
   }
 }
 
+inline void check_no_heap(Verdict& verdict, const HeapCheck& heap) {
+  check_no_heap(verdict, heap.allocations(), heap.counted());
+}
+
 // Golden directory: argv[1], else the one compiled in (LMHLS_GOLDEN_DIR), else data/golden/<top>
 // relative to the working directory.
 inline std::string golden_dir(int argc, char** argv, const char* top) {
@@ -150,4 +178,5 @@ inline std::string golden_dir(int argc, char** argv, const char* top) {
 #endif
 }
 
-}  // namespace lmhls::handoff
+}  // namespace handoff
+}  // namespace lmhls

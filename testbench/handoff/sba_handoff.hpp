@@ -1,4 +1,8 @@
-// Vendor-style C-simulation testbench of the SBA S-tile tops (hls/tops/sba_stile_*.cpp).
+// Vendor-style C-simulation testbench of the SBA S-tile tops (hls/tops/sba_stile_*.cpp, packed form).
+//
+// Co-simulation replaces the DIRECT call of the top in the testbench by the RTL wrapper, so every
+// tb_<top>.cpp calls its top by name from main (no function pointer, no lambda); this header only loads,
+// packs and checks around that call (SbaHandoff::load, SbaHandoff::finish).
 //
 // Golden data (data/golden/<top>/, written by lmhls_handoff_golden):
 //   input.txt     a small synthetic visibility pattern in the layout of hls/sba/sba_layout.hpp: m, the
@@ -17,115 +21,161 @@
 #pragma once
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/s_tile_engine.hpp"
 #include "testbench/handoff/handoff_common.hpp"
 
-namespace lmhls::handoff {
+namespace lmhls {
+namespace handoff {
 
-template <class T>
-using SbaTopFn = int (*)(int, int, const int*, const int*, const int*, const int*, const T*, const T*, const T*, T*);
+// PairDepth .. OutDepth: the m_axi depths of the top's bundles (>= each of their ports' sizes); every
+// argument array here is exactly its bundle's depth long, as a co-simulation requires. The object holds
+// the arrays (several MiB): make it static.
+template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int MaxRowObs, int PairDepth, int TermDepth,
+          int RowDepth, int WDepth, int OutDepth>
+struct SbaHandoff {
+  typedef lmhls::AxiWord512<T> Word;
+  typedef lmhls::sba::STileWords<T> Wd;
+  static_assert(PairDepth >= MaxPairs && TermDepth >= MaxTerms, "record bundle depths");
+  static_assert(RowDepth >= MaxCameras * Wd::kTile && RowDepth >= MaxObs * Wd::kBlock, "row bundle depth");
+  static_assert(WDepth >= MaxObs * Wd::kBlock && OutDepth >= MaxPairs * Wd::kTile, "W and S bundle depths");
 
-// IdxDepth / BlkDepth: the m_axi depths of the index and block bundles (>= each of their ports' sizes);
-// every argument array here is at least as long as its bundle's depth, as a co-simulation requires.
-template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int IdxDepth, int BlkDepth>
-int run_sba_handoff(int argc, char** argv, const char* top, SbaTopFn<T> fn) {
-  Verdict verdict(top);
-  const std::string dir = golden_dir(argc, argv, top);
-  GoldenFile in, out;
-  if (!in.load(dir + "/input.txt") || !out.load(dir + "/expected.txt")) return verdict.exit_code();
-  double md = 0, pd = 0;
-  if (!in.scalar("m", md) || !in.scalar("num_pairs", pd)) return verdict.exit_code();
-  const int m = static_cast<int>(md), num_pairs = static_cast<int>(pd);
-  if (m < 1 || m > MaxCameras || num_pairs < 1 || num_pairs > MaxPairs) {
-    verdict.check(false, "golden sizes fit the top", fmt("m %g, pairs %g", md, pd));
-    return verdict.exit_code();
-  }
-  const std::vector<double>* pair_cam = in.get("pair_cam", 2L * num_pairs);
-  const std::vector<double>* pair_ptr = in.get("pair_ptr", num_pairs + 1L);
-  const std::vector<double>* term_y = in.get("term_y");
-  const std::vector<double>* term_w = in.get("term_w");
-  const std::vector<double>* ustar = in.get("ustar", 81L * m);
-  const std::vector<double>* yv = in.get("y");
-  const std::vector<double>* wv = in.get("w");
-  const std::vector<double>* s_ref = out.get("s_ref", 81L * num_pairs);
-  if (!pair_cam || !pair_ptr || !term_y || !term_w || !ustar || !yv || !wv || !s_ref) return verdict.exit_code();
-  const long terms = static_cast<long>(term_y->size()), nobs = static_cast<long>(yv->size() / 27);
-  if (static_cast<long>(term_w->size()) != terms || terms > MaxTerms || (*pair_ptr)[num_pairs] != terms ||
-      yv->size() != wv->size() || yv->size() % 27 != 0 || nobs > MaxObs) {
-    verdict.check(false, "golden layout consistent and within the top's maxima",
-                  fmt("%g terms, %g observations", static_cast<double>(terms), static_cast<double>(nobs)));
-    return verdict.exit_code();
-  }
-  for (long t = 0; t < terms; ++t) {
-    if ((*term_y)[t] < 0 || (*term_y)[t] >= nobs || (*term_w)[t] < 0 || (*term_w)[t] >= nobs) {
-      verdict.check(false, "golden term indices in range", "term " + std::to_string(t));
-      return verdict.exit_code();
+  explicit SbaHandoff(const char* top) : verdict(top), top_(top) {}
+
+  Verdict verdict;
+  int m = 0, num_pairs = 0;
+  lmhls::sba::STilePair pairs[PairDepth];
+  lmhls::sba::STileTerm terms[TermDepth];
+  Word ustar[RowDepth], y[RowDepth], w[WDepth], s[OutDepth];
+
+  // Reads the golden input and packs it. False (with a FAIL line) if the golden data is unusable.
+  bool load(int argc, char** argv) {
+    const std::string dir = golden_dir(argc, argv, top_);
+    if (!in_.load(dir + "/input.txt") || !out_.load(dir + "/expected.txt")) return false;
+    double md = 0, pd = 0;
+    if (!in_.scalar("m", md) || !in_.scalar("num_pairs", pd)) return false;
+    m = static_cast<int>(md);
+    num_pairs = static_cast<int>(pd);
+    if (m < 1 || m > MaxCameras || num_pairs < 1 || num_pairs > MaxPairs) {
+      verdict.check(false, "golden sizes fit the top", fmt("m %g, pairs %g", md, pd));
+      return false;
     }
+    const std::vector<double>* pc = in_.get("pair_cam", 2L * num_pairs);
+    const std::vector<double>* pp = in_.get("pair_ptr", num_pairs + 1L);
+    const std::vector<double>* ty = in_.get("term_y");
+    const std::vector<double>* tw = in_.get("term_w");
+    const std::vector<double>* us = in_.get("ustar", 81L * m);
+    const std::vector<double>* yv = in_.get("y");
+    const std::vector<double>* wv = in_.get("w");
+    s_ref_ = out_.get("s_ref", 81L * num_pairs);
+    if (!pc || !pp || !ty || !tw || !us || !yv || !wv || !s_ref_) return false;
+    const long terms_n = static_cast<long>(ty->size()), nobs = static_cast<long>(yv->size() / 27);
+    if (static_cast<long>(tw->size()) != terms_n || terms_n > MaxTerms || (*pp)[num_pairs] != terms_n ||
+        yv->size() != wv->size() || yv->size() % 27 != 0 || nobs > MaxObs) {
+      verdict.check(false, "golden layout consistent and within the top's maxima",
+                    fmt("%g terms, %g observations", static_cast<double>(terms_n), static_cast<double>(nobs)));
+      return false;
+    }
+    for (long t = 0; t < terms_n; ++t) {
+      if ((*ty)[t] < 0 || (*ty)[t] >= nobs || (*tw)[t] < 0 || (*tw)[t] >= nobs) {
+        verdict.check(false, "golden term indices in range", "term " + std::to_string(t));
+        return false;
+      }
+    }
+    pair_cam_.assign(pc->begin(), pc->end());
+    pair_ptr_.assign(pp->begin(), pp->end());
+    term_y_.assign(ty->begin(), ty->end());
+    term_w_.assign(tw->begin(), tw->end());
+    u_flat_.assign(us->begin(), us->end());  // converted to T once: the values the top sees
+    y_flat_.assign(yv->begin(), yv->end());
+    w_flat_.assign(wv->begin(), wv->end());
+    // Camera j's observation range (CCS): from the terms of its row, which include every observation of
+    // camera j (each pairs with itself in the diagonal tile).
+    std::vector<int> cam_ptr(static_cast<std::size_t>(m) + 1, 0);
+    for (int j = 0; j < m; ++j) {
+      int hi = cam_ptr[j];
+      for (int p = 0; p < num_pairs; ++p)
+        if (pair_cam_[2 * p] == j)
+          for (int t = pair_ptr_[p]; t < pair_ptr_[p + 1]; ++t) hi = std::max(hi, term_y_[t] + 1);
+      cam_ptr[j + 1] = hi;
+    }
+    const lmhls::sba::SbaStatus packed = lmhls::sba::pack_s_tile_layout<MaxPairs, MaxRowObs>(
+        num_pairs, cam_ptr.data(), pair_cam_.data(), pair_ptr_.data(), term_y_.data(), term_w_.data(), pairs, terms);
+    if (packed != lmhls::sba::SbaStatus::kOk) {
+      verdict.check(false, "golden layout packs into pair and term records",
+                    "status " + std::to_string(static_cast<int>(packed)));
+      return false;
+    }
+    lmhls::sba::pack_blocks<T, 81, MaxCameras>(m, u_flat_.data(), ustar);
+    lmhls::sba::pack_blocks<T, 27, MaxObs>(nobs, y_flat_.data(), y);
+    lmhls::sba::pack_blocks<T, 27, MaxObs>(nobs, w_flat_.data(), w);
+    // Sentinel: words past the listed tiles must stay untouched (pairs with no common point are never visited).
+    for (int k = 0; k < OutDepth; ++k)
+      for (int l = 0; l < Word::kLanes; ++l) s[k].v[l] = sentinel();
+    return true;
   }
 
-  // Arguments sized as the m_axi bundle depths say; static so that nothing touches the heap around the call.
-  static_assert(IdxDepth >= 2 * MaxPairs && IdxDepth >= MaxPairs + 1 && IdxDepth >= MaxTerms, "index bundle depth");
-  static_assert(BlkDepth >= MaxCameras * 81 && BlkDepth >= MaxObs * 27, "block bundle depth");
-  static int pc[IdxDepth], pp[IdxDepth], ty[IdxDepth], tw[IdxDepth];
-  static T u[BlkDepth], y[BlkDepth], w[BlkDepth], s[MaxPairs * 81];
-  for (int k = 0; k < 2 * num_pairs; ++k) pc[k] = static_cast<int>((*pair_cam)[k]);
-  for (int k = 0; k <= num_pairs; ++k) pp[k] = static_cast<int>((*pair_ptr)[k]);
-  for (long t = 0; t < terms; ++t) {
-    ty[t] = static_cast<int>((*term_y)[t]);
-    tw[t] = static_cast<int>((*term_w)[t]);
-  }
-  for (int k = 0; k < 81 * m; ++k) u[k] = static_cast<T>((*ustar)[k]);
-  for (long k = 0; k < 27 * nobs; ++k) {
-    y[k] = static_cast<T>((*yv)[k]);
-    w[k] = static_cast<T>((*wv)[k]);
-  }
-  // Sentinel: tiles past num_pairs must stay untouched (pairs with no common point are never visited).
-  const T sentinel = T(-7.25);
-  for (int k = 0; k < MaxPairs * 81; ++k) s[k] = sentinel;
-
-  int status = -1;
-  bool counted = false;
-  const std::size_t allocations =
-      allocations_during([&] { status = fn(m, num_pairs, pc, pp, ty, tw, u, y, w, s); }, counted);
-  verdict.check(status == 0, "status ok", "status " + std::to_string(status));
-
-  const double unit = std::ldexp(1.0, -std::numeric_limits<T>::digits);
-  double worst_ratio = 0;
-  int worst_pair = -1, bad = 0;
-  for (int p = 0; p < num_pairs; ++p) {
-    const int j = pc[2 * p], k = pc[2 * p + 1];
-    const long K = pp[p + 1] - pp[p];
-    for (int r = 0; r < 9; ++r) {
-      for (int c = 0; c < 9; ++c) {
-        double abs_sum = (j == k) ? std::fabs(static_cast<double>(u[81 * j + 9 * r + c])) : 0.0;
-        for (long t = pp[p]; t < pp[p + 1]; ++t)
-          for (int q = 0; q < 3; ++q)
-            abs_sum += std::fabs(static_cast<double>(y[27L * ty[t] + 3 * r + q])) *
-                       std::fabs(static_cast<double>(w[27L * tw[t] + 3 * c + q]));
-        const double tol = (static_cast<double>(K) + 8.0) * unit * abs_sum;
-        const double err = std::fabs(static_cast<double>(s[81 * p + 9 * r + c]) - (*s_ref)[81L * p + 9 * r + c]);
-        if (!(err <= tol)) ++bad;
-        const double ratio = tol > 0 ? err / tol : (err > 0 ? 1e300 : 0.0);
-        if (ratio > worst_ratio) {
-          worst_ratio = ratio;
-          worst_pair = p;
+  // Checks the result of the top's call; returns the exit code.
+  int finish(int status, const HeapCheck& heap) {
+    verdict.check(status == 0, "status ok", "status " + std::to_string(status));
+    std::vector<T> tiles(81 * static_cast<std::size_t>(num_pairs));
+    lmhls::sba::unpack_blocks<T, 81, MaxPairs>(num_pairs, s, tiles.data());
+    const double unit = std::ldexp(1.0, -std::numeric_limits<T>::digits);
+    double worst_ratio = 0;
+    int worst_pair = -1, bad = 0;
+    for (int p = 0; p < num_pairs; ++p) {
+      const int j = pair_cam_[2 * p], k = pair_cam_[2 * p + 1];
+      const long K = pair_ptr_[p + 1] - pair_ptr_[p];
+      for (int r = 0; r < 9; ++r) {
+        for (int c = 0; c < 9; ++c) {
+          double abs_sum = (j == k) ? std::fabs(static_cast<double>(u_flat_[81 * j + 9 * r + c])) : 0.0;
+          for (int t = pair_ptr_[p]; t < pair_ptr_[p + 1]; ++t)
+            for (int q = 0; q < 3; ++q)
+              abs_sum += std::fabs(static_cast<double>(y_flat_[27L * term_y_[t] + 3 * r + q])) *
+                         std::fabs(static_cast<double>(w_flat_[27L * term_w_[t] + 3 * c + q]));
+          const double tol = (static_cast<double>(K) + 8.0) * unit * abs_sum;
+          const double err = std::fabs(static_cast<double>(tiles[81 * p + 9 * r + c]) - (*s_ref_)[81L * p + 9 * r + c]);
+          if (!(err <= tol)) ++bad;
+          const double ratio = tol > 0 ? err / tol : (err > 0 ? 1e300 : 0.0);
+          if (ratio > worst_ratio) {
+            worst_ratio = ratio;
+            worst_pair = p;
+          }
         }
       }
     }
+    verdict.check(bad == 0, "every S tile entry within the rounding bound of the long-double reference",
+                  std::to_string(bad) + " entries outside; worst error/bound " + fmt("%.3g", worst_ratio) +
+                      " in pair " + std::to_string(worst_pair));
+    long padding = 0, touched = 0;
+    for (int p = 0; p < num_pairs; ++p)
+      for (int e = 81; e < Wd::kTile * Word::kLanes; ++e)
+        if (!(s[Wd::kTile * p + e / Word::kLanes].v[e % Word::kLanes] == T(0))) ++padding;
+    for (int k = Wd::kTile * num_pairs; k < OutDepth; ++k)
+      for (int l = 0; l < Word::kLanes; ++l)
+        if (!(s[k].v[l] == sentinel())) ++touched;
+    verdict.check(padding == 0, "padding lanes of the stored tiles are zero", std::to_string(padding) + " nonzero");
+    verdict.check(touched == 0, "no write beyond the listed tiles", std::to_string(touched) + " words written");
+    check_no_heap(verdict, heap);
+    return verdict.exit_code();
   }
-  verdict.check(bad == 0, "every S tile entry within the rounding bound of the long-double reference",
-                std::to_string(bad) + " entries outside; worst error/bound " + fmt("%.3g", worst_ratio) +
-                    " in pair " + std::to_string(worst_pair));
-  long touched = 0;
-  for (int k = 81 * num_pairs; k < MaxPairs * 81; ++k)
-    if (!(s[k] == sentinel)) ++touched;
-  verdict.check(touched == 0, "no write beyond the listed tiles", std::to_string(touched) + " words written");
-  check_no_heap(verdict, allocations, counted);
-  return verdict.exit_code();
-}
 
-}  // namespace lmhls::handoff
+  int exit_code() const { return verdict.exit_code(); }
+
+ private:
+  static T sentinel() { return T(-7.25); }
+  const char* top_;
+  GoldenFile in_, out_;
+  const std::vector<double>* s_ref_ = nullptr;
+  std::vector<int> pair_cam_, pair_ptr_, term_y_, term_w_;
+  std::vector<T> u_flat_, y_flat_, w_flat_;
+};
+
+}  // namespace handoff
+}  // namespace lmhls
