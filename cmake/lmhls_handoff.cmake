@@ -5,12 +5,20 @@
 # Vendor target: the seed's KC705 board (Kintex-7 xc7k325t, speed grade -2) at 200 MHz.
 set(LMHLS_HLS_PART "xc7k325tffg900-2" CACHE STRING "FPGA part written into the generated Vitis scripts")
 set(LMHLS_HLS_CLOCK_NS "5" CACHE STRING "Clock period (ns) written into the generated Vitis scripts")
+# Explicit clock uncertainty (docs/vitis_handoff.md, "Clock"): the FPU table (hls/fpu/fpu_traits.hpp) holds
+# the operator latencies scheduled for a 5 ns target; the tool's default margin of 27% would make it
+# schedule for 3.65 ns and pick deeper operators than the table the cycle model counts. 0.5 ns (10%) keeps
+# the scheduling target at 4.5 ns and still leaves Vivado a margin for placement and routing.
+set(LMHLS_HLS_CLOCK_UNCERTAINTY_NS "0.5" CACHE STRING "Clock uncertainty (ns) written into the generated Vitis scripts")
 option(LMHLS_HLS_CSIM "Generated Vitis scripts run C simulation (csim_design)" ON)
 option(LMHLS_HLS_CSYNTH "Generated Vitis scripts run C synthesis (csynth_design)" ON)
 option(LMHLS_HLS_COSIM "Generated Vitis scripts run C/RTL co-simulation (cosim_design)" OFF)
 option(LMHLS_HLS_EXPORT "Generated Vitis scripts export an IP (export_design)" OFF)
 if(NOT LMHLS_HLS_CLOCK_NS MATCHES "^[0-9]+(\\.[0-9]+)?$")
   message(FATAL_ERROR "LMHLS_HLS_CLOCK_NS='${LMHLS_HLS_CLOCK_NS}' is not a clock period in ns (e.g. 5)")
+endif()
+if(NOT LMHLS_HLS_CLOCK_UNCERTAINTY_NS MATCHES "^[0-9]+(\\.[0-9]+)?$")
+  message(FATAL_ERROR "LMHLS_HLS_CLOCK_UNCERTAINTY_NS='${LMHLS_HLS_CLOCK_UNCERTAINTY_NS}' is not a margin in ns (e.g. 0.5)")
 endif()
 
 # The checkers need only the Python standard library. /usr/bin/python3 first: the python3 on PATH of some
@@ -26,8 +34,9 @@ endif()
 # as errors, vendor pragmas allowed. -Wno-unused-label: every loop carries a label for the HLS tool (its
 # directives and reports refer to loops by label); no label is a goto target, so GCC's -Wall would flag
 # every one of them. -Wpedantic: GNU extensions (statement expressions, zero-length arrays, ...) are not
-# guaranteed in a vendor front end.
-set(LMHLS_HLS_STRICT_FLAGS -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror
+# guaranteed in a vendor front end. -std=c++14 -pedantic-errors: the language Vitis HLS documents for the
+# releases the scripts claim (2020.2 onwards); every hls/ header and every top compiles under it.
+set(LMHLS_HLS_STRICT_FLAGS -std=c++14 -pedantic-errors -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror
                            -Wno-unknown-pragmas -Wno-unused-label -Wvla)
 
 set(LMHLS_HANDOFF_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts)
@@ -75,18 +84,27 @@ function(lmhls_read_shipped_tops list_file prefix)
 endfunction()
 
 # Writes run_hls.tcl and hls_config.cfg for one top into out_dir, from the templates in scripts/vitis/.
-# Paths are absolute so the scripts run from anywhere.
+# Every path in them is relative: the Tcl script finds the source root from its own location, the cfg
+# names files relative to its directory. Sources must lie under PROJECT_SOURCE_DIR. An optional 10th
+# argument gives the relative path from out_dir to the root instead (the hls-package tree).
 function(lmhls_generate_vendor_scripts name kernel arch scalar sizes top_source tb_source golden_dir out_dir)
   set(LMHLS_TOP_NAME ${name})
   set(LMHLS_TOP_KERNEL ${kernel})
   set(LMHLS_TOP_ARCH ${arch})
   set(LMHLS_TOP_SCALAR ${scalar})
   set(LMHLS_TOP_SIZES ${sizes})
-  set(LMHLS_TOP_SOURCE ${top_source})
-  set(LMHLS_TB_SOURCE ${tb_source})
-  set(LMHLS_GOLDEN_DIR ${golden_dir})
-  set(LMHLS_REPO_ROOT ${PROJECT_SOURCE_DIR})
-  set(LMHLS_WORK_DIR ${out_dir}/work)
+  if(ARGC GREATER 9)
+    set(LMHLS_REL_ROOT ${ARGV9})
+  else()
+    file(RELATIVE_PATH LMHLS_REL_ROOT ${out_dir} ${PROJECT_SOURCE_DIR})
+    string(REGEX REPLACE "/$" "" LMHLS_REL_ROOT "${LMHLS_REL_ROOT}")
+    if(LMHLS_REL_ROOT STREQUAL "")
+      set(LMHLS_REL_ROOT ".")
+    endif()
+  endif()
+  file(RELATIVE_PATH LMHLS_TOP_SOURCE_REL ${PROJECT_SOURCE_DIR} ${top_source})
+  file(RELATIVE_PATH LMHLS_TB_SOURCE_REL ${PROJECT_SOURCE_DIR} ${tb_source})
+  file(RELATIVE_PATH LMHLS_GOLDEN_DIR_REL ${PROJECT_SOURCE_DIR} ${golden_dir})
   foreach(step CSIM CSYNTH COSIM EXPORT)
     if(LMHLS_HLS_${step})
       set(LMHLS_HLS_${step}_01 1)

@@ -11,7 +11,11 @@ For each top <name> of LIST it reads SCRIPTS_DIR/<name>/run_hls.tcl and hls_conf
     m_axi depths cannot drift apart);
   * the top is thin: only INTERFACE pragmas, one for every argument and for the return value, every
     m_axi port with a bundle and a depth, one depth per bundle;
-  * the Tcl script has the csim/csynth/cosim/export switches.
+  * the Tcl script has the csim/csynth/cosim/export switches, resets the project/solution only under a
+    switch (so steps can run in separate invocations), compiles kernel and testbench as C++14 and sets
+    the clock uncertainty explicitly (the cfg too);
+  * no path in either script is absolute (the tree can move): the Tcl script finds the source root from
+    its own location ([info script]), the cfg names files relative to its own directory.
 
 Usage: check_hls_vendor_scripts.py --list LIST --scripts-dir DIR --repo ROOT
 Exit 0: all consistent; 1: problems (each printed); 2: usage error.
@@ -38,14 +42,22 @@ def read_list(path):
     return tops
 
 
-def tcl_values(text):
-    """Values of 'set var "value"' / 'set var [lmhls_setting ENV "default"]' lines (defaults taken)."""
-    vals = {}
+def tcl_values(text, script_dir):
+    """Values of 'set var "value"' / 'set var [lmhls_setting ENV "default"]' lines (defaults taken), with
+    the relocatable forms resolved: root = [file normalize [file join $script_dir "REL"]], and
+    [file join $root "PATH"]."""
+    vals = {"script_dir": script_dir}
     for m in re.finditer(r'^\s*set\s+(\w+)\s+(.+?)\s*$', text, re.M):
         v = m.group(2)
         d = re.match(r'^\[lmhls_setting\s+\w+\s+"?([^"\]]*)"?\]$', v)
+        r = re.match(r'^\[file normalize \[file join \$script_dir "([^"]*)"\]\]$', v)
+        j = re.match(r'^\[file join \$(\w+) "([^"]*)"\]$', v)
         if d:
             v = d.group(1)
+        elif r:
+            v = os.path.normpath(os.path.join(script_dir, r.group(1)))
+        elif j:
+            v = os.path.normpath(os.path.join(vals.get(j.group(1), "?"), j.group(2)))
         vals[m.group(1)] = v.strip('"')
     return vals
 
@@ -158,7 +170,22 @@ def check_top(top, scripts_dir, repo, problems):
 
     # --- Tcl
     text = open(tcl_path, encoding="utf-8").read()
-    vals = tcl_values(text)
+    vals = tcl_values(text, os.path.dirname(os.path.abspath(tcl_path)))
+    code = "\n".join(l for l in text.split("\n") if not l.lstrip().startswith("#"))
+    for m in re.finditer(r'"(/[^"]*)"', code):
+        problems.append("%s: run_hls.tcl holds the absolute path %s: the hand-off cannot move" % (name, m.group(1)))
+    code_lines = [l for l in code.split("\n") if l.strip()]
+    for k, line in enumerate(code_lines):
+        m = re.match(r"\s*(open_project|open_solution)\b(.*)$", line)
+        if m and "-reset" in m.group(2):
+            if k == 0 or not re.match(r"\s*if\s*\{\$do_reset\}\s*\{\s*$", code_lines[k - 1]):
+                problems.append("%s: run_hls.tcl: '%s -reset' outside the reset switch: a cosim or export "
+                                "run would delete the synthesized solution" % (name, m.group(1)))
+    for var in ("kernel_flags", "tb_flags"):
+        if "-std=c++14" not in vals.get(var, ""):
+            problems.append("%s: run_hls.tcl: %s does not compile as C++14 (-std=c++14)" % (name, var))
+    if not re.search(r"^\s*set_clock_uncertainty\s+\S+", code, re.M):
+        problems.append("%s: run_hls.tcl does not set the clock uncertainty (the tool default is 27%%)" % name)
     m = re.search(r"^\s*set_top\s+(\S+)", text, re.M)
     tcl_top = subst(m.group(1), vals) if m else None
     if tcl_top != name:
@@ -185,12 +212,23 @@ def check_top(top, scripts_dir, repo, problems):
 
     # --- cfg
     cfg = {}
+    cfg_dir = os.path.dirname(os.path.abspath(cfg_path))
     for line in open(cfg_path, encoding="utf-8"):
         line = line.strip()
         if not line or line.startswith("#") or line.startswith("["):
             continue
         key, _, value = line.partition("=")
-        cfg.setdefault(key.strip(), []).append(value.strip())
+        key, value = key.strip(), value.strip()
+        if key in ("syn.file", "tb.file", "csim.argv", "cosim.argv", "syn.file_cflags", "tb.file_cflags"):
+            if value.startswith("/") or re.search(r"-I/", value):
+                problems.append("%s: hls_config.cfg %s=%s is absolute: the hand-off cannot move" % (name, key, value))
+            f, sep, flags = value.partition(",")
+            f = os.path.normpath(os.path.join(cfg_dir, f))
+            flags = re.sub(r"-I(\S+)", lambda mm: "-I" + os.path.normpath(os.path.join(cfg_dir, mm.group(1))), flags)
+            value = f + sep + flags
+            if key.endswith("_cflags") and "-std=c++14" not in flags:
+                problems.append("%s: hls_config.cfg %s does not compile as C++14 (-std=c++14)" % (name, key))
+        cfg.setdefault(key, []).append(value)
     if cfg.get("syn.top") != [name]:
         problems.append("%s: hls_config.cfg syn.top is %s" % (name, cfg.get("syn.top")))
     for key in ("syn.file", "tb.file"):
@@ -210,6 +248,8 @@ def check_top(top, scripts_dir, repo, problems):
     for key in ("csim.argv", "cosim.argv"):
         for v in cfg.get(key, []):
             settings.setdefault("golden", set()).add(v)
+    if not cfg.get("clock_uncertainty"):
+        problems.append("%s: hls_config.cfg does not set clock_uncertainty (the tool default is 27%%)" % name)
     settings["part"].add(cfg.get("part", ["?"])[0])
     settings["clock"].add(re.sub(r"ns$", "", cfg.get("clock", ["?"])[0]))
     for what in ("part", "clock"):

@@ -10,6 +10,13 @@ namespace rfm_lm_seed_double_m1024_config {
 using Scalar = double;
 constexpr int kMaxMatches = 1024;
 constexpr int kMatchWords = kMaxMatches * 4;  // m_axi depth of `matches` (x1 y1 x2 y2 per match)
+// Port demand (docs/vitis_handoff.md, "Port demand"; checked by scripts/check_hls_ports.py). Declared by
+// issue 9 as the top stands: LoadMatches (hls/rfm/rfm_kernel.hpp) reads a match's 4 scalars per trip at
+// II=1 through this 64-bit bundle, 4 words per clock on a port that carries 1. The check expects that
+// violation (--expect-violation) until issue 12 packs the matches per word.
+constexpr int kAxiBits_gmem = 64;
+constexpr int kAxiWords_gmem_LoadMatches = 4;
+constexpr int kAxiII_gmem_LoadMatches = 1;
 }  // namespace rfm_lm_seed_double_m1024_config
 }  // namespace tops
 }  // namespace lmhls

@@ -1,0 +1,234 @@
+// The memory-aware SBA cycle model pinned on fixed layouts, and the packed S-tile engine (the form the
+// tops synthesize) against the flat one.
+//
+// Every expected value below is worked out by hand from the formulas in hls/sba/sba_cycle_model.hpp and
+// hls/fpu/memory_model.hpp (not copied from a run). Double precision, Kintex7Fpu200<double>:
+// La 5, Lm 6, Ld = Ls 31, L = 5 lanes, reduction_depth(5) = 3 * 5 = 15, kFold = 20; depths kCameraPrologue
+// 120, kProjection 124, kJacobian 151, kGramTerm = kW 11, kVInverse 64, kY = kSTerm = kRhsTerm 16,
+// kBackSubTerm 26, kBackSubSolve 21. Kc705Memory at 200 MHz: 64 peak bytes/clock, 44.8 sequential
+// (x 0.7), 22.4 gathered (x 0.35), 64-byte bursts, AXI latency 64. s = 8 bytes, indices 4.
+// port(b) = ceil(b / 64) words on a 512-bit bundle; dram = ceil(seq / 44.8 + bursts / 22.4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/sba_cycle_model.hpp"
+
+namespace lmhls {
+namespace sba {
+namespace {
+
+using Fpu = Kintex7Fpu200<double>;
+
+void expect_cost(const StepCost& c, long compute, long port, long dram, long cycles, const char* step) {
+  EXPECT_EQ(c.compute_cycles, compute) << step;
+  EXPECT_EQ(c.port_cycles, port) << step;
+  EXPECT_EQ(c.dram_cycles, dram) << step;
+  EXPECT_EQ(c.cycles, cycles) << step;
+}
+
+// Layout B: one camera seeing 1000 points once each (nnz 1000), one diagonal pair of 1000 terms.
+// Long streams, so the memory terms decide most steps.
+TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
+  std::vector<int> point_ptr(1001);
+  for (int i = 0; i <= 1000; ++i) point_ptr[i] = i;
+  const int cam_ptr[2] = {0, 1000}, pair_ptr[2] = {0, 1000};
+  const SbaCycleReport r = sba_iteration_cycles<Fpu>(1, 1000, cam_ptr, point_ptr.data(), 1, pair_ptr);
+  // projection: compute 120 + 124 + 999 = 1243. Streams 72 (cameras), 8, 4000 (obs_point), 16000, 16000;
+  // points gathered 1000 x 24 B = 1000 bursts: 64000 B, 1000 words. port max(2,1,63,250,250,1000) = 1000;
+  // dram ceil(36080/44.8 + 64000/22.4) = ceil(805.36 + 2857.14) = 3663.
+  expect_cost(r.cost[kStepProjection], 1243, 1000, 3663, 3663, "projection");
+  // jacobian: 120 + 151 + 999 = 1270. Streams 72, 8, 4000, A 144000, B 48000, points gathered as above.
+  // port max(2,1,63,2250,750,1000) = 2250; dram ceil(196080/44.8 + 2857.14) = ceil(7233.93) = 7234.
+  expect_cost(r.cost[kStepJacobian], 1270, 2250, 7234, 7234, "jacobian");
+  // u_v_w, three phases. U: 999 + 11 + 20 = 1030; streams 144000, 8, 648: port 2250, dram
+  // ceil(144656/44.8) = 3229 -> 3229. V: 200 groups of L = 5 points of one observation each,
+  // (11 + 5) + (5 - 1) + (1 + 4) = 25 per group -> 5000; streams 4004, 4000, 72000, B gathered 1000 x 48 B
+  // (64000 B, 1000 words): port max(63, 63, 1125, 1000) = 1125, dram ceil(80004/44.8 + 2857.14) =
+  // ceil(4642.94) = 4643 -> 5000. W: 11 + 999 = 1010; streams 144000, 48000, 216000: port 3375, dram
+  // ceil(408000/44.8) = ceil(9107.14) = 9108 -> 9108. Sum of maxima 3229 + 5000 + 9108 = 17337.
+  expect_cost(r.cost[kStepNormalBlocks], 1030 + 5000 + 1010, 2250 + 1125 + 3375, 3229 + 4643 + 9108, 17337, "u_v_w");
+  // eps: eps_a 1030; streams 144000, 16000, 8, 72: port 2250, dram ceil(160080/44.8) = 3574 -> 3574.
+  // eps_b 5000; streams 4004, 4000, 24000, gathers 1000 x 48 B and 1000 x 16 B (128000 B, 1000 + 1000
+  // words, busiest 1000): port 1000, dram ceil(32004/44.8 + 128000/22.4) = ceil(714.38 + 5714.29) = 6429.
+  expect_cost(r.cost[kStepGradients], 1030 + 5000, 2250 + 1000, 3574 + 6429, 3574 + 6429, "eps");
+  // augment: cameras 12 (depth 5 + 1 + 6, one trip), streams 648 + 648: port 11, dram ceil(1296/44.8) = 29;
+  // points 12 + 999 = 1011, streams 72000 + 72000: port 1125, dram ceil(144000/44.8) = 3215.
+  expect_cost(r.cost[kStepAugment], 12 + 1011, 11 + 1125, 29 + 3215, 29 + 3215, "augment");
+  // v_inverse: 64 + 999 = 1063; streams 72000 + 72000: port 1125, dram 3215.
+  expect_cost(r.cost[kStepVInverse], 1063, 1125, 3215, 3215, "v_inverse");
+  // y_blocks: 16 + 999 = 1015; streams 216000, 4000, 216000; V^-1 gathered 1000 x 72 B = 2 bursts each
+  // (128000 B, 2000 words): port 3375, dram ceil(436000/44.8 + 128000/22.4) = ceil(9732.14 + 5714.29) = 15447.
+  expect_cost(r.cost[kStepY], 1015, 3375, 15447, 15447, "y_blocks");
+  // s_tiles (packed engine, TermII 1, W blocks of 4 words, tiles of 11). Size check: 64 + 1 = 65 (32 B,
+  // port 1, dram 1). Row: U* load 65 + 10 = 75 (704 B, port 11, dram 16); Y load 65 + 3999 = 4064 (256000 B,
+  // port 4000, dram ceil(5714.29) = 5715) -> 5715. Pair: terms (128 + 16) + 999 + 20 = 1163, records
+  // 8000 B (64-bit bundle: 1000 words), W gathered 1000 x 256 B (256000 B, 4000 words): port 4000, dram
+  // ceil(8000/44.8 + 256000/22.4) = ceil(178.57 + 11428.57) = 11608 -> 11608; fold 25 + 8 = 33; store 11
+  // (704 B: port 11, dram 16) -> 16.
+  expect_cost(r.cost[kStepSTiles], 65 + 75 + 4064 + 1163 + 33 + 11, 1 + 11 + 4000 + 4000 + 0 + 11,
+              1 + 16 + 5715 + 11608 + 0 + 16, 65 + 75 + 5715 + 11608 + 33 + 16, "s_tiles");
+  EXPECT_EQ(r.engine_cycles, 65 + 75 + 4064 + 1163 + 33 + 11);
+  // Y row buffer of 1000 x 27 doubles in 27 banks: 1000 x 64 bits = 4 BRAM18K per bank -> 108, plus the
+  // one pair record (1 block).
+  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 109);
+  // e_rhs: 999 + 16 + 20 + 5 = 1040; streams 72, 8, 216000, 4000, 72; eps_b gathered 1000 x 24 B
+  // (64000 B, 1000 words): port 3375, dram ceil(220152/44.8 + 2857.14) = ceil(7771.25) = 7772.
+  expect_cost(r.cost[kStepReducedRhs], 1040, 3375, 7772, 7772, "e_rhs");
+  // s_solve (dim 9): column j = 0: 67 + 1 x 11 + 2 x 36 = 150; j = 1..7 (dot = j + 25, one pass):
+  // 3 dot + 139 + dot + 11 = 4j + 250, summed 1862; j = 8 (no pass): 3 x 33 + 139 = 238. Total 2250.
+  // Streams 648, 72, 72: port 11, dram ceil(792/44.8) = 18. Dense 9x9 on chip: 10 banks of 9 doubles.
+  expect_cost(r.cost[kStepSSolve], 2250, 11, 18, 2250, "s_solve");
+  EXPECT_EQ(r.cost[kStepSSolve].bram18k, 10);
+  // back_substitution: 200 groups x ((26 + 5) + 4 + (21 + 4)) = 200 x 60 = 12000; streams 4004, 4000,
+  // 4000, 72000, 24000, 24000; W gathered 1000 x 216 B (4 bursts: 256000 B, 4000 words), delta_a
+  // 1000 x 72 B (2 bursts: 128000 B, 2000 words): port 4000, dram ceil(132004/44.8 + 384000/22.4) =
+  // ceil(2946.52 + 17142.86) = 20090.
+  expect_cost(r.cost[kStepBackSubstitution], 12000, 4000, 20090, 20090, "back_substitution");
+  long sum = 0;
+  for (int s = 0; s < kSbaSteps; ++s) {
+    EXPECT_EQ(r.steps.cycles[s], r.cost[s].cycles) << sba_step_name(s);
+    sum += r.cost[s].cycles;
+  }
+  EXPECT_EQ(r.steps.total(), sum);
+  EXPECT_TRUE(r.cost[kStepSTiles].bandwidth_bound());
+  EXPECT_FALSE(r.cost[kStepSSolve].bandwidth_bound());
+  // 243 useful MACs per term over 243 units x 17512 modeled cycles.
+  EXPECT_DOUBLE_EQ(r.mac_utilisation, 1000.0 / 17512.0);
+}
+
+// Layout A: two cameras both seeing two points (nnz 4), pairs (0,0), (0,1), (1,1) of 2 terms each.
+TEST(SbaMemoryModel, EngineAndSolvePinnedOnASmallLayout) {
+  const int cam_ptr[3] = {0, 2, 4}, point_ptr[3] = {0, 2, 4}, pair_ptr[4] = {0, 2, 4, 6};
+  const SbaCycleReport r = sba_iteration_cycles<Fpu>(2, 2, cam_ptr, point_ptr, 3, pair_ptr);
+  // Engine. Check: 65 + 2 = 67 (96 B on the 256-bit bundle: port 3, dram 3). Per row (2 rows): U* 75
+  // (dram 16), Y 65 + 7 = 72 (512 B: port 8, dram 12) -> 147. Per pair (3): terms 144 + 1 + 20 = 165
+  // (16 B of records: 2 words; 2 W gathers of 256 B: 8 words, dram ceil(0.36 + 22.86) = 24), fold 33,
+  // store 11 (dram 16) -> 16: 214 per pair.
+  expect_cost(r.cost[kStepSTiles], 67 + 2 * 147 + 3 * (165 + 33 + 11), 3 + 2 * (11 + 8) + 3 * (8 + 11),
+              3 + 2 * (16 + 12) + 3 * (24 + 16), 67 + 2 * 147 + 3 * 214, "s_tiles");
+  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 27 + 1);
+  // s_solve (dim 18): j = 0: 67 + 2 x 11 + 72 = 161; j >= 1: 3 (j + 25) + 139 + passes (j + 36) with
+  // passes 2 for j = 1..7, 1 for j = 8..16, 0 for j = 17: 4097 + 2 x (28 + 252) + (108 + 324) = 5089.
+  // Total 161 + 5089 = 5250.
+  EXPECT_EQ(r.cost[kStepSSolve].compute_cycles, 5250);
+  EXPECT_EQ(r.cost[kStepSSolve].cycles, 5250);
+  // projection: 2 x (120 + 125) = 490 compute-bound (its bytes need 19 clocks).
+  expect_cost(r.cost[kStepProjection], 490, 4, 19, 490, "projection");
+}
+
+// The hook for the reduced solve: another solver's cost replaces the step and the total follows.
+TEST(SbaMemoryModel, ReplaceStepKeepsTheTotalConsistent) {
+  const int cam_ptr[3] = {0, 2, 4}, point_ptr[3] = {0, 2, 4}, pair_ptr[4] = {0, 2, 4, 6};
+  SbaCycleReport r = sba_iteration_cycles<Fpu>(2, 2, cam_ptr, point_ptr, 3, pair_ptr);
+  const long before = r.steps.total();
+  StepCost pcg = zero_cost();
+  pcg.compute_cycles = 100;
+  pcg.cycles = 400;
+  pcg.bram18k = 5000;
+  replace_step(r, kStepSSolve, pcg, "pcg");
+  EXPECT_EQ(r.steps.total(), before - 5250 + 400);
+  EXPECT_STREQ(r.name[kStepSSolve], "pcg");
+  EXPECT_EQ(r.bram18k_peak, 5000);
+}
+
+// The packed engine gives the flat engine's tiles bit for bit on a random row-by-row layout (same
+// operations, same order), and rejects records that contradict the layout.
+template <class T>
+void packed_matches_flat() {
+  constexpr int kCams = 5, kObs = 64, kPairs = 15, kTerms = 512, kRowObs = 32;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  // Points 0..11, each seen by a random subset (>= 1) of the cameras; CCS order.
+  std::vector<std::vector<int>> cams_of(12);
+  for (int i = 0; i < 12; ++i) {
+    for (int j = 0; j < kCams; ++j)
+      if (rng() % 2) cams_of[i].push_back(j);
+    if (cams_of[i].empty()) cams_of[i].push_back(static_cast<int>(rng() % kCams));
+  }
+  std::vector<int> cam_ptr(kCams + 1, 0), obs_point, obs_of(12 * kCams, -1);
+  for (int j = 0; j < kCams; ++j) {
+    for (int i = 0; i < 12; ++i)
+      for (int c : cams_of[i])
+        if (c == j) {
+          obs_of[i * kCams + j] = static_cast<int>(obs_point.size());
+          obs_point.push_back(i);
+        }
+    cam_ptr[j + 1] = static_cast<int>(obs_point.size());
+  }
+  std::vector<int> pair_cam, pair_ptr{0}, term_y, term_w;
+  for (int j = 0; j < kCams; ++j)
+    for (int k = j; k < kCams; ++k) {
+      int count = 0;
+      for (int i = 0; i < 12; ++i)
+        if (obs_of[i * kCams + j] >= 0 && obs_of[i * kCams + k] >= 0) {
+          term_y.push_back(obs_of[i * kCams + j]);
+          term_w.push_back(obs_of[i * kCams + k]);
+          ++count;
+        }
+      if (count == 0) continue;
+      pair_cam.push_back(j);
+      pair_cam.push_back(k);
+      pair_ptr.push_back(static_cast<int>(term_y.size()));
+    }
+  const int nobs = cam_ptr[kCams], np = static_cast<int>(pair_cam.size() / 2);
+  std::vector<T> U(81 * kCams), Y(27 * kObs), W(27 * kObs);
+  for (auto& v : U) v = T(val(rng));
+  for (auto& v : Y) v = T(val(rng));
+  for (auto& v : W) v = T(val(rng));
+  std::vector<T> S_flat(81 * kPairs, T(0));
+  ASSERT_EQ((s_tile_engine<T, kCams, kObs, kPairs, kTerms, Kintex7Fpu200<T>, 9, 2>(
+                kCams, np, pair_cam.data(), pair_ptr.data(), term_y.data(), term_w.data(), U.data(), Y.data(),
+                W.data(), S_flat.data())),
+            SbaStatus::kOk);
+  typedef STileWords<T> Wd;
+  std::vector<STilePair> pairs(kPairs);
+  std::vector<STileTerm> terms(kTerms);
+  ASSERT_EQ((pack_s_tile_layout<kPairs, kRowObs>(np, cam_ptr.data(), pair_cam.data(), pair_ptr.data(),
+                                                 term_y.data(), term_w.data(), pairs.data(), terms.data())),
+            SbaStatus::kOk);
+  std::vector<AxiWord512<T>> u(kCams * Wd::kTile), y(kObs * Wd::kBlock), w(kObs * Wd::kBlock), s(kPairs * Wd::kTile);
+  pack_blocks<T, 81, kCams>(kCams, U.data(), u.data());
+  pack_blocks<T, 27, kObs>(nobs, Y.data(), y.data());
+  pack_blocks<T, 27, kObs>(nobs, W.data(), w.data());
+  ASSERT_EQ((s_tile_engine_packed<T, kCams, kObs, kPairs, kTerms, kRowObs, Kintex7Fpu200<T>, 9, 2>(
+                kCams, np, pairs.data(), terms.data(), u.data(), y.data(), w.data(), s.data())),
+            SbaStatus::kOk);
+  std::vector<T> S_packed(81 * kPairs, T(0));
+  unpack_blocks<T, 81, kPairs>(np, s.data(), S_packed.data());
+  EXPECT_EQ(S_packed, S_flat);
+  // A row larger than the buffer: kTooLarge, nothing written.
+  std::vector<AxiWord512<T>> s2(s.size());
+  for (auto& word : s2)
+    for (auto& v : word.v) v = T(-3);
+  std::vector<STilePair> big = pairs;
+  big[0].y_count = kRowObs + 1;
+  EXPECT_EQ((s_tile_engine_packed<T, kCams, kObs, kPairs, kTerms, kRowObs, Kintex7Fpu200<T>, 9, 2>(
+                kCams, np, big.data(), terms.data(), u.data(), y.data(), w.data(), s2.data())),
+            SbaStatus::kTooLarge);
+  for (const auto& word : s2)
+    for (T v : word.v) ASSERT_EQ(v, T(-3));
+  // A term naming a Y entry outside its row: kBadLayout (accesses clamped, inside the arrays).
+  std::vector<STileTerm> bad = terms;
+  bad[0].y = pairs[0].y_count;
+  EXPECT_EQ((s_tile_engine_packed<T, kCams, kObs, kPairs, kTerms, kRowObs, Kintex7Fpu200<T>, 9, 2>(
+                kCams, np, pairs.data(), bad.data(), u.data(), y.data(), w.data(), s2.data())),
+            SbaStatus::kBadLayout);
+  // Rows out of order cannot be packed.
+  std::vector<int> swapped = pair_cam;
+  std::swap(swapped[0], swapped[2 * (np - 1)]);
+  EXPECT_EQ((pack_s_tile_layout<kPairs, kRowObs>(np, cam_ptr.data(), swapped.data(), pair_ptr.data(), term_y.data(),
+                                                 term_w.data(), pairs.data(), terms.data())),
+            SbaStatus::kBadLayout);
+}
+
+TEST(STilePacked, MatchesFlatEngineFloat) { packed_matches_flat<float>(); }
+TEST(STilePacked, MatchesFlatEngineDouble) { packed_matches_flat<double>(); }
+
+}  // namespace
+}  // namespace sba
+}  // namespace lmhls
