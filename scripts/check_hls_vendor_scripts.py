@@ -58,7 +58,7 @@ def tcl_values(text, script_dir):
             v = os.path.normpath(os.path.join(script_dir, r.group(1)))
         elif j:
             v = os.path.normpath(os.path.join(vals.get(j.group(1), "?"), j.group(2)))
-        vals[m.group(1)] = v.strip('"')
+        vals[m.group(1)] = subst(v.strip('"'), vals)
     return vals
 
 

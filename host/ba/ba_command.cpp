@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hls/fpu/memory_model.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/cli/commands.hpp"
@@ -46,13 +47,18 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
   j["precision"] = a.precision;
   j["jacobian"] = a.jacobian;
   nlohmann::json steps = nlohmann::json::object();
-  for (const auto& s : r.hw_model) steps[s.step] = {{"cycles", s.cycles}, {"ms", s.ms}};
+  for (const auto& s : r.hw_model)
+    steps[s.step] = {{"cycles", s.cycles},           {"ms", s.ms},
+                     {"compute_cycles", s.compute_cycles}, {"port_cycles", s.port_cycles},
+                     {"dram_cycles", s.dram_cycles}, {"bram18k", s.bram18k},
+                     {"bound", s.bandwidth_bound ? "bandwidth" : "compute"}};
   j["hw_model"] = {{"clock_mhz", r.clock_mhz},
                    {"per_iteration", steps},
                    {"s_engine",
                     {{"pairs", r.pairs},
                      {"terms", r.terms},
                      {"cycles", r.s_engine_cycles},
+                     {"compute_cycles", r.s_engine_compute_cycles},
                      {"useful_macs", r.s_useful_macs},
                      {"mac_utilisation", r.mac_utilisation},
                      {"dsp_estimate", r.s_engine_dsp},
@@ -61,8 +67,18 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
                        {"dsp_estimate", r.kc705_dsp},
                        {"cycles", r.kc705_engine_cycles},
                        {"mac_utilisation", r.kc705_mac_utilisation},
-                       {"iteration_cycles", r.kc705_total_cycles}}}}},
-                   {"note", "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp, whichever solver ran"}};
+                       {"iteration_cycles", r.kc705_total_cycles},
+                       {"balanced_term_ii", r.kc705_balanced_term_ii},
+                       {"balanced_dsp_estimate", r.kc705_balanced_dsp}}}}},
+                   {"memory",
+                    {{"part", "KC705: DDR3-1600 x64, 12.8 GB/s peak"},
+                     {"sequential_efficiency", lmhls::Kc705Memory::kEfficiency},
+                     {"gather_efficiency", lmhls::Kc705Memory::kGatherEfficiency},
+                     {"axi_word_bits", lmhls::Kc705Memory::kMaxAxiWordBits},
+                     {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
+                     {"bram18k_peak", r.bram18k_peak}}},
+                   {"note", "per step: the larger of compute and memory (m_axi bundles, DRAM) terms, hls/sba/sba_cycle_model.hpp; "
+                            "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp, whichever solver ran"}};
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
   j["host_step_time_s"] = host;

@@ -285,11 +285,20 @@ class Adjuster {
     const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.point_ptr.data(), vis_.num_pairs(), vis_.pair_ptr.data());
     res.clock_mhz = Fpu::kClockMHz;
-    for (int s = 0; s < sba::kSbaSteps; ++s)
-      res.hw_model.push_back({sba::sba_step_name(s), rep.steps.cycles[s], rep.steps.cycles[s] / (Fpu::kClockMHz * 1e3)});
-    res.hw_model.push_back({"total", rep.steps.total(), rep.steps.total() / (Fpu::kClockMHz * 1e3)});
+    for (int s = 0; s < sba::kSbaSteps; ++s) {
+      const StepCost& c = rep.cost[s];
+      res.hw_model.push_back({rep.name[s], rep.steps.cycles[s], rep.steps.cycles[s] / (Fpu::kClockMHz * 1e3),
+                              c.compute_cycles, c.port_cycles, c.dram_cycles, c.bram18k, c.bandwidth_bound()});
+    }
+    StepModel total{"total", rep.steps.total(), rep.steps.total() / (Fpu::kClockMHz * 1e3)};
+    for (int s = 0; s < sba::kSbaSteps; ++s) total.compute_cycles += rep.cost[s].compute_cycles;
+    total.bram18k = rep.bram18k_peak;
+    total.bandwidth_bound = total.cycles > total.compute_cycles;
+    res.hw_model.push_back(total);
+    res.bram18k_peak = rep.bram18k_peak;
     res.mac_utilisation = rep.mac_utilisation;
-    res.s_engine_cycles = rep.engine_cycles;
+    res.s_engine_cycles = rep.steps.cycles[sba::kStepSTiles];
+    res.s_engine_compute_cycles = rep.engine_cycles;
     res.s_useful_macs = rep.useful_macs;
     res.s_engine_dsp = rep.engine_dsp;
     const sba::SbaCycleReport variants[] = {variant<Fpu, 1>(), variant<Fpu, 2>(), variant<Fpu, 3>(),
@@ -299,9 +308,17 @@ class Adjuster {
       if (variants[k].engine_dsp > sba::kKc705Dsp) continue;
       res.kc705_term_ii = k + 1;
       res.kc705_dsp = variants[k].engine_dsp;
-      res.kc705_engine_cycles = variants[k].engine_cycles;
+      res.kc705_engine_cycles = variants[k].steps.cycles[sba::kStepSTiles];
       res.kc705_total_cycles = variants[k].steps.total();
       res.kc705_mac_utilisation = variants[k].mac_utilisation;
+      break;
+    }
+    for (int k = 8; k >= 0 && res.kc705_term_ii > 0; --k) {
+      if (variants[k].engine_dsp > sba::kKc705Dsp ||
+          variants[k].steps.cycles[sba::kStepSTiles] > 1.01 * static_cast<double>(res.kc705_engine_cycles))
+        continue;
+      res.kc705_balanced_term_ii = k + 1;
+      res.kc705_balanced_dsp = variants[k].engine_dsp;
       break;
     }
   }

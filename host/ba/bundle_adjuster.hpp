@@ -49,6 +49,10 @@ struct StepModel {
   std::string step;
   long cycles = 0;
   double ms = 0;
+  // Roofline terms of the step (hls/fpu/memory_model.hpp): compute schedule, busiest m_axi bundle and
+  // DRAM, in clocks; on-chip buffers in BRAM18K; bandwidth_bound = cycles exceed the compute schedule.
+  long compute_cycles = 0, port_cycles = 0, dram_cycles = 0, bram18k = 0;
+  bool bandwidth_bound = false;
 };
 
 struct BaResult {
@@ -69,6 +73,11 @@ struct BaResult {
   int kc705_term_ii = 0, kc705_dsp = 0;
   long kc705_engine_cycles = 0, kc705_total_cycles = 0;
   double kc705_mac_utilisation = 0;
+  // The largest TermII that fits and reaches the same modeled engine cycles (within 1%) as kc705_term_ii:
+  // when the engine is bandwidth-bound, sharing the multipliers further costs no time and saves DSP.
+  int kc705_balanced_term_ii = 0, kc705_balanced_dsp = 0;
+  long s_engine_compute_cycles = 0;  // the engine's compute schedule alone (s_engine_cycles is modeled)
+  long bram18k_peak = 0;             // largest on-chip buffer of any step (KC705: 890 BRAM18K)
   int pairs = 0, terms = 0;
   std::string solver;  // the solver used (kAuto resolved)
   BalProblem refined;  // the problem at the final parameters

@@ -67,6 +67,91 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
                        PROPERTIES LABELS "handoff" TIMEOUT 300)
 endforeach()
 
+# ---------------------------------------------------------------------------------------------------
+# Issue 9: port demand, the memory-aware model, the relocatable package.
+# Static m_axi check (docs/vitis_handoff.md "Port demand"): every shipped top's bundles carry at most one
+# word per clock at the IIs their loops ask for. issue 12: the four RFM tops read 4 words per clock in
+# LoadMatches (finding 1 of issue 9); drop these --expect-violation arguments when their widened ports pass.
+set(lmhls_ports_waived --expect-violation rfm_lm_seed_float_m1024 --expect-violation rfm_lm_seed_double_m1024
+                       --expect-violation rfm_lm_stream_float_m1024 --expect-violation rfm_lm_stream_double_m1024)
+add_test(NAME handoff_port_demand
+         COMMAND ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE}
+                 --tops-dir ${PROJECT_SOURCE_DIR}/hls/tops --hls ${PROJECT_SOURCE_DIR}/hls ${lmhls_ports_waived})
+set_tests_properties(handoff_port_demand PROPERTIES LABELS "handoff" TIMEOUT 120)
+set(ports_dir ${CMAKE_CURRENT_SOURCE_DIR}/broken/ports)
+set(ports_check ${py} ${scripts}/check_hls_ports.py --list ${ports_dir}/ports_broken.txt --tops-dir ${ports_dir}
+                --hls ${ports_dir}/hls)
+lmhls_add_reject_test(handoff_reject_ports_overdemand
+  "sba_overdemand_float_c1: bundle gmem_blk is asked for 54 words of 32 bits per 2 clocks" ${ports_check})
+lmhls_add_reject_test(handoff_reject_ports_width
+  "sba_badwidth_float_c1: bundle gmem_blk declares 512 bits but port y is float" ${ports_check})
+lmhls_add_reject_test(handoff_reject_ports_undeclared
+  "sba_undeclared_float_c1: bundle gmem_w has no 'constexpr int kAxiBits_gmem_w'" ${ports_check})
+lmhls_add_reject_test(handoff_reject_ports_wrong_ii
+  "sba_wrongii_float_c1: bundle gmem_blk: kAxiII_gmem_blk_FixtureTerms = 4 but loop FixtureTerms" ${ports_check})
+# The waiver cannot outlive the fix: a fitting top named by --expect-violation is rejected.
+lmhls_add_reject_test(handoff_reject_ports_stale_waiver "sba_stile_ii2_float_c64: expected to violate"
+  ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE} --tops-dir ${PROJECT_SOURCE_DIR}/hls/tops
+  --hls ${PROJECT_SOURCE_DIR}/hls ${lmhls_ports_waived} --expect-violation sba_stile_ii2_float_c64)
+# The pre-issue-9 scripts (absolute paths, unconditional -reset, C++17, default clock uncertainty).
+set(static_scripts ${CMAKE_CURRENT_SOURCE_DIR}/broken/scripts_static)
+set(static_check ${py} ${scripts}/check_hls_vendor_scripts.py --list ${static_scripts}/list.txt
+                 --scripts-dir ${static_scripts} --repo ${PROJECT_SOURCE_DIR})
+lmhls_add_reject_test(handoff_reject_scripts_absolute "run_hls.tcl holds the absolute path" ${static_check})
+lmhls_add_reject_test(handoff_reject_scripts_reset "'open_solution -reset' outside the reset switch" ${static_check})
+lmhls_add_reject_test(handoff_reject_scripts_cxx17 "kernel_flags does not compile as C\\+\\+14" ${static_check})
+lmhls_add_reject_test(handoff_reject_scripts_uncertainty "does not set the clock uncertainty" ${static_check})
+# Memory-aware cycle model pinned on fixed layouts; packed engine against the flat one.
+lmhls_add_test(test_sba_hw_model ${CMAKE_CURRENT_SOURCE_DIR}/test_sba_hw_model.cpp)
+# Relocatable package: sources, golden data, relative-path scripts, README, C-sim runner.
+set(pkg_scripts_dir ${CMAKE_BINARY_DIR}/handoff/package_vitis)
+set(pkg_inputs)
+foreach(top IN LISTS LMHLS_TOP_NAMES)
+  lmhls_generate_vendor_scripts(${top} ${LMHLS_TOP_${top}_KERNEL} ${LMHLS_TOP_${top}_ARCH}
+                                ${LMHLS_TOP_${top}_SCALAR} ${LMHLS_TOP_${top}_SIZES}
+                                ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp ${handoff_dir}/tb_${top}.cpp
+                                ${PROJECT_SOURCE_DIR}/data/golden/${top} ${pkg_scripts_dir}/${top} "../..")
+  list(APPEND pkg_inputs ${pkg_scripts_dir}/${top}/run_hls.tcl ${pkg_scripts_dir}/${top}/hls_config.cfg
+       ${handoff_dir}/tb_${top}.cpp ${PROJECT_SOURCE_DIR}/data/golden/${top}/input.txt
+       ${PROJECT_SOURCE_DIR}/data/golden/${top}/expected.txt)
+endforeach()
+string(REPLACE ";" ", " LMHLS_PACKAGE_TOPS "${LMHLS_TOP_NAMES}")
+list(LENGTH LMHLS_TOP_NAMES LMHLS_PACKAGE_TOPS_COUNT)
+configure_file(${scripts}/vitis/package_README.md.in ${CMAKE_BINARY_DIR}/handoff/package_README.md @ONLY)
+file(GLOB_RECURSE pkg_hls CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hls/*)
+file(GLOB pkg_tb_headers CONFIGURE_DEPENDS ${handoff_dir}/*.hpp)
+set(pkg_tarball ${CMAKE_BINARY_DIR}/lmhls-hls-package.tar.gz)
+string(REPLACE ";" "," pkg_tops "${LMHLS_TOP_NAMES}")
+add_custom_command(OUTPUT ${pkg_tarball}
+  COMMAND ${CMAKE_COMMAND} -DLMHLS_SRC=${PROJECT_SOURCE_DIR} -DLMHLS_STAGE=${CMAKE_BINARY_DIR}/handoff/package
+          -DLMHLS_OUT=${pkg_tarball} -DLMHLS_TOPS=${pkg_tops} -DLMHLS_PKG_SCRIPTS=${pkg_scripts_dir}
+          -DLMHLS_PKG_README=${CMAKE_BINARY_DIR}/handoff/package_README.md
+          -P ${PROJECT_SOURCE_DIR}/cmake/lmhls_package.cmake
+  DEPENDS ${pkg_inputs} ${pkg_hls} ${pkg_tb_headers} ${scripts}/vitis/run_csim.sh
+          ${CMAKE_BINARY_DIR}/handoff/package_README.md ${PROJECT_SOURCE_DIR}/cmake/lmhls_package.cmake
+  COMMENT "hand-off package ${pkg_tarball}" VERBATIM)
+add_custom_target(hls-package ALL DEPENDS ${pkg_tarball})
+# Unpacked elsewhere, it runs its own C simulation with the host compiler. issue 12: the RFM testbenches
+# (rfm_handoff.hpp) still open 'namespace lmhls::handoff' (C++17); move them to the C++14 list when not.
+set(pkg_tops14)
+set(pkg_tops17)
+foreach(top IN LISTS LMHLS_TOP_NAMES)
+  if(LMHLS_TOP_${top}_KERNEL STREQUAL "rfm")
+    list(APPEND pkg_tops17 ${top})
+  else()
+    list(APPEND pkg_tops14 ${top})
+  endif()
+endforeach()
+string(REPLACE ";" "," pkg_tops14 "${pkg_tops14}")
+string(REPLACE ";" "," pkg_tops17 "${pkg_tops17}")
+add_test(NAME handoff_package_csim
+         COMMAND ${CMAKE_COMMAND} -DLMHLS_TARBALL=${pkg_tarball} -DLMHLS_WORK=${CMAKE_BINARY_DIR}/handoff/package_test
+                 -DLMHLS_CXX=${CMAKE_CXX_COMPILER} -DLMHLS_PYTHON=${py}
+                 -DLMHLS_CHECKER=${scripts}/check_hls_vendor_scripts.py -DLMHLS_SRC=${PROJECT_SOURCE_DIR}
+                 -DLMHLS_BIN=${CMAKE_BINARY_DIR} -DLMHLS_TOPS_CXX14=${pkg_tops14} -DLMHLS_TOPS_CXX17=${pkg_tops17}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/lmhls_package_test.cmake)
+set_tests_properties(handoff_package_csim PROPERTIES LABELS "handoff" TIMEOUT 600)
+
 # All tops in one go (one vendor run after the other), and a one-line configure summary.
 set(hls_targets)
 foreach(top IN LISTS LMHLS_TOP_NAMES)
@@ -128,9 +213,10 @@ lmhls_add_reject_test(handoff_reject_tu_rtti "fno-rtti"
   ${strict_tu} ${broken_tu}/uses_rtti.cpp)
 lmhls_add_reject_test(handoff_reject_tu_warning "Werror=unused-variable"
   ${strict_tu} ${broken_tu}/unused_warning.cpp)
-lmhls_add_reject_test(handoff_reject_tu_vla "Werror=vla"
+# (-pedantic-errors reports ISO violations as [-Wvla] / [-Wpedantic] errors, plain -Werror as [-Werror=...])
+lmhls_add_reject_test(handoff_reject_tu_vla "variable length array.*\\[-W(error=)?vla\\]"
   ${strict_tu} ${broken_tu}/vla.cpp)
-lmhls_add_reject_test(handoff_reject_tu_gnu_extension "Werror=pedantic"
+lmhls_add_reject_test(handoff_reject_tu_gnu_extension "\\[-W(error=)?pedantic\\]"
   ${strict_tu} ${broken_tu}/gnu_extension.cpp)
 # (2) call graph: recursion, VLA / alloca, stack bound, external calls
 set(cg ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --stack-bound 65536

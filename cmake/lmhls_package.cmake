@@ -1,0 +1,30 @@
+# Build-time driver of the hls-package target (cmake -P): stages a relocatable hand-off tree and tars it.
+# Inputs (-D): LMHLS_SRC (source root), LMHLS_STAGE (staging parent), LMHLS_OUT (tarball),
+#              LMHLS_TOPS (;-list), LMHLS_PKG_SCRIPTS (generated package scripts, one dir per top),
+#              LMHLS_PKG_README (configured README)
+foreach(v LMHLS_SRC LMHLS_STAGE LMHLS_OUT LMHLS_TOPS LMHLS_PKG_SCRIPTS LMHLS_PKG_README)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "lmhls_package.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+string(REPLACE "," ";" tops "${LMHLS_TOPS}")
+set(root ${LMHLS_STAGE}/lmhls-hls)
+file(REMOVE_RECURSE ${root})
+file(MAKE_DIRECTORY ${root}/testbench/handoff ${root}/data/golden ${root}/vitis)
+file(COPY ${LMHLS_SRC}/hls DESTINATION ${root})
+file(GLOB headers ${LMHLS_SRC}/testbench/handoff/*.hpp)
+file(COPY ${headers} DESTINATION ${root}/testbench/handoff)
+foreach(top IN LISTS tops)
+  file(COPY ${LMHLS_SRC}/testbench/handoff/tb_${top}.cpp DESTINATION ${root}/testbench/handoff)
+  file(COPY ${LMHLS_SRC}/data/golden/${top} DESTINATION ${root}/data/golden)
+  file(COPY ${LMHLS_PKG_SCRIPTS}/${top} DESTINATION ${root}/vitis)
+endforeach()
+file(COPY ${LMHLS_SRC}/scripts/vitis/run_csim.sh DESTINATION ${root}
+     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+configure_file(${LMHLS_PKG_README} ${root}/README.md COPYONLY)
+execute_process(COMMAND ${CMAKE_COMMAND} -E tar czf ${LMHLS_OUT} lmhls-hls WORKING_DIRECTORY ${LMHLS_STAGE}
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hls-package: tar failed (${rc})")
+endif()
+message(STATUS "hls-package: ${LMHLS_OUT} (${root})")
