@@ -36,16 +36,21 @@ for m in cams:
     h = d["double"]
     print("\n%s cameras, %d points, %d observations; %d S-tile pairs, %d terms\n" % (
         m, h["points"], h["observations"], h["hw_model"]["s_engine"]["pairs"], h["hw_model"]["s_engine"]["terms"]))
-    print("| step | cycles double / float | compute | memory (max of port, DRAM) | bound | BRAM18K |")
+    print("| step (double / float) | modeled cycles | compute | memory: max(port, DRAM) | bound | BRAM18K |")
     print("|---|---|---|---|---|---|")
-    steps = d["double"]["hw_model"]["per_iteration"]
-    order = sorted(steps, key=lambda s: (s == "total", list(steps).index(s)))
+    # Algorithm 1 order (JSON objects come back sorted by name); a renamed solve step goes where s_solve is.
+    algo = ["projection_error", "jacobian", "u_v_w", "eps_a_eps_b", "augment", "v_inverse", "y_blocks",
+            "s_tiles", "e_rhs", "s_solve", "back_substitution"]
+    steps = list(d["double"]["hw_model"]["per_iteration"])
+    order = [s for s in algo if s in steps] + [s for s in steps if s not in algo and s != "total"] + ["total"]
+    budget = d["double"]["hw_model"]["memory"]["bram18k_budget"]
     for s in order:
         a, b = d["double"]["hw_model"]["per_iteration"][s], d["float"]["hw_model"]["per_iteration"][s]
-        mem = lambda x: max(x["port_cycles"], x["dram_cycles"])
-        print("| %s | %d / %d | %d / %d | %d / %d | %s / %s | %d / %d |" % (
+        mem = lambda x: "-" if s == "total" else str(max(x["port_cycles"], x["dram_cycles"]))
+        over = lambda x: " (over %d)" % budget if x["bram18k"] > budget else ""
+        print("| %s | %d / %d | %d / %d | %s / %s | %s / %s | %d%s / %d%s |" % (
             s, a["cycles"], b["cycles"], a["compute_cycles"], b["compute_cycles"], mem(a), mem(b),
-            a["bound"], b["bound"], a["bram18k"], b["bram18k"]))
+            a["bound"], b["bound"], a["bram18k"], over(a), b["bram18k"], over(b)))
     for p in ("double", "float"):
         e = d[p]["hw_model"]["s_engine"]
         k = e["kc705_fit"]
