@@ -135,6 +135,8 @@ STileCheckPairs:
     if (count < 0 || count > MaxObs) return SbaStatus::kTooLarge;
   }
   constexpr int L = s_tile_lanes<Fpu, TermII>();
+  constexpr int kAvgTerms = MaxTerms / MaxPairs;  // pragma arguments: plain constexpr names (UG1399)
+  (void)kAvgTerms;                                 // used by the pragma only
   T acc[L][kUBlock];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
 STilePairs:
@@ -144,7 +146,7 @@ STilePairs:
     int lane = 0;
   STileTerms:
     for (int t = pair_ptr[p]; t < pair_ptr[p + 1]; ++t) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs avg=MaxTerms/MaxPairs
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs avg=kAvgTerms
 #pragma HLS PIPELINE II=TermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
       s_tile_mac<T, L>(acc, lane, Y + kWBlock * term_y[t], W + kWBlock * term_w[t]);
@@ -310,6 +312,10 @@ STilePackedCheck:
       return SbaStatus::kTooLarge;
   }
   constexpr int L = s_tile_lanes<Fpu, TermII>();
+  constexpr int kAvgTerms = MaxTerms / MaxPairs;       // pragma arguments: plain constexpr names (UG1399)
+  constexpr int kMaxRowWords = MaxRowObs * kBlock;
+  (void)kAvgTerms;  // both used by pragmas only
+  (void)kMaxRowWords;
   T acc[L][kUBlock];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
   T ubuf[kUBlock];
@@ -339,7 +345,7 @@ STilePackedPairs:
       int b = 0, part = 0;
     STileLoadY:
       for (int q = 0; q < pr.y_count * kBlock; ++q) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxRowObs*kBlock
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxRowWords
 #pragma HLS PIPELINE II=1
         const AxiWord512<T> word = y[static_cast<long>(kBlock) * pr.y_begin + q];
       STileLoadYLanes:
@@ -361,7 +367,7 @@ STilePackedPairs:
     int lane = 0;
   STilePackedTerms:
     for (int t = pr.term_begin; t < pr.term_end; ++t) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxRowObs avg=MaxTerms/MaxPairs
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxRowObs avg=kAvgTerms
 #pragma HLS PIPELINE II=TermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
       const STileTerm tm = terms[t];
