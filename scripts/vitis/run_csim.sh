@@ -1,7 +1,7 @@
 #!/bin/sh
 # C simulation of the tops in this hand-off package with the host compiler, compiled as the vendor's
-# csim_design compiles them (C++14, the top and its testbench, nothing else). Part of the package made by
-# `cmake --build build --target hls-package`; run it from anywhere:
+# csim_design compiles them by default (C++14, unoptimised -O0, the top and its testbench, nothing
+# else). Part of the package made by `cmake --build build --target hls-package`; run it from anywhere:
 #   sh run_csim.sh                 every top of hls/tops/shipped_tops.txt
 #   sh run_csim.sh TOP [TOP ...]   the named tops
 # Environment: CXX (default c++), LMHLS_CSIM_STD (default c++14), LMHLS_CSIM_BUILD (default ./csim_build).
@@ -19,7 +19,7 @@ else
 fi
 fail=0
 for top in $tops; do
-  if ! "$cxx" -std="$std" -O1 -Wno-unknown-pragmas -I"$here" "$here/testbench/handoff/tb_$top.cpp" \
+  if ! "$cxx" -std="$std" -O0 -Wno-unknown-pragmas -I"$here" "$here/testbench/handoff/tb_$top.cpp" \
        "$here/hls/tops/$top.cpp" -o "$out/tb_$top"; then
     echo "$top: FAILED to compile (-std=$std)"
     fail=1
