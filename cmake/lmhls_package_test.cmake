@@ -1,6 +1,7 @@
 # ctest driver (cmake -P): unpacks the hls-package tarball into a fresh directory elsewhere, proves no
 # script names the source or build tree, checks the unpacked scripts against the unpacked files, and
-# runs the package's C simulation of every top with the host compiler.
+# runs the relocated Tcl scripts against stub Vitis commands (when tclsh is there) and the package's C
+# simulation of every top with the host compiler.
 # Inputs (-D): LMHLS_TARBALL, LMHLS_WORK, LMHLS_CXX, LMHLS_PYTHON, LMHLS_CHECKER, LMHLS_SRC, LMHLS_BIN,
 #              LMHLS_TOPS_CXX14 (,-list), LMHLS_TOPS_CXX17 (,-list, may be empty: testbenches still C++17)
 if(NOT EXISTS ${LMHLS_TARBALL})
@@ -27,6 +28,15 @@ execute_process(COMMAND ${LMHLS_PYTHON} ${LMHLS_CHECKER} --list ${pkg}/hls/tops/
                         --scripts-dir ${pkg}/vitis --repo ${pkg} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "FAIL: the unpacked package's scripts do not match its files")
+endif()
+# The relocated Tcl scripts run (stub Vitis commands) and find every file inside the unpacked tree.
+if(LMHLS_TCLSH)
+  file(GLOB tcls ${pkg}/vitis/*/run_hls.tcl)
+  execute_process(COMMAND ${LMHLS_PYTHON} ${LMHLS_DRYRUN} --tclsh ${LMHLS_TCLSH} --work ${LMHLS_WORK}/tcl_dryrun ${tcls}
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "FAIL: the unpacked package's Tcl scripts do not run from their new place")
+  endif()
 endif()
 foreach(std 14 17)
   string(REPLACE "," ";" tops "${LMHLS_TOPS_CXX${std}}")

@@ -19,17 +19,28 @@ if(LMHLS_VITIS_HLS)
   execute_process(COMMAND "${LMHLS_VITIS_HLS}" -f "${LMHLS_TCL}" WORKING_DIRECTORY "${LMHLS_WORK_DIR}"
                   RESULT_VARIABLE rc)
 elseif(LMHLS_VPP AND LMHLS_VITIS_RUN)
-  # Unified flow: C simulation with vitis-run, then synthesis with v++ (switches as in the Tcl script).
+  # Unified flow: each step a separate invocation on the same --work_dir (switches as in the Tcl
+  # script), run from the cfg's directory because the cfg's paths are relative to it.
+  get_filename_component(cfg_dir "${LMHLS_CFG}" DIRECTORY)
+  set(work "${LMHLS_WORK_DIR}/${LMHLS_TOP}")
   set(rc 0)
   if(NOT "$ENV{LMHLS_CSIM}" STREQUAL "0")
     message(STATUS "hls-${LMHLS_TOP}: vitis-run --mode hls --csim --config ${LMHLS_CFG}")
-    execute_process(COMMAND "${LMHLS_VITIS_RUN}" --mode hls --csim --config "${LMHLS_CFG}"
-                            --work_dir "${LMHLS_TOP}" WORKING_DIRECTORY "${LMHLS_WORK_DIR}" RESULT_VARIABLE rc)
+    execute_process(COMMAND "${LMHLS_VITIS_RUN}" --mode hls --csim --config "${LMHLS_CFG}" --work_dir "${work}"
+                    WORKING_DIRECTORY "${cfg_dir}" RESULT_VARIABLE rc)
   endif()
   if(rc EQUAL 0 AND NOT "$ENV{LMHLS_CSYNTH}" STREQUAL "0")
     message(STATUS "hls-${LMHLS_TOP}: v++ -c --mode hls --config ${LMHLS_CFG}")
-    execute_process(COMMAND "${LMHLS_VPP}" -c --mode hls --config "${LMHLS_CFG}" --work_dir "${LMHLS_TOP}"
-                    WORKING_DIRECTORY "${LMHLS_WORK_DIR}" RESULT_VARIABLE rc)
+    execute_process(COMMAND "${LMHLS_VPP}" -c --mode hls --config "${LMHLS_CFG}" --work_dir "${work}"
+                    WORKING_DIRECTORY "${cfg_dir}" RESULT_VARIABLE rc)
+  endif()
+  if(rc EQUAL 0 AND "$ENV{LMHLS_COSIM}" STREQUAL "1")
+    execute_process(COMMAND "${LMHLS_VITIS_RUN}" --mode hls --cosim --config "${LMHLS_CFG}" --work_dir "${work}"
+                    WORKING_DIRECTORY "${cfg_dir}" RESULT_VARIABLE rc)
+  endif()
+  if(rc EQUAL 0 AND "$ENV{LMHLS_EXPORT}" STREQUAL "1")
+    execute_process(COMMAND "${LMHLS_VITIS_RUN}" --mode hls --package --config "${LMHLS_CFG}" --work_dir "${work}"
+                    WORKING_DIRECTORY "${cfg_dir}" RESULT_VARIABLE rc)
   endif()
 else()
   message(STATUS
@@ -39,8 +50,9 @@ else()
     "     Tcl flow:     ${LMHLS_TCL}\n"
     "     unified flow: ${LMHLS_CFG}\n"
     "   On a machine with Vitis: source <Vitis>/settings64.sh, then\n"
-    "     cd ${LMHLS_WORK_DIR} && vitis_hls -f ${LMHLS_TCL}\n"
-    "   or  v++ -c --mode hls --config ${LMHLS_CFG} --work_dir ${LMHLS_TOP}\n"
+    "     cd ${LMHLS_WORK_DIR} && vitis_hls -f ${LMHLS_TCL}   (steps: LMHLS_CSIM/CSYNTH/COSIM/EXPORT=0|1)\n"
+    "   or  cd <dir of ${LMHLS_CFG}> && v++ -c --mode hls --config hls_config.cfg --work_dir ${LMHLS_TOP}\n"
+    "   To move the hand-off to another machine: cmake --build <build> --target hls-package\n"
     "   (steps: see docs/vitis_handoff.md)")
   return()
 endif()

@@ -9,6 +9,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libsuitesparse-dev
   python3 python3-numpy python3-matplotlib
 )
+# tclsh: ctest runs the generated Vitis Tcl scripts against stub commands (handoff_tcl_dryrun).
+packages+=(tcl)
 # Ceres is optional: only the comparison benchmark uses it.
 if [ "${LMHLS_WITH_CERES:-1}" = "1" ]; then packages+=(libceres-dev); fi
 

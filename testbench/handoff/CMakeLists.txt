@@ -101,6 +101,24 @@ lmhls_add_reject_test(handoff_reject_scripts_absolute "run_hls.tcl holds the abs
 lmhls_add_reject_test(handoff_reject_scripts_reset "'open_solution -reset' outside the reset switch" ${static_check})
 lmhls_add_reject_test(handoff_reject_scripts_cxx17 "kernel_flags does not compile as C\\+\\+14" ${static_check})
 lmhls_add_reject_test(handoff_reject_scripts_uncertainty "does not set the clock uncertainty" ${static_check})
+# The generated Tcl scripts run under tclsh against stub Vitis commands: three separate invocations
+# (synthesis, cosim only, export only) reset only in the first; every path resolves.
+find_program(LMHLS_TCLSH NAMES tclsh tclsh8.6)
+if(LMHLS_TCLSH)
+  set(tcl_scripts)
+  foreach(top IN LISTS LMHLS_TOP_NAMES)
+    list(APPEND tcl_scripts ${handoff_scripts_dir}/${top}/run_hls.tcl)
+  endforeach()
+  add_test(NAME handoff_tcl_dryrun
+           COMMAND ${py} ${scripts}/check_hls_tcl_dryrun.py --tclsh ${LMHLS_TCLSH}
+                   --work ${CMAKE_BINARY_DIR}/handoff/tcl_dryrun ${tcl_scripts})
+  set_tests_properties(handoff_tcl_dryrun PROPERTIES LABELS "handoff" TIMEOUT 120)
+  lmhls_add_reject_test(handoff_reject_tcl_dryrun_reset "cosim-only run: .* would delete the synthesized solution"
+    ${py} ${scripts}/check_hls_tcl_dryrun.py --tclsh ${LMHLS_TCLSH} --work ${CMAKE_BINARY_DIR}/handoff/tcl_dryrun_broken
+    ${static_scripts}/sba_stile_ii2_float_c64/run_hls.tcl)
+else()
+  message(WARNING "tclsh not found (scripts/setup.sh installs tcl): handoff_tcl_dryrun is not registered")
+endif()
 # Memory-aware cycle model pinned on fixed layouts; packed engine against the flat one.
 lmhls_add_test(test_sba_hw_model ${CMAKE_CURRENT_SOURCE_DIR}/test_sba_hw_model.cpp)
 # Relocatable package: sources, golden data, relative-path scripts, README, C-sim runner.
@@ -149,6 +167,7 @@ add_test(NAME handoff_package_csim
                  -DLMHLS_CXX=${CMAKE_CXX_COMPILER} -DLMHLS_PYTHON=${py}
                  -DLMHLS_CHECKER=${scripts}/check_hls_vendor_scripts.py -DLMHLS_SRC=${PROJECT_SOURCE_DIR}
                  -DLMHLS_BIN=${CMAKE_BINARY_DIR} -DLMHLS_TOPS_CXX14=${pkg_tops14} -DLMHLS_TOPS_CXX17=${pkg_tops17}
+                 -DLMHLS_TCLSH=${LMHLS_TCLSH} -DLMHLS_DRYRUN=${scripts}/check_hls_tcl_dryrun.py
                  -P ${PROJECT_SOURCE_DIR}/cmake/lmhls_package_test.cmake)
 set_tests_properties(handoff_package_csim PROPERTIES LABELS "handoff" TIMEOUT 600)
 
