@@ -121,6 +121,26 @@ TEST(SbaMemoryModel, EngineAndSolvePinnedOnASmallLayout) {
   expect_cost(r.cost[kStepProjection], 490, 4, 19, 490, "projection");
 }
 
+// The shipped float top's configuration (TermII 2, FoldWidth 9) on layout B. Float: La 4, Lm 3, lanes
+// ceil(4 / 2) = 2, reduction_depth(2) = 4, tail 4 + 4 = 8, kSTerm 3 + 8 = 11; W blocks 2 words, tiles 6.
+// Check 65 (dram 1); U* 65 + 5 = 70 (384 B: port 6, dram ceil(8.57) = 9); Y 65 + 1999 = 2064 (128000 B:
+// port 2000, dram ceil(2857.14) = 2858) -> 2858; terms (128 + 11) + 2 x 999 + 8 = 2145, records 8000 B
+// (1000 words), W 1000 x 128 B gathered (2000 words): dram ceil(178.57 + 5714.29) = 5893 -> 5893; fold
+// (8 + 4) + 8 = 20; store 6 (dram 9) -> 9. DSP: 122 x (3 + 2) + 9 x 2 x 2 = 646 (docs, shipped_tops.txt).
+TEST(SbaMemoryModel, ShippedFloatEngineVariantPinned) {
+  std::vector<int> point_ptr(1001);
+  for (int i = 0; i <= 1000; ++i) point_ptr[i] = i;
+  const int cam_ptr[2] = {0, 1000}, pair_ptr[2] = {0, 1000};
+  const SbaCycleReport r =
+      sba_iteration_cycles<Kintex7Fpu200<float>, 9, 2>(1, 1000, cam_ptr, point_ptr.data(), 1, pair_ptr);
+  expect_cost(r.cost[kStepSTiles], 65 + 70 + 2064 + 2145 + 20 + 6, 1 + 6 + 2000 + 2000 + 0 + 6,
+              1 + 9 + 2858 + 5893 + 0 + 9, 65 + 70 + 2858 + 5893 + 20 + 9, "s_tiles float TermII 2");
+  // Y row buffer 1000 x 27 floats in 27 banks: 32000 bits = 2 BRAM18K per bank -> 54, plus 1.
+  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 55);
+  EXPECT_EQ(r.engine_dsp, 646);
+  EXPECT_EQ(r.mac_units, 122);
+}
+
 // The hook for the reduced solve: another solver's cost replaces the step and the total follows.
 TEST(SbaMemoryModel, ReplaceStepKeepsTheTotalConsistent) {
   const int cam_ptr[3] = {0, 2, 4}, point_ptr[3] = {0, 2, 4}, pair_ptr[4] = {0, 2, 4, 6};
