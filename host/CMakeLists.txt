@@ -9,7 +9,7 @@ target_link_libraries(lmhls_host PUBLIC
   lmhls_hls Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 target_compile_options(lmhls_host PRIVATE -Wall -Wextra)
 
-foreach(area rfm image ba)
+foreach(area rfm image ba colmap)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

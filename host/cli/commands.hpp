@@ -12,5 +12,6 @@ using CommandRunner = std::function<int()>;
 
 CLI::App* add_refine_command(CLI::App& app, CommandRunner& run);
 CLI::App* add_ba_command(CLI::App& app, CommandRunner& run);
+CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run);
 
 }  // namespace lmhls::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   commands.emplace_back(sub, run);
   sub = lmhls::cli::add_ba_command(app, run);
   commands.emplace_back(sub, run);
+  sub = lmhls::cli::add_colmap_command(app, run);
+  commands.emplace_back(sub, run);
 
   try {
     app.parse(argc, argv);

@@ -217,4 +217,8 @@ std::vector<Match> true_correspondences(const PairConfig& config, const Rendered
   return out;
 }
 
+cv::Mat render_scene_view(const PairConfig& config, const PinholeCamera& camera, std::uint32_t view) {
+  return render_view(config, build_scene(config), camera, view);
+}
+
 }  // namespace lmhls::image

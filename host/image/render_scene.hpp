@@ -55,4 +55,8 @@ Eigen::Matrix3d fundamental_from_cameras(const PinholeCamera& c1, const PinholeC
 // (not occluded, inside image 2), projected into image 2. Deterministic.
 std::vector<Match> true_correspondences(const PairConfig& config, const RenderedPair& pair, int count);
 
+// The scene of render_pair (same config: seed, planar_only, size, noise) seen by any camera; `view` selects the
+// sensor-noise pattern. Used by the N-view renderer of the COLMAP tests (host/colmap/render_views.hpp).
+cv::Mat render_scene_view(const PairConfig& config, const PinholeCamera& camera, std::uint32_t view);
+
 }  // namespace lmhls::image
