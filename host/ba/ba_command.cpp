@@ -9,6 +9,7 @@
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/cli/commands.hpp"
+#include "host/colmap/colmap_ba.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
 
@@ -140,7 +141,16 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
-  run = [args] { return run_ba(*args); };
+  // COLMAP sparse models (issue 14, host/colmap/colmap_ba.hpp).
+  auto colmap_model = std::make_shared<std::string>();
+  sub->add_option("--colmap-model", *colmap_model,
+                  "adjust a COLMAP model folder (.bin or .txt) instead of a BAL file; --out is a new model folder");
+  run = [args, colmap_model] {
+    if (!colmap_model->empty())
+      return colmap::run_colmap_ba({*colmap_model, args->problem, args->out, args->solver, args->precision,
+                                    args->jacobian, args->max_iterations, args->json, args->quiet});
+    return run_ba(*args);
+  };
   return sub;
 }
 

@@ -2,6 +2,7 @@
 # out of `lmhls ba --colmap-model`, pose evaluation against known cameras, and the N-view renderer.
 find_package(SQLite3 REQUIRED)
 target_sources(lmhls_host PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/colmap_ba.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/colmap_command.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/colmap_database.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/colmap_model.cpp

@@ -111,7 +111,9 @@ Database::Database(const std::string& path) : path_(path) {
       Statement check(db_, "PRAGMA quick_check", path);
       if (check.step(path) != SQLITE_ROW) fail_sql("integrity check returned nothing");
       const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(check.get(), 0));
-      const std::string result = text ? text : "";
+      std::string result = text ? text : "";
+      for (char& ch : result)
+        if (ch == '\n') ch = ' ';  // one-line message
       if (result != "ok") fail(ExitCode::kInputMalformed, path + ": the SQLite file is corrupt (" + result + ")");
     }
     for (const auto& [table, columns] : required_schema()) {

@@ -57,15 +57,16 @@ std::vector<RenderedView> render_views(const ViewsConfig& c) {
   return out;
 }
 
-void write_views(const std::string& dir, const ViewsConfig& c, const std::vector<RenderedView>& views) {
+void write_views(const std::string& image_dir, const std::string& camera_dir, const ViewsConfig& c,
+                 const std::vector<RenderedView>& views) {
   for (const RenderedView& v : views) {
-    const std::string path = dir + "/" + v.name;
+    const std::string path = image_dir + "/" + v.name;
     std::vector<unsigned char> bytes;
     if (!cv::imencode(".png", v.image, bytes)) fail(ExitCode::kOutputUnwritable, path + ": PNG encoding failed");
     write_file_atomically(path, [&](std::ostream& out) {
       out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     });
-    write_file_atomically(path + ".camera", [&](std::ostream& out) {
+    write_file_atomically(camera_dir + "/" + v.name + ".camera", [&](std::ostream& out) {
       out << std::setprecision(17);
       const Eigen::Matrix3d Rt = v.camera.R.transpose();
       const Eigen::Vector3d C = v.camera.centre();

@@ -3,7 +3,8 @@
 // one point inside it (between the box and the back wall), so every view overlaps every other and the
 // triangulation angle between the outer views is about 20 degrees.
 //
-// Files written by write_views: view_00.png ... (8-bit grey) and, per image, IMAGE.camera in the format of
+// Files written by write_views: view_00.png ... (8-bit grey) into one folder and, per image, IMAGE.camera
+// into another (COLMAP's feature extractor reads every file of its image folder), in the format of
 // Strecha et al.'s calibrated scenes (../shared/data/README.md): K (3 lines), a line of zeros, the
 // camera-to-world rotation R^T (3 lines), the centre C (1 line), width and height. Pixel convention of K:
 // the centre of the top-left pixel is (0, 0) (COLMAP's is (0.5, 0.5); poses do not depend on it).
@@ -35,7 +36,8 @@ struct RenderedView {
 std::vector<image::PinholeCamera> view_cameras(const ViewsConfig& config);
 std::vector<RenderedView> render_views(const ViewsConfig& config);
 
-// Writes the PNGs and .camera files into `dir` (must exist), each atomically.
-void write_views(const std::string& dir, const ViewsConfig& config, const std::vector<RenderedView>& views);
+// Writes the PNGs into `image_dir` and the .camera files into `camera_dir` (both must exist), atomically.
+void write_views(const std::string& image_dir, const std::string& camera_dir, const ViewsConfig& config,
+                 const std::vector<RenderedView>& views);
 
 }  // namespace lmhls::colmap

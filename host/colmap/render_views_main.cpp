@@ -1,5 +1,5 @@
 // lmhls_render_views: N views of the rendered scene with their true cameras (see render_views.hpp).
-//   lmhls_render_views OUT_DIR [--views N] [--width PX] [--height PX] [--focal PX] [--arc M] [--seed N]
+//   lmhls_render_views IMAGE_DIR [--cameras DIR] [--views N] [--width PX] [--height PX] [--focal PX] [--arc M] [--seed N]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -9,9 +9,10 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Render N views of a textured non-planar scene from known cameras (deterministic)"};
-  std::string dir;
+  std::string dir, cameras;
   lmhls::colmap::ViewsConfig c;
-  app.add_option("out_dir", dir, "output directory (must exist)")->required();
+  app.add_option("image_dir", dir, "folder for the images (must exist)")->required();
+  app.add_option("--cameras", cameras, "folder for the IMAGE.camera files (default: the image folder)");
   app.add_option("--views", c.views, "number of views")->capture_default_str();
   app.add_option("--width", c.width, "image width, pixels")->capture_default_str();
   app.add_option("--height", c.height, "image height, pixels")->capture_default_str();
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", c.texture_seed, "texture seed")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    lmhls::colmap::write_views(dir, c, lmhls::colmap::render_views(c));
+    lmhls::colmap::write_views(dir, cameras.empty() ? dir : cameras, c, lmhls::colmap::render_views(c));
   } catch (const lmhls::UserError& e) {
     std::cerr << "lmhls_render_views: " << e.what() << "\n";
     return static_cast<int>(e.code());

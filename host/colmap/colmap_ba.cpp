@@ -1,0 +1,204 @@
+#include "host/colmap/colmap_ba.hpp"
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/common/errors.hpp"
+
+namespace lmhls::colmap {
+namespace {
+
+const Eigen::Matrix3d kFlip = Eigen::Vector3d(1, -1, -1).asDiagonal();
+
+struct Intrinsics {
+  double f, cx, cy, k1, k2, aspect;  // aspect = fy / fx
+};
+
+Intrinsics intrinsics_of(const ModelCamera& c, const std::string& dir) {
+  const std::vector<double>& p = c.params;
+  switch (c.model) {
+    case 0: return {p[0], p[1], p[2], 0, 0, 1};
+    case 1: return {p[0], p[2], p[3], 0, 0, p[1] / p[0]};
+    case 2: return {p[0], p[1], p[2], p[3], 0, 1};
+    case 3: return {p[0], p[1], p[2], p[3], p[4], 1};
+    default:
+      fail(ExitCode::kInputMalformed, dir + ": camera " + std::to_string(c.id) + " is " + camera_model_name(c.model) +
+                                          "; lmhls ba maps SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL and RADIAL");
+  }
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+BalMapping model_to_bal(const Model& m, const std::string& dir) {
+  BalMapping out;
+  ba::BalProblem& p = out.problem;
+  std::map<std::uint32_t, int> camera_index;
+  // Images with at least one observation become BAL cameras, in id order.
+  std::set<std::uint32_t> observed;
+  for (const auto& [id, pt] : m.points)
+    for (const auto& [image, idx] : pt.track) observed.insert(image);
+  for (std::uint32_t id : observed) {
+    const ModelImage& im = m.images.at(id);
+    const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), dir);
+    if (!(in.f > 0) || !(in.aspect > 0))
+      fail(ExitCode::kInputMalformed, dir + ": camera " + std::to_string(im.camera_id) + " has a non-positive focal length");
+    camera_index[id] = static_cast<int>(out.image_of_camera.size());
+    out.image_of_camera.push_back(id);
+    const Eigen::Matrix3d Rb = kFlip * im.R();
+    const Eigen::Vector3d tb = kFlip * im.tvec;
+    const Eigen::AngleAxisd aa(Rb);
+    const Eigen::Vector3d w = aa.angle() * aa.axis();
+    for (double v : {w.x(), w.y(), w.z(), tb.x(), tb.y(), tb.z(), in.f, in.k1, in.k2}) p.cameras.push_back(v);
+  }
+  int point_index = 0;
+  for (const auto& [id, pt] : m.points) {
+    out.point_of_index.push_back(id);
+    for (int k = 0; k < 3; ++k) p.points.push_back(pt.xyz[k]);
+    for (const auto& [image, idx] : pt.track) {
+      const ModelImage& im = m.images.at(image);
+      const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), dir);
+      p.obs_camera.push_back(camera_index.at(image));
+      p.obs_point.push_back(point_index);
+      p.observations.push_back(im.xy[idx].x() - in.cx);
+      p.observations.push_back(-(im.xy[idx].y() - in.cy) / in.aspect);
+    }
+    ++point_index;
+  }
+  p.num_cameras = static_cast<int>(out.image_of_camera.size());
+  p.num_points = point_index;
+  p.num_observations = static_cast<int>(p.obs_camera.size());
+  if (p.num_cameras < 2 || p.num_observations == 0)
+    fail(ExitCode::kTooFewData, dir + ": " + std::to_string(p.num_cameras) +
+                                    " images with observations (bundle adjustment needs at least 2)");
+  return out;
+}
+
+Model bal_to_model(const Model& m, const BalMapping& map, const ba::BalProblem& r) {
+  Model out = m;
+  std::uint32_t next_camera = out.cameras.empty() ? 1 : out.cameras.rbegin()->first + 1;
+  std::set<std::uint32_t> claimed;  // COLMAP cameras already given to an image
+  for (int j = 0; j < r.num_cameras; ++j) {
+    const double* c = &r.cameras[9 * j];
+    ModelImage& im = out.images.at(map.image_of_camera[j]);
+    const Eigen::Vector3d w(c[0], c[1], c[2]);
+    const Eigen::Matrix3d Rb =
+        w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    im.qvec = matrix_to_quaternion(kFlip * Rb);
+    im.tvec = kFlip * Eigen::Vector3d(c[3], c[4], c[5]);
+    const ModelCamera& old = m.cameras.at(im.camera_id);
+    const Intrinsics in = intrinsics_of(old, "");
+    ModelCamera cam = old;
+    if (old.model == 1) {
+      cam.model = 4;  // OPENCV: fx, fy, cx, cy, k1, k2, p1, p2
+      cam.params = {c[6], c[6] * in.aspect, in.cx, in.cy, c[7], c[8], 0, 0};
+    } else {
+      cam.model = 3;  // RADIAL: f, cx, cy, k1, k2
+      cam.params = {c[6], in.cx, in.cy, c[7], c[8]};
+    }
+    if (claimed.insert(old.id).second) {
+      out.cameras[old.id] = cam;
+    } else {
+      cam.id = next_camera++;
+      out.cameras[cam.id] = cam;
+      im.camera_id = cam.id;
+    }
+  }
+  for (std::size_t i = 0; i < map.point_of_index.size(); ++i)
+    out.points.at(map.point_of_index[i]).xyz = Eigen::Vector3d(r.points[3 * i], r.points[3 * i + 1], r.points[3 * i + 2]);
+  update_point_errors(out);
+  return out;
+}
+
+int run_colmap_ba(const ColmapBaArgs& a) {
+  if (!a.problem.empty()) fail(ExitCode::kUsage, "ba: give either a BAL problem or --colmap-model DIR, not both");
+  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
+  ba::BaOptions opt;
+  opt.max_iterations = a.max_iterations;
+  if (a.precision != "double" && a.precision != "float")
+    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + a.precision + "'");
+  opt.use_float = a.precision == "float";
+  if (a.jacobian == "analytic")
+    opt.jacobian = sba::JacobianMode::kAnalytic;
+  else if (a.jacobian == "fd")
+    opt.jacobian = sba::JacobianMode::kCentralDifference;
+  else
+    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
+  opt.solver = ba::parse_solver(a.solver);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!a.out.empty()) {
+    if (fs::exists(a.out, ec) && fs::exists(a.model, ec) && fs::equivalent(a.out, a.model, ec))
+      fail(ExitCode::kOutputUnwritable, a.out + ": is the input model (lmhls never overwrites its input)");
+    if (fs::exists(a.out, ec) && !(fs::is_directory(a.out, ec) && fs::is_empty(a.out, ec)))
+      fail(ExitCode::kOutputUnwritable, a.out + ": exists and is not an empty folder (a model is never overwritten)");
+    fs::path parent = fs::path(a.out).lexically_normal().parent_path();
+    if (parent.empty()) parent = ".";
+    if (!fs::is_directory(parent, ec)) fail(ExitCode::kOutputUnwritable, a.out + ": folder " + parent.string() + " does not exist");
+  }
+  Model model = read_model(a.model);
+  const double stored_error = mean_point_error(model);
+  const BalMapping map = model_to_bal(model, a.model);
+  Model initial = model;
+  update_point_errors(initial);
+  const double initial_error = mean_point_error(initial);
+
+  std::ostream& log = a.json ? std::cerr : std::cout;
+  if (!a.quiet)
+    log << "lmhls ba: " << a.model << ": " << map.problem.num_cameras << " images, " << map.problem.num_points
+        << " points, " << map.problem.num_observations << " observations; mean reprojection error "
+        << fmt("%.6f", initial_error) << " px\n";
+  ba::IterationCallback cb;
+  if (!a.quiet)
+    cb = [&](const ba::IterationRecord& r) {
+      log << fmt("%4.0f", r.iteration) << fmt(" cost % .6e", r.cost) << fmt("  change % .2e", r.cost_change)
+          << fmt("  |g| % .2e", r.gradient_max) << fmt("  %.3f s", r.total_time_s) << (r.accepted ? "" : "  (rejected)")
+          << "\n";
+    };
+  const ba::BaResult r = ba::bundle_adjust(map.problem, opt, cb);
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, a.model + ": the initial cost is not finite");
+  const Model refined = bal_to_model(model, map, r.refined);
+  const double final_error = mean_point_error(refined);
+  if (!a.out.empty()) write_model(refined, a.out, model.binary);
+  if (a.json) {
+    nlohmann::json j;
+    j["model"] = a.model;
+    j["out"] = a.out;
+    j["images"] = map.problem.num_cameras;
+    j["points"] = map.problem.num_points;
+    j["observations"] = map.problem.num_observations;
+    j["initial_cost"] = r.initial_cost;
+    j["final_cost"] = r.final_cost;
+    j["stored_mean_reprojection_error_px"] = stored_error;
+    j["initial_mean_reprojection_error_px"] = initial_error;
+    j["final_mean_reprojection_error_px"] = final_error;
+    j["iterations"] = r.iterations;
+    j["status"] = r.status;
+    j["solver"] = r.solver;
+    j["time_s"] = r.time_s;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "status: " << r.status << "\n"
+              << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
+              << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
+              << "mean reprojection error: " << fmt("%.6f", initial_error) << " -> " << fmt("%.6f", final_error)
+              << " px\n"
+              << "iterations: " << r.iterations << " (" << r.successful << " successful), solver " << r.solver << "\n"
+              << "time: " << fmt("%.3f", r.time_s) << " s\n";
+    if (!a.out.empty()) std::cout << "model written to " << a.out << "\n";
+  }
+  return static_cast<int>(ExitCode::kOk);
+}
+
+}  // namespace lmhls::colmap

@@ -1,0 +1,259 @@
+// The COLMAP pipeline with lmhls as its two-view verification and bundle adjuster, on six rendered views with
+// known cameras (host/colmap/render_views.hpp): colmap feature_extractor -> exhaustive_matcher ->
+// lmhls colmap verify -> colmap mapper, then lmhls ba --colmap-model against colmap bundle_adjuster; and the
+// databases verify must refuse without touching them. Needs the `colmap` binary (registered only when found).
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <random>
+#include <set>
+
+#include "host/colmap/colmap_database.hpp"
+#include "host/colmap/colmap_model.hpp"
+#include "host/colmap/pose_evaluation.hpp"
+#include "host/colmap/render_views.hpp"
+#include "host/rfm/refine.hpp"
+#include "testbench/colmap/colmap_test_util.hpp"
+
+namespace lmhls::colmap {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::lmhls_binary;
+using testing::CmdResult;
+using testing::run;
+using testing::slurp;
+using testing::temp_dir;
+
+const std::string kColmap = std::string("QT_QPA_PLATFORM=offscreen ") + LMHLS_COLMAP;
+
+std::string colmap(const std::string& args) { return kColmap + " " + args; }
+
+// The six views of the default ViewsConfig: 640x480, f = 560 px, centres spread over 2.4 m at ~6.5 m.
+constexpr double kArcWidth = 2.4;
+
+// Camera centres after the similarity alignment: within 1 % of the 2.4 m arc (24 mm). Derivation: COLMAP
+// estimates a focal length per image (RADIAL cameras), and a relative focal error df/f moves a camera along
+// its axis by Z df/f; 24 mm at the 6.5 m viewing distance is a focal error of 0.37 % (2 px of 560). A
+// mis-registered image or a wrong scale is off by decimetres. Measured: 1-3 mm.
+constexpr double kPositionTolerance = 0.01 * kArcWidth;
+// Rotations: 0.2 degrees = 2 px of angle at f = 560 px (atan(2 / 560)); measured: 0.01-0.04 degrees.
+constexpr double kRotationToleranceDeg = 0.2;
+// lmhls ba against colmap bundle_adjuster: both minimise the same sum of squares over the same parameters
+// (RADIAL cameras: f, k1, k2 per image, principal point fixed). lmhls stops when a step lowers the cost by
+// less than 1e-6 of it (Ceres's default function tolerance); COLMAP runs up to 100 iterations with zero
+// tolerances. A cost within 1e-6 of the minimum moves the mean error by ~1e-6 relative; 1e-4 leaves room for
+// the different stopping points without hiding a worse minimum.
+constexpr double kReprojectionSlack = 1e-4;
+
+class ColmapPipeline : public ::testing::Test {};
+
+TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
+  const std::string dir = temp_dir("pipeline");
+  const std::string images = dir + "/images", cams = dir + "/cameras", db = dir + "/database.db";
+  fs::create_directories(images);
+  fs::create_directories(cams);
+  const ViewsConfig config;
+  write_views(images, cams, config, render_views(config));
+
+  // COLMAP's own extraction and matching (its matcher also verifies; lmhls then replaces that verification).
+  CmdResult r = run(colmap("feature_extractor --database_path " + db + " --image_path " + images +
+                     " --ImageReader.camera_model RADIAL --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads 2"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run(colmap("exhaustive_matcher --database_path " + db + " --SiftMatching.use_gpu 0 --SiftMatching.num_threads 2"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::map<std::int64_t, TwoViewGeometry> colmap_geometries;
+  {
+    Database d(db);
+    colmap_geometries = d.read_two_view_geometries();
+  }
+
+  r = run(lmhls_binary() + " colmap verify --database " + db + " --jobs 2 --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("[15/15]"), std::string::npos) << "progress on stderr: " << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["pairs"], 15);
+
+  // What verify wrote: a row per matched pair; inliers are raw matches that satisfy the written F.
+  {
+    Database d(db);
+    const auto ims = d.read_images();
+    const auto pairs = d.read_matches(ims);
+    const auto written = d.read_two_view_geometries();
+    ASSERT_EQ(pairs.size(), 15u);
+    int with_f = 0, differs_from_colmap = 0;
+    for (const DbMatches& m : pairs) {
+      ASSERT_TRUE(written.count(m.pair_id));
+      const TwoViewGeometry& g = written.at(m.pair_id);
+      EXPECT_TRUE(g.config == kUncalibrated || g.config == kPlanarOrPanoramic || g.config == kCalibrated)
+          << config_name(g.config);
+      std::set<std::pair<std::uint32_t, std::uint32_t>> raw;
+      for (int i = 0; i < m.size(); ++i) raw.emplace(m.idx[2 * i], m.idx[2 * i + 1]);
+      std::vector<Match> inl;
+      for (std::size_t i = 0; i < g.inliers.size(); i += 2) {
+        EXPECT_TRUE(raw.count({g.inliers[i], g.inliers[i + 1]}));
+        const DbImage &a = ims.at(m.image_id1), &b = ims.at(m.image_id2);
+        inl.push_back({a.xy[2 * g.inliers[i]], a.xy[2 * g.inliers[i] + 1], b.xy[2 * g.inliers[i + 1]],
+                       b.xy[2 * g.inliers[i + 1] + 1]});
+      }
+      EXPECT_GE(inl.size(), 15u);
+      if (g.F.norm() > 0) {
+        ++with_f;
+        // The inlier rule of verify: symmetric epipolar residual <= 3 px (float32 keypoints: 1e-3 px slack).
+        for (double f : fundamental_residuals_px(g.F, inl)) EXPECT_LE(f, 3.0 + 1e-3);
+        if ((g.F - colmap_geometries.at(m.pair_id).F).norm() > 1e-6 * g.F.norm()) ++differs_from_colmap;
+      }
+    }
+    EXPECT_EQ(with_f, 15);
+    EXPECT_EQ(differs_from_colmap, 15) << "every row must be lmhls's, not COLMAP's";
+  }
+
+  // The mapper on lmhls's verification registers every image at the true poses.
+  const std::string sparse = dir + "/sparse";
+  fs::create_directories(sparse);
+  r = run(colmap("mapper --database_path " + db + " --image_path " + images + " --output_path " + sparse +
+                 " --Mapper.num_threads 2"),
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(sparse + "/0/images.bin")) << r.out;
+  EXPECT_FALSE(fs::exists(sparse + "/1")) << "one model expected";
+  const Model model = read_model(sparse + "/0");
+  ASSERT_EQ(model.images.size(), 6u);
+  const PoseErrors pose = evaluate_poses(model, read_strecha_cameras(cams, model));
+  ASSERT_EQ(pose.with_truth, 6);
+  EXPECT_LE(pose.position_max, kPositionTolerance);
+  EXPECT_LE(pose.rotation_max_deg, kRotationToleranceDeg);
+  std::cerr << "pose errors: " << pose_errors_json(pose).dump() << "\n";
+
+  // Our COLMAP projection reproduces the errors COLMAP stored (the measure used below for both adjusters).
+  Model recomputed = model;
+  update_point_errors(recomputed);
+  EXPECT_NEAR(mean_point_error(recomputed), mean_point_error(model), 1e-9 * mean_point_error(model));
+
+  // Bundle adjustment of the mapper's model and of a perturbed copy: lmhls ba vs colmap bundle_adjuster.
+  Model perturbed = model;
+  std::mt19937 rng(7);
+  auto noise = [&](double s) { return s * (2.0 * std::uniform_real_distribution<double>(0, 1)(rng) - 1.0); };
+  for (auto& [id, p] : perturbed.points) p.xyz += Eigen::Vector3d(noise(0.02), noise(0.02), noise(0.02));
+  for (auto& [id, c] : perturbed.cameras) c.params[0] *= 1 + noise(0.01);
+  for (auto& [id, im] : perturbed.images) im.tvec += Eigen::Vector3d(noise(0.01), noise(0.01), noise(0.01));
+  write_model(perturbed, dir + "/perturbed", true);
+  for (const std::string& input : {sparse + "/0", dir + "/perturbed"}) {
+    const std::string before = slurp(input + "/images.bin") + slurp(input + "/points3D.bin") + slurp(input + "/cameras.bin");
+    const std::string out_l = input + "_lmhls", out_c = input + "_colmap";
+    fs::create_directories(out_c);
+    r = run(lmhls_binary() + " ba --colmap-model " + input + " --out " + out_l + " --max-iterations 100 --json --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(before, slurp(input + "/images.bin") + slurp(input + "/points3D.bin") + slurp(input + "/cameras.bin"))
+        << "the input model must not change";
+    r = run(colmap("bundle_adjuster --input_path " + input + " --output_path " + out_c), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    Model mine = read_model(out_l), theirs = read_model(out_c);
+    const double stored = mean_point_error(mine);
+    update_point_errors(mine);  // what lmhls wrote is what the geometry gives
+    EXPECT_NEAR(mean_point_error(mine), stored, 1e-12 * stored);
+    update_point_errors(theirs);  // colmap bundle_adjuster does not update the stored errors
+    std::cerr << input << ": mean reprojection error lmhls " << mean_point_error(mine) << " px, colmap "
+              << mean_point_error(theirs) << " px\n";
+    EXPECT_LE(mean_point_error(mine), mean_point_error(theirs) * (1 + kReprojectionSlack));
+    // The written model is one COLMAP reads.
+    r = run(colmap("model_analyzer --path " + out_l), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE((r.out + r.err).find("Registered images: 6"), std::string::npos) << r.out << r.err;
+  }
+  // Never over an existing model.
+  r = run(lmhls_binary() + " ba --colmap-model " + sparse + "/0 --out " + dir + "/perturbed --quiet", dir);
+  EXPECT_EQ(r.code, 7) << r.err;
+  r = run(lmhls_binary() + " ba --colmap-model " + sparse + "/0 --out " + sparse + "/0 --quiet", dir);
+  EXPECT_EQ(r.code, 7) << r.err;
+  fs::remove_all(dir);
+}
+
+// --- databases verify must refuse, unchanged -------------------------------------------------------------
+
+std::string empty_colmap_database(const std::string& dir) {
+  const std::string db = dir + "/empty.db";
+  const CmdResult r = run(colmap("database_creator --database_path " + db), dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return db;
+}
+
+void sql(const std::string& db, const std::string& statements) {
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  char* err = nullptr;
+  EXPECT_EQ(sqlite3_exec(h, statements.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(h);
+}
+
+// verify on `db` must fail with `code`, a one-line message naming the file, and the file unchanged.
+void expect_refused(const std::string& db, int code, const std::string& dir, const std::string& why) {
+  const std::string before = slurp(db);
+  const CmdResult r = run(lmhls_binary() + " colmap verify --database " + db, dir);
+  EXPECT_EQ(r.code, code) << r.err;
+  EXPECT_NE(r.err.find(db), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(slurp(db), before) << "the database changed";
+  EXPECT_FALSE(fs::exists(db + "-journal"));
+}
+
+TEST(ColmapDatabase, ForeignDatabaseRefused) {
+  const std::string dir = temp_dir("foreign");
+  const std::string db = dir + "/foreign.db";
+  sql(db, "CREATE TABLE matches(id INTEGER PRIMARY KEY, name TEXT); INSERT INTO matches VALUES(1, 'x');");
+  expect_refused(db, 4, dir, "not a COLMAP database");
+  fs::remove_all(dir);
+}
+
+TEST(ColmapDatabase, CorruptDatabaseRefused) {
+  const std::string dir = temp_dir("corrupt");
+  const std::string db = empty_colmap_database(dir);
+  sql(db, "PRAGMA journal_mode=DELETE;");  // no WAL left beside it
+  std::string bytes = slurp(db);
+  ASSERT_GE(bytes.size(), 3 * 4096u);
+  // Overwrite the third page (a table's b-tree page) with garbage; the header stays valid.
+  const std::size_t page = static_cast<unsigned char>(bytes[16]) * 256 + static_cast<unsigned char>(bytes[17]);
+  for (std::size_t k = 2 * page; k < 3 * page; ++k) bytes[k] = static_cast<char>(0xA5 ^ (k * 131));
+  { std::ofstream(db, std::ios::binary) << bytes; }
+  expect_refused(db, 4, dir, db + ":");
+  // Not an SQLite file at all.
+  const std::string text = dir + "/text.db";
+  { std::ofstream(text) << "this is not a database\n"; }
+  expect_refused(text, 4, dir, text + ":");
+  fs::remove_all(dir);
+}
+
+TEST(ColmapDatabase, MatchesNamingMissingKeypointsRefused) {
+  const std::string dir = temp_dir("lying");
+  const std::string db = empty_colmap_database(dir);
+  // Two images with 2 keypoints each, and a match blob that names keypoint 7.
+  sql(db,
+      "PRAGMA journal_mode=DELETE;"
+      "INSERT INTO cameras VALUES(1, 0, 100, 100, x'000000000000594000000000000049400000000000004940', 0);");
+  sql(db,
+      "INSERT INTO images(image_id, name, camera_id) VALUES(1, 'a.png', 1), (2, 'b.png', 1);"
+      "INSERT INTO keypoints VALUES(1, 2, 2, x'0000803f0000803f0000004000000040'),"
+      "                            (2, 2, 2, x'0000803f0000803f0000004000000040');"
+      "INSERT INTO matches VALUES(2147483649, 1, 2, x'0000000007000000');");
+  expect_refused(db, 4, dir, "names a keypoint that does not exist");
+  fs::remove_all(dir);
+}
+
+TEST(ColmapDatabase, MissingDatabaseIsNotCreated) {
+  const std::string dir = temp_dir("missing");
+  const std::string db = dir + "/none.db";
+  const CmdResult r = run(lmhls_binary() + " colmap verify --database " + db, dir);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find(db), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(db));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lmhls::colmap
