@@ -72,6 +72,19 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
     colmap_geometries = d.read_two_view_geometries();
   }
 
+  // A failure in the middle of the write transaction (injected after 7 of 15 rows) leaves the database as
+  // it was, byte for byte.
+  {
+    const std::string before = slurp(db);
+    r = run("LMHLS_COLMAP_FAIL_AFTER_ROWS=7 " + lmhls_binary() + " colmap verify --database " + db + " --jobs 2", dir);
+    EXPECT_EQ(r.code, 7) << r.err;
+    EXPECT_NE(r.err.find("injected failure"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(db), before) << "a failed verify changed the database";
+    Database d(db);
+    const auto rows = d.read_two_view_geometries();
+    for (const auto& [id, g] : colmap_geometries) EXPECT_EQ(rows.at(id).F, g.F) << "row " << id << " changed";
+  }
+
   r = run(lmhls_binary() + " colmap verify --database " + db + " --jobs 2 --json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[15/15]"), std::string::npos) << "progress on stderr: " << r.err;
@@ -138,10 +151,12 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
   Model perturbed = model;
   std::mt19937 rng(7);
   auto noise = [&](double s) { return s * (2.0 * std::uniform_real_distribution<double>(0, 1)(rng) - 1.0); };
-  for (auto& [id, p] : perturbed.points) p.xyz += Eigen::Vector3d(noise(0.02), noise(0.02), noise(0.02));
-  for (auto& [id, c] : perturbed.cameras) c.params[0] *= 1 + noise(0.01);
-  for (auto& [id, im] : perturbed.images) im.tvec += Eigen::Vector3d(noise(0.01), noise(0.01), noise(0.01));
+  for (auto& [id, p] : perturbed.points) p.xyz += Eigen::Vector3d(noise(0.1), noise(0.1), noise(0.1));
+  for (auto& [id, c] : perturbed.cameras) c.params[0] *= 1 + noise(0.02);
+  for (auto& [id, im] : perturbed.images) im.tvec += Eigen::Vector3d(noise(0.05), noise(0.05), noise(0.05));
   write_model(perturbed, dir + "/perturbed", true);
+  update_point_errors(perturbed);
+  EXPECT_GT(mean_point_error(perturbed), 10 * mean_point_error(model)) << "the perturbation must matter";
   for (const std::string& input : {sparse + "/0", dir + "/perturbed"}) {
     const std::string before = slurp(input + "/images.bin") + slurp(input + "/points3D.bin") + slurp(input + "/cameras.bin");
     const std::string out_l = input + "_lmhls", out_c = input + "_colmap";
