@@ -136,6 +136,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   else
     fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
   opt.solver = ba::parse_solver(a.solver);
+  // COLMAP's bundle_adjuster runs Ceres with zero function, gradient and parameter tolerances up to its
+  // iteration limit; SfM models are flat along focal length and distortion, where a step that lowers the
+  // cost by less than 1e-6 of it (the BAL default) still leaves reprojection error on the table. So for
+  // COLMAP models only near-stationarity stops lmhls: relative cost change below 1e-12, step below 1e-12.
+  opt.function_tolerance = 1e-12;
+  opt.parameter_tolerance = 1e-12;
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!a.out.empty()) {

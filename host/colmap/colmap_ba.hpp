@@ -14,6 +14,8 @@
 //   smallest id keeps the camera id and the others get new ids after the largest one.
 // Images without an observation and points are written unchanged where the adjuster does not touch them;
 // every point's error is recomputed (COLMAP's bundle_adjuster leaves the stored errors as they were).
+// Stopping: COLMAP's bundle_adjuster runs with zero tolerances up to its iteration limit; for COLMAP models
+// lmhls stops at a relative cost change or step below 1e-12 (not the BAL path's 1e-6), see colmap_ba.cpp.
 #pragma once
 
 #include <string>
