@@ -14,9 +14,19 @@
 namespace lmhls::colmap {
 namespace {
 
+// Nearest rotation (Frobenius norm): U diag(1, 1, det) V^T from the SVD.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+// Rotation angle from the quaternion, 2 atan2(|v|, |w|): accurate for small angles, where acos((tr - 1) / 2)
+// loses half the digits (an error of 1e-6 in the trace is 0.1 degrees).
 double angle_deg(const Eigen::Matrix3d& R) {
-  const double c = std::clamp((R.trace() - 1) / 2, -1.0, 1.0);
-  return std::acos(c) * 180 / M_PI;
+  const Eigen::Quaterniond q(nearest_rotation(R));
+  return 2 * std::atan2(q.vec().norm(), std::abs(q.w())) * 180 / M_PI;
 }
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
@@ -45,10 +55,12 @@ TrueCamera read_strecha_camera(const std::string& path) {
   Eigen::Matrix3d R_file;
   for (int k = 0; k < 9; ++k) c.K(k / 3, k % 3) = v[k];
   for (int k = 0; k < 9; ++k) R_file(k / 3, k % 3) = v[12 + k];
+  // The files print 6 significant digits, so R_file is orthonormal to ~1e-6 only: use the nearest rotation.
   c.R = R_file.transpose();
   c.C = Eigen::Vector3d(v[21], v[22], v[23]);
   if (std::abs(c.R.determinant() - 1) > 1e-3 || (c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3)
     fail(ExitCode::kInputMalformed, path + ": lines 5-7 are not a rotation");
+  c.R = nearest_rotation(c.R);
   return c;
 }
 
