@@ -1,4 +1,4 @@
-// COLMAP's SQLite database (schema of COLMAP 3.8, also read by 3.6..3.9): the tables `lmhls colmap verify`
+// COLMAP's SQLite database (the schema COLMAP 3.8 creates; qvec/tvec optional): the tables `lmhls colmap verify`
 // reads (cameras, images, keypoints, matches) and the one it writes (two_view_geometries).
 //
 // Conventions (COLMAP src/base/database.cc, 3.8):
