@@ -61,7 +61,8 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
 
   // COLMAP's own extraction and matching (its matcher also verifies; lmhls then replaces that verification).
   CmdResult r = run(colmap("feature_extractor --database_path " + db + " --image_path " + images +
-                     " --ImageReader.camera_model RADIAL --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads 2"),
+                     " --ImageReader.camera_model RADIAL --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads 2"
+                     " --SiftExtraction.max_num_features 2000"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
   r = run(colmap("exhaustive_matcher --database_path " + db + " --SiftMatching.use_gpu 0 --SiftMatching.num_threads 2"), dir);
@@ -85,6 +86,7 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
     for (const auto& [id, g] : colmap_geometries) EXPECT_EQ(rows.at(id).F, g.F) << "row " << id << " changed";
   }
 
+  fs::copy_file(db, dir + "/one_job.db");
   r = run(lmhls_binary() + " colmap verify --database " + db + " --jobs 2 --json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[15/15]"), std::string::npos) << "progress on stderr: " << r.err;
@@ -122,6 +124,15 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
       }
     }
     EXPECT_EQ(with_f, 15);
+    // The same rows with one job: per-pair results do not depend on scheduling.
+    r = run(lmhls_binary() + " colmap verify --database " + dir + "/one_job.db --jobs 1 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    Database one(dir + "/one_job.db");
+    for (const auto& [id, g] : one.read_two_view_geometries()) {
+      EXPECT_EQ(g.config, written.at(id).config);
+      EXPECT_EQ(g.inliers, written.at(id).inliers);
+      EXPECT_EQ(g.F, written.at(id).F);
+    }
     EXPECT_EQ(differs_from_colmap, 15) << "every row must be lmhls's, not COLMAP's";
   }
 
