@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -268,13 +269,17 @@ void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_
             : "INSERT OR REPLACE INTO two_view_geometries(pair_id, rows, cols, data, config, F, E, H) "
               "VALUES(?, ?, ?, ?, ?, ?, ?, ?)";
     Statement s(db_, sql, path_);
-    // Fault injection for the tests of the rollback: LMHLS_COLMAP_FAIL_AFTER_ROWS=k fails after k rows.
+    // Fault injection for the tests of the rollback: LMHLS_COLMAP_FAIL_AFTER_ROWS=k fails (an error, rolled
+    // back) and LMHLS_COLMAP_KILL_AFTER_ROWS=k kills the process (SIGKILL: no clean-up runs) after k rows.
     const char* fail_after = std::getenv("LMHLS_COLMAP_FAIL_AFTER_ROWS");
+    const char* kill_after = std::getenv("LMHLS_COLMAP_KILL_AFTER_ROWS");
     std::size_t written = 0;
     for (const auto& [pair_id, g] : rows) {
-      if (fail_after && written++ == static_cast<std::size_t>(std::atol(fail_after)))
+      if (kill_after && written == static_cast<std::size_t>(std::atol(kill_after))) std::raise(SIGKILL);
+      if (fail_after && written == static_cast<std::size_t>(std::atol(fail_after)))
         fail(ExitCode::kOutputUnwritable, path_ + ": injected failure after " + std::string(fail_after) +
                                               " rows (LMHLS_COLMAP_FAIL_AFTER_ROWS)");
+      ++written;
       sqlite3_stmt* st = s.get();
       sqlite3_reset(st);
       sqlite3_clear_bindings(st);

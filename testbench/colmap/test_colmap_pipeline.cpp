@@ -85,6 +85,18 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
     const auto rows = d.read_two_view_geometries();
     for (const auto& [id, g] : colmap_geometries) EXPECT_EQ(rows.at(id).F, g.F) << "row " << id << " changed";
   }
+  // Killed in the middle of the transaction (SIGKILL after 7 rows, nothing cleans up): COLMAP's databases are
+  // in WAL mode, so the database file is untouched and the uncommitted frames are discarded on the next open.
+  {
+    const std::string before = slurp(db);
+    r = run("LMHLS_COLMAP_KILL_AFTER_ROWS=7 " + lmhls_binary() + " colmap verify --database " + db + " --quiet", dir);
+    EXPECT_NE(r.code, 0) << "the process should have been killed";
+    EXPECT_EQ(slurp(db), before) << "a killed verify changed the database file";
+    Database d(db);
+    const auto rows = d.read_two_view_geometries();
+    EXPECT_EQ(rows.size(), colmap_geometries.size());
+    for (const auto& [id, g] : colmap_geometries) EXPECT_EQ(rows.at(id).F, g.F) << "row " << id << " changed";
+  }
 
   fs::copy_file(db, dir + "/one_job.db");
   r = run(lmhls_binary() + " colmap verify --database " + db + " --jobs 2 --json", dir);
