@@ -203,6 +203,24 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE((r.out + r.err).find("Registered images: 6"), std::string::npos) << r.out << r.err;
   }
+  // A text model, and a model whose images share one camera (split on output): COLMAP reads both results.
+  fs::create_directories(dir + "/text");
+  r = run(colmap("model_converter --input_path " + sparse + "/0 --output_path " + dir + "/text --output_type TXT"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  Model shared = model;
+  for (auto& [id, im] : shared.images) im.camera_id = shared.images.begin()->second.camera_id;
+  for (auto it = shared.cameras.begin(); it != shared.cameras.end();)
+    it = it->first == shared.images.begin()->second.camera_id ? std::next(it) : shared.cameras.erase(it);
+  write_model(shared, dir + "/shared", true);
+  for (const std::string& input : {dir + "/text", dir + "/shared"}) {
+    r = run(lmhls_binary() + " ba --colmap-model " + input + " --out " + input + "_lmhls --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Model out = read_model(input + "_lmhls");
+    EXPECT_EQ(out.binary, input == dir + "/shared");
+    EXPECT_EQ(out.cameras.size(), 6u);
+    r = run(colmap("model_analyzer --path " + input + "_lmhls"), dir);
+    EXPECT_NE((r.out + r.err).find("Registered images: 6"), std::string::npos) << r.out << r.err;
+  }
   // Never over an existing model.
   r = run(lmhls_binary() + " ba --colmap-model " + sparse + "/0 --out " + dir + "/perturbed --quiet", dir);
   EXPECT_EQ(r.code, 7) << r.err;
