@@ -136,10 +136,12 @@ for name, row in rows.items():
         tc.append(sh(["colmap", "bundle_adjuster", "--input_path", row["model"], "--output_path", oc])[1])
         r, t = sh([lmhls, "ba", "--colmap-model", row["model"], "--out", ol, "--max-iterations", "100", "--json", "--quiet"])
         tl.append(t)
-        el = json.loads(r.stdout)["final_mean_reprojection_error_px"]
-        ec = json.loads(sh([lmhls, "ba", "--colmap-model", oc, "--max-iterations", "0", "--json", "--quiet"])[0].stdout)[
-            "initial_mean_reprojection_error_px"]
-    row.update(ba_colmap_s=statistics.median(tc), ba_lmhls_s=statistics.median(tl), ba_colmap_err=ec, ba_lmhls_err=el)
+        jl = json.loads(r.stdout)
+        jc = json.loads(sh([lmhls, "ba", "--colmap-model", oc, "--max-iterations", "0", "--json", "--quiet"])[0].stdout)
+        el, cl = jl["final_mean_reprojection_error_px"], jl["final_cost"]
+        ec, cc = jc["initial_mean_reprojection_error_px"], jc["initial_cost"]
+    row.update(ba_colmap_s=statistics.median(tc), ba_lmhls_s=statistics.median(tl), ba_colmap_err=ec, ba_lmhls_err=el,
+               ba_colmap_cost=cc, ba_lmhls_cost=cl)
 
 print(f"bench_colmap: {images} ({n_images} images), camera model {a.camera_model}, SIFT max size {a.max_image_size}, "
       f"{a.threads} thread(s), medians of {a.repeats}; {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}, shared machine")
@@ -172,8 +174,10 @@ if a.known_intrinsics:
     sys.exit(0)
 line("colmap bundle_adjuster: time (s)", lambda r: f"{r['ba_colmap_s']:.3f}")
 line("colmap bundle_adjuster: error (px)", lambda r: f"{r['ba_colmap_err']:.5f}")
+line("colmap bundle_adjuster: cost 1/2 sum r^2", lambda r: f"{r['ba_colmap_cost']:.4f}")
 line("lmhls ba: time (s)", lambda r: f"{r['ba_lmhls_s']:.3f}")
 line("lmhls ba: error (px)", lambda r: f"{r['ba_lmhls_err']:.5f}")
+line("lmhls ba: cost 1/2 sum r^2", lambda r: f"{r['ba_lmhls_cost']:.4f}")
 line("BA time lmhls / colmap", lambda r: f"{r['ba_lmhls_s'] / r['ba_colmap_s']:.2f}")
 if not a.work: shutil.rmtree(work)
 PY
