@@ -25,6 +25,8 @@ target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas -W
 
 enable_testing()
 add_subdirectory(host)
+# Version header, install rules, CMake package and the Python module (issue 13).
+include(cmake/lmhls_package.cmake)
 add_subdirectory(testbench)
 if(benchmark_FOUND)
   add_subdirectory(benchmarks)

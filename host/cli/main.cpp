@@ -5,11 +5,12 @@
 
 #include "host/cli/commands.hpp"
 #include "host/common/errors.hpp"
+#include "lmhls/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"lmhls: Levenberg-Marquardt HLS kernels for 3D reconstruction, run in C-simulation"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "lmhls 0.1.0");
+  app.set_version_flag("--version", "lmhls " LMHLS_VERSION);
 
   std::vector<std::pair<CLI::App*, lmhls::cli::CommandRunner>> commands;
   lmhls::cli::CommandRunner run;

@@ -1,0 +1,33 @@
+# Driver of the install_consumer_project test (cmake -P). Every step must succeed; the consumer's programs
+# check their own results and exit non-zero otherwise.
+cmake_minimum_required(VERSION 3.20)
+set(prefix ${LMHLS_WORK_DIR}/prefix)
+set(build ${LMHLS_WORK_DIR}/build)
+file(REMOVE_RECURSE ${LMHLS_WORK_DIR})
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${what}:\n${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (exit ${rc})")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run("install" ${CMAKE_COMMAND} --install ${LMHLS_BUILD_DIR} --prefix ${prefix})
+# Nothing of the source or build tree may be needed by the consumer: it sees only the prefix (plus the
+# system packages the config file looks up).
+set(launcher "")
+if(LMHLS_CXX_COMPILER_LAUNCHER)
+  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LMHLS_CXX_COMPILER_LAUNCHER})
+endif()
+run("configure consumer" ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/consumer -B ${build} -G ${LMHLS_GENERATOR}
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${LMHLS_CXX_COMPILER} ${launcher}
+    -DLMHLS_EXPECTED_VERSION=${LMHLS_VERSION})
+run("build consumer" ${CMAKE_COMMAND} --build ${build} -j 2)
+run("kernel consumer" ${build}/kernel_consumer)
+run("host consumer" ${build}/host_consumer ${LMHLS_SOURCE_DIR}/data/sample_matches/matches_96.txt)
+if(NOT last_output MATCHES "lmhls ${LMHLS_VERSION}")
+  message(FATAL_ERROR "host consumer did not report version ${LMHLS_VERSION}")
+endif()
+file(REMOVE_RECURSE ${LMHLS_WORK_DIR})
