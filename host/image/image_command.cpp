@@ -41,7 +41,7 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
 
 bool image_mode(const ImageCliOptions& o) { return !o.images.empty() || !o.pairs.empty(); }
 
-int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, const std::string& f_out) {
+PairOptions resolve_pair_options(ImageCliOptions o, const RefineOptions& core) {
   const RefineOptions image_defaults = o.pair.refine;
   o.pair.refine = core;
   if (!o.loss_given) o.pair.refine.loss = image_defaults.loss;
@@ -59,6 +59,11 @@ int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, c
     fail(ExitCode::kUsage, "--ransac-threshold and --inlier-threshold must be positive");
   if (o.pair.max_size < 0 || o.pair.max_features < 0)
     fail(ExitCode::kUsage, "--max-size and --features must be >= 0");
+  return o.pair;
+}
+
+int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, const std::string& f_out) {
+  o.pair = resolve_pair_options(o, core);
 
   if (!o.pairs.empty()) {
     if (!o.images.empty()) fail(ExitCode::kUsage, "give either IMG1 IMG2 or --pairs LIST, not both");

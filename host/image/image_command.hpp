@@ -31,6 +31,11 @@ void add_image_options(CLI::App* refine, ImageCliOptions& options);
 // True when the command line asks for the image path (images or --pairs given).
 bool image_mode(const ImageCliOptions& options);
 
+// The PairOptions a parsed command line asks for: the core's options under the image path's loss default,
+// the named init method and refinement set, each value checked. Throws UserError(kUsage) with the CLI's
+// message. Also used by the Python module, so both take the same options the same way.
+PairOptions resolve_pair_options(ImageCliOptions options, const RefineOptions& core);
+
 // Runs the image path with the core's options already parsed by the refine command. `json`: --json;
 // `f_out`: --out. Returns the exit code; throws UserError for bad input of a single pair.
 int run_image_command(ImageCliOptions options, const RefineOptions& core, bool json, const std::string& f_out);

@@ -83,6 +83,10 @@ LoadedImage load_grayscale(const std::string& path, int max_size) {
   cv::Mat gray = decode_quietly(bytes);
   if (gray.empty()) fail(ExitCode::kInputMalformed, path + ": not a readable image (corrupt or unsupported format)");
   if (gray.depth() != CV_8U) gray.convertTo(gray, CV_8U);
+  return prepare_grayscale(gray, max_size, path);
+}
+
+LoadedImage prepare_grayscale(const cv::Mat& gray, int max_size, const std::string& path) {
   LoadedImage out;
   out.width = gray.cols;
   out.height = gray.rows;

@@ -25,6 +25,10 @@ struct LoadedImage {
 // an image OpenCV can decode, or an absurd header), kImageUnusable (smaller than kMinImageSide).
 LoadedImage load_grayscale(const std::string& path, int max_size);
 
+// The in-memory part of load_grayscale: `gray` (CV_8UC1, already decoded, e.g. a Python array) checked for
+// kMinImageSide (kImageUnusable naming `name`) and downscaled as above. The result may share gray's pixels.
+LoadedImage prepare_grayscale(const cv::Mat& gray, int max_size, const std::string& name);
+
 // Image codecs (libpng, libjpeg) print their own complaints about a corrupt file straight to stderr; decoding
 // runs with stderr silenced under this lock so the user sees only our one-line error. Anything else that
 // writes to stderr while other threads may decode (the batch progress bar) takes the same lock.

@@ -37,6 +37,9 @@ std::vector<Match> fit_kernel(const std::vector<Match>& matches) {
   return out;
 }
 
+// load -> the rest of the pipeline; both run_pair overloads end here.
+PairResult run_loaded_pair(PairResult r, const PairOptions& o, Clock::time_point start);
+
 }  // namespace
 
 Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptions& o) {
@@ -103,14 +106,31 @@ PairResult run_pair(const std::string& image1, const std::string& image2, const 
   PairResult r;
   r.image1 = image1;
   r.image2 = image2;
-  auto t = Clock::now();
   r.left = load_grayscale(image1, o.max_size);
   r.right = load_grayscale(image2, o.max_size);
+  r.timings_ms.emplace_back("load", ms_since(start));
+  return run_loaded_pair(std::move(r), o, start);
+}
+
+PairResult run_pair(LoadedImage left, LoadedImage right, const std::string& name1, const std::string& name2,
+                    const PairOptions& o) {
+  PairResult r;
+  r.image1 = name1;
+  r.image2 = name2;
+  r.left = std::move(left);
+  r.right = std::move(right);
+  return run_loaded_pair(std::move(r), o, Clock::now());
+}
+
+namespace {
+
+PairResult run_loaded_pair(PairResult r, const PairOptions& o, Clock::time_point start) {
+  const std::string& image1 = r.image1;
+  const std::string& image2 = r.image2;
   if (r.left.gray.size() == r.right.gray.size() && cv::norm(r.left.gray, r.right.gray, cv::NORM_INF) == 0)
     fail(ExitCode::kIdenticalInputs, image1 + " and " + image2 + " are identical images (no epipolar geometry)");
-  r.timings_ms.emplace_back("load", ms_since(t));
 
-  t = Clock::now();
+  auto t = Clock::now();
   const Features f1 = detect_sift(r.left, o.max_features, image1);
   const Features f2 = detect_sift(r.right, o.max_features, image2);
   r.keypoints1 = static_cast<int>(f1.points.size());
@@ -140,6 +160,8 @@ PairResult run_pair(const std::string& image1, const std::string& image2, const 
   r.timings_ms.emplace_back("total", ms_since(start));
   return r;
 }
+
+}  // namespace
 
 nlohmann::json pair_json(const PairResult& r) {
   const Estimate& e = r.estimate;

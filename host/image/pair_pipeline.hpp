@@ -74,6 +74,12 @@ struct PairResult {
 // name the input (a file, or "IMG1 / IMG2" for failures of the pair).
 PairResult run_pair(const std::string& image1, const std::string& image2, const PairOptions& options);
 
+// The same pipeline on images already in memory (the Python module's arrays): `left` / `right` as
+// load_grayscale or prepare_grayscale return them; `name1` / `name2` stand for them in the messages and the
+// report. The timings have no "load" step.
+PairResult run_pair(LoadedImage left, LoadedImage right, const std::string& name1, const std::string& name2,
+                    const PairOptions& options);
+
 // The core's JSON fields (to_json of the last kernel run; F is the final refined F) plus image1, image2,
 // keypoints [n1, n2], matches (putative), inliers, inliers_initial, rms_initial_px / rms_final_px (over the
 // final inliers), init_method, threshold_px, refined_matches, timings_ms {step: ms}.
