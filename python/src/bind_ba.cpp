@@ -1,0 +1,215 @@
+// lmhls.bundle_adjust, read_bal, write_bal: `lmhls ba` and its BAL I/O on numpy arrays.
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+
+#include <optional>
+
+#include <cmath>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "host/ba/bal_problem.hpp"
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/common/errors.hpp"
+
+namespace lmhls::python {
+namespace {
+
+// The arrays as a BalProblem, with the checks parse_bal applies to a file (same classes and wording, the
+// argument named instead of a line).
+ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const AnyArray& observations,
+                          const AnyArray& camera_index, const AnyArray& point_index) {
+  ba::BalProblem p;
+  p.cameras = float_matrix(cameras, -1, 9, "cameras", "(C, 9) (w[3], t[3], f, k1, k2 per camera)");
+  p.points = float_matrix(points, -1, 3, "points", "(P, 3)");
+  p.observations = float_matrix(observations, -1, 2, "observations", "(O, 2) (x, y per observation)");
+  p.num_cameras = int(cameras.shape(0));
+  p.num_points = int(points.shape(0));
+  p.num_observations = int(observations.shape(0));
+  p.obs_camera = index_vector(camera_index, observations.shape(0), "camera_index");
+  p.obs_point = index_vector(point_index, observations.shape(0), "point_index");
+  const auto malformed = [](const std::string& what) { fail(ExitCode::kInputMalformed, what); };
+  if (p.num_cameras <= 0 || p.num_points <= 0 || p.num_observations <= 0)
+    malformed("counts must be positive (cameras " + std::to_string(p.num_cameras) + ", points " +
+              std::to_string(p.num_points) + ", observations " + std::to_string(p.num_observations) + ")");
+  auto finite = [&](const std::vector<double>& v, std::size_t width, const char* name) {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k]))
+        malformed(std::string(name) + "[" + std::to_string(k / width) + "]: non-finite value");
+  };
+  finite(p.cameras, 9, "cameras");
+  finite(p.points, 3, "points");
+  finite(p.observations, 2, "observations");
+  std::vector<char> cam_seen(p.num_cameras, 0), point_seen(p.num_points, 0);
+  for (int o = 0; o < p.num_observations; ++o) {
+    const int c = p.obs_camera[o], q = p.obs_point[o];
+    if (c < 0 || c >= p.num_cameras)
+      malformed("camera_index[" + std::to_string(o) + "]: camera index " + std::to_string(c) + " out of range [0, " +
+                std::to_string(p.num_cameras) + ")");
+    if (q < 0 || q >= p.num_points)
+      malformed("point_index[" + std::to_string(o) + "]: point index " + std::to_string(q) + " out of range [0, " +
+                std::to_string(p.num_points) + ")");
+    cam_seen[c] = point_seen[q] = 1;
+  }
+  for (int j = 0; j < p.num_cameras; ++j)
+    if (!cam_seen[j]) malformed("camera " + std::to_string(j) + " has no observation");
+  for (int i = 0; i < p.num_points; ++i)
+    if (!point_seen[i]) malformed("point " + std::to_string(i) + " has no observation");
+  return p;
+}
+
+nb::dict problem_dict(ba::BalProblem&& p) {
+  nb::dict d;
+  const std::size_t m = p.num_cameras, n = p.num_points, k = p.num_observations;
+  d["cameras"] = to_numpy(std::move(p.cameras), {m, 9});
+  d["points"] = to_numpy(std::move(p.points), {n, 3});
+  d["observations"] = to_numpy(std::move(p.observations), {k, 2});
+  d["camera_index"] = to_numpy(std::move(p.obs_camera), {k});
+  d["point_index"] = to_numpy(std::move(p.obs_point), {k});
+  return d;
+}
+
+nb::dict iteration_dict(const ba::IterationRecord& r) {
+  nb::dict d;
+  d["iteration"] = r.iteration;
+  d["cost"] = r.cost;
+  d["cost_change"] = r.cost_change;
+  d["gradient_max"] = r.gradient_max;
+  d["step_norm"] = r.step_norm;
+  d["radius"] = r.radius;
+  d["rho"] = r.rho;
+  d["accepted"] = r.accepted;
+  d["iteration_time_s"] = r.iteration_time_s;
+  d["total_time_s"] = r.total_time_s;
+  return d;
+}
+
+// The summary: the fields of `lmhls ba --json` that describe the run (names as there).
+nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const std::string& precision,
+                      const std::string& jacobian) {
+  nb::dict d;
+  d["cameras"] = p.num_cameras;
+  d["points"] = p.num_points;
+  d["observations"] = p.num_observations;
+  d["status"] = r.status;
+  d["initial_cost"] = r.initial_cost;
+  d["final_cost"] = r.final_cost;
+  d["iterations"] = r.iterations;
+  d["successful_iterations"] = r.successful;
+  d["time_s"] = r.time_s;
+  d["setup_time_s"] = r.setup_time_s;
+  d["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
+  d["solver"] = r.solver;
+  d["precision"] = precision;
+  d["jacobian"] = jacobian;
+  nb::dict steps;
+  for (const auto& s : r.hw_model) {
+    nb::dict step;
+    step["cycles"] = s.cycles;
+    step["ms"] = s.ms;
+    steps[s.step.c_str()] = step;
+  }
+  nb::dict kc705;
+  kc705["term_ii"] = r.kc705_term_ii;
+  kc705["dsp_estimate"] = r.kc705_dsp;
+  kc705["cycles"] = r.kc705_engine_cycles;
+  kc705["mac_utilisation"] = r.kc705_mac_utilisation;
+  kc705["iteration_cycles"] = r.kc705_total_cycles;
+  nb::dict engine;
+  engine["pairs"] = r.pairs;
+  engine["terms"] = r.terms;
+  engine["cycles"] = r.s_engine_cycles;
+  engine["useful_macs"] = r.s_useful_macs;
+  engine["mac_utilisation"] = r.mac_utilisation;
+  engine["dsp_estimate"] = r.s_engine_dsp;
+  engine["kc705_fit"] = kc705;
+  nb::dict hw;
+  hw["clock_mhz"] = r.clock_mhz;
+  hw["per_iteration"] = steps;
+  hw["s_engine"] = engine;
+  d["hw_model"] = hw;
+  nb::dict host;
+  for (const auto& [name, t] : r.host_step_time_s) host[name.c_str()] = t;
+  d["host_step_time_s"] = host;
+  nb::list log;
+  for (const auto& it : r.log) log.append(iteration_dict(it));
+  d["log"] = log;
+  return d;
+}
+
+using OptStr = std::optional<std::string>;
+using OptReal = std::optional<double>;
+
+// Options left None keep BaOptions' defaults (the CLI's).
+nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const AnyArray& observations,
+                       const AnyArray& camera_index, const AnyArray& point_index, std::optional<int> max_iterations,
+                       const OptStr& solver, const OptStr& precision, const OptStr& jacobian,
+                       OptReal function_tolerance, OptReal gradient_tolerance, OptReal parameter_tolerance) {
+  // The CLI's checks of its options, in its order and words (host/ba/ba_command.cpp), before the data.
+  ba::BaOptions opt;
+  if (max_iterations && *max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
+  if (max_iterations) opt.max_iterations = *max_iterations;
+  const std::string prec = precision.value_or(opt.use_float ? "float" : "double");
+  if (prec != "double" && prec != "float")
+    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + prec + "'");
+  opt.use_float = prec == "float";
+  const std::string jac = jacobian.value_or("analytic");
+  if (jac == "analytic")
+    opt.jacobian = sba::JacobianMode::kAnalytic;
+  else if (jac == "fd")
+    opt.jacobian = sba::JacobianMode::kCentralDifference;
+  else
+    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + jac + "'");
+  if (solver) opt.solver = ba::parse_solver(*solver);
+  for (OptReal tol : {function_tolerance, gradient_tolerance, parameter_tolerance})
+    if (tol && (!(*tol >= 0) || !std::isfinite(*tol))) fail(ExitCode::kUsage, "tolerances must be finite and >= 0");
+  if (function_tolerance) opt.function_tolerance = *function_tolerance;
+  if (gradient_tolerance) opt.gradient_tolerance = *gradient_tolerance;
+  if (parameter_tolerance) opt.parameter_tolerance = *parameter_tolerance;
+
+  const ba::BalProblem problem = problem_of(cameras, points, observations, camera_index, point_index);
+  ba::BaResult r;
+  {
+    nb::gil_scoped_release release;
+    r = ba::bundle_adjust(problem, opt);
+  }
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, "bundle_adjust: the initial cost is not finite");
+  nb::dict d;
+  d["summary"] = summary_dict(r, problem, prec, jac);
+  const std::size_t m = r.refined.num_cameras, n = r.refined.num_points;
+  d["cameras"] = to_numpy(std::move(r.refined.cameras), {m, 9});
+  d["points"] = to_numpy(std::move(r.refined.points), {n, 3});
+  return d;
+}
+
+nb::dict read_bal(const std::string& path) {
+  ba::BalProblem p;
+  {
+    nb::gil_scoped_release release;
+    p = ba::read_bal(path);
+  }
+  return problem_dict(std::move(p));
+}
+
+void write_bal(const std::string& path, const AnyArray& cameras, const AnyArray& points, const AnyArray& observations,
+               const AnyArray& camera_index, const AnyArray& point_index) {
+  const ba::BalProblem p = problem_of(cameras, points, observations, camera_index, point_index);
+  nb::gil_scoped_release release;
+  ba::write_bal(path, p);
+}
+
+}  // namespace
+
+void bind_ba(nb::module_& m) {
+  m.def("bundle_adjust", &bundle_adjust, nb::arg("cameras"), nb::arg("points"), nb::arg("observations"),
+        nb::arg("camera_index"), nb::arg("point_index"), nb::kw_only(), nb::arg("max_iterations").none() = nb::none(),
+        nb::arg("solver").none() = nb::none(), nb::arg("precision").none() = nb::none(),
+        nb::arg("jacobian").none() = nb::none(), nb::arg("function_tolerance").none() = nb::none(),
+        nb::arg("gradient_tolerance").none() = nb::none(), nb::arg("parameter_tolerance").none() = nb::none(),
+        "Bundle adjustment of `lmhls ba`; returns a dict (summary, cameras, points). Use lmhls.bundle_adjust.");
+  m.def("read_bal", &read_bal, nb::arg("path"), "Reads a BAL file into a dict of arrays. Use lmhls.read_bal.");
+  m.def("write_bal", &write_bal, nb::arg("path"), nb::arg("cameras"), nb::arg("points"), nb::arg("observations"),
+        nb::arg("camera_index"), nb::arg("point_index"), "Writes a BAL file atomically. Use lmhls.write_bal.");
+}
+
+}  // namespace lmhls::python
