@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libopencv-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libsuitesparse-dev
   python3 python3-numpy python3-matplotlib
+  python3-dev python3-pip ccache  # the Python module (issue 13): headers, pip; ccache shares host objects
 )
 # Ceres is optional: only the comparison benchmark uses it.
 if [ "${LMHLS_WITH_CERES:-1}" = "1" ]; then packages+=(libceres-dev); fi
@@ -25,3 +26,6 @@ if [ "${#missing[@]}" -gt 0 ]; then
 else
   echo "setup: all packages present" >&2
 fi
+
+# Python module and its tests (issue 13): pip packages for python3.
+"$(dirname "$0")/setup_python.sh"

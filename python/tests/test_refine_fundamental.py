@@ -137,3 +137,16 @@ def test_wrong_shape_or_dtype_is_refused(x1, x2, F0, message):
 def test_version_is_the_cli_version():
     run = run_cli("--version")
     assert run.out.strip() == f"lmhls {lmhls.__version__}"
+
+
+def test_type_stub_is_current(tmp_path):
+    """python/lmhls/_core.pyi is what nanobind's stub generator makes of the built module."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    out = tmp_path / "_core.pyi"
+    subprocess.run([sys.executable, "-m", "nanobind.stubgen", "-q", "-m", "lmhls._core", "-o", str(out)], check=True)
+    shipped = Path(lmhls.__file__).with_name("_core.pyi")
+    assert shipped.exists(), "the installed package lacks _core.pyi"
+    assert out.read_text() == shipped.read_text(), "regenerate python/lmhls/_core.pyi with nanobind.stubgen"
