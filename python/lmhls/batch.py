@@ -279,7 +279,10 @@ def run_batch(
     try:
         if todo:
             if client is None:
-                from distributed import Client, LocalCluster
+                try:
+                    from distributed import Client, LocalCluster
+                except ImportError:
+                    raise UsageError("lmhls.batch needs Dask distributed: python3 -m pip install dask distributed") from None
 
                 if scheduler is not None:
                     client = own_client = Client(scheduler)

@@ -4,30 +4,34 @@ two workloads in turn.
 Why this is robust on a noisy 2-core machine: if the module held the GIL, the two threads would run one
 after the other and "at once" could never beat "in turn" (ratio >= 1, plus switching). Released, the ideal
 is 0.5 on two free cores. Other processes only slow a run down, so the fastest of several interleaved runs
-of each mode is the least disturbed measurement of it; and the bound 0.8 (a speed-up of 1.25) still holds
-when the second core is partly busy. Each workload is ~15 refinements of 4011 matches (seed/float, tens
-of ms each), far above thread start-up costs. The timing test needs the two cores mostly free during at
-least one of its rounds (CI runs the Python tests alone, after ctest); on a machine saturated by other
-work for the whole test no speed-up can show. The second test does not depend on the load: it checks that
-another Python thread runs while one call is inside the pipeline, which is impossible if the GIL is held."""
+of each mode is the least disturbed measurement of it, and the bound 0.8 (a speed-up of 1.25) still holds
+when the second core is partly busy. Each workload is 15 refinements of 4011 matches (seed/float, several
+ms each), far above thread start-up costs.
+
+A machine saturated by other work gives no speed-up to anything (Linux's autogroup shares the CPU per
+session, not per thread). So the same rounds also time a control that is known to run in parallel,
+hashlib's SHA-256 over 16 MB (CPython releases the GIL for it): when even the control does not reach the
+bound, the machine has no second core to give and the test is skipped, saying so, rather than passed or
+failed on noise. CI runs the Python tests alone, after ctest, where the control passes.
+
+The second test does not depend on the load at all: it checks that another Python thread runs while one
+call is inside the pipeline, which is impossible if the GIL is held."""
 
 from __future__ import annotations
 
+import hashlib
 import threading
 import time
 
 import numpy as np
+import pytest
 
 import lmhls
 from conftest import SAMPLE_MATCHES
 
 ROUNDS = 5
 CALLS = 15
-
-
-def workload(m: np.ndarray) -> None:
-    for _ in range(CALLS):
-        lmhls.refine_fundamental(m[:, :2], m[:, 2:], arch="seed", precision="float")
+BOUND = 0.8
 
 
 def timed(fn) -> float:
@@ -36,28 +40,47 @@ def timed(fn) -> float:
     return time.perf_counter() - start
 
 
-def test_two_threads_refine_at_once_faster_than_in_turn():
-    m = np.tile(np.loadtxt(SAMPLE_MATCHES / "matches_573.txt"), (7, 1))
+def best_ratio(workload, rounds=ROUNDS) -> float:
+    """min(two threads at once) / min(the two workloads in turn), over interleaved rounds."""
 
     def in_turn():
-        workload(m)
-        workload(m)
+        workload()
+        workload()
 
     def at_once():
-        threads = [threading.Thread(target=workload, args=(m,)) for _ in range(2)]
+        threads = [threading.Thread(target=workload) for _ in range(2)]
         for t in threads:
             t.start()
         for t in threads:
             t.join()
 
-    workload(m)  # warm-up: first-touch allocations, caches
+    workload()  # warm-up: first-touch allocations, caches
     turn, once = [], []
-    for _ in range(ROUNDS):
+    for _ in range(rounds):
         turn.append(timed(in_turn))
         once.append(timed(at_once))
-    ratio = min(once) / min(turn)
-    print(f"in turn best {min(turn):.3f} s, at once best {min(once):.3f} s, ratio {ratio:.2f}")
-    assert ratio < 0.8, f"two threads at once took {ratio:.2f} of the time in turn: is the GIL held?"
+    return min(once) / min(turn)
+
+
+def test_two_threads_refine_at_once_faster_than_in_turn():
+    m = np.tile(np.loadtxt(SAMPLE_MATCHES / "matches_573.txt"), (7, 1))
+
+    def refine():
+        for _ in range(CALLS):
+            lmhls.refine_fundamental(m[:, :2], m[:, 2:], arch="seed", precision="float")
+
+    data = bytes(16 << 20)
+
+    def control():
+        for _ in range(4):
+            hashlib.sha256(data).digest()
+
+    ratio = best_ratio(refine)
+    control_ratio = best_ratio(control)
+    print(f"lmhls at once / in turn {ratio:.2f}; control (sha256) {control_ratio:.2f}")
+    if control_ratio >= BOUND:
+        pytest.skip(f"no free second core: even the GIL-free control ran at {control_ratio:.2f} of the time in turn")
+    assert ratio < BOUND, f"two threads at once took {ratio:.2f} of the time in turn (control {control_ratio:.2f}): is the GIL held?"
 
 
 def test_other_python_threads_run_during_a_call(sample_pair):

@@ -135,8 +135,11 @@ def test_wrong_shape_or_dtype_is_refused(x1, x2, F0, message):
 
 
 def test_version_is_the_cli_version():
+    from importlib import metadata
+
     run = run_cli("--version")
     assert run.out.strip() == f"lmhls {lmhls.__version__}"
+    assert metadata.version("lmhls") == lmhls.__version__  # pyproject reads it from CMakeLists.txt
 
 
 def test_type_stub_is_current(tmp_path):
