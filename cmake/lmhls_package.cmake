@@ -21,14 +21,26 @@ set_target_properties(lmhls_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(lmhls_host INTERFACE cxx_std_17)
 
 # The build tree's include paths point into the source tree; the installed ones into <prefix>/include.
-# hls/'s -Wall -Wextra are the project's own warnings and stay in the build tree; the pragma / label
-# suppressions travel with the kernels (vendor pragmas are unknown to host compilers).
-set_property(TARGET lmhls_hls PROPERTY INTERFACE_INCLUDE_DIRECTORIES
-             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_property(TARGET lmhls_hls PROPERTY INTERFACE_COMPILE_OPTIONS
-             $<BUILD_INTERFACE:-Wall> $<BUILD_INTERFACE:-Wextra> -Wno-unknown-pragmas -Wno-unused-label)
-set_property(TARGET lmhls_host PROPERTY INTERFACE_INCLUDE_DIRECTORIES
-             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Only the source-tree entry is rewritten (other areas' entries stay as they are). hls/'s -Wall -Wextra are
+# the project's own warnings and stay in the build tree; the pragma / label suppressions travel with the
+# kernels (vendor pragmas are unknown to host compilers).
+function(lmhls_installable_includes target)
+  get_target_property(dirs ${target} INTERFACE_INCLUDE_DIRECTORIES)
+  set(out "")
+  foreach(dir IN LISTS dirs)
+    if(dir STREQUAL PROJECT_SOURCE_DIR)
+      list(APPEND out "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+    else()
+      list(APPEND out "${dir}")
+    endif()
+  endforeach()
+  set_property(TARGET ${target} PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${out}")
+endfunction()
+lmhls_installable_includes(lmhls_hls)
+lmhls_installable_includes(lmhls_host)
+get_target_property(hls_options lmhls_hls INTERFACE_COMPILE_OPTIONS)
+list(TRANSFORM hls_options REPLACE "^(-Wall|-Wextra)$" "$<BUILD_INTERFACE:\\1>")
+set_property(TARGET lmhls_hls PROPERTY INTERFACE_COMPILE_OPTIONS "${hls_options}")
 set_target_properties(lmhls_hls PROPERTIES EXPORT_NAME kernels)
 set_target_properties(lmhls_host PROPERTIES EXPORT_NAME host)
 
@@ -38,8 +50,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/host/ DESTINATION ${CMAKE_INSTALL_INCLUD
         FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE)
 install(FILES ${LMHLS_GENERATED_DIR}/lmhls/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lmhls)
 install(TARGETS lmhls_hls lmhls_host EXPORT lmhlsTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS lmhls RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 set(LMHLS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lmhls)
