@@ -13,13 +13,12 @@ import shutil
 import subprocess
 import sys
 
+import distributed  # scripts/setup_python.sh installs it: missing, the tests fail rather than skip
 import pytest
 
 import lmhls
 import lmhls.batch
 from conftest import SAMPLE_PAIR, run_cli, without_timings
-
-distributed = pytest.importorskip("distributed")  # setup.sh installs it; a clear skip reason elsewhere
 
 OPTIONS = {"max_size": 320}
 
