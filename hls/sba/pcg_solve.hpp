@@ -1,0 +1,457 @@
+// Algorithm 1, line 12 as an inexact Newton step: preconditioned conjugate gradients on the reduced camera
+// system S delta_a = e (Agarwal, Snavely, Seitz & Szeliski, "Bundle Adjustment in the Large", ECCV 2010,
+// §4-5; the method of Ceres's ITERATIVE_SCHUR). Instead of factoring the 9m x 9m S (s_solve.hpp, (9m)^3/54
+// clocks) CG touches S only through products q = S p, one pass over the tiles per iteration.
+//
+// CG with a preconditioner M (Hestenes & Stiefel; Saad, Iterative Methods, Alg. 9.1), x_0 = 0:
+//   r = e, z = M^-1 r, p = z, rz = r.z
+//   repeat:  q = S p,  alpha = rz / p.q,  x += alpha p,  r -= alpha q
+//            stop when |r| <= tolerance |e| (forcing tolerance on the relative residual) or after
+//            max_iterations;  z = M^-1 r,  beta = r.z_new / rz,  p = z + beta p.
+// p.q <= 0 means S is not positive definite (p is a direction of non-positive curvature): kSingular, as
+// s_solve reports a non-positive pivot, so the LM loop rejects the step and damps more.
+//
+// Preconditioner: Schur-Jacobi, M = blockdiag(S_jj), the 9x9 diagonal tiles of S (Agarwal et al. §5.2;
+// Ceres SCHUR_JACOBI). Each is inverted once per solve by a 9x9 Cholesky factorisation (invert_spd9).
+//
+// Products. Two forms of q = S p:
+// - tile_product: from the upper-triangle tiles the S-tile engine writes; tile (j, k), j < k, is read once
+//   and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once).
+// - matrix_free_product: S p = U* p - W (V*^-1 (W^T p)) from the per-observation W blocks, for problems whose
+//   S does not fit memory (Agarwal et al. §4, "implicit-schur"): t_i = V*_i^-1 sum_j W_ij^T p_j per point
+//   (point-group schedule, as back_substitution.hpp), then q_j = U*_j p_j - sum_{i in P_j} W_ij t_i per camera
+//   (the camera's contiguous observations, L lanes, as normal_blocks.hpp). Its Schur-Jacobi blocks come
+//   from schur_diagonal_blocks: S_jj = U*_j - sum_i Y_ij W_ij^T.
+// Dot products run on L = adder-latency lanes (hls/common/accumulator.hpp inner_product).
+//
+// Working storage is passed in (`work`, 4 vectors r, z, p, q of 9m words; `point_work` 3n words for the
+// matrix-free form), so nothing is allocated; hardware keeps these vectors on chip (pcg_cycle_model.hpp).
+#pragma once
+
+#include "hls/common/accumulator.hpp"
+#include "hls/common/hls_math.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls {
+namespace sba {
+
+// What one solve did.
+template <class T>
+struct PcgReport {
+  int iterations;          // CG iterations run (products q = S p)
+  T relative_residual;     // |e - S delta_a| / |e| by the recurrence, at the end
+  bool converged;          // relative_residual <= tolerance
+};
+
+// Inverse of a 9x9 symmetric positive definite block: A = L L^T (Cholesky, row by row), then the columns of
+// A^-1 = L^-T L^-1 by a forward and a backward substitution of each unit vector. False for a non-positive
+// or non-finite pivot (A not positive definite).
+template <class T>
+inline bool invert_spd9(const T a[kUBlock], T inv[kUBlock]) {
+  T l[kUBlock];
+  T d_inv[kCnp];
+Spd9FactorRows:
+  for (int i = 0; i < kCnp; ++i) {
+  Spd9FactorCols:
+    for (int j = 0; j <= i; ++j) {
+      T s = a[kCnp * i + j];
+    Spd9FactorTerms:
+      for (int k = 0; k < j; ++k) s -= l[kCnp * i + k] * l[kCnp * j + k];
+      if (i == j) {
+        if (!(s > T(0)) || !hls_isfinite(s)) return false;
+        l[kCnp * i + i] = hls_sqrt(s);
+        d_inv[i] = T(1) / l[kCnp * i + i];
+      } else {
+        l[kCnp * i + j] = s * d_inv[j];
+      }
+    }
+  }
+Spd9InverseCols:
+  for (int c = 0; c < kCnp; ++c) {
+    T y[kCnp];
+  Spd9Forward:
+    for (int i = 0; i < kCnp; ++i) {
+      T s = (i == c) ? T(1) : T(0);
+    Spd9ForwardTerms:
+      for (int k = 0; k < i; ++k) s -= l[kCnp * i + k] * y[k];
+      y[i] = s * d_inv[i];
+    }
+  Spd9Backward:
+    for (int i = kCnp - 1; i >= 0; --i) {
+      T s = y[i];
+    Spd9BackwardTerms:
+      for (int k = i + 1; k < kCnp; ++k) s -= l[kCnp * k + i] * inv[kCnp * k + c];
+      inv[kCnp * i + c] = s * d_inv[i];
+    }
+  }
+  return true;
+}
+
+// Schur-Jacobi preconditioner from the engine's tiles: Minv_j = S_jj^-1, S_jj = tile diag_pair[j].
+template <class T, int MaxCameras, int MaxPairs>
+SbaStatus schur_jacobi_from_tiles(int m, const int diag_pair[MaxCameras], const T S[MaxPairs * kUBlock],
+                                  T Minv[MaxCameras * kUBlock]) {
+  if (m < 0 || m > MaxCameras) return SbaStatus::kTooLarge;
+  bool ok = true;
+SchurJacobiTiles:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    ok = invert_spd9(S + kUBlock * diag_pair[j], Minv + kUBlock * j) && ok;
+  }
+  return ok ? SbaStatus::kOk : SbaStatus::kSingular;
+}
+
+// Diagonal blocks of S without the tiles: D_j = U*_j - sum_{o in camera j} Y_o W_o^T (9x9), the camera's
+// contiguous observations fed one per clock into L lanes and folded, as compute_u (normal_blocks.hpp).
+template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus schur_diagonal_blocks(int m, const int cam_ptr[MaxCameras + 1], const T Ustar[MaxCameras * kUBlock],
+                                const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
+                                T D[MaxCameras * kUBlock]) {
+  if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+SchurDiagCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    T acc[L][kUBlock];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+  SchurDiagClear:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    SchurDiagClearCells:
+      for (int e = 0; e < kUBlock; ++e) acc[l][e] = T(0);
+    }
+    int lane = 0;
+  SchurDiagTerms:
+    for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=L true
+      const T* y = Y + kWBlock * o;
+      const T* w = W + kWBlock * o;
+    SchurDiagRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+      SchurDiagCols:
+        for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+          acc[lane][kCnp * r + c] += y[3 * r] * w[3 * c] + y[3 * r + 1] * w[3 * c + 1] + y[3 * r + 2] * w[3 * c + 2];
+        }
+      }
+      lane = (lane == L - 1) ? 0 : lane + 1;
+    }
+  SchurDiagFold:
+    for (int e = 0; e < kUBlock; ++e) {
+#pragma HLS PIPELINE II=1
+      T v[L];
+    SchurDiagFoldLanes:
+      for (int l = 0; l < L; ++l) v[l] = acc[l][e];
+      D[kUBlock * j + e] = Ustar[kUBlock * j + e] - tree_reduce<T, L>(v);
+    }
+  }
+  return SbaStatus::kOk;
+}
+
+// z_j = Minv_j r_j for every camera (one 9x9 block-vector product per camera).
+template <class T, int MaxCameras>
+inline void block_precondition(int m, const T Minv[MaxCameras * kUBlock], const T r[MaxCameras * kCnp],
+                               T z[MaxCameras * kCnp]) {
+PrecondCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+#pragma HLS PIPELINE II=1
+    const T* b = Minv + kUBlock * j;
+    const T* x = r + kCnp * j;
+  PrecondRows:
+    for (int i = 0; i < kCnp; ++i) {
+#pragma HLS UNROLL
+      T s = T(0);
+    PrecondCols:
+      for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+        s += b[kCnp * i + c] * x[c];
+      }
+      z[kCnp * j + i] = s;
+    }
+  }
+}
+
+// q = S p from the upper-triangle tiles (pair order of the S-tile engine). Tile (j, k) adds S_jk p_k to q_j
+// and, off the diagonal, S_jk^T p_j to q_k: two 9x9 matrix-vector products of the same 81 words.
+template <class T, int MaxCameras, int MaxPairs>
+inline void tile_product(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const T S[MaxPairs * kUBlock],
+                         const T p[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+TileProductClear:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+  TileProductClearRows:
+    for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+      q[kCnp * j + r] = T(0);
+    }
+  }
+TileProductPairs:
+  for (int t = 0; t < num_pairs; ++t) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxPairs
+    const int j = pair_cam[2 * t], k = pair_cam[2 * t + 1];
+    const T* s = S + kUBlock * t;
+    const T* pk = p + kCnp * k;
+    const T* pj = p + kCnp * j;
+  TileProductRows:
+    for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+      T row = T(0);
+    TileProductRowTerms:
+      for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+        row += s[kCnp * r + c] * pk[c];
+      }
+      q[kCnp * j + r] += row;
+    }
+    if (j != k) {
+    TileProductCols:
+      for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+        T col = T(0);
+      TileProductColTerms:
+        for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+          col += s[kCnp * r + c] * pj[r];
+        }
+        q[kCnp * k + c] += col;
+      }
+    }
+  }
+}
+
+// q = U* p - W (V*^-1 (W^T p)) without forming S. t (3n words) is working storage.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+inline void matrix_free_product(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
+                                const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
+                                const T p[MaxCameras * kCnp], T t[MaxPoints * kPnp], T q[MaxCameras * kCnp]) {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  // t_i = V*_i^-1 sum_j W_ij^T p_j: the few observations of a point, summed in one register chain (a point
+  // has 2..~40 terms; the cycle model schedules L points round-robin as back_substitution does).
+MatFreePoints:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
+    T acc[kPnp] = {T(0), T(0), T(0)};
+  MatFreePointTerms:
+    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+#pragma HLS PIPELINE II=L
+      const int o = point_obs[k];
+      const T* w = W + kWBlock * o;
+      const T* pj = p + kCnp * obs_camera[o];
+    MatFreeWtCols:
+      for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+        T s = T(0);
+      MatFreeWtRows:
+        for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+          s += w[kPnp * r + c] * pj[r];
+        }
+        acc[c] += s;
+      }
+    }
+    const T* vi = Vinv + kVBlock * i;
+  MatFreeVinv:
+    for (int r = 0; r < kPnp; ++r) {
+#pragma HLS UNROLL
+      t[kPnp * i + r] = vi[3 * r] * acc[0] + vi[3 * r + 1] * acc[1] + vi[3 * r + 2] * acc[2];
+    }
+  }
+  // q_j = U*_j p_j - sum_{o in camera j} W_o t_{point(o)}: L lanes per camera, folded at its end.
+MatFreeCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    T acc[L][kCnp];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+  MatFreeClear:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    MatFreeClearRows:
+      for (int r = 0; r < kCnp; ++r) acc[l][r] = T(0);
+    }
+    int lane = 0;
+  MatFreeCameraTerms:
+    for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=L true
+      const T* w = W + kWBlock * o;
+      const T* ti = t + kPnp * obs_point[o];
+    MatFreeWRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        acc[lane][r] += w[kPnp * r] * ti[0] + w[kPnp * r + 1] * ti[1] + w[kPnp * r + 2] * ti[2];
+      }
+      lane = (lane == L - 1) ? 0 : lane + 1;
+    }
+    const T* u = Ustar + kUBlock * j;
+    const T* pj = p + kCnp * j;
+  MatFreeURows:
+    for (int r = 0; r < kCnp; ++r) {
+#pragma HLS PIPELINE II=1
+      T v[L];
+    MatFreeFoldLanes:
+      for (int l = 0; l < L; ++l) v[l] = acc[l][r];
+      T up = T(0);
+    MatFreeUCols:
+      for (int c = 0; c < kCnp; ++c) up += u[kCnp * r + c] * pj[c];
+      q[kCnp * j + r] = up - tree_reduce<T, L>(v);
+    }
+  }
+}
+
+// The product of the tile form, as a callable the CG loop takes (a template argument, no virtual call).
+template <class T, int MaxCameras, int MaxPairs>
+struct TileOperator {
+  int m, num_pairs;
+  const int* pair_cam;
+  const T* S;
+  void operator()(const T* p, T* q) const { tile_product<T, MaxCameras, MaxPairs>(m, num_pairs, pair_cam, S, p, q); }
+};
+
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+struct MatrixFreeOperator {
+  int m, n;
+  const int *cam_ptr, *obs_point, *point_ptr, *point_obs, *obs_camera;
+  const T *Ustar, *W, *Vinv;
+  T* t;  // 3n words of working storage
+  void operator()(const T* p, T* q) const {
+    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, n, cam_ptr, obs_point, point_ptr, point_obs,
+                                                                obs_camera, Ustar, W, Vinv, p, t, q);
+  }
+};
+
+// The CG iteration on any product `op` (q = S p), dim = 9m unknowns.
+// @tparam MaxDim         9 x the largest camera count
+// @tparam MaxIterations  largest max_iterations (trip-count bound of the CG loop)
+// @param Minv            Schur-Jacobi blocks (9x9 per camera), from schur_jacobi_from_tiles or the
+//                        inverse of schur_diagonal_blocks
+// @param tolerance       forcing tolerance: stop once |r| <= tolerance |e|
+// @param work            4 * dim words: r, z, p, q
+// Returns kTooLarge (nothing written) for dim or max_iterations above the maxima, kSingular when a search
+// direction has non-positive curvature, kNonFinite for a non-finite step; kOk otherwise, converged or not
+// (an inexact Newton step after max_iterations is still a descent step for the LM loop).
+template <class T, int MaxDim, int MaxIterations, class Op, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * kCnp], const T e[MaxDim], T tolerance,
+                      int max_iterations, T delta_a[MaxDim], T work[4 * MaxDim], PcgReport<T>* report) {
+  if (dim < 0 || dim > MaxDim || dim % kCnp != 0 || max_iterations < 0 || max_iterations > MaxIterations)
+    return SbaStatus::kTooLarge;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const int m = dim / kCnp;
+  T* r = work;
+  T* z = work + dim;
+  T* p = work + 2 * dim;
+  T* q = work + 3 * dim;
+PcgInit:
+  for (int i = 0; i < dim; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
+#pragma HLS PIPELINE II=1
+    delta_a[i] = T(0);
+    r[i] = e[i];
+  }
+  const T e_norm = hls_sqrt(inner_product<T, MaxDim, L>(e, e, dim));
+  report->iterations = 0;
+  report->relative_residual = T(0);
+  report->converged = true;
+  if (!(e_norm > T(0))) return hls_isfinite(e_norm) ? SbaStatus::kOk : SbaStatus::kNonFinite;
+  report->relative_residual = T(1);
+  report->converged = false;
+  block_precondition<T, MaxDim / kCnp>(m, Minv, r, z);
+PcgFirstDirection:
+  for (int i = 0; i < dim; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
+#pragma HLS PIPELINE II=1
+    p[i] = z[i];
+  }
+  T rz = inner_product<T, MaxDim, L>(r, z, dim);
+PcgIterations:
+  for (int it = 0; it < max_iterations; ++it) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxIterations
+    op(p, q);
+    const T pq = inner_product<T, MaxDim, L>(p, q, dim);
+    if (!hls_isfinite(pq)) return SbaStatus::kNonFinite;
+    if (!(pq > T(0))) return SbaStatus::kSingular;
+    const T alpha = rz / pq;
+  PcgUpdate:
+    for (int i = 0; i < dim; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
+#pragma HLS PIPELINE II=1
+      delta_a[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    }
+    report->iterations = it + 1;
+    const T r_norm = hls_sqrt(inner_product<T, MaxDim, L>(r, r, dim));
+    report->relative_residual = r_norm / e_norm;
+    if (!hls_isfinite(r_norm)) return SbaStatus::kNonFinite;
+    if (r_norm <= tolerance * e_norm) {
+      report->converged = true;
+      break;
+    }
+    block_precondition<T, MaxDim / kCnp>(m, Minv, r, z);
+    const T rz_new = inner_product<T, MaxDim, L>(r, z, dim);
+    const T beta = rz_new / rz;
+    rz = rz_new;
+  PcgDirection:
+    for (int i = 0; i < dim; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
+#pragma HLS PIPELINE II=1
+      p[i] = z[i] + beta * p[i];
+    }
+  }
+  return SbaStatus::kOk;
+}
+
+// PCG on the engine's tiles: Schur-Jacobi blocks from the diagonal tiles (into Minv), then CG.
+template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int diag_pair[MaxCameras],
+                    const T S[MaxPairs * kUBlock], const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
+                    T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[4 * kCnp * MaxCameras],
+                    PcgReport<T>* report) {
+  if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs) return SbaStatus::kTooLarge;
+  const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs>(m, diag_pair, S, Minv);
+  if (pre != SbaStatus::kOk) return pre;
+  const TileOperator<T, MaxCameras, MaxPairs> op = {m, num_pairs, pair_cam, S};
+  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, TileOperator<T, MaxCameras, MaxPairs>, Fpu>(
+      kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report);
+}
+
+// Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), then CG on
+// S p = U* p - W (V*^-1 (W^T p)). point_work: 3n words.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
+                                const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
+                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
+                                int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
+                                T work[4 * kCnp * MaxCameras], T point_work[MaxPoints * kPnp],
+                                PcgReport<T>* report) {
+  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
+    return SbaStatus::kTooLarge;
+  // Minv first receives the diagonal blocks S_jj, then each is replaced by its inverse via a local copy.
+  schur_diagonal_blocks<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
+  bool ok = true;
+MatFreeInvertBlocks:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    T block[kUBlock];
+  MatFreeCopyBlock:
+    for (int e2 = 0; e2 < kUBlock; ++e2) block[e2] = Minv[kUBlock * j + e2];
+    ok = invert_spd9(block, Minv + kUBlock * j) && ok;
+  }
+  if (!ok) return SbaStatus::kSingular;
+  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Fpu> op = {
+      m, n, cam_ptr, obs_point, point_ptr, point_obs, obs_camera, Ustar, W, Vinv, point_work};
+  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Fpu>,
+                     Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report);
+}
+
+}  // namespace sba
+}  // namespace lmhls

@@ -1,0 +1,233 @@
+// The PCG reduced solve (hls/sba/pcg_solve.hpp) against dense Eigen references, in float and double:
+// Schur-Jacobi blocks = inverses of S's diagonal tiles, the tile product and the matrix-free product = the
+// dense S p, CG converges to the dense solve, curvature and size failures are reported, nothing allocated.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hls/sba/pcg_solve.hpp"
+#include "sba_test_pass.hpp"
+#include "sba_test_problem.hpp"
+#include "testbench/common/alloc_counter.hpp"
+
+namespace lmhls::sba::test {
+namespace {
+
+constexpr int kMaxIt = 64;
+
+template <class T>
+class PcgSolve : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    problem = visibility_problem();
+    vis = ba::build_visibility(problem);
+    pass = run_pass<T>(problem, vis, 1e-2, JacobianMode::kAnalytic);
+    const int nc = 9 * vis.m;
+    S.setZero(nc, nc);
+    for (int p = 0; p < vis.num_pairs(); ++p) {
+      const int j = vis.pair_cam[2 * p], k = vis.pair_cam[2 * p + 1];
+      for (int r = 0; r < 9; ++r)
+        for (int c = 0; c < 9; ++c) {
+          S(9 * j + r, 9 * k + c) = double(pass.S[81 * p + 9 * r + c]);
+          S(9 * k + c, 9 * j + r) = double(pass.S[81 * p + 9 * r + c]);
+        }
+    }
+    e.resize(nc);
+    for (int i = 0; i < nc; ++i) e[i] = double(pass.e[i]);
+  }
+  static double eps() { return std::numeric_limits<T>::epsilon(); }
+  static double cond(const Eigen::MatrixXd& M) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
+    return svd.singularValues()(0) / svd.singularValues().tail(1)(0);
+  }
+  ba::BalProblem problem;
+  ba::Visibility vis;
+  Pass<T> pass;
+  Eigen::MatrixXd S;  // symmetric, from the engine's tiles (values rounded to T)
+  Eigen::VectorXd e;
+};
+
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(PcgSolve, Scalars);
+
+template <class T>
+Eigen::VectorXd as_vector(const std::vector<T>& v) {
+  Eigen::VectorXd x(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) x[i] = double(v[i]);
+  return x;
+}
+
+TYPED_TEST(PcgSolve, PreconditionerIsTheInverseOfTheDiagonalTiles) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  std::vector<T> Minv(81 * v.m);
+  ASSERT_EQ((schur_jacobi_from_tiles<T, kMaxCam, kMaxPairs>(v.m, v.diag_pair.data(), this->pass.S.data(),
+                                                             Minv.data())),
+            SbaStatus::kOk);
+  for (int j = 0; j < v.m; ++j) {
+    const Eigen::MatrixXd D = this->S.block(9 * j, 9 * j, 9, 9);
+    Eigen::MatrixXd Mi(9, 9);
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 9; ++c) Mi(r, c) = double(Minv[81 * j + 9 * r + c]);
+    // Cholesky inversion is backward stable: relative error <= c * cond(D) * eps, c ~ 9^2 for the
+    // factorisation and the 9 pairs of triangular solves.
+    const double bound = 100 * this->cond(D) * this->eps();
+    EXPECT_LT((Mi - D.inverse()).norm() / D.inverse().norm(), bound) << "camera " << j;
+    EXPECT_LT((Mi * D - Eigen::MatrixXd::Identity(9, 9)).norm(), bound) << "camera " << j;
+  }
+  // The matrix-free blocks (from U*, Y, W without tiles) are the same diagonal tiles.
+  std::vector<T> Dk(81 * v.m);
+  ASSERT_EQ((schur_diagonal_blocks<T, kMaxCam, kMaxObs>(v.m, v.cam_ptr.data(), this->pass.Us.data(),
+                                                        this->pass.Y.data(), this->pass.W.data(), Dk.data())),
+            SbaStatus::kOk);
+  for (int j = 0; j < v.m; ++j)
+    for (int q = 0; q < 81; ++q)
+      EXPECT_NEAR(double(Dk[81 * j + q]), double(this->pass.S[81 * v.diag_pair[j] + q]),
+                  20 * this->eps() * this->S.block(9 * j, 9 * j, 9, 9).norm());
+}
+
+TYPED_TEST(PcgSolve, TileAndMatrixFreeProductsEqualTheDenseProduct) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  std::vector<T> p(nc), q_tile(nc), q_free(nc), t(3 * v.n);
+  for (int i = 0; i < nc; ++i) p[i] = T(std::sin(1.0 + 3.7 * i));
+  tile_product<T, kMaxCam, kMaxPairs>(v.m, v.num_pairs(), v.pair_cam.data(), r.S.data(), p.data(), q_tile.data());
+  matrix_free_product<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.n, v.cam_ptr.data(), v.obs_point.data(),
+                                                    v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
+                                                    r.Us.data(), r.W.data(), r.Vi.data(), p.data(), t.data(),
+                                                    q_free.data());
+  const Eigen::VectorXd pd = as_vector(p);
+  const Eigen::VectorXd ref = this->S * pd;
+  // Tile product: 9-term sums of the same T values, ~10 eps relative to |S| |p|.
+  EXPECT_LT((as_vector(q_tile) - ref).norm() / (this->S.norm() * pd.norm()), 20 * this->eps());
+  // Matrix-free: U* p - W (V*^-1 W^T p) cancels as S = U* - W V*^-1 W^T does in the engine, so the two
+  // agree to rounding relative to |U*| |p| times the V* conditioning allowance of the S-tile test (1e4).
+  Eigen::MatrixXd Ud = Eigen::MatrixXd::Zero(nc, nc);
+  for (int j = 0; j < v.m; ++j)
+    for (int q = 0; q < 81; ++q) Ud(9 * j + q / 9, 9 * j + q % 9) = double(r.Us[81 * j + q]);
+  EXPECT_LT((as_vector(q_free) - ref).norm() / (Ud.norm() * pd.norm()),
+            std::max(1e4 * this->eps(), 1e-11));
+}
+
+TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  const Eigen::VectorXd x_ref = this->S.llt().solve(this->e);
+  const double kappa = this->cond(this->S);
+  // Forcing tolerance a few hundred eps above T's resolution so the recurrence can reach it.
+  const T tolerance = T(sizeof(T) == sizeof(float) ? 1e-4 : 1e-11);
+  for (int form = 0; form < 2; ++form) {
+    std::vector<T> x(nc), Minv(81 * v.m), work(4 * nc), t(3 * v.n);
+    PcgReport<T> rep{};
+    const SbaStatus st =
+        form == 0 ? pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
+                                                             v.diag_pair.data(), r.S.data(), r.e.data(), tolerance,
+                                                             kMaxIt, x.data(), Minv.data(), work.data(), &rep)
+                  : pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
+                        v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(),
+                        v.obs_camera.data(), r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(),
+                        tolerance, kMaxIt, x.data(), Minv.data(), work.data(), t.data(), &rep);
+    ASSERT_EQ(st, SbaStatus::kOk) << "form " << form;
+    EXPECT_TRUE(rep.converged) << "form " << form << " residual " << rep.relative_residual;
+    EXPECT_LE(double(rep.relative_residual), double(tolerance));
+    EXPECT_GT(rep.iterations, 1);
+    EXPECT_LE(rep.iterations, kMaxIt);
+    // |x - x*| / |x*| <= cond(S) |e - S x| / |e|; the true residual is the recurrence's (<= tolerance) plus
+    // the rounding gap of finite-precision CG, ~ iterations * eps relative (Greenbaum 1997, Thm 7.3.1).
+    const Eigen::VectorXd xd = as_vector(x);
+    const double bound = kappa * (double(tolerance) + 4.0 * rep.iterations * this->eps()) + 1e-12;
+    EXPECT_LT((xd - x_ref).norm() / x_ref.norm(), bound) << "form " << form << " cond " << kappa;
+    EXPECT_LT((this->e - this->S * xd).norm() / this->e.norm(),
+              double(tolerance) + 10.0 * rep.iterations * this->eps() * kappa)
+        << "form " << form;
+  }
+}
+
+TYPED_TEST(PcgSolve, IterationLimitZeroRightHandSideAndSizes) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  std::vector<T> x(nc, T(7)), Minv(81 * v.m), work(4 * nc);
+  PcgReport<T> rep{};
+  ASSERT_EQ((pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(), v.diag_pair.data(),
+                                                       r.S.data(), r.e.data(), T(1e-12), 2, x.data(), Minv.data(),
+                                                       work.data(), &rep)),
+            SbaStatus::kOk);
+  EXPECT_EQ(rep.iterations, 2);
+  EXPECT_FALSE(rep.converged);
+  EXPECT_GT(double(rep.relative_residual), 1e-12);
+  EXPECT_LT(double(rep.relative_residual), 1.0);  // CG's A-norm error decreases; here the residual does too
+
+  std::vector<T> zero(nc, T(0));
+  ASSERT_EQ((pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(), v.diag_pair.data(),
+                                                       r.S.data(), zero.data(), T(1e-6), kMaxIt, x.data(),
+                                                       Minv.data(), work.data(), &rep)),
+            SbaStatus::kOk);
+  EXPECT_EQ(rep.iterations, 0);
+  for (T xi : x) EXPECT_EQ(xi, T(0));
+
+  EXPECT_EQ((pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(), v.diag_pair.data(),
+                                                       r.S.data(), r.e.data(), T(1e-6), kMaxIt + 1, x.data(),
+                                                       Minv.data(), work.data(), &rep)),
+            SbaStatus::kTooLarge);
+  EXPECT_EQ((pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(kMaxCam + 1, v.num_pairs(), v.pair_cam.data(),
+                                                       v.diag_pair.data(), r.S.data(), r.e.data(), T(1e-6), kMaxIt,
+                                                       x.data(), Minv.data(), work.data(), &rep)),
+            SbaStatus::kTooLarge);
+}
+
+TYPED_TEST(PcgSolve, NonPositiveCurvatureAndIndefiniteBlocksAreSingular) {
+  using T = TypeParam;
+  // Two cameras, S = [[I, 2I], [2I, I]] (eigenvalues 3 and -1): the diagonal blocks are SPD, but with
+  // e = (1, -1) the first direction p = e has p^T S p = -2 |e|^2 / 2 < 0.
+  const int pair_cam[6] = {0, 0, 0, 1, 1, 1}, diag_pair[2] = {0, 2};
+  std::vector<T> S(3 * 81, T(0)), e(18), x(18), Minv(162), work(72);
+  for (int i = 0; i < 9; ++i) {
+    S[9 * i + i] = T(1);
+    S[81 + 9 * i + i] = T(2);
+    S[162 + 9 * i + i] = T(1);
+    e[i] = T(1);
+    e[9 + i] = T(-1);
+  }
+  PcgReport<T> rep{};
+  EXPECT_EQ((pcg_solve<T, 2, 3, 8>(2, 3, pair_cam, diag_pair, S.data(), e.data(), T(1e-6), 8, x.data(), Minv.data(),
+                                   work.data(), &rep)),
+            SbaStatus::kSingular);
+  S[0] = T(-1);  // a diagonal tile that is not positive definite
+  EXPECT_EQ((pcg_solve<T, 2, 3, 8>(2, 3, pair_cam, diag_pair, S.data(), e.data(), T(1e-6), 8, x.data(), Minv.data(),
+                                   work.data(), &rep)),
+            SbaStatus::kSingular);
+}
+
+TYPED_TEST(PcgSolve, AllocatesNothing) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  std::vector<T> x(nc), Minv(81 * v.m), work(4 * nc), t(3 * v.n);
+  PcgReport<T> rep{};
+  const std::size_t before = lmhls::test::allocation_count();
+  const SbaStatus a = pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
+                                                               v.diag_pair.data(), r.S.data(), r.e.data(), T(1e-6),
+                                                               kMaxIt, x.data(), Minv.data(), work.data(), &rep);
+  const SbaStatus b = pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
+      v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
+      r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(), T(1e-6), kMaxIt, x.data(), Minv.data(),
+      work.data(), t.data(), &rep);
+  const std::size_t after = lmhls::test::allocation_count();
+  EXPECT_EQ(a, SbaStatus::kOk);
+  EXPECT_EQ(b, SbaStatus::kOk);
+  EXPECT_EQ(after, before);
+}
+
+}  // namespace
+}  // namespace lmhls::sba::test
