@@ -18,6 +18,8 @@ namespace {
 struct BaArgs {
   std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic";
   int max_iterations = 50;
+  double pcg_tolerance = 1e-2;
+  int pcg_max_iterations = 500;
   bool json = false, quiet = false;
 };
 
@@ -43,6 +45,9 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
   j["setup_time_s"] = r.setup_time_s;
   j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   j["solver"] = solver;
+  j["solver_reason"] = r.solver_reason;
+  j["linear_iterations"] = r.linear_iterations;
+  j["peak_rss_mb"] = r.peak_rss_mb;
   j["precision"] = a.precision;
   j["jacobian"] = a.jacobian;
   nlohmann::json steps = nlohmann::json::object();
@@ -84,6 +89,13 @@ int run_ba(const BaArgs& a) {
   else
     fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
   opt.solver = ba::parse_solver(a.solver);  // usage errors before reading the file
+  if (!(a.pcg_tolerance > 0 && a.pcg_tolerance < 1))
+    fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + fmt("%g", a.pcg_tolerance));
+  if (a.pcg_max_iterations < 1 || a.pcg_max_iterations > ba::kPcgMaxIterations)
+    fail(ExitCode::kUsage, "--pcg-max-iterations: expected 1.." + std::to_string(ba::kPcgMaxIterations) +
+                               ", got " + std::to_string(a.pcg_max_iterations));
+  opt.pcg.tolerance = a.pcg_tolerance;
+  opt.pcg.max_iterations = a.pcg_max_iterations;
   if (!a.out.empty()) check_output_writable(a.out);
   const ba::BalProblem problem = ba::read_bal(a.problem);
 
@@ -97,10 +109,15 @@ int run_ba(const BaArgs& a) {
   }
   ba::IterationCallback cb;
   if (!a.quiet)
+    opt.on_solver = [&](const std::string& name, const std::string& why) {
+      log << "reduced solve: " << name << " (" << why << ")\n" << std::flush;
+    };
+  if (!a.quiet)
     cb = [&](const ba::IterationRecord& r) {
       log << fmt("%4.0f", r.iteration) << fmt(" % .6e", r.cost) << fmt("  % .2e", r.cost_change)
           << fmt("  % .2e", r.gradient_max) << fmt("  % .2e", r.step_norm) << fmt("  % .2e", r.rho)
           << fmt("  % .2e", r.radius) << fmt("  % .2e", 1.0 / r.radius) << fmt("  % .2e", r.iteration_time_s) << fmt("  % .2e", r.total_time_s)
+          << (r.linear_iterations > 0 ? fmt("  cg %.0f", r.linear_iterations) : "")
           << (r.accepted ? "" : "  (rejected)") << "\n"
           << std::flush;
     };
@@ -113,10 +130,13 @@ int run_ba(const BaArgs& a) {
     std::cout << "status: " << r.status << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
               << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
-              << "solver: " << r.solver << "\n"
+              << "solver: " << r.solver << " (" << r.solver_reason << ")"
+              << (r.linear_iterations > 0 ? ", " + std::to_string(r.linear_iterations) + " CG iterations" : "")
+              << "\n"
               << "iterations: " << r.iterations << " (" << r.successful << " successful)\n"
               << "time: " << fmt("%.3f", r.time_s) << " s (setup " << fmt("%.3f", r.setup_time_s) << " s, "
               << fmt("%.4f", per_it) << " s per iteration)\n"
+              << "peak memory: " << fmt("%.1f", r.peak_rss_mb) << " MB (peak resident set)\n"
               << "hw model per iteration at " << r.clock_mhz << " MHz:";
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
@@ -135,7 +155,10 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--out", args->out, "write the refined problem as BAL");
   sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit (default 50)");
   sub->add_option("--solver", args->solver,
-                  "reduced camera system: dense | sparse | auto (default) | kernel (the HLS Cholesky)");
+                  "reduced camera system: dense | sparse (CHOLMOD) | pcg | auto (default) | kernel (the HLS Cholesky)");
+  sub->add_option("--pcg-tolerance", args->pcg_tolerance,
+                  "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 1e-2)");
+  sub->add_option("--pcg-max-iterations", args->pcg_max_iterations, "pcg: CG iterations per step (default 500)");
   sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include <sys/resource.h>
+
 #include "hls/sba/augment.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
@@ -57,8 +59,10 @@ class Adjuster {
     }
     for (std::size_t k = 0; k < cams_.size(); ++k) cams_[k] = T(prob_.cameras[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) pts_[k] = T(prob_.points[k]);
-    ReducedSolver<T> solver(opt_.solver, vis_);
+    ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg);
     res.solver = solver_name(resolve_solver(opt_.solver, vis_));
+    res.solver_reason = solver_reason(opt_.solver, vis_);
+    if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
     fill_model(res);
@@ -83,6 +87,8 @@ class Adjuster {
       rec.radius = radius;
       double new_cost = 0, model = 0;
       const bool solved = compute_step(T(1.0 / radius), solver);
+      rec.linear_iterations = solver.last_iterations();
+      res.linear_iterations += rec.linear_iterations;
       bool ok = solved;
       if (ok) {
         // candidate = current + delta
@@ -151,10 +157,13 @@ class Adjuster {
     pred_.resize(2 * nnz);
     err_.resize(2 * nnz);
     cand_err_.resize(2 * nnz);
-    A_.resize(sba::kABlock * nnz);
-    B_.resize(sba::kBBlock * nnz);
+    // A (18) and B (6 words per observation) are needed only from the Jacobian to U, V, W and the
+    // gradients (linearize); Y (27) only from y_blocks on (compute_step), which comes after. So A and B
+    // live in Y's storage: 24 of its 27 words per observation.
     W_.resize(sba::kWBlock * nnz);
     Y_.resize(sba::kWBlock * nnz);
+    A_ = Y_.data();
+    B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * nnz;
     cams_.resize(9 * m);
     cand_cams_.resize(9 * m);
     U_.resize(81 * m);
@@ -183,18 +192,17 @@ class Adjuster {
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
     timed(kHJacobian, [&] {
       sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, n, vis_.cam_ptr.data(), vis_.obs_point.data(),
-                                                            cams_.data(), pts_.data(), opt_.jacobian, A_.data(),
-                                                            B_.data());
+                                                            cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
     });
     timed(kHNormal, [&] {
-      sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_.data(), U_.data());
-      sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_.data(),
+      sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, U_.data());
+      sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
                                                V_.data());
-      sba::compute_w<T, Mx::kObs>(nnz, A_.data(), B_.data(), W_.data());
+      sba::compute_w<T, Mx::kObs>(nnz, A_, B_, W_.data());
     });
     timed(kHGradients, [&] {
-      sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_.data(), err_.data(), ea_.data());
-      sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_.data(),
+      sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, err_.data(), ea_.data());
+      sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
                                                    err_.data(), eb_.data());
     });
   }
@@ -234,24 +242,32 @@ class Adjuster {
     return true;
   }
 
-  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double.
+  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double, from the blocks of J^T J (A and B are gone by
+  // now): |J delta|^2 = sum_j da_j^T U_j da_j + 2 sum_ij da_j^T W_ij db_i + sum_i db_i^T V_i db_i.
   double model_reduction() const {
     double dg = 0, jd = 0;
     for (std::size_t k = 0; k < da_.size(); ++k) dg += double(da_[k]) * double(ea_[k]);
     for (std::size_t k = 0; k < db_.size(); ++k) dg += double(db_[k]) * double(eb_[k]);
+    for (int j = 0; j < vis_.m; ++j) jd += quadratic<9>(&U_[81 * j], &da_[9 * j]);
+    for (int i = 0; i < vis_.n; ++i) jd += quadratic<3>(&V_[9 * i], &db_[3 * i]);
     for (int o = 0; o < vis_.nnz; ++o) {
-      const T* a = &A_[sba::kABlock * o];
-      const T* b = &B_[sba::kBBlock * o];
+      const T* w = &W_[sba::kWBlock * o];
       const T* x = &da_[9 * vis_.obs_camera[o]];
       const T* y = &db_[3 * vis_.obs_point[o]];
-      for (int r = 0; r < 2; ++r) {
-        double s = 0;
-        for (int c = 0; c < 9; ++c) s += double(a[9 * r + c]) * double(x[c]);
-        for (int c = 0; c < 3; ++c) s += double(b[3 * r + c]) * double(y[c]);
-        jd += s * s;
-      }
+      double s = 0;
+      for (int r = 0; r < 9; ++r)
+        s += double(x[r]) * (double(w[3 * r]) * double(y[0]) + double(w[3 * r + 1]) * double(y[1]) +
+                             double(w[3 * r + 2]) * double(y[2]));
+      jd += 2 * s;
     }
     return dg - 0.5 * jd;
+  }
+  template <int N>
+  static double quadratic(const T* M, const T* x) {
+    double s = 0;
+    for (int r = 0; r < N; ++r)
+      for (int c = 0; c < N; ++c) s += double(x[r]) * double(M[N * r + c]) * double(x[c]);
+    return s;
   }
 
   double gradient_max() const {
@@ -309,17 +325,26 @@ class Adjuster {
   BaResult& finish(BaResult& res, Clock::time_point t0) {
     res.time_s = seconds_since(t0);
     for (int s = 0; s < kHSteps; ++s) res.host_step_time_s.emplace_back(host_step_name(s), host_time_[s]);
+    // The per-observation buffers are released before the refined copy of the problem is made, so the
+    // copy does not add to the peak.
+    for (std::vector<T>* v : {&meas_, &pred_, &err_, &cand_err_, &W_, &Y_, &S_}) std::vector<T>().swap(*v);
+    vis_ = Visibility();
     res.refined = prob_;
     for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
     if (res.status != "non_finite") res.final_cost = bal_cost(res.refined);
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    res.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
     return res;
   }
 
   const BalProblem& prob_;
   const BaOptions& opt_;
   Visibility vis_;
-  std::vector<T> meas_, pred_, err_, cand_err_, A_, B_, W_, Y_;
+  std::vector<T> meas_, pred_, err_, cand_err_, W_, Y_;
+  T* A_ = nullptr;  // inside Y_ (see alloc)
+  T* B_ = nullptr;
   std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
   std::vector<T> S_;

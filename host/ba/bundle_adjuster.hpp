@@ -24,6 +24,9 @@ namespace lmhls::ba {
 struct BaOptions {
   int max_iterations = 50;
   SolverKind solver = SolverKind::kAuto;
+  PcgSettings pcg;  // forcing tolerance and CG iteration limit of --solver pcg
+  // Called once after set-up with the solver in use and why it was chosen (for the log).
+  std::function<void(const std::string& solver, const std::string& reason)> on_solver;
   bool use_float = false;
   sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
   sba::DampingMode damping = sba::DampingMode::kDiagonal;
@@ -41,6 +44,7 @@ struct IterationRecord {
   int iteration = 0;
   double cost = 0, cost_change = 0, gradient_max = 0, step_norm = 0, radius = 0, rho = 0;
   bool accepted = false;
+  int linear_iterations = 0;  // CG iterations of this step's reduced solve (0 for direct solvers)
   double iteration_time_s = 0, total_time_s = 0;
 };
 
@@ -71,6 +75,10 @@ struct BaResult {
   double kc705_mac_utilisation = 0;
   int pairs = 0, terms = 0;
   std::string solver;  // the solver used (kAuto resolved)
+  std::string solver_reason;  // why (for kAuto), else "requested"
+  long linear_iterations = 0;  // CG iterations summed over the run (pcg)
+  // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
+  double peak_rss_mb = 0;
   BalProblem refined;  // the problem at the final parameters
 };
 

@@ -3,8 +3,12 @@
 //   dense:  S scattered into a dense 9m x 9m matrix (upper triangle) and factored by Eigen's blocked
 //           Cholesky (LLT, in place, no allocation after setup) -- the role MAGMA plays in the seed (§3.6).
 //   sparse: S kept in a compressed-column matrix whose pattern (the pair list) is fixed, analysed once
-//           (AMD ordering, symbolic factorisation) and refactored numerically every iteration with
-//           Eigen's SimplicialLDLT, for problems whose S does not fit densely.
+//           (CHOLMOD's fill-reducing ordering and supernodal symbolic factorisation) and refactored
+//           numerically every iteration by CHOLMOD's supernodal LLT (what Ceres's SPARSE_SCHUR uses).
+//           CHOLMOD factors in double: float runs convert S and e to double and the step back.
+//   pcg:    preconditioned conjugate gradients on the tiles (hls/sba/pcg_solve.hpp in C-simulation,
+//           Schur-Jacobi preconditioner, forcing tolerance on the relative residual): the inexact Newton
+//           step of Agarwal et al. 2010 / Ceres's ITERATIVE_SCHUR, no factorisation and no fill-in.
 //   kernel: the dense Cholesky HLS kernel hls/sba/s_solve.hpp in C-simulation (the step the cycle model
 //           counts), up to 1024 cameras; slower in C-simulation than Eigen's blocked LLT.
 #pragma once
@@ -17,23 +21,34 @@
 
 namespace lmhls::ba {
 
-// kAuto: dense when at least half of the upper-triangle tiles of S are nonzero (and S has at most 1000
-// cameras), sparse otherwise -- on the benchmark problems dense wins on the 84 %-full Ladybug S and sparse
-// on banded sequences of 100+ cameras.
-enum class SolverKind { kDense, kSparse, kAuto, kKernel };
+// kAuto chooses by size and density of S (see auto_solver_reason for the rule and its measurements).
+enum class SolverKind { kDense, kSparse, kAuto, kKernel, kPcg };
 
-SolverKind parse_solver(const std::string& name);  // "dense" | "sparse" | "auto" | "kernel", else UserError(kUsage)
+// "dense" | "sparse" | "auto" | "kernel" | "pcg", else UserError(kUsage)
+SolverKind parse_solver(const std::string& name);
 // The concrete solver kAuto picks for this layout.
 SolverKind resolve_solver(SolverKind kind, const Visibility& vis);
+// Why kAuto picks what it picks for this layout (one sentence, for the log and the JSON); for an explicit
+// kind, "requested".
+std::string solver_reason(SolverKind kind, const Visibility& vis);
 const char* solver_name(SolverKind kind);
+
+// PCG settings (kPcg only).
+struct PcgSettings {
+  double tolerance = 1e-2;  // forcing tolerance: |e - S delta_a| <= tolerance |e|
+  int max_iterations = 500;  // Ceres's default max_linear_solver_iterations
+};
+constexpr int kPcgMaxIterations = 10000;  // the kernel instantiation's MaxIterations
 
 template <class T>
 class ReducedSolver {
  public:
-  ReducedSolver(SolverKind kind, const Visibility& vis);
+  ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg = PcgSettings());
   ~ReducedSolver();
   // tiles: num_pairs * 81 values (pair order of `vis`). Returns false if S is not positive definite.
   bool solve(const T* tiles, const T* e, T* delta_a);
+  // CG iterations of the last solve (0 for the direct solvers).
+  int last_iterations() const;
 
  private:
   struct Impl;

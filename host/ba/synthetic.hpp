@@ -7,6 +7,16 @@
 // S is banded like a real sequence's. Observations are the true projections plus N(0, noise^2) pixels per
 // coordinate; the initial parameters are the truth perturbed by the given standard deviations. Uses its
 // own normal sampler over std::mt19937_64, so a seed gives the same problem on every platform.
+//
+// visibility = kCollection instead models a community photo collection (Dubrovnik, Venice in BAL):
+// landmarks on a grid 30 units apart, each with a ball of points (radius 2); every camera photographs one
+// landmark from a ring of radius ~10 around it. Landmark popularity is Zipf-like (camera counts ~ 1/rank),
+// so a few landmarks have most cameras; camera popularity within a landmark is Pareto-distributed
+// (alpha 1.2), and track lengths are heavy-tailed (2 / u^(1/1.5): half the points are seen 2..3 times, a few
+// hundreds of times, capped at the landmark's camera count). Points are spread over landmarks in proportion
+// to their cameras. One linking camera per pair of grid-neighbouring landmarks in a snake order stands 40
+// units back from their midpoint and sees both, so the problem is connected: S has dense diagonal blocks
+// (one per landmark) joined by sparse links.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +25,10 @@
 
 namespace lmhls::ba {
 
+enum class VisibilityKind { kBanded, kCollection };
+
 struct SyntheticOptions {
+  VisibilityKind visibility = VisibilityKind::kBanded;
   int cameras = 16, points = 1000;
   double noise_px = 0.5;
   std::uint64_t seed = 1;
@@ -31,7 +44,8 @@ struct SyntheticProblem {
   BalProblem truth;    // the same observations, true parameters
 };
 
-// Throws UserError(kUsage) for sizes outside 2..100000 cameras, points < cameras, or bad view counts.
+// Throws UserError(kUsage) for sizes outside 2..100000 cameras, points < cameras, more than 2^26
+// observations (collection), or bad view counts (banded).
 SyntheticProblem make_synthetic(const SyntheticOptions& options);
 
 }  // namespace lmhls::ba
