@@ -113,6 +113,26 @@ TEST_F(BaCli, KernelSolverGivesTheDenseResult) {
   EXPECT_EQ(jk["iterations"], jd["iterations"]);
 }
 
+TEST_F(BaCli, PcgSolverReportsIterationsReasonAndMemory) {
+  const CliRun p = run_cli("ba " + problem_path + " --solver pcg --pcg-tolerance 1e-3 --json");
+  const CliRun d = run_cli("ba " + problem_path + " --solver dense --json --quiet");
+  ASSERT_EQ(p.code, 0) << p.err;
+  ASSERT_EQ(d.code, 0) << d.err;
+  const auto jp = nlohmann::json::parse(p.out), jd = nlohmann::json::parse(d.out);
+  EXPECT_EQ(jp["solver"], "pcg");
+  EXPECT_EQ(jp["solver_reason"], "requested");
+  EXPECT_GT(jp["linear_iterations"].get<long>(), 0);
+  EXPECT_GT(jp["peak_rss_mb"].get<double>(), 1.0);
+  EXPECT_NE(p.err.find(" cg "), std::string::npos) << "CG iterations in the log";
+  EXPECT_NE(p.err.find("reduced solve: pcg (requested)"), std::string::npos) << p.err;
+  // Inexact steps (relative residual 1e-3) end at the dense optimum to the function tolerance.
+  EXPECT_NEAR(jp["final_cost"].get<double>(), jd["final_cost"].get<double>(), 1e-5 * jd["final_cost"].get<double>());
+  const CliRun a = run_cli("ba " + problem_path + " --max-iterations 1");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.out.find("reduced solve: dense (auto: dense:"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("peak memory:"), std::string::npos) << a.out;
+}
+
 TEST_F(BaCli, MissingFile) {
   const CliRun r = run_cli("ba /nonexistent/problem.bal");
   EXPECT_EQ(r.code, 3);
@@ -136,6 +156,9 @@ TEST_F(BaCli, BadOptions) {
   EXPECT_EQ(run_cli("ba " + problem_path + " --solver magic").code, 2);
   EXPECT_EQ(run_cli("ba " + problem_path + " --precision half").code, 2);
   EXPECT_EQ(run_cli("ba " + problem_path + " --max-iterations -1").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --solver pcg --pcg-tolerance 0").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --solver pcg --pcg-tolerance 1.5").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --solver pcg --pcg-max-iterations 0").code, 2);
   EXPECT_EQ(run_cli("ba").code, 2);
 }
 

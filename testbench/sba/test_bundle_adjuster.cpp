@@ -64,6 +64,47 @@ TEST(BundleAdjuster, SparseSolverGivesTheSameResult) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
+// PCG (inexact steps, forcing tolerance 1e-2 by default) and CHOLMOD reach the noise floor dense reaches, on
+// a banded and on a photo-collection problem. The PCG run may stop on the function tolerance (1e-6 relative
+// change) slightly above the optimum: an inexact Newton step with relative residual eta reduces the
+// distance to the optimum by a factor ~eta per step, so when the change falls below 1e-6 the remaining gap
+// is at most ~1e-6 / (1 - eta) of the cost; 1e-5 of slack covers that with margin.
+TEST(BundleAdjuster, PcgAndCholmodReachTheDenseNoiseFloor) {
+  SyntheticOptions co;
+  co.visibility = VisibilityKind::kCollection;
+  co.cameras = 60;
+  co.points = 1500;
+  co.seed = 21;
+  const SyntheticProblem problems[] = {problem(12, 400, 4), make_synthetic(co)};
+  for (const auto& s : problems) {
+    BaOptions dense, sparse, pcg;
+    dense.solver = SolverKind::kDense;
+    sparse.solver = SolverKind::kSparse;
+    pcg.solver = SolverKind::kPcg;
+    const BaResult a = bundle_adjust(s.initial, dense), b = bundle_adjust(s.initial, sparse),
+                   c = bundle_adjust(s.initial, pcg);
+    expect_noise_floor(s, a);
+    expect_noise_floor(s, b);
+    expect_noise_floor(s, c, 1e-5);
+    EXPECT_NEAR(b.final_cost, a.final_cost, 1e-9 * a.final_cost);
+    EXPECT_NEAR(c.final_cost, a.final_cost, 1e-5 * a.final_cost);
+    EXPECT_EQ(c.solver, "pcg");
+    EXPECT_GT(c.linear_iterations, c.iterations);  // at least one CG iteration per step, usually several
+    EXPECT_EQ(a.linear_iterations, 0);
+    EXPECT_GT(c.peak_rss_mb, 1.0);
+  }
+}
+
+TEST(BundleAdjuster, PcgInFloatReachesTheFloorWithinFloatResolution) {
+  const auto s = problem(12, 400, 5);
+  BaOptions o;
+  o.solver = SolverKind::kPcg;
+  o.use_float = true;
+  const BaResult r = bundle_adjust(s.initial, o);
+  // Float kernels resolve the cost to ~1e-4 relative (see FloatKernelsReachNoiseFloorWithinFloatResolution).
+  expect_noise_floor(s, r, 1e-4);
+}
+
 TEST(BundleAdjuster, TwoCamerasAndPointsSeenTwiceOnly) {
   const auto s = problem(2, 80, 5, 2, 2);
   BaOptions o;
@@ -139,10 +180,15 @@ TEST(BundleAdjuster, AutoSolverFollowsTheDensityOfS) {
   const auto banded = problem(60, 600, 10, 2, 4);
   BaOptions o;
   o.max_iterations = 1;
-  EXPECT_EQ(bundle_adjust(full.initial, o).solver, "dense");
-  EXPECT_EQ(bundle_adjust(banded.initial, o).solver, "sparse");
+  const BaResult f = bundle_adjust(full.initial, o), b = bundle_adjust(banded.initial, o);
+  EXPECT_EQ(f.solver, "dense");
+  EXPECT_EQ(f.solver_reason.rfind("auto: dense:", 0), 0u) << f.solver_reason;
+  EXPECT_EQ(b.solver, "sparse");
+  EXPECT_EQ(b.solver_reason.rfind("auto: sparse:", 0), 0u) << b.solver_reason;
   o.solver = SolverKind::kDense;
-  EXPECT_EQ(bundle_adjust(banded.initial, o).solver, "dense");
+  const BaResult d = bundle_adjust(banded.initial, o);
+  EXPECT_EQ(d.solver, "dense");
+  EXPECT_EQ(d.solver_reason, "requested");
 }
 
 TEST(BundleAdjuster, CycleModelCoversEveryStep) {
