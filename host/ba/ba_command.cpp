@@ -1,4 +1,5 @@
 // `lmhls ba`: bundle adjustment of a BAL problem with the SBA kernels in C-simulation.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -16,7 +17,8 @@ namespace lmhls::cli {
 namespace {
 
 struct BaArgs {
-  std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic";
+  std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic", loss = "none";
+  double loss_scale = 1.0;
   int max_iterations = 50;
   double pcg_tolerance = 1e-2;
   int pcg_max_iterations = 500;
@@ -50,6 +52,8 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["precision"] = a.precision;
   j["jacobian"] = a.jacobian;
+  j["loss"] = a.loss;
+  if (a.loss != "none") j["loss_scale_px"] = a.loss_scale;
   nlohmann::json steps = nlohmann::json::object();
   for (const auto& s : r.hw_model) steps[s.step] = {{"cycles", s.cycles}, {"ms", s.ms}};
   j["hw_model"] = {{"clock_mhz", r.clock_mhz},
@@ -94,6 +98,17 @@ int run_ba(const BaArgs& a) {
   if (a.pcg_max_iterations < 1 || a.pcg_max_iterations > ba::kPcgMaxIterations)
     fail(ExitCode::kUsage, "--pcg-max-iterations: expected 1.." + std::to_string(ba::kPcgMaxIterations) +
                                ", got " + std::to_string(a.pcg_max_iterations));
+  if (a.loss == "none")
+    opt.loss = sba::LossKind::kSquared;
+  else if (a.loss == "huber")
+    opt.loss = sba::LossKind::kHuber;
+  else if (a.loss == "cauchy")
+    opt.loss = sba::LossKind::kCauchy;
+  else
+    fail(ExitCode::kUsage, "--loss: expected none, huber or cauchy, got '" + a.loss + "'");
+  if (!(a.loss_scale > 0) || !std::isfinite(a.loss_scale))
+    fail(ExitCode::kUsage, "--loss-scale: expected a positive number of pixels, got " + fmt("%g", a.loss_scale));
+  opt.loss_scale = a.loss_scale;
   opt.pcg.tolerance = a.pcg_tolerance;
   opt.pcg.max_iterations = a.pcg_max_iterations;
   if (!a.out.empty()) check_output_writable(a.out);
@@ -103,6 +118,7 @@ int run_ba(const BaArgs& a) {
   if (!a.quiet) {
     log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
         << " points, " << problem.num_observations << " observations; solver " << a.solver << ", " << a.precision
+        << (a.loss != "none" ? ", " + a.loss + " loss (scale " + fmt("%g", a.loss_scale) + " px)" : std::string())
         << "\n";
     log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius     mu      iter_time  "
            "total_time\n";
@@ -161,6 +177,9 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--pcg-max-iterations", args->pcg_max_iterations, "pcg: CG iterations per step (default 500)");
   sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
+  sub->add_option("--loss", args->loss,
+                  "robust loss: none (default, least squares) | huber | cauchy (as Ceres's loss functions)");
+  sub->add_option("--loss-scale", args->loss_scale, "robust loss scale a, pixels (default 1)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
   run = [args] { return run_ba(*args); };

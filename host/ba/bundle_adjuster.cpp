@@ -8,12 +8,14 @@
 #include <sys/resource.h>
 
 #include "hls/sba/augment.hpp"
+#include "hls/sba/camera_model.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/jacobian.hpp"
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/projection_error.hpp"
 #include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/robust_loss.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -182,9 +184,11 @@ class Adjuster {
   }
 
   sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, T* cost) {
-    return sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+    const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
+    if (st != sba::SbaStatus::kOk || opt_.loss == sba::LossKind::kSquared) return st;
+    return sba::robust_cost<T, Mx::kObs>(vis_.nnz, err, opt_.loss, T(opt_.loss_scale), cost);
   }
 
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
@@ -193,6 +197,10 @@ class Adjuster {
     timed(kHJacobian, [&] {
       sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, n, vis_.cam_ptr.data(), vis_.obs_point.data(),
                                                             cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
+      // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
+      // evaluation replaces it).
+      if (opt_.loss != sba::LossKind::kSquared)
+        sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
     timed(kHNormal, [&] {
       sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, U_.data());
@@ -262,6 +270,22 @@ class Adjuster {
     }
     return dg - 0.5 * jd;
   }
+  // The objective at `p` in double: 1/2 sum rho(|eps|^2) (bal_cost for plain least squares).
+  double objective(const BalProblem& p) const {
+    if (opt_.loss == sba::LossKind::kSquared) return bal_cost(p);
+    const double a = opt_.loss_scale;
+    double sum = 0;
+    for (int o = 0; o < p.num_observations; ++o) {
+      double x[2];
+      sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
+      const double ex = p.observations[2 * o] - x[0], ey = p.observations[2 * o + 1] - x[1];
+      double rho, rho1;
+      sba::loss_value(opt_.loss, ex * ex + ey * ey, a, a * a, &rho, &rho1);
+      sum += rho;
+    }
+    return 0.5 * sum;
+  }
+
   template <int N>
   static double quadratic(const T* M, const T* x) {
     double s = 0;
@@ -332,7 +356,7 @@ class Adjuster {
     res.refined = prob_;
     for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
-    if (res.status != "non_finite") res.final_cost = bal_cost(res.refined);
+    if (res.status != "non_finite") res.final_cost = objective(res.refined);
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     res.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes

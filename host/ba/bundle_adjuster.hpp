@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hls/sba/robust_loss.hpp"
 #include "hls/sba/sba_layout.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/reduced_solver.hpp"
@@ -30,6 +31,10 @@ struct BaOptions {
   bool use_float = false;
   sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
   sba::DampingMode damping = sba::DampingMode::kDiagonal;
+  // Robust loss (hls/sba/robust_loss.hpp): the cost is 1/2 sum rho(|eps|^2) with scale loss_scale (px);
+  // kSquared is plain least squares. Costs reported (initial, final, per iteration) are the robust ones.
+  sba::LossKind loss = sba::LossKind::kSquared;
+  double loss_scale = 1.0;
   double initial_radius = 1e4;          // Ceres default initial_trust_region_radius
   double max_radius = 1e16;             // Ceres max_trust_region_radius
   double min_radius = 1e-32;            // Ceres min_trust_region_radius

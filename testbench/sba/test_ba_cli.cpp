@@ -133,6 +133,18 @@ TEST_F(BaCli, PcgSolverReportsIterationsReasonAndMemory) {
   EXPECT_NE(a.out.find("peak memory:"), std::string::npos) << a.out;
 }
 
+TEST_F(BaCli, RobustLossInJsonAndLog) {
+  const CliRun r = run_cli("ba " + problem_path + " --loss cauchy --loss-scale 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["loss"], "cauchy");
+  EXPECT_EQ(j["loss_scale_px"], 2.0);
+  EXPECT_NE(r.err.find("cauchy loss (scale 2 px)"), std::string::npos) << r.err;
+  // The robust objective is below the squared one for the same residuals (log(1 + u) < u).
+  const CliRun plain = run_cli("ba " + problem_path + " --max-iterations 0 --json --quiet");
+  EXPECT_LT(j["initial_cost"].get<double>(), nlohmann::json::parse(plain.out)["initial_cost"].get<double>());
+}
+
 TEST_F(BaCli, MissingFile) {
   const CliRun r = run_cli("ba /nonexistent/problem.bal");
   EXPECT_EQ(r.code, 3);
@@ -159,6 +171,8 @@ TEST_F(BaCli, BadOptions) {
   EXPECT_EQ(run_cli("ba " + problem_path + " --solver pcg --pcg-tolerance 0").code, 2);
   EXPECT_EQ(run_cli("ba " + problem_path + " --solver pcg --pcg-tolerance 1.5").code, 2);
   EXPECT_EQ(run_cli("ba " + problem_path + " --solver pcg --pcg-max-iterations 0").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --loss tukey").code, 2);
+  EXPECT_EQ(run_cli("ba " + problem_path + " --loss huber --loss-scale 0").code, 2);
   EXPECT_EQ(run_cli("ba").code, 2);
 }
 
