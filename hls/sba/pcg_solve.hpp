@@ -24,8 +24,10 @@
 //   from schur_diagonal_blocks: S_jj = U*_j - sum_i Y_ij W_ij^T.
 // Dot products run on L = adder-latency lanes (hls/common/accumulator.hpp inner_product).
 //
-// Working storage is passed in (`work`, 4 vectors r, z, p, q of 9m words; `point_work` 3n words for the
-// matrix-free form), so nothing is allocated; hardware keeps these vectors on chip (pcg_cycle_model.hpp).
+// Working storage is passed in (`work`: r, p and q of 9m words each; z = M^-1 r shares q's storage, since
+// q is dead once r is updated and z is dead once p is; `point_work` 3n words for the matrix-free form), so
+// nothing is allocated; hardware keeps these three vectors on chip when they fit (pcg_cycle_model.hpp) and
+// streams delta_a.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
@@ -152,35 +154,41 @@ SchurDiagCameras:
   return SbaStatus::kOk;
 }
 
-// z_j = Minv_j r_j for every camera (one 9x9 block-vector product per camera).
+// z_j = Minv_j r_j for every camera, one row of a block per clock (9 multipliers and an adder tree: the
+// row unit of pcg_cycle_model.hpp; the 81 words of a block arrive at most 8 per clock anyway).
 template <class T, int MaxCameras>
 inline void block_precondition(int m, const T Minv[MaxCameras * kUBlock], const T r[MaxCameras * kCnp],
                                T z[MaxCameras * kCnp]) {
 PrecondCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-#pragma HLS PIPELINE II=1
     const T* b = Minv + kUBlock * j;
     const T* x = r + kCnp * j;
   PrecondRows:
     for (int i = 0; i < kCnp; ++i) {
-#pragma HLS UNROLL
-      T s = T(0);
+#pragma HLS PIPELINE II=1
+      T prod[kCnp];
     PrecondCols:
       for (int c = 0; c < kCnp; ++c) {
 #pragma HLS UNROLL
-        s += b[kCnp * i + c] * x[c];
+        prod[c] = b[kCnp * i + c] * x[c];
       }
-      z[kCnp * j + i] = s;
+      z[kCnp * j + i] = tree_reduce<T, kCnp>(prod);
     }
   }
 }
 
 // q = S p from the upper-triangle tiles (pair order of the S-tile engine). Tile (j, k) adds S_jk p_k to q_j
-// and, off the diagonal, S_jk^T p_j to q_k: two 9x9 matrix-vector products of the same 81 words.
-template <class T, int MaxCameras, int MaxPairs>
+// and, off the diagonal, S_jk^T p_j to q_k: two 9x9 matrix-vector products of the same 81 words, read once.
+// Schedule (the row unit of pcg_cycle_model.hpp): one tile row per clock. Row r gives q_j[r] its 9-term
+// sum S[r,:] . p_k (9 multipliers, adder tree) and adds S[r,c] p_j[r] to column sum c (9 multipliers). The
+// column sums are loop-carried from row to row, so they are kept in L = adder-latency interleaved lanes
+// (row r into lane r mod L) and folded into q_k when the tile ends. q_j[r] is revisited only by the next
+// tile of row j, 9 clocks later (>= the adder latency).
+template <class T, int MaxCameras, int MaxPairs, class Fpu = Kintex7Fpu200<T>>
 inline void tile_product(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const T S[MaxPairs * kUBlock],
                          const T p[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
 TileProductClear:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
@@ -197,28 +205,38 @@ TileProductPairs:
     const T* s = S + kUBlock * t;
     const T* pk = p + kCnp * k;
     const T* pj = p + kCnp * j;
+    T col[L][kCnp];
+#pragma HLS ARRAY_PARTITION variable=col complete dim=0
+  TileProductClearLanes:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    TileProductClearCols:
+      for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+        col[l][c] = T(0);
+      }
+    }
   TileProductRows:
     for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-      T row = T(0);
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=col inter distance=L true
+      T prod[kCnp];
     TileProductRowTerms:
       for (int c = 0; c < kCnp; ++c) {
 #pragma HLS UNROLL
-        row += s[kCnp * r + c] * pk[c];
+        prod[c] = s[kCnp * r + c] * pk[c];
+        col[r % L][c] += s[kCnp * r + c] * pj[r];
       }
-      q[kCnp * j + r] += row;
+      q[kCnp * j + r] += tree_reduce<T, kCnp>(prod);
     }
     if (j != k) {
-    TileProductCols:
+    TileProductFold:
       for (int c = 0; c < kCnp; ++c) {
-#pragma HLS UNROLL
-        T col = T(0);
-      TileProductColTerms:
-        for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-          col += s[kCnp * r + c] * pj[r];
-        }
-        q[kCnp * k + c] += col;
+#pragma HLS PIPELINE II=1
+        T v[L];
+      TileProductFoldLanes:
+        for (int l = 0; l < L; ++l) v[l] = col[l][c];
+        q[kCnp * k + c] += tree_reduce<T, L>(v);
       }
     }
   }
@@ -308,12 +326,14 @@ MatFreeCameras:
 }
 
 // The product of the tile form, as a callable the CG loop takes (a template argument, no virtual call).
-template <class T, int MaxCameras, int MaxPairs>
+template <class T, int MaxCameras, int MaxPairs, class Fpu = Kintex7Fpu200<T>>
 struct TileOperator {
   int m, num_pairs;
   const int* pair_cam;
   const T* S;
-  void operator()(const T* p, T* q) const { tile_product<T, MaxCameras, MaxPairs>(m, num_pairs, pair_cam, S, p, q); }
+  void operator()(const T* p, T* q) const {
+    tile_product<T, MaxCameras, MaxPairs, Fpu>(m, num_pairs, pair_cam, S, p, q);
+  }
 };
 
 template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
@@ -334,21 +354,21 @@ struct MatrixFreeOperator {
 // @param Minv            Schur-Jacobi blocks (9x9 per camera), from schur_jacobi_from_tiles or the
 //                        inverse of schur_diagonal_blocks
 // @param tolerance       forcing tolerance: stop once |r| <= tolerance |e|
-// @param work            4 * dim words: r, z, p, q
+// @param work            3 * dim words: r, p, q (z shares q)
 // Returns kTooLarge (nothing written) for dim or max_iterations above the maxima, kSingular when a search
 // direction has non-positive curvature, kNonFinite for a non-finite step; kOk otherwise, converged or not
 // (an inexact Newton step after max_iterations is still a descent step for the LM loop).
 template <class T, int MaxDim, int MaxIterations, class Op, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * kCnp], const T e[MaxDim], T tolerance,
-                      int max_iterations, T delta_a[MaxDim], T work[4 * MaxDim], PcgReport<T>* report) {
+                      int max_iterations, T delta_a[MaxDim], T work[3 * MaxDim], PcgReport<T>* report) {
   if (dim < 0 || dim > MaxDim || dim % kCnp != 0 || max_iterations < 0 || max_iterations > MaxIterations)
     return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
   const int m = dim / kCnp;
   T* r = work;
-  T* z = work + dim;
-  T* p = work + 2 * dim;
-  T* q = work + 3 * dim;
+  T* p = work + dim;
+  T* q = work + 2 * dim;
+  T* z = q;  // z = M^-1 r is formed after q's last use (r -= alpha q) and read before the next q = S p
 PcgInit:
   for (int i = 0; i < dim; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
@@ -412,13 +432,13 @@ PcgIterations:
 template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int diag_pair[MaxCameras],
                     const T S[MaxPairs * kUBlock], const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
-                    T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[4 * kCnp * MaxCameras],
+                    T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[3 * kCnp * MaxCameras],
                     PcgReport<T>* report) {
   if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs) return SbaStatus::kTooLarge;
   const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs>(m, diag_pair, S, Minv);
   if (pre != SbaStatus::kOk) return pre;
-  const TileOperator<T, MaxCameras, MaxPairs> op = {m, num_pairs, pair_cam, S};
-  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, TileOperator<T, MaxCameras, MaxPairs>, Fpu>(
+  const TileOperator<T, MaxCameras, MaxPairs, Fpu> op = {m, num_pairs, pair_cam, S};
+  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Fpu>, Fpu>(
       kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report);
 }
 
@@ -431,7 +451,7 @@ SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1],
                                 const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
                                 const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
                                 int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
-                                T work[4 * kCnp * MaxCameras], T point_work[MaxPoints * kPnp],
+                                T work[3 * kCnp * MaxCameras], T point_work[MaxPoints * kPnp],
                                 PcgReport<T>* report) {
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
     return SbaStatus::kTooLarge;

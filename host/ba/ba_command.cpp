@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hls/sba/sba_cycle_model.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/cli/commands.hpp"
@@ -29,6 +30,39 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+nlohmann::json roofline_json(const StepRoofline& r) {
+  return {{"cycles", r.cycles()},
+          {"compute_cycles", r.compute_cycles},
+          {"port_cycles", r.port_cycles},
+          {"dram_cycles", r.dram_cycles},
+          {"bandwidth_bound", r.bandwidth_bound()}};
+}
+
+nlohmann::json s_solve_json(const ba::BaResult& r) {
+  const sba::PcgCycleReport& p = r.pcg_model;
+  nlohmann::json pcg = {{"per_cg_iteration",
+                         {{"cycles", p.iteration_cycles},
+                          {"ms", p.iteration_cycles / (r.clock_mhz * 1e3)},
+                          {"product", roofline_json(p.product)},
+                          {"precondition", roofline_json(p.precondition)},
+                          {"vectors", roofline_json(p.vectors)}}},
+                        {"setup_per_solve", roofline_json(p.setup)},
+                        {"s_on_chip", p.s_on_chip},
+                        {"blocks_on_chip", p.blocks_on_chip},
+                        {"vectors_on_chip", p.vectors_on_chip},
+                        {"bram18k", p.bram18k},
+                        {"dsp_dedicated", p.dsp_dedicated},
+                        {"dsp_shared_with_engine", p.dsp_shared_extra},
+                        {"kc705_fit_dedicated", r.kc705_dsp + p.dsp_dedicated <= sba::kKc705Dsp},
+                        {"kc705_fit_shared", r.kc705_dsp + p.dsp_shared_extra <= sba::kKc705Dsp}};
+  nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}};
+  if (r.s_solve_model == "pcg") {
+    j["cg_iterations_per_step"] = r.cg_iterations_per_step;
+    j["pcg"]["solve_cycles"] = p.solve_cycles(r.cg_iterations_per_step);
+  }
+  return j;
 }
 
 nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const BaArgs& a,
@@ -71,7 +105,11 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
                        {"cycles", r.kc705_engine_cycles},
                        {"mac_utilisation", r.kc705_mac_utilisation},
                        {"iteration_cycles", r.kc705_total_cycles}}}}},
-                   {"note", "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp, whichever solver ran"}};
+                   {"s_solve_model", s_solve_json(r)},
+                   {"note", r.s_solve_model == "pcg"
+                                ? "s_solve models the PCG datapath (pcg_cycle_model.hpp) at this run's CG iterations"
+                                : "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp (the solver that ran, "
+                                  "if not pcg, has no hardware model); s_solve_model.pcg gives one CG iteration"}};
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
   j["host_step_time_s"] = host;

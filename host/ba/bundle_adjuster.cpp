@@ -322,6 +322,8 @@ class Adjuster {
 
   void fill_model(BaResult& res) {
     using Fpu = Kintex7Fpu200<T>;
+    res.pcg_model = sba::pcg_cycles<T, Fpu>(vis_.m, vis_.num_pairs());
+    res.s_solve_model = "dense_cholesky";
     const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.point_ptr.data(), vis_.num_pairs(), vis_.pair_ptr.data());
     res.clock_mhz = Fpu::kClockMHz;
@@ -346,8 +348,27 @@ class Adjuster {
     }
   }
 
+  // The run used PCG: the modeled s_solve becomes the PCG datapath at this run's CG iterations per step.
+  void model_pcg_solve(BaResult& res) {
+    if (res.solver != "pcg" || res.iterations == 0) return;
+    res.s_solve_model = "pcg";
+    res.cg_iterations_per_step = static_cast<double>(res.linear_iterations) / res.iterations;
+    const long cycles = res.pcg_model.solve_cycles(res.cg_iterations_per_step);
+    const double mhz = res.clock_mhz;
+    for (StepModel& s : res.hw_model) {
+      if (s.step != sba::sba_step_name(sba::kStepSSolve)) continue;
+      const long change = cycles - s.cycles;
+      s.cycles = cycles;
+      s.ms = cycles / (mhz * 1e3);
+      for (StepModel& t : res.hw_model)
+        if (t.step == "total") t.cycles += change, t.ms = t.cycles / (mhz * 1e3);
+      res.kc705_total_cycles += change;
+    }
+  }
+
   BaResult& finish(BaResult& res, Clock::time_point t0) {
     res.time_s = seconds_since(t0);
+    model_pcg_solve(res);
     for (int s = 0; s < kHSteps; ++s) res.host_step_time_s.emplace_back(host_step_name(s), host_time_[s]);
     // The per-observation buffers are released before the refined copy of the problem is made, so the
     // copy does not add to the peak.

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/robust_loss.hpp"
 #include "hls/sba/sba_layout.hpp"
 #include "host/ba/bal_problem.hpp"
@@ -79,6 +80,12 @@ struct BaResult {
   long kc705_engine_cycles = 0, kc705_total_cycles = 0;
   double kc705_mac_utilisation = 0;
   int pairs = 0, terms = 0;
+  // The modeled reduced solve (hw_model's s_solve): "pcg" when the run used pcg (PCG datapath of
+  // pcg_cycle_model.hpp at the run's mean CG iterations per step), else "dense_cholesky" (s_solve.hpp; the
+  // host's CHOLMOD / Eigen factorisations have no hardware model). pcg_model is filled either way.
+  std::string s_solve_model;
+  double cg_iterations_per_step = 0;
+  sba::PcgCycleReport pcg_model{};
   std::string solver;  // the solver used (kAuto resolved)
   std::string solver_reason;  // why (for kAuto), else "requested"
   long linear_iterations = 0;  // CG iterations summed over the run (pcg)

@@ -105,7 +105,7 @@ struct ReducedSolver<T>::Impl {
       if (!(ps.tolerance > 0 && ps.tolerance < 1))
         fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + std::to_string(ps.tolerance));
       minv.resize(static_cast<std::size_t>(81) * v.m);
-      work.resize(static_cast<std::size_t>(4) * dim);
+      work.resize(static_cast<std::size_t>(3) * dim);
       return;
     }
     if (kind == SolverKind::kKernel) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
@@ -93,6 +94,29 @@ TEST(BundleAdjuster, PcgAndCholmodReachTheDenseNoiseFloor) {
     EXPECT_EQ(a.linear_iterations, 0);
     EXPECT_GT(c.peak_rss_mb, 1.0);
   }
+}
+
+// The modeled s_solve is the solve the run used: PCG at the run's CG iterations per step, else the dense
+// Cholesky kernel; the total follows.
+TEST(BundleAdjuster, ModeledSolveIsTheSolveTheRunUsed) {
+  const auto s = problem(12, 400, 4);
+  BaOptions dense, pcg;
+  dense.solver = SolverKind::kDense;
+  pcg.solver = SolverKind::kPcg;
+  const BaResult a = bundle_adjust(s.initial, dense), c = bundle_adjust(s.initial, pcg);
+  auto step = [](const BaResult& r, const std::string& name) {
+    for (const StepModel& m : r.hw_model)
+      if (m.step == name) return m.cycles;
+    return -1L;
+  };
+  EXPECT_EQ(a.s_solve_model, "dense_cholesky");
+  EXPECT_EQ(c.s_solve_model, "pcg");
+  EXPECT_DOUBLE_EQ(c.cg_iterations_per_step, double(c.linear_iterations) / c.iterations);
+  EXPECT_EQ(step(c, "s_solve"), c.pcg_model.solve_cycles(c.cg_iterations_per_step));
+  EXPECT_NE(step(a, "s_solve"), step(c, "s_solve"));
+  // Everything but the solve is the same model.
+  EXPECT_EQ(step(c, "total") - step(c, "s_solve"), step(a, "total") - step(a, "s_solve"));
+  EXPECT_EQ(c.kc705_total_cycles - step(c, "s_solve"), a.kc705_total_cycles - step(a, "s_solve"));
 }
 
 TEST(BundleAdjuster, PcgInFloatReachesTheFloorWithinFloatResolution) {

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/pcg_solve.hpp"
 #include "sba_test_pass.hpp"
 #include "sba_test_problem.hpp"
@@ -125,7 +126,7 @@ TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
   // Forcing tolerance a few hundred eps above T's resolution so the recurrence can reach it.
   const T tolerance = T(sizeof(T) == sizeof(float) ? 1e-4 : 1e-11);
   for (int form = 0; form < 2; ++form) {
-    std::vector<T> x(nc), Minv(81 * v.m), work(4 * nc), t(3 * v.n);
+    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), t(3 * v.n);
     PcgReport<T> rep{};
     const SbaStatus st =
         form == 0 ? pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
@@ -156,7 +157,7 @@ TYPED_TEST(PcgSolve, IterationLimitZeroRightHandSideAndSizes) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> x(nc, T(7)), Minv(81 * v.m), work(4 * nc);
+  std::vector<T> x(nc, T(7)), Minv(81 * v.m), work(3 * nc);
   PcgReport<T> rep{};
   ASSERT_EQ((pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(), v.diag_pair.data(),
                                                        r.S.data(), r.e.data(), T(1e-12), 2, x.data(), Minv.data(),
@@ -213,7 +214,7 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> x(nc), Minv(81 * v.m), work(4 * nc), t(3 * v.n);
+  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), t(3 * v.n);
   PcgReport<T> rep{};
   const std::size_t before = lmhls::test::allocation_count();
   const SbaStatus a = pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
@@ -227,6 +228,42 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
   EXPECT_EQ(a, SbaStatus::kOk);
   EXPECT_EQ(b, SbaStatus::kOk);
   EXPECT_EQ(after, before);
+}
+
+}  // namespace
+}  // namespace lmhls::sba::test
+
+namespace lmhls::sba::test {
+namespace {
+
+// The PCG model: its terms follow from the datapath and the memory model's formulas.
+TEST(PcgCycleModel, OnChipTilesAreComputeBoundAndLargeProblemsStreamFromDram) {
+  using Fpu = Kintex7Fpu200<float>;
+  // 20 cameras, 60 tiles: everything on chip, the product is 9 clocks per tile plus its pipeline.
+  const PcgCycleReport small = pcg_cycles<float>(20, 60);
+  EXPECT_TRUE(small.vectors_on_chip && small.s_on_chip && small.blocks_on_chip);
+  EXPECT_FALSE(small.product.bandwidth_bound());
+  EXPECT_GE(small.product.compute_cycles, 9 * 60);
+  EXPECT_LE(small.product.compute_cycles, 9 * 60 + 20 + 100);
+  EXPECT_EQ(small.product.dram_cycles, dram_cycles<Kc705Memory>(60 * 8, Fpu::kClockMHz));  // indices only
+  // 3000 cameras, 270000 tiles (a photo collection): S cannot be on chip; the product streams
+  // 81 words + 2 indices per tile from DDR and is DRAM-bound.
+  const PcgCycleReport big = pcg_cycles<double>(3000, 270000);
+  EXPECT_TRUE(big.vectors_on_chip);
+  EXPECT_FALSE(big.s_on_chip);
+  EXPECT_TRUE(big.product.bandwidth_bound());
+  const long bytes = 270000L * (81 * 8 + 8);
+  EXPECT_EQ(big.product.dram_cycles, dram_cycles<Kc705Memory>(bytes, 200.0));
+  EXPECT_NEAR(big.product.dram_cycles, bytes * 200e6 / (0.7 * 12.8e9), 1.0);
+  // Per solve: set-up plus iterations x per-iteration.
+  EXPECT_EQ(big.solve_cycles(10.0) - big.solve_cycles(0.0), 10 * big.iteration_cycles);
+  EXPECT_EQ(big.iteration_cycles, big.product.cycles() + big.precondition.cycles() + big.vectors.cycles());
+  // DSP: 18 multipliers and 18 + L adders dedicated; none when sharing the engine's array.
+  EXPECT_EQ(big.dsp_dedicated, 18 * 11 + (18 + 5) * 3);
+  EXPECT_EQ(small.dsp_dedicated, 18 * 3 + (18 + 4) * 2);
+  EXPECT_EQ(big.dsp_shared_extra, 0);
+  // 10000 cameras: the three work vectors (270000 double words) exceed the BRAM budget and go to DDR too.
+  EXPECT_FALSE((pcg_cycles<double>(10000, 100000).vectors_on_chip));
 }
 
 }  // namespace

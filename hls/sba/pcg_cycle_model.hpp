@@ -1,0 +1,129 @@
+// Cycle, DSP and memory model of the PCG reduced solve (pcg_solve.hpp), per CG iteration and per solve.
+//
+// Datapath: one "row unit" does every multiply of the solve: 18 multipliers (two 9-wide rows) and their
+// adders. Its schedule follows the kernel's pipelined loops:
+//   tile product (TileProductRows)   one tile row per clock: 9 multipliers + a 9-input adder tree for
+//                                    S[r,:] . p_k, 9 multipliers + 9 lane accumulators for S[r,:] p_j[r];
+//                                    a tile takes 9 clocks, the fold of its column lanes (TileProductFold)
+//                                    overlaps the next tile (La - 1 extra adders);
+//   preconditioner (PrecondRows)     one row of a 9x9 Schur-Jacobi block per clock (9 multipliers, tree);
+//   vector passes                    9 words per clock (the vectors are partitioned cyclically by 9): p.q;
+//                                    x += alpha p, r -= alpha q and r.r (3 products per word: 2 clocks per
+//                                    9 words on 18 multipliers); r.z (fused with the preconditioner on the
+//                                    second row of multipliers); p = z + beta p; each dot product ends with
+//                                    an L-lane fold, alpha and beta cost a divide, |r| a square root;
+//   Schur-Jacobi set-up (per solve)  each 9x9 inverse (invert_spd9: 9^3/6 multiply-adds for the Cholesky
+//                                    factor, 9 forward and 9 backward substitutions, ~2 9^3/3) on the row
+//                                    unit's 9-wide rows: ceil(kInverseMacs / 9) clocks per camera plus 9
+//                                    square roots and divides in its critical path.
+// Memory (hls/fpu/memory_model.hpp): every phase is a StepRoofline, max(compute, busiest 512-bit bundle,
+// all bytes at the part's sustained DRAM rate). The S tiles (81 words per pair) and the Schur-Jacobi
+// blocks (81 per camera) are read once per CG iteration: from on-chip BRAM when they fit the PCG's BRAM
+// budget (then they move no external bytes), else from DDR. The three 9m-word work vectors r, p and q (z
+// shares q, as in the kernel) are on chip when they fit; otherwise every vector pass and the product's p/q
+// accesses go to DDR as well. delta_a (x) streams from and to DDR in the update pass (2 x 9m words).
+// The solve = set-up + iterations x per-iteration, with the iteration count the run measured.
+//
+// Sharing. During the solve the S-tile engine is idle; its array has 243 / TermII multipliers and as many
+// adders (>= 27 and 27 for TermII <= 9), so the row unit can be the engine's array behind 2:1 operand
+// multiplexers: 0 extra DSP48, 36 multiplexed operand pairs (LUTs, not modeled). A dedicated row unit costs
+// dsp_dedicated below. Both are reported; the modeled cycles are the same.
+#pragma once
+
+#include "hls/fpu/cycle_model.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls {
+namespace sba {
+
+constexpr int kPcgRowMultipliers = 2 * kCnp;          // 18
+constexpr int kPcgAxiBits = 512;                      // bundle width of the S and block streams
+constexpr long kPcgInverseMacs = 9 * 9 * 9 / 6 + 2 * 9 * 9 * 9 / 3;  // Cholesky + 2 x 9 substitutions
+constexpr double kPcgBramShare = 0.5;                 // share of the part's BRAM the solve may use (assumed)
+
+struct PcgCycleReport {
+  StepRoofline product;       // q = S p
+  StepRoofline precondition;  // z = M^-1 r (+ r.z)
+  StepRoofline vectors;       // p.q, x/r update + r.r, p update, divides and square root
+  StepRoofline setup;         // per solve: Schur-Jacobi inverses, r = e, z, p, delta_a out
+  long iteration_cycles;      // product + precondition + vectors
+  bool s_on_chip, blocks_on_chip, vectors_on_chip;
+  long bram18k;               // BRAM18 blocks of what is on chip
+  int dsp_dedicated;          // DSP48 of a dedicated row unit (18 multipliers, 18 + L adders)
+  int dsp_shared_extra;       // 0: the row unit is the idle S-tile engine's array
+  long solve_cycles(double iterations) const {
+    return setup.cycles() + static_cast<long>(iterations * static_cast<double>(iteration_cycles) + 0.5);
+  }
+};
+
+// @tparam T    word type (float or double): sizes the bytes and the BRAM words
+// @param m, num_pairs  cameras and S tiles
+template <class T, class Fpu = Kintex7Fpu200<T>, class Mem = Kc705Memory>
+PcgCycleReport pcg_cycles(int m, int num_pairs) {
+  constexpr long w = sizeof(T);
+  constexpr int bits = 8 * sizeof(T);
+  constexpr long La = Fpu::kAddLatency, Lm = Fpu::kMulLatency, Ld = Fpu::kDivLatency, Ls = Fpu::kSqrtLatency;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  constexpr long kTree9 = 4 * La;  // ceil(log2 9) adder levels
+  constexpr long kFold = La + FpuStructure<Fpu>::reduction_depth(L);
+  const double f = Fpu::kClockMHz;
+  const long dim = static_cast<long>(kCnp) * m;
+  const long pairs = num_pairs;
+  PcgCycleReport rep;
+
+  // What goes on chip, in order of use per clock: vectors, then S, then the blocks.
+  const long budget = static_cast<long>(kPcgBramShare * Mem::kBram18kBlocks);
+  const long vec_blocks = 3 * bram18k_blocks(dim, bits, kCnp);
+  const long s_blocks = bram18k_blocks(pairs * kUBlock, bits, kCnp);
+  const long m_blocks = bram18k_blocks(static_cast<long>(m) * kUBlock, bits, kCnp);
+  rep.vectors_on_chip = vec_blocks <= budget;
+  rep.s_on_chip = rep.vectors_on_chip && vec_blocks + s_blocks <= budget;
+  rep.blocks_on_chip = rep.vectors_on_chip && vec_blocks + (rep.s_on_chip ? s_blocks : 0) + m_blocks <= budget;
+  rep.bram18k = (rep.vectors_on_chip ? vec_blocks : 0) + (rep.s_on_chip ? s_blocks : 0) +
+                (rep.blocks_on_chip ? m_blocks : 0);
+
+  // Product: 9 clocks per tile; pair indices (2 ints) always stream; p_j, p_k read and q_j, q_k
+  // read-modified-written per tile when the vectors are off chip.
+  const long vec_off = rep.vectors_on_chip ? 0 : 1;
+  const long product_bytes = pairs * 8 + (rep.s_on_chip ? 0 : pairs * kUBlock * w) +
+                             vec_off * (pairs * 6 * kCnp * w + 2 * dim * w);
+  rep.product.compute_cycles = pipelined_loop_cycles(Lm + kTree9 + La, 1, kCnp * pairs) + kFold + m;
+  rep.product.port_cycles = port_cycles(product_bytes, kPcgAxiBits);
+  rep.product.dram_cycles = dram_cycles<Mem>(product_bytes, f);
+
+  // Preconditioner (+ r.z): one block row per clock.
+  const long pre_bytes = (rep.blocks_on_chip ? 0 : static_cast<long>(m) * kUBlock * w) + vec_off * 2 * dim * w;
+  rep.precondition.compute_cycles = pipelined_loop_cycles(Lm + kTree9, 1, dim) + Lm + La + kFold;
+  rep.precondition.port_cycles = port_cycles(pre_bytes, kPcgAxiBits);
+  rep.precondition.dram_cycles = dram_cycles<Mem>(pre_bytes, f);
+
+  // Vector passes, 9 words per clock: p.q (1 clock per 9 words), update + r.r (2), p update (1).
+  const long per9 = ceil_div(dim, kCnp);
+  // x read and written every iteration; off chip also p, q (p.q), r, q, r (update), z, p, p (p update).
+  const long vec_bytes = 2 * dim * w + vec_off * (2 * dim + 3 * dim + 3 * dim) * w;
+  rep.vectors.compute_cycles = pipelined_loop_cycles(Lm + kTree9 + La, 1, per9) + kFold + Ld  // p.q, alpha
+                               + pipelined_loop_cycles(Lm + La, 2, per9) + kFold + Ls + Ld   // update, |r|
+                               + Ld                                                          // beta
+                               + pipelined_loop_cycles(Lm + La, 1, per9);                    // p update
+  rep.vectors.port_cycles = port_cycles(vec_bytes, kPcgAxiBits);
+  rep.vectors.dram_cycles = dram_cycles<Mem>(vec_bytes, f);
+
+  rep.iteration_cycles = rep.product.cycles() + rep.precondition.cycles() + rep.vectors.cycles();
+
+  // Set-up: read the m diagonal tiles and e, write the blocks (unless on chip) and finally delta_a; the
+  // inverses run camera after camera on the row unit.
+  const long setup_bytes = static_cast<long>(m) * kUBlock * w * (rep.blocks_on_chip ? 1 : 2) + 2 * dim * w;
+  rep.setup.compute_cycles = static_cast<long>(m) * (ceil_div(kPcgInverseMacs, kCnp) + kCnp * (Ls + Ld)) +
+                             3 * pipelined_loop_cycles(Lm + La, 1, per9);
+  rep.setup.port_cycles = port_cycles(setup_bytes, kPcgAxiBits);
+  rep.setup.dram_cycles = dram_cycles<Mem>(setup_bytes, f);
+
+  rep.dsp_dedicated = kPcgRowMultipliers * Fpu::kMulDsp + (kPcgRowMultipliers + L) * Fpu::kAddDsp;
+  rep.dsp_shared_extra = 0;
+  return rep;
+}
+
+}  // namespace sba
+}  // namespace lmhls
