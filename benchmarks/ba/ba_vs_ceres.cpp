@@ -1,13 +1,18 @@
-// lmhls ba against Ceres Solver on the same BAL problems, in the same process and run.
+// One solver on one BAL problem per process, so that peak memory (getrusage ru_maxrss, the process's peak
+// resident set) is measured the same way for Ceres and for lmhls: scripts/bench_ba.sh runs each solver in
+// its own process, side by side, and prints the table.
 //
 // Ceres: the BAL reprojection residual (written here like Ceres's examples/snavely_reprojection_error.h:
 // angle-axis rotation, BAL projection and distortion, residual = predicted - observed) with automatic
-// derivatives, points eliminated first (Schur ordering), one thread, DENSE_SCHUR and SPARSE_SCHUR, the
-// default trust-region LM. lmhls: bundle_adjust() with the dense and the sparse reduced solver. Same
-// iteration limit for all. Time per iteration excludes set-up on both sides (Ceres: minimizer time /
-// steps; lmhls: run time minus layout set-up / steps). Prints one table row per problem.
+// derivatives, points eliminated first (Schur ordering), one thread, the default trust-region LM, with
+// SPARSE_SCHUR (SuiteSparse), ITERATIVE_SCHUR + SCHUR_JACOBI, or DENSE_SCHUR. lmhls: bundle_adjust() with
+// the dense, sparse (CHOLMOD), pcg or auto reduced solver. Same iteration limit for all. Time per iteration
+// excludes set-up on both sides (Ceres: minimizer time / steps; lmhls: run time minus layout set-up /
+// steps). Output: one line of key=value pairs.
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -39,12 +44,14 @@ struct BalResidual {
 };
 
 struct Row {
-  double initial = 0, final_cost = 0, per_it = 0, total = 0;
+  double initial = 0, final_cost = 0, per_it = 0, total = 0, hw_ms = -1;
   int iterations = 0;
-  std::string status;
+  long linear_iterations = 0;
+  std::string status, solver;
 };
 
 Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int max_iterations) {
+  // The problem keeps its own copies of the parameters; p is released by the caller only after the run.
   std::vector<double> cams = p.cameras, pts = p.points;
   ceres::Problem problem;
   for (int o = 0; o < p.num_observations; ++o) {
@@ -57,6 +64,8 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   for (int j = 0; j < p.num_cameras; ++j) ordering->AddElementToGroup(&cams[9 * j], 1);
   ceres::Solver::Options opt;
   opt.linear_solver_type = type;
+  if (type == ceres::ITERATIVE_SCHUR) opt.preconditioner_type = ceres::SCHUR_JACOBI;
+  opt.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   opt.linear_solver_ordering.reset(ordering);
   opt.num_threads = 1;
   opt.max_num_iterations = max_iterations;
@@ -71,6 +80,8 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   r.per_it = r.iterations > 0 ? s.minimizer_time_in_seconds / r.iterations : 0;
   r.total = s.total_time_in_seconds;
   r.status = s.termination_type == ceres::CONVERGENCE ? "converged" : ceres::TerminationTypeToString(s.termination_type);
+  r.linear_iterations = 0;
+  for (const auto& it : s.iterations) r.linear_iterations += it.linear_solver_iterations;
   return r;
 }
 
@@ -86,6 +97,9 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
   r.per_it = res.iterations > 0 ? (res.time_s - res.setup_time_s) / res.iterations : 0;
   r.total = res.time_s;
   r.status = res.status;
+  r.solver = res.solver;
+  r.linear_iterations = res.linear_iterations;
+  r.hw_ms = res.kc705_total_cycles / (res.clock_mhz * 1e3);  // KC705-fitting engine, solve the run used
   return r;
 }
 
@@ -93,67 +107,44 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
 
 int main(int argc, char** argv) {
   int max_iterations = 50;
-  bool skip_dense_above = false;
-  int dense_limit = 0;
-  std::vector<std::string> files;
+  std::string solver, file;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
-    if (s == "--max-iterations" && a + 1 < argc) {
+    if (s == "--max-iterations" && a + 1 < argc)
       max_iterations = std::atoi(argv[++a]);
-    } else if (s == "--dense-max-cameras" && a + 1 < argc) {
-      skip_dense_above = true;
-      dense_limit = std::atoi(argv[++a]);
-    } else {
-      files.push_back(s);
-    }
+    else if (s == "--solver" && a + 1 < argc)
+      solver = argv[++a];
+    else
+      file = s;
   }
-  if (files.empty()) {
-    std::fprintf(stderr, "usage: lmhls_ba_vs_ceres [--max-iterations N] [--dense-max-cameras M] PROBLEM.bal...\n");
+  const bool ceres_side = solver.rfind("ceres-", 0) == 0, lmhls_side = solver.rfind("lmhls-", 0) == 0;
+  if (file.empty() || (!ceres_side && !lmhls_side)) {
+    std::fprintf(stderr,
+                 "usage: lmhls_ba_vs_ceres --solver ceres-sparse|ceres-iterative|ceres-dense|lmhls-dense|"
+                 "lmhls-sparse|lmhls-pcg|lmhls-auto [--max-iterations N] PROBLEM.bal\n");
     return 2;
   }
-  std::printf("%-28s %5s %6s %7s | %12s %12s %12s %12s %8s | %5s %5s %5s %5s | %9s %9s %9s %9s | %6s\n", "problem",
-              "m", "n", "nnz", "initial", "ceres_dense", "ceres_sparse", "lmhls", "dcost%", "itCD", "itCS", "itLD",
-              "itLS", "s/it_CD", "s/it_CS", "s/it_LD", "s/it_LS", "ratio");
-  for (const std::string& f : files) {
-    lmhls::ba::BalProblem p;
-    try {
-      p = lmhls::ba::read_bal(f);
-    } catch (const lmhls::UserError& e) {
-      std::fprintf(stderr, "lmhls_ba_vs_ceres: %s\n", e.what());
-      return 1;
-    }
-    const bool dense = !skip_dense_above || p.num_cameras <= dense_limit;
-    Row cd, ld;
-    if (dense) {
-      cd = run_ceres(p, ceres::DENSE_SCHUR, max_iterations);
-      ld = run_lmhls(p, lmhls::ba::SolverKind::kDense, max_iterations);
-    }
-    const Row cs = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations);
-    const Row ls = run_lmhls(p, lmhls::ba::SolverKind::kSparse, max_iterations);
-    const double ceres_best = dense ? std::min(cd.per_it, cs.per_it) : cs.per_it;
-    const double lmhls_best = dense ? std::min(ld.per_it, ls.per_it) : ls.per_it;
-    const double ceres_cost = dense ? std::min(cd.final_cost, cs.final_cost) : cs.final_cost;
-    const double lmhls_cost = dense ? std::min(ld.final_cost, ls.final_cost) : ls.final_cost;
-    std::string name = f.substr(f.find_last_of('/') + 1);
-    if (name.size() > 28) name = name.substr(name.size() - 28);
-    auto num = [&](double v, bool have) {
-      static char buf[8][32];
-      static int k = 0;
-      k = (k + 1) % 8;
-      if (have)
-        std::snprintf(buf[k], sizeof buf[k], "%.6e", v);
-      else
-        std::snprintf(buf[k], sizeof buf[k], "-");
-      return buf[k];
-    };
-    std::printf("%-28s %5d %6d %7d | %12.6e %12s %12.6e %12.6e %+8.4f | %5s %5d %5s %5d | %9s %9.4f %9s %9.4f | %6.3f\n",
-                name.c_str(), p.num_cameras, p.num_points, p.num_observations, cs.initial, num(cd.final_cost, dense),
-                cs.final_cost, lmhls_cost, 100.0 * (lmhls_cost - ceres_cost) / ceres_cost,
-                dense ? std::to_string(cd.iterations).c_str() : "-", cs.iterations,
-                dense ? std::to_string(ld.iterations).c_str() : "-", ls.iterations,
-                dense ? std::to_string(cd.per_it).substr(0, 9).c_str() : "-", cs.per_it,
-                dense ? std::to_string(ld.per_it).substr(0, 9).c_str() : "-", ls.per_it, lmhls_best / ceres_best);
-    std::fflush(stdout);
+  try {
+    const lmhls::ba::BalProblem p = lmhls::ba::read_bal(file);
+    Row r;
+    if (solver == "ceres-sparse")
+      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations);
+    else if (solver == "ceres-iterative")
+      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations);
+    else if (solver == "ceres-dense")
+      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations);
+    else
+      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations);
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    std::printf("solver=%s used=%s m=%d n=%d nnz=%d initial=%.9e final=%.9e iterations=%d linear=%ld "
+                "s_per_it=%.6f peak_rss_mb=%.1f hw_ms=%.3f status=%s\n",
+                solver.c_str(), r.solver.empty() ? solver.c_str() : r.solver.c_str(), p.num_cameras, p.num_points,
+                p.num_observations, r.initial, r.final_cost, r.iterations, r.linear_iterations, r.per_it,
+                ru.ru_maxrss / 1024.0, r.hw_ms, r.status.c_str());
+  } catch (const lmhls::UserError& e) {
+    std::fprintf(stderr, "lmhls_ba_vs_ceres: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

@@ -21,7 +21,7 @@ struct BaArgs {
   std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic", loss = "none";
   double loss_scale = 1.0;
   int max_iterations = 50;
-  double pcg_tolerance = 1e-2;
+  double pcg_tolerance = 1e-1;
   int pcg_max_iterations = 500;
   bool json = false, quiet = false;
 };
@@ -211,7 +211,7 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--solver", args->solver,
                   "reduced camera system: dense | sparse (CHOLMOD) | pcg | auto (default) | kernel (the HLS Cholesky)");
   sub->add_option("--pcg-tolerance", args->pcg_tolerance,
-                  "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 1e-2)");
+                  "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 0.1)");
   sub->add_option("--pcg-max-iterations", args->pcg_max_iterations, "pcg: CG iterations per step (default 500)");
   sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");

@@ -35,7 +35,10 @@ const char* solver_name(SolverKind kind);
 
 // PCG settings (kPcg only).
 struct PcgSettings {
-  double tolerance = 1e-2;  // forcing tolerance: |e - S delta_a| <= tolerance |e|
+  // Forcing tolerance: |e - S delta_a| <= tolerance |e|. 0.1 is Ceres's default eta, which Ceres applies to
+  // the relative decrease of the quadratic model instead; on the banded 500-camera problem 0.1 ends within
+  // 2e-5 of the optimum's cost after 20 steps with half the CG iterations of 0.01.
+  double tolerance = 1e-1;
   int max_iterations = 500;  // Ceres's default max_linear_solver_iterations
 };
 constexpr int kPcgMaxIterations = 10000;  // the kernel instantiation's MaxIterations

@@ -65,7 +65,7 @@ TEST(BundleAdjuster, SparseSolverGivesTheSameResult) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-// PCG (inexact steps, forcing tolerance 1e-2 by default) and CHOLMOD reach the noise floor dense reaches, on
+// PCG (inexact steps, forcing tolerance 0.1 by default) and CHOLMOD reach the noise floor dense reaches, on
 // a banded and on a photo-collection problem. The PCG run may stop on the function tolerance (1e-6 relative
 // change) slightly above the optimum: an inexact Newton step with relative residual eta reduces the
 // distance to the optimum by a factor ~eta per step, so when the change falls below 1e-6 the remaining gap
