@@ -76,7 +76,9 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   Row r;
   r.initial = s.initial_cost;
   r.final_cost = s.final_cost;
-  r.iterations = s.num_successful_steps + s.num_unsuccessful_steps;
+  // Ceres's summary.iterations starts with iteration 0 (the initial evaluation, counted as a successful
+  // step); the LM steps are the rest, as lmhls counts them.
+  r.iterations = static_cast<int>(s.iterations.size()) - 1;
   r.per_it = r.iterations > 0 ? s.minimizer_time_in_seconds / r.iterations : 0;
   r.total = s.total_time_in_seconds;
   r.status = s.termination_type == ceres::CONVERGENCE ? "converged" : ceres::TerminationTypeToString(s.termination_type);
@@ -99,7 +101,9 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
   r.status = res.status;
   r.solver = res.solver;
   r.linear_iterations = res.linear_iterations;
-  r.hw_ms = res.kc705_total_cycles / (res.clock_mhz * 1e3);  // KC705-fitting engine, solve the run used
+  // Modeled hardware ms per iteration (KC705-fitting engine) when the solve the run used has a hardware
+  // model (pcg); the host's factorisations have none.
+  if (res.s_solve_model == "pcg") r.hw_ms = res.kc705_total_cycles / (res.clock_mhz * 1e3);
   return r;
 }
 

@@ -1,14 +1,38 @@
 // Algorithm 1, line 13: the point steps once the camera steps are known,
 //   delta_b_i = V*_i^-1 (eps_b_i - sum_j W_ij^T delta_a_j),
 // summed over point i's observation list (the transpose of the CCS) with the point-group schedule of
-// compute_v (normal_blocks.hpp): lane l of a group accumulates point g + l, a term every L clocks.
+// lane_schedules.hpp: lane l of a group accumulates point g + l, a term every L clocks.
 #pragma once
 
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
 namespace sba {
+
+// W_ij^T delta_a_j (3 values) of observation o = (i, j): the term of the point sum.
+template <class T>
+struct WtDeltaTerm {
+  const T* W;
+  const int* obs_camera;
+  const T* delta_a;
+  void operator()(int o, T v[kPnp]) const {
+    const T* w = W + kWBlock * o;
+    const T* da = delta_a + kCnp * obs_camera[o];
+  BackSubCols:
+    for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+      T s = T(0);
+    BackSubRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        s += w[kPnp * r + c] * da[r];
+      }
+      v[c] = s;
+    }
+  }
+};
 
 template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
 SbaStatus back_substitution(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
@@ -17,46 +41,13 @@ SbaStatus back_substitution(int n, const int point_ptr[MaxPoints + 1], const int
                             const T delta_a[MaxCameras * kCnp], T delta_b[MaxPoints * kPnp]) {
   if (n < 0 || n > MaxPoints || point_ptr[n] > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const WtDeltaTerm<T> term = {W, obs_camera, delta_a};
 BackSubPointGroups:
   for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
     T acc[L][kPnp];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-    int len[L];
-    int kmax = 0;
-  BackSubGroupSetup:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-      len[l] = (g + l < n) ? point_ptr[g + l + 1] - point_ptr[g + l] : 0;
-      kmax = len[l] > kmax ? len[l] : kmax;
-    BackSubGroupClear:
-      for (int c = 0; c < kPnp; ++c) acc[l][c] = T(0);
-    }
-  BackSubGroupTerms:
-    for (int k = 0; k < kmax; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-    BackSubGroupLanes:
-      for (int l = 0; l < L; ++l) {
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
-        if (k < len[l]) {
-          const int o = point_obs[point_ptr[g + l] + k];
-          const T* w = W + kWBlock * o;
-          const T* da = delta_a + kCnp * obs_camera[o];
-        BackSubCols:
-          for (int c = 0; c < kPnp; ++c) {
-#pragma HLS UNROLL
-            T s = T(0);
-          BackSubRows:
-            for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-              s += w[kPnp * r + c] * da[r];
-            }
-            acc[l][c] += s;
-          }
-        }
-      }
-    }
+    accumulate_point_group<T, kPnp, L>(g, n, point_ptr, point_obs, term, acc);
   BackSubGroupSolve:
     for (int l = 0; l < L; ++l) {
 #pragma HLS PIPELINE II=1

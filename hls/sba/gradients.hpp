@@ -2,51 +2,39 @@
 //   eps_a_j = sum_i A_ij^T eps_ij (9 per camera)   and   eps_b_i = sum_j B_ij^T eps_ij (3 per point).
 // With eps = x - x^ and J = dx^/dP this is minus the gradient of the cost 1/2 |eps|^2, so the LM step
 // delta solves (J^T J + damping) delta = J^T eps and the parameters move to P + delta.
-// Sums are scheduled as in normal_blocks.hpp: L partial sums per camera, L points per group for eps_b.
+// Sums use the schedules of lane_schedules.hpp: L partial sums per camera, L points per group for eps_b.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
 namespace sba {
 
-// sum over a list of observations of M^T e for M = blocks[o] (2 x N) and e = error[o] (2).
-template <class T, int N, int Lanes>
-inline void accumulate_gradient(const T* blocks, const T* error, const int* obs_list, int first, int count,
-                                T out[N]) {
-  T acc[Lanes][N];
-#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-GradientClear:
-  for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-  GradientClearEntries:
-    for (int r = 0; r < N; ++r) acc[l][r] = T(0);
-  }
-  int lane = 0;
-GradientTerms:
-  for (int t = 0; t < count; ++t) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
-    const int o = obs_list ? obs_list[first + t] : first + t;
+// M^T e for M = blocks[o] (2 x N) and e = error[o] (2): the term of a gradient sum.
+template <class T, int N>
+struct GradientTerm {
+  const T* blocks;
+  const T* error;
+  void operator()(int o, T v[N]) const {
     const T* M = blocks + 2 * N * o;
     const T e0 = error[2 * o], e1 = error[2 * o + 1];
   GradientRows:
     for (int r = 0; r < N; ++r) {
 #pragma HLS UNROLL
-      acc[lane][r] += M[r] * e0 + M[N + r] * e1;
+      v[r] = M[r] * e0 + M[N + r] * e1;
     }
-    lane = (lane == Lanes - 1) ? 0 : lane + 1;
   }
-GradientFold:
-  for (int r = 0; r < N; ++r) {
-    T v[Lanes];
-  GradientFoldLanes:
-    for (int l = 0; l < Lanes; ++l) v[l] = acc[l][r];
-    out[r] = tree_reduce<T, Lanes>(v);
-  }
+};
+
+// sum over a list of observations of M^T e (camera-lane schedule, lane_schedules.hpp).
+template <class T, int N, int Lanes>
+inline void accumulate_gradient(const T* blocks, const T* error, const int* obs_list, int first, int count,
+                                T out[N]) {
+  const GradientTerm<T, N> term = {blocks, error};
+  accumulate_lanes<T, N, Lanes>(obs_list, first, count, term, out);
 }
 
 template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
@@ -62,46 +50,19 @@ EpsACameras:
   return SbaStatus::kOk;
 }
 
-// eps_b with the point-group schedule of compute_v (normal_blocks.hpp): lane l holds point g + l.
+// eps_b with the point-group schedule (lane_schedules.hpp): lane l holds point g + l.
 template <class T, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
 SbaStatus compute_eps_b(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
                         const T B[MaxObs * kBBlock], const T error[MaxObs * kMnp], T eps_b[MaxPoints * kPnp]) {
   if (n < 0 || n > MaxPoints || point_ptr[n] > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const GradientTerm<T, kPnp> term = {B, error};
 EpsBPointGroups:
   for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
     T acc[L][kPnp];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-    int len[L];
-    int kmax = 0;
-  EpsBGroupSetup:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-      len[l] = (g + l < n) ? point_ptr[g + l + 1] - point_ptr[g + l] : 0;
-      kmax = len[l] > kmax ? len[l] : kmax;
-    EpsBGroupClear:
-      for (int r = 0; r < kPnp; ++r) acc[l][r] = T(0);
-    }
-  EpsBGroupTerms:
-    for (int k = 0; k < kmax; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-    EpsBGroupLanes:
-      for (int l = 0; l < L; ++l) {
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
-        if (k < len[l]) {
-          const int o = point_obs[point_ptr[g + l] + k];
-          const T* M = B + kBBlock * o;
-          const T e0 = error[2 * o], e1 = error[2 * o + 1];
-        EpsBRows:
-          for (int r = 0; r < kPnp; ++r) {
-#pragma HLS UNROLL
-            acc[l][r] += M[r] * e0 + M[kPnp + r] * e1;
-          }
-        }
-      }
-    }
+    accumulate_point_group<T, kPnp, L>(g, n, point_ptr, point_obs, term, acc);
   EpsBGroupWrite:
     for (int l = 0; l < L; ++l) {
 #pragma HLS PIPELINE II=1

@@ -4,37 +4,24 @@
 // scatters writes. A camera has hundreds of observations: its sum is kept in
 // FpuStructure<Fpu>::kAccumulatorLanes interleaved partial sums (observation t feeds lane t mod L), which
 // lets one observation enter per clock despite the adder latency, and the lanes are folded by an adder
-// tree when the camera ends. Points have few observations: see compute_v for the point-group schedule.
+// tree when the camera ends. Points have few observations: they use the point-group schedule. Both
+// schedules are in lane_schedules.hpp.
 // U_j and V_i are symmetric: only the upper triangle is accumulated and mirrored.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
 namespace sba {
 
-// Sum over a list of observations of M^T M for M = blocks[o] (2 x N, row-major): out is N x N.
-// obs_list == nullptr means the contiguous range first .. first+count-1.
-template <class T, int N, int Lanes>
-inline void accumulate_gram(const T* blocks, const int* obs_list, int first, int count, T out[N * N]) {
-  constexpr int kUpper = N * (N + 1) / 2;
-  T acc[Lanes][kUpper];
-#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-GramClear:
-  for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-  GramClearEntries:
-    for (int e = 0; e < kUpper; ++e) acc[l][e] = T(0);
-  }
-  int lane = 0;
-GramTerms:
-  for (int t = 0; t < count; ++t) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
-    const int o = obs_list ? obs_list[first + t] : first + t;
+// Upper triangle of M^T M for M = blocks[o] (2 x N, row-major): the term of a Gram sum.
+template <class T, int N>
+struct GramUpperTerm {
+  const T* blocks;
+  void operator()(int o, T v[N * (N + 1) / 2]) const {
     const T* M = blocks + 2 * N * o;
     int e = 0;
   GramRows:
@@ -43,26 +30,37 @@ GramTerms:
     GramCols:
       for (int c = r; c < N; ++c) {
 #pragma HLS UNROLL
-        acc[lane][e] += M[r] * M[c] + M[N + r] * M[N + c];
+        v[e] = M[r] * M[c] + M[N + r] * M[N + c];
         ++e;
       }
     }
-    lane = (lane == Lanes - 1) ? 0 : lane + 1;
   }
+};
+
+// Mirrors a packed upper triangle into the full N x N matrix.
+template <class T, int N>
+inline void unpack_upper(const T upper[N * (N + 1) / 2], T out[N * N]) {
   int e = 0;
-GramFoldRows:
+UnpackRows:
   for (int r = 0; r < N; ++r) {
-  GramFoldCols:
+  UnpackCols:
     for (int c = r; c < N; ++c) {
-      T v[Lanes];
-    GramFoldLanes:
-      for (int l = 0; l < Lanes; ++l) v[l] = acc[l][e];
-      const T s = tree_reduce<T, Lanes>(v);
-      out[N * r + c] = s;
-      out[N * c + r] = s;
+      out[N * r + c] = upper[e];
+      out[N * c + r] = upper[e];
       ++e;
     }
   }
+}
+
+// Sum over a list of observations of M^T M for M = blocks[o] (2 x N, row-major): out is N x N, on the
+// camera-lane schedule (lane_schedules.hpp). obs_list == nullptr means the contiguous range first ..
+// first+count-1.
+template <class T, int N, int Lanes>
+inline void accumulate_gram(const T* blocks, const int* obs_list, int first, int count, T out[N * N]) {
+  T upper[N * (N + 1) / 2];
+  const GramUpperTerm<T, N> term = {blocks};
+  accumulate_lanes<T, N * (N + 1) / 2, Lanes>(obs_list, first, count, term, upper);
+  unpack_upper<T, N>(upper, out);
 }
 
 // U_j for every camera.
@@ -79,71 +77,25 @@ UCameras:
   return SbaStatus::kOk;
 }
 
-// V_i for every point. A point has few observations (2..~40, often 3-5), too few to amortise a lane fold
-// per point, so the L lanes hold L different points instead: a group of L consecutive points is processed
-// round-robin, term k of point g + l entering lane l at clock k * L + l. Each lane then sees a new term
-// every L clocks (= the adder latency, no stall) and ends holding its point's complete sum: no fold. A
-// group takes L * (its longest list) clocks; shorter lists leave their lane idle (counted by the model).
+// V_i for every point, on the point-group schedule (lane_schedules.hpp): lane l of a group holds point
+// g + l, so the L lanes need no fold.
 template <class T, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
 SbaStatus compute_v(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
                     const T B[MaxObs * kBBlock], T V[MaxPoints * kVBlock]) {
   if (n < 0 || n > MaxPoints || point_ptr[n] > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
   constexpr int kUpper = kPnp * (kPnp + 1) / 2;
+  const GramUpperTerm<T, kPnp> term = {B};
 VPointGroups:
   for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
     T acc[L][kUpper];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-    int len[L];
-    int kmax = 0;
-  VGroupSetup:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-      len[l] = (g + l < n) ? point_ptr[g + l + 1] - point_ptr[g + l] : 0;
-      kmax = len[l] > kmax ? len[l] : kmax;
-    VGroupClear:
-      for (int e = 0; e < kUpper; ++e) acc[l][e] = T(0);
-    }
-  VGroupTerms:
-    for (int k = 0; k < kmax; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-    VGroupLanes:
-      for (int l = 0; l < L; ++l) {
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
-        if (k < len[l]) {
-          const T* M = B + kBBlock * point_obs[point_ptr[g + l] + k];
-          int e = 0;
-        VGramRows:
-          for (int r = 0; r < kPnp; ++r) {
-#pragma HLS UNROLL
-          VGramCols:
-            for (int c = r; c < kPnp; ++c) {
-#pragma HLS UNROLL
-              acc[l][e] += M[r] * M[c] + M[kPnp + r] * M[kPnp + c];
-              ++e;
-            }
-          }
-        }
-      }
-    }
+    accumulate_point_group<T, kUpper, L>(g, n, point_ptr, point_obs, term, acc);
   VGroupWrite:
     for (int l = 0; l < L; ++l) {
 #pragma HLS PIPELINE II=1
-      if (g + l < n) {
-        T* out = V + kVBlock * (g + l);
-        int e = 0;
-      VWriteRows:
-        for (int r = 0; r < kPnp; ++r) {
-        VWriteCols:
-          for (int c = r; c < kPnp; ++c) {
-            out[kPnp * r + c] = acc[l][e];
-            out[kPnp * c + r] = acc[l][e];
-            ++e;
-          }
-        }
-      }
+      if (g + l < n) unpack_upper<T, kPnp>(acc[l], V + kVBlock * (g + l));
     }
   }
   return SbaStatus::kOk;

@@ -19,8 +19,8 @@
 //   and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once).
 // - matrix_free_product: S p = U* p - W (V*^-1 (W^T p)) from the per-observation W blocks, for problems whose
 //   S does not fit memory (Agarwal et al. §4, "implicit-schur"): t_i = V*_i^-1 sum_j W_ij^T p_j per point
-//   (point-group schedule, as back_substitution.hpp), then q_j = U*_j p_j - sum_{i in P_j} W_ij t_i per camera
-//   (the camera's contiguous observations, L lanes, as normal_blocks.hpp). Its Schur-Jacobi blocks come
+//   (point-group schedule of lane_schedules.hpp, as back_substitution.hpp), then
+//   q_j = U*_j p_j - sum_{i in P_j} W_ij t_i per camera (the camera's contiguous observations, L lanes). Its Schur-Jacobi blocks come
 //   from schur_diagonal_blocks: S_jj = U*_j - sum_i Y_ij W_ij^T.
 // Dot products run on L = adder-latency lanes (hls/common/accumulator.hpp inner_product).
 //
@@ -33,6 +33,8 @@
 #include "hls/common/accumulator.hpp"
 #include "hls/common/hls_math.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/back_substitution.hpp"
+#include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -250,36 +252,24 @@ inline void matrix_free_product(int m, int n, const int cam_ptr[MaxCameras + 1],
                                 const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
                                 const T p[MaxCameras * kCnp], T t[MaxPoints * kPnp], T q[MaxCameras * kCnp]) {
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  // t_i = V*_i^-1 sum_j W_ij^T p_j: the few observations of a point, summed in one register chain (a point
-  // has 2..~40 terms; the cycle model schedules L points round-robin as back_substitution does).
-MatFreePoints:
-  for (int i = 0; i < n; ++i) {
+  // t_i = V*_i^-1 sum_j W_ij^T p_j on the point-group schedule (lane_schedules.hpp), as back_substitution.
+  const WtDeltaTerm<T> wt = {W, obs_camera, p};
+MatFreePointGroups:
+  for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
-    T acc[kPnp] = {T(0), T(0), T(0)};
-  MatFreePointTerms:
-    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-#pragma HLS PIPELINE II=L
-      const int o = point_obs[k];
-      const T* w = W + kWBlock * o;
-      const T* pj = p + kCnp * obs_camera[o];
-    MatFreeWtCols:
-      for (int c = 0; c < kPnp; ++c) {
-#pragma HLS UNROLL
-        T s = T(0);
-      MatFreeWtRows:
-        for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-          s += w[kPnp * r + c] * pj[r];
+    T acc[L][kPnp];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+    accumulate_point_group<T, kPnp, L>(g, n, point_ptr, point_obs, wt, acc);
+  MatFreeVinvLanes:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS PIPELINE II=1
+      if (g + l < n) {
+        const T* vi = Vinv + kVBlock * (g + l);
+      MatFreeVinv:
+        for (int r = 0; r < kPnp; ++r) {
+          t[kPnp * (g + l) + r] = vi[3 * r] * acc[l][0] + vi[3 * r + 1] * acc[l][1] + vi[3 * r + 2] * acc[l][2];
         }
-        acc[c] += s;
       }
-    }
-    const T* vi = Vinv + kVBlock * i;
-  MatFreeVinv:
-    for (int r = 0; r < kPnp; ++r) {
-#pragma HLS UNROLL
-      t[kPnp * i + r] = vi[3 * r] * acc[0] + vi[3 * r + 1] * acc[1] + vi[3 * r + 2] * acc[2];
     }
   }
   // q_j = U*_j p_j - sum_{o in camera j} W_o t_{point(o)}: L lanes per camera, folded at its end.

@@ -1,0 +1,92 @@
+// The two lane-parallel schedules the SBA sums share (normal_blocks.hpp, gradients.hpp,
+// back_substitution.hpp), written once. A Term functor maps an observation index o to the N values it adds
+// (term(o, v)); the schedules only decide which partial sum receives it and when.
+//
+// Camera lanes (accumulate_lanes): one long list (a camera's hundreds of contiguous observations) summed
+// into L = adder-latency interleaved partial sums, term t into lane t mod L, so one term enters per clock
+// although an add takes L clocks; the lanes are folded by an adder tree at the end (seed Fig. 5-6).
+//
+// Point groups (accumulate_point_group): many short lists (a point has 2..~40 observations), too short to
+// amortise a fold each. The L lanes hold L consecutive points g .. g+L-1 instead: term k of point g+l enters
+// lane l at clock k L + l, so each lane sees a new term every L clocks (= the adder latency, no stall) and
+// ends holding its point's complete sum, without a fold. A group takes L x (its longest list) clocks;
+// shorter lists leave their lane idle (the cycle model counts it).
+#pragma once
+
+#include "hls/common/accumulator.hpp"
+
+namespace lmhls {
+namespace sba {
+
+// out[e] = sum over t < count of term(obs(t))[e], obs(t) = obs_list[first + t] or first + t (obs_list null).
+template <class T, int N, int Lanes, class Term>
+inline void accumulate_lanes(const int* obs_list, int first, int count, const Term& term, T out[N]) {
+  T acc[Lanes][N];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+LanesClear:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+  LanesClearEntries:
+    for (int e = 0; e < N; ++e) acc[l][e] = T(0);
+  }
+  int lane = 0;
+LanesTerms:
+  for (int t = 0; t < count; ++t) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
+    const int o = obs_list ? obs_list[first + t] : first + t;
+    T v[N];
+    term(o, v);
+  LanesAdd:
+    for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+      acc[lane][e] += v[e];
+    }
+    lane = (lane == Lanes - 1) ? 0 : lane + 1;
+  }
+LanesFold:
+  for (int e = 0; e < N; ++e) {
+    T v[Lanes];
+  LanesFoldLanes:
+    for (int l = 0; l < Lanes; ++l) v[l] = acc[l][e];
+    out[e] = tree_reduce<T, Lanes>(v);
+  }
+}
+
+// acc[l][e] = sum over point g + l's observations o of term(o)[e], for l < Lanes (0 past n).
+template <class T, int N, int Lanes, class Term>
+inline void accumulate_point_group(int g, int n, const int* point_ptr, const int* point_obs, const Term& term,
+                                   T acc[Lanes][N]) {
+  int len[Lanes];
+  int kmax = 0;
+PointGroupSetup:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+    len[l] = (g + l < n) ? point_ptr[g + l + 1] - point_ptr[g + l] : 0;
+    kmax = len[l] > kmax ? len[l] : kmax;
+  PointGroupClear:
+    for (int e = 0; e < N; ++e) acc[l][e] = T(0);
+  }
+PointGroupTerms:
+  for (int k = 0; k < kmax; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+  PointGroupLanes:
+    for (int l = 0; l < Lanes; ++l) {
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
+      if (k < len[l]) {
+        T v[N];
+        term(point_obs[point_ptr[g + l] + k], v);
+      PointGroupAdd:
+        for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+          acc[l][e] += v[e];
+        }
+      }
+    }
+  }
+}
+
+}  // namespace sba
+}  // namespace lmhls
