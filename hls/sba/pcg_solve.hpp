@@ -8,6 +8,10 @@
 //   repeat:  q = S p,  alpha = rz / p.q,  x += alpha p,  r -= alpha q
 //            stop when |r| <= tolerance |e| (forcing tolerance on the relative residual) or after
 //            max_iterations;  z = M^-1 r,  beta = r.z_new / rz,  p = z + beta p.
+// Optionally also the truncated-Newton test of Nash & Sofer (Ceres's ITERATIVE_SCHUR with forcing eta):
+// stop once i (Q_{i-1} - Q_i) / |Q_i| <= model_tolerance for the quadratic model Q(x) = x^T S x / 2 - e^T x.
+// CG gives Q for free: Q(x + alpha p) - Q(x) = -alpha r.z + alpha^2 p.q / 2 = -alpha rz / 2 (alpha = rz / p.q),
+// so Q_0 = 0 and Q_i = Q_{i-1} - alpha rz / 2.
 // p.q <= 0 means S is not positive definite (p is a direction of non-positive curvature): kSingular, as
 // s_solve reports a non-positive pivot, so the LM loop rejects the step and damps more.
 //
@@ -45,7 +49,7 @@ template <class T>
 struct PcgReport {
   int iterations;          // CG iterations run (products q = S p)
   T relative_residual;     // |e - S delta_a| / |e| by the recurrence, at the end
-  bool converged;          // relative_residual <= tolerance
+  bool converged;          // relative_residual <= tolerance, or the model-decrease test passed
 };
 
 // Inverse of a 9x9 symmetric positive definite block: A = L L^T (Cholesky, row by row), then the columns of
@@ -345,12 +349,14 @@ struct MatrixFreeOperator {
 //                        inverse of schur_diagonal_blocks
 // @param tolerance       forcing tolerance: stop once |r| <= tolerance |e|
 // @param work            3 * dim words: r, p, q (z shares q)
+// @param model_tolerance > 0: also stop on the model-decrease test above (0: residual test only)
 // Returns kTooLarge (nothing written) for dim or max_iterations above the maxima, kSingular when a search
 // direction has non-positive curvature, kNonFinite for a non-finite step; kOk otherwise, converged or not
 // (an inexact Newton step after max_iterations is still a descent step for the LM loop).
 template <class T, int MaxDim, int MaxIterations, class Op, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * kCnp], const T e[MaxDim], T tolerance,
-                      int max_iterations, T delta_a[MaxDim], T work[3 * MaxDim], PcgReport<T>* report) {
+                      int max_iterations, T delta_a[MaxDim], T work[3 * MaxDim], PcgReport<T>* report,
+                      T model_tolerance = T(0)) {
   if (dim < 0 || dim > MaxDim || dim % kCnp != 0 || max_iterations < 0 || max_iterations > MaxIterations)
     return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
@@ -381,6 +387,7 @@ PcgFirstDirection:
     p[i] = z[i];
   }
   T rz = inner_product<T, MaxDim, L>(r, z, dim);
+  T model = T(0);
 PcgIterations:
   for (int it = 0; it < max_iterations; ++it) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxIterations
@@ -400,7 +407,10 @@ PcgIterations:
     const T r_norm = hls_sqrt(inner_product<T, MaxDim, L>(r, r, dim));
     report->relative_residual = r_norm / e_norm;
     if (!hls_isfinite(r_norm)) return SbaStatus::kNonFinite;
-    if (r_norm <= tolerance * e_norm) {
+    const T decrease = T(0.5) * alpha * rz;
+    model -= decrease;
+    const bool model_done = model_tolerance > T(0) && T(it + 1) * decrease <= model_tolerance * (-model);
+    if (r_norm <= tolerance * e_norm || model_done) {
       report->converged = true;
       break;
     }
@@ -423,13 +433,13 @@ template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Fpu = 
 SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int diag_pair[MaxCameras],
                     const T S[MaxPairs * kUBlock], const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
                     T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[3 * kCnp * MaxCameras],
-                    PcgReport<T>* report) {
+                    PcgReport<T>* report, T model_tolerance = T(0)) {
   if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs) return SbaStatus::kTooLarge;
   const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs>(m, diag_pair, S, Minv);
   if (pre != SbaStatus::kOk) return pre;
   const TileOperator<T, MaxCameras, MaxPairs, Fpu> op = {m, num_pairs, pair_cam, S};
   return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Fpu>, Fpu>(
-      kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report);
+      kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report, model_tolerance);
 }
 
 // Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), then CG on

@@ -21,8 +21,9 @@ struct BaArgs {
   std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic", loss = "none";
   double loss_scale = 1.0;
   int max_iterations = 50;
-  double pcg_tolerance = 1e-1;
+  double pcg_tolerance = 1e-3;
   int pcg_max_iterations = 500;
+  double pcg_model_tolerance = 0.1;
   bool json = false, quiet = false;
 };
 
@@ -147,6 +148,9 @@ int run_ba(const BaArgs& a) {
   if (!(a.loss_scale > 0) || !std::isfinite(a.loss_scale))
     fail(ExitCode::kUsage, "--loss-scale: expected a positive number of pixels, got " + fmt("%g", a.loss_scale));
   opt.loss_scale = a.loss_scale;
+  if (!(a.pcg_model_tolerance >= 0 && a.pcg_model_tolerance < 1))
+    fail(ExitCode::kUsage, "--pcg-model-tolerance: expected a value in [0, 1), got " + fmt("%g", a.pcg_model_tolerance));
+  opt.pcg.model_tolerance = a.pcg_model_tolerance;
   opt.pcg.tolerance = a.pcg_tolerance;
   opt.pcg.max_iterations = a.pcg_max_iterations;
   if (!a.out.empty()) check_output_writable(a.out);
@@ -211,7 +215,9 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--solver", args->solver,
                   "reduced camera system: dense | sparse (CHOLMOD) | pcg | auto (default) | kernel (the HLS Cholesky)");
   sub->add_option("--pcg-tolerance", args->pcg_tolerance,
-                  "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 0.1)");
+                  "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 1e-3)");
+  sub->add_option("--pcg-model-tolerance", args->pcg_model_tolerance,
+                  "pcg: also stop when i (Q_i-1 - Q_i) / |Q_i| <= ETA (Ceres's truncated-Newton test, default 0.1; 0 = off)");
   sub->add_option("--pcg-max-iterations", args->pcg_max_iterations, "pcg: CG iterations per step (default 500)");
   sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");

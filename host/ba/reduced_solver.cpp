@@ -161,7 +161,7 @@ struct ReducedSolver<T>::Impl {
       sba::PcgReport<T> rep{};
       const sba::SbaStatus st = sba::pcg_solve<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations>(
           vis.m, pairs, vis.pair_cam.data(), vis.diag_pair.data(), tiles, e, T(pcg.tolerance), pcg.max_iterations,
-          rhs.data(), minv.data(), work.data(), &rep);
+          rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
       iterations = rep.iterations;
       if (st != sba::SbaStatus::kOk) return false;
     } else if (kind == SolverKind::kKernel) {

@@ -35,11 +35,14 @@ const char* solver_name(SolverKind kind);
 
 // PCG settings (kPcg only).
 struct PcgSettings {
-  // Forcing tolerance: |e - S delta_a| <= tolerance |e|. 0.1 is Ceres's default eta, which Ceres applies to
-  // the relative decrease of the quadratic model instead; on the banded 500-camera problem 0.1 ends within
-  // 2e-5 of the optimum's cost after 20 steps with half the CG iterations of 0.01.
-  double tolerance = 1e-1;
+  // Forcing tolerance on the relative residual: stop once |e - S delta_a| <= tolerance |e|.
+  double tolerance = 1e-3;
   int max_iterations = 500;  // Ceres's default max_linear_solver_iterations
+  // > 0: also stop on the truncated-Newton model-decrease test (pcg_solve.hpp) with this eta; 0.1 is
+  // Ceres's default eta for ITERATIVE_SCHUR. With both defaults the CG iteration counts match Ceres's
+  // ITERATIVE_SCHUR + SCHUR_JACOBI step for step (811 and 207 CG iterations in 10 LM steps on the banded
+  // and collection 500-camera problems of the benchmark): the model test ends almost every solve.
+  double model_tolerance = 0.1;
 };
 constexpr int kPcgMaxIterations = 10000;  // the kernel instantiation's MaxIterations
 

@@ -65,11 +65,11 @@ TEST(BundleAdjuster, SparseSolverGivesTheSameResult) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-// PCG (inexact steps, forcing tolerance 0.1 by default) and CHOLMOD reach the noise floor dense reaches, on
-// a banded and on a photo-collection problem. The PCG run may stop on the function tolerance (1e-6 relative
-// change) slightly above the optimum: an inexact Newton step with relative residual eta reduces the
-// distance to the optimum by a factor ~eta per step, so when the change falls below 1e-6 the remaining gap
-// is at most ~1e-6 / (1 - eta) of the cost; 1e-5 of slack covers that with margin.
+// PCG (inexact steps: model-decrease test eta = 0.1, residual 1e-3, by default) and CHOLMOD reach the noise
+// floor dense reaches, on a banded and on a photo-collection problem. The PCG run may stop on the function
+// tolerance (1e-6 relative change) slightly above the optimum: an inexact Newton step with forcing eta
+// reduces the distance to the optimum by a factor ~eta per step, so when the change falls below 1e-6 the
+// remaining gap is at most ~1e-6 / (1 - eta) of the cost; 1e-5 of slack covers that with margin.
 TEST(BundleAdjuster, PcgAndCholmodReachTheDenseNoiseFloor) {
   SyntheticOptions co;
   co.visibility = VisibilityKind::kCollection;

@@ -186,6 +186,38 @@ TYPED_TEST(PcgSolve, IterationLimitZeroRightHandSideAndSizes) {
             SbaStatus::kTooLarge);
 }
 
+// The model-decrease test stops at the first iteration i with i (Q_{i-1} - Q_i) <= eta |Q_i|, Q computed
+// here directly from the iterates, Q(x) = x^T S x / 2 - e^T x.
+TYPED_TEST(PcgSolve, ModelDecreaseTestStopsWhereTheQuadraticModelStalls) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  const double eta = 0.1;
+  auto solve = [&](int iterations, double model_tol, PcgReport<T>* rep) {
+    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc);
+    EXPECT_EQ((pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(), v.diag_pair.data(),
+                                                         r.S.data(), r.e.data(), T(1e-30), iterations, x.data(),
+                                                         Minv.data(), work.data(), rep, T(model_tol))),
+              SbaStatus::kOk);
+    const Eigen::VectorXd xd = as_vector(x);
+    return 0.5 * xd.dot(this->S * xd) - this->e.dot(xd);
+  };
+  PcgReport<T> rep{}, full{};
+  solve(kMaxIt, eta, &rep);
+  solve(kMaxIt, 0.0, &full);
+  ASSERT_TRUE(rep.converged);
+  const int k = rep.iterations;
+  EXPECT_LT(k, full.iterations);
+  ASSERT_GE(k, 2);
+  PcgReport<T> tmp{};
+  const double qk = solve(k, 0.0, &tmp), qk1 = solve(k - 1, 0.0, &tmp), qk2 = solve(k - 2, 0.0, &tmp);
+  // Rounding of Q in T: relative eps_T * cond-sized slack on the comparison.
+  const double slack = 1e3 * this->eps() * std::abs(qk);
+  EXPECT_LE(k * (qk1 - qk), eta * std::abs(qk) + slack) << "stops at " << k;
+  if (k - 1 >= 1) EXPECT_GT((k - 1) * (qk2 - qk1), eta * std::abs(qk1) - slack) << "not before " << k;
+}
+
 TYPED_TEST(PcgSolve, NonPositiveCurvatureAndIndefiniteBlocksAreSingular) {
   using T = TypeParam;
   // Two cameras, S = [[I, 2I], [2I, I]] (eigenvalues 3 and -1): the diagonal blocks are SPD, but with

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Modeled hardware time per LM iteration (200 MHz, KC705-fitting variants) next to the C-simulation's time,
+# from `lmhls ba --solver pcg --json` on synthetic problems (banded and collection, points = 100 x cameras,
+# seed = cameras) and, when present, Ladybug (../shared/data/bal/problem-49-7776-pre.txt). Prints one
+# column per problem: every step's ms (s_solve = the PCG datapath at the run's CG iterations per step), the
+# PCG rows (per CG iteration: product / preconditioner / vectors, bandwidth-bound or not; CG iterations per
+# step; DSP dedicated and shared) and the totals. Environment:
+#   LMHLS_BUILD_DIR   build tree (default build/)
+#   MODEL_PROBLEMS    "kind:cameras:iterations ..." (default "banded:500:10 collection:500:10 collection:3000:3")
+#   MODEL_PRECISION   double (default) or float
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${LMHLS_BUILD_DIR:-$root/build}"
+lmhls="$build/host/lmhls"
+gen="$build/host/ba/lmhls_gen_bal"
+for t in "$lmhls" "$gen"; do
+  [ -x "$t" ] || { echo "model_ba: $t not found (cmake --build $build --target lmhls lmhls_gen_bal)" >&2; exit 3; }
+done
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+jsons=()
+for spec in ${MODEL_PROBLEMS:-banded:500:10 collection:500:10 collection:3000:3}; do
+  IFS=: read -r kind m iters <<<"$spec"
+  f="$tmp/$kind-m$m.bal"
+  "$gen" --visibility "$kind" --cameras "$m" --points $((100 * m)) --seed "$m" --out "$f" 2>/dev/null
+  "$lmhls" ba "$f" --solver pcg --max-iterations "$iters" --precision "${MODEL_PRECISION:-double}" --json --quiet \
+    >"$tmp/$kind-m$m.json"
+  jsons+=("$kind-m$m ($iters it):$tmp/$kind-m$m.json")
+done
+real="$root/../shared/data/bal/problem-49-7776-pre.txt"
+if [ -f "$real" ]; then
+  "$lmhls" ba "$real" --solver pcg --max-iterations 10 --precision "${MODEL_PRECISION:-double}" --json --quiet \
+    >"$tmp/ladybug.json"
+  jsons+=("ladybug-49 (10 it):$tmp/ladybug.json")
+else
+  echo "model_ba: $real absent, Ladybug skipped" >&2
+fi
+python3 - "${MODEL_PRECISION:-double}" "${jsons[@]}" <<'EOF'
+import json, sys
+prec, cols = sys.argv[1], [a.split(':', 1) for a in sys.argv[2:]]
+data = [(name, json.load(open(path))) for name, path in cols]
+def row(label, cells):
+    print('| ' + label + ' | ' + ' | '.join(cells) + ' |')
+row('ms per iteration at 200 MHz, ' + prec, ['%s: %d cams, %d obs' % (n, j['cameras'], j['observations']) for n, j in data])
+print('|' + '---|' * (len(data) + 1))
+steps = [k for k in data[0][1]['hw_model']['per_iteration'] if k != 'total']
+for s in steps:
+    row(s, ['%.3f' % j['hw_model']['per_iteration'][s]['ms'] for _, j in data])
+row('total (full-rate S-tile engine)', ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
+ke = lambda j: j['hw_model']['s_engine']['kc705_fit']
+row('total, KC705-fitting engine (clocks/term)', ['%.3f (%d)' % (ke(j)['iteration_cycles'] / 2e5, ke(j)['term_ii']) for _, j in data])
+p = lambda j: j['hw_model']['s_solve_model']
+row('PCG: CG iterations per step (this run)', ['%.1f' % p(j)['cg_iterations_per_step'] for _, j in data])
+def phase(j, k):
+    r = p(j)['pcg']['per_cg_iteration'][k]
+    return '%.3f%s' % (r['cycles'] / 2e5, ' (memory)' if r['bandwidth_bound'] else '')
+for k in ('product', 'precondition', 'vectors'):
+    row('PCG: ' + k + ' ms per CG iteration', [phase(j, k) for _, j in data])
+row('PCG: ms per CG iteration', ['%.3f' % p(j)['pcg']['per_cg_iteration']['ms'] for _, j in data])
+row('PCG: S / blocks / vectors on chip, BRAM18', ['%s / %s / %s, %d' % tuple(
+    ['yes' if p(j)['pcg'][k] else 'no' for k in ('s_on_chip', 'blocks_on_chip', 'vectors_on_chip')] + [p(j)['pcg']['bram18k']])
+    for _, j in data])
+row('DSP48: engine (KC705 variant) + PCG row unit dedicated / shared', ['%d + %d / %d + 0 (%s)' % (
+    ke(j)['dsp_estimate'], p(j)['pcg']['dsp_dedicated'], ke(j)['dsp_estimate'],
+    'dedicated fits 840' if p(j)['pcg']['kc705_fit_dedicated'] else 'only shared fits 840') for _, j in data])
+row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
+EOF
