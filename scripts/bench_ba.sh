@@ -9,7 +9,7 @@
 #   BENCH_CAMERAS       synthetic sizes (default "500 2000 5000 10000"); points = 100 x cameras
 #   BENCH_KINDS         visibility kinds (default "banded collection")
 #   BENCH_ITERATIONS    iteration limit (LM steps) for every solver (default 10)
-#   BENCH_BIG           from this many cameras on, the iteration limit is BENCH_BIG_ITERATIONS (default 5000, 3)
+#   BENCH_BIG, BENCH_BIG_ITERATIONS   from BENCH_BIG cameras on (default 5000) the limit is BENCH_BIG_ITERATIONS (3)
 #   BENCH_SOLVERS       default "ceres-sparse ceres-iterative lmhls-sparse lmhls-pcg"
 #   BENCH_TIMEOUT       seconds one solver may take before it is stopped and reported as "timeout" (600)
 set -euo pipefail
@@ -65,7 +65,8 @@ for entry in "${problems[@]}"; do
     printf '%-18s %6s %8s | %-15s %5s %6s %13.6e %9.4f %8.1f %9s | %s\n' "$name" "$m" "${kv[nnz]}" "$s" \
       "${kv[iterations]}" "${kv[linear]}" "${kv[final]}" "${kv[s_per_it]}" "${kv[peak_rss_mb]}" "$hw" "${kv[status]}"
   done
-  # Ratios: lmhls's best time per iteration / Ceres's best; final cost and peak memory of those two.
+  # Ratios, same method side by side (CHOLMOD vs SPARSE_SCHUR, PCG vs ITERATIVE_SCHUR: the same LM path,
+  # so the same cost when both run the same steps), then lmhls's best s/it against Ceres's best.
   python3 - "$name" "$(declare -p per_it cost rss)" <<'EOF'
 import re, sys
 name, decl = sys.argv[1], sys.argv[2]
@@ -73,12 +74,19 @@ def table(var):
     m = re.search(r'declare -A %s=\(([^)]*)\)' % var, decl)
     return {k: float(v) for k, v in re.findall(r'\[([^\]]+)\]="([^"]*)"', m.group(1))} if m else {}
 t, c, r = table('per_it'), table('cost'), table('rss')
+def ratio(l, ce):
+    if t.get(l, 0) > 0 and t.get(ce, 0) > 0:
+        return '%s / %s: s/it %.2f, cost %+.4f %%, memory %.2f' % (
+            l, ce, t[l] / t[ce], 100 * (c[l] - c[ce]) / c[ce], r[l] / r[ce])
+    return None
+parts = [x for x in (ratio('lmhls-sparse', 'ceres-sparse'), ratio('lmhls-pcg', 'ceres-iterative')) if x]
 ce = {k: v for k, v in t.items() if k.startswith('ceres') and v > 0}
 lm = {k: v for k, v in t.items() if k.startswith('lmhls') and v > 0}
 if ce and lm:
     bc, bl = min(ce, key=ce.get), min(lm, key=lm.get)
-    print('%-18s ratio s/it %s / %s = %.2f; final cost %+.4f %%; peak memory %.0f / %.0f MB = %.2f' % (
-        name, bl, bc, lm[bl] / ce[bc], 100 * (c[bl] - c[bc]) / c[bc], r[bl], r[bc], r[bl] / r[bc]))
+    parts.append('best %s / best %s: s/it %.2f' % (bl, bc, lm[bl] / ce[bc]))
+if parts:
+    print('%-18s ratios: %s' % (name, '; '.join(parts)))
 EOF
   unset per_it cost rss
 done

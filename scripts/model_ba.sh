@@ -43,7 +43,10 @@ def row(label, cells):
     print('| ' + label + ' | ' + ' | '.join(cells) + ' |')
 row('ms per iteration at 200 MHz, ' + prec, ['%s: %d cams, %d obs' % (n, j['cameras'], j['observations']) for n, j in data])
 print('|' + '---|' * (len(data) + 1))
-steps = [k for k in data[0][1]['hw_model']['per_iteration'] if k != 'total']
+order = ['projection_error', 'jacobian', 'u_v_w', 'eps_a_eps_b', 'augment', 'v_inverse', 'y_blocks', 's_tiles',
+         'e_rhs', 's_solve', 'back_substitution']
+have = data[0][1]['hw_model']['per_iteration']
+steps = [k for k in order if k in have] + sorted(k for k in have if k not in order and k != 'total')
 for s in steps:
     row(s, ['%.3f' % j['hw_model']['per_iteration'][s]['ms'] for _, j in data])
 row('total (full-rate S-tile engine)', ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
