@@ -1,4 +1,5 @@
 // `lmhls ba`: bundle adjustment of a BAL problem with the SBA kernels in C-simulation.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/sba_cycle_model.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/cli/commands.hpp"
@@ -18,8 +20,12 @@ namespace lmhls::cli {
 namespace {
 
 struct BaArgs {
-  std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic";
+  std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic", loss = "none";
+  double loss_scale = 1.0;
   int max_iterations = 50;
+  double pcg_tolerance = 1e-3;
+  int pcg_max_iterations = 500;
+  double pcg_model_tolerance = 0.1;
   bool json = false, quiet = false;
 };
 
@@ -27,6 +33,39 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+nlohmann::json roofline_json(const StepRoofline& r) {
+  return {{"cycles", r.cycles()},
+          {"compute_cycles", r.compute_cycles},
+          {"port_cycles", r.port_cycles},
+          {"dram_cycles", r.dram_cycles},
+          {"bandwidth_bound", r.bandwidth_bound()}};
+}
+
+nlohmann::json s_solve_json(const ba::BaResult& r) {
+  const sba::PcgCycleReport& p = r.pcg_model;
+  nlohmann::json pcg = {{"per_cg_iteration",
+                         {{"cycles", p.iteration_cycles},
+                          {"ms", p.iteration_cycles / (r.clock_mhz * 1e3)},
+                          {"product", roofline_json(p.product)},
+                          {"precondition", roofline_json(p.precondition)},
+                          {"vectors", roofline_json(p.vectors)}}},
+                        {"setup_per_solve", roofline_json(p.setup)},
+                        {"s_on_chip", p.s_on_chip},
+                        {"blocks_on_chip", p.blocks_on_chip},
+                        {"vectors_on_chip", p.vectors_on_chip},
+                        {"bram18k", p.bram18k},
+                        {"dsp_dedicated", p.dsp_dedicated},
+                        {"dsp_shared_with_engine", p.dsp_shared_extra},
+                        {"kc705_fit_dedicated", r.kc705_dsp + p.dsp_dedicated <= sba::kKc705Dsp},
+                        {"kc705_fit_shared", r.kc705_dsp + p.dsp_shared_extra <= sba::kKc705Dsp}};
+  nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}};
+  if (r.s_solve_model == "pcg") {
+    j["cg_iterations_per_step"] = r.cg_iterations_per_step;
+    j["pcg"]["solve_cycles"] = p.solve_cycles(r.cg_iterations_per_step);
+  }
+  return j;
 }
 
 nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const BaArgs& a,
@@ -45,8 +84,13 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
   j["setup_time_s"] = r.setup_time_s;
   j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   j["solver"] = solver;
+  j["solver_reason"] = r.solver_reason;
+  j["linear_iterations"] = r.linear_iterations;
+  j["peak_rss_mb"] = r.peak_rss_mb;
   j["precision"] = a.precision;
   j["jacobian"] = a.jacobian;
+  j["loss"] = a.loss;
+  if (a.loss != "none") j["loss_scale_px"] = a.loss_scale;
   nlohmann::json steps = nlohmann::json::object();
   for (const auto& s : r.hw_model)
     steps[s.step] = {{"cycles", s.cycles},           {"ms", s.ms},
@@ -78,8 +122,13 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
                      {"axi_word_bits", lmhls::Kc705Memory::kMaxAxiWordBits},
                      {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
                      {"bram18k_peak", r.bram18k_peak}}},
-                   {"note", "per step: the larger of compute and memory (m_axi bundles, DRAM) terms, hls/sba/sba_cycle_model.hpp; "
-                            "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp, whichever solver ran"}};
+                   {"s_solve_model", s_solve_json(r)},
+                   {"note", std::string("per step: the larger of compute and memory (m_axi bundles, DRAM) terms, "
+                                        "hls/sba/sba_cycle_model.hpp; ") +
+                                (r.s_solve_model == "pcg"
+                                     ? "s_solve models the PCG datapath (pcg_cycle_model.hpp) at this run's CG iterations"
+                                     : "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp (the solver that ran, "
+                                       "if not pcg, has no hardware model); s_solve_model.pcg gives one CG iteration")}};
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
   j["host_step_time_s"] = host;
@@ -101,6 +150,27 @@ int run_ba(const BaArgs& a) {
   else
     fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
   opt.solver = ba::parse_solver(a.solver);  // usage errors before reading the file
+  if (!(a.pcg_tolerance > 0 && a.pcg_tolerance < 1))
+    fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + fmt("%g", a.pcg_tolerance));
+  if (a.pcg_max_iterations < 1 || a.pcg_max_iterations > ba::kPcgMaxIterations)
+    fail(ExitCode::kUsage, "--pcg-max-iterations: expected 1.." + std::to_string(ba::kPcgMaxIterations) +
+                               ", got " + std::to_string(a.pcg_max_iterations));
+  if (a.loss == "none")
+    opt.loss = sba::LossKind::kSquared;
+  else if (a.loss == "huber")
+    opt.loss = sba::LossKind::kHuber;
+  else if (a.loss == "cauchy")
+    opt.loss = sba::LossKind::kCauchy;
+  else
+    fail(ExitCode::kUsage, "--loss: expected none, huber or cauchy, got '" + a.loss + "'");
+  if (!(a.loss_scale > 0) || !std::isfinite(a.loss_scale))
+    fail(ExitCode::kUsage, "--loss-scale: expected a positive number of pixels, got " + fmt("%g", a.loss_scale));
+  opt.loss_scale = a.loss_scale;
+  if (!(a.pcg_model_tolerance >= 0 && a.pcg_model_tolerance < 1))
+    fail(ExitCode::kUsage, "--pcg-model-tolerance: expected a value in [0, 1), got " + fmt("%g", a.pcg_model_tolerance));
+  opt.pcg.model_tolerance = a.pcg_model_tolerance;
+  opt.pcg.tolerance = a.pcg_tolerance;
+  opt.pcg.max_iterations = a.pcg_max_iterations;
   if (!a.out.empty()) check_output_writable(a.out);
   const ba::BalProblem problem = ba::read_bal(a.problem);
 
@@ -108,16 +178,22 @@ int run_ba(const BaArgs& a) {
   if (!a.quiet) {
     log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
         << " points, " << problem.num_observations << " observations; solver " << a.solver << ", " << a.precision
+        << (a.loss != "none" ? ", " + a.loss + " loss (scale " + fmt("%g", a.loss_scale) + " px)" : std::string())
         << "\n";
     log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius     mu      iter_time  "
            "total_time\n";
   }
   ba::IterationCallback cb;
   if (!a.quiet)
+    opt.on_solver = [&](const std::string& name, const std::string& why) {
+      log << "reduced solve: " << name << " (" << why << ")\n" << std::flush;
+    };
+  if (!a.quiet)
     cb = [&](const ba::IterationRecord& r) {
       log << fmt("%4.0f", r.iteration) << fmt(" % .6e", r.cost) << fmt("  % .2e", r.cost_change)
           << fmt("  % .2e", r.gradient_max) << fmt("  % .2e", r.step_norm) << fmt("  % .2e", r.rho)
           << fmt("  % .2e", r.radius) << fmt("  % .2e", 1.0 / r.radius) << fmt("  % .2e", r.iteration_time_s) << fmt("  % .2e", r.total_time_s)
+          << (r.linear_iterations > 0 ? fmt("  cg %.0f", r.linear_iterations) : "")
           << (r.accepted ? "" : "  (rejected)") << "\n"
           << std::flush;
     };
@@ -130,10 +206,13 @@ int run_ba(const BaArgs& a) {
     std::cout << "status: " << r.status << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
               << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
-              << "solver: " << r.solver << "\n"
+              << "solver: " << r.solver << " (" << r.solver_reason << ")"
+              << (r.linear_iterations > 0 ? ", " + std::to_string(r.linear_iterations) + " CG iterations" : "")
+              << "\n"
               << "iterations: " << r.iterations << " (" << r.successful << " successful)\n"
               << "time: " << fmt("%.3f", r.time_s) << " s (setup " << fmt("%.3f", r.setup_time_s) << " s, "
               << fmt("%.4f", per_it) << " s per iteration)\n"
+              << "peak memory: " << fmt("%.1f", r.peak_rss_mb) << " MB (peak resident set)\n"
               << "hw model per iteration at " << r.clock_mhz << " MHz:";
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
@@ -152,9 +231,17 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--out", args->out, "write the refined problem as BAL");
   sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit (default 50)");
   sub->add_option("--solver", args->solver,
-                  "reduced camera system: dense | sparse | auto (default) | kernel (the HLS Cholesky)");
+                  "reduced camera system: dense | sparse (CHOLMOD) | pcg | auto (default) | kernel (the HLS Cholesky)");
+  sub->add_option("--pcg-tolerance", args->pcg_tolerance,
+                  "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 1e-3)");
+  sub->add_option("--pcg-model-tolerance", args->pcg_model_tolerance,
+                  "pcg: also stop when i (Q_i-1 - Q_i) / |Q_i| <= ETA (Ceres's truncated-Newton test, default 0.1; 0 = off)");
+  sub->add_option("--pcg-max-iterations", args->pcg_max_iterations, "pcg: CG iterations per step (default 500)");
   sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
   sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
+  sub->add_option("--loss", args->loss,
+                  "robust loss: none (default, least squares) | huber | cauchy (as Ceres's loss functions)");
+  sub->add_option("--loss-scale", args->loss_scale, "robust loss scale a, pixels (default 1)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
   // COLMAP sparse models (issue 14, host/colmap/colmap_ba.hpp).

@@ -5,13 +5,17 @@
 #include <cmath>
 #include <string>
 
+#include <sys/resource.h>
+
 #include "hls/sba/augment.hpp"
+#include "hls/sba/camera_model.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/jacobian.hpp"
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/projection_error.hpp"
 #include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/robust_loss.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -57,8 +61,10 @@ class Adjuster {
     }
     for (std::size_t k = 0; k < cams_.size(); ++k) cams_[k] = T(prob_.cameras[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) pts_[k] = T(prob_.points[k]);
-    ReducedSolver<T> solver(opt_.solver, vis_);
+    ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg);
     res.solver = solver_name(resolve_solver(opt_.solver, vis_));
+    res.solver_reason = solver_reason(opt_.solver, vis_);
+    if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
     fill_model(res);
@@ -83,6 +89,8 @@ class Adjuster {
       rec.radius = radius;
       double new_cost = 0, model = 0;
       const bool solved = compute_step(T(1.0 / radius), solver);
+      rec.linear_iterations = solver.last_iterations();
+      res.linear_iterations += rec.linear_iterations;
       bool ok = solved;
       if (ok) {
         // candidate = current + delta
@@ -151,10 +159,13 @@ class Adjuster {
     pred_.resize(2 * nnz);
     err_.resize(2 * nnz);
     cand_err_.resize(2 * nnz);
-    A_.resize(sba::kABlock * nnz);
-    B_.resize(sba::kBBlock * nnz);
+    // A (18) and B (6 words per observation) are needed only from the Jacobian to U, V, W and the
+    // gradients (linearize); Y (27) only from y_blocks on (compute_step), which comes after. So A and B
+    // live in Y's storage: 24 of its 27 words per observation.
     W_.resize(sba::kWBlock * nnz);
     Y_.resize(sba::kWBlock * nnz);
+    A_ = Y_.data();
+    B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * nnz;
     cams_.resize(9 * m);
     cand_cams_.resize(9 * m);
     U_.resize(81 * m);
@@ -173,9 +184,11 @@ class Adjuster {
   }
 
   sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, T* cost) {
-    return sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+    const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
+    if (st != sba::SbaStatus::kOk || opt_.loss == sba::LossKind::kSquared) return st;
+    return sba::robust_cost<T, Mx::kObs>(vis_.nnz, err, opt_.loss, T(opt_.loss_scale), cost);
   }
 
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
@@ -183,18 +196,21 @@ class Adjuster {
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
     timed(kHJacobian, [&] {
       sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, n, vis_.cam_ptr.data(), vis_.obs_point.data(),
-                                                            cams_.data(), pts_.data(), opt_.jacobian, A_.data(),
-                                                            B_.data());
+                                                            cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
+      // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
+      // evaluation replaces it).
+      if (opt_.loss != sba::LossKind::kSquared)
+        sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
     timed(kHNormal, [&] {
-      sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_.data(), U_.data());
-      sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_.data(),
+      sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, U_.data());
+      sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
                                                V_.data());
-      sba::compute_w<T, Mx::kObs>(nnz, A_.data(), B_.data(), W_.data());
+      sba::compute_w<T, Mx::kObs>(nnz, A_, B_, W_.data());
     });
     timed(kHGradients, [&] {
-      sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_.data(), err_.data(), ea_.data());
-      sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_.data(),
+      sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, err_.data(), ea_.data());
+      sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
                                                    err_.data(), eb_.data());
     });
   }
@@ -234,24 +250,48 @@ class Adjuster {
     return true;
   }
 
-  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double.
+  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double, from the blocks of J^T J (A and B are gone by
+  // now): |J delta|^2 = sum_j da_j^T U_j da_j + 2 sum_ij da_j^T W_ij db_i + sum_i db_i^T V_i db_i.
   double model_reduction() const {
     double dg = 0, jd = 0;
     for (std::size_t k = 0; k < da_.size(); ++k) dg += double(da_[k]) * double(ea_[k]);
     for (std::size_t k = 0; k < db_.size(); ++k) dg += double(db_[k]) * double(eb_[k]);
+    for (int j = 0; j < vis_.m; ++j) jd += quadratic<9>(&U_[81 * j], &da_[9 * j]);
+    for (int i = 0; i < vis_.n; ++i) jd += quadratic<3>(&V_[9 * i], &db_[3 * i]);
     for (int o = 0; o < vis_.nnz; ++o) {
-      const T* a = &A_[sba::kABlock * o];
-      const T* b = &B_[sba::kBBlock * o];
+      const T* w = &W_[sba::kWBlock * o];
       const T* x = &da_[9 * vis_.obs_camera[o]];
       const T* y = &db_[3 * vis_.obs_point[o]];
-      for (int r = 0; r < 2; ++r) {
-        double s = 0;
-        for (int c = 0; c < 9; ++c) s += double(a[9 * r + c]) * double(x[c]);
-        for (int c = 0; c < 3; ++c) s += double(b[3 * r + c]) * double(y[c]);
-        jd += s * s;
-      }
+      double s = 0;
+      for (int r = 0; r < 9; ++r)
+        s += double(x[r]) * (double(w[3 * r]) * double(y[0]) + double(w[3 * r + 1]) * double(y[1]) +
+                             double(w[3 * r + 2]) * double(y[2]));
+      jd += 2 * s;
     }
     return dg - 0.5 * jd;
+  }
+  // The objective at `p` in double: 1/2 sum rho(|eps|^2) (bal_cost for plain least squares).
+  double objective(const BalProblem& p) const {
+    if (opt_.loss == sba::LossKind::kSquared) return bal_cost(p);
+    const double a = opt_.loss_scale;
+    double sum = 0;
+    for (int o = 0; o < p.num_observations; ++o) {
+      double x[2];
+      sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
+      const double ex = p.observations[2 * o] - x[0], ey = p.observations[2 * o + 1] - x[1];
+      double rho, rho1;
+      sba::loss_value(opt_.loss, ex * ex + ey * ey, a, a * a, &rho, &rho1);
+      sum += rho;
+    }
+    return 0.5 * sum;
+  }
+
+  template <int N>
+  static double quadratic(const T* M, const T* x) {
+    double s = 0;
+    for (int r = 0; r < N; ++r)
+      for (int c = 0; c < N; ++c) s += double(x[r]) * double(M[N * r + c]) * double(x[c]);
+    return s;
   }
 
   double gradient_max() const {
@@ -282,6 +322,8 @@ class Adjuster {
 
   void fill_model(BaResult& res) {
     using Fpu = Kintex7Fpu200<T>;
+    res.pcg_model = sba::pcg_cycles<T, Fpu>(vis_.m, vis_.num_pairs());
+    res.s_solve_model = "dense_cholesky";
     const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.point_ptr.data(), vis_.num_pairs(), vis_.pair_ptr.data());
     res.clock_mhz = Fpu::kClockMHz;
@@ -323,20 +365,69 @@ class Adjuster {
     }
   }
 
+  // The run used PCG: the modeled s_solve becomes the PCG datapath at this run's CG iterations per step.
+  void model_pcg_solve(BaResult& res) {
+    if (res.solver != "pcg" || res.iterations == 0) return;
+    res.s_solve_model = "pcg";
+    res.cg_iterations_per_step = static_cast<double>(res.linear_iterations) / res.iterations;
+    const sba::PcgCycleReport& p = res.pcg_model;
+    const double k = res.cg_iterations_per_step;
+    const long cycles = p.solve_cycles(k);
+    // The step's roofline terms: set-up once plus k CG iterations of the three phases.
+    const auto per_solve = [&](long setup, long product, long precondition, long vectors) {
+      return setup + static_cast<long>(k * static_cast<double>(product + precondition + vectors) + 0.5);
+    };
+    const long compute = per_solve(p.setup.compute_cycles, p.product.compute_cycles,
+                                   p.precondition.compute_cycles, p.vectors.compute_cycles);
+    const double mhz = res.clock_mhz;
+    for (StepModel& s : res.hw_model) {
+      if (s.step != sba::sba_step_name(sba::kStepSSolve)) continue;
+      const long change = cycles - s.cycles;
+      const long compute_change = compute - s.compute_cycles;
+      s.cycles = cycles;
+      s.ms = cycles / (mhz * 1e3);
+      s.compute_cycles = compute;
+      s.port_cycles = per_solve(p.setup.port_cycles, p.product.port_cycles, p.precondition.port_cycles,
+                                p.vectors.port_cycles);
+      s.dram_cycles = per_solve(p.setup.dram_cycles, p.product.dram_cycles, p.precondition.dram_cycles,
+                                p.vectors.dram_cycles);
+      s.bram18k = p.bram18k;
+      s.bandwidth_bound = cycles > compute;
+      for (StepModel& t : res.hw_model)
+        if (t.step == "total") {
+          t.cycles += change;
+          t.compute_cycles += compute_change;
+          t.ms = t.cycles / (mhz * 1e3);
+          t.bandwidth_bound = t.cycles > t.compute_cycles;
+        }
+      res.kc705_total_cycles += change;
+    }
+  }
+
   BaResult& finish(BaResult& res, Clock::time_point t0) {
     res.time_s = seconds_since(t0);
+    model_pcg_solve(res);
     for (int s = 0; s < kHSteps; ++s) res.host_step_time_s.emplace_back(host_step_name(s), host_time_[s]);
+    // The per-observation buffers are released before the refined copy of the problem is made, so the
+    // copy does not add to the peak.
+    for (std::vector<T>* v : {&meas_, &pred_, &err_, &cand_err_, &W_, &Y_, &S_}) std::vector<T>().swap(*v);
+    vis_ = Visibility();
     res.refined = prob_;
     for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
-    if (res.status != "non_finite") res.final_cost = bal_cost(res.refined);
+    if (res.status != "non_finite") res.final_cost = objective(res.refined);
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    res.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
     return res;
   }
 
   const BalProblem& prob_;
   const BaOptions& opt_;
   Visibility vis_;
-  std::vector<T> meas_, pred_, err_, cand_err_, A_, B_, W_, Y_;
+  std::vector<T> meas_, pred_, err_, cand_err_, W_, Y_;
+  T* A_ = nullptr;  // inside Y_ (see alloc)
+  T* B_ = nullptr;
   std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
   std::vector<T> S_;

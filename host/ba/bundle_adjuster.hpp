@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "hls/sba/pcg_cycle_model.hpp"
+#include "hls/sba/robust_loss.hpp"
 #include "hls/sba/sba_layout.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/reduced_solver.hpp"
@@ -24,9 +26,16 @@ namespace lmhls::ba {
 struct BaOptions {
   int max_iterations = 50;
   SolverKind solver = SolverKind::kAuto;
+  PcgSettings pcg;  // forcing tolerance and CG iteration limit of --solver pcg
+  // Called once after set-up with the solver in use and why it was chosen (for the log).
+  std::function<void(const std::string& solver, const std::string& reason)> on_solver;
   bool use_float = false;
   sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
   sba::DampingMode damping = sba::DampingMode::kDiagonal;
+  // Robust loss (hls/sba/robust_loss.hpp): the cost is 1/2 sum rho(|eps|^2) with scale loss_scale (px);
+  // kSquared is plain least squares. Costs reported (initial, final, per iteration) are the robust ones.
+  sba::LossKind loss = sba::LossKind::kSquared;
+  double loss_scale = 1.0;
   double initial_radius = 1e4;          // Ceres default initial_trust_region_radius
   double max_radius = 1e16;             // Ceres max_trust_region_radius
   double min_radius = 1e-32;            // Ceres min_trust_region_radius
@@ -41,6 +50,7 @@ struct IterationRecord {
   int iteration = 0;
   double cost = 0, cost_change = 0, gradient_max = 0, step_norm = 0, radius = 0, rho = 0;
   bool accepted = false;
+  int linear_iterations = 0;  // CG iterations of this step's reduced solve (0 for direct solvers)
   double iteration_time_s = 0, total_time_s = 0;
 };
 
@@ -79,7 +89,17 @@ struct BaResult {
   long s_engine_compute_cycles = 0;  // the engine's compute schedule alone (s_engine_cycles is modeled)
   long bram18k_peak = 0;             // largest on-chip buffer of any step (KC705: 890 BRAM18K)
   int pairs = 0, terms = 0;
+  // The modeled reduced solve (hw_model's s_solve): "pcg" when the run used pcg (PCG datapath of
+  // pcg_cycle_model.hpp at the run's mean CG iterations per step), else "dense_cholesky" (s_solve.hpp; the
+  // host's CHOLMOD / Eigen factorisations have no hardware model). pcg_model is filled either way.
+  std::string s_solve_model;
+  double cg_iterations_per_step = 0;
+  sba::PcgCycleReport pcg_model{};
   std::string solver;  // the solver used (kAuto resolved)
+  std::string solver_reason;  // why (for kAuto), else "requested"
+  long linear_iterations = 0;  // CG iterations summed over the run (pcg)
+  // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
+  double peak_rss_mb = 0;
   BalProblem refined;  // the problem at the final parameters
 };
 
