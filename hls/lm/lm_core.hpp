@@ -17,6 +17,9 @@
 //   void retract(const State&, const Scalar h[], State&) const;
 //   kFusedNormalEquations == false (stage 4 by forward differences, stage 5 by inner products):
 //     Scalar parameter(const State&, int k) const;  void perturb(const State&, int k, Scalar d, State&) const;
+//   kPrecisionStop == false: stage 8 is the seed's step test;
+//   kPrecisionStop == true (stage 8 is the precision-aware test of stage8_stop.hpp):
+//     Scalar cost_resolution(const Scalar& cost) const;   // delta_C, the rounding level of the cost
 //   kFusedNormalEquations == true (one pass computes f, A and g at the trial point; A and g are kept only
 //   if the step is accepted, so stages 1, 4 and 5 share the pass):
 //     Scalar residuals_and_normal_equations(const State&, Scalar f[], RobustLoss, Scalar c, Scalar A[][P], Scalar g[]);
@@ -115,6 +118,32 @@ struct ObjectivePath<true> {
   }
 };
 
+// Stage 8 of either kind, chosen at compile time like ObjectivePath.
+template <bool PrecisionAware>
+struct StopTest;
+
+template <>
+struct StopTest<false> {
+  template <class Obj, class T>
+  static StopReason test(const Obj& obj, const typename Obj::State& x, const T h[Obj::kParams],
+                         const T[Obj::kParams], const T&, const LmSettings<T>& settings, bool, const T&,
+                         const T&) {
+    return stage8_small_step<T, Obj::kParams>(h, obj.state_norm(x), settings.epsilon) ? StopReason::kStep
+                                                                                     : StopReason::kNone;
+  }
+};
+
+template <>
+struct StopTest<true> {
+  template <class Obj, class T>
+  static StopReason test(const Obj& obj, const typename Obj::State& x, const T h[Obj::kParams],
+                         const T g[Obj::kParams], const T& mu, const LmSettings<T>& settings, bool have_change,
+                         const T& cost_change, const T& cost) {
+    return stage8_precision_stop<T, Obj::kParams>(h, g, mu, obj.state_norm(x), settings.epsilon, have_change,
+                                                  cost_change, obj.cost_resolution(cost));
+  }
+};
+
 // Minimises sum rho(f_i(x)^2) from x (updated in place). Allocates nothing; all storage is on the stack,
 // sized by the objective's compile-time maxima.
 template <class Obj, class T = typename Obj::Scalar>
@@ -140,6 +169,8 @@ inline LmResult<T> lm_solve(Obj& obj, typename Obj::State& x, const LmSettings<T
   T rho = T(0);
 
   using Path = ObjectivePath<Obj::kFusedNormalEquations>;
+  using Stop = StopTest<Obj::kPrecisionStop>;
+  T cost_change = T(0);  // |C - C_new| of the step evaluated in this iteration
   T cost = Path::evaluate_trial(obj, x, f, settings, A_trial, g_trial);  // stage 1, iteration 0
   result.cost_initial = cost;
   if (!hls_isfinite(cost)) {
@@ -157,6 +188,7 @@ LmIterations:
       obj.retract(x, h, x_new);                                                // stage 1
       const T cost_new = Path::evaluate_trial(obj, x_new, f_new, settings, A_trial, g_trial);
       rho = stage2_gain_ratio<T, P>(cost, cost_new, h, g, mu);                // stage 2
+      cost_change = hls_abs(T(cost - cost_new));
       accepted = rho > T(0);
       if (accepted) Path::accept(obj, x, f, cost, x_new, f_new, cost_new);     // stage 3
     }
@@ -172,8 +204,10 @@ LmIterations:
       result.status = LmStatus::kSingular;
       break;
     }
-    if (stage8_small_step<T, P>(h, obj.state_norm(x), settings.epsilon)) {  // stage 8
+    const StopReason stop = Stop::test(obj, x, h, g, mu, settings, iter > 0, cost_change, cost);  // stage 8
+    if (stop != StopReason::kNone) {
       result.status = LmStatus::kConverged;
+      result.stop_reason = stop;
       break;
     }
   }

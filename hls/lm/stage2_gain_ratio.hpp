@@ -13,14 +13,21 @@
 
 namespace lmhls {
 
+// The decrease of the cost the linear model predicts for step h: h^T (mu h - g).
 template <class T, int P>
-inline T stage2_gain_ratio(const T& cost, const T& cost_new, const T h[P], const T g[P], const T& mu) {
+inline T predicted_decrease(const T h[P], const T g[P], const T& mu) {
   T predicted = T(0);
 GainPredicted:
   for (int k = 0; k < P; ++k) {
 #pragma HLS UNROLL
     predicted = predicted + h[k] * (mu * h[k] - g[k]);
   }
+  return predicted;
+}
+
+template <class T, int P>
+inline T stage2_gain_ratio(const T& cost, const T& cost_new, const T h[P], const T g[P], const T& mu) {
+  const T predicted = predicted_decrease<T, P>(h, g, mu);
   if (!hls_isfinite(cost_new) || !(predicted > T(0))) return T(-1);
   return (cost - cost_new) / predicted;
 }

@@ -21,6 +21,7 @@ struct RfmSeedObjective {
   static constexpr int kParams = 8;
   static constexpr int kMaxResiduals = MaxMatches;
   static constexpr bool kFusedNormalEquations = false;
+  static constexpr bool kPrecisionStop = false;  // the seed's stop test (stage8_stop.hpp)
   static constexpr int Lanes = Traits::kLanes;
   static constexpr int kMatchII = Traits::kMatchII;
 

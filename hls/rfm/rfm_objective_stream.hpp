@@ -26,6 +26,7 @@
 #include "hls/rfm/rfm_traits.hpp"
 #include "hls/linalg/svd3x3_jacobi.hpp"
 #include "hls/lm/robust_loss.hpp"
+#include "hls/lm/stage8_stop.hpp"
 #include "hls/rfm/rfm_residual.hpp"
 
 namespace lmhls {
@@ -183,6 +184,7 @@ struct RfmStreamObjective {
   static constexpr int kParams = kStreamParams;
   static constexpr int kMaxResiduals = MaxMatches;
   static constexpr bool kFusedNormalEquations = true;
+  static constexpr bool kPrecisionStop = true;  // stop at the working precision (stage8_stop.hpp)
   static constexpr int Lanes = Traits::kLanes;
   static constexpr int kMatchII = Traits::kMatchII;
 
@@ -223,6 +225,13 @@ struct RfmStreamObjective {
 
   // |x| of the stop test: the Frobenius norm of (U, V, s), i.e. sqrt(6 + s^2) for orthogonal U, V.
   T state_norm(const State& x) const { return hls_sqrt(T(6) + x.s * x.s); }
+
+  // delta_C of stage8_stop.hpp: u (16 sqrt((w1 + w2) n C) + (32 + n) C).
+  T cost_resolution(const T& cost) const {
+    const T u = unit_roundoff<T>();
+    const T nt = T(n);
+    return u * (T(16) * hls_sqrt(T((w1 + w2) * nt * cost)) + (T(32) + nt) * cost);
+  }
 
   void retract(const State& x, const T h[kParams], State& out) const {
     rotate_right_cayley(x.U, h, out.U);

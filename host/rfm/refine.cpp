@@ -56,6 +56,12 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   params.weight1 = T(1.0 / (norm.scale1 * norm.scale1));
   params.weight2 = T(1.0 / (norm.scale2 * norm.scale2));
   params.lm.max_iterations = options.max_iterations;
+  // Initial damping mu_0 = tau max diag(A). The seed keeps its Table 1 value (1e-3). The stream
+  // architecture starts from the normalised 8-point F, which Madsen, Nielsen & Tingleff (2004, §3.2)
+  // class as "a good approximation to x*", for which they advise tau = 1e-6: the first steps are then
+  // nearly Gauss-Newton instead of being damped over ~5 iterations, and a poor start still raises mu
+  // after the first rejected step (stage 6 doubles nu).
+  params.lm.tau = A == RfmArch::kStream ? T(1e-6) : T(1e-3);
   params.lm.solver = options.solver == SolverChoice::kRowReduction ? LmSolver::kRowReduction : LmSolver::kLdlt;
   params.lm.loss = kernel_loss(options.loss);
   params.lm.loss_scale = T(options.loss_scale_px);

@@ -18,6 +18,7 @@ struct Rosenbrock {
   static constexpr int kParams = 2;
   static constexpr int kMaxResiduals = 2;
   static constexpr bool kFusedNormalEquations = false;
+  static constexpr bool kPrecisionStop = false;  // the seed's stop test (stage8_stop.hpp)
   static constexpr int Lanes = 4;
   struct State {
     double x[2];
