@@ -208,7 +208,12 @@ inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, R
   const long damping = 4 * Fpu::kMulLatency + 2 * Fpu::kAddLatency + Fpu::kCmpLatency;
   const long solve = ldlt_cycles<Fpu>(P);
   const long retract = 3 * Fpu::kMulLatency + 2 * Fpu::kAddLatency + Fpu::kDivLatency;  // Cayley R, U R
-  const long stop = tree_dot_cycles<Fpu>(P) + Fpu::kSqrtLatency + Fpu::kMulLatency + Fpu::kCmpLatency;
+  // Precision-aware stop (stage8_stop.hpp): the step norm against eps_x (||x|| + eps_x) and the predicted
+  // decrease h^T (mu h - g) in parallel, then the comparisons; delta_C depends only on the cost and is
+  // computed while stage 7 solves, so it adds nothing here.
+  const long step_path = tree_dot_cycles<Fpu>(P) + Fpu::kSqrtLatency + Fpu::kMulLatency;
+  const long predicted_path = Fpu::kMulLatency + Fpu::kAddLatency + tree_dot_cycles<Fpu>(P);
+  const long stop = (step_path > predicted_path ? step_path : predicted_path) + 2 * Fpu::kCmpLatency;
 
   RfmCycleEstimate e{};
   // Stages 4 and 5 are inside stage 1's pass; stage 1 of a later iteration also retracts x (+) h.

@@ -1,15 +1,33 @@
 // LM end to end on synthetic two-view data (random non-planar scene, two cameras, known F, 0.5 px noise)
-// at the seed's sizes 20, 96 and 573 matches, both architectures and both precisions.
+// at the seed's sizes 20, 96 and 573 matches (and 2000 for the stream architecture), both architectures,
+// both precisions, both residuals, against an independent reference minimiser of the same objective
+// (Eigen's MINPACK LM on another parametrisation, testbench/rfm/reference_minimizer.hpp).
 //
-// Acceptance, per the objective's own geometry:
-// - the refined F fits the matches at least as well as the initial 8-point F;
-// - its RMS is within 1% of (or below) an independent reference minimiser of the same objective;
-// - float and double agree to 1% in RMS: float's relative rounding (6e-8) perturbs F by far less than
-//   the noise does, so any larger gap is an algorithmic error;
-// - seed and stream reach the same minimum: RMS within 0.5% and |F_seed - F_stream| small in the
-//   sense of residuals (checked through the RMS and the F difference in canonical scale).
+// The checks are two-sided: a result far from the reference in EITHER direction fails, and the
+// refinement has to close the gap between the 8-point start and the reference minimum.
+//
+// Tolerances (u = unit roundoff: 2^-53 double, 2^-24 float; F in canonical unit-Frobenius scale;
+// C = n rms^2 the cost in pixels^2):
+// - F. At a minimum the cost is flat to first order, so a minimiser that evaluates the cost with relative
+//   rounding u locates F to O(sqrt(u)) times a conditioning factor (10 is ample for these problems):
+//   ||F - F_ref|| <= 10 sqrt(u) = 1.5e-7 (double; the issue asks for ~1e-6) and 2.4e-3 (float), as in
+//   the hand-off testbenches (testbench/handoff/rfm_handoff.hpp).
+// - RMS. Float: the stream core stops when the predicted decrease is below the cost's resolution
+//   delta_C = u (16 sqrt((w1 + w2) n C) + (32 + n) C) (hls/lm/stage8_stop.hpp), so it ends within delta_C
+//   of the minimum, and the RMS within delta_C / (2 C) relative (1.4e-4 for 20 matches, 1.2e-4 for
+//   573). The seed architecture keeps the seed's fixed-eps step test and forward differences of
+//   relative step sqrt(u) (stage 4); in float that test ends on rounding noise after many rejected steps
+//   (12 of 17 at 20 matches), so it is held only to 2 sqrt(u) = 4.9e-4 relative in the RMS.
+//   Double: delta_C / (2 C) is ~1e-13, below the reference's own accuracy: MINPACK's forward-difference
+//   Jacobian places its minimum to ~1e-8 in F, i.e. ~1e-12 relative in cost after conditioning, so
+//   |rms - rms_ref| / rms_ref <= 1e-9.
+// - Gap. (rms_0 - rms) / (rms_0 - rms_ref) >= 0.999 (double) / 0.95 (float): the start is 0.07-0.32%
+//   above the minimum, so a core that barely moves fails even where the RMS bound is loose.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "host/rfm/hartley_normalization.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/synthetic_two_view.hpp"
 #include "testbench/common/alloc_counter.hpp"
@@ -20,24 +38,48 @@ namespace {
 
 using lmhls::Arch;
 using lmhls::Precision;
+using lmhls::ResidualKind;
 
 struct Case {
   int matches;
   std::uint64_t seed;
+  ResidualKind residual;
 };
+
+struct Tolerance {
+  double f, rms, gap;
+};
+
+// cost_px2 = n rms_ref^2; w = 1/scale^2 of each image's Hartley normalisation.
+Tolerance tolerance_of(Arch a, Precision p, int n, double cost_px2, double w1, double w2) {
+  if (p == Precision::kDouble) return Tolerance{10 * std::sqrt(std::ldexp(1.0, -53)), 1e-9, 0.999};
+  const double u = std::ldexp(1.0, -24);
+  if (a == Arch::kSeed) return Tolerance{10 * std::sqrt(u), 2 * std::sqrt(u), 0.95};
+  const double resolution = u * (16 * std::sqrt((w1 + w2) * n * cost_px2) + (32 + n) * cost_px2);
+  return Tolerance{10 * std::sqrt(u), resolution / (2 * cost_px2), 0.95};
+}
+
+double sign_free_distance(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return std::min((a - b).norm(), (a + b).norm());
+}
 
 class LmEndToEnd : public ::testing::TestWithParam<Case> {};
 
-TEST_P(LmEndToEnd, ReachesReferenceMinimumInBothArchitecturesAndPrecisions) {
+TEST_P(LmEndToEnd, MatchesTheReferenceMinimumTightlyInBothArchitecturesAndPrecisions) {
   lmhls::TwoViewSpec spec;
   spec.matches = GetParam().matches;
   spec.seed = GetParam().seed;
   spec.noise_px = 0.5;
+  const ResidualKind residual = GetParam().residual;
+  const bool sampson = residual == ResidualKind::kSampson;
   const lmhls::TwoView tv = lmhls::make_two_view(spec);
   ASSERT_EQ(static_cast<int>(tv.noisy.size()), spec.matches);
   const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(tv.noisy);
-  const lmhls::test::ReferenceFit ref = lmhls::test::reference_minimize(tv.noisy, F0);
-  const double rms0 = lmhls::rms(lmhls::fundamental_residuals_px(F0, tv.noisy));
+  const lmhls::test::ReferenceFit ref = lmhls::test::reference_minimize(tv.noisy, F0, sampson);
+  const Eigen::Matrix3d F_ref = lmhls::canonical_fundamental(ref.F);
+  const double rms0 = lmhls::rms(lmhls::fundamental_residuals_px(F0, tv.noisy, residual));
+  ASSERT_GT(rms0, ref.rms_px * (1 + 1e-5)) << "the start must be measurably above the minimum";
+  const lmhls::Normalization norm = lmhls::hartley_normalize(tv.noisy);
 
   lmhls::RefineResult results[2][2];
   for (int a = 0; a < 2; ++a)
@@ -45,28 +87,35 @@ TEST_P(LmEndToEnd, ReachesReferenceMinimumInBothArchitecturesAndPrecisions) {
       lmhls::RefineOptions o;
       o.arch = a == 0 ? Arch::kSeed : Arch::kStream;
       o.precision = p == 0 ? Precision::kDouble : Precision::kFloat;
+      o.residual = residual;
+      if (spec.matches > 1000 && o.arch == Arch::kSeed) continue;  // the seed's J is slow at 2000
       const lmhls::RefineResult r = lmhls::refine_fundamental(tv.noisy, F0, o);
       results[a][p] = r;
-      SCOPED_TRACE(r.arch + "/" + r.precision);
+      const Tolerance tol = tolerance_of(o.arch, o.precision, spec.matches, spec.matches * ref.rms_px * ref.rms_px,
+                                         1 / (norm.scale1 * norm.scale1), 1 / (norm.scale2 * norm.scale2));
+      SCOPED_TRACE(r.arch + "/" + r.precision + (sampson ? "/sampson" : "/symmetric"));
+      const double f_err = sign_free_distance(r.F, F_ref);
+      const double rms_err = std::fabs(r.rms_final_px - ref.rms_px) / ref.rms_px;
+      const double gap = (rms0 - r.rms_final_px) / (rms0 - ref.rms_px);
       EXPECT_EQ(r.status, "converged");
-      EXPECT_LE(r.rms_final_px, rms0 * (1 + 1e-9));
-      EXPECT_LE(r.rms_final_px, ref.rms_px * 1.01);
+      EXPECT_LE(f_err, tol.f);
+      EXPECT_LE(rms_err, tol.rms);
+      EXPECT_GE(gap, tol.gap);
+      EXPECT_LE(gap, 1 + tol.rms * ref.rms_px / (rms0 - ref.rms_px));  // not far below the reference either
       EXPECT_EQ(r.iterations, r.case1 + r.case2);
-      EXPECT_GE(r.case1, 1);
-      std::printf("n=%d %s/%s: rms %.4f -> %.4f px (reference %.4f), iterations %d (case1 %d, case2 %d)\n",
-                  spec.matches, r.arch.c_str(), r.precision.c_str(), rms0, r.rms_final_px, ref.rms_px, r.iterations,
-                  r.case1, r.case2);
+      std::printf("n=%d %s/%s/%s: rms %.6f -> %.6f px (reference %.6f), |F-Fref| %.2e, rms rel %.2e (tol %.1e), gap %.6f, "
+                  "iterations %d (case1 %d, case2 %d)\n",
+                  spec.matches, r.arch.c_str(), r.precision.c_str(), sampson ? "sampson" : "symmetric", rms0,
+                  r.rms_final_px, ref.rms_px, f_err, rms_err, tol.rms, gap, r.iterations, r.case1, r.case2);
     }
-  for (int a = 0; a < 2; ++a)
-    EXPECT_NEAR(results[a][1].rms_final_px, results[a][0].rms_final_px, 0.01 * results[a][0].rms_final_px);
-  for (int p = 0; p < 2; ++p)
-    EXPECT_NEAR(results[0][p].rms_final_px, results[1][p].rms_final_px, 0.005 * results[1][p].rms_final_px);
-  // Same F up to sign in canonical scale; double paths agree closely.
-  const Eigen::Matrix3d d = results[0][0].F - results[1][0].F;
-  EXPECT_LE(d.norm(), 1e-4);
 }
 
-INSTANTIATE_TEST_SUITE_P(SeedSizes, LmEndToEnd, ::testing::Values(Case{20, 20}, Case{96, 96}, Case{573, 573}));
+INSTANTIATE_TEST_SUITE_P(SeedSizes, LmEndToEnd,
+                         ::testing::Values(Case{20, 20, ResidualKind::kSymmetric}, Case{96, 96, ResidualKind::kSymmetric},
+                                           Case{573, 573, ResidualKind::kSymmetric},
+                                           Case{2000, 2000, ResidualKind::kSymmetric},
+                                           Case{20, 20, ResidualKind::kSampson}, Case{96, 96, ResidualKind::kSampson},
+                                           Case{573, 573, ResidualKind::kSampson}));
 
 TEST(LmHeap, KernelAllocatesNothing) {
   lmhls::TwoViewSpec spec;
