@@ -126,8 +126,8 @@ template <>
 struct StopTest<false> {
   template <class Obj, class T>
   static StopReason test(const Obj& obj, const typename Obj::State& x, const T h[Obj::kParams],
-                         const T[Obj::kParams], const T&, const LmSettings<T>& settings, bool, const T&,
-                         const T&) {
+                         const T[Obj::kParams], const T&, const LmSettings<T>& settings, bool, bool, const T&,
+                         const T&, bool&) {
     return stage8_small_step<T, Obj::kParams>(h, obj.state_norm(x), settings.epsilon) ? StopReason::kStep
                                                                                      : StopReason::kNone;
   }
@@ -138,9 +138,10 @@ struct StopTest<true> {
   template <class Obj, class T>
   static StopReason test(const Obj& obj, const typename Obj::State& x, const T h[Obj::kParams],
                          const T g[Obj::kParams], const T& mu, const LmSettings<T>& settings, bool have_change,
-                         const T& cost_change, const T& cost) {
+                         bool change_trusted, const T& cost_change, const T& cost, bool& next_undamped) {
     return stage8_precision_stop<T, Obj::kParams>(h, g, mu, obj.state_norm(x), settings.epsilon, have_change,
-                                                  cost_change, obj.cost_resolution(cost));
+                                                  change_trusted, cost_change, obj.cost_resolution(cost),
+                                                  next_undamped);
   }
 };
 
@@ -170,7 +171,8 @@ inline LmResult<T> lm_solve(Obj& obj, typename Obj::State& x, const LmSettings<T
 
   using Path = ObjectivePath<Obj::kFusedNormalEquations>;
   using Stop = StopTest<Obj::kPrecisionStop>;
-  T cost_change = T(0);  // |C - C_new| of the step evaluated in this iteration
+  T cost_change = T(0);    // |C - C_new| of the step evaluated in this iteration
+  bool step_undamped = false;  // the step h about to be evaluated is undamped (stage8_stop.hpp)
   T cost = Path::evaluate_trial(obj, x, f, settings, A_trial, g_trial);  // stage 1, iteration 0
   result.cost_initial = cost;
   if (!hls_isfinite(cost)) {
@@ -204,7 +206,9 @@ LmIterations:
       result.status = LmStatus::kSingular;
       break;
     }
-    const StopReason stop = Stop::test(obj, x, h, g, mu, settings, iter > 0, cost_change, cost);  // stage 8
+    const bool change_trusted = !accepted || step_undamped;
+    const StopReason stop =
+        Stop::test(obj, x, h, g, mu, settings, iter > 0, change_trusted, cost_change, cost, step_undamped);  // 8
     if (stop != StopReason::kNone) {
       result.status = LmStatus::kConverged;
       result.stop_reason = stop;

@@ -159,12 +159,15 @@ inline StreamDatapath<Fpu> measure_stream_datapath(RfmResidual kind, RobustLoss 
   const double c = 0.8, s = 0.6;  // a rotation that leaves no entry zero
   X U[3][3] = {{c, -s * c, s * s}, {s, c * c, -c * s}, {0.0, s, c}};
   X V[3][3] = {{c, 0.0, s}, {s * s, c, -s * c}, {-c * s, s, c * c}};
-  const X sv(0.5), w1(1.0), w2(1.0), scale(1.0);
-  const X match[4] = {X(0.3), X(-0.7), X(0.4), X(-0.6)};
-  AccumulatorBank<X, kStreamSums, L> acc;
-  acc.clear();
+  const X sv(0.5), w1(1.0), w2(1.0), iw1(1.0), iw2(1.0), scale(1.0);
+  X acc[kStreamSums][L];
+MeasureClear:
+  for (int k = 0; k < kStreamSums; ++k)
+  MeasureClearLanes:
+    for (int j = 0; j < L; ++j) acc[k][j] = X(0.0);
   const OpCounts before = X::counts();
-  stream_accumulate_match<X, L>(U, V, sv, kind, w1, w2, match, loss, scale, acc);
+  stream_accumulate_match<X, L>(U, V, sv, kind, w1, w2, iw1, iw2, X(0.3), X(-0.7), X(0.4), X(-0.6), true, loss,
+                                scale, 0, acc);
   const OpCounts after = X::counts();
   StreamDatapath<Fpu> d;
   d.ops.add = after.add - before.add;
@@ -175,7 +178,7 @@ inline StreamDatapath<Fpu> measure_stream_datapath(RfmResidual kind, RobustLoss 
   // The first term of every sum entered lane 0; its ready time is the depth of that sum's path.
   long depth = 0;
 MeasureDepth:
-  for (int k = 0; k < kStreamSums; ++k) depth = acc.lane[k][0].t > depth ? acc.lane[k][0].t : depth;
+  for (int k = 0; k < kStreamSums; ++k) depth = acc[k][0].t > depth ? acc[k][0].t : depth;
   d.depth = depth;
   return d;
 }
@@ -198,7 +201,7 @@ template <class T, class Fpu>
 inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
                                                   RobustLoss loss = RobustLoss::kNone) {
   constexpr int P = kStreamParams;
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  constexpr int L = RfmTraits<T, Fpu>::kPassLanes;  // the fused pass's lanes (rfm_traits.hpp)
   const StreamDatapath<Fpu>& d = stream_datapath<Fpu>(kind, loss);
   // Fused pass over the matches, then all 36 lane trees fold in parallel.
   const long pass = pipelined_loop_cycles(d.depth, 1, n) + FpuStructure<Fpu>::reduction_depth(L);

@@ -5,7 +5,8 @@
 // @tparam Arch        RfmArch::kSeed or RfmArch::kStream (hardware structure differs)
 // @tparam Traits      RfmTraits<T, Fpu>: FPU table, accumulator lanes, II of the loops over matches
 //
-// matches[i] = (x1, y1, x2, y2) in normalised coordinates (see RfmParams for pixel weights);
+// matches[i] = (x1, y1, x2, y2) in normalised coordinates (rfm_lm_kernel), or the same bytes as packed
+// 512-bit words (rfm_lm_kernel_words, the entry of the hardware tops) (see RfmParams for pixel weights);
 // F_init row-major with m2^T F m1 = 0. F_out receives the refined rank-2 F (row-major, any scale), or
 // zeros when the status is kInvalidSize / kNonFiniteInput: the kernel never returns a non-finite F.
 #pragma once
@@ -14,6 +15,7 @@
 #include "hls/rfm/rfm_traits.hpp"
 #include "hls/lm/lm_core.hpp"
 #include "hls/rfm/rfm_objective_seed.hpp"
+#include "hls/rfm/rfm_match_buffer.hpp"
 #include "hls/rfm/rfm_objective_stream.hpp"
 #include "hls/rfm/rfm_types.hpp"
 
@@ -30,37 +32,14 @@ struct RfmObjectiveOf<T, MaxMatches, RfmArch::kStream, Traits> {
 
 constexpr int kRfmMinMatches = 8;
 
-template <class T, int MaxMatches, RfmArch Arch, class Traits = RfmTraits<T>>
-inline RfmResult<T> rfm_lm_kernel(const T matches[MaxMatches][4], int n, const T F_init[9],
-                                  const RfmParams<T>& params, T F_out[9]) {
-  static_assert(MaxMatches >= kRfmMinMatches, "the kernel needs room for at least 8 matches");
-  using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Traits>::type;
+// The part both entries share, after the matches are in objective.m: checks, LM, output.
+template <class Objective, class T>
+inline RfmResult<T> rfm_lm_run(Objective& objective, bool matches_finite, const T F_init[9],
+                               const RfmParams<T>& params, T F_out[9]) {
   RfmResult<T> result;
-  result.matches = n;
-ClearOutput:
-  for (int k = 0; k < 9; ++k) F_out[k] = T(0);
-  if (n < kRfmMinMatches || n > MaxMatches) {
-    result.lm.status = LmStatus::kInvalidSize;
-    return result;
-  }
-
-  Objective objective;  // holds the on-chip copy of the matches
-  objective.n = n;
-  objective.kind = params.residual;
-  objective.w1 = params.weight1;
-  objective.w2 = params.weight2;
-  bool finite = hls_isfinite(params.weight1) && hls_isfinite(params.weight2) && params.weight1 > T(0) &&
-                params.weight2 > T(0);
-LoadMatches:
-  for (int i = 0; i < n; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
-#pragma HLS PIPELINE II=1
-  LoadMatchCoordinates:
-    for (int c = 0; c < 4; ++c) {
-      objective.m[i][c] = matches[i][c];
-      finite = finite && hls_isfinite(matches[i][c]);
-    }
-  }
+  result.matches = objective.n;
+  bool finite = matches_finite && hls_isfinite(params.weight1) && hls_isfinite(params.weight2) &&
+                params.weight1 > T(0) && params.weight2 > T(0);
   T largest = T(0);
 CheckInit:
   for (int k = 0; k < 9; ++k) {
@@ -71,6 +50,7 @@ CheckInit:
     result.lm.status = LmStatus::kNonFiniteInput;
     return result;
   }
+  objective.set_weights(params.weight1, params.weight2);
 
   typename Objective::State x;
   objective.init_state(F_init, x);
@@ -89,6 +69,48 @@ CheckOutput:
 CopyOutput:
   for (int k = 0; k < 9; ++k) F_out[k] = F[k];
   return result;
+}
+
+// Host and test entry: matches as rows of 4 scalars.
+template <class T, int MaxMatches, RfmArch Arch, class Traits = RfmTraits<T>>
+inline RfmResult<T> rfm_lm_kernel(const T matches[MaxMatches][4], int n, const T F_init[9],
+                                  const RfmParams<T>& params, T F_out[9]) {
+  static_assert(MaxMatches >= kRfmMinMatches, "the kernel needs room for at least 8 matches");
+  using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Traits>::type;
+ClearOutput:
+  for (int k = 0; k < 9; ++k) F_out[k] = T(0);
+  if (n < kRfmMinMatches || n > MaxMatches) {
+    RfmResult<T> result;
+    result.matches = n;
+    result.lm.status = LmStatus::kInvalidSize;
+    return result;
+  }
+  Objective objective;  // holds the on-chip copy of the matches
+  objective.n = n;
+  objective.kind = params.residual;
+  const bool finite = load_match_rows<T, MaxMatches, Objective::Buffer::kBlock>(matches, n, objective.m);
+  return rfm_lm_run(objective, finite, F_init, params, F_out);
+}
+
+// Entry of the hardware tops: matches packed in 512-bit words (rfm_match_buffer.hpp), one word per clock.
+template <class T, int MaxMatches, RfmArch Arch, class Traits = RfmTraits<T>>
+inline RfmResult<T> rfm_lm_kernel_words(const RfmMatchWord<T> words[rfm_match_words<T>(MaxMatches)], int n,
+                                        const T F_init[9], const RfmParams<T>& params, T F_out[9]) {
+  static_assert(MaxMatches >= kRfmMinMatches, "the kernel needs room for at least 8 matches");
+  using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Traits>::type;
+ClearWordOutput:
+  for (int k = 0; k < 9; ++k) F_out[k] = T(0);
+  if (n < kRfmMinMatches || n > MaxMatches) {
+    RfmResult<T> result;
+    result.matches = n;
+    result.lm.status = LmStatus::kInvalidSize;
+    return result;
+  }
+  Objective objective;
+  objective.n = n;
+  objective.kind = params.residual;
+  const bool finite = load_match_words<T, MaxMatches, Objective::Buffer::kBlock>(words, n, objective.m);
+  return rfm_lm_run(objective, finite, F_init, params, F_out);
 }
 
 }  // namespace lmhls

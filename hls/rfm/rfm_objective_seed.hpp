@@ -11,6 +11,7 @@
 #include "hls/common/hls_math.hpp"
 #include "hls/rfm/rfm_traits.hpp"
 #include "hls/rfm/rfm_correction.hpp"
+#include "hls/rfm/rfm_match_buffer.hpp"
 #include "hls/rfm/rfm_residual.hpp"
 
 namespace lmhls {
@@ -29,11 +30,17 @@ struct RfmSeedObjective {
     T x[9];
   };
 
-  T m[MaxMatches][4];  // x1 y1 x2 y2, normalised coordinates
+  using Buffer = RfmMatchBuffer<T, MaxMatches, RfmMatchWord<T>::kMatchesPerWord>;
+  Buffer m;  // x1 y1 x2 y2 (one array each), normalised coordinates
   int n;
   int gauge;  // index of the frozen entry
   RfmResidual kind;
   T w1, w2;
+
+  void set_weights(const T& a, const T& b) {
+    w1 = a;
+    w2 = b;
+  }
 
   int residual_count() const { return n; }
   int ambient_index(int k) const { return k < gauge ? k : k + 1; }
@@ -92,7 +99,7 @@ struct RfmSeedObjective {
     for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
 #pragma HLS PIPELINE II=kMatchII
-      const EpipolarTerms<T> t = epipolar_terms(Fc, m[i][0], m[i][1], m[i][2], m[i][3]);
+      const EpipolarTerms<T> t = epipolar_terms(Fc, m.x1[i], m.y1[i], m.x2[i], m.y2[i]);
       f[i] = epipolar_residual(kind, t, w1, w2);
     }
   }

@@ -27,6 +27,7 @@
 #include "hls/linalg/svd3x3_jacobi.hpp"
 #include "hls/lm/robust_loss.hpp"
 #include "hls/lm/stage8_stop.hpp"
+#include "hls/rfm/rfm_match_buffer.hpp"
 #include "hls/rfm/rfm_residual.hpp"
 
 namespace lmhls {
@@ -42,8 +43,8 @@ constexpr int kStreamSums = kStreamCost + 1;
 // operator-count model).
 template <class T>
 inline T stream_match_row(const T U[3][3], const T V[3][3], const T& s, RfmResidual kind, const T& w1,
-                          const T& w2, const T& x1, const T& y1, const T& x2, const T& y2,
-                          T row[kStreamParams]) {
+                          const T& w2, const T& iw1, const T& iw2, const T& x1, const T& y1, const T& x2,
+                          const T& y2, T row[kStreamParams]) {
   // p = V^T m1, q = U^T m2.
   T p[3], q[3];
 StreamProject:
@@ -96,28 +97,30 @@ StreamLineDerivatives:
 
   const T n1 = l1x * l1x + l1y * l1y;
   const T n2 = l2x * l2x + l2y * l2y;
-  T f, coef_r, coef_n1, coef_n2;  // df = coef_r dr + coef_n1 dn1 + coef_n2 dn2
-  if (kind == RfmResidual::kSampson) {
-    const T t = n1 / w1 + n2 / w2;
-    const T inv_root = T(1) / hls_sqrt(t);
-    f = r * inv_root;
-    coef_r = inv_root;
-    const T k = -f / (T(2) * t);
-    coef_n1 = k / w1;
-    coef_n2 = k / w2;
-  } else {
-    // One reciprocal of n1 n2 serves both 1/n1 and 1/n2, and one of sqrt(S) both f and its derivative.
-    const T inv_product = T(1) / (n1 * n2);
-    const T inv_n1 = n2 * inv_product, inv_n2 = n1 * inv_product;
-    const T S = w1 * inv_n1 + w2 * inv_n2;
-    const T inv_root = T(1) / hls_sqrt(S);
-    const T root = S * inv_root;
-    f = r * root;
-    coef_r = root;
-    const T k = T(-0.5) * r * inv_root;
-    coef_n1 = k * w1 * inv_n1 * inv_n1;
-    coef_n2 = k * w2 * inv_n2 * inv_n2;
-  }
+  // Both residuals as one datapath with selects (in an II = 1 pipeline an if/else is built as both arms
+  // and a multiplexer anyway; one shared arm is cheaper, and it has no branch, so the C-simulation build
+  // vectorises it). With Q = c1 t1 + c2 t2 and rq = 1/sqrt(Q):
+  //   symmetric: t_k = 1/n_k, c_k = w_k,    f = r Q rq (= r sqrt(S)),  df/dn_k = -r/2 rq c_k t_k^2
+  //   Sampson:   t_k = n_k,   c_k = 1/w_k,  f = r rq   (= r/sqrt(T)),  df/dn_k = -r/2 rq c_k rq^2
+  // iw1 = 1/w1, iw2 = 1/w2 are computed once per run by the objective.
+  const bool sampson = kind == RfmResidual::kSampson;
+  const T inv_product = T(1) / (n1 * n2);  // one reciprocal serves 1/n1 = n2/(n1 n2) and 1/n2
+  const T inv_n1 = n2 * inv_product, inv_n2 = n1 * inv_product;
+  const T t1 = sampson ? n1 : inv_n1, t2 = sampson ? n2 : inv_n2;
+  const T c1 = sampson ? iw1 : w1, c2 = sampson ? iw2 : w2;
+  const T Q = c1 * t1 + c2 * t2;
+  const T rq = T(1) / hls_sqrt(Q);
+  // Both arms' operators are computed and selected (the hardware has their union; so does the
+  // operator count of rfm_cycle_model.hpp).
+  const T q_rq = Q * rq, rq2 = rq * rq, inv_n1_2 = inv_n1 * inv_n1, inv_n2_2 = inv_n2 * inv_n2;
+  const T root = sampson ? rq : q_rq;
+  const T f = r * root;
+  const T coef_r = root;
+  const T k = T(-0.5) * r * rq;
+  const T m1 = sampson ? rq2 : inv_n1_2;
+  const T m2 = sampson ? rq2 : inv_n2_2;
+  const T coef_n1 = k * c1 * m1;  // df = coef_r dr + coef_n1 dn1 + coef_n2 dn2
+  const T coef_n2 = k * c2 * m2;
 StreamChainRule:
   for (int j = 0; j < kStreamParams; ++j) {
 #pragma HLS UNROLL
@@ -151,30 +154,35 @@ CayleyRows:
 }
 
 // One clock of the fused pass: residual and Jacobian row of a match, its IRLS weight, and its
-// contributions to A (upper triangle), g and the cost in the accumulator bank.
+// contributions to A (upper triangle), g and the cost, added into lane `lane` of every sum. A match that
+// is only padding of the last block (valid == false) adds zeros (a select, not a multiply: a padding row
+// that happened to be non-finite could not leak in).
 template <class T, int Lanes>
 inline T stream_accumulate_match(const T U[3][3], const T V[3][3], const T& s, RfmResidual kind, const T& w1,
-                                 const T& w2, const T match[4], RobustLoss loss, const T& scale,
-                                 AccumulatorBank<T, kStreamSums, Lanes>& acc) {
+                                 const T& w2, const T& iw1, const T& iw2, const T& x1, const T& y1,
+                                 const T& x2, const T& y2, bool valid, RobustLoss loss, const T& scale,
+                                 int lane, T acc[kStreamSums][Lanes]) {
   T row[kStreamParams];
-  const T fi = stream_match_row(U, V, s, kind, w1, w2, match[0], match[1], match[2], match[3], row);
+  const T fi = stream_match_row(U, V, s, kind, w1, w2, iw1, iw2, x1, y1, x2, y2, row);
   const T s2 = fi * fi;
   const T w = robust_weight(loss, s2, scale);
-  acc.add(kStreamCost, loss == RobustLoss::kNone ? s2 : robust_rho(loss, s2, scale));
+  const T cost_term = loss == RobustLoss::kNone ? s2 : robust_rho(loss, s2, scale);
+  acc[kStreamCost][lane] = acc[kStreamCost][lane] + (valid ? cost_term : T(0));
   int k = 0;
 StreamOuterRows:
   for (int r = 0; r < kStreamParams; ++r) {
 #pragma HLS UNROLL
     const T wr = loss == RobustLoss::kNone ? row[r] : T(w * row[r]);
-    acc.add(kStreamGradient + r, wr * fi);
+    const T gr = wr * fi;
+    acc[kStreamGradient + r][lane] = acc[kStreamGradient + r][lane] + (valid ? gr : T(0));
   StreamOuterColumns:
     for (int c = r; c < kStreamParams; ++c) {
 #pragma HLS UNROLL
-      acc.add(k, wr * row[c]);
+      const T a = wr * row[c];
+      acc[k][lane] = acc[k][lane] + (valid ? a : T(0));
       ++k;
     }
   }
-  acc.advance();
   return fi;
 }
 
@@ -185,8 +193,13 @@ struct RfmStreamObjective {
   static constexpr int kMaxResiduals = MaxMatches;
   static constexpr bool kFusedNormalEquations = true;
   static constexpr bool kPrecisionStop = true;  // stop at the working precision (stage8_stop.hpp)
-  static constexpr int Lanes = Traits::kLanes;
+  static constexpr int Lanes = Traits::kPassLanes;
   static constexpr int kMatchII = Traits::kMatchII;
+  static_assert(Lanes >= FpuStructure<typename Traits::Fpu>::kAccumulatorLanes,
+                "the DEPENDENCE pragma of the fused pass needs lanes >= adder latency");
+  static_assert(Lanes % RfmMatchWord<T>::kMatchesPerWord == 0, "a block of lanes holds whole match words");
+  using Buffer = RfmMatchBuffer<T, MaxMatches, Lanes>;
+  static constexpr int kMaxBlocks = Buffer::kPadded / Lanes;
 
   struct State {
     T U[3][3];
@@ -194,10 +207,21 @@ struct RfmStreamObjective {
     T s;
   };
 
-  T m[MaxMatches][4];
+  Buffer m;  // one array per coordinate, padded to whole blocks of lanes
   int n;
   RfmResidual kind;
   T w1, w2;
+  T iw1, iw2;  // 1/w1, 1/w2 (Sampson); set by set_weights
+  T sqrt_n;    // sqrt(n), for cost_resolution; set by set_weights
+
+  // Once per run, after n is set.
+  void set_weights(const T& a, const T& b) {
+    w1 = a;
+    w2 = b;
+    iw1 = T(1) / a;
+    iw2 = T(1) / b;
+    sqrt_n = hls_sqrt(T(n));
+  }
 
   int residual_count() const { return n; }
 
@@ -226,11 +250,10 @@ struct RfmStreamObjective {
   // |x| of the stop test: the Frobenius norm of (U, V, s), i.e. sqrt(6 + s^2) for orthogonal U, V.
   T state_norm(const State& x) const { return hls_sqrt(T(6) + x.s * x.s); }
 
-  // delta_C of stage8_stop.hpp: u (16 sqrt((w1 + w2) n C) + (32 + n) C).
+  // delta_C of stage8_stop.hpp: u (40 sqrt((w1 + w2) C) + 4 sqrt(n) C).
   T cost_resolution(const T& cost) const {
     const T u = unit_roundoff<T>();
-    const T nt = T(n);
-    return u * (T(16) * hls_sqrt(T((w1 + w2) * nt * cost)) + (T(32) + nt) * cost);
+    return u * (T(40) * hls_sqrt(T((w1 + w2) * cost)) + T(4) * sqrt_n * cost);
   }
 
   void retract(const State& x, const T h[kParams], State& out) const {
@@ -245,35 +268,63 @@ struct RfmStreamObjective {
     for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
 #pragma HLS PIPELINE II=kMatchII
-      f[i] = stream_match_row(x.U, x.V, x.s, kind, w1, w2, m[i][0], m[i][1], m[i][2], m[i][3], row);
+      f[i] = stream_match_row(x.U, x.V, x.s, kind, w1, w2, iw1, iw2, m.x1[i], m.y1[i], m.x2[i], m.y2[i], row);
     }
   }
 
-  // The fused pass: f, cost = sum rho(f^2), A = J^T W J and g = J^T W f at x, one match per clock.
-  T residuals_and_normal_equations(const State& x, T f[MaxMatches], RobustLoss loss, const T& scale,
+  // The fused pass: cost = sum rho(f^2), A = J^T W J and g = J^T W f at x, one match per clock.
+  //
+  // Match i enters lane i mod Lanes of every sum (the AccumulatorBank rule), written as blocks of Lanes
+  // matches: block b, lane j is match b Lanes + j. In hardware the two loops flatten into one pipeline
+  // of II = 1 (the inner loop has a constant trip count and the outer loop no other body: a semi-perfect
+  // nest, UG1399 "Loop Flattening"), the same schedule as a single loop over i. In C-simulation the inner
+  // loop runs over consecutive entries of each coordinate array and of each sum's lanes, which the
+  // compiler turns into SIMD code (Lanes is a multiple of the SIMD width, see rfm_traits.hpp).
+  // The residuals themselves are not stored: the fused path never reads them again (lm_core.hpp).
+  T residuals_and_normal_equations(const State& x, T[MaxMatches], RobustLoss loss, const T& scale,
                                    T A[kParams][kParams], T g[kParams]) const {
-    AccumulatorBank<T, kStreamSums, Lanes> acc;
-#pragma HLS ARRAY_PARTITION variable=acc.lane complete dim=0
-    acc.clear();
-  StreamFusedPass:
-    for (int i = 0; i < n; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
+    T acc[kStreamSums][Lanes];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+  StreamClearSums:
+    for (int k = 0; k < kStreamSums; ++k) {
+#pragma HLS UNROLL
+    StreamClearLanes:
+      for (int j = 0; j < Lanes; ++j) {
+#pragma HLS UNROLL
+        acc[k][j] = T(0);
+      }
+    }
+    const int blocks = (n + Lanes - 1) / Lanes;
+  StreamFusedBlocks:
+    for (int b = 0; b < blocks; ++b) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxBlocks
+    StreamFusedPass:
+      for (int j = 0; j < Lanes; ++j) {
 #pragma HLS PIPELINE II=kMatchII
-      f[i] = stream_accumulate_match(x.U, x.V, x.s, kind, w1, w2, m[i], loss, scale, acc);
+        // The lane index j is a run-time value to the scheduler, so it sees a read-modify-write of acc
+        // in consecutive iterations and would schedule II = adder latency. There is none within the
+        // pipeline's reach: iteration (b, j) updates only lane j, the next update of lane j is
+        // iteration (b + 1, j), Lanes clocks later at II = 1, and Lanes >= the adder latency
+        // (static_assert above), so that write has completed before the read. Hence inter false.
+#pragma HLS DEPENDENCE variable=acc inter false
+        const int i = b * Lanes + j;
+        stream_accumulate_match<T, Lanes>(x.U, x.V, x.s, kind, w1, w2, iw1, iw2, m.x1[i], m.y1[i], m.x2[i],
+                                          m.y2[i], i < n, loss, scale, j, acc);
+      }
     }
     int k = 0;
   StreamReduceRows:
     for (int r = 0; r < kParams; ++r) {
-      g[r] = acc.sum(kStreamGradient + r);
+      g[r] = tree_reduce<T, Lanes>(acc[kStreamGradient + r]);
     StreamReduceColumns:
       for (int c = r; c < kParams; ++c) {
-        const T a = acc.sum(k);
+        const T a = tree_reduce<T, Lanes>(acc[k]);
         A[r][c] = a;
         A[c][r] = a;
         ++k;
       }
     }
-    return acc.sum(kStreamCost);
+    return tree_reduce<T, Lanes>(acc[kStreamCost]);
   }
 
   void output(const State& x, T F_out[9]) const {

@@ -17,6 +17,15 @@ struct RfmTraits {
   // Initiation interval of the loops over matches (fused pass, residual operator, forward difference).
   // 1 = one match per clock; a larger II lets the tool share operators (fewer DSPs, more cycles).
   static constexpr int kMatchII = 1;
+  // Lanes of the stream architecture's fused pass: at least the adder latency (one term per clock per
+  // sum), rounded up to a multiple of kSimdScalars so that the C-simulation build processes a block of
+  // lanes as whole SIMD vectors (rfm_objective_stream.hpp). 32 bytes = one AVX2 register, two SSE2
+  // registers. In hardware extra lanes only add registers: II stays 1, and the final tree of
+  // ceil(log2 lanes) adder levels is one level deeper only where the latency is a power of two
+  // (Kintex-7 float: 4 -> 8 lanes, +1 level; double: 5 -> 8, same 3 levels).
+  static constexpr int kSimdScalars = 32 / int(sizeof(T));
+  static constexpr int kPassLanes =
+      (FpuStructure<Fpu>::kAccumulatorLanes + kSimdScalars - 1) / kSimdScalars * kSimdScalars;
 };
 
 }  // namespace lmhls

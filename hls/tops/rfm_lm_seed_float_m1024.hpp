@@ -9,15 +9,20 @@ namespace tops {
 namespace rfm_lm_seed_float_m1024_config {
 using Scalar = float;
 constexpr int kMaxMatches = 1024;
-constexpr int kMatchWords = kMaxMatches * 4;  // m_axi depth of `matches` (x1 y1 x2 y2 per match)
+constexpr int kMatchWords = rfm_match_words<Scalar>(kMaxMatches);  // m_axi depth of `matches`, 512-bit words
+// m_axi port demand (CONTRACT-ports.md of issue 9): bundle gmem carries 512-bit words; the load loop
+// LoadMatches (hls/rfm/rfm_match_buffer.hpp) reads one word per trip at II = 1.
+constexpr int kAxiBits_gmem = 512;
+constexpr int kAxiWords_gmem_LoadMatches = 1;
+constexpr int kAxiII_gmem_LoadMatches = 1;
 }  // namespace rfm_lm_seed_float_m1024_config
 }  // namespace tops
 }  // namespace lmhls
 
 // Returns the LmStatus as int (0 converged, 1 max iterations, 2 singular, 3 non-finite input, 4 bad size).
-// matches: normalised coordinates; weight1/2 = 1/scale^2 of each image's normalisation (rfm_types.hpp).
+// matches: normalised coordinates, packed (x1 y1 x2 y2 per match, rows in order, zero-padded word); weight1/2 = 1/scale^2 of each image's normalisation (rfm_types.hpp).
 extern "C" int rfm_lm_seed_float_m1024(
-    const float matches[lmhls::tops::rfm_lm_seed_float_m1024_config::kMaxMatches][4],
+    const lmhls::RfmMatchWord<float> matches[lmhls::tops::rfm_lm_seed_float_m1024_config::kMatchWords],
     const float f_init[lmhls::tops::kRfmFWords], float f_out[lmhls::tops::kRfmFWords],
     int counters[lmhls::tops::kRfmCounterWords], float costs[lmhls::tops::kRfmCostWords], int n, int residual,
     float weight1, float weight2, int solver, int loss, float loss_scale, float tau, float epsilon,

@@ -1,16 +1,22 @@
 // Vitis HLS top rfm_lm_stream_double_m1024: RFM LM core, architecture `stream`, double, at most 1024 matches.
 // Interface pragmas only; everything else is the kernel template. The matches stream in over one AXI
-// master; F_init, F_out, the counters and the costs are a few words each and sit in the AXI4-Lite
+// master as packed 512-bit words (4 float or 2 double matches per beat, rfm_match_buffer.hpp), one
+// word per clock; F_init, F_out, the counters and the costs are a few words each and sit in the AXI4-Lite
 // register map with the scalars (arrays are allowed on s_axilite).
 #include "hls/tops/rfm_lm_stream_double_m1024.hpp"
 
 #include "hls/tops/rfm_lm_top_interface.hpp"
 
 namespace cfg = lmhls::tops::rfm_lm_stream_double_m1024_config;
-// The m_axi depth as a plain constexpr name: the form UG1399 documents for pragma arguments.
+// The m_axi depth (in words) as a plain constexpr name: the form UG1399 documents for pragma arguments.
 using cfg::kMatchWords;
+// Port demand (/work CONTRACT-ports, checked by scripts/check_hls_ports.py): the word type is the declared
+// bundle width, and LoadMatches moves the number of words per trip the header declares.
+static_assert(sizeof(lmhls::RfmMatchWord<double>) * 8 == cfg::kAxiBits_gmem, "one match word is one gmem beat");
+static_assert(cfg::kAxiWords_gmem_LoadMatches == 1 && cfg::kAxiII_gmem_LoadMatches == 1,
+              "load_match_words reads one word per trip at II = 1");
 
-extern "C" int rfm_lm_stream_double_m1024(const double matches[cfg::kMaxMatches][4],
+extern "C" int rfm_lm_stream_double_m1024(const lmhls::RfmMatchWord<double> matches[cfg::kMatchWords],
                                           const double f_init[lmhls::tops::kRfmFWords],
                                           double f_out[lmhls::tops::kRfmFWords],
                                           int counters[lmhls::tops::kRfmCounterWords],

@@ -26,7 +26,7 @@ constexpr int kRfmFWords = 9;  // F_init / F_out, row-major, m2^T F m1 = 0
 // The body every RFM top shares: register values into RfmParams, the kernel, results into the small
 // output arrays. Returns the LmStatus code.
 template <class T, int MaxMatches, RfmArch Arch>
-inline int run_rfm_lm_top(const T matches[MaxMatches][4], const T f_init[kRfmFWords], T f_out[kRfmFWords],
+inline int run_rfm_lm_top(const RfmMatchWord<T> matches[rfm_match_words<T>(MaxMatches)], const T f_init[kRfmFWords], T f_out[kRfmFWords],
                           int counters[kRfmCounterWords], T costs[kRfmCostWords], int n, int residual, T weight1,
                           T weight2, int solver, int loss, T loss_scale, T tau, T epsilon, int max_iterations,
                           T fd_relative_step) {
@@ -41,7 +41,7 @@ inline int run_rfm_lm_top(const T matches[MaxMatches][4], const T f_init[kRfmFWo
   params.lm.loss = static_cast<RobustLoss>(loss);
   params.lm.loss_scale = loss_scale;
   params.lm.fd_relative_step = fd_relative_step;
-  const RfmResult<T> r = rfm_lm_kernel<T, MaxMatches, Arch>(matches, n, f_init, params, f_out);
+  const RfmResult<T> r = rfm_lm_kernel_words<T, MaxMatches, Arch>(matches, n, f_init, params, f_out);
   counters[kRfmCounterIterations] = r.lm.counters.iterations;
   counters[kRfmCounterCase1] = r.lm.counters.case1;
   counters[kRfmCounterCase2] = r.lm.counters.case2;

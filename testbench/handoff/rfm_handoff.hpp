@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "hls/rfm/rfm_match_buffer.hpp"
+
 #include "hls/tops/rfm_lm_top_interface.hpp"
 #include "testbench/handoff/handoff_common.hpp"
 
@@ -58,107 +60,150 @@ inline double rfm_cost(const double F[9], const std::vector<double>& matches, in
   return c;
 }
 
-template <class T>
-using RfmTopFn = int (*)(const T (*)[4], const T*, T*, int*, T*, int, int, T, T, int, int, T, T, T, int, T);
+// Heap allocations between construction and stop(), around the DIRECT call of the top in main
+// (co-simulation replaces direct calls of the top by the RTL wrapper, not calls through a pointer).
+class RfmHeapCheck {
+ public:
+#if defined(LMHLS_COUNT_ALLOCATIONS) && LMHLS_COUNT_ALLOCATIONS
+  RfmHeapCheck() : start_(lmhls::test::allocation_count()) {}
+  void stop() { count_ = lmhls::test::allocation_count() - start_; }
+  bool counted() const { return true; }
+#else
+  RfmHeapCheck() {}
+  void stop() {}
+  bool counted() const { return false; }
+#endif
+  std::size_t allocations() const { return count_; }
 
+ private:
+  std::size_t start_ = 0;
+  std::size_t count_ = 0;
+};
+
+// The testbench of one RFM top: load() reads the golden data into the top's arguments, main() calls the
+// top directly with them, finish() checks the results.
 template <class T, int MaxMatches>
-int run_rfm_handoff(int argc, char** argv, const char* top, RfmTopFn<T> fn) {
-  Verdict verdict(top);
-  const std::string dir = golden_dir(argc, argv, top);
+struct RfmHandoff {
+  static constexpr int kWords = rfm_match_words<T>(MaxMatches);
+
+  explicit RfmHandoff(const char* top_name) : top(top_name), verdict(top_name) {}
+
+  const char* top;
+  Verdict verdict;
   GoldenFile in, out;
-  if (!in.load(dir + "/input.txt") || !out.load(dir + "/expected.txt")) return verdict.exit_code();
-  const std::vector<double>* matches = in.get("matches");
-  const std::vector<double>* f_init = in.get("f_init", 9);
-  const std::vector<double>* weights = in.get("weights", 2);
-  const std::vector<double>* f_ref = out.get("f_ref", 9);
-  double residual = 0, solver = 0, loss = 0, loss_scale = 0, tau = 0, epsilon = 0, max_iterations = 0,
-         fd_step = 0, cost_initial_ref = 0, cost_ref = 0;
-  const bool ok = matches && f_init && weights && f_ref && in.scalar("residual", residual) &&
-                  in.scalar("solver", solver) && in.scalar("loss", loss) && in.scalar("loss_scale", loss_scale) &&
-                  in.scalar("tau", tau) && in.scalar("epsilon", epsilon) &&
-                  in.scalar("max_iterations", max_iterations) && in.scalar("fd_relative_step", fd_step) &&
-                  out.scalar("cost_initial", cost_initial_ref) && out.scalar("cost_ref", cost_ref);
-  if (!ok) return verdict.exit_code();
-  const int n = static_cast<int>(matches->size() / 4);
-  if (matches->size() % 4 != 0 || n < 8 || n > MaxMatches) {
-    verdict.check(false, "golden input size", std::to_string(matches->size()) + " match values for a top of " +
-                                                  std::to_string(MaxMatches) + " matches");
+  const std::vector<double>* matches = nullptr;
+  const std::vector<double>* weights = nullptr;
+  const std::vector<double>* f_ref = nullptr;
+  double cost_initial_ref = 0, cost_ref = 0;
+  // Top-level arguments, sized as the m_axi depths say (a vendor co-simulation copies `depth` words).
+  RfmMatchWord<T> m[kWords];
+  T f0[tops::kRfmFWords] = {}, f_out[tops::kRfmFWords] = {}, costs[tops::kRfmCostWords] = {};
+  int counters[tops::kRfmCounterWords] = {};
+  int n = 0, residual = 0, solver = 0, loss = 0, max_iterations = 0;
+  T w1 = T(0), w2 = T(0), loss_scale = T(0), tau = T(0), epsilon = T(0), fd_step = T(0);
+
+  int exit_code() const { return verdict.exit_code(); }
+
+  bool load(int argc, char** argv) {
+    const std::string dir = golden_dir(argc, argv, top);
+    if (!in.load(dir + "/input.txt") || !out.load(dir + "/expected.txt")) return false;
+    matches = in.get("matches");
+    const std::vector<double>* f_init = in.get("f_init", 9);
+    weights = in.get("weights", 2);
+    f_ref = out.get("f_ref", 9);
+    double v_residual = 0, v_solver = 0, v_loss = 0, v_loss_scale = 0, v_tau = 0, v_epsilon = 0, v_max = 0,
+           v_fd = 0;
+    const bool ok = matches && f_init && weights && f_ref && in.scalar("residual", v_residual) &&
+                    in.scalar("solver", v_solver) && in.scalar("loss", v_loss) &&
+                    in.scalar("loss_scale", v_loss_scale) && in.scalar("tau", v_tau) &&
+                    in.scalar("epsilon", v_epsilon) && in.scalar("max_iterations", v_max) &&
+                    in.scalar("fd_relative_step", v_fd) && out.scalar("cost_initial", cost_initial_ref) &&
+                    out.scalar("cost_ref", cost_ref);
+    if (!ok) return false;
+    n = static_cast<int>(matches->size() / 4);
+    if (matches->size() % 4 != 0 || n < 8 || n > MaxMatches) {
+      verdict.check(false, "golden input size", std::to_string(matches->size()) + " match values for a top of " +
+                                                    std::to_string(MaxMatches) + " matches");
+      return false;
+    }
+    // Pack the rows into 512-bit words exactly as a host driver would: rows in order, the last word
+    // zero-padded.
+    constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
+    for (int w = 0; w < kWords; ++w)
+      for (int k = 0; k < K; ++k)
+        for (int c = 0; c < 4; ++c) {
+          const int i = w * K + k;
+          m[w].m[k][c] = i < n ? static_cast<T>((*matches)[static_cast<std::size_t>(4 * i + c)]) : T(0);
+        }
+    for (int k = 0; k < 9; ++k) f0[k] = static_cast<T>((*f_init)[static_cast<std::size_t>(k)]);
+    w1 = static_cast<T>((*weights)[0]);
+    w2 = static_cast<T>((*weights)[1]);
+    residual = static_cast<int>(v_residual);
+    solver = static_cast<int>(v_solver);
+    loss = static_cast<int>(v_loss);
+    loss_scale = static_cast<T>(v_loss_scale);
+    tau = static_cast<T>(v_tau);
+    epsilon = static_cast<T>(v_epsilon);
+    max_iterations = static_cast<int>(v_max);
+    fd_step = static_cast<T>(v_fd);
+    return true;
+  }
+
+  int finish(int status, const RfmHeapCheck& heap) {
+    const double u = std::ldexp(1.0, -std::numeric_limits<T>::digits);
+    verdict.check(status == 0 || status == 1, "status converged or max_iterations",
+                  "status " + std::to_string(status) + ", " + std::to_string(counters[0]) + " iterations (" +
+                      std::to_string(counters[1]) + " case 1, " + std::to_string(counters[2]) + " case 2)");
+
+    const double eval_tol = (32.0 + n) * u;
+    const double init_err =
+        std::fabs(static_cast<double>(costs[tops::kRfmCostInitial]) - cost_initial_ref) / cost_initial_ref;
+    verdict.check(init_err <= eval_tol, "kernel cost at f_init equals the double reference",
+                  fmt("relative difference %.3g, tolerance %.3g", init_err, eval_tol));
+
+    double F[9], norm = 0;
+    for (int k = 0; k < 9; ++k) {
+      F[k] = static_cast<double>(f_out[k]);
+      norm += F[k] * F[k];
+    }
+    norm = std::sqrt(norm);
+    if (!(norm > 0) || !std::isfinite(norm)) {
+      verdict.check(false, "F_out finite and non-zero", fmt("||F|| = %g", norm));
+      return verdict.exit_code();
+    }
+    double dot = 0;
+    for (int k = 0; k < 9; ++k) dot += F[k] * (*f_ref)[static_cast<std::size_t>(k)];
+    const double sign = dot < 0 ? -1.0 : 1.0;
+    double diff = 0;
+    for (int k = 0; k < 9; ++k) {
+      F[k] *= sign / norm;
+      const double d = F[k] - (*f_ref)[static_cast<std::size_t>(k)];
+      diff += d * d;
+    }
+    diff = std::sqrt(diff);
+    const double f_tol = 10.0 * std::sqrt(u);
+    verdict.check(diff <= f_tol, "F equals the reference minimiser (unit norm, up to sign)",
+                  fmt("||F - f_ref|| = %.3g, tolerance %.3g", diff, f_tol));
+
+    const double cost = rfm_cost(F, *matches, n, residual, (*weights)[0], (*weights)[1]);
+    const double cost_tol = 100.0 * (32.0 + n) * u;
+    const double cost_err = std::fabs(cost - cost_ref) / cost_ref;
+    verdict.check(cost_err <= cost_tol, "cost at the kernel's F equals the reference minimum",
+                  fmt("cost %.12g vs %.12g, relative %.3g", cost, cost_ref, cost_err) +
+                      fmt(", tolerance %.3g", cost_tol));
+
+    // The kernel reports its cost for its own (unnormalised) F; the cost is scale-invariant.
+    const double reported_err = std::fabs(static_cast<double>(costs[tops::kRfmCostFinal]) - cost) / cost;
+    verdict.check(reported_err <= eval_tol, "kernel's reported final cost matches its F",
+                  fmt("relative difference %.3g, tolerance %.3g", reported_err, eval_tol));
+
+    const double det = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
+                       F[2] * (F[3] * F[7] - F[4] * F[6]);
+    verdict.check(std::fabs(det) <= 100.0 * u, "F has rank 2",
+                  fmt("|det F| = %.3g for unit-norm F, tolerance %.3g", std::fabs(det), 100.0 * u));
+    check_no_heap(verdict, heap.allocations(), heap.counted());
     return verdict.exit_code();
   }
-
-  // Top-level arguments, sized as the m_axi depths say (static: a vendor co-simulation copies `depth`
-  // elements, and nothing here should touch the heap around the call).
-  static T m[MaxMatches][4];
-  static T f0[tops::kRfmFWords], f_out[tops::kRfmFWords], costs[tops::kRfmCostWords];
-  static int counters[tops::kRfmCounterWords];
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < 4; ++c) m[i][c] = static_cast<T>((*matches)[static_cast<std::size_t>(4 * i + c)]);
-  for (int k = 0; k < 9; ++k) f0[k] = static_cast<T>((*f_init)[static_cast<std::size_t>(k)]);
-  const T w1 = static_cast<T>((*weights)[0]), w2 = static_cast<T>((*weights)[1]);
-
-  int status = -1;
-  bool counted = false;
-  const std::size_t allocations = allocations_during(
-      [&] {
-        status = fn(m, f0, f_out, counters, costs, n, static_cast<int>(residual), w1, w2, static_cast<int>(solver),
-                    static_cast<int>(loss), static_cast<T>(loss_scale), static_cast<T>(tau), static_cast<T>(epsilon),
-                    static_cast<int>(max_iterations), static_cast<T>(fd_step));
-      },
-      counted);
-
-  const double u = std::ldexp(1.0, -std::numeric_limits<T>::digits);
-  verdict.check(status == 0 || status == 1, "status converged or max_iterations",
-                "status " + std::to_string(status) + ", " + std::to_string(counters[0]) + " iterations (" +
-                    std::to_string(counters[1]) + " case 1, " + std::to_string(counters[2]) + " case 2)");
-
-  const double eval_tol = (32.0 + n) * u;
-  const double init_err = std::fabs(static_cast<double>(costs[tops::kRfmCostInitial]) - cost_initial_ref) /
-                          cost_initial_ref;
-  verdict.check(init_err <= eval_tol, "kernel cost at f_init equals the double reference",
-                fmt("relative difference %.3g, tolerance %.3g", init_err, eval_tol));
-
-  double F[9], norm = 0;
-  for (int k = 0; k < 9; ++k) {
-    F[k] = static_cast<double>(f_out[k]);
-    norm += F[k] * F[k];
-  }
-  norm = std::sqrt(norm);
-  if (!(norm > 0) || !std::isfinite(norm)) {
-    verdict.check(false, "F_out finite and non-zero", fmt("||F|| = %g", norm));
-    return verdict.exit_code();
-  }
-  double dot = 0;
-  for (int k = 0; k < 9; ++k) dot += F[k] * (*f_ref)[static_cast<std::size_t>(k)];
-  const double sign = dot < 0 ? -1.0 : 1.0;
-  double diff = 0;
-  for (int k = 0; k < 9; ++k) {
-    F[k] *= sign / norm;
-    const double d = F[k] - (*f_ref)[static_cast<std::size_t>(k)];
-    diff += d * d;
-  }
-  diff = std::sqrt(diff);
-  const double f_tol = 10.0 * std::sqrt(u);
-  verdict.check(diff <= f_tol, "F equals the reference minimiser (unit norm, up to sign)",
-                fmt("||F - f_ref|| = %.3g, tolerance %.3g", diff, f_tol));
-
-  const double cost = rfm_cost(F, *matches, n, static_cast<int>(residual), (*weights)[0], (*weights)[1]);
-  const double cost_tol = 100.0 * (32.0 + n) * u;
-  const double cost_err = std::fabs(cost - cost_ref) / cost_ref;
-  verdict.check(cost_err <= cost_tol, "cost at the kernel's F equals the reference minimum",
-                fmt("cost %.12g vs %.12g, relative %.3g", cost, cost_ref, cost_err) +
-                    fmt(", tolerance %.3g", cost_tol));
-
-  // The kernel reports its cost for its own (unnormalised) F; the cost is scale-invariant.
-  const double reported_err = std::fabs(static_cast<double>(costs[tops::kRfmCostFinal]) - cost) / cost;
-  verdict.check(reported_err <= eval_tol, "kernel's reported final cost matches its F",
-                fmt("relative difference %.3g, tolerance %.3g", reported_err, eval_tol));
-
-  const double det = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
-                     F[2] * (F[3] * F[7] - F[4] * F[6]);
-  verdict.check(std::fabs(det) <= 100.0 * u, "F has rank 2", fmt("|det F| = %.3g for unit-norm F, tolerance %.3g",
-                                                                 std::fabs(det), 100.0 * u));
-  check_no_heap(verdict, allocations, counted);
-  return verdict.exit_code();
-}
+};
 
 }  // namespace lmhls::handoff

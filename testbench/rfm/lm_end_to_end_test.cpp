@@ -13,9 +13,9 @@
 //   ||F - F_ref|| <= 10 sqrt(u) = 1.5e-7 (double; the issue asks for ~1e-6) and 2.4e-3 (float), as in
 //   the hand-off testbenches (testbench/handoff/rfm_handoff.hpp).
 // - RMS. Float: the stream core stops when the predicted decrease is below the cost's resolution
-//   delta_C = u (16 sqrt((w1 + w2) n C) + (32 + n) C) (hls/lm/stage8_stop.hpp), so it ends within delta_C
-//   of the minimum, and the RMS within delta_C / (2 C) relative (1.4e-4 for 20 matches, 1.2e-4 for
-//   573). The seed architecture keeps the seed's fixed-eps step test and forward differences of
+//   delta_C = u (40 sqrt((w1 + w2) C) + 4 sqrt(n) C) (hls/lm/stage8_stop.hpp), so it ends within about
+//   delta_C of the minimum, and the RMS within delta_C / (2 C) relative (8e-5 for 20 matches, 1.3e-5
+//   for 573). The seed architecture keeps the seed's fixed-eps step test and forward differences of
 //   relative step sqrt(u) (stage 4); in float that test ends on rounding noise after many rejected steps
 //   (12 of 17 at 20 matches), so it is held only to 2 sqrt(u) = 4.9e-4 relative in the RMS.
 //   Double: delta_C / (2 C) is ~1e-13, below the reference's own accuracy: MINPACK's forward-difference
@@ -55,7 +55,7 @@ Tolerance tolerance_of(Arch a, Precision p, int n, double cost_px2, double w1, d
   if (p == Precision::kDouble) return Tolerance{10 * std::sqrt(std::ldexp(1.0, -53)), 1e-9, 0.999};
   const double u = std::ldexp(1.0, -24);
   if (a == Arch::kSeed) return Tolerance{10 * std::sqrt(u), 2 * std::sqrt(u), 0.95};
-  const double resolution = u * (16 * std::sqrt((w1 + w2) * n * cost_px2) + (32 + n) * cost_px2);
+  const double resolution = u * (40 * std::sqrt((w1 + w2) * cost_px2) + 4 * std::sqrt(double(n)) * cost_px2);
   return Tolerance{10 * std::sqrt(u), resolution / (2 * cost_px2), 0.95};
 }
 

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <random>
 
 #include "hls/lm/lm_core.hpp"
 #include "hls/rfm/rfm_objective_stream.hpp"
@@ -115,32 +117,49 @@ TEST(LmStage8, PrecisionTestPartsAtTheirThresholds) {
   const double big_h[P] = {0.5, 0, 0};      // predicted decrease 0.5
   const double small_h[P] = {1e-3, 0, 0};   // predicted decrease 1e-3
   const double eps = 1e-8;
+  bool undamped = false;
   // Cost change of the step just evaluated at / above the resolution.
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, true, 0.01, 0.01)), StopReason::kCostChange);
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, true, 0.0101, 0.01)), StopReason::kNone);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, true, true, 0.01, 0.01, undamped)), StopReason::kCostChange);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, true, true, 0.0101, 0.01, undamped)), StopReason::kNone);
   // Iteration 0 has no cost change.
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, false, 0.0, 0.01)), StopReason::kNone);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, false, true, 0.0, 0.01, undamped)), StopReason::kNone);
   // Predicted decrease of the next step.
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(small_h, g, mu, 1.0, eps, true, 1.0, 1e-3)),
+  // (4/3) predicted <= delta_C: 1e-3 predicted stops at delta_C = 1.34e-3, not at 1.33e-3.
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(small_h, g, mu, 1.0, eps, true, true, 1.0, 1.34e-3, undamped)),
             StopReason::kPredictedDecrease);
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(small_h, g, mu, 1.0, eps, true, 1.0, 0.99e-3)), StopReason::kNone);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(small_h, g, mu, 1.0, eps, true, true, 1.0, 1.33e-3, undamped)),
+            StopReason::kNone);
   // Step: eps_x = max(eps, 4 u). With a steep gradient the predicted decrease stays large.
   const double steep[P] = {-1e12, 0, 0};
   const double u = std::ldexp(1.0, -53);
   const double tiny_h[P] = {4 * u * (1 + 4 * u) * 0.999, 0, 0};
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(tiny_h, steep, mu, 1.0, 0.0, true, 1.0, 1e-9)), StopReason::kStep);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(tiny_h, steep, mu, 1.0, 0.0, true, true, 1.0, 1e-9, undamped)), StopReason::kStep);
   const double larger_h[P] = {4 * u * (1 + 4 * u) * 1.01, 0, 0};
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(larger_h, steep, mu, 1.0, 0.0, true, 1.0, 1e-9)), StopReason::kNone);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(larger_h, steep, mu, 1.0, 0.0, true, true, 1.0, 1e-9, undamped)), StopReason::kNone);
   // The user's eps only ever widens the step test.
-  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(larger_h, steep, mu, 1.0, 1e-6, true, 1.0, 1e-9)), StopReason::kStep);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(larger_h, steep, mu, 1.0, 1e-6, true, true, 1.0, 1e-9, undamped)), StopReason::kStep);
+  // A predicted decrease at the resolution does not stop a damping-dominated step (3 mu |h|^2 > pred):
+  // h = -g / (A + mu) with A = 1, mu = 99 predicts 0.0199, the undamped step h = 1 would predict 1.
+  const double damped_h[P] = {0.01, 0, 0};
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(damped_h, g, 99.0, 1.0, eps, true, true, 1.0, 0.03, undamped)),
+            StopReason::kNone);
+  EXPECT_FALSE(undamped);
+  // ... and an accepted step from a damped h is not trusted for the cost-change test; a rejected one is.
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, true, false, 1e-4, 1e-3, undamped)),
+            StopReason::kNone);
+  EXPECT_TRUE(undamped);
+  EXPECT_EQ((lmhls::stage8_precision_stop<double, P>(big_h, g, mu, 1.0, eps, true, true, 1e-4, 1e-3, undamped)),
+            StopReason::kCostChange);
   // In float 4 u is 2.4e-7, above the seed's 1e-8.
   const float gf[P] = {-1e12f, 0, 0}, hf[P] = {2e-7f, 0, 0};
-  EXPECT_EQ((lmhls::stage8_precision_stop<float, P>(hf, gf, 0.0f, 1.0f, 1e-8f, true, 1.0f, 1e-9f)), StopReason::kStep);
+  EXPECT_EQ((lmhls::stage8_precision_stop<float, P>(hf, gf, 0.0f, 1.0f, 1e-8f, true, true, 1.0f, 1e-9f, undamped)),
+            StopReason::kStep);
 }
 
-// delta_C of the stream objective, u (16 sqrt((w1 + w2) n C) + (32 + n) C), and the claim in
+// delta_C of the stream objective, u (40 sqrt((w1 + w2) C) + 4 sqrt(n) C), and the claim in
 // stage8_stop.hpp that it bounds float's rounding of the cost: float and double costs at the same
-// (float-representable) point differ by less than delta_C / 4 on the synthetic sets.
+// (float-representable) point differ by less than delta_C / 5 on the synthetic sets, at the true F and
+// at 50 random points around it.
 TEST(LmStage8, CostResolutionBoundsFloatRounding) {
   constexpr int kMax = 2048;
   using ObjD = lmhls::RfmStreamObjective<double, kMax>;
@@ -148,10 +167,9 @@ TEST(LmStage8, CostResolutionBoundsFloatRounding) {
   static ObjD od;
   static ObjF of;
   od.n = 100;
-  od.w1 = 2;
-  od.w2 = 7;
+  od.set_weights(2, 7);
   const double u = std::ldexp(1.0, -53);
-  EXPECT_DOUBLE_EQ(od.cost_resolution(50.0), u * (16 * std::sqrt(9.0 * 100 * 50) + 132 * 50));
+  EXPECT_DOUBLE_EQ(od.cost_resolution(50.0), u * (40 * std::sqrt(9.0 * 50) + 4 * 10.0 * 50));
   for (int n : {20, 96, 573, 2000}) {
     lmhls::TwoViewSpec spec;
     spec.matches = n;
@@ -160,17 +178,13 @@ TEST(LmStage8, CostResolutionBoundsFloatRounding) {
     const lmhls::Normalization norm = lmhls::hartley_normalize(tv.noisy);
     od.n = of.n = n;
     od.kind = of.kind = lmhls::RfmResidual::kSymmetric;
-    od.w1 = 1 / (norm.scale1 * norm.scale1);
-    od.w2 = 1 / (norm.scale2 * norm.scale2);
-    of.w1 = float(od.w1);
-    of.w2 = float(od.w2);
+    od.set_weights(1 / (norm.scale1 * norm.scale1), 1 / (norm.scale2 * norm.scale2));
+    of.set_weights(float(od.w1), float(od.w2));
     for (int i = 0; i < n; ++i) {
       const lmhls::Match& p = norm.normalized[static_cast<std::size_t>(i)];
       const float v[4] = {float(p.x1), float(p.y1), float(p.x2), float(p.y2)};
-      for (int c = 0; c < 4; ++c) {
-        of.m[i][c] = v[c];
-        od.m[i][c] = v[c];
-      }
+      of.m.set(i, v[0], v[1], v[2], v[3]);
+      od.m.set(i, v[0], v[1], v[2], v[3]);
     }
     Eigen::Matrix3d Fn = lmhls::normalize_fundamental(tv.F_true, norm);
     Fn /= Fn.cwiseAbs().maxCoeff();
@@ -178,21 +192,32 @@ TEST(LmStage8, CostResolutionBoundsFloatRounding) {
     for (int k = 0; k < 9; ++k) Ff[k] = float(Fn(k / 3, k % 3));
     ObjF::State xf;
     of.init_state(Ff, xf);
-    ObjD::State xd;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) {
-        xd.U[r][c] = xf.U[r][c];
-        xd.V[r][c] = xf.V[r][c];
+    std::mt19937 rng(static_cast<unsigned>(n));
+    std::normal_distribution<float> normal(0.0f, 1e-3f);
+    double worst = 0;
+    for (int trial = 0; trial <= 50; ++trial) {
+      ObjF::State yf = xf;
+      if (trial > 0) {
+        float h[7];
+        for (float& v : h) v = normal(rng);
+        of.retract(xf, h, yf);
       }
-    xd.s = xf.s;
-    static double fd[kMax], Ad[7][7], gd[7];
-    static float ff[kMax], Af[7][7], gf[7];
-    const double cd = od.residuals_and_normal_equations(xd, fd, lmhls::RobustLoss::kNone, 1.0, Ad, gd);
-    const float cf = of.residuals_and_normal_equations(xf, ff, lmhls::RobustLoss::kNone, 1.0f, Af, gf);
-    const double resolution = static_cast<double>(of.cost_resolution(float(cd)));
-    std::printf("n=%d: |C_float - C_double| = %.3g, delta_C = %.3g (ratio %.3f)\n", n, std::fabs(cf - cd), resolution,
-                std::fabs(cf - cd) / resolution);
-    EXPECT_LE(std::fabs(double(cf) - cd), resolution / 4) << n;
+      ObjD::State yd;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          yd.U[r][c] = yf.U[r][c];
+          yd.V[r][c] = yf.V[r][c];
+        }
+      yd.s = yf.s;
+      static double fd[kMax], Ad[7][7], gd[7];
+      static float ff[kMax], Af[7][7], gf[7];
+      const double cd = od.residuals_and_normal_equations(yd, fd, lmhls::RobustLoss::kNone, 1.0, Ad, gd);
+      const float cf = of.residuals_and_normal_equations(yf, ff, lmhls::RobustLoss::kNone, 1.0f, Af, gf);
+      const double resolution = static_cast<double>(of.cost_resolution(float(cd)));
+      worst = std::max(worst, std::fabs(double(cf) - cd) / resolution);
+    }
+    std::printf("n=%d: max |C_float - C_double| / delta_C over 51 points = %.3f\n", n, worst);
+    EXPECT_LE(worst, 0.2) << n;
   }
 }
 

@@ -14,7 +14,7 @@ using Objective = lmhls::RfmStreamObjective<double, 8, lmhls::RfmTraits<double>>
 
 double residual_at(const Objective& obj, const Objective::State& x, const double m[4]) {
   double row[7];
-  return lmhls::stream_match_row(x.U, x.V, x.s, obj.kind, obj.w1, obj.w2, m[0], m[1], m[2], m[3], row);
+  return lmhls::stream_match_row(x.U, x.V, x.s, obj.kind, obj.w1, obj.w2, obj.iw1, obj.iw2, m[0], m[1], m[2], m[3], row);
 }
 
 void check_kind(lmhls::RfmResidual kind) {
@@ -22,8 +22,7 @@ void check_kind(lmhls::RfmResidual kind) {
   std::normal_distribution<double> n;
   Objective obj;
   obj.kind = kind;
-  obj.w1 = 0.7;
-  obj.w2 = 1.3;
+  obj.set_weights(0.7, 1.3);
   for (int trial = 0; trial < 100; ++trial) {
     double F[9];
     for (double& v : F) v = n(rng);
@@ -31,7 +30,7 @@ void check_kind(lmhls::RfmResidual kind) {
     obj.init_state(F, x);
     const double m[4] = {n(rng), n(rng), n(rng), n(rng)};
     double row[7];
-    lmhls::stream_match_row(x.U, x.V, x.s, kind, obj.w1, obj.w2, m[0], m[1], m[2], m[3], row);
+    lmhls::stream_match_row(x.U, x.V, x.s, kind, obj.w1, obj.w2, obj.iw1, obj.iw2, m[0], m[1], m[2], m[3], row);
     for (int j = 0; j < 7; ++j) {
       const double step = 1e-6;
       double h[7] = {};

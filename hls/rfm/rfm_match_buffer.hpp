@@ -1,0 +1,109 @@
+// On-chip match storage of the RFM kernel and the packed words the tops read it from.
+//
+// Structure of arrays: one array per coordinate (x1, y1, x2, y2). In hardware each array is its own
+// memory, so the loops over matches read the four coordinates of a match in one clock from four
+// 2-port BRAMs (an array of [n][4] in one BRAM needs 4 reads per clock: II >= 2, issue 9). In the
+// C-simulation build the same layout lets the compiler load a SIMD vector of consecutive matches per
+// coordinate. The arrays are padded to a whole number of accumulator blocks (kPadded) and the padding is
+// zeroed at load, so the blocked fused pass (rfm_objective_stream.hpp) never reads uninitialised data.
+//
+// Packed words (issue 9): the tops read the matches over one 512-bit m_axi bundle. A word is a struct of
+// kMatchesPerWord matches of 4 scalars, 64 bytes: 4 matches of float, 2 of double. Vitis HLS aggregates a
+// struct on the interface into one wide vector by default, first member at the LSB (UG1399, "Structs on
+// the Interface", 2020.2 onwards), and float/double members need no padding, so a word is one AXI beat.
+// Its bytes are those of matches[i][4] in row order, so a host buffer of n x 4 scalars, padded to a
+// whole number of words, is already an array of words.
+#pragma once
+
+#include "hls/common/hls_math.hpp"
+
+namespace lmhls {
+
+constexpr int kRfmMatchWordBytes = 64;  // 512-bit m_axi data word
+
+template <class T>
+struct alignas(kRfmMatchWordBytes) RfmMatchWord {
+  static constexpr int kMatchesPerWord = kRfmMatchWordBytes / (4 * int(sizeof(T)));
+  T m[kMatchesPerWord][4];  // x1 y1 x2 y2 per match, normalised coordinates
+};
+
+// Number of words that carry n matches.
+template <class T>
+constexpr int rfm_match_words(int n) {
+  return (n + RfmMatchWord<T>::kMatchesPerWord - 1) / RfmMatchWord<T>::kMatchesPerWord;
+}
+
+constexpr int round_up_to(int n, int multiple) { return (n + multiple - 1) / multiple * multiple; }
+
+template <class T, int MaxMatches, int Block>
+struct RfmMatchBuffer {
+  static constexpr int kBlock = Block;
+  static constexpr int kPadded = round_up_to(MaxMatches, Block);
+  alignas(64) T x1[kPadded];
+  alignas(64) T y1[kPadded];
+  alignas(64) T x2[kPadded];
+  alignas(64) T y2[kPadded];
+
+  void set(int i, const T& a, const T& b, const T& c, const T& d) {
+    x1[i] = a;
+    y1[i] = b;
+    x2[i] = c;
+    y2[i] = d;
+  }
+};
+
+// Loads n rows of matches[][4] (the host and test entry of the kernel); returns whether all are finite.
+// Zeroes the padding up to the next block.
+template <class T, int MaxMatches, int Block>
+inline bool load_match_rows(const T matches[MaxMatches][4], int n, RfmMatchBuffer<T, MaxMatches, Block>& buf) {
+  bool finite = true;
+  const int padded = round_up_to(n, Block);
+LoadMatchRows:
+  for (int i = 0; i < padded; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=8 max=MaxMatches
+#pragma HLS PIPELINE II=1
+    const bool valid = i < n;
+    const T a = valid ? matches[i][0] : T(0), b = valid ? matches[i][1] : T(0);
+    const T c = valid ? matches[i][2] : T(0), d = valid ? matches[i][3] : T(0);
+    finite = finite && hls_isfinite(a) && hls_isfinite(b) && hls_isfinite(c) && hls_isfinite(d);
+    buf.set(i, a, b, c, d);
+  }
+  return finite;
+}
+
+// Loads n matches from packed 512-bit words, one word per clock (the tops' entry). The buffer's arrays
+// are split cyclically by kMatchesPerWord so the word's matches land in different banks in one clock.
+template <class T, int MaxMatches, int Block>
+inline bool load_match_words(const RfmMatchWord<T> words[rfm_match_words<T>(MaxMatches)], int n,
+                             RfmMatchBuffer<T, MaxMatches, Block>& buf) {
+  constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
+  constexpr int kMaxWords = rfm_match_words<T>(RfmMatchBuffer<T, MaxMatches, Block>::kPadded);
+  static_assert(RfmMatchBuffer<T, MaxMatches, Block>::kPadded % K == 0, "a block holds whole words");
+#pragma HLS ARRAY_PARTITION variable=buf.x1 cyclic factor=K
+#pragma HLS ARRAY_PARTITION variable=buf.y1 cyclic factor=K
+#pragma HLS ARRAY_PARTITION variable=buf.x2 cyclic factor=K
+#pragma HLS ARRAY_PARTITION variable=buf.y2 cyclic factor=K
+  bool finite = true;
+  const int n_words = rfm_match_words<T>(n);
+  const int padded_words = round_up_to(n, Block) / K;
+LoadMatches:
+  for (int w = 0; w < padded_words; ++w) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxWords
+#pragma HLS PIPELINE II=1
+    RfmMatchWord<T> word = {};
+    if (w < n_words) word = words[w];  // one 512-bit beat; words past n are never read
+  LoadWordMatches:
+    for (int k = 0; k < K; ++k) {
+#pragma HLS UNROLL
+      const int i = w * K + k;
+      const bool valid = w < n_words && i < n;
+      const T a = valid ? word.m[k][0] : T(0), b = valid ? word.m[k][1] : T(0);
+      const T c = valid ? word.m[k][2] : T(0), d = valid ? word.m[k][3] : T(0);
+      finite = finite && hls_isfinite(a) && hls_isfinite(b) && hls_isfinite(c) && hls_isfinite(d);
+      buf.set(i, a, b, c, d);
+    }
+  }
+  return finite;
+}
+
+}  // namespace lmhls
