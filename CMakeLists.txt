@@ -22,6 +22,13 @@ add_library(lmhls_hls INTERFACE)
 target_include_directories(lmhls_hls INTERFACE ${PROJECT_SOURCE_DIR})
 # Vendor pragmas are meaningless to g++; everything else stays a warning.
 target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
+# C-simulation speed (issue 12, docs/rfm.md): the kernels never read errno nor enable floating-point
+# traps, so sqrt inlines and the branch-free fused pass vectorises; results are unchanged (not -ffast-math).
+target_compile_options(lmhls_hls INTERFACE -fno-math-errno -fno-trapping-math)
+option(LMHLS_NATIVE "C-simulation for this machine's instruction set (-march=native); OFF = portable" OFF)
+if(LMHLS_NATIVE)
+  target_compile_options(lmhls_hls INTERFACE -march=native)
+endif()
 
 enable_testing()
 add_subdirectory(host)

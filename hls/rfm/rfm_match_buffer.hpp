@@ -78,6 +78,7 @@ inline bool load_match_words(const RfmMatchWord<T> words[rfm_match_words<T>(MaxM
                              RfmMatchBuffer<T, MaxMatches, Block>& buf) {
   constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
   constexpr int kMaxWords = rfm_match_words<T>(RfmMatchBuffer<T, MaxMatches, Block>::kPadded);
+  (void)kMaxWords;  // used by the trip-count pragma only
   static_assert(RfmMatchBuffer<T, MaxMatches, Block>::kPadded % K == 0, "a block holds whole words");
 #pragma HLS ARRAY_PARTITION variable=buf.x1 cyclic factor=K
 #pragma HLS ARRAY_PARTITION variable=buf.y1 cyclic factor=K

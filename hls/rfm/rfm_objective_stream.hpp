@@ -48,6 +48,7 @@ inline T stream_match_row(const T U[3][3], const T V[3][3], const T& s, RfmResid
   // p = V^T m1, q = U^T m2.
   T p[3], q[3];
 StreamProject:
+#pragma GCC unroll 7
   for (int k = 0; k < 3; ++k) {
 #pragma HLS UNROLL
     p[k] = V[0][k] * x1 + V[1][k] * y1 + V[2][k];
@@ -75,6 +76,7 @@ StreamProject:
   dr[5] = q[0] * p[1] - dq1 * p[0];
   dr[6] = q[1] * p[1];
 StreamLineDerivatives:
+#pragma GCC unroll 7
   for (int row_index = 0; row_index < 2; ++row_index) {
 #pragma HLS UNROLL
     // dl2/da_k = U (e_k x Dp): e0 x Dp = (0, 0, dp1), e1 x Dp = (0, 0, -p0), e2 x Dp = (-dp1, p0, 0).
@@ -107,7 +109,8 @@ StreamLineDerivatives:
   const T inv_product = T(1) / (n1 * n2);  // one reciprocal serves 1/n1 = n2/(n1 n2) and 1/n2
   const T inv_n1 = n2 * inv_product, inv_n2 = n1 * inv_product;
   const T t1 = sampson ? n1 : inv_n1, t2 = sampson ? n2 : inv_n2;
-  const T c1 = sampson ? iw1 : w1, c2 = sampson ? iw2 : w2;
+  const T w1v = w1, w2v = w2, iw1v = iw1, iw2v = iw2;  // read both, then select (no conditional load)
+  const T c1 = sampson ? iw1v : w1v, c2 = sampson ? iw2v : w2v;
   const T Q = c1 * t1 + c2 * t2;
   const T rq = T(1) / hls_sqrt(Q);
   // Both arms' operators are computed and selected (the hardware has their union; so does the
@@ -122,6 +125,7 @@ StreamLineDerivatives:
   const T coef_n1 = k * c1 * m1;  // df = coef_r dr + coef_n1 dn1 + coef_n2 dn2
   const T coef_n2 = k * c2 * m2;
 StreamChainRule:
+#pragma GCC unroll 7
   for (int j = 0; j < kStreamParams; ++j) {
 #pragma HLS UNROLL
     const T dn1 = T(2) * (l1x * d1[0][j] + l1y * d1[1][j]);
@@ -156,7 +160,15 @@ CayleyRows:
 // One clock of the fused pass: residual and Jacobian row of a match, its IRLS weight, and its
 // contributions to A (upper triangle), g and the cost, added into lane `lane` of every sum. A match that
 // is only padding of the last block (valid == false) adds zeros (a select, not a multiply: a padding row
-// that happened to be non-finite could not leak in).
+// that happened to be non-finite could not leak in). Returns f.
+//
+// The weights and cost terms of every loss are computed and selected, without branches (an II = 1
+// pipeline holds every arm anyway, and straight-line code vectorises in C-simulation):
+//   none:   w = 1,                              rho = s
+//   Huber:  w = 1 if s <= c^2, else c / |f|,    rho = s if s <= c^2, else 2 c |f| - c^2   (sqrt(s) = |f|)
+//   Cauchy: w = 1 / (1 + s / c^2),              rho = c^2 log(1 + s / c^2): the logarithm is taken in a
+//           second loop over the stored residuals (cauchy_cost), so the pass itself calls no library
+//           function; its cost term here is 0.
 template <class T, int Lanes>
 inline T stream_accumulate_match(const T U[3][3], const T V[3][3], const T& s, RfmResidual kind, const T& w1,
                                  const T& w2, const T& iw1, const T& iw2, const T& x1, const T& y1,
@@ -165,17 +177,26 @@ inline T stream_accumulate_match(const T U[3][3], const T V[3][3], const T& s, R
   T row[kStreamParams];
   const T fi = stream_match_row(U, V, s, kind, w1, w2, iw1, iw2, x1, y1, x2, y2, row);
   const T s2 = fi * fi;
-  const T w = robust_weight(loss, s2, scale);
-  const T cost_term = loss == RobustLoss::kNone ? s2 : robust_rho(loss, s2, scale);
+  const T af = hls_abs(fi);
+  const T c2 = scale * scale;
+  const bool inside = s2 <= c2;
+  const T huber_w = scale / af;  // unused (selected away) when f = 0, since then s <= c^2
+  const T huber_rho = T(2) * scale * af - c2;
+  const T cauchy_w = T(1) / (T(1) + s2 / c2);
+  const bool huber = loss == RobustLoss::kHuber, cauchy = loss == RobustLoss::kCauchy;
+  const T w = cauchy ? cauchy_w : (huber && !inside) ? huber_w : T(1);
+  const T cost_term = cauchy ? T(0) : (huber && !inside) ? huber_rho : s2;
   acc[kStreamCost][lane] = acc[kStreamCost][lane] + (valid ? cost_term : T(0));
   int k = 0;
 StreamOuterRows:
+#pragma GCC unroll 7
   for (int r = 0; r < kStreamParams; ++r) {
 #pragma HLS UNROLL
-    const T wr = loss == RobustLoss::kNone ? row[r] : T(w * row[r]);
+    const T wr = w * row[r];
     const T gr = wr * fi;
     acc[kStreamGradient + r][lane] = acc[kStreamGradient + r][lane] + (valid ? gr : T(0));
   StreamOuterColumns:
+#pragma GCC unroll 7
     for (int c = r; c < kStreamParams; ++c) {
 #pragma HLS UNROLL
       const T a = wr * row[c];
@@ -208,6 +229,7 @@ struct RfmStreamObjective {
   };
 
   Buffer m;  // one array per coordinate, padded to whole blocks of lanes
+  T residual[Buffer::kPadded];  // f_i of the last fused pass (read by cauchy_cost)
   int n;
   RfmResidual kind;
   T w1, w2;
@@ -280,9 +302,10 @@ struct RfmStreamObjective {
   // nest, UG1399 "Loop Flattening"), the same schedule as a single loop over i. In C-simulation the inner
   // loop runs over consecutive entries of each coordinate array and of each sum's lanes, which the
   // compiler turns into SIMD code (Lanes is a multiple of the SIMD width, see rfm_traits.hpp).
-  // The residuals themselves are not stored: the fused path never reads them again (lm_core.hpp).
+  // The residuals go to the objective's own padded buffer (the Cauchy cost reads them; the LM core's
+  // f is not needed on the fused path, lm_core.hpp).
   T residuals_and_normal_equations(const State& x, T[MaxMatches], RobustLoss loss, const T& scale,
-                                   T A[kParams][kParams], T g[kParams]) const {
+                                   T A[kParams][kParams], T g[kParams]) {
     T acc[kStreamSums][Lanes];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
   StreamClearSums:
@@ -295,6 +318,10 @@ struct RfmStreamObjective {
       }
     }
     const int blocks = (n + Lanes - 1) / Lanes;
+    // Run constants as locals: one register each in hardware, and loop-invariant values (not loads
+    // through `this`) for the C-simulation compiler.
+    const RfmResidual kd = kind;
+    const T a1 = w1, a2 = w2, b1 = iw1, b2 = iw2, sc = scale;
   StreamFusedBlocks:
     for (int b = 0; b < blocks; ++b) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxBlocks
@@ -308,8 +335,8 @@ struct RfmStreamObjective {
         // (static_assert above), so that write has completed before the read. Hence inter false.
 #pragma HLS DEPENDENCE variable=acc inter false
         const int i = b * Lanes + j;
-        stream_accumulate_match<T, Lanes>(x.U, x.V, x.s, kind, w1, w2, iw1, iw2, m.x1[i], m.y1[i], m.x2[i],
-                                          m.y2[i], i < n, loss, scale, j, acc);
+        residual[i] = stream_accumulate_match<T, Lanes>(x.U, x.V, x.s, kd, a1, a2, b1, b2, m.x1[i], m.y1[i],
+                                                        m.x2[i], m.y2[i], i < n, loss, sc, j, acc);
       }
     }
     int k = 0;
@@ -324,7 +351,34 @@ struct RfmStreamObjective {
         ++k;
       }
     }
-    return tree_reduce<T, Lanes>(acc[kStreamCost]);
+    const T cost = tree_reduce<T, Lanes>(acc[kStreamCost]);
+    return loss == RobustLoss::kCauchy ? cauchy_cost(scale) : cost;
+  }
+
+  // sum_i c^2 log(1 + f_i^2 / c^2) over the residuals of the last pass, through Lanes partial sums.
+  T cauchy_cost(const T& scale) const {
+    T partial[Lanes];
+#pragma HLS ARRAY_PARTITION variable=partial complete
+  CauchyClear:
+    for (int j = 0; j < Lanes; ++j) {
+#pragma HLS UNROLL
+      partial[j] = T(0);
+    }
+    const int blocks = (n + Lanes - 1) / Lanes;
+  CauchyBlocks:
+    for (int b = 0; b < blocks; ++b) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxBlocks
+    CauchyCost:
+      for (int j = 0; j < Lanes; ++j) {
+#pragma HLS PIPELINE II=1
+        // Lane j is updated every Lanes-th iteration, Lanes >= adder latency (see the fused pass).
+#pragma HLS DEPENDENCE variable=partial inter false
+        const int i = b * Lanes + j;
+        const T t = robust_rho(RobustLoss::kCauchy, T(residual[i] * residual[i]), scale);
+        partial[j] = partial[j] + (i < n ? t : T(0));
+      }
+    }
+    return tree_reduce<T, Lanes>(partial);
   }
 
   void output(const State& x, T F_out[9]) const {
