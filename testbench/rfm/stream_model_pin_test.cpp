@@ -19,10 +19,10 @@ namespace {
 using F32 = lmhls::Kintex7Fpu200<float>;
 using F64 = lmhls::Kintex7Fpu200<double>;
 
-template <class Fpu>
+template <class T, class Fpu>
 void print_model(const char* name) {
   const auto& d = lmhls::stream_datapath<Fpu>(lmhls::RfmResidual::kSymmetric, lmhls::RobustLoss::kNone);
-  const auto e = lmhls::rfm_stream_cycle_estimate<double, Fpu>(573, 3, 1);
+  const auto e = lmhls::rfm_stream_cycle_estimate<T, Fpu>(573, 3, 1);
   std::printf("%s: depth %ld add %ld mul %ld div %ld sqrt %ld dsp %d total(573,3,1) %ld\n", name, d.depth, d.ops.add,
               d.ops.mul, d.ops.div, d.ops.sqrt, e.dsp, e.total);
   for (int s = 0; s < lmhls::kRfmStageCount; ++s)
@@ -35,7 +35,7 @@ struct Pinned {
   long first[lmhls::kRfmStageCount], case1[lmhls::kRfmStageCount], case2[lmhls::kRfmStageCount];
 };
 
-template <class Fpu>
+template <class T, class Fpu>
 void check_pinned(const Pinned& p) {
   const auto& d = lmhls::stream_datapath<Fpu>(lmhls::RfmResidual::kSymmetric, lmhls::RobustLoss::kNone);
   EXPECT_EQ(d.depth, p.depth);
@@ -44,7 +44,7 @@ void check_pinned(const Pinned& p) {
   EXPECT_EQ(d.ops.div, p.div);
   EXPECT_EQ(d.ops.sqrt, p.sqrt);
   const int n = 573;
-  const auto e = lmhls::rfm_stream_cycle_estimate<double, Fpu>(n, 3, 1);
+  const auto e = lmhls::rfm_stream_cycle_estimate<T, Fpu>(n, 3, 1);
   EXPECT_EQ(e.dsp, p.dsp);
   long total = 0;
   for (int s = 0; s < lmhls::kRfmStageCount; ++s) {
@@ -55,13 +55,71 @@ void check_pinned(const Pinned& p) {
   }
   EXPECT_EQ(e.total, total);
   // The pass is stage 1 of iteration 0: closed form with II = 1.
-  constexpr int L = lmhls::RfmTraits<double, Fpu>::kLanes;
+  constexpr int L = lmhls::RfmTraits<T, Fpu>::kPassLanes;
   EXPECT_EQ(e.first[0], d.depth + (n - 1) + lmhls::ceil_log2(L) * Fpu::kAddLatency);
 }
 
 TEST(StreamModelPin, PrintForUpdates) {
-  print_model<F32>("float");
-  print_model<F64>("double");
+  print_model<float, F32>("float");
+  print_model<double, F64>("double");
+}
+
+// Kintex7Fpu200, 573 matches, symmetric residual, no loss, a run of 3 case-1 and 1 case-2 iterations.
+// Stage order: 1_evaluate 2_gain_ratio 3_accept 4_jacobian 5_normal_equations 6_damping 7_solve 8_stop.
+TEST(StreamModelPin, FloatStagesTotalsAndDsp) {
+  const Pinned p{119, 96, 206, 5, 1, 815,
+                 {703, 0, 0, 0, 0, 6, 581, 36},
+                 {736, 35, 1, 0, 0, 21, 581, 36},
+                 {736, 35, 0, 0, 0, 21, 581, 36}};
+  check_pinned<float, F32>(p);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<float, F32>(573, 3, 1).total), 5555);
+}
+
+TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
+  const Pinned p{211, 96, 206, 5, 1, 2568,
+                 {798, 0, 0, 0, 0, 9, 903, 60},
+                 {857, 57, 1, 0, 0, 35, 903, 60},
+                 {857, 57, 0, 0, 0, 35, 903, 60}};
+  check_pinned<double, F64>(p);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 7508);
+}
+
+// Iterations (case 1, case 2) of the stream core on the synthetic sets of the end-to-end test.
+TEST(StreamModelPin, IterationCountsOnTheSyntheticSets) {
+  struct Row {
+    int n;
+    lmhls::Precision precision;
+    lmhls::ResidualKind residual;
+    int case1, case2;
+  };
+  using lmhls::Precision;
+  using lmhls::ResidualKind;
+  const Row rows[] = {
+      {20, Precision::kDouble, ResidualKind::kSymmetric, 4, 0},  {20, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {96, Precision::kDouble, ResidualKind::kSymmetric, 4, 0},  {96, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {573, Precision::kDouble, ResidualKind::kSymmetric, 3, 0}, {573, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {2000, Precision::kDouble, ResidualKind::kSymmetric, 4, 0}, {2000, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {20, Precision::kDouble, ResidualKind::kSampson, 4, 0},    {20, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+      {96, Precision::kDouble, ResidualKind::kSampson, 4, 0},    {96, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+      {573, Precision::kDouble, ResidualKind::kSampson, 3, 0},   {573, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+  };
+  for (const Row& r : rows) {
+    lmhls::TwoViewSpec spec;
+    spec.matches = r.n;
+    spec.seed = static_cast<std::uint64_t>(r.n);
+    const lmhls::TwoView tv = lmhls::make_two_view(spec);
+    lmhls::RefineOptions o;
+    o.arch = lmhls::Arch::kStream;
+    o.precision = r.precision;
+    o.residual = r.residual;
+    const lmhls::RefineResult res = lmhls::refine_fundamental(tv.noisy, lmhls::eight_point_fundamental(tv.noisy), o);
+    SCOPED_TRACE(std::to_string(r.n) + " " + res.precision);
+    EXPECT_EQ(res.status, "converged");
+    EXPECT_EQ(res.case1, r.case1);
+    EXPECT_EQ(res.case2, r.case2);
+    // The modeled run follows the same counts (first + (case1 - 1) case-1 + case2 case-2 iterations).
+    EXPECT_GT(res.hw_model.cycles, 0);
+  }
 }
 
 }  // namespace
