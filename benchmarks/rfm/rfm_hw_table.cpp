@@ -48,6 +48,22 @@ int main(int argc, char** argv) {
             csv << "ours," << hw.arch << "," << hw.precision << "," << row.n << "," << name << "," << cycles << "\n";
       }
   }
+  // Roofline of the one memory step (the iterations read only on-chip buffers) and the buffers' BRAM.
+  std::printf("\nmatch load over gmem (512-bit words), KC705 DDR3-1600 at %.0f%% of %.1f GB/s, 200 MHz:\n",
+              lmhls::Kc705Memory::kEfficiency * 100, lmhls::Kc705Memory::kPeakBytesPerSecond / 1e9);
+  std::printf("%-8s %-7s %9s %9s %9s %9s %-10s %8s\n", "matches", "prec", "compute", "port", "dram", "load",
+              "bound", "BRAM18K");
+  for (int n : {20, 96, 573, 1024})
+    for (int p = 0; p < 2; ++p) {
+      const auto e = p == 0 ? lmhls::rfm_stream_cycle_estimate<float, lmhls::Kintex7Fpu200<float>>(n, 1, 0)
+                            : lmhls::rfm_stream_cycle_estimate<double, lmhls::Kintex7Fpu200<double>>(n, 1, 0);
+      std::printf("%-8d %-7s %9ld %9ld %9ld %9ld %-10s %8ld\n", n, p == 0 ? "float" : "double", e.load.compute_cycles,
+                  e.load.port_cycles, e.load.dram_cycles, e.load.cycles(),
+                  e.load.bandwidth_bound() ? "bandwidth" : "compute", e.bram18k);
+    }
+  std::printf("(stream tops, 1024-match buffers; BRAM18K of %ld on the KC705. Every LM iteration reads only\n"
+              " on-chip buffers: 0 external bytes, compute-bound.)\n\n",
+              lmhls::Kc705Memory::kBram18kBlocks);
   std::printf("seed* = the seed architecture's model at the paper's own iteration counts (Table 8, KC705 row);\n"
               "vs_seed = paper's measured latency / modeled latency; clock 200 MHz (Kintex7Fpu200).\n");
   return 0;

@@ -26,6 +26,7 @@
 
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/fpu/memory_model.hpp"
 #include "hls/fpu/timed_scalar.hpp"
 #include "hls/rfm/rfm_objective_stream.hpp"
 #include "hls/rfm/rfm_types.hpp"
@@ -41,7 +42,9 @@ struct RfmCycleEstimate {
   long case1[kRfmStageCount];  // one case-1 iteration
   long case2[kRfmStageCount];  // one case-2 iteration
   long per_stage[kRfmStageCount];  // summed over the run
-  long total;
+  StepRoofline load;  // matches from external memory into the on-chip buffer, once per run
+  long bram18k;       // on-chip match (and residual) buffers, BRAM18K blocks
+  long total;         // load + every stage of the run
   int dsp;
 };
 
@@ -94,8 +97,34 @@ constexpr long tree_dot_cycles(int P) {
   return Fpu::kMulLatency + ceil_log2(P) * Fpu::kAddLatency;
 }
 
+// Memory side of the RFM tops (hls/tops/rfm_*, hls/fpu/memory_model.hpp). The matches cross the one
+// 512-bit bundle gmem once per run, n x 4 scalars, one word per clock (load_match_words, II = 1, a few
+// clocks of pipeline depth); every LM iteration after that reads only the on-chip buffer, so the
+// iterations move no external bytes and are compute-bound by construction. The load is the larger of its
+// schedule, its port's words and the board's sustained DDR bandwidth (Mem, default Kc705Memory) at the
+// kernel clock.
+template <class T, class Mem = Kc705Memory>
+inline StepRoofline rfm_load_roofline(int n, double clock_mhz) {
+  const long bytes = long(n) * 4 * long(sizeof(T));
+  StepRoofline r;
+  r.compute_cycles = pipelined_loop_cycles(4, 1, rfm_match_words<T>(n));  // read, select, finite test, store
+  r.port_cycles = port_cycles(bytes, kRfmMatchWordBytes * 8);
+  r.dram_cycles = dram_cycles<Mem>(bytes, clock_mhz);
+  return r;
+}
+
+constexpr int kRfmShippedMaxMatches = 1024;  // hls/tops/rfm_lm_*_m1024
+
+// BRAM18K blocks of the on-chip buffers of MaxMatches matches: four coordinate arrays, each split into
+// `banks` (the load's cyclic partitioning), plus the stream architecture's residual buffer.
+template <class T>
+constexpr long rfm_buffer_bram18k(int max_matches, int banks, bool residual_buffer) {
+  return 4 * bram18k_blocks(max_matches, 8 * int(sizeof(T)), banks) +
+         (residual_buffer ? bram18k_blocks(max_matches, 8 * int(sizeof(T)), 1) : 0);
+}
+
 inline void rfm_sum_run(RfmCycleEstimate& e, int case1, int case2) {
-  e.total = 0;
+  e.total = e.load.cycles();
 SumRunStages:
   for (int s = 0; s < kRfmStageCount; ++s) {
     e.per_stage[s] = (case1 > 0 ? e.first[s] + long(case1 - 1) * e.case1[s] : 0) + long(case2) * e.case2[s];
@@ -136,6 +165,8 @@ SeedStageTable:
     e.case1[s] = c1[s];
     e.case2[s] = c2[s];
   }
+  e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz);
+  e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, false);
   rfm_sum_run(e, case1, case2);
   using F32 = Kintex7Fpu200<float>;
   e.dsp = H::kAdders32 * F32::kAddDsp + H::kMultipliers32 * F32::kMulDsp + H::kDividers32 * F32::kDivDsp +
@@ -229,6 +260,8 @@ StreamStageTable:
     e.case1[s] = c1[s];
     e.case2[s] = c2[s];
   }
+  e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz);
+  e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, true);
   rfm_sum_run(e, case1, case2);
   // The fused datapath is fully pipelined: every operator is its own instance. The control and solver
   // share one multiplier, one adder, one divider and one square root.

@@ -82,7 +82,7 @@ TEST(CycleModel, RunSumsCaseFlows) {
     EXPECT_EQ(e.per_stage[s], e.first[s] + 19 * e.case1[s] + 14 * e.case2[s]);
     total += e.per_stage[s];
   }
-  EXPECT_EQ(e.total, total);
+  EXPECT_EQ(e.total, total + e.load.cycles());  // plus the one-off load of the matches (memory model)
   EXPECT_EQ(e.case2[3], 0);  // case 2 computes no Jacobian
   EXPECT_EQ(e.case2[4], 0);
 }

@@ -53,7 +53,13 @@ void check_pinned(const Pinned& p) {
     EXPECT_EQ(e.case2[s], p.case2[s]) << lmhls::kRfmStageNames[s];
     total += p.first[s] + 2 * p.case1[s] + p.case2[s];
   }
-  EXPECT_EQ(e.total, total);
+  // The load: 573 x 16 (float) or 32 (double) bytes over the 512-bit bundle and the KC705's DDR3 at 70%
+  // of 12.8 GB/s: DRAM-bound, ceil(bytes * 200e6 / 8.96e9) = 205 (float) / 410 (double) clocks.
+  const long bytes = 573L * 4 * long(sizeof(T));
+  EXPECT_EQ(e.load.port_cycles, (bytes * 8 + 511) / 512);
+  EXPECT_EQ(e.load.dram_cycles, sizeof(T) == 4 ? 205 : 410);
+  EXPECT_TRUE(e.load.bandwidth_bound());
+  EXPECT_EQ(e.total, total + e.load.cycles());
   // The pass is stage 1 of iteration 0: closed form with II = 1.
   constexpr int L = lmhls::RfmTraits<T, Fpu>::kPassLanes;
   EXPECT_EQ(e.first[0], d.depth + (n - 1) + lmhls::ceil_log2(L) * Fpu::kAddLatency);
@@ -72,7 +78,7 @@ TEST(StreamModelPin, FloatStagesTotalsAndDsp) {
                  {736, 35, 1, 0, 0, 21, 581, 36},
                  {736, 35, 0, 0, 0, 21, 581, 36}};
   check_pinned<float, F32>(p);
-  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<float, F32>(573, 3, 1).total), 5555);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<float, F32>(573, 3, 1).total), 5555 + 205);
 }
 
 TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
@@ -81,7 +87,7 @@ TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
                  {857, 57, 1, 0, 0, 35, 903, 60},
                  {857, 57, 0, 0, 0, 35, 903, 60}};
   check_pinned<double, F64>(p);
-  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 7508);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 7508 + 410);
 }
 
 // Iterations (case 1, case 2) of the stream core on the synthetic sets of the end-to-end test.
