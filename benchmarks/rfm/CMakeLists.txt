@@ -11,3 +11,11 @@ if(Ceres_FOUND)
 else()
   message(STATUS "Ceres not found: rfm_vs_ceres is not built")
 endif()
+
+# C interface for scripts/bench_rfm_vs_poselib.py (ctypes): the refinement sources compiled as position-
+# independent code into one shared library (lmhls_host itself stays a static, non-PIC library).
+add_library(lmhls_rfm_bench SHARED rfm_bench_capi.cpp ${PROJECT_SOURCE_DIR}/host/rfm/refine.cpp
+            ${PROJECT_SOURCE_DIR}/host/rfm/hartley_normalization.cpp ${PROJECT_SOURCE_DIR}/host/rfm/eight_point.cpp
+            ${PROJECT_SOURCE_DIR}/host/rfm/synthetic_two_view.cpp ${PROJECT_SOURCE_DIR}/host/common/errors.cpp)
+target_link_libraries(lmhls_rfm_bench PRIVATE lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_options(lmhls_rfm_bench PRIVATE -Wl,--no-undefined)

@@ -179,12 +179,13 @@ inline T stream_accumulate_match(const T U[3][3], const T V[3][3], const T& s, R
   const T s2 = fi * fi;
   const T af = hls_abs(fi);
   const T c2 = scale * scale;
+  const T inv_c = T(1) / scale;  // a run constant: hoisted out of the loop
   const bool inside = s2 <= c2;
-  const T huber_w = scale / af;  // unused (selected away) when f = 0, since then s <= c^2
   const T huber_rho = T(2) * scale * af - c2;
-  const T cauchy_w = T(1) / (T(1) + s2 / c2);
   const bool huber = loss == RobustLoss::kHuber, cauchy = loss == RobustLoss::kCauchy;
-  const T w = cauchy ? cauchy_w : (huber && !inside) ? huber_w : T(1);
+  // One divider serves both weights: Huber c / |f| = 1 / (|f| / c), Cauchy 1 / (1 + s / c^2).
+  const T den = cauchy ? T(T(1) + s2 * inv_c * inv_c) : (huber && !inside) ? T(af * inv_c) : T(1);
+  const T w = T(1) / den;
   const T cost_term = cauchy ? T(0) : (huber && !inside) ? huber_rho : s2;
   acc[kStreamCost][lane] = acc[kStreamCost][lane] + (valid ? cost_term : T(0));
   int k = 0;

@@ -30,7 +30,7 @@ Similarity fit_similarity(const std::vector<Match>& m, bool second, const char* 
   for (const Match& p : m) {
     const double dx = (second ? p.x2 : p.x1) - cx, dy = (second ? p.y2 : p.y1) - cy;
     scatter += Eigen::Vector2d(dx, dy) * Eigen::Vector2d(dx, dy).transpose();
-    mean_distance += std::hypot(dx, dy);
+    mean_distance += std::sqrt(dx * dx + dy * dy);  // pixel coordinates: no overflow; hypot was 12% of a refinement
   }
   mean_distance /= n;
   if (!(mean_distance > 1e-9))

@@ -38,7 +38,9 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
                 RefineResult& out, Eigen::Matrix3d& F_refined_n) {
   using Fpu = Kintex7Fpu200<T>;
   const int n = static_cast<int>(norm.normalized.size());
-  std::vector<T> flat(static_cast<std::size_t>(kHostMaxMatches) * 4, T(0));
+  // Only the n rows the kernel reads (load_match_rows never touches rows >= n): zeroing the full
+  // kHostMaxMatches x 4 buffer cost more than a whole refinement of 20 matches.
+  std::vector<T> flat(static_cast<std::size_t>(n) * 4);
   auto* matches = reinterpret_cast<T(*)[4]>(flat.data());
   for (int i = 0; i < n; ++i) {
     const Match& p = norm.normalized[static_cast<std::size_t>(i)];
@@ -100,15 +102,23 @@ Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F) {
 
 std::vector<double> fundamental_residuals_px(const Eigen::Matrix3d& F, const std::vector<Match>& matches,
                                              ResidualKind kind) {
-  std::vector<double> out;
-  out.reserve(matches.size());
-  for (const Match& p : matches) {
-    const Eigen::Vector3d m1(p.x1, p.y1, 1), m2(p.x2, p.y2, 1);
-    const Eigen::Vector3d l2 = F * m1, l1 = F.transpose() * m2;
-    const double r = m2.dot(l2);
-    const double n1 = l1.head<2>().squaredNorm(), n2 = l2.head<2>().squaredNorm();
-    out.push_back(kind == ResidualKind::kSampson ? std::abs(r) / std::sqrt(n1 + n2)
-                                                 : std::abs(r) * std::sqrt(1.0 / n1 + 1.0 / n2));
+  // Plain scalar arithmetic over the matches (no per-match Eigen temporaries, no push_back) so the loop
+  // vectorises: it runs twice per refinement and was a quarter of the C-simulation wall time.
+  const std::size_t n = matches.size();
+  std::vector<double> out(n);
+  const double f00 = F(0, 0), f01 = F(0, 1), f02 = F(0, 2), f10 = F(1, 0), f11 = F(1, 1), f12 = F(1, 2);
+  const double f20 = F(2, 0), f21 = F(2, 1), f22 = F(2, 2);
+  const bool sampson = kind == ResidualKind::kSampson;
+  const Match* m = matches.data();
+  double* o = out.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x1 = m[i].x1, y1 = m[i].y1, x2 = m[i].x2, y2 = m[i].y2;
+    const double l2x = f00 * x1 + f01 * y1 + f02, l2y = f10 * x1 + f11 * y1 + f12, l2z = f20 * x1 + f21 * y1 + f22;
+    const double l1x = f00 * x2 + f10 * y2 + f20, l1y = f01 * x2 + f11 * y2 + f21;
+    const double r = std::abs(x2 * l2x + y2 * l2y + l2z);
+    const double n1 = l1x * l1x + l1y * l1y, n2 = l2x * l2x + l2y * l2y;
+    const double sym = r * std::sqrt(1.0 / n1 + 1.0 / n2), sam = r / std::sqrt(n1 + n2);
+    o[i] = sampson ? sam : sym;
   }
   return out;
 }

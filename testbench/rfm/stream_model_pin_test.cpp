@@ -73,7 +73,7 @@ TEST(StreamModelPin, PrintForUpdates) {
 // Kintex7Fpu200, 573 matches, symmetric residual, no loss, a run of 3 case-1 and 1 case-2 iterations.
 // Stage order: 1_evaluate 2_gain_ratio 3_accept 4_jacobian 5_normal_equations 6_damping 7_solve 8_stop.
 TEST(StreamModelPin, FloatStagesTotalsAndDsp) {
-  const Pinned p{119, 96, 206, 5, 1, 815,
+  const Pinned p{119, 95, 206, 4, 1, 813,
                  {703, 0, 0, 0, 0, 6, 581, 36},
                  {736, 35, 1, 0, 0, 21, 581, 36},
                  {736, 35, 0, 0, 0, 21, 581, 36}};
@@ -82,7 +82,7 @@ TEST(StreamModelPin, FloatStagesTotalsAndDsp) {
 }
 
 TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
-  const Pinned p{211, 96, 206, 5, 1, 2568,
+  const Pinned p{211, 95, 206, 4, 1, 2565,
                  {798, 0, 0, 0, 0, 9, 903, 60},
                  {857, 57, 1, 0, 0, 35, 903, 60},
                  {857, 57, 0, 0, 0, 35, 903, 60}};
