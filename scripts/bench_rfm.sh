@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # RFM benchmarks: (1) the modeled hardware table (latency, DSP) of both architectures beside the seed's
 # Table 8, (2) C-simulation CPU time per refinement with Google Benchmark (median of repetitions),
-# (3) the same refinements solved by Ceres in the same run (when Ceres is installed), and (4) the per-stage plot (docs/rfm_stages.png) when matplotlib is available.
+# (3) the same refinements solved by Ceres in the same run (when Ceres is installed), (4) PoseLib's
+# refine_fundamental against lmhls in one Python process (when the PyPI module poselib is installed;
+# scripts/bench_rfm_vs_poselib.py), and (5) the per-stage plot (docs/rfm_stages.png) when matplotlib is
+# available. LMHLS_BUILD_DIR selects the build (e.g. one configured with -DLMHLS_NATIVE=ON).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LMHLS_BUILD_DIR:-$root/build}"
@@ -18,6 +21,14 @@ if [ -x "$build/benchmarks/rfm/rfm_vs_ceres" ]; then
   "$build/benchmarks/rfm/rfm_vs_ceres" --repetitions 21
 else
   echo "Ceres not installed: no Ceres comparison" >&2
+fi
+echo
+echo "== PoseLib refine_fundamental vs lmhls (same process, data, start and objective)"
+if python3 -c "import poselib, numpy" 2>/dev/null; then
+  cmake --build "$build" --target lmhls_rfm_bench >/dev/null
+  python3 "$root/scripts/bench_rfm_vs_poselib.py" "$build/benchmarks/rfm/liblmhls_rfm_bench.so" --reps 201
+else
+  echo "poselib (PyPI) not installed for python3: no PoseLib comparison (python3 -m pip install poselib)" >&2
 fi
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   /usr/bin/python3 "$root/scripts/plot_rfm_stages.py" "$build/rfm_stages.csv" "$root/docs/rfm_stages.png"
