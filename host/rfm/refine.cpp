@@ -33,6 +33,51 @@ RobustLoss kernel_loss(LossKind k) {
   return k == LossKind::kHuber ? RobustLoss::kHuber : k == LossKind::kCauchy ? RobustLoss::kCauchy : RobustLoss::kNone;
 }
 
+// The stream kernel's C-simulation, compiled twice: for the x86-64 baseline and for AVX2, chosen at load
+// time by the CPU (GCC function multiversioning, target_clones; flatten inlines the whole kernel into
+// each clone, so no code compiled for AVX2 is shared with the baseline path). The build stays portable.
+// AVX2 without FMA: no contraction, so both clones compute the same roundings and the same result (the
+// fused pass's lanes are independent sums; vector width does not change their order).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(LMHLS_NO_MULTIVERSION)
+#define LMHLS_SIMD_CLONES __attribute__((flatten, target_clones("avx2", "default")))
+#else
+#define LMHLS_SIMD_CLONES
+#endif
+
+template <class T>
+using HostTraits = RfmTraits<T, Kintex7Fpu200<T>>;
+
+LMHLS_SIMD_CLONES RfmResult<double> stream_kernel_double(const double (*m)[4], int n, const double* F_init,
+                                                          const RfmParams<double>& p, double* F_out) {
+  return rfm_lm_kernel<double, kHostMaxMatches, RfmArch::kStream, HostTraits<double>>(m, n, F_init, p, F_out);
+}
+
+LMHLS_SIMD_CLONES RfmResult<float> stream_kernel_float(const float (*m)[4], int n, const float* F_init,
+                                                        const RfmParams<float>& p, float* F_out) {
+  return rfm_lm_kernel<float, kHostMaxMatches, RfmArch::kStream, HostTraits<float>>(m, n, F_init, p, F_out);
+}
+
+template <class T, RfmArch A>
+struct KernelCall {
+  static RfmResult<T> run(const T (*m)[4], int n, const T* F_init, const RfmParams<T>& p, T* F_out) {
+    return rfm_lm_kernel<T, kHostMaxMatches, A, HostTraits<T>>(m, n, F_init, p, F_out);
+  }
+};
+template <>
+struct KernelCall<double, RfmArch::kStream> {
+  static RfmResult<double> run(const double (*m)[4], int n, const double* F_init, const RfmParams<double>& p,
+                               double* F_out) {
+    return stream_kernel_double(m, n, F_init, p, F_out);
+  }
+};
+template <>
+struct KernelCall<float, RfmArch::kStream> {
+  static RfmResult<float> run(const float (*m)[4], int n, const float* F_init, const RfmParams<float>& p,
+                              float* F_out) {
+    return stream_kernel_float(m, n, F_init, p, F_out);
+  }
+};
+
 template <class T, RfmArch A>
 void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const RefineOptions& options,
                 RefineResult& out, Eigen::Matrix3d& F_refined_n) {
@@ -68,7 +113,7 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   params.lm.loss = kernel_loss(options.loss);
   params.lm.loss_scale = T(options.loss_scale_px);
 
-  const RfmResult<T> r = rfm_lm_kernel<T, kHostMaxMatches, A, RfmTraits<T, Fpu>>(matches, n, F_init, params, F_out);
+  const RfmResult<T> r = KernelCall<T, A>::run(matches, n, F_init, params, F_out);
   out.status = status_name(r.lm.status);
   out.iterations = r.lm.counters.iterations;
   out.case1 = r.lm.counters.case1;
