@@ -28,6 +28,9 @@ TreeLevels:
 }
 
 // A running sum kept in Lanes interleaved partial sums; add() is called once per pipelined iteration.
+// add() picks its lane at run time (`next`), so the scheduler sees a read-modify-write of `lane` in every
+// iteration: a pipelined caller declares `#pragma HLS DEPENDENCE variable=<acc>.lane inter false`, which
+// holds because a lane is updated every Lanes-th iteration and Lanes >= the adder latency at II = 1.
 template <class T, int Lanes>
 struct LaneAccumulator {
   static_assert(Lanes >= 1, "an accumulator needs at least one lane");
@@ -59,42 +62,10 @@ struct LaneAccumulator {
   }
 };
 
-// N running sums fed in the same clock, sharing one lane counter (lane = term index mod Lanes): the
-// layout of a fused datapath that updates many accumulators per input (e.g. every entry of J_i^T J_i).
-template <class T, int N, int Lanes>
-struct AccumulatorBank {
-  static_assert(Lanes >= 1, "an accumulator needs at least one lane");
-  T lane[N][Lanes];
-  int next;
-
-  void clear() {
-  BankClearSums:
-    for (int k = 0; k < N; ++k) {
-#pragma HLS UNROLL
-    BankClearLanes:
-      for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-        lane[k][l] = T(0);
-      }
-    }
-    next = 0;
-  }
-
-  void add(int k, const T& term) { lane[k][next] = lane[k][next] + term; }
-
-  // Called once per input, after every add() of that input.
-  void advance() { next = (next == Lanes - 1) ? 0 : next + 1; }
-
-  T sum(int k) const {
-    T copy[Lanes];
-  BankCopyLanes:
-    for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-      copy[l] = lane[k][l];
-    }
-    return tree_reduce<T, Lanes>(copy);
-  }
-};
+// Many running sums fed in the same clock (every entry of J_i^T J_i in the RFM fused pass) are kept as a
+// plain array acc[sum][lane] indexed by the pipelined loop's own lane index: see
+// RfmStreamObjective::residuals_and_normal_equations (hls/rfm/rfm_objective_stream.hpp), which carries
+// the DEPENDENCE pragma and its proof where the lane is chosen at run time.
 
 // sum_{i < n} a[i] * b[i], one product per clock into Lanes partial sums. n <= MaxN.
 template <class T, int MaxN, int Lanes>

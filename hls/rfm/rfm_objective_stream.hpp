@@ -297,7 +297,7 @@ struct RfmStreamObjective {
 
   // The fused pass: cost = sum rho(f^2), A = J^T W J and g = J^T W f at x, one match per clock.
   //
-  // Match i enters lane i mod Lanes of every sum (the AccumulatorBank rule), written as blocks of Lanes
+  // Match i enters lane i mod Lanes of every sum (latency-hiding partial sums, hls/common/accumulator.hpp), written as blocks of Lanes
   // matches: block b, lane j is match b Lanes + j. In hardware the two loops flatten into one pipeline
   // of II = 1 (the inner loop has a constant trip count and the outer loop no other body: a semi-perfect
   // nest, UG1399 "Loop Flattening"), the same schedule as a single loop over i. In C-simulation the inner
