@@ -10,7 +10,7 @@
 namespace cfg = lmhls::tops::rfm_lm_stream_double_m1024_config;
 // The m_axi depth (in words) as a plain constexpr name: the form UG1399 documents for pragma arguments.
 using cfg::kMatchWords;
-// Port demand (/work CONTRACT-ports, checked by scripts/check_hls_ports.py): the word type is the declared
+// Port demand (issue 9's port contract, checked by scripts/check_hls_ports.py): the word type is the declared
 // bundle width, and LoadMatches moves the number of words per trip the header declares.
 static_assert(sizeof(lmhls::RfmMatchWord<double>) * 8 == cfg::kAxiBits_gmem, "one match word is one gmem beat");
 static_assert(cfg::kAxiWords_gmem_LoadMatches == 1 && cfg::kAxiII_gmem_LoadMatches == 1,

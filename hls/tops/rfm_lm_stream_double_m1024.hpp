@@ -10,7 +10,7 @@ namespace rfm_lm_stream_double_m1024_config {
 using Scalar = double;
 constexpr int kMaxMatches = 1024;
 constexpr int kMatchWords = rfm_match_words<Scalar>(kMaxMatches);  // m_axi depth of `matches`, 512-bit words
-// m_axi port demand (CONTRACT-ports.md of issue 9): bundle gmem carries 512-bit words; the load loop
+// m_axi port demand (issue 9's port contract): bundle gmem carries 512-bit words; the load loop
 // LoadMatches (hls/rfm/rfm_match_buffer.hpp) reads one word per trip at II = 1.
 constexpr int kAxiBits_gmem = 512;
 constexpr int kAxiWords_gmem_LoadMatches = 1;
