@@ -33,12 +33,59 @@ RobustLoss kernel_loss(LossKind k) {
   return k == LossKind::kHuber ? RobustLoss::kHuber : k == LossKind::kCauchy ? RobustLoss::kCauchy : RobustLoss::kNone;
 }
 
+// The stream kernel's C-simulation, compiled twice: for the x86-64 baseline and for AVX2, chosen at load
+// time by the CPU (GCC function multiversioning, target_clones; flatten inlines the whole kernel into
+// each clone, so no code compiled for AVX2 is shared with the baseline path). The build stays portable.
+// AVX2 without FMA: no contraction, so both clones compute the same roundings and the same result (the
+// fused pass's lanes are independent sums; vector width does not change their order).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(LMHLS_NO_MULTIVERSION)
+#define LMHLS_SIMD_CLONES __attribute__((flatten, target_clones("avx2", "default")))
+#else
+#define LMHLS_SIMD_CLONES
+#endif
+
+template <class T>
+using HostTraits = RfmTraits<T, Kintex7Fpu200<T>>;
+
+LMHLS_SIMD_CLONES RfmResult<double> stream_kernel_double(const double (*m)[4], int n, const double* F_init,
+                                                          const RfmParams<double>& p, double* F_out) {
+  return rfm_lm_kernel<double, kHostMaxMatches, RfmArch::kStream, HostTraits<double>>(m, n, F_init, p, F_out);
+}
+
+LMHLS_SIMD_CLONES RfmResult<float> stream_kernel_float(const float (*m)[4], int n, const float* F_init,
+                                                        const RfmParams<float>& p, float* F_out) {
+  return rfm_lm_kernel<float, kHostMaxMatches, RfmArch::kStream, HostTraits<float>>(m, n, F_init, p, F_out);
+}
+
+template <class T, RfmArch A>
+struct KernelCall {
+  static RfmResult<T> run(const T (*m)[4], int n, const T* F_init, const RfmParams<T>& p, T* F_out) {
+    return rfm_lm_kernel<T, kHostMaxMatches, A, HostTraits<T>>(m, n, F_init, p, F_out);
+  }
+};
+template <>
+struct KernelCall<double, RfmArch::kStream> {
+  static RfmResult<double> run(const double (*m)[4], int n, const double* F_init, const RfmParams<double>& p,
+                               double* F_out) {
+    return stream_kernel_double(m, n, F_init, p, F_out);
+  }
+};
+template <>
+struct KernelCall<float, RfmArch::kStream> {
+  static RfmResult<float> run(const float (*m)[4], int n, const float* F_init, const RfmParams<float>& p,
+                              float* F_out) {
+    return stream_kernel_float(m, n, F_init, p, F_out);
+  }
+};
+
 template <class T, RfmArch A>
 void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const RefineOptions& options,
                 RefineResult& out, Eigen::Matrix3d& F_refined_n) {
   using Fpu = Kintex7Fpu200<T>;
   const int n = static_cast<int>(norm.normalized.size());
-  std::vector<T> flat(static_cast<std::size_t>(kHostMaxMatches) * 4, T(0));
+  // Only the n rows the kernel reads (load_match_rows never touches rows >= n): zeroing the full
+  // kHostMaxMatches x 4 buffer cost more than a whole refinement of 20 matches.
+  std::vector<T> flat(static_cast<std::size_t>(n) * 4);
   auto* matches = reinterpret_cast<T(*)[4]>(flat.data());
   for (int i = 0; i < n; ++i) {
     const Match& p = norm.normalized[static_cast<std::size_t>(i)];
@@ -56,11 +103,17 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   params.weight1 = T(1.0 / (norm.scale1 * norm.scale1));
   params.weight2 = T(1.0 / (norm.scale2 * norm.scale2));
   params.lm.max_iterations = options.max_iterations;
+  // Initial damping mu_0 = tau max diag(A). The seed keeps its Table 1 value (1e-3). The stream
+  // architecture starts from the normalised 8-point F, which Madsen, Nielsen & Tingleff (2004, §3.2)
+  // class as "a good approximation to x*", for which they advise tau = 1e-6: the first steps are then
+  // nearly Gauss-Newton instead of being damped over ~5 iterations, and a poor start still raises mu
+  // after the first rejected step (stage 6 doubles nu).
+  params.lm.tau = A == RfmArch::kStream ? T(1e-6) : T(1e-3);
   params.lm.solver = options.solver == SolverChoice::kRowReduction ? LmSolver::kRowReduction : LmSolver::kLdlt;
   params.lm.loss = kernel_loss(options.loss);
   params.lm.loss_scale = T(options.loss_scale_px);
 
-  const RfmResult<T> r = rfm_lm_kernel<T, kHostMaxMatches, A, RfmTraits<T, Fpu>>(matches, n, F_init, params, F_out);
+  const RfmResult<T> r = KernelCall<T, A>::run(matches, n, F_init, params, F_out);
   out.status = status_name(r.lm.status);
   out.iterations = r.lm.counters.iterations;
   out.case1 = r.lm.counters.case1;
@@ -94,15 +147,23 @@ Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F) {
 
 std::vector<double> fundamental_residuals_px(const Eigen::Matrix3d& F, const std::vector<Match>& matches,
                                              ResidualKind kind) {
-  std::vector<double> out;
-  out.reserve(matches.size());
-  for (const Match& p : matches) {
-    const Eigen::Vector3d m1(p.x1, p.y1, 1), m2(p.x2, p.y2, 1);
-    const Eigen::Vector3d l2 = F * m1, l1 = F.transpose() * m2;
-    const double r = m2.dot(l2);
-    const double n1 = l1.head<2>().squaredNorm(), n2 = l2.head<2>().squaredNorm();
-    out.push_back(kind == ResidualKind::kSampson ? std::abs(r) / std::sqrt(n1 + n2)
-                                                 : std::abs(r) * std::sqrt(1.0 / n1 + 1.0 / n2));
+  // Plain scalar arithmetic over the matches (no per-match Eigen temporaries, no push_back) so the loop
+  // vectorises: it runs twice per refinement and was a quarter of the C-simulation wall time.
+  const std::size_t n = matches.size();
+  std::vector<double> out(n);
+  const double f00 = F(0, 0), f01 = F(0, 1), f02 = F(0, 2), f10 = F(1, 0), f11 = F(1, 1), f12 = F(1, 2);
+  const double f20 = F(2, 0), f21 = F(2, 1), f22 = F(2, 2);
+  const bool sampson = kind == ResidualKind::kSampson;
+  const Match* m = matches.data();
+  double* o = out.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x1 = m[i].x1, y1 = m[i].y1, x2 = m[i].x2, y2 = m[i].y2;
+    const double l2x = f00 * x1 + f01 * y1 + f02, l2y = f10 * x1 + f11 * y1 + f12, l2z = f20 * x1 + f21 * y1 + f22;
+    const double l1x = f00 * x2 + f10 * y2 + f20, l1y = f01 * x2 + f11 * y2 + f21;
+    const double r = std::abs(x2 * l2x + y2 * l2y + l2z);
+    const double n1 = l1x * l1x + l1y * l1y, n2 = l2x * l2x + l2y * l2y;
+    const double sym = r * std::sqrt(1.0 / n1 + 1.0 / n2), sam = r / std::sqrt(n1 + n2);
+    o[i] = sampson ? sam : sym;
   }
   return out;
 }

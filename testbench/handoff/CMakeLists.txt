@@ -70,10 +70,9 @@ endforeach()
 # ---------------------------------------------------------------------------------------------------
 # Issue 9: port demand, the memory-aware model, the relocatable package.
 # Static m_axi check (docs/vitis_handoff.md "Port demand"): every shipped top's bundles carry at most one
-# word per clock at the IIs their loops ask for. issue 12: the four RFM tops read 4 words per clock in
-# LoadMatches (finding 1 of issue 9); drop these --expect-violation arguments when their widened ports pass.
-set(lmhls_ports_waived --expect-violation rfm_lm_seed_float_m1024 --expect-violation rfm_lm_seed_double_m1024
-                       --expect-violation rfm_lm_stream_float_m1024 --expect-violation rfm_lm_stream_double_m1024)
+# word per clock at the IIs their loops ask for (the RFM tops read one 512-bit match word per clock in
+# LoadMatches; before issue 12 they read 4 scalars per clock through a 32-bit port: finding 1 of issue 9).
+set(lmhls_ports_waived)
 add_test(NAME handoff_port_demand
          COMMAND ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE}
                  --tops-dir ${PROJECT_SOURCE_DIR}/hls/tops --hls ${PROJECT_SOURCE_DIR}/hls ${lmhls_ports_waived})
@@ -149,17 +148,9 @@ add_custom_command(OUTPUT ${pkg_tarball}
           ${CMAKE_BINARY_DIR}/handoff/package_README.md ${PROJECT_SOURCE_DIR}/cmake/lmhls_package.cmake
   COMMENT "hand-off package ${pkg_tarball}" VERBATIM)
 add_custom_target(hls-package ALL DEPENDS ${pkg_tarball})
-# Unpacked elsewhere, it runs its own C simulation with the host compiler. issue 12: the RFM testbenches
-# (rfm_handoff.hpp) still open 'namespace lmhls::handoff' (C++17); move them to the C++14 list when not.
-set(pkg_tops14)
+# Unpacked elsewhere, it runs its own C simulation with the host compiler; every testbench is C++14.
+set(pkg_tops14 ${LMHLS_TOP_NAMES})
 set(pkg_tops17)
-foreach(top IN LISTS LMHLS_TOP_NAMES)
-  if(LMHLS_TOP_${top}_KERNEL STREQUAL "rfm")
-    list(APPEND pkg_tops17 ${top})
-  else()
-    list(APPEND pkg_tops14 ${top})
-  endif()
-endforeach()
 string(REPLACE ";" "," pkg_tops14 "${pkg_tops14}")
 string(REPLACE ";" "," pkg_tops17 "${pkg_tops17}")
 add_test(NAME handoff_package_csim

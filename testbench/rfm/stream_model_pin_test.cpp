@@ -1,0 +1,131 @@
+// The stream architecture's modeled cycles and the core's iteration counts, pinned on fixed inputs.
+//
+// The seed model is pinned by its closed forms and Table 8 (testbench/fpu/); the stream model was only
+// checked to be positive, so a change that doubled its cycles passed. Here every stage of one case-1 and
+// one case-2 iteration, the run totals at the seed's sizes and the DSP count are pinned to the values the
+// model gives today (Kintex7Fpu200, 200 MHz), and the pass is checked against its closed form
+//   pass = depth + (n - 1) * II + ceil(log2 L) * add_latency.
+// The iteration counts are those of the synthetic sets of the end-to-end test (0.5 px noise, 8-point
+// start): a stop test or damping change that adds iterations fails here. A deliberate change of the
+// model or the core updates these numbers in the same commit, with the reason.
+#include <gtest/gtest.h>
+
+#include "hls/rfm/rfm_cycle_model.hpp"
+#include "host/rfm/refine.hpp"
+#include "host/rfm/synthetic_two_view.hpp"
+
+namespace {
+
+using F32 = lmhls::Kintex7Fpu200<float>;
+using F64 = lmhls::Kintex7Fpu200<double>;
+
+template <class T, class Fpu>
+void print_model(const char* name) {
+  const auto& d = lmhls::stream_datapath<Fpu>(lmhls::RfmResidual::kSymmetric, lmhls::RobustLoss::kNone);
+  const auto e = lmhls::rfm_stream_cycle_estimate<T, Fpu>(573, 3, 1);
+  std::printf("%s: depth %ld add %ld mul %ld div %ld sqrt %ld dsp %d total(573,3,1) %ld\n", name, d.depth, d.ops.add,
+              d.ops.mul, d.ops.div, d.ops.sqrt, e.dsp, e.total);
+  for (int s = 0; s < lmhls::kRfmStageCount; ++s)
+    std::printf("  %s first %ld case1 %ld case2 %ld\n", lmhls::kRfmStageNames[s], e.first[s], e.case1[s], e.case2[s]);
+}
+
+struct Pinned {
+  long depth, add, mul, div, sqrt;
+  int dsp;
+  long first[lmhls::kRfmStageCount], case1[lmhls::kRfmStageCount], case2[lmhls::kRfmStageCount];
+};
+
+template <class T, class Fpu>
+void check_pinned(const Pinned& p) {
+  const auto& d = lmhls::stream_datapath<Fpu>(lmhls::RfmResidual::kSymmetric, lmhls::RobustLoss::kNone);
+  EXPECT_EQ(d.depth, p.depth);
+  EXPECT_EQ(d.ops.add, p.add);
+  EXPECT_EQ(d.ops.mul, p.mul);
+  EXPECT_EQ(d.ops.div, p.div);
+  EXPECT_EQ(d.ops.sqrt, p.sqrt);
+  const int n = 573;
+  const auto e = lmhls::rfm_stream_cycle_estimate<T, Fpu>(n, 3, 1);
+  EXPECT_EQ(e.dsp, p.dsp);
+  long total = 0;
+  for (int s = 0; s < lmhls::kRfmStageCount; ++s) {
+    EXPECT_EQ(e.first[s], p.first[s]) << lmhls::kRfmStageNames[s];
+    EXPECT_EQ(e.case1[s], p.case1[s]) << lmhls::kRfmStageNames[s];
+    EXPECT_EQ(e.case2[s], p.case2[s]) << lmhls::kRfmStageNames[s];
+    total += p.first[s] + 2 * p.case1[s] + p.case2[s];
+  }
+  // The load: 573 x 16 (float) or 32 (double) bytes over the 512-bit bundle and the KC705's DDR3 at 70%
+  // of 12.8 GB/s: DRAM-bound, ceil(bytes * 200e6 / 8.96e9) = 205 (float) / 410 (double) clocks.
+  const long bytes = 573L * 4 * long(sizeof(T));
+  EXPECT_EQ(e.load.port_cycles, (bytes * 8 + 511) / 512);
+  EXPECT_EQ(e.load.dram_cycles, sizeof(T) == 4 ? 205 : 410);
+  EXPECT_TRUE(e.load.bandwidth_bound());
+  EXPECT_EQ(e.total, total + e.load.cycles());
+  // The pass is stage 1 of iteration 0: closed form with II = 1.
+  constexpr int L = lmhls::RfmTraits<T, Fpu>::kPassLanes;
+  EXPECT_EQ(e.first[0], d.depth + (n - 1) + lmhls::ceil_log2(L) * Fpu::kAddLatency);
+}
+
+TEST(StreamModelPin, PrintForUpdates) {
+  print_model<float, F32>("float");
+  print_model<double, F64>("double");
+}
+
+// Kintex7Fpu200, 573 matches, symmetric residual, no loss, a run of 3 case-1 and 1 case-2 iterations.
+// Stage order: 1_evaluate 2_gain_ratio 3_accept 4_jacobian 5_normal_equations 6_damping 7_solve 8_stop.
+TEST(StreamModelPin, FloatStagesTotalsAndDsp) {
+  const Pinned p{119, 95, 206, 4, 1, 813,
+                 {703, 0, 0, 0, 0, 6, 581, 36},
+                 {736, 35, 1, 0, 0, 21, 581, 36},
+                 {736, 35, 0, 0, 0, 21, 581, 36}};
+  check_pinned<float, F32>(p);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<float, F32>(573, 3, 1).total), 5555 + 205);
+}
+
+TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
+  const Pinned p{211, 95, 206, 4, 1, 2565,
+                 {798, 0, 0, 0, 0, 9, 903, 60},
+                 {857, 57, 1, 0, 0, 35, 903, 60},
+                 {857, 57, 0, 0, 0, 35, 903, 60}};
+  check_pinned<double, F64>(p);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 7508 + 410);
+}
+
+// Iterations (case 1, case 2) of the stream core on the synthetic sets of the end-to-end test.
+TEST(StreamModelPin, IterationCountsOnTheSyntheticSets) {
+  struct Row {
+    int n;
+    lmhls::Precision precision;
+    lmhls::ResidualKind residual;
+    int case1, case2;
+  };
+  using lmhls::Precision;
+  using lmhls::ResidualKind;
+  const Row rows[] = {
+      {20, Precision::kDouble, ResidualKind::kSymmetric, 4, 0},  {20, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {96, Precision::kDouble, ResidualKind::kSymmetric, 4, 0},  {96, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {573, Precision::kDouble, ResidualKind::kSymmetric, 3, 0}, {573, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {2000, Precision::kDouble, ResidualKind::kSymmetric, 4, 0}, {2000, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
+      {20, Precision::kDouble, ResidualKind::kSampson, 4, 0},    {20, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+      {96, Precision::kDouble, ResidualKind::kSampson, 4, 0},    {96, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+      {573, Precision::kDouble, ResidualKind::kSampson, 3, 0},   {573, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+  };
+  for (const Row& r : rows) {
+    lmhls::TwoViewSpec spec;
+    spec.matches = r.n;
+    spec.seed = static_cast<std::uint64_t>(r.n);
+    const lmhls::TwoView tv = lmhls::make_two_view(spec);
+    lmhls::RefineOptions o;
+    o.arch = lmhls::Arch::kStream;
+    o.precision = r.precision;
+    o.residual = r.residual;
+    const lmhls::RefineResult res = lmhls::refine_fundamental(tv.noisy, lmhls::eight_point_fundamental(tv.noisy), o);
+    SCOPED_TRACE(std::to_string(r.n) + " " + res.precision);
+    EXPECT_EQ(res.status, "converged");
+    EXPECT_EQ(res.case1, r.case1);
+    EXPECT_EQ(res.case2, r.case2);
+    // The modeled run follows the same counts (first + (case1 - 1) case-1 + case2 case-2 iterations).
+    EXPECT_GT(res.hw_model.cycles, 0);
+  }
+}
+
+}  // namespace
