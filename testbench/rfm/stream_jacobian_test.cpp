@@ -22,6 +22,7 @@ void check_kind(lmhls::RfmResidual kind) {
   std::normal_distribution<double> n;
   Objective obj;
   obj.kind = kind;
+  obj.n = 1;  // set_weights reads n (cost resolution); the rows below do not depend on it
   obj.set_weights(0.7, 1.3);
   for (int trial = 0; trial < 100; ++trial) {
     double F[9];
