@@ -2,6 +2,7 @@
 # drawing, batch runner, and the scene renderer behind the bundled sample pair.
 target_sources(lmhls_host PRIVATE
   batch.cpp
+  degeneracy.cpp
   draw.cpp
   features.cpp
   image_command.cpp

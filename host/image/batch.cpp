@@ -117,10 +117,15 @@ int run_batch(const std::string& list, int jobs, const PairOptions& options, std
         continue;
       }
       try {
-        nlohmann::json j = pair_json(run_pair(item.image1, item.image2, options));
+        const PairResult r = run_pair(item.image1, item.image2, options);
+        nlohmann::json j = pair_json(r);
         j["pair"] = i;
         j["line"] = item.line;
-        report(i, j.dump(), false);
+        // A degenerate pair has its result line, with the exit code a single run would give, and counts as
+        // failed for the batch's exit code.
+        const bool degenerate = !r.estimate.degenerate.empty();
+        if (degenerate) j["exit_code"] = static_cast<int>(ExitCode::kDegenerate);
+        report(i, j.dump(), degenerate);
       } catch (const UserError& e) {
         report(i, error_line(item, i, e.code(), e.what()), true);
       } catch (const std::exception& e) {

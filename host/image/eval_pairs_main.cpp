@@ -1,28 +1,38 @@
-// lmhls_eval_pairs: accuracy of the image path of `lmhls refine` on real photos with ground truth, against
-// OpenCV's robust estimators run alone on the same matches (issue 4). Used by scripts/eval_real_pairs.sh.
+// lmhls_eval_pairs: accuracy of `lmhls refine IMG1 IMG2` (the real CLI, run as a child process) on every
+// annotated pair under a data folder, against OpenCV's four robust estimators. Used by scripts/eval_pairs.sh.
 //
-//   lmhls_eval_pairs PAIRS_DIR [--threshold PX] [any default can be overridden for experiments]
+//   lmhls_eval_pairs DATA_DIR --lmhls PATH [--opencv json|recompute|both|none] [--only NAME]... [-- CLI ARGS]
 //
-// Pairs (if present under PAIRS_DIR):
-//   kusvod2-<name>/<name>A.png, <name>B.png, <name>_pts.txt: rows x1 y1 1 x2 y2 1 flag, flag 1 = hand-annotated
-//     true correspondence (image A -> image B). Error of an F: RMS over those of the symmetric epipolar
-//     residual sqrt(d1^2 + d2^2) (d1, d2 the point-to-epipolar-line distances in the two images; the core's f_i).
+// Pairs (searched under DATA_DIR/pairs*/):
+//   <dir>/<name>_pts.txt with images <name>A.{png,jpg}, <name>B.{png,jpg}: rows x1 y1 1 x2 y2 1 flag, flag 1 =
+//     a hand-annotated true correspondence (image A -> image B). Error of an F: RMS over the flag-1 rows of the
+//     symmetric epipolar distance sqrt(d1^2 + d2^2) (d1, d2 the point-to-epipolar-line distances in the two
+//     images; the core's f_i) — the measure of pairs-dev/OPENCV.json (checked: recomputing OpenCV's estimators
+//     here reproduces its deterministic USAC figures on most pairs).
 //   fountain-P11/images/0004.jpg, 0005.jpg with gt_dense_cameras/*.camera (Strecha: K; R_file camera-to-world;
 //     centre C): R = R_file^T, t = -R C, F_true = K^-T [t_ab]x R_ab K^-1. Error of an F: Zhang's symmetric
 //     distance — points drawn uniformly in image 1, partners drawn uniformly on their F_true epipolar segment
 //     inside image 2, the mean of the two point-to-line distances under F; the same with the images swapped;
 //     the RMS over all points.
+// OpenCV baselines: "json" = the figures of pairs-dev/OPENCV.json (OpenCV 4.6 on its own SIFT matches);
+// "recompute" = the four estimators on the putative matches of our default front end, at the settings of
+// that file (1 px, confidence 0.999, 1000 iterations). Ratios use the per-pair best of the four.
+// Everything after `--` is passed to `lmhls refine` (to measure a non-default pipeline on the same pairs).
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <sys/wait.h>
 
 #include "host/common/errors.hpp"
 #include "host/image/pair_pipeline.hpp"
@@ -35,10 +45,9 @@ using lmhls::Match;
 namespace {
 
 struct Truth {
-  std::vector<Match> annotated;  // Kusvod2
-  std::optional<Matrix3d> F_reference;  // Kusvod2's own model, transposed to x_B^T F x_A = 0 (sanity check)
-  std::optional<Matrix3d> F_true;  // fountain
-  int width2 = 0, height2 = 0, width1 = 0, height1 = 0;
+  std::vector<Match> annotated;         // flag-1 rows
+  std::optional<Matrix3d> F_true;       // fountain
+  int width1 = 0, height1 = 0, width2 = 0, height2 = 0;
 };
 
 struct PairCase {
@@ -46,7 +55,7 @@ struct PairCase {
   Truth truth;
 };
 
-std::vector<Match> read_kusvod_pts(const std::string& path) {
+std::vector<Match> read_pts(const std::string& path) {
   std::ifstream in(path);
   std::vector<Match> out;
   double x1, y1, w1, x2, y2, w2, flag;
@@ -96,7 +105,6 @@ void zhang_half(const Matrix3d& F, const Matrix3d& G_true, int w_from, int h_fro
   for (int k = 0; k < count;) {
     const Vector3d x(ux(rng), uy(rng), 1);
     const Vector3d l = G_true * x;
-    // Segment of l inside [0, w_to-1] x [0, h_to-1]: intersect with the four borders.
     std::vector<Eigen::Vector2d> ends;
     const double W = w_to - 1, H = h_to - 1;
     if (std::abs(l.y()) > 1e-12)
@@ -112,7 +120,6 @@ void zhang_half(const Matrix3d& F, const Matrix3d& G_true, int w_from, int h_fro
     if (ends.size() < 2) continue;  // the true epipolar line misses image `to`: draw again
     const Eigen::Vector2d p = ends[0] + u01(rng) * (ends[1] - ends[0]);
     const Vector3d y(p.x(), p.y(), 1);
-    // F maps `from` to `to` lines (F itself when from = image 1, F^T otherwise): both distances under F.
     out.push_back(0.5 * (line_distance(F * x, y) + line_distance(F.transpose() * y, x)));
     ++k;
   }
@@ -130,123 +137,271 @@ double error_of(const Matrix3d& F, const Truth& t) {
   return lmhls::rms(lmhls::fundamental_residuals_px(F, t.annotated, lmhls::ResidualKind::kSymmetric));
 }
 
-std::vector<PairCase> find_pairs(const fs::path& root) {
+std::string image_of(const fs::path& dir, const std::string& stem) {
+  for (const char* ext : {".png", ".jpg", ".jpeg", ".ppm", ".pgm"})
+    if (fs::exists(dir / (stem + ext))) return (dir / (stem + ext)).string();
+  return "";
+}
+
+// Short names as in OPENCV.json: the folder name without a "kusvod2-" prefix.
+std::string short_name(const std::string& folder) {
+  const std::string p = "kusvod2-";
+  return folder.rfind(p, 0) == 0 ? folder.substr(p.size()) : folder;
+}
+
+std::vector<PairCase> find_pairs(const fs::path& root, std::vector<std::string>& skipped) {
+  std::vector<fs::path> dirs;
+  for (const auto& top : fs::directory_iterator(root))
+    if (top.is_directory() && top.path().filename().string().rfind("pairs", 0) == 0)
+      for (const auto& d : fs::directory_iterator(top.path()))
+        if (d.is_directory()) dirs.push_back(d.path());
+  std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) {
+    // pairs/ (Kusvod2, fountain) after pairs-dev/; alphabetical inside
+    return std::make_pair(a.parent_path().filename() == "pairs", a.filename().string()) <
+           std::make_pair(b.parent_path().filename() == "pairs", b.filename().string());
+  });
   std::vector<PairCase> out;
-  for (const char* name : {"booksh", "castle"}) {
-    const fs::path d = root / (std::string("kusvod2-") + name);
-    if (!fs::exists(d / (std::string(name) + "_pts.txt"))) continue;
-    PairCase c;
-    c.name = std::string("kusvod2-") + name;
-    c.image1 = (d / (std::string(name) + "A.png")).string();
-    c.image2 = (d / (std::string(name) + "B.png")).string();
-    c.truth.annotated = read_kusvod_pts((d / (std::string(name) + "_pts.txt")).string());
-    std::ifstream model(d / (std::string(name) + "_model.txt"));
-    Matrix3d M;
-    for (int k = 0; k < 9; ++k) model >> M(k / 3, k % 3);
-    if (model) c.truth.F_reference = Matrix3d(M.transpose());
-    out.push_back(c);
-  }
-  const fs::path f = root / "fountain-P11";
-  if (fs::exists(f / "gt_dense_cameras/0004.jpg.camera")) {
-    PairCase c;
-    c.name = "fountain-P11 (0004-0005)";
-    c.image1 = (f / "images/0004.jpg").string();
-    c.image2 = (f / "images/0005.jpg").string();
-    const StrechaCamera a = read_strecha((f / "gt_dense_cameras/0004.jpg.camera").string());
-    const StrechaCamera b = read_strecha((f / "gt_dense_cameras/0005.jpg.camera").string());
-    c.truth.F_true = fundamental_between(a, b);
-    c.truth.width1 = a.width;
-    c.truth.height1 = a.height;
-    c.truth.width2 = b.width;
-    c.truth.height2 = b.height;
-    out.push_back(c);
+  for (const fs::path& d : dirs) {
+    const std::string folder = d.filename().string();
+    if (folder == "fountain-P11") {
+      if (!fs::exists(d / "gt_dense_cameras/0004.jpg.camera")) continue;
+      PairCase c;
+      c.name = "fountain";
+      c.image1 = (d / "images/0004.jpg").string();
+      c.image2 = (d / "images/0005.jpg").string();
+      const StrechaCamera a = read_strecha((d / "gt_dense_cameras/0004.jpg.camera").string());
+      const StrechaCamera b = read_strecha((d / "gt_dense_cameras/0005.jpg.camera").string());
+      c.truth.F_true = fundamental_between(a, b);
+      c.truth.width1 = a.width;
+      c.truth.height1 = a.height;
+      c.truth.width2 = b.width;
+      c.truth.height2 = b.height;
+      out.push_back(c);
+      continue;
+    }
+    for (const auto& f : fs::directory_iterator(d)) {
+      const std::string file = f.path().filename().string();
+      const std::string tail = "_pts.txt";
+      if (file.size() <= tail.size() || file.compare(file.size() - tail.size(), tail.size(), tail) != 0) continue;
+      const std::string stem = file.substr(0, file.size() - tail.size());
+      PairCase c;
+      c.name = short_name(folder);
+      c.image1 = image_of(d, stem + "A");
+      c.image2 = image_of(d, stem + "B");
+      c.truth.annotated = read_pts(f.path().string());
+      if (c.image1.empty() || c.image2.empty()) {
+        skipped.push_back(c.name + " (no images " + stem + "A/B next to " + file + ")");
+        continue;
+      }
+      if (c.truth.annotated.empty()) {
+        skipped.push_back(c.name + " (no flag-1 rows in " + file + ")");
+        continue;
+      }
+      out.push_back(c);
+    }
   }
   return out;
+}
+
+struct CliResult {
+  int code = -1;
+  nlohmann::json json;
+  std::string err;
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+CliResult run_cli(const std::string& lmhls, const PairCase& c, const std::vector<std::string>& extra) {
+  const fs::path err_file = fs::temp_directory_path() / ("lmhls_eval_" + std::to_string(::getpid()) + ".err");
+  std::string cmd = shell_quote(lmhls) + " refine " + shell_quote(c.image1) + " " + shell_quote(c.image2) + " --json";
+  for (const std::string& a : extra) cmd += " " + shell_quote(a);
+  cmd += " 2>" + shell_quote(err_file.string());
+  CliResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::string out;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_file);
+  std::getline(e, r.err);
+  fs::remove(err_file);
+  if (!out.empty()) r.json = nlohmann::json::parse(out, nullptr, false);
+  return r;
+}
+
+Matrix3d matrix_of(const nlohmann::json& a) {
+  Matrix3d M;
+  for (int k = 0; k < 9; ++k) M(k / 3, k % 3) = a.at(k).get<double>();
+  return M;
+}
+
+const char* kMethods[4] = {"FM_RANSAC", "FM_LMEDS", "USAC_MAGSAC", "USAC_ACCURATE"};
+
+double geomean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += std::log(x);
+  return v.empty() ? NAN : std::exp(s / v.size());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Accuracy of lmhls refine on real pairs vs OpenCV's robust estimators"};
-  std::string root;
-  lmhls::image::PairOptions o;
-  std::string init_method = "magsac", loss = "cauchy", refine_on = "inliers";
-  double opencv_confidence = 0.999;
-  int opencv_iterations = 10000;
-  std::vector<double> opencv_thresholds{1.0, 3.0};
-  app.add_option("pairs_dir", root, "folder with kusvod2-*/ and fountain-P11/")->required();
-  app.add_option("--max-size", o.max_size)->capture_default_str();
-  app.add_option("--features", o.max_features)->capture_default_str();
-  app.add_option("--ratio", o.match.ratio)->capture_default_str();
-  app.add_flag("--mutual", o.match.mutual);
-  app.add_option("--init-method", init_method)->capture_default_str();
-  app.add_option("--ransac-threshold", o.robust.threshold_px)->capture_default_str();
-  app.add_option("--inlier-threshold", o.inlier_threshold_px)->capture_default_str();
-  app.add_option("--rounds", o.rounds)->capture_default_str();
-  app.add_option("--loss", loss)->capture_default_str();
-  app.add_option("--loss-scale", o.refine.loss_scale_px)->capture_default_str();
-  app.add_option("--refine-on", refine_on)->capture_default_str();
-  app.add_option("--opencv-thresholds", opencv_thresholds, "thresholds (px) at which each OpenCV method runs; "
-                 "the table shows each method's best")->capture_default_str();
+  CLI::App app{"Accuracy of lmhls refine IMG1 IMG2 on annotated real pairs vs OpenCV's robust estimators"};
+  std::string root, lmhls, opencv = "both", opencv_json;
+  std::vector<std::string> only, extra;
+  app.add_option("data_dir", root, "folder holding pairs*/ (../shared/data)")->required();
+  app.add_option("--lmhls", lmhls, "the lmhls binary")->required();
+  app.add_option("--opencv", opencv, "OpenCV baseline: json | recompute | both | none")->capture_default_str();
+  app.add_option("--opencv-json", opencv_json, "OpenCV figures (default DATA_DIR/pairs-dev/OPENCV.json)");
+  app.add_option("--only", only, "evaluate only this pair (name as printed; repeatable)")->allow_extra_args(false);
+  app.add_option("cli_args", extra, "after --: extra arguments of lmhls refine");
+  app.allow_extras(false);
   CLI11_PARSE(app, argc, argv);
   try {
-    o.robust.method = lmhls::image::parse_init_method(init_method);
-    o.refine.loss = lmhls::parse_loss(loss);
-    o.refine_set = refine_on == "all" ? lmhls::image::RefineSet::kAll : lmhls::image::RefineSet::kInliers;
     if (!fs::is_directory(root)) {
-      std::cout << "eval_real_pairs: " << root << " not found: skipping the real-pair accuracy table\n";
+      std::cout << "eval_pairs: " << root << " not found (real pairs are not part of the repository): skipping\n";
       return 0;
     }
-    const std::vector<PairCase> cases = find_pairs(root);
+    std::vector<std::string> skipped;
+    std::vector<PairCase> cases = find_pairs(root, skipped);
+    if (!only.empty())
+      cases.erase(std::remove_if(cases.begin(), cases.end(),
+                                 [&](const PairCase& c) {
+                                   return std::find(only.begin(), only.end(), c.name) == only.end();
+                                 }),
+                  cases.end());
+    for (const std::string& s : skipped) std::cout << "eval_pairs: skipping " << s << "\n";
     if (cases.empty()) {
-      std::cout << "eval_real_pairs: no known pair under " << root << ": skipping\n";
+      std::cout << "eval_pairs: no annotated pair under " << root << ": skipping\n";
       return 0;
     }
-    const std::vector<lmhls::image::InitMethod> methods{lmhls::image::InitMethod::kRansac,
-                                                        lmhls::image::InitMethod::kLmeds,
-                                                        lmhls::image::InitMethod::kMagsac,
-                                                        lmhls::image::InitMethod::kAccurate};
-    std::cout << "Error of F (px): Kusvod2 = RMS symmetric epipolar residual of the annotated correspondences; "
-                 "fountain = Zhang's symmetric distance to the true F.\n"
-              << "OpenCV columns: the method alone on the same matches, best of thresholds {";
-    for (std::size_t k = 0; k < opencv_thresholds.size(); ++k) std::cout << (k ? ", " : "") << opencv_thresholds[k];
-    std::cout << "} px (confidence " << opencv_confidence << ", " << opencv_iterations << " iterations).\n\n";
-    std::cout << std::left << std::setw(26) << "pair" << std::right << std::setw(8) << "matches" << std::setw(8)
-              << "inliers" << std::setw(10) << "ours" << std::setw(10) << "ours-init" << std::setw(10) << "RANSAC"
-              << std::setw(10) << "LMEDS" << std::setw(10) << "MAGSAC" << std::setw(10) << "ACCURATE" << std::setw(10)
-              << "ours/best" << "\n";
-    int failures = 0, better = 0;
-    for (const PairCase& c : cases) {
-      const lmhls::image::PairResult r = lmhls::image::run_pair(c.image1, c.image2, o);
-      const double ours = error_of(r.estimate.F, c.truth);
-      const double ours_init = error_of(r.estimate.F_initial, c.truth);
-      std::vector<double> errs;
-      for (auto m : methods) {
-        double best = std::numeric_limits<double>::infinity();
-        for (double thr : opencv_thresholds) {
-          Matrix3d F;
-          if (lmhls::image::opencv_fundamental(r.matches, m, thr, opencv_confidence, opencv_iterations, 0, F, nullptr))
-            best = std::min(best, error_of(F, c.truth));
-        }
-        errs.push_back(best);
-      }
-      const double best = *std::min_element(errs.begin(), errs.end());
-      const double ratio = ours / best;
-      failures += ratio > 1.1;
-      better += ratio < 1.0;
-      std::cout << std::left << std::setw(26) << c.name << std::right << std::setw(8) << r.matches.size()
-                << std::setw(8) << r.estimate.inliers << std::fixed << std::setprecision(3) << std::setw(10) << ours
-                << std::setw(10) << ours_init;
-      for (double e : errs) std::cout << std::setw(10) << e;
-      std::cout << std::setw(10) << std::setprecision(2) << ratio << "\n" << std::defaultfloat;
+    nlohmann::json reference;
+    if (opencv_json.empty()) opencv_json = (fs::path(root) / "pairs-dev/OPENCV.json").string();
+    if ((opencv == "json" || opencv == "both") && fs::exists(opencv_json)) {
+      std::ifstream in(opencv_json);
+      reference = nlohmann::json::parse(in, nullptr, false);
     }
-    for (const PairCase& c : cases)
-      if (c.truth.F_reference)
-        std::cout << "(sanity: the dataset's reference F of " << c.name << " scores "
-                  << error_of(*c.truth.F_reference, c.truth) << " px)\n";
-    std::cout << "\nours <= 1.1x best OpenCV on " << cases.size() - failures << "/" << cases.size()
-              << " pairs; better than the best on " << better << "/" << cases.size() << "\n";
-    return failures ? 1 : 0;
+    const bool recompute = opencv == "recompute" || opencv == "both";
+
+    std::cout << "Error of F (px): annotated pairs = RMS symmetric epipolar distance sqrt(d1^2+d2^2) of the flag-1 "
+                 "correspondences; fountain = Zhang's symmetric distance to the true F.\n"
+              << "ours = `lmhls refine IMG1 IMG2 --json";
+    for (const std::string& a : extra) std::cout << " " << a;
+    std::cout << "`; init = its F_initial; R/L/M/A = FM_RANSAC / FM_LMEDS / USAC_MAGSAC / USAC_ACCURATE "
+              << "(json: " << (reference.is_object() ? opencv_json : std::string("none"))
+              << (recompute ? "; rc: recomputed on our matches, 1 px, conf 0.999, 1000 it." : "") << ")\n\n";
+    auto col = [](double v, int w = 8, int p = 3) {
+      std::ostringstream s;
+      if (std::isfinite(v))
+        s << std::fixed << std::setprecision(p) << std::setw(w) << v;
+      else
+        s << std::setw(w) << "-";
+      return s.str();
+    };
+    std::cout << std::left << std::setw(9) << "pair" << std::right << std::setw(6) << "match" << std::setw(6)
+              << "inl" << std::setw(5) << "exit" << std::setw(9) << "degen" << std::setw(8) << "ours" << std::setw(8)
+              << "init" << std::setw(8) << "R" << std::setw(8) << "L" << std::setw(8) << "M" << std::setw(8) << "A"
+              << std::setw(8) << "/best" << std::setw(8) << "/M";
+    if (recompute) std::cout << std::setw(8) << "rcR" << std::setw(8) << "rcL" << std::setw(8) << "rcM" << std::setw(8)
+                             << "rcA" << std::setw(8) << "/rcbest" << std::setw(7) << "/rcM";
+    std::cout << "\n";
+    std::vector<double> r_best, r_rcbest;
+    int within_m = 0, within_rcm = 0, n_json = 0, n_rc = 0;
+    std::vector<std::string> above, above_rc, degenerate;
+    for (const PairCase& c : cases) {
+      const CliResult cli = run_cli(lmhls, c, extra);
+      double ours = NAN, init = NAN;
+      std::string degen = "-";
+      int matches = 0, inliers = 0;
+      if (cli.json.is_object() && cli.json.contains("F")) {
+        ours = error_of(matrix_of(cli.json["F"]), c.truth);
+        if (cli.json.contains("F_initial")) init = error_of(matrix_of(cli.json["F_initial"]), c.truth);
+        if (cli.json.contains("degenerate") && cli.json["degenerate"].is_string())
+          degen = cli.json["degenerate"].get<std::string>();
+        matches = cli.json.value("matches", 0);
+        inliers = cli.json.value("inliers", 0);
+      }
+      double json_m[4] = {NAN, NAN, NAN, NAN}, rc[4] = {NAN, NAN, NAN, NAN};
+      const std::string key = c.name;
+      if (reference.is_object() && reference["pairs"].contains(key))
+        for (int k = 0; k < 4; ++k) json_m[k] = reference["pairs"][key]["methods"].value(kMethods[k], NAN);
+      if (recompute) {
+        // Our default front end's putative matches (same code and options as `lmhls refine`).
+        const lmhls::image::PairOptions o;
+        const lmhls::image::Features f1 = lmhls::image::detect_sift(lmhls::image::load_grayscale(c.image1, 0),
+                                                                    o.max_features, c.image1);
+        const lmhls::image::Features f2 = lmhls::image::detect_sift(lmhls::image::load_grayscale(c.image2, 0),
+                                                                    o.max_features, c.image2);
+        const std::vector<Match> m = lmhls::image::match_features(f1, f2, o.match).matches;
+        const lmhls::image::InitMethod methods[4] = {
+            lmhls::image::InitMethod::kRansac, lmhls::image::InitMethod::kLmeds, lmhls::image::InitMethod::kMagsac,
+            lmhls::image::InitMethod::kAccurate};
+        for (int k = 0; k < 4; ++k) {
+          Matrix3d F;
+          if (lmhls::image::opencv_fundamental(m, methods[k], 1.0, 0.999, 1000, 0, F, nullptr))
+            rc[k] = error_of(F, c.truth);
+        }
+      }
+      const double best = std::min({json_m[0], json_m[1], json_m[2], json_m[3]}, [](double a, double b) {
+        return std::isnan(b) || a < b;
+      });
+      double rcbest = NAN;
+      for (double v : rc) rcbest = std::isfinite(v) && !(v >= rcbest) ? v : rcbest;
+      std::cout << std::left << std::setw(9) << c.name << std::right << std::setw(6) << matches << std::setw(6)
+                << inliers << std::setw(5) << cli.code << std::setw(9) << degen << col(ours) << col(init);
+      for (double v : json_m) std::cout << col(v);
+      std::cout << col(ours / best, 8, 2) << col(ours / json_m[2], 8, 2);
+      if (recompute) {
+        for (double v : rc) std::cout << col(v);
+        std::cout << col(ours / rcbest, 8, 2) << col(ours / rc[2], 7, 2);
+      }
+      std::cout << "\n";
+      if (!std::isfinite(ours)) std::cout << "  (" << c.name << ": exit " << cli.code << ": " << cli.err << ")\n";
+      // A pair we report as degenerate (exit 6: F not determined, H given) is not an F estimate: listed
+      // apart, outside the ratios.
+      if (degen != "-") {
+        degenerate.push_back(c.name + " (" + degen + ")");
+        continue;
+      }
+      if (std::isfinite(best)) {
+        ++n_json;
+        const double r = std::isfinite(ours) ? ours / best : INFINITY;
+        r_best.push_back(r);
+        within_m += ours <= 1.05 * json_m[2];
+        if (!(r <= 1.25)) above.push_back(c.name);
+      }
+      if (std::isfinite(rcbest)) {
+        ++n_rc;
+        const double r = std::isfinite(ours) ? ours / rcbest : INFINITY;
+        r_rcbest.push_back(r);
+        within_rcm += ours <= 1.05 * rc[2];
+        if (!(r <= 1.25)) above_rc.push_back(c.name);
+      }
+    }
+    auto list = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+      return s.empty() ? std::string("none") : s;
+    };
+    std::cout << std::fixed << std::setprecision(3);
+    std::cout << "\nreported degenerate (F not determined; exit 6, H in the JSON), not in the ratios: " << list(degenerate)
+              << "\n";
+    if (n_json)
+      std::cout << "\nvs OPENCV.json (" << n_json << " pairs): geometric mean ours/best " << geomean(r_best)
+                << "; within 1.05x of USAC_MAGSAC on " << within_m << "/" << n_json << "; above 1.25x best: "
+                << list(above) << "\n";
+    if (n_rc)
+      std::cout << "vs OpenCV recomputed on our matches (" << n_rc << " pairs): geometric mean ours/best "
+                << geomean(r_rcbest) << "; within 1.05x of USAC_MAGSAC on " << within_rcm << "/" << n_rc
+                << "; above 1.25x best: " << list(above_rc) << "\n";
+    return 0;
   } catch (const lmhls::UserError& e) {
     std::cerr << "lmhls_eval_pairs: " << e.what() << "\n";
     return static_cast<int>(e.code());

@@ -63,12 +63,26 @@ Features detect_sift(const LoadedImage& image, int max_features, const std::stri
   return out;
 }
 
+// RootSIFT: Euclidean distance between the square roots of L1-normalised descriptors is the Hellinger
+// distance of the histograms, which weighs the many small bins more and the few dominant bins less than L2.
+cv::Mat root_sift(const cv::Mat& d) {
+  cv::Mat out(d.rows, d.cols, CV_32F);
+  for (int r = 0; r < d.rows; ++r) {
+    const double l1 = cv::norm(d.row(r), cv::NORM_L1);
+    for (int c = 0; c < d.cols; ++c)
+      out.at<float>(r, c) = l1 > 0 ? static_cast<float>(std::sqrt(std::max(0.0f, d.at<float>(r, c)) / l1)) : 0.0f;
+  }
+  return out;
+}
+
 PutativeMatches match_features(const Features& f1, const Features& f2, const MatchOptions& o) {
   PutativeMatches out;
   if (f1.descriptors.rows < 2 || f2.descriptors.rows < 2) return out;
-  const KnnResult forward = knn(f2.descriptors, f1.descriptors, 2, o);
+  const cv::Mat d1 = o.root_sift ? root_sift(f1.descriptors) : f1.descriptors;
+  const cv::Mat d2 = o.root_sift ? root_sift(f2.descriptors) : f2.descriptors;
+  const KnnResult forward = knn(d2, d1, 2, o);
   KnnResult backward;
-  if (o.mutual) backward = knn(f1.descriptors, f2.descriptors, 1, o);
+  if (o.mutual) backward = knn(d1, d2, 1, o);
   const double ratio2 = o.ratio * o.ratio;  // FLANN returns squared distances
   for (int i = 0; i < forward.indices.rows; ++i) {
     const int j = forward.indices.at<int>(i, 0);

@@ -25,6 +25,7 @@ struct MatchOptions {
   bool mutual = false;  // keep i -> j only if j's nearest neighbour in image 1 is i
   int checks = 64;      // FLANN leaves visited per query (accuracy / speed of the approximate search)
   int trees = 4;        // randomised KD-trees in the FLANN index
+  bool root_sift = false;  // RootSIFT (Arandjelovic & Zisserman 2012): L1-normalise, square root, then L2
 };
 
 // Detects SIFT on `image` (at most max_features, strongest first; 0 = no cap). Throws

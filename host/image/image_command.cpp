@@ -9,6 +9,7 @@ namespace lmhls::image {
 
 void add_image_options(CLI::App* sub, ImageCliOptions& o) {
   PairOptions& p = o.pair;
+  o.app = sub;
   sub->add_option("images", o.images,
                   "IMG1 IMG2: refine F straight from an image pair (any format OpenCV reads); the image path "
                   "defaults to --loss cauchy --loss-scale 1 (docs/refine_images.md)")
@@ -22,6 +23,9 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--ratio", p.match.ratio, "Lowe's ratio test threshold")->capture_default_str();
   sub->add_flag("--mutual", p.match.mutual, "keep only mutual (cross-checked) nearest neighbours");
+  sub->add_flag("--plane-parallax", p.plane_parallax,
+                "start from the plane-and-parallax F (DEGENSAC) when it has more support than the estimator's");
+  sub->add_flag("--no-rootsift", o.no_rootsift, "match plain SIFT descriptors (L2) instead of RootSIFT (Hellinger)");
   sub->add_option("--init-method", o.init_method, "robust initial F: ransac | lmeds | magsac | accurate")
       ->capture_default_str();
   sub->add_option("--ransac-threshold", p.robust.threshold_px, "robust estimator threshold, pixels")
@@ -46,11 +50,15 @@ int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, c
   o.pair.refine = core;
   if (!o.loss_given) o.pair.refine.loss = image_defaults.loss;
   if (!o.loss_scale_given) o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
+  if (!o.app || o.app->count("--residual") == 0) o.pair.refine.residual = image_defaults.residual;
+  if (o.no_rootsift) o.pair.match.root_sift = false;
   o.pair.robust.method = parse_init_method(o.init_method);
   if (o.refine_on == "inliers")
     o.pair.refine_set = RefineSet::kInliers;
   else if (o.refine_on == "all")
     o.pair.refine_set = RefineSet::kAll;
+  else if (o.refine_on == "gated")
+    o.pair.refine_set = RefineSet::kGated;
   else
     fail(ExitCode::kUsage, "--refine-on " + o.refine_on + ": unknown (use inliers or all)");
   if (!(o.pair.match.ratio > 0 && o.pair.match.ratio <= 1))
@@ -75,6 +83,11 @@ int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, c
     std::cout << pair_json(result).dump() << "\n";
   else
     std::cout << pair_report(result);
+  const std::string warning = degenerate_warning(result);
+  if (!warning.empty()) {
+    std::cerr << "lmhls: " << warning << "\n";
+    return static_cast<int>(ExitCode::kDegenerate);
+  }
   return static_cast<int>(ExitCode::kOk);
 }
 

@@ -22,6 +22,8 @@ struct ImageCliOptions {
   // Whether --loss / --loss-scale were given. The image path's default is its own (PairOptions::refine), not the match-file
   // path's "none": re-selected inliers include a tail that a robust loss should down-weight.
   bool loss_given = false, loss_scale_given = false;
+  bool no_rootsift = false;
+  const CLI::App* app = nullptr;  // the subcommand, to tell whether --residual was given
 };
 
 

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -47,17 +48,42 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   e.inliers_initial = robust.inliers;
   const std::vector<Match> initial_inliers = select(matches, robust.inlier);
   check_not_collinear(initial_inliers, "the " + std::to_string(initial_inliers.size()) + " inlier matches");
-  // A fundamental matrix is not determined when every inlier is explained by one homography (one plane in
-  // the scene, or a camera that only rotated): any F compatible with H fits, and the refinement would pick
-  // an arbitrary one. H is fitted at the robust stage's threshold (noise level), not the generous
-  // re-selection one, so that small but real parallax is not mistaken for a plane.
   e.homography_fraction = homography_fraction(initial_inliers, o.robust.threshold_px);
-  if (e.homography_fraction >= o.planar_fraction) {
+  // Is F determined? (degeneracy.hpp: a-contrario tests of F, of a dominant homography and of the parallax
+  // off it.) A plane without parallax, or a pure rotation, has a family of Fs: reported, not refined as if
+  // unique. A plane with parallax gives DEGENSAC's plane-and-parallax F = [e']x H, which starts the
+  // refinement when it has more support than the estimator's F (the estimator's F may fit the plane plus
+  // random matches).
+  e.scene = analyse_scene(matches, robust.F, o.robust.threshold_px, o.frame);
+  const SceneAnalysis& scene = e.scene;
+  if (!scene.f_meaningful && !scene.has_plane) {
     std::ostringstream msg;
-    msg << std::fixed << std::setprecision(1) << 100 * e.homography_fraction << "% of the "
-        << initial_inliers.size()
-        << " inlier matches fit one homography (planar scene or pure rotation): F is not determined";
-    fail(ExitCode::kDegenerate, msg.str());
+    msg << "no model is better than chance: the robust F is supported by " << scene.support_f << " of "
+        << matches.size() << " matches (NFA 10^" << std::fixed << std::setprecision(1) << scene.log10_nfa_f
+        << ") and no homography is meaningful (too few correct matches)";
+    fail(ExitCode::kTooFewData, msg.str());
+  }
+  e.degenerate = scene.degenerate;
+  Eigen::Matrix3d F_start = robust.F;
+  std::vector<char> mask_start = robust.inlier;
+  if (o.plane_parallax && scene.degenerate.empty() && scene.parallax) {
+    const auto support = [&](const Eigen::Matrix3d& G, std::vector<char>* mask) {
+      const std::vector<double> r = fundamental_residuals_px(G, matches, ResidualKind::kSampson);
+      int k = 0;
+      if (mask) mask->assign(matches.size(), 0);
+      for (std::size_t i = 0; i < r.size(); ++i)
+        if (std::isfinite(r[i]) && r[i] <= o.robust.threshold_px) {
+          ++k;
+          if (mask) (*mask)[i] = 1;
+        }
+      return k;
+    };
+    std::vector<char> mask_pp;
+    if (support(scene.F_parallax, &mask_pp) > support(robust.F, nullptr) && std::count(mask_pp.begin(), mask_pp.end(), 1) >= 8) {
+      F_start = scene.F_parallax;
+      mask_start = mask_pp;
+      e.start = "plane_parallax";
+    }
   }
   e.timings_ms.emplace_back("robust_init", ms_since(t));
 
@@ -68,15 +94,19 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
     ro.loss = LossKind::kCauchy;
     ro.loss_scale_px = o.inlier_threshold_px;
   }
-  std::vector<char> mask = robust.inlier;
-  Eigen::Matrix3d F = robust.F;
+  std::vector<char> mask = mask_start;
+  Eigen::Matrix3d F = F_start;
   for (int round = 0; round < std::max(1, o.rounds); ++round) {
+    if (round == 0 && o.refine_set == RefineSet::kGated) {
+      const std::vector<double> f0 = fundamental_residuals_px(F, matches, o.refine.residual);
+      for (std::size_t i = 0; i < f0.size(); ++i) mask[i] = std::isfinite(f0[i]) && f0[i] <= o.inlier_threshold_px;
+    }
     const std::vector<Match> set = fit_kernel(o.refine_set == RefineSet::kAll ? matches : select(matches, mask));
     e.refine = refine_fundamental(set, F, ro);
     e.refined_matches = static_cast<int>(set.size());
     e.rounds_run = round + 1;
     F = e.refine.F;
-    const std::vector<double> f = fundamental_residuals_px(F, matches, ResidualKind::kSymmetric);
+    const std::vector<double> f = fundamental_residuals_px(F, matches, o.refine.residual);
     std::vector<char> next(matches.size(), 0);
     int count = 0;
     for (std::size_t i = 0; i < f.size(); ++i)
@@ -109,6 +139,8 @@ PairResult run_pair(const std::string& image1, const std::string& image2, const 
   if (r.left.gray.size() == r.right.gray.size() && cv::norm(r.left.gray, r.right.gray, cv::NORM_INF) == 0)
     fail(ExitCode::kIdenticalInputs, image1 + " and " + image2 + " are identical images (no epipolar geometry)");
   r.timings_ms.emplace_back("load", ms_since(t));
+  PairOptions options = o;
+  options.frame = {r.left.width, r.left.height, r.right.width, r.right.height};
 
   t = Clock::now();
   const Features f1 = detect_sift(r.left, o.max_features, image1);
@@ -132,7 +164,7 @@ PairResult run_pair(const std::string& image1, const std::string& image2, const 
     fail(ExitCode::kIdenticalInputs, pair + ": the images show the same view (" + std::to_string(still) + " of " +
                                          std::to_string(r.matches.size()) + " matches did not move)");
   try {
-    r.estimate = estimate_fundamental(r.matches, o);
+    r.estimate = estimate_fundamental(r.matches, options);
   } catch (const UserError& e) {
     throw UserError(e.code(), pair + ": " + e.what());
   }
@@ -161,6 +193,29 @@ nlohmann::json pair_json(const PairResult& r) {
   j["rms_initial_px"] = e.rms_initial_px;
   j["rms_final_px"] = e.rms_final_px;
   j["homography_fraction"] = e.homography_fraction;
+  j["start"] = e.start;
+  const SceneAnalysis& s = e.scene;
+  j["scene"] = {{"gate_px", s.gate_px},
+                {"support_f", s.support_f},
+                {"log10_nfa_f", s.log10_nfa_f},
+                {"plane_support", s.support_h},
+                {"log10_nfa_plane", s.log10_nfa_h},
+                {"off_plane", s.off_plane},
+                {"parallax_support", s.support_parallax},
+                {"log10_nfa_parallax", s.log10_nfa_parallax}};
+  if (e.degenerate.empty()) {
+    j["degenerate"] = nullptr;
+  } else {
+    // F is one member of a family ([e']x H for any e'): say so in the status; H is the result.
+    j["degenerate"] = e.degenerate;
+    j["kernel_status"] = j["status"];
+    j["status"] = "degenerate";
+    std::vector<double> H(9);
+    const Eigen::Matrix3d Hn = s.H / s.H(2, 2);
+    for (int k = 0; k < 9; ++k) H[k] = Hn(k / 3, k % 3);
+    j["H"] = H;
+    j["rotation_residual"] = s.rotation_residual;
+  }
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [step, ms] : r.timings_ms) timings[step] = ms;
   j["timings_ms"] = timings;
@@ -184,6 +239,18 @@ std::string pair_report(const PairResult& r) {
       << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
   out << "rms         " << e.rms_initial_px << " px initial -> " << e.rms_final_px
       << " px refined (symmetric epipolar distance over the " << e.inliers << " inliers)\n";
+  if (!e.degenerate.empty()) {
+    const Eigen::Matrix3d Hn = e.scene.H / e.scene.H(2, 2);
+    out << "DEGENERATE  " << e.degenerate << " scene: " << e.scene.support_h << " matches fit one homography and "
+        << e.scene.support_parallax << " of the " << e.scene.off_plane
+        << " off-plane matches share an epipole (not more than chance): F is NOT determined\n";
+    out << "H           " << std::setprecision(9);
+    for (int k = 0; k < 9; ++k) out << (k ? (k % 3 == 0 ? "\n            " : " ") : "") << Hn(k / 3, k % 3);
+    out << "\n(F below is one member of the family [e']x H)\n";
+  } else if (e.start != "robust") {
+    out << "start       plane-and-parallax F (" << e.scene.support_h << " matches on a plane, "
+        << e.scene.support_parallax << " off-plane matches on one epipole)\n";
+  }
   out << "F           " << std::setprecision(9);
   for (int k = 0; k < 9; ++k) out << (k ? (k % 3 == 0 ? "\n            " : " ") : "") << e.F(k / 3, k % 3);
   out << "\ntimings ms  " << std::fixed << std::setprecision(1);
@@ -198,8 +265,19 @@ void check_outputs(const OutputOptions& o) {
     if (!p->empty()) check_output_writable(*p);
 }
 
+std::string degenerate_warning(const PairResult& r) {
+  const Estimate& e = r.estimate;
+  if (e.degenerate.empty()) return "";
+  std::ostringstream w;
+  w << r.image1 << " / " << r.image2 << ": warning: degenerate (" << e.degenerate << "): " << e.scene.support_h
+    << " of " << r.matches.size() << " matches fit one homography and the parallax off it is not significant "
+    << "(" << e.scene.support_parallax << " of " << e.scene.off_plane
+    << " off-plane matches on one epipole): F is not determined; H reported, exit code 6";
+  return w.str();
+}
+
 void write_outputs(const PairResult& r, const OutputOptions& o) {
-  if (!o.f_out.empty())
+  if (!o.f_out.empty() && r.estimate.degenerate.empty())
     write_file_atomically(o.f_out, [&](std::ostream& out) {
       out << std::setprecision(17);
       for (int row = 0; row < 3; ++row)

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "host/image/degeneracy.hpp"
 #include "host/image/features.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/robust_init.hpp"
@@ -17,32 +18,47 @@
 
 namespace lmhls::image {
 
-enum class RefineSet { kInliers, kAll };
+enum class RefineSet { kInliers, kAll, kGated };
 
+// The image path's refinement defaults (docs/refine_images.md, "What each choice bought"): the Sampson
+// residual (the first-order geometric error; the match-file path keeps the seed's symmetric residual) under
+// a Cauchy loss at 0.5 px (Sampson pixels; about 1 px of symmetric epipolar distance).
 inline RefineOptions image_refine_defaults() {
   RefineOptions o;
+  o.residual = ResidualKind::kSampson;
   o.loss = LossKind::kCauchy;
-  o.loss_scale_px = 1.0;
+  o.loss_scale_px = 0.5;
   return o;
+}
+
+// RootSIFT on by default for images (docs/refine_images.md).
+inline MatchOptions image_match_defaults() {
+  MatchOptions m;
+  m.root_sift = true;
+  return m;
 }
 
 struct PairOptions {
   int max_size = 0;         // downscale so the longer side is at most this (0: full resolution)
   int max_features = 8000;  // SIFT cap per image (strongest kept; 0: no cap)
-  MatchOptions match;
+  MatchOptions match = image_match_defaults();
   RobustOptions robust;
+  ImageFrame frame;  // image sizes for the degeneracy tests (run_pair fills them; 0: the matches' extent)
   // The core's options (--arch, --precision, --residual, --loss, --loss-scale). The image path's default loss
   // is Cauchy at 1 px (the match-file path's is none): with the generous re-selection below, the inlier set
   // has a tail the loss should down-weight. Chosen with scripts/eval_real_pairs.sh (docs/refine_images.md).
   RefineOptions refine = image_refine_defaults();
   RefineSet refine_set = RefineSet::kInliers;
-  // Inlier re-selection after each refinement: f_i (the core's symmetric residual, sqrt(d1^2 + d2^2)) below
-  // this, in pixels of the original images.
-  // 3 px with the Cauchy loss of the CLI default: a generous set whose tail the loss down-weights (measured
-  // on the real pairs; see docs/refine_images.md).
-  double inlier_threshold_px = 3.0;
+  // Inlier re-selection after each refinement: the refinement's residual (refine.residual: Sampson by default,
+  // else the symmetric sqrt(d1^2 + d2^2)) below this, in pixels of the original images.
+  // 1.5 Sampson px (about 3 px of symmetric distance) with the Cauchy loss: a generous set whose tail the
+  // loss down-weights (measured on the real pairs; see docs/refine_images.md).
+  double inlier_threshold_px = 1.5;
   int rounds = 2;                  // refine -> re-select rounds (stops early when the inlier set is stable)
-  double planar_fraction = 0.95;   // reject as planar if one homography explains this share of the inliers
+  // DEGENSAC: start from the plane-and-parallax F when it has more support than the estimator's. Off by
+  // default: on the real pairs it fired on fountain only, and made it worse (docs/refine_images.md).
+  bool plane_parallax = false;
+  double planar_fraction = 0.95;   // unused since the a-contrario tests (degeneracy.hpp); kept for callers
 };
 
 // Result of the geometric part (usable on any match set, e.g. by the accuracy tool).
@@ -55,10 +71,17 @@ struct Estimate {
   int rounds_run = 0;
   double rms_initial_px = 0, rms_final_px = 0;  // RMS of f_i over the final inliers under F_initial / F
   double homography_fraction = 0;
+  // Degeneracy (degeneracy.hpp): "" when F is determined, else "planar" or "rotation" — then F is only the
+  // best of a family and H is the result; the CLI exits with 6 (ExitCode::kDegenerate) after printing.
+  std::string degenerate;
+  SceneAnalysis scene;
+  std::string start = "robust";  // the refinement's start: "robust" (the estimator) or "plane_parallax"
   std::vector<std::pair<std::string, double>> timings_ms;  // robust_init, refine
 };
 
-// Robust init + refinement + re-selection on putative matches. Throws UserError (kTooFewData, kDegenerate).
+// Robust init + degeneracy tests + refinement + re-selection on putative matches. A planar or rotation scene is
+// not an error here: the Estimate says so (degenerate, scene.H). Throws UserError (kTooFewData: no model is
+// better than chance, or too few inliers; kDegenerate: collinear points, or no model from the estimator).
 Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptions& options);
 
 struct PairResult {
@@ -87,9 +110,13 @@ struct OutputOptions {
   int draw_lines = 12;                   // epipolar lines drawn (a sample of the inliers)
 };
 
+// The one-line warning for a degenerate result ("" when F is determined), naming the pair.
+std::string degenerate_warning(const PairResult& result);
+
 // Fails early (before the expensive work) if an output path cannot be written.
 void check_outputs(const OutputOptions& outputs);
-// Writes the requested outputs atomically (temporary file + rename).
+// Writes the requested outputs atomically (temporary file + rename). A degenerate result writes no F file
+// (F is not determined); the match file and the picture are still written.
 void write_outputs(const PairResult& result, const OutputOptions& outputs);
 
 }  // namespace lmhls::image

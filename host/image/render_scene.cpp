@@ -39,6 +39,11 @@ std::vector<Patch> build_scene(const PairConfig& c) {
   std::vector<Patch> p;
   if (c.planar_only) {
     p.push_back({Vector3d(-9, -7, 9), Vector3d(18, 0, 0), Vector3d(0, 14, 0), s + 1, 1.0});
+    if (c.planar_with_box) {
+      p.push_back({Vector3d(-0.4, -0.4, 5.7), Vector3d(0.8, 0, 0), Vector3d(0, 0.8, 0), s + 3, 1.05});   // front
+      p.push_back({Vector3d(-0.4, -0.4, 6.5), Vector3d(0, 0, -0.8), Vector3d(0, 0.8, 0), s + 4, 0.75});  // left
+      p.push_back({Vector3d(0.4, -0.4, 5.7), Vector3d(0, 0, 0.8), Vector3d(0, 0.8, 0), s + 5, 0.8});     // right
+    }
     return p;
   }
   p.push_back({Vector3d(-6, 1, 1.5), Vector3d(12, 0, 0), Vector3d(0, 0, 11), s + 1, 0.85});   // ground
@@ -150,7 +155,9 @@ cv::Mat render_view(const PairConfig& c, const std::vector<Patch>& scene, const 
         for (int i = 0; i < kSub; ++i) {
           const double u = x + (i - 1) / 3.0, v = y + (j - 1) / 3.0;
           const Hit h = cast(scene, C, back * Vector3d(u, v, 1));
-          sum += h.patch < 0 ? 128.0 : scene[h.patch].shade * texture(scene[h.patch].texture, h.s, h.t);
+          const double period = c.texture_period_m;
+          const double ts = period > 0 ? std::fmod(h.s, period) : h.s, tt = period > 0 ? std::fmod(h.t, period) : h.t;
+          sum += h.patch < 0 ? 128.0 : scene[h.patch].shade * texture(scene[h.patch].texture, ts, tt);
         }
       double g = sum / (kSub * kSub);
       if (c.noise_grey > 0) {  // sum of four uniforms: near-Gaussian, variance 4/12 before scaling

@@ -36,6 +36,12 @@ struct PairConfig {
   Eigen::Vector3d baseline_dir = Eigen::Vector3d(1.0, -0.1, 0.15);
   double yaw_deg = -4.0, pitch_deg = 1.0, roll_deg = 2.0;
   bool planar_only = false;  // only the back wall, filling the view: a degenerate (homography) pair
+  // With planar_only: also a small box (0.8 m cube, 2.5 m in front of the wall) in the middle of the view, so
+  // that a few matches carry parallax off the dominant plane.
+  bool planar_with_box = false;
+  // Texture coordinates wrapped to this period (metres; 0: no repetition): a repeated pattern, so that many
+  // SIFT descriptors have look-alikes elsewhere in the image.
+  double texture_period_m = 0;
   std::uint32_t texture_seed = 1;
   double noise_grey = 1.0;  // std of additive per-pixel sensor noise, grey levels (deterministic hash noise)
 };

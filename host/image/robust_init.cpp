@@ -42,7 +42,8 @@ InitMethod parse_init_method(const std::string& name) {
   if (name == "lmeds") return InitMethod::kLmeds;
   if (name == "magsac") return InitMethod::kMagsac;
   if (name == "accurate") return InitMethod::kAccurate;
-  fail(ExitCode::kUsage, "--init-method " + name + ": unknown (use ransac, lmeds, magsac or accurate)");
+  if (name == "best") return InitMethod::kBest;
+  fail(ExitCode::kUsage, "--init-method " + name + ": unknown (use ransac, lmeds, magsac, accurate or best)");
 }
 
 std::string init_method_name(InitMethod method) {
@@ -51,6 +52,7 @@ std::string init_method_name(InitMethod method) {
     case InitMethod::kLmeds: return "lmeds";
     case InitMethod::kMagsac: return "magsac";
     case InitMethod::kAccurate: return "accurate";
+    case InitMethod::kBest: return "best";
   }
   return "?";
 }
@@ -61,13 +63,65 @@ int opencv_flag(InitMethod method) {
     case InitMethod::kLmeds: return cv::FM_LMEDS;
     case InitMethod::kMagsac: return cv::USAC_MAGSAC;
     case InitMethod::kAccurate: return cv::USAC_ACCURATE;
+    case InitMethod::kBest: return cv::USAC_MAGSAC;
   }
   return cv::FM_RANSAC;
 }
 
+namespace {
+
+// MAGSAC++ loss for a residual r with noise sigma uniform in (0, s], residuals of a 4-dimensional
+// correspondence space (nu = 4, chi distribution), cut at k = 3.64 (its 0.99 quantile). Up to a constant factor:
+//   rho(r) = s^2/2 gamma(3/2, r^2/(2 s^2)) + r^2/4 (Gamma(1/2, r^2/(2 s^2)) - Gamma(1/2, k^2/2)),  r < k s,
+// constant beyond; gamma(3/2, x) = sqrt(pi)/2 erf(sqrt x) - sqrt(x) e^-x, Gamma(1/2, x) = sqrt(pi) erfc(sqrt x).
+double magsac_loss(double r, double s) {
+  const double k = 3.64;
+  r = std::min(r, k * s);
+  const double x = r * r / (2 * s * s);
+  const double lower = 0.5 * std::sqrt(M_PI) * std::erf(std::sqrt(x)) - std::sqrt(x) * std::exp(-x);
+  const double upper = std::sqrt(M_PI) * (std::erfc(std::sqrt(x)) - std::erfc(k / std::sqrt(2.0)));
+  return s * s / 2 * lower + r * r / 4 * upper;
+}
+
+}  // namespace
+
+double score_fundamental(const Eigen::Matrix3d& F, const std::vector<Match>& matches, double sigma_max_px) {
+  double q = 0;
+  for (double r : fundamental_residuals_px(F, matches, ResidualKind::kSampson))
+    q += magsac_loss(std::isfinite(r) ? r : 1e30, sigma_max_px);
+  return q;
+}
+
+namespace {
+bool opencv_one(const std::vector<Match>& matches, InitMethod method, double threshold_px, double confidence,
+                int max_iterations, unsigned seed, Eigen::Matrix3d& F, std::vector<char>* inlier_mask);
+}  // namespace
+
 bool opencv_fundamental(const std::vector<Match>& matches, InitMethod method, double threshold_px,
                         double confidence, int max_iterations, unsigned seed, Eigen::Matrix3d& F,
                         std::vector<char>* inlier_mask) {
+  if (method != InitMethod::kBest)
+    return opencv_one(matches, method, threshold_px, confidence, max_iterations, seed, F, inlier_mask);
+  bool any = false;
+  double best = INFINITY;
+  for (InitMethod m : {InitMethod::kRansac, InitMethod::kLmeds, InitMethod::kMagsac, InitMethod::kAccurate}) {
+    Eigen::Matrix3d G;
+    std::vector<char> mask;
+    if (!opencv_one(matches, m, threshold_px, confidence, max_iterations, seed, G, &mask)) continue;
+    const double q = score_fundamental(G, matches, threshold_px);
+    if (q < best) {
+      best = q;
+      any = true;
+      F = G;
+      if (inlier_mask) *inlier_mask = mask;
+    }
+  }
+  return any;
+}
+
+namespace {
+bool opencv_one(const std::vector<Match>& matches, InitMethod method, double threshold_px, double confidence,
+                int max_iterations, unsigned seed, Eigen::Matrix3d& F, std::vector<char>* inlier_mask) {
   std::vector<cv::Point2d> p1, p2;
   split(matches, p1, p2);
   cv::theRNG().state = 0x9e3779b97f4a7c15ULL ^ seed;  // FM_RANSAC / FM_LMEDS sample with the thread's RNG
@@ -89,6 +143,7 @@ bool opencv_fundamental(const std::vector<Match>& matches, InitMethod method, do
   }
   return true;
 }
+}  // namespace
 
 RobustResult robust_fundamental(const std::vector<Match>& matches, const RobustOptions& o) {
   if (matches.size() < 8)

@@ -12,9 +12,10 @@
 
 namespace lmhls::image {
 
-enum class InitMethod { kRansac, kLmeds, kMagsac, kAccurate };
+// kBest: all four, keeping the F with the best MAGSAC++ score on all matches (score_fundamental).
+enum class InitMethod { kRansac, kLmeds, kMagsac, kAccurate, kBest };
 
-InitMethod parse_init_method(const std::string& name);  // ransac | lmeds | magsac | accurate
+InitMethod parse_init_method(const std::string& name);  // ransac | lmeds | magsac | accurate | best
 std::string init_method_name(InitMethod method);
 int opencv_flag(InitMethod method);  // cv::FM_RANSAC, cv::FM_LMEDS, cv::USAC_MAGSAC, cv::USAC_ACCURATE
 
@@ -41,6 +42,10 @@ RobustResult robust_fundamental(const std::vector<Match>& matches, const RobustO
 bool opencv_fundamental(const std::vector<Match>& matches, InitMethod method, double threshold_px,
                         double confidence, int max_iterations, unsigned seed, Eigen::Matrix3d& F,
                         std::vector<char>* inlier_mask);
+
+// MAGSAC++'s marginalised loss (Barath et al., CVPR 2020) summed over all matches, on the Sampson distance,
+// for noise scales uniform in (0, sigma_max]: lower is better; needs no inlier threshold beyond sigma_max.
+double score_fundamental(const Eigen::Matrix3d& F, const std::vector<Match>& matches, double sigma_max_px);
 
 // Throws UserError(kDegenerate) naming `what` if the points of either image are (nearly) collinear: the
 // smaller principal spread (standard deviation) is under 1.5 px or under 3 % of the larger.
