@@ -175,7 +175,8 @@ SceneAnalysis analyse_scene(const std::vector<Match>& matches, const Matrix3d& F
     if (!a.parallax) {
       a.rotation_residual = rotation_residual(a.H, (w1 - 1) / 2, (h1 - 1) / 2, std::max(w1, h1));
       // A rotation estimated from matches with sub-pixel noise over hundreds of pixels has a residual of about
-      // 1e-3; 0.02 is an order of magnitude above. (A plane whose distance is > ~50 baselines gives the same
+      // 1e-3; 0.02 is an order of magnitude above. (The residual of a plane is about 0.3-0.8 t/d: a plane more than
+      // ~30 baselines away gives nearly the same
       // H as a rotation: its translation is unobservable, and "rotation" is then the right report.)
       a.degenerate = a.rotation_residual < 0.02 ? "rotation" : "planar";
     }

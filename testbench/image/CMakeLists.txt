@@ -7,3 +7,6 @@ add_dependencies(test_image_bad_input lmhls)
 lmhls_add_test(test_image_batch test_image_batch.cpp)
 add_dependencies(test_image_batch lmhls)
 lmhls_add_test(test_image_units test_image_units.cpp)
+# Kinds of scene (planar with and without parallax, rotation, few matches, wide baseline, repeated texture).
+lmhls_add_test(test_image_scenes test_image_scenes.cpp)
+add_dependencies(test_image_scenes lmhls)

@@ -99,13 +99,7 @@ TEST_F(ImageBadInput, FewerThanEightMatches) {
                  {dir_ / "l.png", "matches", "need at least 8"});
 }
 
-TEST_F(ImageBadInput, PlanarScene) {
-  image::PairConfig c = small_config();
-  c.planar_only = true;
-  write_pair(c, dir_ / "pl.png", dir_ / "pr.png");
-  expect_failure(dir_, (dir_ / "pl.png") + " " + (dir_ / "pr.png"), ExitCode::kDegenerate,
-                 {dir_ / "pl.png", "homography"});
-}
+// A planar scene is not an input error any more: it is reported with its homography (test_image_scenes.cpp).
 
 TEST_F(ImageBadInput, PointsOnOneLine) {
   // A rectified pair (pure sideways motion: rows correspond) of which only a 10-pixel band keeps its

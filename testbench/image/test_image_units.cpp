@@ -1,12 +1,14 @@
 // In-process checks of the image path's building blocks: the robust stage's inlier-count policy, the
 // degeneracy detectors, the downscale coordinate mapping and the renderer's own geometry.
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <random>
 
 #include "host/common/errors.hpp"
+#include "host/image/degeneracy.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/robust_init.hpp"
 #include "image_test_util.hpp"
@@ -67,6 +69,29 @@ TEST(ImageUnits, HomographyFractionSeparatesPlanarFromNonPlanar) {
   EXPECT_GT(planar, 0.99);       // exact points on one plane: all fit (up to RANSAC's own refit)
   EXPECT_LT(non_planar, 0.95);   // the pipeline's planar threshold
   std::printf("homography fraction: plane %.3f, scene %.3f\n", planar, non_planar);
+}
+
+TEST(ImageUnits, RotationResidualTellsRotationFromPlane) {
+  // H = K R K^-1 is conjugate to a rotation: residual ~0 (only the focal-length grid step, 1 %, remains).
+  // A plane 5 m away seen after 0.5 m of sideways motion gives H = K (R + t n^T / d) K^-1: above the cut
+  // (measured 0.035; the residual is about 0.3-0.8 t/d once the focal length absorbs what it can).
+  Eigen::Matrix3d K;
+  K << 390, 0, 199.5, 0, 390, 149.5, 0, 0, 1;
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const Eigen::Matrix3d H_rot = K * R * K.inverse();
+  EXPECT_LT(image::rotation_residual(H_rot, 199.5, 149.5, 400), 0.02);
+  const Eigen::Matrix3d H_plane =
+      K * (R + Eigen::Vector3d(0.5, 0, 0) * Eigen::Vector3d(0, 0, 1).transpose() / 5.0) * K.inverse();
+  EXPECT_GT(image::rotation_residual(H_plane, 199.5, 149.5, 400), 0.02);  // the planar/rotation cut
+}
+
+TEST(ImageUnits, NfaFallsWithSupportAndRisesWithChance) {
+  // 100 matches, 7 fitted exactly: 7 + 3 is chance-level at p = 0.05 (mean 4.65 extra), 7 + 40 is not.
+  EXPECT_GT(image::log10_nfa(100, 7, 10, 0.05), 0);
+  EXPECT_LT(image::log10_nfa(100, 7, 47, 0.05), 0);
+  EXPECT_LT(image::log10_nfa(100, 7, 47, 0.05), image::log10_nfa(100, 7, 30, 0.05));
+  EXPECT_LT(image::log10_nfa(100, 7, 30, 0.01), image::log10_nfa(100, 7, 30, 0.05));
 }
 
 TEST(ImageUnits, DownscaleMapsCoordinatesBack) {
