@@ -172,6 +172,19 @@ SceneAnalysis analyse_scene(const std::vector<Match>& matches, const Matrix3d& F
         a.parallax = a.log10_nfa_parallax < 0;
       }
     }
+    // The robust F itself, restricted to the off-plane matches: if it explains more of them than 7 fitted
+    // points plus chance, the parallax is real even when no single pair of lines gave a meaningful epipole
+    // (few matches, small parallax).
+    if (!a.parallax && m > 7) {
+      std::vector<Match> off_matches;
+      for (int i : off) off_matches.push_back(matches[i]);
+      for (const Match& mm : off_matches) {
+        const Vector3d l = F * Vector3d(mm.x1, mm.y1, 1);
+        a.off_plane_support_f += l.head<2>().norm() > 0 && distance_to_line(l, Vector3d(mm.x2, mm.y2, 1)) <= t;
+      }
+      a.log10_nfa_off_plane_f = log10_nfa(m, 7, a.off_plane_support_f, 2 * t * diag2 / area2);
+      a.parallax = a.log10_nfa_off_plane_f < 0;
+    }
     if (!a.parallax) {
       a.rotation_residual = rotation_residual(a.H, (w1 - 1) / 2, (h1 - 1) / 2, std::max(w1, h1));
       // A rotation estimated from matches with sub-pixel noise over hundreds of pixels has a residual of about

@@ -7,7 +7,8 @@
 //   2. H: is the support of the best homography (matches within t of H x in image 2) more than 4 + chance?
 //   3. parallax (DEGENSAC's plane-and-parallax, Chum et al. 2005): given H, F = [e']x H has two degrees of
 //      freedom, the epipole e'; every match clearly off the plane is a line through Hx and x' that must pass
-//      through e'. Is the best e' (from pairs of off-plane matches) supported by more of them than chance?
+//      through e'. Is the best e' (from pairs of off-plane matches) supported by more of them than chance? Or,
+//      failing that, does the robust F explain more of the off-plane matches than 7 fitted points plus chance?
 // A plane without significant parallax is reported as degenerate: "rotation" when H is, for some focal
 // length, conjugate to a rotation (H = K R K^-1 with the principal point at the image centre), else "planar".
 #pragma once
@@ -39,7 +40,9 @@ struct SceneAnalysis {
   int off_plane = 0;           // matches farther than 2t from H x: the candidates for parallax
   int support_parallax = 0;    // off-plane matches consistent with the best epipole
   double log10_nfa_parallax = 0;
-  bool parallax = false;       // the off-plane support is meaningful
+  int off_plane_support_f = 0;  // off-plane matches within t of the robust F's epipolar lines
+  double log10_nfa_off_plane_f = 0;
+  bool parallax = false;       // the off-plane support (of the best epipole, or of the robust F) is meaningful
   Eigen::Matrix3d F_parallax = Eigen::Matrix3d::Zero();  // [e']x H for the best epipole (when off_plane >= 2)
   double rotation_residual = 0;  // min over f of ||M^T M - I||_F, M = K^-1 H K scaled to det 1
   std::string degenerate;      // "" (F determined), "planar" or "rotation"

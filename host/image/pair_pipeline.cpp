@@ -202,7 +202,9 @@ nlohmann::json pair_json(const PairResult& r) {
                 {"log10_nfa_plane", s.log10_nfa_h},
                 {"off_plane", s.off_plane},
                 {"parallax_support", s.support_parallax},
-                {"log10_nfa_parallax", s.log10_nfa_parallax}};
+                {"log10_nfa_parallax", s.log10_nfa_parallax},
+                {"off_plane_support_f", s.off_plane_support_f},
+                {"log10_nfa_off_plane_f", s.log10_nfa_off_plane_f}};
   if (e.degenerate.empty()) {
     j["degenerate"] = nullptr;
   } else {
