@@ -50,6 +50,26 @@ TEST(ImageBatch, OneBrokenPairDoesNotStopTheOthers) {
   EXPECT_NE(run.err.find("4/4 pairs, 2 failed"), std::string::npos) << run.err;
 }
 
+TEST(ImageBatch, DegeneratePairHasItsResultLineWithExitCodeSix) {
+  // A planar pair in a batch: its line is the full result (degenerate, H) plus the exit code a single run
+  // gives, and it counts as failed.
+  ScratchDir dir("batch_planar");
+  image::PairConfig plane = small_config();
+  plane.planar_only = true;
+  write_pair(small_config(), dir / "a1.png", dir / "a2.png");
+  write_pair(plane, dir / "p1.png", dir / "p2.png");
+  std::ofstream(dir / "list.txt") << "a1.png a2.png\np1.png p2.png\n";
+  const CliRun run = run_lmhls("refine --pairs " + (dir / "list.txt") + " --jobs 1", dir);
+  EXPECT_EQ(run.code, static_cast<int>(ExitCode::kPartialBatch)) << run.err;
+  const std::vector<nlohmann::json> lines = json_lines(run.out);
+  ASSERT_EQ(lines.size(), 2u) << run.out;
+  EXPECT_TRUE(lines[0].at("degenerate").is_null());
+  EXPECT_FALSE(lines[0].contains("exit_code"));
+  EXPECT_EQ(lines[1].at("degenerate").get<std::string>(), "planar");
+  EXPECT_EQ(lines[1].at("exit_code").get<int>(), static_cast<int>(ExitCode::kDegenerate));
+  EXPECT_EQ(lines[1].at("H").size(), 9u);
+}
+
 TEST(ImageBatch, AllGoodPairsExitZeroAndMissingListFails) {
   ScratchDir dir("batch_ok");
   write_pair(small_config(), dir / "a1.png", dir / "a2.png");
