@@ -12,7 +12,7 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
   o.app = sub;
   sub->add_option("images", o.images,
                   "IMG1 IMG2: refine F straight from an image pair (any format OpenCV reads); the image path "
-                  "defaults to --loss cauchy --loss-scale 1 (docs/refine_images.md)")
+                  "defaults to --residual sampson --loss cauchy --loss-scale 0.5 (docs/refine_images.md)")
       ->expected(0, 2)
       ->type_name("IMG");
   sub->add_option("--pairs", o.pairs, "batch: file with one 'IMG1 IMG2' per line; one JSON line per pair on stdout");
@@ -32,10 +32,11 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--confidence", p.robust.confidence, "robust estimator confidence")->capture_default_str();
   sub->add_option("--refine-on", o.refine_on,
-                  "inliers: refine on the robust inliers; all: on every match (under the robust loss)")
+                  "inliers: refine on the robust inliers; all: on every match (under the robust loss); gated: on the "
+                  "matches within --inlier-threshold of the robust F")
       ->capture_default_str();
   sub->add_option("--inlier-threshold", p.inlier_threshold_px,
-                  "re-selection after refinement: symmetric epipolar residual below this, pixels")
+                  "re-selection after refinement: the refinement's residual (Sampson by default) below this, pixels")
       ->capture_default_str();
   sub->add_option("--rounds", p.rounds, "refine / re-select rounds")->capture_default_str();
   sub->add_option("--matches-out", o.matches_out, "write the inlier matches (x1 y1 x2 y2) to FILE");
@@ -60,7 +61,7 @@ int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, c
   else if (o.refine_on == "gated")
     o.pair.refine_set = RefineSet::kGated;
   else
-    fail(ExitCode::kUsage, "--refine-on " + o.refine_on + ": unknown (use inliers or all)");
+    fail(ExitCode::kUsage, "--refine-on " + o.refine_on + ": unknown (use inliers, all or gated)");
   if (!(o.pair.match.ratio > 0 && o.pair.match.ratio <= 1))
     fail(ExitCode::kUsage, "--ratio " + std::to_string(o.pair.match.ratio) + ": must be in (0, 1]");
   if (!(o.pair.robust.threshold_px > 0) || !(o.pair.inlier_threshold_px > 0))

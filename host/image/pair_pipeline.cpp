@@ -122,8 +122,10 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   e.inlier = mask;
   const std::vector<Match> final_inliers = select(matches, mask);
   e.inliers = static_cast<int>(final_inliers.size());
-  e.rms_initial_px = rms(fundamental_residuals_px(e.F_initial, final_inliers, ResidualKind::kSymmetric));
-  e.rms_final_px = rms(fundamental_residuals_px(e.F, final_inliers, ResidualKind::kSymmetric));
+  e.residual = o.refine.residual;
+  // In the residual the refinement minimised (Sampson by default), so that the two are comparable with it.
+  e.rms_initial_px = rms(fundamental_residuals_px(e.F_initial, final_inliers, o.refine.residual));
+  e.rms_final_px = rms(fundamental_residuals_px(e.F, final_inliers, o.refine.residual));
   e.timings_ms.emplace_back("refine", ms_since(t));
   return e;
 }
@@ -240,7 +242,8 @@ std::string pair_report(const PairResult& r) {
   out << "hw model    " << e.refine.hw_model.cycles << " cycles = " << e.refine.hw_model.latency_ms << " ms at "
       << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
   out << "rms         " << e.rms_initial_px << " px initial -> " << e.rms_final_px
-      << " px refined (symmetric epipolar distance over the " << e.inliers << " inliers)\n";
+      << " px refined (" << (e.residual == ResidualKind::kSampson ? "Sampson" : "symmetric epipolar") << " distance over the "
+      << e.inliers << " inliers)\n";
   if (!e.degenerate.empty()) {
     const Eigen::Matrix3d Hn = e.scene.H / e.scene.H(2, 2);
     out << "DEGENERATE  " << e.degenerate << " scene: " << e.scene.support_h << " matches fit one homography and "

@@ -69,7 +69,10 @@ struct Estimate {
   int inliers_initial = 0, inliers = 0;
   int refined_matches = 0;        // matches handed to the kernel in the last round
   int rounds_run = 0;
-  double rms_initial_px = 0, rms_final_px = 0;  // RMS of f_i over the final inliers under F_initial / F
+  // RMS over the final inliers under F_initial / F of the refinement's residual (`residual`: Sampson by
+  // default on the image path, else the symmetric f_i).
+  double rms_initial_px = 0, rms_final_px = 0;
+  ResidualKind residual = ResidualKind::kSymmetric;
   double homography_fraction = 0;
   // Degeneracy (degeneracy.hpp): "" when F is determined, else "planar" or "rotation" — then F is only the
   // best of a family and H is the result; the CLI exits with 6 (ExitCode::kDegenerate) after printing.
