@@ -9,9 +9,10 @@ namespace lmhls::image {
 
 void add_image_options(CLI::App* sub, ImageCliOptions& o) {
   PairOptions& p = o.pair;
+  o.app = sub;
   sub->add_option("images", o.images,
                   "IMG1 IMG2: refine F straight from an image pair (any format OpenCV reads); the image path "
-                  "defaults to --loss cauchy --loss-scale 1 (docs/refine_images.md)")
+                  "defaults to --residual sampson --loss cauchy --loss-scale 0.5 (docs/refine_images.md)")
       ->expected(0, 2)
       ->type_name("IMG");
   sub->add_option("--pairs", o.pairs, "batch: file with one 'IMG1 IMG2' per line; one JSON line per pair on stdout");
@@ -22,16 +23,20 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--ratio", p.match.ratio, "Lowe's ratio test threshold")->capture_default_str();
   sub->add_flag("--mutual", p.match.mutual, "keep only mutual (cross-checked) nearest neighbours");
+  sub->add_flag("--plane-parallax", p.plane_parallax,
+                "start from the plane-and-parallax F (DEGENSAC) when it has more support than the estimator's");
+  sub->add_flag("--no-rootsift", o.no_rootsift, "match plain SIFT descriptors (L2) instead of RootSIFT (Hellinger)");
   sub->add_option("--init-method", o.init_method, "robust initial F: ransac | lmeds | magsac | accurate")
       ->capture_default_str();
   sub->add_option("--ransac-threshold", p.robust.threshold_px, "robust estimator threshold, pixels")
       ->capture_default_str();
   sub->add_option("--confidence", p.robust.confidence, "robust estimator confidence")->capture_default_str();
   sub->add_option("--refine-on", o.refine_on,
-                  "inliers: refine on the robust inliers; all: on every match (under the robust loss)")
+                  "inliers: refine on the robust inliers; all: on every match (under the robust loss); gated: on the "
+                  "matches within --inlier-threshold of the robust F")
       ->capture_default_str();
   sub->add_option("--inlier-threshold", p.inlier_threshold_px,
-                  "re-selection after refinement: symmetric epipolar residual below this, pixels")
+                  "re-selection after refinement: the refinement's residual (Sampson by default) below this, pixels")
       ->capture_default_str();
   sub->add_option("--rounds", p.rounds, "refine / re-select rounds")->capture_default_str();
   sub->add_option("--matches-out", o.matches_out, "write the inlier matches (x1 y1 x2 y2) to FILE");
@@ -46,13 +51,17 @@ PairOptions resolve_pair_options(ImageCliOptions o, const RefineOptions& core) {
   o.pair.refine = core;
   if (!o.loss_given) o.pair.refine.loss = image_defaults.loss;
   if (!o.loss_scale_given) o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
+  if (!o.app || o.app->count("--residual") == 0) o.pair.refine.residual = image_defaults.residual;
+  if (o.no_rootsift) o.pair.match.root_sift = false;
   o.pair.robust.method = parse_init_method(o.init_method);
   if (o.refine_on == "inliers")
     o.pair.refine_set = RefineSet::kInliers;
   else if (o.refine_on == "all")
     o.pair.refine_set = RefineSet::kAll;
+  else if (o.refine_on == "gated")
+    o.pair.refine_set = RefineSet::kGated;
   else
-    fail(ExitCode::kUsage, "--refine-on " + o.refine_on + ": unknown (use inliers or all)");
+    fail(ExitCode::kUsage, "--refine-on " + o.refine_on + ": unknown (use inliers, all or gated)");
   if (!(o.pair.match.ratio > 0 && o.pair.match.ratio <= 1))
     fail(ExitCode::kUsage, "--ratio " + std::to_string(o.pair.match.ratio) + ": must be in (0, 1]");
   if (!(o.pair.robust.threshold_px > 0) || !(o.pair.inlier_threshold_px > 0))
@@ -80,6 +89,11 @@ int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, c
     std::cout << pair_json(result).dump() << "\n";
   else
     std::cout << pair_report(result);
+  const std::string warning = degenerate_warning(result);
+  if (!warning.empty()) {
+    std::cerr << "lmhls: " << warning << "\n";
+    return static_cast<int>(ExitCode::kDegenerate);
+  }
   return static_cast<int>(ExitCode::kOk);
 }
 
