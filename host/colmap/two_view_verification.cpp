@@ -99,6 +99,19 @@ PairVerification verify_pair(const DbCamera& cam1, const DbImage& im1, const DbC
     }
     return done();
   }
+  if (!e.degenerate.empty()) {
+    // The image path's scene tests (host/image/degeneracy.hpp) found a plane without parallax or a pure
+    // rotation: F is not determined. COLMAP's codes for these are PLANAR (4) and PANORAMIC (5), with H.
+    v.note = "degenerate scene (" + e.degenerate + "): no unique F";
+    Eigen::Matrix3d H;
+    std::vector<char> mask;
+    if (fit_homography(matches, o.pair.robust.threshold_px, H, mask) && count(mask) >= o.min_num_inliers) {
+      v.geometry.config = e.degenerate == "rotation" ? kPanoramic : kPlanar;
+      v.geometry.H = H;
+      v.geometry.inliers = selected(dm, mask);
+    }
+    return done();
+  }
   v.kernel_iterations = e.refine.iterations;
   v.rms_initial_px = e.rms_initial_px;
   v.rms_final_px = e.rms_final_px;
