@@ -3,6 +3,7 @@
 add_library(lmhls_host STATIC
   common/atomic_file.cpp
   common/errors.cpp
+  common/input_file.cpp
 )
 target_include_directories(lmhls_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lmhls_host PUBLIC

@@ -11,6 +11,7 @@
 #include "host/cli/commands.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::cli {
 namespace {
@@ -71,18 +72,18 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
 
 int run_ba(const BaArgs& a) {
   if (a.problem.empty()) fail(ExitCode::kUsage, "ba: missing the BAL problem file (lmhls ba PROBLEM.bal)");
-  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
+  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations: " + std::to_string(a.max_iterations) + " is negative (must be >= 0)");
   ba::BaOptions opt;
   opt.max_iterations = a.max_iterations;
   if (a.precision != "double" && a.precision != "float")
-    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + a.precision + "'");
+    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + printable(a.precision) + "'");
   opt.use_float = a.precision == "float";
   if (a.jacobian == "analytic")
     opt.jacobian = sba::JacobianMode::kAnalytic;
   else if (a.jacobian == "fd")
     opt.jacobian = sba::JacobianMode::kCentralDifference;
   else
-    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
+    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + printable(a.jacobian) + "'");
   opt.solver = ba::parse_solver(a.solver);  // usage errors before reading the file
   if (!a.out.empty()) check_output_writable(a.out);
   const ba::BalProblem problem = ba::read_bal(a.problem);
@@ -121,7 +122,10 @@ int run_ba(const BaArgs& a) {
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
   }
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, a.problem + ": the initial cost is not finite");
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.problem, 400) +
+                                                      ": the cost at the initial parameters is not finite (a point at a "
+                                                      "camera centre or behind it?); nothing adjusted" +
+                                                      (a.out.empty() ? "" : ", " + printable(a.out, 400) + " not written"));
   return static_cast<int>(ExitCode::kOk);
 }
 

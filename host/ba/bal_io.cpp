@@ -11,6 +11,7 @@
 #include "host/ba/bal_problem.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::ba {
 namespace {
@@ -21,7 +22,7 @@ constexpr long long kMaxObservations = 1LL << 26;
 // Token cursor over the whole text, tracking the line for messages.
 class Cursor {
  public:
-  Cursor(const std::string& text, const std::string& name) : s_(text), name_(name) {}
+  Cursor(const std::string& text, const std::string& name) : s_(text), name_(printable(name, 400)) {}
 
   [[noreturn]] void error(const std::string& what) const {
     fail(ExitCode::kInputMalformed, name_ + ": line " + std::to_string(line_) + ": " + what);
@@ -48,8 +49,8 @@ class Cursor {
     errno = 0;
     const long long v = std::strtoll(tok.c_str(), &stop, 10);
     if (stop != tok.c_str() + tok.size() || tok.empty())
-      error(std::string("expected an integer ") + what + ", found '" + tok + "'");
-    if (errno == ERANGE) error(std::string(what) + " '" + tok + "' is out of range");
+      error(std::string("expected an integer ") + what + ", found '" + printable(tok) + "'");
+    if (errno == ERANGE) error(std::string(what) + " '" + printable(tok) + "' is out of range");
     return v;
   }
 
@@ -60,8 +61,8 @@ class Cursor {
     char* stop = nullptr;
     const double v = std::strtod(tok.c_str(), &stop);
     if (stop != tok.c_str() + tok.size() || tok.empty())
-      error(std::string("expected a number for ") + what + ", found '" + tok + "'");
-    if (!std::isfinite(v)) error(std::string("non-finite value '") + tok + "' for " + what);
+      error(std::string("expected a number for ") + what + ", found '" + printable(tok) + "'");
+    if (!std::isfinite(v)) error(std::string("non-finite value '") + printable(tok) + "' for " + what);
     return v;
   }
 
@@ -72,7 +73,7 @@ class Cursor {
 
  private:
   const std::string& s_;
-  const std::string& name_;
+  const std::string name_;
   std::size_t pos_ = 0;
   long long line_ = 1;
 };
@@ -84,7 +85,9 @@ BalProblem parse_bal(const std::string& text, const std::string& name) {
   const long long m = in.integer("camera count");
   const long long n = in.integer("point count");
   const long long k = in.integer("observation count");
-  const auto malformed = [&](const std::string& what) { fail(ExitCode::kInputMalformed, name + ": " + what); };
+  const auto malformed = [&](const std::string& what) {
+    fail(ExitCode::kInputMalformed, printable(name, 400) + ": " + what);
+  };
   if (m <= 0 || n <= 0 || k <= 0)
     malformed("header counts must be positive (cameras " + std::to_string(m) + ", points " + std::to_string(n) +
               ", observations " + std::to_string(k) + ")");
@@ -140,12 +143,7 @@ BalProblem parse_bal(const std::string& text, const std::string& name) {
 }
 
 BalProblem read_bal(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail(ExitCode::kInputMissing, path + ": cannot open BAL file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) fail(ExitCode::kInputMissing, path + ": read error");
-  return parse_bal(ss.str(), path);
+  return parse_bal(read_input_file(path, "BAL file"), path);
 }
 
 std::string format_bal(const BalProblem& p) {

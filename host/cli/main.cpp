@@ -5,6 +5,7 @@
 
 #include "host/cli/commands.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"lmhls: Levenberg-Marquardt HLS kernels for 3D reconstruction, run in C-simulation"};
@@ -21,7 +22,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version print as CLI11 does; a parse error is one line and exit 2 (usage), as documented.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "lmhls: " << lmhls::printable(e.what(), 400) << " (see --help)\n";
+    return static_cast<int>(lmhls::ExitCode::kUsage);
   }
   try {
     for (auto& [command, runner] : commands)

@@ -5,7 +5,9 @@
 #include <opencv2/core.hpp>
 
 #include <mutex>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 namespace lmhls::image {
 
@@ -22,8 +24,22 @@ struct LoadedImage {
 
 // Loads `path` as 8-bit grayscale; if max_size > 0 and the longer side exceeds it, downscales (INTER_AREA) so
 // the longer side is max_size. Throws UserError: kInputMissing (absent/unopenable), kInputMalformed (not
-// an image OpenCV can decode, or an absurd header), kImageUnusable (smaller than kMinImageSide).
+// an image OpenCV can decode, an absurd header, or a truncated or corrupt PNG/JPEG: check_image_bytes), kImageUnusable (smaller than kMinImageSide).
 LoadedImage load_grayscale(const std::string& path, int max_size);
+
+// Largest image file read (a device or pipe named as an image must not exhaust memory).
+inline constexpr std::size_t kMaxImageFileBytes = std::size_t(1) << 31;
+
+// The whole content of the image file `path`. Throws UserError kInputMissing (absent, a directory,
+// unreadable) or kInputMalformed (larger than kMaxImageFileBytes).
+std::vector<unsigned char> read_image_bytes(const std::string& path);
+
+// The checks load_grayscale makes on the file's bytes before decoding, in the same order: not empty, the
+// PNG/JPEG header's size within kMaxImagePixels, and for PNG and JPEG a container that is whole (JPEG
+// reaches its end-of-image marker; PNG chunks complete with valid CRCs up to IEND). Throws
+// UserError(kInputMalformed) naming `path` and saying "truncated" or "corrupt". Other formats are left to
+// the decoder.
+void check_image_bytes(const std::vector<unsigned char>& bytes, const std::string& path);
 
 // Image codecs (libpng, libjpeg) print their own complaints about a corrupt file straight to stderr; decoding
 // runs with stderr silenced under this lock so the user sees only our one-line error. Anything else that

@@ -6,14 +6,16 @@
 #include <sstream>
 
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 #include "host/rfm/refine.hpp"
 
 namespace lmhls {
 namespace {
 
-std::ifstream open_input(const std::string& path) {
+std::ifstream open_input(const std::string& path, const char* what) {
+  check_input_path(path, what);
   std::ifstream in(path);
-  if (!in) fail(ExitCode::kInputMissing, path + ": cannot open file");
+  if (!in) fail(ExitCode::kInputMissing, printable(path, 400) + ": cannot open " + what);
   return in;
 }
 
@@ -24,7 +26,7 @@ bool parse_number(const std::string& token, double& value) {
   char* end = nullptr;
   errno = 0;
   value = std::strtod(begin, &end);
-  return end != begin && *end == '\0' && errno != ERANGE;
+  return end != begin && end == begin + token.size() && errno != ERANGE;  // an embedded NUL is not a number
 }
 
 std::string strip_comment(const std::string& line) {
@@ -34,15 +36,16 @@ std::string strip_comment(const std::string& line) {
 
 // The finite numbers of one line (comments stripped); a token that is not one fails naming path:line.
 std::vector<double> line_numbers(const std::string& path, long number, const std::string& line) {
+  const std::string where = printable(path, 400) + ":" + std::to_string(number);
   std::istringstream fields(strip_comment(line));
   std::string token;
   std::vector<double> values;
   while (fields >> token) {
     double v;
     if (!parse_number(token, v))
-      fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": '" + token + "' is not a number");
+      fail(ExitCode::kInputMalformed, where + ": '" + printable(token) + "' is not a number");
     if (!std::isfinite(v))
-      fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": non-finite value '" + token + "'");
+      fail(ExitCode::kInputMalformed, where + ": non-finite value '" + printable(token) + "'");
     values.push_back(v);
   }
   return values;
@@ -51,58 +54,59 @@ std::vector<double> line_numbers(const std::string& path, long number, const std
 }  // namespace
 
 std::vector<Match> read_matches_file(const std::string& path) {
-  std::ifstream in = open_input(path);
+  std::ifstream in = open_input(path, "match file");
   std::vector<Match> matches;
   std::string line;
   for (long number = 1; std::getline(in, line); ++number) {
     const std::vector<double> values = line_numbers(path, number, line);
     if (values.empty()) continue;
     if (values.size() != 4)
-      fail(ExitCode::kInputMalformed, path + ":" + std::to_string(number) + ": expected 4 numbers 'x1 y1 x2 y2', got " +
+      fail(ExitCode::kInputMalformed, printable(path, 400) + ":" + std::to_string(number) + ": expected 4 numbers 'x1 y1 x2 y2', got " +
                                           std::to_string(values.size()));
     matches.push_back({values[0], values[1], values[2], values[3]});
   }
-  if (in.bad()) fail(ExitCode::kInputMalformed, path + ": read error");
+  if (in.bad()) fail(ExitCode::kInputMalformed, printable(path, 400) + ": read error");
   return matches;
 }
 
 Eigen::Matrix3d read_matrix_file(const std::string& path) {
-  std::ifstream in = open_input(path);
+  std::ifstream in = open_input(path, "matrix file");
+  const std::string name = printable(path, 400);
   std::vector<double> values;
   std::string line;
   for (long number = 1; std::getline(in, line); ++number) {
     for (double v : line_numbers(path, number, line)) values.push_back(v);
-    if (values.size() > 9) fail(ExitCode::kInputMalformed, path + ": more than 9 numbers (expected a 3x3 matrix)");
+    if (values.size() > 9) fail(ExitCode::kInputMalformed, name + ": more than 9 numbers (expected a 3x3 matrix)");
   }
   if (values.size() != 9)
-    fail(ExitCode::kInputMalformed, path + ": expected 9 numbers (a 3x3 matrix, row-major), got " +
+    fail(ExitCode::kInputMalformed, name + ": expected 9 numbers (a 3x3 matrix, row-major), got " +
                                         std::to_string(values.size()));
   Eigen::Matrix3d F;
   F << values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8];
-  if (!(F.norm() > 0)) fail(ExitCode::kInputMalformed, path + ": the matrix is zero");
+  if (!(F.norm() > 0)) fail(ExitCode::kInputMalformed, name + ": the matrix is zero");
   return F;
 }
 
 Arch parse_arch(const std::string& s) {
   if (s == "seed") return Arch::kSeed;
   if (s == "stream") return Arch::kStream;
-  fail(ExitCode::kUsage, "--arch: '" + s + "' is not one of seed, stream");
+  fail(ExitCode::kUsage, "--arch: '" + printable(s) + "' is not one of seed, stream");
 }
 Precision parse_precision(const std::string& s) {
   if (s == "double") return Precision::kDouble;
   if (s == "float") return Precision::kFloat;
-  fail(ExitCode::kUsage, "--precision: '" + s + "' is not one of double, float");
+  fail(ExitCode::kUsage, "--precision: '" + printable(s) + "' is not one of double, float");
 }
 LossKind parse_loss(const std::string& s) {
   if (s == "none") return LossKind::kNone;
   if (s == "huber") return LossKind::kHuber;
   if (s == "cauchy") return LossKind::kCauchy;
-  fail(ExitCode::kUsage, "--loss: '" + s + "' is not one of none, huber, cauchy");
+  fail(ExitCode::kUsage, "--loss: '" + printable(s) + "' is not one of none, huber, cauchy");
 }
 ResidualKind parse_residual(const std::string& s) {
   if (s == "symmetric") return ResidualKind::kSymmetric;
   if (s == "sampson") return ResidualKind::kSampson;
-  fail(ExitCode::kUsage, "--residual: '" + s + "' is not one of symmetric, sampson");
+  fail(ExitCode::kUsage, "--residual: '" + printable(s) + "' is not one of symmetric, sampson");
 }
 
 }  // namespace lmhls

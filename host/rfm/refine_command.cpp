@@ -8,6 +8,7 @@
 #include "host/cli/commands.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 #include "host/image/image_command.hpp"
 #include "host/rfm/refine.hpp"
 
@@ -55,18 +56,35 @@ void write_matrix(std::ostream& out, const Eigen::Matrix3d& F) {
   for (int row = 0; row < 3; ++row) out << F(row, 0) << " " << F(row, 1) << " " << F(row, 2) << "\n";
 }
 
+// Runs `step`, prefixing the message of a UserError it throws with `name` (the match file), so every
+// message of the estimators and the kernel wrapper (Hartley normalisation, 8-point, kernel status) names
+// the input it is about.
+template <class Step>
+auto naming_input(const std::string& name, Step&& step) -> decltype(step()) {
+  try {
+    return step();
+  } catch (const UserError& e) {
+    const std::string what = e.what();
+    if (what.rfind(name + ":", 0) == 0) throw;
+    throw UserError(e.code(), name + ": " + what);
+  }
+}
+
 int run_refine(const RefineArgs& args) {
   const RefineOptions options = options_of(args);
   if (!args.out_path.empty()) check_output_writable(args.out_path);
   if (args.matches_path.empty()) fail(ExitCode::kUsage, "refine: give --matches FILE (or two images)");
   const std::vector<Match> matches = read_matches_file(args.matches_path);
   if (matches.size() < 8)
-    fail(ExitCode::kTooFewData, args.matches_path + ": " + std::to_string(matches.size()) +
+    fail(ExitCode::kTooFewData, printable(args.matches_path, 400) + ": " + std::to_string(matches.size()) +
                                     " matches, at least 8 are needed");
-  const Eigen::Matrix3d F_init =
-      args.init_path.empty() ? eight_point_fundamental(matches) : read_matrix_file(args.init_path);
-  const RefineResult result = refine_fundamental(matches, F_init, options);
-  if (!args.out_path.empty())
+  const std::string name = printable(args.matches_path, 400);
+  const Eigen::Matrix3d F_init = args.init_path.empty()
+                                     ? naming_input(name, [&] { return eight_point_fundamental(matches); })
+                                     : read_matrix_file(args.init_path);
+  const RefineResult result = naming_input(name, [&] { return refine_fundamental(matches, F_init, options); });
+  const bool usable = result.status == "converged" || result.status == "max_iterations";
+  if (!args.out_path.empty() && usable)
     write_file_atomically(args.out_path, [&](std::ostream& out) { write_matrix(out, result.F); });
   if (args.json) {
     nlohmann::json j = to_json(result);
@@ -76,8 +94,11 @@ int run_refine(const RefineArgs& args) {
   } else {
     print_human(std::cout, result, args.matches_path);
   }
-  return result.status == "converged" || result.status == "max_iterations" ? 0
-                                                                            : static_cast<int>(ExitCode::kKernelFailure);
+  if (!usable)
+    fail(ExitCode::kKernelFailure, name + ": the kernel stopped with status " + result.status +
+                                       " after " + std::to_string(result.iterations) + " iterations; F is not refined" +
+                                       (args.out_path.empty() ? "" : ", " + args.out_path + " not written"));
+  return 0;
 }
 
 }  // namespace

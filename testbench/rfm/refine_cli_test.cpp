@@ -13,6 +13,8 @@
 #include <fstream>
 #include <string>
 
+#include "testbench/common/temp_dir.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -21,10 +23,14 @@ struct CliRun {
   std::string out, err;
 };
 
+// ctest runs each test case in its own process: one scratch folder per test, removed when it ends.
+const lmhls::test::TempDir& scratch() {
+  static const lmhls::test::TempDir dir("refine_cli");
+  return dir;
+}
+
 CliRun run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("lmhls_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  const std::string out = scratch() / "out.txt", err = scratch() / "err.txt";
   const std::string cmd = std::string(LMHLS_BINARY_DIR) + "/host/lmhls " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   auto slurp = [](const std::string& p) {
@@ -35,9 +41,9 @@ CliRun run(const std::string& args) {
 }
 
 std::string write_temp(const std::string& name, const std::string& content) {
-  const fs::path p = fs::temp_directory_path() / ("lmhls_cli_" + std::to_string(::getpid()) + "_" + name);
+  const std::string p = scratch() / name;
   std::ofstream(p) << content;
-  return p.string();
+  return p;
 }
 
 std::string sample() { return std::string(LMHLS_SOURCE_DIR) + "/data/sample_matches/matches_96.txt"; }
@@ -69,7 +75,7 @@ TEST(RefineCli, JsonInBothPrecisionsAndArchitectures) {
 }
 
 TEST(RefineCli, OutFileAndInit) {
-  const std::string out = (fs::temp_directory_path() / ("lmhls_F_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string out = scratch() / "F.txt";
   fs::remove(out);
   CliRun r = run("refine --matches " + sample() + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;

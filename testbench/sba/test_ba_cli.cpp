@@ -13,6 +13,7 @@
 
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/synthetic.hpp"
+#include "testbench/common/temp_dir.hpp"
 
 namespace lmhls::ba {
 namespace {
@@ -27,10 +28,11 @@ struct CliRun {
   std::string out, err;
 };
 
-// ctest runs each test case as its own process, possibly in parallel: every temporary name carries the
-// process id.
+// ctest runs each test case as its own process, possibly in parallel: one private scratch folder per
+// process, removed (with anything a failed test left in it) when the process ends.
 std::string temp_path(const std::string& name) {
-  return ::testing::TempDir() + "lmhls_ba_cli_" + std::to_string(getpid()) + "_" + name;
+  static const lmhls::test::TempDir dir("ba_cli");
+  return dir / name;
 }
 
 CliRun run_cli(const std::string& args) {
@@ -116,7 +118,7 @@ TEST_F(BaCli, KernelSolverGivesTheDenseResult) {
 TEST_F(BaCli, MissingFile) {
   const CliRun r = run_cli("ba /nonexistent/problem.bal");
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "lmhls: /nonexistent/problem.bal: cannot open BAL file\n");
+  EXPECT_EQ(r.err, "lmhls: /nonexistent/problem.bal: cannot open BAL file: no such file\n");
 }
 
 TEST_F(BaCli, MalformedFile) {

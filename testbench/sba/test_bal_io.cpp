@@ -111,6 +111,10 @@ TEST(BalIo, AbsurdCountsRejectedBeforeAllocating) {
   const std::string msg2 = error_of("10 1000 5000000\n0 0 1 1\n");
   EXPECT_NE(msg2.find("more than the"), std::string::npos) << msg2;
   EXPECT_LT(scope.count(), 200u);
+  // Bytes, not only calls: one allocation sized from the header (a billion observations is 8 GB of x, y)
+  // would pass a call count. The two messages and their exception objects need well under 4 KiB; 64 KiB
+  // leaves room for the standard library's own buffers and is still 1000x below an 80 MB vector.
+  EXPECT_LT(scope.bytes(), 64u << 10) << scope.bytes() << " bytes allocated";
   // More cameras than observations cannot give every camera one.
   EXPECT_NE(error_of(replace(kValid, "2 2 4", "5 2 4")).find("every camera and point needs one"), std::string::npos);
   // Integer overflow in the header.
