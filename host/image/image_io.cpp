@@ -175,6 +175,8 @@ std::mutex& stderr_lock() {
 void check_image_bytes(const std::vector<unsigned char>& bytes, const std::string& path) {
   const std::string name = printable(path, 400);
   if (bytes.empty()) fail(ExitCode::kInputMalformed, name + ": empty file, not an image");
+  // The pixel count first (a lying header is refused as such even where its CRC was not fixed up), then the
+  // container.
   const auto [hw, hh] = header_size(bytes);
   if (hw * hh > kMaxImagePixels)
     fail(ExitCode::kInputMalformed, name + ": header claims " + std::to_string(long(hw)) + "x" +

@@ -1,0 +1,176 @@
+// Every error path of the CLI the README promises: the exit code of its class, exactly one line on stderr,
+// and that line names the input (the file, the option and its value, or the output path). Complements the
+// per-area CLI tests, which check the parser classes one by one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "host/ba/bal_problem.hpp"
+#include "host/ba/synthetic.hpp"
+#include "testbench/reliability/cli_run.hpp"
+
+namespace lmhls::test {
+namespace {
+
+std::string sample_matches() { return std::string(LMHLS_SOURCE_DIR) + "/data/sample_matches/matches_96.txt"; }
+
+// Checks code, one line naming every `needles` entry, and a terminal-safe message.
+void expect_error(const CliResult& r, int code, std::initializer_list<std::string> needles, const std::string& what) {
+  EXPECT_EQ(r.code, code) << what << "\nstderr: " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": not one line: " << r.err;
+  EXPECT_EQ(r.err.rfind("lmhls: ", 0), 0u) << what << ": " << r.err;
+  for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << what << ": no '" << n << "' in " << r.err;
+  EXPECT_TRUE(terminal_safe(r.err)) << what << ": raw control bytes in the message";
+}
+
+class ErrorPaths : public ::testing::Test {
+ protected:
+  TempDir dir_{"error_paths"};
+  CliResult run(const std::string& args) { return run_cli(args, dir_); }
+  std::string file(const std::string& name, const std::string& text) {
+    const std::string p = dir_ / name;
+    write_text(p, text);
+    return p;
+  }
+  std::string problem() {
+    ba::SyntheticOptions o;
+    o.cameras = 4;
+    o.points = 40;
+    o.seed = 3;
+    const std::string p = dir_ / "problem.bal";
+    ba::write_bal(p, ba::make_synthetic(o).initial);
+    return p;
+  }
+};
+
+// --- refine --matches -------------------------------------------------------------------------------
+
+TEST_F(ErrorPaths, RefineBinaryFileIsEscaped) {
+  static const char kBytes[] = "\x7f" "ELF\x01\x02\x1b[31m\x00\x00\x9f\xff\xfe\x00\x01\x02 9 9 9\n";
+  const std::string bytes(kBytes, sizeof kBytes - 1);  // with its NUL bytes
+  const std::string bin = file("binary.txt", bytes);
+  const CliResult r = run("refine --matches " + bin);
+  expect_error(r, 4, {bin + ":1:", "is not a number", "\\x7FELF", "\\x1B[31m"}, "binary match file");
+}
+
+TEST_F(ErrorPaths, RefineDirectoryIsNamedAsSuch) {
+  expect_error(run("refine --matches " + dir_.str()), 3, {dir_.str() + ": is a directory"}, "directory as --matches");
+  expect_error(run("refine --matches " + sample_matches() + " --init " + dir_.str()), 3,
+               {dir_.str() + ": is a directory"}, "directory as --init");
+}
+
+TEST_F(ErrorPaths, RefineTooFewAndDegenerateNameTheFile) {
+  std::string seven;
+  for (int i = 0; i < 7; ++i) seven += std::to_string(i) + " " + std::to_string(i * i % 5) + " 1 " + std::to_string(i) + "\n";
+  const std::string few = file("seven.txt", seven);
+  expect_error(run("refine --matches " + few), 5, {few + ": 7 matches"}, "7 matches");
+
+  std::string line;  // image 1 on the line y = 2x + 1
+  for (int i = 0; i < 20; ++i)
+    line += std::to_string(i) + " " + std::to_string(2 * i + 1) + " " + std::to_string(i * 7 % 11) + " " +
+            std::to_string(i * i % 13) + "\n";
+  const std::string collinear = file("collinear.txt", line);
+  expect_error(run("refine --matches " + collinear), 6, {collinear + ": the points in image 1 are collinear"},
+               "collinear");
+  // The same through --init: the kernel wrapper normalises too.
+  expect_error(run("refine --matches " + collinear + " --init " + file("I.txt", "1 0 0\n0 1 0\n0 0 1\n")), 6,
+               {collinear + ":", "collinear"}, "collinear with --init");
+
+  std::string same;
+  for (int i = 0; i < 20; ++i) same += std::to_string(i % 4) + " " + std::to_string(i % 3) + " 7 7\n";
+  const std::string coincide = file("coincide.txt", same);
+  expect_error(run("refine --matches " + coincide), 6, {coincide + ": all points in image 2 coincide"}, "coincide");
+
+  // Eight matches repeated: only 4 distinct, so a family of F fits them (8-point degenerate).
+  std::string rep;
+  for (int i = 0; i < 12; ++i) {
+    const int k = i % 4;
+    rep += std::to_string(10 + 37 * k) + " " + std::to_string(5 + 11 * k * k) + " " + std::to_string(3 + 29 * k) +
+           " " + std::to_string(40 - 7 * k * k) + "\n";
+  }
+  const std::string repeated = file("repeated.txt", rep);
+  expect_error(run("refine --matches " + repeated), 6, {repeated + ": the matches do not determine F"}, "repeated");
+}
+
+// Exit 1 without a test switch: an initial F whose epipolar lines are all the line at infinity,
+// F = e3 e3^T, so l2 = F m1 = (0, 0, 1) for every match. The symmetric residual divides by l2's first two
+// components (|r| sqrt(1/n1 + 1/n2), n2 = 0), the kernel evaluates an infinite cost at iteration 0 and
+// reports non_finite_input; there is nothing to refine. Both architectures and precisions take this path.
+TEST_F(ErrorPaths, RefineKernelFailureExitsOne) {
+  const std::string init = file("line_at_infinity.txt", "0 0 0\n0 0 0\n0 0 1\n");
+  for (const char* arch : {"seed", "stream"})
+    for (const char* precision : {"double", "float"}) {
+      const std::string out = dir_ / "F.txt";
+      const CliResult r = run("refine --matches " + sample_matches() + " --init " + init + " --arch " + arch +
+                              " --precision " + precision + " --out " + out);
+      expect_error(r, 1, {sample_matches() + ":", "non_finite"}, std::string(arch) + "/" + precision);
+      EXPECT_FALSE(std::filesystem::exists(out)) << "no result file from a failed kernel";
+    }
+}
+
+TEST_F(ErrorPaths, RefineParseErrorsAreOneLineUsage) {
+  expect_error(run("refine --matches " + sample_matches() + " --max-iterations many"), 2, {"--max-iterations", "many"},
+               "non-number option");
+  expect_error(run("refine --matches " + sample_matches() + " --no-such-option"), 2, {"--no-such-option"},
+               "unknown option");
+  const CliResult r = run("refine --matches " + sample_matches() + " --loss \"$(printf '\\033[2Jbad')\"");
+  expect_error(r, 2, {"--loss: '\\x1B[2Jbad'"}, "escape sequence in an option value");
+}
+
+// --- ba -------------------------------------------------------------------------------------------
+
+TEST_F(ErrorPaths, BaBadOptionsNameTheOption) {
+  const std::string p = problem();
+  expect_error(run("ba " + p + " --solver magic"), 2, {"--solver", "magic"}, "solver");
+  expect_error(run("ba " + p + " --precision half"), 2, {"--precision", "half"}, "precision");
+  expect_error(run("ba " + p + " --jacobian exact"), 2, {"--jacobian", "exact"}, "jacobian");
+  expect_error(run("ba " + p + " --max-iterations -1"), 2, {"--max-iterations", "-1"}, "negative iterations");
+  expect_error(run("ba " + p + " --max-iterations lots"), 2, {"--max-iterations", "lots"}, "non-number");
+  expect_error(run("ba"), 2, {"BAL problem file"}, "no file");
+}
+
+TEST_F(ErrorPaths, BaMalformedMissingAndDirectory) {
+  const std::string absurd = file("absurd.bal", "3 5 1000000\n0 0 1 2\n");
+  expect_error(run("ba " + absurd), 4, {absurd + ":", "more than the"}, "absurd header");
+  const std::string word = file("word.bal",
+                                "2 2 4\n0 0 one -2.5\n0 1 3.0 4.0\n1 0 -1.0 0.5\n1 1 2.0 2.0\n"
+                                "0.01\n0.02\n0.03\n0.1\n0.2\n-5\n500\n0.001\n0.0001\n"
+                                "-0.01\n0.02\n-0.03\n-0.1\n0.2\n-5\n510\n0.002\n0.0002\n"
+                                "0.1 0.2 0.3\n-0.1 -0.2 0.4\n");
+  expect_error(run("ba " + word), 4, {word + ": line 2", "'one'"}, "non-number");
+  std::string bytes = "\x01\x02\x03\xc3\x28\xe2\x82\xac x";
+  const std::string bin = file("binary.bal", bytes);
+  expect_error(run("ba " + bin), 4, {bin + ": line 1", "\\x01\\x02\\x03\\xC3(\xe2\x82\xac'"}, "binary: escaped, valid UTF-8 kept");
+  const std::string missing = dir_ / "absent.bal";
+  expect_error(run("ba " + missing), 3, {missing + ": cannot open BAL file: no such file"}, "missing");
+  expect_error(run("ba " + dir_.str()), 3, {dir_.str() + ": is a directory"}, "directory");
+}
+
+TEST_F(ErrorPaths, BaUnwritableOutput) {
+  const std::string p = problem();
+  const std::string nodir = dir_ / "no/such/dir/out.bal";
+  CliResult r = run("ba " + p + " --quiet --out " + nodir);
+  expect_error(r, 7, {nodir, "does not exist"}, "missing output directory");
+  EXPECT_TRUE(r.out.empty()) << "must fail before adjusting";
+  r = run("ba " + p + " --quiet --out " + dir_.str());
+  expect_error(r, 7, {dir_.str() + ": is a directory"}, "output is a directory");
+}
+
+// Exit 1 without a test switch: a point exactly at a camera centre. BAL's projection is
+// P = R X + t, p = -P / P_z; with R = I, t = 0 and X = 0 the division is 0/0, the initial cost is NaN and
+// the adjuster stops with status non_finite before its first iteration.
+TEST_F(ErrorPaths, BaKernelFailureExitsOne) {
+  const std::string centre = file("centre.bal",
+                                  "1 2 2\n0 0 10 10\n0 1 -5 3\n"
+                                  "0 0 0 0 0 0 500 0 0\n"
+                                  "0 0 0\n1 2 -10\n");
+  const std::string out = dir_ / "refined.bal";
+  const CliResult r = run("ba " + centre + " --quiet --out " + out);
+  expect_error(r, 1, {centre + ": the cost at the initial parameters is not finite", out + " not written"}, "nan cost");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace lmhls::test
