@@ -16,6 +16,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
+include(cmake/lmhls_reliability.cmake)  # LMHLS_SANITIZE, LMHLS_FUZZ (issue 15)
 
 # hls/: header-only synthesizable kernels. Included as "hls/<area>/<file>.hpp" from the repository root.
 add_library(lmhls_hls INTERFACE)
@@ -26,6 +27,7 @@ target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas -W
 enable_testing()
 add_subdirectory(host)
 add_subdirectory(testbench)
+add_subdirectory(fuzz)
 if(benchmark_FOUND)
   add_subdirectory(benchmarks)
 else()

@@ -1,0 +1,35 @@
+# libFuzzer harnesses (issue 15). Each harness/<name>.cpp defines LLVMFuzzerTestOneInput for one reader or
+# kernel. Two ways to build them:
+#  - always: fuzz_replay_<name>, the harness linked with replay_main.cpp, run by ctest on the seed corpus
+#    (corpus/<name>/) and on every saved regression input (regressions/<name>/), with any compiler, so a
+#    crash once found stays fixed in the normal suite;
+#  - with -DLMHLS_FUZZ=ON (clang; the whole tree is then built with -fsanitize=fuzzer-no-link and, with
+#    LMHLS_SANITIZE, ASan + UBSan): fuzz_<name>, a libFuzzer binary, and a short run of it per harness as a
+#    ctest case labelled `fuzz` (LMHLS_FUZZ_SECONDS each, default 15). scripts/fuzz.sh runs longer ones.
+set(lmhls_fuzz_harnesses match_file bal pairs_list image_header rfm_kernel ba_kernel)
+set(LMHLS_FUZZ_SECONDS 15 CACHE STRING "Seconds per harness of the ctest `fuzz` runs")
+
+foreach(name ${lmhls_fuzz_harnesses})
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/harness/fuzz_${name}.cpp)
+  add_executable(fuzz_replay_${name} ${src} harness/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${name} PRIVATE lmhls_host)
+  target_compile_options(fuzz_replay_${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
+  add_test(NAME fuzz_replay.${name}
+           COMMAND fuzz_replay_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS "fuzz_replay" TIMEOUT 300)
+
+  if(LMHLS_FUZZ)
+    add_executable(fuzz_${name} ${src})
+    target_link_libraries(fuzz_${name} PRIVATE lmhls_host)
+    target_compile_options(fuzz_${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+    # New inputs go to the build tree's corpus (first directory); the repository's seeds are read only.
+    add_test(NAME fuzz.${name}
+             COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                     ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --one ${name} $<TARGET_FILE:fuzz_${name}>
+                     ${LMHLS_FUZZ_SECONDS} ${work})
+    set_tests_properties(fuzz.${name} PROPERTIES LABELS "fuzz" TIMEOUT 600)
+  endif()
+endforeach()

@@ -1,0 +1,99 @@
+// The bundle adjuster and its SBA kernels fed arbitrary BAL problems, finite or not.
+//
+// Input layout: a few bytes choose a small synthetic problem (2-4 cameras, a handful of points, a seed) and
+// the options (solver dense / sparse / auto / kernel, float or double, analytic or central-difference
+// Jacobian, 0-4 iterations); the rest is a list of edits, each setting one observation, camera parameter
+// or point coordinate to a value from the input (raw IEEE bits, so NaN, Inf and huge values appear, or a
+// 16-bit fixed-point number). The problem stays structurally valid (what parse_bal guarantees); its
+// numbers are arbitrary.
+//
+// Properties (host/ba/bundle_adjuster.hpp):
+//  - the status is one of the documented ones;
+//  - non_finite exactly when the initial cost is not finite, and then nothing is adjusted;
+//  - otherwise the reported final cost is the cost the result evaluates to (bal_cost of `refined`, never
+//    lower), it is finite, it is not above the initial cost (LM accepts only decreases; in float the
+//    initial cost is a float sum, so 1e-4 relative slack), every refined parameter is finite, and the
+//    iteration counts are consistent.
+#include <cmath>
+#include <string>
+
+#include "fuzz/harness/fuzz_common.hpp"
+#include "host/ba/bal_problem.hpp"
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/ba/synthetic.hpp"
+
+using namespace lmhls;
+
+namespace {
+double value(fuzz::Bytes& in) {
+  const std::uint8_t tag = in.byte();
+  if (tag % 3 == 0) return in.raw<double>();
+  return double(in.raw<std::int16_t>()) / 128.0;
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::Bytes in(data, size);
+  ba::SyntheticOptions so;
+  so.cameras = 2 + in.byte() % 3;
+  so.points = so.cameras + in.byte() % 9;
+  so.min_views = 2;
+  so.max_views = 3;
+  so.seed = in.byte();
+  const std::uint8_t config = in.byte();
+  ba::BaOptions opt;
+  opt.solver = static_cast<ba::SolverKind>(config % 4);
+  opt.use_float = config & 4;
+  opt.jacobian = (config & 8) ? sba::JacobianMode::kCentralDifference : sba::JacobianMode::kAnalytic;
+  opt.max_iterations = (config >> 4) % 5;
+  ba::BalProblem p = ba::make_synthetic(so).initial;
+  while (in.left() >= 3) {
+    const std::uint8_t which = in.byte(), index = in.byte();
+    const double v = value(in);
+    switch (which % 3) {
+      case 0: p.observations[index % p.observations.size()] = v; break;
+      case 1: p.cameras[index % p.cameras.size()] = v; break;
+      default: p.points[index % p.points.size()] = v; break;
+    }
+  }
+  const bool initial_finite = std::isfinite(ba::bal_cost(p));
+  ba::BaResult r;
+  try {
+    r = ba::bundle_adjust(p, opt);
+  } catch (const UserError& e) {
+    fuzz::check_message(e, "", {ExitCode::kInputMalformed});
+    return 0;
+  }
+  if (std::getenv("LMHLS_FUZZ_VERBOSE"))
+    std::fprintf(stderr, "ba: %d cameras, %d points, %s, %d/%d iterations, cost %g -> %g\n", p.num_cameras,
+                 p.num_points, r.status.c_str(), r.successful, r.iterations, r.initial_cost, r.final_cost);
+  static const char* kStatuses[] = {"converged_function", "converged_gradient", "converged_parameter",
+                                    "max_iterations", "failed", "non_finite"};
+  bool known = false;
+  for (const char* s : kStatuses) known = known || r.status == s;
+  FUZZ_CHECK(known, "undocumented status %s", r.status.c_str());
+  FUZZ_CHECK(r.iterations >= 0 && r.iterations <= opt.max_iterations && r.successful <= r.iterations,
+             "iterations %d, successful %d, limit %d", r.iterations, r.successful, opt.max_iterations);
+  // The adjuster evaluates the cost with the kernels (in T, its own summation order), bal_cost on the host in
+  // double: near overflow (a cost above 1e300) the two may disagree on finiteness, and in float a
+  // double-finite cost may overflow. Only clear disagreements are violations.
+  const double host_initial = ba::bal_cost(p);
+  const bool borderline = opt.use_float || !(std::abs(host_initial) < 1e300);
+  if (r.status == "non_finite") {
+    FUZZ_CHECK(!initial_finite || borderline, "non_finite status with a finite initial cost %g", host_initial);
+    FUZZ_CHECK(r.refined.cameras == p.cameras && r.refined.points == p.points, "non_finite result was adjusted");
+    return 0;
+  }
+  FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", r.status.c_str());
+  const double evaluated = ba::bal_cost(r.refined);
+  FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
+  FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, r.status.c_str());
+  // The initial cost comes from the kernels, the final one from bal_cost: the same sum in another order,
+  // so 1e-9 relative in double (far above n eps for these few observations); in float 1e-4.
+  const double slack = (opt.use_float ? 1e-4 : 1e-9) * std::abs(r.initial_cost) + 1e-300;
+  FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0,
+             "cost rose: %.17g -> %.17g (%s)", r.initial_cost, r.final_cost, opt.use_float ? "float" : "double");
+  for (double v : r.refined.cameras) FUZZ_CHECK(std::isfinite(v), "non-finite refined camera parameter");
+  for (double v : r.refined.points) FUZZ_CHECK(std::isfinite(v), "non-finite refined point coordinate");
+  return 0;
+}

@@ -1,0 +1,89 @@
+// Shared pieces of the libFuzzer harnesses (fuzz/harness/*.cpp).
+//
+// A harness is LLVMFuzzerTestOneInput(data, size): it feeds the bytes to one reader or kernel through the
+// same call the CLI makes and checks the properties the documentation promises. A violated property calls
+// FUZZ_CHECK's abort(), which libFuzzer reports as a crash (and saves the input); ASan and UBSan report
+// memory and undefined-behaviour errors the same way. The same harness sources are also linked with
+// replay_main.cpp into plain executables of the normal build, which run the seed corpus and every saved
+// regression input (fuzz/regressions/) as ctest cases, with any compiler.
+#pragma once
+
+#include <sys/mman.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <initializer_list>
+#include <string>
+
+#include "host/common/errors.hpp"
+
+namespace lmhls::fuzz {
+
+#define FUZZ_CHECK(cond, ...)                                                           \
+  do {                                                                                  \
+    if (!(cond)) {                                                                      \
+      std::fprintf(stderr, "property violated at %s:%d: %s\n", __FILE__, __LINE__, #cond); \
+      std::fprintf(stderr, __VA_ARGS__);                                                \
+      std::fprintf(stderr, "\n");                                                       \
+      std::abort();                                                                     \
+    }                                                                                   \
+  } while (0)
+
+// A message as the CLI prints it: non-empty, one line, no raw control bytes, and it names `name` (the input).
+inline void check_message(const UserError& e, const std::string& name, std::initializer_list<ExitCode> allowed) {
+  const std::string what = e.what();
+  bool code_ok = false;
+  for (ExitCode c : allowed) code_ok = code_ok || e.code() == c;
+  FUZZ_CHECK(code_ok, "unexpected exit code %d: %s", int(e.code()), what.c_str());
+  FUZZ_CHECK(!what.empty(), "empty message");
+  for (unsigned char c : what) FUZZ_CHECK(c >= 0x20 && c != 0x7F, "raw control byte 0x%02X in: %s", c, what.c_str());
+  if (!name.empty()) FUZZ_CHECK(what.find(name) != std::string::npos, "message does not name %s: %s", name.c_str(), what.c_str());
+}
+
+// An in-memory file (memfd) whose content is replaced per input, opened by path like any user file.
+class MemFile {
+ public:
+  MemFile() : fd_(::memfd_create("lmhls_fuzz", 0)) {
+    if (fd_ < 0) {
+      std::perror("memfd_create");
+      std::abort();
+    }
+    path_ = "/proc/self/fd/" + std::to_string(fd_);
+  }
+  const std::string& set(const std::uint8_t* data, std::size_t size) {
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, data, size, 0) != static_cast<ssize_t>(size)) std::abort();
+    return path_;
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  int fd_;
+  std::string path_;
+};
+
+// Reads fixed-size values from the fuzz input, yielding zeros once it is used up.
+class Bytes {
+ public:
+  Bytes(const std::uint8_t* data, std::size_t size) : p_(data), n_(size) {}
+  std::uint8_t byte() { return n_ ? (--n_, *p_++) : 0; }
+  template <class T>
+  T raw() {
+    T v{};
+    const std::size_t k = n_ < sizeof(T) ? n_ : sizeof(T);
+    std::memcpy(&v, p_, k);
+    p_ += k;
+    n_ -= k;
+    return v;
+  }
+  std::size_t left() const { return n_; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t n_;
+};
+
+}  // namespace lmhls::fuzz

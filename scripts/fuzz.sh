@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer harness of fuzz/ and prints one table row per harness.
+#
+#   scripts/fuzz.sh [SECONDS]          each harness for SECONDS (default 60)
+#   scripts/fuzz.sh --runs N           each harness until N executions (e.g. 1000000 for the long run)
+#   scripts/fuzz.sh --one NAME BINARY SECONDS WORKDIR    one harness (what the ctest `fuzz` cases call)
+#
+# The harnesses are built in build-asan/ (clang, ASan + UBSan + libFuzzer; configured here if needed, or
+# in $LMHLS_ASAN_BUILD_DIR). New corpus entries and crash artifacts go to <build>/fuzz/work/<name>/;
+# the repository's seed corpus (fuzz/corpus/) and regression inputs (fuzz/regressions/) are read only.
+# A finding makes the script exit 1 and prints the artifact path: copy it to fuzz/regressions/<name>/ once
+# fixed, so fuzz_replay.<name> keeps it fixed in the normal suite.
+#
+# Limits, per input: 10 s (-timeout), 128 MB per allocation (-malloc_limit_mb: inputs are at most 4 kB,
+# so a reader that allocates more trusted a lying count), 2 GB resident (-rss_limit_mb, libFuzzer's default).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+harnesses=(match_file bal pairs_list image_header rfm_kernel ba_kernel)
+
+run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fails
+  local name="$1" bin="$2" limit="$3" work="$4"
+  mkdir -p "$work/corpus" "$work/artifacts"
+  local dict=()
+  [ -f "$root/fuzz/dict/$name.dict" ] && dict=(-dict="$root/fuzz/dict/$name.dict")
+  local seeds=("$root/fuzz/corpus/$name")
+  [ -d "$root/fuzz/regressions/$name" ] && seeds+=("$root/fuzz/regressions/$name")
+  local log="$work/fuzz.log" rc=0
+  "$bin" $limit -timeout=10 -malloc_limit_mb=128 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
+    "${dict[@]}" "$work/corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
+  local execs cov ft
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | cut -d' ' -f2)
+  ft=$(grep -oE 'ft: [0-9]+' "$log" | tail -1 | cut -d' ' -f2)
+  if [ "$rc" -ne 0 ]; then
+    echo "fuzz: $name: FINDING (exit $rc); log $log; artifacts:" >&2
+    ls "$work/artifacts" >&2 || true
+    grep -E "ERROR|property violated|SUMMARY|runtime error" "$log" | head -5 >&2 || true
+    echo "${execs:-?} ${cov:-?} ${ft:-?} FINDING"
+    return 1
+  fi
+  echo "${execs:-?} ${cov:-?} ${ft:-?} none"
+}
+
+if [ "${1:-}" = "--one" ]; then
+  [ $# -eq 5 ] || { echo "usage: $0 --one NAME BINARY SECONDS WORKDIR" >&2; exit 2; }
+  out=$(run_one "$2" "$3" "-max_total_time=$4" "$5") || { echo "$2: $out"; exit 1; }
+  read -r execs cov ft _ <<<"$out"
+  echo "fuzz $2: $execs executions in $4 s, cov $cov, ft $ft, no finding"
+  exit 0
+fi
+
+limit="-max_total_time=${1:-60}"; what="${1:-60} s each"
+if [ "${1:-}" = "--runs" ]; then limit="-runs=${2:?--runs N}"; what="$2 executions each"; fi
+
+build="${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-$(command -v ccache || true)}" \
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" -DLMHLS_SANITIZE=ON -DLMHLS_FUZZ=ON >/dev/null
+fi
+cmake --build "$build" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${harnesses[@]}") >/dev/null
+
+echo "fuzzing: $what ($(date -u +%FT%TZ), $(nproc) cores; ASan + UBSan + libFuzzer, clang $(clang++ -dumpversion))"
+printf '| %-13s | %12s | %6s | %6s | %-8s |\n' harness executions cov ft findings
+printf '|%s|%s|%s|%s|%s|\n' --------------- -------------- -------- -------- ----------
+status=0
+for name in "${harnesses[@]}"; do
+  start=$(date +%s)
+  out=$(run_one "$name" "$build/fuzz/fuzz_$name" "$limit" "$build/fuzz/work/$name") || status=1
+  read -r execs cov ft finding <<<"$out"
+  printf '| %-13s | %12s | %6s | %6s | %-8s | %ss\n' "$name" "$execs" "$cov" "$ft" "$finding" "$(( $(date +%s) - start ))"
+done
+exit $status
