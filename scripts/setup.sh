@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libopencv-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libsuitesparse-dev
   python3 python3-numpy python3-matplotlib
+  clang libfuzzer-14-dev libclang-rt-14-dev   # sanitizer build and libFuzzer harnesses (issue 15)
 )
 # Ceres is optional: only the comparison benchmark uses it.
 if [ "${LMHLS_WITH_CERES:-1}" = "1" ]; then packages+=(libceres-dev); fi

@@ -6,3 +6,12 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/build.sh"
 cd "${LMHLS_BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "$(nproc)" --timeout 900
+# The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (clang, build-asan/), with the
+# libFuzzer harnesses and a short run of each (ctest label `fuzz`). LMHLS_SANITIZERS=0 skips it.
+if [ "${LMHLS_SANITIZERS:-1}" = "1" ]; then
+  LMHLS_BUILD_DIR="${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}" "$root/scripts/build.sh" \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" \
+    -DLMHLS_SANITIZE=ON -DLMHLS_FUZZ=ON
+  cd "${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}"
+  ctest --output-on-failure -j "$(nproc)" --timeout 900
+fi

@@ -109,7 +109,7 @@ int run_ba(const BaArgs& a) {
   if (!a.out.empty() && r.status != "non_finite") ba::write_bal(a.out, r.refined);
   const double per_it = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   if (a.json) {
-    std::cout << result_json(r, problem, a, r.solver).dump(2) << "\n";
+    std::cout << result_json(r, problem, a, r.solver).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << "status: " << r.status << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"

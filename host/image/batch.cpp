@@ -69,7 +69,7 @@ std::string error_line(const Item& item, std::size_t index, ExitCode code, const
   }
   j["error"] = message;
   j["exit_code"] = static_cast<int>(code);
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // a path need not be UTF-8
 }
 
 }  // namespace
@@ -120,7 +120,7 @@ int run_batch(const std::string& list, int jobs, const PairOptions& options, std
         nlohmann::json j = pair_json(run_pair(item.image1, item.image2, options));
         j["pair"] = i;
         j["line"] = item.line;
-        report(i, j.dump(), false);
+        report(i, j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), false);
       } catch (const UserError& e) {
         report(i, error_line(item, i, e.code(), e.what()), true);
       } catch (const std::exception& e) {

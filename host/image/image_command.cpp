@@ -72,7 +72,7 @@ int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, c
   const PairResult result = run_pair(o.images[0], o.images[1], o.pair);
   write_outputs(result, outputs);
   if (json)
-    std::cout << pair_json(result).dump() << "\n";
+    std::cout << pair_json(result).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   else
     std::cout << pair_report(result);
   return static_cast<int>(ExitCode::kOk);

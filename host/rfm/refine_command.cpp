@@ -90,7 +90,8 @@ int run_refine(const RefineArgs& args) {
     nlohmann::json j = to_json(result);
     j["input"] = args.matches_path;
     j["init"] = args.init_path.empty() ? "eight_point" : args.init_path;
-    std::cout << j.dump() << "\n";
+    // A path need not be valid UTF-8: invalid bytes become U+FFFD rather than an exception.
+    std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     print_human(std::cout, result, args.matches_path);
   }

@@ -2,9 +2,11 @@
 // and that line names the input (the file, the option and its value, or the output path). Complements the
 // per-area CLI tests, which check the parser classes one by one.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "host/ba/bal_problem.hpp"
@@ -170,6 +172,34 @@ TEST_F(ErrorPaths, BaKernelFailureExitsOne) {
   const CliResult r = run("ba " + centre + " --quiet --out " + out);
   expect_error(r, 1, {centre + ": the cost at the initial parameters is not finite", out + " not written"}, "nan cost");
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// File names need not be UTF-8 (Latin-1 names are common on Linux). JSON output used to throw on them:
+// `refine --pairs` with --jobs 2 aborted (std::terminate in a worker thread; found by fuzz_pairs_list,
+// fuzz/regressions/pairs_list/), and `refine --json` / `ba --json` exited 1 with an internal error.
+TEST_F(ErrorPaths, NonUtf8PathsInJson) {
+  const std::string list = file("list.txt", "a\xff.png b.png\nc.png d.png\n");
+  for (const char* jobs : {"1", "2"}) {
+    const CliResult r = run("refine --pairs " + list + " --jobs " + jobs);
+    EXPECT_EQ(r.code, 8) << r.err;
+    std::istringstream lines(r.out);
+    int n = 0;
+    for (std::string line; std::getline(lines, line); ++n) {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      EXPECT_EQ(j["exit_code"], 3) << line;
+    }
+    EXPECT_EQ(n, 2) << r.out;
+  }
+  const std::string matches = dir_ / "matches_\xe9t\xe9.txt";  // Latin-1 "été"
+  write_text(matches, read_text(sample_matches()));
+  CliResult r = run("refine --matches '" + matches + "' --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "converged");
+  const std::string bal = dir_ / "probl\xe8me.bal";
+  ba::write_bal(bal, ba::make_synthetic(ba::SyntheticOptions{4, 40}).initial);
+  r = run("ba '" + bal + "' --json --quiet --max-iterations 2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).contains("final_cost"));
 }
 
 }  // namespace
