@@ -97,10 +97,11 @@ BalProblem parse_bal(const std::string& text, const std::string& name) {
               std::to_string(k) + " observations (every camera and point needs one)");
   // The smallest text that holds the claimed content: an observation is at least 4 one-character tokens
   // and 4 separators ("0 0 0 0\n", 8 bytes), a parameter at least 2 bytes. Reject before allocating.
-  const long long min_bytes = 8 * k + 2 * (9 * m + 3 * n);
   if (k > kMaxObservations)
     malformed("observation count " + std::to_string(k) + " exceeds the supported maximum " +
               std::to_string(kMaxObservations));
+  // Only now is 8 k + 2 (9 m + 3 n) <= 14 k free of overflow (m, n <= k <= 2^26; found by fuzz_bal).
+  const long long min_bytes = 8 * k + 2 * (9 * m + 3 * n);
   if (min_bytes > static_cast<long long>(text.size()))
     malformed("header claims " + std::to_string(k) + " observations, " + std::to_string(m) + " cameras and " +
               std::to_string(n) + " points, more than the " + std::to_string(text.size()) +

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::image {
 namespace {
@@ -26,10 +27,9 @@ struct Item {
 };
 
 std::vector<Item> read_list(const std::string& list) {
-  std::error_code ec;
-  if (!std::filesystem::exists(list, ec)) fail(ExitCode::kInputMissing, list + ": no such file");
+  check_input_path(list, "pairs list");  // missing, a directory, unreadable: each said as such
   std::ifstream in(list);
-  if (!in) fail(ExitCode::kInputMissing, list + ": cannot open for reading");
+  if (!in) fail(ExitCode::kInputMissing, printable(list, 400) + ": cannot open for reading");
   const std::filesystem::path base = std::filesystem::path(list).parent_path();
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path path(p);
@@ -47,7 +47,7 @@ std::vector<Item> read_list(const std::string& list) {
     Item item;
     item.line = line;
     if (tokens.size() != 2) {
-      item.parse_error = list + ":" + std::to_string(line) + ": expected two image paths, found " +
+      item.parse_error = printable(list, 400) + ":" + std::to_string(line) + ": expected two image paths, found " +
                          std::to_string(tokens.size()) + " fields";
     } else {
       item.image1 = resolve(tokens[0]);
@@ -55,7 +55,7 @@ std::vector<Item> read_list(const std::string& list) {
     }
     items.push_back(item);
   }
-  if (items.empty()) fail(ExitCode::kInputMalformed, list + ": no image pair listed");
+  if (items.empty()) fail(ExitCode::kInputMalformed, printable(list, 400) + ": no image pair listed");
   return items;
 }
 

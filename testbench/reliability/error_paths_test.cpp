@@ -63,6 +63,13 @@ TEST_F(ErrorPaths, RefineDirectoryIsNamedAsSuch) {
                {dir_.str() + ": is a directory"}, "directory as --init");
 }
 
+TEST_F(ErrorPaths, PairsListDirectoryAndEmpty) {
+  expect_error(run("refine --pairs " + dir_.str()), 3, {dir_.str() + ": is a directory (expected the pairs list)"},
+               "directory as --pairs");
+  const std::string empty = file("empty.txt", "# nothing\n\n");
+  expect_error(run("refine --pairs " + empty), 4, {empty + ": no image pair listed"}, "empty list");
+}
+
 TEST_F(ErrorPaths, RefineTooFewAndDegenerateNameTheFile) {
   std::string seven;
   for (int i = 0; i < 7; ++i) seven += std::to_string(i) + " " + std::to_string(i * i % 5) + " 1 " + std::to_string(i) + "\n";
