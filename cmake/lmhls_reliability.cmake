@@ -3,8 +3,9 @@
 #   -DLMHLS_SANITIZE=ON  every target with AddressSanitizer + UndefinedBehaviorSanitizer; any report aborts
 #                        the test (-fno-sanitize-recover). Benchmarks are not built there.
 #   -DLMHLS_FUZZ=ON      (clang) the libFuzzer harnesses of fuzz/ and their short ctest runs (label `fuzz`);
-#                        the tree is built with -fsanitize=fuzzer-no-link so the harnesses see coverage of
-#                        the host code they call.
+#                        the host library is built with -fsanitize=fuzzer-no-link so the harnesses see
+#                        coverage of the host code they call (host/CMakeLists.txt); the testbenches are not
+#                        instrumented for coverage, which would only slow their build and run.
 option(LMHLS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LMHLS_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 
@@ -19,6 +20,5 @@ if(LMHLS_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LMHLS_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
-  add_link_options(-fsanitize=fuzzer-no-link)
+  set(LMHLS_HOST_COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()

@@ -3,8 +3,8 @@
 #  - always: fuzz_replay_<name>, the harness linked with replay_main.cpp, run by ctest on the seed corpus
 #    (corpus/<name>/) and on every saved regression input (regressions/<name>/), with any compiler, so a
 #    crash once found stays fixed in the normal suite;
-#  - with -DLMHLS_FUZZ=ON (clang; the whole tree is then built with -fsanitize=fuzzer-no-link and, with
-#    LMHLS_SANITIZE, ASan + UBSan): fuzz_<name>, a libFuzzer binary, and a short run of it per harness as a
+#  - with -DLMHLS_FUZZ=ON (clang; lmhls_host is then built with -fsanitize=fuzzer-no-link and, with
+#    LMHLS_SANITIZE, everything with ASan + UBSan): fuzz_<name>, a libFuzzer binary, and a short run of it per harness as a
 #    ctest case labelled `fuzz` (LMHLS_FUZZ_SECONDS each, default 15). scripts/fuzz.sh runs longer ones.
 set(lmhls_fuzz_harnesses match_file bal pairs_list image_header rfm_kernel ba_kernel)
 set(LMHLS_FUZZ_SECONDS 15 CACHE STRING "Seconds per harness of the ctest `fuzz` runs")
@@ -23,6 +23,7 @@ foreach(name ${lmhls_fuzz_harnesses})
     add_executable(fuzz_${name} ${src})
     target_link_libraries(fuzz_${name} PRIVATE lmhls_host)
     target_compile_options(fuzz_${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
     # New inputs go to the build tree's corpus (first directory); the repository's seeds are read only.

@@ -1,5 +1,6 @@
 # Host library (everything but main) and the lmhls CLI. Each area adds its sources to lmhls_host from its
 # own CMakeLists.txt, so areas can be developed side by side.
+add_compile_options(${LMHLS_HOST_COMPILE_OPTIONS})  # coverage for the fuzz harnesses when LMHLS_FUZZ (issue 15)
 add_library(lmhls_host STATIC
   common/atomic_file.cpp
   common/errors.cpp

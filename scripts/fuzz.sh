@@ -20,13 +20,15 @@ harnesses=(match_file bal pairs_list image_header rfm_kernel ba_kernel)
 run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fails
   local name="$1" bin="$2" limit="$3" work="$4"
   mkdir -p "$work/corpus" "$work/artifacts"
-  local dict=()
+  local dict=() len=()
   [ -f "$root/fuzz/dict/$name.dict" ] && dict=(-dict="$root/fuzz/dict/$name.dict")
+  # Text inputs: 1 kB holds dozens of lines, enough for every parser state; longer only repeats lines.
+  case "$name" in match_file|pairs_list) len=(-max_len=1024) ;; esac
   local seeds=("$root/fuzz/corpus/$name")
   [ -d "$root/fuzz/regressions/$name" ] && seeds+=("$root/fuzz/regressions/$name")
   local log="$work/fuzz.log" rc=0
   "$bin" $limit -timeout=10 -malloc_limit_mb=128 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
-    "${dict[@]}" "$work/corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
+    "${dict[@]}" "${len[@]}" "$work/corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   local execs cov ft
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | cut -d' ' -f2)
@@ -61,13 +63,27 @@ fi
 cmake --build "$build" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${harnesses[@]}") >/dev/null
 
 echo "fuzzing: $what ($(date -u +%FT%TZ), $(nproc) cores; ASan + UBSan + libFuzzer, clang $(clang++ -dumpversion))"
-printf '| %-13s | %12s | %6s | %6s | %-8s |\n' harness executions cov ft findings
-printf '|%s|%s|%s|%s|%s|\n' --------------- -------------- -------- -------- ----------
+printf '| %-13s | %12s | %6s | %6s | %-8s | %7s |\n' harness executions cov ft findings time
+printf '|%s|%s|%s|%s|%s|%s|\n' --------------- -------------- -------- -------- ---------- ---------
+# LMHLS_FUZZ_JOBS=N runs N harnesses at a time (default 1); rows print in harness order either way.
+jobs="${LMHLS_FUZZ_JOBS:-1}"
+rows="$build/fuzz/work/rows"; mkdir -p "$rows"
+one_row() {
+  local name="$1" start out execs cov ft finding
+  start=$(date +%s)
+  out=$(run_one "$name" "$build/fuzz/fuzz_$name" "$limit" "$build/fuzz/work/$name") || true
+  read -r execs cov ft finding <<<"$out"
+  printf '| %-13s | %12s | %6s | %6s | %-8s | %6ss |\n' "$name" "$execs" "$cov" "$ft" "$finding" \
+    "$(( $(date +%s) - start ))" >"$rows/$name"
+}
+for name in "${harnesses[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 1; done
+  one_row "$name" &
+done
+wait
 status=0
 for name in "${harnesses[@]}"; do
-  start=$(date +%s)
-  out=$(run_one "$name" "$build/fuzz/fuzz_$name" "$limit" "$build/fuzz/work/$name") || status=1
-  read -r execs cov ft finding <<<"$out"
-  printf '| %-13s | %12s | %6s | %6s | %-8s | %ss\n' "$name" "$execs" "$cov" "$ft" "$finding" "$(( $(date +%s) - start ))"
+  cat "$rows/$name"
+  grep -q FINDING "$rows/$name" && status=1
 done
 exit $status

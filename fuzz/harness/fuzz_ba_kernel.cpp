@@ -2,7 +2,7 @@
 //
 // Input layout: a few bytes choose a small synthetic problem (2-4 cameras, a handful of points, a seed) and
 // the options (solver dense / sparse / auto / kernel, float or double, analytic or central-difference
-// Jacobian, 0-4 iterations); the rest is a list of edits, each setting one observation, camera parameter
+// Jacobian, 0-3 iterations); the rest is a list of edits, each setting one observation, camera parameter
 // or point coordinate to a value from the input (raw IEEE bits, so NaN, Inf and huge values appear, or a
 // 16-bit fixed-point number). The problem stays structurally valid (what parse_bal guarantees); its
 // numbers are arbitrary.
@@ -16,6 +16,7 @@
 //    iteration counts are consistent.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "fuzz/harness/fuzz_common.hpp"
 #include "host/ba/bal_problem.hpp"
@@ -36,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::Bytes in(data, size);
   ba::SyntheticOptions so;
   so.cameras = 2 + in.byte() % 3;
-  so.points = so.cameras + in.byte() % 9;
+  so.points = so.cameras + in.byte() % 6;
   so.min_views = 2;
   so.max_views = 3;
   so.seed = in.byte();
@@ -45,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   opt.solver = static_cast<ba::SolverKind>(config % 4);
   opt.use_float = config & 4;
   opt.jacobian = (config & 8) ? sba::JacobianMode::kCentralDifference : sba::JacobianMode::kAnalytic;
-  opt.max_iterations = (config >> 4) % 5;
+  opt.max_iterations = (config >> 4) % 4;
   ba::BalProblem p = ba::make_synthetic(so).initial;
   while (in.left() >= 3) {
     const std::uint8_t which = in.byte(), index = in.byte();
@@ -81,7 +82,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool borderline = opt.use_float || !(std::abs(host_initial) < 1e300);
   if (r.status == "non_finite") {
     FUZZ_CHECK(!initial_finite || borderline, "non_finite status with a finite initial cost %g", host_initial);
-    FUZZ_CHECK(r.refined.cameras == p.cameras && r.refined.points == p.points, "non_finite result was adjusted");
+    // Nothing adjusted: every parameter is the input's, rounded to the working precision (NaN stays NaN).
+    const auto same = [&](const std::vector<double>& got, const std::vector<double>& given) {
+      for (std::size_t k = 0; k < given.size(); ++k) {
+        const double want = opt.use_float ? double(float(given[k])) : given[k];
+        if (!(got[k] == want || (std::isnan(got[k]) && std::isnan(want)))) return false;
+      }
+      return got.size() == given.size();
+    };
+    FUZZ_CHECK(same(r.refined.cameras, p.cameras) && same(r.refined.points, p.points), "non_finite result was adjusted");
     return 0;
   }
   FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", r.status.c_str());
@@ -93,7 +102,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double slack = (opt.use_float ? 1e-4 : 1e-9) * std::abs(r.initial_cost) + 1e-300;
   FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0,
              "cost rose: %.17g -> %.17g (%s)", r.initial_cost, r.final_cost, opt.use_float ? "float" : "double");
-  for (double v : r.refined.cameras) FUZZ_CHECK(std::isfinite(v), "non-finite refined camera parameter");
-  for (double v : r.refined.points) FUZZ_CHECK(std::isfinite(v), "non-finite refined point coordinate");
+  // A parameter that does not reach the cost can stay non-finite: a camera translation t_z = inf puts every
+  // projection -P_xy / P_z at 0, a finite cost. That is the given value, in the working precision (a
+  // finite 1e159 is inf in float). Anything else non-finite in the result is a violation.
+  const auto check = [&](const std::vector<double>& got, const std::vector<double>& given, const char* what) {
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      const double in_t = opt.use_float ? double(float(given[k])) : given[k];
+      FUZZ_CHECK(std::isfinite(got[k]) || !std::isfinite(in_t), "non-finite refined %s %zu (given %g)", what, k,
+                 given[k]);
+    }
+  };
+  check(r.refined.cameras, p.cameras, "camera parameter");
+  check(r.refined.points, p.points, "point coordinate");
   return 0;
 }

@@ -74,7 +74,7 @@ void run_kernel(const std::vector<double>& flat, int n, const double F0[9], cons
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fuzz::Bytes in(data, size);
   const std::uint8_t config = in.byte();
-  const int iterations = 1 + in.byte() % 24;
+  const int iterations = 1 + in.byte() % 12;  // enough to converge from a near seed, cheap enough to run 10^6
   const int n = in.byte() % (kMax + 8);
   std::vector<double> flat(4 * std::size_t(n));
   for (double& v : flat) v = value(in);

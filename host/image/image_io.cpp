@@ -196,10 +196,10 @@ std::vector<unsigned char> read_image_bytes(const std::string& path) {
   if (!in) fail(ExitCode::kInputMissing, name + ": cannot open for reading");
   // Read in blocks up to the cap, so a device or a pipe named by mistake (/dev/zero) cannot exhaust memory.
   std::vector<unsigned char> bytes;
-  std::vector<char> block(1 << 20);
+  char block[1 << 16];
   while (in) {
-    in.read(block.data(), std::streamsize(block.size()));
-    bytes.insert(bytes.end(), block.data(), block.data() + in.gcount());
+    in.read(block, std::streamsize(sizeof block));
+    bytes.insert(bytes.end(), block, block + in.gcount());
     if (bytes.size() > kMaxImageFileBytes)
       fail(ExitCode::kInputMalformed, name + ": larger than " + std::to_string(kMaxImageFileBytes >> 20) +
                                           " MiB, more than this tool accepts as an image file");

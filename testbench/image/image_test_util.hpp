@@ -35,8 +35,12 @@ class ScratchDir {
  public:
   explicit ScratchDir(const std::string& tag) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("lmhls_image_" + tag + "_" + (info ? std::string(info->name()) : "x") + "_" + std::to_string(::getpid()));
+    // A parameterised test's name holds a '/' ("Test/param"): flattened, or the folder would be nested and
+    // its parent left behind.
+    std::string name = info ? std::string(info->name()) : "x";
+    for (char& ch : name)
+      if (ch == '/') ch = '_';
+    path_ = std::filesystem::temp_directory_path() / ("lmhls_image_" + tag + "_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
