@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -20,16 +21,25 @@
 using namespace lmhls;
 
 namespace {
-std::string make_folder() {
-  char pattern[] = "/tmp/lmhls_fuzz_pairs_XXXXXX";
-  if (!::mkdtemp(pattern)) std::abort();
-  return pattern;
-}
+// The private folder, under $TMPDIR, removed when the process exits normally (libFuzzer's -runs and
+// -max_total_time end with exit(); a crash leaves it, with the artifact, for inspection).
+struct Folder {
+  std::string path;
+  Folder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "lmhls_fuzz_pairs_XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) std::abort();
+    path = pattern;
+  }
+  ~Folder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string folder = make_folder();
-  static const std::string list = folder + "/pairs.txt";
+  static const Folder folder;
+  static const std::string list = folder.path + "/pairs.txt";
   const std::string text(reinterpret_cast<const char*>(data), size);
   for (const char* device : {"/dev", "/proc", "/sys"})
     if (text.find(device) != std::string::npos) return 0;
