@@ -19,11 +19,12 @@ namespace {
 
 using Bytes = std::vector<unsigned char>;
 
+// Small: the container checks do not care about the size, and the CLI case fails before matching.
 image::RenderedPair small_pair() {
   image::PairConfig c;
-  c.width = 400;
-  c.height = 300;
-  c.focal_px = 390;
+  c.width = 160;
+  c.height = 120;
+  c.focal_px = 160;
   return image::render_pair(c);
 }
 
