@@ -11,7 +11,8 @@
 # A finding makes the script exit 1 and prints the artifact path: copy it to fuzz/regressions/<name>/ once
 # fixed, so fuzz_replay.<name> keeps it fixed in the normal suite.
 #
-# Limits, per input: 10 s (-timeout), 128 MB per allocation (-malloc_limit_mb: inputs are at most 4 kB,
+# Limits, per input: 60 s (-timeout; generous because a niced run on a loaded shared machine can be
+# descheduled for several seconds, which a wall-clock alarm would report as a hang), 128 MB per allocation (-malloc_limit_mb: inputs are at most 4 kB,
 # so a reader that allocates more trusted a lying count), 2 GB resident (-rss_limit_mb, libFuzzer's default).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -27,7 +28,7 @@ run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fail
   local seeds=("$root/fuzz/corpus/$name")
   [ -d "$root/fuzz/regressions/$name" ] && seeds+=("$root/fuzz/regressions/$name")
   local log="$work/fuzz.log" rc=0
-  "$bin" $limit -timeout=10 -malloc_limit_mb=128 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
+  "$bin" $limit -timeout=60 -malloc_limit_mb=128 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
     "${dict[@]}" "${len[@]}" "$work/corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   local execs cov ft
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -9,7 +9,6 @@
 #include <fstream>
 
 #include "host/common/errors.hpp"
-#include "host/common/input_file.hpp"
 
 namespace lmhls {
 namespace fs = std::filesystem;
@@ -21,14 +20,13 @@ static fs::path parent_of(const std::string& path) {
 
 void check_output_writable(const std::string& path) {
   if (path.empty()) fail(ExitCode::kOutputUnwritable, "output path is empty");
-  const std::string name = printable(path, 400);
   std::error_code ec;
-  if (fs::is_directory(path, ec)) fail(ExitCode::kOutputUnwritable, name + ": is a directory");
+  if (fs::is_directory(path, ec)) fail(ExitCode::kOutputUnwritable, path + ": is a directory");
   const fs::path dir = parent_of(path);
   if (!fs::is_directory(dir, ec))
-    fail(ExitCode::kOutputUnwritable, name + ": directory " + printable(dir.string(), 400) + " does not exist");
+    fail(ExitCode::kOutputUnwritable, path + ": directory " + dir.string() + " does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
-    fail(ExitCode::kOutputUnwritable, name + ": directory " + printable(dir.string(), 400) + " is not writable");
+    fail(ExitCode::kOutputUnwritable, path + ": directory " + dir.string() + " is not writable");
 }
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
