@@ -25,7 +25,7 @@ foreach(name ${lmhls_fuzz_harnesses})
     target_compile_options(fuzz_${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-    set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/ctest_work/${name})  # apart from scripts/fuzz.sh runs (work/)
     # New inputs go to the build tree's corpus (first directory); the repository's seeds are read only.
     add_test(NAME fuzz.${name}
              COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
