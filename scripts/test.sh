@@ -13,5 +13,7 @@ if [ "${LMHLS_SANITIZERS:-1}" = "1" ]; then
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" \
     -DLMHLS_SANITIZE=ON -DLMHLS_FUZZ=ON
   cd "${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}"
-  ctest --output-on-failure -j "$(nproc)" --timeout 900
+  # Not the hand-off label: its checks are strict compiles with gcc-only flags (-fcallgraph-info), and its
+  # testbenches already run under ASan + UBSan in the normal build (handoff_sanitize_*).
+  ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE handoff
 fi
