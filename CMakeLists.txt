@@ -16,6 +16,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
+include(cmake/lmhls_reliability.cmake)  # LMHLS_SANITIZE, LMHLS_FUZZ (issue 15)
 
 # hls/: header-only synthesizable kernels. Included as "hls/<area>/<file>.hpp" from the repository root.
 add_library(lmhls_hls INTERFACE)
@@ -35,6 +36,7 @@ add_subdirectory(host)
 # Version header, install rules, CMake package and the Python module (issue 13).
 include(cmake/lmhls_install.cmake)
 add_subdirectory(testbench)
+add_subdirectory(fuzz)
 if(benchmark_FOUND)
   add_subdirectory(benchmarks)
 else()

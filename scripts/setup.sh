@@ -10,6 +10,7 @@ packages=(
   python3 python3-numpy python3-matplotlib
   libsqlite3-dev colmap
   python3-dev python3-pip ccache  # the Python module (issue 13): headers, pip; ccache shares host objects
+  clang libfuzzer-14-dev libclang-rt-14-dev   # sanitizer build and libFuzzer harnesses (issue 15)
 )
 # tclsh: ctest runs the generated Vitis Tcl scripts against stub commands (handoff_tcl_dryrun).
 packages+=(tcl)

@@ -10,3 +10,17 @@ cd "${LMHLS_BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "$(nproc)" --timeout 900
 # Python module (issue 13): pip install . and the pytest suite.
 "$root/scripts/test_python.sh"
+# The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (clang, build-asan/), with the
+# libFuzzer harnesses and a short run of each (ctest label `fuzz`). LMHLS_SANITIZERS=0 skips it.
+if [ "${LMHLS_SANITIZERS:-1}" = "1" ]; then
+  LMHLS_BUILD_DIR="${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}" "$root/scripts/build.sh" \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" \
+    -DLMHLS_SANITIZE=ON -DLMHLS_FUZZ=ON
+  cd "${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}"
+  # Not the hand-off label: its checks are strict compiles with gcc-only flags (-fcallgraph-info), and its
+  # testbenches already run under ASan + UBSan in the normal build (handoff_sanitize_*). Not
+  # RejectedStepsShrinkTheRegionAndStillConverge: its premise (this seed's path rejects steps) holds for
+  # gcc's rounding, not clang's (0 rejections, no sanitizer report); the normal build runs it.
+  ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE handoff \
+    -E 'BundleAdjuster.RejectedStepsShrinkTheRegionAndStillConverge'
+fi

@@ -15,6 +15,7 @@
 #include "host/colmap/colmap_ba.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::cli {
 namespace {
@@ -137,18 +138,18 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
 
 int run_ba(const BaArgs& a) {
   if (a.problem.empty()) fail(ExitCode::kUsage, "ba: missing the BAL problem file (lmhls ba PROBLEM.bal)");
-  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
+  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations: " + std::to_string(a.max_iterations) + " is negative (must be >= 0)");
   ba::BaOptions opt;
   opt.max_iterations = a.max_iterations;
   if (a.precision != "double" && a.precision != "float")
-    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + a.precision + "'");
+    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + printable(a.precision) + "'");
   opt.use_float = a.precision == "float";
   if (a.jacobian == "analytic")
     opt.jacobian = sba::JacobianMode::kAnalytic;
   else if (a.jacobian == "fd")
     opt.jacobian = sba::JacobianMode::kCentralDifference;
   else
-    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
+    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + printable(a.jacobian) + "'");
   opt.solver = ba::parse_solver(a.solver);  // usage errors before reading the file
   if (!(a.pcg_tolerance > 0 && a.pcg_tolerance < 1))
     fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + fmt("%g", a.pcg_tolerance));
@@ -201,7 +202,7 @@ int run_ba(const BaArgs& a) {
   if (!a.out.empty() && r.status != "non_finite") ba::write_bal(a.out, r.refined);
   const double per_it = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   if (a.json) {
-    std::cout << result_json(r, problem, a, r.solver).dump(2) << "\n";
+    std::cout << result_json(r, problem, a, r.solver).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << "status: " << r.status << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
@@ -217,7 +218,10 @@ int run_ba(const BaArgs& a) {
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
   }
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, a.problem + ": the initial cost is not finite");
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.problem, 400) +
+                                                      ": the cost at the initial parameters is not finite (a point at a "
+                                                      "camera centre or behind it?); nothing adjusted" +
+                                                      (a.out.empty() ? "" : ", " + printable(a.out, 400) + " not written"));
   return static_cast<int>(ExitCode::kOk);
 }
 
