@@ -203,7 +203,10 @@ TEST_F(ErrorPaths, NonUtf8PathsInJson) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "converged");
   const std::string bal = dir_ / "probl\xe8me.bal";
-  ba::write_bal(bal, ba::make_synthetic(ba::SyntheticOptions{4, 40}).initial);
+  ba::SyntheticOptions small;
+  small.cameras = 4;
+  small.points = 40;
+  ba::write_bal(bal, ba::make_synthetic(small).initial);
   r = run("ba '" + bal + "' --json --quiet --max-iterations 2");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::parse(r.out).contains("final_cost"));
