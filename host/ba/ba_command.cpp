@@ -10,6 +10,7 @@
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 #include "host/ba/bal_problem.hpp"
+#include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/cli/commands.hpp"
 #include "host/colmap/colmap_ba.hpp"
@@ -36,39 +37,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-nlohmann::json roofline_json(const StepRoofline& r) {
-  return {{"cycles", r.cycles()},
-          {"compute_cycles", r.compute_cycles},
-          {"port_cycles", r.port_cycles},
-          {"dram_cycles", r.dram_cycles},
-          {"bandwidth_bound", r.bandwidth_bound()}};
-}
-
-nlohmann::json s_solve_json(const ba::BaResult& r) {
-  const sba::PcgCycleReport& p = r.pcg_model;
-  nlohmann::json pcg = {{"per_cg_iteration",
-                         {{"cycles", p.iteration_cycles},
-                          {"ms", p.iteration_cycles / (r.clock_mhz * 1e3)},
-                          {"product", roofline_json(p.product)},
-                          {"precondition", roofline_json(p.precondition)},
-                          {"vectors", roofline_json(p.vectors)}}},
-                        {"setup_per_solve", roofline_json(p.setup)},
-                        {"s_on_chip", p.s_on_chip},
-                        {"blocks_on_chip", p.blocks_on_chip},
-                        {"vectors_on_chip", p.vectors_on_chip},
-                        {"bram18k", p.bram18k},
-                        {"dsp_dedicated", p.dsp_dedicated},
-                        {"dsp_shared_with_engine", p.dsp_shared_extra},
-                        {"kc705_fit_dedicated", r.kc705_dsp + p.dsp_dedicated <= sba::kKc705Dsp},
-                        {"kc705_fit_shared", r.kc705_dsp + p.dsp_shared_extra <= sba::kKc705Dsp}};
-  nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}};
-  if (r.s_solve_model == "pcg") {
-    j["cg_iterations_per_step"] = r.cg_iterations_per_step;
-    j["pcg"]["solve_cycles"] = p.solve_cycles(r.cg_iterations_per_step);
-  }
-  return j;
-}
-
 nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const BaArgs& a,
                            const std::string& solver) {
   nlohmann::json j;
@@ -92,44 +60,7 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
   j["jacobian"] = a.jacobian;
   j["loss"] = a.loss;
   if (a.loss != "none") j["loss_scale_px"] = a.loss_scale;
-  nlohmann::json steps = nlohmann::json::object();
-  for (const auto& s : r.hw_model)
-    steps[s.step] = {{"cycles", s.cycles},           {"ms", s.ms},
-                     {"compute_cycles", s.compute_cycles}, {"port_cycles", s.port_cycles},
-                     {"dram_cycles", s.dram_cycles}, {"bram18k", s.bram18k},
-                     {"bound", s.bandwidth_bound ? "bandwidth" : "compute"}};
-  j["hw_model"] = {{"clock_mhz", r.clock_mhz},
-                   {"per_iteration", steps},
-                   {"s_engine",
-                    {{"pairs", r.pairs},
-                     {"terms", r.terms},
-                     {"cycles", r.s_engine_cycles},
-                     {"compute_cycles", r.s_engine_compute_cycles},
-                     {"useful_macs", r.s_useful_macs},
-                     {"mac_utilisation", r.mac_utilisation},
-                     {"dsp_estimate", r.s_engine_dsp},
-                     {"kc705_fit",
-                      {{"term_ii", r.kc705_term_ii},
-                       {"dsp_estimate", r.kc705_dsp},
-                       {"cycles", r.kc705_engine_cycles},
-                       {"mac_utilisation", r.kc705_mac_utilisation},
-                       {"iteration_cycles", r.kc705_total_cycles},
-                       {"balanced_term_ii", r.kc705_balanced_term_ii},
-                       {"balanced_dsp_estimate", r.kc705_balanced_dsp}}}}},
-                   {"memory",
-                    {{"part", "KC705: DDR3-1600 x64, 12.8 GB/s peak"},
-                     {"sequential_efficiency", lmhls::Kc705Memory::kEfficiency},
-                     {"gather_efficiency", lmhls::Kc705Memory::kGatherEfficiency},
-                     {"axi_word_bits", lmhls::Kc705Memory::kMaxAxiWordBits},
-                     {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
-                     {"bram18k_peak", r.bram18k_peak}}},
-                   {"s_solve_model", s_solve_json(r)},
-                   {"note", std::string("per step: the larger of compute and memory (m_axi bundles, DRAM) terms, "
-                                        "hls/sba/sba_cycle_model.hpp; ") +
-                                (r.s_solve_model == "pcg"
-                                     ? "s_solve models the PCG datapath (pcg_cycle_model.hpp) at this run's CG iterations"
-                                     : "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp (the solver that ran, "
-                                       "if not pcg, has no hardware model); s_solve_model.pcg gives one CG iteration")}};
+  j["hw_model"] = ba::hw_model_json(r);
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
   j["host_step_time_s"] = host;

@@ -65,7 +65,8 @@ auto naming_input(const std::string& name, Step&& step) -> decltype(step()) {
     return step();
   } catch (const UserError& e) {
     const std::string what = e.what();
-    if (what.rfind(name + ":", 0) == 0) throw;
+    // A bad option (exit 2) is about the command line, not the match file.
+    if (e.code() == ExitCode::kUsage || what.rfind(name + ":", 0) == 0) throw;
     throw UserError(e.code(), name + ": " + what);
   }
 }

@@ -69,7 +69,7 @@ def read_pairs(path: Union[str, "os.PathLike[str]"]) -> list[PairItem]:
     """Parses a pair list with the rules of ``lmhls refine --pairs`` (host/image/batch.cpp)."""
     path = os.fspath(path)
     if not os.path.exists(path):
-        raise _core_error(3, f"{path}: no such file")
+        raise _core_error(3, f"{path}: cannot open pairs list: no such file")
     try:
         with open(path, encoding="utf-8", errors="surrogateescape") as f:
             text = f.read()

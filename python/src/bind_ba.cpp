@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "arrays.hpp"
+#include "host/ba/ba_report.hpp"
 #include "bindings.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
@@ -102,32 +103,8 @@ nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const std:
   d["solver"] = r.solver;
   d["precision"] = precision;
   d["jacobian"] = jacobian;
-  nb::dict steps;
-  for (const auto& s : r.hw_model) {
-    nb::dict step;
-    step["cycles"] = s.cycles;
-    step["ms"] = s.ms;
-    steps[s.step.c_str()] = step;
-  }
-  nb::dict kc705;
-  kc705["term_ii"] = r.kc705_term_ii;
-  kc705["dsp_estimate"] = r.kc705_dsp;
-  kc705["cycles"] = r.kc705_engine_cycles;
-  kc705["mac_utilisation"] = r.kc705_mac_utilisation;
-  kc705["iteration_cycles"] = r.kc705_total_cycles;
-  nb::dict engine;
-  engine["pairs"] = r.pairs;
-  engine["terms"] = r.terms;
-  engine["cycles"] = r.s_engine_cycles;
-  engine["useful_macs"] = r.s_useful_macs;
-  engine["mac_utilisation"] = r.mac_utilisation;
-  engine["dsp_estimate"] = r.s_engine_dsp;
-  engine["kc705_fit"] = kc705;
-  nb::dict hw;
-  hw["clock_mhz"] = r.clock_mhz;
-  hw["per_iteration"] = steps;
-  hw["s_engine"] = engine;
-  d["hw_model"] = hw;
+  // The same block as `lmhls ba --json` (host/ba/ba_report.hpp), as JSON text; the Python layer parses it.
+  d["hw_model_json"] = ba::hw_model_json(r).dump();
   nb::dict host;
   for (const auto& [name, t] : r.host_step_time_s) host[name.c_str()] = t;
   d["host_step_time_s"] = host;
@@ -147,7 +124,7 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
                        OptReal function_tolerance, OptReal gradient_tolerance, OptReal parameter_tolerance) {
   // The CLI's checks of its options, in its order and words (host/ba/ba_command.cpp), before the data.
   ba::BaOptions opt;
-  if (max_iterations && *max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
+  if (max_iterations && *max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations: " + std::to_string(*max_iterations) + " is negative (must be >= 0)");
   if (max_iterations) opt.max_iterations = *max_iterations;
   const std::string prec = precision.value_or(opt.use_float ? "float" : "double");
   if (prec != "double" && prec != "float")

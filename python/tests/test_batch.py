@@ -65,7 +65,7 @@ def test_equals_cli_batch(client, pair_dir, cli_lines):
     got = lines(out.getvalue())
     assert got == cli_lines
     assert [g["pair"] for g in got] == [0, 1, 2, 3, 4]
-    assert got[2]["exit_code"] == 3 and got[2]["error"].endswith("later.png: no such file")
+    assert got[2]["exit_code"] == 3 and got[2]["error"].endswith("later.png: cannot open image: no such file")
     assert got[3]["exit_code"] == 4 and "expected two image paths" in got[3]["error"]
     assert (summary.pairs, summary.computed, summary.failed, summary.exit_code) == (5, 5, 2, 8)
 
@@ -117,7 +117,7 @@ def test_refuses_foreign_or_existing_output(client, pair_dir):
         lmhls.batch.run_batch(pair_dir / "list.txt", client=client, out=pair_dir / "new.jsonl", ratio=7,
                               progress=None)
     assert not (pair_dir / "new.jsonl").exists()
-    with pytest.raises(lmhls.InputMissingError, match="nope.txt: no such file"):
+    with pytest.raises(lmhls.InputMissingError, match="nope.txt: cannot open pairs list: no such file"):
         lmhls.batch.run_batch(pair_dir / "nope.txt", client=client, progress=None)
 
 

@@ -114,7 +114,8 @@ def test_collinear_message_equals_cli(tmp_path):
     with pytest.raises(lmhls.DegenerateError) as err:
         lmhls.refine_fundamental(np.loadtxt(path)[:, :2], np.loadtxt(path)[:, 2:],
                                  np.loadtxt(SAMPLE_MATCHES / "F_true_20.txt").reshape(3, 3))
-    assert (run.code, run.message) == (err.value.exit_code, str(err.value))
+    # The CLI names the match file it read; the arrays have no name, so the rest of the line is the same.
+    assert (run.code, run.message) == (err.value.exit_code, f"{path}: {err.value}")
 
 
 @pytest.mark.parametrize(
