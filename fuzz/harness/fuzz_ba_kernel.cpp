@@ -9,7 +9,8 @@
 //
 // Properties (host/ba/bundle_adjuster.hpp):
 //  - the status is one of the documented ones;
-//  - non_finite exactly when the initial cost is not finite, and then nothing is adjusted;
+//  - non_finite exactly when a value of the problem is not finite in the working precision or the initial
+//    cost is not finite, and then nothing is adjusted and the reason is given;
 //  - otherwise the reported final cost is the cost the result evaluates to (bal_cost of `refined`, never
 //    lower), it is finite, it is not above the initial cost (LM accepts only decreases; in float the
 //    initial cost is a float sum, so 1e-4 relative slack), every refined parameter is finite, and the
@@ -57,7 +58,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       default: p.points[index % p.points.size()] = v; break;
     }
   }
-  const bool initial_finite = std::isfinite(ba::bal_cost(p));
+  // Every value finite in the working precision (a finite 1e159 is inf in float)?
+  const auto finite_in_t = [&](const std::vector<double>& v) {
+    for (double x : v)
+      if (!std::isfinite(opt.use_float ? double(float(x)) : x)) return false;
+    return true;
+  };
+  const bool values_finite = finite_in_t(p.cameras) && finite_in_t(p.points) && finite_in_t(p.observations);
+  const bool initial_finite = values_finite && std::isfinite(ba::bal_cost(p));
   ba::BaResult r;
   try {
     r = ba::bundle_adjust(p, opt);
@@ -82,6 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool borderline = opt.use_float || !(std::abs(host_initial) < 1e300);
   if (r.status == "non_finite") {
     FUZZ_CHECK(!initial_finite || borderline, "non_finite status with a finite initial cost %g", host_initial);
+    FUZZ_CHECK(!r.non_finite_reason.empty(), "non_finite status without a reason");
     // Nothing adjusted: every parameter is the input's, rounded to the working precision (NaN stays NaN).
     const auto same = [&](const std::vector<double>& got, const std::vector<double>& given) {
       for (std::size_t k = 0; k < given.size(); ++k) {
@@ -93,6 +102,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(same(r.refined.cameras, p.cameras) && same(r.refined.points, p.points), "non_finite result was adjusted");
     return 0;
   }
+  FUZZ_CHECK(values_finite, "status %s with a value not finite in the working precision", r.status.c_str());
   FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", r.status.c_str());
   const double evaluated = ba::bal_cost(r.refined);
   FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
@@ -102,17 +112,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double slack = (opt.use_float ? 1e-4 : 1e-9) * std::abs(r.initial_cost) + 1e-300;
   FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0,
              "cost rose: %.17g -> %.17g (%s)", r.initial_cost, r.final_cost, opt.use_float ? "float" : "double");
-  // A parameter that does not reach the cost can stay non-finite: a camera translation t_z = inf puts every
-  // projection -P_xy / P_z at 0, a finite cost. That is the given value, in the working precision (a
-  // finite 1e159 is inf in float). Anything else non-finite in the result is a violation.
-  const auto check = [&](const std::vector<double>& got, const std::vector<double>& given, const char* what) {
-    for (std::size_t k = 0; k < got.size(); ++k) {
-      const double in_t = opt.use_float ? double(float(given[k])) : given[k];
-      FUZZ_CHECK(std::isfinite(got[k]) || !std::isfinite(in_t), "non-finite refined %s %zu (given %g)", what, k,
-                 given[k]);
-    }
+  // Every value was finite in the working precision (checked above), so every refined one is.
+  const auto check = [&](const std::vector<double>& got, const char* what) {
+    for (std::size_t k = 0; k < got.size(); ++k)
+      FUZZ_CHECK(std::isfinite(got[k]), "non-finite refined %s %zu", what, k);
   };
-  check(r.refined.cameras, p.cameras, "camera parameter");
-  check(r.refined.points, p.points, "point coordinate");
+  check(r.refined.cameras, "camera parameter");
+  check(r.refined.points, "point coordinate");
   return 0;
 }

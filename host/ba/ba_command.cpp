@@ -149,9 +149,8 @@ int run_ba(const BaArgs& a) {
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
   }
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.problem, 400) +
-                                                      ": the cost at the initial parameters is not finite (a point at a "
-                                                      "camera centre or behind it?); nothing adjusted" +
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.problem, 400) + ": " +
+                                                      r.non_finite_reason + "; nothing adjusted" +
                                                       (a.out.empty() ? "" : ", " + printable(a.out, 400) + " not written"));
   return static_cast<int>(ExitCode::kOk);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <sys/resource.h>
@@ -70,8 +71,15 @@ class Adjuster {
     fill_model(res);
     res.setup_time_s = seconds_since(t_start);
 
+    // A value that is not finite in T is refused before any cost is evaluated: it need not reach the cost
+    // (a camera with t_z = inf projects every point to 0, a finite cost), and an adjustment that carried it
+    // along would return a problem no reader accepts.
+    res.non_finite_reason = first_non_finite();
     T cost;
-    if (evaluate(cams_.data(), pts_.data(), err_.data(), &cost) != sba::SbaStatus::kOk) {
+    if (res.non_finite_reason.empty() &&
+        evaluate(cams_.data(), pts_.data(), err_.data(), &cost) != sba::SbaStatus::kOk)
+      res.non_finite_reason = "the cost at the initial parameters is not finite (a point at a camera centre or behind it?)";
+    if (!res.non_finite_reason.empty()) {
       res.status = "non_finite";
       res.initial_cost = res.final_cost = std::nan("");
       return finish(res, t_start);
@@ -402,6 +410,32 @@ class Adjuster {
         }
       res.kc705_total_cycles += change;
     }
+  }
+
+  // The first camera parameter, point coordinate or observation that is not finite in T, described; empty
+  // when all are. File order, so the message points at the line to look at.
+  std::string first_non_finite() const {
+    const char* precision = sizeof(T) == sizeof(float) ? "float" : "double";
+    const auto describe = [&](const std::string& what, double given) {
+      return what + " is " + fmt_value(given) + (std::isfinite(given) ? std::string(", beyond ") + precision + " range" : "");
+    };
+    for (std::size_t k = 0; k < cams_.size(); ++k)
+      if (!std::isfinite(cams_[k]))
+        return describe("camera " + std::to_string(k / 9) + " parameter " + std::to_string(k % 9), prob_.cameras[k]);
+    for (std::size_t k = 0; k < pts_.size(); ++k)
+      if (!std::isfinite(pts_[k]))
+        return describe("point " + std::to_string(k / 3) + " coordinate " + std::to_string(k % 3), prob_.points[k]);
+    for (int o = 0; o < prob_.num_observations; ++o)
+      for (int c = 0; c < 2; ++c) {
+        const double v = prob_.observations[2 * o + c];
+        if (!std::isfinite(T(v))) return describe("observation " + std::to_string(o) + (c ? " y" : " x"), v);
+      }
+    return "";
+  }
+  static std::string fmt_value(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
   }
 
   BaResult& finish(BaResult& res, Clock::time_point t0) {

@@ -68,6 +68,11 @@ struct StepModel {
 struct BaResult {
   std::string status;  // converged_function | converged_gradient | converged_parameter | max_iterations |
                        // failed (radius below minimum) | non_finite
+  // With status non_finite, why, in words that follow the problem's name in an error line: a value of
+  // the problem that is not finite in the working precision (a finite 1e159 is inf in float), or a cost at
+  // the initial parameters that is not finite. Nothing is adjusted then; `refined` is the input rounded to
+  // the working precision.
+  std::string non_finite_reason;
   int iterations = 0, successful = 0;
   double initial_cost = 0, final_cost = 0;
   double time_s = 0, setup_time_s = 0;

@@ -10,6 +10,7 @@
 
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::colmap {
 namespace {
@@ -173,7 +174,7 @@ int run_colmap_ba(const ColmapBaArgs& a) {
           << "\n";
     };
   const ba::BaResult r = ba::bundle_adjust(map.problem, opt, cb);
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, a.model + ": the initial cost is not finite");
+  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.model, 400) + ": " + r.non_finite_reason + "; nothing adjusted");
   const Model refined = bal_to_model(model, map, r.refined);
   const double final_error = mean_point_error(refined);
   if (!a.out.empty()) write_model(refined, a.out, model.binary);

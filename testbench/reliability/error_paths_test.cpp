@@ -181,6 +181,26 @@ TEST_F(ErrorPaths, BaKernelFailureExitsOne) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// Exit 1 from a value finite in the file but not in the working precision (fuzz_ba_kernel's finding,
+// fuzz/regressions/ba_kernel/float_overflowing_translation.bin): a camera translation of 1e159 is inf in
+// float. Its t_z = inf projects every point to 0, a finite cost, so the adjuster used to run, report
+// max_iterations and write a BAL file with "inf" that read_bal refuses. It is now refused before the first
+// cost, naming the value; the same file adjusts in double.
+TEST_F(ErrorPaths, BaValueBeyondFloatRangeExitsOne) {
+  const std::string huge = file("huge.bal",
+                                "1 2 2\n0 0 10 10\n0 1 -5 3\n"
+                                "0 0 0 0 0 1e159 500 0 0\n"
+                                "0 0 -10\n1 2 -10\n");
+  const std::string out = dir_ / "refined.bal";
+  const CliResult r = run("ba " + huge + " --quiet --precision float --out " + out);
+  expect_error(r, 1, {huge + ": camera 0 parameter 5 is 1e+159, beyond float range; nothing adjusted", out + " not written"},
+               "float overflow");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const CliResult d = run("ba " + huge + " --quiet --out " + out);
+  EXPECT_EQ(d.code, 0) << d.err;
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
 // File names need not be UTF-8 (Latin-1 names are common on Linux). JSON output used to throw on them:
 // `refine --pairs` with --jobs 2 aborted (std::terminate in a worker thread; found by fuzz_pairs_list,
 // fuzz/regressions/pairs_list/), and `refine --json` / `ba --json` exited 1 with an internal error.
