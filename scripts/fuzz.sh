@@ -3,7 +3,8 @@
 #
 #   scripts/fuzz.sh [SECONDS]          each harness for SECONDS (default 60)
 #   scripts/fuzz.sh --runs N           each harness until N executions (e.g. 1000000 for the long run)
-#   scripts/fuzz.sh --one NAME BINARY SECONDS WORKDIR    one harness (what the ctest `fuzz` cases call)
+#   scripts/fuzz.sh --one NAME BINARY SECONDS WORKDIR    one harness (what the ctest `fuzz` cases call);
+#                                                        SECONDS may be runs:N (until N executions)
 #
 # The harnesses are built in build-asan/ (clang, ASan + UBSan + libFuzzer; configured here if needed, or
 # in $LMHLS_ASAN_BUILD_DIR). New corpus entries and crash artifacts go to <build>/fuzz/work/<name>/;
@@ -46,9 +47,11 @@ run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fail
 
 if [ "${1:-}" = "--one" ]; then
   [ $# -eq 5 ] || { echo "usage: $0 --one NAME BINARY SECONDS WORKDIR" >&2; exit 2; }
-  out=$(run_one "$2" "$3" "-max_total_time=$4" "$5") || { echo "$2: $out"; exit 1; }
+  one_limit="-max_total_time=$4"; [ "${4#runs:}" != "$4" ] && one_limit="-runs=${4#runs:}"
+  start=$(date +%s)
+  out=$(run_one "$2" "$3" "$one_limit" "$5") || { echo "$2: $out"; exit 1; }
   read -r execs cov ft _ <<<"$out"
-  echo "fuzz $2: $execs executions in $4 s, cov $cov, ft $ft, no finding"
+  echo "fuzz $2: $execs executions in $(( $(date +%s) - start )) s, cov $cov, ft $ft, no finding"
   exit 0
 fi
 

@@ -97,8 +97,12 @@ def kernel_seeds(rng):
     put("rfm_kernel", "small_ints.bin", bytes([0x80, 10, 10]) + b"".join(bytes([1, v % 251]) for v in range(49)))
     # BA: sizes, seed, options, then edits (which, index, tag, value).
     put("ba_kernel", "plain.bin", bytes([0, 3, 7, 0x30]))
-    put("ba_kernel", "float_sparse.bin", bytes([1, 5, 9, 0x45]))
-    put("ba_kernel", "kernel_fd.bin", bytes([2, 2, 11, 0x4B]))
+    put("ba_kernel", "float_sparse.bin", bytes([1, 5, 9, 0x05]))
+    put("ba_kernel", "kernel_fd.bin", bytes([2, 2, 11, 0x0B]))
+    # config bit 6: PCG; bit 7: robust loss (Huber for an odd seed, Cauchy for an even one).
+    put("ba_kernel", "pcg.bin", bytes([2, 5, 4, 0x70]))
+    put("ba_kernel", "cauchy.bin", bytes([1, 5, 6, 0xB0]))
+    put("ba_kernel", "pcg_huber_float.bin", bytes([2, 3, 7, 0xF4]) + bytes([0, 3, 0]) + struct.pack("<h", 3000))
     put("ba_kernel", "edits.bin", bytes([1, 4, 3, 0x20]) + bytes([1, 6, 1]) + struct.pack("<h", 640) +
         bytes([2, 1, 0]) + struct.pack("<d", float("inf")))
 

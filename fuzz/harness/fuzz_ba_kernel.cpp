@@ -48,6 +48,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   opt.use_float = config & 4;
   opt.jacobian = (config & 8) ? sba::JacobianMode::kCentralDifference : sba::JacobianMode::kAnalytic;
   opt.max_iterations = (config >> 4) % 4;
+  // Bits 6 and 7: PCG instead of the solver above, and a robust loss (Huber or Cauchy by the seed's
+  // parity, scale 1 or 4 px).
+  if (config & 64) opt.solver = ba::SolverKind::kPcg;
+  if (config & 128) {
+    opt.loss = (so.seed & 1) ? sba::LossKind::kHuber : sba::LossKind::kCauchy;
+    opt.loss_scale = (so.seed & 2) ? 4.0 : 1.0;
+  }
   ba::BalProblem p = ba::make_synthetic(so).initial;
   while (in.left() >= 3) {
     const std::uint8_t which = in.byte(), index = in.byte();
@@ -65,7 +72,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return true;
   };
   const bool values_finite = finite_in_t(p.cameras) && finite_in_t(p.points) && finite_in_t(p.observations);
-  const bool initial_finite = values_finite && std::isfinite(ba::bal_cost(p));
+  const auto cost_of = [&](const ba::BalProblem& q) { return ba::bal_cost(q, int(opt.loss), opt.loss_scale); };
+  const bool initial_finite = values_finite && std::isfinite(cost_of(p));
   ba::BaResult r;
   try {
     r = ba::bundle_adjust(p, opt);
@@ -86,7 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The adjuster evaluates the cost with the kernels (in T, its own summation order), bal_cost on the host in
   // double: near overflow (a cost above 1e300) the two may disagree on finiteness, and in float a
   // double-finite cost may overflow. Only clear disagreements are violations.
-  const double host_initial = ba::bal_cost(p);
+  const double host_initial = cost_of(p);
   const bool borderline = opt.use_float || !(std::abs(host_initial) < 1e300);
   if (r.status == "non_finite") {
     FUZZ_CHECK(!initial_finite || borderline, "non_finite status with a finite initial cost %g", host_initial);
@@ -104,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   FUZZ_CHECK(values_finite, "status %s with a value not finite in the working precision", r.status.c_str());
   FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", r.status.c_str());
-  const double evaluated = ba::bal_cost(r.refined);
+  const double evaluated = cost_of(r.refined);
   FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
   FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, r.status.c_str());
   // The initial cost comes from the kernels, the final one from bal_cost: the same sum in another order,

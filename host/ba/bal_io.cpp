@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "hls/sba/camera_model.hpp"
+#include "hls/sba/robust_loss.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
@@ -173,6 +174,21 @@ double bal_cost(const BalProblem& p) {
     cost += 0.5 * (ex * ex + ey * ey);
   }
   return cost;
+}
+
+double bal_cost(const BalProblem& p, int loss, double scale) {
+  const auto kind = static_cast<sba::LossKind>(loss);
+  if (kind == sba::LossKind::kSquared) return bal_cost(p);
+  double sum = 0;
+  for (int o = 0; o < p.num_observations; ++o) {
+    double x[2];
+    sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
+    const double ex = p.observations[2 * o] - x[0], ey = p.observations[2 * o + 1] - x[1];
+    double rho, rho1;
+    sba::loss_value(kind, ex * ex + ey * ey, scale, scale * scale, &rho, &rho1);
+    sum += rho;
+  }
+  return 0.5 * sum;
 }
 
 }  // namespace lmhls::ba

@@ -279,20 +279,7 @@ class Adjuster {
     return dg - 0.5 * jd;
   }
   // The objective at `p` in double: 1/2 sum rho(|eps|^2) (bal_cost for plain least squares).
-  double objective(const BalProblem& p) const {
-    if (opt_.loss == sba::LossKind::kSquared) return bal_cost(p);
-    const double a = opt_.loss_scale;
-    double sum = 0;
-    for (int o = 0; o < p.num_observations; ++o) {
-      double x[2];
-      sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
-      const double ex = p.observations[2 * o] - x[0], ey = p.observations[2 * o + 1] - x[1];
-      double rho, rho1;
-      sba::loss_value(opt_.loss, ex * ex + ey * ey, a, a * a, &rho, &rho1);
-      sum += rho;
-    }
-    return 0.5 * sum;
-  }
+  double objective(const BalProblem& p) const { return bal_cost(p, static_cast<int>(opt_.loss), opt_.loss_scale); }
 
   template <int N>
   static double quadratic(const T* M, const T* x) {
