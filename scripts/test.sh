@@ -18,12 +18,6 @@ if [ "${LMHLS_SANITIZERS:-1}" = "1" ]; then
     -DLMHLS_SANITIZE=ON -DLMHLS_FUZZ=ON
   cd "${LMHLS_ASAN_BUILD_DIR:-$root/build-asan}"
   # Not the hand-off label: its checks are strict compiles with gcc-only flags (-fcallgraph-info), and its
-  # testbenches already run under ASan + UBSan in the normal build (handoff_sanitize_*). Not
-  # RejectedStepsShrinkTheRegionAndStillConverge: its premise (this seed's path rejects steps) holds for
-  # gcc's rounding, not clang's (0 rejections, no sanitizer report); the normal build runs it. Not
-  # PcgAndCholmodReachTheDenseNoiseFloor: with clang's rounding the PCG adjuster on its collection problem
-  # ends at the 50-iteration limit 1.5e-5 above the dense optimum (no sanitizer report; an open finding,
-  # docs/reliability.md); the normal build runs it.
-  ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE handoff \
-    -E 'BundleAdjuster.(RejectedStepsShrinkTheRegionAndStillConverge|PcgAndCholmodReachTheDenseNoiseFloor)'
+  # testbenches already run under ASan + UBSan in the normal build (handoff_sanitize_*).
+  ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE handoff
 fi

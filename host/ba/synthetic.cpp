@@ -53,6 +53,18 @@ void look_at(const Eigen::Vector3d& C, const Eigen::Vector3d& target, double* c)
   for (int k = 0; k < 3; ++k) c[k] = w[k], c[3 + k] = tr[k];
 }
 
+// Three uniform draws in a fixed order. Not Vector3d(rng.uniform(), rng.uniform(), rng.uniform()): the
+// order in which function arguments are evaluated is unspecified (gcc evaluates these right to left, clang
+// left to right), so the same seed gave different problems with the two compilers. The draws go to z, y, x,
+// the order gcc used, so the problems of every test and benchmark figure made with gcc stay the same.
+Eigen::Vector3d uniform3(Normal& rng) {
+  Eigen::Vector3d v;
+  v.z() = rng.uniform();
+  v.y() = rng.uniform();
+  v.x() = rng.uniform();
+  return v;
+}
+
 void intrinsics(Normal& rng, double* c) {
   c[6] = 500 * (1 + 0.1 * rng());
   c[7] = 0.01 * rng();
@@ -107,7 +119,7 @@ BalProblem banded(const SyntheticOptions& o, Normal& rng) {
   for (int i = 0; i < n; ++i) {
     Eigen::Vector3d X;
     do {
-      X = Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()) * 4.0 - Eigen::Vector3d::Constant(2.0);
+      X = uniform3(rng) * 4.0 - Eigen::Vector3d::Constant(2.0);
     } while (X.norm() > 2.0);
     for (int k = 0; k < 3; ++k) t.points[3 * i + k] = X[k];
     const int home = i < m ? i : static_cast<int>(rng.raw() % m);
@@ -191,7 +203,7 @@ BalProblem make_collection(const SyntheticOptions& o, Normal& rng) {
     const int home = i < m ? i : members[k][draw(rng, cum[k])];
     const Eigen::Vector3d X = centre[k] + [&] {
       Eigen::Vector3d d;
-      do d = Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()) * 4.0 - Eigen::Vector3d::Constant(2.0);
+      do d = uniform3(rng) * 4.0 - Eigen::Vector3d::Constant(2.0);
       while (d.norm() > 2.0);
       return d;
     }();

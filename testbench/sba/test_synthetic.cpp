@@ -26,6 +26,41 @@ SyntheticOptions collection(int cameras, int points, std::uint64_t seed) {
   return o;
 }
 
+// The same seed gives the same problem with every compiler. Pinned values of a small problem of each kind,
+// computed once (gcc and clang agree bit for bit). This fails if a draw's order depends on the compiler:
+// Vector3d(rng.uniform(), rng.uniform(), rng.uniform()) evaluates its arguments right to left with gcc and
+// left to right with clang. That gave the sanitizer (clang) build other problems than the normal one, and
+// two of its tests failed on problems the gcc build never saw. Relative 1e-12 leaves room for a libm that
+// rounds sin/cos/pow differently in the last bit; a reordered draw moves these values by O(1).
+TEST(Synthetic, SameProblemWithEveryCompiler) {
+  struct Pin {
+    VisibilityKind kind;
+    int observations;
+    double obs0_x, point0_z, sum_observations, sum_points;
+  };
+  const Pin pins[] = {
+      {VisibilityKind::kBanded, 150, 60.898851889275377, 1.9134840843215555, 1452.2045705046958, 7.5383755432459232},
+      {VisibilityKind::kCollection, 112, -16.699195357835659, 0.55268291310340079, 1015.3108758943796,
+       703.71694686627256}};
+  for (const Pin& pin : pins) {
+    SyntheticOptions o;
+    o.visibility = pin.kind;
+    o.cameras = 6;
+    o.points = 40;
+    o.seed = 3;
+    const SyntheticProblem s = make_synthetic(o);
+    double sum_obs = 0, sum_pts = 0;
+    for (double v : s.initial.observations) sum_obs += v;
+    for (double v : s.truth.points) sum_pts += v;
+    const auto near = [](double got, double want) { return std::abs(got - want) <= 1e-12 * std::abs(want); };
+    ASSERT_EQ(s.initial.num_observations, pin.observations);
+    EXPECT_PRED2(near, s.initial.observations[0], pin.obs0_x);
+    EXPECT_PRED2(near, s.truth.points[2], pin.point0_z);
+    EXPECT_PRED2(near, sum_obs, pin.sum_observations);
+    EXPECT_PRED2(near, sum_pts, pin.sum_points);
+  }
+}
+
 TEST(Synthetic, SameSeedSameFileOtherSeedOtherFile) {
   for (VisibilityKind kind : {VisibilityKind::kBanded, VisibilityKind::kCollection}) {
     SyntheticOptions o = collection(80, 2000, 5);
