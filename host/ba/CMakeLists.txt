@@ -7,6 +7,7 @@ target_sources(lmhls_host PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/bundle_adjuster.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/synthetic.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ba_report.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ba_settings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ba_command.cpp
 )
 

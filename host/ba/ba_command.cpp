@@ -11,6 +11,7 @@
 #include "hls/sba/sba_cycle_model.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/ba_report.hpp"
+#include "host/ba/ba_settings.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/cli/commands.hpp"
 #include "host/colmap/colmap_ba.hpp"
@@ -22,12 +23,8 @@ namespace lmhls::cli {
 namespace {
 
 struct BaArgs {
-  std::string problem, out, solver = "auto", precision = "double", jacobian = "analytic", loss = "none";
-  double loss_scale = 1.0;
-  int max_iterations = 50;
-  double pcg_tolerance = 1e-3;
-  int pcg_max_iterations = 500;
-  double pcg_model_tolerance = 0.1;
+  std::string problem, out;
+  ba::BaSettings settings;  // the adjustment's options, checked by ba::to_options
   bool json = false, quiet = false;
 };
 
@@ -56,10 +53,10 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
   j["solver_reason"] = r.solver_reason;
   j["linear_iterations"] = r.linear_iterations;
   j["peak_rss_mb"] = r.peak_rss_mb;
-  j["precision"] = a.precision;
-  j["jacobian"] = a.jacobian;
-  j["loss"] = a.loss;
-  if (a.loss != "none") j["loss_scale_px"] = a.loss_scale;
+  j["precision"] = a.settings.precision;
+  j["jacobian"] = a.settings.jacobian;
+  j["loss"] = a.settings.loss;
+  if (a.settings.loss != "none") j["loss_scale_px"] = a.settings.loss_scale;
   j["hw_model"] = ba::hw_model_json(r);
   nlohmann::json host = nlohmann::json::object();
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
@@ -69,48 +66,16 @@ nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const
 
 int run_ba(const BaArgs& a) {
   if (a.problem.empty()) fail(ExitCode::kUsage, "ba: missing the BAL problem file (lmhls ba PROBLEM.bal)");
-  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations: " + std::to_string(a.max_iterations) + " is negative (must be >= 0)");
-  ba::BaOptions opt;
-  opt.max_iterations = a.max_iterations;
-  if (a.precision != "double" && a.precision != "float")
-    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + printable(a.precision) + "'");
-  opt.use_float = a.precision == "float";
-  if (a.jacobian == "analytic")
-    opt.jacobian = sba::JacobianMode::kAnalytic;
-  else if (a.jacobian == "fd")
-    opt.jacobian = sba::JacobianMode::kCentralDifference;
-  else
-    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + printable(a.jacobian) + "'");
-  opt.solver = ba::parse_solver(a.solver);  // usage errors before reading the file
-  if (!(a.pcg_tolerance > 0 && a.pcg_tolerance < 1))
-    fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + fmt("%g", a.pcg_tolerance));
-  if (a.pcg_max_iterations < 1 || a.pcg_max_iterations > ba::kPcgMaxIterations)
-    fail(ExitCode::kUsage, "--pcg-max-iterations: expected 1.." + std::to_string(ba::kPcgMaxIterations) +
-                               ", got " + std::to_string(a.pcg_max_iterations));
-  if (a.loss == "none")
-    opt.loss = sba::LossKind::kSquared;
-  else if (a.loss == "huber")
-    opt.loss = sba::LossKind::kHuber;
-  else if (a.loss == "cauchy")
-    opt.loss = sba::LossKind::kCauchy;
-  else
-    fail(ExitCode::kUsage, "--loss: expected none, huber or cauchy, got '" + a.loss + "'");
-  if (!(a.loss_scale > 0) || !std::isfinite(a.loss_scale))
-    fail(ExitCode::kUsage, "--loss-scale: expected a positive number of pixels, got " + fmt("%g", a.loss_scale));
-  opt.loss_scale = a.loss_scale;
-  if (!(a.pcg_model_tolerance >= 0 && a.pcg_model_tolerance < 1))
-    fail(ExitCode::kUsage, "--pcg-model-tolerance: expected a value in [0, 1), got " + fmt("%g", a.pcg_model_tolerance));
-  opt.pcg.model_tolerance = a.pcg_model_tolerance;
-  opt.pcg.tolerance = a.pcg_tolerance;
-  opt.pcg.max_iterations = a.pcg_max_iterations;
+  const ba::BaSettings& set = a.settings;
+  ba::BaOptions opt = ba::to_options(set);  // usage errors before reading the file
   if (!a.out.empty()) check_output_writable(a.out);
   const ba::BalProblem problem = ba::read_bal(a.problem);
 
   std::ostream& log = a.json ? std::cerr : std::cout;
   if (!a.quiet) {
     log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
-        << " points, " << problem.num_observations << " observations; solver " << a.solver << ", " << a.precision
-        << (a.loss != "none" ? ", " + a.loss + " loss (scale " + fmt("%g", a.loss_scale) + " px)" : std::string())
+        << " points, " << problem.num_observations << " observations; solver " << set.solver << ", " << set.precision
+        << (set.loss != "none" ? ", " + set.loss + " loss (scale " + fmt("%g", set.loss_scale) + " px)" : std::string())
         << "\n";
     log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius     mu      iter_time  "
            "total_time\n";
@@ -163,19 +128,19 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   // Checked in run_ba rather than with ->required(), so a missing file name exits with kUsage (2).
   sub->add_option("problem", args->problem, "BAL problem file");
   sub->add_option("--out", args->out, "write the refined problem as BAL");
-  sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit (default 50)");
-  sub->add_option("--solver", args->solver,
+  sub->add_option("--max-iterations", args->settings.max_iterations, "LM iteration limit (default 50)");
+  sub->add_option("--solver", args->settings.solver,
                   "reduced camera system: dense | sparse (CHOLMOD) | pcg | auto (default) | kernel (the HLS Cholesky)");
-  sub->add_option("--pcg-tolerance", args->pcg_tolerance,
+  sub->add_option("--pcg-tolerance", args->settings.pcg_tolerance,
                   "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 1e-3)");
-  sub->add_option("--pcg-model-tolerance", args->pcg_model_tolerance,
+  sub->add_option("--pcg-model-tolerance", args->settings.pcg_model_tolerance,
                   "pcg: also stop when i (Q_i-1 - Q_i) / |Q_i| <= ETA (Ceres's truncated-Newton test, default 0.1; 0 = off)");
-  sub->add_option("--pcg-max-iterations", args->pcg_max_iterations, "pcg: CG iterations per step (default 500)");
-  sub->add_option("--precision", args->precision, "kernel precision: double (default) | float");
-  sub->add_option("--jacobian", args->jacobian, "analytic (default) | fd (central differences)");
-  sub->add_option("--loss", args->loss,
+  sub->add_option("--pcg-max-iterations", args->settings.pcg_max_iterations, "pcg: CG iterations per step (default 500)");
+  sub->add_option("--precision", args->settings.precision, "kernel precision: double (default) | float");
+  sub->add_option("--jacobian", args->settings.jacobian, "analytic (default) | fd (central differences)");
+  sub->add_option("--loss", args->settings.loss,
                   "robust loss: none (default, least squares) | huber | cauchy (as Ceres's loss functions)");
-  sub->add_option("--loss-scale", args->loss_scale, "robust loss scale a, pixels (default 1)");
+  sub->add_option("--loss-scale", args->settings.loss_scale, "robust loss scale a, pixels (default 1)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
   // COLMAP sparse models (issue 14, host/colmap/colmap_ba.hpp).
@@ -184,8 +149,7 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
                   "adjust a COLMAP model folder (.bin or .txt) instead of a BAL file; --out is a new model folder");
   run = [args, colmap_model] {
     if (!colmap_model->empty())
-      return colmap::run_colmap_ba({*colmap_model, args->problem, args->out, args->solver, args->precision,
-                                    args->jacobian, args->max_iterations, args->json, args->quiet});
+      return colmap::run_colmap_ba({*colmap_model, args->problem, args->out, args->settings, args->json, args->quiet});
     return run_ba(*args);
   };
   return sub;

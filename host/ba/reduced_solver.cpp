@@ -13,6 +13,7 @@
 #include "hls/sba/s_solve.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::ba {
 
@@ -23,7 +24,7 @@ SolverKind parse_solver(const std::string& name) {
   if (name == "kernel") return SolverKind::kKernel;
   if (name == "pcg") return SolverKind::kPcg;
   fail(ExitCode::kUsage,
-       "--solver: unknown solver '" + name + "' (expected dense, sparse, auto, kernel or pcg)");
+       "--solver: unknown solver '" + printable(name) + "' (expected dense, sparse, auto, kernel or pcg)");
 }
 
 namespace {

@@ -124,19 +124,7 @@ Model bal_to_model(const Model& m, const BalMapping& map, const ba::BalProblem& 
 
 int run_colmap_ba(const ColmapBaArgs& a) {
   if (!a.problem.empty()) fail(ExitCode::kUsage, "ba: give either a BAL problem or --colmap-model DIR, not both");
-  if (a.max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations must be >= 0");
-  ba::BaOptions opt;
-  opt.max_iterations = a.max_iterations;
-  if (a.precision != "double" && a.precision != "float")
-    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + a.precision + "'");
-  opt.use_float = a.precision == "float";
-  if (a.jacobian == "analytic")
-    opt.jacobian = sba::JacobianMode::kAnalytic;
-  else if (a.jacobian == "fd")
-    opt.jacobian = sba::JacobianMode::kCentralDifference;
-  else
-    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + a.jacobian + "'");
-  opt.solver = ba::parse_solver(a.solver);
+  ba::BaOptions opt = ba::to_options(a.settings);
   // COLMAP's bundle_adjuster runs Ceres with zero function, gradient and parameter tolerances up to its
   // iteration limit; SfM models are flat along focal length and distortion, where a step that lowers the
   // cost by less than 1e-6 of it (the BAL default) still leaves reprojection error on the table. So for
@@ -193,6 +181,11 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     j["iterations"] = r.iterations;
     j["status"] = r.status;
     j["solver"] = r.solver;
+    j["linear_iterations"] = r.linear_iterations;
+    j["precision"] = a.settings.precision;
+    j["jacobian"] = a.settings.jacobian;
+    j["loss"] = a.settings.loss;
+    if (a.settings.loss != "none") j["loss_scale_px"] = a.settings.loss_scale;
     j["time_s"] = r.time_s;
     std::cout << j.dump(2) << "\n";
   } else {

@@ -21,13 +21,14 @@
 #include <string>
 
 #include "host/ba/bal_problem.hpp"
+#include "host/ba/ba_settings.hpp"
 #include "host/colmap/colmap_model.hpp"
 
 namespace lmhls::colmap {
 
 struct ColmapBaArgs {
-  std::string model, problem, out, solver, precision, jacobian;
-  int max_iterations = 50;
+  std::string model, problem, out;
+  ba::BaSettings settings;  // the options of `lmhls ba`, all of them
   bool json = false, quiet = false;
 };
 

@@ -250,6 +250,11 @@ def bundle_adjust(
     solver: Optional[str] = None,
     precision: Optional[str] = None,
     jacobian: Optional[str] = None,
+    loss: Optional[str] = None,
+    loss_scale: Optional[float] = None,
+    pcg_tolerance: Optional[float] = None,
+    pcg_max_iterations: Optional[int] = None,
+    pcg_model_tolerance: Optional[float] = None,
     function_tolerance: Optional[float] = None,
     gradient_tolerance: Optional[float] = None,
     parameter_tolerance: Optional[float] = None,
@@ -260,9 +265,13 @@ def bundle_adjust(
         cameras: (C, 9) float64, per camera w[3] (angle-axis), t[3], f, k1, k2 (BAL convention).
         points: (P, 3) float64. observations: (O, 2) float64 pixels (BAL: centred, y up).
         camera_index, point_index: (O,) integer arrays; every camera and point needs an observation.
-        max_iterations: LM limit (50). solver: ``"auto"`` (default), ``"dense"``, ``"sparse"`` or
-            ``"kernel"`` (the HLS Cholesky). precision: ``"double"`` (default) or ``"float"``.
-        jacobian: ``"analytic"`` (default) or ``"fd"``. *_tolerance: the stop tests (Ceres's defaults).
+        max_iterations: LM limit (50). solver: ``"auto"`` (default), ``"dense"``, ``"sparse"`` (CHOLMOD),
+            ``"pcg"`` (Schur-Jacobi PCG) or ``"kernel"`` (the HLS Cholesky). precision: ``"double"`` (default)
+            or ``"float"``. jacobian: ``"analytic"`` (default) or ``"fd"``.
+        loss: ``"none"`` (default, least squares), ``"huber"`` or ``"cauchy"``; loss_scale: its scale in
+            pixels (1). Costs reported are then the robust ones.
+        pcg_tolerance, pcg_max_iterations, pcg_model_tolerance: the PCG stop tests (1e-3, 500, 0.1), as
+            ``lmhls ba --pcg-*``. *_tolerance (function, gradient, parameter): the LM stop tests.
 
     The inputs are copied into the host's problem; the refined arrays are handed over without a copy.
 
@@ -273,7 +282,9 @@ def bundle_adjust(
     """
     d = _core.bundle_adjust(
         cameras, points, observations, camera_index, point_index, max_iterations=max_iterations,
-        solver=solver, precision=precision, jacobian=jacobian, function_tolerance=function_tolerance,
+        solver=solver, precision=precision, jacobian=jacobian, loss=loss, loss_scale=loss_scale,
+        pcg_tolerance=pcg_tolerance, pcg_max_iterations=pcg_max_iterations,
+        pcg_model_tolerance=pcg_model_tolerance, function_tolerance=function_tolerance,
         gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance,
     )
     s = d["summary"]

@@ -26,7 +26,7 @@ def set_opencv_threads(n: int) -> None:
     Threads OpenCV uses inside one call (SIFT); the batch sets 1 per worker thread, as `lmhls refine --pairs`.
     """
 
-def bundle_adjust(cameras: Annotated[NDArray, dict(device='cpu', writable=False)], points: Annotated[NDArray, dict(device='cpu', writable=False)], observations: Annotated[NDArray, dict(device='cpu', writable=False)], camera_index: Annotated[NDArray, dict(device='cpu', writable=False)], point_index: Annotated[NDArray, dict(device='cpu', writable=False)], *, max_iterations: int | None = None, solver: str | None = None, precision: str | None = None, jacobian: str | None = None, function_tolerance: float | None = None, gradient_tolerance: float | None = None, parameter_tolerance: float | None = None) -> dict:
+def bundle_adjust(cameras: Annotated[NDArray, dict(device='cpu', writable=False)], points: Annotated[NDArray, dict(device='cpu', writable=False)], observations: Annotated[NDArray, dict(device='cpu', writable=False)], camera_index: Annotated[NDArray, dict(device='cpu', writable=False)], point_index: Annotated[NDArray, dict(device='cpu', writable=False)], *, max_iterations: int | None = None, solver: str | None = None, precision: str | None = None, jacobian: str | None = None, loss: str | None = None, loss_scale: float | None = None, pcg_tolerance: float | None = None, pcg_max_iterations: int | None = None, pcg_model_tolerance: float | None = None, function_tolerance: float | None = None, gradient_tolerance: float | None = None, parameter_tolerance: float | None = None) -> dict:
     """
     Bundle adjustment of `lmhls ba`; returns a dict (summary, cameras, points). Use lmhls.bundle_adjust.
     """

@@ -8,6 +8,7 @@
 
 #include "arrays.hpp"
 #include "host/ba/ba_report.hpp"
+#include "host/ba/ba_settings.hpp"
 #include "bindings.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
@@ -86,8 +87,7 @@ nb::dict iteration_dict(const ba::IterationRecord& r) {
 }
 
 // The summary: the fields of `lmhls ba --json` that describe the run (names as there).
-nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const std::string& precision,
-                      const std::string& jacobian) {
+nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const ba::BaSettings& set) {
   nb::dict d;
   d["cameras"] = p.num_cameras;
   d["points"] = p.num_points;
@@ -101,8 +101,13 @@ nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const std:
   d["setup_time_s"] = r.setup_time_s;
   d["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   d["solver"] = r.solver;
-  d["precision"] = precision;
-  d["jacobian"] = jacobian;
+  d["solver_reason"] = r.solver_reason;
+  d["linear_iterations"] = r.linear_iterations;
+  d["peak_rss_mb"] = r.peak_rss_mb;
+  d["precision"] = set.precision;
+  d["jacobian"] = set.jacobian;
+  d["loss"] = set.loss;
+  if (set.loss != "none") d["loss_scale_px"] = set.loss_scale;
   // The same block as `lmhls ba --json` (host/ba/ba_report.hpp), as JSON text; the Python layer parses it.
   d["hw_model_json"] = ba::hw_model_json(r).dump();
   nb::dict host;
@@ -117,27 +122,25 @@ nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const std:
 using OptStr = std::optional<std::string>;
 using OptReal = std::optional<double>;
 
-// Options left None keep BaOptions' defaults (the CLI's).
+// Options left None keep the CLI's defaults; the values are checked as the CLI checks them (ba::to_options,
+// same words), before the data.
 nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const AnyArray& observations,
                        const AnyArray& camera_index, const AnyArray& point_index, std::optional<int> max_iterations,
-                       const OptStr& solver, const OptStr& precision, const OptStr& jacobian,
-                       OptReal function_tolerance, OptReal gradient_tolerance, OptReal parameter_tolerance) {
-  // The CLI's checks of its options, in its order and words (host/ba/ba_command.cpp), before the data.
-  ba::BaOptions opt;
-  if (max_iterations && *max_iterations < 0) fail(ExitCode::kUsage, "--max-iterations: " + std::to_string(*max_iterations) + " is negative (must be >= 0)");
-  if (max_iterations) opt.max_iterations = *max_iterations;
-  const std::string prec = precision.value_or(opt.use_float ? "float" : "double");
-  if (prec != "double" && prec != "float")
-    fail(ExitCode::kUsage, "--precision: expected double or float, got '" + prec + "'");
-  opt.use_float = prec == "float";
-  const std::string jac = jacobian.value_or("analytic");
-  if (jac == "analytic")
-    opt.jacobian = sba::JacobianMode::kAnalytic;
-  else if (jac == "fd")
-    opt.jacobian = sba::JacobianMode::kCentralDifference;
-  else
-    fail(ExitCode::kUsage, "--jacobian: expected analytic or fd, got '" + jac + "'");
-  if (solver) opt.solver = ba::parse_solver(*solver);
+                       const OptStr& solver, const OptStr& precision, const OptStr& jacobian, const OptStr& loss,
+                       OptReal loss_scale, OptReal pcg_tolerance, std::optional<int> pcg_max_iterations,
+                       OptReal pcg_model_tolerance, OptReal function_tolerance, OptReal gradient_tolerance,
+                       OptReal parameter_tolerance) {
+  ba::BaSettings set;
+  if (max_iterations) set.max_iterations = *max_iterations;
+  if (solver) set.solver = *solver;
+  if (precision) set.precision = *precision;
+  if (jacobian) set.jacobian = *jacobian;
+  if (loss) set.loss = *loss;
+  if (loss_scale) set.loss_scale = *loss_scale;
+  if (pcg_tolerance) set.pcg_tolerance = *pcg_tolerance;
+  if (pcg_max_iterations) set.pcg_max_iterations = *pcg_max_iterations;
+  if (pcg_model_tolerance) set.pcg_model_tolerance = *pcg_model_tolerance;
+  ba::BaOptions opt = ba::to_options(set);
   for (OptReal tol : {function_tolerance, gradient_tolerance, parameter_tolerance})
     if (tol && (!(*tol >= 0) || !std::isfinite(*tol))) fail(ExitCode::kUsage, "tolerances must be finite and >= 0");
   if (function_tolerance) opt.function_tolerance = *function_tolerance;
@@ -152,7 +155,7 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
   }
   if (r.status == "non_finite") fail(ExitCode::kKernelFailure, "bundle_adjust: " + r.non_finite_reason);
   nb::dict d;
-  d["summary"] = summary_dict(r, problem, prec, jac);
+  d["summary"] = summary_dict(r, problem, set);
   const std::size_t m = r.refined.num_cameras, n = r.refined.num_points;
   d["cameras"] = to_numpy(std::move(r.refined.cameras), {m, 9});
   d["points"] = to_numpy(std::move(r.refined.points), {n, 3});
@@ -181,7 +184,10 @@ void bind_ba(nb::module_& m) {
   m.def("bundle_adjust", &bundle_adjust, nb::arg("cameras"), nb::arg("points"), nb::arg("observations"),
         nb::arg("camera_index"), nb::arg("point_index"), nb::kw_only(), nb::arg("max_iterations").none() = nb::none(),
         nb::arg("solver").none() = nb::none(), nb::arg("precision").none() = nb::none(),
-        nb::arg("jacobian").none() = nb::none(), nb::arg("function_tolerance").none() = nb::none(),
+        nb::arg("jacobian").none() = nb::none(), nb::arg("loss").none() = nb::none(),
+        nb::arg("loss_scale").none() = nb::none(), nb::arg("pcg_tolerance").none() = nb::none(),
+        nb::arg("pcg_max_iterations").none() = nb::none(), nb::arg("pcg_model_tolerance").none() = nb::none(),
+        nb::arg("function_tolerance").none() = nb::none(),
         nb::arg("gradient_tolerance").none() = nb::none(), nb::arg("parameter_tolerance").none() = nb::none(),
         "Bundle adjustment of `lmhls ba`; returns a dict (summary, cameras, points). Use lmhls.bundle_adjust.");
   m.def("read_bal", &read_bal, nb::arg("path"), "Reads a BAL file into a dict of arrays. Use lmhls.read_bal.");

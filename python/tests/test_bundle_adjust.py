@@ -79,6 +79,24 @@ def test_options_equal_cli(tmp_path):
         assert s[key] == cli[key], key
 
 
+def test_loss_and_pcg_options_equal_cli(tmp_path):
+    problem = synthetic_problem(seed=4)
+    path = tmp_path / "p.bal"
+    lmhls.write_bal(path, problem)
+    run = run_cli("ba", path, "--json", "--quiet", "--solver", "pcg", "--loss", "cauchy", "--loss-scale", "2",
+                  "--pcg-tolerance", "1e-4", "--pcg-max-iterations", "40", "--pcg-model-tolerance", "0")
+    assert run.code == 0, run.err
+    cli = run.json()
+    s = lmhls.bundle_adjust(*problem, solver="pcg", loss="cauchy", loss_scale=2.0, pcg_tolerance=1e-4,
+                            pcg_max_iterations=40, pcg_model_tolerance=0.0).summary
+    for key in ("status", "initial_cost", "final_cost", "iterations", "solver", "linear_iterations", "loss",
+                "loss_scale_px"):
+        assert s[key] == cli[key], key
+    # The robust cost is below the squared one (Cauchy: rho(s) = a^2 log(1 + s / a^2) < s).
+    plain = lmhls.bundle_adjust(*problem, solver="pcg", max_iterations=0).summary
+    assert s["initial_cost"] < plain["initial_cost"]
+
+
 def test_read_write_round_trip(tmp_path):
     problem = synthetic_problem()
     lmhls.write_bal(tmp_path / "a.bal", problem)
@@ -108,7 +126,9 @@ def test_option_errors_carry_the_cli_message(tmp_path):
     problem = synthetic_problem()
     path = tmp_path / "p.bal"
     lmhls.write_bal(path, problem)
-    for option, value in [("precision", "half"), ("jacobian", "numeric"), ("solver", "magic"), ("max_iterations", -1)]:
+    for option, value in [("precision", "half"), ("jacobian", "numeric"), ("solver", "magic"), ("max_iterations", -1),
+                          ("loss", "tukey"), ("loss_scale", -1.0), ("pcg_tolerance", 1.5),
+                          ("pcg_max_iterations", 0), ("pcg_model_tolerance", 1.0)]:
         with pytest.raises(lmhls.UsageError) as err:
             lmhls.bundle_adjust(*problem, **{option: value})
         run = run_cli("ba", path, "--" + option.replace("_", "-"), str(value))

@@ -20,6 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using testing::slurp;
 using testing::temp_dir;
+using testing::CmdResult;
+using testing::lmhls_binary;
+using testing::run;
 
 // Four images looking at a cloud of points 5 m ahead: cameras 1 (RADIAL) shared by images 1 and 2,
 // 2 (PINHOLE, fx != fy), 3 (SIMPLE_RADIAL), 4 (SIMPLE_PINHOLE). Observations are the exact projections plus
@@ -108,6 +111,31 @@ TEST(ColmapModel, BinaryAndTextRoundTrip) {
   // Never over an existing model; no temporary folder left behind.
   EXPECT_THROW(write_model(m, dir + "/bin", true), UserError);
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().rfind(".", 0), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// `lmhls ba --colmap-model` takes every option of `lmhls ba` (they used to be dropped silently: a COLMAP
+// run with --loss cauchy or --pcg-tolerance adjusted with least squares and the defaults) and refuses a
+// bad one with the same line.
+TEST(ColmapModel, BaOptionsReachTheColmapPath) {
+  const std::string dir = temp_dir("options");
+  write_model(synthetic_model(0.3), dir + "/m", false);
+  const std::string base = lmhls_binary() + " ba --colmap-model " + dir + "/m --json --quiet --max-iterations 3";
+  const CmdResult plain = run(base, dir), robust = run(base + " --loss cauchy --loss-scale 0.5 --solver pcg", dir);
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  ASSERT_EQ(robust.code, 0) << robust.err;
+  const auto field = [](const std::string& json, const std::string& key) {
+    const std::size_t at = json.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::string() : json.substr(at + key.size() + 4, json.find_first_of(",\n", at) - at - key.size() - 4);
+  };
+  EXPECT_EQ(field(plain.out, "loss"), "\"none\"");
+  EXPECT_EQ(field(robust.out, "loss"), "\"cauchy\"");
+  EXPECT_EQ(field(robust.out, "solver"), "\"pcg\"");
+  // Cauchy at 0.5 px: rho(s) = a^2 log(1 + s / a^2) < s, so the robust initial cost is the lower one.
+  EXPECT_LT(std::stod(field(robust.out, "initial_cost")), std::stod(field(plain.out, "initial_cost")));
+  const CmdResult bad = run(base + " --loss tukey", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "lmhls: --loss: expected none, huber or cauchy, got 'tukey'\n");
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,61 @@
+#include "host/ba/ba_settings.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
+
+namespace lmhls::ba {
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+[[noreturn]] void bad(const std::string& flag, const std::string& expected, const std::string& got) {
+  fail(ExitCode::kUsage, flag + ": expected " + expected + ", got " + got);
+}
+
+}  // namespace
+
+BaOptions to_options(const BaSettings& s) {
+  BaOptions o;
+  if (s.max_iterations < 0)
+    fail(ExitCode::kUsage, "--max-iterations: " + std::to_string(s.max_iterations) + " is negative (must be >= 0)");
+  o.max_iterations = s.max_iterations;
+  if (s.precision != "double" && s.precision != "float")
+    bad("--precision", "double or float", "'" + printable(s.precision) + "'");
+  o.use_float = s.precision == "float";
+  if (s.jacobian == "analytic")
+    o.jacobian = sba::JacobianMode::kAnalytic;
+  else if (s.jacobian == "fd")
+    o.jacobian = sba::JacobianMode::kCentralDifference;
+  else
+    bad("--jacobian", "analytic or fd", "'" + printable(s.jacobian) + "'");
+  o.solver = parse_solver(s.solver);
+  if (!(s.pcg_tolerance > 0 && s.pcg_tolerance < 1)) bad("--pcg-tolerance", "a value in (0, 1)", number(s.pcg_tolerance));
+  if (s.pcg_max_iterations < 1 || s.pcg_max_iterations > kPcgMaxIterations)
+    bad("--pcg-max-iterations", "1.." + std::to_string(kPcgMaxIterations), std::to_string(s.pcg_max_iterations));
+  if (!(s.pcg_model_tolerance >= 0 && s.pcg_model_tolerance < 1))
+    bad("--pcg-model-tolerance", "a value in [0, 1)", number(s.pcg_model_tolerance));
+  o.pcg.tolerance = s.pcg_tolerance;
+  o.pcg.max_iterations = s.pcg_max_iterations;
+  o.pcg.model_tolerance = s.pcg_model_tolerance;
+  if (s.loss == "none")
+    o.loss = sba::LossKind::kSquared;
+  else if (s.loss == "huber")
+    o.loss = sba::LossKind::kHuber;
+  else if (s.loss == "cauchy")
+    o.loss = sba::LossKind::kCauchy;
+  else
+    bad("--loss", "none, huber or cauchy", "'" + printable(s.loss) + "'");
+  if (!(s.loss_scale > 0) || !std::isfinite(s.loss_scale))
+    bad("--loss-scale", "a positive number of pixels", number(s.loss_scale));
+  o.loss_scale = s.loss_scale;
+  return o;
+}
+
+}  // namespace lmhls::ba
