@@ -6,7 +6,7 @@
 #  - with -DLMHLS_FUZZ=ON (clang; lmhls_host is then built with -fsanitize=fuzzer-no-link and, with
 #    LMHLS_SANITIZE, everything with ASan + UBSan): fuzz_<name>, a libFuzzer binary, and a short run of it per harness as a
 #    ctest case labelled `fuzz` (LMHLS_FUZZ_SECONDS each, default 15). scripts/fuzz.sh runs longer ones.
-set(lmhls_fuzz_harnesses match_file bal pairs_list image_header rfm_kernel ba_kernel)
+set(lmhls_fuzz_harnesses match_file bal pairs_list image_header rfm_kernel ba_kernel colmap_model colmap_database)
 set(LMHLS_FUZZ_SECONDS 15 CACHE STRING "Seconds per harness of the ctest `fuzz` runs")
 
 foreach(name ${lmhls_fuzz_harnesses})

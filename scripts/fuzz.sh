@@ -12,11 +12,11 @@
 # fixed, so fuzz_replay.<name> keeps it fixed in the normal suite.
 #
 # Limits, per input: 60 s (-timeout; generous because a niced run on a loaded shared machine can be
-# descheduled for several seconds, which a wall-clock alarm would report as a hang), 128 MB per allocation (-malloc_limit_mb: inputs are at most 4 kB,
+# descheduled for several seconds, which a wall-clock alarm would report as a hang), 128 MB per allocation (-malloc_limit_mb: inputs are at most 8 kB,
 # so a reader that allocates more trusted a lying count), 2 GB resident (-rss_limit_mb, libFuzzer's default).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-harnesses=(match_file bal pairs_list image_header rfm_kernel ba_kernel)
+harnesses=(match_file bal pairs_list image_header rfm_kernel ba_kernel colmap_model colmap_database)
 
 run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fails
   local name="$1" bin="$2" limit="$3" work="$4"
@@ -24,7 +24,13 @@ run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fail
   local dict=() len=()
   [ -f "$root/fuzz/dict/$name.dict" ] && dict=(-dict="$root/fuzz/dict/$name.dict")
   # Text inputs: 1 kB holds dozens of lines, enough for every parser state; longer only repeats lines.
-  case "$name" in match_file|pairs_list) len=(-max_len=1024) ;; esac
+  # colmap_model: the three files of a small model (seeds up to 1.2 kB); colmap_database: SQLite files of
+  # 512-byte pages (seeds up to 7 kB; the schema alone takes 12 pages), room for a few more pages.
+  case "$name" in
+    match_file|pairs_list) len=(-max_len=1024) ;;
+    colmap_model) len=(-max_len=2048) ;;
+    colmap_database) len=(-max_len=8192) ;;
+  esac
   local seeds=("$root/fuzz/corpus/$name")
   [ -d "$root/fuzz/regressions/$name" ] && seeds+=("$root/fuzz/regressions/$name")
   local log="$work/fuzz.log" rc=0

@@ -8,6 +8,7 @@
 // regression input (fuzz/regressions/) as ctest cases, with any compiler.
 #pragma once
 
+#include <stdlib.h>
 #include <sys/mman.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <initializer_list>
 #include <string>
 
@@ -64,6 +66,32 @@ class MemFile {
   int fd_;
   std::string path_;
 };
+
+// A private folder under $TMPDIR, created once per process and removed when the process exits normally
+// (libFuzzer's -runs and -max_total_time end with exit(); a crash leaves it, with the artifact, for inspection).
+struct TempFolder {
+  std::string path;
+  explicit TempFolder(const char* name) {
+    std::string pattern = (std::filesystem::temp_directory_path() / (std::string(name) + "_XXXXXX")).string();
+    if (!::mkdtemp(pattern.data())) std::abort();
+    path = pattern;
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+};
+
+// Replaces the file at `path` with `size` bytes (created if absent).
+inline void write_file(const std::string& path, const void* data, std::size_t size) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f || (size && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0) {
+    std::perror(path.c_str());
+    std::abort();
+  }
+}
 
 // Reads fixed-size values from the fuzz input, yielding zeros once it is used up.
 class Bytes {

@@ -8,8 +8,6 @@
 // harness must not read the fuzzing process's own terminal or descriptors.
 #include <nlohmann/json.hpp>
 
-#include <stdlib.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,25 +18,8 @@
 
 using namespace lmhls;
 
-namespace {
-// The private folder, under $TMPDIR, removed when the process exits normally (libFuzzer's -runs and
-// -max_total_time end with exit(); a crash leaves it, with the artifact, for inspection).
-struct Folder {
-  std::string path;
-  Folder() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "lmhls_fuzz_pairs_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) std::abort();
-    path = pattern;
-  }
-  ~Folder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const Folder folder;
+  static const fuzz::TempFolder folder("lmhls_fuzz_pairs");
   static const std::string list = folder.path + "/pairs.txt";
   const std::string text(reinterpret_cast<const char*>(data), size);
   for (const char* device : {"/dev", "/proc", "/sys"})
