@@ -10,16 +10,21 @@
 #include <set>
 
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::colmap {
 namespace {
+
+// SQLite's last error, escaped: its messages quote the file's own content (a corrupt schema gives
+// "malformed database schema (NAME) - unrecognized token: \"...\"" with whatever bytes the file holds).
+std::string sqlite_message(sqlite3* db) { return printable(sqlite3_errmsg(db), 400); }
 
 // A prepared statement that finalises itself.
 class Statement {
  public:
   Statement(sqlite3* db, const std::string& sql, const std::string& path) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK)
-      fail(ExitCode::kInputMalformed, path + ": " + sqlite3_errmsg(db) + " (in: " + sql + ")");
+      fail(ExitCode::kInputMalformed, path + ": " + sqlite_message(db) + " (in: " + sql + ")");
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
@@ -28,7 +33,7 @@ class Statement {
   // SQLITE_ROW or SQLITE_DONE; anything else is an error of the file.
   int step(const std::string& path) {
     const int rc = sqlite3_step(stmt_);
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail(ExitCode::kInputMalformed, path + ": " + sqlite3_errmsg(db_));
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail(ExitCode::kInputMalformed, path + ": " + sqlite_message(db_));
     return rc;
   }
 
@@ -92,7 +97,7 @@ void image_ids_of(std::int64_t pair_id, std::int64_t& a, std::int64_t& b) {
 }
 
 void Database::fail_sql(const std::string& what) const {
-  fail(ExitCode::kInputMalformed, path_ + ": " + what + ": " + sqlite3_errmsg(db_));
+  fail(ExitCode::kInputMalformed, path_ + ": " + what + ": " + sqlite_message(db_));
 }
 
 Database::Database(const std::string& path) : path_(path) {
@@ -101,7 +106,7 @@ Database::Database(const std::string& path) : path_(path) {
   if (!std::filesystem::is_regular_file(path, ec)) fail(ExitCode::kInputMissing, path + ": not a regular file");
   // READWRITE without CREATE: never creates a database where there was none.
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
-    const std::string why = db_ ? sqlite3_errmsg(db_) : "cannot open";
+    const std::string why = db_ ? sqlite_message(db_) : "cannot open";
     sqlite3_close(db_);
     db_ = nullptr;
     fail(ExitCode::kInputMissing, path + ": cannot open as an SQLite database: " + why);
@@ -116,7 +121,7 @@ Database::Database(const std::string& path) : path_(path) {
       std::string result = text ? text : "";
       for (char& ch : result)
         if (ch == '\n') ch = ' ';  // one-line message
-      if (result != "ok") fail(ExitCode::kInputMalformed, path + ": the SQLite file is corrupt (" + result + ")");
+      if (result != "ok") fail(ExitCode::kInputMalformed, path + ": the SQLite file is corrupt (" + printable(result, 400) + ")");
     }
     for (const auto& [table, columns] : required_schema()) {
       Statement info(db_, "PRAGMA table_info(" + table + ")", path);
@@ -260,7 +265,7 @@ std::map<std::int64_t, TwoViewGeometry> Database::read_two_view_geometries() {
 
 void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_t, TwoViewGeometry>>& rows) {
   if (sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK)
-    fail(ExitCode::kOutputUnwritable, path_ + ": cannot start a write transaction: " + sqlite3_errmsg(db_));
+    fail(ExitCode::kOutputUnwritable, path_ + ": cannot start a write transaction: " + sqlite_message(db_));
   try {
     const std::string sql =
         has_pose_columns_
@@ -297,10 +302,10 @@ void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_
         bind_blob(st, 10, g.tvec.data(), empty ? 0 : 3 * sizeof(double));
       }
       if (sqlite3_step(st) != SQLITE_DONE)
-        fail(ExitCode::kOutputUnwritable, path_ + ": writing two_view_geometries: " + sqlite3_errmsg(db_));
+        fail(ExitCode::kOutputUnwritable, path_ + ": writing two_view_geometries: " + sqlite_message(db_));
     }
     if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK)
-      fail(ExitCode::kOutputUnwritable, path_ + ": commit failed: " + sqlite3_errmsg(db_));
+      fail(ExitCode::kOutputUnwritable, path_ + ": commit failed: " + sqlite_message(db_));
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
