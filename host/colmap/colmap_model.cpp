@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "host/common/errors.hpp"
+#include "host/common/input_file.hpp"
 
 namespace lmhls::colmap {
 namespace fs = std::filesystem;
@@ -157,6 +158,7 @@ void read_images_bin(Model& m, const std::string& path) {
     for (int k = 0; k < 3; ++k) im.tvec[k] = b.real();
     im.camera_id = b.get<std::uint32_t>();
     im.name = b.cstring();
+    if (im.name.empty()) fail(ExitCode::kInputMalformed, path + ": image " + std::to_string(im.id) + " without a name");
     const std::uint64_t n2 = b.count(24, "2D points");
     im.xy.resize(n2);
     im.point3D_id.resize(n2);
@@ -178,7 +180,7 @@ void read_points_bin(Model& m, const std::string& path) {
     p.id = b.get<std::uint64_t>();
     for (int k = 0; k < 3; ++k) p.xyz[k] = b.real();
     for (int k = 0; k < 3; ++k) p.rgb[k] = b.get<std::uint8_t>();
-    p.error = b.get<double>();
+    p.error = b.real();  // finite, as the text reader requires
     const std::uint64_t n3 = b.count(8, "track elements");
     for (std::uint64_t k = 0; k < n3; ++k) {
       const std::uint32_t image = b.get<std::uint32_t>();
@@ -197,7 +199,7 @@ void read_cameras_txt(Model& m, const std::string& path) {
     c.id = field<std::uint32_t>(in, where);
     const std::string name = field<std::string>(in, where);
     c.model = camera_model_id(name);
-    if (c.model < 0) fail(ExitCode::kInputMalformed, where + ": unknown camera model '" + name + "'");
+    if (c.model < 0) fail(ExitCode::kInputMalformed, where + ": unknown camera model '" + printable(name) + "'");
     c.width = field<std::uint64_t>(in, where);
     c.height = field<std::uint64_t>(in, where);
     for (double v; in >> v;) {
@@ -271,6 +273,9 @@ void check_references(const Model& m, const std::string& dir) {
       fail(ExitCode::kInputMalformed, dir + ": image " + std::to_string(id) + ": quaternion is not of unit norm");
   }
   for (const auto& [id, p] : m.points) {
+    // kNoPoint marks a 2D point without a 3D point; a point with that id would "refer back" to such 2D points.
+    if (id == kNoPoint)
+      fail(ExitCode::kInputMalformed, dir + ": point id " + std::to_string(id) + " is the 'no 3D point' marker");
     if (p.track.empty()) fail(ExitCode::kInputMalformed, dir + ": point " + std::to_string(id) + " has an empty track");
     for (const auto& [image, idx] : p.track) {
       const auto it = m.images.find(image);

@@ -1,12 +1,40 @@
 // Findings of the fuzzers, each pinned by name (the raw inputs also replay as fuzz_replay.<harness> from
 // fuzz/regressions/). See docs/reliability.md for the table.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
 
 #include "host/ba/bal_problem.hpp"
+#include "host/colmap/colmap_database.hpp"
+#include "host/colmap/colmap_model.hpp"
 #include "host/common/errors.hpp"
+#include "testbench/common/temp_dir.hpp"
 
 namespace lmhls {
 namespace {
+
+// The message of the UserError `f` throws (empty if it does not throw one).
+template <class F>
+std::string error_of(F&& f, ExitCode& code) {
+  try {
+    f();
+  } catch (const UserError& e) {
+    code = e.code();
+    return e.what();
+  }
+  return "";
+}
+
+bool printable_line(const std::string& s) {
+  for (unsigned char c : s)
+    if (c < 0x20 || c == 0x7F) return false;
+  return !s.empty();
+}
+
+void write(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 // fuzz_bal: "10 1000 1999999999999991000": the minimum-size estimate 8 k + ... overflowed a long long
 // (UBSan: signed integer overflow) before the observation count was checked against its maximum.
@@ -18,6 +46,83 @@ TEST(FuzzFindings, BalHugeObservationCountNoOverflow) {
     EXPECT_EQ(e.code(), ExitCode::kInputMalformed);
     EXPECT_NE(std::string(e.what()).find("exceeds the supported maximum"), std::string::npos) << e.what();
   }
+}
+
+// fuzz_colmap_model: an unknown camera model name in cameras.txt was quoted raw, control bytes and all.
+TEST(FuzzFindings, ColmapModelUnknownCameraNameEscaped) {
+  test::TempDir dir("fuzz_colmap_name");
+  write(dir / "cameras.txt", "1 SIMPLE\x01\x1b[2J 640 480 500 320 240\n");
+  write(dir / "images.txt", "");
+  write(dir / "points3D.txt", "");
+  ExitCode code{};
+  const std::string what = error_of([&] { colmap::read_model(dir.str()); }, code);
+  EXPECT_EQ(code, ExitCode::kInputMalformed);
+  EXPECT_TRUE(printable_line(what)) << what;
+  EXPECT_NE(what.find("unknown camera model 'SIMPLE\\x01\\x1B[2J'"), std::string::npos) << what;
+}
+
+// Found writing fuzz_colmap_model's consistency properties: the binary reader accepted what the text reader
+// refuses (a non-finite point error, an image without a name), and both accepted a point whose id is
+// kNoPoint, whose track "refers back" to 2D points that have no 3D point. Inputs in
+// fuzz/regressions/colmap_model/. Here the binary form, one record changed in a valid model.
+TEST(FuzzFindings, ColmapModelBinaryRefusesWhatTextRefuses) {
+  auto u64 = [](std::uint64_t v) { return std::string(reinterpret_cast<const char*>(&v), 8); };
+  auto f64 = [](double v) { return std::string(reinterpret_cast<const char*>(&v), 8); };
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  // One SIMPLE_PINHOLE camera, one image with one 2D point, one point seen there.
+  const std::string cameras = u64(1) + u32(1) + u32(0) + u64(640) + u64(480) + f64(500) + f64(320) + f64(240);
+  auto images = [&](const std::string& name, std::uint64_t point) {
+    return u64(1) + u32(1) + f64(1) + f64(0) + f64(0) + f64(0) + f64(0) + f64(0) + f64(0) + u32(1) + name +
+           std::string(1, '\0') + u64(1) + f64(10) + f64(20) + u64(point);
+  };
+  auto points = [&](std::uint64_t id, double error) {
+    return u64(1) + u64(id) + f64(0) + f64(0) + f64(5) + std::string("\x01\x02\x03") + f64(error) + u64(1) + u32(1) + u32(0);
+  };
+  struct Case {
+    std::string images, points, why;
+  } cases[] = {
+      {images("a.png", 7), points(7, std::nan("")), "non-finite value"},
+      {images("", 7), points(7, 0.5), "image 1 without a name"},
+      {images("a.png", colmap::kNoPoint), points(colmap::kNoPoint, 0.5), "is the 'no 3D point' marker"},
+  };
+  for (const Case& c : cases) {
+    test::TempDir dir("fuzz_colmap_binary");
+    write(dir / "cameras.bin", cameras);
+    write(dir / "images.bin", c.images);
+    write(dir / "points3D.bin", c.points);
+    ExitCode code{};
+    const std::string what = error_of([&] { colmap::read_model(dir.str()); }, code);
+    EXPECT_EQ(code, ExitCode::kInputMalformed) << c.why;
+    EXPECT_NE(what.find(c.why), std::string::npos) << what;
+    EXPECT_NE(what.find(dir.str()), std::string::npos) << what;
+  }
+  // The same model with a valid record reads (the test's encoding is right).
+  test::TempDir dir("fuzz_colmap_binary");
+  write(dir / "cameras.bin", cameras);
+  write(dir / "images.bin", images("a.png", 7));
+  write(dir / "points3D.bin", points(7, 0.5));
+  EXPECT_EQ(colmap::read_model(dir.str()).points.at(7).track.size(), 1u);
+}
+
+// fuzz_colmap_database: SQLite's message for a corrupt schema quotes the schema text of the file
+// ("malformed database schema (cameras) - unrecognized token: \"\x01\""); it reached the user raw.
+TEST(FuzzFindings, ColmapDatabaseSchemaMessageEscaped) {
+  test::TempDir dir("fuzz_colmap_schema");
+  const std::string db = dir / "database.db";
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h,
+                         "CREATE TABLE cameras(a); PRAGMA writable_schema=ON;"
+                         "UPDATE sqlite_master SET sql='CREATE TABLE cameras(a'||char(1)||')' WHERE name='cameras';",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+  ExitCode code{};
+  const std::string what = error_of([&] { colmap::Database d(db); }, code);
+  EXPECT_EQ(code, ExitCode::kInputMalformed);
+  EXPECT_TRUE(printable_line(what)) << what;
+  EXPECT_NE(what.find(db + ": malformed database schema (cameras)"), std::string::npos) << what;
+  EXPECT_NE(what.find("\\x01"), std::string::npos) << what;
 }
 
 }  // namespace
