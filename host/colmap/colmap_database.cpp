@@ -124,6 +124,22 @@ Database::Database(const std::string& path) : path_(path) {
       if (result != "ok") fail(ExitCode::kInputMalformed, path + ": the SQLite file is corrupt (" + printable(result, 400) + ")");
     }
     for (const auto& [table, columns] : required_schema()) {
+      {
+        // Tables, not views or virtual tables: table_info describes a view's columns as well, and a view can
+        // be any query, e.g. an endless recursive one whose rows read_cameras would collect until memory
+        // runs out. (Names are case-insensitive in SQLite, hence NOCASE.)
+        Statement kind(db_, "SELECT type, sql FROM sqlite_master WHERE name = '" + table + "' COLLATE NOCASE", path);
+        if (kind.step(path) == SQLITE_ROW) {
+          const auto* type = reinterpret_cast<const char*>(sqlite3_column_text(kind.get(), 0));
+          const auto* sql = reinterpret_cast<const char*>(sqlite3_column_text(kind.get(), 1));
+          const bool is_table = type && std::string(type) == "table";
+          const bool is_virtual = sql && sqlite3_strnicmp(sql, "CREATE VIRTUAL", 14) == 0;
+          if (!is_table || is_virtual)
+            fail(ExitCode::kInputMalformed, path + ": not a COLMAP database ('" + table + "' is " +
+                                                (is_virtual ? std::string("a virtual table") : "a " + printable(type ? type : "?")) +
+                                                ", not a table)");
+        }
+      }
       Statement info(db_, "PRAGMA table_info(" + table + ")", path);
       std::set<std::string> have;
       while (info.step(path) == SQLITE_ROW) {

@@ -125,5 +125,26 @@ TEST(FuzzFindings, ColmapDatabaseSchemaMessageEscaped) {
   EXPECT_NE(what.find("\\x01"), std::string::npos) << what;
 }
 
+// Found reading the database reader while writing fuzz_colmap_database: PRAGMA table_info describes a view
+// as it does a table, so a "database" whose cameras table was a view passed the schema check, and a view can
+// be an endless recursive query (`colmap verify` then collected camera rows until memory ran out). A
+// one-row view shows it without the hang: refused as not a COLMAP database.
+TEST(FuzzFindings, ColmapDatabaseViewInsteadOfTableRefused) {
+  test::TempDir dir("fuzz_colmap_view");
+  const std::string db = dir / "database.db";
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h,
+                         "CREATE VIEW Cameras AS SELECT 1 AS camera_id, 0 AS model, 10 AS width, 10 AS height,"
+                         " NULL AS params, 0 AS prior_focal_length;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+  ExitCode code{};
+  const std::string what = error_of([&] { colmap::Database d(db); }, code);
+  EXPECT_EQ(code, ExitCode::kInputMalformed);
+  EXPECT_NE(what.find(db + ": not a COLMAP database ('cameras' is a view, not a table)"), std::string::npos) << what;
+}
+
 }  // namespace
 }  // namespace lmhls
