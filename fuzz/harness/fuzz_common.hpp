@@ -67,12 +67,21 @@ class MemFile {
   std::string path_;
 };
 
-// A private folder under $TMPDIR, created once per process and removed when the process exits normally
-// (libFuzzer's -runs and -max_total_time end with exit(); a crash leaves it, with the artifact, for inspection).
+// A private folder, created once per process and removed when the process exits normally (libFuzzer's
+// -runs and -max_total_time end with exit(); a crash leaves it, with the artifact, for inspection).
+// It is under $TMPDIR if set, else under /dev/shm when that exists: the harnesses rewrite their files for
+// every input, and on a disk file system each truncation frees blocks (with the `discard` mount option a
+// synchronous discard request: perf showed half of fuzz_colmap_model's time in the kernel waiting for it);
+// tmpfs keeps the files in memory.
 struct TempFolder {
   std::string path;
   explicit TempFolder(const char* name) {
-    std::string pattern = (std::filesystem::temp_directory_path() / (std::string(name) + "_XXXXXX")).string();
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path root = std::getenv("TMPDIR")           ? fs::path(std::getenv("TMPDIR"))
+                          : fs::is_directory("/dev/shm", ec) ? fs::path("/dev/shm")
+                                                             : fs::temp_directory_path();
+    std::string pattern = (root / (std::string(name) + "_XXXXXX")).string();
     if (!::mkdtemp(pattern.data())) std::abort();
     path = pattern;
   }
