@@ -17,7 +17,7 @@
 //    value finite, map keys equal to the ids;
 //  - write_model then read_model gives back the same model, exactly: always in the form it was read from
 //    (what `lmhls ba --out` writes), and in the other form when the model is representable there (text
-//    cannot hold names with a line break, leading white space or a trailing CR, nor 2D point ids beyond
+//    cannot hold names with a line break or leading or trailing white space, nor 2D point ids beyond
 //    2^63 - 1; binary cannot hold names with a NUL byte);
 //  - model_to_bal either refuses (class 4 or 5, naming the folder) or gives a consistent BAL problem of at
 //    least two cameras with one observation per track element.
@@ -98,15 +98,16 @@ bool same(const Model& a, const Model& b) {
 }
 
 // Whether write_model in this form can hold the model (see the header). The text reader takes an image's
-// name as the rest of its pose line after white space (so no line break, no leading white space, and a
-// trailing CR is stripped as part of a CRLF line end) and reads 2D point ids as signed 64-bit (-1: none).
+// name as the rest of its pose line, white space trimmed at both ends (so no line break, no white space
+// first or last), and reads 2D point ids as signed 64-bit (-1: none).
 bool representable(const Model& m, bool binary) {
   for (const auto& [id, im] : m.images) {
     const std::string& s = im.name;
     if (binary) {
       if (s.find('\0') != std::string::npos) return false;
     } else {
-      if (s.find('\n') != std::string::npos || std::isspace(static_cast<unsigned char>(s.front())) || s.back() == '\r')
+      if (s.find('\n') != std::string::npos || std::isspace(static_cast<unsigned char>(s.front())) ||
+          std::isspace(static_cast<unsigned char>(s.back())))
         return false;
       for (std::uint64_t p : im.point3D_id)
         if (p != kNoPoint && p > std::uint64_t(std::numeric_limits<long long>::max())) return false;

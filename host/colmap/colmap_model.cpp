@@ -225,6 +225,10 @@ void read_images_txt(Model& m, const std::string& path) {
     im.camera_id = field<std::uint32_t>(in, where);
     in >> std::ws;
     std::getline(in, im.name);
+    // Trailing white space is not part of the name (COLMAP trims every line): text_lines strips only one CR
+    // of a CRLF end, and a name kept ending in CR or blanks would not survive write_model (its line gets
+    // one "\n", so a second read loses the CR).
+    im.name.erase(im.name.find_last_not_of(" \t\r\v\f") + 1);
     if (im.name.empty()) fail(ExitCode::kInputMalformed, where + ": image without a name");
     if (i + 1 >= lines.size()) fail(ExitCode::kInputMalformed, where + ": the 2D-point line of the image is missing");
     const std::string where2 = path + ":" + std::to_string(lines[i + 1].first);

@@ -61,6 +61,20 @@ TEST(FuzzFindings, ColmapModelUnknownCameraNameEscaped) {
   EXPECT_NE(what.find("unknown camera model 'SIMPLE\\x01\\x1B[2J'"), std::string::npos) << what;
 }
 
+// fuzz_colmap_model: an image name read from images.txt kept a trailing CR when its line ended in CR CR LF
+// (only one CR goes with the line end); write_model wrote it back with LF, and the next read lost the CR,
+// so `lmhls ba --out` changed the name. Trailing white space is now trimmed, as COLMAP trims its lines.
+TEST(FuzzFindings, ColmapModelTextNameTrailingWhiteSpaceTrimmed) {
+  test::TempDir dir("fuzz_colmap_cr");
+  write(dir / "cameras.txt", "1 SIMPLE_PINHOLE 640 480 500 320 240\r\n");
+  write(dir / "images.txt", "1 1 0 0 0 0 0 0 1 a b.png \t\r\r\n\r\n");
+  write(dir / "points3D.txt", "");
+  const colmap::Model m = colmap::read_model(dir.str());
+  EXPECT_EQ(m.images.at(1).name, "a b.png");
+  colmap::write_model(m, dir / "out", false);
+  EXPECT_EQ(colmap::read_model(dir / "out").images.at(1).name, "a b.png");
+}
+
 // Found writing fuzz_colmap_model's consistency properties: the binary reader accepted what the text reader
 // refuses (a non-finite point error, an image without a name), and both accepted a point whose id is
 // kNoPoint, whose track "refers back" to 2D points that have no 3D point. Inputs in
