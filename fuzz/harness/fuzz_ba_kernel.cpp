@@ -82,8 +82,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (std::getenv("LMHLS_FUZZ_VERBOSE"))
-    std::fprintf(stderr, "ba: %d cameras, %d points, %s, %d/%d iterations, cost %g -> %g\n", p.num_cameras,
-                 p.num_points, r.status.c_str(), r.successful, r.iterations, r.initial_cost, r.final_cost);
+    std::fprintf(stderr, "ba: %d cameras, %d points, %s%s%s, %d/%d iterations, cost %g -> %g\n", p.num_cameras,
+                 p.num_points, r.status.c_str(), r.non_finite_reason.empty() ? "" : ": ", r.non_finite_reason.c_str(),
+                 r.successful, r.iterations, r.initial_cost, r.final_cost);
   static const char* kStatuses[] = {"converged_function", "converged_gradient", "converged_parameter",
                                     "max_iterations", "failed", "non_finite"};
   bool known = false;
@@ -112,6 +113,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   FUZZ_CHECK(values_finite, "status %s with a value not finite in the working precision", r.status.c_str());
   FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", r.status.c_str());
+  // The kernels' own sum, whatever the host's says: a finite status has a finite initial cost (a sum of
+  // finite terms can overflow; fuzz/regressions/ba_kernel/cost_sum_overflows.bin).
+  FUZZ_CHECK(std::isfinite(r.initial_cost), "status %s with initial cost %g", r.status.c_str(), r.initial_cost);
   const double evaluated = cost_of(r.refined);
   FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
   FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, r.status.c_str());

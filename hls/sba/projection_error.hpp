@@ -65,7 +65,9 @@ ProjectionCameras:
     }
   }
   *cost = T(0.5) * acc.sum();
-  return finite ? SbaStatus::kOk : SbaStatus::kNonFinite;
+  // Every term can be finite and their sum still overflow (two residuals of 1.3e154 px in double:
+  // each square is 1.7e308, the sum is inf), so the sum is checked as well (found by fuzz_ba_kernel).
+  return finite && hls_isfinite(*cost) ? SbaStatus::kOk : SbaStatus::kNonFinite;
 }
 
 }  // namespace sba

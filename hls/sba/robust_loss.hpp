@@ -71,7 +71,9 @@ RobustCostObservations:
     acc.add(rho);
   }
   *cost = T(0.5) * acc.sum();
-  return SbaStatus::kOk;
+  // rho grows at most like s, so this sum is below the squared one; it is checked all the same, so that a
+  // finite status always means a finite cost (as in projection_error).
+  return hls_isfinite(*cost) ? SbaStatus::kOk : SbaStatus::kNonFinite;
 }
 
 // IRLS weighting in place, one observation per clock: eps_o, A_o (2x9) and B_o (2x3) times sqrt(rho'_o).

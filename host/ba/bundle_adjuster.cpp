@@ -78,7 +78,8 @@ class Adjuster {
     T cost;
     if (res.non_finite_reason.empty() &&
         evaluate(cams_.data(), pts_.data(), err_.data(), &cost) != sba::SbaStatus::kOk)
-      res.non_finite_reason = "the cost at the initial parameters is not finite (a point at a camera centre or behind it?)";
+      res.non_finite_reason = "the cost at the initial parameters is not finite (a point at a camera centre, or residuals too "
+                               "large to square and sum)";
     if (!res.non_finite_reason.empty()) {
       res.status = "non_finite";
       res.initial_cost = res.final_cost = std::nan("");

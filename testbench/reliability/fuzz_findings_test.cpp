@@ -8,6 +8,8 @@
 #include <fstream>
 
 #include "host/ba/bal_problem.hpp"
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/ba/synthetic.hpp"
 #include "host/colmap/colmap_database.hpp"
 #include "host/colmap/colmap_model.hpp"
 #include "host/common/errors.hpp"
@@ -49,6 +51,27 @@ TEST(FuzzFindings, BalHugeObservationCountNoOverflow) {
 }
 
 // fuzz_colmap_model: an unknown camera model name in cameras.txt was quoted raw, control bytes and all.
+// fuzz_ba_kernel, long run: every squared residual finite, their sum not. Two observations 1.3e154 px
+// off give squares of 1.7e308 each and an infinite cost; the kernels checked only each term, so the
+// adjuster started from an infinite cost, reported max_iterations and returned a result whose cost is
+// inf. The cost sum is now checked too (projection_error, robust_cost): status non_finite, both losses.
+TEST(FuzzFindings, BaCostSumOverflowIsNonFinite) {
+  ba::SyntheticOptions so;
+  so.cameras = 2;
+  so.points = 5;
+  so.seed = 7;
+  ba::BalProblem p = ba::make_synthetic(so).initial;
+  p.observations[0] = p.observations[2] = 1.3e154;
+  for (const sba::LossKind loss : {sba::LossKind::kSquared, sba::LossKind::kCauchy}) {
+    ba::BaOptions o;
+    o.loss = loss;
+    const ba::BaResult r = ba::bundle_adjust(p, o);
+    EXPECT_EQ(r.status, "non_finite");
+    EXPECT_EQ(r.non_finite_reason.rfind("the cost at the initial parameters is not finite", 0), 0u) << r.non_finite_reason;
+    EXPECT_EQ(r.iterations, 0);
+  }
+}
+
 TEST(FuzzFindings, ColmapModelUnknownCameraNameEscaped) {
   test::TempDir dir("fuzz_colmap_name");
   write(dir / "cameras.txt", "1 SIMPLE\x01\x1b[2J 640 480 500 320 240\n");
