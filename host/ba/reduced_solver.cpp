@@ -151,6 +151,10 @@ struct ReducedSolver<T>::Impl {
     trip.clear();
     trip.shrink_to_fit();
     rhs_d.resize(dim);
+    // CHOLMOD prints its warnings ("matrix not positive definite") to stderr by default; a rejected
+    // factorisation is an expected event of LM (a step is rejected, the damping grows), reported through
+    // info(), so nothing is printed into the user's log.
+    cholmod.cholmod().print = 0;
     cholmod.analyzePattern(sparse);
   }
 
