@@ -142,8 +142,11 @@ int main(int argc, char** argv) {
     so.seed = 1000 + it;
     lmhls::ba::BaOptions o;
     o.max_iterations = 10;
-    o.solver = static_cast<lmhls::ba::SolverKind>(it % 4);
+    // All five solvers (dense, sparse, auto, kernel, pcg), both precisions, and every third run of each
+    // solver with a robust loss (Huber or Cauchy), so PCG's and the loss's buffers are soaked too.
+    o.solver = static_cast<lmhls::ba::SolverKind>(it % 5);
     o.use_float = it % 3 == 2;
+    if (it % 7 < 2) o.loss = it % 7 == 0 ? lmhls::sba::LossKind::kHuber : lmhls::sba::LossKind::kCauchy;
     {
       const lmhls::ba::BaResult r = lmhls::ba::bundle_adjust(lmhls::ba::make_synthetic(so).initial, o);
       if (r.status == "non_finite" || r.status == "failed" || !(r.final_cost <= r.initial_cost)) {
