@@ -66,8 +66,10 @@ ProjectionCameras:
   }
   *cost = T(0.5) * acc.sum();
   // Every term can be finite and their sum still overflow (two residuals of 1.3e154 px in double:
-  // each square is 1.7e308, the sum is inf), so the sum is checked as well (found by fuzz_ba_kernel).
-  return finite && hls_isfinite(*cost) ? SbaStatus::kOk : SbaStatus::kNonFinite;
+  // each square is 1.7e308, the sum is inf), so the sum is checked as well (found by fuzz_ba_kernel). That
+  // case has its own status: the errors are all finite, and a robust cost of them may be finite.
+  if (!finite) return SbaStatus::kNonFinite;
+  return hls_isfinite(*cost) ? SbaStatus::kOk : SbaStatus::kCostOverflow;
 }
 
 }  // namespace sba

@@ -41,6 +41,8 @@ enum class SbaStatus : int {
   kNonFinite = 2,  // a non-finite value was produced (point on the camera plane, overflow)
   kSingular = 3,   // a V*_i block is not positive definite
   kBadLayout = 4,  // a pair or term record contradicts the layout (packed S-tile engine, its packing)
+  kCostOverflow = 5,  // projection_error: every squared residual finite, their sum not (the errors are
+                      // valid; a robust loss, which grows slower, may still give a finite cost)
 };
 
 // Jacobian mode (Algorithm 1 line 3): analytic blocks, or the seed's finite differences (§3.3).

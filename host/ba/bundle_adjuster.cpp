@@ -196,7 +196,10 @@ class Adjuster {
     const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
-    if (st != sba::SbaStatus::kOk || opt_.loss == sba::LossKind::kSquared) return st;
+    if (opt_.loss == sba::LossKind::kSquared) return st;
+    // A robust loss grows slower than the square: an overflowing squared sum of finite errors can still
+    // have a finite robust cost (robust_cost checks its own sum).
+    if (st != sba::SbaStatus::kOk && st != sba::SbaStatus::kCostOverflow) return st;
     return sba::robust_cost<T, Mx::kObs>(vis_.nnz, err, opt_.loss, T(opt_.loss_scale), cost);
   }
 

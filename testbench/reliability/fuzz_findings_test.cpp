@@ -54,22 +54,28 @@ TEST(FuzzFindings, BalHugeObservationCountNoOverflow) {
 // fuzz_ba_kernel, long run: every squared residual finite, their sum not. Two observations 1.3e154 px
 // off give squares of 1.7e308 each and an infinite cost; the kernels checked only each term, so the
 // adjuster started from an infinite cost, reported max_iterations and returned a result whose cost is
-// inf. The cost sum is now checked too (projection_error, robust_cost): status non_finite, both losses.
-TEST(FuzzFindings, BaCostSumOverflowIsNonFinite) {
+// inf. projection_error now checks the sum too (kCostOverflow): with least squares the status is
+// non_finite. A robust loss of the same finite errors is finite (Cauchy at 1 px: rho(1.7e308) = log(1 +
+// 1.7e308) = 709), so that problem is adjusted (the fuzzer's short run in CI found the first version of
+// the fix refusing it: fuzz/regressions/ba_kernel/robust_cost_finite_where_squares_overflow.bin).
+TEST(FuzzFindings, BaCostSumOverflowIsNonFiniteForLeastSquaresOnly) {
   ba::SyntheticOptions so;
   so.cameras = 2;
   so.points = 5;
   so.seed = 7;
   ba::BalProblem p = ba::make_synthetic(so).initial;
   p.observations[0] = p.observations[2] = 1.3e154;
-  for (const sba::LossKind loss : {sba::LossKind::kSquared, sba::LossKind::kCauchy}) {
-    ba::BaOptions o;
-    o.loss = loss;
-    const ba::BaResult r = ba::bundle_adjust(p, o);
-    EXPECT_EQ(r.status, "non_finite");
-    EXPECT_EQ(r.non_finite_reason.rfind("the cost at the initial parameters is not finite", 0), 0u) << r.non_finite_reason;
-    EXPECT_EQ(r.iterations, 0);
-  }
+  ba::BaOptions o;
+  o.max_iterations = 3;
+  const ba::BaResult r = ba::bundle_adjust(p, o);
+  EXPECT_EQ(r.status, "non_finite");
+  EXPECT_EQ(r.non_finite_reason.rfind("the cost at the initial parameters is not finite", 0), 0u) << r.non_finite_reason;
+  EXPECT_EQ(r.iterations, 0);
+  o.loss = sba::LossKind::kCauchy;
+  const ba::BaResult c = ba::bundle_adjust(p, o);
+  EXPECT_NE(c.status, "non_finite") << c.non_finite_reason;
+  EXPECT_TRUE(std::isfinite(c.initial_cost) && std::isfinite(c.final_cost)) << c.initial_cost << " " << c.final_cost;
+  EXPECT_LE(c.final_cost, c.initial_cost);
 }
 
 TEST(FuzzFindings, ColmapModelUnknownCameraNameEscaped) {
