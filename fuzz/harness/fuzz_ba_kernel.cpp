@@ -120,9 +120,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
   FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, r.status.c_str());
   // The initial cost comes from the kernels, the final one from bal_cost: the same sum in another order,
-  // so 1e-9 relative in double (far above n eps for these few observations); in float 1e-4.
+  // so 1e-9 relative in double (far above n eps for these few observations); in float 1e-4. That
+  // comparison of a float sum with a double one means something only where float evaluates the cost
+  // faithfully. It does not for extreme values: a rotation angle of 1e16 rad is off by ~1e9 rad in float,
+  // so sin/cos, and the cost, are unrelated to double's. The float run then decides on its own cost, which
+  // double does not follow (fuzz/regressions/ba_kernel/float_unfaithful_rotation.bin: float 1599 -> lower,
+  // double 18587). So in float the check applies when the kernels' initial cost is within 1e-3 of the
+  // double cost of the same float-rounded start.
+  bool faithful = true;
+  if (opt.use_float) {
+    ba::BalProblem q = p;
+    for (std::vector<double>* v : {&q.cameras, &q.points, &q.observations})
+      for (double& x : *v) x = double(float(x));
+    const double d = cost_of(q);
+    faithful = std::abs(d - r.initial_cost) <= 1e-3 * std::abs(d);
+  }
   const double slack = (opt.use_float ? 1e-4 : 1e-9) * std::abs(r.initial_cost) + 1e-300;
-  FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0,
+  FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0 || !faithful,
              "cost rose: %.17g -> %.17g (%s)", r.initial_cost, r.final_cost, opt.use_float ? "float" : "double");
   // Every value was finite in the working precision (checked above), so every refined one is.
   const auto check = [&](const std::vector<double>& got, const char* what) {
