@@ -126,7 +126,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // so sin/cos, and the cost, are unrelated to double's. The float run then decides on its own cost, which
   // double does not follow (fuzz/regressions/ba_kernel/float_unfaithful_rotation.bin: float 1599 -> lower,
   // double 18587). So in float the check applies when the kernels' initial cost is within 1e-3 of the
-  // double cost of the same float-rounded start.
+  // double cost of the same float-rounded start, and the float cost of the last accepted step (the log)
+  // within 1e-3 of the double cost of the result: a start evaluated faithfully can still step to values
+  // that are not (a rotation of -6e8 rad stepped on to a cost of 7e22 in double while float's fell;
+  // float_unfaithful_after_steps.bin).
   bool faithful = true;
   if (opt.use_float) {
     ba::BalProblem q = p;
@@ -134,6 +137,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (double& x : *v) x = double(float(x));
     const double d = cost_of(q);
     faithful = std::abs(d - r.initial_cost) <= 1e-3 * std::abs(d);
+    double last = r.initial_cost;
+    for (const ba::IterationRecord& it : r.log)
+      if (it.accepted) last = it.cost;
+    faithful = faithful && std::abs(r.final_cost - last) <= 1e-3 * std::abs(r.final_cost);
   }
   const double slack = (opt.use_float ? 1e-4 : 1e-9) * std::abs(r.initial_cost) + 1e-300;
   FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0 || !faithful,
