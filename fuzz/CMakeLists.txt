@@ -28,7 +28,7 @@ foreach(name ${lmhls_fuzz_harnesses})
     set(work ${CMAKE_CURRENT_BINARY_DIR}/ctest_work/${name})  # apart from scripts/fuzz.sh runs (work/)
     # New inputs go to the build tree's corpus (first directory); the repository's seeds are read only.
     add_test(NAME fuzz.${name}
-             COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+             COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1 LMHLS_FUZZ_SEED=1
                      ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --one ${name} $<TARGET_FILE:fuzz_${name}>
                      ${LMHLS_FUZZ_SECONDS} ${work})
     set_tests_properties(fuzz.${name} PROPERTIES LABELS "fuzz" TIMEOUT 600)

@@ -35,7 +35,11 @@ run_one() {  # name binary limit-flag work -> prints "executions cov ft" or fail
   local seeds=("$root/fuzz/corpus/$name")
   [ -d "$root/fuzz/regressions/$name" ] && seeds+=("$root/fuzz/regressions/$name")
   local log="$work/fuzz.log" rc=0
-  "$bin" $limit -timeout=60 -malloc_limit_mb=128 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
+  # LMHLS_FUZZ_SEED fixes libFuzzer's mutation sequence (the ctest short runs set 1, so CI tries the same
+  # inputs every time and a finding there is reproducible); unset, each run explores a new sequence.
+  local seed=()
+  [ -n "${LMHLS_FUZZ_SEED:-}" ] && seed=(-seed="$LMHLS_FUZZ_SEED")
+  "$bin" $limit "${seed[@]}" -timeout=60 -malloc_limit_mb=128 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
     "${dict[@]}" "${len[@]}" "$work/corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   local execs cov ft
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
