@@ -147,19 +147,21 @@ TEST(FuzzFindings, ColmapModelBinaryRefusesWhatTextRefuses) {
   EXPECT_EQ(colmap::read_model(dir.str()).points.at(7).track.size(), 1u);
 }
 
+// A database file at `path` made by running `sql` on a new SQLite database; false if SQLite refused it.
+bool make_database(const std::string& path, const char* sql) {
+  sqlite3* h = nullptr;
+  const bool ok = sqlite3_open(path.c_str(), &h) == SQLITE_OK && sqlite3_exec(h, sql, nullptr, nullptr, nullptr) == SQLITE_OK;
+  sqlite3_close(h);
+  return ok;
+}
+
 // fuzz_colmap_database: SQLite's message for a corrupt schema quotes the schema text of the file
 // ("malformed database schema (cameras) - unrecognized token: \"\x01\""); it reached the user raw.
 TEST(FuzzFindings, ColmapDatabaseSchemaMessageEscaped) {
   test::TempDir dir("fuzz_colmap_schema");
   const std::string db = dir / "database.db";
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(h,
-                         "CREATE TABLE cameras(a); PRAGMA writable_schema=ON;"
-                         "UPDATE sqlite_master SET sql='CREATE TABLE cameras(a'||char(1)||')' WHERE name='cameras';",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(h);
+  ASSERT_TRUE(make_database(db, "CREATE TABLE cameras(a); PRAGMA writable_schema=ON;"
+                                 "UPDATE sqlite_master SET sql='CREATE TABLE cameras(a'||char(1)||')' WHERE name='cameras';"));
   ExitCode code{};
   const std::string what = error_of([&] { colmap::Database d(db); }, code);
   EXPECT_EQ(code, ExitCode::kInputMalformed);
@@ -175,14 +177,8 @@ TEST(FuzzFindings, ColmapDatabaseSchemaMessageEscaped) {
 TEST(FuzzFindings, ColmapDatabaseViewInsteadOfTableRefused) {
   test::TempDir dir("fuzz_colmap_view");
   const std::string db = dir / "database.db";
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(h,
-                         "CREATE VIEW Cameras AS SELECT 1 AS camera_id, 0 AS model, 10 AS width, 10 AS height,"
-                         " NULL AS params, 0 AS prior_focal_length;",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(h);
+  ASSERT_TRUE(make_database(db, "CREATE VIEW Cameras AS SELECT 1 AS camera_id, 0 AS model, 10 AS width, 10 AS height,"
+                                 " NULL AS params, 0 AS prior_focal_length;"));
   ExitCode code{};
   const std::string what = error_of([&] { colmap::Database d(db); }, code);
   EXPECT_EQ(code, ExitCode::kInputMalformed);
