@@ -14,7 +14,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/lmhls_version.hpp.in ${LMHLS_GENERATE
 add_library(lmhls_version INTERFACE)
 target_include_directories(lmhls_version INTERFACE $<BUILD_INTERFACE:${LMHLS_GENERATED_DIR}>
                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(lmhls PRIVATE lmhls_version)
+target_link_libraries(lmhls_cli PRIVATE lmhls_version)
 
 set_target_properties(lmhls_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # host/ needs C++17 from its users; hls/ stays C++14 (what Vitis HLS documents).

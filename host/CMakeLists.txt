@@ -5,6 +5,7 @@ add_library(lmhls_host STATIC
   common/atomic_file.cpp
   common/errors.cpp
   common/input_file.cpp
+  common/terminal_text.cpp
 )
 target_include_directories(lmhls_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lmhls_host PUBLIC
@@ -17,8 +18,12 @@ foreach(area rfm image ba colmap)
   endif()
 endforeach()
 
+# The CLI as a function (run_cli), for the lmhls binary and the tests' fault-injecting build of it.
+add_library(lmhls_cli STATIC cli/run_cli.cpp)
+target_link_libraries(lmhls_cli PUBLIC lmhls_host)
+target_compile_options(lmhls_cli PRIVATE -Wall -Wextra)
 add_executable(lmhls cli/main.cpp)
-target_link_libraries(lmhls PRIVATE lmhls_host)
+target_link_libraries(lmhls PRIVATE lmhls_cli)
 target_compile_options(lmhls PRIVATE -Wall -Wextra)
 
 add_executable(lmhls_gen_matches tools/gen_matches.cpp)

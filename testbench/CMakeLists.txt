@@ -6,13 +6,27 @@ add_library(lmhls_testbench_common STATIC common/alloc_counter.cpp)
 target_include_directories(lmhls_testbench_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lmhls_testbench_common PUBLIC GTest::gtest)
 
+# lmhls_tmpdir_fixture(<fixture> <tests or discovered test binaries...>): the tests run with a TMPDIR of
+# their own, which a cleanup test requires to be empty when they are done (testbench/common/tmpdir_fixture.cmake).
+function(lmhls_tmpdir_fixture fixture folder)
+  add_test(NAME ${fixture}.setup COMMAND ${CMAKE_COMMAND} -DFOLDER=${folder} -DSTEP=setup
+                                         -P ${PROJECT_SOURCE_DIR}/testbench/common/tmpdir_fixture.cmake)
+  add_test(NAME ${fixture}.leaves_no_files COMMAND ${CMAKE_COMMAND} -DFOLDER=${folder} -DSTEP=check
+                                                   -P ${PROJECT_SOURCE_DIR}/testbench/common/tmpdir_fixture.cmake)
+  set_tests_properties(${fixture}.setup PROPERTIES FIXTURES_SETUP ${fixture})
+  set_tests_properties(${fixture}.leaves_no_files PROPERTIES FIXTURES_CLEANUP ${fixture})
+endfunction()
+
+# lmhls_add_test(<name> <sources...> [PROPERTIES <ctest properties...>]): a GoogleTest binary whose cases
+# are registered one by one.
 function(lmhls_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "PROPERTIES")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE lmhls_host lmhls_testbench_common GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
   target_compile_definitions(${name} PRIVATE LMHLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              LMHLS_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${arg_PROPERTIES})
 endfunction()
 
 file(GLOB lmhls_test_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -16,6 +16,7 @@ endif()
 # independent code into one shared library (lmhls_host itself stays a static, non-PIC library).
 add_library(lmhls_rfm_bench SHARED rfm_bench_capi.cpp ${PROJECT_SOURCE_DIR}/host/rfm/refine.cpp
             ${PROJECT_SOURCE_DIR}/host/rfm/hartley_normalization.cpp ${PROJECT_SOURCE_DIR}/host/rfm/eight_point.cpp
-            ${PROJECT_SOURCE_DIR}/host/rfm/synthetic_two_view.cpp ${PROJECT_SOURCE_DIR}/host/common/errors.cpp)
+            ${PROJECT_SOURCE_DIR}/host/rfm/synthetic_two_view.cpp ${PROJECT_SOURCE_DIR}/host/common/errors.cpp
+  ${PROJECT_SOURCE_DIR}/host/common/terminal_text.cpp)
 target_link_libraries(lmhls_rfm_bench PRIVATE lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_link_options(lmhls_rfm_bench PRIVATE -Wl,--no-undefined)

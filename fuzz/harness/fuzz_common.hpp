@@ -22,6 +22,7 @@
 #include <string>
 
 #include "host/common/errors.hpp"
+#include "host/common/terminal_text.hpp"
 
 namespace lmhls::fuzz {
 
@@ -35,15 +36,19 @@ namespace lmhls::fuzz {
     }                                                                                   \
   } while (0)
 
-// A message as the CLI prints it: non-empty, one line, no raw control bytes, and it names `name` (the input).
+// A message as the CLI prints it: non-empty, one line safe in a terminal (no controls, C1 or bidirectional
+// formatting; valid UTF-8), and it names `name` (the input) as printable() shows it.
 inline void check_message(const UserError& e, const std::string& name, std::initializer_list<ExitCode> allowed) {
   const std::string what = e.what();
   bool code_ok = false;
   for (ExitCode c : allowed) code_ok = code_ok || e.code() == c;
   FUZZ_CHECK(code_ok, "unexpected exit code %d: %s", int(e.code()), what.c_str());
   FUZZ_CHECK(!what.empty(), "empty message");
-  for (unsigned char c : what) FUZZ_CHECK(c >= 0x20 && c != 0x7F, "raw control byte 0x%02X in: %s", c, what.c_str());
-  if (!name.empty()) FUZZ_CHECK(what.find(name) != std::string::npos, "message does not name %s: %s", name.c_str(), what.c_str());
+  FUZZ_CHECK(terminal_safe(what), "not safe in a terminal: %s", printable(what, 4000).c_str());
+  if (!name.empty()) {
+    const std::string shown = printable(name, 400);
+    FUZZ_CHECK(what.find(shown) != std::string::npos, "message does not name %s: %s", shown.c_str(), what.c_str());
+  }
 }
 
 // An in-memory file (memfd) whose content is replaced per input, opened by path like any user file.

@@ -21,7 +21,7 @@ struct Intrinsics {
   double f, cx, cy, k1, k2, aspect;  // aspect = fy / fx
 };
 
-Intrinsics intrinsics_of(const ModelCamera& c, const std::string& dir) {
+Intrinsics intrinsics_of(const ModelCamera& c, const std::string& name) {
   const std::vector<double>& p = c.params;
   switch (c.model) {
     case 0: return {p[0], p[1], p[2], 0, 0, 1};
@@ -29,7 +29,7 @@ Intrinsics intrinsics_of(const ModelCamera& c, const std::string& dir) {
     case 2: return {p[0], p[1], p[2], p[3], 0, 1};
     case 3: return {p[0], p[1], p[2], p[3], p[4], 1};
     default:
-      fail(ExitCode::kInputMalformed, dir + ": camera " + std::to_string(c.id) + " is " + camera_model_name(c.model) +
+      fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(c.id) + " is " + camera_model_name(c.model) +
                                           "; lmhls ba maps SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL and RADIAL");
   }
 }
@@ -43,6 +43,7 @@ std::string fmt(const char* f, double v) {
 }  // namespace
 
 BalMapping model_to_bal(const Model& m, const std::string& dir) {
+  const std::string name = printable(dir, 400);
   BalMapping out;
   ba::BalProblem& p = out.problem;
   std::map<std::uint32_t, int> camera_index;
@@ -52,9 +53,9 @@ BalMapping model_to_bal(const Model& m, const std::string& dir) {
     for (const auto& [image, idx] : pt.track) observed.insert(image);
   for (std::uint32_t id : observed) {
     const ModelImage& im = m.images.at(id);
-    const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), dir);
+    const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), name);
     if (!(in.f > 0) || !(in.aspect > 0))
-      fail(ExitCode::kInputMalformed, dir + ": camera " + std::to_string(im.camera_id) + " has a non-positive focal length");
+      fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(im.camera_id) + " has a non-positive focal length");
     camera_index[id] = static_cast<int>(out.image_of_camera.size());
     out.image_of_camera.push_back(id);
     const Eigen::Matrix3d Rb = kFlip * im.R();
@@ -69,7 +70,7 @@ BalMapping model_to_bal(const Model& m, const std::string& dir) {
     for (int k = 0; k < 3; ++k) p.points.push_back(pt.xyz[k]);
     for (const auto& [image, idx] : pt.track) {
       const ModelImage& im = m.images.at(image);
-      const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), dir);
+      const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), name);
       p.obs_camera.push_back(camera_index.at(image));
       p.obs_point.push_back(point_index);
       p.observations.push_back(im.xy[idx].x() - in.cx);
@@ -81,7 +82,7 @@ BalMapping model_to_bal(const Model& m, const std::string& dir) {
   p.num_points = point_index;
   p.num_observations = static_cast<int>(p.obs_camera.size());
   if (p.num_cameras < 2 || p.num_observations == 0)
-    fail(ExitCode::kTooFewData, dir + ": " + std::to_string(p.num_cameras) +
+    fail(ExitCode::kTooFewData, name + ": " + std::to_string(p.num_cameras) +
                                     " images with observations (bundle adjustment needs at least 2)");
   return out;
 }
@@ -135,12 +136,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   std::error_code ec;
   if (!a.out.empty()) {
     if (fs::exists(a.out, ec) && fs::exists(a.model, ec) && fs::equivalent(a.out, a.model, ec))
-      fail(ExitCode::kOutputUnwritable, a.out + ": is the input model (lmhls never overwrites its input)");
+      fail(ExitCode::kOutputUnwritable, printable(a.out, 400) + ": is the input model (lmhls never overwrites its input)");
     if (fs::exists(a.out, ec) && !(fs::is_directory(a.out, ec) && fs::is_empty(a.out, ec)))
-      fail(ExitCode::kOutputUnwritable, a.out + ": exists and is not an empty folder (a model is never overwritten)");
+      fail(ExitCode::kOutputUnwritable, printable(a.out, 400) + ": exists and is not an empty folder (a model is never overwritten)");
     fs::path parent = fs::path(a.out).lexically_normal().parent_path();
     if (parent.empty()) parent = ".";
-    if (!fs::is_directory(parent, ec)) fail(ExitCode::kOutputUnwritable, a.out + ": folder " + parent.string() + " does not exist");
+    if (!fs::is_directory(parent, ec)) fail(ExitCode::kOutputUnwritable, printable(a.out, 400) + ": folder " + printable(parent.string(), 400) + " does not exist");
   }
   Model model = read_model(a.model);
   const double stored_error = mean_point_error(model);
@@ -196,7 +197,7 @@ int run_colmap_ba(const ColmapBaArgs& a) {
               << " px\n"
               << "iterations: " << r.iterations << " (" << r.successful << " successful), solver " << r.solver << "\n"
               << "time: " << fmt("%.3f", r.time_s) << " s\n";
-    if (!a.out.empty()) std::cout << "model written to " << a.out << "\n";
+    if (!a.out.empty()) std::cout << "model written to " << printable(a.out, 400) << "\n";
   }
   return static_cast<int>(ExitCode::kOk);
 }

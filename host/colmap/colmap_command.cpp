@@ -18,6 +18,7 @@
 #include "host/colmap/pose_evaluation.hpp"
 #include "host/colmap/two_view_verification.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/terminal_text.hpp"
 #include "host/image/robust_init.hpp"
 
 namespace lmhls::cli {
@@ -40,7 +41,7 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-int run_verify(VerifyArgs a) {
+int run_verify(VerifyArgs a, const TestSeams& seams) {
   if (a.database.empty()) fail(ExitCode::kUsage, "colmap verify: give --database DB");
   colmap::VerifyOptions& o = a.options;
   o.pair.robust.method = image::parse_init_method(a.init_method);
@@ -67,10 +68,10 @@ int run_verify(VerifyArgs a) {
   const std::vector<colmap::DbMatches> pairs = db.read_matches(images);
   for (const auto& [id, im] : images)
     if (!cameras.count(im.camera_id))
-      fail(ExitCode::kInputMalformed, a.database + ": image " + std::to_string(id) + " names camera " +
+      fail(ExitCode::kInputMalformed, printable(a.database, 400) + ": image " + std::to_string(id) + " names camera " +
                                           std::to_string(im.camera_id) + ", which does not exist");
   if (!a.quiet)
-    std::cerr << "lmhls colmap verify: " << a.database << ": " << images.size() << " images, " << pairs.size()
+    std::cerr << "lmhls colmap verify: " << printable(a.database, 400) << ": " << images.size() << " images, " << pairs.size()
               << " matched pairs\n";
 
   std::vector<colmap::PairVerification> results(pairs.size());
@@ -87,7 +88,7 @@ int run_verify(VerifyArgs a) {
         const colmap::PairVerification& r = results[k];
         if (!a.quiet) {
           std::lock_guard<std::mutex> lock(log_mutex);
-          std::cerr << "[" << ++finished << "/" << pairs.size() << "] " << i1.name << " - " << i2.name << ": "
+          std::cerr << "[" << ++finished << "/" << pairs.size() << "] " << printable(i1.name, 400) << " - " << printable(i2.name, 400) << ": "
                     << r.geometry.inliers.size() / 2 << " of " << r.matches << " matches, "
                     << colmap::config_name(r.geometry.config);
           if (!r.note.empty())
@@ -119,7 +120,7 @@ int run_verify(VerifyArgs a) {
     inliers += static_cast<long>(results[k].geometry.inliers.size() / 2);
   }
   const double verify_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  db.write_two_view_geometries(rows);
+  db.write_two_view_geometries(rows, seams.before_colmap_row);
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (a.json) {
     nlohmann::json j;
@@ -135,7 +136,7 @@ int run_verify(VerifyArgs a) {
     j["jobs"] = workers;
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << "lmhls colmap verify: " << a.database << ": wrote " << rows.size() << " two-view geometries ("
+    std::cout << "lmhls colmap verify: " << printable(a.database, 400) << ": wrote " << rows.size() << " two-view geometries ("
               << inliers << " inlier matches;";
     for (const auto& [c, n] : per_config) std::cout << " " << colmap::config_name(c) << " " << n;
     std::cout << ") in " << fmt("%.2f", total_s) << " s with " << workers << " jobs\n";
@@ -157,7 +158,7 @@ int run_evaluate(const EvaluateArgs& a) {
 
 }  // namespace
 
-CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run) {
+CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run, const TestSeams& seams) {
   CLI::App* sub = app.add_subcommand("colmap", "lmhls as stages of a COLMAP pipeline (docs/colmap.md)");
   sub->require_subcommand(1);
 
@@ -197,8 +198,8 @@ CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run) {
   evaluate->add_option("--model", ev->model, "COLMAP model folder (cameras/images/points3D .txt or .bin)");
   evaluate->add_option("--truth", ev->truth, "folder with IMAGE_NAME.camera per image");
 
-  run = [v, ev, verify, evaluate]() {
-    if (verify->parsed()) return run_verify(*v);
+  run = [v, ev, verify, evaluate, seams]() {
+    if (verify->parsed()) return run_verify(*v, seams);
     if (evaluate->parsed()) return run_evaluate(*ev);
     fail(ExitCode::kUsage, "colmap: give a subcommand (verify, evaluate)");
   };

@@ -3,8 +3,6 @@
 #include <sqlite3.h>
 
 #include <cmath>
-#include <csignal>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -22,18 +20,18 @@ std::string sqlite_message(sqlite3* db) { return printable(sqlite3_errmsg(db), 4
 // A prepared statement that finalises itself.
 class Statement {
  public:
-  Statement(sqlite3* db, const std::string& sql, const std::string& path) : db_(db) {
+  Statement(sqlite3* db, const std::string& sql, const std::string& name) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK)
-      fail(ExitCode::kInputMalformed, path + ": " + sqlite_message(db) + " (in: " + sql + ")");
+      fail(ExitCode::kInputMalformed, name + ": " + sqlite_message(db) + " (in: " + sql + ")");
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
   sqlite3_stmt* get() const { return stmt_; }
   // SQLITE_ROW or SQLITE_DONE; anything else is an error of the file.
-  int step(const std::string& path) {
+  int step(const std::string& name) {
     const int rc = sqlite3_step(stmt_);
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail(ExitCode::kInputMalformed, path + ": " + sqlite_message(db_));
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail(ExitCode::kInputMalformed, name + ": " + sqlite_message(db_));
     return rc;
   }
 
@@ -97,61 +95,61 @@ void image_ids_of(std::int64_t pair_id, std::int64_t& a, std::int64_t& b) {
 }
 
 void Database::fail_sql(const std::string& what) const {
-  fail(ExitCode::kInputMalformed, path_ + ": " + what + ": " + sqlite_message(db_));
+  fail(ExitCode::kInputMalformed, name_ + ": " + what + ": " + sqlite_message(db_));
 }
 
-Database::Database(const std::string& path) : path_(path) {
+Database::Database(const std::string& path) : name_(printable(path, 400)) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail(ExitCode::kInputMissing, path + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) fail(ExitCode::kInputMissing, path + ": not a regular file");
+  if (!std::filesystem::exists(path, ec)) fail(ExitCode::kInputMissing, name_ + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) fail(ExitCode::kInputMissing, name_ + ": not a regular file");
   // READWRITE without CREATE: never creates a database where there was none.
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite_message(db_) : "cannot open";
     sqlite3_close(db_);
     db_ = nullptr;
-    fail(ExitCode::kInputMissing, path + ": cannot open as an SQLite database: " + why);
+    fail(ExitCode::kInputMissing, name_ + ": cannot open as an SQLite database: " + why);
   }
   sqlite3_busy_timeout(db_, 10000);
   try {
     {
       // An intact file first: quick_check reads every page (O(size), about 1 s per GB).
-      Statement check(db_, "PRAGMA quick_check", path);
-      if (check.step(path) != SQLITE_ROW) fail_sql("integrity check returned nothing");
+      Statement check(db_, "PRAGMA quick_check", name_);
+      if (check.step(name_) != SQLITE_ROW) fail_sql("integrity check returned nothing");
       const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(check.get(), 0));
       std::string result = text ? text : "";
       for (char& ch : result)
         if (ch == '\n') ch = ' ';  // one-line message
-      if (result != "ok") fail(ExitCode::kInputMalformed, path + ": the SQLite file is corrupt (" + printable(result, 400) + ")");
+      if (result != "ok") fail(ExitCode::kInputMalformed, name_ + ": the SQLite file is corrupt (" + printable(result, 400) + ")");
     }
     for (const auto& [table, columns] : required_schema()) {
       {
         // Tables, not views or virtual tables: table_info describes a view's columns as well, and a view can
         // be any query, e.g. an endless recursive one whose rows read_cameras would collect until memory
         // runs out. (Names are case-insensitive in SQLite, hence NOCASE.)
-        Statement kind(db_, "SELECT type, sql FROM sqlite_master WHERE name = '" + table + "' COLLATE NOCASE", path);
-        if (kind.step(path) == SQLITE_ROW) {
+        Statement kind(db_, "SELECT type, sql FROM sqlite_master WHERE name = '" + table + "' COLLATE NOCASE", name_);
+        if (kind.step(name_) == SQLITE_ROW) {
           const auto* type = reinterpret_cast<const char*>(sqlite3_column_text(kind.get(), 0));
           const auto* sql = reinterpret_cast<const char*>(sqlite3_column_text(kind.get(), 1));
           const bool is_table = type && std::string(type) == "table";
           const bool is_virtual = sql && sqlite3_strnicmp(sql, "CREATE VIRTUAL", 14) == 0;
           if (!is_table || is_virtual)
-            fail(ExitCode::kInputMalformed, path + ": not a COLMAP database ('" + table + "' is " +
+            fail(ExitCode::kInputMalformed, name_ + ": not a COLMAP database ('" + table + "' is " +
                                                 (is_virtual ? std::string("a virtual table") : "a " + printable(type ? type : "?")) +
                                                 ", not a table)");
         }
       }
-      Statement info(db_, "PRAGMA table_info(" + table + ")", path);
+      Statement info(db_, "PRAGMA table_info(" + table + ")", name_);
       std::set<std::string> have;
-      while (info.step(path) == SQLITE_ROW) {
+      while (info.step(name_) == SQLITE_ROW) {
         const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(info.get(), 1));
         if (name) have.insert(name);
       }
       if (have.empty())
-        fail(ExitCode::kInputMalformed, path + ": not a COLMAP database (no table '" + table + "')");
+        fail(ExitCode::kInputMalformed, name_ + ": not a COLMAP database (no table '" + table + "')");
       for (const std::string& c : columns)
         if (!have.count(c))
           fail(ExitCode::kInputMalformed,
-               path + ": not a COLMAP database of a known schema (table '" + table + "' has no column '" + c + "')");
+               name_ + ": not a COLMAP database of a known schema (table '" + table + "' has no column '" + c + "')");
       if (table == "two_view_geometries") has_pose_columns_ = have.count("qvec") && have.count("tvec");
     }
   } catch (...) {
@@ -165,8 +163,8 @@ Database::~Database() { sqlite3_close(db_); }
 
 std::map<std::int64_t, DbCamera> Database::read_cameras() {
   std::map<std::int64_t, DbCamera> cams;
-  Statement s(db_, "SELECT camera_id, model, width, height, params, prior_focal_length FROM cameras", path_);
-  while (s.step(path_) == SQLITE_ROW) {
+  Statement s(db_, "SELECT camera_id, model, width, height, params, prior_focal_length FROM cameras", name_);
+  while (s.step(name_) == SQLITE_ROW) {
     DbCamera c;
     c.id = sqlite3_column_int64(s.get(), 0);
     c.model = sqlite3_column_int(s.get(), 1);
@@ -174,7 +172,7 @@ std::map<std::int64_t, DbCamera> Database::read_cameras() {
     c.height = sqlite3_column_int(s.get(), 3);
     const int bytes = sqlite3_column_bytes(s.get(), 4);
     if (bytes % 8 != 0 || bytes > 8 * 64)
-      fail(ExitCode::kInputMalformed, path_ + ": camera " + std::to_string(c.id) + ": params blob of " +
+      fail(ExitCode::kInputMalformed, name_ + ": camera " + std::to_string(c.id) + ": params blob of " +
                                           std::to_string(bytes) + " bytes is not a list of float64");
     c.params.resize(bytes / 8);
     if (bytes) std::memcpy(c.params.data(), sqlite3_column_blob(s.get(), 4), bytes);
@@ -187,24 +185,24 @@ std::map<std::int64_t, DbCamera> Database::read_cameras() {
 std::map<std::int64_t, DbImage> Database::read_images() {
   std::map<std::int64_t, DbImage> images;
   {
-    Statement s(db_, "SELECT image_id, name, camera_id FROM images", path_);
-    while (s.step(path_) == SQLITE_ROW) {
+    Statement s(db_, "SELECT image_id, name, camera_id FROM images", name_);
+    while (s.step(name_) == SQLITE_ROW) {
       DbImage im;
       im.id = sqlite3_column_int64(s.get(), 0);
       const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 1));
       im.name = name ? name : "";
       im.camera_id = sqlite3_column_int64(s.get(), 2);
       if (im.id < 0 || im.id >= kMaxImageId)
-        fail(ExitCode::kInputMalformed, path_ + ": image id " + std::to_string(im.id) + " out of range");
+        fail(ExitCode::kInputMalformed, name_ + ": image id " + std::to_string(im.id) + " out of range");
       images[im.id] = im;
     }
   }
-  Statement s(db_, "SELECT image_id, rows, cols, data FROM keypoints", path_);
-  while (s.step(path_) == SQLITE_ROW) {
+  Statement s(db_, "SELECT image_id, rows, cols, data FROM keypoints", name_);
+  while (s.step(name_) == SQLITE_ROW) {
     const std::int64_t id = sqlite3_column_int64(s.get(), 0);
     const std::int64_t rows = sqlite3_column_int64(s.get(), 1), cols = sqlite3_column_int64(s.get(), 2);
     const std::int64_t bytes = sqlite3_column_bytes(s.get(), 3);
-    const std::string where = path_ + ": keypoints of image " + std::to_string(id);
+    const std::string where = name_ + ": keypoints of image " + std::to_string(id);
     auto it = images.find(id);
     if (it == images.end()) fail(ExitCode::kInputMalformed, where + ": no such image");
     if (rows < 0 || rows > (1 << 24) || (rows > 0 && cols != 2 && cols != 4 && cols != 6))
@@ -229,14 +227,14 @@ std::map<std::int64_t, DbImage> Database::read_images() {
 
 std::vector<DbMatches> Database::read_matches(const std::map<std::int64_t, DbImage>& images) {
   std::vector<DbMatches> out;
-  Statement s(db_, "SELECT pair_id, rows, cols, data FROM matches ORDER BY pair_id", path_);
-  while (s.step(path_) == SQLITE_ROW) {
+  Statement s(db_, "SELECT pair_id, rows, cols, data FROM matches ORDER BY pair_id", name_);
+  while (s.step(name_) == SQLITE_ROW) {
     DbMatches m;
     m.pair_id = sqlite3_column_int64(s.get(), 0);
     image_ids_of(m.pair_id, m.image_id1, m.image_id2);
     const std::int64_t rows = sqlite3_column_int64(s.get(), 1), cols = sqlite3_column_int64(s.get(), 2);
     const std::int64_t bytes = sqlite3_column_bytes(s.get(), 3);
-    const std::string where = path_ + ": matches of pair " + std::to_string(m.pair_id) + " (images " +
+    const std::string where = name_ + ": matches of pair " + std::to_string(m.pair_id) + " (images " +
                               std::to_string(m.image_id1) + ", " + std::to_string(m.image_id2) + ")";
     const auto a = images.find(m.image_id1), b = images.find(m.image_id2);
     if (m.pair_id < 0 || a == images.end() || b == images.end() || m.image_id1 >= m.image_id2)
@@ -257,14 +255,14 @@ std::vector<DbMatches> Database::read_matches(const std::map<std::int64_t, DbIma
 
 std::map<std::int64_t, TwoViewGeometry> Database::read_two_view_geometries() {
   std::map<std::int64_t, TwoViewGeometry> out;
-  Statement s(db_, "SELECT pair_id, rows, cols, data, config, F, E, H FROM two_view_geometries", path_);
-  while (s.step(path_) == SQLITE_ROW) {
+  Statement s(db_, "SELECT pair_id, rows, cols, data, config, F, E, H FROM two_view_geometries", name_);
+  while (s.step(name_) == SQLITE_ROW) {
     TwoViewGeometry g;
     const std::int64_t id = sqlite3_column_int64(s.get(), 0);
     const std::int64_t rows = sqlite3_column_int64(s.get(), 1);
     const std::int64_t bytes = sqlite3_column_bytes(s.get(), 3);
     if (rows < 0 || bytes != rows * 8)
-      fail(ExitCode::kInputMalformed, path_ + ": two_view_geometries of pair " + std::to_string(id) + ": bad blob");
+      fail(ExitCode::kInputMalformed, name_ + ": two_view_geometries of pair " + std::to_string(id) + ": bad blob");
     g.inliers.resize(static_cast<std::size_t>(rows * 2));
     if (bytes) std::memcpy(g.inliers.data(), sqlite3_column_blob(s.get(), 3), static_cast<std::size_t>(bytes));
     g.config = sqlite3_column_int(s.get(), 4);
@@ -279,9 +277,10 @@ std::map<std::int64_t, TwoViewGeometry> Database::read_two_view_geometries() {
   return out;
 }
 
-void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_t, TwoViewGeometry>>& rows) {
+void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_t, TwoViewGeometry>>& rows,
+                                         const RowObserver& before_row) {
   if (sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK)
-    fail(ExitCode::kOutputUnwritable, path_ + ": cannot start a write transaction: " + sqlite_message(db_));
+    fail(ExitCode::kOutputUnwritable, name_ + ": cannot start a write transaction: " + sqlite_message(db_));
   try {
     const std::string sql =
         has_pose_columns_
@@ -289,17 +288,10 @@ void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_
               "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
             : "INSERT OR REPLACE INTO two_view_geometries(pair_id, rows, cols, data, config, F, E, H) "
               "VALUES(?, ?, ?, ?, ?, ?, ?, ?)";
-    Statement s(db_, sql, path_);
-    // Fault injection for the tests of the rollback: LMHLS_COLMAP_FAIL_AFTER_ROWS=k fails (an error, rolled
-    // back) and LMHLS_COLMAP_KILL_AFTER_ROWS=k kills the process (SIGKILL: no clean-up runs) after k rows.
-    const char* fail_after = std::getenv("LMHLS_COLMAP_FAIL_AFTER_ROWS");
-    const char* kill_after = std::getenv("LMHLS_COLMAP_KILL_AFTER_ROWS");
+    Statement s(db_, sql, name_);
     std::size_t written = 0;
     for (const auto& [pair_id, g] : rows) {
-      if (kill_after && written == static_cast<std::size_t>(std::atol(kill_after))) std::raise(SIGKILL);
-      if (fail_after && written == static_cast<std::size_t>(std::atol(fail_after)))
-        fail(ExitCode::kOutputUnwritable, path_ + ": injected failure after " + std::string(fail_after) +
-                                              " rows (LMHLS_COLMAP_FAIL_AFTER_ROWS)");
+      if (before_row) before_row(written);
       ++written;
       sqlite3_stmt* st = s.get();
       sqlite3_reset(st);
@@ -318,10 +310,10 @@ void Database::write_two_view_geometries(const std::vector<std::pair<std::int64_
         bind_blob(st, 10, g.tvec.data(), empty ? 0 : 3 * sizeof(double));
       }
       if (sqlite3_step(st) != SQLITE_DONE)
-        fail(ExitCode::kOutputUnwritable, path_ + ": writing two_view_geometries: " + sqlite_message(db_));
+        fail(ExitCode::kOutputUnwritable, name_ + ": writing two_view_geometries: " + sqlite_message(db_));
     }
     if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK)
-      fail(ExitCode::kOutputUnwritable, path_ + ": commit failed: " + sqlite_message(db_));
+      fail(ExitCode::kOutputUnwritable, name_ + ": commit failed: " + sqlite_message(db_));
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;

@@ -13,7 +13,9 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -79,7 +81,6 @@ class Database {
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
 
-  const std::string& path() const { return path_; }
   std::map<std::int64_t, DbCamera> read_cameras();
   // Images with their keypoints (validated: blob size, finite coordinates).
   std::map<std::int64_t, DbImage> read_images();
@@ -88,12 +89,15 @@ class Database {
   std::map<std::int64_t, TwoViewGeometry> read_two_view_geometries();
   // Inserts or replaces the rows of these pairs, all in one transaction: on any failure the transaction is
   // rolled back and the database is as it was (a killed process leaves an uncommitted journal that SQLite
-  // rolls back on the next open).
-  void write_two_view_geometries(const std::vector<std::pair<std::int64_t, TwoViewGeometry>>& rows);
+  // rolls back on the next open). `before_row(k)`, when given, runs before row k is written, inside the
+  // transaction: the rollback tests fail or kill the process there (testbench/colmap/lmhls_with_faults.cpp).
+  using RowObserver = std::function<void(std::size_t rows_written)>;
+  void write_two_view_geometries(const std::vector<std::pair<std::int64_t, TwoViewGeometry>>& rows,
+                                 const RowObserver& before_row = nullptr);
   bool has_pose_columns() const { return has_pose_columns_; }
 
  private:
-  std::string path_;
+  std::string name_;  // the path, printable(), as messages quote it
   sqlite3* db_ = nullptr;
   bool has_pose_columns_ = false;
   [[noreturn]] void fail_sql(const std::string& what) const;

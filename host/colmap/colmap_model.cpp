@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -32,7 +33,7 @@ const ModelInfo kModels[] = {{0, "SIMPLE_PINHOLE", 3}, {1, "PINHOLE", 4},       
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail(ExitCode::kInputMissing, path + ": cannot open for reading");
+  if (!in) fail(ExitCode::kInputMissing, printable(path, 400) + ": cannot open for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -131,6 +132,7 @@ void check_camera(const ModelCamera& c, const std::string& where) {
 }
 
 void read_cameras_bin(Model& m, const std::string& path) {
+  const std::string shown = printable(path, 400);
   Bytes b(slurp(path), path);
   const std::uint64_t n = b.count(24, "cameras");
   for (std::uint64_t i = 0; i < n; ++i) {
@@ -140,15 +142,16 @@ void read_cameras_bin(Model& m, const std::string& path) {
     c.width = b.get<std::uint64_t>();
     c.height = b.get<std::uint64_t>();
     const int np = camera_params_count(c.model);
-    if (np < 0) fail(ExitCode::kInputMalformed, path + ": camera " + std::to_string(c.id) + ": unknown model id " + std::to_string(c.model));
+    if (np < 0) fail(ExitCode::kInputMalformed, shown + ": camera " + std::to_string(c.id) + ": unknown model id " + std::to_string(c.model));
     for (int k = 0; k < np; ++k) c.params.push_back(b.real());
-    check_camera(c, path + ": camera " + std::to_string(c.id));
-    if (!m.cameras.emplace(c.id, c).second) fail(ExitCode::kInputMalformed, path + ": camera " + std::to_string(c.id) + " listed twice");
+    check_camera(c, shown + ": camera " + std::to_string(c.id));
+    if (!m.cameras.emplace(c.id, c).second) fail(ExitCode::kInputMalformed, shown + ": camera " + std::to_string(c.id) + " listed twice");
   }
   b.expect_end();
 }
 
 void read_images_bin(Model& m, const std::string& path) {
+  const std::string shown = printable(path, 400);
   Bytes b(slurp(path), path);
   const std::uint64_t n = b.count(72, "images");
   for (std::uint64_t i = 0; i < n; ++i) {
@@ -158,7 +161,7 @@ void read_images_bin(Model& m, const std::string& path) {
     for (int k = 0; k < 3; ++k) im.tvec[k] = b.real();
     im.camera_id = b.get<std::uint32_t>();
     im.name = b.cstring();
-    if (im.name.empty()) fail(ExitCode::kInputMalformed, path + ": image " + std::to_string(im.id) + " without a name");
+    if (im.name.empty()) fail(ExitCode::kInputMalformed, shown + ": image " + std::to_string(im.id) + " without a name");
     const std::uint64_t n2 = b.count(24, "2D points");
     im.xy.resize(n2);
     im.point3D_id.resize(n2);
@@ -167,12 +170,13 @@ void read_images_bin(Model& m, const std::string& path) {
       im.xy[k].y() = b.real();
       im.point3D_id[k] = b.get<std::uint64_t>();
     }
-    if (!m.images.emplace(im.id, std::move(im)).second) fail(ExitCode::kInputMalformed, path + ": an image id is listed twice");
+    if (!m.images.emplace(im.id, std::move(im)).second) fail(ExitCode::kInputMalformed, shown + ": an image id is listed twice");
   }
   b.expect_end();
 }
 
 void read_points_bin(Model& m, const std::string& path) {
+  const std::string shown = printable(path, 400);
   Bytes b(slurp(path), path);
   const std::uint64_t n = b.count(43, "points");
   for (std::uint64_t i = 0; i < n; ++i) {
@@ -186,14 +190,15 @@ void read_points_bin(Model& m, const std::string& path) {
       const std::uint32_t image = b.get<std::uint32_t>();
       p.track.emplace_back(image, b.get<std::uint32_t>());
     }
-    if (!m.points.emplace(p.id, std::move(p)).second) fail(ExitCode::kInputMalformed, path + ": a point id is listed twice");
+    if (!m.points.emplace(p.id, std::move(p)).second) fail(ExitCode::kInputMalformed, shown + ": a point id is listed twice");
   }
   b.expect_end();
 }
 
 void read_cameras_txt(Model& m, const std::string& path) {
+  const std::string shown = printable(path, 400);
   for (const auto& [n, line] : text_lines(path, false)) {
-    const std::string where = path + ":" + std::to_string(n);
+    const std::string where = shown + ":" + std::to_string(n);
     std::istringstream in(line);
     ModelCamera c;
     c.id = field<std::uint32_t>(in, where);
@@ -213,10 +218,11 @@ void read_cameras_txt(Model& m, const std::string& path) {
 }
 
 void read_images_txt(Model& m, const std::string& path) {
+  const std::string shown = printable(path, 400);
   const auto lines = text_lines(path, true);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (lines[i].second.find_first_not_of(" \t") == std::string::npos) continue;  // blank between images
-    const std::string where = path + ":" + std::to_string(lines[i].first);
+    const std::string where = shown + ":" + std::to_string(lines[i].first);
     std::istringstream in(lines[i].second);
     ModelImage im;
     im.id = field<std::uint32_t>(in, where);
@@ -231,7 +237,7 @@ void read_images_txt(Model& m, const std::string& path) {
     im.name.erase(im.name.find_last_not_of(" \t\r\v\f") + 1);
     if (im.name.empty()) fail(ExitCode::kInputMalformed, where + ": image without a name");
     if (i + 1 >= lines.size()) fail(ExitCode::kInputMalformed, where + ": the 2D-point line of the image is missing");
-    const std::string where2 = path + ":" + std::to_string(lines[i + 1].first);
+    const std::string where2 = shown + ":" + std::to_string(lines[i + 1].first);
     std::istringstream pts(lines[++i].second);
     for (double x; pts >> x;) {
       const double y = field<double>(pts, where2);
@@ -247,8 +253,9 @@ void read_images_txt(Model& m, const std::string& path) {
 }
 
 void read_points_txt(Model& m, const std::string& path) {
+  const std::string shown = printable(path, 400);
   for (const auto& [n, line] : text_lines(path, false)) {
-    const std::string where = path + ":" + std::to_string(n);
+    const std::string where = shown + ":" + std::to_string(n);
     std::istringstream in(line);
     ModelPoint p;
     p.id = field<std::uint64_t>(in, where);
@@ -266,29 +273,59 @@ void read_points_txt(Model& m, const std::string& path) {
 }
 
 // Cross-references: every image's camera exists, every track element names an existing image and 2D point
-// that names the point back.
+// that names the point back, no track lists an element twice, and every 2D point that names a 3D point is
+// in its track.
 void check_references(const Model& m, const std::string& dir) {
+  const std::string shown = printable(dir, 400);
   for (const auto& [id, im] : m.images) {
     if (!m.cameras.count(im.camera_id))
-      fail(ExitCode::kInputMalformed, dir + ": image " + std::to_string(id) + " names camera " +
+      fail(ExitCode::kInputMalformed, shown + ": image " + std::to_string(id) + " names camera " +
                                           std::to_string(im.camera_id) + ", which is not in the model");
     const Eigen::Vector4d& q = im.qvec;
     if (std::abs(q.norm() - 1) > 1e-3)
-      fail(ExitCode::kInputMalformed, dir + ": image " + std::to_string(id) + ": quaternion is not of unit norm");
+      fail(ExitCode::kInputMalformed, shown + ": image " + std::to_string(id) + ": quaternion is not of unit norm");
   }
+  std::size_t track_elements = 0;
   for (const auto& [id, p] : m.points) {
     // kNoPoint marks a 2D point without a 3D point; a point with that id would "refer back" to such 2D points.
     if (id == kNoPoint)
-      fail(ExitCode::kInputMalformed, dir + ": point id " + std::to_string(id) + " is the 'no 3D point' marker");
-    if (p.track.empty()) fail(ExitCode::kInputMalformed, dir + ": point " + std::to_string(id) + " has an empty track");
+      fail(ExitCode::kInputMalformed, shown + ": point id " + std::to_string(id) + " is the 'no 3D point' marker");
+    if (p.track.empty()) fail(ExitCode::kInputMalformed, shown + ": point " + std::to_string(id) + " has an empty track");
     for (const auto& [image, idx] : p.track) {
       const auto it = m.images.find(image);
       if (it == m.images.end() || idx >= it->second.xy.size() || it->second.point3D_id[idx] != id)
-        fail(ExitCode::kInputMalformed, dir + ": point " + std::to_string(id) + ": track element (image " +
+        fail(ExitCode::kInputMalformed, shown + ": point " + std::to_string(id) + ": track element (image " +
                                             std::to_string(image) + ", 2D point " + std::to_string(idx) +
                                             ") does not refer back to it");
     }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted = p.track;
+    std::sort(sorted.begin(), sorted.end());
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice != sorted.end())
+      fail(ExitCode::kInputMalformed, shown + ": point " + std::to_string(id) + ": track element (image " +
+                                          std::to_string(twice->first) + ", 2D point " + std::to_string(twice->second) +
+                                          ") is listed twice");
+    track_elements += p.track.size();
   }
+  // The other direction: every 2D point that names a 3D point is in that point's track. The tracks hold
+  // distinct elements that each name their own point back, so they are exactly the 2D points with a point
+  // id when the counts agree; only when they do not is the culprit looked for.
+  std::size_t with_point = 0;
+  for (const auto& [id, im] : m.images)
+    for (const std::uint64_t pid : im.point3D_id) with_point += pid != kNoPoint;
+  if (with_point == track_elements) return;
+  for (const auto& [id, im] : m.images)
+    for (std::size_t idx = 0; idx < im.point3D_id.size(); ++idx) {
+      const std::uint64_t pid = im.point3D_id[idx];
+      if (pid == kNoPoint) continue;
+      const auto it = m.points.find(pid);
+      const std::pair<std::uint32_t, std::uint32_t> element(id, static_cast<std::uint32_t>(idx));
+      if (it == m.points.end() ||
+          std::find(it->second.track.begin(), it->second.track.end(), element) == it->second.track.end())
+        fail(ExitCode::kInputMalformed, shown + ": image " + std::to_string(id) + ": 2D point " + std::to_string(idx) +
+                                            " names point " + std::to_string(pid) +
+                                            (it == m.points.end() ? ", which is not in the model" : ", whose track does not list it"));
+    }
 }
 
 std::string text_cameras(const Model& m) {
@@ -418,14 +455,15 @@ Eigen::Vector4d matrix_to_quaternion(const Eigen::Matrix3d& R) {
 Eigen::Matrix3d ModelImage::R() const { return quaternion_to_matrix(qvec); }
 
 Model read_model(const std::string& dir) {
+  const std::string shown = printable(dir, 400);
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) fail(ExitCode::kInputMissing, dir + ": not a folder (expected a COLMAP model folder)");
+  if (!fs::is_directory(dir, ec)) fail(ExitCode::kInputMissing, shown + ": not a folder (expected a COLMAP model folder)");
   Model m;
   const fs::path d(dir);
   const bool bin = fs::exists(d / "cameras.bin", ec) && fs::exists(d / "images.bin", ec) && fs::exists(d / "points3D.bin", ec);
   const bool txt = fs::exists(d / "cameras.txt", ec) && fs::exists(d / "images.txt", ec) && fs::exists(d / "points3D.txt", ec);
   if (!bin && !txt)
-    fail(ExitCode::kInputMissing, dir + ": no COLMAP model (cameras, images, points3D as .bin or .txt)");
+    fail(ExitCode::kInputMissing, shown + ": no COLMAP model (cameras, images, points3D as .bin or .txt)");
   m.binary = bin;
   if (bin) {
     read_cameras_bin(m, (d / "cameras.bin").string());
@@ -441,16 +479,17 @@ Model read_model(const std::string& dir) {
 }
 
 void write_model(const Model& m, const std::string& dir, bool binary) {
+  const std::string shown = printable(dir, 400);
   std::error_code ec;
   const fs::path target = fs::path(dir).lexically_normal();
   if (fs::exists(target, ec) && !(fs::is_directory(target, ec) && fs::is_empty(target, ec)))
-    fail(ExitCode::kOutputUnwritable, dir + ": exists and is not an empty folder (a model is never overwritten)");
+    fail(ExitCode::kOutputUnwritable, shown + ": exists and is not an empty folder (a model is never overwritten)");
   fs::path parent = target.parent_path();
   if (parent.empty()) parent = ".";
-  if (!fs::is_directory(parent, ec)) fail(ExitCode::kOutputUnwritable, dir + ": folder " + parent.string() + " does not exist");
+  if (!fs::is_directory(parent, ec)) fail(ExitCode::kOutputUnwritable, shown + ": folder " + printable(parent.string(), 400) + " does not exist");
   const fs::path temp = parent / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
   fs::remove_all(temp, ec);
-  if (!fs::create_directory(temp, ec)) fail(ExitCode::kOutputUnwritable, dir + ": cannot create " + temp.string());
+  if (!fs::create_directory(temp, ec)) fail(ExitCode::kOutputUnwritable, shown + ": cannot create " + printable(temp.string(), 400));
   try {
     const std::pair<const char*, std::string> files[3] = {
         {binary ? "cameras.bin" : "cameras.txt", binary ? bin_cameras(m) : text_cameras(m)},
@@ -460,11 +499,11 @@ void write_model(const Model& m, const std::string& dir, bool binary) {
       std::ofstream out(temp / name, std::ios::binary | std::ios::trunc);
       out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
       out.flush();
-      if (!out) fail(ExitCode::kOutputUnwritable, dir + ": writing " + name + " failed");
+      if (!out) fail(ExitCode::kOutputUnwritable, shown + ": writing " + name + " failed");
     }
     if (fs::exists(target, ec)) fs::remove(target, ec);  // an empty folder only (checked above)
     fs::rename(temp, target, ec);
-    if (ec) fail(ExitCode::kOutputUnwritable, dir + ": " + ec.message());
+    if (ec) fail(ExitCode::kOutputUnwritable, shown + ": " + ec.message());
   } catch (...) {
     fs::remove_all(temp, ec);
     throw;

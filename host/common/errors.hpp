@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "host/common/terminal_text.hpp"
+
 namespace lmhls {
 
 enum class ExitCode : int {
@@ -21,10 +23,11 @@ enum class ExitCode : int {
   kIdenticalInputs = 10,  // the two input images are the same picture: no epipolar geometry
 };
 
-// An error with the exit code it maps to. `what()` is the complete one-line message.
+// An error with the exit code it maps to. `what()` is the complete one-line message, safe in a terminal:
+// the readers quote user text through printable(), and terminal_line() guards the whole message.
 class UserError : public std::runtime_error {
  public:
-  UserError(ExitCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  UserError(ExitCode code, const std::string& message) : std::runtime_error(terminal_line(message)), code_(code) {}
   ExitCode code() const { return code_; }
 
  private:

@@ -15,7 +15,8 @@ target_sources(lmhls_host PRIVATE
 # Deterministic renderer of the sample pair (scripts/make_sample_pair.sh). Links only what it needs, so it
 # does not depend on the RFM core.
 add_executable(lmhls_render_pair render_pair_main.cpp render_scene.cpp
-  ${PROJECT_SOURCE_DIR}/host/common/atomic_file.cpp ${PROJECT_SOURCE_DIR}/host/common/errors.cpp)
+  ${PROJECT_SOURCE_DIR}/host/common/atomic_file.cpp ${PROJECT_SOURCE_DIR}/host/common/errors.cpp
+  ${PROJECT_SOURCE_DIR}/host/common/terminal_text.cpp)
 target_include_directories(lmhls_render_pair PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lmhls_render_pair PRIVATE Eigen3::Eigen ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(lmhls_render_pair PRIVATE -Wall -Wextra)

@@ -173,6 +173,37 @@ TEST(ColmapModel, MalformedFilesNamed) {
   fs::remove_all(dir);
 }
 
+// Tracks and 2D points must agree both ways: a 2D point naming a 3D point whose track leaves it out, one
+// naming a point that does not exist, and a track listing an element twice are each refused, naming the
+// folder, the image or point and the 2D point.
+TEST(ColmapModel, InconsistentTracksRefused) {
+  const std::string dir = temp_dir("tracks");
+  auto refusal = [&](const Model& m, const std::string& name) {
+    write_model(m, dir + "/" + name, false);
+    try {
+      read_model(dir + "/" + name);
+    } catch (const UserError& e) {
+      EXPECT_EQ(e.code(), ExitCode::kInputMalformed);
+      EXPECT_NE(std::string(e.what()).find(dir + "/" + name + ": "), std::string::npos) << e.what();
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  Model m = synthetic_model(0);
+  m.images[1].point3D_id.back() = 7;  // the spare 2D point names point 7, whose track does not list it
+  EXPECT_NE(refusal(m, "not-in-track").find("image 1: 2D point 60 names point 7, whose track does not list it"),
+            std::string::npos);
+  m = synthetic_model(0);
+  m.images[1].point3D_id.back() = 999;
+  EXPECT_NE(refusal(m, "no-such-point").find("names point 999, which is not in the model"), std::string::npos);
+  m = synthetic_model(0);
+  m.points[5].track.push_back(m.points[5].track.front());
+  EXPECT_NE(refusal(m, "twice").find("point 5: track element (image 1, 2D point 4) is listed twice"),
+            std::string::npos);
+  EXPECT_EQ(refusal(synthetic_model(0), "consistent"), "accepted");
+  fs::remove_all(dir);
+}
+
 // The BAL problem of a model has the same residuals as COLMAP's projection: cost 0 on exact observations,
 // and 1/2 sum |COLMAP residual|^2 with noise (every camera here but the PINHOLE one has fx = fy, whose y
 // residuals are scaled by fx / fy as documented).

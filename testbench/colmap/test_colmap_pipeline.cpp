@@ -30,7 +30,10 @@ using testing::temp_dir;
 
 const std::string kColmap = std::string("QT_QPA_PLATFORM=offscreen ") + LMHLS_COLMAP;
 
-std::string colmap(const std::string& args) { return kColmap + " " + args; }
+// COLMAP logs through glog, which writes colmap.INFO and colmap.*.log.INFO.* files into $TMPDIR unless told
+// to log to stderr; its own option --log_to_stderr (default 0) overrides glog's GLOG_logtostderr, so it is
+// passed to every command (the ctest colmap.leaves_no_files holds this).
+std::string colmap(const std::string& args) { return kColmap + " " + args + " --log_to_stderr 1"; }
 
 // The six views of the default ViewsConfig: 640x480, f = 560 px, centres spread over 2.4 m at ~6.5 m.
 constexpr double kArcWidth = 2.4;
@@ -77,7 +80,7 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
   // it was, byte for byte.
   {
     const std::string before = slurp(db);
-    r = run("LMHLS_COLMAP_FAIL_AFTER_ROWS=7 " + lmhls_binary() + " colmap verify --database " + db + " --jobs 2", dir);
+    r = run(std::string(LMHLS_WITH_FAULTS) + " fail-after 7 colmap verify --database " + db + " --jobs 2", dir);
     EXPECT_EQ(r.code, 7) << r.err;
     EXPECT_NE(r.err.find("injected failure"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(db), before) << "a failed verify changed the database";
@@ -89,7 +92,7 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
   // in WAL mode, so the database file is untouched and the uncommitted frames are discarded on the next open.
   {
     const std::string before = slurp(db);
-    r = run("LMHLS_COLMAP_KILL_AFTER_ROWS=7 " + lmhls_binary() + " colmap verify --database " + db + " --quiet", dir);
+    r = run(std::string(LMHLS_WITH_FAULTS) + " kill-after 7 colmap verify --database " + db + " --quiet", dir);
     EXPECT_NE(r.code, 0) << "the process should have been killed";
     EXPECT_EQ(slurp(db), before) << "a killed verify changed the database file";
     Database d(db);

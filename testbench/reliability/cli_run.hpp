@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "host/common/terminal_text.hpp"
 #include "testbench/common/temp_dir.hpp"
 
 namespace lmhls::test {
@@ -43,11 +44,12 @@ inline CliResult run_cli(const std::string& args, const TempDir& dir) {
   return r;
 }
 
-// True when every byte of `s` is printable ASCII, a newline, or part of valid UTF-8 (no raw control
-// bytes reach the terminal).
+// True when every line of `s` is safe in a terminal (host/common/terminal_text.hpp: no controls, no C1,
+// no bidirectional formatting, valid UTF-8).
 inline bool terminal_safe(const std::string& s) {
-  for (unsigned char c : s)
-    if ((c < 0x20 && c != '\n') || c == 0x7F) return false;
+  std::istringstream lines(s);
+  for (std::string line; std::getline(lines, line);)
+    if (!lmhls::terminal_safe(line)) return false;
   return true;
 }
 

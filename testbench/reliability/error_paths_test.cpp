@@ -232,5 +232,24 @@ TEST_F(ErrorPaths, NonUtf8PathsInJson) {
   EXPECT_TRUE(nlohmann::json::parse(r.out).contains("final_cost"));
 }
 
+// Text that a terminal would act on, in a file's content and in the names of files and folders: C1 controls
+// (U+009B is CSI: "<CSI>2J" clears the screen), bidirectional overrides (U+202E shows the rest reversed)
+// and isolates reach stderr escaped, in every reader's message.
+TEST_F(ErrorPaths, TerminalControlsInInputAreEscaped) {
+  const std::string csi = file("csi.txt", "\xc2\x9b" "2J\xc2\x9b" "31m 1 2 3\n");
+  expect_error(run("refine --matches " + csi), 4, {csi + ":1:", "'\\u009B2J\\u009B31m' is not a number"},
+               "C1 controls in a match file");
+  const std::string reversed = file("gpj.\xe2\x80\xae" "matches.txt", "1 2 3\n");
+  expect_error(run("refine --matches '" + reversed + "'"), 4, {"gpj.\\u202Ematches.txt:1:"}, "override in a file name");
+  const std::string isolate = dir_ / "db\xe2\x81\xa6\xc2\x9b.db";
+  expect_error(run("colmap verify --database '" + isolate + "'"), 3, {"db\\u2066\\u009B.db: no such file"},
+               "isolate and CSI in a database path");
+  const std::string model = dir_ / "model\x1b[2J\xc2\x85";
+  expect_error(run("ba --colmap-model '" + model + "'"), 3, {"model\\x1B[2J\\u0085: not a folder"},
+               "ESC and NEL in a model folder");
+  const std::string list = file("pairs\xc2\x9b.txt", "# no pair\n");
+  expect_error(run("refine --pairs '" + list + "'"), 4, {"pairs\\u009B.txt: no image pair listed"}, "CSI in a pairs list name");
+}
+
 }  // namespace
 }  // namespace lmhls::test

@@ -30,11 +30,7 @@ std::string error_of(F&& f, ExitCode& code) {
   return "";
 }
 
-bool printable_line(const std::string& s) {
-  for (unsigned char c : s)
-    if (c < 0x20 || c == 0x7F) return false;
-  return !s.empty();
-}
+bool printable_line(const std::string& s) { return !s.empty() && terminal_safe(s); }
 
 void write(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
