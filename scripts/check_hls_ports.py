@@ -38,15 +38,6 @@ BUILTIN_BITS = {"char": 8, "short": 16, "int": 32, "unsigned": 32, "float": 32, 
 MAX_BITS = 512  # Kc705Memory::kMaxAxiWordBits (hls/fpu/memory_model.hpp)
 
 
-def read_list(path):
-    names = []
-    for line in open(path, encoding="utf-8"):
-        line = line.split("#", 1)[0].strip()
-        if line:
-            names.append(line.split()[0])
-    return names
-
-
 def eval_int(expr, consts):
     """Integer value of expr: literals, + - * / ( ) and names of consts (C++ integer division)."""
     tokens = re.findall(r"\d+|[A-Za-z_]\w*|[-+*/()]|\S", expr)
@@ -254,7 +245,7 @@ def main():
     ap.add_argument("--expect-violation", action="append", default=[])
     args = ap.parse_args()
     try:
-        names = read_list(args.list)
+        names = [cols[0] for cols in lib.list_rows(args.list)]
     except OSError as e:
         print("check_hls_ports: %s" % e)
         return 2

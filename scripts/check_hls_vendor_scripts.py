@@ -27,19 +27,8 @@ import re
 import shlex
 import sys
 
-
-def read_list(path):
-    tops = []
-    for line in open(path, encoding="utf-8"):
-        line = line.split("#", 1)[0].strip()
-        if not line:
-            continue
-        cols = line.split()
-        if len(cols) != 6:
-            raise ValueError("%s: '%s': 6 columns expected" % (path, line))
-        sizes = dict(kv.split("=", 1) for kv in cols[4].split(","))
-        tops.append({"name": cols[0], "kernel": cols[1], "arch": cols[2], "scalar": cols[3], "sizes": sizes})
-    return tops
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hls_source_lib as lib  # noqa: E402
 
 
 def tcl_values(text, script_dir):
@@ -287,7 +276,7 @@ def main():
     ap.add_argument("--repo", required=True)
     args = ap.parse_args()
     try:
-        tops = read_list(args.list)
+        tops = lib.read_shipped_tops(args.list)
     except (OSError, ValueError) as e:
         print("check_hls_vendor_scripts: %s" % e)
         return 2

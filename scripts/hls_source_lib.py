@@ -10,6 +10,28 @@ import re
 import sys
 
 
+def list_rows(path):
+    """The rows of a list of tops (hls/tops/shipped_tops.txt or a test's list): the white-space separated
+    columns of each line, '#' starting a comment, blank lines skipped."""
+    for line in open(path, encoding="utf-8"):
+        line = line.split("#", 1)[0].strip()
+        if line:
+            yield line.split()
+
+
+def read_shipped_tops(path):
+    """The rows of hls/tops/shipped_tops.txt: dicts with name, kernel, arch, scalar, sizes (a dict of
+    strings) and stack_bytes (int). Raises ValueError naming the line when a row has not six columns."""
+    tops = []
+    for cols in list_rows(path):
+        if len(cols) != 6:
+            raise ValueError("%s: '%s': 6 columns expected" % (path, " ".join(cols)))
+        sizes = dict(kv.split("=", 1) for kv in cols[4].split(","))
+        tops.append({"name": cols[0], "kernel": cols[1], "arch": cols[2], "scalar": cols[3], "sizes": sizes,
+                     "stack_bytes": int(cols[5])})
+    return tops
+
+
 def blank_comments_and_strings(text):
     """Returns text with comments and string/char literals replaced by spaces (newlines are kept)."""
     out = list(text)

@@ -72,6 +72,12 @@ endforeach()
 # Static m_axi check (docs/vitis_handoff.md "Port demand"): every shipped top's bundles carry at most one
 # word per clock at the IIs their loops ask for (the RFM tops read one 512-bit match word per clock in
 # LoadMatches; before issue 12 they read 4 scalars per clock through a 32-bit port: finding 1 of issue 9).
+# The tops are generated from shipped_tops.txt and one template per kind (scripts/generate_tops.py): the
+# committed files are what the list and the templates give, byte for byte; a hand edit is rejected.
+add_test(NAME handoff_tops_generated COMMAND ${py} ${scripts}/generate_tops.py --list ${LMHLS_SHIPPED_TOPS_FILE} --check)
+set_tests_properties(handoff_tops_generated PROPERTIES LABELS "handoff" TIMEOUT 60)
+lmhls_add_reject_test(handoff_reject_tops_edited "rfm_lm_seed_float_m1024.hpp differs from what"
+  ${py} ${scripts}/generate_tops.py --list ${CMAKE_CURRENT_SOURCE_DIR}/broken/tops/list.txt --check)
 set(lmhls_ports_waived)
 add_test(NAME handoff_port_demand
          COMMAND ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE}
