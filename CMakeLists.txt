@@ -8,37 +8,37 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+option(BUILD_TESTING "Build the testbenches, the fuzz replays and the hand-off checks (ctest)" ON)
+option(LMHLS_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
-find_package(GTest REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(benchmark QUIET)
-include(cmake/lmhls_reliability.cmake)  # LMHLS_SANITIZE, LMHLS_FUZZ (issue 15)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+include(lmhls_build_flags)   # warnings and C-simulation flags of this build (not exported)
+include(lmhls_reliability)   # LMHLS_SANITIZE, LMHLS_FUZZ
 
-# hls/: header-only synthesizable kernels. Included as "hls/<area>/<file>.hpp" from the repository root.
+# hls/: header-only synthesizable kernels (lmhls::kernels). Included as "hls/<area>/<file>.hpp" from the
+# repository root. Vendor pragmas and loop labels are meaningless to a host compiler: their warnings are off
+# for every user of the kernels.
 add_library(lmhls_hls INTERFACE)
 target_include_directories(lmhls_hls INTERFACE ${PROJECT_SOURCE_DIR})
-# Vendor pragmas are meaningless to g++; everything else stays a warning.
-target_compile_options(lmhls_hls INTERFACE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
-# C-simulation speed (issue 12, docs/rfm.md): the kernels never read errno nor enable floating-point
-# traps, so sqrt inlines and the branch-free fused pass vectorises; results are unchanged (not -ffast-math).
-target_compile_options(lmhls_hls INTERFACE -fno-math-errno -fno-trapping-math)
-option(LMHLS_NATIVE "C-simulation for this machine's instruction set (-march=native); OFF = portable" OFF)
-if(LMHLS_NATIVE)
-  target_compile_options(lmhls_hls INTERFACE -march=native)
-endif()
+target_compile_options(lmhls_hls INTERFACE -Wno-unknown-pragmas -Wno-unused-label)
 
-enable_testing()
 add_subdirectory(host)
-# Version header, install rules, CMake package and the Python module (issue 13).
-include(cmake/lmhls_install.cmake)
-add_subdirectory(testbench)
-add_subdirectory(fuzz)
-if(benchmark_FOUND)
-  add_subdirectory(benchmarks)
-else()
-  message(STATUS "Google Benchmark not found: benchmarks are not built")
+include(lmhls_install)       # version header, install rules, CMake package, Python module
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(testbench)
+  add_subdirectory(fuzz)
+endif()
+if(LMHLS_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND AND NOT LMHLS_SANITIZE)
+    add_subdirectory(benchmarks)
+  else()
+    message(STATUS "Google Benchmark not found (or a sanitizer build): benchmarks are not built")
+  endif()
 endif()

@@ -1,30 +1,42 @@
-# Host library (everything but main) and the lmhls CLI. Each area adds its sources to lmhls_host from its
-# own CMakeLists.txt, so areas can be developed side by side.
-add_compile_options(${LMHLS_HOST_COMPILE_OPTIONS})  # coverage for the fuzz harnesses when LMHLS_FUZZ (issue 15)
-add_library(lmhls_host STATIC
-  common/atomic_file.cpp
-  common/errors.cpp
-  common/input_file.cpp
-  common/terminal_text.cpp
-)
-target_include_directories(lmhls_host PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lmhls_host PUBLIC
-  lmhls_hls Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
-target_compile_options(lmhls_host PRIVATE -Wall -Wextra)
+# The host side: one static library per component, each linking only what it needs, and the CLI on top.
+#   lmhls_common  messages and exit codes, input files, atomic output files          (no dependency)
+#   lmhls_rfm     the RFM kernel from C++: Hartley normalisation, 8-point start, refine_fundamental(),
+#                 match files, the JSON report                                         (Eigen, nlohmann_json)
+#   lmhls_image   image pair -> SIFT -> matching -> robust F -> lmhls_rfm, batches     (OpenCV)
+#   lmhls_ba      bundle adjustment of BAL problems: I/O, layout, solvers, the LM loop  (CHOLMOD)
+#   lmhls_colmap  COLMAP databases and models, two-view verification, model BA         (SQLite; ba, image)
+#   lmhls_cli     the lmhls command line over all of them                               (CLI11)
+# lmhls_host is every library but the CLI (lmhls::host of the CMake package). Each component's sources
+# are listed in its folder's CMakeLists.txt.
+add_compile_options(${LMHLS_HOST_COMPILE_OPTIONS})  # coverage for the fuzz harnesses when LMHLS_FUZZ
 
-foreach(area rfm image ba colmap)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
+# CLI11 (2.1, header-only) costs seconds per translation unit that includes it: it is parsed once, into a
+# precompiled header that the command files and the tools reuse (lmhls_use_cli11).
+# A precompiled header must be compiled as position-independent as its users: one for the libraries
+# (-fPIC, lmhls_cli11) and one for the executables (-fPIE, lmhls_cli11_exe).
+add_library(lmhls_cli11 OBJECT cli/cli11_pch.cpp)
+add_library(lmhls_cli11_exe OBJECT cli/cli11_pch.cpp)
+set_target_properties(lmhls_cli11_exe PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_compile_options(lmhls_cli11_exe PRIVATE -fPIE)
+foreach(carrier lmhls_cli11 lmhls_cli11_exe)
+  target_link_libraries(${carrier} PRIVATE CLI11::CLI11)
+  target_precompile_headers(${carrier} PRIVATE <CLI/CLI.hpp>)
+endforeach()
+function(lmhls_use_cli11 target)
+  target_link_libraries(${target} PRIVATE CLI11::CLI11)
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    target_precompile_headers(${target} REUSE_FROM lmhls_cli11_exe)
+  else()
+    target_precompile_headers(${target} REUSE_FROM lmhls_cli11)
   endif()
+endfunction()
+foreach(component common rfm image ba colmap)
+  add_subdirectory(${component})
 endforeach()
 
-# The CLI as a function (run_cli), for the lmhls binary and the tests' fault-injecting build of it.
-add_library(lmhls_cli STATIC cli/run_cli.cpp)
-target_link_libraries(lmhls_cli PUBLIC lmhls_host)
-target_compile_options(lmhls_cli PRIVATE -Wall -Wextra)
-add_executable(lmhls cli/main.cpp)
-target_link_libraries(lmhls PRIVATE lmhls_cli)
-target_compile_options(lmhls PRIVATE -Wall -Wextra)
+add_library(lmhls_host INTERFACE)
+target_link_libraries(lmhls_host INTERFACE lmhls_rfm lmhls_image lmhls_ba lmhls_colmap)
 
-add_executable(lmhls_gen_matches tools/gen_matches.cpp)
-target_link_libraries(lmhls_gen_matches PRIVATE lmhls_host)
+add_subdirectory(cli)
+add_subdirectory(tools)

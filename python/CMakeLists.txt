@@ -1,4 +1,4 @@
-# The Python module lmhls._core (nanobind), built from the same lmhls_host library as the CLI. Configured
+# The Python module lmhls._core (nanobind), built from the same host libraries as the CLI. Configured
 # only with -DLMHLS_PYTHON=ON, which `pip install .` sets (pyproject.toml); installed in component
 # "python" next to the pure-Python package python/lmhls.
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
@@ -16,6 +16,5 @@ nanobind_add_module(_core NB_STATIC
   src/bind_images.cpp
   src/bind_ba.cpp
 )
-target_link_libraries(_core PRIVATE lmhls_host lmhls_version)
-target_compile_options(_core PRIVATE -Wall -Wextra)
+target_link_libraries(_core PRIVATE lmhls_host lmhls_cli lmhls_version)
 install(TARGETS _core LIBRARY DESTINATION lmhls COMPONENT python)

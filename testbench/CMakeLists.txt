@@ -1,5 +1,6 @@
 # GoogleTest C-simulation testbenches. Each area keeps its tests in testbench/<area>/ and registers them
-# with lmhls_add_test(<name> <sources...>).
+# with lmhls_add_test(<name> <sources...>); every test carries its area as a ctest label (ctest -L sba).
+find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(lmhls_testbench_common STATIC common/alloc_counter.cpp)
@@ -17,21 +18,27 @@ function(lmhls_tmpdir_fixture fixture folder)
   set_tests_properties(${fixture}.leaves_no_files PROPERTIES FIXTURES_CLEANUP ${fixture})
 endfunction()
 
-# lmhls_add_test(<name> <sources...> [PROPERTIES <ctest properties...>]): a GoogleTest binary whose cases
-# are registered one by one.
+# lmhls_add_test(<name> <sources...> [LABELS <more labels...>] [PROPERTIES <ctest properties...>]): a
+# GoogleTest binary whose cases are registered one by one, labelled with the folder's area (and `slow` for
+# binaries whose cases take seconds each).
 function(lmhls_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "PROPERTIES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LABELS;PROPERTIES")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE lmhls_host lmhls_testbench_common GTest::gtest_main)
-  target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
   target_compile_definitions(${name} PRIVATE LMHLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              LMHLS_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${arg_PROPERTIES})
+  get_filename_component(area ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  set(labels ${area} ${arg_LABELS})
+  list(JOIN labels ";" labels)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS "${labels}" ${arg_PROPERTIES})
 endfunction()
 
+# The hand-off checks are strict compiles with gcc's flags and testbenches that build their own sanitized
+# twins; a sanitizer build (cmake/lmhls_reliability.cmake) leaves them to the normal build.
 file(GLOB lmhls_test_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${lmhls_test_areas})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  get_filename_component(area ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT (LMHLS_SANITIZE AND area STREQUAL "handoff"))
     add_subdirectory(${dir})
   endif()
 endforeach()

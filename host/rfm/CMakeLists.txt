@@ -1,9 +1,9 @@
-target_sources(lmhls_host PRIVATE
+add_library(lmhls_rfm STATIC
   eight_point.cpp
   hartley_normalization.cpp
   match_io.cpp
   refine.cpp
-  refine_command.cpp
   refine_report.cpp
   synthetic_two_view.cpp
 )
+target_link_libraries(lmhls_rfm PUBLIC lmhls_common lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -34,9 +34,7 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
     continue()
   endif()
   add_executable(handoff_tb_${top} ${tb_src} ${top_src})
-  target_include_directories(handoff_tb_${top} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(handoff_tb_${top} PRIVATE lmhls_testbench_common)
-  target_compile_options(handoff_tb_${top} PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
+  target_link_libraries(handoff_tb_${top} PRIVATE lmhls_hls lmhls_testbench_common)
   target_compile_definitions(handoff_tb_${top} PRIVATE LMHLS_COUNT_ALLOCATIONS=1 LMHLS_GOLDEN_DIR="${golden}")
   # C simulation against the golden data; also the zero-heap check (counted around the top call).
   add_test(NAME handoff_csim_${top} COMMAND handoff_tb_${top} ${golden})
@@ -50,8 +48,8 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
     # arrays are exactly the declared bundle depths), signed overflow, bad shifts, out-of-bounds indices.
     # The allocation counter replaces malloc and cannot be combined with ASan; the plain build counts.
     add_executable(handoff_tb_sanitize_${top} ${tb_src} ${top_src})
-    target_include_directories(handoff_tb_sanitize_${top} PRIVATE ${PROJECT_SOURCE_DIR})
-    target_compile_options(handoff_tb_sanitize_${top} PRIVATE ${lmhls_sanitize_flags} -Wno-unknown-pragmas)
+    target_link_libraries(handoff_tb_sanitize_${top} PRIVATE lmhls_hls)
+    target_compile_options(handoff_tb_sanitize_${top} PRIVATE ${lmhls_sanitize_flags})
     target_link_options(handoff_tb_sanitize_${top} PRIVATE ${lmhls_sanitize_flags})
     target_compile_definitions(handoff_tb_sanitize_${top} PRIVATE LMHLS_GOLDEN_DIR="${golden}")
     add_test(NAME handoff_sanitize_${top} COMMAND handoff_tb_sanitize_${top} ${golden})
@@ -124,8 +122,6 @@ if(LMHLS_TCLSH)
 else()
   message(WARNING "tclsh not found (scripts/setup.sh installs tcl): handoff_tcl_dryrun is not registered")
 endif()
-# Memory-aware cycle model pinned on fixed layouts; packed engine against the flat one.
-lmhls_add_test(test_sba_hw_model ${CMAKE_CURRENT_SOURCE_DIR}/test_sba_hw_model.cpp)
 # Relocatable package: sources, golden data, relative-path scripts, README, C-sim runner.
 set(pkg_scripts_dir ${CMAKE_BINARY_DIR}/handoff/package_vitis)
 set(pkg_inputs)
@@ -186,7 +182,6 @@ endif()
 # Golden-data generator (scripts/make_handoff_golden.sh writes data/golden/ with it).
 add_executable(lmhls_handoff_golden golden/make_golden.cpp)
 target_link_libraries(lmhls_handoff_golden PRIVATE Eigen3::Eigen)
-target_compile_options(lmhls_handoff_golden PRIVATE -Wall -Wextra)
 # The committed golden data is exactly what the generator writes (not stale, not hand-edited).
 add_test(NAME handoff_golden_reproducible
          COMMAND ${py} ${scripts}/check_hls_golden.py --tool $<TARGET_FILE:lmhls_handoff_golden>
@@ -252,9 +247,7 @@ lmhls_add_reject_test(handoff_reject_callgraph_malloc "calls external function '
   ${cg} --top broken_malloc_top ${broken_dir}/callgraph/calls_malloc_top.cpp ${cg_flags})
 # (3) heap: the same harness rejects a top that allocates
 add_executable(handoff_broken_heap_tb ${broken_dir}/heap/tb_broken_heap_top.cpp ${broken_dir}/heap/heap_top.cpp)
-target_include_directories(handoff_broken_heap_tb PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(handoff_broken_heap_tb PRIVATE lmhls_testbench_common)
-target_compile_options(handoff_broken_heap_tb PRIVATE -Wno-unknown-pragmas -Wno-unused-label)
+target_link_libraries(handoff_broken_heap_tb PRIVATE lmhls_hls lmhls_testbench_common)
 target_compile_definitions(handoff_broken_heap_tb PRIVATE LMHLS_COUNT_ALLOCATIONS=1)
 lmhls_add_reject_test(handoff_reject_heap "FAIL: no heap allocation during the top call \\([1-9]"
   $<TARGET_FILE:handoff_broken_heap_tb>)
@@ -325,8 +318,8 @@ lmhls_add_reject_test(handoff_reject_strict_O2_bounds "iteration 9 invokes undef
 # sanitizer build: an out-of-bounds read through a top-level array argument
 if(LMHLS_HANDOFF_SANITIZE)
   add_executable(handoff_broken_oob_tb ${broken_dir}/sanitize/tb_broken_oob_top.cpp ${broken_dir}/sanitize/oob_top.cpp)
-  target_include_directories(handoff_broken_oob_tb PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_options(handoff_broken_oob_tb PRIVATE ${lmhls_sanitize_flags} -Wno-unknown-pragmas)
+  target_link_libraries(handoff_broken_oob_tb PRIVATE lmhls_hls)
+  target_compile_options(handoff_broken_oob_tb PRIVATE ${lmhls_sanitize_flags})
   target_link_options(handoff_broken_oob_tb PRIVATE ${lmhls_sanitize_flags})
   lmhls_add_reject_test(handoff_reject_sanitize_oob "AddressSanitizer: global-buffer-overflow"
     $<TARGET_FILE:handoff_broken_oob_tb>)

@@ -12,7 +12,6 @@ add_dependencies(test_error_paths lmhls)
 # exit instead, and the memory bounds are not applied (soak_main.cpp detects the sanitizer).
 add_executable(lmhls_soak soak_main.cpp)
 target_link_libraries(lmhls_soak PRIVATE lmhls_host)
-target_compile_options(lmhls_soak PRIVATE -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-label)
 if(LMHLS_SANITIZE)
   add_test(NAME reliability.soak COMMAND lmhls_soak 1000 10)
 else()

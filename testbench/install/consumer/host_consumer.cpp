@@ -1,5 +1,6 @@
-// Links the installed host library (lmhls::host) and runs the refinement the CLI's `lmhls refine --matches`
-// runs: read the match file, normalised 8-point start, RFM kernel. Exit 0 only if the kernel converges and
+// Links the installed RFM component alone (lmhls::rfm; built against lmhls::host too) and runs the
+// refinement of `lmhls refine --matches`:
+// read the match file, normalised 8-point start, RFM kernel. Exit 0 only if the kernel converges and
 // the refined RMS residual is below the 8-point start's (the least-squares refinement cannot end above
 // its start; equality would mean nothing ran).
 #include <cstdio>

@@ -1,0 +1,8 @@
+add_library(lmhls_common STATIC
+  atomic_file.cpp
+  errors.cpp
+  input_file.cpp
+  terminal_text.cpp
+)
+target_include_directories(lmhls_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(lmhls_common PUBLIC cxx_std_17)
