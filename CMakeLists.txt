@@ -20,14 +20,23 @@ find_package(CLI11 REQUIRED)
 include(lmhls_build_flags)   # warnings and C-simulation flags of this build (not exported)
 include(lmhls_reliability)   # LMHLS_SANITIZE, LMHLS_FUZZ
 
-# hls/: header-only synthesizable kernels (lmhls::kernels). Included as "hls/<area>/<file>.hpp" from the
-# repository root. Vendor pragmas and loop labels are meaningless to a host compiler: their warnings are off
-# for every user of the kernels.
-add_library(lmhls_hls INTERFACE)
-target_include_directories(lmhls_hls INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_options(lmhls_hls INTERFACE -Wno-unknown-pragmas -Wno-unused-label)
-
-add_subdirectory(host)
+# The Python module's build (scripts/test_python.sh) can link the host libraries of a finished build tree
+# instead of compiling them again: LMHLS_PREBUILT_HOST names that tree (its lmhls_prebuilt_host.cmake).
+set(LMHLS_PREBUILT_HOST "" CACHE PATH "lmhls build tree whose host libraries this build links (Python module)")
+if(LMHLS_PREBUILT_HOST)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
+  find_package(CHOLMOD REQUIRED)
+  find_package(SQLite3 REQUIRED)
+  include(${LMHLS_PREBUILT_HOST}/lmhls_prebuilt_host.cmake)
+else()
+  # hls/: header-only synthesizable kernels (lmhls::kernels). Included as "hls/<area>/<file>.hpp" from the
+  # repository root. Vendor pragmas and loop labels are meaningless to a host compiler: their warnings are
+  # off for every user of the kernels.
+  add_library(lmhls_hls INTERFACE)
+  target_include_directories(lmhls_hls INTERFACE ${PROJECT_SOURCE_DIR})
+  target_compile_options(lmhls_hls INTERFACE -Wno-unknown-pragmas -Wno-unused-label)
+  add_subdirectory(host)
+endif()
 include(lmhls_install)       # version header, install rules, CMake package, Python module
 if(BUILD_TESTING)
   enable_testing()

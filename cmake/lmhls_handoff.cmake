@@ -1,4 +1,4 @@
-# Hand-off of the hls/ kernels to vendor HLS flows (issue 6): the shipped-top list, the generated Vitis
+# Hand-off of the hls/ kernels to vendor HLS flows: the shipped-top list, the generated Vitis
 # scripts, the hls-<top> targets and the synthesizability checks registered with ctest.
 # Included by testbench/handoff/CMakeLists.txt; see docs/vitis_handoff.md.
 

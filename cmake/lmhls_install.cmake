@@ -10,6 +10,11 @@
 #      lmhls::colmap   COLMAP databases and models           (SQLite)
 #      lmhls::host     all of the above
 #  - with -DLMHLS_PYTHON=ON (set by pyproject.toml), the Python module in python/.
+option(LMHLS_PYTHON "Build the Python module (python/; pip install . sets this)" OFF)
+if(LMHLS_PREBUILT_HOST)  # the host libraries, version header and package are the prebuilt tree's
+  add_subdirectory(${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/python)
+  return()
+endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -54,6 +59,7 @@ foreach(pair IN LISTS LMHLS_COMPONENTS)
   list(GET pair 0 component)
   list(GET pair 1 target)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${component})
+  add_library(lmhls::${component} ALIAS ${target})  # the same name inside this build as in the package
   install(TARGETS ${target} EXPORT lmhls_${component}_targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT lmhls_${component}_targets NAMESPACE lmhls:: DESTINATION ${LMHLS_CMAKE_DIR}
           FILE lmhls_${component}_targets.cmake)
@@ -72,7 +78,15 @@ install(FILES ${PROJECT_BINARY_DIR}/lmhlsConfig.cmake ${PROJECT_BINARY_DIR}/lmhl
               ${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake
         DESTINATION ${LMHLS_CMAKE_DIR})
 
-option(LMHLS_PYTHON "Build the Python module (python/; pip install . sets this)" OFF)
+# The host libraries of this tree as imported targets, for a Python build that links them
+# (-DLMHLS_PREBUILT_HOST=<this tree>, scripts/test_python.sh).
+set_target_properties(lmhls_cli PROPERTIES EXPORT_NAME cli)
+set_target_properties(lmhls_version PROPERTIES EXPORT_NAME version)
+add_library(lmhls::cli ALIAS lmhls_cli)
+add_library(lmhls::version ALIAS lmhls_version)
+export(TARGETS lmhls_hls lmhls_common lmhls_rfm lmhls_image lmhls_ba lmhls_colmap lmhls_host lmhls_cli lmhls_version
+       NAMESPACE lmhls:: FILE ${PROJECT_BINARY_DIR}/lmhls_prebuilt_host.cmake)
+
 if(LMHLS_PYTHON)
   add_subdirectory(${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/python)
 endif()

@@ -1,4 +1,4 @@
-# Sanitizer and fuzzing builds (issue 15), switched on in their own build directory (scripts/test.sh
+# Sanitizer and fuzzing builds, switched on in their own build directory (scripts/test.sh
 # configures build-asan with both):
 #   -DLMHLS_SANITIZE=ON  every target with AddressSanitizer + UndefinedBehaviorSanitizer; any report aborts
 #                        the test (-fno-sanitize-recover). Benchmarks are not built there.

@@ -16,5 +16,5 @@ nanobind_add_module(_core NB_STATIC
   src/bind_images.cpp
   src/bind_ba.cpp
 )
-target_link_libraries(_core PRIVATE lmhls_host lmhls_cli lmhls_version)
+target_link_libraries(_core PRIVATE lmhls::host lmhls::cli lmhls::version)
 install(TARGETS _core LIBRARY DESTINATION lmhls COMPONENT python)

@@ -4,7 +4,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/setup.sh"
-"$root/scripts/build.sh"
+"$root/scripts/build.sh" --target lmhls   # only the CLI: the tests and benchmarks are test.sh's
 build="${LMHLS_BUILD_DIR:-$root/build}"
 "$build/host/lmhls" refine "$root/data/sample_pair/left.png" "$root/data/sample_pair/right.png" \
   --draw "$build/sample_epipolar.png" "$@"

@@ -9,8 +9,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libsuitesparse-dev
   python3 python3-numpy python3-matplotlib
   libsqlite3-dev colmap
-  python3-dev python3-pip ccache  # the Python module (issue 13): headers, pip; ccache shares host objects
-  clang libfuzzer-14-dev libclang-rt-14-dev   # sanitizer build and libFuzzer harnesses (issue 15)
+  python3-dev python3-pip ccache  # the Python module: headers, pip; ccache shares host objects
+  clang libfuzzer-14-dev libclang-rt-14-dev   # sanitizer build and libFuzzer harnesses
 )
 # tclsh: ctest runs the generated Vitis Tcl scripts against stub commands (handoff_tcl_dryrun).
 packages+=(tcl)
@@ -31,5 +31,5 @@ else
   echo "setup: all packages present" >&2
 fi
 
-# Python module and its tests (issue 13): pip packages for python3.
+# Python module and its tests: pip packages for python3.
 "$(dirname "$0")/setup_python.sh"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Soak runs (issue 15), on the normal build in build/ (or $LMHLS_BUILD_DIR):
+# Soak runs, on the normal build in build/ (or $LMHLS_BUILD_DIR):
 #  1. 10^4 refinements and 100 bundle adjustments in one process through the library API, resident
 #     memory and heap in use flat after warm-up (bounds and their reasons in testbench/reliability/soak_main.cpp);
 #  2. a `refine --pairs` batch of 1000 lines with --jobs 2, output identical line for line to each pair

@@ -3,12 +3,12 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/setup.sh"
-# ccache lets the Python build below reuse the host objects of this build (issue 13).
+# ccache lets the Python build below reuse the host objects of this build.
 if command -v ccache >/dev/null; then export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"; fi
 "$root/scripts/build.sh"
 cd "${LMHLS_BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "$(nproc)" --timeout 900
-# Python module (issue 13): pip install . and the pytest suite.
+# Python module: pip install . and the pytest suite.
 "$root/scripts/test_python.sh"
 # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (clang, build-asan/), with the
 # libFuzzer harnesses and a short run of each (ctest label `fuzz`). LMHLS_SANITIZERS=0 skips it.

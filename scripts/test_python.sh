@@ -3,15 +3,16 @@
 # scripts/test.sh after ctest; skip with LMHLS_WITH_PYTHON=0).
 #
 # The module is built without isolation (setup_python.sh installed the build requirements) in a
-# persistent folder beside the C++ build, with the same compiler: lmhls_host compiles with the same command
-# line in both trees, so with ccache (scripts/test.sh enables it) the second build takes the host objects
-# from the cache and compiles only the bindings and nanobind.
+# persistent folder beside the C++ build, with the same compiler, and links that build's host libraries
+# (LMHLS_PREBUILT_HOST): only the bindings and nanobind are compiled. A user's `pip install .` compiles
+# everything itself.
 set -euo pipefail
 [ "${LMHLS_WITH_PYTHON:-1}" = "1" ] || exit 0
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LMHLS_BUILD_DIR:-$root/build}"
 cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
-flags=(-q --disable-pip-version-check --root-user-action=ignore --no-build-isolation -C "build-dir=$build-python")
+flags=(-q --disable-pip-version-check --root-user-action=ignore --no-build-isolation -C "build-dir=$build-python"
+       -C "cmake.define.LMHLS_PREBUILT_HOST=$build")
 if [ -n "$cxx" ]; then
   flags+=(-C "cmake.define.CMAKE_CXX_COMPILER=$cxx")
   # A folder configured with another compiler would have CMake drop its cache half-way: start it afresh.

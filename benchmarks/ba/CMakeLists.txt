@@ -1,4 +1,4 @@
-# Bundle adjustment benchmarks (issue 5). The Ceres comparison is built only when Ceres is installed.
+# Bundle adjustment benchmarks. The Ceres comparison is built only when Ceres is installed.
 find_package(Ceres QUIET)
 if(Ceres_FOUND)
   add_executable(lmhls_ba_vs_ceres ${CMAKE_CURRENT_SOURCE_DIR}/ba_vs_ceres.cpp)

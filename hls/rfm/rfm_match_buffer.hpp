@@ -2,12 +2,12 @@
 //
 // Structure of arrays: one array per coordinate (x1, y1, x2, y2). In hardware each array is its own
 // memory, so the loops over matches read the four coordinates of a match in one clock from four
-// 2-port BRAMs (an array of [n][4] in one BRAM needs 4 reads per clock: II >= 2, issue 9). In the
+// 2-port BRAMs (an array of [n][4] in one BRAM needs 4 reads per clock: II >= 2). In the
 // C-simulation build the same layout lets the compiler load a SIMD vector of consecutive matches per
 // coordinate. The arrays are padded to a whole number of accumulator blocks (kPadded) and the padding is
 // zeroed at load, so the blocked fused pass (rfm_objective_stream.hpp) never reads uninitialised data.
 //
-// Packed words (issue 9): the tops read the matches over one 512-bit m_axi bundle. A word is a struct of
+// Packed words: the tops read the matches over one 512-bit m_axi bundle. A word is a struct of
 // kMatchesPerWord matches of 4 scalars, 64 bytes: 4 matches of float, 2 of double. Vitis HLS aggregates a
 // struct on the interface into one wide vector by default, first member at the LSB (UG1399, "Structs on
 // the Interface", 2020.2 onwards), and float/double members need no padding, so a word is one AXI beat.

@@ -96,7 +96,7 @@ struct SbaCycleReport {
   long bram18k_peak;   // the largest on-chip buffer of any step (steps run one after the other)
 };
 
-// Replaces one step's cost (e.g. the reduced solve by the solver the run used: issue 10's PCG model) and
+// Replaces one step's cost (e.g. the reduced solve by the solver the run used: the PCG model) and
 // keeps the per-step cycles and the total consistent. `step_name` may be null (name kept).
 inline void replace_step(SbaCycleReport& rep, int step, const StepCost& c, const char* step_name) {
   rep.cost[step] = c;
@@ -394,7 +394,7 @@ ModelInitSteps:
     t.gather(nnz, 3 * s);
     add_phase(rep.cost[kStepReducedRhs], rhs, t, mhz);
   }
-  {  // s_solve (dense Cholesky; issue 10 replaces this step with the solve the run used: replace_step)
+  {  // s_solve (dense Cholesky; replace_step puts the solve the run used in its place)
     PhaseTraffic<Mem> t;
     const long dim = static_cast<long>(kCnp) * m;
     t.stream(81L * num_pairs * s), t.stream(9 * m * s), t.stream(9 * m * s);

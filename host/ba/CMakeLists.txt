@@ -13,6 +13,5 @@ add_library(lmhls_ba STATIC
 target_link_libraries(lmhls_ba PUBLIC lmhls_common lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE CHOLMOD::CHOLMOD)
 
-add_executable(lmhls_gen_bal gen_bal_main.cpp)
+lmhls_add_tool(lmhls_gen_bal gen_bal_main.cpp)
 target_link_libraries(lmhls_gen_bal PRIVATE lmhls_ba)
-lmhls_use_cli11(lmhls_gen_bal)

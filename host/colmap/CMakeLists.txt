@@ -11,6 +11,5 @@ add_library(lmhls_colmap STATIC
 )
 target_link_libraries(lmhls_colmap PUBLIC lmhls_ba lmhls_image PRIVATE SQLite::SQLite3)
 
-add_executable(lmhls_render_views render_views_main.cpp)
+lmhls_add_tool(lmhls_render_views render_views_main.cpp)
 target_link_libraries(lmhls_render_views PRIVATE lmhls_colmap)
-lmhls_use_cli11(lmhls_render_views)

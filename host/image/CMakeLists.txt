@@ -14,11 +14,9 @@ add_library(lmhls_image STATIC
 target_link_libraries(lmhls_image PUBLIC lmhls_rfm ${OpenCV_LIBS} Threads::Threads)
 
 # Deterministic renderer of the sample pair (scripts/make_sample_pair.sh).
-add_executable(lmhls_render_pair render_pair_main.cpp)
+lmhls_add_tool(lmhls_render_pair render_pair_main.cpp)
 target_link_libraries(lmhls_render_pair PRIVATE lmhls_image)
-lmhls_use_cli11(lmhls_render_pair)
 
 # Accuracy on real pairs vs OpenCV's estimators (scripts/eval_real_pairs.sh; needs ../shared/data).
-add_executable(lmhls_eval_pairs eval_pairs_main.cpp)
+lmhls_add_tool(lmhls_eval_pairs eval_pairs_main.cpp)
 target_link_libraries(lmhls_eval_pairs PRIVATE lmhls_image)
-lmhls_use_cli11(lmhls_eval_pairs)

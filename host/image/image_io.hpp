@@ -1,5 +1,5 @@
 // Loading of the input images of `lmhls refine IMG1 IMG2`: grayscale, any format OpenCV decodes, with the
-// bad-input checks of issue 4 (missing, corrupt, absurd header, too small) and the optional downscale.
+// bad-input checks (missing, corrupt, absurd header, too small) and the optional downscale.
 #pragma once
 
 #include <opencv2/core.hpp>

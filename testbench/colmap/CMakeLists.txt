@@ -1,4 +1,4 @@
-# COLMAP integration (issue 14). The model / mapping tests need nothing but lmhls; the pipeline and database
+# COLMAP integration. The model / mapping tests need nothing but lmhls; the pipeline and database
 # tests run COLMAP itself (scripts/setup.sh installs it) and are registered only when `colmap` is found.
 # Every COLMAP test runs with a TMPDIR of its own that must be empty afterwards (ctest colmap.leaves_no_files):
 # COLMAP's glog writes colmap.*INFO* files there unless told otherwise.

@@ -1,5 +1,5 @@
 // The `seed` architecture's cycle model against the seed's Table 8 (KC705, 200 MHz), with the seed's own
-// iteration counts: the acceptance band is +-25% of 4.768, 4.919 and 6.860 ms. Also the seed's
+// iteration counts: the acceptance band is +-25% of 4.768, 4.919 and 6.860 ms. Also the seed's
 // DSP count (Table 5: 519) from its operator inventory (Table 10) and our FPU table.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-# Hand-off to vendor HLS flows and the synthesizability checks (issue 6). Everything is driven by the one
+# Hand-off to vendor HLS flows and the synthesizability checks. Everything is driven by the one
 # list hls/tops/shipped_tops.txt; see docs/vitis_handoff.md. All tests carry the ctest label "handoff"
 # (ctest -L handoff); the ones proving a checker rejects a broken fixture also "handoff_broken".
 include(${PROJECT_SOURCE_DIR}/cmake/lmhls_handoff.cmake)
@@ -66,10 +66,10 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
 endforeach()
 
 # ---------------------------------------------------------------------------------------------------
-# Issue 9: port demand, the memory-aware model, the relocatable package.
+# Port demand, the memory-aware model, the relocatable package.
 # Static m_axi check (docs/vitis_handoff.md "Port demand"): every shipped top's bundles carry at most one
 # word per clock at the IIs their loops ask for (the RFM tops read one 512-bit match word per clock in
-# LoadMatches; before issue 12 they read 4 scalars per clock through a 32-bit port: finding 1 of issue 9).
+# LoadMatches).
 # The tops are generated from shipped_tops.txt and one template per kind (scripts/generate_tops.py): the
 # committed files are what the list and the templates give, byte for byte; a hand edit is rejected.
 add_test(NAME handoff_tops_generated COMMAND ${py} ${scripts}/generate_tops.py --list ${LMHLS_SHIPPED_TOPS_FILE} --check)
@@ -96,7 +96,7 @@ lmhls_add_reject_test(handoff_reject_ports_wrong_ii
 lmhls_add_reject_test(handoff_reject_ports_stale_waiver "sba_stile_ii2_float_c64: expected to violate"
   ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE} --tops-dir ${PROJECT_SOURCE_DIR}/hls/tops
   --hls ${PROJECT_SOURCE_DIR}/hls ${lmhls_ports_waived} --expect-violation sba_stile_ii2_float_c64)
-# The pre-issue-9 scripts (absolute paths, unconditional -reset, C++17, default clock uncertainty).
+# Scripts with the mistakes the checker exists for (absolute paths, unconditional -reset, C++17, default clock uncertainty).
 set(static_scripts ${CMAKE_CURRENT_SOURCE_DIR}/broken/scripts_static)
 set(static_check ${py} ${scripts}/check_hls_vendor_scripts.py --list ${static_scripts}/list.txt
                  --scripts-dir ${static_scripts} --repo ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-# Image path of `lmhls refine` (issue 4): end to end on rendered pairs, every bad-input class, batch mode.
+# Image path of `lmhls refine`: end to end on rendered pairs, every bad-input class, batch mode.
 # They run the built CLI, so they depend on it.
 lmhls_add_test(test_image_refine test_image_refine.cpp)
 add_dependencies(test_image_refine lmhls)

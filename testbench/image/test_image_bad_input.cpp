@@ -1,4 +1,4 @@
-// Every bad-input class of `lmhls refine IMG1 IMG2` (issue 4): missing file, corrupt image, too small and
+// Every bad-input class of `lmhls refine IMG1 IMG2`: missing file, corrupt image, too small and
 // featureless images, fewer than 8 matches, degenerate configurations (one plane; points on one line),
 // an unwritable output path, identical images. Each must exit with its own code and one stderr line that
 // names the input and the cause, print nothing on stdout and leave no output (or temporary) file behind.

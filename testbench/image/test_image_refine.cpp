@@ -42,7 +42,7 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
   for (int i = 0; i < 9; ++i) F(i / 3, i % 3) = j.at("F").at(i).get<double>();
 
   // Exact correspondences (not the matches the pipeline used): the distance of each to its refined epipolar
-  // line, averaged over both images. 1 px is the bound; SIFT localises to a few tenths of a pixel,
+  // line, averaged over both images. 1 px is the bound asked of the image path; SIFT localises to a few tenths of a pixel,
   // so a correct F from hundreds of inliers sits well inside it, while a wrong model is off by many pixels.
   const std::vector<Match> truth = image::true_correspondences(c, pair, 300);
   ASSERT_GE(truth.size(), 200u);

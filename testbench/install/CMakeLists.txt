@@ -1,4 +1,4 @@
-# The installed CMake package (issue 13): `cmake --install` this build tree into a scratch prefix, then
+# The installed CMake package: `cmake --install` this build tree into a scratch prefix, then
 # configure, build and run testbench/install/consumer against that prefix only (find_package(lmhls)).
 # A sanitized build (LMHLS_SANITIZE, cmake/lmhls_reliability.cmake) installs instrumented objects: the
 # consumer compiles and links with the same instrumentation, as a user of such an install would have to.

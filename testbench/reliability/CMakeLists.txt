@@ -1,4 +1,4 @@
-# Reliability (issue 15): every CLI error path, image integrity, the common input helpers, concurrent
+# Reliability: every CLI error path, image integrity, the common input helpers, concurrent
 # writers, and short versions of the soak (scripts/soak.sh runs the long ones).
 lmhls_add_test(test_reliability_units common_helpers_test.cpp image_integrity_test.cpp fuzz_findings_test.cpp)
 add_dependencies(test_reliability_units lmhls)

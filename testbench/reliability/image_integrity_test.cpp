@@ -123,8 +123,8 @@ TEST_F(ImageIntegrity, CorruptPngAndJpegRefused) {
   EXPECT_NE(problem_of(Bytes{0xFF, 0xD8, 0xFF, 0xD9}).find("corrupt JPEG"), std::string::npos);
 }
 
-// The case of the issue, end to end: the CLI says "truncated" and exits 4 (it used to decode the cut file,
-// find too few SIFT matches and exit 5).
+// A truncated image end to end: the CLI says "truncated" and exits 4 (rather than decoding the cut file,
+// finding too few SIFT matches and exiting 5).
 TEST_F(ImageIntegrity, CliRefusesCutFiles) {
   TempDir dir("image_integrity");
   const std::string left = dir / "left.png";

@@ -10,7 +10,7 @@
 // C = n rms^2 the cost in pixels^2):
 // - F. At a minimum the cost is flat to first order, so a minimiser that evaluates the cost with relative
 //   rounding u locates F to O(sqrt(u)) times a conditioning factor (10 is ample for these problems):
-//   ||F - F_ref|| <= 10 sqrt(u) = 1.5e-7 (double; the issue asks for ~1e-6) and 2.4e-3 (float), as in
+//   ||F - F_ref|| <= 10 sqrt(u) = 1.5e-7 (double; ~1e-6 is what is asked) and 2.4e-3 (float), as in
 //   the hand-off testbenches (testbench/handoff/rfm_handoff.hpp).
 // - RMS. Float: the stream core stops when the predicted decrease is below the cost's resolution
 //   delta_C = u (40 sqrt((w1 + w2) C) + 4 sqrt(n) C) (hls/lm/stage8_stop.hpp), so it ends within about

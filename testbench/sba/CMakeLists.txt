@@ -1,4 +1,4 @@
-# SBA (issue 5): kernels against a dense reference, BAL input, the bundle adjuster and `lmhls ba`.
+# SBA: kernels against a dense reference, BAL input, the bundle adjuster and `lmhls ba`.
 lmhls_add_test(test_sba_kernels ${CMAKE_CURRENT_SOURCE_DIR}/test_sba_kernels.cpp)
 lmhls_add_test(test_pcg_solve ${CMAKE_CURRENT_SOURCE_DIR}/test_pcg_solve.cpp)
 lmhls_add_test(test_bal_io ${CMAKE_CURRENT_SOURCE_DIR}/test_bal_io.cpp)

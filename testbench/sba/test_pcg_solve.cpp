@@ -215,7 +215,9 @@ TYPED_TEST(PcgSolve, ModelDecreaseTestStopsWhereTheQuadraticModelStalls) {
   // Rounding of Q in T: relative eps_T * cond-sized slack on the comparison.
   const double slack = 1e3 * this->eps() * std::abs(qk);
   EXPECT_LE(k * (qk1 - qk), eta * std::abs(qk) + slack) << "stops at " << k;
-  if (k - 1 >= 1) EXPECT_GT((k - 1) * (qk2 - qk1), eta * std::abs(qk1) - slack) << "not before " << k;
+  if (k - 1 >= 1) {
+    EXPECT_GT((k - 1) * (qk2 - qk1), eta * std::abs(qk1) - slack) << "not before " << k;
+  }
 }
 
 TYPED_TEST(PcgSolve, NonPositiveCurvatureAndIndefiniteBlocksAreSingular) {

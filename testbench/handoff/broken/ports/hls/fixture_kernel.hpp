@@ -1,5 +1,5 @@
 // Fixture kernel for the port-demand reject tests (testbench/handoff/broken/ports/README.md): the shape of
-// the pre-issue-9 S-tile loop, which reads a term's 27 + 27 scalars per trip.
+// an S-tile loop that reads a term's 27 + 27 scalars per trip.
 #pragma once
 
 template <int TermII>

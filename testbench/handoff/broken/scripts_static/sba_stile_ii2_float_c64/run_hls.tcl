@@ -1,4 +1,4 @@
-# Fixture: the generated Tcl script as it was before issue 9 (absolute paths, unconditional reset, C++17,
+# Fixture: a generated Tcl script with the mistakes the checker rejects (absolute paths, unconditional reset, C++17,
 # default clock uncertainty). check_hls_vendor_scripts.py must reject it for each of those.
 set top          "sba_stile_ii2_float_c64"
 set top_source   "/home/user/lmhls/hls/tops/sba_stile_ii2_float_c64.cpp"
