@@ -18,15 +18,28 @@ function(lmhls_tmpdir_fixture fixture folder)
   set_tests_properties(${fixture}.leaves_no_files PROPERTIES FIXTURES_CLEANUP ${fixture})
 endfunction()
 
-# lmhls_add_test(<name> <sources...> [LABELS <more labels...>] [PROPERTIES <ctest properties...>]): a
-# GoogleTest binary whose cases are registered one by one, labelled with the folder's area (and `slow` for
-# binaries whose cases take seconds each).
+# Every testbench parses GoogleTest and Eigen, most nlohmann_json: once, into a precompiled header that the
+# test binaries reuse (compiled as they are: position-independent executables, the same definitions). No
+# test configures these headers by macros, so including them first changes nothing.
+set(lmhls_testbench_definitions LMHLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LMHLS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_library(lmhls_testbench_pch OBJECT common/testbench_pch.cpp)
+set_target_properties(lmhls_testbench_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_compile_options(lmhls_testbench_pch PRIVATE -fPIE)
+target_compile_definitions(lmhls_testbench_pch PRIVATE ${lmhls_testbench_definitions})
+target_link_libraries(lmhls_testbench_pch PRIVATE lmhls_host GTest::gtest_main)
+target_precompile_headers(lmhls_testbench_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>)
+
+# lmhls_add_test(<name> <sources...> [NO_PCH] [LABELS <more labels...>] [PROPERTIES <ctest properties...>]):
+# a GoogleTest binary whose cases are registered one by one, labelled with the folder's area. NO_PCH for a
+# binary with definitions of its own (a precompiled header must see the same ones).
 function(lmhls_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LABELS;PROPERTIES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "NO_PCH" "" "LABELS;PROPERTIES")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE lmhls_host lmhls_testbench_common GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE LMHLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             LMHLS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_compile_definitions(${name} PRIVATE ${lmhls_testbench_definitions})
+  if(NOT arg_NO_PCH)
+    target_precompile_headers(${name} REUSE_FROM lmhls_testbench_pch)
+  endif()
   get_filename_component(area ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   set(labels ${area} ${arg_LABELS})
   list(JOIN labels ";" labels)

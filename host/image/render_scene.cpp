@@ -188,14 +188,19 @@ Eigen::Matrix3d fundamental_from_cameras(const PinholeCamera& c1, const PinholeC
   return F(r, k) < 0 ? Matrix3d(-F) : F;
 }
 
-RenderedPair render_pair(const PairConfig& config) {
-  const std::vector<Patch> scene = build_scene(config);
+RenderedPair pair_geometry(const PairConfig& config) {
   RenderedPair out;
   out.camera1 = make_camera(config, false);
   out.camera2 = make_camera(config, true);
+  out.F_true = fundamental_from_cameras(out.camera1, out.camera2);
+  return out;
+}
+
+RenderedPair render_pair(const PairConfig& config) {
+  const std::vector<Patch> scene = build_scene(config);
+  RenderedPair out = pair_geometry(config);
   out.left = render_view(config, scene, out.camera1, 1);
   out.right = render_view(config, scene, out.camera2, 2);
-  out.F_true = fundamental_from_cameras(out.camera1, out.camera2);
   return out;
 }
 

@@ -54,6 +54,9 @@ struct RenderedPair {
 
 RenderedPair render_pair(const PairConfig& config);
 
+// The cameras and F of render_pair(config), without the images (cheap: no rendering).
+RenderedPair pair_geometry(const PairConfig& config);
+
 // F of the pair: K2^-T [t]x R K1^-1 with camera 1 at the world origin.
 Eigen::Matrix3d fundamental_from_cameras(const PinholeCamera& c1, const PinholeCamera& c2);
 

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "host/image/render_scene.hpp"
+#include "testbench/common/render_cache.hpp"
 
 namespace lmhls::test {
 
@@ -81,7 +82,7 @@ inline image::PairConfig small_config() {
 }
 
 inline image::RenderedPair write_pair(const image::PairConfig& c, const std::string& left, const std::string& right) {
-  image::RenderedPair p = image::render_pair(c);
+  image::RenderedPair p = cached_render_pair(c);
   EXPECT_TRUE(cv::imwrite(left, p.left));
   EXPECT_TRUE(cv::imwrite(right, p.right));
   return p;

@@ -107,7 +107,7 @@ TEST_F(ImageBadInput, PointsOnOneLine) {
   image::PairConfig c = small_config();
   c.baseline_dir = Eigen::Vector3d(1, 0, 0);
   c.yaw_deg = c.pitch_deg = c.roll_deg = 0;
-  const image::RenderedPair p = image::render_pair(c);
+  const image::RenderedPair p = cached_render_pair(c);
   cv::Mat l(p.left.size(), CV_8UC1, cv::Scalar(128)), r = l.clone();
   p.left.rowRange(145, 155).copyTo(l.rowRange(145, 155));
   p.right.rowRange(145, 155).copyTo(r.rowRange(145, 155));

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "host/image/render_scene.hpp"
+#include "testbench/common/render_cache.hpp"
 #include "testbench/reliability/cli_run.hpp"
 
 namespace lmhls::test {
@@ -42,7 +43,7 @@ TEST(BatchOrder, LongBatchEqualsEachPairAlone) {
     c.texture_seed = 1 + k;
     c.yaw_deg = -4.0 + 2.5 * k;
     c.baseline_m = 0.4 + 0.1 * k;
-    const image::RenderedPair p = image::render_pair(c);
+    const image::RenderedPair p = cached_render_pair(c);
     const std::string a = dir / ("l" + std::to_string(k) + ".png"), b = dir / ("r" + std::to_string(k) + ".png");
     ASSERT_TRUE(cv::imwrite(a, p.left) && cv::imwrite(b, p.right));
     pairs.emplace_back(a, b);

@@ -12,6 +12,7 @@
 #include "host/common/errors.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/render_scene.hpp"
+#include "testbench/common/render_cache.hpp"
 #include "testbench/reliability/cli_run.hpp"
 
 namespace lmhls::test {
@@ -25,7 +26,7 @@ image::RenderedPair small_pair() {
   c.width = 160;
   c.height = 120;
   c.focal_px = 160;
-  return image::render_pair(c);
+  return cached_render_pair(c);
 }
 
 Bytes encode(const cv::Mat& m, const std::string& ext, std::vector<int> params = {}) {
