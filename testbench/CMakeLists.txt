@@ -14,8 +14,8 @@ function(lmhls_tmpdir_fixture fixture folder)
                                          -P ${PROJECT_SOURCE_DIR}/testbench/common/tmpdir_fixture.cmake)
   add_test(NAME ${fixture}.leaves_no_files COMMAND ${CMAKE_COMMAND} -DFOLDER=${folder} -DSTEP=check
                                                    -P ${PROJECT_SOURCE_DIR}/testbench/common/tmpdir_fixture.cmake)
-  set_tests_properties(${fixture}.setup PROPERTIES FIXTURES_SETUP ${fixture})
-  set_tests_properties(${fixture}.leaves_no_files PROPERTIES FIXTURES_CLEANUP ${fixture})
+  set_tests_properties(${fixture}.setup PROPERTIES FIXTURES_SETUP ${fixture} LABELS ${fixture})
+  set_tests_properties(${fixture}.leaves_no_files PROPERTIES FIXTURES_CLEANUP ${fixture} LABELS ${fixture})
 endfunction()
 
 # Every testbench parses GoogleTest and Eigen, most nlohmann_json: once, into a precompiled header that the

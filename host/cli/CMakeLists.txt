@@ -11,4 +11,5 @@ lmhls_use_cli11(lmhls_cli)
 
 add_executable(lmhls main.cpp)
 target_link_libraries(lmhls PRIVATE lmhls_cli)
+set_target_properties(lmhls PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/host)  # build/host/lmhls
 lmhls_use_cli11(lmhls)

@@ -17,10 +17,10 @@ if(LMHLS_SANITIZE)
 else()
   add_test(NAME reliability.soak COMMAND lmhls_soak 10000 100)  # ~12 s on one core
 endif()
-set_tests_properties(reliability.soak PROPERTIES LABELS "soak" TIMEOUT 600)
+set_tests_properties(reliability.soak PROPERTIES LABELS "reliability;soak;slow" TIMEOUT 600)
 
 lmhls_add_test(test_concurrent_writers concurrent_writers_test.cpp)
 add_dependencies(test_concurrent_writers lmhls)
 # The batch-order test: 24 lines here; scripts/soak.sh runs it with LMHLS_BATCH_LINES=1000.
-lmhls_add_test(test_batch_order batch_order_test.cpp)
+lmhls_add_test(test_batch_order batch_order_test.cpp LABELS slow)
 add_dependencies(test_batch_order lmhls)
