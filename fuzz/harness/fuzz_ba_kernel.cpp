@@ -52,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // parity, scale 1 or 4 px).
   if (config & 64) opt.solver = ba::SolverKind::kPcg;
   if (config & 128) {
-    opt.loss = (so.seed & 1) ? sba::LossKind::kHuber : sba::LossKind::kCauchy;
+    opt.loss = (so.seed & 1) ? RobustLoss::kHuber : RobustLoss::kCauchy;
     opt.loss_scale = (so.seed & 2) ? 4.0 : 1.0;
   }
   ba::BalProblem p = ba::make_synthetic(so).initial;
@@ -72,7 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return true;
   };
   const bool values_finite = finite_in_t(p.cameras) && finite_in_t(p.points) && finite_in_t(p.observations);
-  const auto cost_of = [&](const ba::BalProblem& q) { return ba::bal_cost(q, int(opt.loss), opt.loss_scale); };
+  const auto cost_of = [&](const ba::BalProblem& q) { return ba::bal_cost(q, opt.loss, opt.loss_scale); };
   const bool initial_finite = values_finite && std::isfinite(cost_of(p));
   ba::BaResult r;
   try {

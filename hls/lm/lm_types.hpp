@@ -1,6 +1,8 @@
 // Types shared by the stages of the Levenberg–Marquardt core (hls/lm/lm_core.hpp).
 #pragma once
 
+#include "hls/common/robust_loss.hpp"
+
 namespace lmhls {
 
 enum class LmStatus : int {
@@ -16,22 +18,13 @@ enum class LmSolver : int {
   kRowReduction = 1,  // the seed's Gaussian row reduction (its ref. [7]) with partial pivoting
 };
 
-// Robust loss rho(s) of a squared residual s = f_i^2 (Triggs et al., "Bundle adjustment — a modern
-// synthesis", §4.3): the cost is sum rho(s_i), and iteratively reweighted least squares uses the weight
-// rho'(s_i) on row i of J and f.
-enum class RobustLoss : int {
-  kNone = 0,    // rho(s) = s
-  kHuber = 1,   // rho(s) = s for s <= c^2, 2 c sqrt(s) - c^2 beyond
-  kCauchy = 2,  // rho(s) = c^2 log(1 + s / c^2)
-};
-
 template <class T>
 struct LmSettings {
   T tau = T(1e-3);          // mu_0 = tau * max diag(A) (seed Table 1)
   T epsilon = T(1e-8);      // stage 8 threshold (seed Table 1)
   int max_iterations = 200;  // seed Table 1
   LmSolver solver = LmSolver::kLdlt;
-  RobustLoss loss = RobustLoss::kNone;
+  RobustLoss loss = RobustLoss::kNone;  // hls/common/robust_loss.hpp: the cost is sum rho(f_i^2)
   T loss_scale = T(1);  // c above, in the units of the residuals
   T fd_relative_step = T(0);  // forward-difference step factor; 0 = default for T (see stage 4)
 };

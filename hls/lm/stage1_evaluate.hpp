@@ -6,7 +6,7 @@
 #pragma once
 
 #include "hls/common/hls_math.hpp"
-#include "hls/lm/robust_loss.hpp"
+#include "hls/common/robust_loss.hpp"
 
 namespace lmhls {
 

@@ -8,7 +8,7 @@
 
 #include "hls/common/accumulator.hpp"
 #include "hls/common/hls_math.hpp"
-#include "hls/lm/robust_loss.hpp"
+#include "hls/common/robust_loss.hpp"
 
 namespace lmhls {
 

@@ -23,9 +23,9 @@
 
 #include "hls/common/accumulator.hpp"
 #include "hls/common/hls_math.hpp"
+#include "hls/common/robust_loss.hpp"
 #include "hls/rfm/rfm_traits.hpp"
 #include "hls/linalg/svd3x3_jacobi.hpp"
-#include "hls/lm/robust_loss.hpp"
 #include "hls/lm/stage8_stop.hpp"
 #include "hls/rfm/rfm_match_buffer.hpp"
 #include "hls/rfm/rfm_residual.hpp"
@@ -163,7 +163,9 @@ CayleyRows:
 // that happened to be non-finite could not leak in). Returns f.
 //
 // The weights and cost terms of every loss are computed and selected, without branches (an II = 1
-// pipeline holds every arm anyway, and straight-line code vectorises in C-simulation):
+// pipeline holds every arm anyway, and straight-line code vectorises in C-simulation). They are rho and
+// w = rho' of hls/common/robust_loss.hpp written for this datapath (|f| for sqrt(s), one divider for both
+// weights), so their roundings are the fused pass's own:
 //   none:   w = 1,                              rho = s
 //   Huber:  w = 1 if s <= c^2, else c / |f|,    rho = s if s <= c^2, else 2 c |f| - c^2   (sqrt(s) = |f|)
 //   Cauchy: w = 1 / (1 + s / c^2),              rho = c^2 log(1 + s / c^2): the logarithm is taken in a

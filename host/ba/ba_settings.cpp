@@ -45,11 +45,11 @@ BaOptions to_options(const BaSettings& s) {
   o.pcg.max_iterations = s.pcg_max_iterations;
   o.pcg.model_tolerance = s.pcg_model_tolerance;
   if (s.loss == "none")
-    o.loss = sba::LossKind::kSquared;
+    o.loss = RobustLoss::kNone;
   else if (s.loss == "huber")
-    o.loss = sba::LossKind::kHuber;
+    o.loss = RobustLoss::kHuber;
   else if (s.loss == "cauchy")
-    o.loss = sba::LossKind::kCauchy;
+    o.loss = RobustLoss::kCauchy;
   else
     bad("--loss", "none, huber or cauchy", "'" + printable(s.loss) + "'");
   if (!(s.loss_scale > 0) || !std::isfinite(s.loss_scale))

@@ -176,17 +176,14 @@ double bal_cost(const BalProblem& p) {
   return cost;
 }
 
-double bal_cost(const BalProblem& p, int loss, double scale) {
-  const auto kind = static_cast<sba::LossKind>(loss);
-  if (kind == sba::LossKind::kSquared) return bal_cost(p);
+double bal_cost(const BalProblem& p, RobustLoss loss, double scale) {
+  if (loss == RobustLoss::kNone) return bal_cost(p);
   double sum = 0;
   for (int o = 0; o < p.num_observations; ++o) {
     double x[2];
     sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
     const double ex = p.observations[2 * o] - x[0], ey = p.observations[2 * o + 1] - x[1];
-    double rho, rho1;
-    sba::loss_value(kind, ex * ex + ey * ey, scale, scale * scale, &rho, &rho1);
-    sum += rho;
+    sum += robust_rho<sba::kSbaCauchyLog>(loss, ex * ex + ey * ey, scale);
   }
   return 0.5 * sum;
 }

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "hls/common/robust_loss.hpp"
+
 namespace lmhls::ba {
 
 struct BalProblem {
@@ -39,9 +41,9 @@ std::string format_bal(const BalProblem& problem);
 // Cost 1/2 sum |x^_ij - x_ij|^2 of a problem at its current parameters, in double.
 double bal_cost(const BalProblem& problem);
 
-// Robust cost 1/2 sum rho(|x^_ij - x_ij|^2) with loss `loss` (sba::LossKind as int: 0 squared, 1 Huber,
-// 2 Cauchy; hls/sba/robust_loss.hpp) at scale `scale` pixels, in double; bal_cost for the squared loss.
-// What the adjuster reports as its costs.
-double bal_cost(const BalProblem& problem, int loss, double scale);
+// Robust cost 1/2 sum rho(|x^_ij - x_ij|^2) with loss `loss` (hls/common/robust_loss.hpp, the SBA kernels'
+// Cauchy logarithm) at scale `scale` pixels, in double; bal_cost for the squared loss. What the adjuster
+// reports as its costs.
+double bal_cost(const BalProblem& problem, RobustLoss loss, double scale);
 
 }  // namespace lmhls::ba

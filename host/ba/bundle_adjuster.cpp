@@ -196,7 +196,7 @@ class Adjuster {
     const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
-    if (opt_.loss == sba::LossKind::kSquared) return st;
+    if (opt_.loss == RobustLoss::kNone) return st;
     // A robust loss grows slower than the square: an overflowing squared sum of finite errors can still
     // have a finite robust cost (robust_cost checks its own sum).
     if (st != sba::SbaStatus::kOk && st != sba::SbaStatus::kCostOverflow) return st;
@@ -211,7 +211,7 @@ class Adjuster {
                                                             cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
       // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
       // evaluation replaces it).
-      if (opt_.loss != sba::LossKind::kSquared)
+      if (opt_.loss != RobustLoss::kNone)
         sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
     timed(kHNormal, [&] {
@@ -283,7 +283,7 @@ class Adjuster {
     return dg - 0.5 * jd;
   }
   // The objective at `p` in double: 1/2 sum rho(|eps|^2) (bal_cost for plain least squares).
-  double objective(const BalProblem& p) const { return bal_cost(p, static_cast<int>(opt_.loss), opt_.loss_scale); }
+  double objective(const BalProblem& p) const { return bal_cost(p, opt_.loss, opt_.loss_scale); }
 
   template <int N>
   static double quadratic(const T* M, const T* x) {

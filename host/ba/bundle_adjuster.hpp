@@ -32,9 +32,10 @@ struct BaOptions {
   bool use_float = false;
   sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
   sba::DampingMode damping = sba::DampingMode::kDiagonal;
-  // Robust loss (hls/sba/robust_loss.hpp): the cost is 1/2 sum rho(|eps|^2) with scale loss_scale (px);
-  // kSquared is plain least squares. Costs reported (initial, final, per iteration) are the robust ones.
-  sba::LossKind loss = sba::LossKind::kSquared;
+  // Robust loss (hls/common/robust_loss.hpp, hls/sba/robust_loss.hpp): the cost is 1/2 sum rho(|eps|^2)
+  // with scale loss_scale (px); kNone is plain least squares. Costs reported (initial, final, per
+  // iteration) are the robust ones.
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;
   double initial_radius = 1e4;          // Ceres default initial_trust_region_radius
   double max_radius = 1e16;             // Ceres max_trust_region_radius

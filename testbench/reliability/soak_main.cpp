@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
     // solver with a robust loss (Huber or Cauchy), so PCG's and the loss's buffers are soaked too.
     o.solver = static_cast<lmhls::ba::SolverKind>(it % 5);
     o.use_float = it % 3 == 2;
-    if (it % 7 < 2) o.loss = it % 7 == 0 ? lmhls::sba::LossKind::kHuber : lmhls::sba::LossKind::kCauchy;
+    if (it % 7 < 2) o.loss = it % 7 == 0 ? lmhls::RobustLoss::kHuber : lmhls::RobustLoss::kCauchy;
     {
       const lmhls::ba::BaResult r = lmhls::ba::bundle_adjust(lmhls::ba::make_synthetic(so).initial, o);
       if (r.status == "non_finite" || r.status == "failed" || !(r.final_cost <= r.initial_cost)) {

@@ -1,4 +1,4 @@
-// Robust refinement (IRLS, hls/lm/robust_loss.hpp) on matches with 20% gross outliers, starting from the
+// Robust refinement (IRLS, hls/common/robust_loss.hpp) on matches with 20% gross outliers, starting from the
 // contaminated 8-point F (tens of pixels off). Plain least squares stays far from the truth (checked, so
 // the data really are contaminated); Huber and Cauchy at 2 px must bring the true correspondences to
 // within 1 px of the refined epipolar lines (the noise is 0.5 px), and both architectures must find the

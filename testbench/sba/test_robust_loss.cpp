@@ -1,4 +1,4 @@
-// Robust loss (hls/sba/robust_loss.hpp) and the adjuster with it: rho and rho' are Ceres's Huber and Cauchy,
+// Robust loss (hls/common/robust_loss.hpp, hls/sba/robust_loss.hpp) and the adjuster with it: rho and rho' are Ceres's Huber and Cauchy,
 // and with injected gross outliers the robust adjuster reaches the camera accuracy of the least-squares
 // solution on the inliers alone, where plain least squares does not.
 #include <gtest/gtest.h>
@@ -20,20 +20,18 @@ namespace {
 TEST(RobustLoss, ValuesAndDerivativesAreCeresHuberAndCauchy) {
   const double a = 1.5;
   for (double s : {0.0, 0.5, 2.25, 3.0, 100.0, 1e6}) {
-    double rho, rho1;
-    sba::loss_value(sba::LossKind::kHuber, s, a, a * a, &rho, &rho1);
+    double rho = robust_rho<sba::kSbaCauchyLog>(RobustLoss::kHuber, s, a);
     EXPECT_DOUBLE_EQ(rho, s <= a * a ? s : 2 * a * std::sqrt(s) - a * a) << s;
-    sba::loss_value(sba::LossKind::kCauchy, s, a, a * a, &rho, &rho1);
+    rho = robust_rho<sba::kSbaCauchyLog>(RobustLoss::kCauchy, s, a);
     EXPECT_NEAR(rho, a * a * std::log(1 + s / (a * a)), 1e-15 * (1 + rho)) << s;
     // rho' against a central difference of rho (h = 1e-6 (1 + s): truncation ~h^2 rho''' , rounding
     // ~eps rho / h; 1e-6 relative covers both).
-    for (sba::LossKind k : {sba::LossKind::kHuber, sba::LossKind::kCauchy}) {
-      if (k == sba::LossKind::kHuber && std::abs(s - a * a) < 1e-3) continue;  // the kink of rho''
+    for (RobustLoss k : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
+      if (k == RobustLoss::kHuber && std::abs(s - a * a) < 1e-3) continue;  // the kink of rho''
       const double h = 1e-6 * (1 + s);
-      double rp, rm, d;
-      sba::loss_value(k, s, a, a * a, &rho, &rho1);
-      sba::loss_value(k, s + h, a, a * a, &rp, &d);
-      sba::loss_value(k, std::max(0.0, s - h), a, a * a, &rm, &d);
+      const double rho1 = robust_weight(k, s, a);
+      const double rp = robust_rho<sba::kSbaCauchyLog>(k, s + h, a);
+      const double rm = robust_rho<sba::kSbaCauchyLog>(k, std::max(0.0, s - h), a);
       EXPECT_NEAR(rho1, (rp - rm) / (s + h - std::max(0.0, s - h)), 1e-6 * (1 + rho1)) << int(k) << " s " << s;
     }
   }
@@ -113,13 +111,13 @@ TEST(RobustLoss, OutliersAreRejectedToTheInlierOnlyAccuracy) {
   // observations that is up to sqrt(0.06) a / sigma = 0.49 E_inlier more error if the pulls add like noise
   // of rms a, so its bound is 1.03 + 0.49 plus the same scatter: 2. (Seeds 31..40 give 0.64..1.58 for
   // Huber and 0.96..1.21 for Cauchy; plain least squares 30..80.)
-  for (sba::LossKind loss : {sba::LossKind::kHuber, sba::LossKind::kCauchy}) {
+  for (RobustLoss loss : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
     BaOptions rob = ls;
     rob.loss = loss;
     rob.loss_scale = 1.0;
     const BaResult r = bundle_adjust(dirty, rob);
     const double e_rob = camera_error(r.refined, s.truth);
-    const double bound = loss == sba::LossKind::kCauchy ? 1.3 : 2.0;
+    const double bound = loss == RobustLoss::kCauchy ? 1.3 : 2.0;
     EXPECT_LT(e_rob, bound * e_inlier) << "loss " << int(loss) << " inlier-only " << e_inlier << " LS " << e_ls;
     EXPECT_TRUE(r.status.rfind("converged", 0) == 0) << r.status;
   }
