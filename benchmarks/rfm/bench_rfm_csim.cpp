@@ -14,7 +14,7 @@ void BM_Refine(benchmark::State& state) {
   const lmhls::TwoView tv = lmhls::make_two_view(spec);
   const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(tv.noisy);
   lmhls::RefineOptions o;
-  o.arch = state.range(1) == 0 ? lmhls::Arch::kSeed : lmhls::Arch::kStream;
+  o.arch = state.range(1) == 0 ? lmhls::RfmArch::kSeed : lmhls::RfmArch::kStream;
   o.precision = state.range(2) == 0 ? lmhls::Precision::kDouble : lmhls::Precision::kFloat;
   int iterations = 0;
   for (auto _ : state) {
@@ -23,7 +23,7 @@ void BM_Refine(benchmark::State& state) {
     benchmark::DoNotOptimize(r.F.data());
   }
   state.counters["lm_iterations"] = iterations;
-  state.SetLabel(std::string(o.arch == lmhls::Arch::kSeed ? "seed" : "stream") + "/" +
+  state.SetLabel(std::string(o.arch == lmhls::RfmArch::kSeed ? "seed" : "stream") + "/" +
                  (o.precision == lmhls::Precision::kDouble ? "double" : "float"));
 }
 

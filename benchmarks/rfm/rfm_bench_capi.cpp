@@ -43,7 +43,7 @@ int lmhls_bench_refine(const double* matches, int n, const double* F0, int resid
     Eigen::Matrix3d F;
     for (int k = 0; k < 9; ++k) F(k / 3, k % 3) = F0[k];
     lmhls::RefineOptions o;
-    o.residual = residual == 1 ? lmhls::ResidualKind::kSampson : lmhls::ResidualKind::kSymmetric;
+    o.residual = residual == 1 ? lmhls::RfmResidual::kSampson : lmhls::RfmResidual::kSymmetric;
     o.precision = precision == 1 ? lmhls::Precision::kFloat : lmhls::Precision::kDouble;
     const lmhls::RefineResult r = lmhls::refine_fundamental(m, F, o);
     for (int k = 0; k < 9; ++k) F_out[k] = r.F(k / 3, k % 3);

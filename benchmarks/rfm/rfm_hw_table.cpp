@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     spec.seed = static_cast<std::uint64_t>(row.n);
     const lmhls::TwoView tv = lmhls::make_two_view(spec);
     const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(tv.noisy);
-    for (auto arch : {lmhls::Arch::kSeed, lmhls::Arch::kStream})
+    for (auto arch : {lmhls::RfmArch::kSeed, lmhls::RfmArch::kStream})
       for (auto prec : {lmhls::Precision::kFloat, lmhls::Precision::kDouble}) {
         lmhls::RefineOptions o;
         o.arch = arch;

@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     }
     const double ceres_ms = 1e3 * median(ceres_times);
     std::printf("%-7d %-16s %10.5f %6d %12.4f %9s\n", n, "ceres", ceres_run.rms_px, ceres_run.iterations, ceres_ms, "1.00x");
-    for (auto arch : {lmhls::Arch::kStream, lmhls::Arch::kSeed})
+    for (auto arch : {lmhls::RfmArch::kStream, lmhls::RfmArch::kSeed})
       for (auto prec : {lmhls::Precision::kDouble, lmhls::Precision::kFloat}) {
         lmhls::RefineOptions o;
         o.arch = arch;

@@ -114,12 +114,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Eigen::Matrix3d F_init;
   for (int k = 0; k < 9; ++k) F_init(k / 3, k % 3) = F0[k];
   RefineOptions o;
-  o.arch = seed ? Arch::kSeed : Arch::kStream;
+  o.arch = seed ? RfmArch::kSeed : RfmArch::kStream;
   o.precision = flt ? Precision::kFloat : Precision::kDouble;
-  o.residual = (config & 1) ? ResidualKind::kSampson : ResidualKind::kSymmetric;
-  o.loss = static_cast<LossKind>((config >> 2) % 3);
+  o.residual = (config & 1) ? RfmResidual::kSampson : RfmResidual::kSymmetric;
+  o.loss = static_cast<RobustLoss>((config >> 2) % 3);
   o.loss_scale_px = pd.lm.loss_scale;
-  o.solver = (config & 2) ? SolverChoice::kRowReduction : SolverChoice::kLdlt;
+  o.solver = (config & 2) ? LmSolver::kRowReduction : LmSolver::kLdlt;
   o.max_iterations = iterations;
   try {
     const RefineResult r = refine_fundamental(matches, F_init, o);

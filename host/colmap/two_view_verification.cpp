@@ -145,7 +145,7 @@ PairVerification verify_pair(const DbCamera& cam1, const DbImage& im1, const DbC
     Eigen::Matrix3d E = svd.matrixU() * Eigen::Vector3d(s, s, 0).asDiagonal() * svd.matrixV().transpose();
     E /= E.norm();
     const Eigen::Matrix3d FE = K2.inverse().transpose() * E * K1.inverse();
-    const std::vector<double> r = fundamental_residuals_px(FE, matches, ResidualKind::kSymmetric);
+    const std::vector<double> r = fundamental_residuals_px(FE, matches, RfmResidual::kSymmetric);
     int e_inliers = 0;
     for (double x : r) e_inliers += std::isfinite(x) && x <= o.pair.inlier_threshold_px ? 1 : 0;
     if (e_inliers > o.min_E_F_inlier_ratio * e.inliers) {

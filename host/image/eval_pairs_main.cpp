@@ -134,7 +134,7 @@ double error_of(const Matrix3d& F, const Truth& t) {
                rng, 2000, d);
     return lmhls::rms(d);
   }
-  return lmhls::rms(lmhls::fundamental_residuals_px(F, t.annotated, lmhls::ResidualKind::kSymmetric));
+  return lmhls::rms(lmhls::fundamental_residuals_px(F, t.annotated, lmhls::RfmResidual::kSymmetric));
 }
 
 std::string image_of(const fs::path& dir, const std::string& stem) {

@@ -71,7 +71,7 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   std::vector<char> mask_start = robust.inlier;
   if (o.plane_parallax && scene.degenerate.empty() && scene.parallax) {
     const auto support = [&](const Eigen::Matrix3d& G, std::vector<char>* mask) {
-      const std::vector<double> r = fundamental_residuals_px(G, matches, ResidualKind::kSampson);
+      const std::vector<double> r = fundamental_residuals_px(G, matches, RfmResidual::kSampson);
       int k = 0;
       if (mask) mask->assign(matches.size(), 0);
       for (std::size_t i = 0; i < r.size(); ++i)
@@ -92,9 +92,9 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
 
   t = Clock::now();
   RefineOptions ro = o.refine;
-  if (o.refine_set == RefineSet::kAll && ro.loss == LossKind::kNone) {
+  if (o.refine_set == RefineSet::kAll && ro.loss == RobustLoss::kNone) {
     // All matches include the outliers: a least-squares fit would be dragged by them, so default to Cauchy.
-    ro.loss = LossKind::kCauchy;
+    ro.loss = RobustLoss::kCauchy;
     ro.loss_scale_px = o.inlier_threshold_px;
   }
   std::vector<char> mask = mask_start;
@@ -264,7 +264,7 @@ std::string pair_report(const PairResult& r) {
   out << "hw model    " << e.refine.hw_model.cycles << " cycles = " << e.refine.hw_model.latency_ms << " ms at "
       << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
   out << "rms         " << e.rms_initial_px << " px initial -> " << e.rms_final_px
-      << " px refined (" << (e.residual == ResidualKind::kSampson ? "Sampson" : "symmetric epipolar") << " distance over the "
+      << " px refined (" << (e.residual == RfmResidual::kSampson ? "Sampson" : "symmetric epipolar") << " distance over the "
       << e.inliers << " inliers)\n";
   if (!e.degenerate.empty()) {
     const Eigen::Matrix3d Hn = e.scene.H / e.scene.H(2, 2);

@@ -25,8 +25,8 @@ enum class RefineSet { kInliers, kAll, kGated };
 // a Cauchy loss at 0.5 px (Sampson pixels; about 1 px of symmetric epipolar distance).
 inline RefineOptions image_refine_defaults() {
   RefineOptions o;
-  o.residual = ResidualKind::kSampson;
-  o.loss = LossKind::kCauchy;
+  o.residual = RfmResidual::kSampson;
+  o.loss = RobustLoss::kCauchy;
   o.loss_scale_px = 0.5;
   return o;
 }
@@ -72,7 +72,7 @@ struct Estimate {
   // RMS over the final inliers under F_initial / F of the refinement's residual (`residual`: Sampson by
   // default on the image path, else the symmetric f_i).
   double rms_initial_px = 0, rms_final_px = 0;
-  ResidualKind residual = ResidualKind::kSymmetric;
+  RfmResidual residual = RfmResidual::kSymmetric;
   double homography_fraction = 0;
   // Degeneracy (degeneracy.hpp): "" when F is determined, else "planar" or "rotation" — then F is only the
   // best of a family and H is the result; the CLI exits with 6 (ExitCode::kDegenerate) after printing.

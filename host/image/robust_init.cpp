@@ -87,7 +87,7 @@ double magsac_loss(double r, double s) {
 
 double score_fundamental(const Eigen::Matrix3d& F, const std::vector<Match>& matches, double sigma_max_px) {
   double q = 0;
-  for (double r : fundamental_residuals_px(F, matches, ResidualKind::kSampson))
+  for (double r : fundamental_residuals_px(F, matches, RfmResidual::kSampson))
     q += magsac_loss(std::isfinite(r) ? r : 1e30, sigma_max_px);
   return q;
 }

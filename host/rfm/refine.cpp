@@ -29,10 +29,6 @@ const char* status_name(LmStatus s) {
   return "unknown";
 }
 
-RobustLoss kernel_loss(LossKind k) {
-  return k == LossKind::kHuber ? RobustLoss::kHuber : k == LossKind::kCauchy ? RobustLoss::kCauchy : RobustLoss::kNone;
-}
-
 // The stream kernel's C-simulation, compiled twice: for the x86-64 baseline and for AVX2, chosen at load
 // time by the CPU (GCC function multiversioning, target_clones; flatten inlines the whole kernel into
 // each clone, so no code compiled for AVX2 is shared with the baseline path). The build stays portable.
@@ -99,7 +95,7 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   for (int k = 0; k < 9; ++k) F_init[k] = T(F_n(k / 3, k % 3) / scale);
 
   RfmParams<T> params;
-  params.residual = options.residual == ResidualKind::kSampson ? RfmResidual::kSampson : RfmResidual::kSymmetric;
+  params.residual = options.residual;
   params.weight1 = T(1.0 / (norm.scale1 * norm.scale1));
   params.weight2 = T(1.0 / (norm.scale2 * norm.scale2));
   params.lm.max_iterations = options.max_iterations;
@@ -109,8 +105,8 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   // nearly Gauss-Newton instead of being damped over ~5 iterations, and a poor start still raises mu
   // after the first rejected step (stage 6 doubles nu).
   params.lm.tau = A == RfmArch::kStream ? T(1e-6) : T(1e-3);
-  params.lm.solver = options.solver == SolverChoice::kRowReduction ? LmSolver::kRowReduction : LmSolver::kLdlt;
-  params.lm.loss = kernel_loss(options.loss);
+  params.lm.solver = options.solver;
+  params.lm.loss = options.loss;
   params.lm.loss_scale = T(options.loss_scale_px);
 
   const RfmResult<T> r = KernelCall<T, A>::run(matches, n, F_init, params, F_out);
@@ -146,14 +142,14 @@ Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F) {
 }
 
 std::vector<double> fundamental_residuals_px(const Eigen::Matrix3d& F, const std::vector<Match>& matches,
-                                             ResidualKind kind) {
+                                             RfmResidual kind) {
   // Plain scalar arithmetic over the matches (no per-match Eigen temporaries, no push_back) so the loop
   // vectorises: it runs twice per refinement and was a quarter of the C-simulation wall time.
   const std::size_t n = matches.size();
   std::vector<double> out(n);
   const double f00 = F(0, 0), f01 = F(0, 1), f02 = F(0, 2), f10 = F(1, 0), f11 = F(1, 1), f12 = F(1, 2);
   const double f20 = F(2, 0), f21 = F(2, 1), f22 = F(2, 2);
-  const bool sampson = kind == ResidualKind::kSampson;
+  const bool sampson = kind == RfmResidual::kSampson;
   const Match* m = matches.data();
   double* o = out.data();
   for (std::size_t i = 0; i < n; ++i) {
@@ -187,7 +183,7 @@ RefineResult refine_fundamental(const std::vector<Match>& matches, const Eigen::
     fail(ExitCode::kInputMalformed, "initial F is zero or not finite");
   if (options.max_iterations < 1 || options.max_iterations > 100000)
     fail(ExitCode::kUsage, "--max-iterations must be in [1, 100000]");
-  if (options.loss != LossKind::kNone && !(options.loss_scale_px > 0 && std::isfinite(options.loss_scale_px)))
+  if (options.loss != RobustLoss::kNone && !(options.loss_scale_px > 0 && std::isfinite(options.loss_scale_px)))
     fail(ExitCode::kUsage, "--loss-scale must be a positive number of pixels");
 
   const Normalization norm = hartley_normalize(matches);
@@ -195,13 +191,13 @@ RefineResult refine_fundamental(const std::vector<Match>& matches, const Eigen::
 
   RefineResult result;
   result.matches = n;
-  result.arch = options.arch == Arch::kSeed ? "seed" : "stream";
+  result.arch = options.arch == RfmArch::kSeed ? "seed" : "stream";
   result.precision = options.precision == Precision::kFloat ? "float" : "double";
   result.rms_initial_px = rms(fundamental_residuals_px(F_init, matches, options.residual));
 
   Eigen::Matrix3d F_refined_n = Eigen::Matrix3d::Zero();
   const bool flt = options.precision == Precision::kFloat;
-  if (options.arch == Arch::kSeed) {
+  if (options.arch == RfmArch::kSeed) {
     if (flt) run_kernel<float, RfmArch::kSeed>(norm, F_n, options, result, F_refined_n);
     else run_kernel<double, RfmArch::kSeed>(norm, F_n, options, result, F_refined_n);
   } else {

@@ -9,25 +9,25 @@
 #include <string>
 #include <vector>
 
+#include "hls/rfm/rfm_types.hpp"
+
 namespace lmhls {
 
 struct Match {
   double x1, y1, x2, y2;  // pixels: point in image 1, its partner in image 2
 };
 
-enum class Arch { kSeed, kStream };
 enum class Precision { kDouble, kFloat };
-enum class LossKind { kNone, kHuber, kCauchy };
-enum class ResidualKind { kSymmetric, kSampson };
-enum class SolverChoice { kLdlt, kRowReduction };
 
+// The architecture, residual, loss and solver are the kernel's own enums (hls/rfm/rfm_types.hpp,
+// hls/lm/lm_types.hpp, hls/common/robust_loss.hpp); the precision picks the kernel's scalar type.
 struct RefineOptions {
-  Arch arch = Arch::kStream;
+  RfmArch arch = RfmArch::kStream;
   Precision precision = Precision::kDouble;
-  ResidualKind residual = ResidualKind::kSymmetric;
-  LossKind loss = LossKind::kNone;
+  RfmResidual residual = RfmResidual::kSymmetric;
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale_px = 1.0;  // robust-loss scale, pixels of the original images
-  SolverChoice solver = SolverChoice::kLdlt;
+  LmSolver solver = LmSolver::kLdlt;
   int max_iterations = 200;
 };
 
@@ -66,7 +66,7 @@ Eigen::Matrix3d eight_point_fundamental(const std::vector<Match>& matches);
 // Per-match residual in pixels of the chosen kind (symmetric epipolar distance of the seed, eq. 11, or
 // Sampson distance) for an arbitrary F, computed in double on the host.
 std::vector<double> fundamental_residuals_px(const Eigen::Matrix3d& F, const std::vector<Match>& matches,
-                                             ResidualKind kind = ResidualKind::kSymmetric);
+                                             RfmResidual kind = RfmResidual::kSymmetric);
 double rms(const std::vector<double>& values);
 
 // F normalised as reported: unit Frobenius norm, largest-magnitude entry positive.
@@ -80,9 +80,11 @@ nlohmann::json to_json(const RefineResult& result);
 std::vector<Match> read_matches_file(const std::string& path);
 Eigen::Matrix3d read_matrix_file(const std::string& path);  // 9 finite numbers, row-major
 
-Arch parse_arch(const std::string&);
+// The option values as the CLI spells them; anything else is UserError(kUsage) naming the flag.
+RfmArch parse_arch(const std::string&);
 Precision parse_precision(const std::string&);
-LossKind parse_loss(const std::string&);
-ResidualKind parse_residual(const std::string&);
+RobustLoss parse_loss(const std::string&);
+RfmResidual parse_residual(const std::string&);
+LmSolver parse_solver(const std::string&);
 
 }  // namespace lmhls

@@ -30,7 +30,7 @@ RefineOptions options_of(const RefineArgs& a) {
   o.residual = parse_residual(a.residual);
   o.loss = parse_loss(a.loss);
   o.loss_scale_px = a.loss_scale;
-  o.solver = a.solver == "row-reduction" ? SolverChoice::kRowReduction : SolverChoice::kLdlt;
+  o.solver = parse_solver(a.solver);
   o.max_iterations = a.max_iterations;
   return o;
 }

@@ -91,7 +91,7 @@ ParsedOptions parse_options(const nb::dict& options) {
   ro.residual = parse_residual(core.residual);
   ro.loss = parse_loss(core.loss);
   ro.loss_scale_px = core.loss_scale;
-  ro.solver = core.solver == "row-reduction" ? SolverChoice::kRowReduction : SolverChoice::kLdlt;
+  ro.solver = parse_solver(core.solver);
   ro.max_iterations = core.max_iterations;
   ParsedOptions out;
   out.pair = image::resolve_pair_options(io, ro);

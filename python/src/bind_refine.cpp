@@ -38,12 +38,7 @@ nb::dict refine(const AnyArray& x1, const AnyArray& x2, std::optional<AnyArray> 
   if (residual) o.residual = parse_residual(*residual);
   if (loss) o.loss = parse_loss(*loss);
   if (loss_scale) o.loss_scale_px = *loss_scale;
-  if (solver && *solver == "ldlt")
-    o.solver = SolverChoice::kLdlt;
-  else if (solver && *solver == "row-reduction")
-    o.solver = SolverChoice::kRowReduction;
-  else if (solver)
-    fail(ExitCode::kUsage, "--solver: '" + *solver + "' is not one of ldlt, row-reduction");
+  if (solver) o.solver = parse_solver(*solver);
   if (max_iterations) o.max_iterations = *max_iterations;
 
   const std::vector<double> p1 = float_matrix(x1, -1, 2, "x1", "(N, 2) (pixel x, y per row)");

@@ -70,7 +70,7 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
     if (default_loss) {
       auto cauchy = [&](const Eigen::Matrix3d& G) {
         double q = 0;
-        for (double r : fundamental_residuals_px(G, inl, ResidualKind::kSampson)) q += 0.25 * std::log1p(r * r / 0.25);
+        for (double r : fundamental_residuals_px(G, inl, RfmResidual::kSampson)) q += 0.25 * std::log1p(r * r / 0.25);
         return q;
       };
       EXPECT_LE(cauchy(F), cauchy(F0) * (1 + 1e-9)) << k.name;

@@ -116,10 +116,10 @@ int main(int argc, char** argv) {
   for (int it = 0; it < refinements; ++it) {
     const auto& m = sets[std::size_t(it) % sets.size()];
     lmhls::RefineOptions o;
-    o.arch = (it / 13) % 2 ? lmhls::Arch::kSeed : lmhls::Arch::kStream;
+    o.arch = (it / 13) % 2 ? lmhls::RfmArch::kSeed : lmhls::RfmArch::kStream;
     o.precision = (it / 26) % 2 ? lmhls::Precision::kFloat : lmhls::Precision::kDouble;
-    o.loss = static_cast<lmhls::LossKind>((it / 52) % 3);
-    o.residual = (it / 156) % 2 ? lmhls::ResidualKind::kSampson : lmhls::ResidualKind::kSymmetric;
+    o.loss = static_cast<lmhls::RobustLoss>((it / 52) % 3);
+    o.residual = (it / 156) % 2 ? lmhls::RfmResidual::kSampson : lmhls::RfmResidual::kSymmetric;
     const bool degenerate = &m == &sets.back();
     try {
       const lmhls::RefineResult r = lmhls::refine_fundamental(m, lmhls::eight_point_fundamental(m), o);

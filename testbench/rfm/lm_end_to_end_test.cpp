@@ -36,14 +36,14 @@
 
 namespace {
 
-using lmhls::Arch;
+using lmhls::RfmArch;
 using lmhls::Precision;
-using lmhls::ResidualKind;
+using lmhls::RfmResidual;
 
 struct Case {
   int matches;
   std::uint64_t seed;
-  ResidualKind residual;
+  RfmResidual residual;
 };
 
 struct Tolerance {
@@ -51,10 +51,10 @@ struct Tolerance {
 };
 
 // cost_px2 = n rms_ref^2; w = 1/scale^2 of each image's Hartley normalisation.
-Tolerance tolerance_of(Arch a, Precision p, int n, double cost_px2, double w1, double w2) {
+Tolerance tolerance_of(RfmArch a, Precision p, int n, double cost_px2, double w1, double w2) {
   if (p == Precision::kDouble) return Tolerance{10 * std::sqrt(std::ldexp(1.0, -53)), 1e-9, 0.999};
   const double u = std::ldexp(1.0, -24);
-  if (a == Arch::kSeed) return Tolerance{10 * std::sqrt(u), 2 * std::sqrt(u), 0.95};
+  if (a == RfmArch::kSeed) return Tolerance{10 * std::sqrt(u), 2 * std::sqrt(u), 0.95};
   const double resolution = u * (40 * std::sqrt((w1 + w2) * cost_px2) + 4 * std::sqrt(double(n)) * cost_px2);
   return Tolerance{10 * std::sqrt(u), resolution / (2 * cost_px2), 0.95};
 }
@@ -70,8 +70,8 @@ TEST_P(LmEndToEnd, MatchesTheReferenceMinimumTightlyInBothArchitecturesAndPrecis
   spec.matches = GetParam().matches;
   spec.seed = GetParam().seed;
   spec.noise_px = 0.5;
-  const ResidualKind residual = GetParam().residual;
-  const bool sampson = residual == ResidualKind::kSampson;
+  const RfmResidual residual = GetParam().residual;
+  const bool sampson = residual == RfmResidual::kSampson;
   const lmhls::TwoView tv = lmhls::make_two_view(spec);
   ASSERT_EQ(static_cast<int>(tv.noisy.size()), spec.matches);
   const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(tv.noisy);
@@ -85,10 +85,10 @@ TEST_P(LmEndToEnd, MatchesTheReferenceMinimumTightlyInBothArchitecturesAndPrecis
   for (int a = 0; a < 2; ++a)
     for (int p = 0; p < 2; ++p) {
       lmhls::RefineOptions o;
-      o.arch = a == 0 ? Arch::kSeed : Arch::kStream;
+      o.arch = a == 0 ? RfmArch::kSeed : RfmArch::kStream;
       o.precision = p == 0 ? Precision::kDouble : Precision::kFloat;
       o.residual = residual;
-      if (spec.matches > 1000 && o.arch == Arch::kSeed) continue;  // the seed's J is slow at 2000
+      if (spec.matches > 1000 && o.arch == RfmArch::kSeed) continue;  // the seed's J is slow at 2000
       const lmhls::RefineResult r = lmhls::refine_fundamental(tv.noisy, F0, o);
       results[a][p] = r;
       const Tolerance tol = tolerance_of(o.arch, o.precision, spec.matches, spec.matches * ref.rms_px * ref.rms_px,
@@ -111,11 +111,11 @@ TEST_P(LmEndToEnd, MatchesTheReferenceMinimumTightlyInBothArchitecturesAndPrecis
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedSizes, LmEndToEnd,
-                         ::testing::Values(Case{20, 20, ResidualKind::kSymmetric}, Case{96, 96, ResidualKind::kSymmetric},
-                                           Case{573, 573, ResidualKind::kSymmetric},
-                                           Case{2000, 2000, ResidualKind::kSymmetric},
-                                           Case{20, 20, ResidualKind::kSampson}, Case{96, 96, ResidualKind::kSampson},
-                                           Case{573, 573, ResidualKind::kSampson}));
+                         ::testing::Values(Case{20, 20, RfmResidual::kSymmetric}, Case{96, 96, RfmResidual::kSymmetric},
+                                           Case{573, 573, RfmResidual::kSymmetric},
+                                           Case{2000, 2000, RfmResidual::kSymmetric},
+                                           Case{20, 20, RfmResidual::kSampson}, Case{96, 96, RfmResidual::kSampson},
+                                           Case{573, 573, RfmResidual::kSampson}));
 
 TEST(LmHeap, KernelAllocatesNothing) {
   lmhls::TwoViewSpec spec;

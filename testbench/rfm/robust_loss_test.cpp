@@ -25,12 +25,12 @@ TEST(RobustLoss, HuberAndCauchyRejectOutliers) {
     lmhls::RefineOptions o;
     const double plain = truth_error(tv, lmhls::refine_fundamental(tv.noisy, F0, o).F);
     EXPECT_GT(plain, 5.0) << "seed " << seed << ": outliers should bias plain least squares";
-    for (auto loss : {lmhls::LossKind::kHuber, lmhls::LossKind::kCauchy}) {
+    for (auto loss : {lmhls::RobustLoss::kHuber, lmhls::RobustLoss::kCauchy}) {
       o.loss = loss;
       o.loss_scale_px = 2.0;
       double errors[2];
       for (int a = 0; a < 2; ++a) {
-        o.arch = a == 0 ? lmhls::Arch::kSeed : lmhls::Arch::kStream;
+        o.arch = a == 0 ? lmhls::RfmArch::kSeed : lmhls::RfmArch::kStream;
         const lmhls::RefineResult r = lmhls::refine_fundamental(tv.noisy, F0, o);
         EXPECT_EQ(r.status, "converged");
         errors[a] = truth_error(tv, r.F);
@@ -47,10 +47,10 @@ TEST(SampsonResidual, BothArchitecturesAgree) {
   const lmhls::TwoView tv = lmhls::make_two_view(spec);
   const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(tv.noisy);
   lmhls::RefineOptions o;
-  o.residual = lmhls::ResidualKind::kSampson;
-  o.arch = lmhls::Arch::kSeed;
+  o.residual = lmhls::RfmResidual::kSampson;
+  o.arch = lmhls::RfmArch::kSeed;
   const lmhls::RefineResult seed = lmhls::refine_fundamental(tv.noisy, F0, o);
-  o.arch = lmhls::Arch::kStream;
+  o.arch = lmhls::RfmArch::kStream;
   const lmhls::RefineResult stream = lmhls::refine_fundamental(tv.noisy, F0, o);
   EXPECT_EQ(seed.status, "converged");
   EXPECT_EQ(stream.status, "converged");

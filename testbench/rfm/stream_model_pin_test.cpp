@@ -95,19 +95,19 @@ TEST(StreamModelPin, IterationCountsOnTheSyntheticSets) {
   struct Row {
     int n;
     lmhls::Precision precision;
-    lmhls::ResidualKind residual;
+    lmhls::RfmResidual residual;
     int case1, case2;
   };
   using lmhls::Precision;
-  using lmhls::ResidualKind;
+  using lmhls::RfmResidual;
   const Row rows[] = {
-      {20, Precision::kDouble, ResidualKind::kSymmetric, 4, 0},  {20, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
-      {96, Precision::kDouble, ResidualKind::kSymmetric, 4, 0},  {96, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
-      {573, Precision::kDouble, ResidualKind::kSymmetric, 3, 0}, {573, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
-      {2000, Precision::kDouble, ResidualKind::kSymmetric, 4, 0}, {2000, Precision::kFloat, ResidualKind::kSymmetric, 2, 0},
-      {20, Precision::kDouble, ResidualKind::kSampson, 4, 0},    {20, Precision::kFloat, ResidualKind::kSampson, 2, 0},
-      {96, Precision::kDouble, ResidualKind::kSampson, 4, 0},    {96, Precision::kFloat, ResidualKind::kSampson, 2, 0},
-      {573, Precision::kDouble, ResidualKind::kSampson, 3, 0},   {573, Precision::kFloat, ResidualKind::kSampson, 2, 0},
+      {20, Precision::kDouble, RfmResidual::kSymmetric, 4, 0},  {20, Precision::kFloat, RfmResidual::kSymmetric, 2, 0},
+      {96, Precision::kDouble, RfmResidual::kSymmetric, 4, 0},  {96, Precision::kFloat, RfmResidual::kSymmetric, 2, 0},
+      {573, Precision::kDouble, RfmResidual::kSymmetric, 3, 0}, {573, Precision::kFloat, RfmResidual::kSymmetric, 2, 0},
+      {2000, Precision::kDouble, RfmResidual::kSymmetric, 4, 0}, {2000, Precision::kFloat, RfmResidual::kSymmetric, 2, 0},
+      {20, Precision::kDouble, RfmResidual::kSampson, 4, 0},    {20, Precision::kFloat, RfmResidual::kSampson, 2, 0},
+      {96, Precision::kDouble, RfmResidual::kSampson, 4, 0},    {96, Precision::kFloat, RfmResidual::kSampson, 2, 0},
+      {573, Precision::kDouble, RfmResidual::kSampson, 3, 0},   {573, Precision::kFloat, RfmResidual::kSampson, 2, 0},
   };
   for (const Row& r : rows) {
     lmhls::TwoViewSpec spec;
@@ -115,7 +115,7 @@ TEST(StreamModelPin, IterationCountsOnTheSyntheticSets) {
     spec.seed = static_cast<std::uint64_t>(r.n);
     const lmhls::TwoView tv = lmhls::make_two_view(spec);
     lmhls::RefineOptions o;
-    o.arch = lmhls::Arch::kStream;
+    o.arch = lmhls::RfmArch::kStream;
     o.precision = r.precision;
     o.residual = r.residual;
     const lmhls::RefineResult res = lmhls::refine_fundamental(tv.noisy, lmhls::eight_point_fundamental(tv.noisy), o);
