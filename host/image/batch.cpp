@@ -19,14 +19,8 @@
 #include "host/common/input_file.hpp"
 
 namespace lmhls::image {
-namespace {
 
-struct Item {
-  int line = 0;
-  std::string image1, image2, parse_error;
-};
-
-std::vector<Item> read_list(const std::string& list) {
+std::vector<PairListItem> read_pair_list(const std::string& list) {
   check_input_path(list, "pairs list");  // missing, a directory, unreadable: each said as such
   std::ifstream in(list);
   if (!in) fail(ExitCode::kInputMissing, printable(list, 400) + ": cannot open for reading");
@@ -35,7 +29,7 @@ std::vector<Item> read_list(const std::string& list) {
     const std::filesystem::path path(p);
     return (path.is_absolute() || base.empty()) ? p : (base / path).string();
   };
-  std::vector<Item> items;
+  std::vector<PairListItem> items;
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
     const std::size_t hash = text.find('#');
@@ -44,7 +38,7 @@ std::vector<Item> read_list(const std::string& list) {
     std::vector<std::string> tokens;
     for (std::string t; fields >> t;) tokens.push_back(t);
     if (tokens.empty()) continue;
-    Item item;
+    PairListItem item;
     item.line = line;
     if (tokens.size() != 2) {
       item.parse_error = printable(list, 400) + ":" + std::to_string(line) + ": expected two image paths, found " +
@@ -59,7 +53,9 @@ std::vector<Item> read_list(const std::string& list) {
   return items;
 }
 
-std::string error_line(const Item& item, std::size_t index, ExitCode code, const std::string& message) {
+namespace {
+
+std::string error_line(const PairListItem& item, std::size_t index, ExitCode code, const std::string& message) {
   nlohmann::json j;
   j["pair"] = index;
   j["line"] = item.line;
@@ -75,7 +71,7 @@ std::string error_line(const Item& item, std::size_t index, ExitCode code, const
 }  // namespace
 
 int run_batch(const std::string& list, int jobs, const PairOptions& options, std::ostream& out, std::ostream& progress) {
-  const std::vector<Item> items = read_list(list);
+  const std::vector<PairListItem> items = read_pair_list(list);
   const int workers = std::max(1, std::min<int>(jobs > 0 ? jobs : int(std::thread::hardware_concurrency()),
                                                 int(items.size())));
   // OpenCV parallelises SIFT internally; with several pairs in flight that would oversubscribe the cores.
@@ -111,7 +107,7 @@ int run_batch(const std::string& list, int jobs, const PairOptions& options, std
 
   auto work = [&]() {
     for (std::size_t i; (i = next.fetch_add(1)) < items.size();) {
-      const Item& item = items[i];
+      const PairListItem& item = items[i];
       if (!item.parse_error.empty()) {
         report(i, error_line(item, i, ExitCode::kInputMalformed, item.parse_error), true);
         continue;

@@ -49,9 +49,10 @@ bool image_mode(const ImageCliOptions& o) { return !o.images.empty() || !o.pairs
 PairOptions resolve_pair_options(ImageCliOptions o, const RefineOptions& core) {
   const RefineOptions image_defaults = o.pair.refine;
   o.pair.refine = core;
-  if (!o.loss_given) o.pair.refine.loss = image_defaults.loss;
-  if (!o.loss_scale_given) o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
-  if (!o.app || o.app->count("--residual") == 0) o.pair.refine.residual = image_defaults.residual;
+  const auto given = [&](const char* flag) { return o.app && o.app->count(flag) > 0; };
+  if (!given("--loss")) o.pair.refine.loss = image_defaults.loss;
+  if (!given("--loss-scale")) o.pair.refine.loss_scale_px = image_defaults.loss_scale_px;
+  if (!given("--residual")) o.pair.refine.residual = image_defaults.residual;
   if (o.no_rootsift) o.pair.match.root_sift = false;
   o.pair.robust.method = parse_init_method(o.init_method);
   if (o.refine_on == "inliers")

@@ -19,11 +19,12 @@ struct ImageCliOptions {
   std::string init_method = "magsac", refine_on = "inliers";
   std::string matches_out, draw;
   int draw_lines = 12;
-  // Whether --loss / --loss-scale were given. The image path's default is its own (PairOptions::refine), not the match-file
-  // path's "none": re-selected inliers include a tail that a robust loss should down-weight.
-  bool loss_given = false, loss_scale_given = false;
   bool no_rootsift = false;
-  const CLI::App* app = nullptr;  // the subcommand, to tell whether --residual was given
+  // The command line the options are registered on (with the core's, refine_settings.hpp), to tell whether
+  // --residual, --loss and --loss-scale were given: the image path's defaults are its own
+  // (PairOptions::refine), not the match-file path's (re-selected inliers include a tail that a robust loss
+  // should down-weight).
+  const CLI::App* app = nullptr;
 };
 
 
@@ -33,7 +34,7 @@ void add_image_options(CLI::App* refine, ImageCliOptions& options);
 // True when the command line asks for the image path (images or --pairs given).
 bool image_mode(const ImageCliOptions& options);
 
-// The PairOptions a parsed command line asks for: the core's options under the image path's loss default,
+// The PairOptions a parsed command line asks for: the core's options under the image path's defaults,
 // the named init method and refinement set, each value checked. Throws UserError(kUsage) with the CLI's
 // message. Also used by the Python module, so both take the same options the same way.
 PairOptions resolve_pair_options(ImageCliOptions options, const RefineOptions& core);

@@ -5,5 +5,6 @@ target_sources(lmhls_host PRIVATE
   refine.cpp
   refine_command.cpp
   refine_report.cpp
+  refine_settings.cpp
   synthetic_two_view.cpp
 )

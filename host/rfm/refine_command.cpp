@@ -11,29 +11,16 @@
 #include "host/common/input_file.hpp"
 #include "host/image/image_command.hpp"
 #include "host/rfm/refine.hpp"
+#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls::cli {
 namespace {
 
 struct RefineArgs {
   std::string matches_path, init_path, out_path;
-  std::string arch = "stream", precision = "double", residual = "symmetric", loss = "none", solver = "ldlt";
-  double loss_scale = 1.0;
-  int max_iterations = 200;
+  RefineSettings settings;  // the core's options, checked by to_options
   bool json = false;
 };
-
-RefineOptions options_of(const RefineArgs& a) {
-  RefineOptions o;
-  o.arch = parse_arch(a.arch);
-  o.precision = parse_precision(a.precision);
-  o.residual = parse_residual(a.residual);
-  o.loss = parse_loss(a.loss);
-  o.loss_scale_px = a.loss_scale;
-  o.solver = parse_solver(a.solver);
-  o.max_iterations = a.max_iterations;
-  return o;
-}
 
 void print_human(std::ostream& out, const RefineResult& r, const std::string& source) {
   out << "lmhls refine: " << source << "\n";
@@ -72,7 +59,7 @@ auto naming_input(const std::string& name, Step&& step) -> decltype(step()) {
 }
 
 int run_refine(const RefineArgs& args) {
-  const RefineOptions options = options_of(args);
+  const RefineOptions options = to_options(args.settings);
   if (!args.out_path.empty()) check_output_writable(args.out_path);
   if (args.matches_path.empty()) fail(ExitCode::kUsage, "refine: give --matches FILE (or two images)");
   const std::vector<Match> matches = read_matches_file(args.matches_path);
@@ -110,27 +97,17 @@ CLI::App* add_refine_command(CLI::App& app, CommandRunner& run) {
   CLI::App* sub = app.add_subcommand("refine", "Refine a fundamental matrix with the RFM LM kernel (C-simulation)");
   sub->add_option("--matches", args->matches_path, "Match file: one 'x1 y1 x2 y2' per line (pixels), # comments");
   sub->add_option("--init", args->init_path, "Initial F: 9 numbers, row-major (default: normalised 8-point)");
-  sub->add_option("--arch", args->arch, "Kernel architecture: seed | stream")->capture_default_str();
-  sub->add_option("--precision", args->precision, "Kernel scalar type: double | float")->capture_default_str();
-  sub->add_option("--residual", args->residual, "Residual: symmetric | sampson")->capture_default_str();
-  sub->add_option("--loss", args->loss, "Robust loss: none | huber | cauchy")->capture_default_str();
-  sub->add_option("--loss-scale", args->loss_scale, "Robust loss scale, pixels")->capture_default_str();
-  sub->add_option("--solver", args->solver, "Stage-7 solver: ldlt | row-reduction")
-      ->check(CLI::IsMember({"ldlt", "row-reduction"}))
-      ->capture_default_str();
-  sub->add_option("--max-iterations", args->max_iterations, "LM iteration limit")->capture_default_str();
+  add_refine_options(*sub, args->settings);
   sub->add_option("--out", args->out_path, "Write the refined F (row-major, 3 lines) to this file");
   sub->add_flag("--json", args->json, "Print one JSON object instead of the report");
   // Image path (issue 4): `lmhls refine IMG1 IMG2 ...` or `--pairs LIST`; host/image/image_command.cpp.
   auto image = std::make_shared<lmhls::image::ImageCliOptions>();
   lmhls::image::add_image_options(sub, *image);
-  run = [args, image, sub]() {
+  run = [args, image]() {
     if (!lmhls::image::image_mode(*image)) return run_refine(*args);
-    image->loss_given = sub->count("--loss") > 0;
-    image->loss_scale_given = sub->count("--loss-scale") > 0;
     if (!args->matches_path.empty() || !args->init_path.empty())
       fail(ExitCode::kUsage, "refine: give either --matches FILE [--init F] or images, not both");
-    return lmhls::image::run_image_command(*image, options_of(*args), args->json, args->out_path);
+    return lmhls::image::run_image_command(*image, to_options(args->settings), args->json, args->out_path);
   };
   return sub;
 }

@@ -18,6 +18,16 @@ def refine_images(img1: str | Annotated[NDArray, dict(device='cpu', writable=Fal
     Image-pair pipeline of `lmhls refine IMG1 IMG2`; options as a dict of CLI option names (underscores for dashes). Use lmhls.refine_images, which documents them.
     """
 
+def check_image_options(options: dict) -> None:
+    """
+    Checks refine_images options as refine_images does before it opens an image (UsageError, TypeError).
+    """
+
+def read_pair_list(path: bytes) -> list:
+    """
+    The pairs of a `lmhls refine --pairs` list: (line, image1, image2, parse_error) tuples, paths as bytes.
+    """
+
 def image_option_help() -> str:
     """The CLI's help text of the image options."""
 

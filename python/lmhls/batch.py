@@ -66,39 +66,10 @@ class BatchSummary:
 
 
 def read_pairs(path: Union[str, "os.PathLike[str]"]) -> list[PairItem]:
-    """Parses a pair list with the rules of ``lmhls refine --pairs`` (host/image/batch.cpp)."""
-    path = os.fspath(path)
-    if not os.path.exists(path):
-        raise _core_error(3, f"{path}: cannot open pairs list: no such file")
-    try:
-        with open(path, encoding="utf-8", errors="surrogateescape") as f:
-            text = f.read()
-    except OSError:
-        raise _core_error(3, f"{path}: cannot open for reading") from None
-    base = os.path.dirname(path)
-
-    def resolve(p: str) -> str:
-        return p if os.path.isabs(p) or not base else os.path.join(base, p)
-
-    items: list[PairItem] = []
-    for number, raw in enumerate(text.splitlines(), start=1):
-        tokens = raw.split("#", 1)[0].split()
-        if not tokens:
-            continue
-        if len(tokens) != 2:
-            error = f"{path}:{number}: expected two image paths, found {len(tokens)} fields"
-            items.append(PairItem(len(items), number, parse_error=error))
-        else:
-            items.append(PairItem(len(items), number, resolve(tokens[0]), resolve(tokens[1])))
-    if not items:
-        raise _core_error(4, f"{path}: no image pair listed")
-    return items
-
-
-def _core_error(code: int, message: str) -> Error:
-    from .errors import error_class
-
-    return error_class(code)(message)
+    """Parses a pair list with the reader of ``lmhls refine --pairs`` (host/image/batch.cpp): the same
+    items, and for a missing or empty list the same error classes and messages."""
+    return [PairItem(index, line, os.fsdecode(image1), os.fsdecode(image2), parse_error)
+            for index, (line, image1, image2, parse_error) in enumerate(_core.read_pair_list(os.fsencode(path)))]
 
 
 def _dump(obj: dict) -> str:
@@ -135,19 +106,12 @@ def _set_opencv_threads(n: int) -> None:
 
 
 def _check_options(options: dict) -> None:
-    """Option errors surface once, before any pair runs, as the CLI checks its command line first:
-    refine_images parses and checks its options before it opens an image."""
-    from . import refine_images
-
+    """Option errors surface once, before any pair runs, as the CLI checks its command line first: the
+    check refine_images makes of its options before it opens an image."""
     single = sorted({"out", "matches_out", "draw"} & {k for k, v in options.items() if v is not None})
     if single:
         raise UsageError(f"{', '.join(single)} write one pair's results: not available in a batch")
-    try:
-        refine_images(os.devnull, os.devnull, **options)
-    except UsageError:
-        raise
-    except Error:
-        pass  # the options passed; /dev/null is no image
+    _core.check_image_options(options)
 
 
 def _kept_lines(out: Path, items: list[PairItem]) -> tuple[list[str], int]:

@@ -1,9 +1,11 @@
-// lmhls.refine_images: the image path of `lmhls refine IMG1 IMG2` on paths or numpy images.
+// lmhls.refine_images: the image path of `lmhls refine IMG1 IMG2` on paths or numpy images; and for
+// lmhls.batch, the pair-list reader and the option check of `lmhls refine --pairs`.
 //
 // Options are the CLI's own: keyword arguments become `--name=value` tokens parsed by a CLI11 app on which
-// host/image/image_command.cpp registers its options (add_image_options) next to the core's, and
-// resolve_pair_options turns them into PairOptions exactly as `lmhls refine` does. An option added to the
-// CLI's image path is therefore a keyword here with the same default, check and message.
+// host/image/image_command.cpp registers its options (add_image_options) next to the core's
+// (host/rfm/refine_settings.hpp), and resolve_pair_options turns them into PairOptions exactly as
+// `lmhls refine` does. An option added to the CLI's image path is therefore a keyword here with the same
+// default, check and message.
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/variant.h>
 
@@ -16,19 +18,13 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "host/common/errors.hpp"
+#include "host/image/batch.hpp"
 #include "host/image/image_command.hpp"
 #include "host/image/pair_pipeline.hpp"
+#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls::python {
 namespace {
-
-// The core options of `lmhls refine` (host/rfm/refine_command.cpp), same names and defaults.
-struct CoreArgs {
-  std::string arch = "stream", precision = "double", residual = "symmetric", loss = "none", solver = "ldlt";
-  double loss_scale = 1.0;
-  int max_iterations = 200;
-  std::string out;
-};
 
 struct ParsedOptions {
   image::PairOptions pair;
@@ -61,16 +57,11 @@ std::vector<std::string> option_tokens(CLI::App& app, const nb::dict& options) {
 ParsedOptions parse_options(const nb::dict& options) {
   CLI::App app{"refine_images"};
   image::ImageCliOptions io;
-  CoreArgs core;
+  RefineSettings core;
+  std::string out;
   image::add_image_options(&app, io);
-  app.add_option("--arch", core.arch);
-  app.add_option("--precision", core.precision);
-  app.add_option("--residual", core.residual);
-  app.add_option("--loss", core.loss);
-  app.add_option("--loss-scale", core.loss_scale);
-  app.add_option("--solver", core.solver)->check(CLI::IsMember({"ldlt", "row-reduction"}));
-  app.add_option("--max-iterations", core.max_iterations);
-  app.add_option("--out", core.out);
+  add_refine_options(app, core);
+  app.add_option("--out", out);
   std::vector<std::string> tokens = option_tokens(app, options);
   for (const char* batch : {"--pairs", "--jobs"})
     if (app.get_option_no_throw(batch) != nullptr)
@@ -83,20 +74,10 @@ ParsedOptions parse_options(const nb::dict& options) {
   } catch (const CLI::ParseError& e) {
     fail(ExitCode::kUsage, e.what());
   }
-  io.loss_given = app.count("--loss") > 0;
-  io.loss_scale_given = app.count("--loss-scale") > 0;
-  RefineOptions ro;
-  ro.arch = parse_arch(core.arch);
-  ro.precision = parse_precision(core.precision);
-  ro.residual = parse_residual(core.residual);
-  ro.loss = parse_loss(core.loss);
-  ro.loss_scale_px = core.loss_scale;
-  ro.solver = parse_solver(core.solver);
-  ro.max_iterations = core.max_iterations;
-  ParsedOptions out;
-  out.pair = image::resolve_pair_options(io, ro);
-  out.outputs = image::OutputOptions{core.out, io.matches_out, io.draw, io.draw_lines};
-  return out;
+  ParsedOptions parsed;
+  parsed.pair = image::resolve_pair_options(io, to_options(core));
+  parsed.outputs = image::OutputOptions{out, io.matches_out, io.draw, io.draw_lines};
+  return parsed;
 }
 
 // A uint8 image array (H, W), (H, W, 1), (H, W, 3) BGR or (H, W, 4) BGRA as a CV_8UC1 matrix: a view of the
@@ -129,6 +110,22 @@ cv::Mat gray_of(const AnyArray& a, const std::string& name) {
 }
 
 using ImageArg = std::variant<std::string, AnyArray>;
+
+// The pairs of the list at `path` as (line, image1, image2, parse_error) tuples. Paths are bytes both ways, as the file holds
+// them (a path need not be UTF-8); the messages are printable text.
+nb::list read_pair_list(const nb::bytes& path) {
+  std::vector<image::PairListItem> items;
+  {
+    const std::string list(path.c_str(), path.size());
+    nb::gil_scoped_release release;
+    items = image::read_pair_list(list);
+  }
+  nb::list out;
+  for (const image::PairListItem& item : items)
+    out.append(nb::make_tuple(item.line, nb::bytes(item.image1.data(), item.image1.size()),
+                              nb::bytes(item.image2.data(), item.image2.size()), item.parse_error));
+  return out;
+}
 
 nb::dict refine_images(const ImageArg& img1, const ImageArg& img2, const nb::dict& options) {
   const ParsedOptions parsed = parse_options(options);
@@ -182,6 +179,11 @@ void bind_images(nb::module_& m) {
   m.def("refine_images", &refine_images, nb::arg("img1"), nb::arg("img2"), nb::arg("options"),
         "Image-pair pipeline of `lmhls refine IMG1 IMG2`; options as a dict of CLI option names "
         "(underscores for dashes). Use lmhls.refine_images, which documents them.");
+  m.def(
+      "check_image_options", [](const nb::dict& options) { parse_options(options); }, nb::arg("options"),
+      "Checks refine_images options as refine_images does before it opens an image (UsageError, TypeError).");
+  m.def("read_pair_list", &read_pair_list, nb::arg("path"),
+        "The pairs of a `lmhls refine --pairs` list: (line, image1, image2, parse_error) tuples, paths as bytes.");
   m.def(
       "image_option_help",
       []() {

@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "host/common/errors.hpp"
 #include "host/rfm/refine.hpp"
+#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls::python {
 namespace {
@@ -27,19 +28,21 @@ nb::dict result_dict(RefineResult&& r) {
 
 using OptStr = std::optional<std::string>;
 
-// Options left None keep RefineOptions' defaults (the CLI's).
+// Options left None keep the CLI's defaults; the values are checked as the CLI checks them (to_options,
+// same words).
 nb::dict refine(const AnyArray& x1, const AnyArray& x2, std::optional<AnyArray> F0, const OptStr& arch,
                 const OptStr& precision, const OptStr& residual, const OptStr& loss, std::optional<double> loss_scale,
                 const OptStr& solver, std::optional<int> max_iterations) {
   // Options first, as the CLI checks its command line before reading input.
-  RefineOptions o;
-  if (arch) o.arch = parse_arch(*arch);
-  if (precision) o.precision = parse_precision(*precision);
-  if (residual) o.residual = parse_residual(*residual);
-  if (loss) o.loss = parse_loss(*loss);
-  if (loss_scale) o.loss_scale_px = *loss_scale;
-  if (solver) o.solver = parse_solver(*solver);
-  if (max_iterations) o.max_iterations = *max_iterations;
+  RefineSettings set;
+  if (arch) set.arch = *arch;
+  if (precision) set.precision = *precision;
+  if (residual) set.residual = *residual;
+  if (loss) set.loss = *loss;
+  if (loss_scale) set.loss_scale = *loss_scale;
+  if (solver) set.solver = *solver;
+  if (max_iterations) set.max_iterations = *max_iterations;
+  const RefineOptions o = to_options(set);
 
   const std::vector<double> p1 = float_matrix(x1, -1, 2, "x1", "(N, 2) (pixel x, y per row)");
   const std::vector<double> p2 = float_matrix(x2, long(x1.shape(0)), 2, "x2", "(N, 2) like x1, N = " + std::to_string(x1.shape(0)));

@@ -1,0 +1,38 @@
+// The core options of `lmhls refine` as users write them (the CLI's flag values), their registration on a
+// command line and their one check.
+//
+// `lmhls refine --matches FILE`, `lmhls refine IMG1 IMG2` / `--pairs LIST`, and Python's
+// lmhls.refine_fundamental, lmhls.refine_images and lmhls.batch all turn these options into RefineOptions
+// through to_options, so every front end accepts the same values and refuses a bad one with the same line
+// (naming the CLI flag). The value ranges (--max-iterations, --loss-scale) are checked by
+// refine_fundamental, which every refinement goes through.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "host/rfm/refine.hpp"
+
+namespace lmhls {
+
+struct RefineSettings {
+  std::string arch = "stream";         // seed | stream
+  std::string precision = "double";    // double | float
+  std::string residual = "symmetric";  // symmetric | sampson
+  std::string loss = "none";           // none | huber | cauchy
+  double loss_scale = RefineOptions().loss_scale_px;  // pixels
+  std::string solver = "ldlt";         // ldlt | row-reduction
+  int max_iterations = RefineOptions().max_iterations;
+};
+
+// Registers --arch, --precision, --residual, --loss, --loss-scale, --solver and --max-iterations on `app`,
+// writing into `s`.
+void add_refine_options(CLI::App& app, RefineSettings& s);
+
+// The options of `s`, or UserError(kUsage) naming the first bad flag and its value (parse_arch and the
+// other parse_* of refine.hpp). Checks nothing but the options, so a caller can refuse bad usage before
+// reading any input.
+RefineOptions to_options(const RefineSettings& s);
+
+}  // namespace lmhls
