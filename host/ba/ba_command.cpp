@@ -34,36 +34,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-nlohmann::json result_json(const ba::BaResult& r, const ba::BalProblem& p, const BaArgs& a,
-                           const std::string& solver) {
-  nlohmann::json j;
-  j["problem"] = a.problem;
-  j["cameras"] = p.num_cameras;
-  j["points"] = p.num_points;
-  j["observations"] = p.num_observations;
-  j["initial_cost"] = r.initial_cost;
-  j["final_cost"] = r.final_cost;
-  j["iterations"] = r.iterations;
-  j["successful_iterations"] = r.successful;
-  j["status"] = r.status;
-  j["time_s"] = r.time_s;
-  j["setup_time_s"] = r.setup_time_s;
-  j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
-  j["solver"] = solver;
-  j["solver_reason"] = r.solver_reason;
-  j["linear_iterations"] = r.linear_iterations;
-  j["peak_rss_mb"] = r.peak_rss_mb;
-  j["precision"] = a.settings.precision;
-  j["jacobian"] = a.settings.jacobian;
-  j["loss"] = a.settings.loss;
-  if (a.settings.loss != "none") j["loss_scale_px"] = a.settings.loss_scale;
-  j["hw_model"] = ba::hw_model_json(r);
-  nlohmann::json host = nlohmann::json::object();
-  for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
-  j["host_step_time_s"] = host;
-  return j;
-}
-
 int run_ba(const BaArgs& a) {
   if (a.problem.empty()) fail(ExitCode::kUsage, "ba: missing the BAL problem file (lmhls ba PROBLEM.bal)");
   const ba::BaSettings& set = a.settings;
@@ -98,7 +68,9 @@ int run_ba(const BaArgs& a) {
   if (!a.out.empty() && r.status != "non_finite") ba::write_bal(a.out, r.refined);
   const double per_it = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   if (a.json) {
-    std::cout << result_json(r, problem, a, r.solver).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    nlohmann::json j = ba::summary_json(r, problem, set, ba::SummaryFields::kFull);
+    j["problem"] = a.problem;
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << "status: " << r.status << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"

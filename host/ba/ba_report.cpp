@@ -85,5 +85,35 @@ nlohmann::json hw_model_json(const BaResult& r) {
                                        "if not pcg, has no hardware model); s_solve_model.pcg gives one CG iteration")}};
 }
 
+nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSettings& set, SummaryFields fields) {
+  const bool full = fields == SummaryFields::kFull;
+  nlohmann::json j;
+  j[full ? "cameras" : "images"] = p.num_cameras;
+  j["points"] = p.num_points;
+  j["observations"] = p.num_observations;
+  j["initial_cost"] = r.initial_cost;
+  j["final_cost"] = r.final_cost;
+  j["iterations"] = r.iterations;
+  j["status"] = r.status;
+  j["time_s"] = r.time_s;
+  j["solver"] = r.solver;
+  j["linear_iterations"] = r.linear_iterations;
+  j["precision"] = set.precision;
+  j["jacobian"] = set.jacobian;
+  j["loss"] = set.loss;
+  if (set.loss != "none") j["loss_scale_px"] = set.loss_scale;
+  if (!full) return j;
+  j["successful_iterations"] = r.successful;
+  j["setup_time_s"] = r.setup_time_s;
+  j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
+  j["solver_reason"] = r.solver_reason;
+  j["peak_rss_mb"] = r.peak_rss_mb;
+  j["hw_model"] = hw_model_json(r);
+  nlohmann::json host = nlohmann::json::object();
+  for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
+  j["host_step_time_s"] = host;
+  return j;
+}
+
 }  // namespace ba
 }  // namespace lmhls

@@ -1,17 +1,39 @@
-// The `hw_model` block of `lmhls ba --json`: the modeled hardware cost of one iteration per step (compute,
-// port and DRAM terms, hls/sba/sba_cycle_model.hpp), the S-tile engine and its KC705-fitting variant, the
-// memory assumptions and the reduced-solve model. Shared by the CLI (ba_command.cpp) and the Python module,
-// so both report the same fields.
+// The JSON reports of a bundle adjustment, shared by `lmhls ba --json` (ba_command.cpp),
+// `lmhls ba --colmap-model --json` (host/colmap/colmap_ba.cpp) and Python's lmhls.bundle_adjust, so every
+// front end reports the same fields with the same names.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include "host/ba/ba_settings.hpp"
+#include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 
 namespace lmhls {
 namespace ba {
 
+// The `hw_model` block: the modeled hardware cost of one iteration per step (compute, port and DRAM terms,
+// hls/sba/sba_cycle_model.hpp), the S-tile engine and its KC705-fitting variant, the memory assumptions and
+// the reduced-solve model.
 nlohmann::json hw_model_json(const BaResult& r);
+
+// Which fields a summary has.
+enum class SummaryFields {
+  // `lmhls ba --json` and lmhls.bundle_adjust: cameras, points, observations, initial_cost, final_cost,
+  // iterations, successful_iterations, status, time_s, setup_time_s, time_per_iteration_s, solver,
+  // solver_reason, linear_iterations, peak_rss_mb, precision, jacobian, loss, loss_scale_px (with a robust
+  // loss), hw_model, host_step_time_s.
+  kFull,
+  // `lmhls ba --colmap-model --json`: images (the cameras of the BAL problem), points, observations,
+  // initial_cost, final_cost, iterations, status, solver, linear_iterations, precision, jacobian, loss,
+  // loss_scale_px (with a robust loss), time_s.
+  kColmap,
+};
+
+// The summary of run `r` of `problem` with the options `settings` (as given, before to_options). Each front
+// end adds its own input fields (problem, model, out, ...).
+nlohmann::json summary_json(const BaResult& r, const BalProblem& problem, const BaSettings& settings,
+                            SummaryFields fields);
 
 }  // namespace ba
 }  // namespace lmhls

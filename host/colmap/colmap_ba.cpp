@@ -8,6 +8,7 @@
 #include <iostream>
 #include <set>
 
+#include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/input_file.hpp"
@@ -168,26 +169,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   const double final_error = mean_point_error(refined);
   if (!a.out.empty()) write_model(refined, a.out, model.binary);
   if (a.json) {
-    nlohmann::json j;
+    nlohmann::json j = ba::summary_json(r, map.problem, a.settings, ba::SummaryFields::kColmap);
     j["model"] = a.model;
     j["out"] = a.out;
-    j["images"] = map.problem.num_cameras;
-    j["points"] = map.problem.num_points;
-    j["observations"] = map.problem.num_observations;
-    j["initial_cost"] = r.initial_cost;
-    j["final_cost"] = r.final_cost;
     j["stored_mean_reprojection_error_px"] = stored_error;
     j["initial_mean_reprojection_error_px"] = initial_error;
     j["final_mean_reprojection_error_px"] = final_error;
-    j["iterations"] = r.iterations;
-    j["status"] = r.status;
-    j["solver"] = r.solver;
-    j["linear_iterations"] = r.linear_iterations;
-    j["precision"] = a.settings.precision;
-    j["jacobian"] = a.settings.jacobian;
-    j["loss"] = a.settings.loss;
-    if (a.settings.loss != "none") j["loss_scale_px"] = a.settings.loss_scale;
-    j["time_s"] = r.time_s;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "status: " << r.status << "\n"

@@ -288,7 +288,6 @@ def bundle_adjust(
         gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance,
     )
     s = d["summary"]
-    s["hw_model"] = json.loads(s.pop("hw_model_json"))
     return BundleAdjustResult(
         cameras=d["cameras"], points=d["points"], status=s["status"], initial_cost=s["initial_cost"],
         final_cost=s["final_cost"], iterations=s["iterations"], summary=s,

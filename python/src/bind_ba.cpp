@@ -2,9 +2,9 @@
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 
-#include <optional>
-
 #include <cmath>
+#include <cstdint>
+#include <optional>
 
 #include "arrays.hpp"
 #include "host/ba/ba_report.hpp"
@@ -86,33 +86,37 @@ nb::dict iteration_dict(const ba::IterationRecord& r) {
   return d;
 }
 
-// The summary: the fields of `lmhls ba --json` that describe the run (names as there).
+// A JSON value as the Python object json.loads would give for its text, except that non-finite numbers
+// stay floats (the text would have them as null).
+nb::object python_of(const nlohmann::json& j) {
+  using Type = nlohmann::json::value_t;
+  switch (j.type()) {
+    case Type::object: {
+      nb::dict d;
+      for (const auto& [key, value] : j.items()) d[key.c_str()] = python_of(value);
+      return d;
+    }
+    case Type::array: {
+      nb::list l;
+      for (const auto& value : j) l.append(python_of(value));
+      return l;
+    }
+    case Type::string: {
+      const std::string& s = j.get_ref<const std::string&>();
+      return nb::str(s.data(), s.size());
+    }
+    case Type::boolean: return nb::bool_(j.get<bool>());
+    case Type::number_integer: return nb::int_(j.get<std::int64_t>());
+    case Type::number_unsigned: return nb::int_(j.get<std::uint64_t>());
+    case Type::number_float: return nb::float_(j.get<double>());
+    default: return nb::none();
+  }
+}
+
+// The summary: the fields of `lmhls ba --json` that describe the run (ba::summary_json), plus the
+// iteration log.
 nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const ba::BaSettings& set) {
-  nb::dict d;
-  d["cameras"] = p.num_cameras;
-  d["points"] = p.num_points;
-  d["observations"] = p.num_observations;
-  d["status"] = r.status;
-  d["initial_cost"] = r.initial_cost;
-  d["final_cost"] = r.final_cost;
-  d["iterations"] = r.iterations;
-  d["successful_iterations"] = r.successful;
-  d["time_s"] = r.time_s;
-  d["setup_time_s"] = r.setup_time_s;
-  d["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
-  d["solver"] = r.solver;
-  d["solver_reason"] = r.solver_reason;
-  d["linear_iterations"] = r.linear_iterations;
-  d["peak_rss_mb"] = r.peak_rss_mb;
-  d["precision"] = set.precision;
-  d["jacobian"] = set.jacobian;
-  d["loss"] = set.loss;
-  if (set.loss != "none") d["loss_scale_px"] = set.loss_scale;
-  // The same block as `lmhls ba --json` (host/ba/ba_report.hpp), as JSON text; the Python layer parses it.
-  d["hw_model_json"] = ba::hw_model_json(r).dump();
-  nb::dict host;
-  for (const auto& [name, t] : r.host_step_time_s) host[name.c_str()] = t;
-  d["host_step_time_s"] = host;
+  nb::dict d = nb::borrow<nb::dict>(python_of(ba::summary_json(r, p, set, ba::SummaryFields::kFull)));
   nb::list log;
   for (const auto& it : r.log) log.append(iteration_dict(it));
   d["log"] = log;
