@@ -98,7 +98,7 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
   r.iterations = res.iterations;
   r.per_it = res.iterations > 0 ? (res.time_s - res.setup_time_s) / res.iterations : 0;
   r.total = res.time_s;
-  r.status = res.status;
+  r.status = lmhls::ba::status_name(res.status);
   r.solver = res.solver;
   r.linear_iterations = res.linear_iterations;
   // Modeled hardware ms per iteration (KC705-fitting engine) when the solve the run used has a hardware

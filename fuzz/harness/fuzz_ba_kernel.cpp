@@ -81,15 +81,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::check_message(e, "", {ExitCode::kInputMalformed});
     return 0;
   }
+  const char* status = ba::status_name(r.status);
   if (std::getenv("LMHLS_FUZZ_VERBOSE"))
     std::fprintf(stderr, "ba: %d cameras, %d points, %s%s%s, %d/%d iterations, cost %g -> %g\n", p.num_cameras,
-                 p.num_points, r.status.c_str(), r.non_finite_reason.empty() ? "" : ": ", r.non_finite_reason.c_str(),
+                 p.num_points, status, r.non_finite_reason.empty() ? "" : ": ", r.non_finite_reason.c_str(),
                  r.successful, r.iterations, r.initial_cost, r.final_cost);
   static const char* kStatuses[] = {"converged_function", "converged_gradient", "converged_parameter",
                                     "max_iterations", "failed", "non_finite"};
   bool known = false;
-  for (const char* s : kStatuses) known = known || r.status == s;
-  FUZZ_CHECK(known, "undocumented status %s", r.status.c_str());
+  for (const char* s : kStatuses) known = known || std::string(status) == s;
+  FUZZ_CHECK(known, "undocumented status %s", status);
   FUZZ_CHECK(r.iterations >= 0 && r.iterations <= opt.max_iterations && r.successful <= r.iterations,
              "iterations %d, successful %d, limit %d", r.iterations, r.successful, opt.max_iterations);
   // The adjuster evaluates the cost with the kernels (in T, its own summation order), bal_cost on the host in
@@ -97,7 +98,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // double-finite cost may overflow. Only clear disagreements are violations.
   const double host_initial = cost_of(p);
   const bool borderline = opt.use_float || !(std::abs(host_initial) < 1e300);
-  if (r.status == "non_finite") {
+  if (r.status == ba::BaStatus::kNonFinite) {
     FUZZ_CHECK(!initial_finite || borderline, "non_finite status with a finite initial cost %g", host_initial);
     FUZZ_CHECK(!r.non_finite_reason.empty(), "non_finite status without a reason");
     // Nothing adjusted: every parameter is the input's, rounded to the working precision (NaN stays NaN).
@@ -111,14 +112,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(same(r.refined.cameras, p.cameras) && same(r.refined.points, p.points), "non_finite result was adjusted");
     return 0;
   }
-  FUZZ_CHECK(values_finite, "status %s with a value not finite in the working precision", r.status.c_str());
-  FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", r.status.c_str());
+  FUZZ_CHECK(values_finite, "status %s with a value not finite in the working precision", status);
+  FUZZ_CHECK(initial_finite || borderline, "finite status %s with a non-finite initial cost", status);
   // The kernels' own sum, whatever the host's says: a finite status has a finite initial cost (a sum of
   // finite terms can overflow; fuzz/regressions/ba_kernel/cost_sum_overflows.bin).
-  FUZZ_CHECK(std::isfinite(r.initial_cost), "status %s with initial cost %g", r.status.c_str(), r.initial_cost);
+  FUZZ_CHECK(std::isfinite(r.initial_cost), "status %s with initial cost %g", status, r.initial_cost);
   const double evaluated = cost_of(r.refined);
   FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
-  FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, r.status.c_str());
+  FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, status);
   // The initial cost comes from the kernels, the final one from bal_cost: the same sum in another order,
   // so 1e-9 relative in double (far above n eps for these few observations); in float 1e-4. That
   // comparison of a float sum with a double one means something only where float evaluates the cost

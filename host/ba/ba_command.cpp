@@ -65,14 +65,14 @@ int run_ba(const BaArgs& a) {
           << std::flush;
     };
   const ba::BaResult r = ba::bundle_adjust(problem, opt, cb);
-  if (!a.out.empty() && r.status != "non_finite") ba::write_bal(a.out, r.refined);
+  if (!a.out.empty() && r.status != ba::BaStatus::kNonFinite) ba::write_bal(a.out, r.refined);
   const double per_it = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   if (a.json) {
     nlohmann::json j = ba::summary_json(r, problem, set, ba::SummaryFields::kFull);
     j["problem"] = a.problem;
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
-    std::cout << "status: " << r.status << "\n"
+    std::cout << "status: " << ba::status_name(r.status) << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
               << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
               << "solver: " << r.solver << " (" << r.solver_reason << ")"
@@ -86,7 +86,7 @@ int run_ba(const BaArgs& a) {
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
   }
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.problem, 400) + ": " +
+  if (r.status == ba::BaStatus::kNonFinite) fail(ExitCode::kKernelFailure, printable(a.problem, 400) + ": " +
                                                       r.non_finite_reason + "; nothing adjusted" +
                                                       (a.out.empty() ? "" : ", " + printable(a.out, 400) + " not written"));
   return static_cast<int>(ExitCode::kOk);

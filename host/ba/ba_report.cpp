@@ -94,7 +94,7 @@ nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSett
   j["initial_cost"] = r.initial_cost;
   j["final_cost"] = r.final_cost;
   j["iterations"] = r.iterations;
-  j["status"] = r.status;
+  j["status"] = status_name(r.status);
   j["time_s"] = r.time_s;
   j["solver"] = r.solver;
   j["linear_iterations"] = r.linear_iterations;

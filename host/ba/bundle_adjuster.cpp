@@ -32,14 +32,10 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 using Mx = HostMaxima;
 
-enum HostStep { kHProjection, kHJacobian, kHNormal, kHGradients, kHAugment, kHVInv, kHY, kHS, kHRhs, kHSolve,
-                kHBackSub, kHModel, kHSteps };
-const char* host_step_name(int s) {
-  static const char* names[kHSteps] = {"projection_error", "jacobian", "u_v_w", "eps_a_eps_b", "augment",
-                                       "v_inverse", "y_blocks", "s_tiles", "e_rhs", "s_solve",
-                                       "back_substitution", "model_cost"};
-  return names[s];
-}
+// Host time is kept per step of Algorithm 1 (sba::SbaStep, named by sba_step_name) and for the model
+// reduction of the step control (model_cost).
+constexpr int kModelCostStep = sba::kSbaSteps;
+constexpr int kHostSteps = sba::kSbaSteps + 1;
 
 template <class T>
 class Adjuster {
@@ -81,17 +77,17 @@ class Adjuster {
       res.non_finite_reason = "the cost at the initial parameters is not finite (a point at a camera centre, or residuals too "
                                "large to square and sum)";
     if (!res.non_finite_reason.empty()) {
-      res.status = "non_finite";
+      res.status = BaStatus::kNonFinite;
       res.initial_cost = res.final_cost = std::nan("");
       return finish(res, t_start);
     }
     linearize();
     res.initial_cost = static_cast<double>(cost);
     double radius = opt_.initial_radius, decrease = 2.0;
-    res.status = "max_iterations";
+    res.status = BaStatus::kMaxIterations;
     const double gmax0 = gradient_max();
-    if (gmax0 <= opt_.gradient_tolerance) res.status = "converged_gradient";
-    for (int it = 1; it <= opt_.max_iterations && res.status == "max_iterations"; ++it) {
+    if (gmax0 <= opt_.gradient_tolerance) res.status = BaStatus::kConvergedGradient;
+    for (int it = 1; it <= opt_.max_iterations && res.status == BaStatus::kMaxIterations; ++it) {
       const auto t_it = Clock::now();
       IterationRecord rec;
       rec.iteration = it;
@@ -106,11 +102,11 @@ class Adjuster {
         for (std::size_t k = 0; k < cams_.size(); ++k) cand_cams_[k] = cams_[k] + da_[k];
         for (std::size_t k = 0; k < pts_.size(); ++k) cand_pts_[k] = pts_[k] + db_[k];
         T c;
-        timed(kHProjection, [&] {
+        timed(sba::kStepProjection, [&] {
           ok = evaluate(cand_cams_.data(), cand_pts_.data(), cand_err_.data(), &c) == sba::SbaStatus::kOk;
         });
         new_cost = static_cast<double>(c);
-        timed(kHModel, [&] { model = model_reduction(); });
+        timed(kModelCostStep, [&] { model = model_reduction(); });
       }
       rec.step_norm = solved ? std::sqrt(step_norm2()) : 0.0;  // no step when V* or S was not SPD
       const double rho = (ok && model > 0) ? (static_cast<double>(cost) - new_cost) / model : -1.0;
@@ -135,13 +131,13 @@ class Adjuster {
       // Termination tests in Ceres's order: parameter, function (both on the evaluated candidate, accepted
       // or not), gradient (at the current point), radius.
       if (ok && rec.step_norm <= opt_.parameter_tolerance * (std::sqrt(param_norm2()) + opt_.parameter_tolerance))
-        res.status = "converged_parameter";
+        res.status = BaStatus::kConvergedParameter;
       else if (ok && std::isfinite(new_cost) && std::abs(old_cost - new_cost) <= opt_.function_tolerance * old_cost)
-        res.status = "converged_function";
+        res.status = BaStatus::kConvergedFunction;
       else if (gradient_max() <= opt_.gradient_tolerance)
-        res.status = "converged_gradient";
+        res.status = BaStatus::kConvergedGradient;
       else if (radius < opt_.min_radius)
-        res.status = "failed";
+        res.status = BaStatus::kFailed;
       rec.cost = static_cast<double>(cost);
       rec.gradient_max = gradient_max();
       rec.iteration_time_s = seconds_since(t_it);
@@ -206,7 +202,7 @@ class Adjuster {
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
   void linearize() {
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
-    timed(kHJacobian, [&] {
+    timed(sba::kStepJacobian, [&] {
       sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, n, vis_.cam_ptr.data(), vis_.obs_point.data(),
                                                             cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
       // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
@@ -214,13 +210,13 @@ class Adjuster {
       if (opt_.loss != RobustLoss::kNone)
         sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
-    timed(kHNormal, [&] {
+    timed(sba::kStepNormalBlocks, [&] {
       sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, U_.data());
       sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
                                                V_.data());
       sba::compute_w<T, Mx::kObs>(nnz, A_, B_, W_.data());
     });
-    timed(kHGradients, [&] {
+    timed(sba::kStepGradients, [&] {
       sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, err_.data(), ea_.data());
       sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
                                                    err_.data(), eb_.data());
@@ -235,26 +231,26 @@ class Adjuster {
     // and the shrinking radius ends the run (status "failed").
     const T lo = T(opt_.min_diagonal);
     const T hi = T(sizeof(T) == sizeof(float) ? std::min(opt_.max_diagonal, 1e30) : opt_.max_diagonal);
-    timed(kHAugment, [&] {
+    timed(sba::kStepAugment, [&] {
       sba::augment_blocks<T, Mx::kCameras, 9>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
       sba::augment_blocks<T, Mx::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
     });
     bool ok = true;
-    timed(kHVInv, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
+    timed(sba::kStepVInverse, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
     if (!ok) return false;
-    timed(kHY, [&] { sba::y_blocks<T, Mx::kPoints, Mx::kObs>(nnz, vis_.obs_point.data(), W_.data(), Vi_.data(), Y_.data()); });
-    timed(kHS, [&] {
+    timed(sba::kStepY, [&] { sba::y_blocks<T, Mx::kPoints, Mx::kObs>(nnz, vis_.obs_point.data(), W_.data(), Vi_.data(), Y_.data()); });
+    timed(sba::kStepSTiles, [&] {
       sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
           m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(), vis_.term_w.data(),
           Us_.data(), Y_.data(), W_.data(), S_.data());
     });
-    timed(kHRhs, [&] {
+    timed(sba::kStepReducedRhs, [&] {
       sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
                                                                ea_.data(), Y_.data(), eb_.data(), e_.data());
     });
-    timed(kHSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
+    timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
     if (!ok) return false;
-    timed(kHBackSub, [&] {
+    timed(sba::kStepBackSubstitution, [&] {
       sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
           n, vis_.point_ptr.data(), vis_.point_obs.data(), vis_.obs_camera.data(), W_.data(), Vi_.data(),
           eb_.data(), da_.data(), db_.data());
@@ -432,7 +428,8 @@ class Adjuster {
   BaResult& finish(BaResult& res, Clock::time_point t0) {
     res.time_s = seconds_since(t0);
     model_pcg_solve(res);
-    for (int s = 0; s < kHSteps; ++s) res.host_step_time_s.emplace_back(host_step_name(s), host_time_[s]);
+    for (int s = 0; s < kHostSteps; ++s)
+      res.host_step_time_s.emplace_back(s == kModelCostStep ? "model_cost" : sba::sba_step_name(s), host_time_[s]);
     // The per-observation buffers are released before the refined copy of the problem is made, so the
     // copy does not add to the peak.
     for (std::vector<T>* v : {&meas_, &pred_, &err_, &cand_err_, &W_, &Y_, &S_}) std::vector<T>().swap(*v);
@@ -440,7 +437,7 @@ class Adjuster {
     res.refined = prob_;
     for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
-    if (res.status != "non_finite") res.final_cost = objective(res.refined);
+    if (res.status != BaStatus::kNonFinite) res.final_cost = objective(res.refined);
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     res.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
@@ -456,10 +453,22 @@ class Adjuster {
   std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
   std::vector<T> S_;
-  double host_time_[kHSteps] = {};
+  double host_time_[kHostSteps] = {};
 };
 
 }  // namespace
+
+const char* status_name(BaStatus s) {
+  switch (s) {
+    case BaStatus::kConvergedFunction: return "converged_function";
+    case BaStatus::kConvergedGradient: return "converged_gradient";
+    case BaStatus::kConvergedParameter: return "converged_parameter";
+    case BaStatus::kMaxIterations: return "max_iterations";
+    case BaStatus::kFailed: return "failed";
+    case BaStatus::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
 
 BaResult bundle_adjust(const BalProblem& problem, const BaOptions& options, const IterationCallback& cb) {
   if (options.use_float) return Adjuster<float>(problem, options).run(cb);

@@ -66,9 +66,26 @@ struct StepModel {
   bool bandwidth_bound = false;
 };
 
+// How a run ended. After each step the adjuster tests, in Ceres's order, the step against
+// parameter_tolerance (kConvergedParameter), the cost change against function_tolerance
+// (kConvergedFunction), the gradient against gradient_tolerance (kConvergedGradient, also tested before the
+// first step) and the trust-region radius against min_radius (kFailed); else it stops at the iteration
+// limit (kMaxIterations). kNonFinite: nothing was adjusted (BaResult::non_finite_reason says why).
+enum class BaStatus {
+  kConvergedFunction,
+  kConvergedGradient,
+  kConvergedParameter,
+  kMaxIterations,
+  kFailed,
+  kNonFinite,
+};
+
+// The status as the reports name it: converged_function, converged_gradient, converged_parameter,
+// max_iterations, failed, non_finite.
+const char* status_name(BaStatus s);
+
 struct BaResult {
-  std::string status;  // converged_function | converged_gradient | converged_parameter | max_iterations |
-                       // failed (radius below minimum) | non_finite
+  BaStatus status = BaStatus::kNonFinite;
   // With status non_finite, why, in words that follow the problem's name in an error line: a value of
   // the problem that is not finite in the working precision (a finite 1e159 is inf in float), or a cost at
   // the initial parameters that is not finite. Nothing is adjusted then; `refined` is the input rounded to

@@ -164,7 +164,7 @@ int run_colmap_ba(const ColmapBaArgs& a) {
           << "\n";
     };
   const ba::BaResult r = ba::bundle_adjust(map.problem, opt, cb);
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, printable(a.model, 400) + ": " + r.non_finite_reason + "; nothing adjusted");
+  if (r.status == ba::BaStatus::kNonFinite) fail(ExitCode::kKernelFailure, printable(a.model, 400) + ": " + r.non_finite_reason + "; nothing adjusted");
   const Model refined = bal_to_model(model, map, r.refined);
   const double final_error = mean_point_error(refined);
   if (!a.out.empty()) write_model(refined, a.out, model.binary);
@@ -177,7 +177,7 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     j["final_mean_reprojection_error_px"] = final_error;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "status: " << r.status << "\n"
+    std::cout << "status: " << ba::status_name(r.status) << "\n"
               << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
               << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
               << "mean reprojection error: " << fmt("%.6f", initial_error) << " -> " << fmt("%.6f", final_error)

@@ -157,7 +157,7 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
     nb::gil_scoped_release release;
     r = ba::bundle_adjust(problem, opt);
   }
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, "bundle_adjust: " + r.non_finite_reason);
+  if (r.status == ba::BaStatus::kNonFinite) fail(ExitCode::kKernelFailure, "bundle_adjust: " + r.non_finite_reason);
   nb::dict d;
   d["summary"] = summary_dict(r, problem, set);
   const std::size_t m = r.refined.num_cameras, n = r.refined.num_points;

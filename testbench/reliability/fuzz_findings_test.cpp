@@ -64,12 +64,12 @@ TEST(FuzzFindings, BaCostSumOverflowIsNonFiniteForLeastSquaresOnly) {
   ba::BaOptions o;
   o.max_iterations = 3;
   const ba::BaResult r = ba::bundle_adjust(p, o);
-  EXPECT_EQ(r.status, "non_finite");
+  EXPECT_STREQ(ba::status_name(r.status), "non_finite");
   EXPECT_EQ(r.non_finite_reason.rfind("the cost at the initial parameters is not finite", 0), 0u) << r.non_finite_reason;
   EXPECT_EQ(r.iterations, 0);
   o.loss = RobustLoss::kCauchy;
   const ba::BaResult c = ba::bundle_adjust(p, o);
-  EXPECT_NE(c.status, "non_finite") << c.non_finite_reason;
+  EXPECT_STRNE(ba::status_name(c.status), "non_finite") << c.non_finite_reason;
   EXPECT_TRUE(std::isfinite(c.initial_cost) && std::isfinite(c.final_cost)) << c.initial_cost << " " << c.final_cost;
   EXPECT_LE(c.final_cost, c.initial_cost);
 }

@@ -149,8 +149,10 @@ int main(int argc, char** argv) {
     if (it % 7 < 2) o.loss = it % 7 == 0 ? lmhls::RobustLoss::kHuber : lmhls::RobustLoss::kCauchy;
     {
       const lmhls::ba::BaResult r = lmhls::ba::bundle_adjust(lmhls::ba::make_synthetic(so).initial, o);
-      if (r.status == "non_finite" || r.status == "failed" || !(r.final_cost <= r.initial_cost)) {
-        std::fprintf(stderr, "adjustment %d: %s, cost %g -> %g\n", it, r.status.c_str(), r.initial_cost, r.final_cost);
+      if (r.status == lmhls::ba::BaStatus::kNonFinite || r.status == lmhls::ba::BaStatus::kFailed ||
+          !(r.final_cost <= r.initial_cost)) {
+        std::fprintf(stderr, "adjustment %d: %s, cost %g -> %g\n", it, lmhls::ba::status_name(r.status), r.initial_cost,
+                     r.final_cost);
         ++adjust.failures;
       }
     }  // the result is freed before the sample: what remains is what the adjuster kept

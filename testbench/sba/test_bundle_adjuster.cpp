@@ -37,7 +37,7 @@ SyntheticProblem problem(int cameras, int points, std::uint64_t seed, int min_vi
 void expect_noise_floor(const SyntheticProblem& s, const BaResult& r, double slack = 0) {
   const double truth = bal_cost(s.truth);
   const Floor f = noise_floor(s.initial);
-  EXPECT_TRUE(r.status.rfind("converged", 0) == 0) << r.status;
+  EXPECT_TRUE(std::string(status_name(r.status)).rfind("converged", 0) == 0) << status_name(r.status);
   EXPECT_LT(r.final_cost, r.initial_cost / 5);
   EXPECT_LE(r.final_cost, truth * (1 + 1e-9 + slack)) << "not at the optimum: above the cost of the truth";
   EXPECT_NEAR(r.final_cost / truth, f.mean, 5 * f.sd + slack) << "truth cost " << truth;
@@ -200,7 +200,7 @@ TEST(BundleAdjuster, ZeroIterationsKeepsTheStart) {
   o.max_iterations = 0;
   const BaResult r = bundle_adjust(s.initial, o);
   EXPECT_EQ(r.iterations, 0);
-  EXPECT_EQ(r.status, "max_iterations");
+  EXPECT_STREQ(status_name(r.status), "max_iterations");
   EXPECT_EQ(r.refined.cameras, s.initial.cameras);
   EXPECT_NEAR(r.final_cost, bal_cost(s.initial), 1e-12 * r.final_cost);
 }

@@ -119,7 +119,7 @@ TEST(RobustLoss, OutliersAreRejectedToTheInlierOnlyAccuracy) {
     const double e_rob = camera_error(r.refined, s.truth);
     const double bound = loss == RobustLoss::kCauchy ? 1.3 : 2.0;
     EXPECT_LT(e_rob, bound * e_inlier) << "loss " << int(loss) << " inlier-only " << e_inlier << " LS " << e_ls;
-    EXPECT_TRUE(r.status.rfind("converged", 0) == 0) << r.status;
+    EXPECT_TRUE(std::string(status_name(r.status)).rfind("converged", 0) == 0) << status_name(r.status);
   }
   // Plain least squares on the same data is far off: the test can fail.
   EXPECT_GT(e_ls, 10 * e_inlier) << "inlier-only " << e_inlier;
