@@ -5,6 +5,7 @@ target_sources(lmhls_host PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/visibility.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reduced_solver.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/bundle_adjuster.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/hw_model.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/synthetic.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ba_report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ba_settings.cpp

@@ -21,6 +21,7 @@
 #include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
+#include "host/ba/hw_model.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
 
@@ -64,7 +65,7 @@ class Adjuster {
     if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
-    fill_model(res);
+    fill_hw_model<T>(vis_, res);
     res.setup_time_s = seconds_since(t_start);
 
     // A value that is not finite in T is refused before any cost is evaluated: it need not reach the cost
@@ -306,97 +307,6 @@ class Adjuster {
     for (T v : cams_) s += double(v) * double(v);
     for (T v : pts_) s += double(v) * double(v);
     return s;
-  }
-
-  template <class Fpu, int II>
-  sba::SbaCycleReport variant() const {
-    return sba::sba_iteration_cycles<Fpu, sba::kSTileFoldWidth, II>(vis_.m, vis_.n, vis_.cam_ptr.data(),
-                                                                    vis_.point_ptr.data(), vis_.num_pairs(),
-                                                                    vis_.pair_ptr.data());
-  }
-
-  void fill_model(BaResult& res) {
-    using Fpu = Kintex7Fpu200<T>;
-    res.pcg_model = sba::pcg_cycles<T, Fpu>(vis_.m, vis_.num_pairs());
-    res.s_solve_model = "dense_cholesky";
-    const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
-        vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.point_ptr.data(), vis_.num_pairs(), vis_.pair_ptr.data());
-    res.clock_mhz = Fpu::kClockMHz;
-    for (int s = 0; s < sba::kSbaSteps; ++s) {
-      const StepCost& c = rep.cost[s];
-      res.hw_model.push_back({rep.name[s], rep.steps.cycles[s], rep.steps.cycles[s] / (Fpu::kClockMHz * 1e3),
-                              c.compute_cycles, c.port_cycles, c.dram_cycles, c.bram18k, c.bandwidth_bound()});
-    }
-    StepModel total{"total", rep.steps.total(), rep.steps.total() / (Fpu::kClockMHz * 1e3)};
-    for (int s = 0; s < sba::kSbaSteps; ++s) total.compute_cycles += rep.cost[s].compute_cycles;
-    total.bram18k = rep.bram18k_peak;
-    total.bandwidth_bound = total.cycles > total.compute_cycles;
-    res.hw_model.push_back(total);
-    res.bram18k_peak = rep.bram18k_peak;
-    res.mac_utilisation = rep.mac_utilisation;
-    res.s_engine_cycles = rep.steps.cycles[sba::kStepSTiles];
-    res.s_engine_compute_cycles = rep.engine_cycles;
-    res.s_useful_macs = rep.useful_macs;
-    res.s_engine_dsp = rep.engine_dsp;
-    const sba::SbaCycleReport variants[] = {variant<Fpu, 1>(), variant<Fpu, 2>(), variant<Fpu, 3>(),
-                                            variant<Fpu, 4>(), variant<Fpu, 5>(), variant<Fpu, 6>(),
-                                            variant<Fpu, 7>(), variant<Fpu, 8>(), variant<Fpu, 9>()};
-    for (int k = 0; k < 9; ++k) {
-      if (variants[k].engine_dsp > sba::kKc705Dsp) continue;
-      res.kc705_term_ii = k + 1;
-      res.kc705_dsp = variants[k].engine_dsp;
-      res.kc705_engine_cycles = variants[k].steps.cycles[sba::kStepSTiles];
-      res.kc705_total_cycles = variants[k].steps.total();
-      res.kc705_mac_utilisation = variants[k].mac_utilisation;
-      break;
-    }
-    for (int k = 8; k >= 0 && res.kc705_term_ii > 0; --k) {
-      if (variants[k].engine_dsp > sba::kKc705Dsp ||
-          variants[k].steps.cycles[sba::kStepSTiles] > 1.01 * static_cast<double>(res.kc705_engine_cycles))
-        continue;
-      res.kc705_balanced_term_ii = k + 1;
-      res.kc705_balanced_dsp = variants[k].engine_dsp;
-      break;
-    }
-  }
-
-  // The run used PCG: the modeled s_solve becomes the PCG datapath at this run's CG iterations per step.
-  void model_pcg_solve(BaResult& res) {
-    if (res.solver != "pcg" || res.iterations == 0) return;
-    res.s_solve_model = "pcg";
-    res.cg_iterations_per_step = static_cast<double>(res.linear_iterations) / res.iterations;
-    const sba::PcgCycleReport& p = res.pcg_model;
-    const double k = res.cg_iterations_per_step;
-    const long cycles = p.solve_cycles(k);
-    // The step's roofline terms: set-up once plus k CG iterations of the three phases.
-    const auto per_solve = [&](long setup, long product, long precondition, long vectors) {
-      return setup + static_cast<long>(k * static_cast<double>(product + precondition + vectors) + 0.5);
-    };
-    const long compute = per_solve(p.setup.compute_cycles, p.product.compute_cycles,
-                                   p.precondition.compute_cycles, p.vectors.compute_cycles);
-    const double mhz = res.clock_mhz;
-    for (StepModel& s : res.hw_model) {
-      if (s.step != sba::sba_step_name(sba::kStepSSolve)) continue;
-      const long change = cycles - s.cycles;
-      const long compute_change = compute - s.compute_cycles;
-      s.cycles = cycles;
-      s.ms = cycles / (mhz * 1e3);
-      s.compute_cycles = compute;
-      s.port_cycles = per_solve(p.setup.port_cycles, p.product.port_cycles, p.precondition.port_cycles,
-                                p.vectors.port_cycles);
-      s.dram_cycles = per_solve(p.setup.dram_cycles, p.product.dram_cycles, p.precondition.dram_cycles,
-                                p.vectors.dram_cycles);
-      s.bram18k = p.bram18k;
-      s.bandwidth_bound = cycles > compute;
-      for (StepModel& t : res.hw_model)
-        if (t.step == "total") {
-          t.cycles += change;
-          t.compute_cycles += compute_change;
-          t.ms = t.cycles / (mhz * 1e3);
-          t.bandwidth_bound = t.cycles > t.compute_cycles;
-        }
-      res.kc705_total_cycles += change;
-    }
   }
 
   // The first camera parameter, point coordinate or observation that is not finite in T, described; empty
