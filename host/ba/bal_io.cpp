@@ -81,6 +81,30 @@ class Cursor {
 
 }  // namespace
 
+std::string bal_counts_violation(long long m, long long n, long long k) {
+  if (m > 0 && n > 0 && k > 0) return "";
+  return "counts must be positive (cameras " + std::to_string(m) + ", points " + std::to_string(n) +
+         ", observations " + std::to_string(k) + ")";
+}
+
+std::string bal_index_violation(const char* kind, long long index, long long count) {
+  if (index >= 0 && index < count) return "";
+  return std::string(kind) + " index " + std::to_string(index) + " out of range [0, " + std::to_string(count) + ")";
+}
+
+std::string bal_coverage_violation(const BalProblem& p) {
+  std::vector<char> cam_seen(p.num_cameras, 0), point_seen(p.num_points, 0);
+  for (int o = 0; o < p.num_observations; ++o) {
+    cam_seen[p.obs_camera[o]] = 1;
+    point_seen[p.obs_point[o]] = 1;
+  }
+  for (int j = 0; j < p.num_cameras; ++j)
+    if (!cam_seen[j]) return "camera " + std::to_string(j) + " has no observation";
+  for (int i = 0; i < p.num_points; ++i)
+    if (!point_seen[i]) return "point " + std::to_string(i) + " has no observation";
+  return "";
+}
+
 BalProblem parse_bal(const std::string& text, const std::string& name) {
   Cursor in(text, name);
   const long long m = in.integer("camera count");
@@ -89,9 +113,8 @@ BalProblem parse_bal(const std::string& text, const std::string& name) {
   const auto malformed = [&](const std::string& what) {
     fail(ExitCode::kInputMalformed, printable(name, 400) + ": " + what);
   };
-  if (m <= 0 || n <= 0 || k <= 0)
-    malformed("header counts must be positive (cameras " + std::to_string(m) + ", points " + std::to_string(n) +
-              ", observations " + std::to_string(k) + ")");
+  const std::string counts = bal_counts_violation(m, n, k);
+  if (!counts.empty()) malformed("header " + counts);
   // Every camera and point needs an observation, so neither count can exceed the observations.
   if (m > k || n > k)
     malformed("header claims " + std::to_string(m) + " cameras and " + std::to_string(n) + " points but only " +
@@ -115,32 +138,23 @@ BalProblem parse_bal(const std::string& text, const std::string& name) {
   p.obs_camera.resize(k);
   p.obs_point.resize(k);
   p.observations.resize(2 * k);
-  std::vector<int> cam_seen(m, 0), point_seen(n, 0);
   for (long long o = 0; o < k; ++o) {
     const long long c = in.integer("camera index");
     const long long q = in.integer("point index");
-    if (c < 0 || c >= m)
-      in.error("observation " + std::to_string(o) + ": camera index " + std::to_string(c) + " out of range [0, " +
-               std::to_string(m) + ")");
-    if (q < 0 || q >= n)
-      in.error("observation " + std::to_string(o) + ": point index " + std::to_string(q) + " out of range [0, " +
-               std::to_string(n) + ")");
+    for (const std::string& bad : {bal_index_violation("camera", c, m), bal_index_violation("point", q, n)})
+      if (!bad.empty()) in.error("observation " + std::to_string(o) + ": " + bad);
     p.obs_camera[o] = static_cast<int>(c);
     p.obs_point[o] = static_cast<int>(q);
     p.observations[2 * o] = in.real("observation x");
     p.observations[2 * o + 1] = in.real("observation y");
-    cam_seen[c] = 1;
-    point_seen[q] = 1;
   }
   p.cameras.resize(9 * m);
   for (auto& v : p.cameras) v = in.real("camera parameter");
   p.points.resize(3 * n);
   for (auto& v : p.points) v = in.real("point coordinate");
   if (!in.at_end()) in.error("unexpected content after the last point coordinate");
-  for (long long j = 0; j < m; ++j)
-    if (!cam_seen[j]) malformed("camera " + std::to_string(j) + " has no observation");
-  for (long long i = 0; i < n; ++i)
-    if (!point_seen[i]) malformed("point " + std::to_string(i) + " has no observation");
+  const std::string coverage = bal_coverage_violation(p);
+  if (!coverage.empty()) malformed(coverage);
   return p;
 }
 

@@ -30,6 +30,17 @@ struct BalProblem {
 // an observation, or trailing content.
 BalProblem parse_bal(const std::string& text, const std::string& name);
 
+// The structural rules of a BAL problem, shared by parse_bal and the Python module (a problem given as
+// arrays). Each gives the violation in words, or an empty string when the rule holds; the caller puts in
+// front where it is (the file and line, or the array and element) and fails with kInputMalformed.
+//   counts positive:  "counts must be positive (cameras 0, points 3, observations 5)"
+std::string bal_counts_violation(long long cameras, long long points, long long observations);
+//   an observation's camera or point index in [0, count):  "camera index 7 out of range [0, 5)" (kind "camera")
+std::string bal_index_violation(const char* kind, long long index, long long count);
+//   every camera and point observed (obs_camera, obs_point in range):  "camera 3 has no observation", for
+//   the first camera without one, else the first such point
+std::string bal_coverage_violation(const BalProblem& problem);
+
 // Reads a BAL file: UserError(kInputMissing) if it cannot be opened, else as parse_bal.
 BalProblem read_bal(const std::string& path);
 

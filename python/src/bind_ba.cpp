@@ -17,8 +17,8 @@
 namespace lmhls::python {
 namespace {
 
-// The arrays as a BalProblem, with the checks parse_bal applies to a file (same classes and wording, the
-// argument named instead of a line).
+// The arrays as a BalProblem, with the rules parse_bal applies to a file (bal_problem.hpp: same classes and
+// wording, the argument named instead of a line).
 ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const AnyArray& observations,
                           const AnyArray& camera_index, const AnyArray& point_index) {
   ba::BalProblem p;
@@ -31,9 +31,8 @@ ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const
   p.obs_camera = index_vector(camera_index, observations.shape(0), "camera_index");
   p.obs_point = index_vector(point_index, observations.shape(0), "point_index");
   const auto malformed = [](const std::string& what) { fail(ExitCode::kInputMalformed, what); };
-  if (p.num_cameras <= 0 || p.num_points <= 0 || p.num_observations <= 0)
-    malformed("counts must be positive (cameras " + std::to_string(p.num_cameras) + ", points " +
-              std::to_string(p.num_points) + ", observations " + std::to_string(p.num_observations) + ")");
+  const std::string counts = ba::bal_counts_violation(p.num_cameras, p.num_points, p.num_observations);
+  if (!counts.empty()) malformed(counts);
   auto finite = [&](const std::vector<double>& v, std::size_t width, const char* name) {
     for (std::size_t k = 0; k < v.size(); ++k)
       if (!std::isfinite(v[k]))
@@ -42,21 +41,14 @@ ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const
   finite(p.cameras, 9, "cameras");
   finite(p.points, 3, "points");
   finite(p.observations, 2, "observations");
-  std::vector<char> cam_seen(p.num_cameras, 0), point_seen(p.num_points, 0);
   for (int o = 0; o < p.num_observations; ++o) {
-    const int c = p.obs_camera[o], q = p.obs_point[o];
-    if (c < 0 || c >= p.num_cameras)
-      malformed("camera_index[" + std::to_string(o) + "]: camera index " + std::to_string(c) + " out of range [0, " +
-                std::to_string(p.num_cameras) + ")");
-    if (q < 0 || q >= p.num_points)
-      malformed("point_index[" + std::to_string(o) + "]: point index " + std::to_string(q) + " out of range [0, " +
-                std::to_string(p.num_points) + ")");
-    cam_seen[c] = point_seen[q] = 1;
+    const std::string camera = ba::bal_index_violation("camera", p.obs_camera[o], p.num_cameras);
+    if (!camera.empty()) malformed("camera_index[" + std::to_string(o) + "]: " + camera);
+    const std::string point = ba::bal_index_violation("point", p.obs_point[o], p.num_points);
+    if (!point.empty()) malformed("point_index[" + std::to_string(o) + "]: " + point);
   }
-  for (int j = 0; j < p.num_cameras; ++j)
-    if (!cam_seen[j]) malformed("camera " + std::to_string(j) + " has no observation");
-  for (int i = 0; i < p.num_points; ++i)
-    if (!point_seen[i]) malformed("point " + std::to_string(i) + " has no observation");
+  const std::string coverage = ba::bal_coverage_violation(p);
+  if (!coverage.empty()) malformed(coverage);
   return p;
 }
 
