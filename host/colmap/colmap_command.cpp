@@ -20,6 +20,7 @@
 #include "host/common/errors.hpp"
 #include "host/common/terminal_text.hpp"
 #include "host/image/robust_init.hpp"
+#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls::cli {
 namespace {
@@ -28,10 +29,14 @@ struct VerifyArgs {
   std::string database;
   int jobs = 0;
   colmap::VerifyOptions options;
-  std::string init_method = "magsac", refine_on = "inliers", arch = "stream", precision = "double",
-              residual = "symmetric", loss = "cauchy";
-  double loss_scale = 1.0;
-  int max_iterations = 200;
+  std::string init_method = "magsac", refine_on = "inliers";
+  // The kernel's options (refine_settings.hpp) under lmhls refine's defaults but the Cauchy loss; --solver
+  // is not offered.
+  RefineSettings refine = [] {
+    RefineSettings s;
+    s.loss = "cauchy";
+    return s;
+  }();
   bool quiet = false, json = false;
 };
 
@@ -51,12 +56,7 @@ int run_verify(VerifyArgs a, const TestSeams& seams) {
     o.pair.refine_set = image::RefineSet::kAll;
   else
     fail(ExitCode::kUsage, "--refine-on " + a.refine_on + ": unknown (use inliers or all)");
-  o.pair.refine.arch = parse_arch(a.arch);
-  o.pair.refine.precision = parse_precision(a.precision);
-  o.pair.refine.residual = parse_residual(a.residual);
-  o.pair.refine.loss = parse_loss(a.loss);
-  o.pair.refine.loss_scale_px = a.loss_scale;
-  o.pair.refine.max_iterations = a.max_iterations;
+  o.pair.refine = to_options(a.refine);
   if (!(o.pair.robust.threshold_px > 0) || !(o.pair.inlier_threshold_px > 0))
     fail(ExitCode::kUsage, "--ransac-threshold and --inlier-threshold must be positive");
   if (o.min_num_inliers < 8) fail(ExitCode::kUsage, "--min-inliers must be at least 8");
@@ -182,12 +182,12 @@ CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run, const TestSeams&
                      "inliers of the refined F: symmetric epipolar residual below this, pixels")
       ->capture_default_str();
   verify->add_option("--rounds", v->options.pair.rounds, "refine / re-select rounds")->capture_default_str();
-  verify->add_option("--arch", v->arch, "kernel architecture: seed | stream")->capture_default_str();
-  verify->add_option("--precision", v->precision, "kernel scalar type: double | float")->capture_default_str();
-  verify->add_option("--residual", v->residual, "kernel residual: symmetric | sampson")->capture_default_str();
-  verify->add_option("--loss", v->loss, "robust loss: none | huber | cauchy")->capture_default_str();
-  verify->add_option("--loss-scale", v->loss_scale, "robust loss scale, pixels")->capture_default_str();
-  verify->add_option("--max-iterations", v->max_iterations, "LM iteration limit per pair")->capture_default_str();
+  verify->add_option("--arch", v->refine.arch, "kernel architecture: seed | stream")->capture_default_str();
+  verify->add_option("--precision", v->refine.precision, "kernel scalar type: double | float")->capture_default_str();
+  verify->add_option("--residual", v->refine.residual, "kernel residual: symmetric | sampson")->capture_default_str();
+  verify->add_option("--loss", v->refine.loss, "robust loss: none | huber | cauchy")->capture_default_str();
+  verify->add_option("--loss-scale", v->refine.loss_scale, "robust loss scale, pixels")->capture_default_str();
+  verify->add_option("--max-iterations", v->refine.max_iterations, "LM iteration limit per pair")->capture_default_str();
   verify->add_flag("--quiet", v->quiet, "no per-pair progress on stderr");
   verify->add_flag("--json", v->json, "print the summary as one JSON object");
 

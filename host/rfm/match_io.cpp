@@ -87,31 +87,4 @@ Eigen::Matrix3d read_matrix_file(const std::string& path) {
   return F;
 }
 
-RfmArch parse_arch(const std::string& s) {
-  if (s == "seed") return RfmArch::kSeed;
-  if (s == "stream") return RfmArch::kStream;
-  fail(ExitCode::kUsage, "--arch: '" + printable(s) + "' is not one of seed, stream");
-}
-Precision parse_precision(const std::string& s) {
-  if (s == "double") return Precision::kDouble;
-  if (s == "float") return Precision::kFloat;
-  fail(ExitCode::kUsage, "--precision: '" + printable(s) + "' is not one of double, float");
-}
-RobustLoss parse_loss(const std::string& s) {
-  if (s == "none") return RobustLoss::kNone;
-  if (s == "huber") return RobustLoss::kHuber;
-  if (s == "cauchy") return RobustLoss::kCauchy;
-  fail(ExitCode::kUsage, "--loss: '" + printable(s) + "' is not one of none, huber, cauchy");
-}
-RfmResidual parse_residual(const std::string& s) {
-  if (s == "symmetric") return RfmResidual::kSymmetric;
-  if (s == "sampson") return RfmResidual::kSampson;
-  fail(ExitCode::kUsage, "--residual: '" + printable(s) + "' is not one of symmetric, sampson");
-}
-LmSolver parse_solver(const std::string& s) {
-  if (s == "ldlt") return LmSolver::kLdlt;
-  if (s == "row-reduction") return LmSolver::kRowReduction;
-  fail(ExitCode::kUsage, "--solver: '" + printable(s) + "' is not one of ldlt, row-reduction");
-}
-
 }  // namespace lmhls

@@ -80,11 +80,4 @@ nlohmann::json to_json(const RefineResult& result);
 std::vector<Match> read_matches_file(const std::string& path);
 Eigen::Matrix3d read_matrix_file(const std::string& path);  // 9 finite numbers, row-major
 
-// The option values as the CLI spells them; anything else is UserError(kUsage) naming the flag.
-RfmArch parse_arch(const std::string&);
-Precision parse_precision(const std::string&);
-RobustLoss parse_loss(const std::string&);
-RfmResidual parse_residual(const std::string&);
-LmSolver parse_solver(const std::string&);
-
 }  // namespace lmhls

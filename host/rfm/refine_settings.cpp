@@ -1,6 +1,49 @@
 #include "host/rfm/refine_settings.hpp"
 
+#include <cstddef>
+
+#include "host/common/errors.hpp"
+#include "host/common/terminal_text.hpp"
+
 namespace lmhls {
+namespace {
+
+template <class E>
+struct Choice {
+  const char* name;
+  E value;
+};
+
+// The value named `s` among the choices of option `flag`.
+template <class E, std::size_t N>
+E parse_choice(const char* flag, const std::string& s, const Choice<E> (&choices)[N]) {
+  std::string names;
+  for (const Choice<E>& c : choices) {
+    if (s == c.name) return c.value;
+    names += (names.empty() ? "" : ", ") + std::string(c.name);
+  }
+  fail(ExitCode::kUsage, std::string(flag) + ": '" + printable(s) + "' is not one of " + names);
+}
+
+}  // namespace
+
+RfmArch parse_arch(const std::string& s) {
+  return parse_choice<RfmArch>("--arch", s, {{"seed", RfmArch::kSeed}, {"stream", RfmArch::kStream}});
+}
+Precision parse_precision(const std::string& s) {
+  return parse_choice<Precision>("--precision", s, {{"double", Precision::kDouble}, {"float", Precision::kFloat}});
+}
+RobustLoss parse_loss(const std::string& s) {
+  return parse_choice<RobustLoss>("--loss", s, {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber},
+                                                 {"cauchy", RobustLoss::kCauchy}});
+}
+RfmResidual parse_residual(const std::string& s) {
+  return parse_choice<RfmResidual>("--residual", s,
+                                   {{"symmetric", RfmResidual::kSymmetric}, {"sampson", RfmResidual::kSampson}});
+}
+LmSolver parse_solver(const std::string& s) {
+  return parse_choice<LmSolver>("--solver", s, {{"ldlt", LmSolver::kLdlt}, {"row-reduction", LmSolver::kRowReduction}});
+}
 
 void add_refine_options(CLI::App& app, RefineSettings& s) {
   app.add_option("--arch", s.arch, "Kernel architecture: seed | stream")->capture_default_str();

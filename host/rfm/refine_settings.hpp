@@ -30,9 +30,16 @@ struct RefineSettings {
 // writing into `s`.
 void add_refine_options(CLI::App& app, RefineSettings& s);
 
-// The options of `s`, or UserError(kUsage) naming the first bad flag and its value (parse_arch and the
-// other parse_* of refine.hpp). Checks nothing but the options, so a caller can refuse bad usage before
-// reading any input.
+// The options of `s`, or UserError(kUsage) naming the first bad flag and its value (the parse_* below).
+// Checks nothing but the options, so a caller can refuse bad usage before reading any input.
 RefineOptions to_options(const RefineSettings& s);
+
+// One option value as the CLI spells it; anything else is UserError(kUsage) naming the flag and the values
+// it takes ("--arch: 'x' is not one of seed, stream").
+RfmArch parse_arch(const std::string& s);
+Precision parse_precision(const std::string& s);
+RobustLoss parse_loss(const std::string& s);
+RfmResidual parse_residual(const std::string& s);
+LmSolver parse_solver(const std::string& s);
 
 }  // namespace lmhls

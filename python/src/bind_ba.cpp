@@ -127,21 +127,14 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
                        OptReal pcg_model_tolerance, OptReal function_tolerance, OptReal gradient_tolerance,
                        OptReal parameter_tolerance) {
   ba::BaSettings set;
-  if (max_iterations) set.max_iterations = *max_iterations;
-  if (solver) set.solver = *solver;
-  if (precision) set.precision = *precision;
-  if (jacobian) set.jacobian = *jacobian;
-  if (loss) set.loss = *loss;
-  if (loss_scale) set.loss_scale = *loss_scale;
-  if (pcg_tolerance) set.pcg_tolerance = *pcg_tolerance;
-  if (pcg_max_iterations) set.pcg_max_iterations = *pcg_max_iterations;
-  if (pcg_model_tolerance) set.pcg_model_tolerance = *pcg_model_tolerance;
+  assign_given(set.max_iterations, max_iterations, set.solver, solver, set.precision, precision, set.jacobian, jacobian,
+               set.loss, loss, set.loss_scale, loss_scale, set.pcg_tolerance, pcg_tolerance, set.pcg_max_iterations,
+               pcg_max_iterations, set.pcg_model_tolerance, pcg_model_tolerance);
   ba::BaOptions opt = ba::to_options(set);
   for (OptReal tol : {function_tolerance, gradient_tolerance, parameter_tolerance})
     if (tol && (!(*tol >= 0) || !std::isfinite(*tol))) fail(ExitCode::kUsage, "tolerances must be finite and >= 0");
-  if (function_tolerance) opt.function_tolerance = *function_tolerance;
-  if (gradient_tolerance) opt.gradient_tolerance = *gradient_tolerance;
-  if (parameter_tolerance) opt.parameter_tolerance = *parameter_tolerance;
+  assign_given(opt.function_tolerance, function_tolerance, opt.gradient_tolerance, gradient_tolerance,
+               opt.parameter_tolerance, parameter_tolerance);
 
   const ba::BalProblem problem = problem_of(cameras, points, observations, camera_index, point_index);
   ba::BaResult r;

@@ -35,13 +35,8 @@ nb::dict refine(const AnyArray& x1, const AnyArray& x2, std::optional<AnyArray> 
                 const OptStr& solver, std::optional<int> max_iterations) {
   // Options first, as the CLI checks its command line before reading input.
   RefineSettings set;
-  if (arch) set.arch = *arch;
-  if (precision) set.precision = *precision;
-  if (residual) set.residual = *residual;
-  if (loss) set.loss = *loss;
-  if (loss_scale) set.loss_scale = *loss_scale;
-  if (solver) set.solver = *solver;
-  if (max_iterations) set.max_iterations = *max_iterations;
+  assign_given(set.arch, arch, set.precision, precision, set.residual, residual, set.loss, loss, set.loss_scale,
+               loss_scale, set.solver, solver, set.max_iterations, max_iterations);
   const RefineOptions o = to_options(set);
 
   const std::vector<double> p1 = float_matrix(x1, -1, 2, "x1", "(N, 2) (pixel x, y per row)");
