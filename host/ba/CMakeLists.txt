@@ -1,11 +1,12 @@
-# Bundle adjustment: BAL I/O, visibility layout, reduced camera solvers, the LM loop, and the synthetic BAL
-# generator.
+# Bundle adjustment: BAL I/O, visibility layout, reduced camera solvers, the LM loop, the hardware model of
+# an iteration, and the synthetic BAL generator.
 find_package(CHOLMOD REQUIRED)  # cmake/FindCHOLMOD.cmake: supernodal Cholesky of S for --solver sparse
 add_library(lmhls_ba STATIC
   bal_io.cpp
   visibility.cpp
   reduced_solver.cpp
   bundle_adjuster.cpp
+  hw_model.cpp
   synthetic.cpp
   ba_report.cpp
   ba_settings.cpp

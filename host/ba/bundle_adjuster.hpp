@@ -32,9 +32,10 @@ struct BaOptions {
   bool use_float = false;
   sba::JacobianMode jacobian = sba::JacobianMode::kAnalytic;
   sba::DampingMode damping = sba::DampingMode::kDiagonal;
-  // Robust loss (hls/sba/robust_loss.hpp): the cost is 1/2 sum rho(|eps|^2) with scale loss_scale (px);
-  // kSquared is plain least squares. Costs reported (initial, final, per iteration) are the robust ones.
-  sba::LossKind loss = sba::LossKind::kSquared;
+  // Robust loss (hls/common/robust_loss.hpp, hls/sba/robust_loss.hpp): the cost is 1/2 sum rho(|eps|^2)
+  // with scale loss_scale (px); kNone is plain least squares. Costs reported (initial, final, per
+  // iteration) are the robust ones.
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;
   double initial_radius = 1e4;          // Ceres default initial_trust_region_radius
   double max_radius = 1e16;             // Ceres max_trust_region_radius
@@ -65,9 +66,26 @@ struct StepModel {
   bool bandwidth_bound = false;
 };
 
+// How a run ended. After each step the adjuster tests, in Ceres's order, the step against
+// parameter_tolerance (kConvergedParameter), the cost change against function_tolerance
+// (kConvergedFunction), the gradient against gradient_tolerance (kConvergedGradient, also tested before the
+// first step) and the trust-region radius against min_radius (kFailed); else it stops at the iteration
+// limit (kMaxIterations). kNonFinite: nothing was adjusted (BaResult::non_finite_reason says why).
+enum class BaStatus {
+  kConvergedFunction,
+  kConvergedGradient,
+  kConvergedParameter,
+  kMaxIterations,
+  kFailed,
+  kNonFinite,
+};
+
+// The status as the reports name it: converged_function, converged_gradient, converged_parameter,
+// max_iterations, failed, non_finite.
+const char* status_name(BaStatus s);
+
 struct BaResult {
-  std::string status;  // converged_function | converged_gradient | converged_parameter | max_iterations |
-                       // failed (radius below minimum) | non_finite
+  BaStatus status = BaStatus::kNonFinite;
   // With status non_finite, why, in words that follow the problem's name in an error line: a value of
   // the problem that is not finite in the working precision (a finite 1e159 is inf in float), or a cost at
   // the initial parameters that is not finite. Nothing is adjusted then; `refined` is the input rounded to

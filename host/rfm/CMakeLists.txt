@@ -4,6 +4,7 @@ add_library(lmhls_rfm STATIC
   match_io.cpp
   refine.cpp
   refine_report.cpp
+  refine_settings.cpp
   synthetic_two_view.cpp
 )
 target_link_libraries(lmhls_rfm PUBLIC lmhls_common lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json)

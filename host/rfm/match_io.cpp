@@ -87,26 +87,4 @@ Eigen::Matrix3d read_matrix_file(const std::string& path) {
   return F;
 }
 
-Arch parse_arch(const std::string& s) {
-  if (s == "seed") return Arch::kSeed;
-  if (s == "stream") return Arch::kStream;
-  fail(ExitCode::kUsage, "--arch: '" + printable(s) + "' is not one of seed, stream");
-}
-Precision parse_precision(const std::string& s) {
-  if (s == "double") return Precision::kDouble;
-  if (s == "float") return Precision::kFloat;
-  fail(ExitCode::kUsage, "--precision: '" + printable(s) + "' is not one of double, float");
-}
-LossKind parse_loss(const std::string& s) {
-  if (s == "none") return LossKind::kNone;
-  if (s == "huber") return LossKind::kHuber;
-  if (s == "cauchy") return LossKind::kCauchy;
-  fail(ExitCode::kUsage, "--loss: '" + printable(s) + "' is not one of none, huber, cauchy");
-}
-ResidualKind parse_residual(const std::string& s) {
-  if (s == "symmetric") return ResidualKind::kSymmetric;
-  if (s == "sampson") return ResidualKind::kSampson;
-  fail(ExitCode::kUsage, "--residual: '" + printable(s) + "' is not one of symmetric, sampson");
-}
-
 }  // namespace lmhls

@@ -2,9 +2,9 @@
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 
-#include <optional>
-
 #include <cmath>
+#include <cstdint>
+#include <optional>
 
 #include "arrays.hpp"
 #include "host/ba/ba_report.hpp"
@@ -17,8 +17,8 @@
 namespace lmhls::python {
 namespace {
 
-// The arrays as a BalProblem, with the checks parse_bal applies to a file (same classes and wording, the
-// argument named instead of a line).
+// The arrays as a BalProblem, with the rules parse_bal applies to a file (bal_problem.hpp: same classes and
+// wording, the argument named instead of a line).
 ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const AnyArray& observations,
                           const AnyArray& camera_index, const AnyArray& point_index) {
   ba::BalProblem p;
@@ -31,9 +31,8 @@ ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const
   p.obs_camera = index_vector(camera_index, observations.shape(0), "camera_index");
   p.obs_point = index_vector(point_index, observations.shape(0), "point_index");
   const auto malformed = [](const std::string& what) { fail(ExitCode::kInputMalformed, what); };
-  if (p.num_cameras <= 0 || p.num_points <= 0 || p.num_observations <= 0)
-    malformed("counts must be positive (cameras " + std::to_string(p.num_cameras) + ", points " +
-              std::to_string(p.num_points) + ", observations " + std::to_string(p.num_observations) + ")");
+  const std::string counts = ba::bal_counts_violation(p.num_cameras, p.num_points, p.num_observations);
+  if (!counts.empty()) malformed(counts);
   auto finite = [&](const std::vector<double>& v, std::size_t width, const char* name) {
     for (std::size_t k = 0; k < v.size(); ++k)
       if (!std::isfinite(v[k]))
@@ -42,21 +41,14 @@ ba::BalProblem problem_of(const AnyArray& cameras, const AnyArray& points, const
   finite(p.cameras, 9, "cameras");
   finite(p.points, 3, "points");
   finite(p.observations, 2, "observations");
-  std::vector<char> cam_seen(p.num_cameras, 0), point_seen(p.num_points, 0);
   for (int o = 0; o < p.num_observations; ++o) {
-    const int c = p.obs_camera[o], q = p.obs_point[o];
-    if (c < 0 || c >= p.num_cameras)
-      malformed("camera_index[" + std::to_string(o) + "]: camera index " + std::to_string(c) + " out of range [0, " +
-                std::to_string(p.num_cameras) + ")");
-    if (q < 0 || q >= p.num_points)
-      malformed("point_index[" + std::to_string(o) + "]: point index " + std::to_string(q) + " out of range [0, " +
-                std::to_string(p.num_points) + ")");
-    cam_seen[c] = point_seen[q] = 1;
+    const std::string camera = ba::bal_index_violation("camera", p.obs_camera[o], p.num_cameras);
+    if (!camera.empty()) malformed("camera_index[" + std::to_string(o) + "]: " + camera);
+    const std::string point = ba::bal_index_violation("point", p.obs_point[o], p.num_points);
+    if (!point.empty()) malformed("point_index[" + std::to_string(o) + "]: " + point);
   }
-  for (int j = 0; j < p.num_cameras; ++j)
-    if (!cam_seen[j]) malformed("camera " + std::to_string(j) + " has no observation");
-  for (int i = 0; i < p.num_points; ++i)
-    if (!point_seen[i]) malformed("point " + std::to_string(i) + " has no observation");
+  const std::string coverage = ba::bal_coverage_violation(p);
+  if (!coverage.empty()) malformed(coverage);
   return p;
 }
 
@@ -86,33 +78,37 @@ nb::dict iteration_dict(const ba::IterationRecord& r) {
   return d;
 }
 
-// The summary: the fields of `lmhls ba --json` that describe the run (names as there).
+// A JSON value as the Python object json.loads would give for its text, except that non-finite numbers
+// stay floats (the text would have them as null).
+nb::object python_of(const nlohmann::json& j) {
+  using Type = nlohmann::json::value_t;
+  switch (j.type()) {
+    case Type::object: {
+      nb::dict d;
+      for (const auto& [key, value] : j.items()) d[key.c_str()] = python_of(value);
+      return d;
+    }
+    case Type::array: {
+      nb::list l;
+      for (const auto& value : j) l.append(python_of(value));
+      return l;
+    }
+    case Type::string: {
+      const std::string& s = j.get_ref<const std::string&>();
+      return nb::str(s.data(), s.size());
+    }
+    case Type::boolean: return nb::bool_(j.get<bool>());
+    case Type::number_integer: return nb::int_(j.get<std::int64_t>());
+    case Type::number_unsigned: return nb::int_(j.get<std::uint64_t>());
+    case Type::number_float: return nb::float_(j.get<double>());
+    default: return nb::none();
+  }
+}
+
+// The summary: the fields of `lmhls ba --json` that describe the run (ba::summary_json), plus the
+// iteration log.
 nb::dict summary_dict(const ba::BaResult& r, const ba::BalProblem& p, const ba::BaSettings& set) {
-  nb::dict d;
-  d["cameras"] = p.num_cameras;
-  d["points"] = p.num_points;
-  d["observations"] = p.num_observations;
-  d["status"] = r.status;
-  d["initial_cost"] = r.initial_cost;
-  d["final_cost"] = r.final_cost;
-  d["iterations"] = r.iterations;
-  d["successful_iterations"] = r.successful;
-  d["time_s"] = r.time_s;
-  d["setup_time_s"] = r.setup_time_s;
-  d["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
-  d["solver"] = r.solver;
-  d["solver_reason"] = r.solver_reason;
-  d["linear_iterations"] = r.linear_iterations;
-  d["peak_rss_mb"] = r.peak_rss_mb;
-  d["precision"] = set.precision;
-  d["jacobian"] = set.jacobian;
-  d["loss"] = set.loss;
-  if (set.loss != "none") d["loss_scale_px"] = set.loss_scale;
-  // The same block as `lmhls ba --json` (host/ba/ba_report.hpp), as JSON text; the Python layer parses it.
-  d["hw_model_json"] = ba::hw_model_json(r).dump();
-  nb::dict host;
-  for (const auto& [name, t] : r.host_step_time_s) host[name.c_str()] = t;
-  d["host_step_time_s"] = host;
+  nb::dict d = nb::borrow<nb::dict>(python_of(ba::summary_json(r, p, set, ba::SummaryFields::kFull)));
   nb::list log;
   for (const auto& it : r.log) log.append(iteration_dict(it));
   d["log"] = log;
@@ -131,21 +127,14 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
                        OptReal pcg_model_tolerance, OptReal function_tolerance, OptReal gradient_tolerance,
                        OptReal parameter_tolerance) {
   ba::BaSettings set;
-  if (max_iterations) set.max_iterations = *max_iterations;
-  if (solver) set.solver = *solver;
-  if (precision) set.precision = *precision;
-  if (jacobian) set.jacobian = *jacobian;
-  if (loss) set.loss = *loss;
-  if (loss_scale) set.loss_scale = *loss_scale;
-  if (pcg_tolerance) set.pcg_tolerance = *pcg_tolerance;
-  if (pcg_max_iterations) set.pcg_max_iterations = *pcg_max_iterations;
-  if (pcg_model_tolerance) set.pcg_model_tolerance = *pcg_model_tolerance;
+  assign_given(set.max_iterations, max_iterations, set.solver, solver, set.precision, precision, set.jacobian, jacobian,
+               set.loss, loss, set.loss_scale, loss_scale, set.pcg_tolerance, pcg_tolerance, set.pcg_max_iterations,
+               pcg_max_iterations, set.pcg_model_tolerance, pcg_model_tolerance);
   ba::BaOptions opt = ba::to_options(set);
   for (OptReal tol : {function_tolerance, gradient_tolerance, parameter_tolerance})
     if (tol && (!(*tol >= 0) || !std::isfinite(*tol))) fail(ExitCode::kUsage, "tolerances must be finite and >= 0");
-  if (function_tolerance) opt.function_tolerance = *function_tolerance;
-  if (gradient_tolerance) opt.gradient_tolerance = *gradient_tolerance;
-  if (parameter_tolerance) opt.parameter_tolerance = *parameter_tolerance;
+  assign_given(opt.function_tolerance, function_tolerance, opt.gradient_tolerance, gradient_tolerance,
+               opt.parameter_tolerance, parameter_tolerance);
 
   const ba::BalProblem problem = problem_of(cameras, points, observations, camera_index, point_index);
   ba::BaResult r;
@@ -153,7 +142,7 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
     nb::gil_scoped_release release;
     r = ba::bundle_adjust(problem, opt);
   }
-  if (r.status == "non_finite") fail(ExitCode::kKernelFailure, "bundle_adjust: " + r.non_finite_reason);
+  if (r.status == ba::BaStatus::kNonFinite) fail(ExitCode::kKernelFailure, "bundle_adjust: " + r.non_finite_reason);
   nb::dict d;
   d["summary"] = summary_dict(r, problem, set);
   const std::size_t m = r.refined.num_cameras, n = r.refined.num_points;

@@ -116,10 +116,10 @@ int main(int argc, char** argv) {
   for (int it = 0; it < refinements; ++it) {
     const auto& m = sets[std::size_t(it) % sets.size()];
     lmhls::RefineOptions o;
-    o.arch = (it / 13) % 2 ? lmhls::Arch::kSeed : lmhls::Arch::kStream;
+    o.arch = (it / 13) % 2 ? lmhls::RfmArch::kSeed : lmhls::RfmArch::kStream;
     o.precision = (it / 26) % 2 ? lmhls::Precision::kFloat : lmhls::Precision::kDouble;
-    o.loss = static_cast<lmhls::LossKind>((it / 52) % 3);
-    o.residual = (it / 156) % 2 ? lmhls::ResidualKind::kSampson : lmhls::ResidualKind::kSymmetric;
+    o.loss = static_cast<lmhls::RobustLoss>((it / 52) % 3);
+    o.residual = (it / 156) % 2 ? lmhls::RfmResidual::kSampson : lmhls::RfmResidual::kSymmetric;
     const bool degenerate = &m == &sets.back();
     try {
       const lmhls::RefineResult r = lmhls::refine_fundamental(m, lmhls::eight_point_fundamental(m), o);
@@ -146,11 +146,13 @@ int main(int argc, char** argv) {
     // solver with a robust loss (Huber or Cauchy), so PCG's and the loss's buffers are soaked too.
     o.solver = static_cast<lmhls::ba::SolverKind>(it % 5);
     o.use_float = it % 3 == 2;
-    if (it % 7 < 2) o.loss = it % 7 == 0 ? lmhls::sba::LossKind::kHuber : lmhls::sba::LossKind::kCauchy;
+    if (it % 7 < 2) o.loss = it % 7 == 0 ? lmhls::RobustLoss::kHuber : lmhls::RobustLoss::kCauchy;
     {
       const lmhls::ba::BaResult r = lmhls::ba::bundle_adjust(lmhls::ba::make_synthetic(so).initial, o);
-      if (r.status == "non_finite" || r.status == "failed" || !(r.final_cost <= r.initial_cost)) {
-        std::fprintf(stderr, "adjustment %d: %s, cost %g -> %g\n", it, r.status.c_str(), r.initial_cost, r.final_cost);
+      if (r.status == lmhls::ba::BaStatus::kNonFinite || r.status == lmhls::ba::BaStatus::kFailed ||
+          !(r.final_cost <= r.initial_cost)) {
+        std::fprintf(stderr, "adjustment %d: %s, cost %g -> %g\n", it, lmhls::ba::status_name(r.status), r.initial_cost,
+                     r.final_cost);
         ++adjust.failures;
       }
     }  // the result is freed before the sample: what remains is what the adjuster kept
