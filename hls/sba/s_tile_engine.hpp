@@ -27,7 +27,7 @@
 //   fits one word per clock at TermII >= 2 (float) / >= 4 (double). Finished tiles leave through their own
 //   bundle, one word per clock.
 // Given the same layout and parameters both forms do the same operations in the same order, so their
-// tiles are bit-identical (STilePacked in testbench/sba/test_sba_hw_model.cpp).
+// tiles are bit-identical (STilePacked in testbench/sba/sba_hw_model_test.cpp).
 #pragma once
 
 #include "hls/common/accumulator.hpp"

@@ -115,7 +115,7 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--loss-scale", args->settings.loss_scale, "robust loss scale a, pixels (default 1)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
-  // COLMAP sparse models (issue 14, host/colmap/colmap_ba.hpp).
+  // COLMAP sparse models (host/colmap/colmap_ba.hpp).
   auto colmap_model = std::make_shared<std::string>();
   sub->add_option("--colmap-model", *colmap_model,
                   "adjust a COLMAP model folder (.bin or .txt) instead of a BAL file; --out is a new model folder");

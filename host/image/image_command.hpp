@@ -1,4 +1,4 @@
-// Image options of `lmhls refine` (issue 4), registered on the same subcommand as the match-file path of the
+// Image options of `lmhls refine`, registered on the same subcommand as the match-file path of the
 // RFM core: `lmhls refine IMG1 IMG2 [options]` and `lmhls refine --pairs LIST [--jobs N]`.
 #pragma once
 

@@ -44,9 +44,10 @@ struct PairOptions {
   MatchOptions match = image_match_defaults();
   RobustOptions robust;
   ImageFrame frame;  // image sizes for the degeneracy tests (run_pair fills them; 0: the matches' extent)
-  // The core's options (--arch, --precision, --residual, --loss, --loss-scale). The image path's default loss
-  // is Cauchy at 1 px (the match-file path's is none): with the generous re-selection below, the inlier set
-  // has a tail the loss should down-weight. Chosen with scripts/eval_real_pairs.sh (docs/refine_images.md).
+  // The core's options (--arch, --precision, --residual, --loss, --loss-scale). The image path's defaults are
+  // image_refine_defaults() above (the match-file path's loss is none): with the generous re-selection below,
+  // the inlier set has a tail the loss should down-weight. Chosen with scripts/eval_real_pairs.sh
+  // (docs/refine_images.md).
   RefineOptions refine = image_refine_defaults();
   RefineSet refine_set = RefineSet::kInliers;
   // Inlier re-selection after each refinement: the refinement's residual (refine.residual: Sampson by default,
@@ -58,7 +59,6 @@ struct PairOptions {
   // DEGENSAC: start from the plane-and-parallax F when it has more support than the estimator's. Off by
   // default: on the real pairs it fired on fountain only, and made it worse (docs/refine_images.md).
   bool plane_parallax = false;
-  double planar_fraction = 0.95;   // unused since the a-contrario tests (degeneracy.hpp); kept for callers
 };
 
 // Result of the geometric part (usable on any match set, e.g. by the accuracy tool).

@@ -31,7 +31,7 @@ struct RefineOptions {
   int max_iterations = 200;
 };
 
-// Modeled hardware cost of one refinement (issue 3): filled from the kernel's cycle model.
+// Modeled hardware cost of one refinement: filled from the kernel's cycle model.
 struct HwModel {
   std::string arch, precision;
   double clock_mhz = 0;

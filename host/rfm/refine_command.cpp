@@ -100,7 +100,7 @@ CLI::App* add_refine_command(CLI::App& app, CommandRunner& run) {
   add_refine_options(*sub, args->settings);
   sub->add_option("--out", args->out_path, "Write the refined F (row-major, 3 lines) to this file");
   sub->add_flag("--json", args->json, "Print one JSON object instead of the report");
-  // Image path (issue 4): `lmhls refine IMG1 IMG2 ...` or `--pairs LIST`; host/image/image_command.cpp.
+  // Image path: `lmhls refine IMG1 IMG2 ...` or `--pairs LIST`; host/image/image_command.cpp.
   auto image = std::make_shared<lmhls::image::ImageCliOptions>();
   lmhls::image::add_image_options(sub, *image);
   run = [args, image]() {

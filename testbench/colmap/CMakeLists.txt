@@ -5,13 +5,13 @@
 set(colmap_tmpdir ${CMAKE_CURRENT_BINARY_DIR}/tmpdir)
 lmhls_tmpdir_fixture(colmap ${colmap_tmpdir})
 set(colmap_tmpdir_properties ENVIRONMENT TMPDIR=${colmap_tmpdir} FIXTURES_REQUIRED colmap)
-lmhls_add_test(test_colmap_model ${CMAKE_CURRENT_SOURCE_DIR}/test_colmap_model.cpp PROPERTIES ${colmap_tmpdir_properties})
+lmhls_add_test(test_colmap_model ${CMAKE_CURRENT_SOURCE_DIR}/colmap_model_test.cpp PROPERTIES ${colmap_tmpdir_properties})
 find_program(LMHLS_COLMAP_EXECUTABLE colmap)
 if(LMHLS_COLMAP_EXECUTABLE)
   # The CLI with the rollback tests' fault seam set (test-only: never installed).
   add_executable(lmhls_with_faults ${CMAKE_CURRENT_SOURCE_DIR}/lmhls_with_faults.cpp)
   target_link_libraries(lmhls_with_faults PRIVATE lmhls_cli)
-  lmhls_add_test(test_colmap_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/test_colmap_pipeline.cpp NO_PCH LABELS slow
+  lmhls_add_test(test_colmap_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/colmap_pipeline_test.cpp NO_PCH LABELS slow
                  PROPERTIES ${colmap_tmpdir_properties})
   target_compile_definitions(test_colmap_pipeline PRIVATE LMHLS_COLMAP="${LMHLS_COLMAP_EXECUTABLE}"
                              LMHLS_WITH_FAULTS="$<TARGET_FILE:lmhls_with_faults>")

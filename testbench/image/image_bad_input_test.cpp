@@ -99,7 +99,7 @@ TEST_F(ImageBadInput, FewerThanEightMatches) {
                  {dir_ / "l.png", "matches", "need at least 8"});
 }
 
-// A planar scene is not an input error any more: it is reported with its homography (test_image_scenes.cpp).
+// A planar scene is not an input error any more: it is reported with its homography (image_scenes_test.cpp).
 
 TEST_F(ImageBadInput, PointsOnOneLine) {
   // A rectified pair (pure sideways motion: rows correspond) of which only a 10-pixel band keeps its
