@@ -13,8 +13,8 @@
 //    cost is not finite, and then nothing is adjusted and the reason is given;
 //  - otherwise the reported final cost is the cost the result evaluates to (bal_cost of `refined`, never
 //    lower), it is finite, it is not above the initial cost (LM accepts only decreases; in float the
-//    initial cost is a float sum, so 1e-4 relative slack), every refined parameter is finite, and the
-//    iteration counts are consistent.
+//    adjuster returns the start, with a precision warning, when float's steps raised the double cost),
+//    every refined parameter is finite, and the iteration counts are consistent.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -120,32 +120,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double evaluated = cost_of(r.refined);
   FUZZ_CHECK(r.final_cost >= evaluated, "reports %.17g, evaluates to %.17g", r.final_cost, evaluated);
   FUZZ_CHECK(std::isfinite(r.final_cost), "final cost %g with status %s", r.final_cost, status);
-  // The initial cost comes from the kernels, the final one from bal_cost: the same sum in another order,
-  // so 1e-9 relative in double (far above n eps for these few observations); in float 1e-4. That
-  // comparison of a float sum with a double one means something only where float evaluates the cost
-  // faithfully. It does not for extreme values: a rotation angle of 1e16 rad is off by ~1e9 rad in float,
-  // so sin/cos, and the cost, are unrelated to double's. The float run then decides on its own cost, which
-  // double does not follow (fuzz/regressions/ba_kernel/float_unfaithful_rotation.bin: float 1599 -> lower,
-  // double 18587). So in float the check applies when the kernels' initial cost is within 1e-3 of the
-  // double cost of the same float-rounded start, and the float cost of the last accepted step (the log)
-  // within 1e-3 of the double cost of the result: a start evaluated faithfully can still step to values
-  // that are not (a rotation of -6e8 rad stepped on to a cost of 7e22 in double while float's fell;
-  // float_unfaithful_after_steps.bin).
-  bool faithful = true;
-  if (opt.use_float) {
-    ba::BalProblem q = p;
-    for (std::vector<double>* v : {&q.cameras, &q.points, &q.observations})
-      for (double& x : *v) x = double(float(x));
-    const double d = cost_of(q);
-    faithful = std::abs(d - r.initial_cost) <= 1e-3 * std::abs(d);
-    double last = r.initial_cost;
-    for (const ba::IterationRecord& it : r.log)
-      if (it.accepted) last = it.cost;
-    faithful = faithful && std::abs(r.final_cost - last) <= 1e-3 * std::abs(r.final_cost);
+  // In double the initial cost comes from the kernels, the final one from bal_cost: the same sum in another
+  // order, so 1e-9 relative (far above n eps for these few observations). In float both are bal_cost in
+  // double, of the float-rounded start and of the result, and the adjuster returns the start when float's
+  // steps raised the double cost (values float cannot evaluate faithfully, such as rotations of 1e16 rad;
+  // fuzz/regressions/ba_kernel/float_unfaithful_*.bin, float_cost_rose_within_1e-3.bin): no slack.
+  const double slack = opt.use_float ? 0.0 : 1e-9 * std::abs(r.initial_cost) + 1e-300;
+  FUZZ_CHECK(r.final_cost <= r.initial_cost + slack, "cost rose: %.17g -> %.17g (%s)", r.initial_cost, r.final_cost,
+             opt.use_float ? "float" : "double");
+  FUZZ_CHECK(opt.use_float || r.precision_warning.empty(), "precision warning in double: %s", r.precision_warning.c_str());
+  if (!r.precision_warning.empty()) {
+    bool start = true;
+    for (std::size_t k = 0; k < p.cameras.size(); ++k) start = start && r.refined.cameras[k] == double(float(p.cameras[k]));
+    for (std::size_t k = 0; k < p.points.size(); ++k) start = start && r.refined.points[k] == double(float(p.points[k]));
+    FUZZ_CHECK(start, "precision warning but the result is not the start: %s", r.precision_warning.c_str());
   }
-  const double slack = (opt.use_float ? 1e-4 : 1e-9) * std::abs(r.initial_cost) + 1e-300;
-  FUZZ_CHECK(r.final_cost <= r.initial_cost + slack || r.successful == 0 || !faithful,
-             "cost rose: %.17g -> %.17g (%s)", r.initial_cost, r.final_cost, opt.use_float ? "float" : "double");
   // Every value was finite in the working precision (checked above), so every refined one is.
   const auto check = [&](const std::vector<double>& got, const char* what) {
     for (std::size_t k = 0; k < got.size(); ++k)

@@ -86,6 +86,8 @@ int run_ba(const BaArgs& a) {
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
   }
+  if (!r.precision_warning.empty())
+    std::cerr << "lmhls: " << printable(a.problem, 400) << ": warning: " << r.precision_warning << "\n";
   if (r.status == ba::BaStatus::kNonFinite) fail(ExitCode::kKernelFailure, printable(a.problem, 400) + ": " +
                                                       r.non_finite_reason + "; nothing adjusted" +
                                                       (a.out.empty() ? "" : ", " + printable(a.out, 400) + " not written"));

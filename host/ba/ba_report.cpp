@@ -93,6 +93,7 @@ nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSett
   j["observations"] = p.num_observations;
   j["initial_cost"] = r.initial_cost;
   j["final_cost"] = r.final_cost;
+  if (!r.precision_warning.empty()) j["precision_warning"] = r.precision_warning;
   j["iterations"] = r.iterations;
   j["status"] = status_name(r.status);
   j["time_s"] = r.time_s;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 
 #include <sys/resource.h>
 
@@ -329,6 +330,34 @@ class Adjuster {
       }
     return "";
   }
+  // In float the LM accepts a step when the float cost falls, while the costs reported are the double cost
+  // of the start and of the result: the same function, so a user can compare them. Float evaluates the cost
+  // to about n eps_float relative where the values are moderate, but not where they are extreme (a rotation
+  // of 1e16 rad is off by ~1e9 rad in float, so its sin and cos are unrelated to double's), and then the
+  // steps float accepted can raise the double cost. The start is then the better answer by the measure
+  // reported: it is returned, and `precision_warning` says why.
+  void keep_no_worse_than_start(BaResult& res) const {
+    BalProblem start = prob_;
+    for (std::vector<double>* v : {&start.cameras, &start.points})
+      for (double& x : *v) x = double(T(x));
+    const double float_initial = res.initial_cost, float_final = res.log.empty() ? float_initial : last_accepted(res);
+    res.initial_cost = objective(start);
+    if (!(res.final_cost > res.initial_cost)) return;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "float cannot evaluate this problem's cost faithfully: its steps lowered the float cost from %.6e to "
+                  "%.6e but raised the double cost from %.6e to %.6e; the start is returned (use --precision double)",
+                  float_initial, float_final, res.initial_cost, res.final_cost);
+    res.precision_warning = buf;
+    res.refined = start;
+    res.final_cost = res.initial_cost;
+  }
+  static double last_accepted(const BaResult& res) {
+    double c = res.initial_cost;
+    for (const IterationRecord& it : res.log)
+      if (it.accepted) c = it.cost;
+    return c;
+  }
   static std::string fmt_value(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
@@ -348,6 +377,7 @@ class Adjuster {
     for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
     if (res.status != BaStatus::kNonFinite) res.final_cost = objective(res.refined);
+    if (res.status != BaStatus::kNonFinite && !std::is_same<T, double>::value) keep_no_worse_than_start(res);
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     res.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes

@@ -92,7 +92,11 @@ struct BaResult {
   // the working precision.
   std::string non_finite_reason;
   int iterations = 0, successful = 0;
+  // Both in double, of the start and of `refined` (in float, the start rounded to float), so they compare.
   double initial_cost = 0, final_cost = 0;
+  // In float, non-empty when the steps float accepted raised the double cost: `refined` is then the start
+  // and this says so in words that follow the problem's name in a warning line.
+  std::string precision_warning;
   double time_s = 0, setup_time_s = 0;
   std::vector<IterationRecord> log;
   // Host time per step summed over the run, seconds.

@@ -165,6 +165,8 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     };
   const ba::BaResult r = ba::bundle_adjust(map.problem, opt, cb);
   if (r.status == ba::BaStatus::kNonFinite) fail(ExitCode::kKernelFailure, printable(a.model, 400) + ": " + r.non_finite_reason + "; nothing adjusted");
+  if (!r.precision_warning.empty())
+    std::cerr << "lmhls: " << printable(a.model, 400) << ": warning: " << r.precision_warning << "\n";
   const Model refined = bal_to_model(model, map, r.refined);
   const double final_error = mean_point_error(refined);
   if (!a.out.empty()) write_model(refined, a.out, model.binary);

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple, Optional, Union
 
@@ -273,6 +274,10 @@ def bundle_adjust(
         pcg_tolerance, pcg_max_iterations, pcg_model_tolerance: the PCG stop tests (1e-3, 500, 0.1), as
             ``lmhls ba --pcg-*``. *_tolerance (function, gradient, parameter): the LM stop tests.
 
+    With ``precision="float"`` on values float cannot evaluate faithfully (the double cost of the result
+    above that of the start), the start is returned and a ``RuntimeWarning`` says so (``summary`` has it as
+    ``precision_warning``).
+
     The inputs are copied into the host's problem; the refined arrays are handed over without a copy.
 
     Raises:
@@ -288,6 +293,8 @@ def bundle_adjust(
         gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance,
     )
     s = d["summary"]
+    if "precision_warning" in s:
+        warnings.warn("bundle_adjust: " + s["precision_warning"], RuntimeWarning, stacklevel=2)
     return BundleAdjustResult(
         cameras=d["cameras"], points=d["points"], status=s["status"], initial_cost=s["initial_cost"],
         final_cost=s["final_cost"], iterations=s["iterations"], summary=s,

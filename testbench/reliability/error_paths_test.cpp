@@ -201,6 +201,32 @@ TEST_F(ErrorPaths, BaValueBeyondFloatRangeExitsOne) {
   EXPECT_TRUE(std::filesystem::exists(out));
 }
 
+// A float run on values float cannot evaluate faithfully (a rotation of -6e8 rad, off by tens of rad in
+// float): float's steps lowered the float cost 9x while the double cost of the result is 7e22, against
+// 2.65e9 at the start (fuzz/regressions/ba_kernel/float_unfaithful_after_steps.bin, written out as BAL).
+// The adjuster returns the start, says so in one warning line, and exits 0; in double nothing is said.
+TEST_F(ErrorPaths, BaFloatUnfaithfulReturnsStart) {
+  const std::string bal = std::string(LMHLS_SOURCE_DIR) + "/testbench/reliability/data/float_unfaithful.bal";
+  const std::string out = dir_ / "refined.bal";
+  const CliResult r = run("ba " + bal + " --quiet --precision float --jacobian fd --max-iterations 3 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("lmhls: " + bal + ": warning: float cannot evaluate this problem's cost faithfully", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("the start is returned (use --precision double)"), std::string::npos) << r.err;
+  const auto line_after = [&](const std::string& key) {
+    const std::size_t k = r.out.find(key);
+    return k == std::string::npos ? std::string("missing") : r.out.substr(k + key.size(), r.out.find('\n', k) - k - key.size());
+  };
+  EXPECT_EQ(line_after("initial cost: "), line_after("final cost: ")) << r.out;
+  // The written problem is the start in float: its cost (a double run of 0 iterations) is the initial one.
+  const CliResult w = run("ba " + out + " --quiet --max-iterations 0");
+  EXPECT_EQ(w.code, 0) << w.err;
+  EXPECT_NE(w.out.find("initial cost: " + line_after("initial cost: ")), std::string::npos) << w.out;
+  const CliResult d = run("ba " + bal + " --quiet --jacobian fd --max-iterations 3");
+  EXPECT_EQ(d.code, 0) << d.err;
+  EXPECT_EQ(d.err, "");
+}
+
 // File names need not be UTF-8 (Latin-1 names are common on Linux). JSON output used to throw on them:
 // `refine --pairs` with --jobs 2 aborted (std::terminate in a worker thread; found by fuzz_pairs_list,
 // fuzz/regressions/pairs_list/), and `refine --json` / `ba --json` exited 1 with an internal error.
