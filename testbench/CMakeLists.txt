@@ -41,9 +41,14 @@ function(lmhls_add_test name)
     target_precompile_headers(${name} REUSE_FROM lmhls_testbench_pch)
   endif()
   get_filename_component(area ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${arg_PROPERTIES})
+  # gtest_discover_tests splits a list-valued property into separate arguments, so a second label would
+  # become a property name. The labels are set by an include file that ctest reads after the discovered
+  # tests (and their list, <name>_TESTS) are defined.
   set(labels ${area} ${arg_LABELS})
-  list(JOIN labels ";" labels)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS "${labels}" ${arg_PROPERTIES})
+  set(label_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${label_file} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_file})
 endfunction()
 
 # The hand-off checks are strict compiles with gcc's flags and testbenches that build their own sanitized
