@@ -29,7 +29,7 @@ import re
 import sys
 
 sys.dont_write_bytecode = True  # keep scripts/ free of __pycache__
-from hls_source_lib import blank_comments_and_strings, hls_files, line_of, matching_close, report
+from hls_source_lib import blank_comments_and_strings, hls_files, line_of, matching_close, report, split_top_level
 
 KEYWORDS = {
     "int", "unsigned", "signed", "long", "short", "char", "bool", "auto", "const", "constexpr", "float",
@@ -68,18 +68,7 @@ def template_parameters(code):
                     break
             k += 1
         inner = code[start + 1:k]
-        depth, part, parts = 0, "", []
-        for ch in inner:
-            if ch in "<(":
-                depth += 1
-            elif ch in ">)":
-                depth -= 1
-            if ch == "," and depth == 0:
-                parts.append(part)
-                part = ""
-            else:
-                part += ch
-        parts.append(part)
+        parts = split_top_level(inner, ",", "<(", ">)")
         for p in parts:
             p = p.split("=")[0]
             ids = re.findall(r"[A-Za-z_]\w*", p)
@@ -127,23 +116,6 @@ def runtime_names(expr, loop_vars, consts):
             continue
         bad.append(name)
     return bad
-
-
-def split_top_level(s, sep):
-    """Splits at sep outside ( [ { (angle brackets are not tracked: '<' is mostly a comparison here)."""
-    depth, part, parts = 0, "", []
-    for ch in s:
-        if ch in "([{":
-            depth += 1
-        elif ch in ")]}":
-            depth -= 1
-        if ch == sep and depth <= 0:
-            parts.append(part)
-            part = ""
-        else:
-            part += ch
-    parts.append(part)
-    return parts
 
 
 def blocks(code):

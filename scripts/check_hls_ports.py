@@ -83,33 +83,17 @@ def type_ident(type_text):
     return ids[-1] if ids else t
 
 
-def top_params(raw, text, top):
-    """{parameter name: element type text} of the extern "C" definition of top (raw: the source; text:
-    the same with comments and strings blanked, offsets unchanged)."""
-    for m in re.finditer(r'extern\s+"C"\s+[\w:\s\*&]*?\b' + re.escape(top) + r"\s*\(", raw):
-        close = lib.matching_close(text, m.end() - 1)
-        if close < 0 or not text[close + 1:].lstrip().startswith("{"):
-            continue
-        params, depth, cur = [], 0, ""
-        for ch in text[m.end():close]:
-            if ch in "[(<":
-                depth += 1
-            elif ch in "])>":
-                depth -= 1
-            if ch == "," and depth == 0:
-                params.append(cur)
-                cur = ""
-            else:
-                cur += ch
-        params.append(cur)
-        out = {}
-        for prm in params:
-            prm = re.sub(r"\[.*$", "", prm.strip(), flags=re.S)
-            ids = list(re.finditer(r"[A-Za-z_]\w*", prm))
-            if ids:
-                out[ids[-1].group(0)] = prm[:ids[-1].start()]
-        return out
-    return None
+def top_params(raw, top):
+    """{parameter name: element type text} of the extern "C" definition of top in raw (a source), or None."""
+    decls = lib.top_parameter_declarations(raw, top)
+    if decls is None:
+        return None
+    out = {}
+    for prm in decls:
+        ids = list(re.finditer(r"[A-Za-z_]\w*", prm))
+        if ids:
+            out[ids[-1].group(0)] = prm[:ids[-1].start()]
+    return out
 
 
 def find_loops(hls_dirs, label):
@@ -162,7 +146,7 @@ def check_top(name, tops_dir, hls_dirs, problems, violations):
         return
     consts, cproblems = header_constants(htext)
     problems.extend("%s: %s: %s" % (name, hpp, p) for p in cproblems)
-    params = top_params(craw, ctext, name) or {}
+    params = top_params(craw, name) or {}
     declared_bits = {k[len("kAxiBits_"):]: v for k, v in consts.items() if k.startswith("kAxiBits_")}
     loops = {}
     for k, v in consts.items():

@@ -60,49 +60,12 @@ def defines_extern_c(path, top):
         text = open(path, encoding="utf-8", errors="replace").read()
     except OSError:
         return False
-    for m in re.finditer(r'extern\s+"C"\s+[\w:\s\*&]*?\b' + re.escape(top) + r"\s*\(", text):
-        depth, k = 0, m.end() - 1
-        while k < len(text):
-            if text[k] == "(":
-                depth += 1
-            elif text[k] == ")":
-                depth -= 1
-                if depth == 0:
-                    break
-            k += 1
-        rest = text[k + 1:].lstrip()
-        if rest.startswith("{"):
-            return True
-    return False
+    return lib.top_parameter_declarations(text, top) is not None
 
 
 def top_parameters(text, top):
-    m = re.search(r'extern\s+"C"\s+[\w:\s\*&]*?\b' + re.escape(top) + r"\s*\(", text)
-    depth, k = 0, m.end() - 1
-    start = k + 1
-    while k < len(text):
-        if text[k] == "(":
-            depth += 1
-        elif text[k] == ")":
-            depth -= 1
-            if depth == 0:
-                break
-        k += 1
-    params, depth, cur = [], 0, ""
-    for ch in text[start:k]:
-        if ch in "[(<":
-            depth += 1
-        elif ch in "])>":
-            depth -= 1
-        if ch == "," and depth == 0:
-            params.append(cur)
-            cur = ""
-        else:
-            cur += ch
-    params.append(cur)
     names = []
-    for prm in params:
-        prm = re.sub(r"\[.*$", "", prm.strip(), flags=re.S)
+    for prm in lib.top_parameter_declarations(text, top) or []:
         ids = re.findall(r"[A-Za-z_]\w*", prm)
         if ids:
             names.append(ids[-1])

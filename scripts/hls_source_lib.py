@@ -87,6 +87,38 @@ def matching_close(text, open_pos):
     return -1
 
 
+def split_top_level(s, sep, opening="([{", closing=")]}"):
+    """Splits s at sep where no bracket of `opening` is open (angle brackets only when the caller names
+    them: in expressions '<' is mostly a comparison)."""
+    depth, part, parts = 0, "", []
+    for ch in s:
+        if ch in opening:
+            depth += 1
+        elif ch in closing:
+            depth -= 1
+        if ch == sep and depth <= 0:
+            parts.append(part)
+            part = ""
+        else:
+            part += ch
+    parts.append(part)
+    return parts
+
+
+def top_parameter_declarations(raw, top):
+    """The parameter declarations of the extern "C" definition of top in raw (a source file), each without
+    its array bounds and surrounding blanks, or None when raw only declares it or does not name it. The
+    match is on raw (the "C" of extern "C" is a string); brackets are counted on the blanked copy."""
+    text = blank_comments_and_strings(raw)
+    for m in re.finditer(r'extern\s+"C"\s+[\w:\s\*&]*?\b' + re.escape(top) + r"\s*\(", raw):
+        close = matching_close(text, m.end() - 1)
+        if close < 0 or not text[close + 1:].lstrip().startswith("{"):
+            continue
+        params = split_top_level(text[m.end():close], ",", "[(<", "])>")
+        return [re.sub(r"\[.*$", "", prm.strip(), flags=re.S) for prm in params]
+    return None
+
+
 def logical_pragma_lines(raw_text):
     """Yields (line_number, pragma_text) for every '#pragma' directive, joining backslash continuations.
 

@@ -16,6 +16,19 @@ inline T hls_sqrt(const T& x) {
   return sqrt(x);
 }
 
+// sin and cos found by argument-dependent lookup, so the instrumented scalar types bring their own.
+template <class T>
+inline T hls_sin(const T& x) {
+  using std::sin;
+  return sin(x);
+}
+
+template <class T>
+inline T hls_cos(const T& x) {
+  using std::cos;
+  return cos(x);
+}
+
 template <class T>
 inline T hls_abs(const T& x) {
   return x < T(0) ? T(-x) : x;

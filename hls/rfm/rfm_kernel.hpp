@@ -71,20 +71,26 @@ CopyOutput:
   return result;
 }
 
+// Both entries first clear F_out and refuse a match count outside [8, MaxMatches] (false, with `result`
+// saying so).
+template <class T, int MaxMatches>
+inline bool rfm_accept_size(int n, T F_out[9], RfmResult<T>& result) {
+ClearOutput:
+  for (int k = 0; k < 9; ++k) F_out[k] = T(0);
+  result.matches = n;
+  if (n >= kRfmMinMatches && n <= MaxMatches) return true;
+  result.lm.status = LmStatus::kInvalidSize;
+  return false;
+}
+
 // Host and test entry: matches as rows of 4 scalars.
 template <class T, int MaxMatches, RfmArch Arch, class Traits = RfmTraits<T>>
 inline RfmResult<T> rfm_lm_kernel(const T matches[MaxMatches][4], int n, const T F_init[9],
                                   const RfmParams<T>& params, T F_out[9]) {
   static_assert(MaxMatches >= kRfmMinMatches, "the kernel needs room for at least 8 matches");
   using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Traits>::type;
-ClearOutput:
-  for (int k = 0; k < 9; ++k) F_out[k] = T(0);
-  if (n < kRfmMinMatches || n > MaxMatches) {
-    RfmResult<T> result;
-    result.matches = n;
-    result.lm.status = LmStatus::kInvalidSize;
-    return result;
-  }
+  RfmResult<T> refused;
+  if (!rfm_accept_size<T, MaxMatches>(n, F_out, refused)) return refused;
   Objective objective;  // holds the on-chip copy of the matches
   objective.n = n;
   objective.kind = params.residual;
@@ -98,14 +104,8 @@ inline RfmResult<T> rfm_lm_kernel_words(const RfmMatchWord<T> words[rfm_match_wo
                                         const T F_init[9], const RfmParams<T>& params, T F_out[9]) {
   static_assert(MaxMatches >= kRfmMinMatches, "the kernel needs room for at least 8 matches");
   using Objective = typename RfmObjectiveOf<T, MaxMatches, Arch, Traits>::type;
-ClearWordOutput:
-  for (int k = 0; k < 9; ++k) F_out[k] = T(0);
-  if (n < kRfmMinMatches || n > MaxMatches) {
-    RfmResult<T> result;
-    result.matches = n;
-    result.lm.status = LmStatus::kInvalidSize;
-    return result;
-  }
+  RfmResult<T> refused;
+  if (!rfm_accept_size<T, MaxMatches>(n, F_out, refused)) return refused;
   Objective objective;
   objective.n = n;
   objective.kind = params.residual;

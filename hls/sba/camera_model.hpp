@@ -19,18 +19,6 @@
 namespace lmhls {
 namespace sba {
 
-template <class T>
-inline T sba_sin(const T& x) {
-  using std::sin;
-  return sin(x);
-}
-
-template <class T>
-inline T sba_cos(const T& x) {
-  using std::cos;
-  return cos(x);
-}
-
 // a, b, c of the header comment for rotation vector w.
 template <class T>
 inline void rotation_coefficients(const T w[3], T& a, T& b, T& c) {
@@ -42,8 +30,8 @@ inline void rotation_coefficients(const T w[3], T& a, T& b, T& c) {
     c = T(1) / T(6) - t2 / T(120) + t4 / T(5040);
   } else {
     const T theta = hls_sqrt(t2);
-    const T s = sba_sin(theta);
-    const T co = sba_cos(theta);
+    const T s = hls_sin(theta);
+    const T co = hls_cos(theta);
     a = s / theta;
     b = (T(1) - co) / t2;
     c = (theta - s) / (t2 * theta);

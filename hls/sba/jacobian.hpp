@@ -95,6 +95,22 @@ JacobianRows:
   A[17] = f * rho2 * py;
 }
 
+// d(projection)/d v[k] by central differences with step h_rel max(|v[k]|, 1), where v is the camera cp or
+// the point xp that project_point reads; v[k] is restored.
+template <class T>
+inline void central_difference(T v[], int k, T h_rel, const T cp[kCnp], const T xp[kPnp], T d[2]) {
+  const T base = v[k];
+  const T h = h_rel * hls_max(hls_abs(base), T(1));
+  T plus[2], minus[2];
+  v[k] = base + h;
+  project_point(cp, xp, plus);
+  v[k] = base - h;
+  project_point(cp, xp, minus);
+  v[k] = base;
+  d[0] = (plus[0] - minus[0]) / (T(2) * h);
+  d[1] = (plus[1] - minus[1]) / (T(2) * h);
+}
+
 // Central-difference A and B of one observation (the seed's finite-difference mode).
 template <class T>
 inline void jacobian_blocks_fd(const T cam[kCnp], const T X[kPnp], T A[kABlock], T B[kBBlock]) {
@@ -106,27 +122,17 @@ FdCopyPoint:
   for (int k = 0; k < kPnp; ++k) xp[k] = X[k];
 FdCameraParams:
   for (int k = 0; k < kCnp; ++k) {
-    const T h = h_rel * hls_max(hls_abs(cam[k]), T(1));
-    T plus[2], minus[2];
-    cp[k] = cam[k] + h;
-    project_point(cp, xp, plus);
-    cp[k] = cam[k] - h;
-    project_point(cp, xp, minus);
-    cp[k] = cam[k];
-    A[k] = (plus[0] - minus[0]) / (T(2) * h);
-    A[9 + k] = (plus[1] - minus[1]) / (T(2) * h);
+    T d[2];
+    central_difference(cp, k, h_rel, cp, xp, d);
+    A[k] = d[0];
+    A[9 + k] = d[1];
   }
 FdPointParams:
   for (int k = 0; k < kPnp; ++k) {
-    const T h = h_rel * hls_max(hls_abs(X[k]), T(1));
-    T plus[2], minus[2];
-    xp[k] = X[k] + h;
-    project_point(cp, xp, plus);
-    xp[k] = X[k] - h;
-    project_point(cp, xp, minus);
-    xp[k] = X[k];
-    B[k] = (plus[0] - minus[0]) / (T(2) * h);
-    B[3 + k] = (plus[1] - minus[1]) / (T(2) * h);
+    T d[2];
+    central_difference(xp, k, h_rel, cp, xp, d);
+    B[k] = d[0];
+    B[3 + k] = d[1];
   }
 }
 

@@ -100,21 +100,8 @@ BalProblem banded(const SyntheticOptions& o, Normal& rng) {
   for (int j = 0; j < m; ++j) {
     const double phi = ring ? 2 * M_PI * j / m : -0.5 * span + span * j / (m - 1);
     const Eigen::Vector3d C(10 * std::sin(phi), 0.5 * std::sin(3 * phi), 10 * std::cos(phi));
-    const Eigen::Vector3d z = C.normalized();  // camera z axis points away from the scene (BAL: P_z < 0)
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-    const Eigen::Vector3d y = z.cross(x);
-    Eigen::Matrix3d R;
-    R.row(0) = x;
-    R.row(1) = y;
-    R.row(2) = z;
-    const Eigen::AngleAxisd aa(R);
-    const Eigen::Vector3d w = aa.angle() * aa.axis();
-    const Eigen::Vector3d tr = -R * C;
-    double* c = &t.cameras[9 * j];
-    for (int k = 0; k < 3; ++k) c[k] = w[k], c[3 + k] = tr[k];
-    c[6] = 500 * (1 + 0.1 * rng());
-    c[7] = 0.01 * rng();
-    c[8] = 0.001 * rng();
+    look_at(C, Eigen::Vector3d::Zero(), &t.cameras[9 * j]);
+    intrinsics(rng, &t.cameras[9 * j]);
   }
   for (int i = 0; i < n; ++i) {
     Eigen::Vector3d X;

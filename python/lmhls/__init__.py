@@ -23,19 +23,8 @@ from typing import Any, NamedTuple, Optional, Union
 import numpy as np
 
 from . import _core
-from .errors import (
-    ArrayError,
-    DegenerateError,
-    Error,
-    IdenticalInputsError,
-    ImageUnusableError,
-    InputMalformedError,
-    InputMissingError,
-    KernelFailureError,
-    OutputUnwritableError,
-    TooFewDataError,
-    UsageError,
-)
+from . import errors as _errors
+from .errors import *  # noqa: F401,F403 (the error classes, listed once in errors.__all__)
 
 __version__: str = _core.__version__
 
@@ -50,18 +39,8 @@ __all__ = [
     "ImagePairResult",
     "BalProblem",
     "BundleAdjustResult",
-    "Error",
-    "KernelFailureError",
-    "UsageError",
-    "InputMissingError",
-    "InputMalformedError",
-    "ArrayError",
-    "TooFewDataError",
-    "DegenerateError",
-    "OutputUnwritableError",
-    "ImageUnusableError",
-    "IdenticalInputsError",
 ]
+__all__ += [name for name in _errors.__all__ if name != "error_class"]
 
 ImageLike = Union[str, "os.PathLike[str]", np.ndarray]
 
