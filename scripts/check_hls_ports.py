@@ -17,7 +17,10 @@ and proves, per top:
      declared II (a literal; or a name: the header's <X> or k<X>, or a 'constexpr int <X> = N;' in the
      loop's file);
   4. words <= II: at most one word per clock per bundle (an AXI4 master moves one data beat per clock per
-     channel; reads and writes of a bundle are counted together, which is conservative).
+     channel; reads and writes of a bundle are counted together, which is conservative);
+  5. one port per bundle (ports of one bundle read in one region infer no burst), and every m_axi port
+     declares latency= (the Vivado IP flow's default is 0; the model's is hls/fpu/memory_model.hpp's, to
+     which the tops' static_asserts tie the pragma values).
 
 Usage: check_hls_ports.py --list LIST --tops-dir DIR --hls DIR [--hls DIR ...] [--expect-violation NAME ...]
 A top named by --expect-violation must violate point 4 (the check fails if it does not, so the waiver cannot
@@ -141,6 +144,9 @@ def check_top(name, tops_dir, hls_dirs, problems, violations):
         mode = opts.get("mode", (m.group(1).split() or [""])[0]).lower()
         if mode == "m_axi" and "port" in opts:
             bundles.setdefault(opts.get("bundle", "<none>"), []).append(opts["port"])
+            if "latency" not in opts:
+                problems.append("%s: m_axi port %s declares no latency= (the Vivado IP flow schedules for 0, the "
+                                "model for kAxiLatency of hls/fpu/memory_model.hpp)" % (name, opts["port"]))
     if not bundles:
         problems.append("%s: no m_axi INTERFACE pragma in %s" % (name, cpp))
         return
@@ -157,6 +163,9 @@ def check_top(name, tops_dir, hls_dirs, problems, violations):
         if b not in bundles:
             problems.append("%s: %s declares bundle %s, which no m_axi pragma of %s names" % (name, hpp, b, cpp))
     for b, ports in sorted(bundles.items()):
+        if len(ports) > 1:
+            problems.append("%s: bundle %s carries ports %s: ports of one bundle read in one region infer no "
+                            "burst (UG1399, AXI Burst Transfers); give each its own bundle" % (name, b, ", ".join(ports)))
         if b not in declared_bits:
             problems.append("%s: bundle %s has no 'constexpr int kAxiBits_%s' in %s" % (name, b, b, hpp))
             continue

@@ -30,14 +30,28 @@ namespace lmhls {
 // - kEfficiency 0.7: long sequential AXI bursts through the MIG controller;
 // - kGatherEfficiency 0.35: independent bursts of 1..4 DRAM bursts at data-dependent addresses, most of
 //   them row misses (half the sequential figure);
-// - kAxiLatency 64: clocks from a burst request to its first word, the figure Vitis HLS schedules m_axi
-//   accesses against by default (UG1399, "Options for Controlling AXI4 Burst Behavior": latency 64).
+// - kAxiLatency 64: clocks from a burst request to its first word. Vitis HLS schedules an m_axi access
+//   that many clocks ahead of its use only when told: the option's default is 64 in the Vitis kernel flow
+//   but 0 in the Vivado IP flow (UG1399, the table of flow defaults), where a data-dependent read then
+//   waits a whole round trip. The tops therefore declare latency= on every m_axi port (the generated
+//   pragmas, static_assert-ed against this constant), so both flows schedule what the model prices.
+// - kAxiReadOutstanding 16, kAxiReadBurst 16: read requests in flight per port and words per burst on the
+//   sequential streams (the tool's defaults, declared explicitly). 16 bursts of 16 words per 64 clocks
+//   carry 4 words per clock, above the one word per clock a port moves, so they never bind.
+// - kAxiGatherOutstanding 64: read requests in flight on a gather port (one short burst per element). A
+//   gather loop at II clocks per access keeps kAxiLatency / II requests in flight, so its II is at least
+//   ceil(kAxiLatency / outstanding) (axi_gather_ii below): 64 lets the S-tile engine take a W block every
+//   clock (the tool's default of 16 would bound every variant at II 4). Its read buffer holds outstanding
+//   x burst words: 64 x 4 words of 512 bits, 8 BRAM18K in double, with the burst cut to one W block.
 struct Kc705Memory {
   static constexpr double kPeakBytesPerSecond = 12.8e9;
   static constexpr double kEfficiency = 0.7;
   static constexpr double kGatherEfficiency = 0.35;
   static constexpr int kDramBurstBytes = 64;
   static constexpr int kAxiLatency = 64;
+  static constexpr int kAxiReadOutstanding = 16;
+  static constexpr int kAxiReadBurst = 16;
+  static constexpr int kAxiGatherOutstanding = 64;
   static constexpr int kMaxAxiWordBits = 512;
   static constexpr long kBram18kBlocks = 890;
   static constexpr long kBram18kBits = 18 * 1024;
@@ -54,6 +68,15 @@ struct alignas(64) AxiWord512 {
   static constexpr int kLanes = 64 / static_cast<int>(sizeof(T));
   T v[kLanes];
 };
+
+// Fewest clocks per access a gather loop can sustain: kAxiLatency / kAxiGatherOutstanding requests
+// complete per clock at most (Little's law), whatever II the loop asks for.
+template <class Mem>
+constexpr int axi_gather_ii(int requested_ii) {
+  return requested_ii * Mem::kAxiGatherOutstanding >= Mem::kAxiLatency
+             ? requested_ii
+             : (Mem::kAxiLatency + Mem::kAxiGatherOutstanding - 1) / Mem::kAxiGatherOutstanding;
+}
 
 // Words of `lanes` scalars a block of `scalars` scalars occupies when every block starts on a word
 // (the tail of the last word is padding).

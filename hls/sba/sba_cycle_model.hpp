@@ -229,9 +229,10 @@ ModelSolveColumns:
 //                (256-bit bundle)
 //   per row j    (cameras with observations) U*_j load: Lat + 1 + (W::kTile - 1), 64 W::kTile bytes;
 //                Y load: Lat + 1 + (n_j W::kBlock - 1), 64 n_j W::kBlock bytes (sequential bursts)
-//   per pair     terms: (2 Lat + kSTerm) + TermII (t - 1) + La + reduction_depth(lanes) (index record, then
+//   per pair     terms: (2 Lat + kSTerm) + II (t - 1) + La + reduction_depth(lanes) (index record, then
 //                the W block it names, then the MAC; drain and lane tree), with 8t bytes of records (64-bit
-//                bundle) and t gathers of 64 W::kBlock bytes (W blocks);
+//                bundle) and t gathers of 64 W::kBlock bytes (W blocks), II = TermII unless the
+//                requests in flight bound it (axi_gather_ii, memory_model.hpp);
 //                fold: (La + reduction_depth(lanes) + La) + (81 / FoldWidth - 1);
 //                store: 1 + (W::kTile - 1), 64 W::kTile bytes
 // Each of those loops is one phase (they run one after the other). On chip: the Y row buffer (largest
@@ -273,7 +274,8 @@ ModelEnginePairs:
     PhaseTraffic<Mem> tt, ts;
     tt.stream(8 * t, 64);
     tt.gather(t, wbytes * Wd::kBlock);
-    add_phase(c, t <= 0 ? 0 : pipelined_loop_cycles(2 * lat + Dp::kSTerm, TermII, t) + tail, tt, mhz);
+    add_phase(c, t <= 0 ? 0 : pipelined_loop_cycles(2 * lat + Dp::kSTerm, axi_gather_ii<Mem>(TermII), t) + tail, tt,
+              mhz);
     add_phase(c, pipelined_loop_cycles(tail + Dp::La, 1, kUBlock / FoldWidth), PhaseTraffic<Mem>(), mhz);
     ts.stream(wbytes * Wd::kTile);
     add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile), ts, mhz);

@@ -6,6 +6,7 @@
 // register map with the scalars (arrays are allowed on s_axilite).
 #include "hls/tops/rfm_lm_seed_double_m1024.hpp"
 
+#include "hls/fpu/memory_model.hpp"
 #include "hls/tops/rfm_lm_top_interface.hpp"
 
 namespace cfg = lmhls::tops::rfm_lm_seed_double_m1024_config;
@@ -16,13 +17,19 @@ using cfg::kMatchWords;
 static_assert(sizeof(lmhls::RfmMatchWord<double>) * 8 == cfg::kAxiBits_gmem, "one match word is one gmem beat");
 static_assert(cfg::kAxiWords_gmem_LoadMatches == 1 && cfg::kAxiII_gmem_LoadMatches == 1,
               "load_match_words reads one word per trip at II = 1");
+// The AXI options of the m_axi pragma below (latency, requests in flight, burst length) as the model
+// prices them (hls/fpu/memory_model.hpp): declared, so the Vivado IP flow (latency default 0) schedules
+// the load as the Vitis kernel flow does.
+static_assert(lmhls::Kc705Memory::kAxiLatency == 64 && lmhls::Kc705Memory::kAxiReadOutstanding == 16 &&
+                  lmhls::Kc705Memory::kAxiReadBurst == 16,
+              "latency=, num_read_outstanding= and max_read_burst_length= of the m_axi pragma");
 
 extern "C" int rfm_lm_seed_double_m1024(
     const lmhls::RfmMatchWord<double> matches[cfg::kMatchWords], const double f_init[lmhls::tops::kRfmFWords],
     double f_out[lmhls::tops::kRfmFWords], int counters[lmhls::tops::kRfmCounterWords],
     double costs[lmhls::tops::kRfmCostWords], int n, int residual, double weight1, double weight2, int solver,
     int loss, double loss_scale, double tau, double epsilon, int max_iterations, double fd_relative_step) {
-#pragma HLS INTERFACE mode=m_axi port=matches bundle=gmem offset=slave depth=kMatchWords
+#pragma HLS INTERFACE mode=m_axi port=matches bundle=gmem offset=slave depth=kMatchWords latency=64 num_read_outstanding=16 max_read_burst_length=16
 #pragma HLS INTERFACE mode=s_axilite port=matches bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=f_init bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=f_out bundle=control

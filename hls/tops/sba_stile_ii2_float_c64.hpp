@@ -29,29 +29,29 @@ constexpr int kTileWords = 6;
 constexpr int kUstarWords = kMaxCameras * kTileWords;
 constexpr int kYWords = kMaxObs * kBlockWords;
 constexpr int kSWords = kMaxPairs * kTileWords;
-// m_axi depth per bundle, in elements of its ports: Vitis HLS expects every port of one bundle to carry
-// the same interface options, depth included (UG1448, message HLS 200-466), so each bundle declares the
-// largest of its ports and callers (the testbench, a co-simulation) provide arrays at least that long.
-constexpr int max_of(int a, int b) { return a < b ? b : a; }
-constexpr int kPairDepth = kMaxPairs;                     // gmem_pair: pair records
-constexpr int kTermDepth = kMaxTerms;                     // gmem_term: term records
-constexpr int kRowDepth = max_of(kUstarWords, kYWords);   // gmem_row: U* and Y, loaded when the row changes
-constexpr int kWDepth = kYWords;                          // gmem_w: W blocks, one per term
-constexpr int kOutDepth = kSWords;                        // gmem_out: S tiles
+// m_axi depth per port, in elements: one port per bundle, so each bundle's options (depth included) are
+// its port's, and callers (the testbench, a co-simulation) provide arrays at least that long.
+constexpr int kPairDepth = kMaxPairs;    // gmem_pair: pair records
+constexpr int kTermDepth = kMaxTerms;    // gmem_term: term records
+constexpr int kUstarDepth = kUstarWords; // gmem_ustar: U*_j, loaded when the row changes
+constexpr int kYDepth = kYWords;         // gmem_y: the row's Y blocks, loaded after U*_j
+constexpr int kWDepth = kYWords;         // gmem_w: W blocks, one per term
+constexpr int kOutDepth = kSWords;       // gmem_out: S tiles
 // Port demand (docs/vitis_handoff.md, "Port demand"): per bundle its word width, and per pipelined loop
-// that moves words over it, words per trip at the loop's requested II. U* and Y share gmem_row because
-// their loads run one after the other; every other stream has its own bundle.
+// that moves words over it, words per trip at the loop's requested II. Every stream has its own bundle:
+// two ports of one bundle read in one region infer no burst for either (UG1399, "AXI Burst Transfers").
 constexpr int kAxiBits_gmem_pair = 256;
 constexpr int kAxiWords_gmem_pair_STilePackedCheck = 1;
 constexpr int kAxiII_gmem_pair_STilePackedCheck = 1;
 constexpr int kAxiBits_gmem_term = 64;
 constexpr int kAxiWords_gmem_term_STilePackedTerms = 1;
 constexpr int kAxiII_gmem_term_STilePackedTerms = kTermII;
-constexpr int kAxiBits_gmem_row = 512;
-constexpr int kAxiWords_gmem_row_STileLoadU = 1;
-constexpr int kAxiII_gmem_row_STileLoadU = 1;
-constexpr int kAxiWords_gmem_row_STileLoadY = 1;
-constexpr int kAxiII_gmem_row_STileLoadY = 1;
+constexpr int kAxiBits_gmem_ustar = 512;
+constexpr int kAxiWords_gmem_ustar_STileLoadU = 1;
+constexpr int kAxiII_gmem_ustar_STileLoadU = 1;
+constexpr int kAxiBits_gmem_y = 512;
+constexpr int kAxiWords_gmem_y_STileLoadY = 1;
+constexpr int kAxiII_gmem_y_STileLoadY = 1;
 constexpr int kAxiBits_gmem_w = 512;
 constexpr int kAxiWords_gmem_w_STilePackedTerms = kBlockWords;
 constexpr int kAxiII_gmem_w_STilePackedTerms = kTermII;
@@ -66,7 +66,7 @@ constexpr int kAxiII_gmem_out_STileStore = 1;
 extern "C" int sba_stile_ii2_float_c64(int m, int num_pairs,
     const lmhls::sba::STilePair pairs[lmhls::tops::sba_stile_ii2_float_c64_config::kPairDepth],
     const lmhls::sba::STileTerm terms[lmhls::tops::sba_stile_ii2_float_c64_config::kTermDepth],
-    const lmhls::AxiWord512<float> ustar[lmhls::tops::sba_stile_ii2_float_c64_config::kRowDepth],
-    const lmhls::AxiWord512<float> y[lmhls::tops::sba_stile_ii2_float_c64_config::kRowDepth],
+    const lmhls::AxiWord512<float> ustar[lmhls::tops::sba_stile_ii2_float_c64_config::kUstarDepth],
+    const lmhls::AxiWord512<float> y[lmhls::tops::sba_stile_ii2_float_c64_config::kYDepth],
     const lmhls::AxiWord512<float> w[lmhls::tops::sba_stile_ii2_float_c64_config::kWDepth],
     lmhls::AxiWord512<float> s[lmhls::tops::sba_stile_ii2_float_c64_config::kOutDepth]);

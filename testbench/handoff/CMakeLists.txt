@@ -92,6 +92,10 @@ lmhls_add_reject_test(handoff_reject_ports_undeclared
   "sba_undeclared_float_c1: bundle gmem_w has no 'constexpr int kAxiBits_gmem_w'" ${ports_check})
 lmhls_add_reject_test(handoff_reject_ports_wrong_ii
   "sba_wrongii_float_c1: bundle gmem_blk: kAxiII_gmem_blk_FixtureTerms = 4 but loop FixtureTerms" ${ports_check})
+lmhls_add_reject_test(handoff_reject_ports_no_latency
+  "sba_wrongii_float_c1: m_axi port w declares no latency=" ${ports_check})
+lmhls_add_reject_test(handoff_reject_ports_shared_bundle
+  "sba_wrongii_float_c1: bundle gmem_blk carries ports y, w" ${ports_check})
 # The waiver cannot outlive the fix: a fitting top named by --expect-violation is rejected.
 lmhls_add_reject_test(handoff_reject_ports_stale_waiver "sba_stile_ii2_float_c64: expected to violate"
   ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE} --tops-dir ${PROJECT_SOURCE_DIR}/hls/tops

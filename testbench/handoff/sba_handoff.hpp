@@ -38,12 +38,12 @@ namespace handoff {
 // argument array here is exactly its bundle's depth long, as a co-simulation requires. The object holds
 // the arrays (several MiB): make it static.
 template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int MaxRowObs, int PairDepth, int TermDepth,
-          int RowDepth, int WDepth, int OutDepth>
+          int UstarDepth, int YDepth, int WDepth, int OutDepth>
 struct SbaHandoff {
   typedef lmhls::AxiWord512<T> Word;
   typedef lmhls::sba::STileWords<T> Wd;
   static_assert(PairDepth >= MaxPairs && TermDepth >= MaxTerms, "record bundle depths");
-  static_assert(RowDepth >= MaxCameras * Wd::kTile && RowDepth >= MaxObs * Wd::kBlock, "row bundle depth");
+  static_assert(UstarDepth >= MaxCameras * Wd::kTile && YDepth >= MaxObs * Wd::kBlock, "U* and Y bundle depths");
   static_assert(WDepth >= MaxObs * Wd::kBlock && OutDepth >= MaxPairs * Wd::kTile, "W and S bundle depths");
 
   explicit SbaHandoff(const char* top) : verdict(top), top_(top) {}
@@ -52,7 +52,7 @@ struct SbaHandoff {
   int m = 0, num_pairs = 0;
   lmhls::sba::STilePair pairs[PairDepth];
   lmhls::sba::STileTerm terms[TermDepth];
-  Word ustar[RowDepth], y[RowDepth], w[WDepth], s[OutDepth];
+  Word ustar[UstarDepth], y[YDepth], w[WDepth], s[OutDepth];
 
   // Reads the golden input and packs it. False (with a FAIL line) if the golden data is unusable.
   bool load(int argc, char** argv) {

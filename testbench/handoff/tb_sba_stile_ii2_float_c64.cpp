@@ -7,7 +7,7 @@
 namespace cfg = lmhls::tops::sba_stile_ii2_float_c64_config;
 
 typedef lmhls::handoff::SbaHandoff<float, cfg::kMaxCameras, cfg::kMaxObs, cfg::kMaxPairs, cfg::kMaxTerms,
-                                   cfg::kMaxRowObs, cfg::kPairDepth, cfg::kTermDepth, cfg::kRowDepth, cfg::kWDepth,
+                                   cfg::kMaxRowObs, cfg::kPairDepth, cfg::kTermDepth, cfg::kUstarDepth, cfg::kYDepth, cfg::kWDepth,
                                    cfg::kOutDepth>
     Bench;
 
