@@ -38,6 +38,13 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
   target_compile_definitions(handoff_tb_${top} PRIVATE LMHLS_COUNT_ALLOCATIONS=1 LMHLS_GOLDEN_DIR="${golden}")
   # C simulation against the golden data; also the zero-heap check (counted around the top call).
   add_test(NAME handoff_csim_${top} COMMAND handoff_tb_${top} ${golden})
+  # As the unified flow runs it: csim.argv relative to the cfg's folder, csim.exe in <work_dir>/hls/csim/build.
+  set(nested ${CMAKE_BINARY_DIR}/handoff/nested_csim/${top})
+  add_test(NAME handoff_csim_nested_${top}
+           COMMAND sh -c "rm -rf '${nested}' && mkdir -p '${nested}/${top}/hls/csim/build' && cp -r '${golden}' '${nested}/golden' && cd '${nested}/${top}/hls/csim/build' && '$<TARGET_FILE:handoff_tb_${top}>' golden")
+  set_tests_properties(handoff_csim_nested_${top} PROPERTIES LABELS handoff TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "golden data: \\.\\./\\.\\./\\.\\./\\.\\./golden .*PASSED"
+                       FAIL_REGULAR_EXPRESSION "FAIL")
   # No recursion, no VLA/alloca, bounded static stack (bound from the list).
   add_test(NAME handoff_callgraph_${top}
            COMMAND ${py} ${scripts}/check_hls_callgraph.py --cxx ${CMAKE_CXX_COMPILER} --top ${top}

@@ -168,8 +168,23 @@ inline void check_no_heap(Verdict& verdict, const HeapCheck& heap) {
 
 // Golden directory: argv[1], else the one compiled in (LMHLS_GOLDEN_DIR), else data/golden/<top>
 // relative to the working directory.
+// The golden directory: argv[1] if given, else the build's (LMHLS_GOLDEN_DIR) or data/golden/<top>. A
+// relative directory that holds no input.txt here is looked for from the working directory's ancestors:
+// the scripts give it relative to their own folder (run_hls.tcl's csim_design -argv, hls_config.cfg's
+// csim.argv), and the unified flow runs csim.exe a few folders below that (<work_dir>/hls/csim/build).
 inline std::string golden_dir(int argc, char** argv, const char* top) {
-  if (argc > 1) return argv[1];
+  if (argc > 1) {
+    const std::string given = argv[1];
+    if (given.empty() || given[0] == '/') return given;
+    std::string up;
+    for (int level = 0; level <= 8; ++level, up += "../")
+      if (std::ifstream(up + given + "/input.txt")) {
+        if (level > 0) std::printf("golden data: %s%s (%s relative to an ancestor of the working directory)\n",
+                                   up.c_str(), given.c_str(), given.c_str());
+        return up + given;
+      }
+    return given;
+  }
 #ifdef LMHLS_GOLDEN_DIR
   (void)top;
   return LMHLS_GOLDEN_DIR;
