@@ -11,6 +11,7 @@
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
 #include "host/image/draw.hpp"
+#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls::image {
 namespace {
@@ -106,6 +107,7 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
     }
     const std::vector<Match> set = fit_kernel(o.refine_set == RefineSet::kAll ? matches : select(matches, mask));
     e.refine = refine_fundamental(set, F, ro);
+    e.objective_start = refine_objective(e.F_initial, set, ro);
     e.refined_matches = static_cast<int>(set.size());
     e.rounds_run = round + 1;
     F = e.refine.F;
@@ -127,8 +129,14 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   e.inliers = static_cast<int>(final_inliers.size());
   e.residual = o.refine.residual;
   // In the residual the refinement minimised (Sampson by default), so that the two are comparable with it.
-  e.rms_initial_px = rms(fundamental_residuals_px(e.F_initial, final_inliers, o.refine.residual));
-  e.rms_final_px = rms(fundamental_residuals_px(e.F, final_inliers, o.refine.residual));
+  const RfmResidual distances[2] = {RfmResidual::kSampson, RfmResidual::kSymmetric};
+  for (int d = 0; d < 2; ++d) {
+    e.rms_by_distance_initial_px[d] = rms(fundamental_residuals_px(e.F_initial, final_inliers, distances[d]));
+    e.rms_by_distance_final_px[d] = rms(fundamental_residuals_px(e.F, final_inliers, distances[d]));
+  }
+  const int refined = o.refine.residual == RfmResidual::kSampson ? 0 : 1;
+  e.rms_initial_px = e.rms_by_distance_initial_px[refined];
+  e.rms_final_px = e.rms_by_distance_final_px[refined];
   e.timings_ms.emplace_back("refine", ms_since(t));
   return e;
 }
@@ -216,6 +224,9 @@ nlohmann::json pair_json(const PairResult& r) {
   j["rounds"] = e.rounds_run;
   j["rms_initial_px"] = e.rms_initial_px;
   j["rms_final_px"] = e.rms_final_px;
+  j["objective_start"] = e.objective_start;
+  j["rms_px"] = {{"sampson", {e.rms_by_distance_initial_px[0], e.rms_by_distance_final_px[0]}},
+                 {"symmetric", {e.rms_by_distance_initial_px[1], e.rms_by_distance_final_px[1]}}};
   j["homography_fraction"] = e.homography_fraction;
   j["start"] = e.start;
   const SceneAnalysis& s = e.scene;
@@ -263,9 +274,17 @@ std::string pair_report(const PairResult& r) {
       << e.refined_matches << " matches\n";
   out << "hw model    " << e.refine.hw_model.cycles << " cycles = " << e.refine.hw_model.latency_ms << " ms at "
       << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
-  out << "rms         " << e.rms_initial_px << " px initial -> " << e.rms_final_px
-      << " px refined (" << (e.residual == RfmResidual::kSampson ? "Sampson" : "symmetric epipolar") << " distance over the "
-      << e.inliers << " inliers)\n";
+  const RefineResult& lm = e.refine;
+  out << "objective   " << std::setprecision(7) << e.objective_start << " -> " << lm.objective_final << std::setprecision(4)
+      << " px^2 (robust start -> refined), what the LM minimised: sum ";
+  if (lm.loss == RobustLoss::kNone)
+    out << "f^2";
+  else
+    out << loss_name(lm.loss) << " rho(f^2) at " << lm.loss_scale_px << " px";
+  out << " of the " << residual_name(lm.residual) << " distance f over its " << e.refined_matches << " matches\n";
+  out << "rms         Sampson " << e.rms_by_distance_initial_px[0] << " -> " << e.rms_by_distance_final_px[0]
+      << " px, symmetric epipolar " << e.rms_by_distance_initial_px[1] << " -> " << e.rms_by_distance_final_px[1]
+      << " px (robust start -> refined, over the " << e.inliers << " inliers)\n";
   if (!e.degenerate.empty()) {
     const Eigen::Matrix3d Hn = e.scene.H / e.scene.H(2, 2);
     out << "DEGENERATE  " << e.degenerate << " scene: " << e.scene.support_h << " matches fit one homography and "

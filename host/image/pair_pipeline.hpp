@@ -68,11 +68,16 @@ struct Estimate {
   std::vector<char> inlier;       // final inlier flags per putative match
   int inliers_initial = 0, inliers = 0;
   int refined_matches = 0;        // matches handed to the kernel in the last round
+  // The last round's objective (refine.objective_final at the refined F) at the robust start F_initial,
+  // over the same matches: what all rounds together gained in the figure the LM minimises.
+  double objective_start = 0;
   int rounds_run = 0;
   // RMS over the final inliers under F_initial / F of the refinement's residual (`residual`: Sampson by
   // default on the image path, else the symmetric f_i).
   double rms_initial_px = 0, rms_final_px = 0;
   RfmResidual residual = RfmResidual::kSymmetric;
+  // The same RMS in both distances, whichever was refined: [Sampson, symmetric epipolar].
+  double rms_by_distance_initial_px[2] = {0, 0}, rms_by_distance_final_px[2] = {0, 0};
   double homography_fraction = 0;
   // Degeneracy (degeneracy.hpp): "" when F is determined, else "planar" or "rotation" — then F is only the
   // best of a family and H is the result; the CLI exits with 6 (ExitCode::kDegenerate) after printing.

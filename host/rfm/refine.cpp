@@ -127,7 +127,18 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   for (int s = 0; s < kRfmStageCount; ++s) hw.per_stage.emplace_back(kRfmStageNames[s], est.per_stage[s]);
 }
 
+// sum_i rho(f_i^2), the kernel's cost (robust_loss.hpp) in pixels, in double.
+double lm_objective(const std::vector<double>& residuals_px, const RefineOptions& options) {
+  double sum = 0;
+  for (double f : residuals_px) sum += robust_rho(options.loss, f * f, options.loss_scale_px);
+  return sum;
+}
+
 }  // namespace
+
+double refine_objective(const Eigen::Matrix3d& F, const std::vector<Match>& matches, const RefineOptions& options) {
+  return lm_objective(fundamental_residuals_px(F, matches, options.residual), options);
+}
 
 int refine_max_matches() { return kHostMaxMatches; }
 
@@ -193,7 +204,12 @@ RefineResult refine_fundamental(const std::vector<Match>& matches, const Eigen::
   result.matches = n;
   result.arch = options.arch == RfmArch::kSeed ? "seed" : "stream";
   result.precision = options.precision == Precision::kFloat ? "float" : "double";
-  result.rms_initial_px = rms(fundamental_residuals_px(F_init, matches, options.residual));
+  result.residual = options.residual;
+  result.loss = options.loss;
+  result.loss_scale_px = options.loss == RobustLoss::kNone ? 0.0 : options.loss_scale_px;
+  const std::vector<double> initial_residuals = fundamental_residuals_px(F_init, matches, options.residual);
+  result.rms_initial_px = rms(initial_residuals);
+  result.objective_initial = lm_objective(initial_residuals, options);
 
   Eigen::Matrix3d F_refined_n = Eigen::Matrix3d::Zero();
   const bool flt = options.precision == Precision::kFloat;
@@ -209,6 +225,7 @@ RefineResult refine_fundamental(const std::vector<Match>& matches, const Eigen::
   result.F = canonical_fundamental(denormalize_fundamental(F_refined_n, norm));
   result.residuals_px = fundamental_residuals_px(result.F, matches, options.residual);
   result.rms_final_px = rms(result.residuals_px);
+  result.objective_final = lm_objective(result.residuals_px, options);
   return result;
 }
 

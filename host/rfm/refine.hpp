@@ -47,10 +47,20 @@ struct RefineResult {
   int iterations = 0, case1 = 0, case2 = 0;
   int matches = 0;
   double rms_initial_px = 0, rms_final_px = 0;  // RMS of the per-match residual f_i, original pixels
+  // What the LM minimised, sum_i rho(f_i^2) in px^2 over these matches (rho: the loss at its scale; the
+  // plain sum of squares without one), at F_init and at F, evaluated on the host in double. It falls or
+  // stays while the RMS above, an unweighted figure, may rise: a robust loss trades residuals.
+  double objective_initial = 0, objective_final = 0;
+  RfmResidual residual = RfmResidual::kSampson;
+  RobustLoss loss = RobustLoss::kNone;
+  double loss_scale_px = 0;
   std::vector<double> residuals_px;              // f_i at the refined F, original pixels
   std::string precision, arch;
   HwModel hw_model;
 };
+
+// The objective refine_fundamental minimises (RefineResult::objective_*) at an arbitrary F.
+double refine_objective(const Eigen::Matrix3d& F, const std::vector<Match>& matches, const RefineOptions& options);
 
 // The kernel's maximum number of matches (runtime n must not exceed it).
 int refine_max_matches();

@@ -2,6 +2,7 @@
 #include <Eigen/Dense>
 
 #include "host/rfm/refine.hpp"
+#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls {
 
@@ -16,6 +17,12 @@ nlohmann::json to_json(const RefineResult& r) {
   j["matches"] = r.matches;
   j["rms_initial_px"] = r.rms_initial_px;
   j["rms_final_px"] = r.rms_final_px;
+  j["objective"] = {{"what", "sum rho(f^2) over the refined matches, px^2"},
+                    {"residual", residual_name(r.residual)},
+                    {"loss", loss_name(r.loss)},
+                    {"loss_scale_px", r.loss_scale_px},
+                    {"initial", r.objective_initial},
+                    {"final", r.objective_final}};
   j["iterations"] = {{"total", r.iterations}, {"case1", r.case1}, {"case2", r.case2}};
   j["precision"] = r.precision;
   j["arch"] = r.arch;

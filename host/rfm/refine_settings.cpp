@@ -25,7 +25,21 @@ E parse_choice(const char* flag, const std::string& s, const Choice<E> (&choices
   fail(ExitCode::kUsage, std::string(flag) + ": '" + printable(s) + "' is not one of " + names);
 }
 
+constexpr Choice<RobustLoss> kLosses[] = {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber},
+                                          {"cauchy", RobustLoss::kCauchy}};
+constexpr Choice<RfmResidual> kResiduals[] = {{"symmetric", RfmResidual::kSymmetric}, {"sampson", RfmResidual::kSampson}};
+
+template <class E, std::size_t N>
+const char* name_of(E value, const Choice<E> (&choices)[N]) {
+  for (const Choice<E>& c : choices)
+    if (c.value == value) return c.name;
+  return "unknown";
+}
+
 }  // namespace
+
+const char* loss_name(RobustLoss loss) { return name_of(loss, kLosses); }
+const char* residual_name(RfmResidual residual) { return name_of(residual, kResiduals); }
 
 RfmArch parse_arch(const std::string& s) {
   return parse_choice<RfmArch>("--arch", s, {{"seed", RfmArch::kSeed}, {"stream", RfmArch::kStream}});
@@ -34,12 +48,10 @@ Precision parse_precision(const std::string& s) {
   return parse_choice<Precision>("--precision", s, {{"double", Precision::kDouble}, {"float", Precision::kFloat}});
 }
 RobustLoss parse_loss(const std::string& s) {
-  return parse_choice<RobustLoss>("--loss", s, {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber},
-                                                 {"cauchy", RobustLoss::kCauchy}});
+  return parse_choice<RobustLoss>("--loss", s, kLosses);
 }
 RfmResidual parse_residual(const std::string& s) {
-  return parse_choice<RfmResidual>("--residual", s,
-                                   {{"symmetric", RfmResidual::kSymmetric}, {"sampson", RfmResidual::kSampson}});
+  return parse_choice<RfmResidual>("--residual", s, kResiduals);
 }
 LmSolver parse_solver(const std::string& s) {
   return parse_choice<LmSolver>("--solver", s, {{"ldlt", LmSolver::kLdlt}, {"row-reduction", LmSolver::kRowReduction}});

@@ -41,5 +41,8 @@ Precision parse_precision(const std::string& s);
 RobustLoss parse_loss(const std::string& s);
 RfmResidual parse_residual(const std::string& s);
 LmSolver parse_solver(const std::string& s);
+// The CLI's spelling of a value ("cauchy", "sampson").
+const char* loss_name(RobustLoss loss);
+const char* residual_name(RfmResidual residual);
 
 }  // namespace lmhls

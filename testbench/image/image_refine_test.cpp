@@ -74,7 +74,12 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
         return q;
       };
       EXPECT_LE(cauchy(F), cauchy(F0) * (1 + 1e-9)) << k.name;
+      EXPECT_EQ(j.at("objective").at("loss"), "cauchy") << k.name;
+      EXPECT_EQ(j.at("objective").at("residual"), "sampson") << k.name;
     }
+    // The report's own figure: the last round's objective at the robust start and at the refined F, over
+    // the matches that round refined on (1e-9 slack as above).
+    EXPECT_LE(j.at("objective").at("final").get<double>(), j.at("objective_start").get<double>() * (1 + 1e-9)) << k.name;
   }
   EXPECT_GE(j.at("inliers").get<int>(), 50);
   EXPECT_LE(j.at("inliers").get<int>(), j.at("matches").get<int>());

@@ -60,3 +60,37 @@ TEST(SampsonResidual, BothArchitecturesAgree) {
 }
 
 }  // namespace
+
+// The reported objective is what the LM minimised: sum rho(f_i^2) in px^2 over the refined matches, recomputed
+// here from the residuals by the definition of hls/common/robust_loss.hpp (independent of refine's code), at
+// both ends. The LM accepts only steps that lower its cost; the kernel's cost is that of the normalised
+// problem in its precision, so the host's double figure may differ from it by rounding; from the
+// contaminated 8-point start (tens of pixels off) every loss must still fall strictly.
+TEST(RobustLoss, ReportedObjectiveIsTheMinimisedOne) {
+  lmhls::TwoViewSpec spec;
+  spec.matches = 300;
+  spec.seed = 5;
+  spec.outlier_fraction = 0.2;
+  const lmhls::TwoView tv = lmhls::make_two_view(spec);
+  const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(tv.noisy);
+  for (auto loss : {lmhls::RobustLoss::kNone, lmhls::RobustLoss::kHuber, lmhls::RobustLoss::kCauchy}) {
+    lmhls::RefineOptions o;
+    o.loss = loss;
+    o.loss_scale_px = 2.0;
+    const lmhls::RefineResult r = lmhls::refine_fundamental(tv.noisy, F0, o);
+    const auto objective = [&](const Eigen::Matrix3d& F) {
+      double sum = 0;
+      for (double f : lmhls::fundamental_residuals_px(F, tv.noisy, o.residual)) {
+        const double s = f * f, c2 = o.loss_scale_px * o.loss_scale_px;
+        sum += loss == lmhls::RobustLoss::kNone    ? s
+               : loss == lmhls::RobustLoss::kHuber ? (s <= c2 ? s : 2 * o.loss_scale_px * std::sqrt(s) - c2)
+                                                   : c2 * std::log(1 + s / c2);
+      }
+      return sum;
+    };
+    EXPECT_NEAR(r.objective_initial, objective(F0), 1e-9 * objective(F0)) << int(loss);
+    EXPECT_NEAR(r.objective_final, objective(r.F), 1e-9 * objective(r.F)) << int(loss);
+    EXPECT_LT(r.objective_final, r.objective_initial) << int(loss);
+    EXPECT_EQ(r.objective_final, lmhls::refine_objective(r.F, tv.noisy, o));
+  }
+}
