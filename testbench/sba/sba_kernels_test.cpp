@@ -3,6 +3,11 @@
 
 #include <Eigen/Dense>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -249,6 +254,40 @@ TYPED_TEST(SbaKernels, SparseAndDenseReducedSolversAgree) {
   }
   // Same system, two factorizations: differences are cond(S) * eps-sized (cond(S) <= cond(H*) ~1e6).
   EXPECT_LT(std::sqrt(num / den), std::max(1e7 * std::numeric_limits<T>::epsilon(), 1e-8));
+}
+
+// A factorisation that fails is an expected LM event (the step is rejected, the damping grows), so CHOLMOD
+// must not print its "not positive definite" warning into the user's log. -S is negative definite: the
+// sparse solver refuses it, and nothing appears on stdout or stderr while it does (both redirected to a
+// file for the call).
+TYPED_TEST(SbaKernels, SparseSolverRefusesAnIndefiniteSystemSilently) {
+  using T = TypeParam;
+  const auto r = run_pass<T>(this->problem, this->vis, 1e-2, JacobianMode::kAnalytic);
+  std::vector<T> negated(r.S.size());
+  for (std::size_t k = 0; k < negated.size(); ++k) negated[k] = -r.S[k];
+  ba::ReducedSolver<T> sparse(ba::SolverKind::kSparse, this->vis);
+  std::vector<T> da(r.da.size());
+  char path[] = "/tmp/lmhls_cholmod_quiet_XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const int saved_out = dup(1), saved_err = dup(2);
+  dup2(fd, 1);
+  dup2(fd, 2);
+  const bool solved = sparse.solve(negated.data(), r.e.data(), da.data());
+  std::fflush(stdout);
+  std::fflush(stderr);
+  dup2(saved_out, 1);
+  dup2(saved_err, 2);
+  close(saved_out);
+  close(saved_err);
+  const off_t printed = lseek(fd, 0, SEEK_END);
+  close(fd);
+  unlink(path);
+  EXPECT_FALSE(solved);
+  EXPECT_EQ(printed, 0) << "the sparse solver printed while refusing an indefinite system";
+  ASSERT_TRUE(sparse.solve(r.S.data(), r.e.data(), da.data())) << "and it still solves the definite one after";
 }
 
 TYPED_TEST(SbaKernels, SSolveMatchesEigenAtAwkwardSizes) {
