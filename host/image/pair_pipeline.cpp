@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <exception>
 #include <sstream>
+#include <thread>
 
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
@@ -173,8 +175,33 @@ PairResult run_loaded_pair(PairResult r, const PairOptions& o, Clock::time_point
   options.frame = {r.left.width, r.left.height, r.right.width, r.right.height};
 
   auto t = Clock::now();
-  const Features f1 = detect_sift(r.left, o.max_features, image1);
-  const Features f2 = detect_sift(r.right, o.max_features, image2);
+  // Both images at once when OpenCV may use more than one thread (a batch of several jobs sets it to 1, and
+  // then its pairs already fill the cores). SIFT's Gaussian pyramid is built serially inside OpenCV, so two
+  // detections overlap where one alone leaves cores idle. The results do not depend on it: detect_sift
+  // orders its output totally. An error of image 1 is reported first, as in the serial order.
+  Features f1, f2;
+  if (cv::getNumThreads() > 1) {
+    std::exception_ptr failed2;
+    std::thread second([&] {
+      try {
+        f2 = detect_sift(r.right, o.max_features, image2);
+      } catch (...) {
+        failed2 = std::current_exception();
+      }
+    });
+    std::exception_ptr failed1;
+    try {
+      f1 = detect_sift(r.left, o.max_features, image1);
+    } catch (...) {
+      failed1 = std::current_exception();
+    }
+    second.join();
+    if (failed1) std::rethrow_exception(failed1);
+    if (failed2) std::rethrow_exception(failed2);
+  } else {
+    f1 = detect_sift(r.left, o.max_features, image1);
+    f2 = detect_sift(r.right, o.max_features, image2);
+  }
   r.keypoints1 = static_cast<int>(f1.points.size());
   r.keypoints2 = static_cast<int>(f2.points.size());
   r.timings_ms.emplace_back("sift", ms_since(t));

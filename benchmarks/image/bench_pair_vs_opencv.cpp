@@ -1,0 +1,98 @@
+// End-to-end time of one image pair: `lmhls refine A B` (load, SIFT on both images, matching, robust F,
+// the LM core) against OpenCV's own pipeline on one thread (imread, SIFT 8000, FLANN kd-tree 5 trees /
+// 50 checks, ratio 0.8, USAC_MAGSAC F at 1 px), the peer of the issue. The two run in turn, A B A B ...,
+// in this process, so drift of the shared machine's speed affects both; the ratio is taken run by run and
+// its median printed with the medians of each.
+//
+// Usage: bench_pair_vs_opencv IMAGE1 IMAGE2 [RUNS=5]
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/flann.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "host/common/errors.hpp"
+#include "host/image/pair_pipeline.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// OpenCV alone, one thread: returns the inliers of its F (so the work cannot be optimised away).
+int opencv_pipeline(const std::string& a, const std::string& b) {
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const cv::Mat i1 = cv::imread(a, cv::IMREAD_GRAYSCALE), i2 = cv::imread(b, cv::IMREAD_GRAYSCALE);
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(8000);
+  std::vector<cv::KeyPoint> k1, k2;
+  cv::Mat d1, d2;
+  sift->detectAndCompute(i1, cv::noArray(), k1, d1);
+  sift->detectAndCompute(i2, cv::noArray(), k2, d2);
+  cv::FlannBasedMatcher matcher(cv::makePtr<cv::flann::KDTreeIndexParams>(5), cv::makePtr<cv::flann::SearchParams>(50));
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher.knnMatch(d1, d2, knn, 2);
+  std::vector<cv::Point2f> p1, p2;
+  for (const auto& m : knn)
+    if (m.size() == 2 && m[0].distance < 0.8f * m[1].distance) {
+      p1.push_back(k1[m[0].queryIdx].pt);
+      p2.push_back(k2[m[0].trainIdx].pt);
+    }
+  cv::Mat mask;
+  if (p1.size() >= 8) cv::findFundamentalMat(p1, p2, cv::USAC_MAGSAC, 1.0, 0.999, mask);
+  cv::setNumThreads(threads);
+  return mask.empty() ? 0 : cv::countNonZero(mask);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s IMAGE1 IMAGE2 [RUNS]\n", argv[0]);
+    return 2;
+  }
+  const std::string a = argv[1], b = argv[2];
+  const int runs = argc > 3 ? std::max(1, std::atoi(argv[3])) : 5;
+  std::vector<double> ours, peer, ratio;
+  int our_inliers = 0, peer_inliers = 0;
+  try {
+    // One warm-up of each (page cache, OpenCV's thread pool), not counted.
+    lmhls::image::run_pair(a, b, lmhls::image::PairOptions());
+    opencv_pipeline(a, b);
+    for (int r = 0; r < runs; ++r) {
+      auto t = Clock::now();
+      our_inliers = lmhls::image::run_pair(a, b, lmhls::image::PairOptions()).estimate.inliers;
+      ours.push_back(seconds_since(t));
+      t = Clock::now();
+      peer_inliers = opencv_pipeline(a, b);
+      peer.push_back(seconds_since(t));
+      ratio.push_back(ours.back() / peer.back());
+    }
+  } catch (const lmhls::UserError& e) {
+    std::fprintf(stderr, "bench_pair_vs_opencv: %s\n", e.what());
+    return 1;
+  }
+  std::printf("pair %s / %s, %d runs each, OpenCV threads for lmhls: %d\n", a.c_str(), b.c_str(), runs,
+              cv::getNumThreads());
+  std::printf("lmhls refine (end to end)            median %.3f s  (min %.3f, max %.3f), %d inliers\n", median(ours),
+              *std::min_element(ours.begin(), ours.end()), *std::max_element(ours.begin(), ours.end()), our_inliers);
+  std::printf("OpenCV SIFT+FLANN+MAGSAC, 1 thread   median %.3f s  (min %.3f, max %.3f), %d inliers\n", median(peer),
+              *std::min_element(peer.begin(), peer.end()), *std::max_element(peer.begin(), peer.end()), peer_inliers);
+  std::printf("ratio lmhls / OpenCV (run by run)    median %.3f  (min %.3f, max %.3f)\n", median(ratio),
+              *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
+  return 0;
+}
