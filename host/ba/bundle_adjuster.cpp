@@ -340,7 +340,7 @@ class Adjuster {
     BalProblem start = prob_;
     for (std::vector<double>* v : {&start.cameras, &start.points})
       for (double& x : *v) x = double(T(x));
-    const double float_initial = res.initial_cost, float_final = res.log.empty() ? float_initial : last_accepted(res);
+    const double float_initial = res.initial_cost, float_final = last_accepted(res);
     res.initial_cost = objective(start);
     if (!(res.final_cost > res.initial_cost)) return;
     char buf[320];

@@ -13,7 +13,6 @@
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
 #include "host/image/draw.hpp"
-#include "host/rfm/refine_settings.hpp"
 
 namespace lmhls::image {
 namespace {
@@ -102,14 +101,14 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   }
   std::vector<char> mask = mask_start;
   Eigen::Matrix3d F = F_start;
+  std::vector<Match> set;  // the last round's
   for (int round = 0; round < std::max(1, o.rounds); ++round) {
     if (round == 0 && o.refine_set == RefineSet::kGated) {
       const std::vector<double> f0 = fundamental_residuals_px(F, matches, o.refine.residual);
       for (std::size_t i = 0; i < f0.size(); ++i) mask[i] = std::isfinite(f0[i]) && f0[i] <= o.inlier_threshold_px;
     }
-    const std::vector<Match> set = fit_kernel(o.refine_set == RefineSet::kAll ? matches : select(matches, mask));
+    set = fit_kernel(o.refine_set == RefineSet::kAll ? matches : select(matches, mask));
     e.refine = refine_fundamental(set, F, ro);
-    e.objective_start = refine_objective(e.F_initial, set, ro);
     e.refined_matches = static_cast<int>(set.size());
     e.rounds_run = round + 1;
     F = e.refine.F;
@@ -125,6 +124,7 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
     mask = std::move(next);
     if (stable) break;
   }
+  e.objective_start = refine_objective(e.F_initial, set, ro);
   e.F = F;
   e.inlier = mask;
   const std::vector<Match> final_inliers = select(matches, mask);
@@ -303,12 +303,8 @@ std::string pair_report(const PairResult& r) {
       << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
   const RefineResult& lm = e.refine;
   out << "objective   " << std::setprecision(7) << e.objective_start << " -> " << lm.objective_final << std::setprecision(4)
-      << " px^2 (robust start -> refined), what the LM minimised: sum ";
-  if (lm.loss == RobustLoss::kNone)
-    out << "f^2";
-  else
-    out << loss_name(lm.loss) << " rho(f^2) at " << lm.loss_scale_px << " px";
-  out << " of the " << residual_name(lm.residual) << " distance f over its " << e.refined_matches << " matches\n";
+      << " px^2 (robust start -> refined), what the LM minimised: " << objective_description(lm) << " over its "
+      << e.refined_matches << " matches\n";
   out << "rms         Sampson " << e.rms_by_distance_initial_px[0] << " -> " << e.rms_by_distance_final_px[0]
       << " px, symmetric epipolar " << e.rms_by_distance_initial_px[1] << " -> " << e.rms_by_distance_final_px[1]
       << " px (robust start -> refined, over the " << e.inliers << " inliers)\n";

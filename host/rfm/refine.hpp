@@ -82,6 +82,9 @@ double rms(const std::vector<double>& values);
 // F normalised as reported: unit Frobenius norm, largest-magnitude entry positive.
 Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F);
 
+// The objective in words: "sum cauchy rho(f^2) at 0.5 px of the sampson distance f".
+std::string objective_description(const RefineResult& result);
+
 // JSON fields of the core: F, status, matches, rms_initial_px, rms_final_px, iterations, precision,
 // arch, hw_model.
 nlohmann::json to_json(const RefineResult& result);

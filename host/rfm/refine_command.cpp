@@ -30,8 +30,8 @@ void print_human(std::ostream& out, const RefineResult& r, const std::string& so
   out << std::fixed << std::setprecision(4);
   out << "  RMS residual   " << r.rms_initial_px << " px -> " << r.rms_final_px << " px (" << residual_name(r.residual)
       << ")\n";
-  out << "  objective      " << r.objective_initial << " -> " << r.objective_final << " px^2 (sum "
-      << (r.loss == RobustLoss::kNone ? "f^2" : std::string(loss_name(r.loss)) + " rho(f^2)") << ", what the LM minimised)\n";
+  out << "  objective      " << r.objective_initial << " -> " << r.objective_final << " px^2 ("
+      << objective_description(r) << ", what the LM minimised)\n";
   out << std::setprecision(3);
   out << "  hw model       " << r.hw_model.cycles << " cycles = " << r.hw_model.latency_ms << " ms at "
       << r.hw_model.clock_mhz << " MHz, ~" << r.hw_model.dsp_estimate << " DSP\n";

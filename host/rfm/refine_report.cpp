@@ -1,10 +1,23 @@
 // JSON and text reports of a refinement.
 #include <Eigen/Dense>
 
+#include <sstream>
+
 #include "host/rfm/refine.hpp"
 #include "host/rfm/refine_settings.hpp"
 
 namespace lmhls {
+
+std::string objective_description(const RefineResult& r) {
+  std::ostringstream out;
+  out << "sum ";
+  if (r.loss == RobustLoss::kNone)
+    out << "f^2";
+  else
+    out << loss_name(r.loss) << " rho(f^2) at " << r.loss_scale_px << " px";
+  out << " of the " << residual_name(r.residual) << " distance f";
+  return out.str();
+}
 
 nlohmann::json to_json(const RefineResult& r) {
   nlohmann::json j;

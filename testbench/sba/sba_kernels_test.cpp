@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -27,6 +26,7 @@
 #include "sba_test_pass.hpp"
 #include "sba_test_problem.hpp"
 #include "testbench/common/alloc_counter.hpp"
+#include "testbench/common/temp_dir.hpp"
 
 namespace lmhls::sba::test {
 namespace {
@@ -267,8 +267,9 @@ TYPED_TEST(SbaKernels, SparseSolverRefusesAnIndefiniteSystemSilently) {
   for (std::size_t k = 0; k < negated.size(); ++k) negated[k] = -r.S[k];
   ba::ReducedSolver<T> sparse(ba::SolverKind::kSparse, this->vis);
   std::vector<T> da(r.da.size());
-  char path[] = "/tmp/lmhls_cholmod_quiet_XXXXXX";
-  const int fd = mkstemp(path);
+  const lmhls::test::TempDir dir("cholmod_quiet");
+  const std::string path = dir / "printed.txt";
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC, 0600);
   ASSERT_GE(fd, 0);
   std::fflush(stdout);
   std::fflush(stderr);
@@ -284,7 +285,6 @@ TYPED_TEST(SbaKernels, SparseSolverRefusesAnIndefiniteSystemSilently) {
   close(saved_err);
   const off_t printed = lseek(fd, 0, SEEK_END);
   close(fd);
-  unlink(path);
   EXPECT_FALSE(solved);
   EXPECT_EQ(printed, 0) << "the sparse solver printed while refusing an indefinite system";
   ASSERT_TRUE(sparse.solve(r.S.data(), r.e.data(), da.data())) << "and it still solves the definite one after";
