@@ -27,6 +27,7 @@ if(LMHLS_PREBUILT_HOST)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
   find_package(CHOLMOD REQUIRED)
   find_package(SQLite3 REQUIRED)
+  find_package(XRT QUIET)  # the device layer's XRT backend, when that tree was built with it
   include(${LMHLS_PREBUILT_HOST}/lmhls_prebuilt_host.cmake)
 else()
   # hls/: header-only synthesizable kernels (lmhls::kernels). Included as "hls/<area>/<file>.hpp" from the

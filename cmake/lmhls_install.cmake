@@ -4,6 +4,7 @@
 #    one export file per component, so find_package(lmhls COMPONENTS rfm) looks up only rfm's dependencies:
 #      lmhls::kernels  hls/ templates (INTERFACE, C++14, no dependency)
 #      lmhls::common   messages, exit codes, input files
+#      lmhls::device   the shipped tops from the host: C-simulation, XRT (XRT when built with it)
 #      lmhls::rfm      RFM kernel wrapper                    (Eigen, nlohmann_json)
 #      lmhls::image    image pairs to a refined F            (OpenCV)
 #      lmhls::ba       bundle adjustment                     (CHOLMOD)
@@ -52,7 +53,7 @@ install(FILES ${LMHLS_GENERATED_DIR}/lmhls/version.hpp DESTINATION ${CMAKE_INSTA
 set(LMHLS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lmhls)
 # component : target. One export set each; lmhlsConfig.cmake includes those a find_package asks for,
 # with their dependencies (the order below is the dependency order).
-set(LMHLS_COMPONENTS kernels:lmhls_hls common:lmhls_common rfm:lmhls_rfm image:lmhls_image ba:lmhls_ba
+set(LMHLS_COMPONENTS kernels:lmhls_hls common:lmhls_common device:lmhls_device rfm:lmhls_rfm image:lmhls_image ba:lmhls_ba
                      colmap:lmhls_colmap host:lmhls_host)
 foreach(pair IN LISTS LMHLS_COMPONENTS)
   string(REPLACE ":" ";" pair "${pair}")
@@ -75,7 +76,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/lmhlsConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/lmhlsConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/lmhlsConfig.cmake ${PROJECT_BINARY_DIR}/lmhlsConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake ${PROJECT_SOURCE_DIR}/cmake/FindXRT.cmake
         DESTINATION ${LMHLS_CMAKE_DIR})
 
 # The host libraries of this tree as imported targets, for a Python build that links them
@@ -84,7 +85,7 @@ set_target_properties(lmhls_cli PROPERTIES EXPORT_NAME cli)
 set_target_properties(lmhls_version PROPERTIES EXPORT_NAME version)
 add_library(lmhls::cli ALIAS lmhls_cli)
 add_library(lmhls::version ALIAS lmhls_version)
-export(TARGETS lmhls_hls lmhls_common lmhls_rfm lmhls_image lmhls_ba lmhls_colmap lmhls_host lmhls_cli lmhls_version
+export(TARGETS lmhls_hls lmhls_common lmhls_device lmhls_rfm lmhls_image lmhls_ba lmhls_colmap lmhls_host lmhls_cli lmhls_version
        NAMESPACE lmhls:: FILE ${PROJECT_BINARY_DIR}/lmhls_prebuilt_host.cmake)
 
 if(LMHLS_PYTHON)

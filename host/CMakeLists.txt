@@ -1,5 +1,6 @@
 # The host side: one static library per component, each linking only what it needs, and the CLI on top.
 #   lmhls_common  messages and exit codes, input files, atomic output files          (no dependency)
+#   lmhls_device  the shipped tops from the host: buffers, C-simulation and XRT backends (XRT, optional)
 #   lmhls_rfm     the RFM kernel from C++: Hartley normalisation, 8-point start, refine_fundamental(),
 #                 match files, the JSON report                                         (Eigen, nlohmann_json)
 #   lmhls_image   image pair -> SIFT -> matching -> robust F -> lmhls_rfm, batches     (OpenCV)
@@ -40,7 +41,7 @@ function(lmhls_add_tool name)
     set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
   endif()
 endfunction()
-foreach(component common rfm image ba colmap)
+foreach(component common device rfm image ba colmap)
   add_subdirectory(${component})
 endforeach()
 

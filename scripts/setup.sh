@@ -14,6 +14,9 @@ packages=(
 )
 # tclsh: ctest runs the generated Vitis Tcl scripts against stub commands (handoff_tcl_dryrun).
 packages+=(tcl)
+# The Xilinx Runtime's headers and libraries: the device layer's XRT backend (--backend xrt) is built when
+# they are found. Without a board it reports which part of the runtime is missing.
+packages+=(libxrt-dev)
 # Ceres is optional: only the comparison benchmark uses it.
 if [ "${LMHLS_WITH_CERES:-1}" = "1" ]; then packages+=(libceres-dev); fi
 

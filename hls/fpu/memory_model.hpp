@@ -25,8 +25,8 @@
 namespace lmhls {
 
 // KC705 (xc7k325tffg900-2): one 64-bit DDR3-1600 SODIMM channel, 1600 MT/s x 8 bytes = 12.8 GB/s peak
-// (UG810, KC705 board user guide). 445 BRAM36 = 890 BRAM18 blocks of 18 Kib, no URAM (DS180, Kintex-7
-// family overview). Assumptions, not measurements (one constant each, so a user can put in their own):
+// (UG810, KC705 board user guide). 445 BRAM36 = 890 BRAM18 blocks of 18 Kib, no URAM, 840 DSP48E1 slices
+// (DS180, Kintex-7 family overview). Assumptions, not measurements (one constant each, so a user can put in their own):
 // - kEfficiency 0.7: long sequential AXI bursts through the MIG controller;
 // - kGatherEfficiency 0.35: independent bursts of 1..4 DRAM bursts at data-dependent addresses, most of
 //   them row misses (half the sequential figure);
@@ -44,6 +44,7 @@ namespace lmhls {
 //   clock (the tool's default of 16 would bound every variant at II 4). Its read buffer holds outstanding
 //   x burst words: 64 x 4 words of 512 bits, 8 BRAM18K in double, with the burst cut to one W block.
 struct Kc705Memory {
+  static constexpr const char* kPart = "xc7k325tffg900-2";  // LMHLS_HLS_PART, the vendor scripts' default
   static constexpr double kPeakBytesPerSecond = 12.8e9;
   static constexpr double kEfficiency = 0.7;
   static constexpr double kGatherEfficiency = 0.35;
@@ -57,7 +58,21 @@ struct Kc705Memory {
   static constexpr long kBram18kBits = 18 * 1024;
   static constexpr long kUramBlocks = 0;
   static constexpr long kUramBits = 288 * 1024;
+  static constexpr int kDsp48Slices = 840;  // DSP48E1 (DS180)
+  // Host link (the board's PCIe edge connector, UG810: Gen2 x8). 5 GT/s per lane with 8b/10b coding is
+  // 4 GB/s per direction. Assumptions: kHostLinkEfficiency 0.75 (packet headers at 256-byte payloads
+  // cost about 10 %, DMA descriptors and read-request round trips the rest); kCallOverheadSeconds 25 us,
+  // one kernel start and completion seen by the host (register writes, completion poll or interrupt).
+  static constexpr double kHostLinkBytesPerSecond = 4.0e9;
+  static constexpr double kHostLinkEfficiency = 0.75;
+  static constexpr double kCallOverheadSeconds = 25e-6;
 };
+
+// Seconds to move `bytes` over the host link in one direction, at the sustained rate.
+template <class Mem>
+constexpr double host_link_seconds(long bytes) {
+  return static_cast<double>(bytes) / (Mem::kHostLinkBytesPerSecond * Mem::kHostLinkEfficiency);
+}
 
 // The widest m_axi word the tops use: 512 bits, 16 floats or 8 doubles, aligned to its size. A struct of
 // one array is an aggregate: Vitis HLS keeps a struct on the interface aggregated into one wide word,

@@ -52,6 +52,25 @@ struct RfmMatchBuffer {
   }
 };
 
+// Packs n rows of four coordinates (x1 y1 x2 y2, of any arithmetic type S) into the n_words words a top's
+// m_axi port reads: rows in order, kMatchesPerWord per word, every slot past row n zero. The host side of
+// load_match_words: the device layer (host/device) and the tops' testbenches send exactly this. Trip count:
+// the deepest shipped match port, 1024 double matches at 2 per word.
+template <class T, class S>
+inline void pack_match_words(const S (*rows)[4], int n, RfmMatchWord<T>* words, int n_words) {
+  constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
+PackMatchWords:
+  for (int w = 0; w < n_words; ++w) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=512
+  PackWordMatches:
+    for (int k = 0; k < K; ++k) {
+      const int i = w * K + k;
+    PackMatchCoordinates:
+      for (int c = 0; c < 4; ++c) words[w].m[k][c] = i < n ? static_cast<T>(rows[i][c]) : T(0);
+    }
+  }
+}
+
 // Loads n rows of matches[][4] (the host and test entry of the kernel); returns whether all are finite.
 // Zeroes the padding up to the next block.
 template <class T, int MaxMatches, int Block>

@@ -287,9 +287,8 @@ ModelEnginePairs:
 }
 
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
-// DSP48E1 slices of the seed's board part (Kintex-7 XC7K325T on the KC705), the budget the engine variant
-// below is sized for.
-constexpr int kKc705Dsp = 840;
+// DSP48E1 slices of the seed's board part, the budget the engine variant below is sized for.
+constexpr int kKc705Dsp = Kc705Memory::kDsp48Slices;
 
 template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,

@@ -18,6 +18,7 @@
 #include "host/common/atomic_file.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/input_file.hpp"
+#include "host/common/number_text.hpp"
 
 namespace lmhls::cli {
 namespace {
@@ -27,12 +28,6 @@ struct BaArgs {
   ba::BaSettings settings;  // the adjustment's options, checked by ba::to_options
   bool json = false, quiet = false;
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 int run_ba(const BaArgs& a) {
   if (a.problem.empty()) fail(ExitCode::kUsage, "ba: missing the BAL problem file (lmhls ba PROBLEM.bal)");
@@ -45,7 +40,7 @@ int run_ba(const BaArgs& a) {
   if (!a.quiet) {
     log << "lmhls ba: " << a.problem << ": " << problem.num_cameras << " cameras, " << problem.num_points
         << " points, " << problem.num_observations << " observations; solver " << set.solver << ", " << set.precision
-        << (set.loss != "none" ? ", " + set.loss + " loss (scale " + fmt("%g", set.loss_scale) + " px)" : std::string())
+        << (set.loss != "none" ? ", " + set.loss + " loss (scale " + format_number("%g", set.loss_scale) + " px)" : std::string())
         << "\n";
     log << "iter      cost      cost_change   |gradient|    |step|   tr_ratio  tr_radius     mu      iter_time  "
            "total_time\n";
@@ -57,10 +52,10 @@ int run_ba(const BaArgs& a) {
     };
   if (!a.quiet)
     cb = [&](const ba::IterationRecord& r) {
-      log << fmt("%4.0f", r.iteration) << fmt(" % .6e", r.cost) << fmt("  % .2e", r.cost_change)
-          << fmt("  % .2e", r.gradient_max) << fmt("  % .2e", r.step_norm) << fmt("  % .2e", r.rho)
-          << fmt("  % .2e", r.radius) << fmt("  % .2e", 1.0 / r.radius) << fmt("  % .2e", r.iteration_time_s) << fmt("  % .2e", r.total_time_s)
-          << (r.linear_iterations > 0 ? fmt("  cg %.0f", r.linear_iterations) : "")
+      log << format_number("%4.0f", r.iteration) << format_number(" % .6e", r.cost) << format_number("  % .2e", r.cost_change)
+          << format_number("  % .2e", r.gradient_max) << format_number("  % .2e", r.step_norm) << format_number("  % .2e", r.rho)
+          << format_number("  % .2e", r.radius) << format_number("  % .2e", 1.0 / r.radius) << format_number("  % .2e", r.iteration_time_s) << format_number("  % .2e", r.total_time_s)
+          << (r.linear_iterations > 0 ? format_number("  cg %.0f", r.linear_iterations) : "")
           << (r.accepted ? "" : "  (rejected)") << "\n"
           << std::flush;
     };
@@ -73,18 +68,18 @@ int run_ba(const BaArgs& a) {
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << "status: " << ba::status_name(r.status) << "\n"
-              << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
-              << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
+              << "initial cost: " << format_number("%.6e", r.initial_cost) << "\n"
+              << "final cost: " << format_number("%.6e", r.final_cost) << "\n"
               << "solver: " << r.solver << " (" << r.solver_reason << ")"
               << (r.linear_iterations > 0 ? ", " + std::to_string(r.linear_iterations) + " CG iterations" : "")
               << "\n"
               << "iterations: " << r.iterations << " (" << r.successful << " successful)\n"
-              << "time: " << fmt("%.3f", r.time_s) << " s (setup " << fmt("%.3f", r.setup_time_s) << " s, "
-              << fmt("%.4f", per_it) << " s per iteration)\n"
-              << "peak memory: " << fmt("%.1f", r.peak_rss_mb) << " MB (peak resident set)\n"
+              << "time: " << format_number("%.3f", r.time_s) << " s (setup " << format_number("%.3f", r.setup_time_s) << " s, "
+              << format_number("%.4f", per_it) << " s per iteration)\n"
+              << "peak memory: " << format_number("%.1f", r.peak_rss_mb) << " MB (peak resident set)\n"
               << "hw model per iteration at " << r.clock_mhz << " MHz:";
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
-    std::cout << " cycles; S-tile engine MAC utilisation " << fmt("%.3f", r.mac_utilisation) << "\n";
+    std::cout << " cycles; S-tile engine MAC utilisation " << format_number("%.3f", r.mac_utilisation) << "\n";
   }
   if (!r.precision_warning.empty())
     std::cerr << "lmhls: " << printable(a.problem, 400) << ": warning: " << r.precision_warning << "\n";

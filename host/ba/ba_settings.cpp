@@ -5,15 +5,10 @@
 
 #include "host/common/errors.hpp"
 #include "host/common/input_file.hpp"
+#include "host/common/number_text.hpp"
 
 namespace lmhls::ba {
 namespace {
-
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 [[noreturn]] void bad(const std::string& flag, const std::string& expected, const std::string& got) {
   fail(ExitCode::kUsage, flag + ": expected " + expected + ", got " + got);
@@ -36,11 +31,11 @@ BaOptions to_options(const BaSettings& s) {
   else
     bad("--jacobian", "analytic or fd", "'" + printable(s.jacobian) + "'");
   o.solver = parse_solver(s.solver);
-  if (!(s.pcg_tolerance > 0 && s.pcg_tolerance < 1)) bad("--pcg-tolerance", "a value in (0, 1)", number(s.pcg_tolerance));
+  if (!(s.pcg_tolerance > 0 && s.pcg_tolerance < 1)) bad("--pcg-tolerance", "a value in (0, 1)", short_number(s.pcg_tolerance));
   if (s.pcg_max_iterations < 1 || s.pcg_max_iterations > kPcgMaxIterations)
     bad("--pcg-max-iterations", "1.." + std::to_string(kPcgMaxIterations), std::to_string(s.pcg_max_iterations));
   if (!(s.pcg_model_tolerance >= 0 && s.pcg_model_tolerance < 1))
-    bad("--pcg-model-tolerance", "a value in [0, 1)", number(s.pcg_model_tolerance));
+    bad("--pcg-model-tolerance", "a value in [0, 1)", short_number(s.pcg_model_tolerance));
   o.pcg.tolerance = s.pcg_tolerance;
   o.pcg.max_iterations = s.pcg_max_iterations;
   o.pcg.model_tolerance = s.pcg_model_tolerance;
@@ -53,7 +48,7 @@ BaOptions to_options(const BaSettings& s) {
   else
     bad("--loss", "none, huber or cauchy", "'" + printable(s.loss) + "'");
   if (!(s.loss_scale > 0) || !std::isfinite(s.loss_scale))
-    bad("--loss-scale", "a positive number of pixels", number(s.loss_scale));
+    bad("--loss-scale", "a positive number of pixels", short_number(s.loss_scale));
   o.loss_scale = s.loss_scale;
   return o;
 }

@@ -25,6 +25,7 @@
 #include "host/ba/hw_model.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/number_text.hpp"
 
 namespace lmhls::ba {
 namespace {
@@ -315,7 +316,7 @@ class Adjuster {
   std::string first_non_finite() const {
     const char* precision = sizeof(T) == sizeof(float) ? "float" : "double";
     const auto describe = [&](const std::string& what, double given) {
-      return what + " is " + fmt_value(given) + (std::isfinite(given) ? std::string(", beyond ") + precision + " range" : "");
+      return what + " is " + short_number(given) + (std::isfinite(given) ? std::string(", beyond ") + precision + " range" : "");
     };
     for (std::size_t k = 0; k < cams_.size(); ++k)
       if (!std::isfinite(cams_[k]))
@@ -357,11 +358,6 @@ class Adjuster {
     for (const IterationRecord& it : res.log)
       if (it.accepted) c = it.cost;
     return c;
-  }
-  static std::string fmt_value(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
   }
 
   BaResult& finish(BaResult& res, Clock::time_point t0) {

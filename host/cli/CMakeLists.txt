@@ -5,6 +5,7 @@ add_library(lmhls_cli STATIC
   ${PROJECT_SOURCE_DIR}/host/image/image_command.cpp
   ${PROJECT_SOURCE_DIR}/host/ba/ba_command.cpp
   ${PROJECT_SOURCE_DIR}/host/colmap/colmap_command.cpp
+  ${PROJECT_SOURCE_DIR}/host/device/device_command.cpp
 )
 target_link_libraries(lmhls_cli PUBLIC lmhls_host CLI11::CLI11)
 lmhls_use_cli11(lmhls_cli)

@@ -24,5 +24,6 @@ int run_cli(int argc, char** argv, const TestSeams& seams = {});
 CLI::App* add_refine_command(CLI::App& app, CommandRunner& run);
 CLI::App* add_ba_command(CLI::App& app, CommandRunner& run);
 CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run, const TestSeams& seams);
+CLI::App* add_device_command(CLI::App& app, CommandRunner& run);
 
 }  // namespace lmhls::cli

@@ -23,6 +23,8 @@ int run_cli(int argc, char** argv, const TestSeams& seams) {
   commands.emplace_back(sub, run);
   sub = add_colmap_command(app, run, seams);
   commands.emplace_back(sub, run);
+  sub = add_device_command(app, run);
+  commands.emplace_back(sub, run);
 
   try {
     app.parse(argc, argv);

@@ -12,6 +12,7 @@
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/input_file.hpp"
+#include "host/common/number_text.hpp"
 
 namespace lmhls::colmap {
 namespace {
@@ -33,12 +34,6 @@ Intrinsics intrinsics_of(const ModelCamera& c, const std::string& name) {
       fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(c.id) + " is " + camera_model_name(c.model) +
                                           "; lmhls ba maps SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL and RADIAL");
   }
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 }  // namespace
@@ -155,12 +150,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   if (!a.quiet)
     log << "lmhls ba: " << a.model << ": " << map.problem.num_cameras << " images, " << map.problem.num_points
         << " points, " << map.problem.num_observations << " observations; mean reprojection error "
-        << fmt("%.6f", initial_error) << " px\n";
+        << format_number("%.6f", initial_error) << " px\n";
   ba::IterationCallback cb;
   if (!a.quiet)
     cb = [&](const ba::IterationRecord& r) {
-      log << fmt("%4.0f", r.iteration) << fmt(" cost % .6e", r.cost) << fmt("  change % .2e", r.cost_change)
-          << fmt("  |g| % .2e", r.gradient_max) << fmt("  %.3f s", r.total_time_s) << (r.accepted ? "" : "  (rejected)")
+      log << format_number("%4.0f", r.iteration) << format_number(" cost % .6e", r.cost) << format_number("  change % .2e", r.cost_change)
+          << format_number("  |g| % .2e", r.gradient_max) << format_number("  %.3f s", r.total_time_s) << (r.accepted ? "" : "  (rejected)")
           << "\n";
     };
   const ba::BaResult r = ba::bundle_adjust(map.problem, opt, cb);
@@ -180,12 +175,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "status: " << ba::status_name(r.status) << "\n"
-              << "initial cost: " << fmt("%.6e", r.initial_cost) << "\n"
-              << "final cost: " << fmt("%.6e", r.final_cost) << "\n"
-              << "mean reprojection error: " << fmt("%.6f", initial_error) << " -> " << fmt("%.6f", final_error)
+              << "initial cost: " << format_number("%.6e", r.initial_cost) << "\n"
+              << "final cost: " << format_number("%.6e", r.final_cost) << "\n"
+              << "mean reprojection error: " << format_number("%.6f", initial_error) << " -> " << format_number("%.6f", final_error)
               << " px\n"
               << "iterations: " << r.iterations << " (" << r.successful << " successful), solver " << r.solver << "\n"
-              << "time: " << fmt("%.3f", r.time_s) << " s\n";
+              << "time: " << format_number("%.3f", r.time_s) << " s\n";
     if (!a.out.empty()) std::cout << "model written to " << printable(a.out, 400) << "\n";
   }
   return static_cast<int>(ExitCode::kOk);

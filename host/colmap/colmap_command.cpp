@@ -19,6 +19,7 @@
 #include "host/colmap/two_view_verification.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/terminal_text.hpp"
+#include "host/common/number_text.hpp"
 #include "host/image/robust_init.hpp"
 #include "host/rfm/refine_settings.hpp"
 
@@ -39,12 +40,6 @@ struct VerifyArgs {
   }();
   bool quiet = false, json = false;
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 int run_verify(VerifyArgs a, const TestSeams& seams) {
   if (a.database.empty()) fail(ExitCode::kUsage, "colmap verify: give --database DB");
@@ -94,8 +89,8 @@ int run_verify(VerifyArgs a, const TestSeams& seams) {
           if (!r.note.empty())
             std::cerr << " (" << r.note << ")";
           else
-            std::cerr << ", rms " << fmt("%.3f", r.rms_initial_px) << " -> " << fmt("%.3f", r.rms_final_px) << " px";
-          std::cerr << ", " << fmt("%.0f", r.ms) << " ms\n";
+            std::cerr << ", rms " << format_number("%.3f", r.rms_initial_px) << " -> " << format_number("%.3f", r.rms_final_px) << " px";
+          std::cerr << ", " << format_number("%.0f", r.ms) << " ms\n";
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(log_mutex);
@@ -139,7 +134,7 @@ int run_verify(VerifyArgs a, const TestSeams& seams) {
     std::cout << "lmhls colmap verify: " << printable(a.database, 400) << ": wrote " << rows.size() << " two-view geometries ("
               << inliers << " inlier matches;";
     for (const auto& [c, n] : per_config) std::cout << " " << colmap::config_name(c) << " " << n;
-    std::cout << ") in " << fmt("%.2f", total_s) << " s with " << workers << " jobs\n";
+    std::cout << ") in " << format_number("%.2f", total_s) << " s with " << workers << " jobs\n";
   }
   return static_cast<int>(ExitCode::kOk);
 }

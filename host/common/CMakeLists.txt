@@ -2,6 +2,7 @@ add_library(lmhls_common STATIC
   atomic_file.cpp
   errors.cpp
   input_file.cpp
+  number_text.cpp
   terminal_text.cpp
 )
 target_include_directories(lmhls_common PUBLIC ${PROJECT_SOURCE_DIR})

@@ -21,6 +21,7 @@ enum class ExitCode : int {
   kPartialBatch = 8,      // batch mode: at least one item failed
   kImageUnusable = 9,     // an image decodes but is too small or has too few features to match
   kIdenticalInputs = 10,  // the two input images are the same picture: no epipolar geometry
+  kDeviceUnavailable = 11,  // the chosen backend cannot run it: no runtime, device, xclbin, kernel or top
 };
 
 // An error with the exit code it maps to. `what()` is the complete one-line message, safe in a terminal:

@@ -301,6 +301,7 @@ std::string pair_report(const PairResult& r) {
       << e.refined_matches << " matches\n";
   out << "hw model    " << e.refine.hw_model.cycles << " cycles = " << e.refine.hw_model.latency_ms << " ms at "
       << e.refine.hw_model.clock_mhz << " MHz, ~" << e.refine.hw_model.dsp_estimate << " DSP (last kernel run)\n";
+  out << "device      " << device_summary(e.refine.hw_model, e.refine.matches) << "\n";
   const RefineResult& lm = e.refine;
   out << "objective   " << std::setprecision(7) << e.objective_start << " -> " << lm.objective_final << std::setprecision(4)
       << " px^2 (robust start -> refined), what the LM minimised: " << objective_description(lm) << " over its "

@@ -7,4 +7,4 @@ add_library(lmhls_rfm STATIC
   refine_settings.cpp
   synthetic_two_view.cpp
 )
-target_link_libraries(lmhls_rfm PUBLIC lmhls_common lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(lmhls_rfm PUBLIC lmhls_common lmhls_device lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json)

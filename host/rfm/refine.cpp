@@ -6,9 +6,11 @@
 #include <cmath>
 #include <vector>
 
+#include "hls/fpu/memory_model.hpp"
 #include "hls/rfm/rfm_cycle_model.hpp"
 #include "hls/rfm/rfm_kernel.hpp"
 #include "host/common/errors.hpp"
+#include "host/device/rfm_top.hpp"
 #include "host/rfm/hartley_normalization.hpp"
 
 namespace lmhls {
@@ -109,7 +111,11 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   params.lm.loss = options.loss;
   params.lm.loss_scale = T(options.loss_scale_px);
 
-  const RfmResult<T> r = KernelCall<T, A>::run(matches, n, F_init, params, F_out);
+  const bool single = sizeof(T) == 4;
+  const RfmResult<T> r = options.device.backend == device::Backend::kTemplate
+                             ? KernelCall<T, A>::run(matches, n, F_init, params, F_out)
+                             : device::run_rfm_top<T>(options.device, device::rfm_top_for(A, single), matches, n,
+                                                      F_init, params, F_out);
   out.status = status_name(r.lm.status);
   out.iterations = r.lm.counters.iterations;
   out.case1 = r.lm.counters.case1;
@@ -124,7 +130,19 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   hw.cycles = est.total;
   hw.latency_ms = double(est.total) / (Fpu::kClockMHz * 1e3);
   hw.dsp_estimate = est.dsp;
+  hw.fits_part = est.dsp <= Kc705Memory::kDsp48Slices;
   for (int s = 0; s < kRfmStageCount; ++s) hw.per_stage.emplace_back(kRfmStageNames[s], est.per_stage[s]);
+  hw.backend = device::backend_name(options.device.backend);
+  if (const device::RfmTop* top = device::rfm_top_holding(A, single, n)) {
+    const device::TransferBytes moved = device::rfm_top_transfer_bytes<T>(*top, n, params);
+    hw.top = top->name;
+    hw.to_device_bytes = moved.to_device;
+    hw.from_device_bytes = moved.from_device;
+    hw.transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) +
+                            host_link_seconds<Kc705Memory>(moved.from_device));
+    hw.call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds;
+    hw.end_to_end_ms = hw.latency_ms + hw.transfer_ms + hw.call_overhead_ms;
+  }
 }
 
 // sum_i rho(f_i^2), the kernel's cost (robust_loss.hpp) in pixels, in double.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hls/rfm/rfm_types.hpp"
+#include "host/device/backend.hpp"
 
 namespace lmhls {
 
@@ -29,6 +30,7 @@ struct RefineOptions {
   double loss_scale_px = 1.0;  // robust-loss scale, pixels of the original images
   LmSolver solver = LmSolver::kLdlt;
   int max_iterations = 200;
+  device::DeviceOptions device;  // where the kernel runs: the template (default), a shipped top in C-sim or XRT
 };
 
 // Modeled hardware cost of one refinement: filled from the kernel's cycle model.
@@ -39,6 +41,14 @@ struct HwModel {
   double latency_ms = 0;
   int dsp_estimate = 0;
   std::vector<std::pair<std::string, long>> per_stage;  // stage name -> cycles summed over the run
+  // The call on a board: the backend that ran, the shipped top the figures are for ("" when no shipped top
+  // holds the matches: the figures above are then of the kernel template, not of shipped hardware), the
+  // bytes its buffers move each way, their time over the part's host link, the per-call overhead, and
+  // kernel + transfers + overhead.
+  std::string backend, top;
+  bool fits_part = true;  // dsp_estimate within the part's DSP slices (KC705: 840)
+  long to_device_bytes = 0, from_device_bytes = 0;
+  double transfer_ms = 0, call_overhead_ms = 0, end_to_end_ms = 0;
 };
 
 struct RefineResult {
@@ -82,6 +92,10 @@ double rms(const std::vector<double>& values);
 // F normalised as reported: unit Frobenius norm, largest-magnitude entry positive.
 Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F);
 
+// The device part of hw_model in one line: "backend csim, top rfm_lm_stream_double_m1024: 9672 B to the
+// board, 108 B back, 0.003 ms over the link + 0.025 ms per call = 1.234 ms end to end", or that no shipped
+// top holds `matches` matches.
+std::string device_summary(const HwModel& hw, int matches);
 // The objective in words: "sum cauchy rho(f^2) at 0.5 px of the sampson distance f".
 std::string objective_description(const RefineResult& result);
 

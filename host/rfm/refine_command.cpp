@@ -35,6 +35,7 @@ void print_human(std::ostream& out, const RefineResult& r, const std::string& so
   out << std::setprecision(3);
   out << "  hw model       " << r.hw_model.cycles << " cycles = " << r.hw_model.latency_ms << " ms at "
       << r.hw_model.clock_mhz << " MHz, ~" << r.hw_model.dsp_estimate << " DSP\n";
+  out << "  device         " << device_summary(r.hw_model, r.matches) << "\n";
   out << std::scientific << std::setprecision(9) << "  F =\n";
   for (int row = 0; row < 3; ++row)
     out << "    " << std::setw(17) << r.F(row, 0) << " " << std::setw(17) << r.F(row, 1) << " " << std::setw(17)

@@ -1,8 +1,10 @@
 // JSON and text reports of a refinement.
 #include <Eigen/Dense>
 
+#include <iomanip>
 #include <sstream>
 
+#include "hls/fpu/memory_model.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/refine_settings.hpp"
 
@@ -16,6 +18,22 @@ std::string objective_description(const RefineResult& r) {
   else
     out << loss_name(r.loss) << " rho(f^2) at " << r.loss_scale_px << " px";
   out << " of the " << residual_name(r.residual) << " distance f";
+  return out.str();
+}
+
+std::string device_summary(const HwModel& hw, int matches) {
+  std::ostringstream out;
+  out << "backend " << hw.backend << ", ";
+  if (hw.top.empty()) {
+    out << "no shipped top holds " << matches << " matches (the figures above are the kernel template's)";
+  } else {
+    out << "top " << hw.top << ": " << hw.to_device_bytes << " B to the board, " << hw.from_device_bytes
+        << " B back, " << std::fixed << std::setprecision(3) << hw.transfer_ms << " ms over the link + "
+        << hw.call_overhead_ms << " ms per call = " << hw.end_to_end_ms << " ms end to end";
+  }
+  if (!hw.fits_part)
+    out << "; " << hw.dsp_estimate << " DSP do not fit the " << Kc705Memory::kPart << "'s "
+        << Kc705Memory::kDsp48Slices;
   return out.str();
 }
 
@@ -44,7 +62,20 @@ nlohmann::json to_json(const RefineResult& r) {
   j["hw_model"] = {{"arch", r.hw_model.arch},           {"precision", r.hw_model.precision},
                    {"clock_mhz", r.hw_model.clock_mhz}, {"cycles", r.hw_model.cycles},
                    {"latency_ms", r.hw_model.latency_ms}, {"dsp_estimate", r.hw_model.dsp_estimate},
-                   {"per_stage", stages}};
+                   {"per_stage", stages},         {"backend", r.hw_model.backend},
+                   {"part", Kc705Memory::kPart},         {"fits_part", r.hw_model.fits_part}};
+  nlohmann::json& hw = j["hw_model"];
+  if (r.hw_model.top.empty()) {
+    // No shipped top holds this many matches: the figures above are the kernel template's, not hardware's.
+    hw["top"] = nullptr;
+  } else {
+    hw["top"] = r.hw_model.top;
+    hw["transfer"] = {{"to_device_bytes", r.hw_model.to_device_bytes},
+                      {"from_device_bytes", r.hw_model.from_device_bytes},
+                      {"ms", r.hw_model.transfer_ms}};
+    hw["call_overhead_ms"] = r.hw_model.call_overhead_ms;
+    hw["end_to_end_ms"] = r.hw_model.end_to_end_ms;
+  }
   return j;
 }
 

@@ -67,6 +67,12 @@ void add_refine_options(CLI::App& app, RefineSettings& s) {
       ->check(CLI::IsMember({"ldlt", "row-reduction"}))
       ->capture_default_str();
   app.add_option("--max-iterations", s.max_iterations, "LM iteration limit")->capture_default_str();
+  app.add_option("--backend", s.backend,
+                 "Where the kernel runs: template (the C++ kernel on this CPU) | csim (the shipped top in "
+                 "C-simulation) | xrt (the shipped top on a board, with --xclbin)")
+      ->capture_default_str();
+  app.add_option("--xclbin", s.xclbin, "--backend xrt: the FPGA binary holding the top (docs/deploy.md)");
+  app.add_option("--device", s.device, "--backend xrt: the device index")->capture_default_str();
 }
 
 RefineOptions to_options(const RefineSettings& s) {
@@ -78,6 +84,11 @@ RefineOptions to_options(const RefineSettings& s) {
   o.loss_scale_px = s.loss_scale;
   o.solver = parse_solver(s.solver);
   o.max_iterations = s.max_iterations;
+  o.device.backend = device::parse_backend(s.backend);
+  o.device.xclbin = s.xclbin;
+  o.device.device = s.device;
+  if (!s.xclbin.empty() && o.device.backend != device::Backend::kXrt)
+    fail(ExitCode::kUsage, "--xclbin is read by --backend xrt only (the backend is " + s.backend + ")");
   return o;
 }
 

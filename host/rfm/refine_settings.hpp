@@ -24,10 +24,13 @@ struct RefineSettings {
   double loss_scale = RefineOptions().loss_scale_px;  // pixels
   std::string solver = "ldlt";         // ldlt | row-reduction
   int max_iterations = RefineOptions().max_iterations;
+  std::string backend = "template";  // template | csim | xrt (host/device/backend.hpp)
+  std::string xclbin;                // --backend xrt: the FPGA binary
+  unsigned device = 0;               // --backend xrt: the device index
 };
 
-// Registers --arch, --precision, --residual, --loss, --loss-scale, --solver and --max-iterations on `app`,
-// writing into `s`.
+// Registers --arch, --precision, --residual, --loss, --loss-scale, --solver, --max-iterations, --backend,
+// --xclbin and --device on `app`, writing into `s`.
 void add_refine_options(CLI::App& app, RefineSettings& s);
 
 // The options of `s`, or UserError(kUsage) naming the first bad flag and its value (the parse_* below).

@@ -145,6 +145,8 @@ def refine_fundamental(
     loss_scale: Optional[float] = None,
     solver: Optional[str] = None,
     max_iterations: Optional[int] = None,
+    backend: Optional[str] = None,
+    xclbin: Optional[str] = None,
 ) -> RefineResult:
     """Refines a fundamental matrix on matches ``x1[i] <-> x2[i]`` with the RFM LM kernel (C-simulation).
 
@@ -160,15 +162,21 @@ def refine_fundamental(
         loss: ``"none"`` (default), ``"huber"`` or ``"cauchy"``; loss_scale: its scale in pixels (1).
         solver: stage-7 solver, ``"ldlt"`` (default) or ``"row-reduction"``.
         max_iterations: LM iteration limit (200).
+        backend: where the kernel runs: ``"template"`` (default, the C++ kernel on this CPU), ``"csim"``
+            (the shipped top of this arch and precision in C-simulation, with the buffers its ports take;
+            at most its MaxMatches matches) or ``"xrt"`` (that top on a board, ``xclbin`` its FPGA binary).
+            ``hw_model["top"]`` names the top the hardware figures are for.
 
     Raises:
         ArrayError: x1, x2 or F0 of the wrong dtype or shape.
         UsageError: an option value the CLI rejects. TooFewDataError: fewer than 8 matches.
         DegenerateError: collinear or coincident points. InputMalformedError: non-finite input.
+        DeviceUnavailableError: the backend cannot run it (more matches than the top holds; for xrt no
+            runtime, device, xclbin or kernel).
     """
     d = _core.refine_fundamental(
         x1, x2, F0, arch=arch, precision=precision, residual=residual, loss=loss,
-        loss_scale=loss_scale, solver=solver, max_iterations=max_iterations,
+        loss_scale=loss_scale, solver=solver, max_iterations=max_iterations, backend=backend, xclbin=xclbin,
     )
     report = json.loads(d["json"])
     it = report["iterations"]

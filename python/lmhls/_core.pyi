@@ -5,7 +5,7 @@ from typing import Annotated
 from numpy.typing import NDArray
 
 
-def refine_fundamental(x1: Annotated[NDArray, dict(device='cpu', writable=False)], x2: Annotated[NDArray, dict(device='cpu', writable=False)], F0: Annotated[NDArray, dict(device='cpu', writable=False)] | None = None, *, arch: str | None = None, precision: str | None = None, residual: str | None = None, loss: str | None = None, loss_scale: float | None = None, solver: str | None = None, max_iterations: int | None = None) -> dict:
+def refine_fundamental(x1: Annotated[NDArray, dict(device='cpu', writable=False)], x2: Annotated[NDArray, dict(device='cpu', writable=False)], F0: Annotated[NDArray, dict(device='cpu', writable=False)] | None = None, *, arch: str | None = None, precision: str | None = None, residual: str | None = None, loss: str | None = None, loss_scale: float | None = None, solver: str | None = None, max_iterations: int | None = None, backend: str | None = None, xclbin: str | None = None) -> dict:
     """
     Refines F on matches x1[i] <-> x2[i] with the RFM kernel; returns a dict (json, F, residuals_px). Use lmhls.refine_fundamental, which documents the options.
     """

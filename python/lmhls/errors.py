@@ -19,6 +19,7 @@ __all__ = [
     "OutputUnwritableError",
     "ImageUnusableError",
     "IdenticalInputsError",
+    "DeviceUnavailableError",
     "error_class",
 ]
 
@@ -87,6 +88,13 @@ class IdenticalInputsError(Error):
     exit_code = 10
 
 
+class DeviceUnavailableError(Error):
+    """The chosen backend cannot run the problem: no XRT runtime, device, xclbin or kernel, or the problem
+    exceeds the shipped top's maxima (CLI exit code 11)."""
+
+    exit_code = 11
+
+
 _BY_CODE = {
     cls.exit_code: cls
     for cls in (
@@ -99,6 +107,7 @@ _BY_CODE = {
         OutputUnwritableError,
         ImageUnusableError,
         IdenticalInputsError,
+        DeviceUnavailableError,
     )
 }
 

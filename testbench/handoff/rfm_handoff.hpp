@@ -108,15 +108,8 @@ struct RfmHandoff {
                                                     std::to_string(MaxMatches) + " matches");
       return false;
     }
-    // Pack the rows into 512-bit words exactly as a host driver would: rows in order, the last word
-    // zero-padded.
-    constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
-    for (int w = 0; w < kWords; ++w)
-      for (int k = 0; k < K; ++k)
-        for (int c = 0; c < 4; ++c) {
-          const int i = w * K + k;
-          m[w].m[k][c] = i < n ? static_cast<T>((*matches)[static_cast<std::size_t>(4 * i + c)]) : T(0);
-        }
+    // The rows in 512-bit words, packed by the function the host's device layer sends them with.
+    pack_match_words<T>(reinterpret_cast<const double(*)[4]>(matches->data()), n, m, kWords);
     for (int k = 0; k < 9; ++k) f0[k] = static_cast<T>((*f_init)[static_cast<std::size_t>(k)]);
     w1 = static_cast<T>((*weights)[0]);
     w2 = static_cast<T>((*weights)[1]);

@@ -1,0 +1,167 @@
+#include "host/device/rfm_top.hpp"
+
+#include <string>
+
+#include "hls/rfm/rfm_match_buffer.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/xrt_runtime.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every RFM top shares (hls/tops/rfm_lm_top_interface.hpp), its arrays as pointers.
+template <class T>
+using RfmTopFunction = int (*)(const RfmMatchWord<T>*, const T*, T*, int*, T*, int, int, T, T, int, int, T, T, T,
+                               int, T);
+
+struct CsimTops {
+  std::vector<RfmTop> tops;
+  std::vector<RfmTopFunction<float>> float_fns;    // per top, null for a double top
+  std::vector<RfmTopFunction<double>> double_fns;  // per top, null for a float top
+
+  void add(RfmTop t, RfmTopFunction<float> f) {
+    tops.push_back(t);
+    float_fns.push_back(f);
+    double_fns.push_back(nullptr);
+  }
+  void add(RfmTop t, RfmTopFunction<double> f) {
+    tops.push_back(t);
+    float_fns.push_back(nullptr);
+    double_fns.push_back(f);
+  }
+  RfmTopFunction<float> fn(std::size_t k, float) const { return float_fns[k]; }
+  RfmTopFunction<double> fn(std::size_t k, double) const { return double_fns[k]; }
+};
+
+const CsimTops& csim_tops() {
+  static const CsimTops table = [] {
+    CsimTops t;
+#define LMHLS_ADD_RFM_TOP(name, arch, scalar)                                                                   \
+  t.add(RfmTop{#name, RfmArch::arch, sizeof(scalar) == 4, tops::name##_config::kMaxMatches,                   \
+               tops::name##_config::kMatchWords},                                                             \
+        &name);
+    LMHLS_SHIPPED_RFM_TOPS(LMHLS_ADD_RFM_TOP)
+#undef LMHLS_ADD_RFM_TOP
+    return t;
+  }();
+  return table;
+}
+
+std::size_t index_of(const RfmTop& top) {
+  const std::vector<RfmTop>& all = csim_tops().tops;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (std::string(all[k].name) == top.name) return k;
+  fail(ExitCode::kDeviceUnavailable, std::string("no shipped RFM top named ") + top.name);
+}
+
+// The arguments of one call of an RFM top, owned here, and the call that points at them.
+template <class T>
+struct RfmTopArguments {
+  std::vector<RfmMatchWord<T>> words;  // the port's whole depth, as a co-simulation reads it
+  T f_init[9] = {}, costs[3] = {};
+  int counters[3] = {};
+  int n = 0, residual = 0, solver = 0, loss = 0, max_iterations = 0;
+  T weight1 = T(0), weight2 = T(0), loss_scale = T(0), tau = T(0), epsilon = T(0), fd_step = T(0);
+
+  RfmTopArguments(const RfmTop& top, int n_matches, const RfmParams<T>& p)
+      : words(static_cast<std::size_t>(top.match_words)), n(n_matches), residual(static_cast<int>(p.residual)),
+        solver(static_cast<int>(p.lm.solver)), loss(static_cast<int>(p.lm.loss)), max_iterations(p.lm.max_iterations),
+        weight1(p.weight1), weight2(p.weight2), loss_scale(p.lm.loss_scale), tau(p.lm.tau), epsilon(p.lm.epsilon),
+        fd_step(p.lm.fd_relative_step) {}
+
+  // In signature order (hls/tops/rfm_lm_top_interface.hpp); only the words holding the n matches move.
+  TopCall call(const RfmTop& top, T F_out[9]) {
+    using K = TopArg::Kind;
+    const std::size_t match_bytes = static_cast<std::size_t>(rfm_match_words<T>(n)) * sizeof(RfmMatchWord<T>);
+    return TopCall{top.name,
+                   {{K::kIn, "matches", words.data(), match_bytes},
+                    {K::kIn, "f_init", f_init, sizeof f_init},
+                    {K::kOut, "f_out", F_out, 9 * sizeof(T)},
+                    {K::kOut, "counters", counters, sizeof counters},
+                    {K::kOut, "costs", costs, sizeof costs},
+                    {K::kScalar, "n", &n, sizeof n},
+                    {K::kScalar, "residual", &residual, sizeof residual},
+                    {K::kScalar, "weight1", &weight1, sizeof weight1},
+                    {K::kScalar, "weight2", &weight2, sizeof weight2},
+                    {K::kScalar, "solver", &solver, sizeof solver},
+                    {K::kScalar, "loss", &loss, sizeof loss},
+                    {K::kScalar, "loss_scale", &loss_scale, sizeof loss_scale},
+                    {K::kScalar, "tau", &tau, sizeof tau},
+                    {K::kScalar, "epsilon", &epsilon, sizeof epsilon},
+                    {K::kScalar, "max_iterations", &max_iterations, sizeof max_iterations},
+                    {K::kScalar, "fd_relative_step", &fd_step, sizeof fd_step}},
+                   0};
+  }
+};
+
+}  // namespace
+
+const std::vector<RfmTop>& shipped_rfm_tops() { return csim_tops().tops; }
+
+const RfmTop* rfm_top_holding(RfmArch arch, bool single_precision, int n) {
+  for (const RfmTop& t : shipped_rfm_tops())
+    if (t.arch == arch && t.single_precision == single_precision && n <= t.max_matches) return &t;
+  return nullptr;
+}
+
+const RfmTop& rfm_top_for(RfmArch arch, bool single_precision) {
+  for (const RfmTop& t : shipped_rfm_tops())
+    if (t.arch == arch && t.single_precision == single_precision) return t;
+  fail(ExitCode::kDeviceUnavailable, std::string("no shipped RFM top for architecture ") +
+                                         (arch == RfmArch::kSeed ? "seed" : "stream") + " in " +
+                                         (single_precision ? "float" : "double") +
+                                         " (hls/tops/shipped_tops.txt lists the tops)");
+}
+
+template <class T>
+TransferBytes rfm_top_transfer_bytes(const RfmTop& top, int n, const RfmParams<T>& params) {
+  RfmTopArguments<T> a(top, n, params);
+  T F_out[9];
+  return transfer_bytes(a.call(top, F_out));
+}
+
+template <class T>
+RfmResult<T> run_rfm_top(const DeviceOptions& options, const RfmTop& top, const T (*rows)[4], int n,
+                         const T F_init[9], const RfmParams<T>& params, T F_out[9]) {
+  if (n > top.max_matches)
+    fail(ExitCode::kDeviceUnavailable,
+         std::string("--backend ") + backend_name(options.backend) + ": " + std::to_string(n) +
+             " matches exceed top " + top.name + "'s maximum of " + std::to_string(top.max_matches) +
+             " (every LM iteration needs all of them, so they cannot be split into calls; use --backend "
+             "template, or ship a top with a larger MaxMatches)");
+  RfmTopArguments<T> a(top, n, params);
+  pack_match_words<T>(rows, n, a.words.data(), top.match_words);
+  for (int k = 0; k < 9; ++k) a.f_init[k] = F_init[k];
+  TopCall call = a.call(top, F_out);
+  if (options.backend == Backend::kXrt) {
+    run_on_xrt(options, call);
+  } else {
+    const RfmTopFunction<T> fn = csim_tops().fn(index_of(top), T());
+    if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + " is not of this precision");
+    call.status = fn(a.words.data(), a.f_init, F_out, a.counters, a.costs, a.n, a.residual, a.weight1, a.weight2,
+                     a.solver, a.loss, a.loss_scale, a.tau, a.epsilon, a.max_iterations, a.fd_step);
+  }
+  if (call.status < static_cast<int>(LmStatus::kConverged) || call.status > static_cast<int>(LmStatus::kInvalidSize))
+    fail(ExitCode::kDeviceUnavailable,
+         std::string("top ") + top.name + " returned status " + std::to_string(call.status) + ", not an LM status");
+  RfmResult<T> r;
+  r.matches = n;
+  r.lm.status = static_cast<LmStatus>(call.status);
+  r.lm.counters.iterations = a.counters[tops::kRfmCounterIterations];
+  r.lm.counters.case1 = a.counters[tops::kRfmCounterCase1];
+  r.lm.counters.case2 = a.counters[tops::kRfmCounterCase2];
+  r.lm.cost_initial = a.costs[tops::kRfmCostInitial];
+  r.lm.cost_final = a.costs[tops::kRfmCostFinal];
+  r.lm.mu_final = a.costs[tops::kRfmCostMu];
+  return r;
+}
+
+template TransferBytes rfm_top_transfer_bytes<float>(const RfmTop&, int, const RfmParams<float>&);
+template TransferBytes rfm_top_transfer_bytes<double>(const RfmTop&, int, const RfmParams<double>&);
+template RfmResult<float> run_rfm_top<float>(const DeviceOptions&, const RfmTop&, const float (*)[4], int,
+                                             const float[9], const RfmParams<float>&, float[9]);
+template RfmResult<double> run_rfm_top<double>(const DeviceOptions&, const RfmTop&, const double (*)[4], int,
+                                               const double[9], const RfmParams<double>&, double[9]);
+
+}  // namespace lmhls::device

@@ -1,0 +1,33 @@
+// One call of a shipped top, as its ports see it: per argument of the extern "C" signature, in order,
+// either a buffer (an m_axi port or an array in the register map) or a scalar register. The XRT backend
+// moves exactly these bytes; the transfer model counts them.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace lmhls::device {
+
+struct TopArg {
+  enum class Kind { kIn, kOut, kScalar };
+  Kind kind;
+  const char* name;  // the C argument's name in the top's signature
+  void* data;        // buffer contents or the scalar's value
+  std::size_t bytes; // buffer bytes moved (the words the top reads or writes), or sizeof the scalar
+};
+
+struct TopCall {
+  std::string top;           // extern "C" name = kernel name in an xclbin
+  std::vector<TopArg> args;  // in signature order
+  int status = 0;            // the top's return value (its status code)
+};
+
+// Bytes one call moves host -> board and board -> host (buffers only; scalars travel in the register map
+// write that starts the call, counted in the launch overhead).
+struct TransferBytes {
+  long to_device = 0, from_device = 0;
+};
+TransferBytes transfer_bytes(const TopCall& call);
+
+}  // namespace lmhls::device

@@ -1,0 +1,222 @@
+#include "host/device/xrt_runtime.hpp"
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "host/common/errors.hpp"
+#include "host/common/terminal_text.hpp"
+
+#ifdef LMHLS_HAVE_XRT
+#include <xrt/xclbin.h>
+#include <experimental/xrt_system.h>
+#include <experimental/xrt_xclbin.h>
+#include <xrt/xrt_bo.h>
+#include <xrt/xrt_device.h>
+#include <xrt/xrt_kernel.h>
+
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <vector>
+#endif
+
+namespace lmhls::device {
+namespace {
+
+[[noreturn]] void unavailable(const std::string& what) { fail(ExitCode::kDeviceUnavailable, "--backend xrt: " + what); }
+
+void check_xclbin_file(const DeviceOptions& options) {
+  if (options.xclbin.empty()) unavailable("no --xclbin given (the FPGA binary holding the top, docs/deploy.md)");
+  std::ifstream f(options.xclbin, std::ios::binary);
+  if (!f) unavailable(printable(options.xclbin) + ": no such xclbin (cannot open the file)");
+}
+
+}  // namespace
+
+#ifndef LMHLS_HAVE_XRT
+
+namespace {
+[[noreturn]] void no_backend() {
+  unavailable("this build has no XRT backend: libxrt-dev was not found when it was configured "
+              "(scripts/setup.sh installs it; then rebuild)");
+}
+}  // namespace
+
+void check_xclbin(const DeviceOptions& options, const TopCall&) {
+  check_xclbin_file(options);
+  no_backend();
+}
+
+std::vector<std::string> xrt_devices() { no_backend(); }
+
+void run_on_xrt(const DeviceOptions&, TopCall&) { no_backend(); }
+
+#else
+
+namespace {
+
+// The control register of the top's return value in the HLS AXI4-Lite map: ap_ctrl at 0x00, the interrupt
+// registers at 0x04-0x0c, ap_return at 0x10 (UG1399, "S_AXILITE Control Register Map").
+constexpr std::uint32_t kApReturnOffset = 0x10;
+
+std::string what_of(const std::exception& e) { return printable(e.what(), 160); }
+
+// The kernel's description in the xclbin: its arguments and the banks they connect to.
+xrt::xclbin::kernel kernel_in(const xrt::xclbin& bin, const DeviceOptions& options, const TopCall& call) {
+  for (const xrt::xclbin::kernel& k : bin.get_kernels())
+    if (k.get_name() == call.top) return k;
+  std::string names;
+  for (const xrt::xclbin::kernel& k : bin.get_kernels()) names += (names.empty() ? "" : ", ") + k.get_name();
+  unavailable(printable(options.xclbin) + " has no kernel " + call.top + " (it has: " +
+              (names.empty() ? std::string("none") : printable(names, 200)) + ")");
+}
+
+void check_arguments(const xrt::xclbin::kernel& k, const DeviceOptions& options, const TopCall& call) {
+  const std::vector<xrt::xclbin::arg> args = k.get_args();
+  if (args.size() != call.args.size())
+    unavailable("kernel " + call.top + " in " + printable(options.xclbin) + " has " + std::to_string(args.size()) +
+                " arguments, the shipped top " + std::to_string(call.args.size()) + " (built from another top?)");
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const TopArg& a = call.args[i];
+    const std::vector<xrt::xclbin::mem> mems = args[i].get_mems();
+    if (a.kind == TopArg::Kind::kScalar) continue;
+    if (mems.empty())
+      unavailable("argument " + std::string(a.name) + " of kernel " + call.top +
+                  " is not connected to a memory bank in " + printable(options.xclbin) +
+                  " (the Vitis kernel flow maps every array to m_axi; docs/deploy.md)");
+    const unsigned long long bank_bytes = static_cast<unsigned long long>(mems.front().get_size_kb()) * 1024ull;
+    if (a.bytes > bank_bytes)
+      unavailable("argument " + std::string(a.name) + " needs " + std::to_string(a.bytes) + " bytes, more than bank " +
+                  printable(mems.front().get_tag()) + " holds (" + std::to_string(bank_bytes) + ")");
+  }
+}
+
+xrt::device open_device(unsigned index) {
+  try {
+    return xrt::device(index);
+  } catch (const std::exception& e) {
+    const char* setup = std::getenv("XILINX_XRT");
+    const std::string what = what_of(e);
+    unavailable("no XRT device " + std::to_string(index) + ": " + what +
+                (setup || what.find("XILINX_XRT") != std::string::npos
+                     ? ""
+                     : " (XILINX_XRT is not set: the runtime's setup script was not sourced)"));
+  }
+}
+
+// The axlf container's header and section table against the file's size, before XRT parses it: XRT trusts
+// them (a file that starts with the magic but is cut short is read past its end). Layout: xrt/xclbin.h.
+void check_axlf_layout(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = f.tellg();
+  const std::string name = printable(path);
+  if (size < static_cast<std::streamoff>(sizeof(axlf)))
+    unavailable(name + " is not an xclbin: " + std::to_string(size) + " bytes, less than the " +
+                std::to_string(sizeof(axlf)) + "-byte xclbin header");
+  axlf head;
+  f.seekg(0);
+  f.read(reinterpret_cast<char*>(&head), sizeof head);
+  if (!f || std::memcmp(head.m_magic, "xclbin2", 8) != 0)
+    unavailable(name + " is not an xclbin: it does not start with the magic xclbin2");
+  if (head.m_header.m_length != static_cast<std::uint64_t>(size))
+    unavailable(name + " is not a whole xclbin: its header gives " + std::to_string(head.m_header.m_length) +
+                " bytes, the file has " + std::to_string(size));
+  const std::uint64_t sections = head.m_header.m_numSections;
+  const std::uint64_t table_end = offsetof(axlf, m_sections) + sections * sizeof(axlf_section_header);
+  if (sections == 0 || sections > XCLBIN_MAX_NUM_SECTION || table_end > static_cast<std::uint64_t>(size))
+    unavailable(name + " is not an xclbin: its section table (" + std::to_string(sections) +
+                " sections) does not fit in the file");
+  f.seekg(offsetof(axlf, m_sections));
+  for (std::uint64_t k = 0; k < sections; ++k) {
+    axlf_section_header sh;
+    f.read(reinterpret_cast<char*>(&sh), sizeof sh);
+    if (!f || sh.m_sectionOffset > static_cast<std::uint64_t>(size) ||
+        sh.m_sectionSize > static_cast<std::uint64_t>(size) - sh.m_sectionOffset)
+      unavailable(name + " is not an xclbin: section " + std::to_string(k) + " lies outside the file");
+  }
+}
+
+xrt::xclbin read_xclbin(const DeviceOptions& options, const TopCall& call) {
+  check_xclbin_file(options);
+  check_axlf_layout(options.xclbin);
+  xrt::xclbin bin;
+  try {
+    bin = xrt::xclbin(options.xclbin);
+  } catch (const std::exception& e) {
+    unavailable(printable(options.xclbin) + " is not an xclbin: " + what_of(e));
+  }
+  check_arguments(kernel_in(bin, options, call), options, call);
+  return bin;
+}
+
+}  // namespace
+
+void check_xclbin(const DeviceOptions& options, const TopCall& call) { read_xclbin(options, call); }
+
+std::vector<std::string> xrt_devices() {
+  unsigned count = 0;
+  try {
+    count = xrt::system::enumerate_devices();
+  } catch (const std::exception& e) {
+    const char* setup = std::getenv("XILINX_XRT");
+    const std::string what = what_of(e);
+    unavailable("no XRT device: " + what +
+                (setup || what.find("XILINX_XRT") != std::string::npos
+                     ? ""
+                     : " (XILINX_XRT is not set: the runtime's setup script was not sourced)"));
+  }
+  if (count == 0) unavailable("no XRT device: the runtime is set up but finds no card");
+  std::vector<std::string> out;
+  for (unsigned i = 0; i < count; ++i) {
+    xrt::device d = open_device(i);
+    out.push_back(d.get_info<xrt::info::device::name>() + " (" + d.get_info<xrt::info::device::bdf>() + ")");
+  }
+  return out;
+}
+
+void run_on_xrt(const DeviceOptions& options, TopCall& call) {
+  if (options.xclbin.empty()) unavailable("no --xclbin given (the FPGA binary holding the top, docs/deploy.md)");
+  xrt::device device = open_device(options.device);
+  const xrt::xclbin bin = read_xclbin(options, call);
+  try {
+    const xrt::uuid uuid = device.load_xclbin(bin);
+    // Exclusive access: the return register is read after the run (ap_return).
+    xrt::kernel kernel(device, uuid, call.top, xrt::kernel::cu_access_mode::exclusive);
+    xrt::run run(kernel);
+    std::vector<xrt::bo> buffers(call.args.size());
+    for (std::size_t i = 0; i < call.args.size(); ++i) {
+      TopArg& a = call.args[i];
+      const int index = static_cast<int>(i);
+      if (a.kind == TopArg::Kind::kScalar) {
+        if (a.bytes == 4) run.set_arg(index, *static_cast<const std::uint32_t*>(a.data));
+        else run.set_arg(index, *static_cast<const std::uint64_t*>(a.data));
+        continue;
+      }
+      buffers[i] = xrt::bo(device, a.bytes, kernel.group_id(index));
+      if (a.kind == TopArg::Kind::kIn) {
+        buffers[i].write(a.data, a.bytes, 0);
+        buffers[i].sync(XCL_BO_SYNC_BO_TO_DEVICE);
+      }
+      run.set_arg(index, buffers[i]);
+    }
+    run.start();
+    run.wait();
+    for (std::size_t i = 0; i < call.args.size(); ++i) {
+      TopArg& a = call.args[i];
+      if (a.kind != TopArg::Kind::kOut) continue;
+      buffers[i].sync(XCL_BO_SYNC_BO_FROM_DEVICE);
+      buffers[i].read(a.data, a.bytes, 0);
+    }
+    call.status = static_cast<int>(kernel.read_register(kApReturnOffset));
+  } catch (const UserError&) {
+    throw;
+  } catch (const std::exception& e) {
+    unavailable("kernel " + call.top + " on device " + std::to_string(options.device) + ": " + what_of(e));
+  }
+}
+
+#endif
+
+}  // namespace lmhls::device

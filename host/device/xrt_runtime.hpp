@@ -1,0 +1,29 @@
+// The XRT backend: one call of a shipped top in an xclbin on a board, through XRT's native C++ API.
+//
+// Order of the checks, so that the first missing piece is the one named: --xclbin given; the device (XRT's
+// own message: no runtime set up, no shim library, no card); the file readable, an xclbin, the top's kernel
+// in it with the argument list of the call, each buffer within the memory bank its argument is connected
+// to; the load, the kernel handle. Buffers are allocated in the bank of their argument
+// (kernel.group_id), written and synced to the device, the run started and waited for, outputs synced back.
+// Every failure is one line and ExitCode::kDeviceUnavailable. Built only when libxrt-dev was found
+// (LMHLS_HAVE_XRT); otherwise the call says so.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/device/backend.hpp"
+#include "host/device/top_call.hpp"
+
+namespace lmhls::device {
+
+// Runs `call` on options.device with options.xclbin loaded; sets call.status from the top's return register.
+void run_on_xrt(const DeviceOptions& options, TopCall& call);
+
+// The xclbin checks of run_on_xrt alone (no device needed): fails on the first that does not hold.
+void check_xclbin(const DeviceOptions& options, const TopCall& call);
+
+// The XRT devices of this machine, "name (bdf)" each; fails when there are none or no runtime.
+std::vector<std::string> xrt_devices();
+
+}  // namespace lmhls::device

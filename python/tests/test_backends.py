@@ -1,0 +1,65 @@
+"""The backend choice in Python: ``backend="csim"`` runs the shipped top in C-simulation and returns the F of
+the default (template) path, equal to the CLI's ``--backend csim``; ``backend="xrt"`` without a board raises
+DeviceUnavailableError with the CLI's line; a top's maximum is enforced.
+
+Tolerance: the two backends run the same kernel template on the same scalars (testbench/device explains why
+they agree bit for bit); 1e-12 on the unit-norm F leaves room for a compiler's different rounding of one
+operation, far below what a wrong argument would change."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import lmhls
+from conftest import SAMPLE_MATCHES, run_cli
+
+
+def load(n: int) -> np.ndarray:
+    return np.loadtxt(SAMPLE_MATCHES / f"matches_{n}.txt", comments="#", ndmin=2)
+
+
+@pytest.mark.parametrize("options", [{}, {"arch": "seed", "precision": "float"}])
+def test_csim_equals_template_and_the_cli(options):
+    m = load(573)
+    template = lmhls.refine_fundamental(m[:, :2], m[:, 2:], **options)
+    csim = lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="csim", **options)
+    np.testing.assert_allclose(csim.F, template.F, rtol=0, atol=1e-12)
+    assert csim.hw_model["backend"] == "csim"
+    assert csim.hw_model["top"] == template.hw_model["top"]
+    assert csim.hw_model["top"].startswith("rfm_lm_")
+    args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
+    run = run_cli("refine", "--matches", str(SAMPLE_MATCHES / "matches_573.txt"), "--json", "--backend", "csim", *args)
+    assert run.code == 0, run.err
+    np.testing.assert_allclose(np.array(run.json()["F"]).reshape(3, 3), csim.F, rtol=0, atol=1e-12)
+
+
+def test_csim_on_images(sample_pair):
+    template = lmhls.refine_images(*sample_pair)
+    csim = lmhls.refine_images(*sample_pair, backend="csim")
+    np.testing.assert_allclose(csim.F, template.F, rtol=0, atol=1e-12)
+    assert csim.report["hw_model"]["backend"] == "csim"
+
+
+def test_more_matches_than_the_top_holds():
+    rng = np.random.default_rng(5)
+    m = load(573)
+    x = np.concatenate([m] * 2)[:1025] + rng.normal(0, 0.1, (1025, 4))
+    with pytest.raises(lmhls.DeviceUnavailableError, match="maximum of 1024"):
+        lmhls.refine_fundamental(x[:, :2], x[:, 2:], backend="csim")
+    assert lmhls.refine_fundamental(x[:, :2], x[:, 2:]).hw_model["top"] is None
+
+
+def test_xrt_without_a_board(monkeypatch):
+    monkeypatch.delenv("XILINX_XRT", raising=False)
+    m = load(96)
+    with pytest.raises(lmhls.DeviceUnavailableError, match="--xclbin"):
+        lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="xrt")
+    with pytest.raises(lmhls.DeviceUnavailableError, match="no XRT device|no XRT backend"):
+        lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="xrt", xclbin=str(SAMPLE_MATCHES / "matches_96.txt"))
+
+
+def test_bad_backend_is_a_usage_error():
+    m = load(96)
+    with pytest.raises(lmhls.UsageError, match="--backend 'fpga'"):
+        lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="fpga")

@@ -1,0 +1,98 @@
+// The backend choice as a user makes it on the command line: --backend csim prints the F of the default
+// path on the bundled match file and on the bundled image pair, with hw_model naming the top that ran;
+// --backend xrt without a board, bad values, and `lmhls device` give one line and their exit codes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "testbench/common/temp_dir.hpp"
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args, const std::string& env = "") {
+  const lmhls::test::TempDir dir("device_cli");
+  const std::string out = dir / "out.txt", err = dir / "err.txt";
+  const std::string cmd = env + " " + std::string(LMHLS_BINARY_DIR) + "/host/lmhls " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  return {WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+const std::string kSource = LMHLS_SOURCE_DIR;
+
+// F of the two runs entry by entry. The same top computes in both (see rfm_top_test.cpp for why they agree
+// to rounding); the JSON prints 17 significant digits, so 1e-12 on a unit-norm F is a few roundings.
+void expect_same_f(const nlohmann::json& a, const nlohmann::json& b) {
+  ASSERT_EQ(a["F"].size(), 9u);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(a["F"][k].get<double>(), b["F"][k].get<double>(), 1e-12) << k;
+}
+
+TEST(DeviceCli, CsimOnTheSampleMatchesPrintsTheDefaultF) {
+  const std::string args = "refine --matches " + kSource + "/data/sample_matches/matches_96.txt --json";
+  const CliRun t = run(args), c = run(args + " --backend csim");
+  ASSERT_EQ(t.code, 0) << t.err;
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto jt = nlohmann::json::parse(t.out), jc = nlohmann::json::parse(c.out);
+  expect_same_f(jt, jc);
+  EXPECT_EQ(jc["hw_model"]["backend"], "csim");
+  EXPECT_EQ(jc["hw_model"]["top"], "rfm_lm_stream_double_m1024");
+  EXPECT_EQ(jt["hw_model"]["backend"], "template");
+  EXPECT_GT(jc["hw_model"]["end_to_end_ms"].get<double>(), jc["hw_model"]["latency_ms"].get<double>());
+}
+
+TEST(DeviceCli, CsimOnTheSamplePairPrintsTheDefaultF) {
+  const std::string args =
+      "refine " + kSource + "/data/sample_pair/left.png " + kSource + "/data/sample_pair/right.png --json";
+  const CliRun t = run(args), c = run(args + " --backend csim");
+  ASSERT_EQ(t.code, 0) << t.err;
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto jt = nlohmann::json::parse(t.out), jc = nlohmann::json::parse(c.out);
+  expect_same_f(jt, jc);
+  EXPECT_EQ(jc["hw_model"]["backend"], "csim");
+  EXPECT_EQ(jc["hw_model"]["top"], "rfm_lm_stream_double_m1024");
+}
+
+TEST(DeviceCli, XrtWithoutABoardIsOneLineAndExitCodeEleven) {
+  const std::string bin = kSource + "/data/sample_matches/matches_96.txt";  // any file: the device comes first
+  const CliRun r = run("refine --matches " + bin + " --backend xrt --xclbin " + bin, "env -u XILINX_XRT");
+  EXPECT_EQ(r.code, 11) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "no partial output: " << r.out;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+  EXPECT_NE(r.err.find("--backend xrt"), std::string::npos) << r.err;
+}
+
+TEST(DeviceCli, BadBackendValuesAreUsageErrors) {
+  const std::string m = "refine --matches " + kSource + "/data/sample_matches/matches_96.txt";
+  CliRun r = run(m + " --backend gpu");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--backend 'gpu'"), std::string::npos) << r.err;
+  r = run(m + " --backend csim --xclbin k.xclbin");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--xclbin"), std::string::npos) << r.err;
+}
+
+TEST(DeviceCli, DeviceListsTheShippedTopsAndSaysWhatIsMissing) {
+  const CliRun r = run("device", "env -u XILINX_XRT");
+  EXPECT_EQ(r.code, 11) << r.out << r.err;
+  for (const char* top : {"rfm_lm_seed_float_m1024", "rfm_lm_seed_double_m1024", "rfm_lm_stream_float_m1024",
+                          "rfm_lm_stream_double_m1024"})
+    EXPECT_NE(r.out.find(top), std::string::npos) << r.out;
+  const std::string said = r.out + r.err;
+  EXPECT_NE(said.find("XRT"), std::string::npos) << said;
+}
+
+}  // namespace
