@@ -11,7 +11,7 @@ add_library(lmhls_ba STATIC
   ba_report.cpp
   ba_settings.cpp
 )
-target_link_libraries(lmhls_ba PUBLIC lmhls_common lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json
+target_link_libraries(lmhls_ba PUBLIC lmhls_common lmhls_device lmhls_hls Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE CHOLMOD::CHOLMOD)
 
 lmhls_add_tool(lmhls_gen_bal gen_bal_main.cpp)

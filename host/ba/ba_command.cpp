@@ -110,6 +110,10 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--loss", args->settings.loss,
                   "robust loss: none (default, least squares) | huber | cauchy (as Ceres's loss functions)");
   sub->add_option("--loss-scale", args->settings.loss_scale, "robust loss scale a, pixels (default 1)");
+  sub->add_option("--backend", args->settings.backend,
+                  "where the S tiles are computed: template (default) | csim (the shipped S-tile top in "
+                  "C-simulation, as many calls as the problem needs) | xrt (that top on a board, --xclbin)");
+  sub->add_option("--xclbin", args->settings.xclbin, "--backend xrt: the FPGA binary holding the S-tile top");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
   // COLMAP sparse models (host/colmap/colmap_ba.hpp).

@@ -44,6 +44,24 @@ nlohmann::json s_solve_json(const BaResult& r) {
 
 }  // namespace
 
+namespace {
+// Where the S tiles ran; on a shipped top, its calls per step and their transfers.
+nlohmann::json device_json(const BaResult& r) {
+  nlohmann::json d = {{"backend", r.backend}};
+  if (r.s_tile_top.empty()) {
+    d["top"] = nullptr;
+    return d;
+  }
+  d["top"] = r.s_tile_top;
+  d["calls_per_step"] = r.s_tile_calls;
+  d["to_device_bytes_per_step"] = r.s_tile_to_device_bytes;
+  d["from_device_bytes_per_step"] = r.s_tile_from_device_bytes;
+  d["transfer_ms_per_step"] = r.s_tile_transfer_ms;
+  d["call_overhead_ms_per_step"] = r.s_tile_call_overhead_ms;
+  return d;
+}
+}  // namespace
+
 nlohmann::json hw_model_json(const BaResult& r) {
   nlohmann::json steps = nlohmann::json::object();
   for (const auto& s : r.hw_model)
@@ -68,7 +86,8 @@ nlohmann::json hw_model_json(const BaResult& r) {
                        {"mac_utilisation", r.kc705_mac_utilisation},
                        {"iteration_cycles", r.kc705_total_cycles},
                        {"balanced_term_ii", r.kc705_balanced_term_ii},
-                       {"balanced_dsp_estimate", r.kc705_balanced_dsp}}}}},
+                       {"balanced_dsp_estimate", r.kc705_balanced_dsp}}},
+                     {"device", device_json(r)}}},
                    {"memory",
                     {{"part", "KC705: DDR3-1600 x64, 12.8 GB/s peak"},
                      {"sequential_efficiency", lmhls::Kc705Memory::kEfficiency},

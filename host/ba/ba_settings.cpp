@@ -36,6 +36,10 @@ BaOptions to_options(const BaSettings& s) {
     bad("--pcg-max-iterations", "1.." + std::to_string(kPcgMaxIterations), std::to_string(s.pcg_max_iterations));
   if (!(s.pcg_model_tolerance >= 0 && s.pcg_model_tolerance < 1))
     bad("--pcg-model-tolerance", "a value in [0, 1)", short_number(s.pcg_model_tolerance));
+  o.device.backend = device::parse_backend(s.backend);
+  o.device.xclbin = s.xclbin;
+  if (!s.xclbin.empty() && o.device.backend != device::Backend::kXrt)
+    fail(ExitCode::kUsage, "--xclbin is read by --backend xrt only (the backend is " + s.backend + ")");
   o.pcg.tolerance = s.pcg_tolerance;
   o.pcg.max_iterations = s.pcg_max_iterations;
   o.pcg.model_tolerance = s.pcg_model_tolerance;

@@ -21,6 +21,8 @@ struct BaSettings {
   double pcg_tolerance = PcgSettings().tolerance;
   int pcg_max_iterations = PcgSettings().max_iterations;
   double pcg_model_tolerance = PcgSettings().model_tolerance;
+  std::string backend = "template";  // template | csim | xrt: where the S tiles are computed
+  std::string xclbin;                // --backend xrt
 };
 
 // The options of `s`, or UserError(kUsage) naming the first bad flag and its value. Checks nothing but the

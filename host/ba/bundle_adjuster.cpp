@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -26,6 +27,7 @@
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/number_text.hpp"
+#include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
 namespace {
@@ -61,6 +63,19 @@ class Adjuster {
     }
     for (std::size_t k = 0; k < cams_.size(); ++k) cams_[k] = T(prob_.cameras[k]);
     for (std::size_t k = 0; k < pts_.size(); ++k) pts_[k] = T(prob_.points[k]);
+    res.backend = device::backend_name(opt_.device.backend);
+    if (opt_.device.backend != device::Backend::kTemplate) {
+      s_tiles_on_top_.emplace(opt_.device, device::STileLayout{vis_.m, vis_.cam_ptr, vis_.pair_cam, vis_.pair_ptr,
+                                                               vis_.term_y, vis_.term_w});
+      const device::TransferBytes moved = s_tiles_on_top_->bytes_per_run();
+      res.s_tile_top = s_tiles_on_top_->top().name;
+      res.s_tile_calls = s_tiles_on_top_->calls();
+      res.s_tile_to_device_bytes = moved.to_device;
+      res.s_tile_from_device_bytes = moved.from_device;
+      res.s_tile_transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) +
+                                      host_link_seconds<Kc705Memory>(moved.from_device));
+      res.s_tile_call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds * res.s_tile_calls;
+    }
     ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg);
     res.solver = solver_name(resolve_solver(opt_.solver, vis_));
     res.solver_reason = solver_reason(opt_.solver, vis_);
@@ -243,9 +258,12 @@ class Adjuster {
     if (!ok) return false;
     timed(sba::kStepY, [&] { sba::y_blocks<T, Mx::kPoints, Mx::kObs>(nnz, vis_.obs_point.data(), W_.data(), Vi_.data(), Y_.data()); });
     timed(sba::kStepSTiles, [&] {
-      sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
-          m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(), vis_.term_w.data(),
-          Us_.data(), Y_.data(), W_.data(), S_.data());
+      if (s_tiles_on_top_)
+        s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
+      else
+        sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
+            m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(),
+            vis_.term_w.data(), Us_.data(), Y_.data(), W_.data(), S_.data());
     });
     timed(sba::kStepReducedRhs, [&] {
       sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
@@ -389,6 +407,7 @@ class Adjuster {
   std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
   std::vector<T> S_;
+  std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   double host_time_[kHostSteps] = {};
 };
 

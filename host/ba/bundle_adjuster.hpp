@@ -20,6 +20,7 @@
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/reduced_solver.hpp"
 #include "host/ba/visibility.hpp"
+#include "host/device/backend.hpp"
 
 namespace lmhls::ba {
 
@@ -45,6 +46,10 @@ struct BaOptions {
   double parameter_tolerance = 1e-8;    // |delta| <= tol * (|x| + tol)
   double min_relative_decrease = 1e-3;  // rho threshold
   double min_diagonal = 1e-6, max_diagonal = 1e32;  // clamp of diag(J^T J) in the damping
+  // Where the S tiles (Algorithm 1, line 10) are computed: the kernel template (default) or the shipped
+  // S-tile top of this precision, in C-simulation or through XRT, as many calls as the problem needs
+  // (host/device/s_tile_top.hpp). The other steps run as templates on every backend.
+  device::DeviceOptions device;
 };
 
 struct IterationRecord {
@@ -124,6 +129,12 @@ struct BaResult {
   sba::PcgCycleReport pcg_model{};
   std::string solver;  // the solver used (kAuto resolved)
   std::string solver_reason;  // why (for kAuto), else "requested"
+  // Where the S tiles ran (BaOptions::device) and, on a shipped top, which one, how many calls one step
+  // takes and the bytes they move each way over the host link (with their modeled time, KC705 PCIe).
+  std::string backend = "template", s_tile_top;
+  int s_tile_calls = 0;
+  long s_tile_to_device_bytes = 0, s_tile_from_device_bytes = 0;
+  double s_tile_transfer_ms = 0, s_tile_call_overhead_ms = 0;
   long linear_iterations = 0;  // CG iterations summed over the run (pcg)
   // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
   double peak_rss_mb = 0;

@@ -183,6 +183,10 @@ CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run, const TestSeams&
   verify->add_option("--loss", v->refine.loss, "robust loss: none | huber | cauchy")->capture_default_str();
   verify->add_option("--loss-scale", v->refine.loss_scale, "robust loss scale, pixels")->capture_default_str();
   verify->add_option("--max-iterations", v->refine.max_iterations, "LM iteration limit per pair")->capture_default_str();
+  verify->add_option("--backend", v->refine.backend,
+                     "where the kernel runs: template | csim (the shipped top in C-simulation) | xrt (--xclbin)")
+      ->capture_default_str();
+  verify->add_option("--xclbin", v->refine.xclbin, "--backend xrt: the FPGA binary holding the RFM top");
   verify->add_flag("--quiet", v->quiet, "no per-pair progress on stderr");
   verify->add_flag("--json", v->json, "print the summary as one JSON object");
 

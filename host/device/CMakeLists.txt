@@ -6,6 +6,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/lmhls_shipped_tops.cmake)
 lmhls_read_shipped_tops(${LMHLS_SHIPPED_TOPS_FILE} LMHLS_DEVICE_TOP)
 set(includes "")
 set(rfm_rows "")
+set(sba_rows "")
 set(top_sources "")
 foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
   if(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "rfm")
@@ -17,6 +18,12 @@ foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
     string(APPEND includes "#include \"hls/tops/${name}.hpp\"\n")
     string(APPEND rfm_rows "  X(${name}, ${arch}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     list(APPEND top_sources ${PROJECT_SOURCE_DIR}/hls/tops/${name}.cpp)
+  elseif(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "sba")
+    string(APPEND includes "#include \"hls/tops/${name}.hpp\"\n")
+    string(APPEND sba_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    list(APPEND top_sources ${PROJECT_SOURCE_DIR}/hls/tops/${name}.cpp)
+  else()
+    message(FATAL_ERROR "host/device: top ${name} of kernel '${LMHLS_DEVICE_TOP_${name}_KERNEL}' has no host side")
   endif()
 endforeach()
 set(LMHLS_DEVICE_GENERATED ${PROJECT_BINARY_DIR}/generated_device)
@@ -28,9 +35,13 @@ ${includes}
 // X(name, RfmArch enumerator, scalar) for every shipped RFM top, in list order.
 #define LMHLS_SHIPPED_RFM_TOPS(X) \\
 ${rfm_rows}
+
+// X(name, scalar) for every shipped S-tile top, in list order.
+#define LMHLS_SHIPPED_SBA_TOPS(X) \\
+${sba_rows}
 " @ONLY)
 
-add_library(lmhls_device STATIC backend.cpp rfm_top.cpp top_call.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp rfm_top.cpp s_tile_top.cpp top_call.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

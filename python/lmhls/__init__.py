@@ -246,6 +246,8 @@ def bundle_adjust(
     function_tolerance: Optional[float] = None,
     gradient_tolerance: Optional[float] = None,
     parameter_tolerance: Optional[float] = None,
+    backend: Optional[str] = None,
+    xclbin: Optional[str] = None,
 ) -> BundleAdjustResult:
     """Bundle adjustment of a BAL problem with the SBA kernels (C-simulation), as ``lmhls ba``.
 
@@ -260,6 +262,10 @@ def bundle_adjust(
             pixels (1). Costs reported are then the robust ones.
         pcg_tolerance, pcg_max_iterations, pcg_model_tolerance: the PCG stop tests (1e-3, 500, 0.1), as
             ``lmhls ba --pcg-*``. *_tolerance (function, gradient, parameter): the LM stop tests.
+        backend: where the S tiles are computed: ``"template"`` (default), ``"csim"`` (the shipped S-tile
+            top of this precision in C-simulation, as many calls as the problem needs; the summary's
+            ``hw_model["s_engine"]["device"]`` gives the calls and their transfers) or ``"xrt"`` (that top on
+            a board, ``xclbin`` its FPGA binary).
 
     With ``precision="float"`` on values float cannot evaluate faithfully (the double cost of the result
     above that of the start), the start is returned and a ``RuntimeWarning`` says so (``summary`` has it as
@@ -270,14 +276,16 @@ def bundle_adjust(
     Raises:
         ArrayError: wrong dtype or shape. InputMalformedError: an index out of range, a camera or point
         without an observation, a non-finite value, a problem larger than the kernels' maxima.
-        UsageError: an option value the CLI rejects.
+        UsageError: an option value the CLI rejects. DeviceUnavailableError: the backend cannot run it (a
+        camera with more observations than the top's row buffer; for xrt no runtime, device or xclbin).
     """
     d = _core.bundle_adjust(
         cameras, points, observations, camera_index, point_index, max_iterations=max_iterations,
         solver=solver, precision=precision, jacobian=jacobian, loss=loss, loss_scale=loss_scale,
         pcg_tolerance=pcg_tolerance, pcg_max_iterations=pcg_max_iterations,
         pcg_model_tolerance=pcg_model_tolerance, function_tolerance=function_tolerance,
-        gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance,
+        gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance, backend=backend,
+        xclbin=xclbin,
     )
     s = d["summary"]
     if "precision_warning" in s:

@@ -8,11 +8,13 @@ operation, far below what a wrong argument would change."""
 
 from __future__ import annotations
 
+import subprocess
+
 import numpy as np
 import pytest
 
 import lmhls
-from conftest import SAMPLE_MATCHES, run_cli
+from conftest import SAMPLE_MATCHES, cli_path, run_cli
 
 
 def load(n: int) -> np.ndarray:
@@ -63,3 +65,24 @@ def test_bad_backend_is_a_usage_error():
     m = load(96)
     with pytest.raises(lmhls.UsageError, match="--backend 'fpga'"):
         lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="fpga")
+
+
+def test_bundle_adjust_on_csim_matches_the_template(tmp_path):
+    """150 cameras: several calls of the 64-camera S-tile top per step (testbench/device gives the
+    tolerance: double S differs from the template's TermII-1 engine in its last bits only)."""
+    bal = tmp_path / "b150.bal"
+    gen = run_cli_tool("lmhls_gen_bal", "--cameras", "150", "--points", "3000", "--out", str(bal))
+    assert gen.returncode == 0, gen.stderr
+    p = lmhls.read_bal(bal)
+    t = lmhls.bundle_adjust(*p, max_iterations=20)
+    c = lmhls.bundle_adjust(*p, max_iterations=20, backend="csim")
+    assert c.final_cost == pytest.approx(t.final_cost, rel=1e-9)
+    device = c.summary["hw_model"]["s_engine"]["device"]
+    assert device["backend"] == "csim" and device["top"] == "sba_stile_ii5_double_c64"
+    assert device["calls_per_step"] >= 3
+
+
+
+def run_cli_tool(name: str, *args: str) -> subprocess.CompletedProcess:
+    """A tool built beside the CLI (build/host/ba/lmhls_gen_bal)."""
+    return subprocess.run([str(cli_path().parent / "ba" / name), *args], capture_output=True, text=True)

@@ -1,0 +1,2 @@
+add_executable(bench_backends bench_backends.cpp)
+target_link_libraries(bench_backends PRIVATE lmhls_rfm lmhls_ba)

@@ -1,0 +1,99 @@
+// CPU time of the csim backend against the template path, side by side in one run (issue goal: csim at
+// most 2x the template on the RFM; the difference is the packing into the top's port words and the top's
+// own instance of the kernel). Per configuration, RUNS interleaved pairs of runs (template, then csim, so
+// both see the same machine state); the figures are medians, the ratio is of the medians.
+//   bench_backends [RUNS]     (default 41)
+// RFM: each shipped top's arch and precision, at 96 matches (the bundled sample's size) and at the top's
+// maximum of 1024. S tiles: one step's tiles of a 150-camera banded problem (3 calls of the 64-camera top)
+// against the flat engine at TermII 1 (the template's).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/ba/synthetic.hpp"
+#include "host/ba/visibility.hpp"
+#include "host/device/rfm_top.hpp"
+#include "host/device/s_tile_top.hpp"
+#include "host/rfm/refine.hpp"
+#include "host/rfm/synthetic_two_view.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double seconds(F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void row(const std::string& what, const std::vector<double>& t, const std::vector<double>& c) {
+  const double mt = median(t), mc = median(c);
+  std::printf("%-44s template %9.1f us  csim %9.1f us  csim/template %5.2f\n", what.c_str(), 1e6 * mt, 1e6 * mc,
+              mc / mt);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 41;
+  std::printf("bench_backends: %d interleaved runs per configuration, medians\n", runs);
+  for (const lmhls::device::RfmTop& top : lmhls::device::shipped_rfm_tops()) {
+    for (const int n : {96, top.max_matches}) {
+      lmhls::TwoViewSpec spec;
+      spec.matches = n;
+      spec.seed = 3;
+      const lmhls::TwoView v = lmhls::make_two_view(spec);
+      const Eigen::Matrix3d F0 = lmhls::eight_point_fundamental(v.noisy);
+      lmhls::RefineOptions t;
+      t.arch = top.arch;
+      t.precision = top.single_precision ? lmhls::Precision::kFloat : lmhls::Precision::kDouble;
+      lmhls::RefineOptions c = t;
+      c.device.backend = lmhls::device::Backend::kCsim;
+      std::vector<double> tt, tc;
+      for (int r = 0; r < runs; ++r) {
+        tt.push_back(seconds([&] { lmhls::refine_fundamental(v.noisy, F0, t); }));
+        tc.push_back(seconds([&] { lmhls::refine_fundamental(v.noisy, F0, c); }));
+      }
+      row(std::string(top.name) + ", " + std::to_string(n) + " matches", tt, tc);
+    }
+  }
+  for (const bool single : {true, false}) {
+    lmhls::ba::SyntheticOptions o;
+    o.cameras = 150;
+    o.points = 3000;
+    o.max_views = 8;
+    const lmhls::ba::Visibility vis = lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
+    auto bench = [&](auto zero) {
+      using T = decltype(zero);
+      std::vector<T> u(81 * static_cast<std::size_t>(vis.m), T(0.5)), y(27 * static_cast<std::size_t>(vis.nnz), T(0.25));
+      std::vector<T> w(y.size(), T(0.125)), s(81 * static_cast<std::size_t>(vis.num_pairs()));
+      lmhls::device::DeviceOptions d;
+      d.backend = lmhls::device::Backend::kCsim;
+      lmhls::device::STileDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr, vis.term_y, vis.term_w});
+      std::vector<double> tt, tc;
+      for (int r = 0; r < runs; ++r) {
+        tt.push_back(seconds([&] {
+          lmhls::sba::s_tile_engine<T, 256, 1 << 16, 1 << 14, 1 << 18>(
+              vis.m, vis.num_pairs(), vis.pair_cam.data(), vis.pair_ptr.data(), vis.term_y.data(), vis.term_w.data(),
+              u.data(), y.data(), w.data(), s.data());
+        }));
+        tc.push_back(seconds([&] { dev.run(u.data(), y.data(), w.data(), s.data()); }));
+      }
+      row(std::string(dev.top().name) + ", 150 cameras (" + std::to_string(dev.calls()) + " calls)", tt, tc);
+    };
+    if (single) bench(0.0f);
+    else bench(0.0);
+  }
+  return 0;
+}

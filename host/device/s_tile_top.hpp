@@ -1,0 +1,85 @@
+// The S-tile engine (Algorithm 1, line 10) through a shipped top: the host side of hls/tops/sba_stile_*.
+//
+// A top holds at most MaxCameras U* tiles, MaxObs Y and W blocks, MaxPairs pairs and MaxTerms terms; a
+// bundle-adjustment problem of thousands of cameras needs many calls. Tiles are independent (S_jk needs
+// U*_j, camera j's Y blocks and the W blocks of the terms of (j, k)), so the pair list is cut into runs of
+// consecutive pairs, each run renumbered into the top's index space:
+//   - its rows (the distinct j, ascending) become local cameras 0 .. R-1, R < MaxCameras; a diagonal pair
+//     keeps k = j, an off-diagonal one gets the local id R (the engine reads k only to tell a diagonal
+//     tile and to check j <= k < m), so m = R + 1;
+//   - each row's Y blocks are copied once, consecutively (the row's y_begin is local);
+//   - each W block its terms name is copied once (first use gives its local index).
+// A run grows pair by pair until one more pair would pass a maximum. One pair alone must fit: its camera's
+// observations and its own terms within MaxRowObs (the on-chip Y row buffer). The plan depends on the
+// visibility only, so it is made once per problem; each LM step then packs, calls and unpacks.
+#pragma once
+
+#include <vector>
+
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/device/backend.hpp"
+#include "host/device/top_call.hpp"
+
+namespace lmhls::device {
+
+struct STileTop {
+  const char* name;
+  bool single_precision;
+  int max_cameras, max_obs, max_pairs, max_terms, max_row_obs, term_ii;
+};
+
+const std::vector<STileTop>& shipped_s_tile_tops();
+// The shipped S-tile top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const STileTop& s_tile_top_for(bool single_precision);
+
+// The pair list of the whole problem (host/ba/visibility.hpp's arrays, CCS observation order).
+struct STileLayout {
+  int m;
+  const std::vector<int>& cam_ptr;   // m + 1
+  const std::vector<int>& pair_cam;  // 2 per pair, row by row
+  const std::vector<int>& pair_ptr;  // pairs + 1
+  const std::vector<int>& term_y;    // per term: observation (i, j)
+  const std::vector<int>& term_w;    // per term: observation (i, k)
+};
+
+// One call: pairs [first_pair, first_pair + pairs.size()) of the problem in the top's index space.
+struct STileCallPlan {
+  int first_pair = 0, local_cameras = 0;
+  std::vector<int> row_camera;  // global camera of local row r
+  std::vector<int> y_obs;       // global observation of local Y block b
+  std::vector<int> w_obs;       // global observation of local W block b
+  std::vector<sba::STilePair> pairs;
+  std::vector<sba::STileTerm> terms;
+};
+
+// Cuts the pair list into calls of `top` (see above). Fails naming the camera or pair that no call holds.
+std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLayout& layout);
+
+// The S tiles of a whole problem on a shipped top, call after call.
+template <class T>
+class STileDevice {
+ public:
+  STileDevice(const DeviceOptions& options, const STileLayout& layout);
+
+  // S (81 per pair, in pair order) from U* (81 per camera), Y and W (27 per observation), flat as the
+  // host's kernels hold them.
+  void run(const T* ustar, const T* y, const T* w, T* s);
+
+  const STileTop& top() const { return top_; }
+  int calls() const { return static_cast<int>(plan_.size()); }
+  // Bytes one run (every call of one LM step) moves each way.
+  TransferBytes bytes_per_run() const { return bytes_; }
+
+ private:
+  DeviceOptions options_;
+  const STileTop& top_;
+  std::vector<STileCallPlan> plan_;
+  // Argument buffers at the ports' depths, reused by every call.
+  std::vector<AxiWord512<T>> ustar_, y_, w_, s_;
+  std::vector<sba::STilePair> pairs_;
+  std::vector<sba::STileTerm> terms_;
+  TransferBytes bytes_;
+};
+
+}  // namespace lmhls::device

@@ -1,0 +1,163 @@
+// The S-tile engine through the device layer: a problem of more cameras than a shipped top holds, cut into
+// calls, renumbered into the top's index space and reassembled.
+//
+// Exactness. The packed engine the tops synthesize and the flat engine do the same operations in the same
+// order for the same FPU table, fold width and TermII (hls/sba/s_tile_engine.hpp), and a call's tile
+// depends only on its own pair's terms; so the tiles of a plan of calls must equal, bit for bit, those of
+// the flat engine run with the top's parameters on the whole problem. Any renumbering error (a wrong row,
+// Y block or W block) changes a tile by far more than rounding.
+//
+// Bundle adjustment on csim against the template: the template's engine runs at TermII 1 (other lanes,
+// so other roundings of the same sums). In double, S then differs in its last bits and the LM takes the
+// same steps: final costs within 1e-9 relative (u = 1.1e-16 amplified by the reduced system's condition,
+// below 1e7 here). In float, a rounding can move one step's acceptance or the stop test (function
+// tolerance 1e-6 relative change), so the costs agree to within a few times that: 1e-5 relative.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/ba/synthetic.hpp"
+#include "host/ba/visibility.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/s_tile_top.hpp"
+
+namespace lmhls::device {
+namespace {
+
+ba::BalProblem banded(int cameras, int points, std::uint64_t seed) {
+  ba::SyntheticOptions o;
+  o.cameras = cameras;
+  o.points = points;
+  o.seed = seed;
+  o.min_views = 2;
+  o.max_views = 8;
+  return ba::make_synthetic(o).initial;
+}
+
+STileLayout layout_of(const ba::Visibility& v) {
+  return STileLayout{v.m, v.cam_ptr, v.pair_cam, v.pair_ptr, v.term_y, v.term_w};
+}
+
+// Deterministic blocks in [-1, 1): the engine's arithmetic does not care what U*, Y and W hold.
+template <class T>
+std::vector<T> blocks(std::size_t count, unsigned seed) {
+  std::vector<T> out(count);
+  unsigned x = seed * 2654435761u + 1;
+  for (T& v : out) {
+    x = x * 1664525u + 1013904223u;
+    v = T(double(x >> 8) / double(1u << 24) * 2 - 1);
+  }
+  return out;
+}
+
+template <class T, int TermII>
+void expect_tiles_equal_flat_engine() {
+  const ba::BalProblem p = banded(150, 3000, 4);
+  const ba::Visibility v = ba::build_visibility(p);
+  const std::vector<T> ustar = blocks<T>(81 * static_cast<std::size_t>(v.m), 1);
+  const std::vector<T> y = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 2), w = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 3);
+  std::vector<T> flat(81 * static_cast<std::size_t>(v.num_pairs())), on_top(flat.size(), T(-7));
+  constexpr int kCams = 256, kObs = 1 << 16, kPairs = 1 << 14, kTerms = 1 << 18;
+  ASSERT_LE(v.m, kCams);
+  ASSERT_LE(v.nnz, kObs);
+  ASSERT_LE(v.num_pairs(), kPairs);
+  ASSERT_LE(v.num_terms(), kTerms);
+  ASSERT_EQ((sba::s_tile_engine<T, kCams, kObs, kPairs, kTerms, Kintex7Fpu200<T>, sba::kSTileFoldWidth, TermII>(
+                v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
+                ustar.data(), y.data(), w.data(), flat.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  STileDevice<T> dev(o, layout_of(v));
+  ASSERT_EQ(dev.top().term_ii, TermII);
+  EXPECT_GE(dev.calls(), 3) << "150 cameras need several calls of a 64-camera top";
+  dev.run(ustar.data(), y.data(), w.data(), on_top.data());
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "tile " << e / 81 << " cell " << e % 81;
+}
+
+TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 2>(); }
+TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 5>(); }
+
+// The plan against small maxima, so that every limit cuts: each pair in exactly one call, in order, and
+// every call within the top's maxima with valid local indices.
+TEST(DeviceSTile, PlanKeepsEveryCallWithinTheMaxima) {
+  const ba::BalProblem p = banded(40, 600, 9);
+  const ba::Visibility v = ba::build_visibility(p);
+  for (const STileTop top : {STileTop{"small", true, 4, 400, 7, 300, 200, 2}, STileTop{"rows", true, 2, 4000, 100, 3000, 400, 2},
+                             STileTop{"terms", true, 64, 4000, 1000, 150, 150, 2}}) {
+    SCOPED_TRACE(top.name);
+    const std::vector<STileCallPlan> plan = plan_s_tile_calls(top, layout_of(v));
+    int next = 0;
+    for (const STileCallPlan& c : plan) {
+      EXPECT_EQ(c.first_pair, next);
+      next += static_cast<int>(c.pairs.size());
+      EXPECT_LE(c.local_cameras, top.max_cameras);
+      EXPECT_LE(static_cast<int>(c.pairs.size()), top.max_pairs);
+      EXPECT_LE(static_cast<int>(c.terms.size()), top.max_terms);
+      EXPECT_LE(static_cast<int>(c.y_obs.size()), top.max_obs);
+      EXPECT_LE(static_cast<int>(c.w_obs.size()), top.max_obs);
+      for (std::size_t q = 0; q < c.pairs.size(); ++q) {
+        const sba::STilePair& r = c.pairs[q];
+        const int g = c.first_pair + static_cast<int>(q);
+        const int j = v.pair_cam[2 * static_cast<std::size_t>(g)], k = v.pair_cam[2 * static_cast<std::size_t>(g) + 1];
+        ASSERT_GE(r.j, 0);
+        ASSERT_LT(r.j, c.local_cameras - 1);
+        EXPECT_EQ(c.row_camera[static_cast<std::size_t>(r.j)], j);
+        EXPECT_EQ(r.j == r.k, j == k);
+        EXPECT_LT(r.k, c.local_cameras);
+        EXPECT_EQ(r.term_end - r.term_begin, v.pair_ptr[g + 1] - v.pair_ptr[g]);
+        for (int t = r.term_begin; t < r.term_end; ++t) {
+          const int gt = v.pair_ptr[g] + (t - r.term_begin);
+          EXPECT_EQ(c.y_obs[static_cast<std::size_t>(r.y_begin + c.terms[t].y)], v.term_y[gt]);
+          EXPECT_EQ(c.w_obs[static_cast<std::size_t>(c.terms[t].w)], v.term_w[gt]);
+        }
+      }
+    }
+    EXPECT_EQ(next, v.num_pairs());
+    EXPECT_GT(plan.size(), 1u);
+  }
+}
+
+TEST(DeviceSTile, ACameraOverTheRowBufferIsRefusedNamingIt) {
+  // Camera 0 sees 2100 points (camera 1 too): more than the shipped tops' 2048-observation row buffer.
+  const int n = 2100;
+  std::vector<int> cam_ptr = {0, n, 2 * n}, pair_cam = {0, 0, 0, 1, 1, 1}, pair_ptr = {0, n, 2 * n, 3 * n};
+  std::vector<int> term_y, term_w;
+  for (int i = 0; i < n; ++i) term_y.push_back(i), term_w.push_back(i);
+  for (int i = 0; i < n; ++i) term_y.push_back(i), term_w.push_back(n + i);
+  for (int i = 0; i < n; ++i) term_y.push_back(n + i), term_w.push_back(n + i);
+  try {
+    plan_s_tile_calls(s_tile_top_for(true), STileLayout{2, cam_ptr, pair_cam, pair_ptr, term_y, term_w});
+    FAIL() << "a camera of 2100 observations was accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);
+    EXPECT_NE(std::string(e.what()).find("camera 0 has 2100 observations"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
+  const ba::BalProblem p = banded(150, 3000, 4);
+  for (const bool single : {false, true}) {
+    ba::BaOptions t;
+    t.use_float = single;
+    t.max_iterations = 20;
+    ba::BaOptions c = t;
+    c.device.backend = Backend::kCsim;
+    const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
+    SCOPED_TRACE(single ? "float" : "double");
+    EXPECT_EQ(b.backend, "csim");
+    EXPECT_EQ(b.s_tile_top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
+    EXPECT_GE(b.s_tile_calls, 3);
+    EXPECT_GT(b.s_tile_to_device_bytes, 0);
+    EXPECT_LT(b.final_cost, 0.5 * b.initial_cost);
+    EXPECT_NEAR(b.final_cost, a.final_cost, (single ? 1e-5 : 1e-9) * a.final_cost);
+  }
+}
+
+}  // namespace
+}  // namespace lmhls::device
