@@ -79,7 +79,8 @@ int run_ba(const BaArgs& a) {
               << "peak memory: " << format_number("%.1f", r.peak_rss_mb) << " MB (peak resident set)\n"
               << "hw model per iteration at " << r.clock_mhz << " MHz:";
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
-    std::cout << " cycles; S-tile engine MAC utilisation " << format_number("%.3f", r.mac_utilisation) << "\n";
+    std::cout << " cycles; S-tile engine MAC utilisation " << format_number("%.3f", r.mac_utilisation) << "\n"
+              << "hw model fit: " << ba::part_fit_line(r) << "\n";
   }
   if (!r.precision_warning.empty())
     std::cerr << "lmhls: " << printable(a.problem, 400) << ": warning: " << r.precision_warning << "\n";

@@ -62,6 +62,38 @@ nlohmann::json device_json(const BaResult& r) {
 }
 }  // namespace
 
+std::vector<std::string> steps_over_bram(const BaResult& r) {
+  std::vector<std::string> over;
+  for (const StepModel& s : r.hw_model)
+    if (s.step != "total" && s.bram18k > Kc705Memory::kBram18kBlocks) over.push_back(s.step);
+  return over;
+}
+
+bool model_fits_part(const BaResult& r) {
+  return r.kc705_term_ii > 0 && r.kc705_dsp <= Kc705Memory::kDsp48Slices &&
+         r.bram18k_peak <= Kc705Memory::kBram18kBlocks;
+}
+
+std::string part_fit_line(const BaResult& r) {
+  const std::string part = Kc705Memory::kPart;
+  const std::vector<std::string> over = steps_over_bram(r);
+  std::string bram = "peak " + std::to_string(r.bram18k_peak) + " of " + std::to_string(Kc705Memory::kBram18kBlocks) + " BRAM18K";
+  if (!over.empty()) {
+    bram += " (over in";
+    for (const std::string& s : over) bram += " " + s;
+    bram += ")";
+  }
+  std::string out = "full-rate S-tile engine " + std::to_string(r.s_engine_dsp) + " DSP " +
+                    (r.s_engine_dsp <= Kc705Memory::kDsp48Slices ? "fits" : "does not fit") + " the " + part + "'s " +
+                    std::to_string(Kc705Memory::kDsp48Slices) + "; ";
+  if (r.kc705_term_ii > 0)
+    out += "TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) + " DSP; ";
+  out += bram + ": ";
+  out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
+                            : "NO variant fits, so no modeled time here is of hardware that fits the part";
+  return out;
+}
+
 nlohmann::json hw_model_json(const BaResult& r) {
   nlohmann::json steps = nlohmann::json::object();
   for (const auto& s : r.hw_model)
@@ -96,6 +128,17 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
                      {"bram18k_peak", r.bram18k_peak}}},
                    {"s_solve_model", s_solve_json(r)},
+                   {"fit",
+                    {{"part", Kc705Memory::kPart},
+                     {"dsp_budget", Kc705Memory::kDsp48Slices},
+                     {"bram18k_budget", Kc705Memory::kBram18kBlocks},
+                     {"full_rate_engine_dsp", r.s_engine_dsp},
+                     {"fitting_term_ii", r.kc705_term_ii},
+                     {"fitting_engine_dsp", r.kc705_dsp},
+                     {"bram18k_peak", r.bram18k_peak},
+                     {"steps_over_bram18k_budget", steps_over_bram(r)},
+                     {"fits", model_fits_part(r)},
+                     {"summary", part_fit_line(r)}}},
                    {"note", std::string("per step: the larger of compute and memory (m_axi bundles, DRAM) terms, "
                                         "hls/sba/sba_cycle_model.hpp; ") +
                                 (r.s_solve_model == "pcg"

@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <vector>
+
 #include "host/ba/ba_settings.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/bundle_adjuster.hpp"
@@ -16,6 +19,13 @@ namespace ba {
 // hls/sba/sba_cycle_model.hpp), the S-tile engine and its KC705-fitting variant, the memory assumptions and
 // the reduced-solve model.
 nlohmann::json hw_model_json(const BaResult& r);
+
+// Whether a modeled design fits the part (Kc705Memory: DSP48 slices, BRAM18K): the S-tile engine variant
+// that fits the DSP budget (kc705_term_ii) with every step's on-chip buffers within the BRAM; the steps
+// whose buffers exceed it; one line saying which engine fits and whether the whole design does.
+bool model_fits_part(const BaResult& r);
+std::vector<std::string> steps_over_bram(const BaResult& r);
+std::string part_fit_line(const BaResult& r);
 
 // Which fields a summary has.
 enum class SummaryFields {

@@ -5,6 +5,7 @@
 #include "hls/rfm/rfm_match_buffer.hpp"
 #include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
 #include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
@@ -15,24 +16,7 @@ template <class T>
 using RfmTopFunction = int (*)(const RfmMatchWord<T>*, const T*, T*, int*, T*, int, int, T, T, int, int, T, T, T,
                                int, T);
 
-struct CsimTops {
-  std::vector<RfmTop> tops;
-  std::vector<RfmTopFunction<float>> float_fns;    // per top, null for a double top
-  std::vector<RfmTopFunction<double>> double_fns;  // per top, null for a float top
-
-  void add(RfmTop t, RfmTopFunction<float> f) {
-    tops.push_back(t);
-    float_fns.push_back(f);
-    double_fns.push_back(nullptr);
-  }
-  void add(RfmTop t, RfmTopFunction<double> f) {
-    tops.push_back(t);
-    float_fns.push_back(nullptr);
-    double_fns.push_back(f);
-  }
-  RfmTopFunction<float> fn(std::size_t k, float) const { return float_fns[k]; }
-  RfmTopFunction<double> fn(std::size_t k, double) const { return double_fns[k]; }
-};
+using CsimTops = TopTable<RfmTop, RfmTopFunction>;
 
 const CsimTops& csim_tops() {
   static const CsimTops table = [] {
@@ -46,13 +30,6 @@ const CsimTops& csim_tops() {
     return t;
   }();
   return table;
-}
-
-std::size_t index_of(const RfmTop& top) {
-  const std::vector<RfmTop>& all = csim_tops().tops;
-  for (std::size_t k = 0; k < all.size(); ++k)
-    if (std::string(all[k].name) == top.name) return k;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped RFM top named ") + top.name);
 }
 
 // The arguments of one call of an RFM top, owned here, and the call that points at them.
@@ -137,8 +114,8 @@ RfmResult<T> run_rfm_top(const DeviceOptions& options, const RfmTop& top, const 
   if (options.backend == Backend::kXrt) {
     run_on_xrt(options, call);
   } else {
-    const RfmTopFunction<T> fn = csim_tops().fn(index_of(top), T());
-    if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + " is not of this precision");
+    const RfmTopFunction<T> fn = csim_tops().fn(top.name, T());
+    if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped RFM top ") + top.name + " of this precision");
     call.status = fn(a.words.data(), a.f_init, F_out, a.counters, a.costs, a.n, a.residual, a.weight1, a.weight2,
                      a.solver, a.loss, a.loss_scale, a.tau, a.epsilon, a.max_iterations, a.fd_step);
   }

@@ -5,6 +5,7 @@
 
 #include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
 #include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
@@ -15,24 +16,7 @@ template <class T>
 using STileTopFunction = int (*)(int, int, const sba::STilePair*, const sba::STileTerm*, const AxiWord512<T>*,
                                  const AxiWord512<T>*, const AxiWord512<T>*, AxiWord512<T>*);
 
-struct STileTops {
-  std::vector<STileTop> tops;
-  std::vector<STileTopFunction<float>> float_fns;
-  std::vector<STileTopFunction<double>> double_fns;
-
-  void add(STileTop t, STileTopFunction<float> f) {
-    tops.push_back(t);
-    float_fns.push_back(f);
-    double_fns.push_back(nullptr);
-  }
-  void add(STileTop t, STileTopFunction<double> f) {
-    tops.push_back(t);
-    float_fns.push_back(nullptr);
-    double_fns.push_back(f);
-  }
-  STileTopFunction<float> fn(std::size_t k, float) const { return float_fns[k]; }
-  STileTopFunction<double> fn(std::size_t k, double) const { return double_fns[k]; }
-};
+using STileTops = TopTable<STileTop, STileTopFunction>;
 
 const STileTops& table() {
   static const STileTops t = [] {
@@ -47,12 +31,6 @@ const STileTops& table() {
     return out;
   }();
   return t;
-}
-
-std::size_t index_of(const STileTop& top) {
-  for (std::size_t k = 0; k < table().tops.size(); ++k)
-    if (std::string(table().tops[k].name) == top.name) return k;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped S-tile top named ") + top.name);
 }
 
 [[noreturn]] void too_large(const STileTop& top, const std::string& what) {
@@ -189,7 +167,8 @@ void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
     if (options_.backend == Backend::kXrt) {
       run_on_xrt(options_, tc);
     } else {
-      const STileTopFunction<T> fn = table().fn(index_of(top_), T());
+      const STileTopFunction<T> fn = table().fn(top_.name, T());
+      if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped S-tile top ") + top_.name + " of this precision");
       tc.status = fn(m, num_pairs, pairs_.data(), terms_.data(), ustar_.data(), y_.data(), w_.data(), s_.data());
     }
     if (tc.status != static_cast<int>(sba::SbaStatus::kOk))

@@ -40,29 +40,30 @@ void expect_same_f(const nlohmann::json& a, const nlohmann::json& b) {
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(a["F"][k].get<double>(), b["F"][k].get<double>(), 1e-12) << k;
 }
 
-TEST(DeviceCli, CsimOnTheSampleMatchesPrintsTheDefaultF) {
-  const std::string args = "refine --matches " + kSource + "/data/sample_matches/matches_96.txt --json";
+// `args` with the default backend and with --backend csim: the same F, and csim's hw_model names the top.
+nlohmann::json expect_csim_prints_the_default_f(const std::string& args) {
   const CliRun t = run(args), c = run(args + " --backend csim");
-  ASSERT_EQ(t.code, 0) << t.err;
-  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(t.code, 0) << t.err;
+  EXPECT_EQ(c.code, 0) << c.err;
+  if (t.code != 0 || c.code != 0) return {};
   const auto jt = nlohmann::json::parse(t.out), jc = nlohmann::json::parse(c.out);
   expect_same_f(jt, jc);
+  EXPECT_EQ(jt["hw_model"]["backend"], "template");
   EXPECT_EQ(jc["hw_model"]["backend"], "csim");
   EXPECT_EQ(jc["hw_model"]["top"], "rfm_lm_stream_double_m1024");
-  EXPECT_EQ(jt["hw_model"]["backend"], "template");
-  EXPECT_GT(jc["hw_model"]["end_to_end_ms"].get<double>(), jc["hw_model"]["latency_ms"].get<double>());
+  return jc;
+}
+
+TEST(DeviceCli, CsimOnTheSampleMatchesPrintsTheDefaultF) {
+  const nlohmann::json c =
+      expect_csim_prints_the_default_f("refine --matches " + kSource + "/data/sample_matches/matches_96.txt --json");
+  ASSERT_FALSE(c.is_null());
+  EXPECT_GT(c["hw_model"]["end_to_end_ms"].get<double>(), c["hw_model"]["latency_ms"].get<double>());
 }
 
 TEST(DeviceCli, CsimOnTheSamplePairPrintsTheDefaultF) {
-  const std::string args =
-      "refine " + kSource + "/data/sample_pair/left.png " + kSource + "/data/sample_pair/right.png --json";
-  const CliRun t = run(args), c = run(args + " --backend csim");
-  ASSERT_EQ(t.code, 0) << t.err;
-  ASSERT_EQ(c.code, 0) << c.err;
-  const auto jt = nlohmann::json::parse(t.out), jc = nlohmann::json::parse(c.out);
-  expect_same_f(jt, jc);
-  EXPECT_EQ(jc["hw_model"]["backend"], "csim");
-  EXPECT_EQ(jc["hw_model"]["top"], "rfm_lm_stream_double_m1024");
+  expect_csim_prints_the_default_f("refine " + kSource + "/data/sample_pair/left.png " + kSource +
+                                   "/data/sample_pair/right.png --json");
 }
 
 TEST(DeviceCli, XrtWithoutABoardIsOneLineAndExitCodeEleven) {

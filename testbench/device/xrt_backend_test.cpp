@@ -83,11 +83,12 @@ TEST(DeviceXrt, WithoutTheRuntimeTheLineSaysWhichPartIsMissing) {
     EXPECT_NE(listing.find("no XRT device"), std::string::npos) << listing;
   }
   {
-    // Set, but pointing at no runtime: XRT names the shim library it could not load.
+    // Set, but pointing at no runtime: XRT's own reason follows (the shim library it could not load on a
+    // first attempt in the process; XRT keeps its state, so a later attempt says it cannot open device 0).
     const ScopedEnv wrong("XILINX_XRT", (dir / "no_runtime_here").c_str());
     const std::string what = device_error([&] { refine_on_xrt(bin); });
-    EXPECT_NE(what.find("no XRT device 0"), std::string::npos) << what;
-    EXPECT_NE(what.find("no_runtime_here"), std::string::npos) << what;
+    EXPECT_NE(what.find("no XRT device 0: "), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos);
   }
 }
 

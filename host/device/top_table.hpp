@@ -1,0 +1,40 @@
+// The shipped tops of one kernel, each with its C-simulation entry (the top's extern "C" function) typed
+// for its scalar: filled once from the generated table (shipped_tops.hpp) by rfm_top.cpp and s_tile_top.cpp.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace lmhls::device {
+
+template <class Top, template <class> class Function>
+struct TopTable {
+  std::vector<Top> tops;
+  std::vector<Function<float>> float_fns;    // per top, null for a double top
+  std::vector<Function<double>> double_fns;  // per top, null for a float top
+
+  void add(Top t, Function<float> f) {
+    tops.push_back(t);
+    float_fns.push_back(f);
+    double_fns.push_back(nullptr);
+  }
+  void add(Top t, Function<double> f) {
+    tops.push_back(t);
+    float_fns.push_back(nullptr);
+    double_fns.push_back(f);
+  }
+  // The entry of the top named `name` for scalar T; null when no such top is of that scalar.
+  Function<float> fn(const char* name, float) const { return at(name, float_fns); }
+  Function<double> fn(const char* name, double) const { return at(name, double_fns); }
+
+ private:
+  template <class F>
+  F at(const char* name, const std::vector<F>& fns) const {
+    for (std::size_t k = 0; k < tops.size(); ++k)
+      if (std::string(tops[k].name) == name) return fns[k];
+    return nullptr;
+  }
+};
+
+}  // namespace lmhls::device
