@@ -184,6 +184,42 @@ PrecondCameras:
   }
 }
 
+// The three pieces of a tile's product, shared by tile_product and by host drivers that split the product
+// between threads (each camera's q computed by one owner, in the same order, so the sums are the same).
+// Row r of tile s against p_k: its term of q_j[r].
+template <class T>
+inline T tile_row_sum(const T* s, int r, const T* pk) {
+  T prod[kCnp];
+TileRowTerms:
+  for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+    prod[c] = s[kCnp * r + c] * pk[c];
+  }
+  return tree_reduce<T, kCnp>(prod);
+}
+
+// Row r of tile s times p_j[r], added to one lane of the column sums (the transposed product's terms).
+template <class T>
+inline void tile_column_terms(const T* s, int r, T pj_r, T lane[kCnp]) {
+TileColumnTerms:
+  for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+    lane[c] += s[kCnp * r + c] * pj_r;
+  }
+}
+
+// Column c of the L lanes folded: the tile's term of q_k[c].
+template <class T, int L>
+inline T tile_column_fold(const T col[L][kCnp], int c) {
+  T v[L];
+TileColumnFoldLanes:
+  for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    v[l] = col[l][c];
+  }
+  return tree_reduce<T, L>(v);
+}
+
 // q = S p from the upper-triangle tiles (pair order of the S-tile engine). Tile (j, k) adds S_jk p_k to q_j
 // and, off the diagonal, S_jk^T p_j to q_k: two 9x9 matrix-vector products of the same 81 words, read once.
 // Schedule (the row unit of pcg_cycle_model.hpp): one tile row per clock. Row r gives q_j[r] its 9-term
@@ -226,23 +262,14 @@ TileProductPairs:
     for (int r = 0; r < kCnp; ++r) {
 #pragma HLS PIPELINE II=1
 #pragma HLS DEPENDENCE variable=col inter distance=L true
-      T prod[kCnp];
-    TileProductRowTerms:
-      for (int c = 0; c < kCnp; ++c) {
-#pragma HLS UNROLL
-        prod[c] = s[kCnp * r + c] * pk[c];
-        col[r % L][c] += s[kCnp * r + c] * pj[r];
-      }
-      q[kCnp * j + r] += tree_reduce<T, kCnp>(prod);
+      tile_column_terms<T>(s, r, pj[r], col[r % L]);
+      q[kCnp * j + r] += tile_row_sum<T>(s, r, pk);
     }
     if (j != k) {
     TileProductFold:
       for (int c = 0; c < kCnp; ++c) {
 #pragma HLS PIPELINE II=1
-        T v[L];
-      TileProductFoldLanes:
-        for (int l = 0; l < L; ++l) v[l] = col[l][c];
-        q[kCnp * k + c] += tree_reduce<T, L>(v);
+        q[kCnp * k + c] += tile_column_fold<T, L>(col, c);
       }
     }
   }
@@ -428,18 +455,30 @@ PcgIterations:
   return SbaStatus::kOk;
 }
 
-// PCG on the engine's tiles: Schur-Jacobi blocks from the diagonal tiles (into Minv), then CG.
+// PCG on the engine's tiles with the product `op` of those tiles (q = S p): Schur-Jacobi blocks from the
+// diagonal tiles (into Minv), then CG. pcg_solve passes TileOperator; a host driver may pass an operator that
+// computes the same sums another way (split between threads).
+template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Op, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_solve_with(int m, int num_pairs, const int diag_pair[MaxCameras], const T S[MaxPairs * kUBlock],
+                         const Op& op, const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
+                         T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[3 * kCnp * MaxCameras],
+                         PcgReport<T>* report, T model_tolerance = T(0)) {
+  if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs) return SbaStatus::kTooLarge;
+  const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs>(m, diag_pair, S, Minv);
+  if (pre != SbaStatus::kOk) return pre;
+  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, Op, Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations,
+                                                                  delta_a, work, report, model_tolerance);
+}
+
+// PCG on the engine's tiles: pcg_solve_with the tile product of tile_product.
 template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int diag_pair[MaxCameras],
                     const T S[MaxPairs * kUBlock], const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
                     T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[3 * kCnp * MaxCameras],
                     PcgReport<T>* report, T model_tolerance = T(0)) {
-  if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs) return SbaStatus::kTooLarge;
-  const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs>(m, diag_pair, S, Minv);
-  if (pre != SbaStatus::kOk) return pre;
   const TileOperator<T, MaxCameras, MaxPairs, Fpu> op = {m, num_pairs, pair_cam, S};
-  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Fpu>, Fpu>(
-      kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report, model_tolerance);
+  return pcg_solve_with<T, MaxCameras, MaxPairs, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Fpu>, Fpu>(
+      m, num_pairs, diag_pair, S, op, e, tolerance, max_iterations, delta_a, Minv, work, report, model_tolerance);
 }
 
 // Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), then CG on

@@ -170,6 +170,7 @@ nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSett
   j["setup_time_s"] = r.setup_time_s;
   j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   j["solver_reason"] = r.solver_reason;
+  j["threads"] = r.threads;
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["hw_model"] = hw_model_json(r);
   nlohmann::json host = nlohmann::json::object();

@@ -36,6 +36,9 @@ BaOptions to_options(const BaSettings& s) {
     bad("--pcg-max-iterations", "1.." + std::to_string(kPcgMaxIterations), std::to_string(s.pcg_max_iterations));
   if (!(s.pcg_model_tolerance >= 0 && s.pcg_model_tolerance < 1))
     bad("--pcg-model-tolerance", "a value in [0, 1)", short_number(s.pcg_model_tolerance));
+  if (s.threads < 0 || s.threads > 1024)
+    bad("--threads", "0 (every hardware thread) .. 1024", std::to_string(s.threads));
+  o.threads = s.threads;
   o.device.backend = device::parse_backend(s.backend);
   o.device.xclbin = s.xclbin;
   if (!s.xclbin.empty() && o.device.backend != device::Backend::kXrt)

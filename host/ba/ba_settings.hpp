@@ -23,6 +23,7 @@ struct BaSettings {
   double pcg_model_tolerance = PcgSettings().model_tolerance;
   std::string backend = "template";  // template | csim | xrt: where the S tiles are computed
   std::string xclbin;                // --backend xrt
+  int threads = BaOptions().threads;  // 0 = every hardware thread
 };
 
 // The options of `s`, or UserError(kUsage) naming the first bad flag and its value. Checks nothing but the

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -24,6 +25,7 @@
 #include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 #include "host/ba/hw_model.hpp"
+#include "host/ba/parallel_schur.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/number_text.hpp"
@@ -76,7 +78,9 @@ class Adjuster {
                                       host_link_seconds<Kc705Memory>(moved.from_device));
       res.s_tile_call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds * res.s_tile_calls;
     }
-    ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg);
+    res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
+    pool_ = std::make_unique<WorkerPool>(res.threads);
+    ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg, pool_.get());
     res.solver = solver_name(resolve_solver(opt_.solver, vis_));
     res.solver_reason = solver_reason(opt_.solver, vis_);
     if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
@@ -260,6 +264,8 @@ class Adjuster {
     timed(sba::kStepSTiles, [&] {
       if (s_tiles_on_top_)
         s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
+      else if (pool_->threads() > 1)
+        parallel_s_tiles<T>(vis_, *pool_, Us_.data(), Y_.data(), W_.data(), S_.data());
       else
         sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
             m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(),
@@ -408,6 +414,7 @@ class Adjuster {
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
   std::vector<T> S_;
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
+  std::unique_ptr<WorkerPool> pool_;
   double host_time_[kHostSteps] = {};
 };
 

@@ -50,6 +50,9 @@ struct BaOptions {
   // S-tile top of this precision, in C-simulation or through XRT, as many calls as the problem needs
   // (host/device/s_tile_top.hpp). The other steps run as templates on every backend.
   device::DeviceOptions device;
+  // Threads for the steps that split (the S tiles, the PCG product): 0 = every hardware thread. Results
+  // are the same bits for every count (host/ba/parallel_schur.hpp).
+  int threads = 0;
 };
 
 struct IterationRecord {
@@ -131,6 +134,7 @@ struct BaResult {
   std::string solver_reason;  // why (for kAuto), else "requested"
   // Where the S tiles ran (BaOptions::device) and, on a shipped top, which one, how many calls one step
   // takes and the bytes they move each way over the host link (with their modeled time, KC705 PCIe).
+  int threads = 1;  // threads the run used
   std::string backend = "template", s_tile_top;
   int s_tile_calls = 0;
   long s_tile_to_device_bytes = 0, s_tile_from_device_bytes = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Cholesky>
@@ -11,6 +12,7 @@
 
 #include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/s_solve.hpp"
+#include "host/ba/parallel_schur.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/input_file.hpp"
@@ -92,12 +94,14 @@ struct ReducedSolver<T>::Impl {
   Eigen::VectorXd rhs_d;
   // pcg
   std::vector<T> minv, work;
+  std::unique_ptr<ParallelTileProduct<T>> parallel_product;  // when the pool has more than one thread
 
   // kernel
   static constexpr int kKernelMaxDim = 9 * 1024;
   std::vector<T> rowmajor, kernel_rhs;
 
-  Impl(SolverKind k, const Visibility& v, const PcgSettings& ps) : kind(k), vis(v), dim(9 * v.m), pcg(ps) {
+  Impl(SolverKind k, const Visibility& v, const PcgSettings& ps, WorkerPool* pool)
+      : kind(k), vis(v), dim(9 * v.m), pcg(ps) {
     rhs.resize(dim);
     if (kind == SolverKind::kPcg) {
       if (ps.max_iterations < 1 || ps.max_iterations > kPcgMaxIterations)
@@ -107,6 +111,7 @@ struct ReducedSolver<T>::Impl {
         fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + std::to_string(ps.tolerance));
       minv.resize(static_cast<std::size_t>(81) * v.m);
       work.resize(static_cast<std::size_t>(3) * dim);
+      if (pool) parallel_product = std::make_unique<ParallelTileProduct<T>>(v, *pool);
       return;
     }
     if (kind == SolverKind::kKernel) {
@@ -164,9 +169,17 @@ struct ReducedSolver<T>::Impl {
     iterations = 0;
     if (kind == SolverKind::kPcg) {
       sba::PcgReport<T> rep{};
-      const sba::SbaStatus st = sba::pcg_solve<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations>(
-          vis.m, pairs, vis.pair_cam.data(), vis.diag_pair.data(), tiles, e, T(pcg.tolerance), pcg.max_iterations,
-          rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
+      sba::SbaStatus st;
+      if (parallel_product) {
+        parallel_product->set_tiles(tiles);
+        st = sba::pcg_solve_with<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations, ParallelTileProduct<T>>(
+            vis.m, pairs, vis.diag_pair.data(), tiles, *parallel_product, e, T(pcg.tolerance), pcg.max_iterations,
+            rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
+      } else {
+        st = sba::pcg_solve<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations>(
+            vis.m, pairs, vis.pair_cam.data(), vis.diag_pair.data(), tiles, e, T(pcg.tolerance), pcg.max_iterations,
+            rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
+      }
       iterations = rep.iterations;
       if (st != sba::SbaStatus::kOk) return false;
     } else if (kind == SolverKind::kKernel) {
@@ -214,8 +227,8 @@ struct ReducedSolver<T>::Impl {
 };
 
 template <class T>
-ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg)
-    : impl_(new Impl(resolve_solver(kind, vis), vis, pcg)) {}
+ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg, WorkerPool* pool)
+    : impl_(new Impl(resolve_solver(kind, vis), vis, pcg, pool)) {}
 template <class T>
 ReducedSolver<T>::~ReducedSolver() = default;
 template <class T>

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "host/ba/visibility.hpp"
+#include "host/common/worker_pool.hpp"
 
 namespace lmhls::ba {
 
@@ -49,7 +50,10 @@ constexpr int kPcgMaxIterations = 10000;  // the kernel instantiation's MaxItera
 template <class T>
 class ReducedSolver {
  public:
-  ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg = PcgSettings());
+  // pool: threads for the PCG product (ParallelTileProduct: the same bits for any thread count); null runs
+  // the kernel's tile_product on the caller's thread.
+  ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg = PcgSettings(),
+                WorkerPool* pool = nullptr);
   ~ReducedSolver();
   // tiles: num_pairs * 81 values (pair order of `vis`). Returns false if S is not positive definite.
   bool solve(const T* tiles, const T* e, T* delta_a);

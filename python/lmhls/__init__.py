@@ -248,6 +248,7 @@ def bundle_adjust(
     parameter_tolerance: Optional[float] = None,
     backend: Optional[str] = None,
     xclbin: Optional[str] = None,
+    threads: Optional[int] = None,
 ) -> BundleAdjustResult:
     """Bundle adjustment of a BAL problem with the SBA kernels (C-simulation), as ``lmhls ba``.
 
@@ -266,6 +267,8 @@ def bundle_adjust(
             top of this precision in C-simulation, as many calls as the problem needs; the summary's
             ``hw_model["s_engine"]["device"]`` gives the calls and their transfers) or ``"xrt"`` (that top on
             a board, ``xclbin`` its FPGA binary).
+        threads: threads for the S tiles and the PCG product (default 0: every hardware thread); the
+            result is the same for every count.
 
     With ``precision="float"`` on values float cannot evaluate faithfully (the double cost of the result
     above that of the start), the start is returned and a ``RuntimeWarning`` says so (``summary`` has it as
@@ -285,7 +288,7 @@ def bundle_adjust(
         pcg_tolerance=pcg_tolerance, pcg_max_iterations=pcg_max_iterations,
         pcg_model_tolerance=pcg_model_tolerance, function_tolerance=function_tolerance,
         gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance, backend=backend,
-        xclbin=xclbin,
+        xclbin=xclbin, threads=threads,
     )
     s = d["summary"]
     if "precision_warning" in s:

@@ -1,0 +1,118 @@
+#include "host/ba/parallel_schur.hpp"
+
+#include <algorithm>
+
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/pcg_solve.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/ba/sba_kernels.hpp"
+
+namespace lmhls::ba {
+namespace {
+
+// Work per task: enough that a task outweighs its hand-off (about a microsecond) many times over, few
+// enough tasks that two to a few dozen threads share them evenly.
+constexpr long kTermsPerRun = 1 << 15;
+constexpr long kTilesPerRun = 1 << 11;
+// At most this many runs of the product: each keeps a partial q over the cameras its tiles touch (up to
+// all of them), so the runs' memory and the final sum stay within 64 x 9m words.
+constexpr long kMaxProductRuns = 64;
+constexpr long kCamerasPerSum = 1 << 9;
+
+// Cuts 0 .. count - 1 into consecutive ranges of about `per` weight each (weight(i) of item i).
+template <class Weight>
+std::vector<int> cut(int count, long per, Weight weight) {
+  std::vector<int> begin = {0};
+  long acc = 0;
+  for (int i = 0; i < count; ++i) {
+    acc += weight(i);
+    if (acc >= per && i + 1 < count) {
+      begin.push_back(i + 1);
+      acc = 0;
+    }
+  }
+  begin.push_back(count);
+  return begin;
+}
+
+}  // namespace
+
+template <class T>
+bool parallel_s_tiles(const Visibility& vis, WorkerPool& pool, const T* ustar, const T* y, const T* w, T* s) {
+  using Mx = HostMaxima;
+  const std::vector<int> runs =
+      cut(vis.num_pairs(), kTermsPerRun, [&](int p) { return 1L + vis.pair_ptr[p + 1] - vis.pair_ptr[p]; });
+  std::vector<char> ok(runs.size() - 1, 1);
+  pool.run(static_cast<int>(runs.size()) - 1, [&](int r) {
+    const int p0 = runs[r], p1 = runs[r + 1];
+    ok[r] = sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
+                vis.m, p1 - p0, vis.pair_cam.data() + 2 * static_cast<long>(p0), vis.pair_ptr.data() + p0,
+                vis.term_y.data(), vis.term_w.data(), ustar, y, w, s + sba::kUBlock * static_cast<long>(p0)) ==
+            sba::SbaStatus::kOk;
+  });
+  return std::all_of(ok.begin(), ok.end(), [](char v) { return v != 0; });
+}
+
+template <class T>
+ParallelTileProduct<T>::ParallelTileProduct(const Visibility& vis, WorkerPool& pool) : pool_(&pool), vis_(&vis) {
+  const int m = vis.m, pairs = vis.num_pairs();
+  run_begin_ = cut(pairs, std::max(kTilesPerRun, (pairs + kMaxProductRuns - 1) / kMaxProductRuns),
+                   [](int) { return 1L; });
+  const int runs = static_cast<int>(run_begin_.size()) - 1;
+  long at = 0;
+  for (int r = 0; r < runs; ++r) {
+    int lo = m, hi = 0;
+    for (int t = run_begin_[r]; t < run_begin_[r + 1]; ++t) {
+      lo = std::min(lo, vis.pair_cam[2 * static_cast<std::size_t>(t)]);
+      hi = std::max(hi, vis.pair_cam[2 * static_cast<std::size_t>(t) + 1] + 1);
+    }
+    if (lo > hi) lo = hi = 0;
+    run_cam_begin_.push_back(lo);
+    run_cam_end_.push_back(hi);
+    partial_at_.push_back(at);
+    at += static_cast<long>(sba::kCnp) * (hi - lo);
+  }
+  partial_.resize(static_cast<std::size_t>(at));
+  sum_begin_ = cut(m, kCamerasPerSum, [](int) { return 1L; });
+}
+
+template <class T>
+void ParallelTileProduct<T>::operator()(const T* p, T* q) const {
+  using Mx = HostMaxima;
+  constexpr int n = sba::kCnp;
+  const Visibility& vis = *vis_;
+  const int runs = static_cast<int>(run_begin_.size()) - 1;
+  // Each run: tile_product over its tiles into its partial q, indexed from its first camera.
+  pool_->run(runs, [&](int r) {
+    const int lo = run_cam_begin_[r], t0 = run_begin_[r], count = run_begin_[r + 1] - t0;
+    T* part = partial_.data() + partial_at_[r];
+    std::vector<int> local(2 * static_cast<std::size_t>(count));
+    for (int t = 0; t < count; ++t) {
+      local[2 * static_cast<std::size_t>(t)] = vis.pair_cam[2 * static_cast<std::size_t>(t0 + t)] - lo;
+      local[2 * static_cast<std::size_t>(t) + 1] = vis.pair_cam[2 * static_cast<std::size_t>(t0 + t) + 1] - lo;
+    }
+    sba::tile_product<T, Mx::kCameras, Mx::kPairs>(run_cam_end_[r] - lo, count, local.data(),
+                                                   tiles_ + sba::kUBlock * static_cast<long>(t0),
+                                                   p + n * static_cast<long>(lo), part);
+  });
+  // q_x = the runs' partial q_x in run order (runs that do not reach x add nothing).
+  pool_->run(static_cast<int>(sum_begin_.size()) - 1, [&](int u) {
+    for (int x = sum_begin_[u]; x < sum_begin_[u + 1]; ++x) {
+      T acc[n] = {};
+      for (int r = 0; r < runs; ++r) {
+        if (x < run_cam_begin_[r] || x >= run_cam_end_[r]) continue;
+        const T* part = partial_.data() + partial_at_[r] + n * static_cast<long>(x - run_cam_begin_[r]);
+        for (int i = 0; i < n; ++i) acc[i] += part[i];
+      }
+      for (int i = 0; i < n; ++i) q[n * static_cast<long>(x) + i] = acc[i];
+    }
+  });
+}
+
+template bool parallel_s_tiles<float>(const Visibility&, WorkerPool&, const float*, const float*, const float*, float*);
+template bool parallel_s_tiles<double>(const Visibility&, WorkerPool&, const double*, const double*, const double*,
+                                       double*);
+template class ParallelTileProduct<float>;
+template class ParallelTileProduct<double>;
+
+}  // namespace lmhls::ba
