@@ -3,8 +3,8 @@
 # present, the real Ladybug problem ../shared/data/bal/problem-49-7776-pre.txt. Every solver runs in its own
 # process (lmhls_ba_vs_ceres --solver X), one after the other on the same file, so peak memory (ru_maxrss)
 # is measured the same way for all: Ceres SPARSE_SCHUR (SuiteSparse) and ITERATIVE_SCHUR + SCHUR_JACOBI,
-# lmhls --solver sparse (CHOLMOD) and pcg, one thread, the same iteration limit. Prints one table (columns
-# in docs/ba.md). Environment:
+# lmhls --solver sparse (CHOLMOD) and pcg, the same iteration limit and the same thread count for both
+# (Ceres's num_threads, lmhls's --threads). Prints one table (columns in docs/ba.md). Environment:
 #   LMHLS_BUILD_DIR     build tree (default build/)
 #   BENCH_CAMERAS       synthetic sizes (default "500 2000 5000 10000"); points = 100 x cameras
 #   BENCH_KINDS         visibility kinds (default "banded collection")
@@ -12,6 +12,7 @@
 #   BENCH_BIG, BENCH_BIG_ITERATIONS   from BENCH_BIG cameras on (default 5000) the limit is BENCH_BIG_ITERATIONS (3)
 #   BENCH_SOLVERS       default "ceres-sparse ceres-iterative lmhls-sparse lmhls-pcg"
 #   BENCH_TIMEOUT       seconds one solver may take before it is stopped and reported as "timeout" (600)
+#   BENCH_THREADS       thread counts, each a table of its own (default "1 2")
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LMHLS_BUILD_DIR:-$root/build}"
@@ -41,8 +42,9 @@ if [ -f "$real" ]; then
 else
   echo "bench_ba: $real absent, real BAL problem skipped" >&2
 fi
+for threads in ${BENCH_THREADS:-1 2}; do
 echo "bench_ba: $(date -u +%FT%TZ) $(uname -m) $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)," \
-     "iteration limit ${BENCH_ITERATIONS:-10} (${BENCH_BIG_ITERATIONS:-3} from ${BENCH_BIG:-5000} cameras), one thread" >&2
+     "iteration limit ${BENCH_ITERATIONS:-10} (${BENCH_BIG_ITERATIONS:-3} from ${BENCH_BIG:-5000} cameras), $threads thread(s)" >&2
 printf '%-18s %6s %8s | %-15s %5s %6s %13s %9s %8s %9s | %s\n' problem m nnz solver it linear final s/it rss_MB hw_ms status
 for entry in "${problems[@]}"; do
   IFS=: read -r name file m <<<"$entry"
@@ -50,7 +52,7 @@ for entry in "${problems[@]}"; do
   if [ "$m" -ge "${BENCH_BIG:-5000}" ]; then iters=${BENCH_BIG_ITERATIONS:-3}; fi
   declare -A per_it=() cost=() rss=()
   for s in "${solvers[@]}"; do
-    line=$(timeout "${BENCH_TIMEOUT:-600}" "$bench" --solver "$s" --max-iterations "$iters" "$file" 2>/dev/null || true)
+    line=$(timeout "${BENCH_TIMEOUT:-600}" "$bench" --solver "$s" --max-iterations "$iters" --threads "$threads" "$file" 2>/dev/null || true)
     if [ -z "$line" ]; then
       printf '%-18s %6s %8s | %-15s %s\n' "$name" "$m" - "$s" "timeout or failure"
       continue
@@ -89,4 +91,5 @@ if parts:
     print('%-18s ratios: %s' % (name, '; '.join(parts)))
 EOF
   unset per_it cost rss
+done
 done

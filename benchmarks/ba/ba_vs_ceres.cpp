@@ -15,6 +15,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -50,7 +51,7 @@ struct Row {
   std::string status, solver;
 };
 
-Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int max_iterations) {
+Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int max_iterations, int threads) {
   // The problem keeps its own copies of the parameters; p is released by the caller only after the run.
   std::vector<double> cams = p.cameras, pts = p.points;
   ceres::Problem problem;
@@ -67,7 +68,7 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   if (type == ceres::ITERATIVE_SCHUR) opt.preconditioner_type = ceres::SCHUR_JACOBI;
   opt.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   opt.linear_solver_ordering.reset(ordering);
-  opt.num_threads = 1;
+  opt.num_threads = threads;
   opt.max_num_iterations = max_iterations;
   opt.minimizer_progress_to_stdout = false;
   opt.logging_type = ceres::SILENT;
@@ -87,10 +88,11 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   return r;
 }
 
-Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int max_iterations) {
+Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int max_iterations, int threads) {
   lmhls::ba::BaOptions o;
   o.solver = kind;
   o.max_iterations = max_iterations;
+  o.threads = threads;
   const auto res = lmhls::ba::bundle_adjust(p, o);
   Row r;
   r.initial = res.initial_cost;
@@ -110,12 +112,14 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
 }  // namespace
 
 int main(int argc, char** argv) {
-  int max_iterations = 50;
+  int max_iterations = 50, threads = 1;
   std::string solver, file;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--max-iterations" && a + 1 < argc)
       max_iterations = std::atoi(argv[++a]);
+    else if (s == "--threads" && a + 1 < argc)
+      threads = std::max(1, std::atoi(argv[++a]));
     else if (s == "--solver" && a + 1 < argc)
       solver = argv[++a];
     else
@@ -125,20 +129,20 @@ int main(int argc, char** argv) {
   if (file.empty() || (!ceres_side && !lmhls_side)) {
     std::fprintf(stderr,
                  "usage: lmhls_ba_vs_ceres --solver ceres-sparse|ceres-iterative|ceres-dense|lmhls-dense|"
-                 "lmhls-sparse|lmhls-pcg|lmhls-auto [--max-iterations N] PROBLEM.bal\n");
+                 "lmhls-sparse|lmhls-pcg|lmhls-auto [--max-iterations N] [--threads N] PROBLEM.bal\n");
     return 2;
   }
   try {
     const lmhls::ba::BalProblem p = lmhls::ba::read_bal(file);
     Row r;
     if (solver == "ceres-sparse")
-      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations);
+      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations, threads);
     else if (solver == "ceres-iterative")
-      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations);
+      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations, threads);
     else if (solver == "ceres-dense")
-      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations);
+      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations, threads);
     else
-      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations);
+      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations, threads);
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("solver=%s used=%s m=%d n=%d nnz=%d initial=%.9e final=%.9e iterations=%d linear=%ld "
