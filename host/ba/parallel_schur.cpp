@@ -54,7 +54,7 @@ bool parallel_s_tiles(const Visibility& vis, WorkerPool& pool, const T* ustar, c
 }
 
 template <class T>
-ParallelTileProduct<T>::ParallelTileProduct(const Visibility& vis, WorkerPool& pool) : pool_(&pool), vis_(&vis) {
+ParallelTileProduct<T>::ParallelTileProduct(const Visibility& vis, WorkerPool& pool) : pool_(&pool) {
   const int m = vis.m, pairs = vis.num_pairs();
   run_begin_ = cut(pairs, std::max(kTilesPerRun, (pairs + kMaxProductRuns - 1) / kMaxProductRuns),
                    [](int) { return 1L; });
@@ -69,6 +69,8 @@ ParallelTileProduct<T>::ParallelTileProduct(const Visibility& vis, WorkerPool& p
     if (lo > hi) lo = hi = 0;
     run_cam_begin_.push_back(lo);
     run_cam_end_.push_back(hi);
+    for (int t = run_begin_[r]; t < run_begin_[r + 1]; ++t)
+      for (int e = 0; e < 2; ++e) local_cam_.push_back(vis.pair_cam[2 * static_cast<std::size_t>(t) + e] - lo);
     partial_at_.push_back(at);
     at += static_cast<long>(sba::kCnp) * (hi - lo);
   }
@@ -80,18 +82,13 @@ template <class T>
 void ParallelTileProduct<T>::operator()(const T* p, T* q) const {
   using Mx = HostMaxima;
   constexpr int n = sba::kCnp;
-  const Visibility& vis = *vis_;
   const int runs = static_cast<int>(run_begin_.size()) - 1;
   // Each run: tile_product over its tiles into its partial q, indexed from its first camera.
   pool_->run(runs, [&](int r) {
     const int lo = run_cam_begin_[r], t0 = run_begin_[r], count = run_begin_[r + 1] - t0;
     T* part = partial_.data() + partial_at_[r];
-    std::vector<int> local(2 * static_cast<std::size_t>(count));
-    for (int t = 0; t < count; ++t) {
-      local[2 * static_cast<std::size_t>(t)] = vis.pair_cam[2 * static_cast<std::size_t>(t0 + t)] - lo;
-      local[2 * static_cast<std::size_t>(t) + 1] = vis.pair_cam[2 * static_cast<std::size_t>(t0 + t) + 1] - lo;
-    }
-    sba::tile_product<T, Mx::kCameras, Mx::kPairs>(run_cam_end_[r] - lo, count, local.data(),
+    sba::tile_product<T, Mx::kCameras, Mx::kPairs>(run_cam_end_[r] - lo, count,
+                                                   local_cam_.data() + 2 * static_cast<std::size_t>(t0),
                                                    tiles_ + sba::kUBlock * static_cast<long>(t0),
                                                    p + n * static_cast<long>(lo), part);
   });

@@ -35,9 +35,9 @@ class ParallelTileProduct {
 
  private:
   WorkerPool* pool_;
-  const Visibility* vis_;
   const T* tiles_ = nullptr;
   std::vector<int> run_begin_;      // run r holds tiles run_begin_[r] .. run_begin_[r + 1] - 1
+  std::vector<int> local_cam_;      // per tile, its (j, k) counted from its run's first camera
   std::vector<int> run_cam_begin_;  // cameras [run_cam_begin_[r], run_cam_end_[r]) are all its tiles touch
   std::vector<int> run_cam_end_;
   mutable std::vector<T> partial_;  // per run, 9 words per camera of its range

@@ -41,8 +41,9 @@ struct RfmTopArguments {
   int n = 0, residual = 0, solver = 0, loss = 0, max_iterations = 0;
   T weight1 = T(0), weight2 = T(0), loss_scale = T(0), tau = T(0), epsilon = T(0), fd_step = T(0);
 
-  RfmTopArguments(const RfmTop& top, int n_matches, const RfmParams<T>& p)
-      : words(static_cast<std::size_t>(top.match_words)), n(n_matches), residual(static_cast<int>(p.residual)),
+  // with_words: allocate the match port's buffer (a call); without, only the sizes (the transfer model).
+  RfmTopArguments(const RfmTop& top, int n_matches, const RfmParams<T>& p, bool with_words)
+      : words(with_words ? static_cast<std::size_t>(top.match_words) : 0), n(n_matches), residual(static_cast<int>(p.residual)),
         solver(static_cast<int>(p.lm.solver)), loss(static_cast<int>(p.lm.loss)), max_iterations(p.lm.max_iterations),
         weight1(p.weight1), weight2(p.weight2), loss_scale(p.lm.loss_scale), tau(p.lm.tau), epsilon(p.lm.epsilon),
         fd_step(p.lm.fd_relative_step) {}
@@ -93,7 +94,7 @@ const RfmTop& rfm_top_for(RfmArch arch, bool single_precision) {
 
 template <class T>
 TransferBytes rfm_top_transfer_bytes(const RfmTop& top, int n, const RfmParams<T>& params) {
-  RfmTopArguments<T> a(top, n, params);
+  RfmTopArguments<T> a(top, n, params, false);
   T F_out[9];
   return transfer_bytes(a.call(top, F_out));
 }
@@ -107,7 +108,7 @@ RfmResult<T> run_rfm_top(const DeviceOptions& options, const RfmTop& top, const 
              " matches exceed top " + top.name + "'s maximum of " + std::to_string(top.max_matches) +
              " (every LM iteration needs all of them, so they cannot be split into calls; use --backend "
              "template, or ship a top with a larger MaxMatches)");
-  RfmTopArguments<T> a(top, n, params);
+  RfmTopArguments<T> a(top, n, params, true);
   pack_match_words<T>(rows, n, a.words.data(), top.match_words);
   for (int k = 0; k < 9; ++k) a.f_init[k] = F_init[k];
   TopCall call = a.call(top, F_out);
