@@ -3,6 +3,7 @@
 #include <string>
 
 #include "hls/rfm/rfm_match_buffer.hpp"
+#include "host/device/rfm_csim_entry.hpp"
 #include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
 #include "host/device/top_table.hpp"
@@ -18,13 +19,17 @@ using RfmTopFunction = int (*)(const RfmMatchWord<T>*, const T*, T*, int*, T*, i
 
 using CsimTops = TopTable<RfmTop, RfmTopFunction>;
 
+}  // namespace
+LMHLS_SHIPPED_RFM_TOPS(LMHLS_DECLARE_RFM_CSIM_ENTRY)
+namespace {
+
 const CsimTops& csim_tops() {
   static const CsimTops table = [] {
     CsimTops t;
 #define LMHLS_ADD_RFM_TOP(name, arch, scalar)                                                                   \
   t.add(RfmTop{#name, RfmArch::arch, sizeof(scalar) == 4, tops::name##_config::kMaxMatches,                   \
                tops::name##_config::kMatchWords},                                                             \
-        &name);
+        &csim_##name);
     LMHLS_SHIPPED_RFM_TOPS(LMHLS_ADD_RFM_TOP)
 #undef LMHLS_ADD_RFM_TOP
     return t;

@@ -10,6 +10,7 @@
 #include "hls/rfm/rfm_cycle_model.hpp"
 #include "hls/rfm/rfm_kernel.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/simd_clones.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/rfm/hartley_normalization.hpp"
 
@@ -31,17 +32,7 @@ const char* status_name(LmStatus s) {
   return "unknown";
 }
 
-// The stream kernel's C-simulation, compiled twice: for the x86-64 baseline and for AVX2, chosen at load
-// time by the CPU (GCC function multiversioning, target_clones; flatten inlines the whole kernel into
-// each clone, so no code compiled for AVX2 is shared with the baseline path). The build stays portable.
-// AVX2 without FMA: no contraction, so both clones compute the same roundings and the same result (the
-// fused pass's lanes are independent sums; vector width does not change their order).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(LMHLS_NO_MULTIVERSION)
-#define LMHLS_SIMD_CLONES __attribute__((flatten, target_clones("avx2", "default")))
-#else
-#define LMHLS_SIMD_CLONES
-#endif
-
+// The stream kernel's C-simulation is compiled for the baseline and for AVX2 (host/common/simd_clones.hpp).
 template <class T>
 using HostTraits = RfmTraits<T, Kintex7Fpu200<T>>;
 
