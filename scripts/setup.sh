@@ -14,6 +14,8 @@ packages=(
 )
 # tclsh: ctest runs the generated Vitis Tcl scripts against stub commands (handoff_tcl_dryrun).
 packages+=(tcl)
+# lld: the build links with it when present (cmake/lmhls_build_flags.cmake), 4-15x faster than ld.bfd here.
+packages+=(lld)
 # The Xilinx Runtime's headers and libraries: the device layer's XRT backend (--backend xrt) is built when
 # they are found. Without a board it reports which part of the runtime is missing.
 packages+=(libxrt-dev)

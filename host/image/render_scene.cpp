@@ -100,25 +100,56 @@ struct Hit {
   double s = 0, t = 0;
 };
 
-Hit cast(const std::vector<Patch>& scene, const Vector3d& origin, const Vector3d& dir) {
-  Hit best;
-  for (int i = 0; i < static_cast<int>(scene.size()); ++i) {
-    const Patch& p = scene[i];
-    const Vector3d n = p.U.cross(p.V);
-    const double denom = n.dot(dir);
-    if (std::abs(denom) < 1e-12) continue;
-    const double lambda = n.dot(p.O - origin) / denom;
-    if (lambda <= 1e-9 || lambda >= best.depth) continue;
-    const Vector3d q = origin + lambda * dir - p.O;
-    const double a = q.dot(p.U) / p.U.squaredNorm(), b = q.dot(p.V) / p.V.squaredNorm();
-    if (a < 0 || a > 1 || b < 0 || b > 1) continue;
-    best.depth = lambda;
-    best.patch = i;
-    best.s = a * p.U.norm();
-    best.t = b * p.V.norm();
+// The patches as seen from one ray origin: everything of the intersection test that does not depend on the
+// ray direction, computed once per origin instead of once per ray (a view casts 9 rays per pixel). Per ray
+// the test is then two dot products and a point; written out in scalars, in the order Eigen evaluates
+// them for 3-vectors ((x0 y0 + x1 y1) + x2 y2, no contraction on the x86-64 baseline), so the images are
+// the same bits as with Eigen's expressions, and an unoptimised (sanitizer) build need not inline them.
+struct PatchFromOrigin {
+  double n[3];       // U x V
+  double n_dot_po;   // n . (O - origin)
+  double O[3];
+  double U[3], V[3];
+  double uu, vv;     // |U|^2, |V|^2
+  double ulen, vlen; // |U|, |V|
+};
+
+struct SceneFromOrigin {
+  std::vector<PatchFromOrigin> patches;
+  double o[3];
+
+  SceneFromOrigin(const std::vector<Patch>& scene, const Vector3d& origin) : o{origin.x(), origin.y(), origin.z()} {
+    patches.reserve(scene.size());
+    for (const Patch& p : scene) {
+      const Vector3d n = p.U.cross(p.V), po = p.O - origin;
+      patches.push_back({{n.x(), n.y(), n.z()}, n.dot(po), {p.O.x(), p.O.y(), p.O.z()},
+                         {p.U.x(), p.U.y(), p.U.z()}, {p.V.x(), p.V.y(), p.V.z()},
+                         p.U.squaredNorm(), p.V.squaredNorm(), p.U.norm(), p.V.norm()});
+    }
   }
-  return best;
-}
+
+  // The nearest patch the ray origin + lambda dir (lambda > 0) meets.
+  Hit cast(const Vector3d& dir) const {
+    const double d[3] = {dir.x(), dir.y(), dir.z()};
+    Hit best;
+    for (int i = 0; i < static_cast<int>(patches.size()); ++i) {
+      const PatchFromOrigin& p = patches[i];
+      const double denom = p.n[0] * d[0] + p.n[1] * d[1] + p.n[2] * d[2];
+      if (std::abs(denom) < 1e-12) continue;
+      const double lambda = p.n_dot_po / denom;
+      if (lambda <= 1e-9 || lambda >= best.depth) continue;
+      const double q[3] = {o[0] + lambda * d[0] - p.O[0], o[1] + lambda * d[1] - p.O[1], o[2] + lambda * d[2] - p.O[2]};
+      const double a = (q[0] * p.U[0] + q[1] * p.U[1] + q[2] * p.U[2]) / p.uu;
+      const double b = (q[0] * p.V[0] + q[1] * p.V[1] + q[2] * p.V[2]) / p.vv;
+      if (a < 0 || a > 1 || b < 0 || b > 1) continue;
+      best.depth = lambda;
+      best.patch = i;
+      best.s = a * p.ulen;
+      best.t = b * p.vlen;
+    }
+    return best;
+  }
+};
 
 double radians(double deg) { return deg * M_PI / 180.0; }
 
@@ -144,7 +175,7 @@ Vector3d ray_direction(const PinholeCamera& cam, double u, double v) {
 cv::Mat render_view(const PairConfig& c, const std::vector<Patch>& scene, const PinholeCamera& cam,
                     std::uint32_t view) {
   cv::Mat img(c.height, c.width, CV_8UC1);
-  const Vector3d C = cam.centre();
+  const SceneFromOrigin from_centre(scene, cam.centre());
   const Matrix3d back = cam.R.transpose() * cam.K.inverse();
   constexpr int kSub = 3;  // 3x3 supersampling against aliasing at disc edges and on the far ground
   for (int y = 0; y < c.height; ++y) {
@@ -154,7 +185,7 @@ cv::Mat render_view(const PairConfig& c, const std::vector<Patch>& scene, const 
       for (int j = 0; j < kSub; ++j)
         for (int i = 0; i < kSub; ++i) {
           const double u = x + (i - 1) / 3.0, v = y + (j - 1) / 3.0;
-          const Hit h = cast(scene, C, back * Vector3d(u, v, 1));
+          const Hit h = from_centre.cast(back * Vector3d(u, v, 1));
           const double period = c.texture_period_m;
           const double ts = period > 0 ? std::fmod(h.s, period) : h.s, tt = period > 0 ? std::fmod(h.t, period) : h.t;
           sum += h.patch < 0 ? 128.0 : scene[h.patch].shade * texture(scene[h.patch].texture, ts, tt);
@@ -207,6 +238,7 @@ RenderedPair render_pair(const PairConfig& config) {
 std::vector<Match> true_correspondences(const PairConfig& config, const RenderedPair& pair, int count) {
   const std::vector<Patch> scene = build_scene(config);
   const Vector3d C1 = pair.camera1.centre(), C2 = pair.camera2.centre();
+  const SceneFromOrigin from1(scene, C1), from2(scene, C2);
   std::vector<Match> out;
   const int side = static_cast<int>(std::ceil(std::sqrt(4.0 * count)));  // over-sample: some are occluded
   for (int gy = 0; gy < side && static_cast<int>(out.size()) < count; ++gy)
@@ -214,7 +246,7 @@ std::vector<Match> true_correspondences(const PairConfig& config, const Rendered
       const std::uint32_t h = hash4(config.texture_seed, gx, gy, 99);
       const double u = (gx + unit(h)) * (config.width - 1) / side;
       const double v = (gy + unit(mix(h))) * (config.height - 1) / side;
-      const Hit h1 = cast(scene, C1, ray_direction(pair.camera1, u, v));
+      const Hit h1 = from1.cast(ray_direction(pair.camera1, u, v));
       if (h1.patch < 0) continue;
       const Vector3d X = C1 + h1.depth * ray_direction(pair.camera1, u, v);
       const Vector3d x2 = pair.camera2.K * (pair.camera2.R * X + pair.camera2.t);
@@ -222,7 +254,7 @@ std::vector<Match> true_correspondences(const PairConfig& config, const Rendered
       const double u2 = x2.x() / x2.z(), v2 = x2.y() / x2.z();
       if (u2 < 0 || v2 < 0 || u2 > config.width - 1 || v2 > config.height - 1) continue;
       const Vector3d d2 = ray_direction(pair.camera2, u2, v2);
-      const Hit h2 = cast(scene, C2, d2);
+      const Hit h2 = from2.cast(d2);
       if (h2.patch < 0 || (C2 + h2.depth * d2 - X).norm() > 1e-6 * (X - C2).norm()) continue;  // occluded
       out.push_back({u, v, u2, v2});
     }

@@ -1,6 +1,6 @@
 #include "host/rfm/hartley_normalization.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>  // inverse()
 
 #include <cmath>
 
@@ -13,9 +13,11 @@ struct Similarity {
   double cx, cy, scale;
 };
 
-// Spread test: the 2x2 scatter matrix of the points must have two non-negligible eigenvalues. A ratio
-// below 1e-8 (a relative spread of 1e-4 across the line) means the points are on a line to within any
-// realistic pixel accuracy.
+// Spread test: the 2x2 scatter matrix [a b; b c] of the points must have two non-negligible eigenvalues. A
+// ratio below 1e-8 (a relative spread of 1e-4 across the line) means the points are on a line to within
+// any realistic pixel accuracy. In closed form: the larger eigenvalue is m + r with m = (a + c) / 2 and
+// r = hypot((a - c) / 2, b); the smaller is the determinant over it, (a c - b^2) / (m + r), which has no
+// cancellation of m - r (its rounding is about 1e-16 of the larger, far below the 1e-8 threshold).
 Similarity fit_similarity(const std::vector<Match>& m, bool second, const char* image) {
   const double n = static_cast<double>(m.size());
   double cx = 0, cy = 0;
@@ -25,18 +27,20 @@ Similarity fit_similarity(const std::vector<Match>& m, bool second, const char* 
   }
   cx /= n;
   cy /= n;
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  double mean_distance = 0;
+  double sxx = 0, sxy = 0, syy = 0, mean_distance = 0;
   for (const Match& p : m) {
     const double dx = (second ? p.x2 : p.x1) - cx, dy = (second ? p.y2 : p.y1) - cy;
-    scatter += Eigen::Vector2d(dx, dy) * Eigen::Vector2d(dx, dy).transpose();
+    sxx += dx * dx;
+    sxy += dx * dy;
+    syy += dy * dy;
     mean_distance += std::sqrt(dx * dx + dy * dy);  // pixel coordinates: no overflow; hypot was 12% of a refinement
   }
   mean_distance /= n;
   if (!(mean_distance > 1e-9))
     fail(ExitCode::kDegenerate, std::string("all points in ") + image + " coincide");
-  const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvalues();
-  if (!(ev(0) > 1e-8 * ev(1)))
+  const double larger = 0.5 * (sxx + syy) + std::hypot(0.5 * (sxx - syy), sxy);
+  const double smaller = (sxx * syy - sxy * sxy) / larger;
+  if (!(smaller > 1e-8 * larger))
     fail(ExitCode::kDegenerate, std::string("the points in ") + image + " are collinear: F is not determined");
   return {cx, cy, std::sqrt(2.0) / mean_distance};
 }
