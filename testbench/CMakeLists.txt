@@ -3,9 +3,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(lmhls_testbench_common STATIC common/alloc_counter.cpp)
+add_library(lmhls_testbench_common STATIC common/alloc_counter.cpp common/condition_number.cpp)
 target_include_directories(lmhls_testbench_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lmhls_testbench_common PUBLIC GTest::gtest)
+target_link_libraries(lmhls_testbench_common PUBLIC GTest::gtest Eigen3::Eigen)
 
 # lmhls_tmpdir_fixture(<fixture> <tests or discovered test binaries...>): the tests run with a TMPDIR of
 # their own, which a cleanup test requires to be empty when they are done (testbench/common/tmpdir_fixture.cmake).

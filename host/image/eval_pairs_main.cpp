@@ -1,7 +1,8 @@
 // lmhls_eval_pairs: accuracy of `lmhls refine IMG1 IMG2` (the real CLI, run as a child process) on every
 // annotated pair under a data folder, against OpenCV's four robust estimators. Used by scripts/eval_pairs.sh.
 //
-//   lmhls_eval_pairs DATA_DIR --lmhls PATH [--opencv json|recompute|both|none] [--only NAME]... [-- CLI ARGS]
+//   lmhls_eval_pairs DATA_DIR --lmhls PATH [--opencv json|recompute|both|none] [--poselib SCRIPT [--seeds N]]
+//                    [--only NAME]... [-- CLI ARGS]
 //
 // Pairs (searched under DATA_DIR/pairs*/):
 //   <dir>/<name>_pts.txt with images <name>A.{png,jpg}, <name>B.{png,jpg}: rows x1 y1 1 x2 y2 1 flag, flag 1 =
@@ -17,6 +18,8 @@
 // OpenCV baselines: "json" = the figures of pairs-dev/OPENCV.json (OpenCV 4.6 on its own SIFT matches);
 // "recompute" = the four estimators on the putative matches of our default front end, at the settings of
 // that file (1 px, confidence 0.999, 1000 iterations). Ratios use the per-pair best of the four.
+// PoseLib (--poselib scripts/poselib_fundamental.py): estimate_fundamental on the same putative matches, once
+// per seed; its median and worst error per pair, and ours against its median.
 // Everything after `--` is passed to `lmhls refine` (to measure a non-default pipeline on the same pairs).
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
@@ -52,6 +55,7 @@ struct Truth {
 
 struct PairCase {
   std::string name, image1, image2;
+  bool dev = false;  // under pairs-dev/, the development set (the rest is under pairs/)
   Truth truth;
 };
 
@@ -186,6 +190,7 @@ std::vector<PairCase> find_pairs(const fs::path& root, std::vector<std::string>&
       const std::string stem = file.substr(0, file.size() - tail.size());
       PairCase c;
       c.name = short_name(folder);
+      c.dev = d.parent_path().filename() == "pairs-dev";
       c.image1 = image_of(d, stem + "A");
       c.image2 = image_of(d, stem + "B");
       c.truth.annotated = read_pts(f.path().string());
@@ -215,10 +220,15 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-CliResult run_cli(const std::string& lmhls, const PairCase& c, const std::vector<std::string>& extra) {
+Matrix3d matrix_of(const nlohmann::json& a) {
+  Matrix3d M;
+  for (int k = 0; k < 9; ++k) M(k / 3, k % 3) = a.at(k).get<double>();
+  return M;
+}
+
+// Runs a shell command line; stdout parsed as JSON, the first line of stderr kept.
+CliResult run_json_command(std::string cmd) {
   const fs::path err_file = fs::temp_directory_path() / ("lmhls_eval_" + std::to_string(::getpid()) + ".err");
-  std::string cmd = shell_quote(lmhls) + " refine " + shell_quote(c.image1) + " " + shell_quote(c.image2) + " --json";
-  for (const std::string& a : extra) cmd += " " + shell_quote(a);
   cmd += " 2>" + shell_quote(err_file.string());
   CliResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
@@ -236,10 +246,53 @@ CliResult run_cli(const std::string& lmhls, const PairCase& c, const std::vector
   return r;
 }
 
-Matrix3d matrix_of(const nlohmann::json& a) {
-  Matrix3d M;
-  for (int k = 0; k < 9; ++k) M(k / 3, k % 3) = a.at(k).get<double>();
-  return M;
+CliResult run_cli(const std::string& lmhls, const PairCase& c, const std::vector<std::string>& extra) {
+  std::string cmd = shell_quote(lmhls) + " refine " + shell_quote(c.image1) + " " + shell_quote(c.image2) + " --json";
+  for (const std::string& a : extra) cmd += " " + shell_quote(a);
+  return run_json_command(cmd);
+}
+
+// PoseLib's estimate over seeds 0..seeds-1 on the matches m (scripts/poselib_fundamental.py): the error of
+// each seed's F (infinite where PoseLib found none). Empty, with `why` set, when the script failed.
+std::vector<double> poselib_errors(const std::string& python, const std::string& script, const std::vector<Match>& m,
+                                   int seeds, const Truth& truth, std::string& why) {
+  const fs::path file = fs::temp_directory_path() / ("lmhls_eval_" + std::to_string(::getpid()) + ".matches");
+  {
+    std::ofstream out(file);
+    out << std::setprecision(17);
+    for (const Match& p : m) out << p.x1 << " " << p.y1 << " " << p.x2 << " " << p.y2 << "\n";
+  }
+  const CliResult r = run_json_command(shell_quote(python) + " " + shell_quote(script) + " " +
+                                       shell_quote(file.string()) + " --seeds " + std::to_string(seeds));
+  fs::remove(file);
+  std::vector<double> errors;
+  if (r.code != 0 || !r.json.is_object() || !r.json.contains("F")) {
+    why = r.err.empty() ? "exit " + std::to_string(r.code) : r.err;
+    return errors;
+  }
+  for (const nlohmann::json& F : r.json["F"]) errors.push_back(F.is_array() ? error_of(matrix_of(F), truth) : INFINITY);
+  return errors;
+}
+
+// One comparison (ours against a peer's error) tallied over a set of pairs.
+struct Tally {
+  std::vector<double> ratios;                             // ours / peer
+  int within = 0;                                         // ours <= 1.05 x the reference estimator
+  std::vector<std::string> above, worse_than_peer_worst;  // ratio above 1.25; ours above the peer's worst seed
+
+  void add(const std::string& name, double ours, double peer, double reference, double peer_worst) {
+    const double r = std::isfinite(ours) ? ours / peer : INFINITY;
+    ratios.push_back(r);
+    within += ours <= 1.05 * reference;
+    if (!(r <= 1.25)) above.push_back(name);
+    if (std::isfinite(peer_worst) && !(ours <= peer_worst)) worse_than_peer_worst.push_back(name);
+  }
+};
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? NAN : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 const char* kMethods[4] = {"FM_RANSAC", "FM_LMEDS", "USAC_MAGSAC", "USAC_ACCURATE"};
@@ -254,12 +307,20 @@ double geomean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Accuracy of lmhls refine IMG1 IMG2 on annotated real pairs vs OpenCV's robust estimators"};
-  std::string root, lmhls, opencv = "both", opencv_json;
+  std::string root, lmhls, opencv = "both", opencv_json, poselib, python = "python3";
+  int seeds = 10;
   std::vector<std::string> only, extra;
   app.add_option("data_dir", root, "folder holding pairs*/ (../shared/data)")->required();
   app.add_option("--lmhls", lmhls, "the lmhls binary")->required();
   app.add_option("--opencv", opencv, "OpenCV baseline: json | recompute | both | none")->capture_default_str();
   app.add_option("--opencv-json", opencv_json, "OpenCV figures (default DATA_DIR/pairs-dev/OPENCV.json)");
+  app.add_option("--poselib", poselib,
+                 "PoseLib's estimate_fundamental on our matches as a peer column: this script "
+                 "(scripts/poselib_fundamental.py)");
+  app.add_option("--python", python, "the Python that runs --poselib")->capture_default_str();
+  app.add_option("--seeds", seeds, "--poselib: RANSAC seeds 0..N-1 per pair (median and worst)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   app.add_option("--only", only, "evaluate only this pair (name as printed; repeatable)")->allow_extra_args(false);
   app.add_option("cli_args", extra, "after --: extra arguments of lmhls refine");
   app.allow_extras(false);
@@ -296,7 +357,13 @@ int main(int argc, char** argv) {
     for (const std::string& a : extra) std::cout << " " << a;
     std::cout << "`; init = its F_initial; R/L/M/A = FM_RANSAC / FM_LMEDS / USAC_MAGSAC / USAC_ACCURATE "
               << "(json: " << (reference.is_object() ? opencv_json : std::string("none"))
-              << (recompute ? "; rc: recomputed on our matches, 1 px, conf 0.999, 1000 it." : "") << ")\n\n";
+              << (recompute ? "; rc: recomputed on our matches, 1 px, conf 0.999, 1000 it." : "") << ")\n";
+    if (!poselib.empty())
+      std::cout << "PL = PoseLib estimate_fundamental on our matches, max_epipolar_error 1 px, seeds 0-" << seeds - 1
+                << ": median (PLmed) and worst (PLwst) error over the seeds. ours is one deterministic draw (OpenCV's "
+                   "USAC behind --init-method magsac starts its generator from a fixed state): its only seed is its "
+                   "worst.\n";
+    std::cout << "* = a pair outside pairs-dev/ (under pairs/)\n\n";
     auto col = [](double v, int w = 8, int p = 3) {
       std::ostringstream s;
       if (std::isfinite(v))
@@ -311,10 +378,12 @@ int main(int argc, char** argv) {
               << std::setw(8) << "/best" << std::setw(8) << "/M";
     if (recompute) std::cout << std::setw(8) << "rcR" << std::setw(8) << "rcL" << std::setw(8) << "rcM" << std::setw(8)
                              << "rcA" << std::setw(8) << "/rcbest" << std::setw(7) << "/rcM";
+    if (!poselib.empty()) std::cout << std::setw(8) << "PLmed" << std::setw(8) << "PLwst" << std::setw(7) << "/PL";
     std::cout << "\n";
-    std::vector<double> r_best, r_rcbest;
-    int within_m = 0, within_rcm = 0, n_json = 0, n_rc = 0;
-    std::vector<std::string> above, above_rc, degenerate;
+    // Tallies per set of pairs: every pair, those of pairs-dev/, those of pairs/.
+    const char* kSets[3] = {"all pairs", "pairs-dev/ (the development set)", "pairs/ (outside the development set)"};
+    Tally vs_json[3], vs_rc[3], vs_pl[3];
+    std::vector<std::string> degenerate;
     for (const PairCase& c : cases) {
       const CliResult cli = run_cli(lmhls, c, extra);
       double ours = NAN, init = NAN;
@@ -332,7 +401,9 @@ int main(int argc, char** argv) {
       const std::string key = c.name;
       if (reference.is_object() && reference["pairs"].contains(key))
         for (int k = 0; k < 4; ++k) json_m[k] = reference["pairs"][key]["methods"].value(kMethods[k], NAN);
-      if (recompute) {
+      double pl_median = NAN, pl_worst = NAN;
+      std::string pl_failure;
+      if (recompute || !poselib.empty()) {
         // Our default front end's putative matches (same code and options as `lmhls refine`).
         const lmhls::image::PairOptions o;
         const lmhls::image::Features f1 = lmhls::image::detect_sift(lmhls::image::load_grayscale(c.image1, 0),
@@ -343,10 +414,17 @@ int main(int argc, char** argv) {
         const lmhls::image::InitMethod methods[4] = {
             lmhls::image::InitMethod::kRansac, lmhls::image::InitMethod::kLmeds, lmhls::image::InitMethod::kMagsac,
             lmhls::image::InitMethod::kAccurate};
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; recompute && k < 4; ++k) {
           Matrix3d F;
           if (lmhls::image::opencv_fundamental(m, methods[k], 1.0, 0.999, 1000, 0, F, nullptr))
             rc[k] = error_of(F, c.truth);
+        }
+        if (!poselib.empty()) {
+          const std::vector<double> e = poselib_errors(python, poselib, m, seeds, c.truth, pl_failure);
+          if (!e.empty()) {
+            pl_median = median_of(e);
+            pl_worst = *std::max_element(e.begin(), e.end());
+          }
         }
       }
       const double best = std::min({json_m[0], json_m[1], json_m[2], json_m[3]}, [](double a, double b) {
@@ -354,7 +432,7 @@ int main(int argc, char** argv) {
       });
       double rcbest = NAN;
       for (double v : rc) rcbest = std::isfinite(v) && !(v >= rcbest) ? v : rcbest;
-      std::cout << std::left << std::setw(9) << c.name << std::right << std::setw(6) << matches << std::setw(6)
+      std::cout << std::left << std::setw(9) << (c.name + (c.dev ? "" : "*")) << std::right << std::setw(6) << matches << std::setw(6)
                 << inliers << std::setw(5) << cli.code << std::setw(9) << degen << col(ours) << col(init);
       for (double v : json_m) std::cout << col(v);
       std::cout << col(ours / best, 8, 2) << col(ours / json_m[2], 8, 2);
@@ -362,7 +440,9 @@ int main(int argc, char** argv) {
         for (double v : rc) std::cout << col(v);
         std::cout << col(ours / rcbest, 8, 2) << col(ours / rc[2], 7, 2);
       }
+      if (!poselib.empty()) std::cout << col(pl_median) << col(pl_worst) << col(ours / pl_median, 7, 2);
       std::cout << "\n";
+      if (!pl_failure.empty()) std::cout << "  (" << c.name << ": PoseLib: " << pl_failure << ")\n";
       if (!std::isfinite(ours)) std::cout << "  (" << c.name << ": exit " << cli.code << ": " << cli.err << ")\n";
       // A pair we report as degenerate (exit 6: F not determined, H given) is not an F estimate: listed
       // apart, outside the ratios.
@@ -370,19 +450,10 @@ int main(int argc, char** argv) {
         degenerate.push_back(c.name + " (" + degen + ")");
         continue;
       }
-      if (std::isfinite(best)) {
-        ++n_json;
-        const double r = std::isfinite(ours) ? ours / best : INFINITY;
-        r_best.push_back(r);
-        within_m += ours <= 1.05 * json_m[2];
-        if (!(r <= 1.25)) above.push_back(c.name);
-      }
-      if (std::isfinite(rcbest)) {
-        ++n_rc;
-        const double r = std::isfinite(ours) ? ours / rcbest : INFINITY;
-        r_rcbest.push_back(r);
-        within_rcm += ours <= 1.05 * rc[2];
-        if (!(r <= 1.25)) above_rc.push_back(c.name);
+      for (const int set : {0, c.dev ? 1 : 2}) {
+        if (std::isfinite(best)) vs_json[set].add(c.name, ours, best, json_m[2], NAN);
+        if (std::isfinite(rcbest)) vs_rc[set].add(c.name, ours, rcbest, rc[2], NAN);
+        if (std::isfinite(pl_median)) vs_pl[set].add(c.name, ours, pl_median, pl_median, pl_worst);
       }
     }
     auto list = [](const std::vector<std::string>& v) {
@@ -393,14 +464,26 @@ int main(int argc, char** argv) {
     std::cout << std::fixed << std::setprecision(3);
     std::cout << "\nreported degenerate (F not determined; exit 6, H in the JSON), not in the ratios: " << list(degenerate)
               << "\n";
-    if (n_json)
-      std::cout << "\nvs OPENCV.json (" << n_json << " pairs): geometric mean ours/best " << geomean(r_best)
-                << "; within 1.05x of USAC_MAGSAC on " << within_m << "/" << n_json << "; above 1.25x best: "
-                << list(above) << "\n";
-    if (n_rc)
-      std::cout << "vs OpenCV recomputed on our matches (" << n_rc << " pairs): geometric mean ours/best "
-                << geomean(r_rcbest) << "; within 1.05x of USAC_MAGSAC on " << within_rcm << "/" << n_rc
-                << "; above 1.25x best: " << list(above_rc) << "\n";
+    for (int set = 0; set < 3; ++set) {
+      if (vs_json[set].ratios.empty() && vs_rc[set].ratios.empty() && vs_pl[set].ratios.empty()) continue;
+      std::cout << "\n" << kSets[set] << ":\n";
+      const Tally& j = vs_json[set];
+      if (!j.ratios.empty())
+        std::cout << "  vs OPENCV.json (" << j.ratios.size() << " pairs): geometric mean ours/best " << geomean(j.ratios)
+                  << "; within 1.05x of USAC_MAGSAC on " << j.within << "/" << j.ratios.size()
+                  << "; above 1.25x best: " << list(j.above) << "\n";
+      const Tally& r = vs_rc[set];
+      if (!r.ratios.empty())
+        std::cout << "  vs OpenCV recomputed on our matches (" << r.ratios.size() << " pairs): geometric mean ours/best "
+                  << geomean(r.ratios) << "; within 1.05x of USAC_MAGSAC on " << r.within << "/" << r.ratios.size()
+                  << "; above 1.25x best: " << list(r.above) << "\n";
+      const Tally& l = vs_pl[set];
+      if (!l.ratios.empty())
+        std::cout << "  vs PoseLib on our matches (" << l.ratios.size() << " pairs, median over " << seeds
+                  << " seeds): geometric mean ours/PoseLib " << geomean(l.ratios)
+                  << "; above 1.25x PoseLib: " << list(l.above)
+                  << "; ours worse than PoseLib's worst seed: " << list(l.worse_than_peer_worst) << "\n";
+    }
     return 0;
   } catch (const lmhls::UserError& e) {
     std::cerr << "lmhls_eval_pairs: " << e.what() << "\n";

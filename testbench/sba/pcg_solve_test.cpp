@@ -14,6 +14,7 @@
 #include "sba_test_pass.hpp"
 #include "sba_test_problem.hpp"
 #include "testbench/common/alloc_counter.hpp"
+#include "testbench/common/condition_number.hpp"
 
 namespace lmhls::sba::test {
 namespace {
@@ -41,10 +42,7 @@ class PcgSolve : public ::testing::Test {
     for (int i = 0; i < nc; ++i) e[i] = double(pass.e[i]);
   }
   static double eps() { return std::numeric_limits<T>::epsilon(); }
-  static double cond(const Eigen::MatrixXd& M) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
-    return svd.singularValues()(0) / svd.singularValues().tail(1)(0);
-  }
+  static double cond(const Eigen::MatrixXd& M) { return lmhls::test::condition_number(M); }
   ba::BalProblem problem;
   ba::Visibility vis;
   Pass<T> pass;

@@ -26,6 +26,7 @@
 #include "sba_test_pass.hpp"
 #include "sba_test_problem.hpp"
 #include "testbench/common/alloc_counter.hpp"
+#include "testbench/common/condition_number.hpp"
 #include "testbench/common/temp_dir.hpp"
 
 namespace lmhls::sba::test {
@@ -235,8 +236,7 @@ TYPED_TEST(SbaKernels, StepMatchesDenseAugmentedSolve) {
   // Backward-stable solves: relative error ~ cond(H*) * eps. cond(H*) is ~1e6 for this damping, so float
   // only resolves delta to ~1e-1 while double stays near 1e-9; the residual of the augmented system is
   // the sharper test and is checked relative to |H*| |delta|.
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Hs);
-  const double cond = svd.singularValues()(0) / svd.singularValues().tail(1)(0);
+  const double cond = lmhls::test::condition_number(Hs);
   EXPECT_LT(rel(d, delta), std::max(cond * 10 * std::numeric_limits<T>::epsilon(), 1e-9)) << "cond " << cond;
   EXPECT_LT((Hs * d - this->ref.g).norm() / (Hs.norm() * d.norm()), this->tol(1e3));
 }
