@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -107,6 +108,69 @@ PutativeMatches match_features(const Features& f1, const Features& f2, const Mat
   }
   out.matches.resize(kept);
   out.distances.resize(kept);
+  return out;
+}
+
+PutativeMatches guided_matches(const Features& f1, const Features& f2, const Eigen::Matrix3d& F, double band_px,
+                               const MatchOptions& o) {
+  PutativeMatches out;
+  if (f1.descriptors.rows < 1 || f2.descriptors.rows < 2) return out;
+  const cv::Mat d1 = o.root_sift ? root_sift(f1.descriptors) : f1.descriptors;
+  const cv::Mat d2 = o.root_sift ? root_sift(f2.descriptors) : f2.descriptors;
+  const int n1 = d1.rows, n2 = d2.rows, dim = d1.cols;
+  // Best partner so far of each keypoint of image 2: (squared distance, keypoint of image 1).
+  std::vector<std::pair<float, int>> owner(static_cast<std::size_t>(n2), {std::numeric_limits<float>::infinity(), -1});
+  std::vector<int> band;
+  const double ratio2 = o.ratio * o.ratio;
+  for (int i = 0; i < n1; ++i) {
+    const cv::Point2d& p = f1.points[i];
+    const Eigen::Vector3d l = F * Eigen::Vector3d(p.x, p.y, 1.0);
+    const double norm = std::hypot(l.x(), l.y());
+    if (!(norm > 0)) continue;
+    const double reach = band_px * norm;
+    band.clear();
+    for (int j = 0; j < n2; ++j) {
+      const cv::Point2d& q = f2.points[j];
+      if (std::abs(l.x() * q.x + l.y() * q.y + l.z()) <= reach) band.push_back(j);
+    }
+    if (band.size() < 2) continue;  // no second candidate: the ratio test cannot be applied
+    float best = std::numeric_limits<float>::infinity(), second = best;
+    int best_j = -1;
+    const float* a = d1.ptr<float>(i);
+    for (int j : band) {
+      const float* b = d2.ptr<float>(j);
+      float dist = 0;
+      for (int c = 0; c < dim; ++c) {
+        const float diff = a[c] - b[c];
+        dist += diff * diff;
+      }
+      if (dist < best) {
+        second = best;
+        best = dist;
+        best_j = j;
+      } else if (dist < second) {
+        second = dist;
+      }
+    }
+    if (best_j < 0 || !(best < ratio2 * second)) continue;
+    if (best < owner[best_j].first) owner[best_j] = {best, i};
+  }
+  // One-to-one by location, best descriptor distance first: SIFT repeats a keypoint once per dominant
+  // orientation, and each copy could otherwise bring its own partner for the same point.
+  std::vector<std::pair<float, int>> order;
+  for (int j = 0; j < n2; ++j)
+    if (owner[j].second >= 0) order.push_back({owner[j].first, j});
+  std::sort(order.begin(), order.end());
+  std::set<std::pair<double, double>> used1, used2;
+  for (const auto& [dist, j] : order) {
+    const cv::Point2d& p = f1.points[owner[j].second];
+    const cv::Point2d& q = f2.points[j];
+    if (used1.count({p.x, p.y}) || used2.count({q.x, q.y})) continue;
+    used1.insert({p.x, p.y});
+    used2.insert({q.x, q.y});
+    out.matches.push_back({p.x, p.y, q.x, q.y});
+    out.distances.push_back(std::sqrt(dist));
+  }
   return out;
 }
 

@@ -2,6 +2,7 @@
 // FLANN KD-tree k = 2 nearest neighbours, Lowe's ratio test and an optional mutual (cross) check.
 #pragma once
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include <string>
@@ -40,5 +41,15 @@ struct PutativeMatches {
 // kNN matching 1 -> 2 with the ratio test (and 2 -> 1 for the mutual check). Deterministic: the randomised
 // index is built from a freshly seeded per-thread RNG.
 PutativeMatches match_features(const Features& f1, const Features& f2, const MatchOptions& options);
+
+// Guided matching (Hartley & Zisserman, sec. 11.6 "guided matching"): once F is known, the partner of a
+// keypoint x of image 1 lies within `band_px` of its epipolar line F x in image 2. Searching only that band,
+// the ratio test compares the nearest descriptor with the second nearest *among geometrically possible
+// partners*, so a true match that lost to a look-alike elsewhere in the image (repeated texture, a similar
+// corner) is recovered, and one whose nearest neighbour is off the line is never proposed. The result is
+// one-to-one by location (best descriptor distance first), so no point of either image is used twice. Cost: one point-line distance per keypoint pair and one
+// descriptor distance per keypoint pair within the band. Same descriptor space as match_features.
+PutativeMatches guided_matches(const Features& f1, const Features& f2, const Eigen::Matrix3d& F, double band_px,
+                               const MatchOptions& options);
 
 }  // namespace lmhls::image

@@ -23,6 +23,9 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--ratio", p.match.ratio, "Lowe's ratio test threshold")->capture_default_str();
   sub->add_flag("--mutual", p.match.mutual, "keep only mutual (cross-checked) nearest neighbours");
+  sub->add_flag("--guided", p.guided,
+                "after the refinement, re-match every keypoint within 3 sigma of its epipolar line (at most "
+                "--inlier-threshold) and refine again on that set (guided matching)");
   sub->add_flag("--plane-parallax", p.plane_parallax,
                 "start from the plane-and-parallax F (DEGENSAC) when it has more support than the estimator's");
   sub->add_flag("--no-rootsift", o.no_rootsift, "match plain SIFT descriptors (L2) instead of RootSIFT (Hellinger)");

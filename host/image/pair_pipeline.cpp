@@ -40,6 +40,77 @@ std::vector<Match> fit_kernel(const std::vector<Match>& matches) {
   return out;
 }
 
+// Refine -> re-select rounds from F_start on the matches flagged in mask_start; fills the refinement fields
+// of e (F, inlier over `matches`, inliers, the objective and the RMS figures) and keeps e.F_initial.
+void refine_rounds(const std::vector<Match>& matches, const Eigen::Matrix3d& F_start,
+                   const std::vector<char>& mask_start, const PairOptions& o, Estimate& e) {
+  RefineOptions ro = o.refine;
+  if (o.refine_set == RefineSet::kAll && ro.loss == RobustLoss::kNone) {
+    // All matches include the outliers: a least-squares fit would be dragged by them, so default to Cauchy.
+    ro.loss = RobustLoss::kCauchy;
+    ro.loss_scale_px = o.inlier_threshold_px;
+  }
+  std::vector<char> mask = mask_start;
+  Eigen::Matrix3d F = F_start;
+  std::vector<Match> set;  // the last round's
+  for (int round = 0; round < std::max(1, o.rounds); ++round) {
+    if (round == 0 && o.refine_set == RefineSet::kGated) {
+      const std::vector<double> f0 = fundamental_residuals_px(F, matches, o.refine.residual);
+      for (std::size_t i = 0; i < f0.size(); ++i) mask[i] = std::isfinite(f0[i]) && f0[i] <= o.inlier_threshold_px;
+    }
+    set = fit_kernel(o.refine_set == RefineSet::kAll ? matches : select(matches, mask));
+    e.refine = refine_fundamental(set, F, ro);
+    e.refined_matches = static_cast<int>(set.size());
+    e.rounds_run = round + 1;
+    F = e.refine.F;
+    const std::vector<double> f = fundamental_residuals_px(F, matches, o.refine.residual);
+    std::vector<char> next(matches.size(), 0);
+    int count = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (std::isfinite(f[i]) && f[i] <= o.inlier_threshold_px) next[i] = 1, ++count;
+    if (count < 8)
+      fail(ExitCode::kTooFewData, "only " + std::to_string(count) + " of " + std::to_string(matches.size()) +
+                                      " matches are inliers of the refined F (need at least 8)");
+    const bool stable = next == mask;
+    mask = std::move(next);
+    if (stable) break;
+  }
+  e.objective_start = refine_objective(e.F_initial, set, ro);
+  e.F = F;
+  e.inlier = mask;
+  const std::vector<Match> final_inliers = select(matches, mask);
+  e.inliers = static_cast<int>(final_inliers.size());
+  e.residual = o.refine.residual;
+  // In the residual the refinement minimised (Sampson by default), so that the two are comparable with it.
+  const RfmResidual distances[2] = {RfmResidual::kSampson, RfmResidual::kSymmetric};
+  for (int d = 0; d < 2; ++d) {
+    e.rms_by_distance_initial_px[d] = rms(fundamental_residuals_px(e.F_initial, final_inliers, distances[d]));
+    e.rms_by_distance_final_px[d] = rms(fundamental_residuals_px(e.F, final_inliers, distances[d]));
+  }
+  const int refined = o.refine.residual == RfmResidual::kSampson ? 0 : 1;
+  e.rms_initial_px = e.rms_by_distance_initial_px[refined];
+  e.rms_final_px = e.rms_by_distance_final_px[refined];
+}
+
+// The band of guided matching: 3 sigma of the inliers' distance to their epipolar line in image 2, sigma
+// estimated robustly (1.4826 x the median absolute distance: the normal's sigma, unmoved by the tail of the
+// generous inlier set), so that it holds 99.7 % of the true matches under Gaussian localisation noise and no
+// more; at most the re-selection threshold, which already bounds what can become an inlier.
+double guided_band_px(const std::vector<Match>& matches, const Estimate& e, double threshold_px) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (!e.inlier[i]) continue;
+    const Match& m = matches[i];
+    const Eigen::Vector3d l = e.F * Eigen::Vector3d(m.x1, m.y1, 1.0);
+    const double n = std::hypot(l.x(), l.y());
+    if (n > 0) d.push_back(std::abs(l.x() * m.x2 + l.y() * m.y2 + l.z()) / n);
+  }
+  if (d.empty()) return threshold_px;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double sigma = 1.4826 * d[d.size() / 2];
+  return std::min(threshold_px, 3.0 * sigma);
+}
+
 // load -> the rest of the pipeline; both run_pair overloads end here.
 PairResult run_loaded_pair(PairResult r, const PairOptions& o, Clock::time_point start);
 
@@ -93,52 +164,7 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   e.timings_ms.emplace_back("robust_init", ms_since(t));
 
   t = Clock::now();
-  RefineOptions ro = o.refine;
-  if (o.refine_set == RefineSet::kAll && ro.loss == RobustLoss::kNone) {
-    // All matches include the outliers: a least-squares fit would be dragged by them, so default to Cauchy.
-    ro.loss = RobustLoss::kCauchy;
-    ro.loss_scale_px = o.inlier_threshold_px;
-  }
-  std::vector<char> mask = mask_start;
-  Eigen::Matrix3d F = F_start;
-  std::vector<Match> set;  // the last round's
-  for (int round = 0; round < std::max(1, o.rounds); ++round) {
-    if (round == 0 && o.refine_set == RefineSet::kGated) {
-      const std::vector<double> f0 = fundamental_residuals_px(F, matches, o.refine.residual);
-      for (std::size_t i = 0; i < f0.size(); ++i) mask[i] = std::isfinite(f0[i]) && f0[i] <= o.inlier_threshold_px;
-    }
-    set = fit_kernel(o.refine_set == RefineSet::kAll ? matches : select(matches, mask));
-    e.refine = refine_fundamental(set, F, ro);
-    e.refined_matches = static_cast<int>(set.size());
-    e.rounds_run = round + 1;
-    F = e.refine.F;
-    const std::vector<double> f = fundamental_residuals_px(F, matches, o.refine.residual);
-    std::vector<char> next(matches.size(), 0);
-    int count = 0;
-    for (std::size_t i = 0; i < f.size(); ++i)
-      if (std::isfinite(f[i]) && f[i] <= o.inlier_threshold_px) next[i] = 1, ++count;
-    if (count < 8)
-      fail(ExitCode::kTooFewData, "only " + std::to_string(count) + " of " + std::to_string(matches.size()) +
-                                      " matches are inliers of the refined F (need at least 8)");
-    const bool stable = next == mask;
-    mask = std::move(next);
-    if (stable) break;
-  }
-  e.objective_start = refine_objective(e.F_initial, set, ro);
-  e.F = F;
-  e.inlier = mask;
-  const std::vector<Match> final_inliers = select(matches, mask);
-  e.inliers = static_cast<int>(final_inliers.size());
-  e.residual = o.refine.residual;
-  // In the residual the refinement minimised (Sampson by default), so that the two are comparable with it.
-  const RfmResidual distances[2] = {RfmResidual::kSampson, RfmResidual::kSymmetric};
-  for (int d = 0; d < 2; ++d) {
-    e.rms_by_distance_initial_px[d] = rms(fundamental_residuals_px(e.F_initial, final_inliers, distances[d]));
-    e.rms_by_distance_final_px[d] = rms(fundamental_residuals_px(e.F, final_inliers, distances[d]));
-  }
-  const int refined = o.refine.residual == RfmResidual::kSampson ? 0 : 1;
-  e.rms_initial_px = e.rms_by_distance_initial_px[refined];
-  e.rms_final_px = e.rms_by_distance_final_px[refined];
+  refine_rounds(matches, F_start, mask_start, o, e);
   e.timings_ms.emplace_back("refine", ms_since(t));
   return e;
 }
@@ -226,6 +252,32 @@ PairResult run_loaded_pair(PairResult r, const PairOptions& o, Clock::time_point
     throw UserError(e.code(), pair + ": " + e.what());
   }
   for (const auto& step : r.estimate.timings_ms) r.timings_ms.push_back(step);
+  r.putative_matches = static_cast<int>(r.matches.size());
+  if (o.guided && r.estimate.degenerate.empty()) {
+    // Guided matching in a band of 3 sigma of the inliers' line distance (guided_band_px), then the same
+    // rounds from the refined F on the new set, which replaces the putative matches. A guided set too small
+    // to refine leaves the first result as it is (and no guided_matches in the report).
+    t = Clock::now();
+    const double band = guided_band_px(r.matches, r.estimate, o.inlier_threshold_px);
+    std::vector<Match> guided = guided_matches(f1, f2, r.estimate.F, band, o.match).matches;
+    const std::vector<double> f = fundamental_residuals_px(r.estimate.F, guided, o.refine.residual);
+    std::vector<char> mask(guided.size(), 0);
+    int count = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (std::isfinite(f[i]) && f[i] <= o.inlier_threshold_px) mask[i] = 1, ++count;
+    if (count >= 8) {
+      try {
+        Estimate e = r.estimate;
+        refine_rounds(guided, r.estimate.F, mask, options, e);
+        r.estimate = std::move(e);
+        r.guided_matches = static_cast<int>(guided.size());
+        r.matches = std::move(guided);
+      } catch (const UserError&) {
+        // too few inliers after a round: keep the putative-match result
+      }
+    }
+    r.timings_ms.emplace_back("guided", ms_since(t));
+  }
   r.timings_ms.emplace_back("total", ms_since(start));
   return r;
 }
@@ -244,7 +296,8 @@ nlohmann::json pair_json(const PairResult& r) {
   j["image1"] = r.image1;
   j["image2"] = r.image2;
   j["keypoints"] = {r.keypoints1, r.keypoints2};
-  j["matches"] = r.matches.size();
+  j["matches"] = r.putative_matches;
+  if (r.guided_matches >= 0) j["guided_matches"] = r.guided_matches;
   j["inliers_initial"] = e.inliers_initial;
   j["inliers"] = e.inliers;
   j["refined_matches"] = e.refined_matches;
@@ -292,8 +345,10 @@ std::string pair_report(const PairResult& r) {
   out << std::setprecision(4);
   out << "images      " << r.image1 << " (" << r.left.width << "x" << r.left.height << "), " << r.image2 << " ("
       << r.right.width << "x" << r.right.height << ")\n";
-  out << "features    " << r.keypoints1 << " / " << r.keypoints2 << " SIFT keypoints, " << r.matches.size()
-      << " putative matches\n";
+  out << "features    " << r.keypoints1 << " / " << r.keypoints2 << " SIFT keypoints, " << r.putative_matches
+      << " putative matches";
+  if (r.guided_matches >= 0) out << ", " << r.guided_matches << " guided matches in the band of the refined F";
+  out << "\n";
   out << "robust init " << e.inliers_initial << " inliers\n";
   out << "refined     " << e.inliers << " inliers after " << e.rounds_run << " round(s); kernel " << e.refine.arch
       << "/" << e.refine.precision << ", status " << e.refine.status << ", " << e.refine.iterations

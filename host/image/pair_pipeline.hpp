@@ -59,6 +59,11 @@ struct PairOptions {
   // DEGENSAC: start from the plane-and-parallax F when it has more support than the estimator's. Off by
   // default: on the real pairs it fired on fountain only, and made it worse (docs/refine_images.md).
   bool plane_parallax = false;
+  // Guided matching after the refinement (features.hpp, guided_matches): re-match every keypoint within
+  // 3 sigma (at most inlier_threshold_px) of its epipolar line under the refined F, then refine again on
+  // that set. Off by default: on the real pairs it helped pairs-dev/ and not the pairs outside it
+  // (docs/refine_images.md).
+  bool guided = false;
 };
 
 // Result of the geometric part (usable on any match set, e.g. by the accuracy tool).
@@ -96,7 +101,9 @@ struct PairResult {
   std::string image1, image2;
   LoadedImage left, right;  // kept for drawing
   int keypoints1 = 0, keypoints2 = 0;
-  std::vector<Match> matches;  // putative matches, pixels of the original files
+  std::vector<Match> matches;  // the matches estimate.inlier flags (the guided set when guided), pixels
+  int putative_matches = 0;    // matches of the descriptor matching (before any guided matching)
+  int guided_matches = -1;     // size of the guided set when it replaced the putative matches, else -1
   Estimate estimate;
   std::vector<std::pair<std::string, double>> timings_ms;  // per step, in pipeline order, plus total
 };

@@ -82,7 +82,11 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
     EXPECT_LE(j.at("objective").at("final").get<double>(), j.at("objective_start").get<double>() * (1 + 1e-9)) << k.name;
   }
   EXPECT_GE(j.at("inliers").get<int>(), 50);
-  EXPECT_LE(j.at("inliers").get<int>(), j.at("matches").get<int>());
+  // With --guided the inliers are of the guided set (guided_matches in the band, the inlier mask over it).
+  const bool guided = std::string(k.extra_args).find("--guided") != std::string::npos;
+  EXPECT_EQ(j.contains("guided_matches"), guided) << k.name;
+  EXPECT_LE(j.at("inliers").get<int>(), j.at(guided ? "guided_matches" : "matches").get<int>());
+  if (guided) EXPECT_TRUE(j.at("timings_ms").contains("guided"));
   EXPECT_EQ(j.at("keypoints").size(), 2u);
   for (const char* step : {"load", "sift", "match", "robust_init", "refine", "total"})
     EXPECT_TRUE(j.at("timings_ms").contains(step)) << step;
@@ -111,7 +115,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"downscaled", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--max-size 240"},
                       // The other kernel architecture and precision, refined on all matches under Cauchy.
                       Case{"seed_float_all", 0.5, -4, 1, 2, {1, -0.1, 0.15},
-                           "--arch seed --precision float --refine-on all --init-method accurate"}),
+                           "--arch seed --precision float --refine-on all --init-method accurate"},
+                      // Guided matching after the refinement, then the rounds again on the guided set.
+                      Case{"guided", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--guided"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -6,9 +6,12 @@
 
 #include <cstdio>
 #include <random>
+#include <set>
 
 #include "host/common/errors.hpp"
 #include "host/image/degeneracy.hpp"
+#include "host/image/features.hpp"
+#include "host/image/pair_pipeline.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/robust_init.hpp"
 #include "image_test_util.hpp"
@@ -107,6 +110,42 @@ TEST(ImageUnits, DownscaleMapsCoordinatesBack) {
   // Pixel centres: pixel 0 of the half-size image covers file pixels 0 and 1, centre 0.5.
   EXPECT_DOUBLE_EQ(image::to_original(0.0, half.scale_x), 0.5);
   EXPECT_DOUBLE_EQ(image::to_original(199.0, half.scale_x), 398.5);
+}
+
+TEST(ImageUnits, GuidedMatchingKeepsEveryConsistentPartnerInsideTheBand) {
+  // guided_matches under the true F: every match lies within the band of its epipolar line (the band is
+  // the search region, so this holds exactly up to the 1e-9 of the line evaluation), and a keypoint of
+  // image 2 that a putative match within the band reaches has a guided match too: that partner was its
+  // keypoint's nearest neighbour in the whole image, so it is the nearest in the band as well, and the ratio
+  // against a second candidate drawn from fewer candidates still passes. Up to 5 % may miss: FLANN's search
+  // is approximate (64 leaves), so a putative partner is not always the exact nearest neighbour, and a band
+  // with a single keypoint has no second candidate for the ratio test.
+  const image::PairConfig c = small_config();
+  const image::RenderedPair p = image::render_pair(c);
+  const image::Features f1 = image::detect_sift(image::prepare_grayscale(p.left, 0, "left"), 8000, "left");
+  const image::Features f2 = image::detect_sift(image::prepare_grayscale(p.right, 0, "right"), 8000, "right");
+  const image::MatchOptions o = image::image_match_defaults();
+  const std::vector<Match> putative = image::match_features(f1, f2, o).matches;
+  const double band = 1.0;
+  auto line_distance = [&](const Match& m) {
+    const Eigen::Vector3d l = p.F_true * Eigen::Vector3d(m.x1, m.y1, 1);
+    return std::abs(l.dot(Eigen::Vector3d(m.x2, m.y2, 1))) / std::hypot(l.x(), l.y());
+  };
+  std::set<std::pair<double, double>> reached;
+  for (const Match& m : putative)
+    if (line_distance(m) <= band) reached.insert({m.x2, m.y2});
+  const std::vector<Match> guided = image::guided_matches(f1, f2, p.F_true, band, o).matches;
+  std::set<std::pair<double, double>> guided_partners;
+  for (const Match& m : guided) {
+    EXPECT_LE(line_distance(m), band + 1e-9);
+    EXPECT_TRUE(guided_partners.insert({m.x2, m.y2}).second) << "a keypoint of image 2 matched twice";
+  }
+  ASSERT_GE(reached.size(), 50u);
+  std::size_t missed = 0;
+  for (const auto& q : reached) missed += guided_partners.count(q) ? 0 : 1;
+  std::cerr << "guided " << guided.size() << ", putative partners in the band " << reached.size() << ", missed " << missed << "\n";
+  EXPECT_LE(missed, reached.size() / 20) << "of " << reached.size();
+  EXPECT_GT(guided.size(), reached.size()) << "the band should recover matches the global ratio test lost";
 }
 
 }  // namespace
