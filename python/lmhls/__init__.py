@@ -204,7 +204,8 @@ def refine_images(img1: ImageLike, img2: ImageLike, **options: Any) -> ImagePair
             ``cv2.imread`` returns them ((H, W, 4) BGRA too). Arrays with the usual row-major layout are
             used in place (no copy); colour is converted to gray with OpenCV as the CLI's loader does.
         **options: the CLI's options of ``lmhls refine`` for images, named with underscores, same defaults
-            and checks: ``max_size``, ``features``, ``ratio``, ``mutual`` (bool), ``init_method``,
+            and checks: ``max_size``, ``features``, ``ratio``, ``mutual`` (bool), ``guided`` (bool: guided
+            matching; ``putative_matches`` and ``inlier_mask`` are then of the guided set), ``init_method``,
             ``ransac_threshold``, ``confidence``, ``refine_on``, ``inlier_threshold``, ``rounds``, the core's
             ``arch``, ``precision``, ``residual``, ``loss`` (default ``"cauchy"`` on images),
             ``loss_scale``, ``solver``, ``max_iterations``, and the outputs ``out`` (F file),

@@ -49,6 +49,18 @@ def test_options_equal_cli(sample_pair, tmp_path):
     assert result.report["hw_model"]["arch"] == "seed" and result.report["hw_model"]["precision"] == "float"
 
 
+def test_guided_equals_cli_and_its_arrays_are_of_the_guided_set(sample_pair):
+    run = run_cli("refine", *sample_pair, "--json", "--guided")
+    assert run.code == 0, run.err
+    result = lmhls.refine_images(*sample_pair, guided=True)
+    assert without_timings(result.report) == without_timings(run.json())
+    guided = result.report["guided_matches"]
+    # The mask and the match array are of the set the refinement ran on: the guided matches.
+    assert result.putative_matches.shape == (guided, 4) and result.inlier_mask.shape == (guided,)
+    assert result.inlier_mask.sum() == result.report["inliers"]
+    assert result.report["matches"] > 0 and "guided" in result.timings_ms
+
+
 def test_arrays_in_every_layout_equal_paths(sample_pair, sample_arrays, cli_pair_report):
     left, right = sample_arrays
     expected = path_report(cli_pair_report)
