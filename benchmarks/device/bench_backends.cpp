@@ -1,4 +1,4 @@
-// CPU time of the csim backend against the template path, side by side in one run (issue goal: csim at
+// CPU time of the csim backend against the template path, side by side in one run (the goal: csim at
 // most 2x the template on the RFM; the difference is the packing into the top's port words and the top's
 // own instance of the kernel). Per configuration, RUNS interleaved pairs of runs (template, then csim, so
 // both see the same machine state); the figures are medians, the ratio is of the medians.
