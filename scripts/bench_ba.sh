@@ -45,7 +45,7 @@ fi
 for threads in ${BENCH_THREADS:-1 2}; do
 echo "bench_ba: $(date -u +%FT%TZ) $(uname -m) $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)," \
      "iteration limit ${BENCH_ITERATIONS:-10} (${BENCH_BIG_ITERATIONS:-3} from ${BENCH_BIG:-5000} cameras), $threads thread(s)" >&2
-printf '%-18s %6s %8s | %-15s %5s %6s %13s %9s %8s %9s | %s\n' problem m nnz solver it linear final s/it rss_MB hw_ms status
+printf '%-18s %6s %8s | %-15s %5s %6s %13s %9s %8s %9s | %s\n' problem m nnz solver it linear final s/it rss_MB stile_hw status
 for entry in "${problems[@]}"; do
   IFS=: read -r name file m <<<"$entry"
   iters=${BENCH_ITERATIONS:-10}
@@ -62,7 +62,7 @@ for entry in "${problems[@]}"; do
     per_it[$s]=${kv[s_per_it]}
     cost[$s]=${kv[final]}
     rss[$s]=${kv[peak_rss_mb]}
-    hw=${kv[hw_ms]}
+    hw=${kv[stile_hw_ms]}
     [ "${hw:0:1}" = "-" ] && hw=-
     printf '%-18s %6s %8s | %-15s %5s %6s %13.6e %9.4f %8.1f %9s | %s\n' "$name" "$m" "${kv[nnz]}" "$s" \
       "${kv[iterations]}" "${kv[linear]}" "${kv[final]}" "${kv[s_per_it]}" "${kv[peak_rss_mb]}" "$hw" "${kv[status]}"

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "host/ba/bal_problem.hpp"
+#include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/common/errors.hpp"
 
@@ -45,7 +46,7 @@ struct BalResidual {
 };
 
 struct Row {
-  double initial = 0, final_cost = 0, per_it = 0, total = 0, hw_ms = -1;
+  double initial = 0, final_cost = 0, per_it = 0, total = 0, stile_hw_ms = -1;
   int iterations = 0;
   long linear_iterations = 0;
   std::string status, solver;
@@ -103,9 +104,11 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
   r.status = lmhls::ba::status_name(res.status);
   r.solver = res.solver;
   r.linear_iterations = res.linear_iterations;
-  // Modeled hardware ms per iteration (KC705-fitting engine) when the solve the run used has a hardware
-  // model (pcg); the host's factorisations have none.
-  if (res.s_solve_model == "pcg") r.hw_ms = res.kc705_total_cycles / (res.clock_mhz * 1e3);
+  // Modeled hardware ms per iteration of the S-tile step, the one step of the iteration that has shipped
+  // tops, on the KC705-fitting engine, when the modeled design fits the part (model_fits_part: DSP and
+  // every step's on-chip buffers); otherwise no figure (printed negative, shown "-"). The other steps have
+  // no top yet, and a time for hardware that does not exist or does not fit is not a result.
+  if (lmhls::ba::model_fits_part(res)) r.stile_hw_ms = res.kc705_engine_cycles / (res.clock_mhz * 1e3);
   return r;
 }
 
@@ -146,10 +149,10 @@ int main(int argc, char** argv) {
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("solver=%s used=%s m=%d n=%d nnz=%d initial=%.9e final=%.9e iterations=%d linear=%ld "
-                "s_per_it=%.6f peak_rss_mb=%.1f hw_ms=%.3f status=%s\n",
+                "s_per_it=%.6f peak_rss_mb=%.1f stile_hw_ms=%.3f status=%s\n",
                 solver.c_str(), r.solver.empty() ? solver.c_str() : r.solver.c_str(), p.num_cameras, p.num_points,
                 p.num_observations, r.initial, r.final_cost, r.iterations, r.linear_iterations, r.per_it,
-                ru.ru_maxrss / 1024.0, r.hw_ms, r.status.c_str());
+                ru.ru_maxrss / 1024.0, r.stile_hw_ms, r.status.c_str());
   } catch (const lmhls::UserError& e) {
     std::fprintf(stderr, "lmhls_ba_vs_ceres: %s\n", e.what());
     return 1;
