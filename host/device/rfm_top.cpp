@@ -3,8 +3,8 @@
 #include <string>
 
 #include "hls/rfm/rfm_match_buffer.hpp"
-#include "host/device/rfm_csim_entry.hpp"
 #include "host/common/errors.hpp"
+#include "host/device/rfm_csim_entry.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
 #include "host/device/top_table.hpp"
 #include "host/device/xrt_runtime.hpp"
@@ -14,8 +14,7 @@ namespace {
 
 // The signature every RFM top shares (hls/tops/rfm_lm_top_interface.hpp), its arrays as pointers.
 template <class T>
-using RfmTopFunction = int (*)(const RfmMatchWord<T>*, const T*, T*, int*, T*, int, int, T, T, int, int, T, T, T,
-                               int, T);
+using RfmTopFunction = int (*)(LMHLS_RFM_TOP_PARAMETERS(T));
 
 using CsimTops = TopTable<RfmTop, RfmTopFunction>;
 

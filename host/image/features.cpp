@@ -7,8 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <set>
 #include <tuple>
 
