@@ -2,7 +2,7 @@
 // annotated pair under a data folder, against OpenCV's four robust estimators. Used by scripts/eval_pairs.sh.
 //
 //   lmhls_eval_pairs DATA_DIR --lmhls PATH [--opencv json|recompute|both|none] [--poselib SCRIPT [--seeds N]]
-//                    [--only NAME]... [-- CLI ARGS]
+//                    [--our-seeds N] [--only NAME]... [-- CLI ARGS]
 //
 // Pairs (searched under DATA_DIR/pairs*/):
 //   <dir>/<name>_pts.txt with images <name>A.{png,jpg}, <name>B.{png,jpg}: rows x1 y1 1 x2 y2 1 flag, flag 1 =
@@ -36,6 +36,7 @@
 #include <random>
 #include <sstream>
 #include <sys/wait.h>
+#include <tuple>
 
 #include "host/common/errors.hpp"
 #include "host/image/pair_pipeline.hpp"
@@ -160,9 +161,12 @@ std::vector<PairCase> find_pairs(const fs::path& root, std::vector<std::string>&
       for (const auto& d : fs::directory_iterator(top.path()))
         if (d.is_directory()) dirs.push_back(d.path());
   std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) {
-    // pairs/ (Kusvod2, fountain) after pairs-dev/; alphabetical inside
-    return std::make_pair(a.parent_path().filename() == "pairs", a.filename().string()) <
-           std::make_pair(b.parent_path().filename() == "pairs", b.filename().string());
+    // pairs-dev/ first, then the other folders (pairs/: Kusvod2, fountain; pairs-heldout/); alphabetical inside
+    const auto key = [](const fs::path& p) {
+      const std::string set = p.parent_path().filename().string();
+      return std::make_tuple(set != "pairs-dev", set, p.filename().string());
+    };
+    return key(a) < key(b);
   });
   std::vector<PairCase> out;
   for (const fs::path& d : dirs) {
@@ -308,7 +312,7 @@ double geomean(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   CLI::App app{"Accuracy of lmhls refine IMG1 IMG2 on annotated real pairs vs OpenCV's robust estimators"};
   std::string root, lmhls, opencv = "both", opencv_json, poselib, python = "python3";
-  int seeds = 10;
+  int seeds = 10, our_seeds = 1;
   std::vector<std::string> only, extra;
   app.add_option("data_dir", root, "folder holding pairs*/ (../shared/data)")->required();
   app.add_option("--lmhls", lmhls, "the lmhls binary")->required();
@@ -319,6 +323,10 @@ int main(int argc, char** argv) {
                  "(scripts/poselib_fundamental.py)");
   app.add_option("--python", python, "the Python that runs --poselib")->capture_default_str();
   app.add_option("--seeds", seeds, "--poselib: RANSAC seeds 0..N-1 per pair (median and worst)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--our-seeds", our_seeds,
+                 "ours over the estimator's draws --seed 0..N-1 (0 = the default draw): median and worst")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--only", only, "evaluate only this pair (name as printed; repeatable)")->allow_extra_args(false);
@@ -360,10 +368,13 @@ int main(int argc, char** argv) {
               << (recompute ? "; rc: recomputed on our matches, 1 px, conf 0.999, 1000 it." : "") << ")\n";
     if (!poselib.empty())
       std::cout << "PL = PoseLib estimate_fundamental on our matches, max_epipolar_error 1 px, seeds 0-" << seeds - 1
-                << ": median (PLmed) and worst (PLwst) error over the seeds. ours is one deterministic draw (OpenCV's "
-                   "USAC behind --init-method magsac starts its generator from a fixed state): its only seed is its "
-                   "worst.\n";
-    std::cout << "* = a pair outside pairs-dev/ (under pairs/)\n\n";
+                << ": median (PLmed) and worst (PLwst) error over the seeds.\n";
+    if (our_seeds > 1)
+      std::cout << "ours = the default draw (--seed 0); ourmed / ourwst = median and worst over --seed 0-" << our_seeds - 1
+                << "; /PL = ourmed / PLmed, w/PLw = ourwst / PLwst.\n";
+    else
+      std::cout << "ours = the default draw only (--our-seeds N for the spread over draws).\n";
+    std::cout << "* = a pair outside pairs-dev/, the development set (under pairs/ or pairs-heldout/)\n\n";
     auto col = [](double v, int w = 8, int p = 3) {
       std::ostringstream s;
       if (std::isfinite(v))
@@ -378,11 +389,14 @@ int main(int argc, char** argv) {
               << std::setw(8) << "/best" << std::setw(8) << "/M";
     if (recompute) std::cout << std::setw(8) << "rcR" << std::setw(8) << "rcL" << std::setw(8) << "rcM" << std::setw(8)
                              << "rcA" << std::setw(8) << "/rcbest" << std::setw(7) << "/rcM";
+    if (our_seeds > 1) std::cout << std::setw(8) << "ourmed" << std::setw(8) << "ourwst";
     if (!poselib.empty()) std::cout << std::setw(8) << "PLmed" << std::setw(8) << "PLwst" << std::setw(7) << "/PL";
+    if (our_seeds > 1 && !poselib.empty()) std::cout << std::setw(7) << "w/PLw";
     std::cout << "\n";
     // Tallies per set of pairs: every pair, those of pairs-dev/, those of pairs/.
-    const char* kSets[3] = {"all pairs", "pairs-dev/ (the development set)", "pairs/ (outside the development set)"};
-    Tally vs_json[3], vs_rc[3], vs_pl[3];
+    const char* kSets[3] = {"all pairs", "pairs-dev/ (the development set)",
+                            "outside pairs-dev/ (pairs/, pairs-heldout/: not tuned on)"};
+    Tally vs_json[3], vs_rc[3], vs_pl[3], worst_vs_pl[3];
     std::vector<std::string> degenerate;
     for (const PairCase& c : cases) {
       const CliResult cli = run_cli(lmhls, c, extra);
@@ -397,6 +411,18 @@ int main(int argc, char** argv) {
         matches = cli.json.value("matches", 0);
         inliers = cli.json.value("inliers", 0);
       }
+      // The other draws of our estimator (--seed s): the error of each, infinite where the run gave no F.
+      std::vector<double> our_errors{std::isfinite(ours) ? ours : INFINITY};
+      for (int s = 1; s < our_seeds; ++s) {
+        std::vector<std::string> args = extra;
+        args.insert(args.end(), {"--seed", std::to_string(s)});
+        const CliResult other = run_cli(lmhls, c, args);
+        our_errors.push_back(other.json.is_object() && other.json.contains("F")
+                                 ? error_of(matrix_of(other.json["F"]), c.truth)
+                                 : INFINITY);
+      }
+      const double our_median = median_of(our_errors);
+      const double our_worst = *std::max_element(our_errors.begin(), our_errors.end());
       double json_m[4] = {NAN, NAN, NAN, NAN}, rc[4] = {NAN, NAN, NAN, NAN};
       const std::string key = c.name;
       if (reference.is_object() && reference["pairs"].contains(key))
@@ -440,7 +466,11 @@ int main(int argc, char** argv) {
         for (double v : rc) std::cout << col(v);
         std::cout << col(ours / rcbest, 8, 2) << col(ours / rc[2], 7, 2);
       }
-      if (!poselib.empty()) std::cout << col(pl_median) << col(pl_worst) << col(ours / pl_median, 7, 2);
+      // Against PoseLib, median against median when ours ran over several draws.
+      const double ours_vs_pl = our_seeds > 1 ? our_median : ours;
+      if (our_seeds > 1) std::cout << col(our_median) << col(our_worst);
+      if (!poselib.empty()) std::cout << col(pl_median) << col(pl_worst) << col(ours_vs_pl / pl_median, 7, 2);
+      if (our_seeds > 1 && !poselib.empty()) std::cout << col(our_worst / pl_worst, 7, 2);
       std::cout << "\n";
       if (!pl_failure.empty()) std::cout << "  (" << c.name << ": PoseLib: " << pl_failure << ")\n";
       if (!std::isfinite(ours)) std::cout << "  (" << c.name << ": exit " << cli.code << ": " << cli.err << ")\n";
@@ -453,7 +483,8 @@ int main(int argc, char** argv) {
       for (const int set : {0, c.dev ? 1 : 2}) {
         if (std::isfinite(best)) vs_json[set].add(c.name, ours, best, json_m[2], NAN);
         if (std::isfinite(rcbest)) vs_rc[set].add(c.name, ours, rcbest, rc[2], NAN);
-        if (std::isfinite(pl_median)) vs_pl[set].add(c.name, ours, pl_median, pl_median, pl_worst);
+        if (std::isfinite(pl_median)) vs_pl[set].add(c.name, ours_vs_pl, pl_median, pl_median, pl_worst);
+        if (our_seeds > 1 && std::isfinite(pl_worst)) worst_vs_pl[set].add(c.name, our_worst, pl_worst, pl_worst, NAN);
       }
     }
     auto list = [](const std::vector<std::string>& v) {
@@ -482,7 +513,12 @@ int main(int argc, char** argv) {
         std::cout << "  vs PoseLib on our matches (" << l.ratios.size() << " pairs, median over " << seeds
                   << " seeds): geometric mean ours/PoseLib " << geomean(l.ratios)
                   << "; above 1.25x PoseLib: " << list(l.above)
-                  << "; ours worse than PoseLib's worst seed: " << list(l.worse_than_peer_worst) << "\n";
+                  << "; ours" << (our_seeds > 1 ? " (median)" : "") << " worse than PoseLib's worst seed: "
+                  << list(l.worse_than_peer_worst) << "\n";
+      const Tally& w = worst_vs_pl[set];
+      if (!w.ratios.empty())
+        std::cout << "  worst draw against worst draw (ours over " << our_seeds << " seeds, PoseLib over " << seeds
+                  << "): geometric mean " << geomean(w.ratios) << "; above 1.25x: " << list(w.above) << "\n";
     }
     return 0;
   } catch (const lmhls::UserError& e) {

@@ -34,6 +34,10 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
   sub->add_option("--ransac-threshold", p.robust.threshold_px, "robust estimator threshold, pixels")
       ->capture_default_str();
   sub->add_option("--confidence", p.robust.confidence, "robust estimator confidence")->capture_default_str();
+  sub->add_option("--seed", p.robust.seed,
+                  "robust estimator's random draw: 0 = the default draw; another value is another draw of the same "
+                  "estimator (for measuring the spread over draws)")
+      ->capture_default_str();
   sub->add_option("--refine-on", o.refine_on,
                   "inliers: refine on the robust inliers; all: on every match (under the robust loss); gated: on the "
                   "matches within --inlier-threshold of the robust F")

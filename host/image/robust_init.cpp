@@ -4,7 +4,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 
 #include "host/common/errors.hpp"
 
@@ -122,9 +125,22 @@ bool opencv_fundamental(const std::vector<Match>& matches, InitMethod method, do
 namespace {
 bool opencv_one(const std::vector<Match>& matches, InitMethod method, double threshold_px, double confidence,
                 int max_iterations, unsigned seed, Eigen::Matrix3d& F, std::vector<char>* inlier_mask) {
+  // The draw: FM_RANSAC / FM_LMEDS sample with the thread's RNG, reset from the seed. OpenCV's USAC methods
+  // start a generator of their own from a fixed state, so their samples are fixed index sets; what a seed
+  // changes there is which matches sit at those indices. A seed other than 0 therefore hands the matches
+  // over in a seeded random order (and maps the mask back): another draw of the same estimator, as a
+  // differently ordered match list would be. Seed 0 keeps the matches' own order.
+  std::vector<std::size_t> order(matches.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  if (seed != 0) {
+    std::mt19937_64 shuffle_rng(seed);
+    std::shuffle(order.begin(), order.end(), shuffle_rng);
+  }
+  std::vector<Match> ordered(matches.size());
+  for (std::size_t i = 0; i < order.size(); ++i) ordered[i] = matches[order[i]];
   std::vector<cv::Point2d> p1, p2;
-  split(matches, p1, p2);
-  cv::theRNG().state = 0x9e3779b97f4a7c15ULL ^ seed;  // FM_RANSAC / FM_LMEDS sample with the thread's RNG
+  split(ordered, p1, p2);
+  cv::theRNG().state = 0x9e3779b97f4a7c15ULL ^ seed;
   std::vector<uchar> mask;
   cv::Mat Fcv;
   try {
@@ -139,7 +155,7 @@ bool opencv_one(const std::vector<Match>& matches, InitMethod method, double thr
   F = canonical_fundamental(M);
   if (inlier_mask) {
     inlier_mask->assign(matches.size(), 0);
-    for (std::size_t i = 0; i < mask.size() && i < matches.size(); ++i) (*inlier_mask)[i] = mask[i] ? 1 : 0;
+    for (std::size_t i = 0; i < mask.size() && i < matches.size(); ++i) (*inlier_mask)[order[i]] = mask[i] ? 1 : 0;
   }
   return true;
 }

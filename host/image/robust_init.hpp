@@ -24,7 +24,9 @@ struct RobustOptions {
   double threshold_px = 1.0;  // inlier threshold handed to OpenCV (for MAGSAC++: the maximum noise scale)
   double confidence = 0.9999;
   int max_iterations = 20000;
-  unsigned seed = 0;          // FM_RANSAC / FM_LMEDS draw from cv::theRNG(): reset to this first
+  // The estimator's draw (robust_init.cpp, opencv_one): 0 = the matches' own order and OpenCV's fixed
+  // generator state, the default; any other value is another draw of the same estimator.
+  unsigned seed = 0;
 };
 
 struct RobustResult {

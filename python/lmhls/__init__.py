@@ -206,7 +206,8 @@ def refine_images(img1: ImageLike, img2: ImageLike, **options: Any) -> ImagePair
         **options: the CLI's options of ``lmhls refine`` for images, named with underscores, same defaults
             and checks: ``max_size``, ``features``, ``ratio``, ``mutual`` (bool), ``guided`` (bool: guided
             matching; ``putative_matches`` and ``inlier_mask`` are then of the guided set), ``init_method``,
-            ``ransac_threshold``, ``confidence``, ``refine_on``, ``inlier_threshold``, ``rounds``, the core's
+            ``ransac_threshold``, ``confidence``, ``seed`` (the robust estimator's draw; 0, the default, is
+            the CLI's default draw), ``refine_on``, ``inlier_threshold``, ``rounds``, the core's
             ``arch``, ``precision``, ``residual``, ``loss`` (default ``"cauchy"`` on images),
             ``loss_scale``, ``solver``, ``max_iterations``, and the outputs ``out`` (F file),
             ``matches_out``, ``draw`` (picture), ``draw_lines``. ``lmhls._core.image_option_help()`` prints

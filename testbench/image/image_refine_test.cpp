@@ -86,7 +86,9 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
   const bool guided = std::string(k.extra_args).find("--guided") != std::string::npos;
   EXPECT_EQ(j.contains("guided_matches"), guided) << k.name;
   EXPECT_LE(j.at("inliers").get<int>(), j.at(guided ? "guided_matches" : "matches").get<int>());
-  if (guided) EXPECT_TRUE(j.at("timings_ms").contains("guided"));
+  if (guided) {
+    EXPECT_TRUE(j.at("timings_ms").contains("guided"));
+  }
   EXPECT_EQ(j.at("keypoints").size(), 2u);
   for (const char* step : {"load", "sift", "match", "robust_init", "refine", "total"})
     EXPECT_TRUE(j.at("timings_ms").contains(step)) << step;
@@ -117,7 +119,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"seed_float_all", 0.5, -4, 1, 2, {1, -0.1, 0.15},
                            "--arch seed --precision float --refine-on all --init-method accurate"},
                       // Guided matching after the refinement, then the rounds again on the guided set.
-                      Case{"guided", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--guided"}),
+                      Case{"guided", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--guided"},
+                      // Another draw of the robust estimator: the same bound holds for every draw.
+                      Case{"other_draw", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--seed 7"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

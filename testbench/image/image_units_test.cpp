@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -14,6 +15,7 @@
 #include "host/image/pair_pipeline.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/robust_init.hpp"
+#include "host/rfm/synthetic_two_view.hpp"
 #include "image_test_util.hpp"
 
 namespace lmhls::test {
@@ -50,6 +52,47 @@ TEST(ImageUnits, FewerThanEightInliersIsTooFewData) {
   EXPECT_EQ(code_of([&] { image::robust_fundamental(m, o); }), ExitCode::kTooFewData);
   m.resize(7);
   EXPECT_EQ(code_of([&] { image::robust_fundamental(m, o); }), ExitCode::kTooFewData);
+}
+
+TEST(ImageUnits, EverySeedIsADrawOfTheSameEstimatorWithItsMaskInTheCallersOrder) {
+  // 300 matches of a non-planar scene with 0.3 px noise, 30 % replaced by uniform outliers. Each seed hands
+  // OpenCV's USAC the matches in another order (robust_init.cpp), so the draws differ, yet every draw must
+  // find the scene's F and mark, in the caller's order, the matches that fit it: the true inliers (within
+  // 3 px of the true F, 10 sigma of the noise), an outlier only where it happens to land in that band.
+  TwoViewSpec spec;
+  spec.matches = 300;
+  spec.noise_px = 0.3;
+  spec.outlier_fraction = 0.3;
+  spec.seed = 11;
+  const TwoView v = make_two_view(spec);
+  const std::vector<double> truth_px = fundamental_residuals_px(v.F_true, v.noisy);
+  std::vector<Eigen::Matrix3d> draws;
+  for (unsigned seed : {0u, 1u, 2u, 3u}) {
+    image::RobustOptions o;
+    o.seed = seed;
+    const image::RobustResult r = image::robust_fundamental(v.noisy, o);
+    int marked_far = 0, marked = 0;
+    for (std::size_t i = 0; i < v.noisy.size(); ++i) {
+      if (!r.inlier[i]) continue;
+      ++marked;
+      marked_far += truth_px[i] > 3.0;
+    }
+    EXPECT_GE(marked, 180) << "seed " << seed;  // of ~210 true inliers
+    EXPECT_LE(marked_far, 3) << "seed " << seed;
+    // The draw's F agrees with the truth on the exact correspondences to well under a pixel.
+    double worst = 0;
+    for (double d : fundamental_residuals_px(r.F, v.exact)) worst = std::max(worst, d);
+    EXPECT_LT(worst, 2.0) << "seed " << seed;
+    draws.push_back(r.F);
+  }
+  // Seed 0 twice is the same draw, to the bit. Other seeds are other draws: on this easy problem they agree
+  // on the inliers, but at least one lands on an F that differs from seed 0's beyond the rounding of a
+  // reordered sum (relative 1e-6 in the canonical F, against ~1e-14 from the order alone).
+  image::RobustOptions o0;
+  EXPECT_EQ(image::robust_fundamental(v.noisy, o0).F, draws[0]);
+  double largest = 0;
+  for (const Eigen::Matrix3d& F : draws) largest = std::max(largest, (F - draws[0]).norm() / draws[0].norm());
+  EXPECT_GT(largest, 1e-6);
 }
 
 TEST(ImageUnits, CollinearPointsAreDegenerate) {
