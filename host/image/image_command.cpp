@@ -38,6 +38,10 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
                   "robust estimator's random draw: 0 = the default draw; another value is another draw of the same "
                   "estimator (for measuring the spread over draws)")
       ->capture_default_str();
+  sub->add_option("--draws", p.draws,
+                  "independent draws of the robust estimator, each refined; the F with the best MAGSAC++ score "
+                  "over all matches is kept (1: one draw)")
+      ->capture_default_str();
   sub->add_option("--refine-on", o.refine_on,
                   "inliers: refine on the robust inliers; all: on every match (under the robust loss); gated: on the "
                   "matches within --inlier-threshold of the robust F")
@@ -74,6 +78,8 @@ PairOptions resolve_pair_options(ImageCliOptions o, const RefineOptions& core) {
     fail(ExitCode::kUsage, "--ratio " + std::to_string(o.pair.match.ratio) + ": must be in (0, 1]");
   if (!(o.pair.robust.threshold_px > 0) || !(o.pair.inlier_threshold_px > 0))
     fail(ExitCode::kUsage, "--ransac-threshold and --inlier-threshold must be positive");
+  if (o.pair.draws < 1 || o.pair.draws > 100)
+    fail(ExitCode::kUsage, "--draws " + std::to_string(o.pair.draws) + ": must be in [1, 100]");
   if (o.pair.max_size < 0 || o.pair.max_features < 0)
     fail(ExitCode::kUsage, "--max-size and --features must be >= 0");
   return o.pair;

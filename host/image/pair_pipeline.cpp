@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <exception>
 #include <sstream>
 #include <thread>
@@ -116,7 +117,10 @@ PairResult run_loaded_pair(PairResult r, const PairOptions& o, Clock::time_point
 
 }  // namespace
 
-Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptions& o) {
+namespace {
+
+// One draw of the robust estimator (o.robust.seed) and everything after it.
+Estimate estimate_one_draw(const std::vector<Match>& matches, const PairOptions& o) {
   Estimate e;
   auto t = Clock::now();
   const RobustResult robust = robust_fundamental(matches, o.robust);
@@ -167,6 +171,46 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
   refine_rounds(matches, F_start, mask_start, o, e);
   e.timings_ms.emplace_back("refine", ms_since(t));
   return e;
+}
+
+}  // namespace
+
+// Several draws (o.draws > 1): a RANSAC run ends at the best consensus its own samples found, and a run
+// that never drew an all-inlier sample of the true geometry stops at a worse one (measured: 1 draw in 10
+// on castle, 26 px against 1 px; docs/refine_images.md). Independent draws fail together with probability
+// p^K rather than p. They are compared by the refined F's MAGSAC++ score over all putative matches
+// (score_fundamental: a loss marginalised over noise scales up to the estimator's threshold, so it needs
+// no inlier set and compares Fs refined on different ones). Draw k uses seed o.robust.seed * draws + k:
+// draw 0 of seed 0 is the default draw. A draw that fails (too few inliers, no model) is skipped; when
+// every draw fails, the first one's error is reported. Timings are summed over the draws.
+Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptions& o) {
+  if (o.draws <= 1) return estimate_one_draw(matches, o);
+  std::optional<Estimate> best;
+  double best_score = INFINITY;
+  std::exception_ptr first_failure;
+  std::vector<std::pair<std::string, double>> timings;
+  for (int k = 0; k < o.draws; ++k) {
+    PairOptions draw = o;
+    draw.draws = 1;
+    draw.robust.seed = o.robust.seed * static_cast<unsigned>(o.draws) + static_cast<unsigned>(k);
+    try {
+      Estimate e = estimate_one_draw(matches, draw);
+      for (const auto& [step, ms] : e.timings_ms) {
+        auto it = std::find_if(timings.begin(), timings.end(), [&](const auto& x) { return x.first == step; });
+        if (it == timings.end()) timings.emplace_back(step, ms); else it->second += ms;
+      }
+      const double score = score_fundamental(e.F, matches, o.robust.threshold_px);
+      if (!best || score < best_score) {
+        best_score = score;
+        best = std::move(e);
+      }
+    } catch (const UserError&) {
+      if (!first_failure) first_failure = std::current_exception();
+    }
+  }
+  if (!best) std::rethrow_exception(first_failure);
+  best->timings_ms = timings;
+  return *best;
 }
 
 PairResult run_pair(const std::string& image1, const std::string& image2, const PairOptions& o) {

@@ -64,6 +64,9 @@ struct PairOptions {
   // that set. Off by default: on the real pairs it helped pairs-dev/ and not the pairs outside it
   // (docs/refine_images.md).
   bool guided = false;
+  // Independent draws of the robust estimator, each refined; the refined F with the best MAGSAC++ score
+  // over all putative matches is kept (pair_pipeline.cpp, estimate_fundamental). 1: one draw.
+  int draws = 1;
 };
 
 // Result of the geometric part (usable on any match set, e.g. by the accuracy tool).

@@ -99,6 +99,14 @@ TEST_F(ImageBadInput, FewerThanEightMatches) {
                  {dir_ / "l.png", "matches", "need at least 8"});
 }
 
+TEST_F(ImageBadInput, DrawsOutsideTheirRangeAreAUsageError) {
+  // --draws K runs the robust estimator K times: 0 would run nothing, and past 100 a typo (--draws 1000)
+  // would cost minutes; both are refused before any image is read.
+  for (const char* k : {"0", "101", "-3"})
+    expect_failure(dir_, (dir_ / "l.png") + " " + (dir_ / "r.png") + " --draws " + k, ExitCode::kUsage,
+                   {"--draws", "must be in [1, 100]"});
+}
+
 // A planar scene is not an input error any more: it is reported with its homography (image_scenes_test.cpp).
 
 TEST_F(ImageBadInput, PointsOnOneLine) {

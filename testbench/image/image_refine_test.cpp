@@ -121,7 +121,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // Guided matching after the refinement, then the rounds again on the guided set.
                       Case{"guided", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--guided"},
                       // Another draw of the robust estimator: the same bound holds for every draw.
-                      Case{"other_draw", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--seed 7"}),
+                      Case{"other_draw", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--seed 7"},
+                      // Three draws, the best-scoring refined F kept.
+                      Case{"three_draws", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--draws 3"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

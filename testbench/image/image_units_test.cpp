@@ -95,6 +95,33 @@ TEST(ImageUnits, EverySeedIsADrawOfTheSameEstimatorWithItsMaskInTheCallersOrder)
   EXPECT_GT(largest, 1e-6);
 }
 
+TEST(ImageUnits, SeveralDrawsKeepTheBestScoringRefinedF) {
+  // 120 matches, 1 px noise, 45 % outliers: a problem on which single draws differ. With --draws 3 the
+  // result must be, to the bit, the draw (seeds 0, 1, 2 of one draw each) whose refined F has the lowest
+  // MAGSAC++ score over all matches (here the last, seed 2: keeping the first draw would fail).
+  TwoViewSpec spec;
+  spec.matches = 120;
+  spec.noise_px = 1.0;
+  spec.outlier_fraction = 0.45;
+  spec.seed = 5;
+  const TwoView v = make_two_view(spec);
+  image::PairOptions one;
+  double best = INFINITY;
+  Eigen::Matrix3d best_F;
+  for (unsigned seed : {0u, 1u, 2u}) {
+    one.robust.seed = seed;
+    const image::Estimate e = image::estimate_fundamental(v.noisy, one);
+    const double score = image::score_fundamental(e.F, v.noisy, one.robust.threshold_px);
+    if (score < best) {
+      best = score;
+      best_F = e.F;
+    }
+  }
+  image::PairOptions three;
+  three.draws = 3;
+  EXPECT_EQ(image::estimate_fundamental(v.noisy, three).F, best_F);
+}
+
 TEST(ImageUnits, CollinearPointsAreDegenerate) {
   std::vector<Match> m;
   for (int i = 0; i < 50; ++i) m.push_back({10.0 + 7 * i, 100.0 + 0.3 * (i % 3), 20.0 + 7 * i, 140.0 - 0.02 * i});
