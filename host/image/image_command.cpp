@@ -35,12 +35,12 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--confidence", p.robust.confidence, "robust estimator confidence")->capture_default_str();
   sub->add_option("--seed", p.robust.seed,
-                  "robust estimator's random draw: 0 = the default draw; another value is another draw of the same "
+                  "robust estimator's random draws: 0 = the default; another value gives other draws of the same "
                   "estimator (for measuring the spread over draws)")
       ->capture_default_str();
   sub->add_option("--draws", p.draws,
                   "independent draws of the robust estimator, each refined; the F with the best MAGSAC++ score "
-                  "over all matches is kept (1: one draw)")
+                  "over all matches is kept")
       ->capture_default_str();
   sub->add_option("--refine-on", o.refine_on,
                   "inliers: refine on the robust inliers; all: on every match (under the robust loss); gated: on the "

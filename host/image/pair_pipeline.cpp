@@ -180,9 +180,10 @@ Estimate estimate_one_draw(const std::vector<Match>& matches, const PairOptions&
 // on castle, 26 px against 1 px; docs/refine_images.md). Independent draws fail together with probability
 // p^K rather than p. They are compared by the refined F's MAGSAC++ score over all putative matches
 // (score_fundamental: a loss marginalised over noise scales up to the estimator's threshold, so it needs
-// no inlier set and compares Fs refined on different ones). Draw k uses seed o.robust.seed * draws + k:
-// draw 0 of seed 0 is the default draw. A draw that fails (too few inliers, no model) is skipped; when
-// every draw fails, the first one's error is reported. Timings are summed over the draws.
+// no inlier set and compares Fs refined on different ones). Draw k uses seed o.robust.seed * draws + k,
+// so the draws of different --seed values never overlap, and the first draw of seed 0 is what --draws 1
+// gives. A draw that fails (too few inliers, no model) is skipped; when every draw fails, the first one's
+// error is reported. Timings are summed over the draws.
 Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptions& o) {
   if (o.draws <= 1) return estimate_one_draw(matches, o);
   std::optional<Estimate> best;

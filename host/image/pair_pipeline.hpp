@@ -65,8 +65,10 @@ struct PairOptions {
   // (docs/refine_images.md).
   bool guided = false;
   // Independent draws of the robust estimator, each refined; the refined F with the best MAGSAC++ score
-  // over all putative matches is kept (pair_pipeline.cpp, estimate_fundamental). 1: one draw.
-  int draws = 1;
+  // over all putative matches is kept (pair_pipeline.cpp, estimate_fundamental). Three: a draw that fails
+  // with probability p (one in five to ten on the hard real pairs) fails three times with p^3, at the cost
+  // of three robust stages (tens of ms, against seconds of SIFT on a 6 MP pair); docs/refine_images.md.
+  int draws = 3;
 };
 
 // Result of the geometric part (usable on any match set, e.g. by the accuracy tool).

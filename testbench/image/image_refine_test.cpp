@@ -122,8 +122,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"guided", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--guided"},
                       // Another draw of the robust estimator: the same bound holds for every draw.
                       Case{"other_draw", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--seed 7"},
-                      // Three draws, the best-scoring refined F kept.
-                      Case{"three_draws", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--draws 3"}),
+                      // One draw of the robust estimator instead of the default three.
+                      Case{"one_draw", 0.5, -4, 1, 2, {1, -0.1, 0.15}, "--draws 1"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

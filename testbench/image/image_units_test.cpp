@@ -106,6 +106,7 @@ TEST(ImageUnits, SeveralDrawsKeepTheBestScoringRefinedF) {
   spec.seed = 5;
   const TwoView v = make_two_view(spec);
   image::PairOptions one;
+  one.draws = 1;
   double best = INFINITY;
   Eigen::Matrix3d best_F;
   for (unsigned seed : {0u, 1u, 2u}) {
