@@ -7,14 +7,16 @@
 # options:
 #   --max-image-size PX   SIFT on images downscaled to PX (COLMAP's SiftExtraction.max_image_size; keypoints stay in
 #                         the original pixels, so the true cameras still apply). Default 3200 (COLMAP's).
-#   --camera-model M      COLMAP camera model of the extraction (default RADIAL, so that both bundle adjusters
-#                         refine the same parameters: f, k1, k2 per image; with SIMPLE_RADIAL lmhls also refines k2)
+#   --camera-model M      COLMAP camera model of the extraction (default RADIAL); both bundle adjusters refine what
+#                         the model has (f and its radial terms) with the principal point held, COLMAP's defaults
+#   --single-camera       one camera shared by every image (COLMAP's ImageReader.single_camera); both adjusters
+#                         refine one f (and distortion) for all images
 #   --repeats N           timing repeats, medians printed (default 3)
 #   --threads N           threads for COLMAP and --jobs of lmhls (default 1)
 #   --work DIR            keep the work folder (default: a temporary one, removed)
 #   --known-intrinsics    one PINHOLE camera with K of the first .camera file of --truth (used as given), a focal
 #                         prior (so verification may classify pairs CALIBRATED), intrinsics held fixed by the
-#                         mapper. Bundle adjustment is then not compared: lmhls ba always refines f, k1, k2.
+#                         mapper and by both bundle adjusters (refine_focal_length / --refine-focal-length 0).
 # Environment: LMHLS_BUILD_DIR (default build/). Needs colmap (scripts/setup.sh installs it) and python3.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -36,6 +38,7 @@ p.add_argument("--repeats", type=int, default=3)
 p.add_argument("--threads", type=int, default=1)
 p.add_argument("--work")
 p.add_argument("--known-intrinsics", action="store_true")
+p.add_argument("--single-camera", action="store_true")
 a = p.parse_args()
 build = os.environ["LMHLS_BUILD"]
 lmhls = os.path.join(build, "host", "lmhls")
@@ -63,6 +66,11 @@ base = os.path.join(work, "matched.db")
 for f in (base, base + "-wal", base + "-shm"):
     if os.path.exists(f): os.remove(f)
 camera_args, mapper_args = ["--ImageReader.camera_model", a.camera_model], []
+# What both bundle adjusters refine besides poses and points: COLMAP's defaults, or nothing with known intrinsics.
+colmap_refine, lmhls_refine = [], []
+if a.single_camera:
+    camera_args += ["--ImageReader.single_camera", "1"]
+    a.camera_model += ", one camera shared by all images"
 if a.known_intrinsics:
     if not truth: sys.exit("bench_colmap: --known-intrinsics needs --truth DIR")
     first = sorted(f for f in os.listdir(truth) if f.endswith(".camera"))[0]
@@ -70,6 +78,8 @@ if a.known_intrinsics:
     camera_args = ["--ImageReader.camera_model", "PINHOLE", "--ImageReader.single_camera", "1",
                    "--ImageReader.camera_params", f"{K[0]},{K[4]},{K[2]},{K[5]}"]
     mapper_args = ["--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_extra_params", "0"]
+    colmap_refine = ["--BundleAdjustment.refine_focal_length", "0", "--BundleAdjustment.refine_extra_params", "0"]
+    lmhls_refine = ["--refine-focal-length", "0", "--refine-extra-params", "0"]
     a.camera_model = f"PINHOLE from {first} (fixed)"
 sh(["colmap", "feature_extractor", "--database_path", base, "--image_path", images, *camera_args,
     "--SiftExtraction.use_gpu", "0", "--SiftExtraction.max_image_size", str(a.max_image_size),
@@ -127,14 +137,14 @@ for name, verify in (("colmap verification", verify_colmap), ("lmhls colmap veri
 # Bundle adjustment of each mapper model: colmap bundle_adjuster vs lmhls ba, both as whole processes
 # (read model, adjust, write model). Errors recomputed from the written geometry by the same code.
 for name, row in rows.items():
-    if a.known_intrinsics: break
     tc, tl, ec, el = [], [], None, None
     for rep in range(a.repeats):
         oc, ol = os.path.join(work, f"ba_colmap_{rep}"), os.path.join(work, f"ba_lmhls_{rep}")
         for d in (oc, ol): shutil.rmtree(d, ignore_errors=True)
         os.makedirs(oc)
-        tc.append(sh(["colmap", "bundle_adjuster", "--input_path", row["model"], "--output_path", oc])[1])
-        r, t = sh([lmhls, "ba", "--colmap-model", row["model"], "--out", ol, "--max-iterations", "100", "--json", "--quiet"])
+        tc.append(sh(["colmap", "bundle_adjuster", "--input_path", row["model"], "--output_path", oc, *colmap_refine])[1])
+        r, t = sh([lmhls, "ba", "--colmap-model", row["model"], "--out", ol, "--max-iterations", "100", "--json", "--quiet",
+                   *lmhls_refine])
         tl.append(t)
         jl = json.loads(r.stdout)
         jc = json.loads(sh([lmhls, "ba", "--colmap-model", oc, "--max-iterations", "0", "--json", "--quiet"])[0].stdout)
@@ -168,10 +178,6 @@ def configs(db):
     return out
 line("pairs per config", lambda r: configs(r["db"]))
 line("inlier matches", lambda r: str(sqlite3.connect(r["db"]).execute("SELECT SUM(rows) FROM two_view_geometries").fetchone()[0]))
-if a.known_intrinsics:
-    print("bundle adjustment not compared with --known-intrinsics (lmhls ba refines f, k1, k2 per image)")
-    if not a.work: shutil.rmtree(work)
-    sys.exit(0)
 line("colmap bundle_adjuster: time (s)", lambda r: f"{r['ba_colmap_s']:.3f}")
 line("colmap bundle_adjuster: error (px)", lambda r: f"{r['ba_colmap_err']:.5f}")
 line("colmap bundle_adjuster: cost 1/2 sum r^2", lambda r: f"{r['ba_colmap_cost']:.4f}")

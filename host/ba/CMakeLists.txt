@@ -5,6 +5,8 @@ add_library(lmhls_ba STATIC
   bal_io.cpp
   visibility.cpp
   reduced_solver.cpp
+  free_parameters.cpp
+  free_parameter_solver.cpp
   parallel_schur.cpp
   bundle_adjuster.cpp
   hw_model.cpp

@@ -124,9 +124,21 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   auto colmap_model = std::make_shared<std::string>();
   sub->add_option("--colmap-model", *colmap_model,
                   "adjust a COLMAP model folder (.bin or .txt) instead of a BAL file; --out is a new model folder");
-  run = [args, colmap_model] {
+  auto refine = std::make_shared<colmap::ColmapRefine>();
+  CLI::Option* refine_options[3] = {
+      sub->add_option("--refine-focal-length", refine->focal_length,
+                      "--colmap-model: refine each camera's focal length, one per camera shared by its images "
+                      "(1, default) or hold it (0)"),
+      sub->add_option("--refine-extra-params", refine->extra_params,
+                      "--colmap-model: refine the radial terms the camera's model has (1, default) or hold them (0)"),
+      sub->add_option("--refine-principal-point", refine->principal_point,
+                      "--colmap-model: 0 (default, as COLMAP's); the principal point is always held")};
+  run = [args, colmap_model, refine, refine_options] {
     if (!colmap_model->empty())
-      return colmap::run_colmap_ba({*colmap_model, args->problem, args->out, args->settings, args->json, args->quiet});
+      return colmap::run_colmap_ba(
+          {*colmap_model, args->problem, args->out, args->settings, args->json, args->quiet, *refine});
+    for (const CLI::Option* o : refine_options)
+      if (o->count() > 0) fail(ExitCode::kUsage, "ba: " + o->get_name() + " applies to --colmap-model only");
     return run_ba(*args);
   };
   return sub;

@@ -18,6 +18,7 @@
 #include "hls/sba/robust_loss.hpp"
 #include "hls/sba/sba_layout.hpp"
 #include "host/ba/bal_problem.hpp"
+#include "host/ba/free_parameters.hpp"
 #include "host/ba/reduced_solver.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/device/backend.hpp"
@@ -50,6 +51,10 @@ struct BaOptions {
   // S-tile top of this precision, in C-simulation or through XRT, as many calls as the problem needs
   // (host/device/s_tile_top.hpp). The other steps run as templates on every backend.
   device::DeviceOptions device;
+  // The camera parameters optimised (free_parameters.hpp): empty = all 9 of every camera, each its own (BAL).
+  // Otherwise shared (a COLMAP camera's intrinsics, one for all its images) or held; the reduced solve is
+  // then over the free parameters (free_parameter_solver.hpp, CHOLMOD, whatever `solver` says).
+  FreeParameters free;
   // Threads for the steps that split (the S tiles, the PCG product): 0 = every hardware thread. Results
   // are the same bits for every count (host/ba/parallel_schur.hpp).
   int threads = 0;

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <array>
+#include <map>
 #include <set>
 
 #include "host/ba/ba_report.hpp"
@@ -18,6 +20,9 @@ namespace lmhls::colmap {
 namespace {
 
 const Eigen::Matrix3d kFlip = Eigen::Vector3d(1, -1, -1).asDiagonal();
+
+// Radial terms of the COLMAP models mapped: SIMPLE_PINHOLE and PINHOLE none, SIMPLE_RADIAL k1, RADIAL k1, k2.
+int distortion_terms(int model) { return model == 2 ? 1 : model == 3 ? 2 : 0; }
 
 struct Intrinsics {
   double f, cx, cy, k1, k2, aspect;  // aspect = fy / fx
@@ -38,7 +43,7 @@ Intrinsics intrinsics_of(const ModelCamera& c, const std::string& name) {
 
 }  // namespace
 
-BalMapping model_to_bal(const Model& m, const std::string& dir) {
+BalMapping model_to_bal(const Model& m, const std::string& dir, const ColmapRefine& refine) {
   const std::string name = printable(dir, 400);
   BalMapping out;
   ba::BalProblem& p = out.problem;
@@ -47,13 +52,27 @@ BalMapping model_to_bal(const Model& m, const std::string& dir) {
   std::set<std::uint32_t> observed;
   for (const auto& [id, pt] : m.points)
     for (const auto& [image, idx] : pt.track) observed.insert(image);
+  // Free parameters (host/ba/free_parameters.hpp): each image's pose its own; f, and the distortion terms
+  // its COLMAP model has, one per COLMAP camera, shared by every image of it (unless `refine` holds them);
+  // the terms the model lacks held at 0.
+  ba::FreeParameters& free = out.free;
+  std::map<std::uint32_t, std::array<int, 3>> intrinsics_of_camera;  // COLMAP camera -> free f, k1, k2 (-1: held)
   for (std::uint32_t id : observed) {
     const ModelImage& im = m.images.at(id);
-    const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), name);
+    const ModelCamera& camera = m.cameras.at(im.camera_id);
+    const Intrinsics in = intrinsics_of(camera, name);
     if (!(in.f > 0) || !(in.aspect > 0))
       fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(im.camera_id) + " has a non-positive focal length");
     camera_index[id] = static_cast<int>(out.image_of_camera.size());
     out.image_of_camera.push_back(id);
+    for (int k = 0; k < 6; ++k) free.index.push_back(free.count++);
+    auto [it, first] = intrinsics_of_camera.try_emplace(im.camera_id, std::array<int, 3>{-1, -1, -1});
+    if (first) {
+      if (refine.focal_length) it->second[0] = free.count++;
+      if (refine.extra_params)
+        for (int k = 1; k <= distortion_terms(camera.model); ++k) it->second[k] = free.count++;
+    }
+    for (int k = 0; k < 3; ++k) free.index.push_back(it->second[k]);
     const Eigen::Matrix3d Rb = kFlip * im.R();
     const Eigen::Vector3d tb = kFlip * im.tvec;
     const Eigen::AngleAxisd aa(Rb);
@@ -85,8 +104,6 @@ BalMapping model_to_bal(const Model& m, const std::string& dir) {
 
 Model bal_to_model(const Model& m, const BalMapping& map, const ba::BalProblem& r) {
   Model out = m;
-  std::uint32_t next_camera = out.cameras.empty() ? 1 : out.cameras.rbegin()->first + 1;
-  std::set<std::uint32_t> claimed;  // COLMAP cameras already given to an image
   for (int j = 0; j < r.num_cameras; ++j) {
     const double* c = &r.cameras[9 * j];
     ModelImage& im = out.images.at(map.image_of_camera[j]);
@@ -95,22 +112,15 @@ Model bal_to_model(const Model& m, const BalMapping& map, const ba::BalProblem& 
         w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix() : Eigen::Matrix3d::Identity();
     im.qvec = matrix_to_quaternion(kFlip * Rb);
     im.tvec = kFlip * Eigen::Vector3d(c[3], c[4], c[5]);
+    // The camera keeps its id and model; every image of it carries the same copy of f, k1, k2.
     const ModelCamera& old = m.cameras.at(im.camera_id);
     const Intrinsics in = intrinsics_of(old, "");
-    ModelCamera cam = old;
-    if (old.model == 1) {
-      cam.model = 4;  // OPENCV: fx, fy, cx, cy, k1, k2, p1, p2
-      cam.params = {c[6], c[6] * in.aspect, in.cx, in.cy, c[7], c[8], 0, 0};
-    } else {
-      cam.model = 3;  // RADIAL: f, cx, cy, k1, k2
-      cam.params = {c[6], in.cx, in.cy, c[7], c[8]};
-    }
-    if (claimed.insert(old.id).second) {
-      out.cameras[old.id] = cam;
-    } else {
-      cam.id = next_camera++;
-      out.cameras[cam.id] = cam;
-      im.camera_id = cam.id;
+    std::vector<double>& p = out.cameras.at(im.camera_id).params;
+    switch (old.model) {
+      case 0: p = {c[6], in.cx, in.cy}; break;
+      case 1: p = {c[6], c[6] * in.aspect, in.cx, in.cy}; break;
+      case 2: p = {c[6], in.cx, in.cy, c[7]}; break;
+      default: p = {c[6], in.cx, in.cy, c[7], c[8]}; break;
     }
   }
   for (std::size_t i = 0; i < map.point_of_index.size(); ++i)
@@ -141,7 +151,15 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   }
   Model model = read_model(a.model);
   const double stored_error = mean_point_error(model);
-  const BalMapping map = model_to_bal(model, a.model);
+  if (a.refine.principal_point)
+    fail(ExitCode::kUsage, "ba: --refine-principal-point 1: not supported, the principal point is held (the kernels' "
+                           "camera model measures pixels from it)");
+  const BalMapping map = model_to_bal(model, a.model, a.refine);
+  opt.free = map.free;
+  if (!map.free.identity() && a.settings.solver != "auto" && a.settings.solver != "sparse")
+    std::cerr << "lmhls: " << printable(a.model, 400) << ": warning: --solver " << printable(a.settings.solver, 40)
+              << " does not take shared or held camera parameters; the reduced system over the free parameters is "
+                 "factored by CHOLMOD (sparse)\n";
   Model initial = model;
   update_point_errors(initial);
   const double initial_error = mean_point_error(initial);
@@ -172,6 +190,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     j["stored_mean_reprojection_error_px"] = stored_error;
     j["initial_mean_reprojection_error_px"] = initial_error;
     j["final_mean_reprojection_error_px"] = final_error;
+    // What was adjusted besides poses and points, in COLMAP's terms, and how many parameters that made.
+    j["refined"] = {{"focal_length", a.refine.focal_length},
+                    {"principal_point", false},
+                    {"extra_params", a.refine.extra_params},
+                    {"cameras", model.cameras.size()},
+                    {"free_camera_parameters", map.free.count}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "status: " << ba::status_name(r.status) << "\n"

@@ -8,10 +8,10 @@
 //   is (x - cx, -(y - cy) fx / fy) and f = fx. The principal point is subtracted and therefore held fixed (as
 //   COLMAP's bundle adjuster does by default). PINHOLE with fx != fy: the aspect fy / fx is held fixed and
 //   the y residual is measured in units of fx (weight (fx / fy)^2 relative to COLMAP's cost).
-//   The kernels always adjust f, k1 and k2 of every image, so the written camera is the COLMAP model that
-//   holds them exactly: SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL -> RADIAL; PINHOLE -> OPENCV with p1 = p2 = 0.
-//   BAL has one camera per image: a COLMAP camera shared by several images is split, the image with the
-//   smallest id keeps the camera id and the others get new ids after the largest one.
+//   BAL has one camera vector per image; the intrinsics of a COLMAP camera are one set of free parameters
+//   shared by all its images (host/ba/free_parameters.hpp), and the radial terms its model lacks are held
+//   at 0 (SIMPLE_PINHOLE, PINHOLE: k1 = k2 = 0; SIMPLE_RADIAL: k2 = 0). The written model has the input's
+//   cameras, ids and models; only their values change.
 // Images without an observation and points are written unchanged where the adjuster does not touch them;
 // every point's error is recomputed (COLMAP's bundle_adjuster leaves the stored errors as they were).
 // Stopping: COLMAP's bundle_adjuster runs with zero tolerances up to its iteration limit; for COLMAP models
@@ -22,14 +22,23 @@
 
 #include "host/ba/bal_problem.hpp"
 #include "host/ba/ba_settings.hpp"
+#include "host/ba/free_parameters.hpp"
 #include "host/colmap/colmap_model.hpp"
 
 namespace lmhls::colmap {
+
+// What is refined besides poses and points, as COLMAP's BundleAdjustmentOptions (refine_focal_length,
+// refine_principal_point, refine_extra_params) with COLMAP's defaults. The principal point is always held:
+// the kernels' camera model measures pixels from it (true is refused).
+struct ColmapRefine {
+  bool focal_length = true, principal_point = false, extra_params = true;
+};
 
 struct ColmapBaArgs {
   std::string model, problem, out;
   ba::BaSettings settings;  // the options of `lmhls ba`, all of them
   bool json = false, quiet = false;
+  ColmapRefine refine;
 };
 
 // The BAL problem of a model and what is needed to map it back.
@@ -37,10 +46,13 @@ struct BalMapping {
   ba::BalProblem problem;
   std::vector<std::uint32_t> image_of_camera;  // BAL camera -> image id
   std::vector<std::uint64_t> point_of_index;   // BAL point -> point id
+  // What the adjuster moves: each image's pose; f and the model's radial terms once per COLMAP camera,
+  // shared by its images; the terms the model lacks held at 0.
+  ba::FreeParameters free;
 };
-BalMapping model_to_bal(const Model& model, const std::string& dir);
-// The model with the parameters of `refined` (same layout as mapping.problem), cameras promoted / split
-// as documented above, point errors recomputed.
+BalMapping model_to_bal(const Model& model, const std::string& dir, const ColmapRefine& refine = ColmapRefine());
+// The model with the parameters of `refined` (same layout as mapping.problem): the same cameras with
+// their refined values, point errors recomputed.
 Model bal_to_model(const Model& model, const BalMapping& mapping, const ba::BalProblem& refined);
 
 int run_colmap_ba(const ColmapBaArgs& args);

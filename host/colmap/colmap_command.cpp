@@ -177,6 +177,10 @@ CLI::App* add_colmap_command(CLI::App& app, CommandRunner& run, const TestSeams&
                      "inliers of the refined F: symmetric epipolar residual below this, pixels")
       ->capture_default_str();
   verify->add_option("--rounds", v->options.pair.rounds, "refine / re-select rounds")->capture_default_str();
+  verify->add_option("--draws", v->options.pair.draws,
+                     "independent draws of the robust estimator per pair, the best-scoring refined F kept")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   verify->add_option("--arch", v->refine.arch, "kernel architecture: seed | stream")->capture_default_str();
   verify->add_option("--precision", v->refine.precision, "kernel scalar type: double | float")->capture_default_str();
   verify->add_option("--residual", v->refine.residual, "kernel residual: symmetric | sampson")->capture_default_str();

@@ -25,7 +25,14 @@
 namespace lmhls::colmap {
 
 struct VerifyOptions {
-  image::PairOptions pair;        // robust init, kernel options, re-selection threshold, rounds
+  // Robust init, kernel options, re-selection threshold, rounds. One draw of the robust estimator per pair
+  // (the image path's default is three, docs/refine_images.md): COLMAP's verification draws once per pair,
+  // the figures of docs/colmap.md are of one draw, and three would triple the verification time; --draws.
+  image::PairOptions pair = [] {
+    image::PairOptions p;
+    p.draws = 1;
+    return p;
+  }();
   int min_num_inliers = 15;       // COLMAP's SiftMatching.min_num_inliers default
   double max_H_inlier_ratio = 0.8;    // COLMAP's TwoViewGeometry::Options default
   double min_E_F_inlier_ratio = 0.95; // COLMAP's TwoViewGeometry::Options default

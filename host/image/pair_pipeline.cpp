@@ -196,9 +196,9 @@ Estimate estimate_fundamental(const std::vector<Match>& matches, const PairOptio
     draw.robust.seed = o.robust.seed * static_cast<unsigned>(o.draws) + static_cast<unsigned>(k);
     try {
       Estimate e = estimate_one_draw(matches, draw);
-      for (const auto& [step, ms] : e.timings_ms) {
-        auto it = std::find_if(timings.begin(), timings.end(), [&](const auto& x) { return x.first == step; });
-        if (it == timings.end()) timings.emplace_back(step, ms); else it->second += ms;
+      for (const std::pair<std::string, double>& t : e.timings_ms) {
+        auto it = std::find_if(timings.begin(), timings.end(), [&](const auto& x) { return x.first == t.first; });
+        if (it == timings.end()) timings.push_back(t); else it->second += t.second;
       }
       const double score = score_fundamental(e.F, matches, o.robust.threshold_px);
       if (!best || score < best_score) {

@@ -130,12 +130,30 @@ TEST(ColmapModel, BaOptionsReachTheColmapPath) {
   };
   EXPECT_EQ(field(plain.out, "loss"), "\"none\"");
   EXPECT_EQ(field(robust.out, "loss"), "\"cauchy\"");
-  EXPECT_EQ(field(robust.out, "solver"), "\"pcg\"");
+  // The model shares a camera and holds the radial terms its models lack: the solve is over the free
+  // parameters (CHOLMOD), and the requested pcg is answered with one warning line.
+  EXPECT_EQ(field(robust.out, "solver"), "\"sparse\"");
+  EXPECT_NE(robust.err.find("warning: --solver pcg does not take shared or held camera parameters"), std::string::npos)
+      << robust.err;
   // Cauchy at 0.5 px: rho(s) = a^2 log(1 + s / a^2) < s, so the robust initial cost is the lower one.
   EXPECT_LT(std::stod(field(robust.out, "initial_cost")), std::stod(field(plain.out, "initial_cost")));
   const CmdResult bad = run(base + " --loss tukey", dir);
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(bad.err, "lmhls: --loss: expected none, huber or cauchy, got 'tukey'\n");
+  // COLMAP's refine options: intrinsics held leave only the 5 poses free; the principal point cannot be
+  // refined; the options mean nothing for a BAL problem.
+  const CmdResult held = run(base + " --refine-focal-length 0 --refine-extra-params 0", dir);
+  ASSERT_EQ(held.code, 0) << held.err;
+  EXPECT_EQ(field(held.out, "free_camera_parameters"), "30");
+  EXPECT_EQ(field(held.out, "focal_length"), "false");
+  EXPECT_EQ(field(plain.out, "free_camera_parameters"), std::to_string(30 + 3 + 1 + 2 + 1));
+  const CmdResult pp = run(base + " --refine-principal-point 1", dir);
+  EXPECT_EQ(pp.code, 2);
+  EXPECT_NE(pp.err.find("--refine-principal-point 1: not supported"), std::string::npos) << pp.err;
+  EXPECT_EQ(std::count(pp.err.begin(), pp.err.end(), '\n'), 1) << pp.err;
+  const CmdResult bal = run(lmhls_binary() + " ba " + dir + "/none.bal --refine-focal-length 0", dir);
+  EXPECT_EQ(bal.code, 2);
+  EXPECT_EQ(bal.err, "lmhls: ba: --refine-focal-length applies to --colmap-model only\n");
   fs::remove_all(dir);
 }
 
@@ -230,23 +248,68 @@ TEST(ColmapModel, BalMappingMatchesColmapProjection) {
     }
   EXPECT_NEAR(ba::bal_cost(nm.problem), expected, 1e-9 * expected);
 
-  // Back to COLMAP unchanged: same poses, cameras promoted to the models that hold f, k1, k2, the shared
-  // camera split, the same reprojection errors.
+  // The free parameters: 6 per image, then f (and k1, k2 where the model has them) once per camera in the
+  // order the images first use them: camera 1 (RADIAL, images 1 and 2) f k1 k2, camera 2 (PINHOLE) f,
+  // camera 3 (SIMPLE_RADIAL) f k1, camera 4 (SIMPLE_PINHOLE) f.
+  const ba::FreeParameters& free = nm.free;
+  EXPECT_EQ(free.count, 5 * 6 + 3 + 1 + 2 + 1);
+  EXPECT_EQ(ba::free_parameters_violation(free, 5), "");
+  for (int p = 6; p < 9; ++p) EXPECT_EQ(free.index[p], free.index[9 + p]) << p;  // images 1, 2 share camera 1
+  EXPECT_EQ(free.index[18 + 7], -1);                                              // PINHOLE: k1, k2 held
+  EXPECT_EQ(free.index[18 + 8], -1);
+  EXPECT_GE(free.index[27 + 7], 0);                                               // SIMPLE_RADIAL: k1 free,
+  EXPECT_EQ(free.index[27 + 8], -1);                                              // k2 held
+  EXPECT_EQ(free.index[36 + 7], -1);                                              // SIMPLE_PINHOLE
+  EXPECT_EQ(free.index[36 + 8], -1);
+
+  // Back to COLMAP unchanged: same poses, the same cameras with their ids and models, the same
+  // reprojection errors.
   const Model back = bal_to_model(noisy, nm, nm.problem);
   for (const auto& [id, im] : noisy.images) {
     EXPECT_LT((back.images.at(id).R() - im.R()).norm(), 1e-12);
     EXPECT_LT((back.images.at(id).tvec - im.tvec).norm(), 1e-12);
+    EXPECT_EQ(back.images.at(id).camera_id, im.camera_id);
   }
-  EXPECT_EQ(back.cameras.at(1).model, 3);  // RADIAL stays RADIAL
-  EXPECT_EQ(back.cameras.at(2).model, 4);  // PINHOLE -> OPENCV
-  EXPECT_NEAR(back.cameras.at(2).params[1], 530, 1e-9);
-  EXPECT_EQ(back.cameras.at(3).model, 3);  // SIMPLE_RADIAL -> RADIAL, k2 = 0
-  EXPECT_EQ(back.cameras.at(3).params[4], 0);
-  EXPECT_EQ(back.cameras.at(4).model, 3);  // SIMPLE_PINHOLE -> RADIAL
-  EXPECT_EQ(back.images.at(1).camera_id, 1u);
-  EXPECT_EQ(back.images.at(2).camera_id, 5u);  // split off the shared camera 1
-  EXPECT_EQ(back.cameras.size(), 5u);
+  ASSERT_EQ(back.cameras.size(), noisy.cameras.size());
+  for (const auto& [id, c] : noisy.cameras) {
+    EXPECT_EQ(back.cameras.at(id).model, c.model) << id;
+    ASSERT_EQ(back.cameras.at(id).params.size(), c.params.size()) << id;
+    for (std::size_t k = 0; k < c.params.size(); ++k)
+      EXPECT_NEAR(back.cameras.at(id).params[k], c.params[k], 1e-12 * std::abs(c.params[k])) << id << " " << k;
+  }
   for (const auto& [id, p] : noisy.points) EXPECT_NEAR(back.points.at(id).error, p.error, 1e-9);
+}
+
+// Adjusted as COLMAP would: the shared camera is one camera, the models keep their parameters, and the
+// cost falls. Noise 0.5 px, the start the truth with its poses and focal lengths moved.
+TEST(ColmapModel, SharedCameraIsAdjustedAsOneAndModelsKeepTheirParameters) {
+  Model noisy = synthetic_model(0.5);
+  for (auto& [id, c] : noisy.cameras) c.params[0] *= 1.01;
+  for (auto& [id, im] : noisy.images) im.tvec += Eigen::Vector3d(0.01, -0.01, 0.02);
+  const BalMapping map = model_to_bal(noisy, "noisy");
+  ba::BaOptions o;
+  o.free = map.free;
+  o.max_iterations = 100;
+  const ba::BaResult r = ba::bundle_adjust(map.problem, o);
+  ASSERT_NE(r.status, ba::BaStatus::kNonFinite);
+  EXPECT_LT(r.final_cost, 0.5 * r.initial_cost);
+  const Model back = bal_to_model(noisy, map, r.refined);
+  ASSERT_EQ(back.cameras.size(), noisy.cameras.size());
+  for (const auto& [id, c] : noisy.cameras) {
+    EXPECT_EQ(back.cameras.at(id).model, c.model);
+    EXPECT_EQ(back.cameras.at(id).params.size(), c.params.size());
+  }
+  // Images 1 and 2 (camera 1) carry one copy of f, k1, k2, to the bit.
+  for (int p = 6; p < 9; ++p) EXPECT_EQ(r.refined.cameras[p], r.refined.cameras[9 + p]) << p;
+  // The principal points are held (COLMAP's default) and the PINHOLE camera keeps its aspect fy / fx.
+  for (const auto& [id, c] : noisy.cameras) {
+    const std::vector<double>& q = back.cameras.at(id).params;
+    const int cx = c.model == 1 ? 2 : 1;
+    EXPECT_EQ(q[cx], c.params[cx]) << id;
+    EXPECT_EQ(q[cx + 1], c.params[cx + 1]) << id;
+  }
+  const std::vector<double>& pinhole = noisy.cameras.at(2).params;
+  EXPECT_NEAR(back.cameras.at(2).params[1] / back.cameras.at(2).params[0], pinhole[1] / pinhole[0], 1e-12);
 }
 
 TEST(ColmapModel, UnsupportedCameraModelNamed) {

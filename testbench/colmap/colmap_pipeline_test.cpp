@@ -206,7 +206,8 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE((r.out + r.err).find("Registered images: 6"), std::string::npos) << r.out << r.err;
   }
-  // A text model, and a model whose images share one camera (split on output): COLMAP reads both results.
+  // A text model, and a model whose images share one camera: each result keeps its input's cameras (ids,
+  // models), and COLMAP reads both.
   fs::create_directories(dir + "/text");
   r = run(colmap("model_converter --input_path " + sparse + "/0 --output_path " + dir + "/text --output_type TXT"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -219,8 +220,15 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
     r = run(lmhls_binary() + " ba --colmap-model " + input + " --out " + input + "_lmhls --quiet", dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const Model out = read_model(input + "_lmhls");
+    const Model in = read_model(input);
     EXPECT_EQ(out.binary, input == dir + "/shared");
-    EXPECT_EQ(out.cameras.size(), 6u);
+    EXPECT_EQ(out.cameras.size(), input == dir + "/shared" ? 1u : 6u);
+    ASSERT_EQ(out.cameras.size(), in.cameras.size());
+    for (const auto& [id, c] : in.cameras) {
+      EXPECT_EQ(out.cameras.at(id).model, c.model) << id;
+      EXPECT_EQ(out.cameras.at(id).params.size(), c.params.size()) << id;
+    }
+    for (const auto& [id, im] : in.images) EXPECT_EQ(out.images.at(id).camera_id, im.camera_id) << id;
     r = run(colmap("model_analyzer --path " + input + "_lmhls"), dir);
     EXPECT_NE((r.out + r.err).find("Registered images: 6"), std::string::npos) << r.out << r.err;
   }

@@ -1,0 +1,34 @@
+// Which of the 9 parameters of each BAL camera the adjuster moves, and which of them are one parameter:
+// the map from the per-image camera vectors a_j (angle-axis, translation, f, k1, k2) to the free vector
+// theta that is really optimised.
+//
+// A COLMAP camera shared by several images has one focal length and one distortion for all of them; a
+// camera model without k2 (SIMPLE_RADIAL) or without distortion (SIMPLE_PINHOLE, PINHOLE) holds those at
+// 0; a user may hold the focal length or the distortion fixed, as COLMAP's refine options do. All of it is
+// a linear map a = P theta + a_fixed where every row of P is zero (the parameter is held) or one unit
+// vector (it copies one free parameter): index[9 j + p] = the free parameter that a_j[p] copies, or -1.
+// BAL problems have the identity: every parameter of every camera free and its own.
+//
+// The adjuster keeps the per-image vectors a_j (the kernels' layout) and moves them by delta_a = P
+// delta_theta, so copies of one free parameter start equal and stay equal to the bit.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lmhls::ba {
+
+struct FreeParameters {
+  std::vector<int> index;  // 9 per camera: the free parameter a_j[p] copies, -1 = held at its start value
+  int count = 0;           // free parameters
+
+  // Empty (no index): the identity of a problem of any size.
+  bool identity() const { return index.empty(); }
+};
+
+// Checks `f` against a problem of `cameras` cameras: 9 entries per camera, each -1 or in [0, count), every
+// free parameter copied at least once, and no camera copying one free parameter twice. "" when it holds,
+// else what is wrong (for an error line).
+std::string free_parameters_violation(const FreeParameters& f, int cameras);
+
+}  // namespace lmhls::ba

@@ -1,0 +1,190 @@
+// The adjuster over free parameters (host/ba/free_parameters.hpp): the reduced solve against P^T S P built
+// densely by Eigen, and a bundle adjustment with shared and held intrinsics against finite differences of
+// the cost (stationarity in the free parameters) and against its own invariants (copies stay equal, held
+// values stay put).
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/ba/free_parameter_solver.hpp"
+#include "host/ba/synthetic.hpp"
+#include "host/ba/visibility.hpp"
+#include "host/common/errors.hpp"
+
+namespace lmhls::ba {
+namespace {
+
+// Cameras 0 and 1 share f and k1 (k2 held for both), camera 2 has its own f, k1, k2; camera 3 holds its
+// whole pose (a fixed reference) and shares f with camera 2.
+FreeParameters sharing_map(int cameras, int& count) {
+  FreeParameters f;
+  int next = 0;
+  const int f01 = next++, k01 = next++, f23 = next++;
+  for (int j = 0; j < cameras; ++j) {
+    for (int p = 0; p < 6; ++p) f.index.push_back(j == 3 ? -1 : next++);
+    if (j <= 1) {
+      f.index.insert(f.index.end(), {f01, k01, -1});
+    } else if (j == 2) {
+      f.index.push_back(f23);
+      f.index.push_back(next++);
+      f.index.push_back(next++);
+    } else {
+      f.index.insert(f.index.end(), {f23, -1, -1});
+    }
+  }
+  f.count = count = next;
+  return f;
+}
+
+SyntheticProblem four_camera_problem(double noise_px) {
+  SyntheticOptions o;
+  o.cameras = 4;
+  o.points = 120;
+  o.noise_px = noise_px;
+  o.min_views = 2;
+  o.max_views = 4;
+  o.seed = 21;
+  return make_synthetic(o);
+}
+
+TEST(FreeParameters, ReducedSolveIsTheDenseSolveOfPTransposeSP) {
+  // Random SPD per-image system of 4 cameras (every pair present, as the layout lists them), mapped by P:
+  // the solver's d_theta must solve (P^T S P) d_theta = P^T e as Eigen's dense LLT does, and d_a = P d_theta.
+  // Both factor a 30-dimensional SPD system of condition ~1e2 in double: agreement to 1e-10 relative.
+  const SyntheticProblem sp = four_camera_problem(0.5);
+  const Visibility vis = build_visibility(sp.initial);
+  const int m = vis.m;
+  ASSERT_EQ(m, 4);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd A(9 * m, 9 * m);
+  for (int r = 0; r < A.rows(); ++r)
+    for (int c = 0; c < A.cols(); ++c) A(r, c) = g(rng);
+  const Eigen::MatrixXd S = A * A.transpose() + 9.0 * m * Eigen::MatrixXd::Identity(9 * m, 9 * m);
+  std::vector<double> tiles(81 * vis.num_pairs());
+  for (int p = 0; p < vis.num_pairs(); ++p) {
+    const int j = vis.pair_cam[2 * p], k = vis.pair_cam[2 * p + 1];
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 9; ++c) tiles[81 * p + 9 * r + c] = S(9 * j + r, 9 * k + c);
+  }
+  // Only pairs the layout lists enter: zero the rest of S so the reference sees what the tiles say.
+  Eigen::MatrixXd listed = Eigen::MatrixXd::Zero(9 * m, 9 * m);
+  for (int p = 0; p < vis.num_pairs(); ++p) {
+    const int j = vis.pair_cam[2 * p], k = vis.pair_cam[2 * p + 1];
+    listed.block<9, 9>(9 * j, 9 * k) = S.block<9, 9>(9 * j, 9 * k);
+    listed.block<9, 9>(9 * k, 9 * j) = S.block<9, 9>(9 * k, 9 * j);
+  }
+  int count = 0;
+  const FreeParameters free = sharing_map(m, count);
+  ASSERT_EQ(free_parameters_violation(free, m), "");
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(9 * m, count);
+  for (int r = 0; r < 9 * m; ++r)
+    if (free.index[r] >= 0) P(r, free.index[r]) = 1;
+  Eigen::VectorXd e(9 * m);
+  for (int r = 0; r < e.size(); ++r) e[r] = g(rng);
+  const Eigen::MatrixXd M = P.transpose() * listed * P;
+  ASSERT_GT(M.llt().matrixL().toDenseMatrix().diagonal().minCoeff(), 0);
+  const Eigen::VectorXd reference = M.llt().solve(P.transpose() * e);
+
+  FreeParameterSolver<double> solver(vis, free);
+  std::vector<double> da(9 * m);
+  ASSERT_TRUE(solver.solve(tiles.data(), e.data(), da.data()));
+  const std::vector<double>& dt = solver.delta_theta();
+  ASSERT_EQ(static_cast<int>(dt.size()), count);
+  const double scale = reference.norm();
+  for (int q = 0; q < count; ++q) EXPECT_NEAR(dt[q], reference[q], 1e-10 * scale) << q;
+  for (int r = 0; r < 9 * m; ++r) EXPECT_EQ(da[r], free.index[r] >= 0 ? dt[free.index[r]] : 0.0) << r;
+}
+
+// 1/2 sum of squared BAL residuals with the free parameters theta written into every copy.
+double cost_at(const BalProblem& base, const FreeParameters& free, const std::vector<double>& theta) {
+  BalProblem p = base;
+  for (std::size_t r = 0; r < free.index.size(); ++r)
+    if (free.index[r] >= 0) p.cameras[r] = theta[free.index[r]];
+  return bal_cost(p);
+}
+
+TEST(FreeParameters, SharedAndHeldIntrinsicsReachAStationaryPointOfTheFreeProblem) {
+  SyntheticProblem sp = four_camera_problem(0.5);
+  BalProblem& start = sp.initial;
+  int count = 0;
+  const FreeParameters free = sharing_map(start.num_cameras, count);
+  // A start consistent with the map: copies equal, held terms at 0 (the truth's distortion is small).
+  for (int p : {6, 7}) start.cameras[9 + p] = start.cameras[p];
+  start.cameras[8] = start.cameras[9 + 8] = 0;
+  start.cameras[27 + 6] = start.cameras[18 + 6];
+  start.cameras[27 + 7] = start.cameras[27 + 8] = 0;
+  BaOptions o;
+  o.free = free;
+  o.max_iterations = 200;
+  o.function_tolerance = 1e-15;
+  o.parameter_tolerance = 1e-15;
+  o.gradient_tolerance = 1e-12;
+  const BaResult r = bundle_adjust(start, o);
+  ASSERT_NE(r.status, BaStatus::kNonFinite);
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  EXPECT_EQ(r.solver, std::string("sparse"));
+  const std::vector<double>& c = r.refined.cameras;
+  // Copies equal to the bit; held values unchanged (pose of camera 3, k2 of 0 and 1, k1 and k2 of 3).
+  EXPECT_EQ(c[6], c[9 + 6]);
+  EXPECT_EQ(c[7], c[9 + 7]);
+  EXPECT_EQ(c[18 + 6], c[27 + 6]);
+  for (int k : {8, 9 + 8, 27 + 7, 27 + 8}) EXPECT_EQ(c[k], start.cameras[k]) << k;
+  for (int k = 27; k < 33; ++k) EXPECT_EQ(c[k], start.cameras[k]) << k;
+  // Stationary in theta: central differences of the cost (not the adjuster's Jacobian) along each free
+  // camera parameter, moving all its copies, against the same at the start. Step 1e-6 relative: the
+  // truncation error (~h^2 f''') is ~1e-12 of the start gradient, far below the 1e-5 asked.
+  std::vector<double> theta(count), theta0(count);
+  for (std::size_t k = 0; k < free.index.size(); ++k)
+    if (free.index[k] >= 0) {
+      theta[free.index[k]] = c[k];
+      theta0[free.index[k]] = start.cameras[k];
+    }
+  const auto gradient = [&](const BalProblem& base, std::vector<double> t) {
+    std::vector<double> grad(count);
+    for (int q = 0; q < count; ++q) {
+      const double h = 1e-6 * std::max(1.0, std::abs(t[q])), x = t[q];
+      t[q] = x + h;
+      const double up = cost_at(base, free, t);
+      t[q] = x - h;
+      const double down = cost_at(base, free, t);
+      t[q] = x;
+      grad[q] = (up - down) / (2 * h);
+    }
+    return grad;
+  };
+  const std::vector<double> g_end = gradient(r.refined, theta), g_start = gradient(start, theta0);
+  double end = 0, begin = 0;
+  for (int q = 0; q < count; ++q) {
+    end = std::max(end, std::abs(g_end[q]));
+    begin = std::max(begin, std::abs(g_start[q]));
+  }
+  EXPECT_LT(end, 1e-5 * begin) << "start " << begin << ", end " << end;
+}
+
+TEST(FreeParameters, AMapThatDoesNotFitTheProblemIsRefused) {
+  const SyntheticProblem sp = four_camera_problem(0.5);
+  int count = 0;
+  FreeParameters free = sharing_map(4, count);
+  free.index.pop_back();
+  BaOptions o;
+  o.free = free;
+  try {
+    bundle_adjust(sp.initial, o);
+    ADD_FAILURE();
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("35 parameter entries for 4 cameras"), std::string::npos) << e.what();
+  }
+  free = sharing_map(4, count);
+  free.index[0] = free.index[1];
+  EXPECT_NE(free_parameters_violation(free, 4).find("copies free parameter"), std::string::npos);
+  free = sharing_map(4, count);
+  ++free.count;
+  EXPECT_NE(free_parameters_violation(free, 4).find("is copied by no camera"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lmhls::ba
