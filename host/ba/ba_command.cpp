@@ -125,14 +125,16 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--colmap-model", *colmap_model,
                   "adjust a COLMAP model folder (.bin or .txt) instead of a BAL file; --out is a new model folder");
   auto refine = std::make_shared<colmap::ColmapRefine>();
-  CLI::Option* refine_options[3] = {
+  CLI::Option* refine_options[4] = {
       sub->add_option("--refine-focal-length", refine->focal_length,
                       "--colmap-model: refine each camera's focal length, one per camera shared by its images "
                       "(1, default) or hold it (0)"),
       sub->add_option("--refine-extra-params", refine->extra_params,
                       "--colmap-model: refine the radial terms the camera's model has (1, default) or hold them (0)"),
       sub->add_option("--refine-principal-point", refine->principal_point,
-                      "--colmap-model: 0 (default, as COLMAP's); the principal point is always held")};
+                      "--colmap-model: 0 (default, as COLMAP's); the principal point is always held"),
+      sub->add_option("--refine-extrinsics", refine->extrinsics,
+                      "--colmap-model: refine every image's pose (1, default) or hold all poses (0)")};
   run = [args, colmap_model, refine, refine_options] {
     if (!colmap_model->empty())
       return colmap::run_colmap_ba(

@@ -52,7 +52,7 @@ BalMapping model_to_bal(const Model& m, const std::string& dir, const ColmapRefi
   std::set<std::uint32_t> observed;
   for (const auto& [id, pt] : m.points)
     for (const auto& [image, idx] : pt.track) observed.insert(image);
-  // Free parameters (host/ba/free_parameters.hpp): each image's pose its own; f, and the distortion terms
+  // Free parameters (host/ba/free_parameters.hpp): each image's pose its own (or held); f, and the distortion terms
   // its COLMAP model has, one per COLMAP camera, shared by every image of it (unless `refine` holds them);
   // the terms the model lacks held at 0.
   ba::FreeParameters& free = out.free;
@@ -65,7 +65,7 @@ BalMapping model_to_bal(const Model& m, const std::string& dir, const ColmapRefi
       fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(im.camera_id) + " has a non-positive focal length");
     camera_index[id] = static_cast<int>(out.image_of_camera.size());
     out.image_of_camera.push_back(id);
-    for (int k = 0; k < 6; ++k) free.index.push_back(free.count++);
+    for (int k = 0; k < 6; ++k) free.index.push_back(refine.extrinsics ? free.count++ : -1);
     auto [it, first] = intrinsics_of_camera.try_emplace(im.camera_id, std::array<int, 3>{-1, -1, -1});
     if (first) {
       if (refine.focal_length) it->second[0] = free.count++;
@@ -194,6 +194,7 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     j["refined"] = {{"focal_length", a.refine.focal_length},
                     {"principal_point", false},
                     {"extra_params", a.refine.extra_params},
+                    {"extrinsics", a.refine.extrinsics},
                     {"cameras", model.cameras.size()},
                     {"free_camera_parameters", map.free.count}};
     std::cout << j.dump(2) << "\n";

@@ -27,11 +27,11 @@
 
 namespace lmhls::colmap {
 
-// What is refined besides poses and points, as COLMAP's BundleAdjustmentOptions (refine_focal_length,
-// refine_principal_point, refine_extra_params) with COLMAP's defaults. The principal point is always held:
-// the kernels' camera model measures pixels from it (true is refused).
+// What is refined besides the points, as COLMAP's BundleAdjustmentOptions (refine_focal_length,
+// refine_principal_point, refine_extra_params, refine_extrinsics) with COLMAP's defaults. The principal
+// point is always held: the kernels' camera model measures pixels from it (true is refused).
 struct ColmapRefine {
-  bool focal_length = true, principal_point = false, extra_params = true;
+  bool focal_length = true, principal_point = false, extra_params = true, extrinsics = true;
 };
 
 struct ColmapBaArgs {

@@ -147,6 +147,16 @@ TEST(ColmapModel, BaOptionsReachTheColmapPath) {
   EXPECT_EQ(field(held.out, "free_camera_parameters"), "30");
   EXPECT_EQ(field(held.out, "focal_length"), "false");
   EXPECT_EQ(field(plain.out, "free_camera_parameters"), std::to_string(30 + 3 + 1 + 2 + 1));
+  // Poses held (COLMAP's refine_extrinsics 0): only the 7 intrinsics are free, and the written poses are
+  // the input's (through angle-axis and back: 1e-12).
+  const CmdResult fixed = run(base + " --refine-extrinsics 0 --out " + dir + "/posed", dir);
+  ASSERT_EQ(fixed.code, 0) << fixed.err;
+  EXPECT_EQ(field(fixed.out, "free_camera_parameters"), "7");
+  const Model in = read_model(dir + "/m"), posed = read_model(dir + "/posed");
+  for (const auto& [id, im] : in.images) {
+    EXPECT_LT((posed.images.at(id).R() - im.R()).norm(), 1e-12) << id;
+    EXPECT_LT((posed.images.at(id).tvec - im.tvec).norm(), 1e-12) << id;
+  }
   const CmdResult pp = run(base + " --refine-principal-point 1", dir);
   EXPECT_EQ(pp.code, 2);
   EXPECT_NE(pp.err.find("--refine-principal-point 1: not supported"), std::string::npos) << pp.err;
