@@ -6,7 +6,6 @@ add_library(lmhls_ba STATIC
   visibility.cpp
   reduced_solver.cpp
   free_parameters.cpp
-  free_parameter_solver.cpp
   parallel_schur.cpp
   bundle_adjuster.cpp
   hw_model.cpp

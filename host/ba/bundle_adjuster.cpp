@@ -24,7 +24,6 @@
 #include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
-#include "host/ba/free_parameter_solver.hpp"
 #include "host/ba/hw_model.hpp"
 #include "host/ba/parallel_schur.hpp"
 #include "host/ba/sba_kernels.hpp"
@@ -84,23 +83,18 @@ class Adjuster {
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
     pool_ = std::make_unique<WorkerPool>(res.threads);
     // The reduced solve: over the per-image vectors (the solver chosen), or over the free parameters when
-    // some are shared or held (free_parameter_solver.hpp: CHOLMOD on P^T S P, whatever was asked).
-    std::optional<ReducedSolver<T>> per_image;
-    std::optional<FreeParameterSolver<T>> over_free;
-    if (opt_.free.identity()) {
-      per_image.emplace(opt_.solver, vis_, opt_.pcg, pool_.get());
+    // some are shared or held (reduced_solver.hpp: CHOLMOD on P^T S P, whatever was asked).
+    const FreeParameters* free = opt_.free.identity() ? nullptr : &opt_.free;
+    ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg, pool_.get(), free);
+    if (!free) {
       res.solver = solver_name(resolve_solver(opt_.solver, vis_));
       res.solver_reason = solver_reason(opt_.solver, vis_);
     } else {
-      over_free.emplace(vis_, opt_.free);
       res.solver = solver_name(SolverKind::kSparse);
       res.solver_reason = "sparse: " + std::to_string(opt_.free.count) + " free camera parameters of " +
                           std::to_string(9 * m) + " (intrinsics shared by images of one camera, or held), "
                           "the reduced system over them factored by CHOLMOD";
     }
-    const auto solve = [&](const T* tiles, const T* e, T* delta_a) {
-      return per_image ? per_image->solve(tiles, e, delta_a) : over_free->solve(tiles, e, delta_a);
-    };
     if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
@@ -133,8 +127,8 @@ class Adjuster {
       rec.iteration = it;
       rec.radius = radius;
       double new_cost = 0, model = 0;
-      const bool solved = compute_step(T(1.0 / radius), solve);
-      rec.linear_iterations = per_image ? per_image->last_iterations() : 0;
+      const bool solved = compute_step(T(1.0 / radius), solver);
+      rec.linear_iterations = solver.last_iterations();
       res.linear_iterations += rec.linear_iterations;
       bool ok = solved;
       if (ok) {
@@ -148,7 +142,7 @@ class Adjuster {
         new_cost = static_cast<double>(c);
         timed(kModelCostStep, [&] { model = model_reduction(); });
       }
-      rec.step_norm = solved ? std::sqrt(step_norm2(over_free ? &over_free->delta_theta() : nullptr)) : 0.0;
+      rec.step_norm = solved ? std::sqrt(step_norm2(solver.free_step())) : 0.0;  // no step when V* or S was not SPD
       const double rho = (ok && model > 0) ? (static_cast<double>(cost) - new_cost) / model : -1.0;
       rec.rho = rho;
       rec.accepted = ok && std::isfinite(new_cost) && rho > opt_.min_relative_decrease;
@@ -264,8 +258,7 @@ class Adjuster {
   }
 
   // Algorithm 1, lines 6-13 for damping mu. False if V* or S is not positive definite.
-  template <class Solve>
-  bool compute_step(T mu, const Solve& solve) {
+  bool compute_step(T mu, ReducedSolver<T>& solver) {
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
     // Ceres's clamp [1e-6, 1e32]; float cannot hold 1e32 squared-pixel scales times mu, so its bound is 1e30.
     // A damped diagonal that still overflows makes V* non-finite: v_inverse reports it, the step is rejected
@@ -294,7 +287,7 @@ class Adjuster {
       sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
                                                                ea_.data(), Y_.data(), eb_.data(), e_.data());
     });
-    timed(sba::kStepSSolve, [&] { ok = solve(S_.data(), e_.data(), da_.data()); });
+    timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
     if (!ok) return false;
     timed(sba::kStepBackSubstitution, [&] {
       sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
@@ -343,18 +336,18 @@ class Adjuster {
     if (opt_.free.identity()) {
       for (T v : ea_) g = std::max(g, std::abs(double(v)));
     } else {
-      std::vector<double> gt(opt_.free.count, 0.0);
-      for (std::size_t r = 0; r < ea_.size(); ++r)
-        if (opt_.free.index[r] >= 0) gt[opt_.free.index[r]] += double(ea_[r]);
+      std::vector<double> gt(opt_.free.count);
+      sum_copies(opt_.free, ea_.data(), gt.data());
       for (double v : gt) g = std::max(g, std::abs(v));
     }
     for (T v : eb_) g = std::max(g, std::abs(double(v)));
     return g;
   }
-  double step_norm2(const std::vector<double>* delta_theta) const {
+  // free_step: d_theta of a solve over free parameters, empty otherwise (then d_a is the step).
+  double step_norm2(const std::vector<double>& free_step) const {
     double s = 0;
-    if (delta_theta)
-      for (double v : *delta_theta) s += v * v;
+    if (!opt_.free.identity())
+      for (double v : free_step) s += v * v;
     else
       for (T v : da_) s += double(v) * double(v);
     for (T v : db_) s += double(v) * double(v);

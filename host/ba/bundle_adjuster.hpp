@@ -53,7 +53,7 @@ struct BaOptions {
   device::DeviceOptions device;
   // The camera parameters optimised (free_parameters.hpp): empty = all 9 of every camera, each its own (BAL).
   // Otherwise shared (a COLMAP camera's intrinsics, one for all its images) or held; the reduced solve is
-  // then over the free parameters (free_parameter_solver.hpp, CHOLMOD, whatever `solver` says).
+  // then over the free parameters (reduced_solver.hpp, CHOLMOD, whatever `solver` says).
   FreeParameters free;
   // Threads for the steps that split (the S tiles, the PCG product): 0 = every hardware thread. Results
   // are the same bits for every count (host/ba/parallel_schur.hpp).

@@ -13,6 +13,7 @@
 // delta_theta, so copies of one free parameter start equal and stay equal to the bit.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,15 @@ struct FreeParameters {
   // Empty (no index): the identity of a problem of any size.
   bool identity() const { return index.empty(); }
 };
+
+// P^T v for a per-image vector v (9 per camera): theta[q] = the sum of v over the copies of free parameter
+// q (theta: f.count values). The reduced right-hand side and the gradient in theta.
+template <class T>
+void sum_copies(const FreeParameters& f, const T* v, double* theta) {
+  for (int q = 0; q < f.count; ++q) theta[q] = 0;
+  for (std::size_t r = 0; r < f.index.size(); ++r)
+    if (f.index[r] >= 0) theta[f.index[r]] += double(v[r]);
+}
 
 // Checks `f` against a problem of `cameras` cameras: 9 entries per camera, each -1 or in [0, count), every
 // free parameter copied at least once, and no camera copying one free parameter twice. "" when it holds,

@@ -1,6 +1,7 @@
 #include "host/ba/reduced_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -81,6 +82,7 @@ struct ReducedSolver<T>::Impl {
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
   SolverKind kind;
   const Visibility& vis;
+  const FreeParameters* free;  // null: the per-image vectors; else the sparse solve is over these (header)
   int dim;
   PcgSettings pcg;
   int iterations = 0;
@@ -89,7 +91,11 @@ struct ReducedSolver<T>::Impl {
   Vector rhs;
   // sparse (CHOLMOD works in double)
   Eigen::SparseMatrix<double> sparse;
-  std::vector<int> value_index;  // per pair tile entry (81 per pair): index into sparse.valuePtr() or -1
+  // Where each tile entry goes in sparse.valuePtr(): the first entry of a value is assigned (81 per pair,
+  // -1 none), the others that fall on it (shared free parameters) are added after.
+  std::vector<int> value_index;
+  std::vector<std::pair<int, int>> value_added;  // (tile entry, value)
+  std::vector<double> free_step;                 // d_theta of the last solve over free parameters
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper> cholmod;
   Eigen::VectorXd rhs_d;
   // pcg
@@ -100,8 +106,8 @@ struct ReducedSolver<T>::Impl {
   static constexpr int kKernelMaxDim = 9 * 1024;
   std::vector<T> rowmajor, kernel_rhs;
 
-  Impl(SolverKind k, const Visibility& v, const PcgSettings& ps, WorkerPool* pool)
-      : kind(k), vis(v), dim(9 * v.m), pcg(ps) {
+  Impl(SolverKind k, const Visibility& v, const PcgSettings& ps, WorkerPool* pool, const FreeParameters* f)
+      : kind(f ? SolverKind::kSparse : k), vis(v), free(f), dim(f ? f->count : 9 * v.m), pcg(ps) {
     rhs.resize(dim);
     if (kind == SolverKind::kPcg) {
       if (ps.max_iterations < 1 || ps.max_iterations > kPcgMaxIterations)
@@ -126,31 +132,40 @@ struct ReducedSolver<T>::Impl {
       dense.setZero(dim, dim);
       return;
     }
+    // The upper triangle of P^T S P (P = identity without free parameters): tile (j, k), j <= k, puts
+    // entry (r, c) at (a, b) = (index of a_j[r], index of a_k[c]); a diagonal tile is all of S_jj, so only
+    // its entries with a <= b are kept; an off-diagonal one lands at (min, max) and, when a == b (two
+    // images sharing a parameter), counts twice, as S_jk + S_jk^T does. Held parameters drop out.
     const int pairs = v.num_pairs();
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(static_cast<std::size_t>(pairs) * 81);
+    const auto at = [&](int cam, int p) { return free ? free->index[9 * cam + p] : 9 * cam + p; };
+    std::vector<std::array<int, 3>> contributions;  // (tile entry, row, col)
     for (int p = 0; p < pairs; ++p) {
       const int j = v.pair_cam[2 * p], kk = v.pair_cam[2 * p + 1];
       for (int r = 0; r < 9; ++r)
-        for (int c = 0; c < 9; ++c)
-          if (j != kk || r <= c) trip.emplace_back(9 * j + r, 9 * kk + c, 1.0);
+        for (int c = 0; c < 9; ++c) {
+          const int a = at(j, r), b = at(kk, c), q = 81 * p + 9 * r + c;
+          if (a < 0 || b < 0 || (j == kk && a > b)) continue;
+          contributions.push_back({q, std::min(a, b), std::max(a, b)});
+          if (j != kk && a == b) contributions.push_back({q, a, a});
+        }
     }
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(contributions.size());
+    for (const auto& t : contributions) trip.emplace_back(t[1], t[2], 1.0);
     sparse.resize(dim, dim);
     sparse.setFromTriplets(trip.begin(), trip.end());
     sparse.makeCompressed();
     value_index.assign(static_cast<std::size_t>(pairs) * 81, -1);
-    for (int p = 0; p < pairs; ++p) {
-      const int j = v.pair_cam[2 * p], kk = v.pair_cam[2 * p + 1];
-      for (int c = 0; c < 9; ++c) {
-        const int col = 9 * kk + c;
-        const int* rows = sparse.innerIndexPtr();
-        const int begin = sparse.outerIndexPtr()[col], end = sparse.outerIndexPtr()[col + 1];
-        for (int r = 0; r < 9; ++r) {
-          if (j == kk && r > c) continue;
-          const int row = 9 * j + r;
-          const int* at = std::lower_bound(rows + begin, rows + end, row);
-          value_index[81 * p + 9 * r + c] = static_cast<int>(at - rows);
-        }
+    std::vector<char> assigned(sparse.nonZeros(), 0);
+    for (const auto& t : contributions) {
+      const int* rows = sparse.innerIndexPtr();
+      const int begin = sparse.outerIndexPtr()[t[2]], end = sparse.outerIndexPtr()[t[2] + 1];
+      const int slot = static_cast<int>(std::lower_bound(rows + begin, rows + end, t[1]) - rows);
+      if (!assigned[slot] && value_index[t[0]] < 0) {
+        value_index[t[0]] = slot;
+        assigned[slot] = 1;
+      } else {
+        value_added.emplace_back(t[0], slot);
       }
     }
     trip.clear();
@@ -163,7 +178,31 @@ struct ReducedSolver<T>::Impl {
     cholmod.analyzePattern(sparse);
   }
 
+  // Tile values into the fixed pattern (sparse path).
+  void scatter(const T* tiles) {
+    double* values = sparse.valuePtr();
+    const std::size_t entries = static_cast<std::size_t>(vis.num_pairs()) * 81;
+    for (std::size_t q = 0; q < entries; ++q)
+      if (value_index[q] >= 0) values[value_index[q]] = double(tiles[q]);
+    for (const auto& [q, slot] : value_added) values[slot] += double(tiles[q]);
+  }
+
+  // The sparse solve over free parameters: (P^T S P) d_theta = P^T e, d_a = P d_theta.
+  bool solve_free(const T* tiles, const T* e, T* delta_a) {
+    scatter(tiles);
+    cholmod.factorize(sparse);
+    if (cholmod.info() != Eigen::Success) return false;
+    sum_copies(*free, e, rhs_d.data());
+    rhs_d = cholmod.solve(rhs_d);
+    if (cholmod.info() != Eigen::Success || !rhs_d.allFinite()) return false;
+    free_step.assign(rhs_d.data(), rhs_d.data() + dim);
+    for (std::size_t r = 0; r < free->index.size(); ++r)
+      delta_a[r] = free->index[r] >= 0 ? T(rhs_d[free->index[r]]) : T(0);
+    return true;
+  }
+
   bool solve(const T* tiles, const T* e, T* delta_a) {
+    if (free) return solve_free(tiles, e, delta_a);
     const int pairs = vis.num_pairs();
     for (int i = 0; i < dim; ++i) rhs[i] = e[i];
     iterations = 0;
@@ -207,10 +246,7 @@ struct ReducedSolver<T>::Impl {
       if (llt.info() != Eigen::Success) return false;
       llt.solveInPlace(rhs);
     } else {
-      double* values = sparse.valuePtr();
-      const std::size_t entries = static_cast<std::size_t>(pairs) * 81;
-      for (std::size_t q = 0; q < entries; ++q)
-        if (value_index[q] >= 0) values[value_index[q]] = double(tiles[q]);
+      scatter(tiles);
       cholmod.factorize(sparse);  // a non-positive pivot (S not SPD) sets info() to NumericalIssue
       if (cholmod.info() != Eigen::Success) return false;
       for (int i = 0; i < dim; ++i) rhs_d[i] = double(e[i]);
@@ -227,8 +263,9 @@ struct ReducedSolver<T>::Impl {
 };
 
 template <class T>
-ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg, WorkerPool* pool)
-    : impl_(new Impl(resolve_solver(kind, vis), vis, pcg, pool)) {}
+ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg, WorkerPool* pool,
+                                const FreeParameters* free)
+    : impl_(new Impl(resolve_solver(kind, vis), vis, pcg, pool, free)) {}
 template <class T>
 ReducedSolver<T>::~ReducedSolver() = default;
 template <class T>
@@ -239,6 +276,11 @@ bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
 template <class T>
 int ReducedSolver<T>::last_iterations() const {
   return impl_->iterations;
+}
+
+template <class T>
+const std::vector<double>& ReducedSolver<T>::free_step() const {
+  return impl_->free_step;
 }
 
 template class ReducedSolver<float>;

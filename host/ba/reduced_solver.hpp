@@ -11,12 +11,37 @@
 //           step of Agarwal et al. 2010 / Ceres's ITERATIVE_SCHUR, no factorisation and no fill-in.
 //   kernel: the dense Cholesky HLS kernel hls/sba/s_solve.hpp in C-simulation (the step the cycle model
 //           counts), up to 1024 cameras; slower in C-simulation than Eigen's blocked LLT.
+//
+// Over free parameters (free_parameters.hpp: camera parameters shared between images or held) the solve is
+// the sparse one over theta instead of the per-image vectors.
+//
+// Derivation. With a = P theta + a_fixed the Jacobian of the residuals is J_a P for the cameras and J_b for
+// the points, so the damped normal equations in (theta, b) are
+//   [P^T U* P    P^T W] [d_theta]   [P^T eps_a]
+//   [W^T P       V*   ] [d_b    ] = [eps_b    ].
+// Eliminating the points as Algorithm 1 does, the point block and W are unchanged and only multiplied by P,
+// so the reduced system is the per-image one mapped by P:
+//   (P^T S P) d_theta = P^T e,   S = U* - W V*^-1 W^T,  e = eps_a - W V*^-1 eps_b,
+// and back substitution takes d_a = P d_theta. The S tiles and e the kernels compute for the per-image
+// problem are therefore exactly what this solve needs; only the assembly differs.
+//
+// Damping. augment_blocks damps each camera's U_j by mu D_j, D_j its clamped diagonal. Each row of P is
+// zero or one unit vector, so P^T D P is diagonal and its entry for a free parameter is the sum of the D
+// entries of its copies, i.e. the diagonal of P^T U P = J_theta^T J_theta (unless a clamp is active): the
+// damping Ceres applies to the problem in theta.
+//
+// Assembly. Tile (j, k), j <= k, adds S_jk[r][c] at (index[9j + r], index[9k + c]) and, for j < k, its
+// transpose; held parameters (-1) drop out. Two images sharing a focal length put their pair's f-f entry
+// in twice, S_jk + S_jk^T, as P^T S P requires. Only the upper triangle is kept and factored by CHOLMOD's
+// supernodal LLT, the pattern analysed once: the sparse path below with P in its assembly (P = identity
+// without free parameters).
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "host/ba/free_parameters.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/worker_pool.hpp"
 
@@ -52,13 +77,17 @@ class ReducedSolver {
  public:
   // pool: threads for the PCG product (ParallelTileProduct: the same bits for any thread count); null runs
   // the kernel's tile_product on the caller's thread.
+  // free: solve over these free parameters (the sparse path, whatever `kind`; null: the per-image vectors).
   ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg = PcgSettings(),
-                WorkerPool* pool = nullptr);
+                WorkerPool* pool = nullptr, const FreeParameters* free = nullptr);
   ~ReducedSolver();
   // tiles: num_pairs * 81 values (pair order of `vis`). Returns false if S is not positive definite.
+  // delta_a: 9 per camera (0 for held parameters).
   bool solve(const T* tiles, const T* e, T* delta_a);
   // CG iterations of the last solve (0 for the direct solvers).
   int last_iterations() const;
+  // With free parameters: d_theta of the last solve (empty otherwise).
+  const std::vector<double>& free_step() const;
 
  private:
   struct Impl;

@@ -54,17 +54,22 @@ TEST(ImageUnits, FewerThanEightInliersIsTooFewData) {
   EXPECT_EQ(code_of([&] { image::robust_fundamental(m, o); }), ExitCode::kTooFewData);
 }
 
+// Matches of the synthetic two-view scene with Gaussian noise, a fraction replaced by uniform outliers.
+TwoView noisy_two_view(int matches, double noise_px, double outlier_fraction, std::uint64_t seed) {
+  TwoViewSpec spec;
+  spec.matches = matches;
+  spec.noise_px = noise_px;
+  spec.outlier_fraction = outlier_fraction;
+  spec.seed = seed;
+  return make_two_view(spec);
+}
+
 TEST(ImageUnits, EverySeedIsADrawOfTheSameEstimatorWithItsMaskInTheCallersOrder) {
   // 300 matches of a non-planar scene with 0.3 px noise, 30 % replaced by uniform outliers. Each seed hands
   // OpenCV's USAC the matches in another order (robust_init.cpp), so the draws differ, yet every draw must
   // find the scene's F and mark, in the caller's order, the matches that fit it: the true inliers (within
   // 3 px of the true F, 10 sigma of the noise), an outlier only where it happens to land in that band.
-  TwoViewSpec spec;
-  spec.matches = 300;
-  spec.noise_px = 0.3;
-  spec.outlier_fraction = 0.3;
-  spec.seed = 11;
-  const TwoView v = make_two_view(spec);
+  const TwoView v = noisy_two_view(300, 0.3, 0.3, 11);
   const std::vector<double> truth_px = fundamental_residuals_px(v.F_true, v.noisy);
   std::vector<Eigen::Matrix3d> draws;
   for (unsigned seed : {0u, 1u, 2u, 3u}) {
@@ -99,12 +104,7 @@ TEST(ImageUnits, SeveralDrawsKeepTheBestScoringRefinedF) {
   // 120 matches, 1 px noise, 45 % outliers: a problem on which single draws differ. With --draws 3 the
   // result must be, to the bit, the draw (seeds 0, 1, 2 of one draw each) whose refined F has the lowest
   // MAGSAC++ score over all matches (here the last, seed 2: keeping the first draw would fail).
-  TwoViewSpec spec;
-  spec.matches = 120;
-  spec.noise_px = 1.0;
-  spec.outlier_fraction = 0.45;
-  spec.seed = 5;
-  const TwoView v = make_two_view(spec);
+  const TwoView v = noisy_two_view(120, 1.0, 0.45, 5);
   image::PairOptions one;
   one.draws = 1;
   double best = INFINITY;

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "host/ba/bundle_adjuster.hpp"
-#include "host/ba/free_parameter_solver.hpp"
+#include "host/ba/reduced_solver.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
@@ -89,10 +89,10 @@ TEST(FreeParameters, ReducedSolveIsTheDenseSolveOfPTransposeSP) {
   ASSERT_GT(M.llt().matrixL().toDenseMatrix().diagonal().minCoeff(), 0);
   const Eigen::VectorXd reference = M.llt().solve(P.transpose() * e);
 
-  FreeParameterSolver<double> solver(vis, free);
+  ReducedSolver<double> solver(SolverKind::kAuto, vis, PcgSettings(), nullptr, &free);
   std::vector<double> da(9 * m);
   ASSERT_TRUE(solver.solve(tiles.data(), e.data(), da.data()));
-  const std::vector<double>& dt = solver.delta_theta();
+  const std::vector<double>& dt = solver.free_step();
   ASSERT_EQ(static_cast<int>(dt.size()), count);
   const double scale = reference.norm();
   for (int q = 0; q < count; ++q) EXPECT_NEAR(dt[q], reference[q], 1e-10 * scale) << q;
