@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   if (file.empty() || (!ceres_side && !lmhls_side)) {
     std::fprintf(stderr,
                  "usage: lmhls_ba_vs_ceres --solver ceres-sparse|ceres-iterative|ceres-dense|lmhls-dense|"
-                 "lmhls-sparse|lmhls-pcg|lmhls-auto [--max-iterations N] [--threads N] PROBLEM.bal\n");
+                 "lmhls-sparse|lmhls-pcg|lmhls-matrix-free|lmhls-auto [--max-iterations N] [--threads N] PROBLEM.bal\n");
     return 2;
   }
   try {

@@ -17,20 +17,22 @@ struct WtDeltaTerm {
   const T* W;
   const int* obs_camera;
   const T* delta_a;
+  // Row by row of W_ij (its storage order), the three sums side by side: each v[c] is the same chain in r
+  // as a column-by-column loop, but the loads run along memory and the three chains interleave.
   void operator()(int o, T v[kPnp]) const {
     const T* w = W + kWBlock * o;
     const T* da = delta_a + kCnp * obs_camera[o];
-  BackSubCols:
-    for (int c = 0; c < kPnp; ++c) {
+    T s0 = T(0), s1 = T(0), s2 = T(0);
+  BackSubRows:
+    for (int r = 0; r < kCnp; ++r) {
 #pragma HLS UNROLL
-      T s = T(0);
-    BackSubRows:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        s += w[kPnp * r + c] * da[r];
-      }
-      v[c] = s;
+      s0 += w[kPnp * r] * da[r];
+      s1 += w[kPnp * r + 1] * da[r];
+      s2 += w[kPnp * r + 2] * da[r];
     }
+    v[0] = s0;
+    v[1] = s1;
+    v[2] = s2;
   }
 };
 

@@ -22,14 +22,17 @@
 // - tile_product: from the upper-triangle tiles the S-tile engine writes; tile (j, k), j < k, is read once
 //   and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once).
 // - matrix_free_product: S p = U* p - W (V*^-1 (W^T p)) from the per-observation W blocks, for problems whose
-//   S does not fit memory (Agarwal et al. §4, "implicit-schur"): t_i = V*_i^-1 sum_j W_ij^T p_j per point
-//   (point-group schedule of lane_schedules.hpp, as back_substitution.hpp), then
-//   q_j = U*_j p_j - sum_{i in P_j} W_ij t_i per camera (the camera's contiguous observations, L lanes). Its Schur-Jacobi blocks come
-//   from schur_diagonal_blocks: S_jj = U*_j - sum_i Y_ij W_ij^T.
+//   S does not fit memory or whose steps need few CG iterations (Agarwal et al. §4, "implicit-schur"), in
+//   three passes: u_ij = W_ij^T p_j per observation in storage order (W streamed, not gathered), then
+//   t_i = V*_i^-1 sum_j u_ij per point (point-group schedule of lane_schedules.hpp, as
+//   back_substitution.hpp), then q_j = U*_j p_j - sum_{i in P_j} W_ij t_i per camera (the camera's
+//   contiguous observations, L lanes). Its Schur-Jacobi blocks come from schur_diagonal_blocks:
+//   S_jj = U*_j - sum_i Y_ij W_ij^T.
 // Dot products run on L = adder-latency lanes (hls/common/accumulator.hpp inner_product).
 //
 // Working storage is passed in (`work`: r, p and q of 9m words each; z = M^-1 r shares q's storage, since
-// q is dead once r is updated and z is dead once p is; `point_work` 3n words for the matrix-free form), so
+// q is dead once r is updated and z is dead once p is; `obs_work` 3 nnz and `point_work` 3n words for the
+// matrix-free form), so
 // nothing is allocated; hardware keeps these three vectors on chip when they fit (pcg_cycle_model.hpp) and
 // streams delta_a.
 #pragma once
@@ -275,22 +278,51 @@ TileProductPairs:
   }
 }
 
-// q = U* p - W (V*^-1 (W^T p)) without forming S. t (3n words) is working storage.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-inline void matrix_free_product(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
-                                const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
-                                const T p[MaxCameras * kCnp], T t[MaxPoints * kPnp], T q[MaxCameras * kCnp]) {
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  // t_i = V*_i^-1 sum_j W_ij^T p_j on the point-group schedule (lane_schedules.hpp), as back_substitution.
+// The observation pass of the matrix-free product: u_o = W_o^T p_{camera(o)} (3 words) for observations
+// 0 .. nnz-1 of the arrays given (a range by offsetting W, obs_camera and u), one per clock in storage order:
+// W streams in one burst and p is read camera after camera, where a point-by-point sum would gather each
+// 27-word W block from anywhere in memory.
+template <class T, int MaxObs>
+inline void matrix_free_obs_pass(int nnz, const int obs_camera[MaxObs], const T W[MaxObs * kWBlock], const T* p,
+                                 T u[MaxObs * kPnp]) {
   const WtDeltaTerm<T> wt = {W, obs_camera, p};
+MatFreeObs:
+  for (int o = 0; o < nnz; ++o) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
+#pragma HLS PIPELINE II=1
+    wt(o, u + kPnp * o);
+  }
+}
+
+// u_o of the observation pass, as the term of a point sum (lane_schedules.hpp).
+template <class T>
+struct ObsVectorTerm {
+  const T* u;
+  void operator()(int o, T v[kPnp]) const {
+  ObsVectorCopy:
+    for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+      v[c] = u[kPnp * o + c];
+    }
+  }
+};
+
+// The point pass: t_i = V*_i^-1 sum_{o of point i} u_o for points 0 .. n-1 of the arrays given (a range of
+// points by offsetting point_ptr, Vinv and t; observations are indexed absolutely), on the point-group
+// schedule (lane_schedules.hpp) as back_substitution. Each t_i is its point's own sum in observation order,
+// whatever group it falls in.
+template <class T, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                   const T u[MaxObs * kPnp], const T Vinv[MaxPoints * kVBlock],
+                                   T t[MaxPoints * kPnp]) {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  const ObsVectorTerm<T> term = {u};
 MatFreePointGroups:
   for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
     T acc[L][kPnp];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-    accumulate_point_group<T, kPnp, L>(g, n, point_ptr, point_obs, wt, acc);
+    accumulate_point_group<T, kPnp, L>(g, n, point_ptr, point_obs, term, acc);
   MatFreeVinvLanes:
     for (int l = 0; l < L; ++l) {
 #pragma HLS PIPELINE II=1
@@ -303,7 +335,16 @@ MatFreePointGroups:
       }
     }
   }
-  // q_j = U*_j p_j - sum_{o in camera j} W_o t_{point(o)}: L lanes per camera, folded at its end.
+}
+
+// The camera pass: q_j = U*_j p_j - sum_{o in camera j} W_o t_{point(o)} for cameras 0 .. m-1 of the arrays
+// given (a range of cameras by offsetting cam_ptr, Ustar, p and q; observations and points are indexed
+// absolutely), L lanes per camera folded at its end: each q_j is its camera's own sum.
+template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+inline void matrix_free_camera_pass(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                    const T Ustar[MaxCameras * kUBlock], const T W[MaxObs * kWBlock], const T* t,
+                                    const T p[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
 MatFreeCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
@@ -346,6 +387,20 @@ MatFreeCameras:
   }
 }
 
+// q = U* p - W (V*^-1 (W^T p)) without forming S: the observation, point and camera passes. u (3 words
+// per observation) and t (3 per point) are working storage.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+inline void matrix_free_product(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
+                                const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
+                                const T p[MaxCameras * kCnp], T u[MaxObs * kPnp], T t[MaxPoints * kPnp],
+                                T q[MaxCameras * kCnp]) {
+  matrix_free_obs_pass<T, MaxObs>(cam_ptr[m], obs_camera, W, p, u);
+  matrix_free_point_pass<T, MaxPoints, MaxObs, Fpu>(n, point_ptr, point_obs, u, Vinv, t);
+  matrix_free_camera_pass<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, obs_point, Ustar, W, t, p, q);
+}
+
 // The product of the tile form, as a callable the CG loop takes (a template argument, no virtual call).
 template <class T, int MaxCameras, int MaxPairs, class Fpu = Kintex7Fpu200<T>>
 struct TileOperator {
@@ -362,10 +417,11 @@ struct MatrixFreeOperator {
   int m, n;
   const int *cam_ptr, *obs_point, *point_ptr, *point_obs, *obs_camera;
   const T *Ustar, *W, *Vinv;
+  T* u;  // 3 nnz words of working storage
   T* t;  // 3n words of working storage
   void operator()(const T* p, T* q) const {
     matrix_free_product<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, n, cam_ptr, obs_point, point_ptr, point_obs,
-                                                                obs_camera, Ustar, W, Vinv, p, t, q);
+                                                                obs_camera, Ustar, W, Vinv, p, u, t, q);
   }
 };
 
@@ -481,21 +537,15 @@ SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], cons
       m, num_pairs, diag_pair, S, op, e, tolerance, max_iterations, delta_a, Minv, work, report, model_tolerance);
 }
 
-// Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), then CG on
-// S p = U* p - W (V*^-1 (W^T p)). point_work: 3n words.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
-SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
-                                const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
-                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
-                                int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
-                                T work[3 * kCnp * MaxCameras], T point_work[MaxPoints * kPnp],
-                                PcgReport<T>* report) {
-  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
-    return SbaStatus::kTooLarge;
-  // Minv first receives the diagonal blocks S_jj, then each is replaced by its inverse via a local copy.
-  schur_diagonal_blocks<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
+// Schur-Jacobi preconditioner without the tiles: Minv_j = D_j^-1 with D_j of schur_diagonal_blocks, for
+// cameras 0 .. m-1 of the arrays given (a range of cameras by offsetting cam_ptr, Ustar and Minv). Minv first
+// receives D_j, then each block is replaced by its inverse via a local copy.
+template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus schur_jacobi_matrix_free(int m, const int cam_ptr[MaxCameras + 1], const T Ustar[MaxCameras * kUBlock],
+                                   const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
+                                   T Minv[MaxCameras * kUBlock]) {
+  const SbaStatus st = schur_diagonal_blocks<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
+  if (st != SbaStatus::kOk) return st;
   bool ok = true;
 MatFreeInvertBlocks:
   for (int j = 0; j < m; ++j) {
@@ -505,11 +555,30 @@ MatFreeInvertBlocks:
     for (int e2 = 0; e2 < kUBlock; ++e2) block[e2] = Minv[kUBlock * j + e2];
     ok = invert_spd9(block, Minv + kUBlock * j) && ok;
   }
-  if (!ok) return SbaStatus::kSingular;
+  return ok ? SbaStatus::kOk : SbaStatus::kSingular;
+}
+
+// Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), then CG on
+// S p = U* p - W (V*^-1 (W^T p)). obs_work: 3 nnz words, point_work: 3n words.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
+                                const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
+                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
+                                int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
+                                T work[3 * kCnp * MaxCameras], T obs_work[MaxObs * kPnp],
+                                T point_work[MaxPoints * kPnp], PcgReport<T>* report,
+                                T model_tolerance = T(0)) {
+  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
+    return SbaStatus::kTooLarge;
+  const SbaStatus pre = schur_jacobi_matrix_free<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
+  if (pre != SbaStatus::kOk) return pre;
   const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Fpu> op = {
-      m, n, cam_ptr, obs_point, point_ptr, point_obs, obs_camera, Ustar, W, Vinv, point_work};
+      m, n, cam_ptr, obs_point, point_ptr, point_obs, obs_camera, Ustar, W, Vinv, obs_work, point_work};
   return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Fpu>,
-                     Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report);
+                     Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report,
+                                                                       model_tolerance);
 }
 
 }  // namespace sba

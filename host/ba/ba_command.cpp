@@ -100,7 +100,8 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
   sub->add_option("--out", args->out, "write the refined problem as BAL");
   sub->add_option("--max-iterations", args->settings.max_iterations, "LM iteration limit (default 50)");
   sub->add_option("--solver", args->settings.solver,
-                  "reduced camera system: dense | sparse (CHOLMOD) | pcg | auto (default) | kernel (the HLS Cholesky)");
+                  "reduced camera system: dense | sparse (CHOLMOD) | pcg | matrix-free (PCG without forming S) | auto "
+                  "(default) | kernel (the HLS Cholesky)");
   sub->add_option("--pcg-tolerance", args->settings.pcg_tolerance,
                   "pcg: forcing tolerance on the relative residual |e - S da| / |e| (default 1e-3)");
   sub->add_option("--pcg-model-tolerance", args->settings.pcg_model_tolerance,

@@ -142,7 +142,13 @@ nlohmann::json hw_model_json(const BaResult& r) {
                    {"note", std::string("per step: the larger of compute and memory (m_axi bundles, DRAM) terms, "
                                         "hls/sba/sba_cycle_model.hpp; ") +
                                 (r.s_solve_model == "pcg"
-                                     ? "s_solve models the PCG datapath (pcg_cycle_model.hpp) at this run's CG iterations"
+                                     ? std::string("s_solve models the PCG datapath (pcg_cycle_model.hpp) at this run's CG "
+                                                   "iterations") +
+                                           (r.solver == "matrix-free"
+                                                ? "; the host solved matrix-free, the model prices the explicit design "
+                                                  "(S tiles, then PCG on them): the matrix-free product has no hardware "
+                                                  "model"
+                                                : "")
                                      : "s_solve models the dense Cholesky kernel hls/sba/s_solve.hpp (the solver that ran, "
                                        "if not pcg, has no hardware model); s_solve_model.pcg gives one CG iteration")}};
 }

@@ -52,10 +52,24 @@ class Adjuster {
   BaResult run(const IterationCallback& cb) {
     const auto t_start = Clock::now();
     BaResult res;
-    vis_ = build_visibility(prob_);
+    // The solver: over free parameters CHOLMOD's on the tiles whatever was asked (reduced_solver.hpp);
+    // otherwise the one asked for, or auto's choice, which needs the pairs and their term counts only. The
+    // term lists (the largest part of the layout) are built only for a solver that forms S.
+    const bool on_top = opt_.device.backend != device::Backend::kTemplate;
+    if (opt_.solver == SolverKind::kMatrixFree && on_top && opt_.free.identity())
+      fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
+                                 device::backend_name(opt_.device.backend) +
+                                 " (the S-tile top) has nothing to run: use --solver pcg, sparse or dense with it");
+    const bool may_skip_terms = opt_.free.identity() && !on_top &&
+                                (opt_.solver == SolverKind::kMatrixFree || opt_.solver == SolverKind::kAuto);
+    vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild);
+    const SolverKind kind =
+        opt_.free.identity() ? resolve_solver(opt_.solver, vis_, on_top) : SolverKind::kSparse;
+    tiles_ = solver_uses_tiles(kind);
+    if (tiles_) list_terms(vis_);
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
     if (m > Mx::kCameras || n > Mx::kPoints || nnz > Mx::kObs || vis_.num_pairs() > Mx::kPairs ||
-        static_cast<long long>(vis_.term_y.size()) > Mx::kTerms)
+        static_cast<long long>(vis_.num_terms()) > Mx::kTerms)
       fail(ExitCode::kInputMalformed, "problem too large for the kernels (" + std::to_string(m) + " cameras, " +
                                           std::to_string(n) + " points, " + std::to_string(nnz) + " observations)");
     const std::string free_wrong = free_parameters_violation(opt_.free, m);
@@ -85,10 +99,10 @@ class Adjuster {
     // The reduced solve: over the per-image vectors (the solver chosen), or over the free parameters when
     // some are shared or held (reduced_solver.hpp: CHOLMOD on P^T S P, whatever was asked).
     const FreeParameters* free = opt_.free.identity() ? nullptr : &opt_.free;
-    ReducedSolver<T> solver(opt_.solver, vis_, opt_.pcg, pool_.get(), free);
+    ReducedSolver<T> solver(kind, vis_, opt_.pcg, pool_.get(), free);
     if (!free) {
-      res.solver = solver_name(resolve_solver(opt_.solver, vis_));
-      res.solver_reason = solver_reason(opt_.solver, vis_);
+      res.solver = solver_name(kind);
+      res.solver_reason = solver_reason(opt_.solver, vis_, on_top);
     } else {
       res.solver = solver_name(SolverKind::kSparse);
       res.solver_reason = "sparse: " + std::to_string(opt_.free.count) + " free camera parameters of " +
@@ -219,7 +233,7 @@ class Adjuster {
     Vi_.resize(9 * n);
     eb_.resize(3 * n);
     db_.resize(3 * n);
-    S_.resize(81 * pairs);
+    if (tiles_) S_.resize(81 * pairs);
   }
 
   sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, T* cost) {
@@ -273,6 +287,18 @@ class Adjuster {
     timed(sba::kStepVInverse, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
     if (!ok) return false;
     timed(sba::kStepY, [&] { sba::y_blocks<T, Mx::kPoints, Mx::kObs>(nnz, vis_.obs_point.data(), W_.data(), Vi_.data(), Y_.data()); });
+    if (!tiles_) {
+      timed(sba::kStepReducedRhs, [&] {
+        sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
+                                                                 ea_.data(), Y_.data(), eb_.data(), e_.data());
+      });
+      timed(sba::kStepSSolve, [&] {
+        ok = solver.solve_matrix_free(Us_.data(), Y_.data(), W_.data(), Vi_.data(), e_.data(), da_.data());
+      });
+      if (!ok) return false;
+      back_substitute();
+      return true;
+    }
     timed(sba::kStepSTiles, [&] {
       if (s_tiles_on_top_)
         s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
@@ -289,12 +315,16 @@ class Adjuster {
     });
     timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
     if (!ok) return false;
+    back_substitute();
+    return true;
+  }
+
+  void back_substitute() {
     timed(sba::kStepBackSubstitution, [&] {
       sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
-          n, vis_.point_ptr.data(), vis_.point_obs.data(), vis_.obs_camera.data(), W_.data(), Vi_.data(),
+          vis_.n, vis_.point_ptr.data(), vis_.point_obs.data(), vis_.obs_camera.data(), W_.data(), Vi_.data(),
           eb_.data(), da_.data(), db_.data());
     });
-    return true;
   }
 
   // delta . g - |J delta|^2 / 2 (g = J^T eps), in double, from the blocks of J^T J (A and B are gone by
@@ -445,6 +475,7 @@ class Adjuster {
   std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
   std::vector<T> S_;
+  bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::unique_ptr<WorkerPool> pool_;
   double host_time_[kHostSteps] = {};

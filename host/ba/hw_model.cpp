@@ -68,7 +68,9 @@ template void fill_hw_model<float>(const Visibility& vis, BaResult& res);
 template void fill_hw_model<double>(const Visibility& vis, BaResult& res);
 
 void model_pcg_solve(BaResult& res) {
-  if (res.solver != "pcg" || res.iterations == 0) return;
+  // A matrix-free run is modeled as the explicit design the hardware has (S tiles, then the PCG datapath)
+  // at the run's CG iterations: both solve the same system by the same CG (ba_report's note says so).
+  if ((res.solver != "pcg" && res.solver != "matrix-free") || res.iterations == 0) return;
   res.s_solve_model = "pcg";
   res.cg_iterations_per_step = static_cast<double>(res.linear_iterations) / res.iterations;
   const sba::PcgCycleReport& p = res.pcg_model;

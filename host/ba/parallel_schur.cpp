@@ -18,6 +18,8 @@ constexpr long kTilesPerRun = 1 << 11;
 // all of them), so the runs' memory and the final sum stay within 64 x 9m words.
 constexpr long kMaxProductRuns = 64;
 constexpr long kCamerasPerSum = 1 << 9;
+// Observations per run of the matrix-free passes (each observation is 27 multiply-adds in either pass).
+constexpr long kObsPerRun = 1 << 14;
 
 // Cuts 0 .. count - 1 into consecutive ranges of about `per` weight each (weight(i) of item i).
 template <class Weight>
@@ -106,10 +108,79 @@ void ParallelTileProduct<T>::operator()(const T* p, T* q) const {
   });
 }
 
+template <class T>
+ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool)
+    : vis_(&vis),
+      pool_(&pool),
+      u_(static_cast<std::size_t>(sba::kPnp) * vis.nnz),
+      t_(static_cast<std::size_t>(sba::kPnp) * vis.n) {
+  constexpr int L = FpuStructure<Kintex7Fpu200<T>>::kAccumulatorLanes;
+  // Points in groups of L (cut only between groups), weighed by their observations.
+  const int groups = (vis.n + L - 1) / L;
+  std::vector<int> group_begin = cut(groups, kObsPerRun, [&](int g) {
+    const int lo = L * g, hi = std::min(vis.n, lo + L);
+    return 1L + vis.point_ptr[hi] - vis.point_ptr[lo];
+  });
+  for (int& g : group_begin) g = std::min(vis.n, L * g);
+  point_begin_ = group_begin;
+  camera_begin_ = cut(vis.m, kObsPerRun, [&](int j) { return 1L + vis.cam_ptr[j + 1] - vis.cam_ptr[j]; });
+  obs_begin_ = cut(vis.nnz, kObsPerRun, [](int) { return 1L; });
+}
+
+template <class T>
+void ParallelMatrixFreeProduct<T>::set_blocks(const T* ustar, const T* w, const T* vinv) {
+  ustar_ = ustar;
+  w_ = w;
+  vinv_ = vinv;
+}
+
+template <class T>
+bool ParallelMatrixFreeProduct<T>::schur_jacobi(const T* y, T* minv) const {
+  using Mx = HostMaxima;
+  const Visibility& v = *vis_;
+  const int runs = static_cast<int>(camera_begin_.size()) - 1;
+  std::vector<char> ok(runs, 1);
+  pool_->run(runs, [&](int r) {
+    const long j0 = camera_begin_[r];
+    ok[r] = sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kObs>(
+                camera_begin_[r + 1] - camera_begin_[r], v.cam_ptr.data() + j0, ustar_ + sba::kUBlock * j0, y, w_,
+                minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
+  });
+  return std::all_of(ok.begin(), ok.end(), [](char x) { return x != 0; });
+}
+
+template <class T>
+void ParallelMatrixFreeProduct<T>::operator()(const T* p, T* q) const {
+  using Mx = HostMaxima;
+  const Visibility& v = *vis_;
+  T* u = u_.data();
+  T* t = t_.data();
+  pool_->run(static_cast<int>(obs_begin_.size()) - 1, [&](int r) {
+    const long o0 = obs_begin_[r];
+    sba::matrix_free_obs_pass<T, Mx::kObs>(obs_begin_[r + 1] - obs_begin_[r], v.obs_camera.data() + o0,
+                                           w_ + sba::kWBlock * o0, p, u + sba::kPnp * o0);
+  });
+  pool_->run(static_cast<int>(point_begin_.size()) - 1, [&](int r) {
+    const long i0 = point_begin_[r];
+    sba::matrix_free_point_pass<T, Mx::kPoints, Mx::kObs>(point_begin_[r + 1] - point_begin_[r],
+                                                          v.point_ptr.data() + i0, v.point_obs.data(), u,
+                                                          vinv_ + sba::kVBlock * i0, t + sba::kPnp * i0);
+  });
+  pool_->run(static_cast<int>(camera_begin_.size()) - 1, [&](int r) {
+    const long j0 = camera_begin_[r];
+    sba::matrix_free_camera_pass<T, Mx::kCameras, Mx::kObs>(camera_begin_[r + 1] - camera_begin_[r],
+                                                            v.cam_ptr.data() + j0, v.obs_point.data(),
+                                                            ustar_ + sba::kUBlock * j0, w_, t,
+                                                            p + sba::kCnp * j0, q + sba::kCnp * j0);
+  });
+}
+
 template bool parallel_s_tiles<float>(const Visibility&, WorkerPool&, const float*, const float*, const float*, float*);
 template bool parallel_s_tiles<double>(const Visibility&, WorkerPool&, const double*, const double*, const double*,
                                        double*);
 template class ParallelTileProduct<float>;
 template class ParallelTileProduct<double>;
+template class ParallelMatrixFreeProduct<float>;
+template class ParallelMatrixFreeProduct<double>;
 
 }  // namespace lmhls::ba

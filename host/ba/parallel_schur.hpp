@@ -9,8 +9,14 @@
 // once, so the threads share the memory traffic instead of repeating it. The sums are grouped by run, so
 // they are rounded differently from one tile_product over all tiles (the CG iterates agree to rounding);
 // the grouping depends on the data only.
-// The runs are cut by the data (terms, tiles and cameras), never by the thread count, so any --threads
-// gives the same bits.
+// Matrix-free product. q = U* p - W (V*^-1 (W^T p)) is three passes (pcg_solve.hpp): u_o for every
+// observation, t_i for every point, then q_j for every camera. Each u_o, t_i and q_j is one owner's value
+// in the kernel's own order, so the observations, the points (at multiples of the lane count, the kernel's
+// point groups) and the cameras are cut into runs, and every run is the kernel's pass on its range: the
+// result is the bits of one matrix_free_product call, for any number of runs. The Schur-Jacobi blocks of the matrix-free solve are
+// per camera as well and are cut the same way.
+// The runs are cut by the data (terms, tiles, cameras and observations), never by the thread count, so any
+// --threads gives the same bits.
 #pragma once
 
 #include <vector>
@@ -43,6 +49,30 @@ class ParallelTileProduct {
   mutable std::vector<T> partial_;  // per run, 9 words per camera of its range
   std::vector<long> partial_at_;    // per run, offset of its partial q in partial_
   std::vector<int> sum_begin_;      // the final sum: task u adds up cameras sum_begin_[u] .. sum_begin_[u + 1] - 1
+};
+
+// q = U* p - W (V*^-1 (W^T p)) in runs of points and of cameras spread over `pool` (the Op of
+// sba::pcg_iterate), and the matrix-free Schur-Jacobi blocks in runs of cameras.
+template <class T>
+class ParallelMatrixFreeProduct {
+ public:
+  ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool);
+  // The blocks of this LM step: U*, W, V*^-1 (read by every product until the next call).
+  void set_blocks(const T* ustar, const T* w, const T* vinv);
+  // Minv_j = (U*_j - sum Y W^T)^-1 for every camera (sba::schur_jacobi_matrix_free); false if a block is
+  // not positive definite.
+  bool schur_jacobi(const T* y, T* minv) const;
+  void operator()(const T* p, T* q) const;
+
+ private:
+  const Visibility* vis_;
+  WorkerPool* pool_;
+  const T *ustar_ = nullptr, *w_ = nullptr, *vinv_ = nullptr;
+  std::vector<int> obs_begin_;     // run r holds observations obs_begin_[r] .. obs_begin_[r + 1] - 1,
+  std::vector<int> point_begin_;   // points point_begin_[r] .. point_begin_[r + 1] - 1
+  std::vector<int> camera_begin_;  // or cameras camera_begin_[r] .. camera_begin_[r + 1] - 1
+  mutable std::vector<T> u_;       // 3 words per observation: W^T p
+  mutable std::vector<T> t_;       // 3 words per point: V*^-1 W^T p
 };
 
 }  // namespace lmhls::ba

@@ -26,23 +26,30 @@ SolverKind parse_solver(const std::string& name) {
   if (name == "auto") return SolverKind::kAuto;
   if (name == "kernel") return SolverKind::kKernel;
   if (name == "pcg") return SolverKind::kPcg;
-  fail(ExitCode::kUsage,
-       "--solver: unknown solver '" + printable(name) + "' (expected dense, sparse, auto, kernel or pcg)");
+  if (name == "matrix-free") return SolverKind::kMatrixFree;
+  fail(ExitCode::kUsage, "--solver: unknown solver '" + printable(name) +
+                             "' (expected dense, sparse, auto, kernel, pcg or matrix-free)");
 }
 
 namespace {
 // The auto rule. Dense while S is at least half full and m <= 1000 (Ladybug: 84 % full, dense wins);
-// otherwise CHOLMOD while S is small enough that its factor stays cheap, PCG beyond. The PCG threshold is
-// the number of S tiles (pairs), which both the factor's fill and CHOLMOD's time grow with.
+// otherwise CHOLMOD while S is small enough that its factor stays cheap; beyond, conjugate gradients on the
+// implicit S (matrix-free). The threshold is the number of S tiles (pairs), which both the factor's fill
+// and CHOLMOD's time grow with. Past it, forming S costs a pass over its terms each step (tens per
+// observation on photo collections: 11.4 M terms for 1.44 M observations at 3000 cameras) and holds the
+// term lists and tiles in memory, while the matrix-free product costs two streams of W per CG iteration; in
+// the benchmark (docs/ba.md, collection 3000 and 5000 cameras at 2 threads) matrix-free took 0.98 and 0.52
+// of pcg's time per step and 0.76 and 0.71 of its memory, so it is the choice there. With the S tiles on a
+// shipped top (tiles_required) pcg takes its place.
 struct AutoChoice {
   SolverKind kind;
   std::string why;
 };
 constexpr long kAutoPcgPairs = 20000;
-AutoChoice auto_choice(const Visibility& vis) {
+AutoChoice auto_choice(const Visibility& vis, bool tiles_required) {
   const double tiles = 0.5 * vis.m * (vis.m + 1.0);
   const double density = vis.num_pairs() / tiles;
-  char buf[256];
+  char buf[320];
   if (vis.m <= 1000 && density >= 0.5) {
     std::snprintf(buf, sizeof buf, "dense: %d cameras <= 1000 and S %.0f%% full (>= 50%%)", vis.m, 100 * density);
     return {SolverKind::kDense, buf};
@@ -52,18 +59,25 @@ AutoChoice auto_choice(const Visibility& vis) {
                   kAutoPcgPairs);
     return {SolverKind::kSparse, buf};
   }
-  std::snprintf(buf, sizeof buf, "pcg: S %.1f%% full, %d tiles > %ld (factorisation too costly)", 100 * density,
-                vis.num_pairs(), kAutoPcgPairs);
-  return {SolverKind::kPcg, buf};
+  if (tiles_required) {
+    std::snprintf(buf, sizeof buf, "pcg: S %.1f%% full, %d tiles > %ld (factorisation too costly; the S tiles run on the top)",
+                  100 * density, vis.num_pairs(), kAutoPcgPairs);
+    return {SolverKind::kPcg, buf};
+  }
+  std::snprintf(buf, sizeof buf,
+                "matrix-free: S %.1f%% full, %d tiles > %ld (factorisation too costly), S never formed (%.1f terms per "
+                "observation)",
+                100 * density, vis.num_pairs(), kAutoPcgPairs, vis.nnz > 0 ? double(vis.num_terms()) / vis.nnz : 0.0);
+  return {SolverKind::kMatrixFree, buf};
 }
 }  // namespace
 
-SolverKind resolve_solver(SolverKind kind, const Visibility& vis) {
-  return kind != SolverKind::kAuto ? kind : auto_choice(vis).kind;
+SolverKind resolve_solver(SolverKind kind, const Visibility& vis, bool tiles_required) {
+  return kind != SolverKind::kAuto ? kind : auto_choice(vis, tiles_required).kind;
 }
 
-std::string solver_reason(SolverKind kind, const Visibility& vis) {
-  return kind != SolverKind::kAuto ? "requested" : "auto: " + auto_choice(vis).why;
+std::string solver_reason(SolverKind kind, const Visibility& vis, bool tiles_required) {
+  return kind != SolverKind::kAuto ? "requested" : "auto: " + auto_choice(vis, tiles_required).why;
 }
 
 const char* solver_name(SolverKind kind) {
@@ -72,9 +86,12 @@ const char* solver_name(SolverKind kind) {
     case SolverKind::kSparse: return "sparse";
     case SolverKind::kKernel: return "kernel";
     case SolverKind::kPcg: return "pcg";
+    case SolverKind::kMatrixFree: return "matrix-free";
     default: return "auto";
   }
 }
+
+bool solver_uses_tiles(SolverKind kind) { return kind != SolverKind::kMatrixFree; }
 
 template <class T>
 struct ReducedSolver<T>::Impl {
@@ -101,6 +118,9 @@ struct ReducedSolver<T>::Impl {
   // pcg
   std::vector<T> minv, work;
   std::unique_ptr<ParallelTileProduct<T>> parallel_product;  // when the pool has more than one thread
+  // matrix-free (with its own one-thread pool when none is given: the same runs, the same bits)
+  std::unique_ptr<WorkerPool> own_pool;
+  std::unique_ptr<ParallelMatrixFreeProduct<T>> matrix_free;
 
   // kernel
   static constexpr int kKernelMaxDim = 9 * 1024;
@@ -109,7 +129,7 @@ struct ReducedSolver<T>::Impl {
   Impl(SolverKind k, const Visibility& v, const PcgSettings& ps, WorkerPool* pool, const FreeParameters* f)
       : kind(f ? SolverKind::kSparse : k), vis(v), free(f), dim(f ? f->count : 9 * v.m), pcg(ps) {
     rhs.resize(dim);
-    if (kind == SolverKind::kPcg) {
+    if (kind == SolverKind::kPcg || kind == SolverKind::kMatrixFree) {
       if (ps.max_iterations < 1 || ps.max_iterations > kPcgMaxIterations)
         fail(ExitCode::kUsage, "--pcg-max-iterations: expected 1.." + std::to_string(kPcgMaxIterations) +
                                    ", got " + std::to_string(ps.max_iterations));
@@ -117,7 +137,12 @@ struct ReducedSolver<T>::Impl {
         fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + std::to_string(ps.tolerance));
       minv.resize(static_cast<std::size_t>(81) * v.m);
       work.resize(static_cast<std::size_t>(3) * dim);
-      if (pool) parallel_product = std::make_unique<ParallelTileProduct<T>>(v, *pool);
+      if (kind == SolverKind::kMatrixFree) {
+        if (!pool) pool = (own_pool = std::make_unique<WorkerPool>(1)).get();
+        matrix_free = std::make_unique<ParallelMatrixFreeProduct<T>>(v, *pool);
+      } else if (pool) {
+        parallel_product = std::make_unique<ParallelTileProduct<T>>(v, *pool);
+      }
       return;
     }
     if (kind == SolverKind::kKernel) {
@@ -201,8 +226,27 @@ struct ReducedSolver<T>::Impl {
     return true;
   }
 
+  bool solve_matrix_free(const T* ustar, const T* y, const T* w, const T* vinv, const T* e, T* delta_a) {
+    iterations = 0;
+    matrix_free->set_blocks(ustar, w, vinv);
+    if (!matrix_free->schur_jacobi(y, minv.data())) return false;
+    sba::PcgReport<T> rep{};
+    const sba::SbaStatus st =
+        sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T>>(
+            dim, *matrix_free, minv.data(), e, T(pcg.tolerance), pcg.max_iterations, rhs.data(), work.data(), &rep,
+            T(pcg.model_tolerance));
+    iterations = rep.iterations;
+    if (st != sba::SbaStatus::kOk) return false;
+    for (int i = 0; i < dim; ++i) {
+      if (!std::isfinite(static_cast<double>(rhs[i]))) return false;
+      delta_a[i] = rhs[i];
+    }
+    return true;
+  }
+
   bool solve(const T* tiles, const T* e, T* delta_a) {
     if (free) return solve_free(tiles, e, delta_a);
+    if (kind == SolverKind::kMatrixFree) return false;  // no tiles: solve_matrix_free is its solve
     const int pairs = vis.num_pairs();
     for (int i = 0; i < dim; ++i) rhs[i] = e[i];
     iterations = 0;
@@ -271,6 +315,12 @@ ReducedSolver<T>::~ReducedSolver() = default;
 template <class T>
 bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
   return impl_->solve(tiles, e, delta_a);
+}
+
+template <class T>
+bool ReducedSolver<T>::solve_matrix_free(const T* ustar, const T* y, const T* w, const T* vinv, const T* e,
+                                         T* delta_a) {
+  return impl_->solve_matrix_free(ustar, y, w, vinv, e, delta_a);
 }
 
 template <class T>

@@ -9,6 +9,12 @@
 //   pcg:    preconditioned conjugate gradients on the tiles (hls/sba/pcg_solve.hpp in C-simulation,
 //           Schur-Jacobi preconditioner, forcing tolerance on the relative residual): the inexact Newton
 //           step of Agarwal et al. 2010 / Ceres's ITERATIVE_SCHUR, no factorisation and no fill-in.
+//   matrix-free: the same PCG without S (Agarwal et al.'s implicit Schur complement, Ceres's default
+//           ITERATIVE_SCHUR): each product is S p = U* p - W (V*^-1 (W^T p)) from the per-observation W
+//           blocks (pcg_solve.hpp, matrix_free_product), the Schur-Jacobi blocks U*_j - sum Y W^T per
+//           camera. A product costs 54 multiply-adds per observation instead of 162 per tile, but S is never
+//           formed (243 per term) and the term lists are never built, so it wins when a step needs few CG
+//           iterations (large damping, long tracks) and always in memory.
 //   kernel: the dense Cholesky HLS kernel hls/sba/s_solve.hpp in C-simulation (the step the cycle model
 //           counts), up to 1024 cameras; slower in C-simulation than Eigen's blocked LLT.
 //
@@ -47,19 +53,24 @@
 
 namespace lmhls::ba {
 
-// kAuto chooses by size and density of S (see auto_solver_reason for the rule and its measurements).
-enum class SolverKind { kDense, kSparse, kAuto, kKernel, kPcg };
+// kAuto chooses by size and density of S (reduced_solver.cpp, auto_choice, gives the rule and its
+// measurements); tiles_required (the S tiles run on a shipped top) keeps it from the matrix-free solve.
+enum class SolverKind { kDense, kSparse, kAuto, kKernel, kPcg, kMatrixFree };
 
-// "dense" | "sparse" | "auto" | "kernel" | "pcg", else UserError(kUsage)
+// "dense" | "sparse" | "auto" | "kernel" | "pcg" | "matrix-free", else UserError(kUsage)
 SolverKind parse_solver(const std::string& name);
-// The concrete solver kAuto picks for this layout.
-SolverKind resolve_solver(SolverKind kind, const Visibility& vis);
+// The concrete solver kAuto picks for this layout (its pairs and their term counts are enough: term lists
+// may be absent).
+SolverKind resolve_solver(SolverKind kind, const Visibility& vis, bool tiles_required = false);
 // Why kAuto picks what it picks for this layout (one sentence, for the log and the JSON); for an explicit
 // kind, "requested".
-std::string solver_reason(SolverKind kind, const Visibility& vis);
+std::string solver_reason(SolverKind kind, const Visibility& vis, bool tiles_required = false);
 const char* solver_name(SolverKind kind);
+// Whether the solver reads the S tiles (all but matrix-free): the S-tile engine and its term lists are
+// needed only then.
+bool solver_uses_tiles(SolverKind kind);
 
-// PCG settings (kPcg only).
+// PCG settings (kPcg and kMatrixFree).
 struct PcgSettings {
   // Forcing tolerance on the relative residual: stop once |e - S delta_a| <= tolerance |e|.
   double tolerance = 1e-3;
@@ -84,6 +95,10 @@ class ReducedSolver {
   // tiles: num_pairs * 81 values (pair order of `vis`). Returns false if S is not positive definite.
   // delta_a: 9 per camera (0 for held parameters).
   bool solve(const T* tiles, const T* e, T* delta_a);
+  // The matrix-free solve (kMatrixFree) from the blocks S is made of: U* (81 per camera), Y and W (27 per
+  // observation, CCS order), V*^-1 (9 per point). False if a Schur-Jacobi block or S is not positive
+  // definite.
+  bool solve_matrix_free(const T* ustar, const T* y, const T* w, const T* vinv, const T* e, T* delta_a);
   // CG iterations of the last solve (0 for the direct solvers).
   int last_iterations() const;
   // With free parameters: d_theta of the last solve (empty otherwise).

@@ -4,7 +4,67 @@
 
 namespace lmhls::ba {
 
-Visibility build_visibility(const BalProblem& p) {
+namespace {
+
+// Pairs and terms. (Re)builds pair_cam, pair_ptr, diag_pair and, with `lists`, term_y and term_w.
+void pairs_and_terms(Visibility& v, bool lists) {
+  v.pair_cam.clear();
+  v.pair_ptr.clear();
+  v.term_y.clear();
+  v.term_w.clear();
+  // For camera j, every observation o = (i, j) pairs with every observation o' = (i, k)
+  // of the same point with k >= j (for k == j that includes o' == o and, with repeated observations,
+  // both orders), giving S_jk's term Y_o W_o'^T. Terms of row j are grouped by k with a counting sort
+  // over the cameras touched by row j.
+  const int m = v.m;
+  std::vector<int> count(m, 0), slot(m, 0), touched;
+  std::vector<int> row_y, row_w, row_k;
+  v.diag_pair.assign(m, -1);
+  v.pair_ptr.push_back(0);
+  for (int j = 0; j < m; ++j) {
+    touched.clear();
+    row_y.clear();
+    row_w.clear();
+    row_k.clear();
+    for (int o = v.cam_ptr[j]; o < v.cam_ptr[j + 1]; ++o) {
+      const int i = v.obs_point[o];
+      for (int t = v.point_ptr[i]; t < v.point_ptr[i + 1]; ++t) {
+        const int o2 = v.point_obs[t];
+        const int k = v.obs_camera[o2];
+        if (k < j) continue;
+        if (count[k]++ == 0) touched.push_back(k);
+        if (!lists) continue;
+        row_y.push_back(o);
+        row_w.push_back(o2);
+        row_k.push_back(k);
+      }
+    }
+    std::sort(touched.begin(), touched.end());
+    int offset = v.pair_ptr.back();
+    for (int k : touched) {
+      slot[k] = offset;
+      offset += count[k];
+      if (k == j) v.diag_pair[j] = v.num_pairs();
+      v.pair_cam.push_back(j);
+      v.pair_cam.push_back(k);
+      v.pair_ptr.push_back(offset);
+    }
+    if (lists) {
+      v.term_y.resize(offset);
+      v.term_w.resize(offset);
+    }
+    for (std::size_t t = 0; t < row_y.size(); ++t) {
+      const int s = slot[row_k[t]]++;
+      v.term_y[s] = row_y[t];
+      v.term_w[s] = row_w[t];
+    }
+    for (int k : touched) count[k] = 0;
+  }
+}
+
+}  // namespace
+
+Visibility build_visibility(const BalProblem& p, TermLists terms) {
   Visibility v;
   v.m = p.num_cameras;
   v.n = p.num_points;
@@ -45,52 +105,12 @@ Visibility build_visibility(const BalProblem& p) {
     for (int o = 0; o < nnz; ++o) v.point_obs[next[v.obs_point[o]]++] = o;
   }
 
-  // Pairs and terms. For camera j, every observation o = (i, j) pairs with every observation o' = (i, k)
-  // of the same point with k >= j (for k == j that includes o' == o and, with repeated observations,
-  // both orders), giving S_jk's term Y_o W_o'^T. Terms of row j are grouped by k with a counting sort
-  // over the cameras touched by row j.
-  std::vector<int> count(m, 0), slot(m, 0), touched;
-  std::vector<int> row_y, row_w, row_k;
-  v.diag_pair.assign(m, -1);
-  v.pair_ptr.push_back(0);
-  for (int j = 0; j < m; ++j) {
-    touched.clear();
-    row_y.clear();
-    row_w.clear();
-    row_k.clear();
-    for (int o = v.cam_ptr[j]; o < v.cam_ptr[j + 1]; ++o) {
-      const int i = v.obs_point[o];
-      for (int t = v.point_ptr[i]; t < v.point_ptr[i + 1]; ++t) {
-        const int o2 = v.point_obs[t];
-        const int k = v.obs_camera[o2];
-        if (k < j) continue;
-        if (count[k]++ == 0) touched.push_back(k);
-        row_y.push_back(o);
-        row_w.push_back(o2);
-        row_k.push_back(k);
-      }
-    }
-    std::sort(touched.begin(), touched.end());
-    const int base = static_cast<int>(v.term_y.size());
-    int offset = base;
-    for (int k : touched) {
-      slot[k] = offset;
-      offset += count[k];
-      if (k == j) v.diag_pair[j] = v.num_pairs();
-      v.pair_cam.push_back(j);
-      v.pair_cam.push_back(k);
-      v.pair_ptr.push_back(offset);
-    }
-    v.term_y.resize(offset);
-    v.term_w.resize(offset);
-    for (std::size_t t = 0; t < row_y.size(); ++t) {
-      const int s = slot[row_k[t]]++;
-      v.term_y[s] = row_y[t];
-      v.term_w[s] = row_w[t];
-    }
-    for (int k : touched) count[k] = 0;
-  }
+  pairs_and_terms(v, terms == TermLists::kBuild);
   return v;
+}
+
+void list_terms(Visibility& v) {
+  if (v.term_y.empty() && v.num_terms() > 0) pairs_and_terms(v, true);
 }
 
 }  // namespace lmhls::ba

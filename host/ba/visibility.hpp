@@ -19,14 +19,21 @@ struct Visibility {
   std::vector<int> point_obs;   // nnz: observations of each point, ascending camera
   // Camera pairs (j <= k) sharing at least one point, ordered by j then k; diagonal pairs always present.
   std::vector<int> pair_cam;   // 2 per pair
-  std::vector<int> pair_ptr;   // pairs + 1
-  std::vector<int> term_y;     // per term: observation (i, j)
+  std::vector<int> pair_ptr;   // pairs + 1: pair p's terms are pair_ptr[p] .. pair_ptr[p + 1] - 1
+  std::vector<int> term_y;     // per term: observation (i, j)  (empty when built with TermLists::kCountOnly)
   std::vector<int> term_w;     // per term: observation (i, k)
   std::vector<int> diag_pair;  // m: index of pair (j, j)
   int num_pairs() const { return static_cast<int>(pair_cam.size() / 2); }
-  int num_terms() const { return static_cast<int>(term_y.size()); }
+  int num_terms() const { return pair_ptr.empty() ? 0 : pair_ptr.back(); }
 };
 
-Visibility build_visibility(const BalProblem& problem);
+// kBuild: the term lists the S-tile engine reads. kCountOnly: pairs and their term counts (pair_ptr) only,
+// for a solve that never forms S (the matrix-free PCG): the lists are the largest part of the structure
+// (two words per term; 11 M terms for 1 M observations of a 3000-camera photo collection).
+enum class TermLists { kBuild, kCountOnly };
+
+Visibility build_visibility(const BalProblem& problem, TermLists terms = TermLists::kBuild);
+// Adds the term lists to a structure built with kCountOnly (nothing to do when they are there).
+void list_terms(Visibility& v);
 
 }  // namespace lmhls::ba

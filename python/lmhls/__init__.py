@@ -259,7 +259,8 @@ def bundle_adjust(
         points: (P, 3) float64. observations: (O, 2) float64 pixels (BAL: centred, y up).
         camera_index, point_index: (O,) integer arrays; every camera and point needs an observation.
         max_iterations: LM limit (50). solver: ``"auto"`` (default), ``"dense"``, ``"sparse"`` (CHOLMOD),
-            ``"pcg"`` (Schur-Jacobi PCG) or ``"kernel"`` (the HLS Cholesky). precision: ``"double"`` (default)
+            ``"pcg"`` (Schur-Jacobi PCG), ``"matrix-free"`` (the same PCG without forming S) or ``"kernel"``
+            (the HLS Cholesky). precision: ``"double"`` (default)
             or ``"float"``. jacobian: ``"analytic"`` (default) or ``"fd"``.
         loss: ``"none"`` (default, least squares), ``"huber"`` or ``"cauchy"``; loss_scale: its scale in
             pixels (1). Costs reported are then the robust ones.

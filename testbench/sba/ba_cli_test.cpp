@@ -135,6 +135,26 @@ TEST_F(BaCli, PcgSolverReportsIterationsReasonAndMemory) {
   EXPECT_NE(a.out.find("peak memory:"), std::string::npos) << a.out;
 }
 
+// The matrix-free solve: named in the JSON, the same optimum as the tile PCG to its forcing tolerance, the
+// hardware model said to price the explicit design; with the S-tile top, one usage line (it forms no tiles).
+TEST_F(BaCli, MatrixFreeSolverReportsItsModelAndRefusesTheSTileTop) {
+  const CliRun f = run_cli("ba " + problem_path + " --solver matrix-free --json");
+  const CliRun p = run_cli("ba " + problem_path + " --solver pcg --json --quiet");
+  ASSERT_EQ(f.code, 0) << f.err;
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto jf = nlohmann::json::parse(f.out), jp = nlohmann::json::parse(p.out);
+  EXPECT_EQ(jf["solver"], "matrix-free");
+  EXPECT_EQ(jf["linear_iterations"], jp["linear_iterations"]);
+  EXPECT_NEAR(jf["final_cost"].get<double>(), jp["final_cost"].get<double>(), 1e-9 * jp["final_cost"].get<double>());
+  EXPECT_EQ(jf["host_step_time_s"]["s_tiles"], 0.0) << "no S tiles formed";
+  EXPECT_NE(jf["hw_model"]["note"].get<std::string>().find("the host solved matrix-free"), std::string::npos)
+      << jf["hw_model"]["note"];
+  const CliRun c = run_cli("ba " + problem_path + " --solver matrix-free --backend csim");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.err.find("--solver matrix-free forms no S tiles"), std::string::npos) << c.err;
+  EXPECT_EQ(c.err.find('\n'), c.err.size() - 1) << "one line";
+}
+
 TEST_F(BaCli, RobustLossInJsonAndLog) {
   const CliRun r = run_cli("ba " + problem_path + " --loss cauchy --loss-scale 2 --json");
   ASSERT_EQ(r.code, 0) << r.err;

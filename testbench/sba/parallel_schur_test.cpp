@@ -115,5 +115,90 @@ TEST(ParallelSchur, AdjustmentHasTheSameBitsForEveryThreadCount) {
   }
 }
 
+// The matrix-free product in runs of observations, points and cameras is one matrix_free_product call bit
+// for bit, for every thread count (each value has one owner that sums in the kernel's order), and so are
+// the Schur-Jacobi blocks. 2 x 10^4 observations give two runs of each pass.
+TEST(ParallelSchur, MatrixFreeProductIsTheKernelsBitForBitForEveryThreadCount) {
+  const Visibility v = build_visibility(problem(200, 5000, VisibilityKind::kCollection), TermLists::kCountOnly);
+  ASSERT_GT(v.nnz, 20000);
+  const std::size_t m = v.m, n = v.n, nnz = v.nnz;
+  std::vector<double> ustar = blocks(81 * m, 6), vinv = blocks(9 * n, 7), w = blocks(27 * nnz, 8);
+  std::vector<double> y = blocks(27 * nnz, 9);
+  for (double& x : y) x *= 1e-3;  // D_j = U*_j - sum Y W^T stays close to U*_j, made SPD below
+  for (std::size_t j = 0; j < m; ++j)
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 9; ++c)
+        ustar[81 * j + 9 * r + c] = r == c ? 100.0 : 0.5 * (ustar[81 * j + 9 * r + c] + ustar[81 * j + 9 * c + r]);
+  const std::vector<double> p = blocks(9 * m, 10);
+  using Mx = HostMaxima;
+  std::vector<double> q_ref(9 * m), u(3 * nnz), t(3 * n), minv_ref(81 * m);
+  sba::matrix_free_product<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+      v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
+      ustar.data(), w.data(), vinv.data(), p.data(), u.data(), t.data(), q_ref.data());
+  ASSERT_EQ((sba::schur_jacobi_matrix_free<double, Mx::kCameras, Mx::kObs>(v.m, v.cam_ptr.data(), ustar.data(),
+                                                                          y.data(), w.data(), minv_ref.data())),
+            sba::SbaStatus::kOk);
+  for (const int threads : {1, 2, 3}) {
+    WorkerPool pool(threads);
+    ParallelMatrixFreeProduct<double> op(v, pool);
+    op.set_blocks(ustar.data(), w.data(), vinv.data());
+    std::vector<double> q(9 * m, std::numeric_limits<double>::quiet_NaN()), minv(81 * m);
+    op(p.data(), q.data());
+    EXPECT_EQ(q, q_ref) << threads << " threads";
+    ASSERT_TRUE(op.schur_jacobi(y.data(), minv.data()));
+    EXPECT_EQ(minv, minv_ref) << threads << " threads";
+  }
+}
+
+// Counting the terms without listing them gives the same pairs and counts.
+TEST(ParallelSchur, CountOnlyVisibilityHasThePairsAndCountsWithoutTheLists) {
+  const BalProblem b = problem(120, 3000, VisibilityKind::kCollection);
+  const Visibility full = build_visibility(b), counted = build_visibility(b, TermLists::kCountOnly);
+  EXPECT_EQ(counted.pair_cam, full.pair_cam);
+  EXPECT_EQ(counted.pair_ptr, full.pair_ptr);
+  EXPECT_EQ(counted.diag_pair, full.diag_pair);
+  EXPECT_EQ(counted.num_terms(), static_cast<int>(full.term_y.size()));
+  EXPECT_TRUE(counted.term_y.empty() && counted.term_w.empty());
+}
+
+// Past the tile limit auto forms no S (matrix-free), unless the S tiles run on a shipped top (pcg).
+TEST(ParallelSchur, AutoPicksMatrixFreeBeyondTheTileLimitUnlessTheTilesRunOnATop) {
+  const Visibility v = build_visibility(problem(800, 30000, VisibilityKind::kCollection), TermLists::kCountOnly);
+  ASSERT_GT(v.num_pairs(), 20000);
+  EXPECT_EQ(resolve_solver(SolverKind::kAuto, v), SolverKind::kMatrixFree);
+  EXPECT_EQ(solver_reason(SolverKind::kAuto, v).rfind("auto: matrix-free: ", 0), 0u) << solver_reason(SolverKind::kAuto, v);
+  EXPECT_EQ(resolve_solver(SolverKind::kAuto, v, true), SolverKind::kPcg);
+  EXPECT_EQ(resolve_solver(SolverKind::kPcg, v), SolverKind::kPcg);
+  EXPECT_FALSE(solver_uses_tiles(SolverKind::kMatrixFree));
+  EXPECT_TRUE(solver_uses_tiles(SolverKind::kPcg));
+}
+
+// The matrix-free adjustment is the pcg one to rounding (the same S, solved by the same CG, its products
+// summed in another order): the same steps accepted and, to 1e-9 relative, the same final cost (the stop
+// tests act on 1e-3 forcing and 1e-6 function tolerances, far above the products' 1e-13 rounding); and the
+// same bits for every thread count.
+TEST(ParallelSchur, MatrixFreeAdjustmentIsThePcgOneToRoundingWithTheSameBitsForEveryThreadCount) {
+  const BalProblem p = problem(150, 4000);
+  const auto run = [&](SolverKind solver, int threads) {
+    BaOptions o;
+    o.solver = solver;
+    o.max_iterations = 6;
+    o.threads = threads;
+    return bundle_adjust(p, o);
+  };
+  const BaResult pcg = run(SolverKind::kPcg, 1), one = run(SolverKind::kMatrixFree, 1),
+                 three = run(SolverKind::kMatrixFree, 3);
+  EXPECT_EQ(one.solver, "matrix-free");
+  EXPECT_EQ(three.final_cost, one.final_cost);
+  EXPECT_EQ(three.linear_iterations, one.linear_iterations);
+  EXPECT_EQ(three.refined.cameras, one.refined.cameras);
+  EXPECT_EQ(three.refined.points, one.refined.points);
+  EXPECT_EQ(one.successful, pcg.successful);
+  EXPECT_EQ(one.iterations, pcg.iterations);
+  EXPECT_NEAR(one.final_cost, pcg.final_cost, 1e-9 * pcg.final_cost);
+  EXPECT_LT(one.final_cost, 0.5 * one.initial_cost);
+  EXPECT_EQ(one.terms, pcg.terms);  // counted for the model, though never listed
+}
+
 }  // namespace
 }  // namespace lmhls::ba

@@ -94,13 +94,13 @@ TYPED_TEST(PcgSolve, TileAndMatrixFreeProductsEqualTheDenseProduct) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> p(nc), q_tile(nc), q_free(nc), t(3 * v.n);
+  std::vector<T> p(nc), q_tile(nc), q_free(nc), u(3 * v.nnz), t(3 * v.n);
   for (int i = 0; i < nc; ++i) p[i] = T(std::sin(1.0 + 3.7 * i));
   tile_product<T, kMaxCam, kMaxPairs>(v.m, v.num_pairs(), v.pair_cam.data(), r.S.data(), p.data(), q_tile.data());
   matrix_free_product<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.n, v.cam_ptr.data(), v.obs_point.data(),
                                                     v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
-                                                    r.Us.data(), r.W.data(), r.Vi.data(), p.data(), t.data(),
-                                                    q_free.data());
+                                                    r.Us.data(), r.W.data(), r.Vi.data(), p.data(), u.data(),
+                                                    t.data(), q_free.data());
   const Eigen::VectorXd pd = as_vector(p);
   const Eigen::VectorXd ref = this->S * pd;
   // Tile product: 9-term sums of the same T values, ~10 eps relative to |S| |p|.
@@ -124,7 +124,7 @@ TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
   // Forcing tolerance a few hundred eps above T's resolution so the recurrence can reach it.
   const T tolerance = T(sizeof(T) == sizeof(float) ? 1e-4 : 1e-11);
   for (int form = 0; form < 2; ++form) {
-    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), t(3 * v.n);
+    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), u(3 * v.nnz), t(3 * v.n);
     PcgReport<T> rep{};
     const SbaStatus st =
         form == 0 ? pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
@@ -133,7 +133,7 @@ TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
                   : pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
                         v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(),
                         v.obs_camera.data(), r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(),
-                        tolerance, kMaxIt, x.data(), Minv.data(), work.data(), t.data(), &rep);
+                        tolerance, kMaxIt, x.data(), Minv.data(), work.data(), u.data(), t.data(), &rep);
     ASSERT_EQ(st, SbaStatus::kOk) << "form " << form;
     EXPECT_TRUE(rep.converged) << "form " << form << " residual " << rep.relative_residual;
     EXPECT_LE(double(rep.relative_residual), double(tolerance));
@@ -246,7 +246,7 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), t(3 * v.n);
+  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), u(3 * v.nnz), t(3 * v.n);
   PcgReport<T> rep{};
   const std::size_t before = lmhls::test::allocation_count();
   const SbaStatus a = pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
@@ -255,7 +255,7 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
   const SbaStatus b = pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
       v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
       r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(), T(1e-6), kMaxIt, x.data(), Minv.data(),
-      work.data(), t.data(), &rep);
+      work.data(), u.data(), t.data(), &rep);
   const std::size_t after = lmhls::test::allocation_count();
   EXPECT_EQ(a, SbaStatus::kOk);
   EXPECT_EQ(b, SbaStatus::kOk);
