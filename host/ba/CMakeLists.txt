@@ -7,6 +7,7 @@ add_library(lmhls_ba STATIC
   reduced_solver.cpp
   free_parameters.cpp
   parallel_schur.cpp
+  parallel_steps.cpp
   bundle_adjuster.cpp
   hw_model.cpp
   synthetic.cpp

@@ -26,6 +26,7 @@
 #include "hls/sba/y_blocks.hpp"
 #include "host/ba/hw_model.hpp"
 #include "host/ba/parallel_schur.hpp"
+#include "host/ba/parallel_steps.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/number_text.hpp"
@@ -96,6 +97,7 @@ class Adjuster {
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
     pool_ = std::make_unique<WorkerPool>(res.threads);
+    steps_ = std::make_unique<ParallelSteps<T>>(vis_, *pool_);
     // The reduced solve: over the per-image vectors (the solver chosen), or over the free parameters when
     // some are shared or held (reduced_solver.hpp: CHOLMOD on P^T S P, whatever was asked).
     const FreeParameters* free = opt_.free.identity() ? nullptr : &opt_.free;
@@ -249,31 +251,21 @@ class Adjuster {
 
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
   void linearize() {
-    const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
+    const int nnz = vis_.nnz;
     timed(sba::kStepJacobian, [&] {
-      sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, n, vis_.cam_ptr.data(), vis_.obs_point.data(),
-                                                            cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
+      steps_->jacobian(cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
       // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
       // evaluation replaces it).
       if (opt_.loss != RobustLoss::kNone)
         sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
-    timed(sba::kStepNormalBlocks, [&] {
-      sba::compute_u<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, U_.data());
-      sba::compute_v<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
-                                               V_.data());
-      sba::compute_w<T, Mx::kObs>(nnz, A_, B_, W_.data());
-    });
-    timed(sba::kStepGradients, [&] {
-      sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(m, vis_.cam_ptr.data(), A_, err_.data(), ea_.data());
-      sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(n, vis_.point_ptr.data(), vis_.point_obs.data(), B_,
-                                                   err_.data(), eb_.data());
-    });
+    timed(sba::kStepNormalBlocks, [&] { steps_->normal_blocks(A_, B_, U_.data(), V_.data(), W_.data()); });
+    timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
   }
 
   // Algorithm 1, lines 6-13 for damping mu. False if V* or S is not positive definite.
   bool compute_step(T mu, ReducedSolver<T>& solver) {
-    const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
+    const int m = vis_.m, n = vis_.n;
     // Ceres's clamp [1e-6, 1e32]; float cannot hold 1e32 squared-pixel scales times mu, so its bound is 1e30.
     // A damped diagonal that still overflows makes V* non-finite: v_inverse reports it, the step is rejected
     // and the shrinking radius ends the run (status "failed").
@@ -286,12 +278,9 @@ class Adjuster {
     bool ok = true;
     timed(sba::kStepVInverse, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
     if (!ok) return false;
-    timed(sba::kStepY, [&] { sba::y_blocks<T, Mx::kPoints, Mx::kObs>(nnz, vis_.obs_point.data(), W_.data(), Vi_.data(), Y_.data()); });
+    timed(sba::kStepY, [&] { steps_->y_blocks(W_.data(), Vi_.data(), Y_.data()); });
     if (!tiles_) {
-      timed(sba::kStepReducedRhs, [&] {
-        sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
-                                                                 ea_.data(), Y_.data(), eb_.data(), e_.data());
-      });
+      timed(sba::kStepReducedRhs, [&] { steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data()); });
       timed(sba::kStepSSolve, [&] {
         ok = solver.solve_matrix_free(Us_.data(), Y_.data(), W_.data(), Vi_.data(), e_.data(), da_.data());
       });
@@ -309,10 +298,7 @@ class Adjuster {
             m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(),
             vis_.term_w.data(), Us_.data(), Y_.data(), W_.data(), S_.data());
     });
-    timed(sba::kStepReducedRhs, [&] {
-      sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(m, vis_.cam_ptr.data(), vis_.obs_point.data(),
-                                                               ea_.data(), Y_.data(), eb_.data(), e_.data());
-    });
+    timed(sba::kStepReducedRhs, [&] { steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data()); });
     timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
     if (!ok) return false;
     back_substitute();
@@ -320,11 +306,8 @@ class Adjuster {
   }
 
   void back_substitute() {
-    timed(sba::kStepBackSubstitution, [&] {
-      sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
-          vis_.n, vis_.point_ptr.data(), vis_.point_obs.data(), vis_.obs_camera.data(), W_.data(), Vi_.data(),
-          eb_.data(), da_.data(), db_.data());
-    });
+    timed(sba::kStepBackSubstitution,
+          [&] { steps_->back_substitution(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data()); });
   }
 
   // delta . g - |J delta|^2 / 2 (g = J^T eps), in double, from the blocks of J^T J (A and B are gone by
@@ -478,6 +461,7 @@ class Adjuster {
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::unique_ptr<WorkerPool> pool_;
+  std::unique_ptr<ParallelSteps<T>> steps_;  // the per-observation, per-camera and per-point steps
   double host_time_[kHostSteps] = {};
 };
 

@@ -5,6 +5,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
+#include "host/ba/run_cuts.hpp"
 #include "host/ba/sba_kernels.hpp"
 
 namespace lmhls::ba {
@@ -18,24 +19,6 @@ constexpr long kTilesPerRun = 1 << 11;
 // all of them), so the runs' memory and the final sum stay within 64 x 9m words.
 constexpr long kMaxProductRuns = 64;
 constexpr long kCamerasPerSum = 1 << 9;
-// Observations per run of the matrix-free passes (each observation is 27 multiply-adds in either pass).
-constexpr long kObsPerRun = 1 << 14;
-
-// Cuts 0 .. count - 1 into consecutive ranges of about `per` weight each (weight(i) of item i).
-template <class Weight>
-std::vector<int> cut(int count, long per, Weight weight) {
-  std::vector<int> begin = {0};
-  long acc = 0;
-  for (int i = 0; i < count; ++i) {
-    acc += weight(i);
-    if (acc >= per && i + 1 < count) {
-      begin.push_back(i + 1);
-      acc = 0;
-    }
-  }
-  begin.push_back(count);
-  return begin;
-}
 
 }  // namespace
 
@@ -114,17 +97,9 @@ ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, W
       pool_(&pool),
       u_(static_cast<std::size_t>(sba::kPnp) * vis.nnz),
       t_(static_cast<std::size_t>(sba::kPnp) * vis.n) {
-  constexpr int L = FpuStructure<Kintex7Fpu200<T>>::kAccumulatorLanes;
-  // Points in groups of L (cut only between groups), weighed by their observations.
-  const int groups = (vis.n + L - 1) / L;
-  std::vector<int> group_begin = cut(groups, kObsPerRun, [&](int g) {
-    const int lo = L * g, hi = std::min(vis.n, lo + L);
-    return 1L + vis.point_ptr[hi] - vis.point_ptr[lo];
-  });
-  for (int& g : group_begin) g = std::min(vis.n, L * g);
-  point_begin_ = group_begin;
-  camera_begin_ = cut(vis.m, kObsPerRun, [&](int j) { return 1L + vis.cam_ptr[j + 1] - vis.cam_ptr[j]; });
-  obs_begin_ = cut(vis.nnz, kObsPerRun, [](int) { return 1L; });
+  point_begin_ = point_runs(vis, FpuStructure<Kintex7Fpu200<T>>::kAccumulatorLanes);
+  camera_begin_ = camera_runs(vis);
+  obs_begin_ = observation_runs(vis);
 }
 
 template <class T>

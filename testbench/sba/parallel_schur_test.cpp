@@ -1,5 +1,6 @@
-// The BA steps split between threads: the same bits for every thread count, and the same tiles as the
-// engine (host/ba/parallel_schur.hpp says why); the pool runs every task once and passes an exception on.
+// The BA steps split between threads: the same bits for every thread count, and the same tiles, products
+// and per-observation, per-camera and per-point blocks as the kernels (host/ba/parallel_schur.hpp and
+// parallel_steps.hpp say why); the pool runs every task once and passes an exception on.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,10 +9,17 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hls/sba/back_substitution.hpp"
+#include "hls/sba/gradients.hpp"
+#include "hls/sba/jacobian.hpp"
+#include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/pcg_solve.hpp"
+#include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/y_blocks.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/parallel_schur.hpp"
+#include "host/ba/parallel_steps.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
@@ -147,6 +155,78 @@ TEST(ParallelSchur, MatrixFreeProductIsTheKernelsBitForBitForEveryThreadCount) {
     EXPECT_EQ(q, q_ref) << threads << " threads";
     ASSERT_TRUE(op.schur_jacobi(y.data(), minv.data()));
     EXPECT_EQ(minv, minv_ref) << threads << " threads";
+  }
+}
+
+// Every step of ParallelSteps is the kernel over the whole problem, bit for bit, at 1, 2 and 3 threads.
+// 2 x 10^4 observations give two runs of observations, cameras and points.
+TEST(ParallelSteps, EveryStepIsTheKernelsBitForBitForEveryThreadCount) {
+  const BalProblem b = problem(200, 5000, VisibilityKind::kCollection);
+  const Visibility v = build_visibility(b, TermLists::kCountOnly);
+  ASSERT_GT(v.nnz, 20000);
+  const std::size_t m = v.m, n = v.n, nnz = v.nnz;
+  using Mx = HostMaxima;
+  const std::vector<double> cams(b.cameras), pts(b.points);
+  const std::vector<double> err = blocks(2 * nnz, 11), w_in = blocks(27 * nnz, 12), vinv = blocks(9 * n, 13);
+  const std::vector<double> ea = blocks(9 * m, 14), eb = blocks(3 * n, 15), da = blocks(9 * m, 16);
+  struct Out {
+    std::vector<double> A, B, U, V, W, eps_a, eps_b, Y, e, db;
+    bool finite = false;
+  };
+  const auto sized = [&] {
+    Out o;
+    o.A.resize(18 * nnz);
+    o.B.resize(6 * nnz);
+    o.U.resize(81 * m);
+    o.V.resize(9 * n);
+    o.W.resize(27 * nnz);
+    o.eps_a.resize(9 * m);
+    o.eps_b.resize(3 * n);
+    o.Y.resize(27 * nnz);
+    o.e.resize(9 * m);
+    o.db.resize(3 * n);
+    return o;
+  };
+  Out ref = sized();
+  ref.finite = sba::jacobian<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+                   v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), cams.data(), pts.data(),
+                   sba::JacobianMode::kAnalytic, ref.A.data(), ref.B.data()) == sba::SbaStatus::kOk;
+  sba::compute_u<double, Mx::kCameras, Mx::kObs>(v.m, v.cam_ptr.data(), ref.A.data(), ref.U.data());
+  sba::compute_v<double, Mx::kPoints, Mx::kObs>(v.n, v.point_ptr.data(), v.point_obs.data(), ref.B.data(),
+                                                ref.V.data());
+  sba::compute_w<double, Mx::kObs>(v.nnz, ref.A.data(), ref.B.data(), ref.W.data());
+  sba::compute_eps_a<double, Mx::kCameras, Mx::kObs>(v.m, v.cam_ptr.data(), ref.A.data(), err.data(),
+                                                     ref.eps_a.data());
+  sba::compute_eps_b<double, Mx::kPoints, Mx::kObs>(v.n, v.point_ptr.data(), v.point_obs.data(), ref.B.data(),
+                                                    err.data(), ref.eps_b.data());
+  sba::y_blocks<double, Mx::kPoints, Mx::kObs>(v.nnz, v.obs_point.data(), w_in.data(), vinv.data(), ref.Y.data());
+  sba::reduced_rhs<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(v.m, v.cam_ptr.data(), v.obs_point.data(),
+                                                                ea.data(), ref.Y.data(), eb.data(), ref.e.data());
+  sba::back_substitution<double, Mx::kPoints, Mx::kCameras, Mx::kObs>(v.n, v.point_ptr.data(), v.point_obs.data(),
+                                                                      v.obs_camera.data(), w_in.data(), vinv.data(),
+                                                                      eb.data(), da.data(), ref.db.data());
+  ASSERT_TRUE(ref.finite);
+  for (const int threads : {1, 2, 3}) {
+    WorkerPool pool(threads);
+    const ParallelSteps<double> steps(v, pool);
+    Out o = sized();
+    o.finite = steps.jacobian(cams.data(), pts.data(), sba::JacobianMode::kAnalytic, o.A.data(), o.B.data());
+    steps.normal_blocks(o.A.data(), o.B.data(), o.U.data(), o.V.data(), o.W.data());
+    steps.gradients(o.A.data(), o.B.data(), err.data(), o.eps_a.data(), o.eps_b.data());
+    steps.y_blocks(w_in.data(), vinv.data(), o.Y.data());
+    steps.reduced_rhs(ea.data(), o.Y.data(), eb.data(), o.e.data());
+    steps.back_substitution(w_in.data(), vinv.data(), eb.data(), da.data(), o.db.data());
+    EXPECT_TRUE(o.finite);
+    EXPECT_EQ(o.A, ref.A) << threads;
+    EXPECT_EQ(o.B, ref.B) << threads;
+    EXPECT_EQ(o.U, ref.U) << threads;
+    EXPECT_EQ(o.V, ref.V) << threads;
+    EXPECT_EQ(o.W, ref.W) << threads;
+    EXPECT_EQ(o.eps_a, ref.eps_a) << threads;
+    EXPECT_EQ(o.eps_b, ref.eps_b) << threads;
+    EXPECT_EQ(o.Y, ref.Y) << threads;
+    EXPECT_EQ(o.e, ref.e) << threads;
+    EXPECT_EQ(o.db, ref.db) << threads;
   }
 }
 

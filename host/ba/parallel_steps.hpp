@@ -1,0 +1,47 @@
+// The per-observation, per-camera and per-point steps of Algorithm 1 split between threads with the bits of
+// one kernel call: the Jacobian (line 3), U, V, W (4), eps_a, eps_b (5), Y (9), e (11) and the back
+// substitution (13).
+//
+// Each output of these kernels -- a block of one observation, the sum of one camera's observations, the sum
+// of one point's -- is computed by one loop iteration from inputs it shares with no other, in an order that
+// depends on nothing but its own list. So the observations, the cameras and the points are cut into runs
+// (points at multiples of the lane count, the kernels' point groups), every run is the kernel on its range
+// (the range's arrays offset, the arrays indexed through the observation lists left whole), and the result
+// is the kernel's over the whole problem, bit for bit, whatever the number of runs or threads. The runs are
+// cut by the data, never by the thread count (host/common/worker_pool.hpp).
+#pragma once
+
+#include <vector>
+
+#include "hls/sba/jacobian.hpp"
+#include "host/ba/visibility.hpp"
+#include "host/common/worker_pool.hpp"
+
+namespace lmhls::ba {
+
+template <class T>
+class ParallelSteps {
+ public:
+  ParallelSteps(const Visibility& vis, WorkerPool& pool);
+  // A (18 words) and B (6) per observation; false if a block is not finite.
+  bool jacobian(const T* cameras, const T* points, sba::JacobianMode mode, T* A, T* B) const;
+  // U (81 per camera), V (9 per point), W (27 per observation).
+  void normal_blocks(const T* A, const T* B, T* U, T* V, T* W) const;
+  // eps_a (9 per camera), eps_b (3 per point) from the weighted errors.
+  void gradients(const T* A, const T* B, const T* error, T* eps_a, T* eps_b) const;
+  // Y = W V*^-1 per observation.
+  void y_blocks(const T* W, const T* vinv, T* Y) const;
+  // e = eps_a - sum Y eps_b per camera.
+  void reduced_rhs(const T* eps_a, const T* Y, const T* eps_b, T* e) const;
+  // delta_b = V*^-1 (eps_b - sum W^T delta_a) per point.
+  void back_substitution(const T* W, const T* vinv, const T* eps_b, const T* delta_a, T* delta_b) const;
+
+ private:
+  const Visibility* vis_;
+  WorkerPool* pool_;
+  std::vector<int> obs_begin_;     // run r holds observations obs_begin_[r] .. obs_begin_[r + 1] - 1,
+  std::vector<int> point_begin_;   // points point_begin_[r] .. point_begin_[r + 1] - 1
+  std::vector<int> camera_begin_;  // or cameras camera_begin_[r] .. camera_begin_[r + 1] - 1
+};
+
+}  // namespace lmhls::ba
