@@ -22,17 +22,15 @@
 // - tile_product: from the upper-triangle tiles the S-tile engine writes; tile (j, k), j < k, is read once
 //   and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once).
 // - matrix_free_product: S p = U* p - W (V*^-1 (W^T p)) from the per-observation W blocks, for problems whose
-//   S does not fit memory or whose steps need few CG iterations (Agarwal et al. §4, "implicit-schur"), in
-//   three passes: u_ij = W_ij^T p_j per observation in storage order (W streamed, not gathered), then
-//   t_i = V*_i^-1 sum_j u_ij per point (point-group schedule of lane_schedules.hpp, as
-//   back_substitution.hpp), then q_j = U*_j p_j - sum_{i in P_j} W_ij t_i per camera (the camera's
-//   contiguous observations, L lanes). Its Schur-Jacobi blocks come from schur_diagonal_blocks:
-//   S_jj = U*_j - sum_i Y_ij W_ij^T.
+//   S does not fit memory or whose steps need few CG iterations (Agarwal et al. §4, "implicit-schur"), with
+//   W put in point order once per solve so that each product reads it once, as one stream: per point
+//   t_i = V*_i^-1 sum_j W_ij^T p_j, and at once q_j -= W_ij t_i over the same blocks; then q_j += U*_j p_j.
+//   Its Schur-Jacobi blocks come from schur_diagonal_blocks: S_jj = U*_j - sum_i Y_ij W_ij^T.
 // Dot products run on L = adder-latency lanes (hls/common/accumulator.hpp inner_product).
 //
 // Working storage is passed in (`work`: r, p and q of 9m words each; z = M^-1 r shares q's storage, since
-// q is dead once r is updated and z is dead once p is; `obs_work` 3 nnz and `point_work` 3n words for the
-// matrix-free form), so
+// q is dead once r is updated and z is dead once p is; for the matrix-free form W in point order, 27 words per
+// observation, and 9m words of camera sums), so
 // nothing is allocated; hardware keeps these three vectors on chip when they fit (pcg_cycle_model.hpp) and
 // streams delta_a.
 #pragma once
@@ -278,127 +276,104 @@ TileProductPairs:
   }
 }
 
-// The observation pass of the matrix-free product: u_o = W_o^T p_{camera(o)} (3 words) for observations
-// 0 .. nnz-1 of the arrays given (a range by offsetting W, obs_camera and u), one per clock in storage order:
-// W streams in one burst and p is read camera after camera, where a point-by-point sum would gather each
-// 27-word W block from anywhere in memory.
+// W's blocks in point order for the matrix-free product: Wp_k = W_{point_obs[k]}, k = 0 .. nnz-1 (a range by
+// offsetting point_obs and Wp), once per solve: the products then read W as one stream.
 template <class T, int MaxObs>
-inline void matrix_free_obs_pass(int nnz, const int obs_camera[MaxObs], const T W[MaxObs * kWBlock], const T* p,
-                                 T u[MaxObs * kPnp]) {
-  const WtDeltaTerm<T> wt = {W, obs_camera, p};
-MatFreeObs:
-  for (int o = 0; o < nnz; ++o) {
+inline void matrix_free_point_order(int nnz, const int point_obs[MaxObs], const T W[MaxObs * kWBlock],
+                                    T Wp[MaxObs * kWBlock]) {
+MatFreeReorder:
+  for (int k = 0; k < nnz; ++k) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-    wt(o, u + kPnp * o);
+    const T* w = W + kWBlock * point_obs[k];
+  MatFreeReorderWords:
+    for (int e = 0; e < kWBlock; ++e) Wp[kWBlock * k + e] = w[e];
   }
 }
 
-// u_o of the observation pass, as the term of a point sum (lane_schedules.hpp).
-template <class T>
-struct ObsVectorTerm {
-  const T* u;
-  void operator()(int o, T v[kPnp]) const {
-  ObsVectorCopy:
-    for (int c = 0; c < kPnp; ++c) {
-#pragma HLS UNROLL
-      v[c] = u[kPnp * o + c];
-    }
-  }
-};
-
-// The point pass: t_i = V*_i^-1 sum_{o of point i} u_o for points 0 .. n-1 of the arrays given (a range of
-// points by offsetting point_ptr, Vinv and t; observations are indexed absolutely), on the point-group
-// schedule (lane_schedules.hpp) as back_substitution. Each t_i is its point's own sum in observation order,
-// whatever group it falls in.
-template <class T, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                   const T u[MaxObs * kPnp], const T Vinv[MaxPoints * kVBlock],
-                                   T t[MaxPoints * kPnp]) {
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  const ObsVectorTerm<T> term = {u};
-MatFreePointGroups:
-  for (int g = 0; g < n; g += L) {
+// The point pass of the matrix-free product, W read once: for each point i of 0 .. n-1 (a range by
+// offsetting point_ptr and Vinv; Wp and point_cam, the camera of each point-ordered block, are indexed by
+// position absolutely)
+//   t_i = V*_i^-1 sum_k Wp_k^T p_{cam k},  then  acc_{cam k} -= Wp_k t_i  over the same blocks,
+// where a camera-by-camera pass would read every block a second time. acc (9 per camera) is accumulated
+// into: its caller zeroes it, and q = U* p + acc (matrix_free_product).
+// Schedule: the k loop carries s (and a camera's acc entry when consecutive blocks share a camera), so in
+// hardware it runs at II = the adder latency per block unless points are interleaved on lanes as
+// lane_schedules.hpp's point groups do; that schedule is not built (the product has no cycle model).
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
+                                   const T Wp[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
+                                   const T p[MaxCameras * kCnp], T acc[MaxCameras * kCnp]) {
+MatFreePoints:
+  for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
-    T acc[L][kPnp];
-#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-    accumulate_point_group<T, kPnp, L>(g, n, point_ptr, point_obs, term, acc);
-  MatFreeVinvLanes:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS PIPELINE II=1
-      if (g + l < n) {
-        const T* vi = Vinv + kVBlock * (g + l);
-      MatFreeVinv:
-        for (int r = 0; r < kPnp; ++r) {
-          t[kPnp * (g + l) + r] = vi[3 * r] * acc[l][0] + vi[3 * r + 1] * acc[l][1] + vi[3 * r + 2] * acc[l][2];
-        }
+    T s0 = T(0), s1 = T(0), s2 = T(0);
+  MatFreeGather:
+    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+      const T* w = Wp + kWBlock * k;
+      const T* pj = p + kCnp * point_cam[k];
+    MatFreeGatherRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        s0 += w[kPnp * r] * pj[r];
+        s1 += w[kPnp * r + 1] * pj[r];
+        s2 += w[kPnp * r + 2] * pj[r];
+      }
+    }
+    const T* vi = Vinv + kVBlock * i;
+    const T t0 = vi[0] * s0 + vi[1] * s1 + vi[2] * s2;
+    const T t1 = vi[3] * s0 + vi[4] * s1 + vi[5] * s2;
+    const T t2 = vi[6] * s0 + vi[7] * s1 + vi[8] * s2;
+  MatFreeScatter:
+    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+      const T* w = Wp + kWBlock * k;
+      T* aj = acc + kCnp * point_cam[k];
+    MatFreeScatterRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        aj[r] -= w[kPnp * r] * t0 + w[kPnp * r + 1] * t1 + w[kPnp * r + 2] * t2;
       }
     }
   }
 }
 
-// The camera pass: q_j = U*_j p_j - sum_{o in camera j} W_o t_{point(o)} for cameras 0 .. m-1 of the arrays
-// given (a range of cameras by offsetting cam_ptr, Ustar, p and q; observations and points are indexed
-// absolutely), L lanes per camera folded at its end: each q_j is its camera's own sum.
-template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-inline void matrix_free_camera_pass(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                    const T Ustar[MaxCameras * kUBlock], const T W[MaxObs * kWBlock], const T* t,
-                                    const T p[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+// q_j = U*_j p_j + acc_j for cameras 0 .. m-1 (a range by offsetting Ustar, p, acc and q).
+template <class T, int MaxCameras>
+inline void matrix_free_camera_pass(int m, const T Ustar[MaxCameras * kUBlock], const T p[MaxCameras * kCnp],
+                                    const T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
 MatFreeCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    T acc[L][kCnp];
-#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-  MatFreeClear:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    MatFreeClearRows:
-      for (int r = 0; r < kCnp; ++r) acc[l][r] = T(0);
-    }
-    int lane = 0;
-  MatFreeCameraTerms:
-    for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
-      const T* w = W + kWBlock * o;
-      const T* ti = t + kPnp * obs_point[o];
-    MatFreeWRows:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        acc[lane][r] += w[kPnp * r] * ti[0] + w[kPnp * r + 1] * ti[1] + w[kPnp * r + 2] * ti[2];
-      }
-      lane = (lane == L - 1) ? 0 : lane + 1;
-    }
     const T* u = Ustar + kUBlock * j;
     const T* pj = p + kCnp * j;
   MatFreeURows:
     for (int r = 0; r < kCnp; ++r) {
 #pragma HLS PIPELINE II=1
-      T v[L];
-    MatFreeFoldLanes:
-      for (int l = 0; l < L; ++l) v[l] = acc[l][r];
-      T up = T(0);
+      T prod[kCnp];
     MatFreeUCols:
-      for (int c = 0; c < kCnp; ++c) up += u[kCnp * r + c] * pj[c];
-      q[kCnp * j + r] = up - tree_reduce<T, L>(v);
+      for (int c = 0; c < kCnp; ++c) prod[c] = u[kCnp * r + c] * pj[c];
+      q[kCnp * j + r] = tree_reduce<T, kCnp>(prod) + acc[kCnp * j + r];
     }
   }
 }
 
-// q = U* p - W (V*^-1 (W^T p)) without forming S: the observation, point and camera passes. u (3 words
-// per observation) and t (3 per point) are working storage.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-inline void matrix_free_product(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
-                                const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
-                                const T p[MaxCameras * kCnp], T u[MaxObs * kPnp], T t[MaxPoints * kPnp],
-                                T q[MaxCameras * kCnp]) {
-  matrix_free_obs_pass<T, MaxObs>(cam_ptr[m], obs_camera, W, p, u);
-  matrix_free_point_pass<T, MaxPoints, MaxObs, Fpu>(n, point_ptr, point_obs, u, Vinv, t);
-  matrix_free_camera_pass<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, obs_point, Ustar, W, t, p, q);
+// q = U* p - W (V*^-1 (W^T p)) without forming S, from W in point order (matrix_free_point_order) and the
+// camera of each of its blocks: the point pass into acc (9m words of working storage), then the cameras.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+inline void matrix_free_product(int m, int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
+                                const T Ustar[MaxCameras * kUBlock], const T Wp[MaxObs * kWBlock],
+                                const T Vinv[MaxPoints * kVBlock], const T p[MaxCameras * kCnp],
+                                T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+MatFreeClear:
+  for (int i = 0; i < kCnp * m; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=kCnp*MaxCameras
+#pragma HLS PIPELINE II=1
+    acc[i] = T(0);
+  }
+  matrix_free_point_pass<T, MaxCameras, MaxPoints, MaxObs>(n, point_ptr, point_cam, Wp, Vinv, p, acc);
+  matrix_free_camera_pass<T, MaxCameras>(m, Ustar, p, acc, q);
 }
 
 // The product of the tile form, as a callable the CG loop takes (a template argument, no virtual call).
@@ -412,16 +387,14 @@ struct TileOperator {
   }
 };
 
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
 struct MatrixFreeOperator {
   int m, n;
-  const int *cam_ptr, *obs_point, *point_ptr, *point_obs, *obs_camera;
-  const T *Ustar, *W, *Vinv;
-  T* u;  // 3 nnz words of working storage
-  T* t;  // 3n words of working storage
+  const int *point_ptr, *point_cam;
+  const T *Ustar, *Wp, *Vinv;
+  T* acc;  // 9m words of working storage
   void operator()(const T* p, T* q) const {
-    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, n, cam_ptr, obs_point, point_ptr, point_obs,
-                                                                obs_camera, Ustar, W, Vinv, p, u, t, q);
+    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs>(m, n, point_ptr, point_cam, Ustar, Wp, Vinv, p, acc, q);
   }
 };
 
@@ -558,27 +531,28 @@ MatFreeInvertBlocks:
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
 
-// Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), then CG on
-// S p = U* p - W (V*^-1 (W^T p)). obs_work: 3 nnz words, point_work: 3n words.
+// Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), W put in point order (into
+// Wp, 27 words per observation), then CG on S p = U* p - W (V*^-1 (W^T p)). point_cam: the camera of each
+// point-ordered observation (obs_camera[point_obs[k]]); acc_work: 9m words.
 template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
-SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                const int obs_camera[MaxObs], const T Ustar[MaxCameras * kUBlock],
-                                const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
-                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
-                                int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
-                                T work[3 * kCnp * MaxCameras], T obs_work[MaxObs * kPnp],
-                                T point_work[MaxPoints * kPnp], PcgReport<T>* report,
-                                T model_tolerance = T(0)) {
+SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int point_ptr[MaxPoints + 1],
+                                const int point_obs[MaxObs], const int point_cam[MaxObs],
+                                const T Ustar[MaxCameras * kUBlock], const T Y[MaxObs * kWBlock],
+                                const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
+                                const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
+                                T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
+                                T work[3 * kCnp * MaxCameras], T Wp[MaxObs * kWBlock], T acc_work[kCnp * MaxCameras],
+                                PcgReport<T>* report, T model_tolerance = T(0)) {
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
     return SbaStatus::kTooLarge;
   const SbaStatus pre = schur_jacobi_matrix_free<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
   if (pre != SbaStatus::kOk) return pre;
-  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Fpu> op = {
-      m, n, cam_ptr, obs_point, point_ptr, point_obs, obs_camera, Ustar, W, Vinv, obs_work, point_work};
-  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Fpu>,
+  matrix_free_point_order<T, MaxObs>(point_ptr[n], point_obs, W, Wp);
+  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs> op = {m, n, point_ptr, point_cam, Ustar, Wp, Vinv,
+                                                                   acc_work};
+  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs>,
                      Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report,
-                                                                       model_tolerance);
+                          model_tolerance);
 }
 
 }  // namespace sba

@@ -19,6 +19,9 @@ constexpr long kTilesPerRun = 1 << 11;
 // all of them), so the runs' memory and the final sum stay within 64 x 9m words.
 constexpr long kMaxProductRuns = 64;
 constexpr long kCamerasPerSum = 1 << 9;
+// At most this many point runs of the matrix-free product, each with a partial sum over all cameras (9m
+// words): 16 x 9m words, and 16 runs for the threads to share.
+constexpr long kMatrixFreeRuns = 16;
 
 }  // namespace
 
@@ -93,34 +96,36 @@ void ParallelTileProduct<T>::operator()(const T* p, T* q) const {
 
 template <class T>
 ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool)
-    : vis_(&vis),
-      pool_(&pool),
-      u_(static_cast<std::size_t>(sba::kPnp) * vis.nnz),
-      t_(static_cast<std::size_t>(sba::kPnp) * vis.n) {
-  point_begin_ = point_runs(vis, FpuStructure<Kintex7Fpu200<T>>::kAccumulatorLanes);
-  camera_begin_ = camera_runs(vis);
+    : vis_(&vis), pool_(&pool), point_cam_(vis.nnz), acc_(static_cast<std::size_t>(sba::kCnp) * vis.m) {
+  for (int k = 0; k < vis.nnz; ++k) point_cam_[k] = vis.obs_camera[vis.point_obs[k]];
   obs_begin_ = observation_runs(vis);
+  point_begin_ = cut(vis.n, std::max(kObsPerRun, (static_cast<long>(vis.nnz) + kMatrixFreeRuns - 1) / kMatrixFreeRuns),
+                     [&](int i) { return 1L + vis.point_ptr[i + 1] - vis.point_ptr[i]; });
+  camera_begin_ = camera_runs(vis);
+  partial_.resize(acc_.size() * static_cast<std::size_t>(runs()));
 }
 
 template <class T>
-void ParallelMatrixFreeProduct<T>::set_blocks(const T* ustar, const T* w, const T* vinv) {
-  ustar_ = ustar;
-  w_ = w;
-  vinv_ = vinv;
-}
-
-template <class T>
-bool ParallelMatrixFreeProduct<T>::schur_jacobi(const T* y, T* minv) const {
+bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, T* y, const T* w, const T* vinv, T* minv) {
   using Mx = HostMaxima;
   const Visibility& v = *vis_;
-  const int runs = static_cast<int>(camera_begin_.size()) - 1;
-  std::vector<char> ok(runs, 1);
-  pool_->run(runs, [&](int r) {
+  ustar_ = ustar;
+  vinv_ = vinv;
+  const int camera_runs = static_cast<int>(camera_begin_.size()) - 1;
+  std::vector<char> ok(camera_runs, 1);
+  pool_->run(camera_runs, [&](int r) {
     const long j0 = camera_begin_[r];
     ok[r] = sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kObs>(
-                camera_begin_[r + 1] - camera_begin_[r], v.cam_ptr.data() + j0, ustar_ + sba::kUBlock * j0, y, w_,
+                camera_begin_[r + 1] - camera_begin_[r], v.cam_ptr.data() + j0, ustar + sba::kUBlock * j0, y, w,
                 minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
   });
+  // Y is dead from here on (the blocks above were its last use): W in point order takes its place.
+  pool_->run(static_cast<int>(obs_begin_.size()) - 1, [&](int r) {
+    const long k0 = obs_begin_[r];
+    sba::matrix_free_point_order<T, Mx::kObs>(obs_begin_[r + 1] - obs_begin_[r], v.point_obs.data() + k0, w,
+                                              y + sba::kWBlock * k0);
+  });
+  wp_ = y;
   return std::all_of(ok.begin(), ok.end(), [](char x) { return x != 0; });
 }
 
@@ -128,25 +133,25 @@ template <class T>
 void ParallelMatrixFreeProduct<T>::operator()(const T* p, T* q) const {
   using Mx = HostMaxima;
   const Visibility& v = *vis_;
-  T* u = u_.data();
-  T* t = t_.data();
-  pool_->run(static_cast<int>(obs_begin_.size()) - 1, [&](int r) {
-    const long o0 = obs_begin_[r];
-    sba::matrix_free_obs_pass<T, Mx::kObs>(obs_begin_[r + 1] - obs_begin_[r], v.obs_camera.data() + o0,
-                                           w_ + sba::kWBlock * o0, p, u + sba::kPnp * o0);
-  });
-  pool_->run(static_cast<int>(point_begin_.size()) - 1, [&](int r) {
+  const std::size_t words = acc_.size();
+  pool_->run(runs(), [&](int r) {
     const long i0 = point_begin_[r];
-    sba::matrix_free_point_pass<T, Mx::kPoints, Mx::kObs>(point_begin_[r + 1] - point_begin_[r],
-                                                          v.point_ptr.data() + i0, v.point_obs.data(), u,
-                                                          vinv_ + sba::kVBlock * i0, t + sba::kPnp * i0);
+    T* part = partial_.data() + words * r;
+    std::fill(part, part + words, T(0));
+    sba::matrix_free_point_pass<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(point_begin_[r + 1] - point_begin_[r],
+                                                                        v.point_ptr.data() + i0, point_cam_.data(),
+                                                                        wp_, vinv_ + sba::kVBlock * i0, p, part);
   });
   pool_->run(static_cast<int>(camera_begin_.size()) - 1, [&](int r) {
-    const long j0 = camera_begin_[r];
-    sba::matrix_free_camera_pass<T, Mx::kCameras, Mx::kObs>(camera_begin_[r + 1] - camera_begin_[r],
-                                                            v.cam_ptr.data() + j0, v.obs_point.data(),
-                                                            ustar_ + sba::kUBlock * j0, w_, t,
-                                                            p + sba::kCnp * j0, q + sba::kCnp * j0);
+    const long j0 = camera_begin_[r], j1 = camera_begin_[r + 1];
+    T* acc = acc_.data();
+    for (long x = sba::kCnp * j0; x < sba::kCnp * j1; ++x) {
+      T sum = partial_[x];
+      for (int u = 1; u < runs(); ++u) sum += partial_[words * u + x];
+      acc[x] = sum;
+    }
+    sba::matrix_free_camera_pass<T, Mx::kCameras>(j1 - j0, ustar_ + sba::kUBlock * j0, p + sba::kCnp * j0,
+                                                  acc + sba::kCnp * j0, q + sba::kCnp * j0);
   });
 }
 

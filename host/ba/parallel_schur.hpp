@@ -9,12 +9,14 @@
 // once, so the threads share the memory traffic instead of repeating it. The sums are grouped by run, so
 // they are rounded differently from one tile_product over all tiles (the CG iterates agree to rounding);
 // the grouping depends on the data only.
-// Matrix-free product. q = U* p - W (V*^-1 (W^T p)) is three passes (pcg_solve.hpp): u_o for every
-// observation, t_i for every point, then q_j for every camera. Each u_o, t_i and q_j is one owner's value
-// in the kernel's own order, so the observations, the points (at multiples of the lane count, the kernel's
-// point groups) and the cameras are cut into runs, and every run is the kernel's pass on its range: the
-// result is the bits of one matrix_free_product call, for any number of runs. The Schur-Jacobi blocks of the matrix-free solve are
-// per camera as well and are cut the same way.
+// Matrix-free product. q = U* p - W (V*^-1 (W^T p)) is a pass over the points with W in point order
+// (pcg_solve.hpp: each point's t_i, then its blocks' -W t_i added into per-camera sums) and a pass over the
+// cameras (q_j = U*_j p_j + the sums). The points are cut into at most kMatrixFreeRuns runs, each adding
+// into a partial sum of its own over all cameras with the kernel's point pass; a camera's sum is the runs'
+// partial sums in run order, and the cameras are cut into runs for the kernel's camera pass. With one run
+// this is one matrix_free_product call bit for bit. W is put in point order once per solve, in runs of
+// positions, into storage the caller lends (Y's, dead by then), so it costs no memory. The Schur-Jacobi
+// blocks are per camera and cut by cameras.
 // The runs are cut by the data (terms, tiles, cameras and observations), never by the thread count, so any
 // --threads gives the same bits.
 #pragma once
@@ -52,27 +54,28 @@ class ParallelTileProduct {
 };
 
 // q = U* p - W (V*^-1 (W^T p)) in runs of points and of cameras spread over `pool` (the Op of
-// sba::pcg_iterate), and the matrix-free Schur-Jacobi blocks in runs of cameras.
+// sba::pcg_iterate), after prepare().
 template <class T>
 class ParallelMatrixFreeProduct {
  public:
   ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool);
-  // The blocks of this LM step: U*, W, V*^-1 (read by every product until the next call).
-  void set_blocks(const T* ustar, const T* w, const T* vinv);
-  // Minv_j = (U*_j - sum Y W^T)^-1 for every camera (sba::schur_jacobi_matrix_free); false if a block is
-  // not positive definite.
-  bool schur_jacobi(const T* y, T* minv) const;
+  // Once per solve: Minv_j = (U*_j - sum Y W^T)^-1 for every camera (sba::schur_jacobi_matrix_free), then W
+  // in point order written over y (27 words per observation, read by the products until the next prepare).
+  // False if a block is not positive definite.
+  bool prepare(const T* ustar, T* y, const T* w, const T* vinv, T* minv);
   void operator()(const T* p, T* q) const;
+  int runs() const { return static_cast<int>(point_begin_.size()) - 1; }
 
  private:
   const Visibility* vis_;
   WorkerPool* pool_;
-  const T *ustar_ = nullptr, *w_ = nullptr, *vinv_ = nullptr;
-  std::vector<int> obs_begin_;     // run r holds observations obs_begin_[r] .. obs_begin_[r + 1] - 1,
-  std::vector<int> point_begin_;   // points point_begin_[r] .. point_begin_[r + 1] - 1
-  std::vector<int> camera_begin_;  // or cameras camera_begin_[r] .. camera_begin_[r + 1] - 1
-  mutable std::vector<T> u_;       // 3 words per observation: W^T p
-  mutable std::vector<T> t_;       // 3 words per point: V*^-1 W^T p
+  const T *ustar_ = nullptr, *wp_ = nullptr, *vinv_ = nullptr;
+  std::vector<int> point_cam_;     // camera of each point-ordered observation
+  std::vector<int> obs_begin_;     // the reordering: positions obs_begin_[r] .. obs_begin_[r + 1] - 1,
+  std::vector<int> point_begin_;   // the point pass: points point_begin_[r] .. point_begin_[r + 1] - 1
+  std::vector<int> camera_begin_;  // cameras camera_begin_[r] .. camera_begin_[r + 1] - 1
+  mutable std::vector<T> partial_;  // per point run, 9 words per camera
+  mutable std::vector<T> acc_;      // 9 per camera: the runs' partial sums added
 };
 
 }  // namespace lmhls::ba

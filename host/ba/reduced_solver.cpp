@@ -226,10 +226,9 @@ struct ReducedSolver<T>::Impl {
     return true;
   }
 
-  bool solve_matrix_free(const T* ustar, const T* y, const T* w, const T* vinv, const T* e, T* delta_a) {
+  bool solve_matrix_free(const T* ustar, T* y, const T* w, const T* vinv, const T* e, T* delta_a) {
     iterations = 0;
-    matrix_free->set_blocks(ustar, w, vinv);
-    if (!matrix_free->schur_jacobi(y, minv.data())) return false;
+    if (!matrix_free->prepare(ustar, y, w, vinv, minv.data())) return false;
     sba::PcgReport<T> rep{};
     const sba::SbaStatus st =
         sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T>>(
@@ -318,7 +317,7 @@ bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
 }
 
 template <class T>
-bool ReducedSolver<T>::solve_matrix_free(const T* ustar, const T* y, const T* w, const T* vinv, const T* e,
+bool ReducedSolver<T>::solve_matrix_free(const T* ustar, T* y, const T* w, const T* vinv, const T* e,
                                          T* delta_a) {
   return impl_->solve_matrix_free(ustar, y, w, vinv, e, delta_a);
 }

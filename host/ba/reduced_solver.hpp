@@ -96,9 +96,9 @@ class ReducedSolver {
   // delta_a: 9 per camera (0 for held parameters).
   bool solve(const T* tiles, const T* e, T* delta_a);
   // The matrix-free solve (kMatrixFree) from the blocks S is made of: U* (81 per camera), Y and W (27 per
-  // observation, CCS order), V*^-1 (9 per point). False if a Schur-Jacobi block or S is not positive
-  // definite.
-  bool solve_matrix_free(const T* ustar, const T* y, const T* w, const T* vinv, const T* e, T* delta_a);
+  // observation, CCS order), V*^-1 (9 per point). Y is read for the preconditioner and then overwritten
+  // (W in point order takes its storage). False if a Schur-Jacobi block or S is not positive definite.
+  bool solve_matrix_free(const T* ustar, T* y, const T* w, const T* vinv, const T* e, T* delta_a);
   // CG iterations of the last solve (0 for the direct solvers).
   int last_iterations() const;
   // With free parameters: d_theta of the last solve (empty otherwise).

@@ -123,10 +123,12 @@ TEST(ParallelSchur, AdjustmentHasTheSameBitsForEveryThreadCount) {
   }
 }
 
-// The matrix-free product in runs of observations, points and cameras is one matrix_free_product call bit
-// for bit, for every thread count (each value has one owner that sums in the kernel's order), and so are
-// the Schur-Jacobi blocks. 2 x 10^4 observations give two runs of each pass.
-TEST(ParallelSchur, MatrixFreeProductIsTheKernelsBitForBitForEveryThreadCount) {
+// The matrix-free product in runs: the same bits for every thread count, and one matrix_free_product call
+// to rounding (the camera sums are grouped by run: each is a sum of at most (observations of the camera)
+// terms of size |W| |t| <= 9 x 3 x 45 here, so the grouping moves it by far less than 1e-9); the
+// Schur-Jacobi blocks are the kernel's bit for bit, and W in point order is written over Y.
+// 2 x 10^4 observations give two point runs.
+TEST(ParallelSchur, MatrixFreeProductHasTheSameBitsForEveryThreadCountAndIsTheKernels) {
   const Visibility v = build_visibility(problem(200, 5000, VisibilityKind::kCollection), TermLists::kCountOnly);
   ASSERT_GT(v.nnz, 20000);
   const std::size_t m = v.m, n = v.n, nnz = v.nnz;
@@ -139,22 +141,30 @@ TEST(ParallelSchur, MatrixFreeProductIsTheKernelsBitForBitForEveryThreadCount) {
         ustar[81 * j + 9 * r + c] = r == c ? 100.0 : 0.5 * (ustar[81 * j + 9 * r + c] + ustar[81 * j + 9 * c + r]);
   const std::vector<double> p = blocks(9 * m, 10);
   using Mx = HostMaxima;
-  std::vector<double> q_ref(9 * m), u(3 * nnz), t(3 * n), minv_ref(81 * m);
-  sba::matrix_free_product<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(
-      v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
-      ustar.data(), w.data(), vinv.data(), p.data(), u.data(), t.data(), q_ref.data());
+  std::vector<int> point_cam(nnz);
+  for (std::size_t k = 0; k < nnz; ++k) point_cam[k] = v.obs_camera[v.point_obs[k]];
+  std::vector<double> wp(27 * nnz), acc(9 * m), q_ref(9 * m), minv_ref(81 * m);
+  sba::matrix_free_point_order<double, Mx::kObs>(v.nnz, v.point_obs.data(), w.data(), wp.data());
+  sba::matrix_free_product<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(v.m, v.n, v.point_ptr.data(),
+                                                                        point_cam.data(), ustar.data(), wp.data(),
+                                                                        vinv.data(), p.data(), acc.data(),
+                                                                        q_ref.data());
   ASSERT_EQ((sba::schur_jacobi_matrix_free<double, Mx::kCameras, Mx::kObs>(v.m, v.cam_ptr.data(), ustar.data(),
                                                                           y.data(), w.data(), minv_ref.data())),
             sba::SbaStatus::kOk);
+  std::vector<double> first;
   for (const int threads : {1, 2, 3}) {
     WorkerPool pool(threads);
     ParallelMatrixFreeProduct<double> op(v, pool);
-    op.set_blocks(ustar.data(), w.data(), vinv.data());
-    std::vector<double> q(9 * m, std::numeric_limits<double>::quiet_NaN()), minv(81 * m);
-    op(p.data(), q.data());
-    EXPECT_EQ(q, q_ref) << threads << " threads";
-    ASSERT_TRUE(op.schur_jacobi(y.data(), minv.data()));
+    EXPECT_EQ(op.runs(), 2);
+    std::vector<double> scratch = y, minv(81 * m), q(9 * m, std::numeric_limits<double>::quiet_NaN());
+    ASSERT_TRUE(op.prepare(ustar.data(), scratch.data(), w.data(), vinv.data(), minv.data()));
     EXPECT_EQ(minv, minv_ref) << threads << " threads";
+    EXPECT_EQ(scratch, wp) << "W in point order over Y";
+    op(p.data(), q.data());
+    if (first.empty()) first = q;
+    EXPECT_EQ(q, first) << threads << " threads";
+    for (std::size_t i = 0; i < q.size(); ++i) ASSERT_NEAR(q[i], q_ref[i], 1e-9) << i;
   }
 }
 

@@ -42,6 +42,12 @@ class PcgSolve : public ::testing::Test {
     for (int i = 0; i < nc; ++i) e[i] = double(pass.e[i]);
   }
   static double eps() { return std::numeric_limits<T>::epsilon(); }
+  // The camera of each point-ordered observation (pcg_solve_matrix_free's point_cam).
+  std::vector<int> point_cameras() const {
+    std::vector<int> c(vis.nnz);
+    for (int k = 0; k < vis.nnz; ++k) c[k] = vis.obs_camera[vis.point_obs[k]];
+    return c;
+  }
   static double cond(const Eigen::MatrixXd& M) { return lmhls::test::condition_number(M); }
   ba::BalProblem problem;
   ba::Visibility vis;
@@ -94,13 +100,13 @@ TYPED_TEST(PcgSolve, TileAndMatrixFreeProductsEqualTheDenseProduct) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> p(nc), q_tile(nc), q_free(nc), u(3 * v.nnz), t(3 * v.n);
+  std::vector<T> p(nc), q_tile(nc), q_free(nc), wp(27 * v.nnz), acc(nc);
   for (int i = 0; i < nc; ++i) p[i] = T(std::sin(1.0 + 3.7 * i));
   tile_product<T, kMaxCam, kMaxPairs>(v.m, v.num_pairs(), v.pair_cam.data(), r.S.data(), p.data(), q_tile.data());
-  matrix_free_product<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.n, v.cam_ptr.data(), v.obs_point.data(),
-                                                    v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
-                                                    r.Us.data(), r.W.data(), r.Vi.data(), p.data(), u.data(),
-                                                    t.data(), q_free.data());
+  const std::vector<int> point_cam = this->point_cameras();
+  matrix_free_point_order<T, kMaxObs>(v.nnz, v.point_obs.data(), r.W.data(), wp.data());
+  matrix_free_product<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.n, v.point_ptr.data(), point_cam.data(), r.Us.data(),
+                                                    wp.data(), r.Vi.data(), p.data(), acc.data(), q_free.data());
   const Eigen::VectorXd pd = as_vector(p);
   const Eigen::VectorXd ref = this->S * pd;
   // Tile product: 9-term sums of the same T values, ~10 eps relative to |S| |p|.
@@ -124,16 +130,17 @@ TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
   // Forcing tolerance a few hundred eps above T's resolution so the recurrence can reach it.
   const T tolerance = T(sizeof(T) == sizeof(float) ? 1e-4 : 1e-11);
   for (int form = 0; form < 2; ++form) {
-    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), u(3 * v.nnz), t(3 * v.n);
+    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), wp(27 * v.nnz), acc(nc);
+    const std::vector<int> point_cam = this->point_cameras();
     PcgReport<T> rep{};
     const SbaStatus st =
         form == 0 ? pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
                                                              v.diag_pair.data(), r.S.data(), r.e.data(), tolerance,
                                                              kMaxIt, x.data(), Minv.data(), work.data(), &rep)
                   : pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
-                        v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(),
-                        v.obs_camera.data(), r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(),
-                        tolerance, kMaxIt, x.data(), Minv.data(), work.data(), u.data(), t.data(), &rep);
+                        v.m, v.n, v.cam_ptr.data(), v.point_ptr.data(), v.point_obs.data(), point_cam.data(),
+                        r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(), tolerance, kMaxIt, x.data(),
+                        Minv.data(), work.data(), wp.data(), acc.data(), &rep);
     ASSERT_EQ(st, SbaStatus::kOk) << "form " << form;
     EXPECT_TRUE(rep.converged) << "form " << form << " residual " << rep.relative_residual;
     EXPECT_LE(double(rep.relative_residual), double(tolerance));
@@ -246,16 +253,17 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), u(3 * v.nnz), t(3 * v.n);
+  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), wp(27 * v.nnz), acc(nc);
+  const std::vector<int> point_cam = this->point_cameras();
   PcgReport<T> rep{};
   const std::size_t before = lmhls::test::allocation_count();
   const SbaStatus a = pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(v.m, v.num_pairs(), v.pair_cam.data(),
                                                                v.diag_pair.data(), r.S.data(), r.e.data(), T(1e-6),
                                                                kMaxIt, x.data(), Minv.data(), work.data(), &rep);
   const SbaStatus b = pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
-      v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(), v.obs_camera.data(),
-      r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(), T(1e-6), kMaxIt, x.data(), Minv.data(),
-      work.data(), u.data(), t.data(), &rep);
+      v.m, v.n, v.cam_ptr.data(), v.point_ptr.data(), v.point_obs.data(), point_cam.data(), r.Us.data(), r.Y.data(),
+      r.W.data(), r.Vi.data(), r.e.data(), T(1e-6), kMaxIt, x.data(), Minv.data(), work.data(), wp.data(),
+      acc.data(), &rep);
   const std::size_t after = lmhls::test::allocation_count();
   EXPECT_EQ(a, SbaStatus::kOk);
   EXPECT_EQ(b, SbaStatus::kOk);
