@@ -38,8 +38,8 @@ namespace {
 // and CHOLMOD's time grow with. Past it, forming S costs a pass over its terms each step (tens per
 // observation on photo collections: 11.4 M terms for 1.44 M observations at 3000 cameras) and holds the
 // term lists and tiles in memory, while the matrix-free product costs two streams of W per CG iteration; in
-// the benchmark (docs/ba.md, collection 3000 and 5000 cameras at 2 threads) matrix-free took 0.98 and 0.52
-// of pcg's time per step and 0.76 and 0.71 of its memory, so it is the choice there. With the S tiles on a
+// the benchmark (docs/ba.md, collection 3000 and 5000 cameras at 2 threads) matrix-free took 0.58 and 0.34
+// of pcg's time per step and 0.74 and 0.69 of its memory, so it is the choice there. With the S tiles on a
 // shipped top (tiles_required) pcg takes its place.
 struct AutoChoice {
   SolverKind kind;
