@@ -36,8 +36,8 @@ namespace {
 // otherwise CHOLMOD while S is small enough that its factor stays cheap; beyond, conjugate gradients on the
 // implicit S (matrix-free). The threshold is the number of S tiles (pairs), which both the factor's fill
 // and CHOLMOD's time grow with. Past it, forming S costs a pass over its terms each step (tens per
-// observation on photo collections: 11.4 M terms for 1.44 M observations at 3000 cameras) and holds the
-// term lists and tiles in memory, while the matrix-free product costs two streams of W per CG iteration; in
+// observation on photo collections: 18 M terms for 1.44 M observations at 3000 cameras) and holds the
+// term lists and tiles in memory, while the matrix-free product costs one stream of W per CG iteration; in
 // the benchmark (docs/ba.md, collection 3000 and 5000 cameras at 2 threads) matrix-free took 0.58 and 0.34
 // of pcg's time per step and 0.74 and 0.69 of its memory, so it is the choice there. With the S tiles on a
 // shipped top (tiles_required) pcg takes its place.

@@ -11,8 +11,8 @@
 //           step of Agarwal et al. 2010 / Ceres's ITERATIVE_SCHUR, no factorisation and no fill-in.
 //   matrix-free: the same PCG without S (Agarwal et al.'s implicit Schur complement, Ceres's default
 //           ITERATIVE_SCHUR): each product is S p = U* p - W (V*^-1 (W^T p)) from the per-observation W
-//           blocks (pcg_solve.hpp, matrix_free_product), the Schur-Jacobi blocks U*_j - sum Y W^T per
-//           camera. A product costs 54 multiply-adds per observation instead of 162 per tile, but S is never
+//           blocks, W read once per product in point order (pcg_solve.hpp, matrix_free_product), the
+//           Schur-Jacobi blocks U*_j - sum Y W^T per camera. A product costs 54 multiply-adds per observation instead of 162 per tile, but S is never
 //           formed (243 per term) and the term lists are never built, so it wins when a step needs few CG
 //           iterations (large damping, long tracks) and always in memory.
 //   kernel: the dense Cholesky HLS kernel hls/sba/s_solve.hpp in C-simulation (the step the cycle model
