@@ -113,8 +113,8 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
                   "robust loss: none (default, least squares) | huber | cauchy (as Ceres's loss functions)");
   sub->add_option("--loss-scale", args->settings.loss_scale, "robust loss scale a, pixels (default 1)");
   sub->add_option("--threads", args->settings.threads,
-                  "threads for the S tiles and the PCG product (default 0: every hardware thread; the result "
-                  "is the same for every count)");
+                  "threads for the Jacobian, normal blocks, S tiles, PCG products and back substitution "
+                  "(default 0: every hardware thread; the result is the same for every count)");
   sub->add_option("--backend", args->settings.backend,
                   "where the S tiles are computed: template (default) | csim (the shipped S-tile top in "
                   "C-simulation, as many calls as the problem needs) | xrt (that top on a board, --xclbin)");

@@ -3,7 +3,8 @@
 //
 // Per iteration (kernels of hls/sba/ in C-simulation, precision T):
 //   augment U, V with mu = 1/radius -> V*^-1 -> Y -> S tiles (S-tile engine) -> e -> solve S delta_a = e
-//   (host: dense Cholesky or sparse LDL^T) -> back-substitution delta_b -> candidate cost.
+//   (host: dense Cholesky, CHOLMOD or PCG; matrix-free PCG skips the S tiles) -> back-substitution delta_b
+//   -> candidate cost.
 // Step control: rho = actual / model reduction, model reduction = delta.g - |J delta|^2 / 2 with
 // g = J^T eps. rho > 1e-3 accepts the step and widens the radius by 1 / max(1/3, 1 - (2 rho - 1)^3);
 // otherwise the radius shrinks by a factor that doubles on consecutive failures. Projections, the
@@ -55,7 +56,8 @@ struct BaOptions {
   // Otherwise shared (a COLMAP camera's intrinsics, one for all its images) or held; the reduced solve is
   // then over the free parameters (reduced_solver.hpp, CHOLMOD, whatever `solver` says).
   FreeParameters free;
-  // Threads for the steps that split (the S tiles, the PCG product): 0 = every hardware thread. Results
+  // Threads for the steps that split (Jacobian, U/V/W, gradients, Y, e, back substitution, the S tiles, the
+  // PCG products; parallel_steps.hpp, parallel_schur.hpp): 0 = every hardware thread. Results
   // are the same bits for every count (host/ba/parallel_schur.hpp).
   int threads = 0;
 };

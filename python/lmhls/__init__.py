@@ -270,7 +270,7 @@ def bundle_adjust(
             top of this precision in C-simulation, as many calls as the problem needs; the summary's
             ``hw_model["s_engine"]["device"]`` gives the calls and their transfers) or ``"xrt"`` (that top on
             a board, ``xclbin`` its FPGA binary).
-        threads: threads for the S tiles and the PCG product (default 0: every hardware thread); the
+        threads: threads for the steps that split, as ``lmhls ba --threads`` (default 0: every hardware thread); the
             result is the same for every count.
 
     With ``precision="float"`` on values float cannot evaluate faithfully (the double cost of the result
