@@ -30,15 +30,11 @@ bool parallel_s_tiles(const Visibility& vis, WorkerPool& pool, const T* ustar, c
   using Mx = HostMaxima;
   const std::vector<int> runs =
       cut(vis.num_pairs(), kTermsPerRun, [&](int p) { return 1L + vis.pair_ptr[p + 1] - vis.pair_ptr[p]; });
-  std::vector<char> ok(runs.size() - 1, 1);
-  pool.run(static_cast<int>(runs.size()) - 1, [&](int r) {
-    const int p0 = runs[r], p1 = runs[r + 1];
-    ok[r] = sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
-                vis.m, p1 - p0, vis.pair_cam.data() + 2 * static_cast<long>(p0), vis.pair_ptr.data() + p0,
-                vis.term_y.data(), vis.term_w.data(), ustar, y, w, s + sba::kUBlock * static_cast<long>(p0)) ==
-            sba::SbaStatus::kOk;
+  return all_runs(pool, runs, [&](long p0, int count) {
+    return sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
+               vis.m, count, vis.pair_cam.data() + 2 * p0, vis.pair_ptr.data() + p0, vis.term_y.data(),
+               vis.term_w.data(), ustar, y, w, s + sba::kUBlock * p0) == sba::SbaStatus::kOk;
   });
-  return std::all_of(ok.begin(), ok.end(), [](char v) { return v != 0; });
 }
 
 template <class T>
@@ -111,22 +107,17 @@ bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, T* y, const T* w, con
   const Visibility& v = *vis_;
   ustar_ = ustar;
   vinv_ = vinv;
-  const int camera_runs = static_cast<int>(camera_begin_.size()) - 1;
-  std::vector<char> ok(camera_runs, 1);
-  pool_->run(camera_runs, [&](int r) {
-    const long j0 = camera_begin_[r];
-    ok[r] = sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kObs>(
-                camera_begin_[r + 1] - camera_begin_[r], v.cam_ptr.data() + j0, ustar + sba::kUBlock * j0, y, w,
-                minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
+  const bool ok = all_runs(*pool_, camera_begin_, [&](long j0, int count) {
+    return sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0,
+                                                                    ustar + sba::kUBlock * j0, y, w,
+                                                                    minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
   });
   // Y is dead from here on (the blocks above were its last use): W in point order takes its place.
-  pool_->run(static_cast<int>(obs_begin_.size()) - 1, [&](int r) {
-    const long k0 = obs_begin_[r];
-    sba::matrix_free_point_order<T, Mx::kObs>(obs_begin_[r + 1] - obs_begin_[r], v.point_obs.data() + k0, w,
-                                              y + sba::kWBlock * k0);
+  for_each_run(*pool_, obs_begin_, [&](long k0, int count) {
+    sba::matrix_free_point_order<T, Mx::kObs>(count, v.point_obs.data() + k0, w, y + sba::kWBlock * k0);
   });
   wp_ = y;
-  return std::all_of(ok.begin(), ok.end(), [](char x) { return x != 0; });
+  return ok;
 }
 
 template <class T>
@@ -142,15 +133,15 @@ void ParallelMatrixFreeProduct<T>::operator()(const T* p, T* q) const {
                                                                         v.point_ptr.data() + i0, point_cam_.data(),
                                                                         wp_, vinv_ + sba::kVBlock * i0, p, part);
   });
-  pool_->run(static_cast<int>(camera_begin_.size()) - 1, [&](int r) {
-    const long j0 = camera_begin_[r], j1 = camera_begin_[r + 1];
+  const int point_runs = runs();
+  for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
     T* acc = acc_.data();
-    for (long x = sba::kCnp * j0; x < sba::kCnp * j1; ++x) {
+    for (long x = sba::kCnp * j0; x < sba::kCnp * (j0 + count); ++x) {
       T sum = partial_[x];
-      for (int u = 1; u < runs(); ++u) sum += partial_[words * u + x];
+      for (int u = 1; u < point_runs; ++u) sum += partial_[words * u + x];
       acc[x] = sum;
     }
-    sba::matrix_free_camera_pass<T, Mx::kCameras>(j1 - j0, ustar_ + sba::kUBlock * j0, p + sba::kCnp * j0,
+    sba::matrix_free_camera_pass<T, Mx::kCameras>(count, ustar_ + sba::kUBlock * j0, p + sba::kCnp * j0,
                                                   acc + sba::kCnp * j0, q + sba::kCnp * j0);
   });
 }

@@ -1,7 +1,5 @@
 #include "host/ba/parallel_steps.hpp"
 
-#include <algorithm>
-
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
@@ -26,69 +24,54 @@ ParallelSteps<T>::ParallelSteps(const Visibility& vis, WorkerPool& pool)
 template <class T>
 bool ParallelSteps<T>::jacobian(const T* cameras, const T* points, sba::JacobianMode mode, T* A, T* B) const {
   const Visibility& v = *vis_;
-  const int runs = static_cast<int>(camera_begin_.size()) - 1;
-  std::vector<char> ok(runs, 1);
-  pool_->run(runs, [&](int r) {
-    const long j0 = camera_begin_[r];
-    ok[r] = sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
-                camera_begin_[r + 1] - camera_begin_[r], v.n, v.cam_ptr.data() + j0, v.obs_point.data(),
-                cameras + sba::kCnp * j0, points, mode, A, B) == sba::SbaStatus::kOk;
+  return all_runs(*pool_, camera_begin_, [&](long j0, int count) {
+    return sba::jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(count, v.n, v.cam_ptr.data() + j0,
+                                                                 v.obs_point.data(), cameras + sba::kCnp * j0,
+                                                                 points, mode, A, B) == sba::SbaStatus::kOk;
   });
-  return std::all_of(ok.begin(), ok.end(), [](char x) { return x != 0; });
 }
 
 template <class T>
 void ParallelSteps<T>::normal_blocks(const T* A, const T* B, T* U, T* V, T* W) const {
   const Visibility& v = *vis_;
-  pool_->run(static_cast<int>(camera_begin_.size()) - 1, [&](int r) {
-    const long j0 = camera_begin_[r];
-    sba::compute_u<T, Mx::kCameras, Mx::kObs>(camera_begin_[r + 1] - camera_begin_[r], v.cam_ptr.data() + j0, A,
-                                              U + sba::kUBlock * j0);
+  for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
+    sba::compute_u<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0, A, U + sba::kUBlock * j0);
   });
-  pool_->run(static_cast<int>(point_begin_.size()) - 1, [&](int r) {
-    const long i0 = point_begin_[r];
-    sba::compute_v<T, Mx::kPoints, Mx::kObs>(point_begin_[r + 1] - point_begin_[r], v.point_ptr.data() + i0,
-                                             v.point_obs.data(), B, V + sba::kVBlock * i0);
+  for_each_run(*pool_, point_begin_, [&](long i0, int count) {
+    sba::compute_v<T, Mx::kPoints, Mx::kObs>(count, v.point_ptr.data() + i0, v.point_obs.data(), B,
+                                             V + sba::kVBlock * i0);
   });
-  pool_->run(static_cast<int>(obs_begin_.size()) - 1, [&](int r) {
-    const long o0 = obs_begin_[r];
-    sba::compute_w<T, Mx::kObs>(obs_begin_[r + 1] - obs_begin_[r], A + sba::kABlock * o0, B + sba::kBBlock * o0,
-                                W + sba::kWBlock * o0);
+  for_each_run(*pool_, obs_begin_, [&](long o0, int count) {
+    sba::compute_w<T, Mx::kObs>(count, A + sba::kABlock * o0, B + sba::kBBlock * o0, W + sba::kWBlock * o0);
   });
 }
 
 template <class T>
 void ParallelSteps<T>::gradients(const T* A, const T* B, const T* error, T* eps_a, T* eps_b) const {
   const Visibility& v = *vis_;
-  pool_->run(static_cast<int>(camera_begin_.size()) - 1, [&](int r) {
-    const long j0 = camera_begin_[r];
-    sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(camera_begin_[r + 1] - camera_begin_[r], v.cam_ptr.data() + j0,
-                                                  A, error, eps_a + sba::kCnp * j0);
+  for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
+    sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0, A, error, eps_a + sba::kCnp * j0);
   });
-  pool_->run(static_cast<int>(point_begin_.size()) - 1, [&](int r) {
-    const long i0 = point_begin_[r];
-    sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(point_begin_[r + 1] - point_begin_[r], v.point_ptr.data() + i0,
-                                                 v.point_obs.data(), B, error, eps_b + sba::kPnp * i0);
+  for_each_run(*pool_, point_begin_, [&](long i0, int count) {
+    sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(count, v.point_ptr.data() + i0, v.point_obs.data(), B, error,
+                                                 eps_b + sba::kPnp * i0);
   });
 }
 
 template <class T>
 void ParallelSteps<T>::y_blocks(const T* W, const T* vinv, T* Y) const {
   const Visibility& v = *vis_;
-  pool_->run(static_cast<int>(obs_begin_.size()) - 1, [&](int r) {
-    const long o0 = obs_begin_[r];
-    sba::y_blocks<T, Mx::kPoints, Mx::kObs>(obs_begin_[r + 1] - obs_begin_[r], v.obs_point.data() + o0,
-                                            W + sba::kWBlock * o0, vinv, Y + sba::kWBlock * o0);
+  for_each_run(*pool_, obs_begin_, [&](long o0, int count) {
+    sba::y_blocks<T, Mx::kPoints, Mx::kObs>(count, v.obs_point.data() + o0, W + sba::kWBlock * o0, vinv,
+                                            Y + sba::kWBlock * o0);
   });
 }
 
 template <class T>
 void ParallelSteps<T>::reduced_rhs(const T* eps_a, const T* Y, const T* eps_b, T* e) const {
   const Visibility& v = *vis_;
-  pool_->run(static_cast<int>(camera_begin_.size()) - 1, [&](int r) {
-    const long j0 = camera_begin_[r];
-    sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(camera_begin_[r + 1] - camera_begin_[r],
-                                                             v.cam_ptr.data() + j0, v.obs_point.data(),
+  for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
+    sba::reduced_rhs<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(count, v.cam_ptr.data() + j0, v.obs_point.data(),
                                                              eps_a + sba::kCnp * j0, Y, eps_b, e + sba::kCnp * j0);
   });
 }
@@ -97,11 +80,10 @@ template <class T>
 void ParallelSteps<T>::back_substitution(const T* W, const T* vinv, const T* eps_b, const T* delta_a,
                                          T* delta_b) const {
   const Visibility& v = *vis_;
-  pool_->run(static_cast<int>(point_begin_.size()) - 1, [&](int r) {
-    const long i0 = point_begin_[r];
+  for_each_run(*pool_, point_begin_, [&](long i0, int count) {
     sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
-        point_begin_[r + 1] - point_begin_[r], v.point_ptr.data() + i0, v.point_obs.data(), v.obs_camera.data(), W,
-        vinv + sba::kVBlock * i0, eps_b + sba::kPnp * i0, delta_a, delta_b + sba::kPnp * i0);
+        count, v.point_ptr.data() + i0, v.point_obs.data(), v.obs_camera.data(), W, vinv + sba::kVBlock * i0,
+        eps_b + sba::kPnp * i0, delta_a, delta_b + sba::kPnp * i0);
   });
 }
 

@@ -235,7 +235,11 @@ struct ReducedSolver<T>::Impl {
             dim, *matrix_free, minv.data(), e, T(pcg.tolerance), pcg.max_iterations, rhs.data(), work.data(), &rep,
             T(pcg.model_tolerance));
     iterations = rep.iterations;
-    if (st != sba::SbaStatus::kOk) return false;
+    return st == sba::SbaStatus::kOk && finite_step(delta_a);
+  }
+
+  // delta_a = the solve's result (rhs), false if any of it is not finite.
+  bool finite_step(T* delta_a) const {
     for (int i = 0; i < dim; ++i) {
       if (!std::isfinite(static_cast<double>(rhs[i]))) return false;
       delta_a[i] = rhs[i];
@@ -297,11 +301,7 @@ struct ReducedSolver<T>::Impl {
       if (cholmod.info() != Eigen::Success) return false;
       for (int i = 0; i < dim; ++i) rhs[i] = T(rhs_d[i]);
     }
-    for (int i = 0; i < dim; ++i) {
-      if (!std::isfinite(static_cast<double>(rhs[i]))) return false;
-      delta_a[i] = rhs[i];
-    }
-    return true;
+    return finite_step(delta_a);
   }
 };
 

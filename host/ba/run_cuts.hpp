@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/ba/visibility.hpp"
+#include "host/common/worker_pool.hpp"
 
 namespace lmhls::ba {
 
@@ -50,6 +51,20 @@ inline std::vector<int> point_runs(const Visibility& v, int lanes) {
   });
   for (int& g : begin) g = std::min(v.n, lanes * g);
   return begin;
+}
+
+// f(first, count) for every range of a cut (`begin` as cut() returns it), spread over `pool`.
+template <class F>
+void for_each_run(WorkerPool& pool, const std::vector<int>& begin, F f) {
+  pool.run(static_cast<int>(begin.size()) - 1, [&](int r) { f(begin[r], begin[r + 1] - begin[r]); });
+}
+
+// for_each_run with an f that says whether its range succeeded: true when every range did.
+template <class F>
+bool all_runs(WorkerPool& pool, const std::vector<int>& begin, F f) {
+  std::vector<char> ok(begin.size() - 1, 1);
+  pool.run(static_cast<int>(ok.size()), [&](int r) { ok[r] = f(begin[r], begin[r + 1] - begin[r]) ? 1 : 0; });
+  return std::all_of(ok.begin(), ok.end(), [](char x) { return x != 0; });
 }
 
 }  // namespace lmhls::ba
