@@ -52,7 +52,8 @@ struct Row {
   std::string status, solver;
 };
 
-Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int max_iterations, int threads) {
+Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int max_iterations, int threads,
+              bool progress) {
   // The problem keeps its own copies of the parameters; p is released by the caller only after the run.
   std::vector<double> cams = p.cameras, pts = p.points;
   ceres::Problem problem;
@@ -71,8 +72,10 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   opt.linear_solver_ordering.reset(ordering);
   opt.num_threads = threads;
   opt.max_num_iterations = max_iterations;
-  opt.minimizer_progress_to_stdout = false;
-  opt.logging_type = ceres::SILENT;
+  // --progress: Ceres's per-iteration table (cost, |gradient|, radius, CG iterations) on stdout, to set
+  // beside lmhls ba's own log; the summary line stays the last line.
+  opt.minimizer_progress_to_stdout = progress;
+  opt.logging_type = progress ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   ceres::Solver::Summary s;
   ceres::Solve(opt, &problem, &s);
   Row r;
@@ -89,7 +92,8 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
   return r;
 }
 
-Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int max_iterations, int threads) {
+Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int max_iterations, int threads,
+              bool progress) {
   lmhls::ba::BaOptions o;
   o.solver = kind;
   o.max_iterations = max_iterations;
@@ -104,6 +108,10 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
   r.status = lmhls::ba::status_name(res.status);
   r.solver = res.solver;
   r.linear_iterations = res.linear_iterations;
+  if (progress)
+    for (const auto& it : res.log)
+      std::printf("%4d %.9e %+.3e rho %+.3e radius %.3e cg %d%s\n", it.iteration, it.cost, it.cost_change, it.rho,
+                  it.radius, it.linear_iterations, it.accepted ? "" : " rejected");
   // Modeled hardware ms per iteration of the S-tile step, the one step of the iteration that has shipped
   // tops, on the KC705-fitting engine, when the modeled design fits the part (model_fits_part: DSP and
   // every step's on-chip buffers); otherwise no figure (printed negative, shown "-"). The other steps have
@@ -116,11 +124,14 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
 
 int main(int argc, char** argv) {
   int max_iterations = 50, threads = 1;
+  bool progress = false;
   std::string solver, file;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--max-iterations" && a + 1 < argc)
       max_iterations = std::atoi(argv[++a]);
+    else if (s == "--progress")
+      progress = true;
     else if (s == "--threads" && a + 1 < argc)
       threads = std::max(1, std::atoi(argv[++a]));
     else if (s == "--solver" && a + 1 < argc)
@@ -132,20 +143,20 @@ int main(int argc, char** argv) {
   if (file.empty() || (!ceres_side && !lmhls_side)) {
     std::fprintf(stderr,
                  "usage: lmhls_ba_vs_ceres --solver ceres-sparse|ceres-iterative|ceres-dense|lmhls-dense|"
-                 "lmhls-sparse|lmhls-pcg|lmhls-matrix-free|lmhls-auto [--max-iterations N] [--threads N] PROBLEM.bal\n");
+                 "lmhls-sparse|lmhls-pcg|lmhls-matrix-free|lmhls-auto [--max-iterations N] [--threads N] [--progress] PROBLEM.bal\n");
     return 2;
   }
   try {
     const lmhls::ba::BalProblem p = lmhls::ba::read_bal(file);
     Row r;
     if (solver == "ceres-sparse")
-      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations, threads);
+      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations, threads, progress);
     else if (solver == "ceres-iterative")
-      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations, threads);
+      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations, threads, progress);
     else if (solver == "ceres-dense")
-      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations, threads);
+      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations, threads, progress);
     else
-      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations, threads);
+      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations, threads, progress);
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("solver=%s used=%s m=%d n=%d nnz=%d initial=%.9e final=%.9e iterations=%d linear=%ld "

@@ -10,8 +10,12 @@
 //   vector passes                    9 words per clock (the vectors are partitioned cyclically by 9): p.q;
 //                                    x += alpha p, r -= alpha q and r.r (3 products per word: 2 clocks per
 //                                    9 words on 18 multipliers); r.z (fused with the preconditioner on the
-//                                    second row of multipliers); p = z + beta p; each dot product ends with
-//                                    an L-lane fold, alpha and beta cost a divide, |r| a square root;
+//                                    second row of multipliers); p = z + beta p; the model value
+//                                    Q = -x.(e + r) / 2 as two dot products x.e and x.r (1 clock per 9
+//                                    words each); each dot product ends with an L-lane fold, alpha and beta
+//                                    cost a divide, |r| a square root;
+//   residual replacement             every kPcgResidualResetPeriod iterations one more product, of x
+//                                    (read from DDR), and r = e - q (1 clock per 9 words);
 //   Schur-Jacobi set-up (per solve)  each 9x9 inverse (invert_spd9: 9^3/6 multiply-adds for the Cholesky
 //                                    factor, 9 forward and 9 backward substitutions, ~2 9^3/3) on the row
 //                                    unit's 9-wide rows: ceil(kInverseMacs / 9) clocks per camera plus 9
@@ -22,7 +26,9 @@
 // budget (then they move no external bytes), else from DDR. The three 9m-word work vectors r, p and q (z
 // shares q, as in the kernel) are on chip when they fit; otherwise every vector pass and the product's p/q
 // accesses go to DDR as well. delta_a (x) streams from and to DDR in the update pass (2 x 9m words).
-// The solve = set-up + iterations x per-iteration, with the iteration count the run measured.
+// The solve = set-up + iterations x per-iteration + iterations / kPcgResidualResetPeriod replacements, with
+// the iteration count the run measured (a mean over steps: the replacements of one solve are
+// floor(iterations / 10), so the mean over-counts by less than one replacement per solve).
 //
 // Sharing. During the solve the S-tile engine is idle; its array has 243 / TermII multipliers and as many
 // adders (>= 27 and 27 for TermII <= 9), so the row unit can be the engine's array behind 2:1 operand
@@ -33,6 +39,7 @@
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -48,13 +55,16 @@ struct PcgCycleReport {
   StepRoofline precondition;  // z = M^-1 r (+ r.z)
   StepRoofline vectors;       // p.q, x/r update + r.r, p update, divides and square root
   StepRoofline setup;         // per solve: Schur-Jacobi inverses, r = e, z, p, delta_a out
+  StepRoofline reset;         // one residual replacement: q = S x, r = e - q
   long iteration_cycles;      // product + precondition + vectors
   bool s_on_chip, blocks_on_chip, vectors_on_chip;
   long bram18k;               // BRAM18 blocks of what is on chip
   int dsp_dedicated;          // DSP48 of a dedicated row unit (18 multipliers, 18 + L adders)
   int dsp_shared_extra;       // 0: the row unit is the idle S-tile engine's array
   long solve_cycles(double iterations) const {
-    return setup.cycles() + static_cast<long>(iterations * static_cast<double>(iteration_cycles) + 0.5);
+    const double per_iteration = static_cast<double>(iteration_cycles) +
+                                 static_cast<double>(reset.cycles()) / kPcgResidualResetPeriod;
+    return setup.cycles() + static_cast<long>(iterations * per_iteration + 0.5);
   }
 };
 
@@ -99,18 +109,29 @@ PcgCycleReport pcg_cycles(int m, int num_pairs) {
   rep.precondition.port_cycles = port_cycles(pre_bytes, kPcgAxiBits);
   rep.precondition.dram_cycles = dram_cycles<Mem>(pre_bytes, f);
 
-  // Vector passes, 9 words per clock: p.q (1 clock per 9 words), update + r.r (2), p update (1).
+  // Vector passes, 9 words per clock: p.q (1 clock per 9 words), update + r.r (2), x.e and x.r (1 each),
+  // p update (1).
   const long per9 = ceil_div(dim, kCnp);
-  // x read and written every iteration; off chip also p, q (p.q), r, q, r (update), z, p, p (p update).
-  const long vec_bytes = 2 * dim * w + vec_off * (2 * dim + 3 * dim + 3 * dim) * w;
-  rep.vectors.compute_cycles = pipelined_loop_cycles(Lm + kTree9 + La, 1, per9) + kFold + Ld  // p.q, alpha
+  const long dot9 = pipelined_loop_cycles(Lm + kTree9 + La, 1, per9) + kFold;
+  // x read and written in the update and read twice for Q, e read for Q; off chip also p, q (p.q), r, q, r
+  // (update), r (x.r), z, p, p (p update).
+  const long vec_bytes = 5 * dim * w + vec_off * (2 * dim + 3 * dim + dim + 3 * dim) * w;
+  rep.vectors.compute_cycles = dot9 + Ld                                                     // p.q, alpha
                                + pipelined_loop_cycles(Lm + La, 2, per9) + kFold + Ls + Ld   // update, |r|
+                               + 2 * dot9                                                    // x.e, x.r
                                + Ld                                                          // beta
                                + pipelined_loop_cycles(Lm + La, 1, per9);                    // p update
   rep.vectors.port_cycles = port_cycles(vec_bytes, kPcgAxiBits);
   rep.vectors.dram_cycles = dram_cycles<Mem>(vec_bytes, f);
 
   rep.iteration_cycles = rep.product.cycles() + rep.precondition.cycles() + rep.vectors.cycles();
+
+  // Residual replacement: the product's schedule and bytes with x read from DDR in place of p, then
+  // r = e - q, 9 words per clock (e read; q and r off chip too when the vectors are).
+  const long reset_bytes = product_bytes + dim * w + dim * w + vec_off * 2 * dim * w;
+  rep.reset.compute_cycles = rep.product.compute_cycles + pipelined_loop_cycles(La, 1, per9);
+  rep.reset.port_cycles = port_cycles(reset_bytes, kPcgAxiBits);
+  rep.reset.dram_cycles = dram_cycles<Mem>(reset_bytes, f);
 
   // Set-up: read the m diagonal tiles and e, write the blocks (unless on chip) and finally delta_a; the
   // inverses run camera after camera on the row unit.

@@ -10,8 +10,13 @@
 //            max_iterations;  z = M^-1 r,  beta = r.z_new / rz,  p = z + beta p.
 // Optionally also the truncated-Newton test of Nash & Sofer (Ceres's ITERATIVE_SCHUR with forcing eta):
 // stop once i (Q_{i-1} - Q_i) / |Q_i| <= model_tolerance for the quadratic model Q(x) = x^T S x / 2 - e^T x.
-// CG gives Q for free: Q(x + alpha p) - Q(x) = -alpha r.z + alpha^2 p.q / 2 = -alpha rz / 2 (alpha = rz / p.q),
-// so Q_0 = 0 and Q_i = Q_{i-1} - alpha rz / 2.
+// With r = e - S x, Q(x) = -x.(e + r) / 2 (x^T S x = x.e - x.r), two dot products per iteration. The
+// recurrence Q_i = Q_{i-1} - alpha rz / 2 (exact for exactly conjugate directions) is not used: in long
+// solves the directions lose conjugacy in rounding and the recurrence's Q is no longer that of x.
+// Residual replacement: the recurrence r -= alpha q drifts from e - S x by rounding, so every
+// kPcgResidualResetPeriod = 10 iterations r is recomputed as e - S x (one extra product; Ceres's
+// ConjugateGradientsSolver does the same with its residual_reset_period of 10, and computes Q from x and r
+// as here), so the residual test and Q are those of the iterate returned.
 // p.q <= 0 means S is not positive definite (p is a direction of non-positive curvature): kSingular, as
 // s_solve reports a non-positive pivot, so the LM loop rejects the step and damps more.
 //
@@ -45,11 +50,17 @@
 namespace lmhls {
 namespace sba {
 
+// Every this many CG iterations the residual is recomputed from x (r = e - S x): one product more.
+constexpr int kPcgResidualResetPeriod = 10;
+
+// Products q = S p of a solve of `iterations` CG iterations, the residual replacements included.
+inline long pcg_products(long iterations) { return iterations + iterations / kPcgResidualResetPeriod; }
+
 // What one solve did.
 template <class T>
 struct PcgReport {
-  int iterations;          // CG iterations run (products q = S p)
-  T relative_residual;     // |e - S delta_a| / |e| by the recurrence, at the end
+  int iterations;          // CG iterations run (products: pcg_products(iterations))
+  T relative_residual;     // |e - S delta_a| / |e| by the recurrence (exact at each reset), at the end
   bool converged;          // relative_residual <= tolerance, or the model-decrease test passed
 };
 
@@ -452,19 +463,31 @@ PcgIterations:
     if (!hls_isfinite(pq)) return SbaStatus::kNonFinite;
     if (!(pq > T(0))) return SbaStatus::kSingular;
     const T alpha = rz / pq;
+    const bool reset = (it + 1) % kPcgResidualResetPeriod == 0;
   PcgUpdate:
     for (int i = 0; i < dim; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
 #pragma HLS PIPELINE II=1
       delta_a[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
+      if (!reset) r[i] -= alpha * q[i];
+    }
+    if (reset) {
+      op(delta_a, q);
+    PcgResidualReset:
+      for (int i = 0; i < dim; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
+#pragma HLS PIPELINE II=1
+        r[i] = e[i] - q[i];
+      }
     }
     report->iterations = it + 1;
     const T r_norm = hls_sqrt(inner_product<T, MaxDim, L>(r, r, dim));
     report->relative_residual = r_norm / e_norm;
     if (!hls_isfinite(r_norm)) return SbaStatus::kNonFinite;
-    const T decrease = T(0.5) * alpha * rz;
-    model -= decrease;
+    const T model_new = T(-0.5) * (inner_product<T, MaxDim, L>(delta_a, e, dim) +
+                                   inner_product<T, MaxDim, L>(delta_a, r, dim));
+    const T decrease = model - model_new;
+    model = model_new;
     const bool model_done = model_tolerance > T(0) && T(it + 1) * decrease <= model_tolerance * (-model);
     if (r_norm <= tolerance * e_norm || model_done) {
       report->converged = true;

@@ -191,6 +191,45 @@ TYPED_TEST(PcgSolve, IterationLimitZeroRightHandSideAndSizes) {
             SbaStatus::kTooLarge);
 }
 
+// Every kPcgResidualResetPeriod iterations r is recomputed as e - S x: one product more than the CG
+// iterations (counted through the operator), and the residual reported at such an iteration is the true
+// residual of the iterate returned, to the rounding of that product: |e - S x| computed in T differs from
+// the exact one by <= ~9 eps |S| |x| per row (9-term tile sums, twice for the fold) plus eps |e|.
+TYPED_TEST(PcgSolve, ResidualIsRecomputedFromTheIterateEveryTenIterations) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  struct CountingProduct {
+    TileOperator<T, kMaxCam, kMaxPairs> tiles;
+    int* calls;
+    void operator()(const T* p, T* q) const {
+      ++*calls;
+      tiles(p, q);
+    }
+  };
+  std::vector<T> Minv(81 * v.m);
+  ASSERT_EQ((schur_jacobi_from_tiles<T, kMaxCam, kMaxPairs>(v.m, v.diag_pair.data(), r.S.data(), Minv.data())),
+            SbaStatus::kOk);
+  for (int limit : {9, 10, 20}) {
+    int calls = 0;
+    const CountingProduct op = {{v.m, v.num_pairs(), v.pair_cam.data(), r.S.data()}, &calls};
+    std::vector<T> x(nc), work(3 * nc);
+    PcgReport<T> rep{};
+    ASSERT_EQ((pcg_iterate<T, 9 * kMaxCam, kMaxIt>(nc, op, Minv.data(), r.e.data(), T(0), limit, x.data(),
+                                                   work.data(), &rep)),
+              SbaStatus::kOk);
+    ASSERT_EQ(rep.iterations, limit) << "the problem converges before " << limit << " iterations";
+    EXPECT_EQ(calls, pcg_products(limit));
+    EXPECT_EQ(calls, limit + limit / 10);
+    if (limit % kPcgResidualResetPeriod != 0) continue;
+    const Eigen::VectorXd xd = as_vector(x);
+    const double true_residual = (this->e - this->S * xd).norm() / this->e.norm();
+    const double rounding = 20 * this->eps() * (this->S.norm() * xd.norm() + this->e.norm()) / this->e.norm();
+    EXPECT_NEAR(double(rep.relative_residual), true_residual, rounding) << limit << " iterations";
+  }
+}
+
 // The model-decrease test stops at the first iteration i with i (Q_{i-1} - Q_i) <= eta |Q_i|, Q computed
 // here directly from the iterates, Q(x) = x^T S x / 2 - e^T x.
 TYPED_TEST(PcgSolve, ModelDecreaseTestStopsWhereTheQuadraticModelStalls) {
@@ -295,8 +334,11 @@ TEST(PcgCycleModel, OnChipTilesAreComputeBoundAndLargeProblemsStreamFromDram) {
   const long bytes = 270000L * (81 * 8 + 8);
   EXPECT_EQ(big.product.dram_cycles, dram_cycles<Kc705Memory>(bytes, 200.0));
   EXPECT_NEAR(big.product.dram_cycles, bytes * 200e6 / (0.7 * 12.8e9), 1.0);
-  // Per solve: set-up plus iterations x per-iteration.
-  EXPECT_EQ(big.solve_cycles(10.0) - big.solve_cycles(0.0), 10 * big.iteration_cycles);
+  // Per solve: set-up plus iterations x per-iteration plus one residual replacement (a product and a
+  // vector pass, x and e read) per 10 iterations.
+  EXPECT_EQ(big.solve_cycles(10.0) - big.solve_cycles(0.0), 10 * big.iteration_cycles + big.reset.cycles());
+  EXPECT_GT(big.reset.cycles(), big.product.cycles());
+  EXPECT_EQ(big.reset.dram_cycles, dram_cycles<Kc705Memory>(bytes + 2 * 27000 * 8, 200.0));
   EXPECT_EQ(big.iteration_cycles, big.product.cycles() + big.precondition.cycles() + big.vectors.cycles());
   // DSP: 18 multipliers and 18 + L adders dedicated; none when sharing the engine's array.
   EXPECT_EQ(big.dsp_dedicated, 18 * 11 + (18 + 5) * 3);
