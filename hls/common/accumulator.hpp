@@ -27,6 +27,15 @@ TreeLevels:
   return v[0];
 }
 
+// tree_reduce<T, 9> written out: (((v0 + v1) + (v2 + v3)) + ((v4 + v5) + (v6 + v7))) + v8, the same additions
+// in the same order, so the same bits. The 9-term sums of the SBA kernels (a row of a 9x9 block, W^T p) use
+// it: a CPU compiler keeps the written-out tree in registers, where it may leave tree_reduce's loops as
+// loops (the HLS UNROLL pragmas are for the HLS tool only). Does not modify v.
+template <class T>
+inline T tree_sum9(const T v[9]) {
+  return (((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))) + v[8];
+}
+
 // A running sum kept in Lanes interleaved partial sums; add() is called once per pipelined iteration.
 // add() picks its lane at run time (`next`), so the scheduler sees a read-modify-write of `lane` in every
 // iteration: a pipelined caller declares `#pragma HLS DEPENDENCE variable=<acc>.lane inter false`, which

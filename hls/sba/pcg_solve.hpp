@@ -191,7 +191,7 @@ PrecondCameras:
 #pragma HLS UNROLL
         prod[c] = b[kCnp * i + c] * x[c];
       }
-      z[kCnp * j + i] = tree_reduce<T, kCnp>(prod);
+      z[kCnp * j + i] = tree_sum9(prod);
     }
   }
 }
@@ -207,7 +207,7 @@ TileRowTerms:
 #pragma HLS UNROLL
     prod[c] = s[kCnp * r + c] * pk[c];
   }
-  return tree_reduce<T, kCnp>(prod);
+  return tree_sum9(prod);
 }
 
 // Row r of tile s times p_j[r], added to one lane of the column sums (the transposed product's terms).
@@ -324,13 +324,19 @@ MatFreePoints:
 #pragma HLS LOOP_TRIPCOUNT min=2 max=64
       const T* w = Wp + kWBlock * k;
       const T* pj = p + kCnp * point_cam[k];
+      // W_ij^T p_j by three 9-input adder trees, then one add per component into the point's sums: the
+      // loop carries one addition per block (not nine), in hardware and on a CPU alike.
+      T c0[kCnp], c1[kCnp], c2[kCnp];
     MatFreeGatherRows:
       for (int r = 0; r < kCnp; ++r) {
 #pragma HLS UNROLL
-        s0 += w[kPnp * r] * pj[r];
-        s1 += w[kPnp * r + 1] * pj[r];
-        s2 += w[kPnp * r + 2] * pj[r];
+        c0[r] = w[kPnp * r] * pj[r];
+        c1[r] = w[kPnp * r + 1] * pj[r];
+        c2[r] = w[kPnp * r + 2] * pj[r];
       }
+      s0 += tree_sum9(c0);
+      s1 += tree_sum9(c1);
+      s2 += tree_sum9(c2);
     }
     const T* vi = Vinv + kVBlock * i;
     const T t0 = vi[0] * s0 + vi[1] * s1 + vi[2] * s2;
@@ -365,7 +371,7 @@ MatFreeCameras:
       T prod[kCnp];
     MatFreeUCols:
       for (int c = 0; c < kCnp; ++c) prod[c] = u[kCnp * r + c] * pj[c];
-      q[kCnp * j + r] = tree_reduce<T, kCnp>(prod) + acc[kCnp * j + r];
+      q[kCnp * j + r] = tree_sum9(prod) + acc[kCnp * j + r];
     }
   }
 }
