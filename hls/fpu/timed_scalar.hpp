@@ -62,7 +62,8 @@ inline Timed<Fpu> sqrt(const Timed<Fpu>& a) {
   return {std::sqrt(a.v), a.t + Fpu::kSqrtLatency};
 }
 // Natural logarithm (Cauchy loss only). The FPU table has no log entry; we charge a divide plus a
-// multiply, the cost of a table-based log core, and no DSP. An approximation, used by no headline figure.
+// multiply, the cost of a table-based log core (counted as a divider). An approximation: the stream
+// model's Cauchy figures (the image path's default loss) carry it.
 template <class Fpu>
 inline Timed<Fpu> log(const Timed<Fpu>& a) {
   ++Timed<Fpu>::counts().div;

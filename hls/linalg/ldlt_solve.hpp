@@ -2,7 +2,10 @@
 //
 // For j = 0..P-1:  d_j = M_jj - sum_{k<j} L_jk^2 d_k,
 //                  L_ij = (M_ij - sum_{k<j} L_ik L_jk d_k) / d_j      (i > j),
-// then L z = b (forward), D w = z, L^T y = w (backward). M is SPD iff every d_j > 0; a pivot
+// then L z = b (forward), D w = z, L^T y = w (backward). Schedule (priced by ldlt_cycles in
+// rfm_cycle_model.hpp): every inner sum is a pipelined loop whose running sum is a dependent chain (one
+// adder latency per term after the products), and the rows of a column, the columns and the rows of each
+// substitution run one after another. M is SPD iff every d_j > 0; a pivot
 // d_j <= tol * max_k M_kk (tol = P * machine epsilon, the size of the rounding error of the sum) or a
 // non-finite one means the system is numerically singular, reported as false with y untouched.
 #pragma once
@@ -50,7 +53,10 @@ LdltForward:
   for (int i = 0; i < P; ++i) {
     T s = b[i];
   LdltForwardSum:
-    for (int k = 0; k < i; ++k) s = s - L[i][k] * z[k];
+    for (int k = 0; k < i; ++k) {
+#pragma HLS PIPELINE II=1
+      s = s - L[i][k] * z[k];
+    }
     z[i] = s;
   }
   T w[P];
@@ -59,7 +65,10 @@ LdltBackward:
     const int i = P - 1 - ii;
     T s = z[i] * inv_d[i];
   LdltBackwardSum:
-    for (int k = i + 1; k < P; ++k) s = s - L[k][i] * w[k];
+    for (int k = i + 1; k < P; ++k) {
+#pragma HLS PIPELINE II=1
+      s = s - L[k][i] * w[k];
+    }
     w[i] = s;
   }
 LdltCopy:

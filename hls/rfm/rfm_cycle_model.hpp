@@ -77,17 +77,19 @@ constexpr long sequential_dot_cycles(int terms) {
   return terms * (Fpu::kMulLatency + Fpu::kAddLatency);
 }
 
-// LDL^T of ldlt_solve.hpp with its inner sums as dependent chains and the rows of a column pipelined.
+// LDL^T of ldlt_solve.hpp as its loops are written: each inner sum is a pipelined loop whose running sum is
+// a dependent chain (the products, then one adder latency per term); the rows of a column (LdltRows), the
+// columns and the rows of both substitutions run one after another, one clock of loop control each.
 template <class Fpu>
 constexpr long ldlt_cycles(int P) {
   long c = Fpu::kAddLatency;  // A + mu I
   for (int j = 0; j < P; ++j) {
     const long chain = j * Fpu::kAddLatency + 2 * Fpu::kMulLatency;
-    c += chain + Fpu::kDivLatency;                                          // d_j, 1/d_j
-    c += pipelined_loop_cycles(chain + Fpu::kMulLatency, 1, P - j - 1);  // L_ij
+    c += chain + Fpu::kDivLatency + 1;                         // d_j, 1/d_j
+    c += long(P - j - 1) * (chain + Fpu::kMulLatency + 1);  // L_ij, row after row
   }
-  for (int i = 0; i < P; ++i) c += i * Fpu::kAddLatency + Fpu::kMulLatency;        // forward
-  for (int i = 0; i < P; ++i) c += (P - i - 1) * Fpu::kAddLatency + Fpu::kMulLatency;  // backward
+  for (int i = 0; i < P; ++i) c += i * Fpu::kAddLatency + Fpu::kMulLatency + 1;                  // forward
+  for (int i = 0; i < P; ++i) c += (P - i - 1) * Fpu::kAddLatency + 2 * Fpu::kMulLatency + 1;  // backward
   return c;
 }
 
@@ -214,6 +216,25 @@ MeasureDepth:
   return d;
 }
 
+// The Cauchy cost pass (RfmStreamObjective::cauchy_cost): rho(f^2) of each stored residual into Lanes
+// partial sums, one match per clock; its depth and operators measured on Timed<Fpu> like the fused pass.
+template <class Fpu>
+inline StreamDatapath<Fpu> measure_cauchy_cost_pass() {
+  using X = Timed<Fpu>;
+  const X f(0.3), scale(0.5), partial(0.0);
+  const OpCounts before = X::counts();
+  const X sum = partial + robust_rho(RobustLoss::kCauchy, X(f * f), scale);
+  const OpCounts after = X::counts();
+  StreamDatapath<Fpu> d;
+  d.ops.add = after.add - before.add;
+  d.ops.mul = after.mul - before.mul;
+  d.ops.div = after.div - before.div;
+  d.ops.sqrt = after.sqrt - before.sqrt;
+  d.ops.cmp = after.cmp - before.cmp;
+  d.depth = sum.t;
+  return d;
+}
+
 // Measured once per (residual, loss) at first use; static initialisation is thread-safe, so concurrent
 // refinements never touch the operator counters together.
 template <class Fpu>
@@ -234,8 +255,16 @@ inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, R
   constexpr int P = kStreamParams;
   constexpr int L = RfmTraits<T, Fpu>::kPassLanes;  // the fused pass's lanes (rfm_traits.hpp)
   const StreamDatapath<Fpu>& d = stream_datapath<Fpu>(kind, loss);
-  // Fused pass over the matches, then all 36 lane trees fold in parallel.
-  const long pass = pipelined_loop_cycles(d.depth, 1, n) + FpuStructure<Fpu>::reduction_depth(L);
+  // The pass as written in rfm_objective_stream.hpp: the fused loop over the matches padded to whole
+  // blocks of L, one per clock; StreamReduceSums, the kStreamSums lane sets folded by one L-input adder
+  // tree, a sum per clock; StreamUnpackRows/Columns, one clock per entry of A and per row; with the Cauchy
+  // loss, cauchy_cost's second pass over the stored residuals and its final fold.
+  const long padded = ceil_div(n, L) * L;
+  const long tree = FpuStructure<Fpu>::reduction_depth(L);
+  long pass = pipelined_loop_cycles(d.depth, 1, padded) + pipelined_loop_cycles(tree + 1, 1, kStreamSums) +
+              kStreamUpper + 2 * P;
+  static const StreamDatapath<Fpu> cauchy = measure_cauchy_cost_pass<Fpu>();
+  if (loss == RobustLoss::kCauchy) pass += pipelined_loop_cycles(cauchy.depth, 1, padded) + tree;
   const long gain = tree_dot_cycles<Fpu>(P) + Fpu::kAddLatency + Fpu::kDivLatency;  // h^T (mu h - g), rho
   const long accept = 1;  // state and A/g buffers swap
   const long damping_first = ceil_log2(P) * Fpu::kCmpLatency + Fpu::kMulLatency;
@@ -263,14 +292,16 @@ StreamStageTable:
   e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz);
   e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, true);
   rfm_sum_run(e, case1, case2);
-  // The fused datapath is fully pipelined: every operator is its own instance. The control and solver
-  // share one multiplier, one adder, one divider and one square root.
+  // The fused datapath is fully pipelined: every operator is its own instance, and so are the fold's L - 1
+  // adders and the Cauchy cost pass's operators (the top has that loop whatever loss a run selects, as the
+  // datapath has every arm). The control and solver share one multiplier, one adder, one divider and one
+  // square root.
   OpCounts shared;
-  shared.add = 1;
+  shared.add = 1 + (L - 1);
   shared.mul = 1;
   shared.div = 1;
   shared.sqrt = 1;
-  e.dsp = int(dsp_of<Fpu>(d.ops) + dsp_of<Fpu>(shared));
+  e.dsp = int(dsp_of<Fpu>(d.ops) + dsp_of<Fpu>(shared) + dsp_of<Fpu>(cauchy.ops));
   return e;
 }
 

@@ -342,19 +342,28 @@ struct RfmStreamObjective {
                                                         m.x2[i], m.y2[i], i < n, loss, sc, j, acc);
       }
     }
+    // The lanes of the kStreamSums sums are folded by one adder tree (Lanes - 1 adders), a sum per clock:
+    // kStreamSums clocks plus the tree's depth (rfm_cycle_model.hpp prices this loop as written).
+    T sums[kStreamSums];
+#pragma HLS ARRAY_PARTITION variable=sums complete
+  StreamReduceSums:
+    for (int k = 0; k < kStreamSums; ++k) {
+#pragma HLS PIPELINE II=1
+      sums[k] = tree_reduce<T, Lanes>(acc[k]);
+    }
     int k = 0;
-  StreamReduceRows:
+  StreamUnpackRows:
     for (int r = 0; r < kParams; ++r) {
-      g[r] = tree_reduce<T, Lanes>(acc[kStreamGradient + r]);
-    StreamReduceColumns:
+      g[r] = sums[kStreamGradient + r];
+    StreamUnpackColumns:
       for (int c = r; c < kParams; ++c) {
-        const T a = tree_reduce<T, Lanes>(acc[k]);
-        A[r][c] = a;
-        A[c][r] = a;
+#pragma HLS PIPELINE II=1
+        A[r][c] = sums[k];
+        A[c][r] = sums[k];
         ++k;
       }
     }
-    const T cost = tree_reduce<T, Lanes>(acc[kStreamCost]);
+    const T cost = sums[kStreamCost];
     return loss == RobustLoss::kCauchy ? cauchy_cost(scale) : cost;
   }
 

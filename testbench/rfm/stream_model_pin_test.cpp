@@ -3,8 +3,12 @@
 // The seed model is pinned by its closed forms and Table 8 (testbench/fpu/); the stream model was only
 // checked to be positive, so a change that doubled its cycles passed. Here every stage of one case-1 and
 // one case-2 iteration, the run totals at the seed's sizes and the DSP count are pinned to the values the
-// model gives today (Kintex7Fpu200, 200 MHz), and the pass is checked against its closed form
-//   pass = depth + (n - 1) * II + ceil(log2 L) * add_latency.
+// model gives today (Kintex7Fpu200, 200 MHz), and the pass and the LDL^T solve are checked against closed
+// forms of their loops as written (rfm_objective_stream.hpp, ldlt_solve.hpp):
+//   pass = depth + (ceil(n / L) L - 1)                 the fused loop, II = 1, padded to whole lane blocks
+//        + (tree + 1) + (kStreamSums - 1)              the 36 lane sets through one adder tree, II = 1
+//        + kStreamUpper + 2 P                          unpacking A (one clock per entry, two per row)
+//        [+ cauchy depth + (ceil(n / L) L - 1) + tree]  the Cauchy loss's cost pass and its fold.
 // The iteration counts are those of the synthetic sets of the end-to-end test (0.5 px noise, 8-point
 // start): a stop test or damping change that adds iterations fails here. A deliberate change of the
 // model or the core updates these numbers in the same commit, with the reason.
@@ -60,9 +64,31 @@ void check_pinned(const Pinned& p) {
   EXPECT_EQ(e.load.dram_cycles, sizeof(T) == 4 ? 205 : 410);
   EXPECT_TRUE(e.load.bandwidth_bound());
   EXPECT_EQ(e.total, total + e.load.cycles());
-  // The pass is stage 1 of iteration 0: closed form with II = 1.
+  // The pass is stage 1 of iteration 0: closed form of its loops (header comment).
   constexpr int L = lmhls::RfmTraits<T, Fpu>::kPassLanes;
-  EXPECT_EQ(e.first[0], d.depth + (n - 1) + lmhls::ceil_log2(L) * Fpu::kAddLatency);
+  const long padded = (n + L - 1) / L * L, tree = lmhls::ceil_log2(L) * Fpu::kAddLatency;
+  const long unpack = lmhls::kStreamUpper + 2 * lmhls::kStreamParams;
+  EXPECT_EQ(e.first[0], d.depth + (padded - 1) + (tree + 1) + (lmhls::kStreamSums - 1) + unpack);
+  const auto& dc = lmhls::stream_datapath<Fpu>(lmhls::RfmResidual::kSymmetric, lmhls::RobustLoss::kCauchy);
+  const auto cauchy = lmhls::measure_cauchy_cost_pass<Fpu>();
+  const auto ec = lmhls::rfm_stream_cycle_estimate<T, Fpu>(n, 3, 1, lmhls::RfmResidual::kSymmetric,
+                                                           lmhls::RobustLoss::kCauchy);
+  EXPECT_EQ(ec.first[0], dc.depth + (padded - 1) + (tree + 1) + (lmhls::kStreamSums - 1) + unpack +
+                             cauchy.depth + (padded - 1) + tree);
+  // The cost pass as written: f * f, c * c, s / c^2, 1 + u, log, c^2 * log, the lane add.
+  EXPECT_EQ(cauchy.ops.mul, 3);
+  EXPECT_EQ(cauchy.ops.add, 2);
+  EXPECT_EQ(cauchy.ops.div, 2);  // the divide and the logarithm (timed_scalar.hpp prices it as one)
+  // The top holds the cost pass whatever loss a run selects: the same DSP with and without it.
+  EXPECT_EQ(ec.dsp, e.dsp + int(lmhls::dsp_of<Fpu>(dc.ops) - lmhls::dsp_of<Fpu>(d.ops)));
+}
+
+// ldlt_cycles against a hand count of ldlt_solve's loops for P = 7 in float (add 4, mul 3, divide 16):
+// column j: pivot chain 4j + 2*3, + divide 16 + 1 control = 4j + 23; its 6 - j rows one after another,
+// each chain + multiply + 1 = 4j + 10: columns 83 + 97 + 103 + 101 + 91 + 73 + 47 = 595; forward
+// sum_i (4i + 3 + 1) = 112; backward sum_i (4(6 - i) + 2*3 + 1) = 133; plus A + mu I (4): 844.
+TEST(StreamModelPin, LdltCyclesCountTheLoopsAsWritten) {
+  EXPECT_EQ(lmhls::ldlt_cycles<F32>(7), 844);
 }
 
 TEST(StreamModelPin, PrintForUpdates) {
@@ -73,21 +99,21 @@ TEST(StreamModelPin, PrintForUpdates) {
 // Kintex7Fpu200, 573 matches, symmetric residual, no loss, a run of 3 case-1 and 1 case-2 iterations.
 // Stage order: 1_evaluate 2_gain_ratio 3_accept 4_jacobian 5_normal_equations 6_damping 7_solve 8_stop.
 TEST(StreamModelPin, FloatStagesTotalsAndDsp) {
-  const Pinned p{119, 95, 206, 4, 1, 813,
-                 {703, 0, 0, 0, 0, 6, 581, 36},
-                 {736, 35, 1, 0, 0, 21, 581, 36},
-                 {736, 35, 0, 0, 0, 21, 581, 36}};
+  const Pinned p{119, 95, 206, 4, 1, 840,
+                 {784, 0, 0, 0, 0, 6, 844, 36},
+                 {817, 35, 1, 0, 0, 21, 844, 36},
+                 {817, 35, 0, 0, 0, 21, 844, 36}};
   check_pinned<float, F32>(p);
-  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<float, F32>(573, 3, 1).total), 5555 + 205);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<float, F32>(573, 3, 1).total), 6931 + 205);
 }
 
 TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
-  const Pinned p{211, 95, 206, 4, 1, 2565,
-                 {798, 0, 0, 0, 0, 9, 903, 60},
-                 {857, 57, 1, 0, 0, 35, 903, 60},
-                 {857, 57, 0, 0, 0, 35, 903, 60}};
+  const Pinned p{211, 95, 206, 4, 1, 2625,
+                 {879, 0, 0, 0, 0, 9, 1342, 60},
+                 {938, 57, 1, 0, 0, 35, 1342, 60},
+                 {938, 57, 0, 0, 0, 35, 1342, 60}};
   check_pinned<double, F64>(p);
-  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 7508 + 410);
+  EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 9588 + 410);
 }
 
 // Iterations (case 1, case 2) of the stream core on the synthetic sets of the end-to-end test.
