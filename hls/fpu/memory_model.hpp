@@ -142,6 +142,27 @@ constexpr long bram18k_blocks(long words, int word_bits, int banks) {
                     : banks * ((((words + banks - 1) / banks) * word_bits + 18 * 1024 - 1) / (18 * 1024));
 }
 
+// BRAM18K blocks of a FIFO `depth` words deep and `bits` wide: the cheapest of the RAMB18 aspect ratios
+// (UG473: 512 x 36 in simple dual port, 1K x 18, 2K x 9, 4K x 4, 8K x 2, 16K x 1), blocks side by side for
+// the width and stacked for the depth. A wide, shallow FIFO is set by its width: 256 x 512 bits takes 15
+// blocks, not the 8 its bits alone would fill.
+constexpr long bram18k_fifo_blocks(long depth, int bits) {
+  const int widths[6] = {36, 18, 9, 4, 2, 1};
+  long best = 0;
+  for (int k = 0; k < 6; ++k) {
+    const long d = 512L << k, w = widths[k];
+    const long blocks = ((bits + w - 1) / w) * ((depth + d - 1) / d);
+    if (k == 0 || blocks < best) best = blocks;
+  }
+  return depth <= 0 || bits <= 0 ? 0 : best;
+}
+
+// The buffer an m_axi port's options imply (UG1399, "Controlling AXI4 Burst Behavior": num_read_outstanding
+// x max_read_burst_length words of internal storage, and the same for writes), in BRAM18K.
+constexpr long axi_port_buffer_bram18k(int outstanding, int burst_words, int bits) {
+  return bram18k_fifo_blocks(static_cast<long>(outstanding) * burst_words, bits);
+}
+
 // One step's roofline: the compute schedule and the memory terms it is checked against.
 struct StepRoofline {
   long compute_cycles;

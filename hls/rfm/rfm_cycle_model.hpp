@@ -118,11 +118,13 @@ inline StepRoofline rfm_load_roofline(int n, double clock_mhz) {
 constexpr int kRfmShippedMaxMatches = 1024;  // hls/tops/rfm_lm_*_m1024
 
 // BRAM18K blocks of the on-chip buffers of MaxMatches matches: four coordinate arrays, each split into
-// `banks` (the load's cyclic partitioning), plus the stream architecture's residual buffer.
-template <class T>
+// `banks` (the load's cyclic partitioning), plus the stream architecture's residual buffer, plus the read
+// buffer of the tops' gmem port (16 requests x 16 beats of 512 bits, hls/tops/templates/rfm_lm.cpp.in).
+template <class T, class Mem = Kc705Memory>
 constexpr long rfm_buffer_bram18k(int max_matches, int banks, bool residual_buffer) {
   return 4 * bram18k_blocks(max_matches, 8 * int(sizeof(T)), banks) +
-         (residual_buffer ? bram18k_blocks(max_matches, 8 * int(sizeof(T)), 1) : 0);
+         (residual_buffer ? bram18k_blocks(max_matches, 8 * int(sizeof(T)), 1) : 0) +
+         axi_port_buffer_bram18k(Mem::kAxiReadOutstanding, Mem::kAxiReadBurst, kRfmMatchWordBytes * 8);
 }
 
 inline void rfm_sum_run(RfmCycleEstimate& e, int case1, int case2) {

@@ -236,8 +236,8 @@ ModelSolveColumns:
 //                fold: (La + reduction_depth(lanes) + La) + (81 / FoldWidth - 1);
 //                store: 1 + (W::kTile - 1), 64 W::kTile bytes
 // Each of those loops is one phase (they run one after the other). On chip: the Y row buffer (largest
-// n_j x 27 scalars in 27 banks) and the copy of the pair records (P x 256 bits); accumulators, U*_j
-// and the finished tile are registers.
+// n_j x 27 scalars in 27 banks), the copy of the pair records (P x 256 bits) and the m_axi ports' buffers;
+// accumulators, U*_j and the finished tile are registers.
 template <class Fpu, int FoldWidth, int TermII, class Mem>
 StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int* pair_ptr, long* compute_only) {
   typedef typename FpuScalar<Fpu>::type T;
@@ -280,8 +280,18 @@ ModelEnginePairs:
     ts.stream(wbytes * Wd::kTile);
     add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile), ts, mhz);
   }
+  // On chip: the Y row buffer, the pair records, and the buffers the S-tile tops' m_axi options imply
+  // (hls/tops/templates/sba_stile.cpp.in): pairs, terms, U* and Y read 16 requests x 16 beats, W 64
+  // requests x one block, S written with the default 16 x 16.
+  constexpr int kPairBits = 8 * static_cast<int>(sizeof(STilePair)), kTermBits = 8 * static_cast<int>(sizeof(STileTerm));
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  const long port_buffers = axi_port_buffer_bram18k(kRd, kBurst, kPairBits) +
+                            axi_port_buffer_bram18k(kRd, kBurst, kTermBits) +
+                            2 * axi_port_buffer_bram18k(kRd, kBurst, kWord) +
+                            axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kBlock, kWord) +
+                            axi_port_buffer_bram18k(16, 16, kWord);
   c.bram18k = bram18k_blocks(max_row * kWBlock, 8 * static_cast<int>(sizeof(T)), kWBlock) +
-              bram18k_blocks(num_pairs, 256, 1);
+              bram18k_blocks(num_pairs, kPairBits, 1) + port_buffers;
   if (compute_only) *compute_only = c.compute_cycles;
   return c;
 }

@@ -64,6 +64,10 @@ void check_pinned(const Pinned& p) {
   EXPECT_EQ(e.load.dram_cycles, sizeof(T) == 4 ? 205 : 410);
   EXPECT_TRUE(e.load.bandwidth_bound());
   EXPECT_EQ(e.total, total + e.load.cycles());
+  // On chip (1024-match tops): four coordinate arrays in kMatchesPerWord banks and the residual buffer
+  // (float: 4 x 4 x 1 + 2 = 18, double: 4 x 2 x 2 + 4 = 20 BRAM18K), plus the gmem port's read buffer,
+  // 16 requests x 16 beats of 512 bits = 15 blocks of 512 x 36.
+  EXPECT_EQ(e.bram18k, (sizeof(T) == 4 ? 18 : 20) + 15);
   // The pass is stage 1 of iteration 0: closed form of its loops (header comment).
   constexpr int L = lmhls::RfmTraits<T, Fpu>::kPassLanes;
   const long padded = (n + L - 1) / L * L, tree = lmhls::ceil_log2(L) * Fpu::kAddLatency;

@@ -22,6 +22,24 @@ namespace lmhls {
 namespace sba {
 namespace {
 
+// The S-tile top's m_axi buffers (hls/tops/templates/sba_stile.cpp.in; UG1399: requests in flight x burst
+// beats of internal storage per port), by hand in RAMB18 512 x 36 blocks (the cheapest shape for these
+// widths at depths <= 512): pairs 256 x 256 bits = 8 blocks, terms 256 x 64 bits = 2, U* and Y 256 x 512
+// bits = 15 each, W 64 x (2 float / 4 double) words of 512 bits = 15, S written 16 x 16 x 512 bits = 15.
+constexpr long kSTilePortBuffers = 8 + 2 + 15 + 15 + 15 + 15;
+
+// A FIFO takes the cheapest RAMB18 shape: 256 x 512 bits is set by its width (15 blocks of 512 x 36, not
+// the 8 its bits would fill), 4096 x 8 bits by its depth (2 blocks of 4K x 4, or of 2K x 9).
+TEST(SbaMemoryModel, FifoBlocksFollowTheRamb18Shapes) {
+  EXPECT_EQ(bram18k_fifo_blocks(256, 512), 15);
+  EXPECT_EQ(bram18k_fifo_blocks(256, 64), 2);
+  EXPECT_EQ(bram18k_fifo_blocks(4096, 8), 2);
+  EXPECT_EQ(bram18k_fifo_blocks(16384, 1), 1);
+  EXPECT_EQ(bram18k_fifo_blocks(600, 36), 2);
+  EXPECT_EQ(bram18k_fifo_blocks(0, 512), 0);
+  EXPECT_EQ(axi_port_buffer_bram18k(16, 16, 512), 15);
+}
+
 using Fpu = Kintex7Fpu200<double>;
 
 void expect_cost(const StepCost& c, long compute, long port, long dram, long cycles, const char* step) {
@@ -74,8 +92,8 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
               1 + 16 + 5715 + 11608 + 0 + 16, 65 + 75 + 5715 + 11608 + 33 + 16, "s_tiles");
   EXPECT_EQ(r.engine_cycles, 65 + 75 + 4064 + 1163 + 33 + 11);
   // Y row buffer of 1000 x 27 doubles in 27 banks: 1000 x 64 bits = 4 BRAM18K per bank -> 108, plus the
-  // one pair record (1 block).
-  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 109);
+  // one pair record (1 block), plus the S-tile top's m_axi buffers (kSTilePortBuffers).
+  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 109 + kSTilePortBuffers);
   // e_rhs: 999 + 16 + 20 + 5 = 1040; streams 72, 8, 216000, 4000, 72; eps_b gathered 1000 x 24 B
   // (64000 B, 1000 words): port 3375, dram ceil(220152/44.8 + 2857.14) = ceil(7771.25) = 7772.
   expect_cost(r.cost[kStepReducedRhs], 1040, 3375, 7772, 7772, "e_rhs");
@@ -111,7 +129,7 @@ TEST(SbaMemoryModel, EngineAndSolvePinnedOnASmallLayout) {
   // store 11 (dram 16) -> 16: 214 per pair.
   expect_cost(r.cost[kStepSTiles], 67 + 2 * 147 + 3 * (165 + 33 + 11), 3 + 2 * (11 + 8) + 3 * (8 + 11),
               3 + 2 * (16 + 12) + 3 * (24 + 16), 67 + 2 * 147 + 3 * 214, "s_tiles");
-  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 27 + 1);
+  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 27 + 1 + kSTilePortBuffers);
   // s_solve (dim 18): j = 0: 67 + 2 x 11 + 72 = 161; j >= 1: 3 (j + 25) + 139 + passes (j + 36) with
   // passes 2 for j = 1..7, 1 for j = 8..16, 0 for j = 17: 4097 + 2 x (28 + 252) + (108 + 324) = 5089.
   // Total 161 + 5089 = 5250.
@@ -135,8 +153,9 @@ TEST(SbaMemoryModel, ShippedFloatEngineVariantPinned) {
       sba_iteration_cycles<Kintex7Fpu200<float>, 9, 2>(1, 1000, cam_ptr, point_ptr.data(), 1, pair_ptr);
   expect_cost(r.cost[kStepSTiles], 65 + 70 + 2064 + 2145 + 20 + 6, 1 + 6 + 2000 + 2000 + 0 + 6,
               1 + 9 + 2858 + 5893 + 0 + 9, 65 + 70 + 2858 + 5893 + 20 + 9, "s_tiles float TermII 2");
-  // Y row buffer 1000 x 27 floats in 27 banks: 32000 bits = 2 BRAM18K per bank -> 54, plus 1.
-  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 55);
+  // Y row buffer 1000 x 27 floats in 27 banks: 32000 bits = 2 BRAM18K per bank -> 54, plus 1, plus the
+  // port buffers (W's 64 requests x 2 words of a float block still fill 512 x 36-bit blocks: 15).
+  EXPECT_EQ(r.cost[kStepSTiles].bram18k, 55 + kSTilePortBuffers);
   EXPECT_EQ(r.engine_dsp, 646);
   EXPECT_EQ(r.mac_units, 122);
 }
