@@ -104,12 +104,15 @@ constexpr long tree_dot_cycles(int P) {
 // clocks of pipeline depth); every LM iteration after that reads only the on-chip buffer, so the
 // iterations move no external bytes and are compute-bound by construction. The load is the larger of its
 // schedule, its port's words and the board's sustained DDR bandwidth (Mem, default Kc705Memory) at the
-// kernel clock.
+// kernel clock. `block`: the buffer's padding unit (the stream pass's lanes; the seed's is one word), whose
+// remaining words the padding loop zeroes one per clock after the words are read.
 template <class T, class Mem = Kc705Memory>
-inline StepRoofline rfm_load_roofline(int n, double clock_mhz) {
+inline StepRoofline rfm_load_roofline(int n, double clock_mhz, int block = RfmMatchWord<T>::kMatchesPerWord) {
   const long bytes = long(n) * 4 * long(sizeof(T));
+  const int words = rfm_match_words<T>(n), padded_words = round_up_to(n, block) / RfmMatchWord<T>::kMatchesPerWord;
   StepRoofline r;
-  r.compute_cycles = pipelined_loop_cycles(4, 1, rfm_match_words<T>(n));  // read, select, finite test, store
+  r.compute_cycles = pipelined_loop_cycles(4, 1, words)                  // read, select, finite test, store
+                     + pipelined_loop_cycles(1, 1, padded_words - words);  // zero the padding
   r.port_cycles = port_cycles(bytes, kRfmMatchWordBytes * 8);
   r.dram_cycles = dram_cycles<Mem>(bytes, clock_mhz);
   return r;
@@ -291,7 +294,7 @@ StreamStageTable:
     e.case1[s] = c1[s];
     e.case2[s] = c2[s];
   }
-  e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz);
+  e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz, L);
   e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, true);
   rfm_sum_run(e, case1, case2);
   // The fused datapath is fully pipelined: every operator is its own instance, and so are the fold's L - 1

@@ -107,6 +107,14 @@ inline RfmResult<T> rfm_lm_kernel_words(const RfmMatchWord<T> words[rfm_match_wo
   RfmResult<T> refused;
   if (!rfm_accept_size<T, MaxMatches>(n, F_out, refused)) return refused;
   Objective objective;
+  // The match arrays split where they are defined (UG1399: ARRAY_PARTITION in the scope of the variable),
+  // cyclically by the matches of one 512-bit word, which load_match_words writes in one clock.
+  constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
+  (void)K;  // used by the pragmas only
+#pragma HLS ARRAY_PARTITION variable=objective.m.x1 cyclic factor=K
+#pragma HLS ARRAY_PARTITION variable=objective.m.y1 cyclic factor=K
+#pragma HLS ARRAY_PARTITION variable=objective.m.x2 cyclic factor=K
+#pragma HLS ARRAY_PARTITION variable=objective.m.y2 cyclic factor=K
   objective.n = n;
   objective.kind = params.residual;
   const bool finite = load_match_words<T, MaxMatches, Objective::Buffer::kBlock>(words, n, objective.m);

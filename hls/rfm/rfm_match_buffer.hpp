@@ -90,37 +90,47 @@ LoadMatchRows:
   return finite;
 }
 
-// Loads n matches from packed 512-bit words, one word per clock (the tops' entry). The buffer's arrays
-// are split cyclically by kMatchesPerWord so the word's matches land in different banks in one clock.
+// Loads n matches from packed 512-bit words, one word per clock (the tops' entry). The caller splits the
+// buffer's arrays cyclically by kMatchesPerWord where it defines the buffer (rfm_lm_kernel_words), so a
+// word's matches land in different banks in one clock. The loop over the words holding matches reads
+// every word it visits (a burst; a read under a condition is not one, UG1399), and a second loop zeroes
+// the padding up to the next block without reading.
 template <class T, int MaxMatches, int Block>
 inline bool load_match_words(const RfmMatchWord<T> words[rfm_match_words<T>(MaxMatches)], int n,
                              RfmMatchBuffer<T, MaxMatches, Block>& buf) {
   constexpr int K = RfmMatchWord<T>::kMatchesPerWord;
   constexpr int kMaxWords = rfm_match_words<T>(RfmMatchBuffer<T, MaxMatches, Block>::kPadded);
-  (void)kMaxWords;  // used by the trip-count pragma only
+  constexpr int kMaxPadWords = Block / K;
+  (void)kMaxWords;  // used by the trip-count pragmas only
+  (void)kMaxPadWords;
   static_assert(RfmMatchBuffer<T, MaxMatches, Block>::kPadded % K == 0, "a block holds whole words");
-#pragma HLS ARRAY_PARTITION variable=buf.x1 cyclic factor=K
-#pragma HLS ARRAY_PARTITION variable=buf.y1 cyclic factor=K
-#pragma HLS ARRAY_PARTITION variable=buf.x2 cyclic factor=K
-#pragma HLS ARRAY_PARTITION variable=buf.y2 cyclic factor=K
   bool finite = true;
   const int n_words = rfm_match_words<T>(n);
   const int padded_words = round_up_to(n, Block) / K;
 LoadMatches:
-  for (int w = 0; w < padded_words; ++w) {
+  for (int w = 0; w < n_words; ++w) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxWords
 #pragma HLS PIPELINE II=1
-    RfmMatchWord<T> word = {};
-    if (w < n_words) word = words[w];  // one 512-bit beat; words past n are never read
+    const RfmMatchWord<T> word = words[w];  // one 512-bit beat
   LoadWordMatches:
     for (int k = 0; k < K; ++k) {
 #pragma HLS UNROLL
       const int i = w * K + k;
-      const bool valid = w < n_words && i < n;
+      const bool valid = i < n;
       const T a = valid ? word.m[k][0] : T(0), b = valid ? word.m[k][1] : T(0);
       const T c = valid ? word.m[k][2] : T(0), d = valid ? word.m[k][3] : T(0);
       finite = finite && hls_isfinite(a) && hls_isfinite(b) && hls_isfinite(c) && hls_isfinite(d);
       buf.set(i, a, b, c, d);
+    }
+  }
+LoadPadding:
+  for (int w = n_words; w < padded_words; ++w) {
+#pragma HLS LOOP_TRIPCOUNT min=0 max=kMaxPadWords
+#pragma HLS PIPELINE II=1
+  LoadPaddingMatches:
+    for (int k = 0; k < K; ++k) {
+#pragma HLS UNROLL
+      buf.set(w * K + k, T(0), T(0), T(0), T(0));
     }
   }
   return finite;

@@ -313,9 +313,9 @@ STilePackedCheck:
   }
   constexpr int L = s_tile_lanes<Fpu, TermII>();
   constexpr int kAvgTerms = MaxTerms / MaxPairs;       // pragma arguments: plain constexpr names (UG1399)
-  constexpr int kMaxRowWords = MaxRowObs * kBlock;
+  constexpr int kBlockWords = kBlock;                  // (the tops' headers declare the Y load's II by it)
   (void)kAvgTerms;  // both used by pragmas only
-  (void)kMaxRowWords;
+  (void)kBlockWords;
   T acc[L][kUBlock];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
   T ubuf[kUBlock];
@@ -331,34 +331,51 @@ STilePackedPairs:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPairs
     const STilePair pr = pbuf[p];
     if (pr.j != row) {
-      // New row: U*_j and camera j's Y blocks, one sequential burst each, one word per clock.
+      // New row: U*_j and camera j's Y blocks, one sequential burst each, one word per clock, every scalar
+      // written to a bank fixed at compile time (ubuf and ybuf's second index are register banks): U*'s
+      // words enter a shift register (a word shifts the earlier ones down by kLanes), so after kTile
+      // words word q sits at q kLanes; Y is one block (kBlock words) per iteration of a loop pipelined at
+      // II = kBlock, the word loop unrolled inside.
+      T ushift[kTile * kLanes];
+#pragma HLS ARRAY_PARTITION variable=ushift complete
+    STileClearUShift:
+      for (int i = 0; i < kTile * kLanes; ++i) {
+#pragma HLS UNROLL
+        ushift[i] = T(0);
+      }
     STileLoadU:
       for (int q = 0; q < kTile; ++q) {
 #pragma HLS PIPELINE II=1
         const AxiWord512<T> word = ustar[kTile * pr.j + q];
+      STileLoadUShift:
+        for (int i = 0; i < (kTile - 1) * kLanes; ++i) {
+#pragma HLS UNROLL
+          ushift[i] = ushift[i + kLanes];
+        }
       STileLoadULanes:
         for (int l = 0; l < kLanes; ++l) {
 #pragma HLS UNROLL
-          if (q * kLanes + l < kUBlock) ubuf[q * kLanes + l] = word.v[l];
+          ushift[(kTile - 1) * kLanes + l] = word.v[l];
         }
       }
-      int b = 0, part = 0;
-    STileLoadY:
-      for (int q = 0; q < pr.y_count * kBlock; ++q) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxRowWords
-#pragma HLS PIPELINE II=1
-        const AxiWord512<T> word = y[static_cast<long>(kBlock) * pr.y_begin + q];
-      STileLoadYLanes:
-        for (int l = 0; l < kLanes; ++l) {
+    STileLoadUCopy:
+      for (int i = 0; i < kUBlock; ++i) {
 #pragma HLS UNROLL
-          const int e = part * kLanes + l;
-          if (e < kWBlock) ybuf[b][e] = word.v[l];
-        }
-        if (part == kBlock - 1) {
-          part = 0;
-          ++b;
-        } else {
-          ++part;
+        ubuf[i] = ushift[i];
+      }
+    STileLoadY:
+      for (int b = 0; b < pr.y_count; ++b) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxRowObs
+#pragma HLS PIPELINE II=kBlockWords
+      STileLoadYWords:
+        for (int part = 0; part < kBlock; ++part) {
+#pragma HLS UNROLL
+          const AxiWord512<T> word = y[static_cast<long>(kBlock) * (pr.y_begin + b) + part];
+        STileLoadYLanes:
+          for (int l = 0; l < kLanes; ++l) {
+#pragma HLS UNROLL
+            if (part * kLanes + l < kWBlock) ybuf[b][part * kLanes + l] = word.v[l];
+          }
         }
       }
       row = pr.j;

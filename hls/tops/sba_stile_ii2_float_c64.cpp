@@ -29,8 +29,9 @@ static_assert(cfg::kBlockWords == lmhls::sba::STileWords<float>::kBlock, "words 
 static_assert(cfg::kTileWords == lmhls::sba::STileWords<float>::kTile, "words per 9x9 tile");
 static_assert(cfg::kAxiWords_gmem_w_STilePackedTerms == lmhls::sba::STilePackedTraffic<float>::kWWordsPerTerm,
               "W words per term");
-static_assert(cfg::kAxiWords_gmem_out_STileStore == 1 && cfg::kAxiWords_gmem_y_STileLoadY == 1,
-              "row loads and tile stores move one word per trip");
+static_assert(cfg::kAxiWords_gmem_out_STileStore == 1 && cfg::kAxiWords_gmem_y_STileLoadY == cfg::kBlockWords &&
+                  cfg::kAxiII_gmem_y_STileLoadY == cfg::kBlockWords,
+              "tile stores move one word per trip, the Y load one block in as many clocks");
 // The AXI options of the pragmas below, as the model prices them.
 static_assert(lmhls::Kc705Memory::kAxiLatency == 64 && lmhls::Kc705Memory::kAxiReadOutstanding == 16 &&
                   lmhls::Kc705Memory::kAxiReadBurst == 16 && lmhls::Kc705Memory::kAxiGatherOutstanding == 64,
