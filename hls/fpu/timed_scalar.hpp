@@ -16,6 +16,17 @@ struct OpCounts {
   long add = 0, mul = 0, div = 0, sqrt = 0, cmp = 0;
 };
 
+// The operators counted between two readings of the counters.
+inline OpCounts operator-(const OpCounts& after, const OpCounts& before) {
+  OpCounts d;
+  d.add = after.add - before.add;
+  d.mul = after.mul - before.mul;
+  d.div = after.div - before.div;
+  d.sqrt = after.sqrt - before.sqrt;
+  d.cmp = after.cmp - before.cmp;
+  return d;
+}
+
 template <class Fpu>
 struct Timed {
   double v = 0;  // the value, so control decisions (branches on comparisons) follow the real data

@@ -206,13 +206,8 @@ MeasureClear:
   const OpCounts before = X::counts();
   stream_accumulate_match<X, L>(U, V, sv, kind, w1, w2, iw1, iw2, X(0.3), X(-0.7), X(0.4), X(-0.6), true, loss,
                                 scale, 0, acc);
-  const OpCounts after = X::counts();
   StreamDatapath<Fpu> d;
-  d.ops.add = after.add - before.add;
-  d.ops.mul = after.mul - before.mul;
-  d.ops.div = after.div - before.div;
-  d.ops.sqrt = after.sqrt - before.sqrt;
-  d.ops.cmp = after.cmp - before.cmp;
+  d.ops = X::counts() - before;
   // The first term of every sum entered lane 0; its ready time is the depth of that sum's path.
   long depth = 0;
 MeasureDepth:
@@ -229,29 +224,41 @@ inline StreamDatapath<Fpu> measure_cauchy_cost_pass() {
   const X f(0.3), scale(0.5), partial(0.0);
   const OpCounts before = X::counts();
   const X sum = partial + robust_rho(RobustLoss::kCauchy, X(f * f), scale);
-  const OpCounts after = X::counts();
   StreamDatapath<Fpu> d;
-  d.ops.add = after.add - before.add;
-  d.ops.mul = after.mul - before.mul;
-  d.ops.div = after.div - before.div;
-  d.ops.sqrt = after.sqrt - before.sqrt;
-  d.ops.cmp = after.cmp - before.cmp;
+  d.ops = X::counts() - before;
   d.depth = sum.t;
   return d;
 }
 
-// Measured once per (residual, loss) at first use; static initialisation is thread-safe, so concurrent
-// refinements never touch the operator counters together.
+// Every measurement of the stream architecture: the fused pass per (residual, loss) and the Cauchy cost pass.
+template <class Fpu>
+struct StreamMeasured {
+  StreamDatapath<Fpu> pass[2][3];  // [RfmResidual][RobustLoss]
+  StreamDatapath<Fpu> cauchy_cost;
+};
+
+template <class Fpu>
+inline StreamMeasured<Fpu> measure_stream() {
+  StreamMeasured<Fpu> m;
+MeasureResiduals:
+  for (int k = 0; k < 2; ++k)
+  MeasureLosses:
+    for (int l = 0; l < 3; ++l) m.pass[k][l] = measure_stream_datapath<Fpu>(RfmResidual(k), RobustLoss(l));
+  m.cauchy_cost = measure_cauchy_cost_pass<Fpu>();
+  return m;
+}
+
+// Measured once, at first use, by one static: its initialisation is thread-safe and nothing else runs the
+// operator counters, so concurrent refinements never touch them together.
+template <class Fpu>
+inline const StreamMeasured<Fpu>& stream_measured() {
+  static const StreamMeasured<Fpu> m = measure_stream<Fpu>();
+  return m;
+}
+
 template <class Fpu>
 inline const StreamDatapath<Fpu>& stream_datapath(RfmResidual kind, RobustLoss loss) {
-  static const StreamDatapath<Fpu> table[2][3] = {
-      {measure_stream_datapath<Fpu>(RfmResidual::kSymmetric, RobustLoss::kNone),
-       measure_stream_datapath<Fpu>(RfmResidual::kSymmetric, RobustLoss::kHuber),
-       measure_stream_datapath<Fpu>(RfmResidual::kSymmetric, RobustLoss::kCauchy)},
-      {measure_stream_datapath<Fpu>(RfmResidual::kSampson, RobustLoss::kNone),
-       measure_stream_datapath<Fpu>(RfmResidual::kSampson, RobustLoss::kHuber),
-       measure_stream_datapath<Fpu>(RfmResidual::kSampson, RobustLoss::kCauchy)}};
-  return table[int(kind)][int(loss)];
+  return stream_measured<Fpu>().pass[int(kind)][int(loss)];
 }
 
 template <class T, class Fpu>
@@ -268,7 +275,7 @@ inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, R
   const long tree = FpuStructure<Fpu>::reduction_depth(L);
   long pass = pipelined_loop_cycles(d.depth, 1, padded) + pipelined_loop_cycles(tree + 1, 1, kStreamSums) +
               kStreamUpper + 2 * P;
-  static const StreamDatapath<Fpu> cauchy = measure_cauchy_cost_pass<Fpu>();
+  const StreamDatapath<Fpu>& cauchy = stream_measured<Fpu>().cauchy_cost;
   if (loss == RobustLoss::kCauchy) pass += pipelined_loop_cycles(cauchy.depth, 1, padded) + tree;
   const long gain = tree_dot_cycles<Fpu>(P) + Fpu::kAddLatency + Fpu::kDivLatency;  // h^T (mu h - g), rho
   const long accept = 1;  // state and A/g buffers swap

@@ -74,7 +74,7 @@ void check_pinned(const Pinned& p) {
   const long unpack = lmhls::kStreamUpper + 2 * lmhls::kStreamParams;
   EXPECT_EQ(e.first[0], d.depth + (padded - 1) + (tree + 1) + (lmhls::kStreamSums - 1) + unpack);
   const auto& dc = lmhls::stream_datapath<Fpu>(lmhls::RfmResidual::kSymmetric, lmhls::RobustLoss::kCauchy);
-  const auto cauchy = lmhls::measure_cauchy_cost_pass<Fpu>();
+  const auto& cauchy = lmhls::stream_measured<Fpu>().cauchy_cost;
   const auto ec = lmhls::rfm_stream_cycle_estimate<T, Fpu>(n, 3, 1, lmhls::RfmResidual::kSymmetric,
                                                            lmhls::RobustLoss::kCauchy);
   EXPECT_EQ(ec.first[0], dc.depth + (padded - 1) + (tree + 1) + (lmhls::kStreamSums - 1) + unpack +
