@@ -36,15 +36,21 @@ inline T tree_sum9(const T v[9]) {
   return (((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))) + v[8];
 }
 
-// A running sum kept in Lanes interleaved partial sums; add() is called once per pipelined iteration.
-// add() picks its lane at run time (`next`), so the scheduler sees a read-modify-write of `lane` in every
-// iteration: a pipelined caller declares `#pragma HLS DEPENDENCE variable=<acc>.lane inter false`, which
-// holds because a lane is updated every Lanes-th iteration and Lanes >= the adder latency at II = 1.
+// A running sum kept in Lanes partial sums, one per class i mod Lanes of the terms, that rotate through
+// a shift register: add() adds its term to the partial sum at the end (lane[Lanes - 1], last updated Lanes
+// terms ago), puts the result at the front and moves every other partial one place on. Every index is a
+// constant, so the adder reads and writes fixed registers, with no run-time lane multiplexer in front of
+// it (the static-lane form of the floating-point accumulation idiom), and the recurrence through the adder
+// spans Lanes iterations, >= its latency: a caller's loop pipelines at II = 1 with no DEPENDENCE pragma.
+// After term i, position p holds the partial of class (i - p) mod Lanes (by induction: the front gets the
+// old end's class, i - Lanes = i mod Lanes, plus term i; position k gets old k - 1's, (i - 1) - (k - 1)).
+// sum() puts the classes back in order, the one run-time index, read once after the loop, and folds them
+// with tree_reduce: the result is that of a round-robin over fixed lanes, bit for bit.
 template <class T, int Lanes>
 struct LaneAccumulator {
   static_assert(Lanes >= 1, "an accumulator needs at least one lane");
   T lane[Lanes];
-  int next;
+  int next;  // the class of the next term (terms added, mod Lanes)
 
   void clear() {
   ClearLanes:
@@ -56,18 +62,25 @@ struct LaneAccumulator {
   }
 
   void add(const T& term) {
-    lane[next] = lane[next] + term;
+    const T s = lane[Lanes - 1] + term;
+  RotateLanes:
+    for (int k = Lanes - 1; k > 0; --k) {
+#pragma HLS UNROLL
+      lane[k] = lane[k - 1];
+    }
+    lane[0] = s;
     next = (next == Lanes - 1) ? 0 : next + 1;
   }
 
   T sum() const {
-    T copy[Lanes];
-  CopyLanes:
-    for (int k = 0; k < Lanes; ++k) {
+    T by_class[Lanes];
+  OrderLanes:
+    for (int c = 0; c < Lanes; ++c) {
 #pragma HLS UNROLL
-      copy[k] = lane[k];
+      const int p = next - 1 - c;  // in [-Lanes, Lanes - 2]
+      by_class[c] = lane[p < 0 ? p + Lanes : p];
     }
-    return tree_reduce<T, Lanes>(copy);
+    return tree_reduce<T, Lanes>(by_class);
   }
 };
 

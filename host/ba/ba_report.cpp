@@ -26,6 +26,8 @@ nlohmann::json s_solve_json(const BaResult& r) {
                           {"precondition", roofline_json(p.precondition)},
                           {"vectors", roofline_json(p.vectors)}}},
                         {"setup_per_solve", roofline_json(p.setup)},
+                        {"residual_reset", roofline_json(p.reset)},
+                        {"residual_reset_period", sba::kPcgResidualResetPeriod},
                         {"s_on_chip", p.s_on_chip},
                         {"blocks_on_chip", p.blocks_on_chip},
                         {"vectors_on_chip", p.vectors_on_chip},

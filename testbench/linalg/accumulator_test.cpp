@@ -3,6 +3,8 @@
 // so the lane/tree order cannot hide behind rounding: results must be equal.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hls/common/accumulator.hpp"
 
 namespace {
@@ -40,6 +42,32 @@ TEST(Accumulator, MatchesNaiveSumDouble) {
   check_sizes<double, 4>();
   check_sizes<double, 5>();
   check_sizes<double, 7>();
+}
+
+// The rotating accumulator adds each term to the partial sum of its class i mod Lanes and folds the classes
+// in order: equal, bit for bit, to the round-robin over fixed lanes it replaces, on terms whose magnitudes
+// differ so much that any other grouping or order rounds differently.
+template <class T, int Lanes>
+void check_round_robin_bits() {
+  for (int n = 0; n <= 4 * Lanes + 1; ++n) {
+    T fixed[Lanes] = {};
+    lmhls::LaneAccumulator<T, Lanes> acc;
+    acc.clear();
+    for (int i = 0; i < n; ++i) {
+      const T term = T(std::ldexp(1.0 + 0.37 * i, (i * 11) % 40 - 20)) * T(i % 3 == 0 ? -1 : 1);
+      fixed[i % Lanes] = fixed[i % Lanes] + term;
+      acc.add(term);
+    }
+    EXPECT_EQ(acc.sum(), (lmhls::tree_reduce<T, Lanes>(fixed))) << "n=" << n << " lanes=" << Lanes;
+  }
+}
+
+TEST(Accumulator, RotatingLanesAreTheRoundRobinBitForBit) {
+  check_round_robin_bits<float, 1>();
+  check_round_robin_bits<float, 4>();
+  check_round_robin_bits<float, 5>();
+  check_round_robin_bits<double, 5>();
+  check_round_robin_bits<double, 8>();
 }
 
 TEST(Accumulator, TreeReduceNonPowerOfTwo) {

@@ -149,6 +149,17 @@ TEST_F(BaCli, MatrixFreeSolverReportsItsModelAndRefusesTheSTileTop) {
   EXPECT_EQ(jf["host_step_time_s"]["s_tiles"], 0.0) << "no S tiles formed";
   EXPECT_NE(jf["hw_model"]["note"].get<std::string>().find("the host solved matrix-free"), std::string::npos)
       << jf["hw_model"]["note"];
+  // The PCG model of the run: set-up, then per CG iteration plus one residual replacement per 10.
+  const auto& m = jp["hw_model"]["s_solve_model"];
+  ASSERT_EQ(m["kind"], "pcg") << m;
+  const auto& pcg = m["pcg"];
+  EXPECT_EQ(pcg["residual_reset_period"], 10);
+  const double k = m["cg_iterations_per_step"].get<double>();
+  const double expected = pcg["setup_per_solve"]["cycles"].get<double>() +
+                          k * (pcg["per_cg_iteration"]["cycles"].get<double>() +
+                               pcg["residual_reset"]["cycles"].get<double>() / 10.0);
+  EXPECT_NEAR(pcg["solve_cycles"].get<double>(), expected, 1.0);
+  EXPECT_GT(pcg["residual_reset"]["cycles"].get<double>(), pcg["per_cg_iteration"]["product"]["cycles"].get<double>());
   const CliRun c = run_cli("ba " + problem_path + " --solver matrix-free --backend csim");
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.err.find("--solver matrix-free forms no S tiles"), std::string::npos) << c.err;
