@@ -42,7 +42,10 @@ namespace lmhls {
 //   gather loop at II clocks per access keeps kAxiLatency / II requests in flight, so its II is at least
 //   ceil(kAxiLatency / outstanding) (axi_gather_ii below): 64 lets the S-tile engine take a W block every
 //   clock (the tool's default of 16 would bound every variant at II 4). Its read buffer holds outstanding
-//   x burst words: 64 x 4 words of 512 bits, 8 BRAM18K in double, with the burst cut to one W block.
+//   x burst words: 64 x 4 words of 512 bits in double, with the burst cut to one W block (15 BRAM18K of
+//   512 x 36, bram18k_fifo_blocks below);
+// - kAxiWriteOutstanding 16, kAxiWriteBurst 16: write requests in flight and words per burst of an output
+//   port (the tool's defaults, declared explicitly on the S-tile tops' S port), sized into its buffer.
 struct Kc705Memory {
   static constexpr const char* kPart = "xc7k325tffg900-2";  // LMHLS_HLS_PART, the vendor scripts' default
   static constexpr double kPeakBytesPerSecond = 12.8e9;
@@ -53,6 +56,8 @@ struct Kc705Memory {
   static constexpr int kAxiReadOutstanding = 16;
   static constexpr int kAxiReadBurst = 16;
   static constexpr int kAxiGatherOutstanding = 64;
+  static constexpr int kAxiWriteOutstanding = 16;
+  static constexpr int kAxiWriteBurst = 16;
   static constexpr int kMaxAxiWordBits = 512;
   static constexpr long kBram18kBlocks = 890;
   static constexpr long kBram18kBits = 18 * 1024;

@@ -324,6 +324,14 @@ STilePackedCheck:
 #pragma HLS ARRAY_PARTITION variable=tile complete
   T ybuf[MaxRowObs][kWBlock];
 #pragma HLS ARRAY_PARTITION variable=ybuf complete dim=2
+  // U*'s shift register (below): cleared once, since every row's kTile words then overwrite all of it.
+  T ushift[kTile * kLanes];
+#pragma HLS ARRAY_PARTITION variable=ushift complete
+STileClearUShift:
+  for (int i = 0; i < kTile * kLanes; ++i) {
+#pragma HLS UNROLL
+    ushift[i] = T(0);
+  }
   bool bad = false;
   int row = -1;
 STilePackedPairs:
@@ -335,14 +343,7 @@ STilePackedPairs:
       // written to a bank fixed at compile time (ubuf and ybuf's second index are register banks): U*'s
       // words enter a shift register (a word shifts the earlier ones down by kLanes), so after kTile
       // words word q sits at q kLanes; Y is one block (kBlock words) per iteration of a loop pipelined at
-      // II = kBlock, the word loop unrolled inside.
-      T ushift[kTile * kLanes];
-#pragma HLS ARRAY_PARTITION variable=ushift complete
-    STileClearUShift:
-      for (int i = 0; i < kTile * kLanes; ++i) {
-#pragma HLS UNROLL
-        ushift[i] = T(0);
-      }
+      // II = kBlockWords, the word loop unrolled inside.
     STileLoadU:
       for (int q = 0; q < kTile; ++q) {
 #pragma HLS PIPELINE II=1

@@ -282,14 +282,14 @@ ModelEnginePairs:
   }
   // On chip: the Y row buffer, the pair records, and the buffers the S-tile tops' m_axi options imply
   // (hls/tops/templates/sba_stile.cpp.in): pairs, terms, U* and Y read 16 requests x 16 beats, W 64
-  // requests x one block, S written with the default 16 x 16.
+  // requests x one block, S written 16 x 16.
   constexpr int kPairBits = 8 * static_cast<int>(sizeof(STilePair)), kTermBits = 8 * static_cast<int>(sizeof(STileTerm));
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
   const long port_buffers = axi_port_buffer_bram18k(kRd, kBurst, kPairBits) +
                             axi_port_buffer_bram18k(kRd, kBurst, kTermBits) +
                             2 * axi_port_buffer_bram18k(kRd, kBurst, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kBlock, kWord) +
-                            axi_port_buffer_bram18k(16, 16, kWord);
+                            axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
   c.bram18k = bram18k_blocks(max_row * kWBlock, 8 * static_cast<int>(sizeof(T)), kWBlock) +
               bram18k_blocks(num_pairs, kPairBits, 1) + port_buffers;
   if (compute_only) *compute_only = c.compute_cycles;

@@ -34,8 +34,10 @@ static_assert(cfg::kAxiWords_gmem_out_STileStore == 1 && cfg::kAxiWords_gmem_y_S
               "tile stores move one word per trip, the Y load one block in as many clocks");
 // The AXI options of the pragmas below, as the model prices them.
 static_assert(lmhls::Kc705Memory::kAxiLatency == 64 && lmhls::Kc705Memory::kAxiReadOutstanding == 16 &&
-                  lmhls::Kc705Memory::kAxiReadBurst == 16 && lmhls::Kc705Memory::kAxiGatherOutstanding == 64,
-              "latency=, num_read_outstanding= and max_read_burst_length= of the m_axi pragmas");
+                  lmhls::Kc705Memory::kAxiReadBurst == 16 && lmhls::Kc705Memory::kAxiGatherOutstanding == 64 &&
+                  lmhls::Kc705Memory::kAxiWriteOutstanding == 16 && lmhls::Kc705Memory::kAxiWriteBurst == 16,
+              "latency=, num_read_outstanding=, max_read_burst_length=, num_write_outstanding= and "
+              "max_write_burst_length= of the m_axi pragmas");
 static_assert(4 == cfg::kBlockWords, "W bursts of one block");
 static_assert(lmhls::axi_gather_ii<lmhls::Kc705Memory>(cfg::kTermII) == cfg::kTermII,
               "the W requests in flight sustain one term every kTermII clocks");
@@ -49,7 +51,7 @@ extern "C" int sba_stile_ii5_double_c64(int m, int num_pairs, const lmhls::sba::
 #pragma HLS INTERFACE mode=m_axi port=ustar bundle=gmem_ustar offset=slave depth=kUstarDepth latency=64 num_read_outstanding=16 max_read_burst_length=16
 #pragma HLS INTERFACE mode=m_axi port=y bundle=gmem_y offset=slave depth=kYDepth latency=64 num_read_outstanding=16 max_read_burst_length=16
 #pragma HLS INTERFACE mode=m_axi port=w bundle=gmem_w offset=slave depth=kWDepth latency=64 num_read_outstanding=64 max_read_burst_length=4
-#pragma HLS INTERFACE mode=m_axi port=s bundle=gmem_out offset=slave depth=kOutDepth latency=64
+#pragma HLS INTERFACE mode=m_axi port=s bundle=gmem_out offset=slave depth=kOutDepth latency=64 num_write_outstanding=16 max_write_burst_length=16
 #pragma HLS INTERFACE mode=s_axilite port=m bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=num_pairs bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=pairs bundle=control
