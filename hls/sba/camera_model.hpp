@@ -72,11 +72,10 @@ struct Projection {
   T x[2];    // f r p
 };
 
-// Projects point X with camera cam (9 parameters); R and the coefficients are recomputed from cam.
+// Projects point X with camera cam (9 parameters) whose rotation matrix pr.R is already set (once per
+// camera: a camera's observations share it).
 template <class T>
-inline void project(const T cam[kCnp], const T X[kPnp], Projection<T>& pr, T& a, T& b, T& c) {
-  rotation_coefficients(cam, a, b, c);
-  rotation_matrix(cam, a, b, pr.R);
+inline void project_rotated(const T cam[kCnp], const T X[kPnp], Projection<T>& pr) {
 ProjectRotate:
   for (int r = 0; r < 3; ++r) {
 #pragma HLS UNROLL
@@ -91,6 +90,14 @@ ProjectRotate:
   const T fr = cam[6] * pr.r;
   pr.x[0] = fr * pr.p[0];
   pr.x[1] = fr * pr.p[1];
+}
+
+// Projects point X with camera cam (9 parameters); R and the coefficients are recomputed from cam.
+template <class T>
+inline void project(const T cam[kCnp], const T X[kPnp], Projection<T>& pr, T& a, T& b, T& c) {
+  rotation_coefficients(cam, a, b, c);
+  rotation_matrix(cam, a, b, pr.R);
+  project_rotated(cam, X, pr);
 }
 
 // Predicted image point only.

@@ -22,12 +22,50 @@
 namespace lmhls {
 namespace sba {
 
-// Analytic A (2x9, row-major) and B (2x3) of one observation.
+// What a camera's observations share in the analytic Jacobian: R and J_l depend on the camera alone, so a
+// camera tile computes them once (the camera prologue of sba_cycle_model.hpp) and its observations stream.
 template <class T>
-inline void jacobian_blocks_analytic(const T cam[kCnp], const T X[kPnp], T A[kABlock], T B[kBBlock]) {
-  Projection<T> pr;
+struct CameraFrame {
+  T R[9];   // rotation matrix
+  T Jl[9];  // left Jacobian of SO(3) at w
+};
+
+template <class T>
+inline void camera_frame(const T cam[kCnp], CameraFrame<T>& fr) {
   T a, b, c;
-  project(cam, X, pr, a, b, c);
+  rotation_coefficients(cam, a, b, c);
+  rotation_matrix(cam, a, b, fr.R);
+  // J_l = I + b [w]x + c [w]x^2 = (1 - c theta^2) I + b [w]x + c w w^T
+  const T* w = cam;
+  const T t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+JlRows:
+  for (int r = 0; r < 3; ++r) {
+#pragma HLS UNROLL
+  JlCols:
+    for (int q = 0; q < 3; ++q) {
+#pragma HLS UNROLL
+      fr.Jl[3 * r + q] = c * w[r] * w[q] + (r == q ? T(1) - c * t2 : T(0));
+    }
+  }
+  fr.Jl[1] -= b * w[2];
+  fr.Jl[2] += b * w[1];
+  fr.Jl[3] += b * w[2];
+  fr.Jl[5] -= b * w[0];
+  fr.Jl[6] -= b * w[1];
+  fr.Jl[7] += b * w[0];
+}
+
+// Analytic A (2x9, row-major) and B (2x3) of one observation of the camera whose frame is given.
+template <class T>
+inline void jacobian_blocks_analytic(const T cam[kCnp], const CameraFrame<T>& frame, const T X[kPnp], T A[kABlock],
+                                     T B[kBBlock]) {
+  Projection<T> pr;
+JacobianCopyR:
+  for (int k = 0; k < 9; ++k) {
+#pragma HLS UNROLL
+    pr.R[k] = frame.R[k];
+  }
+  project_rotated(cam, X, pr);
   const T f = cam[6], k1 = cam[7], k2 = cam[8];
   const T px = pr.p[0], py = pr.p[1];
   // dx/dp
@@ -42,25 +80,7 @@ inline void jacobian_blocks_analytic(const T cam[kCnp], const T X[kPnp], T A[kAB
   D[3] = -m01 * iz;
   D[4] = -m11 * iz;
   D[5] = -(m01 * px + m11 * py) * iz;
-  // J_l = I + b [w]x + c [w]x^2 = (1 - c theta^2) I + b [w]x + c w w^T
-  const T* w = cam;
-  const T t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-  T Jl[9];
-JlRows:
-  for (int r = 0; r < 3; ++r) {
-#pragma HLS UNROLL
-  JlCols:
-    for (int q = 0; q < 3; ++q) {
-#pragma HLS UNROLL
-      Jl[3 * r + q] = c * w[r] * w[q] + (r == q ? T(1) - c * t2 : T(0));
-    }
-  }
-  Jl[1] -= b * w[2];
-  Jl[2] += b * w[1];
-  Jl[3] += b * w[2];
-  Jl[5] -= b * w[0];
-  Jl[6] -= b * w[1];
-  Jl[7] += b * w[0];
+  const T* Jl = frame.Jl;
   // G = -[q]x with q = R X: rows (0, q2, -q1), (-q2, 0, q0), (q1, -q0, 0)
   const T* q = pr.q;
   const T G[9] = {T(0), q[2], -q[1], -q[2], T(0), q[0], q[1], -q[0], T(0)};
@@ -93,6 +113,14 @@ JacobianRows:
   A[16] = f * pr.rho * py;
   A[8] = f * rho2 * px;
   A[17] = f * rho2 * py;
+}
+
+// The same for a lone observation: its camera's frame computed here.
+template <class T>
+inline void jacobian_blocks_analytic(const T cam[kCnp], const T X[kPnp], T A[kABlock], T B[kBBlock]) {
+  CameraFrame<T> frame;
+  camera_frame(cam, frame);
+  jacobian_blocks_analytic(cam, frame, X, A, B);
 }
 
 // d(projection)/d v[k] by central differences with step h_rel max(|v[k]|, 1), where v is the camera cp or
@@ -136,7 +164,8 @@ FdPointParams:
   }
 }
 
-// A and B for every observation, camera tile by camera tile (the seed's Algorithm 3).
+// A and B for every observation, camera tile by camera tile (the seed's Algorithm 3): the camera's frame (R, J_l)
+// once per tile, then its observations one per clock.
 template <class T, int MaxCameras, int MaxPoints, int MaxObs>
 SbaStatus jacobian(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
                    const T cameras[MaxCameras * kCnp], const T points[MaxPoints * kPnp], JacobianMode mode,
@@ -146,6 +175,8 @@ SbaStatus jacobian(int m, int n, const int cam_ptr[MaxCameras + 1], const int ob
 JacobianCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    CameraFrame<T> frame;
+    camera_frame(cameras + kCnp * j, frame);
   JacobianObservations:
     for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
@@ -154,7 +185,7 @@ JacobianCameras:
       T* b = B + kBBlock * o;
       const T* X = points + kPnp * obs_point[o];
       if (mode == JacobianMode::kAnalytic)
-        jacobian_blocks_analytic(cameras + kCnp * j, X, a, b);
+        jacobian_blocks_analytic(cameras + kCnp * j, frame, X, a, b);
       else
         jacobian_blocks_fd(cameras + kCnp * j, X, a, b);
       T check = T(0);
