@@ -1,7 +1,9 @@
 // Algorithm 1, line 13: the point steps once the camera steps are known,
 //   delta_b_i = V*_i^-1 (eps_b_i - sum_j W_ij^T delta_a_j),
 // summed over point i's observation list (the transpose of the CCS) with the point-group schedule of
-// lane_schedules.hpp: lane l of a group accumulates point g + l, a term every L clocks.
+// lane_schedules.hpp: lane l of a group accumulates point g + l, a term every L clocks. The term W_ij^T delta_a_j
+// is read from W (WtDeltaTerm) or, where W is never formed (the matrix-free solve), from the Jacobian blocks
+// as B_ij^T (A_ij delta_a_j) (JtDeltaTerm, 18 + 6 multiplies).
 #pragma once
 
 #include "hls/fpu/fpu_traits.hpp"
@@ -36,14 +38,42 @@ struct WtDeltaTerm {
   }
 };
 
-template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-SbaStatus back_substitution(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                            const int obs_camera[MaxObs], const T W[MaxObs * kWBlock],
-                            const T Vinv[MaxPoints * kVBlock], const T eps_b[MaxPoints * kPnp],
-                            const T delta_a[MaxCameras * kCnp], T delta_b[MaxPoints * kPnp]) {
+// B_ij^T (A_ij delta_a_j) of observation o = (i, j): the same term from the Jacobian blocks, A_o at
+// A + a_stride o and B_o at B + b_stride o (camera order: 18 and 6; point order, A then B in one block:
+// kJBlock for both), camera[o] the camera of o.
+template <class T>
+struct JtDeltaTerm {
+  const T* A;
+  const T* B;
+  int a_stride, b_stride;
+  const int* camera;
+  const T* delta_a;
+  void operator()(int o, T v[kPnp]) const {
+    const T* a = A + a_stride * o;
+    const T* b = B + b_stride * o;
+    const T* da = delta_a + kCnp * camera[o];
+    T c0[kCnp], c1[kCnp];
+  BackSubJRows:
+    for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+      c0[r] = a[r] * da[r];
+      c1[r] = a[kCnp + r] * da[r];
+    }
+    const T u0 = tree_sum9(c0), u1 = tree_sum9(c1);
+    v[0] = b[0] * u0 + b[3] * u1;
+    v[1] = b[1] * u0 + b[4] * u1;
+    v[2] = b[2] * u0 + b[5] * u1;
+  }
+};
+
+// delta_b for points 0 .. n-1 (a range by offsetting point_ptr, Vinv, eps_b and delta_b) with the term
+// W_ij^T delta_a_j of `term` (WtDeltaTerm or JtDeltaTerm).
+template <class T, int MaxPoints, int MaxObs, class Term, class Fpu = Kintex7Fpu200<T>>
+SbaStatus back_substitution_with(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                 const Term& term, const T Vinv[MaxPoints * kVBlock], const T eps_b[MaxPoints * kPnp],
+                                 T delta_b[MaxPoints * kPnp]) {
   if (n < 0 || n > MaxPoints || point_ptr[n] > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  const WtDeltaTerm<T> term = {W, obs_camera, delta_a};
 BackSubPointGroups:
   for (int g = 0; g < n; g += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
@@ -67,6 +97,40 @@ BackSubPointGroups:
     }
   }
   return SbaStatus::kOk;
+}
+
+template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus back_substitution(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                            const int obs_camera[MaxObs], const T W[MaxObs * kWBlock],
+                            const T Vinv[MaxPoints * kVBlock], const T eps_b[MaxPoints * kPnp],
+                            const T delta_a[MaxCameras * kCnp], T delta_b[MaxPoints * kPnp]) {
+  const WtDeltaTerm<T> term = {W, obs_camera, delta_a};
+  return back_substitution_with<T, MaxPoints, MaxObs, WtDeltaTerm<T>, Fpu>(n, point_ptr, point_obs, term, Vinv, eps_b,
+                                                                          delta_b);
+}
+
+// The same from the Jacobian blocks (W never formed), in camera order.
+template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus back_substitution_jacobian(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                     const int obs_camera[MaxObs], const T A[MaxObs * kABlock],
+                                     const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
+                                     const T eps_b[MaxPoints * kPnp], const T delta_a[MaxCameras * kCnp],
+                                     T delta_b[MaxPoints * kPnp]) {
+  const JtDeltaTerm<T> term = {A, B, kABlock, kBBlock, obs_camera, delta_a};
+  return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T>, Fpu>(n, point_ptr, point_obs, term, Vinv, eps_b,
+                                                                          delta_b);
+}
+
+// The same from A and B in point order (matrix_free_point_order's ABp; point_cam the camera of each
+// position): every point's blocks are contiguous, so they stream.
+template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus back_substitution_point_order(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
+                                        const T ABp[MaxObs * kJBlock], const T Vinv[MaxPoints * kVBlock],
+                                        const T eps_b[MaxPoints * kPnp], const T delta_a[MaxCameras * kCnp],
+                                        T delta_b[MaxPoints * kPnp]) {
+  const JtDeltaTerm<T> term = {ABp, ABp + kABlock, kJBlock, kJBlock, point_cam, delta_a};
+  return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T>, Fpu>(n, point_ptr, nullptr, term, Vinv, eps_b,
+                                                                          delta_b);
 }
 
 }  // namespace sba

@@ -54,7 +54,9 @@ LanesFold:
   }
 }
 
-// acc[l][e] = sum over point g + l's observations o of term(o)[e], for l < Lanes (0 past n).
+// acc[l][e] = sum over point g + l's observations o of term(o)[e], for l < Lanes (0 past n); o is
+// point_obs[k] for position k of the point's list, or k itself when point_obs is null (blocks stored in
+// point order).
 template <class T, int N, int Lanes, class Term>
 inline void accumulate_point_group(int g, int n, const int* point_ptr, const int* point_obs, const Term& term,
                                    T acc[Lanes][N]) {
@@ -77,7 +79,8 @@ PointGroupTerms:
 #pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
       if (k < len[l]) {
         T v[N];
-        term(point_obs[point_ptr[g + l] + k], v);
+        const int pos = point_ptr[g + l] + k;
+        term(point_obs ? point_obs[pos] : pos, v);
       PointGroupAdd:
         for (int e = 0; e < N; ++e) {
 #pragma HLS UNROLL

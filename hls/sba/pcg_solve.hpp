@@ -23,21 +23,14 @@
 // Preconditioner: Schur-Jacobi, M = blockdiag(S_jj), the 9x9 diagonal tiles of S (Agarwal et al. §5.2;
 // Ceres SCHUR_JACOBI). Each is inverted once per solve by a 9x9 Cholesky factorisation (invert_spd9).
 //
-// Products. Two forms of q = S p:
-// - tile_product: from the upper-triangle tiles the S-tile engine writes; tile (j, k), j < k, is read once
-//   and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once).
-// - matrix_free_product: S p = U* p - W (V*^-1 (W^T p)) from the per-observation W blocks, for problems whose
-//   S does not fit memory or whose steps need few CG iterations (Agarwal et al. §4, "implicit-schur"), with
-//   W put in point order once per solve so that each product reads it once, as one stream: per point
-//   t_i = V*_i^-1 sum_j W_ij^T p_j, and at once q_j -= W_ij t_i over the same blocks; then q_j += U*_j p_j.
-//   Its Schur-Jacobi blocks come from schur_diagonal_blocks: S_jj = U*_j - sum_i Y_ij W_ij^T.
+// Products. q = S p from the upper-triangle tiles the S-tile engine writes (tile_product): tile (j, k),
+// j < k, is read once and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once). The
+// matrix-free form, S never formed, is matrix_free_product.hpp; both run the CG of pcg_iterate.
 // Dot products run on L = adder-latency lanes (hls/common/accumulator.hpp inner_product).
 //
 // Working storage is passed in (`work`: r, p and q of 9m words each; z = M^-1 r shares q's storage, since
-// q is dead once r is updated and z is dead once p is; for the matrix-free form W in point order, 27 words per
-// observation, and 9m words of camera sums), so
-// nothing is allocated; hardware keeps these three vectors on chip when they fit (pcg_cycle_model.hpp) and
-// streams delta_a.
+// q is dead once r is updated and z is dead once p is), so nothing is allocated; hardware keeps these three
+// vectors on chip when they fit (pcg_cycle_model.hpp) and streams delta_a.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
@@ -120,56 +113,6 @@ SchurJacobiTiles:
     ok = invert_spd9(S + kUBlock * diag_pair[j], Minv + kUBlock * j) && ok;
   }
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
-}
-
-// Diagonal blocks of S without the tiles: D_j = U*_j - sum_{o in camera j} Y_o W_o^T (9x9), the camera's
-// contiguous observations fed one per clock into L lanes and folded, as compute_u (normal_blocks.hpp).
-template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-SbaStatus schur_diagonal_blocks(int m, const int cam_ptr[MaxCameras + 1], const T Ustar[MaxCameras * kUBlock],
-                                const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
-                                T D[MaxCameras * kUBlock]) {
-  if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-SchurDiagCameras:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    T acc[L][kUBlock];
-#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-  SchurDiagClear:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    SchurDiagClearCells:
-      for (int e = 0; e < kUBlock; ++e) acc[l][e] = T(0);
-    }
-    int lane = 0;
-  SchurDiagTerms:
-    for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
-      const T* y = Y + kWBlock * o;
-      const T* w = W + kWBlock * o;
-    SchurDiagRows:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-      SchurDiagCols:
-        for (int c = 0; c < kCnp; ++c) {
-#pragma HLS UNROLL
-          acc[lane][kCnp * r + c] += y[3 * r] * w[3 * c] + y[3 * r + 1] * w[3 * c + 1] + y[3 * r + 2] * w[3 * c + 2];
-        }
-      }
-      lane = (lane == L - 1) ? 0 : lane + 1;
-    }
-  SchurDiagFold:
-    for (int e = 0; e < kUBlock; ++e) {
-#pragma HLS PIPELINE II=1
-      T v[L];
-    SchurDiagFoldLanes:
-      for (int l = 0; l < L; ++l) v[l] = acc[l][e];
-      D[kUBlock * j + e] = Ustar[kUBlock * j + e] - tree_reduce<T, L>(v);
-    }
-  }
-  return SbaStatus::kOk;
 }
 
 // z_j = Minv_j r_j for every camera, one row of a block per clock (9 multipliers and an adder tree: the
@@ -287,112 +230,6 @@ TileProductPairs:
   }
 }
 
-// W's blocks in point order for the matrix-free product: Wp_k = W_{point_obs[k]}, k = 0 .. nnz-1 (a range by
-// offsetting point_obs and Wp), once per solve: the products then read W as one stream.
-template <class T, int MaxObs>
-inline void matrix_free_point_order(int nnz, const int point_obs[MaxObs], const T W[MaxObs * kWBlock],
-                                    T Wp[MaxObs * kWBlock]) {
-MatFreeReorder:
-  for (int k = 0; k < nnz; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
-#pragma HLS PIPELINE II=1
-    const T* w = W + kWBlock * point_obs[k];
-  MatFreeReorderWords:
-    for (int e = 0; e < kWBlock; ++e) Wp[kWBlock * k + e] = w[e];
-  }
-}
-
-// The point pass of the matrix-free product, W read once: for each point i of 0 .. n-1 (a range by
-// offsetting point_ptr and Vinv; Wp and point_cam, the camera of each point-ordered block, are indexed by
-// position absolutely)
-//   t_i = V*_i^-1 sum_k Wp_k^T p_{cam k},  then  acc_{cam k} -= Wp_k t_i  over the same blocks,
-// where a camera-by-camera pass would read every block a second time. acc (9 per camera) is accumulated
-// into: its caller zeroes it, and q = U* p + acc (matrix_free_product).
-// Schedule: the k loop carries s (and a camera's acc entry when consecutive blocks share a camera), so in
-// hardware it runs at II = the adder latency per block unless points are interleaved on lanes as
-// lane_schedules.hpp's point groups do; that schedule is not built (the product has no cycle model).
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
-inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
-                                   const T Wp[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
-                                   const T p[MaxCameras * kCnp], T acc[MaxCameras * kCnp]) {
-MatFreePoints:
-  for (int i = 0; i < n; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
-    T s0 = T(0), s1 = T(0), s2 = T(0);
-  MatFreeGather:
-    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-      const T* w = Wp + kWBlock * k;
-      const T* pj = p + kCnp * point_cam[k];
-      // W_ij^T p_j by three 9-input adder trees, then one add per component into the point's sums: the
-      // loop carries one addition per block (not nine), in hardware and on a CPU alike.
-      T c0[kCnp], c1[kCnp], c2[kCnp];
-    MatFreeGatherRows:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        c0[r] = w[kPnp * r] * pj[r];
-        c1[r] = w[kPnp * r + 1] * pj[r];
-        c2[r] = w[kPnp * r + 2] * pj[r];
-      }
-      s0 += tree_sum9(c0);
-      s1 += tree_sum9(c1);
-      s2 += tree_sum9(c2);
-    }
-    const T* vi = Vinv + kVBlock * i;
-    const T t0 = vi[0] * s0 + vi[1] * s1 + vi[2] * s2;
-    const T t1 = vi[3] * s0 + vi[4] * s1 + vi[5] * s2;
-    const T t2 = vi[6] * s0 + vi[7] * s1 + vi[8] * s2;
-  MatFreeScatter:
-    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-      const T* w = Wp + kWBlock * k;
-      T* aj = acc + kCnp * point_cam[k];
-    MatFreeScatterRows:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        aj[r] -= w[kPnp * r] * t0 + w[kPnp * r + 1] * t1 + w[kPnp * r + 2] * t2;
-      }
-    }
-  }
-}
-
-// q_j = U*_j p_j + acc_j for cameras 0 .. m-1 (a range by offsetting Ustar, p, acc and q).
-template <class T, int MaxCameras>
-inline void matrix_free_camera_pass(int m, const T Ustar[MaxCameras * kUBlock], const T p[MaxCameras * kCnp],
-                                    const T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
-MatFreeCameras:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    const T* u = Ustar + kUBlock * j;
-    const T* pj = p + kCnp * j;
-  MatFreeURows:
-    for (int r = 0; r < kCnp; ++r) {
-#pragma HLS PIPELINE II=1
-      T prod[kCnp];
-    MatFreeUCols:
-      for (int c = 0; c < kCnp; ++c) prod[c] = u[kCnp * r + c] * pj[c];
-      q[kCnp * j + r] = tree_sum9(prod) + acc[kCnp * j + r];
-    }
-  }
-}
-
-// q = U* p - W (V*^-1 (W^T p)) without forming S, from W in point order (matrix_free_point_order) and the
-// camera of each of its blocks: the point pass into acc (9m words of working storage), then the cameras.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
-inline void matrix_free_product(int m, int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
-                                const T Ustar[MaxCameras * kUBlock], const T Wp[MaxObs * kWBlock],
-                                const T Vinv[MaxPoints * kVBlock], const T p[MaxCameras * kCnp],
-                                T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
-MatFreeClear:
-  for (int i = 0; i < kCnp * m; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=18 max=kCnp*MaxCameras
-#pragma HLS PIPELINE II=1
-    acc[i] = T(0);
-  }
-  matrix_free_point_pass<T, MaxCameras, MaxPoints, MaxObs>(n, point_ptr, point_cam, Wp, Vinv, p, acc);
-  matrix_free_camera_pass<T, MaxCameras>(m, Ustar, p, acc, q);
-}
-
 // The product of the tile form, as a callable the CG loop takes (a template argument, no virtual call).
 template <class T, int MaxCameras, int MaxPairs, class Fpu = Kintex7Fpu200<T>>
 struct TileOperator {
@@ -404,22 +241,11 @@ struct TileOperator {
   }
 };
 
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
-struct MatrixFreeOperator {
-  int m, n;
-  const int *point_ptr, *point_cam;
-  const T *Ustar, *Wp, *Vinv;
-  T* acc;  // 9m words of working storage
-  void operator()(const T* p, T* q) const {
-    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs>(m, n, point_ptr, point_cam, Ustar, Wp, Vinv, p, acc, q);
-  }
-};
-
 // The CG iteration on any product `op` (q = S p), dim = 9m unknowns.
 // @tparam MaxDim         9 x the largest camera count
 // @tparam MaxIterations  largest max_iterations (trip-count bound of the CG loop)
-// @param Minv            Schur-Jacobi blocks (9x9 per camera), from schur_jacobi_from_tiles or the
-//                        inverse of schur_diagonal_blocks
+// @param Minv            Schur-Jacobi blocks (9x9 per camera), from schur_jacobi_from_tiles or
+//                        schur_jacobi_matrix_free (matrix_free_product.hpp)
 // @param tolerance       forcing tolerance: stop once |r| <= tolerance |e|
 // @param work            3 * dim words: r, p, q (z shares q)
 // @param model_tolerance > 0: also stop on the model-decrease test above (0: residual test only)
@@ -537,51 +363,6 @@ SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], cons
   const TileOperator<T, MaxCameras, MaxPairs, Fpu> op = {m, num_pairs, pair_cam, S};
   return pcg_solve_with<T, MaxCameras, MaxPairs, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Fpu>, Fpu>(
       m, num_pairs, diag_pair, S, op, e, tolerance, max_iterations, delta_a, Minv, work, report, model_tolerance);
-}
-
-// Schur-Jacobi preconditioner without the tiles: Minv_j = D_j^-1 with D_j of schur_diagonal_blocks, for
-// cameras 0 .. m-1 of the arrays given (a range of cameras by offsetting cam_ptr, Ustar and Minv). Minv first
-// receives D_j, then each block is replaced by its inverse via a local copy.
-template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-SbaStatus schur_jacobi_matrix_free(int m, const int cam_ptr[MaxCameras + 1], const T Ustar[MaxCameras * kUBlock],
-                                   const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock],
-                                   T Minv[MaxCameras * kUBlock]) {
-  const SbaStatus st = schur_diagonal_blocks<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
-  if (st != SbaStatus::kOk) return st;
-  bool ok = true;
-MatFreeInvertBlocks:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    T block[kUBlock];
-  MatFreeCopyBlock:
-    for (int e2 = 0; e2 < kUBlock; ++e2) block[e2] = Minv[kUBlock * j + e2];
-    ok = invert_spd9(block, Minv + kUBlock * j) && ok;
-  }
-  return ok ? SbaStatus::kOk : SbaStatus::kSingular;
-}
-
-// Matrix-free PCG: Schur-Jacobi blocks from schur_diagonal_blocks (into Minv), W put in point order (into
-// Wp, 27 words per observation), then CG on S p = U* p - W (V*^-1 (W^T p)). point_cam: the camera of each
-// point-ordered observation (obs_camera[point_obs[k]]); acc_work: 9m words.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
-SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int point_ptr[MaxPoints + 1],
-                                const int point_obs[MaxObs], const int point_cam[MaxObs],
-                                const T Ustar[MaxCameras * kUBlock], const T Y[MaxObs * kWBlock],
-                                const T W[MaxObs * kWBlock], const T Vinv[MaxPoints * kVBlock],
-                                const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
-                                T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
-                                T work[3 * kCnp * MaxCameras], T Wp[MaxObs * kWBlock], T acc_work[kCnp * MaxCameras],
-                                PcgReport<T>* report, T model_tolerance = T(0)) {
-  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
-    return SbaStatus::kTooLarge;
-  const SbaStatus pre = schur_jacobi_matrix_free<T, MaxCameras, MaxObs, Fpu>(m, cam_ptr, Ustar, Y, W, Minv);
-  if (pre != SbaStatus::kOk) return pre;
-  matrix_free_point_order<T, MaxObs>(point_ptr[n], point_obs, W, Wp);
-  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs> op = {m, n, point_ptr, point_cam, Ustar, Wp, Vinv,
-                                                                   acc_work};
-  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs>,
-                     Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report,
-                          model_tolerance);
 }
 
 }  // namespace sba

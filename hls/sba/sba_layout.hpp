@@ -34,6 +34,7 @@ constexpr int kBBlock = kMnp * kPnp;  // B_ij, 2x3
 constexpr int kUBlock = kCnp * kCnp;  // U_j, S_jk, 9x9
 constexpr int kVBlock = kPnp * kPnp;  // V_i, 3x3
 constexpr int kWBlock = kCnp * kPnp;  // W_ij, Y_ij, 9x3
+constexpr int kJBlock = kABlock + kBBlock;  // A_ij then B_ij, one observation's Jacobian (matrix_free_product.hpp)
 
 enum class SbaStatus : int {
   kOk = 0,

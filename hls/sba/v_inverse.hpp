@@ -45,5 +45,24 @@ VInversePoints:
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
 
+// t_i = V*_i^-1 x_i (3 per point) for points 0 .. n-1 (a range by offsetting all three arrays): the point
+// solve of the right-hand side that reduced_rhs_jacobian then reads, one point per clock.
+template <class T, int MaxPoints>
+inline void apply_v_inverse(int n, const T Vinv[MaxPoints * kVBlock], const T x[MaxPoints * kPnp],
+                            T t[MaxPoints * kPnp]) {
+ApplyVInverse:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
+#pragma HLS PIPELINE II=1
+    const T* vi = Vinv + kVBlock * i;
+    const T* xi = x + kPnp * i;
+  ApplyVInverseRows:
+    for (int r = 0; r < kPnp; ++r) {
+#pragma HLS UNROLL
+      t[kPnp * i + r] = vi[kPnp * r] * xi[0] + vi[kPnp * r + 1] * xi[1] + vi[kPnp * r + 2] * xi[2];
+    }
+  }
+}
+
 }  // namespace sba
 }  // namespace lmhls

@@ -214,11 +214,12 @@ class Adjuster {
     pred_.resize(2 * nnz);
     err_.resize(2 * nnz);
     cand_err_.resize(2 * nnz);
-    // A (18) and B (6 words per observation) are needed only from the Jacobian to U, V, W and the
-    // gradients (linearize); Y (27) only from y_blocks on (compute_step), which comes after. So A and B
-    // live in Y's storage: 24 of its 27 words per observation.
-    W_.resize(sba::kWBlock * nnz);
-    Y_.resize(sba::kWBlock * nnz);
+    // With S tiles, A (18) and B (6 words per observation) are needed only from the Jacobian to U, V, W
+    // and the gradients (linearize); Y (27) only from y_blocks on (compute_step), which comes after. So A
+    // and B live in Y's storage: 24 of its 27 words per observation. The matrix-free solve forms neither W
+    // nor Y: it reads A and B every step, and W_'s storage holds them in point order (24 words).
+    W_.resize(static_cast<std::size_t>(tiles_ ? sba::kWBlock : sba::kJBlock) * nnz);
+    Y_.resize(static_cast<std::size_t>(tiles_ ? sba::kWBlock : sba::kJBlock) * nnz);
     A_ = Y_.data();
     B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * nnz;
     cams_.resize(9 * m);
@@ -235,6 +236,7 @@ class Adjuster {
     Vi_.resize(9 * n);
     eb_.resize(3 * n);
     db_.resize(3 * n);
+    if (!tiles_) tb_.resize(3 * n);
     if (tiles_) S_.resize(81 * pairs);
   }
 
@@ -259,7 +261,8 @@ class Adjuster {
       if (opt_.loss != RobustLoss::kNone)
         sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
-    timed(sba::kStepNormalBlocks, [&] { steps_->normal_blocks(A_, B_, U_.data(), V_.data(), W_.data()); });
+    timed(sba::kStepNormalBlocks,
+          [&] { steps_->normal_blocks(A_, B_, U_.data(), V_.data(), tiles_ ? W_.data() : nullptr); });
     timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
   }
 
@@ -278,16 +281,17 @@ class Adjuster {
     bool ok = true;
     timed(sba::kStepVInverse, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
     if (!ok) return false;
-    timed(sba::kStepY, [&] { steps_->y_blocks(W_.data(), Vi_.data(), Y_.data()); });
     if (!tiles_) {
-      timed(sba::kStepReducedRhs, [&] { steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data()); });
+      timed(sba::kStepReducedRhs,
+            [&] { steps_->reduced_rhs_jacobian(ea_.data(), A_, B_, Vi_.data(), eb_.data(), tb_.data(), e_.data()); });
       timed(sba::kStepSSolve, [&] {
-        ok = solver.solve_matrix_free(Us_.data(), Y_.data(), W_.data(), Vi_.data(), e_.data(), da_.data());
+        ok = solver.solve_matrix_free(Us_.data(), A_, B_, Vi_.data(), e_.data(), da_.data(), W_.data());
       });
       if (!ok) return false;
       back_substitute();
       return true;
     }
+    timed(sba::kStepY, [&] { steps_->y_blocks(W_.data(), Vi_.data(), Y_.data()); });
     timed(sba::kStepSTiles, [&] {
       if (s_tiles_on_top_)
         s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
@@ -306,16 +310,39 @@ class Adjuster {
   }
 
   void back_substitute() {
-    timed(sba::kStepBackSubstitution,
-          [&] { steps_->back_substitution(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data()); });
+    timed(sba::kStepBackSubstitution, [&] {
+      if (tiles_)
+        steps_->back_substitution(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data());
+      else
+        steps_->back_substitution_point_order(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data());
+    });
   }
 
-  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double, from the blocks of J^T J (A and B are gone by
-  // now): |J delta|^2 = sum_j da_j^T U_j da_j + 2 sum_ij da_j^T W_ij db_i + sum_i db_i^T V_i db_i.
+  // delta . g - |J delta|^2 / 2 (g = J^T eps), in double. Matrix-free, from A and B themselves, in point
+  // order (W_'s storage, as the solve left them): |J delta|^2 = sum_ij |A_ij da_j + B_ij db_i|^2. With S
+  // tiles A and B are gone by now (Y took their storage), so from the blocks of J^T J:
+  // sum_j da_j^T U_j da_j + 2 sum_ij da_j^T W_ij db_i + sum_i db_i^T V_i db_i.
   double model_reduction() const {
     double dg = 0, jd = 0;
     for (std::size_t k = 0; k < da_.size(); ++k) dg += double(da_[k]) * double(ea_[k]);
     for (std::size_t k = 0; k < db_.size(); ++k) dg += double(db_[k]) * double(eb_[k]);
+    if (!tiles_) {
+      for (int i = 0; i < vis_.n; ++i) {
+        const T* y = &db_[3 * static_cast<std::size_t>(i)];
+        for (int k = vis_.point_ptr[i]; k < vis_.point_ptr[i + 1]; ++k) {
+          const T* a = W_.data() + sba::kJBlock * static_cast<std::size_t>(k);
+          const T* b = a + sba::kABlock;
+          const T* x = &da_[9 * static_cast<std::size_t>(vis_.point_cam[k])];
+          for (int r = 0; r < 2; ++r) {
+            double s = 0;
+            for (int c = 0; c < 9; ++c) s += double(a[9 * r + c]) * double(x[c]);
+            for (int c = 0; c < 3; ++c) s += double(b[3 * r + c]) * double(y[c]);
+            jd += s * s;
+          }
+        }
+      }
+      return dg - 0.5 * jd;
+    }
     for (int j = 0; j < vis_.m; ++j) jd += quadratic<9>(&U_[81 * j], &da_[9 * j]);
     for (int i = 0; i < vis_.n; ++i) jd += quadratic<3>(&V_[9 * i], &db_[3 * i]);
     for (int o = 0; o < vis_.nnz; ++o) {
@@ -457,6 +484,7 @@ class Adjuster {
   T* B_ = nullptr;
   std::vector<T> cams_, cand_cams_, U_, Us_, ea_, e_, da_;
   std::vector<T> pts_, cand_pts_, V_, Vs_, Vi_, eb_, db_;
+  std::vector<T> tb_;  // matrix-free: V*^-1 eps_b per point, the point solve e reads
   std::vector<T> S_;
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/matrix_free_product.hpp"
 #include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/ba/run_cuts.hpp"
@@ -92,8 +93,7 @@ void ParallelTileProduct<T>::operator()(const T* p, T* q) const {
 
 template <class T>
 ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool)
-    : vis_(&vis), pool_(&pool), point_cam_(vis.nnz), acc_(static_cast<std::size_t>(sba::kCnp) * vis.m) {
-  for (int k = 0; k < vis.nnz; ++k) point_cam_[k] = vis.obs_camera[vis.point_obs[k]];
+    : vis_(&vis), pool_(&pool), acc_(static_cast<std::size_t>(sba::kCnp) * vis.m) {
   obs_begin_ = observation_runs(vis);
   point_begin_ = cut(vis.n, std::max(kObsPerRun, (static_cast<long>(vis.nnz) + kMatrixFreeRuns - 1) / kMatrixFreeRuns),
                      [&](int i) { return 1L + vis.point_ptr[i + 1] - vis.point_ptr[i]; });
@@ -102,21 +102,20 @@ ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, W
 }
 
 template <class T>
-bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, T* y, const T* w, const T* vinv, T* minv) {
+bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, T* abp) {
   using Mx = HostMaxima;
   const Visibility& v = *vis_;
   ustar_ = ustar;
   vinv_ = vinv;
   const bool ok = all_runs(*pool_, camera_begin_, [&](long j0, int count) {
-    return sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0,
-                                                                    ustar + sba::kUBlock * j0, y, w,
-                                                                    minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
+    return sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+               count, v.cam_ptr.data() + j0, v.obs_point.data(), ustar + sba::kUBlock * j0, A, B, vinv,
+               minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
   });
-  // Y is dead from here on (the blocks above were its last use): W in point order takes its place.
   for_each_run(*pool_, obs_begin_, [&](long k0, int count) {
-    sba::matrix_free_point_order<T, Mx::kObs>(count, v.point_obs.data() + k0, w, y + sba::kWBlock * k0);
+    sba::matrix_free_point_order<T, Mx::kObs>(count, v.point_obs.data() + k0, A, B, abp + sba::kJBlock * k0);
   });
-  wp_ = y;
+  abp_ = abp;
   return ok;
 }
 
@@ -130,8 +129,8 @@ void ParallelMatrixFreeProduct<T>::operator()(const T* p, T* q) const {
     T* part = partial_.data() + words * r;
     std::fill(part, part + words, T(0));
     sba::matrix_free_point_pass<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(point_begin_[r + 1] - point_begin_[r],
-                                                                        v.point_ptr.data() + i0, point_cam_.data(),
-                                                                        wp_, vinv_ + sba::kVBlock * i0, p, part);
+                                                                        v.point_ptr.data() + i0, v.point_cam.data(),
+                                                                        abp_, vinv_ + sba::kVBlock * i0, p, part);
   });
   const int point_runs = runs();
   for_each_run(*pool_, camera_begin_, [&](long j0, int count) {

@@ -9,14 +9,14 @@
 // once, so the threads share the memory traffic instead of repeating it. The sums are grouped by run, so
 // they are rounded differently from one tile_product over all tiles (the CG iterates agree to rounding);
 // the grouping depends on the data only.
-// Matrix-free product. q = U* p - W (V*^-1 (W^T p)) is a pass over the points with W in point order
-// (pcg_solve.hpp: each point's t_i, then its blocks' -W t_i added into per-camera sums) and a pass over the
-// cameras (q_j = U*_j p_j + the sums). The points are cut into at most kMatrixFreeRuns runs, each adding
-// into a partial sum of its own over all cameras with the kernel's point pass; a camera's sum is the runs'
-// partial sums in run order, and the cameras are cut into runs for the kernel's camera pass. With one run
-// this is one matrix_free_product call bit for bit. W is put in point order once per solve, in runs of
-// positions, into storage the caller lends (Y's, dead by then), so it costs no memory. The Schur-Jacobi
-// blocks are per camera and cut by cameras.
+// Matrix-free product. q = U* p - W (V*^-1 (W^T p)) is a pass over the points with A and B in point order
+// (matrix_free_product.hpp: each point's t_i, then its blocks' -A^T (B t_i) added into per-camera sums) and
+// a pass over the cameras (q_j = U*_j p_j + the sums). The points are cut into at most kMatrixFreeRuns runs,
+// each adding into a partial sum of its own over all cameras with the kernel's point pass; a camera's sum is
+// the runs' partial sums in run order, and the cameras are cut into runs for the kernel's camera pass. With
+// one run this is one matrix_free_product call bit for bit. A and B are put in point order once per solve,
+// in runs of positions, into storage the caller lends (24 words per observation). The Schur-Jacobi blocks
+// are per camera and cut by cameras.
 // The runs are cut by the data (terms, tiles, cameras and observations), never by the thread count, so any
 // --threads gives the same bits.
 #pragma once
@@ -59,18 +59,17 @@ template <class T>
 class ParallelMatrixFreeProduct {
  public:
   ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool);
-  // Once per solve: Minv_j = (U*_j - sum Y W^T)^-1 for every camera (sba::schur_jacobi_matrix_free), then W
-  // in point order written over y (27 words per observation, read by the products until the next prepare).
-  // False if a block is not positive definite.
-  bool prepare(const T* ustar, T* y, const T* w, const T* vinv, T* minv);
+  // Once per solve: Minv_j = (U*_j - sum A^T B V*^-1 B^T A)^-1 for every camera (sba::schur_jacobi_matrix_free),
+  // then A and B (camera order) in point order into abp (kJBlock words per observation, read by the products
+  // until the next prepare). False if a block is not positive definite.
+  bool prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, T* abp);
   void operator()(const T* p, T* q) const;
   int runs() const { return static_cast<int>(point_begin_.size()) - 1; }
 
  private:
   const Visibility* vis_;
   WorkerPool* pool_;
-  const T *ustar_ = nullptr, *wp_ = nullptr, *vinv_ = nullptr;
-  std::vector<int> point_cam_;     // camera of each point-ordered observation
+  const T *ustar_ = nullptr, *abp_ = nullptr, *vinv_ = nullptr;
   std::vector<int> obs_begin_;     // the reordering: positions obs_begin_[r] .. obs_begin_[r + 1] - 1,
   std::vector<int> point_begin_;   // the point pass: points point_begin_[r] .. point_begin_[r + 1] - 1
   std::vector<int> camera_begin_;  // cameras camera_begin_[r] .. camera_begin_[r + 1] - 1

@@ -5,6 +5,7 @@
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 #include "host/ba/run_cuts.hpp"
 #include "host/ba/sba_kernels.hpp"
@@ -41,6 +42,7 @@ void ParallelSteps<T>::normal_blocks(const T* A, const T* B, T* U, T* V, T* W) c
     sba::compute_v<T, Mx::kPoints, Mx::kObs>(count, v.point_ptr.data() + i0, v.point_obs.data(), B,
                                              V + sba::kVBlock * i0);
   });
+  if (!W) return;
   for_each_run(*pool_, obs_begin_, [&](long o0, int count) {
     sba::compute_w<T, Mx::kObs>(count, A + sba::kABlock * o0, B + sba::kBBlock * o0, W + sba::kWBlock * o0);
   });
@@ -77,6 +79,21 @@ void ParallelSteps<T>::reduced_rhs(const T* eps_a, const T* Y, const T* eps_b, T
 }
 
 template <class T>
+void ParallelSteps<T>::reduced_rhs_jacobian(const T* eps_a, const T* A, const T* B, const T* vinv, const T* eps_b,
+                                            T* t, T* e) const {
+  const Visibility& v = *vis_;
+  for_each_run(*pool_, point_begin_, [&](long i0, int count) {
+    sba::apply_v_inverse<T, Mx::kPoints>(count, vinv + sba::kVBlock * i0, eps_b + sba::kPnp * i0,
+                                         t + sba::kPnp * i0);
+  });
+  for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
+    sba::reduced_rhs_jacobian<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(count, v.cam_ptr.data() + j0,
+                                                                      v.obs_point.data(), eps_a + sba::kCnp * j0, A,
+                                                                      B, t, e + sba::kCnp * j0);
+  });
+}
+
+template <class T>
 void ParallelSteps<T>::back_substitution(const T* W, const T* vinv, const T* eps_b, const T* delta_a,
                                          T* delta_b) const {
   const Visibility& v = *vis_;
@@ -84,6 +101,17 @@ void ParallelSteps<T>::back_substitution(const T* W, const T* vinv, const T* eps
     sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
         count, v.point_ptr.data() + i0, v.point_obs.data(), v.obs_camera.data(), W, vinv + sba::kVBlock * i0,
         eps_b + sba::kPnp * i0, delta_a, delta_b + sba::kPnp * i0);
+  });
+}
+
+template <class T>
+void ParallelSteps<T>::back_substitution_point_order(const T* abp, const T* vinv, const T* eps_b,
+                                                     const T* delta_a, T* delta_b) const {
+  const Visibility& v = *vis_;
+  for_each_run(*pool_, point_begin_, [&](long i0, int count) {
+    sba::back_substitution_point_order<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
+        count, v.point_ptr.data() + i0, v.point_cam.data(), abp, vinv + sba::kVBlock * i0, eps_b + sba::kPnp * i0,
+        delta_a, delta_b + sba::kPnp * i0);
   });
 }
 

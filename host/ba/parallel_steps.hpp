@@ -1,6 +1,6 @@
 // The per-observation, per-camera and per-point steps of Algorithm 1 split between threads with the bits of
 // one kernel call: the Jacobian (line 3), U, V, W (4), eps_a, eps_b (5), Y (9), e (11) and the back
-// substitution (13).
+// substitution (13), and e and the back substitution from A and B for the matrix-free solve (no W, no Y).
 //
 // Each output of these kernels -- a block of one observation, the sum of one camera's observations, the sum
 // of one point's -- is computed by one loop iteration from inputs it shares with no other, in an order that
@@ -25,7 +25,7 @@ class ParallelSteps {
   ParallelSteps(const Visibility& vis, WorkerPool& pool);
   // A (18 words) and B (6) per observation; false if a block is not finite.
   bool jacobian(const T* cameras, const T* points, sba::JacobianMode mode, T* A, T* B) const;
-  // U (81 per camera), V (9 per point), W (27 per observation).
+  // U (81 per camera), V (9 per point), W (27 per observation; not formed when W is null).
   void normal_blocks(const T* A, const T* B, T* U, T* V, T* W) const;
   // eps_a (9 per camera), eps_b (3 per point) from the weighted errors.
   void gradients(const T* A, const T* B, const T* error, T* eps_a, T* eps_b) const;
@@ -33,8 +33,15 @@ class ParallelSteps {
   void y_blocks(const T* W, const T* vinv, T* Y) const;
   // e = eps_a - sum Y eps_b per camera.
   void reduced_rhs(const T* eps_a, const T* Y, const T* eps_b, T* e) const;
+  // e = eps_a - sum A^T (B t) per camera, t = V*^-1 eps_b per point (3 per point, computed into t): the
+  // same e without Y.
+  void reduced_rhs_jacobian(const T* eps_a, const T* A, const T* B, const T* vinv, const T* eps_b, T* t, T* e) const;
   // delta_b = V*^-1 (eps_b - sum W^T delta_a) per point.
   void back_substitution(const T* W, const T* vinv, const T* eps_b, const T* delta_a, T* delta_b) const;
+  // The same with W^T delta_a = B^T (A delta_a) from A and B in point order (abp, kJBlock per observation;
+  // no W).
+  void back_substitution_point_order(const T* abp, const T* vinv, const T* eps_b, const T* delta_a,
+                                     T* delta_b) const;
 
  private:
   const Visibility* vis_;

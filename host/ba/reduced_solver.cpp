@@ -226,9 +226,9 @@ struct ReducedSolver<T>::Impl {
     return true;
   }
 
-  bool solve_matrix_free(const T* ustar, T* y, const T* w, const T* vinv, const T* e, T* delta_a) {
+  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp) {
     iterations = 0;
-    if (!matrix_free->prepare(ustar, y, w, vinv, minv.data())) return false;
+    if (!matrix_free->prepare(ustar, A, B, vinv, minv.data(), abp)) return false;
     sba::PcgReport<T> rep{};
     const sba::SbaStatus st =
         sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T>>(
@@ -317,9 +317,9 @@ bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
 }
 
 template <class T>
-bool ReducedSolver<T>::solve_matrix_free(const T* ustar, T* y, const T* w, const T* vinv, const T* e,
-                                         T* delta_a) {
-  return impl_->solve_matrix_free(ustar, y, w, vinv, e, delta_a);
+bool ReducedSolver<T>::solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e,
+                                         T* delta_a, T* abp) {
+  return impl_->solve_matrix_free(ustar, A, B, vinv, e, delta_a, abp);
 }
 
 template <class T>

@@ -10,11 +10,12 @@
 //           Schur-Jacobi preconditioner, forcing tolerance on the relative residual): the inexact Newton
 //           step of Agarwal et al. 2010 / Ceres's ITERATIVE_SCHUR, no factorisation and no fill-in.
 //   matrix-free: the same PCG without S (Agarwal et al.'s implicit Schur complement, Ceres's default
-//           ITERATIVE_SCHUR): each product is S p = U* p - W (V*^-1 (W^T p)) from the per-observation W
-//           blocks, W read once per product in point order (pcg_solve.hpp, matrix_free_product), the
-//           Schur-Jacobi blocks U*_j - sum Y W^T per camera. A product costs 54 multiply-adds per observation instead of 162 per tile, but S is never
-//           formed (243 per term) and the term lists are never built, so it wins when a step needs few CG
-//           iterations (large damping, long tracks) and always in memory.
+//           ITERATIVE_SCHUR): each product is S p = U* p - W (V*^-1 (W^T p)) from the Jacobian blocks A and B
+//           (W^T p = B^T (A p), W t = A^T (B t); hls/sba/matrix_free_product.hpp), read once per product in
+//           point order, and the Schur-Jacobi blocks U*_j - sum A^T B V*^-1 B^T A per camera. W and Y are
+//           never formed, nor S and its term lists: 48 multiply-adds and 24 words per observation per
+//           product instead of 162 per tile (S costs 243 per term to form), so it wins when a step needs
+//           few CG iterations (large damping, long tracks) and always in memory.
 //   kernel: the dense Cholesky HLS kernel hls/sba/s_solve.hpp in C-simulation (the step the cycle model
 //           counts), up to 1024 cameras; slower in C-simulation than Eigen's blocked LLT.
 //
@@ -95,10 +96,10 @@ class ReducedSolver {
   // tiles: num_pairs * 81 values (pair order of `vis`). Returns false if S is not positive definite.
   // delta_a: 9 per camera (0 for held parameters).
   bool solve(const T* tiles, const T* e, T* delta_a);
-  // The matrix-free solve (kMatrixFree) from the blocks S is made of: U* (81 per camera), Y and W (27 per
-  // observation, CCS order), V*^-1 (9 per point). Y is read for the preconditioner and then overwritten
-  // (W in point order takes its storage). False if a Schur-Jacobi block or S is not positive definite.
-  bool solve_matrix_free(const T* ustar, T* y, const T* w, const T* vinv, const T* e, T* delta_a);
+  // The matrix-free solve (kMatrixFree) from U* (81 per camera), the Jacobian blocks A (18) and B (6 per
+  // observation, CCS order) and V*^-1 (9 per point); abp: 24 words per observation of working storage (A and
+  // B in point order). False if a Schur-Jacobi block or S is not positive definite.
+  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp);
   // CG iterations of the last solve (0 for the direct solvers).
   int last_iterations() const;
   // With free parameters: d_theta of the last solve (empty otherwise).

@@ -104,6 +104,8 @@ Visibility build_visibility(const BalProblem& p, TermLists terms) {
     std::vector<int> next(v.point_ptr.begin(), v.point_ptr.end() - 1);
     for (int o = 0; o < nnz; ++o) v.point_obs[next[v.obs_point[o]]++] = o;
   }
+  v.point_cam.resize(nnz);
+  for (int k = 0; k < nnz; ++k) v.point_cam[k] = v.obs_camera[v.point_obs[k]];
 
   pairs_and_terms(v, terms == TermLists::kBuild);
   return v;

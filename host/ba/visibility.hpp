@@ -17,6 +17,7 @@ struct Visibility {
   std::vector<int> file_obs;    // nnz: CCS observation o is observation file_obs[o] of the BAL file
   std::vector<int> point_ptr;   // n + 1
   std::vector<int> point_obs;   // nnz: observations of each point, ascending camera
+  std::vector<int> point_cam;   // nnz: the camera of each of those, obs_camera[point_obs[k]]
   // Camera pairs (j <= k) sharing at least one point, ordered by j then k; diagonal pairs always present.
   std::vector<int> pair_cam;   // 2 per pair
   std::vector<int> pair_ptr;   // pairs + 1: pair p's terms are pair_ptr[p] .. pair_ptr[p + 1] - 1

@@ -13,6 +13,7 @@
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/jacobian.hpp"
 #include "hls/sba/normal_blocks.hpp"
+#include "hls/sba/matrix_free_product.hpp"
 #include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/y_blocks.hpp"
@@ -124,17 +125,18 @@ TEST(ParallelSchur, AdjustmentHasTheSameBitsForEveryThreadCount) {
 }
 
 // The matrix-free product in runs: the same bits for every thread count, and one matrix_free_product call
-// to rounding (the camera sums are grouped by run: each is a sum of at most (observations of the camera)
-// terms of size |W| |t| <= 9 x 3 x 45 here, so the grouping moves it by far less than 1e-9); the
-// Schur-Jacobi blocks are the kernel's bit for bit, and W in point order is written over Y.
+// to rounding (the camera sums are grouped by run: with entries of A and V*^-1 in [-1, 1] and of B in
+// [-1e-2, 1e-2] every term A^T (B t) is below 1 and a camera sums about a hundred, so regrouping moves a sum
+// by ~1e-14, far below 1e-9); the Schur-Jacobi blocks are the kernel's bit for bit, and A, B in point order
+// are the kernel's.
 // 2 x 10^4 observations give two point runs.
 TEST(ParallelSchur, MatrixFreeProductHasTheSameBitsForEveryThreadCountAndIsTheKernels) {
   const Visibility v = build_visibility(problem(200, 5000, VisibilityKind::kCollection), TermLists::kCountOnly);
   ASSERT_GT(v.nnz, 20000);
   const std::size_t m = v.m, n = v.n, nnz = v.nnz;
-  std::vector<double> ustar = blocks(81 * m, 6), vinv = blocks(9 * n, 7), w = blocks(27 * nnz, 8);
-  std::vector<double> y = blocks(27 * nnz, 9);
-  for (double& x : y) x *= 1e-3;  // D_j = U*_j - sum Y W^T stays close to U*_j, made SPD below
+  std::vector<double> ustar = blocks(81 * m, 6), vinv = blocks(9 * n, 7), a = blocks(18 * nnz, 8);
+  std::vector<double> b = blocks(6 * nnz, 9);
+  for (double& x : b) x *= 1e-2;  // D_j = U*_j - sum A^T B V*^-1 B^T A stays close to U*_j, made SPD below
   for (std::size_t j = 0; j < m; ++j)
     for (int r = 0; r < 9; ++r)
       for (int c = 0; c < 9; ++c)
@@ -143,24 +145,25 @@ TEST(ParallelSchur, MatrixFreeProductHasTheSameBitsForEveryThreadCountAndIsTheKe
   using Mx = HostMaxima;
   std::vector<int> point_cam(nnz);
   for (std::size_t k = 0; k < nnz; ++k) point_cam[k] = v.obs_camera[v.point_obs[k]];
-  std::vector<double> wp(27 * nnz), acc(9 * m), q_ref(9 * m), minv_ref(81 * m);
-  sba::matrix_free_point_order<double, Mx::kObs>(v.nnz, v.point_obs.data(), w.data(), wp.data());
+  std::vector<double> abp_ref(sba::kJBlock * nnz), acc(9 * m), q_ref(9 * m), minv_ref(81 * m);
+  sba::matrix_free_point_order<double, Mx::kObs>(v.nnz, v.point_obs.data(), a.data(), b.data(), abp_ref.data());
   sba::matrix_free_product<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(v.m, v.n, v.point_ptr.data(),
-                                                                        point_cam.data(), ustar.data(), wp.data(),
-                                                                        vinv.data(), p.data(), acc.data(),
-                                                                        q_ref.data());
-  ASSERT_EQ((sba::schur_jacobi_matrix_free<double, Mx::kCameras, Mx::kObs>(v.m, v.cam_ptr.data(), ustar.data(),
-                                                                          y.data(), w.data(), minv_ref.data())),
+                                                                        point_cam.data(), ustar.data(),
+                                                                        abp_ref.data(), vinv.data(), p.data(),
+                                                                        acc.data(), q_ref.data());
+  ASSERT_EQ((sba::schur_jacobi_matrix_free<double, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+                v.m, v.cam_ptr.data(), v.obs_point.data(), ustar.data(), a.data(), b.data(), vinv.data(),
+                minv_ref.data())),
             sba::SbaStatus::kOk);
   std::vector<double> first;
   for (const int threads : {1, 2, 3}) {
     WorkerPool pool(threads);
     ParallelMatrixFreeProduct<double> op(v, pool);
     EXPECT_EQ(op.runs(), 2);
-    std::vector<double> scratch = y, minv(81 * m), q(9 * m, std::numeric_limits<double>::quiet_NaN());
-    ASSERT_TRUE(op.prepare(ustar.data(), scratch.data(), w.data(), vinv.data(), minv.data()));
+    std::vector<double> abp(sba::kJBlock * nnz), minv(81 * m), q(9 * m, std::numeric_limits<double>::quiet_NaN());
+    ASSERT_TRUE(op.prepare(ustar.data(), a.data(), b.data(), vinv.data(), minv.data(), abp.data()));
     EXPECT_EQ(minv, minv_ref) << threads << " threads";
-    EXPECT_EQ(scratch, wp) << "W in point order over Y";
+    EXPECT_EQ(abp, abp_ref) << "A and B in point order";
     op(p.data(), q.data());
     if (first.empty()) first = q;
     EXPECT_EQ(q, first) << threads << " threads";

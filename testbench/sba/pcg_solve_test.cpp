@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hls/sba/pcg_cycle_model.hpp"
+#include "hls/sba/matrix_free_product.hpp"
 #include "hls/sba/pcg_solve.hpp"
 #include "sba_test_pass.hpp"
 #include "sba_test_problem.hpp"
@@ -84,10 +85,11 @@ TYPED_TEST(PcgSolve, PreconditionerIsTheInverseOfTheDiagonalTiles) {
     EXPECT_LT((Mi - D.inverse()).norm() / D.inverse().norm(), bound) << "camera " << j;
     EXPECT_LT((Mi * D - Eigen::MatrixXd::Identity(9, 9)).norm(), bound) << "camera " << j;
   }
-  // The matrix-free blocks (from U*, Y, W without tiles) are the same diagonal tiles.
+  // The matrix-free blocks (from U*, A, B and V*^-1, without tiles) are the same diagonal tiles.
   std::vector<T> Dk(81 * v.m);
-  ASSERT_EQ((schur_diagonal_blocks<T, kMaxCam, kMaxObs>(v.m, v.cam_ptr.data(), this->pass.Us.data(),
-                                                        this->pass.Y.data(), this->pass.W.data(), Dk.data())),
+  ASSERT_EQ((schur_diagonal_blocks<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.cam_ptr.data(), v.obs_point.data(),
+                                                                 this->pass.Us.data(), this->pass.A.data(),
+                                                                 this->pass.B.data(), this->pass.Vi.data(), Dk.data())),
             SbaStatus::kOk);
   for (int j = 0; j < v.m; ++j)
     for (int q = 0; q < 81; ++q)
@@ -100,13 +102,13 @@ TYPED_TEST(PcgSolve, TileAndMatrixFreeProductsEqualTheDenseProduct) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> p(nc), q_tile(nc), q_free(nc), wp(27 * v.nnz), acc(nc);
+  std::vector<T> p(nc), q_tile(nc), q_free(nc), abp(kJBlock * v.nnz), acc(nc);
   for (int i = 0; i < nc; ++i) p[i] = T(std::sin(1.0 + 3.7 * i));
   tile_product<T, kMaxCam, kMaxPairs>(v.m, v.num_pairs(), v.pair_cam.data(), r.S.data(), p.data(), q_tile.data());
   const std::vector<int> point_cam = this->point_cameras();
-  matrix_free_point_order<T, kMaxObs>(v.nnz, v.point_obs.data(), r.W.data(), wp.data());
+  matrix_free_point_order<T, kMaxObs>(v.nnz, v.point_obs.data(), r.A.data(), r.B.data(), abp.data());
   matrix_free_product<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.n, v.point_ptr.data(), point_cam.data(), r.Us.data(),
-                                                    wp.data(), r.Vi.data(), p.data(), acc.data(), q_free.data());
+                                                    abp.data(), r.Vi.data(), p.data(), acc.data(), q_free.data());
   const Eigen::VectorXd pd = as_vector(p);
   const Eigen::VectorXd ref = this->S * pd;
   // Tile product: 9-term sums of the same T values, ~10 eps relative to |S| |p|.
@@ -120,6 +122,43 @@ TYPED_TEST(PcgSolve, TileAndMatrixFreeProductsEqualTheDenseProduct) {
             std::max(1e4 * this->eps(), 1e-11));
 }
 
+// The matrix-free solve's e and back substitution read A and B where the tile path reads Y and W: the
+// same sums regrouped (Y eps_b = A^T (B (V*^-1 eps_b)), W^T delta_a = B^T (A delta_a)), so they agree to
+// rounding: a few eps relative to the sizes of the terms summed (|Y| |eps_b|, |W| |delta_a|), with the
+// V* conditioning allowance of the product test for the V*^-1 folded into Y (1e4).
+TYPED_TEST(PcgSolve, MatrixFreeRhsAndBackSubstitutionAreTheYAndWFormsToRounding) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const double tol = std::max(1e4 * this->eps(), 1e-11);
+  std::vector<T> e(9 * v.m), t(3 * v.n);
+  apply_v_inverse<T, kMaxPts>(v.n, r.Vi.data(), r.eb.data(), t.data());
+  ASSERT_EQ((reduced_rhs_jacobian<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.cam_ptr.data(), v.obs_point.data(),
+                                                                r.ea.data(), r.A.data(), r.B.data(), t.data(),
+                                                                e.data())),
+            SbaStatus::kOk);
+  const double e_scale = as_vector(r.ea).norm() + as_vector(r.Y).norm() * as_vector(r.eb).norm();
+  EXPECT_LT((as_vector(e) - as_vector(r.e)).norm() / e_scale, tol);
+  EXPECT_GT((as_vector(r.e) - as_vector(r.ea)).norm(), 1e-2 * e_scale);  // the sum compared is not negligible
+  std::vector<T> db(3 * v.n);
+  ASSERT_EQ((back_substitution_jacobian<T, kMaxPts, kMaxCam, kMaxObs>(v.n, v.point_ptr.data(), v.point_obs.data(),
+                                                                      v.obs_camera.data(), r.A.data(), r.B.data(),
+                                                                      r.Vi.data(), r.eb.data(), r.da.data(),
+                                                                      db.data())),
+            SbaStatus::kOk);
+  const double db_scale = as_vector(r.db).norm() + as_vector(r.Vi).norm() * (as_vector(r.eb).norm() +
+                                                                           as_vector(r.W).norm() * as_vector(r.da).norm());
+  EXPECT_LT((as_vector(db) - as_vector(r.db)).norm() / db_scale, tol);
+  // From A and B in point order (what the matrix-free solve streams): the same terms in the same order.
+  std::vector<T> abp(kJBlock * v.nnz), db_points(3 * v.n);
+  matrix_free_point_order<T, kMaxObs>(v.nnz, v.point_obs.data(), r.A.data(), r.B.data(), abp.data());
+  ASSERT_EQ((back_substitution_point_order<T, kMaxPts, kMaxCam, kMaxObs>(v.n, v.point_ptr.data(),
+                                                                         v.point_cam.data(), abp.data(), r.Vi.data(),
+                                                                         r.eb.data(), r.da.data(), db_points.data())),
+            SbaStatus::kOk);
+  EXPECT_EQ(db_points, db);
+}
+
 TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
   using T = TypeParam;
   const auto& v = this->vis;
@@ -130,7 +169,7 @@ TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
   // Forcing tolerance a few hundred eps above T's resolution so the recurrence can reach it.
   const T tolerance = T(sizeof(T) == sizeof(float) ? 1e-4 : 1e-11);
   for (int form = 0; form < 2; ++form) {
-    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), wp(27 * v.nnz), acc(nc);
+    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), abp(kJBlock * v.nnz), acc(nc);
     const std::vector<int> point_cam = this->point_cameras();
     PcgReport<T> rep{};
     const SbaStatus st =
@@ -138,9 +177,9 @@ TYPED_TEST(PcgSolve, ConvergesToTheDenseSolveInBothForms) {
                                                              v.diag_pair.data(), r.S.data(), r.e.data(), tolerance,
                                                              kMaxIt, x.data(), Minv.data(), work.data(), &rep)
                   : pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
-                        v.m, v.n, v.cam_ptr.data(), v.point_ptr.data(), v.point_obs.data(), point_cam.data(),
-                        r.Us.data(), r.Y.data(), r.W.data(), r.Vi.data(), r.e.data(), tolerance, kMaxIt, x.data(),
-                        Minv.data(), work.data(), wp.data(), acc.data(), &rep);
+                        v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(),
+                        point_cam.data(), r.Us.data(), r.A.data(), r.B.data(), r.Vi.data(), r.e.data(), tolerance,
+                        kMaxIt, x.data(), Minv.data(), work.data(), abp.data(), acc.data(), &rep);
     ASSERT_EQ(st, SbaStatus::kOk) << "form " << form;
     EXPECT_TRUE(rep.converged) << "form " << form << " residual " << rep.relative_residual;
     EXPECT_LE(double(rep.relative_residual), double(tolerance));
@@ -292,7 +331,7 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
   const auto& v = this->vis;
   const auto& r = this->pass;
   const int nc = 9 * v.m;
-  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), wp(27 * v.nnz), acc(nc);
+  std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc), abp(kJBlock * v.nnz), acc(nc);
   const std::vector<int> point_cam = this->point_cameras();
   PcgReport<T> rep{};
   const std::size_t before = lmhls::test::allocation_count();
@@ -300,9 +339,9 @@ TYPED_TEST(PcgSolve, AllocatesNothing) {
                                                                v.diag_pair.data(), r.S.data(), r.e.data(), T(1e-6),
                                                                kMaxIt, x.data(), Minv.data(), work.data(), &rep);
   const SbaStatus b = pcg_solve_matrix_free<T, kMaxCam, kMaxPts, kMaxObs, kMaxIt>(
-      v.m, v.n, v.cam_ptr.data(), v.point_ptr.data(), v.point_obs.data(), point_cam.data(), r.Us.data(), r.Y.data(),
-      r.W.data(), r.Vi.data(), r.e.data(), T(1e-6), kMaxIt, x.data(), Minv.data(), work.data(), wp.data(),
-      acc.data(), &rep);
+      v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), v.point_ptr.data(), v.point_obs.data(), point_cam.data(),
+      r.Us.data(), r.A.data(), r.B.data(), r.Vi.data(), r.e.data(), T(1e-6), kMaxIt, x.data(), Minv.data(),
+      work.data(), abp.data(), acc.data(), &rep);
   const std::size_t after = lmhls::test::allocation_count();
   EXPECT_EQ(a, SbaStatus::kOk);
   EXPECT_EQ(b, SbaStatus::kOk);

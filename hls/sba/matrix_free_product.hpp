@@ -1,0 +1,279 @@
+// The reduced camera system without S (--solver matrix-free): the CG product and the Schur-Jacobi
+// preconditioner from the Jacobian blocks themselves (Agarwal, Snavely, Seitz & Szeliski 2010, §4, the
+// "implicit Schur complement" that Ceres's ITERATIVE_SCHUR uses), for problems whose S has tens of terms per
+// observation or does not fit memory.
+//
+// Derivation. Observation (i, j) has the blocks A_ij = dx/da_j (2x9) and B_ij = dx/db_i (2x3), so
+//   U_j = sum_i A_ij^T A_ij,   V_i = sum_j B_ij^T B_ij,   W_ij = A_ij^T B_ij,
+// and with U*, V* the damped blocks the reduced matrix is S = U* - W V*^-1 W^T. Its product with p is
+//   S p = U* p - W t,   t_i = V*_i^-1 sum_j W_ij^T p_j = V*_i^-1 sum_j B_ij^T (A_ij p_j),
+//   (W t)_j = sum_i A_ij^T (B_ij t_i),
+// so each observation passes a 2-vector: u_ij = A_ij p_j into its point's sum, y_ij = B_ij t_i back into its
+// camera's. That is 18 + 6 multiplies one way and 6 + 18 the other from the 24 words of A and B, where the
+// same product from W takes 27 + 27 from 27 words, and W need never be stored at all.
+// The Schur-Jacobi blocks (Ceres's SCHUR_JACOBI), the diagonal tiles of S, follow the same way:
+//   S_jj = U*_j - sum_i W_ij V*_i^-1 W_ij^T = U*_j - sum_i A_ij^T M_ij A_ij,   M_ij = B_ij V*_i^-1 B_ij^T (2x2),
+// 18 + 9 multiplies for M, 36 for M A and 2 x 45 for the symmetric 9x9 term's upper triangle, against 243
+// for Y_ij W_ij^T.
+//
+// Layout. The Jacobian writes A and B in camera order (cam_ptr), which is what the preconditioner's per-camera
+// sums read. The product needs a point's blocks together to form t_i and then use it, so A and B are copied
+// into point order once (matrix_free_point_order: A then B, kJBlock = 24 words per observation) and each
+// product reads them once, as one stream; a camera-order pass would read them twice.
+#pragma once
+
+#include "hls/common/accumulator.hpp"
+#include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/lane_schedules.hpp"
+#include "hls/sba/normal_blocks.hpp"
+#include "hls/sba/pcg_solve.hpp"
+#include "hls/sba/sba_layout.hpp"
+
+namespace lmhls {
+namespace sba {
+
+// ABp_k = [A_o, B_o] with o = point_obs[k], k = 0 .. nnz-1 (a range by offsetting point_obs and ABp).
+template <class T, int MaxObs>
+inline void matrix_free_point_order(int nnz, const int point_obs[MaxObs], const T A[MaxObs * kABlock],
+                                    const T B[MaxObs * kBBlock], T ABp[MaxObs * kJBlock]) {
+MatFreeReorder:
+  for (int k = 0; k < nnz; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
+#pragma HLS PIPELINE II=1
+    const T* a = A + kABlock * point_obs[k];
+    const T* b = B + kBBlock * point_obs[k];
+    T* out = ABp + kJBlock * k;
+  MatFreeReorderA:
+    for (int e = 0; e < kABlock; ++e) out[e] = a[e];
+  MatFreeReorderB:
+    for (int e = 0; e < kBBlock; ++e) out[kABlock + e] = b[e];
+  }
+}
+
+// The point pass of the product, A and B read once: for each point i of 0 .. n-1 (a range by offsetting
+// point_ptr and Vinv; ABp and point_cam, the camera of each point-ordered block, are indexed by position)
+//   u_k = A_k p_{cam k},  t_i = V*_i^-1 sum_k B_k^T u_k,  then  acc_{cam k} -= A_k^T (B_k t_i)
+// over the same blocks. acc (9 per camera) is accumulated into: its caller zeroes it, and
+// q = U* p + acc (matrix_free_product).
+// Schedule: u_k by two 9-input adder trees, so the k loop carries one addition per block; in hardware it
+// runs at II = the adder latency per block unless points are interleaved on lanes as lane_schedules.hpp's
+// point groups do. That schedule is not built (the product has no cycle model).
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
+                                   const T ABp[MaxObs * kJBlock], const T Vinv[MaxPoints * kVBlock],
+                                   const T p[MaxCameras * kCnp], T acc[MaxCameras * kCnp]) {
+MatFreePoints:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
+    T s0 = T(0), s1 = T(0), s2 = T(0);
+  MatFreeGather:
+    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+      const T* a = ABp + kJBlock * k;
+      const T* b = a + kABlock;
+      const T* pj = p + kCnp * point_cam[k];
+      T c0[kCnp], c1[kCnp];
+    MatFreeGatherRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        c0[r] = a[r] * pj[r];
+        c1[r] = a[kCnp + r] * pj[r];
+      }
+      const T u0 = tree_sum9(c0), u1 = tree_sum9(c1);
+      s0 += b[0] * u0 + b[3] * u1;
+      s1 += b[1] * u0 + b[4] * u1;
+      s2 += b[2] * u0 + b[5] * u1;
+    }
+    const T* vi = Vinv + kVBlock * i;
+    const T t0 = vi[0] * s0 + vi[1] * s1 + vi[2] * s2;
+    const T t1 = vi[3] * s0 + vi[4] * s1 + vi[5] * s2;
+    const T t2 = vi[6] * s0 + vi[7] * s1 + vi[8] * s2;
+  MatFreeScatter:
+    for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+      const T* a = ABp + kJBlock * k;
+      const T* b = a + kABlock;
+      const T y0 = b[0] * t0 + b[1] * t1 + b[2] * t2;
+      const T y1 = b[3] * t0 + b[4] * t1 + b[5] * t2;
+      T* aj = acc + kCnp * point_cam[k];
+    MatFreeScatterRows:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        aj[r] -= a[r] * y0 + a[kCnp + r] * y1;
+      }
+    }
+  }
+}
+
+// q_j = U*_j p_j + acc_j for cameras 0 .. m-1 (a range by offsetting Ustar, p, acc and q).
+template <class T, int MaxCameras>
+inline void matrix_free_camera_pass(int m, const T Ustar[MaxCameras * kUBlock], const T p[MaxCameras * kCnp],
+                                    const T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+MatFreeCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    const T* u = Ustar + kUBlock * j;
+    const T* pj = p + kCnp * j;
+  MatFreeURows:
+    for (int r = 0; r < kCnp; ++r) {
+#pragma HLS PIPELINE II=1
+      T prod[kCnp];
+    MatFreeUCols:
+      for (int c = 0; c < kCnp; ++c) prod[c] = u[kCnp * r + c] * pj[c];
+      q[kCnp * j + r] = tree_sum9(prod) + acc[kCnp * j + r];
+    }
+  }
+}
+
+// q = S p = U* p - W (V*^-1 (W^T p)) from A and B in point order (matrix_free_point_order) and the camera
+// of each block: the point pass into acc (9m words of working storage), then the cameras.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+inline void matrix_free_product(int m, int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
+                                const T Ustar[MaxCameras * kUBlock], const T ABp[MaxObs * kJBlock],
+                                const T Vinv[MaxPoints * kVBlock], const T p[MaxCameras * kCnp],
+                                T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+MatFreeClear:
+  for (int i = 0; i < kCnp * m; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=kCnp*MaxCameras
+#pragma HLS PIPELINE II=1
+    acc[i] = T(0);
+  }
+  matrix_free_point_pass<T, MaxCameras, MaxPoints, MaxObs>(n, point_ptr, point_cam, ABp, Vinv, p, acc);
+  matrix_free_camera_pass<T, MaxCameras>(m, Ustar, p, acc, q);
+}
+
+// The matrix-free product as a callable the CG loop takes (a template argument, no virtual call).
+template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+struct MatrixFreeOperator {
+  int m, n;
+  const int *point_ptr, *point_cam;
+  const T *Ustar, *ABp, *Vinv;
+  T* acc;  // 9m words of working storage
+  void operator()(const T* p, T* q) const {
+    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs>(m, n, point_ptr, point_cam, Ustar, ABp, Vinv, p, acc, q);
+  }
+};
+
+// Upper triangle of A_o^T M_o A_o, M_o = B_o V*_i^-1 B_o^T (i = obs_point[o]): the term of a Schur-Jacobi
+// block's sum (M is 2x2 symmetric, so the term is symmetric and its upper 45 entries are all there is).
+template <class T>
+struct SchurUpperTerm {
+  const T* A;
+  const T* B;
+  const T* Vinv;
+  const int* obs_point;
+  void operator()(int o, T v[kCnp * (kCnp + 1) / 2]) const {
+    const T* a = A + kABlock * o;
+    const T* b = B + kBBlock * o;
+    const T* vi = Vinv + kVBlock * obs_point[o];
+    T bv[kBBlock];  // B V*^-1 (2x3)
+  SchurBV:
+    for (int r = 0; r < kMnp; ++r) {
+#pragma HLS UNROLL
+    SchurBVCols:
+      for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+        bv[kPnp * r + c] = b[kPnp * r] * vi[c] + b[kPnp * r + 1] * vi[kPnp + c] + b[kPnp * r + 2] * vi[2 * kPnp + c];
+      }
+    }
+    const T m00 = bv[0] * b[0] + bv[1] * b[1] + bv[2] * b[2];
+    const T m01 = bv[0] * b[3] + bv[1] * b[4] + bv[2] * b[5];
+    const T m11 = bv[3] * b[3] + bv[4] * b[4] + bv[5] * b[5];
+    T n0[kCnp], n1[kCnp];  // M A (2x9)
+  SchurMA:
+    for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+      n0[c] = m00 * a[c] + m01 * a[kCnp + c];
+      n1[c] = m01 * a[c] + m11 * a[kCnp + c];
+    }
+    int e = 0;
+  SchurRows:
+    for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+    SchurCols:
+      for (int c = r; c < kCnp; ++c) {
+#pragma HLS UNROLL
+        v[e] = a[r] * n0[c] + a[kCnp + r] * n1[c];
+        ++e;
+      }
+    }
+  }
+};
+
+// The diagonal tiles of S without S: D_j = U*_j - sum_{o in camera j} A_o^T M_o A_o, for cameras 0 .. m-1
+// (a range by offsetting cam_ptr, Ustar and D), on the camera-lane schedule of compute_u
+// (lane_schedules.hpp): the camera's contiguous observations one per clock into L lanes, then a fold.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus schur_diagonal_blocks(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                const T Ustar[MaxCameras * kUBlock], const T A[MaxObs * kABlock],
+                                const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
+                                T D[MaxCameras * kUBlock]) {
+  if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
+  constexpr int kUpper = kCnp * (kCnp + 1) / 2;
+  const SchurUpperTerm<T> term = {A, B, Vinv, obs_point};
+SchurDiagCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    T upper[kUpper], sum[kUBlock];
+    accumulate_lanes<T, kUpper, FpuStructure<Fpu>::kAccumulatorLanes>(nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j],
+                                                                     term, upper);
+    unpack_upper<T, kCnp>(upper, sum);
+  SchurDiagSubtract:
+    for (int e = 0; e < kUBlock; ++e) {
+#pragma HLS PIPELINE II=1
+      D[kUBlock * j + e] = Ustar[kUBlock * j + e] - sum[e];
+    }
+  }
+  return SbaStatus::kOk;
+}
+
+// Schur-Jacobi preconditioner without the tiles: Minv_j = D_j^-1 with D_j of schur_diagonal_blocks, for
+// cameras 0 .. m-1 of the arrays given (a range by offsetting cam_ptr, Ustar and Minv). Minv first receives
+// D_j, then each block is replaced by its inverse via a local copy.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+SbaStatus schur_jacobi_matrix_free(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                   const T Ustar[MaxCameras * kUBlock], const T A[MaxObs * kABlock],
+                                   const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
+                                   T Minv[MaxCameras * kUBlock]) {
+  const SbaStatus st =
+      schur_diagonal_blocks<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, cam_ptr, obs_point, Ustar, A, B, Vinv, Minv);
+  if (st != SbaStatus::kOk) return st;
+  bool ok = true;
+MatFreeInvertBlocks:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    T block[kUBlock];
+  MatFreeCopyBlock:
+    for (int e = 0; e < kUBlock; ++e) block[e] = Minv[kUBlock * j + e];
+    ok = invert_spd9(block, Minv + kUBlock * j) && ok;
+  }
+  return ok ? SbaStatus::kOk : SbaStatus::kSingular;
+}
+
+// Matrix-free PCG: Schur-Jacobi blocks from A, B and V*^-1 (into Minv), A and B put in point order (into
+// ABp, kJBlock words per observation), then CG on S p = U* p - W (V*^-1 (W^T p)). point_cam: the camera of
+// each point-ordered observation (obs_camera[point_obs[k]]); acc_work: 9m words.
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
+                                const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
+                                const int point_cam[MaxObs], const T Ustar[MaxCameras * kUBlock],
+                                const T A[MaxObs * kABlock], const T B[MaxObs * kBBlock],
+                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
+                                int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
+                                T work[3 * kCnp * MaxCameras], T ABp[MaxObs * kJBlock],
+                                T acc_work[kCnp * MaxCameras], PcgReport<T>* report, T model_tolerance = T(0)) {
+  if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
+    return SbaStatus::kTooLarge;
+  const SbaStatus pre =
+      schur_jacobi_matrix_free<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, cam_ptr, obs_point, Ustar, A, B, Vinv, Minv);
+  if (pre != SbaStatus::kOk) return pre;
+  matrix_free_point_order<T, MaxObs>(point_ptr[n], point_obs, A, B, ABp);
+  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs> op = {m, n, point_ptr, point_cam, Ustar, ABp, Vinv,
+                                                                   acc_work};
+  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs>,
+                     Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report,
+                          model_tolerance);
+}
+
+}  // namespace sba
+}  // namespace lmhls
