@@ -188,12 +188,13 @@ JacobianCameras:
         jacobian_blocks_analytic(cameras + kCnp * j, frame, X, a, b);
       else
         jacobian_blocks_fd(cameras + kCnp * j, X, a, b);
-      T check = T(0);
+      // Every entry tested on its own (24 exponent compares, no chain of additions through the block).
+      bool block_finite = true;
     JacobianFiniteA:
-      for (int k = 0; k < kABlock; ++k) check += a[k] * T(0);
+      for (int k = 0; k < kABlock; ++k) block_finite = block_finite && hls_isfinite(a[k]);
     JacobianFiniteB:
-      for (int k = 0; k < kBBlock; ++k) check += b[k] * T(0);
-      finite = finite && hls_isfinite(check);
+      for (int k = 0; k < kBBlock; ++k) block_finite = block_finite && hls_isfinite(b[k]);
+      finite = finite && block_finite;
     }
   }
   return finite ? SbaStatus::kOk : SbaStatus::kNonFinite;

@@ -23,6 +23,7 @@
 #pragma once
 
 #include "hls/common/accumulator.hpp"
+#include "hls/common/hls_math.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/normal_blocks.hpp"
@@ -154,69 +155,110 @@ struct MatrixFreeOperator {
   }
 };
 
-// Upper triangle of A_o^T M_o A_o, M_o = B_o V*_i^-1 B_o^T (i = obs_point[o]): the term of a Schur-Jacobi
-// block's sum (M is 2x2 symmetric, so the term is symmetric and its upper 45 entries are all there is).
+// Upper triangle of A_o^T M_o A_o with M_o = B_o Vi B_o^T, Vi = V*_i^-1 of the observation's point: the term
+// of a Schur-Jacobi block's sum (M is 2x2 symmetric, so the term is symmetric and its upper 45 entries are
+// all there is).
 template <class T>
-struct SchurUpperTerm {
-  const T* A;
-  const T* B;
-  const T* Vinv;
-  const int* obs_point;
-  void operator()(int o, T v[kCnp * (kCnp + 1) / 2]) const {
-    const T* a = A + kABlock * o;
-    const T* b = B + kBBlock * o;
-    const T* vi = Vinv + kVBlock * obs_point[o];
-    T bv[kBBlock];  // B V*^-1 (2x3)
-  SchurBV:
-    for (int r = 0; r < kMnp; ++r) {
+inline void schur_upper_term(const T a[kABlock], const T b[kBBlock], const T vi[kVBlock],
+                             T v[kCnp * (kCnp + 1) / 2]) {
+  T bv[kBBlock];  // B V*^-1 (2x3)
+SchurBV:
+  for (int r = 0; r < kMnp; ++r) {
 #pragma HLS UNROLL
-    SchurBVCols:
-      for (int c = 0; c < kPnp; ++c) {
+  SchurBVCols:
+    for (int c = 0; c < kPnp; ++c) {
 #pragma HLS UNROLL
-        bv[kPnp * r + c] = b[kPnp * r] * vi[c] + b[kPnp * r + 1] * vi[kPnp + c] + b[kPnp * r + 2] * vi[2 * kPnp + c];
-      }
-    }
-    const T m00 = bv[0] * b[0] + bv[1] * b[1] + bv[2] * b[2];
-    const T m01 = bv[0] * b[3] + bv[1] * b[4] + bv[2] * b[5];
-    const T m11 = bv[3] * b[3] + bv[4] * b[4] + bv[5] * b[5];
-    T n0[kCnp], n1[kCnp];  // M A (2x9)
-  SchurMA:
-    for (int c = 0; c < kCnp; ++c) {
-#pragma HLS UNROLL
-      n0[c] = m00 * a[c] + m01 * a[kCnp + c];
-      n1[c] = m01 * a[c] + m11 * a[kCnp + c];
-    }
-    int e = 0;
-  SchurRows:
-    for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-    SchurCols:
-      for (int c = r; c < kCnp; ++c) {
-#pragma HLS UNROLL
-        v[e] = a[r] * n0[c] + a[kCnp + r] * n1[c];
-        ++e;
-      }
+      bv[kPnp * r + c] = b[kPnp * r] * vi[c] + b[kPnp * r + 1] * vi[kPnp + c] + b[kPnp * r + 2] * vi[2 * kPnp + c];
     }
   }
-};
+  const T m00 = bv[0] * b[0] + bv[1] * b[1] + bv[2] * b[2];
+  const T m01 = bv[0] * b[3] + bv[1] * b[4] + bv[2] * b[5];
+  const T m11 = bv[3] * b[3] + bv[4] * b[4] + bv[5] * b[5];
+  T n0[kCnp], n1[kCnp];  // M A (2x9)
+SchurMA:
+  for (int c = 0; c < kCnp; ++c) {
+#pragma HLS UNROLL
+    n0[c] = m00 * a[c] + m01 * a[kCnp + c];
+    n1[c] = m01 * a[c] + m11 * a[kCnp + c];
+  }
+  int e = 0;
+SchurRows:
+  for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+  SchurCols:
+    for (int c = r; c < kCnp; ++c) {
+#pragma HLS UNROLL
+      v[e] = a[r] * n0[c] + a[kCnp + r] * n1[c];
+      ++e;
+    }
+  }
+}
+
+// Observations of a camera whose V*^-1 blocks are fetched together before their terms are summed: the
+// fetches are gathers from anywhere in V*^-1 (one block per point), and a burst of independent fetches
+// overlaps their latency where one fetch per term would wait for each (a load stage ahead of the MAC stage).
+constexpr int kSchurGatherChunk = 32;
 
 // The diagonal tiles of S without S: D_j = U*_j - sum_{o in camera j} A_o^T M_o A_o, for cameras 0 .. m-1
-// (a range by offsetting cam_ptr, Ustar and D), on the camera-lane schedule of compute_u
-// (lane_schedules.hpp): the camera's contiguous observations one per clock into L lanes, then a fold.
+// (a range by offsetting cam_ptr, Ustar and D). The camera's contiguous observations are fed one per clock
+// into L lanes (the camera-lane schedule of compute_u, lane_schedules.hpp) in chunks of kSchurGatherChunk
+// whose V*^-1 blocks are loaded first, then folded.
 template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
 SbaStatus schur_diagonal_blocks(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
                                 const T Ustar[MaxCameras * kUBlock], const T A[MaxObs * kABlock],
                                 const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
                                 T D[MaxCameras * kUBlock]) {
   if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
   constexpr int kUpper = kCnp * (kCnp + 1) / 2;
-  const SchurUpperTerm<T> term = {A, B, Vinv, obs_point};
 SchurDiagCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    T acc[L][kUpper];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+  SchurDiagClear:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    SchurDiagClearCells:
+      for (int e = 0; e < kUpper; ++e) acc[l][e] = T(0);
+    }
+    int lane = 0;
+  SchurDiagChunks:
+    for (int c0 = cam_ptr[j]; c0 < cam_ptr[j + 1]; c0 += kSchurGatherChunk) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=128
+      const int len = hls_min(kSchurGatherChunk, cam_ptr[j + 1] - c0);
+      T vbuf[kSchurGatherChunk][kVBlock];
+    SchurDiagGather:
+      for (int t = 0; t < len; ++t) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kSchurGatherChunk
+#pragma HLS PIPELINE II=1
+      SchurDiagGatherWords:
+        for (int e = 0; e < kVBlock; ++e) vbuf[t][e] = Vinv[kVBlock * obs_point[c0 + t] + e];
+      }
+    SchurDiagTerms:
+      for (int t = 0; t < len; ++t) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kSchurGatherChunk
+#pragma HLS PIPELINE II=1
+#pragma HLS DEPENDENCE variable=acc inter distance=L true
+        const int o = c0 + t;
+        T v[kUpper];
+        schur_upper_term(A + kABlock * o, B + kBBlock * o, vbuf[t], v);
+      SchurDiagAdd:
+        for (int e = 0; e < kUpper; ++e) {
+#pragma HLS UNROLL
+          acc[lane][e] += v[e];
+        }
+        lane = (lane == L - 1) ? 0 : lane + 1;
+      }
+    }
     T upper[kUpper], sum[kUBlock];
-    accumulate_lanes<T, kUpper, FpuStructure<Fpu>::kAccumulatorLanes>(nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j],
-                                                                     term, upper);
+  SchurDiagFold:
+    for (int e = 0; e < kUpper; ++e) {
+      T w[L];
+    SchurDiagFoldLanes:
+      for (int l = 0; l < L; ++l) w[l] = acc[l][e];
+      upper[e] = tree_reduce<T, L>(w);
+    }
     unpack_upper<T, kCnp>(upper, sum);
   SchurDiagSubtract:
     for (int e = 0; e < kUBlock; ++e) {
