@@ -8,6 +8,7 @@
 
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/lane_schedules.hpp"
+#include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -51,18 +52,7 @@ struct JtDeltaTerm {
   void operator()(int o, T v[kPnp]) const {
     const T* a = A + a_stride * o;
     const T* b = B + b_stride * o;
-    const T* da = delta_a + kCnp * camera[o];
-    T c0[kCnp], c1[kCnp];
-  BackSubJRows:
-    for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-      c0[r] = a[r] * da[r];
-      c1[r] = a[kCnp + r] * da[r];
-    }
-    const T u0 = tree_sum9(c0), u1 = tree_sum9(c1);
-    v[0] = b[0] * u0 + b[3] * u1;
-    v[1] = b[1] * u0 + b[4] * u1;
-    v[2] = b[2] * u0 + b[5] * u1;
+    wt_times(a, b, delta_a + kCnp * camera[o], v);
   }
 };
 

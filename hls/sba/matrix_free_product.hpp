@@ -56,9 +56,9 @@ MatFreeReorder:
 //   u_k = A_k p_{cam k},  t_i = V*_i^-1 sum_k B_k^T u_k,  then  acc_{cam k} -= A_k^T (B_k t_i)
 // over the same blocks. acc (9 per camera) is accumulated into: its caller zeroes it, and
 // q = U* p + acc (matrix_free_product).
-// Schedule: u_k by two 9-input adder trees, so the k loop carries one addition per block; in hardware it
-// runs at II = the adder latency per block unless points are interleaved on lanes as lane_schedules.hpp's
-// point groups do. That schedule is not built (the product has no cycle model).
+// Schedule: u_k by two 9-input adder trees (wt_times, normal_blocks.hpp), so the k loop carries one addition
+// per block; in hardware it runs at II = the adder latency per block unless points are interleaved on lanes
+// as lane_schedules.hpp's point groups do. That schedule is not built (the product has no cycle model).
 template <class T, int MaxCameras, int MaxPoints, int MaxObs>
 inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
                                    const T ABp[MaxObs * kJBlock], const T Vinv[MaxPoints * kVBlock],
@@ -71,19 +71,11 @@ MatFreePoints:
     for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=64
       const T* a = ABp + kJBlock * k;
-      const T* b = a + kABlock;
-      const T* pj = p + kCnp * point_cam[k];
-      T c0[kCnp], c1[kCnp];
-    MatFreeGatherRows:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        c0[r] = a[r] * pj[r];
-        c1[r] = a[kCnp + r] * pj[r];
-      }
-      const T u0 = tree_sum9(c0), u1 = tree_sum9(c1);
-      s0 += b[0] * u0 + b[3] * u1;
-      s1 += b[1] * u0 + b[4] * u1;
-      s2 += b[2] * u0 + b[5] * u1;
+      T v[kPnp];
+      wt_times(a, a + kABlock, p + kCnp * point_cam[k], v);
+      s0 += v[0];
+      s1 += v[1];
+      s2 += v[2];
     }
     const T* vi = Vinv + kVBlock * i;
     const T t0 = vi[0] * s0 + vi[1] * s1 + vi[2] * s2;
@@ -118,10 +110,7 @@ MatFreeCameras:
   MatFreeURows:
     for (int r = 0; r < kCnp; ++r) {
 #pragma HLS PIPELINE II=1
-      T prod[kCnp];
-    MatFreeUCols:
-      for (int c = 0; c < kCnp; ++c) prod[c] = u[kCnp * r + c] * pj[c];
-      q[kCnp * j + r] = tree_sum9(prod) + acc[kCnp * j + r];
+      q[kCnp * j + r] = tile_row_sum(u, r, pj) + acc[kCnp * j + r];
     }
   }
 }

@@ -101,6 +101,23 @@ VPointGroups:
   return SbaStatus::kOk;
 }
 
+// W_o^T x = B_o^T (A_o x) (3 values) for a 9-vector x without W: A_o x by two 9-input adder trees, then the
+// 2-vector through B_o^T (18 + 6 multiplies against W's 27).
+template <class T>
+inline void wt_times(const T a[kABlock], const T b[kBBlock], const T x[kCnp], T v[kPnp]) {
+  T c0[kCnp], c1[kCnp];
+WtTimesRows:
+  for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+    c0[r] = a[r] * x[r];
+    c1[r] = a[kCnp + r] * x[r];
+  }
+  const T u0 = tree_sum9(c0), u1 = tree_sum9(c1);
+  v[0] = b[0] * u0 + b[3] * u1;
+  v[1] = b[1] * u0 + b[4] * u1;
+  v[2] = b[2] * u0 + b[5] * u1;
+}
+
 // W_ij = A_ij^T B_ij for every observation (no sum: one independent block per clock).
 template <class T, int MaxObs>
 SbaStatus compute_w(int nnz, const T A[MaxObs * kABlock], const T B[MaxObs * kBBlock], T W[MaxObs * kWBlock]) {

@@ -115,30 +115,6 @@ SchurJacobiTiles:
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
 
-// z_j = Minv_j r_j for every camera, one row of a block per clock (9 multipliers and an adder tree: the
-// row unit of pcg_cycle_model.hpp; the 81 words of a block arrive at most 8 per clock anyway).
-template <class T, int MaxCameras>
-inline void block_precondition(int m, const T Minv[MaxCameras * kUBlock], const T r[MaxCameras * kCnp],
-                               T z[MaxCameras * kCnp]) {
-PrecondCameras:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    const T* b = Minv + kUBlock * j;
-    const T* x = r + kCnp * j;
-  PrecondRows:
-    for (int i = 0; i < kCnp; ++i) {
-#pragma HLS PIPELINE II=1
-      T prod[kCnp];
-    PrecondCols:
-      for (int c = 0; c < kCnp; ++c) {
-#pragma HLS UNROLL
-        prod[c] = b[kCnp * i + c] * x[c];
-      }
-      z[kCnp * j + i] = tree_sum9(prod);
-    }
-  }
-}
-
 // The three pieces of a tile's product, shared by tile_product and by host drivers that split the product
 // between threads (each camera's q computed by one owner, in the same order, so the sums are the same).
 // Row r of tile s against p_k: its term of q_j[r].
@@ -173,6 +149,24 @@ TileColumnFoldLanes:
     v[l] = col[l][c];
   }
   return tree_reduce<T, L>(v);
+}
+
+// z_j = Minv_j r_j for every camera, one row of a block per clock (9 multipliers and an adder tree: the
+// row unit of pcg_cycle_model.hpp; the 81 words of a block arrive at most 8 per clock anyway).
+template <class T, int MaxCameras>
+inline void block_precondition(int m, const T Minv[MaxCameras * kUBlock], const T r[MaxCameras * kCnp],
+                               T z[MaxCameras * kCnp]) {
+PrecondCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
+    const T* b = Minv + kUBlock * j;
+    const T* x = r + kCnp * j;
+  PrecondRows:
+    for (int i = 0; i < kCnp; ++i) {
+#pragma HLS PIPELINE II=1
+      z[kCnp * j + i] = tile_row_sum(b, i, x);
+    }
+  }
 }
 
 // q = S p from the upper-triangle tiles (pair order of the S-tile engine). Tile (j, k) adds S_jk p_k to q_j
