@@ -5,6 +5,7 @@ add_library(lmhls_ba STATIC
   bal_io.cpp
   visibility.cpp
   reduced_solver.cpp
+  auto_solver.cpp
   free_parameters.cpp
   parallel_schur.cpp
   parallel_steps.cpp

@@ -24,6 +24,7 @@
 #include "hls/sba/sba_cycle_model.hpp"
 #include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
+#include "host/ba/auto_solver.hpp"
 #include "host/ba/hw_model.hpp"
 #include "host/ba/parallel_schur.hpp"
 #include "host/ba/parallel_steps.hpp"
@@ -64,8 +65,10 @@ class Adjuster {
     const bool may_skip_terms = opt_.free.identity() && !on_top &&
                                 (opt_.solver == SolverKind::kMatrixFree || opt_.solver == SolverKind::kAuto);
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild);
-    const SolverKind kind =
-        opt_.free.identity() ? resolve_solver(opt_.solver, vis_, on_top) : SolverKind::kSparse;
+    if (opt_.solver == SolverKind::kAuto && opt_.free.identity()) auto_ = auto_choice(vis_, on_top);
+    const SolverKind kind = !opt_.free.identity()            ? SolverKind::kSparse
+                            : opt_.solver == SolverKind::kAuto ? auto_.kind
+                                                               : opt_.solver;
     tiles_ = solver_uses_tiles(kind);
     if (tiles_) list_terms(vis_);
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
@@ -101,10 +104,10 @@ class Adjuster {
     // The reduced solve: over the per-image vectors (the solver chosen), or over the free parameters when
     // some are shared or held (reduced_solver.hpp: CHOLMOD on P^T S P, whatever was asked).
     const FreeParameters* free = opt_.free.identity() ? nullptr : &opt_.free;
-    ReducedSolver<T> solver(kind, vis_, opt_.pcg, pool_.get(), free);
+    solver_ = std::make_unique<ReducedSolver<T>>(kind, vis_, opt_.pcg, pool_.get(), free);
     if (!free) {
       res.solver = solver_name(kind);
-      res.solver_reason = solver_reason(opt_.solver, vis_, on_top);
+      res.solver_reason = opt_.solver == SolverKind::kAuto ? "auto: " + auto_.why : "requested";
     } else {
       res.solver = solver_name(SolverKind::kSparse);
       res.solver_reason = "sparse: " + std::to_string(opt_.free.count) + " free camera parameters of " +
@@ -143,8 +146,9 @@ class Adjuster {
       rec.iteration = it;
       rec.radius = radius;
       double new_cost = 0, model = 0;
-      const bool solved = compute_step(T(1.0 / radius), solver);
-      rec.linear_iterations = solver.last_iterations();
+      step_cg_ = 0;
+      const bool solved = compute_step(T(1.0 / radius), it, res);
+      rec.linear_iterations = step_cg_;
       res.linear_iterations += rec.linear_iterations;
       bool ok = solved;
       if (ok) {
@@ -158,7 +162,7 @@ class Adjuster {
         new_cost = static_cast<double>(c);
         timed(kModelCostStep, [&] { model = model_reduction(); });
       }
-      rec.step_norm = solved ? std::sqrt(step_norm2(solver.free_step())) : 0.0;  // no step when V* or S was not SPD
+      rec.step_norm = solved ? std::sqrt(step_norm2(solver_->free_step())) : 0.0;  // no step when V* or S was not SPD
       const double rho = (ok && model > 0) ? (static_cast<double>(cost) - new_cost) / model : -1.0;
       rec.rho = rho;
       rec.accepted = ok && std::isfinite(new_cost) && rho > opt_.min_relative_decrease;
@@ -266,8 +270,41 @@ class Adjuster {
     timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
   }
 
-  // Algorithm 1, lines 6-13 for damping mu. False if V* or S is not positive definite.
-  bool compute_step(T mu, ReducedSolver<T>& solver) {
+  // auto's switch (auto_solver.hpp): from the matrix-free layout (A and B kept, no W, Y or S) to the tile
+  // layout of CHOLMOD, at LM step `step`. The current point is evaluated and linearised again in the new
+  // layout (its residuals, which linearize weights in place under a robust loss, first), so from here the
+  // run is the sparse solver's on the same point, to the bit.
+  void switch_to_sparse(int step, BaResult& res) {
+    for (std::vector<T>* v : {&W_, &Y_, &tb_}) std::vector<T>().swap(*v);
+    list_terms(vis_);
+    tiles_ = true;
+    W_.resize(static_cast<std::size_t>(sba::kWBlock) * vis_.nnz);
+    Y_.resize(static_cast<std::size_t>(sba::kWBlock) * vis_.nnz);
+    A_ = Y_.data();
+    B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * vis_.nnz;
+    S_.resize(static_cast<std::size_t>(81) * vis_.num_pairs());
+    solver_ = std::make_unique<ReducedSolver<T>>(SolverKind::kSparse, vis_, opt_.pcg, pool_.get(), nullptr);
+    T cost;
+    timed(sba::kStepProjection, [&] { evaluate(cams_.data(), pts_.data(), err_.data(), &cost); });
+    linearize();
+    res.solver = solver_name(SolverKind::kSparse);
+    res.solver_reason += "; " + auto_switch_reason(auto_, step, cg_used_);
+    auto_.break_even = 0;
+    if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
+  }
+
+  // The matrix-free solve of step `step` within auto's budget (when auto runs it): the CG iterations this
+  // step may take before the factorisation would have been cheaper, counted over the steps so far.
+  int matrix_free_cap() const {
+    if (!(auto_.break_even > 0)) return opt_.pcg.max_iterations;
+    const long budget = static_cast<long>(auto_.break_even * (mf_steps_ + 1)) - cg_used_;
+    return static_cast<int>(std::max(0L, std::min<long>(budget, opt_.pcg.max_iterations)));
+  }
+
+  // Algorithm 1, lines 6-13 for damping mu, at LM step `step`; adds its CG iterations to step_cg_. False if
+  // V* or S is not positive definite.
+  bool compute_step(T mu, int step, BaResult& res) {
+    ReducedSolver<T>& solver = *solver_;
     const int m = vis_.m, n = vis_.n;
     // Ceres's clamp [1e-6, 1e32]; float cannot hold 1e32 squared-pixel scales times mu, so its bound is 1e30.
     // A damped diagonal that still overflows makes V* non-finite: v_inverse reports it, the step is rejected
@@ -282,14 +319,26 @@ class Adjuster {
     timed(sba::kStepVInverse, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
     if (!ok) return false;
     if (!tiles_) {
-      timed(sba::kStepReducedRhs,
-            [&] { steps_->reduced_rhs_jacobian(ea_.data(), A_, B_, Vi_.data(), eb_.data(), tb_.data(), e_.data()); });
-      timed(sba::kStepSSolve, [&] {
-        ok = solver.solve_matrix_free(Us_.data(), A_, B_, Vi_.data(), e_.data(), da_.data(), W_.data());
-      });
-      if (!ok) return false;
-      back_substitute();
-      return true;
+      const int cap = matrix_free_cap();
+      if (cap > 0) {
+        timed(sba::kStepReducedRhs, [&] {
+          steps_->reduced_rhs_jacobian(ea_.data(), A_, B_, Vi_.data(), eb_.data(), tb_.data(), e_.data());
+        });
+        timed(sba::kStepSSolve, [&] {
+          ok = solver.solve_matrix_free(Us_.data(), A_, B_, Vi_.data(), e_.data(), da_.data(), W_.data(), cap);
+        });
+        step_cg_ += solver.last_iterations();
+        cg_used_ += solver.last_iterations();
+        ++mf_steps_;
+      }
+      const bool over_budget = cap < opt_.pcg.max_iterations && (cap == 0 || (ok && !solver.last_converged()));
+      if (!over_budget) {
+        if (!ok) return false;
+        back_substitute();
+        return true;
+      }
+      switch_to_sparse(step, res);
+      return compute_step(mu, step, res);
     }
     timed(sba::kStepY, [&] { steps_->y_blocks(W_.data(), Vi_.data(), Y_.data()); });
     timed(sba::kStepSTiles, [&] {
@@ -304,6 +353,7 @@ class Adjuster {
     });
     timed(sba::kStepReducedRhs, [&] { steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data()); });
     timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
+    step_cg_ += solver.last_iterations();
     if (!ok) return false;
     back_substitute();
     return true;
@@ -490,6 +540,11 @@ class Adjuster {
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<ParallelSteps<T>> steps_;  // the per-observation, per-camera and per-point steps
+  std::unique_ptr<ReducedSolver<T>> solver_;
+  AutoChoice auto_;          // with --solver auto: its choice and, matrix-free, its CG budget (auto_solver.hpp)
+  long cg_used_ = 0;         // CG iterations of the matrix-free solves so far
+  int mf_steps_ = 0;         // matrix-free solves so far
+  int step_cg_ = 0;          // CG iterations of the current LM step (an abandoned matrix-free solve's included)
   double host_time_[kHostSteps] = {};
 };
 

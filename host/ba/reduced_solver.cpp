@@ -13,6 +13,7 @@
 
 #include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/s_solve.hpp"
+#include "host/ba/auto_solver.hpp"
 #include "host/ba/parallel_schur.hpp"
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
@@ -30,47 +31,6 @@ SolverKind parse_solver(const std::string& name) {
   fail(ExitCode::kUsage, "--solver: unknown solver '" + printable(name) +
                              "' (expected dense, sparse, auto, kernel, pcg or matrix-free)");
 }
-
-namespace {
-// The auto rule. Dense while S is at least half full and m <= 1000 (Ladybug: 84 % full, dense wins);
-// otherwise CHOLMOD while S is small enough that its factor stays cheap; beyond, conjugate gradients on the
-// implicit S (matrix-free). The threshold is the number of S tiles (pairs), which both the factor's fill
-// and CHOLMOD's time grow with. Past it, forming S costs a pass over its terms each step (tens per
-// observation on photo collections: 18 M terms for 1.44 M observations at 3000 cameras) and holds the
-// term lists and tiles in memory, while the matrix-free product costs one stream of W per CG iteration; in
-// the benchmark (docs/ba.md, collection 3000 and 5000 cameras at 2 threads) matrix-free took 0.58 and 0.34
-// of pcg's time per step and 0.74 and 0.69 of its memory, so it is the choice there. With the S tiles on a
-// shipped top (tiles_required) pcg takes its place.
-struct AutoChoice {
-  SolverKind kind;
-  std::string why;
-};
-constexpr long kAutoPcgPairs = 20000;
-AutoChoice auto_choice(const Visibility& vis, bool tiles_required) {
-  const double tiles = 0.5 * vis.m * (vis.m + 1.0);
-  const double density = vis.num_pairs() / tiles;
-  char buf[320];
-  if (vis.m <= 1000 && density >= 0.5) {
-    std::snprintf(buf, sizeof buf, "dense: %d cameras <= 1000 and S %.0f%% full (>= 50%%)", vis.m, 100 * density);
-    return {SolverKind::kDense, buf};
-  }
-  if (vis.num_pairs() <= kAutoPcgPairs) {
-    std::snprintf(buf, sizeof buf, "sparse: S %.1f%% full, %d tiles <= %ld", 100 * density, vis.num_pairs(),
-                  kAutoPcgPairs);
-    return {SolverKind::kSparse, buf};
-  }
-  if (tiles_required) {
-    std::snprintf(buf, sizeof buf, "pcg: S %.1f%% full, %d tiles > %ld (factorisation too costly; the S tiles run on the top)",
-                  100 * density, vis.num_pairs(), kAutoPcgPairs);
-    return {SolverKind::kPcg, buf};
-  }
-  std::snprintf(buf, sizeof buf,
-                "matrix-free: S %.1f%% full, %d tiles > %ld (factorisation too costly), S never formed (%.1f terms per "
-                "observation)",
-                100 * density, vis.num_pairs(), kAutoPcgPairs, vis.nnz > 0 ? double(vis.num_terms()) / vis.nnz : 0.0);
-  return {SolverKind::kMatrixFree, buf};
-}
-}  // namespace
 
 SolverKind resolve_solver(SolverKind kind, const Visibility& vis, bool tiles_required) {
   return kind != SolverKind::kAuto ? kind : auto_choice(vis, tiles_required).kind;
@@ -103,6 +63,7 @@ struct ReducedSolver<T>::Impl {
   int dim;
   PcgSettings pcg;
   int iterations = 0;
+  bool converged = false;  // of the last CG solve
   // dense
   Matrix dense;
   Vector rhs;
@@ -226,15 +187,19 @@ struct ReducedSolver<T>::Impl {
     return true;
   }
 
-  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp) {
+  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp,
+                         int max_iterations) {
     iterations = 0;
+    converged = false;
     if (!matrix_free->prepare(ustar, A, B, vinv, minv.data(), abp)) return false;
     sba::PcgReport<T> rep{};
     const sba::SbaStatus st =
         sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T>>(
-            dim, *matrix_free, minv.data(), e, T(pcg.tolerance), pcg.max_iterations, rhs.data(), work.data(), &rep,
-            T(pcg.model_tolerance));
+            dim, *matrix_free, minv.data(), e, T(pcg.tolerance),
+            max_iterations > 0 ? std::min(max_iterations, pcg.max_iterations) : pcg.max_iterations, rhs.data(),
+            work.data(), &rep, T(pcg.model_tolerance));
     iterations = rep.iterations;
+    converged = rep.converged;
     return st == sba::SbaStatus::kOk && finite_step(delta_a);
   }
 
@@ -318,8 +283,13 @@ bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
 
 template <class T>
 bool ReducedSolver<T>::solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e,
-                                         T* delta_a, T* abp) {
-  return impl_->solve_matrix_free(ustar, A, B, vinv, e, delta_a, abp);
+                                         T* delta_a, T* abp, int max_iterations) {
+  return impl_->solve_matrix_free(ustar, A, B, vinv, e, delta_a, abp, max_iterations);
+}
+
+template <class T>
+bool ReducedSolver<T>::last_converged() const {
+  return impl_->converged;
 }
 
 template <class T>

@@ -54,16 +54,16 @@
 
 namespace lmhls::ba {
 
-// kAuto chooses by size and density of S (reduced_solver.cpp, auto_choice, gives the rule and its
-// measurements); tiles_required (the S tiles run on a shipped top) keeps it from the matrix-free solve.
+// kAuto chooses by a cost model of the layout and, matrix-free, by the CG iterations it sees
+// (auto_solver.hpp); tiles_required (the S tiles run on a shipped top) keeps it from the matrix-free solve.
 enum class SolverKind { kDense, kSparse, kAuto, kKernel, kPcg, kMatrixFree };
 
 // "dense" | "sparse" | "auto" | "kernel" | "pcg" | "matrix-free", else UserError(kUsage)
 SolverKind parse_solver(const std::string& name);
-// The concrete solver kAuto picks for this layout (its pairs and their term counts are enough: term lists
-// may be absent).
+// The concrete solver kAuto starts with on this layout (its pairs and their term counts are enough: term
+// lists may be absent).
 SolverKind resolve_solver(SolverKind kind, const Visibility& vis, bool tiles_required = false);
-// Why kAuto picks what it picks for this layout (one sentence, for the log and the JSON); for an explicit
+// Why kAuto starts with what it does on this layout (one sentence, for the log and the JSON); for an explicit
 // kind, "requested".
 std::string solver_reason(SolverKind kind, const Visibility& vis, bool tiles_required = false);
 const char* solver_name(SolverKind kind);
@@ -98,10 +98,14 @@ class ReducedSolver {
   bool solve(const T* tiles, const T* e, T* delta_a);
   // The matrix-free solve (kMatrixFree) from U* (81 per camera), the Jacobian blocks A (18) and B (6 per
   // observation, CCS order) and V*^-1 (9 per point); abp: 24 words per observation of working storage (A and
-  // B in point order). False if a Schur-Jacobi block or S is not positive definite.
-  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp);
+  // B in point order). False if a Schur-Jacobi block or S is not positive definite. max_iterations > 0 caps
+  // the CG iterations below the settings' limit (auto's budget, auto_solver.hpp).
+  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp,
+                         int max_iterations = 0);
   // CG iterations of the last solve (0 for the direct solvers).
   int last_iterations() const;
+  // Whether the last CG solve met its tolerance or model test (false when it stopped at its iteration limit).
+  bool last_converged() const;
   // With free parameters: d_theta of the last solve (empty otherwise).
   const std::vector<double>& free_step() const;
 

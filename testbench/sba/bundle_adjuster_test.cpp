@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "host/ba/auto_solver.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 
@@ -205,9 +207,9 @@ TEST(BundleAdjuster, ZeroIterationsKeepsTheStart) {
   EXPECT_NEAR(r.final_cost, bal_cost(s.initial), 1e-12 * r.final_cost);
 }
 
-TEST(BundleAdjuster, AutoSolverFollowsTheDensityOfS) {
+TEST(BundleAdjuster, AutoSolverIsDenseForAFullSAndElseStartsMatrixFree) {
   // A short arc: every camera pair shares points (S full) -> dense. A 60-camera ring with 2..4 views per
-  // point: S is banded, about 4 % of its tiles nonzero -> sparse.
+  // point: S is banded, about 4 % of its tiles nonzero -> matrix-free, with its CG budget (auto_solver.hpp).
   const auto full = problem(4, 100, 10);
   const auto banded = problem(60, 600, 10, 2, 4);
   BaOptions o;
@@ -215,12 +217,74 @@ TEST(BundleAdjuster, AutoSolverFollowsTheDensityOfS) {
   const BaResult f = bundle_adjust(full.initial, o), b = bundle_adjust(banded.initial, o);
   EXPECT_EQ(f.solver, "dense");
   EXPECT_EQ(f.solver_reason.rfind("auto: dense:", 0), 0u) << f.solver_reason;
-  EXPECT_EQ(b.solver, "sparse");
-  EXPECT_EQ(b.solver_reason.rfind("auto: sparse:", 0), 0u) << b.solver_reason;
+  EXPECT_EQ(b.solver, "matrix-free");
+  EXPECT_EQ(b.solver_reason.rfind("auto: matrix-free:", 0), 0u) << b.solver_reason;
   o.solver = SolverKind::kDense;
   const BaResult d = bundle_adjust(banded.initial, o);
   EXPECT_EQ(d.solver, "dense");
   EXPECT_EQ(d.solver_reason, "requested");
+}
+
+// Within its budget auto is the matrix-free run, step for step and to the bit. On this problem the budget
+// (43 CG iterations a step) holds for 4 steps; in step 5 the CG needs more than is left, and auto goes on
+// with CHOLMOD: up to there the two runs are one.
+TEST(BundleAdjuster, AutoWithinItsCgBudgetIsTheMatrixFreeRun) {
+  const auto s = problem(60, 600, 10, 2, 4);
+  BaOptions a, mf;
+  a.max_iterations = mf.max_iterations = 4;
+  mf.solver = SolverKind::kMatrixFree;
+  const BaResult ra = bundle_adjust(s.initial, a), rm = bundle_adjust(s.initial, mf);
+  ASSERT_EQ(ra.solver, "matrix-free") << ra.solver_reason;
+  ASSERT_EQ(ra.log.size(), rm.log.size());
+  for (std::size_t k = 0; k < ra.log.size(); ++k) EXPECT_EQ(ra.log[k].linear_iterations, rm.log[k].linear_iterations);
+  EXPECT_EQ(ra.refined.cameras, rm.refined.cameras);
+  EXPECT_EQ(ra.refined.points, rm.refined.points);
+
+  a.max_iterations = mf.max_iterations = 8;
+  const BaResult la = bundle_adjust(s.initial, a), lm = bundle_adjust(s.initial, mf);
+  EXPECT_EQ(la.solver, "sparse");
+  const std::size_t at = la.solver_reason.find("then sparse from LM step ");
+  ASSERT_NE(at, std::string::npos) << la.solver_reason;
+  const int switched = std::stoi(la.solver_reason.substr(at + 25));
+  EXPECT_EQ(switched, 5);
+  ASSERT_GE(lm.log.size(), 5u);
+  for (int k = 0; k + 1 < switched; ++k) {
+    EXPECT_EQ(la.log[k].cost, lm.log[k].cost) << "step " << k + 1;
+    EXPECT_EQ(la.log[k].linear_iterations, lm.log[k].linear_iterations) << "step " << k + 1;
+  }
+}
+
+// A CG that would overrun auto's budget in the first step (a forcing tolerance CG cannot reach in few
+// iterations, no model test) is stopped at the budget; the step is solved again by CHOLMOD, and from there
+// the run is the sparse solver's to the bit. The abandoned CG iterations are counted in the step's log.
+TEST(BundleAdjuster, AutoOverItsCgBudgetSwitchesToTheSparseRun) {
+  const auto s = problem(60, 600, 10, 2, 4);
+  // Under a robust loss the switch's re-linearisation must start from unweighted residuals.
+  for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kCauchy}) {
+    SCOPED_TRACE(loss == RobustLoss::kNone ? "least squares" : "cauchy");
+    BaOptions a, sp;
+    a.max_iterations = sp.max_iterations = 6;
+    a.loss = sp.loss = loss;
+    a.pcg.tolerance = 1e-14;
+    a.pcg.model_tolerance = 0;
+    sp.solver = SolverKind::kSparse;
+    std::vector<std::string> announced;
+    a.on_solver = [&](const std::string& solver, const std::string&) { announced.push_back(solver); };
+    const BaResult ra = bundle_adjust(s.initial, a), rs = bundle_adjust(s.initial, sp);
+    EXPECT_EQ(announced, (std::vector<std::string>{"matrix-free", "sparse"}));
+    EXPECT_EQ(ra.solver, "sparse");
+    EXPECT_NE(ra.solver_reason.find("then sparse from LM step 1:"), std::string::npos) << ra.solver_reason;
+    ASSERT_EQ(ra.log.size(), rs.log.size());
+    ASSERT_FALSE(ra.log.empty());
+    // Stopped at the budget of the first step (the CG alone would run to its limit, 500).
+    const AutoChoice choice = auto_choice(build_visibility(s.initial), false);
+    ASSERT_GT(choice.break_even, 1.0);
+    EXPECT_EQ(ra.log[0].linear_iterations, static_cast<int>(choice.break_even));
+    for (std::size_t k = 1; k < ra.log.size(); ++k) EXPECT_EQ(ra.log[k].linear_iterations, 0);
+    for (std::size_t k = 0; k < ra.log.size(); ++k) EXPECT_EQ(ra.log[k].cost, rs.log[k].cost) << "step " << k + 1;
+    EXPECT_EQ(ra.refined.cameras, rs.refined.cameras);
+    EXPECT_EQ(ra.refined.points, rs.refined.points);
+  }
 }
 
 TEST(BundleAdjuster, CycleModelCoversEveryStep) {

@@ -254,7 +254,8 @@ TEST(ParallelSchur, CountOnlyVisibilityHasThePairsAndCountsWithoutTheLists) {
   EXPECT_TRUE(counted.term_y.empty() && counted.term_w.empty());
 }
 
-// Past the tile limit auto forms no S (matrix-free), unless the S tiles run on a shipped top (pcg).
+// auto starts matrix-free (S never formed), unless the S tiles run on a shipped top (then pcg past the
+// top's tile limit).
 TEST(ParallelSchur, AutoPicksMatrixFreeBeyondTheTileLimitUnlessTheTilesRunOnATop) {
   const Visibility v = build_visibility(problem(800, 30000, VisibilityKind::kCollection), TermLists::kCountOnly);
   ASSERT_GT(v.num_pairs(), 20000);
