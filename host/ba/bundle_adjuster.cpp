@@ -64,7 +64,8 @@ class Adjuster {
                                  " (the S-tile top) has nothing to run: use --solver pcg, sparse or dense with it");
     const bool may_skip_terms = opt_.free.identity() && !on_top &&
                                 (opt_.solver == SolverKind::kMatrixFree || opt_.solver == SolverKind::kAuto);
-    vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild);
+    vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
+                            PointOrder::kByFirstCamera);
     if (opt_.solver == SolverKind::kAuto && opt_.free.identity()) auto_ = auto_choice(vis_, on_top);
     const SolverKind kind = !opt_.free.identity()            ? SolverKind::kSparse
                             : opt_.solver == SolverKind::kAuto ? auto_.kind
@@ -84,7 +85,8 @@ class Adjuster {
       meas_[2 * o + 1] = T(prob_.observations[2 * vis_.file_obs[o] + 1]);
     }
     for (std::size_t k = 0; k < cams_.size(); ++k) cams_[k] = T(prob_.cameras[k]);
-    for (std::size_t k = 0; k < pts_.size(); ++k) pts_[k] = T(prob_.points[k]);
+    for (int i = 0; i < vis_.n; ++i)
+      for (int c = 0; c < 3; ++c) pts_[3 * i + c] = T(prob_.points[3 * static_cast<std::size_t>(vis_.point_file[i]) + c]);
     res.backend = device::backend_name(opt_.device.backend);
     if (opt_.device.backend != device::Backend::kTemplate) {
       s_tiles_on_top_.emplace(opt_.device, device::STileLayout{vis_.m, vis_.cam_ptr, vis_.pair_cam, vis_.pair_ptr,
@@ -467,8 +469,8 @@ class Adjuster {
     for (std::size_t k = 0; k < cams_.size(); ++k)
       if (!std::isfinite(cams_[k]))
         return describe("camera " + std::to_string(k / 9) + " parameter " + std::to_string(k % 9), prob_.cameras[k]);
-    for (std::size_t k = 0; k < pts_.size(); ++k)
-      if (!std::isfinite(pts_[k]))
+    for (std::size_t k = 0; k < prob_.points.size(); ++k)
+      if (!std::isfinite(T(prob_.points[k])))
         return describe("point " + std::to_string(k / 3) + " coordinate " + std::to_string(k % 3), prob_.points[k]);
     for (int o = 0; o < prob_.num_observations; ++o)
       for (int c = 0; c < 2; ++c) {
@@ -514,10 +516,12 @@ class Adjuster {
     // The per-observation buffers are released before the refined copy of the problem is made, so the
     // copy does not add to the peak.
     for (std::vector<T>* v : {&meas_, &pred_, &err_, &cand_err_, &W_, &Y_, &S_}) std::vector<T>().swap(*v);
+    const std::vector<int> point_file = std::move(vis_.point_file);
     vis_ = Visibility();
     res.refined = prob_;
     for (std::size_t k = 0; k < cams_.size(); ++k) res.refined.cameras[k] = double(cams_[k]);
-    for (std::size_t k = 0; k < pts_.size(); ++k) res.refined.points[k] = double(pts_[k]);
+    for (std::size_t i = 0; i < point_file.size(); ++i)
+      for (int c = 0; c < 3; ++c) res.refined.points[3 * static_cast<std::size_t>(point_file[i]) + c] = double(pts_[3 * i + c]);
     if (res.status != BaStatus::kNonFinite) res.final_cost = objective(res.refined);
     if (res.status != BaStatus::kNonFinite && !std::is_same<T, double>::value) keep_no_worse_than_start(res);
     struct rusage ru {};

@@ -64,21 +64,38 @@ void pairs_and_terms(Visibility& v, bool lists) {
 
 }  // namespace
 
-Visibility build_visibility(const BalProblem& p, TermLists terms) {
+Visibility build_visibility(const BalProblem& p, TermLists terms, PointOrder order) {
   Visibility v;
   v.m = p.num_cameras;
   v.n = p.num_points;
   v.nnz = p.num_observations;
   const int m = v.m, n = v.n, nnz = v.nnz;
+  // point_of[f]: the structure's index of file point f (order's numbering).
+  std::vector<int> point_of;
+  if (order == PointOrder::kByFirstCamera) {
+    std::vector<int> first(n, m);
+    for (int o = 0; o < nnz; ++o) first[p.obs_point[o]] = std::min(first[p.obs_point[o]], p.obs_camera[o]);
+    std::vector<int> count(m + 2, 0);
+    for (int f = 0; f < n; ++f) ++count[first[f] + 1];
+    for (int j = 0; j <= m; ++j) count[j + 1] += count[j];
+    v.point_file.resize(n);
+    point_of.resize(n);
+    for (int f = 0; f < n; ++f) {
+      const int i = count[first[f]]++;
+      v.point_file[i] = f;
+      point_of[f] = i;
+    }
+  }
+  const auto point = [&](int o) { return point_of.empty() ? p.obs_point[o] : point_of[p.obs_point[o]]; };
 
   // CCS: counting sort of the observations by camera, then by point inside a camera (stable by point
   // first, via a counting sort on points).
   std::vector<int> by_point(nnz);
   {
     std::vector<int> count(n + 1, 0);
-    for (int o = 0; o < nnz; ++o) ++count[p.obs_point[o] + 1];
+    for (int o = 0; o < nnz; ++o) ++count[point(o) + 1];
     for (int i = 0; i < n; ++i) count[i + 1] += count[i];
-    for (int o = 0; o < nnz; ++o) by_point[count[p.obs_point[o]]++] = o;
+    for (int o = 0; o < nnz; ++o) by_point[count[point(o)]++] = o;
   }
   v.cam_ptr.assign(m + 1, 0);
   for (int o = 0; o < nnz; ++o) ++v.cam_ptr[p.obs_camera[o] + 1];
@@ -91,7 +108,7 @@ Visibility build_visibility(const BalProblem& p, TermLists terms) {
     for (int f : by_point) {
       const int o = next[p.obs_camera[f]]++;
       v.file_obs[o] = f;
-      v.obs_point[o] = p.obs_point[f];
+      v.obs_point[o] = point(f);
       v.obs_camera[o] = p.obs_camera[f];
     }
   }

@@ -69,13 +69,14 @@ def test_bad_backend_is_a_usage_error():
 
 def test_bundle_adjust_on_csim_matches_the_template(tmp_path):
     """150 cameras: several calls of the 64-camera S-tile top per step (testbench/device gives the
-    tolerance: double S differs from the template's TermII-1 engine in its last bits only)."""
+    tolerance: double S differs from the template's TermII-1 engine in its last bits only). Both with
+    CHOLMOD: auto would run the template matrix-free, without S tiles to compare."""
     bal = tmp_path / "b150.bal"
     gen = run_cli_tool("lmhls_gen_bal", "--cameras", "150", "--points", "3000", "--out", str(bal))
     assert gen.returncode == 0, gen.stderr
     p = lmhls.read_bal(bal)
-    t = lmhls.bundle_adjust(*p, max_iterations=20)
-    c = lmhls.bundle_adjust(*p, max_iterations=20, backend="csim")
+    t = lmhls.bundle_adjust(*p, max_iterations=20, solver="sparse")
+    c = lmhls.bundle_adjust(*p, max_iterations=20, solver="sparse", backend="csim")
     assert c.final_cost == pytest.approx(t.final_cost, rel=1e-9)
     device = c.summary["hw_model"]["s_engine"]["device"]
     assert device["backend"] == "csim" and device["top"] == "sba_stile_ii5_double_c64"

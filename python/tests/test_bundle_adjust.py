@@ -159,13 +159,13 @@ def test_array_errors():
 
 
 def test_float_unfaithful_returns_start_with_a_warning():
-    """Values float cannot evaluate faithfully (a rotation of -6e8 rad): float's steps raise the double
+    """Values float cannot evaluate faithfully (a rotation of 1.1e16 rad): float's steps raise the double
     cost, so the start comes back (rounded to float) with a RuntimeWarning, as `lmhls ba` warns."""
     from conftest import ROOT
 
     p = lmhls.read_bal(ROOT / "testbench" / "reliability" / "data" / "float_unfaithful.bal")
     with pytest.warns(RuntimeWarning, match="float cannot evaluate this problem's cost faithfully"):
-        r = lmhls.bundle_adjust(*p, precision="float", jacobian="fd", max_iterations=3)
+        r = lmhls.bundle_adjust(*p, precision="float", max_iterations=3)
     assert r.final_cost == r.initial_cost
     assert "precision_warning" in r.summary
     np.testing.assert_array_equal(r.cameras, p.cameras.astype(np.float32).astype(np.float64))

@@ -201,14 +201,14 @@ TEST_F(ErrorPaths, BaValueBeyondFloatRangeExitsOne) {
   EXPECT_TRUE(std::filesystem::exists(out));
 }
 
-// A float run on values float cannot evaluate faithfully (a rotation of -6e8 rad, off by tens of rad in
-// float): float's steps lowered the float cost 9x while the double cost of the result is 7e22, against
-// 2.65e9 at the start (fuzz/regressions/ba_kernel/float_unfaithful_after_steps.bin, written out as BAL).
+// A float run on values float cannot evaluate faithfully (a rotation of 1.1e16 rad, off by ~1e9 rad in
+// float): float's steps lowered the float cost 16x while the double cost of the result is 3e23, against
+// 3.2e14 at the start (fuzz/regressions/ba_kernel/float_unfaithful_after_steps_2.bin, written out as BAL).
 // The adjuster returns the start, says so in one warning line, and exits 0; in double nothing is said.
 TEST_F(ErrorPaths, BaFloatUnfaithfulReturnsStart) {
   const std::string bal = std::string(LMHLS_SOURCE_DIR) + "/testbench/reliability/data/float_unfaithful.bal";
   const std::string out = dir_ / "refined.bal";
-  const CliResult r = run("ba " + bal + " --quiet --precision float --jacobian fd --max-iterations 3 --out " + out);
+  const CliResult r = run("ba " + bal + " --quiet --precision float --max-iterations 3 --out " + out);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.rfind("lmhls: " + bal + ": warning: float cannot evaluate this problem's cost faithfully", 0), 0u) << r.err;
@@ -222,7 +222,7 @@ TEST_F(ErrorPaths, BaFloatUnfaithfulReturnsStart) {
   const CliResult w = run("ba " + out + " --quiet --max-iterations 0");
   EXPECT_EQ(w.code, 0) << w.err;
   EXPECT_NE(w.out.find("initial cost: " + line_after("initial cost: ")), std::string::npos) << w.out;
-  const CliResult d = run("ba " + bal + " --quiet --jacobian fd --max-iterations 3");
+  const CliResult d = run("ba " + bal + " --quiet --max-iterations 3");
   EXPECT_EQ(d.code, 0) << d.err;
   EXPECT_EQ(d.err, "");
 }

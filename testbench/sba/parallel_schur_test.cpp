@@ -3,6 +3,7 @@
 // parallel_steps.hpp say why); the pool runs every task once and passes an exception on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -241,6 +242,30 @@ TEST(ParallelSteps, EveryStepIsTheKernelsBitForBitForEveryThreadCount) {
     EXPECT_EQ(o.e, ref.e) << threads;
     EXPECT_EQ(o.db, ref.db) << threads;
   }
+}
+
+// Points numbered by their first camera (the adjuster's order): a permutation of the file's points, first
+// cameras ascending (ties in file order), every observation still of its file point and camera, and S's
+// pairs and term counts those of the file's numbering (S does not depend on how points are numbered).
+TEST(ParallelSchur, PointsByFirstCameraArePermutedNotChanged) {
+  const BalProblem b = problem(120, 3000, VisibilityKind::kCollection);
+  const Visibility file = build_visibility(b), v = build_visibility(b, TermLists::kBuild, PointOrder::kByFirstCamera);
+  EXPECT_TRUE(file.point_file.empty());
+  ASSERT_EQ(v.point_file.size(), static_cast<std::size_t>(b.num_points));
+  std::vector<int> seen(b.num_points, 0);
+  for (int f : v.point_file) ++seen[f];
+  EXPECT_EQ(seen, std::vector<int>(b.num_points, 1));
+  for (int o = 0; o < v.nnz; ++o) {
+    ASSERT_EQ(v.point_file[v.obs_point[o]], b.obs_point[v.file_obs[o]]);
+    ASSERT_EQ(v.obs_camera[o], b.obs_camera[v.file_obs[o]]);
+  }
+  for (int i = 0; i + 1 < v.n; ++i) {
+    const int a = v.point_cam[v.point_ptr[i]], c = v.point_cam[v.point_ptr[i + 1]];
+    ASSERT_TRUE(a < c || (a == c && v.point_file[i] < v.point_file[i + 1])) << "points " << i << ", " << i + 1;
+  }
+  EXPECT_EQ(v.pair_cam, file.pair_cam);
+  EXPECT_EQ(v.pair_ptr, file.pair_ptr);
+  EXPECT_FALSE(std::is_sorted(v.point_file.begin(), v.point_file.end())) << "the file's order is already this one";
 }
 
 // Counting the terms without listing them gives the same pairs and counts.
