@@ -10,17 +10,17 @@ namespace lmhls::ba {
 namespace {
 
 // Host nanoseconds per operation (header: how they were measured). Each is a middle value of the range the
-// four problems gave, which the access pattern spreads: gathers from a photo collection's random cameras
-// miss the cache more than a banded sequence's.
-constexpr double kNsYPerObservation = 80;        // Y_ij = W_ij V*_i^-1: 65 (banded) .. 155 (collection 2000)
-constexpr double kNsPerTerm = 120;               // a term Y_ij W_ik^T of the S-tile engine: 83 .. 185
+// four problems gave, which the access pattern spreads: gathers over a photo collection's cameras miss the
+// cache more than over a banded sequence's.
+constexpr double kNsYPerObservation = 35;        // Y_ij = W_ij V*_i^-1: 25 (banded) .. 57 (collection 2000)
+constexpr double kNsPerTerm = 80;                // a term Y_ij W_ik^T of the S-tile engine: 61 .. 104
 // CHOLMOD (supernodal factorisation, scatter of the tiles into its pattern, two solves): time = a flops +
-// b nnz(L) solved on the banded and collection 500-camera problems (a = 0.06 ns, b = 62 ns) and rounded;
-// it is within 1 % of both banded problems' times, 8 % over and 13 % under the collections'.
-constexpr double kNsPerFactorFlop = 0.075;
-constexpr double kNsPerFactorEntry = 60;
-constexpr double kNsSetupPerObservation = 126;   // Schur-Jacobi term and the point-order copy
-constexpr double kNsProductPerObservation = 28;  // A p and A^T (B z) of one observation: 25 .. 33
+// b nnz(L) solved on the banded and collection 500-camera problems (a = 0.047 ns, b = 55 ns) and rounded;
+// it is within 3 % of the banded 2000-camera problem's time and 24 % under the collection's.
+constexpr double kNsPerFactorFlop = 0.05;
+constexpr double kNsPerFactorEntry = 55;
+constexpr double kNsSetupPerObservation = 41;    // the Schur-Jacobi term of one observation
+constexpr double kNsProductPerObservation = 25;  // A p and A^T (B z) of one observation: 24 .. 25
 
 constexpr long kTopPcgPairs = 20000;
 

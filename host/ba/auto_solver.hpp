@@ -17,10 +17,10 @@
 //
 // The model prices each step by the operations it streams, weighted by the time one of them takes on the
 // host (nanoseconds, Release build, x86-64, one thread; measured with `lmhls ba P --solver S --threads 1
-// --json`, host_step_time_s divided by the counts, on the banded and collection problems of
-// scripts/bench_ba.sh at 500 and 2000 cameras: docs/ba.md, "auto"). Only their ratios matter. The
-// factorisation's flops come from CHOLMOD's analysis of S's block pattern (one node per camera): a scalar
-// factor of 9x9 blocks takes 9^3 times the block pattern's flops and 9^2 times its entries.
+// --json`, host_step_time_s divided by the counts, points in the adjuster's order, on the banded and
+// collection problems of scripts/bench_ba.sh at 500 and 2000 cameras: docs/ba.md, "auto"). Only their
+// ratios matter. The factorisation's flops come from CHOLMOD's analysis of S's block pattern (one node per
+// camera): a scalar factor of 9x9 blocks takes 9^3 times the block pattern's flops and 9^2 times its entries.
 #pragma once
 
 #include <string>
@@ -33,7 +33,7 @@ namespace lmhls::ba {
 struct SolverCosts {
   double factor_flops = 0, factor_entries = 0;  // of CHOLMOD's LL^T of S (9x9 blocks, scalar counts)
   double sparse_step_s = 0;   // Y, the S tiles, the factorisation and its two triangular solves
-  double setup_s = 0;         // matrix-free, per step: Schur-Jacobi blocks, A and B into point order
+  double setup_s = 0;         // matrix-free, per step: the Schur-Jacobi blocks
   double product_s = 0;       // matrix-free, per CG iteration
   double break_even() const { return product_s > 0 ? (sparse_step_s - setup_s) / product_s : 0; }
 };
@@ -51,7 +51,7 @@ struct AutoChoice {
 
 // Dense while S is at least half full and m <= 1000 (Ladybug: 84 % full, dense wins). With the S tiles on a
 // shipped top (tiles_required) they are formed anyway: CHOLMOD while S has at most 20000 tiles, else pcg on
-// them. Otherwise matrix-free with the budget of the header: by the model's weights k* >= 2.6 on every
+// them. Otherwise matrix-free with the budget of the header: by the model's weights k* >= 2.96 on every
 // layout (each observation has its own term of S, so forming S costs more than a product and a set-up), so
 // the matrix-free start is always the cheaper bet.
 AutoChoice auto_choice(const Visibility& vis, bool tiles_required);

@@ -267,8 +267,11 @@ class Adjuster {
       if (opt_.loss != RobustLoss::kNone)
         sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
-    timed(sba::kStepNormalBlocks,
-          [&] { steps_->normal_blocks(A_, B_, U_.data(), V_.data(), tiles_ ? W_.data() : nullptr); });
+    // Matrix-free, W's place holds A and B in point order (the products' stream) instead of W.
+    timed(sba::kStepNormalBlocks, [&] {
+      steps_->normal_blocks(A_, B_, U_.data(), V_.data(), tiles_ ? W_.data() : nullptr);
+      if (!tiles_) steps_->point_order(A_, B_, W_.data());
+    });
     timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
   }
 
@@ -371,7 +374,7 @@ class Adjuster {
   }
 
   // delta . g - |J delta|^2 / 2 (g = J^T eps), in double. Matrix-free, from A and B themselves, in point
-  // order (W_'s storage, as the solve left them): |J delta|^2 = sum_ij |A_ij da_j + B_ij db_i|^2. With S
+  // order (W_'s storage, as linearize put them): |J delta|^2 = sum_ij |A_ij da_j + B_ij db_i|^2. With S
   // tiles A and B are gone by now (Y took their storage), so from the blocks of J^T J:
   // sum_j da_j^T U_j da_j + 2 sum_ij da_j^T W_ij db_i + sum_i db_i^T V_i db_i.
   double model_reduction() const {

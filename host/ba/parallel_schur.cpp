@@ -94,7 +94,6 @@ void ParallelTileProduct<T>::operator()(const T* p, T* q) const {
 template <class T>
 ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool)
     : vis_(&vis), pool_(&pool), acc_(static_cast<std::size_t>(sba::kCnp) * vis.m) {
-  obs_begin_ = observation_runs(vis);
   point_begin_ = cut(vis.n, std::max(kObsPerRun, (static_cast<long>(vis.nnz) + kMatrixFreeRuns - 1) / kMatrixFreeRuns),
                      [&](int i) { return 1L + vis.point_ptr[i + 1] - vis.point_ptr[i]; });
   camera_begin_ = camera_runs(vis);
@@ -102,7 +101,8 @@ ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, W
 }
 
 template <class T>
-bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, T* abp) {
+bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv,
+                                           const T* abp) {
   using Mx = HostMaxima;
   const Visibility& v = *vis_;
   ustar_ = ustar;
@@ -111,9 +111,6 @@ bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, const T* A, const T* 
     return sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
                count, v.cam_ptr.data() + j0, v.obs_point.data(), ustar + sba::kUBlock * j0, A, B, vinv,
                minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
-  });
-  for_each_run(*pool_, obs_begin_, [&](long k0, int count) {
-    sba::matrix_free_point_order<T, Mx::kObs>(count, v.point_obs.data() + k0, A, B, abp + sba::kJBlock * k0);
   });
   abp_ = abp;
   return ok;

@@ -59,10 +59,10 @@ template <class T>
 class ParallelMatrixFreeProduct {
  public:
   ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool);
-  // Once per solve: Minv_j = (U*_j - sum A^T B V*^-1 B^T A)^-1 for every camera (sba::schur_jacobi_matrix_free),
-  // then A and B (camera order) in point order into abp (kJBlock words per observation, read by the products
-  // until the next prepare). False if a block is not positive definite.
-  bool prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, T* abp);
+  // Once per solve: Minv_j = (U*_j - sum A^T B V*^-1 B^T A)^-1 for every camera (sba::schur_jacobi_matrix_free)
+  // from A and B in camera order; the products read abp, the same blocks in point order
+  // (ParallelSteps::point_order), until the next prepare. False if a block is not positive definite.
+  bool prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, const T* abp);
   void operator()(const T* p, T* q) const;
   int runs() const { return static_cast<int>(point_begin_.size()) - 1; }
 
@@ -70,7 +70,6 @@ class ParallelMatrixFreeProduct {
   const Visibility* vis_;
   WorkerPool* pool_;
   const T *ustar_ = nullptr, *abp_ = nullptr, *vinv_ = nullptr;
-  std::vector<int> obs_begin_;     // the reordering: positions obs_begin_[r] .. obs_begin_[r + 1] - 1,
   std::vector<int> point_begin_;   // the point pass: points point_begin_[r] .. point_begin_[r + 1] - 1
   std::vector<int> camera_begin_;  // cameras camera_begin_[r] .. camera_begin_[r + 1] - 1
   mutable std::vector<T> partial_;  // per point run, 9 words per camera

@@ -3,6 +3,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
+#include "hls/sba/matrix_free_product.hpp"
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -101,6 +102,14 @@ void ParallelSteps<T>::back_substitution(const T* W, const T* vinv, const T* eps
     sba::back_substitution<T, Mx::kPoints, Mx::kCameras, Mx::kObs>(
         count, v.point_ptr.data() + i0, v.point_obs.data(), v.obs_camera.data(), W, vinv + sba::kVBlock * i0,
         eps_b + sba::kPnp * i0, delta_a, delta_b + sba::kPnp * i0);
+  });
+}
+
+template <class T>
+void ParallelSteps<T>::point_order(const T* A, const T* B, T* abp) const {
+  const Visibility& v = *vis_;
+  for_each_run(*pool_, obs_begin_, [&](long k0, int count) {
+    sba::matrix_free_point_order<T, Mx::kObs>(count, v.point_obs.data() + k0, A, B, abp + sba::kJBlock * k0);
   });
 }
 

@@ -38,6 +38,9 @@ class ParallelSteps {
   void reduced_rhs_jacobian(const T* eps_a, const T* A, const T* B, const T* vinv, const T* eps_b, T* t, T* e) const;
   // delta_b = V*^-1 (eps_b - sum W^T delta_a) per point.
   void back_substitution(const T* W, const T* vinv, const T* eps_b, const T* delta_a, T* delta_b) const;
+  // A and B (camera order) in point order into abp (kJBlock words per observation): the matrix-free solve's
+  // W, once per linearisation (sba::matrix_free_point_order).
+  void point_order(const T* A, const T* B, T* abp) const;
   // The same with W^T delta_a = B^T (A delta_a) from A and B in point order (abp, kJBlock per observation;
   // no W).
   void back_substitution_point_order(const T* abp, const T* vinv, const T* eps_b, const T* delta_a,

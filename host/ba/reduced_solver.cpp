@@ -187,8 +187,8 @@ struct ReducedSolver<T>::Impl {
     return true;
   }
 
-  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp,
-                         int max_iterations) {
+  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a,
+                         const T* abp, int max_iterations) {
     iterations = 0;
     converged = false;
     if (!matrix_free->prepare(ustar, A, B, vinv, minv.data(), abp)) return false;
@@ -283,7 +283,7 @@ bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
 
 template <class T>
 bool ReducedSolver<T>::solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e,
-                                         T* delta_a, T* abp, int max_iterations) {
+                                         T* delta_a, const T* abp, int max_iterations) {
   return impl_->solve_matrix_free(ustar, A, B, vinv, e, delta_a, abp, max_iterations);
 }
 

@@ -97,11 +97,11 @@ class ReducedSolver {
   // delta_a: 9 per camera (0 for held parameters).
   bool solve(const T* tiles, const T* e, T* delta_a);
   // The matrix-free solve (kMatrixFree) from U* (81 per camera), the Jacobian blocks A (18) and B (6 per
-  // observation, CCS order) and V*^-1 (9 per point); abp: 24 words per observation of working storage (A and
-  // B in point order). False if a Schur-Jacobi block or S is not positive definite. max_iterations > 0 caps
+  // observation, CCS order), the same blocks in point order (abp, 24 words per observation:
+  // ParallelSteps::point_order) and V*^-1 (9 per point). False if a Schur-Jacobi block or S is not positive definite. max_iterations > 0 caps
   // the CG iterations below the settings' limit (auto's budget, auto_solver.hpp).
-  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a, T* abp,
-                         int max_iterations = 0);
+  bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a,
+                         const T* abp, int max_iterations = 0);
   // CG iterations of the last solve (0 for the direct solvers).
   int last_iterations() const;
   // Whether the last CG solve met its tolerance or model test (false when it stopped at its iteration limit).

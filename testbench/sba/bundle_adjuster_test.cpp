@@ -226,7 +226,7 @@ TEST(BundleAdjuster, AutoSolverIsDenseForAFullSAndElseStartsMatrixFree) {
 }
 
 // Within its budget auto is the matrix-free run, step for step and to the bit. On this problem the budget
-// (43 CG iterations a step) holds for 4 steps; in step 5 the CG needs more than is left, and auto goes on
+// (42.5 CG iterations a step) holds for 4 steps; in step 5 the CG needs more than is left, and auto goes on
 // with CHOLMOD: up to there the two runs are one.
 TEST(BundleAdjuster, AutoWithinItsCgBudgetIsTheMatrixFreeRun) {
   const auto s = problem(60, 600, 10, 2, 4);

@@ -162,9 +162,10 @@ TEST(ParallelSchur, MatrixFreeProductHasTheSameBitsForEveryThreadCountAndIsTheKe
     ParallelMatrixFreeProduct<double> op(v, pool);
     EXPECT_EQ(op.runs(), 2);
     std::vector<double> abp(sba::kJBlock * nnz), minv(81 * m), q(9 * m, std::numeric_limits<double>::quiet_NaN());
+    ParallelSteps<double>(v, pool).point_order(a.data(), b.data(), abp.data());
+    EXPECT_EQ(abp, abp_ref) << "A and B in point order";
     ASSERT_TRUE(op.prepare(ustar.data(), a.data(), b.data(), vinv.data(), minv.data(), abp.data()));
     EXPECT_EQ(minv, minv_ref) << threads << " threads";
-    EXPECT_EQ(abp, abp_ref) << "A and B in point order";
     op(p.data(), q.data());
     if (first.empty()) first = q;
     EXPECT_EQ(q, first) << threads << " threads";
