@@ -5,6 +5,10 @@
 // its median printed with the medians of each.
 //
 // Usage: bench_pair_vs_opencv IMAGE1 IMAGE2 [RUNS=5]
+//        bench_pair_vs_opencv --opencv-once IMAGE1 IMAGE2   (the peer alone, once, as a process of its own: for
+//        farm-bench against `lmhls refine IMAGE1 IMAGE2`, both started cold as a user starts them. In one
+//        process the runs after the first reuse memory the allocator already holds, which a fresh process
+//        does not have: scripts/bench_pair_time.sh)
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
@@ -19,6 +23,7 @@
 #include <vector>
 
 #include "host/common/errors.hpp"
+#include "host/image/huge_page_allocator.hpp"
 #include "host/image/pair_pipeline.hpp"
 
 namespace {
@@ -61,38 +66,58 @@ int opencv_pipeline(const std::string& a, const std::string& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--opencv-once") {
+    std::printf("OpenCV SIFT+FLANN+MAGSAC, 1 thread: %d inliers\n", opencv_pipeline(argv[2], argv[3]));
+    return 0;
+  }
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s IMAGE1 IMAGE2 [RUNS]\n", argv[0]);
     return 2;
   }
   const std::string a = argv[1], b = argv[2];
   const int runs = argc > 3 ? std::max(1, std::atoi(argv[3])) : 5;
-  std::vector<double> ours, peer, ratio;
-  int our_inliers = 0, peer_inliers = 0;
+  // lmhls as the CLI runs it (SIFT's pyramids in huge pages, host/image/huge_page_allocator.hpp) and, to
+  // show what that allocator is worth, the same pipeline on OpenCV's own allocator.
+  std::vector<double> ours, plain, peer, ratio, plain_ratio;
+  int our_inliers = 0, plain_inliers = 0, peer_inliers = 0;
+  const auto run_ours = [&](bool huge_pages) {
+    if (!huge_pages) return lmhls::image::run_pair(a, b, lmhls::image::PairOptions()).estimate.inliers;
+    const lmhls::image::ScopedHugePageAllocator scope;
+    return lmhls::image::run_pair(a, b, lmhls::image::PairOptions()).estimate.inliers;
+  };
   try {
     // One warm-up of each (page cache, OpenCV's thread pool), not counted.
-    lmhls::image::run_pair(a, b, lmhls::image::PairOptions());
+    run_ours(true);
     opencv_pipeline(a, b);
     for (int r = 0; r < runs; ++r) {
       auto t = Clock::now();
-      our_inliers = lmhls::image::run_pair(a, b, lmhls::image::PairOptions()).estimate.inliers;
+      our_inliers = run_ours(true);
       ours.push_back(seconds_since(t));
       t = Clock::now();
       peer_inliers = opencv_pipeline(a, b);
       peer.push_back(seconds_since(t));
+      t = Clock::now();
+      plain_inliers = run_ours(false);
+      plain.push_back(seconds_since(t));
       ratio.push_back(ours.back() / peer.back());
+      plain_ratio.push_back(plain.back() / peer.back());
     }
   } catch (const lmhls::UserError& e) {
     std::fprintf(stderr, "bench_pair_vs_opencv: %s\n", e.what());
     return 1;
   }
-  std::printf("pair %s / %s, %d runs each, OpenCV threads for lmhls: %d\n", a.c_str(), b.c_str(), runs,
+  const auto line = [](const char* what, const std::vector<double>& v, const char* unit, int inliers) {
+    std::printf("%-38s median %.3f%s (min %.3f, max %.3f)", what, median(v), unit,
+                *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end()));
+    if (inliers >= 0) std::printf(", %d inliers", inliers);
+    std::printf("\n");
+  };
+  std::printf("pair %s / %s, %d runs each, in turn; OpenCV threads for lmhls: %d\n", a.c_str(), b.c_str(), runs,
               cv::getNumThreads());
-  std::printf("lmhls refine (end to end)            median %.3f s  (min %.3f, max %.3f), %d inliers\n", median(ours),
-              *std::min_element(ours.begin(), ours.end()), *std::max_element(ours.begin(), ours.end()), our_inliers);
-  std::printf("OpenCV SIFT+FLANN+MAGSAC, 1 thread   median %.3f s  (min %.3f, max %.3f), %d inliers\n", median(peer),
-              *std::min_element(peer.begin(), peer.end()), *std::max_element(peer.begin(), peer.end()), peer_inliers);
-  std::printf("ratio lmhls / OpenCV (run by run)    median %.3f  (min %.3f, max %.3f)\n", median(ratio),
-              *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
+  line("lmhls refine (end to end, as the CLI)", ours, " s ", our_inliers);
+  line("lmhls, OpenCV's default allocator", plain, " s ", plain_inliers);
+  line("OpenCV SIFT+FLANN+MAGSAC, 1 thread", peer, " s ", peer_inliers);
+  line("ratio lmhls / OpenCV (run by run)", ratio, "", -1);
+  line("ratio, default allocator / OpenCV", plain_ratio, "", -1);
   return 0;
 }

@@ -6,6 +6,7 @@ add_library(lmhls_image STATIC
   degeneracy.cpp
   draw.cpp
   features.cpp
+  huge_page_allocator.cpp
   image_io.cpp
   pair_pipeline.cpp
   render_scene.cpp

@@ -4,6 +4,7 @@
 
 #include "host/common/errors.hpp"
 #include "host/image/batch.hpp"
+#include "host/image/huge_page_allocator.hpp"
 
 namespace lmhls::image {
 
@@ -87,6 +88,8 @@ PairOptions resolve_pair_options(ImageCliOptions o, const RefineOptions& core) {
 
 int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, const std::string& f_out) {
   o.pair = resolve_pair_options(o, core);
+  // The CLI owns the process: SIFT's pyramids go into huge pages for the whole command (one pair or a batch).
+  const ScopedHugePageAllocator huge_pages;
 
   if (!o.pairs.empty()) {
     if (!o.images.empty()) fail(ExitCode::kUsage, "give either IMG1 IMG2 or --pairs LIST, not both");

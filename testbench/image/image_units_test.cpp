@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "host/common/errors.hpp"
 #include "host/image/degeneracy.hpp"
 #include "host/image/features.hpp"
+#include "host/image/huge_page_allocator.hpp"
 #include "host/image/pair_pipeline.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/robust_init.hpp"
@@ -181,6 +183,50 @@ TEST(ImageUnits, DownscaleMapsCoordinatesBack) {
   // Pixel centres: pixel 0 of the half-size image covers file pixels 0 and 1, centre 0.5.
   EXPECT_DOUBLE_EQ(image::to_original(0.0, half.scale_x), 0.5);
   EXPECT_DOUBLE_EQ(image::to_original(199.0, half.scale_x), 398.5);
+}
+
+TEST(ImageUnits, HugePagesHoldSiftsPyramidAndChangeNoResult) {
+  // A 640 x 480 texture: SIFT's doubled base level is 1280 x 960 floats, 4.9 MB, above the 2 MiB from which
+  // the allocator maps buffers itself, so the pyramid's levels are its buffers.
+  image::LoadedImage im;
+  im.gray = cv::Mat(480, 640, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(im.gray, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(im.gray, im.gray, cv::Size(0, 0), 1.5);
+  im.width = im.gray.cols;
+  im.height = im.gray.rows;
+  const image::Features plain = image::detect_sift(im, 2000, "texture");
+  cv::MatAllocator* const before = cv::Mat::getDefaultAllocator();
+  const long mapped0 = image::huge_page_buffers_mapped();
+  image::Features huge;
+  {
+    const image::ScopedHugePageAllocator scope;
+    EXPECT_EQ(cv::Mat::getDefaultAllocator(), image::huge_page_allocator());
+    huge = image::detect_sift(im, 2000, "texture");
+    // A Mat over the caller's own bytes stays the caller's (not mapped, not freed by the allocator).
+    std::vector<float> own(std::size_t(1) << 20);
+    const cv::Mat wrapped(1024, 1024, CV_32F, own.data());
+    EXPECT_EQ(wrapped.data, reinterpret_cast<uchar*>(own.data()));
+  }
+  EXPECT_EQ(cv::Mat::getDefaultAllocator(), before);
+#if defined(__linux__)
+  EXPECT_GT(image::huge_page_buffers_mapped(), mapped0);
+#endif
+  // A large Mat made under the scope keeps OpenCV's dense layout and is freed by its allocator after it.
+  cv::Mat big;
+  {
+    const image::ScopedHugePageAllocator scope;
+    big = cv::Mat(1200, 1000, CV_32FC3, cv::Scalar(1, 2, 3));
+  }
+  EXPECT_EQ(big.step[0], 1000u * 12u);
+  EXPECT_EQ(big.step[1], 12u);
+  EXPECT_TRUE(big.isContinuous());
+  EXPECT_EQ(cv::sum(big)[2], 3.0 * 1200 * 1000);
+  big.release();
+  ASSERT_EQ(huge.points.size(), plain.points.size());
+  ASSERT_GT(plain.points.size(), 100u);
+  for (std::size_t k = 0; k < plain.points.size(); ++k) EXPECT_EQ(huge.points[k], plain.points[k]) << k;
+  EXPECT_EQ(cv::norm(huge.descriptors, plain.descriptors, cv::NORM_INF), 0.0);
 }
 
 TEST(ImageUnits, GuidedMatchingKeepsEveryConsistentPartnerInsideTheBand) {
