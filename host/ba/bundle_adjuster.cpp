@@ -54,20 +54,23 @@ class Adjuster {
   BaResult run(const IterationCallback& cb) {
     const auto t_start = Clock::now();
     BaResult res;
-    // The solver: over free parameters CHOLMOD's on the tiles whatever was asked (reduced_solver.hpp);
-    // otherwise the one asked for, or auto's choice, which needs the pairs and their term counts only. The
-    // term lists (the largest part of the layout) are built only for a solver that forms S.
+    // The solver: over free parameters matrix-free when asked, else CHOLMOD's on the tiles
+    // (reduced_solver.hpp); otherwise the one asked for, or auto's choice, which needs the pairs and their
+    // term counts only. The term lists (the largest part of the layout) are built only for a solver that
+    // forms S.
     const bool on_top = opt_.device.backend != device::Backend::kTemplate;
-    if (opt_.solver == SolverKind::kMatrixFree && on_top && opt_.free.identity())
+    if (opt_.solver == SolverKind::kMatrixFree && on_top)
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
                                  " (the S-tile top) has nothing to run: use --solver pcg, sparse or dense with it");
-    const bool may_skip_terms = opt_.free.identity() && !on_top &&
-                                (opt_.solver == SolverKind::kMatrixFree || opt_.solver == SolverKind::kAuto);
+    const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
+                                            (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
                             PointOrder::kByFirstCamera);
     if (opt_.solver == SolverKind::kAuto && opt_.free.identity()) auto_ = auto_choice(vis_, on_top);
-    const SolverKind kind = !opt_.free.identity()            ? SolverKind::kSparse
+    const SolverKind kind = !opt_.free.identity()            ? (opt_.solver == SolverKind::kMatrixFree
+                                                                    ? SolverKind::kMatrixFree
+                                                                    : SolverKind::kSparse)
                             : opt_.solver == SolverKind::kAuto ? auto_.kind
                                                                : opt_.solver;
     tiles_ = solver_uses_tiles(kind);
@@ -104,17 +107,20 @@ class Adjuster {
     pool_ = std::make_unique<WorkerPool>(res.threads);
     steps_ = std::make_unique<ParallelSteps<T>>(vis_, *pool_);
     // The reduced solve: over the per-image vectors (the solver chosen), or over the free parameters when
-    // some are shared or held (reduced_solver.hpp: CHOLMOD on P^T S P, whatever was asked).
+    // some are shared or held (reduced_solver.hpp: matrix-free PCG on P^T S P when asked, else CHOLMOD).
     const FreeParameters* free = opt_.free.identity() ? nullptr : &opt_.free;
     solver_ = std::make_unique<ReducedSolver<T>>(kind, vis_, opt_.pcg, pool_.get(), free);
     if (!free) {
       res.solver = solver_name(kind);
       res.solver_reason = opt_.solver == SolverKind::kAuto ? "auto: " + auto_.why : "requested";
     } else {
-      res.solver = solver_name(SolverKind::kSparse);
-      res.solver_reason = "sparse: " + std::to_string(opt_.free.count) + " free camera parameters of " +
-                          std::to_string(9 * m) + " (intrinsics shared by images of one camera, or held), "
-                          "the reduced system over them factored by CHOLMOD";
+      res.solver = solver_name(kind);
+      const std::string over = std::to_string(opt_.free.count) + " free camera parameters of " +
+                               std::to_string(9 * m) + " (intrinsics shared by images of one camera, or held), ";
+      res.solver_reason = kind == SolverKind::kMatrixFree
+                              ? "matrix-free: " + over +
+                                    "PCG on the reduced system over them without S, block-Jacobi on their groups"
+                              : "sparse: " + over + "the reduced system over them factored by CHOLMOD";
     }
     if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();

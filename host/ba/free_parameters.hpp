@@ -36,6 +36,20 @@ void sum_copies(const FreeParameters& f, const T* v, double* theta) {
     if (f.index[r] >= 0) theta[f.index[r]] += double(v[r]);
 }
 
+// The free parameters in groups, for the block-Jacobi preconditioner of the matrix-free solve over them
+// (reduced_solver.hpp). Parameters copied by exactly the same images form a group (an image's own pose, the
+// shared intrinsics of one COLMAP camera; with the identity map, each camera's 9). A group has at most 9:
+// every image of its set copies each of its parameters, at distinct places of its 9 (a map that copies one
+// parameter twice in an image is refused, free_parameters_violation). Groups are numbered in the order of
+// their first parameter; slot[q] = 9 g + s puts parameter q at place s of block g of a vector of
+// 9 * blocks, whose unused places (used[] == 0) are padding.
+struct FreeBlocks {
+  std::vector<int> slot;   // f.count entries
+  std::vector<char> used;  // 9 * blocks entries
+  int blocks = 0;
+};
+FreeBlocks free_blocks(const FreeParameters& f, int cameras);
+
 // Checks `f` against a problem of `cameras` cameras: 9 entries per camera, each -1 or in [0, count), every
 // free parameter copied at least once, and no camera copying one free parameter twice. "" when it holds,
 // else what is wrong (for an error line).

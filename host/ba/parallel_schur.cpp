@@ -102,15 +102,19 @@ ParallelMatrixFreeProduct<T>::ParallelMatrixFreeProduct(const Visibility& vis, W
 
 template <class T>
 bool ParallelMatrixFreeProduct<T>::prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv,
-                                           const T* abp) {
+                                           const T* abp, bool invert) {
   using Mx = HostMaxima;
   const Visibility& v = *vis_;
   ustar_ = ustar;
   vinv_ = vinv;
   const bool ok = all_runs(*pool_, camera_begin_, [&](long j0, int count) {
-    return sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
-               count, v.cam_ptr.data() + j0, v.obs_point.data(), ustar + sba::kUBlock * j0, A, B, vinv,
-               minv + sba::kUBlock * j0) == sba::SbaStatus::kOk;
+    const int* cam_ptr = v.cam_ptr.data() + j0;
+    const T* u = ustar + sba::kUBlock * j0;
+    T* out = minv + sba::kUBlock * j0;
+    return (invert ? sba::schur_jacobi_matrix_free<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+                         count, cam_ptr, v.obs_point.data(), u, A, B, vinv, out)
+                   : sba::schur_diagonal_blocks<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+                         count, cam_ptr, v.obs_point.data(), u, A, B, vinv, out)) == sba::SbaStatus::kOk;
   });
   abp_ = abp;
   return ok;

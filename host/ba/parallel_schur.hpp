@@ -62,7 +62,9 @@ class ParallelMatrixFreeProduct {
   // Once per solve: Minv_j = (U*_j - sum A^T B V*^-1 B^T A)^-1 for every camera (sba::schur_jacobi_matrix_free)
   // from A and B in camera order; the products read abp, the same blocks in point order
   // (ParallelSteps::point_order), until the next prepare. False if a block is not positive definite.
-  bool prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, const T* abp);
+  // invert = false leaves the blocks themselves, D_j = U*_j - sum A^T B V*^-1 B^T A, in minv (sba::schur_diagonal_blocks),
+  // for a preconditioner assembled from them (the solve over free parameters, reduced_solver.cpp).
+  bool prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv, const T* abp, bool invert = true);
   void operator()(const T* p, T* q) const;
   int runs() const { return static_cast<int>(point_begin_.size()) - 1; }
 

@@ -82,13 +82,19 @@ struct ReducedSolver<T>::Impl {
   // matrix-free (with its own one-thread pool when none is given: the same runs, the same bits)
   std::unique_ptr<WorkerPool> own_pool;
   std::unique_ptr<ParallelMatrixFreeProduct<T>> matrix_free;
+  // matrix-free over free parameters (header): theta in the padded blocks of free_blocks
+  FreeBlocks blocks;
+  std::vector<T> schur_blocks;                 // D_j, 81 per image
+  std::vector<T> pad_e, pad_x, pad_minv;       // P^T e, d_theta, the groups' inverted blocks (padded layout)
+  mutable std::vector<T> full_p, full_q;       // P p and S P p, 9 per image
 
   // kernel
   static constexpr int kKernelMaxDim = 9 * 1024;
   std::vector<T> rowmajor, kernel_rhs;
 
   Impl(SolverKind k, const Visibility& v, const PcgSettings& ps, WorkerPool* pool, const FreeParameters* f)
-      : kind(f ? SolverKind::kSparse : k), vis(v), free(f), dim(f ? f->count : 9 * v.m), pcg(ps) {
+      : kind(f && k != SolverKind::kMatrixFree ? SolverKind::kSparse : k), vis(v), free(f),
+        dim(f ? f->count : 9 * v.m), pcg(ps) {
     rhs.resize(dim);
     if (kind == SolverKind::kPcg || kind == SolverKind::kMatrixFree) {
       if (ps.max_iterations < 1 || ps.max_iterations > kPcgMaxIterations)
@@ -101,6 +107,21 @@ struct ReducedSolver<T>::Impl {
       if (kind == SolverKind::kMatrixFree) {
         if (!pool) pool = (own_pool = std::make_unique<WorkerPool>(1)).get();
         matrix_free = std::make_unique<ParallelMatrixFreeProduct<T>>(v, *pool);
+        if (free) {
+          blocks = free_blocks(*free, v.m);
+          if (blocks.blocks > HostMaxima::kCameras)
+            fail(ExitCode::kInputMalformed, "--solver matrix-free: " + std::to_string(blocks.blocks) +
+                                                " preconditioner blocks of free parameters, more than the kernels' " +
+                                                std::to_string(HostMaxima::kCameras));
+          const std::size_t padded = 9 * static_cast<std::size_t>(blocks.blocks);
+          schur_blocks.resize(static_cast<std::size_t>(81) * v.m);
+          pad_e.resize(padded);
+          pad_x.resize(padded);
+          pad_minv.resize(9 * padded);
+          work.resize(3 * padded);
+          full_p.resize(9 * static_cast<std::size_t>(v.m));
+          full_q.resize(full_p.size());
+        }
       } else if (pool) {
         parallel_product = std::make_unique<ParallelTileProduct<T>>(v, *pool);
       }
@@ -187,10 +208,79 @@ struct ReducedSolver<T>::Impl {
     return true;
   }
 
+  // q = P^T S P p over the padded blocks (padding: q = p, so the padded system is block-diagonal with an
+  // identity block there, whose right-hand side and solution are 0).
+  void free_product(const T* p, T* q) const {
+    for (std::size_t r = 0; r < free->index.size(); ++r)
+      full_p[r] = free->index[r] >= 0 ? p[blocks.slot[free->index[r]]] : T(0);
+    (*matrix_free)(full_p.data(), full_q.data());
+    for (std::size_t i = 0; i < blocks.used.size(); ++i) q[i] = blocks.used[i] ? T(0) : p[i];
+    for (std::size_t r = 0; r < free->index.size(); ++r)
+      if (free->index[r] >= 0) q[blocks.slot[free->index[r]]] += full_q[r];
+  }
+  struct FreeOperator {
+    const Impl* solver;
+    void operator()(const T* p, T* q) const { solver->free_product(p, q); }
+  };
+
+  // Block-Jacobi over the groups of free parameters: block g is the part of P^T D P, D = blockdiag(D_j), on
+  // g's parameters, i.e. the sum over the images copying them of D_j's entries at their copies; padding
+  // places get 1 on the diagonal. With the identity map it is Schur-Jacobi itself.
+  bool free_preconditioner() {
+    std::fill(pad_minv.begin(), pad_minv.end(), T(0));
+    for (int j = 0; j < vis.m; ++j)
+      for (int r = 0; r < 9; ++r) {
+        const int a = free->index[9 * j + r];
+        if (a < 0) continue;
+        for (int c = 0; c < 9; ++c) {
+          const int b = free->index[9 * j + c];
+          if (b < 0 || blocks.slot[a] / 9 != blocks.slot[b] / 9) continue;
+          pad_minv[81 * (blocks.slot[a] / 9) + 9 * (blocks.slot[a] % 9) + blocks.slot[b] % 9] +=
+              schur_blocks[81 * static_cast<std::size_t>(j) + 9 * r + c];
+        }
+      }
+    for (std::size_t i = 0; i < blocks.used.size(); ++i)
+      if (!blocks.used[i]) pad_minv[81 * (i / 9) + 10 * (i % 9)] = T(1);
+    T block[81];
+    for (int g = 0; g < blocks.blocks; ++g) {
+      std::copy(pad_minv.begin() + 81 * g, pad_minv.begin() + 81 * (g + 1), block);
+      if (!sba::invert_spd9(block, pad_minv.data() + 81 * static_cast<std::size_t>(g))) return false;
+    }
+    return true;
+  }
+
+  // The matrix-free solve over free parameters: PCG on (P^T S P) d_theta = P^T e in the padded blocks.
+  bool solve_free_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a,
+                              const T* abp, int max_iterations) {
+    if (!matrix_free->prepare(ustar, A, B, vinv, schur_blocks.data(), abp, false) || !free_preconditioner())
+      return false;
+    std::fill(pad_e.begin(), pad_e.end(), T(0));
+    for (std::size_t r = 0; r < free->index.size(); ++r)
+      if (free->index[r] >= 0) pad_e[blocks.slot[free->index[r]]] += e[r];
+    sba::PcgReport<T> rep{};
+    const FreeOperator op{this};
+    const sba::SbaStatus st = sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, FreeOperator>(
+        static_cast<int>(pad_e.size()), op, pad_minv.data(), pad_e.data(), T(pcg.tolerance),
+        max_iterations > 0 ? std::min(max_iterations, pcg.max_iterations) : pcg.max_iterations, pad_x.data(),
+        work.data(), &rep, T(pcg.model_tolerance));
+    iterations = rep.iterations;
+    converged = rep.converged;
+    if (st != sba::SbaStatus::kOk) return false;
+    free_step.resize(dim);
+    for (int q = 0; q < dim; ++q) {
+      free_step[q] = double(pad_x[blocks.slot[q]]);
+      if (!std::isfinite(free_step[q])) return false;
+    }
+    for (std::size_t r = 0; r < free->index.size(); ++r)
+      delta_a[r] = free->index[r] >= 0 ? pad_x[blocks.slot[free->index[r]]] : T(0);
+    return true;
+  }
+
   bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a,
                          const T* abp, int max_iterations) {
     iterations = 0;
     converged = false;
+    if (free) return solve_free_matrix_free(ustar, A, B, vinv, e, delta_a, abp, max_iterations);
     if (!matrix_free->prepare(ustar, A, B, vinv, minv.data(), abp)) return false;
     sba::PcgReport<T> rep{};
     const sba::SbaStatus st =
@@ -213,8 +303,8 @@ struct ReducedSolver<T>::Impl {
   }
 
   bool solve(const T* tiles, const T* e, T* delta_a) {
-    if (free) return solve_free(tiles, e, delta_a);
     if (kind == SolverKind::kMatrixFree) return false;  // no tiles: solve_matrix_free is its solve
+    if (free) return solve_free(tiles, e, delta_a);
     const int pairs = vis.num_pairs();
     for (int i = 0; i < dim; ++i) rhs[i] = e[i];
     iterations = 0;

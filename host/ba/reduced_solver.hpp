@@ -20,7 +20,7 @@
 //           counts), up to 1024 cameras; slower in C-simulation than Eigen's blocked LLT.
 //
 // Over free parameters (free_parameters.hpp: camera parameters shared between images or held) the solve is
-// the sparse one over theta instead of the per-image vectors.
+// over theta instead of the per-image vectors: the sparse one, or with kMatrixFree the matrix-free PCG.
 //
 // Derivation. With a = P theta + a_fixed the Jacobian of the residuals is J_a P for the cameras and J_b for
 // the points, so the damped normal equations in (theta, b) are
@@ -42,6 +42,17 @@
 // in twice, S_jk + S_jk^T, as P^T S P requires. Only the upper triangle is kept and factored by CHOLMOD's
 // supernodal LLT, the pattern analysed once: the sparse path below with P in its assembly (P = identity
 // without free parameters).
+//
+// Matrix-free over theta. The product is (P^T S P) p = P^T (S (P p)): copy p to the images' vectors, the
+// per-image matrix-free product, sum the copies back. The preconditioner is block-Jacobi on P^T D P, D the
+// per-image Schur-Jacobi blocks D_j = S_jj: its blocks are the groups of free_blocks (parameters copied by
+// the same images: an image's own pose, one camera's shared intrinsics), each the sum over those images of
+// D_j at the copies, a principal submatrix of the SPD P^T D P and so SPD itself. It drops what D drops (the
+// tiles between images) and, in addition, the coupling between an image's pose and its shared intrinsics.
+// With the identity map the groups are the cameras and this is Schur-Jacobi. pcg_iterate works on 9-word
+// blocks, so theta is laid out one group (at most 9 parameters) per block of 9, the unused places
+// padding with an identity block in the product and the preconditioner: they start at 0, have a 0
+// right-hand side and stay 0, so CG on the padded system is CG on P^T S P.
 #pragma once
 
 #include <memory>
@@ -89,7 +100,8 @@ class ReducedSolver {
  public:
   // pool: threads for the PCG product (ParallelTileProduct: the same bits for any thread count); null runs
   // the kernel's tile_product on the caller's thread.
-  // free: solve over these free parameters (the sparse path, whatever `kind`; null: the per-image vectors).
+  // free: solve over these free parameters (matrix-free with kMatrixFree, else the sparse path; null: the
+  // per-image vectors).
   ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg = PcgSettings(),
                 WorkerPool* pool = nullptr, const FreeParameters* free = nullptr);
   ~ReducedSolver();

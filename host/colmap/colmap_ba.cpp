@@ -156,7 +156,8 @@ int run_colmap_ba(const ColmapBaArgs& a) {
                            "camera model measures pixels from it)");
   const BalMapping map = model_to_bal(model, a.model, a.refine);
   opt.free = map.free;
-  if (!map.free.identity() && a.settings.solver != "auto" && a.settings.solver != "sparse")
+  if (!map.free.identity() && a.settings.solver != "auto" && a.settings.solver != "sparse" &&
+      a.settings.solver != "matrix-free")
     std::cerr << "lmhls: " << printable(a.model, 400) << ": warning: --solver " << printable(a.settings.solver, 40)
               << " does not take shared or held camera parameters; the reduced system over the free parameters is "
                  "factored by CHOLMOD (sparse)\n";

@@ -107,6 +107,74 @@ double cost_at(const BalProblem& base, const FreeParameters& free, const std::ve
   return bal_cost(p);
 }
 
+// The start of sharing_map's problem made consistent with the map: copies equal, held terms at 0 (the
+// truth's distortion is small).
+SyntheticProblem shared_start() {
+  SyntheticProblem sp = four_camera_problem(0.5);
+  std::vector<double>& cam = sp.initial.cameras;
+  for (int p : {6, 7}) cam[9 + p] = cam[p];
+  cam[8] = cam[9 + 8] = 0;
+  cam[27 + 6] = cam[18 + 6];
+  cam[27 + 7] = cam[27 + 8] = 0;
+  return sp;
+}
+
+TEST(FreeParameters, BlocksGroupTheParametersCopiedByTheSameImages) {
+  // sharing_map numbers f01 = 0, k01 = 1, f23 = 2, then the poses of images 0, 1, 2 (3..20) and image 2's
+  // own k1, k2 (21, 22). Groups in the order of their first parameter: {f01, k01} (images 0 and 1), {f23}
+  // (2 and 3), image 0's pose, image 1's pose, image 2's pose with its k1 and k2; image 3 owns nothing.
+  int count = 0;
+  const FreeParameters f = sharing_map(4, count);
+  const FreeBlocks b = free_blocks(f, 4);
+  ASSERT_EQ(b.blocks, 5);
+  const std::vector<int> expect = {0, 1, 9, 18, 19, 20, 21, 22, 23, 27, 28, 29, 30, 31, 32,
+                                   36, 37, 38, 39, 40, 41, 42, 43};
+  EXPECT_EQ(b.slot, expect);
+  int used = 0;
+  for (char u : b.used) used += u;
+  EXPECT_EQ(used, count);
+  EXPECT_EQ(b.used.size(), 45u);
+  // Every camera its own: one block per camera, its 9 in order (the layout of Schur-Jacobi).
+  FreeParameters own;
+  for (int q = 0; q < 27; ++q) own.index.push_back(q);
+  own.count = 27;
+  const FreeBlocks ob = free_blocks(own, 3);
+  EXPECT_EQ(ob.blocks, 3);
+  for (int q = 0; q < 27; ++q) EXPECT_EQ(ob.slot[q], q);
+}
+
+TEST(FreeParameters, MatrixFreeOverFreeParametersFollowsTheSparseSolve) {
+  // The same adjustment with the reduced system over theta solved by CHOLMOD and by matrix-free PCG run to
+  // a relative residual of 1e-12 (no model test): each step then agrees to about that residual times the
+  // system's condition (~1e2 here), far below the LM's own tests, so the accepted steps are the same and
+  // the costs agree to 1e-9 relative; copies and held values as in the sparse run, to the bit.
+  const SyntheticProblem sp = shared_start();
+  int count = 0;
+  BaOptions o;
+  o.free = sharing_map(4, count);
+  o.max_iterations = 30;
+  const BaResult sparse = bundle_adjust(sp.initial, o);
+  o.solver = SolverKind::kMatrixFree;
+  o.pcg.tolerance = 1e-12;
+  o.pcg.model_tolerance = 0;
+  const BaResult mf = bundle_adjust(sp.initial, o);
+  EXPECT_EQ(sparse.solver, std::string("sparse"));
+  EXPECT_EQ(mf.solver, std::string("matrix-free"));
+  EXPECT_GT(mf.linear_iterations, 0);
+  ASSERT_EQ(mf.log.size(), sparse.log.size());
+  for (std::size_t k = 0; k < mf.log.size(); ++k) {
+    EXPECT_EQ(mf.log[k].accepted, sparse.log[k].accepted) << k;
+    EXPECT_NEAR(mf.log[k].cost, sparse.log[k].cost, 1e-9 * sparse.log[k].cost) << k;
+  }
+  EXPECT_LT(mf.final_cost, 0.5 * mf.initial_cost);
+  const std::vector<double>& c = mf.refined.cameras;
+  EXPECT_EQ(c[6], c[9 + 6]);
+  EXPECT_EQ(c[7], c[9 + 7]);
+  EXPECT_EQ(c[18 + 6], c[27 + 6]);
+  for (int k : {8, 9 + 8, 27 + 7, 27 + 8}) EXPECT_EQ(c[k], sp.initial.cameras[k]) << k;
+  for (int k = 27; k < 33; ++k) EXPECT_EQ(c[k], sp.initial.cameras[k]) << k;
+}
+
 TEST(FreeParameters, SharedAndHeldIntrinsicsReachAStationaryPointOfTheFreeProblem) {
   SyntheticProblem sp = four_camera_problem(0.5);
   BalProblem& start = sp.initial;
