@@ -13,6 +13,8 @@
 #   BENCH_SOLVERS       default "ceres-sparse ceres-iterative lmhls-sparse lmhls-pcg"
 #   BENCH_TIMEOUT       seconds one solver may take before it is stopped and reported as "timeout" (600)
 #   BENCH_THREADS       thread counts, each a table of its own (default "1 2")
+#   BENCH_ONE_CAMERA    1: every problem as taken by one camera (camera 0's f, k1, k2 for all images, shared:
+#                       a Ceres parameter block, lmhls's free parameters; lmhls_ba_vs_ceres --one-camera)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LMHLS_BUILD_DIR:-$root/build}"
@@ -42,9 +44,12 @@ if [ -f "$real" ]; then
 else
   echo "bench_ba: $real absent, real BAL problem skipped" >&2
 fi
+one_camera=()
+[ "${BENCH_ONE_CAMERA:-0}" = "1" ] && one_camera=(--one-camera)
 for threads in ${BENCH_THREADS:-1 2}; do
 echo "bench_ba: $(date -u +%FT%TZ) $(uname -m) $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)," \
-     "iteration limit ${BENCH_ITERATIONS:-10} (${BENCH_BIG_ITERATIONS:-3} from ${BENCH_BIG:-5000} cameras), $threads thread(s)" >&2
+     "iteration limit ${BENCH_ITERATIONS:-10} (${BENCH_BIG_ITERATIONS:-3} from ${BENCH_BIG:-5000} cameras), $threads thread(s)" \
+     "${one_camera[@]}" >&2
 printf '%-18s %6s %8s | %-15s %5s %6s %13s %9s %8s %9s | %s\n' problem m nnz solver it linear final s/it rss_MB stile_hw status
 for entry in "${problems[@]}"; do
   IFS=: read -r name file m <<<"$entry"
@@ -52,7 +57,8 @@ for entry in "${problems[@]}"; do
   if [ "$m" -ge "${BENCH_BIG:-5000}" ]; then iters=${BENCH_BIG_ITERATIONS:-3}; fi
   declare -A per_it=() cost=() rss=()
   for s in "${solvers[@]}"; do
-    line=$(timeout "${BENCH_TIMEOUT:-600}" "$bench" --solver "$s" --max-iterations "$iters" --threads "$threads" "$file" 2>/dev/null || true)
+    line=$(timeout "${BENCH_TIMEOUT:-600}" "$bench" --solver "$s" --max-iterations "$iters" --threads "$threads" \
+      "${one_camera[@]}" "$file" 2>/dev/null || true)
     if [ -z "$line" ]; then
       printf '%-18s %6s %8s | %-15s %s\n' "$name" "$m" - "$s" "timeout or failure"
       continue
@@ -81,7 +87,8 @@ def ratio(l, ce):
         return '%s / %s: s/it %.2f, cost %+.4f %%, memory %.2f' % (
             l, ce, t[l] / t[ce], 100 * (c[l] - c[ce]) / c[ce], r[l] / r[ce])
     return None
-parts = [x for x in (ratio('lmhls-sparse', 'ceres-sparse'), ratio('lmhls-pcg', 'ceres-iterative')) if x]
+parts = [x for x in (ratio('lmhls-sparse', 'ceres-sparse'), ratio('lmhls-pcg', 'ceres-iterative'),
+                     ratio('lmhls-matrix-free', 'ceres-iterative')) if x]
 ce = {k: v for k, v in t.items() if k.startswith('ceres') and v > 0}
 lm = {k: v for k, v in t.items() if k.startswith('lmhls') and v > 0}
 if ce and lm:

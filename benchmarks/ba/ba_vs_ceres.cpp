@@ -9,6 +9,11 @@
 // the dense, sparse (CHOLMOD), pcg or auto reduced solver. Same iteration limit for all. Time per iteration
 // excludes set-up on both sides (Ceres: minimizer time / steps; lmhls: run time minus layout set-up /
 // steps). Output: one line of key=value pairs.
+//
+// --one-camera: the problem as taken by one camera (a video, a rig calibrated as one, COLMAP's
+// ImageReader.single_camera): every image gets camera 0's f, k1 and k2, and they are one set for all, a
+// parameter block of its own in Ceres (beside one 6-parameter pose block per image) and one set of free
+// parameters in lmhls (BaOptions::free, the map of the COLMAP path).
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
@@ -45,6 +50,36 @@ struct BalResidual {
   double x_, y_;
 };
 
+// The BAL residual with the pose (angle-axis, translation) and the intrinsics (f, k1, k2) as two blocks.
+struct SharedIntrinsicsResidual {
+  SharedIntrinsicsResidual(double x, double y) : bal(x, y) {}
+  template <class T>
+  bool operator()(const T* pose, const T* intrinsics, const T* X, T* r) const {
+    T cam[9];
+    for (int k = 0; k < 6; ++k) cam[k] = pose[k];
+    for (int k = 0; k < 3; ++k) cam[6 + k] = intrinsics[k];
+    return bal(cam, X, r);
+  }
+  BalResidual bal;
+};
+
+// Camera 0's intrinsics for every image (the start of a one-camera adjustment), in place.
+void to_one_camera(lmhls::ba::BalProblem& p) {
+  for (int j = 1; j < p.num_cameras; ++j)
+    for (int k = 6; k < 9; ++k) p.cameras[9 * j + k] = p.cameras[k];
+}
+
+// Free parameters of one camera: f, k1, k2 (0, 1, 2) shared, each image's pose its own.
+lmhls::ba::FreeParameters one_camera_map(int cameras) {
+  lmhls::ba::FreeParameters f;
+  f.count = 3;
+  for (int j = 0; j < cameras; ++j) {
+    for (int k = 0; k < 6; ++k) f.index.push_back(f.count++);
+    f.index.insert(f.index.end(), {0, 1, 2});
+  }
+  return f;
+}
+
 struct Row {
   double initial = 0, final_cost = 0, per_it = 0, total = 0, stile_hw_ms = -1;
   int iterations = 0;
@@ -53,18 +88,27 @@ struct Row {
 };
 
 Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int max_iterations, int threads,
-              bool progress) {
+              bool progress, bool one_camera) {
   // The problem keeps its own copies of the parameters; p is released by the caller only after the run.
-  std::vector<double> cams = p.cameras, pts = p.points;
+  std::vector<double> cams = p.cameras, pts = p.points, poses, intrinsics(p.cameras.begin() + 6, p.cameras.begin() + 9);
+  for (int j = 0; one_camera && j < p.num_cameras; ++j)
+    poses.insert(poses.end(), p.cameras.begin() + 9 * j, p.cameras.begin() + 9 * j + 6);
   ceres::Problem problem;
   for (int o = 0; o < p.num_observations; ++o) {
-    auto* cost = new ceres::AutoDiffCostFunction<BalResidual, 2, 9, 3>(
-        new BalResidual(p.observations[2 * o], p.observations[2 * o + 1]));
-    problem.AddResidualBlock(cost, nullptr, &cams[9 * p.obs_camera[o]], &pts[3 * p.obs_point[o]]);
+    const double x = p.observations[2 * o], y = p.observations[2 * o + 1];
+    double* X = &pts[3 * p.obs_point[o]];
+    if (one_camera)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SharedIntrinsicsResidual, 2, 6, 3, 3>(
+                                   new SharedIntrinsicsResidual(x, y)),
+                               nullptr, &poses[6 * p.obs_camera[o]], intrinsics.data(), X);
+    else
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BalResidual, 2, 9, 3>(new BalResidual(x, y)), nullptr,
+                               &cams[9 * p.obs_camera[o]], X);
   }
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (int i = 0; i < p.num_points; ++i) ordering->AddElementToGroup(&pts[3 * i], 0);
-  for (int j = 0; j < p.num_cameras; ++j) ordering->AddElementToGroup(&cams[9 * j], 1);
+  for (int j = 0; j < p.num_cameras; ++j) ordering->AddElementToGroup(one_camera ? &poses[6 * j] : &cams[9 * j], 1);
+  if (one_camera) ordering->AddElementToGroup(intrinsics.data(), 1);
   ceres::Solver::Options opt;
   opt.linear_solver_type = type;
   if (type == ceres::ITERATIVE_SCHUR) opt.preconditioner_type = ceres::SCHUR_JACOBI;
@@ -93,8 +137,9 @@ Row run_ceres(const lmhls::ba::BalProblem& p, ceres::LinearSolverType type, int 
 }
 
 Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int max_iterations, int threads,
-              bool progress) {
+              bool progress, bool one_camera) {
   lmhls::ba::BaOptions o;
+  if (one_camera) o.free = one_camera_map(p.num_cameras);
   o.solver = kind;
   o.max_iterations = max_iterations;
   o.threads = threads;
@@ -124,7 +169,7 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
 
 int main(int argc, char** argv) {
   int max_iterations = 50, threads = 1;
-  bool progress = false;
+  bool progress = false, one_camera = false;
   std::string solver, file;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
@@ -132,6 +177,8 @@ int main(int argc, char** argv) {
       max_iterations = std::atoi(argv[++a]);
     else if (s == "--progress")
       progress = true;
+    else if (s == "--one-camera")
+      one_camera = true;
     else if (s == "--threads" && a + 1 < argc)
       threads = std::max(1, std::atoi(argv[++a]));
     else if (s == "--solver" && a + 1 < argc)
@@ -143,20 +190,22 @@ int main(int argc, char** argv) {
   if (file.empty() || (!ceres_side && !lmhls_side)) {
     std::fprintf(stderr,
                  "usage: lmhls_ba_vs_ceres --solver ceres-sparse|ceres-iterative|ceres-dense|lmhls-dense|"
-                 "lmhls-sparse|lmhls-pcg|lmhls-matrix-free|lmhls-auto [--max-iterations N] [--threads N] [--progress] PROBLEM.bal\n");
+                 "lmhls-sparse|lmhls-pcg|lmhls-matrix-free|lmhls-auto [--max-iterations N] [--threads N] [--progress] [--one-camera] "
+                 "PROBLEM.bal\n");
     return 2;
   }
   try {
-    const lmhls::ba::BalProblem p = lmhls::ba::read_bal(file);
+    lmhls::ba::BalProblem p = lmhls::ba::read_bal(file);
+    if (one_camera) to_one_camera(p);
     Row r;
     if (solver == "ceres-sparse")
-      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations, threads, progress);
+      r = run_ceres(p, ceres::SPARSE_SCHUR, max_iterations, threads, progress, one_camera);
     else if (solver == "ceres-iterative")
-      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations, threads, progress);
+      r = run_ceres(p, ceres::ITERATIVE_SCHUR, max_iterations, threads, progress, one_camera);
     else if (solver == "ceres-dense")
-      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations, threads, progress);
+      r = run_ceres(p, ceres::DENSE_SCHUR, max_iterations, threads, progress, one_camera);
     else
-      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations, threads, progress);
+      r = run_lmhls(p, lmhls::ba::parse_solver(solver.substr(6)), max_iterations, threads, progress, one_camera);
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("solver=%s used=%s m=%d n=%d nnz=%d initial=%.9e final=%.9e iterations=%d linear=%ld "

@@ -47,7 +47,11 @@ FreeBlocks free_blocks(const FreeParameters& f, int cameras) {
     b.slot[q] = 9 * it->second + filled[it->second]++;
   }
   b.used.assign(9 * static_cast<std::size_t>(b.blocks), 0);
-  for (int q = 0; q < f.count; ++q) b.used[b.slot[q]] = 1;
+  b.shared.assign(b.blocks, 0);
+  for (int q = 0; q < f.count; ++q) {
+    b.used[b.slot[q]] = 1;
+    if (images[q].size() > 1) b.shared[b.slot[q] / 9] = 1;
+  }
   return b;
 }
 

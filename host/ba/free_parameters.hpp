@@ -44,8 +44,9 @@ void sum_copies(const FreeParameters& f, const T* v, double* theta) {
 // their first parameter; slot[q] = 9 g + s puts parameter q at place s of block g of a vector of
 // 9 * blocks, whose unused places (used[] == 0) are padding.
 struct FreeBlocks {
-  std::vector<int> slot;   // f.count entries
-  std::vector<char> used;  // 9 * blocks entries
+  std::vector<int> slot;     // f.count entries
+  std::vector<char> used;    // 9 * blocks entries
+  std::vector<char> shared;  // per block: its parameters are copied by more than one image
   int blocks = 0;
 };
 FreeBlocks free_blocks(const FreeParameters& f, int cameras);

@@ -223,22 +223,55 @@ struct ReducedSolver<T>::Impl {
     void operator()(const T* p, T* q) const { solver->free_product(p, q); }
   };
 
-  // Block-Jacobi over the groups of free parameters: block g is the part of P^T D P, D = blockdiag(D_j), on
-  // g's parameters, i.e. the sum over the images copying them of D_j's entries at their copies; padding
-  // places get 1 on the diagonal. With the identity map it is Schur-Jacobi itself.
-  bool free_preconditioner() {
+  // Block-Jacobi over the groups of free parameters: block g is P^T S P on g's parameters (Ceres's
+  // SCHUR_JACOBI over those parameter blocks). A group copied by one image j is D_j = S_jj at the copies.
+  // A shared group also gathers the tiles between its images: with t_i(a) = sum over i's observations of
+  // the rows of W_ij that copy parameter a,
+  //   block[a][b] = sum_j (U*_j at the copies of a and b) - sum_i t_i(a)^T V*_i^-1 t_i(b),
+  // one pass over the points in point order (abp: A then B per observation, W_ij row r = A^T B at r).
+  // Padding places get 1 on the diagonal.
+  bool free_preconditioner(const T* ustar, const T* vinv, const T* abp) {
     std::fill(pad_minv.begin(), pad_minv.end(), T(0));
+    const auto block_of = [&](int q) { return blocks.slot[q] / 9; };
+    const auto at = [&](int a, int b) -> T& {
+      return pad_minv[81 * static_cast<std::size_t>(block_of(a)) + 9 * (blocks.slot[a] % 9) + blocks.slot[b] % 9];
+    };
+    bool any_shared = false;
     for (int j = 0; j < vis.m; ++j)
       for (int r = 0; r < 9; ++r) {
         const int a = free->index[9 * j + r];
         if (a < 0) continue;
+        const bool shared = blocks.shared[block_of(a)];
+        any_shared = any_shared || shared;
         for (int c = 0; c < 9; ++c) {
           const int b = free->index[9 * j + c];
-          if (b < 0 || blocks.slot[a] / 9 != blocks.slot[b] / 9) continue;
-          pad_minv[81 * (blocks.slot[a] / 9) + 9 * (blocks.slot[a] % 9) + blocks.slot[b] % 9] +=
-              schur_blocks[81 * static_cast<std::size_t>(j) + 9 * r + c];
+          if (b < 0 || block_of(a) != block_of(b)) continue;
+          at(a, b) += (shared ? ustar : schur_blocks.data())[81 * static_cast<std::size_t>(j) + 9 * r + c];
         }
       }
+    std::vector<std::pair<int, std::array<T, 3>>> t;  // (parameter, t_i of it) of the point in hand
+    for (int i = 0; any_shared && i < vis.n; ++i) {
+      t.clear();
+      for (int k = vis.point_ptr[i]; k < vis.point_ptr[i + 1]; ++k) {
+        const int j = vis.point_cam[k];
+        const T* A = abp + sba::kJBlock * static_cast<std::size_t>(k);
+        const T* B = A + sba::kABlock;
+        for (int r = 0; r < 9; ++r) {
+          const int a = free->index[9 * j + r];
+          if (a < 0 || !blocks.shared[block_of(a)]) continue;
+          auto e = std::find_if(t.begin(), t.end(), [&](const auto& x) { return x.first == a; });
+          if (e == t.end()) e = t.insert(t.end(), {a, {T(0), T(0), T(0)}});
+          for (int c = 0; c < 3; ++c) e->second[c] += A[r] * B[c] + A[9 + r] * B[3 + c];
+        }
+      }
+      const T* vi = vinv + sba::kVBlock * static_cast<std::size_t>(i);
+      for (const auto& [a, ta] : t) {
+        T u[3];
+        for (int r = 0; r < 3; ++r) u[r] = vi[3 * r] * ta[0] + vi[3 * r + 1] * ta[1] + vi[3 * r + 2] * ta[2];
+        for (const auto& [b, tb] : t)
+          if (block_of(a) == block_of(b)) at(a, b) -= tb[0] * u[0] + tb[1] * u[1] + tb[2] * u[2];
+      }
+    }
     for (std::size_t i = 0; i < blocks.used.size(); ++i)
       if (!blocks.used[i]) pad_minv[81 * (i / 9) + 10 * (i % 9)] = T(1);
     T block[81];
@@ -252,7 +285,8 @@ struct ReducedSolver<T>::Impl {
   // The matrix-free solve over free parameters: PCG on (P^T S P) d_theta = P^T e in the padded blocks.
   bool solve_free_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a,
                               const T* abp, int max_iterations) {
-    if (!matrix_free->prepare(ustar, A, B, vinv, schur_blocks.data(), abp, false) || !free_preconditioner())
+    if (!matrix_free->prepare(ustar, A, B, vinv, schur_blocks.data(), abp, false) ||
+        !free_preconditioner(ustar, vinv, abp))
       return false;
     std::fill(pad_e.begin(), pad_e.end(), T(0));
     for (std::size_t r = 0; r < free->index.size(); ++r)

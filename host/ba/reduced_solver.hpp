@@ -44,15 +44,17 @@
 // without free parameters).
 //
 // Matrix-free over theta. The product is (P^T S P) p = P^T (S (P p)): copy p to the images' vectors, the
-// per-image matrix-free product, sum the copies back. The preconditioner is block-Jacobi on P^T D P, D the
-// per-image Schur-Jacobi blocks D_j = S_jj: its blocks are the groups of free_blocks (parameters copied by
-// the same images: an image's own pose, one camera's shared intrinsics), each the sum over those images of
-// D_j at the copies, a principal submatrix of the SPD P^T D P and so SPD itself. It drops what D drops (the
-// tiles between images) and, in addition, the coupling between an image's pose and its shared intrinsics.
-// With the identity map the groups are the cameras and this is Schur-Jacobi. pcg_iterate works on 9-word
-// blocks, so theta is laid out one group (at most 9 parameters) per block of 9, the unused places
-// padding with an identity block in the product and the preconditioner: they start at 0, have a 0
-// right-hand side and stay 0, so CG on the padded system is CG on P^T S P.
+// per-image matrix-free product, sum the copies back. The preconditioner is block-Jacobi on P^T S P over
+// the groups of free_blocks (parameters copied by the same images: an image's own pose, one camera's
+// shared intrinsics), i.e. Ceres's SCHUR_JACOBI when its parameter blocks are those groups. A group of one
+// image is that image's Schur-Jacobi block S_jj at the copies. A shared group's block also holds the tiles
+// between its images: with t_i(a) the sum over point i's observations of the rows of W_ij that copy a,
+//   block[a][b] = sum_j U*_j[copies of a, b] - sum_i t_i(a)^T V*_i^-1 t_i(b),
+// one pass over the points. Each block is a principal submatrix of the SPD P^T S P, so SPD. With the
+// identity map the groups are the cameras and this is Schur-Jacobi. pcg_iterate works on 9-word blocks, so
+// theta is laid out one group (at most 9 parameters) per block of 9, the unused places padding with an
+// identity block in the product and the preconditioner: they start at 0, have a 0 right-hand side and stay
+// 0, so CG on the padded system is CG on P^T S P.
 #pragma once
 
 #include <memory>

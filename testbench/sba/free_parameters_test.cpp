@@ -134,6 +134,7 @@ TEST(FreeParameters, BlocksGroupTheParametersCopiedByTheSameImages) {
   for (char u : b.used) used += u;
   EXPECT_EQ(used, count);
   EXPECT_EQ(b.used.size(), 45u);
+  EXPECT_EQ(b.shared, std::vector<char>({1, 1, 0, 0, 0}));
   // Every camera its own: one block per camera, its 9 in order (the layout of Schur-Jacobi).
   FreeParameters own;
   for (int q = 0; q < 27; ++q) own.index.push_back(q);
@@ -173,6 +174,34 @@ TEST(FreeParameters, MatrixFreeOverFreeParametersFollowsTheSparseSolve) {
   EXPECT_EQ(c[18 + 6], c[27 + 6]);
   for (int k : {8, 9 + 8, 27 + 7, 27 + 8}) EXPECT_EQ(c[k], sp.initial.cameras[k]) << k;
   for (int k = 27; k < 33; ++k) EXPECT_EQ(c[k], sp.initial.cameras[k]) << k;
+}
+
+TEST(FreeParameters, MatrixFreePreconditionerIsTheExactBlockOfASharedGroup) {
+  // Every pose held, f and k1 shared by the four images, k2 held: P^T S P is 2 x 2, one shared group, so its
+  // block-Jacobi block is the whole system, tiles between images included, and one preconditioned CG
+  // iteration solves it (alpha = 1, x = S^-1 e, relative residual at rounding, far below 1e-10). A block
+  // missing the cross-image terms (the sum of the images' own S_jj) needs a second iteration.
+  SyntheticProblem sp = four_camera_problem(0.5);
+  std::vector<double>& cam = sp.initial.cameras;
+  FreeParameters f;
+  for (int j = 0; j < 4; ++j) {
+    for (int p = 0; p < 6; ++p) f.index.push_back(-1);
+    f.index.insert(f.index.end(), {0, 1, -1});
+    cam[9 * j + 6] = cam[6];
+    cam[9 * j + 7] = cam[7];
+    cam[9 * j + 8] = 0;
+  }
+  f.count = 2;
+  BaOptions o;
+  o.free = f;
+  o.max_iterations = 5;
+  o.solver = SolverKind::kMatrixFree;
+  o.pcg.tolerance = 1e-10;
+  o.pcg.model_tolerance = 0;
+  const BaResult r = bundle_adjust(sp.initial, o);
+  ASSERT_FALSE(r.log.empty());
+  for (const IterationRecord& it : r.log) EXPECT_EQ(it.linear_iterations, 1) << "step " << it.iteration;
+  EXPECT_LT(r.final_cost, r.initial_cost);
 }
 
 TEST(FreeParameters, SharedAndHeldIntrinsicsReachAStationaryPointOfTheFreeProblem) {
