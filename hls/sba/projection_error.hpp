@@ -2,11 +2,13 @@
 // eps_ij = x_ij - x^_ij for every observation, plus the cost 1/2 sum |eps_ij|^2 (the value Ceres reports).
 //
 // One camera tile at a time (the seed's CUDA block per camera): the camera's parameters are loaded once,
-// then its observations stream through a pipeline at one per clock. The cost is accumulated in
-// FpuStructure<Fpu>::kAccumulatorLanes interleaved partial sums so the adder latency never stalls the loop.
+// then its observations stream through a pipeline at one per clock. The cost is accumulated in double
+// whatever T is (cost_sum.hpp says why), in interleaved partial sums as many as the double adder's latency,
+// so the adder never stalls the loop.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
+#include "hls/sba/cost_sum.hpp"
 #include "hls/common/hls_math.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/camera_model.hpp"
@@ -16,16 +18,17 @@ namespace lmhls {
 namespace sba {
 
 // @tparam MaxCameras, MaxPoints, MaxObs  capacities of the arrays (runtime m, n, nnz must not exceed them)
+// @tparam CostFpu  FPU table of the cost's double adder (its latency sets the lanes)
 // measured/predicted/error hold 2 values per observation in CCS order. Returns kNonFinite if any
 // prediction is not finite (a point on a camera's principal plane), kTooLarge on a size overflow.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class CostFpu = Kintex7Fpu200<CostSum>>
 SbaStatus projection_error(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
                            const T cameras[MaxCameras * kCnp], const T points[MaxPoints * kPnp],
                            const T measured[MaxObs * kMnp], T predicted[MaxObs * kMnp],
-                           T error[MaxObs * kMnp], T* cost) {
+                           T error[MaxObs * kMnp], CostSum* cost) {
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  LaneAccumulator<T, L> acc;
+  constexpr int L = FpuStructure<CostFpu>::kAccumulatorLanes;
+  LaneAccumulator<CostSum, L> acc;
   acc.clear();
   bool finite = true;
 ProjectionCameras:
@@ -61,10 +64,10 @@ ProjectionCameras:
       error[2 * o + 1] = e1;
       const T sq = e0 * e0 + e1 * e1;
       finite = finite && hls_isfinite(sq);
-      acc.add(sq);
+      acc.add(CostSum(sq));
     }
   }
-  *cost = T(0.5) * acc.sum();
+  *cost = CostSum(0.5) * acc.sum();
   // Every term can be finite and their sum still overflow (two residuals of 1.3e154 px in double:
   // each square is 1.7e308, the sum is inf), so the sum is checked as well (found by fuzz_ba_kernel). That
   // case has its own status: the errors are all finite, and a robust cost of them may be finite.

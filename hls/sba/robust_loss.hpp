@@ -11,6 +11,7 @@
 #include "hls/common/hls_math.hpp"
 #include "hls/common/robust_loss.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/cost_sum.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -19,21 +20,21 @@ namespace sba {
 // The Cauchy logarithm of the SBA kernels (hls/common/robust_loss.hpp).
 constexpr CauchyLog kSbaCauchyLog = CauchyLog::kLog1p;
 
-// Robust cost 1/2 sum rho(|eps_o|^2) of the errors, on L lanes.
-template <class T, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-SbaStatus robust_cost(int nnz, const T error[MaxObs * kMnp], RobustLoss kind, T scale, T* cost) {
+// Robust cost 1/2 sum rho(|eps_o|^2) of the errors, summed in double (cost_sum.hpp) on L lanes.
+template <class T, int MaxObs, class CostFpu = Kintex7Fpu200<CostSum>>
+SbaStatus robust_cost(int nnz, const T error[MaxObs * kMnp], RobustLoss kind, T scale, CostSum* cost) {
   if (nnz < 0 || nnz > MaxObs) return SbaStatus::kTooLarge;
-  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  LaneAccumulator<T, L> acc;
+  constexpr int L = FpuStructure<CostFpu>::kAccumulatorLanes;
+  LaneAccumulator<CostSum, L> acc;
   acc.clear();
 RobustCostObservations:
   for (int o = 0; o < nnz; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
     const T s = error[2 * o] * error[2 * o] + error[2 * o + 1] * error[2 * o + 1];
-    acc.add(robust_rho<kSbaCauchyLog>(kind, s, scale));
+    acc.add(CostSum(robust_rho<kSbaCauchyLog>(kind, s, scale)));
   }
-  *cost = T(0.5) * acc.sum();
+  *cost = CostSum(0.5) * acc.sum();
   // rho grows at most like s, so this sum is below the squared one; it is checked all the same, so that a
   // finite status always means a finite cost (as in projection_error).
   return hls_isfinite(*cost) ? SbaStatus::kOk : SbaStatus::kNonFinite;

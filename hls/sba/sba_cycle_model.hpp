@@ -45,6 +45,7 @@
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/cost_sum.hpp"
 #include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
@@ -163,6 +164,18 @@ inline StepCost zero_cost() {
 }
 
 
+// Depth of the cost's accumulation in the projection pass: the cost is summed in double (cost_sum.hpp),
+// so a float datapath converts each term (one clock) and adds it in the double adder; a double datapath
+// adds it in its own adder.
+template <class Fpu>
+struct CostAccumulateDepth {
+  static constexpr long value = Kintex7Fpu200<CostSum>::kAddLatency + 1;
+};
+template <>
+struct CostAccumulateDepth<Kintex7Fpu200<CostSum>> {
+  static constexpr long value = Kintex7Fpu200<CostSum>::kAddLatency;
+};
+
 template <class Fpu>
 struct SbaDepths {
   static constexpr long La = Fpu::kAddLatency, Lm = Fpu::kMulLatency, Ld = Fpu::kDivLatency,
@@ -173,7 +186,7 @@ struct SbaDepths {
   static constexpr long kCameraPrologue = Lm + 2 * La + Ls + Ld + Ld + Lm + La;
   // P = R X + t, -1/P_z, p, rho, r, f r, x, error, |e|^2, cost accumulate
   static constexpr long kProjection = (Lm + 3 * La) + Ld + Lm + (Lm + La) + 2 * (Lm + La) + Lm + Lm + La +
-                                      (Lm + La) + La;
+                                      (Lm + La) + CostAccumulateDepth<Fpu>::value;
   // projection up to r, then dx/dp, D, -[q]x J_l, A = D (G J_l)
   static constexpr long kJacobian = (Lm + 3 * La) + Ld + Lm + (Lm + La) + 2 * (Lm + La) + (Lm + La + Lm) +
                                     (Lm + La) + (Lm + 2 * La) + (Lm + 2 * La);

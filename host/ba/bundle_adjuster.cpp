@@ -132,7 +132,7 @@ class Adjuster {
     // (a camera with t_z = inf projects every point to 0, a finite cost), and an adjustment that carried it
     // along would return a problem no reader accepts.
     res.non_finite_reason = first_non_finite();
-    T cost;
+    double cost;
     if (res.non_finite_reason.empty() &&
         evaluate(cams_.data(), pts_.data(), err_.data(), &cost) != sba::SbaStatus::kOk)
       res.non_finite_reason = "the cost at the initial parameters is not finite (a point at a camera centre, or residuals too "
@@ -143,7 +143,7 @@ class Adjuster {
       return finish(res, t_start);
     }
     linearize();
-    res.initial_cost = static_cast<double>(cost);
+    res.initial_cost = cost;
     double radius = opt_.initial_radius, decrease = 2.0;
     res.status = BaStatus::kMaxIterations;
     const double gmax0 = gradient_max();
@@ -163,24 +163,24 @@ class Adjuster {
         // candidate = current + delta
         for (std::size_t k = 0; k < cams_.size(); ++k) cand_cams_[k] = cams_[k] + da_[k];
         for (std::size_t k = 0; k < pts_.size(); ++k) cand_pts_[k] = pts_[k] + db_[k];
-        T c;
+        double c;
         timed(sba::kStepProjection, [&] {
           ok = evaluate(cand_cams_.data(), cand_pts_.data(), cand_err_.data(), &c) == sba::SbaStatus::kOk;
         });
-        new_cost = static_cast<double>(c);
+        new_cost = c;
         timed(kModelCostStep, [&] { model = model_reduction(); });
       }
       rec.step_norm = solved ? std::sqrt(step_norm2(solver_->free_step())) : 0.0;  // no step when V* or S was not SPD
-      const double rho = (ok && model > 0) ? (static_cast<double>(cost) - new_cost) / model : -1.0;
+      const double rho = (ok && model > 0) ? (cost - new_cost) / model : -1.0;
       rec.rho = rho;
       rec.accepted = ok && std::isfinite(new_cost) && rho > opt_.min_relative_decrease;
-      const double old_cost = static_cast<double>(cost);
+      const double old_cost = cost;
       if (ok) rec.cost_change = old_cost - new_cost;
       if (rec.accepted) {
         cams_.swap(cand_cams_);
         pts_.swap(cand_pts_);
         err_.swap(cand_err_);
-        cost = T(new_cost);
+        cost = new_cost;
         linearize();
         ++res.successful;
         const double f = 1.0 - std::pow(2.0 * rho - 1.0, 3);
@@ -200,7 +200,7 @@ class Adjuster {
         res.status = BaStatus::kConvergedGradient;
       else if (radius < opt_.min_radius)
         res.status = BaStatus::kFailed;
-      rec.cost = static_cast<double>(cost);
+      rec.cost = cost;
       rec.gradient_max = gradient_max();
       rec.iteration_time_s = seconds_since(t_it);
       rec.total_time_s = seconds_since(t_start);
@@ -208,7 +208,7 @@ class Adjuster {
       res.log.push_back(rec);
       if (cb) cb(rec);
     }
-    res.final_cost = static_cast<double>(cost);
+    res.final_cost = cost;
     return finish(res, t_start);
   }
 
@@ -252,7 +252,7 @@ class Adjuster {
     if (tiles_) S_.resize(81 * pairs);
   }
 
-  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, T* cost) {
+  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, double* cost) {
     const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
@@ -281,6 +281,7 @@ class Adjuster {
     timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
   }
 
+
   // auto's switch (auto_solver.hpp): from the matrix-free layout (A and B kept, no W, Y or S) to the tile
   // layout of CHOLMOD, at LM step `step`. The current point is evaluated and linearised again in the new
   // layout (its residuals, which linearize weights in place under a robust loss, first), so from here the
@@ -295,7 +296,7 @@ class Adjuster {
     B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * vis_.nnz;
     S_.resize(static_cast<std::size_t>(81) * vis_.num_pairs());
     solver_ = std::make_unique<ReducedSolver<T>>(SolverKind::kSparse, vis_, opt_.pcg, pool_.get(), nullptr);
-    T cost;
+    double cost;
     timed(sba::kStepProjection, [&] { evaluate(cams_.data(), pts_.data(), err_.data(), &cost); });
     linearize();
     res.solver = solver_name(SolverKind::kSparse);

@@ -37,6 +37,29 @@ TEST(RobustLoss, ValuesAndDerivativesAreCeresHuberAndCauchy) {
   }
 }
 
+// The cost is summed in double whatever the kernels' precision (hls/sba/cost_sum.hpp). 2^20 float errors
+// of a BAL problem's size (|eps| < 1 px): the float cost must equal the double sum of the float terms the
+// kernel forms (s = e0 e0 + e1 e1 in float) to double rounding, 2^20 additions of relative error 2^-53 each
+// at most, 1.2e-10 of the sum; the float accumulator on 4 lanes that it replaced misses by 2.3e-6 here.
+TEST(RobustLoss, FloatErrorsAreSummedInDouble) {
+  const int n = 1 << 20;
+  std::vector<float> err(2 * n);
+  unsigned state = 12345;
+  for (float& e : err) {
+    state = state * 1664525u + 1013904223u;
+    e = float(state >> 8) / float(1 << 24) * 2.0f - 1.0f;
+  }
+  for (RobustLoss kind : {RobustLoss::kNone, RobustLoss::kCauchy}) {
+    double want = 0;
+    for (int o = 0; o < n; ++o)
+      want += double(robust_rho<sba::kSbaCauchyLog>(kind, err[2 * o] * err[2 * o] + err[2 * o + 1] * err[2 * o + 1], 0.5f));
+    want *= 0.5;
+    sba::CostSum cost = 0;
+    ASSERT_EQ((sba::robust_cost<float, 1 << 20>(n, err.data(), kind, 0.5f, &cost)), sba::SbaStatus::kOk);
+    EXPECT_NEAR(cost, want, 1.2e-10 * want) << int(kind);
+  }
+}
+
 // RMS distance of the camera centres C = -R^T t from the true ones after the best similarity (Umeyama):
 // BA fixes the scene only up to a similarity (gauge), so raw parameter differences would measure the gauge.
 double camera_error(const BalProblem& est, const BalProblem& truth) {

@@ -409,7 +409,7 @@ TYPED_TEST(SbaKernels, EveryKernelPassAllocatesNothing) {
   auto r = run_pass<T>(this->problem, this->vis, 1e-2, JacobianMode::kAnalytic);
   const auto& v = this->vis;
   const int m = v.m, n = v.n, nnz = v.nnz;
-  T cost;
+  CostSum cost;
   lmhls::test::AllocationScope scope;
   projection_error<T, kMaxCam, kMaxPts, kMaxObs>(m, n, v.cam_ptr.data(), v.obs_point.data(), r.cams.data(),
                                                  r.pts.data(), r.meas.data(), r.pred.data(), r.err.data(), &cost);

@@ -29,7 +29,7 @@ constexpr int kMaxCam = 8, kMaxPts = 64, kMaxObs = 160, kMaxPairs = 36, kMaxTerm
 template <class T>
 struct Pass {
   std::vector<T> cams, pts, meas, pred, err, A, B, U, V, W, ea, eb, Us, Vs, Vi, Y, S, e, da, db;
-  T cost = 0;
+  CostSum cost = 0;
   bool solved = false;
 };
 
