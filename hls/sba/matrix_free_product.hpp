@@ -276,7 +276,7 @@ MatFreeInvertBlocks:
     T block[kUBlock];
   MatFreeCopyBlock:
     for (int e = 0; e < kUBlock; ++e) block[e] = Minv[kUBlock * j + e];
-    ok = invert_spd9(block, Minv + kUBlock * j) && ok;
+    ok = invert_preconditioner_block(block, Minv + kUBlock * j) && ok;
   }
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }

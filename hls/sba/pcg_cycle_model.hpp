@@ -19,7 +19,10 @@
 //   Schur-Jacobi set-up (per solve)  each 9x9 inverse (invert_spd9: 9^3/6 multiply-adds for the Cholesky
 //                                    factor, 9 forward and 9 backward substitutions, ~2 9^3/3) on the row
 //                                    unit's 9-wide rows: ceil(kInverseMacs / 9) clocks per camera plus 9
-//                                    square roots and divides in its critical path.
+//                                    square roots and divides in its critical path. A tile whose
+//                                    Cholesky fails (invert_preconditioner_block) takes 9 more divides,
+//                                    one divide latency unrolled: not priced (data-dependent, at most
+//                                    Ld per such camera, and float's failures are at small damping only).
 // Memory (hls/fpu/memory_model.hpp): every phase is a StepRoofline, max(compute, busiest 512-bit bundle,
 // all bytes at the part's sustained DRAM rate). The S tiles (81 words per pair) and the Schur-Jacobi
 // blocks (81 per camera) are read once per CG iteration: from on-chip BRAM when they fit the PCG's BRAM

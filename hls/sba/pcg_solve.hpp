@@ -22,6 +22,14 @@
 //
 // Preconditioner: Schur-Jacobi, M = blockdiag(S_jj), the 9x9 diagonal tiles of S (Agarwal et al. §5.2;
 // Ceres SCHUR_JACOBI). Each is inverted once per solve by a 9x9 Cholesky factorisation (invert_spd9).
+// CG needs M symmetric positive definite, nothing more: a worse M costs iterations, not correctness. A
+// tile that is positive definite in exact arithmetic can fail its Cholesky in the working precision: in
+// float, S_jj = U*_j - sum_i W_ij V*_i^-1 W_ij^T subtracts two matrices that agree to about mu in the
+// directions the points leave nearly free, each rounded to u |U|, so below mu of a few hundred u the tile's
+// smallest curvatures are lost. Such a camera is preconditioned by its tile's diagonal instead
+// (invert_preconditioner_block), each entry at least n u max_i d_i, the rounding level of an n = 9 pivot
+// (below it a Cholesky pivot carries no information); whether S itself is positive definite along the
+// directions CG takes is still decided by p.q.
 //
 // Products. q = S p from the upper-triangle tiles the S-tile engine writes (tile_product): tile (j, k),
 // j < k, is read once and used twice, q_j += S_jk p_k and q_k += S_jk^T p_j (a diagonal tile once). The
@@ -32,6 +40,8 @@
 // q is dead once r is updated and z is dead once p is), so nothing is allocated; hardware keeps these three
 // vectors on chip when they fit (pcg_cycle_model.hpp) and streams delta_a.
 #pragma once
+
+#include <limits>
 
 #include "hls/common/accumulator.hpp"
 #include "hls/common/hls_math.hpp"
@@ -101,6 +111,31 @@ Spd9InverseCols:
   return true;
 }
 
+// One block of the preconditioner (header comment): inv = a^-1 when a's Cholesky succeeds, else the inverse of
+// a's diagonal, each entry floored at kCnp u max_i a_ii. False only for a non-finite diagonal or one with no
+// positive entry (no scale to precondition with).
+template <class T>
+inline bool invert_preconditioner_block(const T a[kUBlock], T inv[kUBlock]) {
+  if (invert_spd9(a, inv)) return true;
+  T dmax = T(0);
+  bool finite = true;
+PreconditionerDiagonalMax:
+  for (int i = 0; i < kCnp; ++i) {
+#pragma HLS UNROLL
+    dmax = hls_max(dmax, a[(kCnp + 1) * i]);
+    finite = finite && hls_isfinite(a[(kCnp + 1) * i]);
+  }
+  if (!finite || !(dmax > T(0))) return false;
+  const T floor = T(kCnp) * std::numeric_limits<T>::epsilon() * dmax;
+PreconditionerDiagonalInverse:
+  for (int e = 0; e < kUBlock; ++e) {
+#pragma HLS UNROLL
+    const T d = a[(kCnp + 1) * (e / kCnp)];
+    inv[e] = (e % (kCnp + 1) == 0) ? T(1) / hls_max(d, floor) : T(0);
+  }
+  return true;
+}
+
 // Schur-Jacobi preconditioner from the engine's tiles: Minv_j = S_jj^-1, S_jj = tile diag_pair[j].
 template <class T, int MaxCameras, int MaxPairs>
 SbaStatus schur_jacobi_from_tiles(int m, const int diag_pair[MaxCameras], const T S[MaxPairs * kUBlock],
@@ -110,7 +145,7 @@ SbaStatus schur_jacobi_from_tiles(int m, const int diag_pair[MaxCameras], const 
 SchurJacobiTiles:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    ok = invert_spd9(S + kUBlock * diag_pair[j], Minv + kUBlock * j) && ok;
+    ok = invert_preconditioner_block(S + kUBlock * diag_pair[j], Minv + kUBlock * j) && ok;
   }
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }

@@ -277,7 +277,7 @@ struct ReducedSolver<T>::Impl {
     T block[81];
     for (int g = 0; g < blocks.blocks; ++g) {
       std::copy(pad_minv.begin() + 81 * g, pad_minv.begin() + 81 * (g + 1), block);
-      if (!sba::invert_spd9(block, pad_minv.data() + 81 * static_cast<std::size_t>(g))) return false;
+      if (!sba::invert_preconditioner_block(block, pad_minv.data() + 81 * static_cast<std::size_t>(g))) return false;
     }
     return true;
   }
