@@ -8,10 +8,10 @@
 #pragma once
 
 #include "hls/common/accumulator.hpp"
-#include "hls/sba/cost_sum.hpp"
 #include "hls/common/hls_math.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/camera_model.hpp"
+#include "hls/sba/cost_sum.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {

@@ -165,8 +165,8 @@ inline StepCost zero_cost() {
 
 
 // Depth of the cost's accumulation in the projection pass: the cost is summed in double (cost_sum.hpp),
-// so a float datapath converts each term (one clock) and adds it in the double adder; a double datapath
-// adds it in its own adder.
+// so a float datapath converts each term (one clock) and adds it in the double adder; the double datapath
+// of the default table adds it in its own adder. Any other table is counted with the conversion.
 template <class Fpu>
 struct CostAccumulateDepth {
   static constexpr long value = Kintex7Fpu200<CostSum>::kAddLatency + 1;
