@@ -39,8 +39,10 @@ TEST(RobustLoss, ValuesAndDerivativesAreCeresHuberAndCauchy) {
 
 // The cost is summed in double whatever the kernels' precision (hls/sba/cost_sum.hpp). 2^20 float errors
 // of a BAL problem's size (|eps| < 1 px): the float cost must equal the double sum of the float terms the
-// kernel forms (s = e0 e0 + e1 e1 in float) to double rounding, 2^20 additions of relative error 2^-53 each
-// at most, 1.2e-10 of the sum; the float accumulator on 4 lanes that it replaced misses by 2.3e-6 here.
+// kernel forms (s = e0 e0 + e1 e1 in float) to double rounding: each of the two sums (the kernel's on its
+// lanes, the reference's left to right) is within 2^20 2^-53 = 1.2e-10 of the exact sum of its positive
+// terms, so they differ by at most 2.4e-10 of it; the float accumulator on 4 lanes that the kernel had
+// before misses by 2.3e-6 here.
 TEST(RobustLoss, FloatErrorsAreSummedInDouble) {
   const int n = 1 << 20;
   std::vector<float> err(2 * n);
@@ -56,7 +58,7 @@ TEST(RobustLoss, FloatErrorsAreSummedInDouble) {
     want *= 0.5;
     sba::CostSum cost = 0;
     ASSERT_EQ((sba::robust_cost<float, 1 << 20>(n, err.data(), kind, 0.5f, &cost)), sba::SbaStatus::kOk);
-    EXPECT_NEAR(cost, want, 1.2e-10 * want) << int(kind);
+    EXPECT_NEAR(cost, want, 2.4e-10 * want) << int(kind);
   }
 }
 
