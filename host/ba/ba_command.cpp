@@ -56,7 +56,7 @@ int run_ba(const BaArgs& a) {
           << format_number("  % .2e", r.gradient_max) << format_number("  % .2e", r.step_norm) << format_number("  % .2e", r.rho)
           << format_number("  % .2e", r.radius) << format_number("  % .2e", 1.0 / r.radius) << format_number("  % .2e", r.iteration_time_s) << format_number("  % .2e", r.total_time_s)
           << (r.linear_iterations > 0 ? format_number("  cg %.0f", r.linear_iterations) : "")
-          << (r.accepted ? "" : "  (rejected)") << "\n"
+          << ba::rejection_note(r) << "\n"
           << std::flush;
     };
   const ba::BaResult r = ba::bundle_adjust(problem, opt, cb);

@@ -175,6 +175,9 @@ nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSett
   if (set.loss != "none") j["loss_scale_px"] = set.loss_scale;
   if (!full) return j;
   j["successful_iterations"] = r.successful;
+  int failed = 0;
+  for (const IterationRecord& it : r.log) failed += it.solve_failed ? 1 : 0;
+  j["failed_solves"] = failed;
   j["setup_time_s"] = r.setup_time_s;
   j["time_per_iteration_s"] = r.iterations > 0 ? (r.time_s - r.setup_time_s) / r.iterations : 0.0;
   j["solver_reason"] = r.solver_reason;
@@ -185,6 +188,11 @@ nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSett
   for (const auto& [name, t] : r.host_step_time_s) host[name] = t;
   j["host_step_time_s"] = host;
   return j;
+}
+
+std::string rejection_note(const IterationRecord& r) {
+  if (r.accepted) return "";
+  return r.solve_failed ? "  (rejected: no step, the reduced system is not positive definite)" : "  (rejected)";
 }
 
 }  // namespace ba

@@ -30,7 +30,7 @@ std::string part_fit_line(const BaResult& r);
 // Which fields a summary has.
 enum class SummaryFields {
   // `lmhls ba --json` and lmhls.bundle_adjust: cameras, points, observations, initial_cost, final_cost,
-  // iterations, successful_iterations, status, time_s, setup_time_s, time_per_iteration_s, solver,
+  // iterations, successful_iterations, failed_solves, status, time_s, setup_time_s, time_per_iteration_s, solver,
   // solver_reason, linear_iterations, peak_rss_mb, precision, jacobian, loss, loss_scale_px (with a robust
   // loss), hw_model, host_step_time_s.
   kFull,
@@ -39,6 +39,10 @@ enum class SummaryFields {
   // loss_scale_px (with a robust loss), time_s.
   kColmap,
 };
+
+// What the iteration log prints after a rejected step: "(rejected)", or, when there was no step to judge,
+// that the reduced system was not positive definite (float at small damping: docs/ba.md, Known limits).
+std::string rejection_note(const IterationRecord& r);
 
 // The summary of run `r` of `problem` with the options `settings` (as given, before to_options). Each front
 // end adds its own input fields (problem, model, out, ...).

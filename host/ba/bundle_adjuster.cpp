@@ -170,6 +170,7 @@ class Adjuster {
         new_cost = c;
         timed(kModelCostStep, [&] { model = model_reduction(); });
       }
+      rec.solve_failed = !solved;
       rec.step_norm = solved ? std::sqrt(step_norm2(solver_->free_step())) : 0.0;  // no step when V* or S was not SPD
       const double rho = (ok && model > 0) ? (cost - new_cost) / model : -1.0;
       rec.rho = rho;

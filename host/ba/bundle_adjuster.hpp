@@ -66,6 +66,7 @@ struct IterationRecord {
   int iteration = 0;
   double cost = 0, cost_change = 0, gradient_max = 0, step_norm = 0, radius = 0, rho = 0;
   bool accepted = false;
+  bool solve_failed = false;  // no step: V* or S not positive definite as this precision formed it (rejected)
   int linear_iterations = 0;  // CG iterations of this step's reduced solve (0 for direct solvers)
   double iteration_time_s = 0, total_time_s = 0;
 };

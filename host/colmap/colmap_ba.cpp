@@ -174,7 +174,7 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   if (!a.quiet)
     cb = [&](const ba::IterationRecord& r) {
       log << format_number("%4.0f", r.iteration) << format_number(" cost % .6e", r.cost) << format_number("  change % .2e", r.cost_change)
-          << format_number("  |g| % .2e", r.gradient_max) << format_number("  %.3f s", r.total_time_s) << (r.accepted ? "" : "  (rejected)")
+          << format_number("  |g| % .2e", r.gradient_max) << format_number("  %.3f s", r.total_time_s) << ba::rejection_note(r)
           << "\n";
     };
   const ba::BaResult r = ba::bundle_adjust(map.problem, opt, cb);

@@ -73,6 +73,7 @@ nb::dict iteration_dict(const ba::IterationRecord& r) {
   d["radius"] = r.radius;
   d["rho"] = r.rho;
   d["accepted"] = r.accepted;
+  d["solve_failed"] = r.solve_failed;
   d["iteration_time_s"] = r.iteration_time_s;
   d["total_time_s"] = r.total_time_s;
   return d;

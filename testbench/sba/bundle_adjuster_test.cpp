@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "host/ba/auto_solver.hpp"
+#include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 
@@ -194,6 +195,37 @@ TEST(BundleAdjuster, RejectedStepsShrinkTheRegionAndStillConverge) {
   }
   EXPECT_GT(rejected, 0);
   expect_noise_floor(s, r);
+}
+
+// A solve that fails (float's S not positive definite at small damping, docs/ba.md Known limits) is
+// reported as such: the record has no step and is rejected, the log says why and the JSON counts it. The
+// 200-camera photo collection in float with CHOLMOD has such a step (iteration 8 with this seed); in double
+// it has none.
+TEST(BundleAdjuster, AFailedSolveIsReportedAsSuch) {
+  SyntheticOptions so;
+  so.visibility = VisibilityKind::kCollection;
+  so.cameras = 200;
+  so.points = 20000;
+  so.seed = 1;
+  const auto s = make_synthetic(so);
+  BaOptions o;
+  o.solver = SolverKind::kSparse;
+  o.max_iterations = 10;
+  for (bool use_float : {true, false}) {
+    o.use_float = use_float;
+    const BaResult r = bundle_adjust(s.initial, o);
+    int failed = 0;
+    for (const IterationRecord& it : r.log) {
+      if (!it.solve_failed) continue;
+      ++failed;
+      EXPECT_FALSE(it.accepted);
+      EXPECT_EQ(it.step_norm, 0.0);
+      EXPECT_NE(rejection_note(it).find("not positive definite"), std::string::npos);
+    }
+    EXPECT_EQ(failed > 0, use_float) << failed << " failed solves";
+    BaSettings set;
+    EXPECT_EQ(summary_json(r, s.initial, set, SummaryFields::kFull)["failed_solves"].get<int>(), failed);
+  }
 }
 
 TEST(BundleAdjuster, ZeroIterationsKeepsTheStart) {
