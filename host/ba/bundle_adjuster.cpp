@@ -282,7 +282,6 @@ class Adjuster {
     timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
   }
 
-
   // auto's switch (auto_solver.hpp): from the matrix-free layout (A and B kept, no W, Y or S) to the tile
   // layout of CHOLMOD, at LM step `step`. The current point is evaluated and linearised again in the new
   // layout (its residuals, which linearize weights in place under a robust loss, first), so from here the

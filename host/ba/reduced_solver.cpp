@@ -223,13 +223,10 @@ struct ReducedSolver<T>::Impl {
     void operator()(const T* p, T* q) const { solver->free_product(p, q); }
   };
 
-  // Block-Jacobi over the groups of free parameters: block g is P^T S P on g's parameters (Ceres's
-  // SCHUR_JACOBI over those parameter blocks). A group copied by one image j is D_j = S_jj at the copies.
-  // A shared group also gathers the tiles between its images: with t_i(a) = sum over i's observations of
-  // the rows of W_ij that copy parameter a,
-  //   block[a][b] = sum_j (U*_j at the copies of a and b) - sum_i t_i(a)^T V*_i^-1 t_i(b),
-  // one pass over the points in point order (abp: A then B per observation, W_ij row r = A^T B at r).
-  // Padding places get 1 on the diagonal.
+  // Block-Jacobi over the groups of free parameters (derivation in the header, "Matrix-free over theta"): a
+  // group of one image j takes D_j = S_jj at the copies; a shared group sums U*_j at the copies and takes
+  // off t_i(a)^T V*_i^-1 t_i(b) in one pass over the points in point order (abp: A then B per observation,
+  // W_ij row r = A^T B at r). Padding places get 1 on the diagonal.
   bool free_preconditioner(const T* ustar, const T* vinv, const T* abp) {
     std::fill(pad_minv.begin(), pad_minv.end(), T(0));
     const auto block_of = [&](int q) { return blocks.slot[q] / 9; };

@@ -37,6 +37,16 @@ SyntheticProblem problem(int cameras, int points, std::uint64_t seed, int min_vi
   return make_synthetic(o);
 }
 
+// A photo-collection problem (synthetic.hpp, VisibilityKind::kCollection).
+SyntheticProblem collection(int cameras, int points, std::uint64_t seed) {
+  SyntheticOptions o;
+  o.visibility = VisibilityKind::kCollection;
+  o.cameras = cameras;
+  o.points = points;
+  o.seed = seed;
+  return make_synthetic(o);
+}
+
 void expect_noise_floor(const SyntheticProblem& s, const BaResult& r, double slack = 0) {
   const double truth = bal_cost(s.truth);
   const Floor f = noise_floor(s.initial);
@@ -81,12 +91,7 @@ TEST(BundleAdjuster, SparseSolverGivesTheSameResult) {
 // collection` and then `lmhls_ba_vs_ceres --max-iterations 200`: pcg stops after 7 iterations, 2.8e-7 above
 // sparse; Ceres stops after 6, 5.2e-7 above.
 TEST(BundleAdjuster, PcgAndCholmodReachTheDenseNoiseFloor) {
-  SyntheticOptions co;
-  co.visibility = VisibilityKind::kCollection;
-  co.cameras = 60;
-  co.points = 1500;
-  co.seed = 21;
-  const SyntheticProblem problems[] = {problem(12, 400, 4), make_synthetic(co)};
+  const SyntheticProblem problems[] = {problem(12, 400, 4), collection(60, 1500, 21)};
   for (const auto& s : problems) {
     BaOptions dense, sparse, pcg;
     dense.solver = SolverKind::kDense;
@@ -202,12 +207,7 @@ TEST(BundleAdjuster, RejectedStepsShrinkTheRegionAndStillConverge) {
 // 200-camera photo collection in float with CHOLMOD has such a step (iteration 8 with this seed); in double
 // it has none.
 TEST(BundleAdjuster, AFailedSolveIsReportedAsSuch) {
-  SyntheticOptions so;
-  so.visibility = VisibilityKind::kCollection;
-  so.cameras = 200;
-  so.points = 20000;
-  so.seed = 1;
-  const auto s = make_synthetic(so);
+  const auto s = collection(200, 20000, 1);
   BaOptions o;
   o.solver = SolverKind::kSparse;
   o.max_iterations = 10;
