@@ -6,9 +6,11 @@ The generated files stay in git so that a vendor flow (or a reader) takes them a
 handoff_tops_generated runs this script with --check, which fails naming every top whose files differ from
 what the list and the templates give (or a file of hls/tops that no row produces).
 
-Placeholders: @NAME@, @SCALAR@, @ARCH@ and every size of the row as @Key@; RFM tops add @ARCH_ENUM@; S-tile
-tops add @LANES@ (scalars per 512-bit word), @BLOCK_WORDS@ and @TILE_WORDS@ (512-bit words of a 9x3 block
-and of a 9x9 tile: ceil(27 / lanes), ceil(81 / lanes)).
+Placeholders: @NAME@, @SCALAR@, @ARCH@ and every size of the row as @Key@; RFM tops add @ARCH_ENUM@; SBA
+tops (S tiles, back substitution) add @LANES@ (scalars per 512-bit word), @BLOCK_WORDS@, @TILE_WORDS@,
+@CAMERA_WORDS@ and @POINT_WORDS@ (512-bit words of a 9x3 block, a 9x9 tile, a camera's 9 and a point's 12
+scalars: ceil(27 / lanes), ...) and @TERM_II@ (the back substitution's clocks per term: the larger of the
+block's and the camera's words).
 
 Usage: generate_tops.py [--list hls/tops/shipped_tops.txt] [--tops-dir DIR] [--check]
 """
@@ -22,7 +24,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hls_source_lib as lib  # noqa: E402
 
 SCALAR_BITS = {"float": 32, "double": 64}
-TEMPLATE_OF_KERNEL = {"rfm": "rfm_lm", "sba": "sba_stile"}
+
+
+def template_of(top):
+    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>) or sba_backsub (arch backsub)."""
+    if top["kernel"] == "rfm":
+        return "rfm_lm"
+    return "sba_backsub" if top["arch"] == "backsub" else "sba_stile"
 
 
 def values_of(top):
@@ -39,6 +47,11 @@ def values_of(top):
         v["LANES"] = str(lanes)
         v["BLOCK_WORDS"] = str(-(-27 // lanes))
         v["TILE_WORDS"] = str(-(-81 // lanes))
+        v["CAMERA_WORDS"] = str(-(-9 // lanes))
+        v["POINT_WORDS"] = str(-(-12 // lanes))
+        v["TERM_II"] = str(max(int(v["BLOCK_WORDS"]), int(v["CAMERA_WORDS"])))
+        if not re.match(r"stile_ii\d+$|backsub$", top["arch"]):
+            raise ValueError("%s: sba arch '%s' is not stile_ii<N> or backsub" % (top["name"], top["arch"]))
     else:
         raise ValueError("%s: kernel '%s' is not rfm or sba" % (top["name"], top["kernel"]))
     return v
@@ -69,7 +82,7 @@ def main():
         for top in lib.read_shipped_tops(args.list):
             values = values_of(top)
             for ext in ("hpp", "cpp"):
-                path = os.path.join(templates, "%s.%s.in" % (TEMPLATE_OF_KERNEL[top["kernel"]], ext))
+                path = os.path.join(templates, "%s.%s.in" % (template_of(top), ext))
                 wanted["%s.%s" % (top["name"], ext)] = render(path, values, top["name"])
     except (OSError, ValueError) as e:
         print("generate_tops: %s" % e)

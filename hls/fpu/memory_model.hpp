@@ -89,6 +89,25 @@ struct alignas(64) AxiWord512 {
   T v[kLanes];
 };
 
+// The first N scalars of the Words consecutive words at p (a block stored from a word boundary, as
+// pack_blocks lays it out), each scalar to a place fixed at compile time: both loops unroll, so a pipelined
+// caller reads Words words per trip.
+template <class T, int N, int Words>
+inline void unpack_words(const AxiWord512<T>* p, T out[N]) {
+#pragma HLS INLINE
+  constexpr int kLanes = AxiWord512<T>::kLanes;
+UnpackWords:
+  for (int q = 0; q < Words; ++q) {
+#pragma HLS UNROLL
+    const AxiWord512<T> word = p[q];
+  UnpackWordLanes:
+    for (int l = 0; l < kLanes; ++l) {
+#pragma HLS UNROLL
+      if (q * kLanes + l < N) out[q * kLanes + l] = word.v[l];
+    }
+  }
+}
+
 // Fewest clocks per access a gather loop can sustain: kAxiLatency / kAxiGatherOutstanding requests
 // complete per clock at most (Little's law), whatever II the loop asks for.
 template <class Mem>

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/fpu/memory_model.hpp"
 #include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/sba_layout.hpp"
@@ -14,29 +15,32 @@
 namespace lmhls {
 namespace sba {
 
+// v = W^T da for one 9x3 block w (row-major) and one camera step da: row by row of W (its storage order),
+// the three sums side by side, so each v[c] is the same chain in r as a column-by-column loop while the
+// loads run along memory and the three chains interleave.
+template <class T>
+inline void w_transpose_times(const T w[kWBlock], const T da[kCnp], T v[kPnp]) {
+#pragma HLS INLINE
+  T s0 = T(0), s1 = T(0), s2 = T(0);
+BackSubRows:
+  for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+    s0 += w[kPnp * r] * da[r];
+    s1 += w[kPnp * r + 1] * da[r];
+    s2 += w[kPnp * r + 2] * da[r];
+  }
+  v[0] = s0;
+  v[1] = s1;
+  v[2] = s2;
+}
+
 // W_ij^T delta_a_j (3 values) of observation o = (i, j): the term of the point sum.
 template <class T>
 struct WtDeltaTerm {
   const T* W;
   const int* obs_camera;
   const T* delta_a;
-  // Row by row of W_ij (its storage order), the three sums side by side: each v[c] is the same chain in r
-  // as a column-by-column loop, but the loads run along memory and the three chains interleave.
-  void operator()(int o, T v[kPnp]) const {
-    const T* w = W + kWBlock * o;
-    const T* da = delta_a + kCnp * obs_camera[o];
-    T s0 = T(0), s1 = T(0), s2 = T(0);
-  BackSubRows:
-    for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-      s0 += w[kPnp * r] * da[r];
-      s1 += w[kPnp * r + 1] * da[r];
-      s2 += w[kPnp * r + 2] * da[r];
-    }
-    v[0] = s0;
-    v[1] = s1;
-    v[2] = s2;
-  }
+  void operator()(int o, T v[kPnp]) const { w_transpose_times(W + kWBlock * o, delta_a + kCnp * obs_camera[o], v); }
 };
 
 // B_ij^T (A_ij delta_a_j) of observation o = (i, j): the same term from the Jacobian blocks, A_o at
@@ -121,6 +125,235 @@ SbaStatus back_substitution_point_order(int n, const int point_ptr[MaxPoints + 1
   const JtDeltaTerm<T> term = {ABp, ABp + kABlock, kJBlock, kJBlock, point_cam, delta_a};
   return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T>, Fpu>(n, point_ptr, nullptr, term, Vinv, eps_b,
                                                                           delta_b);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Packed form: the back substitution the tops synthesize (hls/tops/sba_backsub_*).
+//
+// A call takes a run of points; what it needs on chip is one group of points (their V*^-1 and eps_b, the
+// lanes' partial sums) and the copy of the points' term counts, so a problem of any size is cut into calls
+// of at most MaxPoints points and MaxTerms terms (host/device/back_sub_top.hpp). Every stream is read in
+// order except W and delta_a, which the terms name and which are gathered, one burst per term each:
+//   term_count   per point, its number of terms (32 bits), read once by the size check into an on-chip copy
+//   point_words  V*^-1_i (9) then eps_b_i (3), BackSubWords<T>::kPoint words per point, in point order
+//   terms        BackSubTerm records (64 bits) in the order the term loop visits them (below)
+//   w            W_ij, kBlock words per block, gathered by term
+//   delta_a      delta_a_j, kCamera words per camera, gathered by term
+//   delta_b      out: delta_b_i, one word per point (padding lanes 0)
+// Schedule: the point-group schedule of lane_schedules.hpp run as ONE pipelined loop over the call, so the
+// pipeline (whose depth holds two AXI latencies: the record, then the blocks it names) fills once per call,
+// not once per group. A term moves kBlock words over the W bundle, which carries one word per clock, so a
+// trip takes II = kTermII = max(kBlock, kCamera) clocks (float 2, double 4), and L = back_sub_lanes lanes
+// keep the adder busy (a lane's next term comes L II >= La clocks later). Group g (points g .. g + L - 1)
+// takes L x K_g trips, K_g its longest list (at least 1): trip k L + l serves point g + l, reading its
+// words at k = 0, adding its term k when it has one (else the lane idles), and solving and storing it at
+// its last term. The records are laid out in that visiting order (pack_back_sub_terms), so they are read
+// as one sequential stream.
+
+// One term: the W block w (W_ij of the point and camera j) and the camera j whose delta_a it multiplies.
+struct BackSubTerm {
+  int w;
+  int camera;
+};
+
+// Words of the packed streams for scalar T, and the term loop's II.
+template <class T>
+struct BackSubWords {
+  static constexpr int kLanes = AxiWord512<T>::kLanes;
+  static constexpr int kBlock = words_per_block(kWBlock, kLanes);          // W_ij: 2 (float), 4 (double)
+  static constexpr int kCamera = words_per_block(kCnp, kLanes);            // delta_a_j: 1, 2
+  static constexpr int kPoint = words_per_block(kVBlock + kPnp, kLanes);   // V*^-1_i and eps_b_i: 1, 2
+  static constexpr int kOut = words_per_block(kPnp, kLanes);               // delta_b_i: 1
+  static constexpr int kTermII = kBlock > kCamera ? kBlock : kCamera;
+};
+
+// Points per group of the packed form (the lanes of its term loop).
+template <class T, class Fpu>
+constexpr int back_sub_lanes() {
+  return lanes_at_ii<Fpu, BackSubWords<T>::kTermII>();
+}
+
+// Points and terms one call of the shipped back-substitution tops holds (their MaxPoints and MaxTerms in
+// hls/tops/shipped_tops.txt, static_assert-ed by the tops): the cycle model cuts a problem into calls as
+// the host's device layer does (back_sub_call_end).
+constexpr int kBackSubTopPoints = 4096;
+constexpr int kBackSubTopTerms = 65536;
+
+// The end of the call that starts at point `first` of points 0 .. n - 1 (point_ptr of sba_layout.hpp):
+// points are taken in order while the call holds at most max_points points and max_terms terms, and at
+// least one point (a point of more than max_terms observations makes a call of its own, which the top
+// refuses). Host-side helper.
+inline int back_sub_call_end(int first, int n, const int point_ptr[], int max_points, int max_terms) {
+  int end = first + 1;
+BackSubCallPoints:
+  while (end < n && end - first < max_points && point_ptr[end + 1] - point_ptr[first] <= max_terms) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    ++end;
+  }
+  return end;
+}
+
+// The term records of points first .. first + n - 1 of the flat layout (point_ptr, point_obs, obs_camera of
+// sba_layout.hpp; W block = observation index) in the visiting order of the packed form with `lanes` lanes,
+// and each point's count. Host-side helper (testbenches, host drivers); returns the number of records.
+inline long pack_back_sub_terms(int first, int n, int lanes, const int point_ptr[], const int point_obs[],
+                                const int obs_camera[], int term_count[], BackSubTerm terms[]) {
+  long t = 0;
+PackBackSubGroups:
+  for (int g = 0; g < n; g += lanes) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    int kmax = 0;
+  PackBackSubCounts:
+    for (int l = 0; l < lanes && g + l < n; ++l) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+      const int i = first + g + l;
+      term_count[g + l] = point_ptr[i + 1] - point_ptr[i];
+      kmax = term_count[g + l] > kmax ? term_count[g + l] : kmax;
+    }
+  PackBackSubTrips:
+    for (int k = 0; k < kmax; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+    PackBackSubLanes:
+      for (int l = 0; l < lanes && g + l < n; ++l) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+        if (k < term_count[g + l]) {
+          const int o = point_obs[point_ptr[first + g + l] + k];
+          terms[t].w = o;
+          terms[t].camera = obs_camera[o];
+          ++t;
+        }
+      }
+    }
+  }
+  return t;
+}
+
+// @param n            points of this call (<= MaxPoints)
+// @param m            cameras delta_a holds (<= MaxCameras); every term's camera must be below it
+// Returns kTooLarge (nothing written) if n or m exceeds its maximum or the counts more than MaxTerms terms,
+// kBadLayout (delta_b undefined) if a term names a W block outside MaxObs or a camera outside m (the access
+// is clamped, never outside the arrays).
+template <class T, int MaxPoints, int MaxTerms, int MaxObs, int MaxCameras, class Fpu = Kintex7Fpu200<T>>
+SbaStatus back_substitution_packed(int n, int m, const int term_count[MaxPoints], const BackSubTerm terms[MaxTerms],
+                                   const AxiWord512<T> point_words[MaxPoints * BackSubWords<T>::kPoint],
+                                   const AxiWord512<T> w[MaxObs * BackSubWords<T>::kBlock],
+                                   const AxiWord512<T> delta_a[MaxCameras * BackSubWords<T>::kCamera],
+                                   AxiWord512<T> delta_b[MaxPoints * BackSubWords<T>::kOut]) {
+  typedef BackSubWords<T> Wd;
+  static_assert(Wd::kOut == 1, "delta_b_i fits one word");
+  constexpr int kLanes = Wd::kLanes;
+  constexpr int kTermII = Wd::kTermII;  // pragma arguments: plain constexpr names (UG1399)
+  constexpr int kPointWords = Wd::kPoint;
+  constexpr int L = back_sub_lanes<T, Fpu>();
+  constexpr int kAvgTrips = 8 * MaxPoints;  // pragma arguments: plain constexpr names (UG1399)
+  (void)kTermII;    // used by pragmas only
+  (void)kAvgTrips;
+  if (n < 0 || n > MaxPoints || m < 0 || m > MaxCameras) return SbaStatus::kTooLarge;
+  // Sizes first, so that nothing is written when one is out of range: one count per clock into the
+  // on-chip copy, each group's longest list (K_g) and the call's trips on the way.
+  int counts[MaxPoints];
+  int group_trips[(MaxPoints + L - 1) / L];
+  long total = 0, trips = 0;
+  int longest = 1, lane = 0;
+BackSubPackedCheck:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
+#pragma HLS PIPELINE II=1
+    const int c = term_count[i];
+    counts[i] = c;
+    total += c < 0 ? static_cast<long>(MaxTerms) + 1 : c;
+    longest = c > longest ? c : longest;
+    if (lane == L - 1 || i == n - 1) {
+      group_trips[i / L] = longest;
+      trips += static_cast<long>(L) * longest;
+      longest = 1;
+      lane = 0;
+    } else {
+      ++lane;
+    }
+  }
+  if (total > MaxTerms) return SbaStatus::kTooLarge;
+  T pin[L][kVBlock + kPnp];
+#pragma HLS ARRAY_PARTITION variable=pin complete dim=0
+  T acc[L][kPnp];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+BackSubPackedClear:
+  for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+  BackSubPackedClearSums:
+    for (int c = 0; c < kPnp; ++c) acc[l][c] = T(0);
+  }
+  bool bad = false;
+  int t = 0, g = 0, k = 0, l = 0;
+  int group_len = n > 0 ? group_trips[0] : 0;
+BackSubPackedTrips:
+  for (long trip = 0; trip < trips; ++trip) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=kAvgTrips
+#pragma HLS PIPELINE II=kTermII
+#pragma HLS DEPENDENCE variable=acc inter distance=L true
+    const int i = g + l;
+    const bool live = i < n;
+    const int len = live ? counts[i] : 0;
+    if (live && k == 0) unpack_words<T, kVBlock + kPnp, kPointWords>(point_words + static_cast<long>(kPointWords) * i, pin[l]);
+    T v[kPnp] = {T(0), T(0), T(0)};
+    const bool has_term = k < len;
+    if (has_term) {
+      const BackSubTerm tm = terms[t];
+      ++t;
+      const bool w_ok = tm.w >= 0 && tm.w < MaxObs;
+      const bool cam_ok = tm.camera >= 0 && tm.camera < m;
+      bad = bad || !w_ok || !cam_ok;
+      T wb[kWBlock], da[kCnp];
+#pragma HLS ARRAY_PARTITION variable=wb complete
+#pragma HLS ARRAY_PARTITION variable=da complete
+      unpack_words<T, kWBlock, Wd::kBlock>(w + static_cast<long>(Wd::kBlock) * (w_ok ? tm.w : 0), wb);
+      unpack_words<T, kCnp, Wd::kCamera>(delta_a + static_cast<long>(Wd::kCamera) * (cam_ok ? tm.camera : 0), da);
+      w_transpose_times(wb, da, v);
+    }
+    T sum[kPnp];
+  BackSubPackedAdd:
+    for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+      sum[c] = has_term ? acc[l][c] + v[c] : acc[l][c];
+    }
+    const bool last = live && k == (len > 0 ? len - 1 : 0);
+    if (last) {
+      T rhs[kPnp];
+    BackSubPackedRhs:
+      for (int c = 0; c < kPnp; ++c) rhs[c] = pin[l][kVBlock + c] - sum[c];
+      AxiWord512<T> word;
+    BackSubPackedOut:
+      for (int e = 0; e < kLanes; ++e) {
+#pragma HLS UNROLL
+        word.v[e] = T(0);
+      }
+    BackSubPackedRows:
+      for (int r = 0; r < kPnp; ++r) {
+#pragma HLS UNROLL
+        word.v[r] = pin[l][3 * r] * rhs[0] + pin[l][3 * r + 1] * rhs[1] + pin[l][3 * r + 2] * rhs[2];
+      }
+      delta_b[i] = word;
+    }
+  BackSubPackedKeep:
+    for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+      acc[l][c] = last ? T(0) : sum[c];
+    }
+    // Next trip: the next lane, then the next term, then the next group.
+    if (l < L - 1) {
+      ++l;
+    } else {
+      l = 0;
+      if (k < group_len - 1) {
+        ++k;
+      } else {
+        k = 0;
+        g += L;
+        group_len = g < n ? group_trips[g / L] : 0;
+      }
+    }
+  }
+  return bad ? SbaStatus::kBadLayout : SbaStatus::kOk;
 }
 
 }  // namespace sba

@@ -18,6 +18,13 @@
 namespace lmhls {
 namespace sba {
 
+// Accumulator lanes when a term enters every II clocks: a lane must wait La clocks for its previous sum,
+// so ceil(La / II) lanes keep the adder busy (L = La at full rate, 1 lane from II >= La).
+template <class Fpu, int II>
+constexpr int lanes_at_ii() {
+  return (Fpu::kAddLatency + II - 1) / II;
+}
+
 // out[e] = sum over t < count of term(obs(t))[e], obs(t) = obs_list[first + t] or first + t (obs_list null).
 template <class T, int N, int Lanes, class Term>
 inline void accumulate_lanes(const int* obs_list, int first, int count, const Term& term, T out[N]) {

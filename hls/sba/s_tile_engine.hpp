@@ -33,6 +33,7 @@
 #include "hls/common/accumulator.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -42,13 +43,6 @@ namespace sba {
 // per clock, so a tile's fold takes 9 cycles instead of 81. The packed engine folds into an on-chip tile
 // and stores it one 512-bit word per clock, so the fold never asks the output port for 9 words per clock.
 constexpr int kSTileFoldWidth = 9;
-
-// Accumulator lanes when a term enters every TermII clocks: a lane must wait La clocks for its previous
-// sum, so ceil(La / TermII) lanes keep the adder busy (L = La at full rate, 1 lane from TermII >= La).
-template <class Fpu, int TermII>
-constexpr int s_tile_lanes() {
-  return (Fpu::kAddLatency + TermII - 1) / TermII;
-}
 
 // One term into lane `lane`: acc[lane][9r + c] += Y[r,:] . W[c,:] (81 cells, 243 multipliers).
 template <class T, int L>
@@ -134,7 +128,7 @@ STileCheckPairs:
     const int count = pair_ptr[p + 1] - pair_ptr[p];
     if (count < 0 || count > MaxObs) return SbaStatus::kTooLarge;
   }
-  constexpr int L = s_tile_lanes<Fpu, TermII>();
+  constexpr int L = lanes_at_ii<Fpu, TermII>();
   constexpr int kAvgTerms = MaxTerms / MaxPairs;  // pragma arguments: plain constexpr names (UG1399)
   (void)kAvgTerms;                                 // used by the pragma only
   T acc[L][kUBlock];
@@ -311,7 +305,7 @@ STilePackedCheck:
         pr.y_count > MaxRowObs || pr.y_begin > MaxObs - pr.y_count)
       return SbaStatus::kTooLarge;
   }
-  constexpr int L = s_tile_lanes<Fpu, TermII>();
+  constexpr int L = lanes_at_ii<Fpu, TermII>();
   constexpr int kAvgTerms = MaxTerms / MaxPairs;       // pragma arguments: plain constexpr names (UG1399)
   constexpr int kBlockWords = kBlock;                  // (the tops' headers declare the Y load's II by it)
   (void)kAvgTerms;  // both used by pragmas only
@@ -368,16 +362,7 @@ STilePackedPairs:
       for (int b = 0; b < pr.y_count; ++b) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxRowObs
 #pragma HLS PIPELINE II=kBlockWords
-      STileLoadYWords:
-        for (int part = 0; part < kBlock; ++part) {
-#pragma HLS UNROLL
-          const AxiWord512<T> word = y[static_cast<long>(kBlock) * (pr.y_begin + b) + part];
-        STileLoadYLanes:
-          for (int l = 0; l < kLanes; ++l) {
-#pragma HLS UNROLL
-            if (part * kLanes + l < kWBlock) ybuf[b][part * kLanes + l] = word.v[l];
-          }
-        }
+        unpack_words<T, kWBlock, kBlock>(y + static_cast<long>(kBlock) * (pr.y_begin + b), ybuf[b]);
       }
       row = pr.j;
     }
@@ -395,16 +380,7 @@ STilePackedPairs:
       const long wbase = static_cast<long>(kBlock) * (w_ok ? tm.w : 0);
       T wb[kWBlock];
 #pragma HLS ARRAY_PARTITION variable=wb complete
-    STileLoadW:
-      for (int q = 0; q < kBlock; ++q) {
-#pragma HLS UNROLL
-        const AxiWord512<T> word = w[wbase + q];
-      STileLoadWLanes:
-        for (int l = 0; l < kLanes; ++l) {
-#pragma HLS UNROLL
-          if (q * kLanes + l < kWBlock) wb[q * kLanes + l] = word.v[l];
-        }
-      }
+      unpack_words<T, kWBlock, kBlock>(w + wbase, wb);
       s_tile_mac<T, L>(acc, lane, ybuf[y_ok ? tm.y : 0], wb);
       lane = (lane == L - 1) ? 0 : lane + 1;
     }

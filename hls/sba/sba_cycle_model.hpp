@@ -36,15 +36,16 @@
 //   s_tiles           the packed engine's streams (s_tile_engine_packed, below)
 //   e_rhs             eps_a 9ms, cam_ptr, Y 27nnz s, obs_point 4nnz, e out 9ms; eps_b 3s per observation (gather)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
-//   back_substitution point_ptr, point_obs 4nnz, obs_camera 4nnz, V*^-1 9ns, eps_b 3ns, delta_b out 3ns;
-//                     W 27s and delta_a 9s per observation (gathers)
-// Steps other than s_tiles are modeled as if each had a top of that shape; only the S-tile engine has one
-// (hls/tops/sba_stile_*), so only its figures describe code in this repository.
+//   back_substitution the packed top's streams (back_substitution_packed, below)
+// Steps other than s_tiles and back_substitution are modeled as if each had a top of that shape; only the
+// S-tile engine (hls/tops/sba_stile_*) and the back substitution (hls/tops/sba_backsub_*) have one, so only
+// their figures describe code in this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/back_substitution.hpp"
 #include "hls/sba/cost_sum.hpp"
 #include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
@@ -196,7 +197,7 @@ struct SbaDepths {
   static constexpr long kY = Lm + 2 * La;
   static constexpr long kSTerm = Lm + 2 * La;          // 3-term product sum of a cell
   static constexpr long kRhsTerm = Lm + 2 * La;        // Y[r,:] . eps_b
-  static constexpr long kBackSubTerm = Lm + 4 * La;    // 9-term W^T delta_a column sum
+  static constexpr long kBackSubTerm = Lm + kCnp * La;  // W^T delta_a: w_transpose_times' 9-add chains
   static constexpr long kBackSubSolve = La + Lm + 2 * La;  // eps_b - sum, V^-1 * rhs
 };
 
@@ -237,7 +238,7 @@ ModelSolveColumns:
 }
 
 // Cost of the packed S-tile engine (s_tile_engine_packed) on a layout, as its loops run (Lat = the AXI
-// latency Mem::kAxiLatency, W = STileWords<T>, lanes = s_tile_lanes<Fpu, TermII>):
+// latency Mem::kAxiLatency, W = STileWords<T>, lanes = lanes_at_ii<Fpu, TermII>):
 //   size check   one pair record per clock into the on-chip copy: Lat + 1 + (P - 1); 32 bytes each
 //                (256-bit bundle)
 //   per row j    (cameras with observations) U*_j load: Lat + 1 + (W::kTile - 1), 64 W::kTile bytes;
@@ -256,7 +257,7 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
   typedef typename FpuScalar<Fpu>::type T;
   typedef STileWords<T> Wd;
   using Dp = SbaDepths<Fpu>;
-  constexpr int lanes = s_tile_lanes<Fpu, TermII>();
+  constexpr int lanes = lanes_at_ii<Fpu, TermII>();
   constexpr long lat = Mem::kAxiLatency;
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
@@ -309,6 +310,78 @@ ModelEnginePairs:
   return c;
 }
 
+// Cost of the packed back substitution (back_substitution_packed) on a layout, cut into calls of the
+// shipped tops' size as the host cuts it (back_sub_call_end), as its loops run (Lat = Mem::kAxiLatency,
+// W = BackSubWords<T>, L = back_sub_lanes, II = W::kTermII unless the requests in flight bound it):
+//   per call     size check: one count per clock, Lat + 1 + (n_c - 1), 4 n_c bytes (32-bit bundle);
+//                trips: (2 Lat + kBackSubTerm + La + kBackSubSolve) + II (trips - 1), trips = sum over the
+//                call's groups of L K_g (K_g its longest list, at least 1), with 64 W::kPoint bytes in and
+//                64 bytes out per point, 8 bytes of records per term (64-bit bundle) and per term two
+//                gathers: 64 W::kBlock bytes of W and 64 W::kCamera of delta_a
+// Each loop is one phase. On chip: the counts and group lengths of one call and the m_axi ports' buffers.
+template <class Fpu, class Mem>
+StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef BackSubWords<T> Wd;
+  using Dp = SbaDepths<Fpu>;
+  constexpr int L = back_sub_lanes<T, Fpu>();
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+  int most_points = 0;
+ModelBackSubCalls:
+  for (int first = 0; first < n;) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    const int end = back_sub_call_end(first, n, point_ptr, kBackSubTopPoints, kBackSubTopTerms);
+    const long np = end - first, terms = point_ptr[end] - point_ptr[first];
+    most_points = np > most_points ? static_cast<int>(np) : most_points;
+    long trips = 0;
+  ModelBackSubGroups:
+    for (int g = first; g < end; g += L) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+      long longest = 1;
+    ModelBackSubGroupLength:
+      for (int i = g; i < g + L && i < end; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+        const long len = point_ptr[i + 1] - point_ptr[i];
+        longest = len > longest ? len : longest;
+      }
+      trips += L * longest;
+    }
+    PhaseTraffic<Mem> tc, tt;
+    tc.stream(4 * np, 32);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, np), tc, mhz);
+    tt.stream(wbytes * Wd::kPoint * np), tt.stream(wbytes * Wd::kOut * np), tt.stream(8 * terms, 64);
+    tt.gather(terms, wbytes * Wd::kBlock), tt.gather(terms, wbytes * Wd::kCamera);
+    add_phase(c,
+              pipelined_loop_cycles(2 * lat + Dp::kBackSubTerm + Dp::La + Dp::kBackSubSolve,
+                                    axi_gather_ii<Mem>(Wd::kTermII), trips),
+              tt, mhz);
+    first = end;
+  }
+  // On chip: a call's counts and group lengths, and the buffers the tops' m_axi options imply
+  // (hls/tops/templates/sba_backsub.cpp.in): counts, point words and records read 16 requests x 16
+  // beats, W and delta_a 64 requests x one block, delta_b written 16 x 16.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  const long port_buffers = axi_port_buffer_bram18k(kRd, kBurst, 32) + axi_port_buffer_bram18k(kRd, kBurst, kWord) +
+                            axi_port_buffer_bram18k(kRd, kBurst, 64) +
+                            axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kBlock, kWord) +
+                            axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kCamera, kWord) +
+                            axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  c.bram18k = bram18k_blocks(most_points, 32, 1) + bram18k_blocks((most_points + L - 1) / L, 32, 1) + port_buffers;
+  return c;
+}
+
+// DSP48 of the packed back substitution: its one pipelined body holds 36 multipliers (W^T delta_a 27, the
+// point's V*^-1 rhs 9) and 39 adders (27 in the column chains, 3 lane adds, 3 subtractions, 6 in the 3x3
+// product), shared II = BackSubWords<T>::kTermII ways by the scheduler (an estimate, not a synthesis result).
+template <class Fpu>
+constexpr int back_sub_dsp() {
+  typedef typename FpuScalar<Fpu>::type T;
+  return (36 * Fpu::kMulDsp + 39 * Fpu::kAddDsp + BackSubWords<T>::kTermII - 1) / BackSubWords<T>::kTermII;
+}
+
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
 // DSP48E1 slices of the seed's board part, the budget the engine variant below is sized for.
 constexpr int kKc705Dsp = Kc705Memory::kDsp48Slices;
@@ -334,7 +407,7 @@ ModelCameras:
     ea += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
     rhs += tile_sum_cycles<Fpu>(nj, Dp::kRhsTerm) + Dp::La;
   }
-  long v = 0, eb = 0, bs = 0;
+  long v = 0, eb = 0;
 ModelPointGroups:
   for (int g = 0; g < n; g += Dp::L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
@@ -347,7 +420,6 @@ ModelPointGroups:
     }
     v += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
     eb += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
-    bs += point_group_cycles<Fpu>(kmax, Dp::kBackSubTerm, Dp::kBackSubSolve);
   }
   long terms = 0;
 ModelTerms:
@@ -425,12 +497,7 @@ ModelInitSteps:
     add_phase(rep.cost[kStepSSolve], s_solve_cycles<Fpu>(kCnp * m), t, mhz);
     rep.cost[kStepSSolve].bram18k = bram18k_blocks(dim * dim, 8 * static_cast<int>(s), kSSolveRowUnroll + 1);
   }
-  {  // back_substitution
-    PhaseTraffic<Mem> t;
-    t.stream(ni), t.stream(oi), t.stream(oi), t.stream(9 * n * s), t.stream(3 * n * s), t.stream(3 * n * s);
-    t.gather(nnz, 27 * s), t.gather(nnz, 9 * s);
-    add_phase(rep.cost[kStepBackSubstitution], bs, t, mhz);
-  }
+  rep.cost[kStepBackSubstitution] = back_substitution_packed_cost<Fpu, Mem>(n, point_ptr);
   rep.bram18k_peak = 0;
 ModelCollectSteps:
   for (int k = 0; k < kSbaSteps; ++k) {
@@ -445,7 +512,7 @@ ModelCollectSteps:
   // 243 / TermII multipliers and as many adders (81 cells x (2 adders of the 3-term tree + 1 accumulator
   // adder), shared TermII ways), and FoldWidth fold trees of lanes - 1 adders plus a U* subtractor each.
   rep.engine_dsp = rep.mac_units * (Fpu::kMulDsp + Fpu::kAddDsp) +
-                   FoldWidth * s_tile_lanes<Fpu, TermII>() * Fpu::kAddDsp;
+                   FoldWidth * lanes_at_ii<Fpu, TermII>() * Fpu::kAddDsp;
   return rep;
 }
 

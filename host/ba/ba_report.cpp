@@ -47,19 +47,19 @@ nlohmann::json s_solve_json(const BaResult& r) {
 }  // namespace
 
 namespace {
-// Where the S tiles ran; on a shipped top, its calls per step and their transfers.
-nlohmann::json device_json(const BaResult& r) {
-  nlohmann::json d = {{"backend", r.backend}};
-  if (r.s_tile_top.empty()) {
+// Where a device step ran; on a shipped top, its calls per step and their transfers.
+nlohmann::json device_json(const std::string& backend, const TopUse& u) {
+  nlohmann::json d = {{"backend", backend}};
+  if (u.top.empty()) {
     d["top"] = nullptr;
     return d;
   }
-  d["top"] = r.s_tile_top;
-  d["calls_per_step"] = r.s_tile_calls;
-  d["to_device_bytes_per_step"] = r.s_tile_to_device_bytes;
-  d["from_device_bytes_per_step"] = r.s_tile_from_device_bytes;
-  d["transfer_ms_per_step"] = r.s_tile_transfer_ms;
-  d["call_overhead_ms_per_step"] = r.s_tile_call_overhead_ms;
+  d["top"] = u.top;
+  d["calls_per_step"] = u.calls;
+  d["to_device_bytes_per_step"] = u.to_device_bytes;
+  d["from_device_bytes_per_step"] = u.from_device_bytes;
+  d["transfer_ms_per_step"] = u.transfer_ms;
+  d["call_overhead_ms_per_step"] = u.call_overhead_ms;
   return d;
 }
 }  // namespace
@@ -121,7 +121,10 @@ nlohmann::json hw_model_json(const BaResult& r) {
                        {"iteration_cycles", r.kc705_total_cycles},
                        {"balanced_term_ii", r.kc705_balanced_term_ii},
                        {"balanced_dsp_estimate", r.kc705_balanced_dsp}}},
-                     {"device", device_json(r)}}},
+                     {"device", device_json(r.backend, r.s_tile_use)}}},
+                   {"back_substitution",
+                    {{"dsp_estimate", r.back_sub_dsp},
+                     {"device", device_json(r.backend, r.back_sub_use)}}},
                    {"memory",
                     {{"part", "KC705: DDR3-1600 x64, 12.8 GB/s peak"},
                      {"sequential_efficiency", lmhls::Kc705Memory::kEfficiency},

@@ -31,6 +31,7 @@
 #include "host/ba/sba_kernels.hpp"
 #include "host/common/errors.hpp"
 #include "host/common/number_text.hpp"
+#include "host/device/back_sub_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
@@ -45,6 +46,20 @@ using Mx = HostMaxima;
 // reduction of the step control (model_cost).
 constexpr int kModelCostStep = sba::kSbaSteps;
 constexpr int kHostSteps = sba::kSbaSteps + 1;
+
+// What one LM step moves through a device step's shipped top, and its modeled link time.
+template <class Device>
+TopUse top_use(const Device& d) {
+  TopUse u;
+  const device::TransferBytes moved = d.bytes_per_run();
+  u.top = d.top().name;
+  u.calls = d.calls();
+  u.to_device_bytes = moved.to_device;
+  u.from_device_bytes = moved.from_device;
+  u.transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) + host_link_seconds<Kc705Memory>(moved.from_device));
+  u.call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds * u.calls;
+  return u;
+}
 
 template <class T>
 class Adjuster {
@@ -62,7 +77,7 @@ class Adjuster {
     if (opt_.solver == SolverKind::kMatrixFree && on_top)
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
-                                 " (the S-tile top) has nothing to run: use --solver pcg, sparse or dense with it");
+                                 " (the S-tile and back-substitution tops) has nothing to run: use --solver pcg, sparse or dense with it");
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -94,14 +109,10 @@ class Adjuster {
     if (opt_.device.backend != device::Backend::kTemplate) {
       s_tiles_on_top_.emplace(opt_.device, device::STileLayout{vis_.m, vis_.cam_ptr, vis_.pair_cam, vis_.pair_ptr,
                                                                vis_.term_y, vis_.term_w});
-      const device::TransferBytes moved = s_tiles_on_top_->bytes_per_run();
-      res.s_tile_top = s_tiles_on_top_->top().name;
-      res.s_tile_calls = s_tiles_on_top_->calls();
-      res.s_tile_to_device_bytes = moved.to_device;
-      res.s_tile_from_device_bytes = moved.from_device;
-      res.s_tile_transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) +
-                                      host_link_seconds<Kc705Memory>(moved.from_device));
-      res.s_tile_call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds * res.s_tile_calls;
+      back_sub_on_top_.emplace(opt_.device,
+                               device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
+      res.s_tile_use = top_use(*s_tiles_on_top_);
+      res.back_sub_use = top_use(*back_sub_on_top_);
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
     pool_ = std::make_unique<WorkerPool>(res.threads);
@@ -373,7 +384,9 @@ class Adjuster {
 
   void back_substitute() {
     timed(sba::kStepBackSubstitution, [&] {
-      if (tiles_)
+      if (back_sub_on_top_)
+        back_sub_on_top_->run(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data());
+      else if (tiles_)
         steps_->back_substitution(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data());
       else
         steps_->back_substitution_point_order(W_.data(), Vi_.data(), eb_.data(), da_.data(), db_.data());
@@ -552,6 +565,7 @@ class Adjuster {
   std::vector<T> S_;
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
+  std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<ParallelSteps<T>> steps_;  // the per-observation, per-camera and per-point steps
   std::unique_ptr<ReducedSolver<T>> solver_;

@@ -48,9 +48,10 @@ struct BaOptions {
   double parameter_tolerance = 1e-8;    // |delta| <= tol * (|x| + tol)
   double min_relative_decrease = 1e-3;  // rho threshold
   double min_diagonal = 1e-6, max_diagonal = 1e32;  // clamp of diag(J^T J) in the damping
-  // Where the S tiles (Algorithm 1, line 10) are computed: the kernel template (default) or the shipped
-  // S-tile top of this precision, in C-simulation or through XRT, as many calls as the problem needs
-  // (host/device/s_tile_top.hpp). The other steps run as templates on every backend.
+  // Where the S tiles (Algorithm 1, line 10) and the back substitution (line 13) are computed: the kernel
+  // templates (default) or the shipped tops of this precision, in C-simulation or through XRT, as many
+  // calls as the problem needs (host/device/s_tile_top.hpp, back_sub_top.hpp). The other steps run as
+  // templates on every backend.
   device::DeviceOptions device;
   // The camera parameters optimised (free_parameters.hpp): empty = all 9 of every camera, each its own (BAL).
   // Otherwise shared (a COLMAP camera's intrinsics, one for all its images) or held; the reduced solve is
@@ -100,6 +101,15 @@ enum class BaStatus {
 // max_iterations, failed, non_finite.
 const char* status_name(BaStatus s);
 
+// A step run on a shipped top (BaOptions::device): which top, how many calls one LM step takes and the
+// bytes they move each way over the host link (with their modeled time, KC705 PCIe).
+struct TopUse {
+  std::string top;  // empty: the step ran as the kernel template
+  int calls = 0;
+  long to_device_bytes = 0, from_device_bytes = 0;
+  double transfer_ms = 0, call_overhead_ms = 0;
+};
+
 struct BaResult {
   BaStatus status = BaStatus::kNonFinite;
   // With status non_finite, why, in words that follow the problem's name in an error line: a value of
@@ -121,6 +131,7 @@ struct BaResult {
   double clock_mhz = 0, mac_utilisation = 0;
   long s_engine_cycles = 0, s_useful_macs = 0;
   int s_engine_dsp = 0;  // DSP48 estimate of the engine's MAC array at the modeled precision
+  int back_sub_dsp = 0;  // DSP48 estimate of the back-substitution top (sba_cycle_model.hpp, back_sub_dsp)
   // The slowest-sharing engine variant that fits the KC705's 840 DSP48 (smallest TermII with
   // engine DSP <= 840): its clocks per term, DSP, engine cycles, utilisation and iteration total.
   int kc705_term_ii = 0, kc705_dsp = 0;
@@ -140,13 +151,10 @@ struct BaResult {
   sba::PcgCycleReport pcg_model{};
   std::string solver;  // the solver used (kAuto resolved)
   std::string solver_reason;  // why (for kAuto), else "requested"
-  // Where the S tiles ran (BaOptions::device) and, on a shipped top, which one, how many calls one step
-  // takes and the bytes they move each way over the host link (with their modeled time, KC705 PCIe).
   int threads = 1;  // threads the run used
-  std::string backend = "template", s_tile_top;
-  int s_tile_calls = 0;
-  long s_tile_to_device_bytes = 0, s_tile_from_device_bytes = 0;
-  double s_tile_transfer_ms = 0, s_tile_call_overhead_ms = 0;
+  // Where the device steps ran (BaOptions::device): the S tiles and the back substitution.
+  std::string backend = "template";
+  TopUse s_tile_use, back_sub_use;
   long linear_iterations = 0;  // CG iterations summed over the run (pcg)
   // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
   double peak_rss_mb = 0;

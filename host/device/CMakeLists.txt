@@ -7,6 +7,7 @@ lmhls_read_shipped_tops(${LMHLS_SHIPPED_TOPS_FILE} LMHLS_DEVICE_TOP)
 set(includes "")
 set(rfm_rows "")
 set(sba_rows "")
+set(backsub_rows "")
 set(top_sources "")
 foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
   if(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "rfm")
@@ -36,7 +37,11 @@ LMHLS_DEFINE_RFM_CSIM_ENTRY(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${clone
     set_source_files_properties(${entry} PROPERTIES COMPILE_OPTIONS -fno-semantic-interposition)
   elseif(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "sba")
     string(APPEND includes "#include \"hls/tops/${name}.hpp\"\n")
-    string(APPEND sba_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    if(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "backsub")
+      string(APPEND backsub_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    else()
+      string(APPEND sba_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    endif()
     list(APPEND top_sources ${PROJECT_SOURCE_DIR}/hls/tops/${name}.cpp)
   else()
     message(FATAL_ERROR "host/device: top ${name} of kernel '${LMHLS_DEVICE_TOP_${name}_KERNEL}' has no host side")
@@ -55,9 +60,13 @@ ${rfm_rows}
 // X(name, scalar) for every shipped S-tile top, in list order.
 #define LMHLS_SHIPPED_SBA_TOPS(X) \\
 ${sba_rows}
+
+// X(name, scalar) for every shipped back-substitution top, in list order.
+#define LMHLS_SHIPPED_BACKSUB_TOPS(X) \\
+${backsub_rows}
 " @ONLY)
 
-add_library(lmhls_device STATIC backend.cpp rfm_top.cpp s_tile_top.cpp top_call.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp rfm_top.cpp s_tile_top.cpp top_call.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

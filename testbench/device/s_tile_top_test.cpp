@@ -19,11 +19,13 @@
 #include <vector>
 
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/back_substitution.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
+#include "host/device/back_sub_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::device {
@@ -140,6 +142,64 @@ TEST(DeviceSTile, ACameraOverTheRowBufferIsRefusedNamingIt) {
   }
 }
 
+// The back substitution of a problem of more points than one call holds (9000 > 4096), call after call of
+// the shipped top, equals the flat kernel's over the whole problem to the bit: each point's terms are
+// summed in the same order, and the cut into calls changes no sum.
+template <class T>
+void expect_back_sub_equal_flat_kernel() {
+  const ba::BalProblem p = banded(60, 9000, 6);
+  const ba::Visibility v = ba::build_visibility(p);
+  const std::vector<T> w = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 4), vinv = blocks<T>(9 * static_cast<std::size_t>(v.n), 5);
+  const std::vector<T> eps_b = blocks<T>(3 * static_cast<std::size_t>(v.n), 6), da = blocks<T>(9 * static_cast<std::size_t>(v.m), 7);
+  std::vector<T> flat(3 * static_cast<std::size_t>(v.n)), on_top(flat.size(), T(-7));
+  constexpr int kCams = 64, kPoints = 1 << 14, kObs = 1 << 17;
+  ASSERT_LE(v.m, kCams);
+  ASSERT_LE(v.n, kPoints);
+  ASSERT_LE(v.nnz, kObs);
+  ASSERT_EQ((sba::back_substitution<T, kPoints, kCams, kObs>(v.n, v.point_ptr.data(), v.point_obs.data(),
+                                                             v.obs_camera.data(), w.data(), vinv.data(), eps_b.data(),
+                                                             da.data(), flat.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  BackSubDevice<T> dev(o, BackSubLayout{v.m, v.n, v.point_ptr, v.point_obs, v.obs_camera});
+  EXPECT_EQ(dev.calls(), 3) << "9000 points in calls of at most 4096";
+  dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), on_top.data());
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "point " << e / 3;
+  EXPECT_GT(dev.bytes_per_run().to_device, 27L * static_cast<long>(sizeof(T)) * v.nnz);
+  EXPECT_EQ(dev.bytes_per_run().from_device, 64L * v.n);
+}
+
+TEST(DeviceBackSub, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_back_sub_equal_flat_kernel<float>(); }
+TEST(DeviceBackSub, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_back_sub_equal_flat_kernel<double>(); }
+
+TEST(DeviceBackSub, CallsCoverEveryPointOnceWithinTheMaxima) {
+  const ba::Visibility v = ba::build_visibility(banded(60, 9000, 6));
+  const BackSubTop& top = back_sub_top_for(false);
+  const std::vector<BackSubCallPlan> plan = plan_back_sub_calls(top, BackSubLayout{v.m, v.n, v.point_ptr, v.point_obs, v.obs_camera});
+  int next = 0;
+  for (const BackSubCallPlan& c : plan) {
+    EXPECT_EQ(c.first_point, next);
+    EXPECT_LE(static_cast<int>(c.counts.size()), top.max_points);
+    EXPECT_LE(static_cast<int>(c.terms.size()), top.max_terms);
+    EXPECT_EQ(c.w_obs.size(), c.terms.size());
+    next += static_cast<int>(c.counts.size());
+  }
+  EXPECT_EQ(next, v.n);
+}
+
+TEST(DeviceBackSub, MoreCamerasThanTheDeltaAPortHoldsAreRefusedInOneLine) {
+  const int m = 16385;
+  std::vector<int> point_ptr = {0, 2}, point_obs = {0, 1}, obs_camera = {0, m - 1};
+  try {
+    plan_back_sub_calls(back_sub_top_for(true), BackSubLayout{m, 1, point_ptr, point_obs, obs_camera});
+    FAIL() << "16385 cameras were accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);
+    EXPECT_NE(std::string(e.what()).find("16385 cameras, more than the 16384"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
   const ba::BalProblem p = banded(150, 3000, 4);
   for (const bool single : {false, true}) {
@@ -151,9 +211,12 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
     SCOPED_TRACE(single ? "float" : "double");
     EXPECT_EQ(b.backend, "csim");
-    EXPECT_EQ(b.s_tile_top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
-    EXPECT_GE(b.s_tile_calls, 3);
-    EXPECT_GT(b.s_tile_to_device_bytes, 0);
+    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
+    EXPECT_GE(b.s_tile_use.calls, 3);
+    EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
+    EXPECT_EQ(b.back_sub_use.top, single ? "sba_backsub_float_p4096" : "sba_backsub_double_p4096");
+    EXPECT_EQ(b.back_sub_use.calls, 1) << "3000 points and their 12000 observations fit one call";
+    EXPECT_GT(b.back_sub_use.to_device_bytes, 0);
     EXPECT_LT(b.final_cost, 0.5 * b.initial_cost);
     EXPECT_NEAR(b.final_cost, a.final_cost, (single ? 1e-5 : 1e-9) * a.final_cost);
   }

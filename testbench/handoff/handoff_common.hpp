@@ -17,6 +17,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #if defined(LMHLS_COUNT_ALLOCATIONS) && LMHLS_COUNT_ALLOCATIONS
@@ -168,6 +169,34 @@ inline void check_no_heap(Verdict& verdict, const HeapCheck& heap) {
 
 // Golden directory: argv[1], else the one compiled in (LMHLS_GOLDEN_DIR), else data/golden/<top>
 // relative to the working directory.
+// A packed top's output array: every scalar set to kOutputSentinel before the call, so that words the top
+// must not write can be told from words it wrote.
+constexpr double kOutputSentinel = -7.25;
+template <class Word>
+inline void fill_output_sentinel(Word* out, long depth) {
+  for (long k = 0; k < depth; ++k)
+    for (auto& v : out[k].v) v = static_cast<typename std::remove_reference<decltype(v)>::type>(kOutputSentinel);
+}
+
+// The checks every packed top's testbench ends with: no nonzero padding lane in the words it wrote, no word
+// written past them (words used .. depth - 1 still hold the sentinel), no heap allocation; the exit code.
+template <class Word>
+inline int finish_output_checks(Verdict& verdict, long padding, const Word* out, long used, long depth,
+                                const char* what_written, const HeapCheck& heap) {
+  long touched = 0;
+  for (long k = used; k < depth; ++k)
+    for (const auto& v : out[k].v)
+      if (!(v == static_cast<typename std::remove_const<typename std::remove_reference<decltype(v)>::type>::type>(
+                     kOutputSentinel)))
+        ++touched;
+  verdict.check(padding == 0, (std::string("padding lanes of ") + what_written + " are zero").c_str(),
+                std::to_string(padding) + " nonzero");
+  verdict.check(touched == 0, (std::string("no write beyond ") + what_written).c_str(),
+                std::to_string(touched) + " words written");
+  check_no_heap(verdict, heap);
+  return verdict.exit_code();
+}
+
 // The golden directory: argv[1] if given, else the build's (LMHLS_GOLDEN_DIR) or data/golden/<top>. A
 // relative directory that holds no input.txt here is looked for from the working directory's ancestors:
 // the scripts give it relative to their own folder (run_hls.tcl's csim_design -argv, hls_config.cfg's

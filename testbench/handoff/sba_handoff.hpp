@@ -116,8 +116,7 @@ struct SbaHandoff {
     lmhls::sba::pack_blocks<T, 27, MaxObs>(nobs, y_flat_.data(), y);
     lmhls::sba::pack_blocks<T, 27, MaxObs>(nobs, w_flat_.data(), w);
     // Sentinel: words past the listed tiles must stay untouched (pairs with no common point are never visited).
-    for (int k = 0; k < OutDepth; ++k)
-      for (int l = 0; l < Word::kLanes; ++l) s[k].v[l] = sentinel();
+    fill_output_sentinel(s, OutDepth);
     return true;
   }
 
@@ -153,23 +152,16 @@ struct SbaHandoff {
     verdict.check(bad == 0, "every S tile entry within the rounding bound of the long-double reference",
                   std::to_string(bad) + " entries outside; worst error/bound " + fmt("%.3g", worst_ratio) +
                       " in pair " + std::to_string(worst_pair));
-    long padding = 0, touched = 0;
+    long padding = 0;
     for (int p = 0; p < num_pairs; ++p)
       for (int e = 81; e < Wd::kTile * Word::kLanes; ++e)
         if (!(s[Wd::kTile * p + e / Word::kLanes].v[e % Word::kLanes] == T(0))) ++padding;
-    for (int k = Wd::kTile * num_pairs; k < OutDepth; ++k)
-      for (int l = 0; l < Word::kLanes; ++l)
-        if (!(s[k].v[l] == sentinel())) ++touched;
-    verdict.check(padding == 0, "padding lanes of the stored tiles are zero", std::to_string(padding) + " nonzero");
-    verdict.check(touched == 0, "no write beyond the listed tiles", std::to_string(touched) + " words written");
-    check_no_heap(verdict, heap);
-    return verdict.exit_code();
+    return finish_output_checks(verdict, padding, s, Wd::kTile * num_pairs, OutDepth, "the stored tiles", heap);
   }
 
   int exit_code() const { return verdict.exit_code(); }
 
  private:
-  static T sentinel() { return T(-7.25); }
   const char* top_;
   GoldenFile in_, out_;
   const std::vector<double>* s_ref_ = nullptr;

@@ -5,16 +5,18 @@
 // hls/fpu/memory_model.hpp (not copied from a run). Double precision, Kintex7Fpu200<double>:
 // La 5, Lm 6, Ld = Ls 31, L = 5 lanes, reduction_depth(5) = 3 * 5 = 15, kFold = 20; depths kCameraPrologue
 // 120, kProjection 124, kJacobian 151, kGramTerm = kW 11, kVInverse 64, kY = kSTerm = kRhsTerm 16,
-// kBackSubTerm 26, kBackSubSolve 21. Kc705Memory at 200 MHz: 64 peak bytes/clock, 44.8 sequential
+// kBackSubTerm 51, kBackSubSolve 21. Kc705Memory at 200 MHz: 64 peak bytes/clock, 44.8 sequential
 // (x 0.7), 22.4 gathered (x 0.35), 64-byte bursts, AXI latency 64. s = 8 bytes, indices 4.
 // port(b) = ceil(b / 64) words on a 512-bit bundle; dram = ceil(seq / 44.8 + bursts / 22.4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/back_substitution.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 
@@ -102,11 +104,18 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // Streams 648, 72, 72: port 11, dram ceil(792/44.8) = 18. Dense 9x9 on chip: 10 banks of 9 doubles.
   expect_cost(r.cost[kStepSSolve], 2250, 11, 18, 2250, "s_solve");
   EXPECT_EQ(r.cost[kStepSSolve].bram18k, 10);
-  // back_substitution: 200 groups x ((26 + 5) + 4 + (21 + 4)) = 200 x 60 = 12000; streams 4004, 4000,
-  // 4000, 72000, 24000, 24000; W gathered 1000 x 216 B (4 bursts: 256000 B, 4000 words), delta_a
-  // 1000 x 72 B (2 bursts: 128000 B, 2000 words): port 4000, dram ceil(132004/44.8 + 384000/22.4) =
-  // ceil(2946.52 + 17142.86) = 20090.
-  expect_cost(r.cost[kStepBackSubstitution], 12000, 4000, 20090, 20090, "back_substitution");
+  // back_substitution (packed top, one call: 1000 points <= 4096, 1000 terms <= 65536; II 4, L 2 lanes).
+  // Size check: 65 + 999 = 1064, 4000 B of counts on the 32-bit bundle: port 1000, dram ceil(89.29) = 90.
+  // Trips: 500 groups of L 2 x K_g 1 = 1000 trips; depth 2 x 64 + 51 + 5 + 21 = 205, so 205 + 4 x 999 =
+  // 4201. Streams: point words 1000 x 128 B, delta_b 1000 x 64 B, records 8000 B (64-bit bundle: 1000
+  // words); gathers W 1000 x 256 B (4000 words) and delta_a 1000 x 128 B (2000 words): port 4000, dram
+  // ceil(200000/44.8 + 384000/22.4) = ceil(4464.29 + 17142.86) = 21608.
+  expect_cost(r.cost[kStepBackSubstitution], 1064 + 4201, 1000 + 4000, 90 + 21608, 1064 + 21608, "back_substitution");
+  // On chip: 1000 counts (2 BRAM18K) and 500 group lengths (1), port buffers 1 + 15 + 2 + 15 + 15 + 15.
+  EXPECT_EQ(r.cost[kStepBackSubstitution].bram18k, 2 + 1 + 63);
+  // DSP48: (36 x 11 + 39 x 3) / 4 = 513 / 4 -> 129 in double; float (36 x 3 + 39 x 2) / 2 = 93.
+  EXPECT_EQ(back_sub_dsp<Fpu>(), 129);
+  EXPECT_EQ(back_sub_dsp<Kintex7Fpu200<float>>(), 93);
   long sum = 0;
   for (int s = 0; s < kSbaSteps; ++s) {
     EXPECT_EQ(r.steps.cycles[s], r.cost[s].cycles) << sba_step_name(s);
@@ -267,6 +276,103 @@ void packed_matches_flat() {
 
 TEST(STilePacked, MatchesFlatEngineFloat) { packed_matches_flat<float>(); }
 TEST(STilePacked, MatchesFlatEngineDouble) { packed_matches_flat<double>(); }
+
+// The packed back substitution (the tops' form) against the flat kernel on a random point layout: the same
+// terms summed in the same order per point, so delta_b agrees to the bit. Then its refusals.
+template <class T>
+void packed_back_substitution_matches_flat() {
+  constexpr int kCams = 7, kPoints = 23, kObs = 128, kTerms = 128;
+  typedef BackSubWords<T> Wd;
+  constexpr int L = back_sub_lanes<T, Kintex7Fpu200<T>>();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  // Points seen by 1..kCams cameras (lists of uneven length, so lanes idle), CCS observation order.
+  std::vector<std::vector<int>> cams_of(kPoints);
+  for (int i = 0; i < kPoints; ++i) {
+    for (int j = 0; j < kCams; ++j)
+      if (rng() % 3 == 0) cams_of[i].push_back(j);
+    if (cams_of[i].empty()) cams_of[i].push_back(static_cast<int>(rng() % kCams));
+  }
+  std::vector<int> obs_camera, obs_point;
+  for (int j = 0; j < kCams; ++j)
+    for (int i = 0; i < kPoints; ++i)
+      for (int c : cams_of[i])
+        if (c == j) {
+          obs_camera.push_back(j);
+          obs_point.push_back(i);
+        }
+  const int nnz = static_cast<int>(obs_camera.size());
+  ASSERT_LE(nnz, kObs);
+  std::vector<int> point_ptr(kPoints + 1, 0), point_obs(nnz);
+  for (int o = 0; o < nnz; ++o) ++point_ptr[obs_point[o] + 1];
+  for (int i = 0; i < kPoints; ++i) point_ptr[i + 1] += point_ptr[i];
+  std::vector<int> fill(point_ptr.begin(), point_ptr.end() - 1);
+  for (int o = 0; o < nnz; ++o) point_obs[fill[obs_point[o]]++] = o;
+  std::vector<T> W(27 * kObs), Vinv(9 * kPoints), eps_b(3 * kPoints), delta_a(9 * kCams);
+  for (auto* v : {&W, &Vinv, &eps_b, &delta_a})
+    for (auto& x : *v) x = T(val(rng));
+  std::vector<T> flat(3 * kPoints, T(0));
+  ASSERT_EQ((back_substitution<T, kPoints, kCams, kObs>(kPoints, point_ptr.data(), point_obs.data(),
+                                                        obs_camera.data(), W.data(), Vinv.data(), eps_b.data(),
+                                                        delta_a.data(), flat.data())),
+            SbaStatus::kOk);
+  // The packed streams of the whole problem as one call.
+  std::vector<int> counts(kPoints);
+  std::vector<BackSubTerm> terms(kTerms);
+  ASSERT_EQ(pack_back_sub_terms(0, kPoints, L, point_ptr.data(), point_obs.data(), obs_camera.data(), counts.data(),
+                                terms.data()),
+            nnz);
+  std::vector<T> pin(12 * kPoints);
+  for (int i = 0; i < kPoints; ++i)
+    for (int e = 0; e < 12; ++e) pin[12 * i + e] = e < 9 ? Vinv[9 * i + e] : eps_b[3 * i + e - 9];
+  std::vector<AxiWord512<T>> pw(kPoints * Wd::kPoint), w(kObs * Wd::kBlock), da(kCams * Wd::kCamera), db(kPoints);
+  pack_blocks<T, 12, kPoints>(kPoints, pin.data(), pw.data());
+  pack_blocks<T, 27, kObs>(nnz, W.data(), w.data());
+  pack_blocks<T, 9, kCams>(kCams, delta_a.data(), da.data());
+  auto run = [&](int n, int m, const std::vector<int>& c, const std::vector<BackSubTerm>& tm) {
+    return back_substitution_packed<T, kPoints, kTerms, kObs, kCams>(n, m, c.data(), tm.data(), pw.data(), w.data(),
+                                                                     da.data(), db.data());
+  };
+  ASSERT_EQ(run(kPoints, kCams, counts, terms), SbaStatus::kOk);
+  std::vector<T> packed(3 * kPoints);
+  unpack_blocks<T, 3, kPoints>(kPoints, db.data(), packed.data());
+  EXPECT_EQ(packed, flat);
+  for (const auto& word : db)
+    for (int e = 3; e < Wd::kLanes; ++e) EXPECT_EQ(word.v[e], T(0)) << "padding lanes of delta_b";
+  // A run of points in the middle, as the host cuts a problem into calls: the same values.
+  const int first = 5, n = 11;
+  std::vector<int> sub_counts(kPoints);
+  std::vector<BackSubTerm> sub_terms(kTerms);
+  pack_back_sub_terms(first, n, L, point_ptr.data(), point_obs.data(), obs_camera.data(), sub_counts.data(),
+                      sub_terms.data());
+  pack_blocks<T, 12, kPoints>(n, pin.data() + 12 * first, pw.data());
+  ASSERT_EQ(run(n, kCams, sub_counts, sub_terms), SbaStatus::kOk);
+  unpack_blocks<T, 3, kPoints>(n, db.data(), packed.data());
+  EXPECT_TRUE(std::equal(packed.begin(), packed.begin() + 3 * n, flat.begin() + 3 * first));
+  // More terms than the top holds, or too many cameras: kTooLarge, nothing written.
+  for (auto& word : db)
+    for (auto& v : word.v) v = T(-3);
+  std::vector<int> big = counts;
+  big[0] += kTerms;
+  EXPECT_EQ(run(kPoints, kCams, big, terms), SbaStatus::kTooLarge);
+  big = counts;
+  big[1] = -1;
+  EXPECT_EQ(run(kPoints, kCams, big, terms), SbaStatus::kTooLarge);
+  EXPECT_EQ(run(kPoints, kCams + 1, counts, terms), SbaStatus::kTooLarge);
+  EXPECT_EQ(run(kPoints + 1, kCams, counts, terms), SbaStatus::kTooLarge);
+  for (const auto& word : db)
+    for (T v : word.v) ASSERT_EQ(v, T(-3));
+  // A term naming a camera the call does not hold, or a W block outside the array: kBadLayout.
+  std::vector<BackSubTerm> bad = terms;
+  bad[3].camera = kCams - 1;
+  EXPECT_EQ(run(kPoints, kCams - 1, counts, bad), SbaStatus::kBadLayout);
+  bad = terms;
+  bad[0].w = kObs;
+  EXPECT_EQ(run(kPoints, kCams, counts, bad), SbaStatus::kBadLayout);
+}
+
+TEST(BackSubPacked, MatchesFlatKernelFloat) { packed_back_substitution_matches_flat<float>(); }
+TEST(BackSubPacked, MatchesFlatKernelDouble) { packed_back_substitution_matches_flat<double>(); }
 
 }  // namespace
 }  // namespace sba

@@ -8,7 +8,8 @@
 //    Gaussian noise), Hartley-normalised, a normalised 8-point start (Eigen JacobiSVD), and the minimum of
 //    the same weighted symmetric-epipolar objective over rank-2 F found by Eigen's MINPACK
 //    Levenberg-Marquardt with central differences, in double;
-//  * sba: a small visibility pattern with random blocks and S tiles summed in long double.
+//  * sba: a small visibility pattern with random blocks and S tiles summed in long double;
+//  * sba backsub: a small point layout with random blocks and delta_b from sums in long double.
 // Inputs are rounded to float before anything is computed, so float and double tops see the same problem.
 #include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -312,6 +313,78 @@ bool write_sba(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba back substitution
+bool write_sba_backsub(const std::string& dir, const std::string& top) {
+  const int m = 9, np = 37;
+  std::mt19937 rng(13u);
+  // Values k / 1024, |k| <= 1024, as for the S tiles: exact in float, so both tops see the same inputs and
+  // only their arithmetic rounds; the long-double reference is exact for the sums (each product has 20
+  // fraction bits) and rounds only in the final 3x3 product, at 2^-64.
+  std::uniform_int_distribution<int> kint(-1024, 1024);
+  auto uni = [&]() { return kint(rng) / 1024.0; };
+  std::uniform_int_distribution<int> views(1, 6);
+  // Lists of uneven length (1 .. 6 cameras per point, point 3 seen by every camera), so lanes idle.
+  std::vector<std::set<int>> cams_of(np);
+  for (int i = 0; i < np; ++i) {
+    const int want = i == 3 ? m : views(rng);
+    while (static_cast<int>(cams_of[static_cast<std::size_t>(i)].size()) < want)
+      cams_of[static_cast<std::size_t>(i)].insert(static_cast<int>(rng() % m));
+  }
+  // CCS order (per camera, its points ascending), then each point's list of its observations.
+  std::vector<double> obs_camera, point_ptr{0}, point_obs;
+  std::map<std::pair<int, int>, int> obs;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < np; ++i)
+      if (cams_of[static_cast<std::size_t>(i)].count(j)) {
+        obs[{i, j}] = static_cast<int>(obs_camera.size());
+        obs_camera.push_back(j);
+      }
+  for (int i = 0; i < np; ++i) {
+    for (int j : cams_of[static_cast<std::size_t>(i)]) point_obs.push_back(obs[{i, j}]);
+    point_ptr.push_back(static_cast<double>(point_obs.size()));
+  }
+  const std::size_t nobs = obs_camera.size();
+  std::vector<double> w(27 * nobs), vinv(9 * static_cast<std::size_t>(np)), eps_b(3 * static_cast<std::size_t>(np)),
+      delta_a(9 * static_cast<std::size_t>(m));
+  for (auto* v : {&w, &vinv, &eps_b, &delta_a})
+    for (auto& x : *v) x = uni();
+  std::vector<double> delta_b(3 * static_cast<std::size_t>(np));
+  for (int i = 0; i < np; ++i) {
+    long double rhs[3];
+    for (int c = 0; c < 3; ++c) {
+      long double acc = 0;
+      for (int k = static_cast<int>(point_ptr[i]); k < static_cast<int>(point_ptr[i + 1]); ++k) {
+        const std::size_t o = static_cast<std::size_t>(point_obs[k]), j = static_cast<std::size_t>(obs_camera[o]);
+        for (int r = 0; r < 9; ++r)
+          acc += static_cast<long double>(w[27 * o + 3 * r + c]) * static_cast<long double>(delta_a[9 * j + r]);
+      }
+      rhs[c] = static_cast<long double>(eps_b[3 * static_cast<std::size_t>(i) + c]) - acc;
+    }
+    for (int r = 0; r < 3; ++r) {
+      long double d = 0;
+      for (int c = 0; c < 3; ++c) d += static_cast<long double>(vinv[9 * static_cast<std::size_t>(i) + 3 * r + c]) * rhs[c];
+      delta_b[3 * static_cast<std::size_t>(i) + r] = static_cast<double>(d);
+    }
+  }
+  std::cerr << top << ": " << m << " cameras, " << np << " points, " << nobs << " observations\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("m", m);
+  in.scalar("n", np);
+  in.entry("point_ptr", point_ptr, 12);
+  in.entry("point_obs", point_obs, 12);
+  in.entry("obs_camera", obs_camera, 12);
+  in.entry("w", w, 9);
+  in.entry("vinv", vinv, 9);
+  in.entry("eps_b", eps_b, 3);
+  in.entry("delta_a", delta_a, 9);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": delta_b per point, from sums in long double.");
+  out.entry("delta_b_ref", delta_b, 3);
+  return in.close() && out.close();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -338,7 +411,9 @@ int main(int argc, char** argv) {
     if (kernel == "rfm") {
       ok = write_rfm(dir, name);
     } else if (kernel == "sba") {
-      ok = write_sba(dir, name);
+      std::string arch;
+      cols >> arch;
+      ok = arch == "backsub" ? write_sba_backsub(dir, name) : write_sba(dir, name);
     } else {
       std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
     }

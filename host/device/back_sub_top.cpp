@@ -1,0 +1,157 @@
+#include "host/device/back_sub_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+#include "host/device/xrt_runtime.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every back-substitution top shares (hls/tops/templates/sba_backsub.hpp.in), its arrays as
+// pointers.
+template <class T>
+using BackSubTopFunction = int (*)(int, int, const int*, const sba::BackSubTerm*, const AxiWord512<T>*,
+                                   const AxiWord512<T>*, const AxiWord512<T>*, AxiWord512<T>*);
+
+using BackSubTops = TopTable<BackSubTop, BackSubTopFunction>;
+
+const BackSubTops& table() {
+  static const BackSubTops t = [] {
+    BackSubTops out;
+#define LMHLS_ADD_BACKSUB_TOP(name, scalar)                                                                 \
+  out.add(BackSubTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints, tops::name##_config::kMaxTerms, \
+                     tops::name##_config::kMaxObs, tops::name##_config::kMaxCameras},                        \
+          &name);
+    LMHLS_SHIPPED_BACKSUB_TOPS(LMHLS_ADD_BACKSUB_TOP)
+#undef LMHLS_ADD_BACKSUB_TOP
+    return out;
+  }();
+  return t;
+}
+
+[[noreturn]] void too_large(const BackSubTop& top, const std::string& what) {
+  fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + ": " + what +
+                                         " (no call of the top can hold it; use --backend template)");
+}
+
+}  // namespace
+
+const std::vector<BackSubTop>& shipped_back_sub_tops() { return table().tops; }
+
+const BackSubTop& back_sub_top_for(bool single_precision) {
+  for (const BackSubTop& t : shipped_back_sub_tops())
+    if (t.single_precision == single_precision) return t;
+  fail(ExitCode::kDeviceUnavailable, std::string("no shipped back-substitution top in ") +
+                                         (single_precision ? "float" : "double") +
+                                         " (hls/tops/shipped_tops.txt lists the tops)");
+}
+
+std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const BackSubLayout& L) {
+  if (L.m > top.max_cameras)
+    too_large(top, "the problem has " + std::to_string(L.m) + " cameras, more than the " +
+                       std::to_string(top.max_cameras) + " its delta_a port holds");
+  const int terms_limit = std::min(top.max_terms, top.max_obs);  // a call's W blocks are its terms
+  const int lanes = top.single_precision
+                        ? sba::back_sub_lanes<float, Kintex7Fpu200<float>>()
+                        : sba::back_sub_lanes<double, Kintex7Fpu200<double>>();
+  std::vector<BackSubCallPlan> plan;
+  for (int first = 0; first < L.n;) {
+    const int end = sba::back_sub_call_end(first, L.n, L.point_ptr.data(), top.max_points, terms_limit);
+    const int terms = L.point_ptr[static_cast<std::size_t>(end)] - L.point_ptr[static_cast<std::size_t>(first)];
+    if (terms > terms_limit)
+      too_large(top, "point " + std::to_string(first) + " has " + std::to_string(terms) + " observations, more than " +
+                         std::to_string(terms_limit));
+    BackSubCallPlan call;
+    call.first_point = first;
+    call.counts.resize(static_cast<std::size_t>(end - first));
+    call.terms.resize(static_cast<std::size_t>(terms));
+    sba::pack_back_sub_terms(first, end - first, lanes, L.point_ptr.data(), L.point_obs.data(), L.obs_camera.data(),
+                             call.counts.data(), call.terms.data());
+    call.w_obs.resize(call.terms.size());
+    for (std::size_t t = 0; t < call.terms.size(); ++t) {
+      call.w_obs[t] = call.terms[t].w;
+      call.terms[t].w = static_cast<int>(t);
+    }
+    plan.push_back(std::move(call));
+    first = end;
+  }
+  return plan;
+}
+
+template <class T>
+BackSubDevice<T>::BackSubDevice(const DeviceOptions& options, const BackSubLayout& layout)
+    : options_(options), top_(back_sub_top_for(sizeof(T) == 4)), m_(layout.m),
+      plan_(plan_back_sub_calls(top_, layout)) {
+  typedef sba::BackSubWords<T> Wd;
+  counts_.resize(static_cast<std::size_t>(top_.max_points));
+  terms_.resize(static_cast<std::size_t>(top_.max_terms));
+  point_words_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kPoint);
+  w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
+  delta_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
+  delta_b_.resize(static_cast<std::size_t>(top_.max_points));
+  const long word = sizeof(AxiWord512<T>);
+  for (const BackSubCallPlan& c : plan_) {
+    const long np = static_cast<long>(c.counts.size()), nt = static_cast<long>(c.terms.size());
+    bytes_.to_device += 4 * np + static_cast<long>(sizeof(sba::BackSubTerm)) * nt +
+                        word * (np * Wd::kPoint + nt * Wd::kBlock + static_cast<long>(m_) * Wd::kCamera);
+    bytes_.from_device += word * np;
+  }
+}
+
+template <class T>
+void BackSubDevice<T>::run(const T* w, const T* vinv, const T* eps_b, const T* delta_a, T* delta_b) {
+  typedef sba::BackSubWords<T> Wd;
+  sba::pack_blocks<T, sba::kCnp, 1>(m_, delta_a, delta_a_.data());
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const BackSubCallPlan& call = plan_[c];
+    int n = static_cast<int>(call.counts.size()), m = m_;
+    for (int i = 0; i < n; ++i) {
+      const long g = call.first_point + i;
+      T pin[sba::kVBlock + sba::kPnp];
+      std::copy(vinv + sba::kVBlock * g, vinv + sba::kVBlock * (g + 1), pin);
+      std::copy(eps_b + sba::kPnp * g, eps_b + sba::kPnp * (g + 1), pin + sba::kVBlock);
+      sba::pack_blocks<T, sba::kVBlock + sba::kPnp, 1>(1, pin, &point_words_[static_cast<std::size_t>(Wd::kPoint) * i]);
+    }
+    for (std::size_t b = 0; b < call.w_obs.size(); ++b)
+      sba::pack_blocks<T, sba::kWBlock, 1>(1, w + sba::kWBlock * static_cast<long>(call.w_obs[b]), &w_[Wd::kBlock * b]);
+    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+    std::copy(call.terms.begin(), call.terms.end(), terms_.begin());
+    const std::size_t word = sizeof(AxiWord512<T>);
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "n", &n, sizeof n},
+                {K::kScalar, "m", &m, sizeof m},
+                {K::kIn, "term_count", counts_.data(), call.counts.size() * sizeof(int)},
+                {K::kIn, "terms", terms_.data(), call.terms.size() * sizeof(sba::BackSubTerm)},
+                {K::kIn, "point_words", point_words_.data(), word * Wd::kPoint * call.counts.size()},
+                {K::kIn, "w", w_.data(), word * Wd::kBlock * call.w_obs.size()},
+                {K::kIn, "delta_a", delta_a_.data(), word * Wd::kCamera * static_cast<std::size_t>(m_)},
+                {K::kOut, "delta_b", delta_b_.data(), word * call.counts.size()}},
+               0};
+    if (options_.backend == Backend::kXrt) {
+      run_on_xrt(options_, tc);
+    } else {
+      const BackSubTopFunction<T> fn = table().fn(top_.name, T());
+      if (!fn)
+        fail(ExitCode::kDeviceUnavailable, std::string("no shipped back-substitution top ") + top_.name +
+                                               " of this precision");
+      tc.status = fn(n, m, counts_.data(), terms_.data(), point_words_.data(), w_.data(), delta_a_.data(),
+                     delta_b_.data());
+    }
+    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
+      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
+                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
+                                             " of " + std::to_string(plan_.size()));
+    sba::unpack_blocks<T, sba::kPnp, 1>(n, delta_b_.data(), delta_b + sba::kPnp * static_cast<long>(call.first_point));
+  }
+}
+
+template class BackSubDevice<float>;
+template class BackSubDevice<double>;
+
+}  // namespace lmhls::device
