@@ -5,7 +5,8 @@
 //   bench_backends [RUNS]     (default 41)
 // RFM: each shipped top's arch and precision, at 96 matches (the bundled sample's size) and at the top's
 // maximum of 1024. S tiles: one step's tiles of a 150-camera banded problem (3 calls of the 64-camera top)
-// against the flat engine at TermII 1 (the template's).
+// against the flat engine at TermII 1 (the template's). Back substitution: one step's delta_b of a
+// 60-camera banded problem of 9000 points (3 calls of the 4096-point top) against the flat kernel.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,9 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "hls/sba/back_substitution.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
+#include "host/device/back_sub_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/rfm/refine.hpp"
@@ -91,6 +94,34 @@ int main(int argc, char** argv) {
         tc.push_back(seconds([&] { dev.run(u.data(), y.data(), w.data(), s.data()); }));
       }
       row(std::string(dev.top().name) + ", 150 cameras (" + std::to_string(dev.calls()) + " calls)", tt, tc);
+    };
+    if (single) bench(0.0f);
+    else bench(0.0);
+  }
+  for (const bool single : {true, false}) {
+    lmhls::ba::SyntheticOptions o;
+    o.cameras = 60;
+    o.points = 9000;
+    o.max_views = 8;
+    const lmhls::ba::Visibility vis = lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
+    auto bench = [&](auto zero) {
+      using T = decltype(zero);
+      std::vector<T> w(27 * static_cast<std::size_t>(vis.nnz), T(0.125)), vinv(9 * static_cast<std::size_t>(vis.n), T(0.5));
+      std::vector<T> eps_b(3 * static_cast<std::size_t>(vis.n), T(0.25)), da(9 * static_cast<std::size_t>(vis.m), T(0.75));
+      std::vector<T> db(eps_b.size());
+      lmhls::device::DeviceOptions d;
+      d.backend = lmhls::device::Backend::kCsim;
+      lmhls::device::BackSubDevice<T> dev(d, {vis.m, vis.n, vis.point_ptr, vis.point_obs, vis.obs_camera});
+      std::vector<double> tt, tc;
+      for (int r = 0; r < runs; ++r) {
+        tt.push_back(seconds([&] {
+          lmhls::sba::back_substitution<T, 1 << 14, 64, 1 << 17>(vis.n, vis.point_ptr.data(), vis.point_obs.data(),
+                                                                 vis.obs_camera.data(), w.data(), vinv.data(),
+                                                                 eps_b.data(), da.data(), db.data());
+        }));
+        tc.push_back(seconds([&] { dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), db.data()); }));
+      }
+      row(std::string(dev.top().name) + ", 9000 points (" + std::to_string(dev.calls()) + " calls)", tt, tc);
     };
     if (single) bench(0.0f);
     else bench(0.0);
