@@ -27,10 +27,10 @@ SCALAR_BITS = {"float": 32, "double": 64}
 
 
 def template_of(top):
-    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>) or sba_backsub (arch backsub)."""
+    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_erhs or sba_backsub."""
     if top["kernel"] == "rfm":
         return "rfm_lm"
-    return "sba_backsub" if top["arch"] == "backsub" else "sba_stile"
+    return {"backsub": "sba_backsub", "erhs": "sba_erhs"}.get(top["arch"], "sba_stile")
 
 
 def values_of(top):
@@ -50,8 +50,8 @@ def values_of(top):
         v["CAMERA_WORDS"] = str(-(-9 // lanes))
         v["POINT_WORDS"] = str(-(-12 // lanes))
         v["TERM_II"] = str(max(int(v["BLOCK_WORDS"]), int(v["CAMERA_WORDS"])))
-        if not re.match(r"stile_ii\d+$|backsub$", top["arch"]):
-            raise ValueError("%s: sba arch '%s' is not stile_ii<N> or backsub" % (top["name"], top["arch"]))
+        if not re.match(r"stile_ii\d+$|backsub$|erhs$", top["arch"]):
+            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, erhs or backsub" % (top["name"], top["arch"]))
     else:
         raise ValueError("%s: kernel '%s' is not rfm or sba" % (top["name"], top["kernel"]))
     return v

@@ -8,6 +8,7 @@
 
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/call_runs.hpp"
 #include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/sba_layout.hpp"
@@ -175,23 +176,9 @@ constexpr int back_sub_lanes() {
 
 // Points and terms one call of the shipped back-substitution tops holds (their MaxPoints and MaxTerms in
 // hls/tops/shipped_tops.txt, static_assert-ed by the tops): the cycle model cuts a problem into calls as
-// the host's device layer does (back_sub_call_end).
+// the host's device layer does (call_run_end over point_ptr).
 constexpr int kBackSubTopPoints = 4096;
 constexpr int kBackSubTopTerms = 65536;
-
-// The end of the call that starts at point `first` of points 0 .. n - 1 (point_ptr of sba_layout.hpp):
-// points are taken in order while the call holds at most max_points points and max_terms terms, and at
-// least one point (a point of more than max_terms observations makes a call of its own, which the top
-// refuses). Host-side helper.
-inline int back_sub_call_end(int first, int n, const int point_ptr[], int max_points, int max_terms) {
-  int end = first + 1;
-BackSubCallPoints:
-  while (end < n && end - first < max_points && point_ptr[end + 1] - point_ptr[first] <= max_terms) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    ++end;
-  }
-  return end;
-}
 
 // The term records of points first .. first + n - 1 of the flat layout (point_ptr, point_obs, obs_camera of
 // sba_layout.hpp; W block = observation index) in the visiting order of the packed form with `lanes` lanes,

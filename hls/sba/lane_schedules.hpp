@@ -25,6 +25,15 @@ constexpr int lanes_at_ii() {
   return (Fpu::kAddLatency + II - 1) / II;
 }
 
+// Entry e of the Lanes partial sums acc[.][e], folded by the adder tree (tree_reduce).
+template <class T, int N, int Lanes>
+inline T fold_lane_entry(const T acc[Lanes][N], int e) {
+  T v[Lanes];
+LanesFoldLanes:
+  for (int l = 0; l < Lanes; ++l) v[l] = acc[l][e];
+  return tree_reduce<T, Lanes>(v);
+}
+
 // out[e] = sum over t < count of term(obs(t))[e], obs(t) = obs_list[first + t] or first + t (obs_list null).
 template <class T, int N, int Lanes, class Term>
 inline void accumulate_lanes(const int* obs_list, int first, int count, const Term& term, T out[N]) {
@@ -53,12 +62,7 @@ LanesTerms:
     lane = (lane == Lanes - 1) ? 0 : lane + 1;
   }
 LanesFold:
-  for (int e = 0; e < N; ++e) {
-    T v[Lanes];
-  LanesFoldLanes:
-    for (int l = 0; l < Lanes; ++l) v[l] = acc[l][e];
-    out[e] = tree_reduce<T, Lanes>(v);
-  }
+  for (int e = 0; e < N; ++e) out[e] = fold_lane_entry<T, N, Lanes>(acc, e);
 }
 
 // acc[l][e] = sum over point g + l's observations o of term(o)[e], for l < Lanes (0 past n); o is

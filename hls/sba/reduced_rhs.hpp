@@ -8,11 +8,24 @@
 
 #include "hls/common/accumulator.hpp"
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/call_runs.hpp"
 #include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
 namespace sba {
+
+// v = Y eb for one 9x3 block y (row-major) and one point's eps_b.
+template <class T>
+inline void y_times_eps(const T y[kWBlock], const T eb[kPnp], T v[kCnp]) {
+#pragma HLS INLINE
+RhsRows:
+  for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+    v[r] = y[3 * r] * eb[0] + y[3 * r + 1] * eb[1] + y[3 * r + 2] * eb[2];
+  }
+}
 
 // Y_o eps_b_i (9 values) of observation o = (i, j): the term of camera j's sum.
 template <class T>
@@ -20,15 +33,7 @@ struct YEpsTerm {
   const T* Y;
   const int* obs_point;
   const T* eps_b;
-  void operator()(int o, T v[kCnp]) const {
-    const T* y = Y + kWBlock * o;
-    const T* eb = eps_b + kPnp * obs_point[o];
-  RhsRows:
-    for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-      v[r] = y[3 * r] * eb[0] + y[3 * r + 1] * eb[1] + y[3 * r + 2] * eb[2];
-    }
-  }
+  void operator()(int o, T v[kCnp]) const { y_times_eps(Y + kWBlock * o, eps_b + kPnp * obs_point[o], v); }
 };
 
 // A_o^T (B_o t_i) (9 values), the same term from the Jacobian blocks and t_i = V*_i^-1 eps_b_i.
@@ -85,6 +90,127 @@ SbaStatus reduced_rhs_jacobian(int m, const int cam_ptr[MaxCameras + 1], const i
                                const T B[MaxObs * kBBlock], const T t[MaxPoints * kPnp], T e[MaxCameras * kCnp]) {
   const JtTTerm<T> term = {A, B, obs_point, t};
   return reduced_rhs_with<T, MaxCameras, MaxObs, JtTTerm<T>, Fpu>(m, cam_ptr, eps_a, term, e);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Packed form: the right-hand side the tops synthesize (hls/tops/sba_erhs_*).
+//
+// A call takes a run of cameras (call_run_end over cam_ptr, at most MaxCameras cameras and MaxObs
+// observations) and the points its observations see, renumbered 0 .. np - 1 by the host: what it needs on
+// chip is the copy of its cameras' observation counts and one camera's lanes, so a problem of any size is cut
+// into calls (host/device/e_rhs_top.hpp). Every stream is read in order but eps_b, gathered by observation:
+//   obs_count    per camera, its number of observations (32 bits), read once by the size check into an
+//                on-chip copy
+//   obs_point    per observation (CCS order), its point in the call (32 bits)
+//   y            Y_ij, kBlock words per observation (CCS order)
+//   eps_b        eps_b_i, one word per point of the call, gathered by observation
+//   eps_a        eps_a_j, kCamera words per camera
+//   e            out: e_j, kCamera words per camera (padding lanes 0)
+// Schedule: per camera, the camera-lane schedule of lane_schedules.hpp as one pipelined loop over its
+// observations at II = kTermII = kBlock (a Y block's words over one bundle: float 2, double 4) into the
+// FpuStructure lanes the template uses (so the sums are the template's to the bit), then one pipelined
+// loop over e_j's words: fold each entry's lanes, subtract it from eps_a_j, store.
+
+// Words of the packed streams for scalar T, and the observation loop's II.
+template <class T>
+struct ERhsWords {
+  static constexpr int kLanes = AxiWord512<T>::kLanes;
+  static constexpr int kBlock = words_per_block(kWBlock, kLanes);   // Y_ij: 2 (float), 4 (double)
+  static constexpr int kCamera = words_per_block(kCnp, kLanes);     // eps_a_j, e_j: 1, 2
+  static constexpr int kPoint = words_per_block(kPnp, kLanes);      // eps_b_i: 1
+  static constexpr int kTermII = kBlock;
+};
+
+// Cameras and observations one call of the shipped right-hand-side tops holds (their MaxCameras and MaxObs
+// in hls/tops/shipped_tops.txt, static_assert-ed by the tops): the cycle model cuts a problem into calls as
+// the host's device layer does (call_run_end over cam_ptr).
+constexpr int kERhsTopCameras = 4096;
+constexpr int kERhsTopObs = 262144;
+
+// @param m            cameras of this call (<= MaxCameras)
+// @param np           points of this call (eps_b holds np words); every observation's point must be below it
+// Returns kTooLarge (nothing written) if m, np or the counts' sum exceeds its maximum, kBadLayout (e
+// undefined) if an observation names a point outside np (the access is clamped, never outside the arrays).
+template <class T, int MaxCameras, int MaxObs, int MaxPoints, class Fpu = Kintex7Fpu200<T>>
+SbaStatus reduced_rhs_packed(int m, int np, const int obs_count[MaxCameras], const int obs_point[MaxObs],
+                             const AxiWord512<T> y[MaxObs * ERhsWords<T>::kBlock],
+                             const AxiWord512<T> eps_b[MaxPoints * ERhsWords<T>::kPoint],
+                             const AxiWord512<T> eps_a[MaxCameras * ERhsWords<T>::kCamera],
+                             AxiWord512<T> e[MaxCameras * ERhsWords<T>::kCamera]) {
+  typedef ERhsWords<T> Wd;
+  static_assert(Wd::kPoint == 1, "eps_b_i fits one word");
+  constexpr int kLanes = Wd::kLanes;
+  constexpr int kTermII = Wd::kTermII;  // pragma arguments: plain constexpr names (UG1399)
+  constexpr int kAvgObs = MaxObs / MaxCameras;
+  (void)kTermII;  // used by pragmas only
+  (void)kAvgObs;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  if (m < 0 || m > MaxCameras || np < 0 || np > MaxPoints) return SbaStatus::kTooLarge;
+  // Sizes first, so that nothing is written when one is out of range: one count per clock into the
+  // on-chip copy.
+  int counts[MaxCameras];
+  long total = 0;
+ERhsPackedCheck:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxCameras
+#pragma HLS PIPELINE II=1
+    const int c = obs_count[j];
+    counts[j] = c;
+    total += c < 0 ? static_cast<long>(MaxObs) + 1 : c;
+  }
+  if (total > MaxObs) return SbaStatus::kTooLarge;
+  bool bad = false;
+  int base = 0;
+ERhsPackedCameras:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxCameras
+    T acc[L][kCnp];
+#pragma HLS ARRAY_PARTITION variable=acc complete dim=0
+  ERhsPackedClear:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    ERhsPackedClearSums:
+      for (int r = 0; r < kCnp; ++r) acc[l][r] = T(0);
+    }
+    int lane = 0;
+  ERhsPackedObs:
+    for (int t = 0; t < counts[j]; ++t) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096 avg=kAvgObs
+#pragma HLS PIPELINE II=kTermII
+#pragma HLS DEPENDENCE variable=acc inter distance=L true
+      const int o = base + t;
+      const int i = obs_point[o];
+      const bool ok = i >= 0 && i < np;
+      bad = bad || !ok;
+      T yb[kWBlock], eb[kPnp], v[kCnp];
+#pragma HLS ARRAY_PARTITION variable=yb complete
+#pragma HLS ARRAY_PARTITION variable=eb complete
+      unpack_words<T, kWBlock, Wd::kBlock>(y + static_cast<long>(Wd::kBlock) * o, yb);
+      unpack_words<T, kPnp, 1>(eps_b + (ok ? i : 0), eb);
+      y_times_eps(yb, eb, v);
+    ERhsPackedAdd:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        acc[lane][r] += v[r];
+      }
+      lane = (lane == L - 1) ? 0 : lane + 1;
+    }
+  ERhsPackedStore:
+    for (int q = 0; q < Wd::kCamera; ++q) {
+#pragma HLS PIPELINE II=1
+      const AxiWord512<T> a = eps_a[static_cast<long>(Wd::kCamera) * j + q];
+      AxiWord512<T> word;
+    ERhsPackedStoreLanes:
+      for (int l = 0; l < kLanes; ++l) {
+#pragma HLS UNROLL
+        const int r = q * kLanes + l;
+        word.v[l] = r < kCnp ? a.v[l] - fold_lane_entry<T, kCnp, L>(acc, r) : T(0);
+      }
+      e[static_cast<long>(Wd::kCamera) * j + q] = word;
+    }
+    base += counts[j];
+  }
+  return bad ? SbaStatus::kBadLayout : SbaStatus::kOk;
 }
 
 }  // namespace sba

@@ -34,12 +34,12 @@
 //   v_inverse         V* in, V*^-1 out 9ns each
 //   y_blocks          W 27nnz s, obs_point 4nnz, Y out 27nnz s; V*^-1 9s per observation (gather)
 //   s_tiles           the packed engine's streams (s_tile_engine_packed, below)
-//   e_rhs             eps_a 9ms, cam_ptr, Y 27nnz s, obs_point 4nnz, e out 9ms; eps_b 3s per observation (gather)
+//   e_rhs             the packed top's streams (reduced_rhs_packed, below)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
 //   back_substitution the packed top's streams (back_substitution_packed, below)
-// Steps other than s_tiles and back_substitution are modeled as if each had a top of that shape; only the
-// S-tile engine (hls/tops/sba_stile_*) and the back substitution (hls/tops/sba_backsub_*) have one, so only
-// their figures describe code in this repository.
+// Steps other than s_tiles, e_rhs and back_substitution are modeled as if each had a top of that shape;
+// only the S-tile engine (hls/tops/sba_stile_*), the right-hand side (hls/tops/sba_erhs_*) and the back
+// substitution (hls/tops/sba_backsub_*) have one, so only their figures describe code in this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
@@ -47,6 +47,7 @@
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/cost_sum.hpp"
+#include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
@@ -311,7 +312,7 @@ ModelEnginePairs:
 }
 
 // Cost of the packed back substitution (back_substitution_packed) on a layout, cut into calls of the
-// shipped tops' size as the host cuts it (back_sub_call_end), as its loops run (Lat = Mem::kAxiLatency,
+// shipped tops' size as the host cuts it (call_run_end over point_ptr), as its loops run (Lat = Mem::kAxiLatency,
 // W = BackSubWords<T>, L = back_sub_lanes, II = W::kTermII unless the requests in flight bound it):
 //   per call     size check: one count per clock, Lat + 1 + (n_c - 1), 4 n_c bytes (32-bit bundle);
 //                trips: (2 Lat + kBackSubTerm + La + kBackSubSolve) + II (trips - 1), trips = sum over the
@@ -333,7 +334,7 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
 ModelBackSubCalls:
   for (int first = 0; first < n;) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = back_sub_call_end(first, n, point_ptr, kBackSubTopPoints, kBackSubTopTerms);
+    const int end = call_run_end(first, n, point_ptr, kBackSubTopPoints, kBackSubTopTerms);
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
     most_points = np > most_points ? static_cast<int>(np) : most_points;
     long trips = 0;
@@ -373,6 +374,62 @@ ModelBackSubCalls:
   return c;
 }
 
+// Cost of the packed right-hand side (reduced_rhs_packed) on a layout, cut into calls of the shipped tops'
+// size as the host cuts it (call_run_end over cam_ptr), as its loops run (Lat = Mem::kAxiLatency,
+// W = ERhsWords<T>, L = FpuStructure lanes, II = W::kTermII unless the requests in flight bound it):
+//   per call     size check: one count per clock, Lat + 1 + (m_c - 1), 4 m_c bytes (32-bit bundle)
+//   per camera   observations: (2 Lat + kRhsTerm + La) + II (n_j - 1), with 4 n_j bytes of point indices
+//                (32-bit bundle), 64 W::kBlock n_j bytes of Y and n_j gathers of one eps_b word;
+//                store: (Lat + reduction_depth(L) + La) + (W::kCamera - 1), eps_a in and e out,
+//                64 W::kCamera bytes each
+// Each loop is one phase. On chip: a call's counts and the m_axi ports' buffers (lanes are registers).
+template <class Fpu, class Mem>
+StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef ERhsWords<T> Wd;
+  using Dp = SbaDepths<Fpu>;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+  int most_cameras = 0;
+ModelERhsCalls:
+  for (int first = 0; first < m;) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    const int end = call_run_end(first, m, cam_ptr, kERhsTopCameras, kERhsTopObs);
+    most_cameras = end - first > most_cameras ? end - first : most_cameras;
+    PhaseTraffic<Mem> tc;
+    tc.stream(4L * (end - first), 32);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, end - first), tc, mhz);
+  ModelERhsCameras:
+    for (int j = first; j < end; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+      const long nj = cam_ptr[j + 1] - cam_ptr[j];
+      PhaseTraffic<Mem> to, ts;
+      to.stream(4 * nj, 32), to.stream(wbytes * Wd::kBlock * nj);
+      to.gather(nj, wbytes * Wd::kPoint);
+      add_phase(c, pipelined_loop_cycles(2 * lat + Dp::kRhsTerm + Dp::La, axi_gather_ii<Mem>(Wd::kTermII), nj), to,
+                mhz);
+      ts.stream(wbytes * Wd::kCamera), ts.stream(wbytes * Wd::kCamera);
+      add_phase(c,
+                pipelined_loop_cycles(lat + FpuStructure<Fpu>::reduction_depth(L) + Dp::La, 1, Wd::kCamera),
+                ts, mhz);
+    }
+    first = end;
+  }
+  // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
+  // sba_erhs.cpp.in): counts, point indices, Y and eps_a read 16 requests x 16 beats, eps_b 64 requests x
+  // one word, e written 16 x 16.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  const long port_buffers = 2 * axi_port_buffer_bram18k(kRd, kBurst, 32) +
+                            2 * axi_port_buffer_bram18k(kRd, kBurst, kWord) +
+                            axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kPoint, kWord) +
+                            axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  c.bram18k = bram18k_blocks(most_cameras, 32, 1) + port_buffers;
+  return c;
+}
+
 // DSP48 of the packed back substitution: its one pipelined body holds 36 multipliers (W^T delta_a 27, the
 // point's V*^-1 rhs 9) and 39 adders (27 in the column chains, 3 lane adds, 3 subtractions, 6 in the 3x3
 // product), shared II = BackSubWords<T>::kTermII ways by the scheduler (an estimate, not a synthesis result).
@@ -396,7 +453,7 @@ SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int*
   SbaCycleReport rep;
   rep.steps.clear();
   const long nnz = cam_ptr[m];
-  long proj = 0, jac = 0, u = 0, ea = 0, rhs = 0;
+  long proj = 0, jac = 0, u = 0, ea = 0;
 ModelCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=65536
@@ -405,7 +462,6 @@ ModelCameras:
     jac += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kJacobian, 1, nj);
     u += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
     ea += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
-    rhs += tile_sum_cycles<Fpu>(nj, Dp::kRhsTerm) + Dp::La;
   }
   long v = 0, eb = 0;
 ModelPointGroups:
@@ -484,12 +540,7 @@ ModelInitSteps:
   rep.engine_cycles = 0;
   rep.cost[kStepSTiles] =
       s_tile_engine_cost<Fpu, FoldWidth, TermII, Mem>(m, cam_ptr, num_pairs, pair_ptr, &rep.engine_cycles);
-  {  // e_rhs
-    PhaseTraffic<Mem> t;
-    t.stream(9 * m * s), t.stream(mi), t.stream(27 * nnz * s), t.stream(oi), t.stream(9 * m * s);
-    t.gather(nnz, 3 * s);
-    add_phase(rep.cost[kStepReducedRhs], rhs, t, mhz);
-  }
+  rep.cost[kStepReducedRhs] = reduced_rhs_packed_cost<Fpu, Mem>(m, cam_ptr);
   {  // s_solve (dense Cholesky; replace_step puts the solve the run used in its place)
     PhaseTraffic<Mem> t;
     const long dim = static_cast<long>(kCnp) * m;

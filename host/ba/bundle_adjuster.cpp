@@ -32,6 +32,7 @@
 #include "host/common/errors.hpp"
 #include "host/common/number_text.hpp"
 #include "host/device/back_sub_top.hpp"
+#include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
@@ -77,7 +78,7 @@ class Adjuster {
     if (opt_.solver == SolverKind::kMatrixFree && on_top)
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
-                                 " (the S-tile and back-substitution tops) has nothing to run: use --solver pcg, sparse or dense with it");
+                                 " (the S-tile, right-hand-side and back-substitution tops) has nothing to run: use --solver pcg, sparse or dense with it");
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -111,7 +112,9 @@ class Adjuster {
                                                                vis_.term_y, vis_.term_w});
       back_sub_on_top_.emplace(opt_.device,
                                device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
+      e_rhs_on_top_.emplace(opt_.device, device::ERhsLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.s_tile_use = top_use(*s_tiles_on_top_);
+      res.e_rhs_use = top_use(*e_rhs_on_top_);
       res.back_sub_use = top_use(*back_sub_on_top_);
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
@@ -374,7 +377,12 @@ class Adjuster {
             m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(),
             vis_.term_w.data(), Us_.data(), Y_.data(), W_.data(), S_.data());
     });
-    timed(sba::kStepReducedRhs, [&] { steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data()); });
+    timed(sba::kStepReducedRhs, [&] {
+      if (e_rhs_on_top_)
+        e_rhs_on_top_->run(ea_.data(), Y_.data(), eb_.data(), e_.data());
+      else
+        steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data());
+    });
     timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
     step_cg_ += solver.last_iterations();
     if (!ok) return false;
@@ -565,6 +573,7 @@ class Adjuster {
   std::vector<T> S_;
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
+  std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<ParallelSteps<T>> steps_;  // the per-observation, per-camera and per-point steps

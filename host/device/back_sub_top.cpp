@@ -61,7 +61,7 @@ std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const Ba
                         : sba::back_sub_lanes<double, Kintex7Fpu200<double>>();
   std::vector<BackSubCallPlan> plan;
   for (int first = 0; first < L.n;) {
-    const int end = sba::back_sub_call_end(first, L.n, L.point_ptr.data(), top.max_points, terms_limit);
+    const int end = sba::call_run_end(first, L.n, L.point_ptr.data(), top.max_points, terms_limit);
     const int terms = L.point_ptr[static_cast<std::size_t>(end)] - L.point_ptr[static_cast<std::size_t>(first)];
     if (terms > terms_limit)
       too_large(top, "point " + std::to_string(first) + " has " + std::to_string(terms) + " observations, more than " +

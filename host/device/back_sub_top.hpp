@@ -2,7 +2,7 @@
 // hls/tops/sba_backsub_*.
 //
 // A top holds at most MaxPoints points and MaxTerms terms per call; the points of a problem are cut into
-// runs of consecutive points by back_sub_call_end (hls/sba/back_substitution.hpp), the cut the cycle model
+// runs of consecutive points by call_run_end (hls/sba/call_runs.hpp), the cut the cycle model
 // prices too. Per call the host packs:
 //   - each point's term count and its V*^-1 and eps_b words;
 //   - the term records in the top's visiting order (pack_back_sub_terms), each naming a W block of the

@@ -20,12 +20,14 @@
 
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
+#include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
 #include "host/device/back_sub_top.hpp"
+#include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::device {
@@ -142,6 +144,51 @@ TEST(DeviceSTile, ACameraOverTheRowBufferIsRefusedNamingIt) {
   }
 }
 
+// The right-hand side of a problem of more cameras than one call holds (4500 > 4096), call after call of
+// the shipped top with the points renumbered per call, equals the flat kernel's to the bit: the same lanes
+// and fold per camera.
+template <class T>
+void expect_e_rhs_equal_flat_kernel() {
+  ba::SyntheticOptions so;
+  so.cameras = 4500;
+  so.points = 9000;
+  so.seed = 8;
+  so.min_views = 2;
+  so.max_views = 3;
+  const ba::Visibility v = ba::build_visibility(ba::make_synthetic(so).initial);
+  const std::vector<T> ea = blocks<T>(9 * static_cast<std::size_t>(v.m), 8), y = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 9);
+  const std::vector<T> eb = blocks<T>(3 * static_cast<std::size_t>(v.n), 10);
+  std::vector<T> flat(9 * static_cast<std::size_t>(v.m)), on_top(flat.size(), T(-7));
+  constexpr int kCams = 1 << 13, kPoints = 1 << 14, kObs = 1 << 16;
+  ASSERT_LE(v.m, kCams);
+  ASSERT_LE(v.n, kPoints);
+  ASSERT_LE(v.nnz, kObs);
+  ASSERT_EQ((sba::reduced_rhs<T, kCams, kPoints, kObs>(v.m, v.cam_ptr.data(), v.obs_point.data(), ea.data(), y.data(),
+                                                        eb.data(), flat.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  ERhsDevice<T> dev(o, ERhsLayout{v.m, v.cam_ptr, v.obs_point});
+  EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
+  dev.run(ea.data(), y.data(), eb.data(), on_top.data());
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
+}
+
+TEST(DeviceERhs, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<float>(); }
+TEST(DeviceERhs, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<double>(); }
+
+TEST(DeviceERhs, ACameraOverTheCallIsRefusedNamingIt) {
+  const int n = 262145;
+  std::vector<int> cam_ptr = {0, 3, 3 + n}, obs_point(3 + n, 0);
+  try {
+    plan_e_rhs_calls(e_rhs_top_for(false), ERhsLayout{2, cam_ptr, obs_point});
+    FAIL() << "a camera of 262145 observations was accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);
+    EXPECT_NE(std::string(e.what()).find("camera 1 has 262145 observations"), std::string::npos) << e.what();
+  }
+}
+
 // The back substitution of a problem of more points than one call holds (9000 > 4096), call after call of
 // the shipped top, equals the flat kernel's over the whole problem to the bit: each point's terms are
 // summed in the same order, and the cut into calls changes no sum.
@@ -214,6 +261,8 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
+    EXPECT_EQ(b.e_rhs_use.top, single ? "sba_erhs_float_c4096" : "sba_erhs_double_c4096");
+    EXPECT_EQ(b.e_rhs_use.calls, 1);
     EXPECT_EQ(b.back_sub_use.top, single ? "sba_backsub_float_p4096" : "sba_backsub_double_p4096");
     EXPECT_EQ(b.back_sub_use.calls, 1) << "3000 points and their 12000 observations fit one call";
     EXPECT_GT(b.back_sub_use.to_device_bytes, 0);

@@ -17,6 +17,7 @@
 
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
+#include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 
@@ -96,9 +97,14 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // Y row buffer of 1000 x 27 doubles in 27 banks: 1000 x 64 bits = 4 BRAM18K per bank -> 108, plus the
   // one pair record (1 block), plus the S-tile top's m_axi buffers (kSTilePortBuffers).
   EXPECT_EQ(r.cost[kStepSTiles].bram18k, 109 + kSTilePortBuffers);
-  // e_rhs: 999 + 16 + 20 + 5 = 1040; streams 72, 8, 216000, 4000, 72; eps_b gathered 1000 x 24 B
-  // (64000 B, 1000 words): port 3375, dram ceil(220152/44.8 + 2857.14) = ceil(7771.25) = 7772.
-  expect_cost(r.cost[kStepReducedRhs], 1040, 3375, 7772, 7772, "e_rhs");
+  // e_rhs (packed top, one call: 1 camera, 1000 observations; II 4, L 5 lanes, reduction_depth 15). Size
+  // check: 65, 4 B (port 1, dram 1). Observations: 2 x 64 + 16 + 5 = 149, + 4 x 999 = 4145; point indices
+  // 4000 B (32-bit: 1000 words), Y 256000 B (4000 words), eps_b gathered 1000 x 64 B (1000 words): port
+  // 4000, dram ceil(260000/44.8 + 64000/22.4) = ceil(5803.57 + 2857.14) = 8661. Store: 64 + 15 + 5 + 1 =
+  // 85, eps_a and e 128 B each (port 2, dram ceil(5.71) = 6).
+  expect_cost(r.cost[kStepReducedRhs], 65 + 4145 + 85, 1 + 4000 + 2, 1 + 8661 + 6, 65 + 8661 + 85, "e_rhs");
+  // On chip: 1 count (1 BRAM18K), port buffers 1 + 1 + 15 + 15 + 15 + 15.
+  EXPECT_EQ(r.cost[kStepReducedRhs].bram18k, 1 + 62);
   // s_solve (dim 9): column j = 0: 67 + 1 x 11 + 2 x 36 = 150; j = 1..7 (dot = j + 25, one pass):
   // 3 dot + 139 + dot + 11 = 4j + 250, summed 1862; j = 8 (no pass): 3 x 33 + 139 = 238. Total 2250.
   // Streams 648, 72, 72: port 11, dram ceil(792/44.8) = 18. Dense 9x9 on chip: 10 banks of 9 doubles.
@@ -373,6 +379,82 @@ void packed_back_substitution_matches_flat() {
 
 TEST(BackSubPacked, MatchesFlatKernelFloat) { packed_back_substitution_matches_flat<float>(); }
 TEST(BackSubPacked, MatchesFlatKernelDouble) { packed_back_substitution_matches_flat<double>(); }
+
+// The packed right-hand side (the tops' form) against the flat kernel: camera lists of uneven length, the
+// points renumbered into a call's local ids as the host does; the same lanes and fold, so e agrees to the
+// bit. Then its refusals.
+template <class T>
+void packed_reduced_rhs_matches_flat() {
+  constexpr int kCams = 9, kPoints = 40, kObs = 256;
+  typedef ERhsWords<T> Wd;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  std::vector<int> cam_ptr{0}, obs_point;
+  for (int j = 0; j < kCams; ++j) {
+    const int seen = j == 4 ? 0 : 3 + static_cast<int>(rng() % 30);  // camera 4 sees nothing
+    for (int k = 0; k < seen; ++k) obs_point.push_back(static_cast<int>(rng() % kPoints));
+    cam_ptr.push_back(static_cast<int>(obs_point.size()));
+  }
+  const int nnz = cam_ptr[kCams];
+  ASSERT_LE(nnz, kObs);
+  std::vector<T> Y(27 * kObs), eps_a(9 * kCams), eps_b(3 * kPoints);
+  for (auto* v : {&Y, &eps_a, &eps_b})
+    for (auto& x : *v) x = T(val(rng));
+  std::vector<T> flat(9 * kCams);
+  ASSERT_EQ((reduced_rhs<T, kCams, kPoints, kObs>(kCams, cam_ptr.data(), obs_point.data(), eps_a.data(), Y.data(),
+                                                   eps_b.data(), flat.data())),
+            SbaStatus::kOk);
+  // One call of every camera; points renumbered in first-use order, eps_b copied to match.
+  std::vector<int> counts(kCams), local(kPoints, -1), obs_local(nnz), order;
+  for (int j = 0; j < kCams; ++j) counts[j] = cam_ptr[j + 1] - cam_ptr[j];
+  for (int o = 0; o < nnz; ++o) {
+    int& l = local[obs_point[o]];
+    if (l < 0) {
+      l = static_cast<int>(order.size());
+      order.push_back(obs_point[o]);
+    }
+    obs_local[o] = l;
+  }
+  const int np = static_cast<int>(order.size());
+  std::vector<T> eb_local(3 * np);
+  for (int l = 0; l < np; ++l)
+    for (int c = 0; c < 3; ++c) eb_local[3 * l + c] = eps_b[3 * order[l] + c];
+  std::vector<AxiWord512<T>> y(kObs * Wd::kBlock), eb(kPoints), ea(kCams * Wd::kCamera), e(kCams * Wd::kCamera);
+  pack_blocks<T, 27, kObs>(nnz, Y.data(), y.data());
+  pack_blocks<T, 3, kPoints>(np, eb_local.data(), eb.data());
+  pack_blocks<T, 9, kCams>(kCams, eps_a.data(), ea.data());
+  auto run = [&](int m, int n_points, const std::vector<int>& c, const std::vector<int>& op) {
+    return reduced_rhs_packed<T, kCams, kObs, kPoints>(m, n_points, c.data(), op.data(), y.data(), eb.data(), ea.data(),
+                                                      e.data());
+  };
+  ASSERT_EQ(run(kCams, np, counts, obs_local), SbaStatus::kOk);
+  std::vector<T> packed(9 * kCams);
+  unpack_blocks<T, 9, kCams>(kCams, e.data(), packed.data());
+  EXPECT_EQ(packed, flat);
+  for (int j = 0; j < kCams; ++j)
+    for (int r = 9; r < Wd::kCamera * Wd::kLanes; ++r)
+      EXPECT_EQ(e[Wd::kCamera * j + r / Wd::kLanes].v[r % Wd::kLanes], T(0)) << "padding lanes of e";
+  // Too many observations, cameras or points: kTooLarge, nothing written.
+  for (auto& word : e)
+    for (auto& v : word.v) v = T(-3);
+  std::vector<int> big = counts;
+  big[0] += kObs;
+  EXPECT_EQ(run(kCams, np, big, obs_local), SbaStatus::kTooLarge);
+  big = counts;
+  big[2] = -1;
+  EXPECT_EQ(run(kCams, np, big, obs_local), SbaStatus::kTooLarge);
+  EXPECT_EQ(run(kCams + 1, np, counts, obs_local), SbaStatus::kTooLarge);
+  EXPECT_EQ(run(kCams, kPoints + 1, counts, obs_local), SbaStatus::kTooLarge);
+  for (const auto& word : e)
+    for (T v : word.v) ASSERT_EQ(v, T(-3));
+  // An observation naming a point the call does not hold: kBadLayout.
+  std::vector<int> bad = obs_local;
+  bad[5] = np;
+  EXPECT_EQ(run(kCams, np, counts, bad), SbaStatus::kBadLayout);
+}
+
+TEST(ERhsPacked, MatchesFlatKernelFloat) { packed_reduced_rhs_matches_flat<float>(); }
+TEST(ERhsPacked, MatchesFlatKernelDouble) { packed_reduced_rhs_matches_flat<double>(); }
 
 }  // namespace
 }  // namespace sba

@@ -9,6 +9,7 @@
 //    the same weighted symmetric-epipolar objective over rank-2 F found by Eigen's MINPACK
 //    Levenberg-Marquardt with central differences, in double;
 //  * sba: a small visibility pattern with random blocks and S tiles summed in long double;
+//  * sba erhs: a small camera layout with random blocks and e from sums in long double;
 //  * sba backsub: a small point layout with random blocks and delta_b from sums in long double.
 // Inputs are rounded to float before anything is computed, so float and double tops see the same problem.
 #include <Eigen/Dense>
@@ -313,6 +314,51 @@ bool write_sba(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba reduced right-hand side
+bool write_sba_erhs(const std::string& dir, const std::string& top) {
+  const int m = 7, np = 31;
+  std::mt19937 rng(19u);
+  // Values k / 1024 as for the other SBA tops: exact in float; the long-double sums are exact.
+  std::uniform_int_distribution<int> kint(-1024, 1024);
+  auto uni = [&]() { return kint(rng) / 1024.0; };
+  // Camera lists of uneven length (camera 2 sees nothing), each camera's points ascending (CCS order).
+  std::vector<double> cam_ptr{0}, obs_point;
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i < np; ++i)
+      if (j != 2 && rng() % 3 == 0) obs_point.push_back(i);
+    cam_ptr.push_back(static_cast<double>(obs_point.size()));
+  }
+  const std::size_t nobs = obs_point.size();
+  std::vector<double> y(27 * nobs), eps_a(9 * static_cast<std::size_t>(m)), eps_b(3 * static_cast<std::size_t>(np));
+  for (auto* v : {&y, &eps_a, &eps_b})
+    for (auto& x : *v) x = uni();
+  std::vector<double> e(9 * static_cast<std::size_t>(m));
+  for (int j = 0; j < m; ++j)
+    for (int r = 0; r < 9; ++r) {
+      long double acc = 0;
+      for (int o = static_cast<int>(cam_ptr[j]); o < static_cast<int>(cam_ptr[j + 1]); ++o)
+        for (int q = 0; q < 3; ++q)
+          acc += static_cast<long double>(y[27 * static_cast<std::size_t>(o) + 3 * r + q]) *
+                 static_cast<long double>(eps_b[3 * static_cast<std::size_t>(obs_point[o]) + q]);
+      e[9 * static_cast<std::size_t>(j) + r] = static_cast<double>(static_cast<long double>(eps_a[9 * j + r]) - acc);
+    }
+  std::cerr << top << ": " << m << " cameras, " << np << " points, " << nobs << " observations\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("m", m);
+  in.scalar("np", np);
+  in.entry("cam_ptr", cam_ptr, 12);
+  in.entry("obs_point", obs_point, 12);
+  in.entry("y", y, 9);
+  in.entry("eps_a", eps_a, 9);
+  in.entry("eps_b", eps_b, 3);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": e per camera, from sums in long double.");
+  out.entry("e_ref", e, 9);
+  return in.close() && out.close();
+}
+
 // ---------------------------------------------------------------- sba back substitution
 bool write_sba_backsub(const std::string& dir, const std::string& top) {
   const int m = 9, np = 37;
@@ -413,7 +459,7 @@ int main(int argc, char** argv) {
     } else if (kernel == "sba") {
       std::string arch;
       cols >> arch;
-      ok = arch == "backsub" ? write_sba_backsub(dir, name) : write_sba(dir, name);
+      ok = arch == "backsub" ? write_sba_backsub(dir, name) : arch == "erhs" ? write_sba_erhs(dir, name) : write_sba(dir, name);
     } else {
       std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
     }

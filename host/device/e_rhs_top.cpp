@@ -1,0 +1,145 @@
+#include "host/device/e_rhs_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+#include "host/device/xrt_runtime.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every right-hand-side top shares (hls/tops/templates/sba_erhs.hpp.in), its arrays as
+// pointers.
+template <class T>
+using ERhsTopFunction = int (*)(int, int, const int*, const int*, const AxiWord512<T>*, const AxiWord512<T>*,
+                                const AxiWord512<T>*, AxiWord512<T>*);
+
+using ERhsTops = TopTable<ERhsTop, ERhsTopFunction>;
+
+const ERhsTops& table() {
+  static const ERhsTops t = [] {
+    ERhsTops out;
+#define LMHLS_ADD_ERHS_TOP(name, scalar)                                                                      \
+  out.add(ERhsTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs, \
+                  tops::name##_config::kMaxPoints},                                                          \
+          &name);
+    LMHLS_SHIPPED_ERHS_TOPS(LMHLS_ADD_ERHS_TOP)
+#undef LMHLS_ADD_ERHS_TOP
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<ERhsTop>& shipped_e_rhs_tops() { return table().tops; }
+
+const ERhsTop& e_rhs_top_for(bool single_precision) {
+  for (const ERhsTop& t : shipped_e_rhs_tops())
+    if (t.single_precision == single_precision) return t;
+  fail(ExitCode::kDeviceUnavailable, std::string("no shipped right-hand-side top in ") +
+                                         (single_precision ? "float" : "double") +
+                                         " (hls/tops/shipped_tops.txt lists the tops)");
+}
+
+std::vector<ERhsCallPlan> plan_e_rhs_calls(const ERhsTop& top, const ERhsLayout& L) {
+  const int obs_limit = std::min(top.max_obs, top.max_points);  // each observation names at most one new point
+  std::vector<ERhsCallPlan> plan;
+  std::vector<int> local;  // global point -> local id in the current call, -1 if none
+  for (int first = 0; first < L.m;) {
+    const int end = sba::call_run_end(first, L.m, L.cam_ptr.data(), top.max_cameras, obs_limit);
+    const int o0 = L.cam_ptr[static_cast<std::size_t>(first)], o1 = L.cam_ptr[static_cast<std::size_t>(end)];
+    if (o1 - o0 > obs_limit)
+      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + ": camera " + std::to_string(first) +
+                                             " has " + std::to_string(o1 - o0) + " observations, more than " +
+                                             std::to_string(obs_limit) +
+                                             " (no call of the top can hold it; use --backend template)");
+    ERhsCallPlan call;
+    call.first_camera = first;
+    call.first_obs = o0;
+    for (int j = first; j < end; ++j)
+      call.counts.push_back(L.cam_ptr[static_cast<std::size_t>(j) + 1] - L.cam_ptr[static_cast<std::size_t>(j)]);
+    for (int o = o0; o < o1; ++o) {
+      const int i = L.obs_point[static_cast<std::size_t>(o)];
+      if (static_cast<std::size_t>(i) >= local.size()) local.resize(static_cast<std::size_t>(i) + 1, -1);
+      if (local[static_cast<std::size_t>(i)] < 0) {
+        local[static_cast<std::size_t>(i)] = static_cast<int>(call.points.size());
+        call.points.push_back(i);
+      }
+      call.obs_local.push_back(local[static_cast<std::size_t>(i)]);
+    }
+    for (int i : call.points) local[static_cast<std::size_t>(i)] = -1;
+    plan.push_back(std::move(call));
+    first = end;
+  }
+  return plan;
+}
+
+template <class T>
+ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const ERhsLayout& layout)
+    : options_(options), top_(e_rhs_top_for(sizeof(T) == 4)), plan_(plan_e_rhs_calls(top_, layout)) {
+  typedef sba::ERhsWords<T> Wd;
+  counts_.resize(static_cast<std::size_t>(top_.max_cameras));
+  obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
+  y_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
+  eps_b_.resize(static_cast<std::size_t>(top_.max_points));
+  eps_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
+  e_.resize(eps_a_.size());
+  const long word = sizeof(AxiWord512<T>);
+  for (const ERhsCallPlan& c : plan_) {
+    const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
+    bytes_.to_device += 4 * mc + 4 * no + word * (no * Wd::kBlock + static_cast<long>(c.points.size()) + mc * Wd::kCamera);
+    bytes_.from_device += word * mc * Wd::kCamera;
+  }
+}
+
+template <class T>
+void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
+  typedef sba::ERhsWords<T> Wd;
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const ERhsCallPlan& call = plan_[c];
+    int m = static_cast<int>(call.counts.size()), np = static_cast<int>(call.points.size());
+    const long no = static_cast<long>(call.obs_local.size());
+    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+    std::copy(call.obs_local.begin(), call.obs_local.end(), obs_point_.begin());
+    sba::pack_blocks<T, sba::kWBlock, 1>(no, y + sba::kWBlock * static_cast<long>(call.first_obs), y_.data());
+    for (int l = 0; l < np; ++l)
+      sba::pack_blocks<T, sba::kPnp, 1>(1, eps_b + sba::kPnp * static_cast<long>(call.points[l]), &eps_b_[l]);
+    sba::pack_blocks<T, sba::kCnp, 1>(m, eps_a + sba::kCnp * static_cast<long>(call.first_camera), eps_a_.data());
+    const std::size_t word = sizeof(AxiWord512<T>);
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "m", &m, sizeof m},
+                {K::kScalar, "np", &np, sizeof np},
+                {K::kIn, "obs_count", counts_.data(), call.counts.size() * sizeof(int)},
+                {K::kIn, "obs_point", obs_point_.data(), call.obs_local.size() * sizeof(int)},
+                {K::kIn, "y", y_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
+                {K::kIn, "eps_b", eps_b_.data(), word * call.points.size()},
+                {K::kIn, "eps_a", eps_a_.data(), word * Wd::kCamera * call.counts.size()},
+                {K::kOut, "e", e_.data(), word * Wd::kCamera * call.counts.size()}},
+               0};
+    if (options_.backend == Backend::kXrt) {
+      run_on_xrt(options_, tc);
+    } else {
+      const ERhsTopFunction<T> fn = table().fn(top_.name, T());
+      if (!fn)
+        fail(ExitCode::kDeviceUnavailable, std::string("no shipped right-hand-side top ") + top_.name +
+                                               " of this precision");
+      tc.status = fn(m, np, counts_.data(), obs_point_.data(), y_.data(), eps_b_.data(), eps_a_.data(), e_.data());
+    }
+    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
+      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
+                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
+                                             " of " + std::to_string(plan_.size()));
+    sba::unpack_blocks<T, sba::kCnp, 1>(m, e_.data(), e + sba::kCnp * static_cast<long>(call.first_camera));
+  }
+}
+
+template class ERhsDevice<float>;
+template class ERhsDevice<double>;
+
+}  // namespace lmhls::device
