@@ -9,8 +9,9 @@ what the list and the templates give (or a file of hls/tops that no row produces
 Placeholders: @NAME@, @SCALAR@, @ARCH@ and every size of the row as @Key@; RFM tops add @ARCH_ENUM@; SBA
 tops (S tiles, back substitution) add @LANES@ (scalars per 512-bit word), @BLOCK_WORDS@, @TILE_WORDS@,
 @CAMERA_WORDS@ and @POINT_WORDS@ (512-bit words of a 9x3 block, a 9x9 tile, a camera's 9 and a point's 12
-scalars: ceil(27 / lanes), ...) and @TERM_II@ (the back substitution's clocks per term: the larger of the
-block's and the camera's words).
+scalars: ceil(27 / lanes), ...), @TERM_II@ (the back substitution's clocks per term: the larger of the
+block's and the camera's words) and @STORE_II@ (the right-hand side's clocks per stored word: the entries
+of a camera's 9 in one word, min(9, lanes)).
 
 Usage: generate_tops.py [--list hls/tops/shipped_tops.txt] [--tops-dir DIR] [--check]
 """
@@ -50,6 +51,7 @@ def values_of(top):
         v["CAMERA_WORDS"] = str(-(-9 // lanes))
         v["POINT_WORDS"] = str(-(-12 // lanes))
         v["TERM_II"] = str(max(int(v["BLOCK_WORDS"]), int(v["CAMERA_WORDS"])))
+        v["STORE_II"] = str(min(9, lanes))
         if not re.match(r"stile_ii\d+$|backsub$|erhs$", top["arch"]):
             raise ValueError("%s: sba arch '%s' is not stile_ii<N>, erhs or backsub" % (top["name"], top["arch"]))
     else:

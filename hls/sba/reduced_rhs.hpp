@@ -109,7 +109,7 @@ SbaStatus reduced_rhs_jacobian(int m, const int cam_ptr[MaxCameras + 1], const i
 // Schedule: per camera, the camera-lane schedule of lane_schedules.hpp as one pipelined loop over its
 // observations at II = kTermII = kBlock (a Y block's words over one bundle: float 2, double 4) into the
 // FpuStructure lanes the template uses (so the sums are the template's to the bit), then one pipelined
-// loop over e_j's words: fold each entry's lanes, subtract it from eps_a_j, store.
+// loop over e_j's words at II = kStoreII: fold each entry's lanes, subtract it from eps_a_j, store.
 
 // Words of the packed streams for scalar T, and the observation loop's II.
 template <class T>
@@ -119,6 +119,10 @@ struct ERhsWords {
   static constexpr int kCamera = words_per_block(kCnp, kLanes);     // eps_a_j, e_j: 1, 2
   static constexpr int kPoint = words_per_block(kPnp, kLanes);      // eps_b_i: 1
   static constexpr int kTermII = kBlock;
+  // The store folds and stores a word of e_j per trip: the entries of one word, each an adder tree and a
+  // subtraction, shared as many ways by a trip of that many clocks (a camera's 1 or 2 stores are few
+  // beside its observations).
+  static constexpr int kStoreII = kCnp < kLanes ? kCnp : kLanes;
 };
 
 // Cameras and observations one call of the shipped right-hand-side tops holds (their MaxCameras and MaxObs
@@ -141,8 +145,10 @@ SbaStatus reduced_rhs_packed(int m, int np, const int obs_count[MaxCameras], con
   static_assert(Wd::kPoint == 1, "eps_b_i fits one word");
   constexpr int kLanes = Wd::kLanes;
   constexpr int kTermII = Wd::kTermII;  // pragma arguments: plain constexpr names (UG1399)
+  constexpr int kStoreII = Wd::kStoreII;
   constexpr int kAvgObs = MaxObs / MaxCameras;
   (void)kTermII;  // used by pragmas only
+  (void)kStoreII;
   (void)kAvgObs;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
   if (m < 0 || m > MaxCameras || np < 0 || np > MaxPoints) return SbaStatus::kTooLarge;
@@ -197,7 +203,7 @@ ERhsPackedCameras:
     }
   ERhsPackedStore:
     for (int q = 0; q < Wd::kCamera; ++q) {
-#pragma HLS PIPELINE II=1
+#pragma HLS PIPELINE II=kStoreII
       const AxiWord512<T> a = eps_a[static_cast<long>(Wd::kCamera) * j + q];
       AxiWord512<T> word;
     ERhsPackedStoreLanes:

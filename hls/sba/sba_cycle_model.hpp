@@ -380,8 +380,8 @@ ModelBackSubCalls:
 //   per call     size check: one count per clock, Lat + 1 + (m_c - 1), 4 m_c bytes (32-bit bundle)
 //   per camera   observations: (2 Lat + kRhsTerm + La) + II (n_j - 1), with 4 n_j bytes of point indices
 //                (32-bit bundle), 64 W::kBlock n_j bytes of Y and n_j gathers of one eps_b word;
-//                store: (Lat + reduction_depth(L) + La) + (W::kCamera - 1), eps_a in and e out,
-//                64 W::kCamera bytes each
+//                store: (Lat + reduction_depth(L) + La) + W::kStoreII (W::kCamera - 1), eps_a in and e
+//                out, 64 W::kCamera bytes each
 // Each loop is one phase. On chip: a call's counts and the m_axi ports' buffers (lanes are registers).
 template <class Fpu, class Mem>
 StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
@@ -413,7 +413,7 @@ ModelERhsCalls:
                 mhz);
       ts.stream(wbytes * Wd::kCamera), ts.stream(wbytes * Wd::kCamera);
       add_phase(c,
-                pipelined_loop_cycles(lat + FpuStructure<Fpu>::reduction_depth(L) + Dp::La, 1, Wd::kCamera),
+                pipelined_loop_cycles(lat + FpuStructure<Fpu>::reduction_depth(L) + Dp::La, Wd::kStoreII, Wd::kCamera),
                 ts, mhz);
     }
     first = end;
@@ -428,6 +428,17 @@ ModelERhsCalls:
                             axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
   c.bram18k = bram18k_blocks(most_cameras, 32, 1) + port_buffers;
   return c;
+}
+
+// DSP48 of the packed right-hand side: the observation loop's 27 multipliers and 27 adders (Y eps_b, the
+// lane adds) shared W::kTermII ways, and the store's min(9, lanes) entries of L - 1 tree adders and a
+// subtraction each, shared W::kStoreII ways (an estimate, not a synthesis result).
+template <class Fpu>
+constexpr int e_rhs_dsp() {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef ERhsWords<T> Wd;
+  return (27 * (Fpu::kMulDsp + Fpu::kAddDsp) + Wd::kTermII - 1) / Wd::kTermII +
+         (Wd::kStoreII * FpuStructure<Fpu>::kAccumulatorLanes * Fpu::kAddDsp + Wd::kStoreII - 1) / Wd::kStoreII;
 }
 
 // DSP48 of the packed back substitution: its one pipelined body holds 36 multipliers (W^T delta_a 27, the

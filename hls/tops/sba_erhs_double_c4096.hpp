@@ -22,6 +22,7 @@ constexpr int kMaxPoints = 262144;  // points of one call (eps_b words)
 constexpr int kBlockWords = 4;
 constexpr int kCameraWords = 2;
 constexpr int kTermII = 4;
+constexpr int kStoreII = 8;  // clocks per stored word of e_j (its entries' folds share adders)
 // m_axi depth per port, in elements (one port per bundle); callers provide arrays at least that long.
 constexpr int kCountDepth = kMaxCameras;                 // gmem_count: observations per camera
 constexpr int kObsDepth = kMaxObs;                       // gmem_obs: point of each observation
@@ -45,10 +46,10 @@ constexpr int kAxiWords_gmem_epsb_ERhsPackedObs = 1;
 constexpr int kAxiII_gmem_epsb_ERhsPackedObs = kTermII;
 constexpr int kAxiBits_gmem_epsa = 512;
 constexpr int kAxiWords_gmem_epsa_ERhsPackedStore = 1;
-constexpr int kAxiII_gmem_epsa_ERhsPackedStore = 1;
+constexpr int kAxiII_gmem_epsa_ERhsPackedStore = kStoreII;
 constexpr int kAxiBits_gmem_out = 512;
 constexpr int kAxiWords_gmem_out_ERhsPackedStore = 1;
-constexpr int kAxiII_gmem_out_ERhsPackedStore = 1;
+constexpr int kAxiII_gmem_out_ERhsPackedStore = kStoreII;
 }  // namespace sba_erhs_double_c4096_config
 }  // namespace tops
 }  // namespace lmhls

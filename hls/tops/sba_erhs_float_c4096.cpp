@@ -25,8 +25,8 @@ static_assert(sizeof(lmhls::AxiWord512<float>) * 8 == cfg::kAxiBits_gmem_epsa, "
 static_assert(sizeof(lmhls::AxiWord512<float>) * 8 == cfg::kAxiBits_gmem_out, "e word width");
 typedef lmhls::sba::ERhsWords<float> Wd;
 static_assert(cfg::kBlockWords == Wd::kBlock && cfg::kCameraWords == Wd::kCamera && Wd::kPoint == 1 &&
-                  cfg::kTermII == Wd::kTermII,
-              "words per Y block and camera, one word per eps_b, the observation loop's II");
+                  cfg::kTermII == Wd::kTermII && cfg::kStoreII == Wd::kStoreII,
+              "words per Y block and camera, one word per eps_b, the observation and store loops' II");
 static_assert(cfg::kMaxCameras == lmhls::sba::kERhsTopCameras && cfg::kMaxObs == lmhls::sba::kERhsTopObs,
               "the call size the cycle model and the host cut problems by");
 // The AXI options of the pragmas below, as the model prices them.

@@ -132,6 +132,7 @@ struct BaResult {
   long s_engine_cycles = 0, s_useful_macs = 0;
   int s_engine_dsp = 0;  // DSP48 estimate of the engine's MAC array at the modeled precision
   int back_sub_dsp = 0;  // DSP48 estimate of the back-substitution top (sba_cycle_model.hpp, back_sub_dsp)
+  int e_rhs_dsp = 0;     // and of the right-hand-side top (e_rhs_dsp)
   // The slowest-sharing engine variant that fits the KC705's 840 DSP48 (smallest TermII with
   // engine DSP <= 840): its clocks per term, DSP, engine cycles, utilisation and iteration total.
   int kc705_term_ii = 0, kc705_dsp = 0;

@@ -100,9 +100,9 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // e_rhs (packed top, one call: 1 camera, 1000 observations; II 4, L 5 lanes, reduction_depth 15). Size
   // check: 65, 4 B (port 1, dram 1). Observations: 2 x 64 + 16 + 5 = 149, + 4 x 999 = 4145; point indices
   // 4000 B (32-bit: 1000 words), Y 256000 B (4000 words), eps_b gathered 1000 x 64 B (1000 words): port
-  // 4000, dram ceil(260000/44.8 + 64000/22.4) = ceil(5803.57 + 2857.14) = 8661. Store: 64 + 15 + 5 + 1 =
-  // 85, eps_a and e 128 B each (port 2, dram ceil(5.71) = 6).
-  expect_cost(r.cost[kStepReducedRhs], 65 + 4145 + 85, 1 + 4000 + 2, 1 + 8661 + 6, 65 + 8661 + 85, "e_rhs");
+  // 4000, dram ceil(260000/44.8 + 64000/22.4) = ceil(5803.57 + 2857.14) = 8661. Store (II 8, 2 words):
+  // 64 + 15 + 5 + 8 = 92, eps_a and e 128 B each (port 2, dram ceil(5.71) = 6).
+  expect_cost(r.cost[kStepReducedRhs], 65 + 4145 + 92, 1 + 4000 + 2, 1 + 8661 + 6, 65 + 8661 + 92, "e_rhs");
   // On chip: 1 count (1 BRAM18K), port buffers 1 + 1 + 15 + 15 + 15 + 15.
   EXPECT_EQ(r.cost[kStepReducedRhs].bram18k, 1 + 62);
   // s_solve (dim 9): column j = 0: 67 + 1 x 11 + 2 x 36 = 150; j = 1..7 (dot = j + 25, one pass):
@@ -122,6 +122,9 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // DSP48: (36 x 11 + 39 x 3) / 4 = 513 / 4 -> 129 in double; float (36 x 3 + 39 x 2) / 2 = 93.
   EXPECT_EQ(back_sub_dsp<Fpu>(), 129);
   EXPECT_EQ(back_sub_dsp<Kintex7Fpu200<float>>(), 93);
+  // e_rhs: ceil(27 x 14 / 4) + 8 x 5 x 3 / 8 = 95 + 15 = 110 in double; float ceil(27 x 5 / 2) + 4 x 2 = 68 + 8.
+  EXPECT_EQ(e_rhs_dsp<Fpu>(), 110);
+  EXPECT_EQ(e_rhs_dsp<Kintex7Fpu200<float>>(), 76);
   long sum = 0;
   for (int s = 0; s < kSbaSteps; ++s) {
     EXPECT_EQ(r.steps.cycles[s], r.cost[s].cycles) << sba_step_name(s);
