@@ -6,7 +6,8 @@
 // RFM: each shipped top's arch and precision, at 96 matches (the bundled sample's size) and at the top's
 // maximum of 1024. S tiles: one step's tiles of a 150-camera banded problem (3 calls of the 64-camera top)
 // against the flat engine at TermII 1 (the template's). Back substitution: one step's delta_b of a
-// 60-camera banded problem of 9000 points (3 calls of the 4096-point top) against the flat kernel.
+// 60-camera banded problem of 9000 points (3 calls of the 4096-point top) against the flat kernel. Right-hand
+// side: one step's e of a 4500-camera problem (2 calls of the 4096-camera top) against the flat kernel.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,10 +16,12 @@
 #include <vector>
 
 #include "hls/sba/back_substitution.hpp"
+#include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/device/back_sub_top.hpp"
+#include "host/device/e_rhs_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/rfm/refine.hpp"
@@ -122,6 +125,33 @@ int main(int argc, char** argv) {
         tc.push_back(seconds([&] { dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), db.data()); }));
       }
       row(std::string(dev.top().name) + ", 9000 points (" + std::to_string(dev.calls()) + " calls)", tt, tc);
+    };
+    if (single) bench(0.0f);
+    else bench(0.0);
+  }
+  for (const bool single : {true, false}) {
+    lmhls::ba::SyntheticOptions o;
+    o.cameras = 4500;
+    o.points = 9000;
+    o.min_views = 2;
+    o.max_views = 3;
+    const lmhls::ba::Visibility vis = lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
+    auto bench = [&](auto zero) {
+      using T = decltype(zero);
+      std::vector<T> ea(9 * static_cast<std::size_t>(vis.m), T(0.5)), y(27 * static_cast<std::size_t>(vis.nnz), T(0.25));
+      std::vector<T> eb(3 * static_cast<std::size_t>(vis.n), T(0.125)), e(ea.size());
+      lmhls::device::DeviceOptions d;
+      d.backend = lmhls::device::Backend::kCsim;
+      lmhls::device::ERhsDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.obs_point});
+      std::vector<double> tt, tc;
+      for (int r = 0; r < runs; ++r) {
+        tt.push_back(seconds([&] {
+          lmhls::sba::reduced_rhs<T, 1 << 13, 1 << 14, 1 << 16>(vis.m, vis.cam_ptr.data(), vis.obs_point.data(),
+                                                                 ea.data(), y.data(), eb.data(), e.data());
+        }));
+        tc.push_back(seconds([&] { dev.run(ea.data(), y.data(), eb.data(), e.data()); }));
+      }
+      row(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", tt, tc);
     };
     if (single) bench(0.0f);
     else bench(0.0);
