@@ -49,6 +49,33 @@ void row(const std::string& what, const std::vector<double>& t, const std::vecto
               mc / mt);
 }
 
+// RUNS interleaved pairs: the template path, then the csim path, each timed; one row of their medians.
+template <class Template, class Csim>
+void compare(const std::string& what, int runs, Template&& on_template, Csim&& on_csim) {
+  std::vector<double> tt, tc;
+  for (int r = 0; r < runs; ++r) {
+    tt.push_back(seconds(on_template));
+    tc.push_back(seconds(on_csim));
+  }
+  row(what, tt, tc);
+}
+
+// bench(0.0f), then bench(0.0): one configuration in float, then in double.
+template <class Bench>
+void in_both_precisions(Bench&& bench) {
+  bench(0.0f);
+  bench(0.0);
+}
+
+lmhls::ba::Visibility synthetic_layout(int cameras, int points, int min_views, int max_views) {
+  lmhls::ba::SyntheticOptions o;
+  o.cameras = cameras;
+  o.points = points;
+  o.min_views = min_views;
+  o.max_views = max_views;
+  return lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,48 +93,31 @@ int main(int argc, char** argv) {
       t.precision = top.single_precision ? lmhls::Precision::kFloat : lmhls::Precision::kDouble;
       lmhls::RefineOptions c = t;
       c.device.backend = lmhls::device::Backend::kCsim;
-      std::vector<double> tt, tc;
-      for (int r = 0; r < runs; ++r) {
-        tt.push_back(seconds([&] { lmhls::refine_fundamental(v.noisy, F0, t); }));
-        tc.push_back(seconds([&] { lmhls::refine_fundamental(v.noisy, F0, c); }));
-      }
-      row(std::string(top.name) + ", " + std::to_string(n) + " matches", tt, tc);
+      compare(std::string(top.name) + ", " + std::to_string(n) + " matches", runs,
+              [&] { lmhls::refine_fundamental(v.noisy, F0, t); }, [&] { lmhls::refine_fundamental(v.noisy, F0, c); });
     }
   }
-  for (const bool single : {true, false}) {
-    lmhls::ba::SyntheticOptions o;
-    o.cameras = 150;
-    o.points = 3000;
-    o.max_views = 8;
-    const lmhls::ba::Visibility vis = lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
-    auto bench = [&](auto zero) {
+  {
+    const lmhls::ba::Visibility vis = synthetic_layout(150, 3000, lmhls::ba::SyntheticOptions().min_views, 8);
+    in_both_precisions([&](auto zero) {
       using T = decltype(zero);
       std::vector<T> u(81 * static_cast<std::size_t>(vis.m), T(0.5)), y(27 * static_cast<std::size_t>(vis.nnz), T(0.25));
       std::vector<T> w(y.size(), T(0.125)), s(81 * static_cast<std::size_t>(vis.num_pairs()));
       lmhls::device::DeviceOptions d;
       d.backend = lmhls::device::Backend::kCsim;
       lmhls::device::STileDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr, vis.term_y, vis.term_w});
-      std::vector<double> tt, tc;
-      for (int r = 0; r < runs; ++r) {
-        tt.push_back(seconds([&] {
-          lmhls::sba::s_tile_engine<T, 256, 1 << 16, 1 << 14, 1 << 18>(
-              vis.m, vis.num_pairs(), vis.pair_cam.data(), vis.pair_ptr.data(), vis.term_y.data(), vis.term_w.data(),
-              u.data(), y.data(), w.data(), s.data());
-        }));
-        tc.push_back(seconds([&] { dev.run(u.data(), y.data(), w.data(), s.data()); }));
-      }
-      row(std::string(dev.top().name) + ", 150 cameras (" + std::to_string(dev.calls()) + " calls)", tt, tc);
-    };
-    if (single) bench(0.0f);
-    else bench(0.0);
+      compare(std::string(dev.top().name) + ", 150 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::s_tile_engine<T, 256, 1 << 16, 1 << 14, 1 << 18>(
+                    vis.m, vis.num_pairs(), vis.pair_cam.data(), vis.pair_ptr.data(), vis.term_y.data(),
+                    vis.term_w.data(), u.data(), y.data(), w.data(), s.data());
+              },
+              [&] { dev.run(u.data(), y.data(), w.data(), s.data()); });
+    });
   }
-  for (const bool single : {true, false}) {
-    lmhls::ba::SyntheticOptions o;
-    o.cameras = 60;
-    o.points = 9000;
-    o.max_views = 8;
-    const lmhls::ba::Visibility vis = lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
-    auto bench = [&](auto zero) {
+  {
+    const lmhls::ba::Visibility vis = synthetic_layout(60, 9000, lmhls::ba::SyntheticOptions().min_views, 8);
+    in_both_precisions([&](auto zero) {
       using T = decltype(zero);
       std::vector<T> w(27 * static_cast<std::size_t>(vis.nnz), T(0.125)), vinv(9 * static_cast<std::size_t>(vis.n), T(0.5));
       std::vector<T> eps_b(3 * static_cast<std::size_t>(vis.n), T(0.25)), da(9 * static_cast<std::size_t>(vis.m), T(0.75));
@@ -115,46 +125,32 @@ int main(int argc, char** argv) {
       lmhls::device::DeviceOptions d;
       d.backend = lmhls::device::Backend::kCsim;
       lmhls::device::BackSubDevice<T> dev(d, {vis.m, vis.n, vis.point_ptr, vis.point_obs, vis.obs_camera});
-      std::vector<double> tt, tc;
-      for (int r = 0; r < runs; ++r) {
-        tt.push_back(seconds([&] {
-          lmhls::sba::back_substitution<T, 1 << 14, 64, 1 << 17>(vis.n, vis.point_ptr.data(), vis.point_obs.data(),
-                                                                 vis.obs_camera.data(), w.data(), vinv.data(),
-                                                                 eps_b.data(), da.data(), db.data());
-        }));
-        tc.push_back(seconds([&] { dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), db.data()); }));
-      }
-      row(std::string(dev.top().name) + ", 9000 points (" + std::to_string(dev.calls()) + " calls)", tt, tc);
-    };
-    if (single) bench(0.0f);
-    else bench(0.0);
+      compare(std::string(dev.top().name) + ", 9000 points (" + std::to_string(dev.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::back_substitution<T, 1 << 14, 64, 1 << 17>(vis.n, vis.point_ptr.data(),
+                                                                       vis.point_obs.data(), vis.obs_camera.data(),
+                                                                       w.data(), vinv.data(), eps_b.data(), da.data(),
+                                                                       db.data());
+              },
+              [&] { dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), db.data()); });
+    });
   }
-  for (const bool single : {true, false}) {
-    lmhls::ba::SyntheticOptions o;
-    o.cameras = 4500;
-    o.points = 9000;
-    o.min_views = 2;
-    o.max_views = 3;
-    const lmhls::ba::Visibility vis = lmhls::ba::build_visibility(lmhls::ba::make_synthetic(o).initial);
-    auto bench = [&](auto zero) {
+  {
+    const lmhls::ba::Visibility vis = synthetic_layout(4500, 9000, 2, 3);
+    in_both_precisions([&](auto zero) {
       using T = decltype(zero);
       std::vector<T> ea(9 * static_cast<std::size_t>(vis.m), T(0.5)), y(27 * static_cast<std::size_t>(vis.nnz), T(0.25));
       std::vector<T> eb(3 * static_cast<std::size_t>(vis.n), T(0.125)), e(ea.size());
       lmhls::device::DeviceOptions d;
       d.backend = lmhls::device::Backend::kCsim;
       lmhls::device::ERhsDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.obs_point});
-      std::vector<double> tt, tc;
-      for (int r = 0; r < runs; ++r) {
-        tt.push_back(seconds([&] {
-          lmhls::sba::reduced_rhs<T, 1 << 13, 1 << 14, 1 << 16>(vis.m, vis.cam_ptr.data(), vis.obs_point.data(),
-                                                                 ea.data(), y.data(), eb.data(), e.data());
-        }));
-        tc.push_back(seconds([&] { dev.run(ea.data(), y.data(), eb.data(), e.data()); }));
-      }
-      row(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", tt, tc);
-    };
-    if (single) bench(0.0f);
-    else bench(0.0);
+      compare(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::reduced_rhs<T, 1 << 13, 1 << 14, 1 << 16>(vis.m, vis.cam_ptr.data(), vis.obs_point.data(),
+                                                                       ea.data(), y.data(), eb.data(), e.data());
+              },
+              [&] { dev.run(ea.data(), y.data(), eb.data(), e.data()); });
+    });
   }
   return 0;
 }
