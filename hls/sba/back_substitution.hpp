@@ -148,8 +148,10 @@ SbaStatus back_substitution_point_order(int n, const int point_ptr[MaxPoints + 1
 // keep the adder busy (a lane's next term comes L II >= La clocks later). Group g (points g .. g + L - 1)
 // takes L x K_g trips, K_g its longest list (at least 1): trip k L + l serves point g + l, reading its
 // words at k = 0, adding its term k when it has one (else the lane idles), and solving and storing it at
-// its last term. The records are laid out in that visiting order (pack_back_sub_terms), so they are read
-// as one sequential stream.
+// its last term. The lanes' state (a point's V*^-1, eps_b and partial sum) rotates through registers by one
+// place per trip, so lane l is at the front on its trips (a group takes a multiple of L trips) and no
+// index into it is chosen at run time. The records are laid out in that visiting order
+// (pack_back_sub_terms), so they are read as one sequential stream.
 
 // One term: the W block w (W_ij of the point and camera j) and the camera j whose delta_a it multiplies.
 struct BackSubTerm {
@@ -269,6 +271,8 @@ BackSubPackedClear:
 #pragma HLS UNROLL
   BackSubPackedClearSums:
     for (int c = 0; c < kPnp; ++c) acc[l][c] = T(0);
+  BackSubPackedClearPoint:
+    for (int e = 0; e < kVBlock + kPnp; ++e) pin[l][e] = T(0);
   }
   bool bad = false;
   int t = 0, g = 0, k = 0, l = 0;
@@ -281,7 +285,15 @@ BackSubPackedTrips:
     const int i = g + l;
     const bool live = i < n;
     const int len = live ? counts[i] : 0;
-    if (live && k == 0) unpack_words<T, kVBlock + kPnp, kPointWords>(point_words + static_cast<long>(kPointWords) * i, pin[l]);
+    // Lane l's state is at the front of the rotating lanes (below) on its trip: its V*^-1 and eps_b, read at
+    // its first trip, and its partial sum.
+    T front[kVBlock + kPnp];
+  BackSubPackedFront:
+    for (int e = 0; e < kVBlock + kPnp; ++e) {
+#pragma HLS UNROLL
+      front[e] = pin[0][e];
+    }
+    if (live && k == 0) unpack_words<T, kVBlock + kPnp, kPointWords>(point_words + static_cast<long>(kPointWords) * i, front);
     T v[kPnp] = {T(0), T(0), T(0)};
     const bool has_term = k < len;
     if (has_term) {
@@ -301,13 +313,13 @@ BackSubPackedTrips:
   BackSubPackedAdd:
     for (int c = 0; c < kPnp; ++c) {
 #pragma HLS UNROLL
-      sum[c] = has_term ? acc[l][c] + v[c] : acc[l][c];
+      sum[c] = has_term ? acc[0][c] + v[c] : acc[0][c];
     }
     const bool last = live && k == (len > 0 ? len - 1 : 0);
     if (last) {
       T rhs[kPnp];
     BackSubPackedRhs:
-      for (int c = 0; c < kPnp; ++c) rhs[c] = pin[l][kVBlock + c] - sum[c];
+      for (int c = 0; c < kPnp; ++c) rhs[c] = front[kVBlock + c] - sum[c];
       AxiWord512<T> word;
     BackSubPackedOut:
       for (int e = 0; e < kLanes; ++e) {
@@ -317,14 +329,29 @@ BackSubPackedTrips:
     BackSubPackedRows:
       for (int r = 0; r < kPnp; ++r) {
 #pragma HLS UNROLL
-        word.v[r] = pin[l][3 * r] * rhs[0] + pin[l][3 * r + 1] * rhs[1] + pin[l][3 * r + 2] * rhs[2];
+        word.v[r] = front[3 * r] * rhs[0] + front[3 * r + 1] * rhs[1] + front[3 * r + 2] * rhs[2];
       }
       delta_b[i] = word;
     }
-  BackSubPackedKeep:
+    // Rotate: every lane moves one place to the front and the front's new state goes to the back, every
+    // index a constant (static-lane accumulation: no lane chosen at run time on the adder's feedback path).
+  BackSubPackedRotate:
+    for (int q = 0; q < L - 1; ++q) {
+#pragma HLS UNROLL
+    BackSubPackedRotatePoint:
+      for (int e = 0; e < kVBlock + kPnp; ++e) pin[q][e] = pin[q + 1][e];
+    BackSubPackedRotateSums:
+      for (int c = 0; c < kPnp; ++c) acc[q][c] = acc[q + 1][c];
+    }
+  BackSubPackedBack:
+    for (int e = 0; e < kVBlock + kPnp; ++e) {
+#pragma HLS UNROLL
+      pin[L - 1][e] = front[e];
+    }
+  BackSubPackedBackSums:
     for (int c = 0; c < kPnp; ++c) {
 #pragma HLS UNROLL
-      acc[l][c] = last ? T(0) : sum[c];
+      acc[L - 1][c] = last ? T(0) : sum[c];
     }
     // Next trip: the next lane, then the next term, then the next group.
     if (l < L - 1) {

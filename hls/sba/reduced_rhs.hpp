@@ -108,7 +108,8 @@ SbaStatus reduced_rhs_jacobian(int m, const int cam_ptr[MaxCameras + 1], const i
 //   e            out: e_j, kCamera words per camera (padding lanes 0)
 // Schedule: per camera, the camera-lane schedule of lane_schedules.hpp as one pipelined loop over its
 // observations at II = kTermII = kBlock (a Y block's words over one bundle: float 2, double 4) into the
-// FpuStructure lanes the template uses (so the sums are the template's to the bit), then one pipelined
+// FpuStructure lanes the template uses (so the sums are the template's to the bit), rotating through
+// registers so that no lane is chosen at run time on the adders' feedback path, then one pipelined
 // loop over e_j's words at II = kStoreII: fold each entry's lanes, subtract it from eps_a_j, store.
 
 // Words of the packed streams for scalar T, and the observation loop's II.
@@ -194,12 +195,37 @@ ERhsPackedCameras:
       unpack_words<T, kWBlock, Wd::kBlock>(y + static_cast<long>(Wd::kBlock) * o, yb);
       unpack_words<T, kPnp, 1>(eps_b + (ok ? i : 0), eb);
       y_times_eps(yb, eb, v);
+      // Rotate: the front lane's new sum goes to the back and every lane moves one place to the front, every
+      // index a constant (static-lane accumulation: no lane chosen at run time on the adder's feedback path).
+      T sum[kCnp];
     ERhsPackedAdd:
       for (int r = 0; r < kCnp; ++r) {
 #pragma HLS UNROLL
-        acc[lane][r] += v[r];
+        sum[r] = acc[0][r] + v[r];
+      }
+    ERhsPackedRotate:
+      for (int q = 0; q < L - 1; ++q) {
+#pragma HLS UNROLL
+      ERhsPackedRotateSums:
+        for (int r = 0; r < kCnp; ++r) acc[q][r] = acc[q + 1][r];
+      }
+    ERhsPackedBack:
+      for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+        acc[L - 1][r] = sum[r];
       }
       lane = (lane == L - 1) ? 0 : lane + 1;
+    }
+    // Observation t went to lane t mod L, now at place (t mod L - n_j) mod L: the lanes in that order, so
+    // the fold adds them as the template does.
+    T ordered[L][kCnp];
+#pragma HLS ARRAY_PARTITION variable=ordered complete dim=0
+  ERhsPackedOrder:
+    for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+    ERhsPackedOrderSums:
+      for (int r = 0; r < kCnp; ++r) 
+        ordered[l][r] = acc[(l + L - lane) % L][r];
     }
   ERhsPackedStore:
     for (int q = 0; q < Wd::kCamera; ++q) {
@@ -210,7 +236,7 @@ ERhsPackedCameras:
       for (int l = 0; l < kLanes; ++l) {
 #pragma HLS UNROLL
         const int r = q * kLanes + l;
-        word.v[l] = r < kCnp ? a.v[l] - fold_lane_entry<T, kCnp, L>(acc, r) : T(0);
+        word.v[l] = r < kCnp ? a.v[l] - fold_lane_entry<T, kCnp, L>(ordered, r) : T(0);
       }
       e[static_cast<long>(Wd::kCamera) * j + q] = word;
     }
