@@ -95,8 +95,8 @@ SbaStatus reduced_rhs_jacobian(int m, const int cam_ptr[MaxCameras + 1], const i
 // ---------------------------------------------------------------------------------------------------
 // Packed form: the right-hand side the tops synthesize (hls/tops/sba_erhs_*).
 //
-// A call takes a run of cameras (call_run_end over cam_ptr, at most MaxCameras cameras and MaxObs
-// observations) and the points its observations see, renumbered 0 .. np - 1 by the host: what it needs on
+// A call takes a run of cameras (call_run_end over cam_ptr, at most kCameraRunCameras cameras and
+// kCameraRunObs observations) and the points its observations see, renumbered 0 .. np - 1 by the host: what it needs on
 // chip is the copy of its cameras' observation counts and one camera's lanes, so a problem of any size is cut
 // into calls (host/device/e_rhs_top.hpp). Every stream is read in order but eps_b, gathered by observation:
 //   obs_count    per camera, its number of observations (32 bits), read once by the size check into an
@@ -125,12 +125,6 @@ struct ERhsWords {
   // beside its observations).
   static constexpr int kStoreII = kCnp < kLanes ? kCnp : kLanes;
 };
-
-// Cameras and observations one call of the shipped right-hand-side tops holds (their MaxCameras and MaxObs
-// in hls/tops/shipped_tops.txt, static_assert-ed by the tops): the cycle model cuts a problem into calls as
-// the host's device layer does (call_run_end over cam_ptr).
-constexpr int kERhsTopCameras = 4096;
-constexpr int kERhsTopObs = 262144;
 
 // @param m            cameras of this call (<= MaxCameras)
 // @param np           points of this call (eps_b holds np words); every observation's point must be below it

@@ -32,14 +32,15 @@
 //                     B 6s and error 2s per observation (gathers)
 //   augment           cameras: U in, U* out 81ms each | points: V in, V* out 9ns each
 //   v_inverse         V* in, V*^-1 out 9ns each
-//   y_blocks          W 27nnz s, obs_point 4nnz, Y out 27nnz s; V*^-1 9s per observation (gather)
+//   y_blocks          the packed top's streams (y_blocks_packed, below)
 //   s_tiles           the packed engine's streams (s_tile_engine_packed, below)
 //   e_rhs             the packed top's streams (reduced_rhs_packed, below)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
 //   back_substitution the packed top's streams (back_substitution_packed, below)
-// Steps other than s_tiles, e_rhs and back_substitution are modeled as if each had a top of that shape;
-// only the S-tile engine (hls/tops/sba_stile_*), the right-hand side (hls/tops/sba_erhs_*) and the back
-// substitution (hls/tops/sba_backsub_*) have one, so only their figures describe code in this repository.
+// Steps other than y_blocks, s_tiles, e_rhs and back_substitution are modeled as if each had a top of that
+// shape; only the Y blocks (hls/tops/sba_yblocks_*), the S-tile engine (hls/tops/sba_stile_*), the
+// right-hand side (hls/tops/sba_erhs_*) and the back substitution (hls/tops/sba_backsub_*) have one, so only
+// their figures describe code in this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
@@ -51,6 +52,7 @@
 #include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
+#include "hls/sba/y_blocks.hpp"
 
 namespace lmhls {
 namespace sba {
@@ -374,6 +376,47 @@ ModelBackSubCalls:
   return c;
 }
 
+// Cost of the packed Y blocks (y_blocks_packed) on a layout, in the camera runs of the right-hand side's
+// calls (call_run_end over cam_ptr), as its loop runs (Lat = Mem::kAxiLatency, W = YWords<T>, II = W::kII
+// unless the requests in flight bound it): per call of n_c observations, (2 Lat + kY) + II (n_c - 1), with
+// 4 n_c bytes of point indices (32-bit bundle), 64 W::kBlock n_c bytes of W in and of Y out, and n_c
+// gathers of 64 W::kVinv bytes of V*^-1. On chip: the m_axi ports' buffers only.
+template <class Fpu, class Mem>
+StepCost y_blocks_packed_cost(int m, const int* cam_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef YWords<T> Wd;
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+ModelYCalls:
+  for (int first = 0; first < m;) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
+    const long n = cam_ptr[end] - cam_ptr[first];
+    PhaseTraffic<Mem> t;
+    t.stream(4 * n, 32), t.stream(wbytes * Wd::kBlock * n), t.stream(wbytes * Wd::kBlock * n);
+    t.gather(n, wbytes * Wd::kVinv);
+    add_phase(c, pipelined_loop_cycles(2 * lat + SbaDepths<Fpu>::kY, axi_gather_ii<Mem>(Wd::kII), n), t, mhz);
+    first = end;
+  }
+  // The buffers the tops' m_axi options imply (hls/tops/templates/sba_yblocks.cpp.in): point indices and W
+  // read 16 requests x 16 beats, V*^-1 64 requests x one block, Y written 16 x 16.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  c.bram18k = axi_port_buffer_bram18k(kRd, kBurst, 32) + axi_port_buffer_bram18k(kRd, kBurst, kWord) +
+              axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kVinv, kWord) +
+              axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  return c;
+}
+
+// DSP48 of the packed Y blocks: 81 multipliers and 54 adders (27 three-term products) shared W::kII ways (an
+// estimate, not a synthesis result).
+template <class Fpu>
+constexpr int y_blocks_dsp() {
+  typedef typename FpuScalar<Fpu>::type T;
+  return (81 * Fpu::kMulDsp + 54 * Fpu::kAddDsp + YWords<T>::kII - 1) / YWords<T>::kII;
+}
+
 // Cost of the packed right-hand side (reduced_rhs_packed) on a layout, cut into calls of the shipped tops'
 // size as the host cuts it (call_run_end over cam_ptr), as its loops run (Lat = Mem::kAxiLatency,
 // W = ERhsWords<T>, L = FpuStructure lanes, II = W::kTermII unless the requests in flight bound it):
@@ -397,7 +440,7 @@ StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
 ModelERhsCalls:
   for (int first = 0; first < m;) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, m, cam_ptr, kERhsTopCameras, kERhsTopObs);
+    const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
     most_cameras = end - first > most_cameras ? end - first : most_cameras;
     PhaseTraffic<Mem> tc;
     tc.stream(4L * (end - first), 32);
@@ -542,12 +585,7 @@ ModelInitSteps:
     t.stream(9 * n * s), t.stream(9 * n * s);
     add_phase(rep.cost[kStepVInverse], pipelined_loop_cycles(Dp::kVInverse, 1, n), t, mhz);
   }
-  {  // y_blocks
-    PhaseTraffic<Mem> t;
-    t.stream(27 * nnz * s), t.stream(oi), t.stream(27 * nnz * s);
-    t.gather(nnz, 9 * s);
-    add_phase(rep.cost[kStepY], pipelined_loop_cycles(Dp::kY, 1, nnz), t, mhz);
-  }
+  rep.cost[kStepY] = y_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.engine_cycles = 0;
   rep.cost[kStepSTiles] =
       s_tile_engine_cost<Fpu, FoldWidth, TermII, Mem>(m, cam_ptr, num_pairs, pair_ptr, &rep.engine_cycles);

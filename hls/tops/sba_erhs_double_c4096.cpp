@@ -27,7 +27,7 @@ typedef lmhls::sba::ERhsWords<double> Wd;
 static_assert(cfg::kBlockWords == Wd::kBlock && cfg::kCameraWords == Wd::kCamera && Wd::kPoint == 1 &&
                   cfg::kTermII == Wd::kTermII && cfg::kStoreII == Wd::kStoreII,
               "words per Y block and camera, one word per eps_b, the observation and store loops' II");
-static_assert(cfg::kMaxCameras == lmhls::sba::kERhsTopCameras && cfg::kMaxObs == lmhls::sba::kERhsTopObs,
+static_assert(cfg::kMaxCameras == lmhls::sba::kCameraRunCameras && cfg::kMaxObs == lmhls::sba::kCameraRunObs,
               "the call size the cycle model and the host cut problems by");
 // The AXI options of the pragmas below, as the model prices them.
 static_assert(lmhls::Kc705Memory::kAxiLatency == 64 && lmhls::Kc705Memory::kAxiReadOutstanding == 16 &&

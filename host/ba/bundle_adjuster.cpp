@@ -34,6 +34,7 @@
 #include "host/device/back_sub_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
+#include "host/device/y_blocks_top.hpp"
 
 namespace lmhls::ba {
 namespace {
@@ -78,7 +79,7 @@ class Adjuster {
     if (opt_.solver == SolverKind::kMatrixFree && on_top)
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
-                                 " (the S-tile, right-hand-side and back-substitution tops) has nothing to run: use --solver pcg, sparse or dense with it");
+                                 " (the Y-block, S-tile, right-hand-side and back-substitution tops) have nothing to run: use --solver pcg, sparse or dense with it");
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -112,7 +113,9 @@ class Adjuster {
                                                                vis_.term_y, vis_.term_w});
       back_sub_on_top_.emplace(opt_.device,
                                device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
-      e_rhs_on_top_.emplace(opt_.device, device::ERhsLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      res.y_use = top_use(*y_on_top_);
       res.s_tile_use = top_use(*s_tiles_on_top_);
       res.e_rhs_use = top_use(*e_rhs_on_top_);
       res.back_sub_use = top_use(*back_sub_on_top_);
@@ -366,7 +369,12 @@ class Adjuster {
       switch_to_sparse(step, res);
       return compute_step(mu, step, res);
     }
-    timed(sba::kStepY, [&] { steps_->y_blocks(W_.data(), Vi_.data(), Y_.data()); });
+    timed(sba::kStepY, [&] {
+      if (y_on_top_)
+        y_on_top_->run(W_.data(), Vi_.data(), Y_.data());
+      else
+        steps_->y_blocks(W_.data(), Vi_.data(), Y_.data());
+    });
     timed(sba::kStepSTiles, [&] {
       if (s_tiles_on_top_)
         s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
@@ -573,6 +581,7 @@ class Adjuster {
   std::vector<T> S_;
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
+  std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks
   std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution
   std::unique_ptr<WorkerPool> pool_;

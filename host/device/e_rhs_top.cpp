@@ -46,42 +46,12 @@ const ERhsTop& e_rhs_top_for(bool single_precision) {
                                          " (hls/tops/shipped_tops.txt lists the tops)");
 }
 
-std::vector<ERhsCallPlan> plan_e_rhs_calls(const ERhsTop& top, const ERhsLayout& L) {
-  const int obs_limit = std::min(top.max_obs, top.max_points);  // each observation names at most one new point
-  std::vector<ERhsCallPlan> plan;
-  std::vector<int> local;  // global point -> local id in the current call, -1 if none
-  for (int first = 0; first < L.m;) {
-    const int end = sba::call_run_end(first, L.m, L.cam_ptr.data(), top.max_cameras, obs_limit);
-    const int o0 = L.cam_ptr[static_cast<std::size_t>(first)], o1 = L.cam_ptr[static_cast<std::size_t>(end)];
-    if (o1 - o0 > obs_limit)
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + ": camera " + std::to_string(first) +
-                                             " has " + std::to_string(o1 - o0) + " observations, more than " +
-                                             std::to_string(obs_limit) +
-                                             " (no call of the top can hold it; use --backend template)");
-    ERhsCallPlan call;
-    call.first_camera = first;
-    call.first_obs = o0;
-    for (int j = first; j < end; ++j)
-      call.counts.push_back(L.cam_ptr[static_cast<std::size_t>(j) + 1] - L.cam_ptr[static_cast<std::size_t>(j)]);
-    for (int o = o0; o < o1; ++o) {
-      const int i = L.obs_point[static_cast<std::size_t>(o)];
-      if (static_cast<std::size_t>(i) >= local.size()) local.resize(static_cast<std::size_t>(i) + 1, -1);
-      if (local[static_cast<std::size_t>(i)] < 0) {
-        local[static_cast<std::size_t>(i)] = static_cast<int>(call.points.size());
-        call.points.push_back(i);
-      }
-      call.obs_local.push_back(local[static_cast<std::size_t>(i)]);
-    }
-    for (int i : call.points) local[static_cast<std::size_t>(i)] = -1;
-    plan.push_back(std::move(call));
-    first = end;
-  }
-  return plan;
-}
 
 template <class T>
-ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const ERhsLayout& layout)
-    : options_(options), top_(e_rhs_top_for(sizeof(T) == 4)), plan_(plan_e_rhs_calls(top_, layout)) {
+ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout)
+    : options_(options),
+      top_(e_rhs_top_for(sizeof(T) == 4)),
+      plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
   typedef sba::ERhsWords<T> Wd;
   counts_.resize(static_cast<std::size_t>(top_.max_cameras));
   obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
@@ -90,7 +60,7 @@ ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const ERhsLayout& layout
   eps_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
   e_.resize(eps_a_.size());
   const long word = sizeof(AxiWord512<T>);
-  for (const ERhsCallPlan& c : plan_) {
+  for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
     bytes_.to_device += 4 * mc + 4 * no + word * (no * Wd::kBlock + static_cast<long>(c.points.size()) + mc * Wd::kCamera);
     bytes_.from_device += word * mc * Wd::kCamera;
@@ -101,7 +71,7 @@ template <class T>
 void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
   typedef sba::ERhsWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
-    const ERhsCallPlan& call = plan_[c];
+    const CameraRunCall& call = plan_[c];
     int m = static_cast<int>(call.counts.size()), np = static_cast<int>(call.points.size());
     const long no = static_cast<long>(call.obs_local.size());
     std::copy(call.counts.begin(), call.counts.end(), counts_.begin());

@@ -2,11 +2,9 @@
 // side of hls/tops/sba_erhs_*.
 //
 // A top holds at most MaxCameras cameras and MaxObs observations per call; the cameras of a problem are
-// cut into runs of consecutive cameras by call_run_end (hls/sba/call_runs.hpp), the cut the cycle model
-// prices too. Per call the host packs the cameras' observation counts and eps_a, their Y blocks (one
-// contiguous range of the CCS order) and, for the points those observations see, renumbered in first-use
-// order, their eps_b and each observation's local point. The plan depends on the visibility only, so it is
-// made once per problem; each LM step then packs, calls and unpacks.
+// cut into the camera runs of camera_runs.hpp. Per call the host packs the cameras' observation counts
+// and eps_a, their Y blocks (one contiguous range of the CCS order) and, for the call's points, their eps_b
+// and each observation's local point. Each LM step packs, calls and unpacks.
 #pragma once
 
 #include <vector>
@@ -14,6 +12,7 @@
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "host/device/backend.hpp"
+#include "host/device/camera_runs.hpp"
 #include "host/device/top_call.hpp"
 
 namespace lmhls::device {
@@ -29,29 +28,11 @@ const std::vector<ERhsTop>& shipped_e_rhs_tops();
 // listed.
 const ERhsTop& e_rhs_top_for(bool single_precision);
 
-// The camera side of the whole problem (host/ba/visibility.hpp's arrays, CCS observation order).
-struct ERhsLayout {
-  int m;
-  const std::vector<int>& cam_ptr;    // m + 1
-  const std::vector<int>& obs_point;  // per observation, its point
-};
-
-// One call: cameras [first_camera, first_camera + counts.size()), observations from first_obs on.
-struct ERhsCallPlan {
-  int first_camera = 0, first_obs = 0;
-  std::vector<int> counts;
-  std::vector<int> obs_local;  // per observation of the call, its point in the call
-  std::vector<int> points;     // global point of local point l
-};
-
-// Cuts the cameras into calls of `top` (see above). Fails naming the camera that no call holds.
-std::vector<ERhsCallPlan> plan_e_rhs_calls(const ERhsTop& top, const ERhsLayout& layout);
-
 // e of a whole problem on a shipped top, call after call.
 template <class T>
 class ERhsDevice {
  public:
-  ERhsDevice(const DeviceOptions& options, const ERhsLayout& layout);
+  ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout);
 
   // e (9 per camera) from eps_a (9 per camera), Y (27 per observation) and eps_b (3 per point), flat as
   // the host's kernels hold them.
@@ -65,7 +46,7 @@ class ERhsDevice {
  private:
   DeviceOptions options_;
   const ERhsTop& top_;
-  std::vector<ERhsCallPlan> plan_;
+  std::vector<CameraRunCall> plan_;
   // Argument buffers at the ports' depths, reused by every call.
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> y_, eps_b_, eps_a_, e_;

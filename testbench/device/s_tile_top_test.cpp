@@ -22,6 +22,7 @@
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/y_blocks.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
@@ -29,6 +30,7 @@
 #include "host/device/back_sub_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
+#include "host/device/y_blocks_top.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -168,11 +170,39 @@ void expect_e_rhs_equal_flat_kernel() {
             sba::SbaStatus::kOk);
   DeviceOptions o;
   o.backend = Backend::kCsim;
-  ERhsDevice<T> dev(o, ERhsLayout{v.m, v.cam_ptr, v.obs_point});
+  ERhsDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
   EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
   dev.run(ea.data(), y.data(), eb.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
 }
+
+// The Y blocks of the same problem, in the same 2 camera runs, equal the flat kernel's to the bit.
+template <class T>
+void expect_y_blocks_equal_flat_kernel() {
+  ba::SyntheticOptions so;
+  so.cameras = 4500;
+  so.points = 9000;
+  so.seed = 8;
+  so.min_views = 2;
+  so.max_views = 3;
+  const ba::Visibility v = ba::build_visibility(ba::make_synthetic(so).initial);
+  const std::vector<T> w = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 11), vinv = blocks<T>(9 * static_cast<std::size_t>(v.n), 12);
+  std::vector<T> flat(w.size()), on_top(w.size(), T(-7));
+  constexpr int kPoints = 1 << 14, kObs = 1 << 16;
+  ASSERT_LE(v.n, kPoints);
+  ASSERT_LE(v.nnz, kObs);
+  ASSERT_EQ((sba::y_blocks<T, kPoints, kObs>(v.nnz, v.obs_point.data(), w.data(), vinv.data(), flat.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  YBlocksDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
+  EXPECT_EQ(dev.calls(), 2) << "4500 cameras in runs of at most 4096";
+  dev.run(w.data(), vinv.data(), on_top.data());
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27;
+}
+
+TEST(DeviceYBlocks, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_y_blocks_equal_flat_kernel<float>(); }
+TEST(DeviceYBlocks, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_y_blocks_equal_flat_kernel<double>(); }
 
 TEST(DeviceERhs, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<float>(); }
 TEST(DeviceERhs, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<double>(); }
@@ -181,7 +211,8 @@ TEST(DeviceERhs, ACameraOverTheCallIsRefusedNamingIt) {
   const int n = 262145;
   std::vector<int> cam_ptr = {0, 3, 3 + n}, obs_point(3 + n, 0);
   try {
-    plan_e_rhs_calls(e_rhs_top_for(false), ERhsLayout{2, cam_ptr, obs_point});
+    plan_camera_runs(e_rhs_top_for(false).name, e_rhs_top_for(false).max_cameras, e_rhs_top_for(false).max_obs,
+                     e_rhs_top_for(false).max_points, CameraRunLayout{2, cam_ptr, obs_point});
     FAIL() << "a camera of 262145 observations was accepted";
   } catch (const UserError& e) {
     EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);
@@ -261,6 +292,8 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
+    EXPECT_EQ(b.y_use.top, single ? "sba_yblocks_float_o262144" : "sba_yblocks_double_o262144");
+    EXPECT_EQ(b.y_use.calls, 1);
     EXPECT_EQ(b.e_rhs_use.top, single ? "sba_erhs_float_c4096" : "sba_erhs_double_c4096");
     EXPECT_EQ(b.e_rhs_use.calls, 1);
     EXPECT_EQ(b.back_sub_use.top, single ? "sba_backsub_float_p4096" : "sba_backsub_double_p4096");

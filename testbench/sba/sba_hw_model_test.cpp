@@ -18,6 +18,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/y_blocks.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
 
@@ -82,9 +83,12 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   expect_cost(r.cost[kStepAugment], 12 + 1011, 11 + 1125, 29 + 3215, 29 + 3215, "augment");
   // v_inverse: 64 + 999 = 1063; streams 72000 + 72000: port 1125, dram 3215.
   expect_cost(r.cost[kStepVInverse], 1063, 1125, 3215, 3215, "v_inverse");
-  // y_blocks: 16 + 999 = 1015; streams 216000, 4000, 216000; V^-1 gathered 1000 x 72 B = 2 bursts each
-  // (128000 B, 2000 words): port 3375, dram ceil(436000/44.8 + 128000/22.4) = ceil(9732.14 + 5714.29) = 15447.
-  expect_cost(r.cost[kStepY], 1015, 3375, 15447, 15447, "y_blocks");
+  // y_blocks (packed top, one call of 1000 observations, II 8): 2 x 64 + 16 + 8 x 999 = 8136; point indices
+  // 4000 B (32-bit: 1000 words), W in and Y out 256000 B each (4000 words), V*^-1 gathered 1000 x 128 B
+  // (2 bursts: 128000 B, 2000 words): port 4000, dram ceil(516000/44.8 + 128000/22.4) = ceil(11517.86 +
+  // 5714.29) = 17233. On chip: the port buffers 1 + 15 + 15 + 15.
+  expect_cost(r.cost[kStepY], 8136, 4000, 17233, 17233, "y_blocks");
+  EXPECT_EQ(r.cost[kStepY].bram18k, 46);
   // s_tiles (packed engine, TermII 1, W blocks of 4 words, tiles of 11). Size check: 64 + 1 = 65 (32 B,
   // port 1, dram 1). Row: U* load 65 + 10 = 75 (704 B, port 11, dram 16); Y load 65 + 3999 = 4064 (256000 B,
   // port 4000, dram ceil(5714.29) = 5715) -> 5715. Pair: terms (128 + 16) + 999 + 20 = 1163, records
@@ -125,6 +129,9 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // e_rhs: ceil(27 x 14 / 4) + 8 x 5 x 3 / 8 = 95 + 15 = 110 in double; float ceil(27 x 5 / 2) + 4 x 2 = 68 + 8.
   EXPECT_EQ(e_rhs_dsp<Fpu>(), 110);
   EXPECT_EQ(e_rhs_dsp<Kintex7Fpu200<float>>(), 76);
+  // y_blocks: ceil((81 x 11 + 54 x 3) / 8) = ceil(131.6) = 132 in double; float ceil((81 x 3 + 54 x 2) / 4) = 88.
+  EXPECT_EQ(y_blocks_dsp<Fpu>(), 132);
+  EXPECT_EQ(y_blocks_dsp<Kintex7Fpu200<float>>(), 88);
   long sum = 0;
   for (int s = 0; s < kSbaSteps; ++s) {
     EXPECT_EQ(r.steps.cycles[s], r.cost[s].cycles) << sba_step_name(s);
@@ -458,6 +465,62 @@ void packed_reduced_rhs_matches_flat() {
 
 TEST(ERhsPacked, MatchesFlatKernelFloat) { packed_reduced_rhs_matches_flat<float>(); }
 TEST(ERhsPacked, MatchesFlatKernelDouble) { packed_reduced_rhs_matches_flat<double>(); }
+
+// The packed Y blocks (the tops' form) against the flat kernel: the same products, so Y agrees to the bit,
+// with the points renumbered into a call's local ids as the host does. Then its refusals.
+template <class T>
+void packed_y_blocks_match_flat() {
+  constexpr int kPoints = 30, kObs = 200;
+  typedef YWords<T> Wd;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  const int nnz = 150;
+  std::vector<int> obs_point(nnz);
+  for (int& i : obs_point) i = static_cast<int>(rng() % kPoints);
+  std::vector<T> W(27 * kObs), Vinv(9 * kPoints);
+  for (auto* v : {&W, &Vinv})
+    for (auto& x : *v) x = T(val(rng));
+  std::vector<T> flat(27 * kObs, T(0));
+  ASSERT_EQ((y_blocks<T, kPoints, kObs>(nnz, obs_point.data(), W.data(), Vinv.data(), flat.data())), SbaStatus::kOk);
+  std::vector<int> local(kPoints, -1), obs_local(nnz), order;
+  for (int o = 0; o < nnz; ++o) {
+    int& l = local[obs_point[o]];
+    if (l < 0) {
+      l = static_cast<int>(order.size());
+      order.push_back(obs_point[o]);
+    }
+    obs_local[o] = l;
+  }
+  const int np = static_cast<int>(order.size());
+  std::vector<T> vi_local(9 * np);
+  for (int l = 0; l < np; ++l)
+    for (int e = 0; e < 9; ++e) vi_local[9 * l + e] = Vinv[9 * order[l] + e];
+  std::vector<AxiWord512<T>> w(kObs * Wd::kBlock), vi(kPoints * Wd::kVinv), y(kObs * Wd::kBlock);
+  pack_blocks<T, 27, kObs>(nnz, W.data(), w.data());
+  pack_blocks<T, 9, kPoints>(np, vi_local.data(), vi.data());
+  auto run = [&](int n, int n_points, const std::vector<int>& op) {
+    return y_blocks_packed<T, kObs, kPoints>(n, n_points, op.data(), w.data(), vi.data(), y.data());
+  };
+  ASSERT_EQ(run(nnz, np, obs_local), SbaStatus::kOk);
+  std::vector<T> packed(27 * kObs, T(0));
+  unpack_blocks<T, 27, kObs>(nnz, y.data(), packed.data());
+  EXPECT_EQ(packed, flat);
+  for (int o = 0; o < nnz; ++o)
+    for (int e = 27; e < Wd::kBlock * Wd::kLanes; ++e)
+      EXPECT_EQ(y[Wd::kBlock * o + e / Wd::kLanes].v[e % Wd::kLanes], T(0)) << "padding lanes of Y";
+  for (auto& word : y)
+    for (auto& v : word.v) v = T(-3);
+  EXPECT_EQ(run(kObs + 1, np, obs_local), SbaStatus::kTooLarge);
+  EXPECT_EQ(run(nnz, kPoints + 1, obs_local), SbaStatus::kTooLarge);
+  for (const auto& word : y)
+    for (T v : word.v) ASSERT_EQ(v, T(-3));
+  std::vector<int> bad = obs_local;
+  bad[7] = np;
+  EXPECT_EQ(run(nnz, np, bad), SbaStatus::kBadLayout);
+}
+
+TEST(YPacked, MatchesFlatKernelFloat) { packed_y_blocks_match_flat<float>(); }
+TEST(YPacked, MatchesFlatKernelDouble) { packed_y_blocks_match_flat<double>(); }
 
 }  // namespace
 }  // namespace sba

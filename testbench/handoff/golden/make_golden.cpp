@@ -9,6 +9,7 @@
 //    the same weighted symmetric-epipolar objective over rank-2 F found by Eigen's MINPACK
 //    Levenberg-Marquardt with central differences, in double;
 //  * sba: a small visibility pattern with random blocks and S tiles summed in long double;
+//  * sba yblocks: random W blocks and V*^-1 of random points, Y in long double;
 //  * sba erhs: a small camera layout with random blocks and e from sums in long double;
 //  * sba backsub: a small point layout with random blocks and delta_b from sums in long double.
 // Inputs are rounded to float before anything is computed, so float and double tops see the same problem.
@@ -314,6 +315,43 @@ bool write_sba(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba Y blocks
+bool write_sba_yblocks(const std::string& dir, const std::string& top) {
+  const int np = 29, nobs = 133;
+  std::mt19937 rng(29u);
+  // Values k / 1024 as for the other SBA tops: exact in float; each product and 3-term sum is exact in long
+  // double.
+  std::uniform_int_distribution<int> kint(-1024, 1024);
+  auto uni = [&]() { return kint(rng) / 1024.0; };
+  std::vector<double> obs_point(static_cast<std::size_t>(nobs)), w(27 * static_cast<std::size_t>(nobs)),
+      vinv(9 * static_cast<std::size_t>(np));
+  for (auto& i : obs_point) i = static_cast<double>(rng() % np);
+  for (auto* v : {&w, &vinv})
+    for (auto& x : *v) x = uni();
+  std::vector<double> y(w.size());
+  for (std::size_t o = 0; o < static_cast<std::size_t>(nobs); ++o)
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 3; ++c) {
+        long double acc = 0;
+        for (int q = 0; q < 3; ++q)
+          acc += static_cast<long double>(w[27 * o + 3 * r + q]) *
+                 static_cast<long double>(vinv[9 * static_cast<std::size_t>(obs_point[o]) + 3 * q + c]);
+        y[27 * o + 3 * r + c] = static_cast<double>(acc);
+      }
+  std::cerr << top << ": " << np << " points, " << nobs << " observations\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("np", np);
+  in.entry("obs_point", obs_point, 12);
+  in.entry("w", w, 9);
+  in.entry("vinv", vinv, 9);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": Y per observation, row-major 9x3, in long double.");
+  out.entry("y_ref", y, 9);
+  return in.close() && out.close();
+}
+
 // ---------------------------------------------------------------- sba reduced right-hand side
 bool write_sba_erhs(const std::string& dir, const std::string& top) {
   const int m = 7, np = 31;
@@ -459,7 +497,8 @@ int main(int argc, char** argv) {
     } else if (kernel == "sba") {
       std::string arch;
       cols >> arch;
-      ok = arch == "backsub" ? write_sba_backsub(dir, name) : arch == "erhs" ? write_sba_erhs(dir, name) : write_sba(dir, name);
+      ok = arch == "backsub" ? write_sba_backsub(dir, name) : arch == "erhs" ? write_sba_erhs(dir, name)
+                               : arch == "yblocks" ? write_sba_yblocks(dir, name) : write_sba(dir, name);
     } else {
       std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
     }

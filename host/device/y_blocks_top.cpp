@@ -1,0 +1,103 @@
+#include "host/device/y_blocks_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/call_runs.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+#include "host/device/xrt_runtime.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every Y-block top shares (hls/tops/templates/sba_yblocks.hpp.in), its arrays as pointers.
+template <class T>
+using YBlocksTopFunction = int (*)(int, int, const int*, const AxiWord512<T>*, const AxiWord512<T>*, AxiWord512<T>*);
+
+using YBlocksTops = TopTable<YBlocksTop, YBlocksTopFunction>;
+
+const YBlocksTops& table() {
+  static const YBlocksTops t = [] {
+    YBlocksTops out;
+#define LMHLS_ADD_YBLOCKS_TOP(name, scalar)                                                                     \
+  out.add(YBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxObs, tops::name##_config::kMaxPoints}, \
+          &name);
+    LMHLS_SHIPPED_YBLOCKS_TOPS(LMHLS_ADD_YBLOCKS_TOP)
+#undef LMHLS_ADD_YBLOCKS_TOP
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<YBlocksTop>& shipped_y_blocks_tops() { return table().tops; }
+
+const YBlocksTop& y_blocks_top_for(bool single_precision) {
+  for (const YBlocksTop& t : shipped_y_blocks_tops())
+    if (t.single_precision == single_precision) return t;
+  fail(ExitCode::kDeviceUnavailable, std::string("no shipped Y-block top in ") + (single_precision ? "float" : "double") +
+                                         " (hls/tops/shipped_tops.txt lists the tops)");
+}
+
+template <class T>
+YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout)
+    : options_(options),
+      top_(y_blocks_top_for(sizeof(T) == 4)),
+      plan_(plan_camera_runs(top_.name, sba::kCameraRunCameras, top_.max_obs, top_.max_points, layout)) {
+  typedef sba::YWords<T> Wd;
+  obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
+  w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
+  vinv_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kVinv);
+  y_.resize(w_.size());
+  const long word = sizeof(AxiWord512<T>);
+  for (const CameraRunCall& c : plan_) {
+    const long no = static_cast<long>(c.obs_local.size());
+    bytes_.to_device += 4 * no + word * (no * Wd::kBlock + static_cast<long>(c.points.size()) * Wd::kVinv);
+    bytes_.from_device += word * no * Wd::kBlock;
+  }
+}
+
+template <class T>
+void YBlocksDevice<T>::run(const T* w, const T* vinv, T* y) {
+  typedef sba::YWords<T> Wd;
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const CameraRunCall& call = plan_[c];
+    int n = static_cast<int>(call.obs_local.size()), np = static_cast<int>(call.points.size());
+    std::copy(call.obs_local.begin(), call.obs_local.end(), obs_point_.begin());
+    sba::pack_blocks<T, sba::kWBlock, 1>(n, w + sba::kWBlock * static_cast<long>(call.first_obs), w_.data());
+    for (int l = 0; l < np; ++l)
+      sba::pack_blocks<T, sba::kVBlock, 1>(1, vinv + sba::kVBlock * static_cast<long>(call.points[l]),
+                                           &vinv_[static_cast<std::size_t>(Wd::kVinv) * l]);
+    const std::size_t word = sizeof(AxiWord512<T>);
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "n", &n, sizeof n},
+                {K::kScalar, "np", &np, sizeof np},
+                {K::kIn, "obs_point", obs_point_.data(), call.obs_local.size() * sizeof(int)},
+                {K::kIn, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(n)},
+                {K::kIn, "vinv", vinv_.data(), word * Wd::kVinv * call.points.size()},
+                {K::kOut, "y", y_.data(), word * Wd::kBlock * static_cast<std::size_t>(n)}},
+               0};
+    if (options_.backend == Backend::kXrt) {
+      run_on_xrt(options_, tc);
+    } else {
+      const YBlocksTopFunction<T> fn = table().fn(top_.name, T());
+      if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped Y-block top ") + top_.name + " of this precision");
+      tc.status = fn(n, np, obs_point_.data(), w_.data(), vinv_.data(), y_.data());
+    }
+    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
+      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
+                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
+                                             " of " + std::to_string(plan_.size()));
+    sba::unpack_blocks<T, sba::kWBlock, 1>(n, y_.data(), y + sba::kWBlock * static_cast<long>(call.first_obs));
+  }
+}
+
+template class YBlocksDevice<float>;
+template class YBlocksDevice<double>;
+
+}  // namespace lmhls::device

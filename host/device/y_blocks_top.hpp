@@ -1,0 +1,54 @@
+// The Y blocks (Algorithm 1, line 9) through a shipped top: the host side of hls/tops/sba_yblocks_*.
+//
+// A top holds at most MaxObs observations per call; the cameras of a problem are cut into the camera runs
+// of camera_runs.hpp (the right-hand side's calls). Per call the host packs the call's W blocks (one
+// contiguous range of the CCS order), the V*^-1 of the call's points and each observation's local point,
+// and unpacks Y into the same range. Each LM step packs, calls and unpacks.
+#pragma once
+
+#include <vector>
+
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/y_blocks.hpp"
+#include "host/device/backend.hpp"
+#include "host/device/camera_runs.hpp"
+#include "host/device/top_call.hpp"
+
+namespace lmhls::device {
+
+struct YBlocksTop {
+  const char* name;
+  bool single_precision;
+  int max_obs, max_points;
+};
+
+const std::vector<YBlocksTop>& shipped_y_blocks_tops();
+// The shipped Y-block top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const YBlocksTop& y_blocks_top_for(bool single_precision);
+
+// Y of a whole problem on a shipped top, call after call.
+template <class T>
+class YBlocksDevice {
+ public:
+  YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout);
+
+  // Y (27 per observation) from W (27 per observation) and V*^-1 (9 per point), flat as the host's kernels
+  // hold them.
+  void run(const T* w, const T* vinv, T* y);
+
+  const YBlocksTop& top() const { return top_; }
+  int calls() const { return static_cast<int>(plan_.size()); }
+  // Bytes one run (every call of one LM step) moves each way.
+  TransferBytes bytes_per_run() const { return bytes_; }
+
+ private:
+  DeviceOptions options_;
+  const YBlocksTop& top_;
+  std::vector<CameraRunCall> plan_;
+  // Argument buffers at the ports' depths, reused by every call.
+  std::vector<int> obs_point_;
+  std::vector<AxiWord512<T>> w_, vinv_, y_;
+  TransferBytes bytes_;
+};
+
+}  // namespace lmhls::device
