@@ -7,7 +7,8 @@
 // maximum of 1024. S tiles: one step's tiles of a 150-camera banded problem (3 calls of the 64-camera top)
 // against the flat engine at TermII 1 (the template's). Back substitution: one step's delta_b of a
 // 60-camera banded problem of 9000 points (3 calls of the 4096-point top) against the flat kernel. Right-hand
-// side: one step's e of a 4500-camera problem (2 calls of the 4096-camera top) against the flat kernel.
+// side and Y blocks: one step's e and Y of a 4500-camera problem (2 camera runs of at most 4096) against the
+// flat kernels.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,12 +19,14 @@
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/y_blocks.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/device/back_sub_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
+#include "host/device/y_blocks_top.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/synthetic_two_view.hpp"
 
@@ -150,6 +153,20 @@ int main(int argc, char** argv) {
                                                                        ea.data(), y.data(), eb.data(), e.data());
               },
               [&] { dev.run(ea.data(), y.data(), eb.data(), e.data()); });
+    });
+    in_both_precisions([&](auto zero) {
+      using T = decltype(zero);
+      std::vector<T> w(27 * static_cast<std::size_t>(vis.nnz), T(0.25)), vinv(9 * static_cast<std::size_t>(vis.n), T(0.5));
+      std::vector<T> y(w.size());
+      lmhls::device::DeviceOptions d;
+      d.backend = lmhls::device::Backend::kCsim;
+      lmhls::device::YBlocksDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.obs_point});
+      compare(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::y_blocks<T, 1 << 14, 1 << 16>(vis.nnz, vis.obs_point.data(), w.data(), vinv.data(),
+                                                          y.data());
+              },
+              [&] { dev.run(w.data(), vinv.data(), y.data()); });
     });
   }
   return 0;
