@@ -11,8 +11,9 @@ tops (S tiles, back substitution) add @LANES@ (scalars per 512-bit word), @BLOCK
 @CAMERA_WORDS@ and @POINT_WORDS@ (512-bit words of a 9x3 block, a 9x9 tile, a camera's 9 and a point's 12
 scalars: ceil(27 / lanes), ...), @TERM_II@ (the back substitution's clocks per term: the larger of the
 block's and the camera's words), @STORE_II@ (the right-hand side's clocks per stored word: the entries
-of a camera's 9 in one word, min(9, lanes)), @VINV_WORDS@ (words of a 3x3 block) and @Y_II@ (the Y
-blocks' clocks per observation, twice a block's words).
+of a camera's 9 in one word, min(9, lanes)), @VINV_WORDS@ (words of a 3x3 block), @Y_II@ (the Y
+blocks' clocks per observation, twice a block's words) and @VINV_II@ (the inverses' clocks per point,
+twice a 3x3 block's words).
 
 Usage: generate_tops.py [--list hls/tops/shipped_tops.txt] [--tops-dir DIR] [--check]
 """
@@ -29,11 +30,12 @@ SCALAR_BITS = {"float": 32, "double": 64}
 
 
 def template_of(top):
-    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_yblocks, sba_erhs or
-    sba_backsub."""
+    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_vinv, sba_yblocks, sba_erhs
+    or sba_backsub."""
     if top["kernel"] == "rfm":
         return "rfm_lm"
-    return {"backsub": "sba_backsub", "erhs": "sba_erhs", "yblocks": "sba_yblocks"}.get(top["arch"], "sba_stile")
+    return {"backsub": "sba_backsub", "erhs": "sba_erhs", "yblocks": "sba_yblocks", "vinv": "sba_vinv"}.get(
+        top["arch"], "sba_stile")
 
 
 def values_of(top):
@@ -56,8 +58,10 @@ def values_of(top):
         v["STORE_II"] = str(min(9, lanes))
         v["VINV_WORDS"] = str(-(-9 // lanes))
         v["Y_II"] = str(2 * int(v["BLOCK_WORDS"]))
-        if not re.match(r"stile_ii\d+$|yblocks$|erhs$|backsub$", top["arch"]):
-            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, yblocks, erhs or backsub" % (top["name"], top["arch"]))
+        v["VINV_II"] = str(2 * int(v["VINV_WORDS"]))
+        if not re.match(r"stile_ii\d+$|vinv$|yblocks$|erhs$|backsub$", top["arch"]):
+            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, vinv, yblocks, erhs or backsub" %
+                             (top["name"], top["arch"]))
     else:
         raise ValueError("%s: kernel '%s' is not rfm or sba" % (top["name"], top["kernel"]))
     return v

@@ -31,16 +31,16 @@
 //   eps_a_eps_b       eps_a: A 18nnz s, error 2nnz s, cam_ptr, out 9ms | eps_b: point_ptr, point_obs, out 3ns;
 //                     B 6s and error 2s per observation (gathers)
 //   augment           cameras: U in, U* out 81ms each | points: V in, V* out 9ns each
-//   v_inverse         V* in, V*^-1 out 9ns each
+//   v_inverse         the packed top's streams (v_inverse_packed, below)
 //   y_blocks          the packed top's streams (y_blocks_packed, below)
 //   s_tiles           the packed engine's streams (s_tile_engine_packed, below)
 //   e_rhs             the packed top's streams (reduced_rhs_packed, below)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
 //   back_substitution the packed top's streams (back_substitution_packed, below)
-// Steps other than y_blocks, s_tiles, e_rhs and back_substitution are modeled as if each had a top of that
-// shape; only the Y blocks (hls/tops/sba_yblocks_*), the S-tile engine (hls/tops/sba_stile_*), the
-// right-hand side (hls/tops/sba_erhs_*) and the back substitution (hls/tops/sba_backsub_*) have one, so only
-// their figures describe code in this repository.
+// Steps other than v_inverse, y_blocks, s_tiles, e_rhs and back_substitution are modeled as if each had a
+// top of that shape; only the inverses (hls/tops/sba_vinv_*), the Y blocks (sba_yblocks_*), the S-tile
+// engine (sba_stile_*), the right-hand side (sba_erhs_*) and the back substitution (sba_backsub_*) have
+// one, so only their figures describe code in this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
@@ -52,6 +52,7 @@
 #include "hls/sba/s_solve.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_layout.hpp"
+#include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 
 namespace lmhls {
@@ -376,6 +377,39 @@ ModelBackSubCalls:
   return c;
 }
 
+// Cost of the packed inverses (v_inverse_packed): runs of kVInverseTopPoints points as the host cuts them, per
+// call of n_c points (Lat + kVInverse) + II (n_c - 1) (W = VInverseWords<T>, II = W::kII), with 64 W::kBlock
+// n_c bytes of V* in and of V*^-1 out. On chip: the m_axi ports' buffers only.
+template <class Fpu, class Mem>
+StepCost v_inverse_packed_cost(int n) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef VInverseWords<T> Wd;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+ModelVInverseCalls:
+  for (int first = 0; first < n; first += kVInverseTopPoints) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=64
+    const long np = n - first < kVInverseTopPoints ? n - first : kVInverseTopPoints;
+    PhaseTraffic<Mem> t;
+    t.stream(wbytes * Wd::kBlock * np), t.stream(wbytes * Wd::kBlock * np);
+    add_phase(c, pipelined_loop_cycles(Mem::kAxiLatency + SbaDepths<Fpu>::kVInverse, Wd::kII, np), t, mhz);
+  }
+  // The buffers the tops' m_axi options imply (hls/tops/templates/sba_vinv.cpp.in): V* read 16 requests x
+  // 16 beats, V*^-1 written 16 x 16.
+  c.bram18k = axi_port_buffer_bram18k(Mem::kAxiReadOutstanding, Mem::kAxiReadBurst, Mem::kMaxAxiWordBits) +
+              axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, Mem::kMaxAxiWordBits);
+  return c;
+}
+
+// DSP48 of the packed inverses: invert_spd3's 30 multipliers and 11 adders (its divider takes no DSP48 by
+// the FPU table) shared W::kII ways (an estimate, not a synthesis result).
+template <class Fpu>
+constexpr int v_inverse_dsp() {
+  typedef typename FpuScalar<Fpu>::type T;
+  return (30 * Fpu::kMulDsp + 11 * Fpu::kAddDsp + VInverseWords<T>::kII - 1) / VInverseWords<T>::kII;
+}
+
 // Cost of the packed Y blocks (y_blocks_packed) on a layout, in the camera runs of the right-hand side's
 // calls (call_run_end over cam_ptr), as its loop runs (Lat = Mem::kAxiLatency, W = YWords<T>, II = W::kII
 // unless the requests in flight bound it): per call of n_c observations, (2 Lat + kY) + II (n_c - 1), with
@@ -580,11 +614,7 @@ ModelInitSteps:
     tp.stream(9 * n * s), tp.stream(9 * n * s);
     add_phase(rep.cost[kStepAugment], pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, n), tp, mhz);
   }
-  {  // v_inverse
-    PhaseTraffic<Mem> t;
-    t.stream(9 * n * s), t.stream(9 * n * s);
-    add_phase(rep.cost[kStepVInverse], pipelined_loop_cycles(Dp::kVInverse, 1, n), t, mhz);
-  }
+  rep.cost[kStepVInverse] = v_inverse_packed_cost<Fpu, Mem>(n);
   rep.cost[kStepY] = y_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.engine_cycles = 0;
   rep.cost[kStepSTiles] =

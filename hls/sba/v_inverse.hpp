@@ -7,6 +7,7 @@
 #pragma once
 
 #include "hls/common/hls_math.hpp"
+#include "hls/fpu/memory_model.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -62,6 +63,71 @@ ApplyVInverse:
       t[kPnp * i + r] = vi[kPnp * r] * xi[0] + vi[kPnp * r + 1] * xi[1] + vi[kPnp * r + 2] * xi[2];
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Packed form: the inverses the tops synthesize (hls/tops/sba_vinv_*).
+//
+// A call takes a run of at most kVInverseTopPoints points (host/device/v_inverse_top.hpp cuts a problem into
+// such runs); nothing is on chip but the pipeline:
+//   vstar        V*_i, kBlock words per point, in point order
+//   vinv         out: V*_i^-1, kBlock words per point (padding lanes 0)
+// Schedule: one pipelined loop over the call's points at II = kII = 2 kBlock (float 2, double 4). A block in
+// and a block out would allow kBlock, but the step streams 2 x 64 kBlock bytes per point from and to DDR3,
+// which at the model's sequential efficiency takes longer than 2 kBlock clocks (2.9 in float, 5.7 in
+// double), so sharing each operator 2 kBlock ways halves the DSP48 for no modeled time.
+
+// Words of the packed streams for scalar T, and the loop's II.
+template <class T>
+struct VInverseWords {
+  static constexpr int kLanes = AxiWord512<T>::kLanes;
+  static constexpr int kBlock = words_per_block(kVBlock, kLanes);  // V*_i, V*_i^-1: 1 (float), 2 (double)
+  static constexpr int kII = 2 * kBlock;
+};
+
+// Points one call of the shipped inverse tops holds (their MaxPoints in hls/tops/shipped_tops.txt,
+// static_assert-ed by the tops): the host and the cycle model cut a problem into runs of that many.
+constexpr int kVInverseTopPoints = 262144;
+
+// @param n            points of this call (<= MaxPoints)
+// Returns kTooLarge (nothing written) if n exceeds MaxPoints, kSingular if a block's determinant is not
+// positive or not finite (its words are then 0, every other block's inverse is written), else kOk.
+template <class T, int MaxPoints>
+SbaStatus v_inverse_packed(int n, const AxiWord512<T> vstar[MaxPoints * VInverseWords<T>::kBlock],
+                           AxiWord512<T> vinv[MaxPoints * VInverseWords<T>::kBlock]) {
+  typedef VInverseWords<T> Wd;
+  constexpr int kLanes = Wd::kLanes;
+  constexpr int kII = Wd::kII;  // pragma argument: a plain constexpr name (UG1399)
+  (void)kII;
+  if (n < 0 || n > MaxPoints) return SbaStatus::kTooLarge;
+  bool ok = true;
+VInversePackedPoints:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
+#pragma HLS PIPELINE II=kII
+    T v[kVBlock], inv[kVBlock];
+#pragma HLS ARRAY_PARTITION variable=v complete
+#pragma HLS ARRAY_PARTITION variable=inv complete
+  VInversePackedClear:
+    for (int e = 0; e < kVBlock; ++e) {
+#pragma HLS UNROLL
+      inv[e] = T(0);  // what a singular block's words hold
+    }
+    unpack_words<T, kVBlock, Wd::kBlock>(vstar + static_cast<long>(Wd::kBlock) * i, v);
+    ok = invert_spd3(v, inv) && ok;
+  VInversePackedStore:
+    for (int q = 0; q < Wd::kBlock; ++q) {
+#pragma HLS UNROLL
+      AxiWord512<T> word;
+    VInversePackedStoreLanes:
+      for (int l = 0; l < kLanes; ++l) {
+#pragma HLS UNROLL
+        word.v[l] = q * kLanes + l < kVBlock ? inv[q * kLanes + l] : T(0);
+      }
+      vinv[static_cast<long>(Wd::kBlock) * i + q] = word;
+    }
+  }
+  return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
 
 }  // namespace sba

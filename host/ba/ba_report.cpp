@@ -122,6 +122,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                        {"balanced_term_ii", r.kc705_balanced_term_ii},
                        {"balanced_dsp_estimate", r.kc705_balanced_dsp}}},
                      {"device", device_json(r.backend, r.s_tile_use)}}},
+                   {"v_inverse", {{"dsp_estimate", r.v_inverse_dsp}, {"device", device_json(r.backend, r.v_inverse_use)}}},
                    {"y_blocks", {{"dsp_estimate", r.y_blocks_dsp}, {"device", device_json(r.backend, r.y_use)}}},
                    {"e_rhs", {{"dsp_estimate", r.e_rhs_dsp}, {"device", device_json(r.backend, r.e_rhs_use)}}},
                    {"back_substitution",

@@ -34,6 +34,7 @@
 #include "host/device/back_sub_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
+#include "host/device/v_inverse_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 
 namespace lmhls::ba {
@@ -79,7 +80,7 @@ class Adjuster {
     if (opt_.solver == SolverKind::kMatrixFree && on_top)
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
-                                 " (the Y-block, S-tile, right-hand-side and back-substitution tops) have nothing to run: use --solver pcg, sparse or dense with it");
+                                 " (the SBA tops from V*^-1 to the back substitution) have nothing to run: use --solver pcg, sparse or dense with it");
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -113,7 +114,9 @@ class Adjuster {
                                                                vis_.term_y, vis_.term_w});
       back_sub_on_top_.emplace(opt_.device,
                                device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
+      v_inverse_on_top_.emplace(opt_.device, vis_.n);
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      res.v_inverse_use = top_use(*v_inverse_on_top_);
       e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.y_use = top_use(*y_on_top_);
       res.s_tile_use = top_use(*s_tiles_on_top_);
@@ -345,7 +348,10 @@ class Adjuster {
       sba::augment_blocks<T, Mx::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
     });
     bool ok = true;
-    timed(sba::kStepVInverse, [&] { ok = sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk; });
+    timed(sba::kStepVInverse, [&] {
+      ok = v_inverse_on_top_ ? v_inverse_on_top_->run(Vs_.data(), Vi_.data())
+                             : sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk;
+    });
     if (!ok) return false;
     if (!tiles_) {
       const int cap = matrix_free_cap();
@@ -581,6 +587,7 @@ class Adjuster {
   std::vector<T> S_;
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
+  std::optional<device::VInverseDevice<T>> v_inverse_on_top_;  // V*^-1
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks
   std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution

@@ -45,6 +45,7 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.back_sub_dsp = sba::back_sub_dsp<Fpu>();
   res.e_rhs_dsp = sba::e_rhs_dsp<Fpu>();
   res.y_blocks_dsp = sba::y_blocks_dsp<Fpu>();
+  res.v_inverse_dsp = sba::v_inverse_dsp<Fpu>();
   const sba::SbaCycleReport variants[] = {variant<Fpu, 1>(vis), variant<Fpu, 2>(vis), variant<Fpu, 3>(vis),
                                           variant<Fpu, 4>(vis), variant<Fpu, 5>(vis), variant<Fpu, 6>(vis),
                                           variant<Fpu, 7>(vis), variant<Fpu, 8>(vis), variant<Fpu, 9>(vis)};

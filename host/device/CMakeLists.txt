@@ -10,6 +10,7 @@ set(sba_rows "")
 set(backsub_rows "")
 set(erhs_rows "")
 set(yblocks_rows "")
+set(vinv_rows "")
 set(top_sources "")
 foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
   if(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "rfm")
@@ -41,6 +42,8 @@ LMHLS_DEFINE_RFM_CSIM_ENTRY(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${clone
     string(APPEND includes "#include \"hls/tops/${name}.hpp\"\n")
     if(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "backsub")
       string(APPEND backsub_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "vinv")
+      string(APPEND vinv_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "yblocks")
       string(APPEND yblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "erhs")
@@ -67,6 +70,10 @@ ${rfm_rows}
 #define LMHLS_SHIPPED_SBA_TOPS(X) \\
 ${sba_rows}
 
+// X(name, scalar) for every shipped inverse top, in list order.
+#define LMHLS_SHIPPED_VINV_TOPS(X) \\
+${vinv_rows}
+
 // X(name, scalar) for every shipped Y-block top, in list order.
 #define LMHLS_SHIPPED_YBLOCKS_TOPS(X) \\
 ${yblocks_rows}
@@ -80,7 +87,7 @@ ${erhs_rows}
 ${backsub_rows}
 " @ONLY)
 
-add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_runs.cpp e_rhs_top.cpp y_blocks_top.cpp rfm_top.cpp s_tile_top.cpp top_call.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_runs.cpp e_rhs_top.cpp y_blocks_top.cpp rfm_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

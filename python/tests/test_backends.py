@@ -85,6 +85,7 @@ def test_bundle_adjust_on_csim_matches_the_template(tmp_path):
     assert back_sub["top"] == "sba_backsub_double_p4096" and back_sub["calls_per_step"] == 1
     assert c.summary["hw_model"]["e_rhs"]["device"]["top"] == "sba_erhs_double_c4096"
     assert c.summary["hw_model"]["y_blocks"]["device"]["top"] == "sba_yblocks_double_o262144"
+    assert c.summary["hw_model"]["v_inverse"]["device"]["top"] == "sba_vinv_double_p262144"
 
 
 

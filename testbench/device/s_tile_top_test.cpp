@@ -22,6 +22,7 @@
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
@@ -30,6 +31,7 @@
 #include "host/device/back_sub_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
+#include "host/device/v_inverse_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 
 namespace lmhls::device {
@@ -176,6 +178,30 @@ void expect_e_rhs_equal_flat_kernel() {
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
 }
 
+// The inverses of more points than one call holds (300000 > 262144: 2 calls) equal the flat kernel's to
+// the bit; a singular block makes run() report it, as the template's status does, without failing.
+template <class T>
+void expect_v_inverse_equal_flat_kernel() {
+  const int n = 300000;
+  std::vector<T> v = blocks<T>(9 * static_cast<std::size_t>(n), 13);
+  for (int i = 0; i < n; ++i)  // diagonally dominant: SPD
+    for (int d = 0; d < 3; ++d) v[9 * static_cast<std::size_t>(i) + 4 * d] += T(4);
+  std::vector<T> flat(v.size()), on_top(v.size(), T(-7));
+  constexpr int kPoints = 1 << 19;
+  ASSERT_EQ((sba::v_inverse<T, kPoints>(n, v.data(), flat.data())), sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  VInverseDevice<T> dev(o, n);
+  EXPECT_EQ(dev.calls(), 2) << "300000 points in calls of at most 262144";
+  EXPECT_TRUE(dev.run(v.data(), on_top.data()));
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "point " << e / 9;
+  for (int e = 0; e < 9; ++e) v[9 * 270000 + e] = T(0);
+  EXPECT_FALSE(dev.run(v.data(), on_top.data())) << "a singular block in the second call";
+}
+
+TEST(DeviceVInverse, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_v_inverse_equal_flat_kernel<float>(); }
+TEST(DeviceVInverse, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_v_inverse_equal_flat_kernel<double>(); }
+
 // The Y blocks of the same problem, in the same 2 camera runs, equal the flat kernel's to the bit.
 template <class T>
 void expect_y_blocks_equal_flat_kernel() {
@@ -292,6 +318,8 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
+    EXPECT_EQ(b.v_inverse_use.top, single ? "sba_vinv_float_p262144" : "sba_vinv_double_p262144");
+    EXPECT_EQ(b.v_inverse_use.calls, 1);
     EXPECT_EQ(b.y_use.top, single ? "sba_yblocks_float_o262144" : "sba_yblocks_double_o262144");
     EXPECT_EQ(b.y_use.calls, 1);
     EXPECT_EQ(b.e_rhs_use.top, single ? "sba_erhs_float_c4096" : "sba_erhs_double_c4096");

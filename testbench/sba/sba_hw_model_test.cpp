@@ -18,6 +18,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/reduced_rhs.hpp"
+#include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
@@ -81,8 +82,11 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // augment: cameras 12 (depth 5 + 1 + 6, one trip), streams 648 + 648: port 11, dram ceil(1296/44.8) = 29;
   // points 12 + 999 = 1011, streams 72000 + 72000: port 1125, dram ceil(144000/44.8) = 3215.
   expect_cost(r.cost[kStepAugment], 12 + 1011, 11 + 1125, 29 + 3215, 29 + 3215, "augment");
-  // v_inverse: 64 + 999 = 1063; streams 72000 + 72000: port 1125, dram 3215.
-  expect_cost(r.cost[kStepVInverse], 1063, 1125, 3215, 3215, "v_inverse");
+  // v_inverse (packed top, one call of 1000 points, II 4): 64 + 64 + 4 x 999 = 4124; V* in and V*^-1 out
+  // 1000 x 128 B each (2000 words): port 2000, dram ceil(256000/44.8) = ceil(5714.29) = 5715. On chip: the
+  // port buffers 15 + 15.
+  expect_cost(r.cost[kStepVInverse], 4124, 2000, 5715, 5715, "v_inverse");
+  EXPECT_EQ(r.cost[kStepVInverse].bram18k, 30);
   // y_blocks (packed top, one call of 1000 observations, II 8): 2 x 64 + 16 + 8 x 999 = 8136; point indices
   // 4000 B (32-bit: 1000 words), W in and Y out 256000 B each (4000 words), V*^-1 gathered 1000 x 128 B
   // (2 bursts: 128000 B, 2000 words): port 4000, dram ceil(516000/44.8 + 128000/22.4) = ceil(11517.86 +
@@ -132,6 +136,9 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // y_blocks: ceil((81 x 11 + 54 x 3) / 8) = ceil(131.6) = 132 in double; float ceil((81 x 3 + 54 x 2) / 4) = 88.
   EXPECT_EQ(y_blocks_dsp<Fpu>(), 132);
   EXPECT_EQ(y_blocks_dsp<Kintex7Fpu200<float>>(), 88);
+  // v_inverse: ceil((30 x 11 + 11 x 3) / 4) = ceil(90.75) = 91 in double; float (30 x 3 + 11 x 2) / 2 = 56.
+  EXPECT_EQ(v_inverse_dsp<Fpu>(), 91);
+  EXPECT_EQ(v_inverse_dsp<Kintex7Fpu200<float>>(), 56);
   long sum = 0;
   for (int s = 0; s < kSbaSteps; ++s) {
     EXPECT_EQ(r.steps.cycles[s], r.cost[s].cycles) << sba_step_name(s);
@@ -521,6 +528,50 @@ void packed_y_blocks_match_flat() {
 
 TEST(YPacked, MatchesFlatKernelFloat) { packed_y_blocks_match_flat<float>(); }
 TEST(YPacked, MatchesFlatKernelDouble) { packed_y_blocks_match_flat<double>(); }
+
+// The packed inverses (the tops' form) against the flat kernel: the same arithmetic, so V*^-1 agrees to the
+// bit; a singular block gives kSingular with its words 0 and every other block still written.
+template <class T>
+void packed_v_inverse_matches_flat() {
+  constexpr int kPoints = 50;
+  typedef VInverseWords<T> Wd;
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  std::vector<T> V(9 * kPoints);
+  for (int i = 0; i < kPoints; ++i) {  // SPD: A A^T + I
+    double a[9];
+    for (double& x : a) x = val(rng);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        V[9 * i + 3 * r + c] = T(a[3 * r] * a[3 * c] + a[3 * r + 1] * a[3 * c + 1] + a[3 * r + 2] * a[3 * c + 2] + (r == c));
+  }
+  std::vector<T> flat(9 * kPoints, T(0));
+  ASSERT_EQ((v_inverse<T, kPoints>(kPoints, V.data(), flat.data())), SbaStatus::kOk);
+  std::vector<AxiWord512<T>> vs(kPoints * Wd::kBlock), vi(kPoints * Wd::kBlock);
+  pack_blocks<T, 9, kPoints>(kPoints, V.data(), vs.data());
+  ASSERT_EQ((v_inverse_packed<T, kPoints>(kPoints, vs.data(), vi.data())), SbaStatus::kOk);
+  std::vector<T> packed(9 * kPoints);
+  unpack_blocks<T, 9, kPoints>(kPoints, vi.data(), packed.data());
+  EXPECT_EQ(packed, flat);
+  for (int i = 0; i < kPoints; ++i)
+    for (int e = 9; e < Wd::kBlock * Wd::kLanes; ++e)
+      EXPECT_EQ(vi[Wd::kBlock * i + e / Wd::kLanes].v[e % Wd::kLanes], T(0)) << "padding lanes of V*^-1";
+  // A zero block: kSingular, its words 0, the others unchanged.
+  for (int e = 0; e < 9; ++e) V[9 * 3 + e] = T(0);
+  pack_blocks<T, 9, kPoints>(kPoints, V.data(), vs.data());
+  EXPECT_EQ((v_inverse_packed<T, kPoints>(kPoints, vs.data(), vi.data())), SbaStatus::kSingular);
+  unpack_blocks<T, 9, kPoints>(kPoints, vi.data(), packed.data());
+  for (int e = 0; e < 9 * kPoints; ++e)
+    EXPECT_EQ(packed[e], e / 9 == 3 ? T(0) : flat[e]) << "entry " << e;
+  for (auto& word : vi)
+    for (auto& v : word.v) v = T(-3);
+  EXPECT_EQ((v_inverse_packed<T, kPoints>(kPoints + 1, vs.data(), vi.data())), SbaStatus::kTooLarge);
+  for (const auto& word : vi)
+    for (T v : word.v) ASSERT_EQ(v, T(-3));
+}
+
+TEST(VInversePacked, MatchesFlatKernelFloat) { packed_v_inverse_matches_flat<float>(); }
+TEST(VInversePacked, MatchesFlatKernelDouble) { packed_v_inverse_matches_flat<double>(); }
 
 }  // namespace
 }  // namespace sba

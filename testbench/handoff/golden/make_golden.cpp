@@ -9,6 +9,7 @@
 //    the same weighted symmetric-epipolar objective over rank-2 F found by Eigen's MINPACK
 //    Levenberg-Marquardt with central differences, in double;
 //  * sba: a small visibility pattern with random blocks and S tiles summed in long double;
+//  * sba vinv: random SPD 3x3 blocks, their inverses by Gauss-Jordan in long double;
 //  * sba yblocks: random W blocks and V*^-1 of random points, Y in long double;
 //  * sba erhs: a small camera layout with random blocks and e from sums in long double;
 //  * sba backsub: a small point layout with random blocks and delta_b from sums in long double.
@@ -315,6 +316,54 @@ bool write_sba(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba point inverses
+bool write_sba_vinv(const std::string& dir, const std::string& top) {
+  const int np = 41;
+  std::mt19937 rng(37u);
+  // V*_i = A A^T + D, A's entries k / 64 and D's diagonal 1 + k / 64 (|k| <= 64): SPD, exact in float, its
+  // inverse computed in long double by Gauss-Jordan with partial pivoting (not the kernel's adjugate).
+  std::uniform_int_distribution<int> kint(-64, 64);
+  std::vector<double> vstar(9 * static_cast<std::size_t>(np)), inv(vstar.size());
+  for (int i = 0; i < np; ++i) {
+    double a[9], d[3];
+    for (double& x : a) x = kint(rng) / 64.0;
+    for (double& x : d) x = 1.0 + std::fabs(kint(rng) / 64.0);
+    long double m[3][6];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const double v = a[3 * r] * a[3 * c] + a[3 * r + 1] * a[3 * c + 1] + a[3 * r + 2] * a[3 * c + 2] + (r == c ? d[r] : 0.0);
+        vstar[9 * static_cast<std::size_t>(i) + 3 * r + c] = v;
+        m[r][c] = v;
+        m[r][3 + c] = r == c ? 1.0L : 0.0L;
+      }
+    for (int c = 0; c < 3; ++c) {
+      int p = c;
+      for (int r = c + 1; r < 3; ++r)
+        if (std::fabs(static_cast<double>(m[r][c])) > std::fabs(static_cast<double>(m[p][c]))) p = r;
+      for (int k = 0; k < 6; ++k) std::swap(m[c][k], m[p][k]);
+      const long double piv = m[c][c];
+      for (int k = 0; k < 6; ++k) m[c][k] /= piv;
+      for (int r = 0; r < 3; ++r)
+        if (r != c) {
+          const long double f = m[r][c];
+          for (int k = 0; k < 6; ++k) m[r][k] -= f * m[c][k];
+        }
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) inv[9 * static_cast<std::size_t>(i) + 3 * r + c] = static_cast<double>(m[r][3 + c]);
+  }
+  std::cerr << top << ": " << np << " points\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("n", np);
+  in.entry("vstar", vstar, 9);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": V*^-1 per point, row-major, Gauss-Jordan in long double.");
+  out.entry("vinv_ref", inv, 9);
+  return in.close() && out.close();
+}
+
 // ---------------------------------------------------------------- sba Y blocks
 bool write_sba_yblocks(const std::string& dir, const std::string& top) {
   const int np = 29, nobs = 133;
@@ -498,7 +547,9 @@ int main(int argc, char** argv) {
       std::string arch;
       cols >> arch;
       ok = arch == "backsub" ? write_sba_backsub(dir, name) : arch == "erhs" ? write_sba_erhs(dir, name)
-                               : arch == "yblocks" ? write_sba_yblocks(dir, name) : write_sba(dir, name);
+                               : arch == "yblocks" ? write_sba_yblocks(dir, name)
+                               : arch == "vinv"    ? write_sba_vinv(dir, name)
+                                                   : write_sba(dir, name);
     } else {
       std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
     }

@@ -1,0 +1,89 @@
+#include "host/device/v_inverse_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+#include "host/device/xrt_runtime.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every inverse top shares (hls/tops/templates/sba_vinv.hpp.in), its arrays as pointers.
+template <class T>
+using VInverseTopFunction = int (*)(int, const AxiWord512<T>*, AxiWord512<T>*);
+
+using VInverseTops = TopTable<VInverseTop, VInverseTopFunction>;
+
+const VInverseTops& table() {
+  static const VInverseTops t = [] {
+    VInverseTops out;
+#define LMHLS_ADD_VINV_TOP(name, scalar) \
+  out.add(VInverseTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints}, &name);
+    LMHLS_SHIPPED_VINV_TOPS(LMHLS_ADD_VINV_TOP)
+#undef LMHLS_ADD_VINV_TOP
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<VInverseTop>& shipped_v_inverse_tops() { return table().tops; }
+
+const VInverseTop& v_inverse_top_for(bool single_precision) {
+  for (const VInverseTop& t : shipped_v_inverse_tops())
+    if (t.single_precision == single_precision) return t;
+  fail(ExitCode::kDeviceUnavailable, std::string("no shipped inverse top in ") + (single_precision ? "float" : "double") +
+                                         " (hls/tops/shipped_tops.txt lists the tops)");
+}
+
+template <class T>
+VInverseDevice<T>::VInverseDevice(const DeviceOptions& options, int points)
+    : options_(options), top_(v_inverse_top_for(sizeof(T) == 4)), n_(points),
+      calls_((points + top_.max_points - 1) / top_.max_points) {
+  typedef sba::VInverseWords<T> Wd;
+  in_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kBlock);
+  out_.resize(in_.size());
+  const long bytes = static_cast<long>(sizeof(AxiWord512<T>)) * Wd::kBlock * n_;
+  bytes_.to_device = bytes;
+  bytes_.from_device = bytes;
+}
+
+template <class T>
+bool VInverseDevice<T>::run(const T* vstar, T* vinv) {
+  typedef sba::VInverseWords<T> Wd;
+  bool ok = true;
+  for (int first = 0, c = 0; first < n_; first += top_.max_points, ++c) {
+    int n = std::min(top_.max_points, n_ - first);
+    sba::pack_blocks<T, sba::kVBlock, 1>(n, vstar + sba::kVBlock * static_cast<long>(first), in_.data());
+    const std::size_t bytes = sizeof(AxiWord512<T>) * Wd::kBlock * static_cast<std::size_t>(n);
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "n", &n, sizeof n}, {K::kIn, "vstar", in_.data(), bytes}, {K::kOut, "vinv", out_.data(), bytes}},
+               0};
+    if (options_.backend == Backend::kXrt) {
+      run_on_xrt(options_, tc);
+    } else {
+      const VInverseTopFunction<T> fn = table().fn(top_.name, T());
+      if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped inverse top ") + top_.name + " of this precision");
+      tc.status = fn(n, in_.data(), out_.data());
+    }
+    if (tc.status == static_cast<int>(sba::SbaStatus::kSingular))
+      ok = false;
+    else if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
+      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
+                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
+                                             " of " + std::to_string(calls_));
+    sba::unpack_blocks<T, sba::kVBlock, 1>(n, out_.data(), vinv + sba::kVBlock * static_cast<long>(first));
+  }
+  return ok;
+}
+
+template class VInverseDevice<float>;
+template class VInverseDevice<double>;
+
+}  // namespace lmhls::device
