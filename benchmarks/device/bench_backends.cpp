@@ -8,7 +8,7 @@
 // against the flat engine at TermII 1 (the template's). Back substitution: one step's delta_b of a
 // 60-camera banded problem of 9000 points (3 calls of the 4096-point top) against the flat kernel. Right-hand
 // side and Y blocks: one step's e and Y of a 4500-camera problem (2 camera runs of at most 4096) against the
-// flat kernels.
+// flat kernels. Inverses: one step's V*^-1 of 300000 points (2 calls of the 262144-point top).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +19,7 @@
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
+#include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
@@ -26,6 +27,7 @@
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
+#include "host/device/v_inverse_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/synthetic_two_view.hpp"
@@ -169,5 +171,18 @@ int main(int argc, char** argv) {
               [&] { dev.run(w.data(), vinv.data(), y.data()); });
     });
   }
+  in_both_precisions([&](auto zero) {
+    using T = decltype(zero);
+    const int n = 300000;
+    std::vector<T> vs(9 * static_cast<std::size_t>(n), T(0.125)), vi(vs.size());
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) vs[9 * static_cast<std::size_t>(i) + 4 * d] = T(2);
+    lmhls::device::DeviceOptions d;
+    d.backend = lmhls::device::Backend::kCsim;
+    lmhls::device::VInverseDevice<T> dev(d, n);
+    compare(std::string(dev.top().name) + ", 300000 points (" + std::to_string(dev.calls()) + " calls)", runs,
+            [&] { lmhls::sba::v_inverse<T, 1 << 19>(n, vs.data(), vi.data()); },
+            [&] { dev.run(vs.data(), vi.data()); });
+  });
   return 0;
 }
