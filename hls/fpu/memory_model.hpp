@@ -108,6 +108,25 @@ UnpackWords:
   }
 }
 
+// The inverse: the N scalars of in to the Words consecutive words at p, padding lanes 0, each scalar from
+// a place fixed at compile time (a pipelined caller writes Words words per trip).
+template <class T, int N, int Words>
+inline void pack_words(const T in[N], AxiWord512<T>* p) {
+#pragma HLS INLINE
+  constexpr int kLanes = AxiWord512<T>::kLanes;
+PackWords:
+  for (int q = 0; q < Words; ++q) {
+#pragma HLS UNROLL
+    AxiWord512<T> word;
+  PackWordLanes:
+    for (int l = 0; l < kLanes; ++l) {
+#pragma HLS UNROLL
+      word.v[l] = q * kLanes + l < N ? in[q * kLanes + l] : T(0);
+    }
+    p[q] = word;
+  }
+}
+
 // Fewest clocks per access a gather loop can sustain: kAxiLatency / kAxiGatherOutstanding requests
 // complete per clock at most (Little's law), whatever II the loop asks for.
 template <class Mem>

@@ -96,7 +96,6 @@ template <class T, int MaxPoints>
 SbaStatus v_inverse_packed(int n, const AxiWord512<T> vstar[MaxPoints * VInverseWords<T>::kBlock],
                            AxiWord512<T> vinv[MaxPoints * VInverseWords<T>::kBlock]) {
   typedef VInverseWords<T> Wd;
-  constexpr int kLanes = Wd::kLanes;
   constexpr int kII = Wd::kII;  // pragma argument: a plain constexpr name (UG1399)
   (void)kII;
   if (n < 0 || n > MaxPoints) return SbaStatus::kTooLarge;
@@ -115,17 +114,7 @@ VInversePackedPoints:
     }
     unpack_words<T, kVBlock, Wd::kBlock>(vstar + static_cast<long>(Wd::kBlock) * i, v);
     ok = invert_spd3(v, inv) && ok;
-  VInversePackedStore:
-    for (int q = 0; q < Wd::kBlock; ++q) {
-#pragma HLS UNROLL
-      AxiWord512<T> word;
-    VInversePackedStoreLanes:
-      for (int l = 0; l < kLanes; ++l) {
-#pragma HLS UNROLL
-        word.v[l] = q * kLanes + l < kVBlock ? inv[q * kLanes + l] : T(0);
-      }
-      vinv[static_cast<long>(Wd::kBlock) * i + q] = word;
-    }
+    pack_words<T, kVBlock, Wd::kBlock>(inv, vinv + static_cast<long>(Wd::kBlock) * i);
   }
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }

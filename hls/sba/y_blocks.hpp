@@ -73,7 +73,6 @@ SbaStatus y_blocks_packed(int n, int np, const int obs_point[MaxObs], const AxiW
                           const AxiWord512<T> vinv[MaxPoints * YWords<T>::kVinv],
                           AxiWord512<T> y[MaxObs * YWords<T>::kBlock]) {
   typedef YWords<T> Wd;
-  constexpr int kLanes = Wd::kLanes;
   constexpr int kII = Wd::kII;  // pragma argument: a plain constexpr name (UG1399)
   (void)kII;
   if (n < 0 || n > MaxObs || np < 0 || np > MaxPoints) return SbaStatus::kTooLarge;
@@ -92,17 +91,7 @@ YPackedObs:
     unpack_words<T, kWBlock, Wd::kBlock>(w + static_cast<long>(Wd::kBlock) * o, wb);
     unpack_words<T, kVBlock, Wd::kVinv>(vinv + static_cast<long>(Wd::kVinv) * (ok ? i : 0), vi);
     w_times_vinv(wb, vi, yb);
-  YPackedStore:
-    for (int q = 0; q < Wd::kBlock; ++q) {
-#pragma HLS UNROLL
-      AxiWord512<T> word;
-    YPackedStoreLanes:
-      for (int l = 0; l < kLanes; ++l) {
-#pragma HLS UNROLL
-        word.v[l] = q * kLanes + l < kWBlock ? yb[q * kLanes + l] : T(0);
-      }
-      y[static_cast<long>(Wd::kBlock) * o + q] = word;
-    }
+    pack_words<T, kWBlock, Wd::kBlock>(yb, y + static_cast<long>(Wd::kBlock) * o);
   }
   return bad ? SbaStatus::kBadLayout : SbaStatus::kOk;
 }

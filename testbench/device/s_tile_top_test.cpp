@@ -148,18 +148,23 @@ TEST(DeviceSTile, ACameraOverTheRowBufferIsRefusedNamingIt) {
   }
 }
 
-// The right-hand side of a problem of more cameras than one call holds (4500 > 4096), call after call of
-// the shipped top with the points renumbered per call, equals the flat kernel's to the bit: the same lanes
-// and fold per camera.
-template <class T>
-void expect_e_rhs_equal_flat_kernel() {
+// 4500 cameras seeing 2 or 3 of 9000 points each: more cameras than one camera run holds (4096).
+ba::Visibility camera_runs_problem() {
   ba::SyntheticOptions so;
   so.cameras = 4500;
   so.points = 9000;
   so.seed = 8;
   so.min_views = 2;
   so.max_views = 3;
-  const ba::Visibility v = ba::build_visibility(ba::make_synthetic(so).initial);
+  return ba::build_visibility(ba::make_synthetic(so).initial);
+}
+
+// The right-hand side of a problem of more cameras than one call holds (4500 > 4096), call after call of
+// the shipped top with the points renumbered per call, equals the flat kernel's to the bit: the same lanes
+// and fold per camera.
+template <class T>
+void expect_e_rhs_equal_flat_kernel() {
+  const ba::Visibility v = camera_runs_problem();
   const std::vector<T> ea = blocks<T>(9 * static_cast<std::size_t>(v.m), 8), y = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 9);
   const std::vector<T> eb = blocks<T>(3 * static_cast<std::size_t>(v.n), 10);
   std::vector<T> flat(9 * static_cast<std::size_t>(v.m)), on_top(flat.size(), T(-7));
@@ -205,13 +210,7 @@ TEST(DeviceVInverse, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_v_
 // The Y blocks of the same problem, in the same 2 camera runs, equal the flat kernel's to the bit.
 template <class T>
 void expect_y_blocks_equal_flat_kernel() {
-  ba::SyntheticOptions so;
-  so.cameras = 4500;
-  so.points = 9000;
-  so.seed = 8;
-  so.min_views = 2;
-  so.max_views = 3;
-  const ba::Visibility v = ba::build_visibility(ba::make_synthetic(so).initial);
+  const ba::Visibility v = camera_runs_problem();
   const std::vector<T> w = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 11), vinv = blocks<T>(9 * static_cast<std::size_t>(v.n), 12);
   std::vector<T> flat(w.size()), on_top(w.size(), T(-7));
   constexpr int kPoints = 1 << 14, kObs = 1 << 16;

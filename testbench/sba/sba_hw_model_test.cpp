@@ -397,6 +397,22 @@ void packed_back_substitution_matches_flat() {
 TEST(BackSubPacked, MatchesFlatKernelFloat) { packed_back_substitution_matches_flat<float>(); }
 TEST(BackSubPacked, MatchesFlatKernelDouble) { packed_back_substitution_matches_flat<double>(); }
 
+// A call's points as the host's camera runs number them: in first-use order over the observations.
+// obs_local gets each observation's local point, the return value the global point of each local one.
+std::vector<int> renumber_points(const std::vector<int>& obs_point, int points, std::vector<int>& obs_local) {
+  std::vector<int> local(static_cast<std::size_t>(points), -1), order;
+  obs_local.assign(obs_point.size(), 0);
+  for (std::size_t o = 0; o < obs_point.size(); ++o) {
+    int& l = local[static_cast<std::size_t>(obs_point[o])];
+    if (l < 0) {
+      l = static_cast<int>(order.size());
+      order.push_back(obs_point[o]);
+    }
+    obs_local[o] = l;
+  }
+  return order;
+}
+
 // The packed right-hand side (the tops' form) against the flat kernel: camera lists of uneven length, the
 // points renumbered into a call's local ids as the host does; the same lanes and fold, so e agrees to the
 // bit. Then its refusals.
@@ -422,16 +438,9 @@ void packed_reduced_rhs_matches_flat() {
                                                    eps_b.data(), flat.data())),
             SbaStatus::kOk);
   // One call of every camera; points renumbered in first-use order, eps_b copied to match.
-  std::vector<int> counts(kCams), local(kPoints, -1), obs_local(nnz), order;
+  std::vector<int> counts(kCams), obs_local;
   for (int j = 0; j < kCams; ++j) counts[j] = cam_ptr[j + 1] - cam_ptr[j];
-  for (int o = 0; o < nnz; ++o) {
-    int& l = local[obs_point[o]];
-    if (l < 0) {
-      l = static_cast<int>(order.size());
-      order.push_back(obs_point[o]);
-    }
-    obs_local[o] = l;
-  }
+  const std::vector<int> order = renumber_points(obs_point, kPoints, obs_local);
   const int np = static_cast<int>(order.size());
   std::vector<T> eb_local(3 * np);
   for (int l = 0; l < np; ++l)
@@ -489,15 +498,8 @@ void packed_y_blocks_match_flat() {
     for (auto& x : *v) x = T(val(rng));
   std::vector<T> flat(27 * kObs, T(0));
   ASSERT_EQ((y_blocks<T, kPoints, kObs>(nnz, obs_point.data(), W.data(), Vinv.data(), flat.data())), SbaStatus::kOk);
-  std::vector<int> local(kPoints, -1), obs_local(nnz), order;
-  for (int o = 0; o < nnz; ++o) {
-    int& l = local[obs_point[o]];
-    if (l < 0) {
-      l = static_cast<int>(order.size());
-      order.push_back(obs_point[o]);
-    }
-    obs_local[o] = l;
-  }
+  std::vector<int> obs_local;
+  const std::vector<int> order = renumber_points(obs_point, kPoints, obs_local);
   const int np = static_cast<int>(order.size());
   std::vector<T> vi_local(9 * np);
   for (int l = 0; l < np; ++l)
