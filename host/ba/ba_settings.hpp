@@ -21,7 +21,7 @@ struct BaSettings {
   double pcg_tolerance = PcgSettings().tolerance;
   int pcg_max_iterations = PcgSettings().max_iterations;
   double pcg_model_tolerance = PcgSettings().model_tolerance;
-  std::string backend = "template";  // template | csim | xrt: where the S tiles are computed
+  std::string backend = "template";  // template | csim | xrt: where the SBA steps with shipped tops run
   std::string xclbin;                // --backend xrt
   int threads = BaOptions().threads;  // 0 = every hardware thread
 };
