@@ -9,11 +9,12 @@ what the list and the templates give (or a file of hls/tops that no row produces
 Placeholders: @NAME@, @SCALAR@, @ARCH@ and every size of the row as @Key@; RFM tops add @ARCH_ENUM@; SBA
 tops (S tiles, back substitution) add @LANES@ (scalars per 512-bit word), @BLOCK_WORDS@, @TILE_WORDS@,
 @CAMERA_WORDS@ and @POINT_WORDS@ (512-bit words of a 9x3 block, a 9x9 tile, a camera's 9 and a point's 12
-scalars: ceil(27 / lanes), ...), @TERM_II@ (the back substitution's clocks per term: the larger of the
-block's and the camera's words), @STORE_II@ (the right-hand side's clocks per stored word: the entries
-of a camera's 9 in one word, min(9, lanes)), @VINV_WORDS@ (words of a 3x3 block), @Y_II@ (the Y
-blocks' clocks per observation, twice a block's words) and @VINV_II@ (the inverses' clocks per point,
-twice a 3x3 block's words).
+scalars: ceil(27 / lanes), ...), @STORE_II@ (the right-hand side's clocks per stored word: the entries
+of a camera's 9 in one word, min(9, lanes)), @VINV_WORDS@ (words of a 3x3 block), and the loops' clocks
+per trip as the memory paces them (memory_paced_ii in hls/fpu/memory_model.hpp, computed here from the
+same constants, which the tops static_assert against the kernels' own): @TERM_II@ (the back
+substitution's, per term), @ERHS_II@ (the right-hand side's, per observation), @Y_II@ (the Y blocks', per
+observation) and @VINV_II@ (the inverses', per point).
 
 Usage: generate_tops.py [--list hls/tops/shipped_tops.txt] [--tops-dir DIR] [--check]
 """
@@ -29,6 +30,35 @@ import hls_source_lib as lib  # noqa: E402
 SCALAR_BITS = {"float": 32, "double": 64}
 
 
+def memory_constants(root):
+    """The default part's memory and the FPU clock, read from the headers that define them
+    (Kc705Memory in hls/fpu/memory_model.hpp, kClockMHz in hls/fpu/fpu_traits.hpp)."""
+    mem = open(os.path.join(root, "hls", "fpu", "memory_model.hpp"), encoding="utf-8").read()
+    fpu = open(os.path.join(root, "hls", "fpu", "fpu_traits.hpp"), encoding="utf-8").read()
+    c = {}
+    for name in ("kPeakBytesPerSecond", "kEfficiency", "kGatherEfficiency", "kDramBurstBytes"):
+        m = re.search(r"\b%s\s*=\s*([0-9.e]+)" % name, mem)
+        if not m:
+            raise ValueError("hls/fpu/memory_model.hpp: no %s" % name)
+        c[name] = float(m.group(1))
+    clocks = set(re.findall(r"\bkClockMHz\s*=\s*([0-9.]+)", fpu))
+    if len(clocks) != 1:
+        raise ValueError("hls/fpu/fpu_traits.hpp: expected one kClockMHz, found %s" % sorted(clocks))
+    c["kClockMHz"] = float(clocks.pop())
+    return c
+
+
+def memory_paced_ii(c, min_ii, stream_bytes, gathers):
+    """memory_paced_ii of hls/fpu/memory_model.hpp: the largest multiple of min_ii within the DRAM clocks
+    of a trip's bytes (stream_bytes in long bursts; gathers, bytes each, in whole DRAM bursts)."""
+    burst = int(c["kDramBurstBytes"])
+    gathered = sum(-(-g // burst) * burst for g in gathers)
+    t = (stream_bytes / c["kEfficiency"] + gathered / c["kGatherEfficiency"]) * c["kClockMHz"] * 1e6 / \
+        c["kPeakBytesPerSecond"]
+    shares = int(t / min_ii)
+    return shares * min_ii if shares > 1 else min_ii
+
+
 def template_of(top):
     """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_vinv, sba_yblocks, sba_erhs
     or sba_backsub."""
@@ -38,7 +68,7 @@ def template_of(top):
         top["arch"], "sba_stile")
 
 
-def values_of(top):
+def values_of(top, memory):
     v = {"NAME": top["name"], "SCALAR": top["scalar"], "ARCH": top["arch"]}
     v.update(top["sizes"])
     if top["scalar"] not in SCALAR_BITS:
@@ -54,11 +84,15 @@ def values_of(top):
         v["TILE_WORDS"] = str(-(-81 // lanes))
         v["CAMERA_WORDS"] = str(-(-9 // lanes))
         v["POINT_WORDS"] = str(-(-12 // lanes))
-        v["TERM_II"] = str(max(int(v["BLOCK_WORDS"]), int(v["CAMERA_WORDS"])))
         v["STORE_II"] = str(min(9, lanes))
         v["VINV_WORDS"] = str(-(-9 // lanes))
-        v["Y_II"] = str(2 * int(v["BLOCK_WORDS"]))
-        v["VINV_II"] = str(2 * int(v["VINV_WORDS"]))
+        block, camera, vinv = int(v["BLOCK_WORDS"]), int(v["CAMERA_WORDS"]), int(v["VINV_WORDS"])
+        point = -(-3 // lanes)
+        c = memory
+        v["TERM_II"] = str(memory_paced_ii(c, max(block, camera), 8, [64 * block, 64 * camera]))
+        v["ERHS_II"] = str(memory_paced_ii(c, block, 64 * block + 4, [64 * point]))
+        v["Y_II"] = str(memory_paced_ii(c, block, 2 * 64 * block + 4, [64 * vinv]))
+        v["VINV_II"] = str(memory_paced_ii(c, vinv, 2 * 64 * vinv, []))
         if not re.match(r"stile_ii\d+$|vinv$|yblocks$|erhs$|backsub$", top["arch"]):
             raise ValueError("%s: sba arch '%s' is not stile_ii<N>, vinv, yblocks, erhs or backsub" %
                              (top["name"], top["arch"]))
@@ -88,9 +122,10 @@ def main():
     tops_dir = args.tops_dir or os.path.dirname(os.path.abspath(args.list))
     templates = os.path.join(here, "..", "hls", "tops", "templates")
     try:
+        memory = memory_constants(os.path.join(here, ".."))
         wanted = {}
         for top in lib.read_shipped_tops(args.list):
-            values = values_of(top)
+            values = values_of(top, memory)
             for ext in ("hpp", "cpp"):
                 path = os.path.join(templates, "%s.%s.in" % (template_of(top), ext))
                 wanted["%s.%s" % (top["name"], ext)] = render(path, values, top["name"])

@@ -54,11 +54,16 @@ for m in cams:
     for p in ("double", "float"):
         e = d[p]["hw_model"]["s_engine"]
         k = e["kc705_fit"]
-        print("\n%s: full-rate engine %d DSP48, %d cycles (compute alone %d), MAC utilisation %.3f; "
-              "KC705 fit: TermII %d, %d DSP48, %d cycles, utilisation %.3f, iteration %d cycles = %.3f ms; "
-              "same modeled rate down to TermII %d (%d DSP48)" % (
-                  p, e["dsp_estimate"], e["cycles"], e["compute_cycles"], e["mac_utilisation"], k["term_ii"],
-                  k["dsp_estimate"], k["cycles"], k["mac_utilisation"], k["iteration_cycles"],
-                  k["iteration_cycles"] / (d[p]["hw_model"]["clock_mhz"] * 1e3), k["balanced_term_ii"],
-                  k["balanced_dsp_estimate"]))
+        fit = d[p]["hw_model"]["fit"]
+        head = "\n%s: full-rate engine %d DSP48, %d cycles (compute alone %d), MAC utilisation %.3f; " % (
+            p, e["dsp_estimate"], e["cycles"], e["compute_cycles"], e["mac_utilisation"])
+        if k["term_ii"] == 0:
+            print(head + "KC705 fit: no engine variant fits beside the other SBA tops (%d DSP48)" %
+                  fit["tops_beside_engine_dsp"])
+            continue
+        print(head + "KC705 fit: TermII %d, %d DSP48 (%d with the other SBA tops), %d cycles, utilisation %.3f, "
+              "iteration %d cycles = %.3f ms; same modeled rate down to TermII %d (%d DSP48)" % (
+                  k["term_ii"], k["dsp_estimate"], fit["design_dsp"], k["cycles"], k["mac_utilisation"],
+                  k["iteration_cycles"], k["iteration_cycles"] / (d[p]["hw_model"]["clock_mhz"] * 1e3),
+                  k["balanced_term_ii"], k["balanced_dsp_estimate"]))
 PY

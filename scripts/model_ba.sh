@@ -54,7 +54,8 @@ k = lambda j: e(j)['kc705_fit']
 print('| S-tile pairs / terms | ' + ' | '.join('%d / %d' % (e(d)['pairs'], e(d)['terms']) for _, d, _ in data) + ' |')
 row('full-rate engine (1 term/clock): MAC utilisation, DSP48',
     lambda j: '%.3f, %d' % (e(j)['mac_utilisation'], e(j)['dsp_estimate']))
-row('KC705-fitting engine: clocks/term, DSP48', lambda j: '%d, %d' % (k(j)['term_ii'], k(j)['dsp_estimate']))
+row('KC705-fitting engine: clocks/term, DSP48 (with the other SBA tops)',
+    lambda j: '%d, %d (%d)' % (k(j)['term_ii'], k(j)['dsp_estimate'], j['hw_model']['fit']['design_dsp']))
 row('KC705-fitting engine: s_tiles ms, MAC utilisation',
     lambda j: '%.3f, %.3f' % (k(j)['cycles'] / 2e5, k(j)['mac_utilisation']))
 row('KC705-fitting engine: total ms', lambda j: '%.3f' % (k(j)['iteration_cycles'] / 2e5))
@@ -105,8 +106,11 @@ row('PCG: ms per CG iteration', ['%.3f' % p(j)['pcg']['per_cg_iteration']['ms'] 
 row('PCG: S / blocks / vectors on chip, BRAM18', ['%s / %s / %s, %d' % tuple(
     ['yes' if p(j)['pcg'][k] else 'no' for k in ('s_on_chip', 'blocks_on_chip', 'vectors_on_chip')] + [p(j)['pcg']['bram18k']])
     for _, j in data])
-row('DSP48: engine (KC705 variant) + PCG row unit dedicated / shared', ['%d + %d / %d + 0 (%s)' % (
-    ke(j)['dsp_estimate'], p(j)['pcg']['dsp_dedicated'], ke(j)['dsp_estimate'],
-    'dedicated fits 840' if p(j)['pcg']['kc705_fit_dedicated'] else 'only shared fits 840') for _, j in data])
+fit = lambda j: j['hw_model']['fit']
+row('DSP48: engine (KC705 variant) + other SBA tops + PCG row unit dedicated / shared', ['%d + %d + %d / %d + %d + 0 (%s)' % (
+    ke(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'], p(j)['pcg']['dsp_dedicated'], ke(j)['dsp_estimate'],
+    fit(j)['tops_beside_engine_dsp'],
+    'dedicated fits 840' if p(j)['pcg']['kc705_fit_dedicated'] else
+    'only shared fits 840' if p(j)['pcg']['kc705_fit_shared'] else 'neither fits 840') for _, j in data])
 row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
 EOF

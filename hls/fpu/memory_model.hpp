@@ -136,6 +136,22 @@ constexpr int axi_gather_ii(int requested_ii) {
              : (Mem::kAxiLatency + Mem::kAxiGatherOutstanding - 1) / Mem::kAxiGatherOutstanding;
 }
 
+// The II a loop paced by the external memory takes at no cost in time. A trip needs at least `min_ii`
+// clocks (its busiest bundle's words), and DRAM needs
+//   t = stream_bytes f / (e P) + gathered_bytes f / (e_g P)
+// clocks for a trip's bytes (long bursts, and whole-DRAM-burst gathers as gather_bytes counts them). Any
+// II up to t leaves the loop at DRAM's rate, and sharing each operator II ways divides its DSP48 by II,
+// so the loop takes the largest multiple of min_ii within t (min_ii when t < 2 min_ii): a multiple, so every
+// bundle moves its words on the same clocks of each trip.
+template <class Mem>
+constexpr int memory_paced_ii(int min_ii, double clock_mhz, long stream_bytes, long gathered_bytes) {
+  const double t = (static_cast<double>(stream_bytes) / Mem::kEfficiency +
+                    static_cast<double>(gathered_bytes) / Mem::kGatherEfficiency) *
+                   clock_mhz * 1e6 / Mem::kPeakBytesPerSecond;
+  const int shares = static_cast<int>(t / min_ii);
+  return shares > 1 ? shares * min_ii : min_ii;
+}
+
 // Words of `lanes` scalars a block of `scalars` scalars occupies when every block starts on a word
 // (the tail of the last word is padding).
 constexpr int words_per_block(int scalars, int lanes) { return (scalars + lanes - 1) / lanes; }

@@ -144,7 +144,10 @@ SbaStatus back_substitution_point_order(int n, const int point_ptr[MaxPoints + 1
 // Schedule: the point-group schedule of lane_schedules.hpp run as ONE pipelined loop over the call, so the
 // pipeline (whose depth holds two AXI latencies: the record, then the blocks it names) fills once per call,
 // not once per group. A term moves kBlock words over the W bundle, which carries one word per clock, so a
-// trip takes II = kTermII = max(kBlock, kCamera) clocks (float 2, double 4), and L = back_sub_lanes lanes
+// trip takes at least max(kBlock, kCamera) clocks (float 2, double 4); per term DDR3 needs 8.7 clocks in
+// float and 17.3 in double for the record and the W and delta_a gathers, so the trip takes II = kTermII
+// (float 8, double 16: memory_paced_ii, the operators shared as many ways as the memory leaves free), and
+// L = back_sub_lanes lanes
 // keep the adder busy (a lane's next term comes L II >= La clocks later). Group g (points g .. g + L - 1)
 // takes L x K_g trips, K_g its longest list (at least 1): trip k L + l serves point g + l, reading its
 // words at k = 0, adding its term k when it has one (else the lane idles), and solving and storing it at
@@ -167,7 +170,10 @@ struct BackSubWords {
   static constexpr int kCamera = words_per_block(kCnp, kLanes);            // delta_a_j: 1, 2
   static constexpr int kPoint = words_per_block(kVBlock + kPnp, kLanes);   // V*^-1_i and eps_b_i: 1, 2
   static constexpr int kOut = words_per_block(kPnp, kLanes);               // delta_b_i: 1
-  static constexpr int kTermII = kBlock > kCamera ? kBlock : kCamera;
+  static constexpr int kTermII =
+      memory_paced_ii<Kc705Memory>(kBlock > kCamera ? kBlock : kCamera, Kintex7Fpu200<T>::kClockMHz,
+                                   static_cast<long>(sizeof(BackSubTerm)),
+                                   gather_bytes<Kc705Memory>(1, 64L * kBlock) + gather_bytes<Kc705Memory>(1, 64L * kCamera));
 };
 
 // Points per group of the packed form (the lanes of its term loop).

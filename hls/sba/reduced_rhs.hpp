@@ -107,8 +107,10 @@ SbaStatus reduced_rhs_jacobian(int m, const int cam_ptr[MaxCameras + 1], const i
 //   eps_a        eps_a_j, kCamera words per camera
 //   e            out: e_j, kCamera words per camera (padding lanes 0)
 // Schedule: per camera, the camera-lane schedule of lane_schedules.hpp as one pipelined loop over its
-// observations at II = kTermII = kBlock (a Y block's words over one bundle: float 2, double 4) into the
-// FpuStructure lanes the template uses (so the sums are the template's to the bit), rotating through
+// observations at II = kTermII (float 4, double 8: a Y block's words over one bundle, kBlock, would allow
+// 2 and 4, but per observation DDR3 needs 5.8 clocks in float and 8.7 in double for the Y block, the point
+// index and the eps_b gather, so the loop shares its operators as many ways as the memory leaves free,
+// memory_paced_ii) into the FpuStructure lanes the template uses (so the sums are the template's to the bit), rotating through
 // registers so that no lane is chosen at run time on the adders' feedback path, then one pipelined
 // loop over e_j's words at II = kStoreII: fold each entry's lanes, subtract it from eps_a_j, store.
 
@@ -119,7 +121,8 @@ struct ERhsWords {
   static constexpr int kBlock = words_per_block(kWBlock, kLanes);   // Y_ij: 2 (float), 4 (double)
   static constexpr int kCamera = words_per_block(kCnp, kLanes);     // eps_a_j, e_j: 1, 2
   static constexpr int kPoint = words_per_block(kPnp, kLanes);      // eps_b_i: 1
-  static constexpr int kTermII = kBlock;
+  static constexpr int kTermII = memory_paced_ii<Kc705Memory>(kBlock, Kintex7Fpu200<T>::kClockMHz, 64L * kBlock + 4,
+                                                              gather_bytes<Kc705Memory>(1, 64L * kPoint));
   // The store folds and stores a word of e_j per trip: the entries of one word, each an adder tree and a
   // subtraction, shared as many ways by a trip of that many clocks (a camera's 1 or 2 stores are few
   // beside its observations).

@@ -527,9 +527,17 @@ constexpr int back_sub_dsp() {
   return (36 * Fpu::kMulDsp + 39 * Fpu::kAddDsp + BackSubWords<T>::kTermII - 1) / BackSubWords<T>::kTermII;
 }
 
-// One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
-// DSP48E1 slices of the seed's board part, the budget the engine variant below is sized for.
+// DSP48 of the shipped SBA tops beside the S-tile engine (V*^-1, Y, e, delta_b): one design holds them all
+// at once (one xclbin, one block design), so the engine's variant gets the part's budget less this.
+template <class Fpu>
+constexpr int tops_beside_engine_dsp() {
+  return v_inverse_dsp<Fpu>() + y_blocks_dsp<Fpu>() + e_rhs_dsp<Fpu>() + back_sub_dsp<Fpu>();
+}
+
+// DSP48E1 slices of the seed's board part, the budget the engine variant and the tops beside it share.
 constexpr int kKc705Dsp = Kc705Memory::kDsp48Slices;
+
+// One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
 
 template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "hls/common/hls_math.hpp"
+#include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/sba_layout.hpp"
 
@@ -72,17 +73,18 @@ ApplyVInverse:
 // such runs); nothing is on chip but the pipeline:
 //   vstar        V*_i, kBlock words per point, in point order
 //   vinv         out: V*_i^-1, kBlock words per point (padding lanes 0)
-// Schedule: one pipelined loop over the call's points at II = kII = 2 kBlock (float 2, double 4). A block in
-// and a block out would allow kBlock, but the step streams 2 x 64 kBlock bytes per point from and to DDR3,
-// which at the model's sequential efficiency takes longer than 2 kBlock clocks (2.9 in float, 5.7 in
-// double), so sharing each operator 2 kBlock ways halves the DSP48 for no modeled time.
+// Schedule: one pipelined loop over the call's points at II = kII (float 2, double 4). A block in and a
+// block out would allow kBlock, but the step streams 2 x 64 kBlock bytes per point from and to DDR3, which
+// at the model's sequential efficiency takes 2.9 clocks in float and 5.7 in double, so the loop shares each
+// operator as many ways as the memory leaves free (memory_paced_ii): half the DSP48 for no modeled time.
 
 // Words of the packed streams for scalar T, and the loop's II.
 template <class T>
 struct VInverseWords {
   static constexpr int kLanes = AxiWord512<T>::kLanes;
   static constexpr int kBlock = words_per_block(kVBlock, kLanes);  // V*_i, V*_i^-1: 1 (float), 2 (double)
-  static constexpr int kII = 2 * kBlock;
+  // A block in and a block out per point, paced by the memory (memory_paced_ii): 2 (float), 4 (double).
+  static constexpr int kII = memory_paced_ii<Kc705Memory>(kBlock, Kintex7Fpu200<T>::kClockMHz, 2L * 64 * kBlock, 0);
 };
 
 // Points one call of the shipped inverse tops holds (their MaxPoints in hls/tops/shipped_tops.txt,

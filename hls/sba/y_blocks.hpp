@@ -49,11 +49,11 @@ YObservations:
 //   w            W_ij, kBlock words per observation
 //   vinv         V*^-1_i, kVinv words per point of the call, gathered by observation
 //   y            out: Y_ij, kBlock words per observation (padding lanes 0)
-// Schedule: one pipelined loop over the call's observations at II = kII = 2 kBlock (float 4, double 8).
-// A block's words in and out would allow kBlock, but the step streams 2 x 64 kBlock bytes per observation
-// and gathers V*^-1 from DDR3, which at the model's efficiencies takes longer than 2 kBlock clocks
-// (sba_cycle_model.hpp: about 8.6 clocks per observation in float, 17 in double), so sharing each
-// multiplier and adder 2 kBlock ways halves the DSP48 for no modeled time.
+// Schedule: one pipelined loop over the call's observations at II = kII (float 8, double 16). A block's
+// words in and out would allow kBlock, but per observation the step streams 2 x 64 kBlock bytes and a
+// point index and gathers a V*^-1 block from DDR3, which at the model's efficiencies takes 8.7 clocks in
+// float and 17.2 in double, so the loop shares each multiplier and adder as many ways as the memory leaves
+// free (memory_paced_ii): a quarter of the DSP48 for no modeled time.
 
 // Words of the packed streams for scalar T, and the loop's II.
 template <class T>
@@ -61,7 +61,8 @@ struct YWords {
   static constexpr int kLanes = AxiWord512<T>::kLanes;
   static constexpr int kBlock = words_per_block(kWBlock, kLanes);  // W_ij, Y_ij: 2 (float), 4 (double)
   static constexpr int kVinv = words_per_block(kVBlock, kLanes);   // V*^-1_i: 1, 2
-  static constexpr int kII = 2 * kBlock;
+  static constexpr int kII = memory_paced_ii<Kc705Memory>(kBlock, Kintex7Fpu200<T>::kClockMHz, 2L * 64 * kBlock + 4,
+                                                          gather_bytes<Kc705Memory>(1, 64L * kVinv));
 };
 
 // @param n            observations of this call (<= MaxObs)

@@ -18,11 +18,11 @@ constexpr int kMaxTerms = 65536;    // terms of one call
 constexpr int kMaxObs = 65536;      // W blocks the terms may name
 constexpr int kMaxCameras = 16384;  // delta_a blocks the terms may name
 // Words of the packed streams: a W block, a camera's delta_a, a point's V*^-1 and eps_b; one term every
-// kTermII clocks (the W block's words over one bundle).
+// kTermII clocks (paced by the memory: hls/sba/back_substitution.hpp says why).
 constexpr int kBlockWords = 2;
 constexpr int kCameraWords = 1;
 constexpr int kPointWords = 1;
-constexpr int kTermII = 2;
+constexpr int kTermII = 8;
 // m_axi depth per port, in elements (one port per bundle); callers provide arrays at least that long.
 constexpr int kCountDepth = kMaxPoints;                // gmem_count: term count per point
 constexpr int kPointDepth = kMaxPoints * kPointWords;  // gmem_point: V*^-1 and eps_b per point

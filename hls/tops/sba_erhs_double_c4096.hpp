@@ -18,10 +18,10 @@ constexpr int kMaxCameras = 4096;  // cameras of one call (the counts' on-chip c
 constexpr int kMaxObs = 262144;    // observations of one call
 constexpr int kMaxPoints = 262144;  // points of one call (eps_b words)
 // Words of the packed streams: a Y block, a camera's eps_a or e; one observation every kTermII clocks
-// (the Y block's words over one bundle).
+// (paced by the memory: hls/sba/reduced_rhs.hpp says why).
 constexpr int kBlockWords = 4;
 constexpr int kCameraWords = 2;
-constexpr int kTermII = 4;
+constexpr int kTermII = 8;
 constexpr int kStoreII = 8;  // clocks per stored word of e_j (its entries' folds share adders)
 // m_axi depth per port, in elements (one port per bundle); callers provide arrays at least that long.
 constexpr int kCountDepth = kMaxCameras;                 // gmem_count: observations per camera

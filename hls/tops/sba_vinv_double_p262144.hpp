@@ -14,7 +14,7 @@ namespace sba_vinv_double_p262144_config {
 using Scalar = double;
 typedef lmhls::AxiWord512<double> Word;  // 8 x double, 512 bits
 constexpr int kMaxPoints = 262144;  // points of one call
-// Words of a 3x3 block; one point every kII clocks (twice a block's words: hls/sba/v_inverse.hpp says why).
+// Words of a 3x3 block; one point every kII clocks (paced by the memory: hls/sba/v_inverse.hpp says why).
 constexpr int kBlockWords = 2;
 constexpr int kII = 4;
 // m_axi depth per port, in elements (one port per bundle); callers provide arrays at least that long.

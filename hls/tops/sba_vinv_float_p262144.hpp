@@ -14,7 +14,7 @@ namespace sba_vinv_float_p262144_config {
 using Scalar = float;
 typedef lmhls::AxiWord512<float> Word;  // 16 x float, 512 bits
 constexpr int kMaxPoints = 262144;  // points of one call
-// Words of a 3x3 block; one point every kII clocks (twice a block's words: hls/sba/v_inverse.hpp says why).
+// Words of a 3x3 block; one point every kII clocks (paced by the memory: hls/sba/v_inverse.hpp says why).
 constexpr int kBlockWords = 1;
 constexpr int kII = 2;
 // m_axi depth per port, in elements (one port per bundle); callers provide arrays at least that long.

@@ -15,11 +15,11 @@ using Scalar = double;
 typedef lmhls::AxiWord512<double> Word;  // 8 x double, 512 bits
 constexpr int kMaxObs = 262144;     // observations of one call
 constexpr int kMaxPoints = 262144;  // points of one call (V*^-1 blocks)
-// Words of the packed streams: a W or Y block, a point's V*^-1; one observation every kII clocks (twice a
-// block's words: hls/sba/y_blocks.hpp says why).
+// Words of the packed streams: a W or Y block, a point's V*^-1; one observation every kII clocks (paced by the
+// memory: hls/sba/y_blocks.hpp says why).
 constexpr int kBlockWords = 4;
 constexpr int kVinvWords = 2;
-constexpr int kII = 8;
+constexpr int kII = 16;
 // m_axi depth per port, in elements (one port per bundle); callers provide arrays at least that long.
 constexpr int kObsDepth = kMaxObs;                  // gmem_obs: point of each observation
 constexpr int kWDepth = kMaxObs * kBlockWords;      // gmem_w: W blocks, CCS order

@@ -34,8 +34,8 @@ nlohmann::json s_solve_json(const BaResult& r) {
                         {"bram18k", p.bram18k},
                         {"dsp_dedicated", p.dsp_dedicated},
                         {"dsp_shared_with_engine", p.dsp_shared_extra},
-                        {"kc705_fit_dedicated", r.kc705_dsp + p.dsp_dedicated <= sba::kKc705Dsp},
-                        {"kc705_fit_shared", r.kc705_dsp + p.dsp_shared_extra <= sba::kKc705Dsp}};
+                        {"kc705_fit_dedicated", r.kc705_term_ii > 0 && design_dsp(r) + p.dsp_dedicated <= sba::kKc705Dsp},
+                        {"kc705_fit_shared", r.kc705_term_ii > 0 && design_dsp(r) + p.dsp_shared_extra <= sba::kKc705Dsp}};
   nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}};
   if (r.s_solve_model == "pcg") {
     j["cg_iterations_per_step"] = r.cg_iterations_per_step;
@@ -71,8 +71,10 @@ std::vector<std::string> steps_over_bram(const BaResult& r) {
   return over;
 }
 
+int design_dsp(const BaResult& r) { return r.kc705_term_ii > 0 ? r.kc705_dsp + r.tops_beside_engine_dsp : 0; }
+
 bool model_fits_part(const BaResult& r) {
-  return r.kc705_term_ii > 0 && r.kc705_dsp <= Kc705Memory::kDsp48Slices &&
+  return r.kc705_term_ii > 0 && design_dsp(r) <= Kc705Memory::kDsp48Slices &&
          r.bram18k_peak <= Kc705Memory::kBram18kBlocks;
 }
 
@@ -88,8 +90,13 @@ std::string part_fit_line(const BaResult& r) {
   std::string out = "full-rate S-tile engine " + std::to_string(r.s_engine_dsp) + " DSP " +
                     (r.s_engine_dsp <= Kc705Memory::kDsp48Slices ? "fits" : "does not fit") + " the " + part + "'s " +
                     std::to_string(Kc705Memory::kDsp48Slices) + "; ";
+  out += "beside the V*^-1, Y, e and back-substitution tops (" + std::to_string(r.tops_beside_engine_dsp) +
+         " DSP; steps without a top not counted) ";
   if (r.kc705_term_ii > 0)
-    out += "TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) + " DSP; ";
+    out += "the TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) + " DSP makes " +
+           std::to_string(design_dsp(r)) + "; ";
+  else
+    out += "no engine variant fits the DSP; ";
   out += bram + ": ";
   out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
                             : "NO variant fits, so no modeled time here is of hardware that fits the part";
@@ -143,6 +150,8 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"full_rate_engine_dsp", r.s_engine_dsp},
                      {"fitting_term_ii", r.kc705_term_ii},
                      {"fitting_engine_dsp", r.kc705_dsp},
+                     {"tops_beside_engine_dsp", r.tops_beside_engine_dsp},
+                     {"design_dsp", design_dsp(r)},
                      {"bram18k_peak", r.bram18k_peak},
                      {"steps_over_bram18k_budget", steps_over_bram(r)},
                      {"fits", model_fits_part(r)},

@@ -136,8 +136,10 @@ struct BaResult {
   int e_rhs_dsp = 0;     // of the right-hand-side top (e_rhs_dsp)
   int y_blocks_dsp = 0;  // of the Y-block top (y_blocks_dsp)
   int v_inverse_dsp = 0; // and of the inverse top (v_inverse_dsp)
-  // The slowest-sharing engine variant that fits the KC705's 840 DSP48 (smallest TermII with
-  // engine DSP <= 840): its clocks per term, DSP, engine cycles, utilisation and iteration total.
+  int tops_beside_engine_dsp = 0;  // the four above: they share the part with the engine
+  // The fastest engine variant that fits the KC705's 840 DSP48 beside the other SBA tops (smallest TermII
+  // with engine DSP <= 840 - tops_beside_engine_dsp): its clocks per term, DSP, engine cycles, utilisation
+  // and iteration total. 0 when none does.
   int kc705_term_ii = 0, kc705_dsp = 0;
   long kc705_engine_cycles = 0, kc705_total_cycles = 0;
   double kc705_mac_utilisation = 0;

@@ -89,7 +89,7 @@ void expect_tiles_equal_flat_engine() {
 }
 
 TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 2>(); }
-TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 5>(); }
+TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 7>(); }
 
 // The plan against small maxima, so that every limit cuts: each pair in exactly one call, in order, and
 // every call within the top's maxima with valid local indices.
@@ -314,7 +314,7 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
     SCOPED_TRACE(single ? "float" : "double");
     EXPECT_EQ(b.backend, "csim");
-    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii5_double_c64");
+    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii7_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
     EXPECT_EQ(b.v_inverse_use.top, single ? "sba_vinv_float_p262144" : "sba_vinv_double_p262144");

@@ -1,5 +1,6 @@
 // Whether the modeled BA design fits the part, as the report says it: the full-rate S-tile engine against
-// the variant that fits the DSP budget, and every step's on-chip buffers against the BRAM.
+// the variant that fits the DSP budget beside the other shipped SBA tops, and every step's on-chip buffers
+// against the BRAM.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,27 +9,64 @@
 #include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
+#include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
 namespace {
 
-TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
+BaResult one_step(bool single) {
   SyntheticOptions o;
   o.cameras = 20;
   o.points = 400;
   BaOptions opt;
   opt.max_iterations = 1;
-  const BaResult r = bundle_adjust(make_synthetic(o).initial, opt);
+  opt.use_float = single;
+  return bundle_adjust(make_synthetic(o).initial, opt);
+}
+
+TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
+  const BaResult r = one_step(false);
   EXPECT_GT(r.s_engine_dsp, Kc705Memory::kDsp48Slices) << "the full-rate double engine (3537 DSP) exceeds 840";
-  EXPECT_EQ(r.kc705_term_ii, 5);
+  EXPECT_EQ(r.tops_beside_engine_dsp, r.v_inverse_dsp + r.y_blocks_dsp + r.e_rhs_dsp + r.back_sub_dsp);
+  EXPECT_EQ(r.kc705_term_ii, 7);
+  EXPECT_EQ(design_dsp(r), r.kc705_dsp + r.tops_beside_engine_dsp);
+  EXPECT_LE(design_dsp(r), Kc705Memory::kDsp48Slices);
   EXPECT_TRUE(model_fits_part(r));
   const nlohmann::json fit = hw_model_json(r)["fit"];
   EXPECT_TRUE(fit["fits"].get<bool>());
-  EXPECT_EQ(fit["fitting_term_ii"], 5);
+  EXPECT_EQ(fit["fitting_term_ii"], 7);
+  EXPECT_EQ(fit["design_dsp"], design_dsp(r));
   EXPECT_TRUE(fit["steps_over_bram18k_budget"].empty());
   const std::string line = part_fit_line(r);
   EXPECT_NE(line.find("does not fit"), std::string::npos) << line;
-  EXPECT_NE(line.find("TermII 5 design fits"), std::string::npos) << line;
+  EXPECT_NE(line.find("the TermII 7 variant"), std::string::npos) << line;
+  EXPECT_NE(line.find("TermII 7 design fits"), std::string::npos) << line;
+}
+
+// The tops of one design share the part: an engine that fits alone (713 of 840) does not fit beside
+// 253 DSP of other tops, which the report said it did when it counted the engine only.
+TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
+  BaResult r;
+  r.s_engine_dsp = 3537;
+  r.kc705_term_ii = 5;
+  r.kc705_dsp = 713;
+  r.tops_beside_engine_dsp = 253;
+  r.hw_model = {{"total", 110, 0.55, 0, 0, 0, 100, false}};
+  r.bram18k_peak = 100;
+  EXPECT_EQ(design_dsp(r), 966);
+  EXPECT_FALSE(model_fits_part(r));
+  const std::string line = part_fit_line(r);
+  EXPECT_NE(line.find("makes 966"), std::string::npos) << line;
+  EXPECT_NE(line.find("NO variant fits"), std::string::npos) << line;
+}
+
+// Every shipped S-tile top is the variant the report prices: a model figure of a variant that is not
+// shipped would be of hardware that does not exist.
+TEST(PartFit, TheShippedEngineTopsAreTheVariantsThatFit) {
+  for (const bool single : {true, false}) {
+    SCOPED_TRACE(single ? "float" : "double");
+    EXPECT_EQ(device::s_tile_top_for(single).term_ii, one_step(single).kc705_term_ii);
+  }
 }
 
 TEST(PartFit, AStepOverTheBramBudgetMeansNoDesignFits) {

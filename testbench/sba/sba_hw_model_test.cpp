@@ -54,6 +54,15 @@ void expect_cost(const StepCost& c, long compute, long port, long dram, long cyc
   EXPECT_EQ(c.cycles, cycles) << step;
 }
 
+// At 200 MHz the KC705 moves 44.8 B per clock in long bursts and 22.4 gathered (memory_model.hpp).
+TEST(SbaMemoryModel, MemoryPacedIiIsTheLargestMultipleOfThePortsWithinTheDramClocks) {
+  EXPECT_EQ(memory_paced_ii<Kc705Memory>(4, 200, 516, 128), 16);  // 11.52 + 5.71 = 17.2 clocks
+  EXPECT_EQ(memory_paced_ii<Kc705Memory>(4, 200, 100, 0), 4);     // 2.2: the port's 4 words bound it
+  EXPECT_EQ(memory_paced_ii<Kc705Memory>(4, 200, 358, 0), 4);     // 7.99: one 4 fits, two do not
+  EXPECT_EQ(memory_paced_ii<Kc705Memory>(4, 200, 359, 0), 8);     // 8.01
+  EXPECT_EQ(memory_paced_ii<Kc705Memory>(1, 200, 128, 0), 2);     // the float inverses: 2.86
+}
+
 // Layout B: one camera seeing 1000 points once each (nnz 1000), one diagonal pair of 1000 terms.
 // Long streams, so the memory terms decide most steps.
 TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
@@ -87,11 +96,12 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // port buffers 15 + 15.
   expect_cost(r.cost[kStepVInverse], 4124, 2000, 5715, 5715, "v_inverse");
   EXPECT_EQ(r.cost[kStepVInverse].bram18k, 30);
-  // y_blocks (packed top, one call of 1000 observations, II 8): 2 x 64 + 16 + 8 x 999 = 8136; point indices
+  // y_blocks (packed top, one call of 1000 observations, II 16): 2 x 64 + 16 + 16 x 999 = 16128; point indices
   // 4000 B (32-bit: 1000 words), W in and Y out 256000 B each (4000 words), V*^-1 gathered 1000 x 128 B
   // (2 bursts: 128000 B, 2000 words): port 4000, dram ceil(516000/44.8 + 128000/22.4) = ceil(11517.86 +
-  // 5714.29) = 17233. On chip: the port buffers 1 + 15 + 15 + 15.
-  expect_cost(r.cost[kStepY], 8136, 4000, 17233, 17233, "y_blocks");
+  // 5714.29) = 17233, so II 16 is the largest multiple of the 4 words within it. On chip: the port
+  // buffers 1 + 15 + 15 + 15.
+  expect_cost(r.cost[kStepY], 16128, 4000, 17233, 17233, "y_blocks");
   EXPECT_EQ(r.cost[kStepY].bram18k, 46);
   // s_tiles (packed engine, TermII 1, W blocks of 4 words, tiles of 11). Size check: 64 + 1 = 65 (32 B,
   // port 1, dram 1). Row: U* load 65 + 10 = 75 (704 B, port 11, dram 16); Y load 65 + 3999 = 4064 (256000 B,
@@ -105,12 +115,13 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // Y row buffer of 1000 x 27 doubles in 27 banks: 1000 x 64 bits = 4 BRAM18K per bank -> 108, plus the
   // one pair record (1 block), plus the S-tile top's m_axi buffers (kSTilePortBuffers).
   EXPECT_EQ(r.cost[kStepSTiles].bram18k, 109 + kSTilePortBuffers);
-  // e_rhs (packed top, one call: 1 camera, 1000 observations; II 4, L 5 lanes, reduction_depth 15). Size
-  // check: 65, 4 B (port 1, dram 1). Observations: 2 x 64 + 16 + 5 = 149, + 4 x 999 = 4145; point indices
+  // e_rhs (packed top, one call: 1 camera, 1000 observations; II 8, L 5 lanes, reduction_depth 15). Size
+  // check: 65, 4 B (port 1, dram 1). Observations: 2 x 64 + 16 + 5 = 149, + 8 x 999 = 8141; point indices
   // 4000 B (32-bit: 1000 words), Y 256000 B (4000 words), eps_b gathered 1000 x 64 B (1000 words): port
-  // 4000, dram ceil(260000/44.8 + 64000/22.4) = ceil(5803.57 + 2857.14) = 8661. Store (II 8, 2 words):
+  // 4000, dram ceil(260000/44.8 + 64000/22.4) = ceil(5803.57 + 2857.14) = 8661 (8.66 per observation: II
+  // 8, the largest multiple of the 4 words within it). Store (II 8, 2 words):
   // 64 + 15 + 5 + 8 = 92, eps_a and e 128 B each (port 2, dram ceil(5.71) = 6).
-  expect_cost(r.cost[kStepReducedRhs], 65 + 4145 + 92, 1 + 4000 + 2, 1 + 8661 + 6, 65 + 8661 + 92, "e_rhs");
+  expect_cost(r.cost[kStepReducedRhs], 65 + 8141 + 92, 1 + 4000 + 2, 1 + 8661 + 6, 65 + 8661 + 92, "e_rhs");
   // On chip: 1 count (1 BRAM18K), port buffers 1 + 1 + 15 + 15 + 15 + 15.
   EXPECT_EQ(r.cost[kStepReducedRhs].bram18k, 1 + 62);
   // s_solve (dim 9): column j = 0: 67 + 1 x 11 + 2 x 36 = 150; j = 1..7 (dot = j + 25, one pass):
@@ -118,24 +129,27 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // Streams 648, 72, 72: port 11, dram ceil(792/44.8) = 18. Dense 9x9 on chip: 10 banks of 9 doubles.
   expect_cost(r.cost[kStepSSolve], 2250, 11, 18, 2250, "s_solve");
   EXPECT_EQ(r.cost[kStepSSolve].bram18k, 10);
-  // back_substitution (packed top, one call: 1000 points <= 4096, 1000 terms <= 65536; II 4, L 2 lanes).
-  // Size check: 65 + 999 = 1064, 4000 B of counts on the 32-bit bundle: port 1000, dram ceil(89.29) = 90.
-  // Trips: 500 groups of L 2 x K_g 1 = 1000 trips; depth 2 x 64 + 51 + 5 + 21 = 205, so 205 + 4 x 999 =
-  // 4201. Streams: point words 1000 x 128 B, delta_b 1000 x 64 B, records 8000 B (64-bit bundle: 1000
-  // words); gathers W 1000 x 256 B (4000 words) and delta_a 1000 x 128 B (2000 words): port 4000, dram
-  // ceil(200000/44.8 + 384000/22.4) = ceil(4464.29 + 17142.86) = 21608.
-  expect_cost(r.cost[kStepBackSubstitution], 1064 + 4201, 1000 + 4000, 90 + 21608, 1064 + 21608, "back_substitution");
-  // On chip: 1000 counts (2 BRAM18K) and 500 group lengths (1), port buffers 1 + 15 + 2 + 15 + 15 + 15.
-  EXPECT_EQ(r.cost[kStepBackSubstitution].bram18k, 2 + 1 + 63);
-  // DSP48: (36 x 11 + 39 x 3) / 4 = 513 / 4 -> 129 in double; float (36 x 3 + 39 x 2) / 2 = 93.
-  EXPECT_EQ(back_sub_dsp<Fpu>(), 129);
-  EXPECT_EQ(back_sub_dsp<Kintex7Fpu200<float>>(), 93);
-  // e_rhs: ceil(27 x 14 / 4) + 8 x 5 x 3 / 8 = 95 + 15 = 110 in double; float ceil(27 x 5 / 2) + 4 x 2 = 68 + 8.
-  EXPECT_EQ(e_rhs_dsp<Fpu>(), 110);
-  EXPECT_EQ(e_rhs_dsp<Kintex7Fpu200<float>>(), 76);
-  // y_blocks: ceil((81 x 11 + 54 x 3) / 8) = ceil(131.6) = 132 in double; float ceil((81 x 3 + 54 x 2) / 4) = 88.
-  EXPECT_EQ(y_blocks_dsp<Fpu>(), 132);
-  EXPECT_EQ(y_blocks_dsp<Kintex7Fpu200<float>>(), 88);
+  // back_substitution (packed top, one call: 1000 points <= 4096, 1000 terms <= 65536; II 16: per term
+  // the record, 8 B, and gathers of 256 + 128 B take 8 / 44.8 + 384 / 22.4 = 17.3 clocks, and 16 is the
+  // largest multiple of the 4 words within it; L = ceil(5 / 16) = 1 lane). Size check: 65 + 999 = 1064,
+  // 4000 B of counts on the 32-bit bundle: port 1000, dram ceil(89.29) = 90. Trips: 1000 groups of L 1 x
+  // K_g 1 = 1000 trips; depth 2 x 64 + 51 + 5 + 21 = 205, so 205 + 16 x 999 = 16189. Streams: point words
+  // 1000 x 128 B, delta_b 1000 x 64 B, records 8000 B (64-bit bundle: 1000 words); gathers W 1000 x 256 B
+  // (4000 words) and delta_a 1000 x 128 B (2000 words): port 4000, dram ceil(200000/44.8 + 384000/22.4) =
+  // ceil(4464.29 + 17142.86) = 21608.
+  expect_cost(r.cost[kStepBackSubstitution], 1064 + 16189, 1000 + 4000, 90 + 21608, 1064 + 21608, "back_substitution");
+  // On chip: 1000 counts (2 BRAM18K) and 1000 group lengths (2), port buffers 1 + 15 + 2 + 15 + 15 + 15.
+  EXPECT_EQ(r.cost[kStepBackSubstitution].bram18k, 2 + 2 + 63);
+  // DSP48: ceil((36 x 11 + 39 x 3) / 16) = ceil(32.06) = 33 in double; float ceil((36 x 3 + 39 x 2) / 8) =
+  // ceil(23.25) = 24.
+  EXPECT_EQ(back_sub_dsp<Fpu>(), 33);
+  EXPECT_EQ(back_sub_dsp<Kintex7Fpu200<float>>(), 24);
+  // e_rhs: ceil(27 x 14 / 8) + 8 x 5 x 3 / 8 = 48 + 15 = 63 in double; float ceil(27 x 5 / 4) + 4 x 2 = 34 + 8.
+  EXPECT_EQ(e_rhs_dsp<Fpu>(), 63);
+  EXPECT_EQ(e_rhs_dsp<Kintex7Fpu200<float>>(), 42);
+  // y_blocks: ceil((81 x 11 + 54 x 3) / 16) = ceil(65.8) = 66 in double; float ceil((81 x 3 + 54 x 2) / 8) = 44.
+  EXPECT_EQ(y_blocks_dsp<Fpu>(), 66);
+  EXPECT_EQ(y_blocks_dsp<Kintex7Fpu200<float>>(), 44);
   // v_inverse: ceil((30 x 11 + 11 x 3) / 4) = ceil(90.75) = 91 in double; float (30 x 3 + 11 x 2) / 2 = 56.
   EXPECT_EQ(v_inverse_dsp<Fpu>(), 91);
   EXPECT_EQ(v_inverse_dsp<Kintex7Fpu200<float>>(), 56);
