@@ -87,7 +87,7 @@ ${erhs_rows}
 ${backsub_rows}
 " @ONLY)
 
-add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_runs.cpp e_rhs_top.cpp y_blocks_top.cpp rfm_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_runs.cpp e_rhs_top.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

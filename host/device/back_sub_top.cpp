@@ -4,10 +4,9 @@
 #include <string>
 
 #include "hls/sba/s_tile_engine.hpp"
-#include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
-#include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -34,27 +33,18 @@ const BackSubTops& table() {
   return t;
 }
 
-[[noreturn]] void too_large(const BackSubTop& top, const std::string& what) {
-  fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + ": " + what +
-                                         " (no call of the top can hold it; use --backend template)");
-}
-
 }  // namespace
 
 const std::vector<BackSubTop>& shipped_back_sub_tops() { return table().tops; }
 
 const BackSubTop& back_sub_top_for(bool single_precision) {
-  for (const BackSubTop& t : shipped_back_sub_tops())
-    if (t.single_precision == single_precision) return t;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped back-substitution top in ") +
-                                         (single_precision ? "float" : "double") +
-                                         " (hls/tops/shipped_tops.txt lists the tops)");
+  return table().for_precision(single_precision, "back-substitution");
 }
 
 std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const BackSubLayout& L) {
   if (L.m > top.max_cameras)
-    too_large(top, "the problem has " + std::to_string(L.m) + " cameras, more than the " +
-                       std::to_string(top.max_cameras) + " its delta_a port holds");
+    fail_no_call_holds(top.name, "the problem has " + std::to_string(L.m) + " cameras, more than the " +
+                                     std::to_string(top.max_cameras) + " its delta_a port holds");
   const int terms_limit = std::min(top.max_terms, top.max_obs);  // a call's W blocks are its terms
   const int lanes = top.single_precision
                         ? sba::back_sub_lanes<float, Kintex7Fpu200<float>>()
@@ -64,8 +54,8 @@ std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const Ba
     const int end = sba::call_run_end(first, L.n, L.point_ptr.data(), top.max_points, terms_limit);
     const int terms = L.point_ptr[static_cast<std::size_t>(end)] - L.point_ptr[static_cast<std::size_t>(first)];
     if (terms > terms_limit)
-      too_large(top, "point " + std::to_string(first) + " has " + std::to_string(terms) + " observations, more than " +
-                         std::to_string(terms_limit));
+      fail_no_call_holds(top.name, "point " + std::to_string(first) + " has " + std::to_string(terms) +
+                                       " observations, more than " + std::to_string(terms_limit));
     BackSubCallPlan call;
     call.first_point = first;
     call.counts.resize(static_cast<std::size_t>(end - first));
@@ -133,20 +123,11 @@ void BackSubDevice<T>::run(const T* w, const T* vinv, const T* eps_b, const T* d
                 {K::kIn, "delta_a", delta_a_.data(), word * Wd::kCamera * static_cast<std::size_t>(m_)},
                 {K::kOut, "delta_b", delta_b_.data(), word * call.counts.size()}},
                0};
-    if (options_.backend == Backend::kXrt) {
-      run_on_xrt(options_, tc);
-    } else {
-      const BackSubTopFunction<T> fn = table().fn(top_.name, T());
-      if (!fn)
-        fail(ExitCode::kDeviceUnavailable, std::string("no shipped back-substitution top ") + top_.name +
-                                               " of this precision");
-      tc.status = fn(n, m, counts_.data(), terms_.data(), point_words_.data(), w_.data(), delta_a_.data(),
-                     delta_b_.data());
-    }
-    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
-                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
-                                             " of " + std::to_string(plan_.size()));
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "back-substitution")(
+          n, m, counts_.data(), terms_.data(), point_words_.data(), w_.data(), delta_a_.data(), delta_b_.data());
+    });
+    require_ok_status(tc, c, static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kPnp, 1>(n, delta_b_.data(), delta_b + sba::kPnp * static_cast<long>(call.first_point));
   }
 }

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "hls/sba/call_runs.hpp"
-#include "host/common/errors.hpp"
+#include "host/device/run_top.hpp"
 
 namespace lmhls::device {
 
@@ -17,10 +17,8 @@ std::vector<CameraRunCall> plan_camera_runs(const char* top, int max_cameras, in
     const int end = sba::call_run_end(first, L.m, L.cam_ptr.data(), max_cameras, obs_limit);
     const int o0 = L.cam_ptr[static_cast<std::size_t>(first)], o1 = L.cam_ptr[static_cast<std::size_t>(end)];
     if (o1 - o0 > obs_limit)
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top + ": camera " + std::to_string(first) +
-                                             " has " + std::to_string(o1 - o0) + " observations, more than " +
-                                             std::to_string(obs_limit) +
-                                             " (no call of the top can hold it; use --backend template)");
+      fail_no_call_holds(top, "camera " + std::to_string(first) + " has " + std::to_string(o1 - o0) +
+                                  " observations, more than " + std::to_string(obs_limit));
     CameraRunCall call;
     call.first_camera = first;
     call.first_obs = o0;

@@ -4,10 +4,9 @@
 #include <string>
 
 #include "hls/sba/s_tile_engine.hpp"
-#include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
-#include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -39,11 +38,7 @@ const ERhsTops& table() {
 const std::vector<ERhsTop>& shipped_e_rhs_tops() { return table().tops; }
 
 const ERhsTop& e_rhs_top_for(bool single_precision) {
-  for (const ERhsTop& t : shipped_e_rhs_tops())
-    if (t.single_precision == single_precision) return t;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped right-hand-side top in ") +
-                                         (single_precision ? "float" : "double") +
-                                         " (hls/tops/shipped_tops.txt lists the tops)");
+  return table().for_precision(single_precision, "right-hand-side");
 }
 
 
@@ -92,19 +87,11 @@ void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
                 {K::kIn, "eps_a", eps_a_.data(), word * Wd::kCamera * call.counts.size()},
                 {K::kOut, "e", e_.data(), word * Wd::kCamera * call.counts.size()}},
                0};
-    if (options_.backend == Backend::kXrt) {
-      run_on_xrt(options_, tc);
-    } else {
-      const ERhsTopFunction<T> fn = table().fn(top_.name, T());
-      if (!fn)
-        fail(ExitCode::kDeviceUnavailable, std::string("no shipped right-hand-side top ") + top_.name +
-                                               " of this precision");
-      tc.status = fn(m, np, counts_.data(), obs_point_.data(), y_.data(), eps_b_.data(), eps_a_.data(), e_.data());
-    }
-    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
-                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
-                                             " of " + std::to_string(plan_.size()));
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "right-hand-side")(
+          m, np, counts_.data(), obs_point_.data(), y_.data(), eps_b_.data(), eps_a_.data(), e_.data());
+    });
+    require_ok_status(tc, c, static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kCnp, 1>(m, e_.data(), e + sba::kCnp * static_cast<long>(call.first_camera));
   }
 }

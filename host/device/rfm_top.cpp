@@ -6,8 +6,8 @@
 #include "host/common/errors.hpp"
 #include "host/device/rfm_csim_entry.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
-#include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -116,14 +116,11 @@ RfmResult<T> run_rfm_top(const DeviceOptions& options, const RfmTop& top, const 
   pack_match_words<T>(rows, n, a.words.data(), top.match_words);
   for (int k = 0; k < 9; ++k) a.f_init[k] = F_init[k];
   TopCall call = a.call(top, F_out);
-  if (options.backend == Backend::kXrt) {
-    run_on_xrt(options, call);
-  } else {
-    const RfmTopFunction<T> fn = csim_tops().fn(top.name, T());
-    if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped RFM top ") + top.name + " of this precision");
-    call.status = fn(a.words.data(), a.f_init, F_out, a.counters, a.costs, a.n, a.residual, a.weight1, a.weight2,
-                     a.solver, a.loss, a.loss_scale, a.tau, a.epsilon, a.max_iterations, a.fd_step);
-  }
+  run_top_call(options, call, [&] {
+    return csim_tops().csim_entry<T>(top.name, "RFM")(a.words.data(), a.f_init, F_out, a.counters, a.costs, a.n,
+                                                     a.residual, a.weight1, a.weight2, a.solver, a.loss,
+                                                     a.loss_scale, a.tau, a.epsilon, a.max_iterations, a.fd_step);
+  });
   if (call.status < static_cast<int>(LmStatus::kConverged) || call.status > static_cast<int>(LmStatus::kInvalidSize))
     fail(ExitCode::kDeviceUnavailable,
          std::string("top ") + top.name + " returned status " + std::to_string(call.status) + ", not an LM status");

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <string>
 
-#include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
-#include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -33,21 +32,12 @@ const STileTops& table() {
   return t;
 }
 
-[[noreturn]] void too_large(const STileTop& top, const std::string& what) {
-  fail(ExitCode::kDeviceUnavailable, std::string("top ") + top.name + ": " + what +
-                                         " (no call of the top can hold it; use --backend template)");
-}
-
 }  // namespace
 
 const std::vector<STileTop>& shipped_s_tile_tops() { return table().tops; }
 
 const STileTop& s_tile_top_for(bool single_precision) {
-  for (const STileTop& t : shipped_s_tile_tops())
-    if (t.single_precision == single_precision) return t;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped S-tile top in ") +
-                                         (single_precision ? "float" : "double") +
-                                         " (hls/tops/shipped_tops.txt lists the tops)");
+  return table().for_precision(single_precision, "S-tile");
 }
 
 std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLayout& L) {
@@ -69,11 +59,11 @@ std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLay
     const int t0 = L.pair_ptr[static_cast<std::size_t>(p)], t1 = L.pair_ptr[static_cast<std::size_t>(p) + 1];
     const int y_begin = L.cam_ptr[static_cast<std::size_t>(j)], y_count = L.cam_ptr[static_cast<std::size_t>(j) + 1] - y_begin;
     if (y_count > top.max_row_obs)
-      too_large(top, "camera " + std::to_string(j) + " has " + std::to_string(y_count) +
-                         " observations, more than its row buffer's " + std::to_string(top.max_row_obs));
+      fail_no_call_holds(top.name, "camera " + std::to_string(j) + " has " + std::to_string(y_count) +
+                                   " observations, more than its row buffer's " + std::to_string(top.max_row_obs));
     if (t1 - t0 > top.max_row_obs)
-      too_large(top, "cameras " + std::to_string(j) + " and " + std::to_string(k) + " share " +
-                         std::to_string(t1 - t0) + " points, more than " + std::to_string(top.max_row_obs));
+      fail_no_call_holds(top.name, "cameras " + std::to_string(j) + " and " + std::to_string(k) + " share " +
+                                   std::to_string(t1 - t0) + " points, more than " + std::to_string(top.max_row_obs));
     // What this pair adds to the current call, and whether it still fits.
     const bool new_row = call.row_camera.empty() || call.row_camera.back() != j;
     int new_w = 0;
@@ -164,17 +154,11 @@ void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
                 {K::kIn, "w", w_.data(), word * kBlock * call.w_obs.size()},
                 {K::kOut, "s", s_.data(), word * kTile * call.pairs.size()}},
                0};
-    if (options_.backend == Backend::kXrt) {
-      run_on_xrt(options_, tc);
-    } else {
-      const STileTopFunction<T> fn = table().fn(top_.name, T());
-      if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped S-tile top ") + top_.name + " of this precision");
-      tc.status = fn(m, num_pairs, pairs_.data(), terms_.data(), ustar_.data(), y_.data(), w_.data(), s_.data());
-    }
-    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
-                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
-                                             " of " + std::to_string(plan_.size()));
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "S-tile")(
+          m, num_pairs, pairs_.data(), terms_.data(), ustar_.data(), y_.data(), w_.data(), s_.data());
+    });
+    require_ok_status(tc, c, static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kUBlock, 1>(static_cast<long>(call.pairs.size()), s_.data(),
                                            s + sba::kUBlock * static_cast<long>(call.first_pair));
   }

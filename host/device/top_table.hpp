@@ -1,10 +1,12 @@
 // The shipped tops of one kernel, each with its C-simulation entry (the top's extern "C" function) typed
-// for its scalar: filled once from the generated table (shipped_tops.hpp) by rfm_top.cpp and s_tile_top.cpp.
+// for its scalar: filled once from the generated table (shipped_tops.hpp) by each kernel's host side.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "host/common/errors.hpp"
 
 namespace lmhls::device {
 
@@ -27,6 +29,24 @@ struct TopTable {
   // The entry of the top named `name` for scalar T; null when no such top is of that scalar.
   Function<float> fn(const char* name, float) const { return at(name, float_fns); }
   Function<double> fn(const char* name, double) const { return at(name, double_fns); }
+
+  // The first top of this precision (Top::single_precision); fails (ExitCode::kDeviceUnavailable) naming
+  // the kind of top ("inverse", "S-tile", ...) when the list has none.
+  const Top& for_precision(bool single_precision, const char* kind) const {
+    for (const Top& t : tops)
+      if (t.single_precision == single_precision) return t;
+    fail(ExitCode::kDeviceUnavailable, std::string("no shipped ") + kind + " top in " +
+                                           (single_precision ? "float" : "double") +
+                                           " (hls/tops/shipped_tops.txt lists the tops)");
+  }
+  // The entry of the top named `name` for scalar T; fails as above when that top is not of scalar T.
+  template <class T>
+  Function<T> csim_entry(const char* name, const char* kind) const {
+    const Function<T> f = fn(name, T());
+    if (!f)
+      fail(ExitCode::kDeviceUnavailable, std::string("no shipped ") + kind + " top " + name + " of this precision");
+    return f;
+  }
 
  private:
   template <class F>

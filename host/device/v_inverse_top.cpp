@@ -4,10 +4,9 @@
 #include <string>
 
 #include "hls/sba/s_tile_engine.hpp"
-#include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
-#include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -35,10 +34,7 @@ const VInverseTops& table() {
 const std::vector<VInverseTop>& shipped_v_inverse_tops() { return table().tops; }
 
 const VInverseTop& v_inverse_top_for(bool single_precision) {
-  for (const VInverseTop& t : shipped_v_inverse_tops())
-    if (t.single_precision == single_precision) return t;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped inverse top in ") + (single_precision ? "float" : "double") +
-                                         " (hls/tops/shipped_tops.txt lists the tops)");
+  return table().for_precision(single_precision, "inverse");
 }
 
 template <class T>
@@ -65,19 +61,14 @@ bool VInverseDevice<T>::run(const T* vstar, T* vinv) {
     TopCall tc{top_.name,
                {{K::kScalar, "n", &n, sizeof n}, {K::kIn, "vstar", in_.data(), bytes}, {K::kOut, "vinv", out_.data(), bytes}},
                0};
-    if (options_.backend == Backend::kXrt) {
-      run_on_xrt(options_, tc);
-    } else {
-      const VInverseTopFunction<T> fn = table().fn(top_.name, T());
-      if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped inverse top ") + top_.name + " of this precision");
-      tc.status = fn(n, in_.data(), out_.data());
-    }
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "inverse")(
+          n, in_.data(), out_.data());
+    });
     if (tc.status == static_cast<int>(sba::SbaStatus::kSingular))
       ok = false;
-    else if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
-                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
-                                             " of " + std::to_string(calls_));
+    else
+      require_ok_status(tc, c, calls_);
     sba::unpack_blocks<T, sba::kVBlock, 1>(n, out_.data(), vinv + sba::kVBlock * static_cast<long>(first));
   }
   return ok;

@@ -5,10 +5,9 @@
 
 #include "hls/sba/call_runs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
-#include "host/common/errors.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
-#include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -37,10 +36,7 @@ const YBlocksTops& table() {
 const std::vector<YBlocksTop>& shipped_y_blocks_tops() { return table().tops; }
 
 const YBlocksTop& y_blocks_top_for(bool single_precision) {
-  for (const YBlocksTop& t : shipped_y_blocks_tops())
-    if (t.single_precision == single_precision) return t;
-  fail(ExitCode::kDeviceUnavailable, std::string("no shipped Y-block top in ") + (single_precision ? "float" : "double") +
-                                         " (hls/tops/shipped_tops.txt lists the tops)");
+  return table().for_precision(single_precision, "Y-block");
 }
 
 template <class T>
@@ -82,17 +78,11 @@ void YBlocksDevice<T>::run(const T* w, const T* vinv, T* y) {
                 {K::kIn, "vinv", vinv_.data(), word * Wd::kVinv * call.points.size()},
                 {K::kOut, "y", y_.data(), word * Wd::kBlock * static_cast<std::size_t>(n)}},
                0};
-    if (options_.backend == Backend::kXrt) {
-      run_on_xrt(options_, tc);
-    } else {
-      const YBlocksTopFunction<T> fn = table().fn(top_.name, T());
-      if (!fn) fail(ExitCode::kDeviceUnavailable, std::string("no shipped Y-block top ") + top_.name + " of this precision");
-      tc.status = fn(n, np, obs_point_.data(), w_.data(), vinv_.data(), y_.data());
-    }
-    if (tc.status != static_cast<int>(sba::SbaStatus::kOk))
-      fail(ExitCode::kDeviceUnavailable, std::string("top ") + top_.name + " returned status " +
-                                             std::to_string(tc.status) + " on call " + std::to_string(c + 1) +
-                                             " of " + std::to_string(plan_.size()));
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "Y-block")(
+          n, np, obs_point_.data(), w_.data(), vinv_.data(), y_.data());
+    });
+    require_ok_status(tc, c, static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kWBlock, 1>(n, y_.data(), y + sba::kWBlock * static_cast<long>(call.first_obs));
   }
 }
