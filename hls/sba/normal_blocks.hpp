@@ -118,6 +118,20 @@ WtTimesRows:
   v[2] = b[2] * u0 + b[5] * u1;
 }
 
+// W_o = A_o^T B_o (9x3) of one observation: 54 multiplies, 27 adds.
+template <class T>
+inline void a_transpose_b(const T a[kABlock], const T b[kBBlock], T w[kWBlock]) {
+WRows:
+  for (int r = 0; r < kCnp; ++r) {
+#pragma HLS UNROLL
+  WCols:
+    for (int c = 0; c < kPnp; ++c) {
+#pragma HLS UNROLL
+      w[kPnp * r + c] = a[r] * b[c] + a[kCnp + r] * b[kPnp + c];
+    }
+  }
+}
+
 // W_ij = A_ij^T B_ij for every observation (no sum: one independent block per clock).
 template <class T, int MaxObs>
 SbaStatus compute_w(int nnz, const T A[MaxObs * kABlock], const T B[MaxObs * kBBlock], T W[MaxObs * kWBlock]) {
@@ -126,18 +140,7 @@ WObservations:
   for (int o = 0; o < nnz; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-    const T* a = A + kABlock * o;
-    const T* b = B + kBBlock * o;
-    T* w = W + kWBlock * o;
-  WRows:
-    for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-    WCols:
-      for (int c = 0; c < kPnp; ++c) {
-#pragma HLS UNROLL
-        w[kPnp * r + c] = a[r] * b[c] + a[kCnp + r] * b[kPnp + c];
-      }
-    }
+    a_transpose_b(A + kABlock * o, B + kBBlock * o, W + kWBlock * o);
   }
   return SbaStatus::kOk;
 }

@@ -192,37 +192,8 @@ ERhsPackedCameras:
       unpack_words<T, kWBlock, Wd::kBlock>(y + static_cast<long>(Wd::kBlock) * o, yb);
       unpack_words<T, kPnp, 1>(eps_b + (ok ? i : 0), eb);
       y_times_eps(yb, eb, v);
-      // Rotate: the front lane's new sum goes to the back and every lane moves one place to the front, every
-      // index a constant (static-lane accumulation: no lane chosen at run time on the adder's feedback path).
-      T sum[kCnp];
-    ERhsPackedAdd:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        sum[r] = acc[0][r] + v[r];
-      }
-    ERhsPackedRotate:
-      for (int q = 0; q < L - 1; ++q) {
-#pragma HLS UNROLL
-      ERhsPackedRotateSums:
-        for (int r = 0; r < kCnp; ++r) acc[q][r] = acc[q + 1][r];
-      }
-    ERhsPackedBack:
-      for (int r = 0; r < kCnp; ++r) {
-#pragma HLS UNROLL
-        acc[L - 1][r] = sum[r];
-      }
+      add_to_rotating_lanes<T, kCnp, L>(acc, v);
       lane = (lane == L - 1) ? 0 : lane + 1;
-    }
-    // Observation t went to lane t mod L, now at place (t mod L - n_j) mod L: the lanes in that order, so
-    // the fold adds them as the template does.
-    T ordered[L][kCnp];
-#pragma HLS ARRAY_PARTITION variable=ordered complete dim=0
-  ERhsPackedOrder:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    ERhsPackedOrderSums:
-      for (int r = 0; r < kCnp; ++r) 
-        ordered[l][r] = acc[(l + L - lane) % L][r];
     }
   ERhsPackedStore:
     for (int q = 0; q < Wd::kCamera; ++q) {
@@ -233,7 +204,7 @@ ERhsPackedCameras:
       for (int l = 0; l < kLanes; ++l) {
 #pragma HLS UNROLL
         const int r = q * kLanes + l;
-        word.v[l] = r < kCnp ? a.v[l] - fold_lane_entry<T, kCnp, L>(ordered, r) : T(0);
+        word.v[l] = r < kCnp ? a.v[l] - fold_rotating_lane_entry<T, kCnp, L>(acc, lane, r) : T(0);
       }
       e[static_cast<long>(Wd::kCamera) * j + q] = word;
     }
