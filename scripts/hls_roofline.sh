@@ -39,7 +39,7 @@ for m in cams:
     print("| step (double / float) | modeled cycles | compute | memory: max(port, DRAM) | bound | BRAM18K |")
     print("|---|---|---|---|---|---|")
     # Algorithm 1 order (JSON objects come back sorted by name); a renamed solve step goes where s_solve is.
-    algo = ["projection_error", "jacobian", "u_v_w", "eps_a_eps_b", "augment", "v_inverse", "y_blocks",
+    algo = ["projection_error", "jacobian", "camera_blocks", "point_blocks", "augment", "v_inverse", "y_blocks",
             "s_tiles", "e_rhs", "s_solve", "back_substitution"]
     steps = list(d["double"]["hw_model"]["per_iteration"])
     order = [s for s in algo if s in steps] + [s for s in steps if s not in algo and s != "total"] + ["total"]

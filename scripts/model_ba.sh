@@ -45,7 +45,7 @@ def row(label, f):
 print('| step, ms per iteration at 200 MHz, double / float | ' +
       ' | '.join('%s: %d cams, %d obs' % (n, d['cameras'], d['observations']) for n, d, _ in data) + ' |')
 print('|' + '---|' * (len(data) + 1))
-order = ['projection_error', 'jacobian', 'u_v_w', 'eps_a_eps_b', 'augment', 'v_inverse', 'y_blocks', 's_tiles',
+order = ['projection_error', 'jacobian', 'camera_blocks', 'point_blocks', 'augment', 'v_inverse', 'y_blocks', 's_tiles',
          'e_rhs', 's_solve', 'back_substitution', 'total']
 for s in order:
     row(s, lambda j: '%.3f' % j['hw_model']['per_iteration'][s]['ms'])
@@ -86,7 +86,7 @@ def row(label, cells):
     print('| ' + label + ' | ' + ' | '.join(cells) + ' |')
 row('ms per iteration at 200 MHz, ' + prec, ['%s: %d cams, %d obs' % (n, j['cameras'], j['observations']) for n, j in data])
 print('|' + '---|' * (len(data) + 1))
-order = ['projection_error', 'jacobian', 'u_v_w', 'eps_a_eps_b', 'augment', 'v_inverse', 'y_blocks', 's_tiles',
+order = ['projection_error', 'jacobian', 'camera_blocks', 'point_blocks', 'augment', 'v_inverse', 'y_blocks', 's_tiles',
          'e_rhs', 's_solve', 'back_substitution']
 have = data[0][1]['hw_model']['per_iteration']
 steps = [k for k in order if k in have] + sorted(k for k in have if k not in order and k != 'total')

@@ -26,10 +26,9 @@
 //   projection_error  cameras 9ms, cam_ptr 4(m+1), obs_point 4nnz, measured 2nnz s, error out 2nnz s (streams);
 //                     point parameters 3s per observation (gather)
 //   jacobian          cameras 9ms, cam_ptr 4(m+1), obs_point 4nnz, A out 18nnz s, B out 6nnz s; points 3s (gather)
-//   u_v_w             U: A 18nnz s, cam_ptr, U out 81ms | V: point_ptr 4(n+1), point_obs 4nnz, V out 9ns;
-//                     B 6s per observation (gather) | W: A 18nnz s, B 6nnz s, W out 27nnz s
-//   eps_a_eps_b       eps_a: A 18nnz s, error 2nnz s, cam_ptr, out 9ms | eps_b: point_ptr, point_obs, out 3ns;
-//                     B 6s and error 2s per observation (gathers)
+//   camera_blocks     the packed top's streams (camera_blocks_packed, below)
+//   point_blocks      V: point_ptr 4(n+1), point_obs 4nnz, V out 9ns; B 6s per observation (gather) |
+//                     eps_b: point_ptr, point_obs, out 3ns; B 6s and error 2s per observation (gathers)
 //   augment           cameras: U in, U* out 81ms each | points: V in, V* out 9ns each
 //   v_inverse         the packed top's streams (v_inverse_packed, below)
 //   y_blocks          the packed top's streams (y_blocks_packed, below)
@@ -37,16 +36,18 @@
 //   e_rhs             the packed top's streams (reduced_rhs_packed, below)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
 //   back_substitution the packed top's streams (back_substitution_packed, below)
-// Steps other than v_inverse, y_blocks, s_tiles, e_rhs and back_substitution are modeled as if each had a
-// top of that shape; only the inverses (hls/tops/sba_vinv_*), the Y blocks (sba_yblocks_*), the S-tile
-// engine (sba_stile_*), the right-hand side (sba_erhs_*) and the back substitution (sba_backsub_*) have
-// one, so only their figures describe code in this repository.
+// Steps other than camera_blocks, v_inverse, y_blocks, s_tiles, e_rhs and back_substitution are modeled as
+// if each had a top of that shape; only the camera blocks (hls/tops/sba_camblocks_*), the inverses
+// (sba_vinv_*), the Y blocks (sba_yblocks_*), the S-tile engine (sba_stile_*), the right-hand side
+// (sba_erhs_*) and the back substitution (sba_backsub_*) have one, so only their figures describe code in
+// this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/back_substitution.hpp"
+#include "hls/sba/camera_blocks.hpp"
 #include "hls/sba/cost_sum.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_solve.hpp"
@@ -61,8 +62,8 @@ namespace sba {
 enum SbaStep : int {
   kStepProjection = 0,  // lines 1-2
   kStepJacobian,        // line 3
-  kStepNormalBlocks,    // line 4: U, V, W
-  kStepGradients,       // line 5: eps_a, eps_b
+  kStepCameraBlocks,    // lines 4-5 by camera: U, W, eps_a
+  kStepPointBlocks,     // lines 4-5 by point: V, eps_b
   kStepAugment,         // line 6
   kStepVInverse,        // V*^-1
   kStepY,               // line 9
@@ -77,8 +78,8 @@ inline const char* sba_step_name(int s) {
   switch (s) {
     case kStepProjection: return "projection_error";
     case kStepJacobian: return "jacobian";
-    case kStepNormalBlocks: return "u_v_w";
-    case kStepGradients: return "eps_a_eps_b";
+    case kStepCameraBlocks: return "camera_blocks";
+    case kStepPointBlocks: return "point_blocks";
     case kStepAugment: return "augment";
     case kStepVInverse: return "v_inverse";
     case kStepY: return "y_blocks";
@@ -451,6 +452,68 @@ constexpr int y_blocks_dsp() {
   return (81 * Fpu::kMulDsp + 54 * Fpu::kAddDsp + YWords<T>::kII - 1) / YWords<T>::kII;
 }
 
+// Cost of the packed camera blocks (camera_blocks_packed) on a layout, cut into the camera runs of the
+// shipped tops' calls (call_run_end over cam_ptr), as its loops run (Lat = Mem::kAxiLatency,
+// W = CameraBlocksWords<T>, L = FpuStructure lanes, II = W::kTermII):
+//   per call     size check: one count per clock, Lat + 1 + (m_c - 1), 4 m_c bytes (32-bit bundle)
+//   per camera   observations: (Lat + kGramTerm + La) + II (n_j - 1), with 64 W::kRecord n_j bytes of
+//                records in and 64 W::kBlock n_j bytes of W out (its records are read in order: no
+//                address waits on data, one latency ahead);
+//                fold: reduction_depth(L) + (54 - 1), the 54 sums one per clock;
+//                stores: W::kTile + W::kCamera words at one per clock (depth 1), U and eps_a out
+// Each loop is one phase. On chip: a call's counts and the m_axi ports' buffers (lanes are registers).
+template <class Fpu, class Mem>
+StepCost camera_blocks_packed_cost(int m, const int* cam_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef CameraBlocksWords<T> Wd;
+  using Dp = SbaDepths<Fpu>;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+  int most_cameras = 0;
+ModelCameraBlocksCalls:
+  for (int first = 0; first < m;) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
+    most_cameras = end - first > most_cameras ? end - first : most_cameras;
+    PhaseTraffic<Mem> tc;
+    tc.stream(4L * (end - first), 32);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, end - first), tc, mhz);
+  ModelCameraBlocksCameras:
+    for (int j = first; j < end; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+      const long nj = cam_ptr[j + 1] - cam_ptr[j];
+      PhaseTraffic<Mem> to, tf, ts;
+      to.stream(wbytes * Wd::kRecord * nj), to.stream(wbytes * Wd::kBlock * nj);
+      add_phase(c, pipelined_loop_cycles(lat + Dp::kGramTerm + Dp::La, Wd::kTermII, nj), to, mhz);
+      add_phase(c, pipelined_loop_cycles(FpuStructure<Fpu>::reduction_depth(L), 1, kCameraSums), tf, mhz);
+      ts.stream(wbytes * Wd::kTile), ts.stream(wbytes * Wd::kCamera);
+      add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile) + pipelined_loop_cycles(1, 1, Wd::kCamera), ts, mhz);
+    }
+    first = end;
+  }
+  // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
+  // sba_camblocks.cpp.in): counts and records read 16 requests x 16 beats, W, U and eps_a written 16 x 16.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  const long port_buffers = axi_port_buffer_bram18k(kRd, kBurst, 32) + axi_port_buffer_bram18k(kRd, kBurst, kWord) +
+                            3 * axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  c.bram18k = bram18k_blocks(most_cameras, 32, 1) + port_buffers;
+  return c;
+}
+
+// DSP48 of the packed camera blocks: the observation loop's 162 multipliers and 135 adders (W 54 + 27, U's
+// upper triangle 90 + 45, A^T eps 18 + 9, the 54 lane adds) shared W::kTermII ways, and the fold's one
+// adder tree of L - 1 adders (an estimate, not a synthesis result).
+template <class Fpu>
+constexpr int camera_blocks_dsp() {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef CameraBlocksWords<T> Wd;
+  return (162 * Fpu::kMulDsp + 135 * Fpu::kAddDsp + Wd::kTermII - 1) / Wd::kTermII +
+         (FpuStructure<Fpu>::kAccumulatorLanes - 1) * Fpu::kAddDsp;
+}
+
 // Cost of the packed right-hand side (reduced_rhs_packed) on a layout, cut into calls of the shipped tops'
 // size as the host cuts it (call_run_end over cam_ptr), as its loops run (Lat = Mem::kAxiLatency,
 // W = ERhsWords<T>, L = FpuStructure lanes, II = W::kTermII unless the requests in flight bound it):
@@ -527,11 +590,12 @@ constexpr int back_sub_dsp() {
   return (36 * Fpu::kMulDsp + 39 * Fpu::kAddDsp + BackSubWords<T>::kTermII - 1) / BackSubWords<T>::kTermII;
 }
 
-// DSP48 of the shipped SBA tops beside the S-tile engine (V*^-1, Y, e, delta_b): one design holds them all
-// at once (one xclbin, one block design), so the engine's variant gets the part's budget less this.
+// DSP48 of the shipped SBA tops beside the S-tile engine (camera blocks, V*^-1, Y, e, delta_b): one design
+// holds them all at once (one xclbin, one block design), so the engine's variant gets the part's budget
+// less this.
 template <class Fpu>
 constexpr int tops_beside_engine_dsp() {
-  return v_inverse_dsp<Fpu>() + y_blocks_dsp<Fpu>() + e_rhs_dsp<Fpu>() + back_sub_dsp<Fpu>();
+  return camera_blocks_dsp<Fpu>() + v_inverse_dsp<Fpu>() + y_blocks_dsp<Fpu>() + e_rhs_dsp<Fpu>() + back_sub_dsp<Fpu>();
 }
 
 // DSP48E1 slices of the seed's board part, the budget the engine variant and the tops beside it share.
@@ -549,15 +613,13 @@ SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int*
   SbaCycleReport rep;
   rep.steps.clear();
   const long nnz = cam_ptr[m];
-  long proj = 0, jac = 0, u = 0, ea = 0;
+  long proj = 0, jac = 0;
 ModelCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=65536
     const long nj = cam_ptr[j + 1] - cam_ptr[j];
     proj += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kProjection, 1, nj);
     jac += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kJacobian, 1, nj);
-    u += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
-    ea += tile_sum_cycles<Fpu>(nj, Dp::kGramTerm);
   }
   long v = 0, eb = 0;
 ModelPointGroups:
@@ -597,23 +659,15 @@ ModelInitSteps:
     t.gather(nnz, 3 * s);
     add_phase(rep.cost[kStepJacobian], jac, t, mhz);
   }
-  {  // u_v_w: three kernels one after the other
-    PhaseTraffic<Mem> tu, tv, tw;
-    tu.stream(18 * nnz * s), tu.stream(mi), tu.stream(81 * m * s);
-    add_phase(rep.cost[kStepNormalBlocks], u, tu, mhz);
+  rep.cost[kStepCameraBlocks] = camera_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
+  {  // point_blocks: V, then eps_b
+    PhaseTraffic<Mem> tv, tb;
     tv.stream(ni), tv.stream(oi), tv.stream(9 * n * s);
     tv.gather(nnz, 6 * s);
-    add_phase(rep.cost[kStepNormalBlocks], v, tv, mhz);
-    tw.stream(18 * nnz * s), tw.stream(6 * nnz * s), tw.stream(27 * nnz * s);
-    add_phase(rep.cost[kStepNormalBlocks], pipelined_loop_cycles(Dp::kW, 1, nnz), tw, mhz);
-  }
-  {  // eps_a, eps_b
-    PhaseTraffic<Mem> ta, tb;
-    ta.stream(18 * nnz * s), ta.stream(2 * nnz * s), ta.stream(mi), ta.stream(9 * m * s);
-    add_phase(rep.cost[kStepGradients], ea, ta, mhz);
+    add_phase(rep.cost[kStepPointBlocks], v, tv, mhz);
     tb.stream(ni), tb.stream(oi), tb.stream(3 * n * s);
     tb.gather(nnz, 6 * s), tb.gather(nnz, 2 * s);
-    add_phase(rep.cost[kStepGradients], eb, tb, mhz);
+    add_phase(rep.cost[kStepPointBlocks], eb, tb, mhz);
   }
   {  // augment: cameras, then points
     PhaseTraffic<Mem> tc, tp;

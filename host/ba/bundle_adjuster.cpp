@@ -35,6 +35,7 @@
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
+#include "host/device/camera_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 
 namespace lmhls::ba {
@@ -115,6 +116,8 @@ class Adjuster {
       back_sub_on_top_.emplace(opt_.device,
                                device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
       v_inverse_on_top_.emplace(opt_.device, vis_.n);
+      camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      res.camera_blocks_use = top_use(*camera_blocks_on_top_);
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.v_inverse_use = top_use(*v_inverse_on_top_);
       e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
@@ -295,11 +298,14 @@ class Adjuster {
         sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
     // Matrix-free, W's place holds A and B in point order (the products' stream) instead of W.
-    timed(sba::kStepNormalBlocks, [&] {
-      steps_->normal_blocks(A_, B_, U_.data(), V_.data(), tiles_ ? W_.data() : nullptr);
+    timed(sba::kStepCameraBlocks, [&] {
+      if (camera_blocks_on_top_ && tiles_)
+        camera_blocks_on_top_->run(A_, B_, err_.data(), U_.data(), W_.data(), ea_.data());
+      else
+        steps_->camera_blocks(A_, B_, err_.data(), U_.data(), tiles_ ? W_.data() : nullptr, ea_.data());
       if (!tiles_) steps_->point_order(A_, B_, W_.data());
     });
-    timed(sba::kStepGradients, [&] { steps_->gradients(A_, B_, err_.data(), ea_.data(), eb_.data()); });
+    timed(sba::kStepPointBlocks, [&] { steps_->point_blocks(B_, err_.data(), V_.data(), eb_.data()); });
   }
 
   // auto's switch (auto_solver.hpp): from the matrix-free layout (A and B kept, no W, Y or S) to the tile
@@ -588,6 +594,7 @@ class Adjuster {
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::optional<device::VInverseDevice<T>> v_inverse_on_top_;  // V*^-1
+  std::optional<device::CameraBlocksDevice<T>> camera_blocks_on_top_;  // U, W and eps_a
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks
   std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution

@@ -46,12 +46,18 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.e_rhs_dsp = sba::e_rhs_dsp<Fpu>();
   res.y_blocks_dsp = sba::y_blocks_dsp<Fpu>();
   res.v_inverse_dsp = sba::v_inverse_dsp<Fpu>();
+  res.camera_blocks_dsp = sba::camera_blocks_dsp<Fpu>();
   res.tops_beside_engine_dsp = sba::tops_beside_engine_dsp<Fpu>();
   const int engine_budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
-  const sba::SbaCycleReport variants[] = {variant<Fpu, 1>(vis), variant<Fpu, 2>(vis), variant<Fpu, 3>(vis),
-                                          variant<Fpu, 4>(vis), variant<Fpu, 5>(vis), variant<Fpu, 6>(vis),
-                                          variant<Fpu, 7>(vis), variant<Fpu, 8>(vis), variant<Fpu, 9>(vis)};
-  for (int k = 0; k < 9; ++k) {
+  // TermII 1 .. 16: enough sharing for an engine to fit beside the other shipped tops in both precisions
+  // (PartFit.TheShippedEngineTopsAreTheVariantsThatFit).
+  const sba::SbaCycleReport variants[] = {
+      variant<Fpu, 1>(vis),  variant<Fpu, 2>(vis),  variant<Fpu, 3>(vis),  variant<Fpu, 4>(vis),
+      variant<Fpu, 5>(vis),  variant<Fpu, 6>(vis),  variant<Fpu, 7>(vis),  variant<Fpu, 8>(vis),
+      variant<Fpu, 9>(vis),  variant<Fpu, 10>(vis), variant<Fpu, 11>(vis), variant<Fpu, 12>(vis),
+      variant<Fpu, 13>(vis), variant<Fpu, 14>(vis), variant<Fpu, 15>(vis), variant<Fpu, 16>(vis)};
+  constexpr int kVariants = sizeof(variants) / sizeof(variants[0]);
+  for (int k = 0; k < kVariants; ++k) {
     if (variants[k].engine_dsp > engine_budget) continue;
     res.kc705_term_ii = k + 1;
     res.kc705_dsp = variants[k].engine_dsp;
@@ -60,7 +66,7 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
     res.kc705_mac_utilisation = variants[k].mac_utilisation;
     break;
   }
-  for (int k = 8; k >= 0 && res.kc705_term_ii > 0; --k) {
+  for (int k = kVariants - 1; k >= 0 && res.kc705_term_ii > 0; --k) {
     if (variants[k].engine_dsp > engine_budget ||
         variants[k].steps.cycles[sba::kStepSTiles] > 1.01 * static_cast<double>(res.kc705_engine_cycles))
       continue;

@@ -34,14 +34,11 @@ bool ParallelSteps<T>::jacobian(const T* cameras, const T* points, sba::Jacobian
 }
 
 template <class T>
-void ParallelSteps<T>::normal_blocks(const T* A, const T* B, T* U, T* V, T* W) const {
+void ParallelSteps<T>::camera_blocks(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) const {
   const Visibility& v = *vis_;
   for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
     sba::compute_u<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0, A, U + sba::kUBlock * j0);
-  });
-  for_each_run(*pool_, point_begin_, [&](long i0, int count) {
-    sba::compute_v<T, Mx::kPoints, Mx::kObs>(count, v.point_ptr.data() + i0, v.point_obs.data(), B,
-                                             V + sba::kVBlock * i0);
+    sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0, A, error, eps_a + sba::kCnp * j0);
   });
   if (!W) return;
   for_each_run(*pool_, obs_begin_, [&](long o0, int count) {
@@ -50,12 +47,11 @@ void ParallelSteps<T>::normal_blocks(const T* A, const T* B, T* U, T* V, T* W) c
 }
 
 template <class T>
-void ParallelSteps<T>::gradients(const T* A, const T* B, const T* error, T* eps_a, T* eps_b) const {
+void ParallelSteps<T>::point_blocks(const T* B, const T* error, T* V, T* eps_b) const {
   const Visibility& v = *vis_;
-  for_each_run(*pool_, camera_begin_, [&](long j0, int count) {
-    sba::compute_eps_a<T, Mx::kCameras, Mx::kObs>(count, v.cam_ptr.data() + j0, A, error, eps_a + sba::kCnp * j0);
-  });
   for_each_run(*pool_, point_begin_, [&](long i0, int count) {
+    sba::compute_v<T, Mx::kPoints, Mx::kObs>(count, v.point_ptr.data() + i0, v.point_obs.data(), B,
+                                             V + sba::kVBlock * i0);
     sba::compute_eps_b<T, Mx::kPoints, Mx::kObs>(count, v.point_ptr.data() + i0, v.point_obs.data(), B, error,
                                                  eps_b + sba::kPnp * i0);
   });

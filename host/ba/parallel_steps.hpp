@@ -25,10 +25,11 @@ class ParallelSteps {
   ParallelSteps(const Visibility& vis, WorkerPool& pool);
   // A (18 words) and B (6) per observation; false if a block is not finite.
   bool jacobian(const T* cameras, const T* points, sba::JacobianMode mode, T* A, T* B) const;
-  // U (81 per camera), V (9 per point), W (27 per observation; not formed when W is null).
-  void normal_blocks(const T* A, const T* B, T* U, T* V, T* W) const;
-  // eps_a (9 per camera), eps_b (3 per point) from the weighted errors.
-  void gradients(const T* A, const T* B, const T* error, T* eps_a, T* eps_b) const;
+  // By camera: U (81 per camera), eps_a (9 per camera) from the weighted errors, W (27 per observation;
+  // not formed when W is null).
+  void camera_blocks(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) const;
+  // By point: V (9 per point), eps_b (3 per point).
+  void point_blocks(const T* B, const T* error, T* V, T* eps_b) const;
   // Y = W V*^-1 per observation.
   void y_blocks(const T* W, const T* vinv, T* Y) const;
   // e = eps_a - sum Y eps_b per camera.

@@ -11,6 +11,7 @@
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
+#include "host/device/camera_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 #include "host/device/xrt_runtime.hpp"
 
@@ -25,6 +26,9 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
                 << (t.single_precision ? "float" : "double") << ", at most " << t.max_matches << " matches ("
                 << t.match_words << " words of 512 bits on its m_axi port)\n";
     auto scalar = [](bool single) { return single ? "float" : "double"; };
+    for (const device::CameraBlocksTop& t : device::shipped_camera_blocks_tops())
+      std::cout << "  " << t.name << "  sba camera blocks (U, W, eps_a) " << scalar(t.single_precision)
+                << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call\n";
     for (const device::VInverseTop& t : device::shipped_v_inverse_tops())
       std::cout << "  " << t.name << "  sba V*^-1 " << scalar(t.single_precision) << ", at most " << t.max_points
                 << " points per call\n";

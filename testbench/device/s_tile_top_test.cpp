@@ -20,6 +20,8 @@
 
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/back_substitution.hpp"
+#include "hls/sba/gradients.hpp"
+#include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -29,6 +31,7 @@
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
 #include "host/device/back_sub_top.hpp"
+#include "host/device/camera_blocks_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
@@ -88,8 +91,8 @@ void expect_tiles_equal_flat_engine() {
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "tile " << e / 81 << " cell " << e % 81;
 }
 
-TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 2>(); }
-TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 7>(); }
+TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 3>(); }
+TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 13>(); }
 
 // The plan against small maxima, so that every limit cuts: each pair in exactly one call, in order, and
 // every call within the top's maxima with valid local indices.
@@ -183,6 +186,33 @@ void expect_e_rhs_equal_flat_kernel() {
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
 }
 
+// The camera blocks of more cameras than one call holds (4500 > 4096: 2 calls) equal the flat kernels' to
+// the bit: U and eps_a per camera, W per observation.
+template <class T>
+void expect_camera_blocks_equal_flat_kernels() {
+  const ba::Visibility v = camera_runs_problem();
+  const std::size_t nnz = static_cast<std::size_t>(v.nnz), m = static_cast<std::size_t>(v.m);
+  const std::vector<T> A = blocks<T>(18 * nnz, 21), B = blocks<T>(6 * nnz, 22), err = blocks<T>(2 * nnz, 23);
+  std::vector<T> U(81 * m), W(27 * nnz), ea(9 * m);
+  constexpr int kCams = 1 << 13, kObs = 1 << 16;
+  ASSERT_LE(v.m, kCams);
+  ASSERT_LE(v.nnz, kObs);
+  ASSERT_EQ((sba::compute_u<T, kCams, kObs>(v.m, v.cam_ptr.data(), A.data(), U.data())), sba::SbaStatus::kOk);
+  ASSERT_EQ((sba::compute_w<T, kObs>(v.nnz, A.data(), B.data(), W.data())), sba::SbaStatus::kOk);
+  ASSERT_EQ((sba::compute_eps_a<T, kCams, kObs>(v.m, v.cam_ptr.data(), A.data(), err.data(), ea.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  CameraBlocksDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
+  EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
+  std::vector<T> tu(U.size(), T(-7)), tw(W.size(), T(-7)), te(ea.size(), T(-7));
+  dev.run(A.data(), B.data(), err.data(), tu.data(), tw.data(), te.data());
+  for (std::size_t e = 0; e < U.size(); ++e) ASSERT_EQ(U[e], tu[e]) << "U of camera " << e / 81;
+  for (std::size_t e = 0; e < W.size(); ++e) ASSERT_EQ(W[e], tw[e]) << "W of observation " << e / 27;
+  for (std::size_t e = 0; e < ea.size(); ++e) ASSERT_EQ(ea[e], te[e]) << "eps_a of camera " << e / 9;
+  EXPECT_EQ(dev.bytes_per_run().to_device, 4L * v.m + 64L * sba::CameraBlocksWords<T>::kRecord * v.nnz);
+}
+
 // The inverses of more points than one call holds (300000 > 262144: 2 calls) equal the flat kernel's to
 // the bit; a singular block makes run() report it, as the template's status does, without failing.
 template <class T>
@@ -228,6 +258,13 @@ void expect_y_blocks_equal_flat_kernel() {
 
 TEST(DeviceYBlocks, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_y_blocks_equal_flat_kernel<float>(); }
 TEST(DeviceYBlocks, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_y_blocks_equal_flat_kernel<double>(); }
+
+TEST(DeviceCameraBlocks, CallsOfTheFloatTopEqualTheFlatKernelsBitForBit) {
+  expect_camera_blocks_equal_flat_kernels<float>();
+}
+TEST(DeviceCameraBlocks, CallsOfTheDoubleTopEqualTheFlatKernelsBitForBit) {
+  expect_camera_blocks_equal_flat_kernels<double>();
+}
 
 TEST(DeviceERhs, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<float>(); }
 TEST(DeviceERhs, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<double>(); }
@@ -314,9 +351,12 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
     SCOPED_TRACE(single ? "float" : "double");
     EXPECT_EQ(b.backend, "csim");
-    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii2_float_c64" : "sba_stile_ii7_double_c64");
+    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii3_float_c64" : "sba_stile_ii13_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
+    EXPECT_EQ(b.camera_blocks_use.top, single ? "sba_camblocks_float_c4096" : "sba_camblocks_double_c4096");
+    EXPECT_EQ(b.camera_blocks_use.calls, 1);
+    EXPECT_GT(b.camera_blocks_use.to_device_bytes, 0);
     EXPECT_EQ(b.v_inverse_use.top, single ? "sba_vinv_float_p262144" : "sba_vinv_double_p262144");
     EXPECT_EQ(b.v_inverse_use.calls, 1);
     EXPECT_EQ(b.y_use.top, single ? "sba_yblocks_float_o262144" : "sba_yblocks_double_o262144");

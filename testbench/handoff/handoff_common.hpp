@@ -178,11 +178,11 @@ inline void fill_output_sentinel(Word* out, long depth) {
     for (auto& v : out[k].v) v = static_cast<typename std::remove_reference<decltype(v)>::type>(kOutputSentinel);
 }
 
-// The checks every packed top's testbench ends with: no nonzero padding lane in the words it wrote, no word
-// written past them (words used .. depth - 1 still hold the sentinel), no heap allocation; the exit code.
+// The checks of one output of a packed top: no nonzero padding lane in the words it wrote, no word written
+// past them (words used .. depth - 1 still hold the sentinel).
 template <class Word>
-inline int finish_output_checks(Verdict& verdict, long padding, const Word* out, long used, long depth,
-                                const char* what_written, const HeapCheck& heap) {
+inline void check_output_words(Verdict& verdict, long padding, const Word* out, long used, long depth,
+                               const char* what_written) {
   long touched = 0;
   for (long k = used; k < depth; ++k)
     for (const auto& v : out[k].v)
@@ -193,6 +193,14 @@ inline int finish_output_checks(Verdict& verdict, long padding, const Word* out,
                 std::to_string(padding) + " nonzero");
   verdict.check(touched == 0, (std::string("no write beyond ") + what_written).c_str(),
                 std::to_string(touched) + " words written");
+}
+
+// The checks every packed top's testbench ends with: those of its (last) output, no heap allocation; the
+// exit code.
+template <class Word>
+inline int finish_output_checks(Verdict& verdict, long padding, const Word* out, long used, long depth,
+                                const char* what_written, const HeapCheck& heap) {
+  check_output_words(verdict, padding, out, used, depth, what_written);
   check_no_heap(verdict, heap);
   return verdict.exit_code();
 }

@@ -226,8 +226,8 @@ TEST(ParallelSteps, EveryStepIsTheKernelsBitForBitForEveryThreadCount) {
     const ParallelSteps<double> steps(v, pool);
     Out o = sized();
     o.finite = steps.jacobian(cams.data(), pts.data(), sba::JacobianMode::kAnalytic, o.A.data(), o.B.data());
-    steps.normal_blocks(o.A.data(), o.B.data(), o.U.data(), o.V.data(), o.W.data());
-    steps.gradients(o.A.data(), o.B.data(), err.data(), o.eps_a.data(), o.eps_b.data());
+    steps.camera_blocks(o.A.data(), o.B.data(), err.data(), o.U.data(), o.W.data(), o.eps_a.data());
+    steps.point_blocks(o.B.data(), err.data(), o.V.data(), o.eps_b.data());
     steps.y_blocks(w_in.data(), vinv.data(), o.Y.data());
     steps.reduced_rhs(ea.data(), o.Y.data(), eb.data(), o.e.data());
     steps.back_substitution(w_in.data(), vinv.data(), eb.data(), da.data(), o.db.data());

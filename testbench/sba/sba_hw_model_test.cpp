@@ -77,17 +77,22 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // jacobian: 120 + 151 + 999 = 1270. Streams 72, 8, 4000, A 144000, B 48000, points gathered as above.
   // port max(2,1,63,2250,750,1000) = 2250; dram ceil(196080/44.8 + 2857.14) = ceil(7233.93) = 7234.
   expect_cost(r.cost[kStepJacobian], 1270, 2250, 7234, 7234, "jacobian");
-  // u_v_w, three phases. U: 999 + 11 + 20 = 1030; streams 144000, 8, 648: port 2250, dram
-  // ceil(144656/44.8) = 3229 -> 3229. V: 200 groups of L = 5 points of one observation each,
-  // (11 + 5) + (5 - 1) + (1 + 4) = 25 per group -> 5000; streams 4004, 4000, 72000, B gathered 1000 x 48 B
-  // (64000 B, 1000 words): port max(63, 63, 1125, 1000) = 1125, dram ceil(80004/44.8 + 2857.14) =
-  // ceil(4642.94) = 4643 -> 5000. W: 11 + 999 = 1010; streams 144000, 48000, 216000: port 3375, dram
-  // ceil(408000/44.8) = ceil(9107.14) = 9108 -> 9108. Sum of maxima 3229 + 5000 + 9108 = 17337.
-  expect_cost(r.cost[kStepNormalBlocks], 1030 + 5000 + 1010, 2250 + 1125 + 3375, 3229 + 4643 + 9108, 17337, "u_v_w");
-  // eps: eps_a 1030; streams 144000, 16000, 8, 72: port 2250, dram ceil(160080/44.8) = 3574 -> 3574.
-  // eps_b 5000; streams 4004, 4000, 24000, gathers 1000 x 48 B and 1000 x 16 B (128000 B, 1000 + 1000
-  // words, busiest 1000): port 1000, dram ceil(32004/44.8 + 128000/22.4) = ceil(714.38 + 5714.29) = 6429.
-  expect_cost(r.cost[kStepGradients], 1030 + 5000, 2250 + 1000, 3574 + 6429, 3574 + 6429, "eps");
+  // camera_blocks (packed top, one call: 1 camera, 1000 observations; II 8, L 5 lanes, reduction_depth 15).
+  // Size check: 65, 4 B (port 1, dram 1). Observations: 64 + 11 + 5 = 80, + 8 x 999 = 8072; records and W
+  // 1000 x 256 B each (4000 words each): port 4000, dram ceil(512000/44.8) = ceil(11428.57) = 11429 (11.4
+  // per observation: II 8, the largest multiple of the 4 words within it). Fold: 15 + 53 = 68. Stores: U 11
+  // words (1 + 10) and eps_a 2 (1 + 1) = 13, 832 B: port 11, dram ceil(18.57) = 19.
+  expect_cost(r.cost[kStepCameraBlocks], 65 + 8072 + 68 + 13, 1 + 4000 + 0 + 11, 1 + 11429 + 0 + 19,
+              65 + 11429 + 68 + 19, "camera_blocks");
+  // On chip: 1 count (1 BRAM18K), port buffers 1 (counts) + 15 (records) + 3 x 15 (W, U, eps_a).
+  EXPECT_EQ(r.cost[kStepCameraBlocks].bram18k, 1 + 61);
+  // point_blocks, two phases. V: 200 groups of L = 5 points of one observation each, (11 + 5) + (5 - 1) +
+  // (1 + 4) = 25 per group -> 5000; streams 4004, 4000, 72000, B gathered 1000 x 48 B (64000 B, 1000
+  // words): port max(63, 63, 1125, 1000) = 1125, dram ceil(80004/44.8 + 2857.14) = ceil(4642.94) = 4643 ->
+  // 5000. eps_b 5000; streams 4004, 4000, 24000, gathers 1000 x 48 B and 1000 x 16 B (128000 B, 1000 +
+  // 1000 words, busiest 1000): port 1000, dram ceil(32004/44.8 + 128000/22.4) = ceil(714.38 + 5714.29) =
+  // 6429.
+  expect_cost(r.cost[kStepPointBlocks], 5000 + 5000, 1125 + 1000, 4643 + 6429, 5000 + 6429, "point_blocks");
   // augment: cameras 12 (depth 5 + 1 + 6, one trip), streams 648 + 648: port 11, dram ceil(1296/44.8) = 29;
   // points 12 + 999 = 1011, streams 72000 + 72000: port 1125, dram ceil(144000/44.8) = 3215.
   expect_cost(r.cost[kStepAugment], 12 + 1011, 11 + 1125, 29 + 3215, 29 + 3215, "augment");
@@ -150,6 +155,10 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // y_blocks: ceil((81 x 11 + 54 x 3) / 16) = ceil(65.8) = 66 in double; float ceil((81 x 3 + 54 x 2) / 8) = 44.
   EXPECT_EQ(y_blocks_dsp<Fpu>(), 66);
   EXPECT_EQ(y_blocks_dsp<Kintex7Fpu200<float>>(), 44);
+  // camera_blocks: ceil((162 x 11 + 135 x 3) / 8) + 4 x 3 = ceil(273.4) + 12 = 286 in double; float
+  // ceil((162 x 3 + 135 x 2) / 4) + 3 x 2 = 189 + 6 = 195.
+  EXPECT_EQ(camera_blocks_dsp<Fpu>(), 286);
+  EXPECT_EQ(camera_blocks_dsp<Kintex7Fpu200<float>>(), 195);
   // v_inverse: ceil((30 x 11 + 11 x 3) / 4) = ceil(90.75) = 91 in double; float (30 x 3 + 11 x 2) / 2 = 56.
   EXPECT_EQ(v_inverse_dsp<Fpu>(), 91);
   EXPECT_EQ(v_inverse_dsp<Kintex7Fpu200<float>>(), 56);

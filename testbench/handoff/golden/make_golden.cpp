@@ -446,6 +446,59 @@ bool write_sba_erhs(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba camera blocks
+bool write_sba_camblocks(const std::string& dir, const std::string& top) {
+  const int m = 7;
+  std::mt19937 rng(29u);
+  // Values k / 1024 as for the other SBA tops: exact in float; the long-double sums are exact.
+  std::uniform_int_distribution<int> kint(-1024, 1024);
+  auto uni = [&]() { return kint(rng) / 1024.0; };
+  // Cameras of uneven length (camera 2 sees nothing, camera 4 more than the lanes many times over).
+  std::vector<double> cam_ptr{0};
+  for (int j = 0; j < m; ++j) cam_ptr.push_back(cam_ptr.back() + (j == 2 ? 0 : j == 4 ? 61 : 1 + rng() % 12));
+  const std::size_t nobs = static_cast<std::size_t>(cam_ptr.back());
+  std::vector<double> a(18 * nobs), b(6 * nobs), eps(2 * nobs);
+  for (auto* v : {&a, &b, &eps})
+    for (auto& x : *v) x = uni();
+  std::vector<double> u(81 * static_cast<std::size_t>(m)), w(27 * nobs), eps_a(9 * static_cast<std::size_t>(m));
+  for (std::size_t o = 0; o < nobs; ++o)
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 3; ++c)
+        w[27 * o + 3 * r + c] = static_cast<double>(static_cast<long double>(a[18 * o + r]) * b[6 * o + c] +
+                                                    static_cast<long double>(a[18 * o + 9 + r]) * b[6 * o + 3 + c]);
+  for (int j = 0; j < m; ++j) {
+    const std::size_t o0 = static_cast<std::size_t>(cam_ptr[j]), o1 = static_cast<std::size_t>(cam_ptr[j + 1]);
+    for (int r = 0; r < 9; ++r) {
+      for (int c = 0; c < 9; ++c) {
+        long double acc = 0;
+        for (std::size_t o = o0; o < o1; ++o)
+          acc += static_cast<long double>(a[18 * o + r]) * a[18 * o + c] +
+                 static_cast<long double>(a[18 * o + 9 + r]) * a[18 * o + 9 + c];
+        u[81 * static_cast<std::size_t>(j) + 9 * r + c] = static_cast<double>(acc);
+      }
+      long double g = 0;
+      for (std::size_t o = o0; o < o1; ++o)
+        g += static_cast<long double>(a[18 * o + r]) * eps[2 * o] + static_cast<long double>(a[18 * o + 9 + r]) * eps[2 * o + 1];
+      eps_a[9 * static_cast<std::size_t>(j) + r] = static_cast<double>(g);
+    }
+  }
+  std::cerr << top << ": " << m << " cameras, " << nobs << " observations\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("m", m);
+  in.entry("cam_ptr", cam_ptr, 12);
+  in.entry("a", a, 9);
+  in.entry("b", b, 6);
+  in.entry("eps", eps, 2);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": U and eps_a per camera, W per observation, from sums in long double.");
+  out.entry("u_ref", u, 9);
+  out.entry("w_ref", w, 9);
+  out.entry("eps_a_ref", eps_a, 9);
+  return in.close() && out.close();
+}
+
 // ---------------------------------------------------------------- sba back substitution
 bool write_sba_backsub(const std::string& dir, const std::string& top) {
   const int m = 9, np = 37;
@@ -546,10 +599,12 @@ int main(int argc, char** argv) {
     } else if (kernel == "sba") {
       std::string arch;
       cols >> arch;
-      ok = arch == "backsub" ? write_sba_backsub(dir, name) : arch == "erhs" ? write_sba_erhs(dir, name)
-                               : arch == "yblocks" ? write_sba_yblocks(dir, name)
-                               : arch == "vinv"    ? write_sba_vinv(dir, name)
-                                                   : write_sba(dir, name);
+      ok = arch == "backsub"     ? write_sba_backsub(dir, name)
+           : arch == "camblocks" ? write_sba_camblocks(dir, name)
+           : arch == "erhs"      ? write_sba_erhs(dir, name)
+           : arch == "yblocks"   ? write_sba_yblocks(dir, name)
+           : arch == "vinv"      ? write_sba_vinv(dir, name)
+                                 : write_sba(dir, name);
     } else {
       std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
     }

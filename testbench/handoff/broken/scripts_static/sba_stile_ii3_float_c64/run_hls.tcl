@@ -1,9 +1,9 @@
 # Fixture: a generated Tcl script with the mistakes the checker rejects (absolute paths, unconditional reset, C++17,
 # default clock uncertainty). check_hls_vendor_scripts.py must reject it for each of those.
-set top          "sba_stile_ii2_float_c64"
-set top_source   "/home/user/lmhls/hls/tops/sba_stile_ii2_float_c64.cpp"
-set tb_source    "/home/user/lmhls/testbench/handoff/tb_sba_stile_ii2_float_c64.cpp"
-set golden_dir   "/home/user/lmhls/data/golden/sba_stile_ii2_float_c64"
+set top          "sba_stile_ii3_float_c64"
+set top_source   "/home/user/lmhls/hls/tops/sba_stile_ii3_float_c64.cpp"
+set tb_source    "/home/user/lmhls/testbench/handoff/tb_sba_stile_ii3_float_c64.cpp"
+set golden_dir   "/home/user/lmhls/data/golden/sba_stile_ii3_float_c64"
 set kernel_flags "-I/home/user/lmhls -std=c++17"
 set tb_flags     "-I/home/user/lmhls -std=c++17"
 set part         "xc7k325tffg900-2"

@@ -1,0 +1,94 @@
+#include "host/device/camera_blocks_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/device/run_top.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every camera-blocks top shares (hls/tops/templates/sba_camblocks.hpp.in), its arrays as
+// pointers.
+template <class T>
+using CameraBlocksTopFunction = int (*)(int, const int*, const AxiWord512<T>*, AxiWord512<T>*, AxiWord512<T>*,
+                                        AxiWord512<T>*);
+
+using CameraBlocksTops = TopTable<CameraBlocksTop, CameraBlocksTopFunction>;
+
+const CameraBlocksTops& table() {
+  static const CameraBlocksTops t = [] {
+    CameraBlocksTops out;
+#define LMHLS_ADD_CAMBLOCKS_TOP(name, scalar) \
+  out.add(CameraBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs}, &name);
+    LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_ADD_CAMBLOCKS_TOP)
+#undef LMHLS_ADD_CAMBLOCKS_TOP
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<CameraBlocksTop>& shipped_camera_blocks_tops() { return table().tops; }
+
+const CameraBlocksTop& camera_blocks_top_for(bool single_precision) {
+  return table().for_precision(single_precision, "camera-blocks");
+}
+
+template <class T>
+CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout)
+    : options_(options),
+      top_(camera_blocks_top_for(sizeof(T) == 4)),
+      plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_obs, layout)) {
+  typedef sba::CameraBlocksWords<T> Wd;
+  counts_.resize(static_cast<std::size_t>(top_.max_cameras));
+  jac_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kRecord);
+  w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
+  u_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kTile);
+  eps_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
+  const long word = sizeof(AxiWord512<T>);
+  for (const CameraRunCall& c : plan_) {
+    const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
+    bytes_.to_device += 4 * mc + word * Wd::kRecord * no;
+    bytes_.from_device += word * (Wd::kBlock * no + (Wd::kTile + Wd::kCamera) * mc);
+  }
+}
+
+template <class T>
+void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) {
+  typedef sba::CameraBlocksWords<T> Wd;
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const CameraRunCall& call = plan_[c];
+    int m = static_cast<int>(call.counts.size());
+    const long no = static_cast<long>(call.obs_local.size());
+    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+    sba::pack_jacobian_records<T>(call.first_obs, no, A, B, error, jac_.data());
+    const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "m", &m, sizeof m},
+                {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
+                {K::kIn, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
+                {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
+                {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
+                {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
+               0};
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(), u_.data(),
+                                                               eps_a_.data());
+    });
+    require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
+    sba::unpack_blocks<T, sba::kWBlock, 1>(no, w_.data(), W + sba::kWBlock * static_cast<long>(call.first_obs));
+    sba::unpack_blocks<T, sba::kUBlock, 1>(m, u_.data(), U + sba::kUBlock * static_cast<long>(call.first_camera));
+    sba::unpack_blocks<T, sba::kCnp, 1>(m, eps_a_.data(), eps_a + sba::kCnp * static_cast<long>(call.first_camera));
+  }
+}
+
+template class CameraBlocksDevice<float>;
+template class CameraBlocksDevice<double>;
+
+}  // namespace lmhls::device

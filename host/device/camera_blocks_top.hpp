@@ -1,0 +1,56 @@
+// The camera blocks (Algorithm 1, lines 4-5 by camera: U_j, eps_a_j, W_ij) through a shipped top: the host
+// side of hls/tops/sba_camblocks_*.
+//
+// A top holds at most MaxCameras cameras and MaxObs observations per call; the cameras of a problem are
+// cut into the camera runs of camera_runs.hpp (those of the Y and e tops). Per call the host packs the
+// cameras' observation counts and their observations' Jacobian records (B, eps, A: one contiguous range of
+// the CCS order, pack_jacobian_records) and unpacks W, U and eps_a. Each linearisation packs, calls and
+// unpacks.
+#pragma once
+
+#include <vector>
+
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/camera_blocks.hpp"
+#include "host/device/backend.hpp"
+#include "host/device/camera_runs.hpp"
+#include "host/device/top_call.hpp"
+
+namespace lmhls::device {
+
+struct CameraBlocksTop {
+  const char* name;
+  bool single_precision;
+  int max_cameras, max_obs;
+};
+
+const std::vector<CameraBlocksTop>& shipped_camera_blocks_tops();
+// The shipped camera-blocks top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const CameraBlocksTop& camera_blocks_top_for(bool single_precision);
+
+// U, W and eps_a of a whole problem on a shipped top, call after call.
+template <class T>
+class CameraBlocksDevice {
+ public:
+  CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout);
+
+  // U (81 per camera), W (27 per observation) and eps_a (9 per camera) from A (18 per observation), B (6)
+  // and the errors (2), flat as the host's kernels hold them.
+  void run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a);
+
+  const CameraBlocksTop& top() const { return top_; }
+  int calls() const { return static_cast<int>(plan_.size()); }
+  // Bytes one run (every call of one linearisation) moves each way.
+  TransferBytes bytes_per_run() const { return bytes_; }
+
+ private:
+  DeviceOptions options_;
+  const CameraBlocksTop& top_;
+  std::vector<CameraRunCall> plan_;
+  // Argument buffers at the ports' depths, reused by every call.
+  std::vector<int> counts_;
+  std::vector<AxiWord512<T>> jac_, w_, u_, eps_a_;
+  TransferBytes bytes_;
+};
+
+}  // namespace lmhls::device
