@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "hls/sba/back_substitution.hpp"
+#include "hls/sba/gradients.hpp"
+#include "hls/sba/normal_blocks.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -24,6 +26,7 @@
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/device/back_sub_top.hpp"
+#include "host/device/camera_blocks_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
@@ -155,6 +158,23 @@ int main(int argc, char** argv) {
                                                                        ea.data(), y.data(), eb.data(), e.data());
               },
               [&] { dev.run(ea.data(), y.data(), eb.data(), e.data()); });
+    });
+    in_both_precisions([&](auto zero) {
+      using T = decltype(zero);
+      const std::size_t nnz = static_cast<std::size_t>(vis.nnz), m = static_cast<std::size_t>(vis.m);
+      std::vector<T> A(18 * nnz, T(0.25)), B(6 * nnz, T(0.5)), err(2 * nnz, T(0.125));
+      std::vector<T> U(81 * m), W(27 * nnz), ea(9 * m);
+      lmhls::device::DeviceOptions d;
+      d.backend = lmhls::device::Backend::kCsim;
+      lmhls::device::CameraBlocksDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.obs_point});
+      compare(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::compute_u<T, 1 << 13, 1 << 16>(vis.m, vis.cam_ptr.data(), A.data(), U.data());
+                lmhls::sba::compute_w<T, 1 << 16>(vis.nnz, A.data(), B.data(), W.data());
+                lmhls::sba::compute_eps_a<T, 1 << 13, 1 << 16>(vis.m, vis.cam_ptr.data(), A.data(), err.data(),
+                                                               ea.data());
+              },
+              [&] { dev.run(A.data(), B.data(), err.data(), U.data(), W.data(), ea.data()); });
     });
     in_both_precisions([&](auto zero) {
       using T = decltype(zero);
