@@ -9,12 +9,13 @@ what the list and the templates give (or a file of hls/tops that no row produces
 Placeholders: @NAME@, @SCALAR@, @ARCH@ and every size of the row as @Key@; RFM tops add @ARCH_ENUM@; SBA
 tops (S tiles, back substitution) add @LANES@ (scalars per 512-bit word), @BLOCK_WORDS@, @TILE_WORDS@,
 @CAMERA_WORDS@ and @POINT_WORDS@ (512-bit words of a 9x3 block, a 9x9 tile, a camera's 9 and a point's 12
-scalars: ceil(27 / lanes), ...), @RECORD_WORDS@ (words of an observation's Jacobian record, 26 scalars),
+scalars: ceil(27 / lanes), ...), @RECORD_WORDS@ (words of an observation's Jacobian record, 26 scalars), @POINT_TERM_WORDS@ (of its point
+terms, 9),
 @STORE_II@ (the right-hand side's clocks per stored word: the entries
 of a camera's 9 in one word, min(9, lanes)), @VINV_WORDS@ (words of a 3x3 block), and the loops' clocks
 per trip as the memory paces them (memory_paced_ii in hls/fpu/memory_model.hpp, computed here from the
 same constants, which the tops static_assert against the kernels' own): @CAMBLOCKS_II@ (the camera
-blocks', per observation), @TERM_II@ (the back
+blocks', per observation), @PTBLOCKS_II@ (the point blocks', per term), @TERM_II@ (the back
 substitution's, per term), @ERHS_II@ (the right-hand side's, per observation), @Y_II@ (the Y blocks', per
 observation) and @VINV_II@ (the inverses', per point).
 
@@ -62,12 +63,12 @@ def memory_paced_ii(c, min_ii, stream_bytes, gathers):
 
 
 def template_of(top):
-    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_camblocks, sba_vinv,
-    sba_yblocks, sba_erhs or sba_backsub."""
+    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_camblocks, sba_ptblocks,
+    sba_vinv, sba_yblocks, sba_erhs or sba_backsub."""
     if top["kernel"] == "rfm":
         return "rfm_lm"
     return {"backsub": "sba_backsub", "erhs": "sba_erhs", "yblocks": "sba_yblocks", "vinv": "sba_vinv",
-            "camblocks": "sba_camblocks"}.get(top["arch"], "sba_stile")
+            "camblocks": "sba_camblocks", "ptblocks": "sba_ptblocks"}.get(top["arch"], "sba_stile")
 
 
 def values_of(top, memory):
@@ -97,9 +98,13 @@ def values_of(top, memory):
         v["VINV_II"] = str(memory_paced_ii(c, vinv, 2 * 64 * vinv, []))
         record = -(-26 // lanes)
         v["RECORD_WORDS"] = str(record)
-        v["CAMBLOCKS_II"] = str(memory_paced_ii(c, max(record, block), 64 * (record + block), []))
-        if not re.match(r"stile_ii\d+$|camblocks$|vinv$|yblocks$|erhs$|backsub$", top["arch"]):
-            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, camblocks, vinv, yblocks, erhs or backsub" %
+        point_term = -(-9 // lanes)
+        v["POINT_TERM_WORDS"] = str(point_term)
+        v["CAMBLOCKS_II"] = str(memory_paced_ii(c, max(record, block), 64 * (record + block + point_term), []))
+        v["PTBLOCKS_II"] = str(memory_paced_ii(c, point_term, 4, [64 * point_term]))
+        if not re.match(r"stile_ii\d+$|camblocks$|ptblocks$|vinv$|yblocks$|erhs$|backsub$", top["arch"]):
+            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, camblocks, ptblocks, vinv, yblocks, erhs or "
+                             "backsub" %
                              (top["name"], top["arch"]))
     else:
         raise ValueError("%s: kernel '%s' is not rfm or sba" % (top["name"], top["kernel"]))

@@ -182,45 +182,16 @@ constexpr int back_sub_lanes() {
   return lanes_at_ii<Fpu, BackSubWords<T>::kTermII>();
 }
 
-// Points and terms one call of the shipped back-substitution tops holds (their MaxPoints and MaxTerms in
-// hls/tops/shipped_tops.txt, static_assert-ed by the tops): the cycle model cuts a problem into calls as
-// the host's device layer does (call_run_end over point_ptr).
-constexpr int kBackSubTopPoints = 4096;
-constexpr int kBackSubTopTerms = 65536;
 
 // The term records of points first .. first + n - 1 of the flat layout (point_ptr, point_obs, obs_camera of
 // sba_layout.hpp; W block = observation index) in the visiting order of the packed form with `lanes` lanes,
 // and each point's count. Host-side helper (testbenches, host drivers); returns the number of records.
 inline long pack_back_sub_terms(int first, int n, int lanes, const int point_ptr[], const int point_obs[],
                                 const int obs_camera[], int term_count[], BackSubTerm terms[]) {
-  long t = 0;
-PackBackSubGroups:
-  for (int g = 0; g < n; g += lanes) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    int kmax = 0;
-  PackBackSubCounts:
-    for (int l = 0; l < lanes && g + l < n; ++l) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=8
-      const int i = first + g + l;
-      term_count[g + l] = point_ptr[i + 1] - point_ptr[i];
-      kmax = term_count[g + l] > kmax ? term_count[g + l] : kmax;
-    }
-  PackBackSubTrips:
-    for (int k = 0; k < kmax; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=2 max=64
-    PackBackSubLanes:
-      for (int l = 0; l < lanes && g + l < n; ++l) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=8
-        if (k < term_count[g + l]) {
-          const int o = point_obs[point_ptr[first + g + l] + k];
-          terms[t].w = o;
-          terms[t].camera = obs_camera[o];
-          ++t;
-        }
-      }
-    }
-  }
-  return t;
+  return visit_point_groups(first, n, lanes, point_ptr, point_obs, term_count, [&](long t, int o) {
+    terms[t].w = o;
+    terms[t].camera = obs_camera[o];
+  });
 }
 
 // @param n            points of this call (<= MaxPoints)

@@ -7,11 +7,17 @@
 namespace lmhls {
 namespace sba {
 
-// The camera runs of the camera-side tops (the Y blocks, hls/tops/sba_yblocks_*, and the right-hand side,
-// hls/tops/sba_erhs_*): at most this many cameras and observations per call (their MaxCameras and MaxObs
+// The camera runs of the camera-side tops (the camera blocks, hls/tops/sba_camblocks_*, the Y blocks,
+// sba_yblocks_*, and the right-hand side, sba_erhs_*): at most this many cameras and observations per call (their MaxCameras and MaxObs
 // in hls/tops/shipped_tops.txt, static_assert-ed by the tops), so both cut a problem into the same calls.
 constexpr int kCameraRunCameras = 4096;
 constexpr int kCameraRunObs = 262144;
+
+// The point runs of the point-side tops (the point blocks, hls/tops/sba_ptblocks_*, and the back
+// substitution, sba_backsub_*): at most this many points and terms (observations) per call, their MaxPoints
+// and MaxTerms, static_assert-ed by the tops.
+constexpr int kPointRunPoints = 4096;
+constexpr int kPointRunTerms = 65536;
 
 // The end of the run that starts at item `first` of items 0 .. n - 1, item i owning entries ptr[i] ..
 // ptr[i + 1] - 1: items are taken in order while the run holds at most max_items items and max_entries

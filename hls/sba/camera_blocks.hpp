@@ -1,6 +1,7 @@
 // Algorithm 1, lines 4-5, by camera (seed §3.4): what camera j's observations give, in CCS order,
-//   U_j = sum_i A_ij^T A_ij (9x9),   eps_a_j = sum_i A_ij^T eps_ij (9),   W_ij = A_ij^T B_ij (9x3 each).
-// The point sums V_i and eps_b_i need the observations in point order (compute_v, compute_eps_b).
+//   U_j = sum_i A_ij^T A_ij (9x9),   eps_a_j = sum_i A_ij^T eps_ij (9),   W_ij = A_ij^T B_ij (9x3 each),
+// and each observation's point terms, the upper triangle of B_ij^T B_ij and B_ij^T eps_ij (9 scalars),
+// which the point blocks (point_blocks.hpp) add up in point order into V_i and eps_b_i.
 //
 // Packed form: the camera-blocks tops (hls/tops/sba_camblocks_*). The flat kernels (compute_u, compute_w,
 // compute_eps_a) read A three times; here each observation's Jacobian record (its B, eps and A in one
@@ -11,16 +12,19 @@
 //   obs_count    per camera, its number of observations (32 bits), read once into an on-chip copy
 //   jac          per observation (CCS order), its record: B (6), eps (2), A (18), kRecord words
 //   w            out: W_ij, kBlock words per observation
+//   pt           out: the observation's point terms, kPointTerm words
 //   u            out: U_j, all 81 entries row-major, kTile words per camera
 //   eps_a        out: eps_a_j, kCamera words per camera
-// Schedule, per camera: one pipelined loop over its observations at II = kTermII, which writes W and adds
-// U's upper triangle (45) and A^T eps (9) into the FpuStructure lanes the template uses, rotating through
+// Schedule, per camera: one pipelined loop over its observations at II = kTermII, which writes W and the
+// point terms and adds U's upper triangle (45) and A^T eps (9) into the FpuStructure lanes the template
+// uses, rotating through
 // registers (add_to_rotating_lanes: no lane chosen at run time on the adders' feedback path); then one
 // loop folds the 54 sums in the template's lane order (so U and eps_a are the template's to the bit) and
-// two store the words. A trip moves kRecord words in and kBlock out on their bundles, so it needs at least
-// max(kRecord, kBlock) clocks (float 2, double 4); DDR3 needs 5.7 clocks in float and 11.4 in double for
-// those bytes, so the loop shares its operators as many ways as the memory leaves free (memory_paced_ii):
-// II 4 in float, 8 in double.
+// two store the words. A trip moves kRecord words in and kBlock and kPointTerm out on their bundles, so it
+// needs at least max(kRecord, kBlock) clocks (float 2, double 4); DDR3 needs 7.1 clocks in float and 14.3
+// in double for those bytes, so the loop shares its operators as many ways as the memory leaves free
+// (memory_paced_ii): II 6 in float, 12 in double. The point terms' 18 multipliers cost no time here, and
+// leave the point blocks adders only.
 #pragma once
 
 #include "hls/common/accumulator.hpp"
@@ -42,6 +46,10 @@ constexpr int kRecordEps = kRecordB + kBBlock;
 constexpr int kRecordA = kRecordEps + kMnp;
 constexpr int kRecordScalars = kRecordA + kABlock;  // 26
 
+// An observation's point terms: the upper triangle of B^T B (6), then B^T eps (3).
+constexpr int kVUpper = kPnp * (kPnp + 1) / 2;  // 6
+constexpr int kPointTermScalars = kVUpper + kPnp;  // 9
+
 // Index of (r, c), r <= c, in the row-major upper triangle of an N x N matrix (GramUpperTerm's order).
 constexpr int upper_index(int r, int c, int N) { return r * N - r * (r - 1) / 2 + (c - r); }
 
@@ -53,9 +61,10 @@ struct CameraBlocksWords {
   static constexpr int kBlock = words_per_block(kWBlock, kLanes);          // W_ij: 2, 4
   static constexpr int kTile = words_per_block(kUBlock, kLanes);           // U_j: 6, 11
   static constexpr int kCamera = words_per_block(kCnp, kLanes);            // eps_a_j: 1, 2
+  static constexpr int kPointTerm = words_per_block(kPointTermScalars, kLanes);  // point terms: 1, 2
   static constexpr int kTermII =
       memory_paced_ii<Kc705Memory>(kRecord > kBlock ? kRecord : kBlock, Kintex7Fpu200<T>::kClockMHz,
-                                   64L * (kRecord + kBlock), 0);
+                                   64L * (kRecord + kBlock + kPointTerm), 0);
 };
 
 // The sums a camera accumulates: U's upper triangle, then A^T eps.
@@ -87,6 +96,7 @@ template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
 SbaStatus camera_blocks_packed(int m, const int obs_count[MaxCameras],
                                const AxiWord512<T> jac[MaxObs * CameraBlocksWords<T>::kRecord],
                                AxiWord512<T> w[MaxObs * CameraBlocksWords<T>::kBlock],
+                               AxiWord512<T> pt[MaxObs * CameraBlocksWords<T>::kPointTerm],
                                AxiWord512<T> u[MaxCameras * CameraBlocksWords<T>::kTile],
                                AxiWord512<T> eps_a[MaxCameras * CameraBlocksWords<T>::kCamera]) {
   typedef CameraBlocksWords<T> Wd;
@@ -129,14 +139,21 @@ CameraBlocksPackedCameras:
 #pragma HLS PIPELINE II=kTermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
       const long o = base + t;
-      T rec[kRecordScalars], wb[kWBlock], v[kCameraSums];
+      T rec[kRecordScalars], wb[kWBlock], p[kPointTermScalars], v[kCameraSums];
 #pragma HLS ARRAY_PARTITION variable=rec complete
 #pragma HLS ARRAY_PARTITION variable=wb complete
+#pragma HLS ARRAY_PARTITION variable=p complete
 #pragma HLS ARRAY_PARTITION variable=v complete
       unpack_words<T, kRecordScalars, Wd::kRecord>(jac + static_cast<long>(Wd::kRecord) * o, rec);
       const T* a = rec + kRecordA;
-      a_transpose_b(a, rec + kRecordB, wb);
+      const T* b = rec + kRecordB;
+      a_transpose_b(a, b, wb);
       pack_words<T, kWBlock, Wd::kBlock>(wb, w + static_cast<long>(Wd::kBlock) * o);
+      const GramUpperTerm<T, kPnp> point_gram = {b};
+      const GradientTerm<T, kPnp> point_grad = {b, rec + kRecordEps};
+      point_gram(0, p);
+      point_grad(0, p + kVUpper);
+      pack_words<T, kPointTermScalars, Wd::kPointTerm>(p, pt + static_cast<long>(Wd::kPointTerm) * o);
       const GramUpperTerm<T, kCnp> gram = {a};
       const GradientTerm<T, kCnp> grad = {a, rec + kRecordEps};
       gram(0, v);

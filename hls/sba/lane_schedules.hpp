@@ -103,6 +103,39 @@ LanesFold:
   for (int e = 0; e < N; ++e) out[e] = fold_lane_entry<T, N, Lanes>(acc, e);
 }
 
+// The visiting order of the packed point-group loops (the point blocks, the back substitution) over points
+// first .. first + n - 1 with `lanes` lanes: per group g of lanes points, trip k lanes + l serves point
+// g + l, which has a term there when k is below its count. Writes each point's count to term_count[g + l]
+// and calls emit(t, o) for the t-th term in that order, o its observation (point_obs[point_ptr[i] + k]);
+// returns the number of terms. Host-side helper of the packers that lay term records out in that order.
+template <class Emit>
+inline long visit_point_groups(int first, int n, int lanes, const int point_ptr[], const int point_obs[],
+                               int term_count[], Emit emit) {
+  long t = 0;
+VisitPointGroups:
+  for (int g = 0; g < n; g += lanes) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    int kmax = 0;
+  VisitPointGroupCounts:
+    for (int l = 0; l < lanes && g + l < n; ++l) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+      const int i = first + g + l;
+      term_count[g + l] = point_ptr[i + 1] - point_ptr[i];
+      kmax = term_count[g + l] > kmax ? term_count[g + l] : kmax;
+    }
+  VisitPointGroupTrips:
+    for (int k = 0; k < kmax; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=2 max=64
+    VisitPointGroupLanes:
+      for (int l = 0; l < lanes && g + l < n; ++l) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+        if (k < term_count[g + l]) emit(t++, point_obs[point_ptr[first + g + l] + k]);
+      }
+    }
+  }
+  return t;
+}
+
 // acc[l][e] = sum over point g + l's observations o of term(o)[e], for l < Lanes (0 past n); o is
 // point_obs[k] for position k of the point's list, or k itself when point_obs is null (blocks stored in
 // point order).

@@ -2,12 +2,12 @@
 // from the kernels' schedules in this folder and the FPU table (hls/fpu/fpu_traits.hpp).
 //
 // Conventions (La, Lm, Ld, Ls = add, multiply, divide, square-root latencies of Fpu; L = accumulator lanes):
-// - Streaming steps run one observation (or point, or block) per clock through a fully unrolled datapath:
-//   pipelined_loop_cycles(depth, 1, trip) with depth the longest operator chain of the datapath.
-// - Camera and tile sums (U_j, eps_a, e_j, S_jk) run one term per clock into L lanes, then drain the adder
-//   and fold the lanes: ii * (terms - 1) + datapath depth + La + reduction_depth(L).
-// - Point sums (V_i, eps_b, delta_b) run L points round-robin, one lane per point (normal_blocks.hpp):
-//   L * (longest list of the group) clocks per group of L points, plus the write-out.
+// - Steps without a top (projection, Jacobian, augment) run one observation (or point, or block) per clock
+//   through a fully unrolled datapath: pipelined_loop_cycles(depth, 1, trip) with depth the longest
+//   operator chain of the datapath.
+// - Steps with a top are priced as the top's loops run (the *_packed_cost functions below): each loop
+//   (Lat + depth) + II (trips - 1) at its II, camera sums into L rotating lanes and a fold, point sums in
+//   groups of L points round-robin (L x the group's longest list trips, point_group_trips).
 // - The S-tile engine folds its 81 cells kSTileFoldWidth per clock (STileFold), so each tile costs
 //   terms + 81 / FoldWidth + fold depth cycles; tiles without a common point are never visited.
 // - Sine and cosine (camera prologue of the projection) are counted as one divide latency each (a
@@ -27,8 +27,7 @@
 //                     point parameters 3s per observation (gather)
 //   jacobian          cameras 9ms, cam_ptr 4(m+1), obs_point 4nnz, A out 18nnz s, B out 6nnz s; points 3s (gather)
 //   camera_blocks     the packed top's streams (camera_blocks_packed, below)
-//   point_blocks      V: point_ptr 4(n+1), point_obs 4nnz, V out 9ns; B 6s per observation (gather) |
-//                     eps_b: point_ptr, point_obs, out 3ns; B 6s and error 2s per observation (gathers)
+//   point_blocks      the packed top's streams (point_blocks_packed, below)
 //   augment           cameras: U in, U* out 81ms each | points: V in, V* out 9ns each
 //   v_inverse         the packed top's streams (v_inverse_packed, below)
 //   y_blocks          the packed top's streams (y_blocks_packed, below)
@@ -36,8 +35,8 @@
 //   e_rhs             the packed top's streams (reduced_rhs_packed, below)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
 //   back_substitution the packed top's streams (back_substitution_packed, below)
-// Steps other than camera_blocks, v_inverse, y_blocks, s_tiles, e_rhs and back_substitution are modeled as
-// if each had a top of that shape; only the camera blocks (hls/tops/sba_camblocks_*), the inverses
+// The projection, the Jacobian, the augmentation and the solve are modeled as if each had a top of that
+// shape; only the camera blocks (hls/tops/sba_camblocks_*), the point blocks (sba_ptblocks_*), the inverses
 // (sba_vinv_*), the Y blocks (sba_yblocks_*), the S-tile engine (sba_stile_*), the right-hand side
 // (sba_erhs_*) and the back substitution (sba_backsub_*) have one, so only their figures describe code in
 // this repository.
@@ -48,6 +47,7 @@
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/camera_blocks.hpp"
+#include "hls/sba/point_blocks.hpp"
 #include "hls/sba/cost_sum.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_solve.hpp"
@@ -206,21 +206,23 @@ struct SbaDepths {
   static constexpr long kBackSubSolve = La + Lm + 2 * La;  // eps_b - sum, V^-1 * rhs
 };
 
-// Cycles of one tile sum of `terms` terms (0 terms: nothing to do).
-template <class Fpu>
-constexpr long tile_sum_cycles(long terms, long term_depth) {
-  return terms <= 0 ? 0
-                    : accumulator_ii<Fpu>(FpuStructure<Fpu>::kAccumulatorLanes) * (terms - 1) + term_depth +
-                          SbaDepths<Fpu>::kFold;
-}
-
-// One group of L points in the round-robin schedule of compute_v / compute_eps_b / back_substitution:
-// L * kmax pipelined trips (a lane per point), then L results through a write stage of depth out_depth.
-template <class Fpu>
-constexpr long point_group_cycles(long kmax, long term_depth, long out_depth) {
-  return pipelined_loop_cycles(term_depth + Fpu::kAddLatency, 1,
-                               FpuStructure<Fpu>::kAccumulatorLanes * kmax) +
-         pipelined_loop_cycles(out_depth, 1, FpuStructure<Fpu>::kAccumulatorLanes);
+// Trips of the packed point-group loop over points first .. end - 1 with L lanes: per group of L points,
+// L times its longest list (at least 1).
+inline long point_group_trips(int first, int end, const int* point_ptr, int L) {
+  long trips = 0;
+ModelPointGroupTrips:
+  for (int g = first; g < end; g += L) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    long longest = 1;
+  ModelPointGroupLength:
+    for (int i = g; i < g + L && i < end; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=8
+      const long len = point_ptr[i + 1] - point_ptr[i];
+      longest = len > longest ? len : longest;
+    }
+    trips += L * longest;
+  }
+  return trips;
 }
 
 // Dense Cholesky solve of a dim x dim S (s_solve.hpp): per column j, the pivot's inner product of length j,
@@ -338,22 +340,10 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
 ModelBackSubCalls:
   for (int first = 0; first < n;) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, n, point_ptr, kBackSubTopPoints, kBackSubTopTerms);
+    const int end = call_run_end(first, n, point_ptr, kPointRunPoints, kPointRunTerms);
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
     most_points = np > most_points ? static_cast<int>(np) : most_points;
-    long trips = 0;
-  ModelBackSubGroups:
-    for (int g = first; g < end; g += L) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-      long longest = 1;
-    ModelBackSubGroupLength:
-      for (int i = g; i < g + L && i < end; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=8
-        const long len = point_ptr[i + 1] - point_ptr[i];
-        longest = len > longest ? len : longest;
-      }
-      trips += L * longest;
-    }
+    const long trips = point_group_trips(first, end, point_ptr, L);
     PhaseTraffic<Mem> tc, tt;
     tc.stream(4 * np, 32);
     add_phase(c, pipelined_loop_cycles(lat + 1, 1, np), tc, mhz);
@@ -452,13 +442,67 @@ constexpr int y_blocks_dsp() {
   return (81 * Fpu::kMulDsp + 54 * Fpu::kAddDsp + YWords<T>::kII - 1) / YWords<T>::kII;
 }
 
+// Cost of the packed point blocks (point_blocks_packed) on a layout, cut into the point runs of the shipped
+// tops' calls (call_run_end over point_ptr), as its loops run (Lat = Mem::kAxiLatency, W = PointBlocksWords<T>,
+// L = point_block_lanes, II = W::kTermII unless the requests in flight bound it):
+//   per call     size check: one count per clock, Lat + 1 + (n_c - 1), 4 n_c bytes (32-bit bundle);
+//                trips: (2 Lat + La) + II (trips - 1), point_group_trips of the call, with 4 bytes of records
+//                per term (32-bit bundle), a gather of 64 W::kTerm bytes per term, and 64 (W::kV + 1)
+//                bytes out per point
+// Each loop is one phase. On chip: the counts and group lengths of one call and the m_axi ports' buffers.
+template <class Fpu, class Mem>
+StepCost point_blocks_packed_cost(int n, const int* point_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef PointBlocksWords<T> Wd;
+  constexpr int L = point_block_lanes<T, Fpu>();
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+  int most_points = 0;
+ModelPointBlocksCalls:
+  for (int first = 0; first < n;) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    const int end = call_run_end(first, n, point_ptr, kPointRunPoints, kPointRunTerms);
+    const long np = end - first, terms = point_ptr[end] - point_ptr[first];
+    most_points = np > most_points ? static_cast<int>(np) : most_points;
+    PhaseTraffic<Mem> tc, tt;
+    tc.stream(4 * np, 32);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, np), tc, mhz);
+    tt.stream(4 * terms, 32), tt.stream(wbytes * Wd::kV * np), tt.stream(wbytes * Wd::kOut * np);
+    tt.gather(terms, wbytes * Wd::kTerm);
+    add_phase(c,
+              pipelined_loop_cycles(2 * lat + Fpu::kAddLatency, axi_gather_ii<Mem>(Wd::kTermII),
+                                    point_group_trips(first, end, point_ptr, L)),
+              tt, mhz);
+    first = end;
+  }
+  // On chip: a call's counts and group lengths, and the buffers the tops' m_axi options imply
+  // (hls/tops/templates/sba_ptblocks.cpp.in): counts and records read 16 requests x 16 beats, point terms
+  // 64 requests x one term, V and eps_b written 16 x 16.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  const long port_buffers = 2 * axi_port_buffer_bram18k(kRd, kBurst, 32) +
+                            axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kTerm, kWord) +
+                            2 * axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  c.bram18k = bram18k_blocks(most_points, 32, 1) + bram18k_blocks((most_points + L - 1) / L, 32, 1) + port_buffers;
+  return c;
+}
+
+// DSP48 of the packed point blocks: the trip loop's 9 lane adders (its terms come multiplied from the camera
+// blocks) shared W::kTermII ways (an estimate, not a synthesis result).
+template <class Fpu>
+constexpr int point_blocks_dsp() {
+  typedef typename FpuScalar<Fpu>::type T;
+  return (kPointTermScalars * Fpu::kAddDsp + PointBlocksWords<T>::kTermII - 1) / PointBlocksWords<T>::kTermII;
+}
+
 // Cost of the packed camera blocks (camera_blocks_packed) on a layout, cut into the camera runs of the
 // shipped tops' calls (call_run_end over cam_ptr), as its loops run (Lat = Mem::kAxiLatency,
 // W = CameraBlocksWords<T>, L = FpuStructure lanes, II = W::kTermII):
 //   per call     size check: one count per clock, Lat + 1 + (m_c - 1), 4 m_c bytes (32-bit bundle)
 //   per camera   observations: (Lat + kGramTerm + La) + II (n_j - 1), with 64 W::kRecord n_j bytes of
-//                records in and 64 W::kBlock n_j bytes of W out (its records are read in order: no
-//                address waits on data, one latency ahead);
+//                records in and 64 (W::kBlock + W::kPointTerm) n_j bytes of W and point terms out (its
+//                records are read in order: no address waits on data, one latency ahead);
 //                fold: reduction_depth(L) + (54 - 1), the 54 sums one per clock;
 //                stores: W::kTile + W::kCamera words at one per clock (depth 1), U and eps_a out
 // Each loop is one phase. On chip: a call's counts and the m_axi ports' buffers (lanes are registers).
@@ -486,7 +530,7 @@ ModelCameraBlocksCalls:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
       const long nj = cam_ptr[j + 1] - cam_ptr[j];
       PhaseTraffic<Mem> to, tf, ts;
-      to.stream(wbytes * Wd::kRecord * nj), to.stream(wbytes * Wd::kBlock * nj);
+      to.stream(wbytes * Wd::kRecord * nj), to.stream(wbytes * Wd::kBlock * nj), to.stream(wbytes * Wd::kPointTerm * nj);
       add_phase(c, pipelined_loop_cycles(lat + Dp::kGramTerm + Dp::La, Wd::kTermII, nj), to, mhz);
       add_phase(c, pipelined_loop_cycles(FpuStructure<Fpu>::reduction_depth(L), 1, kCameraSums), tf, mhz);
       ts.stream(wbytes * Wd::kTile), ts.stream(wbytes * Wd::kCamera);
@@ -495,22 +539,23 @@ ModelCameraBlocksCalls:
     first = end;
   }
   // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
-  // sba_camblocks.cpp.in): counts and records read 16 requests x 16 beats, W, U and eps_a written 16 x 16.
+  // sba_camblocks.cpp.in): counts and records read 16 requests x 16 beats, W, the point terms, U and eps_a
+  // written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
   const long port_buffers = axi_port_buffer_bram18k(kRd, kBurst, 32) + axi_port_buffer_bram18k(kRd, kBurst, kWord) +
-                            3 * axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+                            4 * axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
   c.bram18k = bram18k_blocks(most_cameras, 32, 1) + port_buffers;
   return c;
 }
 
-// DSP48 of the packed camera blocks: the observation loop's 162 multipliers and 135 adders (W 54 + 27, U's
-// upper triangle 90 + 45, A^T eps 18 + 9, the 54 lane adds) shared W::kTermII ways, and the fold's one
-// adder tree of L - 1 adders (an estimate, not a synthesis result).
+// DSP48 of the packed camera blocks: the observation loop's 180 multipliers and 144 adders (W 54 + 27, U's
+// upper triangle 90 + 45, A^T eps 18 + 9, the point terms 18 + 9, the 54 lane adds) shared W::kTermII
+// ways, and the fold's one adder tree of L - 1 adders (an estimate, not a synthesis result).
 template <class Fpu>
 constexpr int camera_blocks_dsp() {
   typedef typename FpuScalar<Fpu>::type T;
   typedef CameraBlocksWords<T> Wd;
-  return (162 * Fpu::kMulDsp + 135 * Fpu::kAddDsp + Wd::kTermII - 1) / Wd::kTermII +
+  return (180 * Fpu::kMulDsp + 144 * Fpu::kAddDsp + Wd::kTermII - 1) / Wd::kTermII +
          (FpuStructure<Fpu>::kAccumulatorLanes - 1) * Fpu::kAddDsp;
 }
 
@@ -590,12 +635,13 @@ constexpr int back_sub_dsp() {
   return (36 * Fpu::kMulDsp + 39 * Fpu::kAddDsp + BackSubWords<T>::kTermII - 1) / BackSubWords<T>::kTermII;
 }
 
-// DSP48 of the shipped SBA tops beside the S-tile engine (camera blocks, V*^-1, Y, e, delta_b): one design
+// DSP48 of the shipped SBA tops beside the S-tile engine (camera and point blocks, V*^-1, Y, e, delta_b): one design
 // holds them all at once (one xclbin, one block design), so the engine's variant gets the part's budget
 // less this.
 template <class Fpu>
 constexpr int tops_beside_engine_dsp() {
-  return camera_blocks_dsp<Fpu>() + v_inverse_dsp<Fpu>() + y_blocks_dsp<Fpu>() + e_rhs_dsp<Fpu>() + back_sub_dsp<Fpu>();
+  return camera_blocks_dsp<Fpu>() + point_blocks_dsp<Fpu>() + v_inverse_dsp<Fpu>() + y_blocks_dsp<Fpu>() +
+         e_rhs_dsp<Fpu>() + back_sub_dsp<Fpu>();
 }
 
 // DSP48E1 slices of the seed's board part, the budget the engine variant and the tops beside it share.
@@ -621,27 +667,13 @@ ModelCameras:
     proj += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kProjection, 1, nj);
     jac += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kJacobian, 1, nj);
   }
-  long v = 0, eb = 0;
-ModelPointGroups:
-  for (int g = 0; g < n; g += Dp::L) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
-    long kmax = 0;
-  ModelGroupLength:
-    for (int l = 0; l < Dp::L && g + l < n; ++l) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=8
-      const long len = point_ptr[g + l + 1] - point_ptr[g + l];
-      kmax = len > kmax ? len : kmax;
-    }
-    v += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
-    eb += point_group_cycles<Fpu>(kmax, Dp::kGramTerm, 1);
-  }
   long terms = 0;
 ModelTerms:
   for (int p = 0; p < num_pairs; ++p) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
     terms += pair_ptr[p + 1] - pair_ptr[p];
   }
-  const long mi = 4L * (m + 1), ni = 4L * (n + 1), oi = 4L * nnz;  // index arrays
+  const long mi = 4L * (m + 1), oi = 4L * nnz;  // index arrays
 ModelInitSteps:
   for (int k = 0; k < kSbaSteps; ++k) {
     rep.cost[k] = zero_cost();
@@ -660,15 +692,7 @@ ModelInitSteps:
     add_phase(rep.cost[kStepJacobian], jac, t, mhz);
   }
   rep.cost[kStepCameraBlocks] = camera_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
-  {  // point_blocks: V, then eps_b
-    PhaseTraffic<Mem> tv, tb;
-    tv.stream(ni), tv.stream(oi), tv.stream(9 * n * s);
-    tv.gather(nnz, 6 * s);
-    add_phase(rep.cost[kStepPointBlocks], v, tv, mhz);
-    tb.stream(ni), tb.stream(oi), tb.stream(3 * n * s);
-    tb.gather(nnz, 6 * s), tb.gather(nnz, 2 * s);
-    add_phase(rep.cost[kStepPointBlocks], eb, tb, mhz);
-  }
+  rep.cost[kStepPointBlocks] = point_blocks_packed_cost<Fpu, Mem>(n, point_ptr);
   {  // augment: cameras, then points
     PhaseTraffic<Mem> tc, tp;
     tc.stream(81 * m * s), tc.stream(81 * m * s);

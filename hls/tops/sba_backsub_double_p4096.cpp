@@ -28,7 +28,7 @@ typedef lmhls::sba::BackSubWords<double> Wd;
 static_assert(cfg::kBlockWords == Wd::kBlock && cfg::kCameraWords == Wd::kCamera && cfg::kPointWords == Wd::kPoint &&
                   Wd::kOut == 1 && cfg::kTermII == Wd::kTermII,
               "words per block, camera and point, one word per delta_b, the term loop's II");
-static_assert(cfg::kMaxPoints == lmhls::sba::kBackSubTopPoints && cfg::kMaxTerms == lmhls::sba::kBackSubTopTerms,
+static_assert(cfg::kMaxPoints == lmhls::sba::kPointRunPoints && cfg::kMaxTerms == lmhls::sba::kPointRunTerms,
               "the call size the cycle model and the host cut problems by");
 // The AXI options of the pragmas below, as the model prices them.
 static_assert(lmhls::Kc705Memory::kAxiLatency == 64 && lmhls::Kc705Memory::kAxiReadOutstanding == 16 &&

@@ -90,7 +90,7 @@ std::string part_fit_line(const BaResult& r) {
   std::string out = "full-rate S-tile engine " + std::to_string(r.s_engine_dsp) + " DSP " +
                     (r.s_engine_dsp <= Kc705Memory::kDsp48Slices ? "fits" : "does not fit") + " the " + part + "'s " +
                     std::to_string(Kc705Memory::kDsp48Slices) + "; ";
-  out += "beside the camera-blocks, V*^-1, Y, e and back-substitution tops (" + std::to_string(r.tops_beside_engine_dsp) +
+  out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" + std::to_string(r.tops_beside_engine_dsp) +
          " DSP; steps without a top not counted) ";
   if (r.kc705_term_ii > 0)
     out += "the TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) + " DSP makes " +
@@ -131,6 +131,8 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"device", device_json(r.backend, r.s_tile_use)}}},
                    {"camera_blocks",
                     {{"dsp_estimate", r.camera_blocks_dsp}, {"device", device_json(r.backend, r.camera_blocks_use)}}},
+                   {"point_blocks",
+                    {{"dsp_estimate", r.point_blocks_dsp}, {"device", device_json(r.backend, r.point_blocks_use)}}},
                    {"v_inverse", {{"dsp_estimate", r.v_inverse_dsp}, {"device", device_json(r.backend, r.v_inverse_use)}}},
                    {"y_blocks", {{"dsp_estimate", r.y_blocks_dsp}, {"device", device_json(r.backend, r.y_use)}}},
                    {"e_rhs", {{"dsp_estimate", r.e_rhs_dsp}, {"device", device_json(r.backend, r.e_rhs_use)}}},

@@ -36,6 +36,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 
 namespace lmhls::ba {
@@ -118,6 +119,8 @@ class Adjuster {
       v_inverse_on_top_.emplace(opt_.device, vis_.n);
       camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.camera_blocks_use = top_use(*camera_blocks_on_top_);
+      point_blocks_on_top_.emplace(opt_.device, device::PointRunLayout{vis_.n, vis_.point_ptr, vis_.point_obs});
+      res.point_blocks_use = top_use(*point_blocks_on_top_);
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.v_inverse_use = top_use(*v_inverse_on_top_);
       e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
@@ -305,7 +308,12 @@ class Adjuster {
         steps_->camera_blocks(A_, B_, err_.data(), U_.data(), tiles_ ? W_.data() : nullptr, ea_.data());
       if (!tiles_) steps_->point_order(A_, B_, W_.data());
     });
-    timed(sba::kStepPointBlocks, [&] { steps_->point_blocks(B_, err_.data(), V_.data(), eb_.data()); });
+    timed(sba::kStepPointBlocks, [&] {
+      if (point_blocks_on_top_ && tiles_)
+        point_blocks_on_top_->run(camera_blocks_on_top_->point_terms(), V_.data(), eb_.data());
+      else
+        steps_->point_blocks(B_, err_.data(), V_.data(), eb_.data());
+    });
   }
 
   // auto's switch (auto_solver.hpp): from the matrix-free layout (A and B kept, no W, Y or S) to the tile
@@ -594,7 +602,8 @@ class Adjuster {
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::optional<device::VInverseDevice<T>> v_inverse_on_top_;  // V*^-1
-  std::optional<device::CameraBlocksDevice<T>> camera_blocks_on_top_;  // U, W and eps_a
+  std::optional<device::CameraBlocksDevice<T>> camera_blocks_on_top_;  // U, W, eps_a and the point terms
+  std::optional<device::PointBlocksDevice<T>> point_blocks_on_top_;    // V and eps_b from the point terms
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks
   std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution

@@ -48,12 +48,12 @@ struct BaOptions {
   double parameter_tolerance = 1e-8;    // |delta| <= tol * (|x| + tol)
   double min_relative_decrease = 1e-3;  // rho threshold
   double min_diagonal = 1e-6, max_diagonal = 1e32;  // clamp of diag(J^T J) in the damping
-  // Where the camera blocks (U, W and eps_a: Algorithm 1, lines 4-5 by camera), V*^-1, the Y blocks (line
-  // 9), the S tiles (line 10), the right-hand side (line 11) and the back substitution (line 13) are
+  // Where the camera and point blocks (U, W, eps_a; V, eps_b: Algorithm 1, lines 4-5), V*^-1, the Y blocks
+  // (line 9), the S tiles (line 10), the right-hand side (line 11) and the back substitution (line 13) are
   // computed: the kernel templates (default) or the shipped tops of this precision, in C-simulation or
-  // through XRT, as many calls as the problem needs (host/device/camera_blocks_top.hpp, v_inverse_top.hpp,
-  // y_blocks_top.hpp, s_tile_top.hpp, e_rhs_top.hpp, back_sub_top.hpp). The other steps run as templates on
-  // every backend.
+  // through XRT, as many calls as the problem needs (host/device/camera_blocks_top.hpp,
+  // point_blocks_top.hpp, v_inverse_top.hpp, y_blocks_top.hpp, s_tile_top.hpp, e_rhs_top.hpp,
+  // back_sub_top.hpp). The other steps run as templates on every backend.
   device::DeviceOptions device;
   // The camera parameters optimised (free_parameters.hpp): empty = all 9 of every camera, each its own (BAL).
   // Otherwise shared (a COLMAP camera's intrinsics, one for all its images) or held; the reduced solve is
@@ -137,8 +137,9 @@ struct BaResult {
   int e_rhs_dsp = 0;     // of the right-hand-side top (e_rhs_dsp)
   int y_blocks_dsp = 0;  // of the Y-block top (y_blocks_dsp)
   int v_inverse_dsp = 0; // of the inverse top (v_inverse_dsp)
-  int camera_blocks_dsp = 0;  // and of the camera-blocks top (camera_blocks_dsp)
-  int tops_beside_engine_dsp = 0;  // the five above: they share the part with the engine
+  int camera_blocks_dsp = 0;  // of the camera-blocks top (camera_blocks_dsp)
+  int point_blocks_dsp = 0;   // and of the point-blocks top (point_blocks_dsp)
+  int tops_beside_engine_dsp = 0;  // the six above: they share the part with the engine
   // The fastest engine variant that fits the KC705's 840 DSP48 beside the other SBA tops (smallest TermII
   // with engine DSP <= 840 - tops_beside_engine_dsp): its clocks per term, DSP, engine cycles, utilisation
   // and iteration total. 0 when none does.
@@ -160,10 +161,10 @@ struct BaResult {
   std::string solver;  // the solver used (kAuto resolved)
   std::string solver_reason;  // why (for kAuto), else "requested"
   int threads = 1;  // threads the run used
-  // Where the device steps ran (BaOptions::device): the camera blocks, V*^-1, the Y blocks, the S tiles, the
-  // right-hand side and the back substitution.
+  // Where the device steps ran (BaOptions::device): the camera and point blocks, V*^-1, the Y blocks, the S
+  // tiles, the right-hand side and the back substitution.
   std::string backend = "template";
-  TopUse camera_blocks_use, v_inverse_use, y_use, s_tile_use, e_rhs_use, back_sub_use;
+  TopUse camera_blocks_use, point_blocks_use, v_inverse_use, y_use, s_tile_use, e_rhs_use, back_sub_use;
   long linear_iterations = 0;  // CG iterations summed over the run (pcg)
   // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
   double peak_rss_mb = 0;

@@ -47,6 +47,7 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.y_blocks_dsp = sba::y_blocks_dsp<Fpu>();
   res.v_inverse_dsp = sba::v_inverse_dsp<Fpu>();
   res.camera_blocks_dsp = sba::camera_blocks_dsp<Fpu>();
+  res.point_blocks_dsp = sba::point_blocks_dsp<Fpu>();
   res.tops_beside_engine_dsp = sba::tops_beside_engine_dsp<Fpu>();
   const int engine_budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
   // TermII 1 .. 16: enough sharing for an engine to fit beside the other shipped tops in both precisions

@@ -12,6 +12,7 @@ set(erhs_rows "")
 set(yblocks_rows "")
 set(vinv_rows "")
 set(camblocks_rows "")
+set(ptblocks_rows "")
 set(top_sources "")
 foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
   if(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "rfm")
@@ -49,6 +50,8 @@ LMHLS_DEFINE_RFM_CSIM_ENTRY(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${clone
       string(APPEND yblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "camblocks")
       string(APPEND camblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "ptblocks")
+      string(APPEND ptblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "erhs")
       string(APPEND erhs_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     else()
@@ -77,6 +80,10 @@ ${sba_rows}
 #define LMHLS_SHIPPED_CAMBLOCKS_TOPS(X) \\
 ${camblocks_rows}
 
+// X(name, scalar) for every shipped point-blocks top, in list order.
+#define LMHLS_SHIPPED_PTBLOCKS_TOPS(X) \\
+${ptblocks_rows}
+
 // X(name, scalar) for every shipped inverse top, in list order.
 #define LMHLS_SHIPPED_VINV_TOPS(X) \\
 ${vinv_rows}
@@ -94,7 +101,7 @@ ${erhs_rows}
 ${backsub_rows}
 " @ONLY)
 
-add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp e_rhs_top.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp e_rhs_top.cpp point_blocks_top.cpp point_runs.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

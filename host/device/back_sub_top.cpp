@@ -5,6 +5,7 @@
 
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/point_runs.hpp"
 #include "host/device/run_top.hpp"
 #include "host/device/top_table.hpp"
 
@@ -50,25 +51,16 @@ std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const Ba
                         ? sba::back_sub_lanes<float, Kintex7Fpu200<float>>()
                         : sba::back_sub_lanes<double, Kintex7Fpu200<double>>();
   std::vector<BackSubCallPlan> plan;
-  for (int first = 0; first < L.n;) {
-    const int end = sba::call_run_end(first, L.n, L.point_ptr.data(), top.max_points, terms_limit);
-    const int terms = L.point_ptr[static_cast<std::size_t>(end)] - L.point_ptr[static_cast<std::size_t>(first)];
-    if (terms > terms_limit)
-      fail_no_call_holds(top.name, "point " + std::to_string(first) + " has " + std::to_string(terms) +
-                                       " observations, more than " + std::to_string(terms_limit));
+  for (PointRunCall& run : plan_point_runs(top.name, top.max_points, terms_limit, lanes,
+                                           PointRunLayout{L.n, L.point_ptr, L.point_obs})) {
     BackSubCallPlan call;
-    call.first_point = first;
-    call.counts.resize(static_cast<std::size_t>(end - first));
-    call.terms.resize(static_cast<std::size_t>(terms));
-    sba::pack_back_sub_terms(first, end - first, lanes, L.point_ptr.data(), L.point_obs.data(), L.obs_camera.data(),
-                             call.counts.data(), call.terms.data());
-    call.w_obs.resize(call.terms.size());
-    for (std::size_t t = 0; t < call.terms.size(); ++t) {
-      call.w_obs[t] = call.terms[t].w;
-      call.terms[t].w = static_cast<int>(t);
-    }
+    call.first_point = run.first_point;
+    call.counts = std::move(run.counts);
+    call.terms.resize(run.obs.size());
+    for (std::size_t t = 0; t < run.obs.size(); ++t)
+      call.terms[t] = sba::BackSubTerm{static_cast<int>(t), L.obs_camera[static_cast<std::size_t>(run.obs[t])]};
+    call.w_obs = std::move(run.obs);
     plan.push_back(std::move(call));
-    first = end;
   }
   return plan;
 }

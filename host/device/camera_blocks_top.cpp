@@ -15,7 +15,7 @@ namespace {
 // pointers.
 template <class T>
 using CameraBlocksTopFunction = int (*)(int, const int*, const AxiWord512<T>*, AxiWord512<T>*, AxiWord512<T>*,
-                                        AxiWord512<T>*);
+                                        AxiWord512<T>*, AxiWord512<T>*);
 
 using CameraBlocksTops = TopTable<CameraBlocksTop, CameraBlocksTopFunction>;
 
@@ -48,13 +48,16 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
   counts_.resize(static_cast<std::size_t>(top_.max_cameras));
   jac_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kRecord);
   w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
+  pt_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kPointTerm);
+  pt_all_.resize(static_cast<std::size_t>(layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0) *
+                 Wd::kPointTerm);
   u_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kTile);
   eps_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
     bytes_.to_device += 4 * mc + word * Wd::kRecord * no;
-    bytes_.from_device += word * (Wd::kBlock * no + (Wd::kTile + Wd::kCamera) * mc);
+    bytes_.from_device += word * ((Wd::kBlock + Wd::kPointTerm) * no + (Wd::kTile + Wd::kCamera) * mc);
   }
 }
 
@@ -74,15 +77,18 @@ void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T*
                 {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
                 {K::kIn, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
                 {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
+                {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
                 {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
                 {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(), u_.data(),
-                                                               eps_a_.data());
+      return table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(), pt_.data(),
+                                                               u_.data(), eps_a_.data());
     });
     require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kWBlock, 1>(no, w_.data(), W + sba::kWBlock * static_cast<long>(call.first_obs));
+    std::copy(pt_.begin(), pt_.begin() + Wd::kPointTerm * no,
+              pt_all_.begin() + Wd::kPointTerm * static_cast<long>(call.first_obs));
     sba::unpack_blocks<T, sba::kUBlock, 1>(m, u_.data(), U + sba::kUBlock * static_cast<long>(call.first_camera));
     sba::unpack_blocks<T, sba::kCnp, 1>(m, eps_a_.data(), eps_a + sba::kCnp * static_cast<long>(call.first_camera));
   }

@@ -4,8 +4,8 @@
 // A top holds at most MaxCameras cameras and MaxObs observations per call; the cameras of a problem are
 // cut into the camera runs of camera_runs.hpp (those of the Y and e tops). Per call the host packs the
 // cameras' observation counts and their observations' Jacobian records (B, eps, A: one contiguous range of
-// the CCS order, pack_jacobian_records) and unpacks W, U and eps_a. Each linearisation packs, calls and
-// unpacks.
+// the CCS order, pack_jacobian_records) and unpacks W, U and eps_a; the point terms stay in the top's words,
+// the point blocks' input (point_blocks_top.hpp). Each linearisation packs, calls and unpacks.
 #pragma once
 
 #include <vector>
@@ -35,8 +35,10 @@ class CameraBlocksDevice {
   CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout);
 
   // U (81 per camera), W (27 per observation) and eps_a (9 per camera) from A (18 per observation), B (6)
-  // and the errors (2), flat as the host's kernels hold them.
+  // and the errors (2), flat as the host's kernels hold them; and each observation's point terms, in the
+  // top's words (CameraBlocksWords<T>::kPointTerm per observation, CCS order), for the point blocks.
   void run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a);
+  const AxiWord512<T>* point_terms() const { return pt_all_.data(); }
 
   const CameraBlocksTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
@@ -49,7 +51,8 @@ class CameraBlocksDevice {
   std::vector<CameraRunCall> plan_;
   // Argument buffers at the ports' depths, reused by every call.
   std::vector<int> counts_;
-  std::vector<AxiWord512<T>> jac_, w_, u_, eps_a_;
+  std::vector<AxiWord512<T>> jac_, w_, pt_, u_, eps_a_;
+  std::vector<AxiWord512<T>> pt_all_;  // the point terms of every observation, call after call
   TransferBytes bytes_;
 };
 

@@ -12,6 +12,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 #include "host/device/xrt_runtime.hpp"
 
@@ -29,6 +30,9 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
     for (const device::CameraBlocksTop& t : device::shipped_camera_blocks_tops())
       std::cout << "  " << t.name << "  sba camera blocks (U, W, eps_a) " << scalar(t.single_precision)
                 << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call\n";
+    for (const device::PointBlocksTop& t : device::shipped_point_blocks_tops())
+      std::cout << "  " << t.name << "  sba point blocks (V, eps_b) " << scalar(t.single_precision) << ", at most "
+                << t.max_points << " points and " << t.max_terms << " terms per call\n";
     for (const device::VInverseTop& t : device::shipped_v_inverse_tops())
       std::cout << "  " << t.name << "  sba V*^-1 " << scalar(t.single_precision) << ", at most " << t.max_points
                 << " points per call\n";

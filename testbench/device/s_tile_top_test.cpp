@@ -32,6 +32,7 @@
 #include "host/common/errors.hpp"
 #include "host/device/back_sub_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/point_blocks_top.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
@@ -92,7 +93,7 @@ void expect_tiles_equal_flat_engine() {
 }
 
 TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 3>(); }
-TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 13>(); }
+TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 11>(); }
 
 // The plan against small maxima, so that every limit cuts: each pair in exactly one call, in order, and
 // every call within the top's maxima with valid local indices.
@@ -213,6 +214,35 @@ void expect_camera_blocks_equal_flat_kernels() {
   EXPECT_EQ(dev.bytes_per_run().to_device, 4L * v.m + 64L * sba::CameraBlocksWords<T>::kRecord * v.nnz);
 }
 
+// The point blocks of more points than one call holds (9000 > 4096: 3 calls), from the point terms the
+// camera-blocks top wrote, equal the flat kernels' V and eps_b to the bit.
+template <class T>
+void expect_point_blocks_equal_flat_kernels() {
+  const ba::Visibility v = camera_runs_problem();
+  const std::size_t nnz = static_cast<std::size_t>(v.nnz), n = static_cast<std::size_t>(v.n);
+  const std::vector<T> A = blocks<T>(18 * nnz, 31), B = blocks<T>(6 * nnz, 32), err = blocks<T>(2 * nnz, 33);
+  std::vector<T> V(9 * n), eb(3 * n);
+  constexpr int kPoints = 1 << 14, kObs = 1 << 16;
+  ASSERT_LE(v.n, kPoints);
+  ASSERT_LE(v.nnz, kObs);
+  ASSERT_EQ((sba::compute_v<T, kPoints, kObs>(v.n, v.point_ptr.data(), v.point_obs.data(), B.data(), V.data())),
+            sba::SbaStatus::kOk);
+  ASSERT_EQ((sba::compute_eps_b<T, kPoints, kObs>(v.n, v.point_ptr.data(), v.point_obs.data(), B.data(), err.data(),
+                                                  eb.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  CameraBlocksDevice<T> cam(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
+  std::vector<T> U(81 * static_cast<std::size_t>(v.m)), W(27 * nnz), ea(9 * static_cast<std::size_t>(v.m));
+  cam.run(A.data(), B.data(), err.data(), U.data(), W.data(), ea.data());
+  PointBlocksDevice<T> dev(o, PointRunLayout{v.n, v.point_ptr, v.point_obs});
+  EXPECT_EQ(dev.calls(), 3) << "9000 points in calls of at most 4096";
+  std::vector<T> tv(V.size(), T(-7)), te(eb.size(), T(-7));
+  dev.run(cam.point_terms(), tv.data(), te.data());
+  for (std::size_t e = 0; e < V.size(); ++e) ASSERT_EQ(V[e], tv[e]) << "V of point " << e / 9;
+  for (std::size_t e = 0; e < eb.size(); ++e) ASSERT_EQ(eb[e], te[e]) << "eps_b of point " << e / 3;
+}
+
 // The inverses of more points than one call holds (300000 > 262144: 2 calls) equal the flat kernel's to
 // the bit; a singular block makes run() report it, as the template's status does, without failing.
 template <class T>
@@ -264,6 +294,13 @@ TEST(DeviceCameraBlocks, CallsOfTheFloatTopEqualTheFlatKernelsBitForBit) {
 }
 TEST(DeviceCameraBlocks, CallsOfTheDoubleTopEqualTheFlatKernelsBitForBit) {
   expect_camera_blocks_equal_flat_kernels<double>();
+}
+
+TEST(DevicePointBlocks, CallsOfTheFloatTopEqualTheFlatKernelsBitForBit) {
+  expect_point_blocks_equal_flat_kernels<float>();
+}
+TEST(DevicePointBlocks, CallsOfTheDoubleTopEqualTheFlatKernelsBitForBit) {
+  expect_point_blocks_equal_flat_kernels<double>();
 }
 
 TEST(DeviceERhs, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_e_rhs_equal_flat_kernel<float>(); }
@@ -351,12 +388,14 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
     SCOPED_TRACE(single ? "float" : "double");
     EXPECT_EQ(b.backend, "csim");
-    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii3_float_c64" : "sba_stile_ii13_double_c64");
+    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii3_float_c64" : "sba_stile_ii11_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
     EXPECT_EQ(b.camera_blocks_use.top, single ? "sba_camblocks_float_c4096" : "sba_camblocks_double_c4096");
     EXPECT_EQ(b.camera_blocks_use.calls, 1);
     EXPECT_GT(b.camera_blocks_use.to_device_bytes, 0);
+    EXPECT_EQ(b.point_blocks_use.top, single ? "sba_ptblocks_float_p4096" : "sba_ptblocks_double_p4096");
+    EXPECT_EQ(b.point_blocks_use.calls, 1) << "3000 points and their 12000 observations fit one call";
     EXPECT_EQ(b.v_inverse_use.top, single ? "sba_vinv_float_p262144" : "sba_vinv_double_p262144");
     EXPECT_EQ(b.v_inverse_use.calls, 1);
     EXPECT_EQ(b.y_use.top, single ? "sba_yblocks_float_o262144" : "sba_yblocks_double_o262144");

@@ -7,14 +7,14 @@
 namespace cfg = lmhls::tops::sba_camblocks_float_c4096_config;
 
 typedef lmhls::handoff::CameraBlocksHandoff<float, cfg::kMaxCameras, cfg::kMaxObs, cfg::kCountDepth, cfg::kJacDepth,
-                                            cfg::kWDepth, cfg::kUDepth, cfg::kEpsADepth>
+                                            cfg::kWDepth, cfg::kPtDepth, cfg::kUDepth, cfg::kEpsADepth>
     Bench;
 
 int main(int argc, char** argv) {
   static Bench bench("sba_camblocks_float_c4096");  // static: the m_axi arrays are several MiB
   if (!bench.load(argc, argv)) return bench.exit_code();
   lmhls::handoff::HeapCheck heap;
-  const int status = sba_camblocks_float_c4096(bench.m, bench.counts, bench.jac, bench.w, bench.u, bench.eps_a);
+  const int status = sba_camblocks_float_c4096(bench.m, bench.counts, bench.jac, bench.w, bench.pt, bench.u, bench.eps_a);
   heap.stop();
   return bench.finish(status, heap);
 }

@@ -28,20 +28,21 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
   const BaResult r = one_step(false);
   EXPECT_GT(r.s_engine_dsp, Kc705Memory::kDsp48Slices) << "the full-rate double engine (3537 DSP) exceeds 840";
   EXPECT_EQ(r.tops_beside_engine_dsp,
-            r.camera_blocks_dsp + r.v_inverse_dsp + r.y_blocks_dsp + r.e_rhs_dsp + r.back_sub_dsp);
-  EXPECT_EQ(r.kc705_term_ii, 13);
+            r.camera_blocks_dsp + r.point_blocks_dsp + r.v_inverse_dsp + r.y_blocks_dsp + r.e_rhs_dsp +
+                r.back_sub_dsp);
+  EXPECT_EQ(r.kc705_term_ii, 11);
   EXPECT_EQ(design_dsp(r), r.kc705_dsp + r.tops_beside_engine_dsp);
   EXPECT_LE(design_dsp(r), Kc705Memory::kDsp48Slices);
   EXPECT_TRUE(model_fits_part(r));
   const nlohmann::json fit = hw_model_json(r)["fit"];
   EXPECT_TRUE(fit["fits"].get<bool>());
-  EXPECT_EQ(fit["fitting_term_ii"], 13);
+  EXPECT_EQ(fit["fitting_term_ii"], 11);
   EXPECT_EQ(fit["design_dsp"], design_dsp(r));
   EXPECT_TRUE(fit["steps_over_bram18k_budget"].empty());
   const std::string line = part_fit_line(r);
   EXPECT_NE(line.find("does not fit"), std::string::npos) << line;
-  EXPECT_NE(line.find("the TermII 13 variant"), std::string::npos) << line;
-  EXPECT_NE(line.find("TermII 13 design fits"), std::string::npos) << line;
+  EXPECT_NE(line.find("the TermII 11 variant"), std::string::npos) << line;
+  EXPECT_NE(line.find("TermII 11 design fits"), std::string::npos) << line;
 }
 
 // The tops of one design share the part: an engine that fits alone (713 of 840) does not fit beside

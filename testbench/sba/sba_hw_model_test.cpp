@@ -77,22 +77,23 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // jacobian: 120 + 151 + 999 = 1270. Streams 72, 8, 4000, A 144000, B 48000, points gathered as above.
   // port max(2,1,63,2250,750,1000) = 2250; dram ceil(196080/44.8 + 2857.14) = ceil(7233.93) = 7234.
   expect_cost(r.cost[kStepJacobian], 1270, 2250, 7234, 7234, "jacobian");
-  // camera_blocks (packed top, one call: 1 camera, 1000 observations; II 8, L 5 lanes, reduction_depth 15).
-  // Size check: 65, 4 B (port 1, dram 1). Observations: 64 + 11 + 5 = 80, + 8 x 999 = 8072; records and W
-  // 1000 x 256 B each (4000 words each): port 4000, dram ceil(512000/44.8) = ceil(11428.57) = 11429 (11.4
-  // per observation: II 8, the largest multiple of the 4 words within it). Fold: 15 + 53 = 68. Stores: U 11
-  // words (1 + 10) and eps_a 2 (1 + 1) = 13, 832 B: port 11, dram ceil(18.57) = 19.
-  expect_cost(r.cost[kStepCameraBlocks], 65 + 8072 + 68 + 13, 1 + 4000 + 0 + 11, 1 + 11429 + 0 + 19,
-              65 + 11429 + 68 + 19, "camera_blocks");
-  // On chip: 1 count (1 BRAM18K), port buffers 1 (counts) + 15 (records) + 3 x 15 (W, U, eps_a).
-  EXPECT_EQ(r.cost[kStepCameraBlocks].bram18k, 1 + 61);
-  // point_blocks, two phases. V: 200 groups of L = 5 points of one observation each, (11 + 5) + (5 - 1) +
-  // (1 + 4) = 25 per group -> 5000; streams 4004, 4000, 72000, B gathered 1000 x 48 B (64000 B, 1000
-  // words): port max(63, 63, 1125, 1000) = 1125, dram ceil(80004/44.8 + 2857.14) = ceil(4642.94) = 4643 ->
-  // 5000. eps_b 5000; streams 4004, 4000, 24000, gathers 1000 x 48 B and 1000 x 16 B (128000 B, 1000 +
-  // 1000 words, busiest 1000): port 1000, dram ceil(32004/44.8 + 128000/22.4) = ceil(714.38 + 5714.29) =
-  // 6429.
-  expect_cost(r.cost[kStepPointBlocks], 5000 + 5000, 1125 + 1000, 4643 + 6429, 5000 + 6429, "point_blocks");
+  // camera_blocks (packed top, one call: 1 camera, 1000 observations; II 12, L 5 lanes, reduction_depth
+  // 15). Size check: 65, 4 B (port 1, dram 1). Observations: 64 + 11 + 5 = 80, + 12 x 999 = 12068; records
+  // and W 1000 x 256 B each (4000 words each), point terms 1000 x 128 B (2000 words): port 4000, dram
+  // ceil(640000/44.8) = ceil(14285.71) = 14286 (14.3 per observation: II 12, the largest multiple of the 4
+  // words within it). Fold: 15 + 53 = 68. Stores: U 11 words (1 + 10) and eps_a 2 (1 + 1) = 13, 832 B: port
+  // 11, dram ceil(18.57) = 19.
+  expect_cost(r.cost[kStepCameraBlocks], 65 + 12068 + 68 + 13, 1 + 4000 + 0 + 11, 1 + 14286 + 0 + 19,
+              65 + 14286 + 68 + 19, "camera_blocks");
+  // On chip: 1 count (1 BRAM18K), port buffers 1 (counts) + 15 (records) + 4 x 15 (W, point terms, U, eps_a).
+  EXPECT_EQ(r.cost[kStepCameraBlocks].bram18k, 1 + 76);
+  // point_blocks (packed top, one call: 1000 points <= 4096, 1000 terms <= 65536; II 4: per term a record
+  // and a 2-word gather take 4/44.8 + 128/22.4 = 5.8 clocks; L = ceil(5 / 4) = 2 lanes). Size check:
+  // 65 + 999 = 1064, 4000 B of counts on the 32-bit bundle: port 1000, dram ceil(89.29) = 90. Trips: 500
+  // groups of L 2 x K_g 1 = 1000 trips, depth 2 x 64 + 5 = 133, so 133 + 4 x 999 = 4129. Streams: records
+  // 4000 B (32-bit: 1000 words), V 1000 x 128 B (2000 words), eps_b 1000 x 64 B; point terms gathered 1000 x
+  // 128 B (2000 words): port 2000, dram ceil(196000/44.8 + 128000/22.4) = ceil(4375 + 5714.29) = 10090.
+  expect_cost(r.cost[kStepPointBlocks], 1064 + 4129, 1000 + 2000, 90 + 10090, 1064 + 10090, "point_blocks");
   // augment: cameras 12 (depth 5 + 1 + 6, one trip), streams 648 + 648: port 11, dram ceil(1296/44.8) = 29;
   // points 12 + 999 = 1011, streams 72000 + 72000: port 1125, dram ceil(144000/44.8) = 3215.
   expect_cost(r.cost[kStepAugment], 12 + 1011, 11 + 1125, 29 + 3215, 29 + 3215, "augment");
@@ -155,10 +156,12 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // y_blocks: ceil((81 x 11 + 54 x 3) / 16) = ceil(65.8) = 66 in double; float ceil((81 x 3 + 54 x 2) / 8) = 44.
   EXPECT_EQ(y_blocks_dsp<Fpu>(), 66);
   EXPECT_EQ(y_blocks_dsp<Kintex7Fpu200<float>>(), 44);
-  // camera_blocks: ceil((162 x 11 + 135 x 3) / 8) + 4 x 3 = ceil(273.4) + 12 = 286 in double; float
-  // ceil((162 x 3 + 135 x 2) / 4) + 3 x 2 = 189 + 6 = 195.
-  EXPECT_EQ(camera_blocks_dsp<Fpu>(), 286);
-  EXPECT_EQ(camera_blocks_dsp<Kintex7Fpu200<float>>(), 195);
+  // camera_blocks: (180 x 11 + 144 x 3) / 12 + 4 x 3 = 201 + 12 = 213 in double; float (180 x 3 + 144 x 2)
+  // / 6 + 3 x 2 = 138 + 6 = 144. point_blocks: ceil(9 x 3 / 4) = 7 in double, 9 x 2 / 2 = 9 in float.
+  EXPECT_EQ(camera_blocks_dsp<Fpu>(), 213);
+  EXPECT_EQ(camera_blocks_dsp<Kintex7Fpu200<float>>(), 144);
+  EXPECT_EQ(point_blocks_dsp<Fpu>(), 7);
+  EXPECT_EQ(point_blocks_dsp<Kintex7Fpu200<float>>(), 9);
   // v_inverse: ceil((30 x 11 + 11 x 3) / 4) = ceil(90.75) = 91 in double; float (30 x 3 + 11 x 2) / 2 = 56.
   EXPECT_EQ(v_inverse_dsp<Fpu>(), 91);
   EXPECT_EQ(v_inverse_dsp<Kintex7Fpu200<float>>(), 56);

@@ -460,7 +460,18 @@ bool write_sba_camblocks(const std::string& dir, const std::string& top) {
   std::vector<double> a(18 * nobs), b(6 * nobs), eps(2 * nobs);
   for (auto* v : {&a, &b, &eps})
     for (auto& x : *v) x = uni();
-  std::vector<double> u(81 * static_cast<std::size_t>(m)), w(27 * nobs), eps_a(9 * static_cast<std::size_t>(m));
+  std::vector<double> u(81 * static_cast<std::size_t>(m)), w(27 * nobs), eps_a(9 * static_cast<std::size_t>(m)),
+      pt(9 * nobs);
+  for (std::size_t o = 0; o < nobs; ++o) {
+    std::size_t e = 0;
+    for (int r = 0; r < 3; ++r)
+      for (int c = r; c < 3; ++c, ++e)
+        pt[9 * o + e] = static_cast<double>(static_cast<long double>(b[6 * o + r]) * b[6 * o + c] +
+                                            static_cast<long double>(b[6 * o + 3 + r]) * b[6 * o + 3 + c]);
+    for (int r = 0; r < 3; ++r, ++e)
+      pt[9 * o + e] = static_cast<double>(static_cast<long double>(b[6 * o + r]) * eps[2 * o] +
+                                          static_cast<long double>(b[6 * o + 3 + r]) * eps[2 * o + 1]);
+  }
   for (std::size_t o = 0; o < nobs; ++o)
     for (int r = 0; r < 9; ++r)
       for (int c = 0; c < 3; ++c)
@@ -492,10 +503,62 @@ bool write_sba_camblocks(const std::string& dir, const std::string& top) {
   in.entry("b", b, 6);
   in.entry("eps", eps, 2);
   Writer out(dir + "/expected.txt");
-  out.comment("Golden output of " + top + ": U and eps_a per camera, W per observation, from sums in long double.");
+  out.comment("Golden output of " + top + ": U and eps_a per camera, W and the point terms per observation, from");
+  out.comment("sums in long double.");
   out.entry("u_ref", u, 9);
   out.entry("w_ref", w, 9);
+  out.entry("pt_ref", pt, 9);
   out.entry("eps_a_ref", eps_a, 9);
+  return in.close() && out.close();
+}
+
+// ---------------------------------------------------------------- sba point blocks
+bool write_sba_ptblocks(const std::string& dir, const std::string& top) {
+  const int np = 41;
+  std::mt19937 rng(31u);
+  // Values k / 1024 as for the other SBA tops: exact in float; the long-double sums are exact.
+  std::uniform_int_distribution<int> kint(-1024, 1024);
+  auto uni = [&]() { return kint(rng) / 1024.0; };
+  std::uniform_int_distribution<int> views(1, 6);
+  // Lists of uneven length (point 4 seen by nobody, point 7 by 23 observations), the observations numbered
+  // in an order unrelated to the points' (the CCS order of some cameras).
+  std::vector<double> point_ptr{0};
+  std::vector<int> lens;
+  for (int i = 0; i < np; ++i) {
+    lens.push_back(i == 4 ? 0 : i == 7 ? 23 : views(rng));
+    point_ptr.push_back(point_ptr.back() + lens.back());
+  }
+  const std::size_t nobs = static_cast<std::size_t>(point_ptr.back());
+  std::vector<int> order(nobs);
+  for (std::size_t o = 0; o < nobs; ++o) order[o] = static_cast<int>(o);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<double> point_obs(order.begin(), order.end());
+  std::vector<double> pt(9 * nobs);
+  for (auto& x : pt) x = uni();
+  std::vector<double> v(9 * static_cast<std::size_t>(np)), eps_b(3 * static_cast<std::size_t>(np));
+  for (int i = 0; i < np; ++i) {
+    long double acc[9] = {0};
+    for (int k = static_cast<int>(point_ptr[i]); k < static_cast<int>(point_ptr[i + 1]); ++k)
+      for (int e = 0; e < 9; ++e) acc[e] += pt[9 * static_cast<std::size_t>(point_obs[k]) + e];
+    const int upper[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) v[9 * static_cast<std::size_t>(i) + 3 * r + c] = static_cast<double>(acc[upper[r][c]]);
+      eps_b[3 * static_cast<std::size_t>(i) + r] = static_cast<double>(acc[6 + r]);
+    }
+  }
+  std::cerr << top << ": " << np << " points, " << nobs << " observations\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp; point terms as");
+  in.comment("hls/sba/camera_blocks.hpp writes them (the upper triangle of B^T B, then B^T eps).");
+  in.scalar("np", np);
+  in.entry("point_ptr", point_ptr, 12);
+  in.entry("point_obs", point_obs, 12);
+  in.entry("pt", pt, 9);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": V and eps_b per point, from sums in long double.");
+  out.entry("v_ref", v, 9);
+  out.entry("eps_b_ref", eps_b, 3);
   return in.close() && out.close();
 }
 
@@ -601,6 +664,7 @@ int main(int argc, char** argv) {
       cols >> arch;
       ok = arch == "backsub"     ? write_sba_backsub(dir, name)
            : arch == "camblocks" ? write_sba_camblocks(dir, name)
+           : arch == "ptblocks"  ? write_sba_ptblocks(dir, name)
            : arch == "erhs"      ? write_sba_erhs(dir, name)
            : arch == "yblocks"   ? write_sba_yblocks(dir, name)
            : arch == "vinv"      ? write_sba_vinv(dir, name)

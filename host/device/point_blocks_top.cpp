@@ -1,0 +1,102 @@
+#include "host/device/point_blocks_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/camera_blocks.hpp"
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/device/run_top.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every point-blocks top shares (hls/tops/templates/sba_ptblocks.hpp.in), its arrays as
+// pointers.
+template <class T>
+using PointBlocksTopFunction = int (*)(int, const int*, const int*, const AxiWord512<T>*, AxiWord512<T>*,
+                                       AxiWord512<T>*);
+
+using PointBlocksTops = TopTable<PointBlocksTop, PointBlocksTopFunction>;
+
+const PointBlocksTops& table() {
+  static const PointBlocksTops t = [] {
+    PointBlocksTops out;
+#define LMHLS_ADD_PTBLOCKS_TOP(name, scalar)                                                                 \
+  out.add(PointBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints,                       \
+                         tops::name##_config::kMaxTerms, tops::name##_config::kMaxObs},                       \
+          &name);
+    LMHLS_SHIPPED_PTBLOCKS_TOPS(LMHLS_ADD_PTBLOCKS_TOP)
+#undef LMHLS_ADD_PTBLOCKS_TOP
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<PointBlocksTop>& shipped_point_blocks_tops() { return table().tops; }
+
+const PointBlocksTop& point_blocks_top_for(bool single_precision) {
+  return table().for_precision(single_precision, "point-blocks");
+}
+
+template <class T>
+PointBlocksDevice<T>::PointBlocksDevice(const DeviceOptions& options, const PointRunLayout& layout)
+    : options_(options),
+      top_(point_blocks_top_for(sizeof(T) == 4)),
+      plan_(plan_point_runs(top_.name, top_.max_points, std::min(top_.max_terms, top_.max_obs),
+                            sba::point_block_lanes<T, Kintex7Fpu200<T>>(), layout)) {
+  typedef sba::PointBlocksWords<T> Wd;
+  static_assert(Wd::kTerm == sba::CameraBlocksWords<T>::kPointTerm, "the camera blocks' point-term words");
+  counts_.resize(static_cast<std::size_t>(top_.max_points));
+  terms_.resize(static_cast<std::size_t>(top_.max_terms));
+  pt_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kTerm);
+  v_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kV);
+  eps_b_.resize(static_cast<std::size_t>(top_.max_points));
+  const long word = sizeof(AxiWord512<T>);
+  for (const PointRunCall& c : plan_) {
+    const long np = static_cast<long>(c.counts.size()), nt = static_cast<long>(c.obs.size());
+    bytes_.to_device += 4 * np + 4 * nt + word * Wd::kTerm * nt;
+    bytes_.from_device += word * (Wd::kV + 1) * np;
+  }
+}
+
+template <class T>
+void PointBlocksDevice<T>::run(const AxiWord512<T>* point_terms, T* V, T* eps_b) {
+  typedef sba::PointBlocksWords<T> Wd;
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const PointRunCall& call = plan_[c];
+    int n = static_cast<int>(call.counts.size());
+    const std::size_t nt = call.obs.size();
+    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+    for (std::size_t t = 0; t < nt; ++t) {
+      terms_[t] = static_cast<int>(t);
+      std::copy(point_terms + Wd::kTerm * static_cast<long>(call.obs[t]),
+                point_terms + Wd::kTerm * (static_cast<long>(call.obs[t]) + 1), &pt_[Wd::kTerm * t]);
+    }
+    const std::size_t word = sizeof(AxiWord512<T>);
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "n", &n, sizeof n},
+                {K::kIn, "term_count", counts_.data(), call.counts.size() * sizeof(int)},
+                {K::kIn, "terms", terms_.data(), nt * sizeof(int)},
+                {K::kIn, "pt", pt_.data(), word * Wd::kTerm * nt},
+                {K::kOut, "v", v_.data(), word * Wd::kV * call.counts.size()},
+                {K::kOut, "eps_b", eps_b_.data(), word * call.counts.size()}},
+               0};
+    run_top_call(options_, tc, [&] {
+      return table().csim_entry<T>(top_.name, "point-blocks")(n, counts_.data(), terms_.data(), pt_.data(), v_.data(),
+                                                              eps_b_.data());
+    });
+    require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
+    sba::unpack_blocks<T, sba::kVBlock, 1>(n, v_.data(), V + sba::kVBlock * static_cast<long>(call.first_point));
+    sba::unpack_blocks<T, sba::kPnp, 1>(n, eps_b_.data(), eps_b + sba::kPnp * static_cast<long>(call.first_point));
+  }
+}
+
+template class PointBlocksDevice<float>;
+template class PointBlocksDevice<double>;
+
+}  // namespace lmhls::device
