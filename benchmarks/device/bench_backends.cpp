@@ -28,6 +28,7 @@
 #include "host/device/back_sub_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
 #include "host/device/e_rhs_top.hpp"
+#include "host/device/point_blocks_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
@@ -175,6 +176,17 @@ int main(int argc, char** argv) {
                                                                ea.data());
               },
               [&] { dev.run(A.data(), B.data(), err.data(), U.data(), W.data(), ea.data()); });
+      dev.run(A.data(), B.data(), err.data(), U.data(), W.data(), ea.data());
+      std::vector<T> V(9 * static_cast<std::size_t>(vis.n)), eb(3 * static_cast<std::size_t>(vis.n));
+      lmhls::device::PointBlocksDevice<T> pts(d, {vis.n, vis.point_ptr, vis.point_obs});
+      compare(std::string(pts.top().name) + ", 9000 points (" + std::to_string(pts.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::compute_v<T, 1 << 14, 1 << 16>(vis.n, vis.point_ptr.data(), vis.point_obs.data(), B.data(),
+                                                           V.data());
+                lmhls::sba::compute_eps_b<T, 1 << 14, 1 << 16>(vis.n, vis.point_ptr.data(), vis.point_obs.data(),
+                                                               B.data(), err.data(), eb.data());
+              },
+              [&] { pts.run(dev.point_terms(), V.data(), eb.data()); });
     });
     in_both_precisions([&](auto zero) {
       using T = decltype(zero);

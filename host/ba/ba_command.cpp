@@ -116,9 +116,9 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
                   "threads for the Jacobian, normal blocks, S tiles, PCG products and back substitution "
                   "(default 0: every hardware thread; the result is the same for every count)");
   sub->add_option("--backend", args->settings.backend,
-                  "where U, W and eps_a, V*^-1, Y, the S tiles, e and the back substitution are computed: "
-                  "template (default) | csim (the shipped SBA tops in C-simulation, as many calls as the "
-                  "problem needs) | xrt (those tops on a board, --xclbin)");
+                  "where U, W, eps_a, V and eps_b, V*^-1, Y, the S tiles, e and the back substitution are "
+                  "computed: template (default) | csim (the shipped SBA tops in C-simulation, as many calls "
+                  "as the problem needs) | xrt (those tops on a board, --xclbin)");
   sub->add_option("--xclbin", args->settings.xclbin, "--backend xrt: the FPGA binary holding the SBA tops");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");

@@ -266,9 +266,9 @@ def bundle_adjust(
             pixels (1). Costs reported are then the robust ones.
         pcg_tolerance, pcg_max_iterations, pcg_model_tolerance: the PCG stop tests (1e-3, 500, 0.1), as
             ``lmhls ba --pcg-*``. *_tolerance (function, gradient, parameter): the LM stop tests.
-        backend: where U, W and eps_a, V*^-1, Y, the S tiles, e and the back substitution are computed:
-            ``"template"`` (default), ``"csim"`` (the shipped SBA tops of this precision in C-simulation, as many calls as the
-            problem needs; the summary's ``hw_model["s_engine"]["device"]``, ``hw_model["v_inverse"]["device"]``
+        backend: where U, W, eps_a, V and eps_b, V*^-1, Y, the S tiles, e and the back substitution are
+            computed: ``"template"`` (default), ``"csim"`` (the shipped SBA tops of this precision in
+            C-simulation, as many calls as the problem needs; the summary's ``hw_model["s_engine"]["device"]``, ``hw_model["v_inverse"]["device"]``
             and so on give the calls and their transfers) or ``"xrt"`` (those tops on a board, ``xclbin`` their
             FPGA binary).
         threads: threads for the steps that split, as ``lmhls ba --threads`` (default 0: every hardware thread); the
