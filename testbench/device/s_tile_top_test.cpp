@@ -410,5 +410,41 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
   }
 }
 
+// The whole iteration through the tops on a problem no single call holds (4500 cameras, more than a camera
+// run's 4096; 9000 points, more than a point run's 4096; and the S-tile tops' 64 cameras): every top but
+// the inverses (262144 points per call) takes several calls, and the run matches the template's with the
+// same solver as above. The problem has more parameters (67500) than residuals (45082), so its reduced
+// system is ill-conditioned: in float, whether a step after the first accepted one fails depends on the
+// roundings (the S tiles' lanes differ between TermII 3 and the template's TermII 1), so float is compared
+// over the first three LM steps (two rejected, one accepted), double over five.
+TEST(DeviceSTile, BundleAdjustmentAcrossCallsOnCsimMatchesTheTemplate) {
+  ba::SyntheticOptions so;
+  so.cameras = 4500;
+  so.points = 9000;
+  so.seed = 8;
+  so.min_views = 2;
+  so.max_views = 3;
+  const ba::BalProblem p = ba::make_synthetic(so).initial;
+  for (const bool single : {false, true}) {
+    ba::BaOptions t;
+    t.use_float = single;
+    t.max_iterations = single ? 3 : 5;
+    t.solver = ba::SolverKind::kSparse;  // what auto picks when the S tiles run on a top
+    ba::BaOptions c = t;
+    c.device.backend = Backend::kCsim;
+    const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
+    SCOPED_TRACE(single ? "float" : "double");
+    for (const ba::TopUse* u : {&b.camera_blocks_use, &b.y_use, &b.e_rhs_use})
+      EXPECT_EQ(u->calls, 2) << u->top << ": 4500 cameras in runs of at most 4096";
+    for (const ba::TopUse* u : {&b.point_blocks_use, &b.back_sub_use})
+      EXPECT_EQ(u->calls, 3) << u->top << ": 9000 points in runs of at most 4096";
+    EXPECT_GE(b.s_tile_use.calls, 71) << "4500 cameras in calls of at most 64";
+    EXPECT_EQ(b.v_inverse_use.calls, 1);
+    EXPECT_EQ(b.iterations, a.iterations);
+    EXPECT_LT(b.final_cost, 0.5 * b.initial_cost);
+    EXPECT_NEAR(b.final_cost, a.final_cost, (single ? 1e-5 : 1e-9) * a.final_cost);
+  }
+}
+
 }  // namespace
 }  // namespace lmhls::device
