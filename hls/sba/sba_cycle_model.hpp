@@ -100,7 +100,9 @@ struct SbaCycleReport {
   int mac_units;       // 243 / TermII
   double mac_utilisation;  // useful MACs / (mac_units * steps.cycles[kStepSTiles])
   int engine_dsp;      // DSP48 estimate of the 9x9x3 MAC array (multipliers, adder trees, accumulators)
-  long bram18k_peak;   // the largest on-chip buffer of any step (steps run one after the other)
+  // On-chip buffers of the whole design: every step's summed (the tops of one design hold theirs at once;
+  // a step without a top is counted as if it had one).
+  long bram18k_design;
 };
 
 // Replaces one step's cost (e.g. the reduced solve by the solver the run used: the PCG model) and
@@ -109,10 +111,9 @@ inline void replace_step(SbaCycleReport& rep, int step, const StepCost& c, const
   rep.cost[step] = c;
   rep.steps.cycles[step] = c.cycles;
   if (step_name) rep.name[step] = step_name;
-  rep.bram18k_peak = 0;
-ReplaceStepPeak:
-  for (int s = 0; s < kSbaSteps; ++s)
-    if (rep.cost[s].bram18k > rep.bram18k_peak) rep.bram18k_peak = rep.cost[s].bram18k;
+  rep.bram18k_design = 0;
+ReplaceStepBram:
+  for (int s = 0; s < kSbaSteps; ++s) rep.bram18k_design += rep.cost[s].bram18k;
 }
 
 // Scalar type of an FPU table (bytes per value moved); a user's own table defaults to double.
@@ -244,11 +245,21 @@ ModelSolveColumns:
   return cycles;
 }
 
-// Cost of the packed S-tile engine (s_tile_engine_packed) on a layout, as its loops run (Lat = the AXI
-// latency Mem::kAxiLatency, W = STileWords<T>, lanes = lanes_at_ii<Fpu, TermII>):
-//   size check   one pair record per clock into the on-chip copy: Lat + 1 + (P - 1); 32 bytes each
-//                (256-bit bundle)
-//   per row j    (cameras with observations) U*_j load: Lat + 1 + (W::kTile - 1), 64 W::kTile bytes;
+// The calls a problem's S tiles are cut into (host/device/s_tile_top.hpp, plan_s_tile_calls: runs of
+// consecutive pairs within the shipped top's maxima): call c holds pairs first_pair[c] ..
+// first_pair[c + 1] - 1, and pair_cam (2 per pair) names each pair's row camera. count 0: one call of
+// every pair, every camera with observations a row once (a layout the host has not cut).
+struct STileCalls {
+  int count;
+  const int* first_pair;  // count + 1
+  const int* pair_cam;
+};
+
+// Cost of the packed S-tile engine (s_tile_engine_packed) on a layout, as its loops run in each of the
+// calls (Lat = the AXI latency Mem::kAxiLatency, W = STileWords<T>, lanes = lanes_at_ii<Fpu, TermII>):
+//   size check   per call, one pair record per clock into the on-chip copy: Lat + 1 + (P_c - 1); 32 bytes
+//                each (256-bit bundle)
+//   per row j    (per call, each row camera of its pairs) U*_j load: Lat + 1 + (W::kTile - 1), 64 W::kTile bytes;
 //                Y load: Lat + 1 + (n_j W::kBlock - 1), 64 n_j W::kBlock bytes (sequential bursts)
 //   per pair     terms: (2 Lat + kSTerm) + II (t - 1) + La + reduction_depth(lanes) (index record, then
 //                the W block it names, then the MAC; drain and lane tree), with 8t bytes of records (64-bit
@@ -257,10 +268,11 @@ ModelSolveColumns:
 //                fold: (La + reduction_depth(lanes) + La) + (81 / FoldWidth - 1);
 //                store: 1 + (W::kTile - 1), 64 W::kTile bytes
 // Each of those loops is one phase (they run one after the other). On chip: the Y row buffer (largest
-// n_j x 27 scalars in 27 banks), the copy of the pair records (P x 256 bits) and the m_axi ports' buffers;
-// accumulators, U*_j and the finished tile are registers.
+// n_j x 27 scalars in 27 banks), the copy of one call's pair records (P_c x 256 bits) and the m_axi ports'
+// buffers; accumulators, U*_j and the finished tile are registers.
 template <class Fpu, int FoldWidth, int TermII, class Mem>
-StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int* pair_ptr, long* compute_only) {
+StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int* pair_ptr, long* compute_only,
+                            const STileCalls& calls) {
   typedef typename FpuScalar<Fpu>::type T;
   typedef STileWords<T> Wd;
   using Dp = SbaDepths<Fpu>;
@@ -269,23 +281,44 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  {
-    PhaseTraffic<Mem> t;
-    t.stream(32L * num_pairs, 256);
-    add_phase(c, pipelined_loop_cycles(lat + 1, 1, num_pairs), t, mhz);
-  }
-  long max_row = 0;
-ModelEngineRows:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+  long max_row = 0, max_call_pairs = 0;
+  // A row load: U*_j, then camera j's Y blocks.
+  const auto load_row = [&](int j) {
     const long nj = cam_ptr[j + 1] - cam_ptr[j];
-    if (nj <= 0) continue;
     max_row = nj > max_row ? nj : max_row;
     PhaseTraffic<Mem> tu, ty;
     tu.stream(wbytes * Wd::kTile);
     add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kTile), tu, mhz);
     ty.stream(wbytes * Wd::kBlock * nj);
     add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kBlock * nj), ty, mhz);
+  };
+  const auto size_check = [&](long pairs) {
+    max_call_pairs = pairs > max_call_pairs ? pairs : max_call_pairs;
+    PhaseTraffic<Mem> t;
+    t.stream(32L * pairs, 256);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, pairs), t, mhz);
+  };
+  if (calls.count > 0) {
+  ModelEngineCalls:
+    for (int k = 0; k < calls.count; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+      size_check(calls.first_pair[k + 1] - calls.first_pair[k]);
+      int row = -1;
+    ModelEngineCallRows:
+      for (int p = calls.first_pair[k]; p < calls.first_pair[k + 1]; ++p) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=2080
+        if (calls.pair_cam[2 * p] == row) continue;
+        row = calls.pair_cam[2 * p];
+        load_row(row);
+      }
+    }
+  } else {
+    size_check(num_pairs);
+  ModelEngineRows:
+    for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+      if (cam_ptr[j + 1] > cam_ptr[j]) load_row(j);
+    }
   }
   const long tail = Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
 ModelEnginePairs:
@@ -312,7 +345,7 @@ ModelEnginePairs:
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kBlock, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
   c.bram18k = bram18k_blocks(max_row * kWBlock, 8 * static_cast<int>(sizeof(T)), kWBlock) +
-              bram18k_blocks(num_pairs, kPairBits, 1) + port_buffers;
+              bram18k_blocks(max_call_pairs, kPairBits, 1) + port_buffers;
   if (compute_only) *compute_only = c.compute_cycles;
   return c;
 }
@@ -647,11 +680,12 @@ constexpr int tops_beside_engine_dsp() {
 // DSP48E1 slices of the seed's board part, the budget the engine variant and the tops beside it share.
 constexpr int kKc705Dsp = Kc705Memory::kDsp48Slices;
 
-// One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays.
-
+// One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays; the S tiles in
+// the calls s_tile_calls describes (default: one call of every pair).
 template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
-                                    const int* pair_ptr) {
+                                    const int* pair_ptr,
+                                    const STileCalls& s_tile_calls = STileCalls{0, nullptr, nullptr}) {
   typedef typename FpuScalar<Fpu>::type T;
   using Dp = SbaDepths<Fpu>;
   const long s = static_cast<long>(sizeof(T));
@@ -704,7 +738,7 @@ ModelInitSteps:
   rep.cost[kStepY] = y_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.engine_cycles = 0;
   rep.cost[kStepSTiles] =
-      s_tile_engine_cost<Fpu, FoldWidth, TermII, Mem>(m, cam_ptr, num_pairs, pair_ptr, &rep.engine_cycles);
+      s_tile_engine_cost<Fpu, FoldWidth, TermII, Mem>(m, cam_ptr, num_pairs, pair_ptr, &rep.engine_cycles, s_tile_calls);
   rep.cost[kStepReducedRhs] = reduced_rhs_packed_cost<Fpu, Mem>(m, cam_ptr);
   {  // s_solve (dense Cholesky; replace_step puts the solve the run used in its place)
     PhaseTraffic<Mem> t;
@@ -714,11 +748,11 @@ ModelInitSteps:
     rep.cost[kStepSSolve].bram18k = bram18k_blocks(dim * dim, 8 * static_cast<int>(s), kSSolveRowUnroll + 1);
   }
   rep.cost[kStepBackSubstitution] = back_substitution_packed_cost<Fpu, Mem>(n, point_ptr);
-  rep.bram18k_peak = 0;
+  rep.bram18k_design = 0;
 ModelCollectSteps:
   for (int k = 0; k < kSbaSteps; ++k) {
     rep.steps.cycles[k] = rep.cost[k].cycles;
-    if (rep.cost[k].bram18k > rep.bram18k_peak) rep.bram18k_peak = rep.cost[k].bram18k;
+    rep.bram18k_design += rep.cost[k].bram18k;
   }
   const long engine = rep.steps.cycles[kStepSTiles];
   rep.mac_units = (kUBlock * kPnp + TermII - 1) / TermII;

@@ -74,14 +74,15 @@ std::vector<std::string> steps_over_bram(const BaResult& r) {
 int design_dsp(const BaResult& r) { return r.kc705_term_ii > 0 ? r.kc705_dsp + r.tops_beside_engine_dsp : 0; }
 
 bool model_fits_part(const BaResult& r) {
-  return r.kc705_term_ii > 0 && design_dsp(r) <= Kc705Memory::kDsp48Slices &&
-         r.bram18k_peak <= Kc705Memory::kBram18kBlocks;
+  return r.kc705_term_ii > 0 && r.s_tile_calls_problem.empty() && design_dsp(r) <= Kc705Memory::kDsp48Slices &&
+         r.bram18k_design <= Kc705Memory::kBram18kBlocks;
 }
 
 std::string part_fit_line(const BaResult& r) {
   const std::string part = Kc705Memory::kPart;
   const std::vector<std::string> over = steps_over_bram(r);
-  std::string bram = "peak " + std::to_string(r.bram18k_peak) + " of " + std::to_string(Kc705Memory::kBram18kBlocks) + " BRAM18K";
+  std::string bram = "buffers of every step " + std::to_string(r.bram18k_design) + " of " +
+                     std::to_string(Kc705Memory::kBram18kBlocks) + " BRAM18K";
   if (!over.empty()) {
     bram += " (over in";
     for (const std::string& s : over) bram += " " + s;
@@ -90,14 +91,15 @@ std::string part_fit_line(const BaResult& r) {
   std::string out = "full-rate S-tile engine " + std::to_string(r.s_engine_dsp) + " DSP " +
                     (r.s_engine_dsp <= Kc705Memory::kDsp48Slices ? "fits" : "does not fit") + " the " + part + "'s " +
                     std::to_string(Kc705Memory::kDsp48Slices) + "; ";
-  out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" + std::to_string(r.tops_beside_engine_dsp) +
-         " DSP; steps without a top not counted) ";
+  out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" +
+         std::to_string(r.tops_beside_engine_dsp) + " DSP; steps without a top not counted) ";
   if (r.kc705_term_ii > 0)
     out += "the TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) + " DSP makes " +
            std::to_string(design_dsp(r)) + "; ";
   else
     out += "no engine variant fits the DSP; ";
   out += bram + ": ";
+  if (!r.s_tile_calls_problem.empty()) out += "the S-tile top cannot run it (" + r.s_tile_calls_problem + "); ";
   out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
                             : "NO variant fits, so no modeled time here is of hardware that fits the part";
   return out;
@@ -145,7 +147,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"gather_efficiency", lmhls::Kc705Memory::kGatherEfficiency},
                      {"axi_word_bits", lmhls::Kc705Memory::kMaxAxiWordBits},
                      {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
-                     {"bram18k_peak", r.bram18k_peak}}},
+                     {"bram18k_design", r.bram18k_design}}},
                    {"s_solve_model", s_solve_json(r)},
                    {"fit",
                     {{"part", Kc705Memory::kPart},
@@ -156,7 +158,9 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"fitting_engine_dsp", r.kc705_dsp},
                      {"tops_beside_engine_dsp", r.tops_beside_engine_dsp},
                      {"design_dsp", design_dsp(r)},
-                     {"bram18k_peak", r.bram18k_peak},
+                     {"s_tile_calls", r.s_tile_calls},
+                     {"s_tile_calls_problem", r.s_tile_calls_problem},
+                     {"bram18k_design", r.bram18k_design},
                      {"steps_over_bram18k_budget", steps_over_bram(r)},
                      {"fits", model_fits_part(r)},
                      {"summary", part_fit_line(r)}}},

@@ -22,8 +22,9 @@ nlohmann::json hw_model_json(const BaResult& r);
 
 // Whether a modeled design fits the part (Kc705Memory: DSP48 slices, BRAM18K): the S-tile engine variant
 // that fits the DSP budget beside the other shipped SBA tops (kc705_term_ii; design_dsp is the engine's
-// and theirs together, 0 when no variant fits) with every step's on-chip buffers within the BRAM; the
-// steps whose buffers exceed it; one line saying which engine fits and whether the whole design does.
+// and theirs together, 0 when no variant fits) with the on-chip buffers of every step together
+// (bram18k_design) within the BRAM; the steps whose own buffers exceed it; one line saying which engine
+// fits and whether the whole design does.
 int design_dsp(const BaResult& r);
 bool model_fits_part(const BaResult& r);
 std::vector<std::string> steps_over_bram(const BaResult& r);

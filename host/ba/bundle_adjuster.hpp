@@ -150,7 +150,11 @@ struct BaResult {
   // when the engine is bandwidth-bound, sharing the multipliers further costs no time and saves DSP.
   int kc705_balanced_term_ii = 0, kc705_balanced_dsp = 0;
   long s_engine_compute_cycles = 0;  // the engine's compute schedule alone (s_engine_cycles is modeled)
-  long bram18k_peak = 0;             // largest on-chip buffer of any step (KC705: 890 BRAM18K)
+  long bram18k_design = 0;  // on-chip buffers of every step summed, the design's (KC705: 890 BRAM18K)
+  // The calls of the shipped S-tile top the model prices the S tiles in (plan_s_tile_calls); 0, with
+  // s_tile_calls_problem saying why, when no call of it holds the problem (then no design fits).
+  int s_tile_calls = 0;
+  std::string s_tile_calls_problem;
   int pairs = 0, terms = 0;
   // The modeled reduced solve (hw_model's s_solve): "pcg" when the run used pcg (PCG datapath of
   // pcg_cycle_model.hpp at the run's mean CG iterations per step), else "dense_cholesky" (s_solve.hpp; the

@@ -4,16 +4,45 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
 namespace {
 
-// The iteration's model with the S-tile engine sharing its multipliers over II clocks per term.
+// The iteration's model with the S-tile engine sharing its multipliers over II clocks per term, its S tiles
+// in `calls`.
 template <class Fpu, int II>
-sba::SbaCycleReport variant(const Visibility& vis) {
+sba::SbaCycleReport variant(const Visibility& vis, const sba::STileCalls& calls) {
   return sba::sba_iteration_cycles<Fpu, sba::kSTileFoldWidth, II>(vis.m, vis.n, vis.cam_ptr.data(),
                                                                   vis.point_ptr.data(), vis.num_pairs(),
-                                                                  vis.pair_ptr.data());
+                                                                  vis.pair_ptr.data(), calls);
+}
+
+// The first pair of every call of the shipped S-tile top of this precision (plan_s_tile_calls), then the
+// number of pairs; empty, with `why` set, when no call of the top holds the problem (a camera or a pair
+// over its row buffer) or its terms are not listed (the matrix-free layout).
+std::vector<int> s_tile_call_bounds(const Visibility& vis, bool single, std::string& why) {
+  std::vector<int> bounds;
+  if (vis.num_pairs() == 0) return bounds;
+  if (vis.term_w.empty()) {
+    why = "the run listed no S-tile terms (the matrix-free layout), so its S tiles were not cut into the top's calls";
+    return bounds;
+  }
+  try {
+    const device::STileTop& top = device::s_tile_top_for(single);
+    for (const device::STileCallPlan& c :
+         device::plan_s_tile_calls(top, device::STileLayout{vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr,
+                                                            vis.term_y, vis.term_w}))
+      bounds.push_back(c.first_pair);
+    bounds.push_back(vis.num_pairs());
+  } catch (const UserError& e) {
+    why = e.what();  // the device layer's line, less its advice to the user of --backend
+    const std::size_t advice = why.find(" (no call of the top can hold it");
+    if (advice != std::string::npos) why.resize(advice);
+    bounds.clear();
+  }
+  return bounds;
 }
 
 }  // namespace
@@ -23,8 +52,12 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   using Fpu = Kintex7Fpu200<T>;
   res.pcg_model = sba::pcg_cycles<T, Fpu>(vis.m, vis.num_pairs());
   res.s_solve_model = "dense_cholesky";
+  const std::vector<int> bounds = s_tile_call_bounds(vis, sizeof(T) == 4, res.s_tile_calls_problem);
+  const sba::STileCalls calls{static_cast<int>(bounds.size()) - 1 > 0 ? static_cast<int>(bounds.size()) - 1 : 0,
+                              bounds.data(), vis.pair_cam.data()};
+  res.s_tile_calls = calls.count;
   const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
-      vis.m, vis.n, vis.cam_ptr.data(), vis.point_ptr.data(), vis.num_pairs(), vis.pair_ptr.data());
+      vis.m, vis.n, vis.cam_ptr.data(), vis.point_ptr.data(), vis.num_pairs(), vis.pair_ptr.data(), calls);
   res.clock_mhz = Fpu::kClockMHz;
   for (int s = 0; s < sba::kSbaSteps; ++s) {
     const StepCost& c = rep.cost[s];
@@ -33,10 +66,10 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   }
   StepModel total{"total", rep.steps.total(), rep.steps.total() / (Fpu::kClockMHz * 1e3)};
   for (int s = 0; s < sba::kSbaSteps; ++s) total.compute_cycles += rep.cost[s].compute_cycles;
-  total.bram18k = rep.bram18k_peak;
+  total.bram18k = rep.bram18k_design;
   total.bandwidth_bound = total.cycles > total.compute_cycles;
   res.hw_model.push_back(total);
-  res.bram18k_peak = rep.bram18k_peak;
+  res.bram18k_design = rep.bram18k_design;
   res.mac_utilisation = rep.mac_utilisation;
   res.s_engine_cycles = rep.steps.cycles[sba::kStepSTiles];
   res.s_engine_compute_cycles = rep.engine_cycles;
@@ -53,10 +86,12 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   // TermII 1 .. 16: enough sharing for an engine to fit beside the other shipped tops in both precisions
   // (PartFit.TheShippedEngineTopsAreTheVariantsThatFit).
   const sba::SbaCycleReport variants[] = {
-      variant<Fpu, 1>(vis),  variant<Fpu, 2>(vis),  variant<Fpu, 3>(vis),  variant<Fpu, 4>(vis),
-      variant<Fpu, 5>(vis),  variant<Fpu, 6>(vis),  variant<Fpu, 7>(vis),  variant<Fpu, 8>(vis),
-      variant<Fpu, 9>(vis),  variant<Fpu, 10>(vis), variant<Fpu, 11>(vis), variant<Fpu, 12>(vis),
-      variant<Fpu, 13>(vis), variant<Fpu, 14>(vis), variant<Fpu, 15>(vis), variant<Fpu, 16>(vis)};
+      variant<Fpu, 1>(vis, calls),  variant<Fpu, 2>(vis, calls),  variant<Fpu, 3>(vis, calls),
+      variant<Fpu, 4>(vis, calls),  variant<Fpu, 5>(vis, calls),  variant<Fpu, 6>(vis, calls),
+      variant<Fpu, 7>(vis, calls),  variant<Fpu, 8>(vis, calls),  variant<Fpu, 9>(vis, calls),
+      variant<Fpu, 10>(vis, calls), variant<Fpu, 11>(vis, calls), variant<Fpu, 12>(vis, calls),
+      variant<Fpu, 13>(vis, calls), variant<Fpu, 14>(vis, calls), variant<Fpu, 15>(vis, calls),
+      variant<Fpu, 16>(vis, calls)};
   constexpr int kVariants = sizeof(variants) / sizeof(variants[0]);
   for (int k = 0; k < kVariants; ++k) {
     if (variants[k].engine_dsp > engine_budget) continue;
@@ -107,14 +142,17 @@ void model_pcg_solve(BaResult& res) {
                               p.vectors.port_cycles);
     s.dram_cycles = per_solve(p.setup.dram_cycles, p.product.dram_cycles, p.precondition.dram_cycles,
                               p.vectors.dram_cycles);
+    const long bram_change = p.bram18k - s.bram18k;
     s.bram18k = p.bram18k;
     s.bandwidth_bound = cycles > compute;
+    res.bram18k_design += bram_change;
     for (StepModel& t : res.hw_model)
       if (t.step == "total") {
         t.cycles += change;
         t.compute_cycles += compute_change;
         t.ms = t.cycles / (mhz * 1e3);
         t.bandwidth_bound = t.cycles > t.compute_cycles;
+        t.bram18k = res.bram18k_design;
       }
     res.kc705_total_cycles += change;
   }

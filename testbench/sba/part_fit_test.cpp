@@ -1,6 +1,6 @@
 // Whether the modeled BA design fits the part, as the report says it: the full-rate S-tile engine against
-// the variant that fits the DSP budget beside the other shipped SBA tops, and every step's on-chip buffers
-// against the BRAM.
+// the variant that fits the DSP budget beside the other shipped SBA tops, and the on-chip buffers of every
+// step together (one design holds them all) against the BRAM.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -47,6 +47,50 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
 
 // The tops of one design share the part: an engine that fits alone (713 of 840) does not fit beside
 // 253 DSP of other tops, which the report said it did when it counted the engine only.
+// The model prices the S tiles in the shipped top's calls; a problem no call holds (a camera of more
+// observations than the top's 2048-observation row buffer) has no design that runs it, and the line says
+// why. One that needs several calls fits.
+TEST(PartFit, TheSTilesArePricedInTheTopsCallsAndAProblemNoCallHoldsDoesNotFit) {
+  SyntheticOptions o;
+  o.cameras = 3;
+  o.points = 2200;
+  o.min_views = 3;
+  o.max_views = 3;  // every camera sees all 2200 points
+  BaOptions opt;
+  opt.max_iterations = 1;
+  const BaResult over = bundle_adjust(make_synthetic(o).initial, opt);
+  EXPECT_EQ(over.s_tile_calls, 0);
+  EXPECT_NE(over.s_tile_calls_problem.find("more than its row buffer's 2048"), std::string::npos)
+      << over.s_tile_calls_problem;
+  EXPECT_FALSE(model_fits_part(over));
+  EXPECT_NE(part_fit_line(over).find("the S-tile top cannot run it"), std::string::npos) << part_fit_line(over);
+  o.cameras = 200;
+  o.points = 2000;
+  o.max_views = 4;
+  opt.solver = SolverKind::kPcg;  // S tiles listed (matrix-free lists none), the solve priced as the PCG datapath
+  const BaResult cut = bundle_adjust(make_synthetic(o).initial, opt);
+  EXPECT_GT(cut.s_tile_calls, 1) << "200 cameras in calls of at most 64";
+  EXPECT_TRUE(cut.s_tile_calls_problem.empty());
+  EXPECT_TRUE(model_fits_part(cut)) << part_fit_line(cut);
+}
+
+// Steps each within the BRAM but over it together do not fit: one design holds all their buffers.
+TEST(PartFit, BuffersThatFitStepByStepButNotTogetherDoNotFit) {
+  BaResult r;
+  r.s_engine_dsp = 3537;
+  r.kc705_term_ii = 11;
+  r.kc705_dsp = 349;
+  r.tops_beside_engine_dsp = 473;
+  r.hw_model = {{"s_tiles", 100, 0.5, 0, 0, 0, 600, false}, {"s_solve", 10, 0.05, 0, 0, 0, 400, false},
+                {"total", 110, 0.55, 0, 0, 0, 1000, false}};
+  r.bram18k_design = 1000;
+  EXPECT_TRUE(steps_over_bram(r).empty());
+  EXPECT_FALSE(model_fits_part(r));
+  const std::string line = part_fit_line(r);
+  EXPECT_NE(line.find("buffers of every step 1000 of 890 BRAM18K"), std::string::npos) << line;
+  EXPECT_NE(line.find("NO variant fits"), std::string::npos) << line;
+}
+
 TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
   BaResult r;
   r.s_engine_dsp = 3537;
@@ -54,7 +98,7 @@ TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
   r.kc705_dsp = 713;
   r.tops_beside_engine_dsp = 253;
   r.hw_model = {{"total", 110, 0.55, 0, 0, 0, 100, false}};
-  r.bram18k_peak = 100;
+  r.bram18k_design = 100;
   EXPECT_EQ(design_dsp(r), 966);
   EXPECT_FALSE(model_fits_part(r));
   const std::string line = part_fit_line(r);
@@ -77,8 +121,8 @@ TEST(PartFit, AStepOverTheBramBudgetMeansNoDesignFits) {
   r.kc705_term_ii = 5;
   r.kc705_dsp = 713;
   r.hw_model = {{"s_tiles", 100, 0.5, 0, 0, 0, 1213, false}, {"y", 10, 0.05, 0, 0, 0, 12, false},
-                {"total", 110, 0.55, 0, 0, 0, 1213, false}};
-  r.bram18k_peak = 1213;
+                {"total", 110, 0.55, 0, 0, 0, 1225, false}};
+  r.bram18k_design = 1225;
   EXPECT_FALSE(model_fits_part(r));
   ASSERT_EQ(steps_over_bram(r).size(), 1u);
   EXPECT_EQ(steps_over_bram(r)[0], "s_tiles");

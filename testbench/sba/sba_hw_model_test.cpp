@@ -218,11 +218,38 @@ TEST(SbaMemoryModel, ShippedFloatEngineVariantPinned) {
   EXPECT_EQ(r.mac_units, 122);
 }
 
-// The hook for the reduced solve: another solver's cost replaces the step and the total follows.
+// The S tiles in the shipped top's calls: a row whose pairs fall in two calls is loaded in each (U*_j and
+// its Y blocks again), each call checks its own pair records, and the on-chip copy holds one call's.
+TEST(SbaMemoryModel, STileCallsReloadTheirRowsAndHoldTheirOwnPairs) {
+  // Camera 0 sees 2 points, camera 1 two more, camera 2 both of camera 1's: pairs (0,0), (1,1), (1,2), (2,2).
+  const int cam_ptr[4] = {0, 2, 4, 6}, point_ptr[5] = {0, 1, 2, 4, 6}, pair_ptr[5] = {0, 2, 4, 6, 8};
+  const int pair_cam[8] = {0, 0, 1, 1, 1, 2, 2, 2};
+  const int one[2] = {0, 4}, split[3] = {0, 3, 4}, row1_split[3] = {0, 2, 4};
+  const auto tiles = [&](const int* bounds, int count) {
+    return sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr, STileCalls{count, bounds, pair_cam})
+        .cost[kStepSTiles];
+  };
+  const StepCost a = tiles(one, 1), b = tiles(split, 2), c = tiles(row1_split, 2);
+  const StepCost flat = sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr).cost[kStepSTiles];
+  EXPECT_EQ(a.cycles, flat.cycles) << "one call of every pair is the uncut layout";
+  // Split after pair 2 ((1,2)): row 2 starts the second call, as it would have in one call, so only the
+  // second size check is new: Lat + 1 = 65 clocks (one pair).
+  const long check_one = 64 + 1 + 3, check_first = 64 + 1 + 2, check_second = 64 + 1;
+  EXPECT_EQ(b.compute_cycles - a.compute_cycles, check_first + check_second - check_one);
+  // Split after pair 1 ((1,1)): row 1 is loaded in both calls: U*_1 (64 + 1 + 10 in double) and Y_1 (2
+  // blocks of 4 words: 64 + 1 + 7) once more.
+  EXPECT_EQ(c.compute_cycles - a.compute_cycles,
+            (64 + 1 + 1) + (64 + 1 + 1) - check_one + (64 + 1 + 10) + (64 + 1 + 7));
+  // One call's pair records on chip: 2 of 256 bits, 1 BRAM18K as for 4.
+  EXPECT_EQ(c.bram18k, a.bram18k);
+}
+
+// The hook for the reduced solve: another solver's cost replaces the step and the totals (cycles, the
+// design's buffers) follow.
 TEST(SbaMemoryModel, ReplaceStepKeepsTheTotalConsistent) {
   const int cam_ptr[3] = {0, 2, 4}, point_ptr[3] = {0, 2, 4}, pair_ptr[4] = {0, 2, 4, 6};
   SbaCycleReport r = sba_iteration_cycles<Fpu>(2, 2, cam_ptr, point_ptr, 3, pair_ptr);
-  const long before = r.steps.total();
+  const long before = r.steps.total(), bram_before = r.bram18k_design, solve_bram = r.cost[kStepSSolve].bram18k;
   StepCost pcg = zero_cost();
   pcg.compute_cycles = 100;
   pcg.cycles = 400;
@@ -230,7 +257,7 @@ TEST(SbaMemoryModel, ReplaceStepKeepsTheTotalConsistent) {
   replace_step(r, kStepSSolve, pcg, "pcg");
   EXPECT_EQ(r.steps.total(), before - 5250 + 400);
   EXPECT_STREQ(r.name[kStepSSolve], "pcg");
-  EXPECT_EQ(r.bram18k_peak, 5000);
+  EXPECT_EQ(r.bram18k_design, bram_before - solve_bram + 5000) << "the design's buffers: every step's summed";
 }
 
 // The packed engine gives the flat engine's tiles bit for bit on a random row-by-row layout (same
