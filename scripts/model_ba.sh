@@ -113,4 +113,11 @@ row('DSP48: engine (KC705 variant) + other SBA tops + PCG row unit dedicated / s
     'dedicated fits 840' if p(j)['pcg']['kc705_fit_dedicated'] else
     'only shared fits 840' if p(j)['pcg']['kc705_fit_shared'] else 'neither fits 840') for _, j in data])
 row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
+def fits(j):
+    f = j['hw_model']['fit']
+    why = f['s_tile_calls_problem'] or ('over in ' + ', '.join(f['steps_over_bram18k_budget'])
+                                        if f['steps_over_bram18k_budget'] else '')
+    return '%s: %d DSP48, %d BRAM18K%s' % ('fits' if f['fits'] else 'does NOT fit', f['design_dsp'],
+                                          f['bram18k_design'], ' (' + why + ')' if why else '')
+row('hw_model.fit on the KC705 (840 DSP48, 890 BRAM18K): DSP48 of the shipped tops, BRAM18K of every step', [fits(j) for _, j in data])
 EOF
