@@ -17,8 +17,8 @@
 //   eps_a        out: eps_a_j, kCamera words per camera
 // Schedule, per camera: one pipelined loop over its observations at II = kTermII, which writes W and the
 // point terms and adds U's upper triangle (45) and A^T eps (9) into the FpuStructure lanes the template
-// uses, rotating through
-// registers (add_to_rotating_lanes: no lane chosen at run time on the adders' feedback path); then one
+// uses, rotating through registers (add_to_rotating_lanes: no lane chosen at run time on the adders'
+// feedback path); then one
 // loop folds the 54 sums in the template's lane order (so U and eps_a are the template's to the bit) and
 // two store the words. A trip moves kRecord words in and kBlock and kPointTerm out on their bundles, so it
 // needs at least max(kRecord, kBlock) clocks (float 2, double 4); DDR3 needs 7.1 clocks in float and 14.3
