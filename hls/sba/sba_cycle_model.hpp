@@ -246,13 +246,17 @@ ModelSolveColumns:
 }
 
 // The calls a problem's S tiles are cut into (host/device/s_tile_top.hpp, plan_s_tile_calls: runs of
-// consecutive pairs within the shipped top's maxima): call c holds pairs first_pair[c] ..
-// first_pair[c + 1] - 1, and pair_cam (2 per pair) names each pair's row camera. count 0: one call of
-// every pair, every camera with observations a row once (a layout the host has not cut).
+// records within the shipped top's maxima, a record a pair, or the part of one in a chunk of its row
+// camera's observations): call c holds records first_record[c] .. first_record[c + 1] - 1; record r
+// belongs to the call's local row record_row[r] (rows are loaded when it changes), has record_terms[r]
+// terms, and its row holds row_obs[r] Y blocks. count 0: one call of every pair, every camera with
+// observations a row once (a layout the host has not cut).
 struct STileCalls {
   int count;
-  const int* first_pair;  // count + 1
-  const int* pair_cam;
+  const int* first_record;  // count + 1
+  const int* record_row;
+  const int* record_terms;
+  const int* row_obs;
 };
 
 // Cost of the packed S-tile engine (s_tile_engine_packed) on a layout, as its loops run in each of the
@@ -282,9 +286,9 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
   long max_row = 0, max_call_pairs = 0;
-  // A row load: U*_j, then camera j's Y blocks.
-  const auto load_row = [&](int j) {
-    const long nj = cam_ptr[j + 1] - cam_ptr[j];
+  const long tail = Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
+  // A row load: U*_j, then the row's Y blocks.
+  const auto load_row = [&](long nj) {
     max_row = nj > max_row ? nj : max_row;
     PhaseTraffic<Mem> tu, ty;
     tu.stream(wbytes * Wd::kTile);
@@ -298,33 +302,8 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
     t.stream(32L * pairs, 256);
     add_phase(c, pipelined_loop_cycles(lat + 1, 1, pairs), t, mhz);
   };
-  if (calls.count > 0) {
-  ModelEngineCalls:
-    for (int k = 0; k < calls.count; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
-      size_check(calls.first_pair[k + 1] - calls.first_pair[k]);
-      int row = -1;
-    ModelEngineCallRows:
-      for (int p = calls.first_pair[k]; p < calls.first_pair[k + 1]; ++p) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=2080
-        if (calls.pair_cam[2 * p] == row) continue;
-        row = calls.pair_cam[2 * p];
-        load_row(row);
-      }
-    }
-  } else {
-    size_check(num_pairs);
-  ModelEngineRows:
-    for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
-      if (cam_ptr[j + 1] > cam_ptr[j]) load_row(j);
-    }
-  }
-  const long tail = Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
-ModelEnginePairs:
-  for (int p = 0; p < num_pairs; ++p) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
-    const long t = pair_ptr[p + 1] - pair_ptr[p];
+  // A pair record of t terms: the term loop, the fold, the store.
+  const auto tile = [&](long t) {
     PhaseTraffic<Mem> tt, ts;
     tt.stream(8 * t, 64);
     tt.gather(t, wbytes * Wd::kBlock);
@@ -333,6 +312,35 @@ ModelEnginePairs:
     add_phase(c, pipelined_loop_cycles(tail + Dp::La, 1, kUBlock / FoldWidth), PhaseTraffic<Mem>(), mhz);
     ts.stream(wbytes * Wd::kTile);
     add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile), ts, mhz);
+  };
+  if (calls.count > 0) {
+  ModelEngineCalls:
+    for (int k = 0; k < calls.count; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+      size_check(calls.first_record[k + 1] - calls.first_record[k]);
+      int row = -1;
+    ModelEngineCallRecords:
+      for (int r = calls.first_record[k]; r < calls.first_record[k + 1]; ++r) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=2080
+        if (calls.record_row[r] != row) {
+          row = calls.record_row[r];
+          load_row(calls.row_obs[r]);
+        }
+        tile(calls.record_terms[r]);
+      }
+    }
+  } else {
+    size_check(num_pairs);
+  ModelEngineRows:
+    for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+      if (cam_ptr[j + 1] > cam_ptr[j]) load_row(cam_ptr[j + 1] - cam_ptr[j]);
+    }
+  ModelEnginePairs:
+    for (int p = 0; p < num_pairs; ++p) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=16777216
+      tile(pair_ptr[p + 1] - pair_ptr[p]);
+    }
   }
   // On chip: the Y row buffer, the pair records, and the buffers the S-tile tops' m_axi options imply
   // (hls/tops/templates/sba_stile.cpp.in): pairs, terms, U* and Y read 16 requests x 16 beats, W 64
@@ -685,7 +693,7 @@ constexpr int kKc705Dsp = Kc705Memory::kDsp48Slices;
 template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
                                     const int* pair_ptr,
-                                    const STileCalls& s_tile_calls = STileCalls{0, nullptr, nullptr}) {
+                                    const STileCalls& s_tile_calls = STileCalls{0, nullptr, nullptr, nullptr, nullptr}) {
   typedef typename FpuScalar<Fpu>::type T;
   using Dp = SbaDepths<Fpu>;
   const long s = static_cast<long>(sizeof(T));

@@ -99,7 +99,7 @@ std::string part_fit_line(const BaResult& r) {
   else
     out += "no engine variant fits the DSP; ";
   out += bram + ": ";
-  if (!r.s_tile_calls_problem.empty()) out += "the S-tile top cannot run it (" + r.s_tile_calls_problem + "); ";
+  if (!r.s_tile_calls_problem.empty()) out += "no S-tile calls priced (" + r.s_tile_calls_problem + "); ";
   out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
                             : "NO variant fits, so no modeled time here is of hardware that fits the part";
   return out;

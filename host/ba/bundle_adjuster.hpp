@@ -152,7 +152,7 @@ struct BaResult {
   long s_engine_compute_cycles = 0;  // the engine's compute schedule alone (s_engine_cycles is modeled)
   long bram18k_design = 0;  // on-chip buffers of every step summed, the design's (KC705: 890 BRAM18K)
   // The calls of the shipped S-tile top the model prices the S tiles in (plan_s_tile_calls); 0, with
-  // s_tile_calls_problem saying why, when no call of it holds the problem (then no design fits).
+  // s_tile_calls_problem saying why, when the run's layout gives no plan (then no design fits).
   int s_tile_calls = 0;
   std::string s_tile_calls_problem;
   int pairs = 0, terms = 0;

@@ -4,7 +4,6 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
-#include "host/common/errors.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
@@ -19,30 +18,35 @@ sba::SbaCycleReport variant(const Visibility& vis, const sba::STileCalls& calls)
                                                                   vis.pair_ptr.data(), calls);
 }
 
-// The first pair of every call of the shipped S-tile top of this precision (plan_s_tile_calls), then the
-// number of pairs; empty, with `why` set, when no call of the top holds the problem (a camera or a pair
-// over its row buffer) or its terms are not listed (the matrix-free layout).
-std::vector<int> s_tile_call_bounds(const Visibility& vis, bool single, std::string& why) {
-  std::vector<int> bounds;
-  if (vis.num_pairs() == 0) return bounds;
+// The calls of the shipped S-tile top of this precision (plan_s_tile_call_shapes) as the model takes them
+// (sba::STileCalls): per call its first record, per record its local row, terms and row's Y blocks.
+// Empty, with `why` set, when the run's terms are not listed (the matrix-free layout).
+struct STileCallArrays {
+  std::vector<int> first_record, record_row, record_terms, row_obs;
+  sba::STileCalls view() const {
+    return sba::STileCalls{first_record.empty() ? 0 : static_cast<int>(first_record.size()) - 1,
+                           first_record.data(), record_row.data(), record_terms.data(), row_obs.data()};
+  }
+};
+
+STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string& why) {
+  STileCallArrays a;
+  if (vis.num_pairs() == 0) return a;
   if (vis.term_w.empty()) {
     why = "the run listed no S-tile terms (the matrix-free layout), so its S tiles were not cut into the top's calls";
-    return bounds;
+    return a;
   }
-  try {
-    const device::STileTop& top = device::s_tile_top_for(single);
-    for (const device::STileCallPlan& c :
-         device::plan_s_tile_calls(top, device::STileLayout{vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr,
-                                                            vis.term_y, vis.term_w}))
-      bounds.push_back(c.first_pair);
-    bounds.push_back(vis.num_pairs());
-  } catch (const UserError& e) {
-    why = e.what();  // the device layer's line, less its advice to the user of --backend
-    const std::size_t advice = why.find(" (no call of the top can hold it");
-    if (advice != std::string::npos) why.resize(advice);
-    bounds.clear();
+  const device::STileLayout layout{vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr, vis.term_y, vis.term_w};
+  for (const device::STileCallPlan& c : device::plan_s_tile_call_shapes(device::s_tile_top_for(single), layout)) {
+    a.first_record.push_back(static_cast<int>(a.record_row.size()));
+    for (const sba::STilePair& r : c.pairs) {
+      a.record_row.push_back(r.j);
+      a.record_terms.push_back(r.term_end - r.term_begin);
+      a.row_obs.push_back(r.y_count);
+    }
   }
-  return bounds;
+  a.first_record.push_back(static_cast<int>(a.record_row.size()));
+  return a;
 }
 
 }  // namespace
@@ -52,9 +56,8 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   using Fpu = Kintex7Fpu200<T>;
   res.pcg_model = sba::pcg_cycles<T, Fpu>(vis.m, vis.num_pairs());
   res.s_solve_model = "dense_cholesky";
-  const std::vector<int> bounds = s_tile_call_bounds(vis, sizeof(T) == 4, res.s_tile_calls_problem);
-  const sba::STileCalls calls{static_cast<int>(bounds.size()) - 1 > 0 ? static_cast<int>(bounds.size()) - 1 : 0,
-                              bounds.data(), vis.pair_cam.data()};
+  const STileCallArrays call_arrays = s_tile_calls_of(vis, sizeof(T) == 4, res.s_tile_calls_problem);
+  const sba::STileCalls calls = call_arrays.view();
   res.s_tile_calls = calls.count;
   const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
       vis.m, vis.n, vis.cam_ptr.data(), vis.point_ptr.data(), vis.num_pairs(), vis.pair_ptr.data(), calls);

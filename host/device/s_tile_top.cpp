@@ -40,65 +40,97 @@ const STileTop& s_tile_top_for(bool single_precision) {
   return table().for_precision(single_precision, "S-tile");
 }
 
-std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLayout& L) {
+namespace {
+
+// The plan; without `keep_blocks` each call keeps its records and W blocks but not its terms and Y blocks
+// (only their counts), which is all a cost model needs and a fraction of the memory.
+std::vector<STileCallPlan> plan_calls(const STileTop& top, const STileLayout& L, bool keep_blocks) {
   const int num_pairs = static_cast<int>(L.pair_cam.size() / 2);
   const int nnz = L.m > 0 ? L.cam_ptr[static_cast<std::size_t>(L.m)] : 0;
+  const int R = top.max_row_obs;
   std::vector<STileCallPlan> plan;
   std::vector<int> w_local(static_cast<std::size_t>(nnz), -1);  // global observation -> local W block
   STileCallPlan call;
-  int row_y_begin = 0;  // local y_begin of the current row
+  int row_j = -1, row_c = -1;    // camera and chunk of the current local row
+  int row_y_begin = 0;           // local y_begin of the current row
+  int call_terms = 0, call_y = 0;  // the call's terms and Y blocks so far
   auto flush = [&] {
     if (call.pairs.empty()) return;
     for (int o : call.w_obs) w_local[static_cast<std::size_t>(o)] = -1;
-    call.local_cameras = static_cast<int>(call.row_camera.size()) + 1;  // + the id of every k != j
+    call.local_cameras = static_cast<int>(call.row_ustar.size()) + 1;  // + the id of every k != j
     plan.push_back(std::move(call));
     call = STileCallPlan();
+    row_j = row_c = -1;
+    call_terms = call_y = 0;
   };
-  for (int p = 0; p < num_pairs; ++p) {
-    const int j = L.pair_cam[2 * static_cast<std::size_t>(p)], k = L.pair_cam[2 * static_cast<std::size_t>(p) + 1];
-    const int t0 = L.pair_ptr[static_cast<std::size_t>(p)], t1 = L.pair_ptr[static_cast<std::size_t>(p) + 1];
-    const int y_begin = L.cam_ptr[static_cast<std::size_t>(j)], y_count = L.cam_ptr[static_cast<std::size_t>(j) + 1] - y_begin;
-    if (y_count > top.max_row_obs)
-      fail_no_call_holds(top.name, "camera " + std::to_string(j) + " has " + std::to_string(y_count) +
-                                   " observations, more than its row buffer's " + std::to_string(top.max_row_obs));
-    if (t1 - t0 > top.max_row_obs)
-      fail_no_call_holds(top.name, "cameras " + std::to_string(j) + " and " + std::to_string(k) + " share " +
-                                   std::to_string(t1 - t0) + " points, more than " + std::to_string(top.max_row_obs));
-    // What this pair adds to the current call, and whether it still fits.
-    const bool new_row = call.row_camera.empty() || call.row_camera.back() != j;
+  // One record: the terms `terms` of pair p (row camera j, column k) whose Y blocks lie in chunk c of
+  // camera j's observations (R of them at most).
+  std::vector<int> terms;
+  auto add = [&](int p, int j, int k, int c) {
+    const int cy0 = L.cam_ptr[static_cast<std::size_t>(j)] + c * R;
+    const int cy_count = std::min(R, L.cam_ptr[static_cast<std::size_t>(j) + 1] - cy0);
+    const bool new_row = row_j != j || row_c != c;
     int new_w = 0;
-    for (int t = t0; t < t1; ++t)
+    for (int t : terms)
       if (w_local[static_cast<std::size_t>(L.term_w[static_cast<std::size_t>(t)])] < 0) ++new_w;
-    const bool fits = static_cast<int>(call.row_camera.size()) + (new_row ? 1 : 0) <= top.max_cameras - 1 &&
+    const int nt = static_cast<int>(terms.size());
+    const bool fits = static_cast<int>(call.row_ustar.size()) + (new_row ? 1 : 0) <= top.max_cameras - 1 &&
                       static_cast<int>(call.pairs.size()) + 1 <= top.max_pairs &&
-                      static_cast<int>(call.terms.size()) + (t1 - t0) <= top.max_terms &&
-                      static_cast<int>(call.y_obs.size()) + (new_row ? y_count : 0) <= top.max_obs &&
+                      call_terms + nt <= top.max_terms && call_y + (new_row ? cy_count : 0) <= top.max_obs &&
                       static_cast<int>(call.w_obs.size()) + new_w <= top.max_obs;
-    if (!fits) flush();  // one pair alone always fits: its rows and terms are within MaxRowObs <= MaxObs
-    if (call.pairs.empty()) call.first_pair = p;
-    if (call.row_camera.empty() || call.row_camera.back() != j) {
-      call.row_camera.push_back(j);
-      row_y_begin = static_cast<int>(call.y_obs.size());
-      for (int o = y_begin; o < y_begin + y_count; ++o) call.y_obs.push_back(o);
+    if (!fits) flush();  // one record alone always fits: its row chunk and its terms within R <= MaxObs
+    if (row_j != j || row_c != c) {
+      call.row_ustar.push_back(c == 0 ? j : -1);
+      row_j = j;
+      row_c = c;
+      row_y_begin = call_y;
+      call_y += cy_count;
+      if (keep_blocks)
+        for (int o = cy0; o < cy0 + cy_count; ++o) call.y_obs.push_back(o);
     }
-    const int j_local = static_cast<int>(call.row_camera.size()) - 1;
+    const int j_local = static_cast<int>(call.row_ustar.size()) - 1;
     sba::STilePair rec{};
     rec.j = j_local;
     rec.k = k == j ? j_local : -1;  // off-diagonal: set to the call's extra id when the call is complete
-    rec.term_begin = static_cast<int>(call.terms.size());
-    rec.term_end = rec.term_begin + (t1 - t0);
+    rec.term_begin = call_terms;
+    rec.term_end = rec.term_begin + nt;
+    call_terms += nt;
     rec.y_begin = row_y_begin;
-    rec.y_count = y_count;
-    for (int t = t0; t < t1; ++t) {
+    rec.y_count = cy_count;
+    for (int t : terms) {
       const int wo = L.term_w[static_cast<std::size_t>(t)];
       int& local = w_local[static_cast<std::size_t>(wo)];
       if (local < 0) {
         local = static_cast<int>(call.w_obs.size());
         call.w_obs.push_back(wo);
       }
-      call.terms.push_back(sba::STileTerm{L.term_y[static_cast<std::size_t>(t)] - y_begin, local});
+      if (keep_blocks) call.terms.push_back(sba::STileTerm{L.term_y[static_cast<std::size_t>(t)] - cy0, local});
     }
     call.pairs.push_back(rec);
+    call.pair_of.push_back(p);
+  };
+  // Row by row (a row: the consecutive pairs of one camera j), chunk by chunk of j's observations, so
+  // that a chunk's Y blocks are loaded once for all its pairs.
+  for (int p0 = 0; p0 < num_pairs;) {
+    const int j = L.pair_cam[2 * static_cast<std::size_t>(p0)];
+    int p1 = p0;
+    while (p1 < num_pairs && L.pair_cam[2 * static_cast<std::size_t>(p1)] == j) ++p1;
+    const int n_j = L.cam_ptr[static_cast<std::size_t>(j) + 1] - L.cam_ptr[static_cast<std::size_t>(j)];
+    const int chunks = std::max(1, (n_j + R - 1) / R);
+    for (int c = 0; c < chunks; ++c) {
+      const int lo = L.cam_ptr[static_cast<std::size_t>(j)] + c * R, hi = lo + R;
+      for (int p = p0; p < p1; ++p) {
+        terms.clear();
+        for (int t = L.pair_ptr[static_cast<std::size_t>(p)]; t < L.pair_ptr[static_cast<std::size_t>(p) + 1]; ++t) {
+          const int y = L.term_y[static_cast<std::size_t>(t)];
+          if (y >= lo && y < hi) terms.push_back(t);
+        }
+        const bool no_terms = L.pair_ptr[static_cast<std::size_t>(p)] == L.pair_ptr[static_cast<std::size_t>(p) + 1];
+        if (!terms.empty() || (c == 0 && no_terms))  // a pair of no terms: one record, its U* (diagonal) or 0
+          add(p, j, L.pair_cam[2 * static_cast<std::size_t>(p) + 1], c);
+      }
+    }
+    p0 = p1;
   }
   flush();
   for (STileCallPlan& c : plan)
@@ -107,9 +139,20 @@ std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLay
   return plan;
 }
 
+}  // namespace
+
+std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLayout& layout) {
+  return plan_calls(top, layout, true);
+}
+
+std::vector<STileCallPlan> plan_s_tile_call_shapes(const STileTop& top, const STileLayout& layout) {
+  return plan_calls(top, layout, false);
+}
+
 template <class T>
 STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& layout)
-    : options_(options), top_(s_tile_top_for(sizeof(T) == 4)), plan_(plan_s_tile_calls(top_, layout)) {
+    : options_(options), top_(s_tile_top_for(sizeof(T) == 4)), plan_(plan_s_tile_calls(top_, layout)),
+      num_pairs_(static_cast<int>(layout.pair_cam.size() / 2)) {
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
   ustar_.resize(static_cast<std::size_t>(top_.max_cameras) * kTile);
   y_.resize(static_cast<std::size_t>(top_.max_obs) * kBlock);
@@ -120,7 +163,7 @@ STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& lay
   for (const STileCallPlan& c : plan_) {
     const long word = sizeof(AxiWord512<T>);
     bytes_.to_device += static_cast<long>(c.pairs.size() * sizeof(sba::STilePair) + c.terms.size() * sizeof(sba::STileTerm)) +
-                        word * (static_cast<long>(c.row_camera.size()) * kTile +
+                        word * (static_cast<long>(c.row_ustar.size()) * kTile +
                                 static_cast<long>(c.y_obs.size() + c.w_obs.size()) * kBlock);
     bytes_.from_device += word * static_cast<long>(c.pairs.size()) * kTile;
   }
@@ -129,12 +172,17 @@ STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& lay
 template <class T>
 void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
+  std::fill(s, s + sba::kUBlock * static_cast<long>(num_pairs_), T(0));  // the records' tiles add into it
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const STileCallPlan& call = plan_[c];
-    const int rows = static_cast<int>(call.row_camera.size());
-    for (int r = 0; r < rows; ++r)
-      sba::pack_blocks<T, sba::kUBlock, 1>(1, ustar + sba::kUBlock * static_cast<long>(call.row_camera[r]),
-                                           &ustar_[static_cast<std::size_t>(kTile) * r]);
+    const int rows = static_cast<int>(call.row_ustar.size());
+    for (int r = 0; r < rows; ++r) {
+      AxiWord512<T>* dst = &ustar_[static_cast<std::size_t>(kTile) * r];
+      if (call.row_ustar[r] >= 0)
+        sba::pack_blocks<T, sba::kUBlock, 1>(1, ustar + sba::kUBlock * static_cast<long>(call.row_ustar[r]), dst);
+      else
+        std::fill(dst, dst + kTile, AxiWord512<T>{});  // a later chunk of a row: its tiles carry no U*
+    }
     for (std::size_t b = 0; b < call.y_obs.size(); ++b)
       sba::pack_blocks<T, sba::kWBlock, 1>(1, y + sba::kWBlock * static_cast<long>(call.y_obs[b]), &y_[kBlock * b]);
     for (std::size_t b = 0; b < call.w_obs.size(); ++b)
@@ -159,8 +207,12 @@ void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
           m, num_pairs, pairs_.data(), terms_.data(), ustar_.data(), y_.data(), w_.data(), s_.data());
     });
     require_ok_status(tc, c, static_cast<int>(plan_.size()));
-    sba::unpack_blocks<T, sba::kUBlock, 1>(static_cast<long>(call.pairs.size()), s_.data(),
-                                           s + sba::kUBlock * static_cast<long>(call.first_pair));
+    T tile[sba::kUBlock];
+    for (std::size_t q = 0; q < call.pairs.size(); ++q) {
+      sba::unpack_blocks<T, sba::kUBlock, 1>(1, &s_[static_cast<std::size_t>(kTile) * q], tile);
+      T* out = s + sba::kUBlock * static_cast<long>(call.pair_of[q]);
+      for (int e = 0; e < sba::kUBlock; ++e) out[e] += tile[e];
+    }
   }
 }
 

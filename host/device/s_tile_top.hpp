@@ -9,9 +9,14 @@
 //     tile and to check j <= k < m), so m = R + 1;
 //   - each row's Y blocks are copied once, consecutively (the row's y_begin is local);
 //   - each W block its terms name is copied once (first use gives its local index).
-// A run grows pair by pair until one more pair would pass a maximum. One pair alone must fit: its camera's
-// observations and its own terms within MaxRowObs (the on-chip Y row buffer). The plan depends on the
-// visibility only, so it is made once per problem; each LM step then packs, calls and unpacks.
+// A run grows pair by pair until one more pair would pass a maximum. A camera of more observations than
+// MaxRowObs (the on-chip Y row buffer) is cut into chunks of at most MaxRowObs consecutive observations,
+// each a local row of its own: its pairs' terms are split by the chunk their Y block falls in, so a pair
+// becomes one record per chunk, S_jk = U*_jk - sum over chunks of the chunk's sum; the first chunk's row
+// carries U*_j, a later chunk's a zero tile, and the host adds the records' tiles into S_jk. Rows are
+// planned chunk by chunk (every pair of the row in chunk 0, then in chunk 1, ...), so a chunk's Y blocks
+// are loaded once per call. The plan depends on the visibility only, so it is made once per problem;
+// each LM step then packs, calls and unpacks.
 #pragma once
 
 #include <vector>
@@ -43,18 +48,23 @@ struct STileLayout {
   const std::vector<int>& term_w;    // per term: observation (i, k)
 };
 
-// One call: pairs [first_pair, first_pair + pairs.size()) of the problem in the top's index space.
+// One call: records in the top's index space, record q a part of pair pair_of[q] of the problem (all of
+// it, unless its row camera has more observations than the row buffer holds).
 struct STileCallPlan {
-  int first_pair = 0, local_cameras = 0;
-  std::vector<int> row_camera;  // global camera of local row r
+  int local_cameras = 0;
+  std::vector<int> row_ustar;   // per local row r: the global camera whose U* it carries, -1 for none
   std::vector<int> y_obs;       // global observation of local Y block b
   std::vector<int> w_obs;       // global observation of local W block b
+  std::vector<int> pair_of;     // per record: its pair of the problem
   std::vector<sba::STilePair> pairs;
   std::vector<sba::STileTerm> terms;
 };
 
 // Cuts the pair list into calls of `top` (see above). Fails naming the camera or pair that no call holds.
 std::vector<STileCallPlan> plan_s_tile_calls(const STileTop& top, const STileLayout& layout);
+// The same calls with their records and W blocks but without their terms and Y blocks (empty): what a cost
+// model needs, at a fraction of the memory.
+std::vector<STileCallPlan> plan_s_tile_call_shapes(const STileTop& top, const STileLayout& layout);
 
 // The S tiles of a whole problem on a shipped top, call after call.
 template <class T>
@@ -75,6 +85,7 @@ class STileDevice {
   DeviceOptions options_;
   const STileTop& top_;
   std::vector<STileCallPlan> plan_;
+  int num_pairs_;
   // Argument buffers at the ports' depths, reused by every call.
   std::vector<AxiWord512<T>> ustar_, y_, w_, s_;
   std::vector<sba::STilePair> pairs_;

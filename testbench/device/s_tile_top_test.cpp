@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -95,62 +96,103 @@ void expect_tiles_equal_flat_engine() {
 TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 3>(); }
 TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 11>(); }
 
-// The plan against small maxima, so that every limit cuts: each pair in exactly one call, in order, and
-// every call within the top's maxima with valid local indices.
+// The plan against small maxima, so that every limit cuts (and "chunks" a row buffer smaller than some
+// cameras' observations): every term of every pair in exactly one record of that pair, in a chunk of its
+// row, and every call within the top's maxima with valid local indices.
 TEST(DeviceSTile, PlanKeepsEveryCallWithinTheMaxima) {
   const ba::BalProblem p = banded(40, 600, 9);
   const ba::Visibility v = ba::build_visibility(p);
   for (const STileTop top : {STileTop{"small", true, 4, 400, 7, 300, 200, 2}, STileTop{"rows", true, 2, 4000, 100, 3000, 400, 2},
-                             STileTop{"terms", true, 64, 4000, 1000, 150, 150, 2}}) {
+                             STileTop{"terms", true, 64, 4000, 1000, 150, 150, 2},
+                             STileTop{"chunks", true, 64, 4000, 1000, 3000, 40, 2}}) {
     SCOPED_TRACE(top.name);
     const std::vector<STileCallPlan> plan = plan_s_tile_calls(top, layout_of(v));
-    int next = 0;
+    std::vector<int> covered(static_cast<std::size_t>(v.num_terms()), 0);
+    int records = 0;
     for (const STileCallPlan& c : plan) {
-      EXPECT_EQ(c.first_pair, next);
-      next += static_cast<int>(c.pairs.size());
       EXPECT_LE(c.local_cameras, top.max_cameras);
       EXPECT_LE(static_cast<int>(c.pairs.size()), top.max_pairs);
       EXPECT_LE(static_cast<int>(c.terms.size()), top.max_terms);
       EXPECT_LE(static_cast<int>(c.y_obs.size()), top.max_obs);
       EXPECT_LE(static_cast<int>(c.w_obs.size()), top.max_obs);
-      for (std::size_t q = 0; q < c.pairs.size(); ++q) {
+      ASSERT_EQ(c.pair_of.size(), c.pairs.size());
+      for (std::size_t q = 0; q < c.pairs.size(); ++q, ++records) {
         const sba::STilePair& r = c.pairs[q];
-        const int g = c.first_pair + static_cast<int>(q);
+        const int g = c.pair_of[q];
         const int j = v.pair_cam[2 * static_cast<std::size_t>(g)], k = v.pair_cam[2 * static_cast<std::size_t>(g) + 1];
         ASSERT_GE(r.j, 0);
         ASSERT_LT(r.j, c.local_cameras - 1);
-        EXPECT_EQ(c.row_camera[static_cast<std::size_t>(r.j)], j);
+        EXPECT_LE(r.y_count, top.max_row_obs);
+        const int carried = c.row_ustar[static_cast<std::size_t>(r.j)];
+        EXPECT_TRUE(carried == j || carried == -1) << "a row carries its camera's U* or, past chunk 0, none";
         EXPECT_EQ(r.j == r.k, j == k);
         EXPECT_LT(r.k, c.local_cameras);
-        EXPECT_EQ(r.term_end - r.term_begin, v.pair_ptr[g + 1] - v.pair_ptr[g]);
         for (int t = r.term_begin; t < r.term_end; ++t) {
-          const int gt = v.pair_ptr[g] + (t - r.term_begin);
-          EXPECT_EQ(c.y_obs[static_cast<std::size_t>(r.y_begin + c.terms[t].y)], v.term_y[gt]);
-          EXPECT_EQ(c.w_obs[static_cast<std::size_t>(c.terms[t].w)], v.term_w[gt]);
+          const int y = c.y_obs[static_cast<std::size_t>(r.y_begin + c.terms[t].y)];
+          EXPECT_GE(c.terms[t].y, 0);
+          EXPECT_LT(c.terms[t].y, r.y_count);
+          bool found = false;  // the pair's term naming this Y and W block
+          for (int gt = v.pair_ptr[g]; gt < v.pair_ptr[g + 1]; ++gt)
+            if (v.term_y[gt] == y && v.term_w[gt] == c.w_obs[static_cast<std::size_t>(c.terms[t].w)]) {
+              ++covered[static_cast<std::size_t>(gt)];
+              found = true;
+            }
+          EXPECT_TRUE(found);
         }
       }
     }
-    EXPECT_EQ(next, v.num_pairs());
+    for (int t = 0; t < v.num_terms(); ++t) ASSERT_EQ(covered[static_cast<std::size_t>(t)], 1) << "term " << t;
     EXPECT_GT(plan.size(), 1u);
+    if (std::string(top.name) == "chunks") EXPECT_GT(records, v.num_pairs()) << "rows over 40 observations split";
+    else EXPECT_EQ(records, v.num_pairs());
   }
 }
 
-TEST(DeviceSTile, ACameraOverTheRowBufferIsRefusedNamingIt) {
-  // Camera 0 sees 2100 points (camera 1 too): more than the shipped tops' 2048-observation row buffer.
+// A camera of more observations than the row buffer (2100 > 2048: cameras 0 and 1 both see all 2100
+// points): its pairs are cut into a record per chunk of its observations, the host adds their tiles, and
+// the S tiles equal the flat engine's up to the reordered sums. Tolerance: an entry sums n terms of 3
+// products each; split into chunks, the sum's order changes, so the two differ by at most
+// 2 gamma_(n + 16) (the lane folds add 4 levels at most) times the sum of the products' magnitudes, which
+// the check takes as 2 (n + 16) u x that sum.
+template <class T>
+void expect_chunked_rows_equal_flat_engine() {
   const int n = 2100;
   std::vector<int> cam_ptr = {0, n, 2 * n}, pair_cam = {0, 0, 0, 1, 1, 1}, pair_ptr = {0, n, 2 * n, 3 * n};
   std::vector<int> term_y, term_w;
   for (int i = 0; i < n; ++i) term_y.push_back(i), term_w.push_back(i);
   for (int i = 0; i < n; ++i) term_y.push_back(i), term_w.push_back(n + i);
   for (int i = 0; i < n; ++i) term_y.push_back(n + i), term_w.push_back(n + i);
-  try {
-    plan_s_tile_calls(s_tile_top_for(true), STileLayout{2, cam_ptr, pair_cam, pair_ptr, term_y, term_w});
-    FAIL() << "a camera of 2100 observations was accepted";
-  } catch (const UserError& e) {
-    EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);
-    EXPECT_NE(std::string(e.what()).find("camera 0 has 2100 observations"), std::string::npos) << e.what();
-  }
+  const STileLayout layout{2, cam_ptr, pair_cam, pair_ptr, term_y, term_w};
+  const std::vector<STileCallPlan> plan = plan_s_tile_calls(s_tile_top_for(sizeof(T) == 4), layout);
+  std::size_t records = 0;
+  for (const STileCallPlan& c : plan) records += c.pairs.size();
+  EXPECT_EQ(records, 6u) << "three pairs, each in two chunks of its row";
+  const std::vector<T> u = blocks<T>(81 * 2, 41), y = blocks<T>(27 * 2 * n, 42), w = blocks<T>(27 * 2 * n, 43);
+  std::vector<T> flat(81 * 3), on_top(81 * 3, T(-7));
+  ASSERT_EQ((sba::s_tile_engine<T, 4, 1 << 13, 8, 1 << 14>(2, 3, pair_cam.data(), pair_ptr.data(), term_y.data(),
+                                                            term_w.data(), u.data(), y.data(), w.data(), flat.data())),
+            sba::SbaStatus::kOk);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  STileDevice<T> dev(o, layout);
+  dev.run(u.data(), y.data(), w.data(), on_top.data());
+  const double unit = std::ldexp(1.0, -std::numeric_limits<T>::digits);
+  for (int p = 0; p < 3; ++p)
+    for (int r = 0; r < 9; ++r)
+      for (int cc = 0; cc < 9; ++cc) {
+        double mag = 0;
+        for (int t = pair_ptr[p]; t < pair_ptr[p + 1]; ++t)
+          for (int q = 0; q < 3; ++q)
+            mag += std::fabs(static_cast<double>(y[27 * static_cast<std::size_t>(term_y[t]) + 3 * r + q]) *
+                             static_cast<double>(w[27 * static_cast<std::size_t>(term_w[t]) + 3 * cc + q]));
+        const std::size_t e = 81 * static_cast<std::size_t>(p) + 9 * r + cc;
+        ASSERT_LE(std::fabs(static_cast<double>(on_top[e]) - static_cast<double>(flat[e])), 2 * (n + 16) * unit * mag)
+            << "pair " << p << " entry " << r << "," << cc;
+      }
 }
+
+TEST(DeviceSTile, ACameraOverTheRowBufferIsCutIntoChunksFloat) { expect_chunked_rows_equal_flat_engine<float>(); }
+TEST(DeviceSTile, ACameraOverTheRowBufferIsCutIntoChunksDouble) { expect_chunked_rows_equal_flat_engine<double>(); }
 
 // 4500 cameras seeing 2 or 3 of 9000 points each: more cameras than one camera run holds (4096).
 ba::Visibility camera_runs_problem() {

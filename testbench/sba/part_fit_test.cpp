@@ -47,10 +47,10 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
 
 // The tops of one design share the part: an engine that fits alone (713 of 840) does not fit beside
 // 253 DSP of other tops, which the report said it did when it counted the engine only.
-// The model prices the S tiles in the shipped top's calls; a problem no call holds (a camera of more
-// observations than the top's 2048-observation row buffer) has no design that runs it, and the line says
-// why. One that needs several calls fits.
-TEST(PartFit, TheSTilesArePricedInTheTopsCallsAndAProblemNoCallHoldsDoesNotFit) {
+// The model prices the S tiles in the shipped top's calls, a camera of more observations than the top's
+// 2048-observation row buffer cut into chunks; a matrix-free run, which lists no S-tile terms, gets no plan
+// and no design, and the line says why.
+TEST(PartFit, TheSTilesArePricedInTheTopsCalls) {
   SyntheticOptions o;
   o.cameras = 3;
   o.points = 2200;
@@ -58,20 +58,24 @@ TEST(PartFit, TheSTilesArePricedInTheTopsCallsAndAProblemNoCallHoldsDoesNotFit) 
   o.max_views = 3;  // every camera sees all 2200 points
   BaOptions opt;
   opt.max_iterations = 1;
-  const BaResult over = bundle_adjust(make_synthetic(o).initial, opt);
-  EXPECT_EQ(over.s_tile_calls, 0);
-  EXPECT_NE(over.s_tile_calls_problem.find("more than its row buffer's 2048"), std::string::npos)
-      << over.s_tile_calls_problem;
-  EXPECT_FALSE(model_fits_part(over));
-  EXPECT_NE(part_fit_line(over).find("the S-tile top cannot run it"), std::string::npos) << part_fit_line(over);
+  opt.solver = SolverKind::kPcg;  // S tiles listed, the solve priced as the PCG datapath
+  const BaResult chunked = bundle_adjust(make_synthetic(o).initial, opt);
+  EXPECT_EQ(chunked.s_tile_calls, 1);
+  EXPECT_TRUE(chunked.s_tile_calls_problem.empty()) << chunked.s_tile_calls_problem;
+  EXPECT_TRUE(model_fits_part(chunked)) << part_fit_line(chunked);
   o.cameras = 200;
   o.points = 2000;
   o.max_views = 4;
-  opt.solver = SolverKind::kPcg;  // S tiles listed (matrix-free lists none), the solve priced as the PCG datapath
   const BaResult cut = bundle_adjust(make_synthetic(o).initial, opt);
   EXPECT_GT(cut.s_tile_calls, 1) << "200 cameras in calls of at most 64";
-  EXPECT_TRUE(cut.s_tile_calls_problem.empty());
   EXPECT_TRUE(model_fits_part(cut)) << part_fit_line(cut);
+  opt.solver = SolverKind::kMatrixFree;
+  const BaResult matrix_free = bundle_adjust(make_synthetic(o).initial, opt);
+  EXPECT_EQ(matrix_free.s_tile_calls, 0);
+  EXPECT_FALSE(model_fits_part(matrix_free));
+  EXPECT_NE(part_fit_line(matrix_free).find("no S-tile calls priced (the run listed no S-tile terms"),
+            std::string::npos)
+      << part_fit_line(matrix_free);
 }
 
 // Steps each within the BRAM but over it together do not fit: one design holds all their buffers.

@@ -223,25 +223,35 @@ TEST(SbaMemoryModel, ShippedFloatEngineVariantPinned) {
 TEST(SbaMemoryModel, STileCallsReloadTheirRowsAndHoldTheirOwnPairs) {
   // Camera 0 sees 2 points, camera 1 two more, camera 2 both of camera 1's: pairs (0,0), (1,1), (1,2), (2,2).
   const int cam_ptr[4] = {0, 2, 4, 6}, point_ptr[5] = {0, 1, 2, 4, 6}, pair_ptr[5] = {0, 2, 4, 6, 8};
-  const int pair_cam[8] = {0, 0, 1, 1, 1, 2, 2, 2};
-  const int one[2] = {0, 4}, split[3] = {0, 3, 4}, row1_split[3] = {0, 2, 4};
-  const auto tiles = [&](const int* bounds, int count) {
-    return sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr, STileCalls{count, bounds, pair_cam})
+  const int terms[4] = {2, 2, 2, 2}, row_obs[4] = {2, 2, 2, 2};
+  const int one[2] = {0, 4}, one_rows[4] = {0, 1, 1, 2};
+  const int split[3] = {0, 3, 4}, split_rows[4] = {0, 1, 1, 0};      // after (1,2): row 2 starts call 2
+  const int row1_split[3] = {0, 2, 4}, row1_rows[4] = {0, 1, 0, 1};  // after (1,1): row 1 in both calls
+  const auto tiles = [&](const int* first, const int* rows, int count) {
+    return sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr, STileCalls{count, first, rows, terms, row_obs})
         .cost[kStepSTiles];
   };
-  const StepCost a = tiles(one, 1), b = tiles(split, 2), c = tiles(row1_split, 2);
+  const StepCost a = tiles(one, one_rows, 1), b = tiles(split, split_rows, 2), c = tiles(row1_split, row1_rows, 2);
   const StepCost flat = sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr).cost[kStepSTiles];
   EXPECT_EQ(a.cycles, flat.cycles) << "one call of every pair is the uncut layout";
-  // Split after pair 2 ((1,2)): row 2 starts the second call, as it would have in one call, so only the
-  // second size check is new: Lat + 1 = 65 clocks (one pair).
+  // Split after (1,2): every row is loaded once as in one call, so only the second size check is new.
   const long check_one = 64 + 1 + 3, check_first = 64 + 1 + 2, check_second = 64 + 1;
   EXPECT_EQ(b.compute_cycles - a.compute_cycles, check_first + check_second - check_one);
-  // Split after pair 1 ((1,1)): row 1 is loaded in both calls: U*_1 (64 + 1 + 10 in double) and Y_1 (2
-  // blocks of 4 words: 64 + 1 + 7) once more.
+  // Split after (1,1): row 1 is loaded in both calls: U*_1 (64 + 1 + 10 in double) and Y_1 (2 blocks of 4
+  // words: 64 + 1 + 7) once more.
   EXPECT_EQ(c.compute_cycles - a.compute_cycles,
             (64 + 1 + 1) + (64 + 1 + 1) - check_one + (64 + 1 + 10) + (64 + 1 + 7));
   // One call's pair records on chip: 2 of 256 bits, 1 BRAM18K as for 4.
   EXPECT_EQ(c.bram18k, a.bram18k);
+  // A row cut into two chunks: two records of one pair, each with its chunk's Y blocks and terms.
+  const int chunked_first[2] = {0, 2}, chunked_rows[2] = {0, 1}, chunked_terms[2] = {1, 1}, chunked_obs[2] = {1, 1};
+  const int one_pair_ptr[2] = {0, 2}, one_cam_ptr[2] = {0, 2};
+  const StepCost whole = sba_iteration_cycles<Fpu>(1, 2, one_cam_ptr, point_ptr, 1, one_pair_ptr).cost[kStepSTiles];
+  const StepCost chunks =
+      sba_iteration_cycles<Fpu>(1, 2, one_cam_ptr, point_ptr, 1, one_pair_ptr,
+                                STileCalls{1, chunked_first, chunked_rows, chunked_terms, chunked_obs})
+          .cost[kStepSTiles];
+  EXPECT_GT(chunks.compute_cycles, whole.compute_cycles) << "a second row load, pipeline fill, fold and store";
 }
 
 // The hook for the reduced solve: another solver's cost replaces the step and the totals (cycles, the
