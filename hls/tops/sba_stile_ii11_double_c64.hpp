@@ -17,7 +17,7 @@ constexpr int kMaxCameras = 64;
 constexpr int kMaxObs = 16384;     // observations (Y_ij and W_ij blocks)
 constexpr int kMaxPairs = 2080;    // camera pairs j <= k: at most kMaxCameras (kMaxCameras + 1) / 2
 constexpr int kMaxTerms = 131072;  // sum over pairs of their common points
-constexpr int kMaxRowObs = 2048;   // observations of one camera (on-chip Y row buffer), terms of one pair
+constexpr int kMaxRowObs = 1024;   // observations of one camera (on-chip Y row buffer), terms of one pair
 // Engine variant (shipped_tops.txt gives its DSP count against the part): a term enters every kTermII
 // clocks through 243 / kTermII shared multipliers; kFoldWidth cells are folded per clock at the end of a
 // tile.

@@ -148,8 +148,8 @@ TEST(DeviceSTile, PlanKeepsEveryCallWithinTheMaxima) {
   }
 }
 
-// A camera of more observations than the row buffer (2100 > 2048: cameras 0 and 1 both see all 2100
-// points): its pairs are cut into a record per chunk of its observations, the host adds their tiles, and
+// A camera of more observations than the row buffer (2100 > 2048 in float, 1024 in double: cameras 0 and 1
+// both see all 2100 points): its pairs are cut into a record per chunk of its observations, the host adds their tiles, and
 // the S tiles equal the flat engine's up to the reordered sums. Tolerance: an entry sums n terms of 3
 // products each; split into chunks, the sum's order changes, so the two differ by at most
 // 2 gamma_(n + 16) (the lane folds add 4 levels at most) times the sum of the products' magnitudes, which
@@ -166,7 +166,9 @@ void expect_chunked_rows_equal_flat_engine() {
   const std::vector<STileCallPlan> plan = plan_s_tile_calls(s_tile_top_for(sizeof(T) == 4), layout);
   std::size_t records = 0;
   for (const STileCallPlan& c : plan) records += c.pairs.size();
-  EXPECT_EQ(records, 6u) << "three pairs, each in two chunks of its row";
+  const int chunks = (n + s_tile_top_for(sizeof(T) == 4).max_row_obs - 1) / s_tile_top_for(sizeof(T) == 4).max_row_obs;
+  EXPECT_GT(chunks, 1);
+  EXPECT_EQ(records, 3u * chunks) << "three pairs, each in every chunk of its row";
   const std::vector<T> u = blocks<T>(81 * 2, 41), y = blocks<T>(27 * 2 * n, 42), w = blocks<T>(27 * 2 * n, 43);
   std::vector<T> flat(81 * 3), on_top(81 * 3, T(-7));
   ASSERT_EQ((sba::s_tile_engine<T, 4, 1 << 13, 8, 1 << 14>(2, 3, pair_cam.data(), pair_ptr.data(), term_y.data(),
