@@ -164,6 +164,15 @@ inline void add_phase(StepCost& c, long compute, const PhaseTraffic<Mem>& t, dou
   c.bytes += t.seq_bytes + t.burst_bytes;
 }
 
+// The size check that opens a packed top's call: one 32-bit count per item into an on-chip copy, Lat + 1 +
+// (n - 1) clocks, 4 n bytes on a 32-bit bundle.
+template <class Mem>
+inline void add_count_check_phase(StepCost& c, long n, double clock_mhz) {
+  PhaseTraffic<Mem> t;
+  t.stream(4 * n, 32);
+  add_phase(c, pipelined_loop_cycles(Mem::kAxiLatency + 1, 1, n), t, clock_mhz);
+}
+
 inline StepCost zero_cost() {
   StepCost c;
   c.compute_cycles = c.port_cycles = c.dram_cycles = c.cycles = c.bytes = c.bram18k = 0;
@@ -385,9 +394,8 @@ ModelBackSubCalls:
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
     most_points = np > most_points ? static_cast<int>(np) : most_points;
     const long trips = point_group_trips(first, end, point_ptr, L);
-    PhaseTraffic<Mem> tc, tt;
-    tc.stream(4 * np, 32);
-    add_phase(c, pipelined_loop_cycles(lat + 1, 1, np), tc, mhz);
+    add_count_check_phase<Mem>(c, np, mhz);
+    PhaseTraffic<Mem> tt;
     tt.stream(wbytes * Wd::kPoint * np), tt.stream(wbytes * Wd::kOut * np), tt.stream(8 * terms, 64);
     tt.gather(terms, wbytes * Wd::kBlock), tt.gather(terms, wbytes * Wd::kCamera);
     add_phase(c,
@@ -507,9 +515,8 @@ ModelPointBlocksCalls:
     const int end = call_run_end(first, n, point_ptr, kPointRunPoints, kPointRunTerms);
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
     most_points = np > most_points ? static_cast<int>(np) : most_points;
-    PhaseTraffic<Mem> tc, tt;
-    tc.stream(4 * np, 32);
-    add_phase(c, pipelined_loop_cycles(lat + 1, 1, np), tc, mhz);
+    add_count_check_phase<Mem>(c, np, mhz);
+    PhaseTraffic<Mem> tt;
     tt.stream(4 * terms, 32), tt.stream(wbytes * Wd::kV * np), tt.stream(wbytes * Wd::kOut * np);
     tt.gather(terms, wbytes * Wd::kTerm);
     add_phase(c,
@@ -563,9 +570,7 @@ ModelCameraBlocksCalls:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
     const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
     most_cameras = end - first > most_cameras ? end - first : most_cameras;
-    PhaseTraffic<Mem> tc;
-    tc.stream(4L * (end - first), 32);
-    add_phase(c, pipelined_loop_cycles(lat + 1, 1, end - first), tc, mhz);
+    add_count_check_phase<Mem>(c, end - first, mhz);
   ModelCameraBlocksCameras:
     for (int j = first; j < end; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
@@ -625,9 +630,7 @@ ModelERhsCalls:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
     const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
     most_cameras = end - first > most_cameras ? end - first : most_cameras;
-    PhaseTraffic<Mem> tc;
-    tc.stream(4L * (end - first), 32);
-    add_phase(c, pipelined_loop_cycles(lat + 1, 1, end - first), tc, mhz);
+    add_count_check_phase<Mem>(c, end - first, mhz);
   ModelERhsCameras:
     for (int j = first; j < end; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
