@@ -152,7 +152,13 @@ double refine_objective(const Eigen::Matrix3d& F, const std::vector<Match>& matc
 int refine_max_matches() { return kHostMaxMatches; }
 
 Eigen::Matrix3d canonical_fundamental(const Eigen::Matrix3d& F) {
-  const double norm = F.norm();
+  // Entries below about 1e-154 or above 1e154 under- or overflow when squared (the matches' scales reach
+  // F through the Hartley matrices): then the norm is taken of F scaled by its largest entry.
+  double norm = F.norm();
+  if (!(norm > 1e-150 && norm < 1e150)) {
+    const double big = F.cwiseAbs().maxCoeff();
+    norm = big > 0 && std::isfinite(big) ? big * (F / big).norm() : big;
+  }
   if (!(norm > 0) || !std::isfinite(norm)) return F;
   Eigen::Matrix3d G = F / norm;
   Eigen::Index r, c;
