@@ -9,9 +9,17 @@
 #    executables against the static host libraries is a fifth of a cold sanitizer build with ld.bfd;
 #    lld links the same objects 4-15x faster (test_image_units 0.96 -> 0.22 s, release, this machine).
 #    LMHLS_LINKER=default keeps the compiler's own.
+#  - LMHLS_UNITY_BUILD: each target's sources compiled up to 8 files at a time (CMake's unity build), so
+#    Eigen, OpenCV, JSON and the kernels' templates are parsed and instantiated once per batch instead of
+#    once per file (the test command's timings are in the README). Source files of one target keep their
+#    file-local names apart (no two define the same name in an anonymous namespace);
+#    LMHLS_UNITY_BUILD=OFF compiles file by file, which also proves that each file includes what it uses.
 # Directory scope: they apply to every target below the top-level CMakeLists.txt, and to nothing a
 # consumer of the package compiles.
 option(LMHLS_NATIVE "C-simulation for this machine's instruction set (-march=native); OFF = portable" OFF)
+option(LMHLS_UNITY_BUILD "Compile each target's sources in batches (faster cold builds)" ON)
+set(CMAKE_UNITY_BUILD ${LMHLS_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
 if(LMHLS_NATIVE)
   add_compile_options(-march=native)

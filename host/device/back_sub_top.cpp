@@ -20,7 +20,7 @@ using BackSubTopFunction = int (*)(int, int, const int*, const sba::BackSubTerm*
 
 using BackSubTops = TopTable<BackSubTop, BackSubTopFunction>;
 
-const BackSubTops& table() {
+const BackSubTops& back_sub_table() {
   static const BackSubTops t = [] {
     BackSubTops out;
 #define LMHLS_ADD_BACKSUB_TOP(name, scalar)                                                                 \
@@ -36,10 +36,10 @@ const BackSubTops& table() {
 
 }  // namespace
 
-const std::vector<BackSubTop>& shipped_back_sub_tops() { return table().tops; }
+const std::vector<BackSubTop>& shipped_back_sub_tops() { return back_sub_table().tops; }
 
 const BackSubTop& back_sub_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "back-substitution");
+  return back_sub_table().for_precision(single_precision, "back-substitution");
 }
 
 std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const BackSubLayout& L) {
@@ -116,7 +116,7 @@ void BackSubDevice<T>::run(const T* w, const T* vinv, const T* eps_b, const T* d
                 {K::kOut, "delta_b", delta_b_.data(), word * call.counts.size()}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "back-substitution")(
+      return back_sub_table().csim_entry<T>(top_.name, "back-substitution")(
           n, m, counts_.data(), terms_.data(), point_words_.data(), w_.data(), delta_a_.data(), delta_b_.data());
     });
     require_ok_status(tc, c, static_cast<int>(plan_.size()));

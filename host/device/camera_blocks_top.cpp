@@ -19,7 +19,7 @@ using CameraBlocksTopFunction = int (*)(int, const int*, const AxiWord512<T>*, A
 
 using CameraBlocksTops = TopTable<CameraBlocksTop, CameraBlocksTopFunction>;
 
-const CameraBlocksTops& table() {
+const CameraBlocksTops& camera_blocks_table() {
   static const CameraBlocksTops t = [] {
     CameraBlocksTops out;
 #define LMHLS_ADD_CAMBLOCKS_TOP(name, scalar) \
@@ -33,10 +33,10 @@ const CameraBlocksTops& table() {
 
 }  // namespace
 
-const std::vector<CameraBlocksTop>& shipped_camera_blocks_tops() { return table().tops; }
+const std::vector<CameraBlocksTop>& shipped_camera_blocks_tops() { return camera_blocks_table().tops; }
 
 const CameraBlocksTop& camera_blocks_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "camera-blocks");
+  return camera_blocks_table().for_precision(single_precision, "camera-blocks");
 }
 
 template <class T>
@@ -82,7 +82,7 @@ void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T*
                 {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(), pt_.data(),
+      return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(), pt_.data(),
                                                                u_.data(), eps_a_.data());
     });
     require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));

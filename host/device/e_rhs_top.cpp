@@ -19,7 +19,7 @@ using ERhsTopFunction = int (*)(int, int, const int*, const int*, const AxiWord5
 
 using ERhsTops = TopTable<ERhsTop, ERhsTopFunction>;
 
-const ERhsTops& table() {
+const ERhsTops& e_rhs_table() {
   static const ERhsTops t = [] {
     ERhsTops out;
 #define LMHLS_ADD_ERHS_TOP(name, scalar)                                                                      \
@@ -35,10 +35,10 @@ const ERhsTops& table() {
 
 }  // namespace
 
-const std::vector<ERhsTop>& shipped_e_rhs_tops() { return table().tops; }
+const std::vector<ERhsTop>& shipped_e_rhs_tops() { return e_rhs_table().tops; }
 
 const ERhsTop& e_rhs_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "right-hand-side");
+  return e_rhs_table().for_precision(single_precision, "right-hand-side");
 }
 
 
@@ -88,7 +88,7 @@ void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
                 {K::kOut, "e", e_.data(), word * Wd::kCamera * call.counts.size()}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "right-hand-side")(
+      return e_rhs_table().csim_entry<T>(top_.name, "right-hand-side")(
           m, np, counts_.data(), obs_point_.data(), y_.data(), eps_b_.data(), eps_a_.data(), e_.data());
     });
     require_ok_status(tc, c, static_cast<int>(plan_.size()));

@@ -20,7 +20,7 @@ using PointBlocksTopFunction = int (*)(int, const int*, const int*, const AxiWor
 
 using PointBlocksTops = TopTable<PointBlocksTop, PointBlocksTopFunction>;
 
-const PointBlocksTops& table() {
+const PointBlocksTops& point_blocks_table() {
   static const PointBlocksTops t = [] {
     PointBlocksTops out;
 #define LMHLS_ADD_PTBLOCKS_TOP(name, scalar)                                                                 \
@@ -36,10 +36,10 @@ const PointBlocksTops& table() {
 
 }  // namespace
 
-const std::vector<PointBlocksTop>& shipped_point_blocks_tops() { return table().tops; }
+const std::vector<PointBlocksTop>& shipped_point_blocks_tops() { return point_blocks_table().tops; }
 
 const PointBlocksTop& point_blocks_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "point-blocks");
+  return point_blocks_table().for_precision(single_precision, "point-blocks");
 }
 
 template <class T>
@@ -87,7 +87,7 @@ void PointBlocksDevice<T>::run(const AxiWord512<T>* point_terms, T* V, T* eps_b)
                 {K::kOut, "eps_b", eps_b_.data(), word * call.counts.size()}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "point-blocks")(n, counts_.data(), terms_.data(), pt_.data(), v_.data(),
+      return point_blocks_table().csim_entry<T>(top_.name, "point-blocks")(n, counts_.data(), terms_.data(), pt_.data(), v_.data(),
                                                               eps_b_.data());
     });
     require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));

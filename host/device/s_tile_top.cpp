@@ -17,7 +17,7 @@ using STileTopFunction = int (*)(int, int, const sba::STilePair*, const sba::STi
 
 using STileTops = TopTable<STileTop, STileTopFunction>;
 
-const STileTops& table() {
+const STileTops& s_tile_table() {
   static const STileTops t = [] {
     STileTops out;
 #define LMHLS_ADD_SBA_TOP(name, scalar)                                                                     \
@@ -34,10 +34,10 @@ const STileTops& table() {
 
 }  // namespace
 
-const std::vector<STileTop>& shipped_s_tile_tops() { return table().tops; }
+const std::vector<STileTop>& shipped_s_tile_tops() { return s_tile_table().tops; }
 
 const STileTop& s_tile_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "S-tile");
+  return s_tile_table().for_precision(single_precision, "S-tile");
 }
 
 namespace {
@@ -203,7 +203,7 @@ void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
                 {K::kOut, "s", s_.data(), word * kTile * call.pairs.size()}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "S-tile")(
+      return s_tile_table().csim_entry<T>(top_.name, "S-tile")(
           m, num_pairs, pairs_.data(), terms_.data(), ustar_.data(), y_.data(), w_.data(), s_.data());
     });
     require_ok_status(tc, c, static_cast<int>(plan_.size()));

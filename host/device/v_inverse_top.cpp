@@ -17,7 +17,7 @@ using VInverseTopFunction = int (*)(int, const AxiWord512<T>*, AxiWord512<T>*);
 
 using VInverseTops = TopTable<VInverseTop, VInverseTopFunction>;
 
-const VInverseTops& table() {
+const VInverseTops& v_inverse_table() {
   static const VInverseTops t = [] {
     VInverseTops out;
 #define LMHLS_ADD_VINV_TOP(name, scalar) \
@@ -31,10 +31,10 @@ const VInverseTops& table() {
 
 }  // namespace
 
-const std::vector<VInverseTop>& shipped_v_inverse_tops() { return table().tops; }
+const std::vector<VInverseTop>& shipped_v_inverse_tops() { return v_inverse_table().tops; }
 
 const VInverseTop& v_inverse_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "inverse");
+  return v_inverse_table().for_precision(single_precision, "inverse");
 }
 
 template <class T>
@@ -62,7 +62,7 @@ bool VInverseDevice<T>::run(const T* vstar, T* vinv) {
                {{K::kScalar, "n", &n, sizeof n}, {K::kIn, "vstar", in_.data(), bytes}, {K::kOut, "vinv", out_.data(), bytes}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "inverse")(
+      return v_inverse_table().csim_entry<T>(top_.name, "inverse")(
           n, in_.data(), out_.data());
     });
     if (tc.status == static_cast<int>(sba::SbaStatus::kSingular))

@@ -18,7 +18,7 @@ using YBlocksTopFunction = int (*)(int, int, const int*, const AxiWord512<T>*, c
 
 using YBlocksTops = TopTable<YBlocksTop, YBlocksTopFunction>;
 
-const YBlocksTops& table() {
+const YBlocksTops& y_blocks_table() {
   static const YBlocksTops t = [] {
     YBlocksTops out;
 #define LMHLS_ADD_YBLOCKS_TOP(name, scalar)                                                                     \
@@ -33,10 +33,10 @@ const YBlocksTops& table() {
 
 }  // namespace
 
-const std::vector<YBlocksTop>& shipped_y_blocks_tops() { return table().tops; }
+const std::vector<YBlocksTop>& shipped_y_blocks_tops() { return y_blocks_table().tops; }
 
 const YBlocksTop& y_blocks_top_for(bool single_precision) {
-  return table().for_precision(single_precision, "Y-block");
+  return y_blocks_table().for_precision(single_precision, "Y-block");
 }
 
 template <class T>
@@ -79,7 +79,7 @@ void YBlocksDevice<T>::run(const T* w, const T* vinv, T* y) {
                 {K::kOut, "y", y_.data(), word * Wd::kBlock * static_cast<std::size_t>(n)}},
                0};
     run_top_call(options_, tc, [&] {
-      return table().csim_entry<T>(top_.name, "Y-block")(
+      return y_blocks_table().csim_entry<T>(top_.name, "Y-block")(
           n, np, obs_point_.data(), w_.data(), vinv_.data(), y_.data());
     });
     require_ok_status(tc, c, static_cast<int>(plan_.size()));
