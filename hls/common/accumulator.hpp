@@ -89,26 +89,33 @@ struct LaneAccumulator {
 // RfmStreamObjective::residuals_and_normal_equations (hls/rfm/rfm_objective_stream.hpp), which carries
 // the DEPENDENCE pragma and its proof where the lane is chosen at run time.
 
-// sum_{i < n} a[i] * b[i], one product per clock into Lanes partial sums. n <= MaxN.
+// sum_{k < count} a[k * sa] * b[k * sb], one product per clock into Lanes partial sums folded by the adder
+// tree; count <= MaxN (sa = dim walks a column of a row-major matrix).
 template <class T, int MaxN, int Lanes>
-inline T inner_product(const T a[MaxN], const T b[MaxN], int n) {
+inline T strided_dot(const T* a, int sa, const T* b, int sb, int count) {
   T partial[Lanes];
 #pragma HLS ARRAY_PARTITION variable=partial complete
-InitPartials:
-  for (int k = 0; k < Lanes; ++k) {
+DotClear:
+  for (int l = 0; l < Lanes; ++l) {
 #pragma HLS UNROLL
-    partial[k] = T(0);
+    partial[l] = T(0);
   }
   int lane = 0;
-InnerProductTerms:
-  for (int i = 0; i < n; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxN
+DotTerms:
+  for (int k = 0; k < count; ++k) {
+#pragma HLS LOOP_TRIPCOUNT min=0 max=MaxN
 #pragma HLS PIPELINE II=1
 #pragma HLS DEPENDENCE variable=partial inter distance=Lanes true
-    partial[lane] = partial[lane] + a[i] * b[i];
+    partial[lane] += a[k * sa] * b[k * sb];
     lane = (lane == Lanes - 1) ? 0 : lane + 1;
   }
   return tree_reduce<T, Lanes>(partial);
+}
+
+// sum_{i < n} a[i] * b[i], one product per clock into Lanes partial sums. n <= MaxN.
+template <class T, int MaxN, int Lanes>
+inline T inner_product(const T a[MaxN], const T b[MaxN], int n) {
+  return strided_dot<T, MaxN, Lanes>(a, 1, b, 1, n);
 }
 
 }  // namespace lmhls

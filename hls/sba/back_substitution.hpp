@@ -219,47 +219,25 @@ SbaStatus back_substitution_packed(int n, int m, const int term_count[MaxPoints]
   // on-chip copy, each group's longest list (K_g) and the call's trips on the way.
   int counts[MaxPoints];
   int group_trips[(MaxPoints + L - 1) / L];
-  long total = 0, trips = 0;
-  int longest = 1, lane = 0;
-BackSubPackedCheck:
-  for (int i = 0; i < n; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
-#pragma HLS PIPELINE II=1
-    const int c = term_count[i];
-    counts[i] = c;
-    total += c < 0 ? static_cast<long>(MaxTerms) + 1 : c;
-    longest = c > longest ? c : longest;
-    if (lane == L - 1 || i == n - 1) {
-      group_trips[i / L] = longest;
-      trips += static_cast<long>(L) * longest;
-      longest = 1;
-      lane = 0;
-    } else {
-      ++lane;
-    }
+  long trips = 0;
+  if (!load_point_group_counts<MaxPoints, MaxTerms, L>(term_count, n, counts, group_trips, trips)) {
+    return SbaStatus::kTooLarge;
   }
-  if (total > MaxTerms) return SbaStatus::kTooLarge;
   T pin[L][kVBlock + kPnp];
 #pragma HLS ARRAY_PARTITION variable=pin complete dim=0
   T acc[L][kPnp];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-BackSubPackedClear:
-  for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-  BackSubPackedClearSums:
-    for (int c = 0; c < kPnp; ++c) acc[l][c] = T(0);
-  BackSubPackedClearPoint:
-    for (int e = 0; e < kVBlock + kPnp; ++e) pin[l][e] = T(0);
-  }
+  clear_lanes<T, kPnp, L>(acc);
+  clear_lanes<T, kVBlock + kPnp, L>(pin);
   bool bad = false;
-  int t = 0, g = 0, k = 0, l = 0;
-  int group_len = n > 0 ? group_trips[0] : 0;
+  int t = 0;
+  PointGroupTrip at = {0, 0, 0, n > 0 ? group_trips[0] : 0};
 BackSubPackedTrips:
   for (long trip = 0; trip < trips; ++trip) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kAvgTrips
 #pragma HLS PIPELINE II=kTermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
-    const int i = g + l;
+    const int i = at.g + at.l;
     const bool live = i < n;
     const int len = live ? counts[i] : 0;
     // Lane l's state is at the front of the rotating lanes (below) on its trip: its V*^-1 and eps_b, read at
@@ -270,9 +248,9 @@ BackSubPackedTrips:
 #pragma HLS UNROLL
       front[e] = pin[0][e];
     }
-    if (live && k == 0) unpack_words<T, kVBlock + kPnp, kPointWords>(point_words + static_cast<long>(kPointWords) * i, front);
+    if (live && at.k == 0) unpack_words<T, kVBlock + kPnp, kPointWords>(point_words + static_cast<long>(kPointWords) * i, front);
     T v[kPnp] = {T(0), T(0), T(0)};
-    const bool has_term = k < len;
+    const bool has_term = at.k < len;
     if (has_term) {
       const BackSubTerm tm = terms[t];
       ++t;
@@ -292,7 +270,7 @@ BackSubPackedTrips:
 #pragma HLS UNROLL
       sum[c] = has_term ? acc[0][c] + v[c] : acc[0][c];
     }
-    const bool last = live && k == (len > 0 ? len - 1 : 0);
+    const bool last = live && at.k == (len > 0 ? len - 1 : 0);
     if (last) {
       T rhs[kPnp];
     BackSubPackedRhs:
@@ -310,39 +288,12 @@ BackSubPackedTrips:
       }
       delta_b[i] = word;
     }
-    // Rotate: every lane moves one place to the front and the front's new state goes to the back, every
-    // index a constant (static-lane accumulation: no lane chosen at run time on the adder's feedback path).
-  BackSubPackedRotate:
-    for (int q = 0; q < L - 1; ++q) {
-#pragma HLS UNROLL
-    BackSubPackedRotatePoint:
-      for (int e = 0; e < kVBlock + kPnp; ++e) pin[q][e] = pin[q + 1][e];
-    BackSubPackedRotateSums:
-      for (int c = 0; c < kPnp; ++c) acc[q][c] = acc[q + 1][c];
-    }
-  BackSubPackedBack:
-    for (int e = 0; e < kVBlock + kPnp; ++e) {
-#pragma HLS UNROLL
-      pin[L - 1][e] = front[e];
-    }
-  BackSubPackedBackSums:
-    for (int c = 0; c < kPnp; ++c) {
-#pragma HLS UNROLL
-      acc[L - 1][c] = last ? T(0) : sum[c];
-    }
-    // Next trip: the next lane, then the next term, then the next group.
-    if (l < L - 1) {
-      ++l;
-    } else {
-      l = 0;
-      if (k < group_len - 1) {
-        ++k;
-      } else {
-        k = 0;
-        g += L;
-        group_len = g < n ? group_trips[g / L] : 0;
-      }
-    }
+    // Rotate: the front's new state to the back (its sum 0 after its point's last term), every lane one
+    // place forward, every index a constant (static-lane accumulation: no lane chosen at run time on the
+    // adder's feedback path).
+    rotate_point_lanes<T, kVBlock + kPnp, L>(pin, front, false);
+    rotate_point_lanes<T, kPnp, L>(acc, sum, last);
+    next_point_group_trip(at, L, n, group_trips);
   }
   return bad ? SbaStatus::kBadLayout : SbaStatus::kOk;
 }

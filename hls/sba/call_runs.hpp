@@ -33,5 +33,67 @@ CallRunItems:
   return end;
 }
 
+// Every call of a top over items 0 .. n - 1 as call_run_end cuts them: visit(first, end) once per call, in
+// order. Returns the most items one call holds (what the top's on-chip copies must hold). Host-side helper
+// of the cycle model, which prices the calls the host makes.
+template <class Visit>
+inline int for_each_call_run(int n, const int ptr[], int max_items, int max_entries, Visit visit) {
+  int most = 0;
+CallRuns:
+  for (int first = 0; first < n;) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+    const int end = call_run_end(first, n, ptr, max_items, max_entries);
+    most = end - first > most ? end - first : most;
+    visit(first, end);
+    first = end;
+  }
+  return most;
+}
+
+// The camera-side packed tops' size check, before anything is written: the call's m counts read one per
+// clock into the on-chip copy counts[]. True when none is negative and they sum to at most MaxTotal.
+template <int MaxItems, long MaxTotal>
+inline bool load_call_counts(const int* count, int m, int counts[MaxItems]) {
+  long total = 0;
+CallCountsLoad:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxItems
+#pragma HLS PIPELINE II=1
+    const int c = count[j];
+    counts[j] = c;
+    total += c < 0 ? MaxTotal + 1 : c;
+  }
+  return total <= MaxTotal;
+}
+
+// The point-group tops' size check (point_blocks_packed, back_sub_packed): load_call_counts's, and on the
+// way each group of Lanes consecutive points' longest count (group_trips[g / Lanes], at least 1: the trips
+// per lane of its group) and the call's trips, Lanes x their sum.
+template <int MaxItems, long MaxTotal, int Lanes>
+inline bool load_point_group_counts(const int* count, int n, int counts[MaxItems],
+                                    int group_trips[(MaxItems + Lanes - 1) / Lanes], long& trips) {
+  long total = 0;
+  int longest = 1, lane = 0;
+  trips = 0;
+PointGroupCountsLoad:
+  for (int i = 0; i < n; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxItems
+#pragma HLS PIPELINE II=1
+    const int c = count[i];
+    counts[i] = c;
+    total += c < 0 ? MaxTotal + 1 : c;
+    longest = c > longest ? c : longest;
+    if (lane == Lanes - 1 || i == n - 1) {
+      group_trips[i / Lanes] = longest;
+      trips += static_cast<long>(Lanes) * longest;
+      longest = 1;
+      lane = 0;
+    } else {
+      ++lane;
+    }
+  }
+  return total <= MaxTotal;
+}
+
 }  // namespace sba
 }  // namespace lmhls

@@ -110,28 +110,14 @@ SbaStatus camera_blocks_packed(int m, const int obs_count[MaxCameras],
   // Sizes first, so that nothing is written when one is out of range: one count per clock into the
   // on-chip copy.
   int counts[MaxCameras];
-  long total = 0;
-CameraBlocksPackedCheck:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxCameras
-#pragma HLS PIPELINE II=1
-    const int c = obs_count[j];
-    counts[j] = c;
-    total += c < 0 ? static_cast<long>(MaxObs) + 1 : c;
-  }
-  if (total > MaxObs) return SbaStatus::kTooLarge;
+  if (!load_call_counts<MaxCameras, MaxObs>(obs_count, m, counts)) return SbaStatus::kTooLarge;
   long base = 0;
 CameraBlocksPackedCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxCameras
     T acc[L][kCameraSums];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-  CameraBlocksPackedClear:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    CameraBlocksPackedClearSums:
-      for (int e = 0; e < kCameraSums; ++e) acc[l][e] = T(0);
-    }
+    clear_lanes<T, kCameraSums, L>(acc);
     int lane = 0;
   CameraBlocksPackedObs:
     for (int t = 0; t < counts[j]; ++t) {

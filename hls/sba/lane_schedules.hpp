@@ -25,12 +25,29 @@ constexpr int lanes_at_ii() {
   return (Fpu::kAddLatency + II - 1) / II;
 }
 
+// All Lanes partial sums of N entries to zero (registers: every index a constant).
+template <class T, int N, int Lanes>
+inline void clear_lanes(T acc[Lanes][N]) {
+LanesClear:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+  LanesClearEntries:
+    for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+      acc[l][e] = T(0);
+    }
+  }
+}
+
 // Entry e of the Lanes partial sums acc[.][e], folded by the adder tree (tree_reduce).
 template <class T, int N, int Lanes>
 inline T fold_lane_entry(const T acc[Lanes][N], int e) {
   T v[Lanes];
 LanesFoldLanes:
-  for (int l = 0; l < Lanes; ++l) v[l] = acc[l][e];
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+    v[l] = acc[l][e];
+  }
   return tree_reduce<T, Lanes>(v);
 }
 
@@ -72,17 +89,53 @@ RotatingLanesOrder:
   return tree_reduce<T, Lanes>(v);
 }
 
+// The packed point-group loops' lanes (point_blocks_packed, back_sub_packed) as a shift register: after
+// each trip every lane moves one place to the front and `back` goes to the back, or zeros when `clear` (its
+// point's last term was added), so every index is a constant.
+template <class T, int N, int Lanes>
+inline void rotate_point_lanes(T lanes[Lanes][N], const T back[N], bool clear) {
+PointLanesShift:
+  for (int q = 0; q < Lanes - 1; ++q) {
+#pragma HLS UNROLL
+  PointLanesShiftEntries:
+    for (int e = 0; e < N; ++e) lanes[q][e] = lanes[q + 1][e];
+  }
+PointLanesBack:
+  for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+    lanes[Lanes - 1][e] = clear ? T(0) : back[e];
+  }
+}
+
+// Where a packed point-group loop is: lane l of the group of points g .. g + Lanes - 1, its term k;
+// group_len = the group's longest count (its trips per lane).
+struct PointGroupTrip {
+  int g, k, l, group_len;
+};
+
+// The trip after p in visit_point_groups' order: the next lane, then the next term, then the next group
+// (group_trips[g / lanes] the trips per lane of group g, n points in all).
+inline void next_point_group_trip(PointGroupTrip& p, int lanes, int n, const int group_trips[]) {
+  if (p.l < lanes - 1) {
+    ++p.l;
+  } else {
+    p.l = 0;
+    if (p.k < p.group_len - 1) {
+      ++p.k;
+    } else {
+      p.k = 0;
+      p.g += lanes;
+      p.group_len = p.g < n ? group_trips[p.g / lanes] : 0;
+    }
+  }
+}
+
 // out[e] = sum over t < count of term(obs(t))[e], obs(t) = obs_list[first + t] or first + t (obs_list null).
 template <class T, int N, int Lanes, class Term>
 inline void accumulate_lanes(const int* obs_list, int first, int count, const Term& term, T out[N]) {
   T acc[Lanes][N];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-LanesClear:
-  for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-  LanesClearEntries:
-    for (int e = 0; e < N; ++e) acc[l][e] = T(0);
-  }
+  clear_lanes<T, N, Lanes>(acc);
   int lane = 0;
 LanesTerms:
   for (int t = 0; t < count; ++t) {

@@ -205,12 +205,7 @@ SchurDiagCameras:
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
     T acc[L][kUpper];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-  SchurDiagClear:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    SchurDiagClearCells:
-      for (int e = 0; e < kUpper; ++e) acc[l][e] = T(0);
-    }
+    clear_lanes<T, kUpper, L>(acc);
     int lane = 0;
   SchurDiagChunks:
     for (int c0 = cam_ptr[j]; c0 < cam_ptr[j + 1]; c0 += kSchurGatherChunk) {

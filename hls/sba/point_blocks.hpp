@@ -79,43 +79,22 @@ SbaStatus point_blocks_packed(int n, const int term_count[MaxPoints], const int 
   // on-chip copy, each group's longest list (K_g, at least 1) and the call's trips on the way.
   int counts[MaxPoints];
   int group_trips[(MaxPoints + L - 1) / L];
-  long total = 0, trips = 0;
-  int longest = 1, lane = 0;
-PointBlocksPackedCheck:
-  for (int i = 0; i < n; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
-#pragma HLS PIPELINE II=1
-    const int c = term_count[i];
-    counts[i] = c;
-    total += c < 0 ? static_cast<long>(MaxTerms) + 1 : c;
-    longest = c > longest ? c : longest;
-    if (lane == L - 1 || i == n - 1) {
-      group_trips[i / L] = longest;
-      trips += static_cast<long>(L) * longest;
-      longest = 1;
-      lane = 0;
-    } else {
-      ++lane;
-    }
+  long trips = 0;
+  if (!load_point_group_counts<MaxPoints, MaxTerms, L>(term_count, n, counts, group_trips, trips)) {
+    return SbaStatus::kTooLarge;
   }
-  if (total > MaxTerms) return SbaStatus::kTooLarge;
   T acc[L][kPointTermScalars];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-PointBlocksPackedClear:
-  for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-  PointBlocksPackedClearSums:
-    for (int e = 0; e < kPointTermScalars; ++e) acc[l][e] = T(0);
-  }
+  clear_lanes<T, kPointTermScalars, L>(acc);
   bool bad = false;
-  int t = 0, g = 0, k = 0, l = 0;
-  int group_len = n > 0 ? group_trips[0] : 0;
+  int t = 0;
+  PointGroupTrip at = {0, 0, 0, n > 0 ? group_trips[0] : 0};
 PointBlocksPackedTrips:
   for (long trip = 0; trip < trips; ++trip) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kAvgTrips
 #pragma HLS PIPELINE II=kTermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
-    const int i = g + l;
+    const int i = at.g + at.l;
     const bool live = i < n;
     const int len = live ? counts[i] : 0;
     T term[kPointTermScalars];
@@ -125,7 +104,7 @@ PointBlocksPackedTrips:
 #pragma HLS UNROLL
       term[e] = T(0);
     }
-    const bool has_term = k < len;
+    const bool has_term = at.k < len;
     if (has_term) {
       const int o = terms[t];
       ++t;
@@ -139,7 +118,7 @@ PointBlocksPackedTrips:
 #pragma HLS UNROLL
       sum[e] = has_term ? acc[0][e] + term[e] : acc[0][e];
     }
-    const bool last = live && k == (len > 0 ? len - 1 : 0);
+    const bool last = live && at.k == (len > 0 ? len - 1 : 0);
     if (last) {
       T full[kVBlock], eb[kPnp];
 #pragma HLS ARRAY_PARTITION variable=full complete
@@ -149,32 +128,9 @@ PointBlocksPackedTrips:
       pack_words<T, kVBlock, Wd::kV>(full, v + static_cast<long>(Wd::kV) * i);
       pack_words<T, kPnp, 1>(eb, eps_b + i);
     }
-    // Rotate: every lane moves one place to the front and the front's new sum goes to the back (0 after its
-    // point's last term), every index a constant.
-  PointBlocksPackedRotate:
-    for (int q = 0; q < L - 1; ++q) {
-#pragma HLS UNROLL
-    PointBlocksPackedRotateSums:
-      for (int e = 0; e < kPointTermScalars; ++e) acc[q][e] = acc[q + 1][e];
-    }
-  PointBlocksPackedBack:
-    for (int e = 0; e < kPointTermScalars; ++e) {
-#pragma HLS UNROLL
-      acc[L - 1][e] = last ? T(0) : sum[e];
-    }
-    // Next trip: the next lane, then the next term, then the next group.
-    if (l < L - 1) {
-      ++l;
-    } else {
-      l = 0;
-      if (k < group_len - 1) {
-        ++k;
-      } else {
-        k = 0;
-        g += L;
-        group_len = g < n ? group_trips[g / L] : 0;
-      }
-    }
+    // The front's new sum to the back (0 after its point's last term), every lane one place forward.
+    rotate_point_lanes<T, kPointTermScalars, L>(acc, sum, last);
+    next_point_group_trip(at, L, n, group_trips);
   }
   return bad ? SbaStatus::kBadLayout : SbaStatus::kOk;
 }

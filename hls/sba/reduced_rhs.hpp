@@ -153,16 +153,7 @@ SbaStatus reduced_rhs_packed(int m, int np, const int obs_count[MaxCameras], con
   // Sizes first, so that nothing is written when one is out of range: one count per clock into the
   // on-chip copy.
   int counts[MaxCameras];
-  long total = 0;
-ERhsPackedCheck:
-  for (int j = 0; j < m; ++j) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=MaxCameras
-#pragma HLS PIPELINE II=1
-    const int c = obs_count[j];
-    counts[j] = c;
-    total += c < 0 ? static_cast<long>(MaxObs) + 1 : c;
-  }
-  if (total > MaxObs) return SbaStatus::kTooLarge;
+  if (!load_call_counts<MaxCameras, MaxObs>(obs_count, m, counts)) return SbaStatus::kTooLarge;
   bool bad = false;
   int base = 0;
 ERhsPackedCameras:
@@ -170,12 +161,7 @@ ERhsPackedCameras:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxCameras
     T acc[L][kCnp];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-  ERhsPackedClear:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    ERhsPackedClearSums:
-      for (int r = 0; r < kCnp; ++r) acc[l][r] = T(0);
-    }
+    clear_lanes<T, kCnp, L>(acc);
     int lane = 0;
   ERhsPackedObs:
     for (int t = 0; t < counts[j]; ++t) {

@@ -20,28 +20,6 @@ namespace sba {
 
 constexpr int kSSolveRowUnroll = 9;
 
-// sum_{k < count} a[k * sa] * b[k * sb] with L lanes (sa = dim walks a column of the row-major U).
-template <class T, int MaxDim, int L>
-inline T strided_dot(const T* a, int sa, const T* b, int sb, int count) {
-  T lane[L];
-#pragma HLS ARRAY_PARTITION variable=lane complete
-SolveDotClear:
-  for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    lane[l] = T(0);
-  }
-  int next = 0;
-SolveDotTerms:
-  for (int k = 0; k < count; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=0 max=MaxDim
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=lane inter distance=L true
-    lane[next] += a[k * sa] * b[k * sb];
-    next = (next == L - 1) ? 0 : next + 1;
-  }
-  return tree_reduce<T, L>(lane);
-}
-
 // @tparam MaxDim     largest dimension (9 x cameras); S holds dim x dim words row-major (stride dim)
 // @param S           in: S (upper triangle read, lower ignored); out: U in the upper triangle
 // @param rhs         in: e; out: delta_a

@@ -64,28 +64,7 @@ STileMacRows:
 template <class T, int L>
 inline T s_tile_fold_cell(const T acc[L][kUBlock], int e, bool diagonal, T u) {
 #pragma HLS INLINE
-  T v[L];
-STileFoldLanes:
-  for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    v[l] = acc[l][e];
-  }
-  const T sum = tree_reduce<T, L>(v);
-  return (diagonal ? u : T(0)) - sum;
-}
-
-template <class T, int L>
-inline void s_tile_clear(T acc[L][kUBlock]) {
-#pragma HLS INLINE
-STileClearLanes:
-  for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-  STileClearCells:
-    for (int e = 0; e < kUBlock; ++e) {
-#pragma HLS UNROLL
-      acc[l][e] = T(0);
-    }
-  }
+  return (diagonal ? u : T(0)) - fold_lane_entry<T, kUBlock, L>(acc, e);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -136,7 +115,7 @@ STileCheckPairs:
 STilePairs:
   for (int p = 0; p < num_pairs; ++p) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPairs
-    s_tile_clear<T, L>(acc);
+    clear_lanes<T, kUBlock, L>(acc);
     int lane = 0;
   STileTerms:
     for (int t = pair_ptr[p]; t < pair_ptr[p + 1]; ++t) {
@@ -366,7 +345,7 @@ STilePackedPairs:
       }
       row = pr.j;
     }
-    s_tile_clear<T, L>(acc);
+    clear_lanes<T, kUBlock, L>(acc);
     int lane = 0;
   STilePackedTerms:
     for (int t = pr.term_begin; t < pr.term_end; ++t) {

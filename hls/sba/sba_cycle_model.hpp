@@ -386,13 +386,8 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  int most_points = 0;
-ModelBackSubCalls:
-  for (int first = 0; first < n;) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, n, point_ptr, kPointRunPoints, kPointRunTerms);
+  const int most_points = for_each_call_run(n, point_ptr, kPointRunPoints, kPointRunTerms, [&](int first, int end) {
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
-    most_points = np > most_points ? static_cast<int>(np) : most_points;
     const long trips = point_group_trips(first, end, point_ptr, L);
     add_count_check_phase<Mem>(c, np, mhz);
     PhaseTraffic<Mem> tt;
@@ -402,8 +397,7 @@ ModelBackSubCalls:
               pipelined_loop_cycles(2 * lat + Dp::kBackSubTerm + Dp::La + Dp::kBackSubSolve,
                                     axi_gather_ii<Mem>(Wd::kTermII), trips),
               tt, mhz);
-    first = end;
-  }
+  });
   // On chip: a call's counts and group lengths, and the buffers the tops' m_axi options imply
   // (hls/tops/templates/sba_backsub.cpp.in): counts, point words and records read 16 requests x 16
   // beats, W and delta_a 64 requests x one block, delta_b written 16 x 16.
@@ -463,17 +457,13 @@ StepCost y_blocks_packed_cost(int m, const int* cam_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-ModelYCalls:
-  for (int first = 0; first < m;) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
+  for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
     const long n = cam_ptr[end] - cam_ptr[first];
     PhaseTraffic<Mem> t;
     t.stream(4 * n, 32), t.stream(wbytes * Wd::kBlock * n), t.stream(wbytes * Wd::kBlock * n);
     t.gather(n, wbytes * Wd::kVinv);
     add_phase(c, pipelined_loop_cycles(2 * lat + SbaDepths<Fpu>::kY, axi_gather_ii<Mem>(Wd::kII), n), t, mhz);
-    first = end;
-  }
+  });
   // The buffers the tops' m_axi options imply (hls/tops/templates/sba_yblocks.cpp.in): point indices and W
   // read 16 requests x 16 beats, V*^-1 64 requests x one block, Y written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
@@ -508,13 +498,8 @@ StepCost point_blocks_packed_cost(int n, const int* point_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  int most_points = 0;
-ModelPointBlocksCalls:
-  for (int first = 0; first < n;) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, n, point_ptr, kPointRunPoints, kPointRunTerms);
+  const int most_points = for_each_call_run(n, point_ptr, kPointRunPoints, kPointRunTerms, [&](int first, int end) {
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
-    most_points = np > most_points ? static_cast<int>(np) : most_points;
     add_count_check_phase<Mem>(c, np, mhz);
     PhaseTraffic<Mem> tt;
     tt.stream(4 * terms, 32), tt.stream(wbytes * Wd::kV * np), tt.stream(wbytes * Wd::kOut * np);
@@ -523,8 +508,7 @@ ModelPointBlocksCalls:
               pipelined_loop_cycles(2 * lat + Fpu::kAddLatency, axi_gather_ii<Mem>(Wd::kTermII),
                                     point_group_trips(first, end, point_ptr, L)),
               tt, mhz);
-    first = end;
-  }
+  });
   // On chip: a call's counts and group lengths, and the buffers the tops' m_axi options imply
   // (hls/tops/templates/sba_ptblocks.cpp.in): counts and records read 16 requests x 16 beats, point terms
   // 64 requests x one term, V and eps_b written 16 x 16.
@@ -564,12 +548,7 @@ StepCost camera_blocks_packed_cost(int m, const int* cam_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  int most_cameras = 0;
-ModelCameraBlocksCalls:
-  for (int first = 0; first < m;) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
-    most_cameras = end - first > most_cameras ? end - first : most_cameras;
+  const int most_cameras = for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
     add_count_check_phase<Mem>(c, end - first, mhz);
   ModelCameraBlocksCameras:
     for (int j = first; j < end; ++j) {
@@ -582,8 +561,7 @@ ModelCameraBlocksCalls:
       ts.stream(wbytes * Wd::kTile), ts.stream(wbytes * Wd::kCamera);
       add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile) + pipelined_loop_cycles(1, 1, Wd::kCamera), ts, mhz);
     }
-    first = end;
-  }
+  });
   // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
   // sba_camblocks.cpp.in): counts and records read 16 requests x 16 beats, W, the point terms, U and eps_a
   // written 16 x 16.
@@ -624,12 +602,7 @@ StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  int most_cameras = 0;
-ModelERhsCalls:
-  for (int first = 0; first < m;) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-    const int end = call_run_end(first, m, cam_ptr, kCameraRunCameras, kCameraRunObs);
-    most_cameras = end - first > most_cameras ? end - first : most_cameras;
+  const int most_cameras = for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
     add_count_check_phase<Mem>(c, end - first, mhz);
   ModelERhsCameras:
     for (int j = first; j < end; ++j) {
@@ -645,8 +618,7 @@ ModelERhsCalls:
                 pipelined_loop_cycles(lat + FpuStructure<Fpu>::reduction_depth(L) + Dp::La, Wd::kStoreII, Wd::kCamera),
                 ts, mhz);
     }
-    first = end;
-  }
+  });
   // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
   // sba_erhs.cpp.in): counts, point indices, Y and eps_a read 16 requests x 16 beats, eps_b 64 requests x
   // one word, e written 16 x 16.

@@ -33,8 +33,8 @@ constexpr int kOutDepth = kMaxPoints;                  // gmem_out: delta_b, one
 // Port demand (docs/vitis_handoff.md, "Port demand"): per bundle its word width, and per pipelined loop
 // that moves words over it, words per trip at the loop's requested II. Every stream has its own bundle.
 constexpr int kAxiBits_gmem_count = 32;
-constexpr int kAxiWords_gmem_count_BackSubPackedCheck = 1;
-constexpr int kAxiII_gmem_count_BackSubPackedCheck = 1;
+constexpr int kAxiWords_gmem_count_PointGroupCountsLoad = 1;
+constexpr int kAxiII_gmem_count_PointGroupCountsLoad = 1;
 constexpr int kAxiBits_gmem_point = 512;
 constexpr int kAxiWords_gmem_point_BackSubPackedTrips = kPointWords;
 constexpr int kAxiII_gmem_point_BackSubPackedTrips = kTermII;

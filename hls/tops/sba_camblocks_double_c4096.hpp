@@ -35,8 +35,8 @@ constexpr int kEpsADepth = kMaxCameras * kCameraWords;  // gmem_epsa: eps_a per 
 // Port demand (docs/vitis_handoff.md, "Port demand"): per bundle its word width, and per pipelined loop
 // that moves words over it, words per trip at the loop's requested II. Every stream has its own bundle.
 constexpr int kAxiBits_gmem_count = 32;
-constexpr int kAxiWords_gmem_count_CameraBlocksPackedCheck = 1;
-constexpr int kAxiII_gmem_count_CameraBlocksPackedCheck = 1;
+constexpr int kAxiWords_gmem_count_CallCountsLoad = 1;
+constexpr int kAxiII_gmem_count_CallCountsLoad = 1;
 constexpr int kAxiBits_gmem_jac = 512;
 constexpr int kAxiWords_gmem_jac_CameraBlocksPackedObs = kRecordWords;
 constexpr int kAxiII_gmem_jac_CameraBlocksPackedObs = kTermII;

@@ -33,8 +33,8 @@ constexpr int kOutDepth = kMaxCameras * kCameraWords;    // gmem_out: e per came
 // Port demand (docs/vitis_handoff.md, "Port demand"): per bundle its word width, and per pipelined loop
 // that moves words over it, words per trip at the loop's requested II. Every stream has its own bundle.
 constexpr int kAxiBits_gmem_count = 32;
-constexpr int kAxiWords_gmem_count_ERhsPackedCheck = 1;
-constexpr int kAxiII_gmem_count_ERhsPackedCheck = 1;
+constexpr int kAxiWords_gmem_count_CallCountsLoad = 1;
+constexpr int kAxiII_gmem_count_CallCountsLoad = 1;
 constexpr int kAxiBits_gmem_obs = 32;
 constexpr int kAxiWords_gmem_obs_ERhsPackedObs = 1;
 constexpr int kAxiII_gmem_obs_ERhsPackedObs = kTermII;

@@ -31,8 +31,8 @@ constexpr int kEpsBDepth = kMaxPoints;           // gmem_epsb: eps_b per point
 // Port demand (docs/vitis_handoff.md, "Port demand"): per bundle its word width, and per pipelined loop
 // that moves words over it, words per trip at the loop's requested II. Every stream has its own bundle.
 constexpr int kAxiBits_gmem_count = 32;
-constexpr int kAxiWords_gmem_count_PointBlocksPackedCheck = 1;
-constexpr int kAxiII_gmem_count_PointBlocksPackedCheck = 1;
+constexpr int kAxiWords_gmem_count_PointGroupCountsLoad = 1;
+constexpr int kAxiII_gmem_count_PointGroupCountsLoad = 1;
 constexpr int kAxiBits_gmem_term = 32;
 constexpr int kAxiWords_gmem_term_PointBlocksPackedTrips = 1;
 constexpr int kAxiII_gmem_term_PointBlocksPackedTrips = kTermII;

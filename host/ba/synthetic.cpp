@@ -112,15 +112,7 @@ BalProblem banded(const SyntheticOptions& o, Normal& rng) {
     const int home = i < m ? i : static_cast<int>(rng.raw() % m);
     int views = o.min_views + static_cast<int>(rng.raw() % (o.max_views - o.min_views + 1));
     if (views > m) views = m;
-    for (int v = 0; v < views; ++v) {
-      const int j = (home + v) % m;
-      double x[2];
-      sba::project_point(&t.cameras[9 * j], &t.points[3 * i], x);
-      t.obs_camera.push_back(j);
-      t.obs_point.push_back(i);
-      t.observations.push_back(x[0] + o.noise_px * rng());
-      t.observations.push_back(x[1] + o.noise_px * rng());
-    }
+    for (int v = 0; v < views; ++v) observe(o, rng, t, (home + v) % m, i);
   }
   t.num_observations = static_cast<int>(t.obs_camera.size());
   return t;
