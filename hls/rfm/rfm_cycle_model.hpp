@@ -261,22 +261,63 @@ inline const StreamDatapath<Fpu>& stream_datapath(RfmResidual kind, RobustLoss l
   return stream_measured<Fpu>().pass[int(kind)][int(loss)];
 }
 
+// DSP48 of the stream architecture's datapath with its loops over matches at match_ii clocks per match: the
+// fused pass's and the Cauchy cost pass's operators, each shared match_ii ways (an estimate, not a synthesis
+// result), and the control and solver's one multiplier, adder, divider and square root with the fold's
+// L - 1 adders. The top has every residual and loss arm, so its figure is the largest over them.
+template <class T, class Fpu>
+inline int rfm_stream_dsp(RfmResidual kind, RobustLoss loss, int match_ii) {
+  constexpr int L = RfmTraits<T, Fpu>::kPassLanes;
+  OpCounts shared;
+  shared.add = 1 + (L - 1);
+  shared.mul = 1;
+  shared.div = 1;
+  shared.sqrt = 1;
+  const long pass = dsp_of<Fpu>(stream_datapath<Fpu>(kind, loss).ops);
+  const long cauchy = dsp_of<Fpu>(stream_measured<Fpu>().cauchy_cost.ops);
+  return int((pass + match_ii - 1) / match_ii + (cauchy + match_ii - 1) / match_ii + dsp_of<Fpu>(shared));
+}
+
+template <class T, class Fpu>
+inline int rfm_stream_top_dsp(int match_ii) {
+  int most = 0;
+TopDspResiduals:
+  for (int k = 0; k < 2; ++k)
+  TopDspLosses:
+    for (int l = 0; l < 3; ++l) {
+      const int d = rfm_stream_dsp<T, Fpu>(RfmResidual(k), RobustLoss(l), match_ii);
+      most = d > most ? d : most;
+    }
+  return most;
+}
+
+// The smallest II (1 .. 16) at which a stream top fits a part of `dsp_budget` DSP48 by the model above; 0
+// if none does. The shipped stream tops' kMatchII is this for the KC705 (ctest RfmPartFit).
+template <class T, class Fpu>
+inline int rfm_match_ii_that_fits(int dsp_budget) {
+MatchIiSearch:
+  for (int ii = 1; ii <= 16; ++ii)
+    if (rfm_stream_top_dsp<T, Fpu>(ii) <= dsp_budget) return ii;
+  return 0;
+}
+
 template <class T, class Fpu>
 inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
-                                                  RobustLoss loss = RobustLoss::kNone) {
+                                                  RobustLoss loss = RobustLoss::kNone, int match_ii = 1) {
   constexpr int P = kStreamParams;
   constexpr int L = RfmTraits<T, Fpu>::kPassLanes;  // the fused pass's lanes (rfm_traits.hpp)
   const StreamDatapath<Fpu>& d = stream_datapath<Fpu>(kind, loss);
   // The pass as written in rfm_objective_stream.hpp: the fused loop over the matches padded to whole
   // blocks of L, one per clock; StreamReduceSums, the kStreamSums lane sets folded by one L-input adder
   // tree, a sum per clock; StreamUnpackRows/Columns, one clock per entry of A and per row; with the Cauchy
-  // loss, cauchy_cost's second pass over the stored residuals and its final fold.
+  // loss, cauchy_cost's second pass over the stored residuals and its final fold. The two loops over
+  // matches take match_ii clocks per match.
   const long padded = ceil_div(n, L) * L;
   const long tree = FpuStructure<Fpu>::reduction_depth(L);
-  long pass = pipelined_loop_cycles(d.depth, 1, padded) + pipelined_loop_cycles(tree + 1, 1, kStreamSums) +
-              kStreamUpper + 2 * P;
+  long pass = pipelined_loop_cycles(d.depth, match_ii, padded) +
+              pipelined_loop_cycles(tree + 1, 1, kStreamSums) + kStreamUpper + 2 * P;
   const StreamDatapath<Fpu>& cauchy = stream_measured<Fpu>().cauchy_cost;
-  if (loss == RobustLoss::kCauchy) pass += pipelined_loop_cycles(cauchy.depth, 1, padded) + tree;
+  if (loss == RobustLoss::kCauchy) pass += pipelined_loop_cycles(cauchy.depth, match_ii, padded) + tree;
   const long gain = tree_dot_cycles<Fpu>(P) + Fpu::kAddLatency + Fpu::kDivLatency;  // h^T (mu h - g), rho
   const long accept = 1;  // state and A/g buffers swap
   const long damping_first = ceil_log2(P) * Fpu::kCmpLatency + Fpu::kMulLatency;
@@ -304,24 +345,18 @@ StreamStageTable:
   e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz, L);
   e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, true);
   rfm_sum_run(e, case1, case2);
-  // The fused datapath is fully pipelined: every operator is its own instance, and so are the fold's L - 1
-  // adders and the Cauchy cost pass's operators (the top has that loop whatever loss a run selects, as the
-  // datapath has every arm). The control and solver share one multiplier, one adder, one divider and one
-  // square root.
-  OpCounts shared;
-  shared.add = 1 + (L - 1);
-  shared.mul = 1;
-  shared.div = 1;
-  shared.sqrt = 1;
-  e.dsp = int(dsp_of<Fpu>(d.ops) + dsp_of<Fpu>(shared) + dsp_of<Fpu>(cauchy.ops));
+  // The Cauchy cost pass's operators are counted whatever loss a run selects: the top has that loop, as
+  // its datapath has every arm.
+  e.dsp = rfm_stream_dsp<T, Fpu>(kind, loss, match_ii);
   return e;
 }
 
+// match_ii: the stream top's clocks per match (its kMatchII); the seed tops run their loops at II 1.
 template <class T, RfmArch A, class Fpu>
 inline RfmCycleEstimate rfm_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
-                                           RobustLoss loss = RobustLoss::kNone) {
+                                           RobustLoss loss = RobustLoss::kNone, int match_ii = 1) {
   if (A == RfmArch::kSeed) return rfm_seed_cycle_estimate<T, Fpu>(n, case1, case2);
-  return rfm_stream_cycle_estimate<T, Fpu>(n, case1, case2, kind, loss);
+  return rfm_stream_cycle_estimate<T, Fpu>(n, case1, case2, kind, loss, match_ii);
 }
 
 }  // namespace lmhls

@@ -3,20 +3,23 @@
 //
 // @tparam T         scalar type
 // @tparam FpuTable  latency/DSP table (hls/fpu/fpu_traits.hpp); a user's part and clock go here
+// @tparam MatchII   clocks per match of the loops over matches (1: one match per clock)
 #pragma once
 
 #include "hls/fpu/fpu_traits.hpp"
 
 namespace lmhls {
 
-template <class T, class FpuTable = Kintex7Fpu200<T>>
+template <class T, class FpuTable = Kintex7Fpu200<T>, int MatchII = 1>
 struct RfmTraits {
   using Fpu = FpuTable;
   // Partial sums per accumulator: the adder latency, so one term enters per clock (seed Fig. 5-6).
   static constexpr int kLanes = FpuStructure<Fpu>::kAccumulatorLanes;
   // Initiation interval of the loops over matches (fused pass, residual operator, forward difference).
-  // 1 = one match per clock; a larger II lets the tool share operators (fewer DSPs, more cycles).
-  static constexpr int kMatchII = 1;
+  // 1 = one match per clock; a larger II lets the tool share operators (fewer DSPs, more cycles). The
+  // results do not depend on it: the lanes below do not change with II.
+  static_assert(MatchII >= 1, "at least one clock per match");
+  static constexpr int kMatchII = MatchII;
   // Lanes of the stream architecture's fused pass: at least the adder latency (one term per clock per
   // sum), rounded up to a multiple of kSimdScalars so that the C-simulation build processes a block of
   // lanes as whole SIMD vectors (rfm_objective_stream.hpp). 32 bytes = one AVX2 register, two SSE2

@@ -47,7 +47,7 @@ extern "C" int rfm_lm_stream_float_m1024(
 #pragma HLS INTERFACE mode=s_axilite port=max_iterations bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=fd_relative_step bundle=control
 #pragma HLS INTERFACE mode=s_axilite port=return bundle=control
-  return lmhls::tops::run_rfm_lm_top<float, cfg::kMaxMatches, lmhls::RfmArch::kStream>(
+  return lmhls::tops::run_rfm_lm_top<float, cfg::kMaxMatches, lmhls::RfmArch::kStream, cfg::kMatchII>(
       matches, f_init, f_out, counters, costs, n, residual, weight1, weight2, solver, loss, loss_scale, tau, epsilon,
       max_iterations, fd_relative_step);
 }

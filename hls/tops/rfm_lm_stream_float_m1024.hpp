@@ -10,6 +10,9 @@ namespace tops {
 namespace rfm_lm_stream_float_m1024_config {
 using Scalar = float;
 constexpr int kMaxMatches = 1024;
+// Clocks per match of the loops over matches: the smallest II at which the design fits the part by the
+// DSP model (rfm_cycle_model.hpp, rfm_match_ii_that_fits; ctest RfmPartFit holds the two equal).
+constexpr int kMatchII = 2;
 constexpr int kMatchWords = rfm_match_words<Scalar>(kMaxMatches);  // m_axi depth of `matches`, 512-bit words
 // m_axi port demand (docs/vitis_handoff.md, "Port demand"): bundle gmem carries 512-bit words; the load
 // loop LoadMatches (hls/rfm/rfm_match_buffer.hpp) reads one word per trip at II = 1.

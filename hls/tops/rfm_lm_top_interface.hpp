@@ -23,9 +23,9 @@ constexpr int kRfmCostWords = 3;
 
 constexpr int kRfmFWords = 9;  // F_init / F_out, row-major, m2^T F m1 = 0
 
-// The body every RFM top shares: register values into RfmParams, the kernel, results into the small
-// output arrays. Returns the LmStatus code.
-template <class T, int MaxMatches, RfmArch Arch>
+// The body every RFM top shares: register values into RfmParams, the kernel (its loops over matches at
+// MatchII clocks per match), results into the small output arrays. Returns the LmStatus code.
+template <class T, int MaxMatches, RfmArch Arch, int MatchII>
 inline int run_rfm_lm_top(const RfmMatchWord<T> matches[rfm_match_words<T>(MaxMatches)], const T f_init[kRfmFWords], T f_out[kRfmFWords],
                           int counters[kRfmCounterWords], T costs[kRfmCostWords], int n, int residual, T weight1,
                           T weight2, int solver, int loss, T loss_scale, T tau, T epsilon, int max_iterations,
@@ -41,7 +41,8 @@ inline int run_rfm_lm_top(const RfmMatchWord<T> matches[rfm_match_words<T>(MaxMa
   params.lm.loss = static_cast<RobustLoss>(loss);
   params.lm.loss_scale = loss_scale;
   params.lm.fd_relative_step = fd_relative_step;
-  const RfmResult<T> r = rfm_lm_kernel_words<T, MaxMatches, Arch>(matches, n, f_init, params, f_out);
+  const RfmResult<T> r =
+      rfm_lm_kernel_words<T, MaxMatches, Arch, RfmTraits<T, Kintex7Fpu200<T>, MatchII>>(matches, n, f_init, params, f_out);
   counters[kRfmCounterIterations] = r.lm.counters.iterations;
   counters[kRfmCounterCase1] = r.lm.counters.case1;
   counters[kRfmCounterCase2] = r.lm.counters.case2;

@@ -27,7 +27,7 @@ const CsimTops& csim_tops() {
     CsimTops t;
 #define LMHLS_ADD_RFM_TOP(name, arch, scalar)                                                                   \
   t.add(RfmTop{#name, RfmArch::arch, sizeof(scalar) == 4, tops::name##_config::kMaxMatches,                   \
-               tops::name##_config::kMatchWords},                                                             \
+               tops::name##_config::kMatchWords, tops::name##_config::kMatchII},                              \
         &csim_##name);
     LMHLS_SHIPPED_RFM_TOPS(LMHLS_ADD_RFM_TOP)
 #undef LMHLS_ADD_RFM_TOP

@@ -22,6 +22,7 @@ struct RfmTop {
   bool single_precision;  // float (true) or double
   int max_matches;
   int match_words;        // m_axi depth of its `matches` port, 512-bit words
+  int match_ii;           // clocks per match of its loops over matches (kMatchII)
 };
 
 // Every shipped RFM top, in list order.

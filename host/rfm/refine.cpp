@@ -113,7 +113,10 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   out.case2 = r.lm.counters.case2;
   for (int k = 0; k < 9; ++k) F_refined_n(k / 3, k % 3) = double(F_out[k]);
 
-  const RfmCycleEstimate est = rfm_cycle_estimate<T, A, Fpu>(n, r.lm.counters.case1, r.lm.counters.case2, params.residual, params.lm.loss);
+  // Priced as the shipped top of this architecture and precision runs its loops (its kMatchII).
+  const int match_ii = device::rfm_top_for(A, single).match_ii;
+  const RfmCycleEstimate est = rfm_cycle_estimate<T, A, Fpu>(n, r.lm.counters.case1, r.lm.counters.case2,
+                                                             params.residual, params.lm.loss, match_ii);
   HwModel& hw = out.hw_model;
   hw.arch = A == RfmArch::kSeed ? "seed" : "stream";
   hw.precision = sizeof(T) == 4 ? "float" : "double";

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "hls/rfm/rfm_cycle_model.hpp"
+#include "host/device/rfm_top.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/synthetic_two_view.hpp"
 
@@ -118,6 +119,61 @@ TEST(StreamModelPin, DoubleStagesTotalsAndDsp) {
                  {938, 57, 0, 0, 0, 35, 1342, 60}};
   check_pinned<double, F64>(p);
   EXPECT_EQ((lmhls::rfm_stream_cycle_estimate<double, F64>(573, 3, 1).total), 9588 + 410);
+}
+
+// At II = k the fused loop over the padded matches takes (k - 1) (padded - 1) clocks more per pass (one
+// pass per evaluation: the first iteration's and every later one's), and the datapath's operators are
+// shared k ways: its DSP48 fall to ceil(pass / k) + ceil(cauchy / k) + the shared control.
+TEST(StreamModelPin, MatchIiStretchesTheLoopsOverMatchesAndSharesTheirOperators) {
+  const int n = 573, L = lmhls::RfmTraits<float, F32>::kPassLanes;
+  const long padded = (n + L - 1) / L * L;
+  const auto e1 = lmhls::rfm_stream_cycle_estimate<float, F32>(n, 3, 1, lmhls::RfmResidual::kSymmetric,
+                                                               lmhls::RobustLoss::kNone, 1);
+  const auto e3 = lmhls::rfm_stream_cycle_estimate<float, F32>(n, 3, 1, lmhls::RfmResidual::kSymmetric,
+                                                               lmhls::RobustLoss::kNone, 3);
+  EXPECT_EQ(e3.first[0] - e1.first[0], 2 * (padded - 1));
+  EXPECT_EQ(e3.case1[0] - e1.case1[0], 2 * (padded - 1));
+  EXPECT_EQ(e3.total - e1.total, 4 * 2 * (padded - 1));  // 1 first + 2 further case-1 + 1 case-2 passes
+  const long pass = lmhls::dsp_of<F32>(lmhls::stream_datapath<F32>(lmhls::RfmResidual::kSymmetric,
+                                                                   lmhls::RobustLoss::kNone).ops);
+  const long cauchy = lmhls::dsp_of<F32>(lmhls::stream_measured<F32>().cauchy_cost.ops);
+  EXPECT_EQ(e1.dsp - e3.dsp, pass + cauchy - (pass + 2) / 3 - (cauchy + 2) / 3);
+}
+
+// The shipped stream tops run their loops over matches at the smallest II at which every residual and loss
+// arm fits the KC705's DSP48 by the model (hls/tops/shipped_tops.txt, MatchII), and the refinement's
+// hardware figure is of that top.
+TEST(RfmPartFit, TheShippedStreamTopsRunAtTheSmallestIiThatFits) {
+  const int budget = lmhls::Kc705Memory::kDsp48Slices;
+  const int ii_float = lmhls::device::rfm_top_for(lmhls::RfmArch::kStream, true).match_ii;
+  const int ii_double = lmhls::device::rfm_top_for(lmhls::RfmArch::kStream, false).match_ii;
+  EXPECT_EQ(ii_float, (lmhls::rfm_match_ii_that_fits<float, F32>(budget)));
+  EXPECT_EQ(ii_double, (lmhls::rfm_match_ii_that_fits<double, F64>(budget)));
+  EXPECT_LE((lmhls::rfm_stream_top_dsp<float, F32>(ii_float)), budget);
+  EXPECT_LE((lmhls::rfm_stream_top_dsp<double, F64>(ii_double)), budget);
+  if (ii_float > 1) {
+    EXPECT_GT((lmhls::rfm_stream_top_dsp<float, F32>(ii_float - 1)), budget);
+  }
+  if (ii_double > 1) {
+    EXPECT_GT((lmhls::rfm_stream_top_dsp<double, F64>(ii_double - 1)), budget);
+  }
+  for (const auto& top : lmhls::device::shipped_rfm_tops()) {
+    if (top.arch == lmhls::RfmArch::kSeed) {
+      EXPECT_EQ(top.match_ii, 1) << top.name << ": the seed model is of II 1";
+    }
+  }
+
+  const lmhls::TwoView tv = lmhls::make_two_view(lmhls::TwoViewSpec{});
+  for (auto prec : {lmhls::Precision::kFloat, lmhls::Precision::kDouble}) {
+    lmhls::RefineOptions o;
+    o.arch = lmhls::RfmArch::kStream;
+    o.precision = prec;
+    o.residual = lmhls::RfmResidual::kSampson;
+    o.loss = lmhls::RobustLoss::kCauchy;
+    const lmhls::RefineResult r = lmhls::refine_fundamental(tv.noisy, lmhls::eight_point_fundamental(tv.noisy), o);
+    EXPECT_TRUE(r.hw_model.fits_part) << r.precision << ": " << r.hw_model.dsp_estimate << " DSP";
+    EXPECT_LE(r.hw_model.dsp_estimate, budget);
+  }
 }
 
 // Iterations (case 1, case 2) of the stream core on the synthetic sets of the end-to-end test.
