@@ -663,6 +663,19 @@ constexpr int tops_beside_engine_dsp() {
 // DSP48E1 slices of the seed's board part, the budget the engine variant and the tops beside it share.
 constexpr int kKc705Dsp = Kc705Memory::kDsp48Slices;
 
+// Multipliers of the S-tile engine's 9x9x3 MAC array shared TermII ways (243 / TermII), and its DSP48:
+// as many multipliers and adders (81 cells x (2 adders of the 3-term tree + 1 accumulator adder), shared
+// TermII ways), and FoldWidth fold trees of lanes - 1 adders plus a U* subtractor each.
+template <int TermII>
+constexpr int s_tile_mac_units() {
+  return (kUBlock * kPnp + TermII - 1) / TermII;
+}
+template <class Fpu, int FoldWidth, int TermII>
+constexpr int s_tile_engine_dsp() {
+  return s_tile_mac_units<TermII>() * (Fpu::kMulDsp + Fpu::kAddDsp) +
+         FoldWidth * lanes_at_ii<Fpu, TermII>() * Fpu::kAddDsp;
+}
+
 // One LM iteration (the full Algorithm 1 pass) on a problem with the given layout arrays; the S tiles in
 // the calls s_tile_calls describes (default: one call of every pair).
 template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
@@ -738,14 +751,11 @@ ModelCollectSteps:
     rep.bram18k_design += rep.cost[k].bram18k;
   }
   const long engine = rep.steps.cycles[kStepSTiles];
-  rep.mac_units = (kUBlock * kPnp + TermII - 1) / TermII;
+  rep.mac_units = s_tile_mac_units<TermII>();
   rep.useful_macs = terms * kUBlock * kPnp;
   rep.mac_utilisation =
       engine > 0 ? static_cast<double>(rep.useful_macs) / (static_cast<double>(rep.mac_units) * engine) : 0.0;
-  // 243 / TermII multipliers and as many adders (81 cells x (2 adders of the 3-term tree + 1 accumulator
-  // adder), shared TermII ways), and FoldWidth fold trees of lanes - 1 adders plus a U* subtractor each.
-  rep.engine_dsp = rep.mac_units * (Fpu::kMulDsp + Fpu::kAddDsp) +
-                   FoldWidth * lanes_at_ii<Fpu, TermII>() * Fpu::kAddDsp;
+  rep.engine_dsp = s_tile_engine_dsp<Fpu, FoldWidth, TermII>();
   return rep;
 }
 

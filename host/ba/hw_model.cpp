@@ -9,13 +9,28 @@
 namespace lmhls::ba {
 namespace {
 
-// The iteration's model with the S-tile engine sharing its multipliers over II clocks per term, its S tiles
-// in `calls`.
+// The S-tile engine sharing its multipliers over II clocks per term, its S tiles in `calls`: the one step
+// of the iteration's model that depends on II (the other steps are the full model's, rep).
+struct EngineVariant {
+  long cycles = 0;  // the S-tile step's modeled cycles
+  int dsp = 0;
+  long total = 0;   // the iteration's modeled cycles with this engine
+  double mac_utilisation = 0;
+};
+
 template <class Fpu, int II>
-sba::SbaCycleReport variant(const Visibility& vis, const sba::STileCalls& calls) {
-  return sba::sba_iteration_cycles<Fpu, sba::kSTileFoldWidth, II>(vis.m, vis.n, vis.cam_ptr.data(),
-                                                                  vis.point_ptr.data(), vis.num_pairs(),
-                                                                  vis.pair_ptr.data(), calls);
+EngineVariant variant(const Visibility& vis, const sba::STileCalls& calls, const sba::SbaCycleReport& rep) {
+  long compute_only = 0;
+  const StepCost c = sba::s_tile_engine_cost<Fpu, sba::kSTileFoldWidth, II, Kc705Memory>(
+      vis.m, vis.cam_ptr.data(), vis.num_pairs(), vis.pair_ptr.data(), &compute_only, calls);
+  EngineVariant v;
+  v.cycles = c.cycles;
+  v.dsp = sba::s_tile_engine_dsp<Fpu, sba::kSTileFoldWidth, II>();
+  v.total = rep.steps.total() - rep.steps.cycles[sba::kStepSTiles] + c.cycles;
+  v.mac_utilisation = c.cycles > 0 ? static_cast<double>(rep.useful_macs) /
+                                         (static_cast<double>(sba::s_tile_mac_units<II>()) * c.cycles)
+                                   : 0.0;
+  return v;
 }
 
 // The calls of the shipped S-tile top of this precision (plan_s_tile_call_shapes) as the model takes them
@@ -88,29 +103,28 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   const int engine_budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
   // TermII 1 .. 16: enough sharing for an engine to fit beside the other shipped tops in both precisions
   // (PartFit.TheShippedEngineTopsAreTheVariantsThatFit).
-  const sba::SbaCycleReport variants[] = {
-      variant<Fpu, 1>(vis, calls),  variant<Fpu, 2>(vis, calls),  variant<Fpu, 3>(vis, calls),
-      variant<Fpu, 4>(vis, calls),  variant<Fpu, 5>(vis, calls),  variant<Fpu, 6>(vis, calls),
-      variant<Fpu, 7>(vis, calls),  variant<Fpu, 8>(vis, calls),  variant<Fpu, 9>(vis, calls),
-      variant<Fpu, 10>(vis, calls), variant<Fpu, 11>(vis, calls), variant<Fpu, 12>(vis, calls),
-      variant<Fpu, 13>(vis, calls), variant<Fpu, 14>(vis, calls), variant<Fpu, 15>(vis, calls),
-      variant<Fpu, 16>(vis, calls)};
+  const EngineVariant variants[] = {
+      variant<Fpu, 1>(vis, calls, rep),  variant<Fpu, 2>(vis, calls, rep),  variant<Fpu, 3>(vis, calls, rep),
+      variant<Fpu, 4>(vis, calls, rep),  variant<Fpu, 5>(vis, calls, rep),  variant<Fpu, 6>(vis, calls, rep),
+      variant<Fpu, 7>(vis, calls, rep),  variant<Fpu, 8>(vis, calls, rep),  variant<Fpu, 9>(vis, calls, rep),
+      variant<Fpu, 10>(vis, calls, rep), variant<Fpu, 11>(vis, calls, rep), variant<Fpu, 12>(vis, calls, rep),
+      variant<Fpu, 13>(vis, calls, rep), variant<Fpu, 14>(vis, calls, rep), variant<Fpu, 15>(vis, calls, rep),
+      variant<Fpu, 16>(vis, calls, rep)};
   constexpr int kVariants = sizeof(variants) / sizeof(variants[0]);
   for (int k = 0; k < kVariants; ++k) {
-    if (variants[k].engine_dsp > engine_budget) continue;
+    if (variants[k].dsp > engine_budget) continue;
     res.kc705_term_ii = k + 1;
-    res.kc705_dsp = variants[k].engine_dsp;
-    res.kc705_engine_cycles = variants[k].steps.cycles[sba::kStepSTiles];
-    res.kc705_total_cycles = variants[k].steps.total();
+    res.kc705_dsp = variants[k].dsp;
+    res.kc705_engine_cycles = variants[k].cycles;
+    res.kc705_total_cycles = variants[k].total;
     res.kc705_mac_utilisation = variants[k].mac_utilisation;
     break;
   }
   for (int k = kVariants - 1; k >= 0 && res.kc705_term_ii > 0; --k) {
-    if (variants[k].engine_dsp > engine_budget ||
-        variants[k].steps.cycles[sba::kStepSTiles] > 1.01 * static_cast<double>(res.kc705_engine_cycles))
+    if (variants[k].dsp > engine_budget || variants[k].cycles > 1.01 * static_cast<double>(res.kc705_engine_cycles))
       continue;
     res.kc705_balanced_term_ii = k + 1;
-    res.kc705_balanced_dsp = variants[k].engine_dsp;
+    res.kc705_balanced_dsp = variants[k].dsp;
     break;
   }
 }
