@@ -266,6 +266,10 @@ struct STileCalls {
   const int* record_row;
   const int* record_terms;
   const int* row_obs;
+  // The top's on-chip buffers, fixed by its maxima whatever the problem: its Y row buffer's blocks
+  // (MaxRowObs) and its pair records (MaxPairs); 0 = sized by the problem (no top priced).
+  int max_row_obs;
+  int max_pairs;
 };
 
 // Cost of the packed S-tile engine (s_tile_engine_packed) on a layout, as its loops run in each of the
@@ -280,9 +284,10 @@ struct STileCalls {
 //                requests in flight bound it (axi_gather_ii, memory_model.hpp);
 //                fold: (La + reduction_depth(lanes) + La) + (81 / FoldWidth - 1);
 //                store: 1 + (W::kTile - 1), 64 W::kTile bytes
-// Each of those loops is one phase (they run one after the other). On chip: the Y row buffer (largest
-// n_j x 27 scalars in 27 banks), the copy of one call's pair records (P_c x 256 bits) and the m_axi ports'
-// buffers; accumulators, U*_j and the finished tile are registers.
+// Each of those loops is one phase (they run one after the other). On chip: the Y row buffer (MaxRowObs x
+// 27 scalars in 27 banks) and the copy of the pair records (MaxPairs x 256 bits) at the top's maxima when
+// the calls name them (else the problem's largest row and call), and the m_axi ports' buffers;
+// accumulators, U*_j and the finished tile are registers.
 template <class Fpu, int FoldWidth, int TermII, class Mem>
 StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int* pair_ptr, long* compute_only,
                             const STileCalls& calls) {
@@ -361,6 +366,8 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
                             2 * axi_port_buffer_bram18k(kRd, kBurst, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kBlock, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  if (calls.max_row_obs > 0) max_row = calls.max_row_obs;
+  if (calls.max_pairs > 0) max_call_pairs = calls.max_pairs;
   c.bram18k = bram18k_blocks(max_row * kWBlock, 8 * static_cast<int>(sizeof(T)), kWBlock) +
               bram18k_blocks(max_call_pairs, kPairBits, 1) + port_buffers;
   if (compute_only) *compute_only = c.compute_cycles;
@@ -375,7 +382,8 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
 //                call's groups of L K_g (K_g its longest list, at least 1), with 64 W::kPoint bytes in and
 //                64 bytes out per point, 8 bytes of records per term (64-bit bundle) and per term two
 //                gathers: 64 W::kBlock bytes of W and 64 W::kCamera of delta_a
-// Each loop is one phase. On chip: the counts and group lengths of one call and the m_axi ports' buffers.
+// Each loop is one phase. On chip: the top's copies of MaxPoints counts and group lengths (its arrays are
+// that size whatever a call holds) and the m_axi ports' buffers.
 template <class Fpu, class Mem>
 StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
   typedef typename FpuScalar<Fpu>::type T;
@@ -386,7 +394,7 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  const int most_points = for_each_call_run(n, point_ptr, kPointRunPoints, kPointRunTerms, [&](int first, int end) {
+  for_each_call_run(n, point_ptr, kPointRunPoints, kPointRunTerms, [&](int first, int end) {
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
     const long trips = point_group_trips(first, end, point_ptr, L);
     add_count_check_phase<Mem>(c, np, mhz);
@@ -398,7 +406,7 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
                                     axi_gather_ii<Mem>(Wd::kTermII), trips),
               tt, mhz);
   });
-  // On chip: a call's counts and group lengths, and the buffers the tops' m_axi options imply
+  // On chip: the counts and group lengths (MaxPoints), and the buffers the tops' m_axi options imply
   // (hls/tops/templates/sba_backsub.cpp.in): counts, point words and records read 16 requests x 16
   // beats, W and delta_a 64 requests x one block, delta_b written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
@@ -407,7 +415,8 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kBlock, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kCamera, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
-  c.bram18k = bram18k_blocks(most_points, 32, 1) + bram18k_blocks((most_points + L - 1) / L, 32, 1) + port_buffers;
+  c.bram18k = bram18k_blocks(kPointRunPoints, 32, 1) + bram18k_blocks((kPointRunPoints + L - 1) / L, 32, 1) +
+              port_buffers;
   return c;
 }
 
@@ -488,7 +497,8 @@ constexpr int y_blocks_dsp() {
 //                trips: (2 Lat + La) + II (trips - 1), point_group_trips of the call, with 4 bytes of records
 //                per term (32-bit bundle), a gather of 64 W::kTerm bytes per term, and 64 (W::kV + 1)
 //                bytes out per point
-// Each loop is one phase. On chip: the counts and group lengths of one call and the m_axi ports' buffers.
+// Each loop is one phase. On chip: the top's copies of MaxPoints counts and group lengths (its arrays are
+// that size whatever a call holds) and the m_axi ports' buffers.
 template <class Fpu, class Mem>
 StepCost point_blocks_packed_cost(int n, const int* point_ptr) {
   typedef typename FpuScalar<Fpu>::type T;
@@ -498,7 +508,7 @@ StepCost point_blocks_packed_cost(int n, const int* point_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  const int most_points = for_each_call_run(n, point_ptr, kPointRunPoints, kPointRunTerms, [&](int first, int end) {
+  for_each_call_run(n, point_ptr, kPointRunPoints, kPointRunTerms, [&](int first, int end) {
     const long np = end - first, terms = point_ptr[end] - point_ptr[first];
     add_count_check_phase<Mem>(c, np, mhz);
     PhaseTraffic<Mem> tt;
@@ -509,14 +519,15 @@ StepCost point_blocks_packed_cost(int n, const int* point_ptr) {
                                     point_group_trips(first, end, point_ptr, L)),
               tt, mhz);
   });
-  // On chip: a call's counts and group lengths, and the buffers the tops' m_axi options imply
+  // On chip: the counts and group lengths (MaxPoints), and the buffers the tops' m_axi options imply
   // (hls/tops/templates/sba_ptblocks.cpp.in): counts and records read 16 requests x 16 beats, point terms
   // 64 requests x one term, V and eps_b written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
   const long port_buffers = 2 * axi_port_buffer_bram18k(kRd, kBurst, 32) +
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kTerm, kWord) +
                             2 * axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
-  c.bram18k = bram18k_blocks(most_points, 32, 1) + bram18k_blocks((most_points + L - 1) / L, 32, 1) + port_buffers;
+  c.bram18k = bram18k_blocks(kPointRunPoints, 32, 1) + bram18k_blocks((kPointRunPoints + L - 1) / L, 32, 1) +
+              port_buffers;
   return c;
 }
 
@@ -537,7 +548,8 @@ constexpr int point_blocks_dsp() {
 //                records are read in order: no address waits on data, one latency ahead);
 //                fold: reduction_depth(L) + (54 - 1), the 54 sums one per clock;
 //                stores: W::kTile + W::kCamera words at one per clock (depth 1), U and eps_a out
-// Each loop is one phase. On chip: a call's counts and the m_axi ports' buffers (lanes are registers).
+// Each loop is one phase. On chip: the top's copy of MaxCameras counts (its array is that size whatever a
+// call holds) and the m_axi ports' buffers (lanes are registers).
 template <class Fpu, class Mem>
 StepCost camera_blocks_packed_cost(int m, const int* cam_ptr) {
   typedef typename FpuScalar<Fpu>::type T;
@@ -548,7 +560,7 @@ StepCost camera_blocks_packed_cost(int m, const int* cam_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  const int most_cameras = for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
+  for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
     add_count_check_phase<Mem>(c, end - first, mhz);
   ModelCameraBlocksCameras:
     for (int j = first; j < end; ++j) {
@@ -562,13 +574,13 @@ StepCost camera_blocks_packed_cost(int m, const int* cam_ptr) {
       add_phase(c, pipelined_loop_cycles(1, 1, Wd::kTile) + pipelined_loop_cycles(1, 1, Wd::kCamera), ts, mhz);
     }
   });
-  // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
+  // On chip: the counts (MaxCameras), and the buffers the tops' m_axi options imply (hls/tops/templates/
   // sba_camblocks.cpp.in): counts and records read 16 requests x 16 beats, W, the point terms, U and eps_a
   // written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
   const long port_buffers = axi_port_buffer_bram18k(kRd, kBurst, 32) + axi_port_buffer_bram18k(kRd, kBurst, kWord) +
                             4 * axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
-  c.bram18k = bram18k_blocks(most_cameras, 32, 1) + port_buffers;
+  c.bram18k = bram18k_blocks(kCameraRunCameras, 32, 1) + port_buffers;
   return c;
 }
 
@@ -591,7 +603,8 @@ constexpr int camera_blocks_dsp() {
 //                (32-bit bundle), 64 W::kBlock n_j bytes of Y and n_j gathers of one eps_b word;
 //                store: (Lat + reduction_depth(L) + La) + W::kStoreII (W::kCamera - 1), eps_a in and e
 //                out, 64 W::kCamera bytes each
-// Each loop is one phase. On chip: a call's counts and the m_axi ports' buffers (lanes are registers).
+// Each loop is one phase. On chip: the top's copy of MaxCameras counts (its array is that size whatever a
+// call holds) and the m_axi ports' buffers (lanes are registers).
 template <class Fpu, class Mem>
 StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
   typedef typename FpuScalar<Fpu>::type T;
@@ -602,7 +615,7 @@ StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
   constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
   const double mhz = Fpu::kClockMHz;
   StepCost c = zero_cost();
-  const int most_cameras = for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
+  for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
     add_count_check_phase<Mem>(c, end - first, mhz);
   ModelERhsCameras:
     for (int j = first; j < end; ++j) {
@@ -619,7 +632,7 @@ StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
                 ts, mhz);
     }
   });
-  // On chip: a call's counts, and the buffers the tops' m_axi options imply (hls/tops/templates/
+  // On chip: the counts (MaxCameras), and the buffers the tops' m_axi options imply (hls/tops/templates/
   // sba_erhs.cpp.in): counts, point indices, Y and eps_a read 16 requests x 16 beats, eps_b 64 requests x
   // one word, e written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
@@ -627,7 +640,7 @@ StepCost reduced_rhs_packed_cost(int m, const int* cam_ptr) {
                             2 * axi_port_buffer_bram18k(kRd, kBurst, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kPoint, kWord) +
                             axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
-  c.bram18k = bram18k_blocks(most_cameras, 32, 1) + port_buffers;
+  c.bram18k = bram18k_blocks(kCameraRunCameras, 32, 1) + port_buffers;
   return c;
 }
 
@@ -681,7 +694,7 @@ constexpr int s_tile_engine_dsp() {
 template <class Fpu, int FoldWidth = kSTileFoldWidth, int TermII = 1, class Mem = Kc705Memory>
 SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int* point_ptr, int num_pairs,
                                     const int* pair_ptr,
-                                    const STileCalls& s_tile_calls = STileCalls{0, nullptr, nullptr, nullptr, nullptr}) {
+                                    const STileCalls& s_tile_calls = STileCalls{0, nullptr, nullptr, nullptr, nullptr, 0, 0}) {
   typedef typename FpuScalar<Fpu>::type T;
   using Dp = SbaDepths<Fpu>;
   const long s = static_cast<long>(sizeof(T));

@@ -38,9 +38,11 @@ EngineVariant variant(const Visibility& vis, const sba::STileCalls& calls, const
 // Empty, with `why` set, when the run's terms are not listed (the matrix-free layout).
 struct STileCallArrays {
   std::vector<int> first_record, record_row, record_terms, row_obs;
+  int max_row_obs = 0, max_pairs = 0;  // the top's buffers (STileTop)
   sba::STileCalls view() const {
     return sba::STileCalls{first_record.empty() ? 0 : static_cast<int>(first_record.size()) - 1,
-                           first_record.data(), record_row.data(), record_terms.data(), row_obs.data()};
+                           first_record.data(), record_row.data(), record_terms.data(), row_obs.data(),
+                           max_row_obs, max_pairs};
   }
 };
 
@@ -52,7 +54,10 @@ STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string&
     return a;
   }
   const device::STileLayout layout{vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr, vis.term_y, vis.term_w};
-  for (const device::STileCallPlan& c : device::plan_s_tile_call_shapes(device::s_tile_top_for(single), layout)) {
+  const device::STileTop& top = device::s_tile_top_for(single);
+  a.max_row_obs = top.max_row_obs;
+  a.max_pairs = top.max_pairs;
+  for (const device::STileCallPlan& c : device::plan_s_tile_call_shapes(top, layout)) {
     a.first_record.push_back(static_cast<int>(a.record_row.size()));
     for (const sba::STilePair& r : c.pairs) {
       a.record_row.push_back(r.j);

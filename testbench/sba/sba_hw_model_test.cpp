@@ -85,8 +85,9 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // 11, dram ceil(18.57) = 19.
   expect_cost(r.cost[kStepCameraBlocks], 65 + 12068 + 68 + 13, 1 + 4000 + 0 + 11, 1 + 14286 + 0 + 19,
               65 + 14286 + 68 + 19, "camera_blocks");
-  // On chip: 1 count (1 BRAM18K), port buffers 1 (counts) + 15 (records) + 4 x 15 (W, point terms, U, eps_a).
-  EXPECT_EQ(r.cost[kStepCameraBlocks].bram18k, 1 + 76);
+  // On chip: the top's 4096 counts whatever the call holds (4096 x 32 bits: 8 BRAM18K of 512 words), port
+  // buffers 1 (counts) + 15 (records) + 4 x 15 (W, point terms, U, eps_a).
+  EXPECT_EQ(r.cost[kStepCameraBlocks].bram18k, 8 + 76);
   // point_blocks (packed top, one call: 1000 points <= 4096, 1000 terms <= 65536; II 4: per term a record
   // and a 2-word gather take 4/44.8 + 128/22.4 = 5.8 clocks; L = ceil(5 / 4) = 2 lanes). Size check:
   // 65 + 999 = 1064, 4000 B of counts on the 32-bit bundle: port 1000, dram ceil(89.29) = 90. Trips: 500
@@ -128,8 +129,8 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // 8, the largest multiple of the 4 words within it). Store (II 8, 2 words):
   // 64 + 15 + 5 + 8 = 92, eps_a and e 128 B each (port 2, dram ceil(5.71) = 6).
   expect_cost(r.cost[kStepReducedRhs], 65 + 8141 + 92, 1 + 4000 + 2, 1 + 8661 + 6, 65 + 8661 + 92, "e_rhs");
-  // On chip: 1 count (1 BRAM18K), port buffers 1 + 1 + 15 + 15 + 15 + 15.
-  EXPECT_EQ(r.cost[kStepReducedRhs].bram18k, 1 + 62);
+  // On chip: the top's 4096 counts (8 BRAM18K), port buffers 1 + 1 + 15 + 15 + 15 + 15.
+  EXPECT_EQ(r.cost[kStepReducedRhs].bram18k, 8 + 62);
   // s_solve (dim 9): column j = 0: 67 + 1 x 11 + 2 x 36 = 150; j = 1..7 (dot = j + 25, one pass):
   // 3 dot + 139 + dot + 11 = 4j + 250, summed 1862; j = 8 (no pass): 3 x 33 + 139 = 238. Total 2250.
   // Streams 648, 72, 72: port 11, dram ceil(792/44.8) = 18. Dense 9x9 on chip: 10 banks of 9 doubles.
@@ -144,8 +145,9 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // (4000 words) and delta_a 1000 x 128 B (2000 words): port 4000, dram ceil(200000/44.8 + 384000/22.4) =
   // ceil(4464.29 + 17142.86) = 21608.
   expect_cost(r.cost[kStepBackSubstitution], 1064 + 16189, 1000 + 4000, 90 + 21608, 1064 + 21608, "back_substitution");
-  // On chip: 1000 counts (2 BRAM18K) and 1000 group lengths (2), port buffers 1 + 15 + 2 + 15 + 15 + 15.
-  EXPECT_EQ(r.cost[kStepBackSubstitution].bram18k, 2 + 2 + 63);
+  // On chip: the top's 4096 counts (8 BRAM18K) and 4096 group lengths (one lane: 8), whatever the call
+  // holds, port buffers 1 + 15 + 2 + 15 + 15 + 15.
+  EXPECT_EQ(r.cost[kStepBackSubstitution].bram18k, 8 + 8 + 63);
   // DSP48: ceil((36 x 11 + 39 x 3) / 16) = ceil(32.06) = 33 in double; float ceil((36 x 3 + 39 x 2) / 8) =
   // ceil(23.25) = 24.
   EXPECT_EQ(back_sub_dsp<Fpu>(), 33);
@@ -228,7 +230,7 @@ TEST(SbaMemoryModel, STileCallsReloadTheirRowsAndHoldTheirOwnPairs) {
   const int split[3] = {0, 3, 4}, split_rows[4] = {0, 1, 1, 0};      // after (1,2): row 2 starts call 2
   const int row1_split[3] = {0, 2, 4}, row1_rows[4] = {0, 1, 0, 1};  // after (1,1): row 1 in both calls
   const auto tiles = [&](const int* first, const int* rows, int count) {
-    return sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr, STileCalls{count, first, rows, terms, row_obs})
+    return sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr, STileCalls{count, first, rows, terms, row_obs, 0, 0})
         .cost[kStepSTiles];
   };
   const StepCost a = tiles(one, one_rows, 1), b = tiles(split, split_rows, 2), c = tiles(row1_split, row1_rows, 2);
@@ -249,9 +251,17 @@ TEST(SbaMemoryModel, STileCallsReloadTheirRowsAndHoldTheirOwnPairs) {
   const StepCost whole = sba_iteration_cycles<Fpu>(1, 2, one_cam_ptr, point_ptr, 1, one_pair_ptr).cost[kStepSTiles];
   const StepCost chunks =
       sba_iteration_cycles<Fpu>(1, 2, one_cam_ptr, point_ptr, 1, one_pair_ptr,
-                                STileCalls{1, chunked_first, chunked_rows, chunked_terms, chunked_obs})
+                                STileCalls{1, chunked_first, chunked_rows, chunked_terms, chunked_obs, 0, 0})
           .cost[kStepSTiles];
   EXPECT_GT(chunks.compute_cycles, whole.compute_cycles) << "a second row load, pipeline fill, fold and store";
+  // Calls that name their top's buffers price them at its maxima, whatever the problem: a Y row buffer of
+  // 1024 x 27 doubles in 27 banks (1024 x 64 bits = 4 BRAM18K each: 108) and 2080 pair records of 256
+  // bits (29 BRAM18K), in place of the 2 x 27 doubles (27) and 4 records (1) this problem needs.
+  const StepCost at_maxima = sba_iteration_cycles<Fpu>(3, 4, cam_ptr, point_ptr, 4, pair_ptr,
+                                                       STileCalls{1, one, one_rows, terms, row_obs, 1024, 2080})
+                                 .cost[kStepSTiles];
+  EXPECT_EQ(at_maxima.cycles, a.cycles);
+  EXPECT_EQ(at_maxima.bram18k - a.bram18k, (108 + 29) - (27 + 1));
 }
 
 // The hook for the reduced solve: another solver's cost replaces the step and the totals (cycles, the
