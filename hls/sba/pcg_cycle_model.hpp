@@ -51,7 +51,7 @@ namespace sba {
 constexpr int kPcgRowMultipliers = 2 * kCnp;          // 18
 constexpr int kPcgAxiBits = 512;                      // bundle width of the S and block streams
 constexpr long kPcgInverseMacs = 9 * 9 * 9 / 6 + 2 * 9 * 9 * 9 / 3;  // Cholesky + 2 x 9 substitutions
-constexpr double kPcgBramShare = 0.5;                 // share of the part's BRAM the solve may use (assumed)
+constexpr double kPcgBramShare = 0.5;  // share of the part's BRAM the solve may use when nothing else is known
 
 struct PcgCycleReport {
   StepRoofline product;       // q = S p
@@ -73,8 +73,10 @@ struct PcgCycleReport {
 
 // @tparam T    word type (float or double): sizes the bytes and the BRAM words
 // @param m, num_pairs  cameras and S tiles
+// @param bram_budget   BRAM18K the solve may fill (what the design's other buffers leave of the part);
+//                      negative: kPcgBramShare of the part
 template <class T, class Fpu = Kintex7Fpu200<T>, class Mem = Kc705Memory>
-PcgCycleReport pcg_cycles(int m, int num_pairs) {
+PcgCycleReport pcg_cycles(int m, int num_pairs, long bram_budget = -1) {
   constexpr long w = sizeof(T);
   constexpr int bits = 8 * sizeof(T);
   constexpr long La = Fpu::kAddLatency, Lm = Fpu::kMulLatency, Ld = Fpu::kDivLatency, Ls = Fpu::kSqrtLatency;
@@ -87,7 +89,7 @@ PcgCycleReport pcg_cycles(int m, int num_pairs) {
   PcgCycleReport rep;
 
   // What goes on chip, in order of use per clock: vectors, then S, then the blocks.
-  const long budget = static_cast<long>(kPcgBramShare * Mem::kBram18kBlocks);
+  const long budget = bram_budget >= 0 ? bram_budget : static_cast<long>(kPcgBramShare * Mem::kBram18kBlocks);
   const long vec_blocks = 3 * bram18k_blocks(dim, bits, kCnp);
   const long s_blocks = bram18k_blocks(pairs * kUBlock, bits, kCnp);
   const long m_blocks = bram18k_blocks(static_cast<long>(m) * kUBlock, bits, kCnp);

@@ -1,6 +1,8 @@
 // The hardware model of an adjustment (hw_model.hpp).
 #include "host/ba/hw_model.hpp"
 
+#include <algorithm>
+
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
@@ -74,13 +76,16 @@ STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string&
 template <class T>
 void fill_hw_model(const Visibility& vis, BaResult& res) {
   using Fpu = Kintex7Fpu200<T>;
-  res.pcg_model = sba::pcg_cycles<T, Fpu>(vis.m, vis.num_pairs());
   res.s_solve_model = "dense_cholesky";
   const STileCallArrays call_arrays = s_tile_calls_of(vis, sizeof(T) == 4, res.s_tile_calls_problem);
   const sba::STileCalls calls = call_arrays.view();
   res.s_tile_calls = calls.count;
   const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
       vis.m, vis.n, vis.cam_ptr.data(), vis.point_ptr.data(), vis.num_pairs(), vis.pair_ptr.data(), calls);
+  // The PCG solve (when the run uses it, model_pcg_solve) takes the place of the dense solve; it may keep
+  // on chip what the other steps' buffers leave of the part.
+  const long others = rep.bram18k_design - rep.cost[sba::kStepSSolve].bram18k;
+  res.pcg_model = sba::pcg_cycles<T, Fpu>(vis.m, vis.num_pairs(), std::max(0L, Kc705Memory::kBram18kBlocks - others));
   res.clock_mhz = Fpu::kClockMHz;
   for (int s = 0; s < sba::kSbaSteps; ++s) {
     const StepCost& c = rep.cost[s];

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/pcg_cycle_model.hpp"
 #include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
@@ -43,6 +44,31 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
   EXPECT_NE(line.find("does not fit"), std::string::npos) << line;
   EXPECT_NE(line.find("the TermII 11 variant"), std::string::npos) << line;
   EXPECT_NE(line.find("TermII 11 design fits"), std::string::npos) << line;
+}
+
+// The PCG solve, which has no top, keeps on chip only what the other steps' buffers leave of the part: a
+// 49-camera problem whose every camera pair shares points (S of 1225 tiles, as Ladybug's) would keep S on
+// chip under a fixed half of the part (445 BRAM18K), over the part beside the tops' buffers; it streams S
+// from DDR3 instead, and the design fits.
+TEST(PartFit, ThePcgSolveTakesOnlyTheBramTheOtherStepsLeave) {
+  SyntheticOptions o;
+  o.cameras = 49;
+  o.points = 2000;
+  o.min_views = 49;
+  o.max_views = 49;
+  BaOptions opt;
+  opt.max_iterations = 2;
+  opt.solver = SolverKind::kPcg;
+  const BaResult r = bundle_adjust(make_synthetic(o).initial, opt);
+  ASSERT_EQ(r.s_solve_model, "pcg");
+  const long others = r.bram18k_design - r.pcg_model.bram18k;
+  EXPECT_LE(r.pcg_model.bram18k, Kc705Memory::kBram18kBlocks - others);
+  EXPECT_LE(r.bram18k_design, Kc705Memory::kBram18kBlocks);
+  const sba::PcgCycleReport half = sba::pcg_cycles<double>(49, 49 * 50 / 2);
+  EXPECT_TRUE(half.s_on_chip) << "under the fixed share S would be on chip";
+  EXPECT_GT(others + half.bram18k, Kc705Memory::kBram18kBlocks) << "and the design over the part";
+  EXPECT_FALSE(r.pcg_model.s_on_chip);
+  EXPECT_TRUE(model_fits_part(r)) << part_fit_line(r);
 }
 
 // The tops of one design share the part: an engine that fits alone (713 of 840) does not fit beside
