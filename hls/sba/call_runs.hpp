@@ -34,20 +34,16 @@ CallRunItems:
 }
 
 // Every call of a top over items 0 .. n - 1 as call_run_end cuts them: visit(first, end) once per call, in
-// order. Returns the most items one call holds (what the top's on-chip copies must hold). Host-side helper
-// of the cycle model, which prices the calls the host makes.
+// order. Host-side helper of the cycle model, which prices the calls the host makes.
 template <class Visit>
-inline int for_each_call_run(int n, const int ptr[], int max_items, int max_entries, Visit visit) {
-  int most = 0;
+inline void for_each_call_run(int n, const int ptr[], int max_items, int max_entries, Visit visit) {
 CallRuns:
   for (int first = 0; first < n;) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096
     const int end = call_run_end(first, n, ptr, max_items, max_entries);
-    most = end - first > most ? end - first : most;
     visit(first, end);
     first = end;
   }
-  return most;
 }
 
 // The camera-side packed tops' size check, before anything is written: the call's m counts read one per

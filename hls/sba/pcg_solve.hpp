@@ -233,15 +233,7 @@ TileProductPairs:
     const T* pj = p + kCnp * j;
     T col[L][kCnp];
 #pragma HLS ARRAY_PARTITION variable=col complete dim=0
-  TileProductClearLanes:
-    for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    TileProductClearCols:
-      for (int c = 0; c < kCnp; ++c) {
-#pragma HLS UNROLL
-        col[l][c] = T(0);
-      }
-    }
+    clear_lanes<T, kCnp, L>(col);
   TileProductRows:
     for (int r = 0; r < kCnp; ++r) {
 #pragma HLS PIPELINE II=1

@@ -113,8 +113,11 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   out.case2 = r.lm.counters.case2;
   for (int k = 0; k < 9; ++k) F_refined_n(k / 3, k % 3) = double(F_out[k]);
 
-  // Priced as the shipped top of this architecture and precision runs its loops (its kMatchII).
-  const int match_ii = device::rfm_top_for(A, single).match_ii;
+  // Priced as the shipped top that holds the n matches runs its loops (its kMatchII); past every top's
+  // MaxMatches, as the design of a top of this architecture and precision would (II 1 with none listed).
+  const device::RfmTop* top = device::rfm_top_holding(A, single, n);
+  const device::RfmTop* design = top ? top : device::rfm_top_holding(A, single, 0);
+  const int match_ii = design ? design->match_ii : 1;
   const RfmCycleEstimate est = rfm_cycle_estimate<T, A, Fpu>(n, r.lm.counters.case1, r.lm.counters.case2,
                                                              params.residual, params.lm.loss, match_ii);
   HwModel& hw = out.hw_model;
@@ -127,7 +130,7 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   hw.fits_part = est.dsp <= Kc705Memory::kDsp48Slices;
   for (int s = 0; s < kRfmStageCount; ++s) hw.per_stage.emplace_back(kRfmStageNames[s], est.per_stage[s]);
   hw.backend = device::backend_name(options.device.backend);
-  if (const device::RfmTop* top = device::rfm_top_holding(A, single, n)) {
+  if (top) {
     const device::TransferBytes moved = device::rfm_top_transfer_bytes<T>(*top, n, params);
     hw.top = top->name;
     hw.to_device_bytes = moved.to_device;
