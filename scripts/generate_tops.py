@@ -17,7 +17,8 @@ per trip as the memory paces them (memory_paced_ii in hls/fpu/memory_model.hpp, 
 same constants, which the tops static_assert against the kernels' own): @CAMBLOCKS_II@ (the camera
 blocks', per observation), @PTBLOCKS_II@ (the point blocks', per term), @TERM_II@ (the back
 substitution's, per term), @ERHS_II@ (the right-hand side's, per observation), @Y_II@ (the Y blocks', per
-observation) and @VINV_II@ (the inverses', per point).
+observation) and @VINV_II@ (the inverses', per point); @MEASURED_BITS@ is the width of a measured image
+point (two scalars) of the linearisation tops, whose II is their row's TermII.
 
 Usage: generate_tops.py [--list hls/tops/shipped_tops.txt] [--tops-dir DIR] [--check]
 """
@@ -63,12 +64,13 @@ def memory_paced_ii(c, min_ii, stream_bytes, gathers):
 
 
 def template_of(top):
-    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_camblocks, sba_ptblocks,
+    """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_jacobian, sba_camblocks, sba_ptblocks,
     sba_vinv, sba_yblocks, sba_erhs or sba_backsub."""
     if top["kernel"] == "rfm":
         return "rfm_lm"
     return {"backsub": "sba_backsub", "erhs": "sba_erhs", "yblocks": "sba_yblocks", "vinv": "sba_vinv",
-            "camblocks": "sba_camblocks", "ptblocks": "sba_ptblocks"}.get(top["arch"], "sba_stile")
+            "camblocks": "sba_camblocks", "ptblocks": "sba_ptblocks", "jacobian": "sba_jacobian"}.get(top["arch"],
+                                                                                                      "sba_stile")
 
 
 def values_of(top, memory):
@@ -102,9 +104,11 @@ def values_of(top, memory):
         v["POINT_TERM_WORDS"] = str(point_term)
         v["CAMBLOCKS_II"] = str(memory_paced_ii(c, max(record, block), 64 * (record + block + point_term), []))
         v["PTBLOCKS_II"] = str(memory_paced_ii(c, point_term, 4, [64 * point_term]))
-        if not re.match(r"stile_ii\d+$|camblocks$|ptblocks$|vinv$|yblocks$|erhs$|backsub$", top["arch"]):
-            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, camblocks, ptblocks, vinv, yblocks, erhs or "
-                             "backsub" %
+        measured = 2 * SCALAR_BITS[top["scalar"]] // 8
+        v["MEASURED_BITS"] = str(8 * measured)
+        if not re.match(r"stile_ii\d+$|camblocks$|ptblocks$|vinv$|yblocks$|erhs$|backsub$|jacobian$", top["arch"]):
+            raise ValueError("%s: sba arch '%s' is not stile_ii<N>, jacobian, camblocks, ptblocks, vinv, yblocks, "
+                             "erhs or backsub" %
                              (top["name"], top["arch"]))
     else:
         raise ValueError("%s: kernel '%s' is not rfm or sba" % (top["name"], top["kernel"]))

@@ -55,11 +55,11 @@ JlRows:
   fr.Jl[7] += b * w[0];
 }
 
-// Analytic A (2x9, row-major) and B (2x3) of one observation of the camera whose frame is given.
+// Analytic A (2x9, row-major) and B (2x3) of one observation of the camera whose frame is given; pr is
+// left holding the projection they were computed at (x^ = pr.x, as projection_error computes it).
 template <class T>
 inline void jacobian_blocks_analytic(const T cam[kCnp], const CameraFrame<T>& frame, const T X[kPnp], T A[kABlock],
-                                     T B[kBBlock]) {
-  Projection<T> pr;
+                                     T B[kBBlock], Projection<T>& pr) {
 JacobianCopyR:
   for (int k = 0; k < 9; ++k) {
 #pragma HLS UNROLL
@@ -113,6 +113,13 @@ JacobianRows:
   A[16] = f * pr.rho * py;
   A[8] = f * rho2 * px;
   A[17] = f * rho2 * py;
+}
+
+template <class T>
+inline void jacobian_blocks_analytic(const T cam[kCnp], const CameraFrame<T>& frame, const T X[kPnp], T A[kABlock],
+                                     T B[kBBlock]) {
+  Projection<T> pr;
+  jacobian_blocks_analytic(cam, frame, X, A, B, pr);
 }
 
 // The same for a lone observation: its camera's frame computed here.

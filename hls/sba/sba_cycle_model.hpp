@@ -47,6 +47,7 @@
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/camera_blocks.hpp"
+#include "hls/sba/jacobian_records.hpp"
 #include "hls/sba/point_blocks.hpp"
 #include "hls/sba/cost_sum.hpp"
 #include "hls/sba/reduced_rhs.hpp"
@@ -539,6 +540,60 @@ constexpr int point_blocks_dsp() {
   return (kPointTermScalars * Fpu::kAddDsp + PointBlocksWords<T>::kTermII - 1) / PointBlocksWords<T>::kTermII;
 }
 
+// Cost of the packed linearisation (jacobian_records_packed) as its top runs it, cut into the camera runs of
+// the shipped tops' calls: per call the count check; per camera its parameters' words (Lat + 1 + (W::kCamera
+// - 1)) and the prologue (R and J_l, kCameraPrologue), then the observation loop at II = TermII, each
+// trip reading the point index and the measurement in order, gathering the point's word (the gather waits
+// one latency more: 2 Lat in the depth) and writing the record; the loop's depth is the Jacobian's
+// (kJacobian) and the weight after it: |eps|^2, rho' (a division), its square root and the product.
+template <class Fpu, class Mem, int TermII = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII>
+StepCost jacobian_packed_cost(int m, const int* cam_ptr) {
+  typedef typename FpuScalar<Fpu>::type T;
+  typedef JacobianWords<T> Wd;
+  using Dp = SbaDepths<Fpu>;
+  constexpr long lat = Mem::kAxiLatency;
+  constexpr long wbytes = Mem::kMaxAxiWordBits / 8;
+  constexpr long meas = static_cast<long>(sizeof(ObservedPoint<T>));
+  const double mhz = Fpu::kClockMHz;
+  StepCost c = zero_cost();
+  for_each_call_run(m, cam_ptr, kCameraRunCameras, kCameraRunObs, [&](int first, int end) {
+    add_count_check_phase<Mem>(c, end - first, mhz);
+  ModelJacobianCameras:
+    for (int j = first; j < end; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
+      const long nj = cam_ptr[j + 1] - cam_ptr[j];
+      PhaseTraffic<Mem> tc, to;
+      tc.stream(wbytes * Wd::kCamera);
+      add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kCamera) + Dp::kCameraPrologue, tc, mhz);
+      to.stream(4 * nj, 32), to.stream(meas * nj, Wd::kMeasuredBits), to.stream(wbytes * Wd::kRecord * nj);
+      to.gather(nj, wbytes * Wd::kPoint);
+      const long depth = 2 * lat + Dp::kJacobian + (Dp::Lm + Dp::La) + Dp::Ld + Dp::Ls + Dp::Lm;
+      add_phase(c, pipelined_loop_cycles(depth, axi_gather_ii<Mem>(TermII), nj), to, mhz);
+    }
+  });
+  // On chip: the counts (MaxCameras), and the buffers the tops' m_axi options imply (hls/tops/templates/
+  // sba_jacobian.cpp.in): counts, point indices, cameras and measurements read 16 requests x 16 beats, the
+  // points 64 requests x one word, the records written 16 x 16.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
+  c.bram18k = bram18k_blocks(kCameraRunCameras, 32, 1) + 2 * axi_port_buffer_bram18k(kRd, kBurst, 32) +
+              axi_port_buffer_bram18k(kRd, kBurst, kWord) + axi_port_buffer_bram18k(kRd, kBurst, Wd::kMeasuredBits) +
+              axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kPoint, kWord) +
+              axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+  return c;
+}
+
+// DSP48 of the packed linearisation, counted from jacobian_record's code: the projection (18 multipliers,
+// 12 adders), dx/dp (12, 3), D (10, 2), G J_l (27, 18), A's rotation and B's rows (36, 24), the distortion
+// columns (11), the error (2 adders), |eps|^2 (2, 1), the weights of both losses (Huber c^2; Cauchy c^2 and
+// 1 + s / c^2: 2, 1) and the record times sqrt(rho') (26): 144 multipliers and 63 adders, shared TermII
+// ways; divisions and square roots are in LUTs (kDivDsp, kSqrtDsp), and the camera
+// prologue, which is not pipelined, is counted as one multiplier and one adder that its operations share
+// (an estimate, not a synthesis result).
+template <class Fpu, int TermII = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII>
+constexpr int jacobian_dsp() {
+  return (144 * Fpu::kMulDsp + 63 * Fpu::kAddDsp + TermII - 1) / TermII + Fpu::kMulDsp + Fpu::kAddDsp;
+}
+
 // Cost of the packed camera blocks (camera_blocks_packed) on a layout, cut into the camera runs of the
 // shipped tops' calls (call_run_end over cam_ptr), as its loops run (Lat = Mem::kAxiLatency,
 // W = CameraBlocksWords<T>, L = FpuStructure lanes, II = W::kTermII):
@@ -664,7 +719,8 @@ constexpr int back_sub_dsp() {
   return (36 * Fpu::kMulDsp + 39 * Fpu::kAddDsp + BackSubWords<T>::kTermII - 1) / BackSubWords<T>::kTermII;
 }
 
-// DSP48 of the shipped SBA tops beside the S-tile engine (camera and point blocks, V*^-1, Y, e, delta_b): one design
+// DSP48 of the shipped SBA tops beside the S-tile engine and the linearisation (camera and point blocks, V*^-1, Y,
+// e, delta_b), whose variants the hardware model chooses together (host/ba/hw_model.cpp): one design
 // holds them all at once (one xclbin, one block design), so the engine's variant gets the part's budget
 // less this.
 template <class Fpu>
@@ -702,13 +758,12 @@ SbaCycleReport sba_iteration_cycles(int m, int n, const int* cam_ptr, const int*
   SbaCycleReport rep;
   rep.steps.clear();
   const long nnz = cam_ptr[m];
-  long proj = 0, jac = 0;
+  long proj = 0;
 ModelCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=65536
     const long nj = cam_ptr[j + 1] - cam_ptr[j];
     proj += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kProjection, 1, nj);
-    jac += Dp::kCameraPrologue + pipelined_loop_cycles(Dp::kJacobian, 1, nj);
   }
   long terms = 0;
 ModelTerms:
@@ -728,12 +783,7 @@ ModelInitSteps:
     t.gather(nnz, 3 * s);
     add_phase(rep.cost[kStepProjection], proj, t, mhz);
   }
-  {  // jacobian
-    PhaseTraffic<Mem> t;
-    t.stream(9 * m * s), t.stream(mi), t.stream(oi), t.stream(18 * nnz * s), t.stream(6 * nnz * s);
-    t.gather(nnz, 3 * s);
-    add_phase(rep.cost[kStepJacobian], jac, t, mhz);
-  }
+  rep.cost[kStepJacobian] = jacobian_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.cost[kStepCameraBlocks] = camera_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.cost[kStepPointBlocks] = point_blocks_packed_cost<Fpu, Mem>(n, point_ptr);
   {  // augment: cameras, then points

@@ -71,7 +71,9 @@ std::vector<std::string> steps_over_bram(const BaResult& r) {
   return over;
 }
 
-int design_dsp(const BaResult& r) { return r.kc705_term_ii > 0 ? r.kc705_dsp + r.tops_beside_engine_dsp : 0; }
+int design_dsp(const BaResult& r) {
+  return r.kc705_term_ii > 0 ? r.kc705_dsp + r.kc705_jacobian_dsp + r.tops_beside_engine_dsp : 0;
+}
 
 bool model_fits_part(const BaResult& r) {
   return r.kc705_term_ii > 0 && r.s_tile_calls_problem.empty() && design_dsp(r) <= Kc705Memory::kDsp48Slices &&
@@ -94,10 +96,11 @@ std::string part_fit_line(const BaResult& r) {
   out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" +
          std::to_string(r.tops_beside_engine_dsp) + " DSP; steps without a top not counted) ";
   if (r.kc705_term_ii > 0)
-    out += "the TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) + " DSP makes " +
-           std::to_string(design_dsp(r)) + "; ";
+    out += "the TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) +
+           " DSP and the linearisation at II " + std::to_string(r.kc705_jacobian_ii) + " (" +
+           std::to_string(r.kc705_jacobian_dsp) + " DSP) make " + std::to_string(design_dsp(r)) + "; ";
   else
-    out += "no engine variant fits the DSP; ";
+    out += "no engine and linearisation variants fit the DSP together; ";
   out += bram + ": ";
   if (!r.s_tile_calls_problem.empty()) out += "no S-tile calls priced (" + r.s_tile_calls_problem + "); ";
   out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
@@ -112,6 +115,9 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"compute_cycles", s.compute_cycles}, {"port_cycles", s.port_cycles},
                      {"dram_cycles", s.dram_cycles}, {"bram18k", s.bram18k},
                      {"bound", s.bandwidth_bound ? "bandwidth" : "compute"}};
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const BaResult::DesignPair& p : r.kc705_pairs)
+    pairs.push_back({{"jacobian_ii", p.jacobian_ii}, {"term_ii", p.term_ii}, {"dsp_estimate", p.dsp}, {"cycles", p.cycles}});
   return {{"clock_mhz", r.clock_mhz},
                    {"per_iteration", steps},
                    {"s_engine",
@@ -131,6 +137,11 @@ nlohmann::json hw_model_json(const BaResult& r) {
                        {"balanced_term_ii", r.kc705_balanced_term_ii},
                        {"balanced_dsp_estimate", r.kc705_balanced_dsp}}},
                      {"device", device_json(r.backend, r.s_tile_use)}}},
+                   {"jacobian",
+                    {{"dsp_estimate", r.jacobian_dsp},
+                     {"kc705_fit",
+                      {{"ii", r.kc705_jacobian_ii}, {"dsp_estimate", r.kc705_jacobian_dsp}, {"cycles", r.kc705_jacobian_cycles}}},
+                     {"device", device_json(r.backend, r.jacobian_use)}}},
                    {"camera_blocks",
                     {{"dsp_estimate", r.camera_blocks_dsp}, {"device", device_json(r.backend, r.camera_blocks_use)}}},
                    {"point_blocks",
@@ -156,6 +167,9 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"full_rate_engine_dsp", r.s_engine_dsp},
                      {"fitting_term_ii", r.kc705_term_ii},
                      {"fitting_engine_dsp", r.kc705_dsp},
+                     {"fitting_jacobian_ii", r.kc705_jacobian_ii},
+                     {"fitting_jacobian_dsp", r.kc705_jacobian_dsp},
+                     {"pairs", pairs},
                      {"tops_beside_engine_dsp", r.tops_beside_engine_dsp},
                      {"design_dsp", design_dsp(r)},
                      {"s_tile_calls", r.s_tile_calls},

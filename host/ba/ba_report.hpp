@@ -20,9 +20,9 @@ namespace ba {
 // the reduced-solve model.
 nlohmann::json hw_model_json(const BaResult& r);
 
-// Whether a modeled design fits the part (Kc705Memory: DSP48 slices, BRAM18K): the S-tile engine variant
-// that fits the DSP budget beside the other shipped SBA tops (kc705_term_ii; design_dsp is the engine's
-// and theirs together, 0 when no variant fits) with the on-chip buffers of every step together
+// Whether a modeled design fits the part (Kc705Memory: DSP48 slices, BRAM18K): the S-tile engine and
+// linearisation variants that fit the DSP budget together beside the other shipped SBA tops (kc705_term_ii,
+// kc705_jacobian_ii; design_dsp is theirs and the others' together, 0 when no pair fits) with the on-chip buffers of every step together
 // (bram18k_design) within the BRAM; the steps whose own buffers exceed it; one line saying which engine
 // fits and whether the whole design does.
 int design_dsp(const BaResult& r);

@@ -36,6 +36,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/jacobian_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 
@@ -83,6 +84,10 @@ class Adjuster {
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
                                  " (the SBA tops from V*^-1 to the back substitution) have nothing to run: use --solver pcg, sparse or dense with it");
+    if (on_top && opt_.jacobian != sba::JacobianMode::kAnalytic)
+      fail(ExitCode::kUsage, std::string("--jacobian fd has no shipped top (the linearisation tops compute the "
+                                         "analytic Jacobian), so --backend ") +
+                                 device::backend_name(opt_.device.backend) + " cannot run it: use --jacobian analytic with it");
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -117,6 +122,8 @@ class Adjuster {
       back_sub_on_top_.emplace(opt_.device,
                                device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
       v_inverse_on_top_.emplace(opt_.device, vis_.n);
+      jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data());
+      res.jacobian_use = top_use(*jacobian_on_top_);
       camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.camera_blocks_use = top_use(*camera_blocks_on_top_);
       point_blocks_on_top_.emplace(opt_.device, device::PointRunLayout{vis_.n, vis_.point_ptr, vis_.point_obs});
@@ -293,6 +300,16 @@ class Adjuster {
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
   void linearize() {
     const int nnz = vis_.nnz;
+    // On the tops, the linearisation top writes the records the camera-blocks top reads: no A or B here.
+    if (jacobian_on_top_ && camera_blocks_on_top_ && tiles_) {
+      timed(sba::kStepJacobian,
+            [&] { jacobian_on_top_->run(cams_.data(), pts_.data(), opt_.loss, T(opt_.loss_scale)); });
+      timed(sba::kStepCameraBlocks,
+            [&] { camera_blocks_on_top_->run_records(jacobian_on_top_->records(), U_.data(), W_.data(), ea_.data()); });
+      timed(sba::kStepPointBlocks,
+            [&] { point_blocks_on_top_->run(camera_blocks_on_top_->point_terms(), V_.data(), eb_.data()); });
+      return;
+    }
     timed(sba::kStepJacobian, [&] {
       steps_->jacobian(cams_.data(), pts_.data(), opt_.jacobian, A_, B_);
       // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
@@ -602,6 +619,7 @@ class Adjuster {
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::optional<device::VInverseDevice<T>> v_inverse_on_top_;  // V*^-1
+  std::optional<device::JacobianDevice<T>> jacobian_on_top_;            // the Jacobian records
   std::optional<device::CameraBlocksDevice<T>> camera_blocks_on_top_;  // U, W, eps_a and the point terms
   std::optional<device::PointBlocksDevice<T>> point_blocks_on_top_;    // V and eps_b from the point terms
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks

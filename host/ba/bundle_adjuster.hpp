@@ -137,13 +137,25 @@ struct BaResult {
   int e_rhs_dsp = 0;     // of the right-hand-side top (e_rhs_dsp)
   int y_blocks_dsp = 0;  // of the Y-block top (y_blocks_dsp)
   int v_inverse_dsp = 0; // of the inverse top (v_inverse_dsp)
+  int jacobian_dsp = 0;       // of the linearisation top at its fastest II (jacobian_dsp)
   int camera_blocks_dsp = 0;  // of the camera-blocks top (camera_blocks_dsp)
   int point_blocks_dsp = 0;   // and of the point-blocks top (point_blocks_dsp)
-  int tops_beside_engine_dsp = 0;  // the six above: they share the part with the engine
-  // The fastest engine variant that fits the KC705's 840 DSP48 beside the other SBA tops (smallest TermII
-  // with engine DSP <= 840 - tops_beside_engine_dsp): its clocks per term, DSP, engine cycles, utilisation
-  // and iteration total. 0 when none does.
+  int tops_beside_engine_dsp = 0;  // the six from back_sub_dsp on: they share the part with the engine
+  // The fastest design that fits the KC705's 840 DSP48: the engine variant (TermII) and the linearisation
+  // variant (its II) chosen together, the pair of least modeled iteration cycles with engine DSP +
+  // linearisation DSP <= 840 - tops_beside_engine_dsp (both share their operators for DSP; the engine's
+  // terms outnumber the observations, so the engine usually gets the larger share). The engine's clocks per
+  // term, DSP, cycles, utilisation, the linearisation's II, DSP and cycles, and the iteration total. 0 when
+  // no pair fits.
   int kc705_term_ii = 0, kc705_dsp = 0;
+  int kc705_jacobian_ii = 0, kc705_jacobian_dsp = 0;
+  long kc705_jacobian_cycles = 0;
+  // Every pair the search weighed: per linearisation variant, the fastest engine beside it that fits.
+  struct DesignPair {
+    int jacobian_ii = 0, term_ii = 0, dsp = 0;  // dsp: the two together
+    long cycles = 0;                            // the linearisation's and the engine's together
+  };
+  std::vector<DesignPair> kc705_pairs;
   long kc705_engine_cycles = 0, kc705_total_cycles = 0;
   double kc705_mac_utilisation = 0;
   // The largest TermII that fits and reaches the same modeled engine cycles (within 1%) as kc705_term_ii:
@@ -168,7 +180,7 @@ struct BaResult {
   // Where the device steps ran (BaOptions::device): the camera and point blocks, V*^-1, the Y blocks, the S
   // tiles, the right-hand side and the back substitution.
   std::string backend = "template";
-  TopUse camera_blocks_use, point_blocks_use, v_inverse_use, y_use, s_tile_use, e_rhs_use, back_sub_use;
+  TopUse jacobian_use, camera_blocks_use, point_blocks_use, v_inverse_use, y_use, s_tile_use, e_rhs_use, back_sub_use;
   long linear_iterations = 0;  // CG iterations summed over the run (pcg)
   // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
   double peak_rss_mb = 0;

@@ -2,6 +2,10 @@
 #include "host/ba/hw_model.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
@@ -33,6 +37,38 @@ EngineVariant variant(const Visibility& vis, const sba::STileCalls& calls, const
                                          (static_cast<double>(sba::s_tile_mac_units<II>()) * c.cycles)
                                    : 0.0;
   return v;
+}
+
+// The linearisation sharing its operators over II clocks per observation: its step's cycles and DSP48.
+struct JacobianVariant {
+  int ii = 0;
+  long cycles = 0;
+  int dsp = 0;
+};
+
+template <class Fpu, int II>
+JacobianVariant jacobian_variant(const Visibility& vis) {
+  JacobianVariant v;
+  v.ii = II;
+  v.cycles = sba::jacobian_packed_cost<Fpu, Kc705Memory, II>(vis.m, vis.cam_ptr.data()).cycles;
+  v.dsp = sba::jacobian_dsp<Fpu, II>();
+  return v;
+}
+
+// Engine variants TermII 1 .. kEngineVariants: enough sharing for an engine to fit beside the other
+// shipped tops in both precisions (PartFit.TheShippedEngineTopsAreTheVariantsThatFit). Each is a template
+// instance; the tables give their DSP48 and their pricing by TermII - 1.
+constexpr int kEngineVariants = 48;
+template <class Fpu>
+using EngineVariantFn = EngineVariant (*)(const Visibility&, const sba::STileCalls&, const sba::SbaCycleReport&);
+
+template <class Fpu, int... K>
+std::array<EngineVariantFn<Fpu>, sizeof...(K)> engine_variant_table(std::integer_sequence<int, K...>) {
+  return {{&variant<Fpu, K + 1>...}};
+}
+template <class Fpu, int... K>
+constexpr std::array<int, sizeof...(K)> engine_dsp_table(std::integer_sequence<int, K...>) {
+  return {{sba::s_tile_engine_dsp<Fpu, sba::kSTileFoldWidth, K + 1>()...}};
 }
 
 // The calls of the shipped S-tile top of this precision (plan_s_tile_call_shapes) as the model takes them
@@ -109,34 +145,61 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.v_inverse_dsp = sba::v_inverse_dsp<Fpu>();
   res.camera_blocks_dsp = sba::camera_blocks_dsp<Fpu>();
   res.point_blocks_dsp = sba::point_blocks_dsp<Fpu>();
+  res.jacobian_dsp = sba::jacobian_dsp<Fpu>();
   res.tops_beside_engine_dsp = sba::tops_beside_engine_dsp<Fpu>();
-  const int engine_budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
-  // TermII 1 .. 16: enough sharing for an engine to fit beside the other shipped tops in both precisions
-  // (PartFit.TheShippedEngineTopsAreTheVariantsThatFit).
-  const EngineVariant variants[] = {
-      variant<Fpu, 1>(vis, calls, rep),  variant<Fpu, 2>(vis, calls, rep),  variant<Fpu, 3>(vis, calls, rep),
-      variant<Fpu, 4>(vis, calls, rep),  variant<Fpu, 5>(vis, calls, rep),  variant<Fpu, 6>(vis, calls, rep),
-      variant<Fpu, 7>(vis, calls, rep),  variant<Fpu, 8>(vis, calls, rep),  variant<Fpu, 9>(vis, calls, rep),
-      variant<Fpu, 10>(vis, calls, rep), variant<Fpu, 11>(vis, calls, rep), variant<Fpu, 12>(vis, calls, rep),
-      variant<Fpu, 13>(vis, calls, rep), variant<Fpu, 14>(vis, calls, rep), variant<Fpu, 15>(vis, calls, rep),
-      variant<Fpu, 16>(vis, calls, rep)};
-  constexpr int kVariants = sizeof(variants) / sizeof(variants[0]);
-  for (int k = 0; k < kVariants; ++k) {
-    if (variants[k].dsp > engine_budget) continue;
+  const int budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
+  // The engine shares its multipliers TermII ways: its DSP48 fall and its cycles rise with TermII (the
+  // compute term grows, the memory terms stay), so beside a given linearisation variant the fastest engine
+  // that fits is the smallest TermII within the DSP left. The pair of least iteration cycles over the
+  // linearisation at the memory's pace and shared 2, 4 and 8 times as many ways (multiples of its record's
+  // words, as its top requires) is the design; each engine variant is priced at most once.
+  static const std::array<EngineVariantFn<Fpu>, kEngineVariants> price =
+      engine_variant_table<Fpu>(std::make_integer_sequence<int, kEngineVariants>());
+  static constexpr std::array<int, kEngineVariants> engine_dsp =
+      engine_dsp_table<Fpu>(std::make_integer_sequence<int, kEngineVariants>());
+  std::map<int, EngineVariant> priced;
+  const auto engine = [&](int k) -> const EngineVariant& {
+    auto it = priced.find(k);
+    if (it == priced.end()) it = priced.emplace(k, price[static_cast<std::size_t>(k)](vis, calls, rep)).first;
+    return it->second;
+  };
+  constexpr int P = sba::JacobianWords<T>::kPacedII;
+  const JacobianVariant jacobians[] = {jacobian_variant<Fpu, P>(vis), jacobian_variant<Fpu, 2 * P>(vis),
+                                       jacobian_variant<Fpu, 4 * P>(vis), jacobian_variant<Fpu, 8 * P>(vis)};
+  const long jacobian_full = rep.steps.cycles[sba::kStepJacobian];
+  long best = -1;
+  for (const JacobianVariant& jv : jacobians) {
+    int k = 0;
+    while (k < kEngineVariants && engine_dsp[static_cast<std::size_t>(k)] + jv.dsp > budget) ++k;
+    if (k == kEngineVariants) continue;
+    const EngineVariant& ev = engine(k);
+    const long total = ev.total - jacobian_full + jv.cycles;
+    res.kc705_pairs.push_back({jv.ii, k + 1, jv.dsp + ev.dsp, jv.cycles + ev.cycles});
+    if (best >= 0 && total >= best) continue;
+    best = total;
     res.kc705_term_ii = k + 1;
-    res.kc705_dsp = variants[k].dsp;
-    res.kc705_engine_cycles = variants[k].cycles;
-    res.kc705_total_cycles = variants[k].total;
-    res.kc705_mac_utilisation = variants[k].mac_utilisation;
-    break;
+    res.kc705_dsp = ev.dsp;
+    res.kc705_engine_cycles = ev.cycles;
+    res.kc705_total_cycles = total;
+    res.kc705_mac_utilisation = ev.mac_utilisation;
+    res.kc705_jacobian_ii = jv.ii;
+    res.kc705_jacobian_dsp = jv.dsp;
+    res.kc705_jacobian_cycles = jv.cycles;
   }
-  for (int k = kVariants - 1; k >= 0 && res.kc705_term_ii > 0; --k) {
-    if (variants[k].dsp > engine_budget || variants[k].cycles > 1.01 * static_cast<double>(res.kc705_engine_cycles))
-      continue;
-    res.kc705_balanced_term_ii = k + 1;
-    res.kc705_balanced_dsp = variants[k].dsp;
-    break;
+  if (res.kc705_term_ii == 0) return;
+  // The balanced variant: the largest TermII whose engine is within 1 % of the chosen one's cycles (a
+  // bandwidth-bound engine loses nothing by sharing further), found by bisection over the rising cycles.
+  int lo = res.kc705_term_ii - 1, hi = kEngineVariants - 1;
+  const double limit = 1.01 * static_cast<double>(res.kc705_engine_cycles);
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    if (static_cast<double>(engine(mid).cycles) <= limit)
+      lo = mid;
+    else
+      hi = mid - 1;
   }
+  res.kc705_balanced_term_ii = lo + 1;
+  res.kc705_balanced_dsp = engine(lo).dsp;
 }
 
 template void fill_hw_model<float>(const Visibility& vis, BaResult& res);

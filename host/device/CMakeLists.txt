@@ -11,6 +11,7 @@ set(backsub_rows "")
 set(erhs_rows "")
 set(yblocks_rows "")
 set(vinv_rows "")
+set(jacobian_rows "")
 set(camblocks_rows "")
 set(ptblocks_rows "")
 set(top_sources "")
@@ -48,6 +49,8 @@ LMHLS_DEFINE_RFM_CSIM_ENTRY(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${clone
       string(APPEND vinv_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "yblocks")
       string(APPEND yblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "jacobian")
+      string(APPEND jacobian_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "camblocks")
       string(APPEND camblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "ptblocks")
@@ -75,6 +78,10 @@ ${rfm_rows}
 // X(name, scalar) for every shipped S-tile top, in list order.
 #define LMHLS_SHIPPED_SBA_TOPS(X) \\
 ${sba_rows}
+
+// X(name, scalar) for every shipped linearisation top, in list order.
+#define LMHLS_SHIPPED_JACOBIAN_TOPS(X) \\
+${jacobian_rows}
 
 // X(name, scalar) for every shipped camera-blocks top, in list order.
 #define LMHLS_SHIPPED_CAMBLOCKS_TOPS(X) \\
@@ -106,7 +113,7 @@ ${backsub_rows}
 # So does rfm_top.cpp, whose calls hand a lambda over its file-local argument block to run_top_call (gcc
 # warns of such a type in an included file: -Wsubobject-linkage).
 set_source_files_properties(${top_sources} rfm_top.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp e_rhs_top.cpp point_blocks_top.cpp point_runs.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp e_rhs_top.cpp jacobian_top.cpp point_blocks_top.cpp point_runs.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

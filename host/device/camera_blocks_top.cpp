@@ -63,35 +63,52 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
 
 template <class T>
 void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) {
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const CameraRunCall& call = plan_[c];
+    sba::pack_jacobian_records<T>(call.first_obs, static_cast<long>(call.obs_local.size()), A, B, error, jac_.data());
+    call_top(c, U, W, eps_a);
+  }
+}
+
+template <class T>
+void CameraBlocksDevice<T>::run_records(const AxiWord512<T>* records, T* U, T* W, T* eps_a) {
   typedef sba::CameraBlocksWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
-    int m = static_cast<int>(call.counts.size());
-    const long no = static_cast<long>(call.obs_local.size());
-    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
-    sba::pack_jacobian_records<T>(call.first_obs, no, A, B, error, jac_.data());
-    const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
-    using K = TopArg::Kind;
-    TopCall tc{top_.name,
-               {{K::kScalar, "m", &m, sizeof m},
-                {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
-                {K::kIn, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
-                {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
-                {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
-                {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
-                {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
-               0};
-    run_top_call(options_, tc, [&] {
-      return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(), pt_.data(),
-                                                               u_.data(), eps_a_.data());
-    });
-    require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
-    sba::unpack_blocks<T, sba::kWBlock, 1>(no, w_.data(), W + sba::kWBlock * static_cast<long>(call.first_obs));
-    std::copy(pt_.begin(), pt_.begin() + Wd::kPointTerm * no,
-              pt_all_.begin() + Wd::kPointTerm * static_cast<long>(call.first_obs));
-    sba::unpack_blocks<T, sba::kUBlock, 1>(m, u_.data(), U + sba::kUBlock * static_cast<long>(call.first_camera));
-    sba::unpack_blocks<T, sba::kCnp, 1>(m, eps_a_.data(), eps_a + sba::kCnp * static_cast<long>(call.first_camera));
+    const long first = Wd::kRecord * static_cast<long>(call.first_obs);
+    std::copy(records + first, records + first + Wd::kRecord * static_cast<long>(call.obs_local.size()), jac_.begin());
+    call_top(c, U, W, eps_a);
   }
+}
+
+template <class T>
+void CameraBlocksDevice<T>::call_top(std::size_t c, T* U, T* W, T* eps_a) {
+  typedef sba::CameraBlocksWords<T> Wd;
+  const CameraRunCall& call = plan_[c];
+  int m = static_cast<int>(call.counts.size());
+  const long no = static_cast<long>(call.obs_local.size());
+  std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+  const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
+  using K = TopArg::Kind;
+  TopCall tc{top_.name,
+             {{K::kScalar, "m", &m, sizeof m},
+              {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
+              {K::kIn, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
+              {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
+              {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
+              {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
+              {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
+             0};
+  run_top_call(options_, tc, [&] {
+    return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(),
+                                                                          pt_.data(), u_.data(), eps_a_.data());
+  });
+  require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
+  sba::unpack_blocks<T, sba::kWBlock, 1>(no, w_.data(), W + sba::kWBlock * static_cast<long>(call.first_obs));
+  std::copy(pt_.begin(), pt_.begin() + Wd::kPointTerm * no,
+            pt_all_.begin() + Wd::kPointTerm * static_cast<long>(call.first_obs));
+  sba::unpack_blocks<T, sba::kUBlock, 1>(m, u_.data(), U + sba::kUBlock * static_cast<long>(call.first_camera));
+  sba::unpack_blocks<T, sba::kCnp, 1>(m, eps_a_.data(), eps_a + sba::kCnp * static_cast<long>(call.first_camera));
 }
 
 template class CameraBlocksDevice<float>;

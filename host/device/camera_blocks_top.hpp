@@ -5,7 +5,8 @@
 // cut into the camera runs of camera_runs.hpp (those of the Y and e tops). Per call the host packs the
 // cameras' observation counts and their observations' Jacobian records (B, eps, A: one contiguous range of
 // the CCS order, pack_jacobian_records) and unpacks W, U and eps_a; the point terms stay in the top's words,
-// the point blocks' input (point_blocks_top.hpp). Each linearisation packs, calls and unpacks.
+// the point blocks' input (point_blocks_top.hpp). Each linearisation packs, calls and unpacks; with the
+// linearisation top (jacobian_top.hpp) the records are the ones that top wrote.
 #pragma once
 
 #include <vector>
@@ -38,6 +39,9 @@ class CameraBlocksDevice {
   // and the errors (2), flat as the host's kernels hold them; and each observation's point terms, in the
   // top's words (CameraBlocksWords<T>::kPointTerm per observation, CCS order), for the point blocks.
   void run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a);
+  // The same from the Jacobian records of every observation (CCS order, CameraBlocksWords<T>::kRecord
+  // words each) as the linearisation top writes them (jacobian_top.hpp).
+  void run_records(const AxiWord512<T>* records, T* U, T* W, T* eps_a);
   const AxiWord512<T>* point_terms() const { return pt_all_.data(); }
 
   const CameraBlocksTop& top() const { return top_; }
@@ -46,6 +50,8 @@ class CameraBlocksDevice {
   TransferBytes bytes_per_run() const { return bytes_; }
 
  private:
+  void call_top(std::size_t call, T* U, T* W, T* eps_a);  // call `call` on jac_ as packed, then unpack
+
   DeviceOptions options_;
   const CameraBlocksTop& top_;
   std::vector<CameraRunCall> plan_;

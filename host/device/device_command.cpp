@@ -12,6 +12,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/jacobian_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 #include "host/device/xrt_runtime.hpp"
@@ -27,6 +28,10 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
                 << (t.single_precision ? "float" : "double") << ", at most " << t.max_matches << " matches ("
                 << t.match_words << " words of 512 bits on its m_axi port)\n";
     auto scalar = [](bool single) { return single ? "float" : "double"; };
+    for (const device::JacobianTop& t : device::shipped_jacobian_tops())
+      std::cout << "  " << t.name << "  sba linearisation (errors and Jacobian records) " << scalar(t.single_precision)
+                << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call, one every "
+                << t.term_ii << " clocks\n";
     for (const device::CameraBlocksTop& t : device::shipped_camera_blocks_tops())
       std::cout << "  " << t.name << "  sba camera blocks (U, W, eps_a) " << scalar(t.single_precision)
                 << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call\n";

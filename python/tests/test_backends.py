@@ -79,7 +79,7 @@ def test_bundle_adjust_on_csim_matches_the_template(tmp_path):
     c = lmhls.bundle_adjust(*p, max_iterations=20, solver="sparse", backend="csim")
     assert c.final_cost == pytest.approx(t.final_cost, rel=1e-9)
     device = c.summary["hw_model"]["s_engine"]["device"]
-    assert device["backend"] == "csim" and device["top"] == "sba_stile_ii11_double_c64"
+    assert device["backend"] == "csim" and device["top"] == "sba_stile_ii13_double_c64"
     assert device["calls_per_step"] >= 3
     back_sub = c.summary["hw_model"]["back_substitution"]["device"]
     assert back_sub["top"] == "sba_backsub_double_p4096" and back_sub["calls_per_step"] == 1

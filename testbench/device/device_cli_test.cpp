@@ -90,10 +90,11 @@ TEST(DeviceCli, DeviceListsTheShippedTopsAndSaysWhatIsMissing) {
   const CliRun r = run("device", "env -u XILINX_XRT");
   EXPECT_EQ(r.code, 11) << r.out << r.err;
   for (const char* top : {"rfm_lm_seed_float_m1024", "rfm_lm_seed_double_m1024", "rfm_lm_stream_float_m1024",
-                          "rfm_lm_stream_double_m1024", "sba_camblocks_float_c4096", "sba_camblocks_double_c4096",
+                          "rfm_lm_stream_double_m1024", "sba_jacobian_float_c4096", "sba_jacobian_double_c4096",
+                          "sba_camblocks_float_c4096", "sba_camblocks_double_c4096",
                           "sba_ptblocks_float_p4096", "sba_ptblocks_double_p4096",
                           "sba_vinv_float_p262144", "sba_vinv_double_p262144", "sba_yblocks_float_o262144", "sba_yblocks_double_o262144",
-                          "sba_stile_ii3_float_c64", "sba_stile_ii11_double_c64", "sba_erhs_float_c4096",
+                          "sba_stile_ii4_float_c64", "sba_stile_ii13_double_c64", "sba_erhs_float_c4096",
                           "sba_erhs_double_c4096", "sba_backsub_float_p4096", "sba_backsub_double_p4096"})
     EXPECT_NE(r.out.find(top), std::string::npos) << r.out;
   const std::string said = r.out + r.err;

@@ -93,8 +93,8 @@ void expect_tiles_equal_flat_engine() {
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "tile " << e / 81 << " cell " << e % 81;
 }
 
-TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 3>(); }
-TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 11>(); }
+TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 4>(); }
+TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 13>(); }
 
 // The plan against small maxima, so that every limit cuts (and "chunks" a row buffer smaller than some
 // cameras' observations): every term of every pair in exactly one record of that pair, in a chunk of its
@@ -432,9 +432,12 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
     const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
     SCOPED_TRACE(single ? "float" : "double");
     EXPECT_EQ(b.backend, "csim");
-    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii3_float_c64" : "sba_stile_ii11_double_c64");
+    EXPECT_EQ(b.s_tile_use.top, single ? "sba_stile_ii4_float_c64" : "sba_stile_ii13_double_c64");
     EXPECT_GE(b.s_tile_use.calls, 3);
     EXPECT_GT(b.s_tile_use.to_device_bytes, 0);
+    EXPECT_EQ(b.jacobian_use.top, single ? "sba_jacobian_float_c4096" : "sba_jacobian_double_c4096");
+    EXPECT_EQ(b.jacobian_use.calls, 1);
+    EXPECT_GT(b.jacobian_use.from_device_bytes, 0);
     EXPECT_EQ(b.camera_blocks_use.top, single ? "sba_camblocks_float_c4096" : "sba_camblocks_double_c4096");
     EXPECT_EQ(b.camera_blocks_use.calls, 1);
     EXPECT_GT(b.camera_blocks_use.to_device_bytes, 0);
@@ -459,7 +462,7 @@ TEST(DeviceSTile, BundleAdjustmentOnCsimMatchesTheTemplate) {
 // the inverses (262144 points per call) takes several calls, and the run matches the template's with the
 // same solver as above. The problem has more parameters (67500) than residuals (45082), so its reduced
 // system is ill-conditioned: in float, whether a step after the first accepted one fails depends on the
-// roundings (the S tiles' lanes differ between TermII 3 and the template's TermII 1), so float is compared
+// roundings (the S tiles' lanes differ between TermII 4 and the template's TermII 1), so float is compared
 // over the first three LM steps (two rejected, one accepted), double over five.
 TEST(DeviceSTile, BundleAdjustmentAcrossCallsOnCsimMatchesTheTemplate) {
   ba::SyntheticOptions so;
@@ -478,7 +481,7 @@ TEST(DeviceSTile, BundleAdjustmentAcrossCallsOnCsimMatchesTheTemplate) {
     c.device.backend = Backend::kCsim;
     const ba::BaResult a = ba::bundle_adjust(p, t), b = ba::bundle_adjust(p, c);
     SCOPED_TRACE(single ? "float" : "double");
-    for (const ba::TopUse* u : {&b.camera_blocks_use, &b.y_use, &b.e_rhs_use})
+    for (const ba::TopUse* u : {&b.jacobian_use, &b.camera_blocks_use, &b.y_use, &b.e_rhs_use})
       EXPECT_EQ(u->calls, 2) << u->top << ": 4500 cameras in runs of at most 4096";
     for (const ba::TopUse* u : {&b.point_blocks_use, &b.back_sub_use})
       EXPECT_EQ(u->calls, 3) << u->top << ": 9000 points in runs of at most 4096";

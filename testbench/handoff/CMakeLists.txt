@@ -104,9 +104,9 @@ lmhls_add_reject_test(handoff_reject_ports_no_latency
 lmhls_add_reject_test(handoff_reject_ports_shared_bundle
   "sba_wrongii_float_c1: bundle gmem_blk carries ports y, w" ${ports_check})
 # The waiver cannot outlive the fix: a fitting top named by --expect-violation is rejected.
-lmhls_add_reject_test(handoff_reject_ports_stale_waiver "sba_stile_ii3_float_c64: expected to violate"
+lmhls_add_reject_test(handoff_reject_ports_stale_waiver "sba_stile_ii4_float_c64: expected to violate"
   ${py} ${scripts}/check_hls_ports.py --list ${LMHLS_SHIPPED_TOPS_FILE} --tops-dir ${PROJECT_SOURCE_DIR}/hls/tops
-  --hls ${PROJECT_SOURCE_DIR}/hls ${lmhls_ports_waived} --expect-violation sba_stile_ii3_float_c64)
+  --hls ${PROJECT_SOURCE_DIR}/hls ${lmhls_ports_waived} --expect-violation sba_stile_ii4_float_c64)
 # Scripts with the mistakes the checker exists for (absolute paths, unconditional -reset, C++17, default clock uncertainty).
 set(static_scripts ${CMAKE_CURRENT_SOURCE_DIR}/broken/scripts_static)
 set(static_check ${py} ${scripts}/check_hls_vendor_scripts.py --list ${static_scripts}/list.txt

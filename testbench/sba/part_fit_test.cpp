@@ -3,13 +3,16 @@
 // step together (one design holds them all) against the BRAM.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
+#include "host/device/jacobian_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
@@ -31,19 +34,25 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
   EXPECT_EQ(r.tops_beside_engine_dsp,
             r.camera_blocks_dsp + r.point_blocks_dsp + r.v_inverse_dsp + r.y_blocks_dsp + r.e_rhs_dsp +
                 r.back_sub_dsp);
-  EXPECT_EQ(r.kc705_term_ii, 11);
-  EXPECT_EQ(design_dsp(r), r.kc705_dsp + r.tops_beside_engine_dsp);
+  EXPECT_EQ(design_dsp(r), r.kc705_dsp + r.kc705_jacobian_dsp + r.tops_beside_engine_dsp);
+  ASSERT_GT(r.kc705_term_ii, 0);
+  EXPECT_EQ(r.kc705_term_ii, 17) << "on this problem the linearisation at II 16 beside TermII 17";
+  EXPECT_EQ(r.kc705_jacobian_ii, 16);
+  EXPECT_EQ(r.kc705_jacobian_dsp, 125);
   EXPECT_LE(design_dsp(r), Kc705Memory::kDsp48Slices);
   EXPECT_TRUE(model_fits_part(r));
   const nlohmann::json fit = hw_model_json(r)["fit"];
   EXPECT_TRUE(fit["fits"].get<bool>());
-  EXPECT_EQ(fit["fitting_term_ii"], 11);
+  EXPECT_EQ(fit["fitting_term_ii"], 17);
+  EXPECT_EQ(fit["fitting_jacobian_ii"], 16);
+  EXPECT_EQ(fit["pairs"].size(), 4u) << "the linearisation at 1, 2, 4 and 8 times the memory's pace";
   EXPECT_EQ(fit["design_dsp"], design_dsp(r));
   EXPECT_TRUE(fit["steps_over_bram18k_budget"].empty());
   const std::string line = part_fit_line(r);
   EXPECT_NE(line.find("does not fit"), std::string::npos) << line;
-  EXPECT_NE(line.find("the TermII 11 variant"), std::string::npos) << line;
-  EXPECT_NE(line.find("TermII 11 design fits"), std::string::npos) << line;
+  EXPECT_NE(line.find("the TermII 17 variant 237 DSP and the linearisation at II 16 (125 DSP)"), std::string::npos)
+      << line;
+  EXPECT_NE(line.find("TermII 17 design fits"), std::string::npos) << line;
 }
 
 // The PCG solve, which has no top, keeps on chip only what the other steps' buffers leave of the part: a
@@ -72,7 +81,8 @@ TEST(PartFit, ThePcgSolveTakesOnlyTheBramTheOtherStepsLeave) {
 }
 
 // The tops of one design share the part: an engine that fits alone (713 of 840) does not fit beside
-// 253 DSP of other tops, which the report said it did when it counted the engine only.
+// 213 DSP of other tops and a 40-DSP linearisation, which the report said it did when it counted the engine
+// only.
 // The model prices the S tiles in the shipped top's calls, a camera of more observations than the top's
 // 2048-observation row buffer cut into chunks; a matrix-free run, which lists no S-tile terms, gets no plan
 // and no design, and the line says why.
@@ -126,22 +136,54 @@ TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
   r.s_engine_dsp = 3537;
   r.kc705_term_ii = 5;
   r.kc705_dsp = 713;
-  r.tops_beside_engine_dsp = 253;
+  r.kc705_jacobian_ii = 8;
+  r.kc705_jacobian_dsp = 40;
+  r.tops_beside_engine_dsp = 213;
   r.hw_model = {{"total", 110, 0.55, 0, 0, 0, 100, false}};
   r.bram18k_design = 100;
   EXPECT_EQ(design_dsp(r), 966);
   EXPECT_FALSE(model_fits_part(r));
   const std::string line = part_fit_line(r);
-  EXPECT_NE(line.find("makes 966"), std::string::npos) << line;
+  EXPECT_NE(line.find("the linearisation at II 8 (40 DSP) make 966"), std::string::npos) << line;
   EXPECT_NE(line.find("NO variant fits"), std::string::npos) << line;
 }
 
-// Every shipped S-tile top is the variant the report prices: a model figure of a variant that is not
-// shipped would be of hardware that does not exist.
-TEST(PartFit, TheShippedEngineTopsAreTheVariantsThatFit) {
+// The shipped S-tile and linearisation tops are the pair the report prices, chosen by a stated rule: a
+// model figure of a variant that is not shipped would be of hardware that does not exist. The best pair
+// depends on the problem (the engine's terms per observation), so the tops are the pair of least regret:
+// the pair whose modeled cycles are worst least far above each problem's best, over a video-like banded
+// problem and a photo collection (the ratios are those of 500 and 3000 cameras to two decimals).
+BaResult model_only(VisibilityKind kind, int cameras, bool single) {
+  SyntheticOptions o;
+  o.visibility = kind;
+  o.cameras = cameras;
+  o.points = 100 * cameras;
+  o.seed = static_cast<std::uint64_t>(cameras);
+  BaOptions opt;
+  opt.max_iterations = 0;
+  opt.solver = SolverKind::kSparse;
+  opt.use_float = single;
+  return bundle_adjust(make_synthetic(o).initial, opt);
+}
+
+TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
   for (const bool single : {true, false}) {
     SCOPED_TRACE(single ? "float" : "double");
-    EXPECT_EQ(device::s_tile_top_for(single).term_ii, one_step(single).kc705_term_ii);
+    const BaResult problems[] = {model_only(VisibilityKind::kBanded, 100, single),
+                                 model_only(VisibilityKind::kCollection, 100, single)};
+    // Per pair (the same four linearisation variants on both), its worst ratio to a problem's best.
+    std::vector<double> worst(problems[0].kc705_pairs.size(), 0.0);
+    for (const BaResult& r : problems) {
+      ASSERT_EQ(r.kc705_pairs.size(), worst.size());
+      long best = r.kc705_pairs[0].cycles;
+      for (const BaResult::DesignPair& p : r.kc705_pairs) best = std::min(best, p.cycles);
+      for (std::size_t k = 0; k < worst.size(); ++k)
+        worst[k] = std::max(worst[k], static_cast<double>(r.kc705_pairs[k].cycles) / static_cast<double>(best));
+    }
+    const std::size_t pick = static_cast<std::size_t>(std::min_element(worst.begin(), worst.end()) - worst.begin());
+    EXPECT_EQ(device::s_tile_top_for(single).term_ii, problems[0].kc705_pairs[pick].term_ii);
+    EXPECT_EQ(device::jacobian_top_for(single).term_ii, problems[0].kc705_pairs[pick].jacobian_ii);
+    EXPECT_LT(worst[pick], 1.08) << "within 8 % of the best pair on either kind of problem";
   }
 }
 

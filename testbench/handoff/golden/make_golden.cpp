@@ -11,12 +11,16 @@
 //  * sba: a small visibility pattern with random blocks and S tiles summed in long double;
 //  * sba vinv: random SPD 3x3 blocks, their inverses by Gauss-Jordan in long double;
 //  * sba yblocks: random W blocks and V*^-1 of random points, Y in long double;
+//  * sba jacobian: a small scene (cameras, points, noisy measurements), each observation's weighted error
+//    and Jacobian blocks by forward-mode derivatives (Eigen AutoDiffScalar) of a Rodrigues projection in long
+//    double;
 //  * sba erhs: a small camera layout with random blocks and e from sums in long double;
 //  * sba backsub: a small point layout with random blocks and delta_b from sums in long double.
 // Inputs are rounded to float before anything is computed, so float and double tops see the same problem.
 #include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
+#include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
 #include <cmath>
@@ -446,6 +450,107 @@ bool write_sba_erhs(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba jacobian
+// The BAL projection written apart from the kernel's: the point rotated by Rodrigues' formula
+// X cos t + (w x X) sin t / t + w (w . X)(1 - cos t) / t^2 (the kernel forms R), then P = R X + t,
+// p = -P / P_z, x = f (1 + k1 rho + k2 rho^2) p.
+template <class S>
+void bal_project(const S c[9], const S X[3], S x[2]) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const S t2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+  const S t = sqrt(t2);
+  const S ct = cos(t), st = sin(t);
+  const S wx[3] = {c[1] * X[2] - c[2] * X[1], c[2] * X[0] - c[0] * X[2], c[0] * X[1] - c[1] * X[0]};
+  const S wd = c[0] * X[0] + c[1] * X[1] + c[2] * X[2];
+  S P[3];
+  for (int r = 0; r < 3; ++r) P[r] = X[r] * ct + wx[r] * (st / t) + c[r] * wd * ((S(1) - ct) / t2) + c[3 + r];
+  const S px = -P[0] / P[2], py = -P[1] / P[2];
+  const S rho = px * px + py * py;
+  const S fr = c[6] * (S(1) + c[7] * rho + c[8] * rho * rho);
+  x[0] = fr * px;
+  x[1] = fr * py;
+}
+
+bool write_sba_jacobian(const std::string& dir, const std::string& top) {
+  const int m = 6, np = 40;
+  std::mt19937 rng(37u);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto uni = [&](double lo, double hi) { return to_float(lo + (hi - lo) * u01(rng)); };
+  // Cameras: rotations of 0.1 to 1 rad, points 4 to 8 focal units in front (the kernel's p = -P / P_z:
+  // P_z < 0), small distortion; every value rounded to float.
+  std::vector<double> cams(9 * static_cast<std::size_t>(m)), pts(3 * static_cast<std::size_t>(np));
+  for (int j = 0; j < m; ++j) {
+    double* c = &cams[9 * static_cast<std::size_t>(j)];
+    double w[3] = {u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5};
+    const double len = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    const double theta = 0.1 + 0.9 * u01(rng);
+    for (int k = 0; k < 3; ++k) c[k] = to_float(w[k] / len * theta);
+    c[3] = uni(-0.2, 0.2), c[4] = uni(-0.2, 0.2), c[5] = uni(-7, -5);
+    c[6] = uni(400, 900), c[7] = uni(-0.1, 0.1), c[8] = uni(-0.1, 0.1);
+  }
+  for (auto& v : pts) v = uni(-1, 1);
+  // Camera lists of uneven length (camera 2 sees nothing), each camera's points ascending (CCS order); only
+  // observations whose depth and radius are within the header's bounds are kept.
+  std::vector<double> cam_ptr{0}, obs_point, measured;
+  typedef Eigen::Matrix<long double, 12, 1> Grad;
+  typedef Eigen::AutoDiffScalar<Grad> Ad;
+  std::vector<double> rec;
+  const int loss = 2;           // Cauchy (hls/common/robust_loss.hpp)
+  const double loss_scale = 4;  // px: residuals of 1 to 12 px below and above it
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i < np; ++i) {
+      if (j == 2 || rng() % 2 == 0) continue;
+      Ad c[9], X[3], x[2];
+      for (int k = 0; k < 9; ++k) c[k] = Ad(static_cast<long double>(cams[9 * j + k]), 12, k < 9 ? k : 0);
+      for (int k = 0; k < 3; ++k) X[k] = Ad(static_cast<long double>(pts[3 * i + k]), 12, 9 + k);
+      bal_project(c, X, x);
+      // The depth and radius of the header's bounds, from the plain projection.
+      long double cl[9], Xl[3], xl[2];
+      for (int k = 0; k < 9; ++k) cl[k] = cams[9 * j + k];
+      for (int k = 0; k < 3; ++k) Xl[k] = pts[3 * i + k];
+      bal_project(cl, Xl, xl);
+      const long double r = std::sqrt(xl[0] * xl[0] + xl[1] * xl[1]) / cl[6];
+      if (r > 0.5L) continue;
+      obs_point.push_back(i);
+      const double mx = to_float(static_cast<double>(x[0].value()) + (u01(rng) - 0.5) * 24);
+      const double my = to_float(static_cast<double>(x[1].value()) + (u01(rng) - 0.5) * 24);
+      measured.push_back(mx);
+      measured.push_back(my);
+      const long double e0 = mx - x[0].value(), e1 = my - x[1].value();
+      const long double s2 = e0 * e0 + e1 * e1;
+      const long double w = std::sqrt(1.0L / (1.0L + s2 / (loss_scale * loss_scale)));
+      // The record: B (2x3, row-major), eps, A (2x9): d x^ / d b and d x^ / d a.
+      for (int row = 0; row < 2; ++row)
+        for (int k = 0; k < 3; ++k) rec.push_back(static_cast<double>(w * x[row].derivatives()(9 + k)));
+      rec.push_back(static_cast<double>(w * e0));
+      rec.push_back(static_cast<double>(w * e1));
+      for (int row = 0; row < 2; ++row)
+        for (int k = 0; k < 9; ++k) rec.push_back(static_cast<double>(w * x[row].derivatives()(k)));
+    }
+    cam_ptr.push_back(static_cast<double>(obs_point.size()));
+  }
+  std::cerr << top << ": " << m << " cameras, " << np << " points, " << obs_point.size() << " observations\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
+  in.scalar("m", m);
+  in.scalar("np", np);
+  in.entry("cam_ptr", cam_ptr, 12);
+  in.entry("obs_point", obs_point, 12);
+  in.entry("cameras", cams, 9);
+  in.entry("points", pts, 3);
+  in.entry("measured", measured, 2);
+  in.scalar("loss", loss);
+  in.scalar("loss_scale", loss_scale);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": each observation's record B, eps, A times sqrt(rho'), by forward-mode");
+  out.comment("derivatives of a Rodrigues projection in long double.");
+  out.entry("rec_ref", rec, 13);
+  return in.close() && out.close();
+}
+
 // ---------------------------------------------------------------- sba camera blocks
 bool write_sba_camblocks(const std::string& dir, const std::string& top) {
   const int m = 7;
@@ -664,6 +769,7 @@ int main(int argc, char** argv) {
       cols >> arch;
       ok = arch == "backsub"     ? write_sba_backsub(dir, name)
            : arch == "camblocks" ? write_sba_camblocks(dir, name)
+           : arch == "jacobian"  ? write_sba_jacobian(dir, name)
            : arch == "ptblocks"  ? write_sba_ptblocks(dir, name)
            : arch == "erhs"      ? write_sba_erhs(dir, name)
            : arch == "yblocks"   ? write_sba_yblocks(dir, name)

@@ -1,0 +1,117 @@
+#include "host/device/jacobian_top.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hls/sba/s_tile_engine.hpp"
+#include "host/device/run_top.hpp"
+#include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
+#include "host/device/top_table.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// The signature every linearisation top shares (hls/tops/templates/sba_jacobian.hpp.in), its arrays as
+// pointers.
+template <class T>
+using JacobianTopFunction = int (*)(int, int, const int*, const int*, const AxiWord512<T>*, const AxiWord512<T>*,
+                                    const sba::ObservedPoint<T>*, int, T, AxiWord512<T>*);
+
+using JacobianTops = TopTable<JacobianTop, JacobianTopFunction>;
+
+const JacobianTops& jacobian_table() {
+  static const JacobianTops t = [] {
+    JacobianTops out;
+#define LMHLS_ADD_JACOBIAN_TOP(name, scalar)                                                                      \
+  out.add(JacobianTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs, \
+                      tops::name##_config::kMaxPoints, tops::name##_config::kTermII},                            \
+          &name);
+    LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_ADD_JACOBIAN_TOP)
+#undef LMHLS_ADD_JACOBIAN_TOP
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<JacobianTop>& shipped_jacobian_tops() { return jacobian_table().tops; }
+
+const JacobianTop& jacobian_top_for(bool single_precision) {
+  return jacobian_table().for_precision(single_precision, "linearisation");
+}
+
+template <class T>
+JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured)
+    : options_(options),
+      top_(jacobian_top_for(sizeof(T) == 4)),
+      plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
+  typedef sba::JacobianWords<T> Wd;
+  const long nnz = layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0;
+  measured_all_.resize(static_cast<std::size_t>(nnz));
+  for (long o = 0; o < nnz; ++o)
+    for (int k = 0; k < sba::kMnp; ++k) measured_all_[static_cast<std::size_t>(o)].v[k] = measured[sba::kMnp * o + k];
+  counts_.resize(static_cast<std::size_t>(top_.max_cameras));
+  obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
+  cameras_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
+  points_.resize(static_cast<std::size_t>(top_.max_points));
+  measured_.resize(static_cast<std::size_t>(top_.max_obs));
+  jac_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kRecord);
+  records_.resize(static_cast<std::size_t>(nnz) * Wd::kRecord);
+  const long word = sizeof(AxiWord512<T>), meas = sizeof(sba::ObservedPoint<T>);
+  for (const CameraRunCall& c : plan_) {
+    const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
+    bytes_.to_device += 4 * mc + 4 * no + word * (mc * Wd::kCamera + static_cast<long>(c.points.size())) + meas * no;
+    bytes_.from_device += word * Wd::kRecord * no;
+  }
+}
+
+template <class T>
+void JacobianDevice<T>::run(const T* cameras, const T* points, RobustLoss loss, T loss_scale) {
+  typedef sba::JacobianWords<T> Wd;
+  for (std::size_t c = 0; c < plan_.size(); ++c) {
+    const CameraRunCall& call = plan_[c];
+    int m = static_cast<int>(call.counts.size()), np = static_cast<int>(call.points.size());
+    int loss_kind = static_cast<int>(loss);
+    T scale = loss_scale;
+    const long no = static_cast<long>(call.obs_local.size());
+    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+    std::copy(call.obs_local.begin(), call.obs_local.end(), obs_point_.begin());
+    sba::pack_blocks<T, sba::kCnp, 1>(m, cameras + sba::kCnp * static_cast<long>(call.first_camera),
+                                                cameras_.data());
+    for (int l = 0; l < np; ++l)
+      sba::pack_blocks<T, sba::kPnp, 1>(1, points + sba::kPnp * static_cast<long>(call.points[static_cast<std::size_t>(l)]),
+                                        &points_[static_cast<std::size_t>(l)]);
+    std::copy(measured_all_.begin() + call.first_obs, measured_all_.begin() + call.first_obs + no, measured_.begin());
+    const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
+    using K = TopArg::Kind;
+    TopCall tc{top_.name,
+               {{K::kScalar, "m", &m, sizeof m},
+                {K::kScalar, "np", &np, sizeof np},
+                {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
+                {K::kIn, "obs_point", obs_point_.data(), call.obs_local.size() * sizeof(int)},
+                {K::kIn, "cameras", cameras_.data(), word * Wd::kCamera * mc},
+                {K::kIn, "points", points_.data(), word * call.points.size()},
+                {K::kIn, "measured", measured_.data(), sizeof(sba::ObservedPoint<T>) * static_cast<std::size_t>(no)},
+                {K::kScalar, "loss", &loss_kind, sizeof loss_kind},
+                {K::kScalar, "loss_scale", &scale, sizeof scale},
+                {K::kOut, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)}},
+               0};
+    run_top_call(options_, tc, [&] {
+      return jacobian_table().csim_entry<T>(top_.name, "linearisation")(m, np, counts_.data(), obs_point_.data(),
+                                                                       cameras_.data(), points_.data(), measured_.data(),
+                                                                       loss_kind, scale, jac_.data());
+    });
+    // A non-finite entry is kept, as the template path's jacobian() keeps it (the step it feeds then fails
+    // the model's checks); any other status is a fault of the call.
+    if (tc.status != static_cast<int>(sba::SbaStatus::kNonFinite))
+      require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
+    std::copy(jac_.begin(), jac_.begin() + Wd::kRecord * no,
+              records_.begin() + Wd::kRecord * static_cast<long>(call.first_obs));
+  }
+}
+
+template class JacobianDevice<float>;
+template class JacobianDevice<double>;
+
+}  // namespace lmhls::device

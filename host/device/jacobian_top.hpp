@@ -1,0 +1,67 @@
+// The linearisation (Algorithm 1, line 3: each observation's error, analytic Jacobian blocks and robust
+// weight) through a shipped top: the host side of hls/tops/sba_jacobian_*.
+//
+// A top holds at most MaxCameras cameras and MaxObs observations per call; the cameras of a problem are
+// cut into the camera runs of camera_runs.hpp (those of the camera-blocks, Y and e tops). Per call the host
+// packs the cameras' observation counts and parameters, the measured image points of their observations
+// (one contiguous range of the CCS order) and, for the call's points, their parameters and each
+// observation's local point. The top writes each observation's Jacobian record (B, eps, A), the camera-blocks
+// top's input (CameraBlocksDevice::run_records), so the host never forms A or B. Each linearisation packs,
+// calls and keeps the records.
+#pragma once
+
+#include <vector>
+
+#include "hls/common/robust_loss.hpp"
+#include "hls/fpu/memory_model.hpp"
+#include "hls/sba/jacobian_records.hpp"
+#include "host/device/backend.hpp"
+#include "host/device/camera_runs.hpp"
+#include "host/device/top_call.hpp"
+
+namespace lmhls::device {
+
+struct JacobianTop {
+  const char* name;
+  bool single_precision;
+  int max_cameras, max_obs, max_points;
+  int term_ii;  // clocks per observation (the hardware model's choice, PartFit.TheShippedTopsAreThePairOfLeastRegret)
+};
+
+const std::vector<JacobianTop>& shipped_jacobian_tops();
+// The shipped linearisation top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const JacobianTop& jacobian_top_for(bool single_precision);
+
+// The Jacobian records of a whole problem on a shipped top, call after call.
+template <class T>
+class JacobianDevice {
+ public:
+  // measured: 2 per observation in CCS order, kept for every run (the observations do not change).
+  JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured);
+
+  // The records of every observation at cameras (9 per camera) and points (3 per point), flat as the
+  // host's kernels hold them, under `loss` at scale `loss_scale`. An entry of A or B that is not finite is
+  // kept, as the template path keeps it; any other status but ok fails naming the call.
+  void run(const T* cameras, const T* points, RobustLoss loss, T loss_scale);
+  // CameraBlocksWords<T>::kRecord words per observation, CCS order.
+  const AxiWord512<T>* records() const { return records_.data(); }
+
+  const JacobianTop& top() const { return top_; }
+  int calls() const { return static_cast<int>(plan_.size()); }
+  // Bytes one run (every call of one linearisation) moves each way.
+  TransferBytes bytes_per_run() const { return bytes_; }
+
+ private:
+  DeviceOptions options_;
+  const JacobianTop& top_;
+  std::vector<CameraRunCall> plan_;
+  std::vector<sba::ObservedPoint<T>> measured_all_;  // every observation's, CCS order
+  // Argument buffers at the ports' depths, reused by every call.
+  std::vector<int> counts_, obs_point_;
+  std::vector<AxiWord512<T>> cameras_, points_, jac_;
+  std::vector<sba::ObservedPoint<T>> measured_;
+  std::vector<AxiWord512<T>> records_;  // every observation's, call after call
+  TransferBytes bytes_;
+};
+
+}  // namespace lmhls::device

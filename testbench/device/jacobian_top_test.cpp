@@ -1,0 +1,122 @@
+// The linearisation tops (hls/tops/sba_jacobian_*) through the device layer: call after call, they write
+// the records the template path forms from projection_error, jacobian and robust_weights, to the bit.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "hls/common/robust_loss.hpp"
+#include "hls/sba/camera_blocks.hpp"
+#include "hls/sba/jacobian.hpp"
+#include "hls/sba/projection_error.hpp"
+#include "hls/sba/robust_loss.hpp"
+#include "host/ba/bundle_adjuster.hpp"
+#include "host/ba/synthetic.hpp"
+#include "host/ba/visibility.hpp"
+#include "host/common/errors.hpp"
+#include "host/device/jacobian_top.hpp"
+
+namespace lmhls::device {
+namespace {
+
+// 4500 cameras seeing 2 or 3 of 9000 points each: more cameras than one camera run holds (4096).
+ba::BalProblem camera_runs_scene() {
+  ba::SyntheticOptions so;
+  so.cameras = 4500;
+  so.points = 9000;
+  so.seed = 8;
+  so.min_views = 2;
+  so.max_views = 3;
+  return ba::make_synthetic(so).initial;
+}
+
+// The template path's records (what the adjuster's linearize hands the camera blocks) and the top's, for
+// each loss.
+template <class T>
+void expect_records_equal_template_path() {
+  const ba::BalProblem p = camera_runs_scene();
+  const ba::Visibility v = ba::build_visibility(p, ba::TermLists::kCountOnly, ba::PointOrder::kByFirstCamera);
+  const std::size_t nnz = static_cast<std::size_t>(v.nnz);
+  std::vector<T> cams(p.cameras.begin(), p.cameras.end()), pts(3 * static_cast<std::size_t>(v.n)), meas(2 * nnz);
+  for (int i = 0; i < v.n; ++i)
+    for (int c = 0; c < 3; ++c) pts[3 * i + c] = T(p.points[3 * static_cast<std::size_t>(v.point_file[i]) + c]);
+  for (std::size_t o = 0; o < nnz; ++o)
+    for (int c = 0; c < 2; ++c) meas[2 * o + c] = T(p.observations[2 * static_cast<std::size_t>(v.file_obs[o]) + c]);
+  constexpr int kCams = 1 << 13, kPoints = 1 << 14, kObs = 1 << 16;
+  ASSERT_LE(v.m, kCams);
+  ASSERT_LE(v.n, kPoints);
+  ASSERT_LE(v.nnz, kObs);
+  DeviceOptions o;
+  o.backend = Backend::kCsim;
+  JacobianDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, meas.data());
+  EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
+  for (const RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    SCOPED_TRACE(static_cast<int>(loss));
+    const T scale = T(0.5);  // px: the synthetic residuals lie on both sides of it
+    std::vector<T> pred(2 * nnz), err(2 * nnz), A(18 * nnz), B(6 * nnz);
+    sba::CostSum cost = 0;
+    ASSERT_EQ((sba::projection_error<T, kCams, kPoints, kObs>(v.m, v.n, v.cam_ptr.data(), v.obs_point.data(),
+                                                               cams.data(), pts.data(), meas.data(), pred.data(),
+                                                               err.data(), &cost)),
+              sba::SbaStatus::kOk);
+    ASSERT_EQ((sba::jacobian<T, kCams, kPoints, kObs>(v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), cams.data(),
+                                                       pts.data(), sba::JacobianMode::kAnalytic, A.data(), B.data())),
+              sba::SbaStatus::kOk);
+    const std::vector<T> B_plain = B;
+    if (loss != RobustLoss::kNone)
+      sba::robust_weights<T, kObs>(v.nnz, loss, scale, err.data(), A.data(), B.data());
+    std::vector<AxiWord512<T>> flat(nnz * sba::CameraBlocksWords<T>::kRecord);
+    sba::pack_jacobian_records<T>(0, v.nnz, A.data(), B.data(), err.data(), flat.data());
+    dev.run(cams.data(), pts.data(), loss, scale);
+    long weighted = 0;
+    for (std::size_t w = 0; w < flat.size(); ++w)
+      for (int l = 0; l < AxiWord512<T>::kLanes; ++l) {
+        ASSERT_EQ(flat[w].v[l], dev.records()[w].v[l]) << "observation " << w / sba::CameraBlocksWords<T>::kRecord;
+        weighted += loss != RobustLoss::kNone && l == 0 && w % sba::CameraBlocksWords<T>::kRecord == 0 &&
+                    flat[w].v[0] != B_plain[6 * (w / sba::CameraBlocksWords<T>::kRecord)];
+      }
+    if (loss == RobustLoss::kCauchy) EXPECT_GT(weighted, 0) << "the loss weighs some records";
+  }
+  const long rec = 64L * sba::CameraBlocksWords<T>::kRecord;
+  EXPECT_EQ(dev.bytes_per_run().from_device, rec * v.nnz);
+}
+
+TEST(DeviceJacobian, CallsOfTheFloatTopEqualTheTemplatePathBitForBit) { expect_records_equal_template_path<float>(); }
+TEST(DeviceJacobian, CallsOfTheDoubleTopEqualTheTemplatePathBitForBit) { expect_records_equal_template_path<double>(); }
+
+// A point index outside the call is the top's kBadLayout, never a read outside its arrays.
+TEST(DeviceJacobian, AnObservationOfAPointOutsideTheCallIsReported) {
+  constexpr int kCams = 4, kObs = 8, kPoints = 4;
+  const int counts[kCams] = {2, 0, 0, 0}, obs_point[kObs] = {0, 5, 0, 0, 0, 0, 0, 0};
+  AxiWord512<double> cameras[kCams * 2] = {}, points[kPoints] = {}, jac[kObs * 4] = {};
+  sba::ObservedPoint<double> measured[kObs] = {};
+  cameras[0].v[5] = -5;
+  cameras[0].v[6] = 1;
+  points[0].v[0] = 0.25;
+  EXPECT_EQ((sba::jacobian_records_packed<double, kCams, kObs, kPoints>(1, 1, counts, obs_point, cameras, points,
+                                                                       measured, 0, 1.0, jac)),
+            sba::SbaStatus::kBadLayout);
+  EXPECT_EQ((sba::jacobian_records_packed<double, kCams, kObs, kPoints>(1, 1, counts, obs_point, cameras, points,
+                                                                       measured, 3, 1.0, jac)),
+            sba::SbaStatus::kTooLarge)
+      << "loss 3 is no RobustLoss";
+}
+
+// The tops compute the analytic Jacobian only: asking for central differences on a device backend is
+// refused in one line, before any work.
+TEST(DeviceJacobian, FiniteDifferencesOnTheTopsAreRefusedInOneLine) {
+  ba::BaOptions c;
+  c.device.backend = Backend::kCsim;
+  c.jacobian = sba::JacobianMode::kCentralDifference;
+  c.max_iterations = 1;
+  try {
+    ba::bundle_adjust(camera_runs_scene(), c);
+    FAIL() << "--jacobian fd ran on the tops";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kUsage);
+    EXPECT_NE(std::string(e.what()).find("--jacobian fd has no shipped top"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lmhls::device
