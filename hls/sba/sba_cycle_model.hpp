@@ -542,12 +542,13 @@ constexpr int point_blocks_dsp() {
 
 // Cost of the packed linearisation (jacobian_records_packed) as its top runs it, cut into the camera runs of
 // the shipped tops' calls: per call the count check; per camera its parameters' words (Lat + 1 + (W::kCamera
-// - 1)) and the prologue (R and J_l, kCameraPrologue), then the observation loop at II = TermII, each
+// - 1)) and the prologue (R and J_l, kCameraPrologue), then the observation loop at II = term_ii, each
 // trip reading the point index and the measurement in order, gathering the point's word (the gather waits
 // one latency more: 2 Lat in the depth) and writing the record; the loop's depth is the Jacobian's
 // (kJacobian) and the weight after it: |eps|^2, rho' (a division), its square root and the product.
-template <class Fpu, class Mem, int TermII = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII>
-StepCost jacobian_packed_cost(int m, const int* cam_ptr) {
+template <class Fpu, class Mem>
+StepCost jacobian_packed_cost(int m, const int* cam_ptr,
+                              int term_ii = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII) {
   typedef typename FpuScalar<Fpu>::type T;
   typedef JacobianWords<T> Wd;
   using Dp = SbaDepths<Fpu>;
@@ -568,7 +569,7 @@ StepCost jacobian_packed_cost(int m, const int* cam_ptr) {
       to.stream(4 * nj, 32), to.stream(meas * nj, Wd::kMeasuredBits), to.stream(wbytes * Wd::kRecord * nj);
       to.gather(nj, wbytes * Wd::kPoint);
       const long depth = 2 * lat + Dp::kJacobian + (Dp::Lm + Dp::La) + Dp::Ld + Dp::Ls + Dp::Lm;
-      add_phase(c, pipelined_loop_cycles(depth, axi_gather_ii<Mem>(TermII), nj), to, mhz);
+      add_phase(c, pipelined_loop_cycles(depth, axi_gather_ii<Mem>(term_ii), nj), to, mhz);
     }
   });
   // On chip: the counts (MaxCameras), and the buffers the tops' m_axi options imply (hls/tops/templates/
@@ -585,13 +586,13 @@ StepCost jacobian_packed_cost(int m, const int* cam_ptr) {
 // DSP48 of the packed linearisation, counted from jacobian_record's code: the projection (18 multipliers,
 // 12 adders), dx/dp (12, 3), D (10, 2), G J_l (27, 18), A's rotation and B's rows (36, 24), the distortion
 // columns (11), the error (2 adders), |eps|^2 (2, 1), the weights of both losses (Huber c^2; Cauchy c^2 and
-// 1 + s / c^2: 2, 1) and the record times sqrt(rho') (26): 144 multipliers and 63 adders, shared TermII
+// 1 + s / c^2: 2, 1) and the record times sqrt(rho') (26): 144 multipliers and 63 adders, shared term_ii
 // ways; divisions and square roots are in LUTs (kDivDsp, kSqrtDsp), and the camera
 // prologue, which is not pipelined, is counted as one multiplier and one adder that its operations share
 // (an estimate, not a synthesis result).
-template <class Fpu, int TermII = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII>
-constexpr int jacobian_dsp() {
-  return (144 * Fpu::kMulDsp + 63 * Fpu::kAddDsp + TermII - 1) / TermII + Fpu::kMulDsp + Fpu::kAddDsp;
+template <class Fpu>
+constexpr int jacobian_dsp(int term_ii = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII) {
+  return (144 * Fpu::kMulDsp + 63 * Fpu::kAddDsp + term_ii - 1) / term_ii + Fpu::kMulDsp + Fpu::kAddDsp;
 }
 
 // Cost of the packed camera blocks (camera_blocks_packed) on a layout, cut into the camera runs of the

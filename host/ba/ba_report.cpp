@@ -1,5 +1,6 @@
 #include "host/ba/ba_report.hpp"
 
+#include <cstdio>
 #include <string>
 
 #include "hls/fpu/memory_model.hpp"
@@ -95,12 +96,23 @@ std::string part_fit_line(const BaResult& r) {
                     std::to_string(Kc705Memory::kDsp48Slices) + "; ";
   out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" +
          std::to_string(r.tops_beside_engine_dsp) + " DSP; steps without a top not counted) ";
-  if (r.kc705_term_ii > 0)
-    out += "the TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) +
+  if (r.kc705_term_ii > 0) {
+    out += "the shipped TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) +
            " DSP and the linearisation at II " + std::to_string(r.kc705_jacobian_ii) + " (" +
            std::to_string(r.kc705_jacobian_dsp) + " DSP) make " + std::to_string(design_dsp(r)) + "; ";
-  else
-    out += "no engine and linearisation variants fit the DSP together; ";
+    if (r.kc705_best_pair >= 0) {
+      const BaResult::DesignPair& b = r.kc705_pairs[static_cast<std::size_t>(r.kc705_best_pair)];
+      const long shipped = r.kc705_engine_cycles + r.kc705_jacobian_cycles;
+      if (b.cycles < shipped) {
+        char gain[32];
+        std::snprintf(gain, sizeof gain, "%.1f", 100.0 * static_cast<double>(shipped - b.cycles) / static_cast<double>(shipped));
+        out += "for this problem alone TermII " + std::to_string(b.term_ii) + " beside II " +
+               std::to_string(b.jacobian_ii) + " would take " + gain + " % fewer cycles in those two steps (no such tops are shipped); ";
+      }
+    }
+  } else {
+    out += "no engine variant of the shipped S-tile top is modeled; ";
+  }
   out += bram + ": ";
   if (!r.s_tile_calls_problem.empty()) out += "no S-tile calls priced (" + r.s_tile_calls_problem + "); ";
   out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
@@ -170,6 +182,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"fitting_jacobian_ii", r.kc705_jacobian_ii},
                      {"fitting_jacobian_dsp", r.kc705_jacobian_dsp},
                      {"pairs", pairs},
+                     {"best_pair", r.kc705_best_pair},
                      {"tops_beside_engine_dsp", r.tops_beside_engine_dsp},
                      {"design_dsp", design_dsp(r)},
                      {"s_tile_calls", r.s_tile_calls},

@@ -141,21 +141,22 @@ struct BaResult {
   int camera_blocks_dsp = 0;  // of the camera-blocks top (camera_blocks_dsp)
   int point_blocks_dsp = 0;   // and of the point-blocks top (point_blocks_dsp)
   int tops_beside_engine_dsp = 0;  // the six from back_sub_dsp on: they share the part with the engine
-  // The fastest design that fits the KC705's 840 DSP48: the engine variant (TermII) and the linearisation
-  // variant (its II) chosen together, the pair of least modeled iteration cycles with engine DSP +
-  // linearisation DSP <= 840 - tops_beside_engine_dsp (both share their operators for DSP; the engine's
-  // terms outnumber the observations, so the engine usually gets the larger share). The engine's clocks per
-  // term, DSP, cycles, utilisation, the linearisation's II, DSP and cycles, and the iteration total. 0 when
-  // no pair fits.
+  // The design on the KC705 (840 DSP48): the shipped S-tile engine (its TermII) and linearisation (its II)
+  // tops, which share the DSP left beside the others (tops_beside_engine_dsp): the engine's clocks per term,
+  // DSP, cycles and utilisation, the linearisation's II, DSP and cycles, and the iteration total with both.
+  // 0 when the model has no variant of the shipped engine. Whether the design fits: design_dsp (ba_report).
   int kc705_term_ii = 0, kc705_dsp = 0;
   int kc705_jacobian_ii = 0, kc705_jacobian_dsp = 0;
   long kc705_jacobian_cycles = 0;
-  // Every pair the search weighed: per linearisation variant, the fastest engine beside it that fits.
+  // The pairs the search weighed: per linearisation variant (its memory's pace and 2, 4, 8 times it) the
+  // fastest engine beside it that fits; kc705_best_pair indexes the fastest pair for this problem (-1: none
+  // fits), what a design for this problem alone would take (the shipped pair is chosen over several).
   struct DesignPair {
     int jacobian_ii = 0, term_ii = 0, dsp = 0;  // dsp: the two together
     long cycles = 0;                            // the linearisation's and the engine's together
   };
   std::vector<DesignPair> kc705_pairs;
+  int kc705_best_pair = -1;
   long kc705_engine_cycles = 0, kc705_total_cycles = 0;
   double kc705_mac_utilisation = 0;
   // The largest TermII that fits and reaches the same modeled engine cycles (within 1%) as kc705_term_ii:

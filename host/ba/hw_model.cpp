@@ -10,6 +10,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
+#include "host/device/jacobian_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
@@ -46,12 +47,12 @@ struct JacobianVariant {
   int dsp = 0;
 };
 
-template <class Fpu, int II>
-JacobianVariant jacobian_variant(const Visibility& vis) {
+template <class Fpu>
+JacobianVariant jacobian_variant(const Visibility& vis, int ii) {
   JacobianVariant v;
-  v.ii = II;
-  v.cycles = sba::jacobian_packed_cost<Fpu, Kc705Memory, II>(vis.m, vis.cam_ptr.data()).cycles;
-  v.dsp = sba::jacobian_dsp<Fpu, II>();
+  v.ii = ii;
+  v.cycles = sba::jacobian_packed_cost<Fpu, Kc705Memory>(vis.m, vis.cam_ptr.data(), ii).cycles;
+  v.dsp = sba::jacobian_dsp<Fpu>(ii);
   return v;
 }
 
@@ -150,9 +151,11 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   const int budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
   // The engine shares its multipliers TermII ways: its DSP48 fall and its cycles rise with TermII (the
   // compute term grows, the memory terms stay), so beside a given linearisation variant the fastest engine
-  // that fits is the smallest TermII within the DSP left. The pair of least iteration cycles over the
-  // linearisation at the memory's pace and shared 2, 4 and 8 times as many ways (multiples of its record's
-  // words, as its top requires) is the design; each engine variant is priced at most once.
+  // that fits is the smallest TermII within the DSP left. The search weighs, per linearisation variant (the
+  // memory's pace and 2, 4 and 8 times as many ways: multiples of its record's words, as its top requires),
+  // that engine: the pairs, and the best of them for this problem (what a design for it alone would take).
+  // The design the report prices is the shipped pair, the tops that exist (chosen over banded and collection
+  // problems: PartFit.TheShippedTopsAreThePairOfLeastRegret). Each engine variant is priced at most once.
   static const std::array<EngineVariantFn<Fpu>, kEngineVariants> price =
       engine_variant_table<Fpu>(std::make_integer_sequence<int, kEngineVariants>());
   static constexpr std::array<int, kEngineVariants> engine_dsp =
@@ -163,33 +166,38 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
     if (it == priced.end()) it = priced.emplace(k, price[static_cast<std::size_t>(k)](vis, calls, rep)).first;
     return it->second;
   };
-  constexpr int P = sba::JacobianWords<T>::kPacedII;
-  const JacobianVariant jacobians[] = {jacobian_variant<Fpu, P>(vis), jacobian_variant<Fpu, 2 * P>(vis),
-                                       jacobian_variant<Fpu, 4 * P>(vis), jacobian_variant<Fpu, 8 * P>(vis)};
   const long jacobian_full = rep.steps.cycles[sba::kStepJacobian];
+  constexpr int P = sba::JacobianWords<T>::kPacedII;
   long best = -1;
-  for (const JacobianVariant& jv : jacobians) {
+  for (const int ii : {P, 2 * P, 4 * P, 8 * P}) {
+    const JacobianVariant jv = jacobian_variant<Fpu>(vis, ii);
     int k = 0;
     while (k < kEngineVariants && engine_dsp[static_cast<std::size_t>(k)] + jv.dsp > budget) ++k;
     if (k == kEngineVariants) continue;
     const EngineVariant& ev = engine(k);
-    const long total = ev.total - jacobian_full + jv.cycles;
     res.kc705_pairs.push_back({jv.ii, k + 1, jv.dsp + ev.dsp, jv.cycles + ev.cycles});
-    if (best >= 0 && total >= best) continue;
-    best = total;
-    res.kc705_term_ii = k + 1;
-    res.kc705_dsp = ev.dsp;
-    res.kc705_engine_cycles = ev.cycles;
-    res.kc705_total_cycles = total;
-    res.kc705_mac_utilisation = ev.mac_utilisation;
-    res.kc705_jacobian_ii = jv.ii;
-    res.kc705_jacobian_dsp = jv.dsp;
-    res.kc705_jacobian_cycles = jv.cycles;
+    if (best >= 0 && jv.cycles + ev.cycles >= best) continue;
+    best = jv.cycles + ev.cycles;
+    res.kc705_best_pair = static_cast<int>(res.kc705_pairs.size()) - 1;
   }
-  if (res.kc705_term_ii == 0) return;
-  // The balanced variant: the largest TermII whose engine is within 1 % of the chosen one's cycles (a
-  // bandwidth-bound engine loses nothing by sharing further), found by bisection over the rising cycles.
-  int lo = res.kc705_term_ii - 1, hi = kEngineVariants - 1;
+  // The shipped pair, fitting or not (design_dsp and model_fits_part say which).
+  const bool single = sizeof(T) == 4;
+  const int k = device::s_tile_top_for(single).term_ii - 1;
+  if (k < 0 || k >= kEngineVariants) return;  // a shipped engine the model has no variant of: nothing priced
+  const JacobianVariant jv = jacobian_variant<Fpu>(vis, device::jacobian_top_for(single).term_ii);
+  const EngineVariant& ev = engine(k);
+  res.kc705_term_ii = k + 1;
+  res.kc705_dsp = ev.dsp;
+  res.kc705_engine_cycles = ev.cycles;
+  res.kc705_total_cycles = ev.total - jacobian_full + jv.cycles;
+  res.kc705_mac_utilisation = ev.mac_utilisation;
+  res.kc705_jacobian_ii = jv.ii;
+  res.kc705_jacobian_dsp = jv.dsp;
+  res.kc705_jacobian_cycles = jv.cycles;
+  // The balanced variant: the largest TermII that fits beside the shipped linearisation with an engine
+  // within 1 % of the shipped one's cycles (a bandwidth-bound engine loses nothing by sharing further),
+  // found by bisection over the rising cycles.
+  int lo = k, hi = kEngineVariants - 1;
   const double limit = 1.01 * static_cast<double>(res.kc705_engine_cycles);
   while (lo < hi) {
     const int mid = (lo + hi + 1) / 2;

@@ -36,23 +36,29 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
                 r.back_sub_dsp);
   EXPECT_EQ(design_dsp(r), r.kc705_dsp + r.kc705_jacobian_dsp + r.tops_beside_engine_dsp);
   ASSERT_GT(r.kc705_term_ii, 0);
-  EXPECT_EQ(r.kc705_term_ii, 17) << "on this problem the linearisation at II 16 beside TermII 17";
-  EXPECT_EQ(r.kc705_jacobian_ii, 16);
-  EXPECT_EQ(r.kc705_jacobian_dsp, 125);
+  EXPECT_EQ(r.kc705_term_ii, 13) << "the shipped pair";
+  EXPECT_EQ(r.kc705_jacobian_ii, 32);
+  EXPECT_EQ(r.kc705_jacobian_dsp, 70);
   EXPECT_LE(design_dsp(r), Kc705Memory::kDsp48Slices);
   EXPECT_TRUE(model_fits_part(r));
   const nlohmann::json fit = hw_model_json(r)["fit"];
   EXPECT_TRUE(fit["fits"].get<bool>());
-  EXPECT_EQ(fit["fitting_term_ii"], 17);
-  EXPECT_EQ(fit["fitting_jacobian_ii"], 16);
+  EXPECT_EQ(fit["fitting_term_ii"], 13);
+  EXPECT_EQ(fit["fitting_jacobian_ii"], 32);
   EXPECT_EQ(fit["pairs"].size(), 4u) << "the linearisation at 1, 2, 4 and 8 times the memory's pace";
   EXPECT_EQ(fit["design_dsp"], design_dsp(r));
   EXPECT_TRUE(fit["steps_over_bram18k_budget"].empty());
   const std::string line = part_fit_line(r);
   EXPECT_NE(line.find("does not fit"), std::string::npos) << line;
-  EXPECT_NE(line.find("the TermII 17 variant 237 DSP and the linearisation at II 16 (125 DSP)"), std::string::npos)
+  EXPECT_NE(line.find("the shipped TermII 13 variant 293 DSP and the linearisation at II 32 (70 DSP) make 836"),
+            std::string::npos)
       << line;
-  EXPECT_NE(line.find("TermII 17 design fits"), std::string::npos) << line;
+  // On this small banded problem the pair the search prefers is another one, and the line says by how much.
+  const BaResult::DesignPair& best = r.kc705_pairs.at(static_cast<std::size_t>(r.kc705_best_pair));
+  EXPECT_EQ(best.term_ii, 17);
+  EXPECT_EQ(best.jacobian_ii, 16);
+  EXPECT_NE(line.find("for this problem alone TermII 17 beside II 16 would take"), std::string::npos) << line;
+  EXPECT_NE(line.find("TermII 13 design fits"), std::string::npos) << line;
 }
 
 // The PCG solve, which has no top, keeps on chip only what the other steps' buffers leave of the part: a
@@ -145,6 +151,7 @@ TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
   EXPECT_FALSE(model_fits_part(r));
   const std::string line = part_fit_line(r);
   EXPECT_NE(line.find("the linearisation at II 8 (40 DSP) make 966"), std::string::npos) << line;
+  EXPECT_EQ(line.find("for this problem alone"), std::string::npos) << "no pairs weighed, none named";
   EXPECT_NE(line.find("NO variant fits"), std::string::npos) << line;
 }
 
