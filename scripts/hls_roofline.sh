@@ -58,12 +58,14 @@ for m in cams:
         head = "\n%s: full-rate engine %d DSP48, %d cycles (compute alone %d), MAC utilisation %.3f; " % (
             p, e["dsp_estimate"], e["cycles"], e["compute_cycles"], e["mac_utilisation"])
         if k["term_ii"] == 0:
-            print(head + "KC705 fit: no engine variant fits beside the other SBA tops (%d DSP48)" %
-                  fit["tops_beside_engine_dsp"])
+            print(head + "KC705: no variant of the shipped engine is modeled")
             continue
-        print(head + "KC705 fit: TermII %d, %d DSP48 (%d with the other SBA tops), %d cycles, utilisation %.3f, "
-              "iteration %d cycles = %.3f ms; same modeled rate down to TermII %d (%d DSP48)" % (
-                  k["term_ii"], k["dsp_estimate"], fit["design_dsp"], k["cycles"], k["mac_utilisation"],
+        j = d[p]["hw_model"]["jacobian"]["kc705_fit"]
+        print(head + "shipped KC705 design: TermII %d, %d DSP48, %d cycles, utilisation %.3f, beside the "
+              "linearisation at II %d (%d DSP48, %d cycles): %d DSP48 with the other SBA tops (%s), iteration %d "
+              "cycles = %.3f ms; same modeled engine rate down to TermII %d (%d DSP48)" % (
+                  k["term_ii"], k["dsp_estimate"], k["cycles"], k["mac_utilisation"], j["ii"], j["dsp_estimate"],
+                  j["cycles"], fit["design_dsp"], "fits" if fit["design_dsp"] <= fit["dsp_budget"] else "over",
                   k["iteration_cycles"], k["iteration_cycles"] / (d[p]["hw_model"]["clock_mhz"] * 1e3),
                   k["balanced_term_ii"], k["balanced_dsp_estimate"]))
 PY

@@ -54,11 +54,11 @@ k = lambda j: e(j)['kc705_fit']
 print('| S-tile pairs / terms | ' + ' | '.join('%d / %d' % (e(d)['pairs'], e(d)['terms']) for _, d, _ in data) + ' |')
 row('full-rate engine (1 term/clock): MAC utilisation, DSP48',
     lambda j: '%.3f, %d' % (e(j)['mac_utilisation'], e(j)['dsp_estimate']))
-row('KC705-fitting engine: clocks/term, DSP48 (with the other SBA tops)',
+row('shipped KC705 design: S-tile clocks/term, DSP48 (with the linearisation and the other SBA tops)',
     lambda j: '%d, %d (%d)' % (k(j)['term_ii'], k(j)['dsp_estimate'], j['hw_model']['fit']['design_dsp']))
-row('KC705-fitting engine: s_tiles ms, MAC utilisation',
+row('shipped KC705 design: s_tiles ms, MAC utilisation',
     lambda j: '%.3f, %.3f' % (k(j)['cycles'] / 2e5, k(j)['mac_utilisation']))
-row('KC705-fitting engine: total ms', lambda j: '%.3f' % (k(j)['iteration_cycles'] / 2e5))
+row('shipped KC705 design: total ms', lambda j: '%.3f' % (k(j)['iteration_cycles'] / 2e5))
 EOF
   exit 0
 fi
@@ -92,9 +92,14 @@ have = data[0][1]['hw_model']['per_iteration']
 steps = [k for k in order if k in have] + sorted(k for k in have if k not in order and k != 'total')
 for s in steps:
     row(s, ['%.3f' % j['hw_model']['per_iteration'][s]['ms'] for _, j in data])
-row('total (full-rate S-tile engine)', ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
+row('total (full-rate S-tile engine, linearisation at the memory\'s pace)',
+    ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
 ke = lambda j: j['hw_model']['s_engine']['kc705_fit']
-row('total, KC705-fitting engine (clocks/term)', ['%.3f (%d)' % (ke(j)['iteration_cycles'] / 2e5, ke(j)['term_ii']) for _, j in data])
+kj = lambda j: j['hw_model']['jacobian']['kc705_fit']
+row('total, the shipped KC705 design (linearisation II, S-tile clocks/term)',
+    ['%.3f (%d, %d)' % (ke(j)['iteration_cycles'] / 2e5, kj(j)['ii'], ke(j)['term_ii']) for _, j in data])
+row('of which jacobian / s_tiles, the shipped design', ['%.3f / %.3f' % (kj(j)['cycles'] / 2e5, ke(j)['cycles'] / 2e5)
+                                                        for _, j in data])
 p = lambda j: j['hw_model']['s_solve_model']
 row('PCG: CG iterations per step (this run)', ['%.1f' % p(j)['cg_iterations_per_step'] for _, j in data])
 def phase(j, k):
@@ -107,9 +112,8 @@ row('PCG: S / blocks / vectors on chip, BRAM18', ['%s / %s / %s, %d' % tuple(
     ['yes' if p(j)['pcg'][k] else 'no' for k in ('s_on_chip', 'blocks_on_chip', 'vectors_on_chip')] + [p(j)['pcg']['bram18k']])
     for _, j in data])
 fit = lambda j: j['hw_model']['fit']
-row('DSP48: engine (KC705 variant) + other SBA tops + PCG row unit dedicated / shared', ['%d + %d + %d / %d + %d + 0 (%s)' % (
-    ke(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'], p(j)['pcg']['dsp_dedicated'], ke(j)['dsp_estimate'],
-    fit(j)['tops_beside_engine_dsp'],
+row('DSP48: engine + linearisation (shipped) + other SBA tops + PCG row unit dedicated / shared', ['%d + %d + %d + %d / +0 (%s)' % (
+    ke(j)['dsp_estimate'], kj(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'], p(j)['pcg']['dsp_dedicated'],
     'dedicated fits 840' if p(j)['pcg']['kc705_fit_dedicated'] else
     'only shared fits 840' if p(j)['pcg']['kc705_fit_shared'] else 'neither fits 840') for _, j in data])
 row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
