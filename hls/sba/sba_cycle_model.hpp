@@ -540,12 +540,14 @@ constexpr int point_blocks_dsp() {
   return (kPointTermScalars * Fpu::kAddDsp + PointBlocksWords<T>::kTermII - 1) / PointBlocksWords<T>::kTermII;
 }
 
-// Cost of the packed linearisation (jacobian_records_packed) as its top runs it, cut into the camera runs of
-// the shipped tops' calls: per call the count check; per camera its parameters' words (Lat + 1 + (W::kCamera
-// - 1)) and the prologue (R and J_l, kCameraPrologue), then the observation loop at II = term_ii, each
-// trip reading the point index and the measurement in order, gathering the point's word (the gather waits
-// one latency more: 2 Lat in the depth) and writing the record; the loop's depth is the Jacobian's
-// (kJacobian) and the weight after it: |eps|^2, rho' (a division), its square root and the product.
+// Cost of the packed evaluation and linearisation (jacobian_records_packed) as its top runs it, cut into the
+// camera runs of the shipped tops' calls: per call the count check; per camera its parameters' words (Lat + 1
+// + (W::kCamera - 1)) and the prologue (R and J_l, kCameraPrologue), then the observation loop at II =
+// term_ii, each trip reading the point index and the measurement in order, gathering the point's word (the
+// gather waits one latency more: 2 Lat in the depth) and writing the record; the loop's depth is the
+// Jacobian's (kJacobian) and the weight after it (|eps|^2, rho' by a division, its square root and the
+// product), the cost term beside it (rho: a product and a logarithm, in LUTs as the divisions) and the double
+// adder of the cost; per call the cost's one word out.
 template <class Fpu, class Mem>
 StepCost jacobian_packed_cost(int m, const int* cam_ptr,
                               int term_ii = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII) {
@@ -568,31 +570,38 @@ StepCost jacobian_packed_cost(int m, const int* cam_ptr,
       add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kCamera) + Dp::kCameraPrologue, tc, mhz);
       to.stream(4 * nj, 32), to.stream(meas * nj, Wd::kMeasuredBits), to.stream(wbytes * Wd::kRecord * nj);
       to.gather(nj, wbytes * Wd::kPoint);
-      const long depth = 2 * lat + Dp::kJacobian + (Dp::Lm + Dp::La) + Dp::Ld + Dp::Ls + Dp::Lm;
+      const long depth = 2 * lat + Dp::kJacobian + (Dp::Lm + Dp::La) + Dp::Ld + Dp::Ls + Dp::Lm +
+                         Kintex7Fpu200<CostSum>::kAddLatency;
       add_phase(c, pipelined_loop_cycles(depth, axi_gather_ii<Mem>(term_ii), nj), to, mhz);
     }
+    PhaseTraffic<Mem> tcost;
+    tcost.stream(static_cast<long>(sizeof(CostSum)), 64);
+    add_phase(c, pipelined_loop_cycles(lat + 1, 1, 1), tcost, mhz);
   });
   // On chip: the counts (MaxCameras), and the buffers the tops' m_axi options imply (hls/tops/templates/
   // sba_jacobian.cpp.in): counts, point indices, cameras and measurements read 16 requests x 16 beats, the
-  // points 64 requests x one word, the records written 16 x 16.
+  // points 64 requests x one word, the records and the cost written 16 x 16.
   constexpr int kRd = Mem::kAxiReadOutstanding, kBurst = Mem::kAxiReadBurst, kWord = Mem::kMaxAxiWordBits;
   c.bram18k = bram18k_blocks(kCameraRunCameras, 32, 1) + 2 * axi_port_buffer_bram18k(kRd, kBurst, 32) +
               axi_port_buffer_bram18k(kRd, kBurst, kWord) + axi_port_buffer_bram18k(kRd, kBurst, Wd::kMeasuredBits) +
               axi_port_buffer_bram18k(Mem::kAxiGatherOutstanding, Wd::kPoint, kWord) +
-              axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord);
+              axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, kWord) +
+              axi_port_buffer_bram18k(Mem::kAxiWriteOutstanding, Mem::kAxiWriteBurst, 64);
   return c;
 }
 
-// DSP48 of the packed linearisation, counted from jacobian_record's code: the projection (18 multipliers,
-// 12 adders), dx/dp (12, 3), D (10, 2), G J_l (27, 18), A's rotation and B's rows (36, 24), the distortion
-// columns (11), the error (2 adders), |eps|^2 (2, 1), the weights of both losses (Huber c^2; Cauchy c^2 and
-// 1 + s / c^2: 2, 1) and the record times sqrt(rho') (26): 144 multipliers and 63 adders, shared term_ii
-// ways; divisions and square roots are in LUTs (kDivDsp, kSqrtDsp), and the camera
-// prologue, which is not pipelined, is counted as one multiplier and one adder that its operations share
-// (an estimate, not a synthesis result).
+// DSP48 of the packed evaluation and linearisation, counted from jacobian_record's code and the loop's cost
+// term: the projection (18 multipliers, 12 adders), dx/dp (12, 3), D (10, 2), G J_l (27, 18), A's rotation
+// and B's rows (36, 24), the distortion columns (11), the error (2 adders), |eps|^2 (2, 1), the weights of both
+// losses (Huber c^2; Cauchy c^2 and 1 + s / c^2: 2, 1), the record times sqrt(rho') (26) and rho of both
+// losses (Huber 2 c sqrt(s) - c^2; Cauchy c^2 log1p(s / c^2): 3, 1): 147 multipliers and 64 adders in T and
+// the cost's double adder, shared term_ii ways; divisions, square roots and the logarithm are in LUTs
+// (kDivDsp, kSqrtDsp), and the camera prologue, which is not pipelined, is counted as one multiplier and one
+// adder that its operations share (an estimate, not a synthesis result).
 template <class Fpu>
 constexpr int jacobian_dsp(int term_ii = JacobianWords<typename FpuScalar<Fpu>::type>::kPacedII) {
-  return (144 * Fpu::kMulDsp + 63 * Fpu::kAddDsp + term_ii - 1) / term_ii + Fpu::kMulDsp + Fpu::kAddDsp;
+  return (147 * Fpu::kMulDsp + 64 * Fpu::kAddDsp + Kintex7Fpu200<CostSum>::kAddDsp + term_ii - 1) / term_ii +
+         Fpu::kMulDsp + Fpu::kAddDsp;
 }
 
 // Cost of the packed camera blocks (camera_blocks_packed) on a layout, cut into the camera runs of the

@@ -124,6 +124,8 @@ class Adjuster {
       v_inverse_on_top_.emplace(opt_.device, vis_.n);
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data());
       res.jacobian_use = top_use(*jacobian_on_top_);
+      records_.resize(jacobian_on_top_->record_words());
+      cand_records_.resize(jacobian_on_top_->record_words());
       camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.camera_blocks_use = top_use(*camera_blocks_on_top_);
       point_blocks_on_top_.emplace(opt_.device, device::PointRunLayout{vis_.n, vis_.point_ptr, vis_.point_obs});
@@ -167,7 +169,7 @@ class Adjuster {
     res.non_finite_reason = first_non_finite();
     double cost;
     if (res.non_finite_reason.empty() &&
-        evaluate(cams_.data(), pts_.data(), err_.data(), &cost) != sba::SbaStatus::kOk)
+        evaluate(cams_.data(), pts_.data(), err_.data(), records_, &cost) != sba::SbaStatus::kOk)
       res.non_finite_reason = "the cost at the initial parameters is not finite (a point at a camera centre, or residuals too "
                                "large to square and sum)";
     if (!res.non_finite_reason.empty()) {
@@ -198,7 +200,7 @@ class Adjuster {
         for (std::size_t k = 0; k < pts_.size(); ++k) cand_pts_[k] = pts_[k] + db_[k];
         double c;
         timed(sba::kStepProjection, [&] {
-          ok = evaluate(cand_cams_.data(), cand_pts_.data(), cand_err_.data(), &c) == sba::SbaStatus::kOk;
+          ok = evaluate(cand_cams_.data(), cand_pts_.data(), cand_err_.data(), cand_records_, &c) == sba::SbaStatus::kOk;
         });
         new_cost = c;
         timed(kModelCostStep, [&] { model = model_reduction(); });
@@ -214,6 +216,7 @@ class Adjuster {
         cams_.swap(cand_cams_);
         pts_.swap(cand_pts_);
         err_.swap(cand_err_);
+        records_.swap(cand_records_);
         cost = new_cost;
         linearize();
         ++res.successful;
@@ -286,7 +289,10 @@ class Adjuster {
     if (tiles_) S_.resize(81 * pairs);
   }
 
-  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, double* cost) {
+  // The cost at cams and pts, and the errors (err) or, on the tops, the Jacobian records (records) the
+  // linearisation at that point takes: the evaluation top writes them in the same pass (jacobian_top.hpp).
+  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, std::vector<AxiWord512<T>>& records, double* cost) {
+    if (jacobian_on_top_ && tiles_) return jacobian_on_top_->run(cams, pts, opt_.loss, T(opt_.loss_scale), records.data(), cost);
     const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
@@ -300,12 +306,10 @@ class Adjuster {
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
   void linearize() {
     const int nnz = vis_.nnz;
-    // On the tops, the linearisation top writes the records the camera-blocks top reads: no A or B here.
+    // On the tops, the evaluation of this point wrote the records the camera-blocks top reads: no A or B here.
     if (jacobian_on_top_ && camera_blocks_on_top_ && tiles_) {
-      timed(sba::kStepJacobian,
-            [&] { jacobian_on_top_->run(cams_.data(), pts_.data(), opt_.loss, T(opt_.loss_scale)); });
       timed(sba::kStepCameraBlocks,
-            [&] { camera_blocks_on_top_->run_records(jacobian_on_top_->records(), U_.data(), W_.data(), ea_.data()); });
+            [&] { camera_blocks_on_top_->run_records(records_.data(), U_.data(), W_.data(), ea_.data()); });
       timed(sba::kStepPointBlocks,
             [&] { point_blocks_on_top_->run(camera_blocks_on_top_->point_terms(), V_.data(), eb_.data()); });
       return;
@@ -348,7 +352,7 @@ class Adjuster {
     S_.resize(static_cast<std::size_t>(81) * vis_.num_pairs());
     solver_ = std::make_unique<ReducedSolver<T>>(SolverKind::kSparse, vis_, opt_.pcg, pool_.get(), nullptr);
     double cost;
-    timed(sba::kStepProjection, [&] { evaluate(cams_.data(), pts_.data(), err_.data(), &cost); });
+    timed(sba::kStepProjection, [&] { evaluate(cams_.data(), pts_.data(), err_.data(), records_, &cost); });
     linearize();
     res.solver = solver_name(SolverKind::kSparse);
     res.solver_reason += "; " + auto_switch_reason(auto_, step, cg_used_);
@@ -619,7 +623,8 @@ class Adjuster {
   bool tiles_ = true;  // the solve reads S tiles (all solvers but matrix-free)
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::optional<device::VInverseDevice<T>> v_inverse_on_top_;  // V*^-1
-  std::optional<device::JacobianDevice<T>> jacobian_on_top_;            // the Jacobian records
+  std::optional<device::JacobianDevice<T>> jacobian_on_top_;            // the cost and the Jacobian records
+  std::vector<AxiWord512<T>> records_, cand_records_;  // of the current point and of the candidate, on the tops
   std::optional<device::CameraBlocksDevice<T>> camera_blocks_on_top_;  // U, W, eps_a and the point terms
   std::optional<device::PointBlocksDevice<T>> point_blocks_on_top_;    // V and eps_b from the point terms
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks

@@ -166,7 +166,9 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
     if (it == priced.end()) it = priced.emplace(k, price[static_cast<std::size_t>(k)](vis, calls, rep)).first;
     return it->second;
   };
-  const long jacobian_full = rep.steps.cycles[sba::kStepJacobian];
+  // The shipped design evaluates and linearises in one pass per LM step (jacobian_records.hpp says why): the
+  // linearisation top's pass takes the place of both the projection and the Jacobian of the per-step list.
+  const long jacobian_full = rep.steps.cycles[sba::kStepJacobian] + rep.steps.cycles[sba::kStepProjection];
   constexpr int P = sba::JacobianWords<T>::kPacedII;
   long best = -1;
   for (const int ii : {P, 2 * P, 4 * P, 8 * P}) {

@@ -1,6 +1,7 @@
 #include "host/device/jacobian_top.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "hls/sba/s_tile_engine.hpp"
@@ -15,7 +16,7 @@ namespace {
 // pointers.
 template <class T>
 using JacobianTopFunction = int (*)(int, int, const int*, const int*, const AxiWord512<T>*, const AxiWord512<T>*,
-                                    const sba::ObservedPoint<T>*, int, T, AxiWord512<T>*);
+                                    const sba::ObservedPoint<T>*, int, T, AxiWord512<T>*, double*);
 
 using JacobianTops = TopTable<JacobianTop, JacobianTopFunction>;
 
@@ -57,28 +58,31 @@ JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunL
   points_.resize(static_cast<std::size_t>(top_.max_points));
   measured_.resize(static_cast<std::size_t>(top_.max_obs));
   jac_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kRecord);
-  records_.resize(static_cast<std::size_t>(nnz) * Wd::kRecord);
+  record_words_ = static_cast<std::size_t>(nnz) * Wd::kRecord;
   const long word = sizeof(AxiWord512<T>), meas = sizeof(sba::ObservedPoint<T>);
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
     bytes_.to_device += 4 * mc + 4 * no + word * (mc * Wd::kCamera + static_cast<long>(c.points.size())) + meas * no;
-    bytes_.from_device += word * Wd::kRecord * no;
+    bytes_.from_device += word * Wd::kRecord * no + 8;
   }
 }
 
 template <class T>
-void JacobianDevice<T>::run(const T* cameras, const T* points, RobustLoss loss, T loss_scale) {
+sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustLoss loss, T loss_scale,
+                                      AxiWord512<T>* records, sba::CostSum* cost) {
   typedef sba::JacobianWords<T> Wd;
+  sba::SbaStatus worst = sba::SbaStatus::kOk;
+  double total = 0;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
     int m = static_cast<int>(call.counts.size()), np = static_cast<int>(call.points.size());
     int loss_kind = static_cast<int>(loss);
     T scale = loss_scale;
+    double call_cost = 0;
     const long no = static_cast<long>(call.obs_local.size());
     std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
     std::copy(call.obs_local.begin(), call.obs_local.end(), obs_point_.begin());
-    sba::pack_blocks<T, sba::kCnp, 1>(m, cameras + sba::kCnp * static_cast<long>(call.first_camera),
-                                                cameras_.data());
+    sba::pack_blocks<T, sba::kCnp, 1>(m, cameras + sba::kCnp * static_cast<long>(call.first_camera), cameras_.data());
     for (int l = 0; l < np; ++l)
       sba::pack_blocks<T, sba::kPnp, 1>(1, points + sba::kPnp * static_cast<long>(call.points[static_cast<std::size_t>(l)]),
                                         &points_[static_cast<std::size_t>(l)]);
@@ -95,20 +99,31 @@ void JacobianDevice<T>::run(const T* cameras, const T* points, RobustLoss loss, 
                 {K::kIn, "measured", measured_.data(), sizeof(sba::ObservedPoint<T>) * static_cast<std::size_t>(no)},
                 {K::kScalar, "loss", &loss_kind, sizeof loss_kind},
                 {K::kScalar, "loss_scale", &scale, sizeof scale},
-                {K::kOut, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)}},
+                {K::kOut, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
+                {K::kOut, "cost", &call_cost, sizeof call_cost}},
                0};
     run_top_call(options_, tc, [&] {
       return jacobian_table().csim_entry<T>(top_.name, "linearisation")(m, np, counts_.data(), obs_point_.data(),
                                                                        cameras_.data(), points_.data(), measured_.data(),
-                                                                       loss_kind, scale, jac_.data());
+                                                                       loss_kind, scale, jac_.data(), &call_cost);
     });
-    // A non-finite entry is kept, as the template path's jacobian() keeps it (the step it feeds then fails
-    // the model's checks); any other status is a fault of the call.
-    if (tc.status != static_cast<int>(sba::SbaStatus::kNonFinite))
+    // A cost that is not finite is the evaluation's answer (the step is then rejected), as the template's;
+    // any other status is a fault of the call.
+    const sba::SbaStatus st = static_cast<sba::SbaStatus>(tc.status);
+    if (st == sba::SbaStatus::kNonFinite)
+      worst = st;
+    else if (st == sba::SbaStatus::kCostOverflow && worst == sba::SbaStatus::kOk)
+      worst = st;
+    else if (st != sba::SbaStatus::kOk)
       require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
-    std::copy(jac_.begin(), jac_.begin() + Wd::kRecord * no,
-              records_.begin() + Wd::kRecord * static_cast<long>(call.first_obs));
+    total += call_cost;
+    std::copy(jac_.begin(), jac_.begin() + Wd::kRecord * no, records + Wd::kRecord * static_cast<long>(call.first_obs));
   }
+  *cost = total;
+  // Calls whose costs are finite can still sum past the range (as the template's one sum can).
+  if (worst == sba::SbaStatus::kOk && !std::isfinite(total))
+    worst = loss == RobustLoss::kNone ? sba::SbaStatus::kCostOverflow : sba::SbaStatus::kNonFinite;
+  return worst;
 }
 
 template class JacobianDevice<float>;

@@ -1,13 +1,15 @@
-// The linearisation (Algorithm 1, line 3: each observation's error, analytic Jacobian blocks and robust
-// weight) through a shipped top: the host side of hls/tops/sba_jacobian_*.
+// The evaluation and linearisation (Algorithm 1, lines 1-3: the cost, and each observation's error, analytic
+// Jacobian blocks and robust weight) through a shipped top, in one pass: the host side of
+// hls/tops/sba_jacobian_*.
 //
 // A top holds at most MaxCameras cameras and MaxObs observations per call; the cameras of a problem are
 // cut into the camera runs of camera_runs.hpp (those of the camera-blocks, Y and e tops). Per call the host
 // packs the cameras' observation counts and parameters, the measured image points of their observations
 // (one contiguous range of the CCS order) and, for the call's points, their parameters and each
-// observation's local point. The top writes each observation's Jacobian record (B, eps, A), the camera-blocks
-// top's input (CameraBlocksDevice::run_records), so the host never forms A or B. Each linearisation packs,
-// calls and keeps the records.
+// observation's local point. The top returns the call's cost and writes each observation's Jacobian record
+// (B, eps, A), the camera-blocks top's input (CameraBlocksDevice::run_records): the LM evaluates every
+// candidate this way and keeps the records of an accepted one as its linearisation, so the host never forms
+// A or B and no step takes a second pass.
 #pragma once
 
 #include <vector>
@@ -32,23 +34,26 @@ const std::vector<JacobianTop>& shipped_jacobian_tops();
 // The shipped linearisation top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
 const JacobianTop& jacobian_top_for(bool single_precision);
 
-// The Jacobian records of a whole problem on a shipped top, call after call.
+// The cost and the Jacobian records of a whole problem on a shipped top, call after call.
 template <class T>
 class JacobianDevice {
  public:
   // measured: 2 per observation in CCS order, kept for every run (the observations do not change).
   JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured);
 
-  // The records of every observation at cameras (9 per camera) and points (3 per point), flat as the
-  // host's kernels hold them, under `loss` at scale `loss_scale`. An entry of A or B that is not finite is
-  // kept, as the template path keeps it; any other status but ok fails naming the call.
-  void run(const T* cameras, const T* points, RobustLoss loss, T loss_scale);
-  // CameraBlocksWords<T>::kRecord words per observation, CCS order.
-  const AxiWord512<T>* records() const { return records_.data(); }
+  // At cameras (9 per camera) and points (3 per point), flat as the host's kernels hold them, under `loss` at
+  // scale `loss_scale`: every observation's record into `records` (CameraBlocksWords<T>::kRecord words per
+  // observation, CCS order) and the cost, 1/2 sum rho(|eps|^2), summed over the calls into `cost`. Returns
+  // the cost's status as the template's evaluation does (kNonFinite, kCostOverflow or kOk); any other status
+  // of a call fails naming it.
+  sba::SbaStatus run(const T* cameras, const T* points, RobustLoss loss, T loss_scale, AxiWord512<T>* records,
+                     sba::CostSum* cost);
+  // Words of the records of the whole problem.
+  std::size_t record_words() const { return record_words_; }
 
   const JacobianTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
-  // Bytes one run (every call of one linearisation) moves each way.
+  // Bytes one run (every call of one evaluation) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
 
  private:
@@ -60,7 +65,7 @@ class JacobianDevice {
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> cameras_, points_, jac_;
   std::vector<sba::ObservedPoint<T>> measured_;
-  std::vector<AxiWord512<T>> records_;  // every observation's, call after call
+  std::size_t record_words_ = 0;
   TransferBytes bytes_;
 };
 

@@ -1,7 +1,10 @@
-// The linearisation tops (hls/tops/sba_jacobian_*) through the device layer: call after call, they write
-// the records the template path forms from projection_error, jacobian and robust_weights, to the bit.
+// The evaluation and linearisation tops (hls/tops/sba_jacobian_*) through the device layer: call after call,
+// they write the records the template path forms from projection_error, jacobian and robust_weights, to the
+// bit, and the cost the template's evaluation gives (to the bit in one call, within a sum's rounding over
+// several).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,11 +33,17 @@ ba::BalProblem camera_runs_scene() {
   return ba::make_synthetic(so).initial;
 }
 
-// The template path's records (what the adjuster's linearize hands the camera blocks) and the top's, for
-// each loss.
+// The template path's records (what the adjuster's linearize hands the camera blocks) and cost, and the
+// top's, for each loss, on a problem of `cameras` cameras (4500: two calls).
 template <class T>
-void expect_records_equal_template_path() {
-  const ba::BalProblem p = camera_runs_scene();
+void expect_records_equal_template_path(int cameras, int calls) {
+  ba::SyntheticOptions so;
+  so.cameras = cameras;
+  so.points = 2 * cameras;
+  so.seed = 8;
+  so.min_views = 2;
+  so.max_views = 3;
+  const ba::BalProblem p = ba::make_synthetic(so).initial;
   const ba::Visibility v = ba::build_visibility(p, ba::TermLists::kCountOnly, ba::PointOrder::kByFirstCamera);
   const std::size_t nnz = static_cast<std::size_t>(v.nnz);
   std::vector<T> cams(p.cameras.begin(), p.cameras.end()), pts(3 * static_cast<std::size_t>(v.n)), meas(2 * nnz);
@@ -49,7 +58,8 @@ void expect_records_equal_template_path() {
   DeviceOptions o;
   o.backend = Backend::kCsim;
   JacobianDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, meas.data());
-  EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
+  EXPECT_EQ(dev.calls(), calls);
+  std::vector<AxiWord512<T>> records(dev.record_words());
   for (const RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     SCOPED_TRACE(static_cast<int>(loss));
     const T scale = T(0.5);  // px: the synthetic residuals lie on both sides of it
@@ -59,6 +69,8 @@ void expect_records_equal_template_path() {
                                                                cams.data(), pts.data(), meas.data(), pred.data(),
                                                                err.data(), &cost)),
               sba::SbaStatus::kOk);
+    if (loss != RobustLoss::kNone)
+      ASSERT_EQ((sba::robust_cost<T, kObs>(v.nnz, err.data(), loss, scale, &cost)), sba::SbaStatus::kOk);
     ASSERT_EQ((sba::jacobian<T, kCams, kPoints, kObs>(v.m, v.n, v.cam_ptr.data(), v.obs_point.data(), cams.data(),
                                                        pts.data(), sba::JacobianMode::kAnalytic, A.data(), B.data())),
               sba::SbaStatus::kOk);
@@ -67,22 +79,37 @@ void expect_records_equal_template_path() {
       sba::robust_weights<T, kObs>(v.nnz, loss, scale, err.data(), A.data(), B.data());
     std::vector<AxiWord512<T>> flat(nnz * sba::CameraBlocksWords<T>::kRecord);
     sba::pack_jacobian_records<T>(0, v.nnz, A.data(), B.data(), err.data(), flat.data());
-    dev.run(cams.data(), pts.data(), loss, scale);
+    sba::CostSum on_top = -1;
+    ASSERT_EQ(dev.run(cams.data(), pts.data(), loss, scale, records.data(), &on_top), sba::SbaStatus::kOk);
     long weighted = 0;
     for (std::size_t w = 0; w < flat.size(); ++w)
       for (int l = 0; l < AxiWord512<T>::kLanes; ++l) {
-        ASSERT_EQ(flat[w].v[l], dev.records()[w].v[l]) << "observation " << w / sba::CameraBlocksWords<T>::kRecord;
+        ASSERT_EQ(flat[w].v[l], records[w].v[l]) << "observation " << w / sba::CameraBlocksWords<T>::kRecord;
         weighted += loss != RobustLoss::kNone && l == 0 && w % sba::CameraBlocksWords<T>::kRecord == 0 &&
                     flat[w].v[0] != B_plain[6 * (w / sba::CameraBlocksWords<T>::kRecord)];
       }
     if (loss == RobustLoss::kCauchy) EXPECT_GT(weighted, 0) << "the loss weighs some records";
+    // One call sums as the template does, on the same lanes; several add their sums: a sum of nnz positive
+    // terms in double, in another order, within nnz units of its last place.
+    if (calls == 1)
+      EXPECT_EQ(on_top, cost);
+    else
+      EXPECT_NEAR(on_top, cost, static_cast<double>(v.nnz) * std::ldexp(cost, -52));
   }
   const long rec = 64L * sba::CameraBlocksWords<T>::kRecord;
-  EXPECT_EQ(dev.bytes_per_run().from_device, rec * v.nnz);
+  EXPECT_EQ(dev.bytes_per_run().from_device, (rec * v.nnz) + 8L * calls);
 }
 
-TEST(DeviceJacobian, CallsOfTheFloatTopEqualTheTemplatePathBitForBit) { expect_records_equal_template_path<float>(); }
-TEST(DeviceJacobian, CallsOfTheDoubleTopEqualTheTemplatePathBitForBit) { expect_records_equal_template_path<double>(); }
+TEST(DeviceJacobian, CallsOfTheFloatTopEqualTheTemplatePathBitForBit) {
+  expect_records_equal_template_path<float>(4500, 2);
+}
+TEST(DeviceJacobian, CallsOfTheDoubleTopEqualTheTemplatePathBitForBit) {
+  expect_records_equal_template_path<double>(4500, 2);
+}
+TEST(DeviceJacobian, OneCallOfEachTopSumsTheCostAsTheTemplate) {
+  expect_records_equal_template_path<float>(300, 1);
+  expect_records_equal_template_path<double>(300, 1);
+}
 
 // A point index outside the call is the top's kBadLayout, never a read outside its arrays.
 TEST(DeviceJacobian, AnObservationOfAPointOutsideTheCallIsReported) {
@@ -90,14 +117,15 @@ TEST(DeviceJacobian, AnObservationOfAPointOutsideTheCallIsReported) {
   const int counts[kCams] = {2, 0, 0, 0}, obs_point[kObs] = {0, 5, 0, 0, 0, 0, 0, 0};
   AxiWord512<double> cameras[kCams * 2] = {}, points[kPoints] = {}, jac[kObs * 4] = {};
   sba::ObservedPoint<double> measured[kObs] = {};
+  double cost[1] = {0};
   cameras[0].v[5] = -5;
   cameras[0].v[6] = 1;
   points[0].v[0] = 0.25;
   EXPECT_EQ((sba::jacobian_records_packed<double, kCams, kObs, kPoints>(1, 1, counts, obs_point, cameras, points,
-                                                                       measured, 0, 1.0, jac)),
+                                                                       measured, 0, 1.0, jac, cost)),
             sba::SbaStatus::kBadLayout);
   EXPECT_EQ((sba::jacobian_records_packed<double, kCams, kObs, kPoints>(1, 1, counts, obs_point, cameras, points,
-                                                                       measured, 3, 1.0, jac)),
+                                                                       measured, 3, 1.0, jac, cost)),
             sba::SbaStatus::kTooLarge)
       << "loss 3 is no RobustLoss";
 }

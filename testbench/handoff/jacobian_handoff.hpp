@@ -10,7 +10,8 @@
 //                 exact in float. The call is the whole problem, so the points need no renumbering.
 //   expected.txt  rec_ref: each observation's record B, eps, A (26 scalars), weighted by sqrt(rho'), from
 //                 forward-mode derivatives (Eigen's AutoDiffScalar) of a projection written apart from the
-//                 kernel's (the point rotated by Rodrigues' formula, not through R), in long double.
+//                 kernel's (the point rotated by Rodrigues' formula, not through R), in long double;
+//                 cost_ref: 1/2 sum rho(|eps|^2) of the same errors, in long double; abs_eps: each |eps|.
 //
 // Tolerance, per observation, u = unit roundoff of the top's scalar. Each entry is the end of a chain of at
 // most about 20 roundings (the rotation's sine and cosine to about an ulp, R X + t, the division by the
@@ -18,7 +19,9 @@
 // every intermediate within a small factor of its block's largest entry: depths 4 to 8 focal units,
 // |p| <= 0.5, rotations of 0.1 to 1 rad, |k1|, |k2| <= 0.1. So an entry of a block (B, eps or A) is allowed
 // 64 u times the largest reference entry of that block (a 3x margin over 20 u at a factor of 1); for eps
-// the scale is the larger of |x| and |x^|, since eps = x - x^ may cancel.
+// the scale is the larger of |x| and |x^|, since eps = x - x^ may cancel. The cost: an error off by d changes
+// 1/2 rho(|eps|^2) by at most |eps| d (rho' <= 1), so the cost may be off by the sum over observations of
+// |eps| times eps's allowance, plus the double sum's own rounding (n + 8 units of 2^-53 of the cost).
 #pragma once
 
 #include <cmath>
@@ -54,6 +57,7 @@ struct JacobianHandoff {
   T loss_scale = T(1);
   int counts[CountDepth], obs_point[ObsDepth];
   Word cameras[CamDepth], points[PointDepth], jac[JacDepth];
+  double cost[1] = {0};
   lmhls::sba::ObservedPoint<T> measured[MeasDepth];
 
   // Reads the golden input and packs it. False (with a FAIL line) if the golden data is unusable.
@@ -79,7 +83,8 @@ struct JacobianHandoff {
     if (!cp || !op || !cams || !pts || !meas) return false;
     const long nobs = static_cast<long>(op->size());
     ref_ = out_.get("rec_ref", 26 * nobs);
-    if (!ref_) return false;
+    abs_eps_ = out_.get("abs_eps", nobs);
+    if (!ref_ || !abs_eps_ || !out_.scalar("cost_ref", cost_ref_)) return false;
     if (static_cast<long>(meas->size()) != 2 * nobs || nobs > MaxObs || (*cp)[0] != 0 || (*cp)[m] != nobs) {
       verdict.check(false, "golden layout consistent and within the top's maxima",
                     fmt("%g observations", static_cast<double>(nobs)));
@@ -110,7 +115,7 @@ struct JacobianHandoff {
     const double unit = std::ldexp(1.0, -std::numeric_limits<T>::digits);
     const int kB = lmhls::sba::kRecordB, kE = lmhls::sba::kRecordEps, kA = lmhls::sba::kRecordA;
     const int n = lmhls::sba::kRecordScalars;
-    double worst_ratio = 0;
+    double worst_ratio = 0, cost_allowance = 0;
     long worst_obs = -1, bad = 0, padding = 0;
     for (long o = 0; o < nobs_; ++o) {
       T got[lmhls::sba::kRecordScalars];
@@ -125,6 +130,7 @@ struct JacobianHandoff {
       const double x_abs = std::fmax(std::fabs(static_cast<double>(measured[o].v[0])),
                                      std::fabs(static_cast<double>(measured[o].v[1])));
       const double scale_e = x_abs + block_max(kE, lmhls::sba::kMnp);
+      cost_allowance += (*abs_eps_)[static_cast<std::size_t>(o)] * 64.0 * unit * scale_e;
       for (int k = 0; k < n; ++k) {
         const double scale = k < kE ? scale_b : k < kA ? scale_e : scale_a;
         const double tol = 64.0 * unit * scale;
@@ -139,6 +145,9 @@ struct JacobianHandoff {
       for (int r = n; r < Wd::kRecord * Word::kLanes; ++r)
         if (!(jac[Wd::kRecord * o + r / Word::kLanes].v[r % Word::kLanes] == T(0))) ++padding;
     }
+    const double cost_tol = cost_allowance + (static_cast<double>(nobs_) + 8.0) * std::ldexp(cost_ref_, -53);
+    verdict.check(std::fabs(cost[0] - cost_ref_) <= cost_tol, "the cost within its bound of the long-double reference",
+                  fmt("%.17g", cost[0]) + " against " + fmt("%.17g", cost_ref_) + ", bound " + fmt("%.3g", cost_tol));
     verdict.check(bad == 0, "every record entry within the rounding bound of the long-double reference",
                   std::to_string(bad) + " entries outside; worst error/bound " + fmt("%.3g", worst_ratio) +
                       " at observation " + std::to_string(worst_obs));
@@ -152,6 +161,8 @@ struct JacobianHandoff {
   const char* top_;
   GoldenFile in_, out_;
   const std::vector<double>* ref_ = nullptr;
+  const std::vector<double>* abs_eps_ = nullptr;
+  double cost_ref_ = 0;
   long nobs_ = 0;
 };
 

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   if (!bench.load(argc, argv)) return bench.exit_code();
   lmhls::handoff::HeapCheck heap;
   const int status = sba_jacobian_float_c4096(bench.m, bench.np, bench.counts, bench.obs_point, bench.cameras,
-                                             bench.points, bench.measured, bench.loss, bench.loss_scale, bench.jac);
+                                             bench.points, bench.measured, bench.loss, bench.loss_scale, bench.jac,
+                                             bench.cost);
   heap.stop();
   return bench.finish(status, heap);
 }

@@ -38,7 +38,7 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
   ASSERT_GT(r.kc705_term_ii, 0);
   EXPECT_EQ(r.kc705_term_ii, 13) << "the shipped pair";
   EXPECT_EQ(r.kc705_jacobian_ii, 32);
-  EXPECT_EQ(r.kc705_jacobian_dsp, 70);
+  EXPECT_EQ(r.kc705_jacobian_dsp, 71);
   EXPECT_LE(design_dsp(r), Kc705Memory::kDsp48Slices);
   EXPECT_TRUE(model_fits_part(r));
   const nlohmann::json fit = hw_model_json(r)["fit"];
@@ -50,7 +50,7 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
   EXPECT_TRUE(fit["steps_over_bram18k_budget"].empty());
   const std::string line = part_fit_line(r);
   EXPECT_NE(line.find("does not fit"), std::string::npos) << line;
-  EXPECT_NE(line.find("the shipped TermII 13 variant 293 DSP and the linearisation at II 32 (70 DSP) make 836"),
+  EXPECT_NE(line.find("the shipped TermII 13 variant 293 DSP and the linearisation at II 32 (71 DSP) make 837"),
             std::string::npos)
       << line;
   // On this small banded problem the pair the search prefers is another one, and the line says by how much.

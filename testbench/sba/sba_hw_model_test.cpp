@@ -74,18 +74,20 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // points gathered 1000 x 24 B = 1000 bursts: 64000 B, 1000 words. port max(2,1,63,250,250,1000) = 1000;
   // dram ceil(36080/44.8 + 64000/22.4) = ceil(805.36 + 2857.14) = 3663.
   expect_cost(r.cost[kStepProjection], 1243, 1000, 3663, 3663, "projection");
-  // jacobian (packed top, one call; II 8, the memory's pace in double). Size check: 65, 4 B (port 1, dram
-  // 1). Camera: its 2 words, 65 + 1 = 66, and the prologue 120: 186, 128 B (port 2, dram ceil(2.86) = 3).
-  // Observations: depth 2 x 64 (the point's gather waits a latency more) + 151 (kJacobian) + 11 (|eps|^2) +
-  // 31 (rho') + 31 (its root) + 6 (the product) = 358, so 358 + 8 x 999 = 8350; point indices 4000 B
-  // (32-bit: 1000 words), measurements 16000 B (128-bit: 1000 words), records 1000 x 256 B (4000 words),
-  // points gathered 1000 x 64 B (1000 words): port 4000, dram ceil(276000/44.8 + 64000/22.4) =
-  // ceil(6160.71 + 2857.14) = 9018 (9.0 per observation: II 8, the largest multiple of the 4 words within).
-  expect_cost(r.cost[kStepJacobian], 65 + 186 + 8350, 1 + 2 + 4000, 1 + 3 + 9018, 65 + 186 + 9018, "jacobian");
+  // jacobian: the evaluation and linearisation pass (packed top, one call; II 8, the memory's pace in double).
+  // Size check: 65, 4 B (port 1, dram 1). Camera: its 2 words, 65 + 1 = 66, and the prologue 120: 186, 128 B
+  // (port 2, dram ceil(2.86) = 3). Observations: depth 2 x 64 (the point's gather waits a latency more) + 151
+  // (kJacobian) + 11 (|eps|^2) + 31 (rho') + 31 (its root) + 6 (the product) + 5 (the cost's double adder) =
+  // 363, so 363 + 8 x 999 = 8355; point indices 4000 B (32-bit: 1000 words), measurements 16000 B (128-bit:
+  // 1000 words), records 1000 x 256 B (4000 words), points gathered 1000 x 64 B (1000 words): port 4000, dram
+  // ceil(276000/44.8 + 64000/22.4) = ceil(6160.71 + 2857.14) = 9018 (9.0 per observation: II 8, the largest
+  // multiple of the 4 words within). The cost: one 64-bit word, 65 (port 1, dram 1).
+  expect_cost(r.cost[kStepJacobian], 65 + 186 + 8355 + 65, 1 + 2 + 4000 + 1, 1 + 3 + 9018 + 1, 65 + 186 + 9018 + 65,
+              "jacobian");
   // On chip: the 4096 counts (8 BRAM18K) and the port buffers: counts and point indices 256 x 32 bits (1
   // each), cameras 256 x 512 (15), measurements 256 x 128 (4), the gather 64 x 512 (15), records 16 x 16 x
-  // 512 (15).
-  EXPECT_EQ(r.cost[kStepJacobian].bram18k, 8 + 1 + 1 + 15 + 4 + 15 + 15);
+  // 512 (15), the cost 16 x 16 x 64 (2).
+  EXPECT_EQ(r.cost[kStepJacobian].bram18k, 8 + 1 + 1 + 15 + 4 + 15 + 15 + 2);
   // camera_blocks (packed top, one call: 1 camera, 1000 observations; II 12, L 5 lanes, reduction_depth
   // 15). Size check: 65, 4 B (port 1, dram 1). Observations: 64 + 11 + 5 = 80, + 12 x 999 = 12068; records
   // and W 1000 x 256 B each (4000 words each), point terms 1000 x 128 B (2000 words): port 4000, dram

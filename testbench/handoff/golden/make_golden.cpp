@@ -496,7 +496,8 @@ bool write_sba_jacobian(const std::string& dir, const std::string& top) {
   std::vector<double> cam_ptr{0}, obs_point, measured;
   typedef Eigen::Matrix<long double, 12, 1> Grad;
   typedef Eigen::AutoDiffScalar<Grad> Ad;
-  std::vector<double> rec;
+  std::vector<double> rec, abs_eps;
+  long double cost = 0;
   const int loss = 2;           // Cauchy (hls/common/robust_loss.hpp)
   const double loss_scale = 4;  // px: residuals of 1 to 12 px below and above it
   for (int j = 0; j < m; ++j) {
@@ -521,6 +522,8 @@ bool write_sba_jacobian(const std::string& dir, const std::string& top) {
       const long double e0 = mx - x[0].value(), e1 = my - x[1].value();
       const long double s2 = e0 * e0 + e1 * e1;
       const long double w = std::sqrt(1.0L / (1.0L + s2 / (loss_scale * loss_scale)));
+      cost += 0.5L * loss_scale * loss_scale * std::log1p(s2 / (loss_scale * loss_scale));
+      abs_eps.push_back(static_cast<double>(std::sqrt(s2)));
       // The record: B (2x3, row-major), eps, A (2x9): d x^ / d b and d x^ / d a.
       for (int row = 0; row < 2; ++row)
         for (int k = 0; k < 3; ++k) rec.push_back(static_cast<double>(w * x[row].derivatives()(9 + k)));
@@ -546,8 +549,11 @@ bool write_sba_jacobian(const std::string& dir, const std::string& top) {
   in.scalar("loss_scale", loss_scale);
   Writer out(dir + "/expected.txt");
   out.comment("Golden output of " + top + ": each observation's record B, eps, A times sqrt(rho'), by forward-mode");
-  out.comment("derivatives of a Rodrigues projection in long double.");
+  out.comment("derivatives of a Rodrigues projection in long double; cost_ref: 1/2 sum rho(|eps|^2) (Cauchy), abs_eps:");
+  out.comment("each observation's |eps| before the weight.");
   out.entry("rec_ref", rec, 13);
+  out.scalar("cost_ref", static_cast<double>(cost));
+  out.entry("abs_eps", abs_eps, 6);
   return in.close() && out.close();
 }
 
