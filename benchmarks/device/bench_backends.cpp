@@ -18,7 +18,9 @@
 
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
+#include "hls/sba/jacobian.hpp"
 #include "hls/sba/normal_blocks.hpp"
+#include "hls/sba/projection_error.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/v_inverse.hpp"
@@ -28,6 +30,7 @@
 #include "host/device/back_sub_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
 #include "host/device/e_rhs_top.hpp"
+#include "host/device/jacobian_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/s_tile_top.hpp"
@@ -159,6 +162,38 @@ int main(int argc, char** argv) {
                                                                        ea.data(), y.data(), eb.data(), e.data());
               },
               [&] { dev.run(ea.data(), y.data(), eb.data(), e.data()); });
+    });
+    in_both_precisions([&](auto zero) {
+      // The evaluation and linearisation: the template's projection_error, jacobian and record packing (what
+      // the adjuster's evaluate and linearize do) against the top's one pass.
+      using T = decltype(zero);
+      const std::size_t nnz = static_cast<std::size_t>(vis.nnz), m = static_cast<std::size_t>(vis.m);
+      std::vector<T> cams(9 * m), pts(3 * static_cast<std::size_t>(vis.n)), meas(2 * nnz, T(1));
+      for (std::size_t j = 0; j < m; ++j) {
+        const T c[9] = {T(0.01) * T(j % 7), T(0.02), T(-0.01), T(0.1), T(-0.1), T(-6), T(600), T(0.01), T(-0.001)};
+        std::copy(c, c + 9, cams.begin() + 9 * static_cast<long>(j));
+      }
+      for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = T(static_cast<double>(k % 17) / 17.0 - 0.5);
+      std::vector<T> pred(2 * nnz), err(2 * nnz), A(18 * nnz), B(6 * nnz);
+      std::vector<lmhls::AxiWord512<T>> flat(nnz * lmhls::sba::CameraBlocksWords<T>::kRecord), records(flat.size());
+      lmhls::device::DeviceOptions d;
+      d.backend = lmhls::device::Backend::kCsim;
+      lmhls::device::JacobianDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.obs_point}, meas.data());
+      compare(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
+              [&] {
+                lmhls::sba::CostSum cost = 0;
+                lmhls::sba::projection_error<T, 1 << 13, 1 << 14, 1 << 16>(
+                    vis.m, vis.n, vis.cam_ptr.data(), vis.obs_point.data(), cams.data(), pts.data(), meas.data(),
+                    pred.data(), err.data(), &cost);
+                lmhls::sba::jacobian<T, 1 << 13, 1 << 14, 1 << 16>(vis.m, vis.n, vis.cam_ptr.data(), vis.obs_point.data(),
+                                                                   cams.data(), pts.data(),
+                                                                   lmhls::sba::JacobianMode::kAnalytic, A.data(), B.data());
+                lmhls::sba::pack_jacobian_records<T>(0, vis.nnz, A.data(), B.data(), err.data(), flat.data());
+              },
+              [&] {
+                lmhls::sba::CostSum cost = 0;
+                dev.run(cams.data(), pts.data(), lmhls::RobustLoss::kNone, T(1), records.data(), &cost);
+              });
     });
     in_both_precisions([&](auto zero) {
       using T = decltype(zero);
