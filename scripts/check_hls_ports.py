@@ -20,7 +20,10 @@ and proves, per top:
      channel; reads and writes of a bundle are counted together, which is conservative);
   5. one port per bundle (ports of one bundle read in one region infer no burst), and every m_axi port
      declares latency= (the Vivado IP flow's default is 0; the model's is hls/fpu/memory_model.hpp's, to
-     which the tops' static_asserts tie the pragma values).
+     which the tops' static_asserts tie the pragma values);
+  6. a header that declares 'constexpr long kDeviceBytes' (the external memory its ports address, which the
+     hardware model adds up for the part's DDR) gives the sum over its m_axi ports of depth x the bundle's
+     width in bytes, the depths as the pragmas name them.
 
 Usage: check_hls_ports.py --list LIST --tops-dir DIR --hls DIR [--hls DIR ...] [--expect-violation NAME ...]
 A top named by --expect-violation must violate point 4 (the check fails if it does not, so the waiver cannot
@@ -43,11 +46,11 @@ MAX_BITS = 512  # Kc705Memory::kMaxAxiWordBits (hls/fpu/memory_model.hpp)
 
 def eval_int(expr, consts):
     """Integer value of expr: literals, + - * / ( ) and names of consts (C++ integer division)."""
-    tokens = re.findall(r"\d+|[A-Za-z_]\w*|[-+*/()]|\S", expr)
+    tokens = re.findall(r"\d+[lLuU]*|[A-Za-z_]\w*|[-+*/()]|\S", expr)
     out = []
     for tok in tokens:
-        if tok.isdigit():
-            out.append(tok)
+        if tok.rstrip("lLuU").isdigit():
+            out.append(tok.rstrip("lLuU"))
         elif re.match(r"[A-Za-z_]\w*$", tok):
             if tok not in consts:
                 raise ValueError("'%s' is not a constexpr int of the header" % tok)
@@ -62,13 +65,13 @@ def eval_int(expr, consts):
 
 
 def header_constants(text):
-    """constexpr int name = expr; in order; returns (values, problems)."""
+    """constexpr int (or long) name = expr; in order; returns (values, problems)."""
     consts, problems = {}, []
-    for m in re.finditer(r"\bconstexpr\s+int\s+(\w+)\s*=\s*([^;{}]+);", text):
+    for m in re.finditer(r"\bconstexpr\s+(?:int|long)\s+(\w+)\s*=\s*([^;{}]+);", text):
         try:
             consts[m.group(1)] = eval_int(m.group(2), consts)
         except (ValueError, SyntaxError, ZeroDivisionError) as e:
-            if m.group(1).startswith("kAxi"):
+            if m.group(1).startswith("kAxi") or m.group(1) == "kDeviceBytes":
                 problems.append("%s: %s" % (m.group(1), e))
     return consts, problems
 
@@ -135,7 +138,7 @@ def check_top(name, tops_dir, hls_dirs, problems, violations):
     craw = open(cpp, encoding="utf-8").read()
     ctext = lib.blank_comments_and_strings(craw)
     htext = lib.blank_comments_and_strings(open(hpp, encoding="utf-8").read())
-    bundles = {}
+    bundles, depths = {}, {}
     for _line, prag in lib.logical_pragma_lines(ctext):
         m = re.match(r"\s*HLS\s+interface\b(.*)$", prag, re.I)
         if not m:
@@ -144,6 +147,7 @@ def check_top(name, tops_dir, hls_dirs, problems, violations):
         mode = opts.get("mode", (m.group(1).split() or [""])[0]).lower()
         if mode == "m_axi" and "port" in opts:
             bundles.setdefault(opts.get("bundle", "<none>"), []).append(opts["port"])
+            depths[opts["port"]] = (opts.get("bundle", "<none>"), opts.get("depth"))
             if "latency" not in opts:
                 problems.append("%s: m_axi port %s declares no latency= (the Vivado IP flow schedules for 0, the "
                                 "model for kAxiLatency of hls/fpu/memory_model.hpp)" % (name, opts["port"]))
@@ -159,6 +163,20 @@ def check_top(name, tops_dir, hls_dirs, problems, violations):
         m = re.match(r"kAxiWords_(.+)_([A-Z][A-Za-z0-9]*)$", k)
         if m:
             loops.setdefault(m.group(1), {})[m.group(2)] = v
+    if "kDeviceBytes" in consts:
+        want, missing = 0, []
+        for port, (b, depth) in sorted(depths.items()):
+            d = consts.get(depth) if depth and not depth.isdigit() else (int(depth) if depth else None)
+            if d is None or b not in declared_bits:
+                missing.append(port)
+            else:
+                want += d * (declared_bits[b] // 8)
+        if missing:
+            problems.append("%s: kDeviceBytes: ports %s have no depth or width the header defines" %
+                            (name, ", ".join(missing)))
+        elif consts["kDeviceBytes"] != want:
+            problems.append("%s: kDeviceBytes = %d but the m_axi ports address %d bytes (depth x width)" %
+                            (name, consts["kDeviceBytes"], want))
     for b in sorted(set(declared_bits) | set(loops)):
         if b not in bundles:
             problems.append("%s: %s declares bundle %s, which no m_axi pragma of %s names" % (name, hpp, b, cpp))

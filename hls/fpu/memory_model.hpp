@@ -64,6 +64,7 @@ struct Kc705Memory {
   static constexpr long kUramBlocks = 0;
   static constexpr long kUramBits = 288 * 1024;
   static constexpr int kDsp48Slices = 840;  // DSP48E1 (DS180)
+  static constexpr long kExternalMemoryBytes = 1L << 30;  // the 1 GB DDR3 SODIMM (UG810)
   // Host link (the board's PCIe edge connector, UG810: Gen2 x8). 5 GT/s per lane with 8b/10b coding is
   // 4 GB/s per direction. Assumptions: kHostLinkEfficiency 0.75 (packet headers at 256-byte payloads
   // cost about 10 %, DMA descriptors and read-request round trips the rest); kCallOverheadSeconds 25 us,

@@ -50,6 +50,14 @@ constexpr int kAxiII_gmem_da_BackSubPackedTrips = kTermII;
 constexpr int kAxiBits_gmem_out = 512;
 constexpr int kAxiWords_gmem_out_BackSubPackedTrips = 1;
 constexpr int kAxiII_gmem_out_BackSubPackedTrips = kTermII;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kCountDepth * (kAxiBits_gmem_count / 8L) +
+                               kPointDepth * (kAxiBits_gmem_point / 8L) +
+                               kTermDepth * (kAxiBits_gmem_term / 8L) +
+                               kWDepth * (kAxiBits_gmem_w / 8L) +
+                               kDeltaADepth * (kAxiBits_gmem_da / 8L) +
+                               kOutDepth * (kAxiBits_gmem_out / 8L);
 }  // namespace sba_backsub_float_p4096_config
 }  // namespace tops
 }  // namespace lmhls

@@ -52,6 +52,14 @@ constexpr int kAxiII_gmem_u_CameraBlocksPackedStoreU = 1;
 constexpr int kAxiBits_gmem_epsa = 512;
 constexpr int kAxiWords_gmem_epsa_CameraBlocksPackedStoreEps = 1;
 constexpr int kAxiII_gmem_epsa_CameraBlocksPackedStoreEps = 1;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kCountDepth * (kAxiBits_gmem_count / 8L) +
+                               kJacDepth * (kAxiBits_gmem_jac / 8L) +
+                               kWDepth * (kAxiBits_gmem_w / 8L) +
+                               kPtDepth * (kAxiBits_gmem_pt / 8L) +
+                               kUDepth * (kAxiBits_gmem_u / 8L) +
+                               kEpsADepth * (kAxiBits_gmem_epsa / 8L);
 }  // namespace sba_camblocks_double_c4096_config
 }  // namespace tops
 }  // namespace lmhls

@@ -50,6 +50,14 @@ constexpr int kAxiII_gmem_epsa_ERhsPackedStore = kStoreII;
 constexpr int kAxiBits_gmem_out = 512;
 constexpr int kAxiWords_gmem_out_ERhsPackedStore = 1;
 constexpr int kAxiII_gmem_out_ERhsPackedStore = kStoreII;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kCountDepth * (kAxiBits_gmem_count / 8L) +
+                               kObsDepth * (kAxiBits_gmem_obs / 8L) +
+                               kYDepth * (kAxiBits_gmem_y / 8L) +
+                               kEpsBDepth * (kAxiBits_gmem_epsb / 8L) +
+                               kEpsADepth * (kAxiBits_gmem_epsa / 8L) +
+                               kOutDepth * (kAxiBits_gmem_out / 8L);
 }  // namespace sba_erhs_double_c4096_config
 }  // namespace tops
 }  // namespace lmhls

@@ -56,6 +56,15 @@ constexpr int kAxiII_gmem_jac_JacobianPackedObs = kTermII;
 constexpr int kAxiBits_gmem_cost = 64;
 constexpr int kAxiWords_gmem_cost_JacobianPackedStoreCost = 1;
 constexpr int kAxiII_gmem_cost_JacobianPackedStoreCost = 1;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kCountDepth * (kAxiBits_gmem_count / 8L) +
+                               kObsDepth * (kAxiBits_gmem_obs / 8L) +
+                               kCamDepth * (kAxiBits_gmem_cam / 8L) +
+                               kPointDepth * (kAxiBits_gmem_pts / 8L) +
+                               kMeasDepth * (kAxiBits_gmem_meas / 8L) +
+                               kJacDepth * (kAxiBits_gmem_jac / 8L) +
+                               kCostDepth * (kAxiBits_gmem_cost / 8L);
 }  // namespace sba_jacobian_float_c4096_config
 }  // namespace tops
 }  // namespace lmhls

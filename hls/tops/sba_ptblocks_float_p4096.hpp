@@ -45,6 +45,13 @@ constexpr int kAxiII_gmem_v_PointBlocksPackedTrips = kTermII;
 constexpr int kAxiBits_gmem_epsb = 512;
 constexpr int kAxiWords_gmem_epsb_PointBlocksPackedTrips = 1;
 constexpr int kAxiII_gmem_epsb_PointBlocksPackedTrips = kTermII;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kCountDepth * (kAxiBits_gmem_count / 8L) +
+                               kTermDepth * (kAxiBits_gmem_term / 8L) +
+                               kPtDepth * (kAxiBits_gmem_pt / 8L) +
+                               kVDepth * (kAxiBits_gmem_v / 8L) +
+                               kEpsBDepth * (kAxiBits_gmem_epsb / 8L);
 }  // namespace sba_ptblocks_float_p4096_config
 }  // namespace tops
 }  // namespace lmhls

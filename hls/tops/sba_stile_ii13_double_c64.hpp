@@ -58,6 +58,14 @@ constexpr int kAxiII_gmem_w_STilePackedTerms = kTermII;
 constexpr int kAxiBits_gmem_out = 512;
 constexpr int kAxiWords_gmem_out_STileStore = 1;
 constexpr int kAxiII_gmem_out_STileStore = 1;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kPairDepth * (kAxiBits_gmem_pair / 8L) +
+                               kTermDepth * (kAxiBits_gmem_term / 8L) +
+                               kUstarDepth * (kAxiBits_gmem_ustar / 8L) +
+                               kYDepth * (kAxiBits_gmem_y / 8L) +
+                               kWDepth * (kAxiBits_gmem_w / 8L) +
+                               kOutDepth * (kAxiBits_gmem_out / 8L);
 }  // namespace sba_stile_ii13_double_c64_config
 }  // namespace tops
 }  // namespace lmhls

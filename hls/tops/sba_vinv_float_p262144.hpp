@@ -28,6 +28,10 @@ constexpr int kAxiII_gmem_in_VInversePackedPoints = kII;
 constexpr int kAxiBits_gmem_out = 512;
 constexpr int kAxiWords_gmem_out_VInversePackedPoints = kBlockWords;
 constexpr int kAxiII_gmem_out_VInversePackedPoints = kII;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kInDepth * (kAxiBits_gmem_in / 8L) +
+                               kOutDepth * (kAxiBits_gmem_out / 8L);
 }  // namespace sba_vinv_float_p262144_config
 }  // namespace tops
 }  // namespace lmhls

@@ -39,6 +39,12 @@ constexpr int kAxiII_gmem_vinv_YPackedObs = kII;
 constexpr int kAxiBits_gmem_out = 512;
 constexpr int kAxiWords_gmem_out_YPackedObs = kBlockWords;
 constexpr int kAxiII_gmem_out_YPackedObs = kII;
+// External memory the top's ports address (every array at its m_axi depth, its bundle's word width): what
+// one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
+constexpr long kDeviceBytes = kObsDepth * (kAxiBits_gmem_obs / 8L) +
+                               kWDepth * (kAxiBits_gmem_w / 8L) +
+                               kVinvDepth * (kAxiBits_gmem_vinv / 8L) +
+                               kOutDepth * (kAxiBits_gmem_out / 8L);
 }  // namespace sba_yblocks_double_o262144_config
 }  // namespace tops
 }  // namespace lmhls

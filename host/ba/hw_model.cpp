@@ -10,6 +10,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/sba_cycle_model.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
@@ -135,6 +136,7 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   total.bandwidth_bound = total.cycles > total.compute_cycles;
   res.hw_model.push_back(total);
   res.bram18k_design = rep.bram18k_design;
+  res.device_bytes = device::sba_design_device_bytes(sizeof(T) == 4);
   res.mac_utilisation = rep.mac_utilisation;
   res.s_engine_cycles = rep.steps.cycles[sba::kStepSTiles];
   res.s_engine_compute_cycles = rep.engine_cycles;

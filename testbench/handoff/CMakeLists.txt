@@ -93,6 +93,8 @@ set(ports_check ${py} ${scripts}/check_hls_ports.py --list ${ports_dir}/ports_br
                 --hls ${ports_dir}/hls)
 lmhls_add_reject_test(handoff_reject_ports_overdemand
   "sba_overdemand_float_c1: bundle gmem_blk is asked for 54 words of 32 bits per 2 clocks" ${ports_check})
+lmhls_add_reject_test(handoff_reject_ports_device_bytes
+  "sba_devicebytes_float_c1: kDeviceBytes = 6912 but the m_axi ports address 13824 bytes" ${ports_check})
 lmhls_add_reject_test(handoff_reject_ports_width
   "sba_badwidth_float_c1: bundle gmem_blk declares 512 bits but port y is float" ${ports_check})
 lmhls_add_reject_test(handoff_reject_ports_undeclared

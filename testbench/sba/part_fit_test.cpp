@@ -194,6 +194,23 @@ TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
   }
 }
 
+// The tops' m_axi arrays at their depths live in the board's DDR3 at once (one design of them); each top's
+// sum is held to its pragmas by check_hls_ports.py. They are a fixed size, since a problem of any size is cut
+// into their calls: 595 MiB in double, 316 in float, of the KC705's 1 GiB. A design whose arrays exceed
+// it does not fit, whatever its DSP48 and BRAM.
+TEST(PartFit, TheTopsArraysMustFitTheDdr3) {
+  const BaResult d = one_step(false), f = one_step(true);
+  EXPECT_GT(d.device_bytes, f.device_bytes) << "double words hold half the scalars";
+  EXPECT_LE(d.device_bytes, Kc705Memory::kExternalMemoryBytes);
+  EXPECT_EQ(hw_model_json(d)["fit"]["ddr_bytes"], d.device_bytes);
+  EXPECT_NE(part_fit_line(d).find("the tops' arrays 595 of 1024 MiB of DDR3"), std::string::npos) << part_fit_line(d);
+  BaResult over = d;
+  over.device_bytes = Kc705Memory::kExternalMemoryBytes + 1;
+  ASSERT_TRUE(model_fits_part(d)) << part_fit_line(d);
+  EXPECT_FALSE(model_fits_part(over));
+  EXPECT_NE(part_fit_line(over).find("MiB of DDR3 (over)"), std::string::npos) << part_fit_line(over);
+}
+
 TEST(PartFit, AStepOverTheBramBudgetMeansNoDesignFits) {
   BaResult r;
   r.s_engine_dsp = 3537;
