@@ -18,20 +18,10 @@
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
 #include "host/device/jacobian_top.hpp"
+#include "testbench/device/camera_runs_scene.hpp"
 
 namespace lmhls::device {
 namespace {
-
-// 4500 cameras seeing 2 or 3 of 9000 points each: more cameras than one camera run holds (4096).
-ba::BalProblem camera_runs_scene() {
-  ba::SyntheticOptions so;
-  so.cameras = 4500;
-  so.points = 9000;
-  so.seed = 8;
-  so.min_views = 2;
-  so.max_views = 3;
-  return ba::make_synthetic(so).initial;
-}
 
 // The template path's records (what the adjuster's linearize hands the camera blocks) and cost, and the
 // top's, for each loss, on a problem of `cameras` cameras (4500: two calls).

@@ -38,6 +38,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/y_blocks_top.hpp"
+#include "testbench/device/camera_runs_scene.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -196,16 +197,7 @@ void expect_chunked_rows_equal_flat_engine() {
 TEST(DeviceSTile, ACameraOverTheRowBufferIsCutIntoChunksFloat) { expect_chunked_rows_equal_flat_engine<float>(); }
 TEST(DeviceSTile, ACameraOverTheRowBufferIsCutIntoChunksDouble) { expect_chunked_rows_equal_flat_engine<double>(); }
 
-// 4500 cameras seeing 2 or 3 of 9000 points each: more cameras than one camera run holds (4096).
-ba::Visibility camera_runs_problem() {
-  ba::SyntheticOptions so;
-  so.cameras = 4500;
-  so.points = 9000;
-  so.seed = 8;
-  so.min_views = 2;
-  so.max_views = 3;
-  return ba::build_visibility(ba::make_synthetic(so).initial);
-}
+ba::Visibility camera_runs_problem() { return ba::build_visibility(camera_runs_scene()); }
 
 // The right-hand side of a problem of more cameras than one call holds (4500 > 4096), call after call of
 // the shipped top with the points renumbered per call, equals the flat kernel's to the bit: the same lanes
