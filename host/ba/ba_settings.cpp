@@ -43,6 +43,8 @@ BaOptions to_options(const BaSettings& s) {
   o.device.xclbin = s.xclbin;
   if (!s.xclbin.empty() && o.device.backend != device::Backend::kXrt)
     fail(ExitCode::kUsage, "--xclbin is read by --backend xrt only (the backend is " + s.backend + ")");
+  const std::string conflict = jacobian_backend_conflict(o);
+  if (!conflict.empty()) fail(ExitCode::kUsage, conflict);
   o.pcg.tolerance = s.pcg_tolerance;
   o.pcg.max_iterations = s.pcg_max_iterations;
   o.pcg.model_tolerance = s.pcg_model_tolerance;

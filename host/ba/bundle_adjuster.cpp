@@ -84,10 +84,8 @@ class Adjuster {
       fail(ExitCode::kUsage, std::string("--solver matrix-free forms no S tiles, so --backend ") +
                                  device::backend_name(opt_.device.backend) +
                                  " (the SBA tops from V*^-1 to the back substitution) have nothing to run: use --solver pcg, sparse or dense with it");
-    if (on_top && opt_.jacobian != sba::JacobianMode::kAnalytic)
-      fail(ExitCode::kUsage, std::string("--jacobian fd has no shipped top (the linearisation tops compute the "
-                                         "analytic Jacobian), so --backend ") +
-                                 device::backend_name(opt_.device.backend) + " cannot run it: use --jacobian analytic with it");
+    const std::string conflict = jacobian_backend_conflict(opt_);
+    if (!conflict.empty()) fail(ExitCode::kUsage, conflict);
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -641,6 +639,13 @@ class Adjuster {
 };
 
 }  // namespace
+
+std::string jacobian_backend_conflict(const BaOptions& o) {
+  if (o.device.backend == device::Backend::kTemplate || o.jacobian == sba::JacobianMode::kAnalytic) return "";
+  return std::string("--jacobian fd has no shipped top (the linearisation tops compute the analytic Jacobian), so "
+                     "--backend ") +
+         device::backend_name(o.device.backend) + " cannot run it: use --jacobian analytic with it";
+}
 
 const char* status_name(BaStatus s) {
   switch (s) {

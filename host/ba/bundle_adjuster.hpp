@@ -103,6 +103,11 @@ enum class BaStatus {
 // max_iterations, failed, non_finite.
 const char* status_name(BaStatus s);
 
+// Why the options cannot run, in words for a usage error line, or empty: central differences on a device
+// backend (the linearisation tops compute the analytic Jacobian). Front ends refuse it before any output
+// (to_options); the adjuster refuses it too.
+std::string jacobian_backend_conflict(const BaOptions& o);
+
 // A step run on a shipped top (BaOptions::device): which top, how many calls one LM step takes and the
 // bytes they move each way over the host link (with their modeled time, KC705 PCIe).
 struct TopUse {

@@ -164,6 +164,12 @@ TEST_F(BaCli, MatrixFreeSolverReportsItsModelAndRefusesTheSTileTop) {
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.err.find("--solver matrix-free forms no S tiles"), std::string::npos) << c.err;
   EXPECT_EQ(c.err.find('\n'), c.err.size() - 1) << "one line";
+  // Central differences have no top: refused by the option check, before anything is read or printed.
+  const CliRun fd = run_cli("ba " + problem_path + " --jacobian fd --backend csim");
+  EXPECT_EQ(fd.code, 2);
+  EXPECT_NE(fd.err.find("--jacobian fd has no shipped top"), std::string::npos) << fd.err;
+  EXPECT_EQ(fd.err.find('\n'), fd.err.size() - 1) << "one line";
+  EXPECT_TRUE(fd.out.empty()) << fd.out;
 }
 
 TEST_F(BaCli, RobustLossInJsonAndLog) {
