@@ -230,6 +230,10 @@ nlohmann::json summary_json(const BaResult& r, const BalProblem& p, const BaSett
   if (set.loss != "none") j["loss_scale_px"] = set.loss_scale;
   if (!full) return j;
   j["successful_iterations"] = r.successful;
+  // The cost after each LM step (the current point's: a rejected step leaves it), as the text log prints it.
+  nlohmann::json costs = nlohmann::json::array();
+  for (const IterationRecord& it : r.log) costs.push_back(it.cost);
+  j["cost_per_iteration"] = costs;
   int failed = 0;
   for (const IterationRecord& it : r.log) failed += it.solve_failed ? 1 : 0;
   j["failed_solves"] = failed;

@@ -87,6 +87,12 @@ TEST_F(BaCli, JsonResultAndRefinedFile) {
   EXPECT_TRUE(j["hw_model"]["per_iteration"].contains("s_tiles"));
   EXPECT_TRUE(j["solver"] == "dense" || j["solver"] == "sparse") << j["solver"];  // auto, resolved
   EXPECT_GT(j["hw_model"]["s_engine"]["mac_utilisation"].get<double>(), 0.0);
+  // The cost after every step, as the log prints it: one per iteration, the last the final cost (which is
+  // the refined problem's cost evaluated afresh, the same squares summed in another order: equal to a few
+  // units of the last place).
+  ASSERT_EQ(j["cost_per_iteration"].size(), j["iterations"].get<std::size_t>());
+  EXPECT_NEAR(j["cost_per_iteration"].back().get<double>(), j["final_cost"].get<double>(),
+              1e-13 * j["final_cost"].get<double>());
   // The log goes to stderr with --json.
   EXPECT_NE(r.err.find("iter"), std::string::npos);
   // The refined problem is the adjusted one: its cost is the reported final cost.
