@@ -66,23 +66,20 @@ void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T*
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
     sba::pack_jacobian_records<T>(call.first_obs, static_cast<long>(call.obs_local.size()), A, B, error, jac_.data());
-    call_top(c, U, W, eps_a);
+    call_top(c, jac_.data(), U, W, eps_a);
   }
 }
 
 template <class T>
 void CameraBlocksDevice<T>::run_records(const AxiWord512<T>* records, T* U, T* W, T* eps_a) {
   typedef sba::CameraBlocksWords<T> Wd;
-  for (std::size_t c = 0; c < plan_.size(); ++c) {
-    const CameraRunCall& call = plan_[c];
-    const long first = Wd::kRecord * static_cast<long>(call.first_obs);
-    std::copy(records + first, records + first + Wd::kRecord * static_cast<long>(call.obs_local.size()), jac_.begin());
-    call_top(c, U, W, eps_a);
-  }
+  // Each call reads its observations' range of the records in place.
+  for (std::size_t c = 0; c < plan_.size(); ++c)
+    call_top(c, records + Wd::kRecord * static_cast<long>(plan_[c].first_obs), U, W, eps_a);
 }
 
 template <class T>
-void CameraBlocksDevice<T>::call_top(std::size_t c, T* U, T* W, T* eps_a) {
+void CameraBlocksDevice<T>::call_top(std::size_t c, const AxiWord512<T>* jac, T* U, T* W, T* eps_a) {
   typedef sba::CameraBlocksWords<T> Wd;
   const CameraRunCall& call = plan_[c];
   int m = static_cast<int>(call.counts.size());
@@ -93,14 +90,14 @@ void CameraBlocksDevice<T>::call_top(std::size_t c, T* U, T* W, T* eps_a) {
   TopCall tc{top_.name,
              {{K::kScalar, "m", &m, sizeof m},
               {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
-              {K::kIn, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
+              {K::kIn, "jac", const_cast<AxiWord512<T>*>(jac), word * Wd::kRecord * static_cast<std::size_t>(no)},  // read only
               {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
               {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
               {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
               {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
              0};
   run_top_call(options_, tc, [&] {
-    return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac_.data(), w_.data(),
+    return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac, w_.data(),
                                                                           pt_.data(), u_.data(), eps_a_.data());
   });
   require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));

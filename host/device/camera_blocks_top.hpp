@@ -50,7 +50,8 @@ class CameraBlocksDevice {
   TransferBytes bytes_per_run() const { return bytes_; }
 
  private:
-  void call_top(std::size_t call, T* U, T* W, T* eps_a);  // call `call` on jac_ as packed, then unpack
+  // Calls call `call` on its records (jac: its observations' kRecord words each), then unpacks.
+  void call_top(std::size_t call, const AxiWord512<T>* jac, T* U, T* W, T* eps_a);
 
   DeviceOptions options_;
   const CameraBlocksTop& top_;

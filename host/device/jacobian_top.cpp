@@ -57,7 +57,6 @@ JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunL
   cameras_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
   points_.resize(static_cast<std::size_t>(top_.max_points));
   measured_.resize(static_cast<std::size_t>(top_.max_obs));
-  jac_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kRecord);
   record_words_ = static_cast<std::size_t>(nnz) * Wd::kRecord;
   const long word = sizeof(AxiWord512<T>), meas = sizeof(sba::ObservedPoint<T>);
   for (const CameraRunCall& c : plan_) {
@@ -88,6 +87,8 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
                                         &points_[static_cast<std::size_t>(l)]);
     std::copy(measured_all_.begin() + call.first_obs, measured_all_.begin() + call.first_obs + no, measured_.begin());
     const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
+    // The top writes the call's records in place: its observations' range of the whole problem's.
+    AxiWord512<T>* jac = records + Wd::kRecord * static_cast<long>(call.first_obs);
     using K = TopArg::Kind;
     TopCall tc{top_.name,
                {{K::kScalar, "m", &m, sizeof m},
@@ -99,13 +100,13 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
                 {K::kIn, "measured", measured_.data(), sizeof(sba::ObservedPoint<T>) * static_cast<std::size_t>(no)},
                 {K::kScalar, "loss", &loss_kind, sizeof loss_kind},
                 {K::kScalar, "loss_scale", &scale, sizeof scale},
-                {K::kOut, "jac", jac_.data(), word * Wd::kRecord * static_cast<std::size_t>(no)},
+                {K::kOut, "jac", jac, word * Wd::kRecord * static_cast<std::size_t>(no)},
                 {K::kOut, "cost", &call_cost, sizeof call_cost}},
                0};
     run_top_call(options_, tc, [&] {
       return jacobian_table().csim_entry<T>(top_.name, "linearisation")(m, np, counts_.data(), obs_point_.data(),
                                                                        cameras_.data(), points_.data(), measured_.data(),
-                                                                       loss_kind, scale, jac_.data(), &call_cost);
+                                                                       loss_kind, scale, jac, &call_cost);
     });
     // A cost that is not finite is the evaluation's answer (the step is then rejected), as the template's;
     // any other status is a fault of the call.
@@ -117,7 +118,6 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
     else if (st != sba::SbaStatus::kOk)
       require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
     total += call_cost;
-    std::copy(jac_.begin(), jac_.begin() + Wd::kRecord * no, records + Wd::kRecord * static_cast<long>(call.first_obs));
   }
   *cost = total;
   // Calls whose costs are finite can still sum past the range (as the template's one sum can).

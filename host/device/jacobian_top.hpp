@@ -61,9 +61,9 @@ class JacobianDevice {
   const JacobianTop& top_;
   std::vector<CameraRunCall> plan_;
   std::vector<sba::ObservedPoint<T>> measured_all_;  // every observation's, CCS order
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the ports' depths, reused by every call; the records are written in place.
   std::vector<int> counts_, obs_point_;
-  std::vector<AxiWord512<T>> cameras_, points_, jac_;
+  std::vector<AxiWord512<T>> cameras_, points_;
   std::vector<sba::ObservedPoint<T>> measured_;
   std::size_t record_words_ = 0;
   TransferBytes bytes_;
