@@ -36,6 +36,30 @@ inline T tree_sum9(const T v[9]) {
   return (((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))) + v[8];
 }
 
+// The N-term tree sum without modifying v: tree_sum9 for 9 terms (every BAL camera row), tree_reduce on a
+// copy for other widths (the wider camera models of opencv_camera.hpp). The same additions in the same
+// order either way.
+template <class T, int N>
+struct TreeSum {
+  static T of(const T v[N]) {
+    T c[N];
+  TreeSumCopy:
+    for (int i = 0; i < N; ++i) {
+#pragma HLS UNROLL
+      c[i] = v[i];
+    }
+    return tree_reduce<T, N>(c);
+  }
+};
+template <class T>
+struct TreeSum<T, 9> {
+  static T of(const T v[9]) { return tree_sum9(v); }
+};
+template <class T, int N>
+inline T tree_sum(const T v[N]) {
+  return TreeSum<T, N>::of(v);
+}
+
 // A running sum kept in Lanes partial sums, one per class i mod Lanes of the terms, that rotate through
 // a shift register: add() adds its term to the partial sum at the end (lane[Lanes - 1], last updated Lanes
 // terms ago), puts the result at the front and moves every other partial one place on. Every index is a

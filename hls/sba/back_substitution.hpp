@@ -19,12 +19,12 @@ namespace sba {
 // v = W^T da for one 9x3 block w (row-major) and one camera step da: row by row of W (its storage order),
 // the three sums side by side, so each v[c] is the same chain in r as a column-by-column loop while the
 // loads run along memory and the three chains interleave.
-template <class T>
-inline void w_transpose_times(const T w[kWBlock], const T da[kCnp], T v[kPnp]) {
+template <class T, int Cnp = kCnp>
+inline void w_transpose_times(const T w[w_block(Cnp)], const T da[Cnp], T v[kPnp]) {
 #pragma HLS INLINE
   T s0 = T(0), s1 = T(0), s2 = T(0);
 BackSubRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
     s0 += w[kPnp * r] * da[r];
     s1 += w[kPnp * r + 1] * da[r];
@@ -36,18 +36,18 @@ BackSubRows:
 }
 
 // W_ij^T delta_a_j (3 values) of observation o = (i, j): the term of the point sum.
-template <class T>
+template <class T, int Cnp = kCnp>
 struct WtDeltaTerm {
   const T* W;
   const int* obs_camera;
   const T* delta_a;
-  void operator()(int o, T v[kPnp]) const { w_transpose_times(W + kWBlock * o, delta_a + kCnp * obs_camera[o], v); }
+  void operator()(int o, T v[kPnp]) const { w_transpose_times<T, Cnp>(W + w_block(Cnp) * o, delta_a + Cnp * obs_camera[o], v); }
 };
 
 // B_ij^T (A_ij delta_a_j) of observation o = (i, j): the same term from the Jacobian blocks, A_o at
 // A + a_stride o and B_o at B + b_stride o (camera order: 18 and 6; point order, A then B in one block:
 // kJBlock for both), camera[o] the camera of o.
-template <class T>
+template <class T, int Cnp = kCnp>
 struct JtDeltaTerm {
   const T* A;
   const T* B;
@@ -57,7 +57,7 @@ struct JtDeltaTerm {
   void operator()(int o, T v[kPnp]) const {
     const T* a = A + a_stride * o;
     const T* b = B + b_stride * o;
-    wt_times(a, b, delta_a + kCnp * camera[o], v);
+    wt_times<T, Cnp>(a, b, delta_a + Cnp * camera[o], v);
   }
 };
 
@@ -94,37 +94,37 @@ BackSubPointGroups:
   return SbaStatus::kOk;
 }
 
-template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxPoints, int MaxCameras, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus back_substitution(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                            const int obs_camera[MaxObs], const T W[MaxObs * kWBlock],
+                            const int obs_camera[MaxObs], const T W[MaxObs * w_block(Cnp)],
                             const T Vinv[MaxPoints * kVBlock], const T eps_b[MaxPoints * kPnp],
-                            const T delta_a[MaxCameras * kCnp], T delta_b[MaxPoints * kPnp]) {
-  const WtDeltaTerm<T> term = {W, obs_camera, delta_a};
-  return back_substitution_with<T, MaxPoints, MaxObs, WtDeltaTerm<T>, Fpu>(n, point_ptr, point_obs, term, Vinv, eps_b,
+                            const T delta_a[MaxCameras * Cnp], T delta_b[MaxPoints * kPnp]) {
+  const WtDeltaTerm<T, Cnp> term = {W, obs_camera, delta_a};
+  return back_substitution_with<T, MaxPoints, MaxObs, WtDeltaTerm<T, Cnp>, Fpu>(n, point_ptr, point_obs, term, Vinv, eps_b,
                                                                           delta_b);
 }
 
 // The same from the Jacobian blocks (W never formed), in camera order.
-template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxPoints, int MaxCameras, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus back_substitution_jacobian(int n, const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                     const int obs_camera[MaxObs], const T A[MaxObs * kABlock],
+                                     const int obs_camera[MaxObs], const T A[MaxObs * a_block(Cnp)],
                                      const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
-                                     const T eps_b[MaxPoints * kPnp], const T delta_a[MaxCameras * kCnp],
+                                     const T eps_b[MaxPoints * kPnp], const T delta_a[MaxCameras * Cnp],
                                      T delta_b[MaxPoints * kPnp]) {
-  const JtDeltaTerm<T> term = {A, B, kABlock, kBBlock, obs_camera, delta_a};
-  return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T>, Fpu>(n, point_ptr, point_obs, term, Vinv, eps_b,
+  const JtDeltaTerm<T, Cnp> term = {A, B, a_block(Cnp), kBBlock, obs_camera, delta_a};
+  return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T, Cnp>, Fpu>(n, point_ptr, point_obs, term, Vinv, eps_b,
                                                                           delta_b);
 }
 
 // The same from A and B in point order (matrix_free_point_order's ABp; point_cam the camera of each
 // position): every point's blocks are contiguous, so they stream.
-template <class T, int MaxPoints, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxPoints, int MaxCameras, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus back_substitution_point_order(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
-                                        const T ABp[MaxObs * kJBlock], const T Vinv[MaxPoints * kVBlock],
-                                        const T eps_b[MaxPoints * kPnp], const T delta_a[MaxCameras * kCnp],
+                                        const T ABp[MaxObs * j_block(Cnp)], const T Vinv[MaxPoints * kVBlock],
+                                        const T eps_b[MaxPoints * kPnp], const T delta_a[MaxCameras * Cnp],
                                         T delta_b[MaxPoints * kPnp]) {
-  const JtDeltaTerm<T> term = {ABp, ABp + kABlock, kJBlock, kJBlock, point_cam, delta_a};
-  return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T>, Fpu>(n, point_ptr, nullptr, term, Vinv, eps_b,
+  const JtDeltaTerm<T, Cnp> term = {ABp, ABp + a_block(Cnp), j_block(Cnp), j_block(Cnp), point_cam, delta_a};
+  return back_substitution_with<T, MaxPoints, MaxObs, JtDeltaTerm<T, Cnp>, Fpu>(n, point_ptr, nullptr, term, Vinv, eps_b,
                                                                           delta_b);
 }
 

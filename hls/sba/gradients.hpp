@@ -37,15 +37,15 @@ inline void accumulate_gradient(const T* blocks, const T* error, const int* obs_
   accumulate_lanes<T, N, Lanes>(obs_list, first, count, term, out);
 }
 
-template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-SbaStatus compute_eps_a(int m, const int cam_ptr[MaxCameras + 1], const T A[MaxObs * kABlock],
-                        const T error[MaxObs * kMnp], T eps_a[MaxCameras * kCnp]) {
+template <class T, int MaxCameras, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus compute_eps_a(int m, const int cam_ptr[MaxCameras + 1], const T A[MaxObs * a_block(Cnp)],
+                        const T error[MaxObs * kMnp], T eps_a[MaxCameras * Cnp]) {
   if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
 EpsACameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    accumulate_gradient<T, kCnp, FpuStructure<Fpu>::kAccumulatorLanes>(
-        A, error, nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j], eps_a + kCnp * j);
+    accumulate_gradient<T, Cnp, FpuStructure<Fpu>::kAccumulatorLanes>(
+        A, error, nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j], eps_a + Cnp * j);
   }
   return SbaStatus::kOk;
 }

@@ -130,75 +130,122 @@ inline void jacobian_blocks_analytic(const T cam[kCnp], const T X[kPnp], T A[kAB
   jacobian_blocks_analytic(cam, frame, X, A, B);
 }
 
+// A camera model, as the kernels see it (the BAL model here; opencv_camera.hpp has COLMAP's OPENCV and
+// OPENCV_FISHEYE): a struct with
+//   kParams                       parameters of one camera (the width of its blocks: A_ij is 2 x kParams)
+//   Frame<T>                      what a camera's observations share (computed once per camera tile)
+//   frame(cam, fr)                that, from the camera's parameters
+//   project(cam, fr, X, x)        the predicted image point x of point X
+//   blocks(cam, fr, X, A, B)      the analytic A = dx/dcam (2 x kParams) and B = dx/dX (2 x 3)
+//   project_point(cam, X, x)      the prediction of a lone observation (the finite-difference mode's)
+// The kernels that read cameras (jacobian, projection_error) take it as a template parameter; the ones
+// after them only need its width (the Cnp of camera_blocks.hpp and on).
+struct BalCamera {
+  static constexpr int kParams = kCnp;
+  template <class T>
+  using Frame = CameraFrame<T>;
+  template <class T>
+  static void frame(const T cam[kCnp], Frame<T>& fr) {
+    camera_frame(cam, fr);
+  }
+  template <class T>
+  static void project(const T cam[kCnp], const Frame<T>& frame, const T X[kPnp], T x[kMnp]) {
+    const T* R = frame.R;
+    T P[3];
+  BalProjectRotate:
+    for (int r = 0; r < 3; ++r) {
+#pragma HLS UNROLL
+      P[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + cam[3 + r];
+    }
+    const T inv_z = T(-1) / P[2];
+    const T px = P[0] * inv_z;
+    const T py = P[1] * inv_z;
+    const T rho = px * px + py * py;
+    const T fr = cam[6] * (T(1) + rho * (cam[7] + cam[8] * rho));
+    x[0] = fr * px;
+    x[1] = fr * py;
+  }
+  template <class T>
+  static void blocks(const T cam[kCnp], const Frame<T>& fr, const T X[kPnp], T A[kABlock], T B[kBBlock]) {
+    jacobian_blocks_analytic(cam, fr, X, A, B);
+  }
+  template <class T>
+  static void project_point(const T cam[kCnp], const T X[kPnp], T x[kMnp]) {
+    sba::project_point(cam, X, x);
+  }
+};
+
 // d(projection)/d v[k] by central differences with step h_rel max(|v[k]|, 1), where v is the camera cp or
-// the point xp that project_point reads; v[k] is restored.
-template <class T>
-inline void central_difference(T v[], int k, T h_rel, const T cp[kCnp], const T xp[kPnp], T d[2]) {
+// the point xp that Camera::project_point reads; v[k] is restored.
+template <class Camera, class T>
+inline void central_difference(T v[], int k, T h_rel, const T cp[], const T xp[kPnp], T d[2]) {
   const T base = v[k];
   const T h = h_rel * hls_max(hls_abs(base), T(1));
   T plus[2], minus[2];
   v[k] = base + h;
-  project_point(cp, xp, plus);
+  Camera::project_point(cp, xp, plus);
   v[k] = base - h;
-  project_point(cp, xp, minus);
+  Camera::project_point(cp, xp, minus);
   v[k] = base;
   d[0] = (plus[0] - minus[0]) / (T(2) * h);
   d[1] = (plus[1] - minus[1]) / (T(2) * h);
 }
 
 // Central-difference A and B of one observation (the seed's finite-difference mode).
-template <class T>
-inline void jacobian_blocks_fd(const T cam[kCnp], const T X[kPnp], T A[kABlock], T B[kBBlock]) {
+template <class T, class Camera = BalCamera>
+inline void jacobian_blocks_fd(const T cam[], const T X[kPnp], T A[], T B[kBBlock]) {
+  constexpr int Cnp = Camera::kParams;
   const T h_rel = T(std::cbrt(static_cast<double>(std::numeric_limits<T>::epsilon())));
-  T cp[kCnp], xp[kPnp];
+  T cp[Cnp], xp[kPnp];
 FdCopyCamera:
-  for (int k = 0; k < kCnp; ++k) cp[k] = cam[k];
+  for (int k = 0; k < Cnp; ++k) cp[k] = cam[k];
 FdCopyPoint:
   for (int k = 0; k < kPnp; ++k) xp[k] = X[k];
 FdCameraParams:
-  for (int k = 0; k < kCnp; ++k) {
+  for (int k = 0; k < Cnp; ++k) {
     T d[2];
-    central_difference(cp, k, h_rel, cp, xp, d);
+    central_difference<Camera>(cp, k, h_rel, cp, xp, d);
     A[k] = d[0];
-    A[9 + k] = d[1];
+    A[Cnp + k] = d[1];
   }
 FdPointParams:
   for (int k = 0; k < kPnp; ++k) {
     T d[2];
-    central_difference(xp, k, h_rel, cp, xp, d);
+    central_difference<Camera>(xp, k, h_rel, cp, xp, d);
     B[k] = d[0];
     B[3 + k] = d[1];
   }
 }
 
-// A and B for every observation, camera tile by camera tile (the seed's Algorithm 3): the camera's frame (R, J_l)
-// once per tile, then its observations one per clock.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+// A and B for every observation, camera tile by camera tile (the seed's Algorithm 3): the camera's frame
+// once per tile, then its observations one per clock. Camera: the model (BalCamera above).
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Camera = BalCamera>
 SbaStatus jacobian(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                   const T cameras[MaxCameras * kCnp], const T points[MaxPoints * kPnp], JacobianMode mode,
-                   T A[MaxObs * kABlock], T B[MaxObs * kBBlock]) {
+                   const T cameras[MaxCameras * Camera::kParams], const T points[MaxPoints * kPnp], JacobianMode mode,
+                   T A[MaxObs * kMnp * Camera::kParams], T B[MaxObs * kBBlock]) {
+  constexpr int Cnp = Camera::kParams, kA = kMnp * Cnp;
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
   bool finite = true;
 JacobianCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    CameraFrame<T> frame;
-    camera_frame(cameras + kCnp * j, frame);
+    typename Camera::template Frame<T> frame;
+    Camera::frame(cameras + Cnp * j, frame);
   JacobianObservations:
     for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-      T* a = A + kABlock * o;
+      T* a = A + kA * o;
       T* b = B + kBBlock * o;
       const T* X = points + kPnp * obs_point[o];
       if (mode == JacobianMode::kAnalytic)
-        jacobian_blocks_analytic(cameras + kCnp * j, frame, X, a, b);
+        Camera::blocks(cameras + Cnp * j, frame, X, a, b);
       else
-        jacobian_blocks_fd(cameras + kCnp * j, X, a, b);
-      // Every entry tested on its own (24 exponent compares, no chain of additions through the block).
+        jacobian_blocks_fd<T, Camera>(cameras + Cnp * j, X, a, b);
+      // Every entry tested on its own (exponent compares, no chain of additions through the block).
       bool block_finite = true;
     JacobianFiniteA:
-      for (int k = 0; k < kABlock; ++k) block_finite = block_finite && hls_isfinite(a[k]);
+      for (int k = 0; k < kA; ++k) block_finite = block_finite && hls_isfinite(a[k]);
     JacobianFiniteB:
       for (int k = 0; k < kBBlock; ++k) block_finite = block_finite && hls_isfinite(b[k]);
       finite = finite && block_finite;

@@ -34,20 +34,20 @@ namespace lmhls {
 namespace sba {
 
 // ABp_k = [A_o, B_o] with o = point_obs[k], k = 0 .. nnz-1 (a range by offsetting point_obs and ABp).
-template <class T, int MaxObs>
-inline void matrix_free_point_order(int nnz, const int point_obs[MaxObs], const T A[MaxObs * kABlock],
-                                    const T B[MaxObs * kBBlock], T ABp[MaxObs * kJBlock]) {
+template <class T, int MaxObs, int Cnp = kCnp>
+inline void matrix_free_point_order(int nnz, const int point_obs[MaxObs], const T A[MaxObs * a_block(Cnp)],
+                                    const T B[MaxObs * kBBlock], T ABp[MaxObs * j_block(Cnp)]) {
 MatFreeReorder:
   for (int k = 0; k < nnz; ++k) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-    const T* a = A + kABlock * point_obs[k];
+    const T* a = A + a_block(Cnp) * point_obs[k];
     const T* b = B + kBBlock * point_obs[k];
-    T* out = ABp + kJBlock * k;
+    T* out = ABp + j_block(Cnp) * k;
   MatFreeReorderA:
-    for (int e = 0; e < kABlock; ++e) out[e] = a[e];
+    for (int e = 0; e < a_block(Cnp); ++e) out[e] = a[e];
   MatFreeReorderB:
-    for (int e = 0; e < kBBlock; ++e) out[kABlock + e] = b[e];
+    for (int e = 0; e < kBBlock; ++e) out[a_block(Cnp) + e] = b[e];
   }
 }
 
@@ -59,10 +59,10 @@ MatFreeReorder:
 // Schedule: u_k by two 9-input adder trees (wt_times, normal_blocks.hpp), so the k loop carries one addition
 // per block; in hardware it runs at II = the adder latency per block unless points are interleaved on lanes
 // as lane_schedules.hpp's point groups do. That schedule is not built (the product has no cycle model).
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp>
 inline void matrix_free_point_pass(int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
-                                   const T ABp[MaxObs * kJBlock], const T Vinv[MaxPoints * kVBlock],
-                                   const T p[MaxCameras * kCnp], T acc[MaxCameras * kCnp]) {
+                                   const T ABp[MaxObs * j_block(Cnp)], const T Vinv[MaxPoints * kVBlock],
+                                   const T p[MaxCameras * Cnp], T acc[MaxCameras * Cnp]) {
 MatFreePoints:
   for (int i = 0; i < n; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPoints
@@ -70,9 +70,9 @@ MatFreePoints:
   MatFreeGather:
     for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=64
-      const T* a = ABp + kJBlock * k;
+      const T* a = ABp + j_block(Cnp) * k;
       T v[kPnp];
-      wt_times(a, a + kABlock, p + kCnp * point_cam[k], v);
+      wt_times<T, Cnp>(a, a + a_block(Cnp), p + Cnp * point_cam[k], v);
       s0 += v[0];
       s1 += v[1];
       s2 += v[2];
@@ -84,72 +84,72 @@ MatFreePoints:
   MatFreeScatter:
     for (int k = point_ptr[i]; k < point_ptr[i + 1]; ++k) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=64
-      const T* a = ABp + kJBlock * k;
-      const T* b = a + kABlock;
+      const T* a = ABp + j_block(Cnp) * k;
+      const T* b = a + a_block(Cnp);
       const T y0 = b[0] * t0 + b[1] * t1 + b[2] * t2;
       const T y1 = b[3] * t0 + b[4] * t1 + b[5] * t2;
-      T* aj = acc + kCnp * point_cam[k];
+      T* aj = acc + Cnp * point_cam[k];
     MatFreeScatterRows:
-      for (int r = 0; r < kCnp; ++r) {
+      for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
-        aj[r] -= a[r] * y0 + a[kCnp + r] * y1;
+        aj[r] -= a[r] * y0 + a[Cnp + r] * y1;
       }
     }
   }
 }
 
 // q_j = U*_j p_j + acc_j for cameras 0 .. m-1 (a range by offsetting Ustar, p, acc and q).
-template <class T, int MaxCameras>
-inline void matrix_free_camera_pass(int m, const T Ustar[MaxCameras * kUBlock], const T p[MaxCameras * kCnp],
-                                    const T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+template <class T, int MaxCameras, int Cnp = kCnp>
+inline void matrix_free_camera_pass(int m, const T Ustar[MaxCameras * u_block(Cnp)], const T p[MaxCameras * Cnp],
+                                    const T acc[MaxCameras * Cnp], T q[MaxCameras * Cnp]) {
 MatFreeCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    const T* u = Ustar + kUBlock * j;
-    const T* pj = p + kCnp * j;
+    const T* u = Ustar + u_block(Cnp) * j;
+    const T* pj = p + Cnp * j;
   MatFreeURows:
-    for (int r = 0; r < kCnp; ++r) {
+    for (int r = 0; r < Cnp; ++r) {
 #pragma HLS PIPELINE II=1
-      q[kCnp * j + r] = tile_row_sum(u, r, pj) + acc[kCnp * j + r];
+      q[Cnp * j + r] = tile_row_sum<T, Cnp>(u, r, pj) + acc[Cnp * j + r];
     }
   }
 }
 
 // q = S p = U* p - W (V*^-1 (W^T p)) from A and B in point order (matrix_free_point_order) and the camera
 // of each block: the point pass into acc (9m words of working storage), then the cameras.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp>
 inline void matrix_free_product(int m, int n, const int point_ptr[MaxPoints + 1], const int point_cam[MaxObs],
-                                const T Ustar[MaxCameras * kUBlock], const T ABp[MaxObs * kJBlock],
-                                const T Vinv[MaxPoints * kVBlock], const T p[MaxCameras * kCnp],
-                                T acc[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+                                const T Ustar[MaxCameras * u_block(Cnp)], const T ABp[MaxObs * j_block(Cnp)],
+                                const T Vinv[MaxPoints * kVBlock], const T p[MaxCameras * Cnp],
+                                T acc[MaxCameras * Cnp], T q[MaxCameras * Cnp]) {
 MatFreeClear:
-  for (int i = 0; i < kCnp * m; ++i) {
-#pragma HLS LOOP_TRIPCOUNT min=18 max=kCnp*MaxCameras
+  for (int i = 0; i < Cnp * m; ++i) {
+#pragma HLS LOOP_TRIPCOUNT min=18 max=Cnp*MaxCameras
 #pragma HLS PIPELINE II=1
     acc[i] = T(0);
   }
-  matrix_free_point_pass<T, MaxCameras, MaxPoints, MaxObs>(n, point_ptr, point_cam, ABp, Vinv, p, acc);
-  matrix_free_camera_pass<T, MaxCameras>(m, Ustar, p, acc, q);
+  matrix_free_point_pass<T, MaxCameras, MaxPoints, MaxObs, Cnp>(n, point_ptr, point_cam, ABp, Vinv, p, acc);
+  matrix_free_camera_pass<T, MaxCameras, Cnp>(m, Ustar, p, acc, q);
 }
 
 // The matrix-free product as a callable the CG loop takes (a template argument, no virtual call).
-template <class T, int MaxCameras, int MaxPoints, int MaxObs>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp>
 struct MatrixFreeOperator {
   int m, n;
   const int *point_ptr, *point_cam;
   const T *Ustar, *ABp, *Vinv;
   T* acc;  // 9m words of working storage
   void operator()(const T* p, T* q) const {
-    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs>(m, n, point_ptr, point_cam, Ustar, ABp, Vinv, p, acc, q);
+    matrix_free_product<T, MaxCameras, MaxPoints, MaxObs, Cnp>(m, n, point_ptr, point_cam, Ustar, ABp, Vinv, p, acc, q);
   }
 };
 
 // Upper triangle of A_o^T M_o A_o with M_o = B_o Vi B_o^T, Vi = V*_i^-1 of the observation's point: the term
 // of a Schur-Jacobi block's sum (M is 2x2 symmetric, so the term is symmetric and its upper 45 entries are
 // all there is).
-template <class T>
-inline void schur_upper_term(const T a[kABlock], const T b[kBBlock], const T vi[kVBlock],
-                             T v[kCnp * (kCnp + 1) / 2]) {
+template <class T, int Cnp = kCnp>
+inline void schur_upper_term(const T a[a_block(Cnp)], const T b[kBBlock], const T vi[kVBlock],
+                             T v[Cnp * (Cnp + 1) / 2]) {
   T bv[kBBlock];  // B V*^-1 (2x3)
 SchurBV:
   for (int r = 0; r < kMnp; ++r) {
@@ -163,21 +163,21 @@ SchurBV:
   const T m00 = bv[0] * b[0] + bv[1] * b[1] + bv[2] * b[2];
   const T m01 = bv[0] * b[3] + bv[1] * b[4] + bv[2] * b[5];
   const T m11 = bv[3] * b[3] + bv[4] * b[4] + bv[5] * b[5];
-  T n0[kCnp], n1[kCnp];  // M A (2x9)
+  T n0[Cnp], n1[Cnp];  // M A (2x9)
 SchurMA:
-  for (int c = 0; c < kCnp; ++c) {
+  for (int c = 0; c < Cnp; ++c) {
 #pragma HLS UNROLL
-    n0[c] = m00 * a[c] + m01 * a[kCnp + c];
-    n1[c] = m01 * a[c] + m11 * a[kCnp + c];
+    n0[c] = m00 * a[c] + m01 * a[Cnp + c];
+    n1[c] = m01 * a[c] + m11 * a[Cnp + c];
   }
   int e = 0;
 SchurRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
   SchurCols:
-    for (int c = r; c < kCnp; ++c) {
+    for (int c = r; c < Cnp; ++c) {
 #pragma HLS UNROLL
-      v[e] = a[r] * n0[c] + a[kCnp + r] * n1[c];
+      v[e] = a[r] * n0[c] + a[Cnp + r] * n1[c];
       ++e;
     }
   }
@@ -192,14 +192,14 @@ constexpr int kSchurGatherChunk = 32;
 // (a range by offsetting cam_ptr, Ustar and D). The camera's contiguous observations are fed one per clock
 // into L lanes (the camera-lane schedule of compute_u, lane_schedules.hpp) in chunks of kSchurGatherChunk
 // whose V*^-1 blocks are loaded first, then folded.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus schur_diagonal_blocks(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                const T Ustar[MaxCameras * kUBlock], const T A[MaxObs * kABlock],
+                                const T Ustar[MaxCameras * u_block(Cnp)], const T A[MaxObs * a_block(Cnp)],
                                 const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
-                                T D[MaxCameras * kUBlock]) {
+                                T D[MaxCameras * u_block(Cnp)]) {
   if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  constexpr int kUpper = kCnp * (kCnp + 1) / 2;
+  constexpr int kUpper = Cnp * (Cnp + 1) / 2;
 SchurDiagCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
@@ -226,7 +226,7 @@ SchurDiagCameras:
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
         const int o = c0 + t;
         T v[kUpper];
-        schur_upper_term(A + kABlock * o, B + kBBlock * o, vbuf[t], v);
+        schur_upper_term<T, Cnp>(A + a_block(Cnp) * o, B + kBBlock * o, vbuf[t], v);
       SchurDiagAdd:
         for (int e = 0; e < kUpper; ++e) {
 #pragma HLS UNROLL
@@ -235,7 +235,7 @@ SchurDiagCameras:
         lane = (lane == L - 1) ? 0 : lane + 1;
       }
     }
-    T upper[kUpper], sum[kUBlock];
+    T upper[kUpper], sum[u_block(Cnp)];
   SchurDiagFold:
     for (int e = 0; e < kUpper; ++e) {
       T w[L];
@@ -243,11 +243,11 @@ SchurDiagCameras:
       for (int l = 0; l < L; ++l) w[l] = acc[l][e];
       upper[e] = tree_reduce<T, L>(w);
     }
-    unpack_upper<T, kCnp>(upper, sum);
+    unpack_upper<T, Cnp>(upper, sum);
   SchurDiagSubtract:
-    for (int e = 0; e < kUBlock; ++e) {
+    for (int e = 0; e < u_block(Cnp); ++e) {
 #pragma HLS PIPELINE II=1
-      D[kUBlock * j + e] = Ustar[kUBlock * j + e] - sum[e];
+      D[u_block(Cnp) * j + e] = Ustar[u_block(Cnp) * j + e] - sum[e];
     }
   }
   return SbaStatus::kOk;
@@ -256,22 +256,22 @@ SchurDiagCameras:
 // Schur-Jacobi preconditioner without the tiles: Minv_j = D_j^-1 with D_j of schur_diagonal_blocks, for
 // cameras 0 .. m-1 of the arrays given (a range by offsetting cam_ptr, Ustar and Minv). Minv first receives
 // D_j, then each block is replaced by its inverse via a local copy.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus schur_jacobi_matrix_free(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                                   const T Ustar[MaxCameras * kUBlock], const T A[MaxObs * kABlock],
+                                   const T Ustar[MaxCameras * u_block(Cnp)], const T A[MaxObs * a_block(Cnp)],
                                    const T B[MaxObs * kBBlock], const T Vinv[MaxPoints * kVBlock],
-                                   T Minv[MaxCameras * kUBlock]) {
+                                   T Minv[MaxCameras * u_block(Cnp)]) {
   const SbaStatus st =
-      schur_diagonal_blocks<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, cam_ptr, obs_point, Ustar, A, B, Vinv, Minv);
+      schur_diagonal_blocks<T, MaxCameras, MaxPoints, MaxObs, Cnp, Fpu>(m, cam_ptr, obs_point, Ustar, A, B, Vinv, Minv);
   if (st != SbaStatus::kOk) return st;
   bool ok = true;
 MatFreeInvertBlocks:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    T block[kUBlock];
+    T block[u_block(Cnp)];
   MatFreeCopyBlock:
-    for (int e = 0; e < kUBlock; ++e) block[e] = Minv[kUBlock * j + e];
-    ok = invert_preconditioner_block(block, Minv + kUBlock * j) && ok;
+    for (int e = 0; e < u_block(Cnp); ++e) block[e] = Minv[u_block(Cnp) * j + e];
+    ok = invert_preconditioner_block<T, Cnp>(block, Minv + u_block(Cnp) * j) && ok;
   }
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
@@ -279,25 +279,25 @@ MatFreeInvertBlocks:
 // Matrix-free PCG: Schur-Jacobi blocks from A, B and V*^-1 (into Minv), A and B put in point order (into
 // ABp, kJBlock words per observation), then CG on S p = U* p - W (V*^-1 (W^T p)). point_cam: the camera of
 // each point-ordered observation (obs_camera[point_obs[k]]); acc_work: 9m words.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int MaxIterations, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_solve_matrix_free(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
                                 const int point_ptr[MaxPoints + 1], const int point_obs[MaxObs],
-                                const int point_cam[MaxObs], const T Ustar[MaxCameras * kUBlock],
-                                const T A[MaxObs * kABlock], const T B[MaxObs * kBBlock],
-                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * kCnp], T tolerance,
-                                int max_iterations, T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock],
-                                T work[3 * kCnp * MaxCameras], T ABp[MaxObs * kJBlock],
-                                T acc_work[kCnp * MaxCameras], PcgReport<T>* report, T model_tolerance = T(0)) {
+                                const int point_cam[MaxObs], const T Ustar[MaxCameras * u_block(Cnp)],
+                                const T A[MaxObs * a_block(Cnp)], const T B[MaxObs * kBBlock],
+                                const T Vinv[MaxPoints * kVBlock], const T e[MaxCameras * Cnp], T tolerance,
+                                int max_iterations, T delta_a[MaxCameras * Cnp], T Minv[MaxCameras * u_block(Cnp)],
+                                T work[3 * Cnp * MaxCameras], T ABp[MaxObs * j_block(Cnp)],
+                                T acc_work[Cnp * MaxCameras], PcgReport<T>* report, T model_tolerance = T(0)) {
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs || point_ptr[n] > MaxObs)
     return SbaStatus::kTooLarge;
   const SbaStatus pre =
-      schur_jacobi_matrix_free<T, MaxCameras, MaxPoints, MaxObs, Fpu>(m, cam_ptr, obs_point, Ustar, A, B, Vinv, Minv);
+      schur_jacobi_matrix_free<T, MaxCameras, MaxPoints, MaxObs, Cnp, Fpu>(m, cam_ptr, obs_point, Ustar, A, B, Vinv, Minv);
   if (pre != SbaStatus::kOk) return pre;
-  matrix_free_point_order<T, MaxObs>(point_ptr[n], point_obs, A, B, ABp);
-  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs> op = {m, n, point_ptr, point_cam, Ustar, ABp, Vinv,
+  matrix_free_point_order<T, MaxObs, Cnp>(point_ptr[n], point_obs, A, B, ABp);
+  const MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Cnp> op = {m, n, point_ptr, point_cam, Ustar, ABp, Vinv,
                                                                    acc_work};
-  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs>,
-                     Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report,
+  return pcg_iterate<T, Cnp * MaxCameras, MaxIterations, MatrixFreeOperator<T, MaxCameras, MaxPoints, MaxObs, Cnp>,
+                     Cnp, Fpu>(Cnp * m, op, Minv, e, tolerance, max_iterations, delta_a, work, report,
                           model_tolerance);
 }
 

@@ -64,15 +64,15 @@ inline void accumulate_gram(const T* blocks, const int* obs_list, int first, int
 }
 
 // U_j for every camera.
-template <class T, int MaxCameras, int MaxObs, class Fpu = Kintex7Fpu200<T>>
-SbaStatus compute_u(int m, const int cam_ptr[MaxCameras + 1], const T A[MaxObs * kABlock],
-                    T U[MaxCameras * kUBlock]) {
+template <class T, int MaxCameras, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus compute_u(int m, const int cam_ptr[MaxCameras + 1], const T A[MaxObs * a_block(Cnp)],
+                    T U[MaxCameras * u_block(Cnp)]) {
   if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
 UCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    accumulate_gram<T, kCnp, FpuStructure<Fpu>::kAccumulatorLanes>(A, nullptr, cam_ptr[j],
-                                                                   cam_ptr[j + 1] - cam_ptr[j], U + kUBlock * j);
+    accumulate_gram<T, Cnp, FpuStructure<Fpu>::kAccumulatorLanes>(A, nullptr, cam_ptr[j],
+                                                                   cam_ptr[j + 1] - cam_ptr[j], U + u_block(Cnp) * j);
   }
   return SbaStatus::kOk;
 }
@@ -103,44 +103,44 @@ VPointGroups:
 
 // W_o^T x = B_o^T (A_o x) (3 values) for a 9-vector x without W: A_o x by two 9-input adder trees, then the
 // 2-vector through B_o^T (18 + 6 multiplies against W's 27).
-template <class T>
-inline void wt_times(const T a[kABlock], const T b[kBBlock], const T x[kCnp], T v[kPnp]) {
-  T c0[kCnp], c1[kCnp];
+template <class T, int Cnp = kCnp>
+inline void wt_times(const T a[a_block(Cnp)], const T b[kBBlock], const T x[Cnp], T v[kPnp]) {
+  T c0[Cnp], c1[Cnp];
 WtTimesRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
     c0[r] = a[r] * x[r];
-    c1[r] = a[kCnp + r] * x[r];
+    c1[r] = a[Cnp + r] * x[r];
   }
-  const T u0 = tree_sum9(c0), u1 = tree_sum9(c1);
+  const T u0 = tree_sum<T, Cnp>(c0), u1 = tree_sum<T, Cnp>(c1);
   v[0] = b[0] * u0 + b[3] * u1;
   v[1] = b[1] * u0 + b[4] * u1;
   v[2] = b[2] * u0 + b[5] * u1;
 }
 
 // W_o = A_o^T B_o (9x3) of one observation: 54 multiplies, 27 adds.
-template <class T>
-inline void a_transpose_b(const T a[kABlock], const T b[kBBlock], T w[kWBlock]) {
+template <class T, int Cnp = kCnp>
+inline void a_transpose_b(const T a[a_block(Cnp)], const T b[kBBlock], T w[w_block(Cnp)]) {
 WRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
   WCols:
     for (int c = 0; c < kPnp; ++c) {
 #pragma HLS UNROLL
-      w[kPnp * r + c] = a[r] * b[c] + a[kCnp + r] * b[kPnp + c];
+      w[kPnp * r + c] = a[r] * b[c] + a[Cnp + r] * b[kPnp + c];
     }
   }
 }
 
 // W_ij = A_ij^T B_ij for every observation (no sum: one independent block per clock).
-template <class T, int MaxObs>
-SbaStatus compute_w(int nnz, const T A[MaxObs * kABlock], const T B[MaxObs * kBBlock], T W[MaxObs * kWBlock]) {
+template <class T, int MaxObs, int Cnp = kCnp>
+SbaStatus compute_w(int nnz, const T A[MaxObs * a_block(Cnp)], const T B[MaxObs * kBBlock], T W[MaxObs * w_block(Cnp)]) {
   if (nnz < 0 || nnz > MaxObs) return SbaStatus::kTooLarge;
 WObservations:
   for (int o = 0; o < nnz; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-    a_transpose_b(A + kABlock * o, B + kBBlock * o, W + kWBlock * o);
+    a_transpose_b<T, Cnp>(A + a_block(Cnp) * o, B + kBBlock * o, W + w_block(Cnp) * o);
   }
   return SbaStatus::kOk;
 }

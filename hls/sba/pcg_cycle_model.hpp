@@ -16,7 +16,7 @@
 //                                    cost a divide, |r| a square root;
 //   residual replacement             every kPcgResidualResetPeriod iterations one more product, of x
 //                                    (read from DDR), and r = e - q (1 clock per 9 words);
-//   Schur-Jacobi set-up (per solve)  each 9x9 inverse (invert_spd9: 9^3/6 multiply-adds for the Cholesky
+//   Schur-Jacobi set-up (per solve)  each 9x9 inverse (invert_spd: 9^3/6 multiply-adds for the Cholesky
 //                                    factor, 9 forward and 9 backward substitutions, ~2 9^3/3) on the row
 //                                    unit's 9-wide rows: ceil(kInverseMacs / 9) clocks per camera plus 9
 //                                    square roots and divides in its critical path. A tile whose

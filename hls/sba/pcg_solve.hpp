@@ -21,7 +21,7 @@
 // s_solve reports a non-positive pivot, so the LM loop rejects the step and damps more.
 //
 // Preconditioner: Schur-Jacobi, M = blockdiag(S_jj), the 9x9 diagonal tiles of S (Agarwal et al. §5.2;
-// Ceres SCHUR_JACOBI). Each is inverted once per solve by a 9x9 Cholesky factorisation (invert_spd9).
+// Ceres SCHUR_JACOBI). Each is inverted once per solve by a 9x9 Cholesky factorisation (invert_spd).
 // CG needs M symmetric positive definite, nothing more: a worse M costs iterations, not correctness. A
 // tile that is positive definite in exact arithmetic can fail its Cholesky in the working precision: in
 // float, S_jj = U*_j - sum_i W_ij V*_i^-1 W_ij^T subtracts two matrices that agree to about mu in the
@@ -67,45 +67,45 @@ struct PcgReport {
   bool converged;          // relative_residual <= tolerance, or the model-decrease test passed
 };
 
-// Inverse of a 9x9 symmetric positive definite block: A = L L^T (Cholesky, row by row), then the columns of
+// Inverse of a Cnp x Cnp symmetric positive definite block: A = L L^T (Cholesky, row by row), then the columns of
 // A^-1 = L^-T L^-1 by a forward and a backward substitution of each unit vector. False for a non-positive
 // or non-finite pivot (A not positive definite).
-template <class T>
-inline bool invert_spd9(const T a[kUBlock], T inv[kUBlock]) {
-  T l[kUBlock];
-  T d_inv[kCnp];
-Spd9FactorRows:
-  for (int i = 0; i < kCnp; ++i) {
-  Spd9FactorCols:
+template <class T, int Cnp = kCnp>
+inline bool invert_spd(const T a[u_block(Cnp)], T inv[u_block(Cnp)]) {
+  T l[u_block(Cnp)];
+  T d_inv[Cnp];
+SpdFactorRows:
+  for (int i = 0; i < Cnp; ++i) {
+  SpdFactorCols:
     for (int j = 0; j <= i; ++j) {
-      T s = a[kCnp * i + j];
-    Spd9FactorTerms:
-      for (int k = 0; k < j; ++k) s -= l[kCnp * i + k] * l[kCnp * j + k];
+      T s = a[Cnp * i + j];
+    SpdFactorTerms:
+      for (int k = 0; k < j; ++k) s -= l[Cnp * i + k] * l[Cnp * j + k];
       if (i == j) {
         if (!(s > T(0)) || !hls_isfinite(s)) return false;
-        l[kCnp * i + i] = hls_sqrt(s);
-        d_inv[i] = T(1) / l[kCnp * i + i];
+        l[Cnp * i + i] = hls_sqrt(s);
+        d_inv[i] = T(1) / l[Cnp * i + i];
       } else {
-        l[kCnp * i + j] = s * d_inv[j];
+        l[Cnp * i + j] = s * d_inv[j];
       }
     }
   }
-Spd9InverseCols:
-  for (int c = 0; c < kCnp; ++c) {
-    T y[kCnp];
-  Spd9Forward:
-    for (int i = 0; i < kCnp; ++i) {
+SpdInverseCols:
+  for (int c = 0; c < Cnp; ++c) {
+    T y[Cnp];
+  SpdForward:
+    for (int i = 0; i < Cnp; ++i) {
       T s = (i == c) ? T(1) : T(0);
-    Spd9ForwardTerms:
-      for (int k = 0; k < i; ++k) s -= l[kCnp * i + k] * y[k];
+    SpdForwardTerms:
+      for (int k = 0; k < i; ++k) s -= l[Cnp * i + k] * y[k];
       y[i] = s * d_inv[i];
     }
-  Spd9Backward:
-    for (int i = kCnp - 1; i >= 0; --i) {
+  SpdBackward:
+    for (int i = Cnp - 1; i >= 0; --i) {
       T s = y[i];
-    Spd9BackwardTerms:
-      for (int k = i + 1; k < kCnp; ++k) s -= l[kCnp * k + i] * inv[kCnp * k + c];
-      inv[kCnp * i + c] = s * d_inv[i];
+    SpdBackwardTerms:
+      for (int k = i + 1; k < Cnp; ++k) s -= l[Cnp * k + i] * inv[Cnp * k + c];
+      inv[Cnp * i + c] = s * d_inv[i];
     }
   }
   return true;
@@ -114,38 +114,38 @@ Spd9InverseCols:
 // One block of the preconditioner (header comment): inv = a^-1 when a's Cholesky succeeds, else the inverse of
 // a's diagonal, each entry floored at kCnp u max_i a_ii. False only for a non-finite diagonal or one with no
 // positive entry (no scale to precondition with).
-template <class T>
-inline bool invert_preconditioner_block(const T a[kUBlock], T inv[kUBlock]) {
-  if (invert_spd9(a, inv)) return true;
+template <class T, int Cnp = kCnp>
+inline bool invert_preconditioner_block(const T a[u_block(Cnp)], T inv[u_block(Cnp)]) {
+  if (invert_spd<T, Cnp>(a, inv)) return true;
   T dmax = T(0);
   bool finite = true;
 PreconditionerDiagonalMax:
-  for (int i = 0; i < kCnp; ++i) {
+  for (int i = 0; i < Cnp; ++i) {
 #pragma HLS UNROLL
-    dmax = hls_max(dmax, a[(kCnp + 1) * i]);
-    finite = finite && hls_isfinite(a[(kCnp + 1) * i]);
+    dmax = hls_max(dmax, a[(Cnp + 1) * i]);
+    finite = finite && hls_isfinite(a[(Cnp + 1) * i]);
   }
   if (!finite || !(dmax > T(0))) return false;
-  const T floor = T(kCnp) * std::numeric_limits<T>::epsilon() * dmax;
+  const T floor = T(Cnp) * std::numeric_limits<T>::epsilon() * dmax;
 PreconditionerDiagonalInverse:
-  for (int e = 0; e < kUBlock; ++e) {
+  for (int e = 0; e < u_block(Cnp); ++e) {
 #pragma HLS UNROLL
-    const T d = a[(kCnp + 1) * (e / kCnp)];
-    inv[e] = (e % (kCnp + 1) == 0) ? T(1) / hls_max(d, floor) : T(0);
+    const T d = a[(Cnp + 1) * (e / Cnp)];
+    inv[e] = (e % (Cnp + 1) == 0) ? T(1) / hls_max(d, floor) : T(0);
   }
   return true;
 }
 
 // Schur-Jacobi preconditioner from the engine's tiles: Minv_j = S_jj^-1, S_jj = tile diag_pair[j].
-template <class T, int MaxCameras, int MaxPairs>
-SbaStatus schur_jacobi_from_tiles(int m, const int diag_pair[MaxCameras], const T S[MaxPairs * kUBlock],
-                                  T Minv[MaxCameras * kUBlock]) {
+template <class T, int MaxCameras, int MaxPairs, int Cnp = kCnp>
+SbaStatus schur_jacobi_from_tiles(int m, const int diag_pair[MaxCameras], const T S[MaxPairs * u_block(Cnp)],
+                                  T Minv[MaxCameras * u_block(Cnp)]) {
   if (m < 0 || m > MaxCameras) return SbaStatus::kTooLarge;
   bool ok = true;
 SchurJacobiTiles:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    ok = invert_preconditioner_block(S + kUBlock * diag_pair[j], Minv + kUBlock * j) && ok;
+    ok = invert_preconditioner_block<T, Cnp>(S + u_block(Cnp) * diag_pair[j], Minv + u_block(Cnp) * j) && ok;
   }
   return ok ? SbaStatus::kOk : SbaStatus::kSingular;
 }
@@ -153,30 +153,30 @@ SchurJacobiTiles:
 // The three pieces of a tile's product, shared by tile_product and by host drivers that split the product
 // between threads (each camera's q computed by one owner, in the same order, so the sums are the same).
 // Row r of tile s against p_k: its term of q_j[r].
-template <class T>
+template <class T, int Cnp = kCnp>
 inline T tile_row_sum(const T* s, int r, const T* pk) {
-  T prod[kCnp];
+  T prod[Cnp];
 TileRowTerms:
-  for (int c = 0; c < kCnp; ++c) {
+  for (int c = 0; c < Cnp; ++c) {
 #pragma HLS UNROLL
-    prod[c] = s[kCnp * r + c] * pk[c];
+    prod[c] = s[Cnp * r + c] * pk[c];
   }
-  return tree_sum9(prod);
+  return tree_sum<T, Cnp>(prod);
 }
 
 // Row r of tile s times p_j[r], added to one lane of the column sums (the transposed product's terms).
-template <class T>
-inline void tile_column_terms(const T* s, int r, T pj_r, T lane[kCnp]) {
+template <class T, int Cnp = kCnp>
+inline void tile_column_terms(const T* s, int r, T pj_r, T lane[Cnp]) {
 TileColumnTerms:
-  for (int c = 0; c < kCnp; ++c) {
+  for (int c = 0; c < Cnp; ++c) {
 #pragma HLS UNROLL
-    lane[c] += s[kCnp * r + c] * pj_r;
+    lane[c] += s[Cnp * r + c] * pj_r;
   }
 }
 
 // Column c of the L lanes folded: the tile's term of q_k[c].
-template <class T, int L>
-inline T tile_column_fold(const T col[L][kCnp], int c) {
+template <class T, int L, int Cnp = kCnp>
+inline T tile_column_fold(const T col[L][Cnp], int c) {
   T v[L];
 TileColumnFoldLanes:
   for (int l = 0; l < L; ++l) {
@@ -188,18 +188,18 @@ TileColumnFoldLanes:
 
 // z_j = Minv_j r_j for every camera, one row of a block per clock (9 multipliers and an adder tree: the
 // row unit of pcg_cycle_model.hpp; the 81 words of a block arrive at most 8 per clock anyway).
-template <class T, int MaxCameras>
-inline void block_precondition(int m, const T Minv[MaxCameras * kUBlock], const T r[MaxCameras * kCnp],
-                               T z[MaxCameras * kCnp]) {
+template <class T, int MaxCameras, int Cnp = kCnp>
+inline void block_precondition(int m, const T Minv[MaxCameras * u_block(Cnp)], const T r[MaxCameras * Cnp],
+                               T z[MaxCameras * Cnp]) {
 PrecondCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    const T* b = Minv + kUBlock * j;
-    const T* x = r + kCnp * j;
+    const T* b = Minv + u_block(Cnp) * j;
+    const T* x = r + Cnp * j;
   PrecondRows:
-    for (int i = 0; i < kCnp; ++i) {
+    for (int i = 0; i < Cnp; ++i) {
 #pragma HLS PIPELINE II=1
-      z[kCnp * j + i] = tile_row_sum(b, i, x);
+      z[Cnp * j + i] = tile_row_sum<T, Cnp>(b, i, x);
     }
   }
 }
@@ -211,54 +211,54 @@ PrecondCameras:
 // column sums are loop-carried from row to row, so they are kept in L = adder-latency interleaved lanes
 // (row r into lane r mod L) and folded into q_k when the tile ends. q_j[r] is revisited only by the next
 // tile of row j, 9 clocks later (>= the adder latency).
-template <class T, int MaxCameras, int MaxPairs, class Fpu = Kintex7Fpu200<T>>
-inline void tile_product(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const T S[MaxPairs * kUBlock],
-                         const T p[MaxCameras * kCnp], T q[MaxCameras * kCnp]) {
+template <class T, int MaxCameras, int MaxPairs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+inline void tile_product(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const T S[MaxPairs * u_block(Cnp)],
+                         const T p[MaxCameras * Cnp], T q[MaxCameras * Cnp]) {
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
 TileProductClear:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
   TileProductClearRows:
-    for (int r = 0; r < kCnp; ++r) {
+    for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
-      q[kCnp * j + r] = T(0);
+      q[Cnp * j + r] = T(0);
     }
   }
 TileProductPairs:
   for (int t = 0; t < num_pairs; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxPairs
     const int j = pair_cam[2 * t], k = pair_cam[2 * t + 1];
-    const T* s = S + kUBlock * t;
-    const T* pk = p + kCnp * k;
-    const T* pj = p + kCnp * j;
-    T col[L][kCnp];
+    const T* s = S + u_block(Cnp) * t;
+    const T* pk = p + Cnp * k;
+    const T* pj = p + Cnp * j;
+    T col[L][Cnp];
 #pragma HLS ARRAY_PARTITION variable=col complete dim=0
-    clear_lanes<T, kCnp, L>(col);
+    clear_lanes<T, Cnp, L>(col);
   TileProductRows:
-    for (int r = 0; r < kCnp; ++r) {
+    for (int r = 0; r < Cnp; ++r) {
 #pragma HLS PIPELINE II=1
 #pragma HLS DEPENDENCE variable=col inter distance=L true
-      tile_column_terms<T>(s, r, pj[r], col[r % L]);
-      q[kCnp * j + r] += tile_row_sum<T>(s, r, pk);
+      tile_column_terms<T, Cnp>(s, r, pj[r], col[r % L]);
+      q[Cnp * j + r] += tile_row_sum<T, Cnp>(s, r, pk);
     }
     if (j != k) {
     TileProductFold:
-      for (int c = 0; c < kCnp; ++c) {
+      for (int c = 0; c < Cnp; ++c) {
 #pragma HLS PIPELINE II=1
-        q[kCnp * k + c] += tile_column_fold<T, L>(col, c);
+        q[Cnp * k + c] += tile_column_fold<T, L, Cnp>(col, c);
       }
     }
   }
 }
 
 // The product of the tile form, as a callable the CG loop takes (a template argument, no virtual call).
-template <class T, int MaxCameras, int MaxPairs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPairs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 struct TileOperator {
   int m, num_pairs;
   const int* pair_cam;
   const T* S;
   void operator()(const T* p, T* q) const {
-    tile_product<T, MaxCameras, MaxPairs, Fpu>(m, num_pairs, pair_cam, S, p, q);
+    tile_product<T, MaxCameras, MaxPairs, Cnp, Fpu>(m, num_pairs, pair_cam, S, p, q);
   }
 };
 
@@ -273,14 +273,14 @@ struct TileOperator {
 // Returns kTooLarge (nothing written) for dim or max_iterations above the maxima, kSingular when a search
 // direction has non-positive curvature, kNonFinite for a non-finite step; kOk otherwise, converged or not
 // (an inexact Newton step after max_iterations is still a descent step for the LM loop).
-template <class T, int MaxDim, int MaxIterations, class Op, class Fpu = Kintex7Fpu200<T>>
-SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * kCnp], const T e[MaxDim], T tolerance,
+template <class T, int MaxDim, int MaxIterations, class Op, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * Cnp], const T e[MaxDim], T tolerance,
                       int max_iterations, T delta_a[MaxDim], T work[3 * MaxDim], PcgReport<T>* report,
                       T model_tolerance = T(0)) {
-  if (dim < 0 || dim > MaxDim || dim % kCnp != 0 || max_iterations < 0 || max_iterations > MaxIterations)
+  if (dim < 0 || dim > MaxDim || dim % Cnp != 0 || max_iterations < 0 || max_iterations > MaxIterations)
     return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  const int m = dim / kCnp;
+  const int m = dim / Cnp;
   T* r = work;
   T* p = work + dim;
   T* q = work + 2 * dim;
@@ -299,7 +299,7 @@ PcgInit:
   if (!(e_norm > T(0))) return hls_isfinite(e_norm) ? SbaStatus::kOk : SbaStatus::kNonFinite;
   report->relative_residual = T(1);
   report->converged = false;
-  block_precondition<T, MaxDim / kCnp>(m, Minv, r, z);
+  block_precondition<T, MaxDim / Cnp, Cnp>(m, Minv, r, z);
 PcgFirstDirection:
   for (int i = 0; i < dim; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
@@ -346,7 +346,7 @@ PcgIterations:
       report->converged = true;
       break;
     }
-    block_precondition<T, MaxDim / kCnp>(m, Minv, r, z);
+    block_precondition<T, MaxDim / Cnp, Cnp>(m, Minv, r, z);
     const T rz_new = inner_product<T, MaxDim, L>(r, z, dim);
     const T beta = rz_new / rz;
     rz = rz_new;
@@ -363,26 +363,26 @@ PcgIterations:
 // PCG on the engine's tiles with the product `op` of those tiles (q = S p): Schur-Jacobi blocks from the
 // diagonal tiles (into Minv), then CG. pcg_solve passes TileOperator; a host driver may pass an operator that
 // computes the same sums another way (split between threads).
-template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Op, class Fpu = Kintex7Fpu200<T>>
-SbaStatus pcg_solve_with(int m, int num_pairs, const int diag_pair[MaxCameras], const T S[MaxPairs * kUBlock],
-                         const Op& op, const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
-                         T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[3 * kCnp * MaxCameras],
+template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Op, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_solve_with(int m, int num_pairs, const int diag_pair[MaxCameras], const T S[MaxPairs * u_block(Cnp)],
+                         const Op& op, const T e[MaxCameras * Cnp], T tolerance, int max_iterations,
+                         T delta_a[MaxCameras * Cnp], T Minv[MaxCameras * u_block(Cnp)], T work[3 * Cnp * MaxCameras],
                          PcgReport<T>* report, T model_tolerance = T(0)) {
   if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs) return SbaStatus::kTooLarge;
-  const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs>(m, diag_pair, S, Minv);
+  const SbaStatus pre = schur_jacobi_from_tiles<T, MaxCameras, MaxPairs, Cnp>(m, diag_pair, S, Minv);
   if (pre != SbaStatus::kOk) return pre;
-  return pcg_iterate<T, kCnp * MaxCameras, MaxIterations, Op, Fpu>(kCnp * m, op, Minv, e, tolerance, max_iterations,
+  return pcg_iterate<T, Cnp * MaxCameras, MaxIterations, Op, Cnp, Fpu>(Cnp * m, op, Minv, e, tolerance, max_iterations,
                                                                   delta_a, work, report, model_tolerance);
 }
 
 // PCG on the engine's tiles: pcg_solve_with the tile product of tile_product.
-template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPairs, int MaxIterations, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_solve(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int diag_pair[MaxCameras],
-                    const T S[MaxPairs * kUBlock], const T e[MaxCameras * kCnp], T tolerance, int max_iterations,
-                    T delta_a[MaxCameras * kCnp], T Minv[MaxCameras * kUBlock], T work[3 * kCnp * MaxCameras],
+                    const T S[MaxPairs * u_block(Cnp)], const T e[MaxCameras * Cnp], T tolerance, int max_iterations,
+                    T delta_a[MaxCameras * Cnp], T Minv[MaxCameras * u_block(Cnp)], T work[3 * Cnp * MaxCameras],
                     PcgReport<T>* report, T model_tolerance = T(0)) {
-  const TileOperator<T, MaxCameras, MaxPairs, Fpu> op = {m, num_pairs, pair_cam, S};
-  return pcg_solve_with<T, MaxCameras, MaxPairs, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Fpu>, Fpu>(
+  const TileOperator<T, MaxCameras, MaxPairs, Cnp, Fpu> op = {m, num_pairs, pair_cam, S};
+  return pcg_solve_with<T, MaxCameras, MaxPairs, MaxIterations, TileOperator<T, MaxCameras, MaxPairs, Cnp, Fpu>, Cnp, Fpu>(
       m, num_pairs, diag_pair, S, op, e, tolerance, max_iterations, delta_a, Minv, work, report, model_tolerance);
 }
 

@@ -10,8 +10,8 @@
 #include "hls/common/accumulator.hpp"
 #include "hls/common/hls_math.hpp"
 #include "hls/fpu/fpu_traits.hpp"
-#include "hls/sba/camera_model.hpp"
 #include "hls/sba/cost_sum.hpp"
+#include "hls/sba/jacobian.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -19,11 +19,13 @@ namespace sba {
 
 // @tparam MaxCameras, MaxPoints, MaxObs  capacities of the arrays (runtime m, n, nnz must not exceed them)
 // @tparam CostFpu  FPU table of the cost's double adder (its latency sets the lanes)
+// @tparam Camera  the camera model (jacobian.hpp: BalCamera, opencv_camera.hpp)
 // measured/predicted/error hold 2 values per observation in CCS order. Returns kNonFinite if any
 // prediction is not finite (a point on a camera's principal plane), kTooLarge on a size overflow.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class CostFpu = Kintex7Fpu200<CostSum>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, class CostFpu = Kintex7Fpu200<CostSum>,
+          class Camera = BalCamera>
 SbaStatus projection_error(int m, int n, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                           const T cameras[MaxCameras * kCnp], const T points[MaxPoints * kPnp],
+                           const T cameras[MaxCameras * Camera::kParams], const T points[MaxPoints * kPnp],
                            const T measured[MaxObs * kMnp], T predicted[MaxObs * kMnp],
                            T error[MaxObs * kMnp], CostSum* cost) {
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
@@ -34,28 +36,17 @@ SbaStatus projection_error(int m, int n, const int cam_ptr[MaxCameras + 1], cons
 ProjectionCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    const T* cam = cameras + kCnp * j;
-    T a, b, c, R[9];
-    rotation_coefficients(cam, a, b, c);
-    rotation_matrix(cam, a, b, R);
+    const T* cam = cameras + Camera::kParams * j;
+    typename Camera::template Frame<T> frame;
+    Camera::frame(cam, frame);
   ProjectionObservations:
     for (int o = cam_ptr[j]; o < cam_ptr[j + 1]; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-      const T* X = points + kPnp * obs_point[o];
-      T P[3];
-    ProjectionRotate:
-      for (int r = 0; r < 3; ++r) {
-#pragma HLS UNROLL
-        P[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + cam[3 + r];
-      }
-      const T inv_z = T(-1) / P[2];
-      const T px = P[0] * inv_z;
-      const T py = P[1] * inv_z;
-      const T rho = px * px + py * py;
-      const T fr = cam[6] * (T(1) + rho * (cam[7] + cam[8] * rho));
-      const T x0 = fr * px;
-      const T x1 = fr * py;
+      T x[kMnp];
+      Camera::project(cam, frame, points + kPnp * obs_point[o], x);
+      const T x0 = x[0];
+      const T x1 = x[1];
       predicted[2 * o] = x0;
       predicted[2 * o + 1] = x1;
       const T e0 = measured[2 * o] - x0;

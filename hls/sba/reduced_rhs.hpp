@@ -17,79 +17,79 @@ namespace lmhls {
 namespace sba {
 
 // v = Y eb for one 9x3 block y (row-major) and one point's eps_b.
-template <class T>
-inline void y_times_eps(const T y[kWBlock], const T eb[kPnp], T v[kCnp]) {
+template <class T, int Cnp = kCnp>
+inline void y_times_eps(const T y[w_block(Cnp)], const T eb[kPnp], T v[Cnp]) {
 #pragma HLS INLINE
 RhsRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
     v[r] = y[3 * r] * eb[0] + y[3 * r + 1] * eb[1] + y[3 * r + 2] * eb[2];
   }
 }
 
 // Y_o eps_b_i (9 values) of observation o = (i, j): the term of camera j's sum.
-template <class T>
+template <class T, int Cnp = kCnp>
 struct YEpsTerm {
   const T* Y;
   const int* obs_point;
   const T* eps_b;
-  void operator()(int o, T v[kCnp]) const { y_times_eps(Y + kWBlock * o, eps_b + kPnp * obs_point[o], v); }
+  void operator()(int o, T v[Cnp]) const { y_times_eps<T, Cnp>(Y + w_block(Cnp) * o, eps_b + kPnp * obs_point[o], v); }
 };
 
 // A_o^T (B_o t_i) (9 values), the same term from the Jacobian blocks and t_i = V*_i^-1 eps_b_i.
-template <class T>
+template <class T, int Cnp = kCnp>
 struct JtTTerm {
   const T* A;
   const T* B;
   const int* obs_point;
   const T* t;
-  void operator()(int o, T v[kCnp]) const {
-    const T* a = A + kABlock * o;
+  void operator()(int o, T v[Cnp]) const {
+    const T* a = A + a_block(Cnp) * o;
     const T* b = B + kBBlock * o;
     const T* ti = t + kPnp * obs_point[o];
     const T y0 = b[0] * ti[0] + b[1] * ti[1] + b[2] * ti[2];
     const T y1 = b[3] * ti[0] + b[4] * ti[1] + b[5] * ti[2];
   RhsJRows:
-    for (int r = 0; r < kCnp; ++r) {
+    for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
-      v[r] = a[r] * y0 + a[kCnp + r] * y1;
+      v[r] = a[r] * y0 + a[Cnp + r] * y1;
     }
   }
 };
 
 // e_j = eps_a_j - sum over camera j's observations of term(o), cameras 0 .. m-1 (a range by offsetting
 // cam_ptr, eps_a and e), on the camera-lane schedule (lane_schedules.hpp).
-template <class T, int MaxCameras, int MaxObs, class Term, class Fpu = Kintex7Fpu200<T>>
-SbaStatus reduced_rhs_with(int m, const int cam_ptr[MaxCameras + 1], const T eps_a[MaxCameras * kCnp],
-                           const Term& term, T e[MaxCameras * kCnp]) {
+template <class T, int MaxCameras, int MaxObs, class Term, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus reduced_rhs_with(int m, const int cam_ptr[MaxCameras + 1], const T eps_a[MaxCameras * Cnp],
+                           const Term& term, T e[MaxCameras * Cnp]) {
   if (m < 0 || m > MaxCameras || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
 RhsCameras:
   for (int j = 0; j < m; ++j) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=MaxCameras
-    T sum[kCnp];
-    accumulate_lanes<T, kCnp, FpuStructure<Fpu>::kAccumulatorLanes>(nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j],
+    T sum[Cnp];
+    accumulate_lanes<T, Cnp, FpuStructure<Fpu>::kAccumulatorLanes>(nullptr, cam_ptr[j], cam_ptr[j + 1] - cam_ptr[j],
                                                                    term, sum);
   RhsSubtract:
-    for (int r = 0; r < kCnp; ++r) e[kCnp * j + r] = eps_a[kCnp * j + r] - sum[r];
+    for (int r = 0; r < Cnp; ++r) e[Cnp * j + r] = eps_a[Cnp * j + r] - sum[r];
   }
   return SbaStatus::kOk;
 }
 
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus reduced_rhs(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                      const T eps_a[MaxCameras * kCnp], const T Y[MaxObs * kWBlock],
-                      const T eps_b[MaxPoints * kPnp], T e[MaxCameras * kCnp]) {
-  const YEpsTerm<T> term = {Y, obs_point, eps_b};
-  return reduced_rhs_with<T, MaxCameras, MaxObs, YEpsTerm<T>, Fpu>(m, cam_ptr, eps_a, term, e);
+                      const T eps_a[MaxCameras * Cnp], const T Y[MaxObs * w_block(Cnp)],
+                      const T eps_b[MaxPoints * kPnp], T e[MaxCameras * Cnp]) {
+  const YEpsTerm<T, Cnp> term = {Y, obs_point, eps_b};
+  return reduced_rhs_with<T, MaxCameras, MaxObs, YEpsTerm<T, Cnp>, Cnp, Fpu>(m, cam_ptr, eps_a, term, e);
 }
 
 // e = eps_a - sum_i A_ij^T (B_ij t_i), t_i = V*_i^-1 eps_b_i, from the Jacobian blocks.
-template <class T, int MaxCameras, int MaxPoints, int MaxObs, class Fpu = Kintex7Fpu200<T>>
+template <class T, int MaxCameras, int MaxPoints, int MaxObs, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
 SbaStatus reduced_rhs_jacobian(int m, const int cam_ptr[MaxCameras + 1], const int obs_point[MaxObs],
-                               const T eps_a[MaxCameras * kCnp], const T A[MaxObs * kABlock],
-                               const T B[MaxObs * kBBlock], const T t[MaxPoints * kPnp], T e[MaxCameras * kCnp]) {
-  const JtTTerm<T> term = {A, B, obs_point, t};
-  return reduced_rhs_with<T, MaxCameras, MaxObs, JtTTerm<T>, Fpu>(m, cam_ptr, eps_a, term, e);
+                               const T eps_a[MaxCameras * Cnp], const T A[MaxObs * a_block(Cnp)],
+                               const T B[MaxObs * kBBlock], const T t[MaxPoints * kPnp], T e[MaxCameras * Cnp]) {
+  const JtTTerm<T, Cnp> term = {A, B, obs_point, t};
+  return reduced_rhs_with<T, MaxCameras, MaxObs, JtTTerm<T, Cnp>, Cnp, Fpu>(m, cam_ptr, eps_a, term, e);
 }
 
 // ---------------------------------------------------------------------------------------------------

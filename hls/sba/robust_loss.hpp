@@ -41,8 +41,8 @@ RobustCostObservations:
 }
 
 // IRLS weighting in place, one observation per clock: eps_o, A_o (2x9) and B_o (2x3) times sqrt(rho'_o).
-template <class T, int MaxObs>
-SbaStatus robust_weights(int nnz, RobustLoss kind, T scale, T error[MaxObs * kMnp], T A[MaxObs * kABlock],
+template <class T, int MaxObs, int Cnp = kCnp>
+SbaStatus robust_weights(int nnz, RobustLoss kind, T scale, T error[MaxObs * kMnp], T A[MaxObs * a_block(Cnp)],
                          T B[MaxObs * kBBlock]) {
   if (nnz < 0 || nnz > MaxObs) return SbaStatus::kTooLarge;
 RobustWeightObservations:
@@ -55,9 +55,9 @@ RobustWeightObservations:
     e[0] *= w;
     e[1] *= w;
   RobustWeightA:
-    for (int k = 0; k < kABlock; ++k) {
+    for (int k = 0; k < a_block(Cnp); ++k) {
 #pragma HLS UNROLL
-      A[kABlock * o + k] *= w;
+      A[a_block(Cnp) * o + k] *= w;
     }
   RobustWeightB:
     for (int k = 0; k < kBBlock; ++k) {

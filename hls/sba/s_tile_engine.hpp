@@ -45,26 +45,26 @@ namespace sba {
 constexpr int kSTileFoldWidth = 9;
 
 // One term into lane `lane`: acc[lane][9r + c] += Y[r,:] . W[c,:] (81 cells, 243 multipliers).
-template <class T, int L>
-inline void s_tile_mac(T acc[L][kUBlock], int lane, const T y[kWBlock], const T w[kWBlock]) {
+template <class T, int L, int Cnp = kCnp>
+inline void s_tile_mac(T acc[L][u_block(Cnp)], int lane, const T y[w_block(Cnp)], const T w[w_block(Cnp)]) {
 #pragma HLS INLINE
 STileMacRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
     const T y0 = y[3 * r], y1 = y[3 * r + 1], y2 = y[3 * r + 2];
   STileMacCols:
-    for (int c = 0; c < kCnp; ++c) {
+    for (int c = 0; c < Cnp; ++c) {
 #pragma HLS UNROLL
-      acc[lane][kCnp * r + c] += y0 * w[3 * c] + y1 * w[3 * c + 1] + y2 * w[3 * c + 2];
+      acc[lane][Cnp * r + c] += y0 * w[3 * c] + y1 * w[3 * c + 1] + y2 * w[3 * c + 2];
     }
   }
 }
 
 // Cell e of a finished tile: (diagonal ? U*_e : 0) - (sum of its L lanes, tree-folded).
-template <class T, int L>
-inline T s_tile_fold_cell(const T acc[L][kUBlock], int e, bool diagonal, T u) {
+template <class T, int L, int Cnp = kCnp>
+inline T s_tile_fold_cell(const T acc[L][u_block(Cnp)], int e, bool diagonal, T u) {
 #pragma HLS INLINE
-  return (diagonal ? u : T(0)) - fold_lane_entry<T, kUBlock, L>(acc, e);
+  return (diagonal ? u : T(0)) - fold_lane_entry<T, u_block(Cnp), L>(acc, e);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -75,8 +75,10 @@ inline T s_tile_fold_cell(const T acc[L][kUBlock], int e, bool diagonal, T u) {
 //                     largest number of terms one pair may have (checked: a pair over it is kTooLarge)
 // @tparam MaxPairs    capacity of the pair list and of S (MaxPairs * 81 words)
 // @tparam MaxTerms    capacity of term_y / term_w (sum over pairs of their common points)
+// @tparam Cnp         camera parameters (kCnp, the BAL model; 14 for opencv_camera.hpp's)
 // @tparam Fpu         FPU table; its adder latency sets the number of accumulator lanes
-// @tparam FoldWidth   cells folded per clock when a tile ends (divides 81: 1, 3, 9, 27 or 81)
+// @tparam FoldWidth   cells folded per clock when a tile ends (divides Cnp^2; default one tile row,
+//                     kSTileFoldWidth for BAL: 1, 3, 9, 27 or 81 divide its 81)
 // @tparam TermII      clocks per term: 1 is the full-rate array (243 multipliers); TermII > 1 lets the
 //                     scheduler share each multiplier and adder between TermII cells (243 / TermII of
 //                     each), for parts whose DSP budget cannot hold the full array (see the cycle model)
@@ -91,14 +93,14 @@ inline T s_tile_fold_cell(const T acc[L][kUBlock], int e, bool diagonal, T u) {
 // @param S            output: tile p (row-major 9x9) at S + 81 p
 // Indices inside pair_cam / term_* are trusted (the host validates the layout once when building it).
 // Returns kTooLarge (and writes nothing) if a runtime size exceeds its maximum.
-template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, class Fpu = Kintex7Fpu200<T>,
-          int FoldWidth = kSTileFoldWidth, int TermII = 1>
+template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>,
+          int FoldWidth = Cnp, int TermII = 1>
 SbaStatus s_tile_engine(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int pair_ptr[MaxPairs + 1],
-                        const int term_y[MaxTerms], const int term_w[MaxTerms], const T Ustar[MaxCameras * kUBlock],
-                        const T Y[MaxObs * kWBlock], const T W[MaxObs * kWBlock], T S[MaxPairs * kUBlock]) {
+                        const int term_y[MaxTerms], const int term_w[MaxTerms], const T Ustar[MaxCameras * u_block(Cnp)],
+                        const T Y[MaxObs * w_block(Cnp)], const T W[MaxObs * w_block(Cnp)], T S[MaxPairs * u_block(Cnp)]) {
   if (m < 0 || m > MaxCameras || num_pairs < 0 || num_pairs > MaxPairs || pair_ptr[num_pairs] > MaxTerms)
     return SbaStatus::kTooLarge;
-  static_assert(FoldWidth >= 1 && kUBlock % FoldWidth == 0, "FoldWidth must divide the 81 cells of a tile");
+  static_assert(FoldWidth >= 1 && u_block(Cnp) % FoldWidth == 0, "FoldWidth must divide the cells of a tile");
   static_assert(TermII >= 1, "TermII must be at least one clock per term");
 STileCheckPairs:
   for (int p = 0; p < num_pairs; ++p) {
@@ -110,32 +112,32 @@ STileCheckPairs:
   constexpr int L = lanes_at_ii<Fpu, TermII>();
   constexpr int kAvgTerms = MaxTerms / MaxPairs;  // pragma arguments: plain constexpr names (UG1399)
   (void)kAvgTerms;                                 // used by the pragma only
-  T acc[L][kUBlock];
+  T acc[L][u_block(Cnp)];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
 STilePairs:
   for (int p = 0; p < num_pairs; ++p) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPairs
-    clear_lanes<T, kUBlock, L>(acc);
+    clear_lanes<T, u_block(Cnp), L>(acc);
     int lane = 0;
   STileTerms:
     for (int t = pair_ptr[p]; t < pair_ptr[p + 1]; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs avg=kAvgTerms
 #pragma HLS PIPELINE II=TermII
 #pragma HLS DEPENDENCE variable=acc inter distance=L true
-      s_tile_mac<T, L>(acc, lane, Y + kWBlock * term_y[t], W + kWBlock * term_w[t]);
+      s_tile_mac<T, L, Cnp>(acc, lane, Y + w_block(Cnp) * term_y[t], W + w_block(Cnp) * term_w[t]);
       lane = (lane == L - 1) ? 0 : lane + 1;
     }
     const int j = pair_cam[2 * p];
     const bool diagonal = (j == pair_cam[2 * p + 1]);
-    const T* u = Ustar + kUBlock * j;
-    T* s = S + kUBlock * p;
+    const T* u = Ustar + u_block(Cnp) * j;
+    T* s = S + u_block(Cnp) * p;
   STileFold:
-    for (int e0 = 0; e0 < kUBlock; e0 += FoldWidth) {
+    for (int e0 = 0; e0 < u_block(Cnp); e0 += FoldWidth) {
 #pragma HLS PIPELINE II=1
     STileFoldCells:
       for (int f = 0; f < FoldWidth; ++f) {
 #pragma HLS UNROLL
-        s[e0 + f] = s_tile_fold_cell<T, L>(acc, e0 + f, diagonal, u[e0 + f]);
+        s[e0 + f] = s_tile_fold_cell<T, L, Cnp>(acc, e0 + f, diagonal, u[e0 + f]);
       }
     }
   }

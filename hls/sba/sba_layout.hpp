@@ -36,6 +36,13 @@ constexpr int kVBlock = kPnp * kPnp;  // V_i, 3x3
 constexpr int kWBlock = kCnp * kPnp;  // W_ij, Y_ij, 9x3
 constexpr int kJBlock = kABlock + kBBlock;  // A_ij then B_ij, one observation's Jacobian (matrix_free_product.hpp)
 
+// The same blocks for a camera model of Cnp parameters (jacobian.hpp, opencv_camera.hpp): the kernels after
+// the Jacobian take Cnp as a template parameter (default kCnp, the BAL model the shipped tops are built for).
+constexpr int a_block(int cnp) { return kMnp * cnp; }
+constexpr int u_block(int cnp) { return cnp * cnp; }
+constexpr int w_block(int cnp) { return cnp * kPnp; }
+constexpr int j_block(int cnp) { return a_block(cnp) + kBBlock; }
+
 enum class SbaStatus : int {
   kOk = 0,
   kTooLarge = 1,   // a runtime size exceeds the template maximum the kernel was built for

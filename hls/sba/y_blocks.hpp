@@ -11,11 +11,11 @@ namespace lmhls {
 namespace sba {
 
 // y = w vi for one 9x3 block w and one point's 3x3 V*^-1 (both row-major).
-template <class T>
-inline void w_times_vinv(const T w[kWBlock], const T vi[kVBlock], T y[kWBlock]) {
+template <class T, int Cnp = kCnp>
+inline void w_times_vinv(const T w[w_block(Cnp)], const T vi[kVBlock], T y[w_block(Cnp)]) {
 #pragma HLS INLINE
 YRows:
-  for (int r = 0; r < kCnp; ++r) {
+  for (int r = 0; r < Cnp; ++r) {
 #pragma HLS UNROLL
   YCols:
     for (int c = 0; c < kPnp; ++c) {
@@ -25,15 +25,15 @@ YRows:
   }
 }
 
-template <class T, int MaxPoints, int MaxObs>
-SbaStatus y_blocks(int nnz, const int obs_point[MaxObs], const T W[MaxObs * kWBlock],
-                   const T Vinv[MaxPoints * kVBlock], T Y[MaxObs * kWBlock]) {
+template <class T, int MaxPoints, int MaxObs, int Cnp = kCnp>
+SbaStatus y_blocks(int nnz, const int obs_point[MaxObs], const T W[MaxObs * w_block(Cnp)],
+                   const T Vinv[MaxPoints * kVBlock], T Y[MaxObs * w_block(Cnp)]) {
   if (nnz < 0 || nnz > MaxObs) return SbaStatus::kTooLarge;
 YObservations:
   for (int o = 0; o < nnz; ++o) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs
 #pragma HLS PIPELINE II=1
-    w_times_vinv(W + kWBlock * o, Vinv + kVBlock * obs_point[o], Y + kWBlock * o);
+    w_times_vinv<T, Cnp>(W + w_block(Cnp) * o, Vinv + kVBlock * obs_point[o], Y + w_block(Cnp) * o);
   }
   return SbaStatus::kOk;
 }

@@ -81,7 +81,7 @@ void expect_tiles_equal_flat_engine() {
   ASSERT_LE(v.nnz, kObs);
   ASSERT_LE(v.num_pairs(), kPairs);
   ASSERT_LE(v.num_terms(), kTerms);
-  ASSERT_EQ((sba::s_tile_engine<T, kCams, kObs, kPairs, kTerms, Kintex7Fpu200<T>, sba::kSTileFoldWidth, TermII>(
+  ASSERT_EQ((sba::s_tile_engine<T, kCams, kObs, kPairs, kTerms, sba::kCnp, Kintex7Fpu200<T>, sba::kSTileFoldWidth, TermII>(
                 v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
                 ustar.data(), y.data(), w.data(), flat.data())),
             sba::SbaStatus::kOk);

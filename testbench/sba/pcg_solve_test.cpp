@@ -304,7 +304,7 @@ TYPED_TEST(PcgSolve, ModelDecreaseTestStopsWhereTheQuadraticModelStalls) {
 }
 
 // A block whose Cholesky fails in T falls back to its diagonal (pcg_solve.hpp, the preconditioner): an SPD
-// block is inverted exactly as invert_spd9 does, to the bit; an indefinite one (eigenvalues 1 +- 2 in the
+// block is inverted exactly as invert_spd does, to the bit; an indefinite one (eigenvalues 1 +- 2 in the
 // first two coordinates) gets the inverse of its diagonal with the non-positive entry raised to the floor
 // 9 u max_i a_ii; a non-finite diagonal, or one without a positive entry, is refused.
 TYPED_TEST(PcgSolve, APreconditionerBlockThatIsNotPositiveDefiniteFallsBackToItsDiagonal) {
@@ -312,13 +312,13 @@ TYPED_TEST(PcgSolve, APreconditionerBlockThatIsNotPositiveDefiniteFallsBackToIts
   T a[81] = {}, inv[81], ref[81];
   for (int i = 0; i < 9; ++i) a[10 * i] = T(i + 1);
   a[1] = a[9] = T(0.5);
-  ASSERT_TRUE(invert_spd9(a, ref));
+  ASSERT_TRUE(invert_spd(a, ref));
   ASSERT_TRUE(invert_preconditioner_block(a, inv));
   for (int e = 0; e < 81; ++e) EXPECT_EQ(inv[e], ref[e]) << e;
   a[1] = a[9] = T(2);  // [[1, 2], [2, 1]]: eigenvalues 3 and -1
   a[10] = T(1);
   a[20] = T(-3);
-  ASSERT_FALSE(invert_spd9(a, ref));
+  ASSERT_FALSE(invert_spd(a, ref));
   ASSERT_TRUE(invert_preconditioner_block(a, inv));
   const T floor = T(9) * std::numeric_limits<T>::epsilon() * T(9);
   for (int r = 0; r < 9; ++r)

@@ -336,7 +336,7 @@ void packed_matches_flat() {
   for (auto& v : Y) v = T(val(rng));
   for (auto& v : W) v = T(val(rng));
   std::vector<T> S_flat(81 * kPairs, T(0));
-  ASSERT_EQ((s_tile_engine<T, kCams, kObs, kPairs, kTerms, Kintex7Fpu200<T>, 9, 2>(
+  ASSERT_EQ((s_tile_engine<T, kCams, kObs, kPairs, kTerms, kCnp, Kintex7Fpu200<T>, 9, 2>(
                 kCams, np, pair_cam.data(), pair_ptr.data(), term_y.data(), term_w.data(), U.data(), Y.data(),
                 W.data(), S_flat.data())),
             SbaStatus::kOk);

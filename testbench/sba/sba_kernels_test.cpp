@@ -356,11 +356,11 @@ TYPED_TEST(SbaKernels, STileEngineAllocatesNothingAndChecksSizes) {
   EXPECT_EQ(S2, r.S);  // deterministic
   // The fold width changes the schedule, not the arithmetic (same lane trees per cell): identical tiles.
   std::vector<T> S4(r.S.size()), S5(r.S.size());
-  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, Kintex7Fpu200<T>, 1>(
+  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, kCnp, Kintex7Fpu200<T>, 1>(
                 v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
                 r.Us.data(), r.Y.data(), r.W.data(), S4.data())),
             SbaStatus::kOk);
-  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, Kintex7Fpu200<T>, 81>(
+  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, kCnp, Kintex7Fpu200<T>, 81>(
                 v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
                 r.Us.data(), r.Y.data(), r.W.data(), S5.data())),
             SbaStatus::kOk);
@@ -369,7 +369,7 @@ TYPED_TEST(SbaKernels, STileEngineAllocatesNothingAndChecksSizes) {
   // A shared-multiplier variant (a term every 3 clocks, 2 lanes instead of L) only regroups the sums:
   // equal to rounding (a few ulps of the largest |Y W^T| term sums).
   std::vector<T> S6(r.S.size());
-  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, Kintex7Fpu200<T>, 9, 3>(
+  EXPECT_EQ((s_tile_engine<T, kMaxCam, kMaxObs, kMaxPairs, kMaxTerms, kCnp, Kintex7Fpu200<T>, 9, 3>(
                 v.m, v.num_pairs(), v.pair_cam.data(), v.pair_ptr.data(), v.term_y.data(), v.term_w.data(),
                 r.Us.data(), r.Y.data(), r.W.data(), S6.data())),
             SbaStatus::kOk);
