@@ -127,7 +127,7 @@ void check_bal(const Model& m, const BalMapping& b) {
                  b.point_of_index.size() == std::size_t(p.num_points),
              "BAL counts disagree with the model");
   FUZZ_CHECK(p.obs_camera.size() == elements && p.obs_point.size() == elements &&
-                 p.observations.size() == 2 * elements && p.cameras.size() == 9 * std::size_t(p.num_cameras) &&
+                 p.observations.size() == 2 * elements && p.cameras.size() == std::size_t(ba::camera_params(p.camera_model)) * std::size_t(p.num_cameras) &&
                  p.points.size() == 3 * std::size_t(p.num_points),
              "BAL array sizes disagree with the counts");
   for (std::size_t o = 0; o < elements; ++o)

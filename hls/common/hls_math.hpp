@@ -16,7 +16,7 @@ inline T hls_sqrt(const T& x) {
   return sqrt(x);
 }
 
-// sin and cos found by argument-dependent lookup, so the instrumented scalar types bring their own.
+// sin, cos and atan found by argument-dependent lookup, so the instrumented scalar types bring their own.
 template <class T>
 inline T hls_sin(const T& x) {
   using std::sin;
@@ -27,6 +27,12 @@ template <class T>
 inline T hls_cos(const T& x) {
   using std::cos;
   return cos(x);
+}
+
+template <class T>
+inline T hls_atan(const T& x) {
+  using std::atan;
+  return atan(x);
 }
 
 template <class T>

@@ -55,6 +55,22 @@ JlRows:
   fr.Jl[7] += b * w[0];
 }
 
+// GJ = -[q]x J_l (3x3 row-major), the derivative of R(w) X with respect to w at q = R X.
+template <class T>
+inline void rotation_lever(const T q[3], const T Jl[9], T GJ[9]) {
+  // -[q]x: rows (0, q2, -q1), (-q2, 0, q0), (q1, -q0, 0)
+  const T G[9] = {T(0), q[2], -q[1], -q[2], T(0), q[0], q[1], -q[0], T(0)};
+LeverRows:
+  for (int r = 0; r < 3; ++r) {
+#pragma HLS UNROLL
+  LeverCols:
+    for (int s = 0; s < 3; ++s) {
+#pragma HLS UNROLL
+      GJ[3 * r + s] = G[3 * r] * Jl[s] + G[3 * r + 1] * Jl[3 + s] + G[3 * r + 2] * Jl[6 + s];
+    }
+  }
+}
+
 // Analytic A (2x9, row-major) and B (2x3) of one observation of the camera whose frame is given; pr is
 // left holding the projection they were computed at (x^ = pr.x, as projection_error computes it).
 template <class T>
@@ -80,20 +96,8 @@ JacobianCopyR:
   D[3] = -m01 * iz;
   D[4] = -m11 * iz;
   D[5] = -(m01 * px + m11 * py) * iz;
-  const T* Jl = frame.Jl;
-  // G = -[q]x with q = R X: rows (0, q2, -q1), (-q2, 0, q0), (q1, -q0, 0)
-  const T* q = pr.q;
-  const T G[9] = {T(0), q[2], -q[1], -q[2], T(0), q[0], q[1], -q[0], T(0)};
   T GJ[9];
-GjRows:
-  for (int r = 0; r < 3; ++r) {
-#pragma HLS UNROLL
-  GjCols:
-    for (int s = 0; s < 3; ++s) {
-#pragma HLS UNROLL
-      GJ[3 * r + s] = G[3 * r] * Jl[s] + G[3 * r + 1] * Jl[3 + s] + G[3 * r + 2] * Jl[6 + s];
-    }
-  }
+  rotation_lever(pr.q, frame.Jl, GJ);
 JacobianRows:
   for (int r = 0; r < 2; ++r) {
 #pragma HLS UNROLL

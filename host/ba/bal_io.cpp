@@ -6,8 +6,10 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
-#include "hls/sba/camera_model.hpp"
+#include "hls/sba/jacobian.hpp"
+#include "hls/sba/opencv_camera.hpp"
 #include "hls/sba/robust_loss.hpp"
 #include "host/ba/bal_problem.hpp"
 #include "host/common/atomic_file.hpp"
@@ -162,7 +164,22 @@ BalProblem read_bal(const std::string& path) {
   return parse_bal(read_input_file(path, "BAL file"), path);
 }
 
+int camera_params(CameraModel model) {
+  return model == CameraModel::kBal ? sba::BalCamera::kParams : sba::OpencvCamera::kParams;
+}
+
+const char* camera_model_name(CameraModel model) {
+  switch (model) {
+    case CameraModel::kBal: return "BAL";
+    case CameraModel::kOpencv: return "OPENCV";
+    case CameraModel::kOpencvFisheye: return "OPENCV_FISHEYE";
+  }
+  return "unknown";
+}
+
 std::string format_bal(const BalProblem& p) {
+  if (p.camera_model != CameraModel::kBal)
+    throw std::logic_error(std::string("format_bal: ") + camera_model_name(p.camera_model) + " cameras are not BAL's");
   std::ostringstream out;
   out << p.num_cameras << ' ' << p.num_points << ' ' << p.num_observations << '\n';
   out << std::setprecision(17);
@@ -179,11 +196,26 @@ void write_bal(const std::string& path, const BalProblem& problem) {
   write_file_atomically(path, [&](std::ostream& os) { os << text; });
 }
 
+namespace {
+
+// x^ of observation o in the problem's camera model.
+void predict(const BalProblem& p, int o, double x[2]) {
+  const std::size_t j = static_cast<std::size_t>(camera_params(p.camera_model)) * p.obs_camera[o];
+  const double* X = &p.points[3 * static_cast<std::size_t>(p.obs_point[o])];
+  switch (p.camera_model) {
+    case CameraModel::kBal: sba::BalCamera::project_point(&p.cameras[j], X, x); return;
+    case CameraModel::kOpencv: sba::OpencvCamera::project_point(&p.cameras[j], X, x); return;
+    case CameraModel::kOpencvFisheye: sba::OpencvFisheyeCamera::project_point(&p.cameras[j], X, x); return;
+  }
+}
+
+}  // namespace
+
 double bal_cost(const BalProblem& p) {
   double cost = 0;
   for (int o = 0; o < p.num_observations; ++o) {
     double x[2];
-    sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
+    predict(p, o, x);
     const double ex = x[0] - p.observations[2 * o], ey = x[1] - p.observations[2 * o + 1];
     cost += 0.5 * (ex * ex + ey * ey);
   }
@@ -195,7 +227,7 @@ double bal_cost(const BalProblem& p, RobustLoss loss, double scale) {
   double sum = 0;
   for (int o = 0; o < p.num_observations; ++o) {
     double x[2];
-    sba::project_point(&p.cameras[9 * p.obs_camera[o]], &p.points[3 * p.obs_point[o]], x);
+    predict(p, o, x);
     const double ex = p.observations[2 * o] - x[0], ey = p.observations[2 * o + 1] - x[1];
     sum += robust_rho<sba::kSbaCauchyLog>(loss, ex * ex + ey * ey, scale);
   }

@@ -16,11 +16,21 @@
 
 namespace lmhls::ba {
 
+// The camera model of a problem's cameras, as the kernels see it (their Camera, hls/sba): BAL files have
+// BAL cameras (hls/sba/jacobian.hpp, BalCamera: angle-axis, translation, f, k1, k2); a COLMAP model whose
+// cameras need more (OPENCV, OPENCV_FISHEYE, a refined principal point) is adjusted in COLMAP's own
+// projection (hls/sba/opencv_camera.hpp: angle-axis, translation, fx, fy, cx, cy, four distortion terms;
+// host/colmap/colmap_ba.hpp). Only BAL cameras are written as BAL text.
+enum class CameraModel { kBal, kOpencv, kOpencvFisheye };
+int camera_params(CameraModel model);              // parameters per camera: 9, 14, 14
+const char* camera_model_name(CameraModel model);  // "BAL", "OPENCV", "OPENCV_FISHEYE"
+
 struct BalProblem {
   int num_cameras = 0, num_points = 0, num_observations = 0;
   std::vector<int> obs_camera, obs_point;  // per observation, file order
   std::vector<double> observations;        // x, y per observation
-  std::vector<double> cameras;             // 9 per camera
+  CameraModel camera_model = CameraModel::kBal;
+  std::vector<double> cameras;             // camera_params(camera_model) per camera
   std::vector<double> points;              // 3 per point
 };
 
@@ -44,12 +54,12 @@ std::string bal_coverage_violation(const BalProblem& problem);
 // Reads a BAL file: UserError(kInputMissing) if it cannot be opened, else as parse_bal.
 BalProblem read_bal(const std::string& path);
 
-// Writes `problem` as BAL text (17 significant digits, so a written problem reads back identical),
-// atomically: a failed write leaves no partial file.
+// Writes `problem` (BAL cameras) as BAL text (17 significant digits, so a written problem reads back
+// identical), atomically: a failed write leaves no partial file. Other camera models: std::logic_error.
 void write_bal(const std::string& path, const BalProblem& problem);
 std::string format_bal(const BalProblem& problem);
 
-// Cost 1/2 sum |x^_ij - x_ij|^2 of a problem at its current parameters, in double.
+// Cost 1/2 sum |x^_ij - x_ij|^2 of a problem at its current parameters, in double, in its camera model.
 double bal_cost(const BalProblem& problem);
 
 // Robust cost 1/2 sum rho(|x^_ij - x_ij|^2) with loss `loss` (hls/common/robust_loss.hpp, the SBA kernels'

@@ -17,6 +17,7 @@
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/jacobian.hpp"
 #include "hls/sba/normal_blocks.hpp"
+#include "hls/sba/opencv_camera.hpp"
 #include "hls/sba/projection_error.hpp"
 #include "hls/sba/reduced_rhs.hpp"
 #include "hls/sba/robust_loss.hpp"
@@ -67,9 +68,10 @@ TopUse top_use(const Device& d) {
   return u;
 }
 
-template <class T>
+template <class T, class Camera>
 class Adjuster {
  public:
+  static constexpr int C = Camera::kParams;  // parameters per camera
   Adjuster(const BalProblem& p, const BaOptions& o) : prob_(p), opt_(o) {}
 
   BaResult run(const IterationCallback& cb) {
@@ -86,6 +88,11 @@ class Adjuster {
                                  " (the SBA tops from V*^-1 to the back substitution) have nothing to run: use --solver pcg, sparse or dense with it");
     const std::string conflict = jacobian_backend_conflict(opt_);
     if (!conflict.empty()) fail(ExitCode::kUsage, conflict);
+    if (on_top && !std::is_same<Camera, sba::BalCamera>::value)
+      fail(ExitCode::kUsage, std::string("--backend ") + device::backend_name(opt_.device.backend) +
+                                 ": the shipped tops take BAL cameras (9 parameters: rotation, translation, f, k1, k2), "
+                                 "this problem's camera model has " + std::to_string(C) +
+                                 " (principal point, two focal lengths, four distortion terms): use --backend template");
     const bool may_skip_terms = !on_top && (opt_.solver == SolverKind::kMatrixFree ||
                                             (opt_.solver == SolverKind::kAuto && opt_.free.identity()));
     vis_ = build_visibility(prob_, may_skip_terms ? TermLists::kCountOnly : TermLists::kBuild,
@@ -138,18 +145,18 @@ class Adjuster {
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
     pool_ = std::make_unique<WorkerPool>(res.threads);
-    steps_ = std::make_unique<ParallelSteps<T>>(vis_, *pool_);
+    steps_ = std::make_unique<ParallelSteps<T, Camera>>(vis_, *pool_);
     // The reduced solve: over the per-image vectors (the solver chosen), or over the free parameters when
     // some are shared or held (reduced_solver.hpp: matrix-free PCG on P^T S P when asked, else CHOLMOD).
     const FreeParameters* free = opt_.free.identity() ? nullptr : &opt_.free;
-    solver_ = std::make_unique<ReducedSolver<T>>(kind, vis_, opt_.pcg, pool_.get(), free);
+    solver_ = std::make_unique<ReducedSolver<T, C>>(kind, vis_, opt_.pcg, pool_.get(), free);
     if (!free) {
       res.solver = solver_name(kind);
       res.solver_reason = opt_.solver == SolverKind::kAuto ? "auto: " + auto_.why : "requested";
     } else {
       res.solver = solver_name(kind);
       const std::string over = std::to_string(opt_.free.count) + " free camera parameters of " +
-                               std::to_string(9 * m) + " (intrinsics shared by images of one camera, or held), ";
+                               std::to_string(C * m) + " (intrinsics shared by images of one camera, or held), ";
       res.solver_reason = kind == SolverKind::kMatrixFree
                               ? "matrix-free: " + over +
                                     "PCG on the reduced system over them without S, block-Jacobi on their groups"
@@ -158,7 +165,7 @@ class Adjuster {
     if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
-    fill_hw_model<T>(vis_, res);
+    if (std::is_same<Camera, sba::BalCamera>::value) fill_hw_model<T>(vis_, res);  // the tops' model: BAL cameras
     res.setup_time_s = seconds_since(t_start);
 
     // A value that is not finite in T is refused before any cost is evaluated: it need not reach the cost
@@ -265,33 +272,33 @@ class Adjuster {
     // and the gradients (linearize); Y (27) only from y_blocks on (compute_step), which comes after. So A
     // and B live in Y's storage: 24 of its 27 words per observation. The matrix-free solve forms neither W
     // nor Y: it reads A and B every step, and W_'s storage holds them in point order (24 words).
-    W_.resize(static_cast<std::size_t>(tiles_ ? sba::kWBlock : sba::kJBlock) * nnz);
-    Y_.resize(static_cast<std::size_t>(tiles_ ? sba::kWBlock : sba::kJBlock) * nnz);
+    W_.resize(static_cast<std::size_t>(tiles_ ? sba::w_block(C) : sba::j_block(C)) * nnz);
+    Y_.resize(static_cast<std::size_t>(tiles_ ? sba::w_block(C) : sba::j_block(C)) * nnz);
     A_ = Y_.data();
-    B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * nnz;
-    cams_.resize(9 * m);
-    cand_cams_.resize(9 * m);
-    U_.resize(81 * m);
-    Us_.resize(81 * m);
-    ea_.resize(9 * m);
-    e_.resize(9 * m);
-    da_.resize(9 * m);
+    B_ = Y_.data() + static_cast<std::size_t>(sba::a_block(C)) * nnz;
+    cams_.resize(C * m);
+    cand_cams_.resize(C * m);
+    U_.resize(C * C * m);
+    Us_.resize(C * C * m);
+    ea_.resize(C * m);
+    e_.resize(C * m);
+    da_.resize(C * m);
     pts_.resize(3 * n);
     cand_pts_.resize(3 * n);
-    V_.resize(9 * n);
-    Vs_.resize(9 * n);
-    Vi_.resize(9 * n);
+    V_.resize(sba::kVBlock * n);
+    Vs_.resize(sba::kVBlock * n);
+    Vi_.resize(sba::kVBlock * n);
     eb_.resize(3 * n);
     db_.resize(3 * n);
     if (!tiles_) tb_.resize(3 * n);
-    if (tiles_) S_.resize(81 * pairs);
+    if (tiles_) S_.resize(C * C * pairs);
   }
 
   // The cost at cams and pts, and the errors (err) or, on the tops, the Jacobian records (records) the
   // linearisation at that point takes: the evaluation top writes them in the same pass (jacobian_top.hpp).
   sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, std::vector<AxiWord512<T>>& records, double* cost) {
     if (jacobian_on_top_ && tiles_) return jacobian_on_top_->run(cams, pts, opt_.loss, T(opt_.loss_scale), records.data(), cost);
-    const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs>(
+    const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs, Kintex7Fpu200<sba::CostSum>, Camera>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
     if (opt_.loss == RobustLoss::kNone) return st;
@@ -317,7 +324,7 @@ class Adjuster {
       // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
       // evaluation replaces it).
       if (opt_.loss != RobustLoss::kNone)
-        sba::robust_weights<T, Mx::kObs>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
+        sba::robust_weights<T, Mx::kObs, C>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
     // Matrix-free, W's place holds A and B in point order (the products' stream) instead of W.
     timed(sba::kStepCameraBlocks, [&] {
@@ -343,12 +350,12 @@ class Adjuster {
     for (std::vector<T>* v : {&W_, &Y_, &tb_}) std::vector<T>().swap(*v);
     list_terms(vis_);
     tiles_ = true;
-    W_.resize(static_cast<std::size_t>(sba::kWBlock) * vis_.nnz);
-    Y_.resize(static_cast<std::size_t>(sba::kWBlock) * vis_.nnz);
+    W_.resize(static_cast<std::size_t>(sba::w_block(C)) * vis_.nnz);
+    Y_.resize(static_cast<std::size_t>(sba::w_block(C)) * vis_.nnz);
     A_ = Y_.data();
-    B_ = Y_.data() + static_cast<std::size_t>(sba::kABlock) * vis_.nnz;
-    S_.resize(static_cast<std::size_t>(81) * vis_.num_pairs());
-    solver_ = std::make_unique<ReducedSolver<T>>(SolverKind::kSparse, vis_, opt_.pcg, pool_.get(), nullptr);
+    B_ = Y_.data() + static_cast<std::size_t>(sba::a_block(C)) * vis_.nnz;
+    S_.resize(static_cast<std::size_t>(C * C) * vis_.num_pairs());
+    solver_ = std::make_unique<ReducedSolver<T, C>>(SolverKind::kSparse, vis_, opt_.pcg, pool_.get(), nullptr);
     double cost;
     timed(sba::kStepProjection, [&] { evaluate(cams_.data(), pts_.data(), err_.data(), records_, &cost); });
     linearize();
@@ -369,7 +376,7 @@ class Adjuster {
   // Algorithm 1, lines 6-13 for damping mu, at LM step `step`; adds its CG iterations to step_cg_. False if
   // V* or S is not positive definite.
   bool compute_step(T mu, int step, BaResult& res) {
-    ReducedSolver<T>& solver = *solver_;
+    ReducedSolver<T, C>& solver = *solver_;
     const int m = vis_.m, n = vis_.n;
     // Ceres's clamp [1e-6, 1e32]; float cannot hold 1e32 squared-pixel scales times mu, so its bound is 1e30.
     // A damped diagonal that still overflows makes V* non-finite: v_inverse reports it, the step is rejected
@@ -377,7 +384,7 @@ class Adjuster {
     const T lo = T(opt_.min_diagonal);
     const T hi = T(sizeof(T) == sizeof(float) ? std::min(opt_.max_diagonal, 1e30) : opt_.max_diagonal);
     timed(sba::kStepAugment, [&] {
-      sba::augment_blocks<T, Mx::kCameras, 9>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
+      sba::augment_blocks<T, Mx::kCameras, C>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
       sba::augment_blocks<T, Mx::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
     });
     bool ok = true;
@@ -418,9 +425,9 @@ class Adjuster {
       if (s_tiles_on_top_)
         s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
       else if (pool_->threads() > 1)
-        parallel_s_tiles<T>(vis_, *pool_, Us_.data(), Y_.data(), W_.data(), S_.data());
+        parallel_s_tiles<T, C>(vis_, *pool_, Us_.data(), Y_.data(), W_.data(), S_.data());
       else
-        sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms>(
+        sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms, C>(
             m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(),
             vis_.term_w.data(), Us_.data(), Y_.data(), W_.data(), S_.data());
     });
@@ -460,12 +467,12 @@ class Adjuster {
       for (int i = 0; i < vis_.n; ++i) {
         const T* y = &db_[3 * static_cast<std::size_t>(i)];
         for (int k = vis_.point_ptr[i]; k < vis_.point_ptr[i + 1]; ++k) {
-          const T* a = W_.data() + sba::kJBlock * static_cast<std::size_t>(k);
-          const T* b = a + sba::kABlock;
-          const T* x = &da_[9 * static_cast<std::size_t>(vis_.point_cam[k])];
+          const T* a = W_.data() + sba::j_block(C) * static_cast<std::size_t>(k);
+          const T* b = a + sba::a_block(C);
+          const T* x = &da_[C * static_cast<std::size_t>(vis_.point_cam[k])];
           for (int r = 0; r < 2; ++r) {
             double s = 0;
-            for (int c = 0; c < 9; ++c) s += double(a[9 * r + c]) * double(x[c]);
+            for (int c = 0; c < C; ++c) s += double(a[C * r + c]) * double(x[c]);
             for (int c = 0; c < 3; ++c) s += double(b[3 * r + c]) * double(y[c]);
             jd += s * s;
           }
@@ -473,14 +480,14 @@ class Adjuster {
       }
       return dg - 0.5 * jd;
     }
-    for (int j = 0; j < vis_.m; ++j) jd += quadratic<9>(&U_[81 * j], &da_[9 * j]);
-    for (int i = 0; i < vis_.n; ++i) jd += quadratic<3>(&V_[9 * i], &db_[3 * i]);
+    for (int j = 0; j < vis_.m; ++j) jd += quadratic<C>(&U_[C * C * j], &da_[C * j]);
+    for (int i = 0; i < vis_.n; ++i) jd += quadratic<3>(&V_[sba::kVBlock * i], &db_[3 * i]);
     for (int o = 0; o < vis_.nnz; ++o) {
-      const T* w = &W_[sba::kWBlock * o];
-      const T* x = &da_[9 * vis_.obs_camera[o]];
+      const T* w = &W_[sba::w_block(C) * o];
+      const T* x = &da_[C * vis_.obs_camera[o]];
       const T* y = &db_[3 * vis_.obs_point[o]];
       double s = 0;
-      for (int r = 0; r < 9; ++r)
+      for (int r = 0; r < C; ++r)
         s += double(x[r]) * (double(w[3 * r]) * double(y[0]) + double(w[3 * r + 1]) * double(y[1]) +
                              double(w[3 * r + 2]) * double(y[2]));
       jd += 2 * s;
@@ -546,7 +553,7 @@ class Adjuster {
     };
     for (std::size_t k = 0; k < cams_.size(); ++k)
       if (!std::isfinite(cams_[k]))
-        return describe("camera " + std::to_string(k / 9) + " parameter " + std::to_string(k % 9), prob_.cameras[k]);
+        return describe("camera " + std::to_string(k / C) + " parameter " + std::to_string(k % C), prob_.cameras[k]);
     for (std::size_t k = 0; k < prob_.points.size(); ++k)
       if (!std::isfinite(T(prob_.points[k])))
         return describe("point " + std::to_string(k / 3) + " coordinate " + std::to_string(k % 3), prob_.points[k]);
@@ -629,8 +636,8 @@ class Adjuster {
   std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution
   std::unique_ptr<WorkerPool> pool_;
-  std::unique_ptr<ParallelSteps<T>> steps_;  // the per-observation, per-camera and per-point steps
-  std::unique_ptr<ReducedSolver<T>> solver_;
+  std::unique_ptr<ParallelSteps<T, Camera>> steps_;  // the per-observation, per-camera and per-point steps
+  std::unique_ptr<ReducedSolver<T, C>> solver_;
   AutoChoice auto_;          // with --solver auto: its choice and, matrix-free, its CG budget (auto_solver.hpp)
   long cg_used_ = 0;         // CG iterations of the matrix-free solves so far
   int mf_steps_ = 0;         // matrix-free solves so far
@@ -660,8 +667,17 @@ const char* status_name(BaStatus s) {
 }
 
 BaResult bundle_adjust(const BalProblem& problem, const BaOptions& options, const IterationCallback& cb) {
-  if (options.use_float) return Adjuster<float>(problem, options).run(cb);
-  return Adjuster<double>(problem, options).run(cb);
+  switch (problem.camera_model) {
+    case CameraModel::kOpencv:
+      if (options.use_float) return Adjuster<float, sba::OpencvCamera>(problem, options).run(cb);
+      return Adjuster<double, sba::OpencvCamera>(problem, options).run(cb);
+    case CameraModel::kOpencvFisheye:
+      if (options.use_float) return Adjuster<float, sba::OpencvFisheyeCamera>(problem, options).run(cb);
+      return Adjuster<double, sba::OpencvFisheyeCamera>(problem, options).run(cb);
+    case CameraModel::kBal: break;
+  }
+  if (options.use_float) return Adjuster<float, sba::BalCamera>(problem, options).run(cb);
+  return Adjuster<double, sba::BalCamera>(problem, options).run(cb);
 }
 
 }  // namespace lmhls::ba

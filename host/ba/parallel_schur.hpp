@@ -23,18 +23,20 @@
 
 #include <vector>
 
+#include "hls/sba/sba_layout.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/worker_pool.hpp"
 
 namespace lmhls::ba {
 
-// S tiles of every pair (81 words per pair, pair order) from U*, Y and W, in runs of consecutive pairs
+// C: the camera parameters (the width of a camera block; sba::kCnp = 9 for BAL cameras).
+// S tiles of every pair (C^2 words per pair, pair order) from U*, Y and W, in runs of consecutive pairs
 // spread over `pool`. Returns false if the engine refused a size.
-template <class T>
+template <class T, int C = sba::kCnp>
 bool parallel_s_tiles(const Visibility& vis, WorkerPool& pool, const T* ustar, const T* y, const T* w, T* s);
 
 // q = S p from the tiles in runs (above), spread over `pool` (the Op of sba::pcg_solve_with).
-template <class T>
+template <class T, int C = sba::kCnp>
 class ParallelTileProduct {
  public:
   ParallelTileProduct(const Visibility& vis, WorkerPool& pool);
@@ -48,14 +50,14 @@ class ParallelTileProduct {
   std::vector<int> local_cam_;      // per tile, its (j, k) counted from its run's first camera
   std::vector<int> run_cam_begin_;  // cameras [run_cam_begin_[r], run_cam_end_[r]) are all its tiles touch
   std::vector<int> run_cam_end_;
-  mutable std::vector<T> partial_;  // per run, 9 words per camera of its range
+  mutable std::vector<T> partial_;  // per run, C words per camera of its range
   std::vector<long> partial_at_;    // per run, offset of its partial q in partial_
   std::vector<int> sum_begin_;      // the final sum: task u adds up cameras sum_begin_[u] .. sum_begin_[u + 1] - 1
 };
 
 // q = U* p - W (V*^-1 (W^T p)) in runs of points and of cameras spread over `pool` (the Op of
 // sba::pcg_iterate), after prepare().
-template <class T>
+template <class T, int C = sba::kCnp>
 class ParallelMatrixFreeProduct {
  public:
   ParallelMatrixFreeProduct(const Visibility& vis, WorkerPool& pool);
@@ -74,8 +76,8 @@ class ParallelMatrixFreeProduct {
   const T *ustar_ = nullptr, *abp_ = nullptr, *vinv_ = nullptr;
   std::vector<int> point_begin_;   // the point pass: points point_begin_[r] .. point_begin_[r + 1] - 1
   std::vector<int> camera_begin_;  // cameras camera_begin_[r] .. camera_begin_[r + 1] - 1
-  mutable std::vector<T> partial_;  // per point run, 9 words per camera
-  mutable std::vector<T> acc_;      // 9 per camera: the runs' partial sums added
+  mutable std::vector<T> partial_;  // per point run, C words per camera
+  mutable std::vector<T> acc_;      // C per camera: the runs' partial sums added
 };
 
 }  // namespace lmhls::ba

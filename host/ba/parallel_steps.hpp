@@ -19,13 +19,16 @@
 
 namespace lmhls::ba {
 
-template <class T>
+// Camera: the camera model (hls/sba/jacobian.hpp's BalCamera, hls/sba/opencv_camera.hpp); its blocks are
+// C = Camera::kParams wide (A: 2C words per observation, U: C^2 per camera, W: 3C per observation).
+template <class T, class Camera = sba::BalCamera>
 class ParallelSteps {
  public:
+  static constexpr int C = Camera::kParams;
   ParallelSteps(const Visibility& vis, WorkerPool& pool);
-  // A (18 words) and B (6) per observation; false if a block is not finite.
+  // A (2C words) and B (6) per observation; false if a block is not finite.
   bool jacobian(const T* cameras, const T* points, sba::JacobianMode mode, T* A, T* B) const;
-  // By camera: U (81 per camera), eps_a (9 per camera) from the weighted errors, W (27 per observation;
+  // By camera: U (C^2 per camera), eps_a (C per camera) from the weighted errors, W (3C per observation;
   // not formed when W is null).
   void camera_blocks(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) const;
   // By point: V (9 per point), eps_b (3 per point).

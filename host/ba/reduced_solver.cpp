@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "hls/sba/opencv_camera.hpp"
 #include "hls/sba/pcg_solve.hpp"
 #include "hls/sba/s_solve.hpp"
 #include "host/ba/auto_solver.hpp"
@@ -53,10 +54,11 @@ const char* solver_name(SolverKind kind) {
 
 bool solver_uses_tiles(SolverKind kind) { return kind != SolverKind::kMatrixFree; }
 
-template <class T>
-struct ReducedSolver<T>::Impl {
+template <class T, int C>
+struct ReducedSolver<T, C>::Impl {
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  static constexpr int kTile = C * C;  // words of a C x C tile
   SolverKind kind;
   const Visibility& vis;
   const FreeParameters* free;  // null: the per-image vectors; else the sparse solve is over these (header)
@@ -69,7 +71,7 @@ struct ReducedSolver<T>::Impl {
   Vector rhs;
   // sparse (CHOLMOD works in double)
   Eigen::SparseMatrix<double> sparse;
-  // Where each tile entry goes in sparse.valuePtr(): the first entry of a value is assigned (81 per pair,
+  // Where each tile entry goes in sparse.valuePtr(): the first entry of a value is assigned (kTile per pair,
   // -1 none), the others that fall on it (shared free parameters) are added after.
   std::vector<int> value_index;
   std::vector<std::pair<int, int>> value_added;  // (tile entry, value)
@@ -78,23 +80,23 @@ struct ReducedSolver<T>::Impl {
   Eigen::VectorXd rhs_d;
   // pcg
   std::vector<T> minv, work;
-  std::unique_ptr<ParallelTileProduct<T>> parallel_product;  // when the pool has more than one thread
+  std::unique_ptr<ParallelTileProduct<T, C>> parallel_product;  // when the pool has more than one thread
   // matrix-free (with its own one-thread pool when none is given: the same runs, the same bits)
   std::unique_ptr<WorkerPool> own_pool;
-  std::unique_ptr<ParallelMatrixFreeProduct<T>> matrix_free;
+  std::unique_ptr<ParallelMatrixFreeProduct<T, C>> matrix_free;
   // matrix-free over free parameters (header): theta in the padded blocks of free_blocks
   FreeBlocks blocks;
-  std::vector<T> schur_blocks;                 // D_j, 81 per image
+  std::vector<T> schur_blocks;                 // D_j, kTile per image
   std::vector<T> pad_e, pad_x, pad_minv;       // P^T e, d_theta, the groups' inverted blocks (padded layout)
-  mutable std::vector<T> full_p, full_q;       // P p and S P p, 9 per image
+  mutable std::vector<T> full_p, full_q;       // P p and S P p, C per image
 
   // kernel
-  static constexpr int kKernelMaxDim = 9 * 1024;
+  static constexpr int kKernelMaxDim = C * 1024;
   std::vector<T> rowmajor, kernel_rhs;
 
   Impl(SolverKind k, const Visibility& v, const PcgSettings& ps, WorkerPool* pool, const FreeParameters* f)
       : kind(f && k != SolverKind::kMatrixFree ? SolverKind::kSparse : k), vis(v), free(f),
-        dim(f ? f->count : 9 * v.m), pcg(ps) {
+        dim(f ? f->count : C * v.m), pcg(ps) {
     rhs.resize(dim);
     if (kind == SolverKind::kPcg || kind == SolverKind::kMatrixFree) {
       if (ps.max_iterations < 1 || ps.max_iterations > kPcgMaxIterations)
@@ -102,28 +104,28 @@ struct ReducedSolver<T>::Impl {
                                    ", got " + std::to_string(ps.max_iterations));
       if (!(ps.tolerance > 0 && ps.tolerance < 1))
         fail(ExitCode::kUsage, "--pcg-tolerance: expected a value in (0, 1), got " + std::to_string(ps.tolerance));
-      minv.resize(static_cast<std::size_t>(81) * v.m);
+      minv.resize(static_cast<std::size_t>(kTile) * v.m);
       work.resize(static_cast<std::size_t>(3) * dim);
       if (kind == SolverKind::kMatrixFree) {
         if (!pool) pool = (own_pool = std::make_unique<WorkerPool>(1)).get();
-        matrix_free = std::make_unique<ParallelMatrixFreeProduct<T>>(v, *pool);
+        matrix_free = std::make_unique<ParallelMatrixFreeProduct<T, C>>(v, *pool);
         if (free) {
           blocks = free_blocks(*free, v.m);
           if (blocks.blocks > HostMaxima::kCameras)
             fail(ExitCode::kInputMalformed, "--solver matrix-free: " + std::to_string(blocks.blocks) +
                                                 " preconditioner blocks of free parameters, more than the kernels' " +
                                                 std::to_string(HostMaxima::kCameras));
-          const std::size_t padded = 9 * static_cast<std::size_t>(blocks.blocks);
-          schur_blocks.resize(static_cast<std::size_t>(81) * v.m);
+          const std::size_t padded = C * static_cast<std::size_t>(blocks.blocks);
+          schur_blocks.resize(static_cast<std::size_t>(kTile) * v.m);
           pad_e.resize(padded);
           pad_x.resize(padded);
-          pad_minv.resize(9 * padded);
+          pad_minv.resize(C * padded);
           work.resize(3 * padded);
-          full_p.resize(9 * static_cast<std::size_t>(v.m));
+          full_p.resize(C * static_cast<std::size_t>(v.m));
           full_q.resize(full_p.size());
         }
       } else if (pool) {
-        parallel_product = std::make_unique<ParallelTileProduct<T>>(v, *pool);
+        parallel_product = std::make_unique<ParallelTileProduct<T, C>>(v, *pool);
       }
       return;
     }
@@ -144,13 +146,13 @@ struct ReducedSolver<T>::Impl {
     // its entries with a <= b are kept; an off-diagonal one lands at (min, max) and, when a == b (two
     // images sharing a parameter), counts twice, as S_jk + S_jk^T does. Held parameters drop out.
     const int pairs = v.num_pairs();
-    const auto at = [&](int cam, int p) { return free ? free->index[9 * cam + p] : 9 * cam + p; };
+    const auto at = [&](int cam, int p) { return free ? free->index[C * cam + p] : C * cam + p; };
     std::vector<std::array<int, 3>> contributions;  // (tile entry, row, col)
     for (int p = 0; p < pairs; ++p) {
       const int j = v.pair_cam[2 * p], kk = v.pair_cam[2 * p + 1];
-      for (int r = 0; r < 9; ++r)
-        for (int c = 0; c < 9; ++c) {
-          const int a = at(j, r), b = at(kk, c), q = 81 * p + 9 * r + c;
+      for (int r = 0; r < C; ++r)
+        for (int c = 0; c < C; ++c) {
+          const int a = at(j, r), b = at(kk, c), q = kTile * p + C * r + c;
           if (a < 0 || b < 0 || (j == kk && a > b)) continue;
           contributions.push_back({q, std::min(a, b), std::max(a, b)});
           if (j != kk && a == b) contributions.push_back({q, a, a});
@@ -162,7 +164,7 @@ struct ReducedSolver<T>::Impl {
     sparse.resize(dim, dim);
     sparse.setFromTriplets(trip.begin(), trip.end());
     sparse.makeCompressed();
-    value_index.assign(static_cast<std::size_t>(pairs) * 81, -1);
+    value_index.assign(static_cast<std::size_t>(pairs) * kTile, -1);
     std::vector<char> assigned(sparse.nonZeros(), 0);
     for (const auto& t : contributions) {
       const int* rows = sparse.innerIndexPtr();
@@ -188,7 +190,7 @@ struct ReducedSolver<T>::Impl {
   // Tile values into the fixed pattern (sparse path).
   void scatter(const T* tiles) {
     double* values = sparse.valuePtr();
-    const std::size_t entries = static_cast<std::size_t>(vis.num_pairs()) * 81;
+    const std::size_t entries = static_cast<std::size_t>(vis.num_pairs()) * kTile;
     for (std::size_t q = 0; q < entries; ++q)
       if (value_index[q] >= 0) values[value_index[q]] = double(tiles[q]);
     for (const auto& [q, slot] : value_added) values[slot] += double(tiles[q]);
@@ -229,21 +231,21 @@ struct ReducedSolver<T>::Impl {
   // W_ij row r = A^T B at r). Padding places get 1 on the diagonal.
   bool free_preconditioner(const T* ustar, const T* vinv, const T* abp) {
     std::fill(pad_minv.begin(), pad_minv.end(), T(0));
-    const auto block_of = [&](int q) { return blocks.slot[q] / 9; };
+    const auto block_of = [&](int q) { return blocks.slot[q] / C; };
     const auto at = [&](int a, int b) -> T& {
-      return pad_minv[81 * static_cast<std::size_t>(block_of(a)) + 9 * (blocks.slot[a] % 9) + blocks.slot[b] % 9];
+      return pad_minv[kTile * static_cast<std::size_t>(block_of(a)) + C * (blocks.slot[a] % C) + blocks.slot[b] % C];
     };
     bool any_shared = false;
     for (int j = 0; j < vis.m; ++j)
-      for (int r = 0; r < 9; ++r) {
-        const int a = free->index[9 * j + r];
+      for (int r = 0; r < C; ++r) {
+        const int a = free->index[C * j + r];
         if (a < 0) continue;
         const bool shared = blocks.shared[block_of(a)];
         any_shared = any_shared || shared;
-        for (int c = 0; c < 9; ++c) {
-          const int b = free->index[9 * j + c];
+        for (int c = 0; c < C; ++c) {
+          const int b = free->index[C * j + c];
           if (b < 0 || block_of(a) != block_of(b)) continue;
-          at(a, b) += (shared ? ustar : schur_blocks.data())[81 * static_cast<std::size_t>(j) + 9 * r + c];
+          at(a, b) += (shared ? ustar : schur_blocks.data())[kTile * static_cast<std::size_t>(j) + C * r + c];
         }
       }
     std::vector<std::pair<int, std::array<T, 3>>> t;  // (parameter, t_i of it) of the point in hand
@@ -251,14 +253,14 @@ struct ReducedSolver<T>::Impl {
       t.clear();
       for (int k = vis.point_ptr[i]; k < vis.point_ptr[i + 1]; ++k) {
         const int j = vis.point_cam[k];
-        const T* A = abp + sba::kJBlock * static_cast<std::size_t>(k);
-        const T* B = A + sba::kABlock;
-        for (int r = 0; r < 9; ++r) {
-          const int a = free->index[9 * j + r];
+        const T* A = abp + sba::j_block(C) * static_cast<std::size_t>(k);
+        const T* B = A + sba::a_block(C);
+        for (int r = 0; r < C; ++r) {
+          const int a = free->index[C * j + r];
           if (a < 0 || !blocks.shared[block_of(a)]) continue;
           auto e = std::find_if(t.begin(), t.end(), [&](const auto& x) { return x.first == a; });
           if (e == t.end()) e = t.insert(t.end(), {a, {T(0), T(0), T(0)}});
-          for (int c = 0; c < 3; ++c) e->second[c] += A[r] * B[c] + A[9 + r] * B[3 + c];
+          for (int c = 0; c < 3; ++c) e->second[c] += A[r] * B[c] + A[C + r] * B[3 + c];
         }
       }
       const T* vi = vinv + sba::kVBlock * static_cast<std::size_t>(i);
@@ -270,11 +272,11 @@ struct ReducedSolver<T>::Impl {
       }
     }
     for (std::size_t i = 0; i < blocks.used.size(); ++i)
-      if (!blocks.used[i]) pad_minv[81 * (i / 9) + 10 * (i % 9)] = T(1);
-    T block[81];
+      if (!blocks.used[i]) pad_minv[kTile * (i / C) + (C + 1) * (i % C)] = T(1);
+    T block[kTile];
     for (int g = 0; g < blocks.blocks; ++g) {
-      std::copy(pad_minv.begin() + 81 * g, pad_minv.begin() + 81 * (g + 1), block);
-      if (!sba::invert_preconditioner_block(block, pad_minv.data() + 81 * static_cast<std::size_t>(g))) return false;
+      std::copy(pad_minv.begin() + kTile * g, pad_minv.begin() + kTile * (g + 1), block);
+      if (!sba::invert_preconditioner_block<T, C>(block, pad_minv.data() + kTile * static_cast<std::size_t>(g))) return false;
     }
     return true;
   }
@@ -290,7 +292,7 @@ struct ReducedSolver<T>::Impl {
       if (free->index[r] >= 0) pad_e[blocks.slot[free->index[r]]] += e[r];
     sba::PcgReport<T> rep{};
     const FreeOperator op{this};
-    const sba::SbaStatus st = sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, FreeOperator>(
+    const sba::SbaStatus st = sba::pcg_iterate<T, C * HostMaxima::kCameras, kPcgMaxIterations, FreeOperator, C>(
         static_cast<int>(pad_e.size()), op, pad_minv.data(), pad_e.data(), T(pcg.tolerance),
         max_iterations > 0 ? std::min(max_iterations, pcg.max_iterations) : pcg.max_iterations, pad_x.data(),
         work.data(), &rep, T(pcg.model_tolerance));
@@ -315,7 +317,7 @@ struct ReducedSolver<T>::Impl {
     if (!matrix_free->prepare(ustar, A, B, vinv, minv.data(), abp)) return false;
     sba::PcgReport<T> rep{};
     const sba::SbaStatus st =
-        sba::pcg_iterate<T, 9 * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T>>(
+        sba::pcg_iterate<T, C * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T, C>, C>(
             dim, *matrix_free, minv.data(), e, T(pcg.tolerance),
             max_iterations > 0 ? std::min(max_iterations, pcg.max_iterations) : pcg.max_iterations, rhs.data(),
             work.data(), &rep, T(pcg.model_tolerance));
@@ -344,11 +346,11 @@ struct ReducedSolver<T>::Impl {
       sba::SbaStatus st;
       if (parallel_product) {
         parallel_product->set_tiles(tiles);
-        st = sba::pcg_solve_with<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations, ParallelTileProduct<T>>(
+        st = sba::pcg_solve_with<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations, ParallelTileProduct<T, C>, C>(
             vis.m, pairs, vis.diag_pair.data(), tiles, *parallel_product, e, T(pcg.tolerance), pcg.max_iterations,
             rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
       } else {
-        st = sba::pcg_solve<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations>(
+        st = sba::pcg_solve<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations, C>(
             vis.m, pairs, vis.pair_cam.data(), vis.diag_pair.data(), tiles, e, T(pcg.tolerance), pcg.max_iterations,
             rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
       }
@@ -358,9 +360,9 @@ struct ReducedSolver<T>::Impl {
       std::fill(rowmajor.begin(), rowmajor.end(), T(0));
       for (int p = 0; p < pairs; ++p) {
         const int j = vis.pair_cam[2 * p], k = vis.pair_cam[2 * p + 1];
-        for (int r = 0; r < 9; ++r)
-          for (int c = 0; c < 9; ++c)
-            rowmajor[static_cast<std::size_t>(9 * j + r) * dim + 9 * k + c] = tiles[81 * p + 9 * r + c];
+        for (int r = 0; r < C; ++r)
+          for (int c = 0; c < C; ++c)
+            rowmajor[static_cast<std::size_t>(C * j + r) * dim + C * k + c] = tiles[kTile * p + C * r + c];
       }
       for (int i = 0; i < dim; ++i) kernel_rhs[i] = e[i];
       if (sba::s_solve<T, kKernelMaxDim>(dim, rowmajor.data(), kernel_rhs.data()) != sba::SbaStatus::kOk)
@@ -371,9 +373,9 @@ struct ReducedSolver<T>::Impl {
       dense.template triangularView<Eigen::Upper>().setZero();
       for (int p = 0; p < pairs; ++p) {
         const int j = vis.pair_cam[2 * p], k = vis.pair_cam[2 * p + 1];
-        const T* t = tiles + 81 * p;
-        for (int c = 0; c < 9; ++c)
-          for (int r = 0; r < 9; ++r) dense(9 * j + r, 9 * k + c) = t[9 * r + c];
+        const T* t = tiles + kTile * p;
+        for (int c = 0; c < C; ++c)
+          for (int r = 0; r < C; ++r) dense(C * j + r, C * k + c) = t[C * r + c];
       }
       Eigen::LLT<Eigen::Ref<Matrix>, Eigen::Upper> llt(dense);
       if (llt.info() != Eigen::Success) return false;
@@ -391,39 +393,41 @@ struct ReducedSolver<T>::Impl {
   }
 };
 
-template <class T>
-ReducedSolver<T>::ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg, WorkerPool* pool,
+template <class T, int C>
+ReducedSolver<T, C>::ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg, WorkerPool* pool,
                                 const FreeParameters* free)
     : impl_(new Impl(resolve_solver(kind, vis), vis, pcg, pool, free)) {}
-template <class T>
-ReducedSolver<T>::~ReducedSolver() = default;
-template <class T>
-bool ReducedSolver<T>::solve(const T* tiles, const T* e, T* delta_a) {
+template <class T, int C>
+ReducedSolver<T, C>::~ReducedSolver() = default;
+template <class T, int C>
+bool ReducedSolver<T, C>::solve(const T* tiles, const T* e, T* delta_a) {
   return impl_->solve(tiles, e, delta_a);
 }
 
-template <class T>
-bool ReducedSolver<T>::solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e,
+template <class T, int C>
+bool ReducedSolver<T, C>::solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e,
                                          T* delta_a, const T* abp, int max_iterations) {
   return impl_->solve_matrix_free(ustar, A, B, vinv, e, delta_a, abp, max_iterations);
 }
 
-template <class T>
-bool ReducedSolver<T>::last_converged() const {
+template <class T, int C>
+bool ReducedSolver<T, C>::last_converged() const {
   return impl_->converged;
 }
 
-template <class T>
-int ReducedSolver<T>::last_iterations() const {
+template <class T, int C>
+int ReducedSolver<T, C>::last_iterations() const {
   return impl_->iterations;
 }
 
-template <class T>
-const std::vector<double>& ReducedSolver<T>::free_step() const {
+template <class T, int C>
+const std::vector<double>& ReducedSolver<T, C>::free_step() const {
   return impl_->free_step;
 }
 
-template class ReducedSolver<float>;
-template class ReducedSolver<double>;
+template class ReducedSolver<float, sba::kCnp>;
+template class ReducedSolver<double, sba::kCnp>;
+template class ReducedSolver<float, sba::kOpencvCnp>;
+template class ReducedSolver<double, sba::kOpencvCnp>;
 
 }  // namespace lmhls::ba

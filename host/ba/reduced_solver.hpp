@@ -1,6 +1,6 @@
 // Solve of the reduced camera system S delta_a = e (Algorithm 1, line 12) from the S-tile engine's
-// upper-triangle 9x9 tiles.
-//   dense:  S scattered into a dense 9m x 9m matrix (upper triangle) and factored by Eigen's blocked
+// upper-triangle C x C tiles (C = 9 for BAL cameras, 14 for the OpenCV models).
+//   dense:  S scattered into a dense Cm x Cm matrix (upper triangle) and factored by Eigen's blocked
 //           Cholesky (LLT, in place, no allocation after setup) -- the role MAGMA plays in the seed (§3.6).
 //   sparse: S kept in a compressed-column matrix whose pattern (the pair list) is fixed, analysed once
 //           (CHOLMOD's fill-reducing ordering and supernodal symbolic factorisation) and refactored
@@ -51,8 +51,8 @@
 // between its images: with t_i(a) the sum over point i's observations of the rows of W_ij that copy a,
 //   block[a][b] = sum_j U*_j[copies of a, b] - sum_i t_i(a)^T V*_i^-1 t_i(b),
 // one pass over the points. Each block is a principal submatrix of the SPD P^T S P, so SPD. With the
-// identity map the groups are the cameras and this is Schur-Jacobi. pcg_iterate works on 9-word blocks, so
-// theta is laid out one group (at most 9 parameters) per block of 9, the unused places padding with an
+// identity map the groups are the cameras and this is Schur-Jacobi. pcg_iterate works on C-word blocks (C
+// the camera's parameters), so theta is laid out one group (at most C parameters) per block of C, the unused places padding with an
 // identity block in the product and the preconditioner: they start at 0, have a 0 right-hand side and stay
 // 0, so CG on the padded system is CG on P^T S P.
 #pragma once
@@ -61,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "hls/sba/sba_layout.hpp"
 #include "host/ba/free_parameters.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/worker_pool.hpp"
@@ -97,7 +98,8 @@ struct PcgSettings {
 };
 constexpr int kPcgMaxIterations = 10000;  // the kernel instantiation's MaxIterations
 
-template <class T>
+// C: parameters per camera (the camera model's; sba::kCnp = 9 for BAL cameras): tiles are C x C.
+template <class T, int C = sba::kCnp>
 class ReducedSolver {
  public:
   // pool: threads for the PCG product (ParallelTileProduct: the same bits for any thread count); null runs
@@ -107,11 +109,11 @@ class ReducedSolver {
   ReducedSolver(SolverKind kind, const Visibility& vis, const PcgSettings& pcg = PcgSettings(),
                 WorkerPool* pool = nullptr, const FreeParameters* free = nullptr);
   ~ReducedSolver();
-  // tiles: num_pairs * 81 values (pair order of `vis`). Returns false if S is not positive definite.
-  // delta_a: 9 per camera (0 for held parameters).
+  // tiles: num_pairs * C^2 values (pair order of `vis`). Returns false if S is not positive definite.
+  // delta_a: C per camera (0 for held parameters).
   bool solve(const T* tiles, const T* e, T* delta_a);
-  // The matrix-free solve (kMatrixFree) from U* (81 per camera), the Jacobian blocks A (18) and B (6 per
-  // observation, CCS order), the same blocks in point order (abp, 24 words per observation:
+  // The matrix-free solve (kMatrixFree) from U* (C^2 per camera), the Jacobian blocks A (2C) and B (6 per
+  // observation, CCS order), the same blocks in point order (abp, 2C + 6 words per observation:
   // ParallelSteps::point_order) and V*^-1 (9 per point). False if a Schur-Jacobi block or S is not positive definite. max_iterations > 0 caps
   // the CG iterations below the settings' limit (auto's budget, auto_solver.hpp).
   bool solve_matrix_free(const T* ustar, const T* A, const T* B, const T* vinv, const T* e, T* delta_a,

@@ -21,24 +21,76 @@ namespace {
 
 const Eigen::Matrix3d kFlip = Eigen::Vector3d(1, -1, -1).asDiagonal();
 
-// Radial terms of the COLMAP models mapped: SIMPLE_PINHOLE and PINHOLE none, SIMPLE_RADIAL k1, RADIAL k1, k2.
-int distortion_terms(int model) { return model == 2 ? 1 : model == 3 ? 2 : 0; }
+constexpr int kSimplePinhole = 0, kPinhole = 1, kSimpleRadial = 2, kRadial = 3, kOpencv = 4, kOpencvFisheye = 5;
 
-struct Intrinsics {
-  double f, cx, cy, k1, k2, aspect;  // aspect = fy / fx
-};
+// What a COLMAP parameter is, for the refine options: focal length, principal point or extra (distortion).
+enum class ParamKind { kFocal, kPrincipal, kExtra };
+ParamKind param_kind(int model, int k) {
+  const bool simple = model == kSimplePinhole || model == kSimpleRadial || model == kRadial;
+  const int focal = simple ? 1 : 2;
+  return k < focal ? ParamKind::kFocal : k < focal + 2 ? ParamKind::kPrincipal : ParamKind::kExtra;
+}
+bool refined(ParamKind kind, const ColmapRefine& r) {
+  return kind == ParamKind::kFocal ? r.focal_length : kind == ParamKind::kPrincipal ? r.principal_point : r.extra_params;
+}
 
-Intrinsics intrinsics_of(const ModelCamera& c, const std::string& name) {
-  const std::vector<double>& p = c.params;
-  switch (c.model) {
-    case 0: return {p[0], p[1], p[2], 0, 0, 1};
-    case 1: return {p[0], p[2], p[3], 0, 0, p[1] / p[0]};
-    case 2: return {p[0], p[1], p[2], p[3], 0, 1};
-    case 3: return {p[0], p[1], p[2], p[3], p[4], 1};
-    default:
-      fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(c.id) + " is " + camera_model_name(c.model) +
-                                          "; lmhls ba maps SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL and RADIAL");
+// BAL camera (f, k1, k2; pixels from the principal point): which COLMAP parameter each of its 3 intrinsics
+// copies, -1 held at 0 (SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL: the models BAL's camera is).
+std::array<int, 3> bal_slots(int model) {
+  switch (model) {
+    case kSimpleRadial: return {0, 3, -1};
+    case kRadial: return {0, 3, 4};
+    default: return {0, -1, -1};
   }
+}
+// OpenCV camera (fx, fy, cx, cy, four distortion terms): which COLMAP parameter each of its 8 intrinsics
+// copies, -1 held at 0. A model with one focal length puts it in both fx and fy (one free parameter, two
+// places), and its radial terms are OPENCV's k1, k2 with p1 = p2 = 0 (the same distortion).
+std::array<int, 8> opencv_slots(int model) {
+  switch (model) {
+    case kSimplePinhole: return {0, 0, 1, 2, -1, -1, -1, -1};
+    case kPinhole: return {0, 1, 2, 3, -1, -1, -1, -1};
+    case kSimpleRadial: return {0, 0, 1, 2, 3, -1, -1, -1};
+    case kRadial: return {0, 0, 1, 2, 3, 4, -1, -1};
+    default: return {0, 1, 2, 3, 4, 5, 6, 7};  // OPENCV, OPENCV_FISHEYE
+  }
+}
+
+bool mapped(int model) { return model >= kSimplePinhole && model <= kOpencvFisheye; }
+
+// The kernels' camera model for this model and these refine options: BAL's where it is COLMAP's
+// parameterisation exactly -- SIMPLE_PINHOLE, SIMPLE_RADIAL and RADIAL with the principal point held -- so
+// the shipped tops can run it; otherwise COLMAP's own (OPENCV_FISHEYE for fisheye cameras, OPENCV for the
+// rest). One camera model per problem: fisheye cameras beside others are refused.
+ba::CameraModel kernel_camera_model(const Model& m, const std::vector<std::uint32_t>& cameras_used,
+                                    const ColmapRefine& refine, const std::string& name) {
+  bool bal = !refine.principal_point, fisheye = false, other = false;
+  std::uint32_t fisheye_id = 0, other_id = 0;
+  for (std::uint32_t id : cameras_used) {
+    const int model = m.cameras.at(id).model;
+    if (!mapped(model))
+      fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(id) + " is " + camera_model_name(model) +
+                                          "; lmhls ba adjusts SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV and "
+                                          "OPENCV_FISHEYE");
+    if (model == kPinhole || model == kOpencv || model == kOpencvFisheye) bal = false;
+    (model == kOpencvFisheye ? fisheye : other) = true;
+    (model == kOpencvFisheye ? fisheye_id : other_id) = id;
+  }
+  if (fisheye && other)
+    fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(fisheye_id) + " is OPENCV_FISHEYE and camera " +
+                                        std::to_string(other_id) + " is " + camera_model_name(m.cameras.at(other_id).model) +
+                                        "; lmhls ba adjusts one camera family per model (fisheye or not)");
+  if (fisheye) return ba::CameraModel::kOpencvFisheye;
+  return bal ? ba::CameraModel::kBal : ba::CameraModel::kOpencv;
+}
+
+Eigen::Vector3d angle_axis(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+Eigen::Matrix3d rotation(const double* w) {
+  const Eigen::Vector3d v(w[0], w[1], w[2]);
+  return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v / v.norm()).toRotationMatrix() : Eigen::Matrix3d::Identity();
 }
 
 }  // namespace
@@ -48,36 +100,50 @@ BalMapping model_to_bal(const Model& m, const std::string& dir, const ColmapRefi
   BalMapping out;
   ba::BalProblem& p = out.problem;
   std::map<std::uint32_t, int> camera_index;
-  // Images with at least one observation become BAL cameras, in id order.
+  // Images with at least one observation become the problem's cameras, in id order.
   std::set<std::uint32_t> observed;
   for (const auto& [id, pt] : m.points)
     for (const auto& [image, idx] : pt.track) observed.insert(image);
-  // Free parameters (host/ba/free_parameters.hpp): each image's pose its own (or held); f, and the distortion terms
-  // its COLMAP model has, one per COLMAP camera, shared by every image of it (unless `refine` holds them);
-  // the terms the model lacks held at 0.
+  std::vector<std::uint32_t> cameras_used;
+  for (std::uint32_t id : observed) cameras_used.push_back(m.images.at(id).camera_id);
+  p.camera_model = kernel_camera_model(m, cameras_used, refine, name);
+  const bool bal = p.camera_model == ba::CameraModel::kBal;
+  const int width = ba::camera_params(p.camera_model);
+  // Free parameters (host/ba/free_parameters.hpp): each image's pose its own (or held); each parameter of a
+  // COLMAP camera one free parameter shared by every image of it, unless `refine` holds its kind; the
+  // intrinsics the model lacks held at 0.
   ba::FreeParameters& free = out.free;
-  std::map<std::uint32_t, std::array<int, 3>> intrinsics_of_camera;  // COLMAP camera -> free f, k1, k2 (-1: held)
+  free.width = width;
+  std::map<std::uint32_t, std::vector<int>> free_of_camera;  // COLMAP camera -> free index of each param (-1: held)
   for (std::uint32_t id : observed) {
     const ModelImage& im = m.images.at(id);
     const ModelCamera& camera = m.cameras.at(im.camera_id);
-    const Intrinsics in = intrinsics_of(camera, name);
-    if (!(in.f > 0) || !(in.aspect > 0))
+    const std::vector<double>& cp = camera.params;
+    const bool two_focal = param_kind(camera.model, 1) == ParamKind::kFocal;
+    if (!(cp[0] > 0) || (two_focal && !(cp[1] > 0)))
       fail(ExitCode::kInputMalformed, name + ": camera " + std::to_string(im.camera_id) + " has a non-positive focal length");
     camera_index[id] = static_cast<int>(out.image_of_camera.size());
     out.image_of_camera.push_back(id);
     for (int k = 0; k < 6; ++k) free.index.push_back(refine.extrinsics ? free.count++ : -1);
-    auto [it, first] = intrinsics_of_camera.try_emplace(im.camera_id, std::array<int, 3>{-1, -1, -1});
-    if (first) {
-      if (refine.focal_length) it->second[0] = free.count++;
-      if (refine.extra_params)
-        for (int k = 1; k <= distortion_terms(camera.model); ++k) it->second[k] = free.count++;
+    auto [it, first] = free_of_camera.try_emplace(im.camera_id, std::vector<int>(cp.size(), -1));
+    if (first)
+      for (std::size_t k = 0; k < cp.size(); ++k)
+        if (refined(param_kind(camera.model, static_cast<int>(k)), refine)) it->second[k] = free.count++;
+    std::vector<int> slots;
+    if (bal) {
+      const std::array<int, 3> s3 = bal_slots(camera.model);
+      slots.assign(s3.begin(), s3.end());
+    } else {
+      const std::array<int, 8> s8 = opencv_slots(camera.model);
+      slots.assign(s8.begin(), s8.end());
     }
-    for (int k = 0; k < 3; ++k) free.index.push_back(it->second[k]);
-    const Eigen::Matrix3d Rb = kFlip * im.R();
-    const Eigen::Vector3d tb = kFlip * im.tvec;
-    const Eigen::AngleAxisd aa(Rb);
-    const Eigen::Vector3d w = aa.angle() * aa.axis();
-    for (double v : {w.x(), w.y(), w.z(), tb.x(), tb.y(), tb.z(), in.f, in.k1, in.k2}) p.cameras.push_back(v);
+    for (int s : slots) free.index.push_back(s >= 0 ? it->second[s] : -1);
+    // BAL: y up and the camera looking down -z (R_b = D R, t_b = D t, header); COLMAP's own pose otherwise.
+    const Eigen::Matrix3d R = bal ? Eigen::Matrix3d(kFlip * im.R()) : im.R();
+    const Eigen::Vector3d t = bal ? Eigen::Vector3d(kFlip * im.tvec) : im.tvec;
+    const Eigen::Vector3d w = angle_axis(R);
+    for (double v : {w.x(), w.y(), w.z(), t.x(), t.y(), t.z()}) p.cameras.push_back(v);
+    for (int s : slots) p.cameras.push_back(s >= 0 ? cp[s] : 0.0);
   }
   int point_index = 0;
   for (const auto& [id, pt] : m.points) {
@@ -85,11 +151,19 @@ BalMapping model_to_bal(const Model& m, const std::string& dir, const ColmapRefi
     for (int k = 0; k < 3; ++k) p.points.push_back(pt.xyz[k]);
     for (const auto& [image, idx] : pt.track) {
       const ModelImage& im = m.images.at(image);
-      const Intrinsics in = intrinsics_of(m.cameras.at(im.camera_id), name);
       p.obs_camera.push_back(camera_index.at(image));
       p.obs_point.push_back(point_index);
-      p.observations.push_back(im.xy[idx].x() - in.cx);
-      p.observations.push_back(-(im.xy[idx].y() - in.cy) / in.aspect);
+      const Eigen::Vector2d& xy = im.xy[idx];
+      if (bal) {
+        // From the principal point, y up.
+        const ModelCamera& c = m.cameras.at(im.camera_id);
+        const double cx = c.params[1], cy = c.params[2];
+        p.observations.push_back(xy.x() - cx);
+        p.observations.push_back(-(xy.y() - cy));
+      } else {
+        p.observations.push_back(xy.x());
+        p.observations.push_back(xy.y());
+      }
     }
     ++point_index;
   }
@@ -104,23 +178,27 @@ BalMapping model_to_bal(const Model& m, const std::string& dir, const ColmapRefi
 
 Model bal_to_model(const Model& m, const BalMapping& map, const ba::BalProblem& r) {
   Model out = m;
+  const bool bal = r.camera_model == ba::CameraModel::kBal;
+  const int width = ba::camera_params(r.camera_model);
   for (int j = 0; j < r.num_cameras; ++j) {
-    const double* c = &r.cameras[9 * j];
+    const double* c = &r.cameras[static_cast<std::size_t>(width) * j];
     ModelImage& im = out.images.at(map.image_of_camera[j]);
-    const Eigen::Vector3d w(c[0], c[1], c[2]);
-    const Eigen::Matrix3d Rb =
-        w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-    im.qvec = matrix_to_quaternion(kFlip * Rb);
-    im.tvec = kFlip * Eigen::Vector3d(c[3], c[4], c[5]);
-    // The camera keeps its id and model; every image of it carries the same copy of f, k1, k2.
+    const Eigen::Matrix3d R = rotation(c);
+    const Eigen::Vector3d t(c[3], c[4], c[5]);
+    im.qvec = matrix_to_quaternion(bal ? Eigen::Matrix3d(kFlip * R) : R);
+    im.tvec = bal ? Eigen::Vector3d(kFlip * t) : t;
+    // The camera keeps its id and model; every image of it carries the same copy of each parameter, so the
+    // first place that copies a parameter gives its value (held ones are the input's).
     const ModelCamera& old = m.cameras.at(im.camera_id);
-    const Intrinsics in = intrinsics_of(old, "");
     std::vector<double>& p = out.cameras.at(im.camera_id).params;
-    switch (old.model) {
-      case 0: p = {c[6], in.cx, in.cy}; break;
-      case 1: p = {c[6], c[6] * in.aspect, in.cx, in.cy}; break;
-      case 2: p = {c[6], in.cx, in.cy, c[7]}; break;
-      default: p = {c[6], in.cx, in.cy, c[7], c[8]}; break;
+    if (bal) {
+      const std::array<int, 3> slots = bal_slots(old.model);
+      for (int s = 2; s >= 0; --s)
+        if (slots[s] >= 0) p[slots[s]] = c[6 + s];
+    } else {
+      const std::array<int, 8> slots = opencv_slots(old.model);
+      for (int s = 7; s >= 0; --s)
+        if (slots[s] >= 0) p[slots[s]] = c[6 + s];
     }
   }
   for (std::size_t i = 0; i < map.point_of_index.size(); ++i)
@@ -151,10 +229,13 @@ int run_colmap_ba(const ColmapBaArgs& a) {
   }
   Model model = read_model(a.model);
   const double stored_error = mean_point_error(model);
-  if (a.refine.principal_point)
-    fail(ExitCode::kUsage, "ba: --refine-principal-point 1: not supported, the principal point is held (the kernels' "
-                           "camera model measures pixels from it)");
   const BalMapping map = model_to_bal(model, a.model, a.refine);
+  if (map.problem.camera_model != ba::CameraModel::kBal && opt.device.backend != device::Backend::kTemplate)
+    fail(ExitCode::kUsage, printable(a.model, 400) + ": --backend " + device::backend_name(opt.device.backend) +
+                               ": the shipped tops take BAL cameras (f, k1, k2, the principal point held), and this "
+                               "model is adjusted in COLMAP's " + ba::camera_model_name(map.problem.camera_model) +
+                               " model (" + (a.refine.principal_point ? "the principal point refined" : "its cameras' models") +
+                               "): use --backend template");
   opt.free = map.free;
   if (!map.free.identity() && a.settings.solver != "auto" && a.settings.solver != "sparse" &&
       a.settings.solver != "matrix-free")
@@ -193,11 +274,12 @@ int run_colmap_ba(const ColmapBaArgs& a) {
     j["final_mean_reprojection_error_px"] = final_error;
     // What was adjusted besides poses and points, in COLMAP's terms, and how many parameters that made.
     j["refined"] = {{"focal_length", a.refine.focal_length},
-                    {"principal_point", false},
+                    {"principal_point", a.refine.principal_point},
                     {"extra_params", a.refine.extra_params},
                     {"extrinsics", a.refine.extrinsics},
                     {"cameras", model.cameras.size()},
-                    {"free_camera_parameters", map.free.count}};
+                    {"free_camera_parameters", map.free.count},
+                    {"kernel_camera_model", ba::camera_model_name(map.problem.camera_model)}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "status: " << ba::status_name(r.status) << "\n"

@@ -1,17 +1,22 @@
 // `lmhls ba --colmap-model DIR [--out DIR2]`: bundle adjustment of a COLMAP sparse model with the SBA kernels
-// (host/ba/bundle_adjuster.hpp), through the BAL camera model of the kernels. Mapping (docs/colmap.md):
+// (host/ba/bundle_adjuster.hpp), in one of the kernels' camera models (host/ba/bal_problem.hpp, CameraModel):
 //
-//   COLMAP: x_cam = R X + t, (u, v) = x_cam.xy / x_cam.z, pixel = (fx (u + du) + cx, fy (v + dv) + cy),
-//           (du, dv) = (u, v) (k1 r^2 + k2 r^4), image y down.
+//   COLMAP: x_cam = R X + t, (u, v) = x_cam.xy / x_cam.z, pixel = (fx (u + du) + cx, fy (v + dv) + cy), image
+//           y down; (du, dv) the model's distortion (SIMPLE_RADIAL, RADIAL: radial; OPENCV: radial and
+//           tangential; OPENCV_FISHEYE: of the angle).
 //   BAL:    P = R_b X + t_b, p = -P.xy / P.z, x = f (1 + k1 |p|^2 + k2 |p|^4) p, origin at the centre, y up.
-//   With D = diag(1, -1, -1): R_b = D R, t_b = D t gives p = (u, -v), so the BAL observation of pixel (x, y)
-//   is (x - cx, -(y - cy) fx / fy) and f = fx. The principal point is subtracted and therefore held fixed (as
-//   COLMAP's bundle adjuster does by default). PINHOLE with fx != fy: the aspect fy / fx is held fixed and
-//   the y residual is measured in units of fx (weight (fx / fy)^2 relative to COLMAP's cost).
-//   BAL has one camera vector per image; the intrinsics of a COLMAP camera are one set of free parameters
-//   shared by all its images (host/ba/free_parameters.hpp), and the radial terms its model lacks are held
-//   at 0 (SIMPLE_PINHOLE, PINHOLE: k1 = k2 = 0; SIMPLE_RADIAL: k2 = 0). The written model has the input's
-//   cameras, ids and models; only their values change.
+//           With D = diag(1, -1, -1): R_b = D R, t_b = D t gives p = (u, -v), so the BAL observation of
+//           pixel (x, y) is (x - cx, -(y - cy)) and f = fx: COLMAP's SIMPLE_PINHOLE, SIMPLE_RADIAL and
+//           RADIAL exactly, with the principal point held (COLMAP's default), and the shipped tops take it.
+//   OpenCV: hls/sba/opencv_camera.hpp, COLMAP's own projection (fx, fy, cx, cy, four distortion terms) on
+//           the stored pixels. Every other case: PINHOLE and OPENCV, OPENCV_FISHEYE, or the principal point
+//           refined. A model with one focal length (SIMPLE_*, RADIAL) puts it at fx and fy, one free
+//           parameter in two places; the terms a model lacks are held at 0. Fisheye cameras beside others are
+//           refused (one camera model per problem).
+// The intrinsics of a COLMAP camera are one set of free parameters shared by all its images
+// (host/ba/free_parameters.hpp); the refine options hold the focal length, the principal point or the extra
+// parameters as COLMAP's do. The written model has the input's cameras, ids and models; only their values
+// change.
 // Images without an observation and points are written unchanged where the adjuster does not touch them;
 // every point's error is recomputed (COLMAP's bundle_adjuster leaves the stored errors as they were).
 // Stopping: COLMAP's bundle_adjuster runs with zero tolerances up to its iteration limit; for COLMAP models
@@ -28,8 +33,8 @@
 namespace lmhls::colmap {
 
 // What is refined besides the points, as COLMAP's BundleAdjustmentOptions (refine_focal_length,
-// refine_principal_point, refine_extra_params, refine_extrinsics) with COLMAP's defaults. The principal
-// point is always held: the kernels' camera model measures pixels from it (true is refused).
+// refine_principal_point, refine_extra_params, refine_extrinsics) with COLMAP's defaults. Refining the
+// principal point adjusts the model in the OpenCV camera model (header).
 struct ColmapRefine {
   bool focal_length = true, principal_point = false, extra_params = true, extrinsics = true;
 };
@@ -46,8 +51,8 @@ struct BalMapping {
   ba::BalProblem problem;
   std::vector<std::uint32_t> image_of_camera;  // BAL camera -> image id
   std::vector<std::uint64_t> point_of_index;   // BAL point -> point id
-  // What the adjuster moves: each image's pose; f and the model's radial terms once per COLMAP camera,
-  // shared by its images; the terms the model lacks held at 0.
+  // What the adjuster moves: each image's pose; the intrinsics once per COLMAP camera, shared by its
+  // images; the terms the model lacks held at 0.
   ba::FreeParameters free;
 };
 BalMapping model_to_bal(const Model& model, const std::string& dir, const ColmapRefine& refine = ColmapRefine());

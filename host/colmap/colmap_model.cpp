@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -533,6 +534,18 @@ bool project(const ModelCamera& c, const ModelImage& im, const Eigen::Vector3d& 
       const double radial = k1 * r2 + k2 * r2 * r2;
       du = u * radial + 2 * p1 * u * v + p2 * (r2 + 2 * u * u);
       dv = v * radial + 2 * p2 * u * v + p1 * (r2 + 2 * v * v);
+      break;
+    }
+    case 5: {
+      // OPENCV_FISHEYE: equidistant, theta_d = theta (1 + k1 theta^2 + ... + k4 theta^8) with theta = atan(r);
+      // on the axis (r below the double epsilon, as COLMAP) no distortion.
+      fx = p[0], fy = p[1], cx = p[2], cy = p[3];
+      const double r = std::sqrt(r2);
+      if (r > std::numeric_limits<double>::epsilon()) {
+        const double th = std::atan(r), t2 = th * th;
+        const double thd = th * (1 + t2 * (p[4] + t2 * (p[5] + t2 * (p[6] + t2 * p[7]))));
+        du = u * thd / r - u, dv = v * thd / r - v;
+      }
       break;
     }
     default: return false;

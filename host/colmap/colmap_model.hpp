@@ -70,7 +70,8 @@ Model read_model(const std::string& dir);
 // to `dir` when complete. `dir` must not exist or be an empty folder; UserError(kOutputUnwritable) otherwise.
 void write_model(const Model& model, const std::string& dir, bool binary);
 
-// Projection in COLMAP's camera model (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV). False if the
+// Projection in COLMAP's camera model (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE),
+// written from COLMAP's formulas apart from the kernels' (hls/sba/opencv_camera.hpp). False if the
 // model is another one or the point is behind the camera.
 bool project(const ModelCamera& camera, const ModelImage& image, const Eigen::Vector3d& X, Eigen::Vector2d& xy);
 

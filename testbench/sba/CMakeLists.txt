@@ -1,5 +1,7 @@
 # SBA: kernels against a dense reference, BAL input, the bundle adjuster and `lmhls ba`.
 lmhls_add_test(test_sba_kernels ${CMAKE_CURRENT_SOURCE_DIR}/sba_kernels_test.cpp)
+# COLMAP's OPENCV and OPENCV_FISHEYE camera models: analytic blocks against differences, COLMAP's formulas.
+lmhls_add_test(test_opencv_camera ${CMAKE_CURRENT_SOURCE_DIR}/opencv_camera_test.cpp)
 lmhls_add_test(test_pcg_solve ${CMAKE_CURRENT_SOURCE_DIR}/pcg_solve_test.cpp)
 lmhls_add_test(test_bal_io ${CMAKE_CURRENT_SOURCE_DIR}/bal_io_test.cpp)
 lmhls_add_test(test_synthetic ${CMAKE_CURRENT_SOURCE_DIR}/synthetic_test.cpp)

@@ -275,9 +275,12 @@ TEST(FreeParameters, AMapThatDoesNotFitTheProblemIsRefused) {
   } catch (const UserError& e) {
     EXPECT_NE(std::string(e.what()).find("35 parameter entries for 4 cameras"), std::string::npos) << e.what();
   }
+  // One parameter at two places of a camera (a single focal length filling fx and fy) is a map, not an
+  // error; a parameter that nothing copies any more is.
   free = sharing_map(4, count);
   free.index[0] = free.index[1];
-  EXPECT_NE(free_parameters_violation(free, 4).find("copies free parameter"), std::string::npos);
+  EXPECT_NE(free_parameters_violation(free, 4).find("free parameter 3 is copied by no camera"), std::string::npos)
+      << free_parameters_violation(free, 4);
   free = sharing_map(4, count);
   ++free.count;
   EXPECT_NE(free_parameters_violation(free, 4).find("is copied by no camera"), std::string::npos);
