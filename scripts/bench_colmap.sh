@@ -135,22 +135,27 @@ for name, verify in (("colmap verification", verify_colmap), ("lmhls colmap veri
                       models=len(models), db=db)
 
 # Bundle adjustment of each mapper model: colmap bundle_adjuster vs lmhls ba, both as whole processes
-# (read model, adjust, write model). Errors recomputed from the written geometry by the same code.
+# (read model, adjust, write model), and their solvers alone (COLMAP's report, lmhls's time_s). Errors recomputed from the written geometry by the same code.
 for name, row in rows.items():
-    tc, tl, ec, el = [], [], None, None
+    tc, tl, sc, sl, ec, el = [], [], [], [], None, None
     for rep in range(a.repeats):
         oc, ol = os.path.join(work, f"ba_colmap_{rep}"), os.path.join(work, f"ba_lmhls_{rep}")
         for d in (oc, ol): shutil.rmtree(d, ignore_errors=True)
         os.makedirs(oc)
-        tc.append(sh(["colmap", "bundle_adjuster", "--input_path", row["model"], "--output_path", oc, *colmap_refine])[1])
+        rc, t = sh(["colmap", "bundle_adjuster", "--input_path", row["model"], "--output_path", oc, *colmap_refine])
+        tc.append(t)
+        # Its solver's own time: the "Time : X [s]" line of COLMAP's bundle adjustment report.
+        sc.append(float(re.search(r"Time\s*:\s*([0-9.eE+-]+)\s*\[s\]", rc.stdout + rc.stderr).group(1)))
         r, t = sh([lmhls, "ba", "--colmap-model", row["model"], "--out", ol, "--max-iterations", "100", "--json", "--quiet",
                    *lmhls_refine])
         tl.append(t)
         jl = json.loads(r.stdout)
+        sl.append(jl["time_s"])  # the adjuster's run, set-up included, without reading and writing the model
         jc = json.loads(sh([lmhls, "ba", "--colmap-model", oc, "--max-iterations", "0", "--json", "--quiet"])[0].stdout)
         el, cl = jl["final_mean_reprojection_error_px"], jl["final_cost"]
         ec, cc = jc["initial_mean_reprojection_error_px"], jc["initial_cost"]
     row.update(ba_colmap_s=statistics.median(tc), ba_lmhls_s=statistics.median(tl), ba_colmap_err=ec, ba_lmhls_err=el,
+               ba_colmap_solver_s=statistics.median(sc), ba_lmhls_solver_s=statistics.median(sl),
                ba_colmap_cost=cc, ba_lmhls_cost=cl)
 
 print(f"bench_colmap: {images} ({n_images} images), camera model {a.camera_model}, SIFT max size {a.max_image_size}, "
@@ -185,5 +190,7 @@ line("lmhls ba: time (s)", lambda r: f"{r['ba_lmhls_s']:.3f}")
 line("lmhls ba: error (px)", lambda r: f"{r['ba_lmhls_err']:.5f}")
 line("lmhls ba: cost 1/2 sum r^2", lambda r: f"{r['ba_lmhls_cost']:.4f}")
 line("BA time lmhls / colmap", lambda r: f"{r['ba_lmhls_s'] / r['ba_colmap_s']:.2f}")
+line("solver time (s): colmap / lmhls", lambda r: f"{r['ba_colmap_solver_s']:.3f} / {r['ba_lmhls_solver_s']:.3f}")
+line("solver time lmhls / colmap", lambda r: f"{r['ba_lmhls_solver_s'] / r['ba_colmap_solver_s']:.2f}")
 if not a.work: shutil.rmtree(work)
 PY

@@ -554,6 +554,11 @@ bool project(const ModelCamera& c, const ModelImage& im, const Eigen::Vector3d& 
   return true;
 }
 
+// An observation behind its camera has no reprojection; COLMAP counts it as the largest squared error
+// (CalculateSquaredReprojectionError returns the largest double, src/base/projection.cc of COLMAP 3.8),
+// so its error is that one's root: finite, so a model with such a point is still one both read.
+const double kBehindCameraError = std::sqrt(std::numeric_limits<double>::max());
+
 double update_point_errors(Model& m) {
   double sum = 0;
   long n = 0;
@@ -562,8 +567,7 @@ double update_point_errors(Model& m) {
     for (const auto& [image, idx] : p.track) {
       const ModelImage& im = m.images.at(image);
       Eigen::Vector2d x;
-      const double e = project(m.cameras.at(im.camera_id), im, p.xyz, x) ? (x - im.xy[idx]).norm()
-                                                                          : std::numeric_limits<double>::infinity();
+      const double e = project(m.cameras.at(im.camera_id), im, p.xyz, x) ? (x - im.xy[idx]).norm() : kBehindCameraError;
       s += e;
     }
     p.error = s / p.track.size();

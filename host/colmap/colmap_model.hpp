@@ -75,8 +75,9 @@ void write_model(const Model& model, const std::string& dir, bool binary);
 // model is another one or the point is behind the camera.
 bool project(const ModelCamera& camera, const ModelImage& image, const Eigen::Vector3d& X, Eigen::Vector2d& xy);
 
-// Sets every point's error to the mean reprojection error over its track (COLMAP's definition) and returns
-// the mean over all observations.
+// Sets every point's error to the mean reprojection error over its track (COLMAP's definition; an
+// observation behind its camera counts sqrt(DBL_MAX), as COLMAP's) and returns the mean over all
+// observations.
 double update_point_errors(Model& model);
 // Mean of the points' stored errors, as `colmap model_analyzer` reports it.
 double mean_point_error(const Model& model);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -237,6 +238,104 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
   EXPECT_EQ(r.code, 7) << r.err;
   r = run(lmhls_binary() + " ba --colmap-model " + sparse + "/0 --out " + sparse + "/0 --quiet", dir);
   EXPECT_EQ(r.code, 7) << r.err;
+  fs::remove_all(dir);
+}
+
+// 1/2 sum |x^ - x|^2 over every track element in COLMAP's projection (the cost both adjusters minimise).
+double colmap_cost(const Model& m) {
+  double cost = 0;
+  for (const auto& [id, p] : m.points)
+    for (const auto& [image, idx] : p.track) {
+      const ModelImage& im = m.images.at(image);
+      Eigen::Vector2d x;
+      if (!project(m.cameras.at(im.camera_id), im, p.xyz, x)) return std::numeric_limits<double>::infinity();
+      cost += 0.5 * (x - im.xy[idx]).squaredNorm();
+    }
+  return cost;
+}
+
+// COLMAP's OPENCV cameras (fx, fy, cx, cy, k1, k2, p1, p2) on a model COLMAP made: lmhls ba adjusts them in
+// COLMAP's own projection (hls/sba/opencv_camera.hpp) and reaches colmap bundle_adjuster's cost within
+// 0.01 % (issue 25's measure; both run to convergence, COLMAP up to 100 iterations with zero tolerances,
+// lmhls to a relative change of 1e-12, so what is left between them is the stopping points' difference
+// and rounding), with the refine options on both sides equal: COLMAP's defaults (focal and distortion, the
+// principal point held), the principal point refined too, and one camera shared by every image.
+TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
+  const std::string dir = temp_dir("opencv");
+  const std::string images = dir + "/images", db = dir + "/database.db", sparse = dir + "/sparse";
+  fs::create_directories(images);
+  fs::create_directories(sparse);
+  fs::create_directories(dir + "/cameras");
+  const ViewsConfig config;
+  write_views(images, dir + "/cameras", config, render_views(config));
+  CmdResult r = run(colmap("feature_extractor --database_path " + db + " --image_path " + images +
+                           " --ImageReader.camera_model OPENCV --SiftExtraction.use_gpu 0"
+                           " --SiftExtraction.num_threads 2 --SiftExtraction.max_num_features 2000"),
+                    dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run(colmap("exhaustive_matcher --database_path " + db + " --SiftMatching.use_gpu 0 --SiftMatching.num_threads 2"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run(colmap("mapper --database_path " + db + " --image_path " + images + " --output_path " + sparse +
+                 " --Mapper.num_threads 2"),
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(sparse + "/0/cameras.bin")) << r.out;
+  Model model = read_model(sparse + "/0");
+  for (const auto& [id, c] : model.cameras) ASSERT_EQ(c.model, 4) << "OPENCV expected, got " << camera_model_name(c.model);
+  // Moved off the mapper's optimum (which its own global BA already reached), so both have work to do: the
+  // points by 0.2 % of the scene's size (the mapper's scale is arbitrary), f_x by 1 %, k1 by 0.01.
+  std::mt19937 rng(11);
+  auto noise = [&](double s) { return s * (2.0 * std::uniform_real_distribution<double>(0, 1)(rng) - 1.0); };
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& [id, p] : model.points) centre += p.xyz / double(model.points.size());
+  double size = 0;
+  for (const auto& [id, p] : model.points) size += (p.xyz - centre).norm() / double(model.points.size());
+  const double step = 0.002 * size;
+  for (auto& [id, p] : model.points) p.xyz += Eigen::Vector3d(noise(step), noise(step), noise(step));
+  for (auto& [id, c] : model.cameras) c.params[0] *= 1 + noise(0.01), c.params[4] += noise(0.01);
+  write_model(model, dir + "/per_image", true);
+  Model shared = model;
+  for (auto& [id, im] : shared.images) im.camera_id = shared.images.begin()->second.camera_id;
+  for (auto it = shared.cameras.begin(); it != shared.cameras.end();)
+    it = it->first == shared.images.begin()->second.camera_id ? std::next(it) : shared.cameras.erase(it);
+  write_model(shared, dir + "/shared", true);
+  struct Run {
+    std::string input, lmhls_options, colmap_options;
+  };
+  const Run runs[] = {{dir + "/per_image", "", ""},
+                      {dir + "/per_image", " --refine-principal-point 1", " --BundleAdjustment.refine_principal_point 1"},
+                      {dir + "/shared", "", ""}};
+  int k = 0;
+  for (const Run& run_case : runs) {
+    SCOPED_TRACE(run_case.input + run_case.lmhls_options);
+    const std::string out_l = dir + "/lmhls_" + std::to_string(k), out_c = dir + "/colmap_" + std::to_string(k);
+    ++k;
+    fs::create_directories(out_c);
+    r = run(lmhls_binary() + " ba --colmap-model " + run_case.input + " --out " + out_l +
+                " --max-iterations 100 --json --quiet" + run_case.lmhls_options,
+            dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["refined"]["kernel_camera_model"], "OPENCV");
+    r = run(colmap("bundle_adjuster --input_path " + run_case.input + " --output_path " + out_c + run_case.colmap_options), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Model in = read_model(run_case.input), mine = read_model(out_l), theirs = read_model(out_c);
+    const double c_in = colmap_cost(in), c_mine = colmap_cost(mine), c_theirs = colmap_cost(theirs);
+    std::cerr << run_case.input << run_case.lmhls_options << ": cost " << c_in << " -> lmhls " << c_mine << ", colmap "
+              << c_theirs << "\n";
+    EXPECT_LT(c_theirs, 0.5 * c_in) << "the perturbation must matter";
+    EXPECT_LE(c_mine, c_theirs * (1 + 1e-4));
+    ASSERT_EQ(mine.cameras.size(), in.cameras.size());
+    for (const auto& [id, c] : in.cameras) {
+      EXPECT_EQ(mine.cameras.at(id).model, c.model) << id;
+      const bool pp = !run_case.lmhls_options.empty();
+      for (int q : {2, 3}) {
+        if (pp)
+          EXPECT_NE(mine.cameras.at(id).params[q], c.params[q]) << id << " principal point refined";
+        else
+          EXPECT_EQ(mine.cameras.at(id).params[q], c.params[q]) << id << " principal point held";
+      }
+    }
+  }
   fs::remove_all(dir);
 }
 
