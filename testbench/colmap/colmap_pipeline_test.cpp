@@ -12,6 +12,8 @@
 #include <random>
 #include <set>
 
+#include "host/ba/bal_problem.hpp"
+#include "host/colmap/colmap_ba.hpp"
 #include "host/colmap/colmap_database.hpp"
 #include "host/colmap/colmap_model.hpp"
 #include "host/colmap/pose_evaluation.hpp"
@@ -282,6 +284,16 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
   ASSERT_TRUE(fs::exists(sparse + "/0/cameras.bin")) << r.out;
   Model model = read_model(sparse + "/0");
   for (const auto& [id, c] : model.cameras) ASSERT_EQ(c.model, 4) << "OPENCV expected, got " << camera_model_name(c.model);
+  // COLMAP's own projection of the model it wrote: every point's stored error is what colmap::project
+  // gives (to rounding of the stored doubles), and the kernels' OPENCV camera has the same cost.
+  {
+    Model recomputed = model;
+    update_point_errors(recomputed);
+    for (const auto& [id, p] : model.points) EXPECT_NEAR(recomputed.points.at(id).error, p.error, 1e-9 * p.error + 1e-12) << id;
+    const BalMapping map = model_to_bal(model, "mapper");
+    ASSERT_EQ(map.problem.camera_model, ba::CameraModel::kOpencv);
+    EXPECT_NEAR(ba::bal_cost(map.problem), colmap_cost(model), 1e-9 * colmap_cost(model));
+  }
   // Moved off the mapper's optimum (which its own global BA already reached), so both have work to do: the
   // points by 0.2 % of the scene's size (the mapper's scale is arbitrary), f_x by 1 %, k1 by 0.01.
   std::mt19937 rng(11);
