@@ -70,12 +70,15 @@ BackSubDevice<T>::BackSubDevice(const DeviceOptions& options, const BackSubLayou
     : options_(options), top_(back_sub_top_for(sizeof(T) == 4)), m_(layout.m),
       plan_(plan_back_sub_calls(top_, layout)) {
   typedef sba::BackSubWords<T> Wd;
-  counts_.resize(static_cast<std::size_t>(top_.max_points));
-  terms_.resize(static_cast<std::size_t>(top_.max_terms));
-  point_words_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kPoint);
-  w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
-  delta_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
-  delta_b_.resize(static_cast<std::size_t>(top_.max_points));
+  const std::size_t calls_points = largest_call(plan_, [](const BackSubCallPlan& c) { return c.counts.size(); });
+  const std::size_t calls_terms = largest_call(plan_, [](const BackSubCallPlan& c) { return c.terms.size(); });
+  const std::size_t calls_w = largest_call(plan_, [](const BackSubCallPlan& c) { return c.w_obs.size(); });
+  counts_.resize(calls_points);
+  terms_.resize(calls_terms);
+  point_words_.resize(calls_points * Wd::kPoint);
+  w_.resize(calls_w * Wd::kBlock);
+  delta_a_.resize(static_cast<std::size_t>(m_) * Wd::kCamera);  // every call's delta_a is the whole problem's
+  delta_b_.resize(calls_points);
   const long word = sizeof(AxiWord512<T>);
   for (const BackSubCallPlan& c : plan_) {
     const long np = static_cast<long>(c.counts.size()), nt = static_cast<long>(c.terms.size());

@@ -45,14 +45,16 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
       top_(camera_blocks_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_obs, layout)) {
   typedef sba::CameraBlocksWords<T> Wd;
-  counts_.resize(static_cast<std::size_t>(top_.max_cameras));
-  jac_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kRecord);
-  w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
-  pt_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kPointTerm);
+  const std::size_t calls_cameras = largest_call(plan_, [](const CameraRunCall& c) { return c.counts.size(); });
+  const std::size_t calls_obs = largest_call(plan_, [](const CameraRunCall& c) { return c.obs_local.size(); });
+  counts_.resize(calls_cameras);
+  jac_.resize(calls_obs * Wd::kRecord);
+  w_.resize(calls_obs * Wd::kBlock);
+  pt_.resize(calls_obs * Wd::kPointTerm);
   pt_all_.resize(static_cast<std::size_t>(layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0) *
                  Wd::kPointTerm);
-  u_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kTile);
-  eps_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
+  u_.resize(calls_cameras * Wd::kTile);
+  eps_a_.resize(calls_cameras * Wd::kCamera);
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());

@@ -48,11 +48,14 @@ ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& l
       top_(e_rhs_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
   typedef sba::ERhsWords<T> Wd;
-  counts_.resize(static_cast<std::size_t>(top_.max_cameras));
-  obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
-  y_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
-  eps_b_.resize(static_cast<std::size_t>(top_.max_points));
-  eps_a_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
+  const std::size_t calls_cameras = largest_call(plan_, [](const CameraRunCall& c) { return c.counts.size(); });
+  const std::size_t calls_obs = largest_call(plan_, [](const CameraRunCall& c) { return c.obs_local.size(); });
+  const std::size_t calls_points = largest_call(plan_, [](const CameraRunCall& c) { return c.points.size(); });
+  counts_.resize(calls_cameras);
+  obs_point_.resize(calls_obs);
+  y_.resize(calls_obs * Wd::kBlock);
+  eps_b_.resize(calls_points);
+  eps_a_.resize(calls_cameras * Wd::kCamera);
   e_.resize(eps_a_.size());
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {

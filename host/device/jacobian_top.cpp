@@ -52,11 +52,14 @@ JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunL
   measured_all_.resize(static_cast<std::size_t>(nnz));
   for (long o = 0; o < nnz; ++o)
     for (int k = 0; k < sba::kMnp; ++k) measured_all_[static_cast<std::size_t>(o)].v[k] = measured[sba::kMnp * o + k];
-  counts_.resize(static_cast<std::size_t>(top_.max_cameras));
-  obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
-  cameras_.resize(static_cast<std::size_t>(top_.max_cameras) * Wd::kCamera);
-  points_.resize(static_cast<std::size_t>(top_.max_points));
-  measured_.resize(static_cast<std::size_t>(top_.max_obs));
+  const std::size_t calls_cameras = largest_call(plan_, [](const CameraRunCall& c) { return c.counts.size(); });
+  const std::size_t calls_obs = largest_call(plan_, [](const CameraRunCall& c) { return c.obs_local.size(); });
+  const std::size_t calls_points = largest_call(plan_, [](const CameraRunCall& c) { return c.points.size(); });
+  counts_.resize(calls_cameras);
+  obs_point_.resize(calls_obs);
+  cameras_.resize(calls_cameras * Wd::kCamera);
+  points_.resize(calls_points);
+  measured_.resize(calls_obs);
   record_words_ = static_cast<std::size_t>(nnz) * Wd::kRecord;
   const long word = sizeof(AxiWord512<T>), meas = sizeof(sba::ObservedPoint<T>);
   for (const CameraRunCall& c : plan_) {

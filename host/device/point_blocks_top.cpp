@@ -50,11 +50,13 @@ PointBlocksDevice<T>::PointBlocksDevice(const DeviceOptions& options, const Poin
                             sba::point_block_lanes<T, Kintex7Fpu200<T>>(), layout)) {
   typedef sba::PointBlocksWords<T> Wd;
   static_assert(Wd::kTerm == sba::CameraBlocksWords<T>::kPointTerm, "the camera blocks' point-term words");
-  counts_.resize(static_cast<std::size_t>(top_.max_points));
-  terms_.resize(static_cast<std::size_t>(top_.max_terms));
-  pt_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kTerm);
-  v_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kV);
-  eps_b_.resize(static_cast<std::size_t>(top_.max_points));
+  const std::size_t calls_points = largest_call(plan_, [](const PointRunCall& c) { return c.counts.size(); });
+  const std::size_t calls_terms = largest_call(plan_, [](const PointRunCall& c) { return c.obs.size(); });
+  counts_.resize(calls_points);
+  terms_.resize(calls_terms);
+  pt_.resize(calls_terms * Wd::kTerm);
+  v_.resize(calls_points * Wd::kV);
+  eps_b_.resize(calls_points);
   const long word = sizeof(AxiWord512<T>);
   for (const PointRunCall& c : plan_) {
     const long np = static_cast<long>(c.counts.size()), nt = static_cast<long>(c.obs.size());

@@ -154,12 +154,13 @@ STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& lay
     : options_(options), top_(s_tile_top_for(sizeof(T) == 4)), plan_(plan_s_tile_calls(top_, layout)),
       num_pairs_(static_cast<int>(layout.pair_cam.size() / 2)) {
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
-  ustar_.resize(static_cast<std::size_t>(top_.max_cameras) * kTile);
-  y_.resize(static_cast<std::size_t>(top_.max_obs) * kBlock);
-  w_.resize(static_cast<std::size_t>(top_.max_obs) * kBlock);
-  s_.resize(static_cast<std::size_t>(top_.max_pairs) * kTile);
-  pairs_.resize(static_cast<std::size_t>(top_.max_pairs));
-  terms_.resize(static_cast<std::size_t>(top_.max_terms));
+  ustar_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.row_ustar.size(); }) * kTile);
+  y_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.y_obs.size(); }) * kBlock);
+  w_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.w_obs.size(); }) * kBlock);
+  const std::size_t calls_pairs = largest_call(plan_, [](const STileCallPlan& c) { return c.pairs.size(); });
+  s_.resize(calls_pairs * kTile);
+  pairs_.resize(calls_pairs);
+  terms_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.terms.size(); }));
   for (const STileCallPlan& c : plan_) {
     const long word = sizeof(AxiWord512<T>);
     bytes_.to_device += static_cast<long>(c.pairs.size() * sizeof(sba::STilePair) + c.terms.size() * sizeof(sba::STileTerm)) +

@@ -3,6 +3,7 @@
 // moves exactly these bytes; the transfer model counts them.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -29,5 +30,16 @@ struct TransferBytes {
   long to_device = 0, from_device = 0;
 };
 TransferBytes transfer_bytes(const TopCall& call);
+
+// The most any call of `plan` needs of one buffer (`size` of a call, in elements). A call moves only its
+// own cameras, observations, points or terms, so the host holds each buffer at that size rather than at its
+// port's depth: a small problem's one call is far below the depth (262144 observations), and the depth's
+// buffers of all the tops were ten times the rest of the adjuster in a C-simulation run.
+template <class Call, class Size>
+std::size_t largest_call(const std::vector<Call>& plan, Size size) {
+  std::size_t most = 0;
+  for (const Call& c : plan) most = std::max(most, static_cast<std::size_t>(size(c)));
+  return most;
+}
 
 }  // namespace lmhls::device

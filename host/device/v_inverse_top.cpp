@@ -42,7 +42,7 @@ VInverseDevice<T>::VInverseDevice(const DeviceOptions& options, int points)
     : options_(options), top_(v_inverse_top_for(sizeof(T) == 4)), n_(points),
       calls_((points + top_.max_points - 1) / top_.max_points) {
   typedef sba::VInverseWords<T> Wd;
-  in_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kBlock);
+  in_.resize(static_cast<std::size_t>(std::min(top_.max_points, n_)) * Wd::kBlock);  // the largest call's
   out_.resize(in_.size());
   const long bytes = static_cast<long>(sizeof(AxiWord512<T>)) * Wd::kBlock * n_;
   bytes_.to_device = bytes;

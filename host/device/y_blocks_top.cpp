@@ -45,9 +45,11 @@ YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLay
       top_(y_blocks_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, sba::kCameraRunCameras, top_.max_obs, top_.max_points, layout)) {
   typedef sba::YWords<T> Wd;
-  obs_point_.resize(static_cast<std::size_t>(top_.max_obs));
-  w_.resize(static_cast<std::size_t>(top_.max_obs) * Wd::kBlock);
-  vinv_.resize(static_cast<std::size_t>(top_.max_points) * Wd::kVinv);
+  const std::size_t calls_obs = largest_call(plan_, [](const CameraRunCall& c) { return c.obs_local.size(); });
+  const std::size_t calls_points = largest_call(plan_, [](const CameraRunCall& c) { return c.points.size(); });
+  obs_point_.resize(calls_obs);
+  w_.resize(calls_obs * Wd::kBlock);
+  vinv_.resize(calls_points * Wd::kVinv);
   y_.resize(w_.size());
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {
