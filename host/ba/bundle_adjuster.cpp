@@ -47,7 +47,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-using Mx = HostMaxima;
+template <int C>
+using Mx = HostMaximaFor<C>;
 
 // Host time is kept per step of Algorithm 1 (sba::SbaStep, named by sba_step_name) and for the model
 // reduction of the step control (model_cost).
@@ -106,8 +107,8 @@ class Adjuster {
     tiles_ = solver_uses_tiles(kind);
     if (tiles_) list_terms(vis_);
     const int m = vis_.m, n = vis_.n, nnz = vis_.nnz;
-    if (m > Mx::kCameras || n > Mx::kPoints || nnz > Mx::kObs || vis_.num_pairs() > Mx::kPairs ||
-        static_cast<long long>(vis_.num_terms()) > Mx::kTerms)
+    if (m > Mx<C>::kCameras || n > Mx<C>::kPoints || nnz > Mx<C>::kObs || vis_.num_pairs() > Mx<C>::kPairs ||
+        static_cast<long long>(vis_.num_terms()) > Mx<C>::kTerms)
       fail(ExitCode::kInputMalformed, "problem too large for the kernels (" + std::to_string(m) + " cameras, " +
                                           std::to_string(n) + " points, " + std::to_string(nnz) + " observations)");
     const std::string free_wrong = free_parameters_violation(opt_.free, m);
@@ -298,14 +299,14 @@ class Adjuster {
   // linearisation at that point takes: the evaluation top writes them in the same pass (jacobian_top.hpp).
   sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, std::vector<AxiWord512<T>>& records, double* cost) {
     if (jacobian_on_top_ && tiles_) return jacobian_on_top_->run(cams, pts, opt_.loss, T(opt_.loss_scale), records.data(), cost);
-    const sba::SbaStatus st = sba::projection_error<T, Mx::kCameras, Mx::kPoints, Mx::kObs, Kintex7Fpu200<sba::CostSum>, Camera>(
+    const sba::SbaStatus st = sba::projection_error<T, Mx<C>::kCameras, Mx<C>::kPoints, Mx<C>::kObs, Kintex7Fpu200<sba::CostSum>, Camera>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
     if (opt_.loss == RobustLoss::kNone) return st;
     // A robust loss grows slower than the square: an overflowing squared sum of finite errors can still
     // have a finite robust cost (robust_cost checks its own sum).
     if (st != sba::SbaStatus::kOk && st != sba::SbaStatus::kCostOverflow) return st;
-    return sba::robust_cost<T, Mx::kObs>(vis_.nnz, err, opt_.loss, T(opt_.loss_scale), cost);
+    return sba::robust_cost<T, Mx<C>::kObs>(vis_.nnz, err, opt_.loss, T(opt_.loss_scale), cost);
   }
 
   // Jacobian and everything that depends only on it (Algorithm 1, lines 3-5).
@@ -324,7 +325,7 @@ class Adjuster {
       // Robust loss: eps, A, B weighted by sqrt(rho') in place (err_ is not read again before the next
       // evaluation replaces it).
       if (opt_.loss != RobustLoss::kNone)
-        sba::robust_weights<T, Mx::kObs, C>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
+        sba::robust_weights<T, Mx<C>::kObs, C>(nnz, opt_.loss, T(opt_.loss_scale), err_.data(), A_, B_);
     });
     // Matrix-free, W's place holds A and B in point order (the products' stream) instead of W.
     timed(sba::kStepCameraBlocks, [&] {
@@ -384,13 +385,13 @@ class Adjuster {
     const T lo = T(opt_.min_diagonal);
     const T hi = T(sizeof(T) == sizeof(float) ? std::min(opt_.max_diagonal, 1e30) : opt_.max_diagonal);
     timed(sba::kStepAugment, [&] {
-      sba::augment_blocks<T, Mx::kCameras, C>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
-      sba::augment_blocks<T, Mx::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
+      sba::augment_blocks<T, Mx<C>::kCameras, C>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
+      sba::augment_blocks<T, Mx<C>::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
     });
     bool ok = true;
     timed(sba::kStepVInverse, [&] {
       ok = v_inverse_on_top_ ? v_inverse_on_top_->run(Vs_.data(), Vi_.data())
-                             : sba::v_inverse<T, Mx::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk;
+                             : sba::v_inverse<T, Mx<C>::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk;
     });
     if (!ok) return false;
     if (!tiles_) {
@@ -427,7 +428,7 @@ class Adjuster {
       else if (pool_->threads() > 1)
         parallel_s_tiles<T, C>(vis_, *pool_, Us_.data(), Y_.data(), W_.data(), S_.data());
       else
-        sba::s_tile_engine<T, Mx::kCameras, Mx::kObs, Mx::kPairs, Mx::kTerms, C>(
+        sba::s_tile_engine<T, Mx<C>::kCameras, Mx<C>::kObs, Mx<C>::kPairs, Mx<C>::kTerms, C>(
             m, vis_.num_pairs(), vis_.pair_cam.data(), vis_.pair_ptr.data(), vis_.term_y.data(),
             vis_.term_w.data(), Us_.data(), Y_.data(), W_.data(), S_.data());
     });

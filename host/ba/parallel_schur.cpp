@@ -30,7 +30,7 @@ constexpr long kMatrixFreeRuns = 16;
 
 template <class T, int C>
 bool parallel_s_tiles(const Visibility& vis, WorkerPool& pool, const T* ustar, const T* y, const T* w, T* s) {
-  using Mx = HostMaxima;
+  using Mx = HostMaximaFor<C>;
   const std::vector<int> runs =
       cut(vis.num_pairs(), kTermsPerRun, [&](int p) { return 1L + vis.pair_ptr[p + 1] - vis.pair_ptr[p]; });
   return all_runs(pool, runs, [&](long p0, int count) {
@@ -67,7 +67,7 @@ ParallelTileProduct<T, C>::ParallelTileProduct(const Visibility& vis, WorkerPool
 
 template <class T, int C>
 void ParallelTileProduct<T, C>::operator()(const T* p, T* q) const {
-  using Mx = HostMaxima;
+  using Mx = HostMaximaFor<C>;
   constexpr int n = C;
   const int runs = static_cast<int>(run_begin_.size()) - 1;
   // Each run: tile_product over its tiles into its partial q, indexed from its first camera.
@@ -105,7 +105,7 @@ ParallelMatrixFreeProduct<T, C>::ParallelMatrixFreeProduct(const Visibility& vis
 template <class T, int C>
 bool ParallelMatrixFreeProduct<T, C>::prepare(const T* ustar, const T* A, const T* B, const T* vinv, T* minv,
                                            const T* abp, bool invert) {
-  using Mx = HostMaxima;
+  using Mx = HostMaximaFor<C>;
   const Visibility& v = *vis_;
   ustar_ = ustar;
   vinv_ = vinv;
@@ -124,7 +124,7 @@ bool ParallelMatrixFreeProduct<T, C>::prepare(const T* ustar, const T* A, const 
 
 template <class T, int C>
 void ParallelMatrixFreeProduct<T, C>::operator()(const T* p, T* q) const {
-  using Mx = HostMaxima;
+  using Mx = HostMaximaFor<C>;
   const Visibility& v = *vis_;
   const std::size_t words = acc_.size();
   pool_->run(runs(), [&](int r) {

@@ -111,10 +111,10 @@ struct ReducedSolver<T, C>::Impl {
         matrix_free = std::make_unique<ParallelMatrixFreeProduct<T, C>>(v, *pool);
         if (free) {
           blocks = free_blocks(*free, v.m);
-          if (blocks.blocks > HostMaxima::kCameras)
+          if (blocks.blocks > HostMaximaFor<C>::kCameras)
             fail(ExitCode::kInputMalformed, "--solver matrix-free: " + std::to_string(blocks.blocks) +
                                                 " preconditioner blocks of free parameters, more than the kernels' " +
-                                                std::to_string(HostMaxima::kCameras));
+                                                std::to_string(HostMaximaFor<C>::kCameras));
           const std::size_t padded = C * static_cast<std::size_t>(blocks.blocks);
           schur_blocks.resize(static_cast<std::size_t>(kTile) * v.m);
           pad_e.resize(padded);
@@ -292,7 +292,7 @@ struct ReducedSolver<T, C>::Impl {
       if (free->index[r] >= 0) pad_e[blocks.slot[free->index[r]]] += e[r];
     sba::PcgReport<T> rep{};
     const FreeOperator op{this};
-    const sba::SbaStatus st = sba::pcg_iterate<T, C * HostMaxima::kCameras, kPcgMaxIterations, FreeOperator, C>(
+    const sba::SbaStatus st = sba::pcg_iterate<T, C * HostMaximaFor<C>::kCameras, kPcgMaxIterations, FreeOperator, C>(
         static_cast<int>(pad_e.size()), op, pad_minv.data(), pad_e.data(), T(pcg.tolerance),
         max_iterations > 0 ? std::min(max_iterations, pcg.max_iterations) : pcg.max_iterations, pad_x.data(),
         work.data(), &rep, T(pcg.model_tolerance));
@@ -317,7 +317,7 @@ struct ReducedSolver<T, C>::Impl {
     if (!matrix_free->prepare(ustar, A, B, vinv, minv.data(), abp)) return false;
     sba::PcgReport<T> rep{};
     const sba::SbaStatus st =
-        sba::pcg_iterate<T, C * HostMaxima::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T, C>, C>(
+        sba::pcg_iterate<T, C * HostMaximaFor<C>::kCameras, kPcgMaxIterations, ParallelMatrixFreeProduct<T, C>, C>(
             dim, *matrix_free, minv.data(), e, T(pcg.tolerance),
             max_iterations > 0 ? std::min(max_iterations, pcg.max_iterations) : pcg.max_iterations, rhs.data(),
             work.data(), &rep, T(pcg.model_tolerance));
@@ -346,11 +346,11 @@ struct ReducedSolver<T, C>::Impl {
       sba::SbaStatus st;
       if (parallel_product) {
         parallel_product->set_tiles(tiles);
-        st = sba::pcg_solve_with<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations, ParallelTileProduct<T, C>, C>(
+        st = sba::pcg_solve_with<T, HostMaximaFor<C>::kCameras, HostMaximaFor<C>::kPairs, kPcgMaxIterations, ParallelTileProduct<T, C>, C>(
             vis.m, pairs, vis.diag_pair.data(), tiles, *parallel_product, e, T(pcg.tolerance), pcg.max_iterations,
             rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
       } else {
-        st = sba::pcg_solve<T, HostMaxima::kCameras, HostMaxima::kPairs, kPcgMaxIterations, C>(
+        st = sba::pcg_solve<T, HostMaximaFor<C>::kCameras, HostMaximaFor<C>::kPairs, kPcgMaxIterations, C>(
             vis.m, pairs, vis.pair_cam.data(), vis.diag_pair.data(), tiles, e, T(pcg.tolerance), pcg.max_iterations,
             rhs.data(), minv.data(), work.data(), &rep, T(pcg.model_tolerance));
       }
