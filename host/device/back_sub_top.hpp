@@ -67,13 +67,15 @@ class BackSubDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, terms_, point_words_, w_, delta_a_, delta_b_); }
 
  private:
   DeviceOptions options_;
   const BackSubTop& top_;
   int m_;
   std::vector<BackSubCallPlan> plan_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_;
   std::vector<sba::BackSubTerm> terms_;
   std::vector<AxiWord512<T>> point_words_, w_, delta_a_, delta_b_;

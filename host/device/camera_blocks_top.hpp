@@ -48,6 +48,8 @@ class CameraBlocksDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one linearisation) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, jac_, w_, pt_, u_, eps_a_, pt_all_); }
 
  private:
   // Calls call `call` on its records (jac: its observations' kRecord words each), then unpacks.
@@ -56,7 +58,7 @@ class CameraBlocksDevice {
   DeviceOptions options_;
   const CameraBlocksTop& top_;
   std::vector<CameraRunCall> plan_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_;
   std::vector<AxiWord512<T>> jac_, w_, pt_, u_, eps_a_;
   std::vector<AxiWord512<T>> pt_all_;  // the point terms of every observation, call after call

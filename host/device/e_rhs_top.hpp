@@ -42,12 +42,14 @@ class ERhsDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, obs_point_, y_, eps_b_, eps_a_, e_); }
 
  private:
   DeviceOptions options_;
   const ERhsTop& top_;
   std::vector<CameraRunCall> plan_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> y_, eps_b_, eps_a_, e_;
   TransferBytes bytes_;

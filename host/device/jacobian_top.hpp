@@ -55,13 +55,15 @@ class JacobianDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one evaluation) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(measured_all_, counts_, obs_point_, cameras_, points_, measured_); }
 
  private:
   DeviceOptions options_;
   const JacobianTop& top_;
   std::vector<CameraRunCall> plan_;
   std::vector<sba::ObservedPoint<T>> measured_all_;  // every observation's, CCS order
-  // Argument buffers at the ports' depths, reused by every call; the records are written in place.
+  // Argument buffers at the plan's largest call, reused by every call; the records are written in place.
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> cameras_, points_;
   std::vector<sba::ObservedPoint<T>> measured_;

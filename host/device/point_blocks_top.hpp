@@ -42,12 +42,14 @@ class PointBlocksDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one linearisation) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, terms_, pt_, v_, eps_b_); }
 
  private:
   DeviceOptions options_;
   const PointBlocksTop& top_;
   std::vector<PointRunCall> plan_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_, terms_;
   std::vector<AxiWord512<T>> pt_, v_, eps_b_;
   TransferBytes bytes_;

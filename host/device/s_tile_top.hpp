@@ -80,13 +80,15 @@ class STileDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(ustar_, y_, w_, s_, pairs_, terms_); }
 
  private:
   DeviceOptions options_;
   const STileTop& top_;
   std::vector<STileCallPlan> plan_;
   int num_pairs_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<AxiWord512<T>> ustar_, y_, w_, s_;
   std::vector<sba::STilePair> pairs_;
   std::vector<sba::STileTerm> terms_;

@@ -42,4 +42,10 @@ std::size_t largest_call(const std::vector<Call>& plan, Size size) {
   return most;
 }
 
+// Bytes the host holds in `buffers` (vectors of any element type).
+template <class... Vectors>
+std::size_t buffer_bytes(const Vectors&... buffers) {
+  return (std::size_t{0} + ... + (buffers.size() * sizeof(typename Vectors::value_type)));
+}
+
 }  // namespace lmhls::device

@@ -40,12 +40,14 @@ class VInverseDevice {
   int calls() const { return calls_; }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(in_, out_); }
 
  private:
   DeviceOptions options_;
   const VInverseTop& top_;
   int n_, calls_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<AxiWord512<T>> in_, out_;
   TransferBytes bytes_;
 };

@@ -40,12 +40,14 @@ class YBlocksDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
+  std::size_t host_buffer_bytes() const { return buffer_bytes(obs_point_, w_, vinv_, y_); }
 
  private:
   DeviceOptions options_;
   const YBlocksTop& top_;
   std::vector<CameraRunCall> plan_;
-  // Argument buffers at the ports' depths, reused by every call.
+  // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> obs_point_;
   std::vector<AxiWord512<T>> w_, vinv_, y_;
   TransferBytes bytes_;

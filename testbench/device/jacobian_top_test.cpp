@@ -49,6 +49,11 @@ void expect_records_equal_template_path(int cameras, int calls) {
   o.backend = Backend::kCsim;
   JacobianDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, meas.data());
   EXPECT_EQ(dev.calls(), calls);
+  // Its host buffers at most the whole problem's (the largest call is at most the problem), far below the
+  // ports' depths (262144 points of 64 bytes alone: 16 MiB): cameras and points packed, measurements twice
+  // (every observation's, and one call's), the counts and indices.
+  EXPECT_LE(dev.host_buffer_bytes(), 64 * (sba::JacobianWords<T>::kCamera * std::size_t(v.m) + v.n) +
+                                         2 * sizeof(sba::ObservedPoint<T>) * nnz + sizeof(int) * (std::size_t(v.m) + nnz));
   std::vector<AxiWord512<T>> records(dev.record_words());
   for (const RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     SCOPED_TRACE(static_cast<int>(loss));

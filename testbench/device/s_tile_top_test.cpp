@@ -69,6 +69,16 @@ std::vector<T> blocks(std::size_t count, unsigned seed) {
   return out;
 }
 
+// A device's host buffers are at most the words of the whole problem's data through its ports (its largest
+// call is at most the problem), far below the ports' depths on these problems (262144 observations of 4
+// words of 64 bytes: 64 MiB for one buffer): `words` are the packed words the problem needs, `bytes` its
+// plain arrays (counts, indices, records).
+template <class Device>
+void expect_problem_sized(const Device& dev, std::size_t words, std::size_t bytes) {
+  EXPECT_LE(dev.host_buffer_bytes(), words * 64 + bytes) << "host buffers sized past the problem (the ports' depths?)";
+  EXPECT_GT(dev.host_buffer_bytes(), 0u);
+}
+
 template <class T, int TermII>
 void expect_tiles_equal_flat_engine() {
   const ba::BalProblem p = banded(150, 3000, 4);
@@ -89,6 +99,9 @@ void expect_tiles_equal_flat_engine() {
   o.backend = Backend::kCsim;
   STileDevice<T> dev(o, layout_of(v));
   ASSERT_EQ(dev.top().term_ii, TermII);
+  typedef sba::STileWords<T> Wd;
+  expect_problem_sized(dev, Wd::kTile * (std::size_t(v.m) + v.num_pairs()) + 2 * Wd::kBlock * std::size_t(v.nnz),
+                       v.num_pairs() * sizeof(sba::STilePair) + v.num_terms() * sizeof(sba::STileTerm));
   EXPECT_GE(dev.calls(), 3) << "150 cameras need several calls of a 64-camera top";
   dev.run(ustar.data(), y.data(), w.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "tile " << e / 81 << " cell " << e % 81;
@@ -219,6 +232,8 @@ void expect_e_rhs_equal_flat_kernel() {
   o.backend = Backend::kCsim;
   ERhsDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
   EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
+  expect_problem_sized(dev, sba::ERhsWords<T>::kBlock * std::size_t(v.nnz) + v.n + 2 * sba::ERhsWords<T>::kCamera * std::size_t(v.m),
+                       sizeof(int) * (std::size_t(v.m) + v.nnz));
   dev.run(ea.data(), y.data(), eb.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
 }
@@ -242,6 +257,9 @@ void expect_camera_blocks_equal_flat_kernels() {
   o.backend = Backend::kCsim;
   CameraBlocksDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
   EXPECT_EQ(dev.calls(), 2) << "4500 cameras in calls of at most 4096";
+  typedef sba::CameraBlocksWords<T> Wd;
+  expect_problem_sized(dev, (Wd::kRecord + Wd::kBlock + 2 * Wd::kPointTerm) * std::size_t(v.nnz) + (Wd::kTile + Wd::kCamera) * std::size_t(v.m),
+                       sizeof(int) * std::size_t(v.m));
   std::vector<T> tu(U.size(), T(-7)), tw(W.size(), T(-7)), te(ea.size(), T(-7));
   dev.run(A.data(), B.data(), err.data(), tu.data(), tw.data(), te.data());
   for (std::size_t e = 0; e < U.size(); ++e) ASSERT_EQ(U[e], tu[e]) << "U of camera " << e / 81;
@@ -273,6 +291,8 @@ void expect_point_blocks_equal_flat_kernels() {
   cam.run(A.data(), B.data(), err.data(), U.data(), W.data(), ea.data());
   PointBlocksDevice<T> dev(o, PointRunLayout{v.n, v.point_ptr, v.point_obs});
   EXPECT_EQ(dev.calls(), 3) << "9000 points in calls of at most 4096";
+  expect_problem_sized(dev, sba::PointBlocksWords<T>::kTerm * std::size_t(v.nnz) + (sba::PointBlocksWords<T>::kV + 1) * std::size_t(v.n),
+                       sizeof(int) * (std::size_t(v.n) + v.nnz));
   std::vector<T> tv(V.size(), T(-7)), te(eb.size(), T(-7));
   dev.run(cam.point_terms(), tv.data(), te.data());
   for (std::size_t e = 0; e < V.size(); ++e) ASSERT_EQ(V[e], tv[e]) << "V of point " << e / 9;
@@ -318,6 +338,8 @@ void expect_y_blocks_equal_flat_kernel() {
   o.backend = Backend::kCsim;
   YBlocksDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
   EXPECT_EQ(dev.calls(), 2) << "4500 cameras in runs of at most 4096";
+  expect_problem_sized(dev, 2 * sba::YWords<T>::kBlock * std::size_t(v.nnz) + sba::YWords<T>::kVinv * std::size_t(v.n),
+                       sizeof(int) * std::size_t(v.nnz));
   dev.run(w.data(), vinv.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27;
 }
@@ -377,6 +399,9 @@ void expect_back_sub_equal_flat_kernel() {
   o.backend = Backend::kCsim;
   BackSubDevice<T> dev(o, BackSubLayout{v.m, v.n, v.point_ptr, v.point_obs, v.obs_camera});
   EXPECT_EQ(dev.calls(), 3) << "9000 points in calls of at most 4096";
+  typedef sba::BackSubWords<T> Wd;
+  expect_problem_sized(dev, Wd::kBlock * std::size_t(v.nnz) + (Wd::kPoint + 1) * std::size_t(v.n) + Wd::kCamera * std::size_t(v.m),
+                       sizeof(int) * std::size_t(v.n) + sizeof(sba::BackSubTerm) * std::size_t(v.nnz));
   dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "point " << e / 3;
   EXPECT_GT(dev.bytes_per_run().to_device, 27L * static_cast<long>(sizeof(T)) * v.nnz);
