@@ -58,6 +58,27 @@ constexpr double kReprojectionSlack = 1e-4;
 
 class ColmapPipeline : public ::testing::Test {};
 
+// The model with one camera for every image (the first image's camera), started at the per-image cameras'
+// median of each parameter: what a user who knows the images come from one camera would start from. The
+// mapper calibrates each image alone, and when one image's camera is poorly constrained its parameters,
+// applied to the other images' points, can start the shared problem far from any optimum (a cost of 1e24
+// from the first image's OPENCV camera in one run); the median is not moved by one such camera.
+Model one_camera_for_all(const Model& model) {
+  Model shared = model;
+  const std::uint32_t first_camera = shared.images.begin()->second.camera_id;
+  ModelCamera& one = shared.cameras.at(first_camera);
+  for (std::size_t q = 0; q < one.params.size(); ++q) {
+    std::vector<double> values;
+    for (const auto& [id, c] : model.cameras) values.push_back(c.params[q]);
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    one.params[q] = values[values.size() / 2];
+  }
+  for (auto& [id, im] : shared.images) im.camera_id = first_camera;
+  for (auto it = shared.cameras.begin(); it != shared.cameras.end();)
+    it = it->first == first_camera ? std::next(it) : shared.cameras.erase(it);
+  return shared;
+}
+
 TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
   const std::string dir = temp_dir("pipeline");
   const std::string images = dir + "/images", cams = dir + "/cameras", db = dir + "/database.db";
@@ -215,23 +236,7 @@ TEST_F(ColmapPipeline, VerifyMapAndAdjust) {
   fs::create_directories(dir + "/text");
   r = run(colmap("model_converter --input_path " + sparse + "/0 --output_path " + dir + "/text --output_type TXT"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  // One camera for every image, started at the per-image cameras' median of each parameter. The mapper
-  // fits each image's OPENCV camera alone, and when one of them is poorly constrained (the mapper's result
-  // varies between runs with its threads' timing) its distortion, applied to the other images' points, can
-  // start the shared problem at a cost of 1e24 with points about to cross an image plane: neither adjuster
-  // then solves the problem this test is about. The median is what a user sharing the camera would start from.
-  Model shared = model;
-  const std::uint32_t first_camera = shared.images.begin()->second.camera_id;
-  ModelCamera& one = shared.cameras.at(first_camera);
-  for (std::size_t q = 0; q < one.params.size(); ++q) {
-    std::vector<double> values;
-    for (const auto& [id, c] : model.cameras) values.push_back(c.params[q]);
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    one.params[q] = values[values.size() / 2];
-  }
-  for (auto& [id, im] : shared.images) im.camera_id = first_camera;
-  for (auto it = shared.cameras.begin(); it != shared.cameras.end();)
-    it = it->first == first_camera ? std::next(it) : shared.cameras.erase(it);
+  const Model shared = one_camera_for_all(model);
   write_model(shared, dir + "/shared", true);
   for (const std::string& input : {dir + "/text", dir + "/shared"}) {
     r = run(lmhls_binary() + " ba --colmap-model " + input + " --out " + input + "_lmhls --quiet", dir);
@@ -327,23 +332,7 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
   for (auto& [id, p] : model.points) p.xyz += Eigen::Vector3d(noise(step), noise(step), noise(step));
   for (auto& [id, c] : model.cameras) c.params[0] *= 1 + noise(0.01), c.params[4] += noise(0.01);
   write_model(model, dir + "/per_image", true);
-  // One camera for every image, started at the per-image cameras' median of each parameter. The mapper
-  // fits each image's OPENCV camera alone, and when one of them is poorly constrained (the mapper's result
-  // varies between runs with its threads' timing) its distortion, applied to the other images' points, can
-  // start the shared problem at a cost of 1e24 with points about to cross an image plane: neither adjuster
-  // then solves the problem this test is about. The median is what a user sharing the camera would start from.
-  Model shared = model;
-  const std::uint32_t first_camera = shared.images.begin()->second.camera_id;
-  ModelCamera& one = shared.cameras.at(first_camera);
-  for (std::size_t q = 0; q < one.params.size(); ++q) {
-    std::vector<double> values;
-    for (const auto& [id, c] : model.cameras) values.push_back(c.params[q]);
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    one.params[q] = values[values.size() / 2];
-  }
-  for (auto& [id, im] : shared.images) im.camera_id = first_camera;
-  for (auto it = shared.cameras.begin(); it != shared.cameras.end();)
-    it = it->first == first_camera ? std::next(it) : shared.cameras.erase(it);
+  const Model shared = one_camera_for_all(model);
   write_model(shared, dir + "/shared", true);
   // The shared cases assume what a user sharing a camera knows: the images come from one camera. The
   // mapper calibrates each image alone, and in some of its runs (its result varies from run to run even on
