@@ -375,6 +375,28 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
   return c;
 }
 
+// The fewest external-memory bytes any schedule of line 10 can move: a bound on every S-tile design, not on
+// this engine alone. Y_ij and W_ij come from earlier steps (Y, the camera blocks) through DRAM, one block
+// each per observation, and S = U* - sum Y W^T needs every one of them at least once; U*_j is needed once
+// for each camera that has observations (it has the diagonal tile S_jj), and each tile S_jk, j <= k, is
+// written once. In the tops' packing (STileWords<T>, words of Mem::kMaxAxiWordBits):
+//   bound = word bytes x (2 W::kBlock nnz + W::kTile (cameras with observations + P)).
+// The index data saying which blocks meet in which tile is left out (any design needs some), so it stays a
+// bound. The shipped engine gathers W once per term, not once per observation: a point seen by k cameras
+// has k observations but k(k+1)/2 terms, which is where its bytes exceed this (docs/vitis_handoff.md).
+template <class T, class Mem = Kc705Memory>
+long s_tile_dram_lower_bound(int m, const int* cam_ptr, int num_pairs) {
+  typedef STileWords<T> Wd;
+  long rows = 0;
+BoundRows:
+  for (int j = 0; j < m; ++j) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=65536
+    rows += cam_ptr[j + 1] > cam_ptr[j] ? 1 : 0;
+  }
+  const long nnz = m > 0 ? cam_ptr[m] : 0;
+  return Mem::kMaxAxiWordBits / 8L * (2L * Wd::kBlock * nnz + static_cast<long>(Wd::kTile) * (rows + num_pairs));
+}
+
 // Cost of the packed back substitution (back_substitution_packed) on a layout, cut into calls of the
 // shipped tops' size as the host cuts it (call_run_end over point_ptr), as its loops run (Lat = Mem::kAxiLatency,
 // W = BackSubWords<T>, L = back_sub_lanes, II = W::kTermII unless the requests in flight bound it):

@@ -143,6 +143,11 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"useful_macs", r.s_useful_macs},
                      {"mac_utilisation", r.mac_utilisation},
                      {"dsp_estimate", r.s_engine_dsp},
+                     {"dram_bytes", r.s_engine_dram_bytes},
+                     {"dram_lower_bound_bytes", r.s_tile_dram_lower_bound},
+                     {"dram_bytes_over_bound", r.s_tile_dram_lower_bound > 0
+                                                   ? static_cast<double>(r.s_engine_dram_bytes) / r.s_tile_dram_lower_bound
+                                                   : 0.0},
                      {"kc705_fit",
                       {{"term_ii", r.kc705_term_ii},
                        {"dsp_estimate", r.kc705_dsp},

@@ -137,6 +137,9 @@ struct BaResult {
   std::vector<StepModel> hw_model;  // per iteration at the FPU clock
   double clock_mhz = 0, mac_utilisation = 0;
   long s_engine_cycles = 0, s_useful_macs = 0;
+  // External-memory bytes of the S-tile step: the shipped engine's, and the fewest any design can move
+  // (sba::s_tile_dram_lower_bound).
+  long s_engine_dram_bytes = 0, s_tile_dram_lower_bound = 0;
   int s_engine_dsp = 0;  // DSP48 estimate of the engine's MAC array at the modeled precision
   int back_sub_dsp = 0;  // DSP48 estimate of the back-substitution top (sba_cycle_model.hpp, back_sub_dsp)
   int e_rhs_dsp = 0;     // of the right-hand-side top (e_rhs_dsp)

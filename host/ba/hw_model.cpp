@@ -139,6 +139,8 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.device_bytes = device::sba_design_device_bytes(sizeof(T) == 4);
   res.mac_utilisation = rep.mac_utilisation;
   res.s_engine_cycles = rep.steps.cycles[sba::kStepSTiles];
+  res.s_engine_dram_bytes = rep.cost[sba::kStepSTiles].bytes;
+  res.s_tile_dram_lower_bound = sba::s_tile_dram_lower_bound<T>(vis.m, vis.cam_ptr.data(), vis.num_pairs());
   res.s_engine_compute_cycles = rep.engine_cycles;
   res.s_useful_macs = rep.useful_macs;
   res.s_engine_dsp = rep.engine_dsp;

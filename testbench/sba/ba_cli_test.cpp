@@ -87,6 +87,9 @@ TEST_F(BaCli, JsonResultAndRefinedFile) {
   EXPECT_TRUE(j["hw_model"]["per_iteration"].contains("s_tiles"));
   EXPECT_TRUE(j["solver"] == "dense" || j["solver"] == "sparse") << j["solver"];  // auto, resolved
   EXPECT_GT(j["hw_model"]["s_engine"]["mac_utilisation"].get<double>(), 0.0);
+  // No design moves fewer bytes than the bound (sba::s_tile_dram_lower_bound): the engine's ratio is >= 1.
+  EXPECT_GT(j["hw_model"]["s_engine"]["dram_lower_bound_bytes"].get<long>(), 0);
+  EXPECT_GE(j["hw_model"]["s_engine"]["dram_bytes_over_bound"].get<double>(), 1.0);
   // The cost after every step, as the log prints it: one per iteration, the last the final cost (which is
   // the refined problem's cost evaluated afresh, the same squares summed in another order: equal to a few
   // units of the last place).

@@ -210,6 +210,29 @@ TEST(SbaMemoryModel, EngineAndSolvePinnedOnASmallLayout) {
   expect_cost(r.cost[kStepProjection], 490, 4, 19, 490, "projection");
 }
 
+// The lower bound on the S-tile step's DRAM bytes, by hand, and the engine above it. Layout: 2 cameras of 2
+// observations each, 3 pairs, double (W and Y blocks 4 words, tiles 11, 64 bytes a word): every Y and W
+// block once (2 x 4 x 4 words), U* of both cameras and the 3 tiles once (11 x 5): 64 x 87 = 5568 bytes.
+// The engine moves more: its pair and term records, and a W block per term. A point seen by k cameras has
+// k observations but k(k + 1) / 2 terms, each gathering its W block: with 1000 such points of 4 views the
+// W traffic alone is 10 / 4 of the bound's W part.
+TEST(SbaMemoryModel, STileDramLowerBoundByHandAndTheEngineAboveIt) {
+  const int cam_ptr[3] = {0, 2, 4}, point_ptr[3] = {0, 2, 4}, pair_ptr[4] = {0, 2, 4, 6};
+  EXPECT_EQ((s_tile_dram_lower_bound<double>(2, cam_ptr, 3)), 5568);
+  const SbaCycleReport r = sba_iteration_cycles<Fpu>(2, 2, cam_ptr, point_ptr, 3, pair_ptr);
+  EXPECT_GT(r.cost[kStepSTiles].bytes, 5568);
+  // Four cameras seeing every one of 1000 points: 4000 observations, 10 pairs of 1000 terms each.
+  const int cams4[5] = {0, 1000, 2000, 3000, 4000};
+  std::vector<int> points4(1001), pairs4(11);
+  for (int i = 0; i <= 1000; ++i) points4[i] = 4 * i;
+  for (int p = 0; p <= 10; ++p) pairs4[p] = 1000 * p;
+  const long bound = s_tile_dram_lower_bound<double>(4, cams4, 10);
+  EXPECT_EQ(bound, 64L * (2 * 4 * 4000 + 11 * (4 + 10)));
+  const SbaCycleReport r4 = sba_iteration_cycles<Fpu>(4, 1000, cams4, points4.data(), 10, pairs4.data());
+  const long w_gathers = 10000L * 4 * 64, w_bound = 4000L * 4 * 64;  // a W block per term, per observation
+  EXPECT_GE(r4.cost[kStepSTiles].bytes, bound - w_bound + w_gathers);
+}
+
 // The shipped float top's configuration (TermII 2, FoldWidth 9) on layout B. Float: La 4, Lm 3, lanes
 // ceil(4 / 2) = 2, reduction_depth(2) = 4, tail 4 + 4 = 8, kSTerm 3 + 8 = 11; W blocks 2 words, tiles 6.
 // Check 65 (dram 1); U* 65 + 5 = 70 (384 B: port 6, dram ceil(8.57) = 9); Y 65 + 1999 = 2064 (128000 B:
