@@ -34,8 +34,12 @@ def main():
     ap.add_argument("images", nargs="*")
     ap.add_argument("--runs", type=int, default=7)
     ap.add_argument("--build", default=os.environ.get("LMHLS_BUILD_DIR", os.path.join(ROOT, "build")))
-    args, extra = ap.parse_known_args()
-    extra = [a for a in extra if a != "--"]
+    argv = sys.argv[1:]
+    extra = []
+    if "--" in argv:  # everything after it goes to lmhls refine (e.g. -- --max-size 0)
+        extra = argv[argv.index("--") + 1:]
+        argv = argv[:argv.index("--")]
+    args = ap.parse_args(argv)
     if not args.images:
         d = os.path.join(os.environ.get("LMHLS_DATA_DIR", os.path.join(ROOT, "..", "shared", "data")),
                          "pairs", "fountain-P11", "images")

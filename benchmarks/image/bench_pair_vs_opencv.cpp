@@ -4,7 +4,11 @@
 // in this process, so drift of the shared machine's speed affects both; the ratio is taken run by run and
 // its median printed with the medians of each.
 //
-// Usage: bench_pair_vs_opencv IMAGE1 IMAGE2 [RUNS=5]
+// With --truth, both pipelines' F is also scored against the calibrated pair's true F (Zhang's symmetric
+// distance, host/image/pair_truth.hpp), so the time ratio comes with the accuracy each side reached in the
+// same run; --max-size runs ours at that image size policy (PairOptions::max_size).
+//
+// Usage: bench_pair_vs_opencv IMAGE1 IMAGE2 [RUNS=5] [--truth CAMERA1 CAMERA2] [--max-size PX]
 //        bench_pair_vs_opencv --opencv-once IMAGE1 IMAGE2   (the peer alone, once, as a process of its own: for
 //        farm-bench against `lmhls refine IMAGE1 IMAGE2`, both started cold as a user starts them. In one
 //        process the runs after the first reuse memory the allocator already holds, which a fresh process
@@ -18,12 +22,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "host/common/errors.hpp"
-#include "host/image/huge_page_allocator.hpp"
+#include "host/image/pair_truth.hpp"
+#include "host/image/prefaulted_allocator.hpp"
 #include "host/image/pair_pipeline.hpp"
 
 namespace {
@@ -38,8 +45,13 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// OpenCV alone, one thread: returns the inliers of its F (so the work cannot be optimised away).
-int opencv_pipeline(const std::string& a, const std::string& b) {
+struct PeerResult {
+  int inliers = 0;
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();  // zero when OpenCV found none
+};
+
+// OpenCV alone, one thread: its F and inlier count.
+PeerResult opencv_pipeline(const std::string& a, const std::string& b) {
   const int threads = cv::getNumThreads();
   cv::setNumThreads(1);
   const cv::Mat i1 = cv::imread(a, cv::IMREAD_GRAYSCALE), i2 = cv::imread(b, cv::IMREAD_GRAYSCALE);
@@ -57,33 +69,60 @@ int opencv_pipeline(const std::string& a, const std::string& b) {
       p1.push_back(k1[m[0].queryIdx].pt);
       p2.push_back(k2[m[0].trainIdx].pt);
     }
-  cv::Mat mask;
-  if (p1.size() >= 8) cv::findFundamentalMat(p1, p2, cv::USAC_MAGSAC, 1.0, 0.999, mask);
+  cv::Mat mask, F;
+  if (p1.size() >= 8) F = cv::findFundamentalMat(p1, p2, cv::USAC_MAGSAC, 1.0, 0.999, mask);
   cv::setNumThreads(threads);
-  return mask.empty() ? 0 : cv::countNonZero(mask);
+  PeerResult r;
+  r.inliers = mask.empty() ? 0 : cv::countNonZero(mask);
+  if (F.rows == 3 && F.cols == 3 && F.type() == CV_64F)
+    for (int k = 0; k < 9; ++k) r.F(k / 3, k % 3) = F.at<double>(k / 3, k % 3);
+  return r;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "--opencv-once") {
-    std::printf("OpenCV SIFT+FLANN+MAGSAC, 1 thread: %d inliers\n", opencv_pipeline(argv[2], argv[3]));
+    std::printf("OpenCV SIFT+FLANN+MAGSAC, 1 thread: %d inliers\n", opencv_pipeline(argv[2], argv[3]).inliers);
     return 0;
   }
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: %s IMAGE1 IMAGE2 [RUNS]\n", argv[0]);
+  std::vector<std::string> positional;
+  std::optional<lmhls::image::PairTruth> truth;
+  lmhls::image::PairOptions options;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--truth" && i + 2 < argc) {
+        truth = lmhls::image::calibrated_truth(lmhls::image::read_strecha_camera(argv[i + 1]),
+                                               lmhls::image::read_strecha_camera(argv[i + 2]));
+        i += 2;
+      } else if (arg == "--max-size" && i + 1 < argc) {
+        options.max_size = std::atoi(argv[++i]);
+      } else {
+        positional.push_back(arg);
+      }
+    }
+  } catch (const lmhls::UserError& e) {
+    std::fprintf(stderr, "bench_pair_vs_opencv: %s\n", e.what());
     return 2;
   }
-  const std::string a = argv[1], b = argv[2];
-  const int runs = argc > 3 ? std::max(1, std::atoi(argv[3])) : 5;
-  // lmhls as the CLI runs it (SIFT's pyramids in huge pages, host/image/huge_page_allocator.hpp) and, to
+  if (positional.size() < 2 || positional.size() > 3 || options.max_size < 0) {
+    std::fprintf(stderr, "usage: %s IMAGE1 IMAGE2 [RUNS] [--truth CAMERA1 CAMERA2] [--max-size PX]\n", argv[0]);
+    return 2;
+  }
+  const std::string a = positional[0], b = positional[1];
+  const int runs = positional.size() > 2 ? std::max(1, std::atoi(positional[2].c_str())) : 5;
+  // lmhls as the CLI runs it (SIFT's pyramids prefaulted, host/image/prefaulted_allocator.hpp) and, to
   // show what that allocator is worth, the same pipeline on OpenCV's own allocator.
   std::vector<double> ours, plain, peer, ratio, plain_ratio;
   int our_inliers = 0, plain_inliers = 0, peer_inliers = 0;
-  const auto run_ours = [&](bool huge_pages) {
-    if (!huge_pages) return lmhls::image::run_pair(a, b, lmhls::image::PairOptions()).estimate.inliers;
-    const lmhls::image::ScopedHugePageAllocator scope;
-    return lmhls::image::run_pair(a, b, lmhls::image::PairOptions()).estimate.inliers;
+  Eigen::Matrix3d our_F, peer_F;
+  const auto run_ours = [&](bool prefaulted) {
+    std::optional<lmhls::image::ScopedPrefaultedAllocator> scope;
+    if (prefaulted) scope.emplace();
+    const lmhls::image::Estimate e = lmhls::image::run_pair(a, b, options).estimate;
+    our_F = e.F;
+    return e.inliers;
   };
   try {
     // One warm-up of each (page cache, OpenCV's thread pool), not counted.
@@ -94,7 +133,9 @@ int main(int argc, char** argv) {
       our_inliers = run_ours(true);
       ours.push_back(seconds_since(t));
       t = Clock::now();
-      peer_inliers = opencv_pipeline(a, b);
+      const PeerResult peer_result = opencv_pipeline(a, b);
+      peer_inliers = peer_result.inliers;
+      peer_F = peer_result.F;
       peer.push_back(seconds_since(t));
       t = Clock::now();
       plain_inliers = run_ours(false);
@@ -112,12 +153,19 @@ int main(int argc, char** argv) {
     if (inliers >= 0) std::printf(", %d inliers", inliers);
     std::printf("\n");
   };
-  std::printf("pair %s / %s, %d runs each, in turn; OpenCV threads for lmhls: %d\n", a.c_str(), b.c_str(), runs,
-              cv::getNumThreads());
+  std::printf("pair %s / %s, %d runs each, in turn; OpenCV threads for lmhls: %d; lmhls --max-size %d\n", a.c_str(),
+              b.c_str(), runs, cv::getNumThreads(), options.max_size);
   line("lmhls refine (end to end, as the CLI)", ours, " s ", our_inliers);
   line("lmhls, OpenCV's default allocator", plain, " s ", plain_inliers);
   line("OpenCV SIFT+FLANN+MAGSAC, 1 thread", peer, " s ", peer_inliers);
   line("ratio lmhls / OpenCV (run by run)", ratio, "", -1);
   line("ratio, default allocator / OpenCV", plain_ratio, "", -1);
+  if (truth) {
+    // Both pipelines are deterministic (ours at its default draw, USAC_MAGSAC at OpenCV's fixed seed), so the
+    // last run's F stands for every run.
+    std::printf("F error against the true F (Zhang's symmetric distance, px): lmhls %.3f, OpenCV %.3f\n",
+                lmhls::image::f_error_px(our_F, *truth),
+                peer_F.isZero() ? INFINITY : lmhls::image::f_error_px(peer_F, *truth));
+  }
   return 0;
 }

@@ -6,9 +6,10 @@ add_library(lmhls_image STATIC
   degeneracy.cpp
   draw.cpp
   features.cpp
-  huge_page_allocator.cpp
+  prefaulted_allocator.cpp
   image_io.cpp
   pair_pipeline.cpp
+  pair_truth.cpp
   render_scene.cpp
   robust_init.cpp
 )

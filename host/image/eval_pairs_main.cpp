@@ -4,17 +4,11 @@
 //   lmhls_eval_pairs DATA_DIR --lmhls PATH [--opencv json|recompute|both|none] [--poselib SCRIPT [--seeds N]]
 //                    [--our-seeds N] [--only NAME]... [-- CLI ARGS]
 //
-// Pairs (searched under DATA_DIR/pairs*/):
-//   <dir>/<name>_pts.txt with images <name>A.{png,jpg}, <name>B.{png,jpg}: rows x1 y1 1 x2 y2 1 flag, flag 1 =
-//     a hand-annotated true correspondence (image A -> image B). Error of an F: RMS over the flag-1 rows of the
-//     symmetric epipolar distance sqrt(d1^2 + d2^2) (d1, d2 the point-to-epipolar-line distances in the two
-//     images; the core's f_i) — the measure of pairs-dev/OPENCV.json (checked: recomputing OpenCV's estimators
-//     here reproduces its deterministic USAC figures on most pairs).
-//   fountain-P11/images/0004.jpg, 0005.jpg with gt_dense_cameras/*.camera (Strecha: K; R_file camera-to-world;
-//     centre C): R = R_file^T, t = -R C, F_true = K^-T [t_ab]x R_ab K^-1. Error of an F: Zhang's symmetric
-//     distance — points drawn uniformly in image 1, partners drawn uniformly on their F_true epipolar segment
-//     inside image 2, the mean of the two point-to-line distances under F; the same with the images swapped;
-//     the RMS over all points.
+// Pairs (searched under DATA_DIR/pairs*/): <dir>/<name>_pts.txt with images <name>A.{png,jpg} and
+// <name>B.{png,jpg}, annotated; fountain-P11/images/0004.jpg, 0005.jpg with gt_dense_cameras/*.camera,
+// calibrated. The error of an F against each kind of truth is host/image/pair_truth.hpp's (the annotated
+// measure is that of pairs-dev/OPENCV.json; recomputing OpenCV's estimators here reproduces its
+// deterministic USAC figures on most pairs).
 // OpenCV baselines: "json" = the figures of pairs-dev/OPENCV.json (OpenCV 4.6 on its own SIFT matches);
 // "recompute" = the four estimators on the putative matches of our default front end, at the settings of
 // that file (1 px, confidence 0.999, 1000 iterations). Ratios use the per-pair best of the four.
@@ -32,27 +26,21 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <optional>
-#include <random>
 #include <sstream>
 #include <sys/wait.h>
 #include <tuple>
 
 #include "host/common/errors.hpp"
 #include "host/image/pair_pipeline.hpp"
+#include "host/image/pair_truth.hpp"
 
 namespace fs = std::filesystem;
 using Eigen::Matrix3d;
-using Eigen::Vector3d;
 using lmhls::Match;
 
 namespace {
 
-struct Truth {
-  std::vector<Match> annotated;         // flag-1 rows
-  std::optional<Matrix3d> F_true;       // fountain
-  int width1 = 0, height1 = 0, width2 = 0, height2 = 0;
-};
+using Truth = lmhls::image::PairTruth;
 
 struct PairCase {
   std::string name, image1, image2;
@@ -60,87 +48,7 @@ struct PairCase {
   Truth truth;
 };
 
-std::vector<Match> read_pts(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<Match> out;
-  double x1, y1, w1, x2, y2, w2, flag;
-  while (in >> x1 >> y1 >> w1 >> x2 >> y2 >> w2 >> flag)
-    if (flag == 1) out.push_back({x1, y1, x2, y2});
-  return out;
-}
-
-struct StrechaCamera {
-  Matrix3d K, R;
-  Vector3d t;
-  int width = 0, height = 0;
-};
-
-StrechaCamera read_strecha(const std::string& path) {
-  std::ifstream in(path);
-  StrechaCamera c;
-  Matrix3d R_file;
-  Vector3d C;
-  double zero;
-  for (int k = 0; k < 9; ++k) in >> c.K(k / 3, k % 3);
-  for (int k = 0; k < 3; ++k) in >> zero;
-  for (int k = 0; k < 9; ++k) in >> R_file(k / 3, k % 3);
-  for (int k = 0; k < 3; ++k) in >> C(k);
-  in >> c.width >> c.height;
-  if (!in) lmhls::fail(lmhls::ExitCode::kInputMalformed, path + ": not a Strecha .camera file");
-  c.R = R_file.transpose();
-  c.t = -c.R * C;
-  return c;
-}
-
-Matrix3d fundamental_between(const StrechaCamera& a, const StrechaCamera& b) {
-  const Matrix3d R = b.R * a.R.transpose();
-  const Vector3d t = b.t - R * a.t;
-  Matrix3d tx;
-  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-  return lmhls::canonical_fundamental(b.K.inverse().transpose() * tx * R * a.K.inverse());
-}
-
-double line_distance(const Vector3d& l, const Vector3d& x) { return std::abs(l.dot(x)) / l.head<2>().norm(); }
-
-// Zhang's symmetric distance of F to F_true (see the header comment): points in image `from`, partners on
-// F_true's lines in image `to`. G maps `from` points to lines in `to`.
-void zhang_half(const Matrix3d& F, const Matrix3d& G_true, int w_from, int h_from, int w_to, int h_to,
-                std::mt19937_64& rng, int count, std::vector<double>& out) {
-  std::uniform_real_distribution<double> ux(0, w_from - 1), uy(0, h_from - 1), u01(0, 1);
-  for (int k = 0; k < count;) {
-    const Vector3d x(ux(rng), uy(rng), 1);
-    const Vector3d l = G_true * x;
-    std::vector<Eigen::Vector2d> ends;
-    const double W = w_to - 1, H = h_to - 1;
-    if (std::abs(l.y()) > 1e-12)
-      for (double X : {0.0, W}) {
-        const double Y = -(l.z() + l.x() * X) / l.y();
-        if (Y >= 0 && Y <= H) ends.emplace_back(X, Y);
-      }
-    if (std::abs(l.x()) > 1e-12)
-      for (double Y : {0.0, H}) {
-        const double X = -(l.z() + l.y() * Y) / l.x();
-        if (X >= 0 && X <= W) ends.emplace_back(X, Y);
-      }
-    if (ends.size() < 2) continue;  // the true epipolar line misses image `to`: draw again
-    const Eigen::Vector2d p = ends[0] + u01(rng) * (ends[1] - ends[0]);
-    const Vector3d y(p.x(), p.y(), 1);
-    out.push_back(0.5 * (line_distance(F * x, y) + line_distance(F.transpose() * y, x)));
-    ++k;
-  }
-}
-
-double error_of(const Matrix3d& F, const Truth& t) {
-  if (t.F_true) {
-    std::mt19937_64 rng(12345);
-    std::vector<double> d;
-    zhang_half(F, *t.F_true, t.width1, t.height1, t.width2, t.height2, rng, 2000, d);
-    zhang_half(Matrix3d(F.transpose()), Matrix3d(t.F_true->transpose()), t.width2, t.height2, t.width1, t.height1,
-               rng, 2000, d);
-    return lmhls::rms(d);
-  }
-  return lmhls::rms(lmhls::fundamental_residuals_px(F, t.annotated, lmhls::RfmResidual::kSymmetric));
-}
+double error_of(const Matrix3d& F, const Truth& t) { return lmhls::image::f_error_px(F, t); }
 
 std::string image_of(const fs::path& dir, const std::string& stem) {
   for (const char* ext : {".png", ".jpg", ".jpeg", ".ppm", ".pgm"})
@@ -177,13 +85,9 @@ std::vector<PairCase> find_pairs(const fs::path& root, std::vector<std::string>&
       c.name = "fountain";
       c.image1 = (d / "images/0004.jpg").string();
       c.image2 = (d / "images/0005.jpg").string();
-      const StrechaCamera a = read_strecha((d / "gt_dense_cameras/0004.jpg.camera").string());
-      const StrechaCamera b = read_strecha((d / "gt_dense_cameras/0005.jpg.camera").string());
-      c.truth.F_true = fundamental_between(a, b);
-      c.truth.width1 = a.width;
-      c.truth.height1 = a.height;
-      c.truth.width2 = b.width;
-      c.truth.height2 = b.height;
+      c.truth = lmhls::image::calibrated_truth(
+          lmhls::image::read_strecha_camera((d / "gt_dense_cameras/0004.jpg.camera").string()),
+          lmhls::image::read_strecha_camera((d / "gt_dense_cameras/0005.jpg.camera").string()));
       out.push_back(c);
       continue;
     }
@@ -197,7 +101,7 @@ std::vector<PairCase> find_pairs(const fs::path& root, std::vector<std::string>&
       c.dev = d.parent_path().filename() == "pairs-dev";
       c.image1 = image_of(d, stem + "A");
       c.image2 = image_of(d, stem + "B");
-      c.truth.annotated = read_pts(f.path().string());
+      c.truth.annotated = lmhls::image::read_annotated_matches(f.path().string());
       if (c.image1.empty() || c.image2.empty()) {
         skipped.push_back(c.name + " (no images " + stem + "A/B next to " + file + ")");
         continue;

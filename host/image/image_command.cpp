@@ -4,7 +4,7 @@
 
 #include "host/common/errors.hpp"
 #include "host/image/batch.hpp"
-#include "host/image/huge_page_allocator.hpp"
+#include "host/image/prefaulted_allocator.hpp"
 
 namespace lmhls::image {
 
@@ -18,7 +18,8 @@ void add_image_options(CLI::App* sub, ImageCliOptions& o) {
       ->type_name("IMG");
   sub->add_option("--pairs", o.pairs, "batch: file with one 'IMG1 IMG2' per line; one JSON line per pair on stdout");
   sub->add_option("--jobs", o.jobs, "batch: pairs processed in parallel (0: all cores)")->capture_default_str();
-  sub->add_option("--max-size", p.max_size, "downscale so the longer image side is at most PX (0: off)")
+  sub->add_option("--max-size", p.max_size, "SIFT on the images downscaled so the longer side is at most PX (0: full resolution; "
+                  "why 2048: docs/refine_images.md)")
       ->capture_default_str();
   sub->add_option("--features", p.max_features, "SIFT features kept per image, strongest first (0: no cap)")
       ->capture_default_str();
@@ -88,8 +89,8 @@ PairOptions resolve_pair_options(ImageCliOptions o, const RefineOptions& core) {
 
 int run_image_command(ImageCliOptions o, const RefineOptions& core, bool json, const std::string& f_out) {
   o.pair = resolve_pair_options(o, core);
-  // The CLI owns the process: SIFT's pyramids go into huge pages for the whole command (one pair or a batch).
-  const ScopedHugePageAllocator huge_pages;
+  // The CLI owns the process: SIFT's pyramids are prefaulted for the whole command (one pair or a batch).
+  const ScopedPrefaultedAllocator prefaulted;
 
   if (!o.pairs.empty()) {
     if (!o.images.empty()) fail(ExitCode::kUsage, "give either IMG1 IMG2 or --pairs LIST, not both");

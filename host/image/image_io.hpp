@@ -16,6 +16,18 @@ inline constexpr int kMinImageSide = 32;
 // Refuse images whose header claims more pixels than this (a lying header must not trigger a huge allocation).
 inline constexpr double kMaxImagePixels = 200e6;
 
+// The image path's size policy: SIFT runs on the image downscaled so that its longer side is at most this
+// (PairOptions::max_size, `--max-size`; keypoints are mapped back to the file's pixels). Why 2048 px.
+// OpenCV's SIFT doubles the image before its first octave, so its work grows with 4x the pixel count, while
+// the image path keeps the 8000 strongest keypoints per image whatever the size. What the F rests on is the
+// matches among those, and the policy is the smallest size that keeps them. On the three pairs of the data
+// above 2048 px (fountain-P11 3072, Kyoto 2592, wall 2272) the putative matches at 2048 px were 0.93-1.14 of
+// full resolution's and at 1536 px 0.67-0.90; the error of F moved within its spread over sizes, in both
+// directions; SIFT took 0.30-0.86 of its full-resolution time (docs/refine_images.md, "Image size";
+// benchmarks/image/sift_octave_share). It is below COLMAP's 3200 px, whose SIFT runs on a GPU, and above the
+// 1600 px hloc gives its SIFT. Images at or below it are untouched; 0 = full resolution.
+inline constexpr int kDefaultMaxImageSide = 2048;
+
 struct LoadedImage {
   cv::Mat gray;        // CV_8UC1, possibly downscaled
   int width = 0, height = 0;  // of the file, before downscaling

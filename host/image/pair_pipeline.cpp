@@ -341,6 +341,8 @@ nlohmann::json pair_json(const PairResult& r) {
   j["image1"] = r.image1;
   j["image2"] = r.image2;
   j["keypoints"] = {r.keypoints1, r.keypoints2};
+  // The sizes SIFT ran at (the size policy, PairOptions::max_size); the coordinates are the file's pixels.
+  j["sift_size"] = {{r.left.gray.cols, r.left.gray.rows}, {r.right.gray.cols, r.right.gray.rows}};
   j["matches"] = r.putative_matches;
   if (r.guided_matches >= 0) j["guided_matches"] = r.guided_matches;
   j["inliers_initial"] = e.inliers_initial;
@@ -390,8 +392,11 @@ std::string pair_report(const PairResult& r) {
   out << std::setprecision(4);
   out << "images      " << r.image1 << " (" << r.left.width << "x" << r.left.height << "), " << r.image2 << " ("
       << r.right.width << "x" << r.right.height << ")\n";
-  out << "features    " << r.keypoints1 << " / " << r.keypoints2 << " SIFT keypoints, " << r.putative_matches
-      << " putative matches";
+  out << "features    " << r.keypoints1 << " / " << r.keypoints2 << " SIFT keypoints";
+  if (r.left.gray.cols != r.left.width || r.right.gray.cols != r.right.width)
+    out << " (detected at " << r.left.gray.cols << "x" << r.left.gray.rows << " / " << r.right.gray.cols << "x"
+        << r.right.gray.rows << ", --max-size)";
+  out << ", " << r.putative_matches << " putative matches";
   if (r.guided_matches >= 0) out << ", " << r.guided_matches << " guided matches in the band of the refined F";
   out << "\n";
   out << "robust init " << e.inliers_initial << " inliers\n";

@@ -39,7 +39,7 @@ inline MatchOptions image_match_defaults() {
 }
 
 struct PairOptions {
-  int max_size = 0;         // downscale so the longer side is at most this (0: full resolution)
+  int max_size = kDefaultMaxImageSide;  // downscale so the longer side is at most this (0: full resolution)
   int max_features = 8000;  // SIFT cap per image (strongest kept; 0: no cap)
   MatchOptions match = image_match_defaults();
   RobustOptions robust;

@@ -2,10 +2,12 @@
 // rotations). The refined F must agree with the true geometry — exact correspondences of the scene lie
 // within 1 px of its epipolar lines on average — and lower the loss it minimises below the robust initial F's.
 #include <Eigen/Core>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <cstdio>
 
+#include "host/image/image_io.hpp"
 #include "image_test_util.hpp"
 
 namespace lmhls::test {
@@ -105,6 +107,49 @@ TEST_P(RefineRenderedPair, RefinedFAgreesWithTrueGeometry) {
   const cv::Mat pic = cv::imread(dir / "pic.png");
   EXPECT_GT(pic.cols, 0);
   EXPECT_EQ(pic.cols * c.height, 2 * c.width * pic.rows);  // two views side by side (possibly downscaled)
+}
+
+// The size policy (kDefaultMaxImageSide): a pair larger than 2048 px is detected at 2048 px by default and
+// at full size with --max-size 0; either way F is in the file's pixels and agrees with the true geometry
+// within the 1 px bound of the cases above. The pair is rendered at 1152 x 864 and written enlarged 2x
+// (rendering 2304 x 1728 would take most of the test's time): file pixel X shows the rendered point at
+// (X - 0.5) / 2, so a true correspondence x of the render is 2 x + 0.5 in the files.
+TEST(RefineLargePair, DetectedAtThePolicySizeAndRefinedInTheFilesPixels) {
+  ScratchDir dir("large");
+  image::PairConfig c;
+  c.width = 1152;
+  c.height = 864;
+  c.focal_px = 1123;
+  const image::RenderedPair pair = cached_render_pair(c);
+  for (const auto& [view, path] : {std::pair<const cv::Mat*, std::string>{&pair.left, dir / "l.png"},
+                                   std::pair<const cv::Mat*, std::string>{&pair.right, dir / "r.png"}}) {
+    cv::Mat large;
+    cv::resize(*view, large, cv::Size(), 2, 2, cv::INTER_CUBIC);
+    ASSERT_TRUE(cv::imwrite(path, large));
+  }
+  std::vector<Match> truth = image::true_correspondences(c, pair, 300);
+  ASSERT_GE(truth.size(), 200u);
+  for (Match& m : truth) m = {2 * m.x1 + 0.5, 2 * m.y1 + 0.5, 2 * m.x2 + 0.5, 2 * m.y2 + 0.5};
+  const int width = 2 * c.width, height = 2 * c.height;
+  for (const auto& [args, side] : {std::pair<std::string, int>{"", image::kDefaultMaxImageSide},
+                                   std::pair<std::string, int>{"--max-size 0", width}}) {
+    const CliRun run = run_lmhls("refine " + (dir / "l.png") + " " + (dir / "r.png") + " --json " + args, dir);
+    ASSERT_EQ(run.code, 0) << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    const int side_h = static_cast<int>(std::lround(double(height) * side / width));
+    EXPECT_EQ(j.at("sift_size"), nlohmann::json({{side, side_h}, {side, side_h}})) << args;
+    Eigen::Matrix3d F;
+    for (int i = 0; i < 9; ++i) F(i / 3, i % 3) = j.at("F").at(i).get<double>();
+    double sum = 0;
+    for (const Match& m : truth) {
+      const Eigen::Vector3d x1(m.x1, m.y1, 1), x2(m.x2, m.y2, 1);
+      sum += 0.5 * (line_distance(F * x1, x2) + line_distance(F.transpose() * x2, x1));
+    }
+    EXPECT_LE(sum / truth.size(), 1.0) << args;
+    std::printf("[ large %s ] SIFT at %dx%d, %d inliers; true correspondences %.3f px from the refined lines\n",
+                args.empty() ? "(default)" : args.c_str(), side, side_h, j.at("inliers").get<int>(),
+                sum / truth.size());
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -13,7 +13,7 @@
 #include "host/common/errors.hpp"
 #include "host/image/degeneracy.hpp"
 #include "host/image/features.hpp"
-#include "host/image/huge_page_allocator.hpp"
+#include "host/image/prefaulted_allocator.hpp"
 #include "host/image/pair_pipeline.hpp"
 #include "host/image/image_io.hpp"
 #include "host/image/robust_init.hpp"
@@ -185,7 +185,7 @@ TEST(ImageUnits, DownscaleMapsCoordinatesBack) {
   EXPECT_DOUBLE_EQ(image::to_original(199.0, half.scale_x), 398.5);
 }
 
-TEST(ImageUnits, HugePagesHoldSiftsPyramidAndChangeNoResult) {
+TEST(ImageUnits, PrefaultedBuffersHoldSiftsPyramidAndChangeNoResult) {
   // A 640 x 480 texture: SIFT's doubled base level is 1280 x 960 floats, 4.9 MB, above the 2 MiB from which
   // the allocator maps buffers itself, so the pyramid's levels are its buffers.
   image::LoadedImage im;
@@ -197,12 +197,12 @@ TEST(ImageUnits, HugePagesHoldSiftsPyramidAndChangeNoResult) {
   im.height = im.gray.rows;
   const image::Features plain = image::detect_sift(im, 2000, "texture");
   cv::MatAllocator* const before = cv::Mat::getDefaultAllocator();
-  const long mapped0 = image::huge_page_buffers_mapped();
-  image::Features huge;
+  const long mapped0 = image::prefaulted_buffers_mapped();
+  image::Features prefaulted;
   {
-    const image::ScopedHugePageAllocator scope;
-    EXPECT_EQ(cv::Mat::getDefaultAllocator(), image::huge_page_allocator());
-    huge = image::detect_sift(im, 2000, "texture");
+    const image::ScopedPrefaultedAllocator scope;
+    EXPECT_EQ(cv::Mat::getDefaultAllocator(), image::prefaulted_allocator());
+    prefaulted = image::detect_sift(im, 2000, "texture");
     // A Mat over the caller's own bytes stays the caller's (not mapped, not freed by the allocator).
     std::vector<float> own(std::size_t(1) << 20);
     const cv::Mat wrapped(1024, 1024, CV_32F, own.data());
@@ -210,12 +210,13 @@ TEST(ImageUnits, HugePagesHoldSiftsPyramidAndChangeNoResult) {
   }
   EXPECT_EQ(cv::Mat::getDefaultAllocator(), before);
 #if defined(__linux__)
-  EXPECT_GT(image::huge_page_buffers_mapped(), mapped0);
+  EXPECT_GT(image::prefaulted_buffers_mapped(), mapped0);
 #endif
+  EXPECT_EQ(image::prefaulted_bytes_cached(), 0u);  // the last scope closed: nothing kept mapped
   // A large Mat made under the scope keeps OpenCV's dense layout and is freed by its allocator after it.
   cv::Mat big;
   {
-    const image::ScopedHugePageAllocator scope;
+    const image::ScopedPrefaultedAllocator scope;
     big = cv::Mat(1200, 1000, CV_32FC3, cv::Scalar(1, 2, 3));
   }
   EXPECT_EQ(big.step[0], 1000u * 12u);
@@ -223,10 +224,46 @@ TEST(ImageUnits, HugePagesHoldSiftsPyramidAndChangeNoResult) {
   EXPECT_TRUE(big.isContinuous());
   EXPECT_EQ(cv::sum(big)[2], 3.0 * 1200 * 1000);
   big.release();
-  ASSERT_EQ(huge.points.size(), plain.points.size());
+  ASSERT_EQ(prefaulted.points.size(), plain.points.size());
   ASSERT_GT(plain.points.size(), 100u);
-  for (std::size_t k = 0; k < plain.points.size(); ++k) EXPECT_EQ(huge.points[k], plain.points[k]) << k;
-  EXPECT_EQ(cv::norm(huge.descriptors, plain.descriptors, cv::NORM_INF), 0.0);
+  for (std::size_t k = 0; k < plain.points.size(); ++k) EXPECT_EQ(prefaulted.points[k], plain.points[k]) << k;
+  EXPECT_EQ(cv::norm(prefaulted.descriptors, plain.descriptors, cv::NORM_INF), 0.0);
+}
+
+TEST(ImageUnits, PrefaultedBuffersAreReusedWithinAScope) {
+  // A batch's next image of the same size builds a pyramid of the same level sizes: under one scope its
+  // buffers come back from the pool (no new mapping), with the same result; the pool is emptied when the
+  // scope closes.
+  image::LoadedImage im;
+  im.gray = cv::Mat(480, 640, CV_8UC1);
+  cv::RNG rng(11);
+  rng.fill(im.gray, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(im.gray, im.gray, cv::Size(0, 0), 1.5);
+  im.width = im.gray.cols;
+  im.height = im.gray.rows;
+  const image::Features plain = image::detect_sift(im, 2000, "texture");
+  {
+    const image::ScopedPrefaultedAllocator scope;
+    const long mapped0 = image::prefaulted_buffers_mapped();
+    const image::Features first = image::detect_sift(im, 2000, "texture");
+    const long mapped = image::prefaulted_buffers_mapped();
+#if defined(__linux__)
+    EXPECT_GT(image::prefaulted_bytes_cached(), 0u);
+#endif
+    const image::Features second = image::detect_sift(im, 2000, "texture");
+    // The pool keeps at most the peak of the live bytes, so the buffers released past the peak may be
+    // unmapped: most, not all, of the second pyramid comes from the pool.
+    const long first_new = mapped - mapped0, second_new = image::prefaulted_buffers_mapped() - mapped;
+#if defined(__linux__)
+    EXPECT_GT(first_new, 4);
+    EXPECT_LE(4 * second_new, first_new) << first_new << " then " << second_new;
+#endif
+    ASSERT_EQ(second.points.size(), plain.points.size());
+    for (std::size_t k = 0; k < plain.points.size(); ++k) EXPECT_EQ(second.points[k], plain.points[k]) << k;
+    EXPECT_EQ(cv::norm(second.descriptors, plain.descriptors, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(first.descriptors, plain.descriptors, cv::NORM_INF), 0.0);
+  }
+  EXPECT_EQ(image::prefaulted_bytes_cached(), 0u);
 }
 
 TEST(ImageUnits, GuidedMatchingKeepsEveryConsistentPartnerInsideTheBand) {
