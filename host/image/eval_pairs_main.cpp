@@ -334,12 +334,13 @@ int main(int argc, char** argv) {
       double pl_median = NAN, pl_worst = NAN;
       std::string pl_failure;
       if (recompute || !poselib.empty()) {
-        // Our default front end's putative matches (same code and options as `lmhls refine`).
+        // Our default front end's putative matches (same code and options as `lmhls refine`, its size
+        // policy included).
         const lmhls::image::PairOptions o;
-        const lmhls::image::Features f1 = lmhls::image::detect_sift(lmhls::image::load_grayscale(c.image1, 0),
-                                                                    o.max_features, c.image1);
-        const lmhls::image::Features f2 = lmhls::image::detect_sift(lmhls::image::load_grayscale(c.image2, 0),
-                                                                    o.max_features, c.image2);
+        const lmhls::image::Features f1 = lmhls::image::detect_sift(
+            lmhls::image::load_grayscale(c.image1, o.max_size), o.max_features, c.image1);
+        const lmhls::image::Features f2 = lmhls::image::detect_sift(
+            lmhls::image::load_grayscale(c.image2, o.max_size), o.max_features, c.image2);
         const std::vector<Match> m = lmhls::image::match_features(f1, f2, o.match).matches;
         const lmhls::image::InitMethod methods[4] = {
             lmhls::image::InitMethod::kRansac, lmhls::image::InitMethod::kLmeds, lmhls::image::InitMethod::kMagsac,
