@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -185,16 +186,21 @@ TEST(ImageUnits, DownscaleMapsCoordinatesBack) {
   EXPECT_DOUBLE_EQ(image::to_original(199.0, half.scale_x), 398.5);
 }
 
-TEST(ImageUnits, PrefaultedBuffersHoldSiftsPyramidAndChangeNoResult) {
-  // A 640 x 480 texture: SIFT's doubled base level is 1280 x 960 floats, 4.9 MB, above the 2 MiB from which
-  // the allocator maps buffers itself, so the pyramid's levels are its buffers.
+// A 640 x 480 blurred noise texture: SIFT's doubled base level is 1280 x 960 floats, 4.9 MB, above the
+// 2 MiB from which the prefaulted allocator maps buffers itself, so the pyramid's levels are its buffers.
+image::LoadedImage noise_texture(std::uint64_t seed) {
   image::LoadedImage im;
   im.gray = cv::Mat(480, 640, CV_8UC1);
-  cv::RNG rng(7);
+  cv::RNG rng(seed);
   rng.fill(im.gray, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(im.gray, im.gray, cv::Size(0, 0), 1.5);
   im.width = im.gray.cols;
   im.height = im.gray.rows;
+  return im;
+}
+
+TEST(ImageUnits, PrefaultedBuffersHoldSiftsPyramidAndChangeNoResult) {
+  const image::LoadedImage im = noise_texture(7);
   const image::Features plain = image::detect_sift(im, 2000, "texture");
   cv::MatAllocator* const before = cv::Mat::getDefaultAllocator();
   const long mapped0 = image::prefaulted_buffers_mapped();
@@ -234,13 +240,7 @@ TEST(ImageUnits, PrefaultedBuffersAreReusedWithinAScope) {
   // A batch's next image of the same size builds a pyramid of the same level sizes: under one scope its
   // buffers come back from the pool (no new mapping), with the same result; the pool is emptied when the
   // scope closes.
-  image::LoadedImage im;
-  im.gray = cv::Mat(480, 640, CV_8UC1);
-  cv::RNG rng(11);
-  rng.fill(im.gray, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(im.gray, im.gray, cv::Size(0, 0), 1.5);
-  im.width = im.gray.cols;
-  im.height = im.gray.rows;
+  const image::LoadedImage im = noise_texture(11);
   const image::Features plain = image::detect_sift(im, 2000, "texture");
   {
     const image::ScopedPrefaultedAllocator scope;
