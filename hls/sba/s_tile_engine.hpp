@@ -14,7 +14,7 @@
 // U*_j (diagonal tiles) or from 0, FoldWidth cells per clock. Useful work: 81 * 3 = 243 MACs per term (see
 // sba_cycle_model.hpp for cycles, bytes and utilisation).
 //
-// Two forms share that datapath (s_tile_mac, s_tile_fold_cell):
+// Two forms share that datapath (s_tile_products and the lane fold's tree):
 // - s_tile_engine: flat scalar arrays indexed by observation (the layout of sba_layout.hpp), for the host
 //   and C-simulation at any size. It reads 27 + 27 scalars per term, so behind an m_axi port of one
 //   scalar per clock it could not run at its II: it is not what the vendor tops synthesize.
@@ -25,7 +25,10 @@
 //   pair of the row reuses them (a Y_ij is needed by every pair (j, k) whose cameras share point i). Per
 //   term only the W_ik block (2 words in float, 4 in double) and an 8-byte index record arrive, which
 //   fits one word per clock at TermII >= 2 (float) / >= 4 (double). Finished tiles leave through their own
-//   bundle, one word per clock.
+//   bundle, one word per clock. Its L partial sums rotate through registers (add_to_rotating_lanes,
+//   lane_schedules.hpp): every term adds to the front lane and the sum goes to the back, so no lane is
+//   chosen at run time on the adders' feedback path (AMD's AR 62859 idiom); the flat form indexes its
+//   lanes, the cheaper form on a CPU.
 // Given the same layout and parameters both forms do the same operations in the same order, so their
 // tiles are bit-identical (STilePacked in testbench/sba/sba_hw_model_test.cpp).
 #pragma once
@@ -44,9 +47,9 @@ namespace sba {
 // and stores it one 512-bit word per clock, so the fold never asks the output port for 9 words per clock.
 constexpr int kSTileFoldWidth = 9;
 
-// One term into lane `lane`: acc[lane][9r + c] += Y[r,:] . W[c,:] (81 cells, 243 multipliers).
-template <class T, int L, int Cnp = kCnp>
-inline void s_tile_mac(T acc[L][u_block(Cnp)], int lane, const T y[w_block(Cnp)], const T w[w_block(Cnp)]) {
+// One term's products: v[9r + c] = Y[r,:] . W[c,:] (81 cells, 243 multipliers).
+template <class T, int Cnp = kCnp>
+inline void s_tile_products(const T y[w_block(Cnp)], const T w[w_block(Cnp)], T v[u_block(Cnp)]) {
 #pragma HLS INLINE
 STileMacRows:
   for (int r = 0; r < Cnp; ++r) {
@@ -55,8 +58,21 @@ STileMacRows:
   STileMacCols:
     for (int c = 0; c < Cnp; ++c) {
 #pragma HLS UNROLL
-      acc[lane][Cnp * r + c] += y0 * w[3 * c] + y1 * w[3 * c + 1] + y2 * w[3 * c + 2];
+      v[Cnp * r + c] = y0 * w[3 * c] + y1 * w[3 * c + 1] + y2 * w[3 * c + 2];
     }
+  }
+}
+
+// One term into lane `lane` (the flat form's indexed lanes): acc[lane][e] += v[e].
+template <class T, int L, int Cnp = kCnp>
+inline void s_tile_mac(T acc[L][u_block(Cnp)], int lane, const T y[w_block(Cnp)], const T w[w_block(Cnp)]) {
+#pragma HLS INLINE
+  T v[u_block(Cnp)];
+  s_tile_products<T, Cnp>(y, w, v);
+STileMacCells:
+  for (int e = 0; e < u_block(Cnp); ++e) {
+#pragma HLS UNROLL
+    acc[lane][e] += v[e];
   }
 }
 
@@ -65,6 +81,14 @@ template <class T, int L, int Cnp = kCnp>
 inline T s_tile_fold_cell(const T acc[L][u_block(Cnp)], int e, bool diagonal, T u) {
 #pragma HLS INLINE
   return (diagonal ? u : T(0)) - fold_lane_entry<T, u_block(Cnp), L>(acc, e);
+}
+
+// The same cell from rotating lanes (add_to_rotating_lanes) after terms whose count is next mod L: the lanes
+// are put back in class order before the same tree, so the cell is the indexed form's to the bit.
+template <class T, int L, int Cnp = kCnp>
+inline T s_tile_fold_rotating_cell(const T acc[L][u_block(Cnp)], int next, int e, bool diagonal, T u) {
+#pragma HLS INLINE
+  return (diagonal ? u : T(0)) - fold_rotating_lane_entry<T, u_block(Cnp), L>(acc, next, e);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -362,8 +386,11 @@ STilePackedPairs:
       T wb[kWBlock];
 #pragma HLS ARRAY_PARTITION variable=wb complete
       unpack_words<T, kWBlock, kBlock>(w + wbase, wb);
-      s_tile_mac<T, L>(acc, lane, ybuf[y_ok ? tm.y : 0], wb);
-      lane = (lane == L - 1) ? 0 : lane + 1;
+      T v[kUBlock];
+#pragma HLS ARRAY_PARTITION variable=v complete
+      s_tile_products<T>(ybuf[y_ok ? tm.y : 0], wb, v);
+      add_to_rotating_lanes<T, kUBlock, L>(acc, v);
+      lane = (lane == L - 1) ? 0 : lane + 1;  // terms so far mod L: where the fold finds each class
     }
     const bool diagonal = (pr.j == pr.k);
   STilePackedFold:
@@ -372,7 +399,7 @@ STilePackedPairs:
     STilePackedFoldCells:
       for (int f = 0; f < FoldWidth; ++f) {
 #pragma HLS UNROLL
-        tile[e0 + f] = s_tile_fold_cell<T, L>(acc, e0 + f, diagonal, ubuf[e0 + f]);
+        tile[e0 + f] = s_tile_fold_rotating_cell<T, L>(acc, lane, e0 + f, diagonal, ubuf[e0 + f]);
       }
     }
   STileStore:
