@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <vector>
 
 #include "host/common/errors.hpp"
@@ -14,13 +13,7 @@
 namespace lmhls::colmap {
 namespace {
 
-// Nearest rotation (Frobenius norm): U diag(1, 1, det) V^T from the SVD.
-Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M) {
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
-  return svd.matrixU() * D * svd.matrixV().transpose();
-}
+using image::nearest_rotation;
 
 // Rotation angle from the quaternion, 2 atan2(|v|, |w|): accurate for small angles, where acos((tr - 1) / 2)
 // loses half the digits (an error of 1e-6 in the trace is 0.1 degrees).
@@ -43,26 +36,6 @@ void summarise(std::vector<double> v, double& mean, double& median, double& max)
 }
 
 }  // namespace
-
-TrueCamera read_strecha_camera(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(ExitCode::kInputMissing, path + ": cannot open for reading");
-  double v[24];
-  for (double& x : v)
-    if (!(in >> x) || !std::isfinite(x))
-      fail(ExitCode::kInputMalformed, path + ": expected 24 numbers (K, a zero line, R, C) in Strecha's format");
-  TrueCamera c;
-  Eigen::Matrix3d R_file;
-  for (int k = 0; k < 9; ++k) c.K(k / 3, k % 3) = v[k];
-  for (int k = 0; k < 9; ++k) R_file(k / 3, k % 3) = v[12 + k];
-  // The files print 6 significant digits, so R_file is orthonormal to ~1e-6 only: use the nearest rotation.
-  c.R = R_file.transpose();
-  c.C = Eigen::Vector3d(v[21], v[22], v[23]);
-  if (std::abs(c.R.determinant() - 1) > 1e-3 || (c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3)
-    fail(ExitCode::kInputMalformed, path + ": lines 5-7 are not a rotation");
-  c.R = nearest_rotation(c.R);
-  return c;
-}
 
 std::map<std::uint32_t, TrueCamera> read_strecha_cameras(const std::string& dir, const Model& model) {
   std::error_code ec;

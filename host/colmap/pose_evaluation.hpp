@@ -19,16 +19,14 @@
 #include <string>
 
 #include "host/colmap/colmap_model.hpp"
+#include "host/image/strecha_camera.hpp"
 
 namespace lmhls::colmap {
 
-struct TrueCamera {
-  Eigen::Matrix3d K, R;  // x ~ K (R X + t), R world-to-camera
-  Eigen::Vector3d C;     // centre
-};
+// A known camera: Strecha's format, read by host/image/strecha_camera.hpp.
+using TrueCamera = image::StrechaCamera;
+using image::read_strecha_camera;
 
-// Reads FILE in Strecha's format (../shared/data/README.md): K, a zero line, R_file (camera-to-world), C, size.
-TrueCamera read_strecha_camera(const std::string& path);
 // DIR/NAME.camera for every image of `model` that has one; images without a file are left out.
 std::map<std::uint32_t, TrueCamera> read_strecha_cameras(const std::string& dir, const Model& model);
 

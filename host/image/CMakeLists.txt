@@ -10,6 +10,7 @@ add_library(lmhls_image STATIC
   image_io.cpp
   pair_pipeline.cpp
   pair_truth.cpp
+  strecha_camera.cpp
   render_scene.cpp
   robust_init.cpp
 )

@@ -21,28 +21,11 @@ std::vector<Match> read_annotated_matches(const std::string& path) {
   return out;
 }
 
-StrechaCamera read_strecha_camera(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(ExitCode::kInputMissing, path + ": cannot open");
-  StrechaCamera c;
-  Matrix3d R_file;
-  Vector3d C;
-  double zero;
-  for (int k = 0; k < 9; ++k) in >> c.K(k / 3, k % 3);
-  for (int k = 0; k < 3; ++k) in >> zero;
-  for (int k = 0; k < 9; ++k) in >> R_file(k / 3, k % 3);
-  for (int k = 0; k < 3; ++k) in >> C(k);
-  in >> c.width >> c.height;
-  if (!in || !c.K.allFinite() || c.width <= 1 || c.height <= 1 || std::abs(c.K.determinant()) < 1e-12)
-    fail(ExitCode::kInputMalformed, path + ": not a Strecha .camera file");
-  c.R = R_file.transpose();
-  c.t = -c.R * C;
-  return c;
-}
-
 PairTruth calibrated_truth(const StrechaCamera& a, const StrechaCamera& b) {
+  if (a.width <= 1 || b.width <= 1)
+    fail(ExitCode::kInputMalformed, "a calibrated pair's .camera files need the image size (line 9)");
   const Matrix3d R = b.R * a.R.transpose();
-  const Vector3d t = b.t - R * a.t;
+  const Vector3d t = b.t() - R * a.t();
   Matrix3d tx;
   tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
   PairTruth truth;

@@ -4,8 +4,8 @@
 // - Annotated pairs (`<name>_pts.txt`, rows `x1 y1 1 x2 y2 1 flag`): the flag-1 rows are hand-picked true
 //   correspondences. Error of an F: the RMS over them of the symmetric epipolar distance sqrt(d1^2 + d2^2)
 //   (d1, d2 the point-to-epipolar-line distances in the two images; the core's f_i).
-// - Calibrated pairs (Strecha's `.camera` files: K; R_file camera-to-world; centre C; image size): with
-//   R = R_file^T and t = -R C the camera is K [R | t], and the true F of views a -> b is
+// - Calibrated pairs (Strecha's `.camera` files, strecha_camera.hpp): with the cameras K [R | t], the true F
+//   of views a -> b is
 //   F = K_b^-T [t_ab]x R_ab K_a^-1, R_ab = R_b R_a^T, t_ab = t_b - R_ab t_a. Error of an F: Zhang's
 //   symmetric distance. Points are drawn uniformly in image 1 and their partners uniformly on the true
 //   epipolar segment inside image 2; each pair scores the mean of its two point-to-line distances under F.
@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "host/image/strecha_camera.hpp"
 #include "host/rfm/refine.hpp"
 
 namespace lmhls {
@@ -31,17 +32,10 @@ struct PairTruth {
   int width1 = 0, height1 = 0, width2 = 0, height2 = 0;
 };
 
-struct StrechaCamera {
-  Eigen::Matrix3d K, R;
-  Eigen::Vector3d t;
-  int width = 0, height = 0;
-};
-
 // The flag-1 rows of a `_pts.txt` file (empty if there are none or the file cannot be read).
 std::vector<Match> read_annotated_matches(const std::string& path);
-// A Strecha `.camera` file; throws UserError (exit 5) naming the file when it is not one.
-StrechaCamera read_strecha_camera(const std::string& path);
-// The truth of the calibrated pair a -> b.
+// The truth of the calibrated pair a -> b (host/image/strecha_camera.hpp); throws UserError (kInputMalformed)
+// when a camera has no image size.
 PairTruth calibrated_truth(const StrechaCamera& a, const StrechaCamera& b);
 // The error of F against the truth (annotated if F_true is empty), in pixels; the header says how.
 double f_error_px(const Eigen::Matrix3d& F, const PairTruth& truth);
