@@ -53,32 +53,38 @@ void unmap(void* p, std::size_t bytes) {
 // never holds more than twice what SIFT needed at its peak; emptied when the last scope ends.
 class Pool {
  public:
+  // The mapping and unmapping happen outside the lock: a MAP_POPULATE of a pyramid level takes milliseconds,
+  // and the other image's SIFT allocates meanwhile.
   void* take(std::size_t bytes) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = free_.find(bytes);
-    void* p = nullptr;
-    if (it != free_.end()) {
-      p = it->second;
-      free_.erase(it);
-      cached_ -= bytes;
-    } else {
-      p = map_prefaulted(bytes);
-      if (p == nullptr) return nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = free_.find(bytes);
+      if (it != free_.end()) {
+        void* p = it->second;
+        free_.erase(it);
+        cached_ -= bytes;
+        note_live(bytes);
+        return p;
+      }
     }
-    live_ += bytes;
-    if (live_ > high_water_) high_water_ = live_;
+    void* p = map_prefaulted(bytes);
+    if (p == nullptr) return nullptr;
+    std::lock_guard<std::mutex> lock(mutex_);
+    note_live(bytes);
     return p;
   }
 
   void give_back(void* p, std::size_t bytes) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    live_ -= bytes;
-    if (scopes_ > 0 && cached_ + bytes <= high_water_) {
-      free_.emplace(bytes, p);
-      cached_ += bytes;
-    } else {
-      unmap(p, bytes);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      live_ -= bytes;
+      if (scopes_ > 0 && cached_ + bytes <= high_water_) {
+        free_.emplace(bytes, p);
+        cached_ += bytes;
+        return;
+      }
     }
+    unmap(p, bytes);
   }
 
   void scope_opened() {
@@ -100,6 +106,11 @@ class Pool {
   }
 
  private:
+  void note_live(std::size_t bytes) {  // under the lock
+    live_ += bytes;
+    if (live_ > high_water_) high_water_ = live_;
+  }
+
   std::mutex mutex_;
   std::multimap<std::size_t, void*> free_;
   std::size_t live_ = 0, cached_ = 0, high_water_ = 0;
