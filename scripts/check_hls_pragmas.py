@@ -20,7 +20,7 @@ import re
 import sys
 
 sys.dont_write_bytecode = True  # keep scripts/ free of __pycache__
-from hls_source_lib import blank_comments_and_strings, hls_files, logical_pragma_lines, report
+from hls_source_lib import blank_comments_and_strings, hls_files, line_of, logical_pragma_lines, matching_close, report
 
 INT = "int"
 NAME = "name"
@@ -179,6 +179,47 @@ def check_pragma(body):
     return problems
 
 
+# Rotating lanes (hls/common/accumulator.hpp) move every partial one place a trip: dependences of distance 1,
+# which a DEPENDENCE pragma on the lanes ('inter distance=Lanes', 'inter false') would tell the tool to
+# ignore. A lane variable is the first argument of add_to_rotating_lanes / rotate_point_lanes, or a
+# LaneAccumulator (its .lane).
+ROTATING_CALL = re.compile(r"\b(?:add_to_rotating_lanes|rotate_point_lanes)\s*<[^;()]*>\s*\(\s*(\w+)")
+LANE_ACCUMULATOR = re.compile(r"\bLaneAccumulator\s*<[^;()]*>\s+(\w+)\s*;")
+DEPENDENCE_ON = re.compile(r"#\s*pragma\s+HLS\s+dependence\b[^\n]*\bvariable\s*=\s*(\w+)", re.I)
+
+
+def enclosing_blocks(text, pos):
+    """(open, close) of every brace block around pos, innermost first."""
+    blocks, stack = [], []
+    for i, ch in enumerate(text[:pos]):
+        if ch == "{":
+            stack.append(i)
+        elif ch == "}" and stack:
+            stack.pop()
+    for start in reversed(stack):
+        blocks.append((start, matching_close(text, start)))
+    return blocks
+
+
+def rotating_lane_dependences(path, text):
+    """A DEPENDENCE pragma on a rotating-lane variable inside a loop body that rotates it."""
+    findings = []
+    uses = [(m.start(), m.group(1)) for m in ROTATING_CALL.finditer(text)]
+    for m in LANE_ACCUMULATOR.finditer(text):
+        uses += [(a.start(), m.group(1)) for a in re.finditer(r"\b%s\s*\.\s*add\s*\(" % m.group(1), text)]
+    for pos, var in uses:
+        for start, close in enclosing_blocks(text, pos):
+            head = text[max(0, start - 300):start]
+            if not re.search(r"\bfor\s*\([^{};]*;[^{};]*;[^{}]*\)\s*$", head):
+                continue  # only loop bodies carry the pipeline's pragmas
+            for d in DEPENDENCE_ON.finditer(text, start, close if close > 0 else len(text)):
+                if d.group(1) == var:
+                    findings.append("%s:%d: '#pragma HLS dependence variable=%s' on rotating lanes: their moves are "
+                                    "dependences of distance 1, which the pragma would let the tool ignore"
+                                    % (path, line_of(text, d.start()), var))
+    return sorted(set(findings))
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__, file=sys.stderr)
@@ -200,6 +241,7 @@ def main():
                 continue
             for p in check_pragma(m.group(2)):
                 findings.append("%s:%d: %s" % (path, line, p))
+        findings += rotating_lane_dependences(path, text)
         raw = open(path, encoding="utf-8", errors="replace").read()
         for m in re.finditer(r"_Pragma\s*\(\s*\"\s*HLS\s+([^\"]*)\"", raw, re.I):
             line = raw.count("\n", 0, m.start()) + 1

@@ -60,80 +60,155 @@ inline T tree_sum(const T v[N]) {
   return TreeSum<T, N>::of(v);
 }
 
-// A running sum kept in Lanes partial sums, one per class i mod Lanes of the terms, that rotate through
-// a shift register: add() adds its term to the partial sum at the end (lane[Lanes - 1], last updated Lanes
-// terms ago), puts the result at the front and moves every other partial one place on. Every index is a
-// constant, so the adder reads and writes fixed registers, with no run-time lane multiplexer in front of
-// it (the static-lane form of the floating-point accumulation idiom), and the recurrence through the adder
-// spans Lanes iterations, >= its latency: a caller's loop pipelines at II = 1 with no DEPENDENCE pragma.
-// After term i, position p holds the partial of class (i - p) mod Lanes (by induction: the front gets the
-// old end's class, i - Lanes = i mod Lanes, plus term i; position k gets old k - 1's, (i - 1) - (k - 1)).
-// sum() puts the classes back in order, the one run-time index, read once after the loop, and folds them
-// with tree_reduce: the result is that of a round-robin over fixed lanes, bit for bit.
+// Static-lane accumulation: N running sums, each kept in Lanes partial sums (term t of a sum goes to the
+// partial of class t mod Lanes), the partials held as a shift register rather than an indexed array.
+// Each term adds to the front place; the new partial goes to the back while every other place moves one
+// forward. Every index is a constant, so the adders read and write fixed registers with no run-time lane
+// multiplexer on their feedback path (the static-lane form of the floating-point accumulation idiom, AMD
+// AR 62859), and a partial returns to the front Lanes terms after it left it: at II clocks a term, the
+// recurrence through an adder spans Lanes x II clocks, which covers its latency when Lanes >= the adder
+// latency, so a caller's loop pipelines with no DEPENDENCE pragma. It must not carry one on the lanes
+// either: each move is a dependence of distance 1, which "inter distance=Lanes" would tell the tool to
+// ignore (a move scheduled before the previous trip's sum is written reads a stale partial).
+//
+// Where class c is: after n terms it sits at place (c - n) mod Lanes (by induction: the front's partial,
+// of class n mod Lanes, takes term n and goes to the back, place Lanes - 1 = (n - (n + 1)) mod Lanes; every
+// other place p moves to p - 1). fold_rotating_lane_entry puts the classes back in order (the one
+// run-time index, read once after the loop) and folds them with tree_reduce, so the sum is that of a
+// round-robin over fixed lanes, bit for bit.
+//
+// The other static-lane form, by blocks: where a loop reads its terms from arrays, a pipelined trip takes
+// Lanes consecutive terms with the lane loop unrolled, so each copy's lane index is a constant
+// (sum_in_lane_blocks below, strided_dot and the RFM Cauchy pass; the RFM fused pass, whose trip feeds
+// every sum of J^T W J at once, hls/rfm/rfm_objective_stream.hpp). In
+// C-simulation its lanes are contiguous and vectorise, where the shift register's moves would not. Every
+// shipped top's lane-parallel sums take one of the two forms; the indexed lanes left (the flat kernels'
+// lane_schedules.hpp, the flat S-tile engine, schur_diagonal_blocks, the PCG tile product) are in kernels
+// the host runs in C-simulation and no top ships.
+// All Lanes partial sums of N entries to zero (registers: every index a constant).
+template <class T, int N, int Lanes>
+inline void clear_lanes(T acc[Lanes][N]) {
+LanesClear:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+  LanesClearEntries:
+    for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+      acc[l][e] = T(0);
+    }
+  }
+}
+
+template <class T, int N, int Lanes>
+inline void add_to_rotating_lanes(T acc[Lanes][N], const T v[N]) {
+  static_assert(Lanes >= 1, "an accumulator needs at least one lane");
+  T sum[N];
+RotatingLanesAdd:
+  for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+    sum[e] = acc[0][e] + v[e];
+  }
+RotatingLanesShift:
+  for (int q = 0; q < Lanes - 1; ++q) {
+#pragma HLS UNROLL
+  RotatingLanesShiftEntries:
+    for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+      acc[q][e] = acc[q + 1][e];
+    }
+  }
+RotatingLanesBack:
+  for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+    acc[Lanes - 1][e] = sum[e];
+  }
+}
+
+// Sum e of rotating lanes that took n terms (next = n mod Lanes): its classes in order, folded by
+// tree_reduce (the lane of term 0 first).
+template <class T, int N, int Lanes>
+inline T fold_rotating_lane_entry(const T acc[Lanes][N], int next, int e) {
+  T v[Lanes];
+RotatingLanesOrder:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+    v[l] = acc[(l + Lanes - next) % Lanes][e];
+  }
+  return tree_reduce<T, Lanes>(v);
+}
+
+// One running sum in rotating lanes (N = 1), with its count of terms mod Lanes.
 template <class T, int Lanes>
 struct LaneAccumulator {
-  static_assert(Lanes >= 1, "an accumulator needs at least one lane");
-  T lane[Lanes];
+  T lane[Lanes][1];
   int next;  // the class of the next term (terms added, mod Lanes)
 
   void clear() {
   ClearLanes:
     for (int k = 0; k < Lanes; ++k) {
 #pragma HLS UNROLL
-      lane[k] = T(0);
+      lane[k][0] = T(0);
     }
     next = 0;
   }
 
   void add(const T& term) {
-    const T s = lane[Lanes - 1] + term;
-  RotateLanes:
-    for (int k = Lanes - 1; k > 0; --k) {
-#pragma HLS UNROLL
-      lane[k] = lane[k - 1];
-    }
-    lane[0] = s;
+    add_to_rotating_lanes<T, 1, Lanes>(lane, &term);
     next = (next == Lanes - 1) ? 0 : next + 1;
   }
 
-  T sum() const {
-    T by_class[Lanes];
-  OrderLanes:
-    for (int c = 0; c < Lanes; ++c) {
-#pragma HLS UNROLL
-      const int p = next - 1 - c;  // in [-Lanes, Lanes - 2]
-      by_class[c] = lane[p < 0 ? p + Lanes : p];
-    }
-    return tree_reduce<T, Lanes>(by_class);
-  }
+  T sum() const { return fold_rotating_lane_entry<T, 1, Lanes>(lane, next, 0); }
 };
 
-// Many running sums fed in the same clock (every entry of J_i^T J_i in the RFM fused pass) are kept as a
-// plain array acc[sum][lane] indexed by the pipelined loop's own lane index: see
-// RfmStreamObjective::residuals_and_normal_equations (hls/rfm/rfm_objective_stream.hpp), which carries
-// the DEPENDENCE pragma and its proof where the lane is chosen at run time.
-
-// sum_{k < count} a[k * sa] * b[k * sb], one product per clock into Lanes partial sums folded by the adder
-// tree; count <= MaxN (sa = dim walks a column of a row-major matrix).
-template <class T, int MaxN, int Lanes>
-inline T strided_dot(const T* a, int sa, const T* b, int sb, int count) {
+// sum_{k < count} term(k), count <= MaxN, a term every TermII clocks into Lanes partial sums folded by the
+// adder tree, in static lanes by blocks: a pipelined trip takes Lanes consecutive terms, the lane loop
+// unrolled so each copy adds into a lane whose index is a constant, and a lane's next update is one trip,
+// Lanes x TermII clocks, later (Lanes >= the adder latency). A trip's terms share one datapath Lanes x
+// TermII ways (II = Lanes x TermII), so the loop has the operators and the clocks of one term every
+// TermII clocks: depth + TermII (Lanes ceil(count / Lanes) - 1).
+// Term k goes to lane k mod Lanes (a partly filled last trip leaves the other lanes alone) and the lanes
+// are folded in order: the round-robin's sum, bit for bit. Term is a functor T operator()(int k) const.
+template <class T, int MaxN, int Lanes, int TermII = 1, class Term>
+inline T sum_in_lane_blocks(int count, const Term& term) {
+  constexpr int kTripII = Lanes * TermII;
+  (void)kTripII;  // used by the pragma only
+  constexpr int kMaxBlocks = (MaxN + Lanes - 1) / Lanes;
+  (void)kMaxBlocks;  // used by the pragma only
   T partial[Lanes];
 #pragma HLS ARRAY_PARTITION variable=partial complete
-DotClear:
+LaneBlocksClear:
   for (int l = 0; l < Lanes; ++l) {
 #pragma HLS UNROLL
     partial[l] = T(0);
   }
-  int lane = 0;
-DotTerms:
-  for (int k = 0; k < count; ++k) {
-#pragma HLS LOOP_TRIPCOUNT min=0 max=MaxN
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=partial inter distance=Lanes true
-    partial[lane] += a[k * sa] * b[k * sb];
-    lane = (lane == Lanes - 1) ? 0 : lane + 1;
+  const int blocks = (count + Lanes - 1) / Lanes;
+LaneBlocks:
+  for (int q = 0; q < blocks; ++q) {
+#pragma HLS LOOP_TRIPCOUNT min=0 max=kMaxBlocks
+#pragma HLS PIPELINE II=kTripII
+  LaneBlocksLanes:
+    for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+      const int k = q * Lanes + l;
+      if (k < count) partial[l] += term(k);
+    }
   }
   return tree_reduce<T, Lanes>(partial);
+}
+
+template <class T>
+struct StridedProduct {
+  const T* a;
+  int sa;
+  const T* b;
+  int sb;
+  T operator()(int k) const { return a[k * sa] * b[k * sb]; }
+};
+
+// sum_{k < count} a[k * sa] * b[k * sb] (sa = dim walks a column of a row-major matrix), count <= MaxN.
+template <class T, int MaxN, int Lanes>
+inline T strided_dot(const T* a, int sa, const T* b, int sb, int count) {
+  return sum_in_lane_blocks<T, MaxN, Lanes>(count, StridedProduct<T>{a, sa, b, sb});
 }
 
 // sum_{i < n} a[i] * b[i], one product per clock into Lanes partial sums. n <= MaxN.

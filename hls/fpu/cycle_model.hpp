@@ -27,11 +27,14 @@ constexpr long accumulator_ii(int lanes) {
   return lanes >= Fpu::kAddLatency ? 1 : ceil_div(Fpu::kAddLatency, lanes);
 }
 
-// Cycles of one inner product of length n (multiply feeding an L-lane accumulator, then the tree).
+// Cycles of one inner product of length n as strided_dot runs it (hls/common/accumulator.hpp): ceil(n / L)
+// trips of L products, a trip every L clocks (every L x accumulator_ii clocks when L is below the adder
+// latency), the last product of a trip entering L - 1 clocks after its first; then the tree.
 template <class Fpu>
 constexpr long inner_product_cycles(long n, int lanes) {
   return n <= 0 ? 0
-                : accumulator_ii<Fpu>(lanes) * (n - 1) + Fpu::kMulLatency + Fpu::kAddLatency +
+                : pipelined_loop_cycles(Fpu::kMulLatency + Fpu::kAddLatency + (lanes - 1),
+                                        lanes * accumulator_ii<Fpu>(lanes), ceil_div(n, lanes)) +
                       FpuStructure<Fpu>::reduction_depth(lanes);
 }
 

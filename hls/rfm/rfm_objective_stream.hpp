@@ -220,7 +220,9 @@ struct RfmStreamObjective {
   static constexpr int Lanes = Traits::kPassLanes;
   static constexpr int kMatchII = Traits::kMatchII;
   static_assert(Lanes >= FpuStructure<typename Traits::Fpu>::kAccumulatorLanes,
-                "the DEPENDENCE pragma of the fused pass needs lanes >= adder latency");
+                "a lane of the fused pass is updated once a block: the block must span the adder latency");
+  // The fused pass's and the Cauchy pass's block loops: Lanes matches a trip, kMatchII clocks each.
+  static constexpr int kBlockII = Lanes * kMatchII;
   static_assert(Lanes % RfmMatchWord<T>::kMatchesPerWord == 0, "a block of lanes holds whole match words");
   using Buffer = RfmMatchBuffer<T, MaxMatches, Lanes>;
   static constexpr int kMaxBlocks = Buffer::kPadded / Lanes;
@@ -299,12 +301,18 @@ struct RfmStreamObjective {
 
   // The fused pass: cost = sum rho(f^2), A = J^T W J and g = J^T W f at x, one match per clock.
   //
-  // Match i enters lane i mod Lanes of every sum (latency-hiding partial sums, hls/common/accumulator.hpp), written as blocks of Lanes
-  // matches: block b, lane j is match b Lanes + j. In hardware the two loops flatten into one pipeline
-  // of II = 1 (the inner loop has a constant trip count and the outer loop no other body: a semi-perfect
-  // nest, UG1399 "Loop Flattening"), the same schedule as a single loop over i. In C-simulation the inner
-  // loop runs over consecutive entries of each coordinate array and of each sum's lanes, which the
-  // compiler turns into SIMD code (Lanes is a multiple of the SIMD width, see rfm_traits.hpp).
+  // Match i enters lane i mod Lanes of every sum (latency-hiding partial sums, hls/common/accumulator.hpp),
+  // written as blocks of Lanes matches: block b, lane j is match b Lanes + j. The block loop is the
+  // pipeline, at II = Lanes x kMatchII (kBlockII), and the lane loop is unrolled, so each copy of the
+  // datapath adds into lanes whose index is a constant (static lanes: no run-time lane multiplexer on the
+  // adders' feedback path, AMD AR 62859, and no DEPENDENCE pragma), and lane j's next update is one block
+  // later, Lanes x kMatchII >= the adder latency clocks (static_assert above). The copies share operators
+  // kBlockII ways, as the loop at II = kMatchII shares them kMatchII ways, so the datapath and the match
+  // rate are those of one match per kMatchII clocks: copy j starts j kMatchII clocks into the block, and
+  // the loop takes depth + kMatchII (padded - 1) clocks, the figure rfm_cycle_model.hpp prices. In
+  // C-simulation the lane loop runs over consecutive entries of each coordinate array and of each sum's
+  // lanes, which the compiler turns into SIMD code (Lanes is a multiple of the SIMD width, see
+  // rfm_traits.hpp).
   // The residuals go to the objective's own padded buffer (the Cauchy cost reads them; the LM core's
   // f is not needed on the fused path, lm_core.hpp).
   T residuals_and_normal_equations(const State& x, T[MaxMatches], RobustLoss loss, const T& scale,
@@ -328,15 +336,10 @@ struct RfmStreamObjective {
   StreamFusedBlocks:
     for (int b = 0; b < blocks; ++b) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxBlocks
+#pragma HLS PIPELINE II=kBlockII
     StreamFusedPass:
       for (int j = 0; j < Lanes; ++j) {
-#pragma HLS PIPELINE II=kMatchII
-        // The lane index j is a run-time value to the scheduler, so it sees a read-modify-write of acc
-        // in consecutive iterations and would schedule II = adder latency. There is none within the
-        // pipeline's reach: iteration (b, j) updates only lane j, the next update of lane j is
-        // iteration (b + 1, j), Lanes clocks later at II = 1, and Lanes >= the adder latency
-        // (static_assert above), so that write has completed before the read. Hence inter false.
-#pragma HLS DEPENDENCE variable=acc inter false
+#pragma HLS UNROLL
         const int i = b * Lanes + j;
         residual[i] = stream_accumulate_match<T, Lanes>(x.U, x.V, x.s, kd, a1, a2, b1, b2, m.x1[i], m.y1[i],
                                                         m.x2[i], m.y2[i], i < n, loss, sc, j, acc);
@@ -367,30 +370,18 @@ struct RfmStreamObjective {
     return loss == RobustLoss::kCauchy ? cauchy_cost(scale) : cost;
   }
 
-  // sum_i c^2 log(1 + f_i^2 / c^2) over the residuals of the last pass, through Lanes partial sums.
+  // rho(f_i^2) of the Cauchy loss for the residuals of the last pass.
+  struct CauchyTerm {
+    const T* residual;
+    T scale;
+    T operator()(int i) const { return robust_rho(RobustLoss::kCauchy, T(residual[i] * residual[i]), scale); }
+  };
+
+  // sum_i c^2 log(1 + f_i^2 / c^2) over the residuals of the last pass, in static lanes by blocks (a block
+  // of Lanes matches a trip, as the fused pass), a match every kMatchII clocks: the operators shared
+  // kMatchII ways and the clocks rfm_cycle_model.hpp prices.
   T cauchy_cost(const T& scale) const {
-    T partial[Lanes];
-#pragma HLS ARRAY_PARTITION variable=partial complete
-  CauchyClear:
-    for (int j = 0; j < Lanes; ++j) {
-#pragma HLS UNROLL
-      partial[j] = T(0);
-    }
-    const int blocks = (n + Lanes - 1) / Lanes;
-  CauchyBlocks:
-    for (int b = 0; b < blocks; ++b) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=kMaxBlocks
-    CauchyCost:
-      for (int j = 0; j < Lanes; ++j) {
-#pragma HLS PIPELINE II=1
-        // Lane j is updated every Lanes-th iteration, Lanes >= adder latency (see the fused pass).
-#pragma HLS DEPENDENCE variable=partial inter false
-        const int i = b * Lanes + j;
-        const T t = robust_rho(RobustLoss::kCauchy, T(residual[i] * residual[i]), scale);
-        partial[j] = partial[j] + (i < n ? t : T(0));
-      }
-    }
-    return tree_reduce<T, Lanes>(partial);
+    return sum_in_lane_blocks<T, Buffer::kPadded, Lanes, kMatchII>(n, CauchyTerm{residual, scale});
   }
 
   void output(const State& x, T F_out[9]) const {

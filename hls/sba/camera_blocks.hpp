@@ -123,7 +123,6 @@ CameraBlocksPackedCameras:
     for (int t = 0; t < counts[j]; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096 avg=kAvgObs
 #pragma HLS PIPELINE II=kTermII
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
       const long o = base + t;
       T rec[kRecordScalars], wb[kWBlock], p[kPointTermScalars], v[kCameraSums];
 #pragma HLS ARRAY_PARTITION variable=rec complete

@@ -125,6 +125,7 @@ SbaStatus jacobian_records_packed(int m, int np, const int obs_count[MaxCameras]
   int counts[MaxCameras];
   if (!load_call_counts<MaxCameras, MaxObs>(obs_count, m, counts)) return SbaStatus::kTooLarge;
   LaneAccumulator<CostSum, FpuStructure<CostFpu>::kAccumulatorLanes> acc;
+#pragma HLS ARRAY_PARTITION variable=acc.lane complete dim=0
   acc.clear();
   bool bad = false, finite = true;
   int base = 0;

@@ -25,20 +25,6 @@ constexpr int lanes_at_ii() {
   return (Fpu::kAddLatency + II - 1) / II;
 }
 
-// All Lanes partial sums of N entries to zero (registers: every index a constant).
-template <class T, int N, int Lanes>
-inline void clear_lanes(T acc[Lanes][N]) {
-LanesClear:
-  for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-  LanesClearEntries:
-    for (int e = 0; e < N; ++e) {
-#pragma HLS UNROLL
-      acc[l][e] = T(0);
-    }
-  }
-}
-
 // Entry e of the Lanes partial sums acc[.][e], folded by the adder tree (tree_reduce).
 template <class T, int N, int Lanes>
 inline T fold_lane_entry(const T acc[Lanes][N], int e) {
@@ -47,44 +33,6 @@ LanesFoldLanes:
   for (int l = 0; l < Lanes; ++l) {
 #pragma HLS UNROLL
     v[l] = acc[l][e];
-  }
-  return tree_reduce<T, Lanes>(v);
-}
-
-// Static-lane accumulation, the packed kernels' form of accumulate_lanes: the Lanes partial sums as a
-// shift register. Each term adds to the front lane, whose new sum goes to the back while every other lane
-// moves one place forward, so every index is a constant and no lane is chosen at run time on the adders'
-// feedback path (the idiom of AMD's AR 62859). After n terms, term t's lane is at place (t mod L - n) mod L.
-template <class T, int N, int Lanes>
-inline void add_to_rotating_lanes(T acc[Lanes][N], const T v[N]) {
-  T sum[N];
-RotatingLanesAdd:
-  for (int e = 0; e < N; ++e) {
-#pragma HLS UNROLL
-    sum[e] = acc[0][e] + v[e];
-  }
-RotatingLanesShift:
-  for (int q = 0; q < Lanes - 1; ++q) {
-#pragma HLS UNROLL
-  RotatingLanesShiftEntries:
-    for (int e = 0; e < N; ++e) acc[q][e] = acc[q + 1][e];
-  }
-RotatingLanesBack:
-  for (int e = 0; e < N; ++e) {
-#pragma HLS UNROLL
-    acc[Lanes - 1][e] = sum[e];
-  }
-}
-
-// Entry e of rotating lanes that took n terms (next = n mod Lanes), folded as accumulate_lanes folds its
-// lanes (the lane of term 0 first), so the sum is the template's to the bit.
-template <class T, int N, int Lanes>
-inline T fold_rotating_lane_entry(const T acc[Lanes][N], int next, int e) {
-  T v[Lanes];
-RotatingLanesOrder:
-  for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-    v[l] = acc[(l + Lanes - next) % Lanes][e];
   }
   return tree_reduce<T, Lanes>(v);
 }

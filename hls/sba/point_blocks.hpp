@@ -93,7 +93,6 @@ PointBlocksPackedTrips:
   for (long trip = 0; trip < trips; ++trip) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kAvgTrips
 #pragma HLS PIPELINE II=kTermII
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
     const int i = at.g + at.l;
     const bool live = i < n;
     const int len = live ? counts[i] : 0;

@@ -31,6 +31,7 @@ SbaStatus projection_error(int m, int n, const int cam_ptr[MaxCameras + 1], cons
   if (m < 0 || m > MaxCameras || n < 0 || n > MaxPoints || cam_ptr[m] > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<CostFpu>::kAccumulatorLanes;
   LaneAccumulator<CostSum, L> acc;
+#pragma HLS ARRAY_PARTITION variable=acc.lane complete dim=0
   acc.clear();
   bool finite = true;
 ProjectionCameras:

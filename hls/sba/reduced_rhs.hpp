@@ -167,7 +167,6 @@ ERhsPackedCameras:
     for (int t = 0; t < counts[j]; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=4096 avg=kAvgObs
 #pragma HLS PIPELINE II=kTermII
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
       const int o = base + t;
       const int i = obs_point[o];
       const bool ok = i >= 0 && i < np;

@@ -26,6 +26,7 @@ SbaStatus robust_cost(int nnz, const T error[MaxObs * kMnp], RobustLoss kind, T 
   if (nnz < 0 || nnz > MaxObs) return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<CostFpu>::kAccumulatorLanes;
   LaneAccumulator<CostSum, L> acc;
+#pragma HLS ARRAY_PARTITION variable=acc.lane complete dim=0
   acc.clear();
 RobustCostObservations:
   for (int o = 0; o < nnz; ++o) {

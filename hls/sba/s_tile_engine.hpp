@@ -377,7 +377,6 @@ STilePackedPairs:
     for (int t = pr.term_begin; t < pr.term_end; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxRowObs avg=kAvgTerms
 #pragma HLS PIPELINE II=TermII
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
       const STileTerm tm = terms[t];
       const bool y_ok = tm.y >= 0 && tm.y < pr.y_count;
       const bool w_ok = tm.w >= 0 && tm.w < MaxObs;

@@ -33,10 +33,18 @@ TEST(CycleModel, AccumulatorLanesAroundAdderLatency) {
   EXPECT_EQ(lmhls::accumulator_ii<F32>(L + 1), 1);
   const long n = 573;
   const auto tree = [](int lanes) { return lmhls::ceil_log2(lanes) * F32::kAddLatency; };
+  // strided_dot's static lanes by blocks: ceil(n / lanes) trips of `lanes` products, one trip every lanes x
+  // accumulator_ii clocks, its last product entering lanes - 1 clocks after its first, then the tree.
+  const auto blocks = [&](int lanes) { return (n + lanes - 1) / lanes; };
   EXPECT_EQ(lmhls::inner_product_cycles<F32>(n, L - 1),
-            lmhls::accumulator_ii<F32>(L - 1) * (n - 1) + F32::kMulLatency + F32::kAddLatency + tree(L - 1));
-  EXPECT_EQ(lmhls::inner_product_cycles<F32>(n, L), (n - 1) + F32::kMulLatency + F32::kAddLatency + tree(L));
-  EXPECT_EQ(lmhls::inner_product_cycles<F32>(n, L + 1), (n - 1) + F32::kMulLatency + F32::kAddLatency + tree(L + 1));
+            F32::kMulLatency + F32::kAddLatency + (L - 2) +
+                (L - 1) * lmhls::accumulator_ii<F32>(L - 1) * (blocks(L - 1) - 1) + tree(L - 1));
+  static_assert(L == 4, "the counts below are for an adder of latency 4");
+  // At lanes >= the latency: one product a clock, plus the padding of the last trip (573 = 4 x 143 + 1:
+  // three clocks; = 5 x 114 + 3: two).
+  EXPECT_EQ(lmhls::inner_product_cycles<F32>(n, L), (n - 1) + 3 + F32::kMulLatency + F32::kAddLatency + tree(L));
+  EXPECT_EQ(lmhls::inner_product_cycles<F32>(n, L + 1),
+            (n - 1) + 2 + F32::kMulLatency + F32::kAddLatency + tree(L + 1));
   // More lanes than needed buy nothing but a deeper tree.
   EXPECT_GT(lmhls::inner_product_cycles<F32>(n, L - 1), lmhls::inner_product_cycles<F32>(n, L));
   EXPECT_GE(lmhls::inner_product_cycles<F32>(n, L + 1), lmhls::inner_product_cycles<F32>(n, L));

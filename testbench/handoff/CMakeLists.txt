@@ -283,6 +283,8 @@ lmhls_add_reject_test(handoff_reject_pragma_value "type=cycle is not one of"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/bad_option_value.hpp)
 lmhls_add_reject_test(handoff_reject_pragma_removed "RESOURCE': removed from Vitis HLS"
   ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/removed_pragma.hpp)
+lmhls_add_reject_test(handoff_reject_pragma_rotating_dependence "dependence variable=acc' on rotating lanes"
+  ${py} ${scripts}/check_hls_pragmas.py ${broken_dir}/pragmas/dependence_on_rotating_lanes.hpp)
 # (5) generated scripts naming missing files / tops / sizes: generated from a broken list with the same
 #     templates, then checked.
 set(broken_scripts_dir ${CMAKE_BINARY_DIR}/handoff/vitis_broken)

@@ -45,20 +45,28 @@ TEST(Accumulator, MatchesNaiveSumDouble) {
 }
 
 // The rotating accumulator adds each term to the partial sum of its class i mod Lanes and folds the classes
-// in order: equal, bit for bit, to the round-robin over fixed lanes it replaces, on terms whose magnitudes
-// differ so much that any other grouping or order rounds differently.
+// in order, and strided_dot's trips of Lanes products add product k to lane k mod Lanes (a partly filled
+// last trip leaves the other lanes alone): both equal, bit for bit, the round-robin over fixed lanes, on
+// terms whose magnitudes differ so much that any other grouping or order rounds differently.
 template <class T, int Lanes>
 void check_round_robin_bits() {
-  for (int n = 0; n <= 4 * Lanes + 1; ++n) {
+  constexpr int kMaxN = 4 * Lanes + 1, kStride = 3;
+  for (int n = 0; n <= kMaxN; ++n) {
     T fixed[Lanes] = {};
+    T a[kStride * kMaxN] = {}, b[kMaxN] = {};
     lmhls::LaneAccumulator<T, Lanes> acc;
     acc.clear();
     for (int i = 0; i < n; ++i) {
       const T term = T(std::ldexp(1.0 + 0.37 * i, (i * 11) % 40 - 20)) * T(i % 3 == 0 ? -1 : 1);
       fixed[i % Lanes] = fixed[i % Lanes] + term;
       acc.add(term);
+      a[kStride * i] = term;  // products term x 1, exact
+      b[i] = T(1);
     }
-    EXPECT_EQ(acc.sum(), (lmhls::tree_reduce<T, Lanes>(fixed))) << "n=" << n << " lanes=" << Lanes;
+    const T round_robin = lmhls::tree_reduce<T, Lanes>(fixed);
+    EXPECT_EQ(acc.sum(), round_robin) << "n=" << n << " lanes=" << Lanes;
+    EXPECT_EQ((lmhls::strided_dot<T, kMaxN, Lanes>(a, kStride, b, 1, n)), round_robin)
+        << "strided_dot, n=" << n << " lanes=" << Lanes;
   }
 }
 

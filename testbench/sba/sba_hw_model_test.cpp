@@ -145,7 +145,10 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // s_solve (dim 9): column j = 0: 67 + 1 x 11 + 2 x 36 = 150; j = 1..7 (dot = j + 25, one pass):
   // 3 dot + 139 + dot + 11 = 4j + 250, summed 1862; j = 8 (no pass): 3 x 33 + 139 = 238. Total 2250.
   // Streams 648, 72, 72: port 11, dram ceil(792/44.8) = 18. Dense 9x9 on chip: 10 banks of 9 doubles.
-  expect_cost(r.cost[kStepSSolve], 2250, 11, 18, 2250, "s_solve");
+  // strided_dot runs an inner product of length j as ceil(j / 5) trips of 5 products (its static lanes by
+  // blocks), 5 ceil(j / 5) - j clocks more than one product a clock: column j's 3 + passes inner products add
+  // (3 + passes)(5 ceil(j / 5) - j), 4 x (4 + 3 + 2 + 1 + 0 + 4 + 3) + 3 x 2 = 74 over j = 1..8: 2324.
+  expect_cost(r.cost[kStepSSolve], 2324, 11, 18, 2324, "s_solve");
   EXPECT_EQ(r.cost[kStepSSolve].bram18k, 10);
   // back_substitution (packed top, one call: 1000 points <= 4096, 1000 terms <= 65536; II 16: per term
   // the record, 8 B, and gathers of 256 + 128 B take 8 / 44.8 + 384 / 22.4 = 17.3 clocks, and 16 is the
@@ -203,9 +206,11 @@ TEST(SbaMemoryModel, EngineAndSolvePinnedOnASmallLayout) {
   EXPECT_EQ(r.cost[kStepSTiles].bram18k, 27 + 1 + kSTilePortBuffers);
   // s_solve (dim 18): j = 0: 67 + 2 x 11 + 72 = 161; j >= 1: 3 (j + 25) + 139 + passes (j + 36) with
   // passes 2 for j = 1..7, 1 for j = 8..16, 0 for j = 17: 4097 + 2 x (28 + 252) + (108 + 324) = 5089.
-  // Total 161 + 5089 = 5250.
-  EXPECT_EQ(r.cost[kStepSSolve].compute_cycles, 5250);
-  EXPECT_EQ(r.cost[kStepSSolve].cycles, 5250);
+  // Total 161 + 5089 = 5250 at one product a clock; strided_dot's trips of 5 products add
+  // (3 + passes)(5 ceil(j / 5) - j) to column j: 5 x (4 + 3 + 2 + 1 + 0 + 4 + 3) + 4 x (2 + 1 + 0 + 4 + 3 + 2 +
+  // 1 + 0 + 4) + 3 x 3 = 162, so 5412.
+  EXPECT_EQ(r.cost[kStepSSolve].compute_cycles, 5412);
+  EXPECT_EQ(r.cost[kStepSSolve].cycles, 5412);
   // projection: 2 x (120 + 125) = 490 compute-bound (its bytes need 19 clocks).
   expect_cost(r.cost[kStepProjection], 490, 4, 19, 490, "projection");
 }
@@ -309,7 +314,7 @@ TEST(SbaMemoryModel, ReplaceStepKeepsTheTotalConsistent) {
   pcg.cycles = 400;
   pcg.bram18k = 5000;
   replace_step(r, kStepSSolve, pcg, "pcg");
-  EXPECT_EQ(r.steps.total(), before - 5250 + 400);
+  EXPECT_EQ(r.steps.total(), before - 5412 + 400);
   EXPECT_STREQ(r.name[kStepSSolve], "pcg");
   EXPECT_EQ(r.bram18k_design, bram_before - solve_bram + 5000) << "the design's buffers: every step's summed";
 }
