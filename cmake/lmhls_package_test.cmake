@@ -3,7 +3,7 @@
 # runs the relocated Tcl scripts against stub Vitis commands (when tclsh is there) and the package's C
 # simulation of every top with the host compiler.
 # Inputs (-D): LMHLS_TARBALL, LMHLS_WORK, LMHLS_CXX, LMHLS_PYTHON, LMHLS_CHECKER, LMHLS_SRC, LMHLS_BIN,
-#              LMHLS_TOPS_CXX14 (,-list), LMHLS_TOPS_CXX17 (,-list, may be empty: testbenches still C++17)
+#              LMHLS_TOPS_CXX14 (,-list of the tops whose testbenches run, all C++14)
 if(NOT EXISTS ${LMHLS_TARBALL})
   message(FATAL_ERROR "FAIL: ${LMHLS_TARBALL} does not exist (cmake --build <build> --target hls-package)")
 endif()
@@ -38,16 +38,11 @@ if(LMHLS_TCLSH)
     message(FATAL_ERROR "FAIL: the unpacked package's Tcl scripts do not run from their new place")
   endif()
 endif()
-foreach(std 14 17)
-  string(REPLACE "," ";" tops "${LMHLS_TOPS_CXX${std}}")
-  if(NOT tops)
-    continue()
-  endif()
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env CXX=${LMHLS_CXX} LMHLS_CSIM_STD=c++${std}
-                          LMHLS_CSIM_BUILD=${LMHLS_WORK}/csim_build sh ${pkg}/run_csim.sh ${tops}
-                  RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "FAIL: C simulation of the unpacked package (-std=c++${std}: ${tops})")
-  endif()
-endforeach()
+string(REPLACE "," ";" tops "${LMHLS_TOPS_CXX14}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E env CXX=${LMHLS_CXX} LMHLS_CSIM_STD=c++14
+                        LMHLS_CSIM_BUILD=${LMHLS_WORK}/csim_build sh ${pkg}/run_csim.sh ${tops}
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "FAIL: C simulation of the unpacked package (-std=c++14: ${tops})")
+endif()
 message(STATUS "PASS: package unpacked in ${LMHLS_WORK}, relocatable, C simulation passed")

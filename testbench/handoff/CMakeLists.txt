@@ -165,14 +165,12 @@ add_custom_command(OUTPUT ${pkg_tarball}
 add_custom_target(hls-package ALL DEPENDS ${pkg_tarball})
 # Unpacked elsewhere, it runs its own C simulation with the host compiler; every testbench is C++14.
 set(pkg_tops14 ${LMHLS_TOP_NAMES})
-set(pkg_tops17)
 string(REPLACE ";" "," pkg_tops14 "${pkg_tops14}")
-string(REPLACE ";" "," pkg_tops17 "${pkg_tops17}")
 add_test(NAME handoff_package_csim
          COMMAND ${CMAKE_COMMAND} -DLMHLS_TARBALL=${pkg_tarball} -DLMHLS_WORK=${CMAKE_BINARY_DIR}/handoff/package_test
                  -DLMHLS_CXX=${CMAKE_CXX_COMPILER} -DLMHLS_PYTHON=${py}
                  -DLMHLS_CHECKER=${scripts}/check_hls_vendor_scripts.py -DLMHLS_SRC=${PROJECT_SOURCE_DIR}
-                 -DLMHLS_BIN=${CMAKE_BINARY_DIR} -DLMHLS_TOPS_CXX14=${pkg_tops14} -DLMHLS_TOPS_CXX17=${pkg_tops17}
+                 -DLMHLS_BIN=${CMAKE_BINARY_DIR} -DLMHLS_TOPS_CXX14=${pkg_tops14}
                  -DLMHLS_TCLSH=${LMHLS_TCLSH} -DLMHLS_DRYRUN=${scripts}/check_hls_tcl_dryrun.py
                  -P ${PROJECT_SOURCE_DIR}/cmake/lmhls_package_test.cmake)
 set_tests_properties(handoff_package_csim PROPERTIES LABELS "handoff" TIMEOUT 600)
