@@ -82,9 +82,10 @@ inline T tree_sum(const T v[N]) {
 // (sum_in_lane_blocks below, strided_dot and the RFM Cauchy pass; the RFM fused pass, whose trip feeds
 // every sum of J^T W J at once, hls/rfm/rfm_objective_stream.hpp). In
 // C-simulation its lanes are contiguous and vectorise, where the shift register's moves would not. Every
-// shipped top's lane-parallel sums take one of the two forms; the indexed lanes left (the flat kernels'
-// lane_schedules.hpp, the flat S-tile engine, schur_diagonal_blocks, the PCG tile product) are in kernels
-// the host runs in C-simulation and no top ships.
+// shipped top's lane-parallel sums take one of the two forms, and so do the PCG datapath's (the tile
+// product, schur_diagonal_blocks), which has no top yet. The indexed lanes left are in the flat kernels
+// the host runs in C-simulation (lane_schedules.hpp's schedules, the flat S-tile engine), whose packed
+// forms are the tops.
 // All Lanes partial sums of N entries to zero (registers: every index a constant).
 template <class T, int N, int Lanes>
 inline void clear_lanes(T acc[Lanes][N]) {

@@ -223,26 +223,16 @@ SchurDiagCameras:
       for (int t = 0; t < len; ++t) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=kSchurGatherChunk
 #pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
         const int o = c0 + t;
         T v[kUpper];
         schur_upper_term<T, Cnp>(A + a_block(Cnp) * o, B + kBBlock * o, vbuf[t], v);
-      SchurDiagAdd:
-        for (int e = 0; e < kUpper; ++e) {
-#pragma HLS UNROLL
-          acc[lane][e] += v[e];
-        }
+        add_to_rotating_lanes<T, kUpper, L>(acc, v);  // observation t of the camera into class t mod L
         lane = (lane == L - 1) ? 0 : lane + 1;
       }
     }
     T upper[kUpper], sum[u_block(Cnp)];
   SchurDiagFold:
-    for (int e = 0; e < kUpper; ++e) {
-      T w[L];
-    SchurDiagFoldLanes:
-      for (int l = 0; l < L; ++l) w[l] = acc[l][e];
-      upper[e] = tree_reduce<T, L>(w);
-    }
+    for (int e = 0; e < kUpper; ++e) upper[e] = fold_rotating_lane_entry<T, kUpper, L>(acc, lane, e);
     unpack_upper<T, Cnp>(upper, sum);
   SchurDiagSubtract:
     for (int e = 0; e < u_block(Cnp); ++e) {

@@ -164,26 +164,15 @@ TileRowTerms:
   return tree_sum<T, Cnp>(prod);
 }
 
-// Row r of tile s times p_j[r], added to one lane of the column sums (the transposed product's terms).
+// Row r of tile s times p_j[r]: its terms of the column sums (the transposed product's), which the tile
+// product adds into rotating lanes, row r into the partial of class r mod L.
 template <class T, int Cnp = kCnp>
-inline void tile_column_terms(const T* s, int r, T pj_r, T lane[Cnp]) {
+inline void tile_column_terms(const T* s, int r, T pj_r, T terms[Cnp]) {
 TileColumnTerms:
   for (int c = 0; c < Cnp; ++c) {
 #pragma HLS UNROLL
-    lane[c] += s[Cnp * r + c] * pj_r;
+    terms[c] = s[Cnp * r + c] * pj_r;
   }
-}
-
-// Column c of the L lanes folded: the tile's term of q_k[c].
-template <class T, int L, int Cnp = kCnp>
-inline T tile_column_fold(const T col[L][Cnp], int c) {
-  T v[L];
-TileColumnFoldLanes:
-  for (int l = 0; l < L; ++l) {
-#pragma HLS UNROLL
-    v[l] = col[l][c];
-  }
-  return tree_reduce<T, L>(v);
 }
 
 // z_j = Minv_j r_j for every camera, one row of a block per clock (9 multipliers and an adder tree: the
@@ -237,15 +226,17 @@ TileProductPairs:
   TileProductRows:
     for (int r = 0; r < Cnp; ++r) {
 #pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=col inter distance=L true
-      tile_column_terms<T, Cnp>(s, r, pj[r], col[r % L]);
+      T terms[Cnp];
+#pragma HLS ARRAY_PARTITION variable=terms complete
+      tile_column_terms<T, Cnp>(s, r, pj[r], terms);
+      add_to_rotating_lanes<T, Cnp, L>(col, terms);  // row r into the lane of class r mod L
       q[Cnp * j + r] += tile_row_sum<T, Cnp>(s, r, pk);
     }
     if (j != k) {
     TileProductFold:
       for (int c = 0; c < Cnp; ++c) {
 #pragma HLS PIPELINE II=1
-        q[Cnp * k + c] += tile_column_fold<T, L, Cnp>(col, c);
+        q[Cnp * k + c] += fold_rotating_lane_entry<T, Cnp, L>(col, Cnp % L, c);
       }
     }
   }
