@@ -122,6 +122,61 @@ TYPED_TEST(PcgSolve, TileAndMatrixFreeProductsEqualTheDenseProduct) {
             std::max(1e4 * this->eps(), 1e-11));
 }
 
+// The rotating lanes of the tile product's column sums and of schur_diagonal_blocks are the round-robin
+// over fixed lanes they replaced, to the bit: row r of a tile (observation t of a camera) into lane r mod L
+// (t mod L), the lanes folded in order by tree_reduce. The reference here is that schedule written out with
+// indexed lanes; a fold from the wrong place rounds differently on these sums (terms of many magnitudes).
+TYPED_TEST(PcgSolve, RotatingLanesAreTheRoundRobinBitForBit) {
+  using T = TypeParam;
+  constexpr int L = FpuStructure<Kintex7Fpu200<T>>::kAccumulatorLanes;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  std::vector<T> p(nc), q(nc), ref(nc, T(0));
+  for (int i = 0; i < nc; ++i) p[i] = T(std::ldexp(1.0 + 0.3 * std::sin(1.7 * i), (i * 7) % 23 - 11));
+  tile_product<T, kMaxCam, kMaxPairs>(v.m, v.num_pairs(), v.pair_cam.data(), r.S.data(), p.data(), q.data());
+  for (int t = 0; t < v.num_pairs(); ++t) {
+    const int j = v.pair_cam[2 * t], k = v.pair_cam[2 * t + 1];
+    const T* s = r.S.data() + 81 * t;
+    T lanes[L][9] = {};
+    for (int row = 0; row < 9; ++row) {
+      for (int c = 0; c < 9; ++c) lanes[row % L][c] = lanes[row % L][c] + s[9 * row + c] * p[9 * j + row];
+      ref[9 * j + row] += tile_row_sum<T>(s, row, &p[9 * k]);
+    }
+    if (j == k) continue;
+    for (int c = 0; c < 9; ++c) {
+      T w[L];
+      for (int l = 0; l < L; ++l) w[l] = lanes[l][c];
+      ref[9 * k + c] += tree_reduce<T, L>(w);
+    }
+  }
+  for (int i = 0; i < nc; ++i) EXPECT_EQ(q[i], ref[i]) << "tile product, entry " << i;
+
+  std::vector<T> D(81 * v.m);
+  ASSERT_EQ((schur_diagonal_blocks<T, kMaxCam, kMaxPts, kMaxObs>(v.m, v.cam_ptr.data(), v.obs_point.data(),
+                                                                 r.Us.data(), r.A.data(), r.B.data(), r.Vi.data(),
+                                                                 D.data())),
+            SbaStatus::kOk);
+  for (int j = 0; j < v.m; ++j) {
+    T lanes[L][45] = {};
+    for (int o = v.cam_ptr[j]; o < v.cam_ptr[j + 1]; ++o) {
+      T term[45];
+      schur_upper_term<T, 9>(r.A.data() + kABlock * o, r.B.data() + kBBlock * o,
+                             r.Vi.data() + kVBlock * v.obs_point[o], term);
+      const int l = (o - v.cam_ptr[j]) % L;
+      for (int e = 0; e < 45; ++e) lanes[l][e] = lanes[l][e] + term[e];
+    }
+    T upper[45], sum[81];
+    for (int e = 0; e < 45; ++e) {
+      T w[L];
+      for (int l = 0; l < L; ++l) w[l] = lanes[l][e];
+      upper[e] = tree_reduce<T, L>(w);
+    }
+    unpack_upper<T, 9>(upper, sum);
+    for (int q2 = 0; q2 < 81; ++q2) EXPECT_EQ(D[81 * j + q2], r.Us[81 * j + q2] - sum[q2]) << "camera " << j << " entry " << q2;
+  }
+}
+
 // The matrix-free solve's e and back substitution read A and B where the tile path reads Y and W: the
 // same sums regrouped (Y eps_b = A^T (B (V*^-1 eps_b)), W^T delta_a = B^T (A delta_a)), so they agree to
 // rounding: a few eps relative to the sizes of the terms summed (|Y| |eps_b|, |W| |delta_a|), with the
