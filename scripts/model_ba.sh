@@ -4,9 +4,11 @@
 # seed = cameras) and, when present, Ladybug (../shared/data/bal/problem-49-7776-pre.txt). Prints one
 # column per problem: every step's ms (s_solve = the PCG datapath at the run's CG iterations per step), the
 # PCG rows (per CG iteration: product / preconditioner / vectors, bandwidth-bound or not; CG iterations per
-# step; DSP dedicated and shared) and the totals. Environment:
+# step; DSP dedicated and shared), the totals, and the design's use of the part (DSP48, BRAM18K, DDR).
+# A step marked (memory) is bound by its bytes, the others by their schedule. Environment:
 #   LMHLS_BUILD_DIR   build tree (default build/)
-#   MODEL_PROBLEMS    "kind:cameras:iterations ..." (default "banded:500:10 collection:500:10 collection:3000:3")
+#   MODEL_PROBLEMS    "kind:cameras:iterations ..." (default "banded:500:10 collection:500:10 collection:3000:3
+#                     collection:10000:2")
 #   MODEL_PRECISION   double (default) or float
 # `scripts/model_ba.sh --dense` prints instead the iteration with the dense Cholesky kernel as the reduced
 # solve (the shape of the seed's Table 1), double / float in each cell, from `lmhls ba P --solver sparse
@@ -63,7 +65,7 @@ EOF
   exit 0
 fi
 jsons=()
-for spec in ${MODEL_PROBLEMS:-banded:500:10 collection:500:10 collection:3000:3}; do
+for spec in ${MODEL_PROBLEMS:-banded:500:10 collection:500:10 collection:3000:3 collection:10000:2}; do
   IFS=: read -r kind m iters <<<"$spec"
   f="$tmp/$kind-m$m.bal"
   "$gen" --visibility "$kind" --cameras "$m" --points $((100 * m)) --seed "$m" --out "$f" 2>/dev/null
@@ -90,8 +92,11 @@ order = ['projection_error', 'jacobian', 'camera_blocks', 'point_blocks', 'augme
          'e_rhs', 's_solve', 'back_substitution']
 have = data[0][1]['hw_model']['per_iteration']
 steps = [k for k in order if k in have] + sorted(k for k in have if k not in order and k != 'total')
+def step_cell(j, s):  # ms, and "(memory)" where the step's bytes, not its schedule, set its time
+    c = j['hw_model']['per_iteration'][s]
+    return '%.3f%s' % (c['ms'], ' (memory)' if c['bound'] == 'bandwidth' else '')
 for s in steps:
-    row(s, ['%.3f' % j['hw_model']['per_iteration'][s]['ms'] for _, j in data])
+    row(s, [step_cell(j, s) for _, j in data])
 row('total (full-rate S-tile engine, linearisation at the memory\'s pace)',
     ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
 ke = lambda j: j['hw_model']['s_engine']['kc705_fit']
@@ -124,4 +129,8 @@ def fits(j):
     return '%s: %d DSP48, %d BRAM18K%s' % ('fits' if f['fits'] else 'does NOT fit', f['design_dsp'],
                                           f['bram18k_design'], ' (' + why + ')' if why else '')
 row('hw_model.fit on the KC705 (840 DSP48, 890 BRAM18K): DSP48 of the shipped tops, BRAM18K of every step', [fits(j) for _, j in data])
+def external(j):
+    f = j['hw_model']['fit']
+    return '%.0f of %.0f MB' % (f['ddr_bytes'] / 1e6, f['ddr_budget_bytes'] / 1e6)
+row('external memory the design addresses, of the part\'s DDR (URAM: the xc7k325t has none)', [external(j) for _, j in data])
 EOF
