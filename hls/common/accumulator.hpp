@@ -60,6 +60,20 @@ inline T tree_sum(const T v[N]) {
   return TreeSum<T, N>::of(v);
 }
 
+// All Lanes partial sums of N entries to zero (registers: every index a constant).
+template <class T, int N, int Lanes>
+inline void clear_lanes(T acc[Lanes][N]) {
+LanesClear:
+  for (int l = 0; l < Lanes; ++l) {
+#pragma HLS UNROLL
+  LanesClearEntries:
+    for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+      acc[l][e] = T(0);
+    }
+  }
+}
+
 // Static-lane accumulation: N running sums, each kept in Lanes partial sums (term t of a sum goes to the
 // partial of class t mod Lanes), the partials held as a shift register rather than an indexed array.
 // Each term adds to the front place; the new partial goes to the back while every other place moves one
@@ -80,26 +94,12 @@ inline T tree_sum(const T v[N]) {
 // The other static-lane form, by blocks: where a loop reads its terms from arrays, a pipelined trip takes
 // Lanes consecutive terms with the lane loop unrolled, so each copy's lane index is a constant
 // (sum_in_lane_blocks below, strided_dot and the RFM Cauchy pass; the RFM fused pass, whose trip feeds
-// every sum of J^T W J at once, hls/rfm/rfm_objective_stream.hpp). In
-// C-simulation its lanes are contiguous and vectorise, where the shift register's moves would not. Every
+// every sum of J^T W J at once, hls/rfm/rfm_objective_stream.hpp). In C-simulation its lanes are
+// contiguous and vectorise, where the shift register's moves would not. Every
 // shipped top's lane-parallel sums take one of the two forms, and so do the PCG datapath's (the tile
 // product, schur_diagonal_blocks), which has no top yet. The indexed lanes left are in the flat kernels
 // the host runs in C-simulation (lane_schedules.hpp's schedules, the flat S-tile engine), whose packed
 // forms are the tops.
-// All Lanes partial sums of N entries to zero (registers: every index a constant).
-template <class T, int N, int Lanes>
-inline void clear_lanes(T acc[Lanes][N]) {
-LanesClear:
-  for (int l = 0; l < Lanes; ++l) {
-#pragma HLS UNROLL
-  LanesClearEntries:
-    for (int e = 0; e < N; ++e) {
-#pragma HLS UNROLL
-      acc[l][e] = T(0);
-    }
-  }
-}
-
 template <class T, int N, int Lanes>
 inline void add_to_rotating_lanes(T acc[Lanes][N], const T v[N]) {
   static_assert(Lanes >= 1, "an accumulator needs at least one lane");
