@@ -96,10 +96,9 @@ LanesClear:
 // (sum_in_lane_blocks below, strided_dot and the RFM Cauchy pass; the RFM fused pass, whose trip feeds
 // every sum of J^T W J at once, hls/rfm/rfm_objective_stream.hpp). In C-simulation its lanes are
 // contiguous and vectorise, where the shift register's moves would not. Every
-// shipped top's lane-parallel sums take one of the two forms, and so do the PCG datapath's (the tile
-// product, schur_diagonal_blocks), which has no top yet. The indexed lanes left are in the flat kernels
-// the host runs in C-simulation (lane_schedules.hpp's schedules, the flat S-tile engine), whose packed
-// forms are the tops.
+// lane-parallel sum of hls/ takes one of the two forms: the shipped tops', the PCG datapath's (the tile
+// product, schur_diagonal_blocks; no top yet) and the flat kernels' the host runs (lane_schedules.hpp's
+// camera lanes and point groups, the flat S-tile engine); none selects its lane at run time.
 template <class T, int N, int Lanes>
 inline void add_to_rotating_lanes(T acc[Lanes][N], const T v[N]) {
   static_assert(Lanes >= 1, "an accumulator needs at least one lane");

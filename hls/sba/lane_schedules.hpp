@@ -79,26 +79,34 @@ inline void next_point_group_trip(PointGroupTrip& p, int lanes, int n, const int
 }
 
 // out[e] = sum over t < count of term(obs(t))[e], obs(t) = obs_list[first + t] or first + t (obs_list null).
+// Term t goes to lane t mod Lanes in static lanes by blocks (hls/common/accumulator.hpp): a pipelined trip
+// takes Lanes consecutive terms, the lane loop unrolled, so every lane index is a constant, and a lane's
+// next term comes one trip, Lanes clocks, later.
 template <class T, int N, int Lanes, class Term>
 inline void accumulate_lanes(const int* obs_list, int first, int count, const Term& term, T out[N]) {
   T acc[Lanes][N];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
   clear_lanes<T, N, Lanes>(acc);
-  int lane = 0;
-LanesTerms:
-  for (int t = 0; t < count; ++t) {
-#pragma HLS LOOP_TRIPCOUNT min=1 max=4096
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
-    const int o = obs_list ? obs_list[first + t] : first + t;
-    T v[N];
-    term(o, v);
-  LanesAdd:
-    for (int e = 0; e < N; ++e) {
+  const int blocks = (count + Lanes - 1) / Lanes;
+LanesBlocks:
+  for (int b = 0; b < blocks; ++b) {
+#pragma HLS LOOP_TRIPCOUNT min=1 max=1024
+#pragma HLS PIPELINE II=Lanes
+  LanesTerms:
+    for (int l = 0; l < Lanes; ++l) {
 #pragma HLS UNROLL
-      acc[lane][e] += v[e];
+      const int t = b * Lanes + l;
+      if (t < count) {
+        const int o = obs_list ? obs_list[first + t] : first + t;
+        T v[N];
+        term(o, v);
+      LanesAdd:
+        for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+          acc[l][e] += v[e];
+        }
+      }
     }
-    lane = (lane == Lanes - 1) ? 0 : lane + 1;
   }
 LanesFold:
   for (int e = 0; e < N; ++e) out[e] = fold_lane_entry<T, N, Lanes>(acc, e);
@@ -156,10 +164,11 @@ PointGroupSetup:
 PointGroupTerms:
   for (int k = 0; k < kmax; ++k) {
 #pragma HLS LOOP_TRIPCOUNT min=2 max=64
+#pragma HLS PIPELINE II=Lanes
   PointGroupLanes:
     for (int l = 0; l < Lanes; ++l) {
-#pragma HLS PIPELINE II=1
-#pragma HLS DEPENDENCE variable=acc inter distance=Lanes true
+#pragma HLS UNROLL
+      // Static lanes by blocks: trip k takes term k of each of the group's points, lane l a constant.
       if (k < len[l]) {
         T v[N];
         const int pos = point_ptr[g + l] + k;

@@ -63,7 +63,7 @@ STileMacRows:
   }
 }
 
-// One term into lane `lane` (the flat form's indexed lanes): acc[lane][e] += v[e].
+// One term into lane `lane` (a constant in each unrolled copy of the flat form's lane loop): acc[lane][e] += v[e].
 template <class T, int L, int Cnp = kCnp>
 inline void s_tile_mac(T acc[L][u_block(Cnp)], int lane, const T y[w_block(Cnp)], const T w[w_block(Cnp)]) {
 #pragma HLS INLINE
@@ -135,21 +135,28 @@ STileCheckPairs:
   }
   constexpr int L = lanes_at_ii<Fpu, TermII>();
   constexpr int kAvgTerms = MaxTerms / MaxPairs;  // pragma arguments: plain constexpr names (UG1399)
-  (void)kAvgTerms;                                 // used by the pragma only
+  constexpr int kBlockII = L * TermII;             // L terms a trip, TermII clocks each
+  (void)kAvgTerms;                                 // both used by the pragmas only
+  (void)kBlockII;
   T acc[L][u_block(Cnp)];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
 STilePairs:
   for (int p = 0; p < num_pairs; ++p) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPairs
     clear_lanes<T, u_block(Cnp), L>(acc);
-    int lane = 0;
-  STileTerms:
-    for (int t = pair_ptr[p]; t < pair_ptr[p + 1]; ++t) {
+    // Term t of the pair into lane (t - first) mod L, in static lanes by blocks (hls/common/accumulator.hpp):
+    // a trip takes L terms, the lane loop unrolled, so the lane index of each copy is a constant.
+    const int first = pair_ptr[p], end = pair_ptr[p + 1];
+  STileTermBlocks:
+    for (int b = first; b < end; b += L) {
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxObs avg=kAvgTerms
-#pragma HLS PIPELINE II=TermII
-#pragma HLS DEPENDENCE variable=acc inter distance=L true
-      s_tile_mac<T, L, Cnp>(acc, lane, Y + w_block(Cnp) * term_y[t], W + w_block(Cnp) * term_w[t]);
-      lane = (lane == L - 1) ? 0 : lane + 1;
+#pragma HLS PIPELINE II=kBlockII
+    STileTerms:
+      for (int l = 0; l < L; ++l) {
+#pragma HLS UNROLL
+        const int t = b + l;
+        if (t < end) s_tile_mac<T, L, Cnp>(acc, l, Y + w_block(Cnp) * term_y[t], W + w_block(Cnp) * term_w[t]);
+      }
     }
     const int j = pair_cam[2 * p];
     const bool diagonal = (j == pair_cam[2 * p + 1]);
