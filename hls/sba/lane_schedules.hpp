@@ -78,6 +78,18 @@ inline void next_point_group_trip(PointGroupTrip& p, int lanes, int n, const int
   }
 }
 
+// lane[e] += term(o)[e]: one observation's terms into one lane of the schedules below.
+template <class T, int N, class Term>
+inline void add_term_to_lane(const Term& term, int o, T lane[N]) {
+  T v[N];
+  term(o, v);
+LaneAddTerm:
+  for (int e = 0; e < N; ++e) {
+#pragma HLS UNROLL
+    lane[e] += v[e];
+  }
+}
+
 // out[e] = sum over t < count of term(obs(t))[e], obs(t) = obs_list[first + t] or first + t (obs_list null).
 // Term t goes to lane t mod Lanes in static lanes by blocks (hls/common/accumulator.hpp): a pipelined trip
 // takes Lanes consecutive terms, the lane loop unrolled, so every lane index is a constant, and a lane's
@@ -96,16 +108,7 @@ LanesBlocks:
     for (int l = 0; l < Lanes; ++l) {
 #pragma HLS UNROLL
       const int t = b * Lanes + l;
-      if (t < count) {
-        const int o = obs_list ? obs_list[first + t] : first + t;
-        T v[N];
-        term(o, v);
-      LanesAdd:
-        for (int e = 0; e < N; ++e) {
-#pragma HLS UNROLL
-          acc[l][e] += v[e];
-        }
-      }
+      if (t < count) add_term_to_lane<T, N>(term, obs_list ? obs_list[first + t] : first + t, acc[l]);
     }
   }
 LanesFold:
@@ -170,14 +173,8 @@ PointGroupTerms:
 #pragma HLS UNROLL
       // Static lanes by blocks: trip k takes term k of each of the group's points, lane l a constant.
       if (k < len[l]) {
-        T v[N];
         const int pos = point_ptr[g + l] + k;
-        term(point_obs ? point_obs[pos] : pos, v);
-      PointGroupAdd:
-        for (int e = 0; e < N; ++e) {
-#pragma HLS UNROLL
-          acc[l][e] += v[e];
-        }
+        add_term_to_lane<T, N>(term, point_obs ? point_obs[pos] : pos, acc[l]);
       }
     }
   }
