@@ -19,6 +19,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <vector>
 #endif
 
@@ -176,16 +179,96 @@ std::vector<std::string> xrt_devices() {
   return out;
 }
 
+namespace {
+
+// What one process keeps of the board between calls, so that a call costs its transfers and its run, not a
+// device open, an xclbin read and parsed (tens of MB), a kernel context and a pinned allocation per
+// buffer. One session at a time, for one (device, xclbin) pair: calls with another pair replace it. Per top,
+// the kernel handle (opened once, exclusive: ap_return is read after each run), its xclbin description
+// checked once, and one buffer object per argument, grown only when a call needs more than the largest
+// before it (a problem's calls are planned at its largest call, so after the first iteration none grows).
+struct XrtKernel {
+  xrt::kernel kernel;
+  xrt::xclbin::kernel description;
+  std::vector<xrt::bo> buffers;         // per argument; empty for scalars until first used
+  std::vector<std::size_t> capacity;    // bytes each buffer holds
+};
+
+struct XrtSession {
+  unsigned device_index = 0;
+  std::string xclbin_path;
+  xrt::device device;
+  xrt::xclbin bin;
+  xrt::uuid uuid;
+  std::map<std::string, XrtKernel> kernels;
+};
+
+xrt::uuid load_onto(xrt::device& device, const xrt::xclbin& bin, const DeviceOptions& options) {
+  try {
+    return device.load_xclbin(bin);
+  } catch (const std::exception& e) {
+    unavailable("loading " + printable(options.xclbin) + " on device " + std::to_string(options.device) + ": " +
+                what_of(e));
+  }
+}
+
+// The session, released at exit before XRT's own static state goes: a handle destroyed after the runtime's
+// singletons would call into a torn-down runtime. Static objects and atexit handlers are undone in the
+// reverse order of their completion, and the handler is registered after the first session (and so the
+// runtime's state) exists.
+XrtSession* current_session = nullptr;
+void release_session() {
+  delete current_session;
+  current_session = nullptr;
+}
+
+XrtSession& session_for(const DeviceOptions& options, const TopCall& call) {
+  XrtSession*& session = current_session;
+  if (!session || session->device_index != options.device || session->xclbin_path != options.xclbin) {
+    release_session();
+    xrt::device device = open_device(options.device);
+    xrt::xclbin bin = read_xclbin(options, call);
+    // Moved, never default-constructed: xrt::uuid's default constructor calls libuuid, which the device
+    // layer does not link.
+    xrt::uuid uuid = load_onto(device, bin, options);
+    session = new XrtSession{options.device, options.xclbin, std::move(device), std::move(bin), std::move(uuid), {}};
+    static const bool registered = (std::atexit(release_session), true);
+    (void)registered;
+  }
+  return *session;
+}
+
+XrtKernel& kernel_for(XrtSession& s, const DeviceOptions& options, const TopCall& call) {
+  auto it = s.kernels.find(call.top);
+  if (it != s.kernels.end()) return it->second;
+  XrtKernel k;
+  k.description = kernel_in(s.bin, options, call);
+  check_arguments(k.description, options, call);
+  try {
+    k.kernel = xrt::kernel(s.device, s.uuid, call.top, xrt::kernel::cu_access_mode::exclusive);
+  } catch (const std::exception& e) {
+    unavailable("kernel " + call.top + " on device " + std::to_string(options.device) + ": " + what_of(e));
+  }
+  k.buffers.resize(call.args.size());
+  k.capacity.assign(call.args.size(), 0);
+  return s.kernels.emplace(call.top, std::move(k)).first->second;
+}
+
+}  // namespace
+
 void run_on_xrt(const DeviceOptions& options, TopCall& call) {
   if (options.xclbin.empty()) unavailable("no --xclbin given (the FPGA binary holding the top, docs/deploy.md)");
-  xrt::device device = open_device(options.device);
-  const xrt::xclbin bin = read_xclbin(options, call);
+  // The device layer calls tops one after another; the lock keeps that true for callers on several threads
+  // (the Python module), who share the one session.
+  static std::mutex one_call_at_a_time;
+  const std::lock_guard<std::mutex> lock(one_call_at_a_time);
+  XrtSession& s = session_for(options, call);
+  XrtKernel& k = kernel_for(s, options, call);
+  // The checks that depend on this call's sizes (each buffer within its bank); the count of arguments and
+  // their banks were checked when the kernel was first used.
+  check_arguments(k.description, options, call);
   try {
-    const xrt::uuid uuid = device.load_xclbin(bin);
-    // Exclusive access: the return register is read after the run (ap_return).
-    xrt::kernel kernel(device, uuid, call.top, xrt::kernel::cu_access_mode::exclusive);
-    xrt::run run(kernel);
-    std::vector<xrt::bo> buffers(call.args.size());
+    xrt::run run(k.kernel);
     for (std::size_t i = 0; i < call.args.size(); ++i) {
       TopArg& a = call.args[i];
       const int index = static_cast<int>(i);
@@ -194,22 +277,27 @@ void run_on_xrt(const DeviceOptions& options, TopCall& call) {
         else run.set_arg(index, *static_cast<const std::uint64_t*>(a.data));
         continue;
       }
-      buffers[i] = xrt::bo(device, a.bytes, kernel.group_id(index));
-      if (a.kind == TopArg::Kind::kIn) {
-        buffers[i].write(a.data, a.bytes, 0);
-        buffers[i].sync(XCL_BO_SYNC_BO_TO_DEVICE);
+      // XRT refuses a buffer object of 0 bytes; an empty argument gets the smallest one.
+      const std::size_t need = a.bytes > 0 ? a.bytes : 1;
+      if (k.capacity[i] < need) {
+        k.buffers[i] = xrt::bo(s.device, need, k.kernel.group_id(index));
+        k.capacity[i] = need;
       }
-      run.set_arg(index, buffers[i]);
+      if (a.kind == TopArg::Kind::kIn && a.bytes > 0) {
+        k.buffers[i].write(a.data, a.bytes, 0);
+        k.buffers[i].sync(XCL_BO_SYNC_BO_TO_DEVICE, a.bytes, 0);
+      }
+      run.set_arg(index, k.buffers[i]);
     }
     run.start();
     run.wait();
     for (std::size_t i = 0; i < call.args.size(); ++i) {
       TopArg& a = call.args[i];
-      if (a.kind != TopArg::Kind::kOut) continue;
-      buffers[i].sync(XCL_BO_SYNC_BO_FROM_DEVICE);
-      buffers[i].read(a.data, a.bytes, 0);
+      if (a.kind != TopArg::Kind::kOut || a.bytes == 0) continue;
+      k.buffers[i].sync(XCL_BO_SYNC_BO_FROM_DEVICE, a.bytes, 0);
+      k.buffers[i].read(a.data, a.bytes, 0);
     }
-    call.status = static_cast<int>(kernel.read_register(kApReturnOffset));
+    call.status = static_cast<int>(k.kernel.read_register(kApReturnOffset));
   } catch (const UserError&) {
     throw;
   } catch (const std::exception& e) {

@@ -5,6 +5,9 @@
 // in it with the argument list of the call, each buffer within the memory bank its argument is connected
 // to; the load, the kernel handle. Buffers are allocated in the bank of their argument
 // (kernel.group_id), written and synced to the device, the run started and waited for, outputs synced back.
+// The device, the loaded xclbin, each top's kernel handle and its buffers are kept for the next call (one
+// session per process, for one device and xclbin; xrt_runtime.cpp says what is kept and when it grows), so
+// the file is read and the xclbin loaded once, not once per call.
 // Every failure is one line and ExitCode::kDeviceUnavailable. Built only when libxrt-dev was found
 // (LMHLS_HAVE_XRT); otherwise the call says so.
 #pragma once
