@@ -279,9 +279,15 @@ double colmap_cost(const Model& m) {
 // COLMAP's own projection (hls/sba/opencv_camera.hpp) and reaches colmap bundle_adjuster's cost within
 // 0.01 % (issue 25's measure), with the refine options on both sides equal: COLMAP's defaults (focal and
 // distortion, the principal point held) per image and with one camera shared by every image, and the
-// shared camera's principal point refined too. Both run to convergence (up to 1000 iterations; COLMAP with
-// zero tolerances stops when its trust region collapses, lmhls at a relative change of 1e-12), so what is
-// left between them is rounding and the stopping points' difference on a converged problem. Principal
+// shared camera's principal point refined too. Both run to convergence: COLMAP with zero tolerances stops
+// when its trust region collapses, lmhls at a relative change of 1e-12, and what is left between them is
+// rounding and the stopping points' difference. lmhls must converge within 5000 iterations, COLMAP is held
+// at 1000 (each of its iterations costs about 4x one of lmhls's here). Most mapper runs converge in both
+// within 100-200 iterations; in some (the mapper's result varies from run to run) the per-image intrinsics
+// lie along a flat valley: on one such model both were still moving after 1000 (COLMAP 176.054 in 22 s,
+// lmhls 176.236 in 4.8 s) and lmhls converged at 174.336 after 1392 (7 s), so a common limit of 1000
+// compared two unconverged points and failed one run in ten. An lmhls that stops in the valley fails its
+// convergence check; one that converges above COLMAP's stopping point fails the cost check. Principal
 // points refined per image are not compared: six images' eight intrinsics each, with the principal points
 // trading against the rotations, leave a valley flat enough that neither adjuster has converged after 1000
 // iterations, and the two stopping points differ by 0.04 % from run to run of the mapper.
@@ -311,11 +317,16 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
   Model model = read_model(sparse + "/0");
   for (const auto& [id, c] : model.cameras) ASSERT_EQ(c.model, 4) << "OPENCV expected, got " << camera_model_name(c.model);
   // COLMAP's own projection of the model it wrote: every point's stored error is what colmap::project
-  // gives (to rounding of the stored doubles), and the kernels' OPENCV camera has the same cost.
+  // gives (to rounding of the stored doubles), and the kernels' OPENCV camera has the same cost. The two
+  // evaluate the projection in different orders (COLMAP through its 3x4 projection matrix), so they agree
+  // to the rounding of the image coordinates times the camera's conditioning: about 1e-13 px on most
+  // mapper runs, up to 1.5e-10 px on one of nine whose calibrations disagreed (the mapper's result varies
+  // from run to run). The tolerance, 1e-9 px, is six times that; a wrong distortion term moves a point by
+  // far more (a k2 of 1e-3 left out moves one at radius 0.5 by k2 r^5 f = 0.017 px at these views' 560 px).
   {
     Model recomputed = model;
     update_point_errors(recomputed);
-    for (const auto& [id, p] : model.points) EXPECT_NEAR(recomputed.points.at(id).error, p.error, 1e-9 * p.error + 1e-12) << id;
+    for (const auto& [id, p] : model.points) EXPECT_NEAR(recomputed.points.at(id).error, p.error, 1e-9 * p.error + 1e-9) << id;
     const BalMapping map = model_to_bal(model, "mapper");
     ASSERT_EQ(map.problem.camera_model, ba::CameraModel::kOpencv);
     EXPECT_NEAR(ba::bal_cost(map.problem), colmap_cost(model), 1e-9 * colmap_cost(model));
@@ -358,12 +369,13 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
     ++k;
     fs::create_directories(out_c);
     r = run(lmhls_binary() + " ba --colmap-model " + run_case.input + " --out " + out_l +
-                " --max-iterations 1000 --json --quiet" + run_case.lmhls_options,
+                " --max-iterations 5000 --json --quiet" + run_case.lmhls_options,
             dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json report = nlohmann::json::parse(r.out);
     EXPECT_EQ(report["refined"]["kernel_camera_model"], "OPENCV");
     std::cerr << "lmhls: " << report["iterations"] << " iterations, " << report["status"] << "\n";
+    EXPECT_EQ(report["status"].get<std::string>().rfind("converged", 0), 0u) << report["status"];
     r = run(colmap("bundle_adjuster --input_path " + run_case.input + " --output_path " + out_c +
                    " --BundleAdjustment.max_num_iterations 1000" + run_case.colmap_options),
             dir);
