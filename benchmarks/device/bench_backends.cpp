@@ -175,10 +175,11 @@ int main(int argc, char** argv) {
       }
       for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = T(static_cast<double>(k % 17) / 17.0 - 0.5);
       std::vector<T> pred(2 * nnz), err(2 * nnz), A(18 * nnz), B(6 * nnz);
-      std::vector<lmhls::AxiWord512<T>> flat(nnz * lmhls::sba::CameraBlocksWords<T>::kRecord), records(flat.size());
+      std::vector<lmhls::AxiWord512<T>> flat(nnz * lmhls::sba::CameraBlocksWords<T>::kRecord);
       lmhls::device::DeviceOptions d;
       d.backend = lmhls::device::Backend::kCsim;
       lmhls::device::JacobianDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.obs_point}, meas.data());
+      lmhls::device::ResidentArray<lmhls::AxiWord512<T>> records = dev.new_records();
       compare(std::string(dev.top().name) + ", 4500 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
               [&] {
                 lmhls::sba::CostSum cost = 0;
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
               },
               [&] {
                 lmhls::sba::CostSum cost = 0;
-                dev.run(cams.data(), pts.data(), lmhls::RobustLoss::kNone, T(1), records.data(), &cost);
+                dev.run(cams.data(), pts.data(), lmhls::RobustLoss::kNone, T(1), records, &cost);
               });
     });
     in_both_precisions([&](auto zero) {

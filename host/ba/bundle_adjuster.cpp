@@ -57,9 +57,8 @@ constexpr int kHostSteps = sba::kSbaSteps + 1;
 
 // What one LM step moves through a device step's shipped top, and its modeled link time.
 template <class Device>
-TopUse top_use(const Device& d) {
+TopUse top_use(const Device& d, const device::TransferBytes& moved) {
   TopUse u;
-  const device::TransferBytes moved = d.bytes_per_run();
   u.top = d.top().name;
   u.calls = d.calls();
   u.to_device_bytes = moved.to_device;
@@ -67,6 +66,10 @@ TopUse top_use(const Device& d) {
   u.transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) + host_link_seconds<Kc705Memory>(moved.from_device));
   u.call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds * u.calls;
   return u;
+}
+template <class Device>
+TopUse top_use(const Device& d) {
+  return top_use(d, d.bytes_per_run());
 }
 
 template <class T, class Camera>
@@ -130,10 +133,11 @@ class Adjuster {
       v_inverse_on_top_.emplace(opt_.device, vis_.n);
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data());
       res.jacobian_use = top_use(*jacobian_on_top_);
-      records_.resize(jacobian_on_top_->record_words());
-      cand_records_.resize(jacobian_on_top_->record_words());
+      records_ = jacobian_on_top_->new_records();
+      cand_records_ = jacobian_on_top_->new_records();
       camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
-      res.camera_blocks_use = top_use(*camera_blocks_on_top_);
+      // It reads the records the linearisation top left on the board (linearize).
+      res.camera_blocks_use = top_use(*camera_blocks_on_top_, camera_blocks_on_top_->bytes_per_run_from_records());
       point_blocks_on_top_.emplace(opt_.device, device::PointRunLayout{vis_.n, vis_.point_ptr, vis_.point_obs});
       res.point_blocks_use = top_use(*point_blocks_on_top_);
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
@@ -297,8 +301,8 @@ class Adjuster {
 
   // The cost at cams and pts, and the errors (err) or, on the tops, the Jacobian records (records) the
   // linearisation at that point takes: the evaluation top writes them in the same pass (jacobian_top.hpp).
-  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, std::vector<AxiWord512<T>>& records, double* cost) {
-    if (jacobian_on_top_ && tiles_) return jacobian_on_top_->run(cams, pts, opt_.loss, T(opt_.loss_scale), records.data(), cost);
+  sba::SbaStatus evaluate(const T* cams, const T* pts, T* err, device::ResidentArray<AxiWord512<T>>& records, double* cost) {
+    if (jacobian_on_top_ && tiles_) return jacobian_on_top_->run(cams, pts, opt_.loss, T(opt_.loss_scale), records, cost);
     const sba::SbaStatus st = sba::projection_error<T, Mx<C>::kCameras, Mx<C>::kPoints, Mx<C>::kObs, Kintex7Fpu200<sba::CostSum>, Camera>(
         vis_.m, vis_.n, vis_.cam_ptr.data(), vis_.obs_point.data(), cams, pts, meas_.data(), pred_.data(), err,
         cost);
@@ -315,7 +319,7 @@ class Adjuster {
     // On the tops, the evaluation of this point wrote the records the camera-blocks top reads: no A or B here.
     if (jacobian_on_top_ && camera_blocks_on_top_ && tiles_) {
       timed(sba::kStepCameraBlocks,
-            [&] { camera_blocks_on_top_->run_records(records_.data(), U_.data(), W_.data(), ea_.data()); });
+            [&] { camera_blocks_on_top_->run_records(records_, U_.data(), W_.data(), ea_.data()); });
       timed(sba::kStepPointBlocks,
             [&] { point_blocks_on_top_->run(camera_blocks_on_top_->point_terms(), V_.data(), eb_.data()); });
       return;
@@ -630,7 +634,7 @@ class Adjuster {
   std::optional<device::STileDevice<T>> s_tiles_on_top_;  // set when the S tiles run on a shipped top
   std::optional<device::VInverseDevice<T>> v_inverse_on_top_;  // V*^-1
   std::optional<device::JacobianDevice<T>> jacobian_on_top_;            // the cost and the Jacobian records
-  std::vector<AxiWord512<T>> records_, cand_records_;  // of the current point and of the candidate, on the tops
+  device::ResidentArray<AxiWord512<T>> records_, cand_records_;  // of the current point and of the candidate, on the board
   std::optional<device::CameraBlocksDevice<T>> camera_blocks_on_top_;  // U, W, eps_a and the point terms
   std::optional<device::PointBlocksDevice<T>> point_blocks_on_top_;    // V and eps_b from the point terms
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks

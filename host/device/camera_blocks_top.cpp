@@ -58,30 +58,37 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
+    const long out = word * ((Wd::kBlock + Wd::kPointTerm) * no + (Wd::kTile + Wd::kCamera) * mc);
     bytes_.to_device += 4 * mc + word * Wd::kRecord * no;
-    bytes_.from_device += word * ((Wd::kBlock + Wd::kPointTerm) * no + (Wd::kTile + Wd::kCamera) * mc);
+    bytes_.from_device += out;
+    bytes_from_records_.to_device += 4 * mc;  // the records are on the board already
+    bytes_from_records_.from_device += out;
   }
 }
 
 template <class T>
 void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) {
+  typedef sba::CameraBlocksWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
-    sba::pack_jacobian_records<T>(call.first_obs, static_cast<long>(call.obs_local.size()), A, B, error, jac_.data());
-    call_top(c, jac_.data(), U, W, eps_a);
+    const std::size_t no = call.obs_local.size();
+    sba::pack_jacobian_records<T>(call.first_obs, static_cast<long>(no), A, B, error, jac_.data());
+    call_top(c, TopArg{TopArg::Kind::kIn, "jac", jac_.data(), sizeof(AxiWord512<T>) * Wd::kRecord * no}, U, W, eps_a);
   }
 }
 
 template <class T>
-void CameraBlocksDevice<T>::run_records(const AxiWord512<T>* records, T* U, T* W, T* eps_a) {
+void CameraBlocksDevice<T>::run_records(const ResidentArray<AxiWord512<T>>& records, T* U, T* W, T* eps_a) {
   typedef sba::CameraBlocksWords<T> Wd;
   // Each call reads its observations' range of the records in place.
   for (std::size_t c = 0; c < plan_.size(); ++c)
-    call_top(c, records + Wd::kRecord * static_cast<long>(plan_[c].first_obs), U, W, eps_a);
+    call_top(c, records.arg("jac", Wd::kRecord * static_cast<std::size_t>(plan_[c].first_obs),
+                            Wd::kRecord * plan_[c].obs_local.size()),
+             U, W, eps_a);
 }
 
 template <class T>
-void CameraBlocksDevice<T>::call_top(std::size_t c, const AxiWord512<T>* jac, T* U, T* W, T* eps_a) {
+void CameraBlocksDevice<T>::call_top(std::size_t c, const TopArg& jac_arg, T* U, T* W, T* eps_a) {
   typedef sba::CameraBlocksWords<T> Wd;
   const CameraRunCall& call = plan_[c];
   int m = static_cast<int>(call.counts.size());
@@ -92,12 +99,13 @@ void CameraBlocksDevice<T>::call_top(std::size_t c, const AxiWord512<T>* jac, T*
   TopCall tc{top_.name,
              {{K::kScalar, "m", &m, sizeof m},
               {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
-              {K::kIn, "jac", const_cast<AxiWord512<T>*>(jac), word * Wd::kRecord * static_cast<std::size_t>(no)},  // read only
+              jac_arg,  // read only
               {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
               {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
               {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
               {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
              0};
+  const AxiWord512<T>* jac = static_cast<const AxiWord512<T>*>(jac_arg.data);
   run_top_call(options_, tc, [&] {
     return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac, w_.data(),
                                                                           pt_.data(), u_.data(), eps_a_.data());

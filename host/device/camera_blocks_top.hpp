@@ -6,7 +6,8 @@
 // cameras' observation counts and their observations' Jacobian records (B, eps, A: one contiguous range of
 // the CCS order, pack_jacobian_records) and unpacks W, U and eps_a; the point terms stay in the top's words,
 // the point blocks' input (point_blocks_top.hpp). Each linearisation packs, calls and unpacks; with the
-// linearisation top (jacobian_top.hpp) the records are the ones that top wrote.
+// linearisation top (jacobian_top.hpp) the records are the ones that top wrote, read where it left them
+// on the board (run_records: the host packs only the counts).
 #pragma once
 
 #include <vector>
@@ -15,6 +16,7 @@
 #include "hls/sba/camera_blocks.hpp"
 #include "host/device/backend.hpp"
 #include "host/device/camera_runs.hpp"
+#include "host/device/resident_buffer.hpp"
 #include "host/device/top_call.hpp"
 
 namespace lmhls::device {
@@ -40,20 +42,23 @@ class CameraBlocksDevice {
   // top's words (CameraBlocksWords<T>::kPointTerm per observation, CCS order), for the point blocks.
   void run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a);
   // The same from the Jacobian records of every observation (CCS order, CameraBlocksWords<T>::kRecord
-  // words each) as the linearisation top writes them (jacobian_top.hpp).
-  void run_records(const AxiWord512<T>* records, T* U, T* W, T* eps_a);
+  // words each) as the linearisation top writes them (jacobian_top.hpp), where it left them on the board.
+  void run_records(const ResidentArray<AxiWord512<T>>& records, T* U, T* W, T* eps_a);
   const AxiWord512<T>* point_terms() const { return pt_all_.data(); }
 
   const CameraBlocksTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
-  // Bytes one run (every call of one linearisation) moves each way.
+  // Bytes one run (every call of one linearisation) moves each way: run, which sends the records it packs,
+  // and run_records, which finds them on the board.
   TransferBytes bytes_per_run() const { return bytes_; }
+  TransferBytes bytes_per_run_from_records() const { return bytes_from_records_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, jac_, w_, pt_, u_, eps_a_, pt_all_); }
 
  private:
-  // Calls call `call` on its records (jac: its observations' kRecord words each), then unpacks.
-  void call_top(std::size_t call, const AxiWord512<T>* jac, T* U, T* W, T* eps_a);
+  // Calls call `call` on its records (argument jac: its observations' kRecord words each, on the host or
+  // on the board), then unpacks.
+  void call_top(std::size_t call, const TopArg& jac, T* U, T* W, T* eps_a);
 
   DeviceOptions options_;
   const CameraBlocksTop& top_;
@@ -62,7 +67,7 @@ class CameraBlocksDevice {
   std::vector<int> counts_;
   std::vector<AxiWord512<T>> jac_, w_, pt_, u_, eps_a_;
   std::vector<AxiWord512<T>> pt_all_;  // the point terms of every observation, call after call
-  TransferBytes bytes_;
+  TransferBytes bytes_, bytes_from_records_;
 };
 
 }  // namespace lmhls::device

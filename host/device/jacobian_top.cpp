@@ -65,13 +65,13 @@ JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunL
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
     bytes_.to_device += 4 * mc + 4 * no + word * (mc * Wd::kCamera + static_cast<long>(c.points.size())) + meas * no;
-    bytes_.from_device += word * Wd::kRecord * no + 8;
+    bytes_.from_device += 8;  // the call's cost; its records stay on the board
   }
 }
 
 template <class T>
 sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustLoss loss, T loss_scale,
-                                      AxiWord512<T>* records, sba::CostSum* cost) {
+                                      ResidentArray<AxiWord512<T>>& records, sba::CostSum* cost) {
   typedef sba::JacobianWords<T> Wd;
   sba::SbaStatus worst = sba::SbaStatus::kOk;
   double total = 0;
@@ -91,7 +91,8 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
     std::copy(measured_all_.begin() + call.first_obs, measured_all_.begin() + call.first_obs + no, measured_.begin());
     const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
     // The top writes the call's records in place: its observations' range of the whole problem's.
-    AxiWord512<T>* jac = records + Wd::kRecord * static_cast<long>(call.first_obs);
+    const std::size_t first_word = Wd::kRecord * static_cast<std::size_t>(call.first_obs);
+    AxiWord512<T>* jac = records.host_at(first_word);
     using K = TopArg::Kind;
     TopCall tc{top_.name,
                {{K::kScalar, "m", &m, sizeof m},
@@ -103,7 +104,7 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
                 {K::kIn, "measured", measured_.data(), sizeof(sba::ObservedPoint<T>) * static_cast<std::size_t>(no)},
                 {K::kScalar, "loss", &loss_kind, sizeof loss_kind},
                 {K::kScalar, "loss_scale", &scale, sizeof scale},
-                {K::kOut, "jac", jac, word * Wd::kRecord * static_cast<std::size_t>(no)},
+                records.arg("jac", first_word, Wd::kRecord * static_cast<std::size_t>(no)),
                 {K::kOut, "cost", &call_cost, sizeof call_cost}},
                0};
     run_top_call(options_, tc, [&] {

@@ -9,7 +9,8 @@
 // observation's local point. The top returns the call's cost and writes each observation's Jacobian record
 // (B, eps, A), the camera-blocks top's input (CameraBlocksDevice::run_records): the LM evaluates every
 // candidate this way and keeps the records of an accepted one as its linearisation, so the host never forms
-// A or B and no step takes a second pass.
+// A or B and no step takes a second pass. The records stay on the board (resident_buffer.hpp): only the
+// call's cost comes back.
 #pragma once
 
 #include <vector>
@@ -19,6 +20,7 @@
 #include "hls/sba/jacobian_records.hpp"
 #include "host/device/backend.hpp"
 #include "host/device/camera_runs.hpp"
+#include "host/device/resident_buffer.hpp"
 #include "host/device/top_call.hpp"
 
 namespace lmhls::device {
@@ -46,10 +48,12 @@ class JacobianDevice {
   // observation, CCS order) and the cost, 1/2 sum rho(|eps|^2), summed over the calls into `cost`. Returns
   // the cost's status as the template's evaluation does (kNonFinite, kCostOverflow or kOk); any other status
   // of a call fails naming it.
-  sba::SbaStatus run(const T* cameras, const T* points, RobustLoss loss, T loss_scale, AxiWord512<T>* records,
-                     sba::CostSum* cost);
+  sba::SbaStatus run(const T* cameras, const T* points, RobustLoss loss, T loss_scale,
+                     ResidentArray<AxiWord512<T>>& records, sba::CostSum* cost);
   // Words of the records of the whole problem.
   std::size_t record_words() const { return record_words_; }
+  // A buffer on the board for the records of the whole problem (one per linearisation point kept).
+  ResidentArray<AxiWord512<T>> new_records() const { return ResidentArray<AxiWord512<T>>(options_, record_words_); }
 
   const JacobianTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }

@@ -5,17 +5,23 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace lmhls::device {
 
 struct TopArg {
-  enum class Kind { kIn, kOut, kScalar };
+  // kResident: a range of a buffer that stays on the board between calls (resident_buffer.hpp), read or
+  // written by the top and moved by no one.
+  enum class Kind { kIn, kOut, kScalar, kResident };
   Kind kind;
   const char* name;  // the C argument's name in the top's signature
-  void* data;        // buffer contents or the scalar's value
+  void* data;        // buffer contents or the scalar's value (kResident: the host copy, null through XRT)
   std::size_t bytes; // buffer bytes moved (the words the top reads or writes), or sizeof the scalar
+  // kResident: which buffer, its whole size, and where in it this argument's bytes start.
+  std::uint64_t resident = 0;
+  std::size_t resident_bytes = 0, offset = 0;
 };
 
 struct TopCall {
@@ -25,7 +31,7 @@ struct TopCall {
 };
 
 // Bytes one call moves host -> board and board -> host (buffers only; scalars travel in the register map
-// write that starts the call, counted in the launch overhead).
+// write that starts the call, counted in the launch overhead; resident buffers stay where they are).
 struct TransferBytes {
   long to_device = 0, from_device = 0;
 };

@@ -56,6 +56,8 @@ std::vector<std::string> xrt_devices() { no_backend(); }
 
 void run_on_xrt(const DeviceOptions&, TopCall&) { no_backend(); }
 
+void release_resident(std::uint64_t) {}
+
 #else
 
 namespace {
@@ -90,8 +92,10 @@ void check_arguments(const xrt::xclbin::kernel& k, const DeviceOptions& options,
                   " is not connected to a memory bank in " + printable(options.xclbin) +
                   " (the Vitis kernel flow maps every array to m_axi; docs/deploy.md)");
     const unsigned long long bank_bytes = static_cast<unsigned long long>(mems.front().get_size_kb()) * 1024ull;
-    if (a.bytes > bank_bytes)
-      unavailable("argument " + std::string(a.name) + " needs " + std::to_string(a.bytes) + " bytes, more than bank " +
+    // A resident buffer lives whole in the bank of the arguments that use it.
+    const std::size_t held = a.kind == TopArg::Kind::kResident ? a.resident_bytes : a.bytes;
+    if (held > bank_bytes)
+      unavailable("argument " + std::string(a.name) + " needs " + std::to_string(held) + " bytes, more than bank " +
                   printable(mems.front().get_tag()) + " holds (" + std::to_string(bank_bytes) + ")");
   }
 }
@@ -194,6 +198,14 @@ struct XrtKernel {
   std::vector<std::size_t> capacity;    // bytes each buffer holds
 };
 
+// A resident buffer on the board: allocated whole, device-side only, in the memory group of the first
+// argument that used it; every later user must be connected to the same group.
+struct XrtResident {
+  xrt::bo bo;
+  xrt::memory_group group;
+  std::string first_user;  // "kernel.argument", for the message when another user's bank differs
+};
+
 struct XrtSession {
   unsigned device_index = 0;
   std::string xclbin_path;
@@ -201,6 +213,7 @@ struct XrtSession {
   xrt::xclbin bin;
   xrt::uuid uuid;
   std::map<std::string, XrtKernel> kernels;
+  std::map<std::uint64_t, XrtResident> resident;
 };
 
 xrt::uuid load_onto(xrt::device& device, const xrt::xclbin& bin, const DeviceOptions& options) {
@@ -254,13 +267,37 @@ XrtKernel& kernel_for(XrtSession& s, const DeviceOptions& options, const TopCall
   return s.kernels.emplace(call.top, std::move(k)).first->second;
 }
 
+// The whole buffer behind resident argument `a` (argument `index` of `call`, in memory group `group`).
+xrt::bo& resident_for(XrtSession& s, const DeviceOptions& options, const TopCall& call, const TopArg& a,
+                      xrt::memory_group group) {
+  const std::string user = call.top + "." + a.name;
+  auto it = s.resident.find(a.resident);
+  if (it == s.resident.end()) {
+    XrtResident r{xrt::bo(s.device, a.resident_bytes > 0 ? a.resident_bytes : 1, xrt::bo::flags::device_only, group),
+                  group, user};
+    it = s.resident.emplace(a.resident, std::move(r)).first;
+  } else if (it->second.group != group) {
+    unavailable("argument " + user + " shares the buffer " + it->second.first_user + " writes, but " +
+                printable(options.xclbin) + " connects the two to different memory banks (groups " +
+                std::to_string(it->second.group) + " and " + std::to_string(group) +
+                "): connect both to one bank (docs/deploy.md)");
+  }
+  return it->second.bo;
+}
+
+// The device layer calls tops one after another; the lock keeps that true for callers on several threads
+// (the Python module), who share the one session, and orders a resident buffer's release after its use.
+std::mutex one_call_at_a_time;
+
 }  // namespace
+
+void release_resident(std::uint64_t id) {
+  const std::lock_guard<std::mutex> lock(one_call_at_a_time);
+  if (current_session) current_session->resident.erase(id);
+}
 
 void run_on_xrt(const DeviceOptions& options, TopCall& call) {
   if (options.xclbin.empty()) unavailable("no --xclbin given (the FPGA binary holding the top, docs/deploy.md)");
-  // The device layer calls tops one after another; the lock keeps that true for callers on several threads
-  // (the Python module), who share the one session.
-  static std::mutex one_call_at_a_time;
   const std::lock_guard<std::mutex> lock(one_call_at_a_time);
   XrtSession& s = session_for(options, call);
   XrtKernel& k = kernel_for(s, options, call);
@@ -269,12 +306,21 @@ void run_on_xrt(const DeviceOptions& options, TopCall& call) {
   check_arguments(k.description, options, call);
   try {
     xrt::run run(k.kernel);
+    std::vector<xrt::bo> ranges;  // sub-buffers of resident arguments, alive until the run is done
+    ranges.reserve(call.args.size());
     for (std::size_t i = 0; i < call.args.size(); ++i) {
       TopArg& a = call.args[i];
       const int index = static_cast<int>(i);
       if (a.kind == TopArg::Kind::kScalar) {
         if (a.bytes == 4) run.set_arg(index, *static_cast<const std::uint32_t*>(a.data));
         else run.set_arg(index, *static_cast<const std::uint64_t*>(a.data));
+        continue;
+      }
+      if (a.kind == TopArg::Kind::kResident) {
+        xrt::bo& whole = resident_for(s, options, call, a, k.kernel.group_id(index));
+        // An empty range (no call plans one) would still need a byte of the buffer: its first.
+        ranges.emplace_back(whole, a.bytes > 0 ? a.bytes : 1, a.bytes > 0 ? a.offset : 0);
+        run.set_arg(index, ranges.back());
         continue;
       }
       // XRT refuses a buffer object of 0 bytes; an empty argument gets the smallest one.

@@ -12,6 +12,7 @@
 // (LMHLS_HAVE_XRT); otherwise the call says so.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,9 @@ void check_xclbin(const DeviceOptions& options, const TopCall& call);
 
 // The XRT devices of this machine, "name (bdf)" each; fails when there are none or no runtime.
 std::vector<std::string> xrt_devices();
+
+// Frees the board memory of resident buffer `id` (resident_buffer.hpp) if the session holds it; no-op
+// otherwise (and in a build without XRT).
+void release_resident(std::uint64_t id);
 
 }  // namespace lmhls::device

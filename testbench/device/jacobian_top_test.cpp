@@ -17,7 +17,10 @@
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
+#include "host/device/camera_blocks_top.hpp"
 #include "host/device/jacobian_top.hpp"
+#include "host/device/resident_buffer.hpp"
+#include "host/device/top_call.hpp"
 #include "testbench/device/camera_runs_scene.hpp"
 
 namespace lmhls::device {
@@ -54,7 +57,9 @@ void expect_records_equal_template_path(int cameras, int calls) {
   // (every observation's, and one call's), the counts and indices.
   EXPECT_LE(dev.host_buffer_bytes(), 64 * (sba::JacobianWords<T>::kCamera * std::size_t(v.m) + v.n) +
                                          2 * sizeof(sba::ObservedPoint<T>) * nnz + sizeof(int) * (std::size_t(v.m) + nnz));
-  std::vector<AxiWord512<T>> records(dev.record_words());
+  ResidentArray<AxiWord512<T>> records = dev.new_records();
+  ASSERT_EQ(records.size(), dev.record_words());
+  ASSERT_NE(records.host(), nullptr) << "C-simulation addresses the records on the host";
   for (const RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     SCOPED_TRACE(static_cast<int>(loss));
     const T scale = T(0.5);  // px: the synthetic residuals lie on both sides of it
@@ -75,11 +80,11 @@ void expect_records_equal_template_path(int cameras, int calls) {
     std::vector<AxiWord512<T>> flat(nnz * sba::CameraBlocksWords<T>::kRecord);
     sba::pack_jacobian_records<T>(0, v.nnz, A.data(), B.data(), err.data(), flat.data());
     sba::CostSum on_top = -1;
-    ASSERT_EQ(dev.run(cams.data(), pts.data(), loss, scale, records.data(), &on_top), sba::SbaStatus::kOk);
+    ASSERT_EQ(dev.run(cams.data(), pts.data(), loss, scale, records, &on_top), sba::SbaStatus::kOk);
     long weighted = 0;
     for (std::size_t w = 0; w < flat.size(); ++w)
       for (int l = 0; l < AxiWord512<T>::kLanes; ++l) {
-        ASSERT_EQ(flat[w].v[l], records[w].v[l]) << "observation " << w / sba::CameraBlocksWords<T>::kRecord;
+        ASSERT_EQ(flat[w].v[l], records.host()[w].v[l]) << "observation " << w / sba::CameraBlocksWords<T>::kRecord;
         weighted += loss != RobustLoss::kNone && l == 0 && w % sba::CameraBlocksWords<T>::kRecord == 0 &&
                     flat[w].v[0] != B_plain[6 * (w / sba::CameraBlocksWords<T>::kRecord)];
       }
@@ -91,8 +96,51 @@ void expect_records_equal_template_path(int cameras, int calls) {
     else
       EXPECT_NEAR(on_top, cost, static_cast<double>(v.nnz) * std::ldexp(cost, -52));
   }
+  // Only the calls' costs cross the link; the records stay on the board for the camera-blocks top, which
+  // then receives only its cameras' observation counts.
+  EXPECT_EQ(dev.bytes_per_run().from_device, 8L * calls);
+  CameraBlocksDevice<T> blocks(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
   const long rec = 64L * sba::CameraBlocksWords<T>::kRecord;
-  EXPECT_EQ(dev.bytes_per_run().from_device, (rec * v.nnz) + 8L * calls);
+  EXPECT_EQ(blocks.bytes_per_run_from_records().to_device, 4L * v.m);
+  EXPECT_EQ(blocks.bytes_per_run().to_device, 4L * v.m + rec * v.nnz);
+  EXPECT_EQ(blocks.bytes_per_run_from_records().from_device, blocks.bytes_per_run().from_device);
+}
+
+// A resident range is an argument of the call (its bytes, where it starts in the buffer) that moves nothing;
+// through XRT the host keeps no copy of it.
+TEST(DeviceResident, ARangeOfAResidentBufferMovesNothingAndXrtKeepsNoHostCopy) {
+  DeviceOptions csim;
+  csim.backend = Backend::kCsim;
+  ResidentArray<AxiWord512<double>> a(csim, 10), b(csim, 10);
+  EXPECT_NE(a.arg("x", 0, 1).resident, b.arg("x", 0, 1).resident) << "each buffer has its own name";
+  const TopArg r = a.arg("jac", 4, 3);
+  EXPECT_EQ(r.kind, TopArg::Kind::kResident);
+  EXPECT_EQ(r.bytes, 3 * sizeof(AxiWord512<double>));
+  EXPECT_EQ(r.offset, 4 * sizeof(AxiWord512<double>));
+  EXPECT_EQ(r.resident_bytes, 10 * sizeof(AxiWord512<double>));
+  EXPECT_EQ(r.data, a.host() + 4);
+  int n = 3;
+  std::vector<double> in(5), out(2);
+  const TopCall call{"t",
+                     {{TopArg::Kind::kScalar, "n", &n, sizeof n},
+                      {TopArg::Kind::kIn, "in", in.data(), sizeof(double) * in.size()},
+                      r,
+                      {TopArg::Kind::kOut, "out", out.data(), sizeof(double) * out.size()}},
+                     0};
+  const TransferBytes t = transfer_bytes(call);
+  EXPECT_EQ(t.to_device, 40);
+  EXPECT_EQ(t.from_device, 16);
+  // Swapping two buffers (the adjuster's accepted candidate) swaps their names with their words.
+  const std::uint64_t name_a = a.arg("x", 0, 1).resident, name_b = b.arg("x", 0, 1).resident;
+  a.swap(b);
+  EXPECT_EQ(a.arg("x", 0, 1).resident, name_b);
+  EXPECT_EQ(b.arg("x", 0, 1).resident, name_a);
+  DeviceOptions xrt;
+  xrt.backend = Backend::kXrt;
+  const ResidentArray<AxiWord512<float>> on_board(xrt, 1 << 20);
+  EXPECT_EQ(on_board.host(), nullptr);
+  EXPECT_EQ(on_board.arg("jac", 8, 8).data, nullptr);
+  EXPECT_EQ(on_board.bytes(), (std::size_t{1} << 20) * 64);
 }
 
 TEST(DeviceJacobian, CallsOfTheFloatTopEqualTheTemplatePathBitForBit) {
