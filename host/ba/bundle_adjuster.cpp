@@ -143,9 +143,9 @@ class Adjuster {
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.v_inverse_use = top_use(*v_inverse_on_top_);
       e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
-      res.y_use = top_use(*y_on_top_);
+      res.y_use = top_use(*y_on_top_, y_on_top_->bytes_per_run_resident());
       res.s_tile_use = top_use(*s_tiles_on_top_);
-      res.e_rhs_use = top_use(*e_rhs_on_top_);
+      res.e_rhs_use = top_use(*e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident());
       res.back_sub_use = top_use(*back_sub_on_top_);
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
@@ -421,8 +421,9 @@ class Adjuster {
       return compute_step(mu, step, res);
     }
     timed(sba::kStepY, [&] {
+      // W where the camera-blocks top left it on the board; Y stays there for the right-hand side.
       if (y_on_top_)
-        y_on_top_->run(W_.data(), Vi_.data(), Y_.data());
+        y_on_top_->run_resident(camera_blocks_on_top_->w_words(), Vi_.data(), Y_.data());
       else
         steps_->y_blocks(W_.data(), Vi_.data(), Y_.data());
     });
@@ -438,7 +439,7 @@ class Adjuster {
     });
     timed(sba::kStepReducedRhs, [&] {
       if (e_rhs_on_top_)
-        e_rhs_on_top_->run(ea_.data(), Y_.data(), eb_.data(), e_.data());
+        e_rhs_on_top_->run_resident(ea_.data(), y_on_top_->y_words(), eb_.data(), e_.data());
       else
         steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data());
     });

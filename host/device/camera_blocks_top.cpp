@@ -49,7 +49,8 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
   const std::size_t calls_obs = largest_call(plan_, [](const CameraRunCall& c) { return c.obs_local.size(); });
   counts_.resize(calls_cameras);
   jac_.resize(calls_obs * Wd::kRecord);
-  w_.resize(calls_obs * Wd::kBlock);
+  const long nnz = layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0;
+  w_words_ = ResidentArray<AxiWord512<T>>(options, static_cast<std::size_t>(nnz) * Wd::kBlock, HostCopy::kKept);
   pt_.resize(calls_obs * Wd::kPointTerm);
   pt_all_.resize(static_cast<std::size_t>(layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0) *
                  Wd::kPointTerm);
@@ -95,23 +96,27 @@ void CameraBlocksDevice<T>::call_top(std::size_t c, const TopArg& jac_arg, T* U,
   const long no = static_cast<long>(call.obs_local.size());
   std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
   const std::size_t word = sizeof(AxiWord512<T>), mc = call.counts.size();
+  // W stays on the board for the Y-block top and comes back once for the host's S-tile and
+  // back-substitution packing.
+  const std::size_t first_w = Wd::kBlock * static_cast<std::size_t>(call.first_obs);
+  AxiWord512<T>* w = w_words_.host_at(first_w);
   using K = TopArg::Kind;
   TopCall tc{top_.name,
              {{K::kScalar, "m", &m, sizeof m},
               {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
               jac_arg,  // read only
-              {K::kOut, "w", w_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
+              w_words_.written_and_copied("w", first_w, Wd::kBlock * static_cast<std::size_t>(no)),
               {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
               {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
               {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},
              0};
   const AxiWord512<T>* jac = static_cast<const AxiWord512<T>*>(jac_arg.data);
   run_top_call(options_, tc, [&] {
-    return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac, w_.data(),
-                                                                          pt_.data(), u_.data(), eps_a_.data());
+    return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac, w, pt_.data(),
+                                                                          u_.data(), eps_a_.data());
   });
   require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
-  sba::unpack_blocks<T, sba::kWBlock, 1>(no, w_.data(), W + sba::kWBlock * static_cast<long>(call.first_obs));
+  sba::unpack_blocks<T, sba::kWBlock, 1>(no, w, W + sba::kWBlock * static_cast<long>(call.first_obs));
   std::copy(pt_.begin(), pt_.begin() + Wd::kPointTerm * no,
             pt_all_.begin() + Wd::kPointTerm * static_cast<long>(call.first_obs));
   sba::unpack_blocks<T, sba::kUBlock, 1>(m, u_.data(), U + sba::kUBlock * static_cast<long>(call.first_camera));

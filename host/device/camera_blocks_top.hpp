@@ -45,6 +45,9 @@ class CameraBlocksDevice {
   // words each) as the linearisation top writes them (jacobian_top.hpp), where it left them on the board.
   void run_records(const ResidentArray<AxiWord512<T>>& records, T* U, T* W, T* eps_a);
   const AxiWord512<T>* point_terms() const { return pt_all_.data(); }
+  // W of every observation in the top's words (CameraBlocksWords<T>::kBlock each, CCS order), where the last
+  // run left it on the board, for the Y-block top (y_blocks_top.hpp).
+  const ResidentArray<AxiWord512<T>>& w_words() const { return w_words_; }
 
   const CameraBlocksTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
@@ -53,7 +56,9 @@ class CameraBlocksDevice {
   TransferBytes bytes_per_run() const { return bytes_; }
   TransferBytes bytes_per_run_from_records() const { return bytes_from_records_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
-  std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, jac_, w_, pt_, u_, eps_a_, pt_all_); }
+  std::size_t host_buffer_bytes() const {
+    return buffer_bytes(counts_, jac_, pt_, u_, eps_a_, pt_all_) + (w_words_.host() ? w_words_.bytes() : 0);
+  }
 
  private:
   // Calls call `call` on its records (argument jac: its observations' kRecord words each, on the host or
@@ -65,8 +70,9 @@ class CameraBlocksDevice {
   std::vector<CameraRunCall> plan_;
   // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_;
-  std::vector<AxiWord512<T>> jac_, w_, pt_, u_, eps_a_;
+  std::vector<AxiWord512<T>> jac_, pt_, u_, eps_a_;
   std::vector<AxiWord512<T>> pt_all_;  // the point terms of every observation, call after call
+  ResidentArray<AxiWord512<T>> w_words_;  // W of every observation, on the board and copied back
   TransferBytes bytes_, bytes_from_records_;
 };
 

@@ -60,8 +60,11 @@ ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& l
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
-    bytes_.to_device += 4 * mc + 4 * no + word * (no * Wd::kBlock + static_cast<long>(c.points.size()) + mc * Wd::kCamera);
+    const long rest = 4 * mc + 4 * no + word * (static_cast<long>(c.points.size()) + mc * Wd::kCamera);
+    bytes_.to_device += rest + word * no * Wd::kBlock;
     bytes_.from_device += word * mc * Wd::kCamera;
+    bytes_resident_.to_device += rest;
+    bytes_resident_.from_device += word * mc * Wd::kCamera;
   }
 }
 
@@ -70,33 +73,51 @@ void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
   typedef sba::ERhsWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
-    int m = static_cast<int>(call.counts.size()), np = static_cast<int>(call.points.size());
-    const long no = static_cast<long>(call.obs_local.size());
-    std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
-    std::copy(call.obs_local.begin(), call.obs_local.end(), obs_point_.begin());
-    sba::pack_blocks<T, sba::kWBlock, 1>(no, y + sba::kWBlock * static_cast<long>(call.first_obs), y_.data());
-    for (int l = 0; l < np; ++l)
-      sba::pack_blocks<T, sba::kPnp, 1>(1, eps_b + sba::kPnp * static_cast<long>(call.points[l]), &eps_b_[l]);
-    sba::pack_blocks<T, sba::kCnp, 1>(m, eps_a + sba::kCnp * static_cast<long>(call.first_camera), eps_a_.data());
-    const std::size_t word = sizeof(AxiWord512<T>);
-    using K = TopArg::Kind;
-    TopCall tc{top_.name,
-               {{K::kScalar, "m", &m, sizeof m},
-                {K::kScalar, "np", &np, sizeof np},
-                {K::kIn, "obs_count", counts_.data(), call.counts.size() * sizeof(int)},
-                {K::kIn, "obs_point", obs_point_.data(), call.obs_local.size() * sizeof(int)},
-                {K::kIn, "y", y_.data(), word * Wd::kBlock * static_cast<std::size_t>(no)},
-                {K::kIn, "eps_b", eps_b_.data(), word * call.points.size()},
-                {K::kIn, "eps_a", eps_a_.data(), word * Wd::kCamera * call.counts.size()},
-                {K::kOut, "e", e_.data(), word * Wd::kCamera * call.counts.size()}},
-               0};
-    run_top_call(options_, tc, [&] {
-      return e_rhs_table().csim_entry<T>(top_.name, "right-hand-side")(
-          m, np, counts_.data(), obs_point_.data(), y_.data(), eps_b_.data(), eps_a_.data(), e_.data());
-    });
-    require_ok_status(tc, c, static_cast<int>(plan_.size()));
-    sba::unpack_blocks<T, sba::kCnp, 1>(m, e_.data(), e + sba::kCnp * static_cast<long>(call.first_camera));
+    const std::size_t no = call.obs_local.size();
+    sba::pack_blocks<T, sba::kWBlock, 1>(static_cast<long>(no), y + sba::kWBlock * static_cast<long>(call.first_obs),
+                                         y_.data());
+    call_top(c, TopArg{TopArg::Kind::kIn, "y", y_.data(), sizeof(AxiWord512<T>) * Wd::kBlock * no}, eps_a, eps_b, e);
   }
+}
+
+template <class T>
+void ERhsDevice<T>::run_resident(const T* eps_a, const ResidentArray<AxiWord512<T>>& y_words, const T* eps_b, T* e) {
+  typedef sba::ERhsWords<T> Wd;
+  for (std::size_t c = 0; c < plan_.size(); ++c)
+    call_top(c, y_words.arg("y", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
+                            Wd::kBlock * plan_[c].obs_local.size()),
+             eps_a, eps_b, e);
+}
+
+template <class T>
+void ERhsDevice<T>::call_top(std::size_t c, const TopArg& y_arg, const T* eps_a, const T* eps_b, T* e) {
+  typedef sba::ERhsWords<T> Wd;
+  const CameraRunCall& call = plan_[c];
+  int m = static_cast<int>(call.counts.size()), np = static_cast<int>(call.points.size());
+  std::copy(call.counts.begin(), call.counts.end(), counts_.begin());
+  std::copy(call.obs_local.begin(), call.obs_local.end(), obs_point_.begin());
+  for (int l = 0; l < np; ++l)
+    sba::pack_blocks<T, sba::kPnp, 1>(1, eps_b + sba::kPnp * static_cast<long>(call.points[l]), &eps_b_[l]);
+  sba::pack_blocks<T, sba::kCnp, 1>(m, eps_a + sba::kCnp * static_cast<long>(call.first_camera), eps_a_.data());
+  const std::size_t word = sizeof(AxiWord512<T>);
+  const AxiWord512<T>* y = static_cast<const AxiWord512<T>*>(y_arg.data);
+  using K = TopArg::Kind;
+  TopCall tc{top_.name,
+             {{K::kScalar, "m", &m, sizeof m},
+              {K::kScalar, "np", &np, sizeof np},
+              {K::kIn, "obs_count", counts_.data(), call.counts.size() * sizeof(int)},
+              {K::kIn, "obs_point", obs_point_.data(), call.obs_local.size() * sizeof(int)},
+              y_arg,
+              {K::kIn, "eps_b", eps_b_.data(), word * call.points.size()},
+              {K::kIn, "eps_a", eps_a_.data(), word * Wd::kCamera * call.counts.size()},
+              {K::kOut, "e", e_.data(), word * Wd::kCamera * call.counts.size()}},
+             0};
+  run_top_call(options_, tc, [&] {
+    return e_rhs_table().csim_entry<T>(top_.name, "right-hand-side")(m, np, counts_.data(), obs_point_.data(), y,
+                                                                    eps_b_.data(), eps_a_.data(), e_.data());
+  });
+  require_ok_status(tc, c, static_cast<int>(plan_.size()));
+  sba::unpack_blocks<T, sba::kCnp, 1>(m, e_.data(), e + sba::kCnp * static_cast<long>(call.first_camera));
 }
 
 template class ERhsDevice<float>;

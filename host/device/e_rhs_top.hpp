@@ -4,7 +4,8 @@
 // A top holds at most MaxCameras cameras and MaxObs observations per call; the cameras of a problem are
 // cut into the camera runs of camera_runs.hpp. Per call the host packs the cameras' observation counts
 // and eps_a, their Y blocks (one contiguous range of the CCS order) and, for the call's points, their eps_b
-// and each observation's local point. Each LM step packs, calls and unpacks.
+// and each observation's local point. Each LM step packs, calls and unpacks. In the adjuster Y is where the
+// Y-block top left it on the board (run_resident).
 #pragma once
 
 #include <vector>
@@ -13,6 +14,7 @@
 #include "hls/sba/reduced_rhs.hpp"
 #include "host/device/backend.hpp"
 #include "host/device/camera_runs.hpp"
+#include "host/device/resident_buffer.hpp"
 #include "host/device/top_call.hpp"
 
 namespace lmhls::device {
@@ -37,11 +39,14 @@ class ERhsDevice {
   // e (9 per camera) from eps_a (9 per camera), Y (27 per observation) and eps_b (3 per point), flat as
   // the host's kernels hold them.
   void run(const T* eps_a, const T* y, const T* eps_b, T* e);
+  // The same with Y read on the board (y_words: the Y-block top's, YBlocksDevice::y_words).
+  void run_resident(const T* eps_a, const ResidentArray<AxiWord512<T>>& y_words, const T* eps_b, T* e);
 
   const ERhsTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
-  // Bytes one run (every call of one LM step) moves each way.
+  // Bytes one run (every call of one LM step) moves each way: run, and run_resident (no Y sent).
   TransferBytes bytes_per_run() const { return bytes_; }
+  TransferBytes bytes_per_run_resident() const { return bytes_resident_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, obs_point_, y_, eps_b_, eps_a_, e_); }
 
@@ -52,7 +57,10 @@ class ERhsDevice {
   // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> y_, eps_b_, eps_a_, e_;
-  TransferBytes bytes_;
+  TransferBytes bytes_, bytes_resident_;
+
+  // Call `c` with Y as argument y (packed on the host or on the board).
+  void call_top(std::size_t c, const TopArg& y, const T* eps_a, const T* eps_b, T* e);
 };
 
 }  // namespace lmhls::device

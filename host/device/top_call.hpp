@@ -19,9 +19,11 @@ struct TopArg {
   const char* name;  // the C argument's name in the top's signature
   void* data;        // buffer contents or the scalar's value (kResident: the host copy, null through XRT)
   std::size_t bytes; // buffer bytes moved (the words the top reads or writes), or sizeof the scalar
-  // kResident: which buffer, its whole size, and where in it this argument's bytes start.
+  // kResident: which buffer, its whole size, and where in it this argument's bytes start; whether the
+  // buffer has a host copy, and whether this call's range is copied back into it (data) after the call.
   std::uint64_t resident = 0;
   std::size_t resident_bytes = 0, offset = 0;
+  bool resident_host_copy = false, read_back = false;
 };
 
 struct TopCall {

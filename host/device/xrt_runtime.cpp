@@ -273,8 +273,9 @@ xrt::bo& resident_for(XrtSession& s, const DeviceOptions& options, const TopCall
   const std::string user = call.top + "." + a.name;
   auto it = s.resident.find(a.resident);
   if (it == s.resident.end()) {
-    XrtResident r{xrt::bo(s.device, a.resident_bytes > 0 ? a.resident_bytes : 1, xrt::bo::flags::device_only, group),
-                  group, user};
+    // Device-side only unless the host reads ranges of it back (a device-only buffer cannot be synced).
+    const xrt::bo::flags flags = a.resident_host_copy ? xrt::bo::flags::normal : xrt::bo::flags::device_only;
+    XrtResident r{xrt::bo(s.device, a.resident_bytes > 0 ? a.resident_bytes : 1, flags, group), group, user};
     it = s.resident.emplace(a.resident, std::move(r)).first;
   } else if (it->second.group != group) {
     unavailable("argument " + user + " shares the buffer " + it->second.first_user + " writes, but " +
@@ -337,8 +338,17 @@ void run_on_xrt(const DeviceOptions& options, TopCall& call) {
     }
     run.start();
     run.wait();
+    std::size_t range = 0;
     for (std::size_t i = 0; i < call.args.size(); ++i) {
       TopArg& a = call.args[i];
+      if (a.kind == TopArg::Kind::kResident) {
+        xrt::bo& r = ranges[range++];
+        if (a.read_back && a.bytes > 0) {
+          r.sync(XCL_BO_SYNC_BO_FROM_DEVICE, a.bytes, 0);
+          r.read(a.data, a.bytes, 0);
+        }
+        continue;
+      }
       if (a.kind != TopArg::Kind::kOut || a.bytes == 0) continue;
       k.buffers[i].sync(XCL_BO_SYNC_BO_FROM_DEVICE, a.bytes, 0);
       k.buffers[i].read(a.data, a.bytes, 0);

@@ -37,6 +37,7 @@
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
+#include "host/device/resident_buffer.hpp"
 #include "host/device/y_blocks_top.hpp"
 #include "testbench/device/camera_runs_scene.hpp"
 
@@ -236,6 +237,14 @@ void expect_e_rhs_equal_flat_kernel() {
                        sizeof(int) * (std::size_t(v.m) + v.nnz));
   dev.run(ea.data(), y.data(), eb.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
+  // Y read where the Y-block top left it on the board: the same e, and Y's words no longer sent.
+  ResidentArray<AxiWord512<T>> y_words(o, sba::ERhsWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept);
+  sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, y.data(), y_words.host());
+  std::fill(on_top.begin(), on_top.end(), T(-7));
+  dev.run_resident(ea.data(), y_words, eb.data(), on_top.data());
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9 << ", Y on the board";
+  EXPECT_EQ(dev.bytes_per_run().to_device - dev.bytes_per_run_resident().to_device, static_cast<long>(y_words.bytes()));
+  EXPECT_EQ(dev.bytes_per_run().from_device, dev.bytes_per_run_resident().from_device);
 }
 
 // The camera blocks of more cameras than one call holds (4500 > 4096: 2 calls) equal the flat kernels' to
@@ -266,6 +275,10 @@ void expect_camera_blocks_equal_flat_kernels() {
   for (std::size_t e = 0; e < W.size(); ++e) ASSERT_EQ(W[e], tw[e]) << "W of observation " << e / 27;
   for (std::size_t e = 0; e < ea.size(); ++e) ASSERT_EQ(ea[e], te[e]) << "eps_a of camera " << e / 9;
   EXPECT_EQ(dev.bytes_per_run().to_device, 4L * v.m + 64L * sba::CameraBlocksWords<T>::kRecord * v.nnz);
+  // W also stays on the board for the Y-block top, in the top's words; the host copy holds the same W.
+  std::vector<T> kept(W.size(), T(-7));
+  sba::unpack_blocks<T, sba::kWBlock, 1>(v.nnz, dev.w_words().host(), kept.data());
+  EXPECT_EQ(kept, W);
 }
 
 // The point blocks of more points than one call holds (9000 > 4096: 3 calls), from the point terms the
@@ -342,6 +355,18 @@ void expect_y_blocks_equal_flat_kernel() {
                        sizeof(int) * std::size_t(v.nnz));
   dev.run(w.data(), vinv.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27;
+  // W read where the camera-blocks top left it on the board: the same Y, W's words no longer sent, and Y
+  // left on the board too (its host copy, which the S-tile packing reads, equal to the flat kernel's).
+  ResidentArray<AxiWord512<T>> w_words(o, sba::YWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept);
+  sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, w.data(), w_words.host());
+  std::fill(on_top.begin(), on_top.end(), T(-7));
+  dev.run_resident(w_words, vinv.data(), on_top.data());
+  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27 << ", W on the board";
+  std::vector<T> kept(flat.size());
+  sba::unpack_blocks<T, sba::kWBlock, 1>(v.nnz, dev.y_words().host(), kept.data());
+  EXPECT_EQ(kept, flat);
+  EXPECT_EQ(dev.bytes_per_run().to_device - dev.bytes_per_run_resident().to_device, static_cast<long>(w_words.bytes()));
+  EXPECT_EQ(dev.bytes_per_run_resident().from_device, static_cast<long>(dev.y_words().bytes())) << "Y comes back once";
 }
 
 TEST(DeviceYBlocks, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_y_blocks_equal_flat_kernel<float>(); }
