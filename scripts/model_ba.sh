@@ -131,6 +131,7 @@ def fits(j):
 row('hw_model.fit on the KC705 (840 DSP48, 890 BRAM18K): DSP48 of the shipped tops, BRAM18K of every step', [fits(j) for _, j in data])
 def external(j):
     f = j['hw_model']['fit']
-    return '%.0f of %.0f MB' % (f['ddr_bytes'] / 1e6, f['ddr_budget_bytes'] / 1e6)
+    kept = ', of which %.0f the records, W and Y kept on the board' % (f['ddr_resident_bytes'] / 1e6) if f['ddr_resident'] else ' (records, W and Y through the host)'
+    return '%.0f of %.0f MB%s' % (f['ddr_bytes'] / 1e6, f['ddr_budget_bytes'] / 1e6, kept)
 row('external memory the design addresses, of the part\'s DDR (URAM: the xc7k325t has none)', [external(j) for _, j in data])
 EOF

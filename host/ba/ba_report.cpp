@@ -113,9 +113,10 @@ std::string part_fit_line(const BaResult& r) {
   } else {
     out += "no engine variant of the shipped S-tile top is modeled; ";
   }
-  char ddr[96];
-  std::snprintf(ddr, sizeof ddr, "; the tops' arrays %.0f of %.0f MiB of DDR3", static_cast<double>(r.device_bytes) / (1 << 20),
-                static_cast<double>(Kc705Memory::kExternalMemoryBytes) / (1 << 20));
+  char ddr[160];
+  std::snprintf(ddr, sizeof ddr, "; the tops' arrays%s %.0f of %.0f MiB of DDR3",
+                r.device_resident ? " and the records, W and Y kept on the board" : "",
+                static_cast<double>(r.device_bytes) / (1 << 20), static_cast<double>(Kc705Memory::kExternalMemoryBytes) / (1 << 20));
   out += bram + ddr + (r.device_bytes > Kc705Memory::kExternalMemoryBytes ? " (over)" : "") + ": ";
   if (!r.s_tile_calls_problem.empty()) out += "no S-tile calls priced (" + r.s_tile_calls_problem + "); ";
   out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
@@ -197,6 +198,8 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"s_tile_calls_problem", r.s_tile_calls_problem},
                      {"bram18k_design", r.bram18k_design},
                      {"ddr_bytes", r.device_bytes},
+                     {"ddr_resident", r.device_resident},
+                     {"ddr_resident_bytes", r.device_resident_bytes},
                      {"ddr_budget_bytes", Kc705Memory::kExternalMemoryBytes},
                      {"steps_over_bram18k_budget", steps_over_bram(r)},
                      {"fits", model_fits_part(r)},

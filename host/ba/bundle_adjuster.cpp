@@ -37,6 +37,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
@@ -131,18 +132,26 @@ class Adjuster {
       back_sub_on_top_.emplace(opt_.device,
                                device::BackSubLayout{vis_.m, vis_.n, vis_.point_ptr, vis_.point_obs, vis_.obs_camera});
       v_inverse_on_top_.emplace(opt_.device, vis_.n);
-      jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data());
+      // The records, W and Y stay on the board when the part's memory holds them beside the tops' other
+      // arrays, by the decision the hardware model reports (hw_model.fit.ddr_resident); else they go
+      // through the host on every call.
+      const device::Placement placement =
+          device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes).resident
+              ? device::Placement::kBoard
+              : device::Placement::kHost;
+      jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data(),
+                               placement);
       res.jacobian_use = top_use(*jacobian_on_top_);
       records_ = jacobian_on_top_->new_records();
       cand_records_ = jacobian_on_top_->new_records();
-      camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
       // It reads the records the linearisation top left on the board (linearize).
       res.camera_blocks_use = top_use(*camera_blocks_on_top_, camera_blocks_on_top_->bytes_per_run_from_records());
       point_blocks_on_top_.emplace(opt_.device, device::PointRunLayout{vis_.n, vis_.point_ptr, vis_.point_obs});
       res.point_blocks_use = top_use(*point_blocks_on_top_);
-      y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
       res.v_inverse_use = top_use(*v_inverse_on_top_);
-      e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
+      e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
       res.y_use = top_use(*y_on_top_, y_on_top_->bytes_per_run_resident());
       res.s_tile_use = top_use(*s_tiles_on_top_);
       res.e_rhs_use = top_use(*e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident());

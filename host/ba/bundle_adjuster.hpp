@@ -172,10 +172,13 @@ struct BaResult {
   int kc705_balanced_term_ii = 0, kc705_balanced_dsp = 0;
   long s_engine_compute_cycles = 0;  // the engine's compute schedule alone (s_engine_cycles is modeled)
   long bram18k_design = 0;  // on-chip buffers of every step summed, the design's (KC705: 890 BRAM18K)
-  // External memory the shipped SBA tops of the precision address at once (their m_axi arrays at their
-  // depths, device::sba_design_device_bytes; KC705: 1 GiB of DDR3): a fixed size, since a problem of any
-  // size is cut into their calls.
+  // External memory the shipped SBA tops of the precision address at once (device::sba_design_memory;
+  // KC705: 1 GiB of DDR3): their m_axi arrays at their depths (a fixed size, since a problem of any size is
+  // cut into their calls), and when they fit beside them the problem-sized buffers that stay on the board
+  // between tops (device_resident; device_resident_bytes of the total).
   long device_bytes = 0;
+  bool device_resident = false;
+  long device_resident_bytes = 0;
   // The calls of the shipped S-tile top the model prices the S tiles in (plan_s_tile_calls); 0, with
   // s_tile_calls_problem saying why, when the run's layout gives no plan (then no design fits).
   int s_tile_calls = 0;

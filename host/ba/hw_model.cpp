@@ -136,7 +136,11 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   total.bandwidth_bound = total.cycles > total.compute_cycles;
   res.hw_model.push_back(total);
   res.bram18k_design = rep.bram18k_design;
-  res.device_bytes = device::sba_design_device_bytes(sizeof(T) == 4);
+  const device::SbaDesignMemory memory =
+      device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis.nnz), Kc705Memory::kExternalMemoryBytes);
+  res.device_bytes = memory.total();
+  res.device_resident = memory.resident;
+  res.device_resident_bytes = memory.resident_bytes;
   res.mac_utilisation = rep.mac_utilisation;
   res.s_engine_cycles = rep.steps.cycles[sba::kStepSTiles];
   res.s_engine_dram_bytes = rep.cost[sba::kStepSTiles].bytes;

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "hls/fpu/memory_model.hpp"
+
 namespace lmhls::device {
 
 enum class Backend {
@@ -17,6 +19,9 @@ struct DeviceOptions {
   Backend backend = Backend::kTemplate;
   std::string xclbin;    // kXrt: the FPGA binary holding the top (v++ -l output)
   unsigned device = 0;   // kXrt: device index as xbutil lists it
+  // External memory of the board the tops' arrays and the buffers kept on it between tops may use
+  // (design_memory.hpp): the KC705's, the part the hardware model prices.
+  long board_memory_bytes = Kc705Memory::kExternalMemoryBytes;
 };
 
 const char* backend_name(Backend b);

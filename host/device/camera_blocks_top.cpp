@@ -40,7 +40,8 @@ const CameraBlocksTop& camera_blocks_top_for(bool single_precision) {
 }
 
 template <class T>
-CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout)
+CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout,
+                                          Placement placement)
     : options_(options),
       top_(camera_blocks_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_obs, layout)) {
@@ -50,7 +51,7 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
   counts_.resize(calls_cameras);
   jac_.resize(calls_obs * Wd::kRecord);
   const long nnz = layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0;
-  w_words_ = ResidentArray<AxiWord512<T>>(options, static_cast<std::size_t>(nnz) * Wd::kBlock, HostCopy::kKept);
+  w_words_ = ResidentArray<AxiWord512<T>>(options, static_cast<std::size_t>(nnz) * Wd::kBlock, HostCopy::kKept, placement);
   pt_.resize(calls_obs * Wd::kPointTerm);
   pt_all_.resize(static_cast<std::size_t>(layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0) *
                  Wd::kPointTerm);
@@ -62,7 +63,8 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
     const long out = word * ((Wd::kBlock + Wd::kPointTerm) * no + (Wd::kTile + Wd::kCamera) * mc);
     bytes_.to_device += 4 * mc + word * Wd::kRecord * no;
     bytes_.from_device += out;
-    bytes_from_records_.to_device += 4 * mc;  // the records are on the board already
+    // The records are on the board already, unless they go through the host.
+    bytes_from_records_.to_device += 4 * mc + (placement == Placement::kBoard ? 0 : word * Wd::kRecord * no);
     bytes_from_records_.from_device += out;
   }
 }
@@ -83,7 +85,7 @@ void CameraBlocksDevice<T>::run_records(const ResidentArray<AxiWord512<T>>& reco
   typedef sba::CameraBlocksWords<T> Wd;
   // Each call reads its observations' range of the records in place.
   for (std::size_t c = 0; c < plan_.size(); ++c)
-    call_top(c, records.arg("jac", Wd::kRecord * static_cast<std::size_t>(plan_[c].first_obs),
+    call_top(c, records.read("jac", Wd::kRecord * static_cast<std::size_t>(plan_[c].first_obs),
                             Wd::kRecord * plan_[c].obs_local.size()),
              U, W, eps_a);
 }
@@ -105,7 +107,7 @@ void CameraBlocksDevice<T>::call_top(std::size_t c, const TopArg& jac_arg, T* U,
              {{K::kScalar, "m", &m, sizeof m},
               {K::kIn, "obs_count", counts_.data(), mc * sizeof(int)},
               jac_arg,  // read only
-              w_words_.written_and_copied("w", first_w, Wd::kBlock * static_cast<std::size_t>(no)),
+              w_words_.written("w", first_w, Wd::kBlock * static_cast<std::size_t>(no)),
               {K::kOut, "pt", pt_.data(), word * Wd::kPointTerm * static_cast<std::size_t>(no)},
               {K::kOut, "u", u_.data(), word * Wd::kTile * mc},
               {K::kOut, "eps_a", eps_a_.data(), word * Wd::kCamera * mc}},

@@ -35,7 +35,9 @@ const CameraBlocksTop& camera_blocks_top_for(bool single_precision);
 template <class T>
 class CameraBlocksDevice {
  public:
-  CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout);
+  // placement: where W is kept, and where run_records finds the records (design_memory.hpp decides).
+  CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout,
+                     Placement placement = Placement::kBoard);
 
   // U (81 per camera), W (27 per observation) and eps_a (9 per camera) from A (18 per observation), B (6)
   // and the errors (2), flat as the host's kernels hold them; and each observation's point terms, in the

@@ -1,13 +1,24 @@
 #include "host/device/design_memory.hpp"
 
+#include "hls/sba/camera_blocks.hpp"
+#include "hls/sba/y_blocks.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
 
 namespace lmhls::device {
+namespace {
 
-long sba_design_device_bytes(bool single_precision) {
-  long bytes = 0;
+template <class T>
+long resident_buffer_bytes(long nnz) {
+  constexpr long word = sizeof(AxiWord512<T>);
+  return nnz * word * (2 * sba::CameraBlocksWords<T>::kRecord + sba::CameraBlocksWords<T>::kBlock + sba::YWords<T>::kBlock);
+}
+
+}  // namespace
+
+SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget) {
+  long all = 0, resident_ports = 0;
 #define LMHLS_ADD_TOP_BYTES(name, scalar) \
-  if ((sizeof(scalar) == 4) == single_precision) bytes += tops::name##_config::kDeviceBytes;
+  if ((sizeof(scalar) == 4) == single_precision) all += tops::name##_config::kDeviceBytes;
   LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_ADD_TOP_BYTES)
   LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_ADD_TOP_BYTES)
   LMHLS_SHIPPED_PTBLOCKS_TOPS(LMHLS_ADD_TOP_BYTES)
@@ -17,7 +28,32 @@ long sba_design_device_bytes(bool single_precision) {
   LMHLS_SHIPPED_ERHS_TOPS(LMHLS_ADD_TOP_BYTES)
   LMHLS_SHIPPED_BACKSUB_TOPS(LMHLS_ADD_TOP_BYTES)
 #undef LMHLS_ADD_TOP_BYTES
-  return bytes;
+#define LMHLS_RESIDENT_PORT(name, scalar, depth, bundle)                                            \
+  if ((sizeof(scalar) == 4) == single_precision)                                                      \
+    resident_ports += static_cast<long>(tops::name##_config::depth) * (tops::name##_config::bundle / 8L);
+#define LMHLS_JACOBIAN_PORTS(name, scalar) LMHLS_RESIDENT_PORT(name, scalar, kJacDepth, kAxiBits_gmem_jac)
+#define LMHLS_CAMBLOCKS_PORTS(name, scalar)                          \
+  LMHLS_RESIDENT_PORT(name, scalar, kJacDepth, kAxiBits_gmem_jac) \
+  LMHLS_RESIDENT_PORT(name, scalar, kWDepth, kAxiBits_gmem_w)
+#define LMHLS_YBLOCKS_PORTS(name, scalar)                        \
+  LMHLS_RESIDENT_PORT(name, scalar, kWDepth, kAxiBits_gmem_w) \
+  LMHLS_RESIDENT_PORT(name, scalar, kOutDepth, kAxiBits_gmem_out)
+#define LMHLS_ERHS_PORTS(name, scalar) LMHLS_RESIDENT_PORT(name, scalar, kYDepth, kAxiBits_gmem_y)
+  LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_JACOBIAN_PORTS)
+  LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_CAMBLOCKS_PORTS)
+  LMHLS_SHIPPED_YBLOCKS_TOPS(LMHLS_YBLOCKS_PORTS)
+  LMHLS_SHIPPED_ERHS_TOPS(LMHLS_ERHS_PORTS)
+#undef LMHLS_ERHS_PORTS
+#undef LMHLS_YBLOCKS_PORTS
+#undef LMHLS_CAMBLOCKS_PORTS
+#undef LMHLS_JACOBIAN_PORTS
+#undef LMHLS_RESIDENT_PORT
+  SbaDesignMemory m;
+  const long resident = single_precision ? resident_buffer_bytes<float>(nnz) : resident_buffer_bytes<double>(nnz);
+  m.resident = all - resident_ports + resident <= budget;
+  m.tops_bytes = m.resident ? all - resident_ports : all;
+  m.resident_bytes = m.resident ? resident : 0;
+  return m;
 }
 
 }  // namespace lmhls::device

@@ -1,10 +1,24 @@
 // The external memory one design of the shipped SBA tops of a precision addresses at once: every top's m_axi
 // arrays at their depths (each top's kDeviceBytes, which scripts/check_hls_ports.py holds equal to its
-// pragmas' depths times its bundles' widths). The hardware model checks it against the part's DDR.
+// pragmas' depths times its bundles' widths), and, for a problem of nnz observations, the buffers that
+// stay on the board between tops (resident_buffer.hpp: two of Jacobian records, the accepted point's and
+// the candidate's, W and Y). The ports that address a resident buffer (jac of the linearisation and
+// camera-blocks tops, w of the camera-blocks and Y-block tops, y of the Y-block and right-hand-side tops)
+// then need no arrays of their own. The buffers stay on the board only when the whole fits the part's
+// memory; else they go through the host and every port has its array. The hardware model reports the
+// total against the part's DDR, and the adjuster places the buffers by the same decision.
 #pragma once
 
 namespace lmhls::device {
 
-long sba_design_device_bytes(bool single_precision);
+struct SbaDesignMemory {
+  bool resident = false;     // the records, W and Y stay on the board
+  long tops_bytes = 0;       // the tops' own arrays (without the resident ports' when resident)
+  long resident_bytes = 0;   // the resident buffers (0 when they go through the host)
+  long total() const { return tops_bytes + resident_bytes; }
+};
+
+// The design on a problem of `nnz` observations in a part of `budget` bytes of external memory.
+SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget);
 
 }  // namespace lmhls::device

@@ -43,7 +43,7 @@ const ERhsTop& e_rhs_top_for(bool single_precision) {
 
 
 template <class T>
-ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout)
+ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement)
     : options_(options),
       top_(e_rhs_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
@@ -63,7 +63,7 @@ ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& l
     const long rest = 4 * mc + 4 * no + word * (static_cast<long>(c.points.size()) + mc * Wd::kCamera);
     bytes_.to_device += rest + word * no * Wd::kBlock;
     bytes_.from_device += word * mc * Wd::kCamera;
-    bytes_resident_.to_device += rest;
+    bytes_resident_.to_device += rest + (placement == Placement::kBoard ? 0 : word * no * Wd::kBlock);
     bytes_resident_.from_device += word * mc * Wd::kCamera;
   }
 }
@@ -84,7 +84,7 @@ template <class T>
 void ERhsDevice<T>::run_resident(const T* eps_a, const ResidentArray<AxiWord512<T>>& y_words, const T* eps_b, T* e) {
   typedef sba::ERhsWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c)
-    call_top(c, y_words.arg("y", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
+    call_top(c, y_words.read("y", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
                             Wd::kBlock * plan_[c].obs_local.size()),
              eps_a, eps_b, e);
 }

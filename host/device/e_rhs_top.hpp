@@ -34,7 +34,8 @@ const ERhsTop& e_rhs_top_for(bool single_precision);
 template <class T>
 class ERhsDevice {
  public:
-  ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout);
+  // placement: where run_resident finds Y (design_memory.hpp decides).
+  ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement = Placement::kBoard);
 
   // e (9 per camera) from eps_a (9 per camera), Y (27 per observation) and eps_b (3 per point), flat as
   // the host's kernels hold them.

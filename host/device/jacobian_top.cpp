@@ -43,7 +43,8 @@ const JacobianTop& jacobian_top_for(bool single_precision) {
 }
 
 template <class T>
-JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured)
+JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured,
+                                  Placement placement)
     : options_(options),
       top_(jacobian_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
@@ -61,11 +62,13 @@ JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunL
   points_.resize(calls_points);
   measured_.resize(calls_obs);
   record_words_ = static_cast<std::size_t>(nnz) * Wd::kRecord;
+  placement_ = placement;
   const long word = sizeof(AxiWord512<T>), meas = sizeof(sba::ObservedPoint<T>);
   for (const CameraRunCall& c : plan_) {
     const long mc = static_cast<long>(c.counts.size()), no = static_cast<long>(c.obs_local.size());
     bytes_.to_device += 4 * mc + 4 * no + word * (mc * Wd::kCamera + static_cast<long>(c.points.size())) + meas * no;
-    bytes_.from_device += 8;  // the call's cost; its records stay on the board
+    // The call's cost, and its records unless they stay on the board.
+    bytes_.from_device += 8 + (placement == Placement::kBoard ? 0 : word * Wd::kRecord * no);
   }
 }
 
@@ -104,7 +107,7 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
                 {K::kIn, "measured", measured_.data(), sizeof(sba::ObservedPoint<T>) * static_cast<std::size_t>(no)},
                 {K::kScalar, "loss", &loss_kind, sizeof loss_kind},
                 {K::kScalar, "loss_scale", &scale, sizeof scale},
-                records.arg("jac", first_word, Wd::kRecord * static_cast<std::size_t>(no)),
+                records.written("jac", first_word, Wd::kRecord * static_cast<std::size_t>(no)),
                 {K::kOut, "cost", &call_cost, sizeof call_cost}},
                0};
     run_top_call(options_, tc, [&] {

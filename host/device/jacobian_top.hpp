@@ -40,8 +40,10 @@ const JacobianTop& jacobian_top_for(bool single_precision);
 template <class T>
 class JacobianDevice {
  public:
-  // measured: 2 per observation in CCS order, kept for every run (the observations do not change).
-  JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured);
+  // measured: 2 per observation in CCS order, kept for every run (the observations do not change);
+  // placement: where the records are kept (design_memory.hpp decides).
+  JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured,
+                 Placement placement = Placement::kBoard);
 
   // At cameras (9 per camera) and points (3 per point), flat as the host's kernels hold them, under `loss` at
   // scale `loss_scale`: every observation's record into `records` (CameraBlocksWords<T>::kRecord words per
@@ -53,7 +55,9 @@ class JacobianDevice {
   // Words of the records of the whole problem.
   std::size_t record_words() const { return record_words_; }
   // A buffer on the board for the records of the whole problem (one per linearisation point kept).
-  ResidentArray<AxiWord512<T>> new_records() const { return ResidentArray<AxiWord512<T>>(options_, record_words_); }
+  ResidentArray<AxiWord512<T>> new_records() const {
+    return ResidentArray<AxiWord512<T>>(options_, record_words_, HostCopy::kNone, placement_);
+  }
 
   const JacobianTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
@@ -72,6 +76,7 @@ class JacobianDevice {
   std::vector<AxiWord512<T>> cameras_, points_;
   std::vector<sba::ObservedPoint<T>> measured_;
   std::size_t record_words_ = 0;
+  Placement placement_;
   TransferBytes bytes_;
 };
 

@@ -7,8 +7,11 @@
 //     argument that uses it; a call gets its range as a sub-buffer.
 // Without a host copy (the records) it is device-side only and host() is null through XRT: nothing reads
 // it back. With one (W and Y, which the host also repacks for the S-tile and back-substitution calls),
-// the writer's range is copied back into the host copy after its call (`written_and_copied`), the one
-// crossing of the link those blocks make; the readers' ranges (`arg`) move nothing.
+// the writer's range is copied back into the host copy after its call, the one crossing of the link those
+// blocks make; the readers' ranges move nothing.
+// When the board's memory cannot hold the problem's resident buffers beside the tops' other arrays
+// (design_memory.hpp decides), the buffer is placed on the host instead: every call then sends what it
+// reads and receives what it writes, as plain arguments.
 #pragma once
 
 #include <cstddef>
@@ -40,15 +43,17 @@ class ResidentId {
 };
 
 enum class HostCopy { kNone, kKept };
+enum class Placement { kBoard, kHost };
 
 template <class Word>
 class ResidentArray {
  public:
   ResidentArray() = default;
-  ResidentArray(const DeviceOptions& options, std::size_t words, HostCopy copy = HostCopy::kNone)
+  ResidentArray(const DeviceOptions& options, std::size_t words, HostCopy copy, Placement placement)
       : words_(words),
         kept_(copy == HostCopy::kKept),
-        host_(options.backend == Backend::kXrt && !kept_ ? 0 : words) {}
+        on_board_(placement == Placement::kBoard),
+        host_(options.backend == Backend::kXrt && !kept_ && on_board_ ? 0 : words) {}
 
   std::size_t size() const { return words_; }
   std::size_t bytes() const { return words_ * sizeof(Word); }
@@ -59,33 +64,40 @@ class ResidentArray {
   Word* host_at(std::size_t first) { return host_.empty() ? nullptr : host_.data() + first; }
   const Word* host_at(std::size_t first) const { return host_.empty() ? nullptr : host_.data() + first; }
 
-  // Argument `name` of a call: words [first, first + count) of this buffer, read or written on the board.
-  TopArg arg(const char* name, std::size_t first, std::size_t count) const {
-    TopArg a{TopArg::Kind::kResident, name, const_cast<Word*>(host_at(first)), count * sizeof(Word)};
-    a.resident = id_.value();
-    a.resident_bytes = bytes();
-    a.offset = first * sizeof(Word);
-    a.resident_host_copy = kept_;
-    return a;
+  bool on_board() const { return on_board_; }
+
+  // Argument `name` of a call that reads words [first, first + count) of this buffer.
+  TopArg read(const char* name, std::size_t first, std::size_t count) const {
+    if (!on_board_) return {TopArg::Kind::kIn, name, const_cast<Word*>(host_at(first)), count * sizeof(Word)};
+    return range(name, first, count, false);
   }
-  // The same range as the output of a call that the host also reads: copied back after the call (a buffer
-  // with a host copy only).
-  TopArg written_and_copied(const char* name, std::size_t first, std::size_t count) {
-    TopArg a = arg(name, first, count);
-    a.read_back = kept_;
-    return a;
+  // Argument `name` of a call that writes them (copied back to the host copy, if the buffer has one).
+  TopArg written(const char* name, std::size_t first, std::size_t count) {
+    if (!on_board_) return {TopArg::Kind::kOut, name, host_at(first), count * sizeof(Word)};
+    return range(name, first, count, kept_);
   }
 
   void swap(ResidentArray& o) noexcept {
     std::swap(words_, o.words_);
     std::swap(kept_, o.kept_);
+    std::swap(on_board_, o.on_board_);
     host_.swap(o.host_);
     std::swap(id_, o.id_);
   }
 
  private:
+  TopArg range(const char* name, std::size_t first, std::size_t count, bool read_back) const {
+    TopArg a{TopArg::Kind::kResident, name, const_cast<Word*>(host_at(first)), count * sizeof(Word)};
+    a.resident = id_.value();
+    a.resident_bytes = bytes();
+    a.offset = first * sizeof(Word);
+    a.resident_host_copy = kept_;
+    a.read_back = read_back;
+    return a;
+  }
+
   std::size_t words_ = 0;
-  bool kept_ = false;
+  bool kept_ = false, on_board_ = true;
   std::vector<Word> host_;
   ResidentId id_;
 };

@@ -40,7 +40,7 @@ const YBlocksTop& y_blocks_top_for(bool single_precision) {
 }
 
 template <class T>
-YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout)
+YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement)
     : options_(options),
       top_(y_blocks_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, sba::kCameraRunCameras, top_.max_obs, top_.max_points, layout)) {
@@ -51,14 +51,14 @@ YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLay
   w_.resize(calls_obs * Wd::kBlock);
   vinv_.resize(calls_points * Wd::kVinv);
   const long nnz = layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0;
-  y_words_ = ResidentArray<AxiWord512<T>>(options, static_cast<std::size_t>(nnz) * Wd::kBlock, HostCopy::kKept);
+  y_words_ = ResidentArray<AxiWord512<T>>(options, static_cast<std::size_t>(nnz) * Wd::kBlock, HostCopy::kKept, placement);
   const long word = sizeof(AxiWord512<T>);
   for (const CameraRunCall& c : plan_) {
     const long no = static_cast<long>(c.obs_local.size());
     const long indices_and_vinv = 4 * no + word * static_cast<long>(c.points.size()) * Wd::kVinv;
     bytes_.to_device += indices_and_vinv + word * no * Wd::kBlock;
     bytes_.from_device += word * no * Wd::kBlock;
-    bytes_resident_.to_device += indices_and_vinv;
+    bytes_resident_.to_device += indices_and_vinv + (placement == Placement::kBoard ? 0 : word * no * Wd::kBlock);
     bytes_resident_.from_device += word * no * Wd::kBlock;
   }
 }
@@ -79,7 +79,7 @@ template <class T>
 void YBlocksDevice<T>::run_resident(const ResidentArray<AxiWord512<T>>& w_words, const T* vinv, T* y) {
   typedef sba::YWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c)
-    call_top(c, w_words.arg("w", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
+    call_top(c, w_words.read("w", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
                             Wd::kBlock * plan_[c].obs_local.size()),
              vinv, y);
 }
@@ -103,7 +103,7 @@ void YBlocksDevice<T>::call_top(std::size_t c, const TopArg& w_arg, const T* vin
               {K::kIn, "obs_point", obs_point_.data(), call.obs_local.size() * sizeof(int)},
               w_arg,
               {K::kIn, "vinv", vinv_.data(), word * Wd::kVinv * call.points.size()},
-              y_words_.written_and_copied("y", first_y, Wd::kBlock * static_cast<std::size_t>(n))},
+              y_words_.written("y", first_y, Wd::kBlock * static_cast<std::size_t>(n))},
              0};
   run_top_call(options_, tc, [&] {
     return y_blocks_table().csim_entry<T>(top_.name, "Y-block")(n, np, obs_point_.data(), w, vinv_.data(), y_call);

@@ -33,7 +33,8 @@ const YBlocksTop& y_blocks_top_for(bool single_precision);
 template <class T>
 class YBlocksDevice {
  public:
-  YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout);
+  // placement: where Y is kept, and where run_resident finds W (design_memory.hpp decides).
+  YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement = Placement::kBoard);
 
   // Y (27 per observation) from W (27 per observation) and V*^-1 (9 per point), flat as the host's kernels
   // hold them.

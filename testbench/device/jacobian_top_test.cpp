@@ -18,6 +18,7 @@
 #include "host/ba/visibility.hpp"
 #include "host/common/errors.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
 #include "host/device/resident_buffer.hpp"
 #include "host/device/top_call.hpp"
@@ -106,41 +107,78 @@ void expect_records_equal_template_path(int cameras, int calls) {
   EXPECT_EQ(blocks.bytes_per_run_from_records().from_device, blocks.bytes_per_run().from_device);
 }
 
-// A resident range is an argument of the call (its bytes, where it starts in the buffer) that moves nothing;
-// through XRT the host keeps no copy of it.
-TEST(DeviceResident, ARangeOfAResidentBufferMovesNothingAndXrtKeepsNoHostCopy) {
+// A resident range is an argument of the call (its bytes, where it starts in the buffer) that moves nothing
+// but, for a buffer with a host copy, the writer's range coming back; through XRT a buffer without one has
+// no host words. Placed on the host (the board's memory cannot hold it), the same ranges are plain inputs
+// and outputs.
+TEST(DeviceResident, ARangeOnTheBoardMovesNothingButTheCopyBackAndOnTheHostMovesAsAnArgument) {
   DeviceOptions csim;
   csim.backend = Backend::kCsim;
-  ResidentArray<AxiWord512<double>> a(csim, 10), b(csim, 10);
-  EXPECT_NE(a.arg("x", 0, 1).resident, b.arg("x", 0, 1).resident) << "each buffer has its own name";
-  const TopArg r = a.arg("jac", 4, 3);
+  using Word = AxiWord512<double>;
+  ResidentArray<Word> a(csim, 10, HostCopy::kNone, Placement::kBoard), b(csim, 10, HostCopy::kNone, Placement::kBoard);
+  EXPECT_NE(a.read("x", 0, 1).resident, b.read("x", 0, 1).resident) << "each buffer has its own name";
+  const TopArg r = a.read("jac", 4, 3);
   EXPECT_EQ(r.kind, TopArg::Kind::kResident);
-  EXPECT_EQ(r.bytes, 3 * sizeof(AxiWord512<double>));
-  EXPECT_EQ(r.offset, 4 * sizeof(AxiWord512<double>));
-  EXPECT_EQ(r.resident_bytes, 10 * sizeof(AxiWord512<double>));
+  EXPECT_EQ(r.bytes, 3 * sizeof(Word));
+  EXPECT_EQ(r.offset, 4 * sizeof(Word));
+  EXPECT_EQ(r.resident_bytes, 10 * sizeof(Word));
   EXPECT_EQ(r.data, a.host() + 4);
+  EXPECT_FALSE(a.written("jac", 4, 3).read_back) << "no host copy: nothing comes back";
+  ResidentArray<Word> kept(csim, 10, HostCopy::kKept, Placement::kBoard), via_host(csim, 10, HostCopy::kKept, Placement::kHost);
   int n = 3;
   std::vector<double> in(5), out(2);
-  const TopCall call{"t",
-                     {{TopArg::Kind::kScalar, "n", &n, sizeof n},
-                      {TopArg::Kind::kIn, "in", in.data(), sizeof(double) * in.size()},
-                      r,
-                      {TopArg::Kind::kOut, "out", out.data(), sizeof(double) * out.size()}},
-                     0};
-  const TransferBytes t = transfer_bytes(call);
-  EXPECT_EQ(t.to_device, 40);
-  EXPECT_EQ(t.from_device, 16);
+  auto moved = [&](const TopArg& x) {
+    return transfer_bytes(TopCall{"t",
+                                  {{TopArg::Kind::kScalar, "n", &n, sizeof n},
+                                   {TopArg::Kind::kIn, "in", in.data(), sizeof(double) * in.size()},
+                                   x,
+                                   {TopArg::Kind::kOut, "out", out.data(), sizeof(double) * out.size()}},
+                                  0});
+  };
+  const long w = sizeof(Word);
+  EXPECT_EQ(moved(r).to_device, 40);
+  EXPECT_EQ(moved(r).from_device, 16);
+  EXPECT_EQ(moved(kept.read("w", 2, 3)).from_device, 16) << "a reader of a kept buffer moves nothing either";
+  EXPECT_EQ(moved(kept.written("w", 2, 3)).from_device, 16 + 3 * w) << "the writer's range comes back";
+  EXPECT_EQ(moved(kept.written("w", 2, 3)).to_device, 40);
+  EXPECT_EQ(moved(via_host.read("w", 2, 3)).to_device, 40 + 3 * w) << "on the host, a read range is sent";
+  EXPECT_EQ(moved(via_host.written("w", 2, 3)).from_device, 16 + 3 * w) << "and a written one received";
+  EXPECT_EQ(via_host.read("w", 2, 3).kind, TopArg::Kind::kIn);
+  EXPECT_EQ(via_host.written("w", 2, 3).data, via_host.host() + 2);
   // Swapping two buffers (the adjuster's accepted candidate) swaps their names with their words.
-  const std::uint64_t name_a = a.arg("x", 0, 1).resident, name_b = b.arg("x", 0, 1).resident;
+  const std::uint64_t name_a = a.read("x", 0, 1).resident, name_b = b.read("x", 0, 1).resident;
   a.swap(b);
-  EXPECT_EQ(a.arg("x", 0, 1).resident, name_b);
-  EXPECT_EQ(b.arg("x", 0, 1).resident, name_a);
+  EXPECT_EQ(a.read("x", 0, 1).resident, name_b);
+  EXPECT_EQ(b.read("x", 0, 1).resident, name_a);
   DeviceOptions xrt;
   xrt.backend = Backend::kXrt;
-  const ResidentArray<AxiWord512<float>> on_board(xrt, 1 << 20);
+  const ResidentArray<AxiWord512<float>> on_board(xrt, 1 << 20, HostCopy::kNone, Placement::kBoard);
   EXPECT_EQ(on_board.host(), nullptr);
-  EXPECT_EQ(on_board.arg("jac", 8, 8).data, nullptr);
+  EXPECT_EQ(on_board.read("jac", 8, 8).data, nullptr);
   EXPECT_EQ(on_board.bytes(), (std::size_t{1} << 20) * 64);
+  EXPECT_NE(ResidentArray<Word>(xrt, 4, HostCopy::kKept, Placement::kBoard).host(), nullptr);
+  EXPECT_NE(ResidentArray<Word>(xrt, 4, HostCopy::kNone, Placement::kHost).host(), nullptr);
+}
+
+// The design's memory: problem-sized resident buffers in place of the six ports' arrays when the whole
+// fits the part, else every port at its depth (the fixed size of before); the placement flips where the
+// total would pass the budget.
+TEST(DeviceResident, TheBuffersStayOnTheBoardOnlyWhereThePartHoldsThem) {
+  for (const bool single : {true, false}) {
+    SCOPED_TRACE(single);
+    const long budget = Kc705Memory::kExternalMemoryBytes;
+    const SbaDesignMemory small = sba_design_memory(single, 200000, budget), big = sba_design_memory(single, 5000000, budget);
+    ASSERT_TRUE(small.resident);
+    ASSERT_FALSE(big.resident);
+    EXPECT_EQ(big.resident_bytes, 0);
+    EXPECT_LE(small.total(), budget);
+    const long word = 64, per_obs = word * (single ? (2 * 2 + 2 + 2) : (2 * 4 + 4 + 4));  // 2 records, W, Y
+    EXPECT_EQ(small.resident_bytes, 200000 * per_obs);
+    EXPECT_LT(small.tops_bytes, big.tops_bytes) << "the resident ports need no arrays of their own";
+    const long most = (budget - small.tops_bytes) / per_obs;  // the largest problem kept on the board
+    EXPECT_TRUE(sba_design_memory(single, most, budget).resident);
+    EXPECT_FALSE(sba_design_memory(single, most + 1, budget).resident);
+  }
 }
 
 TEST(DeviceJacobian, CallsOfTheFloatTopEqualTheTemplatePathBitForBit) {

@@ -237,14 +237,19 @@ void expect_e_rhs_equal_flat_kernel() {
                        sizeof(int) * (std::size_t(v.m) + v.nnz));
   dev.run(ea.data(), y.data(), eb.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
-  // Y read where the Y-block top left it on the board: the same e, and Y's words no longer sent.
-  ResidentArray<AxiWord512<T>> y_words(o, sba::ERhsWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept);
-  sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, y.data(), y_words.host());
-  std::fill(on_top.begin(), on_top.end(), T(-7));
-  dev.run_resident(ea.data(), y_words, eb.data(), on_top.data());
-  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9 << ", Y on the board";
-  EXPECT_EQ(dev.bytes_per_run().to_device - dev.bytes_per_run_resident().to_device, static_cast<long>(y_words.bytes()));
-  EXPECT_EQ(dev.bytes_per_run().from_device, dev.bytes_per_run_resident().from_device);
+  // Y read where the Y-block top left it, on the board (the same e, Y's words no longer sent) or, when the
+  // board cannot hold it, on the host (sent as before).
+  for (const Placement placement : {Placement::kBoard, Placement::kHost}) {
+    ERhsDevice<T> placed(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, placement);
+    ResidentArray<AxiWord512<T>> y_words(o, sba::ERhsWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept, placement);
+    sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, y.data(), y_words.host());
+    std::fill(on_top.begin(), on_top.end(), T(-7));
+    placed.run_resident(ea.data(), y_words, eb.data(), on_top.data());
+    for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9 << ", Y placed";
+    EXPECT_EQ(placed.bytes_per_run().to_device - placed.bytes_per_run_resident().to_device,
+              placement == Placement::kBoard ? static_cast<long>(y_words.bytes()) : 0L);
+    EXPECT_EQ(placed.bytes_per_run().from_device, placed.bytes_per_run_resident().from_device);
+  }
 }
 
 // The camera blocks of more cameras than one call holds (4500 > 4096: 2 calls) equal the flat kernels' to
@@ -355,18 +360,23 @@ void expect_y_blocks_equal_flat_kernel() {
                        sizeof(int) * std::size_t(v.nnz));
   dev.run(w.data(), vinv.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27;
-  // W read where the camera-blocks top left it on the board: the same Y, W's words no longer sent, and Y
-  // left on the board too (its host copy, which the S-tile packing reads, equal to the flat kernel's).
-  ResidentArray<AxiWord512<T>> w_words(o, sba::YWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept);
-  sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, w.data(), w_words.host());
-  std::fill(on_top.begin(), on_top.end(), T(-7));
-  dev.run_resident(w_words, vinv.data(), on_top.data());
-  for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27 << ", W on the board";
-  std::vector<T> kept(flat.size());
-  sba::unpack_blocks<T, sba::kWBlock, 1>(v.nnz, dev.y_words().host(), kept.data());
-  EXPECT_EQ(kept, flat);
-  EXPECT_EQ(dev.bytes_per_run().to_device - dev.bytes_per_run_resident().to_device, static_cast<long>(w_words.bytes()));
-  EXPECT_EQ(dev.bytes_per_run_resident().from_device, static_cast<long>(dev.y_words().bytes())) << "Y comes back once";
+  // W read where the camera-blocks top left it, on the board (the same Y, W's words no longer sent, and Y
+  // left there too, its host copy, which the S-tile packing reads, equal to the flat kernel's) or, when the
+  // board cannot hold them, on the host (W sent as before).
+  for (const Placement placement : {Placement::kBoard, Placement::kHost}) {
+    YBlocksDevice<T> placed(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, placement);
+    ResidentArray<AxiWord512<T>> w_words(o, sba::YWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept, placement);
+    sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, w.data(), w_words.host());
+    std::fill(on_top.begin(), on_top.end(), T(-7));
+    placed.run_resident(w_words, vinv.data(), on_top.data());
+    for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27 << ", W placed";
+    std::vector<T> kept(flat.size());
+    sba::unpack_blocks<T, sba::kWBlock, 1>(v.nnz, placed.y_words().host(), kept.data());
+    EXPECT_EQ(kept, flat);
+    EXPECT_EQ(placed.bytes_per_run().to_device - placed.bytes_per_run_resident().to_device,
+              placement == Placement::kBoard ? static_cast<long>(w_words.bytes()) : 0L);
+    EXPECT_EQ(placed.bytes_per_run_resident().from_device, static_cast<long>(placed.y_words().bytes())) << "Y comes back once";
+  }
 }
 
 TEST(DeviceYBlocks, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_y_blocks_equal_flat_kernel<float>(); }
@@ -532,6 +542,21 @@ TEST(DeviceSTile, BundleAdjustmentAcrossCallsOnCsimMatchesTheTemplate) {
     EXPECT_EQ(b.iterations, a.iterations);
     EXPECT_LT(b.final_cost, 0.5 * b.initial_cost);
     EXPECT_NEAR(b.final_cost, a.final_cost, (single ? 1e-5 : 1e-9) * a.final_cost);
+    // On a board whose memory cannot hold the records, W and Y beside the tops' arrays they go through the
+    // host: the same calls on the same words (the same cost to the bit), the records crossing both ways
+    // and W and Y sent up again.
+    ba::BaOptions h = c;
+    h.device.board_memory_bytes = 1L << 20;
+    const ba::BaResult via_host = ba::bundle_adjust(p, h);
+    EXPECT_EQ(via_host.final_cost, b.final_cost);
+    EXPECT_EQ(via_host.iterations, b.iterations);
+    const long nnz = static_cast<long>(p.observations.size() / 2), word = 64;
+    EXPECT_EQ(via_host.jacobian_use.from_device_bytes - b.jacobian_use.from_device_bytes,
+              nnz * word * (single ? sba::CameraBlocksWords<float>::kRecord : sba::CameraBlocksWords<double>::kRecord));
+    EXPECT_EQ(via_host.camera_blocks_use.to_device_bytes - b.camera_blocks_use.to_device_bytes,
+              via_host.jacobian_use.from_device_bytes - b.jacobian_use.from_device_bytes);
+    EXPECT_GT(via_host.y_use.to_device_bytes, b.y_use.to_device_bytes);
+    EXPECT_GT(via_host.e_rhs_use.to_device_bytes, b.e_rhs_use.to_device_bytes);
   }
 }
 

@@ -12,6 +12,7 @@
 #include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
@@ -198,12 +199,28 @@ TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
 // sum is held to its pragmas by check_hls_ports.py. They are a fixed size, since a problem of any size is cut
 // into their calls: 595 MiB in double, 316 in float, of the KC705's 1 GiB. A design whose arrays exceed
 // it does not fit, whatever its DSP48 and BRAM.
+// The external memory of the design: on a small problem the records, W and Y are kept on the board in place
+// of the six ports' arrays (64 MiB each in double: 262144 observations of 4 words of 64 bytes; 32 MiB in
+// float), on one the board cannot hold every port has its array (595 MiB in double, the fixed size).
 TEST(PartFit, TheTopsArraysMustFitTheDdr3) {
   const BaResult d = one_step(false), f = one_step(true);
   EXPECT_GT(d.device_bytes, f.device_bytes) << "double words hold half the scalars";
   EXPECT_LE(d.device_bytes, Kc705Memory::kExternalMemoryBytes);
   EXPECT_EQ(hw_model_json(d)["fit"]["ddr_bytes"], d.device_bytes);
-  EXPECT_NE(part_fit_line(d).find("the tops' arrays 595 of 1024 MiB of DDR3"), std::string::npos) << part_fit_line(d);
+  ASSERT_TRUE(d.device_resident);
+  EXPECT_EQ(hw_model_json(d)["fit"]["ddr_resident_bytes"], d.device_resident_bytes);
+  for (const bool single : {false, true}) {
+    const device::SbaDesignMemory full = device::sba_design_memory(single, 5000000, Kc705Memory::kExternalMemoryBytes),
+                                  kept = device::sba_design_memory(single, 1000, Kc705Memory::kExternalMemoryBytes);
+    ASSERT_FALSE(full.resident);
+    ASSERT_TRUE(kept.resident);
+    EXPECT_EQ(full.tops_bytes - kept.tops_bytes, 6L * (single ? 32 : 64) << 20);
+  }
+  EXPECT_NEAR(static_cast<double>(device::sba_design_memory(false, 5000000, Kc705Memory::kExternalMemoryBytes).total()) / (1 << 20),
+              595, 0.5);
+  EXPECT_NE(part_fit_line(d).find("the tops' arrays and the records, W and Y kept on the board 212 of 1024 MiB of DDR3"),
+            std::string::npos)
+      << part_fit_line(d);
   BaResult over = d;
   over.device_bytes = Kc705Memory::kExternalMemoryBytes + 1;
   ASSERT_TRUE(model_fits_part(d)) << part_fit_line(d);
