@@ -63,6 +63,31 @@ nlohmann::json device_json(const std::string& backend, const TopUse& u) {
   d["call_overhead_ms_per_step"] = u.call_overhead_ms;
   return d;
 }
+
+// The link over all the device steps of one LM step: what the host sends and receives through the shipped
+// tops, its modeled time and the calls' overhead (calls one after another, as the device layer makes them:
+// no transfer overlaps a kernel). Null on the template backend.
+nlohmann::json link_json(const BaResult& r) {
+  const TopUse* uses[] = {&r.jacobian_use, &r.camera_blocks_use, &r.point_blocks_use, &r.v_inverse_use,
+                          &r.y_use,        &r.s_tile_use,        &r.e_rhs_use,        &r.back_sub_use};
+  TopUse all;
+  for (const TopUse* u : uses) {
+    all.calls += u->calls;
+    all.to_device_bytes += u->to_device_bytes;
+    all.from_device_bytes += u->from_device_bytes;
+    all.transfer_ms += u->transfer_ms;
+    all.call_overhead_ms += u->call_overhead_ms;
+  }
+  if (all.calls == 0) return nullptr;
+  return {{"backend", r.backend},
+          {"calls_per_step", all.calls},
+          {"to_device_bytes_per_step", all.to_device_bytes},
+          {"from_device_bytes_per_step", all.from_device_bytes},
+          {"transfer_ms_per_step", all.transfer_ms},
+          {"call_overhead_ms_per_step", all.call_overhead_ms},
+          {"kept_on_board", r.kept_on_board ? "the Jacobian records, W and Y" : "nothing (the board cannot hold them)"},
+          {"link", "the KC705's PCIe Gen2 x8 (hls/fpu/memory_model.hpp, Kc705Memory)"}};
+}
 }  // namespace
 
 std::vector<std::string> steps_over_bram(const BaResult& r) {
@@ -181,6 +206,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
                      {"bram18k_design", r.bram18k_design}}},
                    {"s_solve_model", s_solve_json(r)},
+                   {"link", link_json(r)},
                    {"fit",
                     {{"part", Kc705Memory::kPart},
                      {"dsp_budget", Kc705Memory::kDsp48Slices},

@@ -139,6 +139,7 @@ class Adjuster {
           device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes).resident
               ? device::Placement::kBoard
               : device::Placement::kHost;
+      res.kept_on_board = placement == device::Placement::kBoard;
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data(),
                                placement);
       res.jacobian_use = top_use(*jacobian_on_top_);

@@ -179,6 +179,9 @@ struct BaResult {
   long device_bytes = 0;
   bool device_resident = false;
   long device_resident_bytes = 0;
+  // On a device backend: whether the run kept the records, W and Y on the board (the same decision against
+  // DeviceOptions::board_memory_bytes, the KC705's unless set).
+  bool kept_on_board = false;
   // The calls of the shipped S-tile top the model prices the S tiles in (plan_s_tile_calls); 0, with
   // s_tile_calls_problem saying why, when the run's layout gives no plan (then no design fits).
   int s_tile_calls = 0;

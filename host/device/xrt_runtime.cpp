@@ -198,8 +198,9 @@ struct XrtKernel {
   std::vector<std::size_t> capacity;    // bytes each buffer holds
 };
 
-// A resident buffer on the board: allocated whole, device-side only, in the memory group of the first
-// argument that used it; every later user must be connected to the same group.
+// A resident buffer on the board: allocated whole (device-side only unless the host reads ranges of it
+// back) in the memory group of the first argument that used it; every later user must be connected to the
+// same group.
 struct XrtResident {
   xrt::bo bo;
   xrt::memory_group group;

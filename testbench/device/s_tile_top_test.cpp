@@ -27,6 +27,7 @@
 #include "hls/sba/s_tile_engine.hpp"
 #include "hls/sba/v_inverse.hpp"
 #include "hls/sba/y_blocks.hpp"
+#include "host/ba/ba_report.hpp"
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/ba/visibility.hpp"
@@ -557,6 +558,19 @@ TEST(DeviceSTile, BundleAdjustmentAcrossCallsOnCsimMatchesTheTemplate) {
               via_host.jacobian_use.from_device_bytes - b.jacobian_use.from_device_bytes);
     EXPECT_GT(via_host.y_use.to_device_bytes, b.y_use.to_device_bytes);
     EXPECT_GT(via_host.e_rhs_use.to_device_bytes, b.e_rhs_use.to_device_bytes);
+    // The report's link totals are the steps' sums, and say what stayed on the board.
+    const nlohmann::json link = ba::hw_model_json(b)["link"], link_host = ba::hw_model_json(via_host)["link"];
+    long up = 0;
+    int calls = 0;
+    for (const ba::TopUse* u : {&b.jacobian_use, &b.camera_blocks_use, &b.point_blocks_use, &b.v_inverse_use, &b.y_use,
+                                &b.s_tile_use, &b.e_rhs_use, &b.back_sub_use})
+      up += u->to_device_bytes, calls += u->calls;
+    EXPECT_EQ(link["to_device_bytes_per_step"], up);
+    EXPECT_EQ(link["calls_per_step"], calls);
+    EXPECT_EQ(link["kept_on_board"], "the Jacobian records, W and Y");
+    EXPECT_EQ(link_host["kept_on_board"], "nothing (the board cannot hold them)");
+    EXPECT_GT(link_host["transfer_ms_per_step"].get<double>(), link["transfer_ms_per_step"].get<double>());
+    EXPECT_TRUE(ba::hw_model_json(a)["link"].is_null()) << "the template backend moves nothing";
   }
 }
 
