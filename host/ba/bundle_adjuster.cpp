@@ -140,6 +140,9 @@ class Adjuster {
               ? device::Placement::kBoard
               : device::Placement::kHost;
       res.kept_on_board = placement == device::Placement::kBoard;
+      // On a board, a design whose connectivity splits a resident pair is refused now, before any call.
+      if (opt_.device.backend == device::Backend::kXrt && res.kept_on_board)
+        device::check_shared_banks(opt_.device, device::resident_argument_pairs(sizeof(T) == 4));
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data(),
                                placement);
       res.jacobian_use = top_use(*jacobian_on_top_);

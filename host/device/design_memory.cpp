@@ -2,6 +2,10 @@
 
 #include "hls/sba/camera_blocks.hpp"
 #include "hls/sba/y_blocks.hpp"
+#include "host/device/camera_blocks_top.hpp"
+#include "host/device/e_rhs_top.hpp"
+#include "host/device/jacobian_top.hpp"
+#include "host/device/y_blocks_top.hpp"
 #include "host/device/shipped_tops.hpp"  // generated from hls/tops/shipped_tops.txt
 
 namespace lmhls::device {
@@ -54,6 +58,13 @@ SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget) 
   m.tops_bytes = m.resident ? all - resident_ports : all;
   m.resident_bytes = m.resident ? resident : 0;
   return m;
+}
+
+std::vector<SharedArgument> resident_argument_pairs(bool single_precision) {
+  const std::string jacobian = jacobian_top_for(single_precision).name,
+                    blocks = camera_blocks_top_for(single_precision).name, y = y_blocks_top_for(single_precision).name,
+                    e = e_rhs_top_for(single_precision).name;
+  return {{jacobian, "jac", blocks, "jac", "Jacobian records"}, {blocks, "w", y, "w", "W blocks"}, {y, "y", e, "y", "Y blocks"}};
 }
 
 }  // namespace lmhls::device

@@ -9,6 +9,10 @@
 // total against the part's DDR, and the adjuster places the buffers by the same decision.
 #pragma once
 
+#include <vector>
+
+#include "host/device/xrt_runtime.hpp"
+
 namespace lmhls::device {
 
 struct SbaDesignMemory {
@@ -20,5 +24,9 @@ struct SbaDesignMemory {
 
 // The design on a problem of `nnz` observations in a part of `budget` bytes of external memory.
 SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget);
+
+// The resident ports as pairs of the shipped tops of a precision: each buffer's writer and reader, which
+// an xclbin must connect to one bank (check_shared_banks).
+std::vector<SharedArgument> resident_argument_pairs(bool single_precision);
 
 }  // namespace lmhls::device

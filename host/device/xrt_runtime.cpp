@@ -56,6 +56,11 @@ std::vector<std::string> xrt_devices() { no_backend(); }
 
 void run_on_xrt(const DeviceOptions&, TopCall&) { no_backend(); }
 
+void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>&) {
+  check_xclbin_file(options);
+  no_backend();
+}
+
 void release_resident(std::uint64_t) {}
 
 #else
@@ -161,6 +166,39 @@ xrt::xclbin read_xclbin(const DeviceOptions& options, const TopCall& call) {
 }  // namespace
 
 void check_xclbin(const DeviceOptions& options, const TopCall& call) { read_xclbin(options, call); }
+
+void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>& pairs) {
+  check_xclbin_file(options);
+  check_axlf_layout(options.xclbin);
+  xrt::xclbin bin;
+  try {
+    bin = xrt::xclbin(options.xclbin);
+  } catch (const std::exception& e) {
+    unavailable(printable(options.xclbin) + " is not an xclbin: " + what_of(e));
+  }
+  // The first bank of argument `arg` of kernel `top`, or null when the xclbin has neither or no bank.
+  auto bank_of = [&](const std::string& top, const std::string& arg, std::string* tag) {
+    for (const xrt::xclbin::kernel& k : bin.get_kernels()) {
+      if (k.get_name() != top) continue;
+      for (const xrt::xclbin::arg& a : k.get_args()) {
+        if (a.get_name() != arg) continue;
+        const std::vector<xrt::xclbin::mem> mems = a.get_mems();
+        if (mems.empty()) return false;
+        *tag = mems.front().get_tag();
+        return true;
+      }
+    }
+    return false;
+  };
+  for (const SharedArgument& p : pairs) {
+    std::string written, read;
+    if (!bank_of(p.writer_top, p.writer_arg, &written) || !bank_of(p.reader_top, p.reader_arg, &read)) continue;
+    if (written != read)
+      unavailable(p.reader_top + "." + p.reader_arg + " reads the " + p.what + " " + p.writer_top + "." +
+                  p.writer_arg + " leaves on the board, but " + printable(options.xclbin) + " connects them to banks " +
+                  printable(written, 32) + " and " + printable(read, 32) + ": connect both to one bank (docs/deploy.md)");
+  }
+}
 
 std::vector<std::string> xrt_devices() {
   unsigned count = 0;

@@ -30,6 +30,17 @@ void check_xclbin(const DeviceOptions& options, const TopCall& call);
 // The XRT devices of this machine, "name (bdf)" each; fails when there are none or no runtime.
 std::vector<std::string> xrt_devices();
 
+// Two arguments that address one buffer kept on the board (resident_buffer.hpp): the top that writes it
+// and a top that reads it, and what the buffer holds (for the message).
+struct SharedArgument {
+  std::string writer_top, writer_arg, reader_top, reader_arg, what;
+};
+// Fails (one line, ExitCode::kDeviceUnavailable) when options.xclbin connects the two arguments of a pair
+// to different memory banks, so a design linked with another connectivity is refused before any call
+// rather than at the reader's first. A pair whose kernel or argument the xclbin lacks, or that has no bank,
+// is left to the call's own checks. Reads the file only: no device.
+void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>& pairs);
+
 // Frees the board memory of resident buffer `id` (resident_buffer.hpp) if the session holds it; no-op
 // otherwise (and in a build without XRT).
 void release_resident(std::uint64_t id);

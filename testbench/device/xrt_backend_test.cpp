@@ -1,19 +1,26 @@
 // The XRT backend without a board (this machine, CI): each missing piece is one line naming it, with the
-// device exit code. The run itself (buffers, syncs, the return register) needs a card: docs/deploy.md.
+// device exit code; the xclbin checks that need no device run on hand-made xclbins (fake_xclbin.hpp) that
+// XRT parses as it would a linked design. The run itself (buffers, syncs, the return register) needs a
+// card: docs/deploy.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "host/common/errors.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/device/xrt_runtime.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/synthetic_two_view.hpp"
 #include "testbench/common/temp_dir.hpp"
+#include "testbench/device/fake_xclbin.hpp"
 
 namespace lmhls::device {
 namespace {
@@ -118,6 +125,87 @@ TEST(DeviceXrt, TheXclbinIsCheckedBeforeAnyDeviceIsTouched) {
   what = device_error([&] { check_xclbin(o, call); });
   EXPECT_NE(what.find("not a whole xclbin"), std::string::npos) << what;
   EXPECT_NE(what.find("1099511627776"), std::string::npos) << what;
+}
+
+// A kernel of the xclbin against the call the device layer would make: found, the same arguments, every
+// array in a bank that holds it; each failure one line naming the kernel, the argument or the bank.
+TEST(DeviceXrt, AnXclbinsKernelIsCheckedAgainstTheCallWithoutADevice) {
+  if (!xrt_available()) GTEST_SKIP() << "this build has no XRT backend";
+  const test::TempDir dir("xrt_fake");
+  test::FakeXclbin x;
+  x.banks = {{"bank0", 1024}, {"bank1", 4}};  // 1 MiB and 4 KiB
+  x.kernels = {{"k", {{"n", false, 0}, {"in", true, 0}, {"out", true, 1}}}};
+  DeviceOptions o;
+  o.backend = Backend::kXrt;
+  o.xclbin = dir / "fake.xclbin";
+  test::write_fake_xclbin(o.xclbin, x);
+  int n = 1;
+  std::vector<char> in(2048), out(4096), big(8192);
+  auto call = [&](const std::string& top, std::vector<char>& o_buf) {
+    return TopCall{top,
+                   {{TopArg::Kind::kScalar, "n", &n, sizeof n},
+                    {TopArg::Kind::kIn, "in", in.data(), in.size()},
+                    {TopArg::Kind::kOut, "out", o_buf.data(), o_buf.size()}},
+                   0};
+  };
+  check_xclbin(o, call("k", out));  // fits: no error
+  std::string what = device_error([&] { check_xclbin(o, call("other", out)); });
+  EXPECT_NE(what.find("has no kernel other (it has: k)"), std::string::npos) << what;
+  what = device_error([&] { check_xclbin(o, call("k", big)); });
+  EXPECT_NE(what.find("argument out needs 8192 bytes, more than bank bank1 holds (4096)"), std::string::npos) << what;
+  TopCall fewer = call("k", out);
+  fewer.args.pop_back();
+  what = device_error([&] { check_xclbin(o, fewer); });
+  EXPECT_NE(what.find("has 3 arguments, the shipped top 2"), std::string::npos) << what;
+  x.kernels[0].args[2].bank = -1;
+  test::write_fake_xclbin(o.xclbin, x);
+  what = device_error([&] { check_xclbin(o, call("k", out)); });
+  EXPECT_NE(what.find("argument out of kernel k is not connected to a memory bank"), std::string::npos) << what;
+  for (const std::string& line : {what}) EXPECT_EQ(line.find('\n'), std::string::npos);
+}
+
+// The buffers kept on the board need each pair of arguments that share one in one bank: an xclbin linked
+// otherwise is refused before any call, naming both arguments and both banks; one with the pairs together
+// passes, and one without a pair's kernels leaves it to the calls.
+TEST(DeviceXrt, ResidentPairsInTwoBanksAreRefusedBeforeAnyCall) {
+  if (!xrt_available()) GTEST_SKIP() << "this build has no XRT backend";
+  const test::TempDir dir("xrt_pairs");
+  for (const bool single : {true, false}) {
+    const std::vector<SharedArgument> pairs = resident_argument_pairs(single);
+    ASSERT_EQ(pairs.size(), 3u);
+    test::FakeXclbin x;
+    x.banks = {{"DDR[0]", 1 << 20}, {"DDR[1]", 1 << 20}};
+    // Each pair's two arguments in bank 1, every kernel with one more argument in bank 0.
+    for (const SharedArgument& p : pairs)
+      for (const auto& [top, arg] : {std::pair{p.writer_top, p.writer_arg}, std::pair{p.reader_top, p.reader_arg}}) {
+        auto k = std::find_if(x.kernels.begin(), x.kernels.end(), [&](const test::FakeKernel& f) { return f.name == top; });
+        if (k == x.kernels.end()) k = x.kernels.insert(x.kernels.end(), test::FakeKernel{top, {{"other", true, 0}}});
+        k->args.push_back({arg, true, 1});
+      }
+    DeviceOptions o;
+    o.backend = Backend::kXrt;
+    o.xclbin = dir / "pairs.xclbin";
+    test::write_fake_xclbin(o.xclbin, x);
+    check_shared_banks(o, pairs);  // together: no error
+    // The Y blocks' reader moved to bank 0.
+    for (test::FakeKernel& k : x.kernels)
+      if (k.name == pairs[2].reader_top)
+        for (test::FakeArg& a : k.args)
+          if (a.name == pairs[2].reader_arg) a.bank = 0;
+    test::write_fake_xclbin(o.xclbin, x);
+    const std::string what = device_error([&] { check_shared_banks(o, pairs); });
+    EXPECT_NE(what.find(pairs[2].reader_top + ".y reads the Y blocks " + pairs[2].writer_top + ".y leaves on the board"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("banks DDR[1] and DDR[0]"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos);
+    // Without the right-hand-side kernel the pair is the calls' to check.
+    x.kernels.erase(std::remove_if(x.kernels.begin(), x.kernels.end(),
+                                   [&](const test::FakeKernel& k) { return k.name == pairs[2].reader_top; }),
+                    x.kernels.end());
+    test::write_fake_xclbin(o.xclbin, x);
+    check_shared_banks(o, pairs);
+  }
 }
 
 }  // namespace
