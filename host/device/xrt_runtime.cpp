@@ -150,15 +150,19 @@ void check_axlf_layout(const std::string& path) {
   }
 }
 
-xrt::xclbin read_xclbin(const DeviceOptions& options, const TopCall& call) {
+// The file checked and parsed by XRT: no device needed.
+xrt::xclbin parse_xclbin(const DeviceOptions& options) {
   check_xclbin_file(options);
   check_axlf_layout(options.xclbin);
-  xrt::xclbin bin;
   try {
-    bin = xrt::xclbin(options.xclbin);
+    return xrt::xclbin(options.xclbin);
   } catch (const std::exception& e) {
     unavailable(printable(options.xclbin) + " is not an xclbin: " + what_of(e));
   }
+}
+
+xrt::xclbin read_xclbin(const DeviceOptions& options, const TopCall& call) {
+  xrt::xclbin bin = parse_xclbin(options);
   check_arguments(kernel_in(bin, options, call), options, call);
   return bin;
 }
@@ -168,15 +172,9 @@ xrt::xclbin read_xclbin(const DeviceOptions& options, const TopCall& call) {
 void check_xclbin(const DeviceOptions& options, const TopCall& call) { read_xclbin(options, call); }
 
 void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>& pairs) {
-  check_xclbin_file(options);
-  check_axlf_layout(options.xclbin);
-  xrt::xclbin bin;
-  try {
-    bin = xrt::xclbin(options.xclbin);
-  } catch (const std::exception& e) {
-    unavailable(printable(options.xclbin) + " is not an xclbin: " + what_of(e));
-  }
-  // The first bank of argument `arg` of kernel `top`, or null when the xclbin has neither or no bank.
+  const xrt::xclbin bin = parse_xclbin(options);
+  // The first bank of argument `arg` of kernel `top` into `tag`; false when the xclbin has neither or the
+  // argument no bank.
   auto bank_of = [&](const std::string& top, const std::string& arg, std::string* tag) {
     for (const xrt::xclbin::kernel& k : bin.get_kernels()) {
       if (k.get_name() != top) continue;
@@ -283,7 +281,7 @@ XrtSession& session_for(const DeviceOptions& options, const TopCall& call) {
     // Moved, never default-constructed: xrt::uuid's default constructor calls libuuid, which the device
     // layer does not link.
     xrt::uuid uuid = load_onto(device, bin, options);
-    session = new XrtSession{options.device, options.xclbin, std::move(device), std::move(bin), std::move(uuid), {}};
+    session = new XrtSession{options.device, options.xclbin, std::move(device), std::move(bin), std::move(uuid), {}, {}};
     static const bool registered = (std::atexit(release_session), true);
     (void)registered;
   }
