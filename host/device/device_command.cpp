@@ -1,10 +1,16 @@
 // `lmhls device`: what the device layer can run here: the shipped tops (their maxima per call)
 // and the XRT devices of this machine. Exit 0 when a device is found, 11 with one line saying what is
-// missing when not (the tops are listed either way: --backend csim needs no device).
+// missing when not (the tops are listed either way: --backend csim needs no device). With --xclbin, the
+// file is checked first, without a device: which shipped tops it holds, and that the arguments sharing a
+// buffer kept on the board are connected to one bank (check_shared_banks; exit 11 naming them if not).
+#include <algorithm>
 #include <iostream>
+#include <memory>
+#include <string>
 
 #include "host/cli/commands.hpp"
 #include "host/common/errors.hpp"
+#include "host/common/terminal_text.hpp"
 #include "host/device/backend.hpp"
 #include "host/device/back_sub_top.hpp"
 #include "host/device/e_rhs_top.hpp"
@@ -12,6 +18,7 @@
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
@@ -21,7 +28,11 @@ namespace lmhls::cli {
 
 CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
   CLI::App* cmd = app.add_subcommand("device", "List the shipped tops (--backend csim|xrt) and this machine's XRT devices");
-  run = [] {
+  auto xclbin = std::make_shared<std::string>();
+  cmd->add_option("--xclbin", *xclbin,
+                  "also check this xclbin without a device: the shipped tops it holds, and the arguments that share a "
+                  "buffer kept on the board connected to one bank");
+  run = [xclbin] {
     std::cout << "shipped tops (--backend csim runs them here; --backend xrt on a board, from an xclbin):\n";
     for (const device::RfmTop& t : device::shipped_rfm_tops())
       std::cout << "  " << t.name << "  rfm " << (t.arch == RfmArch::kSeed ? "seed" : "stream") << " "
@@ -53,6 +64,26 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
     for (const device::BackSubTop& t : device::shipped_back_sub_tops())
       std::cout << "  " << t.name << "  sba back substitution " << scalar(t.single_precision) << ", at most "
                 << t.max_points << " points and " << t.max_terms << " terms per call\n";
+    if (!xclbin->empty()) {
+      device::DeviceOptions o;
+      o.backend = device::Backend::kXrt;
+      o.xclbin = *xclbin;
+      const std::vector<std::string> held = device::xclbin_kernels(o);  // fails with one line when unreadable
+      std::cout << "xclbin " << printable(*xclbin) << ":";
+      for (const std::string& k : held) std::cout << " " << printable(k, 64);
+      std::cout << (held.empty() ? " no kernels\n" : "\n");
+      int pairs = 0;
+      for (const bool single : {true, false}) {
+        const std::vector<device::SharedArgument> shared = device::resident_argument_pairs(single);
+        device::check_shared_banks(o, shared);
+        for (const device::SharedArgument& p : shared)
+          pairs += std::count(held.begin(), held.end(), p.writer_top) > 0 && std::count(held.begin(), held.end(), p.reader_top) > 0;
+      }
+      std::cout << "xclbin " << printable(*xclbin) << ": "
+                << (pairs > 0 ? "the arguments that share a buffer kept on the board are in one bank each (" +
+                                    std::to_string(pairs) + (pairs == 1 ? " pair)\n" : " pairs)\n")
+                              : std::string("no two shipped tops that share a buffer kept on the board\n"));
+    }
     if (!device::xrt_available()) {
       std::cout << "xrt: this build has no XRT backend (libxrt-dev was not found when it was configured)\n";
       return static_cast<int>(ExitCode::kDeviceUnavailable);

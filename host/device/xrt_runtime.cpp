@@ -61,6 +61,11 @@ void check_shared_banks(const DeviceOptions& options, const std::vector<SharedAr
   no_backend();
 }
 
+std::vector<std::string> xclbin_kernels(const DeviceOptions& options) {
+  check_xclbin_file(options);
+  no_backend();
+}
+
 void release_resident(std::uint64_t) {}
 
 #else
@@ -170,6 +175,12 @@ xrt::xclbin read_xclbin(const DeviceOptions& options, const TopCall& call) {
 }  // namespace
 
 void check_xclbin(const DeviceOptions& options, const TopCall& call) { read_xclbin(options, call); }
+
+std::vector<std::string> xclbin_kernels(const DeviceOptions& options) {
+  std::vector<std::string> names;
+  for (const xrt::xclbin::kernel& k : parse_xclbin(options).get_kernels()) names.push_back(k.get_name());
+  return names;
+}
 
 void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>& pairs) {
   const xrt::xclbin bin = parse_xclbin(options);

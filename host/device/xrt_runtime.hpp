@@ -41,6 +41,9 @@ struct SharedArgument {
 // is left to the call's own checks. Reads the file only: no device.
 void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>& pairs);
 
+// The kernels options.xclbin holds, by name (the file only: no device).
+std::vector<std::string> xclbin_kernels(const DeviceOptions& options);
+
 // Frees the board memory of resident buffer `id` (resident_buffer.hpp) if the session holds it; no-op
 // otherwise (and in a build without XRT).
 void release_resident(std::uint64_t id);

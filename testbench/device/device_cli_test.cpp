@@ -6,11 +6,13 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include "testbench/common/temp_dir.hpp"
+#include "testbench/device/fake_xclbin.hpp"
 
 namespace {
 
@@ -99,6 +101,35 @@ TEST(DeviceCli, DeviceListsTheShippedTopsAndSaysWhatIsMissing) {
     EXPECT_NE(r.out.find(top), std::string::npos) << r.out;
   const std::string said = r.out + r.err;
   EXPECT_NE(said.find("XRT"), std::string::npos) << said;
+}
+
+// `lmhls device --xclbin F` checks the file before looking for a card: the shipped tops it holds, and the
+// arguments that share a buffer kept on the board in one bank each; a design linked with the records'
+// writer and reader in two banks is refused in one line naming both.
+TEST(DeviceCli, DeviceChecksAnXclbinsSharedBanksWithoutACard) {
+  const lmhls::test::TempDir dir("device_cli_xclbin");
+  const std::string bin = dir / "lmhls.xclbin";
+  lmhls::test::FakeXclbin x;
+  x.banks = {{"DDR[0]", 1 << 20}, {"DDR[1]", 1 << 20}};
+  x.kernels = {{"sba_jacobian_float_c4096", {{"m", false, 0}, {"jac", true, 1}}},
+               {"sba_camblocks_float_c4096", {{"m", false, 0}, {"obs_count", true, 0}, {"jac", true, 1}}}};
+  lmhls::test::write_fake_xclbin(bin, x);
+  CliRun r = run("device --xclbin " + bin, "env -u XILINX_XRT");
+  if (r.out.find("this build has no XRT backend") != std::string::npos || r.err.find("no XRT backend") != std::string::npos)
+    GTEST_SKIP() << "this build has no XRT backend";
+  EXPECT_EQ(r.code, 11) << r.out << r.err;  // no card here
+  EXPECT_NE(r.out.find("sba_jacobian_float_c4096 sba_camblocks_float_c4096"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("in one bank each (1 pair)"), std::string::npos) << r.out;
+  x.kernels[1].args[2].bank = 0;
+  lmhls::test::write_fake_xclbin(bin, x);
+  r = run("device --xclbin " + bin, "env -u XILINX_XRT");
+  EXPECT_EQ(r.code, 11) << r.out << r.err;
+  EXPECT_NE(r.err.find("sba_camblocks_float_c4096.jac reads the Jacobian records sba_jacobian_float_c4096.jac leaves on "
+                       "the board, but " + bin + " connects them to banks DDR[1] and DDR[0]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out.find("in one bank each"), std::string::npos) << r.out;
 }
 
 }  // namespace
