@@ -177,7 +177,9 @@ TEST(DeviceXrt, ResidentPairsInTwoBanksAreRefusedBeforeAnyCall) {
     x.banks = {{"DDR[0]", 1 << 20}, {"DDR[1]", 1 << 20}};
     // Each pair's two arguments in bank 1, every kernel with one more argument in bank 0.
     for (const SharedArgument& p : pairs)
-      for (const auto& [top, arg] : {std::pair{p.writer_top, p.writer_arg}, std::pair{p.reader_top, p.reader_arg}}) {
+      for (const std::pair<std::string, std::string>& end : {std::pair{p.writer_top, p.writer_arg}, std::pair{p.reader_top, p.reader_arg}}) {
+        const std::string& top = end.first;
+        const std::string& arg = end.second;
         auto k = std::find_if(x.kernels.begin(), x.kernels.end(), [&](const test::FakeKernel& f) { return f.name == top; });
         if (k == x.kernels.end()) k = x.kernels.insert(x.kernels.end(), test::FakeKernel{top, {{"other", true, 0}}});
         k->args.push_back({arg, true, 1});
