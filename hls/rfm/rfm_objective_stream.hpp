@@ -319,15 +319,7 @@ struct RfmStreamObjective {
                                    T A[kParams][kParams], T g[kParams]) {
     T acc[kStreamSums][Lanes];
 #pragma HLS ARRAY_PARTITION variable=acc complete dim=0
-  StreamClearSums:
-    for (int k = 0; k < kStreamSums; ++k) {
-#pragma HLS UNROLL
-    StreamClearLanes:
-      for (int j = 0; j < Lanes; ++j) {
-#pragma HLS UNROLL
-        acc[k][j] = T(0);
-      }
-    }
+    clear_lanes<T, Lanes, kStreamSums>(acc);  // kStreamSums x Lanes registers, indexed [sum][lane]
     const int blocks = (n + Lanes - 1) / Lanes;
     // Run constants as locals: one register each in hardware, and loop-invariant values (not loads
     // through `this`) for the C-simulation compiler.
