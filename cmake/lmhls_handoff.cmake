@@ -4,6 +4,8 @@
 
 # Vendor target: the seed's KC705 board (Kintex-7 xc7k325t, speed grade -2) at 200 MHz.
 set(LMHLS_HLS_PART "xc7k325tffg900-2" CACHE STRING "FPGA part written into the generated Vitis scripts")
+set(LMHLS_U55C_PLATFORM "xilinx_u55c_gen3x16_xdma_3_202210_1" CACHE STRING
+    "Vitis platform of the U55C kernel-flow scripts (hls_config_u55c.cfg) and connectivity files")
 set(LMHLS_HLS_CLOCK_NS "5" CACHE STRING "Clock period (ns) written into the generated Vitis scripts")
 # Explicit clock uncertainty (docs/vitis_handoff.md, "Clock"): the FPU table (hls/fpu/fpu_traits.hpp) holds
 # the operator latencies scheduled for a 5 ns target; the tool's default margin of 27% would make it
@@ -73,7 +75,21 @@ function(lmhls_generate_vendor_scripts name kernel arch scalar sizes top_source 
     endif()
   endforeach()
   configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/run_hls.tcl.in ${out_dir}/run_hls.tcl @ONLY)
+  # The seed's board: the Vivado IP flow (an IP for a KC705 block design).
+  set(LMHLS_CFG_NAME hls_config.cfg)
+  set(LMHLS_CFG_FLOW_NOTE "the Vivado IP flow for the KC705 (${LMHLS_HLS_PART})")
+  set(LMHLS_CFG_TARGET "part=${LMHLS_HLS_PART}")
+  set(LMHLS_CFG_FLOW_TARGET vivado)
+  set(LMHLS_CFG_PACKAGE_FORMAT ip_catalog)
   configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config.cfg @ONLY)
+  # The XRT board (lmhls --part u55c): the Vitis kernel flow, a kernel object (.xo) for the platform, linked
+  # by the design's connectivity file (scripts/vitis/make_connectivity.py).
+  set(LMHLS_CFG_NAME hls_config_u55c.cfg)
+  set(LMHLS_CFG_FLOW_NOTE "the Vitis kernel flow for the Alveo U55C (platform ${LMHLS_U55C_PLATFORM})")
+  set(LMHLS_CFG_TARGET "platform=${LMHLS_U55C_PLATFORM}")
+  set(LMHLS_CFG_FLOW_TARGET vitis)
+  set(LMHLS_CFG_PACKAGE_FORMAT xo)
+  configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config_u55c.cfg @ONLY)
 endfunction()
 
 # Registers `test` as a check that must REJECT a broken fixture with a message matching `regex`.

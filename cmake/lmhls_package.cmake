@@ -19,6 +19,8 @@ foreach(top IN LISTS tops)
   file(COPY ${LMHLS_SRC}/data/golden/${top} DESTINATION ${root}/data/golden)
   file(COPY ${LMHLS_PKG_SCRIPTS}/${top} DESTINATION ${root}/vitis)
 endforeach()
+file(GLOB connectivity ${LMHLS_PKG_SCRIPTS}/connectivity_*.cfg)
+file(COPY ${connectivity} DESTINATION ${root}/vitis)
 file(COPY ${LMHLS_SRC}/scripts/vitis/run_csim.sh DESTINATION ${root}
      FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 configure_file(${LMHLS_PKG_README} ${root}/README.md COPYONLY)

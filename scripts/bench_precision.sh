@@ -41,7 +41,7 @@ for arg in sys.argv[1:]:
     target = runs['double']['cost_per_iteration'][-1] * (1 + 1e-4)
     for p in ('double', 'float'):
         j = runs[p]
-        ms = j['hw_model']['s_engine']['kc705_fit']['iteration_cycles'] / (j['hw_model']['clock_mhz'] * 1e3)
+        ms = j['hw_model']['s_engine']['part_fit']['iteration_cycles'] / (j['hw_model']['clock_mhz'] * 1e3)
         k = first_within(j['cost_per_iteration'], target)
         fits = j['hw_model']['fit']['fits']
         print('| %s (%d cams, %d obs, %d steps) | %s | %.1f%s | %.6g | %s | %s |' % (

@@ -1,8 +1,11 @@
 #!/usr/bin/python3
 """Checks the generated vendor scripts of every top in a shipped-top list against the files on disk.
 
-For each top <name> of LIST it reads SCRIPTS_DIR/<name>/run_hls.tcl and hls_config.cfg and checks:
-  * both exist, and each names the top (set_top / syn.top) and the same part and clock;
+For each top <name> of LIST it reads SCRIPTS_DIR/<name>/run_hls.tcl, hls_config.cfg and hls_config_u55c.cfg
+and checks:
+  * all three exist, and each names the top (set_top / syn.top) and the same clock; the Tcl script and
+    hls_config.cfg the same part in the Vivado IP flow (ip_catalog), hls_config_u55c.cfg a U55C platform
+    in the Vitis kernel flow (flow_target=vitis, xo);
   * every source, testbench, include directory (-I) and the golden-data directory they name exists, and
     the golden directory holds input.txt and expected.txt;
   * the top is DEFINED (not just declared) as an extern "C" function in a synthesis source they add;
@@ -162,48 +165,20 @@ def check_top(top, scripts_dir, repo, problems):
     settings.setdefault("part", set()).add(vals.get("part", "?"))
     settings.setdefault("clock", set()).add(vals.get("clock_ns", "?"))
 
-    # --- cfg
-    cfg = {}
-    cfg_dir = os.path.dirname(os.path.abspath(cfg_path))
-    for line in open(cfg_path, encoding="utf-8"):
-        line = line.strip()
-        if not line or line.startswith("#") or line.startswith("["):
-            continue
-        key, _, value = line.partition("=")
-        key, value = key.strip(), value.strip()
-        if key in ("syn.file", "tb.file", "csim.argv", "cosim.argv", "syn.file_cflags", "tb.file_cflags"):
-            if value.startswith("/") or re.search(r"-I/", value):
-                problems.append("%s: hls_config.cfg %s=%s is absolute: the hand-off cannot move" % (name, key, value))
-            f, sep, flags = value.partition(",")
-            f = os.path.normpath(os.path.join(cfg_dir, f))
-            flags = re.sub(r"-I(\S+)", lambda mm: "-I" + os.path.normpath(os.path.join(cfg_dir, mm.group(1))), flags)
-            value = f + sep + flags
-            if key.endswith("_cflags") and "-std=c++14" not in flags:
-                problems.append("%s: hls_config.cfg %s does not compile as C++14 (-std=c++14)" % (name, key))
-        cfg.setdefault(key, []).append(value)
-    if cfg.get("syn.top") != [name]:
-        problems.append("%s: hls_config.cfg syn.top is %s" % (name, cfg.get("syn.top")))
-    for key in ("syn.file", "tb.file"):
-        if not cfg.get(key):
-            problems.append("%s: hls_config.cfg has no %s" % (name, key))
-        for f in cfg.get(key, []):
-            if not os.path.isfile(f):
-                problems.append("%s: hls_config.cfg %s=%s does not exist" % (name, key, f))
-            elif key == "syn.file":
-                syn_files[f] = True
-    for key in ("syn.file_cflags", "tb.file_cflags"):
-        for v in cfg.get(key, []):
-            f, _, flags = v.partition(",")
-            if not os.path.isfile(f):
-                problems.append("%s: hls_config.cfg %s names %s, which does not exist" % (name, key, f))
-            check_flags(flags, "%s: hls_config.cfg" % name, problems)
-    for key in ("csim.argv", "cosim.argv"):
-        for v in cfg.get(key, []):
-            settings.setdefault("golden", set()).add(v)
-    if not cfg.get("clock_uncertainty"):
-        problems.append("%s: hls_config.cfg does not set clock_uncertainty (the tool default is 27%%)" % name)
+    cfg = check_cfg(name, cfg_path, syn_files, settings, problems)
+    if cfg.get("flow_target") != ["vivado"] or cfg.get("package.output.format") != ["ip_catalog"]:
+        problems.append("%s: hls_config.cfg is not the Vivado IP flow (flow_target=vivado, ip_catalog)" % name)
     settings["part"].add(cfg.get("part", ["?"])[0])
-    settings["clock"].add(re.sub(r"ns$", "", cfg.get("clock", ["?"])[0]))
+    vitis_path = os.path.join(scripts_dir, name, "hls_config_u55c.cfg")
+    if not os.path.isfile(vitis_path):
+        problems.append("%s: generated script %s is missing" % (name, vitis_path))
+    else:
+        vitis = check_cfg(name, vitis_path, syn_files, settings, problems)
+        if vitis.get("flow_target") != ["vitis"] or vitis.get("package.output.format") != ["xo"]:
+            problems.append("%s: hls_config_u55c.cfg is not the Vitis kernel flow (flow_target=vitis, xo)" % name)
+        if not re.match(r"^xilinx_u55c_", vitis.get("platform", [""])[0]) or "part" in vitis:
+            problems.append("%s: hls_config_u55c.cfg names no U55C platform (or a part beside it): %s" %
+                            (name, vitis.get("platform")))
     for what in ("part", "clock"):
         if len(settings[what]) != 1 or "?" in settings[what]:
             problems.append("%s: %s differs between or is missing from the scripts: %s" %
@@ -214,7 +189,56 @@ def check_top(top, scripts_dir, repo, problems):
                 problems.append("%s: golden data %s/%s does not exist" % (name, g, f))
     if not settings.get("golden"):
         problems.append("%s: the scripts pass no golden-data directory to the testbench" % name)
+    check_top_sources(top, name, syn_files, repo, problems)
 
+
+def check_cfg(name, cfg_path, syn_files, settings, problems):
+    """Checks one unified-flow cfg (hls_config.cfg or hls_config_u55c.cfg) and returns its keys' values."""
+    base = os.path.basename(cfg_path)
+    cfg = {}
+    cfg_dir = os.path.dirname(os.path.abspath(cfg_path))
+    for line in open(cfg_path, encoding="utf-8"):
+        line = line.strip()
+        if not line or line.startswith("#") or line.startswith("["):
+            continue
+        key, _, value = line.partition("=")
+        key, value = key.strip(), value.strip()
+        if key in ("syn.file", "tb.file", "csim.argv", "cosim.argv", "syn.file_cflags", "tb.file_cflags"):
+            if value.startswith("/") or re.search(r"-I/", value):
+                problems.append(("%s: " + base + " %s=%s is absolute: the hand-off cannot move") % (name, key, value))
+            f, sep, flags = value.partition(",")
+            f = os.path.normpath(os.path.join(cfg_dir, f))
+            flags = re.sub(r"-I(\S+)", lambda mm: "-I" + os.path.normpath(os.path.join(cfg_dir, mm.group(1))), flags)
+            value = f + sep + flags
+            if key.endswith("_cflags") and "-std=c++14" not in flags:
+                problems.append(("%s: " + base + " %s does not compile as C++14 (-std=c++14)") % (name, key))
+        cfg.setdefault(key, []).append(value)
+    if cfg.get("syn.top") != [name]:
+        problems.append(("%s: " + base + " syn.top is %s") % (name, cfg.get("syn.top")))
+    for key in ("syn.file", "tb.file"):
+        if not cfg.get(key):
+            problems.append(("%s: " + base + " has no %s") % (name, key))
+        for f in cfg.get(key, []):
+            if not os.path.isfile(f):
+                problems.append(("%s: " + base + " %s=%s does not exist") % (name, key, f))
+            elif key == "syn.file":
+                syn_files[f] = True
+    for key in ("syn.file_cflags", "tb.file_cflags"):
+        for v in cfg.get(key, []):
+            f, _, flags = v.partition(",")
+            if not os.path.isfile(f):
+                problems.append(("%s: " + base + " %s names %s, which does not exist") % (name, key, f))
+            check_flags(flags, "%s: hls_config.cfg" % name, problems)
+    for key in ("csim.argv", "cosim.argv"):
+        for v in cfg.get(key, []):
+            settings.setdefault("golden", set()).add(v)
+    if not cfg.get("clock_uncertainty"):
+        problems.append(("%s: " + base + " does not set clock_uncertainty (the tool default is 27%%)") % name)
+    settings["clock"].add(re.sub(r"ns$", "", cfg.get("clock", ["?"])[0]))
+    return cfg
+
+
+def check_top_sources(top, name, syn_files, repo, problems):
     # --- the top exists, with the listed sizes, and is a thin interface-only wrapper
     defining = [f for f in syn_files if defines_extern_c(f, name)]
     if not defining:

@@ -53,14 +53,14 @@ for m in cams:
             a["bound"], b["bound"], a["bram18k"], over(a), b["bram18k"], over(b)))
     for p in ("double", "float"):
         e = d[p]["hw_model"]["s_engine"]
-        k = e["kc705_fit"]
+        k = e["part_fit"]
         fit = d[p]["hw_model"]["fit"]
         head = "\n%s: full-rate engine %d DSP48, %d cycles (compute alone %d), MAC utilisation %.3f; " % (
             p, e["dsp_estimate"], e["cycles"], e["compute_cycles"], e["mac_utilisation"])
         if k["term_ii"] == 0:
             print(head + "KC705: no variant of the shipped engine is modeled")
             continue
-        j = d[p]["hw_model"]["jacobian"]["kc705_fit"]
+        j = d[p]["hw_model"]["jacobian"]["part_fit"]
         print(head + "shipped KC705 design: TermII %d, %d DSP48, %d cycles, utilisation %.3f, beside the "
               "linearisation at II %d (%d DSP48, %d cycles): %d DSP48 with the other SBA tops (%s), iteration %d "
               "cycles = %.3f ms; same modeled engine rate down to TermII %d (%d DSP48)" % (

@@ -52,7 +52,7 @@ order = ['projection_error', 'jacobian', 'camera_blocks', 'point_blocks', 'augme
 for s in order:
     row(s, lambda j: '%.3f' % j['hw_model']['per_iteration'][s]['ms'])
 e = lambda j: j['hw_model']['s_engine']
-k = lambda j: e(j)['kc705_fit']
+k = lambda j: e(j)['part_fit']
 print('| S-tile pairs / terms | ' + ' | '.join('%d / %d' % (e(d)['pairs'], e(d)['terms']) for _, d, _ in data) + ' |')
 row('full-rate engine (1 term/clock): MAC utilisation, DSP48',
     lambda j: '%.3f, %d' % (e(j)['mac_utilisation'], e(j)['dsp_estimate']))
@@ -99,8 +99,8 @@ for s in steps:
     row(s, [step_cell(j, s) for _, j in data])
 row('total (full-rate S-tile engine, linearisation at the memory\'s pace)',
     ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
-ke = lambda j: j['hw_model']['s_engine']['kc705_fit']
-kj = lambda j: j['hw_model']['jacobian']['kc705_fit']
+ke = lambda j: j['hw_model']['s_engine']['part_fit']
+kj = lambda j: j['hw_model']['jacobian']['part_fit']
 row('total, the shipped KC705 design (linearisation II, S-tile clocks/term)',
     ['%.3f (%d, %d)' % (ke(j)['iteration_cycles'] / 2e5, kj(j)['ii'], ke(j)['term_ii']) for _, j in data])
 row('of which jacobian / s_tiles, the shipped design', ['%.3f / %.3f' % (kj(j)['cycles'] / 2e5, ke(j)['cycles'] / 2e5)
@@ -119,8 +119,8 @@ row('PCG: S / blocks / vectors on chip, BRAM18', ['%s / %s / %s, %d' % tuple(
 fit = lambda j: j['hw_model']['fit']
 row('DSP48: engine + linearisation (shipped) + other SBA tops + PCG row unit dedicated / shared', ['%d + %d + %d + %d / +0 (%s)' % (
     ke(j)['dsp_estimate'], kj(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'], p(j)['pcg']['dsp_dedicated'],
-    'dedicated fits 840' if p(j)['pcg']['kc705_fit_dedicated'] else
-    'only shared fits 840' if p(j)['pcg']['kc705_fit_shared'] else 'neither fits 840') for _, j in data])
+    'dedicated fits 840' if p(j)['pcg']['part_fit_dedicated'] else
+    'only shared fits 840' if p(j)['pcg']['part_fit_shared'] else 'neither fits 840') for _, j in data])
 row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
 def fits(j):
     f = j['hw_model']['fit']

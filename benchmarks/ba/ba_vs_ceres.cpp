@@ -161,7 +161,7 @@ Row run_lmhls(const lmhls::ba::BalProblem& p, lmhls::ba::SolverKind kind, int ma
   // tops, on the KC705-fitting engine, when the modeled design fits the part (model_fits_part: DSP and
   // every step's on-chip buffers); otherwise no figure (printed negative, shown "-"). The other steps have
   // no top yet, and a time for hardware that does not exist or does not fit is not a result.
-  if (lmhls::ba::model_fits_part(res)) r.stile_hw_ms = res.kc705_engine_cycles / (res.clock_mhz * 1e3);
+  if (lmhls::ba::model_fits_part(res)) r.stile_hw_ms = res.part_engine_cycles / (res.clock_mhz * 1e3);
   return r;
 }
 

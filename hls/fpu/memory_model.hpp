@@ -18,18 +18,23 @@
 // least the max of its summed terms (StepCost below keeps both). Data kept in on-chip buffers between
 // steps moves no external bytes; its words count against the part's BRAM/URAM budget instead.
 //
+// Channels. A part's external memory is kMemoryChannels independent channels of kPeakBytesPerSecond /
+// kMemoryChannels each (the KC705 one DDR3 channel, the U55C 32 HBM pseudo channels). The tops connect
+// each m_axi bundle to one channel (the vendor scripts' connectivity file does so:
+// scripts/vitis/connectivity_<part>.cfg), so a bundle moves at most one channel's bytes, and a phase of
+// bundles b with channel time t_b = B_b f / (e P_ch) (gathers at e_g) takes
+//   dram_cycles = max(max_b t_b, sum_b t_b / channels),
+// the busiest channel, or all of them full when the phase has more bundles than channels. With one
+// channel this is sum_b t_b, the formula above.
+//
 // A part is described by a struct with the members of Kc705Memory; pass it wherever a model takes
-// `class Mem`.
+// `class Mem`. The shipped tops' own loop rates (memory_paced_ii in the kernels) are paced for the KC705,
+// the seed's board; on another part they are the same tops, compiled for it.
 #pragma once
 
 namespace lmhls {
 
-// KC705 (xc7k325tffg900-2): one 64-bit DDR3-1600 SODIMM channel, 1600 MT/s x 8 bytes = 12.8 GB/s peak
-// (UG810, KC705 board user guide). 445 BRAM36 = 890 BRAM18 blocks of 18 Kib, no URAM, 840 DSP48E1 slices
-// (DS180, Kintex-7 family overview). Assumptions, not measurements (one constant each, so a user can put in their own):
-// - kEfficiency 0.7: long sequential AXI bursts through the MIG controller;
-// - kGatherEfficiency 0.35: independent bursts of 1..4 DRAM bursts at data-dependent addresses, most of
-//   them row misses (half the sequential figure);
+// The m_axi options every shipped top declares, on every part (the same pragmas; the model prices them):
 // - kAxiLatency 64: clocks from a burst request to its first word. Vitis HLS schedules an m_axi access
 //   that many clocks ahead of its use only when told: the option's default is 64 in the Vitis kernel flow
 //   but 0 in the Vivado IP flow (UG1399, the table of flow defaults), where a data-dependent read then
@@ -46,12 +51,7 @@ namespace lmhls {
 //   512 x 36, bram18k_fifo_blocks below);
 // - kAxiWriteOutstanding 16, kAxiWriteBurst 16: write requests in flight and words per burst of an output
 //   port (the tool's defaults, declared explicitly on the S-tile tops' S port), sized into its buffer.
-struct Kc705Memory {
-  static constexpr const char* kPart = "xc7k325tffg900-2";  // LMHLS_HLS_PART, the vendor scripts' default
-  static constexpr double kPeakBytesPerSecond = 12.8e9;
-  static constexpr double kEfficiency = 0.7;
-  static constexpr double kGatherEfficiency = 0.35;
-  static constexpr int kDramBurstBytes = 64;
+struct ShippedTopsAxi {
   static constexpr int kAxiLatency = 64;
   static constexpr int kAxiReadOutstanding = 16;
   static constexpr int kAxiReadBurst = 16;
@@ -59,6 +59,24 @@ struct Kc705Memory {
   static constexpr int kAxiWriteOutstanding = 16;
   static constexpr int kAxiWriteBurst = 16;
   static constexpr int kMaxAxiWordBits = 512;
+};
+
+// KC705 (xc7k325tffg900-2): one 64-bit DDR3-1600 SODIMM channel, 1600 MT/s x 8 bytes = 12.8 GB/s peak
+// (UG810, KC705 board user guide). 445 BRAM36 = 890 BRAM18 blocks of 18 Kib, no URAM, 840 DSP48E1 slices
+// (DS180, Kintex-7 family overview). Assumptions, not measurements (one constant each, so a user can put in their own):
+// - kEfficiency 0.7: long sequential AXI bursts through the MIG controller;
+// - kGatherEfficiency 0.35: independent bursts of 1..4 DRAM bursts at data-dependent addresses, most of
+//   them row misses (half the sequential figure).
+struct Kc705Memory : ShippedTopsAxi {
+  static constexpr const char* kName = "kc705";  // --part
+  static constexpr const char* kBoard = "KC705";
+  static constexpr const char* kPart = "xc7k325tffg900-2";  // LMHLS_HLS_PART, the vendor scripts' default
+  static constexpr const char* kMemoryKind = "DDR3-1600 x64";
+  static constexpr double kPeakBytesPerSecond = 12.8e9;
+  static constexpr int kMemoryChannels = 1;
+  static constexpr double kEfficiency = 0.7;
+  static constexpr double kGatherEfficiency = 0.35;
+  static constexpr int kDramBurstBytes = 64;
   static constexpr long kBram18kBlocks = 890;
   static constexpr long kBram18kBits = 18 * 1024;
   static constexpr long kUramBlocks = 0;
@@ -69,10 +87,57 @@ struct Kc705Memory {
   // 4 GB/s per direction. Assumptions: kHostLinkEfficiency 0.75 (packet headers at 256-byte payloads
   // cost about 10 %, DMA descriptors and read-request round trips the rest); kCallOverheadSeconds 25 us,
   // one kernel start and completion seen by the host (register writes, completion poll or interrupt).
+  static constexpr const char* kHostLink = "PCIe Gen2 x8";
   static constexpr double kHostLinkBytesPerSecond = 4.0e9;
   static constexpr double kHostLinkEfficiency = 0.75;
   static constexpr double kCallOverheadSeconds = 25e-6;
 };
+
+// Alveo U55C (xcu55c-fsvh2892-2L-e), the board the XRT device layer deploys to. HBM2: 16 GB in 32 pseudo
+// channels (PCs) of 512 MB, 14.375 GB/s each, 460 GB/s together; every one of the 32 HBM AXI ports reaches
+// every PC through the HBM switch (UG1393, "HBM Configuration and Use"; DS978, the U55C data sheet). The
+// device holds 9024 DSP48E2, 2016 BRAM36 (4032 BRAM18K) and 960 URAM of 288 Kib (DS978). Assumptions, one
+// constant each:
+// - the budgets below are the device's less 10 %: the platform's static region (the shell: host DMA, HBM
+//   subsystem, card management) occupies part of the device, and `platforminfo` on the installed platform
+//   reports what is left to kernels; put its figures here when they are known;
+// - kEfficiency 0.85 per PC for long bursts (refresh and read/write turnarounds), above the KC705's 0.7
+//   because a PC serves one bundle's stream alone where the KC705's one channel interleaves every
+//   bundle's (row misses between streams); kGatherEfficiency half of it, as for the KC705;
+// - kDramBurstBytes 32: a PC is 64 bits wide at burst length 4;
+// - the m_axi options are the tops' (ShippedTopsAxi); kAxiLatency 64 is assumed to cover the HBM switch's
+//   extra clocks between the kernel and a PC in another quarter of the stack;
+// - the host link: the card's PCIe Gen3 x16 edge, 8 GT/s per lane with 128b/130b coding, 15.75 GB/s per
+//   direction, at the KC705's efficiency and per-call overhead (the same XRT calls, the same packets);
+// - the clock: the tops keep their 5 ns target (the FPU latencies of fpu_traits.hpp), which the Vitis
+//   flow sets as the kernel frequency (--hls.clock, the platform's kernel clock set to 200 MHz).
+struct AlveoU55cMemory : ShippedTopsAxi {
+  static constexpr const char* kName = "u55c";
+  static constexpr const char* kBoard = "Alveo U55C";
+  static constexpr const char* kPart = "xcu55c-fsvh2892-2L-e";
+  static constexpr const char* kMemoryKind = "HBM2, 32 pseudo channels";
+  static constexpr double kPeakBytesPerSecond = 460e9;
+  static constexpr int kMemoryChannels = 32;
+  static constexpr double kEfficiency = 0.85;
+  static constexpr double kGatherEfficiency = 0.425;
+  static constexpr int kDramBurstBytes = 32;
+  static constexpr long kBram18kBlocks = 4032 * 9 / 10;
+  static constexpr long kBram18kBits = 18 * 1024;
+  static constexpr long kUramBlocks = 960 * 9 / 10;
+  static constexpr long kUramBits = 288 * 1024;
+  static constexpr int kDsp48Slices = 9024 * 9 / 10;
+  static constexpr long kExternalMemoryBytes = 16L << 30;
+  static constexpr const char* kHostLink = "PCIe Gen3 x16";
+  static constexpr double kHostLinkBytesPerSecond = 8e9 * 16 * 128 / 130 / 8;
+  static constexpr double kHostLinkEfficiency = Kc705Memory::kHostLinkEfficiency;
+  static constexpr double kCallOverheadSeconds = Kc705Memory::kCallOverheadSeconds;
+};
+
+// Bytes per second of one memory channel at its peak.
+template <class Mem>
+constexpr double channel_bytes_per_second() {
+  return Mem::kPeakBytesPerSecond / Mem::kMemoryChannels;
+}
 
 // Seconds to move `bytes` over the host link in one direction, at the sustained rate.
 template <class Mem>
@@ -143,12 +208,13 @@ constexpr int axi_gather_ii(int requested_ii) {
 // clocks for a trip's bytes (long bursts, and whole-DRAM-burst gathers as gather_bytes counts them). Any
 // II up to t leaves the loop at DRAM's rate, and sharing each operator II ways divides its DSP48 by II,
 // so the loop takes the largest multiple of min_ii within t (min_ii when t < 2 min_ii): a multiple, so every
-// bundle moves its words on the same clocks of each trip.
+// bundle moves its words on the same clocks of each trip. On a part of several channels t is that of one
+// channel carrying the whole trip (an upper bound: the kernels call it for the KC705 only).
 template <class Mem>
 constexpr int memory_paced_ii(int min_ii, double clock_mhz, long stream_bytes, long gathered_bytes) {
   const double t = (static_cast<double>(stream_bytes) / Mem::kEfficiency +
                     static_cast<double>(gathered_bytes) / Mem::kGatherEfficiency) *
-                   clock_mhz * 1e6 / Mem::kPeakBytesPerSecond;
+                   clock_mhz * 1e6 / channel_bytes_per_second<Mem>();
   const int shares = static_cast<int>(t / min_ii);
   return shares > 1 ? shares * min_ii : min_ii;
 }
@@ -162,18 +228,20 @@ constexpr long port_cycles(long bytes, int width_bits) {
   return bytes <= 0 ? 0 : (bytes * 8 + width_bits - 1) / width_bits;
 }
 
-// Sustained bytes per kernel clock of the external memory at efficiency `eff`.
+// Sustained bytes per kernel clock of one memory channel at efficiency `eff` (the whole memory of a
+// one-channel part).
 template <class Mem>
 constexpr double dram_bytes_per_clock(double clock_mhz, double eff) {
-  return eff * Mem::kPeakBytesPerSecond / (clock_mhz * 1e6);
+  return eff * channel_bytes_per_second<Mem>() / (clock_mhz * 1e6);
 }
 
-// Clocks the external memory needs to deliver `bytes` of long sequential bursts.
+// Clocks the external memory needs to deliver `bytes` of long sequential bursts over one bundle (so one
+// channel: on a part of several, a step whose bytes come over several bundles is priced by PhaseTraffic).
 template <class Mem>
 constexpr long dram_cycles(long bytes, double clock_mhz) {
   return bytes <= 0 ? 0
                     : static_cast<long>(static_cast<double>(bytes) * clock_mhz * 1e6 /
-                                            (Mem::kEfficiency * Mem::kPeakBytesPerSecond) +
+                                            (Mem::kEfficiency * channel_bytes_per_second<Mem>()) +
                                         0.999999);
 }
 
@@ -191,7 +259,7 @@ constexpr long gather_dram_cycles(long accesses, long bytes_each, double clock_m
   return accesses <= 0 || bytes_each <= 0
              ? 0
              : static_cast<long>(static_cast<double>(gather_bytes<Mem>(accesses, bytes_each)) * clock_mhz * 1e6 /
-                                     (Mem::kGatherEfficiency * Mem::kPeakBytesPerSecond) +
+                                     (Mem::kGatherEfficiency * channel_bytes_per_second<Mem>()) +
                                  0.999999);
 }
 

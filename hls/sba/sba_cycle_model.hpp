@@ -129,28 +129,47 @@ struct FpuScalar<Kintex7Fpu200<T> > {
 
 // Bytes one phase moves, per stream (every stream its own m_axi bundle, one word per clock), and the
 // phase's roofline against bundle widths and DRAM.
+// Each bundle's channel time is kept in bytes at full efficiency (sequential bytes / e, burst bytes / e_g,
+// both over e), so the phase's DRAM term is max(busiest, sum / channels) of them (memory_model.hpp).
 template <class Mem>
 struct PhaseTraffic {
-  long port_words;   // busiest bundle, words
-  long seq_bytes;    // sequential streams, all bundles
-  long burst_bytes;  // gathers, whole DRAM bursts
-  PhaseTraffic() : port_words(0), seq_bytes(0), burst_bytes(0) {}
+  long port_words;    // busiest bundle, words
+  long seq_bytes;     // sequential streams, all bundles
+  long burst_bytes;   // gathers, whole DRAM bursts
+  double busiest;     // the busiest bundle's bytes weighted by 1 / efficiency
+  PhaseTraffic() : port_words(0), seq_bytes(0), burst_bytes(0), busiest(0) {}
   void stream(long bytes, int width_bits = Mem::kMaxAxiWordBits) {
+    if (bytes <= 0) return;
     const long w = port_cycles(bytes, width_bits);
     if (w > port_words) port_words = w;
-    seq_bytes += bytes > 0 ? bytes : 0;
+    seq_bytes += bytes;
+    note_bundle(static_cast<double>(bytes) / Mem::kEfficiency);
   }
   // `accesses` reads of `bytes_each` bytes at data-dependent, word-aligned addresses.
   void gather(long accesses, long bytes_each, int width_bits = Mem::kMaxAxiWordBits) {
     if (accesses <= 0) return;
     const long w = accesses * port_cycles(bytes_each, width_bits);
     if (w > port_words) port_words = w;
-    burst_bytes += gather_bytes<Mem>(accesses, bytes_each);
+    const long b = gather_bytes<Mem>(accesses, bytes_each);
+    burst_bytes += b;
+    note_bundle(static_cast<double>(b) / Mem::kGatherEfficiency);
   }
   long dram(double clock_mhz) const {
-    const double seq = static_cast<double>(seq_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kEfficiency);
-    const double gat = static_cast<double>(burst_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kGatherEfficiency);
-    return static_cast<long>(seq + gat + 0.999999);
+    if (Mem::kMemoryChannels == 1) {  // every bundle on the one channel: the sum, in the terms of memory_model.hpp
+      const double seq = static_cast<double>(seq_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kEfficiency);
+      const double gat = static_cast<double>(burst_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kGatherEfficiency);
+      return static_cast<long>(seq + gat + 0.999999);
+    }
+    const double all = static_cast<double>(seq_bytes) / Mem::kEfficiency +
+                       static_cast<double>(burst_bytes) / Mem::kGatherEfficiency;
+    const double shared = all / Mem::kMemoryChannels;
+    const double weighted = busiest > shared ? busiest : shared;
+    return static_cast<long>(weighted / dram_bytes_per_clock<Mem>(clock_mhz, 1.0) + 0.999999);
+  }
+
+ private:
+  void note_bundle(double weighted_bytes) {
+    if (weighted_bytes > busiest) busiest = weighted_bytes;
   }
 };
 

@@ -120,6 +120,9 @@ CLI::App* add_ba_command(CLI::App& app, CommandRunner& run) {
                   "computed: template (default) | csim (the shipped SBA tops in C-simulation, as many calls "
                   "as the problem needs) | xrt (those tops on a board, --xclbin)");
   sub->add_option("--xclbin", args->settings.xclbin, "--backend xrt: the FPGA binary holding the SBA tops");
+  sub->add_option("--part", args->settings.part,
+                  "the board hw_model prices (its memory, DSP48/BRAM/URAM budgets and host link) and the tops run "
+                  "on: kc705 (default, the seed's board) | u55c (Alveo U55C, HBM)");
   sub->add_flag("--json", args->json, "print the result as JSON on stdout (log goes to stderr)");
   sub->add_flag("--quiet", args->quiet, "no per-iteration log");
   // COLMAP sparse models (host/colmap/colmap_ba.hpp).

@@ -35,8 +35,8 @@ nlohmann::json s_solve_json(const BaResult& r) {
                         {"bram18k", p.bram18k},
                         {"dsp_dedicated", p.dsp_dedicated},
                         {"dsp_shared_with_engine", p.dsp_shared_extra},
-                        {"kc705_fit_dedicated", r.kc705_term_ii > 0 && design_dsp(r) + p.dsp_dedicated <= sba::kKc705Dsp},
-                        {"kc705_fit_shared", r.kc705_term_ii > 0 && design_dsp(r) + p.dsp_shared_extra <= sba::kKc705Dsp}};
+                        {"part_fit_dedicated", r.part_term_ii > 0 && design_dsp(r) + p.dsp_dedicated <= r.part.dsp48},
+                        {"part_fit_shared", r.part_term_ii > 0 && design_dsp(r) + p.dsp_shared_extra <= r.part.dsp48}};
   nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}};
   if (r.s_solve_model == "pcg") {
     j["cg_iterations_per_step"] = r.cg_iterations_per_step;
@@ -86,48 +86,48 @@ nlohmann::json link_json(const BaResult& r) {
           {"transfer_ms_per_step", all.transfer_ms},
           {"call_overhead_ms_per_step", all.call_overhead_ms},
           {"kept_on_board", r.kept_on_board ? "the Jacobian records, W and Y" : "nothing (the board cannot hold them)"},
-          {"link", "the KC705's PCIe Gen2 x8 (hls/fpu/memory_model.hpp, Kc705Memory)"}};
+          {"link", std::string("the ") + r.part.board + "'s " + r.part.host_link + " (hls/fpu/memory_model.hpp)"}};
 }
 }  // namespace
 
 std::vector<std::string> steps_over_bram(const BaResult& r) {
   std::vector<std::string> over;
   for (const StepModel& s : r.hw_model)
-    if (s.step != "total" && s.bram18k > Kc705Memory::kBram18kBlocks) over.push_back(s.step);
+    if (s.step != "total" && s.bram18k > r.part.bram18k) over.push_back(s.step);
   return over;
 }
 
 int design_dsp(const BaResult& r) {
-  return r.kc705_term_ii > 0 ? r.kc705_dsp + r.kc705_jacobian_dsp + r.tops_beside_engine_dsp : 0;
+  return r.part_term_ii > 0 ? r.part_dsp + r.part_jacobian_dsp + r.tops_beside_engine_dsp : 0;
 }
 
 bool model_fits_part(const BaResult& r) {
-  return r.kc705_term_ii > 0 && r.s_tile_calls_problem.empty() && design_dsp(r) <= Kc705Memory::kDsp48Slices &&
-         r.bram18k_design <= Kc705Memory::kBram18kBlocks && r.device_bytes <= Kc705Memory::kExternalMemoryBytes;
+  return r.part_term_ii > 0 && r.s_tile_calls_problem.empty() && design_dsp(r) <= r.part.dsp48 &&
+         r.bram18k_design <= r.part.bram18k && r.device_bytes <= r.part.external_bytes;
 }
 
 std::string part_fit_line(const BaResult& r) {
-  const std::string part = Kc705Memory::kPart;
+  const std::string part = r.part.part;
   const std::vector<std::string> over = steps_over_bram(r);
   std::string bram = "buffers of every step " + std::to_string(r.bram18k_design) + " of " +
-                     std::to_string(Kc705Memory::kBram18kBlocks) + " BRAM18K";
+                     std::to_string(r.part.bram18k) + " BRAM18K";
   if (!over.empty()) {
     bram += " (over in";
     for (const std::string& s : over) bram += " " + s;
     bram += ")";
   }
   std::string out = "full-rate S-tile engine " + std::to_string(r.s_engine_dsp) + " DSP " +
-                    (r.s_engine_dsp <= Kc705Memory::kDsp48Slices ? "fits" : "does not fit") + " the " + part + "'s " +
-                    std::to_string(Kc705Memory::kDsp48Slices) + "; ";
+                    (r.s_engine_dsp <= r.part.dsp48 ? "fits" : "does not fit") + " the " + part + "'s " +
+                    std::to_string(r.part.dsp48) + "; ";
   out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" +
          std::to_string(r.tops_beside_engine_dsp) + " DSP; steps without a top not counted) ";
-  if (r.kc705_term_ii > 0) {
-    out += "the shipped TermII " + std::to_string(r.kc705_term_ii) + " variant " + std::to_string(r.kc705_dsp) +
-           " DSP and the linearisation at II " + std::to_string(r.kc705_jacobian_ii) + " (" +
-           std::to_string(r.kc705_jacobian_dsp) + " DSP) make " + std::to_string(design_dsp(r)) + "; ";
-    if (r.kc705_best_pair >= 0) {
-      const BaResult::DesignPair& b = r.kc705_pairs[static_cast<std::size_t>(r.kc705_best_pair)];
-      const long shipped = r.kc705_engine_cycles + r.kc705_jacobian_cycles;
+  if (r.part_term_ii > 0) {
+    out += "the shipped TermII " + std::to_string(r.part_term_ii) + " variant " + std::to_string(r.part_dsp) +
+           " DSP and the linearisation at II " + std::to_string(r.part_jacobian_ii) + " (" +
+           std::to_string(r.part_jacobian_dsp) + " DSP) make " + std::to_string(design_dsp(r)) + "; ";
+    if (r.part_best_pair >= 0) {
+      const BaResult::DesignPair& b = r.part_pairs[static_cast<std::size_t>(r.part_best_pair)];
+      const long shipped = r.part_engine_cycles + r.part_jacobian_cycles;
       if (b.cycles < shipped) {
         char gain[32];
         std::snprintf(gain, sizeof gain, "%.1f", 100.0 * static_cast<double>(shipped - b.cycles) / static_cast<double>(shipped));
@@ -138,13 +138,14 @@ std::string part_fit_line(const BaResult& r) {
   } else {
     out += "no engine variant of the shipped S-tile top is modeled; ";
   }
-  char ddr[160];
-  std::snprintf(ddr, sizeof ddr, "; the tops' arrays%s %.0f of %.0f MiB of DDR3",
+  char ddr[200];
+  std::snprintf(ddr, sizeof ddr, "; the tops' arrays%s %.0f of %.0f MiB of %s",
                 r.device_resident ? " and the records, W and Y kept on the board" : "",
-                static_cast<double>(r.device_bytes) / (1 << 20), static_cast<double>(Kc705Memory::kExternalMemoryBytes) / (1 << 20));
-  out += bram + ddr + (r.device_bytes > Kc705Memory::kExternalMemoryBytes ? " (over)" : "") + ": ";
+                static_cast<double>(r.device_bytes) / (1 << 20), static_cast<double>(r.part.external_bytes) / (1 << 20),
+                r.part.memory);
+  out += bram + ddr + (r.device_bytes > r.part.external_bytes ? " (over)" : "") + ": ";
   if (!r.s_tile_calls_problem.empty()) out += "no S-tile calls priced (" + r.s_tile_calls_problem + "); ";
-  out += model_fits_part(r) ? "the TermII " + std::to_string(r.kc705_term_ii) + " design fits"
+  out += model_fits_part(r) ? "the TermII " + std::to_string(r.part_term_ii) + " design fits"
                             : "NO variant fits, so no modeled time here is of hardware that fits the part";
   return out;
 }
@@ -157,7 +158,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"dram_cycles", s.dram_cycles}, {"bram18k", s.bram18k},
                      {"bound", s.bandwidth_bound ? "bandwidth" : "compute"}};
   nlohmann::json pairs = nlohmann::json::array();
-  for (const BaResult::DesignPair& p : r.kc705_pairs)
+  for (const BaResult::DesignPair& p : r.part_pairs)
     pairs.push_back({{"jacobian_ii", p.jacobian_ii}, {"term_ii", p.term_ii}, {"dsp_estimate", p.dsp}, {"cycles", p.cycles}});
   return {{"clock_mhz", r.clock_mhz},
                    {"per_iteration", steps},
@@ -174,19 +175,19 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"dram_bytes_over_bound", r.s_tile_dram_lower_bound > 0
                                                    ? static_cast<double>(r.s_engine_dram_bytes) / r.s_tile_dram_lower_bound
                                                    : 0.0},
-                     {"kc705_fit",
-                      {{"term_ii", r.kc705_term_ii},
-                       {"dsp_estimate", r.kc705_dsp},
-                       {"cycles", r.kc705_engine_cycles},
-                       {"mac_utilisation", r.kc705_mac_utilisation},
-                       {"iteration_cycles", r.kc705_total_cycles},
-                       {"balanced_term_ii", r.kc705_balanced_term_ii},
-                       {"balanced_dsp_estimate", r.kc705_balanced_dsp}}},
+                     {"part_fit",
+                      {{"term_ii", r.part_term_ii},
+                       {"dsp_estimate", r.part_dsp},
+                       {"cycles", r.part_engine_cycles},
+                       {"mac_utilisation", r.part_mac_utilisation},
+                       {"iteration_cycles", r.part_total_cycles},
+                       {"balanced_term_ii", r.part_balanced_term_ii},
+                       {"balanced_dsp_estimate", r.part_balanced_dsp}}},
                      {"device", device_json(r.backend, r.s_tile_use)}}},
                    {"jacobian",
                     {{"dsp_estimate", r.jacobian_dsp},
-                     {"kc705_fit",
-                      {{"ii", r.kc705_jacobian_ii}, {"dsp_estimate", r.kc705_jacobian_dsp}, {"cycles", r.kc705_jacobian_cycles}}},
+                     {"part_fit",
+                      {{"ii", r.part_jacobian_ii}, {"dsp_estimate", r.part_jacobian_dsp}, {"cycles", r.part_jacobian_cycles}}},
                      {"device", device_json(r.backend, r.jacobian_use)}}},
                    {"camera_blocks",
                     {{"dsp_estimate", r.camera_blocks_dsp}, {"device", device_json(r.backend, r.camera_blocks_use)}}},
@@ -199,25 +200,30 @@ nlohmann::json hw_model_json(const BaResult& r) {
                     {{"dsp_estimate", r.back_sub_dsp},
                      {"device", device_json(r.backend, r.back_sub_use)}}},
                    {"memory",
-                    {{"part", "KC705: DDR3-1600 x64, 12.8 GB/s peak"},
-                     {"sequential_efficiency", lmhls::Kc705Memory::kEfficiency},
-                     {"gather_efficiency", lmhls::Kc705Memory::kGatherEfficiency},
+                    {{"part", std::string(r.part.board) + ": " + r.part.memory},
+                     {"peak_bytes_per_second", r.part.peak_bytes_per_second},
+                     {"channels", r.part.memory_channels},
+                     {"sequential_efficiency", r.part.efficiency},
+                     {"gather_efficiency", r.part.gather_efficiency},
                      {"axi_word_bits", lmhls::Kc705Memory::kMaxAxiWordBits},
-                     {"bram18k_budget", lmhls::Kc705Memory::kBram18kBlocks},
+                     {"bram18k_budget", r.part.bram18k},
                      {"bram18k_design", r.bram18k_design}}},
                    {"s_solve_model", s_solve_json(r)},
                    {"link", link_json(r)},
                    {"fit",
-                    {{"part", Kc705Memory::kPart},
-                     {"dsp_budget", Kc705Memory::kDsp48Slices},
-                     {"bram18k_budget", Kc705Memory::kBram18kBlocks},
+                    {{"part", r.part.part},
+                     {"board", r.part.name},
+                     {"dsp_budget", r.part.dsp48},
+                     {"bram18k_budget", r.part.bram18k},
+                     {"uram_budget", r.part.uram},
+                     {"uram_design", 0},
                      {"full_rate_engine_dsp", r.s_engine_dsp},
-                     {"fitting_term_ii", r.kc705_term_ii},
-                     {"fitting_engine_dsp", r.kc705_dsp},
-                     {"fitting_jacobian_ii", r.kc705_jacobian_ii},
-                     {"fitting_jacobian_dsp", r.kc705_jacobian_dsp},
+                     {"fitting_term_ii", r.part_term_ii},
+                     {"fitting_engine_dsp", r.part_dsp},
+                     {"fitting_jacobian_ii", r.part_jacobian_ii},
+                     {"fitting_jacobian_dsp", r.part_jacobian_dsp},
                      {"pairs", pairs},
-                     {"best_pair", r.kc705_best_pair},
+                     {"best_pair", r.part_best_pair},
                      {"tops_beside_engine_dsp", r.tops_beside_engine_dsp},
                      {"design_dsp", design_dsp(r)},
                      {"s_tile_calls", r.s_tile_calls},
@@ -226,7 +232,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"ddr_bytes", r.device_bytes},
                      {"ddr_resident", r.device_resident},
                      {"ddr_resident_bytes", r.device_resident_bytes},
-                     {"ddr_budget_bytes", Kc705Memory::kExternalMemoryBytes},
+                     {"ddr_budget_bytes", r.part.external_bytes},
                      {"steps_over_bram18k_budget", steps_over_bram(r)},
                      {"fits", model_fits_part(r)},
                      {"summary", part_fit_line(r)}}},

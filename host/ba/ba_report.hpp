@@ -16,13 +16,13 @@ namespace lmhls {
 namespace ba {
 
 // The `hw_model` block: the modeled hardware cost of one iteration per step (compute, port and DRAM terms,
-// hls/sba/sba_cycle_model.hpp), the S-tile engine and its KC705-fitting variant, the memory assumptions and
+// hls/sba/sba_cycle_model.hpp), the S-tile engine and its variant fitting the part, the memory assumptions and
 // the reduced-solve model.
 nlohmann::json hw_model_json(const BaResult& r);
 
-// Whether a modeled design fits the part (Kc705Memory: DSP48 slices, BRAM18K): the S-tile engine and
-// linearisation variants that fit the DSP budget together beside the other shipped SBA tops (kc705_term_ii,
-// kc705_jacobian_ii; design_dsp is theirs and the others' together, 0 when no pair fits) with the on-chip buffers of every step together
+// Whether a modeled design fits the part (BaResult::part: DSP48 slices, BRAM18K, memory): the S-tile engine and
+// linearisation variants that fit the DSP budget together beside the other shipped SBA tops (part_term_ii,
+// part_jacobian_ii; design_dsp is theirs and the others' together, 0 when no pair fits) with the on-chip buffers of every step together
 // (bram18k_design) within the BRAM; the steps whose own buffers exceed it; one line saying which engine
 // fits and whether the whole design does.
 int design_dsp(const BaResult& r);

@@ -41,6 +41,8 @@ BaOptions to_options(const BaSettings& s) {
   o.threads = s.threads;
   o.device.backend = device::parse_backend(s.backend);
   o.device.xclbin = s.xclbin;
+  o.device.part = device::parse_part(s.part);
+  o.device.board_memory_bytes = device::part_spec(o.device.part).external_bytes;
   if (!s.xclbin.empty() && o.device.backend != device::Backend::kXrt)
     fail(ExitCode::kUsage, "--xclbin is read by --backend xrt only (the backend is " + s.backend + ")");
   const std::string conflict = jacobian_backend_conflict(o);

@@ -23,6 +23,7 @@ struct BaSettings {
   double pcg_model_tolerance = PcgSettings().model_tolerance;
   std::string backend = "template";  // template | csim | xrt: where the SBA steps with shipped tops run
   std::string xclbin;                // --backend xrt
+  std::string part = "kc705";        // kc705 | u55c: the board the hardware model prices and the tops run on
   int threads = BaOptions().threads;  // 0 = every hardware thread
 };
 

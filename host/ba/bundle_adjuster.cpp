@@ -56,21 +56,21 @@ using Mx = HostMaximaFor<C>;
 constexpr int kModelCostStep = sba::kSbaSteps;
 constexpr int kHostSteps = sba::kSbaSteps + 1;
 
-// What one LM step moves through a device step's shipped top, and its modeled link time.
+// What one LM step moves through a device step's shipped top, and its modeled time over the part's link.
 template <class Device>
-TopUse top_use(const Device& d, const device::TransferBytes& moved) {
+TopUse top_use(const device::PartSpec& part, const Device& d, const device::TransferBytes& moved) {
   TopUse u;
   u.top = d.top().name;
   u.calls = d.calls();
   u.to_device_bytes = moved.to_device;
   u.from_device_bytes = moved.from_device;
-  u.transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) + host_link_seconds<Kc705Memory>(moved.from_device));
-  u.call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds * u.calls;
+  u.transfer_ms = 1e3 * (device::host_link_seconds(part, moved.to_device) + device::host_link_seconds(part, moved.from_device));
+  u.call_overhead_ms = 1e3 * part.call_overhead_s * u.calls;
   return u;
 }
 template <class Device>
-TopUse top_use(const Device& d) {
-  return top_use(d, d.bytes_per_run());
+TopUse top_use(const device::PartSpec& part, const Device& d) {
+  return top_use(part, d, d.bytes_per_run());
 }
 
 template <class T, class Camera>
@@ -145,21 +145,22 @@ class Adjuster {
         device::check_shared_banks(opt_.device, device::resident_argument_pairs(sizeof(T) == 4));
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data(),
                                placement);
-      res.jacobian_use = top_use(*jacobian_on_top_);
+      const device::PartSpec part = device::part_spec(opt_.device.part);
+      res.jacobian_use = top_use(part, *jacobian_on_top_);
       records_ = jacobian_on_top_->new_records();
       cand_records_ = jacobian_on_top_->new_records();
       camera_blocks_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
       // It reads the records the linearisation top left on the board (linearize).
-      res.camera_blocks_use = top_use(*camera_blocks_on_top_, camera_blocks_on_top_->bytes_per_run_from_records());
+      res.camera_blocks_use = top_use(part, *camera_blocks_on_top_, camera_blocks_on_top_->bytes_per_run_from_records());
       point_blocks_on_top_.emplace(opt_.device, device::PointRunLayout{vis_.n, vis_.point_ptr, vis_.point_obs});
-      res.point_blocks_use = top_use(*point_blocks_on_top_);
+      res.point_blocks_use = top_use(part, *point_blocks_on_top_);
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
-      res.v_inverse_use = top_use(*v_inverse_on_top_);
+      res.v_inverse_use = top_use(part, *v_inverse_on_top_);
       e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
-      res.y_use = top_use(*y_on_top_, y_on_top_->bytes_per_run_resident());
-      res.s_tile_use = top_use(*s_tiles_on_top_);
-      res.e_rhs_use = top_use(*e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident());
-      res.back_sub_use = top_use(*back_sub_on_top_);
+      res.y_use = top_use(part, *y_on_top_, y_on_top_->bytes_per_run_resident());
+      res.s_tile_use = top_use(part, *s_tiles_on_top_);
+      res.e_rhs_use = top_use(part, *e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident());
+      res.back_sub_use = top_use(part, *back_sub_on_top_);
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
     pool_ = std::make_unique<WorkerPool>(res.threads);
@@ -183,7 +184,7 @@ class Adjuster {
     if (opt_.on_solver) opt_.on_solver(res.solver, res.solver_reason);
     res.pairs = vis_.num_pairs();
     res.terms = vis_.num_terms();
-    if (std::is_same<Camera, sba::BalCamera>::value) fill_hw_model<T>(vis_, res);  // the tops' model: BAL cameras
+    if (std::is_same<Camera, sba::BalCamera>::value) fill_hw_model<T>(vis_, opt_.device.part, res);  // the tops' model: BAL cameras
     res.setup_time_s = seconds_since(t_start);
 
     // A value that is not finite in T is refused before any cost is evaluated: it need not reach the cost

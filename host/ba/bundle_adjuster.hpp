@@ -149,38 +149,41 @@ struct BaResult {
   int camera_blocks_dsp = 0;  // of the camera-blocks top (camera_blocks_dsp)
   int point_blocks_dsp = 0;   // and of the point-blocks top (point_blocks_dsp)
   int tops_beside_engine_dsp = 0;  // the six from back_sub_dsp on: they share the part with the engine
-  // The design on the KC705 (840 DSP48): the shipped S-tile engine (its TermII) and linearisation (its II)
+  // The part the model prices (BaOptions::device.part; --part): its DSP48, BRAM18K, URAM and memory are the
+  // budgets below, its memory channels and host link the steps' and transfers' rates.
+  device::PartSpec part = device::part_spec(device::Part::kKc705);
+  // The design on the part: the shipped S-tile engine (its TermII) and linearisation (its II)
   // tops, which share the DSP left beside the others (tops_beside_engine_dsp): the engine's clocks per term,
   // DSP, cycles and utilisation, the linearisation's II, DSP and cycles, and the iteration total with both.
   // 0 when the model has no variant of the shipped engine. Whether the design fits: design_dsp (ba_report).
-  int kc705_term_ii = 0, kc705_dsp = 0;
-  int kc705_jacobian_ii = 0, kc705_jacobian_dsp = 0;
-  long kc705_jacobian_cycles = 0;
+  int part_term_ii = 0, part_dsp = 0;
+  int part_jacobian_ii = 0, part_jacobian_dsp = 0;
+  long part_jacobian_cycles = 0;
   // The pairs the search weighed: per linearisation variant (its memory's pace and 2, 4, 8 times it) the
-  // fastest engine beside it that fits; kc705_best_pair indexes the fastest pair for this problem (-1: none
+  // fastest engine beside it that fits; part_best_pair indexes the fastest pair for this problem (-1: none
   // fits), what a design for this problem alone would take (the shipped pair is chosen over several).
   struct DesignPair {
     int jacobian_ii = 0, term_ii = 0, dsp = 0;  // dsp: the two together
     long cycles = 0;                            // the linearisation's and the engine's together
   };
-  std::vector<DesignPair> kc705_pairs;
-  int kc705_best_pair = -1;
-  long kc705_engine_cycles = 0, kc705_total_cycles = 0;
-  double kc705_mac_utilisation = 0;
-  // The largest TermII that fits and reaches the same modeled engine cycles (within 1%) as kc705_term_ii:
+  std::vector<DesignPair> part_pairs;
+  int part_best_pair = -1;
+  long part_engine_cycles = 0, part_total_cycles = 0;
+  double part_mac_utilisation = 0;
+  // The largest TermII that fits and reaches the same modeled engine cycles (within 1%) as part_term_ii:
   // when the engine is bandwidth-bound, sharing the multipliers further costs no time and saves DSP.
-  int kc705_balanced_term_ii = 0, kc705_balanced_dsp = 0;
+  int part_balanced_term_ii = 0, part_balanced_dsp = 0;
   long s_engine_compute_cycles = 0;  // the engine's compute schedule alone (s_engine_cycles is modeled)
-  long bram18k_design = 0;  // on-chip buffers of every step summed, the design's (KC705: 890 BRAM18K)
+  long bram18k_design = 0;  // on-chip buffers of every step summed, the design's (part.bram18k the budget)
   // External memory the shipped SBA tops of the precision address at once (device::sba_design_memory;
-  // KC705: 1 GiB of DDR3): their m_axi arrays at their depths (a fixed size, since a problem of any size is
+  // part.external_bytes the budget): their m_axi arrays at their depths (a fixed size, since a problem of any size is
   // cut into their calls), and when they fit beside them the problem-sized buffers that stay on the board
   // between tops (device_resident; device_resident_bytes of the total).
   long device_bytes = 0;
   bool device_resident = false;
   long device_resident_bytes = 0;
   // On a device backend: whether the run kept the records, W and Y on the board (the same decision against
-  // DeviceOptions::board_memory_bytes, the KC705's unless set).
+  // DeviceOptions::board_memory_bytes, the part's).
   bool kept_on_board = false;
   // The calls of the shipped S-tile top the model prices the S tiles in (plan_s_tile_calls); 0, with
   // s_tile_calls_problem saying why, when the run's layout gives no plan (then no design fits).

@@ -26,10 +26,10 @@ struct EngineVariant {
   double mac_utilisation = 0;
 };
 
-template <class Fpu, int II>
+template <class Fpu, class Mem, int II>
 EngineVariant variant(const Visibility& vis, const sba::STileCalls& calls, const sba::SbaCycleReport& rep) {
   long compute_only = 0;
-  const StepCost c = sba::s_tile_engine_cost<Fpu, sba::kSTileFoldWidth, II, Kc705Memory>(
+  const StepCost c = sba::s_tile_engine_cost<Fpu, sba::kSTileFoldWidth, II, Mem>(
       vis.m, vis.cam_ptr.data(), vis.num_pairs(), vis.pair_ptr.data(), &compute_only, calls);
   EngineVariant v;
   v.cycles = c.cycles;
@@ -48,11 +48,11 @@ struct JacobianVariant {
   int dsp = 0;
 };
 
-template <class Fpu>
+template <class Fpu, class Mem>
 JacobianVariant jacobian_variant(const Visibility& vis, int ii) {
   JacobianVariant v;
   v.ii = ii;
-  v.cycles = sba::jacobian_packed_cost<Fpu, Kc705Memory>(vis.m, vis.cam_ptr.data(), ii).cycles;
+  v.cycles = sba::jacobian_packed_cost<Fpu, Mem>(vis.m, vis.cam_ptr.data(), ii).cycles;
   v.dsp = sba::jacobian_dsp<Fpu>(ii);
   return v;
 }
@@ -61,12 +61,11 @@ JacobianVariant jacobian_variant(const Visibility& vis, int ii) {
 // shipped tops in both precisions (PartFit.TheShippedEngineTopsAreTheVariantsThatFit). Each is a template
 // instance; the tables give their DSP48 and their pricing by TermII - 1.
 constexpr int kEngineVariants = 48;
-template <class Fpu>
 using EngineVariantFn = EngineVariant (*)(const Visibility&, const sba::STileCalls&, const sba::SbaCycleReport&);
 
-template <class Fpu, int... K>
-std::array<EngineVariantFn<Fpu>, sizeof...(K)> engine_variant_table(std::integer_sequence<int, K...>) {
-  return {{&variant<Fpu, K + 1>...}};
+template <class Fpu, class Mem, int... K>
+std::array<EngineVariantFn, sizeof...(K)> engine_variant_table(std::integer_sequence<int, K...>) {
+  return {{&variant<Fpu, Mem, K + 1>...}};
 }
 template <class Fpu, int... K>
 constexpr std::array<int, sizeof...(K)> engine_dsp_table(std::integer_sequence<int, K...>) {
@@ -109,21 +108,20 @@ STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string&
   return a;
 }
 
-}  // namespace
-
-template <class T>
-void fill_hw_model(const Visibility& vis, BaResult& res) {
+template <class T, class Mem>
+void fill_hw_model_on(const Visibility& vis, BaResult& res) {
   using Fpu = Kintex7Fpu200<T>;
+  res.part = device::part_spec_of<Mem>();
   res.s_solve_model = "dense_cholesky";
   const STileCallArrays call_arrays = s_tile_calls_of(vis, sizeof(T) == 4, res.s_tile_calls_problem);
   const sba::STileCalls calls = call_arrays.view();
   res.s_tile_calls = calls.count;
-  const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu>(
+  const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu, sba::kSTileFoldWidth, 1, Mem>(
       vis.m, vis.n, vis.cam_ptr.data(), vis.point_ptr.data(), vis.num_pairs(), vis.pair_ptr.data(), calls);
   // The PCG solve (when the run uses it, model_pcg_solve) takes the place of the dense solve; it may keep
   // on chip what the other steps' buffers leave of the part.
   const long others = rep.bram18k_design - rep.cost[sba::kStepSSolve].bram18k;
-  res.pcg_model = sba::pcg_cycles<T, Fpu>(vis.m, vis.num_pairs(), std::max(0L, Kc705Memory::kBram18kBlocks - others));
+  res.pcg_model = sba::pcg_cycles<T, Fpu, Mem>(vis.m, vis.num_pairs(), std::max(0L, Mem::kBram18kBlocks - others));
   res.clock_mhz = Fpu::kClockMHz;
   for (int s = 0; s < sba::kSbaSteps; ++s) {
     const StepCost& c = rep.cost[s];
@@ -137,7 +135,7 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.hw_model.push_back(total);
   res.bram18k_design = rep.bram18k_design;
   const device::SbaDesignMemory memory =
-      device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis.nnz), Kc705Memory::kExternalMemoryBytes);
+      device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis.nnz), Mem::kExternalMemoryBytes);
   res.device_bytes = memory.total();
   res.device_resident = memory.resident;
   res.device_resident_bytes = memory.resident_bytes;
@@ -156,7 +154,7 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   res.point_blocks_dsp = sba::point_blocks_dsp<Fpu>();
   res.jacobian_dsp = sba::jacobian_dsp<Fpu>();
   res.tops_beside_engine_dsp = sba::tops_beside_engine_dsp<Fpu>();
-  const int budget = sba::kKc705Dsp - res.tops_beside_engine_dsp;
+  const int budget = Mem::kDsp48Slices - res.tops_beside_engine_dsp;
   // The engine shares its multipliers TermII ways: its DSP48 fall and its cycles rise with TermII (the
   // compute term grows, the memory terms stay), so beside a given linearisation variant the fastest engine
   // that fits is the smallest TermII within the DSP left. The search weighs, per linearisation variant (the
@@ -164,8 +162,8 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   // that engine: the pairs, and the best of them for this problem (what a design for it alone would take).
   // The design the report prices is the shipped pair, the tops that exist (chosen over banded and collection
   // problems: PartFit.TheShippedTopsAreThePairOfLeastRegret). Each engine variant is priced at most once.
-  static const std::array<EngineVariantFn<Fpu>, kEngineVariants> price =
-      engine_variant_table<Fpu>(std::make_integer_sequence<int, kEngineVariants>());
+  static const std::array<EngineVariantFn, kEngineVariants> price =
+      engine_variant_table<Fpu, Mem>(std::make_integer_sequence<int, kEngineVariants>());
   static constexpr std::array<int, kEngineVariants> engine_dsp =
       engine_dsp_table<Fpu>(std::make_integer_sequence<int, kEngineVariants>());
   std::map<int, EngineVariant> priced;
@@ -180,35 +178,35 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
   constexpr int P = sba::JacobianWords<T>::kPacedII;
   long best = -1;
   for (const int ii : {P, 2 * P, 4 * P, 8 * P}) {
-    const JacobianVariant jv = jacobian_variant<Fpu>(vis, ii);
+    const JacobianVariant jv = jacobian_variant<Fpu, Mem>(vis, ii);
     int k = 0;
     while (k < kEngineVariants && engine_dsp[static_cast<std::size_t>(k)] + jv.dsp > budget) ++k;
     if (k == kEngineVariants) continue;
     const EngineVariant& ev = engine(k);
-    res.kc705_pairs.push_back({jv.ii, k + 1, jv.dsp + ev.dsp, jv.cycles + ev.cycles});
+    res.part_pairs.push_back({jv.ii, k + 1, jv.dsp + ev.dsp, jv.cycles + ev.cycles});
     if (best >= 0 && jv.cycles + ev.cycles >= best) continue;
     best = jv.cycles + ev.cycles;
-    res.kc705_best_pair = static_cast<int>(res.kc705_pairs.size()) - 1;
+    res.part_best_pair = static_cast<int>(res.part_pairs.size()) - 1;
   }
   // The shipped pair, fitting or not (design_dsp and model_fits_part say which).
   const bool single = sizeof(T) == 4;
   const int k = device::s_tile_top_for(single).term_ii - 1;
   if (k < 0 || k >= kEngineVariants) return;  // a shipped engine the model has no variant of: nothing priced
-  const JacobianVariant jv = jacobian_variant<Fpu>(vis, device::jacobian_top_for(single).term_ii);
+  const JacobianVariant jv = jacobian_variant<Fpu, Mem>(vis, device::jacobian_top_for(single).term_ii);
   const EngineVariant& ev = engine(k);
-  res.kc705_term_ii = k + 1;
-  res.kc705_dsp = ev.dsp;
-  res.kc705_engine_cycles = ev.cycles;
-  res.kc705_total_cycles = ev.total - jacobian_full + jv.cycles;
-  res.kc705_mac_utilisation = ev.mac_utilisation;
-  res.kc705_jacobian_ii = jv.ii;
-  res.kc705_jacobian_dsp = jv.dsp;
-  res.kc705_jacobian_cycles = jv.cycles;
+  res.part_term_ii = k + 1;
+  res.part_dsp = ev.dsp;
+  res.part_engine_cycles = ev.cycles;
+  res.part_total_cycles = ev.total - jacobian_full + jv.cycles;
+  res.part_mac_utilisation = ev.mac_utilisation;
+  res.part_jacobian_ii = jv.ii;
+  res.part_jacobian_dsp = jv.dsp;
+  res.part_jacobian_cycles = jv.cycles;
   // The balanced variant: the largest TermII that fits beside the shipped linearisation with an engine
   // within 1 % of the shipped one's cycles (a bandwidth-bound engine loses nothing by sharing further),
   // found by bisection over the rising cycles.
   int lo = k, hi = kEngineVariants - 1;
-  const double limit = 1.01 * static_cast<double>(res.kc705_engine_cycles);
+  const double limit = 1.01 * static_cast<double>(res.part_engine_cycles);
   while (lo < hi) {
     const int mid = (lo + hi + 1) / 2;
     if (static_cast<double>(engine(mid).cycles) <= limit)
@@ -216,12 +214,19 @@ void fill_hw_model(const Visibility& vis, BaResult& res) {
     else
       hi = mid - 1;
   }
-  res.kc705_balanced_term_ii = lo + 1;
-  res.kc705_balanced_dsp = engine(lo).dsp;
+  res.part_balanced_term_ii = lo + 1;
+  res.part_balanced_dsp = engine(lo).dsp;
 }
 
-template void fill_hw_model<float>(const Visibility& vis, BaResult& res);
-template void fill_hw_model<double>(const Visibility& vis, BaResult& res);
+}  // namespace
+
+template <class T>
+void fill_hw_model(const Visibility& vis, device::Part part, BaResult& res) {
+  device::with_part_memory(part, [&](auto mem) { fill_hw_model_on<T, decltype(mem)>(vis, res); });
+}
+
+template void fill_hw_model<float>(const Visibility& vis, device::Part part, BaResult& res);
+template void fill_hw_model<double>(const Visibility& vis, device::Part part, BaResult& res);
 
 void model_pcg_solve(BaResult& res) {
   // A matrix-free run is modeled as the explicit design the hardware has (S tiles, then the PCG datapath)
@@ -262,7 +267,7 @@ void model_pcg_solve(BaResult& res) {
         t.bandwidth_bound = t.cycles > t.compute_cycles;
         t.bram18k = res.bram18k_design;
       }
-    res.kc705_total_cycles += change;
+    res.part_total_cycles += change;
   }
 }
 

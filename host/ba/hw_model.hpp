@@ -7,15 +7,16 @@
 
 namespace lmhls::ba {
 
-// One iteration on the layout `vis` at the Kintex-7 FPU of precision T (float or double): per step
-// (hw_model, with a "total" row), the clock, the S-tile engine, the slowest-sharing engine variant that fits
-// the KC705 and its balanced variant, the largest on-chip buffer, the PCG datapath (pcg_model), and the dense
-// Cholesky kernel as the modeled reduced solve (s_solve_model "dense_cholesky").
+// One iteration on the layout `vis` at the Kintex-7 FPU of precision T (float or double), on `part`'s
+// memory and budgets (res.part): per step (hw_model, with a "total" row), the clock, the S-tile engine, the
+// engine and linearisation variants that fit the part and the balanced engine, the largest on-chip buffer,
+// the PCG datapath (pcg_model), and the dense Cholesky kernel as the modeled reduced solve (s_solve_model
+// "dense_cholesky").
 template <class T>
-void fill_hw_model(const Visibility& vis, BaResult& res);
+void fill_hw_model(const Visibility& vis, device::Part part, BaResult& res);
 
 // After a run that used pcg: the modeled s_solve becomes the PCG datapath at the run's mean CG iterations per
-// step (s_solve_model "pcg", cg_iterations_per_step), and the total and KC705 iteration cycles follow. Does
+// step (s_solve_model "pcg", cg_iterations_per_step), and the total and the part's design's iteration cycles follow. Does
 // nothing for the other solvers or a run without iterations.
 void model_pcg_solve(BaResult& res);
 

@@ -113,7 +113,7 @@ ${backsub_rows}
 # So does rfm_top.cpp, whose calls hand a lambda over its file-local argument block to run_top_call (gcc
 # warns of such a type in an included file: -Wsubobject-linkage).
 set_source_files_properties(${top_sources} rfm_top.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp design_memory.cpp e_rhs_top.cpp jacobian_top.cpp point_blocks_top.cpp point_runs.cpp resident_buffer.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp design_memory.cpp e_rhs_top.cpp jacobian_top.cpp part.cpp point_blocks_top.cpp point_runs.cpp resident_buffer.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "hls/fpu/memory_model.hpp"
+#include "host/device/part.hpp"
 
 namespace lmhls::device {
 
@@ -19,8 +19,10 @@ struct DeviceOptions {
   Backend backend = Backend::kTemplate;
   std::string xclbin;    // kXrt: the FPGA binary holding the top (v++ -l output)
   unsigned device = 0;   // kXrt: device index as xbutil lists it
+  // The board the tops run on and the hardware model prices (--part): its host link prices the transfers.
+  Part part = Part::kKc705;
   // External memory of the board the tops' arrays and the buffers kept on it between tops may use
-  // (design_memory.hpp): the KC705's, the part the hardware model prices.
+  // (design_memory.hpp): the part's (ba::to_options sets it from --part).
   long board_memory_bytes = Kc705Memory::kExternalMemoryBytes;
 };
 

@@ -144,9 +144,34 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
                                 ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp ${handoff_dir}/tb_${top}.cpp
                                 ${PROJECT_SOURCE_DIR}/data/golden/${top} ${pkg_scripts_dir}/${top} "../..")
   list(APPEND pkg_inputs ${pkg_scripts_dir}/${top}/run_hls.tcl ${pkg_scripts_dir}/${top}/hls_config.cfg
+       ${pkg_scripts_dir}/${top}/hls_config_u55c.cfg
        ${handoff_dir}/tb_${top}.cpp ${PROJECT_SOURCE_DIR}/data/golden/${top}/input.txt
        ${PROJECT_SOURCE_DIR}/data/golden/${top}/expected.txt)
 endforeach()
+# The v++ link configurations of the designs on the U55C (one xclbin each: the SBA tops of a precision, the
+# RFM tops), every bundle on the HBM pseudo channel the model assumes (scripts/vitis/make_connectivity.py),
+# beside the per-top scripts and in the package.
+set(lmhls_connectivity_files)
+set(lmhls_top_sources)
+foreach(top IN LISTS LMHLS_TOP_NAMES)
+  list(APPEND lmhls_top_sources ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp)
+endforeach()
+foreach(design sba_double sba_float rfm)
+  foreach(dir ${handoff_scripts_dir} ${pkg_scripts_dir})
+    set(cfg ${dir}/connectivity_u55c_${design}.cfg)
+    add_custom_command(OUTPUT ${cfg}
+      COMMAND ${py} ${scripts}/vitis/make_connectivity.py --tops ${LMHLS_SHIPPED_TOPS_FILE} --root ${PROJECT_SOURCE_DIR}
+              --design ${design} --part u55c -o ${cfg}
+      DEPENDS ${scripts}/vitis/make_connectivity.py ${scripts}/hls_source_lib.py ${LMHLS_SHIPPED_TOPS_FILE}
+              ${lmhls_top_sources}
+      COMMENT "U55C connectivity of the ${design} design" VERBATIM)
+    list(APPEND lmhls_connectivity_files ${cfg})
+  endforeach()
+endforeach()
+add_custom_target(hls-connectivity ALL DEPENDS ${lmhls_connectivity_files})
+lmhls_add_test(test_handoff_connectivity ${CMAKE_CURRENT_SOURCE_DIR}/connectivity_test.cpp)
+add_dependencies(test_handoff_connectivity hls-connectivity)
+list(APPEND pkg_inputs ${lmhls_connectivity_files})
 string(REPLACE ";" ", " LMHLS_PACKAGE_TOPS "${LMHLS_TOP_NAMES}")
 list(LENGTH LMHLS_TOP_NAMES LMHLS_PACKAGE_TOPS_COUNT)
 configure_file(${scripts}/vitis/package_README.md.in ${CMAKE_BINARY_DIR}/handoff/package_README.md @ONLY)

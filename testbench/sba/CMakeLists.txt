@@ -9,7 +9,7 @@ lmhls_add_test(test_bundle_adjuster ${CMAKE_CURRENT_SOURCE_DIR}/bundle_adjuster_
 lmhls_add_test(test_free_parameters ${CMAKE_CURRENT_SOURCE_DIR}/free_parameters_test.cpp)
 lmhls_add_test(test_robust_loss ${CMAKE_CURRENT_SOURCE_DIR}/robust_loss_test.cpp)
 # Memory-aware cycle model pinned on fixed layouts; packed engine against the flat one.
-lmhls_add_test(test_sba_hw_model ${CMAKE_CURRENT_SOURCE_DIR}/sba_hw_model_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/part_fit_test.cpp
+lmhls_add_test(test_sba_hw_model ${CMAKE_CURRENT_SOURCE_DIR}/sba_hw_model_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/part_fit_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/part_model_test.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/camera_blocks_test.cpp)
 lmhls_add_test(test_ba_cli ${CMAKE_CURRENT_SOURCE_DIR}/ba_cli_test.cpp)
 if(TARGET lmhls)

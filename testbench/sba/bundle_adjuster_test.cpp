@@ -132,7 +132,7 @@ TEST(BundleAdjuster, ModeledSolveIsTheSolveTheRunUsed) {
   EXPECT_NE(step(a, "s_solve"), step(c, "s_solve"));
   // Everything but the solve is the same model.
   EXPECT_EQ(step(c, "total") - step(c, "s_solve"), step(a, "total") - step(a, "s_solve"));
-  EXPECT_EQ(c.kc705_total_cycles - step(c, "s_solve"), a.kc705_total_cycles - step(a, "s_solve"));
+  EXPECT_EQ(c.part_total_cycles - step(c, "s_solve"), a.part_total_cycles - step(a, "s_solve"));
 }
 
 TEST(BundleAdjuster, PcgInFloatReachesTheFloorWithinFloatResolution) {

@@ -35,11 +35,11 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
   EXPECT_EQ(r.tops_beside_engine_dsp,
             r.camera_blocks_dsp + r.point_blocks_dsp + r.v_inverse_dsp + r.y_blocks_dsp + r.e_rhs_dsp +
                 r.back_sub_dsp);
-  EXPECT_EQ(design_dsp(r), r.kc705_dsp + r.kc705_jacobian_dsp + r.tops_beside_engine_dsp);
-  ASSERT_GT(r.kc705_term_ii, 0);
-  EXPECT_EQ(r.kc705_term_ii, 13) << "the shipped pair";
-  EXPECT_EQ(r.kc705_jacobian_ii, 32);
-  EXPECT_EQ(r.kc705_jacobian_dsp, 71);
+  EXPECT_EQ(design_dsp(r), r.part_dsp + r.part_jacobian_dsp + r.tops_beside_engine_dsp);
+  ASSERT_GT(r.part_term_ii, 0);
+  EXPECT_EQ(r.part_term_ii, 13) << "the shipped pair";
+  EXPECT_EQ(r.part_jacobian_ii, 32);
+  EXPECT_EQ(r.part_jacobian_dsp, 71);
   EXPECT_LE(design_dsp(r), Kc705Memory::kDsp48Slices);
   EXPECT_TRUE(model_fits_part(r));
   const nlohmann::json fit = hw_model_json(r)["fit"];
@@ -55,7 +55,7 @@ TEST(PartFit, SmallProblemFitsWithTheSharedEngineNotTheFullRateOne) {
             std::string::npos)
       << line;
   // On this small banded problem the pair the search prefers is another one, and the line says by how much.
-  const BaResult::DesignPair& best = r.kc705_pairs.at(static_cast<std::size_t>(r.kc705_best_pair));
+  const BaResult::DesignPair& best = r.part_pairs.at(static_cast<std::size_t>(r.part_best_pair));
   EXPECT_EQ(best.term_ii, 17);
   EXPECT_EQ(best.jacobian_ii, 16);
   EXPECT_NE(line.find("for this problem alone TermII 17 beside II 16 would take"), std::string::npos) << line;
@@ -125,8 +125,8 @@ TEST(PartFit, TheSTilesArePricedInTheTopsCalls) {
 TEST(PartFit, BuffersThatFitStepByStepButNotTogetherDoNotFit) {
   BaResult r;
   r.s_engine_dsp = 3537;
-  r.kc705_term_ii = 11;
-  r.kc705_dsp = 349;
+  r.part_term_ii = 11;
+  r.part_dsp = 349;
   r.tops_beside_engine_dsp = 473;
   r.hw_model = {{"s_tiles", 100, 0.5, 0, 0, 0, 600, false}, {"s_solve", 10, 0.05, 0, 0, 0, 400, false},
                 {"total", 110, 0.55, 0, 0, 0, 1000, false}};
@@ -141,10 +141,10 @@ TEST(PartFit, BuffersThatFitStepByStepButNotTogetherDoNotFit) {
 TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
   BaResult r;
   r.s_engine_dsp = 3537;
-  r.kc705_term_ii = 5;
-  r.kc705_dsp = 713;
-  r.kc705_jacobian_ii = 8;
-  r.kc705_jacobian_dsp = 40;
+  r.part_term_ii = 5;
+  r.part_dsp = 713;
+  r.part_jacobian_ii = 8;
+  r.part_jacobian_dsp = 40;
   r.tops_beside_engine_dsp = 213;
   r.hw_model = {{"total", 110, 0.55, 0, 0, 0, 100, false}};
   r.bram18k_design = 100;
@@ -180,17 +180,17 @@ TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
     const BaResult problems[] = {model_only(VisibilityKind::kBanded, 100, single),
                                  model_only(VisibilityKind::kCollection, 100, single)};
     // Per pair (the same four linearisation variants on both), its worst ratio to a problem's best.
-    std::vector<double> worst(problems[0].kc705_pairs.size(), 0.0);
+    std::vector<double> worst(problems[0].part_pairs.size(), 0.0);
     for (const BaResult& r : problems) {
-      ASSERT_EQ(r.kc705_pairs.size(), worst.size());
-      long best = r.kc705_pairs[0].cycles;
-      for (const BaResult::DesignPair& p : r.kc705_pairs) best = std::min(best, p.cycles);
+      ASSERT_EQ(r.part_pairs.size(), worst.size());
+      long best = r.part_pairs[0].cycles;
+      for (const BaResult::DesignPair& p : r.part_pairs) best = std::min(best, p.cycles);
       for (std::size_t k = 0; k < worst.size(); ++k)
-        worst[k] = std::max(worst[k], static_cast<double>(r.kc705_pairs[k].cycles) / static_cast<double>(best));
+        worst[k] = std::max(worst[k], static_cast<double>(r.part_pairs[k].cycles) / static_cast<double>(best));
     }
     const std::size_t pick = static_cast<std::size_t>(std::min_element(worst.begin(), worst.end()) - worst.begin());
-    EXPECT_EQ(device::s_tile_top_for(single).term_ii, problems[0].kc705_pairs[pick].term_ii);
-    EXPECT_EQ(device::jacobian_top_for(single).term_ii, problems[0].kc705_pairs[pick].jacobian_ii);
+    EXPECT_EQ(device::s_tile_top_for(single).term_ii, problems[0].part_pairs[pick].term_ii);
+    EXPECT_EQ(device::jacobian_top_for(single).term_ii, problems[0].part_pairs[pick].jacobian_ii);
     EXPECT_LT(worst[pick], 1.08) << "within 8 % of the best pair on either kind of problem";
   }
 }
@@ -225,14 +225,14 @@ TEST(PartFit, TheTopsArraysMustFitTheDdr3) {
   over.device_bytes = Kc705Memory::kExternalMemoryBytes + 1;
   ASSERT_TRUE(model_fits_part(d)) << part_fit_line(d);
   EXPECT_FALSE(model_fits_part(over));
-  EXPECT_NE(part_fit_line(over).find("MiB of DDR3 (over)"), std::string::npos) << part_fit_line(over);
+  EXPECT_NE(part_fit_line(over).find("MiB of DDR3-1600 x64 (over)"), std::string::npos) << part_fit_line(over);
 }
 
 TEST(PartFit, AStepOverTheBramBudgetMeansNoDesignFits) {
   BaResult r;
   r.s_engine_dsp = 3537;
-  r.kc705_term_ii = 5;
-  r.kc705_dsp = 713;
+  r.part_term_ii = 5;
+  r.part_dsp = 713;
   r.hw_model = {{"s_tiles", 100, 0.5, 0, 0, 0, 1213, false}, {"y", 10, 0.05, 0, 0, 0, 12, false},
                 {"total", 110, 0.55, 0, 0, 0, 1225, false}};
   r.bram18k_design = 1225;
