@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Modeled hardware time per LM iteration (200 MHz, KC705-fitting variants) next to the C-simulation's time,
+# Modeled hardware time per LM iteration (200 MHz, the shipped tops on each part) next to the C-simulation's time,
 # from `lmhls ba --solver pcg --json` on synthetic problems (banded and collection, points = 100 x cameras,
 # seed = cameras) and, when present, Ladybug (../shared/data/bal/problem-49-7776-pre.txt). Prints one
 # column per problem: every step's ms (s_solve = the PCG datapath at the run's CG iterations per step), the
@@ -10,6 +10,7 @@
 #   MODEL_PROBLEMS    "kind:cameras:iterations ..." (default "banded:500:10 collection:500:10 collection:3000:3
 #                     collection:10000:2")
 #   MODEL_PRECISION   double (default) or float
+#   MODEL_PARTS       the parts priced, one table each: "kc705 u55c" (default; lmhls ba --part)
 # `scripts/model_ba.sh --dense` prints instead the iteration with the dense Cholesky kernel as the reduced
 # solve (the shape of the seed's Table 1), double / float in each cell, from `lmhls ba P --solver sparse
 # --max-iterations 1 --json` (a sparse run has no hardware model of its own, so s_solve is the dense
@@ -64,26 +65,29 @@ row('shipped KC705 design: total ms', lambda j: '%.3f' % (k(j)['iteration_cycles
 EOF
   exit 0
 fi
+[ -f "$real" ] || echo "model_ba: $real absent, Ladybug skipped" >&2
+for part in ${MODEL_PARTS:-kc705 u55c}; do
 jsons=()
 for spec in ${MODEL_PROBLEMS:-banded:500:10 collection:500:10 collection:3000:3 collection:10000:2}; do
   IFS=: read -r kind m iters <<<"$spec"
   f="$tmp/$kind-m$m.bal"
-  "$gen" --visibility "$kind" --cameras "$m" --points $((100 * m)) --seed "$m" --out "$f" 2>/dev/null
-  "$lmhls" ba "$f" --solver pcg --max-iterations "$iters" --precision "${MODEL_PRECISION:-double}" --json --quiet \
-    >"$tmp/$kind-m$m.json"
-  jsons+=("$kind-m$m ($iters it):$tmp/$kind-m$m.json")
+  [ -f "$f" ] || "$gen" --visibility "$kind" --cameras "$m" --points $((100 * m)) --seed "$m" --out "$f" 2>/dev/null
+  "$lmhls" ba "$f" --solver pcg --max-iterations "$iters" --precision "${MODEL_PRECISION:-double}" --part "$part" \
+    --json --quiet >"$tmp/$kind-m$m-$part.json"
+  jsons+=("$kind-m$m ($iters it):$tmp/$kind-m$m-$part.json")
 done
 if [ -f "$real" ]; then
-  "$lmhls" ba "$real" --solver pcg --max-iterations 10 --precision "${MODEL_PRECISION:-double}" --json --quiet \
-    >"$tmp/ladybug.json"
-  jsons+=("ladybug-49 (10 it):$tmp/ladybug.json")
-else
-  echo "model_ba: $real absent, Ladybug skipped" >&2
+  "$lmhls" ba "$real" --solver pcg --max-iterations 10 --precision "${MODEL_PRECISION:-double}" --part "$part" \
+    --json --quiet >"$tmp/ladybug-$part.json"
+  jsons+=("ladybug-49 (10 it):$tmp/ladybug-$part.json")
 fi
 python3 - "${MODEL_PRECISION:-double}" "${jsons[@]}" <<'EOF'
 import json, sys
 prec, cols = sys.argv[1], [a.split(':', 1) for a in sys.argv[2:]]
 data = [(name, json.load(open(path))) for name, path in cols]
+part = data[0][1]['hw_model']['fit']
+print('\n%s (%s), --part %s:\n' % (part['part'], data[0][1]['hw_model']['memory']['part'], part['board']))
+budget = part['dsp_budget']
 def row(label, cells):
     print('| ' + label + ' | ' + ' | '.join(cells) + ' |')
 row('ms per iteration at 200 MHz, ' + prec, ['%s: %d cams, %d obs' % (n, j['cameras'], j['observations']) for n, j in data])
@@ -101,7 +105,7 @@ row('total (full-rate S-tile engine, linearisation at the memory\'s pace)',
     ['%.3f' % j['hw_model']['per_iteration']['total']['ms'] for _, j in data])
 ke = lambda j: j['hw_model']['s_engine']['part_fit']
 kj = lambda j: j['hw_model']['jacobian']['part_fit']
-row('total, the shipped KC705 design (linearisation II, S-tile clocks/term)',
+row('total, the shipped design on the part (linearisation II, S-tile clocks/term)',
     ['%.3f (%d, %d)' % (ke(j)['iteration_cycles'] / 2e5, kj(j)['ii'], ke(j)['term_ii']) for _, j in data])
 row('of which jacobian / s_tiles, the shipped design', ['%.3f / %.3f' % (kj(j)['cycles'] / 2e5, ke(j)['cycles'] / 2e5)
                                                         for _, j in data])
@@ -119,8 +123,8 @@ row('PCG: S / blocks / vectors on chip, BRAM18', ['%s / %s / %s, %d' % tuple(
 fit = lambda j: j['hw_model']['fit']
 row('DSP48: engine + linearisation (shipped) + other SBA tops + PCG row unit dedicated / shared', ['%d + %d + %d + %d / +0 (%s)' % (
     ke(j)['dsp_estimate'], kj(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'], p(j)['pcg']['dsp_dedicated'],
-    'dedicated fits 840' if p(j)['pcg']['part_fit_dedicated'] else
-    'only shared fits 840' if p(j)['pcg']['part_fit_shared'] else 'neither fits 840') for _, j in data])
+    'dedicated fits %d' % budget if p(j)['pcg']['part_fit_dedicated'] else
+    'only shared fits %d' % budget if p(j)['pcg']['part_fit_shared'] else 'neither fits %d' % budget) for _, j in data])
 row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
 def fits(j):
     f = j['hw_model']['fit']
@@ -128,10 +132,12 @@ def fits(j):
                                         if f['steps_over_bram18k_budget'] else '')
     return '%s: %d DSP48, %d BRAM18K%s' % ('fits' if f['fits'] else 'does NOT fit', f['design_dsp'],
                                           f['bram18k_design'], ' (' + why + ')' if why else '')
-row('hw_model.fit on the KC705 (840 DSP48, 890 BRAM18K): DSP48 of the shipped tops, BRAM18K of every step', [fits(j) for _, j in data])
+row('hw_model.fit on the part (%d DSP48, %d BRAM18K, %d URAM): DSP48 of the shipped tops, BRAM18K of every step (no step uses URAM)'
+    % (budget, part['bram18k_budget'], part['uram_budget']), [fits(j) for _, j in data])
 def external(j):
     f = j['hw_model']['fit']
     kept = ', of which %.0f the records, W and Y kept on the board' % (f['ddr_resident_bytes'] / 1e6) if f['ddr_resident'] else ' (records, W and Y through the host)'
     return '%.0f of %.0f MB%s' % (f['ddr_bytes'] / 1e6, f['ddr_budget_bytes'] / 1e6, kept)
-row('external memory the design addresses, of the part\'s DDR (URAM: the xc7k325t has none)', [external(j) for _, j in data])
+row('external memory the design addresses, of the part\'s', [external(j) for _, j in data])
 EOF
+done

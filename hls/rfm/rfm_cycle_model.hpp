@@ -139,7 +139,7 @@ SumRunStages:
   }
 }
 
-template <class T, class Fpu>
+template <class T, class Fpu, class Mem = Kc705Memory>
 inline RfmCycleEstimate rfm_seed_cycle_estimate(int n, int case1, int case2) {
   using Fpu64 = Kintex7Fpu200<double>;  // the seed's LM control precision (Table 10); same part and clock
   using H = SeedHardware;
@@ -172,7 +172,7 @@ SeedStageTable:
     e.case1[s] = c1[s];
     e.case2[s] = c2[s];
   }
-  e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz);
+  e.load = rfm_load_roofline<T, Mem>(n, Fpu::kClockMHz);
   e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, false);
   rfm_sum_run(e, case1, case2);
   using F32 = Kintex7Fpu200<float>;
@@ -301,7 +301,7 @@ MatchIiSearch:
   return 0;
 }
 
-template <class T, class Fpu>
+template <class T, class Fpu, class Mem = Kc705Memory>
 inline RfmCycleEstimate rfm_stream_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
                                                   RobustLoss loss = RobustLoss::kNone, int match_ii = 1) {
   constexpr int P = kStreamParams;
@@ -342,7 +342,7 @@ StreamStageTable:
     e.case1[s] = c1[s];
     e.case2[s] = c2[s];
   }
-  e.load = rfm_load_roofline<T>(n, Fpu::kClockMHz, L);
+  e.load = rfm_load_roofline<T, Mem>(n, Fpu::kClockMHz, L);
   e.bram18k = rfm_buffer_bram18k<T>(kRfmShippedMaxMatches, RfmMatchWord<T>::kMatchesPerWord, true);
   rfm_sum_run(e, case1, case2);
   // The Cauchy cost pass's operators are counted whatever loss a run selects: the top has that loop, as
@@ -351,12 +351,13 @@ StreamStageTable:
   return e;
 }
 
-// match_ii: the stream top's clocks per match (its kMatchII); the seed tops run their loops at II 1.
-template <class T, RfmArch A, class Fpu>
+// match_ii: the stream top's clocks per match (its kMatchII); the seed tops run their loops at II 1. Mem: the
+// part whose memory delivers the matches (memory_model.hpp).
+template <class T, RfmArch A, class Fpu, class Mem = Kc705Memory>
 inline RfmCycleEstimate rfm_cycle_estimate(int n, int case1, int case2, RfmResidual kind = RfmResidual::kSymmetric,
                                            RobustLoss loss = RobustLoss::kNone, int match_ii = 1) {
-  if (A == RfmArch::kSeed) return rfm_seed_cycle_estimate<T, Fpu>(n, case1, case2);
-  return rfm_stream_cycle_estimate<T, Fpu>(n, case1, case2, kind, loss, match_ii);
+  if (A == RfmArch::kSeed) return rfm_seed_cycle_estimate<T, Fpu, Mem>(n, case1, case2);
+  return rfm_stream_cycle_estimate<T, Fpu, Mem>(n, case1, case2, kind, loss, match_ii);
 }
 
 }  // namespace lmhls

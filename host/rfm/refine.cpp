@@ -118,8 +118,11 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   const device::RfmTop* top = device::rfm_top_holding(A, single, n);
   const device::RfmTop* design = top ? top : device::rfm_top_holding(A, single, 0);
   const int match_ii = design ? design->match_ii : 1;
-  const RfmCycleEstimate est = rfm_cycle_estimate<T, A, Fpu>(n, r.lm.counters.case1, r.lm.counters.case2,
-                                                             params.residual, params.lm.loss, match_ii);
+  const RfmCycleEstimate est = device::with_part_memory(options.device.part, [&](auto mem) {
+    return rfm_cycle_estimate<T, A, Fpu, decltype(mem)>(n, r.lm.counters.case1, r.lm.counters.case2, params.residual,
+                                                        params.lm.loss, match_ii);
+  });
+  const device::PartSpec part = device::part_spec(options.device.part);
   HwModel& hw = out.hw_model;
   hw.arch = A == RfmArch::kSeed ? "seed" : "stream";
   hw.precision = sizeof(T) == 4 ? "float" : "double";
@@ -127,7 +130,9 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   hw.cycles = est.total;
   hw.latency_ms = double(est.total) / (Fpu::kClockMHz * 1e3);
   hw.dsp_estimate = est.dsp;
-  hw.fits_part = est.dsp <= Kc705Memory::kDsp48Slices;
+  hw.part = part.part;
+  hw.part_dsp = part.dsp48;
+  hw.fits_part = est.dsp <= part.dsp48;
   for (int s = 0; s < kRfmStageCount; ++s) hw.per_stage.emplace_back(kRfmStageNames[s], est.per_stage[s]);
   hw.backend = device::backend_name(options.device.backend);
   if (top) {
@@ -135,9 +140,9 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
     hw.top = top->name;
     hw.to_device_bytes = moved.to_device;
     hw.from_device_bytes = moved.from_device;
-    hw.transfer_ms = 1e3 * (host_link_seconds<Kc705Memory>(moved.to_device) +
-                            host_link_seconds<Kc705Memory>(moved.from_device));
-    hw.call_overhead_ms = 1e3 * Kc705Memory::kCallOverheadSeconds;
+    hw.transfer_ms = 1e3 * (device::host_link_seconds(part, moved.to_device) +
+                            device::host_link_seconds(part, moved.from_device));
+    hw.call_overhead_ms = 1e3 * part.call_overhead_s;
     hw.end_to_end_ms = hw.latency_ms + hw.transfer_ms + hw.call_overhead_ms;
   }
 }

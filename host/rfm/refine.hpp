@@ -46,7 +46,9 @@ struct HwModel {
   // bytes its buffers move each way, their time over the part's host link, the per-call overhead, and
   // kernel + transfers + overhead.
   std::string backend, top;
-  bool fits_part = true;  // dsp_estimate within the part's DSP slices (KC705: 840)
+  std::string part;       // the FPGA part priced (RefineOptions::device.part; --part)
+  int part_dsp = 0;        // its DSP slices
+  bool fits_part = true;  // dsp_estimate within them
   long to_device_bytes = 0, from_device_bytes = 0;
   double transfer_ms = 0, call_overhead_ms = 0, end_to_end_ms = 0;
 };

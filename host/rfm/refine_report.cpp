@@ -32,8 +32,7 @@ std::string device_summary(const HwModel& hw, int matches) {
         << hw.call_overhead_ms << " ms per call = " << hw.end_to_end_ms << " ms end to end";
   }
   if (!hw.fits_part)
-    out << "; " << hw.dsp_estimate << " DSP do not fit the " << Kc705Memory::kPart << "'s "
-        << Kc705Memory::kDsp48Slices;
+    out << "; " << hw.dsp_estimate << " DSP do not fit the " << hw.part << "'s " << hw.part_dsp;
   return out.str();
 }
 
@@ -63,7 +62,7 @@ nlohmann::json to_json(const RefineResult& r) {
                    {"clock_mhz", r.hw_model.clock_mhz}, {"cycles", r.hw_model.cycles},
                    {"latency_ms", r.hw_model.latency_ms}, {"dsp_estimate", r.hw_model.dsp_estimate},
                    {"per_stage", stages},         {"backend", r.hw_model.backend},
-                   {"part", Kc705Memory::kPart},         {"fits_part", r.hw_model.fits_part}};
+                   {"part", r.hw_model.part},         {"fits_part", r.hw_model.fits_part}};
   nlohmann::json& hw = j["hw_model"];
   if (r.hw_model.top.empty()) {
     // No shipped top holds this many matches: the figures above are the kernel template's, not hardware's.

@@ -73,6 +73,9 @@ void add_refine_options(CLI::App& app, RefineSettings& s) {
       ->capture_default_str();
   app.add_option("--xclbin", s.xclbin, "--backend xrt: the FPGA binary holding the top (docs/deploy.md)");
   app.add_option("--device", s.device, "--backend xrt: the device index")->capture_default_str();
+  app.add_option("--part", s.part,
+                 "the board hw_model prices (its memory, DSP48 budget and host link): kc705 (the seed's) | u55c")
+      ->capture_default_str();
 }
 
 RefineOptions to_options(const RefineSettings& s) {
@@ -87,6 +90,8 @@ RefineOptions to_options(const RefineSettings& s) {
   o.device.backend = device::parse_backend(s.backend);
   o.device.xclbin = s.xclbin;
   o.device.device = s.device;
+  o.device.part = device::parse_part(s.part);
+  o.device.board_memory_bytes = device::part_spec(o.device.part).external_bytes;
   if (!s.xclbin.empty() && o.device.backend != device::Backend::kXrt)
     fail(ExitCode::kUsage, "--xclbin is read by --backend xrt only (the backend is " + s.backend + ")");
   return o;

@@ -27,10 +27,11 @@ struct RefineSettings {
   std::string backend = "template";  // template | csim | xrt (host/device/backend.hpp)
   std::string xclbin;                // --backend xrt: the FPGA binary
   unsigned device = 0;               // --backend xrt: the device index
+  std::string part = "kc705";        // kc705 | u55c: the board hw_model prices (host/device/part.hpp)
 };
 
 // Registers --arch, --precision, --residual, --loss, --loss-scale, --solver, --max-iterations, --backend,
-// --xclbin and --device on `app`, writing into `s`.
+// --xclbin, --device and --part on `app`, writing into `s`.
 void add_refine_options(CLI::App& app, RefineSettings& s);
 
 // The options of `s`, or UserError(kUsage) naming the first bad flag and its value (the parse_* below).

@@ -147,6 +147,7 @@ def refine_fundamental(
     max_iterations: Optional[int] = None,
     backend: Optional[str] = None,
     xclbin: Optional[str] = None,
+    part: Optional[str] = None,
 ) -> RefineResult:
     """Refines a fundamental matrix on matches ``x1[i] <-> x2[i]`` with the RFM LM kernel (C-simulation).
 
@@ -166,6 +167,7 @@ def refine_fundamental(
             (the shipped top of this arch and precision in C-simulation, with the buffers its ports take;
             at most its MaxMatches matches) or ``"xrt"`` (that top on a board, ``xclbin`` its FPGA binary).
             ``hw_model["top"]`` names the top the hardware figures are for.
+        part: the board ``hw_model`` prices, ``"kc705"`` (default, the seed's) or ``"u55c"`` (Alveo U55C).
 
     Raises:
         ArrayError: x1, x2 or F0 of the wrong dtype or shape.
@@ -177,6 +179,7 @@ def refine_fundamental(
     d = _core.refine_fundamental(
         x1, x2, F0, arch=arch, precision=precision, residual=residual, loss=loss,
         loss_scale=loss_scale, solver=solver, max_iterations=max_iterations, backend=backend, xclbin=xclbin,
+        part=part,
     )
     report = json.loads(d["json"])
     it = report["iterations"]
@@ -251,6 +254,7 @@ def bundle_adjust(
     backend: Optional[str] = None,
     xclbin: Optional[str] = None,
     threads: Optional[int] = None,
+    part: Optional[str] = None,
 ) -> BundleAdjustResult:
     """Bundle adjustment of a BAL problem with the SBA kernels (C-simulation), as ``lmhls ba``.
 
@@ -273,6 +277,8 @@ def bundle_adjust(
             FPGA binary).
         threads: threads for the steps that split, as ``lmhls ba --threads`` (default 0: every hardware thread); the
             result is the same for every count.
+        part: the board the summary's ``hw_model`` prices (its memory, DSP48/BRAM/URAM budgets, host link),
+            ``"kc705"`` (default) or ``"u55c"`` (Alveo U55C, HBM), as ``lmhls ba --part``.
 
     With ``precision="float"`` on values float cannot evaluate faithfully (the double cost of the result
     above that of the start), the start is returned and a ``RuntimeWarning`` says so (``summary`` has it as
@@ -292,7 +298,7 @@ def bundle_adjust(
         pcg_tolerance=pcg_tolerance, pcg_max_iterations=pcg_max_iterations,
         pcg_model_tolerance=pcg_model_tolerance, function_tolerance=function_tolerance,
         gradient_tolerance=gradient_tolerance, parameter_tolerance=parameter_tolerance, backend=backend,
-        xclbin=xclbin, threads=threads,
+        xclbin=xclbin, threads=threads, part=part,
     )
     s = d["summary"]
     if "precision_warning" in s:

@@ -5,7 +5,7 @@ from typing import Annotated
 from numpy.typing import NDArray
 
 
-def refine_fundamental(x1: Annotated[NDArray, dict(device='cpu', writable=False)], x2: Annotated[NDArray, dict(device='cpu', writable=False)], F0: Annotated[NDArray, dict(device='cpu', writable=False)] | None = None, *, arch: str | None = None, precision: str | None = None, residual: str | None = None, loss: str | None = None, loss_scale: float | None = None, solver: str | None = None, max_iterations: int | None = None, backend: str | None = None, xclbin: str | None = None) -> dict:
+def refine_fundamental(x1: Annotated[NDArray, dict(device='cpu', writable=False)], x2: Annotated[NDArray, dict(device='cpu', writable=False)], F0: Annotated[NDArray, dict(device='cpu', writable=False)] | None = None, *, arch: str | None = None, precision: str | None = None, residual: str | None = None, loss: str | None = None, loss_scale: float | None = None, solver: str | None = None, max_iterations: int | None = None, backend: str | None = None, xclbin: str | None = None, part: str | None = None) -> dict:
     """
     Refines F on matches x1[i] <-> x2[i] with the RFM kernel; returns a dict (json, F, residuals_px). Use lmhls.refine_fundamental, which documents the options.
     """
@@ -36,7 +36,7 @@ def set_opencv_threads(n: int) -> None:
     Threads OpenCV uses inside one call (SIFT); the batch sets 1 per worker thread, as `lmhls refine --pairs`.
     """
 
-def bundle_adjust(cameras: Annotated[NDArray, dict(device='cpu', writable=False)], points: Annotated[NDArray, dict(device='cpu', writable=False)], observations: Annotated[NDArray, dict(device='cpu', writable=False)], camera_index: Annotated[NDArray, dict(device='cpu', writable=False)], point_index: Annotated[NDArray, dict(device='cpu', writable=False)], *, max_iterations: int | None = None, solver: str | None = None, precision: str | None = None, jacobian: str | None = None, loss: str | None = None, loss_scale: float | None = None, pcg_tolerance: float | None = None, pcg_max_iterations: int | None = None, pcg_model_tolerance: float | None = None, function_tolerance: float | None = None, gradient_tolerance: float | None = None, parameter_tolerance: float | None = None, backend: str | None = None, xclbin: str | None = None, threads: int | None = None) -> dict:
+def bundle_adjust(cameras: Annotated[NDArray, dict(device='cpu', writable=False)], points: Annotated[NDArray, dict(device='cpu', writable=False)], observations: Annotated[NDArray, dict(device='cpu', writable=False)], camera_index: Annotated[NDArray, dict(device='cpu', writable=False)], point_index: Annotated[NDArray, dict(device='cpu', writable=False)], *, max_iterations: int | None = None, solver: str | None = None, precision: str | None = None, jacobian: str | None = None, loss: str | None = None, loss_scale: float | None = None, pcg_tolerance: float | None = None, pcg_max_iterations: int | None = None, pcg_model_tolerance: float | None = None, function_tolerance: float | None = None, gradient_tolerance: float | None = None, parameter_tolerance: float | None = None, backend: str | None = None, xclbin: str | None = None, threads: int | None = None, part: str | None = None) -> dict:
     """
     Bundle adjustment of `lmhls ba`; returns a dict (summary, cameras, points). Use lmhls.bundle_adjust.
     """

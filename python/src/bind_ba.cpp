@@ -127,12 +127,12 @@ nb::dict bundle_adjust(const AnyArray& cameras, const AnyArray& points, const An
                        OptReal loss_scale, OptReal pcg_tolerance, std::optional<int> pcg_max_iterations,
                        OptReal pcg_model_tolerance, OptReal function_tolerance, OptReal gradient_tolerance,
                        OptReal parameter_tolerance, const OptStr& backend, const OptStr& xclbin,
-                       std::optional<int> threads) {
+                       std::optional<int> threads, const OptStr& part) {
   ba::BaSettings set;
   assign_given(set.max_iterations, max_iterations, set.solver, solver, set.precision, precision, set.jacobian, jacobian,
                set.loss, loss, set.loss_scale, loss_scale, set.pcg_tolerance, pcg_tolerance, set.pcg_max_iterations,
                pcg_max_iterations, set.pcg_model_tolerance, pcg_model_tolerance, set.backend, backend, set.xclbin,
-               xclbin, set.threads, threads);
+               xclbin, set.threads, threads, set.part, part);
   ba::BaOptions opt = ba::to_options(set);
   for (OptReal tol : {function_tolerance, gradient_tolerance, parameter_tolerance})
     if (tol && (!(*tol >= 0) || !std::isfinite(*tol))) fail(ExitCode::kUsage, "tolerances must be finite and >= 0");
@@ -182,7 +182,7 @@ void bind_ba(nb::module_& m) {
         nb::arg("function_tolerance").none() = nb::none(),
         nb::arg("gradient_tolerance").none() = nb::none(), nb::arg("parameter_tolerance").none() = nb::none(),
         nb::arg("backend").none() = nb::none(), nb::arg("xclbin").none() = nb::none(),
-        nb::arg("threads").none() = nb::none(),
+        nb::arg("threads").none() = nb::none(), nb::arg("part").none() = nb::none(),
         "Bundle adjustment of `lmhls ba`; returns a dict (summary, cameras, points). Use lmhls.bundle_adjust.");
   m.def("read_bal", &read_bal, nb::arg("path"), "Reads a BAL file into a dict of arrays. Use lmhls.read_bal.");
   m.def("write_bal", &write_bal, nb::arg("path"), nb::arg("cameras"), nb::arg("points"), nb::arg("observations"),

@@ -33,12 +33,12 @@ using OptStr = std::optional<std::string>;
 nb::dict refine(const AnyArray& x1, const AnyArray& x2, std::optional<AnyArray> F0, const OptStr& arch,
                 const OptStr& precision, const OptStr& residual, const OptStr& loss, std::optional<double> loss_scale,
                 const OptStr& solver, std::optional<int> max_iterations, const OptStr& backend,
-                const OptStr& xclbin) {
+                const OptStr& xclbin, const OptStr& part) {
   // Options first, as the CLI checks its command line before reading input.
   RefineSettings set;
   assign_given(set.arch, arch, set.precision, precision, set.residual, residual, set.loss, loss, set.loss_scale,
                loss_scale, set.solver, solver, set.max_iterations, max_iterations, set.backend, backend, set.xclbin,
-               xclbin);
+               xclbin, set.part, part);
   const RefineOptions o = to_options(set);
 
   const std::vector<double> p1 = float_matrix(x1, -1, 2, "x1", "(N, 2) (pixel x, y per row)");
@@ -76,7 +76,7 @@ void bind_refine(nb::module_& m) {
         nb::arg("residual").none() = nb::none(), nb::arg("loss").none() = nb::none(),
         nb::arg("loss_scale").none() = nb::none(), nb::arg("solver").none() = nb::none(),
         nb::arg("max_iterations").none() = nb::none(), nb::arg("backend").none() = nb::none(),
-        nb::arg("xclbin").none() = nb::none(),
+        nb::arg("xclbin").none() = nb::none(), nb::arg("part").none() = nb::none(),
         "Refines F on matches x1[i] <-> x2[i] with the RFM kernel; returns a dict (json, F, residuals_px). "
         "Use lmhls.refine_fundamental, which documents the options.");
   m.def("refine_max_matches", &refine_max_matches, "Largest number of matches the host kernel instance holds.");

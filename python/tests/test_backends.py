@@ -94,3 +94,30 @@ def test_bundle_adjust_on_csim_matches_the_template(tmp_path):
 def run_cli_tool(name: str, *args: str) -> subprocess.CompletedProcess:
     """A tool built beside the CLI (build/host/ba/lmhls_gen_bal)."""
     return subprocess.run([str(cli_path().parent / "ba" / name), *args], capture_output=True, text=True)
+
+
+def test_the_part_is_priced_as_the_cli_prices_it():
+    """part="u55c" changes the model's part (the F is the same arithmetic); a part the CLI does not know is
+    the CLI's usage error."""
+    m = load(96)
+    kc705 = lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="csim")
+    u55c = lmhls.refine_fundamental(m[:, :2], m[:, 2:], backend="csim", part="u55c")
+    np.testing.assert_array_equal(u55c.F, kc705.F)
+    assert kc705.hw_model["part"] == "xc7k325tffg900-2"
+    assert u55c.hw_model["part"] == "xcu55c-fsvh2892-2L-e"
+    assert u55c.hw_model["transfer"]["ms"] < kc705.hw_model["transfer"]["ms"]
+    assert u55c.hw_model["transfer"]["to_device_bytes"] == kc705.hw_model["transfer"]["to_device_bytes"]
+    with pytest.raises(lmhls.UsageError, match="--part: expected kc705 or u55c, got 'u280'"):
+        lmhls.refine_fundamental(m[:, :2], m[:, 2:], part="u280")
+
+
+def test_bundle_adjust_priced_on_the_u55c(tmp_path):
+    bal = tmp_path / "b16.bal"
+    gen = run_cli_tool("lmhls_gen_bal", "--cameras", "16", "--points", "400", "--out", str(bal))
+    assert gen.returncode == 0, gen.stderr
+    p = lmhls.read_bal(bal)
+    k = lmhls.bundle_adjust(*p, max_iterations=1).summary["hw_model"]
+    u = lmhls.bundle_adjust(*p, max_iterations=1, part="u55c").summary["hw_model"]
+    assert u["fit"]["part"] == "xcu55c-fsvh2892-2L-e" and u["memory"]["channels"] == 32
+    assert k["fit"]["part"] == "xc7k325tffg900-2" and k["memory"]["channels"] == 1
+    assert u["per_iteration"]["total"]["cycles"] < k["per_iteration"]["total"]["cycles"]

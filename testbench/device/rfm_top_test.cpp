@@ -64,7 +64,8 @@ TEST(DeviceRfm, EveryShippedTopInCsimEqualsTheTemplate) {
         EXPECT_EQ(b.hw_model.backend, "csim");
         EXPECT_EQ(b.hw_model.top, top.name);
         EXPECT_EQ(a.hw_model.top, top.name) << "the template's figures are those of the same top";
-        EXPECT_EQ(a.hw_model.cycles, b.hw_model.cycles);
+        EXPECT_LE(b.hw_model.cycles, a.hw_model.cycles);
+  EXPECT_LT(a.hw_model.cycles - b.hw_model.cycles, 100) << "301 matches: a few hundred load clocks at most";
         // And the refinement did something: the objective fell.
         EXPECT_LT(b.objective_final, b.objective_initial);
       }
@@ -108,6 +109,28 @@ TEST(DeviceRfm, TransferBytesAreThoseOfThePorts) {
     EXPECT_NEAR(r.hw_model.transfer_ms, link_ms, 1e-12);
     EXPECT_NEAR(r.hw_model.end_to_end_ms, r.hw_model.latency_ms + link_ms + 0.025, 1e-12);
   }
+}
+
+// The same call priced on the U55C (--part u55c): the same bytes, over its PCIe Gen3 x16 (128b/130b, 15.75
+// GB/s at the same 0.75); within a few clocks the same cycles: only the load of the matches (one stream of a
+// few KiB, at the KC705's DDR3 rate DRAM-bound) is faster, every LM iteration runs on chip; and its part and
+// DSP budget in the report.
+TEST(DeviceRfm, OnTheU55cTheSameBytesCrossItsLink) {
+  const RfmTop& top = shipped_rfm_tops().front();
+  const TwoView v = scene(301, 11);
+  RefineOptions kc705 = options_of(top, Backend::kCsim), u55c = kc705;
+  u55c.device.part = Part::kU55c;
+  const RefineResult a = refine_fundamental(v.noisy, eight_point_fundamental(v.noisy), kc705),
+                     b = refine_fundamental(v.noisy, eight_point_fundamental(v.noisy), u55c);
+  EXPECT_EQ(a.hw_model.to_device_bytes, b.hw_model.to_device_bytes);
+  EXPECT_LE(b.hw_model.cycles, a.hw_model.cycles);
+  EXPECT_LT(a.hw_model.cycles - b.hw_model.cycles, 100) << "301 matches: a few hundred load clocks at most";
+  const double link_ms =
+      1e3 * double(b.hw_model.to_device_bytes + b.hw_model.from_device_bytes) / (8e9 * 16 * 128 / 130 / 8 * 0.75);
+  EXPECT_NEAR(b.hw_model.transfer_ms, link_ms, 1e-12);
+  EXPECT_EQ(to_json(b)["hw_model"]["part"], "xcu55c-fsvh2892-2L-e");
+  EXPECT_EQ(to_json(a)["hw_model"]["part"], "xc7k325tffg900-2");
+  EXPECT_EQ(b.hw_model.part_dsp, 8121);
 }
 
 TEST(DeviceRfm, PackedWordsHoldTheRowsInOrderAndZeroPadding) {
