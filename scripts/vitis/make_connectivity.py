@@ -2,7 +2,8 @@
 """Writes the v++ link configuration of one design of shipped tops for an HBM Alveo board.
 
 A design is the set of tops one xclbin holds: the SBA tops of one precision (the tops `lmhls ba --backend
-xrt` calls) or the RFM tops. The connectivity is what the hardware model assumes (hls/fpu/memory_model.hpp,
+xrt` calls). The RFM tops have none: in the Vitis kernel flow their register-map arrays become m_axi
+arguments, which the XRT backend refuses (docs/deploy.md, "Known limit of the RFM tops"). The connectivity is what the hardware model assumes (hls/fpu/memory_model.hpp,
 "Channels"): every m_axi bundle of a top on a pseudo channel (PC) of its own, so that a top's bundles never
 share one, and each buffer the device layer keeps on the board between tops (the Jacobian records, W, Y:
 host/device/design_memory.cpp, resident_argument_pairs) on one range of PCs that the writer's and the readers'
@@ -14,7 +15,7 @@ arguments share (check_shared_banks refuses an xclbin where they do not). On the
   every other bundle: HBM[16..31], top after top, each top's bundles on consecutive PCs starting where the
   previous top's ended (modulo 16), so the tops' fixed-size arrays spread over the 16 PCs.
 
-Usage: make_connectivity.py --tops hls/tops/shipped_tops.txt --root SRC --design sba_double|sba_float|rfm
+Usage: make_connectivity.py --tops hls/tops/shipped_tops.txt --root SRC --design sba_double|sba_float
        [--part u55c] -o FILE
 """
 
@@ -55,8 +56,6 @@ def m_axi_ports(source):
 
 
 def design_tops(tops, design):
-    if design == "rfm":
-        return [t for t in tops if t["kernel"] == "rfm"]
     kernel, scalar = design.split("_", 1)
     chosen = [t for t in tops if t["kernel"] == kernel and t["scalar"] == scalar]
     if not chosen:
@@ -79,7 +78,7 @@ def connectivity(tops, root, design, part):
         lines.append("nk=%s:1:%s_1" % (t["name"], t["name"]))
         bundle_pc = {}
         for port, bundle in ports:
-            shared = RESIDENT.get((t["arch"], port)) if design != "rfm" else None
+            shared = RESIDENT.get((t["arch"], port))
             if shared:
                 lo, hi = ranges[shared]
                 bank = "HBM[%d:%d]" % (lo, hi)
@@ -98,7 +97,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tops", required=True)
     ap.add_argument("--root", required=True)
-    ap.add_argument("--design", required=True, choices=["sba_double", "sba_float", "rfm"])
+    ap.add_argument("--design", required=True, choices=["sba_double", "sba_float"])
     ap.add_argument("--part", default="u55c", choices=sorted(PARTS))
     ap.add_argument("-o", "--out", required=True)
     a = ap.parse_args()

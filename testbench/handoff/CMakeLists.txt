@@ -148,15 +148,15 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
        ${handoff_dir}/tb_${top}.cpp ${PROJECT_SOURCE_DIR}/data/golden/${top}/input.txt
        ${PROJECT_SOURCE_DIR}/data/golden/${top}/expected.txt)
 endforeach()
-# The v++ link configurations of the designs on the U55C (one xclbin each: the SBA tops of a precision, the
-# RFM tops), every bundle on the HBM pseudo channel the model assumes (scripts/vitis/make_connectivity.py),
+# The v++ link configurations of the designs on the U55C (one xclbin each: the SBA tops of a precision),
+# every bundle on the HBM pseudo channel the model assumes (scripts/vitis/make_connectivity.py),
 # beside the per-top scripts and in the package.
 set(lmhls_connectivity_files)
 set(lmhls_top_sources)
 foreach(top IN LISTS LMHLS_TOP_NAMES)
   list(APPEND lmhls_top_sources ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp)
 endforeach()
-foreach(design sba_double sba_float rfm)
+foreach(design sba_double sba_float)
   foreach(dir ${handoff_scripts_dir} ${pkg_scripts_dir})
     set(cfg ${dir}/connectivity_u55c_${design}.cfg)
     add_custom_command(OUTPUT ${cfg}
