@@ -83,6 +83,11 @@ struct Kc705Memory : ShippedTopsAxi {
   static constexpr long kUramBits = 288 * 1024;
   static constexpr int kDsp48Slices = 840;  // DSP48E1 (DS180)
   static constexpr long kExternalMemoryBytes = 1L << 30;  // the 1 GB DDR3 SODIMM (UG810)
+  // Where the buffers kept on the board between tops may lie (host/device/design_memory.hpp): the records
+  // (both), W and Y each anywhere in the one bank.
+  static constexpr long kRecordsRangeBytes = kExternalMemoryBytes;
+  static constexpr long kWRangeBytes = kExternalMemoryBytes;
+  static constexpr long kYRangeBytes = kExternalMemoryBytes;
   // Host link (the board's PCIe edge connector, UG810: Gen2 x8). 5 GT/s per lane with 8b/10b coding is
   // 4 GB/s per direction. Assumptions: kHostLinkEfficiency 0.75 (packet headers at 256-byte payloads
   // cost about 10 %, DMA descriptors and read-request round trips the rest); kCallOverheadSeconds 25 us,
@@ -127,6 +132,11 @@ struct AlveoU55cMemory : ShippedTopsAxi {
   static constexpr long kUramBits = 288 * 1024;
   static constexpr int kDsp48Slices = 9024 * 9 / 10;
   static constexpr long kExternalMemoryBytes = 16L << 30;
+  // The pseudo-channel ranges the link configuration gives the buffers kept on the board
+  // (scripts/vitis/make_connectivity.py: HBM[0:7], HBM[8:11], HBM[12:15] of 512 MiB each).
+  static constexpr long kRecordsRangeBytes = 8L << 29;
+  static constexpr long kWRangeBytes = 4L << 29;
+  static constexpr long kYRangeBytes = 4L << 29;
   static constexpr const char* kHostLink = "PCIe Gen3 x16";
   static constexpr double kHostLinkBytesPerSecond = 8e9 * 16 * 128 / 130 / 8;
   static constexpr double kHostLinkEfficiency = Kc705Memory::kHostLinkEfficiency;

@@ -136,7 +136,9 @@ class Adjuster {
       // arrays, by the decision the hardware model reports (hw_model.fit.ddr_resident); else they go
       // through the host on every call.
       const device::Placement placement =
-          device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes).resident
+          device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes,
+                                    device::resident_ranges(device::part_spec(opt_.device.part)))
+                  .resident
               ? device::Placement::kBoard
               : device::Placement::kHost;
       res.kept_on_board = placement == device::Placement::kBoard;

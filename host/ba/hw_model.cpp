@@ -135,7 +135,8 @@ void fill_hw_model_on(const Visibility& vis, BaResult& res) {
   res.hw_model.push_back(total);
   res.bram18k_design = rep.bram18k_design;
   const device::SbaDesignMemory memory =
-      device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis.nnz), Mem::kExternalMemoryBytes);
+      device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis.nnz), Mem::kExternalMemoryBytes,
+                                device::resident_ranges(res.part));
   res.device_bytes = memory.total();
   res.device_resident = memory.resident;
   res.device_resident_bytes = memory.resident_bytes;

@@ -11,15 +11,28 @@
 namespace lmhls::device {
 namespace {
 
+// The bytes of the buffers kept on the board: both record buffers, W, Y.
+struct ResidentBytes {
+  long records, w, y;
+  long total() const { return records + w + y; }
+};
+
 template <class T>
-long resident_buffer_bytes(long nnz) {
+ResidentBytes resident_buffer_bytes(long nnz) {
   constexpr long word = sizeof(AxiWord512<T>);
-  return nnz * word * (2 * sba::CameraBlocksWords<T>::kRecord + sba::CameraBlocksWords<T>::kBlock + sba::YWords<T>::kBlock);
+  return {nnz * word * 2 * sba::CameraBlocksWords<T>::kRecord, nnz * word * sba::CameraBlocksWords<T>::kBlock,
+          nnz * word * sba::YWords<T>::kBlock};
 }
+
+bool within(long bytes, long limit) { return limit < 0 || bytes <= limit; }
 
 }  // namespace
 
-SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget) {
+ResidentRanges resident_ranges(const PartSpec& part) {
+  return {part.records_range_bytes, part.w_range_bytes, part.y_range_bytes};
+}
+
+SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget, const ResidentRanges& ranges) {
   long all = 0, resident_ports = 0;
 #define LMHLS_ADD_TOP_BYTES(name, scalar) \
   if ((sizeof(scalar) == 4) == single_precision) all += tops::name##_config::kDeviceBytes;
@@ -53,10 +66,11 @@ SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget) 
 #undef LMHLS_JACOBIAN_PORTS
 #undef LMHLS_RESIDENT_PORT
   SbaDesignMemory m;
-  const long resident = single_precision ? resident_buffer_bytes<float>(nnz) : resident_buffer_bytes<double>(nnz);
-  m.resident = all - resident_ports + resident <= budget;
+  const ResidentBytes b = single_precision ? resident_buffer_bytes<float>(nnz) : resident_buffer_bytes<double>(nnz);
+  m.resident = all - resident_ports + b.total() <= budget && within(b.records, ranges.records) &&
+               within(b.w, ranges.w) && within(b.y, ranges.y);
   m.tops_bytes = m.resident ? all - resident_ports : all;
-  m.resident_bytes = m.resident ? resident : 0;
+  m.resident_bytes = m.resident ? b.total() : 0;
   return m;
 }
 

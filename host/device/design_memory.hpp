@@ -11,6 +11,7 @@
 
 #include <vector>
 
+#include "host/device/part.hpp"
 #include "host/device/xrt_runtime.hpp"
 
 namespace lmhls::device {
@@ -22,8 +23,16 @@ struct SbaDesignMemory {
   long total() const { return tops_bytes + resident_bytes; }
 };
 
-// The design on a problem of `nnz` observations in a part of `budget` bytes of external memory.
-SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget);
+// The part's limits on each resident buffer (PartSpec's ranges: the records, both, W and Y): on the U55C the
+// pseudo-channel ranges the link configuration gives them; default, none beyond the budget.
+struct ResidentRanges {
+  long records = -1, w = -1, y = -1;  // bytes; -1: no limit of its own
+};
+ResidentRanges resident_ranges(const PartSpec& part);
+
+// The design on a problem of `nnz` observations in a part of `budget` bytes of external memory whose
+// resident buffers must each fit its range.
+SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget, const ResidentRanges& ranges = {});
 
 // The resident ports as pairs of the shipped tops of a precision: each buffer's writer and reader, which
 // an xclbin must connect to one bank (check_shared_banks).

@@ -1,8 +1,10 @@
 // `lmhls device`: what the device layer can run here: the shipped tops (their maxima per call)
 // and the XRT devices of this machine. Exit 0 when a device is found, 11 with one line saying what is
 // missing when not (the tops are listed either way: --backend csim needs no device). With --xclbin, the
-// file is checked first, without a device: which shipped tops it holds, and that the arguments sharing a
-// buffer kept on the board are connected to one bank (check_shared_banks; exit 11 naming them if not).
+// file is checked first, without a device: which shipped tops it holds, that the arguments sharing a
+// buffer kept on the board are connected to one bank (check_shared_banks; exit 11 naming them if not), and
+// which arguments of one kernel share a bank (banks_shared_within_kernels: the --part u55c model gives each
+// bundle a channel of its own; said, not refused).
 #include <algorithm>
 #include <iostream>
 #include <memory>
@@ -83,6 +85,17 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
                 << (pairs > 0 ? "the arguments that share a buffer kept on the board are in one bank each (" +
                                     std::to_string(pairs) + (pairs == 1 ? " pair)\n" : " pairs)\n")
                               : std::string("no two shipped tops that share a buffer kept on the board\n"));
+      // What --part u55c assumes: every bundle of a top on a channel of its own.
+      const std::vector<device::SharedBank> shared = device::banks_shared_within_kernels(o);
+      for (const device::SharedBank& b : shared) {
+        std::cout << "xclbin " << printable(*xclbin) << ": " << printable(b.kernel, 64) << " connects";
+        for (const std::string& a : b.args) std::cout << " " << printable(a, 32);
+        std::cout << " to one bank, " << printable(b.bank, 32)
+                  << ": they share its bandwidth, where the --part u55c model gives each a channel of its own\n";
+      }
+      if (shared.empty() && !held.empty())
+        std::cout << "xclbin " << printable(*xclbin)
+                  << ": every kernel's arguments are on banks of their own, as the --part u55c model assumes\n";
     }
     if (!device::xrt_available()) {
       std::cout << "xrt: this build has no XRT backend (libxrt-dev was not found when it was configured)\n";

@@ -25,6 +25,7 @@ struct PartSpec {
   int dsp48;
   long bram18k, uram;
   long external_bytes;
+  long records_range_bytes, w_range_bytes, y_range_bytes;  // where the resident buffers may lie
   const char* host_link;
   double host_link_bytes_per_second, host_link_efficiency, call_overhead_s;
 };
@@ -35,6 +36,7 @@ constexpr PartSpec part_spec_of() {
                   Mem::kMemoryKind,    Mem::kPeakBytesPerSecond, Mem::kMemoryChannels,
                   Mem::kEfficiency,    Mem::kGatherEfficiency, Mem::kDsp48Slices,
                   Mem::kBram18kBlocks, Mem::kUramBlocks,      Mem::kExternalMemoryBytes,
+                  Mem::kRecordsRangeBytes, Mem::kWRangeBytes,   Mem::kYRangeBytes,
                   Mem::kHostLink,      Mem::kHostLinkBytesPerSecond, Mem::kHostLinkEfficiency,
                   Mem::kCallOverheadSeconds};
 }

@@ -1,5 +1,6 @@
 #include "host/device/xrt_runtime.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -57,6 +58,11 @@ std::vector<std::string> xrt_devices() { no_backend(); }
 void run_on_xrt(const DeviceOptions&, TopCall&) { no_backend(); }
 
 void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>&) {
+  check_xclbin_file(options);
+  no_backend();
+}
+
+std::vector<SharedBank> banks_shared_within_kernels(const DeviceOptions& options) {
   check_xclbin_file(options);
   no_backend();
 }
@@ -207,6 +213,24 @@ void check_shared_banks(const DeviceOptions& options, const std::vector<SharedAr
                   p.writer_arg + " leaves on the board, but " + printable(options.xclbin) + " connects them to banks " +
                   printable(written, 32) + " and " + printable(read, 32) + ": connect both to one bank (docs/deploy.md)");
   }
+}
+
+std::vector<SharedBank> banks_shared_within_kernels(const DeviceOptions& options) {
+  std::vector<SharedBank> out;
+  for (const xrt::xclbin::kernel& k : parse_xclbin(options).get_kernels()) {
+    std::vector<SharedBank> banks;  // per bank of this kernel, its arguments, in the kernel's order
+    for (const xrt::xclbin::arg& a : k.get_args()) {
+      const std::vector<xrt::xclbin::mem> mems = a.get_mems();
+      if (mems.empty()) continue;
+      const std::string tag = mems.front().get_tag();
+      auto it = std::find_if(banks.begin(), banks.end(), [&](const SharedBank& b) { return b.bank == tag; });
+      if (it == banks.end()) it = banks.insert(banks.end(), SharedBank{k.get_name(), tag, {}});
+      it->args.push_back(a.get_name());
+    }
+    for (SharedBank& b : banks)
+      if (b.args.size() > 1) out.push_back(std::move(b));
+  }
+  return out;
 }
 
 std::vector<std::string> xrt_devices() {

@@ -41,6 +41,16 @@ struct SharedArgument {
 // is left to the call's own checks. Reads the file only: no device.
 void check_shared_banks(const DeviceOptions& options, const std::vector<SharedArgument>& pairs);
 
+// The m_axi arguments of one kernel of options.xclbin that are connected to one bank (their first), for every
+// kernel and bank where there are two or more. The --part u55c model gives each bundle a pseudo channel of
+// its own (hls/fpu/memory_model.hpp, "Channels"), so a design linked otherwise is slower than it says. Reads
+// the file only: no device.
+struct SharedBank {
+  std::string kernel, bank;
+  std::vector<std::string> args;
+};
+std::vector<SharedBank> banks_shared_within_kernels(const DeviceOptions& options);
+
 // The kernels options.xclbin holds, by name (the file only: no device).
 std::vector<std::string> xclbin_kernels(const DeviceOptions& options);
 

@@ -120,6 +120,9 @@ TEST(DeviceCli, DeviceChecksAnXclbinsSharedBanksWithoutACard) {
   EXPECT_EQ(r.code, 11) << r.out << r.err;  // no card here
   EXPECT_NE(r.out.find("sba_jacobian_float_c4096 sba_camblocks_float_c4096"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("in one bank each (1 pair)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("every kernel's arguments are on banks of their own, as the --part u55c model assumes"),
+            std::string::npos)
+      << r.out;
   x.kernels[1].args[2].bank = 0;
   lmhls::test::write_fake_xclbin(bin, x);
   r = run("device --xclbin " + bin, "env -u XILINX_XRT");
@@ -130,6 +133,27 @@ TEST(DeviceCli, DeviceChecksAnXclbinsSharedBanksWithoutACard) {
       << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.out.find("in one bank each"), std::string::npos) << r.out;
+}
+
+// Two bundles of one top on one bank: the design runs, but slower than the --part u55c model prices it
+// (each bundle a channel of its own); `lmhls device --xclbin` says which, and fails nothing for it.
+TEST(DeviceCli, DeviceNamesTheArgumentsOfATopThatShareABank) {
+  const lmhls::test::TempDir dir("device_cli_channels");
+  const std::string bin = dir / "lmhls.xclbin";
+  lmhls::test::FakeXclbin x;
+  x.banks = {{"HBM[0]", 1 << 19}, {"HBM[1]", 1 << 19}, {"HBM[16]", 1 << 19}};
+  x.kernels = {{"sba_vinv_double_p262144", {{"n", false, 0}, {"vstar", true, 2}, {"vinv", true, 2}}},
+               {"sba_yblocks_double_o262144", {{"obs_point", true, 0}, {"w", true, 1}}}};
+  lmhls::test::write_fake_xclbin(bin, x);
+  const CliRun r = run("device --xclbin " + bin, "env -u XILINX_XRT");
+  if (r.out.find("this build has no XRT backend") != std::string::npos || r.err.find("no XRT backend") != std::string::npos)
+    GTEST_SKIP() << "this build has no XRT backend";
+  EXPECT_EQ(r.code, 11) << r.out << r.err;  // no card here
+  EXPECT_NE(r.out.find("sba_vinv_double_p262144 connects vstar vinv to one bank, HBM[16]: they share its bandwidth"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("sba_yblocks_double_o262144 connects"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("as the --part u55c model assumes"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -82,6 +82,12 @@ TEST_P(U55cConnectivity, EveryBundleWhereTheModelAndTheDeviceLayerPutIt) {
     EXPECT_EQ(w.lo, r.lo);
     EXPECT_EQ(w.hi, r.hi);
     EXPECT_TRUE(w.range()) << "a resident buffer spans pseudo channels (each holds 512 MiB)";
+    // The range is the one the part's description gives the buffer (design_memory.hpp checks against it).
+    const long bytes = static_cast<long>(w.hi - w.lo + 1) * (512L << 20);
+    const long expected = p.writer_arg == "jac" ? AlveoU55cMemory::kRecordsRangeBytes
+                          : p.writer_arg == "w" ? AlveoU55cMemory::kWRangeBytes
+                                                : AlveoU55cMemory::kYRangeBytes;
+    EXPECT_EQ(bytes, expected) << p.writer_arg;
     resident.insert({p.writer_top, p.writer_arg});
     resident.insert({p.reader_top, p.reader_arg});
     ranges.push_back(w);

@@ -12,6 +12,7 @@
 #include "host/ba/bundle_adjuster.hpp"
 #include "host/ba/synthetic.hpp"
 #include "host/common/errors.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/part.hpp"
 
 namespace lmhls {
@@ -70,6 +71,23 @@ TEST(PartModel, APartIsNamedOrRefusedInOneLine) {
   const ba::BaOptions o = ba::to_options(s);
   EXPECT_EQ(o.device.part, device::Part::kU55c);
   EXPECT_EQ(o.device.board_memory_bytes, 16L << 30) << "the records, W and Y are kept in the part's memory";
+}
+
+// On the U55C the buffers kept on the board must also fit the pseudo-channel ranges the link gives them:
+// both record buffers in HBM[0:7] (4 GiB, 512 B per observation in double: 2 x 4 words of 64 B), W and Y
+// in 2 GiB each (256 B): 8388608 observations at most, where the 16 GiB alone would hold twice as many.
+TEST(PartModel, TheBuffersKeptOnTheU55cMustFitTheirRanges) {
+  const device::ResidentRanges r = device::resident_ranges(device::part_spec(device::Part::kU55c));
+  const long budget = AlveoU55cMemory::kExternalMemoryBytes, most = 8388608;
+  EXPECT_TRUE(device::sba_design_memory(false, most, budget, r).resident);
+  EXPECT_FALSE(device::sba_design_memory(false, most + 1, budget, r).resident);
+  EXPECT_TRUE(device::sba_design_memory(false, most + 1, budget).resident) << "the budget alone would keep them";
+  EXPECT_TRUE(device::sba_design_memory(true, 2 * most, budget, r).resident) << "float: half the bytes";
+  // The KC705's one bank: its ranges are the whole memory, so only the total decides (832940, the limit
+  // docs/deploy.md gives).
+  const device::ResidentRanges k = device::resident_ranges(device::part_spec(device::Part::kKc705));
+  EXPECT_TRUE(device::sba_design_memory(false, 832940, Kc705Memory::kExternalMemoryBytes, k).resident);
+  EXPECT_FALSE(device::sba_design_memory(false, 832941, Kc705Memory::kExternalMemoryBytes, k).resident);
 }
 
 ba::BaResult one_step(device::Part part, device::Backend backend) {
