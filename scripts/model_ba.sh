@@ -109,6 +109,15 @@ row('total, the shipped design on the part (linearisation II, S-tile clocks/term
     ['%.3f (%d, %d)' % (ke(j)['iteration_cycles'] / 2e5, kj(j)['ii'], ke(j)['term_ii']) for _, j in data])
 row('of which jacobian / s_tiles, the shipped design', ['%.3f / %.3f' % (kj(j)['cycles'] / 2e5, ke(j)['cycles'] / 2e5)
                                                         for _, j in data])
+# Issue 20's goals per part and problem (ms per iteration of the shipped design, double): the ratio printed.
+goals = {('kc705', 'banded-m500'): 50, ('kc705', 'collection-m3000'): 250, ('u55c', 'collection-m3000'): 25}
+def goal(n, j):
+    g = goals.get((part['board'], n.split(' ')[0])) if prec == 'double' else None
+    if g is None:
+        return '-'
+    ms = ke(j)['iteration_cycles'] / 2e5
+    return '%.0f ms: %.1fx (%s)' % (g, ms / g, 'met' if ms <= g and j['hw_model']['fit']['fits'] else 'not met')
+row('goal of issue 20 (shipped design, double): the goal, and the total over it', [goal(n, j) for n, j in data])
 p = lambda j: j['hw_model']['s_solve_model']
 row('PCG: CG iterations per step (this run)', ['%.1f' % p(j)['cg_iterations_per_step'] for _, j in data])
 def phase(j, k):

@@ -114,8 +114,8 @@ struct Kc705Memory : ShippedTopsAxi {
 //   extra clocks between the kernel and a PC in another quarter of the stack;
 // - the host link: the card's PCIe Gen3 x16 edge, 8 GT/s per lane with 128b/130b coding, 15.75 GB/s per
 //   direction, at the KC705's efficiency and per-call overhead (the same XRT calls, the same packets);
-// - the clock: the tops keep their 5 ns target (the FPU latencies of fpu_traits.hpp), which the Vitis
-//   flow sets as the kernel frequency (--hls.clock, the platform's kernel clock set to 200 MHz).
+// - the clock: the tops keep their 5 ns target (the FPU latencies of fpu_traits.hpp): clock=5ns in each
+//   top's hls_config_u55c.cfg, and kernel_frequency=0:200 in the link configuration (make_connectivity.py).
 struct AlveoU55cMemory : ShippedTopsAxi {
   static constexpr const char* kName = "u55c";
   static constexpr const char* kBoard = "Alveo U55C";
