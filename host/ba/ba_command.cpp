@@ -77,7 +77,7 @@ int run_ba(const BaArgs& a) {
               << "time: " << format_number("%.3f", r.time_s) << " s (setup " << format_number("%.3f", r.setup_time_s) << " s, "
               << format_number("%.4f", per_it) << " s per iteration)\n"
               << "peak memory: " << format_number("%.1f", r.peak_rss_mb) << " MB (peak resident set)\n"
-              << "hw model per iteration at " << r.clock_mhz << " MHz:";
+              << "hw model per iteration on the " << r.part.board << " at " << r.clock_mhz << " MHz:";
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << format_number("%.3f", r.mac_utilisation) << "\n"
               << "hw model fit: " << ba::part_fit_line(r) << "\n";

@@ -107,12 +107,22 @@ void check_arguments(const xrt::xclbin::kernel& k, const DeviceOptions& options,
       unavailable("argument " + std::string(a.name) + " of kernel " + call.top +
                   " is not connected to a memory bank in " + printable(options.xclbin) +
                   " (the Vitis kernel flow maps every array to m_axi; docs/deploy.md)");
-    const unsigned long long bank_bytes = static_cast<unsigned long long>(mems.front().get_size_kb()) * 1024ull;
-    // A resident buffer lives whole in the bank of the arguments that use it.
+    // An argument linked to a range of banks (sp=...:HBM[0:7]) may be described by the banks of the range,
+    // by one group of their summed size, or by both: it holds the larger of the largest one and the sum of
+    // the others (a group's tag names a range, "HBM[0:7]").
+    unsigned long long single = 0, members = 0;
+    for (const xrt::xclbin::mem& m : mems) {
+      const unsigned long long bytes = static_cast<unsigned long long>(m.get_size_kb()) * 1024ull;
+      single = std::max(single, bytes);
+      if (m.get_tag().find(':') == std::string::npos) members += bytes;
+    }
+    const unsigned long long bank_bytes = std::max(single, members);
+    // A resident buffer lives whole in the banks of the arguments that use it.
     const std::size_t held = a.kind == TopArg::Kind::kResident ? a.resident_bytes : a.bytes;
     if (held > bank_bytes)
       unavailable("argument " + std::string(a.name) + " needs " + std::to_string(held) + " bytes, more than bank " +
-                  printable(mems.front().get_tag()) + " holds (" + std::to_string(bank_bytes) + ")");
+                  printable(mems.front().get_tag()) + (mems.size() > 1 ? " and the others of its range hold (" : " holds (") +
+                  std::to_string(bank_bytes) + ")");
   }
 }
 

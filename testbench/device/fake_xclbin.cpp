@@ -1,5 +1,6 @@
 #include "testbench/device/fake_xclbin.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -62,10 +63,12 @@ std::string connectivity(const FakeXclbin& x) {
     for (std::size_t a = 0; a < x.kernels[k].args.size(); ++a) {
       const FakeArg& arg = x.kernels[k].args[a];
       if (!arg.pointer || arg.bank < 0) continue;
-      body.put<std::int32_t>(static_cast<std::int32_t>(a));
-      body.put<std::int32_t>(static_cast<std::int32_t>(k));
-      body.put<std::int32_t>(arg.bank);
-      ++count;
+      for (int bank = arg.bank; bank <= std::max(arg.bank, arg.last_bank); ++bank) {
+        body.put<std::int32_t>(static_cast<std::int32_t>(a));
+        body.put<std::int32_t>(static_cast<std::int32_t>(k));
+        body.put<std::int32_t>(bank);
+        ++count;
+      }
     }
   b.put<std::int32_t>(count);
   return b.s + body.s;

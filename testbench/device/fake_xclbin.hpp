@@ -13,6 +13,7 @@ struct FakeArg {
   std::string name;
   bool pointer = true;  // an m_axi array (connected to `bank`), else a scalar in the register map
   int bank = 0;         // index into FakeXclbin::banks; -1: a pointer connected to no bank
+  int last_bank = -1;   // connected to the banks bank..last_bank (a range, as sp=...:HBM[a:b]); -1: one bank
 };
 
 struct FakeKernel {

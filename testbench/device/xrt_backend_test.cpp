@@ -164,6 +164,31 @@ TEST(DeviceXrt, AnXclbinsKernelIsCheckedAgainstTheCallWithoutADevice) {
   for (const std::string& line : {what}) EXPECT_EQ(line.find('\n'), std::string::npos);
 }
 
+// An argument linked to a range of banks (the U55C's resident buffers on HBM[0:7], make_connectivity.py) holds
+// what the range holds: a buffer over one bank but within the range passes, one over the range is refused.
+TEST(DeviceXrt, AnArgumentOnARangeOfBanksHoldsTheRange) {
+  if (!xrt_available()) GTEST_SKIP() << "this build has no XRT backend";
+  const test::TempDir dir("xrt_range");
+  test::FakeXclbin x;
+  x.banks = {{"HBM[0]", 4}, {"HBM[1]", 4}, {"HBM[2]", 4}};  // 4 KiB each
+  x.kernels = {{"k", {{"n", false, 0}, {"jac", true, 0}}}};
+  x.kernels[0].args[1].last_bank = 2;
+  DeviceOptions o;
+  o.backend = Backend::kXrt;
+  o.xclbin = dir / "range.xclbin";
+  test::write_fake_xclbin(o.xclbin, x);
+  int n = 1;
+  std::vector<char> within(3 * 4096), over(3 * 4096 + 1);
+  auto call = [&](std::vector<char>& buf) {
+    return TopCall{"k", {{TopArg::Kind::kScalar, "n", &n, sizeof n}, {TopArg::Kind::kIn, "jac", buf.data(), buf.size()}}, 0};
+  };
+  check_xclbin(o, call(within));  // three banks of 4 KiB: no error
+  const std::string what = device_error([&] { check_xclbin(o, call(over)); });
+  EXPECT_NE(what.find("argument jac needs 12289 bytes, more than bank HBM[0] and the others of its range hold (12288)"),
+            std::string::npos)
+      << what;
+}
+
 // The buffers kept on the board need each pair of arguments that share one in one bank: an xclbin linked
 // otherwise is refused before any call, naming both arguments and both banks; one with the pairs together
 // passes, and one without a pair's kernels leaves it to the calls.
