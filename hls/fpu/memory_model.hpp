@@ -112,6 +112,9 @@ struct Kc705Memory : ShippedTopsAxi {
 // - kDramBurstBytes 32: a PC is 64 bits wide at burst length 4;
 // - the m_axi options are the tops' (ShippedTopsAxi); kAxiLatency 64 is assumed to cover the HBM switch's
 //   extra clocks between the kernel and a PC in another quarter of the stack;
+// - a bundle linked to one PC (every bundle but the resident buffers') uses its own HBM AXI port; a bundle
+//   linked to a range (the resident buffers: HBM[0:7], [8:11], [12:15]) reaches the PCs outside its
+//   port's group of four through the switch's lateral links, which the model takes at the full per-PC rate;
 // - the host link: the card's PCIe Gen3 x16 edge, 8 GT/s per lane with 128b/130b coding, 15.75 GB/s per
 //   direction, at the KC705's efficiency and per-call overhead (the same XRT calls, the same packets);
 // - the clock: the tops keep their 5 ns target (the FPU latencies of fpu_traits.hpp): clock=5ns in each
