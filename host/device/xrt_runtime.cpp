@@ -194,7 +194,8 @@ void check_xclbin(const DeviceOptions& options, const TopCall& call) { read_xclb
 
 std::vector<std::string> xclbin_kernels(const DeviceOptions& options) {
   std::vector<std::string> names;
-  for (const xrt::xclbin::kernel& k : parse_xclbin(options).get_kernels()) names.push_back(k.get_name());
+  const xrt::xclbin bin = parse_xclbin(options);  // a range-for would destroy it before the loop
+  for (const xrt::xclbin::kernel& k : bin.get_kernels()) names.push_back(k.get_name());
   return names;
 }
 
@@ -227,7 +228,8 @@ void check_shared_banks(const DeviceOptions& options, const std::vector<SharedAr
 
 std::vector<SharedBank> banks_shared_within_kernels(const DeviceOptions& options) {
   std::vector<SharedBank> out;
-  for (const xrt::xclbin::kernel& k : parse_xclbin(options).get_kernels()) {
+  const xrt::xclbin bin = parse_xclbin(options);  // alive while its kernels' descriptions are read
+  for (const xrt::xclbin::kernel& k : bin.get_kernels()) {
     std::vector<SharedBank> banks;  // per bank of this kernel, its arguments, in the kernel's order
     for (const xrt::xclbin::arg& a : k.get_args()) {
       const std::vector<xrt::xclbin::mem> mems = a.get_mems();
