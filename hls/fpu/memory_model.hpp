@@ -152,12 +152,6 @@ constexpr double channel_bytes_per_second() {
   return Mem::kPeakBytesPerSecond / Mem::kMemoryChannels;
 }
 
-// Seconds to move `bytes` over the host link in one direction, at the sustained rate.
-template <class Mem>
-constexpr double host_link_seconds(long bytes) {
-  return static_cast<double>(bytes) / (Mem::kHostLinkBytesPerSecond * Mem::kHostLinkEfficiency);
-}
-
 // The widest m_axi word the tops use: 512 bits, 16 floats or 8 doubles, aligned to its size. A struct of
 // one array is an aggregate: Vitis HLS keeps a struct on the interface aggregated into one wide word,
 // members in declaration order from the LSB (UG1399, "Structs on the Interface"); ap_uint<512> or

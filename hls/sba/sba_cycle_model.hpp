@@ -155,11 +155,6 @@ struct PhaseTraffic {
     note_bundle(static_cast<double>(b) / Mem::kGatherEfficiency);
   }
   long dram(double clock_mhz) const {
-    if (Mem::kMemoryChannels == 1) {  // every bundle on the one channel: the sum, in the terms of memory_model.hpp
-      const double seq = static_cast<double>(seq_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kEfficiency);
-      const double gat = static_cast<double>(burst_bytes) / dram_bytes_per_clock<Mem>(clock_mhz, Mem::kGatherEfficiency);
-      return static_cast<long>(seq + gat + 0.999999);
-    }
     const double all = static_cast<double>(seq_bytes) / Mem::kEfficiency +
                        static_cast<double>(burst_bytes) / Mem::kGatherEfficiency;
     const double shared = all / Mem::kMemoryChannels;

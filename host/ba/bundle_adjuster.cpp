@@ -135,9 +135,10 @@ class Adjuster {
       // The records, W and Y stay on the board when the part's memory holds them beside the tops' other
       // arrays, by the decision the hardware model reports (hw_model.fit.ddr_resident); else they go
       // through the host on every call.
+      const device::PartSpec part = device::part_spec(opt_.device.part);
       const device::Placement placement =
           device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes,
-                                    device::resident_ranges(device::part_spec(opt_.device.part)))
+                                    device::resident_ranges(part))
                   .resident
               ? device::Placement::kBoard
               : device::Placement::kHost;
@@ -147,7 +148,6 @@ class Adjuster {
         device::check_shared_banks(opt_.device, device::resident_argument_pairs(sizeof(T) == 4));
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data(),
                                placement);
-      const device::PartSpec part = device::part_spec(opt_.device.part);
       res.jacobian_use = top_use(part, *jacobian_on_top_);
       records_ = jacobian_on_top_->new_records();
       cand_records_ = jacobian_on_top_->new_records();
