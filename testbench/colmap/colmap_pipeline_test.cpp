@@ -299,11 +299,21 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
   fs::create_directories(dir + "/cameras");
   const ViewsConfig config;
   write_views(images, dir + "/cameras", config, render_views(config));
+  // The rendered views' calibration as every image's starting camera, as a user of a calibrated camera
+  // gives it. COLMAP's own start without one is 1.2 x the image size (768 px), and from there the mapper
+  // left, in one run of four, an image with a focal length hundreds of times 560 px; from the known start,
+  // 8 runs of 8 calibrated every image and compared all three cases. The mapper still refines each image's
+  // camera. The principal point is the renderer's (w - 1) / 2 in COLMAP's convention, where pixel centres
+  // sit at +0.5: w / 2.
+  const std::string known_calibration = std::to_string(config.focal_px) + "," + std::to_string(config.focal_px) + "," +
+                                        std::to_string(config.width / 2.0) + "," + std::to_string(config.height / 2.0) +
+                                        ",0,0,0,0";
   // One thread for each of COLMAP's steps: its random seed is fixed (0), but with threads the order of its
   // work, and with it the model it makes, follows the machine's load (under ctest -j2 the start cost moved
   // between 1e3 and 1e7 from run to run, and some runs gave cameras too far apart to share).
   CmdResult r = run(colmap("feature_extractor --database_path " + db + " --image_path " + images +
-                           " --ImageReader.camera_model OPENCV --SiftExtraction.use_gpu 0"
+                           " --ImageReader.camera_model OPENCV --ImageReader.camera_params " + known_calibration +
+                           " --SiftExtraction.use_gpu 0"
                            " --SiftExtraction.num_threads 1 --SiftExtraction.max_num_features 2000"),
                     dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -350,6 +360,20 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
   // one thread) the calibrations disagree so much that one camera for all starts ten times or more above
   // the per-image start (1e6 to 1e24 against 1e3): a start from which no adjuster is expected to find the
   // same optimum, so those runs compare the per-image case only, and say so.
+  // The per-image case assumes the mapper calibrated every image: in some of its runs one or two images get
+  // a focal length hundreds of times the rendered 560 px with a k2 of -1e9 that undoes it (a narrow field of
+  // view the images cannot support). From there the cost falls without end along f -> inf, k2 -> -inf: on one
+  // such model both adjusters were still moving after 1000 (COLMAP) and 2673 (lmhls) iterations, 1 % apart,
+  // so the two stopping points say nothing about either adjuster. A focal length over ten times the
+  // rendered one marks such a calibration (that run's other four images: 1.45 to 1.52 times); those runs
+  // compare the shared cases only, and say so, and a run where neither kind can be compared is skipped.
+  std::vector<std::uint32_t> uncalibrated;
+  for (const auto& [id, c] : model.cameras)
+    if (!(c.params[0] < 10 * config.focal_px && c.params[1] < 10 * config.focal_px)) uncalibrated.push_back(id);
+  const bool per_image_calibrated = uncalibrated.empty();
+  if (!per_image_calibrated)
+    std::cerr << "the mapper left " << uncalibrated.size() << " image(s) uncalibrated (focal length over 10 x "
+              << config.focal_px << " px, camera " << uncalibrated.front() << "): the per-image case is not run\n";
   const double per_image_start = colmap_cost(model), shared_start = colmap_cost(shared);
   const bool one_camera_fits = shared_start <= 10 * per_image_start;
   if (!one_camera_fits)
@@ -361,9 +385,11 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
   const Run runs[] = {{dir + "/per_image", "", ""},
                       {dir + "/shared", "", ""},
                       {dir + "/shared", " --refine-principal-point 1", " --BundleAdjustment.refine_principal_point 1"}};
+  if (!per_image_calibrated && !one_camera_fits) GTEST_SKIP() << "the mapper's cameras admit no comparison in this run";
   int k = 0;
   for (const Run& run_case : runs) {
     if (run_case.input == dir + "/shared" && !one_camera_fits) continue;
+    if (run_case.input == dir + "/per_image" && !per_image_calibrated) continue;
     SCOPED_TRACE(run_case.input + run_case.lmhls_options);
     const std::string out_l = dir + "/lmhls_" + std::to_string(k), out_c = dir + "/colmap_" + std::to_string(k);
     ++k;
@@ -398,7 +424,12 @@ TEST_F(ColmapPipeline, OpencvCamerasAdjustedAsColmapWould) {
       }
     }
   }
-  fs::remove_all(dir);
+  // A failing run keeps its models (the mapper's result varies from run to run, so the failing input
+  // cannot be made again) for the adjusters to be rerun on them.
+  if (HasFailure())
+    std::cerr << "the models are kept in " << dir << "\n";
+  else
+    fs::remove_all(dir);
 }
 
 // --- databases verify must refuse, unchanged -------------------------------------------------------------
