@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "hls/sba/augment.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/jacobian.hpp"
@@ -118,13 +119,18 @@ int main(int argc, char** argv) {
       lmhls::device::DeviceOptions d;
       d.backend = lmhls::device::Backend::kCsim;
       lmhls::device::STileDevice<T> dev(d, {vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr, vis.term_y, vis.term_w});
+      // Both sides damp U (the top as it loads a row, the template path by augment_blocks first).
+      const lmhls::sba::Damping<T> damping{T(1e-3), lmhls::sba::DampingMode::kDiagonal, T(1e-6), T(1e30)};
+      std::vector<T> ustar(u.size());
       compare(std::string(dev.top().name) + ", 150 cameras (" + std::to_string(dev.calls()) + " calls)", runs,
               [&] {
+                lmhls::sba::augment_blocks<T, 256, 9>(vis.m, u.data(), damping.mu, damping.mode, damping.lo, damping.hi,
+                                                      ustar.data());
                 lmhls::sba::s_tile_engine<T, 256, 1 << 16, 1 << 14, 1 << 18>(
                     vis.m, vis.num_pairs(), vis.pair_cam.data(), vis.pair_ptr.data(), vis.term_y.data(),
-                    vis.term_w.data(), u.data(), y.data(), w.data(), s.data());
+                    vis.term_w.data(), ustar.data(), y.data(), w.data(), s.data());
               },
-              [&] { dev.run(u.data(), y.data(), w.data(), s.data()); });
+              [&] { dev.run(u.data(), damping, y.data(), w.data(), s.data()); });
     });
   }
   {
@@ -248,9 +254,16 @@ int main(int argc, char** argv) {
     lmhls::device::DeviceOptions d;
     d.backend = lmhls::device::Backend::kCsim;
     lmhls::device::VInverseDevice<T> dev(d, n);
+    // Both sides damp V (the top as it reads a block, the template path by augment_blocks first).
+    const lmhls::sba::Damping<T> damping{T(1e-3), lmhls::sba::DampingMode::kDiagonal, T(1e-6), T(1e30)};
+    std::vector<T> vstar(vs.size());
     compare(std::string(dev.top().name) + ", 300000 points (" + std::to_string(dev.calls()) + " calls)", runs,
-            [&] { lmhls::sba::v_inverse<T, 1 << 19>(n, vs.data(), vi.data()); },
-            [&] { dev.run(vs.data(), vi.data()); });
+            [&] {
+              lmhls::sba::augment_blocks<T, 1 << 19, 3>(n, vs.data(), damping.mu, damping.mode, damping.lo, damping.hi,
+                                                        vstar.data());
+              lmhls::sba::v_inverse<T, 1 << 19>(n, vstar.data(), vi.data());
+            },
+            [&] { dev.run(vs.data(), damping, vi.data()); });
   });
   return 0;
 }

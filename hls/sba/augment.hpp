@@ -12,6 +12,38 @@
 namespace lmhls {
 namespace sba {
 
+// The damping of one LM step as the host hands it to the tops that apply it (mu, mode, clamp [lo, hi]).
+template <class T>
+struct Damping {
+  T mu;
+  DampingMode mode;
+  T lo, hi;
+};
+
+// One damped diagonal entry, X*_dd from X_dd: the formula of both modes above, in one place for the host
+// path (augment_blocks) and the tops that damp the blocks they read (v_inverse_packed damps V, the packed
+// S-tile engine U; the augmentation has no top of its own and no pass over memory of its own). Its
+// multiplier and adder are bound to the fabric (BIND_OP impl=fabric, an implementation UG1399 lists for
+// fmul/dmul/fadd/dadd): the tops use them a few times per block (3 per point, 9 per camera row) where the
+// datapaths' DSP48 are all spoken for (the double design leaves 3 of the KC705's 840), so they take no
+// DSP48 of the part's budget. Their LUTs, like every top's, are not modeled.
+inline float damped_diagonal(float xd, float mu, DampingMode mode, float lo, float hi) {
+#pragma HLS INLINE
+  const float shift = mode == DampingMode::kAdditive ? mu : mu * hls_min(hls_max(xd, lo), hi);
+#pragma HLS BIND_OP variable=shift op=fmul impl=fabric
+  const float damped = xd + shift;
+#pragma HLS BIND_OP variable=damped op=fadd impl=fabric
+  return damped;
+}
+inline double damped_diagonal(double xd, double mu, DampingMode mode, double lo, double hi) {
+#pragma HLS INLINE
+  const double shift = mode == DampingMode::kAdditive ? mu : mu * hls_min(hls_max(xd, lo), hi);
+#pragma HLS BIND_OP variable=shift op=dmul impl=fabric
+  const double damped = xd + shift;
+#pragma HLS BIND_OP variable=damped op=dadd impl=fabric
+  return damped;
+}
+
 // count blocks of N x N (row-major) from `in` to `out`, damped.
 template <class T, int MaxBlocks, int N>
 SbaStatus augment_blocks(int count, const T in[MaxBlocks * N * N], T mu, DampingMode mode, T lo, T hi,
@@ -31,8 +63,7 @@ AugmentBlocks:
   AugmentDiagonal:
     for (int d = 0; d < N; ++d) {
 #pragma HLS UNROLL
-      const T xd = x[(N + 1) * d];
-      y[(N + 1) * d] = xd + (mode == DampingMode::kAdditive ? mu : mu * hls_min(hls_max(xd, lo), hi));
+      y[(N + 1) * d] = damped_diagonal(x[(N + 1) * d], mu, mode, lo, hi);
     }
   }
   return SbaStatus::kOk;

@@ -20,8 +20,9 @@
 //   scalar per clock it could not run at its II: it is not what the vendor tops synthesize.
 // - s_tile_engine_packed: the form the tops (hls/tops/sba_stile_*) synthesize. Every array is a stream of
 //   512-bit words (AxiWord512: 16 floats / 8 doubles), each block starting on a word; one m_axi bundle
-//   per stream. Pairs come row by row (all pairs (j, k) of camera j together): when the row changes, U*_j
-//   and camera j's Y blocks are loaded ONCE, in one sequential burst each, into on-chip buffers, and every
+//   per stream. Pairs come row by row (all pairs (j, k) of camera j together): when the row changes, U_j
+//   and camera j's Y blocks are loaded ONCE, in one sequential burst each, into on-chip buffers (U_j's
+//   diagonal damped there into U*_j: line 6 for the cameras, with no pass of its own), and every
 //   pair of the row reuses them (a Y_ij is needed by every pair (j, k) whose cameras share point i). Per
 //   term only the W_ik block (2 words in float, 4 in double) and an 8-byte index record arrive, which
 //   fits one word per clock at TermII >= 2 (float) / >= 4 (double). Finished tiles leave through their own
@@ -36,6 +37,7 @@
 #include "hls/common/accumulator.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/augment.hpp"
 #include "hls/sba/lane_schedules.hpp"
 #include "hls/sba/sba_layout.hpp"
 
@@ -179,7 +181,8 @@ STilePairs:
 // Packed form: records and word layout.
 
 // One listed pair, 256 bits. The pairs of camera j's row are consecutive; every pair of a row repeats the
-// row's Y range (observations y_begin .. y_begin + y_count - 1, camera j's CCS range).
+// row's Y range (observations y_begin .. y_begin + y_count - 1, camera j's CCS range) and whether its U tile
+// is damped.
 struct STilePair {
   int j;           // tile row camera
   int k;           // tile column camera, k >= j
@@ -187,8 +190,9 @@ struct STilePair {
   int term_end;
   int y_begin;     // first observation of camera j
   int y_count;     // observations of camera j (<= MaxRowObs)
-  int reserved0;   // padding to a power-of-two record (zero)
-  int reserved1;
+  int damp_u;      // 1: the row's U tile is camera j's U_j, damped into U*_j as the row loads; 0: a zero
+                   // tile, left as it is (a later chunk of a camera the host cut into chunks, s_tile_top.hpp)
+  int reserved;    // padding to a power-of-two record (zero)
 };
 
 // One term, 64 bits: the Y block is the row buffer's entry y (observation y_begin + y), the W block is
@@ -261,8 +265,8 @@ PackPairs:
     pr.term_end = pair_ptr[p + 1];
     pr.y_begin = cam_ptr[j];
     pr.y_count = cam_ptr[j + 1] - cam_ptr[j];
-    pr.reserved0 = 0;
-    pr.reserved1 = 0;
+    pr.damp_u = 1;
+    pr.reserved = 0;
     if (pr.y_count > MaxRowObs) return SbaStatus::kTooLarge;
   PackTerms:
     for (int t = pr.term_begin; t < pr.term_end; ++t) {
@@ -283,7 +287,8 @@ PackPairs:
 // Other template parameters as s_tile_engine.
 // @param pairs        num_pairs pair records, row by row (STilePair)
 // @param terms        term records (STileTerm), pair p's at pairs[p].term_begin .. term_end - 1
-// @param ustar        U*_j at words STileWords<T>::kTile * j ..
+// @param mu, mode, lo, hi   the LM damping (augment_blocks): U*_j is made from U_j here, as the row loads it
+// @param u            U_j, the undamped block (camera_blocks), at words STileWords<T>::kTile * j ..
 // @param y, w         Y_ij / W_ij of observation o at words STileWords<T>::kBlock * o ..
 // @param s            output: tile p at words STileWords<T>::kTile * p .. (padding lanes written as 0)
 // Returns kTooLarge (nothing written) if a size exceeds its maximum, kBadLayout (tiles undefined) if a
@@ -291,8 +296,8 @@ PackPairs:
 // the arrays).
 template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int MaxRowObs, class Fpu = Kintex7Fpu200<T>,
           int FoldWidth = kSTileFoldWidth, int TermII = 2>
-SbaStatus s_tile_engine_packed(int m, int num_pairs, const STilePair pairs[MaxPairs], const STileTerm terms[MaxTerms],
-                               const AxiWord512<T> ustar[MaxCameras * STileWords<T>::kTile],
+SbaStatus s_tile_engine_packed(int m, int num_pairs, T mu, DampingMode mode, T lo, T hi, const STilePair pairs[MaxPairs],
+                               const STileTerm terms[MaxTerms], const AxiWord512<T> u[MaxCameras * STileWords<T>::kTile],
                                const AxiWord512<T> y[MaxObs * STileWords<T>::kBlock],
                                const AxiWord512<T> w[MaxObs * STileWords<T>::kBlock],
                                AxiWord512<T> s[MaxPairs * STileWords<T>::kTile]) {
@@ -330,7 +335,7 @@ STilePackedCheck:
 #pragma HLS ARRAY_PARTITION variable=tile complete
   T ybuf[MaxRowObs][kWBlock];
 #pragma HLS ARRAY_PARTITION variable=ybuf complete dim=2
-  // U*'s shift register (below): cleared once, since every row's kTile words then overwrite all of it.
+  // U's shift register (below): cleared once, since every row's kTile words then overwrite all of it.
   T ushift[kTile * kLanes];
 #pragma HLS ARRAY_PARTITION variable=ushift complete
 STileClearUShift:
@@ -345,15 +350,15 @@ STilePackedPairs:
 #pragma HLS LOOP_TRIPCOUNT min=1 max=MaxPairs
     const STilePair pr = pbuf[p];
     if (pr.j != row) {
-      // New row: U*_j and camera j's Y blocks, one sequential burst each, one word per clock, every scalar
-      // written to a bank fixed at compile time (ubuf and ybuf's second index are register banks): U*'s
+      // New row: U_j and camera j's Y blocks, one sequential burst each, one word per clock, every scalar
+      // written to a bank fixed at compile time (ubuf and ybuf's second index are register banks): U's
       // words enter a shift register (a word shifts the earlier ones down by kLanes), so after kTile
       // words word q sits at q kLanes; Y is one block (kBlock words) per iteration of a loop pipelined at
       // II = kBlockWords, the word loop unrolled inside.
     STileLoadU:
       for (int q = 0; q < kTile; ++q) {
 #pragma HLS PIPELINE II=1
-        const AxiWord512<T> word = ustar[kTile * pr.j + q];
+        const AxiWord512<T> word = u[kTile * pr.j + q];
       STileLoadUShift:
         for (int i = 0; i < (kTile - 1) * kLanes; ++i) {
 #pragma HLS UNROLL
@@ -369,6 +374,15 @@ STilePackedPairs:
       for (int i = 0; i < kUBlock; ++i) {
 #pragma HLS UNROLL
         ubuf[i] = ushift[i];
+      }
+      // Line 6 for camera j: its 9 diagonal entries damped one per clock (one fabric multiplier and adder;
+      // the write's bank follows d, a decode outside every accumulation's feedback path).
+      if (pr.damp_u != 0) {
+      STileDampU:
+        for (int d = 0; d < kCnp; ++d) {
+#pragma HLS PIPELINE II=1
+          ubuf[(kCnp + 1) * d] = damped_diagonal(ushift[(kCnp + 1) * d], mu, mode, lo, hi);
+        }
       }
     STileLoadY:
       for (int b = 0; b < pr.y_count; ++b) {
@@ -424,14 +438,14 @@ STilePackedPairs:
 }
 
 // Words each packed stream moves, per the engine above (the cycle model and the tops' port declarations
-// use these): per term, one index record and one W block; per row, one U* tile and the row's Y blocks;
+// use these): per term, one index record and one W block; per row, one U tile and the row's Y blocks;
 // per pair, one pair record (read once, by the size check, into the on-chip copy) and one S tile.
 template <class T>
 struct STilePackedTraffic {
   static constexpr int kWWordsPerTerm = STileWords<T>::kBlock;
   static constexpr int kTermRecordsPerTerm = 1;
   static constexpr int kSWordsPerTile = STileWords<T>::kTile;
-  static constexpr int kUWordsPerRow = STileWords<T>::kTile;
+  static constexpr int kUWordsPerRow = STileWords<T>::kTile;  // U_j, damped on chip
   static constexpr int kYWordsPerObs = STileWords<T>::kBlock;
 };
 

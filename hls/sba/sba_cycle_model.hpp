@@ -2,7 +2,7 @@
 // from the kernels' schedules in this folder and the FPU table (hls/fpu/fpu_traits.hpp).
 //
 // Conventions (La, Lm, Ld, Ls = add, multiply, divide, square-root latencies of Fpu; L = accumulator lanes):
-// - Steps without a top (projection, Jacobian, augment) run one observation (or point, or block) per clock
+// - Steps without a top (projection, Jacobian) run one observation (or point, or block) per clock
 //   through a fully unrolled datapath: pipelined_loop_cycles(depth, 1, trip) with depth the longest
 //   operator chain of the datapath.
 // - Steps with a top are priced as the top's loops run (the *_packed_cost functions below): each loop
@@ -28,18 +28,19 @@
 //   jacobian          cameras 9ms, cam_ptr 4(m+1), obs_point 4nnz, A out 18nnz s, B out 6nnz s; points 3s (gather)
 //   camera_blocks     the packed top's streams (camera_blocks_packed, below)
 //   point_blocks      the packed top's streams (point_blocks_packed, below)
-//   augment           cameras: U in, U* out 81ms each | points: V in, V* out 9ns each
+//   augment           none of its own: the inverse top damps V as it reads it, the S-tile top U as it
+//                     loads a row (augment.hpp, damped_diagonal), each at its own step's price
 //   v_inverse         the packed top's streams (v_inverse_packed, below)
 //   y_blocks          the packed top's streams (y_blocks_packed, below)
 //   s_tiles           the packed engine's streams (s_tile_engine_packed, below)
 //   e_rhs             the packed top's streams (reduced_rhs_packed, below)
 //   s_solve           S tiles 81Ps, e 9ms, delta_a out 9ms; the dense (9m)^2 matrix stays on chip
 //   back_substitution the packed top's streams (back_substitution_packed, below)
-// The projection, the Jacobian, the augmentation and the solve are modeled as if each had a top of that
-// shape; only the camera blocks (hls/tops/sba_camblocks_*), the point blocks (sba_ptblocks_*), the inverses
-// (sba_vinv_*), the Y blocks (sba_yblocks_*), the S-tile engine (sba_stile_*), the right-hand side
-// (sba_erhs_*) and the back substitution (sba_backsub_*) have one, so only their figures describe code in
-// this repository.
+// The projection, the Jacobian and the solve are modeled as if each had a top of that shape; the camera
+// blocks (hls/tops/sba_camblocks_*), the point blocks (sba_ptblocks_*), the inverses with the points'
+// damping (sba_vinv_*), the Y blocks (sba_yblocks_*), the S-tile engine with the cameras' damping
+// (sba_stile_*), the right-hand side (sba_erhs_*) and the back substitution (sba_backsub_*) have one, so
+// only their figures describe code in this repository.
 #pragma once
 
 #include "hls/fpu/cycle_model.hpp"
@@ -224,6 +225,10 @@ struct SbaDepths {
   static constexpr long kGramTerm = Lm + La;  // M[r] M[c] + M[N+r] M[N+c]
   static constexpr long kW = Lm + La;
   static constexpr long kVInverse = (Lm + La) + (Lm + 2 * La) + Ld + Lm;  // cofactors, det, 1/det, scale
+  // One damped diagonal entry (damped_diagonal): the clamp's two compares, mu times it, the add. Its
+  // operators are the fabric's, whose latencies the FPU table's DSP48 ones stand for here: a depth, paid
+  // once per call or per row, not per block.
+  static constexpr long kDamp = 2 * Fpu::kCmpLatency + Lm + La;
   static constexpr long kY = Lm + 2 * La;
   static constexpr long kSTerm = Lm + 2 * La;          // 3-term product sum of a cell
   static constexpr long kRhsTerm = Lm + 2 * La;        // Y[r,:] . eps_b
@@ -316,12 +321,14 @@ StepCost s_tile_engine_cost(int m, const int* cam_ptr, int num_pairs, const int*
   StepCost c = zero_cost();
   long max_row = 0, max_call_pairs = 0;
   const long tail = Dp::La + FpuStructure<Fpu>::reduction_depth(lanes);
-  // A row load: U*_j, then the row's Y blocks.
+  // A row load: U_j, its 9 diagonal entries damped (STileDampU; every row is priced damped, a later
+  // chunk's row, which skips it, included), then the row's Y blocks.
   const auto load_row = [&](long nj) {
     max_row = nj > max_row ? nj : max_row;
     PhaseTraffic<Mem> tu, ty;
     tu.stream(wbytes * Wd::kTile);
     add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kTile), tu, mhz);
+    add_phase(c, pipelined_loop_cycles(Dp::kDamp, 1, kCnp), PhaseTraffic<Mem>(), mhz);
     ty.stream(wbytes * Wd::kBlock * nj);
     add_phase(c, pipelined_loop_cycles(lat + 1, 1, Wd::kBlock * nj), ty, mhz);
   };
@@ -458,8 +465,9 @@ StepCost back_substitution_packed_cost(int n, const int* point_ptr) {
 }
 
 // Cost of the packed inverses (v_inverse_packed): runs of kVInverseTopPoints points as the host cuts them, per
-// call of n_c points (Lat + kVInverse) + II (n_c - 1) (W = VInverseWords<T>, II = W::kII), with 64 W::kBlock
-// n_c bytes of V* in and of V*^-1 out. On chip: the m_axi ports' buffers only.
+// call of n_c points (Lat + kDamp + kVInverse) + II (n_c - 1) (W = VInverseWords<T>, II = W::kII: the damping
+// shares the loop), with 64 W::kBlock n_c bytes of V in and of V*^-1 out. On chip: the m_axi ports' buffers
+// only.
 template <class Fpu, class Mem>
 StepCost v_inverse_packed_cost(int n) {
   typedef typename FpuScalar<Fpu>::type T;
@@ -473,7 +481,8 @@ ModelVInverseCalls:
     const long np = n - first < kVInverseTopPoints ? n - first : kVInverseTopPoints;
     PhaseTraffic<Mem> t;
     t.stream(wbytes * Wd::kBlock * np), t.stream(wbytes * Wd::kBlock * np);
-    add_phase(c, pipelined_loop_cycles(Mem::kAxiLatency + SbaDepths<Fpu>::kVInverse, Wd::kII, np), t, mhz);
+    add_phase(c, pipelined_loop_cycles(Mem::kAxiLatency + SbaDepths<Fpu>::kDamp + SbaDepths<Fpu>::kVInverse, Wd::kII, np),
+              t, mhz);
   }
   // The buffers the tops' m_axi options imply (hls/tops/templates/sba_vinv.cpp.in): V* read 16 requests x
   // 16 beats, V*^-1 written 16 x 16.
@@ -832,13 +841,8 @@ ModelInitSteps:
   rep.cost[kStepJacobian] = jacobian_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.cost[kStepCameraBlocks] = camera_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.cost[kStepPointBlocks] = point_blocks_packed_cost<Fpu, Mem>(n, point_ptr);
-  {  // augment: cameras, then points
-    PhaseTraffic<Mem> tc, tp;
-    tc.stream(81 * m * s), tc.stream(81 * m * s);
-    add_phase(rep.cost[kStepAugment], pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, m), tc, mhz);
-    tp.stream(9 * n * s), tp.stream(9 * n * s);
-    add_phase(rep.cost[kStepAugment], pipelined_loop_cycles(Dp::La + Fpu::kCmpLatency + Dp::Lm, 1, n), tp, mhz);
-  }
+  // augment: no pass of its own (the inverses damp V, the S-tile engine U, priced in their steps).
+  rep.cost[kStepAugment] = zero_cost();
   rep.cost[kStepVInverse] = v_inverse_packed_cost<Fpu, Mem>(n);
   rep.cost[kStepY] = y_blocks_packed_cost<Fpu, Mem>(m, cam_ptr);
   rep.engine_cycles = 0;

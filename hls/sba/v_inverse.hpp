@@ -9,6 +9,7 @@
 #include "hls/common/hls_math.hpp"
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/augment.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -71,8 +72,11 @@ ApplyVInverse:
 //
 // A call takes a run of at most kVInverseTopPoints points (host/device/v_inverse_top.hpp cuts a problem into
 // such runs); nothing is on chip but the pipeline:
-//   vstar        V*_i, kBlock words per point, in point order
+//   v            V_i, the undamped block (point_blocks), kBlock words per point, in point order
 //   vinv         out: V*_i^-1, kBlock words per point (padding lanes 0)
+// The damping of line 6 happens here, on the three diagonal entries of each block as it arrives
+// (damped_diagonal, augment.hpp: mu, mode and the clamp [lo, hi] as the host's augment_blocks takes them),
+// so V* is never written or read back: the augmentation of the points costs no pass over memory.
 // Schedule: one pipelined loop over the call's points at II = kII (float 2, double 4). A block in and a
 // block out would allow kBlock, but the step streams 2 x 64 kBlock bytes per point from and to DDR3, which
 // at the model's sequential efficiency takes 2.9 clocks in float and 5.7 in double, so the loop shares each
@@ -92,10 +96,11 @@ struct VInverseWords {
 constexpr int kVInverseTopPoints = 262144;
 
 // @param n            points of this call (<= MaxPoints)
-// Returns kTooLarge (nothing written) if n exceeds MaxPoints, kSingular if a block's determinant is not
-// positive or not finite (its words are then 0, every other block's inverse is written), else kOk.
+// @param mu, mode, lo, hi   the LM damping (augment_blocks)
+// Returns kTooLarge (nothing written) if n exceeds MaxPoints, kSingular if a damped block's determinant is
+// not positive or not finite (its words are then 0, every other block's inverse is written), else kOk.
 template <class T, int MaxPoints>
-SbaStatus v_inverse_packed(int n, const AxiWord512<T> vstar[MaxPoints * VInverseWords<T>::kBlock],
+SbaStatus v_inverse_packed(int n, T mu, DampingMode mode, T lo, T hi, const AxiWord512<T> v_words[MaxPoints * VInverseWords<T>::kBlock],
                            AxiWord512<T> vinv[MaxPoints * VInverseWords<T>::kBlock]) {
   typedef VInverseWords<T> Wd;
   constexpr int kII = Wd::kII;  // pragma argument: a plain constexpr name (UG1399)
@@ -114,7 +119,12 @@ VInversePackedPoints:
 #pragma HLS UNROLL
       inv[e] = T(0);  // what a singular block's words hold
     }
-    unpack_words<T, kVBlock, Wd::kBlock>(vstar + static_cast<long>(Wd::kBlock) * i, v);
+    unpack_words<T, kVBlock, Wd::kBlock>(v_words + static_cast<long>(Wd::kBlock) * i, v);
+  VInversePackedDamp:
+    for (int d = 0; d < kPnp; ++d) {
+#pragma HLS UNROLL
+      v[(kPnp + 1) * d] = damped_diagonal(v[(kPnp + 1) * d], mu, mode, lo, hi);
+    }
     ok = invert_spd3(v, inv) && ok;
     pack_words<T, kVBlock, Wd::kBlock>(inv, vinv + static_cast<long>(Wd::kBlock) * i);
   }

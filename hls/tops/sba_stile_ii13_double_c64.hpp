@@ -26,15 +26,15 @@ constexpr int kFoldWidth = 9;
 // Words of the packed streams: a 9x3 block takes kBlockWords words, a 9x9 tile kTileWords.
 constexpr int kBlockWords = 4;
 constexpr int kTileWords = 11;
-constexpr int kUstarWords = kMaxCameras * kTileWords;
+constexpr int kUWords = kMaxCameras * kTileWords;
 constexpr int kYWords = kMaxObs * kBlockWords;
 constexpr int kSWords = kMaxPairs * kTileWords;
 // m_axi depth per port, in elements: one port per bundle, so each bundle's options (depth included) are
 // its port's, and callers (the testbench, a co-simulation) provide arrays at least that long.
 constexpr int kPairDepth = kMaxPairs;    // gmem_pair: pair records
 constexpr int kTermDepth = kMaxTerms;    // gmem_term: term records
-constexpr int kUstarDepth = kUstarWords; // gmem_ustar: U*_j, loaded when the row changes
-constexpr int kYDepth = kYWords;         // gmem_y: the row's Y blocks, loaded after U*_j
+constexpr int kUDepth = kUWords;         // gmem_u: U_j, loaded (and damped) when the row changes
+constexpr int kYDepth = kYWords;         // gmem_y: the row's Y blocks, loaded after U_j
 constexpr int kWDepth = kYWords;         // gmem_w: W blocks, one per term
 constexpr int kOutDepth = kSWords;       // gmem_out: S tiles
 // Port demand (docs/vitis_handoff.md, "Port demand"): per bundle its word width, and per pipelined loop
@@ -46,9 +46,9 @@ constexpr int kAxiII_gmem_pair_STilePackedCheck = 1;
 constexpr int kAxiBits_gmem_term = 64;
 constexpr int kAxiWords_gmem_term_STilePackedTerms = 1;
 constexpr int kAxiII_gmem_term_STilePackedTerms = kTermII;
-constexpr int kAxiBits_gmem_ustar = 512;
-constexpr int kAxiWords_gmem_ustar_STileLoadU = 1;
-constexpr int kAxiII_gmem_ustar_STileLoadU = 1;
+constexpr int kAxiBits_gmem_u = 512;
+constexpr int kAxiWords_gmem_u_STileLoadU = 1;
+constexpr int kAxiII_gmem_u_STileLoadU = 1;
 constexpr int kAxiBits_gmem_y = 512;
 constexpr int kAxiWords_gmem_y_STileLoadY = kBlockWords;
 constexpr int kAxiII_gmem_y_STileLoadY = kBlockWords;
@@ -62,7 +62,7 @@ constexpr int kAxiII_gmem_out_STileStore = 1;
 // one design of the tops holds in DDR at once (hw_model.fit.ddr_bytes; checked by scripts/check_hls_ports.py).
 constexpr long kDeviceBytes = kPairDepth * (kAxiBits_gmem_pair / 8L) +
                                kTermDepth * (kAxiBits_gmem_term / 8L) +
-                               kUstarDepth * (kAxiBits_gmem_ustar / 8L) +
+                               kUDepth * (kAxiBits_gmem_u / 8L) +
                                kYDepth * (kAxiBits_gmem_y / 8L) +
                                kWDepth * (kAxiBits_gmem_w / 8L) +
                                kOutDepth * (kAxiBits_gmem_out / 8L);
@@ -70,11 +70,13 @@ constexpr long kDeviceBytes = kPairDepth * (kAxiBits_gmem_pair / 8L) +
 }  // namespace tops
 }  // namespace lmhls
 
+// mu, damping, lo, hi: the LM damping the engine adds to U_j's diagonal as it loads the row (hls/sba/augment.hpp:
+// damping 0 is the seed's additive mu, any other value Marquardt's mu clamp(U_dd, lo, hi)).
 // Returns the SbaStatus as int (0 ok, 1 a size exceeds a maximum above, 4 a record contradicts the layout).
-extern "C" int sba_stile_ii13_double_c64(int m, int num_pairs,
+extern "C" int sba_stile_ii13_double_c64(int m, int num_pairs, double mu, int damping, double lo, double hi,
     const lmhls::sba::STilePair pairs[lmhls::tops::sba_stile_ii13_double_c64_config::kPairDepth],
     const lmhls::sba::STileTerm terms[lmhls::tops::sba_stile_ii13_double_c64_config::kTermDepth],
-    const lmhls::AxiWord512<double> ustar[lmhls::tops::sba_stile_ii13_double_c64_config::kUstarDepth],
+    const lmhls::AxiWord512<double> u[lmhls::tops::sba_stile_ii13_double_c64_config::kUDepth],
     const lmhls::AxiWord512<double> y[lmhls::tops::sba_stile_ii13_double_c64_config::kYDepth],
     const lmhls::AxiWord512<double> w[lmhls::tops::sba_stile_ii13_double_c64_config::kWDepth],
     lmhls::AxiWord512<double> s[lmhls::tops::sba_stile_ii13_double_c64_config::kOutDepth]);

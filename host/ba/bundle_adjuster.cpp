@@ -404,13 +404,17 @@ class Adjuster {
     // and the shrinking radius ends the run (status "failed").
     const T lo = T(opt_.min_diagonal);
     const T hi = T(sizeof(T) == sizeof(float) ? std::min(opt_.max_diagonal, 1e30) : opt_.max_diagonal);
+    // Line 6 on the host, for the blocks no top damps: the inverse top damps V as it reads it, the S-tile top
+    // U as it loads a row (augment.hpp, damped_diagonal), so on the tops neither U* nor V* is formed here.
+    const sba::Damping<T> damping{mu, opt_.damping, lo, hi};
+    const bool u_on_top = s_tiles_on_top_ && tiles_;
     timed(sba::kStepAugment, [&] {
-      sba::augment_blocks<T, Mx<C>::kCameras, C>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
-      sba::augment_blocks<T, Mx<C>::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
+      if (!u_on_top) sba::augment_blocks<T, Mx<C>::kCameras, C>(m, U_.data(), mu, opt_.damping, lo, hi, Us_.data());
+      if (!v_inverse_on_top_) sba::augment_blocks<T, Mx<C>::kPoints, 3>(n, V_.data(), mu, opt_.damping, lo, hi, Vs_.data());
     });
     bool ok = true;
     timed(sba::kStepVInverse, [&] {
-      ok = v_inverse_on_top_ ? v_inverse_on_top_->run(Vs_.data(), Vi_.data())
+      ok = v_inverse_on_top_ ? v_inverse_on_top_->run(V_.data(), damping, Vi_.data())
                              : sba::v_inverse<T, Mx<C>::kPoints>(n, Vs_.data(), Vi_.data()) == sba::SbaStatus::kOk;
     });
     if (!ok) return false;
@@ -445,7 +449,7 @@ class Adjuster {
     });
     timed(sba::kStepSTiles, [&] {
       if (s_tiles_on_top_)
-        s_tiles_on_top_->run(Us_.data(), Y_.data(), W_.data(), S_.data());
+        s_tiles_on_top_->run(U_.data(), damping, Y_.data(), W_.data(), S_.data());
       else if (pool_->threads() > 1)
         parallel_s_tiles<T, C>(vis_, *pool_, Us_.data(), Y_.data(), W_.data(), S_.data());
       else

@@ -12,8 +12,8 @@ namespace {
 
 // The signature every S-tile top shares (hls/tops/templates/sba_stile.hpp.in), its arrays as pointers.
 template <class T>
-using STileTopFunction = int (*)(int, int, const sba::STilePair*, const sba::STileTerm*, const AxiWord512<T>*,
-                                 const AxiWord512<T>*, const AxiWord512<T>*, AxiWord512<T>*);
+using STileTopFunction = int (*)(int, int, T, int, T, T, const sba::STilePair*, const sba::STileTerm*,
+                                 const AxiWord512<T>*, const AxiWord512<T>*, const AxiWord512<T>*, AxiWord512<T>*);
 
 using STileTops = TopTable<STileTop, STileTopFunction>;
 
@@ -57,7 +57,7 @@ std::vector<STileCallPlan> plan_calls(const STileTop& top, const STileLayout& L,
   auto flush = [&] {
     if (call.pairs.empty()) return;
     for (int o : call.w_obs) w_local[static_cast<std::size_t>(o)] = -1;
-    call.local_cameras = static_cast<int>(call.row_ustar.size()) + 1;  // + the id of every k != j
+    call.local_cameras = static_cast<int>(call.row_u.size()) + 1;  // + the id of every k != j
     plan.push_back(std::move(call));
     call = STileCallPlan();
     row_j = row_c = -1;
@@ -74,13 +74,13 @@ std::vector<STileCallPlan> plan_calls(const STileTop& top, const STileLayout& L,
     for (int t : terms)
       if (w_local[static_cast<std::size_t>(L.term_w[static_cast<std::size_t>(t)])] < 0) ++new_w;
     const int nt = static_cast<int>(terms.size());
-    const bool fits = static_cast<int>(call.row_ustar.size()) + (new_row ? 1 : 0) <= top.max_cameras - 1 &&
+    const bool fits = static_cast<int>(call.row_u.size()) + (new_row ? 1 : 0) <= top.max_cameras - 1 &&
                       static_cast<int>(call.pairs.size()) + 1 <= top.max_pairs &&
                       call_terms + nt <= top.max_terms && call_y + (new_row ? cy_count : 0) <= top.max_obs &&
                       static_cast<int>(call.w_obs.size()) + new_w <= top.max_obs;
     if (!fits) flush();  // one record alone always fits: its row chunk and its terms within R <= MaxObs
     if (row_j != j || row_c != c) {
-      call.row_ustar.push_back(c == 0 ? j : -1);
+      call.row_u.push_back(c == 0 ? j : -1);
       row_j = j;
       row_c = c;
       row_y_begin = call_y;
@@ -88,7 +88,7 @@ std::vector<STileCallPlan> plan_calls(const STileTop& top, const STileLayout& L,
       if (keep_blocks)
         for (int o = cy0; o < cy0 + cy_count; ++o) call.y_obs.push_back(o);
     }
-    const int j_local = static_cast<int>(call.row_ustar.size()) - 1;
+    const int j_local = static_cast<int>(call.row_u.size()) - 1;
     sba::STilePair rec{};
     rec.j = j_local;
     rec.k = k == j ? j_local : -1;  // off-diagonal: set to the call's extra id when the call is complete
@@ -97,6 +97,7 @@ std::vector<STileCallPlan> plan_calls(const STileTop& top, const STileLayout& L,
     call_terms += nt;
     rec.y_begin = row_y_begin;
     rec.y_count = cy_count;
+    rec.damp_u = c == 0 ? 1 : 0;  // the first chunk carries U_j, a later one a zero tile
     for (int t : terms) {
       const int wo = L.term_w[static_cast<std::size_t>(t)];
       int& local = w_local[static_cast<std::size_t>(wo)];
@@ -154,7 +155,7 @@ STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& lay
     : options_(options), top_(s_tile_top_for(sizeof(T) == 4)), plan_(plan_s_tile_calls(top_, layout)),
       num_pairs_(static_cast<int>(layout.pair_cam.size() / 2)) {
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
-  ustar_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.row_ustar.size(); }) * kTile);
+  u_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.row_u.size(); }) * kTile);
   y_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.y_obs.size(); }) * kBlock);
   w_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.w_obs.size(); }) * kBlock);
   const std::size_t calls_pairs = largest_call(plan_, [](const STileCallPlan& c) { return c.pairs.size(); });
@@ -164,25 +165,25 @@ STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& lay
   for (const STileCallPlan& c : plan_) {
     const long word = sizeof(AxiWord512<T>);
     bytes_.to_device += static_cast<long>(c.pairs.size() * sizeof(sba::STilePair) + c.terms.size() * sizeof(sba::STileTerm)) +
-                        word * (static_cast<long>(c.row_ustar.size()) * kTile +
+                        word * (static_cast<long>(c.row_u.size()) * kTile +
                                 static_cast<long>(c.y_obs.size() + c.w_obs.size()) * kBlock);
     bytes_.from_device += word * static_cast<long>(c.pairs.size()) * kTile;
   }
 }
 
 template <class T>
-void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
+void STileDevice<T>::run(const T* u, const sba::Damping<T>& damping, const T* y, const T* w, T* s) {
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
   std::fill(s, s + sba::kUBlock * static_cast<long>(num_pairs_), T(0));  // the records' tiles add into it
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const STileCallPlan& call = plan_[c];
-    const int rows = static_cast<int>(call.row_ustar.size());
+    const int rows = static_cast<int>(call.row_u.size());
     for (int r = 0; r < rows; ++r) {
-      AxiWord512<T>* dst = &ustar_[static_cast<std::size_t>(kTile) * r];
-      if (call.row_ustar[r] >= 0)
-        sba::pack_blocks<T, sba::kUBlock, 1>(1, ustar + sba::kUBlock * static_cast<long>(call.row_ustar[r]), dst);
+      AxiWord512<T>* dst = &u_[static_cast<std::size_t>(kTile) * r];
+      if (call.row_u[r] >= 0)
+        sba::pack_blocks<T, sba::kUBlock, 1>(1, u + sba::kUBlock * static_cast<long>(call.row_u[r]), dst);
       else
-        std::fill(dst, dst + kTile, AxiWord512<T>{});  // a later chunk of a row: its tiles carry no U*
+        std::fill(dst, dst + kTile, AxiWord512<T>{});  // a later chunk of a row: its tiles carry no U (damp_u 0)
     }
     for (std::size_t b = 0; b < call.y_obs.size(); ++b)
       sba::pack_blocks<T, sba::kWBlock, 1>(1, y + sba::kWBlock * static_cast<long>(call.y_obs[b]), &y_[kBlock * b]);
@@ -191,21 +192,27 @@ void STileDevice<T>::run(const T* ustar, const T* y, const T* w, T* s) {
     std::copy(call.pairs.begin(), call.pairs.end(), pairs_.begin());
     std::copy(call.terms.begin(), call.terms.end(), terms_.begin());
     int m = call.local_cameras, num_pairs = static_cast<int>(call.pairs.size());
+    T mu = damping.mu, lo = damping.lo, hi = damping.hi;
+    int mode = static_cast<int>(damping.mode);
     const std::size_t word = sizeof(AxiWord512<T>);
     using K = TopArg::Kind;
     TopCall tc{top_.name,
                {{K::kScalar, "m", &m, sizeof m},
                 {K::kScalar, "num_pairs", &num_pairs, sizeof num_pairs},
+                {K::kScalar, "mu", &mu, sizeof mu},
+                {K::kScalar, "damping", &mode, sizeof mode},
+                {K::kScalar, "lo", &lo, sizeof lo},
+                {K::kScalar, "hi", &hi, sizeof hi},
                 {K::kIn, "pairs", pairs_.data(), call.pairs.size() * sizeof(sba::STilePair)},
                 {K::kIn, "terms", terms_.data(), call.terms.size() * sizeof(sba::STileTerm)},
-                {K::kIn, "ustar", ustar_.data(), word * kTile * static_cast<std::size_t>(rows)},
+                {K::kIn, "u", u_.data(), word * kTile * static_cast<std::size_t>(rows)},
                 {K::kIn, "y", y_.data(), word * kBlock * call.y_obs.size()},
                 {K::kIn, "w", w_.data(), word * kBlock * call.w_obs.size()},
                 {K::kOut, "s", s_.data(), word * kTile * call.pairs.size()}},
                0};
     run_top_call(options_, tc, [&] {
       return s_tile_table().csim_entry<T>(top_.name, "S-tile")(
-          m, num_pairs, pairs_.data(), terms_.data(), ustar_.data(), y_.data(), w_.data(), s_.data());
+          m, num_pairs, mu, mode, lo, hi, pairs_.data(), terms_.data(), u_.data(), y_.data(), w_.data(), s_.data());
     });
     require_ok_status(tc, c, static_cast<int>(plan_.size()));
     T tile[sba::kUBlock];

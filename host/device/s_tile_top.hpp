@@ -1,6 +1,6 @@
 // The S-tile engine (Algorithm 1, line 10) through a shipped top: the host side of hls/tops/sba_stile_*.
 //
-// A top holds at most MaxCameras U* tiles, MaxObs Y and W blocks, MaxPairs pairs and MaxTerms terms; a
+// A top holds at most MaxCameras U tiles (it damps them into U*: line 6 for the cameras), MaxObs Y and W blocks, MaxPairs pairs and MaxTerms terms; a
 // bundle-adjustment problem of thousands of cameras needs many calls. Tiles are independent (S_jk needs
 // U*_j, camera j's Y blocks and the W blocks of the terms of (j, k)), so the pair list is cut into runs of
 // consecutive pairs, each run renumbered into the top's index space:
@@ -13,7 +13,7 @@
 // MaxRowObs (the on-chip Y row buffer) is cut into chunks of at most MaxRowObs consecutive observations,
 // each a local row of its own: its pairs' terms are split by the chunk their Y block falls in, so a pair
 // becomes one record per chunk, S_jk = U*_jk - sum over chunks of the chunk's sum; the first chunk's row
-// carries U*_j, a later chunk's a zero tile, and the host adds the records' tiles into S_jk. Rows are
+// carries U_j (damp_u 1), a later chunk's a zero tile the engine leaves undamped (damp_u 0), and the host adds the records' tiles into S_jk. Rows are
 // planned chunk by chunk (every pair of the row in chunk 0, then in chunk 1, ...), so a chunk's Y blocks
 // are loaded once per call. The plan depends on the visibility only, so it is made once per problem;
 // each LM step then packs, calls and unpacks.
@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/augment.hpp"
 #include "hls/sba/s_tile_engine.hpp"
 #include "host/device/backend.hpp"
 #include "host/device/top_call.hpp"
@@ -52,7 +53,7 @@ struct STileLayout {
 // it, unless its row camera has more observations than the row buffer holds).
 struct STileCallPlan {
   int local_cameras = 0;
-  std::vector<int> row_ustar;   // per local row r: the global camera whose U* it carries, -1 for none
+  std::vector<int> row_u;       // per local row r: the global camera whose U it carries, -1 for none
   std::vector<int> y_obs;       // global observation of local Y block b
   std::vector<int> w_obs;       // global observation of local W block b
   std::vector<int> pair_of;     // per record: its pair of the problem
@@ -72,16 +73,16 @@ class STileDevice {
  public:
   STileDevice(const DeviceOptions& options, const STileLayout& layout);
 
-  // S (81 per pair, in pair order) from U* (81 per camera), Y and W (27 per observation), flat as the
-  // host's kernels hold them.
-  void run(const T* ustar, const T* y, const T* w, T* s);
+  // S (81 per pair, in pair order) from U (81 per camera, undamped: the top damps it by `damping`), Y and W
+  // (27 per observation), flat as the host's kernels hold them.
+  void run(const T* u, const sba::Damping<T>& damping, const T* y, const T* w, T* s);
 
   const STileTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
-  std::size_t host_buffer_bytes() const { return buffer_bytes(ustar_, y_, w_, s_, pairs_, terms_); }
+  std::size_t host_buffer_bytes() const { return buffer_bytes(u_, y_, w_, s_, pairs_, terms_); }
 
  private:
   DeviceOptions options_;
@@ -89,7 +90,7 @@ class STileDevice {
   std::vector<STileCallPlan> plan_;
   int num_pairs_;
   // Argument buffers at the plan's largest call, reused by every call.
-  std::vector<AxiWord512<T>> ustar_, y_, w_, s_;
+  std::vector<AxiWord512<T>> u_, y_, w_, s_;
   std::vector<sba::STilePair> pairs_;
   std::vector<sba::STileTerm> terms_;
   TransferBytes bytes_;

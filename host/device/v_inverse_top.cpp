@@ -13,7 +13,7 @@ namespace {
 
 // The signature every inverse top shares (hls/tops/templates/sba_vinv.hpp.in), its arrays as pointers.
 template <class T>
-using VInverseTopFunction = int (*)(int, const AxiWord512<T>*, AxiWord512<T>*);
+using VInverseTopFunction = int (*)(int, T, int, T, T, const AxiWord512<T>*, AxiWord512<T>*);
 
 using VInverseTops = TopTable<VInverseTop, VInverseTopFunction>;
 
@@ -50,20 +50,28 @@ VInverseDevice<T>::VInverseDevice(const DeviceOptions& options, int points)
 }
 
 template <class T>
-bool VInverseDevice<T>::run(const T* vstar, T* vinv) {
+bool VInverseDevice<T>::run(const T* v, const sba::Damping<T>& damping, T* vinv) {
   typedef sba::VInverseWords<T> Wd;
   bool ok = true;
   for (int first = 0, c = 0; first < n_; first += top_.max_points, ++c) {
     int n = std::min(top_.max_points, n_ - first);
-    sba::pack_blocks<T, sba::kVBlock, 1>(n, vstar + sba::kVBlock * static_cast<long>(first), in_.data());
+    sba::pack_blocks<T, sba::kVBlock, 1>(n, v + sba::kVBlock * static_cast<long>(first), in_.data());
+    T mu = damping.mu, lo = damping.lo, hi = damping.hi;
+    int mode = static_cast<int>(damping.mode);
     const std::size_t bytes = sizeof(AxiWord512<T>) * Wd::kBlock * static_cast<std::size_t>(n);
     using K = TopArg::Kind;
     TopCall tc{top_.name,
-               {{K::kScalar, "n", &n, sizeof n}, {K::kIn, "vstar", in_.data(), bytes}, {K::kOut, "vinv", out_.data(), bytes}},
+               {{K::kScalar, "n", &n, sizeof n},
+                {K::kScalar, "mu", &mu, sizeof mu},
+                {K::kScalar, "damping", &mode, sizeof mode},
+                {K::kScalar, "lo", &lo, sizeof lo},
+                {K::kScalar, "hi", &hi, sizeof hi},
+                {K::kIn, "v", in_.data(), bytes},
+                {K::kOut, "vinv", out_.data(), bytes}},
                0};
     run_top_call(options_, tc, [&] {
       return v_inverse_table().csim_entry<T>(top_.name, "inverse")(
-          n, in_.data(), out_.data());
+          n, mu, mode, lo, hi, in_.data(), out_.data());
     });
     if (tc.status == static_cast<int>(sba::SbaStatus::kSingular))
       ok = false;

@@ -2,8 +2,8 @@
 // hls/tops/sba_vinv_*.
 //
 // A top holds at most MaxPoints points per call; the points of a problem are cut into runs of that many
-// (the cut the cycle model prices, v_inverse_packed_cost). Per call the host packs V* of the run's points
-// and unpacks V*^-1. A block that is not positive definite is not a device failure: the run reports it as
+// (the cut the cycle model prices, v_inverse_packed_cost). Per call the host packs V of the run's points
+// (undamped: the top damps them, line 6 for the points) and unpacks V*^-1. A block that is not positive definite is not a device failure: the run reports it as
 // the template does (run returns false), and the adjuster rejects the step.
 #pragma once
 
@@ -32,9 +32,9 @@ class VInverseDevice {
  public:
   VInverseDevice(const DeviceOptions& options, int points);
 
-  // V*^-1 (9 per point) from V* (9 per point), flat as the host's kernels hold them; false when a block is
-  // not positive definite (its inverse is then 0).
-  bool run(const T* vstar, T* vinv);
+  // V*^-1 (9 per point) from V (9 per point, undamped: the top damps it by `damping`), flat as the host's
+  // kernels hold them; false when a damped block is not positive definite (its inverse is then 0).
+  bool run(const T* v, const sba::Damping<T>& damping, T* vinv);
 
   const VInverseTop& top() const { return top_; }
   int calls() const { return calls_; }

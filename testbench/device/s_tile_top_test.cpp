@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "hls/fpu/fpu_traits.hpp"
+#include "hls/sba/augment.hpp"
 #include "hls/sba/back_substitution.hpp"
 #include "hls/sba/gradients.hpp"
 #include "hls/sba/normal_blocks.hpp"
@@ -81,11 +82,29 @@ void expect_problem_sized(const Device& dev, std::size_t words, std::size_t byte
   EXPECT_GT(dev.host_buffer_bytes(), 0u);
 }
 
+// The damping the tops apply (line 6) as the host's augment_blocks applies it, in both modes: the clamp
+// [0.25, 0.75] inside the blocks' [-1, 1) diagonals, so entries are raised, kept and lowered.
+template <class T>
+sba::Damping<T> test_damping(sba::DampingMode mode) {
+  return sba::Damping<T>{T(0.375), mode, T(0.25), T(0.75)};
+}
+template <class T, int N>
+std::vector<T> damped(const std::vector<T>& blocks_in, const sba::Damping<T>& d) {
+  std::vector<T> out(blocks_in.size());
+  constexpr int kMax = 1 << 20;
+  EXPECT_EQ((sba::augment_blocks<T, kMax, N>(static_cast<int>(blocks_in.size() / (N * N)), blocks_in.data(), d.mu, d.mode,
+                                              d.lo, d.hi, out.data())),
+            sba::SbaStatus::kOk);
+  return out;
+}
+
 template <class T, int TermII>
-void expect_tiles_equal_flat_engine() {
+void expect_tiles_equal_flat_engine(sba::DampingMode mode) {
   const ba::BalProblem p = banded(150, 3000, 4);
   const ba::Visibility v = ba::build_visibility(p);
-  const std::vector<T> ustar = blocks<T>(81 * static_cast<std::size_t>(v.m), 1);
+  const std::vector<T> u = blocks<T>(81 * static_cast<std::size_t>(v.m), 1);
+  const sba::Damping<T> damping = test_damping<T>(mode);
+  const std::vector<T> ustar = damped<T, 9>(u, damping);
   const std::vector<T> y = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 2), w = blocks<T>(27 * static_cast<std::size_t>(v.nnz), 3);
   std::vector<T> flat(81 * static_cast<std::size_t>(v.num_pairs())), on_top(flat.size(), T(-7));
   constexpr int kCams = 256, kObs = 1 << 16, kPairs = 1 << 14, kTerms = 1 << 18;
@@ -105,12 +124,19 @@ void expect_tiles_equal_flat_engine() {
   expect_problem_sized(dev, Wd::kTile * (std::size_t(v.m) + v.num_pairs()) + 2 * Wd::kBlock * std::size_t(v.nnz),
                        v.num_pairs() * sizeof(sba::STilePair) + v.num_terms() * sizeof(sba::STileTerm));
   EXPECT_GE(dev.calls(), 3) << "150 cameras need several calls of a 64-camera top";
-  dev.run(ustar.data(), y.data(), w.data(), on_top.data());
+  dev.run(u.data(), damping, y.data(), w.data(), on_top.data());
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "tile " << e / 81 << " cell " << e % 81;
 }
 
-TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<float, 4>(); }
-TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) { expect_tiles_equal_flat_engine<double, 13>(); }
+// The top damps U as it loads each row: its tiles equal the flat engine's on the host-damped U*, to the bit.
+TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) {
+  for (const sba::DampingMode mode : {sba::DampingMode::kDiagonal, sba::DampingMode::kAdditive})
+    expect_tiles_equal_flat_engine<float, 4>(mode);
+}
+TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) {
+  for (const sba::DampingMode mode : {sba::DampingMode::kDiagonal, sba::DampingMode::kAdditive})
+    expect_tiles_equal_flat_engine<double, 13>(mode);
+}
 
 // The plan against small maxima, so that every limit cuts (and "chunks" a row buffer smaller than some
 // cameras' observations): every term of every pair in exactly one record of that pair, in a chunk of its
@@ -139,8 +165,9 @@ TEST(DeviceSTile, PlanKeepsEveryCallWithinTheMaxima) {
         ASSERT_GE(r.j, 0);
         ASSERT_LT(r.j, c.local_cameras - 1);
         EXPECT_LE(r.y_count, top.max_row_obs);
-        const int carried = c.row_ustar[static_cast<std::size_t>(r.j)];
-        EXPECT_TRUE(carried == j || carried == -1) << "a row carries its camera's U* or, past chunk 0, none";
+        const int carried = c.row_u[static_cast<std::size_t>(r.j)];
+        EXPECT_TRUE(carried == j || carried == -1) << "a row carries its camera's U or, past chunk 0, none";
+        EXPECT_EQ(r.damp_u, carried == j ? 1 : 0) << "only a row that carries U damps it";
         EXPECT_EQ(r.j == r.k, j == k);
         EXPECT_LT(r.k, c.local_cameras);
         for (int t = r.term_begin; t < r.term_end; ++t) {
@@ -186,14 +213,17 @@ void expect_chunked_rows_equal_flat_engine() {
   EXPECT_GT(chunks, 1);
   EXPECT_EQ(records, 3u * chunks) << "three pairs, each in every chunk of its row";
   const std::vector<T> u = blocks<T>(81 * 2, 41), y = blocks<T>(27 * 2 * n, 42), w = blocks<T>(27 * 2 * n, 43);
+  // Damped as the top damps (a later chunk's zero tile must stay zero: damped, its diagonal would gain mu lo).
+  const sba::Damping<T> damping = test_damping<T>(sba::DampingMode::kDiagonal);
+  const std::vector<T> ustar = damped<T, 9>(u, damping);
   std::vector<T> flat(81 * 3), on_top(81 * 3, T(-7));
   ASSERT_EQ((sba::s_tile_engine<T, 4, 1 << 13, 8, 1 << 14>(2, 3, pair_cam.data(), pair_ptr.data(), term_y.data(),
-                                                            term_w.data(), u.data(), y.data(), w.data(), flat.data())),
+                                                            term_w.data(), ustar.data(), y.data(), w.data(), flat.data())),
             sba::SbaStatus::kOk);
   DeviceOptions o;
   o.backend = Backend::kCsim;
   STileDevice<T> dev(o, layout);
-  dev.run(u.data(), y.data(), w.data(), on_top.data());
+  dev.run(u.data(), damping, y.data(), w.data(), on_top.data());
   const double unit = std::ldexp(1.0, -std::numeric_limits<T>::digits);
   for (int p = 0; p < 3; ++p)
     for (int r = 0; r < 9; ++r)
@@ -318,29 +348,39 @@ void expect_point_blocks_equal_flat_kernels() {
   for (std::size_t e = 0; e < eb.size(); ++e) ASSERT_EQ(eb[e], te[e]) << "eps_b of point " << e / 3;
 }
 
-// The inverses of more points than one call holds (300000 > 262144: 2 calls) equal the flat kernel's to
-// the bit; a singular block makes run() report it, as the template's status does, without failing.
+// The inverses of more points than one call holds (300000 > 262144: 2 calls), damped by the top as it reads
+// V, equal the flat kernel's on the host-damped V* to the bit, in both damping modes; a block that is not
+// positive definite after the damping makes run() report it, as the template's status does, without failing.
 template <class T>
-void expect_v_inverse_equal_flat_kernel() {
+void expect_v_inverse_equal_flat_kernel(sba::DampingMode mode) {
   const int n = 300000;
   std::vector<T> v = blocks<T>(9 * static_cast<std::size_t>(n), 13);
   for (int i = 0; i < n; ++i)  // diagonally dominant: SPD
     for (int d = 0; d < 3; ++d) v[9 * static_cast<std::size_t>(i) + 4 * d] += T(4);
+  const sba::Damping<T> damping = test_damping<T>(mode);
+  const std::vector<T> vstar = damped<T, 3>(v, damping);
   std::vector<T> flat(v.size()), on_top(v.size(), T(-7));
   constexpr int kPoints = 1 << 19;
-  ASSERT_EQ((sba::v_inverse<T, kPoints>(n, v.data(), flat.data())), sba::SbaStatus::kOk);
+  ASSERT_EQ((sba::v_inverse<T, kPoints>(n, vstar.data(), flat.data())), sba::SbaStatus::kOk);
   DeviceOptions o;
   o.backend = Backend::kCsim;
   VInverseDevice<T> dev(o, n);
   EXPECT_EQ(dev.calls(), 2) << "300000 points in calls of at most 262144";
-  EXPECT_TRUE(dev.run(v.data(), on_top.data()));
+  EXPECT_TRUE(dev.run(v.data(), damping, on_top.data()));
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "point " << e / 9;
-  for (int e = 0; e < 9; ++e) v[9 * 270000 + e] = T(0);
-  EXPECT_FALSE(dev.run(v.data(), on_top.data())) << "a singular block in the second call";
+  // -10 I stays negative definite under either damping here (it adds at most 0.375 to the diagonal).
+  for (int e = 0; e < 9; ++e) v[9 * 270000 + e] = e % 4 == 0 ? T(-10) : T(0);
+  EXPECT_FALSE(dev.run(v.data(), damping, on_top.data())) << "a block not positive definite in the second call";
 }
 
-TEST(DeviceVInverse, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) { expect_v_inverse_equal_flat_kernel<float>(); }
-TEST(DeviceVInverse, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_v_inverse_equal_flat_kernel<double>(); }
+TEST(DeviceVInverse, CallsOfTheFloatTopEqualTheFlatKernelBitForBit) {
+  for (const sba::DampingMode mode : {sba::DampingMode::kDiagonal, sba::DampingMode::kAdditive})
+    expect_v_inverse_equal_flat_kernel<float>(mode);
+}
+TEST(DeviceVInverse, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) {
+  for (const sba::DampingMode mode : {sba::DampingMode::kDiagonal, sba::DampingMode::kAdditive})
+    expect_v_inverse_equal_flat_kernel<double>(mode);
+}
 
 // The Y blocks of the same problem, in the same 2 camera runs, equal the flat kernel's to the bit.
 template <class T>

@@ -6,15 +6,16 @@
 //
 // Golden data (data/golden/<top>/, written by lmhls_handoff_golden):
 //   input.txt     a small synthetic visibility pattern in the layout of hls/sba/sba_layout.hpp: m, the
-//                 pair list (pair_cam, pair_ptr, term_y, term_w), U* (m 9x9 blocks), Y and W (9x3 per
-//                 observation). It has a camera pair with no common point (so no tile), points seen by
-//                 exactly two cameras, and all values exactly representable in float.
+//                 pair list (pair_cam, pair_ptr, term_y, term_w), the damping (mu, damping, lo, hi), U (m
+//                 9x9 blocks, undamped: the engine damps them), Y and W (9x3 per observation). It has a
+//                 camera pair with no common point (so no tile), points seen by exactly two cameras, and
+//                 all values, U* = U damped included, exactly representable in float.
 //   expected.txt  s_ref: S_jk = delta_jk U*_j - sum_{i in P_j cap P_k} Y_ij W_ik^T per listed pair, summed
 //                 in long double (unit roundoff 2^-64, far below either precision of the tops).
 //
 // Tolerance, per entry (r, c) of tile p with K_p terms, u = unit roundoff of the top's scalar: the engine
 // forms each term's 3-product dot (3 roundings), adds it to one of L lane sums (at most K_p additions),
-// folds the lanes (ceil(log2 L) <= 3 for L <= 8) and subtracts from U* (1). The standard bound for a
+// folds the lanes (ceil(log2 L) <= 3 for L <= 8) and subtracts from U* (1; U* itself is exact, above). The standard bound for a
 // sum computed in any order, |fl(sum) - sum| <= gamma_N sum|terms| with gamma_N = N u / (1 - N u), gives
 //   |S - s_ref| <= (K_p + 8) u (|U*_rc| delta_jk + sum_t sum_c |Y_t[r,c']| |W_t[c,c']|)   (1 - N u > 0.99)
 // which is a worst-case bound, not a fudge factor; the absolute sums are computed here from the inputs.
@@ -38,28 +39,35 @@ namespace handoff {
 // argument array here is exactly its bundle's depth long, as a co-simulation requires. The object holds
 // the arrays (several MiB): make it static.
 template <class T, int MaxCameras, int MaxObs, int MaxPairs, int MaxTerms, int MaxRowObs, int PairDepth, int TermDepth,
-          int UstarDepth, int YDepth, int WDepth, int OutDepth>
+          int UDepth, int YDepth, int WDepth, int OutDepth>
 struct SbaHandoff {
   typedef lmhls::AxiWord512<T> Word;
   typedef lmhls::sba::STileWords<T> Wd;
   static_assert(PairDepth >= MaxPairs && TermDepth >= MaxTerms, "record bundle depths");
-  static_assert(UstarDepth >= MaxCameras * Wd::kTile && YDepth >= MaxObs * Wd::kBlock, "U* and Y bundle depths");
+  static_assert(UDepth >= MaxCameras * Wd::kTile && YDepth >= MaxObs * Wd::kBlock, "U and Y bundle depths");
   static_assert(WDepth >= MaxObs * Wd::kBlock && OutDepth >= MaxPairs * Wd::kTile, "W and S bundle depths");
 
   explicit SbaHandoff(const char* top) : verdict(top), top_(top) {}
 
   Verdict verdict;
-  int m = 0, num_pairs = 0;
+  int m = 0, num_pairs = 0, damping = 1;
+  T mu = 0, lo = 0, hi = 0;
   lmhls::sba::STilePair pairs[PairDepth];
   lmhls::sba::STileTerm terms[TermDepth];
-  Word ustar[UstarDepth], y[YDepth], w[WDepth], s[OutDepth];
+  Word u[UDepth], y[YDepth], w[WDepth], s[OutDepth];
 
   // Reads the golden input and packs it. False (with a FAIL line) if the golden data is unusable.
   bool load(int argc, char** argv) {
     const std::string dir = golden_dir(argc, argv, top_);
     if (!in_.load(dir + "/input.txt") || !out_.load(dir + "/expected.txt")) return false;
-    double md = 0, pd = 0;
-    if (!in_.scalar("m", md) || !in_.scalar("num_pairs", pd)) return false;
+    double md = 0, pd = 0, mud = 0, dd = 0, lod = 0, hid = 0;
+    if (!in_.scalar("m", md) || !in_.scalar("num_pairs", pd) || !in_.scalar("mu", mud) || !in_.scalar("damping", dd) ||
+        !in_.scalar("lo", lod) || !in_.scalar("hi", hid))
+      return false;
+    mu = static_cast<T>(mud);
+    damping = static_cast<int>(dd);
+    lo = static_cast<T>(lod);
+    hi = static_cast<T>(hid);
     m = static_cast<int>(md);
     num_pairs = static_cast<int>(pd);
     if (m < 1 || m > MaxCameras || num_pairs < 1 || num_pairs > MaxPairs) {
@@ -70,7 +78,7 @@ struct SbaHandoff {
     const std::vector<double>* pp = in_.get("pair_ptr", num_pairs + 1L);
     const std::vector<double>* ty = in_.get("term_y");
     const std::vector<double>* tw = in_.get("term_w");
-    const std::vector<double>* us = in_.get("ustar", 81L * m);
+    const std::vector<double>* us = in_.get("u", 81L * m);
     const std::vector<double>* yv = in_.get("y");
     const std::vector<double>* wv = in_.get("w");
     s_ref_ = out_.get("s_ref", 81L * num_pairs);
@@ -93,6 +101,14 @@ struct SbaHandoff {
     term_y_.assign(ty->begin(), ty->end());
     term_w_.assign(tw->begin(), tw->end());
     u_flat_.assign(us->begin(), us->end());  // converted to T once: the values the top sees
+    // U* for the bound, by the kernels' own damping (exact for the golden data, above).
+    ustar_flat_ = u_flat_;
+    for (int j = 0; j < m; ++j)
+      for (int d = 0; d < 9; ++d) {
+        T& x = ustar_flat_[81 * static_cast<std::size_t>(j) + 10 * d];
+        x = lmhls::sba::damped_diagonal(x, mu, damping == 0 ? lmhls::sba::DampingMode::kAdditive : lmhls::sba::DampingMode::kDiagonal,
+                                        lo, hi);
+      }
     y_flat_.assign(yv->begin(), yv->end());
     w_flat_.assign(wv->begin(), wv->end());
     // Camera j's observation range (CCS): from the terms of its row, which include every observation of
@@ -112,7 +128,7 @@ struct SbaHandoff {
                     "status " + std::to_string(static_cast<int>(packed)));
       return false;
     }
-    lmhls::sba::pack_blocks<T, 81, MaxCameras>(m, u_flat_.data(), ustar);
+    lmhls::sba::pack_blocks<T, 81, MaxCameras>(m, u_flat_.data(), u);
     lmhls::sba::pack_blocks<T, 27, MaxObs>(nobs, y_flat_.data(), y);
     lmhls::sba::pack_blocks<T, 27, MaxObs>(nobs, w_flat_.data(), w);
     // Sentinel: words past the listed tiles must stay untouched (pairs with no common point are never visited).
@@ -133,7 +149,7 @@ struct SbaHandoff {
       const long K = pair_ptr_[p + 1] - pair_ptr_[p];
       for (int r = 0; r < 9; ++r) {
         for (int c = 0; c < 9; ++c) {
-          double abs_sum = (j == k) ? std::fabs(static_cast<double>(u_flat_[81 * j + 9 * r + c])) : 0.0;
+          double abs_sum = (j == k) ? std::fabs(static_cast<double>(ustar_flat_[81 * j + 9 * r + c])) : 0.0;
           for (int t = pair_ptr_[p]; t < pair_ptr_[p + 1]; ++t)
             for (int q = 0; q < 3; ++q)
               abs_sum += std::fabs(static_cast<double>(y_flat_[27L * term_y_[t] + 3 * r + q])) *
@@ -166,7 +182,7 @@ struct SbaHandoff {
   GoldenFile in_, out_;
   const std::vector<double>* s_ref_ = nullptr;
   std::vector<int> pair_cam_, pair_ptr_, term_y_, term_w_;
-  std::vector<T> u_flat_, y_flat_, w_flat_;
+  std::vector<T> u_flat_, ustar_flat_, y_flat_, w_flat_;
 };
 
 }  // namespace handoff

@@ -7,7 +7,7 @@
 namespace cfg = lmhls::tops::sba_stile_ii4_float_c64_config;
 
 typedef lmhls::handoff::SbaHandoff<float, cfg::kMaxCameras, cfg::kMaxObs, cfg::kMaxPairs, cfg::kMaxTerms,
-                                   cfg::kMaxRowObs, cfg::kPairDepth, cfg::kTermDepth, cfg::kUstarDepth, cfg::kYDepth, cfg::kWDepth,
+                                   cfg::kMaxRowObs, cfg::kPairDepth, cfg::kTermDepth, cfg::kUDepth, cfg::kYDepth, cfg::kWDepth,
                                    cfg::kOutDepth>
     Bench;
 
@@ -15,8 +15,8 @@ int main(int argc, char** argv) {
   static Bench bench("sba_stile_ii4_float_c64");  // static: the m_axi arrays are several MiB
   if (!bench.load(argc, argv)) return bench.exit_code();
   lmhls::handoff::HeapCheck heap;
-  const int status = sba_stile_ii4_float_c64(bench.m, bench.num_pairs, bench.pairs, bench.terms, bench.ustar, bench.y,
-                                    bench.w, bench.s);
+  const int status = sba_stile_ii4_float_c64(bench.m, bench.num_pairs, bench.mu, bench.damping, bench.lo, bench.hi, bench.pairs,
+                                    bench.terms, bench.u, bench.y, bench.w, bench.s);
   heap.stop();
   return bench.finish(status, heap);
 }

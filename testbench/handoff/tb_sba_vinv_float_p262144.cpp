@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   static Bench bench("sba_vinv_float_p262144");  // static: the m_axi arrays are several MiB
   if (!bench.load(argc, argv)) return bench.exit_code();
   lmhls::handoff::HeapCheck heap;
-  const int status = sba_vinv_float_p262144(bench.n, bench.vstar, bench.vinv);
+  const int status = sba_vinv_float_p262144(bench.n, bench.mu, bench.damping, bench.lo, bench.hi, bench.v, bench.vinv);
   heap.stop();
   return bench.finish(status, heap);
 }

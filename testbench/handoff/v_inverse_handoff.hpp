@@ -4,8 +4,10 @@
 // co-simulation can swap exactly that call for the RTL; this header loads, packs and checks around it.
 //
 // Golden data (data/golden/<top>/, written by lmhls_handoff_golden):
-//   input.txt     n points, V* (9 per point): A A^T + D with small dyadic entries, SPD, exact in float.
-//   expected.txt  vinv_ref: the inverses by Gauss-Jordan with partial pivoting in long double (another
+//   input.txt     n points, the damping (mu, damping, lo, hi) and V (9 per point, undamped): A A^T + D with
+//                 small dyadic entries, positive semidefinite; V* = V damped is positive definite and, like
+//                 V, exact in float.
+//   expected.txt  vinv_ref: the inverses of V* by Gauss-Jordan with partial pivoting in long double (another
 //                 algorithm than the kernel's adjugate), rounded to double.
 //
 // Tolerance, per entry, u = unit roundoff of the top's scalar, to first order in u: the kernel forms entry
@@ -42,25 +44,39 @@ struct VInverseHandoff {
   explicit VInverseHandoff(const char* top) : verdict(top), top_(top) {}
 
   Verdict verdict;
-  int n = 0;
-  Word vstar[InDepth], vinv[OutDepth];
+  int n = 0, damping = 1;
+  T mu = 0, lo = 0, hi = 0;
+  Word v[InDepth], vinv[OutDepth];
 
   // Reads the golden input and packs it. False (with a FAIL line) if the golden data is unusable.
   bool load(int argc, char** argv) {
     const std::string dir = golden_dir(argc, argv, top_);
     if (!in_.load(dir + "/input.txt") || !out_.load(dir + "/expected.txt")) return false;
-    double nd = 0;
-    if (!in_.scalar("n", nd)) return false;
+    double nd = 0, mud = 0, dd = 0, lod = 0, hid = 0;
+    if (!in_.scalar("n", nd) || !in_.scalar("mu", mud) || !in_.scalar("damping", dd) || !in_.scalar("lo", lod) ||
+        !in_.scalar("hi", hid))
+      return false;
+    mu = static_cast<T>(mud);
+    damping = static_cast<int>(dd);
+    lo = static_cast<T>(lod);
+    hi = static_cast<T>(hid);
     n = static_cast<int>(nd);
     if (n < 1 || n > MaxPoints) {
       verdict.check(false, "golden size fits the top", fmt("n %g", nd));
       return false;
     }
-    const std::vector<double>* vs = in_.get("vstar", 9L * n);
+    const std::vector<double>* vs = in_.get("v", 9L * n);
     ref_ = out_.get("vinv_ref", 9L * n);
     if (!vs || !ref_) return false;
     v_.assign(vs->begin(), vs->end());  // converted to T once: the values the top sees
-    lmhls::sba::pack_blocks<T, 9, MaxPoints>(n, v_.data(), vstar);
+    lmhls::sba::pack_blocks<T, 9, MaxPoints>(n, v_.data(), v);
+    // From here v_ is V*, for the bound: damped by the kernels' own function (exact for the golden data).
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) {
+        T& x = v_[9 * static_cast<std::size_t>(i) + 4 * d];
+        x = lmhls::sba::damped_diagonal(x, mu, damping == 0 ? lmhls::sba::DampingMode::kAdditive : lmhls::sba::DampingMode::kDiagonal,
+                                        lo, hi);
+      }
     fill_output_sentinel(vinv, OutDepth);
     return true;
   }
@@ -77,17 +93,17 @@ struct VInverseHandoff {
     double worst_ratio = 0;
     int worst_point = -1, bad = 0;
     for (int i = 0; i < n; ++i) {
-      double v[9];
-      for (int e = 0; e < 9; ++e) v[e] = static_cast<double>(v_[9 * i + e]);
+      double vs[9];
+      for (int e = 0; e < 9; ++e) vs[e] = static_cast<double>(v_[9 * i + e]);
       double C[9], eC[9];
       for (int k = 0; k < 9; ++k) {
-        const double p = v[prod[k][0]] * v[prod[k][1]], q = v[prod[k][2]] * v[prod[k][3]];
+        const double p = vs[prod[k][0]] * vs[prod[k][1]], q = vs[prod[k][2]] * vs[prod[k][3]];
         C[k] = p - q;
         eC[k] = 2.0001 * u * (std::fabs(p) + std::fabs(q));
       }
-      const double det = v[0] * C[0] + v[1] * C[3] + v[2] * C[6];
-      const double edet = 3.0001 * u * (std::fabs(v[0] * C[0]) + std::fabs(v[1] * C[3]) + std::fabs(v[2] * C[6])) +
-                          std::fabs(v[0]) * eC[0] + std::fabs(v[1]) * eC[3] + std::fabs(v[2]) * eC[6];
+      const double det = vs[0] * C[0] + vs[1] * C[3] + vs[2] * C[6];
+      const double edet = 3.0001 * u * (std::fabs(vs[0] * C[0]) + std::fabs(vs[1] * C[3]) + std::fabs(vs[2] * C[6])) +
+                          std::fabs(vs[0]) * eC[0] + std::fabs(vs[1]) * eC[3] + std::fabs(vs[2]) * eC[6];
       for (int k = 0; k < 9; ++k) {
         const double inv = C[k] / det;
         const double tol = 1.1 * (eC[k] / std::fabs(det) + std::fabs(C[k]) * edet / (det * det) + 2.0 * u * std::fabs(inv) +

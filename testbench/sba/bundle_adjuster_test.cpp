@@ -325,7 +325,11 @@ TEST(BundleAdjuster, CycleModelCoversEveryStep) {
   ASSERT_EQ(r.hw_model.size(), 12u);  // eleven kernels + total
   long sum = 0;
   for (std::size_t k = 0; k + 1 < r.hw_model.size(); ++k) {
-    EXPECT_GT(r.hw_model[k].cycles, 0) << r.hw_model[k].step;
+    // The augmentation has no pass of its own: the inverse and S-tile tops damp the blocks they read.
+    if (r.hw_model[k].step == "augment")
+      EXPECT_EQ(r.hw_model[k].cycles, 0);
+    else
+      EXPECT_GT(r.hw_model[k].cycles, 0) << r.hw_model[k].step;
     sum += r.hw_model[k].cycles;
   }
   EXPECT_EQ(r.hw_model.back().cycles, sum);

@@ -106,13 +106,12 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   // 4000 B (32-bit: 1000 words), V 1000 x 128 B (2000 words), eps_b 1000 x 64 B; point terms gathered 1000 x
   // 128 B (2000 words): port 2000, dram ceil(196000/44.8 + 128000/22.4) = ceil(4375 + 5714.29) = 10090.
   expect_cost(r.cost[kStepPointBlocks], 1064 + 4129, 1000 + 2000, 90 + 10090, 1064 + 10090, "point_blocks");
-  // augment: cameras 12 (depth 5 + 1 + 6, one trip), streams 648 + 648: port 11, dram ceil(1296/44.8) = 29;
-  // points 12 + 999 = 1011, streams 72000 + 72000: port 1125, dram ceil(144000/44.8) = 3215.
-  expect_cost(r.cost[kStepAugment], 12 + 1011, 11 + 1125, 29 + 3215, 29 + 3215, "augment");
-  // v_inverse (packed top, one call of 1000 points, II 4): 64 + 64 + 4 x 999 = 4124; V* in and V*^-1 out
-  // 1000 x 128 B each (2000 words): port 2000, dram ceil(256000/44.8) = ceil(5714.29) = 5715. On chip: the
-  // port buffers 15 + 15.
-  expect_cost(r.cost[kStepVInverse], 4124, 2000, 5715, 5715, "v_inverse");
+  // augment: no pass of its own (the inverses and the S-tile engine damp the blocks they read).
+  expect_cost(r.cost[kStepAugment], 0, 0, 0, 0, "augment");
+  // v_inverse (packed top, one call of 1000 points, II 4): 64 + (13 + 64) + 4 x 999 = 4137, the damping's
+  // depth 2 x 1 (compares) + 6 + 5 before the inverse's; V in and V*^-1 out 1000 x 128 B each (2000 words):
+  // port 2000, dram ceil(256000/44.8) = ceil(5714.29) = 5715. On chip: the port buffers 15 + 15.
+  expect_cost(r.cost[kStepVInverse], 4137, 2000, 5715, 5715, "v_inverse");
   EXPECT_EQ(r.cost[kStepVInverse].bram18k, 30);
   // y_blocks (packed top, one call of 1000 observations, II 16): 2 x 64 + 16 + 16 x 999 = 16128; point indices
   // 4000 B (32-bit: 1000 words), W in and Y out 256000 B each (4000 words), V*^-1 gathered 1000 x 128 B
@@ -122,14 +121,15 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   expect_cost(r.cost[kStepY], 16128, 4000, 17233, 17233, "y_blocks");
   EXPECT_EQ(r.cost[kStepY].bram18k, 46);
   // s_tiles (packed engine, TermII 1, W blocks of 4 words, tiles of 11). Size check: 64 + 1 = 65 (32 B,
-  // port 1, dram 1). Row: U* load 65 + 10 = 75 (704 B, port 11, dram 16); Y load 65 + 3999 = 4064 (256000 B,
+  // port 1, dram 1). Row: U load 65 + 10 = 75 (704 B, port 11, dram 16); its damping 13 + 8 = 21 (9 entries,
+  // one a clock, no memory); Y load 65 + 3999 = 4064 (256000 B,
   // port 4000, dram ceil(5714.29) = 5715) -> 5715. Pair: terms (128 + 16) + 999 + 20 = 1163, records
   // 8000 B (64-bit bundle: 1000 words), W gathered 1000 x 256 B (256000 B, 4000 words): port 4000, dram
   // ceil(8000/44.8 + 256000/22.4) = ceil(178.57 + 11428.57) = 11608 -> 11608; fold 25 + 8 = 33; store 11
   // (704 B: port 11, dram 16) -> 16.
-  expect_cost(r.cost[kStepSTiles], 65 + 75 + 4064 + 1163 + 33 + 11, 1 + 11 + 4000 + 4000 + 0 + 11,
-              1 + 16 + 5715 + 11608 + 0 + 16, 65 + 75 + 5715 + 11608 + 33 + 16, "s_tiles");
-  EXPECT_EQ(r.engine_cycles, 65 + 75 + 4064 + 1163 + 33 + 11);
+  expect_cost(r.cost[kStepSTiles], 65 + 75 + 21 + 4064 + 1163 + 33 + 11, 1 + 11 + 0 + 4000 + 4000 + 0 + 11,
+              1 + 16 + 0 + 5715 + 11608 + 0 + 16, 65 + 75 + 21 + 5715 + 11608 + 33 + 16, "s_tiles");
+  EXPECT_EQ(r.engine_cycles, 65 + 75 + 21 + 4064 + 1163 + 33 + 11);
   // Y row buffer of 1000 x 27 doubles in 27 banks: 1000 x 64 bits = 4 BRAM18K per bank -> 108, plus the
   // one pair record (1 block), plus the S-tile top's m_axi buffers (kSTilePortBuffers).
   EXPECT_EQ(r.cost[kStepSTiles].bram18k, 109 + kSTilePortBuffers);
@@ -189,20 +189,20 @@ TEST(SbaMemoryModel, EveryStepPinnedOnAStreamingLayout) {
   EXPECT_EQ(r.steps.total(), sum);
   EXPECT_TRUE(r.cost[kStepSTiles].bandwidth_bound());
   EXPECT_FALSE(r.cost[kStepSSolve].bandwidth_bound());
-  // 243 useful MACs per term over 243 units x 17512 modeled cycles.
-  EXPECT_DOUBLE_EQ(r.mac_utilisation, 1000.0 / 17512.0);
+  // 243 useful MACs per term over 243 units x 17533 modeled cycles.
+  EXPECT_DOUBLE_EQ(r.mac_utilisation, 1000.0 / 17533.0);
 }
 
 // Layout A: two cameras both seeing two points (nnz 4), pairs (0,0), (0,1), (1,1) of 2 terms each.
 TEST(SbaMemoryModel, EngineAndSolvePinnedOnASmallLayout) {
   const int cam_ptr[3] = {0, 2, 4}, point_ptr[3] = {0, 2, 4}, pair_ptr[4] = {0, 2, 4, 6};
   const SbaCycleReport r = sba_iteration_cycles<Fpu>(2, 2, cam_ptr, point_ptr, 3, pair_ptr);
-  // Engine. Check: 65 + 2 = 67 (96 B on the 256-bit bundle: port 3, dram 3). Per row (2 rows): U* 75
-  // (dram 16), Y 65 + 7 = 72 (512 B: port 8, dram 12) -> 147. Per pair (3): terms 144 + 1 + 20 = 165
+  // Engine. Check: 65 + 2 = 67 (96 B on the 256-bit bundle: port 3, dram 3). Per row (2 rows): U 75
+  // (dram 16), its damping 13 + 8 = 21, Y 65 + 7 = 72 (512 B: port 8, dram 12) -> 168. Per pair (3): terms 144 + 1 + 20 = 165
   // (16 B of records: 2 words; 2 W gathers of 256 B: 8 words, dram ceil(0.36 + 22.86) = 24), fold 33,
   // store 11 (dram 16) -> 16: 214 per pair.
-  expect_cost(r.cost[kStepSTiles], 67 + 2 * 147 + 3 * (165 + 33 + 11), 3 + 2 * (11 + 8) + 3 * (8 + 11),
-              3 + 2 * (16 + 12) + 3 * (24 + 16), 67 + 2 * 147 + 3 * 214, "s_tiles");
+  expect_cost(r.cost[kStepSTiles], 67 + 2 * 168 + 3 * (165 + 33 + 11), 3 + 2 * (11 + 8) + 3 * (8 + 11),
+              3 + 2 * (16 + 12) + 3 * (24 + 16), 67 + 2 * 168 + 3 * 214, "s_tiles");
   EXPECT_EQ(r.cost[kStepSTiles].bram18k, 27 + 1 + kSTilePortBuffers);
   // s_solve (dim 18): j = 0: 67 + 2 x 11 + 72 = 161; j >= 1: 3 (j + 25) + 139 + passes (j + 36) with
   // passes 2 for j = 1..7, 1 for j = 8..16, 0 for j = 17: 4097 + 2 x (28 + 252) + (108 + 324) = 5089.
@@ -240,7 +240,8 @@ TEST(SbaMemoryModel, STileDramLowerBoundByHandAndTheEngineAboveIt) {
 
 // The shipped float top's configuration (TermII 2, FoldWidth 9) on layout B. Float: La 4, Lm 3, lanes
 // ceil(4 / 2) = 2, reduction_depth(2) = 4, tail 4 + 4 = 8, kSTerm 3 + 8 = 11; W blocks 2 words, tiles 6.
-// Check 65 (dram 1); U* 65 + 5 = 70 (384 B: port 6, dram ceil(8.57) = 9); Y 65 + 1999 = 2064 (128000 B:
+// Check 65 (dram 1); U 65 + 5 = 70 (384 B: port 6, dram ceil(8.57) = 9); its damping (2 + 3 + 4) + 8 = 17;
+// Y 65 + 1999 = 2064 (128000 B:
 // port 2000, dram ceil(2857.14) = 2858) -> 2858; terms (128 + 11) + 2 x 999 + 8 = 2145, records 8000 B
 // (1000 words), W 1000 x 128 B gathered (2000 words): dram ceil(178.57 + 5714.29) = 5893 -> 5893; fold
 // (8 + 4) + 8 = 20; store 6 (dram 9) -> 9. DSP: 122 x (3 + 2) + 9 x 2 x 2 = 646 (docs, shipped_tops.txt).
@@ -250,8 +251,8 @@ TEST(SbaMemoryModel, ShippedFloatEngineVariantPinned) {
   const int cam_ptr[2] = {0, 1000}, pair_ptr[2] = {0, 1000};
   const SbaCycleReport r =
       sba_iteration_cycles<Kintex7Fpu200<float>, 9, 2>(1, 1000, cam_ptr, point_ptr.data(), 1, pair_ptr);
-  expect_cost(r.cost[kStepSTiles], 65 + 70 + 2064 + 2145 + 20 + 6, 1 + 6 + 2000 + 2000 + 0 + 6,
-              1 + 9 + 2858 + 5893 + 0 + 9, 65 + 70 + 2858 + 5893 + 20 + 9, "s_tiles float TermII 2");
+  expect_cost(r.cost[kStepSTiles], 65 + 70 + 17 + 2064 + 2145 + 20 + 6, 1 + 6 + 2000 + 2000 + 0 + 6,
+              1 + 9 + 2858 + 5893 + 0 + 9, 65 + 70 + 17 + 2858 + 5893 + 20 + 9, "s_tiles float TermII 2");
   // Y row buffer 1000 x 27 floats in 27 banks: 32000 bits = 2 BRAM18K per bank -> 54, plus 1, plus the
   // port buffers (W's 64 requests x 2 words of a float block still fill 512 x 36-bit blocks: 15).
   EXPECT_EQ(r.cost[kStepSTiles].bram18k, 55 + kSTilePortBuffers);
@@ -278,10 +279,10 @@ TEST(SbaMemoryModel, STileCallsReloadTheirRowsAndHoldTheirOwnPairs) {
   // Split after (1,2): every row is loaded once as in one call, so only the second size check is new.
   const long check_one = 64 + 1 + 3, check_first = 64 + 1 + 2, check_second = 64 + 1;
   EXPECT_EQ(b.compute_cycles - a.compute_cycles, check_first + check_second - check_one);
-  // Split after (1,1): row 1 is loaded in both calls: U*_1 (64 + 1 + 10 in double) and Y_1 (2 blocks of 4
-  // words: 64 + 1 + 7) once more.
+  // Split after (1,1): row 1 is loaded in both calls: U_1 (64 + 1 + 10 in double), its damping (13 + 8) and
+  // Y_1 (2 blocks of 4 words: 64 + 1 + 7) once more.
   EXPECT_EQ(c.compute_cycles - a.compute_cycles,
-            (64 + 1 + 1) + (64 + 1 + 1) - check_one + (64 + 1 + 10) + (64 + 1 + 7));
+            (64 + 1 + 1) + (64 + 1 + 1) - check_one + (64 + 1 + 10) + (13 + 8) + (64 + 1 + 7));
   // One call's pair records on chip: 2 of 256 bits, 1 BRAM18K as for 4.
   EXPECT_EQ(c.bram18k, a.bram18k);
   // A row cut into two chunks: two records of one pair, each with its chunk's Y blocks and terms.
@@ -320,7 +321,8 @@ TEST(SbaMemoryModel, ReplaceStepKeepsTheTotalConsistent) {
 }
 
 // The packed engine gives the flat engine's tiles bit for bit on a random row-by-row layout (same
-// operations, same order), and rejects records that contradict the layout.
+// operations, same order), and rejects records that contradict the layout. Undamped here (additive mu = 0
+// leaves every entry as it is); the damping the engine applies is DeviceSTile's.
 template <class T>
 void packed_matches_flat() {
   constexpr int kCams = 5, kObs = 64, kPairs = 15, kTerms = 512, kRowObs = 32;
@@ -379,7 +381,7 @@ void packed_matches_flat() {
   pack_blocks<T, 27, kObs>(nobs, Y.data(), y.data());
   pack_blocks<T, 27, kObs>(nobs, W.data(), w.data());
   ASSERT_EQ((s_tile_engine_packed<T, kCams, kObs, kPairs, kTerms, kRowObs, Kintex7Fpu200<T>, 9, 2>(
-                kCams, np, pairs.data(), terms.data(), u.data(), y.data(), w.data(), s.data())),
+                kCams, np, T(0), DampingMode::kAdditive, T(0), T(0), pairs.data(), terms.data(), u.data(), y.data(), w.data(), s.data())),
             SbaStatus::kOk);
   std::vector<T> S_packed(81 * kPairs, T(0));
   unpack_blocks<T, 81, kPairs>(np, s.data(), S_packed.data());
@@ -391,7 +393,7 @@ void packed_matches_flat() {
   std::vector<STilePair> big = pairs;
   big[0].y_count = kRowObs + 1;
   EXPECT_EQ((s_tile_engine_packed<T, kCams, kObs, kPairs, kTerms, kRowObs, Kintex7Fpu200<T>, 9, 2>(
-                kCams, np, big.data(), terms.data(), u.data(), y.data(), w.data(), s2.data())),
+                kCams, np, T(0), DampingMode::kAdditive, T(0), T(0), big.data(), terms.data(), u.data(), y.data(), w.data(), s2.data())),
             SbaStatus::kTooLarge);
   for (const auto& word : s2)
     for (T v : word.v) ASSERT_EQ(v, T(-3));
@@ -399,7 +401,7 @@ void packed_matches_flat() {
   std::vector<STileTerm> bad = terms;
   bad[0].y = pairs[0].y_count;
   EXPECT_EQ((s_tile_engine_packed<T, kCams, kObs, kPairs, kTerms, kRowObs, Kintex7Fpu200<T>, 9, 2>(
-                kCams, np, pairs.data(), bad.data(), u.data(), y.data(), w.data(), s2.data())),
+                kCams, np, T(0), DampingMode::kAdditive, T(0), T(0), pairs.data(), bad.data(), u.data(), y.data(), w.data(), s2.data())),
             SbaStatus::kBadLayout);
   // Rows out of order cannot be packed.
   std::vector<int> swapped = pair_cam;
@@ -644,7 +646,8 @@ TEST(YPacked, MatchesFlatKernelFloat) { packed_y_blocks_match_flat<float>(); }
 TEST(YPacked, MatchesFlatKernelDouble) { packed_y_blocks_match_flat<double>(); }
 
 // The packed inverses (the tops' form) against the flat kernel: the same arithmetic, so V*^-1 agrees to the
-// bit; a singular block gives kSingular with its words 0 and every other block still written.
+// bit; a singular block gives kSingular with its words 0 and every other block still written. Undamped here
+// (additive mu = 0); the damping the top applies is DeviceVInverse's.
 template <class T>
 void packed_v_inverse_matches_flat() {
   constexpr int kPoints = 50;
@@ -663,7 +666,7 @@ void packed_v_inverse_matches_flat() {
   ASSERT_EQ((v_inverse<T, kPoints>(kPoints, V.data(), flat.data())), SbaStatus::kOk);
   std::vector<AxiWord512<T>> vs(kPoints * Wd::kBlock), vi(kPoints * Wd::kBlock);
   pack_blocks<T, 9, kPoints>(kPoints, V.data(), vs.data());
-  ASSERT_EQ((v_inverse_packed<T, kPoints>(kPoints, vs.data(), vi.data())), SbaStatus::kOk);
+  ASSERT_EQ((v_inverse_packed<T, kPoints>(kPoints, T(0), DampingMode::kAdditive, T(0), T(0), vs.data(), vi.data())), SbaStatus::kOk);
   std::vector<T> packed(9 * kPoints);
   unpack_blocks<T, 9, kPoints>(kPoints, vi.data(), packed.data());
   EXPECT_EQ(packed, flat);
@@ -673,13 +676,13 @@ void packed_v_inverse_matches_flat() {
   // A zero block: kSingular, its words 0, the others unchanged.
   for (int e = 0; e < 9; ++e) V[9 * 3 + e] = T(0);
   pack_blocks<T, 9, kPoints>(kPoints, V.data(), vs.data());
-  EXPECT_EQ((v_inverse_packed<T, kPoints>(kPoints, vs.data(), vi.data())), SbaStatus::kSingular);
+  EXPECT_EQ((v_inverse_packed<T, kPoints>(kPoints, T(0), DampingMode::kAdditive, T(0), T(0), vs.data(), vi.data())), SbaStatus::kSingular);
   unpack_blocks<T, 9, kPoints>(kPoints, vi.data(), packed.data());
   for (int e = 0; e < 9 * kPoints; ++e)
     EXPECT_EQ(packed[e], e / 9 == 3 ? T(0) : flat[e]) << "entry " << e;
   for (auto& word : vi)
     for (auto& v : word.v) v = T(-3);
-  EXPECT_EQ((v_inverse_packed<T, kPoints>(kPoints + 1, vs.data(), vi.data())), SbaStatus::kTooLarge);
+  EXPECT_EQ((v_inverse_packed<T, kPoints>(kPoints + 1, T(0), DampingMode::kAdditive, T(0), T(0), vs.data(), vi.data())), SbaStatus::kTooLarge);
   for (const auto& word : vi)
     for (T v : word.v) ASSERT_EQ(v, T(-3));
 }

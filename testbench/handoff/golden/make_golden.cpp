@@ -277,13 +277,24 @@ bool write_sba(const std::string& dir, const std::string& top) {
       pair_ptr.push_back(static_cast<double>(term_y.size()));
     }
   const int num_pairs = static_cast<int>(pair_cam.size() / 2);
-  std::vector<double> ustar(81 * m), y(27 * static_cast<std::size_t>(nobs)), w(27 * static_cast<std::size_t>(nobs));
+  std::vector<double> u(81 * m), ustar(81 * m), y(27 * static_cast<std::size_t>(nobs)), w(27 * static_cast<std::size_t>(nobs));
   for (int j = 0; j < m; ++j)
     for (int r = 0; r < 9; ++r)
       for (int c = r; c < 9; ++c) {
         const double v = r == c ? 20.0 + 10.0 * std::fabs(uni(rng)) : uni(rng);
-        ustar[static_cast<std::size_t>(81 * j + 9 * r + c)] = ustar[static_cast<std::size_t>(81 * j + 9 * c + r)] = v;
+        u[static_cast<std::size_t>(81 * j + 9 * r + c)] = u[static_cast<std::size_t>(81 * j + 9 * c + r)] = v;
       }
+  // The engine damps U's diagonal as it loads a row (Marquardt's mode): mu = 1/8 and the clamp [24, 28]
+  // inside the diagonal's range [20, 30], so entries are raised, kept and lowered. The diagonal is a multiple
+  // of 1/512 below 32, mu times it or a bound a multiple of 1/4096, their sum below 34: 18 bits, exact in
+  // float, so U* is exact in both tops and the reference.
+  const double mu = 0.125, lo = 24.0, hi = 28.0;
+  ustar = u;
+  for (int j = 0; j < m; ++j)
+    for (int d = 0; d < 9; ++d) {
+      double& x = ustar[static_cast<std::size_t>(81 * j + 10 * d)];
+      x += mu * std::min(std::max(x, lo), hi);
+    }
   for (auto& v : y) v = uni(rng);
   for (auto& v : w) v = uni(rng);
   std::vector<double> s_ref(81 * static_cast<std::size_t>(num_pairs));
@@ -311,7 +322,11 @@ bool write_sba(const std::string& dir, const std::string& top) {
   in.entry("pair_ptr", pair_ptr, 12);
   in.entry("term_y", term_y, 12);
   in.entry("term_w", term_w, 12);
-  in.entry("ustar", ustar, 9);
+  in.scalar("mu", mu);
+  in.scalar("damping", 1);
+  in.scalar("lo", lo);
+  in.scalar("hi", hi);
+  in.entry("u", u, 9);
   in.entry("y", y, 9);
   in.entry("w", w, 9);
   Writer out(dir + "/expected.txt");
@@ -324,20 +339,25 @@ bool write_sba(const std::string& dir, const std::string& top) {
 bool write_sba_vinv(const std::string& dir, const std::string& top) {
   const int np = 41;
   std::mt19937 rng(37u);
-  // V*_i = A A^T + D, A's entries k / 64 and D's diagonal 1 + k / 64 (|k| <= 64): SPD, exact in float, its
-  // inverse computed in long double by Gauss-Jordan with partial pivoting (not the kernel's adjugate).
+  // V_i = A A^T + D, A's entries k / 64 and D's diagonal |k| / 64 (|k| <= 64): positive semidefinite,
+  // exact in float (multiples of 1/4096 below 5). The top damps it (Marquardt's mode, mu = 1/8, the clamp
+  // [1/2, 3] inside the diagonal's range, so entries are raised, kept and lowered) into V*_i, positive
+  // definite: mu times an entry or a bound is a multiple of 1/32768, the sum below 6, 18 bits, so V* is exact
+  // in float too. The inverse of V* is computed in long double by Gauss-Jordan with partial pivoting (not
+  // the kernel's adjugate).
   std::uniform_int_distribution<int> kint(-64, 64);
-  std::vector<double> vstar(9 * static_cast<std::size_t>(np)), inv(vstar.size());
+  const double mu = 0.125, lo = 0.5, hi = 3.0;
+  std::vector<double> v(9 * static_cast<std::size_t>(np)), inv(v.size());
   for (int i = 0; i < np; ++i) {
     double a[9], d[3];
     for (double& x : a) x = kint(rng) / 64.0;
-    for (double& x : d) x = 1.0 + std::fabs(kint(rng) / 64.0);
+    for (double& x : d) x = std::fabs(kint(rng) / 64.0);
     long double m[3][6];
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
-        const double v = a[3 * r] * a[3 * c] + a[3 * r + 1] * a[3 * c + 1] + a[3 * r + 2] * a[3 * c + 2] + (r == c ? d[r] : 0.0);
-        vstar[9 * static_cast<std::size_t>(i) + 3 * r + c] = v;
-        m[r][c] = v;
+        const double x = a[3 * r] * a[3 * c] + a[3 * r + 1] * a[3 * c + 1] + a[3 * r + 2] * a[3 * c + 2] + (r == c ? d[r] : 0.0);
+        v[9 * static_cast<std::size_t>(i) + 3 * r + c] = x;
+        m[r][c] = r == c ? x + mu * std::min(std::max(x, lo), hi) : x;
         m[r][3 + c] = r == c ? 1.0L : 0.0L;
       }
     for (int c = 0; c < 3; ++c) {
@@ -361,7 +381,11 @@ bool write_sba_vinv(const std::string& dir, const std::string& top) {
   in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
   in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/sba_layout.hpp.");
   in.scalar("n", np);
-  in.entry("vstar", vstar, 9);
+  in.scalar("mu", mu);
+  in.scalar("damping", 1);
+  in.scalar("lo", lo);
+  in.scalar("hi", hi);
+  in.entry("v", v, 9);
   Writer out(dir + "/expected.txt");
   out.comment("Golden output of " + top + ": V*^-1 per point, row-major, Gauss-Jordan in long double.");
   out.entry("vinv_ref", inv, 9);
