@@ -8,8 +8,8 @@
 //    Gaussian noise), Hartley-normalised, a normalised 8-point start (Eigen JacobiSVD), and the minimum of
 //    the same weighted symmetric-epipolar objective over rank-2 F found by Eigen's MINPACK
 //    Levenberg-Marquardt with central differences, in double;
-//  * sba: a small visibility pattern with random blocks and S tiles summed in long double;
-//  * sba vinv: random SPD 3x3 blocks, their inverses by Gauss-Jordan in long double;
+//  * sba: a small visibility pattern with random blocks, U damped exactly, and S tiles summed in long double;
+//  * sba vinv: random positive semidefinite 3x3 blocks, damped exactly, the inverses by Gauss-Jordan in long double;
 //  * sba yblocks: random W blocks and V*^-1 of random points, Y in long double;
 //  * sba jacobian: a small scene (cameras, points, noisy measurements), each observation's weighted error
 //    and Jacobian blocks by forward-mode derivatives (Eigen AutoDiffScalar) of a Rodrigues projection in long
