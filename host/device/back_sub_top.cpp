@@ -90,6 +90,7 @@ BackSubDevice<T>::BackSubDevice(const DeviceOptions& options, const BackSubLayou
 
 template <class T>
 void BackSubDevice<T>::run(const T* w, const T* vinv, const T* eps_b, const T* delta_a, T* delta_b) {
+  moved_ = TransferBytes{};
   typedef sba::BackSubWords<T> Wd;
   sba::pack_blocks<T, sba::kCnp, 1>(m_, delta_a, delta_a_.data());
   for (std::size_t c = 0; c < plan_.size(); ++c) {
@@ -122,6 +123,7 @@ void BackSubDevice<T>::run(const T* w, const T* vinv, const T* eps_b, const T* d
       return back_sub_table().csim_entry<T>(top_.name, "back-substitution")(
           n, m, counts_.data(), terms_.data(), point_words_.data(), w_.data(), delta_a_.data(), delta_b_.data());
     });
+    moved_ += transfer_bytes(tc);
     require_ok_status(tc, c, static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kPnp, 1>(n, delta_b_.data(), delta_b + sba::kPnp * static_cast<long>(call.first_point));
   }

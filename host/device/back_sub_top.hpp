@@ -67,6 +67,9 @@ class BackSubDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, terms_, point_words_, w_, delta_a_, delta_b_); }
 
@@ -80,6 +83,7 @@ class BackSubDevice {
   std::vector<sba::BackSubTerm> terms_;
   std::vector<AxiWord512<T>> point_words_, w_, delta_a_, delta_b_;
   TransferBytes bytes_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

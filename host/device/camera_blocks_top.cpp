@@ -71,6 +71,7 @@ CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const Ca
 
 template <class T>
 void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T* W, T* eps_a) {
+  moved_ = TransferBytes{};
   typedef sba::CameraBlocksWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
@@ -82,6 +83,7 @@ void CameraBlocksDevice<T>::run(const T* A, const T* B, const T* error, T* U, T*
 
 template <class T>
 void CameraBlocksDevice<T>::run_records(const ResidentArray<AxiWord512<T>>& records, T* U, T* W, T* eps_a) {
+  moved_ = TransferBytes{};
   typedef sba::CameraBlocksWords<T> Wd;
   // Each call reads its observations' range of the records in place.
   for (std::size_t c = 0; c < plan_.size(); ++c)
@@ -117,6 +119,7 @@ void CameraBlocksDevice<T>::call_top(std::size_t c, const TopArg& jac_arg, T* U,
     return camera_blocks_table().csim_entry<T>(top_.name, "camera-blocks")(m, counts_.data(), jac, w, pt_.data(),
                                                                           u_.data(), eps_a_.data());
   });
+  moved_ += transfer_bytes(tc);
   require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
   sba::unpack_blocks<T, sba::kWBlock, 1>(no, w, W + sba::kWBlock * static_cast<long>(call.first_obs));
   std::copy(pt_.begin(), pt_.begin() + Wd::kPointTerm * no,

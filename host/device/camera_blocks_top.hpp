@@ -57,6 +57,9 @@ class CameraBlocksDevice {
   // and run_records, which finds them on the board.
   TransferBytes bytes_per_run() const { return bytes_; }
   TransferBytes bytes_per_run_from_records() const { return bytes_from_records_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const {
     return buffer_bytes(counts_, jac_, pt_, u_, eps_a_, pt_all_) + (w_words_.host() ? w_words_.bytes() : 0);
@@ -76,6 +79,7 @@ class CameraBlocksDevice {
   std::vector<AxiWord512<T>> pt_all_;  // the point terms of every observation, call after call
   ResidentArray<AxiWord512<T>> w_words_;  // W of every observation, on the board and copied back
   TransferBytes bytes_, bytes_from_records_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

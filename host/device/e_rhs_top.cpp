@@ -70,6 +70,7 @@ ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& l
 
 template <class T>
 void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
+  moved_ = TransferBytes{};
   typedef sba::ERhsWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
@@ -82,6 +83,7 @@ void ERhsDevice<T>::run(const T* eps_a, const T* y, const T* eps_b, T* e) {
 
 template <class T>
 void ERhsDevice<T>::run_resident(const T* eps_a, const ResidentArray<AxiWord512<T>>& y_words, const T* eps_b, T* e) {
+  moved_ = TransferBytes{};
   typedef sba::ERhsWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c)
     call_top(c, y_words.read("y", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
@@ -116,6 +118,7 @@ void ERhsDevice<T>::call_top(std::size_t c, const TopArg& y_arg, const T* eps_a,
     return e_rhs_table().csim_entry<T>(top_.name, "right-hand-side")(m, np, counts_.data(), obs_point_.data(), y,
                                                                     eps_b_.data(), eps_a_.data(), e_.data());
   });
+  moved_ += transfer_bytes(tc);
   require_ok_status(tc, c, static_cast<int>(plan_.size()));
   sba::unpack_blocks<T, sba::kCnp, 1>(m, e_.data(), e + sba::kCnp * static_cast<long>(call.first_camera));
 }

@@ -48,6 +48,9 @@ class ERhsDevice {
   // Bytes one run (every call of one LM step) moves each way: run, and run_resident (no Y sent).
   TransferBytes bytes_per_run() const { return bytes_; }
   TransferBytes bytes_per_run_resident() const { return bytes_resident_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, obs_point_, y_, eps_b_, eps_a_, e_); }
 
@@ -59,6 +62,7 @@ class ERhsDevice {
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> y_, eps_b_, eps_a_, e_;
   TransferBytes bytes_, bytes_resident_;
+  TransferBytes moved_;
 
   // Call `c` with Y as argument y (packed on the host or on the board).
   void call_top(std::size_t c, const TopArg& y, const T* eps_a, const T* eps_b, T* e);

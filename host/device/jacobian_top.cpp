@@ -75,6 +75,7 @@ JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunL
 template <class T>
 sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustLoss loss, T loss_scale,
                                       ResidentArray<AxiWord512<T>>& records, sba::CostSum* cost) {
+  moved_ = TransferBytes{};
   typedef sba::JacobianWords<T> Wd;
   sba::SbaStatus worst = sba::SbaStatus::kOk;
   double total = 0;
@@ -115,6 +116,7 @@ sba::SbaStatus JacobianDevice<T>::run(const T* cameras, const T* points, RobustL
                                                                        cameras_.data(), points_.data(), measured_.data(),
                                                                        loss_kind, scale, jac, &call_cost);
     });
+    moved_ += transfer_bytes(tc);
     // A cost that is not finite is the evaluation's answer (the step is then rejected), as the template's;
     // any other status is a fault of the call.
     const sba::SbaStatus st = static_cast<sba::SbaStatus>(tc.status);

@@ -63,6 +63,9 @@ class JacobianDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one evaluation) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(measured_all_, counts_, obs_point_, cameras_, points_, measured_); }
 
@@ -78,6 +81,7 @@ class JacobianDevice {
   std::size_t record_words_ = 0;
   Placement placement_;
   TransferBytes bytes_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

@@ -67,6 +67,7 @@ PointBlocksDevice<T>::PointBlocksDevice(const DeviceOptions& options, const Poin
 
 template <class T>
 void PointBlocksDevice<T>::run(const AxiWord512<T>* point_terms, T* V, T* eps_b) {
+  moved_ = TransferBytes{};
   typedef sba::PointBlocksWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const PointRunCall& call = plan_[c];
@@ -92,6 +93,7 @@ void PointBlocksDevice<T>::run(const AxiWord512<T>* point_terms, T* V, T* eps_b)
       return point_blocks_table().csim_entry<T>(top_.name, "point-blocks")(n, counts_.data(), terms_.data(), pt_.data(), v_.data(),
                                                               eps_b_.data());
     });
+    moved_ += transfer_bytes(tc);
     require_ok_status(tc, static_cast<int>(c), static_cast<int>(plan_.size()));
     sba::unpack_blocks<T, sba::kVBlock, 1>(n, v_.data(), V + sba::kVBlock * static_cast<long>(call.first_point));
     sba::unpack_blocks<T, sba::kPnp, 1>(n, eps_b_.data(), eps_b + sba::kPnp * static_cast<long>(call.first_point));

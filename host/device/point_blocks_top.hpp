@@ -42,6 +42,9 @@ class PointBlocksDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one linearisation) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(counts_, terms_, pt_, v_, eps_b_); }
 
@@ -53,6 +56,7 @@ class PointBlocksDevice {
   std::vector<int> counts_, terms_;
   std::vector<AxiWord512<T>> pt_, v_, eps_b_;
   TransferBytes bytes_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

@@ -173,6 +173,7 @@ STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& lay
 
 template <class T>
 void STileDevice<T>::run(const T* u, const sba::Damping<T>& damping, const T* y, const T* w, T* s) {
+  moved_ = TransferBytes{};
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
   std::fill(s, s + sba::kUBlock * static_cast<long>(num_pairs_), T(0));  // the records' tiles add into it
   for (std::size_t c = 0; c < plan_.size(); ++c) {
@@ -214,6 +215,7 @@ void STileDevice<T>::run(const T* u, const sba::Damping<T>& damping, const T* y,
       return s_tile_table().csim_entry<T>(top_.name, "S-tile")(
           m, num_pairs, mu, mode, lo, hi, pairs_.data(), terms_.data(), u_.data(), y_.data(), w_.data(), s_.data());
     });
+    moved_ += transfer_bytes(tc);
     require_ok_status(tc, c, static_cast<int>(plan_.size()));
     T tile[sba::kUBlock];
     for (std::size_t q = 0; q < call.pairs.size(); ++q) {

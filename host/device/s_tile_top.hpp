@@ -81,6 +81,9 @@ class STileDevice {
   int calls() const { return static_cast<int>(plan_.size()); }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(u_, y_, w_, s_, pairs_, terms_); }
 
@@ -94,6 +97,7 @@ class STileDevice {
   std::vector<sba::STilePair> pairs_;
   std::vector<sba::STileTerm> terms_;
   TransferBytes bytes_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

@@ -38,6 +38,14 @@ struct TransferBytes {
   long to_device = 0, from_device = 0;
 };
 TransferBytes transfer_bytes(const TopCall& call);
+inline TransferBytes& operator+=(TransferBytes& a, const TransferBytes& b) {
+  a.to_device += b.to_device;
+  a.from_device += b.from_device;
+  return a;
+}
+inline bool operator==(const TransferBytes& a, const TransferBytes& b) {
+  return a.to_device == b.to_device && a.from_device == b.from_device;
+}
 
 // The most any call of `plan` needs of one buffer (`size` of a call, in elements). A call moves only its
 // own cameras, observations, points or terms, so the host holds each buffer at that size rather than at its

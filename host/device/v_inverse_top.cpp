@@ -51,6 +51,7 @@ VInverseDevice<T>::VInverseDevice(const DeviceOptions& options, int points)
 
 template <class T>
 bool VInverseDevice<T>::run(const T* v, const sba::Damping<T>& damping, T* vinv) {
+  moved_ = TransferBytes{};
   typedef sba::VInverseWords<T> Wd;
   bool ok = true;
   for (int first = 0, c = 0; first < n_; first += top_.max_points, ++c) {
@@ -73,6 +74,7 @@ bool VInverseDevice<T>::run(const T* v, const sba::Damping<T>& damping, T* vinv)
       return v_inverse_table().csim_entry<T>(top_.name, "inverse")(
           n, mu, mode, lo, hi, in_.data(), out_.data());
     });
+    moved_ += transfer_bytes(tc);
     if (tc.status == static_cast<int>(sba::SbaStatus::kSingular))
       ok = false;
     else

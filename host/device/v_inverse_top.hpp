@@ -40,6 +40,9 @@ class VInverseDevice {
   int calls() const { return calls_; }
   // Bytes one run (every call of one LM step) moves each way.
   TransferBytes bytes_per_run() const { return bytes_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths.
   std::size_t host_buffer_bytes() const { return buffer_bytes(in_, out_); }
 
@@ -50,6 +53,7 @@ class VInverseDevice {
   // Argument buffers at the plan's largest call, reused by every call.
   std::vector<AxiWord512<T>> in_, out_;
   TransferBytes bytes_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

@@ -65,6 +65,7 @@ YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLay
 
 template <class T>
 void YBlocksDevice<T>::run(const T* w, const T* vinv, T* y) {
+  moved_ = TransferBytes{};
   typedef sba::YWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c) {
     const CameraRunCall& call = plan_[c];
@@ -77,6 +78,7 @@ void YBlocksDevice<T>::run(const T* w, const T* vinv, T* y) {
 
 template <class T>
 void YBlocksDevice<T>::run_resident(const ResidentArray<AxiWord512<T>>& w_words, const T* vinv, T* y) {
+  moved_ = TransferBytes{};
   typedef sba::YWords<T> Wd;
   for (std::size_t c = 0; c < plan_.size(); ++c)
     call_top(c, w_words.read("w", Wd::kBlock * static_cast<std::size_t>(plan_[c].first_obs),
@@ -108,6 +110,7 @@ void YBlocksDevice<T>::call_top(std::size_t c, const TopArg& w_arg, const T* vin
   run_top_call(options_, tc, [&] {
     return y_blocks_table().csim_entry<T>(top_.name, "Y-block")(n, np, obs_point_.data(), w, vinv_.data(), y_call);
   });
+  moved_ += transfer_bytes(tc);
   require_ok_status(tc, c, static_cast<int>(plan_.size()));
   sba::unpack_blocks<T, sba::kWBlock, 1>(n, y_call, y + sba::kWBlock * static_cast<long>(call.first_obs));
 }

@@ -49,6 +49,9 @@ class YBlocksDevice {
   // Bytes one run (every call of one LM step) moves each way: run, and run_resident (no W sent).
   TransferBytes bytes_per_run() const { return bytes_; }
   TransferBytes bytes_per_run_resident() const { return bytes_resident_; }
+  // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
+  // figures predict before any call (the Device* tests hold them equal).
+  TransferBytes bytes_moved_last_run() const { return moved_; }
   // Bytes of the host's argument buffers: the largest call's, not the ports' depths, and Y's host copy.
   std::size_t host_buffer_bytes() const {
     return buffer_bytes(obs_point_, w_, vinv_) + (y_words_.host() ? y_words_.bytes() : 0);
@@ -66,6 +69,7 @@ class YBlocksDevice {
   std::vector<AxiWord512<T>> w_, vinv_;
   ResidentArray<AxiWord512<T>> y_words_;  // Y of every observation, on the board and copied back
   TransferBytes bytes_, bytes_resident_;
+  TransferBytes moved_;
 };
 
 }  // namespace lmhls::device

@@ -82,6 +82,7 @@ void expect_records_equal_template_path(int cameras, int calls) {
     sba::pack_jacobian_records<T>(0, v.nnz, A.data(), B.data(), err.data(), flat.data());
     sba::CostSum on_top = -1;
     ASSERT_EQ(dev.run(cams.data(), pts.data(), loss, scale, records, &on_top), sba::SbaStatus::kOk);
+    EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
     long weighted = 0;
     for (std::size_t w = 0; w < flat.size(); ++w)
       for (int l = 0; l < AxiWord512<T>::kLanes; ++l) {
@@ -105,6 +106,9 @@ void expect_records_equal_template_path(int cameras, int calls) {
   EXPECT_EQ(blocks.bytes_per_run_from_records().to_device, 4L * v.m);
   EXPECT_EQ(blocks.bytes_per_run().to_device, 4L * v.m + rec * v.nnz);
   EXPECT_EQ(blocks.bytes_per_run_from_records().from_device, blocks.bytes_per_run().from_device);
+  std::vector<T> U(81 * static_cast<std::size_t>(v.m)), W(27 * nnz), eps_a(9 * static_cast<std::size_t>(v.m));
+  blocks.run_records(records, U.data(), W.data(), eps_a.data());
+  EXPECT_EQ(blocks.bytes_moved_last_run(), blocks.bytes_per_run_from_records()) << "the calls move what the plan predicts";
 }
 
 // A resident range is an argument of the call (its bytes, where it starts in the buffer) that moves nothing

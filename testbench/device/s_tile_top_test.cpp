@@ -125,6 +125,7 @@ void expect_tiles_equal_flat_engine(sba::DampingMode mode) {
                        v.num_pairs() * sizeof(sba::STilePair) + v.num_terms() * sizeof(sba::STileTerm));
   EXPECT_GE(dev.calls(), 3) << "150 cameras need several calls of a 64-camera top";
   dev.run(u.data(), damping, y.data(), w.data(), on_top.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "tile " << e / 81 << " cell " << e % 81;
 }
 
@@ -224,6 +225,7 @@ void expect_chunked_rows_equal_flat_engine() {
   o.backend = Backend::kCsim;
   STileDevice<T> dev(o, layout);
   dev.run(u.data(), damping, y.data(), w.data(), on_top.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   const double unit = std::ldexp(1.0, -std::numeric_limits<T>::digits);
   for (int p = 0; p < 3; ++p)
     for (int r = 0; r < 9; ++r)
@@ -267,6 +269,7 @@ void expect_e_rhs_equal_flat_kernel() {
   expect_problem_sized(dev, sba::ERhsWords<T>::kBlock * std::size_t(v.nnz) + v.n + 2 * sba::ERhsWords<T>::kCamera * std::size_t(v.m),
                        sizeof(int) * (std::size_t(v.m) + v.nnz));
   dev.run(ea.data(), y.data(), eb.data(), on_top.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9;
   // Y read where the Y-block top left it, on the board (the same e, Y's words no longer sent) or, when the
   // board cannot hold it, on the host (sent as before).
@@ -276,6 +279,7 @@ void expect_e_rhs_equal_flat_kernel() {
     sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, y.data(), y_words.host());
     std::fill(on_top.begin(), on_top.end(), T(-7));
     placed.run_resident(ea.data(), y_words, eb.data(), on_top.data());
+    EXPECT_EQ(placed.bytes_moved_last_run(), placed.bytes_per_run_resident()) << "the calls move what the plan predicts";
     for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9 << ", Y placed";
     EXPECT_EQ(placed.bytes_per_run().to_device - placed.bytes_per_run_resident().to_device,
               placement == Placement::kBoard ? static_cast<long>(y_words.bytes()) : 0L);
@@ -307,6 +311,7 @@ void expect_camera_blocks_equal_flat_kernels() {
                        sizeof(int) * std::size_t(v.m));
   std::vector<T> tu(U.size(), T(-7)), tw(W.size(), T(-7)), te(ea.size(), T(-7));
   dev.run(A.data(), B.data(), err.data(), tu.data(), tw.data(), te.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < U.size(); ++e) ASSERT_EQ(U[e], tu[e]) << "U of camera " << e / 81;
   for (std::size_t e = 0; e < W.size(); ++e) ASSERT_EQ(W[e], tw[e]) << "W of observation " << e / 27;
   for (std::size_t e = 0; e < ea.size(); ++e) ASSERT_EQ(ea[e], te[e]) << "eps_a of camera " << e / 9;
@@ -338,12 +343,14 @@ void expect_point_blocks_equal_flat_kernels() {
   CameraBlocksDevice<T> cam(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
   std::vector<T> U(81 * static_cast<std::size_t>(v.m)), W(27 * nnz), ea(9 * static_cast<std::size_t>(v.m));
   cam.run(A.data(), B.data(), err.data(), U.data(), W.data(), ea.data());
+  EXPECT_EQ(cam.bytes_moved_last_run(), cam.bytes_per_run()) << "the calls move what the plan predicts";
   PointBlocksDevice<T> dev(o, PointRunLayout{v.n, v.point_ptr, v.point_obs});
   EXPECT_EQ(dev.calls(), 3) << "9000 points in calls of at most 4096";
   expect_problem_sized(dev, sba::PointBlocksWords<T>::kTerm * std::size_t(v.nnz) + (sba::PointBlocksWords<T>::kV + 1) * std::size_t(v.n),
                        sizeof(int) * (std::size_t(v.n) + v.nnz));
   std::vector<T> tv(V.size(), T(-7)), te(eb.size(), T(-7));
   dev.run(cam.point_terms(), tv.data(), te.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < V.size(); ++e) ASSERT_EQ(V[e], tv[e]) << "V of point " << e / 9;
   for (std::size_t e = 0; e < eb.size(); ++e) ASSERT_EQ(eb[e], te[e]) << "eps_b of point " << e / 3;
 }
@@ -367,6 +374,7 @@ void expect_v_inverse_equal_flat_kernel(sba::DampingMode mode) {
   VInverseDevice<T> dev(o, n);
   EXPECT_EQ(dev.calls(), 2) << "300000 points in calls of at most 262144";
   EXPECT_TRUE(dev.run(v.data(), damping, on_top.data()));
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "point " << e / 9;
   // -10 I stays negative definite under either damping here (it adds at most 0.375 to the diagonal).
   for (int e = 0; e < 9; ++e) v[9 * 270000 + e] = e % 4 == 0 ? T(-10) : T(0);
@@ -400,6 +408,7 @@ void expect_y_blocks_equal_flat_kernel() {
   expect_problem_sized(dev, 2 * sba::YWords<T>::kBlock * std::size_t(v.nnz) + sba::YWords<T>::kVinv * std::size_t(v.n),
                        sizeof(int) * std::size_t(v.nnz));
   dev.run(w.data(), vinv.data(), on_top.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27;
   // W read where the camera-blocks top left it, on the board (the same Y, W's words no longer sent, and Y
   // left there too, its host copy, which the S-tile packing reads, equal to the flat kernel's) or, when the
@@ -410,6 +419,7 @@ void expect_y_blocks_equal_flat_kernel() {
     sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, w.data(), w_words.host());
     std::fill(on_top.begin(), on_top.end(), T(-7));
     placed.run_resident(w_words, vinv.data(), on_top.data());
+    EXPECT_EQ(placed.bytes_moved_last_run(), placed.bytes_per_run_resident()) << "the calls move what the plan predicts";
     for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "observation " << e / 27 << ", W placed";
     std::vector<T> kept(flat.size());
     sba::unpack_blocks<T, sba::kWBlock, 1>(v.nnz, placed.y_words().host(), kept.data());
@@ -479,6 +489,7 @@ void expect_back_sub_equal_flat_kernel() {
   expect_problem_sized(dev, Wd::kBlock * std::size_t(v.nnz) + (Wd::kPoint + 1) * std::size_t(v.n) + Wd::kCamera * std::size_t(v.m),
                        sizeof(int) * std::size_t(v.n) + sizeof(sba::BackSubTerm) * std::size_t(v.nnz));
   dev.run(w.data(), vinv.data(), eps_b.data(), da.data(), on_top.data());
+  EXPECT_EQ(dev.bytes_moved_last_run(), dev.bytes_per_run()) << "the calls move what the plan predicts";
   for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "point " << e / 3;
   EXPECT_GT(dev.bytes_per_run().to_device, 27L * static_cast<long>(sizeof(T)) * v.nnz);
   EXPECT_EQ(dev.bytes_per_run().from_device, 64L * v.n);
