@@ -81,6 +81,14 @@ int run_ba(const BaArgs& a) {
     for (const auto& s : r.hw_model) std::cout << " " << s.step << "=" << s.cycles;
     std::cout << " cycles; S-tile engine MAC utilisation " << format_number("%.3f", r.mac_utilisation) << "\n"
               << "hw model fit: " << ba::part_fit_line(r) << "\n";
+    const ba::ModeledRun run = ba::modeled_run(r);
+    std::cout << "hw model of this run on the " << r.part.board << ": " << run.steps << " steps (" << run.accepted
+              << " accepted), ";
+    if (ba::model_fits_part(r))
+      std::cout << format_number("%.1f", run.ms) << " ms on the shipped design"
+                << (run.converged ? ", the time to the solution" : ", not converged: not a time to the solution") << "\n";
+    else
+      std::cout << "no time: the design does not fit the part (hw model fit)\n";
   }
   if (!r.precision_warning.empty())
     std::cerr << "lmhls: " << printable(a.problem, 400) << ": warning: " << r.precision_warning << "\n";

@@ -150,6 +150,31 @@ std::string part_fit_line(const BaResult& r) {
   return out;
 }
 
+ModeledRun modeled_run(const BaResult& r) {
+  ModeledRun run;
+  long blocks = 0;
+  for (const StepModel& s : r.hw_model)
+    if (s.step == sba::sba_step_name(sba::kStepCameraBlocks) || s.step == sba::sba_step_name(sba::kStepPointBlocks))
+      blocks += s.cycles;
+  run.cycles = r.part_jacobian_cycles + blocks;
+  for (const IterationRecord& it : r.log) {
+    ++run.steps;
+    if (it.accepted) {
+      ++run.accepted;
+      run.cycles += r.part_total_cycles;
+    } else if (it.solve_failed) {
+      ++run.failed_solves;
+      run.cycles += r.part_total_cycles - blocks - r.part_jacobian_cycles;
+    } else {
+      ++run.rejected;
+      run.cycles += r.part_total_cycles - blocks;
+    }
+  }
+  run.ms = r.clock_mhz > 0 ? run.cycles / (r.clock_mhz * 1e3) : 0.0;
+  run.converged = std::string(status_name(r.status)).rfind("converged", 0) == 0;
+  return run;
+}
+
 nlohmann::json hw_model_json(const BaResult& r) {
   nlohmann::json steps = nlohmann::json::object();
   for (const auto& s : r.hw_model)
@@ -160,8 +185,18 @@ nlohmann::json hw_model_json(const BaResult& r) {
   nlohmann::json pairs = nlohmann::json::array();
   for (const BaResult::DesignPair& p : r.part_pairs)
     pairs.push_back({{"jacobian_ii", p.jacobian_ii}, {"term_ii", p.term_ii}, {"dsp_estimate", p.dsp}, {"cycles", p.cycles}});
+  const ModeledRun run = modeled_run(r);
   return {{"clock_mhz", r.clock_mhz},
                    {"per_iteration", steps},
+                   {"run",
+                    {{"steps", run.steps},
+                     {"accepted", run.accepted},
+                     {"rejected", run.rejected},
+                     {"failed_solves", run.failed_solves},
+                     {"cycles", run.cycles},
+                     // No time for a design the part cannot hold (fit.fits says why).
+                     {"ms", model_fits_part(r) ? nlohmann::json(run.ms) : nlohmann::json(nullptr)},
+                     {"converged", run.converged}}},
                    {"s_engine",
                     {{"pairs", r.pairs},
                      {"terms", r.terms},

@@ -30,6 +30,20 @@ bool model_fits_part(const BaResult& r);
 std::vector<std::string> steps_over_bram(const BaResult& r);
 std::string part_fit_line(const BaResult& r);
 
+// The run priced on the shipped design of the part (the model reports the time to the solution, not only one
+// iteration): the start (one evaluation and linearisation: the linearisation top's pass, the camera and point
+// blocks), then per LM step the shipped design's iteration (part_total_cycles: the step's solve, the
+// candidate's evaluation by the linearisation top and, for an accepted step, the camera and point blocks of
+// the new point), less the camera and point blocks for a rejected step and less the evaluation too where the
+// solve failed (no candidate). A time to the solution only when the run converged.
+struct ModeledRun {
+  int steps = 0, accepted = 0, rejected = 0, failed_solves = 0;
+  long cycles = 0;
+  double ms = 0;
+  bool converged = false;
+};
+ModeledRun modeled_run(const BaResult& r);
+
 // Which fields a summary has.
 enum class SummaryFields {
   // `lmhls ba --json` and lmhls.bundle_adjust: cameras, points, observations, initial_cost, final_cost,

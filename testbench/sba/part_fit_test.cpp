@@ -122,6 +122,42 @@ TEST(PartFit, TheSTilesArePricedInTheTopsCalls) {
 }
 
 // Steps each within the BRAM but over it together do not fit: one design holds all their buffers.
+// The run on the shipped design: the start's evaluation and linearisation, then per step the shipped
+// iteration, less the camera and point blocks for a rejected step and less the evaluation too for a failed
+// solve; a time to the solution only when the run converged, and no time for a design that does not fit.
+TEST(PartFit, TheModeledRunPricesEachStepByWhatItRan) {
+  BaResult r;
+  r.clock_mhz = 200;
+  r.part_total_cycles = 10000;
+  r.part_jacobian_cycles = 1500;
+  r.hw_model = {{"camera_blocks", 700}, {"point_blocks", 300}, {"s_tiles", 5000}, {"total", 9000}};
+  r.log.resize(4);
+  r.log[0].accepted = true;
+  r.log[2].solve_failed = true;
+  r.log[3].accepted = true;
+  r.status = BaStatus::kMaxIterations;
+  const ModeledRun run = modeled_run(r);
+  EXPECT_EQ(run.steps, 4);
+  EXPECT_EQ(run.accepted, 2);
+  EXPECT_EQ(run.rejected, 1);
+  EXPECT_EQ(run.failed_solves, 1);
+  EXPECT_EQ(run.cycles, (1500 + 1000) + 2 * 10000 + (10000 - 1000) + (10000 - 1000 - 1500));
+  EXPECT_DOUBLE_EQ(run.ms, run.cycles / 200e3);
+  EXPECT_FALSE(run.converged);
+  r.status = BaStatus::kConvergedFunction;
+  EXPECT_TRUE(modeled_run(r).converged);
+  // A design the part cannot hold gets no time in the report.
+  r.bram18k_design = 100000;
+  ASSERT_FALSE(model_fits_part(r));
+  EXPECT_TRUE(hw_model_json(r)["run"]["ms"].is_null());
+  // A real run whose design fits: its time, one step of the shipped design and the start.
+  const BaResult d = one_step(false);
+  ASSERT_TRUE(model_fits_part(d));
+  ASSERT_EQ(d.log.size(), 1u);
+  EXPECT_EQ(hw_model_json(d)["run"]["ms"].get<double>(), modeled_run(d).ms);
+  EXPECT_EQ(modeled_run(d).steps, 1);
+}
+
 TEST(PartFit, BuffersThatFitStepByStepButNotTogetherDoNotFit) {
   BaResult r;
   r.s_engine_dsp = 3537;
