@@ -178,9 +178,13 @@ void fill_hw_model_on(const Visibility& vis, BaResult& res) {
   const long jacobian_full = rep.steps.cycles[sba::kStepJacobian] + rep.steps.cycles[sba::kStepProjection];
   constexpr int P = sba::JacobianWords<T>::kPacedII;
   long best = -1;
+  // An engine faster than one term per W block's words would ask the W bundle for more than one word a
+  // clock, which no top may declare (check_hls_ports.py): the search starts at TermII = those words (2 in
+  // float, 4 in double). On the KC705 the DSP48 bind far above that; on the U55C it is the bound.
+  constexpr int kFirstShippable = sba::STileWords<T>::kBlock - 1;
   for (const int ii : {P, 2 * P, 4 * P, 8 * P}) {
     const JacobianVariant jv = jacobian_variant<Fpu, Mem>(vis, ii);
-    int k = 0;
+    int k = kFirstShippable;
     while (k < kEngineVariants && engine_dsp[static_cast<std::size_t>(k)] + jv.dsp > budget) ++k;
     if (k == kEngineVariants) continue;
     const EngineVariant& ev = engine(k);

@@ -210,6 +210,30 @@ BaResult model_only(VisibilityKind kind, int cameras, bool single) {
   return bundle_adjust(make_synthetic(o).initial, opt);
 }
 
+// Every pair the search weighs is one a top could declare: the engine takes at least a W block's words of
+// clocks per term (one word a clock on its W bundle), on either part.
+TEST(PartFit, ThePairsWeighedAreEnginesATopCouldDeclare) {
+  for (const device::Part part : {device::Part::kKc705, device::Part::kU55c})
+    for (const bool single : {true, false}) {
+      SyntheticOptions o;
+      o.visibility = VisibilityKind::kCollection;
+      o.cameras = 100;
+      o.points = 10000;
+      o.seed = 100;
+      BaOptions opt;
+      opt.max_iterations = 0;
+      opt.solver = SolverKind::kSparse;
+      opt.use_float = single;
+      opt.device.part = part;
+      const BaResult r = bundle_adjust(make_synthetic(o).initial, opt);
+      ASSERT_FALSE(r.part_pairs.empty());
+      const int words = single ? sba::STileWords<float>::kBlock : sba::STileWords<double>::kBlock;
+      for (const BaResult::DesignPair& p : r.part_pairs) EXPECT_GE(p.term_ii, words) << (single ? "float" : "double");
+      if (part == device::Part::kU55c)  // its DSP48 would allow the full rate: the port is what binds
+        EXPECT_EQ(r.part_pairs[static_cast<std::size_t>(r.part_best_pair)].term_ii, words) << (single ? "float" : "double");
+    }
+}
+
 TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
   for (const bool single : {true, false}) {
     SCOPED_TRACE(single ? "float" : "double");
