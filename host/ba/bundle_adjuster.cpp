@@ -158,10 +158,10 @@ class Adjuster {
       res.point_blocks_use = top_use(part, *point_blocks_on_top_);
       y_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
       res.v_inverse_use = top_use(part, *v_inverse_on_top_);
-      e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, placement);
+      e_rhs_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point});
       res.y_use = top_use(part, *y_on_top_, y_on_top_->bytes_per_run_resident());
       res.s_tile_use = top_use(part, *s_tiles_on_top_);
-      res.e_rhs_use = top_use(part, *e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident());
+      res.e_rhs_use = top_use(part, *e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident(y_on_top_->y_words()));
       res.back_sub_use = top_use(part, *back_sub_on_top_);
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();

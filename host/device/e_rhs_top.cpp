@@ -43,7 +43,7 @@ const ERhsTop& e_rhs_top_for(bool single_precision) {
 
 
 template <class T>
-ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement)
+ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout)
     : options_(options),
       top_(e_rhs_top_for(sizeof(T) == 4)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
@@ -63,8 +63,7 @@ ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& l
     const long rest = 4 * mc + 4 * no + word * (static_cast<long>(c.points.size()) + mc * Wd::kCamera);
     bytes_.to_device += rest + word * no * Wd::kBlock;
     bytes_.from_device += word * mc * Wd::kCamera;
-    bytes_resident_.to_device += rest + (placement == Placement::kBoard ? 0 : word * no * Wd::kBlock);
-    bytes_resident_.from_device += word * mc * Wd::kCamera;
+    y_bytes_ += word * no * Wd::kBlock;
   }
 }
 

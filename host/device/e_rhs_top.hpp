@@ -34,8 +34,7 @@ const ERhsTop& e_rhs_top_for(bool single_precision);
 template <class T>
 class ERhsDevice {
  public:
-  // placement: where run_resident finds Y (design_memory.hpp decides).
-  ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement = Placement::kBoard);
+  ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout);
 
   // e (9 per camera) from eps_a (9 per camera), Y (27 per observation) and eps_b (3 per point), flat as
   // the host's kernels hold them.
@@ -45,9 +44,12 @@ class ERhsDevice {
 
   const ERhsTop& top() const { return top_; }
   int calls() const { return static_cast<int>(plan_.size()); }
-  // Bytes one run (every call of one LM step) moves each way: run, and run_resident (no Y sent).
+  // Bytes one run (every call of one LM step) moves each way: run, and run_resident on y_words (no Y sent
+  // when the Y-block top left it on the board: the buffer itself says where it is).
   TransferBytes bytes_per_run() const { return bytes_; }
-  TransferBytes bytes_per_run_resident() const { return bytes_resident_; }
+  TransferBytes bytes_per_run_resident(const ResidentArray<AxiWord512<T>>& y_words) const {
+    return y_words.on_board() ? TransferBytes{bytes_.to_device - y_bytes_, bytes_.from_device} : bytes_;
+  }
   // Bytes the last run's calls moved each way (transfer_bytes of each call made): what the bytes_per_run
   // figures predict before any call (the Device* tests hold them equal).
   TransferBytes bytes_moved_last_run() const { return moved_; }
@@ -61,7 +63,8 @@ class ERhsDevice {
   // Argument buffers at the plan's largest call, reused by every call.
   std::vector<int> counts_, obs_point_;
   std::vector<AxiWord512<T>> y_, eps_b_, eps_a_, e_;
-  TransferBytes bytes_, bytes_resident_;
+  TransferBytes bytes_;
+  long y_bytes_ = 0;  // of bytes_.to_device: the Y blocks
   TransferBytes moved_;
 
   // Call `c` with Y as argument y (packed on the host or on the board).

@@ -274,16 +274,16 @@ void expect_e_rhs_equal_flat_kernel() {
   // Y read where the Y-block top left it, on the board (the same e, Y's words no longer sent) or, when the
   // board cannot hold it, on the host (sent as before).
   for (const Placement placement : {Placement::kBoard, Placement::kHost}) {
-    ERhsDevice<T> placed(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, placement);
+    ERhsDevice<T> placed(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point});
     ResidentArray<AxiWord512<T>> y_words(o, sba::ERhsWords<T>::kBlock * std::size_t(v.nnz), HostCopy::kKept, placement);
     sba::pack_blocks<T, sba::kWBlock, 1>(v.nnz, y.data(), y_words.host());
     std::fill(on_top.begin(), on_top.end(), T(-7));
     placed.run_resident(ea.data(), y_words, eb.data(), on_top.data());
-    EXPECT_EQ(placed.bytes_moved_last_run(), placed.bytes_per_run_resident()) << "the calls move what the plan predicts";
+    EXPECT_EQ(placed.bytes_moved_last_run(), placed.bytes_per_run_resident(y_words)) << "the calls move what the plan predicts";
     for (std::size_t e = 0; e < flat.size(); ++e) ASSERT_EQ(flat[e], on_top[e]) << "camera " << e / 9 << ", Y placed";
-    EXPECT_EQ(placed.bytes_per_run().to_device - placed.bytes_per_run_resident().to_device,
+    EXPECT_EQ(placed.bytes_per_run().to_device - placed.bytes_per_run_resident(y_words).to_device,
               placement == Placement::kBoard ? static_cast<long>(y_words.bytes()) : 0L);
-    EXPECT_EQ(placed.bytes_per_run().from_device, placed.bytes_per_run_resident().from_device);
+    EXPECT_EQ(placed.bytes_per_run().from_device, placed.bytes_per_run_resident(y_words).from_device);
   }
 }
 
