@@ -45,18 +45,21 @@ set(LMHLS_HANDOFF_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts)
 
 include(${PROJECT_SOURCE_DIR}/cmake/lmhls_shipped_tops.cmake)  # lmhls_read_shipped_tops
 
-# Writes run_hls.tcl and hls_config.cfg for one top into out_dir, from the templates in scripts/vitis/.
-# Every path in them is relative: the Tcl script finds the source root from its own location, the cfg
-# names files relative to its directory. Sources must lie under PROJECT_SOURCE_DIR. An optional 10th
-# argument gives the relative path from out_dir to the root instead (the hls-package tree).
-function(lmhls_generate_vendor_scripts name kernel arch scalar sizes top_source tb_source golden_dir out_dir)
+# Writes the vendor scripts of one top into out_dir, from the templates in scripts/vitis/, for the parts
+# whose design it belongs to (`parts`, a list of kc705 / u55c): run_hls.tcl and hls_config.cfg for the
+# KC705, hls_config_u55c.cfg for the U55C. Every path in them is relative: the Tcl script finds the source
+# root from its own location, the cfg names files relative to its directory. Sources must lie under
+# PROJECT_SOURCE_DIR. An optional 11th argument gives the relative path from out_dir to the root instead
+# (the hls-package tree).
+function(lmhls_generate_vendor_scripts name kernel arch scalar sizes parts top_source tb_source golden_dir out_dir)
   set(LMHLS_TOP_NAME ${name})
   set(LMHLS_TOP_KERNEL ${kernel})
   set(LMHLS_TOP_ARCH ${arch})
   set(LMHLS_TOP_SCALAR ${scalar})
   set(LMHLS_TOP_SIZES ${sizes})
-  if(ARGC GREATER 9)
-    set(LMHLS_REL_ROOT ${ARGV9})
+  string(REPLACE "," ";" parts "${parts}")
+  if(ARGC GREATER 10)
+    set(LMHLS_REL_ROOT ${ARGV10})
   else()
     file(RELATIVE_PATH LMHLS_REL_ROOT ${out_dir} ${PROJECT_SOURCE_DIR})
     string(REGEX REPLACE "/$" "" LMHLS_REL_ROOT "${LMHLS_REL_ROOT}")
@@ -74,22 +77,33 @@ function(lmhls_generate_vendor_scripts name kernel arch scalar sizes top_source 
       set(LMHLS_HLS_${step}_01 0)
     endif()
   endforeach()
-  configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/run_hls.tcl.in ${out_dir}/run_hls.tcl @ONLY)
-  # The seed's board: the Vivado IP flow (an IP for a KC705 block design).
-  set(LMHLS_CFG_NAME hls_config.cfg)
-  set(LMHLS_CFG_FLOW_NOTE "the Vivado IP flow for the KC705 (${LMHLS_HLS_PART})")
-  set(LMHLS_CFG_TARGET "part=${LMHLS_HLS_PART}")
-  set(LMHLS_CFG_FLOW_TARGET vivado)
-  set(LMHLS_CFG_PACKAGE_FORMAT ip_catalog)
-  configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config.cfg @ONLY)
-  # The XRT board (lmhls --part u55c): the Vitis kernel flow, a kernel object (.xo) for the platform, linked
-  # by the design's connectivity file (scripts/vitis/make_connectivity.py).
-  set(LMHLS_CFG_NAME hls_config_u55c.cfg)
-  set(LMHLS_CFG_FLOW_NOTE "the Vitis kernel flow for the Alveo U55C (platform ${LMHLS_U55C_PLATFORM})")
-  set(LMHLS_CFG_TARGET "platform=${LMHLS_U55C_PLATFORM}")
-  set(LMHLS_CFG_FLOW_TARGET vitis)
-  set(LMHLS_CFG_PACKAGE_FORMAT xo)
-  configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config_u55c.cfg @ONLY)
+  # A part the top is not of gets no script (one left by an earlier configure is removed).
+  if(NOT "kc705" IN_LIST parts)
+    file(REMOVE ${out_dir}/run_hls.tcl ${out_dir}/hls_config.cfg)
+  endif()
+  if(NOT "u55c" IN_LIST parts)
+    file(REMOVE ${out_dir}/hls_config_u55c.cfg)
+  endif()
+  if("kc705" IN_LIST parts)
+    configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/run_hls.tcl.in ${out_dir}/run_hls.tcl @ONLY)
+    # The seed's board: the Vivado IP flow (an IP for a KC705 block design).
+    set(LMHLS_CFG_NAME hls_config.cfg)
+    set(LMHLS_CFG_FLOW_NOTE "the Vivado IP flow for the KC705 (${LMHLS_HLS_PART})")
+    set(LMHLS_CFG_TARGET "part=${LMHLS_HLS_PART}")
+    set(LMHLS_CFG_FLOW_TARGET vivado)
+    set(LMHLS_CFG_PACKAGE_FORMAT ip_catalog)
+    configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config.cfg @ONLY)
+  endif()
+  if("u55c" IN_LIST parts)
+    # The XRT board (lmhls --part u55c): the Vitis kernel flow, a kernel object (.xo) for the platform,
+    # linked by the design's connectivity file (scripts/vitis/make_connectivity.py).
+    set(LMHLS_CFG_NAME hls_config_u55c.cfg)
+    set(LMHLS_CFG_FLOW_NOTE "the Vitis kernel flow for the Alveo U55C (platform ${LMHLS_U55C_PLATFORM})")
+    set(LMHLS_CFG_TARGET "platform=${LMHLS_U55C_PLATFORM}")
+    set(LMHLS_CFG_FLOW_TARGET vitis)
+    set(LMHLS_CFG_PACKAGE_FORMAT xo)
+    configure_file(${LMHLS_HANDOFF_SCRIPTS}/vitis/hls_config.cfg.in ${out_dir}/hls_config_u55c.cfg @ONLY)
+  endif()
 endfunction()
 
 # Registers `test` as a check that must REJECT a broken fixture with a message matching `regex`.

@@ -3,6 +3,7 @@
 # the tool is absent: nothing here can run a vendor tool, and that is expected (docs/vitis_handoff.md).
 #
 # Inputs (-D): LMHLS_TOP, LMHLS_TCL, LMHLS_CFG, LMHLS_WORK_DIR
+# LMHLS_TCL is empty for a top of the U55C's design alone: it has the kernel flow's cfg and no Tcl script.
 foreach(v LMHLS_TOP LMHLS_TCL LMHLS_CFG LMHLS_WORK_DIR)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "lmhls_run_vitis.cmake: -D${v}=... is required")
@@ -14,7 +15,7 @@ find_program(LMHLS_VPP v++)
 find_program(LMHLS_VITIS_RUN vitis-run)
 file(MAKE_DIRECTORY "${LMHLS_WORK_DIR}")
 
-if(LMHLS_VITIS_HLS)
+if(LMHLS_VITIS_HLS AND NOT LMHLS_TCL STREQUAL "")
   message(STATUS "hls-${LMHLS_TOP}: running ${LMHLS_VITIS_HLS} -f ${LMHLS_TCL} in ${LMHLS_WORK_DIR}")
   execute_process(COMMAND "${LMHLS_VITIS_HLS}" -f "${LMHLS_TCL}" WORKING_DIRECTORY "${LMHLS_WORK_DIR}"
                   RESULT_VARIABLE rc)

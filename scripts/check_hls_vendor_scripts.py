@@ -114,15 +114,44 @@ def check_flags(flags, where, problems):
 
 def check_top(top, scripts_dir, repo, problems):
     name = top["name"]
+    parts = top.get("parts", ["kc705", "u55c"])
+    syn_files, settings = {}, {"clock": set(), "part": set()}
     tcl_path = os.path.join(scripts_dir, name, "run_hls.tcl")
     cfg_path = os.path.join(scripts_dir, name, "hls_config.cfg")
-    syn_files, settings = {}, {}
-    for path in (tcl_path, cfg_path):
-        if not os.path.isfile(path):
-            problems.append("%s: generated script %s is missing" % (name, path))
-    if not os.path.isfile(tcl_path) or not os.path.isfile(cfg_path):
-        return
+    vitis_path = os.path.join(scripts_dir, name, "hls_config_u55c.cfg")
+    # The flow follows the part: the KC705's scripts only for a top of its design, the U55C's likewise.
+    for part, paths in (("kc705", (tcl_path, cfg_path)), ("u55c", (vitis_path,))):
+        for path in paths:
+            if part in parts and not os.path.isfile(path):
+                problems.append("%s: generated script %s is missing" % (name, path))
+            if part not in parts and os.path.isfile(path):
+                problems.append("%s: %s is a script for the %s, whose design the top is not of" % (name, path, part))
+    if "kc705" in parts:
+        if not os.path.isfile(tcl_path) or not os.path.isfile(cfg_path):
+            return
+        check_kc705_scripts(name, tcl_path, cfg_path, syn_files, settings, problems)
+    if "u55c" in parts and os.path.isfile(vitis_path):
+        vitis = check_cfg(name, vitis_path, syn_files, settings, problems)
+        if vitis.get("flow_target") != ["vitis"] or vitis.get("package.output.format") != ["xo"]:
+            problems.append("%s: hls_config_u55c.cfg is not the Vitis kernel flow (flow_target=vitis, xo)" % name)
+        if not re.match(r"^xilinx_u55c_", vitis.get("platform", [""])[0]) or "part" in vitis:
+            problems.append("%s: hls_config_u55c.cfg names no U55C platform (or a part beside it): %s" %
+                            (name, vitis.get("platform")))
+    for what in ("part", "clock") if "kc705" in parts else ("clock",):
+        if len(settings[what]) != 1 or "?" in settings[what]:
+            problems.append("%s: %s differs between or is missing from the scripts: %s" %
+                            (name, what, sorted(settings[what])))
+    for g in settings.get("golden", set()):
+        for f in ("input.txt", "expected.txt"):
+            if not os.path.isfile(os.path.join(g, f)):
+                problems.append("%s: golden data %s/%s does not exist" % (name, g, f))
+    if not settings.get("golden"):
+        problems.append("%s: the scripts pass no golden-data directory to the testbench" % name)
+    check_top_sources(top, name, syn_files, repo, problems)
 
+
+def check_kc705_scripts(name, tcl_path, cfg_path, syn_files, settings, problems):
+    """The KC705's Tcl script and Vivado IP-flow cfg of one top."""
     # --- Tcl
     text = open(tcl_path, encoding="utf-8").read()
     vals = tcl_values(text, os.path.dirname(os.path.abspath(tcl_path)))
@@ -169,27 +198,6 @@ def check_top(top, scripts_dir, repo, problems):
     if cfg.get("flow_target") != ["vivado"] or cfg.get("package.output.format") != ["ip_catalog"]:
         problems.append("%s: hls_config.cfg is not the Vivado IP flow (flow_target=vivado, ip_catalog)" % name)
     settings["part"].add(cfg.get("part", ["?"])[0])
-    vitis_path = os.path.join(scripts_dir, name, "hls_config_u55c.cfg")
-    if not os.path.isfile(vitis_path):
-        problems.append("%s: generated script %s is missing" % (name, vitis_path))
-    else:
-        vitis = check_cfg(name, vitis_path, syn_files, settings, problems)
-        if vitis.get("flow_target") != ["vitis"] or vitis.get("package.output.format") != ["xo"]:
-            problems.append("%s: hls_config_u55c.cfg is not the Vitis kernel flow (flow_target=vitis, xo)" % name)
-        if not re.match(r"^xilinx_u55c_", vitis.get("platform", [""])[0]) or "part" in vitis:
-            problems.append("%s: hls_config_u55c.cfg names no U55C platform (or a part beside it): %s" %
-                            (name, vitis.get("platform")))
-    for what in ("part", "clock"):
-        if len(settings[what]) != 1 or "?" in settings[what]:
-            problems.append("%s: %s differs between or is missing from the scripts: %s" %
-                            (name, what, sorted(settings[what])))
-    for g in settings.get("golden", set()):
-        for f in ("input.txt", "expected.txt"):
-            if not os.path.isfile(os.path.join(g, f)):
-                problems.append("%s: golden data %s/%s does not exist" % (name, g, f))
-    if not settings.get("golden"):
-        problems.append("%s: the scripts pass no golden-data directory to the testbench" % name)
-    check_top_sources(top, name, syn_files, repo, problems)
 
 
 def check_cfg(name, cfg_path, syn_files, settings, problems):

@@ -21,14 +21,18 @@ def list_rows(path):
 
 def read_shipped_tops(path):
     """The rows of hls/tops/shipped_tops.txt: dicts with name, kernel, arch, scalar, sizes (a dict of
-    strings) and stack_bytes (int). Raises ValueError naming the line when a row has not six columns."""
+    strings), stack_bytes (int) and parts (a list of kc705 / u55c). Raises ValueError naming the line when a
+    row has not seven columns or names another part."""
     tops = []
     for cols in list_rows(path):
-        if len(cols) != 6:
-            raise ValueError("%s: '%s': 6 columns expected" % (path, " ".join(cols)))
+        if len(cols) != 7:
+            raise ValueError("%s: '%s': 7 columns expected" % (path, " ".join(cols)))
+        parts = cols[6].split(",")
+        if not parts or any(p not in ("kc705", "u55c") for p in parts):
+            raise ValueError("%s: '%s': parts must be kc705, u55c or both" % (path, " ".join(cols)))
         sizes = dict(kv.split("=", 1) for kv in cols[4].split(","))
         tops.append({"name": cols[0], "kernel": cols[1], "arch": cols[2], "scalar": cols[3], "sizes": sizes,
-                     "stack_bytes": int(cols[5])})
+                     "stack_bytes": int(cols[5]), "parts": parts})
     return tops
 
 

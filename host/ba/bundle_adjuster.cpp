@@ -137,7 +137,7 @@ class Adjuster {
       // through the host on every call.
       const device::PartSpec part = device::part_spec(opt_.device.part);
       const device::Placement placement =
-          device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes,
+          device::sba_design_memory(sizeof(T) == 4, opt_.device.part, static_cast<long>(vis_.nnz), opt_.device.board_memory_bytes,
                                     device::resident_ranges(part))
                   .resident
               ? device::Placement::kBoard
@@ -145,7 +145,7 @@ class Adjuster {
       res.kept_on_board = placement == device::Placement::kBoard;
       // On a board, a design whose connectivity splits a resident pair is refused now, before any call.
       if (opt_.device.backend == device::Backend::kXrt && res.kept_on_board)
-        device::check_shared_banks(opt_.device, device::resident_argument_pairs(sizeof(T) == 4));
+        device::check_shared_banks(opt_.device, device::resident_argument_pairs(sizeof(T) == 4, opt_.device.part));
       jacobian_on_top_.emplace(opt_.device, device::CameraRunLayout{vis_.m, vis_.cam_ptr, vis_.obs_point}, meas_.data(),
                                placement);
       res.jacobian_use = top_use(part, *jacobian_on_top_);

@@ -85,7 +85,7 @@ struct STileCallArrays {
   }
 };
 
-STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string& why) {
+STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, device::Part part, std::string& why) {
   STileCallArrays a;
   if (vis.num_pairs() == 0) return a;
   if (vis.term_w.empty()) {
@@ -93,7 +93,7 @@ STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string&
     return a;
   }
   const device::STileLayout layout{vis.m, vis.cam_ptr, vis.pair_cam, vis.pair_ptr, vis.term_y, vis.term_w};
-  const device::STileTop& top = device::s_tile_top_for(single);
+  const device::STileTop& top = device::s_tile_top_for(single, part);
   a.max_row_obs = top.max_row_obs;
   a.max_pairs = top.max_pairs;
   for (const device::STileCallPlan& c : device::plan_s_tile_call_shapes(top, layout)) {
@@ -109,11 +109,11 @@ STileCallArrays s_tile_calls_of(const Visibility& vis, bool single, std::string&
 }
 
 template <class T, class Mem>
-void fill_hw_model_on(const Visibility& vis, BaResult& res) {
+void fill_hw_model_on(const Visibility& vis, device::Part part, BaResult& res) {
   using Fpu = Kintex7Fpu200<T>;
   res.part = device::part_spec_of<Mem>();
   res.s_solve_model = "dense_cholesky";
-  const STileCallArrays call_arrays = s_tile_calls_of(vis, sizeof(T) == 4, res.s_tile_calls_problem);
+  const STileCallArrays call_arrays = s_tile_calls_of(vis, sizeof(T) == 4, part, res.s_tile_calls_problem);
   const sba::STileCalls calls = call_arrays.view();
   res.s_tile_calls = calls.count;
   const sba::SbaCycleReport rep = sba::sba_iteration_cycles<Fpu, sba::kSTileFoldWidth, 1, Mem>(
@@ -135,7 +135,7 @@ void fill_hw_model_on(const Visibility& vis, BaResult& res) {
   res.hw_model.push_back(total);
   res.bram18k_design = rep.bram18k_design;
   const device::SbaDesignMemory memory =
-      device::sba_design_memory(sizeof(T) == 4, static_cast<long>(vis.nnz), Mem::kExternalMemoryBytes,
+      device::sba_design_memory(sizeof(T) == 4, part, static_cast<long>(vis.nnz), Mem::kExternalMemoryBytes,
                                 device::resident_ranges(res.part));
   res.device_bytes = memory.total();
   res.device_resident = memory.resident;
@@ -195,9 +195,9 @@ void fill_hw_model_on(const Visibility& vis, BaResult& res) {
   }
   // The shipped pair, fitting or not (design_dsp and model_fits_part say which).
   const bool single = sizeof(T) == 4;
-  const int k = device::s_tile_top_for(single).term_ii - 1;
+  const int k = device::s_tile_top_for(single, part).term_ii - 1;
   if (k < 0 || k >= kEngineVariants) return;  // a shipped engine the model has no variant of: nothing priced
-  const JacobianVariant jv = jacobian_variant<Fpu, Mem>(vis, device::jacobian_top_for(single).term_ii);
+  const JacobianVariant jv = jacobian_variant<Fpu, Mem>(vis, device::jacobian_top_for(single, part).term_ii);
   const EngineVariant& ev = engine(k);
   res.part_term_ii = k + 1;
   res.part_dsp = ev.dsp;
@@ -227,7 +227,7 @@ void fill_hw_model_on(const Visibility& vis, BaResult& res) {
 
 template <class T>
 void fill_hw_model(const Visibility& vis, device::Part part, BaResult& res) {
-  device::with_part_memory(part, [&](auto mem) { fill_hw_model_on<T, decltype(mem)>(vis, res); });
+  device::with_part_memory(part, [&](auto mem) { fill_hw_model_on<T, decltype(mem)>(vis, part, res); });
 }
 
 template void fill_hw_model<float>(const Visibility& vis, device::Part part, BaResult& res);

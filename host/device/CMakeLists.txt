@@ -16,6 +16,14 @@ set(camblocks_rows "")
 set(ptblocks_rows "")
 set(top_sources "")
 foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
+  # The parts whose design the top belongs to, as the mask of part_mask (host/device/part.hpp).
+  set(mask 0)
+  if("kc705" IN_LIST LMHLS_DEVICE_TOP_${name}_PARTS)
+    math(EXPR mask "${mask} | 1")
+  endif()
+  if("u55c" IN_LIST LMHLS_DEVICE_TOP_${name}_PARTS)
+    math(EXPR mask "${mask} | 2")
+  endif()
   if(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "rfm")
     if(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "seed")
       set(arch kSeed)
@@ -25,7 +33,7 @@ foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
       set(clones LMHLS_SIMD_CLONES)
     endif()
     string(APPEND includes "#include \"hls/tops/${name}.hpp\"\n")
-    string(APPEND rfm_rows "  X(${name}, ${arch}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+    string(APPEND rfm_rows "  X(${name}, ${arch}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     # The top is compiled inside its C-simulation entry's translation unit (rfm_csim_entry.hpp says why).
     set(entry ${PROJECT_BINARY_DIR}/generated_device/host/device/csim_${name}.cpp)
     file(CONFIGURE OUTPUT ${entry} CONTENT
@@ -44,21 +52,21 @@ LMHLS_DEFINE_RFM_CSIM_ENTRY(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${clone
   elseif(LMHLS_DEVICE_TOP_${name}_KERNEL STREQUAL "sba")
     string(APPEND includes "#include \"hls/tops/${name}.hpp\"\n")
     if(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "backsub")
-      string(APPEND backsub_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND backsub_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "vinv")
-      string(APPEND vinv_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND vinv_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "yblocks")
-      string(APPEND yblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND yblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "jacobian")
-      string(APPEND jacobian_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND jacobian_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "camblocks")
-      string(APPEND camblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND camblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "ptblocks")
-      string(APPEND ptblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND ptblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "erhs")
-      string(APPEND erhs_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND erhs_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     else()
-      string(APPEND sba_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}) \\\n")
+      string(APPEND sba_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     endif()
     list(APPEND top_sources ${PROJECT_SOURCE_DIR}/hls/tops/${name}.cpp)
   else()
@@ -71,39 +79,40 @@ file(CONFIGURE OUTPUT ${LMHLS_DEVICE_GENERATED}/host/device/shipped_tops.hpp CON
 #pragma once
 
 ${includes}
-// X(name, RfmArch enumerator, scalar) for every shipped RFM top, in list order.
+// X(name, RfmArch enumerator, scalar, parts) for every shipped RFM top, in list order; parts is the mask of
+// the boards whose design the top belongs to (part_mask, host/device/part.hpp).
 #define LMHLS_SHIPPED_RFM_TOPS(X) \\
 ${rfm_rows}
 
-// X(name, scalar) for every shipped S-tile top, in list order.
+// X(name, scalar, parts) for every shipped S-tile top, in list order.
 #define LMHLS_SHIPPED_SBA_TOPS(X) \\
 ${sba_rows}
 
-// X(name, scalar) for every shipped linearisation top, in list order.
+// X(name, scalar, parts) for every shipped linearisation top, in list order.
 #define LMHLS_SHIPPED_JACOBIAN_TOPS(X) \\
 ${jacobian_rows}
 
-// X(name, scalar) for every shipped camera-blocks top, in list order.
+// X(name, scalar, parts) for every shipped camera-blocks top, in list order.
 #define LMHLS_SHIPPED_CAMBLOCKS_TOPS(X) \\
 ${camblocks_rows}
 
-// X(name, scalar) for every shipped point-blocks top, in list order.
+// X(name, scalar, parts) for every shipped point-blocks top, in list order.
 #define LMHLS_SHIPPED_PTBLOCKS_TOPS(X) \\
 ${ptblocks_rows}
 
-// X(name, scalar) for every shipped inverse top, in list order.
+// X(name, scalar, parts) for every shipped inverse top, in list order.
 #define LMHLS_SHIPPED_VINV_TOPS(X) \\
 ${vinv_rows}
 
-// X(name, scalar) for every shipped Y-block top, in list order.
+// X(name, scalar, parts) for every shipped Y-block top, in list order.
 #define LMHLS_SHIPPED_YBLOCKS_TOPS(X) \\
 ${yblocks_rows}
 
-// X(name, scalar) for every shipped right-hand-side top, in list order.
+// X(name, scalar, parts) for every shipped right-hand-side top, in list order.
 #define LMHLS_SHIPPED_ERHS_TOPS(X) \\
 ${erhs_rows}
 
-// X(name, scalar) for every shipped back-substitution top, in list order.
+// X(name, scalar, parts) for every shipped back-substitution top, in list order.
 #define LMHLS_SHIPPED_BACKSUB_TOPS(X) \\
 ${backsub_rows}
 " @ONLY)

@@ -23,10 +23,10 @@ using BackSubTops = TopTable<BackSubTop, BackSubTopFunction>;
 const BackSubTops& back_sub_table() {
   static const BackSubTops t = [] {
     BackSubTops out;
-#define LMHLS_ADD_BACKSUB_TOP(name, scalar)                                                                 \
+#define LMHLS_ADD_BACKSUB_TOP(name, scalar, parts)                                                                 \
   out.add(BackSubTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints, tops::name##_config::kMaxTerms, \
                      tops::name##_config::kMaxObs, tops::name##_config::kMaxCameras},                        \
-          &name);
+          &name, parts);
     LMHLS_SHIPPED_BACKSUB_TOPS(LMHLS_ADD_BACKSUB_TOP)
 #undef LMHLS_ADD_BACKSUB_TOP
     return out;
@@ -38,8 +38,8 @@ const BackSubTops& back_sub_table() {
 
 const std::vector<BackSubTop>& shipped_back_sub_tops() { return back_sub_table().tops; }
 
-const BackSubTop& back_sub_top_for(bool single_precision) {
-  return back_sub_table().for_precision(single_precision, "back-substitution");
+const BackSubTop& back_sub_top_for(bool single_precision, Part part) {
+  return back_sub_table().for_part(single_precision, part, "back-substitution");
 }
 
 std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const BackSubLayout& L) {
@@ -67,7 +67,7 @@ std::vector<BackSubCallPlan> plan_back_sub_calls(const BackSubTop& top, const Ba
 
 template <class T>
 BackSubDevice<T>::BackSubDevice(const DeviceOptions& options, const BackSubLayout& layout)
-    : options_(options), top_(back_sub_top_for(sizeof(T) == 4)), m_(layout.m),
+    : options_(options), top_(back_sub_top_for(sizeof(T) == 4, options.part)), m_(layout.m),
       plan_(plan_back_sub_calls(top_, layout)) {
   typedef sba::BackSubWords<T> Wd;
   const std::size_t calls_points = largest_call(plan_, [](const BackSubCallPlan& c) { return c.counts.size(); });

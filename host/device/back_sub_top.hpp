@@ -29,9 +29,9 @@ struct BackSubTop {
 };
 
 const std::vector<BackSubTop>& shipped_back_sub_tops();
-// The shipped back-substitution top of this precision; fails (ExitCode::kDeviceUnavailable) when none is
+// The shipped back-substitution top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is
 // listed.
-const BackSubTop& back_sub_top_for(bool single_precision);
+const BackSubTop& back_sub_top_for(bool single_precision, Part part);
 
 // The point side of the whole problem (host/ba/visibility.hpp's arrays).
 struct BackSubLayout {

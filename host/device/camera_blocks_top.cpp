@@ -22,8 +22,8 @@ using CameraBlocksTops = TopTable<CameraBlocksTop, CameraBlocksTopFunction>;
 const CameraBlocksTops& camera_blocks_table() {
   static const CameraBlocksTops t = [] {
     CameraBlocksTops out;
-#define LMHLS_ADD_CAMBLOCKS_TOP(name, scalar) \
-  out.add(CameraBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs}, &name);
+#define LMHLS_ADD_CAMBLOCKS_TOP(name, scalar, parts) \
+  out.add(CameraBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs}, &name, parts);
     LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_ADD_CAMBLOCKS_TOP)
 #undef LMHLS_ADD_CAMBLOCKS_TOP
     return out;
@@ -35,15 +35,15 @@ const CameraBlocksTops& camera_blocks_table() {
 
 const std::vector<CameraBlocksTop>& shipped_camera_blocks_tops() { return camera_blocks_table().tops; }
 
-const CameraBlocksTop& camera_blocks_top_for(bool single_precision) {
-  return camera_blocks_table().for_precision(single_precision, "camera-blocks");
+const CameraBlocksTop& camera_blocks_top_for(bool single_precision, Part part) {
+  return camera_blocks_table().for_part(single_precision, part, "camera-blocks");
 }
 
 template <class T>
 CameraBlocksDevice<T>::CameraBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout,
                                           Placement placement)
     : options_(options),
-      top_(camera_blocks_top_for(sizeof(T) == 4)),
+      top_(camera_blocks_top_for(sizeof(T) == 4, options.part)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_obs, layout)) {
   typedef sba::CameraBlocksWords<T> Wd;
   const std::size_t calls_cameras = largest_call(plan_, [](const CameraRunCall& c) { return c.counts.size(); });

@@ -28,8 +28,8 @@ struct CameraBlocksTop {
 };
 
 const std::vector<CameraBlocksTop>& shipped_camera_blocks_tops();
-// The shipped camera-blocks top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
-const CameraBlocksTop& camera_blocks_top_for(bool single_precision);
+// The shipped camera-blocks top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const CameraBlocksTop& camera_blocks_top_for(bool single_precision, Part part);
 
 // U, W and eps_a of a whole problem on a shipped top, call after call.
 template <class T>

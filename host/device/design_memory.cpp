@@ -32,10 +32,10 @@ ResidentRanges resident_ranges(const PartSpec& part) {
   return {part.records_range_bytes, part.w_range_bytes, part.y_range_bytes};
 }
 
-SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget, const ResidentRanges& ranges) {
+SbaDesignMemory sba_design_memory(bool single_precision, Part part, long nnz, long budget, const ResidentRanges& ranges) {
   long all = 0, resident_ports = 0;
-#define LMHLS_ADD_TOP_BYTES(name, scalar) \
-  if ((sizeof(scalar) == 4) == single_precision) all += tops::name##_config::kDeviceBytes;
+#define LMHLS_ADD_TOP_BYTES(name, scalar, parts) \
+  if ((sizeof(scalar) == 4) == single_precision && ((parts) & part_mask(part)) != 0) all += tops::name##_config::kDeviceBytes;
   LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_ADD_TOP_BYTES)
   LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_ADD_TOP_BYTES)
   LMHLS_SHIPPED_PTBLOCKS_TOPS(LMHLS_ADD_TOP_BYTES)
@@ -45,17 +45,17 @@ SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget, 
   LMHLS_SHIPPED_ERHS_TOPS(LMHLS_ADD_TOP_BYTES)
   LMHLS_SHIPPED_BACKSUB_TOPS(LMHLS_ADD_TOP_BYTES)
 #undef LMHLS_ADD_TOP_BYTES
-#define LMHLS_RESIDENT_PORT(name, scalar, depth, bundle)                                            \
-  if ((sizeof(scalar) == 4) == single_precision)                                                      \
+#define LMHLS_RESIDENT_PORT(name, scalar, parts, depth, bundle)                                     \
+  if ((sizeof(scalar) == 4) == single_precision && ((parts) & part_mask(part)) != 0)                  \
     resident_ports += static_cast<long>(tops::name##_config::depth) * (tops::name##_config::bundle / 8L);
-#define LMHLS_JACOBIAN_PORTS(name, scalar) LMHLS_RESIDENT_PORT(name, scalar, kJacDepth, kAxiBits_gmem_jac)
-#define LMHLS_CAMBLOCKS_PORTS(name, scalar)                          \
-  LMHLS_RESIDENT_PORT(name, scalar, kJacDepth, kAxiBits_gmem_jac) \
-  LMHLS_RESIDENT_PORT(name, scalar, kWDepth, kAxiBits_gmem_w)
-#define LMHLS_YBLOCKS_PORTS(name, scalar)                        \
-  LMHLS_RESIDENT_PORT(name, scalar, kWDepth, kAxiBits_gmem_w) \
-  LMHLS_RESIDENT_PORT(name, scalar, kOutDepth, kAxiBits_gmem_out)
-#define LMHLS_ERHS_PORTS(name, scalar) LMHLS_RESIDENT_PORT(name, scalar, kYDepth, kAxiBits_gmem_y)
+#define LMHLS_JACOBIAN_PORTS(name, scalar, parts) LMHLS_RESIDENT_PORT(name, scalar, parts, kJacDepth, kAxiBits_gmem_jac)
+#define LMHLS_CAMBLOCKS_PORTS(name, scalar, parts)                          \
+  LMHLS_RESIDENT_PORT(name, scalar, parts, kJacDepth, kAxiBits_gmem_jac) \
+  LMHLS_RESIDENT_PORT(name, scalar, parts, kWDepth, kAxiBits_gmem_w)
+#define LMHLS_YBLOCKS_PORTS(name, scalar, parts)                        \
+  LMHLS_RESIDENT_PORT(name, scalar, parts, kWDepth, kAxiBits_gmem_w) \
+  LMHLS_RESIDENT_PORT(name, scalar, parts, kOutDepth, kAxiBits_gmem_out)
+#define LMHLS_ERHS_PORTS(name, scalar, parts) LMHLS_RESIDENT_PORT(name, scalar, parts, kYDepth, kAxiBits_gmem_y)
   LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_JACOBIAN_PORTS)
   LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_CAMBLOCKS_PORTS)
   LMHLS_SHIPPED_YBLOCKS_TOPS(LMHLS_YBLOCKS_PORTS)
@@ -74,10 +74,10 @@ SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget, 
   return m;
 }
 
-std::vector<SharedArgument> resident_argument_pairs(bool single_precision) {
-  const std::string jacobian = jacobian_top_for(single_precision).name,
-                    blocks = camera_blocks_top_for(single_precision).name, y = y_blocks_top_for(single_precision).name,
-                    e = e_rhs_top_for(single_precision).name;
+std::vector<SharedArgument> resident_argument_pairs(bool single_precision, Part part) {
+  const std::string jacobian = jacobian_top_for(single_precision, part).name,
+                    blocks = camera_blocks_top_for(single_precision, part).name,
+                    y = y_blocks_top_for(single_precision, part).name, e = e_rhs_top_for(single_precision, part).name;
   return {{jacobian, "jac", blocks, "jac", "Jacobian records"}, {blocks, "w", y, "w", "W blocks"}, {y, "y", e, "y", "Y blocks"}};
 }
 

@@ -30,12 +30,13 @@ struct ResidentRanges {
 };
 ResidentRanges resident_ranges(const PartSpec& part);
 
-// The design on a problem of `nnz` observations in a part of `budget` bytes of external memory whose
-// resident buffers must each fit its range.
-SbaDesignMemory sba_design_memory(bool single_precision, long nnz, long budget, const ResidentRanges& ranges = {});
+// The design of `part` (its shipped tops) on a problem of `nnz` observations in `budget` bytes of external
+// memory whose resident buffers must each fit its range.
+SbaDesignMemory sba_design_memory(bool single_precision, Part part, long nnz, long budget,
+                                  const ResidentRanges& ranges = {});
 
-// The resident ports as pairs of the shipped tops of a precision: each buffer's writer and reader, which
-// an xclbin must connect to one bank (check_shared_banks).
-std::vector<SharedArgument> resident_argument_pairs(bool single_precision);
+// The resident ports as pairs of the shipped tops of a precision in the design of `part`: each buffer's
+// writer and reader, which an xclbin must connect to one bank (check_shared_banks).
+std::vector<SharedArgument> resident_argument_pairs(bool single_precision, Part part);
 
 }  // namespace lmhls::device

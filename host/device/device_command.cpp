@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "host/cli/commands.hpp"
@@ -74,13 +75,17 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
       std::cout << "xclbin " << printable(*xclbin) << ":";
       for (const std::string& k : held) std::cout << " " << printable(k, 64);
       std::cout << (held.empty() ? " no kernels\n" : "\n");
-      int pairs = 0;
-      for (const bool single : {true, false}) {
-        const std::vector<device::SharedArgument> shared = device::resident_argument_pairs(single);
-        device::check_shared_banks(o, shared);
-        for (const device::SharedArgument& p : shared)
-          pairs += std::count(held.begin(), held.end(), p.writer_top) > 0 && std::count(held.begin(), held.end(), p.reader_top) > 0;
-      }
+      // The pairs of every design (both parts share most tops: each pair is counted once).
+      std::set<std::string> counted;
+      for (const device::Part part : {device::Part::kKc705, device::Part::kU55c})
+        for (const bool single : {true, false}) {
+          const std::vector<device::SharedArgument> shared = device::resident_argument_pairs(single, part);
+          device::check_shared_banks(o, shared);
+          for (const device::SharedArgument& p : shared)
+            if (std::count(held.begin(), held.end(), p.writer_top) > 0 && std::count(held.begin(), held.end(), p.reader_top) > 0)
+              counted.insert(p.writer_top + "." + p.writer_arg + " " + p.reader_top + "." + p.reader_arg);
+        }
+      const int pairs = static_cast<int>(counted.size());
       std::cout << "xclbin " << printable(*xclbin) << ": "
                 << (pairs > 0 ? "the arguments that share a buffer kept on the board are in one bank each (" +
                                     std::to_string(pairs) + (pairs == 1 ? " pair)\n" : " pairs)\n")

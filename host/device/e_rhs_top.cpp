@@ -22,10 +22,10 @@ using ERhsTops = TopTable<ERhsTop, ERhsTopFunction>;
 const ERhsTops& e_rhs_table() {
   static const ERhsTops t = [] {
     ERhsTops out;
-#define LMHLS_ADD_ERHS_TOP(name, scalar)                                                                      \
+#define LMHLS_ADD_ERHS_TOP(name, scalar, parts)                                                                      \
   out.add(ERhsTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs, \
                   tops::name##_config::kMaxPoints},                                                          \
-          &name);
+          &name, parts);
     LMHLS_SHIPPED_ERHS_TOPS(LMHLS_ADD_ERHS_TOP)
 #undef LMHLS_ADD_ERHS_TOP
     return out;
@@ -37,15 +37,15 @@ const ERhsTops& e_rhs_table() {
 
 const std::vector<ERhsTop>& shipped_e_rhs_tops() { return e_rhs_table().tops; }
 
-const ERhsTop& e_rhs_top_for(bool single_precision) {
-  return e_rhs_table().for_precision(single_precision, "right-hand-side");
+const ERhsTop& e_rhs_top_for(bool single_precision, Part part) {
+  return e_rhs_table().for_part(single_precision, part, "right-hand-side");
 }
 
 
 template <class T>
 ERhsDevice<T>::ERhsDevice(const DeviceOptions& options, const CameraRunLayout& layout)
     : options_(options),
-      top_(e_rhs_top_for(sizeof(T) == 4)),
+      top_(e_rhs_top_for(sizeof(T) == 4, options.part)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
   typedef sba::ERhsWords<T> Wd;
   const std::size_t calls_cameras = largest_call(plan_, [](const CameraRunCall& c) { return c.counts.size(); });

@@ -26,9 +26,9 @@ struct ERhsTop {
 };
 
 const std::vector<ERhsTop>& shipped_e_rhs_tops();
-// The shipped right-hand-side top of this precision; fails (ExitCode::kDeviceUnavailable) when none is
+// The shipped right-hand-side top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is
 // listed.
-const ERhsTop& e_rhs_top_for(bool single_precision);
+const ERhsTop& e_rhs_top_for(bool single_precision, Part part);
 
 // e of a whole problem on a shipped top, call after call.
 template <class T>

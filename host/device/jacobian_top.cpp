@@ -23,10 +23,10 @@ using JacobianTops = TopTable<JacobianTop, JacobianTopFunction>;
 const JacobianTops& jacobian_table() {
   static const JacobianTops t = [] {
     JacobianTops out;
-#define LMHLS_ADD_JACOBIAN_TOP(name, scalar)                                                                      \
+#define LMHLS_ADD_JACOBIAN_TOP(name, scalar, parts)                                                                      \
   out.add(JacobianTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs, \
                       tops::name##_config::kMaxPoints, tops::name##_config::kTermII},                            \
-          &name);
+          &name, parts);
     LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_ADD_JACOBIAN_TOP)
 #undef LMHLS_ADD_JACOBIAN_TOP
     return out;
@@ -38,15 +38,15 @@ const JacobianTops& jacobian_table() {
 
 const std::vector<JacobianTop>& shipped_jacobian_tops() { return jacobian_table().tops; }
 
-const JacobianTop& jacobian_top_for(bool single_precision) {
-  return jacobian_table().for_precision(single_precision, "linearisation");
+const JacobianTop& jacobian_top_for(bool single_precision, Part part) {
+  return jacobian_table().for_part(single_precision, part, "linearisation");
 }
 
 template <class T>
 JacobianDevice<T>::JacobianDevice(const DeviceOptions& options, const CameraRunLayout& layout, const T* measured,
                                   Placement placement)
     : options_(options),
-      top_(jacobian_top_for(sizeof(T) == 4)),
+      top_(jacobian_top_for(sizeof(T) == 4, options.part)),
       plan_(plan_camera_runs(top_.name, top_.max_cameras, top_.max_obs, top_.max_points, layout)) {
   typedef sba::JacobianWords<T> Wd;
   const long nnz = layout.m > 0 ? layout.cam_ptr[static_cast<std::size_t>(layout.m)] : 0;

@@ -33,8 +33,8 @@ struct JacobianTop {
 };
 
 const std::vector<JacobianTop>& shipped_jacobian_tops();
-// The shipped linearisation top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
-const JacobianTop& jacobian_top_for(bool single_precision);
+// The shipped linearisation top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const JacobianTop& jacobian_top_for(bool single_precision, Part part);
 
 // The cost and the Jacobian records of a whole problem on a shipped top, call after call.
 template <class T>

@@ -12,6 +12,9 @@
 namespace lmhls::device {
 
 enum class Part { kKc705, kU55c };
+// A part's bit in the mask of parts a shipped top belongs to (hls/tops/shipped_tops.txt's parts column, as
+// the generated table writes it: kc705 1, u55c 2).
+constexpr unsigned part_mask(Part p) { return 1u << static_cast<int>(p); }
 
 // What the host reports and budgets against: the fields of a Mem struct of memory_model.hpp.
 struct PartSpec {

@@ -23,10 +23,10 @@ using PointBlocksTops = TopTable<PointBlocksTop, PointBlocksTopFunction>;
 const PointBlocksTops& point_blocks_table() {
   static const PointBlocksTops t = [] {
     PointBlocksTops out;
-#define LMHLS_ADD_PTBLOCKS_TOP(name, scalar)                                                                 \
+#define LMHLS_ADD_PTBLOCKS_TOP(name, scalar, parts)                                                                 \
   out.add(PointBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints,                       \
                          tops::name##_config::kMaxTerms, tops::name##_config::kMaxObs},                       \
-          &name);
+          &name, parts);
     LMHLS_SHIPPED_PTBLOCKS_TOPS(LMHLS_ADD_PTBLOCKS_TOP)
 #undef LMHLS_ADD_PTBLOCKS_TOP
     return out;
@@ -38,14 +38,14 @@ const PointBlocksTops& point_blocks_table() {
 
 const std::vector<PointBlocksTop>& shipped_point_blocks_tops() { return point_blocks_table().tops; }
 
-const PointBlocksTop& point_blocks_top_for(bool single_precision) {
-  return point_blocks_table().for_precision(single_precision, "point-blocks");
+const PointBlocksTop& point_blocks_top_for(bool single_precision, Part part) {
+  return point_blocks_table().for_part(single_precision, part, "point-blocks");
 }
 
 template <class T>
 PointBlocksDevice<T>::PointBlocksDevice(const DeviceOptions& options, const PointRunLayout& layout)
     : options_(options),
-      top_(point_blocks_top_for(sizeof(T) == 4)),
+      top_(point_blocks_top_for(sizeof(T) == 4, options.part)),
       plan_(plan_point_runs(top_.name, top_.max_points, std::min(top_.max_terms, top_.max_obs),
                             sba::point_block_lanes<T, Kintex7Fpu200<T>>(), layout)) {
   typedef sba::PointBlocksWords<T> Wd;

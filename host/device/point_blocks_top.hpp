@@ -25,8 +25,8 @@ struct PointBlocksTop {
 };
 
 const std::vector<PointBlocksTop>& shipped_point_blocks_tops();
-// The shipped point-blocks top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
-const PointBlocksTop& point_blocks_top_for(bool single_precision);
+// The shipped point-blocks top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const PointBlocksTop& point_blocks_top_for(bool single_precision, Part part);
 
 // V and eps_b of a whole problem on a shipped top, call after call.
 template <class T>

@@ -17,7 +17,7 @@
       epsilon, max_iterations, fd_relative_step
 
 // Declares lmhls::device::csim_<name>.
-#define LMHLS_DECLARE_RFM_CSIM_ENTRY(name, arch, scalar) int csim_##name(LMHLS_RFM_TOP_PARAMETERS(scalar));
+#define LMHLS_DECLARE_RFM_CSIM_ENTRY(name, arch, scalar, parts) int csim_##name(LMHLS_RFM_TOP_PARAMETERS(scalar));
 // Defines it, with `attributes` (LMHLS_SIMD_CLONES for a stream top, as the template path's stream kernel).
 #define LMHLS_DEFINE_RFM_CSIM_ENTRY(name, scalar, attributes)                                                \
   attributes int csim_##name(LMHLS_RFM_TOP_PARAMETERS(scalar)) { return ::name(LMHLS_RFM_TOP_ARGUMENTS); }

@@ -25,10 +25,10 @@ namespace {
 const CsimTops& csim_tops() {
   static const CsimTops table = [] {
     CsimTops t;
-#define LMHLS_ADD_RFM_TOP(name, arch, scalar)                                                                   \
+#define LMHLS_ADD_RFM_TOP(name, arch, scalar, parts)                                                            \
   t.add(RfmTop{#name, RfmArch::arch, sizeof(scalar) == 4, tops::name##_config::kMaxMatches,                   \
                tops::name##_config::kMatchWords, tops::name##_config::kMatchII},                              \
-        &csim_##name);
+        &csim_##name, parts);
     LMHLS_SHIPPED_RFM_TOPS(LMHLS_ADD_RFM_TOP)
 #undef LMHLS_ADD_RFM_TOP
     return t;

@@ -20,11 +20,11 @@ using STileTops = TopTable<STileTop, STileTopFunction>;
 const STileTops& s_tile_table() {
   static const STileTops t = [] {
     STileTops out;
-#define LMHLS_ADD_SBA_TOP(name, scalar)                                                                     \
+#define LMHLS_ADD_SBA_TOP(name, scalar, parts)                                                                     \
   out.add(STileTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxCameras, tops::name##_config::kMaxObs, \
                    tops::name##_config::kMaxPairs, tops::name##_config::kMaxTerms,                           \
                    tops::name##_config::kMaxRowObs, tops::name##_config::kTermII},                           \
-          &name);
+          &name, parts);
     LMHLS_SHIPPED_SBA_TOPS(LMHLS_ADD_SBA_TOP)
 #undef LMHLS_ADD_SBA_TOP
     return out;
@@ -36,8 +36,8 @@ const STileTops& s_tile_table() {
 
 const std::vector<STileTop>& shipped_s_tile_tops() { return s_tile_table().tops; }
 
-const STileTop& s_tile_top_for(bool single_precision) {
-  return s_tile_table().for_precision(single_precision, "S-tile");
+const STileTop& s_tile_top_for(bool single_precision, Part part) {
+  return s_tile_table().for_part(single_precision, part, "S-tile");
 }
 
 namespace {
@@ -152,7 +152,7 @@ std::vector<STileCallPlan> plan_s_tile_call_shapes(const STileTop& top, const ST
 
 template <class T>
 STileDevice<T>::STileDevice(const DeviceOptions& options, const STileLayout& layout)
-    : options_(options), top_(s_tile_top_for(sizeof(T) == 4)), plan_(plan_s_tile_calls(top_, layout)),
+    : options_(options), top_(s_tile_top_for(sizeof(T) == 4, options.part)), plan_(plan_s_tile_calls(top_, layout)),
       num_pairs_(static_cast<int>(layout.pair_cam.size() / 2)) {
   constexpr int kBlock = sba::STileWords<T>::kBlock, kTile = sba::STileWords<T>::kTile;
   u_.resize(largest_call(plan_, [](const STileCallPlan& c) { return c.row_u.size(); }) * kTile);

@@ -36,8 +36,8 @@ struct STileTop {
 };
 
 const std::vector<STileTop>& shipped_s_tile_tops();
-// The shipped S-tile top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
-const STileTop& s_tile_top_for(bool single_precision);
+// The shipped S-tile top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const STileTop& s_tile_top_for(bool single_precision, Part part);
 
 // The pair list of the whole problem (host/ba/visibility.hpp's arrays, CCS observation order).
 struct STileLayout {

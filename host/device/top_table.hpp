@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/common/errors.hpp"
+#include "host/device/part.hpp"
 
 namespace lmhls::device {
 
@@ -15,29 +16,32 @@ struct TopTable {
   std::vector<Top> tops;
   std::vector<Function<float>> float_fns;    // per top, null for a double top
   std::vector<Function<double>> double_fns;  // per top, null for a float top
+  std::vector<unsigned> parts;               // per top, the mask of the parts it belongs to (part_mask)
 
-  void add(Top t, Function<float> f) {
+  void add(Top t, Function<float> f, unsigned part_bits) {
     tops.push_back(t);
     float_fns.push_back(f);
     double_fns.push_back(nullptr);
+    parts.push_back(part_bits);
   }
-  void add(Top t, Function<double> f) {
+  void add(Top t, Function<double> f, unsigned part_bits) {
     tops.push_back(t);
     float_fns.push_back(nullptr);
     double_fns.push_back(f);
+    parts.push_back(part_bits);
   }
   // The entry of the top named `name` for scalar T; null when no such top is of that scalar.
   Function<float> fn(const char* name, float) const { return at(name, float_fns); }
   Function<double> fn(const char* name, double) const { return at(name, double_fns); }
 
-  // The first top of this precision (Top::single_precision); fails (ExitCode::kDeviceUnavailable) naming
-  // the kind of top ("inverse", "S-tile", ...) when the list has none.
-  const Top& for_precision(bool single_precision, const char* kind) const {
-    for (const Top& t : tops)
-      if (t.single_precision == single_precision) return t;
+  // The first top of this precision (Top::single_precision) in the design of `part`; fails
+  // (ExitCode::kDeviceUnavailable) naming the kind of top ("inverse", "S-tile", ...) when the list has none.
+  const Top& for_part(bool single_precision, Part part, const char* kind) const {
+    for (std::size_t k = 0; k < tops.size(); ++k)
+      if (tops[k].single_precision == single_precision && (parts[k] & part_mask(part)) != 0) return tops[k];
     fail(ExitCode::kDeviceUnavailable, std::string("no shipped ") + kind + " top in " +
-                                           (single_precision ? "float" : "double") +
-                                           " (hls/tops/shipped_tops.txt lists the tops)");
+                                           (single_precision ? "float" : "double") + " for the " +
+                                           part_spec(part).name + " (hls/tops/shipped_tops.txt lists the tops)");
   }
   // The entry of the top named `name` for scalar T; fails as above when that top is not of scalar T.
   template <class T>

@@ -20,8 +20,8 @@ using VInverseTops = TopTable<VInverseTop, VInverseTopFunction>;
 const VInverseTops& v_inverse_table() {
   static const VInverseTops t = [] {
     VInverseTops out;
-#define LMHLS_ADD_VINV_TOP(name, scalar) \
-  out.add(VInverseTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints}, &name);
+#define LMHLS_ADD_VINV_TOP(name, scalar, parts) \
+  out.add(VInverseTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxPoints}, &name, parts);
     LMHLS_SHIPPED_VINV_TOPS(LMHLS_ADD_VINV_TOP)
 #undef LMHLS_ADD_VINV_TOP
     return out;
@@ -33,13 +33,13 @@ const VInverseTops& v_inverse_table() {
 
 const std::vector<VInverseTop>& shipped_v_inverse_tops() { return v_inverse_table().tops; }
 
-const VInverseTop& v_inverse_top_for(bool single_precision) {
-  return v_inverse_table().for_precision(single_precision, "inverse");
+const VInverseTop& v_inverse_top_for(bool single_precision, Part part) {
+  return v_inverse_table().for_part(single_precision, part, "inverse");
 }
 
 template <class T>
 VInverseDevice<T>::VInverseDevice(const DeviceOptions& options, int points)
-    : options_(options), top_(v_inverse_top_for(sizeof(T) == 4)), n_(points),
+    : options_(options), top_(v_inverse_top_for(sizeof(T) == 4, options.part)), n_(points),
       calls_((points + top_.max_points - 1) / top_.max_points) {
   typedef sba::VInverseWords<T> Wd;
   in_.resize(static_cast<std::size_t>(std::min(top_.max_points, n_)) * Wd::kBlock);  // the largest call's

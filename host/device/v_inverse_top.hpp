@@ -23,8 +23,8 @@ struct VInverseTop {
 };
 
 const std::vector<VInverseTop>& shipped_v_inverse_tops();
-// The shipped inverse top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
-const VInverseTop& v_inverse_top_for(bool single_precision);
+// The shipped inverse top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const VInverseTop& v_inverse_top_for(bool single_precision, Part part);
 
 // V*^-1 of a whole problem on a shipped top, call after call.
 template <class T>

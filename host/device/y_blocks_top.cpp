@@ -21,9 +21,9 @@ using YBlocksTops = TopTable<YBlocksTop, YBlocksTopFunction>;
 const YBlocksTops& y_blocks_table() {
   static const YBlocksTops t = [] {
     YBlocksTops out;
-#define LMHLS_ADD_YBLOCKS_TOP(name, scalar)                                                                     \
+#define LMHLS_ADD_YBLOCKS_TOP(name, scalar, parts)                                                                     \
   out.add(YBlocksTop{#name, sizeof(scalar) == 4, tops::name##_config::kMaxObs, tops::name##_config::kMaxPoints}, \
-          &name);
+          &name, parts);
     LMHLS_SHIPPED_YBLOCKS_TOPS(LMHLS_ADD_YBLOCKS_TOP)
 #undef LMHLS_ADD_YBLOCKS_TOP
     return out;
@@ -35,14 +35,14 @@ const YBlocksTops& y_blocks_table() {
 
 const std::vector<YBlocksTop>& shipped_y_blocks_tops() { return y_blocks_table().tops; }
 
-const YBlocksTop& y_blocks_top_for(bool single_precision) {
-  return y_blocks_table().for_precision(single_precision, "Y-block");
+const YBlocksTop& y_blocks_top_for(bool single_precision, Part part) {
+  return y_blocks_table().for_part(single_precision, part, "Y-block");
 }
 
 template <class T>
 YBlocksDevice<T>::YBlocksDevice(const DeviceOptions& options, const CameraRunLayout& layout, Placement placement)
     : options_(options),
-      top_(y_blocks_top_for(sizeof(T) == 4)),
+      top_(y_blocks_top_for(sizeof(T) == 4, options.part)),
       plan_(plan_camera_runs(top_.name, sba::kCameraRunCameras, top_.max_obs, top_.max_points, layout)) {
   typedef sba::YWords<T> Wd;
   const std::size_t calls_obs = largest_call(plan_, [](const CameraRunCall& c) { return c.obs_local.size(); });

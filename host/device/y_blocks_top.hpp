@@ -26,8 +26,8 @@ struct YBlocksTop {
 };
 
 const std::vector<YBlocksTop>& shipped_y_blocks_tops();
-// The shipped Y-block top of this precision; fails (ExitCode::kDeviceUnavailable) when none is listed.
-const YBlocksTop& y_blocks_top_for(bool single_precision);
+// The shipped Y-block top of this precision in the design of `part`; fails (ExitCode::kDeviceUnavailable) when none is listed.
+const YBlocksTop& y_blocks_top_for(bool single_precision, Part part);
 
 // Y of a whole problem on a shipped top, call after call.
 template <class T>

@@ -55,9 +55,10 @@ def m_axi_ports(source):
     return ports
 
 
-def design_tops(tops, design):
+def design_tops(tops, design, part):
+    """The tops of one design on `part`: the kernel and scalar of `design`, of the part's design (parts column)."""
     kernel, scalar = design.split("_", 1)
-    chosen = [t for t in tops if t["kernel"] == kernel and t["scalar"] == scalar]
+    chosen = [t for t in tops if t["kernel"] == kernel and t["scalar"] == scalar and part in t.get("parts", [part])]
     if not chosen:
         raise ValueError("no shipped top of design %s" % design)
     return chosen
@@ -102,7 +103,7 @@ def main():
     ap.add_argument("-o", "--out", required=True)
     a = ap.parse_args()
     try:
-        text = connectivity(design_tops(lib.read_shipped_tops(a.tops), a.design), a.root, a.design, a.part)
+        text = connectivity(design_tops(lib.read_shipped_tops(a.tops), a.design, a.part), a.root, a.design, a.part)
     except (ValueError, OSError) as e:
         print("make_connectivity: %s" % e, file=sys.stderr)
         return 1

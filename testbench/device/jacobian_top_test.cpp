@@ -30,7 +30,7 @@ namespace {
 // The template path's records (what the adjuster's linearize hands the camera blocks) and cost, and the
 // top's, for each loss, on a problem of `cameras` cameras (4500: two calls).
 template <class T>
-void expect_records_equal_template_path(int cameras, int calls) {
+void expect_records_equal_template_path(int cameras, int calls, Part part = Part::kKc705) {
   ba::SyntheticOptions so;
   so.cameras = cameras;
   so.points = 2 * cameras;
@@ -51,6 +51,7 @@ void expect_records_equal_template_path(int cameras, int calls) {
   ASSERT_LE(v.nnz, kObs);
   DeviceOptions o;
   o.backend = Backend::kCsim;
+  o.part = part;
   JacobianDevice<T> dev(o, CameraRunLayout{v.m, v.cam_ptr, v.obs_point}, meas.data());
   EXPECT_EQ(dev.calls(), calls);
   // Its host buffers at most the whole problem's (the largest call is at most the problem), far below the
@@ -171,7 +172,7 @@ TEST(DeviceResident, TheBuffersStayOnTheBoardOnlyWhereThePartHoldsThem) {
   for (const bool single : {true, false}) {
     SCOPED_TRACE(single);
     const long budget = Kc705Memory::kExternalMemoryBytes;
-    const SbaDesignMemory small = sba_design_memory(single, 200000, budget), big = sba_design_memory(single, 5000000, budget);
+    const SbaDesignMemory small = sba_design_memory(single, Part::kKc705, 200000, budget), big = sba_design_memory(single, Part::kKc705, 5000000, budget);
     ASSERT_TRUE(small.resident);
     ASSERT_FALSE(big.resident);
     EXPECT_EQ(big.resident_bytes, 0);
@@ -180,13 +181,17 @@ TEST(DeviceResident, TheBuffersStayOnTheBoardOnlyWhereThePartHoldsThem) {
     EXPECT_EQ(small.resident_bytes, 200000 * per_obs);
     EXPECT_LT(small.tops_bytes, big.tops_bytes) << "the resident ports need no arrays of their own";
     const long most = (budget - small.tops_bytes) / per_obs;  // the largest problem kept on the board
-    EXPECT_TRUE(sba_design_memory(single, most, budget).resident);
-    EXPECT_FALSE(sba_design_memory(single, most + 1, budget).resident);
+    EXPECT_TRUE(sba_design_memory(single, Part::kKc705, most, budget).resident);
+    EXPECT_FALSE(sba_design_memory(single, Part::kKc705, most + 1, budget).resident);
   }
 }
 
 TEST(DeviceJacobian, CallsOfTheFloatTopEqualTheTemplatePathBitForBit) {
   expect_records_equal_template_path<float>(4500, 2);
+}
+// The U55C's own double linearisation top (II 8) likewise.
+TEST(DeviceJacobian, CallsOfTheU55cDoubleTopEqualTheTemplatePathBitForBit) {
+  expect_records_equal_template_path<double>(4500, 2, Part::kU55c);
 }
 TEST(DeviceJacobian, CallsOfTheDoubleTopEqualTheTemplatePathBitForBit) {
   expect_records_equal_template_path<double>(4500, 2);

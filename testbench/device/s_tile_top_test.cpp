@@ -99,7 +99,7 @@ std::vector<T> damped(const std::vector<T>& blocks_in, const sba::Damping<T>& d)
 }
 
 template <class T, int TermII>
-void expect_tiles_equal_flat_engine(sba::DampingMode mode) {
+void expect_tiles_equal_flat_engine(sba::DampingMode mode, Part part = Part::kKc705) {
   const ba::BalProblem p = banded(150, 3000, 4);
   const ba::Visibility v = ba::build_visibility(p);
   const std::vector<T> u = blocks<T>(81 * static_cast<std::size_t>(v.m), 1);
@@ -118,6 +118,7 @@ void expect_tiles_equal_flat_engine(sba::DampingMode mode) {
             sba::SbaStatus::kOk);
   DeviceOptions o;
   o.backend = Backend::kCsim;
+  o.part = part;
   STileDevice<T> dev(o, layout_of(v));
   ASSERT_EQ(dev.top().term_ii, TermII);
   typedef sba::STileWords<T> Wd;
@@ -137,6 +138,11 @@ TEST(DeviceSTile, CallsOfTheFloatTopEqualTheFlatEngineBitForBit) {
 TEST(DeviceSTile, CallsOfTheDoubleTopEqualTheFlatEngineBitForBit) {
   for (const sba::DampingMode mode : {sba::DampingMode::kDiagonal, sba::DampingMode::kAdditive})
     expect_tiles_equal_flat_engine<double, 13>(mode);
+}
+// The U55C's own S-tile tops (TermII 2 in float, 4 in double) likewise.
+TEST(DeviceSTile, CallsOfTheU55cTopsEqualTheFlatEngineBitForBit) {
+  expect_tiles_equal_flat_engine<float, 2>(sba::DampingMode::kDiagonal, Part::kU55c);
+  expect_tiles_equal_flat_engine<double, 4>(sba::DampingMode::kDiagonal, Part::kU55c);
 }
 
 // The plan against small maxima, so that every limit cuts (and "chunks" a row buffer smaller than some
@@ -207,10 +213,10 @@ void expect_chunked_rows_equal_flat_engine() {
   for (int i = 0; i < n; ++i) term_y.push_back(i), term_w.push_back(n + i);
   for (int i = 0; i < n; ++i) term_y.push_back(n + i), term_w.push_back(n + i);
   const STileLayout layout{2, cam_ptr, pair_cam, pair_ptr, term_y, term_w};
-  const std::vector<STileCallPlan> plan = plan_s_tile_calls(s_tile_top_for(sizeof(T) == 4), layout);
+  const std::vector<STileCallPlan> plan = plan_s_tile_calls(s_tile_top_for(sizeof(T) == 4, Part::kKc705), layout);
   std::size_t records = 0;
   for (const STileCallPlan& c : plan) records += c.pairs.size();
-  const int chunks = (n + s_tile_top_for(sizeof(T) == 4).max_row_obs - 1) / s_tile_top_for(sizeof(T) == 4).max_row_obs;
+  const int chunks = (n + s_tile_top_for(sizeof(T) == 4, Part::kKc705).max_row_obs - 1) / s_tile_top_for(sizeof(T) == 4, Part::kKc705).max_row_obs;
   EXPECT_GT(chunks, 1);
   EXPECT_EQ(records, 3u * chunks) << "three pairs, each in every chunk of its row";
   const std::vector<T> u = blocks<T>(81 * 2, 41), y = blocks<T>(27 * 2 * n, 42), w = blocks<T>(27 * 2 * n, 43);
@@ -454,8 +460,8 @@ TEST(DeviceERhs, ACameraOverTheCallIsRefusedNamingIt) {
   const int n = 262145;
   std::vector<int> cam_ptr = {0, 3, 3 + n}, obs_point(3 + n, 0);
   try {
-    plan_camera_runs(e_rhs_top_for(false).name, e_rhs_top_for(false).max_cameras, e_rhs_top_for(false).max_obs,
-                     e_rhs_top_for(false).max_points, CameraRunLayout{2, cam_ptr, obs_point});
+    plan_camera_runs(e_rhs_top_for(false, Part::kKc705).name, e_rhs_top_for(false, Part::kKc705).max_cameras, e_rhs_top_for(false, Part::kKc705).max_obs,
+                     e_rhs_top_for(false, Part::kKc705).max_points, CameraRunLayout{2, cam_ptr, obs_point});
     FAIL() << "a camera of 262145 observations was accepted";
   } catch (const UserError& e) {
     EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);
@@ -500,7 +506,7 @@ TEST(DeviceBackSub, CallsOfTheDoubleTopEqualTheFlatKernelBitForBit) { expect_bac
 
 TEST(DeviceBackSub, CallsCoverEveryPointOnceWithinTheMaxima) {
   const ba::Visibility v = ba::build_visibility(banded(60, 9000, 6));
-  const BackSubTop& top = back_sub_top_for(false);
+  const BackSubTop& top = back_sub_top_for(false, Part::kKc705);
   const std::vector<BackSubCallPlan> plan = plan_back_sub_calls(top, BackSubLayout{v.m, v.n, v.point_ptr, v.point_obs, v.obs_camera});
   int next = 0;
   for (const BackSubCallPlan& c : plan) {
@@ -517,7 +523,7 @@ TEST(DeviceBackSub, MoreCamerasThanTheDeltaAPortHoldsAreRefusedInOneLine) {
   const int m = 16385;
   std::vector<int> point_ptr = {0, 2}, point_obs = {0, 1}, obs_camera = {0, m - 1};
   try {
-    plan_back_sub_calls(back_sub_top_for(true), BackSubLayout{m, 1, point_ptr, point_obs, obs_camera});
+    plan_back_sub_calls(back_sub_top_for(true, Part::kKc705), BackSubLayout{m, 1, point_ptr, point_obs, obs_camera});
     FAIL() << "16385 cameras were accepted";
   } catch (const UserError& e) {
     EXPECT_EQ(e.code(), ExitCode::kDeviceUnavailable);

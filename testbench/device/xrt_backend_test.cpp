@@ -196,7 +196,7 @@ TEST(DeviceXrt, ResidentPairsInTwoBanksAreRefusedBeforeAnyCall) {
   if (!xrt_available()) GTEST_SKIP() << "this build has no XRT backend";
   const test::TempDir dir("xrt_pairs");
   for (const bool single : {true, false}) {
-    const std::vector<SharedArgument> pairs = resident_argument_pairs(single);
+    const std::vector<SharedArgument> pairs = resident_argument_pairs(single, Part::kU55c);
     ASSERT_EQ(pairs.size(), 3u);
     test::FakeXclbin x;
     x.banks = {{"DDR[0]", 1 << 20}, {"DDR[1]", 1 << 20}};

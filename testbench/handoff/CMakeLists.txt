@@ -19,11 +19,20 @@ foreach(top IN LISTS LMHLS_TOP_NAMES)
   set(tb_src ${handoff_dir}/tb_${top}.cpp)
   set(golden ${PROJECT_SOURCE_DIR}/data/golden/${top})
   set(out ${handoff_scripts_dir}/${top})
+  string(REPLACE ";" "," top_parts "${LMHLS_TOP_${top}_PARTS}")
   lmhls_generate_vendor_scripts(${top} ${LMHLS_TOP_${top}_KERNEL} ${LMHLS_TOP_${top}_ARCH}
-                                ${LMHLS_TOP_${top}_SCALAR} ${LMHLS_TOP_${top}_SIZES} ${top_src} ${tb_src}
+                                ${LMHLS_TOP_${top}_SCALAR} ${LMHLS_TOP_${top}_SIZES} ${top_parts} ${top_src} ${tb_src}
                                 ${golden} ${out})
+  # The KC705's Tcl and IP-flow cfg where the top is of its design, else the U55C's kernel-flow cfg alone.
+  if("kc705" IN_LIST LMHLS_TOP_${top}_PARTS)
+    set(vendor_tcl ${out}/run_hls.tcl)
+    set(vendor_cfg ${out}/hls_config.cfg)
+  else()
+    set(vendor_tcl "")
+    set(vendor_cfg ${out}/hls_config_u55c.cfg)
+  endif()
   add_custom_target(hls-${top}
-    COMMAND ${CMAKE_COMMAND} -DLMHLS_TOP=${top} -DLMHLS_TCL=${out}/run_hls.tcl -DLMHLS_CFG=${out}/hls_config.cfg
+    COMMAND ${CMAKE_COMMAND} -DLMHLS_TOP=${top} "-DLMHLS_TCL=${vendor_tcl}" -DLMHLS_CFG=${vendor_cfg}
             -DLMHLS_WORK_DIR=${out}/work -P ${PROJECT_SOURCE_DIR}/cmake/lmhls_run_vitis.cmake
     COMMENT "Vitis HLS hand-off of ${top}"
     USES_TERMINAL VERBATIM)
@@ -123,7 +132,9 @@ find_program(LMHLS_TCLSH NAMES tclsh tclsh8.6)
 if(LMHLS_TCLSH)
   set(tcl_scripts)
   foreach(top IN LISTS LMHLS_TOP_NAMES)
-    list(APPEND tcl_scripts ${handoff_scripts_dir}/${top}/run_hls.tcl)
+    if("kc705" IN_LIST LMHLS_TOP_${top}_PARTS)  # the U55C's tops have the kernel flow's cfg alone
+      list(APPEND tcl_scripts ${handoff_scripts_dir}/${top}/run_hls.tcl)
+    endif()
   endforeach()
   add_test(NAME handoff_tcl_dryrun
            COMMAND ${py} ${scripts}/check_hls_tcl_dryrun.py --tclsh ${LMHLS_TCLSH}
@@ -139,13 +150,18 @@ endif()
 set(pkg_scripts_dir ${CMAKE_BINARY_DIR}/handoff/package_vitis)
 set(pkg_inputs)
 foreach(top IN LISTS LMHLS_TOP_NAMES)
+  string(REPLACE ";" "," top_parts "${LMHLS_TOP_${top}_PARTS}")
   lmhls_generate_vendor_scripts(${top} ${LMHLS_TOP_${top}_KERNEL} ${LMHLS_TOP_${top}_ARCH}
-                                ${LMHLS_TOP_${top}_SCALAR} ${LMHLS_TOP_${top}_SIZES}
+                                ${LMHLS_TOP_${top}_SCALAR} ${LMHLS_TOP_${top}_SIZES} ${top_parts}
                                 ${PROJECT_SOURCE_DIR}/hls/tops/${top}.cpp ${handoff_dir}/tb_${top}.cpp
                                 ${PROJECT_SOURCE_DIR}/data/golden/${top} ${pkg_scripts_dir}/${top} "../..")
-  list(APPEND pkg_inputs ${pkg_scripts_dir}/${top}/run_hls.tcl ${pkg_scripts_dir}/${top}/hls_config.cfg
-       ${pkg_scripts_dir}/${top}/hls_config_u55c.cfg
-       ${handoff_dir}/tb_${top}.cpp ${PROJECT_SOURCE_DIR}/data/golden/${top}/input.txt
+  if("kc705" IN_LIST LMHLS_TOP_${top}_PARTS)
+    list(APPEND pkg_inputs ${pkg_scripts_dir}/${top}/run_hls.tcl ${pkg_scripts_dir}/${top}/hls_config.cfg)
+  endif()
+  if("u55c" IN_LIST LMHLS_TOP_${top}_PARTS)
+    list(APPEND pkg_inputs ${pkg_scripts_dir}/${top}/hls_config_u55c.cfg)
+  endif()
+  list(APPEND pkg_inputs ${handoff_dir}/tb_${top}.cpp ${PROJECT_SOURCE_DIR}/data/golden/${top}/input.txt
        ${PROJECT_SOURCE_DIR}/data/golden/${top}/expected.txt)
 endforeach()
 # The v++ link configurations of the designs on the U55C (one xclbin each: the SBA tops of a precision),
@@ -318,8 +334,9 @@ foreach(top IN LISTS LMHLS_BROKEN_TOP_NAMES)
   if(EXISTS ${broken_dir}/scripts/${top}.cpp)
     set(src ${broken_dir}/scripts/${top}.cpp)  # a fixture top that exists but is not thin
   endif()
+  string(REPLACE ";" "," top_parts "${LMHLS_BROKEN_TOP_${top}_PARTS}")
   lmhls_generate_vendor_scripts(${top} ${LMHLS_BROKEN_TOP_${top}_KERNEL} ${LMHLS_BROKEN_TOP_${top}_ARCH}
-                                ${LMHLS_BROKEN_TOP_${top}_SCALAR} ${LMHLS_BROKEN_TOP_${top}_SIZES}
+                                ${LMHLS_BROKEN_TOP_${top}_SCALAR} ${LMHLS_BROKEN_TOP_${top}_SIZES} ${top_parts}
                                 ${src} ${handoff_dir}/tb_${top}.cpp
                                 ${PROJECT_SOURCE_DIR}/data/golden/${top} ${broken_scripts_dir}/${top})
 endforeach()

@@ -67,16 +67,16 @@ TEST_P(U55cConnectivity, EveryBundleWhereTheModelAndTheDeviceLayerPutIt) {
   const bool single = GetParam();
   const Connectivity c = read_connectivity(std::string(LMHLS_BINARY_DIR) + "/handoff/vitis/connectivity_u55c_sba_" +
                                            (single ? "float" : "double") + ".cfg");
-  const std::set<std::string> tops = {jacobian_top_for(single).name,     camera_blocks_top_for(single).name,
-                                      point_blocks_top_for(single).name, v_inverse_top_for(single).name,
-                                      y_blocks_top_for(single).name,     s_tile_top_for(single).name,
-                                      e_rhs_top_for(single).name,        back_sub_top_for(single).name};
+  const std::set<std::string> tops = {jacobian_top_for(single, Part::kU55c).name,     camera_blocks_top_for(single, Part::kU55c).name,
+                                      point_blocks_top_for(single, Part::kU55c).name, v_inverse_top_for(single, Part::kU55c).name,
+                                      y_blocks_top_for(single, Part::kU55c).name,     s_tile_top_for(single, Part::kU55c).name,
+                                      e_rhs_top_for(single, Part::kU55c).name,        back_sub_top_for(single, Part::kU55c).name};
   EXPECT_EQ(std::set<std::string>(c.kernels.begin(), c.kernels.end()), tops);
   EXPECT_EQ(c.kernels.size(), tops.size());
 
   std::set<std::pair<std::string, std::string>> resident;
   std::vector<Bank> ranges;
-  for (const SharedArgument& p : resident_argument_pairs(single)) {
+  for (const SharedArgument& p : resident_argument_pairs(single, Part::kU55c)) {
     SCOPED_TRACE(p.what);
     const Bank w = c.sp.at(p.writer_top + "_1").at(p.writer_arg), r = c.sp.at(p.reader_top + "_1").at(p.reader_arg);
     EXPECT_EQ(w.lo, r.lo);
@@ -97,7 +97,7 @@ TEST_P(U55cConnectivity, EveryBundleWhereTheModelAndTheDeviceLayerPutIt) {
     for (int pc = b.lo; pc <= b.hi; ++pc) in_ranges.insert(pc);
   const long range_bytes = static_cast<long>(in_ranges.size()) * (512L << 20);
   // 5e6 observations (the size): the two record buffers, W and Y fit the ranges together.
-  EXPECT_LE(sba_design_memory(single, 5000000, AlveoU55cMemory::kExternalMemoryBytes).resident_bytes, range_bytes);
+  EXPECT_LE(sba_design_memory(single, Part::kU55c, 5000000, AlveoU55cMemory::kExternalMemoryBytes).resident_bytes, range_bytes);
 
   for (const std::string& top : c.kernels) {
     SCOPED_TRACE(top);

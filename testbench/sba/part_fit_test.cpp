@@ -197,7 +197,7 @@ TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
 // depends on the problem (the engine's terms per observation), so the tops are the pair of least regret:
 // the pair whose modeled cycles are worst least far above each problem's best, over a video-like banded
 // problem and a photo collection (the ratios are those of 500 and 3000 cameras to two decimals).
-BaResult model_only(VisibilityKind kind, int cameras, bool single) {
+BaResult model_only(VisibilityKind kind, int cameras, bool single, device::Part part = device::Part::kKc705) {
   SyntheticOptions o;
   o.visibility = kind;
   o.cameras = cameras;
@@ -207,6 +207,7 @@ BaResult model_only(VisibilityKind kind, int cameras, bool single) {
   opt.max_iterations = 0;
   opt.solver = SolverKind::kSparse;
   opt.use_float = single;
+  opt.device.part = part;
   return bundle_adjust(make_synthetic(o).initial, opt);
 }
 
@@ -234,11 +235,13 @@ TEST(PartFit, ThePairsWeighedAreEnginesATopCouldDeclare) {
     }
 }
 
+// Per part: the U55C's design has its own S-tile and linearisation tops (parts u55c in the list).
 TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
+  for (const device::Part part : {device::Part::kKc705, device::Part::kU55c})
   for (const bool single : {true, false}) {
-    SCOPED_TRACE(single ? "float" : "double");
-    const BaResult problems[] = {model_only(VisibilityKind::kBanded, 100, single),
-                                 model_only(VisibilityKind::kCollection, 100, single)};
+    SCOPED_TRACE(std::string(device::part_spec(part).name) + (single ? " float" : " double"));
+    const BaResult problems[] = {model_only(VisibilityKind::kBanded, 100, single, part),
+                                 model_only(VisibilityKind::kCollection, 100, single, part)};
     // Per pair (the same four linearisation variants on both), its worst ratio to a problem's best.
     std::vector<double> worst(problems[0].part_pairs.size(), 0.0);
     for (const BaResult& r : problems) {
@@ -249,8 +252,8 @@ TEST(PartFit, TheShippedTopsAreThePairOfLeastRegret) {
         worst[k] = std::max(worst[k], static_cast<double>(r.part_pairs[k].cycles) / static_cast<double>(best));
     }
     const std::size_t pick = static_cast<std::size_t>(std::min_element(worst.begin(), worst.end()) - worst.begin());
-    EXPECT_EQ(device::s_tile_top_for(single).term_ii, problems[0].part_pairs[pick].term_ii);
-    EXPECT_EQ(device::jacobian_top_for(single).term_ii, problems[0].part_pairs[pick].jacobian_ii);
+    EXPECT_EQ(device::s_tile_top_for(single, part).term_ii, problems[0].part_pairs[pick].term_ii);
+    EXPECT_EQ(device::jacobian_top_for(single, part).term_ii, problems[0].part_pairs[pick].jacobian_ii);
     EXPECT_LT(worst[pick], 1.08) << "within 8 % of the best pair on either kind of problem";
   }
 }
@@ -270,13 +273,13 @@ TEST(PartFit, TheTopsArraysMustFitTheDdr3) {
   ASSERT_TRUE(d.device_resident);
   EXPECT_EQ(hw_model_json(d)["fit"]["ddr_resident_bytes"], d.device_resident_bytes);
   for (const bool single : {false, true}) {
-    const device::SbaDesignMemory full = device::sba_design_memory(single, 5000000, Kc705Memory::kExternalMemoryBytes),
-                                  kept = device::sba_design_memory(single, 1000, Kc705Memory::kExternalMemoryBytes);
+    const device::SbaDesignMemory full = device::sba_design_memory(single, device::Part::kKc705, 5000000, Kc705Memory::kExternalMemoryBytes),
+                                  kept = device::sba_design_memory(single, device::Part::kKc705, 1000, Kc705Memory::kExternalMemoryBytes);
     ASSERT_FALSE(full.resident);
     ASSERT_TRUE(kept.resident);
     EXPECT_EQ(full.tops_bytes - kept.tops_bytes, 6L * (single ? 32 : 64) << 20);
   }
-  EXPECT_NEAR(static_cast<double>(device::sba_design_memory(false, 5000000, Kc705Memory::kExternalMemoryBytes).total()) / (1 << 20),
+  EXPECT_NEAR(static_cast<double>(device::sba_design_memory(false, device::Part::kKc705, 5000000, Kc705Memory::kExternalMemoryBytes).total()) / (1 << 20),
               595, 0.5);
   EXPECT_NE(part_fit_line(d).find("the tops' arrays and the records, W and Y kept on the board 212 of 1024 MiB of DDR3"),
             std::string::npos)

@@ -79,15 +79,15 @@ TEST(PartModel, APartIsNamedOrRefusedInOneLine) {
 TEST(PartModel, TheBuffersKeptOnTheU55cMustFitTheirRanges) {
   const device::ResidentRanges r = device::resident_ranges(device::part_spec(device::Part::kU55c));
   const long budget = AlveoU55cMemory::kExternalMemoryBytes, most = 8388608;
-  EXPECT_TRUE(device::sba_design_memory(false, most, budget, r).resident);
-  EXPECT_FALSE(device::sba_design_memory(false, most + 1, budget, r).resident);
-  EXPECT_TRUE(device::sba_design_memory(false, most + 1, budget).resident) << "the budget alone would keep them";
-  EXPECT_TRUE(device::sba_design_memory(true, 2 * most, budget, r).resident) << "float: half the bytes";
+  EXPECT_TRUE(device::sba_design_memory(false, device::Part::kU55c, most, budget, r).resident);
+  EXPECT_FALSE(device::sba_design_memory(false, device::Part::kU55c, most + 1, budget, r).resident);
+  EXPECT_TRUE(device::sba_design_memory(false, device::Part::kU55c, most + 1, budget).resident) << "the budget alone would keep them";
+  EXPECT_TRUE(device::sba_design_memory(true, device::Part::kU55c, 2 * most, budget, r).resident) << "float: half the bytes";
   // The KC705's one bank: its ranges are the whole memory, so only the total decides (832940, the limit
   // docs/deploy.md gives).
   const device::ResidentRanges k = device::resident_ranges(device::part_spec(device::Part::kKc705));
-  EXPECT_TRUE(device::sba_design_memory(false, 832940, Kc705Memory::kExternalMemoryBytes, k).resident);
-  EXPECT_FALSE(device::sba_design_memory(false, 832941, Kc705Memory::kExternalMemoryBytes, k).resident);
+  EXPECT_TRUE(device::sba_design_memory(false, device::Part::kKc705, 832940, Kc705Memory::kExternalMemoryBytes, k).resident);
+  EXPECT_FALSE(device::sba_design_memory(false, device::Part::kKc705, 832941, Kc705Memory::kExternalMemoryBytes, k).resident);
 }
 
 ba::BaResult one_step(device::Part part, device::Backend backend) {
@@ -102,10 +102,11 @@ ba::BaResult one_step(device::Part part, device::Backend backend) {
   return ba::bundle_adjust(ba::make_synthetic(so).initial, opt);
 }
 
-// The same tops on both parts: their schedules (compute terms) are the same, only the memory terms and
+// Each step at its fastest has the same schedule (compute terms) on both parts, only the memory terms and
 // the budgets are the part's. Every bundle has a channel of its own on the U55C, 14.375 GB/s at 0.85 where
-// the KC705's one channel gives every bundle together 12.8 GB/s at 0.7, so no step's DRAM term rises.
-TEST(PartModel, TheSameTopsArePricedOnEachPartsMemoryAndBudgets) {
+// the KC705's one channel gives every bundle together 12.8 GB/s at 0.7, so no step's DRAM term rises. The
+// shipped design is each part's own: on the U55C its S-tile engine and linearisation.
+TEST(PartModel, TheStepsArePricedOnEachPartsMemoryAndTheDesignIsThePartsOwn) {
   const ba::BaResult k = one_step(device::Part::kKc705, device::Backend::kTemplate),
                      u = one_step(device::Part::kU55c, device::Backend::kTemplate);
   ASSERT_EQ(k.hw_model.size(), u.hw_model.size());
@@ -118,8 +119,12 @@ TEST(PartModel, TheSameTopsArePricedOnEachPartsMemoryAndBudgets) {
   }
   EXPECT_LT(u.hw_model.back().cycles, k.hw_model.back().cycles);
   EXPECT_LT(u.part_total_cycles, k.part_total_cycles);
-  EXPECT_EQ(u.part_term_ii, k.part_term_ii) << "the shipped engine";
-  EXPECT_EQ(ba::design_dsp(u), ba::design_dsp(k));
+  EXPECT_EQ(k.part_term_ii, device::s_tile_top_for(false, device::Part::kKc705).term_ii);
+  EXPECT_EQ(u.part_term_ii, device::s_tile_top_for(false, device::Part::kU55c).term_ii);
+  EXPECT_LT(u.part_term_ii, k.part_term_ii) << "the U55C's DSP48 hold a faster engine";
+  EXPECT_EQ(u.part_jacobian_ii, device::jacobian_top_for(false, device::Part::kU55c).term_ii);
+  EXPECT_GT(ba::design_dsp(u), ba::design_dsp(k));
+  EXPECT_LE(ba::design_dsp(u), 8121);
   const nlohmann::json fk = ba::hw_model_json(k)["fit"], fu = ba::hw_model_json(u)["fit"];
   EXPECT_EQ(fk["part"], "xc7k325tffg900-2");
   EXPECT_EQ(fu["part"], "xcu55c-fsvh2892-2L-e");
@@ -137,7 +142,9 @@ TEST(PartModel, TheSameTopsArePricedOnEachPartsMemoryAndBudgets) {
 TEST(PartModel, TheLinkIsThePartsAndTheBytesTheTops) {
   const ba::BaResult k = one_step(device::Part::kKc705, device::Backend::kCsim),
                      u = one_step(device::Part::kU55c, device::Backend::kCsim);
-  EXPECT_EQ(k.final_cost, u.final_cost) << "the part changes no arithmetic";
+  // The U55C's S-tile top sums a tile on 2 rotating lanes where the KC705's (TermII 13 against 4) uses 1: the
+  // tiles, and the step, agree to rounding (a sum of n terms reordered: within n u of its magnitude).
+  EXPECT_NEAR(k.final_cost, u.final_cost, 1e-12 * k.final_cost) << "the part changes the summation order only";
   ASSERT_GT(k.s_tile_use.to_device_bytes, 0);
   EXPECT_EQ(k.s_tile_use.to_device_bytes, u.s_tile_use.to_device_bytes);
   EXPECT_EQ(k.s_tile_use.from_device_bytes, u.s_tile_use.from_device_bytes);
