@@ -74,6 +74,28 @@ SbaDesignMemory sba_design_memory(bool single_precision, Part part, long nnz, lo
   return m;
 }
 
+std::string shipped_top_parts(const std::string& name) {
+  unsigned mask = 0;
+#define LMHLS_TOP_PARTS(top, scalar, parts) \
+  if (name == #top) mask = (parts);
+#define LMHLS_RFM_TOP_PARTS(top, arch, scalar, parts) LMHLS_TOP_PARTS(top, scalar, parts)
+  LMHLS_SHIPPED_RFM_TOPS(LMHLS_RFM_TOP_PARTS)
+  LMHLS_SHIPPED_JACOBIAN_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_CAMBLOCKS_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_PTBLOCKS_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_VINV_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_YBLOCKS_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_SBA_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_ERHS_TOPS(LMHLS_TOP_PARTS)
+  LMHLS_SHIPPED_BACKSUB_TOPS(LMHLS_TOP_PARTS)
+#undef LMHLS_RFM_TOP_PARTS
+#undef LMHLS_TOP_PARTS
+  std::string out;
+  for (const Part p : {Part::kKc705, Part::kU55c})
+    if ((mask & part_mask(p)) != 0) out += (out.empty() ? "" : ", ") + std::string(part_spec(p).name);
+  return out;
+}
+
 std::vector<SharedArgument> resident_argument_pairs(bool single_precision, Part part) {
   const std::string jacobian = jacobian_top_for(single_precision, part).name,
                     blocks = camera_blocks_top_for(single_precision, part).name,

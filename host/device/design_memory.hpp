@@ -9,6 +9,7 @@
 // total against the part's DDR, and the adjuster places the buffers by the same decision.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "host/device/part.hpp"
@@ -38,5 +39,9 @@ SbaDesignMemory sba_design_memory(bool single_precision, Part part, long nnz, lo
 // The resident ports as pairs of the shipped tops of a precision in the design of `part`: each buffer's
 // writer and reader, which an xclbin must connect to one bank (check_shared_banks).
 std::vector<SharedArgument> resident_argument_pairs(bool single_precision, Part part);
+
+// The parts whose design shipped top `name` belongs to, as the list names them ("kc705", "u55c" or
+// "kc705, u55c"); empty for a name the list does not hold.
+std::string shipped_top_parts(const std::string& name);
 
 }  // namespace lmhls::device

@@ -37,36 +37,41 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
                   "buffer kept on the board connected to one bank");
   run = [xclbin] {
     std::cout << "shipped tops (--backend csim runs them here; --backend xrt on a board, from an xclbin):\n";
+    // Whose design each top is of (the list's parts column): the KC705's, the U55C's or both.
+    auto parts = [](const char* name) {
+      const std::string p = device::shipped_top_parts(name);
+      return std::string(p.find(',') == std::string::npos ? "; design: " : "; designs: ") + p;
+    };
     for (const device::RfmTop& t : device::shipped_rfm_tops())
       std::cout << "  " << t.name << "  rfm " << (t.arch == RfmArch::kSeed ? "seed" : "stream") << " "
                 << (t.single_precision ? "float" : "double") << ", at most " << t.max_matches << " matches ("
-                << t.match_words << " words of 512 bits on its m_axi port)\n";
+                << t.match_words << " words of 512 bits on its m_axi port)" << parts(t.name) << "\n";
     auto scalar = [](bool single) { return single ? "float" : "double"; };
     for (const device::JacobianTop& t : device::shipped_jacobian_tops())
       std::cout << "  " << t.name << "  sba linearisation (errors and Jacobian records) " << scalar(t.single_precision)
                 << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call, one every "
-                << t.term_ii << " clocks\n";
+                << t.term_ii << " clocks" << parts(t.name) << "\n";
     for (const device::CameraBlocksTop& t : device::shipped_camera_blocks_tops())
       std::cout << "  " << t.name << "  sba camera blocks (U, W, eps_a) " << scalar(t.single_precision)
-                << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call\n";
+                << ", at most " << t.max_cameras << " cameras and " << t.max_obs << " observations per call" << parts(t.name) << "\n";
     for (const device::PointBlocksTop& t : device::shipped_point_blocks_tops())
       std::cout << "  " << t.name << "  sba point blocks (V, eps_b) " << scalar(t.single_precision) << ", at most "
-                << t.max_points << " points and " << t.max_terms << " terms per call\n";
+                << t.max_points << " points and " << t.max_terms << " terms per call" << parts(t.name) << "\n";
     for (const device::VInverseTop& t : device::shipped_v_inverse_tops())
       std::cout << "  " << t.name << "  sba V*^-1 " << scalar(t.single_precision) << ", at most " << t.max_points
-                << " points per call\n";
+                << " points per call" << parts(t.name) << "\n";
     for (const device::YBlocksTop& t : device::shipped_y_blocks_tops())
       std::cout << "  " << t.name << "  sba Y blocks " << scalar(t.single_precision) << ", at most " << t.max_obs
-                << " observations per call\n";
+                << " observations per call" << parts(t.name) << "\n";
     for (const device::STileTop& t : device::shipped_s_tile_tops())
       std::cout << "  " << t.name << "  sba S tiles " << scalar(t.single_precision) << ", at most " << t.max_cameras
-                << " cameras per call, one term every " << t.term_ii << " clocks\n";
+                << " cameras per call, one term every " << t.term_ii << " clocks" << parts(t.name) << "\n";
     for (const device::ERhsTop& t : device::shipped_e_rhs_tops())
       std::cout << "  " << t.name << "  sba right-hand side " << scalar(t.single_precision) << ", at most "
-                << t.max_cameras << " cameras and " << t.max_obs << " observations per call\n";
+                << t.max_cameras << " cameras and " << t.max_obs << " observations per call" << parts(t.name) << "\n";
     for (const device::BackSubTop& t : device::shipped_back_sub_tops())
       std::cout << "  " << t.name << "  sba back substitution " << scalar(t.single_precision) << ", at most "
-                << t.max_points << " points and " << t.max_terms << " terms per call\n";
+                << t.max_points << " points and " << t.max_terms << " terms per call" << parts(t.name) << "\n";
     if (!xclbin->empty()) {
       device::DeviceOptions o;
       o.backend = device::Backend::kXrt;

@@ -97,8 +97,17 @@ TEST(DeviceCli, DeviceListsTheShippedTopsAndSaysWhatIsMissing) {
                           "sba_ptblocks_float_p4096", "sba_ptblocks_double_p4096",
                           "sba_vinv_float_p262144", "sba_vinv_double_p262144", "sba_yblocks_float_o262144", "sba_yblocks_double_o262144",
                           "sba_stile_ii4_float_c64", "sba_stile_ii13_double_c64", "sba_erhs_float_c4096",
-                          "sba_erhs_double_c4096", "sba_backsub_float_p4096", "sba_backsub_double_p4096"})
+                          "sba_erhs_double_c4096", "sba_backsub_float_p4096", "sba_backsub_double_p4096",
+                          "sba_jacobian_ii8_double_c4096", "sba_stile_ii2_float_c64", "sba_stile_ii4_double_c64"})
     EXPECT_NE(r.out.find(top), std::string::npos) << r.out;
+  // Whose design each top is of, from the list's parts column.
+  const auto line_of = [&](const std::string& top) {
+    const std::size_t at = r.out.find("  " + top + "  ");
+    return at == std::string::npos ? std::string() : r.out.substr(at, r.out.find('\n', at) - at);
+  };
+  EXPECT_NE(line_of("sba_stile_ii13_double_c64").find("; design: kc705"), std::string::npos) << r.out;
+  EXPECT_NE(line_of("sba_stile_ii4_double_c64").find("; design: u55c"), std::string::npos) << r.out;
+  EXPECT_NE(line_of("sba_vinv_double_p262144").find("; designs: kc705, u55c"), std::string::npos) << r.out;
   const std::string said = r.out + r.err;
   EXPECT_NE(said.find("XRT"), std::string::npos) << said;
 }
