@@ -171,7 +171,8 @@ ModeledRun modeled_run(const BaResult& r) {
     }
   }
   run.ms = r.clock_mhz > 0 ? run.cycles / (r.clock_mhz * 1e3) : 0.0;
-  run.converged = std::string(status_name(r.status)).rfind("converged", 0) == 0;
+  run.converged = r.status == BaStatus::kConvergedFunction || r.status == BaStatus::kConvergedGradient ||
+                  r.status == BaStatus::kConvergedParameter;
   return run;
 }
 
