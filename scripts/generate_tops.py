@@ -18,7 +18,9 @@ same constants, which the tops static_assert against the kernels' own): @CAMBLOC
 blocks', per observation), @PTBLOCKS_II@ (the point blocks', per term), @TERM_II@ (the back
 substitution's, per term), @ERHS_II@ (the right-hand side's, per observation), @Y_II@ (the Y blocks', per
 observation) and @VINV_II@ (the inverses', per point); @MEASURED_BITS@ is the width of a measured image
-point (two scalars) of the linearisation tops, whose II is their row's TermII.
+point (two scalars) of the linearisation tops, whose II is their row's TermII; @PCG_PRODUCT_II@ and
+@PCG_INVERT_II@ are the PCG top's clocks per tile of its product (a tile's words, or the read-add-write of q
+through URAM: 2 + the adder latency + 1, whichever is longer) and per Schur-Jacobi inverse (128).
 
 Usage: generate_tops.py [--list hls/tops/shipped_tops.txt] [--tops-dir DIR] [--check]
 """
@@ -49,6 +51,10 @@ def memory_constants(root):
     if len(clocks) != 1:
         raise ValueError("hls/fpu/fpu_traits.hpp: expected one kClockMHz, found %s" % sorted(clocks))
     c["kClockMHz"] = float(clocks.pop())
+    adds = re.findall(r"struct Kintex7Fpu200<(float|double)>\s*\{[^}]*?\bkAddLatency\s*=\s*(\d+)", fpu)
+    if sorted(a for a, _ in adds) != ["double", "float"]:
+        raise ValueError("hls/fpu/fpu_traits.hpp: expected kAddLatency of Kintex7Fpu200<float> and <double>")
+    c["kAddLatency"] = {a: int(v) for a, v in adds}
     return c
 
 
@@ -65,11 +71,12 @@ def memory_paced_ii(c, min_ii, stream_bytes, gathers):
 
 def template_of(top):
     """The template of a top's kind: rfm_lm, sba_stile (arch stile_ii<N>), sba_jacobian, sba_camblocks, sba_ptblocks,
-    sba_vinv, sba_yblocks, sba_erhs or sba_backsub."""
+    sba_vinv, sba_yblocks, sba_erhs, sba_backsub or sba_pcg."""
     if top["kernel"] == "rfm":
         return "rfm_lm"
     return {"backsub": "sba_backsub", "erhs": "sba_erhs", "yblocks": "sba_yblocks", "vinv": "sba_vinv",
-            "camblocks": "sba_camblocks", "ptblocks": "sba_ptblocks", "jacobian": "sba_jacobian"}.get(top["arch"],
+            "camblocks": "sba_camblocks", "ptblocks": "sba_ptblocks", "jacobian": "sba_jacobian",
+            "pcg": "sba_pcg"}.get(top["arch"],
                                                                                                       "sba_stile")
 
 
@@ -104,11 +111,14 @@ def values_of(top, memory):
         v["POINT_TERM_WORDS"] = str(point_term)
         v["CAMBLOCKS_II"] = str(memory_paced_ii(c, max(record, block), 64 * (record + block + point_term), []))
         v["PTBLOCKS_II"] = str(memory_paced_ii(c, point_term, 4, [64 * point_term]))
+        tile = int(v["TILE_WORDS"])
+        v["PCG_PRODUCT_II"] = str(max(tile, 2 + c["kAddLatency"][top["scalar"]] + 1))
+        v["PCG_INVERT_II"] = "128"
         measured = 2 * SCALAR_BITS[top["scalar"]] // 8
         v["MEASURED_BITS"] = str(8 * measured)
-        if not re.match(r"stile_ii\d+$|camblocks$|ptblocks$|vinv$|yblocks$|erhs$|backsub$|jacobian$", top["arch"]):
+        if not re.match(r"stile_ii\d+$|camblocks$|ptblocks$|vinv$|yblocks$|erhs$|backsub$|jacobian$|pcg$", top["arch"]):
             raise ValueError("%s: sba arch '%s' is not stile_ii<N>, jacobian, camblocks, ptblocks, vinv, yblocks, "
-                             "erhs or backsub" %
+                             "erhs, backsub or pcg" %
                              (top["name"], top["arch"]))
     else:
         raise ValueError("%s: kernel '%s' is not rfm or sba" % (top["name"], top["kernel"]))

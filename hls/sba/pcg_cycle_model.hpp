@@ -43,6 +43,7 @@
 #include "hls/fpu/fpu_traits.hpp"
 #include "hls/fpu/memory_model.hpp"
 #include "hls/sba/pcg_solve.hpp"
+#include "hls/sba/pcg_solve_packed.hpp"
 #include "hls/sba/sba_layout.hpp"
 
 namespace lmhls {
@@ -62,6 +63,8 @@ struct PcgCycleReport {
   long iteration_cycles;      // product + precondition + vectors
   bool s_on_chip, blocks_on_chip, vectors_on_chip;
   long bram18k;               // BRAM18 blocks of what is on chip
+  long uram;                  // URAM blocks of what is on chip (the shipped top's vectors)
+  bool shipped_top;           // priced as the shipped top's loops (pcg_top_cycles), not the shared datapath
   int dsp_dedicated;          // DSP48 of a dedicated row unit (18 multipliers, 18 + L adders)
   int dsp_shared_extra;       // 0: the row unit is the idle S-tile engine's array
   long solve_cycles(double iterations) const {
@@ -148,6 +151,92 @@ PcgCycleReport pcg_cycles(int m, int num_pairs, long bram_budget = -1) {
 
   rep.dsp_dedicated = kPcgRowMultipliers * Fpu::kMulDsp + (kPcgRowMultipliers + L) * Fpu::kAddDsp;
   rep.dsp_shared_extra = 0;
+  rep.uram = 0;
+  rep.shipped_top = false;
+  return rep;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The shipped top (pcg_solve_packed.hpp), its loops as the code schedules them.
+//
+// Operators. Each pipelined loop has its own operators, a trip's operations shared II ways (what the tool
+// allocates for a loop with no ALLOCATION pragma); no operator is shared between loops. Per trip:
+//   product      162 multiplies (two 9x9 products); 72 adds of the nine 9-term row sums, 81 into the
+//                column lanes, 9 (L - 1) to fold them, 18 into q_j and q_k;
+//   precondition 81 multiplies and 72 adds (nine 9-term row sums);
+//   inverses     kPcgInverseMacs multiply-adds (divides and square roots in fabric, 0 DSP48);
+//   vector loops the update 2 multiplies and 2 adds, the direction 1 and 1, the residual reset 1 add, and
+//                each of the 7 inner products of pcg_iterate's text one multiplier and one adder (a trip of
+//                L terms at II L).
+template <class T, class Fpu = Kintex7Fpu200<T>>
+constexpr int pcg_top_dsp() {
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  constexpr long P = PcgWords<T, Fpu>::kProductII, B = PcgWords<T, Fpu>::kTile, I = PcgWords<T, Fpu>::kInvertII;
+  constexpr long kProductAdds = 72 + 81 + 9 * (L - 1) + 18;
+  return static_cast<int>((ceil_div(162, P) + ceil_div(81, B) + ceil_div(kPcgInverseMacs, I) + 3 + 7) * Fpu::kMulDsp +
+                          (ceil_div(kProductAdds, P) + ceil_div(72, B) + ceil_div(kPcgInverseMacs, I) + 3 + 1 + 7) *
+                              Fpu::kAddDsp);
+}
+
+// A phase: its schedule, its busiest bundle's bytes, all its streamed bytes and its gathers (each of
+// gather_bytes at a data-dependent address) against the part's memory.
+template <class Mem>
+StepRoofline pcg_roofline(double f, long compute, long busiest_bytes, long all_bytes, long gathers, long gather_bytes) {
+  StepRoofline r;
+  r.compute_cycles = compute;
+  r.port_cycles = port_cycles(busiest_bytes, 512);
+  r.dram_cycles = dram_cycles<Mem>(all_bytes, f) + gather_dram_cycles<Mem>(gathers, gather_bytes, f);
+  return r;
+}
+
+// @param m, num_pairs   cameras and S tiles of the problem (at most the top's maxima: the caller checks)
+// @param max_cameras    the top's MaxCameras (sizes its URAM)
+template <class T, class Fpu = Kintex7Fpu200<T>, class Mem = Kc705Memory>
+PcgCycleReport pcg_top_cycles(int m, int num_pairs, int max_cameras) {
+  typedef PcgWords<T, Fpu> Wd;
+  constexpr long La = Fpu::kAddLatency, Lm = Fpu::kMulLatency, Ld = Fpu::kDivLatency, Ls = Fpu::kSqrtLatency;
+  constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
+  constexpr long kTree9 = 4 * La;
+  constexpr long kWord = 64;  // bytes of a 512-bit word
+  const double f = Fpu::kClockMHz;
+  const long dim = static_cast<long>(kCnp) * m, pairs = num_pairs, cams = m;
+  // inner_product: trips of L terms at II L, the lanes folded by a tree (sum_in_lane_blocks).
+  const long dot = pipelined_loop_cycles(Lm + La, L, ceil_div(dim, L)) + FpuStructure<Fpu>::reduction_depth(L);
+  const long pass = pipelined_loop_cycles(Lm + La + 2, 1, dim);  // a read-compute-write vector loop
+  PcgCycleReport rep;
+  // Product: clear q, then a tile a trip (its words read at one a clock; the multiplies, the row sums and
+  // q's read-add-write in the trip's depth).
+  const long product_depth = Wd::kTile + kPcgUramReadLatency + Lm + kTree9 + La + 1 + FpuStructure<Fpu>::reduction_depth(L);
+  const long product_compute = pipelined_loop_cycles(1, 1, dim) + pipelined_loop_cycles(product_depth, Wd::kProductII, pairs);
+  const long s_bytes = pairs * Wd::kTile * kWord;
+  rep.product = pcg_roofline<Mem>(f, product_compute, s_bytes, s_bytes + pairs * 8, 0, 0);
+  // Preconditioner: a camera a trip, its block's words.
+  const long pre_bytes = cams * Wd::kTile * kWord;
+  rep.precondition = pcg_roofline<Mem>(f, pipelined_loop_cycles(Wd::kTile + Lm + kTree9 + 1, Wd::kTile, cams), pre_bytes, pre_bytes, 0, 0);
+  // Vector passes of an iteration: p.q, alpha; the update; |r|; x.e and x.r; r.z; beta; the direction.
+  rep.vectors = pcg_roofline<Mem>(f, dot + Ld + pass + dot + Ls + Ld + 2 * dot + dot + Ld + pass, 0, 0, 0, 0);
+  rep.iteration_cycles = rep.product.cycles() + rep.precondition.cycles() + rep.vectors.cycles();
+  // Residual replacement: the product of x and r = e - q.
+  rep.reset = pcg_roofline<Mem>(f, product_compute + pass, s_bytes, s_bytes + pairs * 8, 0, 0);
+  // Set-up, once per solve: the pair check (2 ints at II 2), the inverses (a camera every kInvertII clocks,
+  // the diagonal tile gathered; the depth an inverse's chain: 9 pivots' square root and divide, a
+  // substitution's 9 multiply-adds in a row for each of 9 rows, twice), e in, r = e and x = 0 (PcgInit),
+  // |e|, the first preconditioning, the first direction and r.z; and at the end delta_a out and the report.
+  const long invert_depth = kCnp * (Ls + Ld) + 2 * kCnp * kCnp * (Lm + La);
+  const long setup_compute = pipelined_loop_cycles(3, 2, pairs) + pipelined_loop_cycles(invert_depth, Wd::kInvertII, cams) +
+                             pipelined_loop_cycles(Wd::kCamera + 2, Wd::kCamera, cams) + pass + 2 * dot + Ls +
+                             rep.precondition.compute_cycles + pass + pipelined_loop_cycles(Wd::kCamera + 2, Wd::kCamera, cams) + 3;
+  const long setup_stream = pairs * 8 + cams * 4 + cams * Wd::kTile * kWord + 2 * cams * Wd::kCamera * kWord;
+  rep.setup = pcg_roofline<Mem>(f, setup_compute, cams * Wd::kTile * kWord > pairs * 8 ? cams * Wd::kTile * kWord : pairs * 8, setup_stream, cams,
+                   Wd::kTile * kWord + 8);
+  rep.s_on_chip = false;
+  rep.blocks_on_chip = false;
+  rep.vectors_on_chip = true;
+  rep.bram18k = 0;
+  rep.uram = pcg_top_uram_blocks(max_cameras);
+  rep.dsp_dedicated = pcg_top_dsp<T, Fpu>();
+  rep.dsp_shared_extra = rep.dsp_dedicated;  // a top of its own: nothing is shared with the engine
+  rep.shipped_top = true;
   return rep;
 }
 

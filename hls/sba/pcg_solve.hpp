@@ -253,29 +253,27 @@ struct TileOperator {
   }
 };
 
-// The CG iteration on any product `op` (q = S p), dim = 9m unknowns.
-// @tparam MaxDim         9 x the largest camera count
-// @tparam MaxIterations  largest max_iterations (trip-count bound of the CG loop)
-// @param Minv            Schur-Jacobi blocks (9x9 per camera), from schur_jacobi_from_tiles or
-//                        schur_jacobi_matrix_free (matrix_free_product.hpp)
-// @param tolerance       forcing tolerance: stop once |r| <= tolerance |e|
-// @param work            3 * dim words: r, p, q (z shares q)
-// @param model_tolerance > 0: also stop on the model-decrease test above (0: residual test only)
-// Returns kTooLarge (nothing written) for dim or max_iterations above the maxima, kSingular when a search
-// direction has non-positive curvature, kNonFinite for a non-finite step; kOk otherwise, converged or not
-// (an inexact Newton step after max_iterations is still a descent step for the LM loop).
-template <class T, int MaxDim, int MaxIterations, class Op, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
-SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * Cnp], const T e[MaxDim], T tolerance,
-                      int max_iterations, T delta_a[MaxDim], T work[3 * MaxDim], PcgReport<T>* report,
-                      T model_tolerance = T(0)) {
+// The Schur-Jacobi preconditioner from its blocks in an array, as a callable (z = M^-1 r) the CG loop takes.
+template <class T, int MaxCameras, int Cnp = kCnp>
+struct BlockPreconditioner {
+  int m;
+  const T* Minv;
+  void operator()(const T* r, T* z) const { block_precondition<T, MaxCameras, Cnp>(m, Minv, r, z); }
+};
+
+// The CG iteration on any product `op` (q = S p) and preconditioner `pre` (z = M^-1 r), dim = 9m unknowns;
+// r, p and q are its working vectors (z shares q: it is formed after q's last use, r -= alpha q, and read
+// before the next q = S p). pcg_iterate passes the blocks of an array; the PCG tops (pcg_solve_packed.hpp)
+// their on-chip vectors, a product that streams the tiles and blocks streamed from the board's memory.
+// Returns as pcg_iterate below.
+template <class T, int MaxDim, int MaxIterations, class Op, class Pre, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_iterate_with(int dim, const Op& op, const Pre& pre, const T e[MaxDim], T tolerance, int max_iterations,
+                           T delta_a[MaxDim], T r[MaxDim], T p[MaxDim], T q[MaxDim], PcgReport<T>* report,
+                           T model_tolerance) {
   if (dim < 0 || dim > MaxDim || dim % Cnp != 0 || max_iterations < 0 || max_iterations > MaxIterations)
     return SbaStatus::kTooLarge;
   constexpr int L = FpuStructure<Fpu>::kAccumulatorLanes;
-  const int m = dim / Cnp;
-  T* r = work;
-  T* p = work + dim;
-  T* q = work + 2 * dim;
-  T* z = q;  // z = M^-1 r is formed after q's last use (r -= alpha q) and read before the next q = S p
+  T* z = q;
 PcgInit:
   for (int i = 0; i < dim; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
@@ -290,7 +288,7 @@ PcgInit:
   if (!(e_norm > T(0))) return hls_isfinite(e_norm) ? SbaStatus::kOk : SbaStatus::kNonFinite;
   report->relative_residual = T(1);
   report->converged = false;
-  block_precondition<T, MaxDim / Cnp, Cnp>(m, Minv, r, z);
+  pre(r, z);
 PcgFirstDirection:
   for (int i = 0; i < dim; ++i) {
 #pragma HLS LOOP_TRIPCOUNT min=18 max=MaxDim
@@ -337,7 +335,7 @@ PcgIterations:
       report->converged = true;
       break;
     }
-    block_precondition<T, MaxDim / Cnp, Cnp>(m, Minv, r, z);
+    pre(r, z);
     const T rz_new = inner_product<T, MaxDim, L>(r, z, dim);
     const T beta = rz_new / rz;
     rz = rz_new;
@@ -349,6 +347,26 @@ PcgIterations:
     }
   }
   return SbaStatus::kOk;
+}
+
+// The CG iteration on any product `op` (q = S p) with the Schur-Jacobi blocks Minv, dim = 9m unknowns.
+// @tparam MaxDim         9 x the largest camera count
+// @tparam MaxIterations  largest max_iterations (trip-count bound of the CG loop)
+// @param Minv            Schur-Jacobi blocks (9x9 per camera), from schur_jacobi_from_tiles or
+//                        schur_jacobi_matrix_free (matrix_free_product.hpp)
+// @param tolerance       forcing tolerance: stop once |r| <= tolerance |e|
+// @param work            3 * dim words: r, p, q (z shares q)
+// @param model_tolerance > 0: also stop on the model-decrease test above (0: residual test only)
+// Returns kTooLarge (nothing written) for dim or max_iterations above the maxima, kSingular when a search
+// direction has non-positive curvature, kNonFinite for a non-finite step; kOk otherwise, converged or not
+// (an inexact Newton step after max_iterations is still a descent step for the LM loop).
+template <class T, int MaxDim, int MaxIterations, class Op, int Cnp = kCnp, class Fpu = Kintex7Fpu200<T>>
+SbaStatus pcg_iterate(int dim, const Op& op, const T Minv[MaxDim * Cnp], const T e[MaxDim], T tolerance,
+                      int max_iterations, T delta_a[MaxDim], T work[3 * MaxDim], PcgReport<T>* report,
+                      T model_tolerance = T(0)) {
+  const BlockPreconditioner<T, MaxDim / Cnp, Cnp> pre = {dim / Cnp, Minv};
+  return pcg_iterate_with<T, MaxDim, MaxIterations, Op, BlockPreconditioner<T, MaxDim / Cnp, Cnp>, Cnp, Fpu>(
+      dim, op, pre, e, tolerance, max_iterations, delta_a, work, work + dim, work + 2 * dim, report, model_tolerance);
 }
 
 // PCG on the engine's tiles with the product `op` of those tiles (q = S p): Schur-Jacobi blocks from the

@@ -18,6 +18,8 @@ nlohmann::json roofline_json(const StepRoofline& r) {
           {"bandwidth_bound", r.bandwidth_bound()}};
 }
 
+nlohmann::json device_json(const std::string& backend, const TopUse& u);
+
 nlohmann::json s_solve_json(const BaResult& r) {
   const sba::PcgCycleReport& p = r.pcg_model;
   nlohmann::json pcg = {{"per_cg_iteration",
@@ -37,7 +39,10 @@ nlohmann::json s_solve_json(const BaResult& r) {
                         {"dsp_shared_with_engine", p.dsp_shared_extra},
                         {"part_fit_dedicated", r.part_term_ii > 0 && design_dsp(r) + p.dsp_dedicated <= r.part.dsp48},
                         {"part_fit_shared", r.part_term_ii > 0 && design_dsp(r) + p.dsp_shared_extra <= r.part.dsp48}};
-  nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}};
+  pcg["top"] = r.pcg_top.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.pcg_top);
+  pcg["priced_as"] = p.shipped_top ? "the shipped top's loops" : "the datapath sharing the S-tile engine's array (no top)";
+  pcg["uram"] = p.uram;
+  nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}, {"device", device_json(r.backend, r.pcg_use)}};
   if (r.s_solve_model == "pcg") {
     j["cg_iterations_per_step"] = r.cg_iterations_per_step;
     j["pcg"]["solve_cycles"] = p.solve_cycles(r.cg_iterations_per_step);
@@ -69,7 +74,8 @@ nlohmann::json device_json(const std::string& backend, const TopUse& u) {
 // no transfer overlaps a kernel). Null on the template backend.
 nlohmann::json link_json(const BaResult& r) {
   const TopUse* uses[] = {&r.jacobian_use, &r.camera_blocks_use, &r.point_blocks_use, &r.v_inverse_use,
-                          &r.y_use,        &r.s_tile_use,        &r.e_rhs_use,        &r.back_sub_use};
+                          &r.y_use,        &r.s_tile_use,        &r.e_rhs_use,        &r.back_sub_use,
+                          &r.pcg_use};
   TopUse all;
   for (const TopUse* u : uses) {
     all.calls += u->calls;
@@ -98,12 +104,12 @@ std::vector<std::string> steps_over_bram(const BaResult& r) {
 }
 
 int design_dsp(const BaResult& r) {
-  return r.part_term_ii > 0 ? r.part_dsp + r.part_jacobian_dsp + r.tops_beside_engine_dsp : 0;
+  return r.part_term_ii > 0 ? r.part_dsp + r.part_jacobian_dsp + r.tops_beside_engine_dsp + r.pcg_top_dsp : 0;
 }
 
 bool model_fits_part(const BaResult& r) {
   return r.part_term_ii > 0 && r.s_tile_calls_problem.empty() && design_dsp(r) <= r.part.dsp48 &&
-         r.bram18k_design <= r.part.bram18k && r.device_bytes <= r.part.external_bytes;
+         r.bram18k_design <= r.part.bram18k && r.uram_design <= r.part.uram && r.device_bytes <= r.part.external_bytes;
 }
 
 std::string part_fit_line(const BaResult& r) {
@@ -120,7 +126,11 @@ std::string part_fit_line(const BaResult& r) {
                     (r.s_engine_dsp <= r.part.dsp48 ? "fits" : "does not fit") + " the " + part + "'s " +
                     std::to_string(r.part.dsp48) + "; ";
   out += "beside the camera-block, point-block, V*^-1, Y, e and back-substitution tops (" +
-         std::to_string(r.tops_beside_engine_dsp) + " DSP; steps without a top not counted) ";
+         std::to_string(r.tops_beside_engine_dsp) + " DSP" +
+         (r.pcg_top.empty() ? std::string("; the reduced solve has no top on this part")
+                            : "; and the PCG top, " + std::to_string(r.pcg_top_dsp) + " DSP and " +
+                                  std::to_string(r.uram_design) + " URAM") +
+         ") ";
   if (r.part_term_ii > 0) {
     out += "the shipped TermII " + std::to_string(r.part_term_ii) + " variant " + std::to_string(r.part_dsp) +
            " DSP and the linearisation at II " + std::to_string(r.part_jacobian_ii) + " (" +
@@ -252,7 +262,7 @@ nlohmann::json hw_model_json(const BaResult& r) {
                      {"dsp_budget", r.part.dsp48},
                      {"bram18k_budget", r.part.bram18k},
                      {"uram_budget", r.part.uram},
-                     {"uram_design", 0},
+                     {"uram_design", r.uram_design},
                      {"full_rate_engine_dsp", r.s_engine_dsp},
                      {"fitting_term_ii", r.part_term_ii},
                      {"fitting_engine_dsp", r.part_dsp},

@@ -39,6 +39,7 @@
 #include "host/device/camera_blocks_top.hpp"
 #include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
+#include "host/device/pcg_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 
@@ -163,6 +164,12 @@ class Adjuster {
       res.s_tile_use = top_use(part, *s_tiles_on_top_);
       res.e_rhs_use = top_use(part, *e_rhs_on_top_, e_rhs_on_top_->bytes_per_run_resident(y_on_top_->y_words()));
       res.back_sub_use = top_use(part, *back_sub_on_top_);
+      // The reduced solve on the part's PCG top when the run solves by PCG and the part has one (else on
+      // the host, as the direct solvers are); a problem over the top's maxima fails here, naming them.
+      if (kind == SolverKind::kPcg && opt_.free.identity() && device::pcg_top_or_null(sizeof(T) == 4, opt_.device.part)) {
+        pcg_on_top_.emplace(opt_.device, vis_.m, vis_.pair_cam, vis_.diag_pair);
+        res.pcg_use = top_use(part, *pcg_on_top_);
+      }
     }
     res.threads = opt_.threads > 0 ? opt_.threads : hardware_threads();
     pool_ = std::make_unique<WorkerPool>(res.threads);
@@ -463,8 +470,19 @@ class Adjuster {
       else
         steps_->reduced_rhs(ea_.data(), Y_.data(), eb_.data(), e_.data());
     });
-    timed(sba::kStepSSolve, [&] { ok = solver.solve(S_.data(), e_.data(), da_.data()); });
-    step_cg_ += solver.last_iterations();
+    timed(sba::kStepSSolve, [&] {
+      if (pcg_on_top_) {
+        sba::PcgReport<T> rep{};
+        ok = pcg_on_top_->run(S_.data(), e_.data(), T(opt_.pcg.tolerance), opt_.pcg.max_iterations,
+                              T(opt_.pcg.model_tolerance), da_.data(), &rep) == sba::SbaStatus::kOk &&
+             std::all_of(da_.begin(), da_.begin() + sba::kCnp * static_cast<long>(vis_.m),
+                         [](T x) { return std::isfinite(static_cast<double>(x)); });
+        step_cg_ += rep.iterations;
+      } else {
+        ok = solver.solve(S_.data(), e_.data(), da_.data());
+        step_cg_ += solver.last_iterations();
+      }
+    });
     if (!ok) return false;
     back_substitute();
     return true;
@@ -661,6 +679,7 @@ class Adjuster {
   std::optional<device::YBlocksDevice<T>> y_on_top_;          // the Y blocks
   std::optional<device::ERhsDevice<T>> e_rhs_on_top_;        // the right-hand side
   std::optional<device::BackSubDevice<T>> back_sub_on_top_;  // and the back substitution
+  std::optional<device::PcgDevice<T>> pcg_on_top_;           // the reduced solve, on a part with a PCG top
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<ParallelSteps<T, Camera>> steps_;  // the per-observation, per-camera and per-point steps
   std::unique_ptr<ReducedSolver<T, C>> solver_;

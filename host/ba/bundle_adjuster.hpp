@@ -149,6 +149,11 @@ struct BaResult {
   int camera_blocks_dsp = 0;  // of the camera-blocks top (camera_blocks_dsp)
   int point_blocks_dsp = 0;   // and of the point-blocks top (point_blocks_dsp)
   int tops_beside_engine_dsp = 0;  // the six from back_sub_dsp on: they share the part with the engine
+  // The reduced solve's shipped top in the part's design (hls/tops/sba_pcg_*; empty where the part has none,
+  // the KC705), its DSP48 (pcg_top_dsp, in design_dsp) and the URAM of its on-chip vectors (uram_design).
+  std::string pcg_top;
+  int pcg_top_dsp = 0;
+  long uram_design = 0;
   // The part the model prices (BaOptions::device.part; --part): its DSP48, BRAM18K, URAM and memory are the
   // budgets below, its memory channels and host link the steps' and transfers' rates.
   device::PartSpec part = device::part_spec(device::Part::kKc705);
@@ -203,6 +208,7 @@ struct BaResult {
   // tiles, the right-hand side and the back substitution.
   std::string backend = "template";
   TopUse jacobian_use, camera_blocks_use, point_blocks_use, v_inverse_use, y_use, s_tile_use, e_rhs_use, back_sub_use;
+  TopUse pcg_use;  // the reduced solve, when it ran on the part's PCG top (--solver pcg); else no top
   long linear_iterations = 0;  // CG iterations summed over the run (pcg)
   // Peak resident set of the process so far (getrusage ru_maxrss), measured when the run ends.
   double peak_rss_mb = 0;

@@ -12,6 +12,7 @@
 #include "hls/sba/sba_cycle_model.hpp"
 #include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
+#include "host/device/pcg_top.hpp"
 #include "host/device/s_tile_top.hpp"
 
 namespace lmhls::ba {
@@ -121,7 +122,19 @@ void fill_hw_model_on(const Visibility& vis, device::Part part, BaResult& res) {
   // The PCG solve (when the run uses it, model_pcg_solve) takes the place of the dense solve; it may keep
   // on chip what the other steps' buffers leave of the part.
   const long others = rep.bram18k_design - rep.cost[sba::kStepSSolve].bram18k;
-  res.pcg_model = sba::pcg_cycles<T, Fpu, Mem>(vis.m, vis.num_pairs(), std::max(0L, Mem::kBram18kBlocks - others));
+  // Where the part's design has a PCG top (the U55C's), the solve is priced as that top's loops when the
+  // problem fits it (its cameras on chip, its tiles within its port); elsewhere as the datapath sharing the
+  // S-tile engine's array, which no top implements (the note says so).
+  const device::PcgTop* pcg_top = device::pcg_top_or_null(sizeof(T) == 4, part);
+  if (pcg_top) {
+    res.pcg_top = pcg_top->name;
+    res.pcg_top_dsp = sba::pcg_top_dsp<T, Fpu>();
+    res.uram_design = sba::pcg_top_uram_blocks(pcg_top->max_cameras);
+  }
+  if (pcg_top && vis.m <= pcg_top->max_cameras && vis.num_pairs() <= pcg_top->max_pairs)
+    res.pcg_model = sba::pcg_top_cycles<T, Fpu, Mem>(vis.m, vis.num_pairs(), pcg_top->max_cameras);
+  else
+    res.pcg_model = sba::pcg_cycles<T, Fpu, Mem>(vis.m, vis.num_pairs(), std::max(0L, Mem::kBram18kBlocks - others));
   res.clock_mhz = Fpu::kClockMHz;
   for (int s = 0; s < sba::kSbaSteps; ++s) {
     const StepCost& c = rep.cost[s];
@@ -155,7 +168,7 @@ void fill_hw_model_on(const Visibility& vis, device::Part part, BaResult& res) {
   res.point_blocks_dsp = sba::point_blocks_dsp<Fpu>();
   res.jacobian_dsp = sba::jacobian_dsp<Fpu>();
   res.tops_beside_engine_dsp = sba::tops_beside_engine_dsp<Fpu>();
-  const int budget = Mem::kDsp48Slices - res.tops_beside_engine_dsp;
+  const int budget = Mem::kDsp48Slices - res.tops_beside_engine_dsp - res.pcg_top_dsp;
   // The engine shares its multipliers TermII ways: its DSP48 fall and its cycles rise with TermII (the
   // compute term grows, the memory terms stay), so beside a given linearisation variant the fastest engine
   // that fits is the smallest TermII within the DSP left. The search weighs, per linearisation variant (the

@@ -14,6 +14,7 @@ set(vinv_rows "")
 set(jacobian_rows "")
 set(camblocks_rows "")
 set(ptblocks_rows "")
+set(pcg_rows "")
 set(top_sources "")
 foreach(name IN LISTS LMHLS_DEVICE_TOP_NAMES)
   # The parts whose design the top belongs to, as the mask of part_mask (host/device/part.hpp).
@@ -63,6 +64,8 @@ LMHLS_DEFINE_RFM_CSIM_ENTRY(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${clone
       string(APPEND camblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "ptblocks")
       string(APPEND ptblocks_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
+    elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "pcg")
+      string(APPEND pcg_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     elseif(LMHLS_DEVICE_TOP_${name}_ARCH STREQUAL "erhs")
       string(APPEND erhs_rows "  X(${name}, ${LMHLS_DEVICE_TOP_${name}_SCALAR}, ${mask}u) \\\n")
     else()
@@ -112,6 +115,10 @@ ${yblocks_rows}
 #define LMHLS_SHIPPED_ERHS_TOPS(X) \\
 ${erhs_rows}
 
+// X(name, scalar, parts) for every shipped reduced-solve (PCG) top, in list order.
+#define LMHLS_SHIPPED_PCG_TOPS(X) \\
+${pcg_rows}
+
 // X(name, scalar, parts) for every shipped back-substitution top, in list order.
 #define LMHLS_SHIPPED_BACKSUB_TOPS(X) \\
 ${backsub_rows}
@@ -122,7 +129,7 @@ ${backsub_rows}
 # So does rfm_top.cpp, whose calls hand a lambda over its file-local argument block to run_top_call (gcc
 # warns of such a type in an included file: -Wsubobject-linkage).
 set_source_files_properties(${top_sources} rfm_top.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp design_memory.cpp e_rhs_top.cpp jacobian_top.cpp part.cpp point_blocks_top.cpp point_runs.cpp resident_buffer.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
+add_library(lmhls_device STATIC backend.cpp back_sub_top.cpp camera_blocks_top.cpp camera_runs.cpp design_memory.cpp e_rhs_top.cpp jacobian_top.cpp part.cpp pcg_top.cpp point_blocks_top.cpp point_runs.cpp resident_buffer.cpp y_blocks_top.cpp rfm_top.cpp run_top.cpp s_tile_top.cpp top_call.cpp v_inverse_top.cpp xrt_runtime.cpp ${top_sources})
 target_include_directories(lmhls_device PRIVATE $<BUILD_INTERFACE:${LMHLS_DEVICE_GENERATED}>)
 target_link_libraries(lmhls_device PUBLIC lmhls_common lmhls_hls)
 find_package(XRT QUIET)

@@ -23,6 +23,7 @@
 #include "host/device/camera_blocks_top.hpp"
 #include "host/device/design_memory.hpp"
 #include "host/device/jacobian_top.hpp"
+#include "host/device/pcg_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/y_blocks_top.hpp"
 #include "host/device/xrt_runtime.hpp"
@@ -69,6 +70,10 @@ CLI::App* add_device_command(CLI::App& app, CommandRunner& run) {
     for (const device::ERhsTop& t : device::shipped_e_rhs_tops())
       std::cout << "  " << t.name << "  sba right-hand side " << scalar(t.single_precision) << ", at most "
                 << t.max_cameras << " cameras and " << t.max_obs << " observations per call" << parts(t.name) << "\n";
+    for (const device::PcgTop& t : device::shipped_pcg_tops())
+      std::cout << "  " << t.name << "  sba reduced solve (PCG) " << scalar(t.single_precision) << ", at most "
+                << t.max_cameras << " cameras and " << t.max_pairs << " S tiles, every CG iteration in one call"
+                << parts(t.name) << "\n";
     for (const device::BackSubTop& t : device::shipped_back_sub_tops())
       std::cout << "  " << t.name << "  sba back substitution " << scalar(t.single_precision) << ", at most "
                 << t.max_points << " points and " << t.max_terms << " terms per call" << parts(t.name) << "\n";

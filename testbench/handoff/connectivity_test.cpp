@@ -19,6 +19,7 @@
 #include "host/device/design_memory.hpp"
 #include "host/device/e_rhs_top.hpp"
 #include "host/device/jacobian_top.hpp"
+#include "host/device/pcg_top.hpp"
 #include "host/device/point_blocks_top.hpp"
 #include "host/device/s_tile_top.hpp"
 #include "host/device/v_inverse_top.hpp"
@@ -70,7 +71,8 @@ TEST_P(U55cConnectivity, EveryBundleWhereTheModelAndTheDeviceLayerPutIt) {
   const std::set<std::string> tops = {jacobian_top_for(single, Part::kU55c).name,     camera_blocks_top_for(single, Part::kU55c).name,
                                       point_blocks_top_for(single, Part::kU55c).name, v_inverse_top_for(single, Part::kU55c).name,
                                       y_blocks_top_for(single, Part::kU55c).name,     s_tile_top_for(single, Part::kU55c).name,
-                                      e_rhs_top_for(single, Part::kU55c).name,        back_sub_top_for(single, Part::kU55c).name};
+                                      e_rhs_top_for(single, Part::kU55c).name,        back_sub_top_for(single, Part::kU55c).name,
+                                      pcg_top_or_null(single, Part::kU55c)->name};
   EXPECT_EQ(std::set<std::string>(c.kernels.begin(), c.kernels.end()), tops);
   EXPECT_EQ(c.kernels.size(), tops.size());
 

@@ -12,6 +12,8 @@
 #include "hls/sba/pcg_cycle_model.hpp"
 #include "hls/sba/matrix_free_product.hpp"
 #include "hls/sba/pcg_solve.hpp"
+#include "hls/sba/pcg_solve_packed.hpp"
+#include "hls/sba/s_tile_engine.hpp"
 #include "sba_test_pass.hpp"
 #include "sba_test_problem.hpp"
 #include "testbench/common/alloc_counter.hpp"
@@ -410,6 +412,105 @@ TYPED_TEST(PcgSolve, NonPositiveCurvatureAndIndefiniteBlocksAreSingular) {
             SbaStatus::kSingular);
 }
 
+// The packed form (the PCG tops' kernel) against the template on the same tiles: the same delta_a and
+// report to the bit, at every stop (iteration limit, residual test before and after a residual replacement,
+// the model test), and its refusals. Sizes as the template's (kMaxCam, kMaxPairs), whole 512-bit words.
+template <class T>
+struct PackedPcgRun {
+  SbaStatus status;
+  std::vector<T> x;
+  double report[PcgWords<T>::kReport];
+};
+
+template <class T>
+PackedPcgRun<T> run_packed_pcg(int m, const std::vector<int>& pair_cam, const std::vector<int>& diag_pair,
+                               const std::vector<T>& S, const std::vector<T>& e, T tolerance, int max_iterations,
+                               T model_tolerance) {
+  typedef PcgWords<T> Wd;
+  const int pairs = static_cast<int>(pair_cam.size() / 2);
+  std::vector<AxiWord512<T>> s(static_cast<std::size_t>(Wd::kTile) * kMaxPairs), ew(Wd::kCamera * kMaxCam),
+      minv(Wd::kTile * kMaxCam), xw(Wd::kCamera * kMaxCam);
+  pack_blocks<T, 81, kMaxPairs>(pairs, S.data(), s.data());
+  pack_blocks<T, 9, kMaxCam>(m, e.data(), ew.data());
+  std::vector<int> pc(2 * kMaxPairs, 0), dp(kMaxCam, 0);
+  std::copy(pair_cam.begin(), pair_cam.end(), pc.begin());
+  std::copy(diag_pair.begin(), diag_pair.end(), dp.begin());
+  PackedPcgRun<T> run{};
+  run.status = pcg_solve_packed<T, kMaxCam, kMaxPairs, kMaxIt>(m, pairs, pc.data(), dp.data(), s.data(), ew.data(),
+                                                               tolerance, max_iterations, model_tolerance,
+                                                               minv.data(), xw.data(), run.report);
+  run.x.resize(9 * static_cast<std::size_t>(m));
+  unpack_blocks<T, 9, kMaxCam>(m, xw.data(), run.x.data());
+  return run;
+}
+
+TYPED_TEST(PcgSolve, PackedFormIsTheTemplateBitForBit) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const int nc = 9 * v.m;
+  struct Stop {
+    T tolerance;
+    int max_iterations;
+    T model_tolerance;
+  };
+  // 3 iterations (the limit), a loose residual test, 40 iterations through three residual replacements (or
+  // to the tight test), the model test.
+  const Stop stops[] = {{T(1e-30), 3, T(0)}, {T(1e-2), kMaxIt, T(0)}, {T(1e-30), 40, T(0)}, {T(1e-30), kMaxIt, T(0.1)}};
+  for (const Stop& stop : stops) {
+    std::vector<T> x(nc), Minv(81 * v.m), work(3 * nc);
+    PcgReport<T> rep{};
+    const SbaStatus want = pcg_solve<T, kMaxCam, kMaxPairs, kMaxIt>(
+        v.m, v.num_pairs(), v.pair_cam.data(), v.diag_pair.data(), r.S.data(), r.e.data(), stop.tolerance,
+        stop.max_iterations, x.data(), Minv.data(), work.data(), &rep, stop.model_tolerance);
+    const PackedPcgRun<T> got = run_packed_pcg<T>(v.m, v.pair_cam, v.diag_pair, r.S, r.e, stop.tolerance,
+                                                  stop.max_iterations, stop.model_tolerance);
+    SCOPED_TRACE(stop.max_iterations);
+    ASSERT_EQ(want, SbaStatus::kOk);
+    EXPECT_EQ(got.status, want);
+    EXPECT_EQ(got.x, x);
+    EXPECT_EQ(got.report[0], double(rep.iterations));
+    EXPECT_EQ(got.report[1], double(rep.relative_residual));
+    EXPECT_EQ(got.report[2], rep.converged ? 1.0 : 0.0);
+    EXPECT_GT(rep.iterations, 0);
+  }
+  // A zero right-hand side: no iteration, converged, delta_a 0.
+  const PackedPcgRun<T> zero =
+      run_packed_pcg<T>(v.m, v.pair_cam, v.diag_pair, r.S, std::vector<T>(nc, T(0)), T(1e-6), kMaxIt, T(0));
+  EXPECT_EQ(zero.status, SbaStatus::kOk);
+  EXPECT_EQ(zero.x, std::vector<T>(nc, T(0)));
+  EXPECT_EQ(zero.report[0], 0.0);
+  EXPECT_EQ(zero.report[2], 1.0);
+}
+
+TYPED_TEST(PcgSolve, PackedFormRefusesWhatTheTopsCannotHold) {
+  using T = TypeParam;
+  const auto& v = this->vis;
+  const auto& r = this->pass;
+  const T tol = T(1e-4);
+  EXPECT_EQ(run_packed_pcg<T>(v.m, v.pair_cam, v.diag_pair, r.S, r.e, tol, kMaxIt + 1, T(0)).status,
+            SbaStatus::kTooLarge);
+  EXPECT_EQ(run_packed_pcg<T>(v.m, v.pair_cam, v.diag_pair, r.S, r.e, tol, -1, T(0)).status, SbaStatus::kTooLarge);
+  // A pair below the diagonal, a column outside the problem, a diagonal index naming an off-diagonal tile.
+  std::vector<int> below = v.pair_cam;
+  const int off = [&] {
+    for (int t = 0; t < v.num_pairs(); ++t)
+      if (v.pair_cam[2 * t] != v.pair_cam[2 * t + 1]) return t;
+    return -1;
+  }();
+  ASSERT_GE(off, 0);
+  std::swap(below[2 * off], below[2 * off + 1]);
+  EXPECT_EQ(run_packed_pcg<T>(v.m, below, v.diag_pair, r.S, r.e, tol, kMaxIt, T(0)).status, SbaStatus::kBadLayout);
+  std::vector<int> outside = v.pair_cam;
+  outside[2 * off + 1] = v.m;
+  EXPECT_EQ(run_packed_pcg<T>(v.m, outside, v.diag_pair, r.S, r.e, tol, kMaxIt, T(0)).status, SbaStatus::kBadLayout);
+  std::vector<int> diag = v.diag_pair;
+  diag[v.pair_cam[2 * off]] = off;
+  EXPECT_EQ(run_packed_pcg<T>(v.m, v.pair_cam, diag, r.S, r.e, tol, kMaxIt, T(0)).status, SbaStatus::kBadLayout);
+  diag[0] = v.num_pairs();
+  EXPECT_EQ(run_packed_pcg<T>(v.m, v.pair_cam, diag, r.S, r.e, tol, kMaxIt, T(0)).status, SbaStatus::kBadLayout);
+}
+
 TYPED_TEST(PcgSolve, AllocatesNothing) {
   using T = TypeParam;
   const auto& v = this->vis;
@@ -469,6 +570,42 @@ TEST(PcgCycleModel, OnChipTilesAreComputeBoundAndLargeProblemsStreamFromDram) {
   EXPECT_EQ(big.dsp_shared_extra, 0);
   // 10000 cameras: the three work vectors (270000 double words) exceed the BRAM budget and go to DDR too.
   EXPECT_FALSE((pcg_cycles<double>(10000, 100000).vectors_on_chip));
+}
+
+}  // namespace
+}  // namespace lmhls::sba::test
+
+namespace lmhls::sba::test {
+namespace {
+
+// The shipped top's model (pcg_top_cycles) counts pcg_solve_packed's loops: the figures by hand for 2
+// cameras and 3 tiles in double (La 5, Lm 6, Ld = Ls = 31, L = 5 lanes, tile 11 words, camera 2 words).
+TEST(PcgCycleModel, TheTopsModelCountsItsLoopsByHand) {
+  const PcgCycleReport r = pcg_top_cycles<double, Kintex7Fpu200<double>, AlveoU55cMemory>(2, 3, 10240);
+  EXPECT_EQ((PcgWords<double>::kProductII), 11) << "a tile's words (the read-add-write of q takes 2 + 5 + 1)";
+  EXPECT_EQ((PcgWords<float>::kProductII), 7) << "the read-add-write of q: 2 + 4 + 1 clocks over 6 words";
+  // inner_product over 18 entries: 4 trips of 5 at II 5, depth 11, then a 3-level fold of the 5 lanes.
+  const long dot = (11 + 5 * 3) + 15;
+  const long pass = 13 + 17;  // a vector loop at II 1: depth 13, 18 trips
+  // Product: q cleared (18 trips), then 3 tiles at II 11, depth 11 + 2 + 6 + 20 + 5 + 1 + 15 = 60.
+  EXPECT_EQ(r.product.compute_cycles, 18 + 60 + 2 * 11);
+  EXPECT_EQ(r.precondition.compute_cycles, 38 + 11);  // 2 cameras at II 11, depth 11 + 6 + 20 + 1
+  // p.q, alpha, update, |r|, x.e, x.r, r.z, beta, the direction.
+  EXPECT_EQ(r.vectors.compute_cycles, dot + 31 + pass + dot + 31 + 31 + 2 * dot + dot + 31 + pass);
+  EXPECT_EQ(r.iteration_cycles, r.product.cycles() + r.precondition.cycles() + r.vectors.cycles());
+  EXPECT_EQ(r.reset.compute_cycles, r.product.compute_cycles + pass);
+  // The tiles' 3 x 11 words and the pairs' 3 x 8 bytes against one HBM pseudo channel.
+  EXPECT_EQ(r.product.port_cycles, 33);
+  EXPECT_EQ(r.product.dram_cycles, dram_cycles<AlveoU55cMemory>(3 * 11 * 64 + 24, 200.0));
+  EXPECT_TRUE(r.vectors_on_chip && !r.s_on_chip && !r.blocks_on_chip && r.shipped_top);
+  EXPECT_EQ(r.bram18k, 0);
+  EXPECT_EQ(r.uram, 5 * 9 * 3) << "five vectors, 9 banks of 10240 words, 4096 a URAM";
+  // DSP48: per loop its trip's operations over its II (header of pcg_cycle_model.hpp). Double: multipliers
+  // 15 (product) + 8 (blocks) + 5 (inverses) + 3 (update, direction) + 7 (inner products) = 38 of 11 DSP48;
+  // adders 19 + 7 + 5 + 3 + 1 + 7 = 42 of 3. Float: 24 + 14 + 5 + 3 + 7 = 53 of 3; 29 + 12 + 5 + 3 + 1 + 7 = 57 of 2.
+  EXPECT_EQ(r.dsp_dedicated, 38 * 11 + 42 * 3);
+  EXPECT_EQ((pcg_top_dsp<float>()), 53 * 3 + 57 * 2);
+  EXPECT_EQ(r.dsp_shared_extra, r.dsp_dedicated) << "a top of its own shares nothing with the engine";
 }
 
 }  // namespace

@@ -15,7 +15,9 @@
 //    and Jacobian blocks by forward-mode derivatives (Eigen AutoDiffScalar) of a Rodrigues projection in long
 //    double;
 //  * sba erhs: a small camera layout with random blocks and e from sums in long double;
-//  * sba backsub: a small point layout with random blocks and delta_b from sums in long double.
+//  * sba backsub: a small point layout with random blocks and delta_b from sums in long double;
+//  * sba pcg: a camera sequence's reduced system S (random Jacobian blocks, exact in float) and the solution of
+//    S x = e by Cholesky in long double.
 // Inputs are rounded to float before anything is computed, so float and double tops see the same problem.
 #include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -769,6 +771,122 @@ bool write_sba_backsub(const std::string& dir, const std::string& top) {
   return in.close() && out.close();
 }
 
+// ---------------------------------------------------------------- sba reduced solve (PCG)
+// A reduced camera system of a camera sequence (a video's): every point is seen by 2 to 4 cameras within 3
+// of its first one, a few loop-closure points by one of the first and one of the last 4 cameras. S = D +
+// sum_p J_p^T J_p, J_p a 3 x 9 block per camera of the point (entries k / 16, |k| <= 16), D a positive
+// diagonal (entries 1/8 .. 1/2): tiles for exactly the co-observing pairs (j <= k) and every camera's
+// diagonal. Products are multiples of 1/256 and the entries stay below 2^5 (checked below), so S is exact
+// in float and in the long-double sums. e = S x_true (x_true's entries k / 16) rounded to float: the
+// solution is of x_true's size, so |S| |x*| / |e| is a few and float's attainable accuracy (a few u |S| |x|
+// per CG step) is far below its tolerance. kappa(S) ~ 115 and kappa(M^-1 S) ~ 39 (printed) take the float
+// top past two residual replacements and the double one past five. The reference x* solves S x = e by
+// Cholesky in long double (not CG); the eigenvalues of S and the smallest of the diagonal tiles (the
+// Schur-Jacobi blocks) by Eigen's symmetric eigensolver in double, for the testbench's bounds.
+bool write_sba_pcg(const std::string& dir, const std::string& top, const std::string& scalar) {
+  const int m = 40, np = 200, n = 9 * m;
+  std::mt19937 rng(43u);
+  std::uniform_int_distribution<int> kint(-16, 16);
+  std::vector<std::vector<int>> cams_of(np);
+  for (int i = 0; i < np; ++i) {
+    std::set<int> s;
+    if (i < 8) {
+      s = {i % 4, m - 4 + (i / 2) % 4};
+    } else {
+      const int c0 = static_cast<int>(rng() % (m - 3));
+      const std::size_t views = 2 + rng() % 3;
+      s.insert(c0);
+      while (s.size() < views) s.insert(c0 + 1 + static_cast<int>(rng() % 3));
+    }
+    cams_of[static_cast<std::size_t>(i)].assign(s.begin(), s.end());
+  }
+  typedef Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> MatL;
+  typedef Eigen::Matrix<long double, Eigen::Dynamic, 1> VecL;
+  MatL S = MatL::Zero(n, n);
+  std::set<std::pair<int, int>> pairs;
+  for (int j = 0; j < m; ++j) {
+    pairs.insert({j, j});
+    for (int d = 0; d < 9; ++d) S(9 * j + d, 9 * j + d) = (1 + rng() % 4) / 8.0L;
+  }
+  for (const auto& cams : cams_of) {
+    MatL J(3, 9 * static_cast<int>(cams.size()));
+    for (int r = 0; r < J.rows(); ++r)
+      for (int c = 0; c < J.cols(); ++c) J(r, c) = kint(rng) / 16.0L;
+    for (std::size_t a = 0; a < cams.size(); ++a)
+      for (std::size_t b = 0; b < cams.size(); ++b) {
+        S.block(9 * cams[a], 9 * cams[b], 9, 9) += J.middleCols(9 * a, 9).transpose() * J.middleCols(9 * b, 9);
+        if (cams[a] <= cams[b]) pairs.insert({cams[a], cams[b]});
+      }
+  }
+  VecL x_true(n);
+  for (int k = 0; k < n; ++k) x_true(k) = kint(rng) / 16.0L;
+  const VecL e_exact = S * x_true;
+  VecL e(n);
+  for (int k = 0; k < n; ++k) e(k) = to_float(static_cast<double>(e_exact(k)));
+  const VecL x_ref = S.llt().solve(e);
+  const Eigen::MatrixXd Sd = S.cast<double>();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sd, Eigen::EigenvaluesOnly);
+  double block_min = 1e300;
+  for (int j = 0; j < m; ++j) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> be(Sd.block(9 * j, 9 * j, 9, 9), Eigen::EigenvaluesOnly);
+    block_min = std::min(block_min, be.eigenvalues()(0));
+  }
+  // The preconditioned system's spread (diagnostic only: it sets the iterations).
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < m; ++j) M.block(9 * j, 9 * j, 9, 9) = Sd.block(9 * j, 9 * j, 9, 9);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> pe(Sd, M, Eigen::EigenvaluesOnly);
+  std::vector<double> pair_cam, diag_pair(static_cast<std::size_t>(m)), s, ev, xr;
+  for (const auto& jk : pairs) {
+    if (jk.first == jk.second) diag_pair[static_cast<std::size_t>(jk.first)] = static_cast<double>(pair_cam.size() / 2);
+    pair_cam.push_back(jk.first);
+    pair_cam.push_back(jk.second);
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 9; ++c) {
+        const double v = static_cast<double>(S(9 * jk.first + r, 9 * jk.second + c));
+        if (v != to_float(v)) {
+          std::cerr << top << ": an S entry is not exact in float\n";
+          return false;
+        }
+        s.push_back(v);
+      }
+  }
+  for (int k = 0; k < n; ++k) {
+    ev.push_back(static_cast<double>(e(k)));
+    xr.push_back(static_cast<double>(x_ref(k)));
+  }
+  const double tolerance = scalar == "float" ? to_float(1e-4) : 1e-10;
+  std::cerr << top << ": " << m << " cameras, " << np << " points, " << pairs.size() << " tiles, kappa(S) "
+            << eig.eigenvalues()(n - 1) / eig.eigenvalues()(0) << ", kappa(M^-1 S) "
+            << pe.eigenvalues()(n - 1) / pe.eigenvalues()(0) << "\n";
+  Writer in(dir + "/input.txt");
+  in.comment("Golden input of " + top + " (written by lmhls_handoff_golden; regenerate with");
+  in.comment("scripts/make_handoff_golden.sh, do not edit). Layout: hls/sba/pcg_solve_packed.hpp; S tiles (j, k),");
+  in.comment("j <= k, row-major 9x9 in pair order, e 9 per camera.");
+  in.scalar("m", m);
+  in.scalar("num_pairs", static_cast<double>(pairs.size()));
+  in.scalar("tolerance", tolerance);
+  in.scalar("max_iterations", 200);
+  in.scalar("model_tolerance", 0);
+  in.entry("pair_cam", pair_cam, 12);
+  in.entry("diag_pair", diag_pair, 12);
+  in.entry("s", s, 9);
+  in.entry("e", ev, 9);
+  Writer out(dir + "/expected.txt");
+  out.comment("Golden output of " + top + ": x_ref solves S x = e (Cholesky in long double); lambda_min and");
+  out.comment("lambda_max of S, block_lambda_min the smallest eigenvalue of the diagonal tiles (Eigen, double).");
+  out.entry("x_ref", xr, 9);
+  out.scalar("lambda_min", eig.eigenvalues()(0));
+  out.scalar("lambda_max", eig.eigenvalues()(n - 1));
+  out.scalar("block_lambda_min", block_min);
+  return in.close() && out.close();
+}
+
+// A kind without a generator is an error, not another kind's data.
+bool unknown_arch(const std::string& top, const std::string& arch) {
+  std::cerr << "lmhls_handoff_golden: " << top << ": no golden generator for sba arch '" << arch << "'\n";
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -795,8 +913,8 @@ int main(int argc, char** argv) {
     if (kernel == "rfm") {
       ok = write_rfm(dir, name);
     } else if (kernel == "sba") {
-      std::string arch;
-      cols >> arch;
+      std::string arch, scalar;
+      cols >> arch >> scalar;
       ok = arch == "backsub"     ? write_sba_backsub(dir, name)
            : arch == "camblocks" ? write_sba_camblocks(dir, name)
            : arch == "jacobian"  ? write_sba_jacobian(dir, name)
@@ -804,7 +922,9 @@ int main(int argc, char** argv) {
            : arch == "erhs"      ? write_sba_erhs(dir, name)
            : arch == "yblocks"   ? write_sba_yblocks(dir, name)
            : arch == "vinv"      ? write_sba_vinv(dir, name)
-                                 : write_sba(dir, name);
+           : arch == "pcg"       ? write_sba_pcg(dir, name, scalar)
+           : arch.compare(0, 8, "stile_ii") == 0 ? write_sba(dir, name)
+                                 : unknown_arch(name, arch);
     } else {
       std::cerr << "lmhls_handoff_golden: " << name << ": no golden generator for kernel '" << kernel << "'\n";
     }
