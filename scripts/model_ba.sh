@@ -2,7 +2,8 @@
 # Modeled hardware time per LM iteration (200 MHz, the shipped tops on each part) next to the C-simulation's time,
 # from `lmhls ba --solver pcg --json` on synthetic problems (banded and collection, points = 100 x cameras,
 # seed = cameras) and, when present, Ladybug (../shared/data/bal/problem-49-7776-pre.txt). Prints one
-# column per problem: every step's ms (s_solve = the PCG datapath at the run's CG iterations per step), the
+# column per problem: every step's ms (s_solve = the PCG solve at the run's CG iterations per step: the part's
+# PCG top where it has one, else the datapath sharing the engine's array, which no top implements), the
 # PCG rows (per CG iteration: product / preconditioner / vectors, bandwidth-bound or not; CG iterations per
 # step; DSP dedicated and shared), the totals, and the design's use of the part (DSP48, BRAM18K, DDR).
 # A step marked (memory) is bound by its bytes, the others by their schedule. Environment:
@@ -126,22 +127,31 @@ def phase(j, k):
 for k in ('product', 'precondition', 'vectors'):
     row('PCG: ' + k + ' ms per CG iteration', [phase(j, k) for _, j in data])
 row('PCG: ms per CG iteration', ['%.3f' % p(j)['pcg']['per_cg_iteration']['ms'] for _, j in data])
-row('PCG: S / blocks / vectors on chip, BRAM18', ['%s / %s / %s, %d' % tuple(
-    ['yes' if p(j)['pcg'][k] else 'no' for k in ('s_on_chip', 'blocks_on_chip', 'vectors_on_chip')] + [p(j)['pcg']['bram18k']])
-    for _, j in data])
+row('PCG: priced as', ['%s%s' % (p(j)['pcg']['priced_as'], ' (%s)' % p(j)['pcg']['top']
+                                  if p(j)['pcg']['priced_as'].startswith('the shipped top') else '') for _, j in data])
+row('PCG: S / blocks / vectors on chip, BRAM18 / URAM', ['%s / %s / %s, %d / %d' % tuple(
+    ['yes' if p(j)['pcg'][k] else 'no' for k in ('s_on_chip', 'blocks_on_chip', 'vectors_on_chip')] +
+    [p(j)['pcg']['bram18k'], p(j)['pcg']['uram']]) for _, j in data])
 fit = lambda j: j['hw_model']['fit']
-row('DSP48: engine + linearisation (shipped) + other SBA tops + PCG row unit dedicated / shared', ['%d + %d + %d + %d / +0 (%s)' % (
-    ke(j)['dsp_estimate'], kj(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'], p(j)['pcg']['dsp_dedicated'],
-    'dedicated fits %d' % budget if p(j)['pcg']['part_fit_dedicated'] else
-    'only shared fits %d' % budget if p(j)['pcg']['part_fit_shared'] else 'neither fits %d' % budget) for _, j in data])
+def dsp_cell(j):
+    q = p(j)['pcg']
+    head = '%d + %d + %d' % (ke(j)['dsp_estimate'], kj(j)['dsp_estimate'], fit(j)['tops_beside_engine_dsp'])
+    fits_part = 'fits' if fit(j)['design_dsp'] <= budget else 'does not fit'
+    if q['priced_as'].startswith('the shipped top'):  # the part's PCG top, in the design's DSP48
+        return '%s + %d (the PCG top; %s %d)' % (head, q['top_dsp'], fits_part, budget)
+    if q['top']:  # the part has a PCG top, but this problem is over its maxima
+        return '%s + %d (the PCG top, which this problem exceeds; %s %d)' % (head, q['top_dsp'], fits_part, budget)
+    return '%s + 0 (no top: a datapath sharing the engine\'s array; a dedicated row unit, %d, %s %d)' % (
+        head, q['dsp_dedicated'], 'would fit' if q['part_fit_dedicated'] else 'would not fit', budget)
+row('DSP48: engine + linearisation (shipped) + other SBA tops + reduced solve', [dsp_cell(j) for _, j in data])
 row('C-simulation s per iteration (this machine)', ['%.3f' % j['time_per_iteration_s'] for _, j in data])
 def fits(j):
     f = j['hw_model']['fit']
     why = f['s_tile_calls_problem'] or ('over in ' + ', '.join(f['steps_over_bram18k_budget'])
                                         if f['steps_over_bram18k_budget'] else '')
-    return '%s: %d DSP48, %d BRAM18K%s' % ('fits' if f['fits'] else 'does NOT fit', f['design_dsp'],
-                                          f['bram18k_design'], ' (' + why + ')' if why else '')
-row('hw_model.fit on the part (%d DSP48, %d BRAM18K, %d URAM): DSP48 of the shipped tops, BRAM18K of every step (no step uses URAM)'
+    return '%s: %d DSP48, %d BRAM18K, %d URAM%s' % ('fits' if f['fits'] else 'does NOT fit', f['design_dsp'],
+                                                   f['bram18k_design'], f['uram_design'], ' (' + why + ')' if why else '')
+row('hw_model.fit on the part (%d DSP48, %d BRAM18K, %d URAM): DSP48 of the shipped tops, BRAM18K of every step, URAM of the PCG top'
     % (budget, part['bram18k_budget'], part['uram_budget']), [fits(j) for _, j in data])
 def external(j):
     f = j['hw_model']['fit']

@@ -37,11 +37,14 @@ nlohmann::json s_solve_json(const BaResult& r) {
                         {"bram18k", p.bram18k},
                         {"dsp_dedicated", p.dsp_dedicated},
                         {"dsp_shared_with_engine", p.dsp_shared_extra},
-                        {"part_fit_dedicated", r.part_term_ii > 0 && design_dsp(r) + p.dsp_dedicated <= r.part.dsp48},
-                        {"part_fit_shared", r.part_term_ii > 0 && design_dsp(r) + p.dsp_shared_extra <= r.part.dsp48}};
+                        // A shipped top is in design_dsp already; the shared datapath would add its row unit
+                        // (dedicated) or nothing (shared).
+                        {"part_fit_dedicated", r.part_term_ii > 0 && design_dsp(r) + (p.shipped_top ? 0 : p.dsp_dedicated) <= r.part.dsp48},
+                        {"part_fit_shared", r.part_term_ii > 0 && !p.shipped_top && design_dsp(r) + p.dsp_shared_extra <= r.part.dsp48}};
   pcg["top"] = r.pcg_top.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.pcg_top);
   pcg["priced_as"] = p.shipped_top ? "the shipped top's loops" : "the datapath sharing the S-tile engine's array (no top)";
   pcg["uram"] = p.uram;
+  pcg["top_dsp"] = r.pcg_top_dsp;  // the part's PCG top, in design_dsp whether or not this problem fits it
   nlohmann::json j = {{"kind", r.s_solve_model}, {"pcg", pcg}, {"device", device_json(r.backend, r.pcg_use)}};
   if (r.s_solve_model == "pcg") {
     j["cg_iterations_per_step"] = r.cg_iterations_per_step;

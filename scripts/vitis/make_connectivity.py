@@ -13,7 +13,10 @@ arguments share (check_shared_banks refuses an xclbin where they do not). On the
   W (w)          HBM[8:11]   2 GiB
   Y (y)          HBM[12:15]  2 GiB
   every other bundle: HBM[16..31], top after top, each top's bundles on consecutive PCs starting where the
-  previous top's ended (modulo 16), so the tops' fixed-size arrays spread over the 16 PCs.
+  previous top's ended (modulo 16), so the tops' fixed-size arrays spread over the 16 PCs. A bundle whose
+  array (its m_axi depth x its word, from the top's header) is more than one PC's 512 MiB gets as many
+  consecutive PCs as it needs (the PCG tops' S tiles: 3 in double, 2 in float); it still moves one AXI
+  port's bytes, which is what the model prices.
 
 Usage: make_connectivity.py --tops hls/tops/shipped_tops.txt --root SRC --design sba_double|sba_float
        [--part u55c] -o FILE
@@ -26,6 +29,9 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import hls_source_lib as lib  # noqa: E402
+from check_hls_ports import header_constants  # noqa: E402
+
+PC_BYTES = 512 << 20  # one HBM pseudo channel of the U55C
 
 PARTS = {
     # part: (PCs, first PC of the per-top bundles, resident ranges by buffer, kernel clock MHz)
@@ -55,6 +61,34 @@ def m_axi_ports(source):
     return ports
 
 
+def bundle_bytes(root, top, ports_pragmas):
+    """Bytes of each bundle's array: the pragma's depth= (a header constant or a literal) x kAxiBits_<bundle> / 8."""
+    header = open(os.path.join(root, "hls", "tops", top + ".hpp"), encoding="utf-8").read()
+    consts, _ = header_constants(header)
+    out = {}
+    for bundle, depth in ports_pragmas:
+        words = consts[depth] if depth in consts else int(depth)
+        bits = consts.get("kAxiBits_" + bundle)
+        if bits is None:
+            raise ValueError("%s: no kAxiBits_%s in its header" % (top, bundle))
+        out[bundle] = max(out.get(bundle, 0), words * bits // 8)
+    return out
+
+
+def m_axi_depths(source):
+    """(bundle, depth=) of every m_axi INTERFACE pragma of a top's source."""
+    found = []
+    text = lib.blank_comments_and_strings(open(source, encoding="utf-8").read())
+    for _, line in lib.logical_pragma_lines(text):
+        if not M_AXI.search(line):
+            continue
+        bundle = re.search(r"\bbundle=(\w+)", line)
+        depth = re.search(r"\bdepth=(\w+)", line)
+        if bundle and depth:
+            found.append((bundle.group(1), depth.group(1)))
+    return found
+
+
 def design_tops(tops, design, part):
     """The tops of one design on `part`: the kernel and scalar of `design`, of the part's design (parts column)."""
     kernel, scalar = design.split("_", 1)
@@ -75,22 +109,35 @@ def connectivity(tops, root, design, part):
              "kernel_frequency=0:%d" % mhz, "", "[connectivity]"]
     next_pc = 0
     for t in tops:
-        ports = m_axi_ports(os.path.join(root, "hls", "tops", t["name"] + ".cpp"))
+        source = os.path.join(root, "hls", "tops", t["name"] + ".cpp")
+        ports = m_axi_ports(source)
+        sizes = bundle_bytes(root, t["name"], m_axi_depths(source))
         lines.append("nk=%s:1:%s_1" % (t["name"], t["name"]))
-        bundle_pc = {}
+        bundle_pcs = {}  # bundle: (first PC, PCs)
+        used = 0  # PCs this top's bundles take so far
         for port, bundle in ports:
             shared = RESIDENT.get((t["arch"], port))
             if shared:
                 lo, hi = ranges[shared]
                 bank = "HBM[%d:%d]" % (lo, hi)
             else:
-                if bundle not in bundle_pc:
-                    if len(bundle_pc) == span:
-                        raise ValueError("%s has more than %d bundles beside its resident ones" % (t["name"], span))
-                    bundle_pc[bundle] = first + (next_pc + len(bundle_pc)) % span
-                bank = "HBM[%d]" % bundle_pc[bundle]
+                if bundle not in bundle_pcs:
+                    need = max(1, -(-sizes.get(bundle, 0) // PC_BYTES))
+                    if used + need > span:
+                        raise ValueError("%s needs more than %d PCs beside its resident ones" % (t["name"], span))
+                    start = (next_pc + used) % span
+                    if start + need > span:  # a range does not wrap: start it at the first PC
+                        start = 0
+                    taken = {lo + k for lo, n in bundle_pcs.values() for k in range(n)}
+                    if any(first + start + k in taken for k in range(need)):
+                        raise ValueError("%s: bundle %s's %d PCs do not fit beside its other bundles" %
+                                         (t["name"], bundle, need))
+                    bundle_pcs[bundle] = (first + start, need)
+                    used += need
+                lo, n = bundle_pcs[bundle]
+                bank = "HBM[%d]" % lo if n == 1 else "HBM[%d:%d]" % (lo, lo + n - 1)
             lines.append("sp=%s_1.%s:%s" % (t["name"], port, bank))
-        next_pc = (next_pc + len(bundle_pc)) % span
+        next_pc = (next_pc + used) % span
     return "\n".join(lines) + "\n"
 
 

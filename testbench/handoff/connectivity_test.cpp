@@ -1,7 +1,8 @@
 // The generated U55C link configurations (scripts/vitis/make_connectivity.py) against what the device layer
 // and the hardware model assume: every SBA top of the precision instantiated once; each buffer the device
 // layer keeps on the board (design_memory.hpp, resident_argument_pairs) on one range of pseudo channels
-// shared by its writer and reader; every other bundle of a top on a pseudo channel of its own, outside the
+// shared by its writer and reader; every other bundle of a top on a pseudo channel of its own (the PCG tops'
+// S tiles, more than one channel's 512 MiB, on as many consecutive ones as they need), outside the
 // resident ranges (memory_model.hpp, "Channels": a bundle moves one channel's bytes, a top's bundles never
 // share one); and the ranges large enough for the largest problems.
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "hls/fpu/memory_model.hpp"
+#include "hls/sba/pcg_solve_packed.hpp"
 #include "host/device/back_sub_top.hpp"
 #include "host/device/camera_blocks_top.hpp"
 #include "host/device/design_memory.hpp"
@@ -108,9 +110,15 @@ TEST_P(U55cConnectivity, EveryBundleWhereTheModelAndTheDeviceLayerPutIt) {
       EXPECT_GE(bank.lo, 0);
       EXPECT_LT(bank.hi, AlveoU55cMemory::kMemoryChannels);
       if (resident.count({top, arg})) continue;
-      EXPECT_FALSE(bank.range()) << arg;
-      EXPECT_TRUE(own.insert(bank.lo).second) << arg << " shares HBM[" << bank.lo << "] with another bundle";
-      EXPECT_FALSE(in_ranges.count(bank.lo)) << arg << " is inside a resident range";
+      // One PC, but for an array of more than one PC's 512 MiB: exactly the PCs it needs (the PCG tops' S).
+      const bool big_s = top.rfind("sba_pcg_", 0) == 0 && arg == "s";
+      const long s_bytes = static_cast<long>(pcg_top_or_null(single, Part::kU55c)->max_pairs) * 64 *
+                           (single ? sba::PcgWords<float>::kTile : sba::PcgWords<double>::kTile);
+      EXPECT_EQ(bank.hi - bank.lo + 1, big_s ? (s_bytes + (512L << 20) - 1) / (512L << 20) : 1) << arg;
+      for (int pc = bank.lo; pc <= bank.hi; ++pc) {
+        EXPECT_TRUE(own.insert(pc).second) << arg << " shares HBM[" << pc << "] with another bundle";
+        EXPECT_FALSE(in_ranges.count(pc)) << arg << " is inside a resident range";
+      }
     }
   }
 }

@@ -57,7 +57,7 @@ namespace handoff {
 
 // PairDepth .. ReportDepth: the m_axi depths of the top's bundles; every argument array is exactly its
 // bundle's depth long, as a co-simulation requires. The object holds the arrays (the S tiles alone are
-// hundreds of MiB, of which the golden problem touches a few pages): make it static.
+// up to 1.4 GiB of BSS, of which the golden problem touches a few pages): make it static.
 template <class T, int MaxCameras, int MaxPairs, int PairDepth, int DiagDepth, int SDepth, int EDepth, int MinvDepth,
           int XDepth, int ReportDepth>
 struct PcgHandoff {
