@@ -232,7 +232,12 @@ PcgCycleReport pcg_top_cycles(int m, int num_pairs, int max_cameras) {
   rep.s_on_chip = false;
   rep.blocks_on_chip = false;
   rep.vectors_on_chip = true;
-  rep.bram18k = 0;
+  // BRAM: the buffers the m_axi options imply (UG1399), as for every top: the pair list, the diagonal
+  // indices, the tiles and e read, the blocks read and written, delta_a and the report written.
+  constexpr int kRd = Mem::kAxiReadOutstanding, kRb = Mem::kAxiReadBurst;
+  constexpr int kWr = Mem::kAxiWriteOutstanding, kWb = Mem::kAxiWriteBurst;
+  rep.bram18k = 2 * axi_port_buffer_bram18k(kRd, kRb, 32) + 3 * axi_port_buffer_bram18k(kRd, kRb, 512) +
+                2 * axi_port_buffer_bram18k(kWr, kWb, 512) + axi_port_buffer_bram18k(kWr, kWb, 64);
   rep.uram = pcg_top_uram_blocks(max_cameras);
   rep.dsp_dedicated = pcg_top_dsp<T, Fpu>();
   rep.dsp_shared_extra = rep.dsp_dedicated;  // a top of its own: nothing is shared with the engine

@@ -81,18 +81,20 @@ struct RfmTopArguments {
 
 const std::vector<RfmTop>& shipped_rfm_tops() { return csim_tops().tops; }
 
-const RfmTop* rfm_top_holding(RfmArch arch, bool single_precision, int n) {
-  for (const RfmTop& t : shipped_rfm_tops())
-    if (t.arch == arch && t.single_precision == single_precision && n <= t.max_matches) return &t;
+const RfmTop* rfm_top_holding(RfmArch arch, bool single_precision, Part part, int n) {
+  const CsimTops& t = csim_tops();
+  for (std::size_t k = 0; k < t.tops.size(); ++k)
+    if (t.tops[k].arch == arch && t.tops[k].single_precision == single_precision && n <= t.tops[k].max_matches &&
+        (t.parts[k] & part_mask(part)) != 0)
+      return &t.tops[k];
   return nullptr;
 }
 
-const RfmTop& rfm_top_for(RfmArch arch, bool single_precision) {
-  for (const RfmTop& t : shipped_rfm_tops())
-    if (t.arch == arch && t.single_precision == single_precision) return t;
+const RfmTop& rfm_top_for(RfmArch arch, bool single_precision, Part part) {
+  if (const RfmTop* t = rfm_top_holding(arch, single_precision, part, 0)) return *t;
   fail(ExitCode::kDeviceUnavailable, std::string("no shipped RFM top for architecture ") +
                                          (arch == RfmArch::kSeed ? "seed" : "stream") + " in " +
-                                         (single_precision ? "float" : "double") +
+                                         (single_precision ? "float" : "double") + " for the " + part_spec(part).name +
                                          " (hls/tops/shipped_tops.txt lists the tops)");
 }
 

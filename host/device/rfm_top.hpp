@@ -27,12 +27,12 @@ struct RfmTop {
 
 // Every shipped RFM top, in list order.
 const std::vector<RfmTop>& shipped_rfm_tops();
-// The shipped top of this architecture and precision; fails (ExitCode::kDeviceUnavailable) when the list
-// has none.
-const RfmTop& rfm_top_for(RfmArch arch, bool single_precision);
+// The shipped top of this architecture and precision in the design of `part` (the list's parts column);
+// fails (ExitCode::kDeviceUnavailable) when the list has none.
+const RfmTop& rfm_top_for(RfmArch arch, bool single_precision, Part part);
 
-// The shipped top of this architecture and precision that holds n matches, or nullptr.
-const RfmTop* rfm_top_holding(RfmArch arch, bool single_precision, int n);
+// The shipped top of this architecture and precision in the design of `part` that holds n matches, or nullptr.
+const RfmTop* rfm_top_holding(RfmArch arch, bool single_precision, Part part, int n);
 
 // Bytes one refinement of n matches moves each way through `top`'s ports.
 template <class T>

@@ -105,7 +105,7 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
   const bool single = sizeof(T) == 4;
   const RfmResult<T> r = options.device.backend == device::Backend::kTemplate
                              ? KernelCall<T, A>::run(matches, n, F_init, params, F_out)
-                             : device::run_rfm_top<T>(options.device, device::rfm_top_for(A, single), matches, n,
+                             : device::run_rfm_top<T>(options.device, device::rfm_top_for(A, single, options.device.part), matches, n,
                                                       F_init, params, F_out);
   out.status = status_name(r.lm.status);
   out.iterations = r.lm.counters.iterations;
@@ -115,8 +115,8 @@ void run_kernel(const Normalization& norm, const Eigen::Matrix3d& F_n, const Ref
 
   // Priced as the shipped top that holds the n matches runs its loops (its kMatchII); past every top's
   // MaxMatches, as the design of a top of this architecture and precision would (II 1 with none listed).
-  const device::RfmTop* top = device::rfm_top_holding(A, single, n);
-  const device::RfmTop* design = top ? top : device::rfm_top_holding(A, single, 0);
+  const device::RfmTop* top = device::rfm_top_holding(A, single, options.device.part, n);
+  const device::RfmTop* design = top ? top : device::rfm_top_holding(A, single, options.device.part, 0);
   const int match_ii = design ? design->match_ii : 1;
   const RfmCycleEstimate est = device::with_part_memory(options.device.part, [&](auto mem) {
     return rfm_cycle_estimate<T, A, Fpu, decltype(mem)>(n, r.lm.counters.case1, r.lm.counters.case2, params.residual,

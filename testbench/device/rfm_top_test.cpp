@@ -16,6 +16,7 @@
 
 #include "hls/rfm/rfm_match_buffer.hpp"
 #include "host/common/errors.hpp"
+#include "host/device/design_memory.hpp"
 #include "host/device/rfm_top.hpp"
 #include "host/rfm/refine.hpp"
 #include "host/rfm/synthetic_two_view.hpp"
@@ -73,8 +74,22 @@ TEST(DeviceRfm, EveryShippedTopInCsimEqualsTheTemplate) {
   }
 }
 
+// The top the refinement calls is one of the part's design (the list's parts column), for every part.
+TEST(DeviceRfm, TheTopCalledIsOfThePartsDesign) {
+  for (const Part part : {Part::kKc705, Part::kU55c})
+    for (const RfmArch arch : {RfmArch::kSeed, RfmArch::kStream})
+      for (const bool single : {false, true}) {
+        const RfmTop& top = rfm_top_for(arch, single, part);
+        EXPECT_EQ(top.arch, arch);
+        EXPECT_EQ(top.single_precision, single);
+        EXPECT_NE(shipped_top_parts(top.name).find(part_spec(part).name), std::string::npos)
+            << top.name << " is not of the " << part_spec(part).name << "'s design";
+        EXPECT_EQ(rfm_top_holding(arch, single, part, top.max_matches + 1), nullptr);
+      }
+}
+
 TEST(DeviceRfm, MoreMatchesThanTheTopHoldsAreRefusedNamingIt) {
-  const RfmTop& top = rfm_top_for(RfmArch::kStream, false);
+  const RfmTop& top = rfm_top_for(RfmArch::kStream, false, Part::kKc705);
   const TwoView v = scene(top.max_matches + 1, 3);
   const Eigen::Matrix3d F0 = eight_point_fundamental(v.noisy);
   try {

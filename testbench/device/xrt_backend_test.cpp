@@ -101,7 +101,7 @@ TEST(DeviceXrt, WithoutTheRuntimeTheLineSaysWhichPartIsMissing) {
 
 TEST(DeviceXrt, TheXclbinIsCheckedBeforeAnyDeviceIsTouched) {
   const test::TempDir dir("xrt_xclbin");
-  const RfmTop& top = rfm_top_for(RfmArch::kStream, false);
+  const RfmTop& top = rfm_top_for(RfmArch::kStream, false, Part::kKc705);
   TopCall call{top.name, {}, 0};
   DeviceOptions o;
   o.backend = Backend::kXrt;

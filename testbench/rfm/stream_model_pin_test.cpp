@@ -145,8 +145,8 @@ TEST(StreamModelPin, MatchIiStretchesTheLoopsOverMatchesAndSharesTheirOperators)
 // hardware figure is of that top.
 TEST(RfmPartFit, TheShippedStreamTopsRunAtTheSmallestIiThatFits) {
   const int budget = lmhls::Kc705Memory::kDsp48Slices;
-  const int ii_float = lmhls::device::rfm_top_for(lmhls::RfmArch::kStream, true).match_ii;
-  const int ii_double = lmhls::device::rfm_top_for(lmhls::RfmArch::kStream, false).match_ii;
+  const int ii_float = lmhls::device::rfm_top_for(lmhls::RfmArch::kStream, true, lmhls::device::Part::kKc705).match_ii;
+  const int ii_double = lmhls::device::rfm_top_for(lmhls::RfmArch::kStream, false, lmhls::device::Part::kKc705).match_ii;
   EXPECT_EQ(ii_float, (lmhls::rfm_match_ii_that_fits<float, F32>(budget)));
   EXPECT_EQ(ii_double, (lmhls::rfm_match_ii_that_fits<double, F64>(budget)));
   EXPECT_LE((lmhls::rfm_stream_top_dsp<float, F32>(ii_float)), budget);

@@ -598,7 +598,9 @@ TEST(PcgCycleModel, TheTopsModelCountsItsLoopsByHand) {
   EXPECT_EQ(r.product.port_cycles, 33);
   EXPECT_EQ(r.product.dram_cycles, dram_cycles<AlveoU55cMemory>(3 * 11 * 64 + 24, 200.0));
   EXPECT_TRUE(r.vectors_on_chip && !r.s_on_chip && !r.blocks_on_chip && r.shipped_top);
-  EXPECT_EQ(r.bram18k, 0);
+  // Its ports' buffers (16 requests of 16 words each way): 1 BRAM18K per 32-bit port (2), 15 per 512-bit
+  // one (tiles, e and the blocks read; the blocks and delta_a written: 5), 2 for the 64-bit report.
+  EXPECT_EQ(r.bram18k, 2 * 1 + 5 * 15 + 2);
   EXPECT_EQ(r.uram, 5 * 9 * 3) << "five vectors, 9 banks of 10240 words, 4096 a URAM";
   // DSP48: per loop its trip's operations over its II (header of pcg_cycle_model.hpp). Double: multipliers
   // 15 (product) + 8 (blocks) + 5 (inverses) + 3 (update, direction) + 7 (inner products) = 38 of 11 DSP48;
