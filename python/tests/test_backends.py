@@ -91,6 +91,24 @@ def test_bundle_adjust_on_csim_matches_the_template(tmp_path):
 
 
 
+def test_bundle_adjust_with_pcg_on_the_u55c_solves_on_its_top(tmp_path):
+    """solver="pcg" on the U55C's tops: the reduced solve is one call of its PCG top per step (on the
+    KC705, whose design has none, the solve stays on the host). Double: the same steps as the template,
+    whose S differs in its last bits only (testbench/device/pcg_top_test.cpp gives the tolerance)."""
+    bal = tmp_path / "b120.bal"
+    gen = run_cli_tool("lmhls_gen_bal", "--cameras", "120", "--points", "2400", "--out", str(bal))
+    assert gen.returncode == 0, gen.stderr
+    p = lmhls.read_bal(bal)
+    t = lmhls.bundle_adjust(*p, max_iterations=4, solver="pcg", part="u55c")
+    c = lmhls.bundle_adjust(*p, max_iterations=4, solver="pcg", backend="csim", part="u55c")
+    assert c.final_cost == pytest.approx(t.final_cost, rel=1e-9)
+    solve = c.summary["hw_model"]["s_solve_model"]
+    assert solve["device"]["top"] == "sba_pcg_double_c10240" and solve["device"]["calls_per_step"] == 1
+    assert solve["pcg"]["priced_as"] == "the shipped top's loops"
+    k = lmhls.bundle_adjust(*p, max_iterations=4, solver="pcg", backend="csim")
+    assert k.summary["hw_model"]["s_solve_model"]["device"]["top"] is None
+
+
 def run_cli_tool(name: str, *args: str) -> subprocess.CompletedProcess:
     """A tool built beside the CLI (build/host/ba/lmhls_gen_bal)."""
     return subprocess.run([str(cli_path().parent / "ba" / name), *args], capture_output=True, text=True)
