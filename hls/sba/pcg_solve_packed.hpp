@@ -178,8 +178,9 @@ struct PackedBlockPreconditioner {
 // @param x              out: delta_a, kCamera words per camera (padding lanes 0)
 // @param report         out: iterations, relative residual, converged (1 or 0) as doubles
 // Returns kTooLarge (nothing written) for a size above its maximum or max_iterations outside
-// [0, MaxIterations]; kBadLayout (nothing written) for a pair outside j <= k < m or a diag_pair that does not
-// name its camera's diagonal tile; otherwise pcg_solve's status (kSingular, kNonFinite, kOk).
+// [0, MaxIterations]; kBadLayout (x and the report not written; the minv scratch may be) for a pair outside
+// j <= k < m or a diag_pair that does not name its camera's diagonal tile; otherwise pcg_solve's status
+// (kSingular, kNonFinite, kOk; x is 0 and the report 0 iterations when a Schur-Jacobi block has no scale).
 template <class T, int MaxCameras, int MaxPairs, int MaxIterations, class Fpu = Kintex7Fpu200<T>>
 SbaStatus pcg_solve_packed(int m, int num_pairs, const int pair_cam[2 * MaxPairs], const int diag_pair[MaxCameras],
                            const AxiWord512<T> s[MaxPairs * PcgWords<T, Fpu>::kTile],

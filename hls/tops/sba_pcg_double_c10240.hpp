@@ -81,7 +81,7 @@ constexpr long kDeviceBytes = kPairDepth * (kAxiBits_gmem_pairs / 8L) +
 // Returns the SbaStatus as int (0 ok, converged or at the iteration limit; 1 a size exceeds a maximum above or
 // max_iterations is negative, nothing written; 2 a non-finite value; 3 a direction of non-positive curvature or
 // a Schur-Jacobi block without scale (delta_a 0 when the blocks fail); 4 a pair outside j <= k < m or a
-// diagonal index that does not name its camera's diagonal tile, nothing written).
+// diagonal index that does not name its camera's diagonal tile: x and the report not written).
 extern "C" int sba_pcg_double_c10240(int m, int num_pairs, const int pair_cam[lmhls::tops::sba_pcg_double_c10240_config::kPairDepth],
     const int diag_pair[lmhls::tops::sba_pcg_double_c10240_config::kDiagDepth],
     const lmhls::AxiWord512<double> s[lmhls::tops::sba_pcg_double_c10240_config::kSDepth],
