@@ -174,6 +174,29 @@ TEST(PartFit, BuffersThatFitStepByStepButNotTogetherDoNotFit) {
   EXPECT_NE(line.find("NO variant fits"), std::string::npos) << line;
 }
 
+// URAM counts against the part as DSP48 and BRAM do: the U55C's PCG top's 135 blocks fit its 864, and a
+// design of more URAM than the part has does not fit, whatever its DSP48 and BRAM.
+TEST(PartFit, ADesignOfMoreUramThanThePartHasDoesNotFit) {
+  BaResult r;
+  r.part = device::part_spec(device::Part::kU55c);
+  r.s_engine_dsp = 3537;
+  r.part_term_ii = 4;
+  r.part_dsp = 908;
+  r.part_jacobian_ii = 8;
+  r.part_jacobian_dsp = 241;
+  r.tops_beside_engine_dsp = 473;
+  r.pcg_top = "sba_pcg_double_c10240";
+  r.pcg_top_dsp = 544;
+  r.hw_model = {{"total", 110, 0.55, 0, 0, 0, 700, false}};
+  r.bram18k_design = 700;
+  r.uram_design = 135;
+  EXPECT_EQ(design_dsp(r), 908 + 241 + 473 + 544) << "the PCG top is in the design's DSP48";
+  EXPECT_TRUE(model_fits_part(r)) << part_fit_line(r);
+  EXPECT_NE(part_fit_line(r).find("and the PCG top, 544 DSP and 135 URAM"), std::string::npos) << part_fit_line(r);
+  r.uram_design = r.part.uram + 1;
+  EXPECT_FALSE(model_fits_part(r));
+}
+
 TEST(PartFit, AnEngineThatFitsAloneDoesNotFitBesideTheOtherTops) {
   BaResult r;
   r.s_engine_dsp = 3537;
