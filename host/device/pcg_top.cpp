@@ -36,23 +36,12 @@ const PcgTops& pcg_table() {
 
 const std::vector<PcgTop>& shipped_pcg_tops() { return pcg_table().tops; }
 
-const PcgTop* pcg_top_or_null(bool single_precision, Part part) {
-  const PcgTops& t = pcg_table();
-  for (std::size_t k = 0; k < t.tops.size(); ++k)
-    if (t.tops[k].single_precision == single_precision && (t.parts[k] & part_mask(part)) != 0) return &t.tops[k];
-  return nullptr;
-}
-
-namespace {
-const PcgTop& pcg_top_for(bool single_precision, Part part) {
-  return pcg_table().for_part(single_precision, part, "PCG");
-}
-}  // namespace
+const PcgTop* pcg_top_or_null(bool single_precision, Part part) { return pcg_table().find(single_precision, part); }
 
 template <class T>
 PcgDevice<T>::PcgDevice(const DeviceOptions& options, int m, const std::vector<int>& pair_cam,
                         const std::vector<int>& diag_pair)
-    : options_(options), top_(pcg_top_for(sizeof(T) == 4, options.part)), m_(m), pair_cam_(pair_cam),
+    : options_(options), top_(pcg_table().for_part(sizeof(T) == 4, options.part, "PCG")), m_(m), pair_cam_(pair_cam),
       diag_pair_(diag_pair) {
   typedef sba::PcgWords<T> Wd;
   const long pairs = static_cast<long>(pair_cam.size() / 2);

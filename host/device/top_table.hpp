@@ -34,11 +34,17 @@ struct TopTable {
   Function<float> fn(const char* name, float) const { return at(name, float_fns); }
   Function<double> fn(const char* name, double) const { return at(name, double_fns); }
 
-  // The first top of this precision (Top::single_precision) in the design of `part`; fails
-  // (ExitCode::kDeviceUnavailable) naming the kind of top ("inverse", "S-tile", ...) when the list has none.
-  const Top& for_part(bool single_precision, Part part, const char* kind) const {
+  // The first top of this precision (Top::single_precision) in the design of `part`, or null when the list
+  // has none (a step some part's design has no top for: the reduced solve on the KC705).
+  const Top* find(bool single_precision, Part part) const {
     for (std::size_t k = 0; k < tops.size(); ++k)
-      if (tops[k].single_precision == single_precision && (parts[k] & part_mask(part)) != 0) return tops[k];
+      if (tops[k].single_precision == single_precision && (parts[k] & part_mask(part)) != 0) return &tops[k];
+    return nullptr;
+  }
+  // The same top; fails (ExitCode::kDeviceUnavailable) naming the kind of top ("inverse", "S-tile", ...) when
+  // the list has none.
+  const Top& for_part(bool single_precision, Part part, const char* kind) const {
+    if (const Top* t = find(single_precision, part)) return *t;
     fail(ExitCode::kDeviceUnavailable, std::string("no shipped ") + kind + " top in " +
                                            (single_precision ? "float" : "double") + " for the " +
                                            part_spec(part).name + " (hls/tops/shipped_tops.txt lists the tops)");

@@ -47,7 +47,8 @@ M_AXI = re.compile(r"^\s*HLS\s+INTERFACE\b.*\bmode=m_axi\b")
 
 
 def m_axi_ports(source):
-    """(port, bundle) of every m_axi INTERFACE pragma of a top's source, in order."""
+    """(port, bundle, depth) of every m_axi INTERFACE pragma of a top's source, in order (depth: its depth=
+    value, a header constant's name or a literal; None when the pragma has none)."""
     ports = []
     text = lib.blank_comments_and_strings(open(source, encoding="utf-8").read())
     for _, line in lib.logical_pragma_lines(text):
@@ -55,38 +56,27 @@ def m_axi_ports(source):
             continue
         port = re.search(r"\bport=(\w+)", line)
         bundle = re.search(r"\bbundle=(\w+)", line)
+        depth = re.search(r"\bdepth=(\w+)", line)
         if not port or not bundle:
             raise ValueError("%s: an m_axi pragma without port= and bundle=: %s" % (source, line.strip()))
-        ports.append((port.group(1), bundle.group(1)))
+        ports.append((port.group(1), bundle.group(1), depth.group(1) if depth else None))
     return ports
 
 
-def bundle_bytes(root, top, ports_pragmas):
+def bundle_bytes(root, top, ports):
     """Bytes of each bundle's array: the pragma's depth= (a header constant or a literal) x kAxiBits_<bundle> / 8."""
     header = open(os.path.join(root, "hls", "tops", top + ".hpp"), encoding="utf-8").read()
     consts, _ = header_constants(header)
     out = {}
-    for bundle, depth in ports_pragmas:
+    for _, bundle, depth in ports:
+        if depth is None:
+            continue
         words = consts[depth] if depth in consts else int(depth)
         bits = consts.get("kAxiBits_" + bundle)
         if bits is None:
             raise ValueError("%s: no kAxiBits_%s in its header" % (top, bundle))
         out[bundle] = max(out.get(bundle, 0), words * bits // 8)
     return out
-
-
-def m_axi_depths(source):
-    """(bundle, depth=) of every m_axi INTERFACE pragma of a top's source."""
-    found = []
-    text = lib.blank_comments_and_strings(open(source, encoding="utf-8").read())
-    for _, line in lib.logical_pragma_lines(text):
-        if not M_AXI.search(line):
-            continue
-        bundle = re.search(r"\bbundle=(\w+)", line)
-        depth = re.search(r"\bdepth=(\w+)", line)
-        if bundle and depth:
-            found.append((bundle.group(1), depth.group(1)))
-    return found
 
 
 def design_tops(tops, design, part):
@@ -109,13 +99,12 @@ def connectivity(tops, root, design, part):
              "kernel_frequency=0:%d" % mhz, "", "[connectivity]"]
     next_pc = 0
     for t in tops:
-        source = os.path.join(root, "hls", "tops", t["name"] + ".cpp")
-        ports = m_axi_ports(source)
-        sizes = bundle_bytes(root, t["name"], m_axi_depths(source))
+        ports = m_axi_ports(os.path.join(root, "hls", "tops", t["name"] + ".cpp"))
+        sizes = bundle_bytes(root, t["name"], ports)
         lines.append("nk=%s:1:%s_1" % (t["name"], t["name"]))
         bundle_pcs = {}  # bundle: (first PC, PCs)
         used = 0  # PCs this top's bundles take so far
-        for port, bundle in ports:
+        for port, bundle, _ in ports:
             shared = RESIDENT.get((t["arch"], port))
             if shared:
                 lo, hi = ranges[shared]
